@@ -1,0 +1,121 @@
+//! The small, dependency-free (but for `libm`) `no_std` runtime that generated controllers use:
+//! the [`Controller`] trait every generated controller implements, and the helpers of the laws,
+//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15).
+#![no_std]
+
+pub use libm;
+
+/// The float types controllers are generated for.
+pub trait Real:
+    Copy
+    + PartialOrd
+    + core::ops::Neg<Output = Self>
+    + core::ops::Add<Output = Self>
+    + core::ops::Sub<Output = Self>
+    + core::ops::Mul<Output = Self>
+    + core::ops::Div<Output = Self>
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+}
+
+impl Real for f64 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+}
+
+impl Real for f32 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+}
+
+/// sgn(x) with sgn(0) = 0, as the paper uses it (NaN stays NaN).
+#[inline(always)]
+pub fn sgn<R: Real>(x: R) -> R {
+    if x > R::ZERO {
+        R::ONE
+    } else if x < R::ZERO {
+        -R::ONE
+    } else {
+        x
+    }
+}
+
+/// sat(x) = x clamped to [−1, 1]: eq. (14) is sat(e/ε).
+#[inline(always)]
+pub fn sat<R: Real>(x: R) -> R {
+    if x > R::ONE {
+        R::ONE
+    } else if x < -R::ONE {
+        -R::ONE
+    } else {
+        x
+    }
+}
+
+/// The dead-zone error e_ε = e − ε·sat(e/ε) of eq. (15), 0 inside |e| ≤ ε.
+#[inline(always)]
+pub fn dead_zone<R: Real>(e: R, eps: R) -> R {
+    e - eps * sat(e / eps)
+}
+
+/// What every generated controller offers, so simulators and verifiers can take any of them
+/// (and hand-written ones).
+pub trait Controller {
+    /// f64 or f32.
+    type Real: Real;
+    /// The measured signals x, in spec order.
+    type Signals: Copy + Default + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
+    /// The true parameters θ, in spec order.
+    type Params: Copy + Default + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
+    /// The estimates, in the order of `rates`.
+    type Estimates: Copy + Default + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
+    /// The bounds L(x), in declaration order.
+    type Bounds: Copy + Default + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
+    /// The spec the controller was generated from (empty for hand-written ones).
+    const SPEC: &'static str;
+    /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
+    const RATE: Self::Real;
+    /// The control u(x, e, θ̂).
+    fn control(&self, x: &Self::Signals, e: Self::Real) -> Self::Real;
+    /// The update laws θ̂'.
+    fn rates(&self, x: &Self::Signals, e: Self::Real) -> Self::Estimates;
+    /// u now, then the estimates integrated over `dt`.
+    fn step(&mut self, x: &Self::Signals, e: Self::Real, dt: Self::Real) -> Self::Real;
+    /// The law's Lyapunov function for the true θ.
+    fn lyapunov(&self, e: Self::Real, theta: &Self::Params) -> Self::Real;
+    /// The uncertainty f(x, θ).
+    fn model(x: &Self::Signals, e: Self::Real, theta: &Self::Params) -> Self::Real;
+    /// The known part φ₀(x, e).
+    fn known(x: &Self::Signals, e: Self::Real) -> Self::Real;
+    /// The bounds L(x).
+    fn bounds(x: &Self::Signals, e: Self::Real) -> Self::Bounds;
+    /// The current estimates.
+    fn estimates(&self) -> Self::Estimates;
+    /// Sets the estimates.
+    fn set_estimates(&mut self, v: &Self::Estimates);
+    /// The adaptation gains, per estimate.
+    fn gains(&self) -> Self::Estimates;
+    /// Sets the adaptation gains.
+    fn set_gains(&mut self, v: &Self::Estimates);
+    /// ε of the smooth law; `None` for the sign law.
+    fn eps(&self) -> Option<Self::Real>;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sgn_sat_dead_zone() {
+        assert_eq!(sgn(0.0f64), 0.0);
+        assert_eq!(sgn(-3.0f32), -1.0);
+        assert_eq!(sat(0.5f64), 0.5);
+        assert_eq!(sat(-7.0f64), -1.0);
+        assert_eq!(dead_zone(0.03, 0.05), 0.0);
+        assert!((dead_zone(0.08, 0.05) - 0.03).abs() < 1e-15);
+        assert!((dead_zone(-0.08, 0.05) + 0.03).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,567 @@
+//! The spec's syntax tree, parsed with syn from tokens, so that the proc macro, `build.rs` and
+//! `lipgen` read the same text the same way and every error can point at a token.
+//!
+//! ```text
+//! spec     := doc* vis? "controller" Name "{" item* "}"
+//! item     := "signals" name,+ ";"
+//!           | "error" name ":" "rate" expr ("," "known" expr)? ";"
+//!           | "params" param,+ ";"            param := name (">=" "0")? ("init" expr)? ("gain" expr)?
+//!           | "const" name "=" expr ";"
+//!           | "linear" label? expr ";"
+//!           | "lipschitz" label? expr ("bounds" map)? ("gain" expr)? ";"
+//!           | "product" label? "-"? vec "*" vec "bounds" "g" ":" "[" map,+ "]" "," "h" ":" "[" map,+ "]"
+//!                 ("," "gbar" ":" expr)? ("," "hbar" ":" expr)? ("gain" expr)? ";"
+//!           | "law" ("sign" | "smooth" "(" "eps" "=" expr ")") ";"
+//!           | "estimator" ("full" | "scalar") ";"
+//!           | "real" ("f32" | "f64") ";"
+//! label    := name ":"        map := "{" (name ":" expr),* "}"        vec := "[" expr,+ "]"
+//! expr     := numbers, names, + − * /, ^ integer, f(args) for exp ln sqrt sin cos tanh abs sgn min max
+//! ```
+
+use proc_macro2::{Span, TokenStream};
+use syn::parse::{Parse, ParseStream, Parser};
+use syn::spanned::Spanned;
+use syn::{Ident, Token, braced, bracketed, parenthesized};
+
+use crate::symbol as kw;
+
+/// A whole spec.
+pub struct Spec {
+    /// Outer doc comments.
+    pub doc: Vec<String>,
+    /// Visibility of the emitted items.
+    pub vis: syn::Visibility,
+    /// The controller's name.
+    pub name: Ident,
+    /// Items, in source order.
+    pub items: Vec<Item>,
+}
+
+/// One item of the spec body.
+pub enum Item {
+    /// `signals a, b;`
+    Signals(Ident, Vec<Ident>),
+    /// `error e: rate k, known φ₀;`
+    Error {
+        /// The `error` keyword.
+        kw: Ident,
+        /// The error variable's name.
+        name: Ident,
+        /// The rate k.
+        rate: Expr,
+        /// The known part φ₀(x, e).
+        known: Option<Expr>,
+    },
+    /// `params …;`
+    Params(Ident, Vec<ParamDecl>),
+    /// `const name = value;`
+    Const(Ident, Expr),
+    /// `linear`, `lipschitz` or `product`.
+    Term(TermDecl),
+    /// `law sign;` / `law smooth(eps = ε);`
+    Law {
+        /// The `law` keyword.
+        kw: Ident,
+        /// `sign` or `smooth`.
+        kind: Ident,
+        /// ε of the smooth law.
+        eps: Option<Expr>,
+    },
+    /// `estimator full;` / `estimator scalar;`
+    Estimator(Ident, Ident),
+    /// `real f32;`
+    Real(Ident, Ident),
+}
+
+/// A parameter declaration.
+pub struct ParamDecl {
+    /// Its name.
+    pub name: Ident,
+    /// `>= 0`, with the literal that follows `>=`.
+    pub nonneg: Option<Expr>,
+    /// `init θ̂(0)`.
+    pub init: Option<Expr>,
+    /// `gain γ`.
+    pub gain: Option<Expr>,
+}
+
+/// An uncertainty term.
+pub struct TermDecl {
+    /// `linear`, `lipschitz` or `product`.
+    pub kw: Ident,
+    /// `label:` before the term.
+    pub label: Option<Ident>,
+    /// What kind of term, with its parts.
+    pub kind: TermKind,
+    /// `gain γ` for the term's own estimates.
+    pub gain: Option<Expr>,
+}
+
+/// The three forms of a term.
+pub enum TermKind {
+    /// θᵀφ(x).
+    Linear(Expr),
+    /// f(x, θ) with bounds per parameter (derived when absent).
+    Lipschitz(Expr, Option<BoundMap>),
+    /// g(x, θ)·h(x, θ).
+    Product(Product),
+}
+
+/// The parts of `product`.
+pub struct Product {
+    /// The `-` before g, if any.
+    pub minus: Option<Span>,
+    /// The bracket of g.
+    pub g_span: Span,
+    /// The components of g.
+    pub g: Vec<Expr>,
+    /// The bracket of h.
+    pub h_span: Span,
+    /// The components of h.
+    pub h: Vec<Expr>,
+    /// `g: […]`, with the span of the `g`.
+    pub g_bounds: (Span, Vec<BoundMap>),
+    /// `h: […]`, with the span of the `h`.
+    pub h_bounds: (Span, Vec<BoundMap>),
+    /// Remark 2's ḡ(x).
+    pub gbar: Option<Expr>,
+    /// Remark 2's h̄(x).
+    pub hbar: Option<Expr>,
+}
+
+/// `{θ_j: L_j(x), …}`.
+pub struct BoundMap {
+    /// The braces.
+    pub span: Span,
+    /// The entries, in source order.
+    pub entries: Vec<(Ident, Expr)>,
+}
+
+/// An arithmetic expression with the span of each part.
+#[derive(Clone)]
+pub enum Expr {
+    /// A number.
+    Num(f64, Span),
+    /// A name: signal, error, parameter or constant.
+    Name(Ident),
+    /// −a.
+    Neg(Span, Box<Expr>),
+    /// a op b.
+    Bin(BinOp, Span, Box<Expr>, Box<Expr>),
+    /// aⁿ; the span is the exponent's.
+    Pow(Box<Expr>, i32, Span),
+    /// f(args).
+    Call(Ident, Vec<Expr>),
+}
+
+/// Binary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    /// +
+    Add,
+    /// −
+    Sub,
+    /// ·
+    Mul,
+    /// /
+    Div,
+}
+
+impl Expr {
+    /// A span to point at for this expression: its first token.
+    pub fn span(&self) -> Span {
+        match self {
+            Expr::Num(_, s) | Expr::Neg(s, _) => *s,
+            Expr::Name(i) | Expr::Call(i, _) => i.span(),
+            Expr::Bin(_, _, a, _) | Expr::Pow(a, _, _) => a.span(),
+        }
+    }
+}
+
+/// Parses a whole spec from tokens.
+pub fn parse(tokens: TokenStream) -> syn::Result<Spec> {
+    Spec::parse.parse2(tokens)
+}
+
+impl Parse for Spec {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let mut doc = Vec::new();
+        for attr in input.call(syn::Attribute::parse_outer)? {
+            match &attr.meta {
+                syn::Meta::NameValue(nv) if nv.path.is_ident("doc") => match &nv.value {
+                    syn::Expr::Lit(syn::ExprLit {
+                        lit: syn::Lit::Str(s),
+                        ..
+                    }) => doc.push(s.value()),
+                    other => return Err(syn::Error::new(other.span(), "expected a doc string")),
+                },
+                _ => {
+                    return Err(syn::Error::new(
+                        attr.span(),
+                        "only doc comments (`/// …`) may stand before `controller`",
+                    ));
+                }
+            }
+        }
+        let vis: syn::Visibility = input.parse()?;
+        let head: Ident = input.parse()?;
+        if head != kw::CONTROLLER {
+            return Err(syn::Error::new(
+                head.span(),
+                "expected `controller Name { … }`",
+            ));
+        }
+        let name: Ident = input.parse()?;
+        let body;
+        braced!(body in input);
+        let mut items = Vec::new();
+        while !body.is_empty() {
+            items.push(body.parse()?);
+        }
+        if !input.is_empty() {
+            return Err(input.error("unexpected tokens after the controller's closing brace"));
+        }
+        Ok(Spec {
+            doc,
+            vis,
+            name,
+            items,
+        })
+    }
+}
+
+fn keyword(input: ParseStream, word: &str) -> syn::Result<Ident> {
+    let id: Ident = input.parse()?;
+    if id == word {
+        Ok(id)
+    } else {
+        Err(syn::Error::new(
+            id.span(),
+            format!("expected `{word}`, found `{id}`"),
+        ))
+    }
+}
+
+fn peek_keyword(input: ParseStream, word: &str) -> bool {
+    input.fork().parse::<Ident>().is_ok_and(|id| id == word)
+}
+
+fn names(input: ParseStream) -> syn::Result<Vec<Ident>> {
+    let mut out = vec![input.parse()?];
+    while input.parse::<Option<Token![,]>>()?.is_some() {
+        out.push(input.parse()?);
+    }
+    Ok(out)
+}
+
+fn option(input: ParseStream, word: &str) -> syn::Result<Option<Expr>> {
+    if peek_keyword(input, word) {
+        keyword(input, word)?;
+        Ok(Some(input.parse()?))
+    } else {
+        Ok(None)
+    }
+}
+
+impl Parse for Item {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let head: Ident = input.call(syn::ext::IdentExt::parse_any)?;
+        let word = head.to_string();
+        let item = match word.as_str() {
+            kw::SIGNALS => Item::Signals(head, names(input)?),
+            kw::ERROR => {
+                let name = input.parse()?;
+                input.parse::<Token![:]>()?;
+                keyword(input, kw::RATE)?;
+                let rate = input.parse()?;
+                let known = if input.parse::<Option<Token![,]>>()?.is_some() {
+                    keyword(input, kw::KNOWN)?;
+                    Some(input.parse()?)
+                } else {
+                    None
+                };
+                Item::Error {
+                    kw: head,
+                    name,
+                    rate,
+                    known,
+                }
+            }
+            kw::PARAMS => {
+                let mut params = vec![input.parse()?];
+                while input.parse::<Option<Token![,]>>()?.is_some() {
+                    params.push(input.parse()?);
+                }
+                Item::Params(head, params)
+            }
+            kw::CONST => {
+                let name = input.parse()?;
+                input.parse::<Token![=]>()?;
+                Item::Const(name, input.parse()?)
+            }
+            kw::LINEAR | kw::LIPSCHITZ | kw::PRODUCT => Item::Term(term(head, input)?),
+            kw::LAW => {
+                let kind: Ident = input.parse()?;
+                let eps = if input.peek(syn::token::Paren) {
+                    let inner;
+                    parenthesized!(inner in input);
+                    keyword(&inner, kw::EPS)?;
+                    inner.parse::<Token![=]>()?;
+                    let eps = inner.parse()?;
+                    if !inner.is_empty() {
+                        return Err(inner.error("expected `)` after the value of eps"));
+                    }
+                    Some(eps)
+                } else {
+                    None
+                };
+                Item::Law {
+                    kw: head,
+                    kind,
+                    eps,
+                }
+            }
+            kw::ESTIMATOR => Item::Estimator(head, input.parse()?),
+            kw::REAL => Item::Real(head, input.parse()?),
+            other => {
+                return Err(syn::Error::new(
+                    head.span(),
+                    format!(
+                        "unknown item `{other}`; expected one of: signals, error, params, const, \
+                         linear, lipschitz, product, law, estimator, real"
+                    ),
+                ));
+            }
+        };
+        if !input.peek(Token![;]) {
+            return Err(input.error(format!("expected `;` to end the `{word}` item")));
+        }
+        input.parse::<Token![;]>()?;
+        Ok(item)
+    }
+}
+
+impl Parse for ParamDecl {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let name = input.parse()?;
+        let nonneg = if input.parse::<Option<Token![>=]>>()?.is_some() {
+            Some(input.parse()?)
+        } else {
+            None
+        };
+        let init = option(input, kw::INIT)?;
+        let gain = option(input, kw::GAIN)?;
+        Ok(ParamDecl {
+            name,
+            nonneg,
+            init,
+            gain,
+        })
+    }
+}
+
+fn term(kw_ident: Ident, input: ParseStream) -> syn::Result<TermDecl> {
+    let label = if input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
+        let l = input.parse()?;
+        input.parse::<Token![:]>()?;
+        Some(l)
+    } else {
+        None
+    };
+    let kind = match kw_ident.to_string().as_str() {
+        kw::LINEAR => TermKind::Linear(input.parse()?),
+        kw::LIPSCHITZ => {
+            let f = input.parse()?;
+            let bounds = if peek_keyword(input, kw::BOUNDS) {
+                keyword(input, kw::BOUNDS)?;
+                Some(input.parse()?)
+            } else {
+                None
+            };
+            TermKind::Lipschitz(f, bounds)
+        }
+        _ => TermKind::Product(input.parse()?),
+    };
+    let gain = option(input, kw::GAIN)?;
+    Ok(TermDecl {
+        kw: kw_ident,
+        label,
+        kind,
+        gain,
+    })
+}
+
+fn vector(input: ParseStream) -> syn::Result<(Span, Vec<Expr>)> {
+    let inner;
+    let bracket = bracketed!(inner in input);
+    let list = inner.parse_terminated(Expr::parse, Token![,])?;
+    Ok((bracket.span.join(), list.into_iter().collect()))
+}
+
+fn bound_list(input: ParseStream, word: &str) -> syn::Result<(Span, Vec<BoundMap>)> {
+    let id = keyword(input, word)?;
+    input.parse::<Token![:]>()?;
+    let inner;
+    bracketed!(inner in input);
+    let list = inner.parse_terminated(BoundMap::parse, Token![,])?;
+    Ok((id.span(), list.into_iter().collect()))
+}
+
+impl Parse for Product {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let minus = input.parse::<Option<Token![-]>>()?.map(|m| m.span);
+        if !input.peek(syn::token::Bracket) {
+            return Err(input.error("expected `[g₁, …] * [h₁, …]` after `product`"));
+        }
+        let (g_span, g) = vector(input)?;
+        input.parse::<Token![*]>()?;
+        if !input.peek(syn::token::Bracket) {
+            return Err(input.error("expected `[h₁, …]` after `*`"));
+        }
+        let (h_span, h) = vector(input)?;
+        keyword(input, kw::BOUNDS)?;
+        let g_bounds = bound_list(input, kw::G)?;
+        input.parse::<Token![,]>()?;
+        let h_bounds = bound_list(input, kw::H)?;
+        let (mut gbar, mut hbar) = (None, None);
+        while input.parse::<Option<Token![,]>>()?.is_some() {
+            let id: Ident = input.parse()?;
+            input.parse::<Token![:]>()?;
+            let slot = match id.to_string().as_str() {
+                kw::GBAR => &mut gbar,
+                kw::HBAR => &mut hbar,
+                _ => {
+                    return Err(syn::Error::new(
+                        id.span(),
+                        "expected `gbar:` or `hbar:` (Remark 2)",
+                    ));
+                }
+            };
+            *slot = Some(input.parse()?);
+        }
+        Ok(Product {
+            minus,
+            g_span,
+            g,
+            h_span,
+            h,
+            g_bounds,
+            h_bounds,
+            gbar,
+            hbar,
+        })
+    }
+}
+
+impl Parse for BoundMap {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let inner;
+        let brace = braced!(inner in input);
+        let mut entries = Vec::new();
+        while !inner.is_empty() {
+            let name: Ident = inner.parse()?;
+            inner.parse::<Token![:]>()?;
+            entries.push((name, inner.parse()?));
+            if inner.parse::<Option<Token![,]>>()?.is_none() {
+                break;
+            }
+        }
+        if !inner.is_empty() {
+            return Err(inner.error("expected `,` between bounds, as in `{fc: 1, w: v^2}`"));
+        }
+        Ok(BoundMap {
+            span: brace.span.join(),
+            entries,
+        })
+    }
+}
+
+impl Parse for Expr {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        binary(input, 0)
+    }
+}
+
+fn binary(input: ParseStream, min_prec: u8) -> syn::Result<Expr> {
+    let mut lhs = unary(input)?;
+    loop {
+        let (op, prec) = if input.peek(Token![+]) {
+            (BinOp::Add, 1)
+        } else if input.peek(Token![-]) {
+            (BinOp::Sub, 1)
+        } else if input.peek(Token![*]) && !input.peek2(syn::token::Bracket) {
+            (BinOp::Mul, 2)
+        } else if input.peek(Token![/]) {
+            (BinOp::Div, 2)
+        } else {
+            return Ok(lhs);
+        };
+        if prec < min_prec {
+            return Ok(lhs);
+        }
+        let span = input.cursor().span();
+        let _: proc_macro2::Punct = input.parse()?;
+        let rhs = binary(input, prec + 1)?;
+        lhs = Expr::Bin(op, span, Box::new(lhs), Box::new(rhs));
+    }
+}
+
+fn unary(input: ParseStream) -> syn::Result<Expr> {
+    if input.peek(Token![-]) {
+        let minus: Token![-] = input.parse()?;
+        let arg = unary(input)?;
+        return Ok(Expr::Neg(minus.span, Box::new(arg)));
+    }
+    power(input)
+}
+
+fn power(input: ParseStream) -> syn::Result<Expr> {
+    let base = primary(input)?;
+    if input.peek(Token![^]) {
+        input.parse::<Token![^]>()?;
+        let neg = input.parse::<Option<Token![-]>>()?.is_some();
+        let (n, span) = if input.peek(syn::LitInt) {
+            let lit: syn::LitInt = input.parse()?;
+            (lit.base10_parse::<i32>()?, lit.span())
+        } else {
+            let span = input.cursor().span();
+            return Err(syn::Error::new(
+                span,
+                "the exponent after `^` must be an integer literal, like `v^2`; use sqrt, exp and ln for other powers",
+            ));
+        };
+        return Ok(Expr::Pow(Box::new(base), if neg { -n } else { n }, span));
+    }
+    Ok(base)
+}
+
+fn primary(input: ParseStream) -> syn::Result<Expr> {
+    if input.peek(syn::token::Paren) {
+        let inner;
+        parenthesized!(inner in input);
+        let e = inner.parse()?;
+        if !inner.is_empty() {
+            return Err(inner.error("expected `)`"));
+        }
+        return Ok(e);
+    }
+    if input.peek(syn::LitInt) {
+        let lit: syn::LitInt = input.parse()?;
+        return Ok(Expr::Num(lit.base10_parse::<f64>()?, lit.span()));
+    }
+    if input.peek(syn::LitFloat) {
+        let lit: syn::LitFloat = input.parse()?;
+        return Ok(Expr::Num(lit.base10_parse::<f64>()?, lit.span()));
+    }
+    if input.peek(Ident) {
+        let name: Ident = input.parse()?;
+        if input.peek(syn::token::Paren) {
+            let inner;
+            parenthesized!(inner in input);
+            let args = inner.parse_terminated(Expr::parse, Token![,])?;
+            return Ok(Expr::Call(name, args.into_iter().collect()));
+        }
+        return Ok(Expr::Name(name));
+    }
+    Err(input.error("expected a number, a name, a function call or `(`"))
+}

@@ -1,0 +1,141 @@
+//! The `build.rs` path, in the style of prost-build:
+//!
+//! ```no_run
+//! // build.rs
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     lac_generator::Builder::new().spec("specs/shaft.lac").compile()?;
+//!     Ok(())
+//! }
+//! ```
+//!
+//! and in the crate, `include!(concat!(env!("OUT_DIR"), "/shaft.rs"));`. Each spec `x.lac`
+//! becomes `x.rs` in the output directory; Cargo reruns the build when a spec changes; a spec
+//! with mistakes fails the build with `file:line:col: error: …` for every one of them.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use crate::diag::Diagnostics;
+
+/// Configures and runs code generation for a set of spec files.
+#[derive(Clone, Debug, Default)]
+pub struct Builder {
+    specs: Vec<PathBuf>,
+    out_dir: Option<PathBuf>,
+    cargo: bool,
+}
+
+/// Why a build failed.
+pub enum Error {
+    /// A spec could not be read, or the output written.
+    Io(PathBuf, std::io::Error),
+    /// Specs with mistakes, every one located.
+    Spec(Vec<Diagnostics>),
+    /// No output directory: not run by Cargo and none was set.
+    NoOutDir,
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Io(p, e) => write!(f, "{}: {e}", p.display()),
+            Error::Spec(ds) => {
+                for (i, d) in ds.iter().enumerate() {
+                    if i > 0 {
+                        writeln!(f)?;
+                    }
+                    write!(f, "{d}")?;
+                }
+                Ok(())
+            }
+            Error::NoOutDir => write!(
+                f,
+                "no output directory: call `.out_dir(…)` or run from a Cargo build script"
+            ),
+        }
+    }
+}
+
+impl fmt::Debug for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // Build scripts that return `Err` print it with Debug: show the readable form.
+        write!(f, "\n{self}")
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl Builder {
+    /// A builder with no specs, writing to `$OUT_DIR`, printing Cargo directives.
+    pub fn new() -> Self {
+        Builder {
+            specs: Vec::new(),
+            out_dir: None,
+            cargo: true,
+        }
+    }
+
+    /// Adds a spec file.
+    pub fn spec(mut self, path: impl AsRef<Path>) -> Self {
+        self.specs.push(path.as_ref().to_owned());
+        self
+    }
+
+    /// Sets the output directory (default `$OUT_DIR`).
+    pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
+        self.out_dir = Some(dir.as_ref().to_owned());
+        self
+    }
+
+    /// Whether to print `cargo:rerun-if-changed` lines (default true).
+    pub fn cargo_directives(mut self, on: bool) -> Self {
+        self.cargo = on;
+        self
+    }
+
+    /// Generates every spec; writes nothing unless all of them compile.
+    pub fn compile(self) -> Result<Vec<PathBuf>, Error> {
+        let out_dir = match self
+            .out_dir
+            .clone()
+            .or_else(|| std::env::var_os("OUT_DIR").map(PathBuf::from))
+        {
+            Some(d) => d,
+            None => return Err(Error::NoOutDir),
+        };
+        let mut outputs = Vec::new();
+        let mut failures = Vec::new();
+        for spec in &self.specs {
+            if self.cargo {
+                println!("cargo:rerun-if-changed={}", spec.display());
+            }
+            let source = std::fs::read_to_string(spec).map_err(|e| Error::Io(spec.clone(), e))?;
+            match crate::generate_str(&spec.display().to_string(), &source) {
+                Ok(g) => {
+                    let stem = spec
+                        .file_stem()
+                        .map_or_else(|| g.name.clone(), |s| s.to_string_lossy().into_owned());
+                    outputs.push((out_dir.join(format!("{stem}.rs")), g.code));
+                }
+                Err(d) => failures.push(d),
+            }
+        }
+        if !failures.is_empty() {
+            return Err(Error::Spec(failures));
+        }
+        let mut paths = Vec::new();
+        for (path, code) in outputs {
+            std::fs::write(&path, code).map_err(|e| Error::Io(path.clone(), e))?;
+            paths.push(path);
+        }
+        Ok(paths)
+    }
+}
+
+/// The one-call shortcut: generates each spec into `$OUT_DIR`.
+pub fn compile_specs(specs: &[impl AsRef<Path>]) -> Result<Vec<PathBuf>, Error> {
+    specs
+        .iter()
+        .fold(Builder::new(), |b, s| b.spec(s))
+        .compile()
+}

@@ -1,0 +1,259 @@
+//! Cross-cutting checks of a lowered model: what a bound may depend on, which parameters each
+//! term needs bounds for, linearity of `linear` terms, jumps in θ, and bounds that can be seen
+//! to be negative. Also fills in what the spec leaves to derivation: φ_j of linear terms and
+//! L_j = |∂f/∂θ_j| of Lipschitz terms that are linear in θ (Theorem 4).
+
+use proc_macro2::Span;
+
+use crate::diag::Ctxt;
+use crate::diff::derivative;
+use crate::eval::{Env, eval};
+use crate::ir::{Fun, Graph, Id, Node, Var};
+use crate::model::{Bound, Model, TermModel};
+
+/// Runs every check, recording each mistake in `cx`.
+pub fn check(model: &mut Model, cx: &mut Ctxt) {
+    let is_param = |v: Var| matches!(v, Var::Param(_));
+    if model.graph.depends_on(model.known, is_param) {
+        cx.error(
+            model.error.span(),
+            "the known part φ₀ depends on a parameter; move that part into a term",
+        );
+    }
+    let mut used = vec![false; model.params.len()];
+    for t in 0..model.terms.len() {
+        let params = model.term_params(t);
+        for &j in &params {
+            used[j as usize] = true;
+        }
+        let span = model.terms[t].span;
+        let f = model.term_f(t);
+        if params.is_empty() {
+            cx.error(
+                span,
+                "this term depends on no parameter; move it into `known`",
+            );
+            continue;
+        }
+        if let Some(j) = jump_in_theta(&model.graph, f, model.params.len()) {
+            let name = &model.params[j as usize].name;
+            cx.error(
+                span,
+                format!("`{name}` appears inside sgn: f jumps in `{name}` and no Lipschitz bound can hold; keep parameters outside sgn, as in `{name} * sgn(v)`"),
+            );
+            continue;
+        }
+        check_term(model, t, &params, cx);
+    }
+    for (j, p) in model.params.iter().enumerate() {
+        if !used[j] {
+            cx.error(
+                p.name.span(),
+                format!("parameter `{}` is declared but no term uses it", p.name),
+            );
+        }
+    }
+}
+
+fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
+    let span = model.terms[t].span;
+    let params_names: Vec<String> = model.params.iter().map(|p| p.name.to_string()).collect();
+    let signals: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
+    let error = model.error.to_string();
+    let all = Names {
+        params: &params_names,
+        signals: &signals,
+        error: &error,
+    };
+    let names = &params_names;
+    let graph = &mut model.graph;
+    match &mut model.terms[t].kind {
+        TermModel::Linear { f, phi } => {
+            let f0 = graph.at_theta_zero(*f);
+            if graph.as_const(f0) != Some(0.0) {
+                cx.error(span, "a linear term must be θᵀφ(x) with no part free of θ; move that part into `known`");
+            }
+            for &j in params {
+                match theta_free_derivative(graph, *f, j) {
+                    Some(d) => phi.push((j, d)),
+                    None => cx.error(
+                        span,
+                        format!("this term is not linear in `{}`; use `lipschitz … bounds {{…}}` for it", names[j as usize]),
+                    ),
+                }
+            }
+        }
+        TermModel::Lipschitz {
+            f,
+            bounds,
+            derived,
+            f_span,
+        } => {
+            if *derived {
+                for &j in params {
+                    match theta_free_derivative(graph, *f, j) {
+                        Some(d) => {
+                            let l = graph.call(Fun::Abs, d);
+                            bounds.push(Bound { param: j, expr: l, span: *f_span });
+                        }
+                        None => cx.error(
+                            *f_span,
+                            format!(
+                                "cannot derive a bound for `{0}`: f is not linear in `{0}`; declare it, as in `bounds {{{0}: …}}`",
+                                names[j as usize]
+                            ),
+                        ),
+                    }
+                }
+            } else {
+                check_map(graph, *f, bounds, span, &all, cx, "");
+            }
+        }
+        TermModel::Product {
+            g,
+            h,
+            g_bounds,
+            h_bounds,
+            gbar,
+            hbar,
+        } => {
+            for (which, comps, maps) in [("g", &*g, &*g_bounds), ("h", &*h, &*h_bounds)] {
+                for (k, (c, m)) in comps.iter().zip(maps).enumerate() {
+                    check_map(graph, *c, m, span, &all, cx, &format!(" of {which}[{k}]"));
+                }
+            }
+            for (name, bar) in [("gbar", gbar), ("hbar", hbar)] {
+                if let Some(b) = bar {
+                    if graph.depends_on(*b, |v| matches!(v, Var::Param(_))) {
+                        cx.error(span, format!("`{name}` depends on a parameter; Remark 2's bound must be a function of x alone"));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// ∂f/∂θ_j when it exists everywhere and does not depend on θ.
+fn theta_free_derivative(graph: &mut Graph, f: Id, j: u16) -> Option<Id> {
+    let d = derivative(graph, f, Var::Param(j)).ok()?;
+    (!graph.depends_on(d, |v| matches!(v, Var::Param(_)))).then_some(d)
+}
+
+struct Names<'a> {
+    params: &'a [String],
+    signals: &'a [String],
+    error: &'a str,
+}
+
+fn check_map(
+    graph: &mut Graph,
+    f: Id,
+    bounds: &[Bound],
+    span: Span,
+    names: &Names,
+    cx: &mut Ctxt,
+    of: &str,
+) {
+    let (signals, names) = ((names.signals, names.error), names.params);
+    for (j, name) in names.iter().enumerate() {
+        let uses = graph.depends_on(f, |v| v == Var::Param(j as u16));
+        let bound = bounds.iter().find(|b| b.param as usize == j);
+        match (uses, bound) {
+            (true, None) => cx.error(
+                span,
+                format!("missing bound for `{name}`{of}, which the term uses: add `{name}: L(x)`"),
+            ),
+            (false, Some(b)) => cx.error(
+                b.span,
+                format!("a bound for `{name}`{of}, which does not depend on it; remove it"),
+            ),
+            _ => {}
+        }
+    }
+    for b in bounds {
+        let name = &names[b.param as usize];
+        if let Some(k) = first_param(graph, b.expr, names.len()) {
+            cx.error(
+                b.span,
+                format!("the bound for `{name}` depends on the parameter `{}`; L_j must be a function of the signals alone", names[k as usize]),
+            );
+        } else if let Some((at, value)) = negative_somewhere(graph, b.expr, signals) {
+            cx.error(
+                b.span,
+                format!("the bound for `{name}` is {value} at {at}; a Lipschitz bound must be ≥ 0 everywhere (wrap it in abs(…)?)"),
+            );
+        }
+    }
+}
+
+fn first_param(graph: &Graph, id: Id, n: usize) -> Option<u16> {
+    (0..n as u16).find(|&j| graph.depends_on(id, |v| v == Var::Param(j)))
+}
+
+/// A parameter that appears inside sgn (or sat), where f is discontinuous in it.
+fn jump_in_theta(graph: &Graph, f: Id, n: usize) -> Option<u16> {
+    let live = graph.reachable(f);
+    graph
+        .nodes()
+        .iter()
+        .zip(live)
+        .filter(|(_, l)| *l)
+        .find_map(|(node, _)| match *node {
+            Node::Call(Fun::Sgn | Fun::Sat, a) => first_param(graph, a, n),
+            _ => None,
+        })
+}
+
+/// A sample point (signals and e on a grid over several decades) where the bound is negative.
+fn negative_somewhere(
+    graph: &Graph,
+    id: Id,
+    (names, error): (&[String], &str),
+) -> Option<(String, f64)> {
+    const GRID: [f64; 9] = [-10.0, -2.0, -1.0, -0.1, 0.0, 0.1, 1.0, 2.0, 10.0];
+    let signals: Vec<u16> = (0..names.len() as u16)
+        .filter(|&i| graph.depends_on(id, |v| v == Var::Signal(i)))
+        .collect();
+    let uses_e = graph.depends_on(id, |v| v == Var::Error);
+    let dims = signals.len() + usize::from(uses_e);
+    let count = GRID.len().pow(dims.min(4) as u32);
+    let top = signals
+        .iter()
+        .map(|&i| usize::from(i) + 1)
+        .max()
+        .unwrap_or(0);
+    for n in 0..count {
+        let mut xs = vec![0.0; top];
+        let mut code = n;
+        let mut pick = || {
+            let v = GRID[code % GRID.len()];
+            code /= GRID.len();
+            v
+        };
+        for &i in &signals {
+            xs[usize::from(i)] = pick();
+        }
+        let e = if uses_e { pick() } else { 0.0 };
+        let value = eval(
+            graph,
+            id,
+            &Env {
+                signals: &xs,
+                error: e,
+                ..Env::default()
+            },
+        );
+        if value < 0.0 {
+            let mut at: Vec<String> = signals
+                .iter()
+                .map(|&i| format!("{} = {}", names[usize::from(i)], xs[usize::from(i)]))
+                .collect();
+            if uses_e {
+                at.push(format!("{error} = {e}"));
+            }
+            let at = at.join(", ");
+            return Some((if at.is_empty() { "every x".into() } else { at }, value));
+        }
+    }
+    None
+}

@@ -1,0 +1,148 @@
+//! Errors for a person: every mistake of a spec at once, each at its token, rendered as
+//! `file:line:col: error: …` with the offending line (files) or as `compile_error!` (proc macro).
+
+use std::fmt;
+
+use proc_macro2::Span;
+
+/// Collects errors instead of stopping at the first (serde_derive's `Ctxt`).
+#[derive(Default)]
+pub struct Ctxt {
+    errors: Vec<syn::Error>,
+}
+
+impl Ctxt {
+    /// An empty context.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Records an error at a span.
+    pub fn error(&mut self, span: Span, message: impl fmt::Display) {
+        self.errors.push(syn::Error::new(span, message));
+    }
+
+    /// Records a parse error.
+    pub fn push(&mut self, err: syn::Error) {
+        self.errors.push(err);
+    }
+
+    /// Whether any error was recorded.
+    pub fn has_errors(&self) -> bool {
+        !self.errors.is_empty()
+    }
+
+    /// All errors as one `syn::Error`, or `Ok` when there were none.
+    pub fn check(self) -> syn::Result<()> {
+        let mut it = self.errors.into_iter();
+        match it.next() {
+            None => Ok(()),
+            Some(mut first) => {
+                first.extend(it);
+                Err(first)
+            }
+        }
+    }
+}
+
+/// Spec errors located in a source text, for `build.rs` and `lipgen`.
+#[derive(Clone, PartialEq, Eq)]
+pub struct Diagnostics {
+    /// The file name shown before each message.
+    pub file: String,
+    /// `(line, column, message)`, 1-based, in source order.
+    pub items: Vec<(usize, usize, String)>,
+    /// The source, to show the offending lines.
+    source: String,
+}
+
+impl Diagnostics {
+    /// Locates every error of `err` in `source`.
+    pub fn new(file: &str, source: &str, err: syn::Error) -> Self {
+        let mut items: Vec<_> = err
+            .into_iter()
+            .map(|e| {
+                let start = e.span().start();
+                (start.line.max(1), start.column + 1, e.to_string())
+            })
+            .collect();
+        items.sort();
+        items.dedup();
+        Diagnostics {
+            file: file.to_owned(),
+            items,
+            source: source.to_owned(),
+        }
+    }
+}
+
+impl fmt::Display for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, (line, col, msg)) in self.items.iter().enumerate() {
+            if i > 0 {
+                writeln!(f)?;
+            }
+            writeln!(f, "{}:{line}:{col}: error: {msg}", self.file)?;
+            if let Some(text) = self.source.lines().nth(line - 1) {
+                let pad = text
+                    .chars()
+                    .take(col - 1)
+                    .map(|c| if c == '\t' { '\t' } else { ' ' });
+                writeln!(f, "    | {text}")?;
+                write!(f, "    | {}^", pad.collect::<String>())?;
+                writeln!(f)?;
+            }
+        }
+        let n = self.items.len();
+        write!(
+            f,
+            "{n} error{} in {}",
+            if n == 1 { "" } else { "s" },
+            self.file
+        )
+    }
+}
+
+impl fmt::Debug for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
+    }
+}
+
+impl std::error::Error for Diagnostics {}
+
+/// The closest of `candidates` to `name`, if one is close enough to be a likely typo.
+pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(name, c), c))
+        .filter(|&(d, c)| d <= 2.min(c.len().max(name.len()) / 2).max(1))
+        .min()
+        .map(|(_, c)| c)
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggests_near_names_only() {
+        assert_eq!(suggest("fcc", ["fc", "fs", "w"]), Some("fc"));
+        assert_eq!(suggest("velocity", ["fc", "fs", "w"]), None);
+    }
+}

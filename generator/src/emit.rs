@@ -1,0 +1,353 @@
+//! The "emit" stage: plain, formatted, `no_std`, allocation-free Rust for a derived law.
+
+use std::fmt::Write;
+
+use crate::ir::{Id, Var};
+use crate::law::Law;
+use crate::model::{LawKind, Model, Real};
+use crate::print::{Printer, Style, let_lines};
+use crate::readable;
+
+/// Emits the controller's items as Rust source (not yet formatted).
+pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
+    let r = match model.real {
+        Real::F64 => "f64",
+        Real::F32 => "f32",
+    };
+    let name = model.name.to_string();
+    let vis = &model.vis;
+    let vis = quote::quote!(#vis).to_string();
+    let vis = if vis.is_empty() {
+        String::new()
+    } else {
+        format!("{vis} ")
+    };
+    let lit = |x: f64| match model.real {
+        Real::F64 => format!("{x:?}"),
+        Real::F32 => format!("{:?}f32", x as f32),
+    };
+    let n = law.estimates.len();
+    let p = model.params.len();
+    let m = law.bounds.len();
+    let sig: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
+    let e = model.error.to_string();
+    let gain_field =
+        |k: usize| format!("gamma_{}", law.estimates[k].field.trim_end_matches("_hat"));
+    let smooth = matches!(model.law, LawKind::Smooth { .. });
+
+    let var_name = |v: Var| match v {
+        Var::Signal(i) => sig[usize::from(i)].clone(),
+        Var::Error => e.clone(),
+        Var::Param(j) => format!("theta[{j}]"),
+        Var::Estimate(k) => format!("self.{}", law.estimates[usize::from(k)].field),
+        Var::Gain(k) => format!("self.{}", gain_field(usize::from(k))),
+        Var::Eps => "self.eps".into(),
+    };
+    let g = &model.graph;
+    let args = |with_e: bool, used: &[Id]| -> String {
+        let mut a: Vec<String> = sig
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let u = used
+                    .iter()
+                    .any(|&id| g.depends_on(id, |v| v == Var::Signal(i as u16)));
+                format!("{}{s}: {r}", if u { "" } else { "_" })
+            })
+            .collect();
+        if with_e {
+            let u = used.iter().any(|&id| g.depends_on(id, |v| v == Var::Error));
+            a.push(format!("{}{e}: {r}", if u { "" } else { "_" }));
+        }
+        a.join(", ")
+    };
+    let hints = [
+        (law.sigma, "sigma"),
+        (law.ebar, "e_bar"),
+        (law.abs_ebar, "abs_e_bar"),
+    ];
+    let body = |roots: &[Id]| -> (String, Vec<String>) {
+        let mut pr = Printer::new(g, Style::Rust(model.real), &var_name);
+        let lets = pr.lets(roots, &hints);
+        (
+            let_lines(&lets),
+            roots.iter().map(|&id| pr.expr(id)).collect(),
+        )
+    };
+    let readable = readable::law_text(model, law);
+
+    let mut s = String::new();
+    // --- the struct
+    for d in &model.doc {
+        let _ = writeln!(s, "#[doc = {:?}]", d);
+    }
+    if !model.doc.is_empty() {
+        s.push_str("#[doc = \"\"]\n");
+    }
+    let _ = writeln!(
+        s,
+        "#[doc = {:?}]",
+        format!(
+            "Adaptive controller derived by lipschitz-ac from its spec (see [`{name}::SPEC`]): paper {}.",
+            law.cites.join(", ")
+        )
+    );
+    s.push_str("#[doc = \"\"]\n#[doc = \"```text\"]\n");
+    for line in readable.lines() {
+        let _ = writeln!(s, "#[doc = {:?}]", line);
+    }
+    s.push_str("#[doc = \"```\"]\n");
+    let _ = writeln!(
+        s,
+        "#[derive(Clone, Copy, Debug, PartialEq)]\n{vis}struct {name} {{"
+    );
+    for est in &law.estimates {
+        let _ = writeln!(s, "#[doc = {:?}]\npub {}: {r},", est.doc, est.field);
+    }
+    for (k, est) in law.estimates.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "#[doc = \"Adaptation gain γ > 0 of `{}`.\"]\npub {}: {r},",
+            est.field,
+            gain_field(k)
+        );
+    }
+    if smooth {
+        let _ = writeln!(
+            s,
+            "#[doc = \"Boundary-layer width ε > 0 of sat(e/ε), eq. (14).\"]\npub eps: {r},"
+        );
+    }
+    s.push_str("}\n\n");
+
+    // --- inherent impl
+    let _ = writeln!(s, "impl {name} {{");
+    let _ = writeln!(
+        s,
+        "#[doc = \"The spec this controller was generated from, for re-derivation and proof.\"]\npub const SPEC: &'static str = {};",
+        raw_string(spec_text)
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \"The rate k > 0 of ė = −k·e + φ₀ + f + u.\"]\npub const RATE: {r} = {};",
+        lit(model.rate)
+    );
+    let strs = |xs: Vec<String>| {
+        xs.iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        s,
+        "#[doc = \"Names of the measured signals, in argument order.\"]\npub const SIGNALS: [&'static str; {}] = [{}];",
+        sig.len(),
+        strs(sig.clone())
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \"Names of the parameters θ, in the order of `theta` arguments.\"]\npub const PARAMS: [&'static str; {p}] = [{}];",
+        strs(model.params.iter().map(|p| p.name.to_string()).collect())
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \"Field names of the estimates, in the order of [`Self::rates`].\"]\npub const ESTIMATES: [&'static str; {n}] = [{}];",
+        strs(law.estimates.iter().map(|e| e.field.clone()).collect())
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \"Names of the bounds, in the order of [`Self::bounds`].\"]\npub const BOUNDS: [&'static str; {m}] = [{}];",
+        strs(law.bounds.iter().map(|b| b.name.clone()).collect())
+    );
+
+    let _ = writeln!(
+        s,
+        "#[doc = \"The controller with the spec's initial estimates and gains.\"]\npub const fn new() -> Self {{ Self {{"
+    );
+    for (k, est) in law.estimates.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{}: {}, {}: {},",
+            est.field,
+            lit(est.init),
+            gain_field(k),
+            lit(est.gain)
+        );
+    }
+    if let LawKind::Smooth { eps } = model.law {
+        let _ = writeln!(s, "eps: {},", lit(eps));
+    }
+    s.push_str("} }\n");
+
+    let (lets, exprs) = body(&[law.control]);
+    let _ = writeln!(
+        s,
+        "#[doc = \"The control law u(x, e, θ̂): paper {}.\"]\n#[inline]\npub fn control(&self, {}) -> {r} {{ {lets} {} }}",
+        law.cites.join(", "),
+        args(true, &[law.control]),
+        exprs[0]
+    );
+
+    let (lets, exprs) = body(&law.rates);
+    let _ = writeln!(
+        s,
+        "#[doc = \"The update laws θ̂', in the order of [`Self::ESTIMATES`].\"]\n#[inline]\npub fn rates(&self, {}) -> [{r}; {n}] {{ {lets} [{}] }}",
+        args(true, &law.rates),
+        exprs.join(", ")
+    );
+
+    let mut roots = vec![law.control];
+    roots.extend(&law.rates);
+    let (lets, exprs) = body(&roots);
+    let _ = write!(
+        s,
+        "#[doc = \"One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]\n#[inline]\npub fn step(&mut self, {}, dt: {r}) -> {r} {{ {lets} let u = {};",
+        args(true, &roots),
+        exprs[0]
+    );
+    for (k, est) in law.estimates.iter().enumerate() {
+        let _ = write!(s, " let r{k} = {}; // {}' ", exprs[k + 1], est.field);
+        s.push('\n');
+    }
+    for (k, est) in law.estimates.iter().enumerate() {
+        let _ = write!(s, " self.{} += dt * r{k};", est.field);
+    }
+    s.push_str(" u }\n");
+
+    let (lets, exprs) = body(&[law.lyapunov]);
+    let _ = writeln!(
+        s,
+        "#[doc = \"The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.\"]\npub fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {lets} {} }}",
+        exprs[0]
+    );
+
+    for (fname, doc, root) in [
+        (
+            "model",
+            "The uncertainty f(x, θ) of the spec, for simulation and verification.",
+            law.model,
+        ),
+        ("known", "The known part φ₀(x, e).", law.known),
+    ] {
+        let (lets, exprs) = body(&[root]);
+        let theta = if fname == "model" {
+            format!(", {}theta: &[{r}; {p}]", if p == 0 { "_" } else { "" })
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            s,
+            "#[doc = {doc:?}]\npub fn {fname}({}{theta}) -> {r} {{ {lets} {} }}",
+            args(true, &[root]),
+            exprs[0]
+        );
+    }
+    let broots: Vec<Id> = law.bounds.iter().map(|b| b.expr).collect();
+    let (lets, exprs) = body(&broots);
+    let _ = writeln!(
+        s,
+        "#[doc = \"The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].\"]\npub fn bounds({}) -> [{r}; {m}] {{ {lets} [{}] }}",
+        args(true, &broots),
+        exprs.join(", ")
+    );
+    s.push_str("}\n\n");
+
+    let _ = writeln!(
+        s,
+        "impl Default for {name} {{ fn default() -> Self {{ Self::new() }} }}\n"
+    );
+
+    // --- the runtime trait
+    let xs = |arr: &str| {
+        (0..sig.len())
+            .map(|i| format!("{arr}[{i}]"))
+            .chain(std::iter::once(e.clone()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let ns = sig.len();
+    let _ = writeln!(s, "impl ::lac_runtime::Controller for {name} {{");
+    let _ = writeln!(
+        s,
+        "type Real = {r}; type Signals = [{r}; {ns}]; type Params = [{r}; {p}]; type Estimates = [{r}; {n}]; type Bounds = [{r}; {m}];"
+    );
+    let _ = writeln!(
+        s,
+        "const SPEC: &'static str = Self::SPEC; const RATE: {r} = Self::RATE;"
+    );
+    let _ = writeln!(
+        s,
+        "fn control(&self, x: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::control(self, {}) }}",
+        xs("x")
+    );
+    let _ = writeln!(
+        s,
+        "fn rates(&self, x: &[{r}; {ns}], {e}: {r}) -> [{r}; {n}] {{ {name}::rates(self, {}) }}",
+        xs("x")
+    );
+    let _ = writeln!(
+        s,
+        "fn step(&mut self, x: &[{r}; {ns}], {e}: {r}, dt: {r}) -> {r} {{ {name}::step(self, {}, dt) }}",
+        xs("x")
+    );
+    let _ = writeln!(
+        s,
+        "fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::lyapunov(self, {e}, theta) }}"
+    );
+    let _ = writeln!(
+        s,
+        "fn model(x: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::model({}, theta) }}",
+        xs("x")
+    );
+    let _ = writeln!(
+        s,
+        "fn known(x: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::known({}) }}",
+        xs("x")
+    );
+    let _ = writeln!(
+        s,
+        "fn bounds(x: &[{r}; {ns}], {e}: {r}) -> [{r}; {m}] {{ {name}::bounds({}) }}",
+        xs("x")
+    );
+    let fields = |f: &dyn Fn(usize) -> String| (0..n).map(f).collect::<Vec<_>>();
+    let _ = writeln!(
+        s,
+        "fn estimates(&self) -> [{r}; {n}] {{ [{}] }}",
+        fields(&|k| format!("self.{}", law.estimates[k].field)).join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "fn set_estimates(&mut self, v: &[{r}; {n}]) {{ {} }}",
+        fields(&|k| format!("self.{} = v[{k}];", law.estimates[k].field)).join(" ")
+    );
+    let _ = writeln!(
+        s,
+        "fn gains(&self) -> [{r}; {n}] {{ [{}] }}",
+        fields(&|k| format!("self.{}", gain_field(k))).join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "fn set_gains(&mut self, v: &[{r}; {n}]) {{ {} }}",
+        fields(&|k| format!("self.{} = v[{k}];", gain_field(k))).join(" ")
+    );
+    let eps = if smooth { "Some(self.eps)" } else { "None" };
+    let _ = writeln!(s, "fn eps(&self) -> Option<{r}> {{ {eps} }}");
+    s.push_str("}\n");
+    s
+}
+
+/// Formats emitted source with prettyplease.
+pub fn format(source: &str) -> Result<String, syn::Error> {
+    let file: syn::File = syn::parse_str(source)?;
+    Ok(prettyplease::unparse(&file))
+}
+
+/// `text` as a raw string literal with enough `#`s.
+fn raw_string(text: &str) -> String {
+    let mut n = 0;
+    while text.contains(&format!("\"{}", "#".repeat(n))) && n < 64 {
+        n += 1;
+    }
+    let h = "#".repeat(n);
+    format!("r{h}\"{text}\"{h}")
+}

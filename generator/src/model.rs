@@ -1,0 +1,632 @@
+//! The typed model of a spec (the "lower" stage): names resolved, expressions in the IR, numbers
+//! checked. Simple mistakes are reported here, cross-cutting ones in [`crate::check`].
+
+use std::collections::BTreeMap;
+
+use proc_macro2::Span;
+use syn::Ident;
+
+use crate::ast::{self, BinOp, Expr, Item, TermKind};
+use crate::diag::{Ctxt, suggest};
+use crate::ir::{Fun, Graph, Id, Var};
+use crate::symbol as kw;
+
+/// A controller's model: ė = −k·e + φ₀(x, e) + Σ f_i(x, θ) + u.
+pub struct Model {
+    /// The controller's name.
+    pub name: Ident,
+    /// Doc comments of the spec.
+    pub doc: Vec<String>,
+    /// Visibility of the emitted items.
+    pub vis: syn::Visibility,
+    /// Measured signals x.
+    pub signals: Vec<Ident>,
+    /// The error variable e.
+    pub error: Ident,
+    /// The rate k > 0 of eq. (33).
+    pub rate: f64,
+    /// The known part φ₀(x, e).
+    pub known: Id,
+    /// Unknown parameters θ.
+    pub params: Vec<Param>,
+    /// Uncertainty terms; f is their sum.
+    pub terms: Vec<Term>,
+    /// `law sign` or `law smooth(eps = …)`.
+    pub law: LawKind,
+    /// `estimator full` or `estimator scalar`.
+    pub estimator: EstimatorKind,
+    /// The floating-point type of the emitted code.
+    pub real: Real,
+    /// Every expression of the spec.
+    pub graph: Graph,
+}
+
+/// An unknown parameter θ_j.
+pub struct Param {
+    /// Its name.
+    pub name: Ident,
+    /// θ_j ≥ 0 (eq. 5); otherwise of unknown sign (Theorem 3).
+    pub nonneg: bool,
+    /// Initial value of its own estimate (linear terms, full estimators).
+    pub init: f64,
+    /// Adaptation gain of its own estimate.
+    pub gain: f64,
+}
+
+/// One uncertainty term f_i.
+pub struct Term {
+    /// The label: field names of its estimates start with it.
+    pub label: String,
+    /// Whether the label was written in the spec.
+    pub labeled: bool,
+    /// The term's keyword, for errors.
+    pub span: Span,
+    /// Adaptation gain of the term's own estimates (scalar θ̂, α̂).
+    pub gain: f64,
+    /// What kind of term, with its expressions.
+    pub kind: TermModel,
+}
+
+/// A declared (or derived) bound L_j(x) for parameter θ_j.
+#[derive(Clone, Copy)]
+pub struct Bound {
+    /// The parameter's index.
+    pub param: u16,
+    /// L_j(x).
+    pub expr: Id,
+    /// Where it was declared (the parameter's name in the map).
+    pub span: Span,
+}
+
+/// The forms of a term.
+pub enum TermModel {
+    /// θᵀφ(x), gradient law; φ_j = ∂f/∂θ_j is filled in by [`crate::check`].
+    Linear {
+        /// f as written.
+        f: Id,
+        /// φ_j per parameter.
+        phi: Vec<(u16, Id)>,
+    },
+    /// f(x, θ) with |f(x, θ̄) − f(x, θ)| ≤ Σ L_j |θ̄_j − θ_j| (Assumption 2, eq. 3).
+    Lipschitz {
+        /// f.
+        f: Id,
+        /// Declared bounds, or derived ones when `derived`.
+        bounds: Vec<Bound>,
+        /// Whether bounds were derived as |∂f/∂θ_j| (f linear in θ, Theorem 4).
+        derived: bool,
+        /// The span of the term's expression.
+        f_span: Span,
+    },
+    /// g(x, θ)·h(x, θ) (Assumption 3, eq. 36–37).
+    Product {
+        /// Components of g.
+        g: Vec<Id>,
+        /// Components of h.
+        h: Vec<Id>,
+        /// Per component of g, per parameter.
+        g_bounds: Vec<Vec<Bound>>,
+        /// Per component of h, per parameter.
+        h_bounds: Vec<Vec<Bound>>,
+        /// Remark 2's ḡ(x) ≥ ‖g(x, 0)‖₁.
+        gbar: Option<Id>,
+        /// Remark 2's h̄(x) ≥ ‖h(x, 0)‖∞.
+        hbar: Option<Id>,
+    },
+}
+
+/// The control law's switching function σ(e).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LawKind {
+    /// σ = sgn(e), ē = e: eq. (9)–(10).
+    Sign,
+    /// σ = sat(e/ε), ē = e − ε·sat(e/ε): eq. (12)–(15).
+    Smooth {
+        /// The boundary-layer width ε > 0.
+        eps: f64,
+    },
+}
+
+/// How many estimates a Lipschitz term gets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EstimatorKind {
+    /// One per parameter: Theorem 1.
+    Full,
+    /// One per term, with L̄ = max_j L_j: Theorem 2, eq. (19).
+    Scalar,
+}
+
+/// The emitted floating-point type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Real {
+    /// f64.
+    F64,
+    /// f32, with f32 literals and functions throughout.
+    F32,
+}
+
+impl Model {
+    /// The term's f as one expression: Σ g_k·h_k for products.
+    pub fn term_f(&mut self, t: usize) -> Id {
+        match &self.terms[t].kind {
+            TermModel::Linear { f, .. } | TermModel::Lipschitz { f, .. } => *f,
+            TermModel::Product { g, h, .. } => {
+                let pairs: Vec<_> = g.iter().copied().zip(h.iter().copied()).collect();
+                let prods: Vec<_> = pairs
+                    .into_iter()
+                    .map(|(a, b)| self.graph.mul(a, b))
+                    .collect();
+                self.graph.sum(prods)
+            }
+        }
+    }
+
+    /// f(x, θ) = Σ_i f_i(x, θ).
+    pub fn f(&mut self) -> Id {
+        let fs: Vec<_> = (0..self.terms.len()).map(|t| self.term_f(t)).collect();
+        self.graph.sum(fs)
+    }
+
+    /// The parameters a term's f mentions, in declaration order.
+    pub fn term_params(&mut self, t: usize) -> Vec<u16> {
+        let f = self.term_f(t);
+        (0..self.params.len() as u16)
+            .filter(|&j| self.graph.depends_on(f, |v| v == Var::Param(j)))
+            .collect()
+    }
+}
+
+struct Scope {
+    names: BTreeMap<String, Resolved>,
+}
+
+#[derive(Clone, Copy)]
+enum Resolved {
+    Var(Var),
+    Const(f64),
+}
+
+/// Lowers a parsed spec to a model, reporting every simple mistake.
+pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
+    let mut graph = Graph::new();
+    let mut scope = Scope {
+        names: BTreeMap::new(),
+    };
+    scope
+        .names
+        .insert("pi".into(), Resolved::Const(std::f64::consts::PI));
+    let mut declared: BTreeMap<String, Span> = BTreeMap::new();
+    let mut declare = |cx: &mut Ctxt, id: &Ident| {
+        let name = id.to_string();
+        if kw::is_reserved(&name) {
+            cx.error(id.span(), format!("`{name}` is reserved (a function, a constant or a name the generated code uses); choose another name"));
+        } else if declared.contains_key(&name) {
+            cx.error(id.span(), format!("`{name}` is declared twice; names of signals, the error, parameters and constants must be unique"));
+        }
+        declared.insert(name, id.span());
+    };
+
+    let mut signals = Vec::new();
+    let mut error: Option<(Ident, Expr, Option<Expr>)> = None;
+    let mut params_decl = Vec::new();
+    let mut terms_decl = Vec::new();
+    let mut law: Option<(Ident, Ident, Option<Expr>)> = None;
+    let mut estimator: Option<(Ident, Ident)> = None;
+    let mut real: Option<(Ident, Ident)> = None;
+    let mut consts = Vec::new();
+    let once = |cx: &mut Ctxt, kw: &Ident, seen: bool| {
+        if seen {
+            cx.error(
+                kw.span(),
+                format!("a second `{kw}` item; a controller has one"),
+            );
+        }
+    };
+    for item in spec.items {
+        match item {
+            Item::Signals(_, names) => {
+                for n in names {
+                    declare(cx, &n);
+                    signals.push(n);
+                }
+            }
+            Item::Error {
+                kw,
+                name,
+                rate,
+                known,
+            } => {
+                once(cx, &kw, error.is_some());
+                declare(cx, &name);
+                error = Some((name, rate, known));
+            }
+            Item::Params(_, ps) => {
+                for p in ps {
+                    declare(cx, &p.name);
+                    params_decl.push(p);
+                }
+            }
+            Item::Const(name, value) => {
+                declare(cx, &name);
+                consts.push((name, value));
+            }
+            Item::Term(t) => terms_decl.push(t),
+            Item::Law { kw, kind, eps } => {
+                once(cx, &kw, law.is_some());
+                law = Some((kw, kind, eps));
+            }
+            Item::Estimator(kw, kind) => {
+                once(cx, &kw, estimator.is_some());
+                estimator = Some((kw, kind));
+            }
+            Item::Real(kw, ty) => {
+                once(cx, &kw, real.is_some());
+                real = Some((kw, ty));
+            }
+        }
+    }
+
+    for (i, s) in signals.iter().enumerate() {
+        scope
+            .names
+            .insert(s.to_string(), Resolved::Var(Var::Signal(i as u16)));
+    }
+    for (j, p) in params_decl.iter().enumerate() {
+        scope
+            .names
+            .insert(p.name.to_string(), Resolved::Var(Var::Param(j as u16)));
+    }
+    for (name, value) in &consts {
+        let v = number(&mut graph, &scope, value, cx, "a constant").unwrap_or(f64::NAN);
+        scope.names.insert(name.to_string(), Resolved::Const(v));
+    }
+    let Some((error, rate, known)) = error else {
+        cx.error(
+            spec.name.span(),
+            "missing `error e: rate k, known φ₀;`: the error variable of ė = −k·e + φ₀ + f + u",
+        );
+        return None;
+    };
+    scope
+        .names
+        .insert(error.to_string(), Resolved::Var(Var::Error));
+
+    let rate = positive(&mut graph, &scope, &rate, cx, "the rate k");
+    let known = match &known {
+        Some(k) => expr(&mut graph, &scope, k, cx),
+        None => graph.constant(0.0),
+    };
+    let params = params_decl
+        .iter()
+        .map(|p| {
+            if let Some(z) = &p.nonneg {
+                if !matches!(z, Expr::Num(v, _) if *v == 0.0) {
+                    cx.error(z.span(), "only `>= 0` is supported: a parameter is either ≥ 0 or of unknown sign (shift it to make the bound 0)");
+                }
+            }
+            let init = p.init.as_ref().and_then(|e| number(&mut graph, &scope, e, cx, "an initial estimate")).unwrap_or(0.0);
+            let gain = p.gain.as_ref().map_or(1.0, |e| positive(&mut graph, &scope, e, cx, "a gain"));
+            Param { name: p.name.clone(), nonneg: p.nonneg.is_some(), init, gain }
+        })
+        .collect();
+
+    let law = match law {
+        None => {
+            cx.error(
+                spec.name.span(),
+                "missing `law sign;` or `law smooth(eps = …);`",
+            );
+            LawKind::Sign
+        }
+        Some((_, kind, eps)) => match (kind.to_string().as_str(), eps) {
+            (kw::SIGN, None) => LawKind::Sign,
+            (kw::SIGN, Some(e)) => {
+                cx.error(
+                    e.span(),
+                    "the sign law has no ε; write `law smooth(eps = …)` for a boundary layer",
+                );
+                LawKind::Sign
+            }
+            (kw::SMOOTH, Some(e)) => LawKind::Smooth {
+                eps: positive(&mut graph, &scope, &e, cx, "ε"),
+            },
+            (kw::SMOOTH, None) => {
+                cx.error(
+                    kind.span(),
+                    "the smooth law needs its boundary layer: `smooth(eps = 0.05)`",
+                );
+                LawKind::Smooth { eps: 1.0 }
+            }
+            (other, _) => {
+                cx.error(
+                    kind.span(),
+                    format!("unknown law `{other}`; expected `sign` or `smooth(eps = …)`"),
+                );
+                LawKind::Sign
+            }
+        },
+    };
+    let estimator = match estimator {
+        None => EstimatorKind::Full,
+        Some((_, k)) => match k.to_string().as_str() {
+            kw::FULL => EstimatorKind::Full,
+            kw::SCALAR => EstimatorKind::Scalar,
+            other => {
+                cx.error(
+                    k.span(),
+                    format!("unknown estimator `{other}`; expected `full` or `scalar`"),
+                );
+                EstimatorKind::Full
+            }
+        },
+    };
+    let real = match real {
+        None => Real::F64,
+        Some((_, t)) => match t.to_string().as_str() {
+            "f64" => Real::F64,
+            "f32" => Real::F32,
+            other => {
+                cx.error(
+                    t.span(),
+                    format!("unknown real type `{other}`; expected `f32` or `f64`"),
+                );
+                Real::F64
+            }
+        },
+    };
+
+    let mut terms = Vec::new();
+    let mut labels: BTreeMap<String, Span> = BTreeMap::new();
+    for (i, t) in terms_decl.into_iter().enumerate() {
+        let label = t.label.as_ref().map_or_else(
+            || format!("{}{i}", &t.kw.to_string()[..3]),
+            |l| l.to_string(),
+        );
+        if let Some(l) = &t.label {
+            if labels.insert(label.clone(), l.span()).is_some() {
+                cx.error(
+                    l.span(),
+                    format!("the label `{label}` names two terms; labels must be unique"),
+                );
+            }
+        }
+        let gain = t
+            .gain
+            .as_ref()
+            .map_or(1.0, |e| positive(&mut graph, &scope, e, cx, "a gain"));
+        let kind = match t.kind {
+            TermKind::Linear(f) => TermModel::Linear {
+                f: expr(&mut graph, &scope, &f, cx),
+                phi: Vec::new(),
+            },
+            TermKind::Lipschitz(f, bounds) => {
+                let f_span = f.span();
+                let fid = expr(&mut graph, &scope, &f, cx);
+                let derived = bounds.is_none();
+                let bounds = bounds
+                    .map(|b| bound_map(&mut graph, &scope, &b, cx))
+                    .unwrap_or_default();
+                TermModel::Lipschitz {
+                    f: fid,
+                    bounds,
+                    derived,
+                    f_span,
+                }
+            }
+            TermKind::Product(p) => {
+                let mut g: Vec<Id> =
+                    p.g.iter()
+                        .map(|e| expr(&mut graph, &scope, e, cx))
+                        .collect();
+                if p.minus.is_some() {
+                    g = g.into_iter().map(|c| graph.neg(c)).collect();
+                }
+                let h =
+                    p.h.iter()
+                        .map(|e| expr(&mut graph, &scope, e, cx))
+                        .collect::<Vec<_>>();
+                if g.is_empty() || h.is_empty() {
+                    cx.error(p.g_span, "g and h need at least one component each");
+                } else if g.len() != h.len() {
+                    cx.error(
+                        p.h_span,
+                        format!(
+                            "g has {} components and h has {}: g·h needs vectors of one length",
+                            g.len(),
+                            h.len()
+                        ),
+                    );
+                }
+                let maps = |graph: &mut Graph,
+                            cx: &mut Ctxt,
+                            (span, list): &(Span, Vec<ast::BoundMap>),
+                            n: usize,
+                            which: &str| {
+                    if list.len() != n && n > 0 {
+                        cx.error(*span, format!("{which} has {n} components but {} bound maps are given: one `{{θ_j: L_kj(x)}}` per component", list.len()));
+                    }
+                    list.iter()
+                        .map(|b| bound_map(graph, &scope, b, cx))
+                        .collect::<Vec<_>>()
+                };
+                let g_bounds = maps(&mut graph, cx, &p.g_bounds, g.len(), "g");
+                let h_bounds = maps(&mut graph, cx, &p.h_bounds, h.len(), "h");
+                let gbar = p.gbar.as_ref().map(|e| expr(&mut graph, &scope, e, cx));
+                let hbar = p.hbar.as_ref().map(|e| expr(&mut graph, &scope, e, cx));
+                TermModel::Product {
+                    g,
+                    h,
+                    g_bounds,
+                    h_bounds,
+                    gbar,
+                    hbar,
+                }
+            }
+        };
+        terms.push(Term {
+            label,
+            labeled: t.label.is_some(),
+            span: t.kw.span(),
+            gain,
+            kind,
+        });
+    }
+    if terms.is_empty() {
+        cx.error(
+            spec.name.span(),
+            "no uncertainty term: add `linear …;`, `lipschitz …;` or `product …;`",
+        );
+    }
+
+    Some(Model {
+        name: spec.name,
+        doc: spec.doc,
+        vis: spec.vis,
+        signals,
+        error,
+        rate,
+        known,
+        params,
+        terms,
+        law,
+        estimator,
+        real,
+        graph,
+    })
+}
+
+fn bound_map(graph: &mut Graph, scope: &Scope, map: &ast::BoundMap, cx: &mut Ctxt) -> Vec<Bound> {
+    let mut out: Vec<Bound> = Vec::new();
+    for (name, e) in &map.entries {
+        let id = expr(graph, scope, e, cx);
+        match scope.names.get(&name.to_string()) {
+            Some(Resolved::Var(Var::Param(j))) => {
+                if out.iter().any(|b| b.param == *j) {
+                    cx.error(name.span(), format!("two bounds for `{name}` in one map"));
+                }
+                out.push(Bound { param: *j, expr: id, span: name.span() });
+            }
+            Some(_) => cx.error(
+                name.span(),
+                format!("`{name}` is not a parameter; a bound map gives L_j(x) per parameter θ_j, like `{{fc: 1}}`"),
+            ),
+            None => unknown_name(scope, name, cx, "parameter"),
+        }
+    }
+    out
+}
+
+fn unknown_name(scope: &Scope, name: &Ident, cx: &mut Ctxt, what: &str) {
+    let n = name.to_string();
+    let hint = suggest(&n, scope.names.keys().map(String::as_str))
+        .map(|s| format!("; did you mean `{s}`?"))
+        .unwrap_or_else(|| {
+            let mut known: Vec<_> = scope
+                .names
+                .keys()
+                .filter(|k| *k != "pi")
+                .map(String::as_str)
+                .collect();
+            known.sort();
+            format!("; declared names are: {}", known.join(", "))
+        });
+    cx.error(name.span(), format!("unknown {what} `{n}`{hint}"));
+}
+
+fn number(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt, what: &str) -> Option<f64> {
+    let id = expr(graph, scope, e, cx);
+    match graph.as_const(id) {
+        Some(v) if v.is_finite() => Some(v),
+        _ => {
+            cx.error(
+                e.span(),
+                format!("{what} must be a number (literals and constants only)"),
+            );
+            None
+        }
+    }
+}
+
+fn positive(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt, what: &str) -> f64 {
+    match number(graph, scope, e, cx, what) {
+        Some(v) if v > 0.0 => v,
+        Some(v) => {
+            cx.error(e.span(), format!("{what} must be > 0, found {v}"));
+            1.0
+        }
+        None => 1.0,
+    }
+}
+
+fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
+    match e {
+        Expr::Num(v, _) => graph.constant(*v),
+        Expr::Name(id) => match scope.names.get(&id.to_string()) {
+            Some(Resolved::Var(v)) => graph.var(*v),
+            Some(Resolved::Const(c)) => graph.constant(*c),
+            None => {
+                unknown_name(scope, id, cx, "name");
+                graph.constant(0.0)
+            }
+        },
+        Expr::Neg(_, a) => {
+            let a = expr(graph, scope, a, cx);
+            graph.neg(a)
+        }
+        Expr::Bin(op, _, a, b) => {
+            let (a, b) = (expr(graph, scope, a, cx), expr(graph, scope, b, cx));
+            match op {
+                BinOp::Add => graph.add(a, b),
+                BinOp::Sub => graph.sub(a, b),
+                BinOp::Mul => graph.mul(a, b),
+                BinOp::Div => graph.div(a, b),
+            }
+        }
+        Expr::Pow(a, n, _) => {
+            let a = expr(graph, scope, a, cx);
+            graph.powi(a, *n)
+        }
+        Expr::Call(name, args) => {
+            let ids: Vec<Id> = args.iter().map(|a| expr(graph, scope, a, cx)).collect();
+            let fname = name.to_string();
+            let arity = if fname == "min" || fname == "max" {
+                2
+            } else {
+                1
+            };
+            let known = Fun::from_name(&fname).is_some() || arity == 2;
+            if !known {
+                let funs = [
+                    "exp", "ln", "sqrt", "sin", "cos", "tanh", "abs", "sgn", "min", "max",
+                ];
+                let hint = suggest(&fname, funs)
+                    .map(|s| format!("did you mean `{s}`? "))
+                    .unwrap_or_default();
+                cx.error(
+                    name.span(),
+                    format!(
+                        "unknown function `{fname}`; {hint}functions are {}",
+                        funs.join(", ")
+                    ),
+                );
+                return graph.constant(0.0);
+            }
+            if ids.len() != arity {
+                cx.error(
+                    name.span(),
+                    format!(
+                        "`{fname}` takes {arity} argument{}, found {}",
+                        if arity == 1 { "" } else { "s" },
+                        ids.len()
+                    ),
+                );
+                return graph.constant(0.0);
+            }
+            match fname.as_str() {
+                "min" => graph.min(ids[0], ids[1]),
+                "max" => graph.max(ids[0], ids[1]),
+                _ => graph.call(Fun::from_name(&fname).unwrap_or(Fun::Abs), ids[0]),
+            }
+        }
+    }
+}

@@ -1,0 +1,339 @@
+//! Printing IR expressions: as Rust (with `let`s for shared subexpressions, so exp(−v²w) is
+//! computed once) or as readable math for people (`lipgen generate` and doc comments).
+
+use std::collections::HashMap;
+use std::fmt::Write;
+
+use crate::ir::{Fun, Graph, Id, Node, Var};
+use crate::model::Real;
+
+/// How to print.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// Rust source for the given float type.
+    Rust(Real),
+    /// Unicode math: −, ·, ², sat(e/ε).
+    Math,
+}
+
+/// Prints expressions of one graph in one style, with names for variables.
+pub struct Printer<'a> {
+    graph: &'a Graph,
+    style: Style,
+    var_name: &'a dyn Fn(Var) -> String,
+    /// Nodes bound to a name by an earlier `let` (or a readable hint).
+    bound: HashMap<Id, String>,
+}
+
+const ADD: u8 = 1;
+const MUL: u8 = 2;
+const NEG: u8 = 3;
+const ATOM: u8 = 4;
+
+impl<'a> Printer<'a> {
+    /// A printer for `graph`.
+    pub fn new(graph: &'a Graph, style: Style, var_name: &'a dyn Fn(Var) -> String) -> Self {
+        Printer {
+            graph,
+            style,
+            var_name,
+            bound: HashMap::new(),
+        }
+    }
+
+    /// Prints `id` with the names bound so far.
+    pub fn expr(&self, id: Id) -> String {
+        self.prec(id).0
+    }
+
+    /// Gives `id` a name: later prints show the name instead of the expression.
+    pub fn bind(&mut self, id: Id, name: impl Into<String>) {
+        self.bound.insert(id, name.into());
+    }
+
+    /// `let` statements for the subexpressions `roots` share (used twice or more, or expanded
+    /// twice by a small power), in dependency order; binds each to a fresh `t{n}` name unless
+    /// `hints` names it.
+    pub fn lets(&mut self, roots: &[Id], hints: &[(Id, &str)]) -> Vec<(String, String)> {
+        let live = self.graph.reachable_from(roots);
+        let mut uses = vec![0u32; live.len()];
+        for (i, node) in self.graph.nodes()[..live.len()].iter().enumerate() {
+            if !live[i] || self.bound.contains_key(&Id(i as u32)) {
+                continue;
+            }
+            for c in node.children() {
+                uses[c.0 as usize] += match node {
+                    Node::Powi(_, n) if (2..=4).contains(&n.abs()) => 2,
+                    _ => 1,
+                };
+            }
+        }
+        for r in roots {
+            uses[r.0 as usize] += 1;
+        }
+        let mut out = Vec::new();
+        let mut fresh = 0;
+        for (i, &used) in uses.iter().enumerate() {
+            let id = Id(i as u32);
+            let leaf = matches!(self.graph.node(id), Node::Const(_) | Node::Var(_));
+            if !live[i] || leaf || self.bound.contains_key(&id) {
+                continue;
+            }
+            let hint = hints
+                .iter()
+                .find(|(h, _)| *h == id)
+                .map(|(_, n)| n.to_string());
+            if used >= 2 || (hint.is_some() && used >= 1) {
+                let name = hint.unwrap_or_else(|| {
+                    fresh += 1;
+                    format!("t{fresh}")
+                });
+                let value = self.expr(id);
+                self.bind(id, name.clone());
+                out.push((name, value));
+            }
+        }
+        out
+    }
+
+    fn rust(&self) -> Option<Real> {
+        match self.style {
+            Style::Rust(r) => Some(r),
+            Style::Math => None,
+        }
+    }
+
+    fn lit(&self, x: f64) -> String {
+        match self.rust() {
+            Some(Real::F64) => format!("{x:?}"),
+            Some(Real::F32) => format!("{:?}f32", x as f32),
+            None if x.fract() == 0.0 && x.abs() < 1e15 => format!("{}", x as i64),
+            None => format!("{x}"),
+        }
+    }
+
+    fn func(&self, f: Fun) -> String {
+        let f32 = self.rust() == Some(Real::F32);
+        match (self.rust(), f) {
+            (None, _) => f.name().to_owned(),
+            (Some(_), Fun::Sgn) => "::lac_runtime::sgn".into(),
+            (Some(_), Fun::Sat) => "::lac_runtime::sat".into(),
+            (Some(_), _) => {
+                let base = match f {
+                    Fun::Exp => "exp",
+                    Fun::Ln => "log",
+                    Fun::Sqrt => "sqrt",
+                    Fun::Sin => "sin",
+                    Fun::Cos => "cos",
+                    Fun::Tanh => "tanh",
+                    Fun::Abs => "fabs",
+                    Fun::Sgn | Fun::Sat => unreachable!("handled above"),
+                };
+                format!("::lac_runtime::libm::{base}{}", if f32 { "f" } else { "" })
+            }
+        }
+    }
+
+    fn wrap(&self, (s, p): (String, u8), min: u8) -> String {
+        if p < min { format!("({s})") } else { s }
+    }
+
+    fn prec(&self, id: Id) -> (String, u8) {
+        if let Some(name) = self.bound.get(&id) {
+            return (name.clone(), ATOM);
+        }
+        let math = self.style == Style::Math;
+        let (times, minus) = if math { ("·", "−") } else { (" * ", "-") };
+        match self.graph.node(id) {
+            Node::Const(bits) => {
+                let x = f64::from_bits(bits);
+                if x < 0.0 {
+                    (format!("{minus}{}", self.lit(-x)), NEG)
+                } else {
+                    (self.lit(x), ATOM)
+                }
+            }
+            Node::Var(v) => ((self.var_name)(v), ATOM),
+            Node::Add(..) if math => {
+                let mut terms = Vec::new();
+                self.summands(id, &mut terms);
+                let mut out = String::new();
+                for (i, &t) in terms.iter().enumerate() {
+                    match (i, self.negated(t)) {
+                        (0, Some(m)) => out.push_str(&format!("{minus}{m}")),
+                        (0, None) => out.push_str(&self.wrap(self.prec(t), ADD)),
+                        (_, Some(m)) => out.push_str(&format!(" {minus} {m}")),
+                        (_, None) => out.push_str(&format!(" + {}", self.wrap(self.prec(t), MUL))),
+                    }
+                }
+                (out, ADD)
+            }
+            Node::Add(a, b) => {
+                let l = self.wrap(self.prec(a), ADD);
+                match self.negated(b) {
+                    Some(m) => (format!("{l} {minus} {m}"), ADD),
+                    None => (format!("{l} + {}", self.wrap(self.prec(b), MUL)), ADD),
+                }
+            }
+            Node::Mul(a, b) => {
+                let l = self.wrap(self.prec(a), MUL);
+                (format!("{l}{times}{}", self.wrap(self.prec(b), NEG)), MUL)
+            }
+            Node::Div(a, b) => {
+                let l = self.wrap(self.prec(a), MUL);
+                let d = if math { "/" } else { " / " };
+                (format!("{l}{d}{}", self.wrap(self.prec(b), ATOM)), MUL)
+            }
+            Node::Neg(a) => (format!("{minus}{}", self.wrap(self.prec(a), NEG)), NEG),
+            Node::Powi(a, n) => self.powi(a, n),
+            Node::Call(Fun::Sat, a) if math => match self.graph.node(a) {
+                Node::Div(x, y) => (
+                    format!(
+                        "sat({}/{})",
+                        self.wrap(self.prec(x), ATOM),
+                        self.wrap(self.prec(y), ATOM)
+                    ),
+                    ATOM,
+                ),
+                _ => (format!("sat({})", self.expr(a)), ATOM),
+            },
+            Node::Call(Fun::Abs, a) if math => (format!("|{}|", self.expr(a)), ATOM),
+            Node::Call(f, a) => (format!("{}({})", self.func(f), self.expr(a)), ATOM),
+            Node::Min(a, b) | Node::Max(a, b) => {
+                let name = if matches!(self.graph.node(id), Node::Min(..)) {
+                    "min"
+                } else {
+                    "max"
+                };
+                let ty = match self.rust() {
+                    Some(Real::F64) => "f64::",
+                    Some(Real::F32) => "f32::",
+                    None => "",
+                };
+                if math {
+                    // Flatten nested max/min into one list, as the paper writes max_j L_j.
+                    let mut items = Vec::new();
+                    self.flatten(id, &mut items);
+                    let parts: Vec<String> = items.iter().map(|&i| self.expr(i)).collect();
+                    return (format!("{name}({})", parts.join(", ")), ATOM);
+                }
+                (
+                    format!("{ty}{name}({}, {})", self.expr(a), self.expr(b)),
+                    ATOM,
+                )
+            }
+        }
+    }
+
+    /// The printed magnitude of a term that reads as negative: −x, a negative constant, or a
+    /// product with a negative constant factor (all exact to print as `a − m`).
+    fn negated(&self, id: Id) -> Option<String> {
+        if self.bound.contains_key(&id) {
+            return None;
+        }
+        let times = if self.style == Style::Math {
+            "·"
+        } else {
+            " * "
+        };
+        match self.graph.node(id) {
+            Node::Neg(x) => Some(self.wrap(self.prec(x), MUL)),
+            Node::Const(bits) if f64::from_bits(bits) < 0.0 => {
+                Some(self.lit(-f64::from_bits(bits)))
+            }
+            Node::Mul(c, rest) => match self.graph.as_const(c) {
+                Some(k) if k < 0.0 && !self.bound.contains_key(&c) => {
+                    let r = self.wrap(self.prec(rest), NEG);
+                    Some(if k == -1.0 {
+                        r
+                    } else {
+                        format!("{}{times}{r}", self.lit(-k))
+                    })
+                }
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    fn summands(&self, id: Id, out: &mut Vec<Id>) {
+        match self.graph.node(id) {
+            Node::Add(a, b) if !self.bound.contains_key(&id) => {
+                self.summands(a, out);
+                self.summands(b, out);
+            }
+            _ => out.push(id),
+        }
+    }
+
+    fn flatten(&self, id: Id, out: &mut Vec<Id>) {
+        let kind = std::mem::discriminant(&self.graph.node(id));
+        match self.graph.node(id) {
+            Node::Min(a, b) | Node::Max(a, b) if !self.bound.contains_key(&id) => {
+                for c in [a, b] {
+                    if std::mem::discriminant(&self.graph.node(c)) == kind {
+                        self.flatten(c, out);
+                    } else {
+                        out.push(c);
+                    }
+                }
+            }
+            _ => out.push(id),
+        }
+    }
+
+    fn powi(&self, a: Id, n: i32) -> (String, u8) {
+        if self.style == Style::Math {
+            let sup: String = n.to_string().chars().map(superscript).collect();
+            return (format!("{}{sup}", self.wrap(self.prec(a), ATOM)), ATOM);
+        }
+        let base = self.wrap(self.prec(a), ATOM);
+        let k = n.unsigned_abs();
+        if (2..=4).contains(&k) {
+            let prod = vec![base; k as usize].join(" * ");
+            if n > 0 {
+                (prod, MUL)
+            } else {
+                (format!("{} / ({prod})", self.lit(1.0)), MUL)
+            }
+        } else {
+            let f = if self.rust() == Some(Real::F32) {
+                "powf"
+            } else {
+                "pow"
+            };
+            (
+                format!(
+                    "::lac_runtime::libm::{f}({base}, {})",
+                    self.lit(f64::from(n))
+                ),
+                ATOM,
+            )
+        }
+    }
+}
+
+fn superscript(c: char) -> char {
+    match c {
+        '-' => '⁻',
+        '0' => '⁰',
+        '1' => '¹',
+        '2' => '²',
+        '3' => '³',
+        '4' => '⁴',
+        '5' => '⁵',
+        '6' => '⁶',
+        '7' => '⁷',
+        '8' => '⁸',
+        _ => '⁹',
+    }
+}
+
+/// Renders `let` statements followed by nothing: `let t1 = …;` lines for Rust bodies.
+pub fn let_lines(lets: &[(String, String)]) -> String {
+    let mut s = String::new();
+    for (name, value) in lets {
+        let _ = writeln!(s, "let {name} = {value};");
+    }
+    s
+}

@@ -1,0 +1,77 @@
+//! `lipgen`: the command line of lipschitz-ac.
+//!
+//! `lipgen generate SPEC [-o FILE]` derives the controller of a spec, prints its law in
+//! readable math and writes the Rust code (to FILE, or to standard output). A spec with
+//! mistakes exits with status 1, every mistake reported as `file:line:col`, and writes nothing.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "lipgen",
+    version,
+    about = "Generate verified adaptive controllers from model specs"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Derive a spec's controller: print the law, write the Rust code.
+    Generate {
+        /// The spec file (`.lac`).
+        spec: PathBuf,
+        /// Where to write the code; standard output when absent.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Check a spec and print its law, writing nothing.
+    Check {
+        /// The spec file (`.lac`).
+        spec: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("{msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(command: Command) -> Result<(), String> {
+    let (spec, output, write) = match command {
+        Command::Generate { spec, output } => (spec, output, true),
+        Command::Check { spec } => (spec, None, false),
+    };
+    let source = std::fs::read_to_string(&spec).map_err(|e| format!("{}: {e}", spec.display()))?;
+    let generated = lac_generator::generate_str(&spec.display().to_string(), &source)
+        .map_err(|d| d.to_string())?;
+    eprintln!("{}: controller `{}`", spec.display(), generated.name);
+    for line in generated.law.lines() {
+        eprintln!("    {line}");
+    }
+    if !write {
+        return Ok(());
+    }
+    match output {
+        None => print!("{}", generated.code),
+        Some(path) => {
+            // Write next to the target, then rename, so a failed run never leaves half a file.
+            let tmp = path.with_extension("rs.tmp");
+            std::fs::write(&tmp, &generated.code).map_err(|e| format!("{}: {e}", tmp.display()))?;
+            std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
