@@ -6,29 +6,29 @@
 /// unknown sign. f = sin(a·x1) + x2·tanh(b·x2) with |∂f/∂a| ≤ |x1| and |∂f/∂b| ≤ x2²:
 /// u = −φ₀ − f(x, 0) − sat(e/ε)·(|x1|·â + x2²·b̂), â' = |e_ε|·|x1|, b̂' = |e_ε|·x2².
 ///
-///Adaptive controller derived by lipschitz-ac from its spec (see [`FullLipschitz::SPEC`]): paper (12)–(15), Theorem 3 (28).
+/// Adaptive controller derived by lipschitz-ac from its spec (see [`FullLipschitz::SPEC`]): paper (12)–(15), Theorem 3 (28).
 ///
-///```text
-///u = −x1·x2 − (|x1|·θ̂[a] + x2²·θ̂[b])·sat(e/0.02)
-///θ̂[a]' = 2·(|x1|·|e_ε|)
-///θ̂[b]' = 0.5·(x2²·|e_ε|)
-///where e_ε = e − 0.02·sat(e/0.02)
-///```
+/// ```text
+/// u = −x1·x2 − (|x1|·θ̂[a] + x2²·θ̂[b])·sat(e/0.02)
+/// θ̂[a]' = 2·(|x1|·|e_ε|)
+/// θ̂[b]' = 0.5·(x2²·|e_ε|)
+/// where e_ε = e − 0.02·sat(e/0.02)
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FullLipschitz {
-    ///Estimate of θ*_a = |a| in term `nl`, Theorem 1 eq. (10)/(13).
+    /// Estimate of θ*_a = |a| in term `nl`, Theorem 1 eq. (10)/(13).
     pub nl_a_hat: f64,
-    ///Estimate of θ*_b = |b| in term `nl`, Theorem 1 eq. (10)/(13).
+    /// Estimate of θ*_b = |b| in term `nl`, Theorem 1 eq. (10)/(13).
     pub nl_b_hat: f64,
-    ///Adaptation gain γ > 0 of `nl_a_hat`.
+    /// Adaptation gain γ > 0 of `nl_a_hat`.
     pub gamma_nl_a: f64,
-    ///Adaptation gain γ > 0 of `nl_b_hat`.
+    /// Adaptation gain γ > 0 of `nl_b_hat`.
     pub gamma_nl_b: f64,
-    ///Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
+    /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
 }
 impl FullLipschitz {
-    ///The spec this controller was generated from, for re-derivation and proof.
+    /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Theorems 1 and 3: a general Lipschitz term with one estimate per parameter, one of them of
 /// unknown sign. f = sin(a·x1) + x2·tanh(b·x2) with |∂f/∂a| ≤ |x1| and |∂f/∂b| ≤ x2²:
 /// u = −φ₀ − f(x, 0) − sat(e/ε)·(|x1|·â + x2²·b̂), â' = |e_ε|·|x1|, b̂' = |e_ε|·x2².
@@ -40,17 +40,17 @@ pub controller FullLipschitz {
     law smooth(eps = 0.02);
     estimator full;
 }";
-    ///The rate k > 0 of ė = −k·e + φ₀ + f + u.
+    /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.5;
-    ///Names of the measured signals, in argument order.
+    /// Names of the measured signals, in argument order.
     pub const SIGNALS: [&'static str; 2] = ["x1", "x2"];
-    ///Names of the parameters θ, in the order of `theta` arguments.
+    /// Names of the parameters θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 2] = ["a", "b"];
-    ///Field names of the estimates, in the order of [`Self::rates`].
+    /// Field names of the estimates, in the order of [`Self::rates`].
     pub const ESTIMATES: [&'static str; 2] = ["nl_a_hat", "nl_b_hat"];
-    ///Names of the bounds, in the order of [`Self::bounds`].
+    /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 2] = ["nl.a", "nl.b"];
-    ///The controller with the spec's initial estimates and gains.
+    /// The controller with the spec's initial estimates and gains.
     pub const fn new() -> Self {
         Self {
             nl_a_hat: 0.5,
@@ -60,14 +60,16 @@ pub controller FullLipschitz {
             eps: 0.02,
         }
     }
-    ///The control law u(x, e, θ̂): paper (12)–(15), Theorem 3 (28).
+    /// The control law u(x, e, θ̂): paper (12)–(15), Theorem 3 (28).
     #[inline]
     pub fn control(&self, x1: f64, x2: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         -(x1 * x2)
-            - sigma * (::lac_runtime::libm::fabs(x1) * self.nl_a_hat + x2 * x2 * self.nl_b_hat)
+            - sigma
+                * (::lac_runtime::libm::fabs(x1) * self.nl_a_hat
+                    + x2 * x2 * self.nl_b_hat)
     }
-    ///The update laws θ̂', in the order of [`Self::ESTIMATES`].
+    /// The update laws θ̂', in the order of [`Self::ESTIMATES`].
     #[inline]
     pub fn rates(&self, x1: f64, x2: f64, e: f64) -> [f64; 2] {
         let sigma = ::lac_runtime::sat(e / self.eps);
@@ -78,7 +80,7 @@ pub controller FullLipschitz {
             self.gamma_nl_b * (x2 * x2 * abs_e_bar),
         ]
     }
-    ///One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, e: f64, dt: f64) -> f64 {
         let t1 = ::lac_runtime::libm::fabs(x1);
@@ -93,7 +95,7 @@ pub controller FullLipschitz {
         self.nl_b_hat += dt * r1;
         u
     }
-    ///The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
+    /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
     pub fn lyapunov(&self, e: f64, theta: &[f64; 2]) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
@@ -104,13 +106,14 @@ pub controller FullLipschitz {
     }
     ///The uncertainty f(x, θ) of the spec, for simulation and verification.
     pub fn model(x1: f64, x2: f64, _e: f64, theta: &[f64; 2]) -> f64 {
-        ::lac_runtime::libm::sin(x1 * theta[0]) + x2 * ::lac_runtime::libm::tanh(x2 * theta[1])
+        ::lac_runtime::libm::sin(x1 * theta[0])
+            + x2 * ::lac_runtime::libm::tanh(x2 * theta[1])
     }
-    ///The known part φ₀(x, e).
+    /// The known part φ₀(x, e).
     pub fn known(x1: f64, x2: f64, _e: f64) -> f64 {
         x1 * x2
     }
-    ///The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
+    /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(x1: f64, x2: f64, _e: f64) -> [f64; 2] {
         [::lac_runtime::libm::fabs(x1), x2 * x2]
     }

@@ -3,11 +3,19 @@
 //! any difference (`LAC_BLESS=1 cargo test --test golden` rewrites them after a spec change).
 #![no_std]
 
+#[rustfmt::skip]
 pub mod full_lipschitz;
+#[rustfmt::skip]
 pub mod lp_34;
+#[rustfmt::skip]
 pub mod lp_35;
+#[rustfmt::skip]
 pub mod stribeck_52;
+#[rustfmt::skip]
 pub mod stribeck_53;
+#[rustfmt::skip]
 pub mod stribeck_53_f32;
+#[rustfmt::skip]
 pub mod stribeck_55;
+#[rustfmt::skip]
 pub mod stribeck_56;

@@ -7,21 +7,21 @@
 /// ė = −k·e + αᵀX_p + u − r (eq. 33). One scalar estimate for all three α_j of unknown sign:
 /// u = r − sgn(e)·max_j|X_pj|·α̂, α̂' = |e|·max_j|X_pj|. The bounds L_j = |X_pj| are derived.
 ///
-///Adaptive controller derived by lipschitz-ac from its spec (see [`LpPlantSign::SPEC`]): paper (9)–(10), Theorem 4 (34)–(35).
+/// Adaptive controller derived by lipschitz-ac from its spec (see [`LpPlantSign::SPEC`]): paper (9)–(10), Theorem 4 (34)–(35).
 ///
-///```text
-///u = r − sgn(e)·(max(|x3|, |x1|, |x2|)·θ̂_alpha)
-///θ̂_alpha' = |e|·max(|x3|, |x1|, |x2|)
-///```
+/// ```text
+/// u = r − sgn(e)·(max(|x3|, |x1|, |x2|)·θ̂_alpha)
+/// θ̂_alpha' = |e|·max(|x3|, |x1|, |x2|)
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LpPlantSign {
-    ///Scalar estimate of Σ_j θ*_j over term `alpha`, Theorem 2 eq. (22)/(23).
+    /// Scalar estimate of Σ_j θ*_j over term `alpha`, Theorem 2 eq. (22)/(23).
     pub alpha_hat: f64,
-    ///Adaptation gain γ > 0 of `alpha_hat`.
+    /// Adaptation gain γ > 0 of `alpha_hat`.
     pub gamma_alpha: f64,
 }
 impl LpPlantSign {
-    ///The spec this controller was generated from, for re-derivation and proof.
+    /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Theorem 4, controller (34): a linearly parameterised 3-state plant
 /// Ẋ_p = A_m·X_p + B·(αᵀX_p + u) tracking Ẋ_m = A_m·X_m + B·r, with e = hᵀ(X_p − X_m) so that
 /// ė = −k·e + αᵀX_p + u − r (eq. 33). One scalar estimate for all three α_j of unknown sign:
@@ -34,45 +34,54 @@ pub controller LpPlantSign {
     law sign;
     estimator scalar;
 }";
-    ///The rate k > 0 of ė = −k·e + φ₀ + f + u.
+    /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 2.0;
-    ///Names of the measured signals, in argument order.
+    /// Names of the measured signals, in argument order.
     pub const SIGNALS: [&'static str; 4] = ["x1", "x2", "x3", "r"];
-    ///Names of the parameters θ, in the order of `theta` arguments.
+    /// Names of the parameters θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 3] = ["a1", "a2", "a3"];
-    ///Field names of the estimates, in the order of [`Self::rates`].
+    /// Field names of the estimates, in the order of [`Self::rates`].
     pub const ESTIMATES: [&'static str; 1] = ["alpha_hat"];
-    ///Names of the bounds, in the order of [`Self::bounds`].
+    /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 3] = ["alpha.a1", "alpha.a2", "alpha.a3"];
-    ///The controller with the spec's initial estimates and gains.
+    /// The controller with the spec's initial estimates and gains.
     pub const fn new() -> Self {
         Self {
             alpha_hat: 0.0,
             gamma_alpha: 1.0,
         }
     }
-    ///The control law u(x, e, θ̂): paper (9)–(10), Theorem 4 (34)–(35).
+    /// The control law u(x, e, θ̂): paper (9)–(10), Theorem 4 (34)–(35).
     #[inline]
     pub fn control(&self, x1: f64, x2: f64, x3: f64, r: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sgn(e);
-        r - sigma
-            * (f64::max(
-                ::lac_runtime::libm::fabs(x3),
-                f64::max(::lac_runtime::libm::fabs(x1), ::lac_runtime::libm::fabs(x2)),
-            ) * self.alpha_hat)
+        r
+            - sigma
+                * (f64::max(
+                    ::lac_runtime::libm::fabs(x3),
+                    f64::max(
+                        ::lac_runtime::libm::fabs(x1),
+                        ::lac_runtime::libm::fabs(x2),
+                    ),
+                ) * self.alpha_hat)
     }
-    ///The update laws θ̂', in the order of [`Self::ESTIMATES`].
+    /// The update laws θ̂', in the order of [`Self::ESTIMATES`].
     #[inline]
     pub fn rates(&self, x1: f64, x2: f64, x3: f64, _r: f64, e: f64) -> [f64; 1] {
         let abs_e_bar = ::lac_runtime::libm::fabs(e);
-        [self.gamma_alpha
-            * (abs_e_bar
-                * f64::max(
-                    ::lac_runtime::libm::fabs(x3),
-                    f64::max(::lac_runtime::libm::fabs(x1), ::lac_runtime::libm::fabs(x2)),
-                ))]
+        [
+            self.gamma_alpha
+                * (abs_e_bar
+                    * f64::max(
+                        ::lac_runtime::libm::fabs(x3),
+                        f64::max(
+                            ::lac_runtime::libm::fabs(x1),
+                            ::lac_runtime::libm::fabs(x2),
+                        ),
+                    )),
+        ]
     }
-    ///One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, x3: f64, r: f64, e: f64, dt: f64) -> f64 {
         let sigma = ::lac_runtime::sgn(e);
@@ -86,7 +95,7 @@ pub controller LpPlantSign {
         self.alpha_hat += dt * r0;
         u
     }
-    ///The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
+    /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
     pub fn lyapunov(&self, e: f64, theta: &[f64; 3]) -> f64 {
         let t1 = ::lac_runtime::libm::fabs(theta[2])
             + (::lac_runtime::libm::fabs(theta[0]) + ::lac_runtime::libm::fabs(theta[1]))
@@ -97,11 +106,11 @@ pub controller LpPlantSign {
     pub fn model(x1: f64, x2: f64, x3: f64, _r: f64, _e: f64, theta: &[f64; 3]) -> f64 {
         theta[0] * x1 + theta[1] * x2 + theta[2] * x3
     }
-    ///The known part φ₀(x, e).
+    /// The known part φ₀(x, e).
     pub fn known(_x1: f64, _x2: f64, _x3: f64, r: f64, _e: f64) -> f64 {
         -r
     }
-    ///The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
+    /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(x1: f64, x2: f64, x3: f64, _r: f64, _e: f64) -> [f64; 3] {
         [
             ::lac_runtime::libm::fabs(x1),

@@ -5,24 +5,24 @@
 /// Theorem 4, controller (35): as (34) with the boundary layer,
 /// u = r − sat(e/ε)·max_j|X_pj|·α̂, α̂' = |e − ε·sat(e/ε)|·max_j|X_pj|.
 ///
-///Adaptive controller derived by lipschitz-ac from its spec (see [`LpPlantSmooth::SPEC`]): paper (12)–(15), Theorem 4 (34)–(35).
+/// Adaptive controller derived by lipschitz-ac from its spec (see [`LpPlantSmooth::SPEC`]): paper (12)–(15), Theorem 4 (34)–(35).
 ///
-///```text
-///u = r − max(|x3|, |x1|, |x2|)·θ̂_alpha·sat(e/0.05)
-///θ̂_alpha' = max(|x3|, |x1|, |x2|)·|e_ε|
-///where e_ε = e − 0.05·sat(e/0.05)
-///```
+/// ```text
+/// u = r − max(|x3|, |x1|, |x2|)·θ̂_alpha·sat(e/0.05)
+/// θ̂_alpha' = max(|x3|, |x1|, |x2|)·|e_ε|
+/// where e_ε = e − 0.05·sat(e/0.05)
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LpPlantSmooth {
-    ///Scalar estimate of Σ_j θ*_j over term `alpha`, Theorem 2 eq. (22)/(23).
+    /// Scalar estimate of Σ_j θ*_j over term `alpha`, Theorem 2 eq. (22)/(23).
     pub alpha_hat: f64,
-    ///Adaptation gain γ > 0 of `alpha_hat`.
+    /// Adaptation gain γ > 0 of `alpha_hat`.
     pub gamma_alpha: f64,
-    ///Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
+    /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
 }
 impl LpPlantSmooth {
-    ///The spec this controller was generated from, for re-derivation and proof.
+    /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Theorem 4, controller (35): as (34) with the boundary layer,
 /// u = r − sat(e/ε)·max_j|X_pj|·α̂, α̂' = |e − ε·sat(e/ε)|·max_j|X_pj|.
 pub controller LpPlantSmooth {
@@ -33,17 +33,17 @@ pub controller LpPlantSmooth {
     law smooth(eps = 0.05);
     estimator scalar;
 }";
-    ///The rate k > 0 of ė = −k·e + φ₀ + f + u.
+    /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 2.0;
-    ///Names of the measured signals, in argument order.
+    /// Names of the measured signals, in argument order.
     pub const SIGNALS: [&'static str; 4] = ["x1", "x2", "x3", "r"];
-    ///Names of the parameters θ, in the order of `theta` arguments.
+    /// Names of the parameters θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 3] = ["a1", "a2", "a3"];
-    ///Field names of the estimates, in the order of [`Self::rates`].
+    /// Field names of the estimates, in the order of [`Self::rates`].
     pub const ESTIMATES: [&'static str; 1] = ["alpha_hat"];
-    ///Names of the bounds, in the order of [`Self::bounds`].
+    /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 3] = ["alpha.a1", "alpha.a2", "alpha.a3"];
-    ///The controller with the spec's initial estimates and gains.
+    /// The controller with the spec's initial estimates and gains.
     pub const fn new() -> Self {
         Self {
             alpha_hat: 0.0,
@@ -51,30 +51,39 @@ pub controller LpPlantSmooth {
             eps: 0.05,
         }
     }
-    ///The control law u(x, e, θ̂): paper (12)–(15), Theorem 4 (34)–(35).
+    /// The control law u(x, e, θ̂): paper (12)–(15), Theorem 4 (34)–(35).
     #[inline]
     pub fn control(&self, x1: f64, x2: f64, x3: f64, r: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
-        r - sigma
-            * (f64::max(
-                ::lac_runtime::libm::fabs(x3),
-                f64::max(::lac_runtime::libm::fabs(x1), ::lac_runtime::libm::fabs(x2)),
-            ) * self.alpha_hat)
+        r
+            - sigma
+                * (f64::max(
+                    ::lac_runtime::libm::fabs(x3),
+                    f64::max(
+                        ::lac_runtime::libm::fabs(x1),
+                        ::lac_runtime::libm::fabs(x2),
+                    ),
+                ) * self.alpha_hat)
     }
-    ///The update laws θ̂', in the order of [`Self::ESTIMATES`].
+    /// The update laws θ̂', in the order of [`Self::ESTIMATES`].
     #[inline]
     pub fn rates(&self, x1: f64, x2: f64, x3: f64, _r: f64, e: f64) -> [f64; 1] {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
-        [self.gamma_alpha
-            * (abs_e_bar
-                * f64::max(
-                    ::lac_runtime::libm::fabs(x3),
-                    f64::max(::lac_runtime::libm::fabs(x1), ::lac_runtime::libm::fabs(x2)),
-                ))]
+        [
+            self.gamma_alpha
+                * (abs_e_bar
+                    * f64::max(
+                        ::lac_runtime::libm::fabs(x3),
+                        f64::max(
+                            ::lac_runtime::libm::fabs(x1),
+                            ::lac_runtime::libm::fabs(x2),
+                        ),
+                    )),
+        ]
     }
-    ///One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, x3: f64, r: f64, e: f64, dt: f64) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
@@ -89,7 +98,7 @@ pub controller LpPlantSmooth {
         self.alpha_hat += dt * r0;
         u
     }
-    ///The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
+    /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
     pub fn lyapunov(&self, e: f64, theta: &[f64; 3]) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
@@ -102,11 +111,11 @@ pub controller LpPlantSmooth {
     pub fn model(x1: f64, x2: f64, x3: f64, _r: f64, _e: f64, theta: &[f64; 3]) -> f64 {
         theta[0] * x1 + theta[1] * x2 + theta[2] * x3
     }
-    ///The known part φ₀(x, e).
+    /// The known part φ₀(x, e).
     pub fn known(_x1: f64, _x2: f64, _x3: f64, r: f64, _e: f64) -> f64 {
         -r
     }
-    ///The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
+    /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(x1: f64, x2: f64, x3: f64, _r: f64, _e: f64) -> [f64; 3] {
         [
             ::lac_runtime::libm::fabs(x1),

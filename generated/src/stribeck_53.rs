@@ -7,34 +7,34 @@
 /// ẍ = u − F with F of eq. (47); e = x + ẋ (eq. 48) gives ė = −e + (e + v) − F + u (eq. 49)
 /// with v = ẋ. θ = (F_C, F_S, F_v, w = 1/v_s²); g·h of eq. (51) with Remark 2's h̄ = 1.
 ///
-///Adaptive controller derived by lipschitz-ac from its spec (see [`StribeckShaft::SPEC`]): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
+/// Adaptive controller derived by lipschitz-ac from its spec (see [`StribeckShaft::SPEC`]): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
 ///
-///```text
-///u = v·fv̂ − e − v − (v²·α̂_stribeck + θ̂_stribeck)·sat(e/0.05)
-///fv̂' = −(v·e_ε)
-///α̂_stribeck' = v²·|e_ε|
-///θ̂_stribeck' = |e_ε|
-///where e_ε = e − 0.05·sat(e/0.05)
-///```
+/// ```text
+/// u = v·fv̂ − e − v − (v²·α̂_stribeck + θ̂_stribeck)·sat(e/0.05)
+/// fv̂' = −(v·e_ε)
+/// α̂_stribeck' = v²·|e_ε|
+/// θ̂_stribeck' = |e_ε|
+/// where e_ε = e − 0.05·sat(e/0.05)
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StribeckShaft {
-    ///Estimate of `fv` in the linear term θᵀφ (gradient law).
+    /// Estimate of `fv` in the linear term θᵀφ (gradient law).
     pub fv_hat: f64,
-    ///Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44).
+    /// Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44).
     pub stribeck_alpha_hat: f64,
-    ///Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45).
+    /// Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45).
     pub stribeck_theta_hat: f64,
-    ///Adaptation gain γ > 0 of `fv_hat`.
+    /// Adaptation gain γ > 0 of `fv_hat`.
     pub gamma_fv: f64,
-    ///Adaptation gain γ > 0 of `stribeck_alpha_hat`.
+    /// Adaptation gain γ > 0 of `stribeck_alpha_hat`.
     pub gamma_stribeck_alpha: f64,
-    ///Adaptation gain γ > 0 of `stribeck_theta_hat`.
+    /// Adaptation gain γ > 0 of `stribeck_theta_hat`.
     pub gamma_stribeck_theta: f64,
-    ///Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
+    /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
 }
 impl StribeckShaft {
-    ///The spec this controller was generated from, for re-derivation and proof.
+    /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Motor shaft with Stribeck friction, paper §2.8, controller (53).
 ///
 /// ẍ = u − F with F of eq. (47); e = x + ẋ (eq. 48) gives ė = −e + (e + v) − F + u (eq. 49)
@@ -48,22 +48,26 @@ pub controller StribeckShaft {
         bounds g: [{fc: 1}, {fs: 1}], h: [{w: v^2}, {w: v^2}], hbar: 1;
     law smooth(eps = 0.05);
 }";
-    ///The rate k > 0 of ė = −k·e + φ₀ + f + u.
+    /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.0;
-    ///Names of the measured signals, in argument order.
+    /// Names of the measured signals, in argument order.
     pub const SIGNALS: [&'static str; 1] = ["v"];
-    ///Names of the parameters θ, in the order of `theta` arguments.
+    /// Names of the parameters θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 4] = ["fc", "fs", "fv", "w"];
-    ///Field names of the estimates, in the order of [`Self::rates`].
-    pub const ESTIMATES: [&'static str; 3] = ["fv_hat", "stribeck_alpha_hat", "stribeck_theta_hat"];
-    ///Names of the bounds, in the order of [`Self::bounds`].
+    /// Field names of the estimates, in the order of [`Self::rates`].
+    pub const ESTIMATES: [&'static str; 3] = [
+        "fv_hat",
+        "stribeck_alpha_hat",
+        "stribeck_theta_hat",
+    ];
+    /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 4] = [
         "stribeck.g[0].fc",
         "stribeck.g[1].fs",
         "stribeck.h[0].w",
         "stribeck.h[1].w",
     ];
-    ///The controller with the spec's initial estimates and gains.
+    /// The controller with the spec's initial estimates and gains.
     pub const fn new() -> Self {
         Self {
             fv_hat: 0.0,
@@ -75,14 +79,14 @@ pub controller StribeckShaft {
             eps: 0.05,
         }
     }
-    ///The control law u(x, e, θ̂): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
+    /// The control law u(x, e, θ̂): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
     #[inline]
     pub fn control(&self, v: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         v * self.fv_hat + (-e - v)
             - sigma * (v * v * self.stribeck_alpha_hat + self.stribeck_theta_hat)
     }
-    ///The update laws θ̂', in the order of [`Self::ESTIMATES`].
+    /// The update laws θ̂', in the order of [`Self::ESTIMATES`].
     #[inline]
     pub fn rates(&self, v: f64, e: f64) -> [f64; 3] {
         let sigma = ::lac_runtime::sat(e / self.eps);
@@ -94,7 +98,7 @@ pub controller StribeckShaft {
             abs_e_bar * self.gamma_stribeck_theta,
         ]
     }
-    ///One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
     pub fn step(&mut self, v: f64, e: f64, dt: f64) -> f64 {
         let t1 = v * v;
@@ -111,7 +115,7 @@ pub controller StribeckShaft {
         self.stribeck_theta_hat += dt * r2;
         u
     }
-    ///The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
+    /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
     pub fn lyapunov(&self, e: f64, theta: &[f64; 4]) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
@@ -129,11 +133,11 @@ pub controller StribeckShaft {
         let t2 = ::lac_runtime::libm::exp(-(v * v * theta[3]));
         -(theta[0] * (t1 * (1.0 - t2))) - theta[1] * (t1 * t2) - v * theta[2]
     }
-    ///The known part φ₀(x, e).
+    /// The known part φ₀(x, e).
     pub fn known(v: f64, e: f64) -> f64 {
         e + v
     }
-    ///The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
+    /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(v: f64, _e: f64) -> [f64; 4] {
         let t1 = v * v;
         [1.0, 1.0, t1, t1]
@@ -174,11 +178,7 @@ impl ::lac_runtime::Controller for StribeckShaft {
         StribeckShaft::bounds(x[0], e)
     }
     fn estimates(&self) -> [f64; 3] {
-        [
-            self.fv_hat,
-            self.stribeck_alpha_hat,
-            self.stribeck_theta_hat,
-        ]
+        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
     }
     fn set_estimates(&mut self, v: &[f64; 3]) {
         self.fv_hat = v[0];
@@ -186,11 +186,7 @@ impl ::lac_runtime::Controller for StribeckShaft {
         self.stribeck_theta_hat = v[2];
     }
     fn gains(&self) -> [f64; 3] {
-        [
-            self.gamma_fv,
-            self.gamma_stribeck_alpha,
-            self.gamma_stribeck_theta,
-        ]
+        [self.gamma_fv, self.gamma_stribeck_alpha, self.gamma_stribeck_theta]
     }
     fn set_gains(&mut self, v: &[f64; 3]) {
         self.gamma_fv = v[0];

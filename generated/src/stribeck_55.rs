@@ -7,39 +7,39 @@
 /// F = sgn(v)·F_c + F_v·v + (F_s − F_c)·sgn(v)·exp(−v²/v_s²) with θ = (F_c, F_v, d = F_s − F_c, w):
 /// the Coulomb and viscous parts are linear (gradient laws), the Stribeck part a product.
 ///
-///Adaptive controller derived by lipschitz-ac from its spec (see [`StribeckShaftReparam::SPEC`]): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
+/// Adaptive controller derived by lipschitz-ac from its spec (see [`StribeckShaftReparam::SPEC`]): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
 ///
-///```text
-///u = v·fv̂ + sgn(v)·fĉ − e − v − (v²·α̂_stribeck + θ̂_stribeck)·sat(e/0.05)
-///fĉ' = −(sgn(v)·e_ε)
-///fv̂' = −(v·e_ε)
-///α̂_stribeck' = v²·|e_ε|
-///θ̂_stribeck' = |e_ε|
-///where e_ε = e − 0.05·sat(e/0.05)
-///```
+/// ```text
+/// u = v·fv̂ + sgn(v)·fĉ − e − v − (v²·α̂_stribeck + θ̂_stribeck)·sat(e/0.05)
+/// fĉ' = −(sgn(v)·e_ε)
+/// fv̂' = −(v·e_ε)
+/// α̂_stribeck' = v²·|e_ε|
+/// θ̂_stribeck' = |e_ε|
+/// where e_ε = e − 0.05·sat(e/0.05)
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StribeckShaftReparam {
-    ///Estimate of `fc` in the linear term θᵀφ (gradient law).
+    /// Estimate of `fc` in the linear term θᵀφ (gradient law).
     pub fc_hat: f64,
-    ///Estimate of `fv` in the linear term θᵀφ (gradient law).
+    /// Estimate of `fv` in the linear term θᵀφ (gradient law).
     pub fv_hat: f64,
-    ///Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44).
+    /// Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44).
     pub stribeck_alpha_hat: f64,
-    ///Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45).
+    /// Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45).
     pub stribeck_theta_hat: f64,
-    ///Adaptation gain γ > 0 of `fc_hat`.
+    /// Adaptation gain γ > 0 of `fc_hat`.
     pub gamma_fc: f64,
-    ///Adaptation gain γ > 0 of `fv_hat`.
+    /// Adaptation gain γ > 0 of `fv_hat`.
     pub gamma_fv: f64,
-    ///Adaptation gain γ > 0 of `stribeck_alpha_hat`.
+    /// Adaptation gain γ > 0 of `stribeck_alpha_hat`.
     pub gamma_stribeck_alpha: f64,
-    ///Adaptation gain γ > 0 of `stribeck_theta_hat`.
+    /// Adaptation gain γ > 0 of `stribeck_theta_hat`.
     pub gamma_stribeck_theta: f64,
-    ///Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
+    /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
 }
 impl StribeckShaftReparam {
-    ///The spec this controller was generated from, for re-derivation and proof.
+    /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Motor shaft with Stribeck friction re-parameterised as eq. (54), paper §2.8, controller (55).
 ///
 /// F = sgn(v)·F_c + F_v·v + (F_s − F_c)·sgn(v)·exp(−v²/v_s²) with θ = (F_c, F_v, d = F_s − F_c, w):
@@ -53,22 +53,22 @@ pub controller StribeckShaftReparam {
         bounds g: [{d: 1}], h: [{w: v^2}], hbar: 1;
     law smooth(eps = 0.05);
 }";
-    ///The rate k > 0 of ė = −k·e + φ₀ + f + u.
+    /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.0;
-    ///Names of the measured signals, in argument order.
+    /// Names of the measured signals, in argument order.
     pub const SIGNALS: [&'static str; 1] = ["v"];
-    ///Names of the parameters θ, in the order of `theta` arguments.
+    /// Names of the parameters θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 4] = ["fc", "fv", "d", "w"];
-    ///Field names of the estimates, in the order of [`Self::rates`].
+    /// Field names of the estimates, in the order of [`Self::rates`].
     pub const ESTIMATES: [&'static str; 4] = [
         "fc_hat",
         "fv_hat",
         "stribeck_alpha_hat",
         "stribeck_theta_hat",
     ];
-    ///Names of the bounds, in the order of [`Self::bounds`].
+    /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 2] = ["stribeck.g[0].d", "stribeck.h[0].w"];
-    ///The controller with the spec's initial estimates and gains.
+    /// The controller with the spec's initial estimates and gains.
     pub const fn new() -> Self {
         Self {
             fc_hat: 0.0,
@@ -82,14 +82,14 @@ pub controller StribeckShaftReparam {
             eps: 0.05,
         }
     }
-    ///The control law u(x, e, θ̂): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
+    /// The control law u(x, e, θ̂): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
     #[inline]
     pub fn control(&self, v: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         v * self.fv_hat + (::lac_runtime::sgn(v) * self.fc_hat + (-e - v))
             - sigma * (v * v * self.stribeck_alpha_hat + self.stribeck_theta_hat)
     }
-    ///The update laws θ̂', in the order of [`Self::ESTIMATES`].
+    /// The update laws θ̂', in the order of [`Self::ESTIMATES`].
     #[inline]
     pub fn rates(&self, v: f64, e: f64) -> [f64; 4] {
         let sigma = ::lac_runtime::sat(e / self.eps);
@@ -102,7 +102,7 @@ pub controller StribeckShaftReparam {
             abs_e_bar * self.gamma_stribeck_theta,
         ]
     }
-    ///One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
     pub fn step(&mut self, v: f64, e: f64, dt: f64) -> f64 {
         let t1 = ::lac_runtime::sgn(v);
@@ -122,7 +122,7 @@ pub controller StribeckShaftReparam {
         self.stribeck_theta_hat += dt * r3;
         u
     }
-    ///The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
+    /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
     pub fn lyapunov(&self, e: f64, theta: &[f64; 4]) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
@@ -139,15 +139,14 @@ pub controller StribeckShaftReparam {
     ///The uncertainty f(x, θ) of the spec, for simulation and verification.
     pub fn model(v: f64, _e: f64, theta: &[f64; 4]) -> f64 {
         let t1 = ::lac_runtime::sgn(v);
-        -(theta[0] * t1)
-            - v * theta[1]
+        -(theta[0] * t1) - v * theta[1]
             - theta[2] * (t1 * ::lac_runtime::libm::exp(-(v * v * theta[3])))
     }
-    ///The known part φ₀(x, e).
+    /// The known part φ₀(x, e).
     pub fn known(v: f64, e: f64) -> f64 {
         e + v
     }
-    ///The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
+    /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(v: f64, _e: f64) -> [f64; 2] {
         [1.0, v * v]
     }
@@ -187,12 +186,7 @@ impl ::lac_runtime::Controller for StribeckShaftReparam {
         StribeckShaftReparam::bounds(x[0], e)
     }
     fn estimates(&self) -> [f64; 4] {
-        [
-            self.fc_hat,
-            self.fv_hat,
-            self.stribeck_alpha_hat,
-            self.stribeck_theta_hat,
-        ]
+        [self.fc_hat, self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
     }
     fn set_estimates(&mut self, v: &[f64; 4]) {
         self.fc_hat = v[0];

@@ -8,39 +8,39 @@
 /// The paper prints `+ sat(e/ε)·F̂_c` in (56); Theorem 2 gives `− sat(e/ε)·F̂_c` (with
 /// F̂_c' = |e_ε|), which is what is derived here.
 ///
-///Adaptive controller derived by lipschitz-ac from its spec (see [`StribeckShaftCoulomb::SPEC`]): paper (12)–(15), Theorem 2 (19)–(23), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
+/// Adaptive controller derived by lipschitz-ac from its spec (see [`StribeckShaftCoulomb::SPEC`]): paper (12)–(15), Theorem 2 (19)–(23), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
 ///
-///```text
-///u = v·fv̂ − e − v − (θ̂_stribeck + θ̂_coulomb + v²·α̂_stribeck)·sat(e/0.05)
-///θ̂_coulomb' = |e_ε|
-///fv̂' = −(v·e_ε)
-///α̂_stribeck' = v²·|e_ε|
-///θ̂_stribeck' = |e_ε|
-///where e_ε = e − 0.05·sat(e/0.05)
-///```
+/// ```text
+/// u = v·fv̂ − e − v − (θ̂_stribeck + θ̂_coulomb + v²·α̂_stribeck)·sat(e/0.05)
+/// θ̂_coulomb' = |e_ε|
+/// fv̂' = −(v·e_ε)
+/// α̂_stribeck' = v²·|e_ε|
+/// θ̂_stribeck' = |e_ε|
+/// where e_ε = e − 0.05·sat(e/0.05)
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StribeckShaftCoulomb {
-    ///Scalar estimate of Σ_j θ*_j over term `coulomb`, Theorem 2 eq. (22)/(23).
+    /// Scalar estimate of Σ_j θ*_j over term `coulomb`, Theorem 2 eq. (22)/(23).
     pub coulomb_hat: f64,
-    ///Estimate of `fv` in the linear term θᵀφ (gradient law).
+    /// Estimate of `fv` in the linear term θᵀφ (gradient law).
     pub fv_hat: f64,
-    ///Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44).
+    /// Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44).
     pub stribeck_alpha_hat: f64,
-    ///Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45).
+    /// Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45).
     pub stribeck_theta_hat: f64,
-    ///Adaptation gain γ > 0 of `coulomb_hat`.
+    /// Adaptation gain γ > 0 of `coulomb_hat`.
     pub gamma_coulomb: f64,
-    ///Adaptation gain γ > 0 of `fv_hat`.
+    /// Adaptation gain γ > 0 of `fv_hat`.
     pub gamma_fv: f64,
-    ///Adaptation gain γ > 0 of `stribeck_alpha_hat`.
+    /// Adaptation gain γ > 0 of `stribeck_alpha_hat`.
     pub gamma_stribeck_alpha: f64,
-    ///Adaptation gain γ > 0 of `stribeck_theta_hat`.
+    /// Adaptation gain γ > 0 of `stribeck_theta_hat`.
     pub gamma_stribeck_theta: f64,
-    ///Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
+    /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
 }
 impl StribeckShaftCoulomb {
-    ///The spec this controller was generated from, for re-derivation and proof.
+    /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Motor shaft with Stribeck friction, paper §2.8, controller (56): as (55), but the Coulomb
 /// term −sgn(v)·F_c is a Lipschitz term with L = 1 (Theorem 2), so u has no sgn(v).
 ///
@@ -57,22 +57,26 @@ pub controller StribeckShaftCoulomb {
     law smooth(eps = 0.05);
     estimator scalar;
 }";
-    ///The rate k > 0 of ė = −k·e + φ₀ + f + u.
+    /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.0;
-    ///Names of the measured signals, in argument order.
+    /// Names of the measured signals, in argument order.
     pub const SIGNALS: [&'static str; 1] = ["v"];
-    ///Names of the parameters θ, in the order of `theta` arguments.
+    /// Names of the parameters θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 4] = ["fc", "fv", "d", "w"];
-    ///Field names of the estimates, in the order of [`Self::rates`].
+    /// Field names of the estimates, in the order of [`Self::rates`].
     pub const ESTIMATES: [&'static str; 4] = [
         "coulomb_hat",
         "fv_hat",
         "stribeck_alpha_hat",
         "stribeck_theta_hat",
     ];
-    ///Names of the bounds, in the order of [`Self::bounds`].
-    pub const BOUNDS: [&'static str; 3] = ["coulomb.fc", "stribeck.g[0].d", "stribeck.h[0].w"];
-    ///The controller with the spec's initial estimates and gains.
+    /// Names of the bounds, in the order of [`Self::bounds`].
+    pub const BOUNDS: [&'static str; 3] = [
+        "coulomb.fc",
+        "stribeck.g[0].d",
+        "stribeck.h[0].w",
+    ];
+    /// The controller with the spec's initial estimates and gains.
     pub const fn new() -> Self {
         Self {
             coulomb_hat: 0.0,
@@ -86,15 +90,16 @@ pub controller StribeckShaftCoulomb {
             eps: 0.05,
         }
     }
-    ///The control law u(x, e, θ̂): paper (12)–(15), Theorem 2 (19)–(23), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
+    /// The control law u(x, e, θ̂): paper (12)–(15), Theorem 2 (19)–(23), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
     #[inline]
     pub fn control(&self, v: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         v * self.fv_hat + (-e - v)
             - sigma
-                * (self.stribeck_theta_hat + (self.coulomb_hat + v * v * self.stribeck_alpha_hat))
+                * (self.stribeck_theta_hat
+                    + (self.coulomb_hat + v * v * self.stribeck_alpha_hat))
     }
-    ///The update laws θ̂', in the order of [`Self::ESTIMATES`].
+    /// The update laws θ̂', in the order of [`Self::ESTIMATES`].
     #[inline]
     pub fn rates(&self, v: f64, e: f64) -> [f64; 4] {
         let sigma = ::lac_runtime::sat(e / self.eps);
@@ -107,7 +112,7 @@ pub controller StribeckShaftCoulomb {
             abs_e_bar * self.gamma_stribeck_theta,
         ]
     }
-    ///One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
     pub fn step(&mut self, v: f64, e: f64, dt: f64) -> f64 {
         let t1 = v * v;
@@ -115,7 +120,9 @@ pub controller StribeckShaftCoulomb {
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
         let u = v * self.fv_hat + (-e - v)
-            - sigma * (self.stribeck_theta_hat + (self.coulomb_hat + t1 * self.stribeck_alpha_hat));
+            - sigma
+                * (self.stribeck_theta_hat
+                    + (self.coulomb_hat + t1 * self.stribeck_alpha_hat));
         let r0 = abs_e_bar * self.gamma_coulomb;
         let r1 = -(self.gamma_fv * (v * e_bar));
         let r2 = self.gamma_stribeck_alpha * (t1 * abs_e_bar);
@@ -126,7 +133,7 @@ pub controller StribeckShaftCoulomb {
         self.stribeck_theta_hat += dt * r3;
         u
     }
-    ///The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
+    /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
     pub fn lyapunov(&self, e: f64, theta: &[f64; 4]) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
@@ -143,15 +150,14 @@ pub controller StribeckShaftCoulomb {
     ///The uncertainty f(x, θ) of the spec, for simulation and verification.
     pub fn model(v: f64, _e: f64, theta: &[f64; 4]) -> f64 {
         let t1 = ::lac_runtime::sgn(v);
-        -(theta[0] * t1)
-            - v * theta[1]
+        -(theta[0] * t1) - v * theta[1]
             - theta[2] * (t1 * ::lac_runtime::libm::exp(-(v * v * theta[3])))
     }
-    ///The known part φ₀(x, e).
+    /// The known part φ₀(x, e).
     pub fn known(v: f64, e: f64) -> f64 {
         e + v
     }
-    ///The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
+    /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(v: f64, _e: f64) -> [f64; 3] {
         [1.0, 1.0, v * v]
     }
@@ -191,12 +197,7 @@ impl ::lac_runtime::Controller for StribeckShaftCoulomb {
         StribeckShaftCoulomb::bounds(x[0], e)
     }
     fn estimates(&self) -> [f64; 4] {
-        [
-            self.coulomb_hat,
-            self.fv_hat,
-            self.stribeck_alpha_hat,
-            self.stribeck_theta_hat,
-        ]
+        [self.coulomb_hat, self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
     }
     fn set_estimates(&mut self, v: &[f64; 4]) {
         self.coulomb_hat = v[0];

@@ -88,26 +88,26 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
         s,
         "#[doc = {:?}]",
         format!(
-            "Adaptive controller derived by lipschitz-ac from its spec (see [`{name}::SPEC`]): paper {}.",
+            " Adaptive controller derived by lipschitz-ac from its spec (see [`{name}::SPEC`]): paper {}.",
             law.cites.join(", ")
         )
     );
-    s.push_str("#[doc = \"\"]\n#[doc = \"```text\"]\n");
+    s.push_str("#[doc = \"\"]\n#[doc = \" ```text\"]\n");
     for line in readable.lines() {
-        let _ = writeln!(s, "#[doc = {:?}]", line);
+        let _ = writeln!(s, "#[doc = {:?}]", format!(" {line}"));
     }
-    s.push_str("#[doc = \"```\"]\n");
+    s.push_str("#[doc = \" ```\"]\n");
     let _ = writeln!(
         s,
         "#[derive(Clone, Copy, Debug, PartialEq)]\n{vis}struct {name} {{"
     );
     for est in &law.estimates {
-        let _ = writeln!(s, "#[doc = {:?}]\npub {}: {r},", est.doc, est.field);
+        let _ = writeln!(s, "#[doc = \" {}\"]\npub {}: {r},", est.doc, est.field);
     }
     for (k, est) in law.estimates.iter().enumerate() {
         let _ = writeln!(
             s,
-            "#[doc = \"Adaptation gain γ > 0 of `{}`.\"]\npub {}: {r},",
+            "#[doc = \" Adaptation gain γ > 0 of `{}`.\"]\npub {}: {r},",
             est.field,
             gain_field(k)
         );
@@ -115,7 +115,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     if smooth {
         let _ = writeln!(
             s,
-            "#[doc = \"Boundary-layer width ε > 0 of sat(e/ε), eq. (14).\"]\npub eps: {r},"
+            "#[doc = \" Boundary-layer width ε > 0 of sat(e/ε), eq. (14).\"]\npub eps: {r},"
         );
     }
     s.push_str("}\n\n");
@@ -124,12 +124,12 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let _ = writeln!(s, "impl {name} {{");
     let _ = writeln!(
         s,
-        "#[doc = \"The spec this controller was generated from, for re-derivation and proof.\"]\npub const SPEC: &'static str = {};",
+        "#[doc = \" The spec this controller was generated from, for re-derivation and proof.\"]\npub const SPEC: &'static str = {};",
         raw_string(spec_text)
     );
     let _ = writeln!(
         s,
-        "#[doc = \"The rate k > 0 of ė = −k·e + φ₀ + f + u.\"]\npub const RATE: {r} = {};",
+        "#[doc = \" The rate k > 0 of ė = −k·e + φ₀ + f + u.\"]\npub const RATE: {r} = {};",
         lit(model.rate)
     );
     let strs = |xs: Vec<String>| {
@@ -140,29 +140,29 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     };
     let _ = writeln!(
         s,
-        "#[doc = \"Names of the measured signals, in argument order.\"]\npub const SIGNALS: [&'static str; {}] = [{}];",
+        "#[doc = \" Names of the measured signals, in argument order.\"]\npub const SIGNALS: [&'static str; {}] = [{}];",
         sig.len(),
         strs(sig.clone())
     );
     let _ = writeln!(
         s,
-        "#[doc = \"Names of the parameters θ, in the order of `theta` arguments.\"]\npub const PARAMS: [&'static str; {p}] = [{}];",
+        "#[doc = \" Names of the parameters θ, in the order of `theta` arguments.\"]\npub const PARAMS: [&'static str; {p}] = [{}];",
         strs(model.params.iter().map(|p| p.name.to_string()).collect())
     );
     let _ = writeln!(
         s,
-        "#[doc = \"Field names of the estimates, in the order of [`Self::rates`].\"]\npub const ESTIMATES: [&'static str; {n}] = [{}];",
+        "#[doc = \" Field names of the estimates, in the order of [`Self::rates`].\"]\npub const ESTIMATES: [&'static str; {n}] = [{}];",
         strs(law.estimates.iter().map(|e| e.field.clone()).collect())
     );
     let _ = writeln!(
         s,
-        "#[doc = \"Names of the bounds, in the order of [`Self::bounds`].\"]\npub const BOUNDS: [&'static str; {m}] = [{}];",
+        "#[doc = \" Names of the bounds, in the order of [`Self::bounds`].\"]\npub const BOUNDS: [&'static str; {m}] = [{}];",
         strs(law.bounds.iter().map(|b| b.name.clone()).collect())
     );
 
     let _ = writeln!(
         s,
-        "#[doc = \"The controller with the spec's initial estimates and gains.\"]\npub const fn new() -> Self {{ Self {{"
+        "#[doc = \" The controller with the spec's initial estimates and gains.\"]\npub const fn new() -> Self {{ Self {{"
     );
     for (k, est) in law.estimates.iter().enumerate() {
         let _ = writeln!(
@@ -182,7 +182,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let (lets, exprs) = body(&[law.control]);
     let _ = writeln!(
         s,
-        "#[doc = \"The control law u(x, e, θ̂): paper {}.\"]\n#[inline]\npub fn control(&self, {}) -> {r} {{ {lets} {} }}",
+        "#[doc = \" The control law u(x, e, θ̂): paper {}.\"]\n#[inline]\npub fn control(&self, {}) -> {r} {{ {lets} {} }}",
         law.cites.join(", "),
         args(true, &[law.control]),
         exprs[0]
@@ -191,7 +191,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let (lets, exprs) = body(&law.rates);
     let _ = writeln!(
         s,
-        "#[doc = \"The update laws θ̂', in the order of [`Self::ESTIMATES`].\"]\n#[inline]\npub fn rates(&self, {}) -> [{r}; {n}] {{ {lets} [{}] }}",
+        "#[doc = \" The update laws θ̂', in the order of [`Self::ESTIMATES`].\"]\n#[inline]\npub fn rates(&self, {}) -> [{r}; {n}] {{ {lets} [{}] }}",
         args(true, &law.rates),
         exprs.join(", ")
     );
@@ -201,7 +201,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let (lets, exprs) = body(&roots);
     let _ = write!(
         s,
-        "#[doc = \"One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]\n#[inline]\npub fn step(&mut self, {}, dt: {r}) -> {r} {{ {lets} let u = {};",
+        "#[doc = \" One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]\n#[inline]\npub fn step(&mut self, {}, dt: {r}) -> {r} {{ {lets} let u = {};",
         args(true, &roots),
         exprs[0]
     );
@@ -217,7 +217,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let (lets, exprs) = body(&[law.lyapunov]);
     let _ = writeln!(
         s,
-        "#[doc = \"The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.\"]\npub fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {lets} {} }}",
+        "#[doc = \" The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.\"]\npub fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {lets} {} }}",
         exprs[0]
     );
 
@@ -227,7 +227,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
             "The uncertainty f(x, θ) of the spec, for simulation and verification.",
             law.model,
         ),
-        ("known", "The known part φ₀(x, e).", law.known),
+        ("known", " The known part φ₀(x, e).", law.known),
     ] {
         let (lets, exprs) = body(&[root]);
         let theta = if fname == "model" {
@@ -246,7 +246,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let (lets, exprs) = body(&broots);
     let _ = writeln!(
         s,
-        "#[doc = \"The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].\"]\npub fn bounds({}) -> [{r}; {m}] {{ {lets} [{}] }}",
+        "#[doc = \" The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].\"]\npub fn bounds({}) -> [{r}; {m}] {{ {lets} [{}] }}",
         args(true, &broots),
         exprs.join(", ")
     );

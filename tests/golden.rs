@@ -1,0 +1,80 @@
+//! The checked-in controllers in `generated/src/` are exactly what the generator makes of
+//! `generated/specs/`. Edit a generated file by hand and this fails; change a spec or the
+//! generator and regenerate with `LAC_BLESS=1 cargo test --test golden`.
+
+use std::path::{Path, PathBuf};
+
+fn specs() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/specs");
+    let mut specs: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("generated/specs exists")
+        .map(|e| e.expect("readable entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "lac"))
+        .collect();
+    specs.sort();
+    specs
+}
+
+fn first_difference(a: &str, b: &str) -> String {
+    for (i, (x, y)) in a.lines().zip(b.lines()).enumerate() {
+        if x != y {
+            return format!("line {}:\n  checked in: {x}\n  generated:  {y}", i + 1);
+        }
+    }
+    format!(
+        "lengths differ: {} vs {} lines",
+        a.lines().count(),
+        b.lines().count()
+    )
+}
+
+#[test]
+fn generated_controllers_are_fresh() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let bless = std::env::var_os("LAC_BLESS").is_some();
+    let specs = specs();
+    assert!(
+        specs.len() >= 8,
+        "expected the paper's §2 specs, found {}",
+        specs.len()
+    );
+    let mut stale = Vec::new();
+    for spec in &specs {
+        let stem = spec.file_stem().unwrap().to_string_lossy().into_owned();
+        let source = std::fs::read_to_string(spec).unwrap();
+        let name = format!("{stem}.lac");
+        let generated =
+            lac_generator::generate_str(&name, &source).unwrap_or_else(|d| panic!("{d}"));
+        let target = root.join("generated/src").join(format!("{stem}.rs"));
+        let current = std::fs::read_to_string(&target).unwrap_or_default();
+        if current != generated.code {
+            if bless {
+                std::fs::write(&target, &generated.code).unwrap();
+            } else {
+                stale.push(format!(
+                    "generated/src/{stem}.rs differs from its spec, {}",
+                    first_difference(&current, &generated.code)
+                ));
+            }
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "{}\n\nregenerate with `LAC_BLESS=1 cargo test --test golden` (never edit generated files by hand)",
+        stale.join("\n")
+    );
+}
+
+#[test]
+fn every_spec_is_a_module_of_the_generated_crate() {
+    let lib =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/src/lib.rs"))
+            .unwrap();
+    for spec in specs() {
+        let stem = spec.file_stem().unwrap().to_string_lossy().into_owned();
+        assert!(
+            lib.contains(&format!("pub mod {stem};")),
+            "generated/src/lib.rs lacks `pub mod {stem};`"
+        );
+    }
+}
