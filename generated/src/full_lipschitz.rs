@@ -75,10 +75,9 @@ pub controller FullLipschitz {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
-        [
-            self.gamma_nl_a * (::lac_runtime::libm::fabs(x1) * abs_e_bar),
-            self.gamma_nl_b * (x2 * x2 * abs_e_bar),
-        ]
+        let r0 = self.gamma_nl_a * (::lac_runtime::libm::fabs(x1) * abs_e_bar);
+        let r1 = self.gamma_nl_b * (x2 * x2 * abs_e_bar);
+        [r0, r1]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
@@ -115,7 +114,9 @@ pub controller FullLipschitz {
     }
     /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(x1: f64, x2: f64, _e: f64) -> [f64; 2] {
-        [::lac_runtime::libm::fabs(x1), x2 * x2]
+        let l0 = ::lac_runtime::libm::fabs(x1);
+        let l1 = x2 * x2;
+        [l0, l1]
     }
 }
 impl Default for FullLipschitz {

@@ -71,17 +71,16 @@ pub controller LpPlantSmooth {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
-        [
-            self.gamma_alpha
-                * (abs_e_bar
-                    * f64::max(
-                        ::lac_runtime::libm::fabs(x3),
-                        f64::max(
-                            ::lac_runtime::libm::fabs(x1),
-                            ::lac_runtime::libm::fabs(x2),
-                        ),
-                    )),
-        ]
+        let r0 = self.gamma_alpha
+            * (abs_e_bar
+                * f64::max(
+                    ::lac_runtime::libm::fabs(x3),
+                    f64::max(
+                        ::lac_runtime::libm::fabs(x1),
+                        ::lac_runtime::libm::fabs(x2),
+                    ),
+                ));
+        [r0]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
@@ -117,11 +116,10 @@ pub controller LpPlantSmooth {
     }
     /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(x1: f64, x2: f64, x3: f64, _r: f64, _e: f64) -> [f64; 3] {
-        [
-            ::lac_runtime::libm::fabs(x1),
-            ::lac_runtime::libm::fabs(x2),
-            ::lac_runtime::libm::fabs(x3),
-        ]
+        let l0 = ::lac_runtime::libm::fabs(x1);
+        let l1 = ::lac_runtime::libm::fabs(x2);
+        let l2 = ::lac_runtime::libm::fabs(x3);
+        [l0, l1, l2]
     }
 }
 impl Default for LpPlantSmooth {

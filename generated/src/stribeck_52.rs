@@ -84,11 +84,10 @@ pub controller StribeckShaftSign {
     #[inline]
     pub fn rates(&self, v: f64, e: f64) -> [f64; 3] {
         let abs_e_bar = ::lac_runtime::libm::fabs(e);
-        [
-            -(self.gamma_fv * (e * v)),
-            self.gamma_stribeck_alpha * (v * v * abs_e_bar),
-            abs_e_bar * self.gamma_stribeck_theta,
-        ]
+        let r0 = -(self.gamma_fv * (e * v));
+        let r1 = self.gamma_stribeck_alpha * (v * v * abs_e_bar);
+        let r2 = abs_e_bar * self.gamma_stribeck_theta;
+        [r0, r1, r2]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]

@@ -92,11 +92,10 @@ pub controller StribeckShaft {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
-        [
-            -(self.gamma_fv * (v * e_bar)),
-            self.gamma_stribeck_alpha * (v * v * abs_e_bar),
-            abs_e_bar * self.gamma_stribeck_theta,
-        ]
+        let r0 = -(self.gamma_fv * (v * e_bar));
+        let r1 = self.gamma_stribeck_alpha * (v * v * abs_e_bar);
+        let r2 = abs_e_bar * self.gamma_stribeck_theta;
+        [r0, r1, r2]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]

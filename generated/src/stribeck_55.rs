@@ -95,12 +95,11 @@ pub controller StribeckShaftReparam {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
-        [
-            -(self.gamma_fc * (::lac_runtime::sgn(v) * e_bar)),
-            -(self.gamma_fv * (v * e_bar)),
-            self.gamma_stribeck_alpha * (v * v * abs_e_bar),
-            abs_e_bar * self.gamma_stribeck_theta,
-        ]
+        let r0 = -(self.gamma_fc * (::lac_runtime::sgn(v) * e_bar));
+        let r1 = -(self.gamma_fv * (v * e_bar));
+        let r2 = self.gamma_stribeck_alpha * (v * v * abs_e_bar);
+        let r3 = abs_e_bar * self.gamma_stribeck_theta;
+        [r0, r1, r2, r3]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
@@ -148,7 +147,8 @@ pub controller StribeckShaftReparam {
     }
     /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(v: f64, _e: f64) -> [f64; 2] {
-        [1.0, v * v]
+        let l1 = v * v;
+        [1.0, l1]
     }
 }
 impl Default for StribeckShaftReparam {

@@ -105,12 +105,11 @@ pub controller StribeckShaftCoulomb {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
-        [
-            abs_e_bar * self.gamma_coulomb,
-            -(self.gamma_fv * (v * e_bar)),
-            self.gamma_stribeck_alpha * (v * v * abs_e_bar),
-            abs_e_bar * self.gamma_stribeck_theta,
-        ]
+        let r0 = abs_e_bar * self.gamma_coulomb;
+        let r1 = -(self.gamma_fv * (v * e_bar));
+        let r2 = self.gamma_stribeck_alpha * (v * v * abs_e_bar);
+        let r3 = abs_e_bar * self.gamma_stribeck_theta;
+        [r0, r1, r2, r3]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     #[inline]
@@ -159,7 +158,8 @@ pub controller StribeckShaftCoulomb {
     }
     /// The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].
     pub fn bounds(v: f64, _e: f64) -> [f64; 3] {
-        [1.0, 1.0, v * v]
+        let l2 = v * v;
+        [1.0, 1.0, l2]
     }
 }
 impl Default for StribeckShaftCoulomb {

@@ -57,7 +57,7 @@ pub enum Item {
     /// `const name = value;`
     Const(Ident, Expr),
     /// `linear`, `lipschitz` or `product`.
-    Term(TermDecl),
+    Term(Box<TermDecl>),
     /// `law sign;` / `law smooth(eps = ε);`
     Law {
         /// The `law` keyword.
@@ -299,7 +299,7 @@ impl Parse for Item {
                 input.parse::<Token![=]>()?;
                 Item::Const(name, input.parse()?)
             }
-            kw::LINEAR | kw::LIPSCHITZ | kw::PRODUCT => Item::Term(term(head, input)?),
+            kw::LINEAR | kw::LIPSCHITZ | kw::PRODUCT => Item::Term(Box::new(term(head, input)?)),
             kw::LAW => {
                 let kind: Ident = input.parse()?;
                 let eps = if input.peek(syn::token::Paren) {

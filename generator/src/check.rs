@@ -26,8 +26,11 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
         for &j in &params {
             used[j as usize] = true;
         }
-        let span = model.terms[t].span;
+        let span = model.terms[t].expr_span;
         let f = model.term_f(t);
+        if poisoned(&model.graph, f) {
+            continue; // an error inside it was already reported
+        }
         if params.is_empty() {
             cx.error(
                 span,
@@ -56,7 +59,7 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
 }
 
 fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
-    let span = model.terms[t].span;
+    let span = model.terms[t].expr_span;
     let params_names: Vec<String> = model.params.iter().map(|p| p.name.to_string()).collect();
     let signals: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
     let error = model.error.to_string();
@@ -175,15 +178,25 @@ fn check_map(
         if let Some(k) = first_param(graph, b.expr, names.len()) {
             cx.error(
                 b.span,
-                format!("the bound for `{name}` depends on the parameter `{}`; L_j must be a function of the signals alone", names[k as usize]),
+                format!("the bound for `{name}`{of} depends on the parameter `{}`; L_j must be a function of the signals alone", names[k as usize]),
             );
         } else if let Some((at, value)) = negative_somewhere(graph, b.expr, signals) {
             cx.error(
                 b.span,
-                format!("the bound for `{name}` is {value} at {at}; a Lipschitz bound must be ≥ 0 everywhere (wrap it in abs(…)?)"),
+                format!("the bound for `{name}`{of} is {value} at {at}; a Lipschitz bound must be ≥ 0 everywhere (wrap it in abs(…)?)"),
             );
         }
     }
+}
+
+/// Whether an expression contains the NaN stand-in of an expression reported as wrong.
+fn poisoned(graph: &Graph, id: Id) -> bool {
+    let live = graph.reachable(id);
+    graph
+        .nodes()
+        .iter()
+        .zip(live)
+        .any(|(n, l)| l && matches!(*n, Node::Const(b) if f64::from_bits(b).is_nan()))
 }
 
 fn first_param(graph: &Graph, id: Id, n: usize) -> Option<u16> {

@@ -191,9 +191,9 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let (lets, exprs) = body(&law.rates);
     let _ = writeln!(
         s,
-        "#[doc = \" The update laws θ̂', in the order of [`Self::ESTIMATES`].\"]\n#[inline]\npub fn rates(&self, {}) -> [{r}; {n}] {{ {lets} [{}] }}",
+        "#[doc = \" The update laws θ̂', in the order of [`Self::ESTIMATES`].\"]\n#[inline]\npub fn rates(&self, {}) -> [{r}; {n}] {{ {lets} {} }}",
         args(true, &law.rates),
-        exprs.join(", ")
+        array(&exprs, "r")
     );
 
     let mut roots = vec![law.control];
@@ -246,9 +246,9 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let (lets, exprs) = body(&broots);
     let _ = writeln!(
         s,
-        "#[doc = \" The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].\"]\npub fn bounds({}) -> [{r}; {m}] {{ {lets} [{}] }}",
+        "#[doc = \" The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].\"]\npub fn bounds({}) -> [{r}; {m}] {{ {lets} {} }}",
         args(true, &broots),
-        exprs.join(", ")
+        array(&exprs, "l")
     );
     s.push_str("}\n\n");
 
@@ -340,6 +340,26 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
 pub fn format(source: &str) -> Result<String, syn::Error> {
     let file: syn::File = syn::parse_str(source)?;
     Ok(prettyplease::unparse(&file))
+}
+
+/// An array of expressions, each non-trivial one bound to a `let` first (`let r0 = …; [r0, …]`)
+/// so every element reads on its own line.
+fn array(exprs: &[String], prefix: &str) -> String {
+    let simple = |e: &str| {
+        e.chars()
+            .all(|c| c.is_alphanumeric() || c == '_' || c == '.')
+    };
+    let mut lets = String::new();
+    let mut items = Vec::new();
+    for (k, e) in exprs.iter().enumerate() {
+        if simple(e) {
+            items.push(e.clone());
+        } else {
+            let _ = write!(lets, "let {prefix}{k} = {e}; ");
+            items.push(format!("{prefix}{k}"));
+        }
+    }
+    format!("{lets}[{}]", items.join(", "))
 }
 
 /// `text` as a raw string literal with enough `#`s.

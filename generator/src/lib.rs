@@ -59,9 +59,7 @@ pub fn compile(tokens: TokenStream) -> syn::Result<Compiled> {
     let Some(mut model) = model else {
         return Err(cx.check().expect_err("lowering failed without an error"));
     };
-    if !cx.has_errors() {
-        check::check(&mut model, &mut cx);
-    }
+    check::check(&mut model, &mut cx);
     cx.check()?;
     let law = law::derive(&mut model);
     Ok(Compiled { model, law })
@@ -128,8 +126,8 @@ pub fn expand(tokens: TokenStream) -> TokenStream {
     match compile(tokens) {
         Ok(c) => {
             let body = emit::emit(&c.model, &c.law, &text);
-            match body.parse() {
-                Ok(ts) => ts,
+            match body.parse::<TokenStream>() {
+                Ok(ts) => respan(ts, proc_macro2::Span::mixed_site()),
                 Err(e) => syn::Error::new(
                     proc_macro2::Span::call_site(),
                     format!("internal error: {e}"),
@@ -139,4 +137,23 @@ pub fn expand(tokens: TokenStream) -> TokenStream {
         }
         Err(e) => e.to_compile_error(),
     }
+}
+
+/// Gives every token `span`: the macro's output then counts as macro-generated (lints of the
+/// caller's code do not apply to it) while its items keep the names the spec gave them.
+fn respan(tokens: TokenStream, span: proc_macro2::Span) -> TokenStream {
+    use proc_macro2::{Group, TokenTree};
+    tokens
+        .into_iter()
+        .map(|mut tt| {
+            if let TokenTree::Group(g) = &tt {
+                let mut ng = Group::new(g.delimiter(), respan(g.stream(), span));
+                ng.set_span(span);
+                tt = TokenTree::Group(ng);
+            } else {
+                tt.set_span(span);
+            }
+            tt
+        })
+        .collect()
 }

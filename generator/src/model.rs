@@ -61,6 +61,8 @@ pub struct Term {
     pub labeled: bool,
     /// The term's keyword, for errors.
     pub span: Span,
+    /// The start of the term's expression (f, or g's bracket), for errors about it.
+    pub expr_span: Span,
     /// Adaptation gain of the term's own estimates (scalar θ̂, α̂).
     pub gain: f64,
     /// What kind of term, with its expressions.
@@ -168,10 +170,20 @@ impl Model {
     }
 
     /// The parameters a term's f mentions, in declaration order.
-    pub fn term_params(&mut self, t: usize) -> Vec<u16> {
-        let f = self.term_f(t);
+    pub fn term_params(&self, t: usize) -> Vec<u16> {
+        let parts: Vec<Id> = match &self.terms[t].kind {
+            TermModel::Linear { f, .. } | TermModel::Lipschitz { f, .. } => vec![*f],
+            TermModel::Product { g, h, .. } => g.iter().chain(h).copied().collect(),
+        };
+        let live = self.graph.reachable_from(&parts);
         (0..self.params.len() as u16)
-            .filter(|&j| self.graph.depends_on(f, |v| v == Var::Param(j)))
+            .filter(|&j| {
+                self.graph
+                    .nodes()
+                    .iter()
+                    .zip(&live)
+                    .any(|(n, &l)| l && *n == crate::ir::Node::Var(Var::Param(j)))
+            })
             .collect()
     }
 }
@@ -196,14 +208,16 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         .names
         .insert("pi".into(), Resolved::Const(std::f64::consts::PI));
     let mut declared: BTreeMap<String, Span> = BTreeMap::new();
-    let mut declare = |cx: &mut Ctxt, id: &Ident| {
+    let mut declare = |cx: &mut Ctxt, id: &Ident| -> bool {
         let name = id.to_string();
+        let fresh = !declared.contains_key(&name);
         if kw::is_reserved(&name) {
             cx.error(id.span(), format!("`{name}` is reserved (a function, a constant or a name the generated code uses); choose another name"));
         } else if declared.contains_key(&name) {
             cx.error(id.span(), format!("`{name}` is declared twice; names of signals, the error, parameters and constants must be unique"));
         }
         declared.insert(name, id.span());
+        fresh
     };
 
     let mut signals = Vec::new();
@@ -226,8 +240,9 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         match item {
             Item::Signals(_, names) => {
                 for n in names {
-                    declare(cx, &n);
-                    signals.push(n);
+                    if declare(cx, &n) {
+                        signals.push(n);
+                    }
                 }
             }
             Item::Error {
@@ -242,15 +257,16 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
             }
             Item::Params(_, ps) => {
                 for p in ps {
-                    declare(cx, &p.name);
-                    params_decl.push(p);
+                    if declare(cx, &p.name) {
+                        params_decl.push(p);
+                    }
                 }
             }
             Item::Const(name, value) => {
                 declare(cx, &name);
                 consts.push((name, value));
             }
-            Item::Term(t) => terms_decl.push(t),
+            Item::Term(t) => terms_decl.push(*t),
             Item::Law { kw, kind, eps } => {
                 once(cx, &kw, law.is_some());
                 law = Some((kw, kind, eps));
@@ -394,6 +410,10 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
             .gain
             .as_ref()
             .map_or(1.0, |e| positive(&mut graph, &scope, e, cx, "a gain"));
+        let expr_span = match &t.kind {
+            TermKind::Linear(f) | TermKind::Lipschitz(f, _) => f.span(),
+            TermKind::Product(p) => p.g_span,
+        };
         let kind = match t.kind {
             TermKind::Linear(f) => TermModel::Linear {
                 f: expr(&mut graph, &scope, &f, cx),
@@ -467,6 +487,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
             label,
             labeled: t.label.is_some(),
             span: t.kw.span(),
+            expr_span,
             gain,
             kind,
         });
@@ -510,7 +531,14 @@ fn bound_map(graph: &mut Graph, scope: &Scope, map: &ast::BoundMap, cx: &mut Ctx
                 name.span(),
                 format!("`{name}` is not a parameter; a bound map gives L_j(x) per parameter θ_j, like `{{fc: 1}}`"),
             ),
-            None => unknown_name(scope, name, cx, "parameter"),
+            None => {
+                unknown_name(scope, name, cx, "parameter");
+                // Take the likely intended parameter, so its bound is not also reported missing.
+                let guess = suggest(&name.to_string(), scope.names.keys().map(String::as_str));
+                if let Some(Resolved::Var(Var::Param(j))) = guess.and_then(|g| scope.names.get(g)) {
+                    out.push(Bound { param: *j, expr: id, span: name.span() });
+                }
+            }
         }
     }
     out
@@ -558,6 +586,12 @@ fn positive(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt, what: &st
     }
 }
 
+/// The stand-in for an expression already reported as wrong: NaN, which no simplification
+/// removes, so the parameters around it still count as used and no second error follows.
+fn poison(graph: &mut Graph) -> Id {
+    graph.constant(f64::NAN)
+}
+
 fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
     match e {
         Expr::Num(v, _) => graph.constant(*v),
@@ -566,7 +600,7 @@ fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
             Some(Resolved::Const(c)) => graph.constant(*c),
             None => {
                 unknown_name(scope, id, cx, "name");
-                graph.constant(0.0)
+                poison(graph)
             }
         },
         Expr::Neg(_, a) => {
@@ -609,7 +643,9 @@ fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
                         funs.join(", ")
                     ),
                 );
-                return graph.constant(0.0);
+                return ids
+                    .into_iter()
+                    .fold(poison(graph), |acc, a| graph.mul(acc, a));
             }
             if ids.len() != arity {
                 cx.error(
@@ -620,7 +656,9 @@ fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
                         ids.len()
                     ),
                 );
-                return graph.constant(0.0);
+                return ids
+                    .into_iter()
+                    .fold(poison(graph), |acc, a| graph.mul(acc, a));
             }
             match fname.as_str() {
                 "min" => graph.min(ids[0], ids[1]),

@@ -81,5 +81,9 @@ pub fn is_reserved(name: &str) -> bool {
     let numbered = |p: char| {
         name.len() > 1 && name.starts_with(p) && name[1..].bytes().all(|b| b.is_ascii_digit())
     };
-    RESERVED.contains(&name) || numbered('t') || numbered('r') || name.starts_with("__")
+    RESERVED.contains(&name)
+        || numbered('t')
+        || numbered('r')
+        || numbered('l')
+        || name.starts_with("__")
 }

@@ -115,7 +115,7 @@ mod tests {
         assert_eq!(sat(0.5f64), 0.5);
         assert_eq!(sat(-7.0f64), -1.0);
         assert_eq!(dead_zone(0.03, 0.05), 0.0);
-        assert!((dead_zone(0.08, 0.05) - 0.03).abs() < 1e-15);
-        assert!((dead_zone(-0.08, 0.05) + 0.03).abs() < 1e-15);
+        assert!((dead_zone(0.08f64, 0.05) - 0.03).abs() < 1e-15);
+        assert!((dead_zone(-0.08f64, 0.05) + 0.03).abs() < 1e-15);
     }
 }
