@@ -35,7 +35,7 @@ fn generate_writes_the_checked_in_controller_and_prints_the_law() {
     );
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(
-        stderr.contains("u = v·fv̂ − e − v − (v²·α̂_stribeck + θ̂_stribeck)·sat(e/0.05)"),
+        stderr.contains("u = −e − v + v·fv̂ − sat(e/0.05)·(v²·α̂_stribeck + θ̂_stribeck)"),
         "{stderr}"
     );
     assert!(stderr.contains("θ̂_stribeck' = |e_ε|"), "{stderr}");

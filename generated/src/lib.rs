@@ -3,19 +3,27 @@
 //! any difference (`LAC_BLESS=1 cargo test --test golden` rewrites them after a spec change).
 #![no_std]
 
+/// Theorems 1 and 3: full estimator on a general Lipschitz term, a parameter of unknown sign.
 #[rustfmt::skip]
 pub mod full_lipschitz;
+/// Theorem 4, controller (34): one estimate for a 3-state linearly parameterised plant.
 #[rustfmt::skip]
 pub mod lp_34;
+/// Theorem 4, controller (35): as (34) with the boundary layer.
 #[rustfmt::skip]
 pub mod lp_35;
+/// §2.8, controller (52): Stribeck friction, sign law.
 #[rustfmt::skip]
 pub mod stribeck_52;
+/// §2.8, controller (53): Stribeck friction, smooth law.
 #[rustfmt::skip]
 pub mod stribeck_53;
+/// §2.8, controller (53) in f32.
 #[rustfmt::skip]
 pub mod stribeck_53_f32;
+/// §2.8, controller (55): friction re-parameterised as eq. (54).
 #[rustfmt::skip]
 pub mod stribeck_55;
+/// §2.8, controller (56): the Coulomb term as a Lipschitz term with L = 1.
 #[rustfmt::skip]
 pub mod stribeck_56;

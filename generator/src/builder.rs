@@ -23,6 +23,7 @@ pub struct Builder {
     specs: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
     cargo: bool,
+    options: crate::Options,
 }
 
 /// Why a build failed.
@@ -72,6 +73,7 @@ impl Builder {
             specs: Vec::new(),
             out_dir: None,
             cargo: true,
+            options: crate::Options::default(),
         }
     }
 
@@ -84,6 +86,12 @@ impl Builder {
     /// Sets the output directory (default `$OUT_DIR`).
     pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
         self.out_dir = Some(dir.as_ref().to_owned());
+        self
+    }
+
+    /// Emits `f32` (or `f64`) code whatever the specs say.
+    pub fn real(mut self, real: crate::model::Real) -> Self {
+        self.options.real = Some(real);
         self
     }
 
@@ -110,7 +118,7 @@ impl Builder {
                 println!("cargo:rerun-if-changed={}", spec.display());
             }
             let source = std::fs::read_to_string(spec).map_err(|e| Error::Io(spec.clone(), e))?;
-            match crate::generate_str(&spec.display().to_string(), &source) {
+            match crate::generate_with(&spec.display().to_string(), &source, self.options) {
                 Ok(g) => {
                     let stem = spec
                         .file_stem()

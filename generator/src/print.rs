@@ -157,6 +157,16 @@ impl<'a> Printer<'a> {
             Node::Add(..) if math => {
                 let mut terms = Vec::new();
                 self.summands(id, &mut terms);
+                // The known part first, then the estimate terms, the switched term last.
+                terms.sort_by_key(|&t| {
+                    let live = self.graph.reachable(t);
+                    let has = |p: &dyn Fn(&Node) -> bool| self.graph.nodes().iter().zip(&live).any(|(n, &l)| l && p(n));
+                    if has(&|n| matches!(n, Node::Call(Fun::Sat | Fun::Sgn, x) if self.graph.depends_on(*x, |v| v == Var::Error))) {
+                        2
+                    } else {
+                        u8::from(has(&|n| matches!(n, Node::Var(Var::Estimate(_)))))
+                    }
+                });
                 let mut out = String::new();
                 for (i, &t) in terms.iter().enumerate() {
                     match (i, self.negated(t)) {
@@ -176,6 +186,8 @@ impl<'a> Printer<'a> {
                 }
             }
             Node::Mul(a, b) => {
+                // Math reads σ(e)·(…), as the paper writes it.
+                let (a, b) = if math && self.is_switch(b) && !self.is_switch(a) { (b, a) } else { (a, b) };
                 let l = self.wrap(self.prec(a), MUL);
                 (format!("{l}{times}{}", self.wrap(self.prec(b), NEG)), MUL)
             }
@@ -183,6 +195,10 @@ impl<'a> Printer<'a> {
                 let l = self.wrap(self.prec(a), MUL);
                 let d = if math { "/" } else { " / " };
                 (format!("{l}{d}{}", self.wrap(self.prec(b), ATOM)), MUL)
+            }
+            // −(a·b) = (−a)·b exactly in IEEE arithmetic, so no parentheses are needed.
+            Node::Neg(a) if matches!(self.graph.node(a), Node::Mul(..) | Node::Div(..)) && !self.bound.contains_key(&a) => {
+                (format!("{minus}{}", self.prec(a).0), MUL)
             }
             Node::Neg(a) => (format!("{minus}{}", self.wrap(self.prec(a), NEG)), NEG),
             Node::Powi(a, n) => self.powi(a, n),
@@ -254,6 +270,12 @@ impl<'a> Printer<'a> {
             },
             _ => None,
         }
+    }
+
+    /// σ(e): sat or sgn of an expression in e.
+    fn is_switch(&self, id: Id) -> bool {
+        matches!(self.graph.node(id), Node::Call(Fun::Sat | Fun::Sgn, x) if self.graph.depends_on(x, |v| v == Var::Error))
+            || self.bound.get(&id).is_some_and(|n| n == "sigma")
     }
 
     fn summands(&self, id: Id, out: &mut Vec<Id>) {

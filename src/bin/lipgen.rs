@@ -8,6 +8,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use lac_generator::Options;
+use lac_generator::model::Real;
 
 #[derive(Parser)]
 #[command(
@@ -29,6 +31,9 @@ enum Command {
         /// Where to write the code; standard output when absent.
         #[arg(short, long)]
         output: Option<PathBuf>,
+        /// Emit this float type instead of the spec's (`f64` unless it says `real f32;`).
+        #[arg(long, value_parser = ["f32", "f64"])]
+        real: Option<String>,
     },
     /// Check a spec and print its law, writing nothing.
     Check {
@@ -49,13 +54,15 @@ fn main() -> ExitCode {
 }
 
 fn run(command: Command) -> Result<(), String> {
-    let (spec, output, write) = match command {
-        Command::Generate { spec, output } => (spec, output, true),
-        Command::Check { spec } => (spec, None, false),
+    let (spec, output, write, real) = match command {
+        Command::Generate { spec, output, real } => (spec, output, true, real),
+        Command::Check { spec } => (spec, None, false, None),
     };
+    let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = std::fs::read_to_string(&spec).map_err(|e| format!("{}: {e}", spec.display()))?;
-    let generated = lac_generator::generate_str(&spec.display().to_string(), &source)
-        .map_err(|d| d.to_string())?;
+    let generated =
+        lac_generator::generate_with(&spec.display().to_string(), &source, Options { real })
+            .map_err(|d| d.to_string())?;
     eprintln!("{}: controller `{}`", spec.display(), generated.name);
     for line in generated.law.lines() {
         eprintln!("    {line}");

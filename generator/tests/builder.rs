@@ -1,0 +1,74 @@
+//! The `build.rs` path: a good spec becomes `<stem>.rs` in the output directory; a spec with
+//! mistakes fails with `file:line:col: error: …` for each one and writes nothing.
+
+use std::path::PathBuf;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const GOOD: &str = "pub controller Lp {
+    signals x1, x2;
+    error e: rate 1, known 0;
+    params a, b;
+    lipschitz a * x1 + b * x2;
+    law sign;
+    estimator scalar;
+}
+";
+
+const BAD: &str = "pub controller Lp {
+    signals x1, x2;
+    error e: rate 1, known 0;
+    params a, b;
+    lipschitz a * x3 + b * x2;
+    law smooth(eps = 0);
+}
+";
+
+#[test]
+fn good_and_bad_specs() {
+    let dir = temp_dir("builder");
+    std::fs::write(dir.join("good.lac"), GOOD).unwrap();
+    std::fs::write(dir.join("bad.lac"), BAD).unwrap();
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+
+    let written = lac_generator::Builder::new()
+        .spec(dir.join("good.lac"))
+        .out_dir(&out)
+        .cargo_directives(false)
+        .compile()
+        .unwrap();
+    assert_eq!(written, vec![out.join("good.rs")]);
+    let code = std::fs::read_to_string(out.join("good.rs")).unwrap();
+    assert!(code.contains("pub struct Lp"));
+    std::fs::remove_file(out.join("good.rs")).unwrap();
+
+    let err = lac_generator::Builder::new()
+        .spec(dir.join("good.lac"))
+        .spec(dir.join("bad.lac"))
+        .out_dir(&out)
+        .cargo_directives(false)
+        .compile()
+        .unwrap_err();
+    let text = err.to_string();
+    let bad = dir.join("bad.lac").display().to_string();
+    assert!(
+        text.contains(&format!(
+            "{bad}:5:19: error: unknown name `x3`; did you mean `x1`?"
+        )),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("{bad}:6:22: error: ε must be > 0, found 0")),
+        "{text}"
+    );
+    assert!(
+        !out.join("good.rs").exists(),
+        "nothing is written when any spec fails"
+    );
+}
