@@ -187,7 +187,11 @@ impl<'a> Printer<'a> {
             }
             Node::Mul(a, b) => {
                 // Math reads σ(e)·(…), as the paper writes it.
-                let (a, b) = if math && self.is_switch(b) && !self.is_switch(a) { (b, a) } else { (a, b) };
+                let (a, b) = if math && self.is_switch(b) && !self.is_switch(a) {
+                    (b, a)
+                } else {
+                    (a, b)
+                };
                 let l = self.wrap(self.prec(a), MUL);
                 (format!("{l}{times}{}", self.wrap(self.prec(b), NEG)), MUL)
             }
@@ -197,7 +201,10 @@ impl<'a> Printer<'a> {
                 (format!("{l}{d}{}", self.wrap(self.prec(b), ATOM)), MUL)
             }
             // −(a·b) = (−a)·b exactly in IEEE arithmetic, so no parentheses are needed.
-            Node::Neg(a) if matches!(self.graph.node(a), Node::Mul(..) | Node::Div(..)) && !self.bound.contains_key(&a) => {
+            Node::Neg(a)
+                if matches!(self.graph.node(a), Node::Mul(..) | Node::Div(..))
+                    && !self.bound.contains_key(&a) =>
+            {
                 (format!("{minus}{}", self.prec(a).0), MUL)
             }
             Node::Neg(a) => (format!("{minus}{}", self.wrap(self.prec(a), NEG)), NEG),
