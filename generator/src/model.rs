@@ -586,6 +586,64 @@ fn positive(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt, what: &st
     }
 }
 
+/// The spec's functions: one argument for [`Fun`]s, two for min and max.
+enum Callee {
+    Unary(Fun),
+    Min,
+    Max,
+}
+
+const FUNCTIONS: [&str; 10] = [
+    "exp", "ln", "sqrt", "sin", "cos", "tanh", "abs", "sgn", "min", "max",
+];
+
+fn call(graph: &mut Graph, name: &Ident, ids: Vec<Id>, cx: &mut Ctxt) -> Id {
+    let fname = name.to_string();
+    let callee = match fname.as_str() {
+        "min" => Some(Callee::Min),
+        "max" => Some(Callee::Max),
+        other => Fun::from_name(other).map(Callee::Unary),
+    };
+    let Some(callee) = callee else {
+        let hint = suggest(&fname, FUNCTIONS)
+            .map(|s| format!("did you mean `{s}`? "))
+            .unwrap_or_default();
+        cx.error(
+            name.span(),
+            format!(
+                "unknown function `{fname}`; {hint}functions are {}",
+                FUNCTIONS.join(", ")
+            ),
+        );
+        return ids
+            .into_iter()
+            .fold(poison(graph), |acc, a| graph.mul(acc, a));
+    };
+    let arity = if matches!(callee, Callee::Unary(_)) {
+        1
+    } else {
+        2
+    };
+    if ids.len() != arity {
+        let plural = if arity == 1 { "" } else { "s" };
+        cx.error(
+            name.span(),
+            format!(
+                "`{fname}` takes {arity} argument{plural}, found {}",
+                ids.len()
+            ),
+        );
+        return ids
+            .into_iter()
+            .fold(poison(graph), |acc, a| graph.mul(acc, a));
+    }
+    match callee {
+        Callee::Unary(f) => graph.call(f, ids[0]),
+        Callee::Min => graph.min(ids[0], ids[1]),
+        Callee::Max => graph.max(ids[0], ids[1]),
+    }
+}
+
 /// The stand-in for an expression already reported as wrong: NaN, which no simplification
 /// removes, so the parameters around it still count as used and no second error follows.
 fn poison(graph: &mut Graph) -> Id {
@@ -622,49 +680,7 @@ fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
         }
         Expr::Call(name, args) => {
             let ids: Vec<Id> = args.iter().map(|a| expr(graph, scope, a, cx)).collect();
-            let fname = name.to_string();
-            let arity = if fname == "min" || fname == "max" {
-                2
-            } else {
-                1
-            };
-            let known = Fun::from_name(&fname).is_some() || arity == 2;
-            if !known {
-                let funs = [
-                    "exp", "ln", "sqrt", "sin", "cos", "tanh", "abs", "sgn", "min", "max",
-                ];
-                let hint = suggest(&fname, funs)
-                    .map(|s| format!("did you mean `{s}`? "))
-                    .unwrap_or_default();
-                cx.error(
-                    name.span(),
-                    format!(
-                        "unknown function `{fname}`; {hint}functions are {}",
-                        funs.join(", ")
-                    ),
-                );
-                return ids
-                    .into_iter()
-                    .fold(poison(graph), |acc, a| graph.mul(acc, a));
-            }
-            if ids.len() != arity {
-                cx.error(
-                    name.span(),
-                    format!(
-                        "`{fname}` takes {arity} argument{}, found {}",
-                        if arity == 1 { "" } else { "s" },
-                        ids.len()
-                    ),
-                );
-                return ids
-                    .into_iter()
-                    .fold(poison(graph), |acc, a| graph.mul(acc, a));
-            }
-            match fname.as_str() {
-                "min" => graph.min(ids[0], ids[1]),
-                "max" => graph.max(ids[0], ids[1]),
-                _ => graph.call(Fun::from_name(&fname).unwrap_or(Fun::Abs), ids[0]),
-            }
+            call(graph, name, ids, cx)
         }
     }
 }
