@@ -130,26 +130,26 @@ impl ::lac_runtime::Controller for FullLipschitz {
     type Bounds = [f64; 2];
     const SPEC: &'static str = Self::SPEC;
     const RATE: f64 = Self::RATE;
-    fn control(&self, x: &[f64; 2], e: f64) -> f64 {
-        FullLipschitz::control(self, x[0], x[1], e)
+    fn control(&self, xs: &[f64; 2], e: f64) -> f64 {
+        FullLipschitz::control(self, xs[0], xs[1], e)
     }
-    fn rates(&self, x: &[f64; 2], e: f64) -> [f64; 2] {
-        FullLipschitz::rates(self, x[0], x[1], e)
+    fn rates(&self, xs: &[f64; 2], e: f64) -> [f64; 2] {
+        FullLipschitz::rates(self, xs[0], xs[1], e)
     }
-    fn step(&mut self, x: &[f64; 2], e: f64, dt: f64) -> f64 {
-        FullLipschitz::step(self, x[0], x[1], e, dt)
+    fn step(&mut self, xs: &[f64; 2], e: f64, dt: f64) -> f64 {
+        FullLipschitz::step(self, xs[0], xs[1], e, dt)
     }
     fn lyapunov(&self, e: f64, theta: &[f64; 2]) -> f64 {
         FullLipschitz::lyapunov(self, e, theta)
     }
-    fn model(x: &[f64; 2], e: f64, theta: &[f64; 2]) -> f64 {
-        FullLipschitz::model(x[0], x[1], e, theta)
+    fn model(xs: &[f64; 2], e: f64, theta: &[f64; 2]) -> f64 {
+        FullLipschitz::model(xs[0], xs[1], e, theta)
     }
-    fn known(x: &[f64; 2], e: f64) -> f64 {
-        FullLipschitz::known(x[0], x[1], e)
+    fn known(xs: &[f64; 2], e: f64) -> f64 {
+        FullLipschitz::known(xs[0], xs[1], e)
     }
-    fn bounds(x: &[f64; 2], e: f64) -> [f64; 2] {
-        FullLipschitz::bounds(x[0], x[1], e)
+    fn bounds(xs: &[f64; 2], e: f64) -> [f64; 2] {
+        FullLipschitz::bounds(xs[0], xs[1], e)
     }
     fn estimates(&self) -> [f64; 2] {
         [self.nl_a_hat, self.nl_b_hat]

@@ -128,26 +128,26 @@ impl ::lac_runtime::Controller for LpPlantSign {
     type Bounds = [f64; 3];
     const SPEC: &'static str = Self::SPEC;
     const RATE: f64 = Self::RATE;
-    fn control(&self, x: &[f64; 4], e: f64) -> f64 {
-        LpPlantSign::control(self, x[0], x[1], x[2], x[3], e)
+    fn control(&self, xs: &[f64; 4], e: f64) -> f64 {
+        LpPlantSign::control(self, xs[0], xs[1], xs[2], xs[3], e)
     }
-    fn rates(&self, x: &[f64; 4], e: f64) -> [f64; 1] {
-        LpPlantSign::rates(self, x[0], x[1], x[2], x[3], e)
+    fn rates(&self, xs: &[f64; 4], e: f64) -> [f64; 1] {
+        LpPlantSign::rates(self, xs[0], xs[1], xs[2], xs[3], e)
     }
-    fn step(&mut self, x: &[f64; 4], e: f64, dt: f64) -> f64 {
-        LpPlantSign::step(self, x[0], x[1], x[2], x[3], e, dt)
+    fn step(&mut self, xs: &[f64; 4], e: f64, dt: f64) -> f64 {
+        LpPlantSign::step(self, xs[0], xs[1], xs[2], xs[3], e, dt)
     }
     fn lyapunov(&self, e: f64, theta: &[f64; 3]) -> f64 {
         LpPlantSign::lyapunov(self, e, theta)
     }
-    fn model(x: &[f64; 4], e: f64, theta: &[f64; 3]) -> f64 {
-        LpPlantSign::model(x[0], x[1], x[2], x[3], e, theta)
+    fn model(xs: &[f64; 4], e: f64, theta: &[f64; 3]) -> f64 {
+        LpPlantSign::model(xs[0], xs[1], xs[2], xs[3], e, theta)
     }
-    fn known(x: &[f64; 4], e: f64) -> f64 {
-        LpPlantSign::known(x[0], x[1], x[2], x[3], e)
+    fn known(xs: &[f64; 4], e: f64) -> f64 {
+        LpPlantSign::known(xs[0], xs[1], xs[2], xs[3], e)
     }
-    fn bounds(x: &[f64; 4], e: f64) -> [f64; 3] {
-        LpPlantSign::bounds(x[0], x[1], x[2], x[3], e)
+    fn bounds(xs: &[f64; 4], e: f64) -> [f64; 3] {
+        LpPlantSign::bounds(xs[0], xs[1], xs[2], xs[3], e)
     }
     fn estimates(&self) -> [f64; 1] {
         [self.alpha_hat]

@@ -153,26 +153,26 @@ impl ::lac_runtime::Controller for StribeckShaft {
     type Bounds = [f64; 4];
     const SPEC: &'static str = Self::SPEC;
     const RATE: f64 = Self::RATE;
-    fn control(&self, x: &[f64; 1], e: f64) -> f64 {
-        StribeckShaft::control(self, x[0], e)
+    fn control(&self, xs: &[f64; 1], e: f64) -> f64 {
+        StribeckShaft::control(self, xs[0], e)
     }
-    fn rates(&self, x: &[f64; 1], e: f64) -> [f64; 3] {
-        StribeckShaft::rates(self, x[0], e)
+    fn rates(&self, xs: &[f64; 1], e: f64) -> [f64; 3] {
+        StribeckShaft::rates(self, xs[0], e)
     }
-    fn step(&mut self, x: &[f64; 1], e: f64, dt: f64) -> f64 {
-        StribeckShaft::step(self, x[0], e, dt)
+    fn step(&mut self, xs: &[f64; 1], e: f64, dt: f64) -> f64 {
+        StribeckShaft::step(self, xs[0], e, dt)
     }
     fn lyapunov(&self, e: f64, theta: &[f64; 4]) -> f64 {
         StribeckShaft::lyapunov(self, e, theta)
     }
-    fn model(x: &[f64; 1], e: f64, theta: &[f64; 4]) -> f64 {
-        StribeckShaft::model(x[0], e, theta)
+    fn model(xs: &[f64; 1], e: f64, theta: &[f64; 4]) -> f64 {
+        StribeckShaft::model(xs[0], e, theta)
     }
-    fn known(x: &[f64; 1], e: f64) -> f64 {
-        StribeckShaft::known(x[0], e)
+    fn known(xs: &[f64; 1], e: f64) -> f64 {
+        StribeckShaft::known(xs[0], e)
     }
-    fn bounds(x: &[f64; 1], e: f64) -> [f64; 4] {
-        StribeckShaft::bounds(x[0], e)
+    fn bounds(xs: &[f64; 1], e: f64) -> [f64; 4] {
+        StribeckShaft::bounds(xs[0], e)
     }
     fn estimates(&self) -> [f64; 3] {
         [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]

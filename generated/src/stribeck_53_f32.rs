@@ -154,26 +154,26 @@ impl ::lac_runtime::Controller for StribeckShaftF32 {
     type Bounds = [f32; 4];
     const SPEC: &'static str = Self::SPEC;
     const RATE: f32 = Self::RATE;
-    fn control(&self, x: &[f32; 1], e: f32) -> f32 {
-        StribeckShaftF32::control(self, x[0], e)
+    fn control(&self, xs: &[f32; 1], e: f32) -> f32 {
+        StribeckShaftF32::control(self, xs[0], e)
     }
-    fn rates(&self, x: &[f32; 1], e: f32) -> [f32; 3] {
-        StribeckShaftF32::rates(self, x[0], e)
+    fn rates(&self, xs: &[f32; 1], e: f32) -> [f32; 3] {
+        StribeckShaftF32::rates(self, xs[0], e)
     }
-    fn step(&mut self, x: &[f32; 1], e: f32, dt: f32) -> f32 {
-        StribeckShaftF32::step(self, x[0], e, dt)
+    fn step(&mut self, xs: &[f32; 1], e: f32, dt: f32) -> f32 {
+        StribeckShaftF32::step(self, xs[0], e, dt)
     }
     fn lyapunov(&self, e: f32, theta: &[f32; 4]) -> f32 {
         StribeckShaftF32::lyapunov(self, e, theta)
     }
-    fn model(x: &[f32; 1], e: f32, theta: &[f32; 4]) -> f32 {
-        StribeckShaftF32::model(x[0], e, theta)
+    fn model(xs: &[f32; 1], e: f32, theta: &[f32; 4]) -> f32 {
+        StribeckShaftF32::model(xs[0], e, theta)
     }
-    fn known(x: &[f32; 1], e: f32) -> f32 {
-        StribeckShaftF32::known(x[0], e)
+    fn known(xs: &[f32; 1], e: f32) -> f32 {
+        StribeckShaftF32::known(xs[0], e)
     }
-    fn bounds(x: &[f32; 1], e: f32) -> [f32; 4] {
-        StribeckShaftF32::bounds(x[0], e)
+    fn bounds(xs: &[f32; 1], e: f32) -> [f32; 4] {
+        StribeckShaftF32::bounds(xs[0], e)
     }
     fn estimates(&self) -> [f32; 3] {
         [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]

@@ -173,26 +173,26 @@ impl ::lac_runtime::Controller for StribeckShaftCoulomb {
     type Bounds = [f64; 3];
     const SPEC: &'static str = Self::SPEC;
     const RATE: f64 = Self::RATE;
-    fn control(&self, x: &[f64; 1], e: f64) -> f64 {
-        StribeckShaftCoulomb::control(self, x[0], e)
+    fn control(&self, xs: &[f64; 1], e: f64) -> f64 {
+        StribeckShaftCoulomb::control(self, xs[0], e)
     }
-    fn rates(&self, x: &[f64; 1], e: f64) -> [f64; 4] {
-        StribeckShaftCoulomb::rates(self, x[0], e)
+    fn rates(&self, xs: &[f64; 1], e: f64) -> [f64; 4] {
+        StribeckShaftCoulomb::rates(self, xs[0], e)
     }
-    fn step(&mut self, x: &[f64; 1], e: f64, dt: f64) -> f64 {
-        StribeckShaftCoulomb::step(self, x[0], e, dt)
+    fn step(&mut self, xs: &[f64; 1], e: f64, dt: f64) -> f64 {
+        StribeckShaftCoulomb::step(self, xs[0], e, dt)
     }
     fn lyapunov(&self, e: f64, theta: &[f64; 4]) -> f64 {
         StribeckShaftCoulomb::lyapunov(self, e, theta)
     }
-    fn model(x: &[f64; 1], e: f64, theta: &[f64; 4]) -> f64 {
-        StribeckShaftCoulomb::model(x[0], e, theta)
+    fn model(xs: &[f64; 1], e: f64, theta: &[f64; 4]) -> f64 {
+        StribeckShaftCoulomb::model(xs[0], e, theta)
     }
-    fn known(x: &[f64; 1], e: f64) -> f64 {
-        StribeckShaftCoulomb::known(x[0], e)
+    fn known(xs: &[f64; 1], e: f64) -> f64 {
+        StribeckShaftCoulomb::known(xs[0], e)
     }
-    fn bounds(x: &[f64; 1], e: f64) -> [f64; 3] {
-        StribeckShaftCoulomb::bounds(x[0], e)
+    fn bounds(xs: &[f64; 1], e: f64) -> [f64; 3] {
+        StribeckShaftCoulomb::bounds(xs[0], e)
     }
     fn estimates(&self) -> [f64; 4] {
         [self.coulomb_hat, self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]

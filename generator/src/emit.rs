@@ -277,18 +277,18 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     );
     let _ = writeln!(
         s,
-        "fn control(&self, x: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::control(self, {}) }}",
-        xs("x")
+        "fn control(&self, xs: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::control(self, {}) }}",
+        xs("xs")
     );
     let _ = writeln!(
         s,
-        "fn rates(&self, x: &[{r}; {ns}], {e}: {r}) -> [{r}; {n}] {{ {name}::rates(self, {}) }}",
-        xs("x")
+        "fn rates(&self, xs: &[{r}; {ns}], {e}: {r}) -> [{r}; {n}] {{ {name}::rates(self, {}) }}",
+        xs("xs")
     );
     let _ = writeln!(
         s,
-        "fn step(&mut self, x: &[{r}; {ns}], {e}: {r}, dt: {r}) -> {r} {{ {name}::step(self, {}, dt) }}",
-        xs("x")
+        "fn step(&mut self, xs: &[{r}; {ns}], {e}: {r}, dt: {r}) -> {r} {{ {name}::step(self, {}, dt) }}",
+        xs("xs")
     );
     let _ = writeln!(
         s,
@@ -296,18 +296,18 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     );
     let _ = writeln!(
         s,
-        "fn model(x: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::model({}, theta) }}",
-        xs("x")
+        "fn model(xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::model({}, theta) }}",
+        xs("xs")
     );
     let _ = writeln!(
         s,
-        "fn known(x: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::known({}) }}",
-        xs("x")
+        "fn known(xs: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::known({}) }}",
+        xs("xs")
     );
     let _ = writeln!(
         s,
-        "fn bounds(x: &[{r}; {ns}], {e}: {r}) -> [{r}; {m}] {{ {name}::bounds({}) }}",
-        xs("x")
+        "fn bounds(xs: &[{r}; {ns}], {e}: {r}) -> [{r}; {m}] {{ {name}::bounds({}) }}",
+        xs("xs")
     );
     let fields = |f: &dyn Fn(usize) -> String| (0..n).map(f).collect::<Vec<_>>();
     let _ = writeln!(

@@ -34,6 +34,19 @@ pub struct NamedBound {
     pub expr: Id,
 }
 
+/// The coefficients of a product term's estimates, w = [L·ℓ, ‖h₀‖*·L + ‖g₀‖·ℓ] (eq. 70): what
+/// Lemma 4/5's bound (62) is stated with, kept so verification checks the very coefficients the
+/// controller uses.
+#[derive(Clone, Copy, Debug)]
+pub struct ProductWeights {
+    /// The term's index.
+    pub term: usize,
+    /// w₁ = L·ℓ, the coefficient of α̂.
+    pub w1: Id,
+    /// w₂ = ‖h₀‖*·L + ‖g₀‖·ℓ, the coefficient of θ̂.
+    pub w2: Id,
+}
+
 /// The derived law: every expression lives in the model's graph.
 #[derive(Clone, Debug)]
 pub struct Law {
@@ -59,6 +72,8 @@ pub struct Law {
     pub abs_ebar: Id,
     /// The paper's equations this law instantiates, for doc comments.
     pub cites: Vec<&'static str>,
+    /// Per product term, its weights w₁, w₂.
+    pub products: Vec<ProductWeights>,
 }
 
 /// Derives the law of a checked model.
@@ -83,6 +98,7 @@ pub fn derive(model: &mut Model) -> Law {
         switched: Vec::new(),
         v: Vec::new(),
         bounds: Vec::new(),
+        products: Vec::new(),
     };
     let mut cites = vec![match model.law {
         LawKind::Sign => "(9)–(10)",
@@ -122,6 +138,7 @@ pub fn derive(model: &mut Model) -> Law {
         ebar,
         abs_ebar,
         cites,
+        products: b.products,
     }
 }
 
@@ -135,6 +152,7 @@ struct Builder {
     /// Terms of V besides ½ē².
     v: Vec<Id>,
     bounds: Vec<NamedBound>,
+    products: Vec<ProductWeights>,
 }
 
 impl Builder {
@@ -364,6 +382,7 @@ fn derive_term(
             let a = g.mul(h0_norm, big_l);
             let c = g.mul(g0_norm, ell);
             let w2 = g.add(a, c);
+            b.products.push(ProductWeights { term: t, w1, w2 });
             let s2 = g.powi(s, 2);
             let mk = |field: &str, symbol: &str, doc: String| Estimate {
                 field: format!("{label}_{field}_hat"),

@@ -70,7 +70,7 @@ pub const RESERVED: &[&str] = &[
     "theta",
     "dt",
     "u",
-    "x",
+    "xs",
     "sigma",
     "e_bar",
     "abs_e_bar",

@@ -1,5 +1,19 @@
-//! Verification of generated controllers. This release has the independent reference
-//! evaluation of the laws ([`reference`]); bound proofs (z3 + intervals), property tests of
-//! Lemmas 1–5 and Lyapunov checks come next.
+//! Verification of generated controllers: every declared bound proved (z3, with a sound
+//! interval fallback) or refuted with a real counterexample ([`prove`]), and the independent
+//! reference evaluation of the laws ([`reference`]).
+//!
+//! ```no_run
+//! // In a user's test suite: every bound of the controller must be proved.
+//! lac_verify::prove(lac_generated::stribeck_53::StribeckShaft::SPEC).assert_all_proved();
+//! ```
 
+pub mod branch;
+pub mod claim;
+pub mod falsify;
+pub mod interval;
+pub mod prove;
 pub mod reference;
+pub mod rng;
+pub mod smt;
+
+pub use prove::{Budget, Outcome, Report, prove, prove_with};

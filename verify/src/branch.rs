@@ -1,0 +1,67 @@
+//! The sound fallback prover: interval branch-and-bound of lhs − rhs ≤ 0 over the claim's
+//! domain (signals and e over ℝ, θ over [0, ∞) or ℝ), bisecting the widest variable, with
+//! infinite ends split at finite points first.
+
+use lac_generator::ir::{Id, Var};
+
+use crate::claim::Problem;
+use crate::interval::{Boxed, Interval, eval};
+
+/// Whether lhs ≤ rhs was shown on every box within `max_boxes` evaluations.
+pub fn prove(pb: &Problem, lhs: Id, rhs: Id, max_boxes: usize) -> bool {
+    let p = pb.params.len();
+    let uses =
+        |v: Var| pb.graph.depends_on(lhs, |w| w == v) || pb.graph.depends_on(rhs, |w| w == v);
+    let whole = Interval::entire();
+    let half = Interval::new(0.0, f64::INFINITY);
+    let start = Boxed {
+        signals: (0..pb.signals.len()).map(|_| whole).collect(),
+        error: Some(whole),
+        params: (0..2 * p)
+            .map(|j| if pb.params[j % p].1 { half } else { whole })
+            .collect(),
+    };
+    // Only the variables the claim mentions are split.
+    let mut dims: Vec<Var> = (0..pb.signals.len() as u16).map(Var::Signal).collect();
+    dims.push(Var::Error);
+    dims.extend((0..2 * p as u16).map(Var::Param));
+    dims.retain(|&v| uses(v));
+    let mut stack = vec![(start, 0usize)];
+    let mut evaluated = 0;
+    while let Some((b, depth)) = stack.pop() {
+        evaluated += 1;
+        if evaluated > max_boxes {
+            return false;
+        }
+        let r = eval(&pb.graph, &[lhs, rhs], &b);
+        if r[0].hi <= r[1].lo {
+            continue;
+        }
+        if dims.is_empty() || depth > 60 {
+            return false;
+        }
+        let v = dims[depth % dims.len()];
+        let get = |b: &Boxed| match v {
+            Var::Signal(i) => b.signals[usize::from(i)],
+            Var::Error => b.error.unwrap_or(whole),
+            Var::Param(j) => b.params[usize::from(j)],
+            _ => whole,
+        };
+        let iv = get(&b);
+        let m = iv.split_point();
+        if !(iv.lo < m && m < iv.hi) {
+            return false;
+        }
+        for part in [Interval::new(iv.lo, m), Interval::new(m, iv.hi)] {
+            let mut nb = b.clone();
+            match v {
+                Var::Signal(i) => nb.signals[usize::from(i)] = part,
+                Var::Error => nb.error = Some(part),
+                Var::Param(j) => nb.params[usize::from(j)] = part,
+                _ => {}
+            }
+            stack.push((nb, depth + 1));
+        }
+    }
+    true
+}

@@ -1,0 +1,320 @@
+//! What is checked: each declared bound as a claim lhs ≤ rhs over the signals, e and θ (and a
+//! second copy θ̄ for two-point forms), built in the spec's own IR.
+//!
+//! In the claims' graph, parameter j is `Param(j)` (θ_j) and `Param(P + j)` (θ̄_j), P the
+//! number of parameters.
+
+use lac_generator::Compiled;
+use lac_generator::diff::derivative;
+use lac_generator::ir::{Fun, Graph, Id, Var};
+use lac_generator::model::{Bound, TermModel};
+
+/// 1-based line and column of a bound in its spec text.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Location {
+    /// Line.
+    pub line: usize,
+    /// Column.
+    pub column: usize,
+}
+
+/// How a claim is stated for the prover.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// ∀x, ξ ∈ Θ: |∂f/∂θ_j(x, ξ)| ≤ L_j(x), which implies the two-point bound on convex Θ.
+    Derivative,
+    /// The inequality itself, with θ and θ̄.
+    TwoPoint,
+}
+
+/// One inequality to prove or refute.
+#[derive(Clone, Debug)]
+pub struct Claim {
+    /// `term.param`, `term.g[k].param`, `term: θ = 0`, `term: (62)`, ….
+    pub name: String,
+    /// The inequality in words, as checked.
+    pub what: String,
+    /// Where the bound was declared.
+    pub at: Location,
+    /// The form given to the prover.
+    pub form: Form,
+    /// Prove lhs ≤ rhs …
+    pub lhs: Id,
+    /// … everywhere in the domain.
+    pub rhs: Id,
+    /// The two-point statement of the same claim, for the falsifier and for re-checking a
+    /// prover's counterexample.
+    pub falsify: (Id, Id),
+    /// The parameter a coordinate claim moves (θ̄ differs from θ there only).
+    pub param: Option<u16>,
+    /// Parameters that have a θ̄ copy in `falsify` (all of them for whole-term claims).
+    pub moved: Vec<u16>,
+}
+
+/// The claims of one spec, with the graph they live in.
+pub struct Problem {
+    /// The spec's graph, extended with the claims.
+    pub graph: Graph,
+    /// Signal names.
+    pub signals: Vec<String>,
+    /// The error's name.
+    pub error: String,
+    /// Parameter names and whether each is ≥ 0.
+    pub params: Vec<(String, bool)>,
+    /// Every claim, declared bounds first.
+    pub claims: Vec<Claim>,
+}
+
+impl Problem {
+    /// The number of parameters P (the graph has 2P parameter variables).
+    pub fn p(&self) -> u16 {
+        self.params.len() as u16
+    }
+
+    /// θ̄_j.
+    pub fn bar(&self, j: u16) -> Var {
+        Var::Param(self.p() + j)
+    }
+}
+
+fn location(span: proc_macro2::Span) -> Location {
+    let s = span.start();
+    Location {
+        line: s.line,
+        column: s.column + 1,
+    }
+}
+
+/// Builds every claim of a compiled spec: each declared (or derived) bound per parameter and
+/// component; per Lipschitz term the bound at θ = 0 that the Lyapunov proof uses; per product
+/// term Lemma 4/5's (62) with the law's own weights.
+pub fn claims(compiled: &Compiled) -> Problem {
+    let model = &compiled.model;
+    let mut pb = Problem {
+        graph: model.graph.clone(),
+        signals: model.signals.iter().map(|s| s.to_string()).collect(),
+        error: model.error.to_string(),
+        params: model
+            .params
+            .iter()
+            .map(|p| (p.name.to_string(), p.nonneg))
+            .collect(),
+        claims: Vec::new(),
+    };
+    for (t, term) in model.terms.iter().enumerate() {
+        let label = &term.label;
+        match &term.kind {
+            TermModel::Linear { .. } => {}
+            TermModel::Lipschitz { f, bounds, .. } => {
+                for b in bounds {
+                    let name = format!("{label}.{}", pb.params[b.param as usize].0);
+                    let claim = coordinate(&mut pb, *f, b, name, "f");
+                    pb.claims.push(claim);
+                }
+                let claim = at_zero(&mut pb, *f, bounds, label, location(term.expr_span));
+                pb.claims.push(claim);
+            }
+            TermModel::Product {
+                g,
+                h,
+                g_bounds,
+                h_bounds,
+                ..
+            } => {
+                for (which, comps, maps) in [("g", g, g_bounds), ("h", h, h_bounds)] {
+                    for (k, (c, m)) in comps.iter().zip(maps).enumerate() {
+                        for b in m {
+                            let name =
+                                format!("{label}.{which}[{k}].{}", pb.params[b.param as usize].0);
+                            let claim = coordinate(&mut pb, *c, b, name, &format!("{which}[{k}]"));
+                            pb.claims.push(claim);
+                        }
+                    }
+                }
+                if let Some(w) = compiled.law.products.iter().find(|w| w.term == t) {
+                    let f = product_f(&mut pb.graph, g, h);
+                    let claim = lemma5(&mut pb, f, w.w1, w.w2, label, location(term.expr_span));
+                    pb.claims.push(claim);
+                }
+            }
+        }
+    }
+    pb
+}
+
+fn product_f(g: &mut Graph, gs: &[Id], hs: &[Id]) -> Id {
+    let prods: Vec<Id> = gs.iter().zip(hs).map(|(&a, &b)| g.mul(a, b)).collect();
+    g.sum(prods)
+}
+
+/// |f(x, θ̄) − f(x, θ)| ≤ L(x)·|θ̄_j − θ_j| for θ̄ = θ + Δ·e_j (Assumption 2 per parameter).
+pub fn coordinate(pb: &mut Problem, f: Id, b: &Bound, name: String, fname: &str) -> Claim {
+    let j = b.param;
+    let bar = pb.bar(j);
+    let g = &mut pb.graph;
+    let fbar = g.substitute(f, &mut |g, v| (v == Var::Param(j)).then(|| g.var(bar)));
+    let diff = g.sub(fbar, f);
+    let two_lhs = g.call(Fun::Abs, diff);
+    let th = g.var(Var::Param(j));
+    let thb = g.var(bar);
+    let dth = g.sub(thb, th);
+    let adth = g.call(Fun::Abs, dth);
+    let two_rhs = g.mul(b.expr, adth);
+    let pname = pb.params[j as usize].0.clone();
+    let (form, lhs, rhs, what) = match derivative(&mut pb.graph, f, Var::Param(j)) {
+        Ok(d) => {
+            let ad = pb.graph.call(Fun::Abs, d);
+            (
+                Form::Derivative,
+                ad,
+                b.expr,
+                format!("|∂{fname}/∂{pname}| ≤ L"),
+            )
+        }
+        Err(_) => (
+            Form::TwoPoint,
+            two_lhs,
+            two_rhs,
+            format!("|Δ{fname}| ≤ L·|Δ{pname}|"),
+        ),
+    };
+    Claim {
+        name,
+        what,
+        at: location(b.span),
+        form,
+        lhs,
+        rhs,
+        falsify: (two_lhs, two_rhs),
+        param: Some(j),
+        moved: vec![j],
+    }
+}
+
+/// θ*_j: θ_j, or |θ_j| for a parameter of unknown sign.
+fn star(pb: &mut Problem, j: u16) -> Id {
+    let th = pb.graph.var(Var::Param(j));
+    if pb.params[j as usize].1 {
+        th
+    } else {
+        pb.graph.call(Fun::Abs, th)
+    }
+}
+
+/// |f(x, θ) − f(x, 0)| ≤ Σ_j L_j(x)·|θ_j|: the bound the Lyapunov proof of Theorems 1–3 uses.
+pub fn at_zero(pb: &mut Problem, f: Id, bounds: &[Bound], label: &str, at: Location) -> Claim {
+    let f0 = pb.graph.at_theta_zero(f);
+    let diff = pb.graph.sub(f, f0);
+    let lhs = pb.graph.call(Fun::Abs, diff);
+    let parts: Vec<Id> = bounds
+        .iter()
+        .map(|b| {
+            let s = star(pb, b.param);
+            let a = pb.graph.call(Fun::Abs, s);
+            pb.graph.mul(b.expr, a)
+        })
+        .collect();
+    let rhs = pb.graph.sum(parts);
+    Claim {
+        name: format!("{label}: θ = 0"),
+        what: "|f(θ) − f(0)| ≤ Σ L_j·|θ_j|".into(),
+        at,
+        form: Form::TwoPoint,
+        lhs,
+        rhs,
+        falsify: (lhs, rhs),
+        param: None,
+        moved: Vec::new(),
+    }
+}
+
+/// Lemma 4/5, eq. (62): |g·h(θ) − g·h(0)| ≤ w₁·S² + w₂·S with S = Σ_j θ*_j over the term.
+pub fn lemma5(pb: &mut Problem, f: Id, w1: Id, w2: Id, label: &str, at: Location) -> Claim {
+    let f0 = pb.graph.at_theta_zero(f);
+    let diff = pb.graph.sub(f, f0);
+    let lhs = pb.graph.call(Fun::Abs, diff);
+    let used: Vec<u16> = (0..pb.p())
+        .filter(|&j| pb.graph.depends_on(f, |v| v == Var::Param(j)))
+        .collect();
+    let stars: Vec<Id> = used.iter().map(|&j| star(pb, j)).collect();
+    let g = &mut pb.graph;
+    let s = g.sum(stars);
+    let s2 = g.powi(s, 2);
+    let a = g.mul(w1, s2);
+    let b = g.mul(w2, s);
+    let rhs = g.add(a, b);
+    Claim {
+        name: format!("{label}: (62)"),
+        what: "|gh(θ) − gh(0)| ≤ w₁S² + w₂S".into(),
+        at,
+        form: Form::TwoPoint,
+        lhs,
+        rhs,
+        falsify: (lhs, rhs),
+        param: None,
+        moved: Vec::new(),
+    }
+}
+
+/// The norm of a vector claim.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Norm {
+    /// Σ_k |v_k|.
+    One,
+    /// (Σ_k v_k²)^½.
+    Two,
+    /// max_k |v_k|.
+    Inf,
+}
+
+/// ‖h(x, θ̄) − h(x, θ)‖ ≤ ℓ(x)·|θ̄_j − θ_j| for a vector h moved in parameter j: how the paper
+/// states Assumption 3 (eq. 37) with one norm for the whole vector.
+pub fn vector(pb: &mut Problem, comps: &[Id], j: u16, ell: Id, norm: Norm, name: &str) -> Claim {
+    let bar = pb.bar(j);
+    let g = &mut pb.graph;
+    let deltas: Vec<Id> = comps
+        .iter()
+        .map(|&c| {
+            let cb = g.substitute(c, &mut |g, v| (v == Var::Param(j)).then(|| g.var(bar)));
+            g.sub(cb, c)
+        })
+        .collect();
+    let lhs = match norm {
+        Norm::One => {
+            let abs: Vec<Id> = deltas.iter().map(|&d| g.call(Fun::Abs, d)).collect();
+            g.sum(abs)
+        }
+        Norm::Inf => {
+            let abs: Vec<Id> = deltas.iter().map(|&d| g.call(Fun::Abs, d)).collect();
+            g.max_of(abs)
+        }
+        Norm::Two => {
+            let sq: Vec<Id> = deltas.iter().map(|&d| g.powi(d, 2)).collect();
+            let s = g.sum(sq);
+            g.call(Fun::Sqrt, s)
+        }
+    };
+    let th = g.var(Var::Param(j));
+    let thb = g.var(bar);
+    let dth = g.sub(thb, th);
+    let adth = g.call(Fun::Abs, dth);
+    let rhs = g.mul(ell, adth);
+    Claim {
+        name: name.into(),
+        what: format!(
+            "‖Δh‖{} ≤ ℓ·|Δθ|",
+            match norm {
+                Norm::One => "₁",
+                Norm::Two => "₂",
+                Norm::Inf => "∞",
+            }
+        ),
+        at: Location::default(),
+        form: Form::TwoPoint,
+        lhs,
+        rhs,
+        falsify: (lhs, rhs),
+        param: Some(j),
+        moved: vec![j],
+    }
+}

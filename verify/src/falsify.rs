@@ -1,0 +1,160 @@
+//! Falsify first: a random search for a point where a claim's two-point form fails, maximising
+//! lhs / rhs. Signals and e are drawn over several decades of both signs, θ log-uniformly over
+//! 10⁻⁴…10⁴ (signed where the sign is unknown, sometimes exactly 0), θ̄ near and far from θ;
+//! the best points are then refined locally. A hit is re-evaluated before it is reported.
+
+use lac_generator::eval::{Env, eval_many};
+use lac_generator::ir::Id;
+
+use crate::claim::{Claim, Problem};
+use crate::interval::{self, Boxed, Interval};
+use crate::rng::Rng;
+
+/// A point of the claims' variables.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Signals x.
+    pub signals: Vec<f64>,
+    /// The error e.
+    pub error: f64,
+    /// θ then θ̄ (2P values).
+    pub params: Vec<f64>,
+}
+
+/// lhs and rhs of `(lhs, rhs)` at a point.
+pub fn sides(pb: &Problem, (lhs, rhs): (Id, Id), at: &Point) -> (f64, f64) {
+    let env = Env {
+        signals: &at.signals,
+        error: at.error,
+        params: &at.params,
+        ..Env::default()
+    };
+    let v = eval_many(&pb.graph, &[lhs, rhs], &env);
+    (v[0], v[1])
+}
+
+/// Whether lhs > rhs beyond rounding: by a relative 10⁻⁷ and an absolute 10⁻¹².
+pub fn violates(lhs: f64, rhs: f64) -> bool {
+    lhs.is_finite() && rhs.is_finite() && lhs > rhs * (1.0 + 1e-7) + 1e-12
+}
+
+fn signal(rng: &mut Rng) -> f64 {
+    if rng.chance(0.05) {
+        0.0
+    } else {
+        rng.sign() * rng.decades(-3.0, 2.0)
+    }
+}
+
+fn theta(rng: &mut Rng, nonneg: bool) -> f64 {
+    if rng.chance(0.1) {
+        return 0.0;
+    }
+    let m = rng.decades(-4.0, 4.0);
+    if nonneg { m } else { rng.sign() * m }
+}
+
+fn sample(pb: &Problem, claim: &Claim, rng: &mut Rng) -> Point {
+    let p = pb.params.len();
+    let signals = (0..pb.signals.len()).map(|_| signal(rng)).collect();
+    let error = signal(rng);
+    let mut params: Vec<f64> = pb.params.iter().map(|&(_, nn)| theta(rng, nn)).collect();
+    params.extend_from_within(..);
+    for &j in &claim.moved {
+        let j = j as usize;
+        let nn = pb.params[j].1;
+        params[p + j] = if rng.chance(0.5) {
+            theta(rng, nn)
+        } else {
+            let step = rng.sign() * rng.decades(-6.0, 1.0) * params[j].abs().max(1e-3);
+            let v = params[j] + step;
+            if nn { v.abs() } else { v }
+        };
+    }
+    Point {
+        signals,
+        error,
+        params,
+    }
+}
+
+fn perturb(pb: &Problem, at: &Point, rng: &mut Rng) -> Point {
+    let mut q = at.clone();
+    let scale = rng.decades(-4.0, 0.0);
+    let mut jiggle = |x: &mut f64, nonneg: bool| {
+        let v = *x * (1.0 + scale * rng.uniform(-1.0, 1.0)) + scale * 1e-3 * rng.uniform(-1.0, 1.0);
+        *x = if nonneg { v.abs() } else { v };
+    };
+    for x in &mut q.signals {
+        jiggle(x, false);
+    }
+    jiggle(&mut q.error, false);
+    let p = pb.params.len();
+    for (j, x) in q.params.iter_mut().enumerate() {
+        jiggle(x, pb.params[j % p].1);
+    }
+    q
+}
+
+/// Searches `samples` random points then refines the best; returns a re-checked violation.
+pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<(Point, f64, f64)> {
+    let mut rng = Rng::new(seed);
+    let score = |l: f64, r: f64| {
+        if l.is_finite() && r.is_finite() {
+            l / r.max(1e-300)
+        } else {
+            0.0
+        }
+    };
+    let mut best: Vec<(f64, Point)> = Vec::new();
+    for _ in 0..samples {
+        let pt = sample(pb, claim, &mut rng);
+        let (l, r) = sides(pb, claim.falsify, &pt);
+        if violates(l, r) {
+            if let Some(hit) = recheck(pb, claim, pt.clone()) {
+                return Some(hit);
+            }
+        }
+        best.push((score(l, r), pt));
+        if best.len() > 64 {
+            best.sort_by(|a, b| b.0.total_cmp(&a.0));
+            best.truncate(8);
+        }
+    }
+    best.sort_by(|a, b| b.0.total_cmp(&a.0));
+    best.truncate(8);
+    for (mut s, mut pt) in best {
+        for _ in 0..samples / 16 {
+            let q = perturb(pb, &pt, &mut rng);
+            let (l, r) = sides(pb, claim.falsify, &q);
+            if violates(l, r) {
+                if let Some(hit) = recheck(pb, claim, q.clone()) {
+                    return Some(hit);
+                }
+            }
+            let sq = score(l, r);
+            if sq > s {
+                (s, pt) = (sq, q);
+            }
+        }
+    }
+    None
+}
+
+/// Re-evaluates a hit with outward-rounded intervals at the point and keeps it only if the
+/// violation is certain, lhs > rhs for the exact reals, not an artefact of rounding (for f64
+/// arithmetic and libm's functions within one ulp).
+pub fn recheck(pb: &Problem, claim: &Claim, pt: Point) -> Option<(Point, f64, f64)> {
+    let (l, r) = sides(pb, claim.falsify, &pt);
+    if !violates(l, r) {
+        return None;
+    }
+    let point = |x: f64| Interval::point(x);
+    let b = Boxed {
+        signals: pt.signals.iter().copied().map(point).collect(),
+        error: Some(point(pt.error)),
+        params: pt.params.iter().copied().map(point).collect(),
+    };
+    let enc = interval::eval(&pb.graph, &[claim.falsify.0, claim.falsify.1], &b);
+    (enc[0].lo > enc[1].hi).then_some((pt, l, r))
+}

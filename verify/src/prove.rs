@@ -1,0 +1,286 @@
+//! Checking every claim of a spec: falsify first, then z3, then intervals; each result is
+//! `Proved`, `Refuted` with a counterexample that really violates the claim in f64, or
+//! `Unknown` with the reason.
+
+use std::fmt;
+use std::time::{Duration, Instant};
+
+use crate::claim::{Claim, Form, Location, Problem, claims};
+use crate::falsify::{Point, recheck, search};
+use crate::smt::{Answer, refute};
+use crate::{branch, falsify};
+
+/// How hard to try.
+#[derive(Clone, Copy, Debug)]
+pub struct Budget {
+    /// Random samples of the falsifier (then 1/16 of it per local refinement of the best 8).
+    pub samples: usize,
+    /// z3's timeout per claim.
+    pub z3_timeout_ms: u32,
+    /// Boxes of the interval branch-and-bound.
+    pub boxes: usize,
+    /// The falsifier's seed.
+    pub seed: u64,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Budget {
+            samples: 20_000,
+            z3_timeout_ms: 10_000,
+            boxes: 20_000,
+            seed: 0x5EED,
+        }
+    }
+}
+
+/// A counterexample, with names.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Counterexample {
+    /// Signals and e, by name.
+    pub x: Vec<(String, f64)>,
+    /// θ, by name.
+    pub theta: Vec<(String, f64)>,
+    /// θ̄ where it differs from θ.
+    pub theta_bar: Vec<(String, f64)>,
+    /// The claim's left side there.
+    pub lhs: f64,
+    /// Its right side (the bound).
+    pub rhs: f64,
+    /// The raw point, for re-evaluation.
+    pub point: Point,
+}
+
+/// The outcome for one claim.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// Shown for every point of the domain.
+    Proved {
+        /// `z3` or `intervals`.
+        by: &'static str,
+    },
+    /// Violated at a concrete point (re-evaluated in f64).
+    Refuted(Box<Counterexample>),
+    /// Neither.
+    Unknown {
+        /// Why not.
+        why: String,
+    },
+}
+
+/// One claim's result.
+#[derive(Clone, Debug)]
+pub struct Verdict {
+    /// The claim.
+    pub claim: Claim,
+    /// What came of it.
+    pub outcome: Outcome,
+    /// How long it took.
+    pub time: Duration,
+}
+
+/// Every claim's result for a spec.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// The controller's name.
+    pub name: String,
+    /// Results in claim order.
+    pub verdicts: Vec<Verdict>,
+}
+
+fn counterexample(pb: &Problem, claim: &Claim, point: Point, lhs: f64, rhs: f64) -> Counterexample {
+    let p = pb.params.len();
+    let mut x: Vec<(String, f64)> = pb
+        .signals
+        .iter()
+        .cloned()
+        .zip(point.signals.iter().copied())
+        .collect();
+    x.push((pb.error.clone(), point.error));
+    let theta = pb
+        .params
+        .iter()
+        .map(|(n, _)| n.clone())
+        .zip(point.params[..p].iter().copied())
+        .collect();
+    let theta_bar = claim
+        .moved
+        .iter()
+        .map(|&j| {
+            (
+                pb.params[j as usize].0.clone(),
+                point.params[p + j as usize],
+            )
+        })
+        .collect();
+    Counterexample {
+        x,
+        theta,
+        theta_bar,
+        lhs,
+        rhs,
+        point,
+    }
+}
+
+/// Turns a z3 model of a violated derivative bound at ξ into a two-point counterexample,
+/// θ = ξ, θ̄ = ξ ± h·e_j for shrinking h, re-checked in f64.
+fn two_point_from(pb: &Problem, claim: &Claim, at: &Point) -> Option<(Point, f64, f64)> {
+    let p = pb.params.len();
+    let mut base = at.clone();
+    base.params.truncate(p);
+    base.params.extend_from_within(..);
+    if claim.form == Form::TwoPoint {
+        return recheck(pb, claim, at.clone());
+    }
+    let j = claim.param? as usize;
+    for k in 0..12 {
+        let h = 10f64.powi(-k) * base.params[j].abs().max(1.0);
+        for s in [1.0, -1.0] {
+            let mut q = base.clone();
+            q.params[p + j] = base.params[j] + s * h;
+            if pb.params[j].1 && q.params[p + j] < 0.0 {
+                continue;
+            }
+            if let Some(hit) = recheck(pb, claim, q) {
+                return Some(hit);
+            }
+        }
+    }
+    None
+}
+
+/// Checks one claim.
+pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
+    let start = Instant::now();
+    let done = |outcome| Verdict {
+        claim: claim.clone(),
+        outcome,
+        time: start.elapsed(),
+    };
+    if let Some((pt, l, r)) = search(pb, claim, budget.samples, budget.seed) {
+        return done(Outcome::Refuted(Box::new(counterexample(
+            pb, claim, pt, l, r,
+        ))));
+    }
+    let z3 = refute(pb, claim.lhs, claim.rhs, budget.z3_timeout_ms);
+    let why = match z3 {
+        Answer::Proved => return done(Outcome::Proved { by: "z3" }),
+        Answer::Candidate(pt) => match two_point_from(pb, claim, &pt) {
+            Some((q, l, r)) => {
+                return done(Outcome::Refuted(Box::new(counterexample(
+                    pb, claim, q, l, r,
+                ))));
+            }
+            None => "z3's model is spurious (not a counterexample in f64)".to_string(),
+        },
+        Answer::Unknown(why) => format!("z3: {why}"),
+    };
+    if branch::prove(pb, claim.lhs, claim.rhs, budget.boxes) {
+        return done(Outcome::Proved { by: "intervals" });
+    }
+    done(Outcome::Unknown {
+        why: format!("{why}; intervals: not shown within {} boxes", budget.boxes),
+    })
+}
+
+/// Checks every claim of a problem.
+pub fn check_all(pb: &Problem, budget: Budget) -> Vec<Verdict> {
+    pb.claims.iter().map(|c| check(pb, c, budget)).collect()
+}
+
+/// Proves or refutes every bound of a spec (its source text, e.g. a generated `SPEC`).
+pub fn prove(spec: &str) -> Report {
+    prove_with(spec, Budget::default())
+}
+
+/// [`prove`] with a budget.
+pub fn prove_with(spec: &str, budget: Budget) -> Report {
+    let compiled = lac_generator::compile_str("SPEC", spec)
+        .unwrap_or_else(|d| panic!("the spec does not compile:\n{d}"));
+    let pb = claims(&compiled);
+    Report {
+        name: compiled.model.name.to_string(),
+        verdicts: check_all(&pb, budget),
+    }
+}
+
+impl Report {
+    /// Panics with the table unless every claim is `Proved`.
+    pub fn assert_all_proved(&self) {
+        assert!(
+            self.verdicts
+                .iter()
+                .all(|v| matches!(v.outcome, Outcome::Proved { .. })),
+            "not every bound of {} is proved:\n{self}",
+            self.name
+        );
+    }
+
+    /// Whether any claim was refuted.
+    pub fn any_refuted(&self) -> bool {
+        self.verdicts
+            .iter()
+            .any(|v| matches!(v.outcome, Outcome::Refuted(_)))
+    }
+}
+
+fn fmt_at(at: Location) -> String {
+    if at.line == 0 {
+        String::new()
+    } else {
+        format!("{}:{}", at.line, at.column)
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "{:<24} {:<7} {:<30} {:<10} {:>9}  result",
+            "bound", "at", "claim", "method", "time"
+        )?;
+        for v in &self.verdicts {
+            let (method, result) = match &v.outcome {
+                Outcome::Proved { by } => (by.to_string(), "proved".to_string()),
+                Outcome::Refuted(c) => {
+                    let xs: Vec<String> =
+                        c.x.iter()
+                            .chain(&c.theta)
+                            .map(|(n, x)| format!("{n} = {x:.6e}"))
+                            .collect();
+                    let bars: Vec<String> = c
+                        .theta_bar
+                        .iter()
+                        .map(|(n, x)| format!("{n}̄ = {x:.6e}"))
+                        .collect();
+                    (
+                        "search".into(),
+                        format!(
+                            "REFUTED at {} {}: lhs {:.6e} > rhs {:.6e}",
+                            xs.join(", "),
+                            bars.join(", "),
+                            c.lhs,
+                            c.rhs
+                        ),
+                    )
+                }
+                Outcome::Unknown { why } => ("-".into(), format!("unknown: {why}")),
+            };
+            let ms = v.time.as_secs_f64() * 1e3;
+            writeln!(
+                f,
+                "{:<24} {:<7} {:<30} {:<10} {:>7.1}ms  {result}",
+                v.claim.name,
+                fmt_at(v.claim.at),
+                v.claim.what,
+                method,
+                ms
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// Re-exported for callers that search by hand.
+pub use falsify::violates;
