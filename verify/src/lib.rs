@@ -11,6 +11,7 @@ pub mod branch;
 pub mod claim;
 pub mod falsify;
 pub mod interval;
+pub mod lyapunov;
 pub mod prove;
 pub mod reference;
 pub mod rng;

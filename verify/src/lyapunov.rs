@@ -1,0 +1,349 @@
+//! Lyapunov checks against the emitted code (or any [`Controller`], hand-written ones too).
+//!
+//! (a) **Pointwise**: at sampled (x, e, θ, θ̂), with ė = −k·e + φ₀ + f(x, θ) + u from the
+//! controller's own `control` and the true f, and θ̂' from its `rates`, the derivative of its V
+//! along (ė, θ̂') — a central difference of `lyapunov` in that direction — must satisfy
+//! V' ≤ −k·ē² (Theorems 1–5), up to a stated rounding tolerance.
+//!
+//! (b) **Closed loop**: the error dynamics driven by random bounded smooth signals x(t) with the
+//! controller sampled every `dt` (zero-order hold) and e integrated by RK4 sub-steps; V must not
+//! rise by more than the sampling allows, and e must enter |e| ≤ ε (smooth law) or shrink
+//! towards 0 (sign law).
+
+use lac_runtime::Controller;
+
+use crate::rng::Rng;
+
+/// The state where a check was worst.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// Signals x.
+    pub x: Vec<f64>,
+    /// Error e.
+    pub e: f64,
+    /// True θ.
+    pub theta: Vec<f64>,
+    /// Estimates θ̂.
+    pub estimates: Vec<f64>,
+    /// V' there.
+    pub v_dot: f64,
+    /// −k·ē² there.
+    pub bound: f64,
+}
+
+/// The result of a pointwise check.
+#[derive(Clone, Debug)]
+pub struct Pointwise {
+    /// Points checked.
+    pub points: usize,
+    /// The first point where V' > −k·ē² + tolerance, if any.
+    pub violation: Option<State>,
+    /// The point of largest V' + k·ē² (the closest call), for the report.
+    pub worst: Option<State>,
+}
+
+/// Domain of the samples.
+#[derive(Clone, Copy, Debug)]
+pub struct Domain {
+    /// |x_i| ≤ this.
+    pub x: f64,
+    /// |e| ≤ this.
+    pub e: f64,
+    /// |θ_j| ≤ this (θ_j ≥ 0 where the spec says so).
+    pub theta: f64,
+    /// |θ̂_k| ≤ this.
+    pub estimate: f64,
+}
+
+impl Default for Domain {
+    fn default() -> Self {
+        Domain {
+            x: 5.0,
+            e: 2.0,
+            theta: 5.0,
+            estimate: 5.0,
+        }
+    }
+}
+
+fn dead_zone(e: f64, eps: Option<f64>) -> f64 {
+    eps.map_or(e, |eps| lac_runtime::dead_zone(e, eps))
+}
+
+/// Which parameters are ≥ 0, read from the controller's spec (all signed for hand-written
+/// controllers without one).
+pub fn nonneg_params<C: Controller<Real = f64>>() -> Vec<bool> {
+    let n = C::Params::default().as_ref().len();
+    match lac_generator::compile_str("SPEC", C::SPEC) {
+        Ok(c) => c.model.params.iter().map(|p| p.nonneg).collect(),
+        Err(_) => vec![false; n],
+    }
+}
+
+/// V' along (ė, θ̂') at one state, and its rounding tolerance.
+fn v_dot<C: Controller<Real = f64> + Clone>(
+    c: &C,
+    x: &C::Signals,
+    e: f64,
+    theta: &C::Params,
+) -> (f64, f64) {
+    let u = c.control(x, e);
+    let e_dot = -C::RATE * e + C::known(x, e) + C::model(x, e, theta) + u;
+    let r = c.rates(x, e);
+    let est = c.estimates();
+    let norm = e_dot.abs() + r.as_ref().iter().map(|v| v.abs()).sum::<f64>();
+    if norm == 0.0 {
+        return (0.0, 0.0);
+    }
+    let scale = 1.0 + e.abs() + est.as_ref().iter().map(|v| v.abs()).sum::<f64>();
+    let at = |step: f64| {
+        let mut d = c.clone();
+        let mut moved = est;
+        for (m, rk) in moved.as_mut().iter_mut().zip(r.as_ref()) {
+            *m += step * rk;
+        }
+        d.set_estimates(&moved);
+        d.lyapunov(e + step * e_dot, theta)
+    };
+    let v = c.lyapunov(e, theta).abs();
+    // Central differences at h and h/2: their gap bounds the truncation error (V is only C¹
+    // at the edge of the dead zone), 64 ulps of V over 2h the rounding.
+    let diff = |h: f64| {
+        (
+            (at(h) - at(-h)) / (2.0 * h),
+            64.0 * f64::EPSILON * (1.0 + v) / h,
+        )
+    };
+    let h = 1e-6 * scale / norm;
+    let (d1, r1) = diff(h);
+    let (d2, r2) = diff(h / 2.0);
+    (d2, 2.0 * (d1 - d2).abs() + r1 + r2)
+}
+
+/// Pointwise check (a) at `points` random states.
+pub fn pointwise<C: Controller<Real = f64> + Clone + Default>(
+    points: usize,
+    domain: Domain,
+    seed: u64,
+) -> Pointwise {
+    let nonneg = nonneg_params::<C>();
+    let mut rng = Rng::new(seed);
+    let base = C::default();
+    let eps = base.eps();
+    let mut worst: Option<(f64, State)> = None;
+    for _ in 0..points {
+        let mut x = C::Signals::default();
+        for v in x.as_mut() {
+            *v = rng.uniform(-domain.x, domain.x);
+        }
+        let e = match (rng.chance(0.3), eps) {
+            (true, Some(eps)) => rng.uniform(-2.0 * eps, 2.0 * eps),
+            _ => rng.uniform(-domain.e, domain.e),
+        };
+        let mut theta = C::Params::default();
+        for (j, t) in theta.as_mut().iter_mut().enumerate() {
+            let m = rng.uniform(0.0, domain.theta);
+            *t = if nonneg.get(j).copied().unwrap_or(false) {
+                m
+            } else {
+                rng.sign() * m
+            };
+        }
+        let mut c = base.clone();
+        let mut est = C::Estimates::default();
+        for v in est.as_mut() {
+            *v = rng.uniform(-domain.estimate, domain.estimate);
+        }
+        c.set_estimates(&est);
+        let (vd, tol) = v_dot(&c, &x, e, &theta);
+        let eb = dead_zone(e, eps);
+        let bound = -C::RATE * eb * eb;
+        let state = State {
+            x: x.as_ref().to_vec(),
+            e,
+            theta: theta.as_ref().to_vec(),
+            estimates: est.as_ref().to_vec(),
+            v_dot: vd,
+            bound,
+        };
+        let excess = vd - bound;
+        if excess > tol {
+            return Pointwise {
+                points,
+                violation: Some(state.clone()),
+                worst: Some(state),
+            };
+        }
+        if worst.as_ref().is_none_or(|(w, _)| excess > *w) {
+            worst = Some((excess, state));
+        }
+    }
+    Pointwise {
+        points,
+        violation: None,
+        worst: worst.map(|(_, s)| s),
+    }
+}
+
+/// A closed-loop run's summary.
+#[derive(Clone, Debug)]
+pub struct ClosedLoop {
+    /// Controller sample time.
+    pub dt: f64,
+    /// V at t = 0.
+    pub v0: f64,
+    /// The largest rise of V over one sample.
+    pub max_rise: f64,
+    /// The rise allowed per sample: `rise_factor`·dt²·(1 + max ė²).
+    pub allowed_rise: f64,
+    /// max |e| over the last quarter of the run.
+    pub tail_error: f64,
+    /// The first time e entered its target band: |e| ≤ ε (smooth law) or |e| ≤ |e(0)|/100
+    /// (sign law); `None` if it never did.
+    pub entered: Option<f64>,
+    /// k·∫ē² dt over the run (trapezoids on the samples).
+    pub dissipated: f64,
+    /// V at the end.
+    pub v_end: f64,
+    /// |e(0)|.
+    pub e0: f64,
+    /// θ of the run.
+    pub theta: Vec<f64>,
+    /// The time series (t, e, u, V) every sample.
+    pub trace: Vec<[f64; 4]>,
+}
+
+/// Random bounded smooth signals: each x_i(t) = Σ of three sinusoids with random amplitude,
+/// frequency (0.1–2 Hz) and phase, |x_i| ≤ `amplitude`.
+#[derive(Clone, Debug)]
+pub struct Signals {
+    waves: Vec<[(f64, f64, f64); 3]>,
+}
+
+impl Signals {
+    /// Draws the signals.
+    pub fn random(n: usize, amplitude: f64, rng: &mut Rng) -> Self {
+        let wave = |rng: &mut Rng| {
+            (
+                amplitude / 3.0 * rng.unit(),
+                std::f64::consts::TAU * rng.uniform(0.1, 2.0),
+                rng.uniform(0.0, 6.3),
+            )
+        };
+        Signals {
+            waves: (0..n).map(|_| [wave(rng), wave(rng), wave(rng)]).collect(),
+        }
+    }
+
+    /// x(t).
+    pub fn at(&self, t: f64, out: &mut [f64]) {
+        for (o, w) in out.iter_mut().zip(&self.waves) {
+            *o = w.iter().map(|(a, f, p)| a * (f * t + p).sin()).sum();
+        }
+    }
+}
+
+/// Closed-loop check (b): one run of `t_end` seconds at sample time `dt`.
+pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
+    dt: f64,
+    t_end: f64,
+    seed: u64,
+) -> ClosedLoop {
+    let nonneg = nonneg_params::<C>();
+    let mut rng = Rng::new(seed);
+    let mut c = C::default();
+    let mut theta = C::Params::default();
+    for (j, t) in theta.as_mut().iter_mut().enumerate() {
+        let m = rng.uniform(0.0, 3.0);
+        *t = if nonneg.get(j).copied().unwrap_or(false) {
+            m
+        } else {
+            rng.sign() * m
+        };
+    }
+    let mut est = C::Estimates::default();
+    for v in est.as_mut() {
+        *v = rng.uniform(0.0, 1.0);
+    }
+    c.set_estimates(&est);
+    let n = C::Signals::default().as_ref().len();
+    let sig = Signals::random(n, 2.0, &mut rng);
+    let mut e = rng.sign() * rng.uniform(0.5, 2.0);
+    let e0 = e.abs();
+    let mut x = C::Signals::default();
+    let steps = (t_end / dt).round() as usize;
+    let sub = 8;
+    let h = dt / sub as f64;
+    let mut trace = Vec::with_capacity(steps);
+    let mut max_rise = f64::NEG_INFINITY;
+    let mut max_edot = 0.0f64;
+    let mut v_prev = c.lyapunov(e, &theta);
+    let v0 = v_prev;
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        sig.at(t, x.as_mut());
+        let u = c.step(&x, e, dt);
+        // ė = −k·e + φ₀(x, e) + f(x, θ) + u, u held over the sample, x(t) moving.
+        let rhs = |t: f64, e: f64| {
+            let mut xs = C::Signals::default();
+            sig.at(t, xs.as_mut());
+            -C::RATE * e + C::known(&xs, e) + C::model(&xs, e, &theta) + u
+        };
+        for i in 0..sub {
+            let s = t + i as f64 * h;
+            let k1 = rhs(s, e);
+            let k2 = rhs(s + h / 2.0, e + h / 2.0 * k1);
+            let k3 = rhs(s + h / 2.0, e + h / 2.0 * k2);
+            let k4 = rhs(s + h, e + h * k3);
+            max_edot = max_edot.max(k1.abs());
+            e += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        let v = c.lyapunov(e, &theta);
+        max_rise = max_rise.max(v - v_prev);
+        v_prev = v;
+        trace.push([t + dt, e, u, v]);
+    }
+    let tail_error = trace[steps - steps / 4..]
+        .iter()
+        .fold(0.0f64, |m, r| m.max(r[1].abs()));
+    let eps = c.eps();
+    let band = eps.unwrap_or(e0 / 100.0);
+    let entered = trace.iter().find(|r| r[1].abs() <= band).map(|r| r[0]);
+    let eb2 = |e: f64| dead_zone(e, eps).powi(2);
+    let dissipated = C::RATE
+        * trace
+            .windows(2)
+            .map(|w| 0.5 * dt * (eb2(w[0][1]) + eb2(w[1][1])))
+            .sum::<f64>();
+    ClosedLoop {
+        dt,
+        v0,
+        max_rise,
+        allowed_rise: RISE_FACTOR * dt * dt * (1.0 + max_edot * max_edot),
+        tail_error,
+        entered,
+        dissipated,
+        v_end: v_prev,
+        e0,
+        theta: theta.as_ref().to_vec(),
+        trace,
+    }
+}
+
+/// The constant of the allowed rise of V per sample, dt²·(1 + max ė²)·RISE_FACTOR: with u held
+/// over a sample, V' ≤ −kē² holds at the sample instants only, and V can rise by
+/// O(dt·|ė|·|ė|·dt) in between (the sign law's chattering does exactly that).
+pub const RISE_FACTOR: f64 = 4.0;
+
+impl ClosedLoop {
+    /// Whether V never rose by more than the sampling allows.
+    pub fn v_monotone(&self) -> bool {
+        self.max_rise <= self.allowed_rise
+    }
+
+    /// The integrated V' ≤ −kē²: k·∫ē² dt ≤ V(0) − V(T), up to 1% of V(0) for the sampling
+    /// and the quadrature.
+    pub fn dissipation_holds(&self) -> bool {
+        self.dissipated <= self.v0 - self.v_end + 0.01 * self.v0
+    }
+}
