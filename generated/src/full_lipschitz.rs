@@ -169,3 +169,37 @@ impl ::lac_runtime::Controller for FullLipschitz {
         Some(self.eps)
     }
 }
+impl ::lac_runtime::Terms for FullLipschitz {
+    #[allow(unused_variables)]
+    fn term(t: usize, xs: &[f64; 2], e: f64, theta: &[f64; 2]) -> f64 {
+        let [x1, x2] = *xs;
+        match t {
+            0 => {
+                ::lac_runtime::libm::sin(x1 * theta[0])
+                    + x2 * ::lac_runtime::libm::tanh(x2 * theta[1])
+            }
+            _ => f64::NAN,
+        }
+    }
+    #[allow(unused_variables)]
+    fn factor(
+        t: usize,
+        which: usize,
+        k: usize,
+        xs: &[f64; 2],
+        e: f64,
+        theta: &[f64; 2],
+    ) -> f64 {
+        let [x1, x2] = *xs;
+        match (t, which, k) {
+            _ => f64::NAN,
+        }
+    }
+    #[allow(unused_variables)]
+    fn weights(t: usize, xs: &[f64; 2], e: f64) -> [f64; 2] {
+        let [x1, x2] = *xs;
+        match t {
+            _ => [f64::NAN, f64::NAN],
+        }
+    }
+}

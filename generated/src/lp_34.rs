@@ -165,3 +165,34 @@ impl ::lac_runtime::Controller for LpPlantSign {
         None
     }
 }
+impl ::lac_runtime::Terms for LpPlantSign {
+    #[allow(unused_variables)]
+    fn term(t: usize, xs: &[f64; 4], e: f64, theta: &[f64; 3]) -> f64 {
+        let [x1, x2, x3, r] = *xs;
+        match t {
+            0 => theta[0] * x1 + theta[1] * x2 + theta[2] * x3,
+            _ => f64::NAN,
+        }
+    }
+    #[allow(unused_variables)]
+    fn factor(
+        t: usize,
+        which: usize,
+        k: usize,
+        xs: &[f64; 4],
+        e: f64,
+        theta: &[f64; 3],
+    ) -> f64 {
+        let [x1, x2, x3, r] = *xs;
+        match (t, which, k) {
+            _ => f64::NAN,
+        }
+    }
+    #[allow(unused_variables)]
+    fn weights(t: usize, xs: &[f64; 4], e: f64) -> [f64; 2] {
+        let [x1, x2, x3, r] = *xs;
+        match t {
+            _ => [f64::NAN, f64::NAN],
+        }
+    }
+}

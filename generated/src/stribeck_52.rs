@@ -183,3 +183,49 @@ impl ::lac_runtime::Controller for StribeckShaftSign {
         None
     }
 }
+impl ::lac_runtime::Terms for StribeckShaftSign {
+    #[allow(unused_variables)]
+    fn term(t: usize, xs: &[f64; 1], e: f64, theta: &[f64; 4]) -> f64 {
+        let [v] = *xs;
+        match t {
+            0 => -v * theta[2],
+            1 => {
+                let t1 = ::lac_runtime::sgn(v);
+                let t2 = ::lac_runtime::libm::exp(-v * v * theta[3]);
+                -theta[0] * (t1 * (1.0 - t2)) - theta[1] * (t1 * t2)
+            }
+            _ => f64::NAN,
+        }
+    }
+    #[allow(unused_variables)]
+    fn factor(
+        t: usize,
+        which: usize,
+        k: usize,
+        xs: &[f64; 1],
+        e: f64,
+        theta: &[f64; 4],
+    ) -> f64 {
+        let [v] = *xs;
+        match (t, which, k) {
+            (1, 0, 0) => -theta[0],
+            (1, 0, 1) => -theta[1],
+            (1, 1, 0) => {
+                ::lac_runtime::sgn(v)
+                    * (1.0 - ::lac_runtime::libm::exp(-v * v * theta[3]))
+            }
+            (1, 1, 1) => {
+                ::lac_runtime::sgn(v) * ::lac_runtime::libm::exp(-v * v * theta[3])
+            }
+            _ => f64::NAN,
+        }
+    }
+    #[allow(unused_variables)]
+    fn weights(t: usize, xs: &[f64; 1], e: f64) -> [f64; 2] {
+        let [v] = *xs;
+        match t {
+            1 => [v * v, 1.0],
+            _ => [f64::NAN, f64::NAN],
+        }
+    }
+}

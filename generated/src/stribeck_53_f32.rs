@@ -195,3 +195,49 @@ impl ::lac_runtime::Controller for StribeckShaftF32 {
         Some(self.eps)
     }
 }
+impl ::lac_runtime::Terms for StribeckShaftF32 {
+    #[allow(unused_variables)]
+    fn term(t: usize, xs: &[f32; 1], e: f32, theta: &[f32; 4]) -> f32 {
+        let [v] = *xs;
+        match t {
+            0 => -v * theta[2],
+            1 => {
+                let t1 = ::lac_runtime::sgn(v);
+                let t2 = ::lac_runtime::libm::expf(-v * v * theta[3]);
+                -theta[0] * (t1 * (1.0f32 - t2)) - theta[1] * (t1 * t2)
+            }
+            _ => f32::NAN,
+        }
+    }
+    #[allow(unused_variables)]
+    fn factor(
+        t: usize,
+        which: usize,
+        k: usize,
+        xs: &[f32; 1],
+        e: f32,
+        theta: &[f32; 4],
+    ) -> f32 {
+        let [v] = *xs;
+        match (t, which, k) {
+            (1, 0, 0) => -theta[0],
+            (1, 0, 1) => -theta[1],
+            (1, 1, 0) => {
+                ::lac_runtime::sgn(v)
+                    * (1.0f32 - ::lac_runtime::libm::expf(-v * v * theta[3]))
+            }
+            (1, 1, 1) => {
+                ::lac_runtime::sgn(v) * ::lac_runtime::libm::expf(-v * v * theta[3])
+            }
+            _ => f32::NAN,
+        }
+    }
+    #[allow(unused_variables)]
+    fn weights(t: usize, xs: &[f32; 1], e: f32) -> [f32; 2] {
+        let [v] = *xs;
+        match t {
+            1 => [v * v, 1.0f32],
+            _ => [f32::NAN, f32::NAN],
+        }
+    }
+}

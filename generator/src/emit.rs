@@ -4,7 +4,7 @@ use std::fmt::Write;
 
 use crate::ir::{Id, Var};
 use crate::law::Law;
-use crate::model::{LawKind, Model, Real};
+use crate::model::{LawKind, Model, Real, TermModel};
 use crate::print::{Printer, Style, let_lines};
 use crate::readable;
 
@@ -332,8 +332,70 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     );
     let eps = if smooth { "Some(self.eps)" } else { "None" };
     let _ = writeln!(s, "fn eps(&self) -> Option<{r}> {{ {eps} }}");
-    s.push_str("}\n");
+    s.push_str("}\n\n");
+    s.push_str(&terms_impl(model, law, &body, r));
     s
+}
+
+/// `impl lac_runtime::Terms`: each term's f_t, each product's g_k and h_k, and its weights,
+/// selected by index (for the property tests of the lemmas; not on the control path).
+fn terms_impl(
+    model: &Model,
+    law: &Law,
+    body: &dyn Fn(&[Id]) -> (String, Vec<String>),
+    r: &str,
+) -> String {
+    let name = model.name.to_string();
+    let ns = model.signals.len();
+    let p = model.params.len();
+    let e = model.error.to_string();
+    let unpack = format!(
+        "let [{}] = *xs;",
+        model
+            .signals
+            .iter()
+            .map(|s| s.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let arm = |pat: String, root: Id| {
+        let (lets, exprs) = body(&[root]);
+        format!("{pat} => {{ {lets} {} }}", exprs[0])
+    };
+    let mut terms = Vec::new();
+    let mut factors = Vec::new();
+    let mut weights = Vec::new();
+    for (t, &f) in law.terms.iter().enumerate() {
+        terms.push(arm(format!("{t}"), f));
+        if let TermModel::Product { g, h, .. } = &model.terms[t].kind {
+            for (which, comps) in [g, h].into_iter().enumerate() {
+                for (k, &c) in comps.iter().enumerate() {
+                    factors.push(arm(format!("({t}, {which}, {k})"), c));
+                }
+            }
+        }
+    }
+    for w in &law.products {
+        let (lets, exprs) = body(&[w.w1, w.w2]);
+        weights.push(format!(
+            "{} => {{ {lets} [{}, {}] }}",
+            w.term, exprs[0], exprs[1]
+        ));
+    }
+    let nan = format!("{r}::NAN");
+    format!(
+        "impl ::lac_runtime::Terms for {name} {{
+        #[allow(unused_variables)]
+        fn term(t: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {unpack} match t {{ {} _ => {nan} }} }}
+        #[allow(unused_variables)]
+        fn factor(t: usize, which: usize, k: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {unpack} match (t, which, k) {{ {} _ => {nan} }} }}
+        #[allow(unused_variables)]
+        fn weights(t: usize, xs: &[{r}; {ns}], {e}: {r}) -> [{r}; 2] {{ {unpack} match t {{ {} _ => [{nan}, {nan}] }} }}
+        }}\n",
+        terms.join(" "),
+        factors.join(" "),
+        weights.join(" "),
+    )
 }
 
 /// Formats emitted source with prettyplease.

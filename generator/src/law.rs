@@ -74,6 +74,8 @@ pub struct Law {
     pub cites: Vec<&'static str>,
     /// Per product term, its weights w₁, w₂.
     pub products: Vec<ProductWeights>,
+    /// f_t(x, θ) per term, in spec order (f is their sum).
+    pub terms: Vec<Id>,
 }
 
 /// Derives the law of a checked model.
@@ -104,8 +106,10 @@ pub fn derive(model: &mut Model) -> Law {
         LawKind::Sign => "(9)–(10)",
         LawKind::Smooth { .. } => "(12)–(15)",
     }];
+    let mut terms = Vec::new();
     for t in 0..model.terms.len() {
         let f = model.term_f(t);
+        terms.push(f);
         let f0 = model.graph.at_theta_zero(f);
         let nf0 = model.graph.neg(f0);
         b.linear.push(nf0);
@@ -139,6 +143,7 @@ pub fn derive(model: &mut Model) -> Law {
         abs_ebar,
         cites,
         products: b.products,
+        terms,
     }
 }
 

@@ -11,6 +11,7 @@ pub mod branch;
 pub mod claim;
 pub mod falsify;
 pub mod interval;
+pub mod lemmas;
 pub mod lyapunov;
 pub mod prove;
 pub mod reference;

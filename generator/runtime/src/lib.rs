@@ -104,6 +104,25 @@ pub trait Controller {
     fn eps(&self) -> Option<Self::Real>;
 }
 
+/// The parts of a controller's uncertainty f = Σ_t f_t, term by term, as emitted: what the
+/// property tests of Assumptions 2–3 and Lemmas 1–5 evaluate. Indices follow the spec's order;
+/// an index out of range gives NaN.
+pub trait Terms: Controller {
+    /// f_t(x, e, θ) of term `t`.
+    fn term(t: usize, x: &Self::Signals, e: Self::Real, theta: &Self::Params) -> Self::Real;
+    /// Component `k` of g (`which` = 0) or h (`which` = 1) of product term `t`.
+    fn factor(
+        t: usize,
+        which: usize,
+        k: usize,
+        x: &Self::Signals,
+        e: Self::Real,
+        theta: &Self::Params,
+    ) -> Self::Real;
+    /// The law's weights [w₁, w₂] = [L·ℓ, ‖h₀‖*·L + ‖g₀‖·ℓ] of product term `t` (eq. 70).
+    fn weights(t: usize, x: &Self::Signals, e: Self::Real) -> [Self::Real; 2];
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,301 @@
+//! Property tests (proptest) of Assumptions 2–3 and Lemmas 1–5 on a controller's *emitted*
+//! functions: its terms f_t, factors g_k, h_k, weights w₁, w₂ ([`lac_runtime::Terms`]) and
+//! bounds L(x) ([`lac_runtime::Controller::bounds`]), with the spec (its `SPEC`) telling which
+//! bound belongs to which term.
+//!
+//! One line adds them to a user's tests: `lac_verify::lemma_tests!(my_lemmas, MyController);`.
+//!
+//! Checked, with θ ≥ θ̄ meaning θ̄ lowered in the parameters that are ≥ 0:
+//! - Assumption 2, eq. (3): |f_t(θ̄) − f_t(θ)| ≤ Σ_j L_j·|θ̄_j − θ_j| for each Lipschitz term;
+//! - Lemma 1: f − L·θ is decreasing and f + L·θ increasing in θ;
+//! - Lemma 2: e·[f − sgn(e)·L·θ] is decreasing in θ;
+//! - Lemma 3: the same with L̄ = max_j L_j and Σ_j θ_j (the scalar estimator's bound);
+//! - Assumption 3, eq. (37): each g_k and h_k moves by at most Σ_j L_kj·|Δθ_j|;
+//! - Lemma 4, eq. (38): e·[g·h − sgn(e)·(w₁·S² + w₂·S)] is decreasing in θ, S = Σ_j θ_j;
+//! - Lemma 5, eq. (62): e·g·h(θ) ≤ e·g·h(0) + |e|·(w₁·S² + w₂·S), S = Σ_j |θ_j|.
+//!
+//! Tolerance: 1e-9 relative to the magnitudes compared, plus 1e-12.
+
+use lac_generator::model::TermModel;
+use lac_runtime::{Controller, Terms};
+use proptest::collection::vec;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestCaseError, TestRunner};
+
+/// One sampled state: signals, error, θ and a second θ̄.
+#[derive(Clone, Debug)]
+pub struct Sample {
+    /// Signals x.
+    pub x: Vec<f64>,
+    /// Error e.
+    pub e: f64,
+    /// θ (≥ 0 where the spec says so).
+    pub theta: Vec<f64>,
+    /// θ̄, in the same domain.
+    pub theta_bar: Vec<f64>,
+}
+
+/// A magnitude over decades, 0 now and then.
+fn magnitude() -> impl Strategy<Value = f64> {
+    prop_oneof![1 => Just(0.0), 9 => (-4.0..3.0f64).prop_map(|u| 10f64.powf(u))]
+}
+
+fn signed() -> impl Strategy<Value = f64> {
+    (magnitude(), any::<bool>()).prop_map(|(m, s)| if s { m } else { -m })
+}
+
+/// States for a spec with `signals` signals and parameters that are ≥ 0 where `nonneg` says:
+/// x and e over several decades of both signs, θ and θ̄ log-uniform over 10⁻⁴…10³.
+pub fn states(signals: usize, nonneg: Vec<bool>) -> impl Strategy<Value = Sample> {
+    let n = nonneg.len();
+    let param = move |nn: Vec<bool>| {
+        vec((magnitude(), any::<bool>()), n).prop_map(move |v| {
+            v.into_iter()
+                .zip(&nn)
+                .map(|((m, s), &pos)| if pos || s { m } else { -m })
+                .collect::<Vec<f64>>()
+        })
+    };
+    (
+        vec(signed(), signals),
+        signed(),
+        param(nonneg.clone()),
+        param(nonneg),
+    )
+        .prop_map(|(x, e, theta, theta_bar)| Sample {
+            x,
+            e,
+            theta,
+            theta_bar,
+        })
+}
+
+fn le(a: f64, b: f64, scale: f64) -> bool {
+    !(a.is_finite() && b.is_finite()) || a <= b + 1e-9 * scale + 1e-12
+}
+
+struct Layout {
+    nonneg: Vec<bool>,
+    lipschitz: Vec<(usize, Vec<(u16, usize)>)>,
+    products: Vec<(
+        usize,
+        usize,
+        Vec<Vec<(u16, usize)>>,
+        Vec<Vec<(u16, usize)>>,
+        Vec<u16>,
+    )>,
+}
+
+/// Reads from the spec which emitted bound (by its index in `bounds`) belongs to which term.
+fn layout(spec: &str) -> Result<Layout, String> {
+    let c = lac_generator::compile_str("SPEC", spec).map_err(|d| d.to_string())?;
+    let index = |name: String| c.law.bounds.iter().position(|b| b.name == name);
+    let pname = |j: u16| c.model.params[j as usize].name.to_string();
+    let mut lipschitz = Vec::new();
+    let mut products = Vec::new();
+    for (t, term) in c.model.terms.iter().enumerate() {
+        let l = &term.label;
+        match &term.kind {
+            TermModel::Linear { .. } => {}
+            TermModel::Lipschitz { bounds, .. } => {
+                let idx = bounds
+                    .iter()
+                    .filter_map(|b| Some((b.param, index(format!("{l}.{}", pname(b.param)))?)))
+                    .collect();
+                lipschitz.push((t, idx));
+            }
+            TermModel::Product {
+                g,
+                g_bounds,
+                h_bounds,
+                ..
+            } => {
+                let maps = |which: &str,
+                            ms: &[Vec<lac_generator::model::Bound>]|
+                 -> Vec<Vec<(u16, usize)>> {
+                    ms.iter()
+                        .enumerate()
+                        .map(|(k, m)| {
+                            m.iter()
+                                .filter_map(|b| {
+                                    Some((
+                                        b.param,
+                                        index(format!("{l}.{which}[{k}].{}", pname(b.param)))?,
+                                    ))
+                                })
+                                .collect()
+                        })
+                        .collect()
+                };
+                let params: Vec<u16> = {
+                    let mut ps: Vec<u16> = g_bounds
+                        .iter()
+                        .chain(h_bounds)
+                        .flatten()
+                        .map(|b| b.param)
+                        .collect();
+                    ps.sort_unstable();
+                    ps.dedup();
+                    ps
+                };
+                products.push((t, g.len(), maps("g", g_bounds), maps("h", h_bounds), params));
+            }
+        }
+    }
+    Ok(Layout {
+        nonneg: c.model.params.iter().map(|p| p.nonneg).collect(),
+        lipschitz,
+        products,
+    })
+}
+
+fn arrays<C: Controller<Real = f64>>(s: &Sample) -> (C::Signals, C::Params, C::Params) {
+    let mut x = C::Signals::default();
+    x.as_mut().copy_from_slice(&s.x);
+    let mut th = C::Params::default();
+    th.as_mut().copy_from_slice(&s.theta);
+    let mut tb = C::Params::default();
+    tb.as_mut().copy_from_slice(&s.theta_bar);
+    (x, th, tb)
+}
+
+/// θ̄ ≤ θ: θ̄ lowered from θ in the parameters that are ≥ 0, equal elsewhere.
+fn below(theta: &[f64], bar: &[f64], nonneg: &[bool]) -> Vec<f64> {
+    theta
+        .iter()
+        .zip(bar)
+        .zip(nonneg)
+        .map(|((&t, &b), &nn)| if nn { t.min(b) } else { t })
+        .collect()
+}
+
+fn check_sample<C: Controller<Real = f64> + Terms>(
+    lay: &Layout,
+    s: &Sample,
+) -> Result<(), TestCaseError> {
+    let (x, th, tb) = arrays::<C>(s);
+    let e = s.e;
+    let bounds = C::bounds(&x, e);
+    let l = bounds.as_ref();
+    let lower = below(&s.theta, &s.theta_bar, &lay.nonneg);
+    let mut lo = C::Params::default();
+    lo.as_mut().copy_from_slice(&lower);
+    let dot = |idx: &[(u16, usize)], th: &[f64]| {
+        idx.iter().map(|&(j, i)| l[i] * th[j as usize]).sum::<f64>()
+    };
+    for (t, idx) in &lay.lipschitz {
+        let (f, fb, fl) = (
+            C::term(*t, &x, e, &th),
+            C::term(*t, &x, e, &tb),
+            C::term(*t, &x, e, &lo),
+        );
+        let scale = f.abs() + fb.abs() + fl.abs();
+        // Assumption 2, eq. (3).
+        let rhs: f64 = idx
+            .iter()
+            .map(|&(j, i)| l[i] * (s.theta_bar[j as usize] - s.theta[j as usize]).abs())
+            .sum();
+        prop_assert!(
+            le((fb - f).abs(), rhs, scale + rhs),
+            "Assumption 2 fails for term {t}: |Δf| = {} > {rhs} at {s:?}",
+            (fb - f).abs()
+        );
+        // Lemma 1: f − Lθ decreasing, f + Lθ increasing (θ ≥ θ̄ = lower).
+        let (lt, ll) = (dot(idx, &s.theta), dot(idx, &lower));
+        let sc = scale + lt.abs() + ll.abs();
+        prop_assert!(
+            le(f - lt, fl - ll, sc),
+            "Lemma 1 (f − Lθ decreasing) fails for term {t} at {s:?}"
+        );
+        prop_assert!(
+            le(fl + ll, f + lt, sc),
+            "Lemma 1 (f + Lθ increasing) fails for term {t} at {s:?}"
+        );
+        // Lemma 2: e·[f − sgn(e)·Lθ] decreasing.
+        let sg = lac_runtime::sgn(e);
+        prop_assert!(
+            le(e * (f - sg * lt), e * (fl - sg * ll), e.abs() * sc),
+            "Lemma 2 fails for term {t} at {s:?}"
+        );
+        // Lemma 3: with L̄ = max_j L_j and Σθ.
+        let lbar = idx.iter().map(|&(_, i)| l[i]).fold(0.0, f64::max);
+        let sum = |th: &[f64]| idx.iter().map(|&(j, _)| th[j as usize]).sum::<f64>();
+        let (st, sl) = (lbar * sum(&s.theta), lbar * sum(&lower));
+        let sc = scale + st.abs() + sl.abs();
+        prop_assert!(
+            le(f - st, fl - sl, sc) && le(fl + sl, f + st, sc),
+            "Lemma 3 fails for term {t} at {s:?}"
+        );
+    }
+    for (t, m, g_idx, h_idx, params) in &lay.products {
+        // Assumption 3, eq. (37), per component.
+        for (which, maps) in [(0, g_idx), (1, h_idx)] {
+            for (k, idx) in maps.iter().enumerate().take(*m) {
+                let (a, b) = (
+                    C::factor(*t, which, k, &x, e, &th),
+                    C::factor(*t, which, k, &x, e, &tb),
+                );
+                let rhs: f64 = idx
+                    .iter()
+                    .map(|&(j, i)| l[i] * (s.theta_bar[j as usize] - s.theta[j as usize]).abs())
+                    .sum();
+                prop_assert!(
+                    le((b - a).abs(), rhs, a.abs() + b.abs() + rhs),
+                    "Assumption 3 fails for {}[{k}] of term {t} at {s:?}",
+                    ["g", "h"][which]
+                );
+            }
+        }
+        let [w1, w2] = C::weights(*t, &x, e);
+        let f = C::term(*t, &x, e, &th);
+        let zero = C::Params::default();
+        let f0 = C::term(*t, &x, e, &zero);
+        // Lemma 5, eq. (62), with S = Σ|θ_j|.
+        let s_abs: f64 = params.iter().map(|&j| s.theta[j as usize].abs()).sum();
+        let rhs = e * f0 + e.abs() * (w1 * s_abs * s_abs + w2 * s_abs);
+        prop_assert!(
+            le(e * f, rhs, e.abs() * (f.abs() + f0.abs()) + rhs.abs()),
+            "Lemma 5 (62) fails for term {t} at {s:?}"
+        );
+        // Lemma 4, eq. (38), on R₊^p: only where every parameter of the term is ≥ 0.
+        if params.iter().all(|&j| lay.nonneg[j as usize]) {
+            let sum = |th: &[f64]| params.iter().map(|&j| th[j as usize]).sum::<f64>();
+            let k_at = |fv: f64, sv: f64| e * (fv - lac_runtime::sgn(e) * (w1 * sv * sv + w2 * sv));
+            let fl = C::term(*t, &x, e, &lo);
+            let (kt, kl) = (k_at(f, sum(&s.theta)), k_at(fl, sum(&lower)));
+            prop_assert!(
+                le(kt, kl, kt.abs() + kl.abs()),
+                "Lemma 4 (38) fails for term {t} at {s:?}"
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Runs the property tests on `cases` random states; `Err` names the first failure.
+pub fn check<C: Controller<Real = f64> + Terms>(cases: u32) -> Result<(), String> {
+    let lay = layout(C::SPEC)?;
+    let n = C::Signals::default().as_ref().len();
+    let strategy = states(n, lay.nonneg.clone());
+    let mut runner = TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    runner
+        .run(&strategy, |s| check_sample::<C>(&lay, &s))
+        .map_err(|e| e.to_string())
+}
+
+/// `lemma_tests!(name, Controller)`: a `#[test]` running [`check`] on 1000 states.
+#[macro_export]
+macro_rules! lemma_tests {
+    ($name:ident, $ty:ty) => {
+        #[test]
+        fn $name() {
+            if let Err(e) = $crate::lemmas::check::<$ty>(1000) {
+                panic!("{e}");
+            }
+        }
+    };
+}
