@@ -337,12 +337,15 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     s
 }
 
+/// Prints roots as Rust: the `let`s they share and one expression per root.
+type Body<'a> = dyn Fn(&[Id]) -> (String, Vec<String>) + 'a;
+
 /// `impl lac_runtime::Terms`: each term's f_t, each product's g_k and h_k, and its weights,
 /// selected by index (for the property tests of the lemmas; not on the control path).
 fn terms_impl(
     model: &Model,
     law: &Law,
-    body: &dyn Fn(&[Id]) -> (String, Vec<String>),
+    body: &Body,
     r: &str,
 ) -> String {
     let name = model.name.to_string();
