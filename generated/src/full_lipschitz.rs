@@ -190,16 +190,10 @@ impl ::lac_runtime::Terms for FullLipschitz {
         e: f64,
         theta: &[f64; 2],
     ) -> f64 {
-        let [x1, x2] = *xs;
-        match (t, which, k) {
-            _ => f64::NAN,
-        }
+        f64::NAN
     }
     #[allow(unused_variables)]
     fn weights(t: usize, xs: &[f64; 2], e: f64) -> [f64; 2] {
-        let [x1, x2] = *xs;
-        match t {
-            _ => [f64::NAN, f64::NAN],
-        }
+        [f64::NAN, f64::NAN]
     }
 }

@@ -183,16 +183,10 @@ impl ::lac_runtime::Terms for LpPlantSign {
         e: f64,
         theta: &[f64; 3],
     ) -> f64 {
-        let [x1, x2, x3, r] = *xs;
-        match (t, which, k) {
-            _ => f64::NAN,
-        }
+        f64::NAN
     }
     #[allow(unused_variables)]
     fn weights(t: usize, xs: &[f64; 4], e: f64) -> [f64; 2] {
-        let [x1, x2, x3, r] = *xs;
-        match t {
-            _ => [f64::NAN, f64::NAN],
-        }
+        [f64::NAN, f64::NAN]
     }
 }

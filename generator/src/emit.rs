@@ -342,12 +342,7 @@ type Body<'a> = dyn Fn(&[Id]) -> (String, Vec<String>) + 'a;
 
 /// `impl lac_runtime::Terms`: each term's f_t, each product's g_k and h_k, and its weights,
 /// selected by index (for the property tests of the lemmas; not on the control path).
-fn terms_impl(
-    model: &Model,
-    law: &Law,
-    body: &Body,
-    r: &str,
-) -> String {
+fn terms_impl(model: &Model, law: &Law, body: &Body, r: &str) -> String {
     let name = model.name.to_string();
     let ns = model.signals.len();
     let p = model.params.len();
@@ -386,18 +381,28 @@ fn terms_impl(
         ));
     }
     let nan = format!("{r}::NAN");
+    let dispatch = |on: &str, arms: &[String], default: &str| {
+        if arms.is_empty() {
+            default.to_owned()
+        } else {
+            format!(
+                "{unpack} match {on} {{ {} _ => {default} }}",
+                arms.join(" ")
+            )
+        }
+    };
     format!(
         "impl ::lac_runtime::Terms for {name} {{
         #[allow(unused_variables)]
-        fn term(t: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {unpack} match t {{ {} _ => {nan} }} }}
+        fn term(t: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {} }}
         #[allow(unused_variables)]
-        fn factor(t: usize, which: usize, k: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {unpack} match (t, which, k) {{ {} _ => {nan} }} }}
+        fn factor(t: usize, which: usize, k: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {} }}
         #[allow(unused_variables)]
-        fn weights(t: usize, xs: &[{r}; {ns}], {e}: {r}) -> [{r}; 2] {{ {unpack} match t {{ {} _ => [{nan}, {nan}] }} }}
+        fn weights(t: usize, xs: &[{r}; {ns}], {e}: {r}) -> [{r}; 2] {{ {} }}
         }}\n",
-        terms.join(" "),
-        factors.join(" "),
-        weights.join(" "),
+        dispatch("t", &terms, &nan),
+        dispatch("(t, which, k)", &factors, &nan),
+        dispatch("t", &weights, &format!("[{nan}, {nan}]")),
     )
 }
 

@@ -74,16 +74,21 @@ fn le(a: f64, b: f64, scale: f64) -> bool {
     !(a.is_finite() && b.is_finite()) || a <= b + 1e-9 * scale + 1e-12
 }
 
+/// (parameter, index of its bound in the emitted `bounds`), per bound of a term or component.
+type Indexed = Vec<(u16, usize)>;
+
+struct ProductLayout {
+    term: usize,
+    components: usize,
+    g: Vec<Indexed>,
+    h: Vec<Indexed>,
+    params: Vec<u16>,
+}
+
 struct Layout {
     nonneg: Vec<bool>,
-    lipschitz: Vec<(usize, Vec<(u16, usize)>)>,
-    products: Vec<(
-        usize,
-        usize,
-        Vec<Vec<(u16, usize)>>,
-        Vec<Vec<(u16, usize)>>,
-        Vec<u16>,
-    )>,
+    lipschitz: Vec<(usize, Indexed)>,
+    products: Vec<ProductLayout>,
 }
 
 /// Reads from the spec which emitted bound (by its index in `bounds`) belongs to which term.
@@ -138,7 +143,13 @@ fn layout(spec: &str) -> Result<Layout, String> {
                     ps.dedup();
                     ps
                 };
-                products.push((t, g.len(), maps("g", g_bounds), maps("h", h_bounds), params));
+                products.push(ProductLayout {
+                    term: t,
+                    components: g.len(),
+                    g: maps("g", g_bounds),
+                    h: maps("h", h_bounds),
+                    params,
+                });
             }
         }
     }
@@ -227,9 +238,10 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
             "Lemma 3 fails for term {t} at {s:?}"
         );
     }
-    for (t, m, g_idx, h_idx, params) in &lay.products {
+    for pl in &lay.products {
+        let (t, m, params) = (&pl.term, &pl.components, &pl.params);
         // Assumption 3, eq. (37), per component.
-        for (which, maps) in [(0, g_idx), (1, h_idx)] {
+        for (which, maps) in [(0, &pl.g), (1, &pl.h)] {
             for (k, idx) in maps.iter().enumerate().take(*m) {
                 let (a, b) = (
                     C::factor(*t, which, k, &x, e, &th),
