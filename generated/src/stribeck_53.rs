@@ -235,7 +235,10 @@ impl ::lac_runtime::Terms for StribeckShaft {
     fn weights(t: usize, xs: &[f64; 1], e: f64) -> [f64; 2] {
         let [v] = *xs;
         match t {
-            1 => [v * v, 1.0],
+            1 => {
+                let w0 = v * v;
+                [w0, 1.0]
+            }
             _ => [f64::NAN, f64::NAN],
         }
     }

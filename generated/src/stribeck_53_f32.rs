@@ -236,7 +236,10 @@ impl ::lac_runtime::Terms for StribeckShaftF32 {
     fn weights(t: usize, xs: &[f32; 1], e: f32) -> [f32; 2] {
         let [v] = *xs;
         match t {
-            1 => [v * v, 1.0f32],
+            1 => {
+                let w0 = v * v;
+                [w0, 1.0f32]
+            }
             _ => [f32::NAN, f32::NAN],
         }
     }

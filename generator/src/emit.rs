@@ -375,10 +375,7 @@ fn terms_impl(model: &Model, law: &Law, body: &Body, r: &str) -> String {
     }
     for w in &law.products {
         let (lets, exprs) = body(&[w.w1, w.w2]);
-        weights.push(format!(
-            "{} => {{ {lets} [{}, {}] }}",
-            w.term, exprs[0], exprs[1]
-        ));
+        weights.push(format!("{} => {{ {lets} {} }}", w.term, array(&exprs, "w")));
     }
     let nan = format!("{r}::NAN");
     let dispatch = |on: &str, arms: &[String], default: &str| {
