@@ -49,6 +49,8 @@ pub struct Counterexample {
     pub rhs: f64,
     /// The raw point, for re-evaluation.
     pub point: Point,
+    /// Who found it: `search` or `z3`.
+    pub by: &'static str,
 }
 
 /// The outcome for one claim.
@@ -88,7 +90,14 @@ pub struct Report {
     pub verdicts: Vec<Verdict>,
 }
 
-fn counterexample(pb: &Problem, claim: &Claim, point: Point, lhs: f64, rhs: f64) -> Counterexample {
+fn counterexample(
+    pb: &Problem,
+    claim: &Claim,
+    point: Point,
+    lhs: f64,
+    rhs: f64,
+    by: &'static str,
+) -> Counterexample {
     let p = pb.params.len();
     let mut x: Vec<(String, f64)> = pb
         .signals
@@ -120,6 +129,7 @@ fn counterexample(pb: &Problem, claim: &Claim, point: Point, lhs: f64, rhs: f64)
         lhs,
         rhs,
         point,
+        by,
     }
 }
 
@@ -160,7 +170,7 @@ pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
     };
     if let Some((pt, l, r)) = search(pb, claim, budget.samples, budget.seed) {
         return done(Outcome::Refuted(Box::new(counterexample(
-            pb, claim, pt, l, r,
+            pb, claim, pt, l, r, "search",
         ))));
     }
     let z3 = refute(pb, claim.lhs, claim.rhs, budget.z3_timeout_ms);
@@ -169,7 +179,7 @@ pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
         Answer::Candidate(pt) => match two_point_from(pb, claim, &pt) {
             Some((q, l, r)) => {
                 return done(Outcome::Refuted(Box::new(counterexample(
-                    pb, claim, q, l, r,
+                    pb, claim, q, l, r, "z3",
                 ))));
             }
             None => "z3's model is spurious (not a counterexample in f64)".to_string(),
@@ -233,50 +243,60 @@ fn fmt_at(at: Location) -> String {
     }
 }
 
+/// The header of the verification table.
+pub const HEADER: &str =
+    "bound                    at      claim                          method        time  result";
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (method, result) = match &self.outcome {
+            Outcome::Proved { by } => (by.to_string(), "proved".to_string()),
+            Outcome::Refuted(c) => {
+                let at: Vec<String> =
+                    c.x.iter()
+                        .chain(&c.theta)
+                        .map(|(n, x)| format!("{n} = {x:.6e}"))
+                        .collect();
+                let bars: Vec<String> = c
+                    .theta_bar
+                    .iter()
+                    .map(|(n, x)| format!("{n}̄ = {x:.6e}"))
+                    .collect();
+                let bars = if bars.is_empty() {
+                    String::new()
+                } else {
+                    format!(", {}", bars.join(", "))
+                };
+                (
+                    c.by.to_string(),
+                    format!(
+                        "REFUTED at {}{bars}: lhs {:.6e} > rhs {:.6e}",
+                        at.join(", "),
+                        c.lhs,
+                        c.rhs
+                    ),
+                )
+            }
+            Outcome::Unknown { why } => ("-".into(), format!("unknown: {why}")),
+        };
+        let ms = self.time.as_secs_f64() * 1e3;
+        write!(
+            f,
+            "{:<24} {:<7} {:<30} {:<10} {:>7.1}ms  {result}",
+            self.claim.name,
+            fmt_at(self.claim.at),
+            self.claim.what,
+            method,
+            ms
+        )
+    }
+}
+
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(
-            f,
-            "{:<24} {:<7} {:<30} {:<10} {:>9}  result",
-            "bound", "at", "claim", "method", "time"
-        )?;
+        writeln!(f, "{HEADER}")?;
         for v in &self.verdicts {
-            let (method, result) = match &v.outcome {
-                Outcome::Proved { by } => (by.to_string(), "proved".to_string()),
-                Outcome::Refuted(c) => {
-                    let xs: Vec<String> =
-                        c.x.iter()
-                            .chain(&c.theta)
-                            .map(|(n, x)| format!("{n} = {x:.6e}"))
-                            .collect();
-                    let bars: Vec<String> = c
-                        .theta_bar
-                        .iter()
-                        .map(|(n, x)| format!("{n}̄ = {x:.6e}"))
-                        .collect();
-                    (
-                        "search".into(),
-                        format!(
-                            "REFUTED at {} {}: lhs {:.6e} > rhs {:.6e}",
-                            xs.join(", "),
-                            bars.join(", "),
-                            c.lhs,
-                            c.rhs
-                        ),
-                    )
-                }
-                Outcome::Unknown { why } => ("-".into(), format!("unknown: {why}")),
-            };
-            let ms = v.time.as_secs_f64() * 1e3;
-            writeln!(
-                f,
-                "{:<24} {:<7} {:<30} {:<10} {:>7.1}ms  {result}",
-                v.claim.name,
-                fmt_at(v.claim.at),
-                v.claim.what,
-                method,
-                ms
-            )?;
+            writeln!(f, "{v}")?;
         }
         Ok(())
     }
