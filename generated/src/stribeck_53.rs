@@ -45,6 +45,14 @@ pub controller StribeckShaft {
     product stribeck: -[fc, fs] * [sgn(v) * (1 - exp(-v^2 * w)), sgn(v) * exp(-v^2 * w)]
         bounds g: [{fc: 1}, {fs: 1}], h: [{w: v^2}, {w: v^2}], hbar: 1;
     law smooth(eps = 0.05);
+    plant {                                 // ẍ = u − F (eq. 46), e = x + ẋ (eq. 48)
+        states x = 1, xd = 0;
+        der(x) = xd;
+        der(xd) = u - (fc * sgn(xd) * (1 - exp(-xd^2 * w)) + fs * sgn(xd) * exp(-xd^2 * w) + fv * xd);
+        signal v = xd;
+        error = x + xd;
+        theta fc = 0.49, fs = 3.5, fv = 0.15, w = 1 / 0.189^2;   // the 2-DOF arm's joints
+    }
 }";
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.0;

@@ -71,6 +71,24 @@ pub enum Item {
     Estimator(Ident, Ident),
     /// `real f32;`
     Real(Ident, Ident),
+    /// `plant { … }`: the plant to simulate and to check the error dynamics against.
+    Plant(Box<PlantDecl>),
+}
+
+/// `plant { states …; der(s) = …; signal x = …; error = …; theta … ; }`.
+pub struct PlantDecl {
+    /// The `plant` keyword.
+    pub kw: Ident,
+    /// `states s = s(0), …;`
+    pub states: Vec<(Ident, Expr)>,
+    /// `der(s) = ṡ;` per state.
+    pub derivs: Vec<(Ident, Expr)>,
+    /// `signal x = x(s, t);` per measured signal.
+    pub signals: Vec<(Ident, Expr)>,
+    /// `error = e(s, t);`, with the `error` keyword.
+    pub error: Option<(Ident, Expr)>,
+    /// `theta θ_j = value, …;` the true parameters of the simulation.
+    pub theta: Vec<(Ident, Expr)>,
 }
 
 /// A parameter declaration.
@@ -323,12 +341,17 @@ impl Parse for Item {
             }
             kw::ESTIMATOR => Item::Estimator(head, input.parse()?),
             kw::REAL => Item::Real(head, input.parse()?),
+            kw::PLANT => {
+                let plant = plant(head, input)?;
+                let _ = input.parse::<Option<Token![;]>>()?;
+                return Ok(Item::Plant(Box::new(plant)));
+            }
             other => {
                 return Err(syn::Error::new(
                     head.span(),
                     format!(
                         "unknown item `{other}`; expected one of: signals, error, params, const, \
-                         linear, lipschitz, product, law, estimator, real"
+                         linear, lipschitz, product, law, estimator, real, plant"
                     ),
                 ));
             }
@@ -358,6 +381,63 @@ impl Parse for ParamDecl {
             gain,
         })
     }
+}
+
+fn assignments(input: ParseStream) -> syn::Result<Vec<(Ident, Expr)>> {
+    let mut out = Vec::new();
+    loop {
+        let name: Ident = input.parse()?;
+        input.parse::<Token![=]>()?;
+        out.push((name, input.parse()?));
+        if input.parse::<Option<Token![,]>>()?.is_none() {
+            return Ok(out);
+        }
+    }
+}
+
+fn plant(kw_ident: Ident, input: ParseStream) -> syn::Result<PlantDecl> {
+    let body;
+    braced!(body in input);
+    let mut p = PlantDecl {
+        kw: kw_ident,
+        states: Vec::new(),
+        derivs: Vec::new(),
+        signals: Vec::new(),
+        error: None,
+        theta: Vec::new(),
+    };
+    while !body.is_empty() {
+        let head: Ident = body.parse()?;
+        match head.to_string().as_str() {
+            kw::STATES => p.states.extend(assignments(&body)?),
+            kw::DER => {
+                let inner;
+                parenthesized!(inner in body);
+                let state: Ident = inner.parse()?;
+                body.parse::<Token![=]>()?;
+                p.derivs.push((state, body.parse()?));
+            }
+            kw::SIGNAL => p.signals.extend(assignments(&body)?),
+            kw::ERROR => {
+                body.parse::<Token![=]>()?;
+                p.error = Some((head, body.parse()?));
+            }
+            kw::THETA => p.theta.extend(assignments(&body)?),
+            other => {
+                return Err(syn::Error::new(
+                    head.span(),
+                    format!(
+                        "unknown plant item `{other}`; expected states, der(s) = …, signal, error or theta"
+                    ),
+                ));
+            }
+        }
+        if !body.peek(Token![;]) {
+            return Err(body.error("expected `;` to end the plant item"));
+        }
+        body.parse::<Token![;]>()?;
+    }
+    Ok(p)
 }
 
 fn term(kw_ident: Ident, input: ParseStream) -> syn::Result<TermDecl> {

@@ -42,6 +42,10 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
         Var::Estimate(k) => format!("self.{}", law.estimates[usize::from(k)].field),
         Var::Gain(k) => format!("self.{}", gain_field(usize::from(k))),
         Var::Eps => "self.eps".into(),
+        // The plant's variables never reach emitted code: the controller sees signals only.
+        Var::State(i) => format!("state{i}"),
+        Var::Input => "u".into(),
+        Var::Time => "t".into(),
     };
     let g = &model.graph;
     let args = |with_e: bool, used: &[Id]| -> String {

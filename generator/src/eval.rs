@@ -17,6 +17,12 @@ pub struct Env<'a> {
     pub gains: &'a [f64],
     /// The boundary-layer width ε.
     pub eps: f64,
+    /// Plant states.
+    pub states: &'a [f64],
+    /// The plant's input u.
+    pub input: f64,
+    /// Time t.
+    pub time: f64,
 }
 
 impl Env<'_> {
@@ -29,6 +35,9 @@ impl Env<'_> {
             Var::Estimate(i) => at(self.estimates, i),
             Var::Gain(i) => at(self.gains, i),
             Var::Eps => self.eps,
+            Var::State(i) => at(self.states, i),
+            Var::Input => self.input,
+            Var::Time => self.time,
         }
     }
 }

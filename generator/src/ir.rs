@@ -28,6 +28,12 @@ pub enum Var {
     Gain(u16),
     /// The boundary-layer width ε of the smooth law, eq. (14).
     Eps,
+    /// A state of the spec's plant block, by declaration order.
+    State(u16),
+    /// The plant's input u.
+    Input,
+    /// Time t, in the plant block.
+    Time,
 }
 
 /// Functions of one argument.

@@ -32,6 +32,7 @@ pub mod eval;
 pub mod ir;
 pub mod law;
 pub mod model;
+pub mod plant;
 pub mod print;
 pub mod readable;
 pub mod symbol;
@@ -60,6 +61,9 @@ pub fn compile(tokens: TokenStream) -> syn::Result<Compiled> {
         return Err(cx.check().expect_err("lowering failed without an error"));
     };
     check::check(&mut model, &mut cx);
+    if !cx.has_errors() {
+        plant::check(&mut model, &mut cx);
+    }
     cx.check()?;
     let law = law::derive(&mut model);
     Ok(Compiled { model, law })

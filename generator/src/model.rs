@@ -39,6 +39,8 @@ pub struct Model {
     pub real: Real,
     /// Every expression of the spec.
     pub graph: Graph,
+    /// The plant block, if the spec has one.
+    pub plant: Option<crate::plant::Plant>,
 }
 
 /// An unknown parameter θ_j.
@@ -188,12 +190,15 @@ impl Model {
     }
 }
 
-struct Scope {
-    names: BTreeMap<String, Resolved>,
+/// Names in scope while lowering expressions.
+#[derive(Clone)]
+pub(crate) struct Scope {
+    pub(crate) names: BTreeMap<String, Resolved>,
 }
 
+/// What a name stands for.
 #[derive(Clone, Copy)]
-enum Resolved {
+pub(crate) enum Resolved {
     Var(Var),
     Const(f64),
 }
@@ -228,6 +233,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     let mut estimator: Option<(Ident, Ident)> = None;
     let mut real: Option<(Ident, Ident)> = None;
     let mut consts = Vec::new();
+    let mut plant_decl: Option<Box<ast::PlantDecl>> = None;
     let once = |cx: &mut Ctxt, kw: &Ident, seen: bool| {
         if seen {
             cx.error(
@@ -279,6 +285,10 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
                 once(cx, &kw, real.is_some());
                 real = Some((kw, ty));
             }
+            Item::Plant(p) => {
+                once(cx, &p.kw, plant_decl.is_some());
+                plant_decl = Some(p);
+            }
         }
     }
 
@@ -312,7 +322,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         Some(k) => expr(&mut graph, &scope, k, cx),
         None => graph.constant(0.0),
     };
-    let params = params_decl
+    let params: Vec<Param> = params_decl
         .iter()
         .map(|p| {
             if let Some(z) = &p.nonneg {
@@ -499,7 +509,10 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         );
     }
 
+    let plant =
+        plant_decl.map(|p| crate::plant::lower(&p, &scope, &signals, &params, &mut graph, cx));
     Some(Model {
+        plant,
         name: spec.name,
         doc: spec.doc,
         vis: spec.vis,
@@ -561,7 +574,13 @@ fn unknown_name(scope: &Scope, name: &Ident, cx: &mut Ctxt, what: &str) {
     cx.error(name.span(), format!("unknown {what} `{n}`{hint}"));
 }
 
-fn number(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt, what: &str) -> Option<f64> {
+pub(crate) fn number(
+    graph: &mut Graph,
+    scope: &Scope,
+    e: &Expr,
+    cx: &mut Ctxt,
+    what: &str,
+) -> Option<f64> {
     let id = expr(graph, scope, e, cx);
     match graph.as_const(id) {
         Some(v) if v.is_finite() => Some(v),
@@ -650,7 +669,7 @@ fn poison(graph: &mut Graph) -> Id {
     graph.constant(f64::NAN)
 }
 
-fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
+pub(crate) fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
     match e {
         Expr::Num(v, _) => graph.constant(*v),
         Expr::Name(id) => match scope.names.get(&id.to_string()) {

@@ -32,6 +32,12 @@ pub fn law_text(model: &Model, law: &Law) -> String {
         Var::Estimate(k) => law.estimates[usize::from(k)].symbol.clone(),
         Var::Gain(k) => format!("γ[{}]", law.estimates[usize::from(k)].field),
         Var::Eps => "ε".into(),
+        Var::State(i) => model
+            .plant
+            .as_ref()
+            .map_or_else(|| format!("s{i}"), |p| p.states[usize::from(i)].to_string()),
+        Var::Input => "u".into(),
+        Var::Time => "t".into(),
     };
     let mut pr = Printer::new(&g, Style::Math, &names);
     let mut s = String::new();

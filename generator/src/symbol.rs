@@ -50,6 +50,16 @@ pub const SCALAR: &str = "scalar";
 pub const CONST: &str = "const";
 /// `real f32;` — the floating-point type of the emitted code.
 pub const REAL: &str = "real";
+/// `plant { … }` — the plant, for simulation and the check of the error dynamics.
+pub const PLANT: &str = "plant";
+/// `states s = s(0), …;` in the plant.
+pub const STATES: &str = "states";
+/// `der(s) = …;` in the plant.
+pub const DER: &str = "der";
+/// `signal x = …;` in the plant.
+pub const SIGNAL: &str = "signal";
+/// `theta θ_j = …;` in the plant: the true parameters.
+pub const THETA: &str = "theta";
 
 /// Names the spec cannot use for its own signals, parameters or constants.
 pub const RESERVED: &[&str] = &[

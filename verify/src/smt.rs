@@ -72,6 +72,9 @@ impl Translator<'_> {
                     Var::Estimate(k) => format!("est{k}"),
                     Var::Gain(k) => format!("gain{k}"),
                     Var::Eps => "eps".into(),
+                    Var::State(i) => format!("s{i}"),
+                    Var::Input => "u".into(),
+                    Var::Time => "t".into(),
                 };
                 Real::new_const(name)
             })

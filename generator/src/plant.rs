@@ -1,0 +1,264 @@
+//! The optional `plant { … }` block: states with their derivatives (in the states, the input
+//! u, θ and time t), the measured signals and the error as expressions of the states, and the
+//! true θ for simulation. The generator checks that the plant's ė has the declared form
+//! −k·e + φ₀ + f + u and says which part differs when it does not.
+
+use proc_macro2::Span;
+use syn::Ident;
+
+use crate::ast::PlantDecl;
+use crate::diag::Ctxt;
+use crate::diff::derivative;
+use crate::eval::{Env, eval};
+use crate::ir::{Graph, Id, Var};
+use crate::model::{Model, Param, Resolved, Scope, expr, number};
+
+/// A lowered plant block.
+#[derive(Clone, Debug)]
+pub struct Plant {
+    /// State names.
+    pub states: Vec<Ident>,
+    /// s(0) per state.
+    pub init: Vec<f64>,
+    /// ṡ per state, in states, u, θ and t.
+    pub derivs: Vec<Id>,
+    /// Each spec signal as an expression of the states and t.
+    pub signals: Vec<Id>,
+    /// The error as an expression of the states and t.
+    pub error: Id,
+    /// The true θ, per parameter (NaN where not given).
+    pub theta: Vec<f64>,
+    /// The `plant` keyword.
+    pub span: Span,
+}
+
+/// Lowers a plant block; every state needs one `der`, every signal one `signal`.
+pub(crate) fn lower(
+    p: &PlantDecl,
+    scope: &Scope,
+    signals: &[Ident],
+    params: &[Param],
+    graph: &mut Graph,
+    cx: &mut Ctxt,
+) -> Plant {
+    let mut inner = scope.clone();
+    // The controller's signals and error are outputs of the plant, not its variables.
+    inner
+        .names
+        .retain(|_, r| !matches!(r, Resolved::Var(Var::Signal(_) | Var::Error)));
+    for (i, (name, _)) in p.states.iter().enumerate() {
+        if inner.names.contains_key(&name.to_string()) {
+            cx.error(
+                name.span(),
+                format!("state `{name}` clashes with a name of the spec"),
+            );
+        }
+        inner
+            .names
+            .insert(name.to_string(), Resolved::Var(Var::State(i as u16)));
+    }
+    inner.names.insert("u".into(), Resolved::Var(Var::Input));
+    inner.names.insert("t".into(), Resolved::Var(Var::Time));
+    let init = p
+        .states
+        .iter()
+        .map(|(_, v)| number(graph, scope, v, cx, "an initial state").unwrap_or(0.0))
+        .collect();
+    let mut derivs = vec![None; p.states.len()];
+    for (name, e) in &p.derivs {
+        let id = expr(graph, &inner, e, cx);
+        match p.states.iter().position(|(s, _)| s == name) {
+            Some(i) if derivs[i].is_some() => {
+                cx.error(name.span(), format!("two `der({name})` lines"))
+            }
+            Some(i) => derivs[i] = Some(id),
+            None => cx.error(
+                name.span(),
+                format!("`{name}` is not a state; declare it in `states`"),
+            ),
+        }
+    }
+    let derivs = derivs
+        .into_iter()
+        .zip(&p.states)
+        .map(|(d, (name, _))| {
+            d.unwrap_or_else(|| {
+                cx.error(
+                    name.span(),
+                    format!("state `{name}` has no `der({name}) = …;`"),
+                );
+                graph.constant(0.0)
+            })
+        })
+        .collect();
+    let mut sig = vec![None; signals.len()];
+    for (name, e) in &p.signals {
+        let id = expr(graph, &inner, e, cx);
+        match signals.iter().position(|s| s == name) {
+            Some(i) => sig[i] = Some(id),
+            None => cx.error(name.span(), format!("`{name}` is not a signal of the spec")),
+        }
+    }
+    let signals = sig
+        .into_iter()
+        .zip(signals)
+        .map(|(s, name)| {
+            s.unwrap_or_else(|| {
+                cx.error(
+                    p.kw.span(),
+                    format!(
+                        "the plant does not define the signal `{name}`: add `signal {name} = …;`"
+                    ),
+                );
+                graph.constant(0.0)
+            })
+        })
+        .collect();
+    let error = match &p.error {
+        Some((_, e)) => expr(graph, &inner, e, cx),
+        None => {
+            cx.error(
+                p.kw.span(),
+                "the plant does not define the error: add `error = …;`",
+            );
+            graph.constant(0.0)
+        }
+    };
+    let mut theta = vec![f64::NAN; params.len()];
+    for (name, v) in &p.theta {
+        let value = number(graph, scope, v, cx, "a true parameter").unwrap_or(f64::NAN);
+        match params.iter().position(|q| q.name == *name) {
+            Some(j) => {
+                if params[j].nonneg && value < 0.0 {
+                    cx.error(
+                        name.span(),
+                        format!("`{name}` is declared `>= 0` but its true value is {value}"),
+                    );
+                }
+                theta[j] = value;
+            }
+            None => cx.error(name.span(), format!("`{name}` is not a parameter")),
+        }
+    }
+    Plant {
+        states: p.states.iter().map(|(n, _)| n.clone()).collect(),
+        init,
+        derivs,
+        signals,
+        error,
+        theta,
+        span: p.kw.span(),
+    }
+}
+
+/// ė of the plant: Σ_i ∂e/∂s_i · ṡ_i + ∂e/∂t.
+pub fn error_rate(graph: &mut Graph, plant: &Plant) -> Option<Id> {
+    let mut terms = Vec::new();
+    for (i, &d) in plant.derivs.iter().enumerate() {
+        let de = derivative(graph, plant.error, Var::State(i as u16)).ok()?;
+        terms.push(graph.mul(de, d));
+    }
+    terms.push(derivative(graph, plant.error, Var::Time).ok()?);
+    Some(graph.sum(terms))
+}
+
+/// The declared ė = −k·e + φ₀(x, e) + f(x, θ) + u with x and e replaced by the plant's
+/// expressions of the states.
+fn declared_rate(model: &mut Model, plant: &Plant) -> Id {
+    let f = model.f();
+    let g = &mut model.graph;
+    let k = g.constant(-model.rate);
+    let ke = g.mul(k, plant.error);
+    let u = g.var(Var::Input);
+    let sum = g.sum([ke, model.known, f, u]);
+    g.substitute(sum, &mut |_, v| match v {
+        Var::Signal(i) => Some(plant.signals[usize::from(i)]),
+        Var::Error => Some(plant.error),
+        _ => None,
+    })
+}
+
+/// Checks the plant against the declared error dynamics at sample points: the coefficient of
+/// u, the part that depends on θ, and the rest, each reported where it differs.
+pub fn check(model: &mut Model, cx: &mut Ctxt) {
+    let Some(plant) = model.plant.clone() else {
+        return;
+    };
+    let Some(plant_rate) = error_rate(&mut model.graph, &plant) else {
+        cx.error(plant.span, "the error is not differentiable in the states (abs, sgn, min or max of a state); ė cannot be checked");
+        return;
+    };
+    let declared = declared_rate(model, &plant);
+    let g = &mut model.graph;
+    let diff = g.sub(plant_rate, declared);
+    let du = derivative(g, plant_rate, Var::Input).ok();
+    let zero_u = |g: &mut Graph, id: Id| {
+        g.substitute(id, &mut |g, v| (v == Var::Input).then(|| g.constant(0.0)))
+    };
+    let p0 = zero_u(g, plant_rate);
+    let p00 = g.at_theta_zero(p0);
+    let d0 = zero_u(g, declared);
+    let d00 = g.at_theta_zero(d0);
+    let p_theta = g.sub(p0, p00);
+    let d_theta = g.sub(d0, d00);
+    let names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
+    let mut rng = 0x2545_F491_4F6C_DD1Du64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..200 {
+        let states: Vec<f64> = names.iter().map(|_| 6.0 * next() - 3.0).collect();
+        let params: Vec<f64> = model
+            .params
+            .iter()
+            .map(|p| {
+                if p.nonneg {
+                    3.0 * next()
+                } else {
+                    6.0 * next() - 3.0
+                }
+            })
+            .collect();
+        let env = Env {
+            states: &states,
+            params: &params,
+            input: 4.0 * next() - 2.0,
+            time: 10.0 * next(),
+            ..Env::default()
+        };
+        let at = |id: Id| eval(g, id, &env);
+        let scale = 1.0 + at(plant_rate).abs() + at(declared).abs();
+        if (at(diff)).abs() <= 1e-9 * scale {
+            continue;
+        }
+        let point: Vec<String> = names
+            .iter()
+            .zip(&states)
+            .map(|(n, v)| format!("{n} = {v:.4}"))
+            .collect();
+        let point = point.join(", ");
+        let coef = du.map_or(f64::NAN, |d| at(d));
+        let why = if (coef - 1.0).abs() > 1e-9 {
+            format!(
+                "u enters the plant's ė with coefficient {coef} at {point}; the error dynamics need ė = … + u (coefficient 1)"
+            )
+        } else if (at(p_theta) - at(d_theta)).abs() > 1e-9 * scale {
+            format!(
+                "the part of the plant's ė that depends on θ is {:.6} at {point}, but the spec's terms f(x, θ) − f(x, 0) give {:.6}",
+                at(p_theta),
+                at(d_theta)
+            )
+        } else {
+            format!(
+                "the part of the plant's ė free of θ and u is {:.6} at {point}, but −k·e + φ₀ + f(x, 0) gives {:.6}",
+                at(p00),
+                at(d00)
+            )
+        };
+        cx.error(plant.span, why);
+        return;
+    }
+}

@@ -1,0 +1,67 @@
+//! The plant block is checked against the declared error dynamics ė = −k·e + φ₀ + f + u, and a
+//! mismatch is reported with the part that differs.
+
+const SHAFT: &str = "pub controller Shaft {
+    signals v;
+    error e: rate 1, known e + v;
+    params fc >= 0, fv;
+    linear fv * (-v);
+    lipschitz coulomb: -fc * sgn(v) bounds {fc: 1};
+    law smooth(eps = 0.05);
+    plant {
+        states x = 1, xd = 0;
+        der(x) = xd;
+        der(xd) = u - (fc * sgn(xd) + fv * xd);
+        signal v = xd;
+        error = x + xd;
+        theta fc = 0.5, fv = 0.1;
+    }
+}";
+
+fn errors(spec: &str) -> String {
+    match lac_generator::compile_str("shaft.lac", spec) {
+        Ok(_) => String::new(),
+        Err(d) => d.to_string(),
+    }
+}
+
+#[test]
+fn a_consistent_plant_compiles() {
+    let c = lac_generator::compile_str("shaft.lac", SHAFT).unwrap_or_else(|d| panic!("{d}"));
+    let plant = c.model.plant.expect("the plant is kept");
+    assert_eq!(plant.init, vec![1.0, 0.0]);
+    assert_eq!(plant.theta, vec![0.5, 0.1]);
+}
+
+#[test]
+fn each_kind_of_mismatch_is_named() {
+    let cases = [
+        (
+            "der(xd) = u - (fc",
+            "der(xd) = 2 * u - (fc",
+            "u enters the plant's ė with coefficient 2",
+        ),
+        (
+            "u - (fc * sgn(xd) + fv * xd)",
+            "u - (fc * sgn(xd) - fv * xd)",
+            "the part of the plant's ė that depends on θ",
+        ),
+        (
+            "error = x + xd;",
+            "error = 2 * x + xd;",
+            "the part of the plant's ė free of θ and u",
+        ),
+        (
+            "signal v = xd;",
+            "",
+            "the plant does not define the signal `v`",
+        ),
+        ("der(x) = xd;", "", "state `x` has no `der(x) = …;`"),
+    ];
+    for (from, to, message) in cases {
+        let spec = SHAFT.replace(from, to);
+        let text = errors(&spec);
+        assert!(text.contains(message), "{message:?} not in:\n{text}");
+        assert!(text.contains("shaft.lac:"), "errors are located: {text}");
+    }
+}
