@@ -240,7 +240,7 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
             .map(|(n, v)| format!("{n} = {v:.4}"))
             .collect();
         let point = point.join(", ");
-        let coef = du.map_or(f64::NAN, |d| at(d));
+        let coef = du.map_or(f64::NAN, &at);
         let why = if (coef - 1.0).abs() > 1e-9 {
             format!(
                 "u enters the plant's ė with coefficient {coef} at {point}; the error dynamics need ė = … + u (coefficient 1)"
