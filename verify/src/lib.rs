@@ -16,6 +16,7 @@ pub mod lyapunov;
 pub mod prove;
 pub mod reference;
 pub mod rng;
+pub mod simulate;
 pub mod smt;
 
 pub use prove::{Budget, Outcome, Report, prove, prove_with};

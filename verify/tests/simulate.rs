@@ -1,0 +1,85 @@
+//! The spec-level simulation of the §2.8 motor shaft: e enters its boundary layer, and the
+//! trajectory through the law's IR is the trajectory of the emitted controller.
+
+use lac_generated::stribeck_53::StribeckShaft;
+use lac_generator::eval::{Env, eval, eval_many};
+use lac_verify::simulate::{Setup, simulate};
+
+#[test]
+fn shaft_53_enters_the_boundary_layer_and_matches_the_emitted_controller() {
+    let c = lac_generator::compile_str("stribeck_53.lac", StribeckShaft::SPEC)
+        .unwrap_or_else(|d| panic!("{d}"));
+    let plant = c.model.plant.clone().expect("the spec has its plant");
+    let setup = Setup {
+        theta: plant.theta.clone(),
+        dt: 1e-3,
+        t_end: 20.0,
+        substeps: 4,
+    };
+    let run = simulate(&c, &setup).unwrap();
+    assert!(
+        run.entered().is_some_and(|t| t < 10.0),
+        "e entered |e| ≤ ε at {:?}",
+        run.entered()
+    );
+    assert!(
+        run.tail_error() <= 0.05 * 1.02,
+        "max |e| over the last 5 s: {}",
+        run.tail_error()
+    );
+
+    // The same loop with the emitted controller in place of the IR.
+    let g = &c.model.graph;
+    let mut ctl = StribeckShaft::new();
+    let mut s = plant.init.clone();
+    let h = setup.dt / 4.0;
+    for k in 0..run.t.len() {
+        let t = k as f64 * setup.dt;
+        let env = Env {
+            states: &s,
+            params: &setup.theta,
+            time: t,
+            ..Env::default()
+        };
+        let v = eval(g, plant.signals[0], &env);
+        let e = eval(g, plant.error, &env);
+        assert!(
+            (e - run.e[k]).abs() <= 1e-9 * (1.0 + e.abs()),
+            "step {k}: e = {e} vs {}",
+            run.e[k]
+        );
+        let u = ctl.step(v, e, setup.dt);
+        assert!(
+            (u - run.u[k]).abs() <= 1e-9 * (1.0 + u.abs()),
+            "step {k}: u = {u} vs {}",
+            run.u[k]
+        );
+        let d = |s: &[f64]| {
+            eval_many(
+                g,
+                &plant.derivs,
+                &Env {
+                    states: s,
+                    params: &setup.theta,
+                    input: u,
+                    ..Env::default()
+                },
+            )
+        };
+        for _ in 0..4 {
+            let add = |a: &[f64], b: &[f64], w: f64| {
+                a.iter()
+                    .zip(b)
+                    .map(|(x, y)| x + w * y)
+                    .collect::<Vec<f64>>()
+            };
+            let k1 = d(&s);
+            let k2 = d(&add(&s, &k1, h / 2.0));
+            let k3 = d(&add(&s, &k2, h / 2.0));
+            let k4 = d(&add(&s, &k3, h));
+            for (j, sj) in s.iter_mut().enumerate() {
+                *sj += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+        }
+    }
+}
