@@ -33,12 +33,13 @@ fn generate_writes_the_checked_in_controller_and_prints_the_law() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let stderr = String::from_utf8_lossy(&run.stderr);
+    // With -o the report (the law) goes to standard output.
+    let stdout = String::from_utf8_lossy(&run.stdout);
     assert!(
-        stderr.contains("u = −e − v + v·fv̂ − sat(e/0.05)·(v²·α̂_stribeck + θ̂_stribeck)"),
-        "{stderr}"
+        stdout.contains("u = −e − v + v·fv̂ − sat(e/0.05)·(v²·α̂_stribeck + θ̂_stribeck)"),
+        "{stdout}"
     );
-    assert!(stderr.contains("θ̂_stribeck' = |e_ε|"), "{stderr}");
+    assert!(stdout.contains("θ̂_stribeck' = |e_ε|"), "{stdout}");
     // The written file is byte for byte the module `generated/` compiles (and the golden test
     // keeps fresh), so it compiles.
     let written = std::fs::read_to_string(&out).unwrap();
@@ -73,4 +74,47 @@ fn a_spec_with_mistakes_exits_non_zero_reports_each_at_its_place_and_writes_noth
             "missing {expected:?} in:\n{stderr}"
         );
     }
+}
+
+#[test]
+fn verify_proves_a_paper_controller_and_refutes_a_wrong_bound() {
+    let ok = lipgen(&["verify", "generated/specs/stribeck_53.lac"]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    assert!(String::from_utf8_lossy(&ok.stdout).contains("5 proved, 0 refuted, 0 unknown"));
+    let bad = lipgen(&["verify", "tests/specs/half_bound.lac"]);
+    assert_eq!(bad.status.code(), Some(1));
+    let out = String::from_utf8_lossy(&bad.stdout);
+    assert!(
+        out.contains("stribeck.h[0].w") && out.contains("REFUTED at v = "),
+        "{out}"
+    );
+    assert!(out.contains("2 refuted"), "{out}");
+}
+
+#[test]
+fn run_generates_verifies_simulates_and_plots() {
+    let dir = temp_dir("lipgen-run");
+    let (code, svg) = (dir.join("shaft.rs"), dir.join("shaft.svg"));
+    let run = lipgen(&[
+        "run",
+        "generated/specs/stribeck_53.lac",
+        "-o",
+        code.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let out = String::from_utf8_lossy(&run.stdout);
+    assert!(out.contains("5 proved, 0 refuted"), "{out}");
+    assert!(out.contains("e entered |e| ≤ ε = 0.05 at t = "), "{out}");
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    assert!(code.exists());
 }

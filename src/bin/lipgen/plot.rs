@@ -44,6 +44,13 @@ fn decimate(t: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// One panel of the figure: a title and named lines over the run's time.
+struct Panel {
+    title: &'static str,
+    lines: Vec<Vec<f64>>,
+    names: Vec<String>,
+}
+
 /// Writes e(t), u(t) and the estimates to an SVG file.
 pub fn run(run: &Run, title: &str, path: &Path) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
@@ -56,18 +63,38 @@ pub fn run(run: &Run, title: &str, path: &Path) -> Result<(), String> {
     let t_end = run.t.last().copied().unwrap_or(1.0);
     let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
 
-    let mut series: Vec<(&str, Vec<Vec<f64>>, Vec<String>)> = vec![
-        ("error e", vec![run.e.clone()], vec!["e".into()]),
-        ("input u", vec![run.u.clone()], vec!["u".into()]),
-        ("estimates", run.estimates.clone(), run.names.clone()),
+    let mut series = vec![
+        Panel {
+            title: "error e",
+            lines: vec![run.e.clone()],
+            names: vec!["e".into()],
+        },
+        Panel {
+            title: "input u",
+            lines: vec![run.u.clone()],
+            names: vec!["u".into()],
+        },
+        Panel {
+            title: "estimates",
+            lines: run.estimates.clone(),
+            names: run.names.clone(),
+        },
     ];
     if let Some(eps) = run.eps {
-        series[0].1.push(vec![eps; run.t.len()]);
-        series[0].1.push(vec![-eps; run.t.len()]);
-        series[0].2.push("+ε".into());
-        series[0].2.push("−ε".into());
+        series[0].lines.push(vec![eps; run.t.len()]);
+        series[0].lines.push(vec![-eps; run.t.len()]);
+        series[0].names.push("+ε".into());
+        series[0].names.push("−ε".into());
     }
-    for (panel, (label, lines, names)) in panels.iter().zip(series) {
+    for (
+        panel,
+        Panel {
+            title: label,
+            lines,
+            names,
+        },
+    ) in panels.iter().zip(series)
+    {
         let (lo, hi) = range(lines.iter().flatten().copied());
         let mut chart = ChartBuilder::on(panel)
             .caption(label, ("sans-serif", 18))
