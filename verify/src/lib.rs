@@ -8,6 +8,7 @@
 //! ```
 
 pub mod branch;
+pub mod build;
 pub mod claim;
 pub mod falsify;
 pub mod interval;
