@@ -299,13 +299,14 @@ pub fn check<C: Controller<Real = f64> + Terms>(cases: u32) -> Result<(), String
         .map_err(|e| e.to_string())
 }
 
-/// `lemma_tests!(name, Controller)`: a `#[test]` running [`check`] on 1000 states.
+/// `lemma_tests!(name, Controller)`: a `#[test]` running [`check`] on 1000 states (100 000
+/// with `LAC_HEAVY` set).
 #[macro_export]
 macro_rules! lemma_tests {
     ($name:ident, $ty:ty) => {
         #[test]
         fn $name() {
-            if let Err(e) = $crate::lemmas::check::<$ty>(1000) {
+            if let Err(e) = $crate::lemmas::check::<$ty>($crate::cases(1000, 100_000)) {
                 panic!("{e}");
             }
         }

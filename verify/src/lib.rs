@@ -21,3 +21,13 @@ pub mod simulate;
 pub mod smt;
 
 pub use prove::{Budget, Outcome, Report, prove, prove_with};
+
+/// `light` normally, `heavy` when the environment variable `LAC_HEAVY` is set: the count of
+/// random cases of the property and Lyapunov tests (see the README's "Heavier runs").
+pub fn cases(light: u32, heavy: u32) -> u32 {
+    if std::env::var_os("LAC_HEAVY").is_some() {
+        heavy
+    } else {
+        light
+    }
+}

@@ -7,8 +7,9 @@
 //!
 //! (b) **Closed loop**: the error dynamics driven by random bounded smooth signals x(t) with the
 //! controller sampled every `dt` (zero-order hold) and e integrated by RK4 sub-steps; V must not
-//! rise by more than the sampling allows, and e must enter |e| ≤ ε (smooth law) or shrink
-//! towards 0 (sign law).
+//! rise by more than the sampling explains (the held u against the continuous law, and the
+//! Euler jump of the estimates, accounted for per sample), k·∫ē² must not exceed V(0) − V(T),
+//! and e must enter |e| ≤ ε (smooth law) or |e| ≤ |e(0)|/100 (sign law).
 
 use lac_runtime::Controller;
 
@@ -194,8 +195,9 @@ pub struct ClosedLoop {
     pub v0: f64,
     /// The largest rise of V over one sample.
     pub max_rise: f64,
-    /// The rise allowed per sample: `rise_factor`·dt²·(1 + max ė²).
-    pub allowed_rise: f64,
+    /// The largest excess of a sample's rise of V over what the sampling explains (see
+    /// [`closed_loop`]); ≤ 0 when V' ≤ −kē² holds.
+    pub max_excess: f64,
     /// max |e| over the last quarter of the run.
     pub tail_error: f64,
     /// The first time e entered its target band: |e| ≤ ε (smooth law) or |e| ≤ |e(0)|/100
@@ -276,37 +278,65 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
     let h = dt / sub as f64;
     let mut trace = Vec::with_capacity(steps);
     let mut max_rise = f64::NEG_INFINITY;
-    let mut max_edot = 0.0f64;
+    let mut max_excess = f64::NEG_INFINITY;
     let mut v_prev = c.lyapunov(e, &theta);
     let v0 = v_prev;
+    let eps = c.eps();
     for k in 0..steps {
         let t = k as f64 * dt;
         sig.at(t, x.as_mut());
+        // What the sampling costs, against the continuous law at the same estimates θ̂_k:
+        // ∫ |ē|·|u_held − u(x(s), e(s))| + |Σ_k ∂V/∂θ̂_k·(θ̂'(s) − θ̂'_k)| ds over the sample,
+        // plus the forward-Euler jump of the estimates, Σ_k (dt·θ̂'_k)²/(2γ_k).
+        let before = c.clone();
+        let r0 = before.rates(&x, e);
+        let grad = estimate_gradient(&before, e, &theta);
+        let gains = before.gains();
+        let euler: f64 = r0
+            .as_ref()
+            .iter()
+            .zip(gains.as_ref())
+            .map(|(r, g)| (dt * r).powi(2) / (2.0 * g))
+            .sum();
         let u = c.step(&x, e, dt);
+        let defect = |s: f64, e: f64| {
+            let mut xs = C::Signals::default();
+            sig.at(s, xs.as_mut());
+            let du = (u - before.control(&xs, e)).abs();
+            let r = before.rates(&xs, e);
+            let dr: f64 = grad
+                .iter()
+                .zip(r.as_ref().iter().zip(r0.as_ref()))
+                .map(|(g, (a, b))| g * (a - b))
+                .sum();
+            dead_zone(e, eps).abs() * du + dr.abs()
+        };
         // ė = −k·e + φ₀(x, e) + f(x, θ) + u, u held over the sample, x(t) moving.
         let rhs = |t: f64, e: f64| {
             let mut xs = C::Signals::default();
             sig.at(t, xs.as_mut());
             -C::RATE * e + C::known(&xs, e) + C::model(&xs, e, &theta) + u
         };
+        let mut cost = euler;
         for i in 0..sub {
             let s = t + i as f64 * h;
+            let d0 = defect(s, e);
             let k1 = rhs(s, e);
             let k2 = rhs(s + h / 2.0, e + h / 2.0 * k1);
             let k3 = rhs(s + h / 2.0, e + h / 2.0 * k2);
             let k4 = rhs(s + h, e + h * k3);
-            max_edot = max_edot.max(k1.abs());
             e += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+            cost += h * d0.max(defect(s + h, e));
         }
         let v = c.lyapunov(e, &theta);
         max_rise = max_rise.max(v - v_prev);
+        max_excess = max_excess.max(v - v_prev - cost - 1e-9 * (1.0 + v.abs()));
         v_prev = v;
         trace.push([t + dt, e, u, v]);
     }
     let tail_error = trace[steps - steps / 4..]
         .iter()
         .fold(0.0f64, |m, r| m.max(r[1].abs()));
-    let eps = c.eps();
     let band = eps.unwrap_or(e0 / 100.0);
     let entered = trace.iter().find(|r| r[1].abs() <= band).map(|r| r[0]);
     let eb2 = |e: f64| dead_zone(e, eps).powi(2);
@@ -319,7 +349,7 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
         dt,
         v0,
         max_rise,
-        allowed_rise: RISE_FACTOR * dt * dt * (1.0 + max_edot * max_edot),
+        max_excess,
         tail_error,
         entered,
         dissipated,
@@ -330,15 +360,33 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
     }
 }
 
-/// The constant of the allowed rise of V per sample, dt²·(1 + max ė²)·RISE_FACTOR: with u held
-/// over a sample, V' ≤ −kē² holds at the sample instants only, and V can rise by
-/// O(dt·|ė|·|ė|·dt) in between (the sign law's chattering does exactly that).
-pub const RISE_FACTOR: f64 = 4.0;
+/// ∂V/∂θ̂_k at the controller's estimates (V is quadratic in θ̂, so central differences are
+/// exact up to rounding).
+fn estimate_gradient<C: Controller<Real = f64> + Clone>(
+    c: &C,
+    e: f64,
+    theta: &C::Params,
+) -> Vec<f64> {
+    let est = c.estimates();
+    (0..est.as_ref().len())
+        .map(|k| {
+            let h = 1e-4 * (1.0 + est.as_ref()[k].abs());
+            let at = |s: f64| {
+                let mut d = c.clone();
+                let mut m = est;
+                m.as_mut()[k] += s * h;
+                d.set_estimates(&m);
+                d.lyapunov(e, theta)
+            };
+            (at(1.0) - at(-1.0)) / (2.0 * h)
+        })
+        .collect()
+}
 
 impl ClosedLoop {
-    /// Whether V never rose by more than the sampling allows.
+    /// Whether V never rose by more than the sampling explains.
     pub fn v_monotone(&self) -> bool {
-        self.max_rise <= self.allowed_rise
+        self.max_excess <= 0.0
     }
 
     /// The integrated V' ≤ −kē²: k·∫ē² dt ≤ V(0) − V(T), up to 1% of V(0) for the sampling

@@ -6,7 +6,11 @@ use lac_runtime::Controller;
 use lac_verify::lyapunov::{Domain, closed_loop, pointwise};
 
 fn pointwise_ok<C: Controller<Real = f64> + Clone + Default>() {
-    let r = pointwise::<C>(4000, Domain::default(), 7);
+    let r = pointwise::<C>(
+        lac_verify::cases(4000, 200_000) as usize,
+        Domain::default(),
+        7,
+    );
     assert!(r.violation.is_none(), "V' > −kē² at {:?}", r.violation);
 }
 
@@ -15,9 +19,8 @@ fn closed_loop_ok<C: Controller<Real = f64> + Clone + Default>(seeds: std::ops::
         let run = closed_loop::<C>(1e-3, 30.0, seed);
         assert!(
             run.v_monotone(),
-            "seed {seed}: V rose by {} in one sample, allowed {}",
-            run.max_rise,
-            run.allowed_rise
+            "seed {seed}: V rose by {} more than the sampling explains",
+            run.max_excess
         );
         assert!(
             run.dissipation_holds(),
@@ -43,7 +46,7 @@ macro_rules! lyapunov_tests {
             }
             #[test]
             fn closed_loop_decrease() {
-                closed_loop_ok::<$ty>(0..3);
+                closed_loop_ok::<$ty>(0..u64::from(lac_verify::cases(3, 20)));
             }
         }
     )*};
