@@ -198,6 +198,9 @@ pub struct ClosedLoop {
     /// The largest excess of a sample's rise of V over what the sampling explains (see
     /// [`closed_loop`]); ≤ 0 when V' ≤ −kē² holds.
     pub max_excess: f64,
+    /// Where that excess was largest: the time and the state (x, e, θ̂) at the start of that
+    /// sample.
+    pub worst: (f64, State),
     /// max |e| over the last quarter of the run.
     pub tail_error: f64,
     /// The first time e entered its target band: |e| ≤ ε (smooth law) or |e| ≤ |e(0)|/100
@@ -279,6 +282,17 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
     let mut trace = Vec::with_capacity(steps);
     let mut max_rise = f64::NEG_INFINITY;
     let mut max_excess = f64::NEG_INFINITY;
+    let mut worst = (
+        0.0,
+        State {
+            x: Vec::new(),
+            e,
+            theta: Vec::new(),
+            estimates: Vec::new(),
+            v_dot: 0.0,
+            bound: 0.0,
+        },
+    );
     let mut v_prev = c.lyapunov(e, &theta);
     let v0 = v_prev;
     let eps = c.eps();
@@ -289,6 +303,7 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
         // ∫ |ē|·|u_held − u(x(s), e(s))| + |Σ_k ∂V/∂θ̂_k·(θ̂'(s) − θ̂'_k)| ds over the sample,
         // plus the forward-Euler jump of the estimates, Σ_k (dt·θ̂'_k)²/(2γ_k).
         let before = c.clone();
+        let e_start = e;
         let r0 = before.rates(&x, e);
         let grad = estimate_gradient(&before, e, &theta);
         let gains = before.gains();
@@ -330,7 +345,19 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
         }
         let v = c.lyapunov(e, &theta);
         max_rise = max_rise.max(v - v_prev);
-        max_excess = max_excess.max(v - v_prev - cost - 1e-9 * (1.0 + v.abs()));
+        let excess = v - v_prev - cost - 1e-9 * (1.0 + v.abs());
+        if excess > max_excess {
+            max_excess = excess;
+            let state = State {
+                x: x.as_ref().to_vec(),
+                e: e_start,
+                theta: theta.as_ref().to_vec(),
+                estimates: before.estimates().as_ref().to_vec(),
+                v_dot: (v - v_prev) / dt,
+                bound: -C::RATE * dead_zone(e_start, eps).powi(2),
+            };
+            worst = (t, state);
+        }
         v_prev = v;
         trace.push([t + dt, e, u, v]);
     }
@@ -350,6 +377,7 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
         v0,
         max_rise,
         max_excess,
+        worst,
         tail_error,
         entered,
         dissipated,

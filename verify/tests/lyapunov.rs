@@ -19,8 +19,10 @@ fn closed_loop_ok<C: Controller<Real = f64> + Clone + Default>(seeds: std::ops::
         let run = closed_loop::<C>(1e-3, 30.0, seed);
         assert!(
             run.v_monotone(),
-            "seed {seed}: V rose by {} more than the sampling explains",
-            run.max_excess
+            "seed {seed}: V rose by {} more than the sampling explains, at t = {} in {:?}",
+            run.max_excess,
+            run.worst.0,
+            run.worst.1
         );
         assert!(
             run.dissipation_holds(),
