@@ -3,6 +3,15 @@
 //! any difference (`LAC_BLESS=1 cargo test --test golden` rewrites them after a spec change).
 #![no_std]
 
+/// §4.4, controller (89) for the 2-DOF arm: three scalar estimates.
+#[rustfmt::skip]
+pub mod arm2_89;
+/// §4.4, controller (95) for the 2-DOF arm: (85)/(86) with linear and Stribeck friction.
+#[rustfmt::skip]
+pub mod arm2_95;
+/// §4.4, the LP baseline (97) for the 2-DOF arm.
+#[rustfmt::skip]
+pub mod arm2_97;
 /// Theorems 1 and 3: full estimator on a general Lipschitz term, a parameter of unknown sign.
 #[rustfmt::skip]
 pub mod full_lipschitz;

@@ -248,7 +248,7 @@ impl Parse for Spec {
     }
 }
 
-fn keyword(input: ParseStream, word: &str) -> syn::Result<Ident> {
+pub(crate) fn keyword(input: ParseStream, word: &str) -> syn::Result<Ident> {
     let id: Ident = input.parse()?;
     if id == word {
         Ok(id)
@@ -471,7 +471,7 @@ fn term(kw_ident: Ident, input: ParseStream) -> syn::Result<TermDecl> {
     })
 }
 
-fn vector(input: ParseStream) -> syn::Result<(Span, Vec<Expr>)> {
+pub(crate) fn vector(input: ParseStream) -> syn::Result<(Span, Vec<Expr>)> {
     let inner;
     let bracket = bracketed!(inner in input);
     let list = inner.parse_terminated(Expr::parse, Token![,])?;

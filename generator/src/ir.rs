@@ -380,6 +380,7 @@ impl Graph {
             (Fun::Abs, Node::Neg(x)) => self.call(Fun::Abs, x),
             (Fun::Abs, Node::Powi(_, n)) if n % 2 == 0 => a,
             (Fun::Abs, Node::Call(Fun::Exp, _)) => a,
+            (Fun::Abs, _) if self.nonnegative(a) => a,
             (Fun::Sgn, Node::Neg(x)) => {
                 let s = self.call(Fun::Sgn, x);
                 self.neg(s)
@@ -400,12 +401,30 @@ impl Graph {
         self.intern(Node::Min(a, b))
     }
 
-    /// max(a, b), simplified (max(x, 0) stays, max(x, x) = x).
+    /// Whether the expression is ≥ 0 by its form (|x|, even powers, exp, sqrt, constants ≥ 0).
+    pub fn nonnegative(&self, id: Id) -> bool {
+        match self.node(id) {
+            Node::Const(bits) => f64::from_bits(bits) >= 0.0,
+            Node::Call(Fun::Abs | Fun::Exp | Fun::Sqrt, _) => true,
+            Node::Powi(_, n) => n % 2 == 0,
+            Node::Mul(a, b) => self.nonnegative(a) && self.nonnegative(b),
+            Node::Add(a, b) | Node::Max(a, b) => self.nonnegative(a) && self.nonnegative(b),
+            _ => false,
+        }
+    }
+
+    /// max(a, b), simplified (max(x, x) = x, max(0, x) = x for x ≥ 0 by its form).
     pub fn max(&mut self, a: Id, b: Id) -> Id {
         if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
             return self.constant(x.max(y));
         }
         if a == b {
+            return a;
+        }
+        if self.as_const(a) == Some(0.0) && self.nonnegative(b) {
+            return b;
+        }
+        if self.as_const(b) == Some(0.0) && self.nonnegative(a) {
             return a;
         }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };

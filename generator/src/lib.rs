@@ -35,6 +35,7 @@ pub mod model;
 pub mod plant;
 pub mod print;
 pub mod readable;
+pub mod robot;
 pub mod symbol;
 
 use proc_macro2::TokenStream;
@@ -105,6 +106,9 @@ pub fn generate_str(file: &str, source: &str) -> Result<Generated, Diagnostics> 
 
 /// [`generate_str`] with overrides.
 pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Generated, Diagnostics> {
+    if robot::is_robot(source) {
+        return robot::emit::generate_str(file, source);
+    }
     let mut c = compile_str(file, source)?;
     if let Some(real) = options.real {
         c.model.real = real;

@@ -72,7 +72,7 @@ pub struct Term {
 }
 
 /// A declared (or derived) bound L_j(x) for parameter θ_j.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 pub struct Bound {
     /// The parameter's index.
     pub param: u16,
@@ -529,7 +529,12 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     })
 }
 
-fn bound_map(graph: &mut Graph, scope: &Scope, map: &ast::BoundMap, cx: &mut Ctxt) -> Vec<Bound> {
+pub(crate) fn bound_map(
+    graph: &mut Graph,
+    scope: &Scope,
+    map: &ast::BoundMap,
+    cx: &mut Ctxt,
+) -> Vec<Bound> {
     let mut out: Vec<Bound> = Vec::new();
     for (name, e) in &map.entries {
         let id = expr(graph, scope, e, cx);
@@ -594,7 +599,13 @@ pub(crate) fn number(
     }
 }
 
-fn positive(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt, what: &str) -> f64 {
+pub(crate) fn positive(
+    graph: &mut Graph,
+    scope: &Scope,
+    e: &Expr,
+    cx: &mut Ctxt,
+    what: &str,
+) -> f64 {
     match number(graph, scope, e, cx, what) {
         Some(v) if v > 0.0 => v,
         Some(v) => {

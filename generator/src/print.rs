@@ -104,6 +104,11 @@ impl<'a> Printer<'a> {
     }
 
     fn lit(&self, x: f64) -> String {
+        if let Some(ty) = self.rust().map(|r| if r == Real::F64 { "f64" } else { "f32" }) {
+            if let Some(name) = named_constant(x) {
+                return format!("::core::{ty}::consts::{name}");
+            }
+        }
         match self.rust() {
             Some(Real::F64) => format!("{x:?}"),
             Some(Real::F32) => format!("{:?}f32", x as f32),
@@ -340,6 +345,31 @@ impl<'a> Printer<'a> {
             )
         }
     }
+}
+
+/// The name of a `core::f64::consts` constant equal to `x`, so emitted code says `PI` rather
+/// than a literal a reader (and clippy) would take for a rounded π.
+fn named_constant(x: f64) -> Option<&'static str> {
+    use std::f64::consts as c;
+    [
+        (c::PI, "PI"),
+        (c::TAU, "TAU"),
+        (c::FRAC_PI_2, "FRAC_PI_2"),
+        (c::FRAC_PI_3, "FRAC_PI_3"),
+        (c::FRAC_PI_4, "FRAC_PI_4"),
+        (c::FRAC_PI_6, "FRAC_PI_6"),
+        (c::FRAC_PI_8, "FRAC_PI_8"),
+        (c::FRAC_1_PI, "FRAC_1_PI"),
+        (c::FRAC_2_PI, "FRAC_2_PI"),
+        (c::E, "E"),
+        (c::SQRT_2, "SQRT_2"),
+        (c::FRAC_1_SQRT_2, "FRAC_1_SQRT_2"),
+        (c::LN_2, "LN_2"),
+        (c::LN_10, "LN_10"),
+    ]
+    .into_iter()
+    .find(|&(v, _)| v == x)
+    .map(|(_, n)| n)
 }
 
 fn superscript(c: char) -> char {

@@ -1,0 +1,349 @@
+//! Emitting a robot controller: nalgebra fixed-size vectors in and out, every component
+//! computed from the IR with shared subexpressions, `no_std`, no allocation, no indexing that
+//! could panic (inputs are destructured from their array storage).
+
+use std::fmt::Write;
+
+use crate::diff::derivative;
+use crate::ir::{Id, Var};
+use crate::print::{Printer, Style, let_lines};
+
+use super::CompiledRobot;
+use super::lower::RobotLawKind;
+
+/// The controller's items as Rust source (not formatted).
+pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
+    let desired_rates = desired_derivatives(c);
+    let robot = &c.robot;
+    let law = &c.law;
+    let n = robot.n;
+    let name = robot.name.to_string();
+    let vis = &robot.vis;
+    let vis = quote::quote!(#vis).to_string();
+    let vis = if vis.is_empty() {
+        String::new()
+    } else {
+        format!("{vis} ")
+    };
+    let ne = law.estimates.len();
+    let p = robot.params.len();
+    let inputs = robot.input_names();
+    let gain_field =
+        |k: usize| format!("gamma_{}", law.estimates[k].field.trim_end_matches("_hat"));
+    let var_name = |v: Var| match v {
+        Var::Signal(i) => inputs
+            .get(usize::from(i))
+            .cloned()
+            .unwrap_or_else(|| format!("x{i}")),
+        Var::Param(j) => format!("theta[{j}]"),
+        Var::Estimate(k) => format!("self.{}", law.estimates[usize::from(k)].field),
+        Var::Gain(k) => format!("self.{}", gain_field(usize::from(k))),
+        Var::Time => "t".into(),
+        other => format!("{other:?}"),
+    };
+    let g = &robot.graph;
+    let body = |roots: &[Id]| -> (String, Vec<String>) {
+        let mut pr = Printer::new(g, Style::Rust(crate::model::Real::F64), &var_name);
+        let lets = pr.lets(roots, &[]);
+        (
+            let_lines(&lets),
+            roots.iter().map(|&id| pr.expr(id)).collect(),
+        )
+    };
+    let vec_t = format!("::nalgebra::SVector<f64, {n}>");
+    let unpack = |names: &[&str]| -> String {
+        names
+            .iter()
+            .map(|v| {
+                format!(
+                    "let [[{}]] = {v}.data.0;",
+                    (1..=n)
+                        .map(|i| format!("{v}{i}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })
+            .collect()
+    };
+    let args = "q: &VEC, dq: &VEC, qd: &VEC, dqd: &VEC, ddqd: &VEC".replace("VEC", &vec_t);
+    let all = ["q", "dq", "qd", "dqd", "ddqd"];
+    let vector = |items: &[String]| -> String {
+        let mut lets = String::new();
+        let names: Vec<String> = items
+            .iter()
+            .enumerate()
+            .map(|(k, e)| {
+                let _ = write!(lets, "let o{k} = {e}; ");
+                format!("o{k}")
+            })
+            .collect();
+        format!(
+            "{lets} ::nalgebra::SVector::<f64, {n}>::from([{}])",
+            names.join(", ")
+        )
+    };
+    let matrix = |m: &[Vec<Id>]| -> String {
+        let roots: Vec<Id> = (0..n)
+            .flat_map(|col| (0..n).map(move |row| m[row][col]))
+            .collect();
+        let (lets, exprs) = body(&roots);
+        let cols: Vec<String> = exprs
+            .chunks(n)
+            .map(|c| format!("[{}]", c.join(", ")))
+            .collect();
+        format!(
+            "{lets} ::nalgebra::SMatrix::<f64, {n}, {n}>::from([{}])",
+            cols.join(", ")
+        )
+    };
+
+    let mut s = String::new();
+    for d in &robot.doc {
+        let _ = writeln!(s, "#[doc = {d:?}]");
+    }
+    let _ = writeln!(
+        s,
+        "#[doc = \"\"]\n#[doc = \" Manipulator controller derived by lipschitz-ac from its spec: paper {}.\"]",
+        law.cites
+    );
+    if matches!(robot.law, RobotLawKind::Smooth(_)) {
+        s.push_str("#[doc = \"\"]\n#[doc = \" Y_ε takes ċ(s) ≈ 0 inside the transition band (√3−1)ε/2 < |s_i| < ε: the law needs no\"]\n#[doc = \" acceleration; lac-verify measures what the approximation costs.\"]\n");
+    }
+    let _ = writeln!(
+        s,
+        "#[derive(Clone, Copy, Debug, PartialEq)]\n{vis}struct {name} {{"
+    );
+    for est in &law.estimates {
+        let _ = writeln!(s, "#[doc = \" {}\"]\npub {}: f64,", est.doc, est.field);
+    }
+    for (k, est) in law.estimates.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "#[doc = \" Adaptation gain of `{}`.\"]\npub {}: f64,",
+            est.field,
+            gain_field(k)
+        );
+    }
+    s.push_str("}\n\n");
+    let strs = |xs: Vec<String>| {
+        xs.iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(s, "impl {name} {{");
+    let _ = writeln!(
+        s,
+        "#[doc = \" The spec this controller was generated from.\"]\npub const SPEC: &'static str = {};",
+        raw(spec_text)
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \" Number of joints.\"]\npub const JOINTS: usize = {n};"
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \" Field names of the estimates, in the order of [`Self::rates`].\"]\npub const ESTIMATES: [&'static str; {ne}] = [{}];",
+        strs(law.estimates.iter().map(|e| e.field.clone()).collect())
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \" Names of a, α, θ, in the order of `theta` arguments.\"]\npub const PARAMS: [&'static str; {p}] = [{}];",
+        strs(robot.params.iter().map(|q| q.name.to_string()).collect())
+    );
+    let truth: Vec<String> = robot
+        .truth
+        .iter()
+        .map(|v| {
+            if v.is_finite() {
+                format!("{v:?}")
+            } else {
+                "f64::NAN".into()
+            }
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "#[doc = \" The spec's true parameters (`truth`), NaN where not given.\"]\npub const TRUTH: [f64; {p}] = [{}];",
+        truth.join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \" The spec's initial estimates and gains.\"]\npub const fn new() -> Self {{ Self {{"
+    );
+    for (k, est) in law.estimates.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{}: {:?}, {}: {:?},",
+            est.field,
+            est.init,
+            gain_field(k),
+            est.gain
+        );
+    }
+    s.push_str("} }\n");
+
+    let (lets, exprs) = body(&law.torque);
+    let _ = writeln!(
+        s,
+        "#[doc = \" The torque τ: paper {}.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn torque(&self, {args}) -> {vec_t} {{ {} {lets} {} }}",
+        law.cites,
+        unpack(&all),
+        vector(&exprs)
+    );
+    let (lets, exprs) = body(&law.rates);
+    let _ = writeln!(
+        s,
+        "#[doc = \" The update laws, in the order of [`Self::ESTIMATES`].\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn rates(&self, {args}) -> [f64; {ne}] {{ {} {lets} [{}] }}",
+        unpack(&all),
+        exprs.join(", ")
+    );
+    let mut roots = law.torque.clone();
+    roots.extend(&law.rates);
+    let (lets, exprs) = body(&roots);
+    let updates: String = law
+        .estimates
+        .iter()
+        .enumerate()
+        .map(|(k, e)| format!("self.{} += dt * r{k};", e.field))
+        .collect();
+    let rate_lets: String = (0..ne)
+        .map(|k| format!("let r{k} = {};", exprs[n + k]))
+        .collect();
+    let _ = writeln!(
+        s,
+        "#[doc = \" One sample: τ now, then the estimates over `dt` (forward Euler).\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn step(&mut self, {args}, dt: f64) -> {vec_t} {{ {} {lets} let tau = {{ {} }}; {rate_lets} {updates} tau }}",
+        unpack(&all),
+        vector(&exprs[..n])
+    );
+    let (lets, exprs) = body(&[law.lyapunov]);
+    let _ = writeln!(
+        s,
+        "#[doc = \" V of the law at the true parameters θ (a, α, θ in [`Self::PARAMS`] order).\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn lyapunov(&self, {args}, theta: &[f64; {p}]) -> f64 {{ {} {lets} {} }}",
+        unpack(&all),
+        exprs[0]
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \" H(q, a) of the model.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn inertia(q: &{vec_t}, theta: &[f64; {p}]) -> ::nalgebra::SMatrix<f64, {n}, {n}> {{ {} {} }}",
+        unpack(&["q"]),
+        matrix(&robot.inertia)
+    );
+    let _ = writeln!(
+        s,
+        "#[doc = \" C(q, q̇, a) of the model.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn coriolis(q: &{vec_t}, dq: &{vec_t}, theta: &[f64; {p}]) -> ::nalgebra::SMatrix<f64, {n}, {n}> {{ {} {} }}",
+        unpack(&["q", "dq"]),
+        matrix(&robot.coriolis)
+    );
+    let (lets, exprs) = body(&robot.gravity);
+    let _ = writeln!(
+        s,
+        "#[doc = \" g(q, a) of the model.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn gravity(q: &{vec_t}, theta: &[f64; {p}]) -> {vec_t} {{ {} {lets} {} }}",
+        unpack(&["q"]),
+        vector(&exprs)
+    );
+    let fric: Vec<Id> = (0..n).map(|i| robot.friction[i]).collect();
+    let mut roots = fric;
+    roots.extend(&law.f_n);
+    let (lets, exprs) = body(&roots);
+    let total: Vec<String> = (0..n)
+        .map(|i| format!("{} + {}", exprs[i], exprs[n + i]))
+        .collect();
+    let _ = writeln!(
+        s,
+        "#[doc = \" The joint friction Zα + f_N(x, θ) of the model.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn friction(q: &{vec_t}, dq: &{vec_t}, theta: &[f64; {p}]) -> {vec_t} {{ {} {lets} {} }}",
+        unpack(&["q", "dq"]),
+        vector(&total)
+    );
+    if let Some([qd, dqd, ddqd]) = desired_rates {
+        let mut roots = qd.clone();
+        roots.extend(&dqd);
+        roots.extend(&ddqd);
+        let (lets, exprs) = body(&roots);
+        let _ = writeln!(
+            s,
+            "#[doc = \" The spec's desired trajectory q_d(t) with q̇_d and q̈_d (derived symbolically).\"]\npub fn desired(t: f64) -> [{vec_t}; 3] {{ {lets} [{}, {}, {}] }}",
+            vector_inline(&exprs[..n], n),
+            vector_inline(&exprs[n..2 * n], n),
+            vector_inline(&exprs[2 * n..], n)
+        );
+    }
+    s.push_str("}\n\n");
+    let _ = writeln!(
+        s,
+        "impl Default for {name} {{ fn default() -> Self {{ Self::new() }} }}"
+    );
+    s
+}
+
+fn vector_inline(items: &[String], n: usize) -> String {
+    format!(
+        "::nalgebra::SVector::<f64, {n}>::from([{}])",
+        items
+            .iter()
+            .map(|e| format!("{{ {e} }}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// q_d, q̇_d, q̈_d per joint when the spec gives a desired trajectory.
+fn desired_derivatives(c: &mut CompiledRobot) -> Option<[Vec<Id>; 3]> {
+    let r = &mut c.robot;
+    if r.desired.iter().all(|&d| r.graph.as_const(d) == Some(0.0)) {
+        return None;
+    }
+    let d0 = r.desired.clone();
+    let d1: Vec<Id> = d0
+        .iter()
+        .map(|&d| derivative(&mut r.graph, d, Var::Time).ok())
+        .collect::<Option<_>>()?;
+    let d2: Vec<Id> = d1
+        .iter()
+        .map(|&d| derivative(&mut r.graph, d, Var::Time).ok())
+        .collect::<Option<_>>()?;
+    Some([d0, d1, d2])
+}
+
+fn raw(text: &str) -> String {
+    let mut n = 0;
+    while text.contains(&format!("\"{}", "#".repeat(n))) && n < 64 {
+        n += 1;
+    }
+    let h = "#".repeat(n);
+    format!("r{h}\"{text}\"{h}")
+}
+
+/// Generates a robot spec's controller, formatted, with the generated-file header.
+pub fn generate_str(file: &str, source: &str) -> Result<crate::Generated, crate::Diagnostics> {
+    let mut c = super::compile_str(file, source)?;
+    let body = emit(&mut c, source.trim());
+    let code = crate::emit::format(&body).map_err(|e| {
+        crate::Diagnostics::new(
+            file,
+            source,
+            syn::Error::new(
+                e.span(),
+                format!("internal error: emitted code does not parse: {e}"),
+            ),
+        )
+    })?;
+    let base = std::path::Path::new(file)
+        .file_name()
+        .map_or(file.into(), |f| f.to_string_lossy());
+    let header = format!(
+        "// @generated by lipschitz-ac from `{base}`; do not edit: change the spec and regenerate.\n\n"
+    );
+    let law = format!(
+        "robot `{}` ({} joints), paper {}: {} estimates\n",
+        c.robot.name,
+        c.robot.n,
+        c.law.cites,
+        c.law.estimates.len()
+    );
+    Ok(crate::Generated {
+        code: header + &code,
+        law,
+        name: c.robot.name.to_string(),
+    })
+}

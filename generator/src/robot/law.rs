@@ -1,0 +1,451 @@
+//! The robot laws, derived from the lowered model in the IR (DESIGN.md's "Robot manipulator",
+//! with the seed's sign of f_N(x, 0) corrected to **+f_N(x, 0)**):
+//!
+//! - s = q̃' + Λq̃, q̇_r = q̇_d − Λq̃, q̈_r = q̈_d − Λq̃' (eq. 66);
+//! - (97): τ = −K_D s + Yâ + Zα̂, â' = −Γ_a Yᵀs, α̂' = −Γ_α Zᵀs;
+//! - (72)/(76): τ = −K_D s + Yâ + Zα̂ + f_N(x, 0) − Φβ̂, β̂' = Γ_β Wᵀ|s|;
+//! - (85)/(86) and (95): s_ε = s − c(s)/√3 (78)–(79), sat_ε (84), τ = −K_D s + Y_ε â + Zα̂ +
+//!   f_N(x, 0) − Φ_ε β̂, â' = −Γ_a Y_εᵀ s_ε, α̂' = −Γ_α Zᵀ s_ε, β̂' = Γ_β Wᵀ|s_ε|;
+//! - (87)/(89): τ_i = −k_i s_i + f_N,i(x, 0) − σ_i·(y_max,i â + z_max,i α̂ + w_max,i β̂) with
+//!   scalar updates γ·Σ_i (·)_i |s̄_i|.
+//!
+//! Y_ε needs ċ(s) = c′(s)·ṡ, an acceleration, inside the transition band
+//! (√3−1)ε/2 < |s_i| < ε. The generated code takes **ċ ≈ 0** there: Y_ε = Y(q, q̇, q̇_r + c(s)/√3,
+//! q̈_r). `lac-verify` measures what that costs.
+
+// Matrices are indexed by joint and parameter, as the paper writes them.
+#![allow(clippy::needless_range_loop)]
+
+use crate::ir::{Fun, Graph, Id, Var};
+use crate::law::Estimate;
+use crate::model::EstimatorKind;
+
+use super::lower::{Nonlinear, Robot, RobotLawKind};
+
+/// The derived robot law.
+#[derive(Clone, Debug)]
+pub struct RobotLaw {
+    /// Estimates in order: â, α̂, β̂ (full) or the three scalars (scalar).
+    pub estimates: Vec<Estimate>,
+    /// τ_i.
+    pub torque: Vec<Id>,
+    /// Estimate rates.
+    pub rates: Vec<Id>,
+    /// V of the law at the true parameters.
+    pub lyapunov: Id,
+    /// s_i.
+    pub s: Vec<Id>,
+    /// s̄_i: s_i, or s_ε,i for the smooth law.
+    pub s_bar: Vec<Id>,
+    /// f_N,i(x, θ) per joint (0 without nonlinear friction).
+    pub f_n: Vec<Id>,
+    /// (w_i1, w_i2) per joint with nonlinear friction.
+    pub weights: Vec<Option<(Id, Id)>>,
+    /// Every declared bound by name (`joint1.h[0].w1`).
+    pub bounds: Vec<(String, Id)>,
+    /// The paper's equations.
+    pub cites: &'static str,
+}
+
+/// c_i(s) of eq. (79) written as min(√3·|s|, b + √(r² − (clamp(|s|, κ, ε) − ε)²)) with its sign:
+/// the two pieces meet tangentially at κ = (√3−1)ε/2, and the arc reaches ε at |s| = ε.
+pub fn c_of_s(g: &mut Graph, s: Id, eps: f64) -> Id {
+    let r3 = 3f64.sqrt();
+    let kappa = (r3 - 1.0) * eps / 2.0;
+    let (r, b) = ((r3 - 1.0) * eps, (2.0 - r3) * eps);
+    let a = g.call(Fun::Abs, s);
+    let k = g.constant(kappa);
+    let e = g.constant(eps);
+    let lo = g.max(a, k);
+    let cl = g.min(lo, e);
+    let d = g.sub(cl, e);
+    let d2 = g.powi(d, 2);
+    let r2 = g.constant(r * r);
+    let inside = g.sub(r2, d2);
+    let root = g.call(Fun::Sqrt, inside);
+    let bb = g.constant(b);
+    let arc = g.add(bb, root);
+    let c3 = g.constant(r3);
+    let line = g.mul(c3, a);
+    let mag = g.min(line, arc);
+    let sg = g.call(Fun::Sgn, s);
+    g.mul(sg, mag)
+}
+
+fn estimate(field: String, symbol: String, doc: String, init: f64, gain: f64) -> Estimate {
+    Estimate {
+        field,
+        symbol,
+        doc,
+        init,
+        gain,
+        term: 0,
+    }
+}
+
+/// (w₁, w₂) = (L·ℓ, ‖h₀‖*·L + ‖g₀‖·ℓ) of a joint's product (eq. 70), aggregated with the dual
+/// pair (ℓ₁ for g, ℓ∞ for h) as for controllers; and f_N(x, 0).
+fn weights(g: &mut Graph, nl: &Nonlinear, params: &[u16]) -> (Id, Id, Id) {
+    let cols: Vec<Id> = params
+        .iter()
+        .map(|&j| {
+            let col: Vec<Id> = nl
+                .g_bounds
+                .iter()
+                .flat_map(|m| m.iter().filter(|b| b.param == j).map(|b| b.expr))
+                .collect();
+            g.sum(col)
+        })
+        .collect();
+    let big_l = g.max_of(cols);
+    let ell = g.max_of(
+        nl.h_bounds
+            .iter()
+            .flat_map(|m| m.iter().map(|b| b.expr))
+            .collect::<Vec<_>>(),
+    );
+    let h0: Vec<Id> = nl.h.iter().map(|&h| g.at_theta_zero(h)).collect();
+    let g0: Vec<Id> = nl.g.iter().map(|&c| g.at_theta_zero(c)).collect();
+    let h_norm = match nl.hbar {
+        Some(h) => h,
+        None => {
+            let abs: Vec<Id> = h0.iter().map(|&h| g.call(Fun::Abs, h)).collect();
+            g.max_of(abs)
+        }
+    };
+    let g_norm = match nl.gbar {
+        Some(b) => b,
+        None => {
+            let abs: Vec<Id> = g0.iter().map(|&c| g.call(Fun::Abs, c)).collect();
+            g.sum(abs)
+        }
+    };
+    let w1 = g.mul(big_l, ell);
+    let a = g.mul(h_norm, big_l);
+    let c = g.mul(g_norm, ell);
+    let w2 = g.add(a, c);
+    let prods: Vec<Id> = g0.iter().zip(&h0).map(|(&x, &y)| g.mul(x, y)).collect();
+    let f0 = g.sum(prods);
+    (w1, w2, f0)
+}
+
+/// Derives the law of a lowered robot.
+pub fn derive(robot: &mut Robot) -> RobotLaw {
+    let n = robot.n;
+    let (n_a, n_alpha) = (robot.n_a, robot.n_alpha);
+    let vars: Vec<[Var; 5]> = (0..n)
+        .map(|i| {
+            [
+                robot.q(i),
+                robot.dq(i),
+                robot.desired_var(0, i),
+                robot.desired_var(1, i),
+                robot.desired_var(2, i),
+            ]
+        })
+        .collect();
+    let law = robot.law.clone();
+    let g = &mut robot.graph;
+    // s, q̇_r, q̈_r (eq. 66)
+    let mut s = Vec::new();
+    let mut qrd = Vec::new();
+    let mut qrdd = Vec::new();
+    for (i, [q, dq, qd, dqd, ddqd]) in vars.iter().enumerate() {
+        let (q, dq, qd, dqd, ddqd) = (g.var(*q), g.var(*dq), g.var(*qd), g.var(*dqd), g.var(*ddqd));
+        let lam = g.constant(robot.lambda[i]);
+        let qt = g.sub(q, qd);
+        let dqt = g.sub(dq, dqd);
+        let lq = g.mul(lam, qt);
+        let ldq = g.mul(lam, dqt);
+        s.push(g.add(dqt, lq));
+        qrd.push(g.sub(dqd, lq));
+        qrdd.push(g.sub(ddqd, ldq));
+    }
+    // s̄ and σ per joint; q̇_r shifted by c(s)/√3 for Y_ε.
+    let mut s_bar = s.clone();
+    let mut sigma = Vec::new();
+    let mut qrd_eps = qrd.clone();
+    for i in 0..n {
+        match &law {
+            RobotLawKind::Lp | RobotLawKind::Sign => sigma.push(g.call(Fun::Sgn, s[i])),
+            RobotLawKind::Smooth(eps) => {
+                let c = c_of_s(g, s[i], eps[i]);
+                let r3 = g.constant(3f64.sqrt());
+                let shift = g.div(c, r3);
+                s_bar[i] = g.sub(s[i], shift);
+                qrd_eps[i] = g.add(qrd[i], shift);
+                let kappa = g.constant((3f64.sqrt() - 1.0) * eps[i] / 2.0);
+                let ratio = g.div(s[i], kappa);
+                sigma.push(g.call(Fun::Sat, ratio));
+            }
+        }
+    }
+    // Y with the placeholders replaced: q̇_r (or q̇_r + c/√3) and q̈_r.
+    let y: Vec<Vec<Id>> = robot
+        .regressor
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&yij| {
+                    g.substitute(yij, &mut |_, v| match v {
+                        Var::Signal(k) if usize::from(k) >= 5 * n && usize::from(k) < 6 * n => {
+                            Some(qrd_eps[usize::from(k) - 5 * n])
+                        }
+                        Var::Signal(k) if usize::from(k) >= 6 * n => {
+                            Some(qrdd[usize::from(k) - 6 * n])
+                        }
+                        _ => None,
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let z = robot.z.clone();
+    // Nonlinear friction per joint: parameters, weights, f_N(x, 0), f_N(x, θ).
+    let mut weights_out = Vec::new();
+    let mut f_n = Vec::new();
+    let mut f_n0 = Vec::new();
+    let mut joint_params: Vec<Vec<u16>> = Vec::new();
+    let mut bounds = Vec::new();
+    for (i, nl) in robot.nonlinear.iter().enumerate() {
+        match nl {
+            Some(nl) => {
+                let mut ps: Vec<u16> = nl
+                    .g_bounds
+                    .iter()
+                    .chain(&nl.h_bounds)
+                    .flatten()
+                    .map(|b| b.param)
+                    .collect();
+                ps.sort_unstable();
+                ps.dedup();
+                for (which, maps) in [("g", &nl.g_bounds), ("h", &nl.h_bounds)] {
+                    for (k, m) in maps.iter().enumerate() {
+                        for b in m {
+                            bounds.push((
+                                format!(
+                                    "joint{}.{which}[{k}].{}",
+                                    i + 1,
+                                    robot.params[b.param as usize].name
+                                ),
+                                b.expr,
+                            ));
+                        }
+                    }
+                }
+                let (w1, w2, f0) = weights(g, nl, &ps);
+                let prods: Vec<Id> = nl.g.iter().zip(&nl.h).map(|(&a, &b)| g.mul(a, b)).collect();
+                f_n.push(g.sum(prods));
+                f_n0.push(f0);
+                weights_out.push(Some((w1, w2)));
+                joint_params.push(ps);
+            }
+            None => {
+                let z0 = g.constant(0.0);
+                f_n.push(z0);
+                f_n0.push(z0);
+                weights_out.push(None);
+                joint_params.push(Vec::new());
+            }
+        }
+    }
+    let compensate = law != RobotLawKind::Lp;
+    let mut torque: Vec<Id> = (0..n)
+        .map(|i| {
+            let k = g.constant(-robot.kd[i]);
+            let ks = g.mul(k, s[i]);
+            if compensate { g.add(ks, f_n0[i]) } else { ks }
+        })
+        .collect();
+    let mut estimates = Vec::new();
+    let mut rates = Vec::new();
+    let mut v_terms = Vec::new();
+    let mut add_estimate = |g: &mut Graph,
+                            est: Estimate,
+                            rate: Id,
+                            target: Id,
+                            rates: &mut Vec<Id>,
+                            v_terms: &mut Vec<Id>|
+     -> Id {
+        let k = estimates.len() as u16;
+        let hat = g.var(Var::Estimate(k));
+        let gamma = g.var(Var::Gain(k));
+        rates.push(g.mul(gamma, rate));
+        let d = g.sub(target, hat);
+        let d2 = g.powi(d, 2);
+        let two = g.constant(2.0);
+        let den = g.mul(two, gamma);
+        v_terms.push(g.div(d2, den));
+        estimates.push(est);
+        hat
+    };
+    let abs_sbar: Vec<Id> = s_bar.iter().map(|&x| g.call(Fun::Abs, x)).collect();
+    let star = |g: &mut Graph, j: u16, nonneg: bool| {
+        let th = g.var(Var::Param(j));
+        if nonneg { th } else { g.call(Fun::Abs, th) }
+    };
+    let nonneg: Vec<bool> = robot.params.iter().map(|p| p.nonneg).collect();
+    let pname = |j: usize| robot.params[j].name.to_string();
+    match robot.estimator {
+        EstimatorKind::Full => {
+            // â_j' = −γ Σ_i Y_ij s̄_i; τ_i += Y_ij â_j
+            for j in 0..n_a {
+                let col: Vec<Id> = (0..n).map(|i| g.mul(y[i][j], s_bar[i])).collect();
+                let sum = g.sum(col);
+                let rate = g.neg(sum);
+                let target = g.var(Var::Param(j as u16));
+                let p = &robot.params[j];
+                let est = estimate(
+                    format!("{}_hat", pname(j)),
+                    format!("{}̂", pname(j)),
+                    format!(
+                        "Estimate of the dynamic parameter `{}` (â, eq. 76/86).",
+                        pname(j)
+                    ),
+                    p.init,
+                    robot.gains[0].get(j).copied().unwrap_or(1.0),
+                );
+                let hat = add_estimate(g, est, rate, target, &mut rates, &mut v_terms);
+                for i in 0..n {
+                    let t = g.mul(y[i][j], hat);
+                    torque[i] = g.add(torque[i], t);
+                }
+            }
+            for j in 0..n_alpha {
+                let pj = n_a + j;
+                let col: Vec<Id> = (0..n).map(|i| g.mul(z[i][j], s_bar[i])).collect();
+                let sum = g.sum(col);
+                let rate = g.neg(sum);
+                let target = g.var(Var::Param(pj as u16));
+                let p = &robot.params[pj];
+                let est = estimate(
+                    format!("{}_hat", pname(pj)),
+                    format!("{}̂", pname(pj)),
+                    format!(
+                        "Estimate of the linear friction parameter `{}` (α̂, eq. 95/97).",
+                        pname(pj)
+                    ),
+                    p.init,
+                    robot.gains[1].get(j).copied().unwrap_or(1.0),
+                );
+                let hat = add_estimate(g, est, rate, target, &mut rates, &mut v_terms);
+                for i in 0..n {
+                    let t = g.mul(z[i][j], hat);
+                    torque[i] = g.add(torque[i], t);
+                }
+            }
+            if compensate {
+                for i in 0..n {
+                    let Some((w1, w2)) = weights_out[i] else {
+                        continue;
+                    };
+                    let stars: Vec<Id> = joint_params[i]
+                        .iter()
+                        .map(|&j| star(g, j, nonneg[j as usize]))
+                        .collect();
+                    let sum = g.sum(stars);
+                    let sum2 = g.powi(sum, 2);
+                    let mut switched = Vec::new();
+                    for (k, (w, target)) in [(w1, sum2), (w2, sum)].into_iter().enumerate() {
+                        let rate = g.mul(w, abs_sbar[i]);
+                        let est = estimate(
+                            format!("beta{}_{}_hat", i + 1, k + 1),
+                            format!("β̂{}{}", i + 1, k + 1),
+                            format!("Estimate of β_{}{} (eq. 70, 76/86).", i + 1, k + 1),
+                            0.0,
+                            robot.gains[2].get(2 * i + k).copied().unwrap_or(1.0),
+                        );
+                        let hat = add_estimate(g, est, rate, target, &mut rates, &mut v_terms);
+                        switched.push(g.mul(w, hat));
+                    }
+                    let b = g.sum(switched);
+                    let sb = g.mul(sigma[i], b);
+                    torque[i] = g.sub(torque[i], sb);
+                }
+            }
+        }
+        EstimatorKind::Scalar => {
+            let maxabs = |g: &mut Graph, row: &[Id]| {
+                let abs: Vec<Id> = row.iter().map(|&x| g.call(Fun::Abs, x)).collect();
+                g.max_of(abs)
+            };
+            let ymax: Vec<Id> = y.iter().map(|row| maxabs(g, row)).collect();
+            let zmax: Vec<Id> = z.iter().map(|row| maxabs(g, row)).collect();
+            let wmax: Vec<Id> = weights_out
+                .iter()
+                .map(|w| match w {
+                    Some((w1, w2)) => maxabs(g, &[*w1, *w2]),
+                    None => g.constant(0.0),
+                })
+                .collect();
+            let a_star: Vec<Id> = (0..n_a).map(|j| star(g, j as u16, false)).collect();
+            let alpha_star: Vec<Id> = (n_a..n_a + n_alpha)
+                .map(|j| star(g, j as u16, false))
+                .collect();
+            let mut beta_parts = Vec::new();
+            for ps in &joint_params {
+                if ps.is_empty() {
+                    continue;
+                }
+                let stars: Vec<Id> = ps.iter().map(|&j| star(g, j, nonneg[j as usize])).collect();
+                let sm = g.sum(stars);
+                let sm2 = g.powi(sm, 2);
+                beta_parts.push(g.add(sm2, sm));
+            }
+            let targets = [g.sum(a_star), g.sum(alpha_star), g.sum(beta_parts)];
+            let mut groups = vec![("a", ymax, 0usize), ("alpha", zmax, 1)];
+            if compensate {
+                groups.push(("beta", wmax, 2));
+            }
+            for (name, coef, k) in groups {
+                let parts: Vec<Id> = (0..n).map(|i| g.mul(coef[i], abs_sbar[i])).collect();
+                let rate = g.sum(parts);
+                let est = estimate(
+                    format!("{name}_hat"),
+                    format!("{name}̂"),
+                    format!("Scalar estimate of Σ|{name}| (eq. 87/89)."),
+                    0.0,
+                    robot.gains[k].first().copied().unwrap_or(1.0),
+                );
+                let hat = add_estimate(g, est, rate, targets[k], &mut rates, &mut v_terms);
+                for i in 0..n {
+                    let ch = g.mul(coef[i], hat);
+                    let sc = g.mul(sigma[i], ch);
+                    torque[i] = g.sub(torque[i], sc);
+                }
+            }
+        }
+    }
+    // V = ½ s̄ᵀ H(q, a) s̄ + Σ (target − estimate)²/(2γ)
+    let mut quad = Vec::new();
+    for i in 0..n {
+        for k in 0..n {
+            let h = robot.inertia[i][k];
+            let a = g.mul(s_bar[i], h);
+            quad.push(g.mul(a, s_bar[k]));
+        }
+    }
+    let q = g.sum(quad);
+    let half = g.constant(0.5);
+    let hq = g.mul(half, q);
+    let lyapunov = g.sum(std::iter::once(hq).chain(v_terms));
+    let cites = match (&law, robot.estimator) {
+        (RobotLawKind::Lp, _) => "(97)",
+        (RobotLawKind::Sign, EstimatorKind::Full) => "(72)/(76)",
+        (RobotLawKind::Sign, EstimatorKind::Scalar) => "(87)",
+        (RobotLawKind::Smooth(_), EstimatorKind::Full) => "(85)/(86), with friction (95)",
+        (RobotLawKind::Smooth(_), EstimatorKind::Scalar) => "(89)",
+    };
+    RobotLaw {
+        estimates,
+        torque,
+        rates,
+        lyapunov,
+        s,
+        s_bar,
+        f_n,
+        weights: weights_out,
+        bounds,
+        cites,
+    }
+}

@@ -1,0 +1,189 @@
+//! The syntax of a manipulator spec (paper §4), parsed like controller specs:
+//!
+//! ```text
+//! robot   := doc* vis? "robot" Name "{" item* "}"
+//! item    := "joints" n ";"                                  q1…qn, dq1…dqn are the joint variables
+//!          | "params" name,+ ";"                             a: dynamic parameters, linear in H, C, g
+//!          | "inertia" "[" row,+ "]" ";"                     H(q, a), rows of expressions
+//!          | "coriolis" "[" row,+ "]" ";"                    C(q, q̇, a)
+//!          | "gravity" vec ";"                               g(q, a) (default 0)
+//!          | "alpha" name,+ ";"  "friction" vec ";"          Zα, linear in α
+//!          | "theta" param,+ ";"                             θ of the nonlinear friction
+//!          | "nonlinear" i ":" product ";"                   f_Ni = g_i·h_i with bounds, as in controllers
+//!          | "lambda" vec ";"  "kd" vec ";"                  Λ, K_D (diagonal)
+//!          | "gains" name vec ("," name vec)* ";"            Γ_a, Γ_α, Γ_β (diagonal), by `a`, `alpha`, `beta`
+//!          | "law" ("lp" | "sign" | "smooth" "(" "eps" "=" vec ")") ";"
+//!          | "estimator" ("full" | "scalar") ";"
+//!          | "truth" name "=" expr,+ ";"                     the true a, α, θ (simulation)
+//!          | "desired" name "=" expr,+ ";"                   q_d,i(t) per joint (simulation)
+//! ```
+
+use proc_macro2::Span;
+use syn::parse::{Parse, ParseStream};
+use syn::{Ident, Token, bracketed};
+
+use crate::ast::{Expr, ParamDecl, Product, keyword, vector};
+
+/// A whole robot spec.
+pub struct RobotSpec {
+    /// Doc comments.
+    pub doc: Vec<String>,
+    /// Visibility.
+    pub vis: syn::Visibility,
+    /// Name.
+    pub name: Ident,
+    /// Items in order.
+    pub items: Vec<RobotItem>,
+}
+
+/// One item of a robot spec.
+pub enum RobotItem {
+    /// `joints n;`
+    Joints(Ident, syn::LitInt),
+    /// `params …;` (a), `alpha …;` (α) or `theta …;` (θ).
+    Params(Ident, Vec<ParamDecl>),
+    /// `inertia [[…], …];` or `coriolis …;`
+    Matrix(Ident, Span, Vec<Vec<Expr>>),
+    /// `gravity […];`, `friction […];`, `lambda […];`, `kd […];`
+    Vector(Ident, Span, Vec<Expr>),
+    /// `nonlinear i: product;`
+    Nonlinear(Ident, syn::LitInt, Box<Product>),
+    /// `gains a […], alpha […], beta […];`
+    Gains(Ident, Vec<(Ident, Span, Vec<Expr>)>),
+    /// `law lp;` / `law sign;` / `law smooth(eps = […]);`
+    Law(Ident, Ident, Option<(Span, Vec<Expr>)>),
+    /// `estimator full;` / `estimator scalar;`
+    Estimator(Ident, Ident),
+    /// `truth a1 = …, …;` / `desired q1 = …, …;`
+    Assign(Ident, Vec<(Ident, Expr)>),
+}
+
+impl Parse for RobotSpec {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let mut doc = Vec::new();
+        for attr in input.call(syn::Attribute::parse_outer)? {
+            if let syn::Meta::NameValue(nv) = &attr.meta {
+                if let syn::Expr::Lit(syn::ExprLit {
+                    lit: syn::Lit::Str(s),
+                    ..
+                }) = &nv.value
+                {
+                    doc.push(s.value());
+                    continue;
+                }
+            }
+            return Err(syn::Error::new_spanned(
+                attr,
+                "only doc comments (`/// …`) may stand before `robot`",
+            ));
+        }
+        let vis = input.parse()?;
+        keyword(input, "robot")?;
+        let name = input.parse()?;
+        let body;
+        syn::braced!(body in input);
+        let mut items = Vec::new();
+        while !body.is_empty() {
+            items.push(body.parse()?);
+        }
+        Ok(RobotSpec {
+            doc,
+            vis,
+            name,
+            items,
+        })
+    }
+}
+
+fn assignments(input: ParseStream) -> syn::Result<Vec<(Ident, Expr)>> {
+    let mut out = Vec::new();
+    loop {
+        let name: Ident = input.parse()?;
+        input.parse::<Token![=]>()?;
+        out.push((name, input.parse()?));
+        if input.parse::<Option<Token![,]>>()?.is_none() {
+            return Ok(out);
+        }
+    }
+}
+
+fn params(input: ParseStream) -> syn::Result<Vec<ParamDecl>> {
+    let mut out = vec![input.parse()?];
+    while input.parse::<Option<Token![,]>>()?.is_some() {
+        out.push(input.parse()?);
+    }
+    Ok(out)
+}
+
+impl Parse for RobotItem {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let head: Ident = input.call(syn::ext::IdentExt::parse_any)?;
+        let word = head.to_string();
+        let item = match word.as_str() {
+            "joints" => RobotItem::Joints(head, input.parse()?),
+            "params" | "alpha" | "theta" => RobotItem::Params(head, params(input)?),
+            "inertia" | "coriolis" => {
+                let inner;
+                let b = bracketed!(inner in input);
+                let mut rows = Vec::new();
+                while !inner.is_empty() {
+                    rows.push(vector(&inner)?.1);
+                    if inner.parse::<Option<Token![,]>>()?.is_none() {
+                        break;
+                    }
+                }
+                RobotItem::Matrix(head, b.span.join(), rows)
+            }
+            "gravity" | "friction" | "lambda" | "kd" => {
+                let (span, v) = vector(input)?;
+                RobotItem::Vector(head, span, v)
+            }
+            "nonlinear" => {
+                let joint = input.parse()?;
+                input.parse::<Token![:]>()?;
+                RobotItem::Nonlinear(head, joint, Box::new(input.parse()?))
+            }
+            "gains" => {
+                let mut out = Vec::new();
+                loop {
+                    let which: Ident = input.parse()?;
+                    let (span, v) = vector(input)?;
+                    out.push((which, span, v));
+                    if input.parse::<Option<Token![,]>>()?.is_none() {
+                        break;
+                    }
+                }
+                RobotItem::Gains(head, out)
+            }
+            "law" => {
+                let kind: Ident = input.parse()?;
+                let eps = if input.peek(syn::token::Paren) {
+                    let inner;
+                    syn::parenthesized!(inner in input);
+                    keyword(&inner, "eps")?;
+                    inner.parse::<Token![=]>()?;
+                    Some(vector(&inner)?)
+                } else {
+                    None
+                };
+                RobotItem::Law(head, kind, eps)
+            }
+            "estimator" => RobotItem::Estimator(head, input.parse()?),
+            "truth" | "desired" => RobotItem::Assign(head, assignments(input)?),
+            other => {
+                return Err(syn::Error::new(
+                    head.span(),
+                    format!(
+                        "unknown robot item `{other}`; expected joints, params, inertia, coriolis, gravity, alpha, \
+                         friction, theta, nonlinear, lambda, kd, gains, law, estimator, truth or desired"
+                    ),
+                ));
+            }
+        };
+        if !input.peek(Token![;]) {
+            return Err(input.error(format!("expected `;` to end the `{word}` item")));
+        }
+        input.parse::<Token![;]>()?;
+        Ok(item)
+    }
+}
