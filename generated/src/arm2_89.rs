@@ -467,3 +467,119 @@ impl Default for Arm2Scalar {
         Self::new()
     }
 }
+impl ::lac_runtime::Manipulator<2> for Arm2Scalar {
+    type Params = [f64; 11];
+    type Estimates = [f64; 3];
+    const SPEC: &'static str = Self::SPEC;
+    const LAMBDA: [f64; 2] = [5.0, 5.0];
+    const KD: [f64; 2] = [10.0, 10.0];
+    const EPS: Option<[f64; 2]> = Some([0.05, 0.05]);
+    fn torque(
+        &self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+    ) -> [f64; 2] {
+        Arm2Scalar::torque(
+                self,
+                &::nalgebra::SVector::<f64, 2>::from(*q),
+                &::nalgebra::SVector::<f64, 2>::from(*dq),
+                &::nalgebra::SVector::<f64, 2>::from(*qd),
+                &::nalgebra::SVector::<f64, 2>::from(*dqd),
+                &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+            )
+            .data
+            .0[0]
+    }
+    fn rates(
+        &self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+    ) -> [f64; 3] {
+        Arm2Scalar::rates(
+            self,
+            &::nalgebra::SVector::<f64, 2>::from(*q),
+            &::nalgebra::SVector::<f64, 2>::from(*dq),
+            &::nalgebra::SVector::<f64, 2>::from(*qd),
+            &::nalgebra::SVector::<f64, 2>::from(*dqd),
+            &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+        )
+    }
+    fn step(
+        &mut self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+        dt: f64,
+    ) -> [f64; 2] {
+        Arm2Scalar::step(
+                self,
+                &::nalgebra::SVector::<f64, 2>::from(*q),
+                &::nalgebra::SVector::<f64, 2>::from(*dq),
+                &::nalgebra::SVector::<f64, 2>::from(*qd),
+                &::nalgebra::SVector::<f64, 2>::from(*dqd),
+                &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+                dt,
+            )
+            .data
+            .0[0]
+    }
+    fn lyapunov(
+        &self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+        theta: &[f64; 11],
+    ) -> f64 {
+        Arm2Scalar::lyapunov(
+            self,
+            &::nalgebra::SVector::<f64, 2>::from(*q),
+            &::nalgebra::SVector::<f64, 2>::from(*dq),
+            &::nalgebra::SVector::<f64, 2>::from(*qd),
+            &::nalgebra::SVector::<f64, 2>::from(*dqd),
+            &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+            theta,
+        )
+    }
+    fn inertia(q: &[f64; 2], theta: &[f64; 11]) -> [[f64; 2]; 2] {
+        let m = Arm2Scalar::inertia(&::nalgebra::SVector::<f64, 2>::from(*q), theta);
+        ::core::array::from_fn(|r| ::core::array::from_fn(|c| m[(r, c)]))
+    }
+    fn coriolis(q: &[f64; 2], dq: &[f64; 2], theta: &[f64; 11]) -> [[f64; 2]; 2] {
+        let m = Arm2Scalar::coriolis(
+            &::nalgebra::SVector::<f64, 2>::from(*q),
+            &::nalgebra::SVector::<f64, 2>::from(*dq),
+            theta,
+        );
+        ::core::array::from_fn(|r| ::core::array::from_fn(|c| m[(r, c)]))
+    }
+    fn gravity(q: &[f64; 2], theta: &[f64; 11]) -> [f64; 2] {
+        Arm2Scalar::gravity(&::nalgebra::SVector::<f64, 2>::from(*q), theta).data.0[0]
+    }
+    fn friction(q: &[f64; 2], dq: &[f64; 2], theta: &[f64; 11]) -> [f64; 2] {
+        Arm2Scalar::friction(
+                &::nalgebra::SVector::<f64, 2>::from(*q),
+                &::nalgebra::SVector::<f64, 2>::from(*dq),
+                theta,
+            )
+            .data
+            .0[0]
+    }
+    fn estimates(&self) -> [f64; 3] {
+        [self.a_hat, self.alpha_hat, self.beta_hat]
+    }
+    fn set_estimates(&mut self, v: &[f64; 3]) {
+        self.a_hat = v[0];
+        self.alpha_hat = v[1];
+        self.beta_hat = v[2];
+    }
+}

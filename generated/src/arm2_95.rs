@@ -517,3 +517,139 @@ impl Default for Arm2Smooth {
         Self::new()
     }
 }
+impl ::lac_runtime::Manipulator<2> for Arm2Smooth {
+    type Params = [f64; 11];
+    type Estimates = [f64; 11];
+    const SPEC: &'static str = Self::SPEC;
+    const LAMBDA: [f64; 2] = [5.0, 5.0];
+    const KD: [f64; 2] = [10.0, 10.0];
+    const EPS: Option<[f64; 2]> = Some([0.05, 0.05]);
+    fn torque(
+        &self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+    ) -> [f64; 2] {
+        Arm2Smooth::torque(
+                self,
+                &::nalgebra::SVector::<f64, 2>::from(*q),
+                &::nalgebra::SVector::<f64, 2>::from(*dq),
+                &::nalgebra::SVector::<f64, 2>::from(*qd),
+                &::nalgebra::SVector::<f64, 2>::from(*dqd),
+                &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+            )
+            .data
+            .0[0]
+    }
+    fn rates(
+        &self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+    ) -> [f64; 11] {
+        Arm2Smooth::rates(
+            self,
+            &::nalgebra::SVector::<f64, 2>::from(*q),
+            &::nalgebra::SVector::<f64, 2>::from(*dq),
+            &::nalgebra::SVector::<f64, 2>::from(*qd),
+            &::nalgebra::SVector::<f64, 2>::from(*dqd),
+            &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+        )
+    }
+    fn step(
+        &mut self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+        dt: f64,
+    ) -> [f64; 2] {
+        Arm2Smooth::step(
+                self,
+                &::nalgebra::SVector::<f64, 2>::from(*q),
+                &::nalgebra::SVector::<f64, 2>::from(*dq),
+                &::nalgebra::SVector::<f64, 2>::from(*qd),
+                &::nalgebra::SVector::<f64, 2>::from(*dqd),
+                &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+                dt,
+            )
+            .data
+            .0[0]
+    }
+    fn lyapunov(
+        &self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+        theta: &[f64; 11],
+    ) -> f64 {
+        Arm2Smooth::lyapunov(
+            self,
+            &::nalgebra::SVector::<f64, 2>::from(*q),
+            &::nalgebra::SVector::<f64, 2>::from(*dq),
+            &::nalgebra::SVector::<f64, 2>::from(*qd),
+            &::nalgebra::SVector::<f64, 2>::from(*dqd),
+            &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+            theta,
+        )
+    }
+    fn inertia(q: &[f64; 2], theta: &[f64; 11]) -> [[f64; 2]; 2] {
+        let m = Arm2Smooth::inertia(&::nalgebra::SVector::<f64, 2>::from(*q), theta);
+        ::core::array::from_fn(|r| ::core::array::from_fn(|c| m[(r, c)]))
+    }
+    fn coriolis(q: &[f64; 2], dq: &[f64; 2], theta: &[f64; 11]) -> [[f64; 2]; 2] {
+        let m = Arm2Smooth::coriolis(
+            &::nalgebra::SVector::<f64, 2>::from(*q),
+            &::nalgebra::SVector::<f64, 2>::from(*dq),
+            theta,
+        );
+        ::core::array::from_fn(|r| ::core::array::from_fn(|c| m[(r, c)]))
+    }
+    fn gravity(q: &[f64; 2], theta: &[f64; 11]) -> [f64; 2] {
+        Arm2Smooth::gravity(&::nalgebra::SVector::<f64, 2>::from(*q), theta).data.0[0]
+    }
+    fn friction(q: &[f64; 2], dq: &[f64; 2], theta: &[f64; 11]) -> [f64; 2] {
+        Arm2Smooth::friction(
+                &::nalgebra::SVector::<f64, 2>::from(*q),
+                &::nalgebra::SVector::<f64, 2>::from(*dq),
+                theta,
+            )
+            .data
+            .0[0]
+    }
+    fn estimates(&self) -> [f64; 11] {
+        [
+            self.a1_hat,
+            self.a2_hat,
+            self.a3_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+            self.beta1_1_hat,
+            self.beta1_2_hat,
+            self.beta2_1_hat,
+            self.beta2_2_hat,
+        ]
+    }
+    fn set_estimates(&mut self, v: &[f64; 11]) {
+        self.a1_hat = v[0];
+        self.a2_hat = v[1];
+        self.a3_hat = v[2];
+        self.fc1_hat = v[3];
+        self.fv1_hat = v[4];
+        self.fc2_hat = v[5];
+        self.fv2_hat = v[6];
+        self.beta1_1_hat = v[7];
+        self.beta1_2_hat = v[8];
+        self.beta2_1_hat = v[9];
+        self.beta2_2_hat = v[10];
+    }
+}

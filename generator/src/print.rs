@@ -104,7 +104,10 @@ impl<'a> Printer<'a> {
     }
 
     fn lit(&self, x: f64) -> String {
-        if let Some(ty) = self.rust().map(|r| if r == Real::F64 { "f64" } else { "f32" }) {
+        if let Some(ty) = self
+            .rust()
+            .map(|r| if r == Real::F64 { "f64" } else { "f32" })
+        {
             if let Some(name) = named_constant(x) {
                 return format!("::core::{ty}::consts::{name}");
             }

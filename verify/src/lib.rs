@@ -17,6 +17,7 @@ pub mod lyapunov;
 pub mod prove;
 pub mod reference;
 pub mod rng;
+pub mod robot;
 pub mod simulate;
 pub mod smt;
 

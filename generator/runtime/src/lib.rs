@@ -123,6 +123,74 @@ pub trait Terms: Controller {
     fn weights(t: usize, x: &Self::Signals, e: Self::Real) -> [Self::Real; 2];
 }
 
+/// What every generated manipulator controller offers (paper §4), with plain arrays so that
+/// simulators and verifiers need no matrix library: the law, its V, and the model it was
+/// derived from (H, C, g, Zα + f_N) for simulation. Matrices are row-major.
+pub trait Manipulator<const N: usize> {
+    /// a, α, θ in spec order.
+    type Params: Copy + Default + AsRef<[f64]> + AsMut<[f64]>;
+    /// The estimates, in the order of `rates`.
+    type Estimates: Copy + Default + AsRef<[f64]> + AsMut<[f64]>;
+    /// The spec.
+    const SPEC: &'static str;
+    /// Λ.
+    const LAMBDA: [f64; N];
+    /// K_D.
+    const KD: [f64; N];
+    /// ε per joint for the continuous laws.
+    const EPS: Option<[f64; N]>;
+    /// τ(q, q̇, q_d, q̇_d, q̈_d).
+    fn torque(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+    ) -> [f64; N];
+    /// The update laws.
+    fn rates(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+    ) -> Self::Estimates;
+    /// τ now, then the estimates over `dt`.
+    fn step(
+        &mut self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+        dt: f64,
+    ) -> [f64; N];
+    /// V of the law at the true parameters.
+    fn lyapunov(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+        theta: &Self::Params,
+    ) -> f64;
+    /// H(q, a).
+    fn inertia(q: &[f64; N], theta: &Self::Params) -> [[f64; N]; N];
+    /// C(q, q̇, a).
+    fn coriolis(q: &[f64; N], dq: &[f64; N], theta: &Self::Params) -> [[f64; N]; N];
+    /// g(q, a).
+    fn gravity(q: &[f64; N], theta: &Self::Params) -> [f64; N];
+    /// Zα + f_N(x, θ).
+    fn friction(q: &[f64; N], dq: &[f64; N], theta: &Self::Params) -> [f64; N];
+    /// The estimates.
+    fn estimates(&self) -> Self::Estimates;
+    /// Sets the estimates.
+    fn set_estimates(&mut self, v: &Self::Estimates);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -271,9 +271,102 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
     s.push_str("}\n\n");
     let _ = writeln!(
         s,
-        "impl Default for {name} {{ fn default() -> Self {{ Self::new() }} }}"
+        "impl Default for {name} {{ fn default() -> Self {{ Self::new() }} }}\n"
     );
+    s.push_str(&manipulator_impl(c_info(robot, law)));
     s
+}
+
+struct Info {
+    name: String,
+    n: usize,
+    p: usize,
+    fields: Vec<String>,
+    lambda: Vec<f64>,
+    kd: Vec<f64>,
+    eps: Option<Vec<f64>>,
+}
+
+fn c_info(robot: &super::lower::Robot, law: &super::law::RobotLaw) -> Info {
+    Info {
+        name: robot.name.to_string(),
+        n: robot.n,
+        p: robot.params.len(),
+        fields: law.estimates.iter().map(|e| e.field.clone()).collect(),
+        lambda: robot.lambda.clone(),
+        kd: robot.kd.clone(),
+        eps: match &robot.law {
+            RobotLawKind::Smooth(e) => Some(e.clone()),
+            _ => None,
+        },
+    }
+}
+
+/// `impl lac_runtime::Manipulator<N>`: the inherent methods with arrays for vectors.
+fn manipulator_impl(i: Info) -> String {
+    let Info {
+        name,
+        n,
+        p,
+        fields,
+        lambda,
+        kd,
+        eps,
+    } = i;
+    let ne = fields.len();
+    let arr = |v: &[f64]| {
+        format!(
+            "[{}]",
+            v.iter()
+                .map(|x| format!("{x:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let eps = eps.map_or("None".to_string(), |e| format!("Some({})", arr(&e)));
+    let v = |x: &str| format!("&::nalgebra::SVector::<f64, {n}>::from(*{x})");
+    let five = ["q", "dq", "qd", "dqd", "ddqd"].map(v).join(", ");
+    let a = format!("[f64; {n}]");
+    let args = format!("q: &{a}, dq: &{a}, qd: &{a}, dqd: &{a}, ddqd: &{a}");
+    let rows = |m: &str| {
+        format!(
+            "{{ let m = {m}; ::core::array::from_fn(|r| ::core::array::from_fn(|c| m[(r, c)])) }}"
+        )
+    };
+    let get: Vec<String> = fields.iter().map(|f| format!("self.{f}")).collect();
+    let set: String = fields
+        .iter()
+        .enumerate()
+        .map(|(k, f)| format!("self.{f} = v[{k}];"))
+        .collect();
+    format!(
+        "impl ::lac_runtime::Manipulator<{n}> for {name} {{
+        type Params = [f64; {p}];
+        type Estimates = [f64; {ne}];
+        const SPEC: &'static str = Self::SPEC;
+        const LAMBDA: [f64; {n}] = {};
+        const KD: [f64; {n}] = {};
+        const EPS: Option<[f64; {n}]> = {eps};
+        fn torque(&self, {args}) -> {a} {{ {name}::torque(self, {five}).data.0[0] }}
+        fn rates(&self, {args}) -> [f64; {ne}] {{ {name}::rates(self, {five}) }}
+        fn step(&mut self, {args}, dt: f64) -> {a} {{ {name}::step(self, {five}, dt).data.0[0] }}
+        fn lyapunov(&self, {args}, theta: &[f64; {p}]) -> f64 {{ {name}::lyapunov(self, {five}, theta) }}
+        fn inertia(q: &{a}, theta: &[f64; {p}]) -> [{a}; {n}] {}
+        fn coriolis(q: &{a}, dq: &{a}, theta: &[f64; {p}]) -> [{a}; {n}] {}
+        fn gravity(q: &{a}, theta: &[f64; {p}]) -> {a} {{ {name}::gravity({}, theta).data.0[0] }}
+        fn friction(q: &{a}, dq: &{a}, theta: &[f64; {p}]) -> {a} {{ {name}::friction({}, {}, theta).data.0[0] }}
+        fn estimates(&self) -> [f64; {ne}] {{ [{}] }}
+        fn set_estimates(&mut self, v: &[f64; {ne}]) {{ {set} }}
+        }}\n",
+        arr(&lambda),
+        arr(&kd),
+        rows(&format!("{name}::inertia({}, theta)", v("q"))),
+        rows(&format!("{name}::coriolis({}, {}, theta)", v("q"), v("dq"))),
+        v("q"),
+        v("q"),
+        v("dq"),
+        get.join(", "),
+    )
 }
 
 fn vector_inline(items: &[String], n: usize) -> String {

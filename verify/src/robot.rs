@@ -1,0 +1,358 @@
+//! Manipulators (paper §4) against their own model: closed-loop simulation of
+//! H(q)q̈ + C(q, q̇)q̇ + g(q) + Zα + f_N = τ with the controller sampled every `dt`, and the
+//! pointwise Lyapunov check V' ≤ −s̄ᵀK_D s̄ with the true H and C, for any
+//! [`lac_runtime::Manipulator`].
+//!
+//! s̄ is s for the LP and sign laws and s_ε = s − c(s)/√3 (eq. 78–79, computed here from the
+//! piecewise definition, independently of the generator) for the continuous ones. Those take
+//! ċ ≈ 0 in Y_ε, so inside the transition band (√3−1)ε/2 < |s_i| < ε the inequality can fail by
+//! a little: the check reports that cost separately.
+
+// Matrices are indexed by joint, as the paper writes them.
+#![allow(clippy::needless_range_loop)]
+
+use lac_runtime::Manipulator;
+
+use crate::rng::Rng;
+
+/// Solves H x = b by Gaussian elimination with partial pivoting; `None` if H is singular.
+pub fn solve<const N: usize>(mut h: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
+    for col in 0..N {
+        let piv = (col..N).max_by(|&i, &j| h[i][col].abs().total_cmp(&h[j][col].abs()))?;
+        if h[piv][col].abs() < 1e-300 {
+            return None;
+        }
+        h.swap(col, piv);
+        b.swap(col, piv);
+        for row in col + 1..N {
+            let f = h[row][col] / h[col][col];
+            for k in col..N {
+                h[row][k] -= f * h[col][k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut x = [0.0; N];
+    for row in (0..N).rev() {
+        let s: f64 = (row + 1..N).map(|k| h[row][k] * x[k]).sum();
+        x[row] = (b[row] - s) / h[row][row];
+    }
+    Some(x)
+}
+
+/// q̈ of the model for a torque τ.
+pub fn acceleration<M: Manipulator<N>, const N: usize>(
+    q: &[f64; N],
+    dq: &[f64; N],
+    tau: &[f64; N],
+    theta: &M::Params,
+) -> [f64; N] {
+    let h = M::inertia(q, theta);
+    let c = M::coriolis(q, dq, theta);
+    let g = M::gravity(q, theta);
+    let f = M::friction(q, dq, theta);
+    let rhs: [f64; N] = std::array::from_fn(|i| {
+        tau[i] - (0..N).map(|k| c[i][k] * dq[k]).sum::<f64>() - g[i] - f[i]
+    });
+    solve(h, rhs).unwrap_or([f64::NAN; N])
+}
+
+/// c_i(s) of eq. (79), piece by piece.
+pub fn c_of_s(s: f64, eps: f64) -> f64 {
+    let r3 = 3f64.sqrt();
+    let kappa = (r3 - 1.0) * eps / 2.0;
+    let (r, b) = ((r3 - 1.0) * eps, (2.0 - r3) * eps);
+    let a = s.abs();
+    let m = if a <= kappa {
+        r3 * a
+    } else if a <= eps {
+        b + (r * r - (a - eps).powi(2)).max(0.0).sqrt()
+    } else {
+        eps
+    };
+    lac_runtime::sgn(s) * m
+}
+
+/// s and s̄ per joint.
+pub fn s_and_bar<M: Manipulator<N>, const N: usize>(
+    q: &[f64; N],
+    dq: &[f64; N],
+    qd: &[f64; N],
+    dqd: &[f64; N],
+) -> ([f64; N], [f64; N]) {
+    let s: [f64; N] = std::array::from_fn(|i| dq[i] - dqd[i] + M::LAMBDA[i] * (q[i] - qd[i]));
+    let bar = match M::EPS {
+        Some(eps) => std::array::from_fn(|i| s[i] - c_of_s(s[i], eps[i]) / 3f64.sqrt()),
+        None => s,
+    };
+    (s, bar)
+}
+
+/// Whether joint i's s is inside the transition band of the continuous law.
+fn in_band<const N: usize>(s: &[f64; N], eps: Option<[f64; N]>) -> bool {
+    eps.is_some_and(|e| {
+        (0..N).any(|i| s[i].abs() > (3f64.sqrt() - 1.0) * e[i] / 2.0 && s[i].abs() < e[i])
+    })
+}
+
+/// The result of the pointwise check.
+#[derive(Clone, Debug, Default)]
+pub struct Pointwise {
+    /// Points checked.
+    pub points: usize,
+    /// A state outside the transition band where V' > −s̄ᵀK_D s̄: (q, q̇, q_d, q̇_d, V', bound).
+    pub violation: Option<(Vec<f64>, f64, f64)>,
+    /// The largest V' + s̄ᵀK_D s̄ outside the band (≤ 0 when the law holds).
+    pub worst: f64,
+    /// The largest V' + s̄ᵀK_D s̄ inside the transition band: what ċ ≈ 0 costs.
+    pub band_cost: f64,
+    /// How many points fell in the band.
+    pub band_points: usize,
+}
+
+fn random_state<const N: usize>(rng: &mut Rng) -> [[f64; N]; 5] {
+    let q = std::array::from_fn(|_| rng.uniform(-3.0, 3.0));
+    let dq = std::array::from_fn(|_| rng.uniform(-2.0, 2.0));
+    // Desired states near the actual ones, so s is often small (in and near the band).
+    let scale = rng.decades(-3.0, 0.0);
+    let qd = std::array::from_fn(|i| q[i] + scale * rng.uniform(-1.0, 1.0));
+    let dqd = std::array::from_fn(|i| dq[i] + scale * rng.uniform(-1.0, 1.0));
+    let ddqd = std::array::from_fn(|_| rng.uniform(-2.0, 2.0));
+    [q, dq, qd, dqd, ddqd]
+}
+
+/// Pointwise check at `points` random states, with the true parameters `theta` and random
+/// estimates of magnitude ≤ `estimate`.
+pub fn pointwise<M: Manipulator<N> + Clone, const N: usize>(
+    ctl: &M,
+    theta: &M::Params,
+    points: usize,
+    estimate: f64,
+    seed: u64,
+) -> Pointwise {
+    let mut rng = Rng::new(seed);
+    let mut out = Pointwise {
+        points,
+        worst: f64::NEG_INFINITY,
+        band_cost: f64::NEG_INFINITY,
+        ..Pointwise::default()
+    };
+    for _ in 0..points {
+        let [q, dq, qd, dqd, ddqd] = random_state::<N>(&mut rng);
+        let mut c = ctl.clone();
+        let mut est = M::Estimates::default();
+        for v in est.as_mut() {
+            *v = rng.uniform(-estimate, estimate);
+        }
+        c.set_estimates(&est);
+        let tau = c.torque(&q, &dq, &qd, &dqd, &ddqd);
+        let ddq = acceleration::<M, N>(&q, &dq, &tau, theta);
+        let r = c.rates(&q, &dq, &qd, &dqd, &ddqd);
+        let at = |h: f64| {
+            let mv = |x: &[f64; N], d: &[f64; N]| -> [f64; N] {
+                std::array::from_fn(|i| x[i] + h * d[i])
+            };
+            let mut d = c.clone();
+            let mut e = est;
+            for (v, rk) in e.as_mut().iter_mut().zip(r.as_ref()) {
+                *v += h * rk;
+            }
+            d.set_estimates(&e);
+            d.lyapunov(
+                &mv(&q, &dq),
+                &mv(&dq, &ddq),
+                &mv(&qd, &dqd),
+                &mv(&dqd, &ddqd),
+                &ddqd,
+                theta,
+            )
+        };
+        let norm = 1.0
+            + dq.iter()
+                .chain(&ddq)
+                .chain(&dqd)
+                .chain(&ddqd)
+                .map(|v| v.abs())
+                .sum::<f64>()
+            + r.as_ref().iter().map(|v| v.abs()).sum::<f64>();
+        let h = 1e-7 / norm;
+        let d1 = (at(h) - at(-h)) / (2.0 * h);
+        let d2 = (at(h / 2.0) - at(-h / 2.0)) / h;
+        let v = at(0.0).abs();
+        let tol = 2.0 * (d1 - d2).abs() + 128.0 * f64::EPSILON * (1.0 + v) / h;
+        let (s, bar) = s_and_bar::<M, N>(&q, &dq, &qd, &dqd);
+        let bound = -(0..N).map(|i| M::KD[i] * bar[i] * bar[i]).sum::<f64>();
+        let excess = d2 - bound;
+        if in_band(&s, M::EPS) {
+            out.band_points += 1;
+            out.band_cost = out.band_cost.max(excess);
+        } else {
+            out.worst = out.worst.max(excess - tol);
+            if excess > tol && out.violation.is_none() {
+                let state: Vec<f64> = q
+                    .iter()
+                    .chain(&dq)
+                    .chain(&qd)
+                    .chain(&dqd)
+                    .copied()
+                    .collect();
+                out.violation = Some((state, d2, bound));
+            }
+        }
+    }
+    out
+}
+
+/// A simulated run of a manipulator.
+#[derive(Clone, Debug, Default)]
+pub struct Run {
+    /// Sample times.
+    pub t: Vec<f64>,
+    /// q̃ = q − q_d per joint, per sample.
+    pub error: Vec<Vec<f64>>,
+    /// τ per joint, per sample.
+    pub torque: Vec<Vec<f64>>,
+    /// Each estimate's trajectory.
+    pub estimates: Vec<Vec<f64>>,
+    /// V per sample.
+    pub v: Vec<f64>,
+}
+
+/// How a run senses and acts, beyond the ideal simulation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Hardware {
+    /// Position quantisation step (e.g. 350°/4096 for a 12-bit A/D over 350°), 0 for none.
+    pub quantum: f64,
+    /// Velocity from a filtered difference of the measured position: the filter's time constant
+    /// (0: use the true velocity).
+    pub velocity_filter: f64,
+    /// Torque limit |τ_i| ≤ this (0: none).
+    pub torque_limit: f64,
+    /// Standard deviation-like amplitude of uniform position noise (0: none).
+    pub noise: f64,
+}
+
+/// Simulates `t_end` s: the controller samples every `dt` (zero-order hold), the arm integrates
+/// with RK4 in `substeps`; `desired(t)` gives q_d, q̇_d, q̈_d.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate<M: Manipulator<N>, const N: usize>(
+    ctl: &mut M,
+    theta: &M::Params,
+    desired: impl Fn(f64) -> [[f64; N]; 3],
+    dt: f64,
+    t_end: f64,
+    substeps: usize,
+    hw: Hardware,
+    seed: u64,
+) -> Run {
+    let mut rng = Rng::new(seed);
+    let (mut q, mut dq) = ([0.0; N], [0.0; N]);
+    let steps = (t_end / dt).round() as usize;
+    let mut run = Run {
+        estimates: vec![Vec::new(); ctl.estimates().as_ref().len()],
+        ..Run::default()
+    };
+    let mut prev_meas = q;
+    let mut dq_filt = [0.0; N];
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let [qd, dqd, ddqd] = desired(t);
+        // What the controller sees.
+        let meas: [f64; N] = std::array::from_fn(|i| {
+            let noisy = q[i]
+                + if hw.noise > 0.0 {
+                    hw.noise * rng.uniform(-1.0, 1.0)
+                } else {
+                    0.0
+                };
+            if hw.quantum > 0.0 {
+                (noisy / hw.quantum).round() * hw.quantum
+            } else {
+                noisy
+            }
+        });
+        let vel: [f64; N] = if hw.velocity_filter > 0.0 {
+            let a = dt / (hw.velocity_filter + dt);
+            std::array::from_fn(|i| {
+                let raw = if k == 0 {
+                    0.0
+                } else {
+                    (meas[i] - prev_meas[i]) / dt
+                };
+                dq_filt[i] += a * (raw - dq_filt[i]);
+                dq_filt[i]
+            })
+        } else {
+            dq
+        };
+        prev_meas = meas;
+        run.v.push(ctl.lyapunov(&q, &dq, &qd, &dqd, &ddqd, theta));
+        let mut tau = ctl.step(&meas, &vel, &qd, &dqd, &ddqd, dt);
+        if hw.torque_limit > 0.0 {
+            for x in &mut tau {
+                *x = x.clamp(-hw.torque_limit, hw.torque_limit);
+            }
+        }
+        run.t.push(t);
+        run.error.push((0..N).map(|i| q[i] - qd[i]).collect());
+        run.torque.push(tau.to_vec());
+        for (tr, v) in run.estimates.iter_mut().zip(ctl.estimates().as_ref()) {
+            tr.push(*v);
+        }
+        let h = dt / substeps as f64;
+        let f = |q: &[f64; N], dq: &[f64; N]| acceleration::<M, N>(q, dq, &tau, theta);
+        for _ in 0..substeps {
+            let add = |x: &[f64; N], d: &[f64; N], w: f64| -> [f64; N] {
+                std::array::from_fn(|i| x[i] + w * d[i])
+            };
+            let k1v = f(&q, &dq);
+            let k1q = dq;
+            let (q2, v2) = (add(&q, &k1q, h / 2.0), add(&dq, &k1v, h / 2.0));
+            let k2v = f(&q2, &v2);
+            let k2q = v2;
+            let (q3, v3) = (add(&q, &k2q, h / 2.0), add(&dq, &k2v, h / 2.0));
+            let k3v = f(&q3, &v3);
+            let k3q = v3;
+            let (q4, v4) = (add(&q, &k3q, h), add(&dq, &k3v, h));
+            let k4v = f(&q4, &v4);
+            let k4q = v4;
+            for i in 0..N {
+                q[i] += h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
+                dq[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+            }
+        }
+    }
+    run
+}
+
+impl Run {
+    /// max |q̃_i| for t ≥ `after`.
+    pub fn max_error(&self, joint: usize, after: f64) -> f64 {
+        self.t
+            .iter()
+            .zip(&self.error)
+            .filter(|(t, _)| **t >= after)
+            .map(|(_, e)| e[joint].abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// RMS of q̃_i for t ≥ `after`.
+    pub fn rms_error(&self, joint: usize, after: f64) -> f64 {
+        let v: Vec<f64> = self
+            .t
+            .iter()
+            .zip(&self.error)
+            .filter(|(t, _)| **t >= after)
+            .map(|(_, e)| e[joint] * e[joint])
+            .collect();
+        (v.iter().sum::<f64>() / v.len().max(1) as f64).sqrt()
+    }
+
+    /// max |τ_i| over the run.
+    pub fn max_torque(&self, joint: usize) -> f64 {
+        self.torque
+            .iter()
+            .map(|t| t[joint].abs())
+            .fold(0.0, f64::max)
+    }
+}
