@@ -207,34 +207,31 @@ pub robot Arm2Scalar {
         let t18 = ::lac_runtime::libm::fabs(t5 - t13);
         let t19 = ::lac_runtime::libm::fabs(t9 - t17);
         let t20 = ::lac_runtime::libm::fabs(t6 + t10);
-        [
-            (t18
-                * f64::max(
-                    t20,
-                    f64::max(
-                        ::lac_runtime::libm::fabs(
-                            t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t14)
-                                - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t17),
-                        ),
-                        ::lac_runtime::libm::fabs(t6),
+        let r0 = (t18
+            * f64::max(
+                t20,
+                f64::max(
+                    ::lac_runtime::libm::fabs(
+                        t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t14)
+                            - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t17),
                     ),
-                )
-                + t19
-                    * f64::max(t20, ::lac_runtime::libm::fabs(t1 * t6 + t2 * dq1 * t14)))
-                * self.gamma_a,
-            (t18
+                    ::lac_runtime::libm::fabs(t6),
+                ),
+            ) + t19 * f64::max(t20, ::lac_runtime::libm::fabs(t1 * t6 + t2 * dq1 * t14)))
+            * self.gamma_a;
+        let r1 = (t18
+            * f64::max(
+                ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
+                ::lac_runtime::libm::fabs(dq1),
+            )
+            + t19
                 * f64::max(
-                    ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
-                    ::lac_runtime::libm::fabs(dq1),
-                )
-                + t19
-                    * f64::max(
-                        ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq2)),
-                        ::lac_runtime::libm::fabs(dq2),
-                    )) * self.gamma_alpha,
-            (t18 * f64::max(dq1 * dq1, 1.0) + t19 * f64::max(1.0, dq2 * dq2))
-                * self.gamma_beta,
-        ]
+                    ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq2)),
+                    ::lac_runtime::libm::fabs(dq2),
+                )) * self.gamma_alpha;
+        let r2 = (t18 * f64::max(dq1 * dq1, 1.0) + t19 * f64::max(1.0, dq2 * dq2))
+            * self.gamma_beta;
+        [r0, r1, r2]
     }
     /// One sample: τ now, then the estimates over `dt` (forward Euler).
     #[allow(unused_variables, clippy::manual_clamp)]

@@ -251,22 +251,21 @@ pub robot Arm2Smooth {
         let t20 = t6 + t10;
         let t21 = ::lac_runtime::libm::fabs(t14);
         let t22 = ::lac_runtime::libm::fabs(t19);
-        [
-            (-t14
-                * (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t15)
-                    - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18))
-                - t19 * (t1 * t6 + t2 * dq1 * t15)) * self.gamma_a1,
-            -t6 * t14 * self.gamma_a2,
-            (-t14 * t20 - t19 * t20) * self.gamma_a3,
-            -::lac_runtime::sgn(dq1) * t14 * self.gamma_fc1,
-            -dq1 * t14 * self.gamma_fv1,
-            -::lac_runtime::sgn(dq2) * t19 * self.gamma_fc2,
-            -dq2 * t19 * self.gamma_fv2,
-            dq1 * dq1 * t21 * self.gamma_beta1_1,
-            t21 * self.gamma_beta1_2,
-            dq2 * dq2 * t22 * self.gamma_beta2_1,
-            t22 * self.gamma_beta2_2,
-        ]
+        let r0 = (-t14
+            * (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t15)
+                - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18))
+            - t19 * (t1 * t6 + t2 * dq1 * t15)) * self.gamma_a1;
+        let r1 = -t6 * t14 * self.gamma_a2;
+        let r2 = (-t14 * t20 - t19 * t20) * self.gamma_a3;
+        let r3 = -::lac_runtime::sgn(dq1) * t14 * self.gamma_fc1;
+        let r4 = -dq1 * t14 * self.gamma_fv1;
+        let r5 = -::lac_runtime::sgn(dq2) * t19 * self.gamma_fc2;
+        let r6 = -dq2 * t19 * self.gamma_fv2;
+        let r7 = dq1 * dq1 * t21 * self.gamma_beta1_1;
+        let r8 = t21 * self.gamma_beta1_2;
+        let r9 = dq2 * dq2 * t22 * self.gamma_beta2_1;
+        let r10 = t22 * self.gamma_beta2_2;
+        [r0, r1, r2, r3, r4, r5, r6, r7, r8, r9, r10]
     }
     /// One sample: τ now, then the estimates over `dt` (forward Euler).
     #[allow(unused_variables, clippy::manual_clamp)]

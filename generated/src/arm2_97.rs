@@ -178,18 +178,17 @@ pub robot Arm2Lp {
         let t10 = t9 + 5.0 * t8;
         let t11 = ddqd2 - 5.0 * t9;
         let t12 = t7 + t11;
-        [
-            (-t5
-                * (t1 * t11 + (2.0 * t1 * t7 - t2 * dq2 * t6)
-                    - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t8))
-                - t10 * (t1 * t7 + t2 * dq1 * t6)) * self.gamma_a1,
-            -t5 * t7 * self.gamma_a2,
-            (-t5 * t12 - t10 * t12) * self.gamma_a3,
-            -::lac_runtime::sgn(dq1) * t5 * self.gamma_fc1,
-            -dq1 * t5 * self.gamma_fv1,
-            -::lac_runtime::sgn(dq2) * t10 * self.gamma_fc2,
-            -dq2 * t10 * self.gamma_fv2,
-        ]
+        let r0 = (-t5
+            * (t1 * t11 + (2.0 * t1 * t7 - t2 * dq2 * t6)
+                - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t8))
+            - t10 * (t1 * t7 + t2 * dq1 * t6)) * self.gamma_a1;
+        let r1 = -t5 * t7 * self.gamma_a2;
+        let r2 = (-t5 * t12 - t10 * t12) * self.gamma_a3;
+        let r3 = -::lac_runtime::sgn(dq1) * t5 * self.gamma_fc1;
+        let r4 = -dq1 * t5 * self.gamma_fv1;
+        let r5 = -::lac_runtime::sgn(dq2) * t10 * self.gamma_fc2;
+        let r6 = -dq2 * t10 * self.gamma_fv2;
+        [r0, r1, r2, r3, r4, r5, r6]
     }
     /// One sample: τ now, then the estimates over `dt` (forward Euler).
     #[allow(unused_variables, clippy::manual_clamp)]

@@ -140,6 +140,19 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
 /// The proc macro's work: tokens in, the controller's items (or every error) out.
 pub fn expand(tokens: TokenStream) -> TokenStream {
     let text = tokens.to_string();
+    if robot::is_robot(&text) {
+        return match robot::compile(tokens) {
+            Ok(mut c) => match robot::emit::emit(&mut c, &text).parse::<TokenStream>() {
+                Ok(ts) => respan(ts, proc_macro2::Span::mixed_site()),
+                Err(e) => syn::Error::new(
+                    proc_macro2::Span::call_site(),
+                    format!("internal error: {e}"),
+                )
+                .to_compile_error(),
+            },
+            Err(e) => e.to_compile_error(),
+        };
+    }
     match compile(tokens) {
         Ok(c) => {
             let body = emit::emit(&c.model, &c.law, &text);

@@ -318,3 +318,37 @@ pub fn vector(pb: &mut Problem, comps: &[Id], j: u16, ell: Id, norm: Norm, name:
         moved: vec![j],
     }
 }
+
+/// The claims of a manipulator spec: every declared bound of each joint's nonlinear friction,
+/// per component and parameter (Assumption 3 as used by Lemma 5).
+pub fn robot_claims(c: &lac_generator::robot::CompiledRobot) -> Problem {
+    let r = &c.robot;
+    let mut pb = Problem {
+        graph: r.graph.clone(),
+        signals: r.input_names(),
+        error: "s".into(),
+        params: r
+            .params
+            .iter()
+            .map(|p| (p.name.to_string(), p.nonneg))
+            .collect(),
+        claims: Vec::new(),
+    };
+    for (i, nl) in r.nonlinear.iter().enumerate() {
+        let Some(nl) = nl else { continue };
+        for (which, comps, maps) in [("g", &nl.g, &nl.g_bounds), ("h", &nl.h, &nl.h_bounds)] {
+            for (k, (comp, m)) in comps.iter().zip(maps).enumerate() {
+                for b in m {
+                    let name = format!(
+                        "joint{}.{which}[{k}].{}",
+                        i + 1,
+                        pb.params[b.param as usize].0
+                    );
+                    let claim = coordinate(&mut pb, *comp, b, name, &format!("{which}[{k}]"));
+                    pb.claims.push(claim);
+                }
+            }
+        }
+    }
+    pb
+}

@@ -1,0 +1,200 @@
+//! Robot laws against their model (§4): pointwise V' ≤ −s̄ᵀK_D s̄ with the true H and C, the
+//! corrected sign +f_N(x, 0) against the paper's −f_N(x, 0), Theorem 6's ultimate bound in
+//! closed loop, and the friction bounds proved.
+
+use lac_generated::{arm2_89::Arm2Scalar, arm2_95::Arm2Smooth, arm2_97::Arm2Lp};
+use lac_runtime::Manipulator;
+use lac_verify::robot::{Hardware, pointwise, simulate};
+
+/// The arm's true parameters without the Stribeck part (d_i = 0, so f_N = 0).
+fn without_stribeck() -> [f64; 11] {
+    let mut t = Arm2Lp::TRUTH;
+    t[7] = 0.0;
+    t[9] = 0.0;
+    t
+}
+
+#[test]
+fn lp_baseline_decreases_v_when_friction_is_linear_and_not_otherwise() {
+    let r = pointwise(&Arm2Lp::new(), &without_stribeck(), 4000, 5.0, 3);
+    assert!(
+        r.violation.is_none(),
+        "(97) with f_N = 0: {:?}",
+        r.violation
+    );
+    // With the Stribeck friction, which (97) does not model, the inequality fails somewhere.
+    let r = pointwise(&Arm2Lp::new(), &Arm2Lp::TRUTH, 4000, 5.0, 3);
+    assert!(r.violation.is_some(), "(97) cannot dominate f_N");
+}
+
+#[test]
+fn continuous_laws_decrease_v_outside_the_transition_band() {
+    let r = pointwise(&Arm2Smooth::new(), &Arm2Smooth::TRUTH, 4000, 5.0, 4);
+    assert!(r.violation.is_none(), "(95): {:?}", r.violation);
+    assert!(r.band_points > 100, "the samples reach the transition band");
+    let r89 = pointwise(&Arm2Scalar::new(), &Arm2Scalar::TRUTH, 4000, 5.0, 5);
+    assert!(r89.violation.is_none(), "(89): {:?}", r89.violation);
+    // What ċ ≈ 0 costs inside the band, measured (the README reports it).
+    println!(
+        "ċ ≈ 0 costs at most {:.3e} (95) and {:.3e} (89) in V' + s̄ᵀK_D s̄ inside the band",
+        r.band_cost, r89.band_cost
+    );
+}
+
+lac_macros::controller! {
+    /// One joint with f_N(x, 0) = 5·sgn(q̇) ≠ 0 (g(x, 0) = 5), the sign law (72)/(76).
+    pub robot OneJoint {
+        joints 1;
+        params a1;
+        inertia [[a1]];
+        theta d1 >= 0, w1 >= 0;
+        nonlinear 1: [5 + d1] * [sgn(dq1) * exp(-dq1^2 * w1)] bounds g: [{d1: 1}], h: [{w1: dq1^2}], hbar: 1;
+        lambda [2];
+        kd [3];
+        law sign;
+        truth a1 = 0.5, d1 = 0.3, w1 = 0.5;
+    }
+}
+
+/// The same controller with the sign of f_N(x, 0) printed in the paper's (72): −f_N(x, 0).
+#[derive(Clone, Copy, Default)]
+struct PaperSign(OneJoint);
+
+impl Manipulator<1> for PaperSign {
+    type Params = [f64; 3];
+    type Estimates = [f64; 3];
+    const SPEC: &'static str = OneJoint::SPEC;
+    const LAMBDA: [f64; 1] = <OneJoint as Manipulator<1>>::LAMBDA;
+    const KD: [f64; 1] = <OneJoint as Manipulator<1>>::KD;
+    const EPS: Option<[f64; 1]> = None;
+    fn torque(
+        &self,
+        q: &[f64; 1],
+        dq: &[f64; 1],
+        qd: &[f64; 1],
+        dqd: &[f64; 1],
+        ddqd: &[f64; 1],
+    ) -> [f64; 1] {
+        // f_N(x, 0) = g(x, 0)·h(x, 0) = 5·sgn(q̇): the generated law adds it, the paper subtracts it.
+        let tau = Manipulator::torque(&self.0, q, dq, qd, dqd, ddqd);
+        [tau[0] - 2.0 * 5.0 * lac_runtime::sgn(dq[0])]
+    }
+    fn rates(
+        &self,
+        q: &[f64; 1],
+        dq: &[f64; 1],
+        qd: &[f64; 1],
+        dqd: &[f64; 1],
+        ddqd: &[f64; 1],
+    ) -> [f64; 3] {
+        Manipulator::rates(&self.0, q, dq, qd, dqd, ddqd)
+    }
+    fn step(
+        &mut self,
+        q: &[f64; 1],
+        dq: &[f64; 1],
+        qd: &[f64; 1],
+        dqd: &[f64; 1],
+        ddqd: &[f64; 1],
+        dt: f64,
+    ) -> [f64; 1] {
+        let tau = self.torque(q, dq, qd, dqd, ddqd);
+        let r = self.rates(q, dq, qd, dqd, ddqd);
+        let mut e = self.estimates();
+        for (v, rk) in e.iter_mut().zip(r) {
+            *v += dt * rk;
+        }
+        self.set_estimates(&e);
+        tau
+    }
+    fn lyapunov(
+        &self,
+        q: &[f64; 1],
+        dq: &[f64; 1],
+        qd: &[f64; 1],
+        dqd: &[f64; 1],
+        ddqd: &[f64; 1],
+        theta: &[f64; 3],
+    ) -> f64 {
+        Manipulator::lyapunov(&self.0, q, dq, qd, dqd, ddqd, theta)
+    }
+    fn inertia(q: &[f64; 1], theta: &[f64; 3]) -> [[f64; 1]; 1] {
+        <OneJoint as Manipulator<1>>::inertia(q, theta)
+    }
+    fn coriolis(q: &[f64; 1], dq: &[f64; 1], theta: &[f64; 3]) -> [[f64; 1]; 1] {
+        <OneJoint as Manipulator<1>>::coriolis(q, dq, theta)
+    }
+    fn gravity(q: &[f64; 1], theta: &[f64; 3]) -> [f64; 1] {
+        <OneJoint as Manipulator<1>>::gravity(q, theta)
+    }
+    fn friction(q: &[f64; 1], dq: &[f64; 1], theta: &[f64; 3]) -> [f64; 1] {
+        <OneJoint as Manipulator<1>>::friction(q, dq, theta)
+    }
+    fn estimates(&self) -> [f64; 3] {
+        Manipulator::estimates(&self.0)
+    }
+    fn set_estimates(&mut self, v: &[f64; 3]) {
+        Manipulator::set_estimates(&mut self.0, v)
+    }
+}
+
+#[test]
+fn the_papers_sign_of_f_n_fails_and_the_corrected_one_passes() {
+    let corrected = pointwise(&OneJoint::new(), &OneJoint::TRUTH, 4000, 3.0, 6);
+    assert!(
+        corrected.violation.is_none(),
+        "+f_N(x, 0): {:?}",
+        corrected.violation
+    );
+    let paper = pointwise(&PaperSign(OneJoint::new()), &OneJoint::TRUTH, 4000, 3.0, 6);
+    let (state, v_dot, bound) = paper
+        .violation
+        .expect("−f_N(x, 0) must violate V' ≤ −sᵀK_D s somewhere");
+    assert!(v_dot > bound, "V' = {v_dot} at {state:?}");
+}
+
+#[test]
+fn controller_95_reaches_theorem_6s_bound() {
+    let desired = |t: f64| {
+        let [q, dq, ddq] = Arm2Smooth::desired(t);
+        [q.data.0[0], dq.data.0[0], ddq.data.0[0]]
+    };
+    let mut c = Arm2Smooth::new();
+    let run = simulate(
+        &mut c,
+        &Arm2Smooth::TRUTH,
+        desired,
+        1e-5,
+        40.0,
+        1,
+        Hardware::default(),
+        1,
+    );
+    let bound = (3f64.sqrt() - 1.0) * 0.05 / (2.0 * 5.0);
+    for joint in 0..2 {
+        let late = run.max_error(joint, 35.0);
+        // Within Theorem 6's ultimate bound, up to 5% for the sampling and ċ ≈ 0.
+        assert!(
+            late <= 1.05 * bound,
+            "joint {}: max |q̃| over the last 5 s = {late}, bound {bound}",
+            joint + 1
+        );
+    }
+}
+
+#[test]
+fn the_arms_friction_bounds_are_proved() {
+    for spec in [Arm2Smooth::SPEC, Arm2Scalar::SPEC] {
+        let c =
+            lac_generator::robot::compile_str("arm2.lac", spec).unwrap_or_else(|d| panic!("{d}"));
+        let pb = lac_verify::claim::robot_claims(&c);
+        assert_eq!(pb.claims.len(), 4);
+        for claim in &pb.claims {
+            let v = lac_verify::prove::check(&pb, claim, lac_verify::Budget::default());
+            assert!(
+                matches!(v.outcome, lac_verify::Outcome::Proved { .. }),
+                "{v}"
+            );
+        }
+    }
+}
