@@ -3,12 +3,19 @@
 //! ε = 0.05, on the model and friction of the spec (a from Table 3, F_c = 0.49, F_s = 3.5,
 //! F_v = 0.15, v_s = 0.189) tracking q_d = (π/6, π/4)(1 − cos t).
 //!
+//! Then an experiment-like run (§4.4.3): 2 ms sampling with zero-order hold, Table 2's gains,
+//! Γ_β = I, ε = 0.1, positions quantised like a 12-bit A/D over 350° with ±0.05° noise,
+//! velocities from a filtered difference (10 ms), torques limited to ±5 N·m; (97) against
+//! (95), with the FFT of the tracking errors (cf. Figure 9).
+//!
 //! `cargo run --release --example robot_2dof [-- OUT_DIR]` writes figures like the paper's
-//! Figures 3 and 4 as SVG and prints the comparison table.
+//! Figures 3, 4, 6 and 9 as SVG and prints the comparison tables.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use lac_generated::arm2_95_exp::Arm2SmoothExp;
+use lac_generated::arm2_97_exp::Arm2LpExp;
 use lac_generated::{arm2_89::Arm2Scalar, arm2_95::Arm2Smooth, arm2_97::Arm2Lp};
 use lac_runtime::Manipulator;
 use lac_verify::robot::{Hardware, Run, simulate};
@@ -43,6 +50,98 @@ fn run<M: Manipulator<2> + Clone>(ctl: M, theta: &M::Params) -> (Run, f64) {
     }
     let per_step = start.elapsed().as_secs_f64() / (reps * samples) as f64;
     (r, per_step)
+}
+
+/// |DFT| of a real signal (radix-2, zero-padded to a power of two), with the frequencies.
+fn spectrum(x: &[f64], dt: f64) -> Vec<(f64, f64)> {
+    let n = x.len().next_power_of_two();
+    let mut re: Vec<f64> = x
+        .iter()
+        .copied()
+        .chain(std::iter::repeat(0.0))
+        .take(n)
+        .collect();
+    let mut im = vec![0.0; n];
+    let mut j = 0;
+    for i in 1..n {
+        let mut bit = n >> 1;
+        while j & bit != 0 {
+            j ^= bit;
+            bit >>= 1;
+        }
+        j |= bit;
+        if i < j {
+            re.swap(i, j);
+            im.swap(i, j);
+        }
+    }
+    let mut len = 2;
+    while len <= n {
+        let ang = -std::f64::consts::TAU / len as f64;
+        for start in (0..n).step_by(len) {
+            for k in 0..len / 2 {
+                let (wr, wi) = ((ang * k as f64).cos(), (ang * k as f64).sin());
+                let (a, b) = (start + k, start + k + len / 2);
+                let (xr, xi) = (re[b] * wr - im[b] * wi, re[b] * wi + im[b] * wr);
+                re[b] = re[a] - xr;
+                im[b] = im[a] - xi;
+                re[a] += xr;
+                im[a] += xi;
+            }
+        }
+        len <<= 1;
+    }
+    (0..n / 2)
+        .map(|k| {
+            (
+                k as f64 / (n as f64 * dt),
+                2.0 * re[k].hypot(im[k]) / x.len() as f64,
+            )
+        })
+        .collect()
+}
+
+fn fft_figure(
+    path: &Path,
+    runs: &[(&str, &Run)],
+    dt: f64,
+    after: f64,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(path, (1100, 700)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(
+        "Experiment-like run: spectrum of the tracking errors — cf. the paper's Figure 9",
+        ("sans-serif", 20),
+    )?;
+    let cells = root.split_evenly((2, runs.len()));
+    for (col, (name, r)) in runs.iter().enumerate() {
+        for joint in 0..2 {
+            let x: Vec<f64> =
+                r.t.iter()
+                    .zip(&r.error)
+                    .filter(|(t, _)| **t >= after)
+                    .map(|(_, e)| e[joint])
+                    .collect();
+            let spec: Vec<(f64, f64)> = spectrum(&x, dt)
+                .into_iter()
+                .filter(|(f, _)| *f <= 10.0)
+                .collect();
+            let top = spec.iter().map(|p| p.1).fold(1e-12, f64::max);
+            let mut chart = ChartBuilder::on(&cells[joint * runs.len() + col])
+                .caption(
+                    format!("{name}: |FFT(q̃{})| [rad]", joint + 1),
+                    ("sans-serif", 16),
+                )
+                .margin(8)
+                .x_label_area_size(30)
+                .y_label_area_size(70)
+                .build_cartesian_2d(0.0..10.0, 0.0..1.05 * top)?;
+            chart.configure_mesh().x_desc("f [Hz]").draw()?;
+            chart.draw_series(LineSeries::new(spec, BLUE.stroke_width(1)))?;
+        }
+    }
+    root.present()?;
+    Ok(())
 }
 
 fn figure(
@@ -98,7 +197,10 @@ fn figure(
                 .margin(8)
                 .x_label_area_size(30)
                 .y_label_area_size(60)
-                .build_cartesian_2d(0.0..T_END, (lo - pad)..(hi + pad))?;
+                .build_cartesian_2d(
+                    0.0..r.t.last().copied().unwrap_or(T_END),
+                    (lo - pad)..(hi + pad),
+                )?;
             chart.configure_mesh().x_desc("t [s]").draw()?;
             let colors = [BLUE, RED, GREEN, MAGENTA];
             for (k, (line, label)) in lines.iter().zip(&names).enumerate() {
@@ -107,7 +209,7 @@ fn figure(
                     r.t.iter()
                         .copied()
                         .zip(line.iter().copied())
-                        .step_by(1000)
+                        .step_by((r.t.len() / 4000).max(1))
                         .collect();
                 chart
                     .draw_series(LineSeries::new(pts, color.stroke_width(1)))?
@@ -201,6 +303,71 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "wrote {} and {}",
         out.join("robot_fig3.svg").display(),
         out.join("robot_fig4.svg").display()
+    );
+    experiment(&out)
+}
+
+/// §4.4.3: the experiment-like run, (97) against (95).
+fn experiment(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
+    let hw = Hardware {
+        quantum: 350f64.to_radians() / 4096.0,
+        velocity_filter: 0.01,
+        torque_limit: 5.0,
+        noise: 0.05f64.to_radians(),
+    };
+    let (dt, t_end) = (2e-3, 40.0);
+    println!();
+    println!(
+        "experiment-like run (§4.4.3): {t_end} s at 2 ms, 12-bit positions over 350° with ±0.05° noise, filtered velocities, |τ| ≤ 5 N·m"
+    );
+    let mut c97 = Arm2LpExp::new();
+    let e97 = simulate(&mut c97, &Arm2LpExp::TRUTH, desired, dt, t_end, 20, hw, 7);
+    let mut c95 = Arm2SmoothExp::new();
+    let e95 = simulate(
+        &mut c95,
+        &Arm2SmoothExp::TRUTH,
+        desired,
+        dt,
+        t_end,
+        20,
+        hw,
+        7,
+    );
+    println!();
+    println!("| controller | max |q̃1| | RMS q̃1 | max |q̃2| | RMS q̃2 | max |τ1| | max |τ2| |");
+    println!("|---|---|---|---|---|---|---|");
+    for (name, r) in [("(97) LP", &e97), ("(95)", &e95)] {
+        println!(
+            "| {name} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.3} | {:.3} |",
+            r.max_error(0, AFTER),
+            r.rms_error(0, AFTER),
+            r.max_error(1, AFTER),
+            r.rms_error(1, AFTER),
+            r.max_torque(0),
+            r.max_torque(1)
+        );
+    }
+    println!(
+        "RMS error (97)/(95): joint 1 {:.1}×, joint 2 {:.1}×",
+        e97.rms_error(0, AFTER) / e95.rms_error(0, AFTER),
+        e97.rms_error(1, AFTER) / e95.rms_error(1, AFTER)
+    );
+    figure(
+        &out.join("robot_fig6.svg"),
+        "Experiment-like run: (97) vs (95) — cf. the paper's Figures 5 and 6",
+        &[("(97)", &e97), ("(95)", &e95)],
+        false,
+    )?;
+    fft_figure(
+        &out.join("robot_fig9.svg"),
+        &[("(97)", &e97), ("(95)", &e95)],
+        dt,
+        AFTER,
+    )?;
+    println!(
+        "wrote {} and {}",
+        out.join("robot_fig6.svg").display(),
+        out.join("robot_fig9.svg").display()
     );
     Ok(())
 }

@@ -9,9 +9,15 @@ pub mod arm2_89;
 /// §4.4, controller (95) for the 2-DOF arm: (85)/(86) with linear and Stribeck friction.
 #[rustfmt::skip]
 pub mod arm2_95;
+/// §4.4.3, controller (95) with the experiment's gains (Table 2).
+#[rustfmt::skip]
+pub mod arm2_95_exp;
 /// §4.4, the LP baseline (97) for the 2-DOF arm.
 #[rustfmt::skip]
 pub mod arm2_97;
+/// §4.4.3, the LP baseline (97) with the experiment's gains (Table 2).
+#[rustfmt::skip]
+pub mod arm2_97_exp;
 /// Theorems 1 and 3: full estimator on a general Lipschitz term, a parameter of unknown sign.
 #[rustfmt::skip]
 pub mod full_lipschitz;
