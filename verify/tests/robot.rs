@@ -198,3 +198,54 @@ fn the_arms_friction_bounds_are_proved() {
         }
     }
 }
+
+#[test]
+fn v_does_not_rise_in_closed_loop_beyond_the_sampling() {
+    let desired = |t: f64| {
+        let [q, dq, ddq] = Arm2Lp::desired(t);
+        [q.data.0[0], dq.data.0[0], ddq.data.0[0]]
+    };
+    // (97) on the arm without Stribeck friction, and (95) with it: V = ½s̄ᵀHs̄ + Σ(θ − θ̂)²/2γ
+    // may rise between samples only by what holding τ for dt = 10 µs costs.
+    let lp = simulate(
+        &mut Arm2Lp::new(),
+        &without_stribeck(),
+        desired,
+        1e-5,
+        10.0,
+        1,
+        Hardware::default(),
+        1,
+    );
+    let sm = simulate(
+        &mut Arm2Smooth::new(),
+        &Arm2Smooth::TRUTH,
+        desired,
+        1e-5,
+        10.0,
+        1,
+        Hardware::default(),
+        1,
+    );
+    for (name, run) in [("(97)", &lp), ("(95)", &sm)] {
+        let rise = run
+            .v
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let scale = run.v[0].max(1.0);
+        println!(
+            "{name}: V {:.4e} → {:.4e}, largest rise in one sample {rise:.3e}",
+            run.v[0],
+            run.v[run.v.len() - 1]
+        );
+        assert!(
+            rise <= 1e-6 * scale,
+            "{name}: V rose by {rise} in one 10 µs sample"
+        );
+        assert!(
+            run.v[run.v.len() - 1] <= run.v[0],
+            "{name}: V grew over the run"
+        );
+    }
+}

@@ -1,0 +1,52 @@
+//! Robot specs: the regressor Y is derived and checked linear in a, mistakes are located.
+
+const ONE: &str = "pub robot One {
+    joints 1;
+    params a1, a2;
+    inertia [[a1 + a2 * cos(q1)]];
+    law lp;
+}";
+
+#[test]
+fn regressor_of_a_one_joint_arm() {
+    let c = lac_generator::robot::compile_str("one.lac", ONE).unwrap_or_else(|d| panic!("{d}"));
+    // E = (a1 + a2 cos q1)·q̈_r: Y = [q̈_r, cos(q1)·q̈_r] at q1 = 0.5, q̈_r = 2.
+    let r = &c.robot;
+    let signals: Vec<f64> = (0..7)
+        .map(|k| {
+            if k == 0 {
+                0.5
+            } else if k == 6 {
+                2.0
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let env = lac_generator::eval::Env {
+        signals: &signals,
+        ..Default::default()
+    };
+    let y: Vec<f64> = r.regressor[0]
+        .iter()
+        .map(|&id| lac_generator::eval::eval(&r.graph, id, &env))
+        .collect();
+    assert_eq!(y, vec![2.0, 0.5f64.cos() * 2.0]);
+    assert_eq!(c.law.estimates.len(), 2);
+}
+
+#[test]
+fn a_model_not_linear_in_a_is_rejected_at_the_matrix() {
+    let spec = ONE.replace("a2 * cos(q1)", "a2 * a2 * cos(q1)");
+    let err = lac_generator::robot::compile_str("one.lac", &spec)
+        .err()
+        .expect("a2² is not linear")
+        .to_string();
+    assert!(err.contains("one.lac:4:13: error: H, C and g must be linear in the dynamic parameters a; row 1 is not linear in `a2`"), "{err}");
+    let spec = ONE.replace("a1 + a2", "1 + a1 + a2");
+    let err = lac_generator::robot::compile_str("one.lac", &spec)
+        .err()
+        .expect("a part free of a")
+        .to_string();
+    assert!(err.contains("has a part free of a"), "{err}");
+}
