@@ -50,3 +50,24 @@ fn a_model_not_linear_in_a_is_rejected_at_the_matrix() {
         .to_string();
     assert!(err.contains("has a part free of a"), "{err}");
 }
+
+#[test]
+fn a_regressor_given_directly_is_checked_against_the_model() {
+    let good = ONE.replace(
+        "    law lp;",
+        "    regressor [[ddqr1, cos(q1) * ddqr1]];\n    law lp;",
+    );
+    assert!(lac_generator::robot::compile_str("one.lac", &good).is_ok());
+    let bad = ONE.replace(
+        "    law lp;",
+        "    regressor [[ddqr1, sin(q1) * ddqr1]];\n    law lp;",
+    );
+    let err = lac_generator::robot::compile_str("one.lac", &bad)
+        .err()
+        .expect("sin is not cos")
+        .to_string();
+    assert!(
+        err.contains("one.lac:5:15: error: row 1 of the regressor does not give H q̈_r + C q̇_r + g"),
+        "{err}"
+    );
+}

@@ -425,6 +425,7 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
     let qrd = |g: &mut Graph, k: usize| g.var(Var::Signal((5 * n + k) as u16));
     let qrdd = |g: &mut Graph, k: usize| g.var(Var::Signal((6 * n + k) as u16));
     let mut regressor = Vec::new();
+    let mut sums = Vec::new();
     let is_a = |v: Var| matches!(v, Var::Param(j) if usize::from(j) < n_a);
     let is_alpha =
         |v: Var| matches!(v, Var::Param(j) if (n_a..n_a + n_alpha).contains(&usize::from(j)));
@@ -452,6 +453,37 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
             cx.error(inertia_span, format!("row {} of H q̈_r + C q̇_r + g has a part free of a: every entry must be a combination of the parameters a", i + 1));
         }
         regressor.push(row);
+        sums.push(e);
+    }
+    // Y given directly: used as written, after checking Y·a = H q̈_r + C q̇_r + g.
+    if let Some((span, rows)) = matrices.get("regressor") {
+        let mut yscope = scope.clone();
+        for k in 0..n {
+            yscope.names.insert(
+                format!("dqr{}", k + 1),
+                Resolved::Var(Var::Signal((5 * n + k) as u16)),
+            );
+            yscope.names.insert(
+                format!("ddqr{}", k + 1),
+                Resolved::Var(Var::Signal((6 * n + k) as u16)),
+            );
+        }
+        if rows.len() != n || rows.iter().any(|r| r.len() != n_a) {
+            cx.error(*span, format!("`regressor` must be {n}×{n_a}: one row per joint, one column per dynamic parameter"));
+        } else {
+            let given: Vec<Vec<Id>> = rows
+                .iter()
+                .map(|r| r.iter().map(|e| expr(&mut graph, &yscope, e, cx)).collect())
+                .collect();
+            for (i, row) in given.iter().enumerate() {
+                if row.iter().any(|&y| graph.depends_on(y, is_a)) {
+                    cx.error(*span, format!("row {} of the regressor depends on a; Y must be free of the parameters it multiplies", i + 1));
+                } else if !linear_remainder_zero(&mut graph, sums[i], row, n_a) {
+                    cx.error(*span, format!("row {} of the regressor does not give H q̈_r + C q̇_r + g: Y·a differs from the model", i + 1));
+                }
+            }
+            regressor = given;
+        }
     }
     let friction_span = friction_decl.as_ref().map_or(spec.name.span(), |v| v.0);
     let mut z = Vec::new();

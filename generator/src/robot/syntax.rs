@@ -6,6 +6,7 @@
 //!          | "params" name,+ ";"                             a: dynamic parameters, linear in H, C, g
 //!          | "inertia" "[" row,+ "]" ";"                     H(q, a), rows of expressions
 //!          | "coriolis" "[" row,+ "]" ";"                    C(q, q̇, a)
+//!          | "regressor" "[" row,+ "]" ";"                   Y(q, q̇, q̇_r, q̈_r) given (dqr_i, ddqr_i), checked against H, C, g
 //!          | "gravity" vec ";"                               g(q, a) (default 0)
 //!          | "alpha" name,+ ";"  "friction" vec ";"          Zα, linear in α
 //!          | "theta" param,+ ";"                             θ of the nonlinear friction
@@ -42,7 +43,7 @@ pub enum RobotItem {
     Joints(Ident, syn::LitInt),
     /// `params …;` (a), `alpha …;` (α) or `theta …;` (θ).
     Params(Ident, Vec<ParamDecl>),
-    /// `inertia [[…], …];` or `coriolis …;`
+    /// `inertia [[…], …];`, `coriolis …;` or `regressor …;`
     Matrix(Ident, Span, Vec<Vec<Expr>>),
     /// `gravity […];`, `friction […];`, `lambda […];`, `kd […];`
     Vector(Ident, Span, Vec<Expr>),
@@ -122,7 +123,7 @@ impl Parse for RobotItem {
         let item = match word.as_str() {
             "joints" => RobotItem::Joints(head, input.parse()?),
             "params" | "alpha" | "theta" => RobotItem::Params(head, params(input)?),
-            "inertia" | "coriolis" => {
+            "inertia" | "coriolis" | "regressor" => {
                 let inner;
                 let b = bracketed!(inner in input);
                 let mut rows = Vec::new();
