@@ -305,13 +305,7 @@ impl Parse for Item {
                     known,
                 }
             }
-            kw::PARAMS => {
-                let mut params = vec![input.parse()?];
-                while input.parse::<Option<Token![,]>>()?.is_some() {
-                    params.push(input.parse()?);
-                }
-                Item::Params(head, params)
-            }
+            kw::PARAMS => Item::Params(head, param_list(input)?),
             kw::CONST => {
                 let name = input.parse()?;
                 input.parse::<Token![=]>()?;
@@ -383,7 +377,17 @@ impl Parse for ParamDecl {
     }
 }
 
-fn assignments(input: ParseStream) -> syn::Result<Vec<(Ident, Expr)>> {
+/// `decl, decl, …` of parameter declarations.
+pub(crate) fn param_list(input: ParseStream) -> syn::Result<Vec<ParamDecl>> {
+    let mut params = vec![input.parse()?];
+    while input.parse::<Option<Token![,]>>()?.is_some() {
+        params.push(input.parse()?);
+    }
+    Ok(params)
+}
+
+/// `name = expr, …`.
+pub(crate) fn assignments(input: ParseStream) -> syn::Result<Vec<(Ident, Expr)>> {
     let mut out = Vec::new();
     loop {
         let name: Ident = input.parse()?;

@@ -434,7 +434,7 @@ fn array(exprs: &[String], prefix: &str) -> String {
 }
 
 /// `text` as a raw string literal with enough `#`s.
-fn raw_string(text: &str) -> String {
+pub(crate) fn raw_string(text: &str) -> String {
     let mut n = 0;
     while text.contains(&format!("\"{}", "#".repeat(n))) && n < 64 {
         n += 1;

@@ -6,7 +6,7 @@
 //! V = ½ē² + Σ (target − estimate)²/(2γ).
 
 use crate::ir::{Fun, Graph, Id, Var};
-use crate::model::{EstimatorKind, LawKind, Model, TermModel};
+use crate::model::{Bound, EstimatorKind, LawKind, Model, TermModel};
 
 /// One adaptive estimate of the law.
 #[derive(Clone, Debug)]
@@ -185,6 +185,60 @@ impl Builder {
     }
 }
 
+/// The weights (w₁, w₂) = (L·ℓ, ‖h₀‖*·L + ‖g₀‖·ℓ) of a product g·h (Theorem 5, eq. 70) from its
+/// per-component bounds, aggregated with DESIGN.md's dual pair: L = max_j Σ_k L_kj (ℓ₁ for g),
+/// ℓ = max_j max_k ℓ_kj (ℓ∞ for h), ‖h₀‖* = max_k |h_k(x, 0)| (or h̄), ‖g₀‖ = Σ_k |g_k(x, 0)|
+/// (or ḡ). Controllers' product terms and robots' joint frictions both use it.
+#[allow(clippy::too_many_arguments)]
+pub fn product_weights(
+    g: &mut Graph,
+    gs: &[Id],
+    hs: &[Id],
+    g_bounds: &[Vec<Bound>],
+    h_bounds: &[Vec<Bound>],
+    gbar: Option<Id>,
+    hbar: Option<Id>,
+    params: &[u16],
+) -> (Id, Id) {
+    let cols: Vec<Id> = params
+        .iter()
+        .map(|&j| {
+            let col: Vec<Id> = g_bounds
+                .iter()
+                .flat_map(|m| m.iter().filter(|bd| bd.param == j).map(|bd| bd.expr))
+                .collect();
+            g.sum(col)
+        })
+        .collect();
+    let big_l = g.max_of(cols);
+    let ell = g.max_of(
+        h_bounds
+            .iter()
+            .flat_map(|m| m.iter().map(|bd| bd.expr))
+            .collect::<Vec<_>>(),
+    );
+    let h0_norm = match hbar {
+        Some(hb) => hb,
+        None => {
+            let h0: Vec<Id> = hs.iter().map(|&h| g.at_theta_zero(h)).collect();
+            let abs: Vec<Id> = h0.into_iter().map(|h| g.call(Fun::Abs, h)).collect();
+            g.max_of(abs)
+        }
+    };
+    let g0_norm = match gbar {
+        Some(gb) => gb,
+        None => {
+            let g0: Vec<Id> = gs.iter().map(|&c| g.at_theta_zero(c)).collect();
+            let abs: Vec<Id> = g0.into_iter().map(|c| g.call(Fun::Abs, c)).collect();
+            g.sum(abs)
+        }
+    };
+    let w1 = g.mul(big_l, ell);
+    let a = g.mul(h0_norm, big_l);
+    let c = g.mul(g0_norm, ell);
+    (w1, g.add(a, c))
+}
+
 /// θ*_j: θ_j for θ_j ≥ 0, |θ_j| for a parameter of unknown sign (Theorem 3).
 fn theta_star(model: &mut Model, j: u16) -> Id {
     let th = model.graph.var(Var::Param(j));
@@ -350,43 +404,7 @@ fn derive_term(
                 }
             }
             let g = &mut model.graph;
-            // L = max_j Σ_k L_kj (ℓ₁ for g), ℓ = max_j max_k ℓ_kj (ℓ∞ for h): DESIGN.md's dual pair.
-            let cols: Vec<Id> = params
-                .iter()
-                .map(|&j| {
-                    let col: Vec<Id> = gb
-                        .iter()
-                        .flat_map(|m| m.iter().filter(|bd| bd.param == j).map(|bd| bd.expr))
-                        .collect();
-                    g.sum(col)
-                })
-                .collect();
-            let big_l = g.max_of(cols);
-            let ell = g.max_of(
-                hb.iter()
-                    .flat_map(|m| m.iter().map(|bd| bd.expr))
-                    .collect::<Vec<_>>(),
-            );
-            let h0_norm = match hbar {
-                Some(hb) => hb,
-                None => {
-                    let h0: Vec<Id> = hs.iter().map(|&h| g.at_theta_zero(h)).collect();
-                    let abs: Vec<Id> = h0.into_iter().map(|h| g.call(Fun::Abs, h)).collect();
-                    g.max_of(abs)
-                }
-            };
-            let g0_norm = match gbar {
-                Some(gb) => gb,
-                None => {
-                    let g0: Vec<Id> = gs.iter().map(|&c| g.at_theta_zero(c)).collect();
-                    let abs: Vec<Id> = g0.into_iter().map(|c| g.call(Fun::Abs, c)).collect();
-                    g.sum(abs)
-                }
-            };
-            let w1 = g.mul(big_l, ell);
-            let a = g.mul(h0_norm, big_l);
-            let c = g.mul(g0_norm, ell);
-            let w2 = g.add(a, c);
+            let (w1, w2) = product_weights(g, &gs, &hs, &gb, &hb, gbar, hbar, &params);
             b.products.push(ProductWeights { term: t, w1, w2 });
             let s2 = g.powi(s, 2);
             let mk = |field: &str, symbol: &str, doc: String| Estimate {

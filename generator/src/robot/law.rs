@@ -17,7 +17,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::ir::{Fun, Graph, Id, Var};
-use crate::law::Estimate;
+use crate::law::{Estimate, product_weights};
 use crate::model::EstimatorKind;
 
 use super::lower::{Nonlinear, Robot, RobotLawKind};
@@ -83,47 +83,20 @@ fn estimate(field: String, symbol: String, doc: String, init: f64, gain: f64) ->
     }
 }
 
-/// (w₁, w₂) = (L·ℓ, ‖h₀‖*·L + ‖g₀‖·ℓ) of a joint's product (eq. 70), aggregated with the dual
-/// pair (ℓ₁ for g, ℓ∞ for h) as for controllers; and f_N(x, 0).
+/// (w₁, w₂) of a joint's product (eq. 70, through [`product_weights`]) and f_N(x, 0).
 fn weights(g: &mut Graph, nl: &Nonlinear, params: &[u16]) -> (Id, Id, Id) {
-    let cols: Vec<Id> = params
-        .iter()
-        .map(|&j| {
-            let col: Vec<Id> = nl
-                .g_bounds
-                .iter()
-                .flat_map(|m| m.iter().filter(|b| b.param == j).map(|b| b.expr))
-                .collect();
-            g.sum(col)
-        })
-        .collect();
-    let big_l = g.max_of(cols);
-    let ell = g.max_of(
-        nl.h_bounds
-            .iter()
-            .flat_map(|m| m.iter().map(|b| b.expr))
-            .collect::<Vec<_>>(),
+    let (w1, w2) = product_weights(
+        g,
+        &nl.g,
+        &nl.h,
+        &nl.g_bounds,
+        &nl.h_bounds,
+        nl.gbar,
+        nl.hbar,
+        params,
     );
     let h0: Vec<Id> = nl.h.iter().map(|&h| g.at_theta_zero(h)).collect();
     let g0: Vec<Id> = nl.g.iter().map(|&c| g.at_theta_zero(c)).collect();
-    let h_norm = match nl.hbar {
-        Some(h) => h,
-        None => {
-            let abs: Vec<Id> = h0.iter().map(|&h| g.call(Fun::Abs, h)).collect();
-            g.max_of(abs)
-        }
-    };
-    let g_norm = match nl.gbar {
-        Some(b) => b,
-        None => {
-            let abs: Vec<Id> = g0.iter().map(|&c| g.call(Fun::Abs, c)).collect();
-            g.sum(abs)
-        }
-    };
-    let w1 = g.mul(big_l, ell);
-    let a = g.mul(h_norm, big_l);
-    let c = g.mul(g_norm, ell);
-    let w2 = g.add(a, c);
     let prods: Vec<Id> = g0.iter().zip(&h0).map(|(&x, &y)| g.mul(x, y)).collect();
     let f0 = g.sum(prods);
     (w1, w2, f0)

@@ -37,14 +37,7 @@ pub fn compile(tokens: TokenStream) -> syn::Result<CompiledRobot> {
 
 /// Compiles a robot spec's text; errors located in `file`.
 pub fn compile_str(file: &str, source: &str) -> Result<CompiledRobot, Diagnostics> {
-    let tokens: TokenStream = source.parse().map_err(|e: proc_macro2::LexError| {
-        Diagnostics::new(
-            file,
-            source,
-            syn::Error::new(e.span(), format!("cannot tokenize the spec: {e}")),
-        )
-    })?;
-    compile(tokens).map_err(|e| Diagnostics::new(file, source, e))
+    compile(crate::tokenize(file, source)?).map_err(|e| Diagnostics::new(file, source, e))
 }
 
 /// Whether a spec's text declares a robot (`… robot Name { … }`) rather than a controller.

@@ -23,7 +23,7 @@ use proc_macro2::Span;
 use syn::parse::{Parse, ParseStream};
 use syn::{Ident, Token, bracketed};
 
-use crate::ast::{Expr, ParamDecl, Product, keyword, vector};
+use crate::ast::{Expr, ParamDecl, Product, assignments, keyword, param_list, vector};
 
 /// A whole robot spec.
 pub struct RobotSpec {
@@ -96,33 +96,13 @@ impl Parse for RobotSpec {
     }
 }
 
-fn assignments(input: ParseStream) -> syn::Result<Vec<(Ident, Expr)>> {
-    let mut out = Vec::new();
-    loop {
-        let name: Ident = input.parse()?;
-        input.parse::<Token![=]>()?;
-        out.push((name, input.parse()?));
-        if input.parse::<Option<Token![,]>>()?.is_none() {
-            return Ok(out);
-        }
-    }
-}
-
-fn params(input: ParseStream) -> syn::Result<Vec<ParamDecl>> {
-    let mut out = vec![input.parse()?];
-    while input.parse::<Option<Token![,]>>()?.is_some() {
-        out.push(input.parse()?);
-    }
-    Ok(out)
-}
-
 impl Parse for RobotItem {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let head: Ident = input.call(syn::ext::IdentExt::parse_any)?;
         let word = head.to_string();
         let item = match word.as_str() {
             "joints" => RobotItem::Joints(head, input.parse()?),
-            "params" | "alpha" | "theta" => RobotItem::Params(head, params(input)?),
+            "params" | "alpha" | "theta" => RobotItem::Params(head, param_list(input)?),
             "inertia" | "coriolis" | "regressor" => {
                 let inner;
                 let b = bracketed!(inner in input);
