@@ -161,13 +161,20 @@ fn verify(spec: &Path, timeout_ms: u32) -> Result<(), String> {
     use lac_verify::prove::{Budget, HEADER, Outcome, check};
     let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
     let file = spec.display().to_string();
-    let compiled = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
-    let problem = lac_verify::claim::claims(&compiled);
-    println!(
-        "{file}: {} claims of controller `{}`",
-        problem.claims.len(),
-        compiled.model.name
-    );
+    let (name, problem) = if lac_generator::robot::is_robot(&source) {
+        let robot = lac_generator::robot::compile_str(&file, &source).map_err(|d| d.to_string())?;
+        (
+            robot.robot.name.to_string(),
+            lac_verify::claim::robot_claims(&robot),
+        )
+    } else {
+        let compiled = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
+        (
+            compiled.model.name.to_string(),
+            lac_verify::claim::claims(&compiled),
+        )
+    };
+    println!("{file}: {} claims of `{name}`", problem.claims.len());
     println!("{HEADER}");
     let budget = Budget {
         z3_timeout_ms: timeout_ms,
@@ -197,6 +204,11 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), String> {
     use lac_verify::simulate::{Setup, simulate};
     let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
     let file = spec.display().to_string();
+    if lac_generator::robot::is_robot(&source) {
+        return Err(format!(
+            "{file}: a robot spec; simulate it with `cargo run --release --example robot_2dof` or lac_verify::robot::simulate"
+        ));
+    }
     let compiled = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
     let model = &compiled.model;
     let plant = model
