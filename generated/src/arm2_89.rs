@@ -105,8 +105,7 @@ pub robot Arm2Scalar {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = t4 + 5.0 * t3;
@@ -134,8 +133,8 @@ pub robot Arm2Scalar {
                     t18,
                     f64::max(
                         ::lac_runtime::libm::fabs(
-                            t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13)
-                                - t2 * (dq2 + dq1)
+                            t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t13)
+                                - t1 * (dq2 + dq1)
                                     * (dqd2 - 5.0 * t7
                                         + f64::min(
                                             0.01339745962155614
@@ -155,7 +154,7 @@ pub robot Arm2Scalar {
                 ) * self.alpha_hat) - t14 * (f64::max(dq1 * dq1, 1.0) * self.beta_hat);
         let o1 = -10.0 * t9
             - t17
-                * (f64::max(t18, ::lac_runtime::libm::fabs(t1 * t6 + t2 * dq1 * t13))
+                * (f64::max(t18, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t13))
                     * self.a_hat)
             - t17
                 * (f64::max(
@@ -179,8 +178,7 @@ pub robot Arm2Scalar {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = t4 + 5.0 * t3;
@@ -212,12 +210,12 @@ pub robot Arm2Scalar {
                 t20,
                 f64::max(
                     ::lac_runtime::libm::fabs(
-                        t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t14)
-                            - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t17),
+                        t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t14)
+                            - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t17),
                     ),
                     ::lac_runtime::libm::fabs(t6),
                 ),
-            ) + t19 * f64::max(t20, ::lac_runtime::libm::fabs(t1 * t6 + t2 * dq1 * t14)))
+            ) + t19 * f64::max(t20, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t14)))
             * self.gamma_a;
         let r1 = (t18
             * f64::max(
@@ -249,8 +247,7 @@ pub robot Arm2Scalar {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = t4 + 5.0 * t3;
@@ -283,13 +280,13 @@ pub robot Arm2Scalar {
             t22,
             f64::max(
                 ::lac_runtime::libm::fabs(
-                    t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t14)
-                        - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18),
+                    t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t14)
+                        - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18),
                 ),
                 ::lac_runtime::libm::fabs(t6),
             ),
         );
-        let t24 = f64::max(t22, ::lac_runtime::libm::fabs(t1 * t6 + t2 * dq1 * t14));
+        let t24 = f64::max(t22, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t14));
         let t25 = f64::max(
             ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
             ::lac_runtime::libm::fabs(dq1),
@@ -431,17 +428,9 @@ pub robot Arm2Scalar {
     }
     /// The spec's desired trajectory q_d(t) with q̇_d and q̈_d (derived symbolically).
     pub fn desired(t: f64) -> [::nalgebra::SVector<f64, 2>; 3] {
-        let t1 = ::lac_runtime::libm::cos(t);
-        let t2 = 1.0 - t1;
-        let t3 = ::lac_runtime::libm::sin(t);
+        let (t1, t2) = ::lac_runtime::libm::sincos(t);
+        let t3 = 1.0 - t2;
         [
-            ::nalgebra::SVector::<
-                f64,
-                2,
-            >::from([
-                { 0.5235987755982988 * t2 },
-                { ::core::f64::consts::FRAC_PI_4 * t2 },
-            ]),
             ::nalgebra::SVector::<
                 f64,
                 2,
@@ -455,6 +444,13 @@ pub robot Arm2Scalar {
             >::from([
                 { 0.5235987755982988 * t1 },
                 { ::core::f64::consts::FRAC_PI_4 * t1 },
+            ]),
+            ::nalgebra::SVector::<
+                f64,
+                2,
+            >::from([
+                { 0.5235987755982988 * t2 },
+                { ::core::f64::consts::FRAC_PI_4 * t2 },
             ]),
         ]
     }

@@ -164,8 +164,7 @@ pub robot Arm2Smooth {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = t4 + 5.0 * t3;
@@ -186,8 +185,8 @@ pub robot Arm2Smooth {
         let t15 = -0.05 + f64::min(0.05, f64::max(0.01830127018922193, t14));
         let t16 = (t6 + t10) * self.a3_hat;
         let o0 = -10.0 * t5
-            + (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13)
-                - t2 * (dq2 + dq1)
+            + (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t13)
+                - t1 * (dq2 + dq1)
                     * (dqd2 - 5.0 * t7
                         + f64::min(
                             0.01339745962155614
@@ -200,7 +199,7 @@ pub robot Arm2Smooth {
             + dq1 * self.fv1_hat
             - ::lac_runtime::sat(t5 / 0.01830127018922193)
                 * (dq1 * dq1 * self.beta1_1_hat + self.beta1_2_hat);
-        let o1 = -10.0 * t9 + (t1 * t6 + t2 * dq1 * t13) * self.a1_hat + t16
+        let o1 = -10.0 * t9 + (t2 * t6 + t1 * dq1 * t13) * self.a1_hat + t16
             + ::lac_runtime::sgn(dq2) * self.fc2_hat + dq2 * self.fv2_hat
             - ::lac_runtime::sat(t9 / 0.01830127018922193)
                 * (dq2 * dq2 * self.beta2_1_hat + self.beta2_2_hat);
@@ -221,8 +220,7 @@ pub robot Arm2Smooth {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = t4 + 5.0 * t3;
@@ -252,9 +250,9 @@ pub robot Arm2Smooth {
         let t21 = ::lac_runtime::libm::fabs(t14);
         let t22 = ::lac_runtime::libm::fabs(t19);
         let r0 = (-t14
-            * (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t15)
-                - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18))
-            - t19 * (t1 * t6 + t2 * dq1 * t15)) * self.gamma_a1;
+            * (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t15)
+                - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18))
+            - t19 * (t2 * t6 + t1 * dq1 * t15)) * self.gamma_a1;
         let r1 = -t6 * t14 * self.gamma_a2;
         let r2 = (-t14 * t20 - t19 * t20) * self.gamma_a3;
         let r3 = -::lac_runtime::sgn(dq1) * t14 * self.gamma_fc1;
@@ -283,8 +281,7 @@ pub robot Arm2Smooth {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = ::lac_runtime::sgn(dq1);
         let t4 = ::lac_runtime::sgn(dq2);
         let t5 = dq1 * dq1;
@@ -314,10 +311,10 @@ pub robot Arm2Smooth {
             1.7320508075688772 * t20,
         ) * ::lac_runtime::sgn(t13) / 1.7320508075688772;
         let t23 = t13 - t22;
-        let t24 = t1 * t14 + (2.0 * t1 * t10 - t2 * dq2 * t19)
-            - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t11 + t22);
+        let t24 = t2 * t14 + (2.0 * t2 * t10 - t1 * dq2 * t19)
+            - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t11 + t22);
         let t25 = t10 + t14;
-        let t26 = t1 * t10 + t2 * dq1 * t19;
+        let t26 = t2 * t10 + t1 * dq1 * t19;
         let t27 = ::lac_runtime::libm::fabs(t18);
         let t28 = ::lac_runtime::libm::fabs(t23);
         let t29 = t25 * self.a3_hat;
@@ -483,17 +480,9 @@ pub robot Arm2Smooth {
     }
     /// The spec's desired trajectory q_d(t) with q̇_d and q̈_d (derived symbolically).
     pub fn desired(t: f64) -> [::nalgebra::SVector<f64, 2>; 3] {
-        let t1 = ::lac_runtime::libm::cos(t);
-        let t2 = 1.0 - t1;
-        let t3 = ::lac_runtime::libm::sin(t);
+        let (t1, t2) = ::lac_runtime::libm::sincos(t);
+        let t3 = 1.0 - t2;
         [
-            ::nalgebra::SVector::<
-                f64,
-                2,
-            >::from([
-                { 0.5235987755982988 * t2 },
-                { ::core::f64::consts::FRAC_PI_4 * t2 },
-            ]),
             ::nalgebra::SVector::<
                 f64,
                 2,
@@ -507,6 +496,13 @@ pub robot Arm2Smooth {
             >::from([
                 { 0.5235987755982988 * t1 },
                 { ::core::f64::consts::FRAC_PI_4 * t1 },
+            ]),
+            ::nalgebra::SVector::<
+                f64,
+                2,
+            >::from([
+                { 0.5235987755982988 * t2 },
+                { ::core::f64::consts::FRAC_PI_4 * t2 },
             ]),
         ]
     }

@@ -162,8 +162,7 @@ pub robot Arm2SmoothExp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = t4 + 3.0 * t3;
@@ -184,8 +183,8 @@ pub robot Arm2SmoothExp {
         let t15 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t14));
         let t16 = (t6 + t10) * self.a3_hat;
         let o0 = -3.0 * t5
-            + (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13)
-                - t2 * (dq2 + dq1)
+            + (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t13)
+                - t1 * (dq2 + dq1)
                     * (dqd2 - 3.0 * t7
                         + f64::min(
                             0.02679491924311228
@@ -198,7 +197,7 @@ pub robot Arm2SmoothExp {
             + dq1 * self.fv1_hat
             - ::lac_runtime::sat(t5 / 0.03660254037844386)
                 * (dq1 * dq1 * self.beta1_1_hat + self.beta1_2_hat);
-        let o1 = -3.0 * t9 + (t1 * t6 + t2 * dq1 * t13) * self.a1_hat + t16
+        let o1 = -3.0 * t9 + (t2 * t6 + t1 * dq1 * t13) * self.a1_hat + t16
             + ::lac_runtime::sgn(dq2) * self.fc2_hat + dq2 * self.fv2_hat
             - ::lac_runtime::sat(t9 / 0.03660254037844386)
                 * (dq2 * dq2 * self.beta2_1_hat + self.beta2_2_hat);
@@ -219,8 +218,7 @@ pub robot Arm2SmoothExp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = t4 + 3.0 * t3;
@@ -250,9 +248,9 @@ pub robot Arm2SmoothExp {
         let t21 = ::lac_runtime::libm::fabs(t14);
         let t22 = ::lac_runtime::libm::fabs(t19);
         let r0 = (-t14
-            * (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t15)
-                - t2 * (dq2 + dq1) * (dqd2 - 3.0 * t7 + t18))
-            - t19 * (t1 * t6 + t2 * dq1 * t15)) * self.gamma_a1;
+            * (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t15)
+                - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t7 + t18))
+            - t19 * (t2 * t6 + t1 * dq1 * t15)) * self.gamma_a1;
         let r1 = -t6 * t14 * self.gamma_a2;
         let r2 = (-t14 * t20 - t19 * t20) * self.gamma_a3;
         let r3 = -::lac_runtime::sgn(dq1) * t14 * self.gamma_fc1;
@@ -281,8 +279,7 @@ pub robot Arm2SmoothExp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = ::lac_runtime::sgn(dq1);
         let t4 = ::lac_runtime::sgn(dq2);
         let t5 = dq1 * dq1;
@@ -312,10 +309,10 @@ pub robot Arm2SmoothExp {
             1.7320508075688772 * t20,
         ) * ::lac_runtime::sgn(t13) / 1.7320508075688772;
         let t23 = t13 - t22;
-        let t24 = t1 * t14 + (2.0 * t1 * t10 - t2 * dq2 * t19)
-            - t2 * (dq2 + dq1) * (dqd2 - 3.0 * t11 + t22);
+        let t24 = t2 * t14 + (2.0 * t2 * t10 - t1 * dq2 * t19)
+            - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t11 + t22);
         let t25 = t10 + t14;
-        let t26 = t1 * t10 + t2 * dq1 * t19;
+        let t26 = t2 * t10 + t1 * dq1 * t19;
         let t27 = ::lac_runtime::libm::fabs(t18);
         let t28 = ::lac_runtime::libm::fabs(t23);
         let t29 = t25 * self.a3_hat;
@@ -481,17 +478,9 @@ pub robot Arm2SmoothExp {
     }
     /// The spec's desired trajectory q_d(t) with q̇_d and q̈_d (derived symbolically).
     pub fn desired(t: f64) -> [::nalgebra::SVector<f64, 2>; 3] {
-        let t1 = ::lac_runtime::libm::cos(t);
-        let t2 = 1.0 - t1;
-        let t3 = ::lac_runtime::libm::sin(t);
+        let (t1, t2) = ::lac_runtime::libm::sincos(t);
+        let t3 = 1.0 - t2;
         [
-            ::nalgebra::SVector::<
-                f64,
-                2,
-            >::from([
-                { 0.5235987755982988 * t2 },
-                { ::core::f64::consts::FRAC_PI_4 * t2 },
-            ]),
             ::nalgebra::SVector::<
                 f64,
                 2,
@@ -505,6 +494,13 @@ pub robot Arm2SmoothExp {
             >::from([
                 { 0.5235987755982988 * t1 },
                 { ::core::f64::consts::FRAC_PI_4 * t1 },
+            ]),
+            ::nalgebra::SVector::<
+                f64,
+                2,
+            >::from([
+                { 0.5235987755982988 * t2 },
+                { ::core::f64::consts::FRAC_PI_4 * t2 },
             ]),
         ]
     }

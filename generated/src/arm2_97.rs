@@ -133,8 +133,7 @@ pub robot Arm2Lp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = dqd1 - 5.0 * t3;
@@ -144,10 +143,10 @@ pub robot Arm2Lp {
         let t9 = ddqd2 - 5.0 * t8;
         let t10 = (t6 + t9) * self.a3_hat;
         let o0 = -10.0 * (t4 + 5.0 * t3)
-            + (t1 * t9 + (2.0 * t1 * t6 - t2 * dq2 * t5)
-                - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7)) * self.a1_hat + t6 * self.a2_hat
+            + (t2 * t9 + (2.0 * t2 * t6 - t1 * dq2 * t5)
+                - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7)) * self.a1_hat + t6 * self.a2_hat
             + t10 + ::lac_runtime::sgn(dq1) * self.fc1_hat + dq1 * self.fv1_hat;
-        let o1 = -10.0 * (t8 + 5.0 * t7) + (t1 * t6 + t2 * dq1 * t5) * self.a1_hat + t10
+        let o1 = -10.0 * (t8 + 5.0 * t7) + (t2 * t6 + t1 * dq1 * t5) * self.a1_hat + t10
             + ::lac_runtime::sgn(dq2) * self.fc2_hat + dq2 * self.fv2_hat;
         ::nalgebra::SVector::<f64, 2>::from([o0, o1])
     }
@@ -166,8 +165,7 @@ pub robot Arm2Lp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
         let t5 = t4 + 5.0 * t3;
@@ -179,9 +177,9 @@ pub robot Arm2Lp {
         let t11 = ddqd2 - 5.0 * t9;
         let t12 = t7 + t11;
         let r0 = (-t5
-            * (t1 * t11 + (2.0 * t1 * t7 - t2 * dq2 * t6)
-                - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t8))
-            - t10 * (t1 * t7 + t2 * dq1 * t6)) * self.gamma_a1;
+            * (t2 * t11 + (2.0 * t2 * t7 - t1 * dq2 * t6)
+                - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t8))
+            - t10 * (t2 * t7 + t1 * dq1 * t6)) * self.gamma_a1;
         let r1 = -t5 * t7 * self.gamma_a2;
         let r2 = (-t5 * t12 - t10 * t12) * self.gamma_a3;
         let r3 = -::lac_runtime::sgn(dq1) * t5 * self.gamma_fc1;
@@ -206,8 +204,7 @@ pub robot Arm2Lp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = ::lac_runtime::libm::cos(q2);
-        let t2 = ::lac_runtime::libm::sin(q2);
+        let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = ::lac_runtime::sgn(dq1);
         let t4 = ::lac_runtime::sgn(dq2);
         let t5 = q1 - qd1;
@@ -219,10 +216,10 @@ pub robot Arm2Lp {
         let t11 = dq2 - dqd2;
         let t12 = t11 + 5.0 * t10;
         let t13 = ddqd2 - 5.0 * t11;
-        let t14 = t1 * t13 + (2.0 * t1 * t9 - t2 * dq2 * t8)
-            - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t10);
+        let t14 = t2 * t13 + (2.0 * t2 * t9 - t1 * dq2 * t8)
+            - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t10);
         let t15 = t9 + t13;
-        let t16 = t1 * t9 + t2 * dq1 * t8;
+        let t16 = t2 * t9 + t1 * dq1 * t8;
         let t17 = t15 * self.a3_hat;
         let tau = {
             let o0 = -10.0 * t7 + t14 * self.a1_hat + t9 * self.a2_hat + t17
@@ -348,17 +345,9 @@ pub robot Arm2Lp {
     }
     /// The spec's desired trajectory q_d(t) with q̇_d and q̈_d (derived symbolically).
     pub fn desired(t: f64) -> [::nalgebra::SVector<f64, 2>; 3] {
-        let t1 = ::lac_runtime::libm::cos(t);
-        let t2 = 1.0 - t1;
-        let t3 = ::lac_runtime::libm::sin(t);
+        let (t1, t2) = ::lac_runtime::libm::sincos(t);
+        let t3 = 1.0 - t2;
         [
-            ::nalgebra::SVector::<
-                f64,
-                2,
-            >::from([
-                { 0.5235987755982988 * t2 },
-                { ::core::f64::consts::FRAC_PI_4 * t2 },
-            ]),
             ::nalgebra::SVector::<
                 f64,
                 2,
@@ -372,6 +361,13 @@ pub robot Arm2Lp {
             >::from([
                 { 0.5235987755982988 * t1 },
                 { ::core::f64::consts::FRAC_PI_4 * t1 },
+            ]),
+            ::nalgebra::SVector::<
+                f64,
+                2,
+            >::from([
+                { 0.5235987755982988 * t2 },
+                { ::core::f64::consts::FRAC_PI_4 * t2 },
             ]),
         ]
     }

@@ -83,6 +83,29 @@ impl<'a> Printer<'a> {
                 .iter()
                 .find(|(h, _)| *h == id)
                 .map(|(_, n)| n.to_string());
+            if let Some((partner, sin_first)) = self.sincos_partner(id, &live) {
+                // sin(x) and cos(x) of one x: one libm::sincos call for both.
+                fresh += 2;
+                let (a, b) = (format!("t{}", fresh - 1), format!("t{fresh}"));
+                let arg = match self.graph.node(id) {
+                    Node::Call(_, x) => self.expr(x),
+                    _ => unreachable!("sincos_partner only pairs calls"),
+                };
+                let f32 = self.rust() == Some(Real::F32);
+                let call = format!(
+                    "::lac_runtime::libm::sincos{}({arg})",
+                    if f32 { "f" } else { "" }
+                );
+                let (sin_id, cos_id) = if sin_first {
+                    (id, partner)
+                } else {
+                    (partner, id)
+                };
+                self.bind(sin_id, a.clone());
+                self.bind(cos_id, b.clone());
+                out.push((format!("({a}, {b})"), call));
+                continue;
+            }
             if used >= 2 || (hint.is_some() && used >= 1) {
                 let name = hint.unwrap_or_else(|| {
                     fresh += 1;
@@ -94,6 +117,25 @@ impl<'a> Printer<'a> {
             }
         }
         out
+    }
+
+    /// For sin(x) (or cos(x)) in Rust style, the live cos(x) (or sin(x)) of the same x, and
+    /// whether `id` is the sine.
+    fn sincos_partner(&self, id: Id, live: &[bool]) -> Option<(Id, bool)> {
+        self.rust()?;
+        let (f, x) = match self.graph.node(id) {
+            Node::Call(f @ (Fun::Sin | Fun::Cos), x) => (f, x),
+            _ => return None,
+        };
+        let other = if f == Fun::Sin { Fun::Cos } else { Fun::Sin };
+        let partner = self
+            .graph
+            .nodes()
+            .iter()
+            .enumerate()
+            .find_map(|(k, n)| (*n == Node::Call(other, x)).then_some(Id(k as u32)))?;
+        let is_live = live.get(partner.0 as usize).copied().unwrap_or(false);
+        (is_live && !self.bound.contains_key(&partner)).then_some((partner, f == Fun::Sin))
     }
 
     fn rust(&self) -> Option<Real> {
