@@ -411,16 +411,64 @@ pub fn generate_str(file: &str, source: &str) -> Result<crate::Generated, crate:
     let mut c = super::compile_str(file, source)?;
     let body = emit(&mut c, source.trim());
     let code = crate::finish(file, source, &body)?;
-    let law = format!(
-        "robot `{}` ({} joints), paper {}: {} estimates\n",
-        c.robot.name,
-        c.robot.n,
-        c.law.cites,
-        c.law.estimates.len()
-    );
+    let law = law_text(&c);
     Ok(crate::Generated {
         code,
         law,
         name: c.robot.name.to_string(),
     })
+}
+
+/// The derived structure in readable math: the regressor Y (in q, q̇, q̇_r, q̈_r), Z and the
+/// friction weights w_i, as `lipgen generate` prints them.
+pub fn law_text(c: &CompiledRobot) -> String {
+    let r = &c.robot;
+    let n = r.n;
+    let names = |v: Var| match v {
+        Var::Signal(i) => {
+            let (k, j) = (usize::from(i) / n, usize::from(i) % n + 1);
+            match k {
+                0 => format!("q{j}"),
+                1 => format!("q̇{j}"),
+                5 => format!("q̇r{j}"),
+                6 => format!("q̈r{j}"),
+                _ => format!("x{i}"),
+            }
+        }
+        Var::Param(j) => r.params[usize::from(j)].name.to_string(),
+        other => format!("{other:?}"),
+    };
+    let pr = Printer::new(&r.graph, Style::Math, &names);
+    let row = |ids: &[Id]| {
+        ids.iter()
+            .map(|&id| pr.expr(id))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut s = format!(
+        "robot `{}` ({n} joints), paper {}: {} estimates\n",
+        r.name,
+        c.law.cites,
+        c.law.estimates.len()
+    );
+    let a: Vec<String> = r.params[..r.n_a]
+        .iter()
+        .map(|p| p.name.to_string())
+        .collect();
+    let _ = writeln!(s, "Y = ∂(H·q̈r + C·q̇r + g)/∂({}):", a.join(", "));
+    for y in &r.regressor {
+        let _ = writeln!(s, "  [{}]", row(y));
+    }
+    if r.n_alpha > 0 {
+        let _ = writeln!(s, "Z = ∂(Zα)/∂α:");
+        for z in &r.z {
+            let _ = writeln!(s, "  [{}]", row(z));
+        }
+    }
+    for (i, w) in c.law.weights.iter().enumerate() {
+        if let Some((w1, w2)) = w {
+            let _ = writeln!(s, "w{} = [{}, {}]", i + 1, pr.expr(*w1), pr.expr(*w2));
+        }
+    }
+    s
 }

@@ -132,11 +132,7 @@ fn run(command: Command) -> Result<(), String> {
             println!("{text}")
         }
     };
-    say(format!(
-        "{}: controller `{}`",
-        spec.display(),
-        generated.name
-    ));
+    say(format!("{}: `{}`", spec.display(), generated.name));
     for line in generated.law.lines() {
         say(format!("    {line}"));
     }
