@@ -71,3 +71,11 @@ fn a_regressor_given_directly_is_checked_against_the_model() {
         "{err}"
     );
 }
+
+#[test]
+fn the_derived_regressor_is_printed() {
+    let c = lac_generator::robot::compile_str("one.lac", ONE).unwrap_or_else(|d| panic!("{d}"));
+    let text = lac_generator::robot::emit::law_text(&c);
+    assert!(text.contains("Y = ∂(H·q̈r + C·q̇r + g)/∂(a1, a2):"), "{text}");
+    assert!(text.contains("  [q̈r1, cos(q1)·q̈r1]"), "{text}");
+}
