@@ -22,11 +22,6 @@ impl Ctxt {
         self.errors.push(syn::Error::new(span, message));
     }
 
-    /// Records a parse error.
-    pub fn push(&mut self, err: syn::Error) {
-        self.errors.push(err);
-    }
-
     /// Whether any error was recorded.
     pub fn has_errors(&self) -> bool {
         !self.errors.is_empty()

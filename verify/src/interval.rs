@@ -162,11 +162,6 @@ impl Interval {
         }
     }
 
-    /// Whether every point is ≤ 0.
-    pub fn nonpositive(self) -> bool {
-        self.hi <= 0.0
-    }
-
     /// The midpoint, finite even for infinite ends (used for bisection).
     pub fn split_point(self) -> f64 {
         match (self.lo.is_finite(), self.hi.is_finite()) {

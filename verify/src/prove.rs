@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use crate::claim::{Claim, Form, Location, Problem, claims};
 use crate::falsify::{Point, recheck, search};
 use crate::smt::{Answer, refute};
-use crate::{branch, falsify};
+use crate::branch;
 
 /// How hard to try.
 #[derive(Clone, Copy, Debug)]
@@ -301,6 +301,3 @@ impl fmt::Display for Report {
         Ok(())
     }
 }
-
-/// Re-exported for callers that search by hand.
-pub use falsify::violates;
