@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! spec     := doc* vis? "controller" Name "{" item* "}"
-//! item     := "signals" name,+ ";"
+//! item     := "signals" (name ("in" "[" lo "," hi "]")?),+ ";"
 //!           | "error" name ":" "rate" expr ("," "known" expr)? ";"
 //!           | "params" param,+ ";"            param := name (">=" "0")? ("init" expr)? ("gain" expr)?
 //!           | "const" name "=" expr ";"
@@ -39,8 +39,8 @@ pub struct Spec {
 
 /// One item of the spec body.
 pub enum Item {
-    /// `signals a, b;`
-    Signals(Ident, Vec<Ident>),
+    /// `signals a, b in [lo, hi];`
+    Signals(Ident, Vec<(Ident, Option<(Span, Expr, Expr)>)>),
     /// `error e: rate k, known φ₀;`
     Error {
         /// The `error` keyword.
@@ -264,14 +264,6 @@ fn peek_keyword(input: ParseStream, word: &str) -> bool {
     input.fork().parse::<Ident>().is_ok_and(|id| id == word)
 }
 
-fn names(input: ParseStream) -> syn::Result<Vec<Ident>> {
-    let mut out = vec![input.parse()?];
-    while input.parse::<Option<Token![,]>>()?.is_some() {
-        out.push(input.parse()?);
-    }
-    Ok(out)
-}
-
 fn option(input: ParseStream, word: &str) -> syn::Result<Option<Expr>> {
     if peek_keyword(input, word) {
         keyword(input, word)?;
@@ -286,7 +278,28 @@ impl Parse for Item {
         let head: Ident = input.call(syn::ext::IdentExt::parse_any)?;
         let word = head.to_string();
         let item = match word.as_str() {
-            kw::SIGNALS => Item::Signals(head, names(input)?),
+            kw::SIGNALS => {
+                let mut out = Vec::new();
+                loop {
+                    let name: Ident = input.parse()?;
+                    let domain = if input.peek(Token![in]) {
+                        input.parse::<Token![in]>()?;
+                        let inner;
+                        let b = bracketed!(inner in input);
+                        let lo = inner.parse()?;
+                        inner.parse::<Token![,]>()?;
+                        let hi = inner.parse()?;
+                        Some((b.span.join(), lo, hi))
+                    } else {
+                        None
+                    };
+                    out.push((name, domain));
+                    if input.parse::<Option<Token![,]>>()?.is_none() {
+                        break;
+                    }
+                }
+                Item::Signals(head, out)
+            }
             kw::ERROR => {
                 let name = input.parse()?;
                 input.parse::<Token![:]>()?;

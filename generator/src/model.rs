@@ -21,6 +21,9 @@ pub struct Model {
     pub vis: syn::Visibility,
     /// Measured signals x.
     pub signals: Vec<Ident>,
+    /// Declared domains lo ≤ x_i ≤ hi (`signals v in [lo, hi]`), where the bounds must hold;
+    /// `None`: all of ℝ.
+    pub domains: Vec<Option<(f64, f64)>>,
     /// The error variable e.
     pub error: Ident,
     /// The rate k > 0 of eq. (33).
@@ -233,6 +236,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     let mut estimator: Option<(Ident, Ident)> = None;
     let mut real: Option<(Ident, Ident)> = None;
     let mut consts = Vec::new();
+    let mut domain_decl = Vec::new();
     let mut plant_decl: Option<Box<ast::PlantDecl>> = None;
     let once = |cx: &mut Ctxt, kw: &Ident, seen: bool| {
         if seen {
@@ -245,9 +249,10 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     for item in spec.items {
         match item {
             Item::Signals(_, names) => {
-                for n in names {
+                for (n, domain) in names {
                     if declare(cx, &n) {
                         signals.push(n);
+                        domain_decl.push(domain);
                     }
                 }
             }
@@ -511,8 +516,29 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
 
     let plant =
         plant_decl.map(|p| crate::plant::lower(&p, &scope, &signals, &params, &mut graph, cx));
+    let domains = domain_decl
+        .iter()
+        .map(|d| {
+            d.as_ref().and_then(|(span, lo, hi)| {
+                let lo = number(&mut graph, &scope, lo, cx, "a domain end")?;
+                let hi = number(&mut graph, &scope, hi, cx, "a domain end")?;
+                if lo < hi {
+                    Some((lo, hi))
+                } else {
+                    cx.error(
+                        *span,
+                        format!(
+                            "an empty domain [{lo}, {hi}]: the lower end must be below the upper"
+                        ),
+                    );
+                    None
+                }
+            })
+        })
+        .collect();
     Some(Model {
         plant,
+        domains,
         name: spec.name,
         doc: spec.doc,
         vis: spec.vis,

@@ -15,7 +15,15 @@ pub fn prove(pb: &Problem, lhs: Id, rhs: Id, max_boxes: usize) -> bool {
     let whole = Interval::entire();
     let half = Interval::new(0.0, f64::INFINITY);
     let start = Boxed {
-        signals: (0..pb.signals.len()).map(|_| whole).collect(),
+        signals: (0..pb.signals.len())
+            .map(|i| {
+                pb.domains
+                    .get(i)
+                    .copied()
+                    .flatten()
+                    .map_or(whole, |(lo, hi)| Interval::new(lo, hi))
+            })
+            .collect(),
         error: Some(whole),
         params: (0..2 * p)
             .map(|j| if pb.params[j % p].1 { half } else { whole })

@@ -57,6 +57,8 @@ pub struct Problem {
     pub graph: Graph,
     /// Signal names.
     pub signals: Vec<String>,
+    /// Declared signal domains [lo, hi] (`None`: all of ℝ), where the claims must hold.
+    pub domains: Vec<Option<(f64, f64)>>,
     /// The error's name.
     pub error: String,
     /// Parameter names and whether each is ≥ 0.
@@ -93,6 +95,7 @@ pub fn claims(compiled: &Compiled) -> Problem {
     let mut pb = Problem {
         graph: model.graph.clone(),
         signals: model.signals.iter().map(|s| s.to_string()).collect(),
+        domains: model.domains.clone(),
         error: model.error.to_string(),
         params: model
             .params
@@ -326,6 +329,7 @@ pub fn robot_claims(c: &lac_generator::robot::CompiledRobot) -> Problem {
     let mut pb = Problem {
         graph: r.graph.clone(),
         signals: r.input_names(),
+        domains: vec![None; 5 * r.n],
         error: "s".into(),
         params: r
             .params

@@ -56,7 +56,16 @@ fn theta(rng: &mut Rng, nonneg: bool) -> f64 {
 
 fn sample(pb: &Problem, claim: &Claim, rng: &mut Rng) -> Point {
     let p = pb.params.len();
-    let signals = (0..pb.signals.len()).map(|_| signal(rng)).collect();
+    let signals = (0..pb.signals.len())
+        .map(|i| match pb.domains.get(i).copied().flatten() {
+            Some((lo, hi)) => match rng.unit() {
+                u if u < 0.05 => lo,
+                u if u < 0.1 => hi,
+                _ => rng.uniform(lo, hi),
+            },
+            None => signal(rng),
+        })
+        .collect();
     let error = signal(rng);
     let mut params: Vec<f64> = pb.params.iter().map(|&(_, nn)| theta(rng, nn)).collect();
     params.extend_from_within(..);
@@ -85,8 +94,11 @@ fn perturb(pb: &Problem, at: &Point, rng: &mut Rng) -> Point {
         let v = *x * (1.0 + scale * rng.uniform(-1.0, 1.0)) + scale * 1e-3 * rng.uniform(-1.0, 1.0);
         *x = if nonneg { v.abs() } else { v };
     };
-    for x in &mut q.signals {
+    for (i, x) in q.signals.iter_mut().enumerate() {
         jiggle(x, false);
+        if let Some((lo, hi)) = pb.domains.get(i).copied().flatten() {
+            *x = x.clamp(lo, hi);
+        }
     }
     jiggle(&mut q.error, false);
     let p = pb.params.len();

@@ -5,10 +5,10 @@
 use std::fmt;
 use std::time::{Duration, Instant};
 
+use crate::branch;
 use crate::claim::{Claim, Form, Location, Problem, claims};
 use crate::falsify::{Point, recheck, search};
 use crate::smt::{Answer, refute};
-use crate::branch;
 
 /// How hard to try.
 #[derive(Clone, Copy, Debug)]

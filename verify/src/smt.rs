@@ -257,10 +257,22 @@ pub fn refute(pb: &Problem, lhs: Id, rhs: Id, timeout_ms: u32) -> Answer {
     let p = pb.params.len() as u16;
     let vars: Vec<(Var, Real)> = tr.vars.iter().map(|(v, r)| (*v, r.clone())).collect();
     for (v, r) in &vars {
-        if let Var::Param(j) = v {
-            if pb.params[usize::from(j % p)].1 {
-                solver.assert(r.ge(Translator::int(0)));
+        match v {
+            Var::Param(j) if pb.params[usize::from(j % p)].1 => {
+                solver.assert(r.ge(Translator::int(0)))
             }
+            Var::Signal(i) => {
+                if let Some((lo, hi)) = pb.domains.get(usize::from(*i)).copied().flatten() {
+                    match (rational(lo), rational(hi)) {
+                        (Some(l), Some(h)) => {
+                            solver.assert(r.ge(&l));
+                            solver.assert(r.le(&h));
+                        }
+                        _ => return Answer::Unknown("a domain end has no rational value".into()),
+                    }
+                }
+            }
+            _ => {}
         }
     }
     for a in tr.axioms() {

@@ -166,3 +166,30 @@ fn a_bound_that_omits_a_parameter_is_refuted() {
         "re-evaluated |f(θ) − f(0)| = {lhs}"
     );
 }
+
+const SQUARE: &str = "pub controller Square {
+    signals v;
+    error e: rate 1, known 0;
+    params t;
+    lipschitz q: t * v^2 bounds {t: 10 * abs(v)};
+    law sign;
+}";
+
+#[test]
+fn a_bound_that_holds_only_on_a_declared_domain() {
+    // |∂(t·v²)/∂t| = v² ≤ 10·|v| exactly when |v| ≤ 10.
+    let open = claims(&compile(SQUARE));
+    let c = refuted(&open, "q.t");
+    assert!(
+        c.point.signals[0].abs() > 10.0,
+        "a counterexample must lie outside |v| ≤ 10: {:?}",
+        c.point
+    );
+    let bounded = claims(&compile(
+        &SQUARE.replace("signals v;", "signals v in [-10, 10];"),
+    ));
+    for claim in &bounded.claims {
+        let v = check(&bounded, claim, Budget::default());
+        assert!(matches!(v.outcome, Outcome::Proved { .. }), "{v}");
+    }
+}
