@@ -40,7 +40,7 @@ pub struct Spec {
 /// One item of the spec body.
 pub enum Item {
     /// `signals a, b in [lo, hi];`
-    Signals(Ident, Vec<(Ident, Option<(Span, Expr, Expr)>)>),
+    Signals(Ident, Vec<SignalDecl>),
     /// `error e: rate k, known φ₀;`
     Error {
         /// The `error` keyword.
@@ -89,6 +89,14 @@ pub struct PlantDecl {
     pub error: Option<(Ident, Expr)>,
     /// `theta θ_j = value, …;` the true parameters of the simulation.
     pub theta: Vec<(Ident, Expr)>,
+}
+
+/// A measured signal with its optional domain.
+pub struct SignalDecl {
+    /// Its name.
+    pub name: Ident,
+    /// `in [lo, hi]`, with the bracket's span.
+    pub domain: Option<(Span, Expr, Expr)>,
 }
 
 /// A parameter declaration.
@@ -293,7 +301,7 @@ impl Parse for Item {
                     } else {
                         None
                     };
-                    out.push((name, domain));
+                    out.push(SignalDecl { name, domain });
                     if input.parse::<Option<Token![,]>>()?.is_none() {
                         break;
                     }

@@ -249,9 +249,9 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     for item in spec.items {
         match item {
             Item::Signals(_, names) => {
-                for (n, domain) in names {
-                    if declare(cx, &n) {
-                        signals.push(n);
+                for ast::SignalDecl { name, domain } in names {
+                    if declare(cx, &name) {
+                        signals.push(name);
                         domain_decl.push(domain);
                     }
                 }
