@@ -415,7 +415,7 @@ pub fn format(source: &str) -> Result<String, syn::Error> {
 
 /// An array of expressions, each non-trivial one bound to a `let` first (`let r0 = …; [r0, …]`)
 /// so every element reads on its own line.
-fn array(exprs: &[String], prefix: &str) -> String {
+pub(crate) fn array(exprs: &[String], prefix: &str) -> String {
     let simple = |e: &str| {
         e.chars()
             .all(|c| c.is_alphanumeric() || c == '_' || c == '.')

@@ -42,6 +42,17 @@ impl Env<'_> {
     }
 }
 
+/// Deterministic pseudo-random numbers in [0, 1) (xorshift64) for the numeric identity checks
+/// of plants and regressors at sample points.
+pub(crate) fn unit_samples(mut state: u64) -> impl FnMut() -> f64 {
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 /// Evaluates the given roots in one pass over the arena, sharing common subexpressions.
 pub fn eval_many(graph: &Graph, roots: &[Id], env: &Env) -> Vec<f64> {
     let Some(top) = roots.iter().map(|r| r.0).max() else {

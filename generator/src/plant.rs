@@ -202,13 +202,7 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
     let p_theta = g.sub(p0, p00);
     let d_theta = g.sub(d0, d00);
     let names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
-    let mut rng = 0x2545_F491_4F6C_DD1Du64;
-    let mut next = || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        (rng >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = crate::eval::unit_samples(0x2545_F491_4F6C_DD1D);
     for _ in 0..200 {
         let states: Vec<f64> = names.iter().map(|_| 6.0 * next() - 3.0).collect();
         let params: Vec<f64> = model

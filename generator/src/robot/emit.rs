@@ -196,15 +196,7 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
         s,
         "#[doc = \" The update laws, in the order of [`Self::ESTIMATES`].\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn rates(&self, {args}) -> [f64; {ne}] {{ {} {lets} {} }}",
         unpack(&all),
-        {
-            let names: Vec<String> = (0..exprs.len()).map(|k| format!("r{k}")).collect();
-            let lets: String = exprs
-                .iter()
-                .enumerate()
-                .map(|(k, e)| format!("let r{k} = {e}; "))
-                .collect();
-            format!("{lets}[{}]", names.join(", "))
-        }
+        crate::emit::array(&exprs, "r")
     );
     let mut roots = law.torque.clone();
     roots.extend(&law.rates);

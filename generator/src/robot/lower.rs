@@ -574,13 +574,8 @@ fn linear_remainder_zero(graph: &mut Graph, e: Id, row: &[Id], n_a: usize) -> bo
         .collect();
     let ya = graph.sum(parts);
     let rest = graph.sub(e, ya);
-    let mut seed = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-    };
+    let mut unit = crate::eval::unit_samples(0x9E37_79B9_7F4A_7C15);
+    let mut next = || unit() * 4.0 - 2.0;
     (0..64).all(|_| {
         let signals: Vec<f64> = (0..64).map(|_| next()).collect();
         let params: Vec<f64> = (0..n_a.max(1) + 64).map(|_| next()).collect();
