@@ -18,11 +18,13 @@
 //! expr     := numbers, names, + − * /, ^ integer, f(args) for exp ln sqrt sin cos tanh abs sgn min max
 //! ```
 
+use num_rational::BigRational;
 use proc_macro2::{Span, TokenStream};
 use syn::parse::{Parse, ParseStream, Parser};
 use syn::spanned::Spanned;
 use syn::{Ident, Token, braced, bracketed, parenthesized};
 
+use crate::exact;
 use crate::symbol as kw;
 
 /// A whole spec.
@@ -166,8 +168,8 @@ pub struct BoundMap {
 /// An arithmetic expression with the span of each part.
 #[derive(Clone)]
 pub enum Expr {
-    /// A number.
-    Num(f64, Span),
+    /// A number: the exact rational of its decimal text.
+    Num(Box<BigRational>, Span),
     /// A name: signal, error, parameter or constant.
     Name(Ident),
     /// −a.
@@ -640,6 +642,30 @@ fn power(input: ParseStream) -> syn::Result<Expr> {
     Ok(base)
 }
 
+/// A literal as the exact rational of its digits; it must be a finite, non-zero-rounding f64.
+fn number(digits: &str, suffix: &str, span: Span) -> syn::Result<Expr> {
+    if !suffix.is_empty() {
+        return Err(syn::Error::new(
+            span,
+            format!("a number takes no suffix (`{suffix}`); write `{digits}`"),
+        ));
+    }
+    exact::parse_decimal(digits)
+        .map(|q| Expr::Num(Box::new(q), span))
+        .map_err(|e| {
+            let why = match e {
+                exact::LiteralError::TooLarge => {
+                    "is too large: numbers must be finite f64 values, at most 1.7976931348623157e308 in magnitude"
+                }
+                exact::LiteralError::TooSmall => {
+                    "is too small: it would round to 0 in f64 (the smallest is 5e-324); write 0 if that is meant"
+                }
+                exact::LiteralError::Malformed => "is not a decimal number",
+            };
+            syn::Error::new(span, format!("the number `{digits}` {why}"))
+        })
+}
+
 fn primary(input: ParseStream) -> syn::Result<Expr> {
     if input.peek(syn::token::Paren) {
         let inner;
@@ -652,11 +678,11 @@ fn primary(input: ParseStream) -> syn::Result<Expr> {
     }
     if input.peek(syn::LitInt) {
         let lit: syn::LitInt = input.parse()?;
-        return Ok(Expr::Num(lit.base10_parse::<f64>()?, lit.span()));
+        return number(lit.base10_digits(), lit.suffix(), lit.span());
     }
     if input.peek(syn::LitFloat) {
         let lit: syn::LitFloat = input.parse()?;
-        return Ok(Expr::Num(lit.base10_parse::<f64>()?, lit.span()));
+        return number(lit.base10_digits(), lit.suffix(), lit.span());
     }
     if input.peek(Ident) {
         let name: Ident = input.parse()?;

@@ -196,7 +196,7 @@ fn poisoned(graph: &Graph, id: Id) -> bool {
         .nodes()
         .iter()
         .zip(live)
-        .any(|(n, l)| l && matches!(*n, Node::Const(b) if f64::from_bits(b).is_nan()))
+        .any(|(n, l)| l && matches!(*n, Node::Const(k) if graph.constant_at(k).value.is_nan()))
 }
 
 fn first_param(graph: &Graph, id: Id, n: usize) -> Option<u16> {

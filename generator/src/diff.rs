@@ -58,7 +58,14 @@ fn d(g: &mut Graph, id: Id, var: Var, memo: &mut HashMap<Id, Id>) -> Result<Id, 
         Node::Powi(a, n) => {
             let da = d(g, a, var, memo)?;
             let k = g.constant(f64::from(n));
-            let p = g.powi(a, n - 1);
+            // aⁿ⁻¹, as aⁿ / a where n − 1 is below i32's range.
+            let p = match n.checked_sub(1) {
+                Some(m) => g.powi(a, m),
+                None => {
+                    let an = g.powi(a, n);
+                    g.div(an, a)
+                }
+            };
             let kp = g.mul(k, p);
             g.mul(kp, da)
         }

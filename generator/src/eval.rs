@@ -62,7 +62,7 @@ pub fn eval_many(graph: &Graph, roots: &[Id], env: &Env) -> Vec<f64> {
     for node in &graph.nodes()[..=top as usize] {
         let v = |id: Id| vals[id.0 as usize];
         let x = match *node {
-            Node::Const(bits) => f64::from_bits(bits),
+            Node::Const(k) => graph.constant_at(k).value,
             Node::Var(var) => env.var(var),
             Node::Add(a, b) => v(a) + v(b),
             Node::Mul(a, b) => v(a) * v(b),

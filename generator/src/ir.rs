@@ -9,6 +9,11 @@
 
 use std::collections::HashMap;
 
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+
+use crate::exact;
+
 /// Index of a node in a [`Graph`]; a node's children always have smaller ids.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Id(pub u32);
@@ -117,11 +122,34 @@ pub fn sgn(x: f64) -> f64 {
     }
 }
 
+/// A constant of the spec: the exact rational of its decimal text and of every fold of such
+/// constants by + − × ÷, integer powers, abs, sgn, sat, min and max; otherwise (π, and folds
+/// involving it) only a value and a rigorous enclosure. Claims reason with `exact`, or with
+/// `lo ≤ c ≤ hi` where there is none; `value` (nearest f64) is for evaluation and emission.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Constant {
+    /// The exact value, where the constant has one.
+    pub exact: Option<BigRational>,
+    /// The f64 nearest to it (NaN for the stand-in of an expression already reported wrong).
+    pub value: f64,
+    /// A rigorous lower end: lo ≤ the constant.
+    pub lo: f64,
+    /// A rigorous upper end: the constant ≤ hi.
+    pub hi: f64,
+}
+
+/// How constants are interned: by exact value, or by value and enclosure.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+enum ConstKey {
+    Exact(BigRational),
+    Inexact(u64, u64, u64),
+}
+
 /// One node of the arena.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Node {
-    /// A constant, stored as its bits so nodes can be hashed.
-    Const(u64),
+    /// A constant: an index into the graph's [`Constant`] table.
+    Const(u32),
     /// A variable.
     Var(Var),
     /// a + b.
@@ -163,6 +191,8 @@ impl Node {
 pub struct Graph {
     nodes: Vec<Node>,
     memo: HashMap<Node, Id>,
+    consts: Vec<Constant>,
+    const_memo: HashMap<ConstKey, u32>,
 }
 
 impl Graph {
@@ -181,12 +211,41 @@ impl Graph {
         &self.nodes
     }
 
-    /// The constant value of a node, if it is a constant.
-    pub fn as_const(&self, id: Id) -> Option<f64> {
+    /// The constant behind a node, if it is a constant.
+    pub fn constant_of(&self, id: Id) -> Option<&Constant> {
         match self.node(id) {
-            Node::Const(bits) => Some(f64::from_bits(bits)),
+            Node::Const(k) => Some(&self.consts[k as usize]),
             _ => None,
         }
+    }
+
+    /// The constant with index `k` of a [`Node::Const`].
+    pub fn constant_at(&self, k: u32) -> &Constant {
+        &self.consts[k as usize]
+    }
+
+    /// The f64 value of a node, if it is a constant (the nearest f64 to its exact value).
+    pub fn as_const(&self, id: Id) -> Option<f64> {
+        self.constant_of(id).map(|c| c.value)
+    }
+
+    /// The exact value of a node, if it is a constant that has one.
+    pub fn exact(&self, id: Id) -> Option<&BigRational> {
+        self.constant_of(id).and_then(|c| c.exact.as_ref())
+    }
+
+    /// Whether the node is the exact constant k.
+    fn is_int(&self, id: Id, k: i64) -> bool {
+        self.exact(id)
+            .is_some_and(|q| *q == BigRational::from_integer(k.into()))
+    }
+
+    /// Whether either operand is the stand-in of an expression already reported wrong (a NaN
+    /// constant): such a node is kept whole, so the parameters around it still count as used.
+    fn poisoned(&self, a: Id, b: Id) -> bool {
+        [a, b]
+            .into_iter()
+            .any(|x| self.as_const(x).is_some_and(f64::is_nan))
     }
 
     fn intern(&mut self, node: Node) -> Id {
@@ -199,10 +258,77 @@ impl Graph {
         id
     }
 
-    /// A constant (−0 is stored as 0 so that equal values share a node).
+    fn intern_constant(&mut self, key: ConstKey, c: Constant) -> Id {
+        let k = match self.const_memo.get(&key) {
+            Some(&k) => k,
+            None => {
+                let k = u32::try_from(self.consts.len()).expect("more than u32 constants");
+                self.consts.push(c);
+                self.const_memo.insert(key, k);
+                k
+            }
+        };
+        self.intern(Node::Const(k))
+    }
+
+    /// An exact constant.
+    pub fn rational(&mut self, q: BigRational) -> Id {
+        let value = exact::nearest(&q);
+        let (lo, hi) = exact::enclosure(&q);
+        let c = Constant {
+            exact: Some(q.clone()),
+            value,
+            lo,
+            hi,
+        };
+        self.intern_constant(ConstKey::Exact(q), c)
+    }
+
+    /// A constant known only by its nearest value and an enclosure lo ≤ c ≤ hi (π).
+    pub fn inexact(&mut self, value: f64, lo: f64, hi: f64) -> Id {
+        let key = ConstKey::Inexact(value.to_bits(), lo.to_bits(), hi.to_bits());
+        let c = Constant {
+            exact: None,
+            value,
+            lo,
+            hi,
+        };
+        self.intern_constant(key, c)
+    }
+
+    /// π: the f64 `PI` lies below it, the next f64 above.
+    pub fn pi(&mut self) -> Id {
+        use std::f64::consts::PI;
+        self.inexact(PI, PI, PI.next_up())
+    }
+
+    /// The constant equal to the f64 `value` (exactly: every finite f64 is a rational); a
+    /// non-finite value is a constant with no exact value and an unbounded enclosure.
     pub fn constant(&mut self, value: f64) -> Id {
-        let value = if value == 0.0 { 0.0 } else { value };
-        self.intern(Node::Const(value.to_bits()))
+        match exact::of_f64(value) {
+            Some(q) => self.rational(q),
+            None => self.inexact(value, f64::NEG_INFINITY, f64::INFINITY),
+        }
+    }
+
+    /// Folds two constants: exactly when both are exact (and the result stays small), else
+    /// in f64 with an outward-rounded enclosure.
+    fn fold(
+        &mut self,
+        a: Id,
+        b: Id,
+        exact_op: fn(&BigRational, &BigRational) -> Option<BigRational>,
+        float_op: fn(f64, f64) -> f64,
+    ) -> Option<Id> {
+        let (ca, cb) = (self.constant_of(a)?, self.constant_of(b)?);
+        if let (Some(x), Some(y)) = (&ca.exact, &cb.exact) {
+            return exact_op(x, y)
+                .filter(|q| exact::bits(q) <= exact::MAX_BITS)
+                .map(|q| self.rational(q));
+        }
+        let value = float_op(ca.value, cb.value);
+        let (lo, hi) = exact::hull(float_op, (ca.lo, ca.hi), (cb.lo, cb.hi));
+        Some(self.inexact(value, lo, hi))
     }
 
     /// A variable.
@@ -212,11 +338,17 @@ impl Graph {
 
     /// a + b, simplified.
     pub fn add(&mut self, a: Id, b: Id) -> Id {
-        match (self.as_const(a), self.as_const(b)) {
-            (Some(x), Some(y)) => return self.constant(x + y),
-            (Some(0.0), None) => return b,
-            (None, Some(0.0)) => return a,
-            _ => {}
+        if self.poisoned(a, b) {
+            return self.intern(Node::Add(a, b));
+        }
+        if let Some(c) = self.fold(a, b, |x, y| Some(x + y), |x, y| x + y) {
+            return c;
+        }
+        if self.is_int(a, 0) {
+            return b;
+        }
+        if self.is_int(b, 0) {
+            return a;
         }
         if let Node::Neg(nb) = self.node(b) {
             if nb == a {
@@ -259,15 +391,27 @@ impl Graph {
 
     /// a · b, simplified (a constant factor is kept first).
     pub fn mul(&mut self, a: Id, b: Id) -> Id {
-        match (self.as_const(a), self.as_const(b)) {
-            (Some(x), Some(y)) => return self.constant(x * y),
-            (Some(0.0), None) | (None, Some(0.0)) => return self.constant(0.0),
-            (Some(1.0), None) => return b,
-            (None, Some(1.0)) => return a,
-            (Some(-1.0), None) => return self.neg(b),
-            (None, Some(-1.0)) => return self.neg(a),
-            (None, Some(_)) => return self.mul(b, a),
+        if self.poisoned(a, b) {
+            return self.intern(Node::Mul(a, b));
+        }
+        if self.is_int(a, 0) || self.is_int(b, 0) {
+            return self.constant(0.0);
+        }
+        if let Some(c) = self.fold(a, b, |x, y| Some(x * y), |x, y| x * y) {
+            return c;
+        }
+        match (self.is_int(a, 1), self.is_int(b, 1)) {
+            (true, _) => return b,
+            (_, true) => return a,
             _ => {}
+        }
+        match (self.is_int(a, -1), self.is_int(b, -1)) {
+            (true, _) => return self.neg(b),
+            (_, true) => return self.neg(a),
+            _ => {}
+        }
+        if self.as_const(a).is_none() && self.as_const(b).is_some() {
+            return self.mul(b, a);
         }
         match (self.node(a), self.node(b)) {
             (Node::Neg(x), Node::Neg(y)) => return self.mul(x, y),
@@ -285,9 +429,9 @@ impl Graph {
             return self.powi(a, 2);
         }
         if self.as_const(a).is_some() {
-            if let (Node::Mul(c, rest), Some(x)) = (self.node(b), self.as_const(a)) {
-                if let Some(y) = self.as_const(c) {
-                    let k = self.constant(x * y);
+            if let Node::Mul(c, rest) = self.node(b) {
+                if self.as_const(c).is_some() {
+                    let k = self.mul(a, c);
                     return self.mul(k, rest);
                 }
             }
@@ -311,13 +455,25 @@ impl Graph {
 
     /// a / b, simplified.
     pub fn div(&mut self, a: Id, b: Id) -> Id {
-        match (self.as_const(a), self.as_const(b)) {
-            (Some(x), Some(y)) if y != 0.0 => return self.constant(x / y),
-            (Some(0.0), None) => return self.constant(0.0),
-            (None, Some(1.0)) => return a,
-            _ => {}
+        if self.poisoned(a, b) {
+            return self.intern(Node::Div(a, b));
         }
-        if a == b {
+        let nonzero = self
+            .constant_of(b)
+            .is_some_and(|c| c.lo > 0.0 || c.hi < 0.0);
+        if nonzero {
+            let q = |x: &BigRational, y: &BigRational| (!y.is_zero()).then(|| x / y);
+            if let Some(c) = self.fold(a, b, q, |x, y| x / y) {
+                return c;
+            }
+        }
+        if self.is_int(a, 0) && self.as_const(b).is_none() {
+            return self.constant(0.0);
+        }
+        if self.is_int(b, 1) {
+            return a;
+        }
+        if a == b && !self.is_int(a, 0) {
             return self.constant(1.0);
         }
         if let Node::Neg(x) = self.node(a) {
@@ -329,8 +485,17 @@ impl Graph {
 
     /// −a, simplified.
     pub fn neg(&mut self, a: Id) -> Id {
-        if let Some(x) = self.as_const(a) {
-            return self.constant(-x);
+        if let Some(c) = self.constant_of(a) {
+            return match &c.exact {
+                Some(q) => {
+                    let q = -q;
+                    self.rational(q)
+                }
+                None => {
+                    let (v, lo, hi) = (-c.value, -c.hi, -c.lo);
+                    self.inexact(v, lo, hi)
+                }
+            };
         }
         match self.node(a) {
             Node::Neg(x) => x,
@@ -340,7 +505,7 @@ impl Graph {
                 self.add(nx, ny)
             }
             Node::Mul(c, rest) if self.as_const(c).is_some() => {
-                let k = self.constant(-self.as_const(c).unwrap_or(0.0));
+                let k = self.neg(c);
                 self.mul(k, rest)
             }
             _ => self.intern(Node::Neg(a)),
@@ -349,8 +514,10 @@ impl Graph {
 
     /// aⁿ, simplified.
     pub fn powi(&mut self, a: Id, n: i32) -> Id {
-        if let Some(x) = self.as_const(a) {
-            return self.constant(x.powi(n));
+        if let Some(q) = self.exact(a) {
+            if let Some(p) = exact::powi(q, n) {
+                return self.rational(p);
+            }
         }
         match n {
             0 => self.constant(1.0),
@@ -361,7 +528,10 @@ impl Graph {
                     let p = self.powi(x, n);
                     self.neg(p)
                 }
-                Node::Powi(x, m) => self.powi(x, m.saturating_mul(n)),
+                Node::Powi(x, m) => match m.checked_mul(n) {
+                    Some(k) => self.powi(x, k),
+                    None => self.intern(Node::Powi(a, n)),
+                },
                 _ => self.intern(Node::Powi(a, n)),
             },
         }
@@ -369,11 +539,8 @@ impl Graph {
 
     /// f(a), simplified.
     pub fn call(&mut self, f: Fun, a: Id) -> Id {
-        if let Some(x) = self.as_const(a) {
-            let y = f.apply(x);
-            if y.is_finite() {
-                return self.constant(y);
-            }
+        if let Some(y) = self.exact(a).and_then(|q| exact_call(f, q)) {
+            return self.rational(y);
         }
         match (f, self.node(a)) {
             (Fun::Abs, Node::Call(Fun::Abs, _)) => a,
@@ -391,8 +558,8 @@ impl Graph {
 
     /// min(a, b).
     pub fn min(&mut self, a: Id, b: Id) -> Id {
-        if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
-            return self.constant(x.min(y));
+        if let (Some(x), Some(y)) = (self.exact(a), self.exact(b)) {
+            return if x <= y { a } else { b };
         }
         if a == b {
             return a;
@@ -404,7 +571,7 @@ impl Graph {
     /// Whether the expression is ≥ 0 by its form (|x|, even powers, exp, sqrt, constants ≥ 0).
     pub fn nonnegative(&self, id: Id) -> bool {
         match self.node(id) {
-            Node::Const(bits) => f64::from_bits(bits) >= 0.0,
+            Node::Const(k) => self.consts[k as usize].lo >= 0.0,
             Node::Call(Fun::Abs | Fun::Exp | Fun::Sqrt, _) => true,
             Node::Powi(_, n) => n % 2 == 0,
             Node::Mul(a, b) => self.nonnegative(a) && self.nonnegative(b),
@@ -415,16 +582,16 @@ impl Graph {
 
     /// max(a, b), simplified (max(x, x) = x, max(0, x) = x for x ≥ 0 by its form).
     pub fn max(&mut self, a: Id, b: Id) -> Id {
-        if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
-            return self.constant(x.max(y));
+        if let (Some(x), Some(y)) = (self.exact(a), self.exact(b)) {
+            return if x >= y { a } else { b };
         }
         if a == b {
             return a;
         }
-        if self.as_const(a) == Some(0.0) && self.nonnegative(b) {
+        if self.is_int(a, 0) && self.nonnegative(b) {
             return b;
         }
-        if self.as_const(b) == Some(0.0) && self.nonnegative(a) {
+        if self.is_int(b, 0) && self.nonnegative(a) {
             return a;
         }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
@@ -546,6 +713,22 @@ impl Graph {
     }
 }
 
+/// f(q) where it is rational and known exactly: abs, sgn, sat everywhere, and the values
+/// exp(0) = 1, ln(1) = 0, sqrt(0) = 0, sqrt(1) = 1, sin(0) = tanh(0) = 0, cos(0) = 1.
+fn exact_call(f: Fun, q: &BigRational) -> Option<BigRational> {
+    let one = BigRational::one();
+    match f {
+        Fun::Abs => Some(q.abs()),
+        Fun::Sgn => Some(q.signum()),
+        Fun::Sat => Some(q.clone().clamp(-one.clone(), one)),
+        Fun::Exp | Fun::Cos if q.is_zero() => Some(one),
+        Fun::Sin | Fun::Tanh | Fun::Sqrt if q.is_zero() => Some(BigRational::zero()),
+        Fun::Sqrt if q.is_one() => Some(one),
+        Fun::Ln if q.is_one() => Some(BigRational::zero()),
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -582,6 +765,50 @@ mod tests {
         assert_eq!(g.as_const(e0), Some(1.0));
         let mx = g.mul(nx, nx);
         assert_eq!(g.node(mx), Node::Powi(x, 2));
+    }
+
+    #[test]
+    fn constants_fold_exactly() {
+        let mut g = Graph::new();
+        let x = g.var(Var::Signal(0));
+        let tenth = g.rational(BigRational::new(1.into(), 10.into()));
+        let three = g.constant(3.0);
+        let s = g.mul(tenth, three);
+        // 0.1·3 is exactly 3/10, not the f64 product 0.30000000000000004.
+        assert_eq!(g.exact(s), Some(&BigRational::new(3.into(), 10.into())));
+        assert_eq!(g.as_const(s), Some(0.3));
+        let tiny = g.rational(BigRational::new(1.into(), num_traits::pow(10.into(), 200)));
+        let t2 = g.mul(tiny, tiny);
+        // 10⁻⁴⁰⁰ is not 0, though its f64 is: x + 10⁻⁴⁰⁰ is not simplified to x.
+        assert_eq!(g.as_const(t2), Some(0.0));
+        assert_ne!(g.add(x, t2), x);
+        let zero = g.constant(0.0);
+        let zz = g.div(zero, zero);
+        assert!(g.as_const(zz).is_none(), "0/0 is not folded");
+        let pi = g.pi();
+        let six = g.constant(6.0);
+        let p6 = g.div(pi, six);
+        let c = g.constant_of(p6).unwrap();
+        assert!(c.exact.is_none() && c.lo < c.value && c.value < c.hi);
+        assert_eq!(c.value, std::f64::consts::PI / 6.0);
+        assert!(c.lo < std::f64::consts::FRAC_PI_6 && std::f64::consts::FRAC_PI_6 < c.hi);
+    }
+
+    #[test]
+    fn exponents_never_wrap() {
+        let mut g = Graph::new();
+        let x = g.var(Var::Signal(0));
+        let p = g.powi(x, 65536);
+        let pp = g.powi(p, 65536);
+        assert_eq!(g.node(pp), Node::Powi(p, 65536));
+        let s = g.powi(x, 2);
+        let odd = g.powi(s, 1431655765);
+        assert_eq!(g.node(odd), Node::Powi(s, 1431655765));
+        let m = g.powi(x, -65536);
+        let min = g.powi(m, 32768);
+        assert_eq!(g.node(min), Node::Powi(x, i32::MIN));
+        let d = crate::diff::derivative(&mut g, min, Var::Signal(0));
+        assert!(d.is_ok());
     }
 
     #[test]

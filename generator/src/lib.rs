@@ -29,6 +29,7 @@ pub mod diag;
 pub mod diff;
 pub mod emit;
 pub mod eval;
+pub mod exact;
 pub mod ir;
 pub mod law;
 pub mod model;

@@ -3,12 +3,14 @@
 
 use std::collections::BTreeMap;
 
+use num_traits::Zero;
 use proc_macro2::Span;
 use syn::Ident;
 
 use crate::ast::{self, BinOp, Expr, Item, TermKind};
 use crate::diag::{Ctxt, suggest};
-use crate::ir::{Fun, Graph, Id, Var};
+use crate::eval::{Env, eval};
+use crate::ir::{Fun, Graph, Id, Node, Var};
 use crate::symbol as kw;
 
 /// A controller's model: ė = −k·e + φ₀(x, e) + Σ f_i(x, θ) + u.
@@ -203,7 +205,10 @@ pub(crate) struct Scope {
 #[derive(Clone, Copy)]
 pub(crate) enum Resolved {
     Var(Var),
-    Const(f64),
+    /// π, known by an enclosure.
+    Pi,
+    /// A `const`, by its node.
+    Const(Id),
 }
 
 /// Lowers a parsed spec to a model, reporting every simple mistake.
@@ -212,9 +217,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     let mut scope = Scope {
         names: BTreeMap::new(),
     };
-    scope
-        .names
-        .insert("pi".into(), Resolved::Const(std::f64::consts::PI));
+    scope.names.insert("pi".into(), Resolved::Pi);
     let mut declared: BTreeMap<String, Span> = BTreeMap::new();
     let mut declare = |cx: &mut Ctxt, id: &Ident| -> bool {
         let name = id.to_string();
@@ -308,8 +311,11 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
             .insert(p.name.to_string(), Resolved::Var(Var::Param(j as u16)));
     }
     for (name, value) in &consts {
-        let v = number(&mut graph, &scope, value, cx, "a constant").unwrap_or(f64::NAN);
-        scope.names.insert(name.to_string(), Resolved::Const(v));
+        let id = match number(&mut graph, &scope, value, cx, "a constant") {
+            Some(_) => expr(&mut graph, &scope, value, cx),
+            None => poison(&mut graph),
+        };
+        scope.names.insert(name.to_string(), Resolved::Const(id));
     }
     let Some((error, rate, known)) = error else {
         cx.error(
@@ -331,7 +337,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         .iter()
         .map(|p| {
             if let Some(z) = &p.nonneg {
-                if !matches!(z, Expr::Num(v, _) if *v == 0.0) {
+                if !matches!(z, Expr::Num(v, _) if v.is_zero()) {
                     cx.error(z.span(), "only `>= 0` is supported: a parameter is either ≥ 0 or of unknown sign (shift it to make the bound 0)");
                 }
             }
@@ -613,7 +619,7 @@ pub(crate) fn number(
     what: &str,
 ) -> Option<f64> {
     let id = expr(graph, scope, e, cx);
-    match graph.as_const(id) {
+    match constant_value(graph, id) {
         Some(v) if v.is_finite() => Some(v),
         _ => {
             cx.error(
@@ -640,6 +646,11 @@ pub(crate) fn positive(
         }
         None => 1.0,
     }
+}
+
+/// The f64 value of an expression free of variables (a literal, a `const`, `pi / 6`).
+fn constant_value(graph: &Graph, id: Id) -> Option<f64> {
+    (!graph.depends_on(id, |_| true)).then(|| eval(graph, id, &Env::default()))
 }
 
 /// The spec's functions: one argument for [`Fun`]s, two for min and max.
@@ -707,11 +718,58 @@ fn poison(graph: &mut Graph) -> Id {
 }
 
 pub(crate) fn expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
+    let id = lower_expr(graph, scope, e, cx);
+    finite_constant(graph, id, e, cx)
+}
+
+/// The f64 value of a node whose operands are all constants (a constant the IR could not fold
+/// exactly, such as exp(800) or 0/0), if it is one.
+fn constant_node_value(graph: &Graph, id: Id) -> Option<f64> {
+    let node = graph.node(id);
+    if let Node::Const(k) = node {
+        return Some(graph.constant_at(k).value);
+    }
+    let mut operands = node.children().peekable();
+    operands.peek()?;
+    let vals: Option<Vec<f64>> = operands.map(|c| graph.as_const(c)).collect();
+    let v = vals?;
+    Some(match node {
+        Node::Add(..) => v[0] + v[1],
+        Node::Mul(..) => v[0] * v[1],
+        Node::Div(..) => v[0] / v[1],
+        Node::Min(..) => v[0].min(v[1]),
+        Node::Max(..) => v[0].max(v[1]),
+        Node::Neg(_) => -v[0],
+        Node::Powi(_, n) => v[0].powi(n),
+        Node::Call(f, _) => f.apply(v[0]),
+        Node::Const(_) | Node::Var(_) => return None,
+    })
+}
+
+/// Reports a constant expression whose f64 value is not finite (1e200 * 1e200, exp(800),
+/// 0/0) at its token: emitted code could not hold it. The reported part becomes the stand-in,
+/// so the enclosing expression is not reported again.
+fn finite_constant(graph: &mut Graph, id: Id, e: &Expr, cx: &mut Ctxt) -> Id {
+    match constant_node_value(graph, id) {
+        Some(v) if v.is_nan() && matches!(graph.node(id), Node::Const(_)) => id,
+        Some(v) if !v.is_finite() => {
+            cx.error(
+                e.span(),
+                format!("this constant expression is {v} in f64: emitted code cannot hold it; numbers and their combinations must stay within ±1.7976931348623157e308 and be defined"),
+            );
+            poison(graph)
+        }
+        _ => id,
+    }
+}
+
+fn lower_expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
     match e {
-        Expr::Num(v, _) => graph.constant(*v),
+        Expr::Num(q, _) => graph.rational((**q).clone()),
         Expr::Name(id) => match scope.names.get(&id.to_string()) {
             Some(Resolved::Var(v)) => graph.var(*v),
-            Some(Resolved::Const(c)) => graph.constant(*c),
+            Some(Resolved::Pi) => graph.pi(),
+            Some(Resolved::Const(c)) => *c,
             None => {
                 unknown_name(scope, id, cx, "name");
                 poison(graph)

@@ -63,7 +63,7 @@ impl<'a> Printer<'a> {
             }
             for c in node.children() {
                 uses[c.0 as usize] += match node {
-                    Node::Powi(_, n) if (2..=4).contains(&n.abs()) => 2,
+                    Node::Powi(_, n) if (2..=4).contains(&n.unsigned_abs()) => 2,
                     _ => 1,
                 };
             }
@@ -195,8 +195,8 @@ impl<'a> Printer<'a> {
         let math = self.style == Style::Math;
         let (times, minus) = if math { ("·", "−") } else { (" * ", "-") };
         match self.graph.node(id) {
-            Node::Const(bits) => {
-                let x = f64::from_bits(bits);
+            Node::Const(k) => {
+                let x = self.graph.constant_at(k).value;
                 if x < 0.0 {
                     (format!("{minus}{}", self.lit(-x)), NEG)
                 } else {
@@ -311,8 +311,8 @@ impl<'a> Printer<'a> {
         };
         match self.graph.node(id) {
             Node::Neg(x) => Some(self.wrap(self.prec(x), MUL)),
-            Node::Const(bits) if f64::from_bits(bits) < 0.0 => {
-                Some(self.lit(-f64::from_bits(bits)))
+            Node::Const(k) if self.graph.constant_at(k).value < 0.0 => {
+                Some(self.lit(-self.graph.constant_at(k).value))
             }
             Node::Mul(c, rest) => match self.graph.as_const(c) {
                 Some(k) if k < 0.0 && !self.bound.contains_key(&c) => {

@@ -195,7 +195,10 @@ pub fn eval(graph: &Graph, roots: &[Id], b: &Boxed) -> Vec<Interval> {
     for node in &graph.nodes()[..top] {
         let v = |id: Id| vals[id.0 as usize];
         let r = match *node {
-            Node::Const(bits) => Interval::point(f64::from_bits(bits)),
+            Node::Const(k) => {
+                let c = graph.constant_at(k);
+                Interval::new(c.lo, c.hi)
+            }
             Node::Var(Var::Signal(i)) => b.signals.get(usize::from(i)).copied().unwrap_or(ENTIRE),
             Node::Var(Var::Error) => b.error.unwrap_or(ENTIRE),
             Node::Var(Var::Param(j)) => b.params.get(usize::from(j)).copied().unwrap_or(ENTIRE),

@@ -32,7 +32,15 @@ struct Translator<'g> {
     vars: HashMap<Var, Real>,
     memo: HashMap<Id, Real>,
     apps: Vec<(Fun, Real, Real)>,
+    /// Facts about fresh constants (enclosures of inexact constants).
+    facts: Vec<Bool>,
     untranslatable: Option<String>,
+}
+
+/// A z3 numeral for an exact rational.
+fn exact_real(q: &num_rational::BigRational) -> Real {
+    Real::from_rational_str(&q.numer().to_string(), &q.denom().to_string())
+        .expect("a rational is a numeral")
 }
 
 /// A decimal rational for a finite f64, from its shortest round-trip representation.
@@ -87,18 +95,33 @@ impl Translator<'_> {
         Real::from_rational_str(&n.to_string(), "1").expect("an integer is a numeral")
     }
 
+    /// A constant: its exact rational, or a fresh constant between the rational ends of its
+    /// enclosure (π).
+    fn constant(&mut self, k: u32) -> Real {
+        let c = self.graph.constant_at(k);
+        if let Some(q) = &c.exact {
+            return exact_real(q);
+        }
+        match (rational(c.lo), rational(c.hi)) {
+            (Some(lo), Some(hi)) => {
+                let y = Real::fresh_const("c");
+                self.facts.push(y.ge(&lo));
+                self.facts.push(y.le(&hi));
+                y
+            }
+            _ => {
+                self.untranslatable = Some(format!("constant {} is not finite", c.value));
+                Self::int(0)
+            }
+        }
+    }
+
     fn term(&mut self, id: Id) -> Real {
         if let Some(r) = self.memo.get(&id) {
             return r.clone();
         }
         let r = match self.graph.node(id) {
-            Node::Const(bits) => rational(f64::from_bits(bits)).unwrap_or_else(|| {
-                self.untranslatable = Some(format!(
-                    "constant {} has no rational value",
-                    f64::from_bits(bits)
-                ));
-                Self::int(0)
-            }),
+            Node::Const(k) => self.constant(k),
             Node::Var(v) => self.var(v),
             Node::Add(a, b) => {
                 let (a, b) = (self.term(a), self.term(b));
@@ -243,6 +266,7 @@ pub fn refute(pb: &Problem, lhs: Id, rhs: Id, timeout_ms: u32) -> Answer {
         vars: HashMap::new(),
         memo: HashMap::new(),
         apps: Vec::new(),
+        facts: Vec::new(),
         untranslatable: None,
     };
     let l = tr.term(lhs);
@@ -275,8 +299,8 @@ pub fn refute(pb: &Problem, lhs: Id, rhs: Id, timeout_ms: u32) -> Answer {
             _ => {}
         }
     }
-    for a in tr.axioms() {
-        solver.assert(&a);
+    for a in tr.axioms().iter().chain(&tr.facts) {
+        solver.assert(a);
     }
     solver.assert(l.gt(&r));
     match solver.check() {

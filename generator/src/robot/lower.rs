@@ -127,7 +127,7 @@ impl Robot {
 
 fn joint_scope(n: usize) -> Scope {
     let mut names = BTreeMap::new();
-    names.insert("pi".into(), Resolved::Const(std::f64::consts::PI));
+    names.insert("pi".into(), Resolved::Pi);
     for i in 0..n {
         names.insert(format!("q{}", i + 1), Resolved::Var(Var::Signal(i as u16)));
         names.insert(
