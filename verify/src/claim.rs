@@ -9,6 +9,8 @@ use lac_generator::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Var};
 use lac_generator::model::{Bound, TermModel};
 
+use crate::side;
+
 /// 1-based line and column of a bound in its spec text.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Location {
@@ -49,6 +51,10 @@ pub struct Claim {
     pub param: Option<u16>,
     /// Parameters that have a θ̄ copy in `falsify` (all of them for whole-term claims).
     pub moved: Vec<u16>,
+    /// For the derivative form: the conditions (each lhs ≤ rhs) under which f is continuous in
+    /// θ_j, which must be proved before the form may stand for the two-point bound
+    /// ([`crate::side`]); otherwise the prover takes `falsify`.
+    pub side: Vec<(Id, Id)>,
 }
 
 /// The claims of one spec, with the graph they live in.
@@ -114,7 +120,10 @@ pub fn claims(compiled: &Compiled) -> Problem {
                     let claim = coordinate(&mut pb, *f, b, name, "f");
                     pb.claims.push(claim);
                 }
-                let claim = at_zero(&mut pb, *f, bounds, label, location(term.expr_span));
+                let at = location(term.expr_span);
+                let defined = defined_at_zero(&mut pb, *f, label, at);
+                pb.claims.extend(defined);
+                let claim = at_zero(&mut pb, *f, bounds, label, at);
                 pb.claims.push(claim);
             }
             TermModel::Product {
@@ -134,8 +143,10 @@ pub fn claims(compiled: &Compiled) -> Problem {
                         }
                     }
                 }
+                let f = product_f(&mut pb.graph, g, h);
+                let defined = defined_at_zero(&mut pb, f, label, location(term.expr_span));
+                pb.claims.extend(defined);
                 if let Some(w) = compiled.law.products.iter().find(|w| w.term == t) {
-                    let f = product_f(&mut pb.graph, g, h);
                     let claim = lemma5(&mut pb, f, w.w1, w.w2, label, location(term.expr_span));
                     pb.claims.push(claim);
                 }
@@ -164,22 +175,23 @@ pub fn coordinate(pb: &mut Problem, f: Id, b: &Bound, name: String, fname: &str)
     let adth = g.call(Fun::Abs, dth);
     let two_rhs = g.mul(b.expr, adth);
     let pname = pb.params[j as usize].0.clone();
-    let (form, lhs, rhs, what) = match derivative(&mut pb.graph, f, Var::Param(j)) {
+    let (form, lhs, rhs, what, side) = match derivative(&mut pb.graph, f, Var::Param(j)) {
         Ok(d) => {
             let ad = pb.graph.call(Fun::Abs, d);
-            (
-                Form::Derivative,
-                ad,
-                b.expr,
-                format!("|∂{fname}/∂{pname}| ≤ L"),
-            )
+            let side = side::conditions(&mut pb.graph, f, Some(Var::Param(j)))
+                .into_iter()
+                .map(|(kind, c)| {
+                    let cond = side::condition(&mut pb.graph, kind, c);
+                    (cond.lhs, cond.rhs)
+                })
+                .collect();
+            let what = format!("|∂{fname}/∂{pname}| ≤ L");
+            (Form::Derivative, ad, b.expr, what, side)
         }
-        Err(_) => (
-            Form::TwoPoint,
-            two_lhs,
-            two_rhs,
-            format!("|Δ{fname}| ≤ L·|Δ{pname}|"),
-        ),
+        Err(_) => {
+            let what = format!("|Δ{fname}| ≤ L·|Δ{pname}|");
+            (Form::TwoPoint, two_lhs, two_rhs, what, Vec::new())
+        }
     };
     Claim {
         name,
@@ -191,7 +203,50 @@ pub fn coordinate(pb: &mut Problem, f: Id, b: &Bound, name: String, fname: &str)
         falsify: (two_lhs, two_rhs),
         param: Some(j),
         moved: vec![j],
+        side,
     }
+}
+
+/// The claim's two-point form: what stands when the derivative form's side conditions are not
+/// all proved.
+pub fn two_point(claim: &Claim) -> Claim {
+    let mut c = claim.clone();
+    if c.form == Form::Derivative {
+        c.form = Form::TwoPoint;
+        (c.lhs, c.rhs) = c.falsify;
+        c.side.clear();
+        c.what = c
+            .what
+            .replacen("|∂", "|Δ", 1)
+            .replacen("| ≤ L", "| ≤ L·|Δθ|", 1);
+    }
+    c
+}
+
+/// That f(x, 0) is defined wherever the law evaluates it (every denominator ≠ 0, ln argument
+/// > 0 and sqrt argument ≥ 0 at θ = 0): u contains −f(x, 0), so `ln a` with a ≥ 0 would make
+/// it infinite. One claim per condition.
+pub fn defined_at_zero(pb: &mut Problem, f: Id, label: &str, at: Location) -> Vec<Claim> {
+    let f0 = pb.graph.at_theta_zero(f);
+    side::conditions(&mut pb.graph, f0, None)
+        .into_iter()
+        .enumerate()
+        .map(|(k, (kind, c))| {
+            let cond = side::condition(&mut pb.graph, kind, c);
+            Claim {
+                name: format!("{label}: f(x,0) defined [{k}]"),
+                what: format!("at θ = 0: {}", kind.words()),
+                at,
+                form: Form::TwoPoint,
+                lhs: cond.lhs,
+                rhs: cond.rhs,
+                falsify: (cond.lhs, cond.rhs),
+                param: None,
+                moved: Vec::new(),
+                side: Vec::new(),
+            }
+        })
+        .collect()
 }
 
 /// θ*_j: θ_j, or |θ_j| for a parameter of unknown sign.
@@ -228,6 +283,7 @@ pub fn at_zero(pb: &mut Problem, f: Id, bounds: &[Bound], label: &str, at: Locat
         falsify: (lhs, rhs),
         param: None,
         moved: Vec::new(),
+        side: Vec::new(),
     }
 }
 
@@ -256,6 +312,7 @@ pub fn lemma5(pb: &mut Problem, f: Id, w1: Id, w2: Id, label: &str, at: Location
         falsify: (lhs, rhs),
         param: None,
         moved: Vec::new(),
+        side: Vec::new(),
     }
 }
 
@@ -319,6 +376,7 @@ pub fn vector(pb: &mut Problem, comps: &[Id], j: u16, ell: Id, norm: Norm, name:
         falsify: (lhs, rhs),
         param: Some(j),
         moved: vec![j],
+        side: Vec::new(),
     }
 }
 

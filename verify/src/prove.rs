@@ -6,7 +6,9 @@ use std::fmt;
 use std::time::{Duration, Instant};
 
 use crate::branch;
-use crate::claim::{Claim, Form, Location, Problem, claims};
+use lac_generator::ir::Id;
+
+use crate::claim::{self, Claim, Form, Location, Problem, claims};
 use crate::falsify::{Point, recheck, search};
 use crate::smt::{Answer, refute};
 
@@ -160,9 +162,27 @@ fn two_point_from(pb: &Problem, claim: &Claim, at: &Point) -> Option<(Point, f64
     None
 }
 
+/// Whether lhs ≤ rhs is proved, by z3 or intervals (no falsifier: a side condition that fails
+/// only sends its claim to the two-point form).
+fn proved(pb: &Problem, (lhs, rhs): (Id, Id), budget: Budget) -> bool {
+    matches!(refute(pb, lhs, rhs, budget.z3_timeout_ms), Answer::Proved)
+        || branch::prove(pb, lhs, rhs, budget.boxes)
+}
+
+/// The claim as it may be decided: its derivative form when every side condition is proved,
+/// else its two-point form.
+fn settled(pb: &Problem, claim: &Claim, budget: Budget) -> Claim {
+    if claim.side.iter().all(|&s| proved(pb, s, budget)) {
+        claim.clone()
+    } else {
+        claim::two_point(claim)
+    }
+}
+
 /// Checks one claim.
 pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
     let start = Instant::now();
+    let claim = &settled(pb, claim, budget);
     let done = |outcome| Verdict {
         claim: claim.clone(),
         outcome,
