@@ -223,9 +223,9 @@ pub fn two_point(claim: &Claim) -> Claim {
     c
 }
 
-/// That f(x, 0) is defined wherever the law evaluates it (every denominator ≠ 0, ln argument
-/// > 0 and sqrt argument ≥ 0 at θ = 0): u contains −f(x, 0), so `ln a` with a ≥ 0 would make
-/// it infinite. One claim per condition.
+/// That f(x, 0) is defined wherever the law evaluates it (at θ = 0 every denominator is
+/// non-zero, every ln argument positive and every sqrt argument non-negative): u contains
+/// −f(x, 0), so `ln a` with a ≥ 0 would make it infinite. One claim per condition.
 pub fn defined_at_zero(pb: &mut Problem, f: Id, label: &str, at: Location) -> Vec<Claim> {
     let f0 = pb.graph.at_theta_zero(f);
     side::conditions(&mut pb.graph, f0, None)

@@ -72,8 +72,8 @@ pub fn condition(g: &mut Graph, kind: Kind, c: Id) -> Condition {
 }
 
 /// The conditions under which `root` is defined: for every node it uses (only those that
-/// depend on `var`, when given) a denominator or negative power's base ≠ 0, an ln argument
-/// > 0, a sqrt argument ≥ 0. In node order, without repeats.
+/// depend on `var`, when given) a denominator or negative power's base non-zero, an ln
+/// argument positive, a sqrt argument non-negative. In node order, without repeats.
 pub fn conditions(g: &mut Graph, root: Id, var: Option<Var>) -> Vec<(Kind, Id)> {
     let live = g.reachable(root);
     let mut out: Vec<(Kind, Id)> = Vec::new();
