@@ -1,5 +1,6 @@
 //! The `lipgen` command line: `generate` writes a file that compiles and prints the law; a spec
-//! with mistakes exits non-zero with `file:line:col` messages and writes nothing.
+//! with mistakes exits non-zero with `file:line:col` messages and writes nothing; `verify` and
+//! `run` exit 0 only when every bound is proved, 1 on a refutation, 2 on an unknown bound.
 
 use std::path::Path;
 use std::process::Command;
@@ -79,8 +80,9 @@ fn a_spec_with_mistakes_exits_non_zero_reports_each_at_its_place_and_writes_noth
 #[test]
 fn verify_proves_a_paper_controller_and_refutes_a_wrong_bound() {
     let ok = lipgen(&["verify", "generated/specs/stribeck_53.lac"]);
-    assert!(
-        ok.status.success(),
+    assert_eq!(
+        ok.status.code(),
+        Some(0),
         "{}",
         String::from_utf8_lossy(&ok.stderr)
     );
@@ -93,6 +95,102 @@ fn verify_proves_a_paper_controller_and_refutes_a_wrong_bound() {
         "{out}"
     );
     assert!(out.contains("2 refuted"), "{out}");
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("tests/specs/half_bound.lac:7:44: error: bound `stribeck.h[0].w` is refuted"),
+        "{err}"
+    );
+    // --allow-unknown does not excuse a refutation.
+    let still_bad = lipgen(&["verify", "--allow-unknown", "tests/specs/half_bound.lac"]);
+    assert_eq!(still_bad.status.code(), Some(1));
+}
+
+#[test]
+fn an_unknown_bound_exits_2_unless_allowed_and_is_listed_either_way() {
+    let spec = "tests/specs/unknown_bound.lac";
+    let strict = lipgen(&["verify", spec]);
+    let out = String::from_utf8_lossy(&strict.stdout);
+    // The claim really is undecided: not proved, not refuted.
+    assert!(out.contains("0 proved, 0 refuted, 2 unknown"), "{out}");
+    assert_eq!(strict.status.code(), Some(2), "{out}");
+    let err = String::from_utf8_lossy(&strict.stderr);
+    assert!(
+        err.contains(&format!("{spec}:8:48: error: bound `nl.a` is unknown")),
+        "{err}"
+    );
+
+    let allowed = lipgen(&["verify", "--allow-unknown", spec]);
+    assert_eq!(allowed.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&allowed.stderr);
+    for (at, name) in [("8:48", "nl.a"), ("8:19", "nl: θ = 0")] {
+        assert!(
+            err.contains(&format!("{spec}:{at}: warning: bound `{name}` is unknown")),
+            "{err}"
+        );
+    }
+    assert!(
+        err.contains("2 bound(s) unknown, accepted by --allow-unknown"),
+        "{err}"
+    );
+}
+
+#[test]
+fn run_exits_with_the_verification_status_after_simulating() {
+    let dir = temp_dir("lipgen-run-unknown");
+    let code = dir.join("undecided.rs");
+    let args = |extra: &'static [&'static str]| {
+        let mut a = vec![
+            "run",
+            "tests/specs/unknown_bound.lac",
+            "-o",
+            code.to_str().unwrap(),
+            "--time",
+            "1",
+        ];
+        a.extend_from_slice(extra);
+        lipgen(&a)
+    };
+    let strict = args(&[]);
+    assert_eq!(strict.status.code(), Some(2));
+    let out = String::from_utf8_lossy(&strict.stdout);
+    assert!(out.contains("simulating `Undecided`"), "{out}");
+    assert!(code.exists());
+    assert_eq!(args(&["--allow-unknown"]).status.code(), Some(0));
+}
+
+#[test]
+fn nonsensical_budgets_are_rejected_on_the_command_line() {
+    let spec = "generated/specs/stribeck_53.lac";
+    for (args, flag) in [
+        (&["verify", "--timeout-ms", "0", spec][..], "--timeout-ms"),
+        (&["verify", "--timeout-ms=-5", spec][..], "--timeout-ms"),
+        (&["simulate", "--dt", "0", spec][..], "--dt"),
+        (&["simulate", "--time=-1", spec][..], "--time"),
+        (&["simulate", "--dt", "NaN", spec][..], "--dt"),
+    ] {
+        let run = lipgen(args);
+        // 64, not 2: a wrong command line must not pass for "unknown".
+        assert_eq!(run.status.code(), Some(64), "{args:?}");
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(err.contains("invalid value") && err.contains(flag), "{err}");
+        assert!(run.stdout.is_empty(), "{args:?} must not verify anything");
+    }
+}
+
+#[test]
+fn verify_help_states_the_exit_statuses() {
+    let help = lipgen(&["verify", "--help"]);
+    assert!(help.status.success());
+    let text = String::from_utf8_lossy(&help.stdout);
+    for part in [
+        "0 when every bound is proved",
+        "1 when any bound is refuted",
+        "2 when any bound is unknown",
+        "--allow-unknown",
+        "at least 1",
+    ] {
+        assert!(text.contains(part), "missing {part:?} in:\n{text}");
+    }
 }
 
 #[test]

@@ -5,8 +5,11 @@
 use std::fmt;
 use std::time::{Duration, Instant};
 
+use lac_generator::Diagnostics;
+use lac_generator::ir::Var;
+
 use crate::branch;
-use crate::claim::{Claim, Form, Location, Problem, claims};
+use crate::claim::{Claim, Form, Location, Problem, claims, robot_claims};
 use crate::falsify::{Point, recheck, search};
 use crate::smt::{Answer, refute};
 
@@ -34,14 +37,15 @@ impl Default for Budget {
     }
 }
 
-/// A counterexample, with names.
+/// A counterexample, with names. The named values are those of the variables the claim's
+/// two-point form uses; [`Counterexample::point`] holds every variable.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Counterexample {
-    /// Signals and e, by name.
+    /// The signals and e the claim uses, by name.
     pub x: Vec<(String, f64)>,
-    /// θ, by name.
+    /// The θ_j the claim uses, by name.
     pub theta: Vec<(String, f64)>,
-    /// θ̄ where it differs from θ.
+    /// The θ̄_j the claim uses (where θ̄ may differ from θ), by θ_j's name.
     pub theta_bar: Vec<(String, f64)>,
     /// The claim's left side there.
     pub lhs: f64,
@@ -98,30 +102,31 @@ fn counterexample(
     rhs: f64,
     by: &'static str,
 ) -> Counterexample {
-    let p = pb.params.len();
-    let mut x: Vec<(String, f64)> = pb
-        .signals
-        .iter()
-        .cloned()
-        .zip(point.signals.iter().copied())
+    let p = pb.p();
+    let uses = |var: Var| {
+        let (l, r) = claim.falsify;
+        pb.graph.depends_on(l, |v| v == var) || pb.graph.depends_on(r, |v| v == var)
+    };
+    let mut x: Vec<(String, f64)> = (0..pb.signals.len())
+        .filter(|&i| uses(Var::Signal(i as u16)))
+        .map(|i| (pb.signals[i].clone(), point.signals[i]))
         .collect();
-    x.push((pb.error.clone(), point.error));
-    let theta = pb
-        .params
-        .iter()
-        .map(|(n, _)| n.clone())
-        .zip(point.params[..p].iter().copied())
-        .collect();
-    let theta_bar = claim
-        .moved
-        .iter()
-        .map(|&j| {
-            (
-                pb.params[j as usize].0.clone(),
-                point.params[p + j as usize],
-            )
-        })
-        .collect();
+    if uses(Var::Error) {
+        x.push((pb.error.clone(), point.error));
+    }
+    let named = |offset: u16| -> Vec<(String, f64)> {
+        (0..p)
+            .filter(|&j| uses(Var::Param(offset + j)))
+            .map(|j| {
+                let j = usize::from(j);
+                (
+                    pb.params[j].0.clone(),
+                    point.params[usize::from(offset) + j],
+                )
+            })
+            .collect()
+    };
+    let (theta, theta_bar) = (named(0), named(p));
     Counterexample {
         x,
         theta,
@@ -130,6 +135,48 @@ fn counterexample(
         rhs,
         point,
         by,
+    }
+}
+
+/// A real as text that parses back to the same f64: Rust's shortest round-trip digits, plain
+/// for moderate magnitudes and in exponent form otherwise.
+pub fn real(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e16).contains(&a) || !a.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+impl Counterexample {
+    /// The point, as `x = …, e = …, a = …, ā = …`, each value at round-trip precision.
+    pub fn assignment(&self) -> String {
+        let plain = self.x.iter().chain(&self.theta);
+        let plain = plain.map(|(n, v)| format!("{n} = {}", real(*v)));
+        let bars = self
+            .theta_bar
+            .iter()
+            .map(|(n, v)| format!("{n}̄ = {}", real(*v)));
+        let all: Vec<String> = plain.chain(bars).collect();
+        if all.is_empty() {
+            "every point".into()
+        } else {
+            all.join(", ")
+        }
+    }
+}
+
+impl fmt::Display for Counterexample {
+    /// `x = …, a = …, ā = …: lhs … > rhs …`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: lhs {} > rhs {}",
+            self.assignment(),
+            real(self.lhs),
+            real(self.rhs)
+        )
     }
 }
 
@@ -199,6 +246,18 @@ pub fn check_all(pb: &Problem, budget: Budget) -> Vec<Verdict> {
     pb.claims.iter().map(|c| check(pb, c, budget)).collect()
 }
 
+/// The claims of a spec's source text, a controller's or a manipulator's, with its name;
+/// `file` names the text in the diagnostics.
+pub fn problem(file: &str, source: &str) -> Result<(String, Problem), Diagnostics> {
+    if lac_generator::robot::is_robot(source) {
+        let robot = lac_generator::robot::compile_str(file, source)?;
+        Ok((robot.robot.name.to_string(), robot_claims(&robot)))
+    } else {
+        let compiled = lac_generator::compile_str(file, source)?;
+        Ok((compiled.model.name.to_string(), claims(&compiled)))
+    }
+}
+
 /// Proves or refutes every bound of a spec (its source text, e.g. a generated `SPEC`).
 pub fn prove(spec: &str) -> Report {
     prove_with(spec, Budget::default())
@@ -206,32 +265,55 @@ pub fn prove(spec: &str) -> Report {
 
 /// [`prove`] with a budget.
 pub fn prove_with(spec: &str, budget: Budget) -> Report {
-    let compiled = lac_generator::compile_str("SPEC", spec)
-        .unwrap_or_else(|d| panic!("the spec does not compile:\n{d}"));
-    let pb = claims(&compiled);
+    let (name, pb) =
+        problem("SPEC", spec).unwrap_or_else(|d| panic!("the spec does not compile:\n{d}"));
     Report {
-        name: compiled.model.name.to_string(),
+        name,
         verdicts: check_all(&pb, budget),
     }
 }
 
+impl Outcome {
+    /// Whether the claim was proved.
+    pub fn is_proved(&self) -> bool {
+        matches!(self, Outcome::Proved { .. })
+    }
+
+    /// Whether the claim was refuted.
+    pub fn is_refuted(&self) -> bool {
+        matches!(self, Outcome::Refuted(_))
+    }
+
+    /// Whether the claim is neither proved nor refuted.
+    pub fn is_unknown(&self) -> bool {
+        matches!(self, Outcome::Unknown { .. })
+    }
+}
+
 impl Report {
-    /// Panics with the table unless every claim is `Proved`.
+    /// Panics with the table unless every claim is `Proved`: a refuted or an unknown claim
+    /// fails.
     pub fn assert_all_proved(&self) {
         assert!(
-            self.verdicts
-                .iter()
-                .all(|v| matches!(v.outcome, Outcome::Proved { .. })),
+            self.all_proved(),
             "not every bound of {} is proved:\n{self}",
             self.name
         );
     }
 
+    /// Whether every claim was proved.
+    pub fn all_proved(&self) -> bool {
+        self.verdicts.iter().all(|v| v.outcome.is_proved())
+    }
+
     /// Whether any claim was refuted.
     pub fn any_refuted(&self) -> bool {
-        self.verdicts
-            .iter()
-            .any(|v| matches!(v.outcome, Outcome::Refuted(_)))
+        self.verdicts.iter().any(|v| v.outcome.is_refuted())
+    }
+
+    /// Whether any claim is unknown.
+    pub fn any_unknown(&self) -> bool {
+        self.verdicts.iter().any(|v| v.outcome.is_unknown())
     }
 }
 
@@ -251,32 +333,7 @@ impl fmt::Display for Verdict {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (method, result) = match &self.outcome {
             Outcome::Proved { by } => (by.to_string(), "proved".to_string()),
-            Outcome::Refuted(c) => {
-                let at: Vec<String> =
-                    c.x.iter()
-                        .chain(&c.theta)
-                        .map(|(n, x)| format!("{n} = {x:.6e}"))
-                        .collect();
-                let bars: Vec<String> = c
-                    .theta_bar
-                    .iter()
-                    .map(|(n, x)| format!("{n}̄ = {x:.6e}"))
-                    .collect();
-                let bars = if bars.is_empty() {
-                    String::new()
-                } else {
-                    format!(", {}", bars.join(", "))
-                };
-                (
-                    c.by.to_string(),
-                    format!(
-                        "REFUTED at {}{bars}: lhs {:.6e} > rhs {:.6e}",
-                        at.join(", "),
-                        c.lhs,
-                        c.rhs
-                    ),
-                )
-            }
+            Outcome::Refuted(c) => (c.by.to_string(), format!("REFUTED at {c}")),
             Outcome::Unknown { why } => ("-".into(), format!("unknown: {why}")),
         };
         let ms = self.time.as_secs_f64() * 1e3;

@@ -3,10 +3,15 @@
 //! - `lipgen generate SPEC [-o FILE]` derives the controller of a spec, prints its law in
 //!   readable math and writes the Rust code (to FILE, or to standard output). A spec with
 //!   mistakes exits with status 1, every mistake reported as `file:line:col`, and writes nothing.
-//! - `lipgen verify SPEC` proves or refutes every bound, a table row each; exit 1 on a refutation.
+//! - `lipgen verify SPEC` proves or refutes every bound, a table row each; exit 0 only when
+//!   every bound is proved, 1 on a refutation, 2 on an unknown bound (0 with `--allow-unknown`).
 //! - `lipgen simulate SPEC [--theta a=1,b=2] [--plot out.svg]` runs the closed loop with the
 //!   spec's plant and reports how e, V and the estimates went.
-//! - `lipgen run SPEC -o FILE --plot out.svg`: all three, the main job.
+//! - `lipgen run SPEC -o FILE --plot out.svg`: all three, the main job, with `verify`'s exit
+//!   status.
+//!
+//! Any other failure (a spec that does not compile, a file that cannot be read) exits 1; a
+//! mistake on the command line exits 64, so that 2 always means "unknown".
 
 mod plot;
 
@@ -46,13 +51,13 @@ enum Command {
         /// The spec file (`.lac`).
         spec: PathBuf,
     },
-    /// Prove or refute every bound of a spec (z3, then intervals); exit 1 on any refutation.
+    /// Prove or refute every bound of a spec (z3, then intervals); exit 0 only if all are proved.
+    #[command(after_help = EXIT_STATUS)]
     Verify {
         /// The spec file (`.lac`).
         spec: PathBuf,
-        /// z3's timeout per bound, in milliseconds.
-        #[arg(long, default_value_t = 10_000)]
-        timeout_ms: u32,
+        #[command(flatten)]
+        proof: ProofArgs,
     },
     /// Simulate the closed loop with the spec's plant block.
     Simulate {
@@ -62,6 +67,7 @@ enum Command {
         sim: SimArgs,
     },
     /// Generate, verify and simulate: the whole job on one spec, with a report.
+    #[command(after_help = EXIT_STATUS)]
     Run {
         /// The spec file (`.lac`).
         spec: PathBuf,
@@ -69,8 +75,29 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
         #[command(flatten)]
+        proof: ProofArgs,
+        #[command(flatten)]
         sim: SimArgs,
     },
+}
+
+/// The exit statuses of `verify` and `run`, for their `--help`.
+const EXIT_STATUS: &str = "Exit status: 0 when every bound is proved; 1 when any bound is refuted \
+(or the spec does not compile); 2 when any bound is unknown, neither proved nor refuted (0 with \
+--allow-unknown, the unknown bounds listed as warnings); 64 for a mistake on the command line.";
+
+/// The exit status of a command-line mistake (sysexits' EX_USAGE), distinct from 2 = unknown.
+const USAGE: u8 = 64;
+
+#[derive(clap::Args)]
+struct ProofArgs {
+    /// z3's timeout per bound, in milliseconds (at least 1).
+    #[arg(long, default_value_t = 10_000, value_parser = clap::value_parser!(u32).range(1..))]
+    timeout_ms: u32,
+    /// Exit 0 even when some bounds are unknown (neither proved nor refuted); each is listed
+    /// as a warning. Refuted bounds still exit 1.
+    #[arg(long)]
+    allow_unknown: bool,
 }
 
 #[derive(clap::Args)]
@@ -78,21 +105,48 @@ struct SimArgs {
     /// True parameters, overriding the plant's `theta` (e.g. `fc=0.5,w=30`).
     #[arg(long, value_delimiter = ',')]
     theta: Vec<String>,
-    /// Simulated time in seconds.
-    #[arg(long, default_value_t = 20.0)]
+    /// Simulated time in seconds (> 0).
+    #[arg(long, default_value_t = 20.0, value_parser = positive)]
     time: f64,
-    /// Controller sample time in seconds (the plant takes 4 RK4 steps per sample).
-    #[arg(long, default_value_t = 1e-3)]
+    /// Controller sample time in seconds, > 0 (the plant takes 4 RK4 steps per sample).
+    #[arg(long, default_value_t = 1e-3, value_parser = positive)]
     dt: f64,
     /// Write e, u and the estimates as an SVG figure.
     #[arg(long)]
     plot: Option<PathBuf>,
 }
 
+/// A finite number > 0, for durations.
+fn positive(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a finite number > 0, found {v}")),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+/// How verification came out, the exit status of `verify` and `run`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Verified {
+    /// Every bound proved, or the rest allowed unknown.
+    Proved = 0,
+    /// Some bound refuted.
+    Refuted = 1,
+    /// Some bound unknown, not allowed.
+    Unknown = 2,
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if e.use_stderr() => {
+            let _ = e.print();
+            return ExitCode::from(USAGE);
+        }
+        Err(e) => e.exit(), // --help and --version
+    };
     match run(cli.command) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(verified) => ExitCode::from(verified as u8),
         Err(msg) => {
             eprintln!("{msg}");
             ExitCode::FAILURE
@@ -100,27 +154,37 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(command: Command) -> Result<(), String> {
-    let (spec, output, write, real) = match command {
-        Command::Generate { spec, output, real } => (spec, output, true, real),
-        Command::Check { spec } => (spec, None, false, None),
-        Command::Verify { spec, timeout_ms } => return verify(&spec, timeout_ms),
-        Command::Simulate { spec, sim } => return simulate(&spec, &sim),
-        Command::Run { spec, output, sim } => {
-            run(Command::Generate {
-                spec: spec.clone(),
-                output: Some(output),
-                real: None,
-            })?;
+fn run(command: Command) -> Result<Verified, String> {
+    match command {
+        Command::Generate { spec, output, real } => generate(&spec, output, true, real),
+        Command::Check { spec } => generate(&spec, None, false, None),
+        Command::Verify { spec, proof } => verify(&spec, &proof),
+        Command::Simulate { spec, sim } => simulate(&spec, &sim).map(|()| Verified::Proved),
+        Command::Run {
+            spec,
+            output,
+            proof,
+            sim,
+        } => {
+            generate(&spec, Some(output), true, None)?;
             println!();
-            let verified = verify(&spec, 10_000);
+            let verified = verify(&spec, &proof);
             println!();
             simulate(&spec, &sim)?;
-            return verified;
+            verified
         }
-    };
+    }
+}
+
+/// `lipgen generate` (`write`) and `lipgen check`: the law, and the code unless checking.
+fn generate(
+    spec: &Path,
+    output: Option<PathBuf>,
+    write: bool,
+    real: Option<String>,
+) -> Result<Verified, String> {
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
-    let source = std::fs::read_to_string(&spec).map_err(|e| format!("{}: {e}", spec.display()))?;
+    let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
     let generated =
         lac_generator::generate_with(&spec.display().to_string(), &source, Options { real })
             .map_err(|d| d.to_string())?;
@@ -137,7 +201,7 @@ fn run(command: Command) -> Result<(), String> {
         say(format!("    {line}"));
     }
     if !write {
-        return Ok(());
+        return Ok(Verified::Proved);
     }
     match output {
         None => print!("{}", generated.code),
@@ -149,50 +213,93 @@ fn run(command: Command) -> Result<(), String> {
             println!("wrote {}", path.display());
         }
     }
-    Ok(())
+    Ok(Verified::Proved)
 }
 
-/// `lipgen verify`: one table row per claim as soon as it is decided.
-fn verify(spec: &Path, timeout_ms: u32) -> Result<(), String> {
-    use lac_verify::prove::{Budget, HEADER, Outcome, check};
+/// `lipgen verify`: one table row per claim as soon as it is decided, then every bound that
+/// is not proved as `file:line:col: error: …` (or `warning:` for unknown ones when allowed).
+fn verify(spec: &Path, args: &ProofArgs) -> Result<Verified, String> {
+    use lac_verify::prove::{Budget, HEADER, Outcome, check, problem};
     let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
     let file = spec.display().to_string();
-    let (name, problem) = if lac_generator::robot::is_robot(&source) {
-        let robot = lac_generator::robot::compile_str(&file, &source).map_err(|d| d.to_string())?;
-        (
-            robot.robot.name.to_string(),
-            lac_verify::claim::robot_claims(&robot),
-        )
-    } else {
-        let compiled = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
-        (
-            compiled.model.name.to_string(),
-            lac_verify::claim::claims(&compiled),
-        )
-    };
+    let (name, problem) = problem(&file, &source).map_err(|d| d.to_string())?;
     println!("{file}: {} claims of `{name}`", problem.claims.len());
     println!("{HEADER}");
     let budget = Budget {
-        z3_timeout_ms: timeout_ms,
+        z3_timeout_ms: args.timeout_ms,
         ..Budget::default()
     };
-    let (mut proved, mut refuted, mut unknown) = (0, 0, 0);
+    let (mut proved, mut refuted, mut unknown) = (0, Vec::new(), Vec::new());
     for claim in &problem.claims {
         let v = check(&problem, claim, budget);
-        match v.outcome {
-            Outcome::Proved { .. } => proved += 1,
-            Outcome::Refuted(_) => refuted += 1,
-            Outcome::Unknown { .. } => unknown += 1,
-        }
         println!("{v}");
+        match &v.outcome {
+            Outcome::Proved { .. } => proved += 1,
+            Outcome::Refuted(_) => refuted.push(v),
+            Outcome::Unknown { .. } => unknown.push(v),
+        }
     }
-    println!("{proved} proved, {refuted} refuted, {unknown} unknown");
-    if refuted > 0 {
-        return Err(format!(
-            "{file}: {refuted} bound(s) refuted: the controller's stability guarantee does not hold"
-        ));
+    println!(
+        "{proved} proved, {} refuted, {} unknown",
+        refuted.len(),
+        unknown.len()
+    );
+    Ok(conclude(&file, &refuted, &unknown, args.allow_unknown))
+}
+
+/// Lists every bound that is not proved on standard error, and the exit status: refuted
+/// before unknown, unknown only if not allowed.
+fn conclude(
+    file: &str,
+    refuted: &[lac_verify::prove::Verdict],
+    unknown: &[lac_verify::prove::Verdict],
+    allow_unknown: bool,
+) -> Verified {
+    use lac_verify::prove::Outcome;
+    for v in refuted {
+        eprintln!(
+            "{}: error: bound `{}` is refuted",
+            place(file, &v.claim),
+            v.claim.name
+        );
     }
-    Ok(())
+    let level = if allow_unknown { "warning" } else { "error" };
+    for v in unknown {
+        if let Outcome::Unknown { why } = &v.outcome {
+            eprintln!(
+                "{}: {level}: bound `{}` is unknown, neither proved nor refuted: {why}",
+                place(file, &v.claim),
+                v.claim.name
+            );
+        }
+    }
+    let (r, u) = (refuted.len(), unknown.len());
+    if r > 0 {
+        eprintln!(
+            "{file}: {r} bound(s) refuted: the controller's stability guarantee does not hold"
+        );
+        Verified::Refuted
+    } else if u > 0 && !allow_unknown {
+        eprintln!(
+            "{file}: {u} bound(s) unknown: the stability guarantee is not established \
+             (a larger --timeout-ms may decide them; --allow-unknown accepts them)"
+        );
+        Verified::Unknown
+    } else {
+        if u > 0 {
+            eprintln!("{file}: {u} bound(s) unknown, accepted by --allow-unknown");
+        }
+        Verified::Proved
+    }
+}
+
+/// `file:line:col` of a claim, or `file` for a claim with no place in the spec.
+fn place(file: &str, claim: &lac_verify::claim::Claim) -> String {
+    if claim.at.line == 0 {
+        file.to_string()
+    } else {
+        format!("{file}:{}:{}", claim.at.line, claim.at.column)
+    }
 }
 
 /// `lipgen simulate`: the closed loop through the law's IR, with a summary and a figure.
