@@ -1,6 +1,7 @@
 //! The `build.rs` path with proofs: generate each spec's controller (as
-//! [`lac_generator::Builder`] does) and fail the build, at the bound's place in the spec, when
-//! a declared bound is refuted.
+//! [`lac_generator::Builder`] does) after proving its bounds, and fail the build, at the
+//! bound's place in the spec, when a declared bound is refuted or cannot be decided. Unknown
+//! bounds may be allowed with [`Builder::allow_unknown`]; each is then a `cargo:warning`.
 //!
 //! ```no_run
 //! // build.rs
@@ -13,8 +14,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::claim::claims;
-use crate::prove::{Budget, Outcome, check};
+use crate::claim::Claim;
+use crate::prove::{Budget, Outcome, check, problem, real};
 
 /// Generates and verifies a set of specs.
 #[derive(Clone, Debug)]
@@ -22,14 +23,17 @@ pub struct Builder {
     generator: lac_generator::Builder,
     specs: Vec<PathBuf>,
     budget: Budget,
+    allow_unknown: bool,
+    cargo: bool,
 }
 
 /// Why the build failed.
 pub enum Error {
     /// The generator's error (a spec mistake, or I/O).
     Generate(lac_generator::builder::Error),
-    /// Refuted bounds, each as `file:line:col: error: …`.
-    Refuted(Vec<String>),
+    /// Bounds not proved: refuted ones with their counterexample, and unknown ones unless
+    /// allowed, each as `file:line:col: error: …`.
+    Unproved(Vec<String>),
     /// A spec could not be read.
     Io(PathBuf, std::io::Error),
 }
@@ -38,7 +42,7 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Generate(e) => write!(f, "{e}"),
-            Error::Refuted(lines) => write!(f, "{}", lines.join("\n")),
+            Error::Unproved(lines) => write!(f, "{}", lines.join("\n")),
             Error::Io(p, e) => write!(f, "{}: {e}", p.display()),
         }
     }
@@ -58,13 +62,19 @@ impl Default for Builder {
     }
 }
 
+/// What verifying the specs found short of failing: one line per allowed unknown bound,
+/// `file:line:col: bound `…` is unknown: …`.
+pub type Warnings = Vec<String>;
+
 impl Builder {
-    /// A builder writing to `$OUT_DIR`, with the default proof budget.
+    /// A builder writing to `$OUT_DIR`, with the default proof budget; unknown bounds fail.
     pub fn new() -> Self {
         Builder {
             generator: lac_generator::Builder::new(),
             specs: Vec::new(),
             budget: Budget::default(),
+            allow_unknown: false,
+            cargo: true,
         }
     }
 
@@ -81,9 +91,11 @@ impl Builder {
         self
     }
 
-    /// Whether to print Cargo directives (default true).
+    /// Whether to print Cargo directives (default true). Without them, warnings go to
+    /// standard error as `warning: …`.
     pub fn cargo_directives(mut self, on: bool) -> Self {
         self.generator = self.generator.cargo_directives(on);
+        self.cargo = on;
         self
     }
 
@@ -93,46 +105,73 @@ impl Builder {
         self
     }
 
-    /// Verifies every spec, then generates them; a refuted bound fails with its location and
-    /// counterexample, and nothing is written.
-    pub fn compile(self) -> Result<Vec<PathBuf>, Error> {
-        let mut refuted = Vec::new();
+    /// Whether a bound that is neither proved nor refuted may pass (default false: it fails
+    /// the build). When allowed, each is reported as a `cargo:warning` with its location.
+    pub fn allow_unknown(mut self, allow: bool) -> Self {
+        self.allow_unknown = allow;
+        self
+    }
+
+    /// Verifies every spec, writing nothing: the allowed unknown bounds, or every bound that
+    /// fails (refuted, or unknown unless allowed) with its location. A spec that does not
+    /// compile is skipped here; [`Builder::compile`] reports its mistakes.
+    pub fn verify(&self) -> Result<Warnings, Error> {
+        let (mut errors, mut warnings) = (Vec::new(), Vec::new());
         for spec in &self.specs {
             let source = std::fs::read_to_string(spec).map_err(|e| Error::Io(spec.clone(), e))?;
             let file = spec.display().to_string();
-            let Ok(compiled) = lac_generator::compile_str(&file, &source) else {
-                continue; // the generator reports spec mistakes below
+            let Ok((_, pb)) = problem(&file, &source) else {
+                continue;
             };
-            let pb = claims(&compiled);
             for claim in &pb.claims {
-                if let Outcome::Refuted(c) = check(&pb, claim, self.budget).outcome {
-                    let at: Vec<String> =
-                        c.x.iter()
-                            .chain(&c.theta)
-                            .map(|(n, v)| format!("{n} = {v:e}"))
-                            .collect();
-                    let bar: Vec<String> = c
-                        .theta_bar
-                        .iter()
-                        .map(|(n, v)| format!("{n}̄ = {v:e}"))
-                        .collect();
-                    refuted.push(format!(
-                        "{file}:{}:{}: error: bound `{}` is refuted: {} fails at {}{}{} ({:e} > {:e})",
-                        claim.at.line,
-                        claim.at.column,
-                        claim.name,
-                        claim.what,
-                        at.join(", "),
-                        if bar.is_empty() { "" } else { ", " },
-                        bar.join(", "),
-                        c.lhs,
-                        c.rhs
-                    ));
+                let outcome = check(&pb, claim, self.budget).outcome;
+                match self.judge(&file, claim, outcome) {
+                    Some(Ok(warning)) => warnings.push(warning),
+                    Some(Err(error)) => errors.push(error),
+                    None => {}
                 }
             }
         }
-        if !refuted.is_empty() {
-            return Err(Error::Refuted(refuted));
+        if errors.is_empty() {
+            Ok(warnings)
+        } else {
+            Err(Error::Unproved(errors))
+        }
+    }
+
+    /// One claim's line: nothing when proved, a warning when unknown and allowed, an error
+    /// otherwise.
+    fn judge(&self, file: &str, claim: &Claim, outcome: Outcome) -> Option<Result<String, String>> {
+        let at = format!("{file}:{}:{}", claim.at.line, claim.at.column);
+        let (name, what) = (&claim.name, &claim.what);
+        match outcome {
+            Outcome::Proved { .. } => None,
+            Outcome::Refuted(c) => Some(Err(format!(
+                "{at}: error: bound `{name}` is refuted: {what} fails at {}: {} > {}",
+                c.assignment(),
+                real(c.lhs),
+                real(c.rhs)
+            ))),
+            Outcome::Unknown { why } if self.allow_unknown => Some(Ok(format!(
+                "{at}: bound `{name}` is unknown, allowed by allow_unknown(true): {what} ({why})"
+            ))),
+            Outcome::Unknown { why } => Some(Err(format!(
+                "{at}: error: bound `{name}` is neither proved nor refuted: {what} ({why}); \
+                 give it more budget, or allow it with `.allow_unknown(true)`"
+            ))),
+        }
+    }
+
+    /// Verifies every spec, then generates them: a refuted bound fails with its location and
+    /// counterexample, an unknown one too unless allowed (then a `cargo:warning`), and
+    /// nothing is written on failure.
+    pub fn compile(self) -> Result<Vec<PathBuf>, Error> {
+        for warning in self.verify()? {
+            if self.cargo {
+                println!("cargo:warning={warning}");
+            } else {
+                eprintln!("warning: {warning}");
+            }
         }
         self.generator.compile().map_err(Error::Generate)
     }
