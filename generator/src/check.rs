@@ -63,9 +63,11 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
     let params_names: Vec<String> = model.params.iter().map(|p| p.name.to_string()).collect();
     let signals: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
     let error = model.error.to_string();
+    let domains = model.domains.clone();
     let all = Names {
         params: &params_names,
         signals: &signals,
+        domains: &domains,
         error: &error,
     };
     let names = &params_names;
@@ -145,6 +147,8 @@ fn theta_free_derivative(graph: &mut Graph, f: Id, j: u16) -> Option<Id> {
 struct Names<'a> {
     params: &'a [String],
     signals: &'a [String],
+    /// Each signal's declared domain, where its bounds must hold (`None`: all of ℝ).
+    domains: &'a [Option<(f64, f64)>],
     error: &'a str,
 }
 
@@ -157,7 +161,7 @@ fn check_map(
     cx: &mut Ctxt,
     of: &str,
 ) {
-    let (signals, names) = ((names.signals, names.error), names.params);
+    let (all, names) = (names, names.params);
     for (j, name) in names.iter().enumerate() {
         let uses = graph.depends_on(f, |v| v == Var::Param(j as u16));
         let bound = bounds.iter().find(|b| b.param as usize == j);
@@ -180,7 +184,7 @@ fn check_map(
                 b.span,
                 format!("the bound for `{name}`{of} depends on the parameter `{}`; L_j must be a function of the signals alone", names[k as usize]),
             );
-        } else if let Some((at, value)) = negative_somewhere(graph, b.expr, signals) {
+        } else if let Some((at, value)) = negative_somewhere(graph, b.expr, all) {
             cx.error(
                 b.span,
                 format!("the bound for `{name}`{of} is {value} at {at}; a Lipschitz bound must be ≥ 0 everywhere (wrap it in abs(…)?)"),
@@ -217,45 +221,45 @@ fn jump_in_theta(graph: &Graph, f: Id, n: usize) -> Option<u16> {
         })
 }
 
-/// A sample point (signals and e on a grid over several decades) where the bound is negative.
-fn negative_somewhere(
-    graph: &Graph,
-    id: Id,
-    (names, error): (&[String], &str),
-) -> Option<(String, f64)> {
-    const GRID: [f64; 9] = [-10.0, -2.0, -1.0, -0.1, 0.0, 0.1, 1.0, 2.0, 10.0];
+/// A sample point where the bound is negative: each signal on a grid over several decades
+/// inside its declared domain (with the domain's ends and inner points), e on the grid.
+fn negative_somewhere(graph: &Graph, id: Id, all: &Names) -> Option<(String, f64)> {
+    let (names, domains, error) = (all.signals, all.domains, all.error);
+    /// At most this many points (9⁴, four dimensions of the plain grid).
+    const MAX_POINTS: usize = 6561;
     let signals: Vec<u16> = (0..names.len() as u16)
         .filter(|&i| graph.depends_on(id, |v| v == Var::Signal(i)))
         .collect();
     let uses_e = graph.depends_on(id, |v| v == Var::Error);
-    let dims = signals.len() + usize::from(uses_e);
-    let count = GRID.len().pow(dims.min(4) as u32);
+    let mut axes: Vec<Vec<f64>> = signals
+        .iter()
+        .map(|&i| samples(domains.get(usize::from(i)).copied().flatten()))
+        .collect();
+    if uses_e {
+        axes.push(samples(None));
+    }
+    let count = axes
+        .iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.len()))
+        .map_or(MAX_POINTS, |n| n.min(MAX_POINTS));
     let top = signals
         .iter()
         .map(|&i| usize::from(i) + 1)
         .max()
         .unwrap_or(0);
     for n in 0..count {
+        let coords = grid_point(&axes, n);
         let mut xs = vec![0.0; top];
-        let mut code = n;
-        let mut pick = || {
-            let v = GRID[code % GRID.len()];
-            code /= GRID.len();
-            v
-        };
-        for &i in &signals {
-            xs[usize::from(i)] = pick();
+        for (&i, &v) in signals.iter().zip(&coords) {
+            xs[usize::from(i)] = v;
         }
-        let e = if uses_e { pick() } else { 0.0 };
-        let value = eval(
-            graph,
-            id,
-            &Env {
-                signals: &xs,
-                error: e,
-                ..Env::default()
-            },
-        );
+        let e = if uses_e { coords[signals.len()] } else { 0.0 };
+        let env = Env {
+            signals: &xs,
+            error: e,
+            ..Env::default()
+        };
+        let value = eval(graph, id, &env);
         if value < 0.0 {
             let mut at: Vec<String> = signals
                 .iter()
@@ -269,4 +273,31 @@ fn negative_somewhere(
         }
     }
     None
+}
+
+/// The `n`-th point of the product of `axes` (the first axis varying fastest).
+fn grid_point(axes: &[Vec<f64>], mut n: usize) -> Vec<f64> {
+    axes.iter()
+        .map(|axis| {
+            let v = axis[n % axis.len()];
+            n /= axis.len();
+            v
+        })
+        .collect()
+}
+
+/// A signal's sample values: the grid over several decades of both signs, kept to the
+/// declared domain [lo, hi] if any, with lo, hi and three inner points added.
+fn samples(domain: Option<(f64, f64)>) -> Vec<f64> {
+    const GRID: [f64; 9] = [-10.0, -2.0, -1.0, -0.1, 0.0, 0.1, 1.0, 2.0, 10.0];
+    let Some((lo, hi)) = domain else {
+        return GRID.to_vec();
+    };
+    let inner = [0.25, 0.5, 0.75].map(|t| lo + t * (hi - lo));
+    let mut values: Vec<f64> = GRID.into_iter().filter(|v| (lo..=hi).contains(v)).collect();
+    values.extend([lo, hi]);
+    values.extend(inner.into_iter().filter(|v| (lo..=hi).contains(v)));
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    values
 }
