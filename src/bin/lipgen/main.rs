@@ -125,11 +125,11 @@ fn positive(text: &str) -> Result<f64, String> {
     }
 }
 
-/// How verification came out, the exit status of `verify` and `run`.
+/// How a command came out: its exit status (verification's, for `verify` and `run`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Verified {
-    /// Every bound proved, or the rest allowed unknown.
-    Proved = 0,
+enum Status {
+    /// Done; for verification, every bound proved (or the rest allowed unknown).
+    Success = 0,
     /// Some bound refuted.
     Refuted = 1,
     /// Some bound unknown, not allowed.
@@ -146,7 +146,7 @@ fn main() -> ExitCode {
         Err(e) => e.exit(), // --help and --version
     };
     match run(cli.command) {
-        Ok(verified) => ExitCode::from(verified as u8),
+        Ok(status) => ExitCode::from(status as u8),
         Err(msg) => {
             eprintln!("{msg}");
             ExitCode::FAILURE
@@ -154,12 +154,12 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(command: Command) -> Result<Verified, String> {
+fn run(command: Command) -> Result<Status, String> {
     match command {
         Command::Generate { spec, output, real } => generate(&spec, output, true, real),
         Command::Check { spec } => generate(&spec, None, false, None),
         Command::Verify { spec, proof } => verify(&spec, &proof),
-        Command::Simulate { spec, sim } => simulate(&spec, &sim).map(|()| Verified::Proved),
+        Command::Simulate { spec, sim } => simulate(&spec, &sim).map(|()| Status::Success),
         Command::Run {
             spec,
             output,
@@ -182,7 +182,7 @@ fn generate(
     output: Option<PathBuf>,
     write: bool,
     real: Option<String>,
-) -> Result<Verified, String> {
+) -> Result<Status, String> {
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
     let generated =
@@ -201,7 +201,7 @@ fn generate(
         say(format!("    {line}"));
     }
     if !write {
-        return Ok(Verified::Proved);
+        return Ok(Status::Success);
     }
     match output {
         None => print!("{}", generated.code),
@@ -213,12 +213,12 @@ fn generate(
             println!("wrote {}", path.display());
         }
     }
-    Ok(Verified::Proved)
+    Ok(Status::Success)
 }
 
 /// `lipgen verify`: one table row per claim as soon as it is decided, then every bound that
 /// is not proved as `file:line:col: error: …` (or `warning:` for unknown ones when allowed).
-fn verify(spec: &Path, args: &ProofArgs) -> Result<Verified, String> {
+fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
     use lac_verify::prove::{Budget, HEADER, Outcome, check, problem};
     let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
     let file = spec.display().to_string();
@@ -254,7 +254,7 @@ fn conclude(
     refuted: &[lac_verify::prove::Verdict],
     unknown: &[lac_verify::prove::Verdict],
     allow_unknown: bool,
-) -> Verified {
+) -> Status {
     use lac_verify::prove::Outcome;
     for v in refuted {
         eprintln!(
@@ -278,18 +278,18 @@ fn conclude(
         eprintln!(
             "{file}: {r} bound(s) refuted: the controller's stability guarantee does not hold"
         );
-        Verified::Refuted
+        Status::Refuted
     } else if u > 0 && !allow_unknown {
         eprintln!(
             "{file}: {u} bound(s) unknown: the stability guarantee is not established \
              (a larger --timeout-ms may decide them; --allow-unknown accepts them)"
         );
-        Verified::Unknown
+        Status::Unknown
     } else {
         if u > 0 {
             eprintln!("{file}: {u} bound(s) unknown, accepted by --allow-unknown");
         }
-        Verified::Proved
+        Status::Success
     }
 }
 
