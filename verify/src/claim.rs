@@ -9,6 +9,8 @@ use lac_generator::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Var};
 use lac_generator::model::{Bound, TermModel};
 
+pub use crate::robot_claims::robot_claims;
+
 /// 1-based line and column of a bound in its spec text.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Location {
@@ -122,7 +124,8 @@ pub fn claims(compiled: &Compiled) -> Problem {
                 h,
                 g_bounds,
                 h_bounds,
-                ..
+                gbar,
+                hbar,
             } => {
                 for (which, comps, maps) in [("g", g, g_bounds), ("h", h, h_bounds)] {
                     for (k, (c, m)) in comps.iter().zip(maps).enumerate() {
@@ -134,6 +137,9 @@ pub fn claims(compiled: &Compiled) -> Problem {
                         }
                     }
                 }
+                let at = location(term.expr_span);
+                let bars = crate::robot_claims::remark2(&mut pb, g, h, *gbar, *hbar, label, at);
+                pb.claims.extend(bars);
                 if let Some(w) = compiled.law.products.iter().find(|w| w.term == t) {
                     let f = product_f(&mut pb.graph, g, h);
                     let claim = lemma5(&mut pb, f, w.w1, w.w2, label, location(term.expr_span));
@@ -320,39 +326,4 @@ pub fn vector(pb: &mut Problem, comps: &[Id], j: u16, ell: Id, norm: Norm, name:
         param: Some(j),
         moved: vec![j],
     }
-}
-
-/// The claims of a manipulator spec: every declared bound of each joint's nonlinear friction,
-/// per component and parameter (Assumption 3 as used by Lemma 5).
-pub fn robot_claims(c: &lac_generator::robot::CompiledRobot) -> Problem {
-    let r = &c.robot;
-    let mut pb = Problem {
-        graph: r.graph.clone(),
-        signals: r.input_names(),
-        domains: vec![None; 5 * r.n],
-        error: "s".into(),
-        params: r
-            .params
-            .iter()
-            .map(|p| (p.name.to_string(), p.nonneg))
-            .collect(),
-        claims: Vec::new(),
-    };
-    for (i, nl) in r.nonlinear.iter().enumerate() {
-        let Some(nl) = nl else { continue };
-        for (which, comps, maps) in [("g", &nl.g, &nl.g_bounds), ("h", &nl.h, &nl.h_bounds)] {
-            for (k, (comp, m)) in comps.iter().zip(maps).enumerate() {
-                for b in m {
-                    let name = format!(
-                        "joint{}.{which}[{k}].{}",
-                        i + 1,
-                        pb.params[b.param as usize].0
-                    );
-                    let claim = coordinate(&mut pb, *comp, b, name, &format!("{which}[{k}]"));
-                    pb.claims.push(claim);
-                }
-            }
-        }
-    }
-    pb
 }

@@ -18,6 +18,7 @@ pub mod prove;
 pub mod reference;
 pub mod rng;
 pub mod robot;
+pub mod robot_claims;
 pub mod simulate;
 pub mod smt;
 

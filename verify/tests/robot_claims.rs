@@ -1,0 +1,243 @@
+//! Every claim a robot law's proof uses is a claim (issue 7): (62) per joint with the law's own
+//! weights, Remark 2's h̄/ḡ (for controllers' products too), H = Hᵀ, H ≻ 0 and Ḣ − 2C
+//! skew-symmetric — proved for correct arms, refuted with the state for wrong ones.
+
+use lac_verify::claim::{Problem, claims, robot_claims};
+use lac_verify::prove::{Verdict, check, check_all};
+use lac_verify::{Budget, Outcome};
+
+const ARM2_95: &str = include_str!("../../generated/specs/arm2_95.lac");
+const ARM2_BAD_HBAR: &str = include_str!("specs/arm2_bad_hbar.lac");
+const ARM3: &str = include_str!("specs/arm3_christoffel.lac");
+const ARM3_BAD_SKEW: &str = include_str!("specs/arm3_bad_skew.lac");
+const ARM3_BAD_SYM: &str = include_str!("specs/arm3_bad_sym.lac");
+const ARM3_BAD_PD: &str = include_str!("specs/arm3_bad_pd.lac");
+
+fn robot(spec: &str) -> Problem {
+    let c = lac_generator::robot::compile_str("spec.lac", spec).unwrap_or_else(|d| panic!("{d}"));
+    robot_claims(&c)
+}
+
+fn controller(spec: &str) -> Problem {
+    let c = lac_generator::compile_str("spec.lac", spec).unwrap_or_else(|d| panic!("{d}"));
+    claims(&c)
+}
+
+fn table(vs: &[Verdict]) -> String {
+    vs.iter().map(|v| format!("{v}\n")).collect()
+}
+
+fn assert_all_proved(pb: &Problem) {
+    let vs = check_all(pb, Budget::default());
+    assert!(
+        vs.iter()
+            .all(|v| matches!(v.outcome, Outcome::Proved { .. })),
+        "not all proved:\n{}",
+        table(&vs)
+    );
+}
+
+/// The verdict of the claim named `name`, which must exist.
+fn verdict(pb: &Problem, name: &str) -> Verdict {
+    let claim = pb
+        .claims
+        .iter()
+        .find(|c| c.name == name)
+        .unwrap_or_else(|| {
+            let names: Vec<&str> = pb.claims.iter().map(|c| c.name.as_str()).collect();
+            panic!("no claim `{name}` among {names:?}")
+        });
+    check(pb, claim, Budget::default())
+}
+
+/// Asserts the claim is refuted at a point whose named coordinates include every one of
+/// `names`, and returns that point's value of each.
+fn refuted_at(pb: &Problem, name: &str, names: &[&str]) -> Vec<f64> {
+    let v = verdict(pb, name);
+    let Outcome::Refuted(cx) = &v.outcome else {
+        panic!("`{name}` is not refuted: {v}");
+    };
+    assert!(cx.lhs > cx.rhs, "{v}");
+    names
+        .iter()
+        .map(|n| {
+            cx.x.iter()
+                .chain(&cx.theta)
+                .find(|(m, _)| m == n)
+                .unwrap_or_else(|| panic!("the counterexample of `{name}` does not name {n}: {v}"))
+                .1
+        })
+        .collect()
+}
+
+#[test]
+fn arm2_95_has_every_claim_of_its_proof_and_all_are_proved() {
+    let pb = robot(ARM2_95);
+    let names: Vec<&str> = pb.claims.iter().map(|c| c.name.as_str()).collect();
+    for want in [
+        "joint1.g[0].d1",
+        "joint1.h[0].w1",
+        "joint1: h̄",
+        "joint1: (62)",
+        "joint2: h̄",
+        "joint2: (62)",
+        "H: H12 = H21",
+        "H ≻ 0: Δ1",
+        "H ≻ 0: Δ2",
+        "Ḣ − 2C: skew 11",
+        "Ḣ − 2C: skew 12",
+        "Ḣ − 2C: skew 22",
+    ] {
+        assert!(names.contains(&want), "no `{want}` in {names:?}");
+    }
+    assert_all_proved(&pb);
+}
+
+#[test]
+fn a_too_small_hbar_refutes_62_at_the_true_theta_and_the_hbar_claim() {
+    // Issue 7 item 5: with h̄ = 0.01, w₁ = [q̇₁², 0.01]; (62) fails at the spec's own truth.
+    let pb = robot(ARM2_BAD_HBAR);
+    let x = refuted_at(&pb, "joint1: h̄", &["dq1"]);
+    assert!(x[0] != 0.0, "h(x, 0) = sgn(q̇₁) is 0 only at q̇₁ = 0");
+    refuted_at(&pb, "joint1: (62)", &["dq1", "d1", "w1"]);
+    assert!(matches!(
+        verdict(&pb, "joint2: (62)").outcome,
+        Outcome::Proved { .. }
+    ));
+}
+
+#[test]
+fn the_62_claim_is_false_at_the_specs_truth_with_dq1_001() {
+    // The same point the issue names, evaluated directly: θ = truth, q̇₁ = 0.01.
+    let pb = robot(ARM2_BAD_HBAR);
+    let claim = pb.claims.iter().find(|c| c.name == "joint1: (62)").unwrap();
+    let c = lac_generator::robot::compile_str("spec.lac", ARM2_BAD_HBAR).unwrap();
+    let mut signals = vec![0.0; pb.signals.len()];
+    signals[2] = 0.01; // dq1 (signals are q1, q2, dq1, dq2, …)
+    assert_eq!(pb.signals[2], "dq1");
+    let mut params = c.robot.truth.clone();
+    params.extend_from_within(..);
+    let at = lac_verify::falsify::Point {
+        signals,
+        error: 0.0,
+        params,
+    };
+    let (l, r) = lac_verify::falsify::sides(&pb, claim.falsify, &at);
+    assert!(l > r, "(62) at the truth with q̇₁ = 0.01: lhs {l}, rhs {r}");
+    assert!(lac_verify::falsify::recheck(&pb, claim, at).is_some());
+}
+
+#[test]
+fn the_christoffel_3_link_arm_with_gravity_is_proved() {
+    let pb = robot(ARM3);
+    assert_eq!(
+        pb.claims
+            .iter()
+            .filter(|c| c.name.starts_with("Ḣ − 2C"))
+            .count(),
+        6
+    );
+    assert_eq!(
+        pb.claims
+            .iter()
+            .filter(|c| c.name.starts_with("H ≻ 0"))
+            .count(),
+        3
+    );
+    assert_all_proved(&pb);
+}
+
+#[test]
+fn a_coriolis_matrix_with_the_right_c_qdot_but_not_skew_is_refuted_with_the_state() {
+    let pb = robot(ARM3_BAD_SKEW);
+    let vs = check_all(&pb, Budget::default());
+    let skew: Vec<&Verdict> = vs
+        .iter()
+        .filter(|v| v.claim.name.starts_with("Ḣ − 2C"))
+        .collect();
+    assert!(
+        skew.iter()
+            .any(|v| matches!(v.outcome, Outcome::Refuted(_))),
+        "{}",
+        table(&vs)
+    );
+    // (N + Nᵀ)₁₁ = 4q̇₂(a4 sin q2 + a5 sin(q2 + q3)) + 4q̇₃(a5 sin(q2 + q3) + a6 sin q3).
+    refuted_at(
+        &pb,
+        "Ḣ − 2C: skew 11",
+        &["q2", "q3", "dq2", "dq3", "a4", "a5", "a6"],
+    );
+    // Symmetry and positive definiteness do not depend on C.
+    for v in &vs {
+        if v.claim.name.starts_with('H') {
+            assert!(matches!(v.outcome, Outcome::Proved { .. }), "{v}");
+        }
+    }
+}
+
+#[test]
+fn a_non_symmetric_inertia_matrix_is_refuted_with_the_state() {
+    let pb = robot(ARM3_BAD_SYM);
+    let x = refuted_at(&pb, "H: H12 = H21", &["q3", "a6"]);
+    // H₁₂ − H₂₁ = a6·cos q3: it vanishes only where cos q3 = 0 or a6 = 0.
+    assert!(x[0].cos().abs() > 1e-9 && x[1] != 0.0, "{x:?}");
+    for name in ["H: H13 = H31", "H: H23 = H32"] {
+        assert!(
+            matches!(verdict(&pb, name).outcome, Outcome::Proved { .. }),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn an_inertia_matrix_not_positive_definite_somewhere_is_refuted_with_the_state() {
+    let pb = robot(ARM3_BAD_PD);
+    let v = verdict(&pb, "H ≻ 0: Δ2");
+    let Outcome::Refuted(cx) = &v.outcome else {
+        panic!("{v}");
+    };
+    // Δ₂ < 0 needs cos q3 well below 0: the reduced q3 names the state.
+    let q3 = cx.x.iter().find(|(n, _)| n == "q3 mod 2π").unwrap().1;
+    assert!(q3.cos() < -0.3, "{v}");
+    assert!(cx.rhs <= 0.0, "Δ₂ = {} is not ≤ 0: {v}", cx.rhs);
+    assert!(matches!(
+        verdict(&pb, "H ≻ 0: Δ1").outcome,
+        Outcome::Proved { .. }
+    ));
+}
+
+const SHAFT_53: &str = include_str!("../../generated/specs/stribeck_53.lac");
+
+#[test]
+fn a_controllers_declared_hbar_is_a_claim_proved_when_true_refuted_when_too_small() {
+    let pb = controller(SHAFT_53);
+    assert!(matches!(
+        verdict(&pb, "stribeck: h̄").outcome,
+        Outcome::Proved { .. }
+    ));
+    let small = SHAFT_53.replace("hbar: 1;", "hbar: 0.5;");
+    assert_ne!(small, SHAFT_53);
+    let pb = controller(&small);
+    let v = refuted_at(&pb, "stribeck: h̄", &["v"]);
+    assert!(v[0] != 0.0);
+}
+
+#[test]
+fn a_controllers_declared_gbar_is_a_claim_refuted_when_too_small() {
+    // g(x, 0) = [1 + v²]: ‖g(x, 0)‖₁ = 1 + v², so ḡ = 1 + v² holds and ḡ = 1 fails at v ≠ 0.
+    let spec = |gbar: &str| {
+        format!(
+            "pub controller P {{ signals v; error e: rate 1; params a >= 0, b >= 0;
+             product p: [1 + v^2 + a] * [v * b] bounds g: [{{a: 1}}], h: [{{b: abs(v)}}], gbar: {gbar};
+             law sign; }}"
+        )
+    };
+    let pb = controller(&spec("1 + v^2"));
+    assert!(matches!(
+        verdict(&pb, "p: ḡ").outcome,
+        Outcome::Proved { .. }
+    ));
+    let pb = controller(&spec("1"));
+    let v = refuted_at(&pb, "p: ḡ", &["v"]);
+    assert!(v[0] != 0.0);
+}
