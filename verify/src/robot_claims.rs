@@ -390,7 +390,7 @@ fn positive_definite(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
         let d = margin(pb, delta, 0x5D_0000 + k as u64);
         let lhs = pb.graph.constant(d);
         let name = format!("H ≻ 0: Δ{k}");
-        let what = format!("Δ{k}(q) ≥ δ = {d:.3e} at true a");
+        let what = format!("Δ{k}(q) ≥ {d:.3e} (true a)");
         out.push(plain(name, what, Location::default(), lhs, delta));
     }
     out

@@ -161,11 +161,25 @@ fn a_coriolis_matrix_with_the_right_c_qdot_but_not_skew_is_refuted_with_the_stat
         "{}",
         table(&vs)
     );
-    // (N + Nᵀ)₁₁ = 4q̇₂(a4 sin q2 + a5 sin(q2 + q3)) + 4q̇₃(a5 sin(q2 + q3) + a6 sin q3).
-    refuted_at(
+    // (N + Nᵀ)₁₁ = 4q̇₂(a4 sin q2 + a5 sin(q2 + q3)) + 4q̇₃(a5 sin(q2 + q3) + a6 sin q3),
+    // recomputed at the counterexample's state and parameters.
+    let x = refuted_at(
         &pb,
         "Ḣ − 2C: skew 11",
         &["q2", "q3", "dq2", "dq3", "a4", "a5", "a6"],
+    );
+    let [q2, q3, dq2, dq3, a4, a5, a6] = x[..] else {
+        unreachable!()
+    };
+    let s23 = (q2 + q3).sin();
+    let e11 = 4.0 * dq2 * (a4 * q2.sin() + a5 * s23) + 4.0 * dq3 * (a5 * s23 + a6 * q3.sin());
+    let Outcome::Refuted(cx) = verdict(&pb, "Ḣ − 2C: skew 11").outcome else {
+        unreachable!()
+    };
+    assert!(
+        e11 != 0.0 && (e11.abs() - cx.lhs).abs() <= 1e-9 * cx.lhs,
+        "(N + Nᵀ)₁₁ = {e11} by hand, {} by the claim",
+        cx.lhs
     );
     // Symmetry and positive definiteness do not depend on C.
     for v in &vs {
@@ -179,8 +193,16 @@ fn a_coriolis_matrix_with_the_right_c_qdot_but_not_skew_is_refuted_with_the_stat
 fn a_non_symmetric_inertia_matrix_is_refuted_with_the_state() {
     let pb = robot(ARM3_BAD_SYM);
     let x = refuted_at(&pb, "H: H12 = H21", &["q3", "a6"]);
-    // H₁₂ − H₂₁ = a6·cos q3: it vanishes only where cos q3 = 0 or a6 = 0.
-    assert!(x[0].cos().abs() > 1e-9 && x[1] != 0.0, "{x:?}");
+    // H₁₂ − H₂₁ = a6·cos q3, recomputed at the counterexample.
+    let Outcome::Refuted(cx) = verdict(&pb, "H: H12 = H21").outcome else {
+        unreachable!()
+    };
+    let by_hand = (x[1] * x[0].cos()).abs();
+    assert!(
+        by_hand > 0.0 && (by_hand - cx.lhs).abs() <= 1e-6 * by_hand,
+        "|a6·cos q3| = {by_hand}, the claim's lhs {}",
+        cx.lhs
+    );
     for name in ["H: H13 = H31", "H: H23 = H32"] {
         assert!(
             matches!(verdict(&pb, name).outcome, Outcome::Proved { .. }),
@@ -196,10 +218,20 @@ fn an_inertia_matrix_not_positive_definite_somewhere_is_refuted_with_the_state()
     let Outcome::Refuted(cx) = &v.outcome else {
         panic!("{v}");
     };
-    // Δ₂ < 0 needs cos q3 well below 0: the reduced q3 names the state.
-    let q3 = cx.x.iter().find(|(n, _)| n == "q3 mod 2π").unwrap().1;
-    assert!(q3.cos() < -0.3, "{v}");
-    assert!(cx.rhs <= 0.0, "Δ₂ = {} is not ≤ 0: {v}", cx.rhs);
+    // Δ₂ = H₁₁H₂₂ − H₁₂² at the true a and the reduced q2, q3 the counterexample names.
+    let at = |n: &str| cx.x.iter().find(|(m, _)| m == n).unwrap().1;
+    let (q2, q3) = (at("q2 mod 2π"), at("q3 mod 2π"));
+    let (a1, a2, a4, a5, a6) = (0.546, 0.04, 0.18, 0.0375, 0.03);
+    let (c2, c3, c23) = (q2.cos(), q3.cos(), (q2 + q3).cos());
+    let h11 = a1 + 2.0 * a4 * c2 + 2.0 * a5 * c23 + 2.0 * a6 * c3;
+    let h12 = a2 + a4 * c2 + a5 * c23 + 2.0 * a6 * c3;
+    let h22 = a2 + 2.0 * a6 * c3;
+    let delta2 = h11 * h22 - h12 * h12;
+    assert!(
+        delta2 < 0.0 && (delta2 - cx.rhs).abs() <= 1e-12,
+        "Δ₂ = {delta2} by hand, {} by the claim: {v}",
+        cx.rhs
+    );
     assert!(matches!(
         verdict(&pb, "H ≻ 0: Δ1").outcome,
         Outcome::Proved { .. }
