@@ -273,3 +273,19 @@ fn a_controllers_declared_gbar_is_a_claim_refuted_when_too_small() {
     let v = refuted_at(&pb, "p: ḡ", &["v"]);
     assert!(v[0] != 0.0);
 }
+
+#[test]
+fn every_other_generated_robot_spec_is_proved() {
+    for spec in [
+        include_str!("../../generated/specs/arm2_89.lac"),
+        include_str!("../../generated/specs/arm2_95_exp.lac"),
+        include_str!("../../generated/specs/arm2_97.lac"),
+        include_str!("../../generated/specs/arm2_97_exp.lac"),
+    ] {
+        assert_all_proved(&robot(spec));
+    }
+    // (97) does not compensate f_N: its proof uses no (62).
+    let lp = robot(include_str!("../../generated/specs/arm2_97.lac"));
+    assert!(lp.claims.iter().all(|c| !c.name.ends_with("(62)")));
+    assert!(lp.claims.iter().any(|c| c.name == "H ≻ 0: Δ2"));
+}
