@@ -86,7 +86,7 @@ fn verify_proves_a_paper_controller_and_refutes_a_wrong_bound() {
         "{}",
         String::from_utf8_lossy(&ok.stderr)
     );
-    assert!(String::from_utf8_lossy(&ok.stdout).contains("5 proved, 0 refuted, 0 unknown"));
+    assert!(String::from_utf8_lossy(&ok.stdout).contains("6 proved, 0 refuted, 0 unknown"));
     let bad = lipgen(&["verify", "tests/specs/half_bound.lac"]);
     assert_eq!(bad.status.code(), Some(1));
     let out = String::from_utf8_lossy(&bad.stdout);
@@ -211,7 +211,7 @@ fn run_generates_verifies_simulates_and_plots() {
         String::from_utf8_lossy(&run.stderr)
     );
     let out = String::from_utf8_lossy(&run.stdout);
-    assert!(out.contains("5 proved, 0 refuted"), "{out}");
+    assert!(out.contains("6 proved, 0 refuted"), "{out}");
     assert!(out.contains("e entered |e| ≤ ε = 0.05 at t = "), "{out}");
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     assert!(code.exists());

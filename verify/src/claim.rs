@@ -9,6 +9,7 @@ use lac_generator::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Var};
 use lac_generator::model::{Bound, TermModel};
 
+pub use crate::robot_claims::robot_claims;
 use crate::side;
 
 /// 1-based line and column of a bound in its spec text.
@@ -131,7 +132,8 @@ pub fn claims(compiled: &Compiled) -> Problem {
                 h,
                 g_bounds,
                 h_bounds,
-                ..
+                gbar,
+                hbar,
             } => {
                 for (which, comps, maps) in [("g", g, g_bounds), ("h", h, h_bounds)] {
                     for (k, (c, m)) in comps.iter().zip(maps).enumerate() {
@@ -143,9 +145,12 @@ pub fn claims(compiled: &Compiled) -> Problem {
                         }
                     }
                 }
+                let at = location(term.expr_span);
                 let f = product_f(&mut pb.graph, g, h);
-                let defined = defined_at_zero(&mut pb, f, label, location(term.expr_span));
+                let defined = defined_at_zero(&mut pb, f, label, at);
                 pb.claims.extend(defined);
+                let bars = crate::robot_claims::remark2(&mut pb, g, h, *gbar, *hbar, label, at);
+                pb.claims.extend(bars);
                 if let Some(w) = compiled.law.products.iter().find(|w| w.term == t) {
                     let claim = lemma5(&mut pb, f, w.w1, w.w2, label, location(term.expr_span));
                     pb.claims.push(claim);
@@ -233,20 +238,27 @@ pub fn defined_at_zero(pb: &mut Problem, f: Id, label: &str, at: Location) -> Ve
         .enumerate()
         .map(|(k, (kind, c))| {
             let cond = side::condition(&mut pb.graph, kind, c);
-            Claim {
-                name: format!("{label}: f(x,0) defined [{k}]"),
-                what: format!("at θ = 0: {}", kind.words()),
-                at,
-                form: Form::TwoPoint,
-                lhs: cond.lhs,
-                rhs: cond.rhs,
-                falsify: (cond.lhs, cond.rhs),
-                param: None,
-                moved: Vec::new(),
-                side: Vec::new(),
-            }
+            let name = format!("{label}: f(x,0) defined [{k}]");
+            let what = format!("at θ = 0: {}", kind.words());
+            plain(name, what, at, cond.lhs, cond.rhs)
         })
         .collect()
+}
+
+/// A claim lhs ≤ rhs with no θ̄ copy: the falsifier and the provers see the same inequality.
+pub fn plain(name: String, what: String, at: Location, lhs: Id, rhs: Id) -> Claim {
+    Claim {
+        name,
+        what,
+        at,
+        form: Form::TwoPoint,
+        lhs,
+        rhs,
+        falsify: (lhs, rhs),
+        param: None,
+        moved: Vec::new(),
+        side: Vec::new(),
+    }
 }
 
 /// θ*_j: θ_j, or |θ_j| for a parameter of unknown sign.
@@ -378,39 +390,4 @@ pub fn vector(pb: &mut Problem, comps: &[Id], j: u16, ell: Id, norm: Norm, name:
         moved: vec![j],
         side: Vec::new(),
     }
-}
-
-/// The claims of a manipulator spec: every declared bound of each joint's nonlinear friction,
-/// per component and parameter (Assumption 3 as used by Lemma 5).
-pub fn robot_claims(c: &lac_generator::robot::CompiledRobot) -> Problem {
-    let r = &c.robot;
-    let mut pb = Problem {
-        graph: r.graph.clone(),
-        signals: r.input_names(),
-        domains: vec![None; 5 * r.n],
-        error: "s".into(),
-        params: r
-            .params
-            .iter()
-            .map(|p| (p.name.to_string(), p.nonneg))
-            .collect(),
-        claims: Vec::new(),
-    };
-    for (i, nl) in r.nonlinear.iter().enumerate() {
-        let Some(nl) = nl else { continue };
-        for (which, comps, maps) in [("g", &nl.g, &nl.g_bounds), ("h", &nl.h, &nl.h_bounds)] {
-            for (k, (comp, m)) in comps.iter().zip(maps).enumerate() {
-                for b in m {
-                    let name = format!(
-                        "joint{}.{which}[{k}].{}",
-                        i + 1,
-                        pb.params[b.param as usize].0
-                    );
-                    let claim = coordinate(&mut pb, *comp, b, name, &format!("{which}[{k}]"));
-                    pb.claims.push(claim);
-                }
-            }
-        }
-    }
-    pb
 }

@@ -188,7 +188,8 @@ fn the_arms_friction_bounds_are_proved() {
         let c =
             lac_generator::robot::compile_str("arm2.lac", spec).unwrap_or_else(|d| panic!("{d}"));
         let pb = lac_verify::claim::robot_claims(&c);
-        assert_eq!(pb.claims.len(), 4);
+        let friction = pb.claims.iter().filter(|c| c.name.contains("].")).count();
+        assert_eq!(friction, 4, "two bounds per joint's friction");
         for claim in &pb.claims {
             let v = lac_verify::prove::check(&pb, claim, lac_verify::Budget::default());
             assert!(
