@@ -1,11 +1,26 @@
-//! The sound fallback prover: interval branch-and-bound of lhs − rhs ≤ 0 over the claim's
-//! domain (signals and e over ℝ, θ over [0, ∞) or ℝ), bisecting the widest variable, with
-//! infinite ends split at finite points first.
+//! The sound fallback prover: interval branch-and-bound of lhs ≤ rhs over the claim's domain
+//! (signals over their declared domains or ℝ, e over ℝ, θ over [0, ∞) or ℝ), bisecting the
+//! variables the claim uses in turn, with infinite ends split at finite points.
+//!
+//! **Soundness.** The boxes cover the domain (each split replaces a box by two whose union is
+//! it), and a box is discharged only when the enclosures of [`crate::interval`] — which contain
+//! the real values of both sides for every point of the box — satisfy [`discharged`]: lhs.hi and
+//! rhs.lo finite and lhs.hi ≤ rhs.lo, so lhs ≤ lhs.hi ≤ rhs.lo ≤ rhs for the reals. Infinite
+//! ends (unbounded or overflowed: [`f64::MAX`, ∞) is not a bound) and NaN never discharge a box.
+//! Non-strict ≤ is right because the claims are non-strict; a strict claim would need
+//! lhs.hi < rhs.lo. "Proved" is returned only when every box is discharged; the depth (60
+//! splits) and the box count bound the work, and running out of either is "not shown".
 
 use lac_generator::ir::{Id, Var};
 
 use crate::claim::Problem;
 use crate::interval::{Boxed, Interval, eval};
+
+/// Whether enclosures of the two sides prove lhs ≤ rhs on their box: finite ends with
+/// lhs.hi ≤ rhs.lo (NaN compares false).
+pub fn discharged(lhs: Interval, rhs: Interval) -> bool {
+    lhs.hi.is_finite() && rhs.lo.is_finite() && lhs.hi <= rhs.lo
+}
 
 /// Whether lhs ≤ rhs was shown on every box within `max_boxes` evaluations.
 pub fn prove(pb: &Problem, lhs: Id, rhs: Id, max_boxes: usize) -> bool {
@@ -42,7 +57,7 @@ pub fn prove(pb: &Problem, lhs: Id, rhs: Id, max_boxes: usize) -> bool {
             return false;
         }
         let r = eval(&pb.graph, &[lhs, rhs], &b);
-        if r[0].hi <= r[1].lo {
+        if discharged(r[0], r[1]) {
             continue;
         }
         if dims.is_empty() || depth > 60 {
