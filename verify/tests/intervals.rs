@@ -635,14 +635,21 @@ fn pi_bracket() -> (Dy, Dy) {
     (Dy { m: lo, e: -400 }, Dy { m: hi, e: -400 })
 }
 
-/// The tightest f64 interval [a, b] around the real bracket [tl, th].
+/// The tightest f64 interval [a, b] around the real bracket [tl, th]: a the largest f64 ≤ tl,
+/// b the smallest ≥ th (so a guess computed in f64 may well lie outside).
 fn f64_around(guess: f64, tl: &Dy, th: &Dy) -> (f64, f64) {
     let (mut a, mut b) = (guess, guess);
     while !Dy::of(a).le(tl) {
         a = a.next_down();
     }
+    while Dy::of(a.next_up()).le(tl) {
+        a = a.next_up();
+    }
     while !th.le(&Dy::of(b)) {
         b = b.next_up();
+    }
+    while th.le(&Dy::of(b.next_down())) {
+        b = b.next_down();
     }
     (a, b)
 }
