@@ -26,6 +26,8 @@
 //! A proof from enclosures needs *finite* ends: lhs.hi finite, rhs.lo finite and
 //! lhs.hi ≤ rhs.lo (≤ of enclosures is ≤ of the reals; see [`crate::branch`]).
 
+use std::ops::{Add, Div, Mul, Neg};
+
 use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 
 /// How many ulps the results of libm's transcendental functions are widened by on each side.
@@ -245,36 +247,6 @@ impl Interval {
         self.lo <= x && x <= self.hi
     }
 
-    /// The sum: each end by [`add_down`]/[`add_up`], which bound the exact sum of the ends.
-    pub fn add(self, o: Self) -> Self {
-        Interval::new(add_down(self.lo, o.lo), add_up(self.hi, o.hi))
-    }
-
-    /// The negation, exact.
-    pub fn neg(self) -> Self {
-        Interval::new(-self.hi, -self.lo)
-    }
-
-    /// The product: the exact hull is spanned by the four corner products (0·∞ = 0, see the
-    /// module doc), each rounded outward.
-    pub fn mul(self, o: Self) -> Self {
-        let corners = [
-            (self.lo, o.lo),
-            (self.lo, o.hi),
-            (self.hi, o.lo),
-            (self.hi, o.hi),
-        ];
-        let lo = corners
-            .iter()
-            .map(|&(a, b)| mul_down(a, b))
-            .fold(f64::INFINITY, f64::min);
-        let hi = corners
-            .iter()
-            .map(|&(a, b)| mul_up(a, b))
-            .fold(f64::NEG_INFINITY, f64::max);
-        Interval::new(lo, hi)
-    }
-
     /// The reciprocal: 1/y is decreasing on each side of 0, so [1/hi, 1/lo] rounded outward
     /// when 0 ∉ [lo, hi]; [1/hi, ∞) for [0, hi] and (−∞, 1/lo] for [lo, 0] (the values where
     /// y ≠ 0); the whole line when 0 is interior or the interval is the point 0.
@@ -291,11 +263,6 @@ impl Interval {
         } else {
             ENTIRE
         }
-    }
-
-    /// The quotient x/y as x·(1/y): both steps enclose, so their composition does.
-    pub fn div(self, o: Self) -> Self {
-        self.mul(o.recip())
     }
 
     /// xⁿ for any i32 n: square-and-multiply on the ends' magnitudes with every product rounded
@@ -350,7 +317,7 @@ impl Interval {
         if self.lo >= 0.0 {
             self
         } else if self.hi <= 0.0 {
-            self.neg()
+            -self
         } else {
             Interval::new(0.0, (-self.lo).max(self.hi))
         }
@@ -386,7 +353,7 @@ impl Interval {
         use std::f64::consts::PI;
         let (lo, hi) = (self.lo, self.hi);
         let big = lo.abs().max(hi.abs());
-        if !self.is_bounded() || big > TRIG_MAX || !(hi - lo < 2.0 * PI) {
+        if !self.is_bounded() || big > TRIG_MAX || hi - lo >= 2.0 * PI {
             return UNIT;
         }
         let f: fn(f64) -> f64 = if sine { f64::sin } else { f64::cos };
@@ -419,7 +386,8 @@ impl Interval {
     /// √x on x ≥ 0 (correctly rounded, so one ulp outward unless the FMA residual shows it
     /// exact); the whole line when x may be negative.
     fn sqrt(self) -> Self {
-        if !(self.lo >= 0.0) {
+        // (Ends are never NaN.)
+        if self.lo < 0.0 {
             return ENTIRE;
         }
         let s_lo = self.lo.sqrt();
@@ -441,7 +409,7 @@ impl Interval {
     /// ln x: nondecreasing on x > 0, [−∞, ln hi] for [0, hi] (the values where x > 0), the whole
     /// line when x may be negative; ln 1 = 0 exact.
     fn ln(self) -> Self {
-        if self.lo < 0.0 || !(self.hi > 0.0) {
+        if self.lo < 0.0 || self.hi <= 0.0 {
             return ENTIRE;
         }
         let end = |x: f64, down_side: bool| {
@@ -498,6 +466,57 @@ impl Interval {
     }
 }
 
+impl Add for Interval {
+    type Output = Interval;
+
+    /// The sum: each end by `add_down`/`add_up`, which bound the exact sum of the ends.
+    fn add(self, o: Self) -> Self {
+        Interval::new(add_down(self.lo, o.lo), add_up(self.hi, o.hi))
+    }
+}
+
+impl Neg for Interval {
+    type Output = Interval;
+
+    /// The negation, exact.
+    fn neg(self) -> Self {
+        Interval::new(-self.hi, -self.lo)
+    }
+}
+
+impl Mul for Interval {
+    type Output = Interval;
+
+    /// The product: the exact hull is spanned by the four corner products (0·∞ = 0, see the
+    /// module doc), each rounded outward.
+    fn mul(self, o: Self) -> Self {
+        let corners = [
+            (self.lo, o.lo),
+            (self.lo, o.hi),
+            (self.hi, o.lo),
+            (self.hi, o.hi),
+        ];
+        let lo = corners
+            .iter()
+            .map(|&(a, b)| mul_down(a, b))
+            .fold(f64::INFINITY, f64::min);
+        let hi = corners
+            .iter()
+            .map(|&(a, b)| mul_up(a, b))
+            .fold(f64::NEG_INFINITY, f64::max);
+        Interval::new(lo, hi)
+    }
+}
+
+impl Div for Interval {
+    type Output = Interval;
+
+    /// The quotient x/y as x·(1/y): both steps enclose, so their composition does.
+    fn div(self, o: Self) -> Self {
+        Mul::mul(self, o.recip())
+    }
+}
+
 /// The values of variables for an interval evaluation.
 #[derive(Clone, Debug, Default)]
 pub struct Boxed {
@@ -521,10 +540,10 @@ pub fn eval(graph: &Graph, roots: &[Id], b: &Boxed) -> Vec<Interval> {
             Node::Var(Var::Error) => b.error.unwrap_or(ENTIRE),
             Node::Var(Var::Param(j)) => b.params.get(usize::from(j)).copied().unwrap_or(ENTIRE),
             Node::Var(_) => ENTIRE,
-            Node::Add(a, c) => v(a).add(v(c)),
-            Node::Mul(a, c) => v(a).mul(v(c)),
-            Node::Div(a, c) => v(a).div(v(c)),
-            Node::Neg(a) => v(a).neg(),
+            Node::Add(a, c) => v(a) + v(c),
+            Node::Mul(a, c) => v(a) * v(c),
+            Node::Div(a, c) => v(a) / v(c),
+            Node::Neg(a) => -v(a),
             Node::Powi(a, n) => v(a).powi(n),
             Node::Call(f, a) => v(a).call(f),
             Node::Min(a, c) => v(a).min(v(c)),
@@ -566,9 +585,9 @@ mod tests {
     fn zero_times_infinity_is_zero() {
         let z = Interval::point(0.0);
         let inf = Interval::new(0.0, f64::INFINITY);
-        assert_eq!(z.mul(inf), z);
+        assert_eq!(z * inf, z);
         assert_eq!(
-            Interval::new(0.0, 1.0).mul(Interval::new(1.0, f64::INFINITY)),
+            Interval::new(0.0, 1.0) * Interval::new(1.0, f64::INFINITY),
             inf
         );
     }

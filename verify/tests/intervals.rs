@@ -5,6 +5,7 @@
 //! exactly with big integers where f64 is not enough. `LAC_HEAVY=1` runs 50× more cases.
 
 use std::cmp::Ordering;
+use std::ops::{Add, Div, Mul, Neg};
 
 use lac_generator::ir::Fun;
 use lac_verify::branch;
