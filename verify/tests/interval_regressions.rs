@@ -145,3 +145,17 @@ fn a_huge_power_is_bounded_work_for_intervals() {
     }
     assert!(pb.claims.iter().any(|c| c.name == "nl.a"));
 }
+
+#[test]
+fn a_zero_denominator_does_not_become_a_proof() {
+    // f = x·sgn(a − 1e8) through a 0/0 (issue 7, item 3): no Lipschitz bound holds across
+    // a = 1e8. The reciprocal of an interval touching 0 is [1/b, ∞), never a finite bound, so
+    // intervals must not show either claim (the derivative form's side conditions are z3's
+    // and the claim builder's concern).
+    let c = "(a - 100000000)";
+    let term = format!("x * {c}^3 / ({c}^2 * sqrt({c}^2)) bounds {{a: 0.0000001 * abs(x)}}");
+    let pb = problem(&spec("x", "a >= 0", &term)).expect("the spec compiles");
+    for c in &pb.claims {
+        assert!(!branch::prove(&pb, c.lhs, c.rhs, BOXES), "{}", c.name);
+    }
+}
