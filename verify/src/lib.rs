@@ -9,6 +9,7 @@
 
 pub mod branch;
 pub mod build;
+pub mod campaign;
 pub mod claim;
 pub mod falsify;
 pub mod interval;
