@@ -54,10 +54,13 @@
 //!   from θ, and the spec's own constants (±, nudged), where kinks, roots of denominators and
 //!   jumps sit — then local refinement of the best points; a violation counts only if it is
 //!   **certain**: the outward-rounded interval evaluation ([`interval::eval`]) at the point gives
-//!   lhs.lo > rhs.hi, as [`falsify::recheck`] requires;
+//!   lhs.lo > rhs.hi, as [`falsify::recheck`] requires, *and* no enclosure on the way has an
+//!   infinite end (an overflowed end is no bound: `exp(709.2)·2` encloses as [∞, ∞], not
+//!   [f64::MAX, ∞));
 //! - every `Refuted` claim's counterexample is audited ([`audit`]): it must lie in the claim's
 //!   domain (signals in their declared intervals, θ and θ̄ ≥ 0 where declared) and be a certain
-//!   violation by the same rigorous evaluation.
+//!   violation by the same rigorous evaluation (so a counterexample that only holds through an
+//!   overflowed enclosure is a disagreement too).
 //!
 //! A proved claim with a certain violation, a counterexample that is not one, or a panic of the
 //! verifier on a spec that compiles is a [`Disagreement`]. `Unknown` is never one.
@@ -68,7 +71,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use lac_generator::ir::Node;
+use lac_generator::ir::{Id, Node};
 use proptest::prelude::*;
 use proptest::sample::select;
 
@@ -631,17 +634,17 @@ pub fn grammar(n: u8, param: bool) -> BoxedStrategy<Ex> {
             1 => (select(vec![Fn1::Ln, Fn1::Sqrt]), positive(inner.clone()))
                 .prop_map(|(g, u)| Ex::Call(g, Box::new(u))),
             // Raw partial forms, rarely: ln u, sqrt u, u / v.
-            1 => (select(vec![Fn1::Ln, Fn1::Sqrt]), inner.clone())
-                .prop_map(|(g, u)| Ex::Call(g, Box::new(u))),
-            1 => (inner.clone(), inner)
-                .prop_map(|(u, v)| Ex::Bin(Op::Div, Box::new(u), Box::new(v))),
+            1 => (select(vec![Fn1::Ln, Fn1::Sqrt, Fn1::Exp]), inner.clone(), inner)
+                .prop_map(|(g, u, v)| match g {
+                    Fn1::Exp => Ex::Bin(Op::Div, Box::new(u), Box::new(v)),
+                    _ => Ex::Call(g, Box::new(u)),
+                }),
         ]
     })
     .boxed()
 }
 
-const SHAPES: [Shape; 12] = [
-    Shape::Wild,
+const SHAPES: [Shape; 11] = [
     Shape::Linear,
     Shape::Sin,
     Shape::Cos,
@@ -657,7 +660,7 @@ const SHAPES: [Shape; 12] = [
 
 fn piece(n: u8) -> impl Strategy<Value = Piece> {
     (
-        select(SHAPES.to_vec()),
+        prop_oneof![1 => Just(Shape::Wild), 3 => select(SHAPES.to_vec())],
         expr(n),
         expr(n),
         grammar(n, true),
@@ -775,25 +778,55 @@ fn show(p: &Point) -> String {
 }
 
 /// The rigorous enclosures of a claim's two-point sides at a point.
-pub fn enclose(pb: &Problem, claim: &Claim, pt: &Point) -> (Interval, Interval) {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Enclosure {
+    /// The left side's.
+    pub lhs: Interval,
+    /// The right side's.
+    pub rhs: Interval,
+    /// Whether every enclosure on the way (every node the sides use) has finite ends: where one
+    /// overflowed, outward rounding gives no finite bound and the result is not evidence.
+    pub finite: bool,
+}
+
+impl Enclosure {
+    /// lhs > rhs for the exact reals: finite all the way and lhs.lo > rhs.hi.
+    pub fn violated(&self) -> bool {
+        self.finite && self.lhs.lo > self.rhs.hi
+    }
+}
+
+/// Evaluates a claim's two-point sides at a point with outward-rounded intervals.
+pub fn enclose(pb: &Problem, claim: &Claim, pt: &Point) -> Enclosure {
     let b = Boxed {
         signals: pt.signals.iter().copied().map(Interval::point).collect(),
         error: Some(Interval::point(pt.error)),
         params: pt.params.iter().copied().map(Interval::point).collect(),
     };
-    let enc = interval::eval(&pb.graph, &[claim.falsify.0, claim.falsify.1], &b);
-    (enc[0], enc[1])
+    let (l, r) = claim.falsify;
+    let used = pb.graph.reachable_from(&[l, r]);
+    let ids: Vec<Id> = (0..used.len())
+        .filter(|&i| used[i])
+        .map(|i| Id(i as u32))
+        .collect();
+    let enc = interval::eval(&pb.graph, &ids, &b);
+    let at = |id: Id| enc[ids.iter().position(|&i| i == id).unwrap_or(0)];
+    Enclosure {
+        lhs: at(l),
+        rhs: at(r),
+        finite: enc.iter().all(|i| i.lo.is_finite() && i.hi.is_finite()),
+    }
 }
 
-/// Whether the claim is certainly violated at the point (lhs.lo > rhs.hi), with the
-/// enclosures; an f64 pre-check with no tolerance keeps it cheap.
-pub fn certain(pb: &Problem, claim: &Claim, pt: &Point) -> Option<(Interval, Interval)> {
+/// The enclosures at the point if the claim is certainly violated there; an f64 pre-check
+/// with no tolerance keeps it cheap.
+pub fn certain(pb: &Problem, claim: &Claim, pt: &Point) -> Option<Enclosure> {
     let (l, r) = sides(pb, claim.falsify, pt);
     if !(l > r) {
         return None;
     }
-    let (lhs, rhs) = enclose(pb, claim, pt);
-    (lhs.lo > rhs.hi).then_some((lhs, rhs))
+    let e = enclose(pb, claim, pt);
+    e.violated().then_some(e)
 }
 
 /// How hard to attack a proved claim.
@@ -957,7 +990,7 @@ fn score(pb: &Problem, claim: &Claim, pt: &Point) -> f64 {
 }
 
 /// Attacks a claim by dense sampling and local refinement; returns a certain violation.
-pub fn attack(pb: &Problem, claim: &Claim, how: Attack) -> Option<(Point, Interval, Interval)> {
+pub fn attack(pb: &Problem, claim: &Claim, how: Attack) -> Option<(Point, Enclosure)> {
     let mut s = Sampler {
         pb,
         claim,
@@ -967,8 +1000,8 @@ pub fn attack(pb: &Problem, claim: &Claim, how: Attack) -> Option<(Point, Interv
     let mut best: Vec<(f64, Point)> = Vec::new();
     for _ in 0..how.samples {
         let pt = s.point();
-        if let Some((l, r)) = certain(pb, claim, &pt) {
-            return Some((pt, l, r));
+        if let Some(e) = certain(pb, claim, &pt) {
+            return Some((pt, e));
         }
         best.push((score(pb, claim, &pt), pt));
         if best.len() > 128 {
@@ -981,8 +1014,8 @@ pub fn attack(pb: &Problem, claim: &Claim, how: Attack) -> Option<(Point, Interv
     for (mut sc, mut pt) in best {
         for _ in 0..how.refine {
             let q = s.perturb(&pt);
-            if let Some((l, r)) = certain(pb, claim, &q) {
-                return Some((q, l, r));
+            if let Some(e) = certain(pb, claim, &q) {
+                return Some((q, e));
             }
             let sq = score(pb, claim, &q);
             if sq > sc {
@@ -1023,9 +1056,15 @@ pub fn audit(pb: &Problem, claim: &Claim, cx: &Counterexample) -> Result<(), Str
     match certain(pb, claim, pt) {
         Some(_) => Ok(()),
         None => {
-            let (l, r) = enclose(pb, claim, pt);
+            let e = enclose(pb, claim, pt);
+            let (l, r) = (e.lhs, e.rhs);
+            let overflow = if e.finite {
+                ""
+            } else {
+                " (an enclosure on the way is infinite)"
+            };
             Err(format!(
-                "not a certain violation: lhs ∈ [{:e}, {:e}], rhs ∈ [{:e}, {:e}]",
+                "not a certain violation{overflow}: lhs ∈ [{:e}, {:e}], rhs ∈ [{:e}, {:e}]",
                 l.lo, l.hi, r.lo, r.hi
             ))
         }
@@ -1037,11 +1076,11 @@ pub fn cross_examine(pb: &Problem, verdict: &Verdict, how: Attack) -> Option<Dis
     let claim = &verdict.claim;
     match &verdict.outcome {
         Outcome::Proved { .. } => {
-            attack(pb, claim, how).map(|(point, lhs, rhs)| Disagreement::ProvedButViolated {
+            attack(pb, claim, how).map(|(point, e)| Disagreement::ProvedButViolated {
                 claim: claim.name.clone(),
                 point,
-                lhs,
-                rhs,
+                lhs: e.lhs,
+                rhs: e.rhs,
             })
         }
         Outcome::Refuted(cx) => {
@@ -1281,7 +1320,7 @@ impl Tally {
 
 /// A rejection message without its variable parts (names, numbers), to group by.
 fn reason(why: &str) -> String {
-    let msg = why.split_once(": ").map_or(why, |(_, m)| m);
+    let msg = why.split_once(": error: ").map_or(why, |(_, m)| m);
     msg.split(['`', ';', ',', '('])
         .next()
         .unwrap_or("")

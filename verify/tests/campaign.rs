@@ -2,7 +2,8 @@
 //! the verifier and cross-examined; any disagreement fails and is shrunk to a minimal spec.
 //!
 //! `cargo test -p lac-verify --test campaign` runs a bounded campaign; `LAC_HEAVY=1` runs
-//! 10 000 cases. The minimal failing specs found so far are kept in `campaign-corpus/`, each
+//! 10 000 cases; `LAC_CAMPAIGN_CASES=n` and `LAC_CAMPAIGN_SEED=s` run another count or seed
+//! (without the time limit when a count is given). The minimal failing specs found so far are kept in `campaign-corpus/`, each
 //! re-examined here.
 
 use std::cell::RefCell;
@@ -39,16 +40,18 @@ fn report(spec: &str, ex: &Examination) -> String {
 
 #[test]
 fn campaign() {
-    let heavy = std::env::var_os("LAC_HEAVY").is_some();
+    let env = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<u64>().ok());
+    let count = env("LAC_CAMPAIGN_CASES");
+    let unbounded = std::env::var_os("LAC_HEAVY").is_some() || count.is_some();
     let config = Config {
-        cases: lac_verify::cases(LIGHT, HEAVY),
+        cases: count.map_or(lac_verify::cases(LIGHT, HEAVY), |n| n as u32),
         failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
             "proptest-regressions/campaign.txt",
         ))),
         source_file: Some(file!()),
-        rng_seed: RngSeed::Fixed(0x1AC_CA4A),
+        rng_seed: RngSeed::Fixed(env("LAC_CAMPAIGN_SEED").unwrap_or(0x1AC_CA4A)),
         max_shrink_iters: 400,
-        max_shrink_time: 60_000,
+        max_shrink_time: if unbounded { 120_000 } else { 30_000 },
         ..Config::default()
     };
     let mut runner = TestRunner::new(config);
@@ -57,7 +60,7 @@ fn campaign() {
     let watchdog = Watchdog::start(Duration::from_secs(120));
     let start = Instant::now();
     let result = runner.run(&case(), |c| {
-        if !heavy && !*failed.borrow() && start.elapsed() > LIGHT_TIME {
+        if !unbounded && !*failed.borrow() && start.elapsed() > LIGHT_TIME {
             return Ok(()); // time is up: the rest of the bounded run is skipped
         }
         let spec = c.spec();
@@ -223,4 +226,26 @@ fn generated_specs_compile_often_enough() {
         compiled >= 60,
         "only {compiled} of 200 random specs compile"
     );
+}
+
+/// A proved, true and tight claim where f64 overflows: exp(709.15)·2 encloses as [∞, ∞] today
+/// (not [f64::MAX, ∞)), which once passed for a certain violation. Such a point is no evidence.
+#[test]
+fn an_overflowed_enclosure_is_no_evidence() {
+    let spec = "pub controller C {
+        signals x;
+        error e: rate 1;
+        params a;
+        lipschitz nl: (-exp(x)) * min(a, x^2) bounds {a: exp(x)};
+        law sign;
+    }";
+    let pb = problem(spec);
+    let pt = Point {
+        signals: vec![709.1510918183479],
+        error: -2.0,
+        params: vec![-1.999999998, -0.7743824576479871],
+    };
+    let e = lac_verify::campaign::enclose(&pb, &pb.claims[0], &pt);
+    assert!(!e.finite, "{e:?}");
+    assert!(lac_verify::campaign::certain(&pb, &pb.claims[0], &pt).is_none());
 }
