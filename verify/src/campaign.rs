@@ -58,9 +58,10 @@
 //!   infinite end (an overflowed end is no bound: `exp(709.2)·2` encloses as [∞, ∞], not
 //!   [f64::MAX, ∞));
 //! - every `Refuted` claim's counterexample is audited ([`audit`]): it must lie in the claim's
-//!   domain (signals in their declared intervals, θ and θ̄ ≥ 0 where declared) and be a certain
-//!   violation by the same rigorous evaluation (so a counterexample that only holds through an
-//!   overflowed enclosure is a disagreement too).
+//!   domain (signals in their declared intervals, θ and θ̄ ≥ 0 where declared), f must be
+//!   defined there (no intermediate enclosure is the whole line: ln 0, 1/0), and it must be a
+//!   certain violation by the same rigorous evaluation. Where a value on the way overflows f64
+//!   the audit cannot decide; such counterexamples are counted, not failed.
 //!
 //! A proved claim with a certain violation, a counterexample that is not one, or a panic of the
 //! verifier on a spec that compiles is a [`Disagreement`]. `Unknown` is never one.
@@ -567,7 +568,7 @@ fn finite_or_zero(v: f64) -> f64 {
 
 /// The literals random expressions use.
 const CONSTANTS: [f64; 14] = [
-    1.0, 2.0, 3.0, 0.5, 0.1, 0.25, 10.0, 100.0, 0.001, 1.5, 2.5, 3.14159, 7.0, 1e-6,
+    1.0, 2.0, 3.0, 0.5, 0.1, 0.25, 10.0, 100.0, 0.001, 1.5, 2.5, 3.25, 7.0, 1e-6,
 ];
 
 fn constant() -> impl Strategy<Value = f64> {
@@ -784,15 +785,41 @@ pub struct Enclosure {
     pub lhs: Interval,
     /// The right side's.
     pub rhs: Interval,
-    /// Whether every enclosure on the way (every node the sides use) has finite ends: where one
-    /// overflowed, outward rounding gives no finite bound and the result is not evidence.
-    pub finite: bool,
+    /// What the enclosures on the way (every node the sides use) say of the point.
+    pub state: State,
+}
+
+/// What a point evaluation's intermediate enclosures say about it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State {
+    /// Every enclosure is finite: the result is evidence.
+    Finite,
+    /// Some value overflowed f64 (an enclosure with one infinite end, or [∞, ∞]): the exact
+    /// value is finite but outward rounding has no bound for it, so the result is no evidence
+    /// either way (`exp(709.2)·2` encloses as [∞, ∞] today, not [f64::MAX, ∞)).
+    Overflow,
+    /// Some enclosure is the whole line with no overflow before it: ln 0, 1/0, sqrt(−1) — the
+    /// point is outside f's domain.
+    Undefined,
 }
 
 impl Enclosure {
     /// lhs > rhs for the exact reals: finite all the way and lhs.lo > rhs.hi.
     pub fn violated(&self) -> bool {
-        self.finite && self.lhs.lo > self.rhs.hi
+        self.state == State::Finite && self.lhs.lo > self.rhs.hi
+    }
+}
+
+fn state(enc: &[Interval]) -> State {
+    let overflow = |i: &Interval| {
+        i.lo == f64::INFINITY || i.hi == f64::NEG_INFINITY || (i.lo.is_finite() != i.hi.is_finite())
+    };
+    if enc.iter().any(overflow) {
+        State::Overflow
+    } else if enc.iter().any(|i| !i.lo.is_finite() || !i.hi.is_finite()) {
+        State::Undefined
+    } else {
+        State::Finite
     }
 }
 
@@ -814,7 +841,7 @@ pub fn enclose(pb: &Problem, claim: &Claim, pt: &Point) -> Enclosure {
     Enclosure {
         lhs: at(l),
         rhs: at(r),
-        finite: enc.iter().all(|i| i.lo.is_finite() && i.hi.is_finite()),
+        state: state(&enc),
     }
 }
 
@@ -822,7 +849,7 @@ pub fn enclose(pb: &Problem, claim: &Claim, pt: &Point) -> Enclosure {
 /// with no tolerance keeps it cheap.
 pub fn certain(pb: &Problem, claim: &Claim, pt: &Point) -> Option<Enclosure> {
     let (l, r) = sides(pb, claim.falsify, pt);
-    if !(l > r) {
+    if l.partial_cmp(&r) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
     let e = enclose(pb, claim, pt);
@@ -1026,8 +1053,9 @@ pub fn attack(pb: &Problem, claim: &Claim, how: Attack) -> Option<(Point, Enclos
     None
 }
 
-/// Audits a counterexample: in the claim's domain and certainly a violation.
-pub fn audit(pb: &Problem, claim: &Claim, cx: &Counterexample) -> Result<(), String> {
+/// Audits a counterexample: in the claim's domain and certainly a violation. `Ok(false)` when
+/// it cannot be decided in f64 intervals (a value on the way overflows).
+pub fn audit(pb: &Problem, claim: &Claim, cx: &Counterexample) -> Result<bool, String> {
     let pt = &cx.point;
     let p = pb.params.len();
     if pt.signals.len() != pb.signals.len() || pt.params.len() != 2 * p {
@@ -1053,46 +1081,50 @@ pub fn audit(pb: &Problem, claim: &Claim, cx: &Counterexample) -> Result<(), Str
             return Err(format!("`{name}` = {v:?} < 0 but is declared >= 0"));
         }
     }
-    match certain(pb, claim, pt) {
-        Some(_) => Ok(()),
-        None => {
-            let e = enclose(pb, claim, pt);
-            let (l, r) = (e.lhs, e.rhs);
-            let overflow = if e.finite {
-                ""
-            } else {
-                " (an enclosure on the way is infinite)"
-            };
-            Err(format!(
-                "not a certain violation{overflow}: lhs ∈ [{:e}, {:e}], rhs ∈ [{:e}, {:e}]",
-                l.lo, l.hi, r.lo, r.hi
-            ))
-        }
+    let e = enclose(pb, claim, pt);
+    let (l, r) = (e.lhs, e.rhs);
+    match e.state {
+        State::Overflow => Ok(false),
+        _ if e.violated() => Ok(true),
+        State::Undefined => Err(format!(
+            "f is undefined there (an enclosure on the way is the whole line): \
+             lhs ∈ [{:e}, {:e}], rhs ∈ [{:e}, {:e}]",
+            l.lo, l.hi, r.lo, r.hi
+        )),
+        State::Finite => Err(format!(
+            "not a certain violation: lhs ∈ [{:e}, {:e}], rhs ∈ [{:e}, {:e}]",
+            l.lo, l.hi, r.lo, r.hi
+        )),
     }
 }
 
 /// Cross-examines one verdict: attacks a proof, audits a refutation, accepts an unknown.
 pub fn cross_examine(pb: &Problem, verdict: &Verdict, how: Attack) -> Option<Disagreement> {
+    cross_examined(pb, verdict, how).err()
+}
+
+/// [`cross_examine`], with `Ok(false)` for a counterexample that cannot be audited in f64
+/// intervals (a value on the way overflows).
+pub fn cross_examined(pb: &Problem, verdict: &Verdict, how: Attack) -> Result<bool, Disagreement> {
     let claim = &verdict.claim;
     match &verdict.outcome {
-        Outcome::Proved { .. } => {
-            attack(pb, claim, how).map(|(point, e)| Disagreement::ProvedButViolated {
+        Outcome::Proved { .. } => match attack(pb, claim, how) {
+            Some((point, e)) => Err(Disagreement::ProvedButViolated {
                 claim: claim.name.clone(),
                 point,
                 lhs: e.lhs,
                 rhs: e.rhs,
+            }),
+            None => Ok(true),
+        },
+        Outcome::Refuted(cx) => {
+            audit(pb, claim, cx).map_err(|why| Disagreement::BogusCounterexample {
+                claim: claim.name.clone(),
+                point: cx.point.clone(),
+                why,
             })
         }
-        Outcome::Refuted(cx) => {
-            audit(pb, claim, cx)
-                .err()
-                .map(|why| Disagreement::BogusCounterexample {
-                    claim: claim.name.clone(),
-                    point: cx.point.clone(),
-                    why,
-                })
-        }
-        Outcome::Unknown { .. } => None,
+        Outcome::Unknown { .. } => Ok(true),
     }
 }
 
@@ -1132,6 +1164,8 @@ pub struct Examined {
     pub time: Duration,
     /// What is wrong with the verdict, if anything.
     pub disagreement: Option<Disagreement>,
+    /// A counterexample the audit cannot decide in f64 intervals (an overflow on the way).
+    pub unaudited: bool,
 }
 
 /// The result of examining one spec.
@@ -1194,13 +1228,17 @@ pub fn examine(spec: &str, budget: Budget, how: Attack) -> Examination {
     };
     let examined = verdicts
         .iter()
-        .map(|v| Examined {
-            name: v.claim.name.clone(),
-            param: v.claim.param,
-            class: Class::of(&v.outcome),
-            verdict: v.to_string(),
-            time: v.time,
-            disagreement: cross_examine(&pb, v, how),
+        .map(|v| {
+            let r = cross_examined(&pb, v, how);
+            Examined {
+                name: v.claim.name.clone(),
+                param: v.claim.param,
+                class: Class::of(&v.outcome),
+                verdict: v.to_string(),
+                time: v.time,
+                unaudited: r == Ok(false),
+                disagreement: r.err(),
+            }
         })
         .collect();
     Examination::Checked(examined)
@@ -1258,6 +1296,8 @@ pub struct Tally {
     pub unknown: u64,
     /// Disagreements (including panics).
     pub disagreements: u64,
+    /// Counterexamples the audit could not decide (an overflow on the way).
+    pub unaudited: u64,
     /// Pointwise bounds at ≥ 1.1× (true by construction).
     pub true_claims: Rate,
     /// Pointwise bounds at exactly 1× (true, tight).
@@ -1304,6 +1344,7 @@ impl Tally {
             Class::Unknown => self.unknown += 1,
         }
         self.disagreements += u64::from(c.disagreement.is_some());
+        self.unaudited += u64::from(c.unaudited);
         let truth = match c.param {
             Some(j) => case.truth(usize::from(j)),
             None => case.truth_at_zero(),
@@ -1335,13 +1376,14 @@ impl fmt::Display for Tally {
         writeln!(
             f,
             "campaign: {} cases: {} rejected by the generator, {} panicked; {} claims: \
-             {} proved, {} refuted, {} unknown; {} disagreements",
+             {} proved, {} refuted ({} not auditable: overflow), {} unknown; {} disagreements",
             self.cases,
             self.rejected,
             self.panicked,
             self.claims,
             self.proved,
             self.refuted,
+            self.unaudited,
             self.unknown,
             self.disagreements
         )?;

@@ -1,9 +1,12 @@
 //! The differential soundness campaign (see `lac_verify::campaign`): random claims decided by
 //! the verifier and cross-examined; any disagreement fails and is shrunk to a minimal spec.
 //!
-//! `cargo test -p lac-verify --test campaign` runs a bounded campaign; `LAC_HEAVY=1` runs
-//! 10 000 cases; `LAC_CAMPAIGN_CASES=n` and `LAC_CAMPAIGN_SEED=s` run another count or seed
-//! (without the time limit when a count is given). The minimal failing specs found so far are kept in `campaign-corpus/`, each
+//! `cargo test -p lac-verify --test campaign` runs a bounded campaign (proptest: it stops at
+//! the first disagreement and shrinks it); `LAC_CAMPAIGN_CASES=n` and `LAC_CAMPAIGN_SEED=s`
+//! run another count or seed (without the time limit when a count is given). `LAC_HEAVY=1`
+//! adds the survey: the same random cases until at least 10 000 claims are decided, without
+//! stopping or shrinking, every disagreement printed as its spec and counted, and a failure at
+//! the end if there is any. The minimal failing specs found so far are kept in `campaign-corpus/`, each
 //! re-examined here.
 
 use std::cell::RefCell;
@@ -20,13 +23,13 @@ use proptest::test_runner::{Config, FileFailurePersistence, RngSeed, TestCaseErr
 
 /// Cases of the bounded run (about 40 s in a debug build on a loaded two-core machine).
 const LIGHT: u32 = 120;
-/// Cases of the heavy run.
-const HEAVY: u32 = 10_000;
+/// Claims of the heavy survey, at least.
+const HEAVY_CLAIMS: u64 = 10_000;
 /// The bounded run stops drawing new cases after this long, whatever the count.
 const LIGHT_TIME: Duration = Duration::from_secs(45);
 
 fn report(spec: &str, ex: &Examination) -> String {
-    let mut s = format!("{spec}");
+    let mut s = spec.to_string();
     for d in ex.disagreements() {
         s.push_str(&format!("  DISAGREEMENT: {d}\n"));
     }
@@ -44,7 +47,7 @@ fn campaign() {
     let count = env("LAC_CAMPAIGN_CASES");
     let unbounded = std::env::var_os("LAC_HEAVY").is_some() || count.is_some();
     let config = Config {
-        cases: count.map_or(lac_verify::cases(LIGHT, HEAVY), |n| n as u32),
+        cases: count.map_or(LIGHT, |n| n as u32),
         failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
             "proptest-regressions/campaign.txt",
         ))),
@@ -81,6 +84,55 @@ fn campaign() {
     if let Err(e) = result {
         panic!("the campaign found a disagreement; minimal case:\n{e}\n{tally}");
     }
+}
+
+#[test]
+fn survey() {
+    use proptest::strategy::{Strategy, ValueTree};
+    if std::env::var_os("LAC_HEAVY").is_none() {
+        return;
+    }
+    let seed = std::env::var("LAC_CAMPAIGN_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0x5_0A7E);
+    let mut runner = TestRunner::new(Config {
+        rng_seed: RngSeed::Fixed(seed),
+        ..Config::default()
+    });
+    let watchdog = Watchdog::start(Duration::from_secs(120));
+    let mut tally = Tally::default();
+    let mut found = Vec::new();
+    let start = Instant::now();
+    while tally.claims < HEAVY_CLAIMS {
+        let c = case().new_tree(&mut runner).expect("a case").current();
+        let spec = c.spec();
+        let ex = watchdog.watch(&spec, || examine(&spec, small_budget(), Attack::default()));
+        tally.record(&c, &ex);
+        if !ex.disagreements().is_empty() {
+            println!(
+                "survey: disagreement {}:\n{}",
+                found.len() + 1,
+                report(&spec, &ex)
+            );
+            found.push(spec);
+        }
+        if tally.cases % 500 == 0 {
+            println!(
+                "survey: {} cases, {} claims, {:.0} s",
+                tally.cases,
+                tally.claims,
+                start.elapsed().as_secs_f64()
+            );
+        }
+    }
+    println!("{tally}");
+    println!("({:.1} s)", start.elapsed().as_secs_f64());
+    assert!(
+        found.is_empty(),
+        "the survey found {} case(s) with disagreements",
+        found.len()
+    );
 }
 
 fn corpus() -> Vec<(String, String)> {
@@ -246,6 +298,6 @@ fn an_overflowed_enclosure_is_no_evidence() {
         params: vec![-1.999999998, -0.7743824576479871],
     };
     let e = lac_verify::campaign::enclose(&pb, &pb.claims[0], &pt);
-    assert!(!e.finite, "{e:?}");
+    assert_eq!(e.state, lac_verify::campaign::State::Overflow, "{e:?}");
     assert!(lac_verify::campaign::certain(&pb, &pb.claims[0], &pt).is_none());
 }
