@@ -882,8 +882,8 @@ impl Default for Attack {
 fn specials(pb: &Problem) -> Vec<f64> {
     let mut set = BTreeSet::new();
     for n in pb.graph.nodes() {
-        if let Node::Const(bits) = *n {
-            let c = f64::from_bits(bits);
+        if let Node::Const(k) = *n {
+            let c = pb.graph.constant_at(k).value;
             if c.is_finite() && c != 0.0 {
                 for v in [c, c * (1.0 + 1e-9), c * (1.0 - 1e-9), c + 1.0, c - 1.0] {
                     set.insert(v.to_bits());
