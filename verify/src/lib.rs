@@ -7,6 +7,7 @@
 //! lac_verify::prove(lac_generated::stribeck_53::StribeckShaft::SPEC).assert_all_proved();
 //! ```
 
+pub mod axioms;
 pub mod branch;
 pub mod build;
 pub mod claim;

@@ -1,21 +1,72 @@
 //! Claims to z3 (the system libz3 through the `z3` crate 0.20, thread-local context).
 //!
-//! Polynomials are exact (powers as products, constants as the decimal rationals the spec
-//! wrote), abs, sgn, sat, min and max are if-then-else, and exp, ln, sqrt, sin, cos, tanh are
-//! fresh constants with sound axioms: exp > 0, exp(u) ≥ 1 + u, u ≤ 0 ⇒ exp(u) ≤ 1, monotone and
-//! mean-value bounds between any two uses; |sin|, |cos| ≤ 1, |sin u| ≤ |u|, sin² + cos² = 1,
-//! 1-Lipschitz; |tanh| < 1, tanh(u)·u ≥ 0, |tanh u| ≤ |u|; sqrt ≥ 0 with sqrt² = u; ln by its
-//! tangent and secant bounds. unsat of the negated claim is a proof; a model is only a candidate
+//! Polynomials are exact (powers by square-and-multiply over shared subterms, up to
+//! [`MAX_DEGREE`]; constants as the decimal rationals the spec wrote), abs, sgn, sat, min and
+//! max are if-then-else, and exp, ln, sqrt, sin, cos, tanh are fresh constants with the
+//! axiom schemas of [`crate::axioms`] (each application, and each ordered pair of
+//! applications). unsat of the negated claim is a proof; a model is only a candidate
 //! counterexample, checked numerically by the caller.
+//!
+//! Resource bounds: each claim runs on a thread of its own (a fresh z3 context) with a
+//! deterministic `rlimit` and a deadline. z3's own `timeout` parameter is not used: with the
+//! system libz3 4.8.12 its timer can deadlock inside `Z3_solver_check` (the thread-pool timer
+//! of 4.8.10–4.8.12). Instead a watchdog interrupts the check at the deadline
+//! (`Z3_interrupt`); and since some of z3's computations (polynomial arithmetic of high
+//! degree, e.g. x¹⁰⁰⁰) do not poll for interruption, the caller stops waiting shortly after
+//! the deadline and answers [`Answer::Unknown`], leaving the thread to finish (or to spin)
+//! on its own.
 
 use std::collections::HashMap;
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::thread;
+use std::time::Duration;
 
 use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 use z3::ast::{Bool, Real};
 use z3::{Params, SatResult, Solver};
 
+use crate::axioms::{Arith, PAIRWISE, UNARY};
 use crate::claim::Problem;
 use crate::falsify::Point;
+
+/// The largest polynomial degree of a power the translator builds (|n| for x^n, and
+/// deg(a)·|n| for a^n): z3 4.8's nonlinear arithmetic stops answering interruptions at a few
+/// hundred (x⁵¹² takes seconds to stop, x¹⁰⁰⁰ does not stop at all), so larger powers are
+/// refused with [`Answer::Unknown`] ("exponent too large for z3").
+pub const MAX_DEGREE: u32 = 256;
+
+/// z3's deterministic resource limit per claim (its `rlimit` parameter), besides the
+/// deadline: the same claim gives the same answer on a slow or a loaded machine.
+pub const RLIMIT: u32 = 50_000_000;
+
+/// How long after the deadline the caller still waits for an interrupted z3.
+pub const GRACE: Duration = Duration::from_millis(500);
+
+/// Applications of transcendental functions that get the pairwise axioms (the first ones in
+/// translation order): the pairs grow quadratically.
+const MAX_PAIRED: usize = 24;
+
+/// What bounds one z3 check.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// The deadline in milliseconds; 0 is refused (it is not "no deadline").
+    pub timeout_ms: u32,
+    /// z3's `rlimit`.
+    pub rlimit: u32,
+    /// The largest degree of a power (see [`MAX_DEGREE`]).
+    pub max_degree: u32,
+}
+
+impl Limits {
+    /// A deadline of `timeout_ms` with the default [`RLIMIT`] and [`MAX_DEGREE`].
+    pub fn with_timeout(timeout_ms: u32) -> Self {
+        Limits {
+            timeout_ms,
+            rlimit: RLIMIT,
+            max_degree: MAX_DEGREE,
+        }
+    }
+}
 
 /// What z3 said.
 pub enum Answer {
@@ -31,6 +82,8 @@ struct Translator<'g> {
     graph: &'g Graph,
     vars: HashMap<Var, Real>,
     memo: HashMap<Id, Real>,
+    degrees: HashMap<Id, u64>,
+    max_degree: u32,
     apps: Vec<(Fun, Real, Real)>,
     /// Facts about fresh constants (enclosures of inexact constants).
     facts: Vec<Bool>,
@@ -41,6 +94,27 @@ struct Translator<'g> {
 fn exact_real(q: &num_rational::BigRational) -> Real {
     Real::from_rational_str(&q.numer().to_string(), &q.denom().to_string())
         .expect("a rational is a numeral")
+}
+
+/// a^n for n ≥ 1 by square-and-multiply: O(log n) terms, each square shared.
+fn power(a: &Real, n: u32) -> Real {
+    let mut result: Option<Real> = None;
+    let mut square = a.clone();
+    let mut k = n;
+    loop {
+        if k & 1 == 1 {
+            result = Some(match result {
+                None => square.clone(),
+                Some(r) => r.times(&square),
+            });
+        }
+        k >>= 1;
+        if k == 0 {
+            break;
+        }
+        square = square.times(&square);
+    }
+    result.unwrap_or_else(|| Translator::int(1))
 }
 
 /// A decimal rational for a finite f64, from its shortest round-trip representation.
@@ -136,11 +210,7 @@ impl Translator<'_> {
                 a.div(&b)
             }
             Node::Neg(a) => self.term(a).unary_minus(),
-            Node::Powi(a, n) => {
-                let a = self.term(a);
-                let p = Real::mul(&vec![a; n.unsigned_abs() as usize]);
-                if n < 0 { Self::int(1).div(&p) } else { p }
-            }
+            Node::Powi(a, n) => self.powi(a, n),
             Node::Min(a, b) => {
                 let (a, b) = (self.term(a), self.term(b));
                 a.le(&b).ite(&a, &b)
@@ -172,86 +242,66 @@ impl Translator<'_> {
         r
     }
 
-    /// Sound facts about the transcendental applications.
+    /// An upper bound of the polynomial degree of `id` (a transcendental application counts
+    /// as a variable).
+    fn degree(&mut self, id: Id) -> u64 {
+        if let Some(d) = self.degrees.get(&id) {
+            return *d;
+        }
+        let d = match self.graph.node(id) {
+            Node::Const(_) => 0,
+            Node::Var(_) => 1,
+            Node::Add(a, b) | Node::Min(a, b) | Node::Max(a, b) => {
+                self.degree(a).max(self.degree(b))
+            }
+            Node::Mul(a, b) | Node::Div(a, b) => self.degree(a).saturating_add(self.degree(b)),
+            Node::Neg(a) => self.degree(a),
+            Node::Powi(a, n) => self.degree(a).saturating_mul(u64::from(n.unsigned_abs())),
+            Node::Call(Fun::Abs | Fun::Sgn | Fun::Sat, a) => self.degree(a),
+            Node::Call(..) => 1,
+        };
+        self.degrees.insert(id, d);
+        d
+    }
+
+    /// a^n, unless its degree exceeds the limit.
+    fn powi(&mut self, a: Id, n: i32) -> Real {
+        let m = n.unsigned_abs();
+        let degree = self.degree(a).saturating_mul(u64::from(m));
+        if m > self.max_degree || degree > u64::from(self.max_degree) {
+            self.untranslatable = Some(format!(
+                "exponent too large for z3 (a power of degree {} > {})",
+                degree.max(u64::from(m)),
+                self.max_degree
+            ));
+            return Self::int(0);
+        }
+        if m == 0 {
+            return Self::int(1);
+        }
+        let p = power(&self.term(a), m);
+        if n < 0 { Self::int(1).div(&p) } else { p }
+    }
+
+    /// The axiom schemas of [`crate::axioms`] for the transcendental applications: the unary
+    /// ones for each, the pairwise ones for each ordered pair of the first [`MAX_PAIRED`].
     fn axioms(&self) -> Vec<Bool> {
-        let (zero, one) = (Self::int(0), Self::int(1));
-        let abs = |r: &Real| r.ge(&zero).ite(r, &r.unary_minus());
-        let sq = |r: &Real| Real::mul(&[r.clone(), r.clone()]);
         let mut out = Vec::new();
         for (f, u, y) in &self.apps {
-            match f {
-                Fun::Exp => {
-                    out.push(y.gt(&zero));
-                    out.push(y.ge(Real::add(&[one.clone(), u.clone()])));
-                    out.push(u.le(&zero).implies(y.le(&one)));
-                    out.push(u.ge(&zero).implies(y.ge(&one)));
-                    // e^u ≤ 1/(1 − u) for u < 1
-                    let one_minus = Real::sub(&[one.clone(), u.clone()]);
-                    out.push(
-                        u.lt(&one)
-                            .implies(Real::mul(&[y.clone(), one_minus]).le(&one)),
-                    );
-                }
-                Fun::Sin | Fun::Cos => {
-                    out.push(y.le(&one));
-                    out.push(y.ge(one.unary_minus()));
-                    if *f == Fun::Sin {
-                        out.push(sq(y).le(sq(u)));
-                    } else {
-                        let half = Real::from_rational_str("1", "2").expect("a numeral");
-                        out.push(y.ge(Real::sub(&[one.clone(), Real::mul(&[half, sq(u)])])));
-                    }
-                }
-                Fun::Tanh => {
-                    out.push(y.lt(&one));
-                    out.push(y.gt(one.unary_minus()));
-                    out.push(Real::mul(&[y.clone(), u.clone()]).ge(&zero));
-                    out.push(sq(y).le(sq(u)));
-                }
-                Fun::Sqrt => {
-                    out.push(y.ge(&zero));
-                    out.push(u.ge(&zero).implies(sq(y).eq(u)));
-                }
-                Fun::Ln => {
-                    out.push(
-                        u.gt(&zero)
-                            .implies(y.le(Real::sub(&[u.clone(), one.clone()]))),
-                    );
-                    out.push(u.gt(&zero).implies(
-                        Real::mul(&[y.clone(), u.clone()]).ge(Real::sub(&[u.clone(), one.clone()])),
-                    ));
-                }
-                Fun::Abs | Fun::Sgn | Fun::Sat => {}
+            for s in UNARY.iter().filter(|s| s.fun() == *f) {
+                out.push(s.holds(u, y));
             }
         }
-        // Between any two applications of the same function.
-        let limit = self.apps.len().min(24);
-        for i in 0..limit {
-            for k in i + 1..limit {
-                let (f, u1, y1) = &self.apps[i];
-                let (g, u2, y2) = &self.apps[k];
-                if f == g {
-                    if matches!(f, Fun::Exp | Fun::Tanh | Fun::Sqrt | Fun::Ln) {
-                        out.push(u1.le(u2).implies(y1.le(y2)));
-                        out.push(u2.le(u1).implies(y2.le(y1)));
+        let paired = &self.apps[..self.apps.len().min(MAX_PAIRED)];
+        for (i, (f, u1, y1)) in paired.iter().enumerate() {
+            for (k, (g, u2, y2)) in paired.iter().enumerate() {
+                if i == k {
+                    continue;
+                }
+                for s in PAIRWISE {
+                    if s.funs() == (*f, *g) && (!s.same_argument() || u1.ast_eq(u2)) {
+                        out.push(s.holds((u1, y1), (u2, y2)));
                     }
-                    let du = Real::sub(&[u2.clone(), u1.clone()]);
-                    let dy = Real::sub(&[y2.clone(), y1.clone()]);
-                    match f {
-                        Fun::Exp => {
-                            // mean value: e^{u1}(u2 − u1) ≤ e^{u2} − e^{u1} ≤ e^{u2}(u2 − u1) for u1 ≤ u2
-                            let lo = Real::mul(&[y1.clone(), du.clone()]);
-                            let hi = Real::mul(&[y2.clone(), du.clone()]);
-                            out.push(u1.le(u2).implies(Bool::and(&[lo.le(&dy), dy.le(&hi)])));
-                            out.push(u2.le(u1).implies(Bool::and(&[hi.le(&dy), dy.le(&lo)])));
-                        }
-                        Fun::Sin | Fun::Cos | Fun::Tanh => out.push(abs(&dy).le(abs(&du))),
-                        _ => {}
-                    }
-                } else if matches!((f, g), (Fun::Sin, Fun::Cos) | (Fun::Cos, Fun::Sin))
-                    && u1.ast_eq(u2)
-                {
-                    out.push(Real::add(&[sq(y1), sq(y2)]).eq(&one));
                 }
             }
         }
@@ -259,34 +309,100 @@ impl Translator<'_> {
     }
 }
 
-/// Asks z3 for a point of the domain where `lhs > rhs`; `timeout_ms` bounds the search.
+/// Asks z3 for a point of the domain where `lhs > rhs`; `timeout_ms` bounds the search
+/// (with the default [`Limits`] otherwise).
 pub fn refute(pb: &Problem, lhs: Id, rhs: Id, timeout_ms: u32) -> Answer {
+    refute_within(pb, lhs, rhs, Limits::with_timeout(timeout_ms))
+}
+
+/// What a z3 thread needs of a [`Problem`] (owned: the thread may outlive the call).
+struct Query {
+    graph: Graph,
+    signals: u16,
+    params: Vec<(String, bool)>,
+    domains: Vec<Option<(f64, f64)>>,
+    lhs: Id,
+    rhs: Id,
+}
+
+/// [`refute`] within `limits`: on a thread of its own, answered by the deadline (plus
+/// [`GRACE`]) whatever z3 does.
+pub fn refute_within(pb: &Problem, lhs: Id, rhs: Id, limits: Limits) -> Answer {
+    if limits.timeout_ms == 0 {
+        return Answer::Unknown("a timeout of 0 ms leaves z3 no time".into());
+    }
+    let query = Query {
+        graph: pb.graph.clone(),
+        signals: pb.signals.len() as u16,
+        params: pb.params.clone(),
+        domains: pb.domains.clone(),
+        lhs,
+        rhs,
+    };
+    let (answer, wait) = mpsc::channel();
+    let spawned = thread::Builder::new()
+        .name("z3".into())
+        .spawn(move || answer.send(solve(&query, limits)));
+    if let Err(e) = spawned {
+        return Answer::Unknown(format!("no thread for z3: {e}"));
+    }
+    let deadline = Duration::from_millis(u64::from(limits.timeout_ms));
+    match wait.recv_timeout(deadline + GRACE) {
+        Ok(a) => a,
+        Err(RecvTimeoutError::Timeout) => Answer::Unknown(format!(
+            "z3 did not stop at its deadline of {} ms (abandoned)",
+            limits.timeout_ms
+        )),
+        Err(RecvTimeoutError::Disconnected) => Answer::Unknown("z3's thread failed".into()),
+    }
+}
+
+/// `solver.check()`, interrupted at `deadline` by a watchdog thread.
+fn check_until(solver: &Solver, deadline: Duration) -> SatResult {
+    let handle = solver.get_context().handle();
+    let (done, wait) = mpsc::channel::<()>();
+    thread::scope(|s| {
+        s.spawn(move || {
+            if let Err(RecvTimeoutError::Timeout) = wait.recv_timeout(deadline) {
+                handle.interrupt();
+            }
+        });
+        let result = solver.check();
+        drop(done);
+        result
+    })
+}
+
+/// The claim's negation with its domain and axioms, checked by z3 (in this thread's context).
+fn solve(q: &Query, limits: Limits) -> Answer {
     let mut tr = Translator {
-        graph: &pb.graph,
+        graph: &q.graph,
         vars: HashMap::new(),
         memo: HashMap::new(),
+        degrees: HashMap::new(),
+        max_degree: limits.max_degree,
         apps: Vec::new(),
         facts: Vec::new(),
         untranslatable: None,
     };
-    let l = tr.term(lhs);
-    let r = tr.term(rhs);
+    let l = tr.term(q.lhs);
+    let r = tr.term(q.rhs);
     if let Some(why) = tr.untranslatable.take() {
         return Answer::Unknown(why);
     }
     let solver = Solver::new();
     let mut params = Params::new();
-    params.set_u32("timeout", timeout_ms);
+    params.set_u32("rlimit", limits.rlimit);
     solver.set_params(&params);
-    let p = pb.params.len() as u16;
+    let p = q.params.len() as u16;
     let vars: Vec<(Var, Real)> = tr.vars.iter().map(|(v, r)| (*v, r.clone())).collect();
     for (v, r) in &vars {
         match v {
-            Var::Param(j) if pb.params[usize::from(j % p)].1 => {
+            Var::Param(j) if q.params[usize::from(j % p)].1 => {
                 solver.assert(r.ge(Translator::int(0)))
             }
             Var::Signal(i) => {
-                if let Some((lo, hi)) = pb.domains.get(usize::from(*i)).copied().flatten() {
+                if let Some((lo, hi)) = q.domains.get(usize::from(*i)).copied().flatten() {
                     match (rational(lo), rational(hi)) {
                         (Some(l), Some(h)) => {
                             solver.assert(r.ge(&l));
@@ -303,7 +419,8 @@ pub fn refute(pb: &Problem, lhs: Id, rhs: Id, timeout_ms: u32) -> Answer {
         solver.assert(a);
     }
     solver.assert(l.gt(&r));
-    match solver.check() {
+    let deadline = Duration::from_millis(u64::from(limits.timeout_ms));
+    match check_until(&solver, deadline) {
         SatResult::Unsat => Answer::Proved,
         SatResult::Unknown => Answer::Unknown(
             solver
@@ -322,9 +439,7 @@ pub fn refute(pb: &Problem, lhs: Id, rhs: Id, timeout_ms: u32) -> Answer {
                     .unwrap_or(0.0)
             };
             let point = Point {
-                signals: (0..pb.signals.len() as u16)
-                    .map(|i| value(Var::Signal(i)))
-                    .collect(),
+                signals: (0..q.signals).map(|i| value(Var::Signal(i))).collect(),
                 error: value(Var::Error),
                 params: (0..2 * p).map(|j| value(Var::Param(j))).collect(),
             };
@@ -336,6 +451,7 @@ pub fn refute(pb: &Problem, lhs: Id, rhs: Id, timeout_ms: u32) -> Answer {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use z3::ast::Ast;
 
     #[test]
     fn decimal_rationals_are_exact() {
@@ -344,5 +460,14 @@ mod tests {
         assert_eq!(rational(-1.5e-3).unwrap().as_rational(), Some((-3, 2000)));
         assert_eq!(rational(28.0).unwrap().as_rational(), Some((28, 1)));
         assert!(rational(f64::NAN).is_none());
+    }
+
+    #[test]
+    fn square_and_multiply_is_the_power() {
+        let three = Translator::int(3);
+        for n in 1..=39u32 {
+            let p = power(&three, n).simplify();
+            assert_eq!(p.as_rational(), Some((3i64.pow(n), 1)), "3^{n}");
+        }
     }
 }
