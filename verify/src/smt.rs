@@ -36,8 +36,10 @@ use crate::falsify::Point;
 pub const MAX_DEGREE: u32 = 256;
 
 /// z3's deterministic resource limit per claim (its `rlimit` parameter), besides the
-/// deadline: the same claim gives the same answer on a slow or a loaded machine.
-pub const RLIMIT: u32 = 50_000_000;
+/// deadline, so that a claim's answer does not depend on the machine's speed or load. The
+/// costliest claim of the specs in `generated/` uses about 61 000 units; z3 spends roughly
+/// 10⁶ a second, so this is of the order of the default 10 s timeout.
+pub const RLIMIT: u32 = 10_000_000;
 
 /// How long after the deadline the caller still waits for an interrupted z3.
 pub const GRACE: Duration = Duration::from_millis(500);
