@@ -24,8 +24,14 @@ pub struct Model {
     /// Measured signals x.
     pub signals: Vec<Ident>,
     /// Declared domains lo ≤ x_i ≤ hi (`signals v in [lo, hi]`), where the bounds must hold;
-    /// `None`: all of ℝ.
+    /// `None`: all of ℝ. The f64 ends inside the real domain (lo rounded up, hi down): every
+    /// point here is in it, for sampling and for counterexamples.
     pub domains: Vec<Option<(f64, f64)>>,
+    /// The same domains with f64 ends outside the real ones (lo rounded down, hi up): the box
+    /// interval proofs must cover.
+    pub domains_outer: Vec<Option<(f64, f64)>>,
+    /// The domains' ends as nodes of the graph, exact for z3.
+    pub domain_ends: Vec<Option<(Id, Id)>>,
     /// The error variable e.
     pub error: Ident,
     /// The rate k > 0 of eq. (33).
@@ -522,19 +528,20 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
 
     let plant =
         plant_decl.map(|p| crate::plant::lower(&p, &scope, &signals, &params, &mut graph, cx));
-    let domains = domain_decl
+    let ends: Vec<Option<(End, End)>> = domain_decl
         .iter()
         .map(|d| {
             d.as_ref().and_then(|(span, lo, hi)| {
-                let lo = number(&mut graph, &scope, lo, cx, "a domain end")?;
-                let hi = number(&mut graph, &scope, hi, cx, "a domain end")?;
-                if lo < hi {
+                let lo = domain_end(&mut graph, &scope, lo, cx)?;
+                let hi = domain_end(&mut graph, &scope, hi, cx)?;
+                if lo.above < hi.below {
                     Some((lo, hi))
                 } else {
                     cx.error(
                         *span,
                         format!(
-                            "an empty domain [{lo}, {hi}]: the lower end must be below the upper"
+                            "an empty domain [{}, {}]: the lower end must be below the upper",
+                            lo.below, hi.above
                         ),
                     );
                     None
@@ -542,9 +549,23 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
             })
         })
         .collect();
+    let domains = ends
+        .iter()
+        .map(|d| d.map(|(lo, hi)| (lo.above, hi.below)))
+        .collect();
+    let domains_outer = ends
+        .iter()
+        .map(|d| d.map(|(lo, hi)| (lo.below, hi.above)))
+        .collect();
+    let domain_ends = ends
+        .iter()
+        .map(|d| d.map(|(lo, hi)| (lo.id, hi.id)))
+        .collect();
     Some(Model {
         plant,
         domains,
+        domains_outer,
+        domain_ends,
         name: spec.name,
         doc: spec.doc,
         vis: spec.vis,
@@ -646,6 +667,32 @@ pub(crate) fn positive(
         }
         None => 1.0,
     }
+}
+
+/// A domain end: its node and a rigorous f64 enclosure below ≤ end ≤ above.
+#[derive(Clone, Copy)]
+struct End {
+    id: Id,
+    below: f64,
+    above: f64,
+}
+
+/// A domain end, enclosed by the constant's own enclosure where it folded to one, else by its
+/// f64 value widened by 4 ulps (libm functions are within 1 ulp).
+fn domain_end(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Option<End> {
+    let v = number(graph, scope, e, cx, "a domain end")?;
+    let id = expr(graph, scope, e, cx);
+    let (below, above) = match graph.constant_of(id) {
+        Some(c) => (c.lo, c.hi),
+        None => {
+            let (mut lo, mut hi) = (v, v);
+            for _ in 0..4 {
+                (lo, hi) = (lo.next_down(), hi.next_up());
+            }
+            (lo, hi)
+        }
+    };
+    Some(End { id, below, above })
 }
 
 /// The f64 value of an expression free of variables (a literal, a `const`, `pi / 6`).

@@ -32,7 +32,7 @@ pub fn prove(pb: &Problem, lhs: Id, rhs: Id, max_boxes: usize) -> bool {
     let start = Boxed {
         signals: (0..pb.signals.len())
             .map(|i| {
-                pb.domains
+                pb.domains_outer
                     .get(i)
                     .copied()
                     .flatten()

@@ -64,8 +64,13 @@ pub struct Problem {
     pub graph: Graph,
     /// Signal names.
     pub signals: Vec<String>,
-    /// Declared signal domains [lo, hi] (`None`: all of ℝ), where the claims must hold.
+    /// Declared signal domains [lo, hi] (`None`: all of ℝ), where the claims must hold, with
+    /// f64 ends inside the real ones: where the falsifier samples and counterexamples lie.
     pub domains: Vec<Option<(f64, f64)>>,
+    /// The same with f64 ends outside the real ones: what interval proofs cover.
+    pub domains_outer: Vec<Option<(f64, f64)>>,
+    /// The ends as nodes of `graph` (exact for z3), where the spec wrote them.
+    pub domain_ends: Vec<Option<(Id, Id)>>,
     /// The error's name.
     pub error: String,
     /// Parameter names and whether each is ≥ 0.
@@ -103,6 +108,8 @@ pub fn claims(compiled: &Compiled) -> Problem {
         graph: model.graph.clone(),
         signals: model.signals.iter().map(|s| s.to_string()).collect(),
         domains: model.domains.clone(),
+        domains_outer: model.domains_outer.clone(),
+        domain_ends: model.domain_ends.clone(),
         error: model.error.to_string(),
         params: model
             .params

@@ -9,6 +9,7 @@ use lac_generator::ir::Id;
 use crate::claim::{Claim, Problem};
 use crate::interval::{self, Boxed, Interval};
 use crate::rng::Rng;
+use crate::side;
 
 /// A point of the claims' variables.
 #[derive(Clone, Debug, PartialEq)]
@@ -167,6 +168,29 @@ pub fn recheck(pb: &Problem, claim: &Claim, pt: Point) -> Option<(Point, f64, f6
         error: Some(point(pt.error)),
         params: pt.params.iter().copied().map(point).collect(),
     };
-    let enc = interval::eval(&pb.graph, &[claim.falsify.0, claim.falsify.1], &b);
-    (enc[0].lo > enc[1].hi).then_some((pt, l, r))
+    let (lhs, rhs) = claim.falsify;
+    let vals = interval::eval_nodes(&pb.graph, lhs.0.max(rhs.0) as usize + 1, &b);
+    let certain = vals[lhs.0 as usize].lo > vals[rhs.0 as usize].hi;
+    let meaningful = in_domain(pb, &pt) && side::defined_at(&pb.graph, &[lhs, rhs], &vals);
+    (certain && meaningful).then_some((pt, l, r))
+}
+
+/// Whether a point lies in the claim's domain: signals within their declared domains,
+/// parameters declared ≥ 0 (both copies) not negative.
+pub fn in_domain(pb: &Problem, pt: &Point) -> bool {
+    let p = pb.params.len();
+    let signals_in =
+        pt.signals
+            .iter()
+            .enumerate()
+            .all(|(i, &x)| match pb.domains.get(i).copied().flatten() {
+                Some((lo, hi)) => lo <= x && x <= hi,
+                None => x.is_finite(),
+            });
+    let params_in = pt
+        .params
+        .iter()
+        .enumerate()
+        .all(|(j, &t)| t.is_finite() && (!pb.params[j % p].1 || t >= 0.0));
+    signals_in && params_in && pt.error.is_finite()
 }

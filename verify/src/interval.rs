@@ -531,6 +531,12 @@ pub struct Boxed {
 /// Evaluates the given roots over a box, sharing subexpressions.
 pub fn eval(graph: &Graph, roots: &[Id], b: &Boxed) -> Vec<Interval> {
     let top = roots.iter().map(|r| r.0 as usize + 1).max().unwrap_or(0);
+    let vals = eval_nodes(graph, top, b);
+    roots.iter().map(|r| vals[r.0 as usize]).collect()
+}
+
+/// The enclosures of the first `top` nodes over a box, indexed like [`Graph::nodes`].
+pub fn eval_nodes(graph: &Graph, top: usize, b: &Boxed) -> Vec<Interval> {
     let mut vals: Vec<Interval> = Vec::with_capacity(top);
     for node in &graph.nodes()[..top] {
         let v = |id: Id| vals[id.0 as usize];
@@ -554,7 +560,7 @@ pub fn eval(graph: &Graph, roots: &[Id], b: &Boxed) -> Vec<Interval> {
         };
         vals.push(r);
     }
-    roots.iter().map(|r| vals[r.0 as usize]).collect()
+    vals
 }
 
 #[cfg(test)]

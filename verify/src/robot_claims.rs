@@ -47,6 +47,8 @@ pub fn robot_claims(c: &CompiledRobot) -> Problem {
     let mut pb = Problem {
         graph: r.graph.clone(),
         signals,
+        domains_outer: domains.clone(),
+        domain_ends: Vec::new(),
         domains,
         error: "s".into(),
         params: r

@@ -14,6 +14,8 @@
 
 use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 
+use crate::interval::Interval;
+
 /// What a condition requires of its expression c.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -95,6 +97,25 @@ pub fn conditions(g: &mut Graph, root: Id, var: Option<Var>) -> Vec<(Kind, Id)> 
         out.push((kind, c));
     }
     out
+}
+
+/// Whether everything the roots use is certainly defined where `vals` (enclosures of every
+/// node, see [`crate::interval::eval_nodes`]) were taken: no denominator may be 0, no ln
+/// argument ≤ 0, no sqrt argument < 0. A counterexample must be a point where the claim means
+/// something.
+pub fn defined_at(g: &Graph, roots: &[Id], vals: &[Interval]) -> bool {
+    let live = g.reachable_from(roots);
+    let nonzero = |i: Interval| i.lo > 0.0 || i.hi < 0.0;
+    live.iter().enumerate().filter(|&(_, &l)| l).all(|(i, _)| {
+        let v = |id: Id| vals[id.0 as usize];
+        match g.node(Id(i as u32)) {
+            Node::Div(_, b) => nonzero(v(b)),
+            Node::Powi(a, n) if n < 0 => nonzero(v(a)),
+            Node::Call(Fun::Ln, a) => v(a).lo > 0.0,
+            Node::Call(Fun::Sqrt, a) => v(a).lo >= 0.0,
+            _ => true,
+        }
+    })
 }
 
 #[cfg(test)]

@@ -323,6 +323,7 @@ struct Query {
     signals: u16,
     params: Vec<(String, bool)>,
     domains: Vec<Option<(f64, f64)>>,
+    domain_ends: Vec<Option<(Id, Id)>>,
     lhs: Id,
     rhs: Id,
 }
@@ -337,7 +338,8 @@ pub fn refute_within(pb: &Problem, lhs: Id, rhs: Id, limits: Limits) -> Answer {
         graph: pb.graph.clone(),
         signals: pb.signals.len() as u16,
         params: pb.params.clone(),
-        domains: pb.domains.clone(),
+        domains: pb.domains_outer.clone(),
+        domain_ends: pb.domain_ends.clone(),
         lhs,
         rhs,
     };
@@ -404,7 +406,11 @@ fn solve(q: &Query, limits: Limits) -> Answer {
                 solver.assert(r.ge(Translator::int(0)))
             }
             Var::Signal(i) => {
-                if let Some((lo, hi)) = q.domains.get(usize::from(*i)).copied().flatten() {
+                if let Some((lo, hi)) = q.domain_ends.get(usize::from(*i)).copied().flatten() {
+                    let (l, h) = (tr.term(lo), tr.term(hi));
+                    solver.assert(r.ge(&l));
+                    solver.assert(r.le(&h));
+                } else if let Some((lo, hi)) = q.domains.get(usize::from(*i)).copied().flatten() {
                     match (rational(lo), rational(hi)) {
                         (Some(l), Some(h)) => {
                             solver.assert(r.ge(&l));

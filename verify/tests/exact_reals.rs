@@ -78,3 +78,29 @@ fn non_finite_constants_are_errors_at_their_token() {
     let e = compile_error("a * x", "a: 1f32 * abs(x)");
     assert!(e.contains("no suffix"), "{e}");
 }
+
+/// A domain end is the real number written, not its f64: on x ∈ [0, 0.3] the bound |x| ≤ f64(0.3)
+/// (0.2999999999999999889…, just below 0.3) fails at x = 0.3 and must not be proved; one just
+/// above 0.3 holds.
+#[test]
+fn domain_ends_are_enclosed_not_rounded() {
+    let spec = |l: &str| {
+        format!(
+            "pub controller C {{ signals x in [0, 0.3]; error e: rate 1; params a;
+                lipschitz nl: a * x bounds {{a: {l}}};
+                law sign; }}"
+        )
+    };
+    let below = prove(&spec(
+        "0.299999999999999988897769753748434595763683319091796875",
+    ));
+    assert!(
+        !matches!(outcome(&below, "nl.a"), Outcome::Proved { .. }),
+        "{below}"
+    );
+    let above = prove(&spec("0.30000000000000001"));
+    assert!(
+        matches!(outcome(&above, "nl.a"), Outcome::Proved { .. }),
+        "{above}"
+    );
+}
