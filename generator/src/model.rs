@@ -810,6 +810,65 @@ fn finite_constant(graph: &mut Graph, id: Id, e: &Expr, cx: &mut Ctxt) -> Id {
     }
 }
 
+/// Chains of `+`/`−` (or of `*`) longer than this are built as a balanced tree, so that a sum of
+/// thousands of terms nests log₂ n deep in the IR and in the emitted code, not n deep; shorter
+/// ones keep the left-to-right grouping of the text.
+const LONG_CHAIN: usize = 16;
+
+/// The operands of a left-nested chain of one kind (`a + b − c`: additive, `a * b * c`:
+/// multiplicative), first to last, each with whether it is subtracted. Found by a loop down
+/// the left spine, so a chain of any length costs no recursion.
+fn chain(e: &Expr) -> Vec<(bool, &Expr)> {
+    let additive = matches!(e, Expr::Bin(BinOp::Add | BinOp::Sub, ..));
+    let mut out = Vec::new();
+    let mut cur = e;
+    loop {
+        match cur {
+            Expr::Bin(op @ (BinOp::Add | BinOp::Sub), _, a, b) if additive => {
+                out.push((*op == BinOp::Sub, &**b));
+                cur = a;
+            }
+            Expr::Bin(BinOp::Mul, _, a, b) if !additive => {
+                out.push((false, &**b));
+                cur = a;
+            }
+            _ => {
+                out.push((false, cur));
+                break;
+            }
+        }
+    }
+    out.reverse();
+    out
+}
+
+/// A long chain as a balanced sum or product of its lowered operands.
+fn lower_chain(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
+    let additive = matches!(e, Expr::Bin(BinOp::Add | BinOp::Sub, ..));
+    let ids: Vec<Id> = chain(e)
+        .into_iter()
+        .map(|(minus, x)| {
+            let id = expr(graph, scope, x, cx);
+            if minus { graph.neg(id) } else { id }
+        })
+        .collect();
+    let combine = if additive { Graph::add } else { Graph::mul };
+    balanced(graph, &ids, combine)
+}
+
+/// op over `ids` as a balanced tree (depth ⌈log₂ n⌉).
+fn balanced(graph: &mut Graph, ids: &[Id], op: fn(&mut Graph, Id, Id) -> Id) -> Id {
+    match ids {
+        [] => graph.constant(0.0),
+        [x] => *x,
+        _ => {
+            let (l, r) = ids.split_at(ids.len() / 2);
+            let (l, r) = (balanced(graph, l, op), balanced(graph, r, op));
+            op(graph, l, r)
+        }
+    }
+}
+
 fn lower_expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
     match e {
         Expr::Num(q, _) => graph.rational((**q).clone()),
@@ -825,6 +884,9 @@ fn lower_expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
         Expr::Neg(_, a) => {
             let a = expr(graph, scope, a, cx);
             graph.neg(a)
+        }
+        Expr::Bin(BinOp::Add | BinOp::Sub | BinOp::Mul, ..) if chain(e).len() > LONG_CHAIN => {
+            lower_chain(graph, scope, e, cx)
         }
         Expr::Bin(op, _, a, b) => {
             let (a, b) = (expr(graph, scope, a, cx), expr(graph, scope, b, cx));

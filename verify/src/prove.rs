@@ -357,14 +357,21 @@ impl fmt::Display for Verdict {
         let ms = self.time.as_secs_f64() * 1e3;
         write!(
             f,
-            "{:<24} {:<7} {:<30} {:<10} {:>7.1}ms  {result}",
-            self.claim.name,
+            "{} {:<7} {} {:<10} {:>7.1}ms  {result}",
+            pad(&self.claim.name, 24),
             fmt_at(self.claim.at),
-            self.claim.what,
+            pad(&self.claim.what, 30),
             method,
             ms
         )
     }
+}
+
+/// `s` padded with spaces to `width` columns, not counting combining marks (the bar of h̄).
+fn pad(s: &str, width: usize) -> String {
+    let combining = |c: char| ('\u{300}'..='\u{36f}').contains(&c);
+    let cols = s.chars().filter(|&c| !combining(c)).count();
+    format!("{s}{}", " ".repeat(width.saturating_sub(cols)))
 }
 
 impl fmt::Display for Report {
