@@ -91,54 +91,8 @@ pub const SIGNALS: [&str; 2] = ["x", "y"];
 /// The names of the parameters a case may use.
 pub const PARAMS: [&str; 2] = ["a", "b"];
 
-/// A unary function of the spec language.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Fn1 {
-    /// exp.
-    Exp,
-    /// ln.
-    Ln,
-    /// sqrt.
-    Sqrt,
-    /// sin.
-    Sin,
-    /// cos.
-    Cos,
-    /// tanh.
-    Tanh,
-    /// abs.
-    Abs,
-    /// sgn.
-    Sgn,
-}
-
-impl Fn1 {
-    fn name(self) -> &'static str {
-        match self {
-            Fn1::Exp => "exp",
-            Fn1::Ln => "ln",
-            Fn1::Sqrt => "sqrt",
-            Fn1::Sin => "sin",
-            Fn1::Cos => "cos",
-            Fn1::Tanh => "tanh",
-            Fn1::Abs => "abs",
-            Fn1::Sgn => "sgn",
-        }
-    }
-
-    fn apply(self, x: f64) -> f64 {
-        match self {
-            Fn1::Exp => x.exp(),
-            Fn1::Ln => x.ln(),
-            Fn1::Sqrt => x.sqrt(),
-            Fn1::Sin => x.sin(),
-            Fn1::Cos => x.cos(),
-            Fn1::Tanh => x.tanh(),
-            Fn1::Abs => x.abs(),
-            Fn1::Sgn => lac_runtime::sgn(x),
-        }
-    }
-}
+/// A function of one argument of the spec language (the IR's own; `sat` is not offered).
+pub use lac_generator::ir::Fun as Fn1;
 
 /// A binary operation of the spec language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

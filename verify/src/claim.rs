@@ -292,18 +292,13 @@ pub fn at_zero(pb: &mut Problem, f: Id, bounds: &[Bound], label: &str, at: Locat
         })
         .collect();
     let rhs = pb.graph.sum(parts);
-    Claim {
-        name: format!("{label}: θ = 0"),
-        what: "|f(θ) − f(0)| ≤ Σ L_j·|θ_j|".into(),
+    plain(
+        format!("{label}: θ = 0"),
+        "|f(θ) − f(0)| ≤ Σ L_j·|θ_j|".into(),
         at,
-        form: Form::TwoPoint,
         lhs,
         rhs,
-        falsify: (lhs, rhs),
-        param: None,
-        moved: Vec::new(),
-        side: Vec::new(),
-    }
+    )
 }
 
 /// Lemma 4/5, eq. (62): |g·h(θ) − g·h(0)| ≤ w₁·S² + w₂·S with S = Σ_j θ*_j over the term.
@@ -321,18 +316,13 @@ pub fn lemma5(pb: &mut Problem, f: Id, w1: Id, w2: Id, label: &str, at: Location
     let a = g.mul(w1, s2);
     let b = g.mul(w2, s);
     let rhs = g.add(a, b);
-    Claim {
-        name: format!("{label}: (62)"),
-        what: "|gh(θ) − gh(0)| ≤ w₁S² + w₂S".into(),
+    plain(
+        format!("{label}: (62)"),
+        "|gh(θ) − gh(0)| ≤ w₁S² + w₂S".into(),
         at,
-        form: Form::TwoPoint,
         lhs,
         rhs,
-        falsify: (lhs, rhs),
-        param: None,
-        moved: Vec::new(),
-        side: Vec::new(),
-    }
+    )
 }
 
 /// The norm of a vector claim.
