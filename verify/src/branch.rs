@@ -7,13 +7,15 @@
 //! the real values of both sides for every point of the box — satisfy [`discharged`]: lhs.hi and
 //! rhs.lo finite and lhs.hi ≤ rhs.lo, so lhs ≤ lhs.hi ≤ rhs.lo ≤ rhs for the reals. Infinite
 //! ends (unbounded or overflowed: [`f64::MAX`, ∞) is not a bound) and NaN never discharge a box.
-//! Non-strict ≤ is right because the claims are non-strict; a strict claim would need
-//! lhs.hi < rhs.lo. "Proved" is returned only when every box is discharged; the depth (60
-//! splits) and the box count bound the work, and running out of either is "not shown".
+//! A [`Claim::strict`] claim lhs < rhs needs [`discharged_strict`], lhs.hi < rhs.lo (finite),
+//! so lhs ≤ lhs.hi < rhs.lo ≤ rhs. "Proved" is returned only when every box is discharged; the
+//! depth (60 splits) and the box count bound the work, and running out of either is "not
+//! shown". A strict proof also bounds the gap uniformly: finitely many boxes, each with
+//! rhs − lhs ≥ rhs.lo − lhs.hi > 0, so inf (rhs − lhs) > 0 over the whole domain.
 
 use lac_generator::ir::{Id, Var};
 
-use crate::claim::Problem;
+use crate::claim::{Claim, Problem};
 use crate::interval::{Boxed, Interval, eval};
 
 /// Whether enclosures of the two sides prove lhs ≤ rhs on their box: finite ends with
@@ -22,8 +24,30 @@ pub fn discharged(lhs: Interval, rhs: Interval) -> bool {
     lhs.hi.is_finite() && rhs.lo.is_finite() && lhs.hi <= rhs.lo
 }
 
+/// Whether enclosures of the two sides prove lhs < rhs on their box: finite ends with
+/// lhs.hi < rhs.lo (NaN compares false).
+pub fn discharged_strict(lhs: Interval, rhs: Interval) -> bool {
+    lhs.hi.is_finite() && rhs.lo.is_finite() && lhs.hi < rhs.lo
+}
+
 /// Whether lhs ≤ rhs was shown on every box within `max_boxes` evaluations.
 pub fn prove(pb: &Problem, lhs: Id, rhs: Id, max_boxes: usize) -> bool {
+    prove_relation(pb, lhs, rhs, false, max_boxes)
+}
+
+/// Whether the claim (lhs ≤ rhs, or lhs < rhs when [`Claim::strict`]) was shown on every box
+/// within `max_boxes` evaluations.
+pub fn prove_claim(pb: &Problem, claim: &Claim, max_boxes: usize) -> bool {
+    prove_relation(pb, claim.lhs, claim.rhs, claim.strict, max_boxes)
+}
+
+/// [`prove`] of lhs ≤ rhs, or of lhs < rhs when `strict`.
+fn prove_relation(pb: &Problem, lhs: Id, rhs: Id, strict: bool, max_boxes: usize) -> bool {
+    let done = if strict {
+        discharged_strict
+    } else {
+        discharged
+    };
     let p = pb.params.len();
     let uses =
         |v: Var| pb.graph.depends_on(lhs, |w| w == v) || pb.graph.depends_on(rhs, |w| w == v);
@@ -57,7 +81,7 @@ pub fn prove(pb: &Problem, lhs: Id, rhs: Id, max_boxes: usize) -> bool {
             return false;
         }
         let r = eval(&pb.graph, &[lhs, rhs], &b);
-        if discharged(r[0], r[1]) {
+        if done(r[0], r[1]) {
             continue;
         }
         if dims.is_empty() || depth > 60 {

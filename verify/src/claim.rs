@@ -1,5 +1,6 @@
 //! What is checked: each declared bound as a claim lhs ≤ rhs over the signals, e and θ (and a
-//! second copy θ̄ for two-point forms), built in the spec's own IR.
+//! second copy θ̄ for two-point forms), built in the spec's own IR; a claim marked
+//! [`Claim::strict`] states lhs < rhs instead, and every decider honours the mark.
 //!
 //! In the claims' graph, parameter j is `Param(j)` (θ_j) and `Param(P + j)` (θ̄_j), P the
 //! number of parameters.
@@ -56,6 +57,22 @@ pub struct Claim {
     /// θ_j, which must be proved before the form may stand for the two-point bound
     /// ([`crate::side`]); otherwise the prover takes `falsify`.
     pub side: Vec<(Id, Id)>,
+    /// Whether the claim is strict, lhs < rhs (for `falsify` too), rather than lhs ≤ rhs: z3
+    /// refutes lhs ≥ rhs, intervals discharge a box only with lhs.hi < rhs.lo, and a
+    /// counterexample needs lhs ≥ rhs for the exact reals. False for every bound.
+    pub strict: bool,
+}
+
+impl Claim {
+    /// The claim's relation, `<` or `≤`.
+    pub fn relation(&self) -> &'static str {
+        if self.strict { "<" } else { "≤" }
+    }
+
+    /// What a counterexample shows, the negated relation: `≥` or `>`.
+    pub fn violation(&self) -> &'static str {
+        if self.strict { "≥" } else { ">" }
+    }
 }
 
 /// The claims of one spec, with the graph they live in.
@@ -216,6 +233,7 @@ pub fn coordinate(pb: &mut Problem, f: Id, b: &Bound, name: String, fname: &str)
         param: Some(j),
         moved: vec![j],
         side,
+        strict: false,
     }
 }
 
@@ -265,6 +283,15 @@ pub fn plain(name: String, what: String, at: Location, lhs: Id, rhs: Id) -> Clai
         param: None,
         moved: Vec::new(),
         side: Vec::new(),
+        strict: false,
+    }
+}
+
+/// A strict claim lhs < rhs with no θ̄ copy ([`plain`] with [`Claim::strict`] set).
+pub fn plain_strict(name: String, what: String, at: Location, lhs: Id, rhs: Id) -> Claim {
+    Claim {
+        strict: true,
+        ..plain(name, what, at, lhs, rhs)
     }
 }
 
@@ -303,6 +330,7 @@ pub fn at_zero(pb: &mut Problem, f: Id, bounds: &[Bound], label: &str, at: Locat
         param: None,
         moved: Vec::new(),
         side: Vec::new(),
+        strict: false,
     }
 }
 
@@ -332,6 +360,7 @@ pub fn lemma5(pb: &mut Problem, f: Id, w1: Id, w2: Id, label: &str, at: Location
         param: None,
         moved: Vec::new(),
         side: Vec::new(),
+        strict: false,
     }
 }
 
@@ -396,5 +425,6 @@ pub fn vector(pb: &mut Problem, comps: &[Id], j: u16, ell: Id, norm: Norm, name:
         param: Some(j),
         moved: vec![j],
         side: Vec::new(),
+        strict: false,
     }
 }

@@ -1,5 +1,5 @@
 //! Falsify first: a random search for a point where a claim's two-point form fails, maximising
-//! lhs / rhs. Signals and e are drawn over several decades of both signs, θ log-uniformly over
+//! lhs / rhs (lhs − rhs for a strict claim, which fails where lhs ≥ rhs). Signals and e are drawn over several decades of both signs, θ log-uniformly over
 //! 10⁻⁴…10⁴ (signed where the sign is unknown, sometimes exactly 0), θ̄ near and far from θ;
 //! the best points are then refined locally. A hit is re-evaluated before it is reported.
 
@@ -37,6 +37,37 @@ pub fn sides(pb: &Problem, (lhs, rhs): (Id, Id), at: &Point) -> (f64, f64) {
 /// Whether lhs > rhs beyond rounding: by a relative 10⁻⁷ and an absolute 10⁻¹².
 pub fn violates(lhs: f64, rhs: f64) -> bool {
     lhs.is_finite() && rhs.is_finite() && lhs > rhs * (1.0 + 1e-7) + 1e-12
+}
+
+/// Whether f64 values show a strict claim lhs < rhs failing, lhs ≥ rhs: a candidate for
+/// [`recheck`], which alone makes it certain.
+///
+/// A tolerance may only make a violation harder to flag, never easier: `lhs ≥ rhs − tol`
+/// would flag points where lhs < rhs, which are no violation at all. Unlike [`violates`] no
+/// margin is demanded above rhs either, since a strict claim typically fails exactly at a
+/// touch (Δ(q) = 0, x² = 0 at x = 0), where any margin would discard the one violation there
+/// is; rounding is ruled out by the enclosures instead (lhs.lo ≥ rhs.hi).
+pub fn violates_strict(lhs: f64, rhs: f64) -> bool {
+    lhs.is_finite() && rhs.is_finite() && lhs >= rhs
+}
+
+/// [`violates_strict`] for a strict claim, [`violates`] otherwise.
+pub fn violated(claim: &Claim, lhs: f64, rhs: f64) -> bool {
+    if claim.strict {
+        violates_strict(lhs, rhs)
+    } else {
+        violates(lhs, rhs)
+    }
+}
+
+/// How close a point comes to violating the claim, larger is closer: lhs / rhs, or for a
+/// strict claim lhs − rhs (its sides are often 0 and Δ, where a ratio says nothing).
+fn score(claim: &Claim, l: f64, r: f64) -> f64 {
+    match (l.is_finite() && r.is_finite(), claim.strict) {
+        (false, _) => 0.0,
+        (true, true) => l - r,
+        (true, false) => l / r.max(1e-300),
+    }
 }
 
 fn signal(rng: &mut Rng) -> f64 {
@@ -112,18 +143,12 @@ fn perturb(pb: &Problem, at: &Point, rng: &mut Rng) -> Point {
 /// Searches `samples` random points then refines the best; returns a re-checked violation.
 pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<(Point, f64, f64)> {
     let mut rng = Rng::new(seed);
-    let score = |l: f64, r: f64| {
-        if l.is_finite() && r.is_finite() {
-            l / r.max(1e-300)
-        } else {
-            0.0
-        }
-    };
+    let score = |l: f64, r: f64| score(claim, l, r);
     let mut best: Vec<(f64, Point)> = Vec::new();
     for _ in 0..samples {
         let pt = sample(pb, claim, &mut rng);
         let (l, r) = sides(pb, claim.falsify, &pt);
-        if violates(l, r) {
+        if violated(claim, l, r) {
             if let Some(hit) = recheck(pb, claim, pt.clone()) {
                 return Some(hit);
             }
@@ -140,7 +165,7 @@ pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<
         for _ in 0..samples / 16 {
             let q = perturb(pb, &pt, &mut rng);
             let (l, r) = sides(pb, claim.falsify, &q);
-            if violates(l, r) {
+            if violated(claim, l, r) {
                 if let Some(hit) = recheck(pb, claim, q.clone()) {
                     return Some(hit);
                 }
@@ -155,11 +180,12 @@ pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<
 }
 
 /// Re-evaluates a hit with outward-rounded intervals at the point and keeps it only if the
-/// violation is certain, lhs > rhs for the exact reals, not an artefact of rounding (for f64
-/// arithmetic and libm's functions within one ulp).
+/// violation is certain, lhs > rhs (lhs ≥ rhs for a strict claim) for the exact reals, not an
+/// artefact of rounding (for f64 arithmetic and libm's functions within one ulp): see
+/// [`certainly_violated`].
 pub fn recheck(pb: &Problem, claim: &Claim, pt: Point) -> Option<(Point, f64, f64)> {
     let (l, r) = sides(pb, claim.falsify, &pt);
-    if !violates(l, r) {
+    if !violated(claim, l, r) {
         return None;
     }
     let point = |x: f64| Interval::point(x);
@@ -170,9 +196,19 @@ pub fn recheck(pb: &Problem, claim: &Claim, pt: Point) -> Option<(Point, f64, f6
     };
     let (lhs, rhs) = claim.falsify;
     let vals = interval::eval_nodes(&pb.graph, lhs.0.max(rhs.0) as usize + 1, &b);
-    let certain = vals[lhs.0 as usize].lo > vals[rhs.0 as usize].hi;
+    let certain = certainly_violated(claim, vals[lhs.0 as usize], vals[rhs.0 as usize]);
     let meaningful = in_domain(pb, &pt) && side::defined_at(&pb.graph, &[lhs, rhs], &vals);
     (certain && meaningful).then_some((pt, l, r))
+}
+
+/// Whether enclosures of the two sides at a point show the claim failing for the exact reals:
+/// lhs.lo > rhs.hi, or lhs.lo ≥ rhs.hi for a strict claim (NaN compares false).
+pub fn certainly_violated(claim: &Claim, lhs: Interval, rhs: Interval) -> bool {
+    if claim.strict {
+        lhs.lo >= rhs.hi
+    } else {
+        lhs.lo > rhs.hi
+    }
 }
 
 /// Whether a point lies in the claim's domain: signals within their declared domains,

@@ -11,7 +11,7 @@ use lac_generator::ir::{Id, Var};
 use crate::branch;
 use crate::claim::{self, Claim, Form, Location, Problem, claims, robot_claims};
 use crate::falsify::{Point, recheck, search};
-use crate::smt::{Answer, refute};
+use crate::smt::{Answer, refute, refute_claim};
 
 /// How hard to try.
 #[derive(Clone, Copy, Debug)]
@@ -238,7 +238,7 @@ pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
             pb, claim, pt, l, r, "search",
         ))));
     }
-    let z3 = refute(pb, claim.lhs, claim.rhs, budget.z3_timeout_ms);
+    let z3 = refute_claim(pb, claim, budget.z3_timeout_ms);
     let why = match z3 {
         Answer::Proved => return done(Outcome::Proved { by: "z3" }),
         Answer::Candidate(pt) => match two_point_from(pb, claim, &pt) {
@@ -251,7 +251,7 @@ pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
         },
         Answer::Unknown(why) => format!("z3: {why}"),
     };
-    if branch::prove(pb, claim.lhs, claim.rhs, budget.boxes) {
+    if branch::prove_claim(pb, claim, budget.boxes) {
         return done(Outcome::Proved { by: "intervals" });
     }
     done(Outcome::Unknown {
@@ -347,11 +347,22 @@ fn fmt_at(at: Location) -> String {
 pub const HEADER: &str =
     "bound                    at      claim                          method        time  result";
 
+/// `REFUTED at x = …: lhs … > rhs …`, with `≥` for a strict claim.
+fn refuted(claim: &Claim, c: &Counterexample) -> String {
+    format!(
+        "REFUTED at {}: lhs {} {} rhs {}",
+        c.assignment(),
+        real(c.lhs),
+        claim.violation(),
+        real(c.rhs)
+    )
+}
+
 impl fmt::Display for Verdict {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (method, result) = match &self.outcome {
             Outcome::Proved { by } => (by.to_string(), "proved".to_string()),
-            Outcome::Refuted(c) => (c.by.to_string(), format!("REFUTED at {c}")),
+            Outcome::Refuted(c) => (c.by.to_string(), refuted(&self.claim, c)),
             Outcome::Unknown { why } => ("-".into(), format!("unknown: {why}")),
         };
         let ms = self.time.as_secs_f64() * 1e3;

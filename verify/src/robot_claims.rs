@@ -7,7 +7,8 @@
 //! - Lemma 5's (62) per joint with the law's own weights w_i = [L_iℓ_i, ‖h_i(0)‖L_i +
 //!   ‖g_i(0)‖ℓ_i] ([`lemma5`]), for the laws that compensate f_N;
 //! - Property 2.1: H(q) symmetric, H_ij − H_ji = 0, and positive definite at the true a, by
-//!   Sylvester's criterion: every leading principal minor Δ_k(q) ≥ δ_k > 0;
+//!   Sylvester's criterion: every leading principal minor strictly positive, 0 < Δ_k(q), a
+//!   strict claim ([`Claim::strict`]) with no margin ([`positive_definite`]);
 //! - Property 2.2: Ḣ − 2C skew-symmetric, (N + Nᵀ)_ij = 0 for N = Ḣ − 2C with
 //!   Ḣ = Σ_k ∂H/∂q_k·q̇_k built symbolically.
 //!
@@ -17,6 +18,23 @@
 //! 2π-periodic (q_i only inside sin and cos of arguments with an integer coefficient of q_i),
 //! so that intervals and z3 work on a bounded box. (The graph's q̇_r placeholders of the
 //! regressor share those indices; no claim mentions the regressor.)
+//!
+//! **Why 0 < Δ_k(q), and why it is enough.** A refutation must be as true as a proof: it
+//! must show a state where H is not positive definite, some Δ_k(q) ≤ 0. A margin claim
+//! δ_k ≤ Δ_k(q) with δ_k taken from samples (half the sampled minimum, as once here) is
+//! refuted wherever the true minimum dips below δ_k, with H positive definite all the same;
+//! the strict claim is refuted only at a real failure. The Lyapunov argument needs more than
+//! pointwise positivity, λ_min(H(q)) ≥ m > 0 for every q; the strict claim gives it where the
+//! claim's domain is compact — every joint H depends on reduced to its period box, every
+//! parameter at its true value (the claim text then reads "one period"): Δ_k is continuous
+//! there, so 0 < Δ_k everywhere means min Δ_k = m_k > 0, and with ‖H‖ ≤ M on the box
+//! λ_min ≥ Δ_n / M^(n−1) > 0. A claim Δ_k ≥ m for an m found by bisection with the prover
+//! would only add a number whose failure refutes nothing. Where the domain is unbounded (a
+//! joint H is not periodic in, or a parameter without a true value; the text reads
+//! "pointwise") a proved 0 < Δ_k is pointwise only — 1/(1 + q²) > 0 has infimum 0 — unless
+//! intervals proved it (finitely many boxes, each with Δ_k.lo > 0, bound Δ_k below
+//! uniformly, see [`crate::branch`]); such an H would need a uniform claim Δ_k ≥ m with a
+//! proved m > 0. No manipulator spec of this repository has one.
 
 // Matrices are indexed by joint, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
@@ -24,13 +42,11 @@
 use std::collections::HashMap;
 
 use lac_generator::diff::derivative;
-use lac_generator::eval::{Env, eval};
 use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 use lac_generator::robot::CompiledRobot;
 use lac_generator::robot::lower::{Robot, RobotLawKind};
 
-use crate::claim::{Claim, Location, Problem, coordinate, lemma5, plain};
-use crate::rng::Rng;
+use crate::claim::{Claim, Location, Problem, coordinate, lemma5, plain, plain_strict};
 
 /// Half-width of the box on which a joint angle reduced modulo 2π is claimed: more than π, so
 /// the box holds a whole period whatever the rounding of π.
@@ -282,103 +298,34 @@ fn minor(g: &mut Graph, m: &[Vec<Id>], cols: u32, memo: &mut HashMap<u32, Id>) -
     d
 }
 
-/// A sampled lower bound of sign·f over the problem's signals (their domains where declared,
-/// else magnitudes 10⁻³…10² of both signs and 0) and parameters (10⁻⁴…10⁴, both signs where
-/// free): the least of 4096 random points, then refined locally around it.
-fn sampled_min(pb: &Problem, f: Id, sign: f64, seed: u64) -> f64 {
-    let mut rng = Rng::new(seed);
-    let p = pb.params.len();
-    let draw = |rng: &mut Rng| {
-        let x: Vec<f64> = (0..pb.signals.len())
-            .map(|i| match pb.domains.get(i).copied().flatten() {
-                Some((lo, hi)) => rng.uniform(lo, hi),
-                None if rng.chance(0.05) => 0.0,
-                None => rng.sign() * rng.decades(-3.0, 2.0),
-            })
-            .collect();
-        let th: Vec<f64> = (0..2 * p)
-            .map(|j| {
-                let m = rng.decades(-4.0, 4.0);
-                if pb.params[j % p].1 {
-                    m
-                } else {
-                    rng.sign() * m
-                }
-            })
-            .collect();
-        (x, th)
-    };
-    let at = |(x, th): &(Vec<f64>, Vec<f64>)| {
-        let env = Env {
-            signals: x,
-            params: th,
-            ..Env::default()
-        };
-        let v = sign * eval(&pb.graph, f, &env);
-        if v.is_nan() { f64::INFINITY } else { v }
-    };
-    let mut best = draw(&mut rng);
-    let mut low = at(&best);
-    for _ in 0..4096 {
-        let pt = draw(&mut rng);
-        let v = at(&pt);
-        if v < low {
-            (low, best) = (v, pt);
-        }
-    }
-    for k in 0..1024 {
-        let scale = 0.1 * 0.5f64.powi(k / 128);
-        let x: Vec<f64> = best
-            .0
-            .iter()
-            .enumerate()
-            .map(|(i, &xi)| {
-                let y = xi + scale * rng.uniform(-1.0, 1.0) * xi.abs().max(1.0);
-                match pb.domains.get(i).copied().flatten() {
-                    Some((lo, hi)) => y.clamp(lo, hi),
-                    None => y,
-                }
-            })
-            .collect();
-        let pt = (x, best.1.clone());
-        let v = at(&pt);
-        if v < low {
-            (low, best) = (v, pt);
-        }
-    }
-    low
-}
-
-/// The margin δ_k claimed for Δ_k: half its sampled minimum m when m > 0 (so Δ_k ≥ δ_k > 0
-/// proves Δ_k > 0); when m ≤ 0 the claim is already false at a sampled state, and δ_k is 10⁻⁶
-/// of the largest |Δ_k| seen (at least 10⁻⁹), clear of the falsifier's rounding tolerance.
-fn margin(pb: &Problem, delta: Id, seed: u64) -> f64 {
-    let m = sampled_min(pb, delta, 1.0, seed);
-    if m > 0.0 && m.is_finite() {
-        return m / 2.0;
-    }
-    let big = -sampled_min(pb, delta, -1.0, seed);
-    let scale = [big.abs(), m.abs()]
-        .into_iter()
-        .filter(|x| x.is_finite())
-        .fold(0.0, f64::max);
-    (1e-6 * scale).max(1e-9)
+/// Whether every variable `id` depends on ranges over a bounded set: signals with a declared
+/// domain (the reduced joints' period box) and no parameter (one without a true value ranges
+/// over [0, ∞) or ℝ).
+fn on_compact(pb: &Problem, id: Id) -> bool {
+    !pb.graph.depends_on(id, |v| match v {
+        Var::Signal(i) => pb.domains.get(usize::from(i)).copied().flatten().is_none(),
+        _ => true,
+    })
 }
 
 /// Property 2.1, H(q) ≻ 0 at the true a, by Sylvester's criterion on the symmetric H (its
-/// symmetry is claimed separately): δ_k ≤ Δ_k(q) for k = 1…n, δ_k > 0 from [`margin`].
-/// (A strict Δ_k > 0 needs a strict claim the provers honour; δ_k > 0 is sufficient.)
+/// symmetry is claimed separately): the strict claims 0 < Δ_k(q) for k = 1…n, with no margin
+/// (see the module doc for why this is also the uniform bound the proof needs).
 fn positive_definite(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
     let h = true_inertia(pb, r);
     let mut memo = HashMap::new();
+    let zero = pb.graph.constant(0.0);
     let mut out = Vec::new();
     for k in 1..=r.n {
         let delta = minor(&mut pb.graph, &h, (1u32 << k) - 1, &mut memo);
-        let d = margin(pb, delta, 0x5D_0000 + k as u64);
-        let lhs = pb.graph.constant(d);
+        let scope = if on_compact(pb, delta) {
+            "true a, one period"
+        } else {
+            "true a; pointwise"
+        };
         let name = format!("H ≻ 0: Δ{k}");
-        let what = format!("Δ{k}(q) ≥ {d:.3e} (true a)");
-        out.push(plain(name, what, Location::default(), lhs, delta));
+        let what = format!("0 < Δ{k}(q) ({scope})");
+        out.push(plain_strict(name, what, Location::default(), zero, delta));
     }
     out
 }

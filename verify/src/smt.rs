@@ -26,7 +26,7 @@ use z3::ast::{Bool, Real};
 use z3::{Params, SatResult, Solver};
 
 use crate::axioms::{Arith, PAIRWISE, UNARY};
-use crate::claim::Problem;
+use crate::claim::{Claim, Problem};
 use crate::falsify::Point;
 
 /// The largest polynomial degree of a power the translator builds (|n| for x^n, and
@@ -317,6 +317,13 @@ pub fn refute(pb: &Problem, lhs: Id, rhs: Id, timeout_ms: u32) -> Answer {
     refute_within(pb, lhs, rhs, Limits::with_timeout(timeout_ms))
 }
 
+/// Asks z3 for a point of the domain where the claim fails: lhs > rhs, or lhs ≥ rhs for a
+/// [`Claim::strict`] claim (whose proof is then lhs < rhs everywhere).
+pub fn refute_claim(pb: &Problem, claim: &Claim, timeout_ms: u32) -> Answer {
+    let limits = Limits::with_timeout(timeout_ms);
+    negation_within(pb, claim.lhs, claim.rhs, claim.strict, limits)
+}
+
 /// What a z3 thread needs of a [`Problem`] (owned: the thread may outlive the call).
 struct Query {
     graph: Graph,
@@ -326,11 +333,18 @@ struct Query {
     domain_ends: Vec<Option<(Id, Id)>>,
     lhs: Id,
     rhs: Id,
+    /// The claim is lhs < rhs: its negation is lhs ≥ rhs.
+    strict: bool,
 }
 
 /// [`refute`] within `limits`: on a thread of its own, answered by the deadline (plus
 /// [`GRACE`]) whatever z3 does.
 pub fn refute_within(pb: &Problem, lhs: Id, rhs: Id, limits: Limits) -> Answer {
+    negation_within(pb, lhs, rhs, false, limits)
+}
+
+/// [`refute_within`] of lhs ≤ rhs, or of lhs < rhs when `strict`.
+fn negation_within(pb: &Problem, lhs: Id, rhs: Id, strict: bool, limits: Limits) -> Answer {
     if limits.timeout_ms == 0 {
         return Answer::Unknown("a timeout of 0 ms leaves z3 no time".into());
     }
@@ -342,6 +356,7 @@ pub fn refute_within(pb: &Problem, lhs: Id, rhs: Id, limits: Limits) -> Answer {
         domain_ends: pb.domain_ends.clone(),
         lhs,
         rhs,
+        strict,
     };
     let (answer, wait) = mpsc::channel();
     let spawned = thread::Builder::new()
@@ -426,7 +441,8 @@ fn solve(q: &Query, limits: Limits) -> Answer {
     for a in tr.axioms().iter().chain(&tr.facts) {
         solver.assert(a);
     }
-    solver.assert(l.gt(&r));
+    // The negated claim: lhs > rhs, or lhs ≥ rhs for a strict claim.
+    solver.assert(if q.strict { l.ge(&r) } else { l.gt(&r) });
     let deadline = Duration::from_millis(u64::from(limits.timeout_ms));
     match check_until(&solver, deadline) {
         SatResult::Unsat => Answer::Proved,
