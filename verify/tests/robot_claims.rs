@@ -57,7 +57,12 @@ fn refuted_at(pb: &Problem, name: &str, names: &[&str]) -> Vec<f64> {
     let Outcome::Refuted(cx) = &v.outcome else {
         panic!("`{name}` is not refuted: {v}");
     };
-    assert!(cx.lhs > cx.rhs, "{v}");
+    let violated = if v.claim.strict {
+        cx.lhs >= cx.rhs
+    } else {
+        cx.lhs > cx.rhs
+    };
+    assert!(violated, "{v}");
     names
         .iter()
         .map(|n| {
@@ -90,6 +95,7 @@ fn arm2_95_has_every_claim_of_its_proof_and_all_are_proved() {
     ] {
         assert!(names.contains(&want), "no `{want}` in {names:?}");
     }
+    assert_pd_claims_strict(&pb, 2);
     assert_all_proved(&pb);
 }
 
@@ -137,13 +143,7 @@ fn the_christoffel_3_link_arm_with_gravity_is_proved() {
             .count(),
         6
     );
-    assert_eq!(
-        pb.claims
-            .iter()
-            .filter(|c| c.name.starts_with("H ≻ 0"))
-            .count(),
-        3
-    );
+    assert_pd_claims_strict(&pb, 3);
     assert_all_proved(&pb);
 }
 
@@ -218,6 +218,8 @@ fn an_inertia_matrix_not_positive_definite_somewhere_is_refuted_with_the_state()
     let Outcome::Refuted(cx) = &v.outcome else {
         panic!("{v}");
     };
+    // The claim is the strict 0 < Δ₂(q), with no margin: refuted only where Δ₂ ≤ 0.
+    assert!(v.claim.strict && cx.lhs == 0.0, "{v}");
     // Δ₂ = H₁₁H₂₂ − H₁₂² at the true a and the reduced q2, q3 the counterexample names.
     let at = |n: &str| cx.x.iter().find(|(m, _)| m == n).unwrap().1;
     let (q2, q3) = (at("q2 mod 2π"), at("q3 mod 2π"));
@@ -228,7 +230,7 @@ fn an_inertia_matrix_not_positive_definite_somewhere_is_refuted_with_the_state()
     let h22 = a2 + 2.0 * a6 * c3;
     let delta2 = h11 * h22 - h12 * h12;
     assert!(
-        delta2 < 0.0 && (delta2 - cx.rhs).abs() <= 1e-12,
+        delta2 <= 0.0 && (delta2 - cx.rhs).abs() <= 1e-12,
         "Δ₂ = {delta2} by hand, {} by the claim: {v}",
         cx.rhs
     );
@@ -236,6 +238,21 @@ fn an_inertia_matrix_not_positive_definite_somewhere_is_refuted_with_the_state()
         verdict(&pb, "H ≻ 0: Δ1").outcome,
         Outcome::Proved { .. }
     ));
+    assert!(v.to_string().contains("lhs 0 ≥ rhs -"), "{v}");
+}
+
+/// The H ≻ 0 claims of a robot: one per leading minor, each the strict 0 < Δ_k(q).
+fn assert_pd_claims_strict(pb: &Problem, n: usize) {
+    let pd: Vec<_> = pb
+        .claims
+        .iter()
+        .filter(|c| c.name.starts_with("H ≻ 0"))
+        .collect();
+    assert_eq!(pd.len(), n);
+    for (k, c) in pd.iter().enumerate() {
+        let want = format!("0 < Δ{}(q) (true a, one period)", k + 1);
+        assert!(c.strict && c.what == want, "{}: {}", c.name, c.what);
+    }
 }
 
 const SHAFT_53: &str = include_str!("../../generated/specs/stribeck_53.lac");
