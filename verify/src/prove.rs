@@ -168,7 +168,9 @@ impl Counterexample {
 }
 
 impl fmt::Display for Counterexample {
-    /// `x = …, a = …, ā = …: lhs … > rhs …`.
+    /// `x = …, a = …, ā = …: lhs … > rhs …`, the violation of a non-strict claim (a
+    /// [`Verdict`] writes `≥` for a [`Claim::strict`] one, which the counterexample alone
+    /// does not know).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,

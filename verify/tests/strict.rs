@@ -304,3 +304,25 @@ fn the_pd_claims_of_correct_arms_are_strict_and_proved() {
         }
     }
 }
+
+#[test]
+fn a_pd_claim_over_an_unbounded_joint_says_it_is_pointwise() {
+    // H = [1 + q1²] is not periodic in q1: the claim ranges over all of ℝ, where 0 < Δ₁ alone
+    // would not bound λ_min(H) away from 0, and its text says so.
+    let spec = "pub robot Slide {
+        joints 1;
+        params a1, a2;
+        inertia [[a1 + a2 * q1^2]];
+        coriolis [[a2 * q1 * dq1]];
+        lambda [5];
+        kd [10];
+        gains a [5, 5];
+        law smooth(eps = [0.05]);
+        truth a1 = 1, a2 = 1;
+        desired q1 = 1 - cos(t);
+    }";
+    let v = pd_verdicts(spec);
+    assert_eq!(v.len(), 1);
+    assert_eq!(v[0].claim.what, "0 < Δ1(q) (true a; pointwise)");
+    assert!(v[0].outcome.is_proved(), "{}", v[0]);
+}
