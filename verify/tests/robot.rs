@@ -114,8 +114,13 @@ macro_rules! arm3 {
     };
 }
 
-arm3!(Arm3Gravity);
-arm3!(Arm3GravityScalar estimator scalar;);
+// clippy's possible_missing_comma fires on this spec's expansion (its long coriolis rows).
+#[allow(clippy::possible_missing_comma)]
+mod arm3 {
+    arm3!(Arm3Gravity);
+    arm3!(Arm3GravityScalar estimator scalar;);
+}
+use arm3::{Arm3Gravity, Arm3GravityScalar};
 
 #[test]
 fn the_three_link_spec_is_the_file() {
