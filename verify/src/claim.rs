@@ -9,6 +9,9 @@ use lac_generator::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Var};
 use lac_generator::model::{Bound, TermModel};
 
+pub use crate::robot_claims::robot_claims;
+use crate::side;
+
 /// 1-based line and column of a bound in its spec text.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Location {
@@ -49,6 +52,10 @@ pub struct Claim {
     pub param: Option<u16>,
     /// Parameters that have a θ̄ copy in `falsify` (all of them for whole-term claims).
     pub moved: Vec<u16>,
+    /// For the derivative form: the conditions (each lhs ≤ rhs) under which f is continuous in
+    /// θ_j, which must be proved before the form may stand for the two-point bound
+    /// ([`crate::side`]); otherwise the prover takes `falsify`.
+    pub side: Vec<(Id, Id)>,
 }
 
 /// The claims of one spec, with the graph they live in.
@@ -57,8 +64,13 @@ pub struct Problem {
     pub graph: Graph,
     /// Signal names.
     pub signals: Vec<String>,
-    /// Declared signal domains [lo, hi] (`None`: all of ℝ), where the claims must hold.
+    /// Declared signal domains [lo, hi] (`None`: all of ℝ), where the claims must hold, with
+    /// f64 ends inside the real ones: where the falsifier samples and counterexamples lie.
     pub domains: Vec<Option<(f64, f64)>>,
+    /// The same with f64 ends outside the real ones: what interval proofs cover.
+    pub domains_outer: Vec<Option<(f64, f64)>>,
+    /// The ends as nodes of `graph` (exact for z3), where the spec wrote them.
+    pub domain_ends: Vec<Option<(Id, Id)>>,
     /// The error's name.
     pub error: String,
     /// Parameter names and whether each is ≥ 0.
@@ -96,6 +108,8 @@ pub fn claims(compiled: &Compiled) -> Problem {
         graph: model.graph.clone(),
         signals: model.signals.iter().map(|s| s.to_string()).collect(),
         domains: model.domains.clone(),
+        domains_outer: model.domains_outer.clone(),
+        domain_ends: model.domain_ends.clone(),
         error: model.error.to_string(),
         params: model
             .params
@@ -114,7 +128,10 @@ pub fn claims(compiled: &Compiled) -> Problem {
                     let claim = coordinate(&mut pb, *f, b, name, "f");
                     pb.claims.push(claim);
                 }
-                let claim = at_zero(&mut pb, *f, bounds, label, location(term.expr_span));
+                let at = location(term.expr_span);
+                let defined = defined_at_zero(&mut pb, *f, label, at);
+                pb.claims.extend(defined);
+                let claim = at_zero(&mut pb, *f, bounds, label, at);
                 pb.claims.push(claim);
             }
             TermModel::Product {
@@ -122,7 +139,8 @@ pub fn claims(compiled: &Compiled) -> Problem {
                 h,
                 g_bounds,
                 h_bounds,
-                ..
+                gbar,
+                hbar,
             } => {
                 for (which, comps, maps) in [("g", g, g_bounds), ("h", h, h_bounds)] {
                     for (k, (c, m)) in comps.iter().zip(maps).enumerate() {
@@ -134,8 +152,13 @@ pub fn claims(compiled: &Compiled) -> Problem {
                         }
                     }
                 }
+                let at = location(term.expr_span);
+                let f = product_f(&mut pb.graph, g, h);
+                let defined = defined_at_zero(&mut pb, f, label, at);
+                pb.claims.extend(defined);
+                let bars = crate::robot_claims::remark2(&mut pb, g, h, *gbar, *hbar, label, at);
+                pb.claims.extend(bars);
                 if let Some(w) = compiled.law.products.iter().find(|w| w.term == t) {
-                    let f = product_f(&mut pb.graph, g, h);
                     let claim = lemma5(&mut pb, f, w.w1, w.w2, label, location(term.expr_span));
                     pb.claims.push(claim);
                 }
@@ -164,22 +187,23 @@ pub fn coordinate(pb: &mut Problem, f: Id, b: &Bound, name: String, fname: &str)
     let adth = g.call(Fun::Abs, dth);
     let two_rhs = g.mul(b.expr, adth);
     let pname = pb.params[j as usize].0.clone();
-    let (form, lhs, rhs, what) = match derivative(&mut pb.graph, f, Var::Param(j)) {
+    let (form, lhs, rhs, what, side) = match derivative(&mut pb.graph, f, Var::Param(j)) {
         Ok(d) => {
             let ad = pb.graph.call(Fun::Abs, d);
-            (
-                Form::Derivative,
-                ad,
-                b.expr,
-                format!("|∂{fname}/∂{pname}| ≤ L"),
-            )
+            let side = side::conditions(&mut pb.graph, f, Some(Var::Param(j)))
+                .into_iter()
+                .map(|(kind, c)| {
+                    let cond = side::condition(&mut pb.graph, kind, c);
+                    (cond.lhs, cond.rhs)
+                })
+                .collect();
+            let what = format!("|∂{fname}/∂{pname}| ≤ L");
+            (Form::Derivative, ad, b.expr, what, side)
         }
-        Err(_) => (
-            Form::TwoPoint,
-            two_lhs,
-            two_rhs,
-            format!("|Δ{fname}| ≤ L·|Δ{pname}|"),
-        ),
+        Err(_) => {
+            let what = format!("|Δ{fname}| ≤ L·|Δ{pname}|");
+            (Form::TwoPoint, two_lhs, two_rhs, what, Vec::new())
+        }
     };
     Claim {
         name,
@@ -191,6 +215,56 @@ pub fn coordinate(pb: &mut Problem, f: Id, b: &Bound, name: String, fname: &str)
         falsify: (two_lhs, two_rhs),
         param: Some(j),
         moved: vec![j],
+        side,
+    }
+}
+
+/// The claim's two-point form: what stands when the derivative form's side conditions are not
+/// all proved.
+pub fn two_point(claim: &Claim) -> Claim {
+    let mut c = claim.clone();
+    if c.form == Form::Derivative {
+        c.form = Form::TwoPoint;
+        (c.lhs, c.rhs) = c.falsify;
+        c.side.clear();
+        c.what = c
+            .what
+            .replacen("|∂", "|Δ", 1)
+            .replacen("| ≤ L", "| ≤ L·|Δθ|", 1);
+    }
+    c
+}
+
+/// That f(x, 0) is defined wherever the law evaluates it (at θ = 0 every denominator is
+/// non-zero, every ln argument positive and every sqrt argument non-negative): u contains
+/// −f(x, 0), so `ln a` with a ≥ 0 would make it infinite. One claim per condition.
+pub fn defined_at_zero(pb: &mut Problem, f: Id, label: &str, at: Location) -> Vec<Claim> {
+    let f0 = pb.graph.at_theta_zero(f);
+    side::conditions(&mut pb.graph, f0, None)
+        .into_iter()
+        .enumerate()
+        .map(|(k, (kind, c))| {
+            let cond = side::condition(&mut pb.graph, kind, c);
+            let name = format!("{label}: f(x,0) defined [{k}]");
+            let what = format!("at θ = 0: {}", kind.words());
+            plain(name, what, at, cond.lhs, cond.rhs)
+        })
+        .collect()
+}
+
+/// A claim lhs ≤ rhs with no θ̄ copy: the falsifier and the provers see the same inequality.
+pub fn plain(name: String, what: String, at: Location, lhs: Id, rhs: Id) -> Claim {
+    Claim {
+        name,
+        what,
+        at,
+        form: Form::TwoPoint,
+        lhs,
+        rhs,
+        falsify: (lhs, rhs),
+        param: None,
+        moved: Vec::new(),
+        side: Vec::new(),
     }
 }
 
@@ -228,6 +302,7 @@ pub fn at_zero(pb: &mut Problem, f: Id, bounds: &[Bound], label: &str, at: Locat
         falsify: (lhs, rhs),
         param: None,
         moved: Vec::new(),
+        side: Vec::new(),
     }
 }
 
@@ -256,6 +331,7 @@ pub fn lemma5(pb: &mut Problem, f: Id, w1: Id, w2: Id, label: &str, at: Location
         falsify: (lhs, rhs),
         param: None,
         moved: Vec::new(),
+        side: Vec::new(),
     }
 }
 
@@ -319,40 +395,6 @@ pub fn vector(pb: &mut Problem, comps: &[Id], j: u16, ell: Id, norm: Norm, name:
         falsify: (lhs, rhs),
         param: Some(j),
         moved: vec![j],
+        side: Vec::new(),
     }
-}
-
-/// The claims of a manipulator spec: every declared bound of each joint's nonlinear friction,
-/// per component and parameter (Assumption 3 as used by Lemma 5).
-pub fn robot_claims(c: &lac_generator::robot::CompiledRobot) -> Problem {
-    let r = &c.robot;
-    let mut pb = Problem {
-        graph: r.graph.clone(),
-        signals: r.input_names(),
-        domains: vec![None; 5 * r.n],
-        error: "s".into(),
-        params: r
-            .params
-            .iter()
-            .map(|p| (p.name.to_string(), p.nonneg))
-            .collect(),
-        claims: Vec::new(),
-    };
-    for (i, nl) in r.nonlinear.iter().enumerate() {
-        let Some(nl) = nl else { continue };
-        for (which, comps, maps) in [("g", &nl.g, &nl.g_bounds), ("h", &nl.h, &nl.h_bounds)] {
-            for (k, (comp, m)) in comps.iter().zip(maps).enumerate() {
-                for b in m {
-                    let name = format!(
-                        "joint{}.{which}[{k}].{}",
-                        i + 1,
-                        pb.params[b.param as usize].0
-                    );
-                    let claim = coordinate(&mut pb, *comp, b, name, &format!("{which}[{k}]"));
-                    pb.claims.push(claim);
-                }
-            }
-        }
-    }
-    pb
 }

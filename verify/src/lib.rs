@@ -7,8 +7,10 @@
 //! lac_verify::prove(lac_generated::stribeck_53::StribeckShaft::SPEC).assert_all_proved();
 //! ```
 
+pub mod axioms;
 pub mod branch;
 pub mod build;
+pub mod campaign;
 pub mod claim;
 pub mod falsify;
 pub mod interval;
@@ -18,6 +20,8 @@ pub mod prove;
 pub mod reference;
 pub mod rng;
 pub mod robot;
+pub mod robot_claims;
+pub mod side;
 pub mod simulate;
 pub mod smt;
 
