@@ -18,7 +18,7 @@ use lac_generated::arm2_95_exp::Arm2SmoothExp;
 use lac_generated::arm2_97_exp::Arm2LpExp;
 use lac_generated::{arm2_89::Arm2Scalar, arm2_95::Arm2Smooth, arm2_97::Arm2Lp};
 use lac_runtime::Manipulator;
-use lac_verify::robot::{Accelerometer, Hardware, Run, simulate, simulate_with};
+use lac_verify::robot::{Hardware, Run, simulate};
 use plotters::prelude::*;
 
 const T_END: f64 = 40.0;
@@ -32,25 +32,10 @@ fn desired(t: f64) -> [[f64; 2]; 3] {
     [q.data.0[0], dq.data.0[0], ddq.data.0[0]]
 }
 
-/// Runs a controller and times its control step separately; the continuous laws get the arm's
-/// acceleration q̈ for Y_ε (eq. 80) from an ideal accelerometer.
-fn run<M: Manipulator<2> + Clone>(
-    ctl: M,
-    theta: &M::Params,
-    accel: Accelerometer<M, 2>,
-) -> (Run, f64) {
+/// Runs a controller and times its control step separately.
+fn run<M: Manipulator<2> + Clone>(ctl: M, theta: &M::Params) -> (Run, f64) {
     let mut c = ctl.clone();
-    let r = simulate_with(
-        &mut c,
-        theta,
-        desired,
-        DT,
-        T_END,
-        1,
-        Hardware::default(),
-        1,
-        accel,
-    );
+    let r = simulate(&mut c, theta, desired, DT, T_END, 1, Hardware::default(), 1);
     // Time per control step, on the states of the run.
     let mut c = ctl;
     let start = Instant::now();
@@ -249,17 +234,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(&out)?;
     let theta = Arm2Smooth::TRUTH;
     println!("2-DOF arm, §4.4.2: {T_END} s at dt = {DT} s (RK4), zero initial estimates");
-    let (lp, t97) = run(Arm2Lp::new(), &theta, Accelerometer::None);
-    let (sm, t95) = run(
-        Arm2Smooth::new(),
-        &theta,
-        Accelerometer::Exact(|c, a| c.ddq = *a),
-    );
-    let (sc, t89) = run(
-        Arm2Scalar::new(),
-        &theta,
-        Accelerometer::Exact(|c, a| c.ddq = *a),
-    );
+    let (lp, t97) = run(Arm2Lp::new(), &theta);
+    let (sm, t95) = run(Arm2Smooth::new(), &theta);
+    let (sc, t89) = run(Arm2Scalar::new(), &theta);
     let bound = (3f64.sqrt() - 1.0) * 0.05 / (2.0 * 5.0);
     println!();
     println!(
@@ -346,7 +323,7 @@ fn experiment(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
     let mut c97 = Arm2LpExp::new();
     let e97 = simulate(&mut c97, &Arm2LpExp::TRUTH, desired, dt, t_end, 20, hw, 7);
     let mut c95 = Arm2SmoothExp::new();
-    let e95 = simulate_with(
+    let e95 = simulate(
         &mut c95,
         &Arm2SmoothExp::TRUTH,
         desired,
@@ -355,7 +332,6 @@ fn experiment(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
         20,
         hw,
         7,
-        Accelerometer::Exact(|c, a| c.ddq = *a),
     );
     println!();
     println!("| controller | max |q̃1| | RMS q̃1 | max |q̃2| | RMS q̃2 | max |τ1| | max |τ2| |");

@@ -6,9 +6,8 @@
 ///
 /// Manipulator controller derived by lipschitz-ac from its spec: paper (89).
 ///
-/// Y_ε is exact (eq. 80): ċ(s)/√3 = D·(q̈ − q̈_r) needs the measured joint acceleration q̈
-/// wherever one joint is outside its inner zone |s_i| ≤ (√3−1)ε_i/2 while another is inside ε:
-/// set it with [`Self::set_acceleration`] before each `torque`, `rates` or `step`.
+/// Y_ε takes ċ(s) ≈ 0 inside the transition band (√3−1)ε/2 < |s_i| < ε: the law needs no
+/// acceleration; lac-verify measures what the approximation costs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arm2Scalar {
     /// Scalar estimate of Σ|a| (eq. 87/89).
@@ -17,8 +16,6 @@ pub struct Arm2Scalar {
     pub alpha_hat: f64,
     /// Scalar estimate of Σ|beta| (eq. 87/89).
     pub beta_hat: f64,
-    /// The measured joint acceleration q̈, for Y_ε inside the transition band (eq. 80).
-    pub ddq: [f64; 2],
     /// Adaptation gain of `a_hat`.
     pub gamma_a: f64,
     /// Adaptation gain of `alpha_hat`.
@@ -91,12 +88,7 @@ pub robot Arm2Scalar {
             gamma_alpha: 3.0,
             beta_hat: 0.0,
             gamma_beta: 50.0,
-            ddq: [0.0; 2],
         }
-    }
-    /// Sets the measured joint acceleration q̈ that Y_ε uses (eq. 80).
-    pub fn set_acceleration(&mut self, ddq: &::nalgebra::SVector<f64, 2>) {
-        self.ddq = ddq.data.0[0];
     }
     /// The torque τ: paper (89).
     #[allow(unused_variables, clippy::manual_clamp)]
@@ -113,7 +105,6 @@ pub robot Arm2Scalar {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let [ddq1, ddq2] = self.ddq;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
@@ -124,60 +115,52 @@ pub robot Arm2Scalar {
         let t9 = t8 + 5.0 * t7;
         let t10 = ddqd2 - 5.0 * t8;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = f64::min(0.05, f64::max(t11, 0.01830127018922193));
-        let t13 = t12 - 0.05;
-        let t14 = ::lac_runtime::libm::sqrt(0.0013397459621556135 - t13 * t13);
-        let t15 = dqd1 - 5.0 * t3
-            + f64::min(t14 + 0.01339745962155614, 1.7320508075688772 * t11)
-                * ::lac_runtime::sgn(t5) / 1.7320508075688772;
-        let t16 = ::lac_runtime::sat(t5 / 0.01830127018922193);
-        let t17 = ::lac_runtime::sgn(f64::max(0.0, t11 - 0.01830127018922193));
-        let t18 = (0.05 - t12) / (1.7320508075688772 * t14)
-            * (ddq1 + (5.0 * t4 - ddqd1));
-        let t19 = ::lac_runtime::libm::fabs(t9);
-        let t20 = f64::min(0.05, f64::max(0.01830127018922193, t19));
-        let t21 = -0.05 + t20;
-        let t22 = ::lac_runtime::libm::sqrt(0.0013397459621556135 - t21 * t21);
-        let t23 = ::lac_runtime::sat(t9 / 0.01830127018922193);
-        let t24 = ::lac_runtime::sgn(f64::max(0.0, -0.01830127018922193 + t19));
-        let t25 = (0.05 - t20) / (1.7320508075688772 * t22)
-            * (ddq2 + (5.0 * t8 - ddqd2));
-        let t26 = t6 + t17 * t18;
-        let t27 = t10 + t17 * t25;
-        let t28 = t6 + t18 * t24;
+        let t12 = f64::min(0.05, f64::max(t11, 0.01830127018922193)) - 0.05;
+        let t13 = dqd1 - 5.0 * t3
+            + f64::min(
+                ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
+                    + 0.01339745962155614,
+                1.7320508075688772 * t11,
+            ) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+        let t14 = ::lac_runtime::sat(t5 / 0.01830127018922193);
+        let t15 = ::lac_runtime::libm::fabs(t9);
+        let t16 = -0.05 + f64::min(0.05, f64::max(0.01830127018922193, t15));
+        let t17 = ::lac_runtime::sat(t9 / 0.01830127018922193);
+        let t18 = ::lac_runtime::libm::fabs(t6 + t10);
         let o0 = -10.0 * t5
-            - t16
+            - t14
                 * (f64::max(
-                    ::lac_runtime::libm::fabs(t26 + t27),
+                    t18,
                     f64::max(
                         ::lac_runtime::libm::fabs(
-                            t2 * t27 + (2.0 * t2 * t26 - t1 * dq2 * t15)
+                            t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t13)
                                 - t1 * (dq2 + dq1)
                                     * (dqd2 - 5.0 * t7
                                         + f64::min(
-                                            0.01339745962155614 + t22,
-                                            1.7320508075688772 * t19,
+                                            0.01339745962155614
+                                                + ::lac_runtime::libm::sqrt(
+                                                    0.0013397459621556135 - t16 * t16,
+                                                ),
+                                            1.7320508075688772 * t15,
                                         ) * ::lac_runtime::sgn(t9) / 1.7320508075688772),
                         ),
-                        ::lac_runtime::libm::fabs(t26),
+                        ::lac_runtime::libm::fabs(t6),
                     ),
                 ) * self.a_hat)
-            - t16
+            - t14
                 * (f64::max(
                     ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
                     ::lac_runtime::libm::fabs(dq1),
-                ) * self.alpha_hat) - t16 * (f64::max(dq1 * dq1, 1.0) * self.beta_hat);
+                ) * self.alpha_hat) - t14 * (f64::max(dq1 * dq1, 1.0) * self.beta_hat);
         let o1 = -10.0 * t9
-            - t23
-                * (f64::max(
-                    ::lac_runtime::libm::fabs(t2 * t28 + t1 * dq1 * t15),
-                    ::lac_runtime::libm::fabs(t28 + (t10 + t24 * t25)),
-                ) * self.a_hat)
-            - t23
+            - t17
+                * (f64::max(t18, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t13))
+                    * self.a_hat)
+            - t17
                 * (f64::max(
                     ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq2)),
                     ::lac_runtime::libm::fabs(dq2),
-                ) * self.alpha_hat) - t23 * (f64::max(1.0, dq2 * dq2) * self.beta_hat);
+                ) * self.alpha_hat) - t17 * (f64::max(1.0, dq2 * dq2) * self.beta_hat);
         ::nalgebra::SVector::<f64, 2>::from([o0, o1])
     }
     /// The update laws, in the order of [`Self::ESTIMATES`].
@@ -195,7 +178,6 @@ pub robot Arm2Scalar {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let [ddq1, ddq2] = self.ddq;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
@@ -206,56 +188,46 @@ pub robot Arm2Scalar {
         let t9 = t8 + 5.0 * t7;
         let t10 = ddqd2 - 5.0 * t8;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = f64::min(0.05, f64::max(t11, 0.01830127018922193));
-        let t13 = t12 - 0.05;
-        let t14 = ::lac_runtime::libm::sqrt(0.0013397459621556135 - t13 * t13);
-        let t15 = f64::min(t14 + 0.01339745962155614, 1.7320508075688772 * t11)
-            * ::lac_runtime::sgn(t5) / 1.7320508075688772;
-        let t16 = dqd1 - 5.0 * t3 + t15;
-        let t17 = ::lac_runtime::sgn(f64::max(0.0, t11 - 0.01830127018922193));
-        let t18 = (0.05 - t12) / (1.7320508075688772 * t14)
-            * (ddq1 + (5.0 * t4 - ddqd1));
-        let t19 = ::lac_runtime::libm::fabs(t9);
-        let t20 = f64::min(0.05, f64::max(0.01830127018922193, t19));
-        let t21 = -0.05 + t20;
-        let t22 = ::lac_runtime::libm::sqrt(0.0013397459621556135 - t21 * t21);
-        let t23 = f64::min(0.01339745962155614 + t22, 1.7320508075688772 * t19)
-            * ::lac_runtime::sgn(t9) / 1.7320508075688772;
-        let t24 = ::lac_runtime::sgn(f64::max(0.0, -0.01830127018922193 + t19));
-        let t25 = (0.05 - t20) / (1.7320508075688772 * t22)
-            * (ddq2 + (5.0 * t8 - ddqd2));
-        let t26 = t6 + t17 * t18;
-        let t27 = t10 + t17 * t25;
-        let t28 = t6 + t18 * t24;
-        let t29 = ::lac_runtime::libm::fabs(t5 - t15);
-        let t30 = ::lac_runtime::libm::fabs(t9 - t23);
-        let r0 = (t29
+        let t12 = f64::min(0.05, f64::max(t11, 0.01830127018922193)) - 0.05;
+        let t13 = f64::min(
+            ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
+                + 0.01339745962155614,
+            1.7320508075688772 * t11,
+        ) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+        let t14 = dqd1 - 5.0 * t3 + t13;
+        let t15 = ::lac_runtime::libm::fabs(t9);
+        let t16 = -0.05 + f64::min(0.05, f64::max(0.01830127018922193, t15));
+        let t17 = f64::min(
+            0.01339745962155614
+                + ::lac_runtime::libm::sqrt(0.0013397459621556135 - t16 * t16),
+            1.7320508075688772 * t15,
+        ) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+        let t18 = ::lac_runtime::libm::fabs(t5 - t13);
+        let t19 = ::lac_runtime::libm::fabs(t9 - t17);
+        let t20 = ::lac_runtime::libm::fabs(t6 + t10);
+        let r0 = (t18
             * f64::max(
-                ::lac_runtime::libm::fabs(t26 + t27),
+                t20,
                 f64::max(
                     ::lac_runtime::libm::fabs(
-                        t2 * t27 + (2.0 * t2 * t26 - t1 * dq2 * t16)
-                            - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t23),
+                        t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t14)
+                            - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t17),
                     ),
-                    ::lac_runtime::libm::fabs(t26),
+                    ::lac_runtime::libm::fabs(t6),
                 ),
-            )
-            + t30
-                * f64::max(
-                    ::lac_runtime::libm::fabs(t2 * t28 + t1 * dq1 * t16),
-                    ::lac_runtime::libm::fabs(t28 + (t10 + t24 * t25)),
-                )) * self.gamma_a;
-        let r1 = (t29
+            ) + t19 * f64::max(t20, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t14)))
+            * self.gamma_a;
+        let r1 = (t18
             * f64::max(
                 ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
                 ::lac_runtime::libm::fabs(dq1),
             )
-            + t30
+            + t19
                 * f64::max(
                     ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq2)),
                     ::lac_runtime::libm::fabs(dq2),
                 )) * self.gamma_alpha;
-        let r2 = (t29 * f64::max(dq1 * dq1, 1.0) + t30 * f64::max(1.0, dq2 * dq2))
+        let r2 = (t18 * f64::max(dq1 * dq1, 1.0) + t19 * f64::max(1.0, dq2 * dq2))
             * self.gamma_beta;
         [r0, r1, r2]
     }
@@ -275,7 +247,6 @@ pub robot Arm2Scalar {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let [ddq1, ddq2] = self.ddq;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
@@ -286,65 +257,56 @@ pub robot Arm2Scalar {
         let t9 = t8 + 5.0 * t7;
         let t10 = ddqd2 - 5.0 * t8;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = f64::min(0.05, f64::max(t11, 0.01830127018922193));
-        let t13 = t12 - 0.05;
-        let t14 = ::lac_runtime::libm::sqrt(0.0013397459621556135 - t13 * t13);
-        let t15 = f64::min(t14 + 0.01339745962155614, 1.7320508075688772 * t11)
-            * ::lac_runtime::sgn(t5) / 1.7320508075688772;
-        let t16 = dqd1 - 5.0 * t3 + t15;
-        let t17 = ::lac_runtime::sat(t5 / 0.01830127018922193);
-        let t18 = ::lac_runtime::sgn(f64::max(0.0, t11 - 0.01830127018922193));
-        let t19 = (0.05 - t12) / (1.7320508075688772 * t14)
-            * (ddq1 + (5.0 * t4 - ddqd1));
-        let t20 = ::lac_runtime::libm::fabs(t9);
-        let t21 = f64::min(0.05, f64::max(0.01830127018922193, t20));
-        let t22 = -0.05 + t21;
-        let t23 = ::lac_runtime::libm::sqrt(0.0013397459621556135 - t22 * t22);
-        let t24 = f64::min(0.01339745962155614 + t23, 1.7320508075688772 * t20)
-            * ::lac_runtime::sgn(t9) / 1.7320508075688772;
-        let t25 = ::lac_runtime::sat(t9 / 0.01830127018922193);
-        let t26 = ::lac_runtime::sgn(f64::max(0.0, -0.01830127018922193 + t20));
-        let t27 = (0.05 - t21) / (1.7320508075688772 * t23)
-            * (ddq2 + (5.0 * t8 - ddqd2));
-        let t28 = t6 + t18 * t19;
-        let t29 = t10 + t18 * t27;
-        let t30 = t6 + t19 * t26;
-        let t31 = ::lac_runtime::libm::fabs(t5 - t15);
-        let t32 = ::lac_runtime::libm::fabs(t9 - t24);
-        let t33 = f64::max(
-            ::lac_runtime::libm::fabs(t28 + t29),
+        let t12 = f64::min(0.05, f64::max(t11, 0.01830127018922193)) - 0.05;
+        let t13 = f64::min(
+            ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
+                + 0.01339745962155614,
+            1.7320508075688772 * t11,
+        ) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+        let t14 = dqd1 - 5.0 * t3 + t13;
+        let t15 = ::lac_runtime::sat(t5 / 0.01830127018922193);
+        let t16 = ::lac_runtime::libm::fabs(t9);
+        let t17 = -0.05 + f64::min(0.05, f64::max(0.01830127018922193, t16));
+        let t18 = f64::min(
+            0.01339745962155614
+                + ::lac_runtime::libm::sqrt(0.0013397459621556135 - t17 * t17),
+            1.7320508075688772 * t16,
+        ) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+        let t19 = ::lac_runtime::sat(t9 / 0.01830127018922193);
+        let t20 = ::lac_runtime::libm::fabs(t5 - t13);
+        let t21 = ::lac_runtime::libm::fabs(t9 - t18);
+        let t22 = ::lac_runtime::libm::fabs(t6 + t10);
+        let t23 = f64::max(
+            t22,
             f64::max(
                 ::lac_runtime::libm::fabs(
-                    t2 * t29 + (2.0 * t2 * t28 - t1 * dq2 * t16)
-                        - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t24),
+                    t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t14)
+                        - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18),
                 ),
-                ::lac_runtime::libm::fabs(t28),
+                ::lac_runtime::libm::fabs(t6),
             ),
         );
-        let t34 = f64::max(
-            ::lac_runtime::libm::fabs(t2 * t30 + t1 * dq1 * t16),
-            ::lac_runtime::libm::fabs(t30 + (t10 + t26 * t27)),
-        );
-        let t35 = f64::max(
+        let t24 = f64::max(t22, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t14));
+        let t25 = f64::max(
             ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
             ::lac_runtime::libm::fabs(dq1),
         );
-        let t36 = f64::max(
+        let t26 = f64::max(
             ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq2)),
             ::lac_runtime::libm::fabs(dq2),
         );
-        let t37 = f64::max(dq1 * dq1, 1.0);
-        let t38 = f64::max(1.0, dq2 * dq2);
+        let t27 = f64::max(dq1 * dq1, 1.0);
+        let t28 = f64::max(1.0, dq2 * dq2);
         let tau = {
-            let o0 = -10.0 * t5 - t17 * (t33 * self.a_hat) - t17 * (t35 * self.alpha_hat)
-                - t17 * (t37 * self.beta_hat);
-            let o1 = -10.0 * t9 - t25 * (t34 * self.a_hat) - t25 * (t36 * self.alpha_hat)
-                - t25 * (t38 * self.beta_hat);
+            let o0 = -10.0 * t5 - t15 * (t23 * self.a_hat) - t15 * (t25 * self.alpha_hat)
+                - t15 * (t27 * self.beta_hat);
+            let o1 = -10.0 * t9 - t19 * (t24 * self.a_hat) - t19 * (t26 * self.alpha_hat)
+                - t19 * (t28 * self.beta_hat);
             ::nalgebra::SVector::<f64, 2>::from([o0, o1])
         };
-        let r0 = (t31 * t33 + t32 * t34) * self.gamma_a;
-        let r1 = (t31 * t35 + t32 * t36) * self.gamma_alpha;
-        let r2 = (t31 * t37 + t32 * t38) * self.gamma_beta;
+        let r0 = (t20 * t23 + t21 * t24) * self.gamma_a;
+        let r1 = (t20 * t25 + t21 * t26) * self.gamma_alpha;
+        let r2 = (t20 * t27 + t21 * t28) * self.gamma_beta;
         self.a_hat += dt * r0;
         self.alpha_hat += dt * r1;
         self.beta_hat += dt * r2;

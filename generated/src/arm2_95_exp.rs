@@ -5,9 +5,8 @@
 ///
 /// Manipulator controller derived by lipschitz-ac from its spec: paper (85)/(86), with friction (95).
 ///
-/// Y_ε is exact (eq. 80): ċ(s)/√3 = D·(q̈ − q̈_r) needs the measured joint acceleration q̈
-/// wherever one joint is outside its inner zone |s_i| ≤ (√3−1)ε_i/2 while another is inside ε:
-/// set it with [`Self::set_acceleration`] before each `torque`, `rates` or `step`.
+/// Y_ε takes ċ(s) ≈ 0 inside the transition band (√3−1)ε/2 < |s_i| < ε: the law needs no
+/// acceleration; lac-verify measures what the approximation costs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arm2SmoothExp {
     /// Estimate of the dynamic parameter `a1` (â, eq. 76/86).
@@ -32,8 +31,6 @@ pub struct Arm2SmoothExp {
     pub beta2_1_hat: f64,
     /// Estimate of β_22 (eq. 70, 76/86).
     pub beta2_2_hat: f64,
-    /// The measured joint acceleration q̈, for Y_ε inside the transition band (eq. 80).
-    pub ddq: [f64; 2],
     /// Adaptation gain of `a1_hat`.
     pub gamma_a1: f64,
     /// Adaptation gain of `a2_hat`.
@@ -148,12 +145,7 @@ pub robot Arm2SmoothExp {
             gamma_beta2_1: 1.0,
             beta2_2_hat: 0.0,
             gamma_beta2_2: 1.0,
-            ddq: [0.0; 2],
         }
-    }
-    /// Sets the measured joint acceleration q̈ that Y_ε uses (eq. 80).
-    pub fn set_acceleration(&mut self, ddq: &::nalgebra::SVector<f64, 2>) {
-        self.ddq = ddq.data.0[0];
     }
     /// The torque τ: paper (85)/(86), with friction (95).
     #[allow(unused_variables, clippy::manual_clamp)]
@@ -170,7 +162,6 @@ pub robot Arm2SmoothExp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let [ddq1, ddq2] = self.ddq;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
@@ -181,35 +172,32 @@ pub robot Arm2SmoothExp {
         let t9 = t8 + 3.0 * t7;
         let t10 = ddqd2 - 3.0 * t8;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = f64::min(0.1, f64::max(t11, 0.03660254037844386));
-        let t13 = t12 - 0.1;
-        let t14 = ::lac_runtime::libm::sqrt(0.005358983848622454 - t13 * t13);
-        let t15 = dqd1 - 3.0 * t3
-            + f64::min(t14 + 0.02679491924311228, 1.7320508075688772 * t11)
-                * ::lac_runtime::sgn(t5) / 1.7320508075688772;
-        let t16 = ::lac_runtime::sgn(f64::max(0.0, t11 - 0.03660254037844386));
-        let t17 = (0.1 - t12) / (1.7320508075688772 * t14) * (ddq1 + (3.0 * t4 - ddqd1));
-        let t18 = ::lac_runtime::libm::fabs(t9);
-        let t19 = f64::min(0.1, f64::max(0.03660254037844386, t18));
-        let t20 = -0.1 + t19;
-        let t21 = ::lac_runtime::libm::sqrt(0.005358983848622454 - t20 * t20);
-        let t22 = ::lac_runtime::sgn(f64::max(0.0, -0.03660254037844386 + t18));
-        let t23 = (0.1 - t19) / (1.7320508075688772 * t21) * (ddq2 + (3.0 * t8 - ddqd2));
-        let t24 = t6 + t16 * t17;
-        let t25 = t10 + t16 * t23;
-        let t26 = t6 + t17 * t22;
+        let t12 = f64::min(0.1, f64::max(t11, 0.03660254037844386)) - 0.1;
+        let t13 = dqd1 - 3.0 * t3
+            + f64::min(
+                ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
+                    + 0.02679491924311228,
+                1.7320508075688772 * t11,
+            ) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+        let t14 = ::lac_runtime::libm::fabs(t9);
+        let t15 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t14));
+        let t16 = (t6 + t10) * self.a3_hat;
         let o0 = -3.0 * t5
-            + (t2 * t25 + (2.0 * t2 * t24 - t1 * dq2 * t15)
+            + (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t13)
                 - t1 * (dq2 + dq1)
                     * (dqd2 - 3.0 * t7
-                        + f64::min(0.02679491924311228 + t21, 1.7320508075688772 * t18)
-                            * ::lac_runtime::sgn(t9) / 1.7320508075688772)) * self.a1_hat
-            + t24 * self.a2_hat + (t24 + t25) * self.a3_hat
-            + ::lac_runtime::sgn(dq1) * self.fc1_hat + dq1 * self.fv1_hat
+                        + f64::min(
+                            0.02679491924311228
+                                + ::lac_runtime::libm::sqrt(
+                                    0.005358983848622454 - t15 * t15,
+                                ),
+                            1.7320508075688772 * t14,
+                        ) * ::lac_runtime::sgn(t9) / 1.7320508075688772)) * self.a1_hat
+            + t6 * self.a2_hat + t16 + ::lac_runtime::sgn(dq1) * self.fc1_hat
+            + dq1 * self.fv1_hat
             - ::lac_runtime::sat(t5 / 0.03660254037844386)
                 * (dq1 * dq1 * self.beta1_1_hat + self.beta1_2_hat);
-        let o1 = -3.0 * t9 + (t2 * t26 + t1 * dq1 * t15) * self.a1_hat
-            + (t26 + (t10 + t22 * t23)) * self.a3_hat
+        let o1 = -3.0 * t9 + (t2 * t6 + t1 * dq1 * t13) * self.a1_hat + t16
             + ::lac_runtime::sgn(dq2) * self.fc2_hat + dq2 * self.fv2_hat
             - ::lac_runtime::sat(t9 / 0.03660254037844386)
                 * (dq2 * dq2 * self.beta2_1_hat + self.beta2_2_hat);
@@ -230,7 +218,6 @@ pub robot Arm2SmoothExp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let [ddq1, ddq2] = self.ddq;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = q1 - qd1;
         let t4 = dq1 - dqd1;
@@ -241,43 +228,39 @@ pub robot Arm2SmoothExp {
         let t9 = t8 + 3.0 * t7;
         let t10 = ddqd2 - 3.0 * t8;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = f64::min(0.1, f64::max(t11, 0.03660254037844386));
-        let t13 = t12 - 0.1;
-        let t14 = ::lac_runtime::libm::sqrt(0.005358983848622454 - t13 * t13);
-        let t15 = f64::min(t14 + 0.02679491924311228, 1.7320508075688772 * t11)
-            * ::lac_runtime::sgn(t5) / 1.7320508075688772;
-        let t16 = t5 - t15;
-        let t17 = dqd1 - 3.0 * t3 + t15;
-        let t18 = ::lac_runtime::sgn(f64::max(0.0, t11 - 0.03660254037844386));
-        let t19 = (0.1 - t12) / (1.7320508075688772 * t14) * (ddq1 + (3.0 * t4 - ddqd1));
-        let t20 = ::lac_runtime::libm::fabs(t9);
-        let t21 = f64::min(0.1, f64::max(0.03660254037844386, t20));
-        let t22 = -0.1 + t21;
-        let t23 = ::lac_runtime::libm::sqrt(0.005358983848622454 - t22 * t22);
-        let t24 = f64::min(0.02679491924311228 + t23, 1.7320508075688772 * t20)
-            * ::lac_runtime::sgn(t9) / 1.7320508075688772;
-        let t25 = t9 - t24;
-        let t26 = ::lac_runtime::sgn(f64::max(0.0, -0.03660254037844386 + t20));
-        let t27 = (0.1 - t21) / (1.7320508075688772 * t23) * (ddq2 + (3.0 * t8 - ddqd2));
-        let t28 = t6 + t18 * t19;
-        let t29 = t10 + t18 * t27;
-        let t30 = t6 + t19 * t26;
-        let t31 = ::lac_runtime::libm::fabs(t16);
-        let t32 = ::lac_runtime::libm::fabs(t25);
-        let r0 = (-t16
-            * (t2 * t29 + (2.0 * t2 * t28 - t1 * dq2 * t17)
-                - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t7 + t24))
-            - t25 * (t2 * t30 + t1 * dq1 * t17)) * self.gamma_a1;
-        let r1 = -t16 * t28 * self.gamma_a2;
-        let r2 = (-t16 * (t28 + t29) - t25 * (t30 + (t10 + t26 * t27))) * self.gamma_a3;
-        let r3 = -::lac_runtime::sgn(dq1) * t16 * self.gamma_fc1;
-        let r4 = -dq1 * t16 * self.gamma_fv1;
-        let r5 = -::lac_runtime::sgn(dq2) * t25 * self.gamma_fc2;
-        let r6 = -dq2 * t25 * self.gamma_fv2;
-        let r7 = dq1 * dq1 * t31 * self.gamma_beta1_1;
-        let r8 = t31 * self.gamma_beta1_2;
-        let r9 = dq2 * dq2 * t32 * self.gamma_beta2_1;
-        let r10 = t32 * self.gamma_beta2_2;
+        let t12 = f64::min(0.1, f64::max(t11, 0.03660254037844386)) - 0.1;
+        let t13 = f64::min(
+            ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
+                + 0.02679491924311228,
+            1.7320508075688772 * t11,
+        ) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+        let t14 = t5 - t13;
+        let t15 = dqd1 - 3.0 * t3 + t13;
+        let t16 = ::lac_runtime::libm::fabs(t9);
+        let t17 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t16));
+        let t18 = f64::min(
+            0.02679491924311228
+                + ::lac_runtime::libm::sqrt(0.005358983848622454 - t17 * t17),
+            1.7320508075688772 * t16,
+        ) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+        let t19 = t9 - t18;
+        let t20 = t6 + t10;
+        let t21 = ::lac_runtime::libm::fabs(t14);
+        let t22 = ::lac_runtime::libm::fabs(t19);
+        let r0 = (-t14
+            * (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t15)
+                - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t7 + t18))
+            - t19 * (t2 * t6 + t1 * dq1 * t15)) * self.gamma_a1;
+        let r1 = -t6 * t14 * self.gamma_a2;
+        let r2 = (-t14 * t20 - t19 * t20) * self.gamma_a3;
+        let r3 = -::lac_runtime::sgn(dq1) * t14 * self.gamma_fc1;
+        let r4 = -dq1 * t14 * self.gamma_fv1;
+        let r5 = -::lac_runtime::sgn(dq2) * t19 * self.gamma_fc2;
+        let r6 = -dq2 * t19 * self.gamma_fv2;
+        let r7 = dq1 * dq1 * t21 * self.gamma_beta1_1;
+        let r8 = t21 * self.gamma_beta1_2;
+        let r9 = dq2 * dq2 * t22 * self.gamma_beta2_1;
+        let r10 = t22 * self.gamma_beta2_2;
         [r0, r1, r2, r3, r4, r5, r6, r7, r8, r9, r10]
     }
     /// One sample: τ now, then the estimates over `dt` (forward Euler).
@@ -296,7 +279,6 @@ pub robot Arm2SmoothExp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let [ddq1, ddq2] = self.ddq;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = ::lac_runtime::sgn(dq1);
         let t4 = ::lac_runtime::sgn(dq2);
@@ -311,57 +293,51 @@ pub robot Arm2SmoothExp {
         let t13 = t12 + 3.0 * t11;
         let t14 = ddqd2 - 3.0 * t12;
         let t15 = ::lac_runtime::libm::fabs(t9);
-        let t16 = f64::min(0.1, f64::max(t15, 0.03660254037844386));
-        let t17 = t16 - 0.1;
-        let t18 = ::lac_runtime::libm::sqrt(0.005358983848622454 - t17 * t17);
-        let t19 = f64::min(t18 + 0.02679491924311228, 1.7320508075688772 * t15)
-            * ::lac_runtime::sgn(t9) / 1.7320508075688772;
-        let t20 = t9 - t19;
-        let t21 = dqd1 - 3.0 * t7 + t19;
-        let t22 = ::lac_runtime::sgn(f64::max(0.0, t15 - 0.03660254037844386));
-        let t23 = (0.1 - t16) / (1.7320508075688772 * t18) * (ddq1 + (3.0 * t8 - ddqd1));
-        let t24 = ::lac_runtime::libm::fabs(t13);
-        let t25 = f64::min(0.1, f64::max(0.03660254037844386, t24));
-        let t26 = -0.1 + t25;
-        let t27 = ::lac_runtime::libm::sqrt(0.005358983848622454 - t26 * t26);
-        let t28 = f64::min(0.02679491924311228 + t27, 1.7320508075688772 * t24)
-            * ::lac_runtime::sgn(t13) / 1.7320508075688772;
-        let t29 = t13 - t28;
-        let t30 = ::lac_runtime::sgn(f64::max(0.0, -0.03660254037844386 + t24));
-        let t31 = (0.1 - t25) / (1.7320508075688772 * t27)
-            * (ddq2 + (3.0 * t12 - ddqd2));
-        let t32 = t10 + t22 * t23;
-        let t33 = t14 + t22 * t31;
-        let t34 = t10 + t23 * t30;
-        let t35 = t2 * t33 + (2.0 * t2 * t32 - t1 * dq2 * t21)
-            - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t11 + t28);
-        let t36 = t32 + t33;
-        let t37 = t2 * t34 + t1 * dq1 * t21;
-        let t38 = t34 + (t14 + t30 * t31);
-        let t39 = ::lac_runtime::libm::fabs(t20);
-        let t40 = ::lac_runtime::libm::fabs(t29);
+        let t16 = f64::min(0.1, f64::max(t15, 0.03660254037844386)) - 0.1;
+        let t17 = f64::min(
+            ::lac_runtime::libm::sqrt(0.005358983848622454 - t16 * t16)
+                + 0.02679491924311228,
+            1.7320508075688772 * t15,
+        ) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+        let t18 = t9 - t17;
+        let t19 = dqd1 - 3.0 * t7 + t17;
+        let t20 = ::lac_runtime::libm::fabs(t13);
+        let t21 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t20));
+        let t22 = f64::min(
+            0.02679491924311228
+                + ::lac_runtime::libm::sqrt(0.005358983848622454 - t21 * t21),
+            1.7320508075688772 * t20,
+        ) * ::lac_runtime::sgn(t13) / 1.7320508075688772;
+        let t23 = t13 - t22;
+        let t24 = t2 * t14 + (2.0 * t2 * t10 - t1 * dq2 * t19)
+            - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t11 + t22);
+        let t25 = t10 + t14;
+        let t26 = t2 * t10 + t1 * dq1 * t19;
+        let t27 = ::lac_runtime::libm::fabs(t18);
+        let t28 = ::lac_runtime::libm::fabs(t23);
+        let t29 = t25 * self.a3_hat;
         let tau = {
-            let o0 = -3.0 * t9 + t35 * self.a1_hat + t32 * self.a2_hat
-                + t36 * self.a3_hat + t3 * self.fc1_hat + dq1 * self.fv1_hat
+            let o0 = -3.0 * t9 + t24 * self.a1_hat + t10 * self.a2_hat + t29
+                + t3 * self.fc1_hat + dq1 * self.fv1_hat
                 - ::lac_runtime::sat(t9 / 0.03660254037844386)
                     * (t5 * self.beta1_1_hat + self.beta1_2_hat);
-            let o1 = -3.0 * t13 + t37 * self.a1_hat + t38 * self.a3_hat
-                + t4 * self.fc2_hat + dq2 * self.fv2_hat
+            let o1 = -3.0 * t13 + t26 * self.a1_hat + t29 + t4 * self.fc2_hat
+                + dq2 * self.fv2_hat
                 - ::lac_runtime::sat(t13 / 0.03660254037844386)
                     * (t6 * self.beta2_1_hat + self.beta2_2_hat);
             ::nalgebra::SVector::<f64, 2>::from([o0, o1])
         };
-        let r0 = (-t20 * t35 - t29 * t37) * self.gamma_a1;
-        let r1 = -t20 * t32 * self.gamma_a2;
-        let r2 = (-t20 * t36 - t29 * t38) * self.gamma_a3;
-        let r3 = -t3 * t20 * self.gamma_fc1;
-        let r4 = -dq1 * t20 * self.gamma_fv1;
-        let r5 = -t4 * t29 * self.gamma_fc2;
-        let r6 = -dq2 * t29 * self.gamma_fv2;
-        let r7 = t5 * t39 * self.gamma_beta1_1;
-        let r8 = t39 * self.gamma_beta1_2;
-        let r9 = t6 * t40 * self.gamma_beta2_1;
-        let r10 = t40 * self.gamma_beta2_2;
+        let r0 = (-t18 * t24 - t23 * t26) * self.gamma_a1;
+        let r1 = -t10 * t18 * self.gamma_a2;
+        let r2 = (-t18 * t25 - t23 * t25) * self.gamma_a3;
+        let r3 = -t3 * t18 * self.gamma_fc1;
+        let r4 = -dq1 * t18 * self.gamma_fv1;
+        let r5 = -t4 * t23 * self.gamma_fc2;
+        let r6 = -dq2 * t23 * self.gamma_fv2;
+        let r7 = t5 * t27 * self.gamma_beta1_1;
+        let r8 = t27 * self.gamma_beta1_2;
+        let r9 = t6 * t28 * self.gamma_beta2_1;
+        let r10 = t28 * self.gamma_beta2_2;
         self.a1_hat += dt * r0;
         self.a2_hat += dt * r1;
         self.a3_hat += dt * r2;

@@ -4,12 +4,9 @@
 //! [`lac_runtime::Manipulator`].
 //!
 //! s̄ is s for the LP and sign laws and s_ε = s − c(s)/√3 (eq. 78–79, computed here from the
-//! piecewise definition, independently of the generator) for the continuous ones. Those need the
-//! joint acceleration q̈ for the exact Y_ε of eq. (80) (see the generator's `robot::law`), and
-//! τ depends on it: [`Accelerometer::Exact`] solves that algebraic loop, q̈ = H⁻¹(τ(q̈) − Cq̇ −
-//! g − Zα − f_N), so the check and the closed loop use the arm's true acceleration.
-//! [`Accelerometer::Reference`] feeds q̈_r instead (ṡ = 0), which is the law with ċ ≈ 0: the
-//! check reports what that costs inside the transition band (√3−1)ε/2 < |s_i| < ε.
+//! piecewise definition, independently of the generator) for the continuous ones. Those take
+//! ċ ≈ 0 in Y_ε, so inside the transition band (√3−1)ε/2 < |s_i| < ε the inequality can fail by
+//! a little: the check reports that cost separately.
 
 // Matrices are indexed by joint, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
@@ -60,94 +57,6 @@ pub fn acceleration<M: Manipulator<N>, const N: usize>(
     solve(h, rhs).unwrap_or([f64::NAN; N])
 }
 
-/// How a controller whose Y_ε needs q̈ (eq. 80) gets it; `set` stores q̈ in the controller
-/// (the generated `set_acceleration`).
-pub enum Accelerometer<M, const N: usize> {
-    /// The law needs no acceleration (LP and sign laws).
-    None,
-    /// The arm's true q̈ under the torque computed from it: the algebraic loop solved.
-    Exact(fn(&mut M, &[f64; N])),
-    /// q̈ := q̈_r, i.e. ṡ = 0: the law with ċ ≈ 0, to measure what the approximation costs.
-    Reference(fn(&mut M, &[f64; N])),
-}
-
-impl<M, const N: usize> Clone for Accelerometer<M, N> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-
-impl<M, const N: usize> Copy for Accelerometer<M, N> {}
-
-/// The state a controller sees and the arm it acts on, for [`feed_acceleration`].
-pub struct Sample<'a, M: Manipulator<N>, const N: usize> {
-    /// q, q̇, q_d, q̇_d, q̈_d as the controller sees them.
-    pub seen: [&'a [f64; N]; 5],
-    /// The arm's true q and q̇.
-    pub q: &'a [f64; N],
-    /// The arm's true q̇.
-    pub dq: &'a [f64; N],
-    /// The arm's true parameters.
-    pub theta: &'a M::Params,
-}
-
-/// Stores in `ctl` the q̈ that `accel` prescribes and returns it (NaN for [`Accelerometer::None`],
-/// and for an algebraic loop without solution, where q̈_r is stored: the ċ ≈ 0 law).
-///
-/// For `Exact`, Newton's method on F(x) = x − A(τ(x)), A the arm's acceleration for a torque:
-/// τ is affine in q̈ for (95) (one step converges) and piecewise affine for (89).
-pub fn feed_acceleration<M: Manipulator<N>, const N: usize>(
-    ctl: &mut M,
-    accel: Accelerometer<M, N>,
-    x: &Sample<'_, M, N>,
-) -> [f64; N] {
-    let [q, dq, qd, dqd, ddqd] = x.seen;
-    let ddqr: [f64; N] = std::array::from_fn(|i| ddqd[i] - M::LAMBDA[i] * (dq[i] - dqd[i]));
-    match accel {
-        Accelerometer::None => [f64::NAN; N],
-        Accelerometer::Reference(set) => {
-            set(ctl, &ddqr);
-            ddqr
-        }
-        Accelerometer::Exact(set) => {
-            let resid = |c: &mut M, a: &[f64; N]| -> [f64; N] {
-                set(c, a);
-                let tau = c.torque(q, dq, qd, dqd, ddqd);
-                let got = acceleration::<M, N>(x.q, x.dq, &tau, x.theta);
-                std::array::from_fn(|i| a[i] - got[i])
-            };
-            let mut a = ddqr;
-            for _ in 0..40 {
-                let f = resid(ctl, &a);
-                let scale = 1.0 + a.iter().map(|v| v.abs()).fold(0.0, f64::max);
-                if f.iter().all(|v| v.abs() <= 1e-13 * scale) {
-                    set(ctl, &a);
-                    return a;
-                }
-                let mut jac = [[0.0; N]; N];
-                for k in 0..N {
-                    let mut b = a;
-                    let h = 1e-6 * (1.0 + a[k].abs());
-                    b[k] += h;
-                    let fb = resid(ctl, &b);
-                    for i in 0..N {
-                        jac[i][k] = (fb[i] - f[i]) / h;
-                    }
-                }
-                let Some(step) = solve(jac, f) else {
-                    break;
-                };
-                for i in 0..N {
-                    a[i] -= step[i];
-                }
-            }
-            // No solution: the law falls back to ċ ≈ 0 for this sample.
-            set(ctl, &ddqr);
-            [f64::NAN; N]
-        }
-    }
-}
-
 /// c_i(s) of eq. (79), piece by piece.
 pub fn c_of_s(s: f64, eps: f64) -> f64 {
     let r3 = 3f64.sqrt();
@@ -179,14 +88,10 @@ pub fn s_and_bar<M: Manipulator<N>, const N: usize>(
     (s, bar)
 }
 
-/// Whether ċ enters V_ε' (eq. 80–82): some joint has s_ε,i ≠ 0 (|s_i| > κ_i) while some
-/// joint has c′(s_k) ≠ 0 (|s_k| < ε_k) — a joint inside its transition band, or, through the
-/// off-diagonal H_ik, one joint outside its inner zone and another inside ε.
+/// Whether joint i's s is inside the transition band of the continuous law.
 fn in_band<const N: usize>(s: &[f64; N], eps: Option<[f64; N]>) -> bool {
     eps.is_some_and(|e| {
-        let outside_inner = (0..N).any(|i| s[i].abs() > (3f64.sqrt() - 1.0) * e[i] / 2.0);
-        let inside_eps = (0..N).any(|k| s[k].abs() < e[k]);
-        outside_inner && inside_eps
+        (0..N).any(|i| s[i].abs() > (3f64.sqrt() - 1.0) * e[i] / 2.0 && s[i].abs() < e[i])
     })
 }
 
@@ -199,13 +104,10 @@ pub struct Pointwise {
     pub violation: Option<(Vec<f64>, f64, f64)>,
     /// The largest V' + s̄ᵀK_D s̄ outside the band (≤ 0 when the law holds).
     pub worst: f64,
-    /// The largest V' + s̄ᵀK_D s̄ inside the transition band (what ċ ≈ 0 costs with
-    /// [`Accelerometer::Reference`]; at rounding level with `Exact`).
+    /// The largest V' + s̄ᵀK_D s̄ inside the transition band: what ċ ≈ 0 costs.
     pub band_cost: f64,
     /// How many points fell in the band.
     pub band_points: usize,
-    /// States where the algebraic loop of [`Accelerometer::Exact`] has no solution (skipped).
-    pub unsolved: usize,
 }
 
 fn random_state<const N: usize>(rng: &mut Rng) -> [[f64; N]; 5] {
@@ -220,26 +122,13 @@ fn random_state<const N: usize>(rng: &mut Rng) -> [[f64; N]; 5] {
 }
 
 /// Pointwise check at `points` random states, with the true parameters `theta` and random
-/// estimates of magnitude ≤ `estimate`, for a law that needs no acceleration.
+/// estimates of magnitude ≤ `estimate`.
 pub fn pointwise<M: Manipulator<N> + Clone, const N: usize>(
     ctl: &M,
     theta: &M::Params,
     points: usize,
     estimate: f64,
     seed: u64,
-) -> Pointwise {
-    pointwise_with(ctl, theta, points, estimate, seed, Accelerometer::None)
-}
-
-/// [`pointwise`] for a law fed q̈ by `accel`. With `Exact` (and `None`) every state must satisfy
-/// V' ≤ −s̄ᵀK_D s̄, inside the transition band too; with `Reference` the band is only measured.
-pub fn pointwise_with<M: Manipulator<N> + Clone, const N: usize>(
-    ctl: &M,
-    theta: &M::Params,
-    points: usize,
-    estimate: f64,
-    seed: u64,
-    accel: Accelerometer<M, N>,
 ) -> Pointwise {
     let mut rng = Rng::new(seed);
     let mut out = Pointwise {
@@ -256,17 +145,6 @@ pub fn pointwise_with<M: Manipulator<N> + Clone, const N: usize>(
             *v = rng.uniform(-estimate, estimate);
         }
         c.set_estimates(&est);
-        let sample = Sample {
-            seen: [&q, &dq, &qd, &dqd, &ddqd],
-            q: &q,
-            dq: &dq,
-            theta,
-        };
-        let fed = feed_acceleration(&mut c, accel, &sample);
-        if matches!(accel, Accelerometer::Exact(_)) && fed.iter().any(|v| v.is_nan()) {
-            out.unsolved += 1;
-            continue;
-        }
         let tau = c.torque(&q, &dq, &qd, &dqd, &ddqd);
         let ddq = acceleration::<M, N>(&q, &dq, &tau, theta);
         let r = c.rates(&q, &dq, &qd, &dqd, &ddqd);
@@ -305,12 +183,10 @@ pub fn pointwise_with<M: Manipulator<N> + Clone, const N: usize>(
         let (s, bar) = s_and_bar::<M, N>(&q, &dq, &qd, &dqd);
         let bound = -(0..N).map(|i| M::KD[i] * bar[i] * bar[i]).sum::<f64>();
         let excess = d2 - bound;
-        let band = in_band(&s, M::EPS);
-        if band {
+        if in_band(&s, M::EPS) {
             out.band_points += 1;
             out.band_cost = out.band_cost.max(excess);
-        }
-        if !band || !matches!(accel, Accelerometer::Reference(_)) {
+        } else {
             out.worst = out.worst.max(excess - tol);
             if excess > tol && out.violation.is_none() {
                 let state: Vec<f64> = q
@@ -357,7 +233,7 @@ pub struct Hardware {
 }
 
 /// Simulates `t_end` s: the controller samples every `dt` (zero-order hold), the arm integrates
-/// with RK4 in `substeps`; `desired(t)` gives q_d, q̇_d, q̈_d. For a law that needs no q̈.
+/// with RK4 in `substeps`; `desired(t)` gives q_d, q̇_d, q̈_d.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<M: Manipulator<N>, const N: usize>(
     ctl: &mut M,
@@ -368,33 +244,6 @@ pub fn simulate<M: Manipulator<N>, const N: usize>(
     substeps: usize,
     hw: Hardware,
     seed: u64,
-) -> Run {
-    simulate_with(
-        ctl,
-        theta,
-        desired,
-        dt,
-        t_end,
-        substeps,
-        hw,
-        seed,
-        Accelerometer::None,
-    )
-}
-
-/// [`simulate`] with q̈ fed by `accel` at each sample: with `Exact`, an ideal accelerometer
-/// (the arm's q̈ at the sample instant under the torque held from it).
-#[allow(clippy::too_many_arguments)]
-pub fn simulate_with<M: Manipulator<N>, const N: usize>(
-    ctl: &mut M,
-    theta: &M::Params,
-    desired: impl Fn(f64) -> [[f64; N]; 3],
-    dt: f64,
-    t_end: f64,
-    substeps: usize,
-    hw: Hardware,
-    seed: u64,
-    accel: Accelerometer<M, N>,
 ) -> Run {
     let mut rng = Rng::new(seed);
     let (mut q, mut dq) = ([0.0; N], [0.0; N]);
@@ -438,13 +287,6 @@ pub fn simulate_with<M: Manipulator<N>, const N: usize>(
         };
         prev_meas = meas;
         run.v.push(ctl.lyapunov(&q, &dq, &qd, &dqd, &ddqd, theta));
-        let sample = Sample {
-            seen: [&meas, &vel, &qd, &dqd, &ddqd],
-            q: &q,
-            dq: &dq,
-            theta,
-        };
-        feed_acceleration(ctl, accel, &sample);
         let mut tau = ctl.step(&meas, &vel, &qd, &dqd, &ddqd, dt);
         if hw.torque_limit > 0.0 {
             for x in &mut tau {

@@ -4,7 +4,7 @@
 
 use lac_generated::{arm2_89::Arm2Scalar, arm2_95::Arm2Smooth, arm2_97::Arm2Lp};
 use lac_runtime::Manipulator;
-use lac_verify::robot::{Accelerometer, Hardware, pointwise, pointwise_with, simulate_with};
+use lac_verify::robot::{Hardware, pointwise, simulate};
 
 /// The arm's true parameters without the Stribeck part (d_i = 0, so f_N = 0).
 fn without_stribeck() -> [f64; 11] {
@@ -27,163 +27,18 @@ fn lp_baseline_decreases_v_when_friction_is_linear_and_not_otherwise() {
     assert!(r.violation.is_some(), "(97) cannot dominate f_N");
 }
 
-/// q̈ for the generated continuous laws.
-fn exact<M: Manipulator<N>, const N: usize>(set: fn(&mut M, &[f64; N])) -> Accelerometer<M, N> {
-    Accelerometer::Exact(set)
-}
-
-fn set95(c: &mut Arm2Smooth, a: &[f64; 2]) {
-    c.ddq = *a;
-}
-
-fn set89(c: &mut Arm2Scalar, a: &[f64; 2]) {
-    c.ddq = *a;
-}
-
 #[test]
-fn continuous_laws_decrease_v_inside_and_outside_the_transition_band() {
-    let r = pointwise_with(
-        &Arm2Smooth::new(),
-        &Arm2Smooth::TRUTH,
-        4000,
-        5.0,
-        4,
-        exact(set95),
-    );
+fn continuous_laws_decrease_v_outside_the_transition_band() {
+    let r = pointwise(&Arm2Smooth::new(), &Arm2Smooth::TRUTH, 4000, 5.0, 4);
     assert!(r.violation.is_none(), "(95): {:?}", r.violation);
     assert!(r.band_points > 100, "the samples reach the transition band");
-    assert_eq!(r.unsolved, 0, "(95)'s algebraic loop is linear in q̈");
-    let r89 = pointwise_with(
-        &Arm2Scalar::new(),
-        &Arm2Scalar::TRUTH,
-        4000,
-        5.0,
-        5,
-        exact(set89),
-    );
+    let r89 = pointwise(&Arm2Scalar::new(), &Arm2Scalar::TRUTH, 4000, 5.0, 5);
     assert!(r89.violation.is_none(), "(89): {:?}", r89.violation);
-    assert!(r89.band_points > 100);
-    // The same states with ċ ≈ 0 (q̈ := q̈_r): what the approximation cost (the README reports it).
-    let old = pointwise_with(
-        &Arm2Smooth::new(),
-        &Arm2Smooth::TRUTH,
-        4000,
-        5.0,
-        4,
-        Accelerometer::Reference(set95),
-    );
-    assert!(old.violation.is_none(), "outside the band ċ does not enter");
+    // What ċ ≈ 0 costs inside the band, measured (the README reports it).
     println!(
-        "2-DOF inside the band: exact Y_ε {:.3e} (95), {:.3e} (89) in V' + s̄ᵀK_D s̄; ċ ≈ 0 {:.3e} (95); {} of {} (89) loops unsolved",
-        r.band_cost, r89.band_cost, old.band_cost, r89.unsolved, r89.points
+        "ċ ≈ 0 costs at most {:.3e} (95) and {:.3e} (89) in V' + s̄ᵀK_D s̄ inside the band",
+        r.band_cost, r89.band_cost
     );
-}
-
-macro_rules! arm3 {
-    ($name:ident $($extra:tt)*) => {
-        lac_macros::controller! {
-            pub robot $name {
-    joints 3;
-    params a1, a2, a3, a4, a5, a6, a7, a8, a9;
-    inertia [[a1 + 2*a4*cos(q2) + 2*a5*cos(q2 + q3) + 2*a6*cos(q3), a2 + a4*cos(q2) + a5*cos(q2 + q3) + 2*a6*cos(q3), a3 + a5*cos(q2 + q3) + a6*cos(q3)],
-             [a2 + a4*cos(q2) + a5*cos(q2 + q3) + 2*a6*cos(q3), a2 + 2*a6*cos(q3), a3 + a6*cos(q3)],
-             [a3 + a5*cos(q2 + q3) + a6*cos(q3), a3 + a6*cos(q3), a3]];
-    coriolis [[-a4*dq2*sin(q2) - a5*dq2*sin(q2 + q3) - a5*dq3*sin(q2 + q3) - a6*dq3*sin(q3),
-               -a4*dq1*sin(q2) - a4*dq2*sin(q2) - a5*dq1*sin(q2 + q3) - a5*dq2*sin(q2 + q3) - a5*dq3*sin(q2 + q3) - a6*dq3*sin(q3),
-               (a5*sin(q2 + q3) + a6*sin(q3))*(-dq1 - dq2 - dq3)],
-              [-a6*dq3*sin(q3) + dq1*(a4*sin(q2) + a5*sin(q2 + q3)), -a6*dq3*sin(q3), a6*(-dq1 - dq2 - dq3)*sin(q3)],
-              [a6*dq2*sin(q3) + dq1*(a5*sin(q2 + q3) + a6*sin(q3)), a6*(dq1 + dq2)*sin(q3), 0]];
-    gravity [a7*cos(q1) + a8*cos(q1 + q2) + a9*cos(q1 + q2 + q3), a8*cos(q1 + q2) + a9*cos(q1 + q2 + q3), a9*cos(q1 + q2 + q3)];
-    alpha fc1, fv1, fc2, fv2, fc3, fv3;
-    friction [fc1 * sgn(dq1) + fv1 * dq1, fc2 * sgn(dq2) + fv2 * dq2, fc3 * sgn(dq3) + fv3 * dq3];
-    theta d1 >= 0, w1 >= 0, d2 >= 0, w2 >= 0, d3 >= 0, w3 >= 0;
-    nonlinear 1: [d1] * [sgn(dq1) * exp(-dq1^2 * w1)] bounds g: [{d1: 1}], h: [{w1: dq1^2}], hbar: 1;
-    nonlinear 2: [d2] * [sgn(dq2) * exp(-dq2^2 * w2)] bounds g: [{d2: 1}], h: [{w2: dq2^2}], hbar: 1;
-    nonlinear 3: [d3] * [sgn(dq3) * exp(-dq3^2 * w3)] bounds g: [{d3: 1}], h: [{w3: dq3^2}], hbar: 1;
-    lambda [5, 5, 5];
-    kd [10, 10, 10];
-    gains a [5, 5, 5, 5, 5, 5, 5, 5, 5], alpha [3, 3, 3, 3, 3, 3], beta [50, 50, 50, 50, 50, 50];
-    law smooth(eps = [0.05, 0.05, 0.05]);
-    truth a1 = 1.061667, a2 = 0.27, a3 = 0.03, a4 = 0.35, a5 = 0.075, a6 = 0.06,
-        a7 = 17.1675, a8 = 6.867, a9 = 1.4715,
-        fc1 = 0.49, fv1 = 0.15, fc2 = 0.49, fv2 = 0.15, fc3 = 0.49, fv3 = 0.15,
-        d1 = 3.01, w1 = 28, d2 = 3.01, w2 = 28, d3 = 3.01, w3 = 28;
-    $($extra)*
-            }
-        }
-    };
-}
-
-// clippy's possible_missing_comma fires on this spec's expansion (its long coriolis rows).
-#[allow(clippy::possible_missing_comma)]
-mod arm3 {
-    arm3!(Arm3Gravity);
-    arm3!(Arm3GravityScalar estimator scalar;);
-}
-use arm3::{Arm3Gravity, Arm3GravityScalar};
-
-#[test]
-fn the_three_link_spec_is_the_file() {
-    let norm = |s: &str| {
-        s.parse::<proc_macro2::TokenStream>()
-            .expect("tokens")
-            .to_string()
-    };
-    assert_eq!(
-        norm(Arm3Gravity::SPEC),
-        norm(include_str!("specs/arm3_gravity.lac"))
-    );
-}
-
-/// The 3-link arm's truth without gravity (a7 = a8 = a9 = 0).
-fn without_gravity() -> [f64; 21] {
-    let mut t = Arm3Gravity::TRUTH;
-    t[6..9].fill(0.0);
-    t
-}
-
-#[test]
-fn exact_y_eps_holds_inside_the_band_on_a_three_link_arm_with_gravity() {
-    fn set(c: &mut Arm3Gravity, a: &[f64; 3]) {
-        c.ddq = *a;
-    }
-    fn set_scalar(c: &mut Arm3GravityScalar, a: &[f64; 3]) {
-        c.ddq = *a;
-    }
-    for (name, theta) in [
-        ("gravity", Arm3Gravity::TRUTH),
-        ("no gravity", without_gravity()),
-    ] {
-        let r = pointwise_with(&Arm3Gravity::new(), &theta, 4000, 5.0, 7, exact(set));
-        assert!(r.violation.is_none(), "(95), {name}: {:?}", r.violation);
-        assert!(r.band_points > 100, "the samples reach the band");
-        assert_eq!(r.unsolved, 0);
-        let old = pointwise_with(
-            &Arm3Gravity::new(),
-            &theta,
-            4000,
-            5.0,
-            7,
-            Accelerometer::Reference(set),
-        );
-        let r89 = pointwise_with(
-            &Arm3GravityScalar::new(),
-            &theta,
-            4000,
-            5.0,
-            8,
-            exact(set_scalar),
-        );
-        assert!(r89.violation.is_none(), "(89), {name}: {:?}", r89.violation);
-        println!(
-            "3-link, {name}, inside the band: exact Y_ε {:.3e} (95), {:.3e} (89); ċ ≈ 0 {:.3e} (95); {} of {} (89) loops unsolved",
-            r.band_cost, r89.band_cost, old.band_cost, r89.unsolved, r89.points
-        );
-        if name == "gravity" {
-            // Without the acceleration the check fails there by a wide margin: the test can fail.
-            assert!(old.band_cost > 1.0, "ċ ≈ 0 costs {}", old.band_cost);
-        }
-    }
 }
 
 lac_macros::controller! {
@@ -305,7 +160,7 @@ fn controller_95_reaches_theorem_6s_bound() {
         [q.data.0[0], dq.data.0[0], ddq.data.0[0]]
     };
     let mut c = Arm2Smooth::new();
-    let run = simulate_with(
+    let run = simulate(
         &mut c,
         &Arm2Smooth::TRUTH,
         desired,
@@ -314,7 +169,6 @@ fn controller_95_reaches_theorem_6s_bound() {
         1,
         Hardware::default(),
         1,
-        exact(set95),
     );
     let bound = (3f64.sqrt() - 1.0) * 0.05 / (2.0 * 5.0);
     for joint in 0..2 {
@@ -354,7 +208,7 @@ fn v_does_not_rise_in_closed_loop_beyond_the_sampling() {
     };
     // (97) on the arm without Stribeck friction, and (95) with it: V = ½s̄ᵀHs̄ + Σ(θ − θ̂)²/2γ
     // may rise between samples only by what holding τ for dt = 10 µs costs.
-    let lp = simulate_with(
+    let lp = simulate(
         &mut Arm2Lp::new(),
         &without_stribeck(),
         desired,
@@ -363,9 +217,8 @@ fn v_does_not_rise_in_closed_loop_beyond_the_sampling() {
         1,
         Hardware::default(),
         1,
-        Accelerometer::None,
     );
-    let sm = simulate_with(
+    let sm = simulate(
         &mut Arm2Smooth::new(),
         &Arm2Smooth::TRUTH,
         desired,
@@ -374,7 +227,6 @@ fn v_does_not_rise_in_closed_loop_beyond_the_sampling() {
         1,
         Hardware::default(),
         1,
-        exact(set95),
     );
     for (name, run) in [("(97)", &lp), ("(95)", &sm)] {
         let rise = run

@@ -31,7 +31,6 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
     let gain_field =
         |k: usize| format!("gamma_{}", law.estimates[k].field.trim_end_matches("_hat"));
     let var_name = |v: Var| match v {
-        Var::Signal(i) if usize::from(i) >= 7 * n => format!("ddq{}", usize::from(i) - 7 * n + 1),
         Var::Signal(i) => inputs
             .get(usize::from(i))
             .cloned()
@@ -107,13 +106,8 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
         "#[doc = \"\"]\n#[doc = \" Manipulator controller derived by lipschitz-ac from its spec: paper {}.\"]",
         law.cites
     );
-    let smooth = matches!(robot.law, RobotLawKind::Smooth(_));
-    if smooth {
-        s.push_str(concat!(
-            "#[doc = \"\"]\n#[doc = \" Y_ε is exact (eq. 80): ċ(s)/√3 = D·(q̈ − q̈_r) needs the measured joint acceleration q̈\"]\n",
-            "#[doc = \" wherever one joint is outside its inner zone |s_i| ≤ (√3−1)ε_i/2 while another is inside ε:\"]\n",
-            "#[doc = \" set it with [`Self::set_acceleration`] before each `torque`, `rates` or `step`.\"]\n"
-        ));
+    if matches!(robot.law, RobotLawKind::Smooth(_)) {
+        s.push_str("#[doc = \"\"]\n#[doc = \" Y_ε takes ċ(s) ≈ 0 inside the transition band (√3−1)ε/2 < |s_i| < ε: the law needs no\"]\n#[doc = \" acceleration; lac-verify measures what the approximation costs.\"]\n");
     }
     let _ = writeln!(
         s,
@@ -121,12 +115,6 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
     );
     for est in &law.estimates {
         let _ = writeln!(s, "#[doc = \" {}\"]\npub {}: f64,", est.doc, est.field);
-    }
-    if smooth {
-        let _ = writeln!(
-            s,
-            "#[doc = \" The measured joint acceleration q̈, for Y_ε inside the transition band (eq. 80).\"]\npub ddq: [f64; {n}],"
-        );
     }
     for (k, est) in law.estimates.iter().enumerate() {
         let _ = writeln!(
@@ -193,32 +181,12 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
             est.gain
         );
     }
-    if smooth {
-        let _ = writeln!(s, "ddq: [0.0; {n}],");
-    }
     s.push_str("} }\n");
-    if smooth {
-        let _ = writeln!(
-            s,
-            "#[doc = \" Sets the measured joint acceleration q̈ that Y_ε uses (eq. 80).\"]\npub fn set_acceleration(&mut self, ddq: &{vec_t}) {{ self.ddq = ddq.data.0[0]; }}"
-        );
-    }
-    let accel = if smooth {
-        format!(
-            "let [{}] = self.ddq;",
-            (1..=n)
-                .map(|i| format!("ddq{i}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    } else {
-        String::new()
-    };
 
     let (lets, exprs) = body(&law.torque);
     let _ = writeln!(
         s,
-        "#[doc = \" The torque τ: paper {}.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn torque(&self, {args}) -> {vec_t} {{ {} {accel} {lets} {} }}",
+        "#[doc = \" The torque τ: paper {}.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn torque(&self, {args}) -> {vec_t} {{ {} {lets} {} }}",
         law.cites,
         unpack(&all),
         vector(&exprs)
@@ -226,7 +194,7 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
     let (lets, exprs) = body(&law.rates);
     let _ = writeln!(
         s,
-        "#[doc = \" The update laws, in the order of [`Self::ESTIMATES`].\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn rates(&self, {args}) -> [f64; {ne}] {{ {} {accel} {lets} {} }}",
+        "#[doc = \" The update laws, in the order of [`Self::ESTIMATES`].\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn rates(&self, {args}) -> [f64; {ne}] {{ {} {lets} {} }}",
         unpack(&all),
         crate::emit::array(&exprs, "r")
     );
@@ -244,7 +212,7 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
         .collect();
     let _ = writeln!(
         s,
-        "#[doc = \" One sample: τ now, then the estimates over `dt` (forward Euler).\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn step(&mut self, {args}, dt: f64) -> {vec_t} {{ {} {accel} {lets} let tau = {{ {} }}; {rate_lets} {updates} tau }}",
+        "#[doc = \" One sample: τ now, then the estimates over `dt` (forward Euler).\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn step(&mut self, {args}, dt: f64) -> {vec_t} {{ {} {lets} let tau = {{ {} }}; {rate_lets} {updates} tau }}",
         unpack(&all),
         vector(&exprs[..n])
     );
@@ -456,7 +424,6 @@ pub fn law_text(c: &CompiledRobot) -> String {
                 1 => format!("q̇{j}"),
                 5 => format!("q̇r{j}"),
                 6 => format!("q̈r{j}"),
-                7 => format!("q̈{j}"),
                 _ => format!("x{i}"),
             }
         }

@@ -9,41 +9,9 @@
 //! - (87)/(89): τ_i = −k_i s_i + f_N,i(x, 0) − σ_i·(y_max,i â + z_max,i α̂ + w_max,i β̂) with
 //!   scalar updates γ·Σ_i (·)_i |s̄_i|.
 //!
-//! # Y_ε needs the joint acceleration (eq. 80–82)
-//!
-//! With s_ε = s − c(s)/√3 (78), ṡ_ε = (I − D)ṡ where D = diag(c′_i(s_i)/√3) and ṡ = q̈ − q̈_r.
-//! Substituting H q̈ = τ − Cq̇ − g − Zα − f_N (58) gives (80),
-//!
-//! > H ṡ_ε + C s_ε = τ − Y_ε a − Zα − f_N, Y_ε a = H (q̈_r + Dṡ) + C (q̇_r + c/√3) + g,
-//!
-//! and with V_ε = ½ s_εᵀ H s_ε + … (81) and Ḣ − 2C skew (Property 2.2),
-//! V_ε' = s_εᵀ(τ − Y_ε a − Zα − f_N) + … (82): the cancellation of s_εᵀY_ε ã by
-//! â' = −Γ_a Y_εᵀ s_ε (86), or its domination by y_max â (89), needs the **same** Y_ε, ċ/√3 = Dṡ
-//! included. D_k = c′_k/√3 is 1 for |s_k| ≤ κ = (√3−1)ε_k/2, (ε_k − |s_k|)/(√3·√(r_k² −
-//! (|s_k| − ε_k)²)) in the band and 0 for |s_k| ≥ ε_k; the term is
-//! s_εᵀ H D ṡ = Σ_i Σ_k s_ε,i H_ik D_k ṡ_k, so it lives only in rows with |s_i| > κ_i
-//! (elsewhere s_ε,i = 0) and columns with |s_k| < ε_k — inside the transition band, and, through
-//! the off-diagonal H_ik, wherever one joint is outside its inner zone while another is inside
-//! ε. Taking ċ ≈ 0 leaves −s_εᵀ H(a) D ṡ in V_ε', unbounded by anything the law knows: it
-//! grows with the acceleration error, which is large where the estimates are off (gravity).
-//!
-//! Bounding it instead (a robust term) would need a bound on ṡ, i.e. on the closed-loop
-//! acceleration, which depends on τ itself and on H⁻¹ at the unknown a: circular. So the
-//! generated code takes the **measured acceleration q̈** as an input (`Signal(7n + k)`) and
-//! builds the exact Y_ε: in row i the acceleration slot is
-//!
-//! > q̈_r,k + P_i D_k (q̈_k − q̈_r,k), P_i = [|s_i| > κ_i],
-//!
-//! which equals (80)'s wherever s_ε,i ≠ 0 and leaves rows with s_ε,i = 0 (which V_ε' does not
-//! see) as without acceleration, so the law feeds q̈ back only where the theorem needs it.
-//!
-//! The closed loop is then algebraic in q̈. For (95) τ = τ⁰ + P Ĥ D (q̈ − q̈_r), with
-//! Ĥ = H(â), is affine in q̈, and the arm's acceleration solves
-//! (H − PĤD) q̈ = τ⁰ − PĤD q̈_r − Cq̇ − g − Zα − f_N, well posed while H − PĤD is nonsingular
-//! (with Ĥ = H its determinant is det H_II·det H_OO·Π_{k∈O}(1 − D_k) > 0, I the joints in their
-//! inner zone, O the others). For (89) y_max,i = max_j |Y_ε,ij| is piecewise affine in q̈.
-//! A sampled controller fed last sample's q̈ iterates q̈ ← H⁻¹PĤD q̈ + …: keep the gain
-//! H⁻¹PĤD below 1, i.e. do not let Ĥ overestimate H by more than the band's 1/D.
+//! Y_ε needs ċ(s) = c′(s)·ṡ, an acceleration, inside the transition band
+//! (√3−1)ε/2 < |s_i| < ε. The generated code takes **ċ ≈ 0** there: Y_ε = Y(q, q̇, q̇_r + c(s)/√3,
+//! q̈_r). `lac-verify` measures what that costs.
 
 // Matrices are indexed by joint and parameter, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
@@ -83,7 +51,7 @@ pub struct RobotLaw {
 /// the two pieces meet tangentially at κ = (√3−1)ε/2, and the arc reaches ε at |s| = ε.
 pub fn c_of_s(g: &mut Graph, s: Id, eps: f64) -> Id {
     let r3 = 3f64.sqrt();
-    let kappa = kappa_of(eps);
+    let kappa = (r3 - 1.0) * eps / 2.0;
     let (r, b) = ((r3 - 1.0) * eps, (2.0 - r3) * eps);
     let a = g.call(Fun::Abs, s);
     let k = g.constant(kappa);
@@ -102,47 +70,6 @@ pub fn c_of_s(g: &mut Graph, s: Id, eps: f64) -> Id {
     let mag = g.min(line, arc);
     let sg = g.call(Fun::Sgn, s);
     g.mul(sg, mag)
-}
-
-/// κ = (√3−1)ε/2: the inner zone |s| ≤ κ where c(s) = √3·s and s_ε = 0 (eq. 79, 83).
-fn kappa_of(eps: f64) -> f64 {
-    (3f64.sqrt() - 1.0) * eps / 2.0
-}
-
-/// The variable of the measured joint acceleration q̈_k: `Signal(7n + k)`, after the inputs
-/// q, q̇, q_d, q̇_d, q̈_d (0…5n) and the regressor's placeholders q̇_r, q̈_r (5n…7n).
-pub fn acceleration_var(n: usize, k: usize) -> Var {
-    Var::Signal((7 * n + k) as u16)
-}
-
-/// D = c′(s)/√3 ∈ [0, 1] of eq. (79): 1 in the inner zone, (ε − |s|)/(√3·√(r² − (|s| − ε)²))
-/// on the arc, 0 for |s| ≥ ε — so that ċ/√3 = D·ṡ (eq. 80).
-pub fn dc_ds_over_sqrt3(g: &mut Graph, s: Id, eps: f64) -> Id {
-    let r = (3f64.sqrt() - 1.0) * eps;
-    let a = g.call(Fun::Abs, s);
-    let k = g.constant(kappa_of(eps));
-    let e = g.constant(eps);
-    let lo = g.max(a, k);
-    let cl = g.min(lo, e);
-    let d = g.sub(cl, e);
-    let d2 = g.powi(d, 2);
-    let r2 = g.constant(r * r);
-    let inside = g.sub(r2, d2);
-    let root = g.call(Fun::Sqrt, inside);
-    let num = g.sub(e, cl);
-    let r3 = g.constant(3f64.sqrt());
-    let den = g.mul(r3, root);
-    g.div(num, den)
-}
-
-/// P = [|s| > κ] ∈ {0, 1}: whether s_ε ≠ 0 (eq. 83), the rows of Y_ε that V_ε' sees.
-pub fn outside_inner_zone(g: &mut Graph, s: Id, eps: f64) -> Id {
-    let a = g.call(Fun::Abs, s);
-    let k = g.constant(kappa_of(eps));
-    let over = g.sub(a, k);
-    let zero = g.constant(0.0);
-    let pos = g.max(over, zero);
-    g.call(Fun::Sgn, pos)
 }
 
 fn estimate(field: String, symbol: String, doc: String, init: f64, gain: f64) -> Estimate {
@@ -207,44 +134,30 @@ pub fn derive(robot: &mut Robot) -> RobotLaw {
         qrd.push(g.sub(dqd, lq));
         qrdd.push(g.sub(ddqd, ldq));
     }
-    // s̄ and σ per joint; q̇_r shifted by c(s)/√3 and, per row, q̈_r by P_i·D·ṡ for Y_ε (80).
+    // s̄ and σ per joint; q̇_r shifted by c(s)/√3 for Y_ε.
     let mut s_bar = s.clone();
     let mut sigma = Vec::new();
     let mut qrd_eps = qrd.clone();
-    let mut rows_qrdd = vec![qrdd.clone(); n];
-    if let RobotLawKind::Smooth(eps) = &law {
-        let ddq: Vec<Id> = (0..n).map(|k| g.var(acceleration_var(n, k))).collect();
-        let mut outside = Vec::new();
-        let mut d_sdot = Vec::new();
-        for i in 0..n {
-            let c = c_of_s(g, s[i], eps[i]);
-            let r3 = g.constant(3f64.sqrt());
-            let shift = g.div(c, r3);
-            s_bar[i] = g.sub(s[i], shift);
-            qrd_eps[i] = g.add(qrd[i], shift);
-            let kappa = g.constant(kappa_of(eps[i]));
-            let ratio = g.div(s[i], kappa);
-            sigma.push(g.call(Fun::Sat, ratio));
-            outside.push(outside_inner_zone(g, s[i], eps[i]));
-            let d = dc_ds_over_sqrt3(g, s[i], eps[i]);
-            let sdot = g.sub(ddq[i], qrdd[i]);
-            d_sdot.push(g.mul(d, sdot));
-        }
-        for i in 0..n {
-            for k in 0..n {
-                let t = g.mul(outside[i], d_sdot[k]);
-                rows_qrdd[i][k] = g.add(qrdd[k], t);
+    for i in 0..n {
+        match &law {
+            RobotLawKind::Lp | RobotLawKind::Sign => sigma.push(g.call(Fun::Sgn, s[i])),
+            RobotLawKind::Smooth(eps) => {
+                let c = c_of_s(g, s[i], eps[i]);
+                let r3 = g.constant(3f64.sqrt());
+                let shift = g.div(c, r3);
+                s_bar[i] = g.sub(s[i], shift);
+                qrd_eps[i] = g.add(qrd[i], shift);
+                let kappa = g.constant((3f64.sqrt() - 1.0) * eps[i] / 2.0);
+                let ratio = g.div(s[i], kappa);
+                sigma.push(g.call(Fun::Sat, ratio));
             }
         }
-    } else {
-        sigma = s.iter().map(|&x| g.call(Fun::Sgn, x)).collect();
     }
-    // Y with the placeholders replaced: q̇_r (or q̇_r + c/√3) and row i's q̈_r (or its Y_ε slot).
+    // Y with the placeholders replaced: q̇_r (or q̇_r + c/√3) and q̈_r.
     let y: Vec<Vec<Id>> = robot
         .regressor
         .iter()
-        .zip(&rows_qrdd)
-        .map(|(row, acc)| {
+        .map(|row| {
             row.iter()
                 .map(|&yij| {
                     g.substitute(yij, &mut |_, v| match v {
@@ -252,7 +165,7 @@ pub fn derive(robot: &mut Robot) -> RobotLaw {
                             Some(qrd_eps[usize::from(k) - 5 * n])
                         }
                         Var::Signal(k) if usize::from(k) >= 6 * n => {
-                            Some(acc[usize::from(k) - 6 * n])
+                            Some(qrdd[usize::from(k) - 6 * n])
                         }
                         _ => None,
                     })
