@@ -5,8 +5,11 @@
 //!
 //! s̄ is s for the LP and sign laws and s_ε = s − c(s)/√3 (eq. 78–79, computed here from the
 //! piecewise definition, independently of the generator) for the continuous ones. Those take
-//! ċ ≈ 0 in Y_ε, so inside the transition band (√3−1)ε/2 < |s_i| < ε the inequality can fail by
-//! a little: the check reports that cost separately.
+//! ċ ≈ 0 in Y_ε (eq. 80), which leaves −s_εᵀH(a)Dṡ in V_ε' (D = diag(c′(s)/√3), ṡ = q̈ − q̈_r):
+//! where some |s_i| > κ_i = (√3−1)ε_i/2 and some |s_k| < ε_k the inequality can fail — inside a
+//! joint's transition band κ < |s_i| < ε, and, through the off-diagonal H_ik, where one joint is
+//! outside its inner zone while another is within ε. The check reports that cost separately
+//! (on a 3-link arm with gravity it is not small; see the generator's `robot::law`).
 
 // Matrices are indexed by joint, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
@@ -88,10 +91,14 @@ pub fn s_and_bar<M: Manipulator<N>, const N: usize>(
     (s, bar)
 }
 
-/// Whether joint i's s is inside the transition band of the continuous law.
+/// Whether ċ enters V_ε' (eq. 80–82): some joint has s_ε,i ≠ 0 (|s_i| > κ_i) while some joint
+/// has c′(s_k) ≠ 0 (|s_k| < ε_k) — a joint inside its transition band, or one joint outside its
+/// inner zone and another within ε (the off-diagonal s_ε,i H_ik D_k ṡ_k).
 fn in_band<const N: usize>(s: &[f64; N], eps: Option<[f64; N]>) -> bool {
     eps.is_some_and(|e| {
-        (0..N).any(|i| s[i].abs() > (3f64.sqrt() - 1.0) * e[i] / 2.0 && s[i].abs() < e[i])
+        let outside_inner = (0..N).any(|i| s[i].abs() > (3f64.sqrt() - 1.0) * e[i] / 2.0);
+        let inside_eps = (0..N).any(|k| s[k].abs() < e[k]);
+        outside_inner && inside_eps
     })
 }
 
@@ -100,11 +107,12 @@ fn in_band<const N: usize>(s: &[f64; N], eps: Option<[f64; N]>) -> bool {
 pub struct Pointwise {
     /// Points checked.
     pub points: usize,
-    /// A state outside the transition band where V' > −s̄ᵀK_D s̄: (q, q̇, q_d, q̇_d, V', bound).
+    /// A state outside the band (where ċ does not enter V_ε') with V' > −s̄ᵀK_D s̄:
+    /// (q, q̇, q_d, q̇_d, V', bound).
     pub violation: Option<(Vec<f64>, f64, f64)>,
     /// The largest V' + s̄ᵀK_D s̄ outside the band (≤ 0 when the law holds).
     pub worst: f64,
-    /// The largest V' + s̄ᵀK_D s̄ inside the transition band: what ċ ≈ 0 costs.
+    /// The largest V' + s̄ᵀK_D s̄ inside the band (where ċ enters V_ε'): what ċ ≈ 0 costs.
     pub band_cost: f64,
     /// How many points fell in the band.
     pub band_points: usize,

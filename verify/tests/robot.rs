@@ -1,6 +1,7 @@
 //! Robot laws against their model (§4): pointwise V' ≤ −s̄ᵀK_D s̄ with the true H and C, the
 //! corrected sign +f_N(x, 0) against the paper's −f_N(x, 0), Theorem 6's ultimate bound in
-//! closed loop, and the friction bounds proved.
+//! closed loop, the friction bounds proved, and what Y_ε's ċ ≈ 0 costs inside the band on the
+//! 2-DOF arm and on a 3-link arm with gravity.
 
 use lac_generated::{arm2_89::Arm2Scalar, arm2_95::Arm2Smooth, arm2_97::Arm2Lp};
 use lac_runtime::Manipulator;
@@ -36,9 +37,100 @@ fn continuous_laws_decrease_v_outside_the_transition_band() {
     assert!(r89.violation.is_none(), "(89): {:?}", r89.violation);
     // What ċ ≈ 0 costs inside the band, measured (the README reports it).
     println!(
-        "ċ ≈ 0 costs at most {:.3e} (95) and {:.3e} (89) in V' + s̄ᵀK_D s̄ inside the band",
+        "2-DOF: ċ ≈ 0 costs at most {:.3e} (95) and {:.3e} (89) in V' + s̄ᵀK_D s̄ inside the band",
         r.band_cost, r89.band_cost
     );
+}
+
+macro_rules! arm3 {
+    ($name:ident $($extra:tt)*) => {
+        lac_macros::controller! {
+            pub robot $name {
+    joints 3;
+    params a1, a2, a3, a4, a5, a6, a7, a8, a9;
+    inertia [[a1 + 2*a4*cos(q2) + 2*a5*cos(q2 + q3) + 2*a6*cos(q3), a2 + a4*cos(q2) + a5*cos(q2 + q3) + 2*a6*cos(q3), a3 + a5*cos(q2 + q3) + a6*cos(q3)],
+             [a2 + a4*cos(q2) + a5*cos(q2 + q3) + 2*a6*cos(q3), a2 + 2*a6*cos(q3), a3 + a6*cos(q3)],
+             [a3 + a5*cos(q2 + q3) + a6*cos(q3), a3 + a6*cos(q3), a3]];
+    coriolis [[-a4*dq2*sin(q2) - a5*dq2*sin(q2 + q3) - a5*dq3*sin(q2 + q3) - a6*dq3*sin(q3),
+               -a4*dq1*sin(q2) - a4*dq2*sin(q2) - a5*dq1*sin(q2 + q3) - a5*dq2*sin(q2 + q3) - a5*dq3*sin(q2 + q3) - a6*dq3*sin(q3),
+               (a5*sin(q2 + q3) + a6*sin(q3))*(-dq1 - dq2 - dq3)],
+              [-a6*dq3*sin(q3) + dq1*(a4*sin(q2) + a5*sin(q2 + q3)), -a6*dq3*sin(q3), a6*(-dq1 - dq2 - dq3)*sin(q3)],
+              [a6*dq2*sin(q3) + dq1*(a5*sin(q2 + q3) + a6*sin(q3)), a6*(dq1 + dq2)*sin(q3), 0]];
+    gravity [a7*cos(q1) + a8*cos(q1 + q2) + a9*cos(q1 + q2 + q3), a8*cos(q1 + q2) + a9*cos(q1 + q2 + q3), a9*cos(q1 + q2 + q3)];
+    alpha fc1, fv1, fc2, fv2, fc3, fv3;
+    friction [fc1 * sgn(dq1) + fv1 * dq1, fc2 * sgn(dq2) + fv2 * dq2, fc3 * sgn(dq3) + fv3 * dq3];
+    theta d1 >= 0, w1 >= 0, d2 >= 0, w2 >= 0, d3 >= 0, w3 >= 0;
+    nonlinear 1: [d1] * [sgn(dq1) * exp(-dq1^2 * w1)] bounds g: [{d1: 1}], h: [{w1: dq1^2}], hbar: 1;
+    nonlinear 2: [d2] * [sgn(dq2) * exp(-dq2^2 * w2)] bounds g: [{d2: 1}], h: [{w2: dq2^2}], hbar: 1;
+    nonlinear 3: [d3] * [sgn(dq3) * exp(-dq3^2 * w3)] bounds g: [{d3: 1}], h: [{w3: dq3^2}], hbar: 1;
+    lambda [5, 5, 5];
+    kd [10, 10, 10];
+    gains a [5, 5, 5, 5, 5, 5, 5, 5, 5], alpha [3, 3, 3, 3, 3, 3], beta [50, 50, 50, 50, 50, 50];
+    law smooth(eps = [0.05, 0.05, 0.05]);
+    truth a1 = 1.061667, a2 = 0.27, a3 = 0.03, a4 = 0.35, a5 = 0.075, a6 = 0.06,
+        a7 = 17.1675, a8 = 6.867, a9 = 1.4715,
+        fc1 = 0.49, fv1 = 0.15, fc2 = 0.49, fv2 = 0.15, fc3 = 0.49, fv3 = 0.15,
+        d1 = 3.01, w1 = 28, d2 = 3.01, w2 = 28, d3 = 3.01, w3 = 28;
+    $($extra)*
+            }
+        }
+    };
+}
+
+// clippy's possible_missing_comma fires on this spec's expansion (its long coriolis rows).
+#[allow(clippy::possible_missing_comma)]
+mod arm3 {
+    arm3!(Arm3Gravity);
+    arm3!(Arm3GravityScalar estimator scalar;);
+}
+use arm3::{Arm3Gravity, Arm3GravityScalar};
+
+#[test]
+fn the_three_link_spec_is_the_file() {
+    let norm = |s: &str| {
+        s.parse::<proc_macro2::TokenStream>()
+            .expect("tokens")
+            .to_string()
+    };
+    assert_eq!(
+        norm(Arm3Gravity::SPEC),
+        norm(include_str!("specs/arm3_gravity.lac"))
+    );
+}
+
+/// The 3-link arm's truth without gravity (a7 = a8 = a9 = 0).
+fn without_gravity() -> [f64; 21] {
+    let mut t = Arm3Gravity::TRUTH;
+    t[6..9].fill(0.0);
+    t
+}
+
+/// A measurement, not a proof of the law: (95) and (89) keep V' ≤ −s̄ᵀK_D s̄ on the 3-link arm
+/// wherever ċ does not enter V_ε', and inside the band the ċ ≈ 0 of Y_ε fails it by a wide
+/// margin (the README reports the numbers; the generator's `robot::law` says why no practical
+/// exact law was found).
+#[test]
+fn on_a_three_link_arm_with_gravity_c_dot_zero_fails_inside_the_band() {
+    for (name, theta) in [
+        ("gravity", Arm3Gravity::TRUTH),
+        ("no gravity", without_gravity()),
+    ] {
+        let r = pointwise(&Arm3Gravity::new(), &theta, 4000, 5.0, 7);
+        assert!(r.violation.is_none(), "(95), {name}: {:?}", r.violation);
+        assert!(r.band_points > 100, "the samples reach the band");
+        let r89 = pointwise(&Arm3GravityScalar::new(), &theta, 4000, 5.0, 8);
+        assert!(r89.violation.is_none(), "(89), {name}: {:?}", r89.violation);
+        println!(
+            "3-link, {name}: ċ ≈ 0 costs at most {:.3e} (95) and {:.3e} (89) in V' + s̄ᵀK_D s̄ inside the band ({} and {} of 4000 states there)",
+            r.band_cost, r89.band_cost, r.band_points, r89.band_points
+        );
+        // What is true today: the gap is not covered.
+        assert!(
+            r.band_cost > 1.0,
+            "(95), {name}: ċ ≈ 0 costs {}",
+            r.band_cost
+        );
+    }
 }
 
 lac_macros::controller! {

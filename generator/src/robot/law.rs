@@ -12,6 +12,47 @@
 //! Y_ε needs ċ(s) = c′(s)·ṡ, an acceleration, inside the transition band
 //! (√3−1)ε/2 < |s_i| < ε. The generated code takes **ċ ≈ 0** there: Y_ε = Y(q, q̇, q̇_r + c(s)/√3,
 //! q̈_r). `lac-verify` measures what that costs.
+//!
+//! # What ċ ≈ 0 leaves open, and why no exact law is emitted
+//!
+//! With u = c(s)/√3, D = diag(u′_i(s_i)) (1 for |s_i| ≤ κ_i = (√3−1)ε_i/2, 0 for |s_i| ≥ ε_i) and
+//! ṡ = q̈ − q̈_r, (78) gives ṡ_ε = (I − D)ṡ, and V = ½ s_εᵀHs_ε (81) with (58) and Ḣ − 2C skew has
+//!
+//! > V′ = s_εᵀ(τ − Y⁰_ε a − Zα − f_N) − s_εᵀ H D ṡ,  Y⁰_ε a = H q̈_r + C(q̇_r + u) + g,      (i)
+//!
+//! so the law above leaves −Σ_i Σ_k s_ε,i H_ik D_k ṡ_k: nonzero where some |s_i| > κ_i and some
+//! |s_k| < ε_k — a joint in its band, or, through H_ik, one joint outside its inner zone while
+//! another is within ε. Measured over 4000 states it is ≤ 4.7e-7 on the 2-DOF arm and 12 on a
+//! 3-link arm with gravity (`verify/tests/robot.rs`). Three facts, worked out for issue 7:
+//!
+//! 1. **No dead zone is exact without q̈.** A V(s, q) whose V′ the dynamics give needs
+//!    ∇_s V = H(q, a)·w(s, q) with w free of a; for each a, Hw must then be a gradient in s, i.e.
+//!    H·∂w/∂s symmetric for every admissible H. Where the H(q, a) span the symmetric matrices
+//!    (the 2-DOF arm's three parameters do wherever cos q₂ ≠ 0) this forces ∂w/∂s = μI with μ
+//!    constant: w = μ(s − s₀), no dead zone. The same holds for a dead zone coupled across
+//!    joints (u = u(s)): s_εᵀH·∂u/∂s = 0 for all H forces ∂u/∂s = 0 off the zone.
+//! 2. **The diagonal needs no q̈.** Row i's self term is a derivative up to a q̇-term: with
+//!    G_i(s_i) = ∫₀^{s_i} s_ε,i D_i ds_i ≥ 0, V = ½ s_εᵀHs_ε + Σ_i H_ii G_i has (i) without the
+//!    k = i terms, plus Σ_i Ḣ_ii G_i = Σ_i 2C_ii ρ_i s_ε,i (ρ = G/s_ε, Ḣ_ii = 2C_ii by the skew
+//!    property), which a regressor slot q̇_r + u − 2ρ_i e_i in row i absorbs. G of (79)'s circle
+//!    needs arcsin (not in the IR); the cubic u = κ + (ε − κ)(1 − y³)/3, y = (ε − |s|)/(ε − κ),
+//!    keeps (79)'s κ, plateau ε/√3 and C¹ joins (D = y²) and makes G a polynomial. Measured, the
+//!    diagonal is not what costs: without the off-diagonal terms the excess is still 12.0 on the
+//!    3-link arm.
+//! 3. **The off-diagonal terms through a measured q̈ make the closed loop singular.** Feeding
+//!    Σ_{k≠i} Ĥ_ik D_k (q̈_k − q̈_r,k) back (Ĥ = H(â)) makes the pointwise check pass inside the band
+//!    (2-DOF and 3-link, (95)), and at Ĥ = H the loop M q̈ = …, M = H − Ĥ_off D, is regular
+//!    (M = (H + diag(H)D(I − D)⁻¹)(I − D) on the joints with D_k < 1). But â does not converge to
+//!    a: on the paper's 2-DOF run Ĥ₁₂ reaches 0.76 against H₁₂ = 0.023 by t = 0.3 s, and
+//!    det M = H₁₁H₂₂ − (H₁₂ − Ĥ₁₂D₂)(H₂₁ − Ĥ₂₁D₁) < 0 once |Ĥ₁₂| ≳ H₁₂ + √(H₁₁H₂₂) ≈ 0.1: with
+//!    joint 2 in its inner zone (D₂ = 1), det M/det H falls from 4.6 to −7.6 as joint 1 enters its
+//!    band, and τ₁ jumps to 236 N·m, then the run diverges (t = 0.318 s). For (89), whose â
+//!    bounds Σ|a_j|, y_max is piecewise affine in q̈ with a gain â/H ≫ 1 and the loop has no
+//!    solution at 33–45% of sampled states. Feeding the diagonal back too (the paper's exact Y_ε)
+//!    is worse: M = H(I − D) at Ĥ = H, singular at the band's inner edge.
+//!
+//! A robust term would need a declared bound on |ṡ| (or on H), which specs cannot state; so the
+//! law keeps ċ ≈ 0 and the gap stays measured, not covered.
 
 // Matrices are indexed by joint and parameter, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
