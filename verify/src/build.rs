@@ -147,9 +147,10 @@ impl Builder {
         match outcome {
             Outcome::Proved { .. } => None,
             Outcome::Refuted(c) => Some(Err(format!(
-                "{at}: error: bound `{name}` is refuted: {what} fails at {}: {} > {}",
+                "{at}: error: bound `{name}` is refuted: {what} fails at {}: {} {} {}",
                 c.assignment(),
                 real(c.lhs),
+                claim.violation(),
                 real(c.rhs)
             ))),
             Outcome::Unknown { why } if self.allow_unknown => Some(Ok(format!(
