@@ -17,6 +17,13 @@
 //! label    := name ":"        map := "{" (name ":" expr),* "}"        vec := "[" expr,+ "]"
 //! expr     := numbers, names, + − * /, ^ integer, f(args) for exp ln sqrt sin cos tanh abs sgn min max
 //! ```
+//!
+//! A spec file holds one item, a `controller` (this module) or a `robot` ([`crate::robot::syntax`]);
+//! [`item_kind`] tells which from the keyword after the doc comments and the visibility.
+//!
+//! Nesting is bounded: an expression may nest at most [`MAX_DEPTH`] levels (each `(…)`, call and
+//! unary minus is one), and no bracket of the text may nest deeper, so that no input, however
+//! deep, can overflow the parser's stack; deeper input is an error at the level that crosses it.
 
 use num_rational::BigRational;
 use proc_macro2::{Span, TokenStream};
@@ -206,8 +213,85 @@ impl Expr {
     }
 }
 
+/// How deep an expression (or any bracket of a spec) may nest: parentheses, calls and unary
+/// minus each count one level.
+pub const MAX_DEPTH: usize = 256;
+
+/// The two kinds of spec item.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ItemKind {
+    /// `controller Name { … }`: a scalar adaptive controller.
+    Controller,
+    /// `robot Name { … }`: a manipulator (paper §4).
+    Robot,
+}
+
+/// Which item a spec declares: the keyword after its doc comments (or other attributes) and its
+/// visibility (`pub`, `pub(crate)`, …). `None` when that word is neither `controller` nor
+/// `robot`; the controller parser then reports what it expected. Reads token trees only, so it
+/// is cheap and safe on any input.
+pub fn item_kind(tokens: &TokenStream) -> Option<ItemKind> {
+    use proc_macro2::{Delimiter, TokenTree};
+    let mut it = tokens.clone().into_iter().peekable();
+    // Attributes: `#` followed by a bracket (doc comments arrive in this form).
+    while matches!(it.peek(), Some(TokenTree::Punct(p)) if p.as_char() == '#') {
+        it.next();
+        match it.next() {
+            Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Bracket => {}
+            _ => return None,
+        }
+    }
+    let mut word = it.next();
+    if matches!(&word, Some(TokenTree::Ident(i)) if i == "pub") {
+        word = it.next();
+        if let Some(TokenTree::Group(g)) = &word {
+            if g.delimiter() == Delimiter::Parenthesis {
+                word = it.next();
+            }
+        }
+    }
+    match word {
+        Some(TokenTree::Ident(i)) if i == kw::CONTROLLER => Some(ItemKind::Controller),
+        Some(TokenTree::Ident(i)) if i == "robot" => Some(ItemKind::Robot),
+        _ => None,
+    }
+}
+
+/// Refuses brackets nested deeper than [`MAX_DEPTH`], at the first bracket past it, before
+/// syn sees the tokens (syn's token buffer and the parser recurse per level). Iterative.
+pub fn check_nesting(tokens: &TokenStream) -> syn::Result<()> {
+    use proc_macro2::TokenTree;
+    let mut stack = vec![tokens.clone().into_iter()];
+    while let Some(top) = stack.last_mut() {
+        match top.next() {
+            Some(TokenTree::Group(g)) => {
+                if stack.len() > MAX_DEPTH {
+                    return Err(too_deep(g.span_open()));
+                }
+                stack.push(g.stream().into_iter());
+            }
+            Some(_) => {}
+            None => {
+                stack.pop();
+            }
+        }
+    }
+    Ok(())
+}
+
+fn too_deep(span: Span) -> syn::Error {
+    syn::Error::new(
+        span,
+        format!(
+            "expression nested deeper than {MAX_DEPTH} levels: write it with fewer parentheses, \
+             calls or unary minuses"
+        ),
+    )
+}
+
 /// Parses a whole spec from tokens.
 pub fn parse(tokens: TokenStream) -> syn::Result<Spec> {
+    check_nesting(&tokens)?;
     Spec::parse.parse2(tokens)
 }
 
@@ -232,11 +316,11 @@ impl Parse for Spec {
             }
         }
         let vis: syn::Visibility = input.parse()?;
-        let head: Ident = input.parse()?;
+        let head: Ident = input.call(syn::ext::IdentExt::parse_any)?;
         if head != kw::CONTROLLER {
             return Err(syn::Error::new(
                 head.span(),
-                "expected `controller Name { … }`",
+                "expected `controller Name { … }` or `robot Name { … }`",
             ));
         }
         let name: Ident = input.parse()?;
@@ -585,12 +669,21 @@ impl Parse for BoundMap {
 
 impl Parse for Expr {
     fn parse(input: ParseStream) -> syn::Result<Self> {
-        binary(input, 0)
+        binary(input, 0, 0)
     }
 }
 
-fn binary(input: ParseStream, min_prec: u8) -> syn::Result<Expr> {
-    let mut lhs = unary(input)?;
+/// One level deeper than `depth`, or the located error past [`MAX_DEPTH`].
+fn deeper(input: ParseStream, depth: usize) -> syn::Result<usize> {
+    if depth >= MAX_DEPTH {
+        Err(too_deep(input.cursor().span()))
+    } else {
+        Ok(depth + 1)
+    }
+}
+
+fn binary(input: ParseStream, min_prec: u8, depth: usize) -> syn::Result<Expr> {
+    let mut lhs = unary(input, depth)?;
     loop {
         let (op, prec) = if input.peek(Token![+]) {
             (BinOp::Add, 1)
@@ -608,22 +701,23 @@ fn binary(input: ParseStream, min_prec: u8) -> syn::Result<Expr> {
         }
         let span = input.cursor().span();
         let _: proc_macro2::Punct = input.parse()?;
-        let rhs = binary(input, prec + 1)?;
+        let rhs = binary(input, prec + 1, depth)?;
         lhs = Expr::Bin(op, span, Box::new(lhs), Box::new(rhs));
     }
 }
 
-fn unary(input: ParseStream) -> syn::Result<Expr> {
+fn unary(input: ParseStream, depth: usize) -> syn::Result<Expr> {
     if input.peek(Token![-]) {
+        let depth = deeper(input, depth)?;
         let minus: Token![-] = input.parse()?;
-        let arg = unary(input)?;
+        let arg = unary(input, depth)?;
         return Ok(Expr::Neg(minus.span, Box::new(arg)));
     }
-    power(input)
+    power(input, depth)
 }
 
-fn power(input: ParseStream) -> syn::Result<Expr> {
-    let base = primary(input)?;
+fn power(input: ParseStream, depth: usize) -> syn::Result<Expr> {
+    let base = primary(input, depth)?;
     if input.peek(Token![^]) {
         input.parse::<Token![^]>()?;
         let neg = input.parse::<Option<Token![-]>>()?.is_some();
@@ -666,11 +760,12 @@ fn number(digits: &str, suffix: &str, span: Span) -> syn::Result<Expr> {
         })
 }
 
-fn primary(input: ParseStream) -> syn::Result<Expr> {
+fn primary(input: ParseStream, depth: usize) -> syn::Result<Expr> {
     if input.peek(syn::token::Paren) {
+        let depth = deeper(input, depth)?;
         let inner;
         parenthesized!(inner in input);
-        let e = inner.parse()?;
+        let e = binary(&inner, 0, depth)?;
         if !inner.is_empty() {
             return Err(inner.error("expected `)`"));
         }
@@ -687,12 +782,25 @@ fn primary(input: ParseStream) -> syn::Result<Expr> {
     if input.peek(Ident) {
         let name: Ident = input.parse()?;
         if input.peek(syn::token::Paren) {
+            let depth = deeper(input, depth)?;
             let inner;
             parenthesized!(inner in input);
-            let args = inner.parse_terminated(Expr::parse, Token![,])?;
-            return Ok(Expr::Call(name, args.into_iter().collect()));
+            return Ok(Expr::Call(name, arguments(&inner, depth)?));
         }
         return Ok(Expr::Name(name));
     }
     Err(input.error("expected a number, a name, a function call or `(`"))
+}
+
+/// `expr, expr, …` (a trailing comma allowed) at `depth`, the arguments of a call.
+fn arguments(input: ParseStream, depth: usize) -> syn::Result<Vec<Expr>> {
+    let mut args = Vec::new();
+    while !input.is_empty() {
+        args.push(binary(input, 0, depth)?);
+        if input.is_empty() {
+            break;
+        }
+        input.parse::<Token![,]>()?;
+    }
+    Ok(args)
 }

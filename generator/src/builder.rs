@@ -117,8 +117,16 @@ impl Builder {
             if self.cargo {
                 println!("cargo:rerun-if-changed={}", spec.display());
             }
-            let source = std::fs::read_to_string(spec).map_err(|e| Error::Io(spec.clone(), e))?;
-            match crate::generate_with(&spec.display().to_string(), &source, self.options) {
+            let file = spec.display().to_string();
+            let bytes = std::fs::read(spec).map_err(|e| Error::Io(spec.clone(), e))?;
+            let source = match crate::diag::decode(&file, bytes) {
+                Ok(source) => source,
+                Err(d) => {
+                    failures.push(d);
+                    continue;
+                }
+            };
+            match crate::generate_with(&file, &source, self.options) {
                 Ok(g) => {
                     let stem = spec
                         .file_stem()

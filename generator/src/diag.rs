@@ -22,6 +22,11 @@ impl Ctxt {
         self.errors.push(syn::Error::new(span, message));
     }
 
+    /// How many errors were recorded so far.
+    pub fn error_count(&self) -> usize {
+        self.errors.len()
+    }
+
     /// Whether any error was recorded.
     pub fn has_errors(&self) -> bool {
         !self.errors.is_empty()
@@ -67,6 +72,44 @@ impl Diagnostics {
             file: file.to_owned(),
             items,
             source: source.to_owned(),
+        }
+    }
+}
+
+impl Diagnostics {
+    /// One error at `line:col` (1-based) of `source`.
+    pub fn at(file: &str, source: &str, line: usize, col: usize, message: String) -> Self {
+        Diagnostics {
+            file: file.to_owned(),
+            items: vec![(line, col, message)],
+            source: source.to_owned(),
+        }
+    }
+}
+
+/// A spec file's bytes as text, or the error at the first byte that is not UTF-8 (its line, and
+/// its column counted in characters, as every other error).
+pub fn decode(file: &str, bytes: Vec<u8>) -> Result<String, Diagnostics> {
+    match String::from_utf8(bytes) {
+        Ok(text) => Ok(text),
+        Err(e) => {
+            let bytes = e.as_bytes();
+            let at = e.utf8_error().valid_up_to();
+            let valid = std::str::from_utf8(&bytes[..at]).unwrap_or_default();
+            let line_start = valid.rfind('\n').map_or(0, |i| i + 1);
+            let line = valid.matches('\n').count() + 1;
+            let col = valid[line_start..].chars().count() + 1;
+            let shown = String::from_utf8_lossy(bytes);
+            Err(Diagnostics::at(
+                file,
+                &shown,
+                line,
+                col,
+                format!(
+                    "the spec is not UTF-8 text: byte 0x{:02x} (offset {at}) is invalid",
+                    bytes[at]
+                ),
+            ))
         }
     }
 }
@@ -134,6 +177,21 @@ fn edit_distance(a: &str, b: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn invalid_utf8_is_located_at_its_first_bad_byte() {
+        let d = decode(
+            "x.lac",
+            b"controller C {\n  signals \xce\xbd, \xff;\n}".to_vec(),
+        )
+        .unwrap_err();
+        assert_eq!(d.items.len(), 1);
+        let (line, col, msg) = &d.items[0];
+        assert_eq!((*line, *col), (2, 14), "{msg}");
+        assert!(msg.contains("0xff"), "{msg}");
+        assert!(d.to_string().starts_with("x.lac:2:14: error: "), "{d}");
+        assert_eq!(decode("x.lac", b"ok".to_vec()).unwrap(), "ok");
+    }
 
     #[test]
     fn suggests_near_names_only() {

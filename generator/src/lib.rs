@@ -54,7 +54,8 @@ pub struct Compiled {
     pub law: Law,
 }
 
-/// parse → lower → check → derive, for tokens (the proc macro's input or a parsed file).
+/// parse → lower → check → derive, for tokens (the proc macro's input or a parsed file) of a
+/// controller; a robot spec is an error here (see [`robot::compile`]).
 pub fn compile(tokens: TokenStream) -> syn::Result<Compiled> {
     let spec = ast::parse(tokens)?;
     let mut cx = diag::Ctxt::new();
@@ -77,14 +78,17 @@ pub fn compile_str(file: &str, source: &str) -> Result<Compiled, Diagnostics> {
 }
 
 /// A spec's text as tokens (with line and column spans), or where it fails to tokenize.
+/// Brackets nested deeper than [`ast::MAX_DEPTH`] are refused here, at `line:col`.
 pub(crate) fn tokenize(file: &str, source: &str) -> Result<TokenStream, Diagnostics> {
-    source.parse().map_err(|e: proc_macro2::LexError| {
+    let tokens: TokenStream = source.parse().map_err(|e: proc_macro2::LexError| {
         Diagnostics::new(
             file,
             source,
             syn::Error::new(e.span(), format!("cannot tokenize the spec: {e}")),
         )
-    })
+    })?;
+    ast::check_nesting(&tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+    Ok(tokens)
 }
 
 /// Formats emitted items and puts the generated-file header naming `file` on top.
@@ -131,10 +135,11 @@ pub fn generate_str(file: &str, source: &str) -> Result<Generated, Diagnostics> 
 
 /// [`generate_str`] with overrides.
 pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Generated, Diagnostics> {
-    if robot::is_robot(source) {
+    let tokens = tokenize(file, source)?;
+    if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
         return robot::emit::generate_str(file, source);
     }
-    let mut c = compile_str(file, source)?;
+    let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
     if let Some(real) = options.real {
         c.model.real = real;
     }
@@ -149,32 +154,25 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
 
 /// The proc macro's work: tokens in, the controller's items (or every error) out.
 pub fn expand(tokens: TokenStream) -> TokenStream {
-    let text = tokens.to_string();
-    if robot::is_robot(&text) {
-        return match robot::compile(tokens) {
-            Ok(mut c) => match robot::emit::emit(&mut c, &text).parse::<TokenStream>() {
-                Ok(ts) => respan(ts, proc_macro2::Span::mixed_site()),
-                Err(e) => syn::Error::new(
-                    proc_macro2::Span::call_site(),
-                    format!("internal error: {e}"),
-                )
-                .to_compile_error(),
-            },
-            Err(e) => e.to_compile_error(),
-        };
+    if let Err(e) = ast::check_nesting(&tokens) {
+        return e.to_compile_error();
     }
-    match compile(tokens) {
-        Ok(c) => {
-            let body = emit::emit(&c.model, &c.law, &text);
-            match body.parse::<TokenStream>() {
-                Ok(ts) => respan(ts, proc_macro2::Span::mixed_site()),
-                Err(e) => syn::Error::new(
-                    proc_macro2::Span::call_site(),
-                    format!("internal error: {e}"),
-                )
-                .to_compile_error(),
-            }
+    let text = tokens.to_string();
+    let body = match ast::item_kind(&tokens) {
+        Some(ast::ItemKind::Robot) => {
+            robot::compile(tokens).map(|mut c| robot::emit::emit(&mut c, &text))
         }
+        _ => compile(tokens).map(|c| emit::emit(&c.model, &c.law, &text)),
+    };
+    match body {
+        Ok(body) => match body.parse::<TokenStream>() {
+            Ok(ts) => respan(ts, proc_macro2::Span::mixed_site()),
+            Err(e) => syn::Error::new(
+                proc_macro2::Span::call_site(),
+                format!("internal error: {e}"),
+            )
+            .to_compile_error(),
+        },
         Err(e) => e.to_compile_error(),
     }
 }

@@ -15,7 +15,7 @@ use proc_macro2::Span;
 use syn::Ident;
 
 use super::syntax::{RobotItem, RobotSpec};
-use crate::ast::{Expr, ParamDecl};
+use crate::ast::{Expr, ParamDecl, Product};
 use crate::diag::Ctxt;
 use crate::diff::derivative;
 use crate::eval::{Env, eval};
@@ -173,291 +173,464 @@ fn lower_params(
         .collect()
 }
 
-/// Lowers a robot spec, reporting every mistake found.
-pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
-    let mut graph = Graph::new();
-    let mut n = None;
-    let mut groups: [Vec<ParamDecl>; 3] = Default::default();
-    let mut matrices: BTreeMap<String, (Span, Vec<Vec<Expr>>)> = BTreeMap::new();
-    let mut vectors: BTreeMap<String, (Span, Vec<Expr>)> = BTreeMap::new();
-    let mut nonlinear_decl = Vec::new();
-    let mut gains_decl = Vec::new();
-    let mut law_decl = None;
-    let mut estimator = EstimatorKind::Full;
-    let mut truth_decl = Vec::new();
-    let mut desired_decl = Vec::new();
-    for item in spec.items {
-        match item {
-            RobotItem::Joints(_, lit) => {
-                n = lit
-                    .base10_parse::<usize>()
-                    .ok()
-                    .filter(|&k| (1..=16).contains(&k))
-                    .or_else(|| {
-                        cx.error(lit.span(), "joints must be a whole number from 1 to 16");
-                        None
-                    })
-            }
-            RobotItem::Params(kw, ps) => {
-                let k = ["params", "alpha", "theta"]
-                    .iter()
-                    .position(|w| kw == w)
-                    .unwrap_or(0);
-                groups[k].extend(ps);
-            }
-            RobotItem::Matrix(kw, span, rows) => {
-                matrices.insert(kw.to_string(), (span, rows));
-            }
-            RobotItem::Vector(kw, span, v) => {
-                vectors.insert(kw.to_string(), (span, v));
-            }
-            RobotItem::Nonlinear(_, joint, p) => nonlinear_decl.push((joint, p)),
-            RobotItem::Gains(_, g) => gains_decl.extend(g),
-            RobotItem::Law(_, kind, eps) => law_decl = Some((kind, eps)),
-            RobotItem::Estimator(_, k) => match k.to_string().as_str() {
-                "full" => estimator = EstimatorKind::Full,
-                "scalar" => estimator = EstimatorKind::Scalar,
-                other => cx.error(
-                    k.span(),
-                    format!("unknown estimator `{other}`; expected `full` or `scalar`"),
-                ),
-            },
-            RobotItem::Assign(kw, list) => {
-                if kw == "truth" {
-                    truth_decl.extend(list);
-                } else {
-                    desired_decl.extend(list);
+/// A matrix item: its outer bracket and its rows, each with its bracket.
+type MatrixDecl = (Span, Vec<(Span, Vec<Expr>)>);
+
+/// A vector item: its bracket and its entries.
+type VectorDecl = (Span, Vec<Expr>);
+
+/// The law item: `lp`, `sign` or `smooth` with its ε vector.
+type LawDecl = (Ident, Option<VectorDecl>);
+
+/// The items of a robot spec, gathered by kind.
+#[derive(Default)]
+struct Decls {
+    joints: Option<syn::LitInt>,
+    groups: [Vec<ParamDecl>; 3],
+    matrices: BTreeMap<String, MatrixDecl>,
+    vectors: BTreeMap<String, (Span, Vec<Expr>)>,
+    nonlinear: Vec<(syn::LitInt, Box<Product>)>,
+    gains: Vec<(Ident, Span, Vec<Expr>)>,
+    law: Option<LawDecl>,
+    /// `None` for the default, full estimators.
+    estimator: Option<EstimatorKind>,
+    truth: Vec<(Ident, Expr)>,
+    desired: Vec<(Ident, Expr)>,
+}
+
+impl Decls {
+    /// Sorts the items by kind; an item that may appear once and appears again is an error.
+    fn gather(items: Vec<RobotItem>, cx: &mut Ctxt) -> Decls {
+        let mut d = Decls::default();
+        for item in items {
+            match item {
+                RobotItem::Joints(kw, lit) => {
+                    if d.joints.replace(lit).is_some() {
+                        twice(cx, &kw);
+                    }
+                }
+                RobotItem::Params(kw, ps) => {
+                    let k = ["params", "alpha", "theta"]
+                        .iter()
+                        .position(|w| kw == w)
+                        .unwrap_or(0);
+                    d.groups[k].extend(ps);
+                }
+                RobotItem::Matrix(kw, span, rows) => {
+                    if d.matrices.insert(kw.to_string(), (span, rows)).is_some() {
+                        twice(cx, &kw);
+                    }
+                }
+                RobotItem::Vector(kw, span, v) => {
+                    if d.vectors.insert(kw.to_string(), (span, v)).is_some() {
+                        twice(cx, &kw);
+                    }
+                }
+                RobotItem::Nonlinear(_, joint, p) => d.nonlinear.push((joint, p)),
+                RobotItem::Gains(_, g) => d.gains.extend(g),
+                RobotItem::Law(kw, kind, eps) => {
+                    if d.law.replace((kind, eps)).is_some() {
+                        twice(cx, &kw);
+                    }
+                }
+                RobotItem::Estimator(_, k) => match k.to_string().as_str() {
+                    "full" => d.estimator = Some(EstimatorKind::Full),
+                    "scalar" => d.estimator = Some(EstimatorKind::Scalar),
+                    other => cx.error(
+                        k.span(),
+                        format!("unknown estimator `{other}`; expected `full` or `scalar`"),
+                    ),
+                },
+                RobotItem::Assign(kw, list) => {
+                    if kw == "truth" {
+                        d.truth.extend(list);
+                    } else {
+                        d.desired.extend(list);
+                    }
                 }
             }
         }
+        d
     }
-    let Some(n) = n else {
-        cx.error(spec.name.span(), "missing `joints n;`");
-        return None;
-    };
-    let mut scope = joint_scope(n);
-    let base = scope.clone();
-    let mut params = Vec::new();
-    for (k, group) in groups.iter().enumerate() {
-        params.extend(lower_params(group, &mut graph, &base, cx, k == 2));
+
+    /// n from `joints n;`, 1 to 16.
+    fn joints(&self, name: &Ident, cx: &mut Ctxt) -> Option<usize> {
+        let Some(lit) = &self.joints else {
+            cx.error(name.span(), "missing `joints n;`");
+            return None;
+        };
+        let n = lit
+            .base10_parse::<usize>()
+            .ok()
+            .filter(|k| (1..=16).contains(k));
+        if n.is_none() {
+            cx.error(lit.span(), "joints must be a whole number from 1 to 16");
+        }
+        n
     }
-    let (n_a, n_alpha) = (groups[0].len(), groups[1].len());
-    for (j, p) in params.iter().enumerate() {
-        let name = p.name.to_string();
-        if scope
-            .names
-            .insert(name.clone(), Resolved::Var(Var::Param(j as u16)))
-            .is_some()
-        {
+}
+
+fn twice(cx: &mut Ctxt, kw: &Ident) {
+    cx.error(
+        kw.span(),
+        format!("`{kw}` is given twice; a robot spec has one"),
+    );
+}
+
+/// Every size of the spec against n joints (and n_a, n_α parameters): matrices n×n (the
+/// regressor n×n_a), vectors of n entries, product components and bound maps that agree, gains
+/// of the right length. Each mistake is reported where it is, with the size that would be right;
+/// `false` when any was found: lowering stops there, so no later stage sees a wrong size.
+fn check_shapes(d: &Decls, name: &Ident, n: usize, cx: &mut Ctxt) -> bool {
+    let before = cx.error_count();
+    let (n_a, n_alpha) = (d.groups[0].len(), d.groups[1].len());
+    match d.matrices.get("inertia") {
+        Some(m) => matrix_shape(cx, "inertia", m, n, n, "joint"),
+        None => cx.error(name.span(), "missing `inertia [[…], …];`"),
+    }
+    if let Some(m) = d.matrices.get("coriolis") {
+        matrix_shape(cx, "coriolis", m, n, n, "joint");
+    }
+    if let Some(m) = d.matrices.get("regressor") {
+        matrix_shape(cx, "regressor", m, n, n_a, "dynamic parameter");
+    }
+    for (key, (span, v)) in &d.vectors {
+        if v.len() != n {
             cx.error(
-                p.name.span(),
-                format!("`{name}` is declared twice or clashes with a joint variable"),
+                *span,
+                format!(
+                    "`{key}` needs {n} entries, one per joint, found {}",
+                    v.len()
+                ),
             );
         }
     }
-    let matrix = |graph: &mut Graph, cx: &mut Ctxt, key: &str, required: bool| -> Vec<Vec<Id>> {
-        match matrices.get(key) {
-            Some((span, rows)) => {
-                if rows.len() != n || rows.iter().any(|r| r.len() != n) {
-                    cx.error(*span, format!("`{key}` must be {n}×{n} for {n} joints"));
-                }
-                rows.iter()
-                    .map(|r| r.iter().map(|e| expr(graph, &scope, e, cx)).collect())
-                    .collect()
-            }
-            None => {
-                if required {
-                    cx.error(spec.name.span(), format!("missing `{key} [[…], …];`"));
-                }
-                vec![vec![graph.constant(0.0); n]; n]
-            }
+    if let Some((_, Some((span, eps)))) = &d.law {
+        if eps.len() != n {
+            cx.error(
+                *span,
+                format!("ε needs {n} entries, one per joint, found {}", eps.len()),
+            );
         }
-    };
-    let inertia = matrix(&mut graph, cx, "inertia", true);
-    let coriolis = matrix(&mut graph, cx, "coriolis", false);
-    let vector = |graph: &mut Graph, cx: &mut Ctxt, key: &str| -> Option<(Span, Vec<Id>)> {
-        vectors.get(key).map(|(span, v)| {
-            if v.len() != n {
+    }
+    gain_shapes(cx, &d.gains, [n_a, n_alpha, 2 * n]);
+    nonlinear_shapes(cx, &d.nonlinear, n);
+    cx.error_count() == before
+}
+
+/// A matrix of `rows`×`cols`: a missing row is reported at the matrix, an extra one or a row of
+/// the wrong length at that row.
+fn matrix_shape(
+    cx: &mut Ctxt,
+    key: &str,
+    (span, m): &MatrixDecl,
+    rows: usize,
+    cols: usize,
+    col_what: &str,
+) {
+    let shape = format!("`{key}` must be {rows}×{cols}");
+    if m.len() < rows {
+        cx.error(
+            *span,
+            format!(
+                "{shape}: it has {} row{}, one per joint is needed",
+                m.len(),
+                plural(m.len())
+            ),
+        );
+    }
+    for (i, (row_span, row)) in m.iter().enumerate() {
+        if i >= rows {
+            cx.error(
+                *row_span,
+                format!("{shape}: row {} is one too many ({rows} joints)", i + 1),
+            );
+        } else if row.len() != cols {
+            cx.error(
+                *row_span,
+                format!(
+                    "{shape}: row {} has {} entr{}, one per {col_what} is needed",
+                    i + 1,
+                    row.len(),
+                    if row.len() == 1 { "y" } else { "ies" }
+                ),
+            );
+        }
+    }
+}
+
+fn plural(k: usize) -> &'static str {
+    if k == 1 { "" } else { "s" }
+}
+
+/// `gains a […], alpha […], beta […]`: n_a, n_α and 2n entries, or one for all.
+fn gain_shapes(cx: &mut Ctxt, gains: &[(Ident, Span, Vec<Expr>)], wanted: [usize; 3]) {
+    for (which, span, v) in gains {
+        let Some(k) = ["a", "alpha", "beta"].iter().position(|w| which == w) else {
+            cx.error(
+                which.span(),
+                format!("unknown gain `{which}`; expected a, alpha or beta"),
+            );
+            continue;
+        };
+        if v.len() != wanted[k] && v.len() != 1 {
+            cx.error(
+                *span,
+                format!(
+                    "`{which}` gains need {} entries (or 1 for all), found {}",
+                    wanted[k],
+                    v.len()
+                ),
+            );
+        }
+    }
+}
+
+/// Each `nonlinear i: [g…] * [h…] bounds g: […], h: […]`: a joint 1…n given once, g and h of
+/// one non-zero length, one bound map per component.
+fn nonlinear_shapes(cx: &mut Ctxt, decls: &[(syn::LitInt, Box<Product>)], n: usize) {
+    let mut seen = vec![false; n];
+    for (joint, p) in decls {
+        match joint
+            .base10_parse::<usize>()
+            .ok()
+            .filter(|i| (1..=n).contains(i))
+        {
+            Some(i) if seen[i - 1] => cx.error(
+                joint.span(),
+                format!("joint {i} has two `nonlinear` items; give its f_N as one product"),
+            ),
+            Some(i) => seen[i - 1] = true,
+            None => cx.error(joint.span(), format!("joint must be 1…{n}")),
+        }
+        if p.g.is_empty() || p.h.is_empty() {
+            cx.error(p.g_span, "g and h need at least one component each");
+        } else if p.g.len() != p.h.len() {
+            cx.error(
+                p.h_span,
+                format!(
+                    "g has {} components and h has {}: g·h needs vectors of one length",
+                    p.g.len(),
+                    p.h.len()
+                ),
+            );
+        }
+        for (which, (span, maps), k) in
+            [("g", &p.g_bounds, p.g.len()), ("h", &p.h_bounds, p.h.len())]
+        {
+            if maps.len() != k {
                 cx.error(
                     *span,
                     format!(
-                        "`{key}` needs {n} entries, one per joint, found {}",
-                        v.len()
+                        "{which} has {k} component{} but {} bound map{} given: one `{{θ_j: L_kj(x)}}` per component",
+                        plural(k),
+                        maps.len(),
+                        if maps.len() == 1 { " is" } else { "s are" }
                     ),
                 );
             }
-            (
-                *span,
-                v.iter().map(|e| expr(graph, &scope, e, cx)).collect(),
-            )
-        })
-    };
-    let zero = graph.constant(0.0);
-    let gravity = vector(&mut graph, cx, "gravity").map_or(vec![zero; n], |v| v.1);
-    let friction_decl = vector(&mut graph, cx, "friction");
-    let friction = friction_decl
-        .as_ref()
-        .map_or(vec![zero; n], |v| v.1.clone());
-    let numbers = |graph: &mut Graph, cx: &mut Ctxt, key: &str, default: f64| -> Vec<f64> {
-        match vectors.get(key) {
-            Some((_, v)) => v
-                .iter()
-                .map(|e| positive(graph, &base, e, cx, key))
-                .collect(),
-            None => vec![default; n],
         }
-    };
-    let lambda = numbers(&mut graph, cx, "lambda", 1.0);
-    let kd = numbers(&mut graph, cx, "kd", 1.0);
+    }
+}
 
-    // Nonlinear friction per joint.
-    let mut nonlinear: Vec<Option<Nonlinear>> = vec![None; n];
-    for (joint, p) in nonlinear_decl {
-        let Some(i) = joint
-            .base10_parse::<usize>()
-            .ok()
-            .filter(|&i| (1..=n).contains(&i))
-        else {
-            cx.error(joint.span(), format!("joint must be 1…{n}"));
-            continue;
-        };
-        let mut g: Vec<Id> =
-            p.g.iter()
-                .map(|e| expr(&mut graph, &scope, e, cx))
-                .collect();
-        if p.minus.is_some() {
-            g = g.into_iter().map(|c| graph.neg(c)).collect();
-        }
-        let h: Vec<Id> =
-            p.h.iter()
-                .map(|e| expr(&mut graph, &scope, e, cx))
-                .collect();
-        if g.len() != h.len() {
-            cx.error(
-                p.h_span,
-                format!("g has {} components and h has {}", g.len(), h.len()),
-            );
-        }
-        let g_bounds = p
-            .g_bounds
-            .1
-            .iter()
-            .map(|b| bound_map(&mut graph, &scope, b, cx))
-            .collect();
-        let h_bounds = p
-            .h_bounds
-            .1
-            .iter()
-            .map(|b| bound_map(&mut graph, &scope, b, cx))
-            .collect();
-        let gbar = p.gbar.as_ref().map(|e| expr(&mut graph, &scope, e, cx));
-        let hbar = p.hbar.as_ref().map(|e| expr(&mut graph, &scope, e, cx));
-        nonlinear[i - 1] = Some(Nonlinear {
-            g,
-            h,
-            g_bounds,
-            h_bounds,
-            gbar,
-            hbar,
-        });
+/// The state of lowering one robot: its graph, its names, where errors go.
+struct Lowering<'a> {
+    graph: Graph,
+    /// Joint variables and parameters.
+    scope: Scope,
+    /// Joint variables only (numbers: gains, Λ, K_D, ε, true values).
+    base: Scope,
+    cx: &'a mut Ctxt,
+    n: usize,
+    zero: Id,
+}
+
+impl Lowering<'_> {
+    fn expr(&mut self, e: &Expr) -> Id {
+        expr(&mut self.graph, &self.scope, e, self.cx)
     }
 
-    // Gains.
-    let mut gains = [vec![1.0; n_a], vec![1.0; n_alpha], vec![1.0; 2 * n]];
-    for (which, span, v) in gains_decl {
-        let k = match which.to_string().as_str() {
-            "a" => 0,
-            "alpha" => 1,
-            "beta" => 2,
-            other => {
-                cx.error(
-                    which.span(),
-                    format!("unknown gain `{other}`; expected a, alpha or beta"),
+    fn exprs(&mut self, v: &[Expr]) -> Vec<Id> {
+        v.iter().map(|e| self.expr(e)).collect()
+    }
+
+    fn positive(&mut self, e: &Expr, what: &str) -> f64 {
+        positive(&mut self.graph, &self.base, e, self.cx, what)
+    }
+
+    /// Declares every parameter in `scope`, as Param(j) in order.
+    fn declare(&mut self, params: &[Param]) {
+        for (j, p) in params.iter().enumerate() {
+            let name = p.name.to_string();
+            if self
+                .scope
+                .names
+                .insert(name.clone(), Resolved::Var(Var::Param(j as u16)))
+                .is_some()
+            {
+                self.cx.error(
+                    p.name.span(),
+                    format!("`{name}` is declared twice or clashes with a joint variable"),
                 );
-                continue;
             }
-        };
-        let values: Vec<f64> = v
-            .iter()
-            .map(|e| positive(&mut graph, &base, e, cx, "a gain"))
-            .collect();
-        if values.len() != gains[k].len() && values.len() != 1 {
-            cx.error(
-                span,
-                format!(
-                    "`{which}` gains need {} entries (or 1 for a scalar estimator), found {}",
-                    gains[k].len(),
-                    values.len()
-                ),
-            );
         }
-        gains[k] = values;
     }
-    let law = match law_decl {
-        None => {
-            cx.error(
-                spec.name.span(),
+
+    /// An n×n matrix of the spec (its shape checked), or zeros.
+    fn matrix(&mut self, m: Option<&MatrixDecl>) -> Vec<Vec<Id>> {
+        match m {
+            Some((_, rows)) => rows.iter().map(|(_, r)| self.exprs(r)).collect(),
+            None => vec![vec![self.zero; self.n]; self.n],
+        }
+    }
+
+    /// An n-vector of the spec (its length checked), or zeros.
+    fn vector(&mut self, v: Option<&(Span, Vec<Expr>)>) -> Vec<Id> {
+        match v {
+            Some((_, v)) => self.exprs(v),
+            None => vec![self.zero; self.n],
+        }
+    }
+
+    /// Positive numbers per joint (Λ, K_D), `default` for each when absent.
+    fn numbers(&mut self, v: Option<&(Span, Vec<Expr>)>, key: &str, default: f64) -> Vec<f64> {
+        match v {
+            Some((_, v)) => v.iter().map(|e| self.positive(e, key)).collect(),
+            None => vec![default; self.n],
+        }
+    }
+
+    /// f_N,i per joint (shapes checked).
+    fn nonlinear(&mut self, decls: &[(syn::LitInt, Box<Product>)]) -> Vec<Option<Nonlinear>> {
+        let mut out: Vec<Option<Nonlinear>> = vec![None; self.n];
+        for (joint, p) in decls {
+            let Ok(i) = joint.base10_parse::<usize>() else {
+                continue;
+            };
+            let mut g = self.exprs(&p.g);
+            if p.minus.is_some() {
+                g = g.into_iter().map(|c| self.graph.neg(c)).collect();
+            }
+            let h = self.exprs(&p.h);
+            let mut maps = |list: &[crate::ast::BoundMap]| -> Vec<Vec<Bound>> {
+                list.iter()
+                    .map(|b| bound_map(&mut self.graph, &self.scope, b, self.cx))
+                    .collect()
+            };
+            let g_bounds = maps(&p.g_bounds.1);
+            let h_bounds = maps(&p.h_bounds.1);
+            let gbar = p.gbar.as_ref().map(|e| self.expr(e));
+            let hbar = p.hbar.as_ref().map(|e| self.expr(e));
+            out[i - 1] = Some(Nonlinear {
+                g,
+                h,
+                g_bounds,
+                h_bounds,
+                gbar,
+                hbar,
+            });
+        }
+        out
+    }
+
+    /// Γ_a, Γ_α, Γ_β diagonals (lengths checked), 1 where not given.
+    fn gains(
+        &mut self,
+        decls: &[(Ident, Span, Vec<Expr>)],
+        n_a: usize,
+        n_alpha: usize,
+    ) -> [Vec<f64>; 3] {
+        let mut gains = [vec![1.0; n_a], vec![1.0; n_alpha], vec![1.0; 2 * self.n]];
+        for (which, _, v) in decls {
+            if let Some(k) = ["a", "alpha", "beta"].iter().position(|w| which == w) {
+                gains[k] = v.iter().map(|e| self.positive(e, "a gain")).collect();
+            }
+        }
+        gains
+    }
+
+    /// The law item (ε's length checked).
+    fn law(
+        &mut self,
+        name: &Ident,
+        decl: Option<&LawDecl>,
+    ) -> RobotLawKind {
+        let Some((kind, eps)) = decl else {
+            self.cx.error(
+                name.span(),
                 "missing `law lp;`, `law sign;` or `law smooth(eps = […]);`",
             );
-            RobotLawKind::Lp
-        }
-        Some((kind, eps)) => match (kind.to_string().as_str(), eps) {
+            return RobotLawKind::Lp;
+        };
+        match (kind.to_string().as_str(), eps) {
             ("lp", None) => RobotLawKind::Lp,
             ("sign", None) => RobotLawKind::Sign,
-            ("smooth", Some((span, v))) => {
-                if v.len() != n {
-                    cx.error(span, format!("ε needs one entry per joint ({n})"));
-                }
-                RobotLawKind::Smooth(
-                    v.iter()
-                        .map(|e| positive(&mut graph, &base, e, cx, "ε"))
-                        .collect(),
-                )
+            ("smooth", Some((_, v))) => {
+                RobotLawKind::Smooth(v.iter().map(|e| self.positive(e, "ε")).collect())
             }
             (other, _) => {
-                cx.error(kind.span(), format!("unknown or malformed law `{other}`; expected `lp`, `sign` or `smooth(eps = [ε₁, …])`"));
+                self.cx.error(kind.span(), format!("unknown or malformed law `{other}`; expected `lp`, `sign` or `smooth(eps = [ε₁, …])`"));
                 RobotLawKind::Lp
             }
-        },
-    };
-
-    // The regressor: E = H q̈_r + C q̇_r + g in placeholders, Y = ∂E/∂a.
-    let qrd = |g: &mut Graph, k: usize| g.var(Var::Signal((5 * n + k) as u16));
-    let qrdd = |g: &mut Graph, k: usize| g.var(Var::Signal((6 * n + k) as u16));
-    let mut regressor = Vec::new();
-    let mut sums = Vec::new();
-    let is_a = |v: Var| matches!(v, Var::Param(j) if usize::from(j) < n_a);
-    let is_alpha =
-        |v: Var| matches!(v, Var::Param(j) if (n_a..n_a + n_alpha).contains(&usize::from(j)));
-    let inertia_span = matrices.get("inertia").map_or(spec.name.span(), |m| m.0);
-    for i in 0..n {
-        let mut terms = Vec::new();
-        for k in 0..n {
-            let (a, b) = (qrdd(&mut graph, k), qrd(&mut graph, k));
-            terms.push(graph.mul(inertia[i][k], a));
-            terms.push(graph.mul(coriolis[i][k], b));
         }
-        terms.push(gravity[i]);
-        let e = graph.sum(terms);
-        let mut row = Vec::new();
-        for j in 0..n_a {
-            match derivative(&mut graph, e, Var::Param(j as u16)) {
-                Ok(d) if !graph.depends_on(d, is_a) => row.push(d),
-                _ => {
-                    cx.error(inertia_span, format!("H, C and g must be linear in the dynamic parameters a; row {} is not linear in `{}`", i + 1, params[j].name));
-                    row.push(zero);
+    }
+
+    /// Y = ∂E/∂a for E = H q̈_r + C q̇_r + g in the placeholders, each row checked linear in a;
+    /// returns Y and the rows of E.
+    fn regressor(
+        &mut self,
+        parts: [&[Vec<Id>]; 2],
+        gravity: &[Id],
+        params: &[Param],
+        n_a: usize,
+        span: Span,
+    ) -> (Vec<Vec<Id>>, Vec<Id>) {
+        let n = self.n;
+        let [inertia, coriolis] = parts;
+        let is_a = |v: Var| matches!(v, Var::Param(j) if usize::from(j) < n_a);
+        let (mut regressor, mut sums) = (Vec::new(), Vec::new());
+        for i in 0..n {
+            let g = &mut self.graph;
+            let mut terms = Vec::new();
+            for k in 0..n {
+                let (a, b) = (
+                    g.var(Var::Signal((6 * n + k) as u16)),
+                    g.var(Var::Signal((5 * n + k) as u16)),
+                );
+                terms.push(g.mul(inertia[i][k], a));
+                terms.push(g.mul(coriolis[i][k], b));
+            }
+            terms.push(gravity[i]);
+            let e = g.sum(terms);
+            let mut row = Vec::new();
+            for j in 0..n_a {
+                match derivative(g, e, Var::Param(j as u16)) {
+                    Ok(d) if !g.depends_on(d, is_a) => row.push(d),
+                    _ => {
+                        self.cx.error(span, format!("H, C and g must be linear in the dynamic parameters a; row {} is not linear in `{}`", i + 1, params[j].name));
+                        row.push(self.zero);
+                    }
                 }
             }
+            if !linear_remainder_zero(&mut self.graph, e, &row, n_a) {
+                self.cx.error(span, format!("row {} of H q̈_r + C q̇_r + g has a part free of a: every entry must be a combination of the parameters a", i + 1));
+            }
+            regressor.push(row);
+            sums.push(e);
         }
-        if !linear_remainder_zero(&mut graph, e, &row, n_a) {
-            cx.error(inertia_span, format!("row {} of H q̈_r + C q̇_r + g has a part free of a: every entry must be a combination of the parameters a", i + 1));
-        }
-        regressor.push(row);
-        sums.push(e);
+        (regressor, sums)
     }
-    // Y given directly: used as written, after checking Y·a = H q̈_r + C q̇_r + g.
-    if let Some((span, rows)) = matrices.get("regressor") {
-        let mut yscope = scope.clone();
+
+    /// Y given directly (its shape checked): used as written, after checking
+    /// Y·a = H q̈_r + C q̇_r + g row by row.
+    fn given_regressor(
+        &mut self,
+        (span, rows): &MatrixDecl,
+        sums: &[Id],
+        n_a: usize,
+    ) -> Vec<Vec<Id>> {
+        let n = self.n;
+        let mut yscope = self.scope.clone();
         for k in 0..n {
             yscope.names.insert(
                 format!("dqr{}", k + 1),
@@ -468,74 +641,148 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
                 Resolved::Var(Var::Signal((6 * n + k) as u16)),
             );
         }
-        if rows.len() != n || rows.iter().any(|r| r.len() != n_a) {
-            cx.error(*span, format!("`regressor` must be {n}×{n_a}: one row per joint, one column per dynamic parameter"));
-        } else {
-            let given: Vec<Vec<Id>> = rows
-                .iter()
-                .map(|r| r.iter().map(|e| expr(&mut graph, &yscope, e, cx)).collect())
-                .collect();
-            for (i, row) in given.iter().enumerate() {
-                if row.iter().any(|&y| graph.depends_on(y, is_a)) {
-                    cx.error(*span, format!("row {} of the regressor depends on a; Y must be free of the parameters it multiplies", i + 1));
-                } else if !linear_remainder_zero(&mut graph, sums[i], row, n_a) {
-                    cx.error(*span, format!("row {} of the regressor does not give H q̈_r + C q̇_r + g: Y·a differs from the model", i + 1));
-                }
-            }
-            regressor = given;
-        }
-    }
-    let friction_span = friction_decl.as_ref().map_or(spec.name.span(), |v| v.0);
-    let mut z = Vec::new();
-    for (i, &f) in friction.iter().enumerate() {
-        let mut row = Vec::new();
-        for j in 0..n_alpha {
-            match derivative(&mut graph, f, Var::Param((n_a + j) as u16)) {
-                Ok(d) if !graph.depends_on(d, is_alpha) => row.push(d),
-                _ => {
-                    cx.error(
-                        friction_span,
-                        format!(
-                            "the friction Zα must be linear in α; joint {} is not linear in `{}`",
-                            i + 1,
-                            params[n_a + j].name
-                        ),
-                    );
-                    row.push(zero);
-                }
+        let is_a = |v: Var| matches!(v, Var::Param(j) if usize::from(j) < n_a);
+        let given: Vec<Vec<Id>> = rows
+            .iter()
+            .map(|(_, r)| {
+                r.iter()
+                    .map(|e| expr(&mut self.graph, &yscope, e, self.cx))
+                    .collect()
+            })
+            .collect();
+        for (i, row) in given.iter().enumerate() {
+            if row.iter().any(|&y| self.graph.depends_on(y, is_a)) {
+                self.cx.error(*span, format!("row {} of the regressor depends on a; Y must be free of the parameters it multiplies", i + 1));
+            } else if !linear_remainder_zero(&mut self.graph, sums[i], row, n_a) {
+                self.cx.error(*span, format!("row {} of the regressor does not give H q̈_r + C q̇_r + g: Y·a differs from the model", i + 1));
             }
         }
-        z.push(row);
+        given
     }
 
-    let mut truth = vec![f64::NAN; params.len()];
-    for (name, e) in &truth_decl {
-        let v = number(&mut graph, &base, e, cx, "a true value").unwrap_or(f64::NAN);
-        match params.iter().position(|p| p.name == *name) {
-            Some(j) => truth[j] = v,
-            None => cx.error(name.span(), format!("`{name}` is not a parameter")),
+    /// Z = ∂(Zα)/∂α, each joint checked linear in α.
+    fn friction_regressor(
+        &mut self,
+        friction: &[Id],
+        params: &[Param],
+        [n_a, n_alpha]: [usize; 2],
+        span: Span,
+    ) -> Vec<Vec<Id>> {
+        let is_alpha =
+            |v: Var| matches!(v, Var::Param(j) if (n_a..n_a + n_alpha).contains(&usize::from(j)));
+        let mut z = Vec::new();
+        for (i, &f) in friction.iter().enumerate() {
+            let mut row = Vec::new();
+            for j in 0..n_alpha {
+                match derivative(&mut self.graph, f, Var::Param((n_a + j) as u16)) {
+                    Ok(d) if !self.graph.depends_on(d, is_alpha) => row.push(d),
+                    _ => {
+                        self.cx.error(
+                            span,
+                            format!(
+                                "the friction Zα must be linear in α; joint {} is not linear in `{}`",
+                                i + 1,
+                                params[n_a + j].name
+                            ),
+                        );
+                        row.push(self.zero);
+                    }
+                }
+            }
+            z.push(row);
         }
+        z
     }
-    let mut time_scope = base.clone();
-    time_scope
-        .names
-        .insert("t".into(), Resolved::Var(Var::Time));
-    let mut desired = vec![zero; n];
-    for (name, e) in &desired_decl {
-        let id = expr(&mut graph, &time_scope, e, cx);
-        match name
-            .to_string()
-            .strip_prefix('q')
-            .and_then(|k| k.parse::<usize>().ok())
-            .filter(|&k| (1..=n).contains(&k))
-        {
-            Some(k) => desired[k - 1] = id,
-            None => cx.error(
-                name.span(),
-                format!("`{name}` is not a joint: desired positions are q1…q{n}"),
-            ),
+
+    /// The true value of every parameter given in `truth` (NaN for the others).
+    fn truth(&mut self, decls: &[(Ident, Expr)], params: &[Param]) -> Vec<f64> {
+        let mut truth = vec![f64::NAN; params.len()];
+        for (name, e) in decls {
+            let v =
+                number(&mut self.graph, &self.base, e, self.cx, "a true value").unwrap_or(f64::NAN);
+            match params.iter().position(|p| p.name == *name) {
+                Some(j) => truth[j] = v,
+                None => self
+                    .cx
+                    .error(name.span(), format!("`{name}` is not a parameter")),
+            }
         }
+        truth
     }
+
+    /// q_d,i(t) per joint from `desired` (0 where not given).
+    fn desired(&mut self, decls: &[(Ident, Expr)]) -> Vec<Id> {
+        let n = self.n;
+        let mut time_scope = self.base.clone();
+        time_scope
+            .names
+            .insert("t".into(), Resolved::Var(Var::Time));
+        let mut desired = vec![self.zero; n];
+        for (name, e) in decls {
+            let id = expr(&mut self.graph, &time_scope, e, self.cx);
+            match name
+                .to_string()
+                .strip_prefix('q')
+                .and_then(|k| k.parse::<usize>().ok())
+                .filter(|&k| (1..=n).contains(&k))
+            {
+                Some(k) => desired[k - 1] = id,
+                None => self.cx.error(
+                    name.span(),
+                    format!("`{name}` is not a joint: desired positions are q1…q{n}"),
+                ),
+            }
+        }
+        desired
+    }
+}
+
+/// Lowers a robot spec, reporting every mistake found; `None` (with the errors in `cx`) at a
+/// structural mistake — a size, a length or a count that disagrees with `joints` — before any
+/// expression is lowered, so nothing downstream indexes past a short matrix or vector.
+pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
+    let d = Decls::gather(spec.items, cx);
+    let n = d.joints(&spec.name, cx)?;
+    if !check_shapes(&d, &spec.name, n, cx) {
+        return None;
+    }
+    let mut graph = Graph::new();
+    let zero = graph.constant(0.0);
+    let base = joint_scope(n);
+    let mut lw = Lowering {
+        graph,
+        scope: base.clone(),
+        base,
+        cx,
+        n,
+        zero,
+    };
+    let mut params = Vec::new();
+    for (k, group) in d.groups.iter().enumerate() {
+        params.extend(lower_params(group, &mut lw.graph, &lw.base, lw.cx, k == 2));
+    }
+    let (n_a, n_alpha) = (d.groups[0].len(), d.groups[1].len());
+    lw.declare(&params);
+    let inertia = lw.matrix(d.matrices.get("inertia"));
+    let coriolis = lw.matrix(d.matrices.get("coriolis"));
+    let gravity = lw.vector(d.vectors.get("gravity"));
+    let friction = lw.vector(d.vectors.get("friction"));
+    let lambda = lw.numbers(d.vectors.get("lambda"), "lambda", 1.0);
+    let kd = lw.numbers(d.vectors.get("kd"), "kd", 1.0);
+    let nonlinear = lw.nonlinear(&d.nonlinear);
+    let gains = lw.gains(&d.gains, n_a, n_alpha);
+    let law = lw.law(&spec.name, d.law.as_ref());
+    let span_of = |m: Option<Span>| m.unwrap_or(spec.name.span());
+    let inertia_span = span_of(d.matrices.get("inertia").map(|m| m.0));
+    let (mut regressor, sums) =
+        lw.regressor([&inertia, &coriolis], &gravity, &params, n_a, inertia_span);
+    if let Some(m) = d.matrices.get("regressor") {
+        regressor = lw.given_regressor(m, &sums, n_a);
+    }
+    let friction_span = span_of(d.vectors.get("friction").map(|v| v.0));
+    let z = lw.friction_regressor(&friction, &params, [n_a, n_alpha], friction_span);
+    let truth = lw.truth(&d.truth, &params);
+    let desired = lw.desired(&d.desired);
     Some(Robot {
         name: spec.name,
         doc: spec.doc,
@@ -555,10 +802,10 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
         kd,
         gains,
         law,
-        estimator,
+        estimator: d.estimator.unwrap_or(EstimatorKind::Full),
         truth,
         desired,
-        graph,
+        graph: lw.graph,
     })
 }
 

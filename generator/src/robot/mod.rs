@@ -25,14 +25,21 @@ pub struct CompiledRobot {
 }
 
 /// parse → lower → derive for tokens.
+///
+/// Lowering stops at a structural mistake (a matrix or vector of the wrong size, a count out of
+/// range), so the law is only ever derived for a robot whose every size agrees with `joints`.
 pub fn compile(tokens: TokenStream) -> syn::Result<CompiledRobot> {
+    crate::ast::check_nesting(&tokens)?;
     let spec = <syntax::RobotSpec as Parse>::parse.parse2(tokens)?;
     let mut cx = Ctxt::new();
     let robot = lower::lower(spec, &mut cx);
-    cx.check()?;
-    let mut robot = robot.expect("lowering without errors gives a robot");
-    let law = law::derive(&mut robot);
-    Ok(CompiledRobot { robot, law })
+    match robot {
+        Some(mut robot) if !cx.has_errors() => {
+            let law = law::derive(&mut robot);
+            Ok(CompiledRobot { robot, law })
+        }
+        _ => Err(cx.check().expect_err("lowering stopped without an error")),
+    }
 }
 
 /// Compiles a robot spec's text; errors located in `file`.
@@ -40,10 +47,10 @@ pub fn compile_str(file: &str, source: &str) -> Result<CompiledRobot, Diagnostic
     compile(crate::tokenize(file, source)?).map_err(|e| Diagnostics::new(file, source, e))
 }
 
-/// Whether a spec's text declares a robot (`… robot Name { … }`) rather than a controller.
+/// Whether a spec's text declares a robot (`pub robot Name { … }`) rather than a controller:
+/// decided by the item's keyword ([`crate::ast::item_kind`]), never by words inside it.
 pub fn is_robot(source: &str) -> bool {
-    source.parse::<TokenStream>().is_ok_and(|ts| {
-        ts.into_iter()
-            .any(|tt| matches!(&tt, proc_macro2::TokenTree::Ident(i) if i == "robot"))
-    })
+    source
+        .parse::<TokenStream>()
+        .is_ok_and(|ts| crate::ast::item_kind(&ts) == Some(crate::ast::ItemKind::Robot))
 }

@@ -43,8 +43,9 @@ pub enum RobotItem {
     Joints(Ident, syn::LitInt),
     /// `params …;` (a), `alpha …;` (α) or `theta …;` (θ).
     Params(Ident, Vec<ParamDecl>),
-    /// `inertia [[…], …];`, `coriolis …;` or `regressor …;`
-    Matrix(Ident, Span, Vec<Vec<Expr>>),
+    /// `inertia [[…], …];`, `coriolis …;` or `regressor …;`: the outer bracket, then each row
+    /// with its own bracket.
+    Matrix(Ident, Span, Vec<(Span, Vec<Expr>)>),
     /// `gravity […];`, `friction […];`, `lambda […];`, `kd […];`
     Vector(Ident, Span, Vec<Expr>),
     /// `nonlinear i: product;`
@@ -108,7 +109,7 @@ impl Parse for RobotItem {
                 let b = bracketed!(inner in input);
                 let mut rows = Vec::new();
                 while !inner.is_empty() {
-                    rows.push(vector(&inner)?.1);
+                    rows.push(vector(&inner)?);
                     if inner.parse::<Option<Token![,]>>()?.is_none() {
                         break;
                     }
