@@ -7,7 +7,16 @@ use lac_generator::Compiled;
 use lac_generator::eval::{Env, eval, eval_many};
 use lac_generator::model::LawKind;
 
-/// A simulated run, one row per sample.
+/// The most samples a run may take (10⁸): beyond it a run takes minutes to hours; choose a
+/// larger `dt` or a shorter time.
+pub const MAX_STEPS: usize = 100_000_000;
+
+/// The most samples a run stores for its figure; longer runs keep every k-th sample (and the
+/// last), while the summary is computed over every sample.
+pub const MAX_STORED: usize = 20_000;
+
+/// A simulated run: the stored samples (every [`Run::stride`]-th, at most [`MAX_STORED`]) and
+/// the summary over all of them.
 #[derive(Clone, Debug, Default)]
 pub struct Run {
     /// Sample times.
@@ -24,6 +33,42 @@ pub struct Run {
     pub names: Vec<String>,
     /// ε of the smooth law.
     pub eps: Option<f64>,
+    /// One stored sample per `stride` simulated ones.
+    pub stride: usize,
+    /// The summary over every simulated sample with finite values.
+    pub summary: Summary,
+    /// Where the loop left the reals, if it did; the run stops there.
+    pub diverged: Option<Divergence>,
+}
+
+/// Statistics over every sample of a run up to its end or its divergence.
+#[derive(Clone, Debug, Default)]
+pub struct Summary {
+    /// Samples with finite values.
+    pub samples: usize,
+    /// e at t = 0, if that sample was finite.
+    pub e0: Option<f64>,
+    /// V at t = 0, if that sample was finite.
+    pub v_first: Option<f64>,
+    /// V at the last finite sample.
+    pub v_last: Option<f64>,
+    /// The largest rise of V between consecutive samples (none with fewer than two).
+    pub max_rise: Option<f64>,
+    /// max |e| over the last quarter of the samples (when the run did not diverge).
+    pub tail_error: Option<f64>,
+    /// The first time |e| ≤ ε (smooth law).
+    pub entered: Option<f64>,
+    /// The estimates at the last finite sample.
+    pub estimates: Vec<f64>,
+}
+
+/// The first sample at which the closed loop left the reals.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Divergence {
+    /// Its time.
+    pub t: f64,
+    /// What became infinite or NaN: `e`, `u`, `V`, an estimate or the plant's state.
+    pub what: String,
 }
 
 /// How to simulate.
@@ -39,7 +84,64 @@ pub struct Setup {
     pub substeps: usize,
 }
 
-/// Simulates the spec's closed loop; `Err` when the spec has no plant or θ is incomplete.
+impl Setup {
+    /// The number of samples, round(t_end / dt), or why the setup cannot run: dt and t_end must
+    /// be finite and > 0, give at least one sample and at most [`MAX_STEPS`]; 1 to 1000
+    /// sub-steps.
+    pub fn steps(&self) -> Result<usize, String> {
+        for (name, v) in [("the sample time dt", self.dt), ("the time", self.t_end)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be a finite number > 0, found {v}"));
+            }
+        }
+        if !(1..=1000).contains(&self.substeps) {
+            return Err(format!(
+                "sub-steps per sample must be 1 to 1000, found {}",
+                self.substeps
+            ));
+        }
+        let steps = (self.t_end / self.dt).round();
+        if steps < 1.0 {
+            return Err(format!(
+                "a time of {} s at dt = {} s gives no sample: the time must be at least dt/2",
+                number(self.t_end),
+                number(self.dt)
+            ));
+        }
+        if steps > MAX_STEPS as f64 {
+            return Err(format!(
+                "a time of {} s at dt = {} s is {steps:.3e} samples, more than the limit of 10^8: \
+                 use a larger dt or a shorter time",
+                number(self.t_end),
+                number(self.dt)
+            ));
+        }
+        Ok(steps as usize)
+    }
+}
+
+/// A number as a person writes it: plain when moderate, with an exponent when very large or
+/// small.
+pub fn number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// One sample of the closed loop: what the controller sees and does.
+struct Sample {
+    t: f64,
+    e: f64,
+    u: f64,
+    v: f64,
+    rates: Vec<f64>,
+}
+
+/// Simulates the spec's closed loop; `Err` when the spec has no plant, θ is incomplete or the
+/// setup cannot run ([`Setup::steps`]). A loop that leaves the reals stops there, reported in
+/// [`Run::diverged`].
 pub fn simulate(c: &Compiled, setup: &Setup) -> Result<Run, String> {
     let model = &c.model;
     let law = &c.law;
@@ -54,6 +156,7 @@ pub fn simulate(c: &Compiled, setup: &Setup) -> Result<Run, String> {
             model.params[j].name
         ));
     }
+    let steps = setup.steps()?;
     let gains: Vec<f64> = law.estimates.iter().map(|e| e.gain).collect();
     let eps = match model.law {
         LawKind::Smooth { eps } => Some(eps),
@@ -62,14 +165,14 @@ pub fn simulate(c: &Compiled, setup: &Setup) -> Result<Run, String> {
     let g = &model.graph;
     let mut est: Vec<f64> = law.estimates.iter().map(|e| e.init).collect();
     let mut s = plant.init.clone();
-    let steps = (setup.t_end / setup.dt).round() as usize;
-    let h = setup.dt / setup.substeps as f64;
     let mut run = Run {
         names: law.estimates.iter().map(|e| e.symbol.clone()).collect(),
         eps,
         estimates: vec![Vec::new(); est.len()],
+        stride: steps.div_ceil(MAX_STORED),
         ..Run::default()
     };
+    let h = setup.dt / setup.substeps as f64;
     let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
         let env = Env {
             states: s,
@@ -99,63 +202,195 @@ pub fn simulate(c: &Compiled, setup: &Setup) -> Result<Run, String> {
             eps: eps.unwrap_or(f64::NAN),
             ..Env::default()
         };
-        let u = eval(g, law.control, &env);
-        let rates = eval_many(g, &law.rates, &env);
-        run.t.push(t);
-        run.e.push(e);
-        run.u.push(u);
-        run.v.push(eval(g, law.lyapunov, &env));
-        for (traj, v) in run.estimates.iter_mut().zip(&est) {
-            traj.push(*v);
+        let sample = Sample {
+            t,
+            e,
+            u: eval(g, law.control, &env),
+            v: eval(g, law.lyapunov, &env),
+            rates: eval_many(g, &law.rates, &env),
+        };
+        if let Some(what) = non_finite(&sample, &est, &run.names) {
+            run.diverged = Some(Divergence { t, what });
+            break;
         }
-        for (v, r) in est.iter_mut().zip(&rates) {
+        run.record(k, steps, &sample, &est);
+        for (v, r) in est.iter_mut().zip(&sample.rates) {
             *v += setup.dt * r;
         }
         for i in 0..setup.substeps {
-            let ti = t + i as f64 * h;
-            let add = |a: &[f64], b: &[f64], w: f64| {
-                a.iter()
-                    .zip(b)
-                    .map(|(x, y)| x + w * y)
-                    .collect::<Vec<f64>>()
-            };
-            let k1 = deriv(&s, u, ti);
-            let k2 = deriv(&add(&s, &k1, h / 2.0), u, ti + h / 2.0);
-            let k3 = deriv(&add(&s, &k2, h / 2.0), u, ti + h / 2.0);
-            let k4 = deriv(&add(&s, &k3, h), u, ti + h);
-            for (j, sj) in s.iter_mut().enumerate() {
-                *sj += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
+            s = rk4(&deriv, &s, sample.u, t + i as f64 * h, h);
         }
         if s.iter().any(|v| !v.is_finite()) {
-            return Err(format!("the plant's state left the reals at t = {t}"));
+            run.diverged = Some(Divergence {
+                t: t + setup.dt,
+                what: "the plant's state".into(),
+            });
+            break;
         }
+    }
+    if run.diverged.is_some() {
+        run.summary.tail_error = None;
     }
     Ok(run)
 }
 
+/// What of a sample (or of the estimates it starts from) is not a real number, if any.
+fn non_finite(sample: &Sample, est: &[f64], names: &[String]) -> Option<String> {
+    if !sample.e.is_finite() {
+        return Some("e".into());
+    }
+    if let Some(k) = est.iter().position(|v| !v.is_finite()) {
+        return Some(format!("the estimate {}", names[k]));
+    }
+    if !sample.u.is_finite() {
+        return Some("u".into());
+    }
+    if !sample.v.is_finite() {
+        return Some("V".into());
+    }
+    if sample.rates.iter().any(|r| !r.is_finite()) {
+        return Some("an update rate".into());
+    }
+    None
+}
+
+/// One RK4 step of length `h` from `s` at time `t` with u held.
+fn rk4(
+    deriv: &impl Fn(&[f64], f64, f64) -> Vec<f64>,
+    s: &[f64],
+    u: f64,
+    t: f64,
+    h: f64,
+) -> Vec<f64> {
+    let add = |a: &[f64], b: &[f64], w: f64| -> Vec<f64> {
+        a.iter().zip(b).map(|(x, y)| x + w * y).collect()
+    };
+    let k1 = deriv(s, u, t);
+    let k2 = deriv(&add(s, &k1, h / 2.0), u, t + h / 2.0);
+    let k3 = deriv(&add(s, &k2, h / 2.0), u, t + h / 2.0);
+    let k4 = deriv(&add(s, &k3, h), u, t + h);
+    s.iter()
+        .enumerate()
+        .map(|(j, sj)| sj + h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]))
+        .collect()
+}
+
 impl Run {
-    /// max |e| over the last quarter.
+    /// Takes sample `k` of `steps` (finite) into the summary, and stores it when it falls on
+    /// the stride or is the last.
+    fn record(&mut self, k: usize, steps: usize, x: &Sample, est: &[f64]) {
+        let sm = &mut self.summary;
+        if k == 0 {
+            sm.e0 = Some(x.e);
+            sm.v_first = Some(x.v);
+        }
+        if let Some(prev) = sm.v_last {
+            let rise = x.v - prev;
+            sm.max_rise = Some(sm.max_rise.map_or(rise, |m| m.max(rise)));
+        }
+        sm.v_last = Some(x.v);
+        if k >= steps - (steps / 4).max(1) {
+            let tail = sm.tail_error.unwrap_or(0.0);
+            sm.tail_error = Some(tail.max(x.e.abs()));
+        }
+        if sm.entered.is_none() && self.eps.is_some_and(|band| x.e.abs() <= band) {
+            sm.entered = Some(x.t);
+        }
+        sm.samples += 1;
+        sm.estimates = est.to_vec();
+        if k % self.stride.max(1) == 0 || k + 1 == steps {
+            self.t.push(x.t);
+            self.e.push(x.e);
+            self.u.push(x.u);
+            self.v.push(x.v);
+            for (traj, v) in self.estimates.iter_mut().zip(est) {
+                traj.push(*v);
+            }
+        }
+    }
+
+    /// max |e| over the last quarter of the samples; NaN when the loop diverged.
     pub fn tail_error(&self) -> f64 {
-        let n = self.e.len();
-        self.e[n - n / 4..].iter().fold(0.0, |m, e| m.max(e.abs()))
+        self.summary.tail_error.unwrap_or(f64::NAN)
     }
 
     /// The first time |e| ≤ ε (smooth law), if e got there.
     pub fn entered(&self) -> Option<f64> {
-        let band = self.eps?;
-        self.t
-            .iter()
-            .zip(&self.e)
-            .find(|(_, e)| e.abs() <= band)
-            .map(|(t, _)| *t)
+        self.summary.entered
     }
 
-    /// The largest rise of V between two samples.
-    pub fn max_rise(&self) -> f64 {
-        self.v
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .fold(f64::NEG_INFINITY, f64::max)
+    /// The largest rise of V between two samples, if there were two.
+    pub fn max_rise(&self) -> Option<f64> {
+        self.summary.max_rise
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shaft() -> Compiled {
+        let spec = include_str!("../../generated/specs/stribeck_53.lac");
+        lac_generator::compile_str("stribeck_53.lac", spec).unwrap_or_else(|d| panic!("{d}"))
+    }
+
+    fn setup(c: &Compiled, dt: f64, t_end: f64) -> Setup {
+        Setup {
+            theta: c.model.plant.as_ref().unwrap().theta.clone(),
+            dt,
+            t_end,
+            substeps: 4,
+        }
+    }
+
+    #[test]
+    fn long_runs_store_a_bounded_trajectory_and_summarise_every_sample() {
+        let c = shaft();
+        let run = simulate(&c, &setup(&c, 1e-3, 50.0)).unwrap();
+        assert_eq!(run.summary.samples, 50_000);
+        assert_eq!(run.stride, 3);
+        assert!(run.t.len() <= MAX_STORED + 1, "{} stored", run.t.len());
+        assert_eq!(run.t.len(), run.e.len());
+        assert!((run.t.last().unwrap() - 49.999).abs() < 1e-9);
+        assert!(run.diverged.is_none());
+        assert!(run.tail_error() <= 0.05 * 1.02, "{}", run.tail_error());
+        assert!(run.max_rise().is_some_and(f64::is_finite));
+    }
+
+    #[test]
+    fn setups_that_cannot_run_are_errors() {
+        let c = shaft();
+        for (dt, t_end, why) in [
+            (1e-3, 1e-9, "gives no sample"),
+            (1e9, 20.0, "gives no sample"),
+            (1e-300, 20.0, "more than the limit"),
+            (1e-3, 1e12, "more than the limit"),
+            (0.0, 1.0, "finite number > 0"),
+            (1e-3, f64::INFINITY, "finite number > 0"),
+            (f64::NAN, 1.0, "finite number > 0"),
+        ] {
+            let err = simulate(&c, &setup(&c, dt, t_end)).unwrap_err();
+            assert!(err.contains(why), "dt {dt}, time {t_end}: {err}");
+        }
+    }
+
+    #[test]
+    fn a_diverging_loop_stops_where_it_leaves_the_reals() {
+        let c = shaft();
+        let run = simulate(&c, &setup(&c, 0.5, 20.0)).unwrap();
+        let d = run.diverged.clone().expect("dt = 0.5 s diverges");
+        assert_eq!(d.t, 8.0);
+        assert_eq!(run.summary.samples, 16);
+        assert!(
+            run.v
+                .iter()
+                .chain(&run.e)
+                .chain(&run.u)
+                .all(|x| x.is_finite())
+        );
+        assert!(
+            run.tail_error().is_nan(),
+            "no tail statistic past a divergence"
+        );
     }
 }

@@ -550,11 +550,7 @@ impl Lowering<'_> {
     }
 
     /// The law item (ε's length checked).
-    fn law(
-        &mut self,
-        name: &Ident,
-        decl: Option<&LawDecl>,
-    ) -> RobotLawKind {
+    fn law(&mut self, name: &Ident, decl: Option<&LawDecl>) -> RobotLawKind {
         let Some((kind, eps)) = decl else {
             self.cx.error(
                 name.span(),

@@ -147,18 +147,42 @@ fn main() -> ExitCode {
     };
     match run(cli.command) {
         Ok(status) => ExitCode::from(status as u8),
-        Err(msg) => {
+        Err(Failure::Usage(msg)) => {
+            eprintln!("{msg}");
+            ExitCode::from(USAGE)
+        }
+        Err(Failure::Other(msg)) => {
             eprintln!("{msg}");
             ExitCode::FAILURE
         }
     }
 }
 
-fn run(command: Command) -> Result<Status, String> {
+/// Why a command failed: a mistake on the command line (exit 64) or anything else (exit 1).
+enum Failure {
+    /// An option's value that cannot work, found after parsing (a `--theta`, `--time`/`--dt`).
+    Usage(String),
+    /// A spec that does not compile, a file that cannot be read or written, …
+    Other(String),
+}
+
+impl From<String> for Failure {
+    fn from(msg: String) -> Self {
+        Failure::Other(msg)
+    }
+}
+
+/// A spec file's text; not UTF-8 is an error at the `file:line:col` of the first bad byte.
+fn read_source(spec: &Path) -> Result<String, String> {
+    let bytes = std::fs::read(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
+    lac_generator::diag::decode(&spec.display().to_string(), bytes).map_err(|d| d.to_string())
+}
+
+fn run(command: Command) -> Result<Status, Failure> {
     match command {
-        Command::Generate { spec, output, real } => generate(&spec, output, true, real),
-        Command::Check { spec } => generate(&spec, None, false, None),
-        Command::Verify { spec, proof } => verify(&spec, &proof),
+        Command::Generate { spec, output, real } => Ok(generate(&spec, output, true, real)?),
+        Command::Check { spec } => Ok(generate(&spec, None, false, None)?),
+        Command::Verify { spec, proof } => Ok(verify(&spec, &proof)?),
         Command::Simulate { spec, sim } => simulate(&spec, &sim).map(|()| Status::Success),
         Command::Run {
             spec,
@@ -171,7 +195,7 @@ fn run(command: Command) -> Result<Status, String> {
             let verified = verify(&spec, &proof);
             println!();
             simulate(&spec, &sim)?;
-            verified
+            Ok(verified?)
         }
     }
 }
@@ -184,7 +208,7 @@ fn generate(
     real: Option<String>,
 ) -> Result<Status, String> {
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
-    let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
+    let source = read_source(spec)?;
     let generated =
         lac_generator::generate_with(&spec.display().to_string(), &source, Options { real })
             .map_err(|d| d.to_string())?;
@@ -220,7 +244,7 @@ fn generate(
 /// is not proved as `file:line:col: error: …` (or `warning:` for unknown ones when allowed).
 fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
     use lac_verify::prove::{Budget, HEADER, Outcome, check, problem};
-    let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
+    let source = read_source(spec)?;
     let file = spec.display().to_string();
     let (name, problem) = problem(&file, &source).map_err(|d| d.to_string())?;
     println!("{file}: {} claims of `{name}`", problem.claims.len());
@@ -303,14 +327,14 @@ fn place(file: &str, claim: &lac_verify::claim::Claim) -> String {
 }
 
 /// `lipgen simulate`: the closed loop through the law's IR, with a summary and a figure.
-fn simulate(spec: &Path, args: &SimArgs) -> Result<(), String> {
-    use lac_verify::simulate::{Setup, simulate};
-    let source = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
+fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
+    use lac_verify::simulate::{Setup, number, simulate};
+    let source = read_source(spec)?;
     let file = spec.display().to_string();
     if lac_generator::robot::is_robot(&source) {
-        return Err(format!(
+        return Err(Failure::Other(format!(
             "{file}: a robot spec; simulate it with `cargo run --release --example robot_2dof` or lac_verify::robot::simulate"
-        ));
+        )));
     }
     let compiled = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
     let model = &compiled.model;
@@ -318,71 +342,32 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), String> {
         .plant
         .as_ref()
         .ok_or_else(|| format!("{file}: no `plant {{ … }}` block to simulate"))?;
-    let mut theta = plant.theta.clone();
-    for item in &args.theta {
-        let (name, value) = item
-            .split_once('=')
-            .ok_or_else(|| format!("--theta {item}: expected name=value"))?;
-        let j = model
-            .params
-            .iter()
-            .position(|p| p.name == name.trim())
-            .ok_or_else(|| format!("--theta: `{name}` is not a parameter of the spec"))?;
-        theta[j] = value
-            .trim()
-            .parse()
-            .map_err(|e| format!("--theta {item}: {e}"))?;
-    }
-    let shown: Vec<String> = model
-        .params
-        .iter()
-        .zip(&theta)
-        .map(|(p, v)| format!("{} = {v:.4}", p.name))
-        .collect();
-    println!(
-        "simulating `{}`: θ = ({}), dt = {} s, {} s",
-        model.name,
-        shown.join(", "),
-        args.dt,
-        args.time
-    );
+    let theta = true_theta(model, plant.theta.clone(), &args.theta).map_err(Failure::Usage)?;
     let setup = Setup {
         theta,
         dt: args.dt,
         t_end: args.time,
         substeps: 4,
     };
+    setup
+        .steps()
+        .map_err(|e| Failure::Usage(format!("--time, --dt: {e}")))?;
+    let shown: Vec<String> = model
+        .params
+        .iter()
+        .zip(&setup.theta)
+        .map(|(p, v)| format!("{} = {}", p.name, fixed(*v)))
+        .collect();
+    println!(
+        "simulating `{}`: θ = ({}), dt = {} s, {} s",
+        model.name,
+        shown.join(", "),
+        number(args.dt),
+        number(args.time)
+    );
     let start = std::time::Instant::now();
     let result = simulate(&compiled, &setup)?;
-    let n = result.e.len();
-    println!(
-        "    {} samples in {:.2} s",
-        n,
-        start.elapsed().as_secs_f64()
-    );
-    println!(
-        "    e(0) = {:.4}, max |e| over the last quarter = {:.4e}",
-        result.e[0],
-        result.tail_error()
-    );
-    match (result.eps, result.entered()) {
-        (Some(eps), Some(t)) => println!("    e entered |e| ≤ ε = {eps} at t = {t:.3} s"),
-        (Some(eps), None) => println!("    e did not enter |e| ≤ ε = {eps}"),
-        (None, _) => {}
-    }
-    println!(
-        "    V: {:.4e} → {:.4e}, largest rise between samples {:.2e}",
-        result.v[0],
-        result.v[n - 1],
-        result.max_rise()
-    );
-    let ends: Vec<String> = result
-        .names
-        .iter()
-        .zip(&result.estimates)
-        .map(|(name, tr)| format!("{name} = {:.4}", tr[n - 1]))
-        .collect();
-    println!("    estimates at the end: {}", ends.join(", "));
+    report(&result, start.elapsed().as_secs_f64());
     if let Some(path) = &args.plot {
         plot::run(
             &result,
@@ -392,4 +377,104 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), String> {
         println!("    wrote {}", path.display());
     }
     Ok(())
+}
+
+/// The plant's θ with the `--theta name=value` overrides: each name a parameter, given once,
+/// its value finite and, for a parameter declared `>= 0`, not negative.
+fn true_theta(
+    model: &lac_generator::Model,
+    mut theta: Vec<f64>,
+    overrides: &[String],
+) -> Result<Vec<f64>, String> {
+    let mut given: Vec<usize> = Vec::new();
+    for item in overrides {
+        let (name, value) = item
+            .split_once('=')
+            .ok_or_else(|| format!("--theta {item}: expected name=value"))?;
+        let name = name.trim();
+        let j = model
+            .params
+            .iter()
+            .position(|p| p.name == name)
+            .ok_or_else(|| format!("--theta: `{name}` is not a parameter of the spec"))?;
+        if given.contains(&j) {
+            return Err(format!("--theta: `{name}` is given twice"));
+        }
+        given.push(j);
+        let v: f64 = value
+            .trim()
+            .parse()
+            .map_err(|e| format!("--theta {item}: {e}"))?;
+        if !v.is_finite() {
+            return Err(format!("--theta {item}: the value must be a finite number"));
+        }
+        if model.params[j].nonneg && v < 0.0 {
+            return Err(format!(
+                "--theta {item}: `{name}` is declared `>= 0` in the spec; give a value ≥ 0"
+            ));
+        }
+        theta[j] = v;
+    }
+    Ok(theta)
+}
+
+/// A value with 4 decimals, or 4 significant digits and an exponent when very large or small.
+fn fixed(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e6).contains(&v.abs()) {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+/// The summary of a run: how e, V and the estimates went, or where the loop diverged; never a
+/// number computed past the divergence, never inf or NaN.
+fn report(result: &lac_verify::simulate::Run, seconds: f64) {
+    let sm = &result.summary;
+    println!("    {} samples in {seconds:.2} s", sm.samples);
+    if let Some(d) = &result.diverged {
+        println!(
+            "    the loop diverged at t = {:.6} s: {} became infinite or not a number after {} finite \
+             sample{}; nothing past that point is reported",
+            d.t,
+            d.what,
+            sm.samples,
+            if sm.samples == 1 { "" } else { "s" }
+        );
+    }
+    if let (Some(e0), None) = (sm.e0, &result.diverged) {
+        println!(
+            "    e(0) = {e0:.4}, max |e| over the last quarter = {:.4e}",
+            result.tail_error()
+        );
+    } else if let Some(e0) = sm.e0 {
+        println!("    e(0) = {e0:.4}");
+    }
+    match (result.eps, result.entered()) {
+        (Some(eps), Some(t)) => println!("    e entered |e| ≤ ε = {eps} at t = {t:.3} s"),
+        (Some(eps), None) if result.diverged.is_none() => {
+            println!("    e did not enter |e| ≤ ε = {eps}")
+        }
+        _ => {}
+    }
+    if let (Some(first), Some(last)) = (sm.v_first, sm.v_last) {
+        let rise = sm
+            .max_rise
+            .map_or(String::from("none (one sample)"), |r| format!("{r:.2e}"));
+        println!("    V: {first:.4e} → {last:.4e}, largest rise between samples {rise}");
+    }
+    if sm.samples > 0 {
+        let ends: Vec<String> = result
+            .names
+            .iter()
+            .zip(&sm.estimates)
+            .map(|(name, v)| format!("{name} = {}", fixed(*v)))
+            .collect();
+        let when = if result.diverged.is_some() {
+            "at the last finite sample"
+        } else {
+            "at the end"
+        };
+        println!("    estimates {when}: {}", ends.join(", "));
+    }
 }

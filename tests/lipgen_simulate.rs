@@ -1,0 +1,212 @@
+//! `lipgen simulate` on options that cannot work and on loops that diverge: a command-line
+//! error (exit 64) or a summary that says where the loop diverged, never a panic, a hang, or
+//! inf/NaN printed as a number.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+const SHAFT: &str = "generated/specs/stribeck_53.lac";
+
+fn lipgen(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lipgen"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("lipgen runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn text(out: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Simulates the shaft with `args`; asserts a command-line error (64) that says `why`, fast.
+fn rejected(args: &[&str], why: &str) {
+    let start = Instant::now();
+    let mut all = vec!["simulate", SHAFT];
+    all.extend(args);
+    let out = lipgen(&all);
+    let (stdout, stderr) = text(&out);
+    assert_eq!(out.status.code(), Some(64), "{args:?}:\n{stdout}\n{stderr}");
+    assert!(stderr.contains(why), "{args:?}: {stderr}");
+    assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    assert!(
+        start.elapsed() < Duration::from_secs(20),
+        "{args:?} took {:?}",
+        start.elapsed()
+    );
+}
+
+/// No `inf` or `NaN` printed as a number.
+fn assert_no_non_finite(report: &str) {
+    for word in report.split(|c: char| !(c.is_alphanumeric() || c == '-')) {
+        assert!(
+            !["inf", "-inf", "NaN", "nan"].contains(&word),
+            "`{word}` printed:\n{report}"
+        );
+    }
+}
+
+#[test]
+fn a_time_and_sample_time_that_give_no_sample_are_rejected() {
+    rejected(
+        &["--time", "1e-9"],
+        "gives no sample: the time must be at least dt/2",
+    );
+    rejected(&["--dt", "1e9"], "gives no sample");
+}
+
+#[test]
+fn runs_of_more_than_1e8_samples_are_rejected_at_once() {
+    rejected(&["--dt", "1e-300"], "more than the limit of 10^8");
+    rejected(&["--time", "1e12"], "more than the limit of 10^8");
+}
+
+#[test]
+fn durations_must_be_finite_and_positive() {
+    for (opt, v) in [
+        ("--time", "0"),
+        ("--time", "-1"),
+        ("--time", "inf"),
+        ("--time", "NaN"),
+        ("--dt", "0"),
+        ("--dt", "-1e-3"),
+    ] {
+        // `--time=-1`: a separate `-1` would be read as an option.
+        rejected(&[&format!("{opt}={v}")], "must be a finite number > 0");
+    }
+}
+
+#[test]
+fn theta_names_are_unique_known_and_within_their_declared_sign() {
+    rejected(&["--theta", "w=1,w=2"], "`w` is given twice");
+    rejected(
+        &["--theta", "w=-1000"],
+        "`w` is declared `>= 0` in the spec",
+    );
+    rejected(&["--theta", "w=inf"], "the value must be a finite number");
+    rejected(&["--theta", "k=1"], "`k` is not a parameter of the spec");
+    rejected(&["--theta", "w"], "expected name=value");
+    // A parameter of any sign takes a negative value.
+    let out = lipgen(&["simulate", SHAFT, "--theta", "fv=-0.1", "--time", "0.1"]);
+    assert!(out.status.success(), "{:?}", text(&out));
+}
+
+#[test]
+fn a_loop_that_overflows_at_once_says_so_without_printing_inf() {
+    let out = lipgen(&["simulate", SHAFT, "--theta", "w=1e300", "--time", "1"]);
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains("the loop diverged at t = 0.000000 s: V became infinite or not a number"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("w = 1.0000e300"), "{stdout}");
+    assert_no_non_finite(&stdout);
+}
+
+#[test]
+fn a_loop_that_diverges_later_says_when_and_reports_only_what_came_before() {
+    let dir = temp_dir("lipgen-simulate-diverges");
+    let plot = dir.join("diverged.svg");
+    let out = lipgen(&[
+        "simulate",
+        SHAFT,
+        "--dt",
+        "0.5",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains(
+            "the loop diverged at t = 8.000000 s: the plant's state became infinite or not a number"
+        ),
+        "{stdout}"
+    );
+    assert!(stdout.contains("after 16 finite samples"), "{stdout}");
+    assert!(!stdout.contains("last quarter"), "{stdout}");
+    assert!(
+        stdout.contains("estimates at the last finite sample"),
+        "{stdout}"
+    );
+    assert_no_non_finite(&stdout);
+    assert!(plot.exists());
+}
+
+#[test]
+fn a_run_of_two_samples_reports_finite_numbers() {
+    let out = lipgen(&["simulate", SHAFT, "--time", "0.0015"]);
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(stdout.contains("2 samples"), "{stdout}");
+    assert!(
+        stdout.contains("max |e| over the last quarter = 9.9973e-1"),
+        "{stdout}"
+    );
+    assert_no_non_finite(&stdout);
+}
+
+#[test]
+fn a_controller_with_a_signal_named_robot_simulates_as_a_controller() {
+    let dir = temp_dir("lipgen-simulate-robot-signal");
+    let spec = dir.join("robot_signal.lac");
+    std::fs::write(
+        &spec,
+        "/// A first-order plant whose one signal is called `robot`.
+pub controller Arm {
+    signals robot;
+    error e: rate 1, known 0;
+    params a;
+    linear a * robot;
+    law sign;
+    plant {
+        states x = 1;
+        der(x) = -x + a * x + u;
+        signal robot = x;
+        error = x;
+        theta a = 0.5;
+    }
+}
+",
+    )
+    .unwrap();
+    let out = lipgen(&["simulate", spec.to_str().unwrap(), "--time", "1"]);
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(stdout.contains("simulating `Arm`"), "{stdout}");
+}
+
+#[test]
+fn a_spec_that_is_not_utf8_is_located_by_every_command() {
+    let dir = temp_dir("lipgen-simulate-utf8");
+    let spec = dir.join("latin1.lac");
+    let mut bytes = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join(SHAFT)).unwrap();
+    // A Latin-1 `é` after `signals v` on line 6 (column 14).
+    let at = bytes.windows(9).position(|w| w == b"signals v").unwrap() + 9;
+    bytes.insert(at, 0xE9);
+    std::fs::write(&spec, bytes).unwrap();
+    let path = spec.to_str().unwrap();
+    for cmd in ["check", "generate", "verify", "simulate"] {
+        let out = lipgen(&[cmd, path]);
+        let (_, stderr) = text(&out);
+        assert_eq!(out.status.code(), Some(1), "{cmd}: {stderr}");
+        assert!(
+            stderr.contains(&format!(
+                "{path}:6:14: error: the spec is not UTF-8 text: byte 0xe9"
+            )),
+            "{cmd}: {stderr}"
+        );
+    }
+}
