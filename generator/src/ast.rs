@@ -317,6 +317,13 @@ impl Parse for Spec {
         }
         let vis: syn::Visibility = input.parse()?;
         let head: Ident = input.call(syn::ext::IdentExt::parse_any)?;
+        if head == "robot" {
+            return Err(syn::Error::new(
+                head.span(),
+                "a robot spec, not a controller: compile it with `robot::compile` \
+                 (`generate_str`, `expand` and `lipgen` take either)",
+            ));
+        }
         if head != kw::CONTROLLER {
             return Err(syn::Error::new(
                 head.span(),

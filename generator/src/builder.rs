@@ -117,22 +117,8 @@ impl Builder {
             if self.cargo {
                 println!("cargo:rerun-if-changed={}", spec.display());
             }
-            let file = spec.display().to_string();
-            let bytes = std::fs::read(spec).map_err(|e| Error::Io(spec.clone(), e))?;
-            let source = match crate::diag::decode(&file, bytes) {
-                Ok(source) => source,
-                Err(d) => {
-                    failures.push(d);
-                    continue;
-                }
-            };
-            match crate::generate_with(&file, &source, self.options) {
-                Ok(g) => {
-                    let stem = spec
-                        .file_stem()
-                        .map_or_else(|| g.name.clone(), |s| s.to_string_lossy().into_owned());
-                    outputs.push((out_dir.join(format!("{stem}.rs")), g.code));
-                }
+            match self.generate(spec, &out_dir)? {
+                Ok(output) => outputs.push(output),
                 Err(d) => failures.push(d),
             }
         }
@@ -145,6 +131,26 @@ impl Builder {
             paths.push(path);
         }
         Ok(paths)
+    }
+}
+
+impl Builder {
+    /// One spec's output path and code, or its mistakes (a file that is not UTF-8 among them).
+    fn generate(
+        &self,
+        spec: &Path,
+        out_dir: &Path,
+    ) -> Result<Result<(PathBuf, String), Diagnostics>, Error> {
+        let file = spec.display().to_string();
+        let bytes = std::fs::read(spec).map_err(|e| Error::Io(spec.to_owned(), e))?;
+        let generated = crate::diag::decode(&file, bytes)
+            .and_then(|source| crate::generate_with(&file, &source, self.options));
+        Ok(generated.map(|g| {
+            let stem = spec
+                .file_stem()
+                .map_or_else(|| g.name.clone(), |s| s.to_string_lossy().into_owned());
+            (out_dir.join(format!("{stem}.rs")), g.code)
+        }))
     }
 }
 

@@ -491,3 +491,15 @@ fn a_spec_file_that_is_not_utf8_fails_the_build_at_its_first_bad_byte() {
         "{err}"
     );
 }
+
+#[test]
+fn a_robot_given_to_the_controller_compiler_says_which_it_is() {
+    let d = lac_generator::compile_str("r.lac", ROBOT)
+        .err()
+        .expect("a robot is not a controller");
+    assert!(
+        d.to_string()
+            .contains("r.lac:1:5: error: a robot spec, not a controller"),
+        "{d}"
+    );
+}
