@@ -24,6 +24,14 @@ pub struct FullLipschitz {
     pub gamma_nl_b: f64,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
+    /// Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,
+    /// and any whose u or new estimates are not finite. `f64::MAX` by default (only
+    /// non-finite results are rejected); set it to what the plant can plausibly need.
+    pub limit: f64,
+    /// The last u `step` accepted (0 before the first): what it returns for a rejected sample.
+    pub u_held: f64,
+    /// How many samples `step` has rejected (saturating).
+    pub rejected: u32,
 }
 impl FullLipschitz {
     /// The spec this controller was generated from, for re-derivation and proof.
@@ -56,9 +64,15 @@ pub controller FullLipschitz {
             nl_b_hat: 0.0,
             gamma_nl_b: 0.5,
             eps: 0.02,
+            limit: f64::MAX,
+            u_held: 0.0,
+            rejected: 0,
         }
     }
     /// The control law u(x, e, θ̂): paper (12)–(15), Theorem 3 (28).
+    ///
+    /// The law itself, not guarded: NaN or infinite where the law is (a sample whose squares
+    /// overflow); on a controller board call [`Self::step`], which rejects such samples.
     #[inline]
     pub fn control(&self, x1: f64, x2: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
@@ -78,6 +92,11 @@ pub controller FullLipschitz {
         [r0, r1]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    ///
+    /// A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]
+    /// (a glitched measurement, or one whose squares overflow): the estimates are kept,
+    /// [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator
+    /// holds its command as over a missed sample.
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, e: f64, dt: f64) -> f64 {
         let t1 = ::lac_runtime::libm::fabs(x1);
@@ -88,8 +107,13 @@ pub controller FullLipschitz {
         let u = -x1 * x2 - sigma * (t1 * self.nl_a_hat + t2 * self.nl_b_hat);
         let r0 = self.gamma_nl_a * (t1 * abs_e_bar);
         let r1 = self.gamma_nl_b * (t2 * abs_e_bar);
-        self.nl_a_hat += dt * r0;
-        self.nl_b_hat += dt * r1;
+        let next = [self.nl_a_hat + dt * r0, self.nl_b_hat + dt * r1];
+        if !::lac_runtime::plausible(self.limit, u, &next) {
+            self.rejected = self.rejected.saturating_add(1);
+            return self.u_held;
+        }
+        [self.nl_a_hat, self.nl_b_hat] = next;
+        self.u_held = u;
         u
     }
     /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
@@ -167,6 +191,9 @@ impl ::lac_runtime::Controller for FullLipschitz {
     }
     fn eps(&self) -> Option<f64> {
         Some(self.eps)
+    }
+    fn rejected(&self) -> u32 {
+        self.rejected
     }
 }
 impl ::lac_runtime::Terms for FullLipschitz {

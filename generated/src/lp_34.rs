@@ -17,6 +17,14 @@ pub struct LpPlantSign {
     pub alpha_hat: f64,
     /// Adaptation gain γ > 0 of `alpha_hat`.
     pub gamma_alpha: f64,
+    /// Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,
+    /// and any whose u or new estimates are not finite. `f64::MAX` by default (only
+    /// non-finite results are rejected); set it to what the plant can plausibly need.
+    pub limit: f64,
+    /// The last u `step` accepted (0 before the first): what it returns for a rejected sample.
+    pub u_held: f64,
+    /// How many samples `step` has rejected (saturating).
+    pub rejected: u32,
 }
 impl LpPlantSign {
     /// The spec this controller was generated from, for re-derivation and proof.
@@ -47,9 +55,15 @@ pub controller LpPlantSign {
         Self {
             alpha_hat: 0.0,
             gamma_alpha: 1.0,
+            limit: f64::MAX,
+            u_held: 0.0,
+            rejected: 0,
         }
     }
     /// The control law u(x, e, θ̂): paper (9)–(10), Theorem 4 (34)–(35).
+    ///
+    /// The law itself, not guarded: NaN or infinite where the law is (a sample whose squares
+    /// overflow); on a controller board call [`Self::step`], which rejects such samples.
     #[inline]
     pub fn control(&self, x1: f64, x2: f64, x3: f64, r: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sgn(e);
@@ -79,6 +93,11 @@ pub controller LpPlantSign {
         [r0]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    ///
+    /// A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]
+    /// (a glitched measurement, or one whose squares overflow): the estimates are kept,
+    /// [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator
+    /// holds its command as over a missed sample.
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, x3: f64, r: f64, e: f64, dt: f64) -> f64 {
         let sigma = ::lac_runtime::sgn(e);
@@ -89,7 +108,13 @@ pub controller LpPlantSign {
         );
         let u = r - sigma * (t1 * self.alpha_hat);
         let r0 = self.gamma_alpha * (abs_e_bar * t1);
-        self.alpha_hat += dt * r0;
+        let next = [self.alpha_hat + dt * r0];
+        if !::lac_runtime::plausible(self.limit, u, &next) {
+            self.rejected = self.rejected.saturating_add(1);
+            return self.u_held;
+        }
+        [self.alpha_hat] = next;
+        self.u_held = u;
         u
     }
     /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
@@ -163,6 +188,9 @@ impl ::lac_runtime::Controller for LpPlantSign {
     }
     fn eps(&self) -> Option<f64> {
         None
+    }
+    fn rejected(&self) -> u32 {
+        self.rejected
     }
 }
 impl ::lac_runtime::Terms for LpPlantSign {

@@ -26,6 +26,14 @@ pub struct StribeckShaftSign {
     pub gamma_stribeck_alpha: f64,
     /// Adaptation gain γ > 0 of `stribeck_theta_hat`.
     pub gamma_stribeck_theta: f64,
+    /// Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,
+    /// and any whose u or new estimates are not finite. `f64::MAX` by default (only
+    /// non-finite results are rejected); set it to what the plant can plausibly need.
+    pub limit: f64,
+    /// The last u `step` accepted (0 before the first): what it returns for a rejected sample.
+    pub u_held: f64,
+    /// How many samples `step` has rejected (saturating).
+    pub rejected: u32,
 }
 impl StribeckShaftSign {
     /// The spec this controller was generated from, for re-derivation and proof.
@@ -69,9 +77,15 @@ pub controller StribeckShaftSign {
             gamma_stribeck_alpha: 1.0,
             stribeck_theta_hat: 0.0,
             gamma_stribeck_theta: 1.0,
+            limit: f64::MAX,
+            u_held: 0.0,
+            rejected: 0,
         }
     }
     /// The control law u(x, e, θ̂): paper (9)–(10), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
+    ///
+    /// The law itself, not guarded: NaN or infinite where the law is (a sample whose squares
+    /// overflow); on a controller board call [`Self::step`], which rejects such samples.
     #[inline]
     pub fn control(&self, v: f64, e: f64) -> f64 {
         let sigma = ::lac_runtime::sgn(e);
@@ -88,6 +102,11 @@ pub controller StribeckShaftSign {
         [r0, r1, r2]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    ///
+    /// A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]
+    /// (a glitched measurement, or one whose squares overflow): the estimates are kept,
+    /// [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator
+    /// holds its command as over a missed sample.
     #[inline]
     pub fn step(&mut self, v: f64, e: f64, dt: f64) -> f64 {
         let t1 = v * v;
@@ -98,9 +117,17 @@ pub controller StribeckShaftSign {
         let r0 = -self.gamma_fv * (e * v);
         let r1 = self.gamma_stribeck_alpha * (t1 * abs_e_bar);
         let r2 = abs_e_bar * self.gamma_stribeck_theta;
-        self.fv_hat += dt * r0;
-        self.stribeck_alpha_hat += dt * r1;
-        self.stribeck_theta_hat += dt * r2;
+        let next = [
+            self.fv_hat + dt * r0,
+            self.stribeck_alpha_hat + dt * r1,
+            self.stribeck_theta_hat + dt * r2,
+        ];
+        if !::lac_runtime::plausible(self.limit, u, &next) {
+            self.rejected = self.rejected.saturating_add(1);
+            return self.u_held;
+        }
+        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat] = next;
+        self.u_held = u;
         u
     }
     /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
@@ -181,6 +208,9 @@ impl ::lac_runtime::Controller for StribeckShaftSign {
     }
     fn eps(&self) -> Option<f64> {
         None
+    }
+    fn rejected(&self) -> u32 {
+        self.rejected
     }
 }
 impl ::lac_runtime::Terms for StribeckShaftSign {

@@ -30,6 +30,14 @@ pub struct StribeckShaftF32 {
     pub gamma_stribeck_theta: f32,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f32,
+    /// Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,
+    /// and any whose u or new estimates are not finite. `f32::MAX` by default (only
+    /// non-finite results are rejected); set it to what the plant can plausibly need.
+    pub limit: f32,
+    /// The last u `step` accepted (0 before the first): what it returns for a rejected sample.
+    pub u_held: f32,
+    /// How many samples `step` has rejected (saturating).
+    pub rejected: u32,
 }
 impl StribeckShaftF32 {
     /// The spec this controller was generated from, for re-derivation and proof.
@@ -76,9 +84,15 @@ pub controller StribeckShaftF32 {
             stribeck_theta_hat: 0.0f32,
             gamma_stribeck_theta: 1.0f32,
             eps: 0.05f32,
+            limit: f32::MAX,
+            u_held: 0.0f32,
+            rejected: 0,
         }
     }
     /// The control law u(x, e, θ̂): paper (12)–(15), gradient law θ̂' = γ·ē·φ, Theorem 5 (40)–(45).
+    ///
+    /// The law itself, not guarded: NaN or infinite where the law is (a sample whose squares
+    /// overflow); on a controller board call [`Self::step`], which rejects such samples.
     #[inline]
     pub fn control(&self, v: f32, e: f32) -> f32 {
         let sigma = ::lac_runtime::sat(e / self.eps);
@@ -97,6 +111,11 @@ pub controller StribeckShaftF32 {
         [r0, r1, r2]
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
+    ///
+    /// A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]
+    /// (a glitched measurement, or one whose squares overflow): the estimates are kept,
+    /// [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator
+    /// holds its command as over a missed sample.
     #[inline]
     pub fn step(&mut self, v: f32, e: f32, dt: f32) -> f32 {
         let t1 = v * v;
@@ -108,9 +127,17 @@ pub controller StribeckShaftF32 {
         let r0 = -self.gamma_fv * (v * e_bar);
         let r1 = self.gamma_stribeck_alpha * (t1 * abs_e_bar);
         let r2 = abs_e_bar * self.gamma_stribeck_theta;
-        self.fv_hat += dt * r0;
-        self.stribeck_alpha_hat += dt * r1;
-        self.stribeck_theta_hat += dt * r2;
+        let next = [
+            self.fv_hat + dt * r0,
+            self.stribeck_alpha_hat + dt * r1,
+            self.stribeck_theta_hat + dt * r2,
+        ];
+        if !::lac_runtime::plausible(self.limit, u, &next) {
+            self.rejected = self.rejected.saturating_add(1);
+            return self.u_held;
+        }
+        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat] = next;
+        self.u_held = u;
         u
     }
     /// The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.
@@ -193,6 +220,9 @@ impl ::lac_runtime::Controller for StribeckShaftF32 {
     }
     fn eps(&self) -> Option<f32> {
         Some(self.eps)
+    }
+    fn rejected(&self) -> u32 {
+        self.rejected
     }
 }
 impl ::lac_runtime::Terms for StribeckShaftF32 {

@@ -2,14 +2,18 @@
 
 use std::fmt::Write;
 
-use crate::ir::{Id, Var};
+use crate::ir::{Constant, Id, Node, Var};
 use crate::law::Law;
 use crate::model::{LawKind, Model, Real, TermModel};
 use crate::print::{Printer, Style, let_lines};
 use crate::readable;
 
-/// Emits the controller's items as Rust source (not yet formatted).
-pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
+/// Emits the controller's items as Rust source (not yet formatted), or the error at the
+/// controller's name when the code could not compile: a constant the float type cannot hold, or
+/// two estimates with one field name.
+pub fn emit(model: &Model, law: &Law, spec_text: &str) -> Result<String, syn::Error> {
+    check_constants(model, law)?;
+    check_fields(model, law)?;
     let r = match model.real {
         Real::F64 => "f64",
         Real::F32 => "f32",
@@ -31,8 +35,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let m = law.bounds.len();
     let sig: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
     let e = model.error.to_string();
-    let gain_field =
-        |k: usize| format!("gamma_{}", law.estimates[k].field.trim_end_matches("_hat"));
+    let gain_field = |k: usize| gain_name(&law.estimates[k].field);
     let smooth = matches!(model.law, LawKind::Smooth { .. });
 
     let var_name = |v: Var| match v {
@@ -122,6 +125,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
             "#[doc = \" Boundary-layer width ε > 0 of sat(e/ε), eq. (14).\"]\npub eps: {r},"
         );
     }
+    s.push_str(&guard_fields(r));
     s.push_str("}\n\n");
 
     // --- inherent impl
@@ -181,12 +185,16 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     if let LawKind::Smooth { eps } = model.law {
         let _ = writeln!(s, "eps: {},", lit(eps));
     }
+    let _ = writeln!(s, "limit: {r}::MAX, u_held: {}, rejected: 0,", lit(0.0));
     s.push_str("} }\n");
 
     let (lets, exprs) = body(&[law.control]);
     let _ = writeln!(
         s,
-        "#[doc = \" The control law u(x, e, θ̂): paper {}.\"]\n#[inline]\npub fn control(&self, {}) -> {r} {{ {lets} {} }}",
+        "#[doc = \" The control law u(x, e, θ̂): paper {}.\"]
+        #[doc = \"\"]
+        #[doc = \" The law itself, not guarded: NaN or infinite where the law is (a sample whose squares\"]
+        #[doc = \" overflow); on a controller board call [`Self::step`], which rejects such samples.\"]\n#[inline]\npub fn control(&self, {}) -> {r} {{ {lets} {} }}",
         law.cites.join(", "),
         args(true, &[law.control]),
         exprs[0]
@@ -203,20 +211,7 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     let mut roots = vec![law.control];
     roots.extend(&law.rates);
     let (lets, exprs) = body(&roots);
-    let _ = write!(
-        s,
-        "#[doc = \" One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]\n#[inline]\npub fn step(&mut self, {}, dt: {r}) -> {r} {{ {lets} let u = {};",
-        args(true, &roots),
-        exprs[0]
-    );
-    for (k, est) in law.estimates.iter().enumerate() {
-        let _ = write!(s, " let r{k} = {}; // {}' ", exprs[k + 1], est.field);
-        s.push('\n');
-    }
-    for (k, est) in law.estimates.iter().enumerate() {
-        let _ = write!(s, " self.{} += dt * r{k};", est.field);
-    }
-    s.push_str(" u }\n");
+    s.push_str(&step_fn(model, law, &args(true, &roots), &lets, &exprs, r));
 
     let (lets, exprs) = body(&[law.lyapunov]);
     let _ = writeln!(
@@ -336,9 +331,196 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> String {
     );
     let eps = if smooth { "Some(self.eps)" } else { "None" };
     let _ = writeln!(s, "fn eps(&self) -> Option<{r}> {{ {eps} }}");
+    s.push_str("fn rejected(&self) -> u32 { self.rejected }\n");
     s.push_str("}\n\n");
     s.push_str(&terms_impl(model, law, &body, r));
+    Ok(s)
+}
+
+/// The fields of the bad-sample guard of `step`: the plausibility limit, the held u and the
+/// count of rejected samples.
+fn guard_fields(r: &str) -> String {
+    format!(
+        "#[doc = \" Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,\"]
+        #[doc = \" and any whose u or new estimates are not finite. `{r}::MAX` by default (only\"]
+        #[doc = \" non-finite results are rejected); set it to what the plant can plausibly need.\"]\npub limit: {r},
+        #[doc = \" The last u `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub u_held: {r},
+        #[doc = \" How many samples `step` has rejected (saturating).\"]\npub rejected: u32,\n"
+    )
+}
+
+/// `step`: u and the rates from one body of `let`s, the new estimates checked by
+/// `lac_runtime::plausible` and stored only if they, and u, pass; otherwise the estimates are
+/// held, the sample is counted and the last accepted u is returned.
+fn step_fn(model: &Model, law: &Law, args: &str, lets: &str, exprs: &[String], r: &str) -> String {
+    let next = fresh_local(model, "next");
+    let fields: Vec<String> = law
+        .estimates
+        .iter()
+        .map(|est| format!("self.{}", est.field))
+        .collect();
+    let mut s = format!(
+        "#[doc = \" One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]
+        #[doc = \"\"]
+        #[doc = \" A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]\"]
+        #[doc = \" (a glitched measurement, or one whose squares overflow): the estimates are kept,\"]
+        #[doc = \" [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator\"]
+        #[doc = \" holds its command as over a missed sample.\"]
+        #[inline]\npub fn step(&mut self, {args}, dt: {r}) -> {r} {{ {lets} let u = {};",
+        exprs[0]
+    );
+    for (k, est) in law.estimates.iter().enumerate() {
+        let _ = writeln!(s, " let r{k} = {}; // {}' ", exprs[k + 1], est.field);
+    }
+    let news: Vec<String> = fields
+        .iter()
+        .enumerate()
+        .map(|(k, f)| format!("{f} + dt * r{k}"))
+        .collect();
+    let _ = write!(
+        s,
+        "let {next} = [{}];
+        if !::lac_runtime::plausible(self.limit, u, &{next}) {{
+            self.rejected = self.rejected.saturating_add(1);
+            return self.u_held;
+        }}
+        [{}] = {next};
+        self.u_held = u;
+        u }}\n",
+        news.join(", "),
+        fields.join(", ")
+    );
     s
+}
+
+/// `base`, or `base` with `_`s appended until no signal or the error has that name.
+fn fresh_local(model: &Model, base: &str) -> String {
+    let mut name = base.to_owned();
+    while model.signals.iter().any(|x| *x == name) || model.error == name {
+        name.push('_');
+    }
+    name
+}
+
+/// Every constant the emitted code holds must be finite in its float type. The spec's own
+/// numbers are checked at their token when lowered; this catches what the derivation makes of
+/// them (L·ℓ of a product term) and what `real f32` cannot hold (beyond f32::MAX).
+fn check_constants(model: &Model, law: &Law) -> Result<(), syn::Error> {
+    let fits = |x: f64| match model.real {
+        Real::F64 => x.is_finite(),
+        Real::F32 => (x as f32).is_finite(),
+    };
+    let limit = match model.real {
+        Real::F64 => "±1.7976931348623157e308 (f64::MAX)",
+        Real::F32 => "±3.4028235e38 (f32::MAX) under `real f32`",
+    };
+    let fail = |what: &str, shown: String| {
+        Err(syn::Error::new(
+            model.name.span(),
+            format!(
+                "{what} needs the constant {shown}, which emitted code cannot hold: the spec's numbers, and what the law makes of them (such as L·ℓ of a product term), must stay within {limit}"
+            ),
+        ))
+    };
+    for (what, roots) in constant_roots(model, law) {
+        let live = model.graph.reachable_from(&roots);
+        for (i, node) in model.graph.nodes()[..live.len()].iter().enumerate() {
+            if let (true, Node::Const(k)) = (live[i], node) {
+                let c = model.graph.constant_at(*k);
+                if !fits(c.value) {
+                    return fail(what, approx(c));
+                }
+            }
+        }
+    }
+    let eps = match model.law {
+        LawKind::Smooth { eps } => eps,
+        LawKind::Sign => 1.0,
+    };
+    let mut scalars = vec![("the rate k".to_owned(), model.rate), ("ε".into(), eps)];
+    for est in &law.estimates {
+        scalars.push((format!("the initial value of `{}`", est.field), est.init));
+        scalars.push((format!("the gain of `{}`", est.field), est.gain));
+    }
+    match scalars.into_iter().find(|&(_, x)| !fits(x)) {
+        Some((what, x)) => fail(&what, format!("{x:e}")),
+        None => Ok(()),
+    }
+}
+
+/// The expressions emitted, by what a reader would call them.
+fn constant_roots(model: &Model, law: &Law) -> Vec<(&'static str, Vec<Id>)> {
+    let mut factors = Vec::new();
+    for term in &model.terms {
+        if let TermModel::Product { g, h, .. } = &term.kind {
+            factors.extend(g.iter().chain(h));
+        }
+    }
+    vec![
+        ("the control law", vec![law.control]),
+        ("the update laws", law.rates.clone()),
+        ("the Lyapunov function", vec![law.lyapunov]),
+        ("the model f", vec![law.model, law.known]),
+        ("the bounds", law.bounds.iter().map(|b| b.expr).collect()),
+        ("the terms", law.terms.clone()),
+        ("the product factors", factors),
+        (
+            "the product weights",
+            law.products.iter().flat_map(|w| [w.w1, w.w2]).collect(),
+        ),
+    ]
+}
+
+/// A constant for a message: its f64 value, or for an exact one beyond f64 its magnitude
+/// (`≈ 1.000e400`).
+fn approx(c: &Constant) -> String {
+    match &c.exact {
+        Some(q) if !c.value.is_finite() => {
+            let digits = |n: &num_bigint::BigInt| n.magnitude().to_string();
+            let (n, d) = (digits(q.numer()), digits(q.denom()));
+            let lead = |s: &str| {
+                let m = s.len().min(16);
+                s[..m].parse::<f64>().unwrap_or(1.0) / 10f64.powi(m as i32 - 1)
+            };
+            let mut m = lead(&n) / lead(&d);
+            let mut exp = n.len() as i64 - d.len() as i64;
+            if m < 1.0 {
+                m *= 10.0;
+                exp -= 1;
+            }
+            let sign = if q.numer().sign() == num_bigint::Sign::Minus {
+                "-"
+            } else {
+                ""
+            };
+            format!("≈ {sign}{m:.3}e{exp}")
+        }
+        _ => format!("{:e}", c.value),
+    }
+}
+
+/// The struct's field names must be distinct: two estimates can meet in one name (a labeled
+/// term's `label_a_hat` and a parameter `label_a`), which no valid Rust struct allows.
+fn check_fields(model: &Model, law: &Law) -> Result<(), syn::Error> {
+    let mut fields: Vec<String> = law.estimates.iter().map(|e| e.field.clone()).collect();
+    fields.extend((0..law.estimates.len()).map(|k| gain_name(&law.estimates[k].field)));
+    fields.extend(["eps", "limit", "u_held", "rejected"].map(String::from));
+    for (i, f) in fields.iter().enumerate() {
+        if fields[..i].contains(f) {
+            return Err(syn::Error::new(
+                model.name.span(),
+                format!(
+                    "two of the controller's fields would be named `{f}` (estimates are named after their term's label and parameter): rename a label or a parameter"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The gain field of an estimate field: `gamma_` and the field without its `_hat`.
+fn gain_name(field: &str) -> String {
+    format!("gamma_{}", field.strip_suffix("_hat").unwrap_or(field))
 }
 
 /// Prints roots as Rust: the `let`s they share and one expression per root.
@@ -436,7 +618,7 @@ pub(crate) fn array(exprs: &[String], prefix: &str) -> String {
 /// `text` as a raw string literal with enough `#`s.
 pub(crate) fn raw_string(text: &str) -> String {
     let mut n = 0;
-    while text.contains(&format!("\"{}", "#".repeat(n))) && n < 64 {
+    while text.contains(&format!("\"{}", "#".repeat(n))) {
         n += 1;
     }
     let h = "#".repeat(n);

@@ -101,6 +101,7 @@ pub fn derive(model: &mut Model) -> Law {
         v: Vec::new(),
         bounds: Vec::new(),
         products: Vec::new(),
+        gradient: Vec::new(),
     };
     let mut cites = vec![match model.law {
         LawKind::Sign => "(9)–(10)",
@@ -158,6 +159,20 @@ struct Builder {
     v: Vec<Id>,
     bounds: Vec<NamedBound>,
     products: Vec<ProductWeights>,
+    /// The gradient-law estimates so far, so a parameter met again in another `linear` term
+    /// joins its estimate (θᵀφ₁ + θᵀφ₂ is the one term θᵀ(φ₁ + φ₂)).
+    gradient: Vec<Gradient>,
+}
+
+/// A gradient-law estimate θ̂_j of a linear term: its parameter j, its field, its index, its
+/// regressor φ_j so far and where −θ̂_j·φ_j sits in u. Another term's θ_j joins it when it would
+/// get the same field (both terms unlabeled); a labeled term keeps estimates of its own.
+struct Gradient {
+    param: u16,
+    field: String,
+    k: u16,
+    phi: Id,
+    in_u: usize,
 }
 
 impl Builder {
@@ -183,6 +198,25 @@ impl Builder {
         self.estimates.push(est);
         hat
     }
+}
+
+impl Builder {
+    /// Adds φ to the regressor of gradient estimate `i`: its rate becomes γ·ē·(φ_old + φ) and
+    /// its part of u −θ̂·(φ_old + φ), one estimate for the parameter as DESIGN.md's table has it.
+    fn join_gradient(&mut self, g: &mut Graph, i: usize, phi: Id, ebar: Id) {
+        let gr = &mut self.gradient[i];
+        gr.phi = g.add(gr.phi, phi);
+        let (hat, gamma) = (g.var(Var::Estimate(gr.k)), g.var(Var::Gain(gr.k)));
+        self.rates[usize::from(gr.k)] = gradient_rate(g, gamma, ebar, gr.phi);
+        let u = g.mul(hat, gr.phi);
+        self.linear[gr.in_u] = g.neg(u);
+    }
+}
+
+/// The gradient law's rate γ·(ē·φ).
+fn gradient_rate(g: &mut Graph, gamma: Id, ebar: Id, phi: Id) -> Id {
+    let ep = g.mul(ebar, phi);
+    g.mul(gamma, ep)
 }
 
 /// The weights (w₁, w₂) = (L·ℓ, ‖h₀‖*·L + ‖g₀‖·ℓ) of a product g·h (Theorem 5, eq. 70) from its
@@ -272,28 +306,36 @@ fn derive_term(
                 } else {
                     format!("{name}_hat")
                 };
+                if let Some(i) = b
+                    .gradient
+                    .iter()
+                    .position(|gr| gr.param == j && gr.field == field)
+                {
+                    b.join_gradient(&mut model.graph, i, phi_j, ebar);
+                    continue;
+                }
                 let p = &model.params[j as usize];
                 let est = Estimate {
                     symbol: format!("{name}̂"),
                     doc: format!("Estimate of `{name}` in the linear term θᵀφ (gradient law)."),
-                    field,
+                    field: field.clone(),
                     init: p.init,
                     gain: p.gain,
                     term: t,
                 };
                 let g = &mut model.graph;
                 let th = g.var(Var::Param(j));
-                let hat = b.estimate(
-                    g,
-                    est,
-                    |g, gamma| {
-                        let ep = g.mul(ebar, phi_j);
-                        g.mul(gamma, ep)
-                    },
-                    th,
-                );
+                let k = b.estimates.len() as u16;
+                let hat = b.estimate(g, est, |g, gamma| gradient_rate(g, gamma, ebar, phi_j), th);
                 let u = g.mul(hat, phi_j);
                 let nu = g.neg(u);
+                b.gradient.push(Gradient {
+                    param: j,
+                    field,
+                    k,
+                    phi: phi_j,
+                    in_u: b.linear.len(),
+                });
                 b.linear.push(nu);
             }
             "gradient law θ̂' = γ·ē·φ"

@@ -138,7 +138,8 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    let body = emit::emit(&c.model, &c.law, source.trim());
+    let body = emit::emit(&c.model, &c.law, source.trim())
+        .map_err(|e| Diagnostics::new(file, source, e))?;
     let code = finish(file, source, &body)?;
     Ok(Generated {
         code,
@@ -165,7 +166,10 @@ pub fn expand(tokens: TokenStream) -> TokenStream {
     }
     match compile(tokens) {
         Ok(c) => {
-            let body = emit::emit(&c.model, &c.law, &text);
+            let body = match emit::emit(&c.model, &c.law, &text) {
+                Ok(body) => body,
+                Err(e) => return e.to_compile_error(),
+            };
             match body.parse::<TokenStream>() {
                 Ok(ts) => respan(ts, proc_macro2::Span::mixed_site()),
                 Err(e) => syn::Error::new(

@@ -1,6 +1,7 @@
 //! The small, dependency-free (but for `libm`) `no_std` runtime that generated controllers use:
-//! the [`Controller`] trait every generated controller implements, and the helpers of the laws,
-//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15).
+//! the [`Controller`] trait every generated controller implements, the helpers of the laws,
+//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15), and [`plausible`], the test `step`
+//! applies to a sample's results before it accepts them.
 #![no_std]
 
 pub use libm;
@@ -19,16 +20,20 @@ pub trait Real:
     const ZERO: Self;
     /// 1.
     const ONE: Self;
+    /// The largest finite value.
+    const MAX: Self;
 }
 
 impl Real for f64 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
+    const MAX: Self = f64::MAX;
 }
 
 impl Real for f32 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
+    const MAX: Self = f32::MAX;
 }
 
 /// sgn(x) with sgn(0) = 0, as the paper uses it (NaN stays NaN).
@@ -61,6 +66,20 @@ pub fn dead_zone<R: Real>(e: R, eps: R) -> R {
     e - eps * sat(e / eps)
 }
 
+/// Whether `u` and every new estimate lie within ±`limit`, and are finite whatever the limit
+/// (a NaN or infinite `limit` counts as the largest finite value): the test a generated `step`
+/// applies to a sample's results before it accepts them. Comparisons only, no branch per value.
+#[inline(always)]
+pub fn plausible<R: Real, const N: usize>(limit: R, u: R, next: &[R; N]) -> bool {
+    let limit = if limit < R::MAX { limit } else { R::MAX };
+    let within = |x: R| (x >= -limit) & (x <= limit);
+    let mut ok = within(u);
+    for &x in next {
+        ok &= within(x);
+    }
+    ok
+}
+
 /// What every generated controller offers, so simulators and verifiers can take any of them
 /// (and hand-written ones).
 pub trait Controller {
@@ -82,7 +101,9 @@ pub trait Controller {
     fn control(&self, x: &Self::Signals, e: Self::Real) -> Self::Real;
     /// The update laws θ̂'.
     fn rates(&self, x: &Self::Signals, e: Self::Real) -> Self::Estimates;
-    /// u now, then the estimates integrated over `dt`.
+    /// u now, then the estimates integrated over `dt`. A generated controller rejects a sample
+    /// whose u or new estimates are not finite (or beyond its `limit`): it keeps the estimates,
+    /// returns the last accepted u and counts the sample in [`Controller::rejected`].
     fn step(&mut self, x: &Self::Signals, e: Self::Real, dt: Self::Real) -> Self::Real;
     /// The law's Lyapunov function for the true θ.
     fn lyapunov(&self, e: Self::Real, theta: &Self::Params) -> Self::Real;
@@ -102,6 +123,10 @@ pub trait Controller {
     fn set_gains(&mut self, v: &Self::Estimates);
     /// ε of the smooth law; `None` for the sign law.
     fn eps(&self) -> Option<Self::Real>;
+    /// How many samples `step` has rejected so far (0 for controllers that never reject).
+    fn rejected(&self) -> u32 {
+        0
+    }
 }
 
 /// The parts of a controller's uncertainty f = Σ_t f_t, term by term, as emitted: what the
@@ -204,5 +229,20 @@ mod tests {
         assert_eq!(dead_zone(0.03, 0.05), 0.0);
         assert!((dead_zone(0.08f64, 0.05) - 0.03).abs() < 1e-15);
         assert!((dead_zone(-0.08f64, 0.05) + 0.03).abs() < 1e-15);
+    }
+
+    #[test]
+    fn plausible_rejects_non_finite_and_out_of_limit_values() {
+        assert!(plausible(f64::MAX, 1.0, &[f64::MAX, -f64::MAX]));
+        assert!(!plausible(f64::MAX, f64::NAN, &[0.0]));
+        assert!(!plausible(f64::MAX, 0.0, &[0.0, f64::INFINITY]));
+        assert!(!plausible(f64::MAX, 0.0, &[f64::NEG_INFINITY]));
+        assert!(!plausible(10.0, 0.0, &[10.5]));
+        assert!(plausible(10.0, -10.0, &[10.0]));
+        assert!(!plausible(10.0f32, 11.0, &[]));
+        // An infinite or NaN limit still requires finite values.
+        assert!(!plausible(f64::INFINITY, f64::INFINITY, &[]));
+        assert!(!plausible(f64::NAN, 0.0, &[f64::NAN]));
+        assert!(plausible(f64::NAN, 1e300, &[]));
     }
 }
