@@ -24,9 +24,9 @@ pub struct FullLipschitz {
     pub gamma_nl_b: f64,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
-    /// Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,
-    /// and any whose u or new estimates are not finite. `f64::MAX` by default (only
-    /// non-finite results are rejected); set it to what the plant can plausibly need.
+    /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
+    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
+    /// the actuator's range, and above the parameters the plant can plausibly have.
     pub limit: f64,
     /// The last u `step` accepted (0 before the first): what it returns for a rejected sample.
     pub u_held: f64,
@@ -93,10 +93,11 @@ pub controller FullLipschitz {
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     ///
-    /// A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]
-    /// (a glitched measurement, or one whose squares overflow): the estimates are kept,
-    /// [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator
-    /// holds its command as over a missed sample.
+    /// A sample is rejected when u or a new estimate is not finite (a NaN or infinite
+    /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
+    /// counts it, and the last accepted u is returned, so the actuator holds its command as
+    /// over a missed sample. Otherwise u is saturated and the estimates are projected to
+    /// ±[`Self::limit`].
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, e: f64, dt: f64) -> f64 {
         let t1 = ::lac_runtime::libm::fabs(x1);
@@ -104,11 +105,11 @@ pub controller FullLipschitz {
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
-        let u = -x1 * x2 - sigma * (t1 * self.nl_a_hat + t2 * self.nl_b_hat);
+        let mut u = -x1 * x2 - sigma * (t1 * self.nl_a_hat + t2 * self.nl_b_hat);
         let r0 = self.gamma_nl_a * (t1 * abs_e_bar);
         let r1 = self.gamma_nl_b * (t2 * abs_e_bar);
-        let next = [self.nl_a_hat + dt * r0, self.nl_b_hat + dt * r1];
-        if !::lac_runtime::plausible(self.limit, u, &next) {
+        let mut next = [self.nl_a_hat + dt * r0, self.nl_b_hat + dt * r1];
+        if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }

@@ -18,9 +18,9 @@ pub struct LpPlantSmooth {
     pub gamma_alpha: f64,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
-    /// Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,
-    /// and any whose u or new estimates are not finite. `f64::MAX` by default (only
-    /// non-finite results are rejected); set it to what the plant can plausibly need.
+    /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
+    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
+    /// the actuator's range, and above the parameters the plant can plausibly have.
     pub limit: f64,
     /// The last u `step` accepted (0 before the first): what it returns for a rejected sample.
     pub u_held: f64,
@@ -96,10 +96,11 @@ pub controller LpPlantSmooth {
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     ///
-    /// A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]
-    /// (a glitched measurement, or one whose squares overflow): the estimates are kept,
-    /// [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator
-    /// holds its command as over a missed sample.
+    /// A sample is rejected when u or a new estimate is not finite (a NaN or infinite
+    /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
+    /// counts it, and the last accepted u is returned, so the actuator holds its command as
+    /// over a missed sample. Otherwise u is saturated and the estimates are projected to
+    /// ±[`Self::limit`].
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, x3: f64, r: f64, e: f64, dt: f64) -> f64 {
         let sigma = ::lac_runtime::sat(e / self.eps);
@@ -109,10 +110,10 @@ pub controller LpPlantSmooth {
             ::lac_runtime::libm::fabs(x3),
             f64::max(::lac_runtime::libm::fabs(x1), ::lac_runtime::libm::fabs(x2)),
         );
-        let u = r - sigma * (t1 * self.alpha_hat);
+        let mut u = r - sigma * (t1 * self.alpha_hat);
         let r0 = self.gamma_alpha * (abs_e_bar * t1);
-        let next = [self.alpha_hat + dt * r0];
-        if !::lac_runtime::plausible(self.limit, u, &next) {
+        let mut next = [self.alpha_hat + dt * r0];
+        if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }

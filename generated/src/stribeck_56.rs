@@ -36,9 +36,9 @@ pub struct StribeckShaftCoulomb {
     pub gamma_stribeck_theta: f64,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
-    /// Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,
-    /// and any whose u or new estimates are not finite. `f64::MAX` by default (only
-    /// non-finite results are rejected); set it to what the plant can plausibly need.
+    /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
+    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
+    /// the actuator's range, and above the parameters the plant can plausibly have.
     pub limit: f64,
     /// The last u `step` accepted (0 before the first): what it returns for a rejected sample.
     pub u_held: f64,
@@ -125,17 +125,18 @@ pub controller StribeckShaftCoulomb {
     }
     /// One sample: the control u now, then the estimates integrated over `dt` (forward Euler).
     ///
-    /// A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]
-    /// (a glitched measurement, or one whose squares overflow): the estimates are kept,
-    /// [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator
-    /// holds its command as over a missed sample.
+    /// A sample is rejected when u or a new estimate is not finite (a NaN or infinite
+    /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
+    /// counts it, and the last accepted u is returned, so the actuator holds its command as
+    /// over a missed sample. Otherwise u is saturated and the estimates are projected to
+    /// ±[`Self::limit`].
     #[inline]
     pub fn step(&mut self, v: f64, e: f64, dt: f64) -> f64 {
         let t1 = v * v;
         let sigma = ::lac_runtime::sat(e / self.eps);
         let e_bar = e - self.eps * sigma;
         let abs_e_bar = ::lac_runtime::libm::fabs(e_bar);
-        let u = v * self.fv_hat + (-e - v)
+        let mut u = v * self.fv_hat + (-e - v)
             - sigma
                 * (self.stribeck_theta_hat
                     + (self.coulomb_hat + t1 * self.stribeck_alpha_hat));
@@ -143,13 +144,13 @@ pub controller StribeckShaftCoulomb {
         let r1 = -self.gamma_fv * (v * e_bar);
         let r2 = self.gamma_stribeck_alpha * (t1 * abs_e_bar);
         let r3 = abs_e_bar * self.gamma_stribeck_theta;
-        let next = [
+        let mut next = [
             self.coulomb_hat + dt * r0,
             self.fv_hat + dt * r1,
             self.stribeck_alpha_hat + dt * r2,
             self.stribeck_theta_hat + dt * r3,
         ];
-        if !::lac_runtime::plausible(self.limit, u, &next) {
+        if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }

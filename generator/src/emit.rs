@@ -341,17 +341,17 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str) -> Result<String, syn::Er
 /// count of rejected samples.
 fn guard_fields(r: &str) -> String {
     format!(
-        "#[doc = \" Largest |u| or |estimate| a sample may give: `step` rejects a sample beyond it,\"]
-        #[doc = \" and any whose u or new estimates are not finite. `{r}::MAX` by default (only\"]
-        #[doc = \" non-finite results are rejected); set it to what the plant can plausibly need.\"]\npub limit: {r},
+        "#[doc = \" Largest |u| and |estimate|: `step` saturates u to ±limit and projects the\"]
+        #[doc = \" estimates into [−limit, limit]. `{r}::MAX` by default (nothing clamped); set it to\"]
+        #[doc = \" the actuator's range, and above the parameters the plant can plausibly have.\"]\npub limit: {r},
         #[doc = \" The last u `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub u_held: {r},
         #[doc = \" How many samples `step` has rejected (saturating).\"]\npub rejected: u32,\n"
     )
 }
 
-/// `step`: u and the rates from one body of `let`s, the new estimates checked by
-/// `lac_runtime::plausible` and stored only if they, and u, pass; otherwise the estimates are
-/// held, the sample is counted and the last accepted u is returned.
+/// `step`: u and the rates from one body of `let`s, u and the new estimates checked (and
+/// clamped to the limit) by `lac_runtime::guard` and stored only if they are finite; otherwise
+/// the estimates are held, the sample is counted and the last accepted u is returned.
 fn step_fn(model: &Model, law: &Law, args: &str, lets: &str, exprs: &[String], r: &str) -> String {
     let next = fresh_local(model, "next");
     let fields: Vec<String> = law
@@ -362,11 +362,12 @@ fn step_fn(model: &Model, law: &Law, args: &str, lets: &str, exprs: &[String], r
     let mut s = format!(
         "#[doc = \" One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]
         #[doc = \"\"]
-        #[doc = \" A sample is rejected when u or a new estimate is not finite or exceeds [`Self::limit`]\"]
-        #[doc = \" (a glitched measurement, or one whose squares overflow): the estimates are kept,\"]
-        #[doc = \" [`Self::rejected`] counts it, and the last accepted u is returned, so the actuator\"]
-        #[doc = \" holds its command as over a missed sample.\"]
-        #[inline]\npub fn step(&mut self, {args}, dt: {r}) -> {r} {{ {lets} let u = {};",
+        #[doc = \" A sample is rejected when u or a new estimate is not finite (a NaN or infinite\"]
+        #[doc = \" measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]\"]
+        #[doc = \" counts it, and the last accepted u is returned, so the actuator holds its command as\"]
+        #[doc = \" over a missed sample. Otherwise u is saturated and the estimates are projected to\"]
+        #[doc = \" ±[`Self::limit`].\"]
+        #[inline]\npub fn step(&mut self, {args}, dt: {r}) -> {r} {{ {lets} let mut u = {};",
         exprs[0]
     );
     for (k, est) in law.estimates.iter().enumerate() {
@@ -379,8 +380,8 @@ fn step_fn(model: &Model, law: &Law, args: &str, lets: &str, exprs: &[String], r
         .collect();
     let _ = write!(
         s,
-        "let {next} = [{}];
-        if !::lac_runtime::plausible(self.limit, u, &{next}) {{
+        "let mut {next} = [{}];
+        if !::lac_runtime::guard(self.limit, &mut u, &mut {next}) {{
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }}

@@ -140,14 +140,14 @@ fn step_guards_every_sample() {
     let source = spec("    params a;\n    linear a * v;\n    law sign;");
     let code = generate(&source, Real::F64).unwrap();
     assert!(
-        code.contains("::lac_runtime::plausible(self.limit, u, &next)"),
+        code.contains("::lac_runtime::guard(self.limit, &mut u, &mut next)"),
         "{code}"
     );
     assert!(code.contains("self.rejected = self.rejected.saturating_add(1);"));
     // A signal named `next` moves the local out of its way.
     let source = "pub controller C {\n    signals next;\n    error e: rate 1, known next;\n    params a;\n    linear a * next;\n    law sign;\n}";
     let code = generate(source, Real::F64).unwrap();
-    assert!(code.contains("let next_ = ["), "{code}");
+    assert!(code.contains("let mut next_ = ["), "{code}");
 }
 
 #[test]

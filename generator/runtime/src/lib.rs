@@ -1,6 +1,6 @@
 //! The small, dependency-free (but for `libm`) `no_std` runtime that generated controllers use:
 //! the [`Controller`] trait every generated controller implements, the helpers of the laws,
-//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15), and [`plausible`], the test `step`
+//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15), and [`guard`], the test `step`
 //! applies to a sample's results before it accepts them.
 #![no_std]
 
@@ -66,16 +66,36 @@ pub fn dead_zone<R: Real>(e: R, eps: R) -> R {
     e - eps * sat(e / eps)
 }
 
-/// Whether `u` and every new estimate lie within ±`limit`, and are finite whatever the limit
-/// (a NaN or infinite `limit` counts as the largest finite value): the test a generated `step`
-/// applies to a sample's results before it accepts them. Comparisons only, no branch per value.
+/// The test a generated `step` applies to a sample's results before it accepts them: `u` and
+/// every new estimate must be finite. Then u is saturated to ±`limit` (an actuator's range) and
+/// each estimate projected into [−`limit`, `limit`] (clamped: when the true θ* lies in that box
+/// the projection only brings θ̂ closer to it, so V does not grow). Returns whether the sample
+/// is accepted; `u` and `next` are meaningful only then. A NaN or infinite `limit` clamps
+/// nothing; non-finite values are rejected whatever the limit.
 #[inline(always)]
-pub fn plausible<R: Real, const N: usize>(limit: R, u: R, next: &[R; N]) -> bool {
-    let limit = if limit < R::MAX { limit } else { R::MAX };
-    let within = |x: R| (x >= -limit) & (x <= limit);
-    let mut ok = within(u);
-    for &x in next {
-        ok &= within(x);
+pub fn guard<R: Real, const N: usize>(limit: R, u: &mut R, next: &mut [R; N]) -> bool {
+    // False for NaN (every comparison is) and for ±∞.
+    let finite = |x: R| (x >= -R::MAX) & (x <= R::MAX);
+    let mut ok = finite(*u);
+    for &x in next.iter() {
+        ok &= finite(x);
+    }
+    // At the default limit, clamping a finite value changes nothing: skip it (a predictable
+    // branch, which keeps the clamps off the estimates' dependency chain).
+    if limit < R::MAX {
+        let clamp = |x: R| {
+            if x > limit {
+                limit
+            } else if x < -limit {
+                -limit
+            } else {
+                x
+            }
+        };
+        *u = clamp(*u);
+        for x in next.iter_mut() {
+            *x = clamp(*x);
+        }
     }
     ok
 }
@@ -102,8 +122,8 @@ pub trait Controller {
     /// The update laws θ̂'.
     fn rates(&self, x: &Self::Signals, e: Self::Real) -> Self::Estimates;
     /// u now, then the estimates integrated over `dt`. A generated controller rejects a sample
-    /// whose u or new estimates are not finite (or beyond its `limit`): it keeps the estimates,
-    /// returns the last accepted u and counts the sample in [`Controller::rejected`].
+    /// whose u or new estimates are not finite: it keeps the estimates, returns the last
+    /// accepted u and counts the sample in [`Controller::rejected`].
     fn step(&mut self, x: &Self::Signals, e: Self::Real, dt: Self::Real) -> Self::Real;
     /// The law's Lyapunov function for the true θ.
     fn lyapunov(&self, e: Self::Real, theta: &Self::Params) -> Self::Real;
@@ -232,17 +252,29 @@ mod tests {
     }
 
     #[test]
-    fn plausible_rejects_non_finite_and_out_of_limit_values() {
-        assert!(plausible(f64::MAX, 1.0, &[f64::MAX, -f64::MAX]));
-        assert!(!plausible(f64::MAX, f64::NAN, &[0.0]));
-        assert!(!plausible(f64::MAX, 0.0, &[0.0, f64::INFINITY]));
-        assert!(!plausible(f64::MAX, 0.0, &[f64::NEG_INFINITY]));
-        assert!(!plausible(10.0, 0.0, &[10.5]));
-        assert!(plausible(10.0, -10.0, &[10.0]));
-        assert!(!plausible(10.0f32, 11.0, &[]));
+    fn guard_rejects_non_finite_values_and_clamps_the_rest() {
+        let ok = |limit: f64, u: f64, next: &[f64]| {
+            let (mut u, mut n) = (u, [0.0; 2]);
+            n[..next.len()].copy_from_slice(next);
+            (guard(limit, &mut u, &mut n), u, n)
+        };
+        assert!(ok(f64::MAX, 1.0, &[f64::MAX, -f64::MAX]).0);
+        assert!(!ok(f64::MAX, f64::NAN, &[0.0]).0);
+        assert!(!ok(f64::MAX, f64::INFINITY, &[0.0]).0);
+        assert!(!ok(f64::MAX, 0.0, &[0.0, f64::INFINITY]).0);
+        assert!(!ok(f64::MAX, 0.0, &[f64::NEG_INFINITY]).0);
+        assert!(!ok(f64::MAX, 0.0, &[f64::NAN]).0);
+        // Within the limit nothing changes; beyond it u saturates and estimates are projected.
+        assert_eq!(ok(10.0, 3.0, &[2.0, -1.0]), (true, 3.0, [2.0, -1.0]));
+        assert_eq!(
+            ok(10.0, -10.5, &[10.5, -12.0]),
+            (true, -10.0, [10.0, -10.0])
+        );
+        let (mut u, mut n) = (11.0f32, [11.0f32]);
+        assert!(guard(10.0f32, &mut u, &mut n) && u == 10.0 && n == [10.0]);
         // An infinite or NaN limit still requires finite values.
-        assert!(!plausible(f64::INFINITY, f64::INFINITY, &[]));
-        assert!(!plausible(f64::NAN, 0.0, &[f64::NAN]));
-        assert!(plausible(f64::NAN, 1e300, &[]));
+        assert!(!ok(f64::INFINITY, f64::INFINITY, &[]).0);
+        assert!(!ok(f64::NAN, 0.0, &[f64::NAN]).0);
+        assert!(ok(f64::NAN, 1e300, &[]).0);
     }
 }
