@@ -143,7 +143,8 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    let body = emit::emit(&c.model, &c.law, source.trim());
+    let body = emit::emit(&c.model, &c.law, source.trim())
+        .map_err(|e| Diagnostics::new(file, source, e))?;
     let code = finish(file, source, &body)?;
     Ok(Generated {
         code,
@@ -162,7 +163,7 @@ pub fn expand(tokens: TokenStream) -> TokenStream {
         Some(ast::ItemKind::Robot) => {
             robot::compile(tokens).map(|mut c| robot::emit::emit(&mut c, &text))
         }
-        _ => compile(tokens).map(|c| emit::emit(&c.model, &c.law, &text)),
+        _ => compile(tokens).and_then(|c| emit::emit(&c.model, &c.law, &text)),
     };
     match body {
         Ok(body) => match body.parse::<TokenStream>() {

@@ -1,6 +1,7 @@
 //! The small, dependency-free (but for `libm`) `no_std` runtime that generated controllers use:
-//! the [`Controller`] trait every generated controller implements, and the helpers of the laws,
-//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15).
+//! the [`Controller`] trait every generated controller implements, the helpers of the laws,
+//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15), and [`guard`], the test `step`
+//! applies to a sample's results before it accepts them.
 #![no_std]
 
 pub use libm;
@@ -19,16 +20,20 @@ pub trait Real:
     const ZERO: Self;
     /// 1.
     const ONE: Self;
+    /// The largest finite value.
+    const MAX: Self;
 }
 
 impl Real for f64 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
+    const MAX: Self = f64::MAX;
 }
 
 impl Real for f32 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
+    const MAX: Self = f32::MAX;
 }
 
 /// sgn(x) with sgn(0) = 0, as the paper uses it (NaN stays NaN).
@@ -61,6 +66,40 @@ pub fn dead_zone<R: Real>(e: R, eps: R) -> R {
     e - eps * sat(e / eps)
 }
 
+/// The test a generated `step` applies to a sample's results before it accepts them: `u` and
+/// every new estimate must be finite. Then u is saturated to ±`limit` (an actuator's range) and
+/// each estimate projected into [−`limit`, `limit`] (clamped: when the true θ* lies in that box
+/// the projection only brings θ̂ closer to it, so V does not grow). Returns whether the sample
+/// is accepted; `u` and `next` are meaningful only then. A NaN or infinite `limit` clamps
+/// nothing; non-finite values are rejected whatever the limit.
+#[inline(always)]
+pub fn guard<R: Real, const N: usize>(limit: R, u: &mut R, next: &mut [R; N]) -> bool {
+    // False for NaN (every comparison is) and for ±∞.
+    let finite = |x: R| (x >= -R::MAX) & (x <= R::MAX);
+    let mut ok = finite(*u);
+    for &x in next.iter() {
+        ok &= finite(x);
+    }
+    // At the default limit, clamping a finite value changes nothing: skip it (a predictable
+    // branch, which keeps the clamps off the estimates' dependency chain).
+    if limit < R::MAX {
+        let clamp = |x: R| {
+            if x > limit {
+                limit
+            } else if x < -limit {
+                -limit
+            } else {
+                x
+            }
+        };
+        *u = clamp(*u);
+        for x in next.iter_mut() {
+            *x = clamp(*x);
+        }
+    }
+    ok
+}
+
 /// What every generated controller offers, so simulators and verifiers can take any of them
 /// (and hand-written ones).
 pub trait Controller {
@@ -82,7 +121,9 @@ pub trait Controller {
     fn control(&self, x: &Self::Signals, e: Self::Real) -> Self::Real;
     /// The update laws θ̂'.
     fn rates(&self, x: &Self::Signals, e: Self::Real) -> Self::Estimates;
-    /// u now, then the estimates integrated over `dt`.
+    /// u now, then the estimates integrated over `dt`. A generated controller rejects a sample
+    /// whose u or new estimates are not finite: it keeps the estimates, returns the last
+    /// accepted u and counts the sample in [`Controller::rejected`].
     fn step(&mut self, x: &Self::Signals, e: Self::Real, dt: Self::Real) -> Self::Real;
     /// The law's Lyapunov function for the true θ.
     fn lyapunov(&self, e: Self::Real, theta: &Self::Params) -> Self::Real;
@@ -102,6 +143,10 @@ pub trait Controller {
     fn set_gains(&mut self, v: &Self::Estimates);
     /// ε of the smooth law; `None` for the sign law.
     fn eps(&self) -> Option<Self::Real>;
+    /// How many samples `step` has rejected so far (0 for controllers that never reject).
+    fn rejected(&self) -> u32 {
+        0
+    }
 }
 
 /// The parts of a controller's uncertainty f = Σ_t f_t, term by term, as emitted: what the
@@ -204,5 +249,32 @@ mod tests {
         assert_eq!(dead_zone(0.03, 0.05), 0.0);
         assert!((dead_zone(0.08f64, 0.05) - 0.03).abs() < 1e-15);
         assert!((dead_zone(-0.08f64, 0.05) + 0.03).abs() < 1e-15);
+    }
+
+    #[test]
+    fn guard_rejects_non_finite_values_and_clamps_the_rest() {
+        let ok = |limit: f64, u: f64, next: &[f64]| {
+            let (mut u, mut n) = (u, [0.0; 2]);
+            n[..next.len()].copy_from_slice(next);
+            (guard(limit, &mut u, &mut n), u, n)
+        };
+        assert!(ok(f64::MAX, 1.0, &[f64::MAX, -f64::MAX]).0);
+        assert!(!ok(f64::MAX, f64::NAN, &[0.0]).0);
+        assert!(!ok(f64::MAX, f64::INFINITY, &[0.0]).0);
+        assert!(!ok(f64::MAX, 0.0, &[0.0, f64::INFINITY]).0);
+        assert!(!ok(f64::MAX, 0.0, &[f64::NEG_INFINITY]).0);
+        assert!(!ok(f64::MAX, 0.0, &[f64::NAN]).0);
+        // Within the limit nothing changes; beyond it u saturates and estimates are projected.
+        assert_eq!(ok(10.0, 3.0, &[2.0, -1.0]), (true, 3.0, [2.0, -1.0]));
+        assert_eq!(
+            ok(10.0, -10.5, &[10.5, -12.0]),
+            (true, -10.0, [10.0, -10.0])
+        );
+        let (mut u, mut n) = (11.0f32, [11.0f32]);
+        assert!(guard(10.0f32, &mut u, &mut n) && u == 10.0 && n == [10.0]);
+        // An infinite or NaN limit still requires finite values.
+        assert!(!ok(f64::INFINITY, f64::INFINITY, &[]).0);
+        assert!(!ok(f64::NAN, 0.0, &[f64::NAN]).0);
+        assert!(ok(f64::NAN, 1e300, &[]).0);
     }
 }
