@@ -32,6 +32,17 @@ fn desired(t: f64) -> [[f64; 2]; 3] {
     [q.data.0[0], dq.data.0[0], ddq.data.0[0]]
 }
 
+/// An error if the run diverged, saying where: the tables below print no numbers of such a run.
+fn finished(name: &str, r: &Run) -> Result<(), String> {
+    match &r.diverged {
+        Some(d) => Err(format!(
+            "{name}: the loop diverged at t = {} s ({} not finite)",
+            d.t, d.what
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Runs a controller and times its control step separately.
 fn run<M: Manipulator<2> + Clone>(ctl: M, theta: &M::Params) -> (Run, f64) {
     let mut c = ctl.clone();
@@ -237,6 +248,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (lp, t97) = run(Arm2Lp::new(), &theta);
     let (sm, t95) = run(Arm2Smooth::new(), &theta);
     let (sc, t89) = run(Arm2Scalar::new(), &theta);
+    for (name, r) in [("(97)", &lp), ("(95)", &sm), ("(89)", &sc)] {
+        finished(name, r)?;
+    }
     let bound = (3f64.sqrt() - 1.0) * 0.05 / (2.0 * 5.0);
     println!();
     println!(
@@ -333,6 +347,8 @@ fn experiment(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
         hw,
         7,
     );
+    finished("(97)", &e97)?;
+    finished("(95)", &e95)?;
     println!();
     println!("| controller | max |q̃1| | RMS q̃1 | max |q̃2| | RMS q̃2 | max |τ1| | max |τ2| |");
     println!("|---|---|---|---|---|---|---|");

@@ -22,6 +22,14 @@ pub struct Arm2Scalar {
     pub gamma_alpha: f64,
     /// Adaptation gain of `beta_hat`.
     pub gamma_beta: f64,
+    /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
+    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
+    /// the actuators' range, and above the parameters the arm can plausibly have.
+    pub limit: f64,
+    /// The last τ `step` accepted (0 before the first): what it returns for a rejected sample.
+    pub tau_held: [f64; 2],
+    /// How many samples `step` has rejected (saturating).
+    pub rejected: u32,
 }
 impl Arm2Scalar {
     /// The spec this controller was generated from.
@@ -88,6 +96,9 @@ pub robot Arm2Scalar {
             gamma_alpha: 3.0,
             beta_hat: 0.0,
             gamma_beta: 50.0,
+            limit: f64::MAX,
+            tau_held: [0.0; 2],
+            rejected: 0,
         }
     }
     /// The torque τ: paper (89).
@@ -232,6 +243,12 @@ pub robot Arm2Scalar {
         [r0, r1, r2]
     }
     /// One sample: τ now, then the estimates over `dt` (forward Euler).
+    ///
+    /// A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite
+    /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
+    /// counts it, and the last accepted τ is returned, so the actuators hold their command as
+    /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
+    /// to ±[`Self::limit`].
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn step(
         &mut self,
@@ -297,20 +314,24 @@ pub robot Arm2Scalar {
         );
         let t27 = f64::max(dq1 * dq1, 1.0);
         let t28 = f64::max(1.0, dq2 * dq2);
-        let tau = {
-            let o0 = -10.0 * t5 - t15 * (t23 * self.a_hat) - t15 * (t25 * self.alpha_hat)
-                - t15 * (t27 * self.beta_hat);
-            let o1 = -10.0 * t9 - t19 * (t24 * self.a_hat) - t19 * (t26 * self.alpha_hat)
-                - t19 * (t28 * self.beta_hat);
-            ::nalgebra::SVector::<f64, 2>::from([o0, o1])
-        };
-        let r0 = (t20 * t23 + t21 * t24) * self.gamma_a;
-        let r1 = (t20 * t25 + t21 * t26) * self.gamma_alpha;
-        let r2 = (t20 * t27 + t21 * t28) * self.gamma_beta;
-        self.a_hat += dt * r0;
-        self.alpha_hat += dt * r1;
-        self.beta_hat += dt * r2;
-        tau
+        let mut tau = [
+            -10.0 * t5 - t15 * (t23 * self.a_hat) - t15 * (t25 * self.alpha_hat)
+                - t15 * (t27 * self.beta_hat),
+            -10.0 * t9 - t19 * (t24 * self.a_hat) - t19 * (t26 * self.alpha_hat)
+                - t19 * (t28 * self.beta_hat),
+        ];
+        let mut next = [
+            self.a_hat + dt * ((t20 * t23 + t21 * t24) * self.gamma_a),
+            self.alpha_hat + dt * ((t20 * t25 + t21 * t26) * self.gamma_alpha),
+            self.beta_hat + dt * ((t20 * t27 + t21 * t28) * self.gamma_beta),
+        ];
+        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
+            self.rejected = self.rejected.saturating_add(1);
+            return ::nalgebra::SVector::<f64, 2>::from(self.tau_held);
+        }
+        [self.a_hat, self.alpha_hat, self.beta_hat] = next;
+        self.tau_held = tau;
+        ::nalgebra::SVector::<f64, 2>::from(tau)
     }
     /// V of the law at the true parameters θ (a, α, θ in [`Self::PARAMS`] order).
     #[allow(unused_variables, clippy::manual_clamp)]
@@ -574,5 +595,8 @@ impl ::lac_runtime::Manipulator<2> for Arm2Scalar {
         self.a_hat = v[0];
         self.alpha_hat = v[1];
         self.beta_hat = v[2];
+    }
+    fn rejected(&self) -> u32 {
+        self.rejected
     }
 }

@@ -54,6 +54,14 @@ pub struct Arm2Smooth {
     pub gamma_beta2_1: f64,
     /// Adaptation gain of `beta2_2_hat`.
     pub gamma_beta2_2: f64,
+    /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
+    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
+    /// the actuators' range, and above the parameters the arm can plausibly have.
+    pub limit: f64,
+    /// The last τ `step` accepted (0 before the first): what it returns for a rejected sample.
+    pub tau_held: [f64; 2],
+    /// How many samples `step` has rejected (saturating).
+    pub rejected: u32,
 }
 impl Arm2Smooth {
     /// The spec this controller was generated from.
@@ -147,6 +155,9 @@ pub robot Arm2Smooth {
             gamma_beta2_1: 50.0,
             beta2_2_hat: 0.0,
             gamma_beta2_2: 50.0,
+            limit: f64::MAX,
+            tau_held: [0.0; 2],
+            rejected: 0,
         }
     }
     /// The torque τ: paper (85)/(86), with friction (95).
@@ -266,6 +277,12 @@ pub robot Arm2Smooth {
         [r0, r1, r2, r3, r4, r5, r6, r7, r8, r9, r10]
     }
     /// One sample: τ now, then the estimates over `dt` (forward Euler).
+    ///
+    /// A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite
+    /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
+    /// counts it, and the last accepted τ is returned, so the actuators hold their command as
+    /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
+    /// to ±[`Self::limit`].
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn step(
         &mut self,
@@ -318,40 +335,48 @@ pub robot Arm2Smooth {
         let t27 = ::lac_runtime::libm::fabs(t18);
         let t28 = ::lac_runtime::libm::fabs(t23);
         let t29 = t25 * self.a3_hat;
-        let tau = {
-            let o0 = -10.0 * t9 + t24 * self.a1_hat + t10 * self.a2_hat + t29
-                + t3 * self.fc1_hat + dq1 * self.fv1_hat
+        let mut tau = [
+            -10.0 * t9 + t24 * self.a1_hat + t10 * self.a2_hat + t29 + t3 * self.fc1_hat
+                + dq1 * self.fv1_hat
                 - ::lac_runtime::sat(t9 / 0.01830127018922193)
-                    * (t5 * self.beta1_1_hat + self.beta1_2_hat);
-            let o1 = -10.0 * t13 + t26 * self.a1_hat + t29 + t4 * self.fc2_hat
+                    * (t5 * self.beta1_1_hat + self.beta1_2_hat),
+            -10.0 * t13 + t26 * self.a1_hat + t29 + t4 * self.fc2_hat
                 + dq2 * self.fv2_hat
                 - ::lac_runtime::sat(t13 / 0.01830127018922193)
-                    * (t6 * self.beta2_1_hat + self.beta2_2_hat);
-            ::nalgebra::SVector::<f64, 2>::from([o0, o1])
-        };
-        let r0 = (-t18 * t24 - t23 * t26) * self.gamma_a1;
-        let r1 = -t10 * t18 * self.gamma_a2;
-        let r2 = (-t18 * t25 - t23 * t25) * self.gamma_a3;
-        let r3 = -t3 * t18 * self.gamma_fc1;
-        let r4 = -dq1 * t18 * self.gamma_fv1;
-        let r5 = -t4 * t23 * self.gamma_fc2;
-        let r6 = -dq2 * t23 * self.gamma_fv2;
-        let r7 = t5 * t27 * self.gamma_beta1_1;
-        let r8 = t27 * self.gamma_beta1_2;
-        let r9 = t6 * t28 * self.gamma_beta2_1;
-        let r10 = t28 * self.gamma_beta2_2;
-        self.a1_hat += dt * r0;
-        self.a2_hat += dt * r1;
-        self.a3_hat += dt * r2;
-        self.fc1_hat += dt * r3;
-        self.fv1_hat += dt * r4;
-        self.fc2_hat += dt * r5;
-        self.fv2_hat += dt * r6;
-        self.beta1_1_hat += dt * r7;
-        self.beta1_2_hat += dt * r8;
-        self.beta2_1_hat += dt * r9;
-        self.beta2_2_hat += dt * r10;
-        tau
+                    * (t6 * self.beta2_1_hat + self.beta2_2_hat),
+        ];
+        let mut next = [
+            self.a1_hat + dt * ((-t18 * t24 - t23 * t26) * self.gamma_a1),
+            self.a2_hat + dt * (-t10 * t18 * self.gamma_a2),
+            self.a3_hat + dt * ((-t18 * t25 - t23 * t25) * self.gamma_a3),
+            self.fc1_hat + dt * (-t3 * t18 * self.gamma_fc1),
+            self.fv1_hat + dt * (-dq1 * t18 * self.gamma_fv1),
+            self.fc2_hat + dt * (-t4 * t23 * self.gamma_fc2),
+            self.fv2_hat + dt * (-dq2 * t23 * self.gamma_fv2),
+            self.beta1_1_hat + dt * (t5 * t27 * self.gamma_beta1_1),
+            self.beta1_2_hat + dt * (t27 * self.gamma_beta1_2),
+            self.beta2_1_hat + dt * (t6 * t28 * self.gamma_beta2_1),
+            self.beta2_2_hat + dt * (t28 * self.gamma_beta2_2),
+        ];
+        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
+            self.rejected = self.rejected.saturating_add(1);
+            return ::nalgebra::SVector::<f64, 2>::from(self.tau_held);
+        }
+        [
+            self.a1_hat,
+            self.a2_hat,
+            self.a3_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+            self.beta1_1_hat,
+            self.beta1_2_hat,
+            self.beta2_1_hat,
+            self.beta2_2_hat,
+        ] = next;
+        self.tau_held = tau;
+        ::nalgebra::SVector::<f64, 2>::from(tau)
     }
     /// V of the law at the true parameters θ (a, α, θ in [`Self::PARAMS`] order).
     #[allow(unused_variables, clippy::manual_clamp)]
@@ -646,5 +671,8 @@ impl ::lac_runtime::Manipulator<2> for Arm2Smooth {
         self.beta1_2_hat = v[8];
         self.beta2_1_hat = v[9];
         self.beta2_2_hat = v[10];
+    }
+    fn rejected(&self) -> u32 {
+        self.rejected
     }
 }

@@ -35,6 +35,14 @@ pub struct Arm2Lp {
     pub gamma_fc2: f64,
     /// Adaptation gain of `fv2_hat`.
     pub gamma_fv2: f64,
+    /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
+    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
+    /// the actuators' range, and above the parameters the arm can plausibly have.
+    pub limit: f64,
+    /// The last τ `step` accepted (0 before the first): what it returns for a rejected sample.
+    pub tau_held: [f64; 2],
+    /// How many samples `step` has rejected (saturating).
+    pub rejected: u32,
 }
 impl Arm2Lp {
     /// The spec this controller was generated from.
@@ -116,6 +124,9 @@ pub robot Arm2Lp {
             gamma_fc2: 3.0,
             fv2_hat: 0.0,
             gamma_fv2: 3.0,
+            limit: f64::MAX,
+            tau_held: [0.0; 2],
+            rejected: 0,
         }
     }
     /// The torque τ: paper (97).
@@ -189,6 +200,12 @@ pub robot Arm2Lp {
         [r0, r1, r2, r3, r4, r5, r6]
     }
     /// One sample: τ now, then the estimates over `dt` (forward Euler).
+    ///
+    /// A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite
+    /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
+    /// counts it, and the last accepted τ is returned, so the actuators hold their command as
+    /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
+    /// to ±[`Self::limit`].
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn step(
         &mut self,
@@ -221,28 +238,36 @@ pub robot Arm2Lp {
         let t15 = t9 + t13;
         let t16 = t2 * t9 + t1 * dq1 * t8;
         let t17 = t15 * self.a3_hat;
-        let tau = {
-            let o0 = -10.0 * t7 + t14 * self.a1_hat + t9 * self.a2_hat + t17
-                + t3 * self.fc1_hat + dq1 * self.fv1_hat;
-            let o1 = -10.0 * t12 + t16 * self.a1_hat + t17 + t4 * self.fc2_hat
-                + dq2 * self.fv2_hat;
-            ::nalgebra::SVector::<f64, 2>::from([o0, o1])
-        };
-        let r0 = (-t7 * t14 - t12 * t16) * self.gamma_a1;
-        let r1 = -t7 * t9 * self.gamma_a2;
-        let r2 = (-t7 * t15 - t12 * t15) * self.gamma_a3;
-        let r3 = -t3 * t7 * self.gamma_fc1;
-        let r4 = -dq1 * t7 * self.gamma_fv1;
-        let r5 = -t4 * t12 * self.gamma_fc2;
-        let r6 = -dq2 * t12 * self.gamma_fv2;
-        self.a1_hat += dt * r0;
-        self.a2_hat += dt * r1;
-        self.a3_hat += dt * r2;
-        self.fc1_hat += dt * r3;
-        self.fv1_hat += dt * r4;
-        self.fc2_hat += dt * r5;
-        self.fv2_hat += dt * r6;
-        tau
+        let mut tau = [
+            -10.0 * t7 + t14 * self.a1_hat + t9 * self.a2_hat + t17 + t3 * self.fc1_hat
+                + dq1 * self.fv1_hat,
+            -10.0 * t12 + t16 * self.a1_hat + t17 + t4 * self.fc2_hat
+                + dq2 * self.fv2_hat,
+        ];
+        let mut next = [
+            self.a1_hat + dt * ((-t7 * t14 - t12 * t16) * self.gamma_a1),
+            self.a2_hat + dt * (-t7 * t9 * self.gamma_a2),
+            self.a3_hat + dt * ((-t7 * t15 - t12 * t15) * self.gamma_a3),
+            self.fc1_hat + dt * (-t3 * t7 * self.gamma_fc1),
+            self.fv1_hat + dt * (-dq1 * t7 * self.gamma_fv1),
+            self.fc2_hat + dt * (-t4 * t12 * self.gamma_fc2),
+            self.fv2_hat + dt * (-dq2 * t12 * self.gamma_fv2),
+        ];
+        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
+            self.rejected = self.rejected.saturating_add(1);
+            return ::nalgebra::SVector::<f64, 2>::from(self.tau_held);
+        }
+        [
+            self.a1_hat,
+            self.a2_hat,
+            self.a3_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+        ] = next;
+        self.tau_held = tau;
+        ::nalgebra::SVector::<f64, 2>::from(tau)
     }
     /// V of the law at the true parameters θ (a, α, θ in [`Self::PARAMS`] order).
     #[allow(unused_variables, clippy::manual_clamp)]
@@ -503,5 +528,8 @@ impl ::lac_runtime::Manipulator<2> for Arm2Lp {
         self.fv1_hat = v[4];
         self.fc2_hat = v[5];
         self.fv2_hat = v[6];
+    }
+    fn rejected(&self) -> u32 {
+        self.rejected
     }
 }

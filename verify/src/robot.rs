@@ -17,6 +17,7 @@
 use lac_runtime::Manipulator;
 
 use crate::rng::Rng;
+pub use crate::simulate::Divergence;
 
 /// Solves H x = b by Gaussian elimination with partial pivoting; `None` if H is singular.
 pub fn solve<const N: usize>(mut h: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
@@ -224,6 +225,9 @@ pub struct Run {
     pub estimates: Vec<Vec<f64>>,
     /// V per sample.
     pub v: Vec<f64>,
+    /// The first sample at which q, q̇, τ or an estimate was not finite; the run stops there
+    /// and holds only the samples before it.
+    pub diverged: Option<Divergence>,
 }
 
 /// How a run senses and acts, beyond the ideal simulation.
@@ -241,7 +245,9 @@ pub struct Hardware {
 }
 
 /// Simulates `t_end` s: the controller samples every `dt` (zero-order hold), the arm integrates
-/// with RK4 in `substeps`; `desired(t)` gives q_d, q̇_d, q̈_d.
+/// with RK4 in `substeps`; `desired(t)` gives q_d, q̇_d, q̈_d. The run stops at the first
+/// sample whose q, q̇, τ or estimates are not finite, or when the arm's state leaves the reals
+/// during a sample, and records when and what in [`Run::diverged`].
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<M: Manipulator<N>, const N: usize>(
     ctl: &mut M,
@@ -294,13 +300,22 @@ pub fn simulate<M: Manipulator<N>, const N: usize>(
             dq
         };
         prev_meas = meas;
-        run.v.push(ctl.lyapunov(&q, &dq, &qd, &dqd, &ddqd, theta));
+        if let Some(what) = non_finite_state(&q, &dq) {
+            run.diverged = Some(Divergence { t, what });
+            break;
+        }
+        let v = ctl.lyapunov(&q, &dq, &qd, &dqd, &ddqd, theta);
         let mut tau = ctl.step(&meas, &vel, &qd, &dqd, &ddqd, dt);
         if hw.torque_limit > 0.0 {
             for x in &mut tau {
                 *x = x.clamp(-hw.torque_limit, hw.torque_limit);
             }
         }
+        if let Some(what) = non_finite_output(&tau, ctl.estimates().as_ref()) {
+            run.diverged = Some(Divergence { t, what });
+            break;
+        }
+        run.v.push(v);
         run.t.push(t);
         run.error.push((0..N).map(|i| q[i] - qd[i]).collect());
         run.torque.push(tau.to_vec());
@@ -329,38 +344,102 @@ pub fn simulate<M: Manipulator<N>, const N: usize>(
                 dq[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
             }
         }
+        if let Some(what) = non_finite_state(&q, &dq) {
+            run.diverged = Some(Divergence {
+                t: t + dt,
+                what: format!("{what} (during the sample from t = {t})"),
+            });
+            break;
+        }
     }
     run
 }
 
+/// Which of q, q̇ is not finite, if one is: `q2`, `q̇1`, ….
+fn non_finite_state<const N: usize>(q: &[f64; N], dq: &[f64; N]) -> Option<String> {
+    if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+        return Some(format!("q{}", i + 1));
+    }
+    dq.iter()
+        .position(|v| !v.is_finite())
+        .map(|i| format!("q̇{}", i + 1))
+}
+
+/// Which τ_i or estimate (by index in `rates` order) is not finite, if one is.
+fn non_finite_output(tau: &[f64], est: &[f64]) -> Option<String> {
+    if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
+        return Some(format!("τ{}", i + 1));
+    }
+    est.iter()
+        .position(|v| !v.is_finite())
+        .map(|k| format!("estimate {k}"))
+}
+
 impl Run {
-    /// max |q̃_i| for t ≥ `after`.
+    /// The samples at t ≥ `after`, and whether the run reached its end: summaries of a run
+    /// that diverged are `None`, never a number computed from the part before.
+    fn tail(&self, after: f64) -> Option<impl Iterator<Item = &Vec<f64>> + Clone> {
+        if self.diverged.is_some() {
+            return None;
+        }
+        Some(
+            self.t
+                .iter()
+                .zip(&self.error)
+                .filter(move |(t, _)| **t >= after)
+                .map(|(_, e)| e),
+        )
+    }
+
+    /// max |q̃_i| for t ≥ `after`; `None` if the run diverged or has no sample there.
+    pub fn checked_max_error(&self, joint: usize, after: f64) -> Option<f64> {
+        max_finite(self.tail(after)?.map(|e| e[joint].abs()))
+    }
+
+    /// RMS of q̃_i for t ≥ `after`; `None` if the run diverged or has no sample there.
+    pub fn checked_rms_error(&self, joint: usize, after: f64) -> Option<f64> {
+        let tail = self.tail(after)?;
+        let n = tail.clone().count();
+        if n == 0 {
+            return None;
+        }
+        let sum: f64 = tail.map(|e| e[joint] * e[joint]).sum();
+        Some((sum / n as f64).sqrt()).filter(|r| r.is_finite())
+    }
+
+    /// max |τ_i| over the run; `None` if the run diverged or is empty.
+    pub fn checked_max_torque(&self, joint: usize) -> Option<f64> {
+        if self.diverged.is_some() {
+            return None;
+        }
+        max_finite(self.torque.iter().map(|t| t[joint].abs()))
+    }
+
+    /// [`Run::checked_max_error`], NaN where that is `None` (so every comparison with it fails).
     pub fn max_error(&self, joint: usize, after: f64) -> f64 {
-        self.t
-            .iter()
-            .zip(&self.error)
-            .filter(|(t, _)| **t >= after)
-            .map(|(_, e)| e[joint].abs())
-            .fold(0.0, f64::max)
+        self.checked_max_error(joint, after).unwrap_or(f64::NAN)
     }
 
-    /// RMS of q̃_i for t ≥ `after`.
+    /// [`Run::checked_rms_error`], NaN where that is `None`.
     pub fn rms_error(&self, joint: usize, after: f64) -> f64 {
-        let v: Vec<f64> = self
-            .t
-            .iter()
-            .zip(&self.error)
-            .filter(|(t, _)| **t >= after)
-            .map(|(_, e)| e[joint] * e[joint])
-            .collect();
-        (v.iter().sum::<f64>() / v.len().max(1) as f64).sqrt()
+        self.checked_rms_error(joint, after).unwrap_or(f64::NAN)
     }
 
-    /// max |τ_i| over the run.
+    /// [`Run::checked_max_torque`], NaN where that is `None`.
     pub fn max_torque(&self, joint: usize) -> f64 {
-        self.torque
-            .iter()
-            .map(|t| t[joint].abs())
-            .fold(0.0, f64::max)
+        self.checked_max_torque(joint).unwrap_or(f64::NAN)
     }
+}
+
+/// The largest of `xs`; `None` if there is none or one is not finite (NaN would otherwise be
+/// dropped by `f64::max`).
+fn max_finite(xs: impl Iterator<Item = f64>) -> Option<f64> {
+    let mut out = None;
+    for x in xs {
+        if !x.is_finite() {
+            return None;
+        }
+        out = Some(out.map_or(x, |m: f64| m.max(x)));
+    }
+    out
 }

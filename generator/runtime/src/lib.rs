@@ -1,7 +1,7 @@
 //! The small, dependency-free (but for `libm`) `no_std` runtime that generated controllers use:
 //! the [`Controller`] trait every generated controller implements, the helpers of the laws,
-//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15), and [`guard`], the test `step`
-//! applies to a sample's results before it accepts them.
+//! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15), and [`guard`] (for manipulators
+//! [`guard_all`]), the test `step` applies to a sample's results before it accepts them.
 #![no_std]
 
 pub use libm;
@@ -94,6 +94,38 @@ pub fn guard<R: Real, const N: usize>(limit: R, u: &mut R, next: &mut [R; N]) ->
         };
         *u = clamp(*u);
         for x in next.iter_mut() {
+            *x = clamp(*x);
+        }
+    }
+    ok
+}
+
+/// [`guard`] for a vector of outputs, as a manipulator's `step` applies it: every τ_i in `u`
+/// and every new estimate in `next` must be finite; then each τ_i is saturated to ±`limit` and
+/// each estimate projected into [−`limit`, `limit`]. Returns whether the sample is accepted;
+/// `u` and `next` are meaningful only then. A NaN or infinite `limit` clamps nothing.
+#[inline(always)]
+pub fn guard_all<R: Real, const M: usize, const N: usize>(
+    limit: R,
+    u: &mut [R; M],
+    next: &mut [R; N],
+) -> bool {
+    let finite = |x: R| (x >= -R::MAX) & (x <= R::MAX);
+    let mut ok = true;
+    for &x in u.iter().chain(next.iter()) {
+        ok &= finite(x);
+    }
+    if limit < R::MAX {
+        let clamp = |x: R| {
+            if x > limit {
+                limit
+            } else if x < -limit {
+                -limit
+            } else {
+                x
+            }
+        };
+        for x in u.iter_mut().chain(next.iter_mut()) {
             *x = clamp(*x);
         }
     }
@@ -202,7 +234,9 @@ pub trait Manipulator<const N: usize> {
         dqd: &[f64; N],
         ddqd: &[f64; N],
     ) -> Self::Estimates;
-    /// τ now, then the estimates over `dt`.
+    /// τ now, then the estimates over `dt`. A generated controller rejects a sample whose τ or
+    /// new estimates are not finite: it keeps the estimates, returns the last accepted τ and
+    /// counts the sample in [`Manipulator::rejected`].
     fn step(
         &mut self,
         q: &[f64; N],
@@ -234,6 +268,10 @@ pub trait Manipulator<const N: usize> {
     fn estimates(&self) -> Self::Estimates;
     /// Sets the estimates.
     fn set_estimates(&mut self, v: &Self::Estimates);
+    /// How many samples `step` has rejected so far (0 for controllers that never reject).
+    fn rejected(&self) -> u32 {
+        0
+    }
 }
 
 #[cfg(test)]
@@ -276,5 +314,28 @@ mod tests {
         assert!(!ok(f64::INFINITY, f64::INFINITY, &[]).0);
         assert!(!ok(f64::NAN, 0.0, &[f64::NAN]).0);
         assert!(ok(f64::NAN, 1e300, &[]).0);
+    }
+
+    #[test]
+    fn guard_all_checks_every_output() {
+        let run = |limit: f64, u: [f64; 2], n: [f64; 3]| {
+            let (mut u, mut n) = (u, n);
+            (guard_all(limit, &mut u, &mut n), u, n)
+        };
+        assert!(run(f64::MAX, [f64::MAX, -1.0], [0.0, -f64::MAX, 2.0]).0);
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert!(!run(f64::MAX, [0.0, bad], [0.0; 3]).0);
+            assert!(!run(f64::MAX, [bad, 0.0], [0.0; 3]).0);
+            assert!(!run(f64::MAX, [0.0; 2], [0.0, 0.0, bad]).0);
+            assert!(!run(10.0, [0.0; 2], [bad, 0.0, 0.0]).0);
+        }
+        assert_eq!(
+            run(10.0, [3.0, -11.0], [12.0, -1.0, -1e300]),
+            (true, [3.0, -10.0], [10.0, -1.0, -10.0])
+        );
+        let (mut u, mut n) = ([11.0f32], [0.5f32; 0]);
+        assert!(guard_all(10.0f32, &mut u, &mut n) && u == [10.0]);
+        assert!(!run(f64::INFINITY, [f64::INFINITY, 0.0], [0.0; 3]).0);
+        assert!(run(f64::NAN, [1e300, 0.0], [0.0; 3]).0);
     }
 }

@@ -124,6 +124,7 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
             gain_field(k)
         );
     }
+    s.push_str(&guard_fields(n));
     s.push_str("}\n\n");
     let strs = |xs: Vec<String>| {
         xs.iter()
@@ -181,6 +182,7 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
             est.gain
         );
     }
+    let _ = writeln!(s, "limit: f64::MAX, tau_held: [0.0; {n}], rejected: 0,");
     s.push_str("} }\n");
 
     let (lets, exprs) = body(&law.torque);
@@ -201,20 +203,17 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
     let mut roots = law.torque.clone();
     roots.extend(&law.rates);
     let (lets, exprs) = body(&roots);
-    let updates: String = law
+    let fields: Vec<String> = law
         .estimates
         .iter()
-        .enumerate()
-        .map(|(k, e)| format!("self.{} += dt * r{k};", e.field))
-        .collect();
-    let rate_lets: String = (0..ne)
-        .map(|k| format!("let r{k} = {};", exprs[n + k]))
+        .map(|e| format!("self.{}", e.field))
         .collect();
     let _ = writeln!(
         s,
-        "#[doc = \" One sample: τ now, then the estimates over `dt` (forward Euler).\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn step(&mut self, {args}, dt: f64) -> {vec_t} {{ {} {lets} let tau = {{ {} }}; {rate_lets} {updates} tau }}",
+        "{}\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn step(&mut self, {args}, dt: f64) -> {vec_t} {{ {} {lets} {} }}",
+        STEP_DOC,
         unpack(&all),
-        vector(&exprs[..n])
+        guarded_update(n, &exprs, &fields)
     );
     let (lets, exprs) = body(&[law.lyapunov]);
     let _ = writeln!(
@@ -357,6 +356,7 @@ fn manipulator_impl(i: Info) -> String {
         fn friction(q: &{a}, dq: &{a}, theta: &[f64; {p}]) -> {a} {{ {name}::friction({}, {}, theta).data.0[0] }}
         fn estimates(&self) -> [f64; {ne}] {{ [{}] }}
         fn set_estimates(&mut self, v: &[f64; {ne}]) {{ {set} }}
+        fn rejected(&self) -> u32 {{ self.rejected }}
         }}\n",
         arr(&lambda),
         arr(&kd),
@@ -366,6 +366,52 @@ fn manipulator_impl(i: Info) -> String {
         v("q"),
         v("dq"),
         get.join(", "),
+    )
+}
+
+/// The doc of the emitted `step`.
+const STEP_DOC: &str = "#[doc = \" One sample: τ now, then the estimates over `dt` (forward Euler).\"]
+#[doc = \"\"]
+#[doc = \" A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite\"]
+#[doc = \" measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]\"]
+#[doc = \" counts it, and the last accepted τ is returned, so the actuators hold their command as\"]
+#[doc = \" over a missed sample. Otherwise each τ_i is saturated and the estimates are projected\"]
+#[doc = \" to ±[`Self::limit`].\"]";
+
+/// The fields of the bad-sample guard of `step`: the plausibility limit, the held τ and the
+/// count of rejected samples.
+fn guard_fields(n: usize) -> String {
+    format!(
+        "#[doc = \" Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the\"]
+        #[doc = \" estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to\"]
+        #[doc = \" the actuators' range, and above the parameters the arm can plausibly have.\"]\npub limit: f64,
+        #[doc = \" The last τ `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub tau_held: [f64; {n}],
+        #[doc = \" How many samples `step` has rejected (saturating).\"]\npub rejected: u32,\n"
+    )
+}
+
+/// The end of `step`, after the shared `let`s: τ (`exprs[..n]`) and the new estimates
+/// (`fields` plus `dt` times `exprs[n..]`) checked and clamped by `lac_runtime::guard_all`,
+/// stored only if all are finite; otherwise the sample is counted and the held τ returned.
+fn guarded_update(n: usize, exprs: &[String], fields: &[String]) -> String {
+    let news: Vec<String> = fields
+        .iter()
+        .zip(&exprs[n..])
+        .map(|(f, r)| format!("{f} + dt * ({r})"))
+        .collect();
+    format!(
+        "let mut tau = [{}];
+        let mut next = [{}];
+        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {{
+            self.rejected = self.rejected.saturating_add(1);
+            return ::nalgebra::SVector::<f64, {n}>::from(self.tau_held);
+        }}
+        [{}] = next;
+        self.tau_held = tau;
+        ::nalgebra::SVector::<f64, {n}>::from(tau)",
+        exprs[..n].join(", "),
+        news.join(", "),
+        fields.join(", ")
     )
 }
 
