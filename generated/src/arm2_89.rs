@@ -315,15 +315,19 @@ pub robot Arm2Scalar {
         let t27 = f64::max(dq1 * dq1, 1.0);
         let t28 = f64::max(1.0, dq2 * dq2);
         let mut tau = [
-            -10.0 * t5 - t15 * (t23 * self.a_hat) - t15 * (t25 * self.alpha_hat)
-                - t15 * (t27 * self.beta_hat),
-            -10.0 * t9 - t19 * (t24 * self.a_hat) - t19 * (t26 * self.alpha_hat)
-                - t19 * (t28 * self.beta_hat),
+            {
+                -10.0 * t5 - t15 * (t23 * self.a_hat) - t15 * (t25 * self.alpha_hat)
+                    - t15 * (t27 * self.beta_hat)
+            },
+            {
+                -10.0 * t9 - t19 * (t24 * self.a_hat) - t19 * (t26 * self.alpha_hat)
+                    - t19 * (t28 * self.beta_hat)
+            },
         ];
         let mut next = [
-            self.a_hat + dt * ((t20 * t23 + t21 * t24) * self.gamma_a),
-            self.alpha_hat + dt * ((t20 * t25 + t21 * t26) * self.gamma_alpha),
-            self.beta_hat + dt * ((t20 * t27 + t21 * t28) * self.gamma_beta),
+            { self.a_hat + dt * ((t20 * t23 + t21 * t24) * self.gamma_a) },
+            { self.alpha_hat + dt * ((t20 * t25 + t21 * t26) * self.gamma_alpha) },
+            { self.beta_hat + dt * ((t20 * t27 + t21 * t28) * self.gamma_beta) },
         ];
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);

@@ -336,27 +336,31 @@ pub robot Arm2Smooth {
         let t28 = ::lac_runtime::libm::fabs(t23);
         let t29 = t25 * self.a3_hat;
         let mut tau = [
-            -10.0 * t9 + t24 * self.a1_hat + t10 * self.a2_hat + t29 + t3 * self.fc1_hat
-                + dq1 * self.fv1_hat
-                - ::lac_runtime::sat(t9 / 0.01830127018922193)
-                    * (t5 * self.beta1_1_hat + self.beta1_2_hat),
-            -10.0 * t13 + t26 * self.a1_hat + t29 + t4 * self.fc2_hat
-                + dq2 * self.fv2_hat
-                - ::lac_runtime::sat(t13 / 0.01830127018922193)
-                    * (t6 * self.beta2_1_hat + self.beta2_2_hat),
+            {
+                -10.0 * t9 + t24 * self.a1_hat + t10 * self.a2_hat + t29
+                    + t3 * self.fc1_hat + dq1 * self.fv1_hat
+                    - ::lac_runtime::sat(t9 / 0.01830127018922193)
+                        * (t5 * self.beta1_1_hat + self.beta1_2_hat)
+            },
+            {
+                -10.0 * t13 + t26 * self.a1_hat + t29 + t4 * self.fc2_hat
+                    + dq2 * self.fv2_hat
+                    - ::lac_runtime::sat(t13 / 0.01830127018922193)
+                        * (t6 * self.beta2_1_hat + self.beta2_2_hat)
+            },
         ];
         let mut next = [
-            self.a1_hat + dt * ((-t18 * t24 - t23 * t26) * self.gamma_a1),
-            self.a2_hat + dt * (-t10 * t18 * self.gamma_a2),
-            self.a3_hat + dt * ((-t18 * t25 - t23 * t25) * self.gamma_a3),
-            self.fc1_hat + dt * (-t3 * t18 * self.gamma_fc1),
-            self.fv1_hat + dt * (-dq1 * t18 * self.gamma_fv1),
-            self.fc2_hat + dt * (-t4 * t23 * self.gamma_fc2),
-            self.fv2_hat + dt * (-dq2 * t23 * self.gamma_fv2),
-            self.beta1_1_hat + dt * (t5 * t27 * self.gamma_beta1_1),
-            self.beta1_2_hat + dt * (t27 * self.gamma_beta1_2),
-            self.beta2_1_hat + dt * (t6 * t28 * self.gamma_beta2_1),
-            self.beta2_2_hat + dt * (t28 * self.gamma_beta2_2),
+            { self.a1_hat + dt * ((-t18 * t24 - t23 * t26) * self.gamma_a1) },
+            { self.a2_hat + dt * (-t10 * t18 * self.gamma_a2) },
+            { self.a3_hat + dt * ((-t18 * t25 - t23 * t25) * self.gamma_a3) },
+            { self.fc1_hat + dt * (-t3 * t18 * self.gamma_fc1) },
+            { self.fv1_hat + dt * (-dq1 * t18 * self.gamma_fv1) },
+            { self.fc2_hat + dt * (-t4 * t23 * self.gamma_fc2) },
+            { self.fv2_hat + dt * (-dq2 * t23 * self.gamma_fv2) },
+            { self.beta1_1_hat + dt * (t5 * t27 * self.gamma_beta1_1) },
+            { self.beta1_2_hat + dt * (t27 * self.gamma_beta1_2) },
+            { self.beta2_1_hat + dt * (t6 * t28 * self.gamma_beta2_1) },
+            { self.beta2_2_hat + dt * (t28 * self.gamma_beta2_2) },
         ];
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);

@@ -239,19 +239,23 @@ pub robot Arm2Lp {
         let t16 = t2 * t9 + t1 * dq1 * t8;
         let t17 = t15 * self.a3_hat;
         let mut tau = [
-            -10.0 * t7 + t14 * self.a1_hat + t9 * self.a2_hat + t17 + t3 * self.fc1_hat
-                + dq1 * self.fv1_hat,
-            -10.0 * t12 + t16 * self.a1_hat + t17 + t4 * self.fc2_hat
-                + dq2 * self.fv2_hat,
+            {
+                -10.0 * t7 + t14 * self.a1_hat + t9 * self.a2_hat + t17
+                    + t3 * self.fc1_hat + dq1 * self.fv1_hat
+            },
+            {
+                -10.0 * t12 + t16 * self.a1_hat + t17 + t4 * self.fc2_hat
+                    + dq2 * self.fv2_hat
+            },
         ];
         let mut next = [
-            self.a1_hat + dt * ((-t7 * t14 - t12 * t16) * self.gamma_a1),
-            self.a2_hat + dt * (-t7 * t9 * self.gamma_a2),
-            self.a3_hat + dt * ((-t7 * t15 - t12 * t15) * self.gamma_a3),
-            self.fc1_hat + dt * (-t3 * t7 * self.gamma_fc1),
-            self.fv1_hat + dt * (-dq1 * t7 * self.gamma_fv1),
-            self.fc2_hat + dt * (-t4 * t12 * self.gamma_fc2),
-            self.fv2_hat + dt * (-dq2 * t12 * self.gamma_fv2),
+            { self.a1_hat + dt * ((-t7 * t14 - t12 * t16) * self.gamma_a1) },
+            { self.a2_hat + dt * (-t7 * t9 * self.gamma_a2) },
+            { self.a3_hat + dt * ((-t7 * t15 - t12 * t15) * self.gamma_a3) },
+            { self.fc1_hat + dt * (-t3 * t7 * self.gamma_fc1) },
+            { self.fv1_hat + dt * (-dq1 * t7 * self.gamma_fv1) },
+            { self.fc2_hat + dt * (-t4 * t12 * self.gamma_fc2) },
+            { self.fv2_hat + dt * (-dq2 * t12 * self.gamma_fv2) },
         ];
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);

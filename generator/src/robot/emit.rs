@@ -397,8 +397,11 @@ fn guarded_update(n: usize, exprs: &[String], fields: &[String]) -> String {
     let news: Vec<String> = fields
         .iter()
         .zip(&exprs[n..])
-        .map(|(f, r)| format!("{f} + dt * ({r})"))
+        .map(|(f, r)| format!("{{ {f} + dt * ({r}) }}"))
         .collect();
+    // Each element in braces, as in `vector_inline`: a bare `a\n - b` element reads to clippy
+    // as a missing comma in the proc macro's expansion.
+    let taus: Vec<String> = exprs[..n].iter().map(|e| format!("{{ {e} }}")).collect();
     format!(
         "let mut tau = [{}];
         let mut next = [{}];
@@ -409,7 +412,7 @@ fn guarded_update(n: usize, exprs: &[String], fields: &[String]) -> String {
         [{}] = next;
         self.tau_held = tau;
         ::nalgebra::SVector::<f64, {n}>::from(tau)",
-        exprs[..n].join(", "),
+        taus.join(", "),
         news.join(", "),
         fields.join(", ")
     )
