@@ -815,9 +815,9 @@ fn finite_constant(graph: &mut Graph, id: Id, e: &Expr, cx: &mut Ctxt) -> Id {
 /// ones keep the left-to-right grouping of the text.
 const LONG_CHAIN: usize = 16;
 
-/// The operands of a left-nested chain of one kind (`a + b − c`: additive, `a * b * c`:
-/// multiplicative), first to last, each with whether it is subtracted. Found by a loop down
-/// the left spine, so a chain of any length costs no recursion.
+/// The operands of a left-nested chain of one kind (`a + b − c`: additive, `a * b / c`:
+/// multiplicative), first to last, each with whether it is subtracted (or divided by). Found by
+/// a loop down the left spine, so a chain of any length costs no recursion.
 fn chain(e: &Expr) -> Vec<(bool, &Expr)> {
     let additive = matches!(e, Expr::Bin(BinOp::Add | BinOp::Sub, ..));
     let mut out = Vec::new();
@@ -828,8 +828,8 @@ fn chain(e: &Expr) -> Vec<(bool, &Expr)> {
                 out.push((*op == BinOp::Sub, &**b));
                 cur = a;
             }
-            Expr::Bin(BinOp::Mul, _, a, b) if !additive => {
-                out.push((false, &**b));
+            Expr::Bin(op @ (BinOp::Mul | BinOp::Div), _, a, b) if !additive => {
+                out.push((*op == BinOp::Div, &**b));
                 cur = a;
             }
             _ => {
@@ -842,18 +842,38 @@ fn chain(e: &Expr) -> Vec<(bool, &Expr)> {
     out
 }
 
-/// A long chain as a balanced sum or product of its lowered operands.
+/// A long chain as a balanced sum or product of its lowered operands; a product with divisors,
+/// `a * b / c / d`, as the balanced product of the factors over that of the divisors.
 fn lower_chain(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
     let additive = matches!(e, Expr::Bin(BinOp::Add | BinOp::Sub, ..));
-    let ids: Vec<Id> = chain(e)
-        .into_iter()
-        .map(|(minus, x)| {
-            let id = expr(graph, scope, x, cx);
-            if minus { graph.neg(id) } else { id }
-        })
-        .collect();
-    let combine = if additive { Graph::add } else { Graph::mul };
-    balanced(graph, &ids, combine)
+    if additive {
+        let ids: Vec<Id> = chain(e)
+            .into_iter()
+            .map(|(minus, x)| {
+                let id = expr(graph, scope, x, cx);
+                if minus { graph.neg(id) } else { id }
+            })
+            .collect();
+        return balanced(graph, &ids, Graph::add);
+    }
+    let (mut factors, mut divisors) = (Vec::new(), Vec::new());
+    for (divided, x) in chain(e) {
+        let id = expr(graph, scope, x, cx);
+        if divided { &mut divisors } else { &mut factors }.push(id);
+    }
+    let num = balanced(graph, &factors, Graph::mul);
+    if divisors.is_empty() {
+        return num;
+    }
+    let den = balanced(graph, &divisors, Graph::mul);
+    // Over a constant, a product by its reciprocal, so constants still fold together.
+    let one = graph.constant(1.0);
+    let inverse = graph.div(one, den);
+    if graph.as_const(inverse).is_some() {
+        graph.mul(num, inverse)
+    } else {
+        graph.div(num, den)
+    }
 }
 
 /// op over `ids` as a balanced tree (depth ⌈log₂ n⌉).
@@ -885,9 +905,7 @@ fn lower_expr(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id {
             let a = expr(graph, scope, a, cx);
             graph.neg(a)
         }
-        Expr::Bin(BinOp::Add | BinOp::Sub | BinOp::Mul, ..) if chain(e).len() > LONG_CHAIN => {
-            lower_chain(graph, scope, e, cx)
-        }
+        Expr::Bin(..) if chain(e).len() > LONG_CHAIN => lower_chain(graph, scope, e, cx),
         Expr::Bin(op, _, a, b) => {
             let (a, b) = (expr(graph, scope, a, cx), expr(graph, scope, b, cx));
             match op {

@@ -1,0 +1,952 @@
+//! Mutation test of the front end: every spec of `generated/specs`, `tests/specs` and the
+//! examples, mutated by token deletions, duplications and swaps, numbers replaced by extreme
+//! values, huge exponents, deep nesting, long and unicode identifiers and invalid UTF-8 bytes.
+//!
+//! For every mutant, through `check` (`compile_str` and `robot::compile_str`), `generate`
+//! (`generate_str`) and the proc macro's expansion (`expand`, when the mutant lexes):
+//!
+//! * no panic (each mutant runs under `catch_unwind` on a thread with a 2 MiB stack, so a stack
+//!   overflow aborts the test binary and cannot pass unnoticed);
+//! * every error located: its message reads `file.lac:line:col`, within the source, and is not
+//!   an internal error;
+//! * every successful `generate` output, and every expansion that is not an error, parses with
+//!   `syn`.
+//!
+//! The random generator is seeded, so a run is reproducible. The default run is bounded;
+//! `LAC_HEAVY=1` runs at least 20 000 mutants (`LAC_MUTANTS=n` sets the count). A failing mutant
+//! is shrunk (tokens deleted while the same failure remains) and written to
+//! `tests/mutation-corpus/`, whose every file is re-checked on each run.
+
+use std::fmt::Write as _;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+
+use proc_macro2::{TokenStream, TokenTree};
+
+/// The name every mutant is compiled under: errors must read `mutant.lac:line:col`.
+const FILE: &str = "mutant.lac";
+
+// ---- random numbers ----
+
+/// SplitMix64: small, seeded, good enough to pick mutations.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `0..n` (`n > 0`).
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+
+    fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
+        &items[self.below(items.len())]
+    }
+}
+
+// ---- a spec's text as tokens ----
+
+/// A lexical token with the whitespace and comments before it: joining `pre + text` of every
+/// token, then `tail`, gives back the source.
+#[derive(Clone, Debug)]
+struct Tok {
+    pre: String,
+    text: String,
+}
+
+#[derive(Clone, Debug)]
+struct Lexed {
+    toks: Vec<Tok>,
+    tail: String,
+}
+
+impl Lexed {
+    fn text(&self) -> String {
+        let mut s = String::new();
+        for t in &self.toks {
+            s.push_str(&t.pre);
+            s.push_str(&t.text);
+        }
+        s.push_str(&self.tail);
+        s
+    }
+}
+
+fn is_ident_start(c: char) -> bool {
+    c == '_' || c.is_alphabetic()
+}
+
+fn is_ident_continue(c: char) -> bool {
+    c == '_' || c.is_alphanumeric() || ('\u{300}'..='\u{36f}').contains(&c)
+}
+
+fn is_number(s: &str) -> bool {
+    s.starts_with(|c: char| c.is_ascii_digit())
+}
+
+fn is_ident(s: &str) -> bool {
+    s.starts_with(is_ident_start)
+}
+
+/// A rough lexer of spec text: identifiers, numbers (with exponents), single punctuation
+/// characters; whitespace and comments (doc comments too) go into the next token's `pre`.
+fn lex(src: &str) -> Lexed {
+    let chars: Vec<char> = src.chars().collect();
+    let mut toks = Vec::new();
+    let mut pre = String::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c.is_whitespace() {
+            pre.push(c);
+            i += 1;
+        } else if c == '/' && chars.get(i + 1) == Some(&'/') {
+            while i < chars.len() && chars[i] != '\n' {
+                pre.push(chars[i]);
+                i += 1;
+            }
+        } else {
+            let start = i;
+            if is_ident_start(c) {
+                while i < chars.len() && is_ident_continue(chars[i]) {
+                    i += 1;
+                }
+            } else if c.is_ascii_digit() {
+                while i < chars.len() {
+                    let d = chars[i];
+                    let after_e = i > start && matches!(chars[i - 1], 'e' | 'E');
+                    if d.is_ascii_alphanumeric() || d == '.' || d == '_' || (after_e && d == '-') {
+                        i += 1;
+                    } else {
+                        break;
+                    }
+                }
+            } else {
+                i += 1;
+            }
+            toks.push(Tok {
+                pre: std::mem::take(&mut pre),
+                text: chars[start..i].iter().collect(),
+            });
+        }
+    }
+    Lexed { toks, tail: pre }
+}
+
+// ---- mutations ----
+
+const NUMBERS: &[&str] = &[
+    "0",
+    "-0",
+    "0.0",
+    "1e308",
+    "1e-308",
+    "1e309",
+    "4294967296",
+    "18446744073709551616",
+    "1e99999",
+    "1e-400",
+    "1e400",
+    "4.9e-324",
+    "2.2250738585072014e-308",
+    "1.7976931348623157e308",
+    "0x10",
+    "1_000",
+    "1f32",
+    "1.",
+    "1e",
+    "00000000000000000000000000000000000000001",
+    "0.00000000000000000000000000000000000000000000000000000000000000000000001",
+];
+const EXPONENTS: &[&str] = &[
+    "2147483647",
+    "-2147483648",
+    "(-2147483648)",
+    "4294967296",
+    "0",
+    "-1",
+    "0.5",
+];
+const UNICODE: &[&str] = &[
+    "θ̂",
+    "ẋ",
+    "変数",
+    "ǅx",
+    "ℝ",
+    "Ω",
+    "éé",
+    "ı",
+    "ß",
+    "a\u{200d}b",
+    "🙂",
+    "\u{feff}",
+    "x\u{301}",
+];
+const DEPTHS: &[usize] = &[255, 256, 257, 300];
+/// Operators a long chain repeats after an atom: `x / x / x …` nests as deep as it is long.
+const CHAIN_OPS: &[&str] = &["/", "*", "+", "-", "*-", "/-", "^2*", "- -"];
+/// Expressions put in an atom's place: values at the edges of f64 and of each function's domain.
+const SPLICES: &[&str] = &[
+    "(1 / 0)",
+    "(0 / 0)",
+    "(0 ^ 0)",
+    "(0 ^ -1)",
+    "(0 ^ 0.5)",
+    "(1e308 * 1e308)",
+    "(1e308 + 1e308)",
+    "exp(1e308)",
+    "exp(-1e308)",
+    "ln(0)",
+    "ln(-1)",
+    "sqrt(-1)",
+    "sqrt(0)",
+    "abs(sgn(0))",
+    "tanh(1e308)",
+    "sin(1e308)",
+    "min(1e308, -1e308)",
+    "max(0, 0, 0)",
+    "min()",
+    "exp()",
+    "(1 - 1)",
+    "(-0 * -0)",
+    "(2 ^ 1024)",
+    "(10 ^ 400)",
+    "(0.1 ^ 400)",
+];
+
+/// The index of the bracket closing the one at `open`, if `open` is an opening bracket.
+fn matching(toks: &[Tok], open: usize) -> Option<usize> {
+    let (o, c) = match toks[open].text.as_str() {
+        "(" => ("(", ")"),
+        "[" => ("[", "]"),
+        "{" => ("{", "}"),
+        _ => return None,
+    };
+    let mut depth = 0usize;
+    for (j, t) in toks.iter().enumerate().skip(open) {
+        if t.text == o {
+            depth += 1;
+        } else if t.text == c {
+            depth -= 1;
+            if depth == 0 {
+                return Some(j);
+            }
+        }
+    }
+    None
+}
+
+/// The indices of the tokens satisfying `f`.
+fn positions(l: &Lexed, f: impl Fn(&str) -> bool) -> Vec<usize> {
+    (0..l.toks.len()).filter(|&i| f(&l.toks[i].text)).collect()
+}
+
+/// Applies one random mutation to `l`; its name.
+fn mutate_once(l: &mut Lexed, rng: &mut Rng) -> &'static str {
+    let n = l.toks.len();
+    if n == 0 {
+        l.toks.push(Tok {
+            pre: String::new(),
+            text: "x".into(),
+        });
+        return "insert";
+    }
+    match rng.below(16) {
+        0 | 1 => {
+            let i = rng.below(n);
+            l.toks[i].text.clear();
+            "delete"
+        }
+        2 => {
+            let i = rng.below(n);
+            let t = l.toks[i].text.clone();
+            l.toks[i].text = format!("{t} {t}");
+            "duplicate"
+        }
+        3 if n > 1 => {
+            let i = rng.below(n - 1);
+            let t = std::mem::take(&mut l.toks[i].text);
+            l.toks[i].text = std::mem::replace(&mut l.toks[i + 1].text, t);
+            "swap"
+        }
+        4 | 5 => {
+            let nums = positions(l, is_number);
+            if nums.is_empty() {
+                return "none";
+            }
+            let i = *rng.pick(&nums);
+            l.toks[i].text = (*rng.pick(NUMBERS)).into();
+            "number"
+        }
+        6 => {
+            // A huge exponent: replace the one after a `^`, or raise an atom to it.
+            let e = *rng.pick(EXPONENTS);
+            let carets = positions(l, |t| t == "^");
+            if !carets.is_empty() && rng.below(2) == 0 {
+                let i = *rng.pick(&carets);
+                if i + 1 < n {
+                    l.toks[i + 1].text = e.into();
+                    return "exponent";
+                }
+            }
+            let atoms = positions(l, |t| is_ident(t) || is_number(t) || t == ")");
+            if atoms.is_empty() {
+                return "none";
+            }
+            let i = *rng.pick(&atoms);
+            l.toks[i].text.push('^');
+            l.toks[i].text.push_str(e);
+            "exponent"
+        }
+        7 | 8 => {
+            // Deep nesting around an atom or a bracketed group.
+            let depth = *rng.pick(DEPTHS);
+            let starts = positions(l, |t| is_ident(t) || is_number(t) || t == "(" || t == "[");
+            if starts.is_empty() {
+                return "none";
+            }
+            let i = *rng.pick(&starts);
+            let j = matching(&l.toks, i).unwrap_or(i);
+            match rng.below(3) {
+                0 => {
+                    l.toks[i].text.insert_str(0, &"(".repeat(depth));
+                    l.toks[j].text.push_str(&")".repeat(depth));
+                    "nest-parens"
+                }
+                1 => {
+                    l.toks[i].text.insert_str(0, &"-".repeat(depth));
+                    "nest-minus"
+                }
+                _ => {
+                    l.toks[i].text.insert_str(0, &"-(".repeat(depth / 2));
+                    l.toks[j].text.push_str(&")".repeat(depth / 2));
+                    "nest-minus-parens"
+                }
+            }
+        }
+        9 => {
+            let ids = positions(l, is_ident);
+            if ids.is_empty() {
+                return "none";
+            }
+            let i = *rng.pick(&ids);
+            let len = *rng.pick(&[256, 4096, 70_000]);
+            if rng.below(2) == 0 {
+                l.toks[i].text = "a".repeat(len);
+            } else {
+                let t = l.toks[i].text.clone();
+                l.toks[i].text = t.repeat(len / t.len().max(1) + 1);
+            }
+            "long-ident"
+        }
+        10 => {
+            let ids = positions(l, is_ident);
+            if ids.is_empty() {
+                return "none";
+            }
+            let i = *rng.pick(&ids);
+            let u = *rng.pick(UNICODE);
+            if rng.below(2) == 0 {
+                l.toks[i].text = u.into();
+            } else {
+                l.toks[i].text.push_str(u);
+            }
+            "unicode-ident"
+        }
+        12 => {
+            let atoms = positions(l, |t| is_ident(t) || is_number(t));
+            if atoms.is_empty() {
+                return "none";
+            }
+            let i = *rng.pick(&atoms);
+            l.toks[i].text = (*rng.pick(SPLICES)).into();
+            "splice"
+        }
+        14 => {
+            // A long chain of one operator over an atom: nested as deep as it is long.
+            let atoms = positions(l, |t| is_ident(t) || is_number(t));
+            if atoms.is_empty() {
+                return "none";
+            }
+            let i = *rng.pick(&atoms);
+            let op = *rng.pick(CHAIN_OPS);
+            let len = *rng.pick(&[17, 17, 300, 300, 300, 3_000]);
+            let t = l.toks[i].text.clone();
+            l.toks[i].text = format!("{t}{}", format!(" {op} {t}").repeat(len));
+            "chain"
+        }
+        13 => {
+            // A token of the spec inserted elsewhere.
+            let from = rng.below(n);
+            let to = rng.below(n);
+            let t = l.toks[from].text.clone();
+            l.toks[to].text.insert_str(0, &format!("{t} "));
+            "insert"
+        }
+        _ => {
+            // Another identifier of the same spec in this one's place (a name used twice, a
+            // parameter where a signal was, ...).
+            let ids = positions(l, is_ident);
+            if ids.len() < 2 {
+                return "none";
+            }
+            let a = *rng.pick(&ids);
+            let b = *rng.pick(&ids);
+            l.toks[a].text = l.toks[b].text.clone();
+            "rename"
+        }
+    }
+}
+
+/// Bytes that are not UTF-8, put at a random offset of `src` (on a character boundary, so the
+/// rest stays text).
+fn invalid_utf8(src: &str, rng: &mut Rng) -> Vec<u8> {
+    const BAD: &[&[u8]] = &[
+        b"\xff",
+        b"\xc0\x80",
+        b"\x80",
+        b"\xe2\x82",
+        b"\xed\xa0\x80",
+        b"\xf8\x88\x80\x80\x80",
+    ];
+    let boundaries: Vec<usize> = src
+        .char_indices()
+        .map(|(i, _)| i)
+        .chain([src.len()])
+        .collect();
+    let at = *rng.pick(&boundaries);
+    let mut out = src.as_bytes()[..at].to_vec();
+    out.extend_from_slice(BAD[rng.below(BAD.len())]);
+    out.extend_from_slice(&src.as_bytes()[at..]);
+    out
+}
+
+// ---- the oracle ----
+
+/// What one mutant did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Outcome {
+    /// `generate` succeeded (its output parsed).
+    Accepted,
+    /// Every stage that failed gave a located error.
+    Rejected,
+    /// A failure: its class and a description.
+    Failed(Failure, String),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Failure {
+    Panic,
+    Unlocated,
+    Unparsable,
+}
+
+impl Failure {
+    fn name(self) -> &'static str {
+        match self {
+            Failure::Panic => "panic",
+            Failure::Unlocated => "unlocated",
+            Failure::Unparsable => "unparsable",
+        }
+    }
+}
+
+/// Whether `s` contains `mutant.lac:<digits>:<digits>`.
+fn has_location(s: &str) -> bool {
+    let pat = format!("{FILE}:");
+    s.match_indices(&pat).any(|(i, _)| {
+        let rest = &s[i + pat.len()..];
+        let line = rest.bytes().take_while(u8::is_ascii_digit).count();
+        if line == 0 || rest.as_bytes().get(line) != Some(&b':') {
+            return false;
+        }
+        rest[line + 1..].starts_with(|c: char| c.is_ascii_digit())
+    })
+}
+
+/// Why the diagnostics `d` of `source` are not properly located, if they are not.
+fn unlocated(stage: &str, source: &str, d: &lac_generator::Diagnostics) -> Option<String> {
+    let shown = d.to_string();
+    let lines = source.split('\n').count();
+    if d.items.is_empty() || !has_location(&shown) {
+        return Some(format!("{stage}: error without a location:\n{shown}"));
+    }
+    for (line, col, msg) in &d.items {
+        if *line == 0 || *col == 0 || *line > lines || msg.contains("internal error") {
+            return Some(format!(
+                "{stage}: error not at a place of the spec:\n{shown}"
+            ));
+        }
+    }
+    None
+}
+
+/// The oracle for one text; `Err` on the first failure.
+fn check_text(source: &str) -> Result<bool, (Failure, String)> {
+    let fail = |f: Failure| move |m: String| (f, m);
+    for (stage, r) in [
+        (
+            "check",
+            lac_generator::compile_str(FILE, source).map(|_| ()),
+        ),
+        (
+            "check (robot)",
+            lac_generator::robot::compile_str(FILE, source).map(|_| ()),
+        ),
+    ] {
+        if let Err(d) = r {
+            unlocated(stage, source, &d).map_or(Ok(()), |m| Err(fail(Failure::Unlocated)(m)))?;
+        }
+    }
+    // The same stages on tokens: every error's span must be a place of the spec, not the
+    // call site (which `Diagnostics` would show at 1:1).
+    if let Ok(tokens) = source.parse::<TokenStream>() {
+        for (stage, r) in [
+            ("compile", lac_generator::compile(tokens.clone()).err()),
+            (
+                "compile (robot)",
+                lac_generator::robot::compile(tokens).err(),
+            ),
+        ] {
+            for e in r.into_iter().flatten() {
+                if e.span().source_text().is_none() {
+                    return Err((
+                        Failure::Unlocated,
+                        format!("{stage}: error spanned at no token of the spec: {e}"),
+                    ));
+                }
+            }
+        }
+    }
+    let accepted = match lac_generator::generate_str(FILE, source) {
+        Ok(g) => {
+            if let Err(e) = syn::parse_file(&g.code) {
+                return Err((
+                    Failure::Unparsable,
+                    format!("generate: output does not parse: {e}"),
+                ));
+            }
+            true
+        }
+        Err(d) => {
+            unlocated("generate", source, &d)
+                .map_or(Ok(()), |m| Err(fail(Failure::Unlocated)(m)))?;
+            false
+        }
+    };
+    if let Ok(tokens) = source.parse::<TokenStream>() {
+        let out = lac_generator::expand(tokens);
+        check_expansion(out)?;
+    }
+    Ok(accepted)
+}
+
+/// An expansion is either `compile_error!`s, each spanned at a place of the spec (line ≥ 1 with
+/// span locations on), or items that parse as a file.
+fn check_expansion(out: TokenStream) -> Result<(), (Failure, String)> {
+    let mut errors = 0;
+    let mut toks = out.clone().into_iter().peekable();
+    while let Some(tt) = toks.next() {
+        let TokenTree::Ident(id) = &tt else { continue };
+        if id == "compile_error" {
+            errors += 1;
+            let start = id.span().start();
+            let message = toks.nth(1).map(|g| g.to_string()).unwrap_or_default();
+            if id.span().source_text().is_none() || message.contains("internal error") {
+                return Err((
+                    Failure::Unlocated,
+                    format!(
+                        "expand: error at {}:{}: {message}",
+                        start.line, start.column
+                    ),
+                ));
+            }
+        }
+    }
+    if errors == 0 {
+        syn::parse2::<syn::File>(out).map_err(|e| {
+            (
+                Failure::Unparsable,
+                format!("expand: output does not parse: {e}"),
+            )
+        })?;
+    }
+    Ok(())
+}
+
+/// The oracle for a spec file's bytes, as `lipgen` reads them.
+fn check_bytes(bytes: &[u8]) -> Result<bool, (Failure, String)> {
+    match lac_generator::diag::decode(FILE, bytes.to_vec()) {
+        Ok(text) => check_text(&text),
+        Err(d) => {
+            let shown = String::from_utf8_lossy(bytes);
+            unlocated("decode", &shown, &d).map_or(Ok(false), |m| Err((Failure::Unlocated, m)))
+        }
+    }
+}
+
+/// Runs the oracle on a fresh thread with a 2 MiB stack (the default of spawned threads; a
+/// stack overflow aborts the test binary) and with panics caught. A fresh thread per input
+/// also keeps the span source map of `proc-macro2`, one per thread, from growing over a run.
+fn outcome(bytes: &[u8]) -> Outcome {
+    let bytes = bytes.to_vec();
+    isolated(move || check_bytes(&bytes))
+}
+
+/// Runs `f` as [`outcome`] runs the oracle.
+fn isolated(f: impl FnOnce() -> Result<bool, (Failure, String)> + Send + 'static) -> Outcome {
+    static QUIET: std::sync::Once = std::sync::Once::new();
+    QUIET.call_once(|| {
+        // Caught panics of mutants are counted and reported; printing each would only add noise.
+        let default = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if std::thread::current().name() != Some("mutant") {
+                default(info);
+            }
+        }));
+    });
+    let joined = std::thread::Builder::new()
+        .name("mutant".into())
+        .stack_size(2 << 20)
+        .spawn(move || catch_unwind(AssertUnwindSafe(f)))
+        .expect("spawn a mutant thread")
+        .join();
+    match joined {
+        Ok(Ok(Ok(true))) => Outcome::Accepted,
+        Ok(Ok(Ok(false))) => Outcome::Rejected,
+        Ok(Ok(Err((f, m)))) => Outcome::Failed(f, m),
+        Ok(Err(payload)) | Err(payload) => {
+            let msg = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "non-string panic".into());
+            Outcome::Failed(Failure::Panic, format!("panic: {msg}"))
+        }
+    }
+}
+
+// ---- shrinking and the corpus ----
+
+/// Deletes tokens (runs of them, then single ones) while the same class of failure remains.
+fn shrink(source: &str, class: Failure) -> String {
+    let same =
+        |l: &Lexed| matches!(outcome(l.text().as_bytes()), Outcome::Failed(f, _) if f == class);
+    let mut l = lex(source);
+    let mut budget = 3_000usize;
+    let mut chunk = l.toks.len().div_ceil(2).max(1);
+    loop {
+        let mut i = 0;
+        while i < l.toks.len() && budget > 0 {
+            let mut cand = l.clone();
+            let end = (i + chunk).min(cand.toks.len());
+            cand.toks.drain(i..end);
+            budget -= 1;
+            if same(&cand) {
+                l = cand;
+            } else {
+                i += chunk;
+            }
+        }
+        if chunk == 1 || budget == 0 {
+            break;
+        }
+        chunk = chunk.div_ceil(2);
+    }
+    // Comments and whitespace runs are not the failure: keep single spaces and newlines.
+    let mut compact = l.clone();
+    for t in &mut compact.toks {
+        t.pre = if t.pre.contains('\n') {
+            "\n"
+        } else if t.pre.is_empty() {
+            ""
+        } else {
+            " "
+        }
+        .into();
+    }
+    compact.tail = "\n".into();
+    if same(&compact) {
+        compact.text()
+    } else {
+        l.text()
+    }
+}
+
+fn corpus_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mutation-corpus")
+}
+
+/// Writes a minimal failing input to the corpus, a comment line on top saying what failed; its
+/// path relative to the crate.
+fn save(bytes: &[u8], what: &str) -> String {
+    let dir = corpus_dir();
+    std::fs::create_dir_all(&dir).expect("corpus directory");
+    let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+    });
+    let first = what.lines().next().unwrap_or_default();
+    let mut text = format!("// mutation test found: {first}\n").into_bytes();
+    text.extend_from_slice(bytes);
+    let kind = first
+        .split(':')
+        .next()
+        .unwrap_or("failure")
+        .replace([' ', '(', ')'], "");
+    let name = format!("{kind}-{hash:016x}.lac");
+    std::fs::write(dir.join(&name), text).expect("corpus file");
+    format!("tests/mutation-corpus/{name}")
+}
+
+// ---- the specs ----
+
+fn specs() -> Vec<(String, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut out = Vec::new();
+    for dir in [
+        "generated/specs",
+        "tests/specs",
+        "examples/motor-buildrs/specs",
+    ] {
+        let mut files: Vec<_> = std::fs::read_dir(root.join(dir))
+            .unwrap_or_else(|e| panic!("{dir}: {e}"))
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "lac"))
+            .collect();
+        files.sort();
+        for p in files {
+            let name = format!("{dir}/{}", p.file_name().unwrap().to_string_lossy());
+            out.push((name, std::fs::read_to_string(&p).unwrap()));
+        }
+    }
+    out
+}
+
+// ---- the run ----
+
+#[derive(Default)]
+struct Counts {
+    mutants: usize,
+    accepted: usize,
+    rejected: usize,
+    panics: usize,
+    unlocated: usize,
+    unparsable: usize,
+}
+
+fn mutant_count() -> usize {
+    if let Some(n) = std::env::var("LAC_MUTANTS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        return n;
+    }
+    if std::env::var_os("LAC_HEAVY").is_some_and(|v| v != "0") {
+        20_000
+    } else {
+        1_200
+    }
+}
+
+#[test]
+fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
+    let count = mutant_count();
+    let (counts, failures, by_op, elapsed) = {
+        let started = std::time::Instant::now();
+        let specs = specs();
+        let mut rng = Rng(0x1ac_5eed);
+        let mut counts = Counts::default();
+        let mut failures: Vec<String> = Vec::new();
+        let mut seen: Vec<(Failure, String)> = Vec::new();
+        let mut by_op: std::collections::BTreeMap<&str, usize> = Default::default();
+        for _ in 0..count {
+            let (name, src) = rng.pick(&specs);
+            let (bytes, ops) = if rng.below(40) == 0 {
+                (invalid_utf8(src, &mut rng), vec!["invalid-utf8"])
+            } else {
+                let mut l = lex(src);
+                let k = [1, 1, 1, 2, 3][rng.below(5)];
+                let ops: Vec<_> = (0..k).map(|_| mutate_once(&mut l, &mut rng)).collect();
+                (l.text().into_bytes(), ops)
+            };
+            for op in &ops {
+                *by_op.entry(op).or_default() += 1;
+            }
+            counts.mutants += 1;
+            match outcome(&bytes) {
+                Outcome::Accepted => counts.accepted += 1,
+                Outcome::Rejected => counts.rejected += 1,
+                Outcome::Failed(f, m) => {
+                    match f {
+                        Failure::Panic => counts.panics += 1,
+                        Failure::Unlocated => counts.unlocated += 1,
+                        Failure::Unparsable => counts.unparsable += 1,
+                    }
+                    // Shrink and save the first few of each distinct message head.
+                    let head: String = m
+                        .lines()
+                        .next()
+                        .unwrap_or_default()
+                        .chars()
+                        .take(80)
+                        .collect();
+                    if seen.len() < 20 && !seen.iter().any(|(g, h)| *g == f && *h == head) {
+                        seen.push((f, head));
+                        let min = match std::str::from_utf8(&bytes) {
+                            Ok(text) => shrink(text, f).into_bytes(),
+                            Err(_) => bytes.clone(),
+                        };
+                        let what = match outcome(&min) {
+                            Outcome::Failed(_, m) => m,
+                            _ => m.clone(),
+                        };
+                        let saved = save(&min, &what);
+                        failures.push(format!(
+                            "{} in a mutant of {name} ({}): {m}\n  minimal input: {saved}",
+                            f.name(),
+                            ops.join(", ")
+                        ));
+                    }
+                }
+            }
+        }
+        (counts, failures, by_op, started.elapsed())
+    };
+    let mut ops = String::new();
+    for (op, n) in &by_op {
+        let _ = write!(ops, " {op} {n}");
+    }
+    println!(
+        "mutation test: {} mutants in {:.1} s: {} accepted, {} rejected with a located error, \
+         {} panics, {} unlocated errors, {} unparsable outputs\n  mutations:{ops}",
+        counts.mutants,
+        elapsed.as_secs_f64(),
+        counts.accepted,
+        counts.rejected,
+        counts.panics,
+        counts.unlocated,
+        counts.unparsable,
+    );
+    assert!(
+        counts.accepted > 0 && counts.rejected > 0,
+        "the mutants should both pass and fail"
+    );
+    assert!(
+        failures.is_empty(),
+        "{} failing mutants; the first of each kind:\n{}",
+        counts.panics + counts.unlocated + counts.unparsable,
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn every_input_of_the_mutation_corpus_now_passes() {
+    let mut files: Vec<_> = match std::fs::read_dir(corpus_dir()) {
+        Ok(d) => d
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "lac"))
+            .collect(),
+        Err(_) => Vec::new(),
+    };
+    files.sort();
+    let results: Vec<_> = files
+        .into_iter()
+        .map(|p| {
+            let bytes = std::fs::read(&p).unwrap();
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            (name, outcome(&bytes))
+        })
+        .collect();
+    println!("mutation corpus: {} inputs", results.len());
+    let bad: Vec<_> = results
+        .iter()
+        .filter_map(|(name, o)| match o {
+            Outcome::Failed(f, m) => Some(format!("{name}: {}: {m}", f.name())),
+            _ => None,
+        })
+        .collect();
+    assert!(
+        bad.is_empty(),
+        "corpus inputs that fail again:\n{}",
+        bad.join("\n")
+    );
+}
+
+#[test]
+fn the_lexer_gives_back_the_source() {
+    for (name, src) in specs() {
+        assert_eq!(lex(&src).text(), src, "{name}");
+    }
+}
+
+// ---- the oracle itself ----
+
+#[test]
+fn the_oracle_sees_panics_unlocated_errors_and_unparsable_output() {
+    assert!(matches!(
+        isolated(|| panic!("boom")),
+        Outcome::Failed(Failure::Panic, m) if m.contains("boom")
+    ));
+    assert!(has_location("mutant.lac:12:7: error: x"));
+    assert!(!has_location("mutant.lac: error: x"));
+    assert!(!has_location("other.lac:1:2: error: x"));
+    // A `compile_error!` at the call site is at no place of the spec.
+    let at_call_site =
+        syn::Error::new(proc_macro2::Span::call_site(), "somewhere").to_compile_error();
+    assert!(matches!(
+        check_expansion(at_call_site),
+        Err((Failure::Unlocated, _))
+    ));
+    let tokens: TokenStream = "pub controller X {}".parse().unwrap();
+    let at_token = syn::Error::new_spanned(&tokens, "here").to_compile_error();
+    assert_eq!(check_expansion(at_token), Ok(()));
+    let bad: TokenStream = "pub struct { }".parse().unwrap();
+    assert!(matches!(
+        check_expansion(bad),
+        Err((Failure::Unparsable, _))
+    ));
+    // Diagnostics at 1:1 of a one-line spec are located; an internal error is not.
+    let d = lac_generator::Diagnostics::at(FILE, "x", 1, 1, "internal error: oops".into());
+    assert!(unlocated("check", "x", &d).is_some());
+    let d = lac_generator::Diagnostics::at(FILE, "x", 1, 1, "expected `pub`".into());
+    assert!(unlocated("check", "x", &d).is_none());
+    let d = lac_generator::Diagnostics::at(FILE, "x", 9, 1, "past the end".into());
+    assert!(unlocated("check", "x", &d).is_some());
+    // Invalid UTF-8 is located by `decode`.
+    assert_eq!(outcome(b"pub controller \xff X {}"), Outcome::Rejected);
+}
+
+#[test]
+fn the_base_specs_pass_the_oracle_unmutated() {
+    for (name, src) in specs() {
+        let o = outcome(src.as_bytes());
+        assert!(!matches!(o, Outcome::Failed(..)), "{name}: {o:?}");
+    }
+}
+
+// ---- regressions found by the test ----
+
+/// A chain of divisions nested as deep as it was long in lowering (a stack overflow from about
+/// 3 000 divisions, `overflow-division-chain.lac`); it is now one balanced product over another.
+/// It still means what it says: `x / y * z` is `(x / y) * z`, never `x / (y * z)`.
+#[test]
+fn a_long_chain_of_divisions_keeps_its_meaning() {
+    let law = |e: &str| {
+        let spec = format!(
+            "pub controller C {{ signals v; error e: rate 1; params a; linear a * ({e}); law sign; }}"
+        );
+        lac_generator::generate_str("c.lac", &spec)
+            .unwrap_or_else(|d| panic!("{d}"))
+            .law
+    };
+    // 9 × (/ 2 * 4): 2⁹ = 512, over 19 operands (a long chain).
+    assert_eq!(law(&format!("v{}", " / 2 * 4".repeat(9))), law("512 * v"));
+    // 2¹⁸ / 2 / 2 … (18 divisions): v, not v / 2³⁶ or v · 2³⁶.
+    assert_eq!(law(&format!("v * 262144{}", " / 2".repeat(18))), law("v"));
+}
