@@ -1,21 +1,30 @@
 //! Mutation test of the front end: every spec of `generated/specs`, `tests/specs` and the
-//! examples, mutated by token deletions, duplications and swaps, numbers replaced by extreme
-//! values, huge exponents, deep nesting, long and unicode identifiers and invalid UTF-8 bytes.
+//! examples, mutated by token deletions, duplications, swaps and insertions, lines deleted,
+//! doubled or borrowed from another spec, numbers replaced by 0, -0, 1e308, 1e-308, 4294967296
+//! and other edge values, huge exponents (`^2147483647`, `^-2147483648`), deep nesting (an atom
+//! or a bracketed group wrapped in 255–300 parentheses or unary minuses), long chains of one
+//! operator, expressions at the edges of f64 and of each function's domain, long identifiers,
+//! unicode identifiers, Rust keywords and emitted names as identifiers, and invalid UTF-8 bytes
+//! (decoded as `lipgen` and `build.rs` read a file).
 //!
-//! For every mutant, through `check` (`compile_str` and `robot::compile_str`), `generate`
-//! (`generate_str`) and the proc macro's expansion (`expand`, when the mutant lexes):
+//! For every mutant, through `check` (`compile_str` and `robot::compile_str`, and `compile` on
+//! the tokens), `generate` (`generate_str`) and the proc macro's expansion (`expand`, when the
+//! mutant lexes):
 //!
-//! * no panic (each mutant runs under `catch_unwind` on a thread with a 2 MiB stack, so a stack
-//!   overflow aborts the test binary and cannot pass unnoticed);
-//! * every error located: its message reads `file.lac:line:col`, within the source, and is not
-//!   an internal error;
+//! * no panic (each mutant runs under `catch_unwind` on its own thread with a 2 MiB stack, so a
+//!   stack overflow aborts the test binary and cannot pass unnoticed);
+//! * every error located: its message reads `mutant.lac:line:col` within the source, its span is
+//!   a token of the spec (not the call site, which `Diagnostics` would show at 1:1), and it is
+//!   not an internal error;
 //! * every successful `generate` output, and every expansion that is not an error, parses with
 //!   `syn`.
 //!
-//! The random generator is seeded, so a run is reproducible. The default run is bounded;
-//! `LAC_HEAVY=1` runs at least 20 000 mutants (`LAC_MUTANTS=n` sets the count). A failing mutant
-//! is shrunk (tokens deleted while the same failure remains) and written to
-//! `tests/mutation-corpus/`, whose every file is re-checked on each run.
+//! The random generator is seeded, so a run is reproducible. The default run is bounded
+//! (1 500 mutants); `LAC_HEAVY=1` runs 20 000, `LAC_MUTANTS=n` any count. A failing mutant is
+//! shrunk (tokens deleted while the same class of failure remains) and written to
+//! `tests/mutation-corpus/` with a comment line saying what failed; every file there is
+//! re-checked on each run. A stack overflow aborts before anything is written: such an input
+//! goes into the corpus by hand.
 
 use std::fmt::Write as _;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -188,6 +197,12 @@ const UNICODE: &[&str] = &[
     "\u{feff}",
     "x\u{301}",
 ];
+/// Names that are Rust keywords, raw identifiers, or names of the emitted code and its prelude.
+const NAMES: &[&str] = &[
+    "r#type", "r#fn", "r#match", "self", "Self", "super", "crate", "_", "async", "dyn", "try",
+    "union", "f64", "f32", "core", "Option", "new", "step", "u", "e", "e_eps", "libm", "x", "dt",
+    "theta", "state", "sat", "pi", "inf", "NaN",
+];
 const DEPTHS: &[usize] = &[255, 256, 257, 300];
 /// Operators a long chain repeats after an atom: `x / x / x …` nests as deep as it is long.
 const CHAIN_OPS: &[&str] = &["/", "*", "+", "-", "*-", "/-", "^2*", "- -"];
@@ -351,13 +366,17 @@ fn mutate_once(l: &mut Lexed, rng: &mut Rng) -> &'static str {
                 return "none";
             }
             let i = *rng.pick(&ids);
-            let u = *rng.pick(UNICODE);
+            let u = if rng.below(2) == 0 {
+                *rng.pick(UNICODE)
+            } else {
+                *rng.pick(NAMES)
+            };
             if rng.below(2) == 0 {
                 l.toks[i].text = u.into();
             } else {
                 l.toks[i].text.push_str(u);
             }
-            "unicode-ident"
+            "ident"
         }
         12 => {
             let atoms = positions(l, |t| is_ident(t) || is_number(t));
@@ -402,6 +421,32 @@ fn mutate_once(l: &mut Lexed, rng: &mut Rng) -> &'static str {
             "rename"
         }
     }
+}
+
+/// A line of `src` deleted or doubled, or a line of `other` (another spec, or the same)
+/// put in: an item missing, given twice, or borrowed from another kind of spec.
+fn mutate_lines(src: &str, other: &str, rng: &mut Rng) -> (String, &'static str) {
+    let mut lines: Vec<&str> = src.lines().collect();
+    if lines.is_empty() {
+        return (other.into(), "line-insert");
+    }
+    let i = rng.below(lines.len());
+    let op = match rng.below(3) {
+        0 => {
+            lines.remove(i);
+            "line-delete"
+        }
+        1 => {
+            lines.insert(i, lines[i]);
+            "line-duplicate"
+        }
+        _ => {
+            let theirs: Vec<&str> = other.lines().collect();
+            lines.insert(i, *rng.pick(&theirs));
+            "line-insert"
+        }
+    };
+    (lines.join("\n") + "\n", op)
 }
 
 /// Bytes that are not UTF-8, put at a random offset of `src` (on a character boundary, so the
@@ -478,6 +523,9 @@ fn unlocated(stage: &str, source: &str, d: &lac_generator::Diagnostics) -> Optio
         return Some(format!("{stage}: error without a location:\n{shown}"));
     }
     for (line, col, msg) in &d.items {
+        if msg.contains("does not parse") {
+            return Some(format!("{stage}: emitted code does not parse:\n{shown}"));
+        }
         if *line == 0 || *col == 0 || *line > lines || msg.contains("internal error") {
             return Some(format!(
                 "{stage}: error not at a place of the spec:\n{shown}"
@@ -487,9 +535,17 @@ fn unlocated(stage: &str, source: &str, d: &lac_generator::Diagnostics) -> Optio
     None
 }
 
+/// The failure class of an [`unlocated`] message.
+fn class_of(message: String) -> (Failure, String) {
+    if message.contains("does not parse") {
+        (Failure::Unparsable, message)
+    } else {
+        (Failure::Unlocated, message)
+    }
+}
+
 /// The oracle for one text; `Err` on the first failure.
 fn check_text(source: &str) -> Result<bool, (Failure, String)> {
-    let fail = |f: Failure| move |m: String| (f, m);
     for (stage, r) in [
         (
             "check",
@@ -501,7 +557,7 @@ fn check_text(source: &str) -> Result<bool, (Failure, String)> {
         ),
     ] {
         if let Err(d) = r {
-            unlocated(stage, source, &d).map_or(Ok(()), |m| Err(fail(Failure::Unlocated)(m)))?;
+            unlocated(stage, source, &d).map_or(Ok(()), |m| Err(class_of(m)))?;
         }
     }
     // The same stages on tokens: every error's span must be a place of the spec, not the
@@ -535,8 +591,7 @@ fn check_text(source: &str) -> Result<bool, (Failure, String)> {
             true
         }
         Err(d) => {
-            unlocated("generate", source, &d)
-                .map_or(Ok(()), |m| Err(fail(Failure::Unlocated)(m)))?;
+            unlocated("generate", source, &d).map_or(Ok(()), |m| Err(class_of(m)))?;
             false
         }
     };
@@ -558,7 +613,11 @@ fn check_expansion(out: TokenStream) -> Result<(), (Failure, String)> {
             errors += 1;
             let start = id.span().start();
             let message = toks.nth(1).map(|g| g.to_string()).unwrap_or_default();
-            if id.span().source_text().is_none() || message.contains("internal error") {
+            if message.contains("internal error") {
+                // The expansion's own output did not lex: emitted code that does not parse.
+                return Err((Failure::Unparsable, format!("expand: {message}")));
+            }
+            if id.span().source_text().is_none() {
                 return Err((
                     Failure::Unlocated,
                     format!(
@@ -636,8 +695,15 @@ fn isolated(f: impl FnOnce() -> Result<bool, (Failure, String)> + Send + 'static
 
 /// Deletes tokens (runs of them, then single ones) while the same class of failure remains.
 fn shrink(source: &str, class: Failure) -> String {
-    let same =
-        |l: &Lexed| matches!(outcome(l.text().as_bytes()), Outcome::Failed(f, _) if f == class);
+    shrink_while(
+        source,
+        |text| matches!(outcome(text.as_bytes()), Outcome::Failed(f, _) if f == class),
+    )
+}
+
+/// Deletes tokens of `source` while `fails` holds.
+fn shrink_while(source: &str, fails: impl Fn(&str) -> bool) -> String {
+    let same = |l: &Lexed| fails(&l.text());
     let mut l = lex(source);
     let mut budget = 3_000usize;
     let mut chunk = l.toks.len().div_ceil(2).max(1);
@@ -750,7 +816,7 @@ fn mutant_count() -> usize {
     if std::env::var_os("LAC_HEAVY").is_some_and(|v| v != "0") {
         20_000
     } else {
-        1_200
+        1_500
     }
 }
 
@@ -769,6 +835,10 @@ fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
             let (name, src) = rng.pick(&specs);
             let (bytes, ops) = if rng.below(40) == 0 {
                 (invalid_utf8(src, &mut rng), vec!["invalid-utf8"])
+            } else if rng.below(8) == 0 {
+                let (_, other) = rng.pick(&specs);
+                let (text, op) = mutate_lines(src, other, &mut rng);
+                (text.into_bytes(), vec![op])
             } else {
                 let mut l = lex(src);
                 let k = [1, 1, 1, 2, 3][rng.below(5)];
@@ -949,4 +1019,16 @@ fn a_long_chain_of_divisions_keeps_its_meaning() {
     assert_eq!(law(&format!("v{}", " / 2 * 4".repeat(9))), law("512 * v"));
     // 2¹⁸ / 2 / 2 … (18 divisions): v, not v / 2³⁶ or v · 2³⁶.
     assert_eq!(law(&format!("v * 262144{}", " / 2".repeat(18))), law("v"));
+}
+
+#[test]
+fn shrinking_keeps_only_what_the_failure_needs() {
+    let (_, src) = specs()
+        .into_iter()
+        .find(|(n, _)| n.ends_with("stribeck_53.lac"))
+        .unwrap();
+    let min = shrink_while(&src, |t| t.contains("fs") && t.contains("hbar"));
+    let mut left: Vec<_> = min.split_whitespace().collect();
+    left.sort_unstable();
+    assert_eq!(left, ["fs", "hbar"], "{min:?}");
 }
