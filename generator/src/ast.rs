@@ -259,6 +259,9 @@ pub fn item_kind(tokens: &TokenStream) -> Option<ItemKind> {
 
 /// Refuses brackets nested deeper than [`MAX_DEPTH`], at the first bracket past it, before
 /// syn sees the tokens (syn's token buffer and the parser recurse per level). Iterative.
+///
+/// Refuses raw identifiers (`r#match`) too, at the first one: the emitted code builds its names
+/// from the spec's (`match_hat` and the like), which a raw identifier would break.
 pub fn check_nesting(tokens: &TokenStream) -> syn::Result<()> {
     use proc_macro2::TokenTree;
     let mut stack = vec![tokens.clone().into_iter()];
@@ -269,6 +272,15 @@ pub fn check_nesting(tokens: &TokenStream) -> syn::Result<()> {
                     return Err(too_deep(g.span_open()));
                 }
                 stack.push(g.stream().into_iter());
+            }
+            Some(TokenTree::Ident(id)) if id.to_string().starts_with("r#") => {
+                return Err(syn::Error::new(
+                    id.span(),
+                    format!(
+                        "raw identifier `{id}`: the emitted code builds its names from the \
+                         spec's; choose a name that is not a Rust keyword"
+                    ),
+                ));
             }
             Some(_) => {}
             None => {

@@ -751,7 +751,7 @@ fn corpus_dir() -> PathBuf {
 
 /// Writes a minimal failing input to the corpus, a comment line on top saying what failed; its
 /// path relative to the crate.
-fn save(bytes: &[u8], what: &str) -> String {
+fn save(bytes: &[u8], class: Failure, what: &str) -> String {
     let dir = corpus_dir();
     std::fs::create_dir_all(&dir).expect("corpus directory");
     let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
@@ -760,11 +760,7 @@ fn save(bytes: &[u8], what: &str) -> String {
     let first = what.lines().next().unwrap_or_default();
     let mut text = format!("// mutation test found: {first}\n").into_bytes();
     text.extend_from_slice(bytes);
-    let kind = first
-        .split(':')
-        .next()
-        .unwrap_or("failure")
-        .replace([' ', '(', ')'], "");
+    let kind = class.name();
     let name = format!("{kind}-{hash:016x}.lac");
     std::fs::write(dir.join(&name), text).expect("corpus file");
     format!("tests/mutation-corpus/{name}")
@@ -876,7 +872,7 @@ fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
                             Outcome::Failed(_, m) => m,
                             _ => m.clone(),
                         };
-                        let saved = save(&min, &what);
+                        let saved = save(&min, f, &what);
                         failures.push(format!(
                             "{} in a mutant of {name} ({}): {m}\n  minimal input: {saved}",
                             f.name(),
@@ -1031,4 +1027,27 @@ fn shrinking_keeps_only_what_the_failure_needs() {
     let mut left: Vec<_> = min.split_whitespace().collect();
     left.sort_unstable();
     assert_eq!(left, ["fs", "hbar"], "{min:?}");
+}
+
+/// A raw identifier as a label became part of the emitted names (`r#match_hat`), code that did
+/// not parse (`unparsable-raw-identifier-label.lac`); it is now refused where it stands.
+#[test]
+fn a_raw_identifier_is_an_error_at_its_place() {
+    let spec = "pub controller C {\n    signals v;\n    error e: rate 1;\n    params a;\n    \
+                lipschitz r#match: a * v;\n    law sign;\n}\n";
+    for d in [
+        lac_generator::generate_str("c.lac", spec).err(),
+        lac_generator::compile_str("c.lac", spec).err(),
+    ] {
+        let d = d.expect("a raw identifier is refused");
+        assert_eq!(d.items.len(), 1, "{d}");
+        let (line, col, msg) = &d.items[0];
+        assert_eq!((*line, *col), (5, 15), "{d}");
+        assert!(msg.contains("raw identifier `r#match`"), "{d}");
+    }
+    let out = lac_generator::expand(spec.parse().unwrap()).to_string();
+    assert!(
+        out.contains("compile_error") && out.contains("raw identifier"),
+        "{out}"
+    );
 }
