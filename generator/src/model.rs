@@ -317,8 +317,8 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
             .insert(p.name.to_string(), Resolved::Var(Var::Param(j as u16)));
     }
     for (name, value) in &consts {
-        let id = match number(&mut graph, &scope, value, cx, "a constant") {
-            Some(_) => expr(&mut graph, &scope, value, cx),
+        let id = match number_node(&mut graph, &scope, value, cx, "a constant") {
+            Some((id, _)) => id,
             None => poison(&mut graph),
         };
         scope.names.insert(name.to_string(), Resolved::Const(id));
@@ -639,9 +639,21 @@ pub(crate) fn number(
     cx: &mut Ctxt,
     what: &str,
 ) -> Option<f64> {
+    number_node(graph, scope, e, cx, what).map(|(_, v)| v)
+}
+
+/// A number, with the node it lowered to (a folded constant, or an expression of constants
+/// such as `exp(1)`), or an error at `e`.
+fn number_node(
+    graph: &mut Graph,
+    scope: &Scope,
+    e: &Expr,
+    cx: &mut Ctxt,
+    what: &str,
+) -> Option<(Id, f64)> {
     let id = expr(graph, scope, e, cx);
     match constant_value(graph, id) {
-        Some(v) if v.is_finite() => Some(v),
+        Some(v) if v.is_finite() => Some((id, v)),
         _ => {
             cx.error(
                 e.span(),
@@ -680,8 +692,7 @@ struct End {
 /// A domain end, enclosed by the constant's own enclosure where it folded to one, else by its
 /// f64 value widened by 4 ulps (libm functions are within 1 ulp).
 fn domain_end(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Option<End> {
-    let v = number(graph, scope, e, cx, "a domain end")?;
-    let id = expr(graph, scope, e, cx);
+    let (id, v) = number_node(graph, scope, e, cx, "a domain end")?;
     let (below, above) = match graph.constant_of(id) {
         Some(c) => (c.lo, c.hi),
         None => {

@@ -74,29 +74,9 @@ pub fn dead_zone<R: Real>(e: R, eps: R) -> R {
 /// nothing; non-finite values are rejected whatever the limit.
 #[inline(always)]
 pub fn guard<R: Real, const N: usize>(limit: R, u: &mut R, next: &mut [R; N]) -> bool {
-    // False for NaN (every comparison is) and for ±∞.
-    let finite = |x: R| (x >= -R::MAX) & (x <= R::MAX);
-    let mut ok = finite(*u);
-    for &x in next.iter() {
-        ok &= finite(x);
-    }
-    // At the default limit, clamping a finite value changes nothing: skip it (a predictable
-    // branch, which keeps the clamps off the estimates' dependency chain).
-    if limit < R::MAX {
-        let clamp = |x: R| {
-            if x > limit {
-                limit
-            } else if x < -limit {
-                -limit
-            } else {
-                x
-            }
-        };
-        *u = clamp(*u);
-        for x in next.iter_mut() {
-            *x = clamp(*x);
-        }
-    }
+    let mut us = [*u];
+    let ok = guard_all(limit, &mut us, next);
+    *u = us[0];
     ok
 }
 
