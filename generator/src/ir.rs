@@ -14,6 +14,11 @@ use num_traits::{One, Signed, Zero};
 
 use crate::exact;
 
+/// Sums and products of more operands than this are built as balanced trees, so that a sum of
+/// thousands of terms nests log₂ n deep in the IR and in the emitted code, not n deep; shorter
+/// ones keep their left-to-right grouping.
+pub const BALANCE_ABOVE: usize = 16;
+
 /// Index of a node in a [`Graph`]; a node's children always have smaller ids.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Id(pub u32);
@@ -377,16 +382,29 @@ impl Graph {
         self.add(a, nb)
     }
 
-    /// Σ of the given terms (0 for none).
+    /// Σ of the given terms (0 for none), left to right; more than [`BALANCE_ABOVE`] terms as a
+    /// balanced tree.
     pub fn sum(&mut self, terms: impl IntoIterator<Item = Id>) -> Id {
-        let mut acc: Option<Id> = None;
-        for t in terms {
-            acc = Some(match acc {
-                None => t,
-                Some(s) => self.add(s, t),
-            });
+        let ids: Vec<Id> = terms.into_iter().collect();
+        if ids.is_empty() {
+            return self.constant(0.0);
         }
-        acc.unwrap_or_else(|| self.constant(0.0))
+        self.combine(&ids, Graph::add)
+    }
+
+    /// op over a non-empty list: a left fold, or a balanced tree (depth ⌈log₂ n⌉) when the list
+    /// is longer than [`BALANCE_ABOVE`], so no sum or product nests deeper than that.
+    fn combine(&mut self, ids: &[Id], op: fn(&mut Graph, Id, Id) -> Id) -> Id {
+        if ids.len() > BALANCE_ABOVE {
+            let (l, r) = ids.split_at(ids.len() / 2);
+            let (l, r) = (self.combine(l, op), self.combine(r, op));
+            return op(self, l, r);
+        }
+        let mut acc = ids[0];
+        for &t in &ids[1..] {
+            acc = op(self, acc, t);
+        }
+        acc
     }
 
     /// a · b, simplified (a constant factor is kept first).
@@ -441,16 +459,13 @@ impl Graph {
         self.intern(Node::Mul(a, b))
     }
 
-    /// Π of the given factors (1 for none).
+    /// Π of the given factors (1 for none), grouped as [`Graph::sum`] groups terms.
     pub fn product(&mut self, factors: impl IntoIterator<Item = Id>) -> Id {
-        let mut acc: Option<Id> = None;
-        for f in factors {
-            acc = Some(match acc {
-                None => f,
-                Some(p) => self.mul(p, f),
-            });
+        let ids: Vec<Id> = factors.into_iter().collect();
+        if ids.is_empty() {
+            return self.constant(1.0);
         }
-        acc.unwrap_or_else(|| self.constant(1.0))
+        self.combine(&ids, Graph::mul)
     }
 
     /// a / b, simplified.

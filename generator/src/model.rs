@@ -821,10 +821,9 @@ fn finite_constant(graph: &mut Graph, id: Id, e: &Expr, cx: &mut Ctxt) -> Id {
     }
 }
 
-/// Chains of `+`/`−` (or of `*`) longer than this are built as a balanced tree, so that a sum of
-/// thousands of terms nests log₂ n deep in the IR and in the emitted code, not n deep; shorter
-/// ones keep the left-to-right grouping of the text.
-const LONG_CHAIN: usize = 16;
+/// Chains longer than this are lowered without recursion and built by [`Graph::sum`] or
+/// [`Graph::product`] as balanced trees; shorter ones keep the grouping of the text.
+const LONG_CHAIN: usize = crate::ir::BALANCE_ABOVE;
 
 /// The operands of a left-nested chain of one kind (`a + b − c`: additive, `a * b / c`:
 /// multiplicative), first to last, each with whether it is subtracted (or divided by). Found by
@@ -865,18 +864,18 @@ fn lower_chain(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id 
                 if minus { graph.neg(id) } else { id }
             })
             .collect();
-        return balanced(graph, &ids, Graph::add);
+        return graph.sum(ids);
     }
     let (mut factors, mut divisors) = (Vec::new(), Vec::new());
     for (divided, x) in chain(e) {
         let id = expr(graph, scope, x, cx);
         if divided { &mut divisors } else { &mut factors }.push(id);
     }
-    let num = balanced(graph, &factors, Graph::mul);
+    let num = graph.product(factors);
     if divisors.is_empty() {
         return num;
     }
-    let den = balanced(graph, &divisors, Graph::mul);
+    let den = graph.product(divisors);
     // Over a constant, a product by its reciprocal, so constants still fold together.
     let one = graph.constant(1.0);
     let inverse = graph.div(one, den);
@@ -884,19 +883,6 @@ fn lower_chain(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id 
         graph.mul(num, inverse)
     } else {
         graph.div(num, den)
-    }
-}
-
-/// op over `ids` as a balanced tree (depth ⌈log₂ n⌉).
-fn balanced(graph: &mut Graph, ids: &[Id], op: fn(&mut Graph, Id, Id) -> Id) -> Id {
-    match ids {
-        [] => graph.constant(0.0),
-        [x] => *x,
-        _ => {
-            let (l, r) = ids.split_at(ids.len() / 2);
-            let (l, r) = (balanced(graph, l, op), balanced(graph, r, op));
-            op(graph, l, r)
-        }
     }
 }
 
