@@ -92,13 +92,38 @@ fn theta_names_are_unique_known_and_within_their_declared_sign() {
     rejected(&["--theta", "w=1,w=2"], "`w` is given twice");
     rejected(
         &["--theta", "w=-1000"],
-        "`w` is declared `>= 0` in the spec",
+        "the spec declares w ≥ 0; give a value in that range",
     );
     rejected(&["--theta", "w=inf"], "the value must be a finite number");
     rejected(&["--theta", "k=1"], "`k` is not a parameter of the spec");
     rejected(&["--theta", "w"], "expected name=value");
     // A parameter of any sign takes a negative value.
     let out = lipgen(&["simulate", SHAFT, "--theta", "fv=-0.1", "--time", "0.1"]);
+    assert!(out.status.success(), "{:?}", text(&out));
+}
+
+/// With `w in [0, 100]` (the paper's w = 28 inside), a true w above 100 or at an open end is
+/// refused; one inside simulates.
+#[test]
+fn theta_values_stay_within_a_declared_range() {
+    let dir = temp_dir("theta_range");
+    let spec = std::fs::read_to_string(SHAFT)
+        .unwrap()
+        .replace("w >= 0;", "w in [0, 100];")
+        .replace("fs >= 0,", "0 < fs <= 10,");
+    let path = dir.join("shaft.lac");
+    std::fs::write(&path, spec).unwrap();
+    let path = path.to_str().unwrap();
+    for (value, why) in [
+        ("w=101", "the spec declares 0 ≤ w ≤ 100"),
+        ("fs=0", "the spec declares 0 < fs ≤ 10"),
+    ] {
+        let out = lipgen(&["simulate", path, "--theta", value, "--time", "0.1"]);
+        let (stdout, stderr) = text(&out);
+        assert_eq!(out.status.code(), Some(64), "{value}:\n{stdout}\n{stderr}");
+        assert!(stderr.contains(why), "{value}: {stderr}");
+    }
+    let out = lipgen(&["simulate", path, "--theta", "w=99", "--time", "0.1"]);
     assert!(out.status.success(), "{:?}", text(&out));
 }
 

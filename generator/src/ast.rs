@@ -112,12 +112,32 @@ pub struct SignalDecl {
 pub struct ParamDecl {
     /// Its name.
     pub name: Ident,
-    /// `>= 0`, with the literal that follows `>=`.
-    pub nonneg: Option<Expr>,
+    /// Its range Θ_j as written (both ends absent: any real).
+    pub range: RangeDecl,
     /// `init θ̂(0)`.
     pub init: Option<Expr>,
     /// `gain γ`.
     pub gain: Option<Expr>,
+}
+
+/// A parameter's range as written: `θ in [lo, hi]`, `θ >= lo`, `θ > lo`, `θ <= hi`, `θ < hi`,
+/// or a chain `lo <= θ < hi` (`<`/`<=` on either side).
+#[derive(Default)]
+pub struct RangeDecl {
+    /// The lower end, if any.
+    pub lo: Option<RangeEnd>,
+    /// The upper end, if any.
+    pub hi: Option<RangeEnd>,
+    /// Where the range was written (the bracket, or the relations), for errors about it.
+    pub span: Option<Span>,
+}
+
+/// One end of a written range.
+pub struct RangeEnd {
+    /// The end's value, a constant expression.
+    pub value: Expr,
+    /// Whether the end is excluded (`<`, `>`).
+    pub open: bool,
 }
 
 /// An uncertainty term.
@@ -486,20 +506,118 @@ impl Parse for Item {
 
 impl Parse for ParamDecl {
     fn parse(input: ParseStream) -> syn::Result<Self> {
-        let name = input.parse()?;
-        let nonneg = if input.parse::<Option<Token![>=]>>()?.is_some() {
-            Some(input.parse()?)
+        let (name, range) = if starts_with_lower_end(input) {
+            chain(input)?
         } else {
-            None
+            let name: Ident = input.parse()?;
+            let range = range_after_name(input)?;
+            (name, range)
         };
         let init = option(input, kw::INIT)?;
         let gain = option(input, kw::GAIN)?;
         Ok(ParamDecl {
             name,
-            nonneg,
+            range,
             init,
             gain,
         })
+    }
+}
+
+/// `<` (open: true) or `<=` (open: false), if next.
+fn less(input: ParseStream) -> syn::Result<Option<(bool, Span)>> {
+    if input.peek(Token![<=]) {
+        let t = input.parse::<Token![<=]>()?;
+        Ok(Some((false, t.spans[0])))
+    } else if input.peek(Token![<]) {
+        let t = input.parse::<Token![<]>()?;
+        Ok(Some((true, t.span)))
+    } else {
+        Ok(None)
+    }
+}
+
+/// Whether a declaration is a chain `lo < θ …`: a constant expression, `<` or `<=`, a name —
+/// and, when the first part is a bare name too (`pi < c <= 4`), a second `<` or `<=`, since
+/// `c < pi` names the parameter first.
+fn starts_with_lower_end(input: ParseStream) -> bool {
+    let f = input.fork();
+    let Ok(first) = f.parse::<Expr>() else {
+        return false;
+    };
+    if !matches!(less(&f), Ok(Some(_))) || f.parse::<Ident>().is_err() {
+        return false;
+    }
+    !matches!(first, Expr::Name(_)) || matches!(less(&f), Ok(Some(_)))
+}
+
+/// `lo < θ`, `lo <= θ`, optionally followed by `< hi` or `<= hi`.
+fn chain(input: ParseStream) -> syn::Result<(Ident, RangeDecl)> {
+    let value: Expr = input.parse()?;
+    let Some((open, span)) = less(input)? else {
+        return Err(input.error("expected `<` or `<=` after the range's lower end"));
+    };
+    let name: Ident = input.parse()?;
+    let hi = match less(input)? {
+        Some((open, _)) => Some(RangeEnd {
+            value: input.parse()?,
+            open,
+        }),
+        None => None,
+    };
+    let range = RangeDecl {
+        lo: Some(RangeEnd { value, open }),
+        hi,
+        span: Some(span),
+    };
+    Ok((name, range))
+}
+
+/// What may follow a parameter's name: `in [lo, hi]`, `>= lo`, `> lo`, `<= hi`, `< hi`, or
+/// nothing.
+fn range_after_name(input: ParseStream) -> syn::Result<RangeDecl> {
+    let end = |input: ParseStream, open| -> syn::Result<Option<RangeEnd>> {
+        Ok(Some(RangeEnd {
+            value: input.parse()?,
+            open,
+        }))
+    };
+    if input.peek(Token![in]) {
+        input.parse::<Token![in]>()?;
+        let inner;
+        let b = bracketed!(inner in input);
+        let lo = end(&inner, false)?;
+        inner.parse::<Token![,]>()?;
+        let hi = end(&inner, false)?;
+        return Ok(RangeDecl {
+            lo,
+            hi,
+            span: Some(b.span.join()),
+        });
+    }
+    if input.peek(Token![>=]) {
+        let t = input.parse::<Token![>=]>()?;
+        return Ok(RangeDecl {
+            lo: end(input, false)?,
+            hi: None,
+            span: Some(t.spans[0]),
+        });
+    }
+    if input.peek(Token![>]) {
+        let t = input.parse::<Token![>]>()?;
+        return Ok(RangeDecl {
+            lo: end(input, true)?,
+            hi: None,
+            span: Some(t.span),
+        });
+    }
+    match less(input)? {
+        Some((open, span)) => Ok(RangeDecl {
+            lo: None,
+            hi: end(input, open)?,
+            span: Some(span),
+        }),
+        None => Ok(RangeDecl::default()),
     }
 }
 

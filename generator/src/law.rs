@@ -276,7 +276,7 @@ pub fn product_weights(
 /// θ*_j: θ_j for θ_j ≥ 0, |θ_j| for a parameter of unknown sign (Theorem 3).
 fn theta_star(model: &mut Model, j: u16) -> Id {
     let th = model.graph.var(Var::Param(j));
-    if model.params[j as usize].nonneg {
+    if model.params[j as usize].nonneg() {
         th
     } else {
         model.graph.call(Fun::Abs, th)
@@ -381,7 +381,7 @@ fn derive_term(
                         let lh = g.mul(l, hat);
                         b.switched.push(lh);
                     }
-                    if params.iter().any(|&j| !model.params[j as usize].nonneg) {
+                    if params.iter().any(|&j| !model.params[j as usize].nonneg()) {
                         "Theorem 3 (28)"
                     } else {
                         "Theorem 1 (9)–(13)"

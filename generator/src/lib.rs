@@ -35,6 +35,7 @@ pub mod law;
 pub mod model;
 pub mod plant;
 pub mod print;
+pub mod range;
 pub mod readable;
 pub mod robot;
 pub mod symbol;

@@ -3,7 +3,6 @@
 
 use std::collections::BTreeMap;
 
-use num_traits::Zero;
 use proc_macro2::Span;
 use syn::Ident;
 
@@ -11,6 +10,7 @@ use crate::ast::{self, BinOp, Expr, Item, TermKind};
 use crate::diag::{Ctxt, suggest};
 use crate::eval::{Env, eval};
 use crate::ir::{Fun, Graph, Id, Node, Var};
+use crate::range::{End, Range};
 use crate::symbol as kw;
 
 /// A controller's model: ė = −k·e + φ₀(x, e) + Σ f_i(x, θ) + u.
@@ -58,12 +58,20 @@ pub struct Model {
 pub struct Param {
     /// Its name.
     pub name: Ident,
-    /// θ_j ≥ 0 (eq. 5); otherwise of unknown sign (Theorem 3).
-    pub nonneg: bool,
+    /// Its declared range Θ_j ([`Range::nonneg`]: θ_j ≥ 0, eq. 5; otherwise of unknown sign,
+    /// Theorem 3).
+    pub range: Range,
     /// Initial value of its own estimate (linear terms, full estimators).
     pub init: f64,
     /// Adaptation gain of its own estimate.
     pub gain: f64,
+}
+
+impl Param {
+    /// θ_j ≥ 0 (eq. 5); otherwise of unknown sign (Theorem 3).
+    pub fn nonneg(&self) -> bool {
+        self.range.nonneg()
+    }
 }
 
 /// One uncertainty term f_i.
@@ -342,14 +350,22 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     let params: Vec<Param> = params_decl
         .iter()
         .map(|p| {
-            if let Some(z) = &p.nonneg {
-                if !matches!(z, Expr::Num(v, _) if v.is_zero()) {
-                    cx.error(z.span(), "only `>= 0` is supported: a parameter is either ≥ 0 or of unknown sign (shift it to make the bound 0)");
-                }
+            let range = crate::range::lower(&mut graph, &scope, &p.range, &p.name, cx);
+            let init = p
+                .init
+                .as_ref()
+                .and_then(|e| number(&mut graph, &scope, e, cx, "an initial estimate"))
+                .unwrap_or(0.0);
+            let gain = p
+                .gain
+                .as_ref()
+                .map_or(1.0, |e| positive(&mut graph, &scope, e, cx, "a gain"));
+            Param {
+                name: p.name.clone(),
+                range,
+                init,
+                gain,
             }
-            let init = p.init.as_ref().and_then(|e| number(&mut graph, &scope, e, cx, "an initial estimate")).unwrap_or(0.0);
-            let gain = p.gain.as_ref().map_or(1.0, |e| positive(&mut graph, &scope, e, cx, "a gain"));
-            Param { name: p.name.clone(), nonneg: p.nonneg.is_some(), init, gain }
         })
         .collect();
 
@@ -532,8 +548,8 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         .iter()
         .map(|d| {
             d.as_ref().and_then(|(span, lo, hi)| {
-                let lo = domain_end(&mut graph, &scope, lo, cx)?;
-                let hi = domain_end(&mut graph, &scope, hi, cx)?;
+                let lo = End::lower(&mut graph, &scope, lo, false, cx, "a domain end")?;
+                let hi = End::lower(&mut graph, &scope, hi, false, cx, "a domain end")?;
                 if lo.above < hi.below {
                     Some((lo, hi))
                 } else {
@@ -644,16 +660,19 @@ pub(crate) fn number(
 
 /// A number, with the node it lowered to (a folded constant, or an expression of constants
 /// such as `exp(1)`), or an error at `e`.
-fn number_node(
+pub(crate) fn number_node(
     graph: &mut Graph,
     scope: &Scope,
     e: &Expr,
     cx: &mut Ctxt,
     what: &str,
 ) -> Option<(Id, f64)> {
+    let before = cx.error_count();
     let id = expr(graph, scope, e, cx);
     match constant_value(graph, id) {
         Some(v) if v.is_finite() => Some((id, v)),
+        // The expression's own error (a non-finite constant, an unknown name) says it.
+        _ if cx.error_count() > before => None,
         _ => {
             cx.error(
                 e.span(),
@@ -679,31 +698,6 @@ pub(crate) fn positive(
         }
         None => 1.0,
     }
-}
-
-/// A domain end: its node and a rigorous f64 enclosure below ≤ end ≤ above.
-#[derive(Clone, Copy)]
-struct End {
-    id: Id,
-    below: f64,
-    above: f64,
-}
-
-/// A domain end, enclosed by the constant's own enclosure where it folded to one, else by its
-/// f64 value widened by 4 ulps (libm functions are within 1 ulp).
-fn domain_end(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Option<End> {
-    let (id, v) = number_node(graph, scope, e, cx, "a domain end")?;
-    let (below, above) = match graph.constant_of(id) {
-        Some(c) => (c.lo, c.hi),
-        None => {
-            let (mut lo, mut hi) = (v, v);
-            for _ in 0..4 {
-                (lo, hi) = (lo.next_down(), hi.next_up());
-            }
-            (lo, hi)
-        }
-    };
-    Some(End { id, below, above })
 }
 
 /// The f64 value of an expression free of variables (a literal, a `const`, `pi / 6`).

@@ -129,10 +129,13 @@ pub(crate) fn lower(
         let value = number(graph, scope, v, cx, "a true parameter").unwrap_or(f64::NAN);
         match params.iter().position(|q| q.name == *name) {
             Some(j) => {
-                if params[j].nonneg && value < 0.0 {
+                if !params[j].range.admits(value) {
                     cx.error(
                         name.span(),
-                        format!("`{name}` is declared `>= 0` but its true value is {value}"),
+                        format!(
+                            "`{name}` is declared {} but its true value is {value}",
+                            params[j].range.describe(&name.to_string())
+                        ),
                     );
                 }
                 theta[j] = value;
@@ -208,13 +211,7 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
         let params: Vec<f64> = model
             .params
             .iter()
-            .map(|p| {
-                if p.nonneg {
-                    3.0 * next()
-                } else {
-                    6.0 * next() - 3.0
-                }
-            })
+            .map(|p| p.range.sample(next()))
             .collect();
         let env = Env {
             states: &states,

@@ -52,7 +52,6 @@ fn prove_relation(pb: &Problem, lhs: Id, rhs: Id, strict: bool, max_boxes: usize
     let uses =
         |v: Var| pb.graph.depends_on(lhs, |w| w == v) || pb.graph.depends_on(rhs, |w| w == v);
     let whole = Interval::entire();
-    let half = Interval::new(0.0, f64::INFINITY);
     let start = Boxed {
         signals: (0..pb.signals.len())
             .map(|i| {
@@ -65,7 +64,10 @@ fn prove_relation(pb: &Problem, lhs: Id, rhs: Id, strict: bool, max_boxes: usize
             .collect(),
         error: Some(whole),
         params: (0..2 * p)
-            .map(|j| if pb.params[j % p].1 { half } else { whole })
+            .map(|j| {
+                let (lo, hi) = pb.params[j % p].range.outer();
+                Interval::new(lo, hi)
+            })
             .collect(),
     };
     // Only the variables the claim mentions are split.

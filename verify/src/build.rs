@@ -147,11 +147,15 @@ impl Builder {
         match outcome {
             Outcome::Proved { .. } => None,
             Outcome::Refuted(c) => Some(Err(format!(
-                "{at}: error: bound `{name}` is refuted: {what} fails at {}: {} {} {}",
+                "{at}: error: bound `{name}` is refuted: {what} fails at {}: {} {} {}{}",
                 c.assignment(),
                 real(c.lhs),
                 claim.violation(),
-                real(c.rhs)
+                real(c.rhs),
+                c.note
+                    .as_ref()
+                    .map(|n| format!("; note: {n}"))
+                    .unwrap_or_default()
             ))),
             Outcome::Unknown { why } if self.allow_unknown => Some(Ok(format!(
                 "{at}: bound `{name}` is unknown, allowed by allow_unknown(true): {what} ({why})"

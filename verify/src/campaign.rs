@@ -76,7 +76,7 @@ use lac_generator::ir::{Id, Node};
 use proptest::prelude::*;
 use proptest::sample::select;
 
-use crate::claim::{self, Claim, Problem};
+use crate::claim::{self, Claim, ParamDomain, Problem};
 use crate::falsify::{Point, sides};
 use crate::interval::{self, Boxed, Interval};
 use crate::prove::{self, Budget, Counterexample, Outcome, Verdict};
@@ -334,13 +334,44 @@ impl Piece {
 /// A declared domain [lo, hi] of a signal.
 pub type Domain = Option<(f64, f64)>;
 
+/// How a parameter is declared: free, `>= 0`, or `in [lo, hi]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Declared {
+    /// Of unknown sign.
+    Free,
+    /// `>= 0`.
+    NonNeg,
+    /// `in [lo, hi]`.
+    Range(f64, f64),
+}
+
+impl Declared {
+    /// θ ≥ 0 throughout.
+    pub fn nonneg(self) -> bool {
+        match self {
+            Declared::Free => false,
+            Declared::NonNeg => true,
+            Declared::Range(lo, _) => lo >= 0.0,
+        }
+    }
+
+    /// The declaration of parameter `name`.
+    fn text(self, name: &str) -> String {
+        match self {
+            Declared::Free => name.to_string(),
+            Declared::NonNeg => format!("{name} >= 0"),
+            Declared::Range(lo, hi) => format!("{name} in [{}, {}]", num(lo), num(hi)),
+        }
+    }
+}
+
 /// One random claim set: a one-term Lipschitz controller.
 #[derive(Clone, PartialEq)]
 pub struct Case {
     /// The domain of each signal (its count is the number of signals).
     pub domains: Vec<Domain>,
-    /// Per parameter: whether it is declared ≥ 0, and its piece.
-    pub params: Vec<(bool, Piece)>,
+    /// Per parameter: how it is declared, and its piece.
+    pub params: Vec<(Declared, Piece)>,
     /// A θ-free part of f.
     pub offset: Option<Ex>,
 }
@@ -353,12 +384,13 @@ impl Case {
 
     /// The bound expression for parameter j.
     fn bound(&self, j: usize) -> String {
-        let (nonneg, piece) = &self.params[j];
+        let (declared, piece) = &self.params[j];
+        let nonneg = declared.nonneg();
         if piece.shape == Shape::Wild {
-            let m = sampled_lipschitz(&piece.phi, &self.domains, *nonneg);
+            let m = sampled_lipschitz(&piece.phi, &self.domains, nonneg);
             return num(piece.multiple * m);
         }
-        let d = piece.sup(*nonneg);
+        let d = piece.sup(nonneg);
         if piece.constant && self.bounded() {
             return num(piece.multiple * sampled_sup(&d, &self.domains));
         }
@@ -384,13 +416,13 @@ impl Case {
             .params
             .iter()
             .enumerate()
-            .map(|(j, (nn, _))| format!("{}{}", PARAMS[j], if *nn { " >= 0" } else { "" }))
+            .map(|(j, (declared, _))| declared.text(PARAMS[j]))
             .collect();
         let mut f: Vec<String> = self
             .params
             .iter()
             .enumerate()
-            .map(|(j, (nn, p))| p.f(PARAMS[j], *nn))
+            .map(|(j, (declared, p))| p.f(PARAMS[j], declared.nonneg()))
             .collect();
         if let Some(o) = &self.offset {
             f.push(o.to_string());
@@ -648,13 +680,25 @@ fn domain() -> impl Strategy<Value = Domain> {
     prop_oneof![1 => Just(None), 1 => select(DOMAINS.to_vec()).prop_map(Some)]
 }
 
-/// A random case: 1–2 signals with optional domains, 1–2 parameters (≥ 0 or free), one piece
-/// each, an optional θ-free offset.
+/// Parameter ranges: containing 0 at an end or inside, and one without it (the claims then
+/// cover the hull [0, 2]).
+const RANGES: [(f64, f64); 5] = [(0.0, 1.0), (0.0, 5.0), (-2.0, 3.0), (-0.5, 0.5), (1.0, 2.0)];
+
+fn declared() -> impl Strategy<Value = Declared> {
+    prop_oneof![
+        2 => Just(Declared::Free),
+        2 => Just(Declared::NonNeg),
+        1 => select(RANGES.to_vec()).prop_map(|(lo, hi)| Declared::Range(lo, hi)),
+    ]
+}
+
+/// A random case: 1–2 signals with optional domains, 1–2 parameters (free, ≥ 0 or in a
+/// range), one piece each, an optional θ-free offset.
 pub fn case() -> impl Strategy<Value = Case> {
     (1..=2u8, 1..=2usize).prop_flat_map(|(n, p)| {
         (
             proptest::collection::vec(domain(), usize::from(n)),
-            proptest::collection::vec((any::<bool>(), piece(n)), p),
+            proptest::collection::vec((declared(), piece(n)), p),
             proptest::option::of(expr(n)),
         )
             .prop_map(|(domains, params, offset)| Case {
@@ -896,9 +940,14 @@ impl Sampler<'_> {
         v.clamp(lo, hi)
     }
 
-    fn theta(&mut self, nonneg: bool) -> f64 {
-        let v = self.real();
-        if nonneg { v.abs() } else { v }
+    fn theta(&mut self, d: &ParamDomain) -> f64 {
+        match d.bounded() {
+            Some((lo, hi)) if self.rng.chance(0.5) => self.within(lo, hi),
+            _ => {
+                let v = self.real();
+                d.fold(v)
+            }
+        }
     }
 
     fn point(&mut self) -> Point {
@@ -911,20 +960,20 @@ impl Sampler<'_> {
             })
             .collect();
         let error = self.real();
-        let mut params: Vec<f64> = pb.params.iter().map(|&(_, nn)| self.theta(nn)).collect();
+        let mut params: Vec<f64> = pb.params.iter().map(|d| self.theta(d)).collect();
         params.extend_from_within(..);
         for &j in &self.claim.moved {
             let j = usize::from(j);
-            let nn = pb.params[j].1;
+            let d = &pb.params[j];
             let th = params[j];
             let r = &mut self.rng;
             let bar = match r.unit() {
-                u if u < 0.4 => self.theta(nn),
+                u if u < 0.4 => self.theta(d),
                 u if u < 0.5 => th.next_up(),
                 u if u < 0.55 => -th,
                 _ => th + r.sign() * r.decades(-14.0, 1.0) * th.abs().max(1.0),
             };
-            params[p + j] = if nn { bar.abs() } else { bar };
+            params[p + j] = d.fold(bar);
         }
         Point {
             signals,
@@ -938,20 +987,20 @@ impl Sampler<'_> {
         let mut q = at.clone();
         let r = &mut self.rng;
         let scale = r.decades(-12.0, 0.0);
-        let jiggle = |x: &mut f64, nonneg: bool, r: &mut Rng| {
-            let v = *x * (1.0 + scale * r.uniform(-1.0, 1.0)) + scale * r.uniform(-1.0, 1.0);
-            *x = if nonneg { v.abs() } else { v };
+        let jiggle = |x: &mut f64, r: &mut Rng| {
+            *x = *x * (1.0 + scale * r.uniform(-1.0, 1.0)) + scale * r.uniform(-1.0, 1.0);
         };
         for (i, x) in q.signals.iter_mut().enumerate() {
-            jiggle(x, false, r);
+            jiggle(x, r);
             if let Some((lo, hi)) = pb.domains.get(i).copied().flatten() {
                 *x = x.clamp(lo, hi);
             }
         }
-        jiggle(&mut q.error, false, r);
+        jiggle(&mut q.error, r);
         let p = pb.params.len();
         for (j, x) in q.params.iter_mut().enumerate() {
-            jiggle(x, pb.params[j % p].1, r);
+            jiggle(x, r);
+            *x = pb.params[j % p].fold(*x);
         }
         q
     }
@@ -1030,9 +1079,13 @@ pub fn audit(pb: &Problem, claim: &Claim, cx: &Counterexample) -> Result<bool, S
         }
     }
     for (j, &v) in pt.params.iter().enumerate() {
-        let (name, nonneg) = &pb.params[j % p];
-        if *nonneg && v < 0.0 {
-            return Err(format!("`{name}` = {v:?} < 0 but is declared >= 0"));
+        let d = &pb.params[j % p];
+        if !d.admits(v) {
+            return Err(format!(
+                "`{}` = {v:?} is outside {}",
+                d.name,
+                d.range.describe(&d.name)
+            ));
         }
     }
     let e = enclose(pb, claim, pt);

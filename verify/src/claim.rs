@@ -8,7 +8,8 @@
 use lac_generator::Compiled;
 use lac_generator::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Var};
-use lac_generator::model::{Bound, TermModel};
+use lac_generator::model::{Bound, Param, TermModel};
+use lac_generator::range::Range;
 
 pub use crate::robot_claims::robot_claims;
 use crate::side;
@@ -75,6 +76,57 @@ impl Claim {
     }
 }
 
+/// A parameter of the claims: its name and Θ⁰_j, the closed hull of its declared range and 0
+/// ([`Range::with_zero`]), where both θ_j and θ̄_j range.
+#[derive(Clone, Debug)]
+pub struct ParamDomain {
+    /// The parameter's name.
+    pub name: String,
+    /// Θ⁰_j.
+    pub range: Range,
+    /// Θ_j as declared.
+    pub declared: Range,
+}
+
+impl ParamDomain {
+    /// Θ⁰_j of a declared range, its ends added to `graph`.
+    pub fn new(name: String, declared: &Range, graph: &mut Graph) -> ParamDomain {
+        ParamDomain {
+            name,
+            range: declared.with_zero(graph),
+            declared: *declared,
+        }
+    }
+
+    /// Θ⁰ of each parameter of a spec, their ends added to `graph`.
+    pub fn of(params: &[Param], graph: &mut Graph) -> Vec<ParamDomain> {
+        params
+            .iter()
+            .map(|p| ParamDomain::new(p.name.to_string(), &p.range, graph))
+            .collect()
+    }
+
+    /// θ_j ≥ 0 throughout.
+    pub fn nonneg(&self) -> bool {
+        self.range.nonneg()
+    }
+
+    /// `t` brought into Θ⁰_j ([`Range::fold`]).
+    pub fn fold(&self, t: f64) -> f64 {
+        self.range.fold(t)
+    }
+
+    /// Θ⁰_j's f64 ends inside it, when both are finite.
+    pub fn bounded(&self) -> Option<(f64, f64)> {
+        self.range.bounded()
+    }
+
+    /// Whether the f64 `t` lies in Θ⁰_j.
+    pub fn admits(&self, t: f64) -> bool {
+        self.range.admits(t)
+    }
+}
+
 /// The claims of one spec, with the graph they live in.
 pub struct Problem {
     /// The spec's graph, extended with the claims.
@@ -90,8 +142,8 @@ pub struct Problem {
     pub domain_ends: Vec<Option<(Id, Id)>>,
     /// The error's name.
     pub error: String,
-    /// Parameter names and whether each is ≥ 0.
-    pub params: Vec<(String, bool)>,
+    /// Each parameter with the range the claims cover.
+    pub params: Vec<ParamDomain>,
     /// Every claim, declared bounds first.
     pub claims: Vec<Claim>,
 }
@@ -121,18 +173,16 @@ fn location(span: proc_macro2::Span) -> Location {
 /// term Lemma 4/5's (62) with the law's own weights.
 pub fn claims(compiled: &Compiled) -> Problem {
     let model = &compiled.model;
+    let mut graph = model.graph.clone();
+    let params = ParamDomain::of(&model.params, &mut graph);
     let mut pb = Problem {
-        graph: model.graph.clone(),
+        graph,
         signals: model.signals.iter().map(|s| s.to_string()).collect(),
         domains: model.domains.clone(),
         domains_outer: model.domains_outer.clone(),
         domain_ends: model.domain_ends.clone(),
         error: model.error.to_string(),
-        params: model
-            .params
-            .iter()
-            .map(|p| (p.name.to_string(), p.nonneg))
-            .collect(),
+        params,
         claims: Vec::new(),
     };
     for (t, term) in model.terms.iter().enumerate() {
@@ -141,7 +191,7 @@ pub fn claims(compiled: &Compiled) -> Problem {
             TermModel::Linear { .. } => {}
             TermModel::Lipschitz { f, bounds, .. } => {
                 for b in bounds {
-                    let name = format!("{label}.{}", pb.params[b.param as usize].0);
+                    let name = format!("{label}.{}", pb.params[b.param as usize].name);
                     let claim = coordinate(&mut pb, *f, b, name, "f");
                     pb.claims.push(claim);
                 }
@@ -162,8 +212,10 @@ pub fn claims(compiled: &Compiled) -> Problem {
                 for (which, comps, maps) in [("g", g, g_bounds), ("h", h, h_bounds)] {
                     for (k, (c, m)) in comps.iter().zip(maps).enumerate() {
                         for b in m {
-                            let name =
-                                format!("{label}.{which}[{k}].{}", pb.params[b.param as usize].0);
+                            let name = format!(
+                                "{label}.{which}[{k}].{}",
+                                pb.params[b.param as usize].name
+                            );
                             let claim = coordinate(&mut pb, *c, b, name, &format!("{which}[{k}]"));
                             pb.claims.push(claim);
                         }
@@ -203,7 +255,7 @@ pub fn coordinate(pb: &mut Problem, f: Id, b: &Bound, name: String, fname: &str)
     let dth = g.sub(thb, th);
     let adth = g.call(Fun::Abs, dth);
     let two_rhs = g.mul(b.expr, adth);
-    let pname = pb.params[j as usize].0.clone();
+    let pname = pb.params[j as usize].name.clone();
     let (form, lhs, rhs, what, side) = match derivative(&mut pb.graph, f, Var::Param(j)) {
         Ok(d) => {
             let ad = pb.graph.call(Fun::Abs, d);
@@ -298,7 +350,7 @@ pub fn plain_strict(name: String, what: String, at: Location, lhs: Id, rhs: Id) 
 /// θ*_j: θ_j, or |θ_j| for a parameter of unknown sign.
 fn star(pb: &mut Problem, j: u16) -> Id {
     let th = pb.graph.var(Var::Param(j));
-    if pb.params[j as usize].1 {
+    if pb.params[j as usize].nonneg() {
         th
     } else {
         pb.graph.call(Fun::Abs, th)

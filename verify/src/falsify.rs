@@ -6,7 +6,7 @@
 use lac_generator::eval::{Env, eval_many};
 use lac_generator::ir::Id;
 
-use crate::claim::{Claim, Problem};
+use crate::claim::{Claim, ParamDomain, Problem};
 use crate::interval::{self, Boxed, Interval};
 use crate::rng::Rng;
 use crate::side;
@@ -78,12 +78,22 @@ fn signal(rng: &mut Rng) -> f64 {
     }
 }
 
-fn theta(rng: &mut Rng, nonneg: bool) -> f64 {
-    if rng.chance(0.1) {
-        return 0.0;
+/// θ_j in Θ⁰_j: 0 or an end at times, else spread over decades (or uniform between bounded
+/// ends).
+fn theta(rng: &mut Rng, d: &ParamDomain) -> f64 {
+    let (lo, hi) = d.range.inner();
+    match rng.unit() {
+        u if u < 0.1 => return 0.0,
+        u if u < 0.15 && lo.is_finite() => return lo,
+        u if u < 0.2 && hi.is_finite() => return hi,
+        _ => {}
     }
-    let m = rng.decades(-4.0, 4.0);
-    if nonneg { m } else { rng.sign() * m }
+    if let Some((lo, hi)) = d.bounded() {
+        if rng.chance(0.5) {
+            return rng.uniform(lo, hi);
+        }
+    }
+    d.fold(rng.sign() * rng.decades(-4.0, 4.0))
 }
 
 fn sample(pb: &Problem, claim: &Claim, rng: &mut Rng) -> Point {
@@ -99,17 +109,16 @@ fn sample(pb: &Problem, claim: &Claim, rng: &mut Rng) -> Point {
         })
         .collect();
     let error = signal(rng);
-    let mut params: Vec<f64> = pb.params.iter().map(|&(_, nn)| theta(rng, nn)).collect();
+    let mut params: Vec<f64> = pb.params.iter().map(|d| theta(rng, d)).collect();
     params.extend_from_within(..);
     for &j in &claim.moved {
+        let d = &pb.params[j as usize];
         let j = j as usize;
-        let nn = pb.params[j].1;
         params[p + j] = if rng.chance(0.5) {
-            theta(rng, nn)
+            theta(rng, d)
         } else {
             let step = rng.sign() * rng.decades(-6.0, 1.0) * params[j].abs().max(1e-3);
-            let v = params[j] + step;
-            if nn { v.abs() } else { v }
+            d.fold(params[j] + step)
         };
     }
     Point {
@@ -122,20 +131,20 @@ fn sample(pb: &Problem, claim: &Claim, rng: &mut Rng) -> Point {
 fn perturb(pb: &Problem, at: &Point, rng: &mut Rng) -> Point {
     let mut q = at.clone();
     let scale = rng.decades(-4.0, 0.0);
-    let mut jiggle = |x: &mut f64, nonneg: bool| {
-        let v = *x * (1.0 + scale * rng.uniform(-1.0, 1.0)) + scale * 1e-3 * rng.uniform(-1.0, 1.0);
-        *x = if nonneg { v.abs() } else { v };
+    let mut jiggle = |x: &mut f64| {
+        *x = *x * (1.0 + scale * rng.uniform(-1.0, 1.0)) + scale * 1e-3 * rng.uniform(-1.0, 1.0);
     };
     for (i, x) in q.signals.iter_mut().enumerate() {
-        jiggle(x, false);
+        jiggle(x);
         if let Some((lo, hi)) = pb.domains.get(i).copied().flatten() {
             *x = x.clamp(lo, hi);
         }
     }
-    jiggle(&mut q.error, false);
+    jiggle(&mut q.error);
     let p = pb.params.len();
     for (j, x) in q.params.iter_mut().enumerate() {
-        jiggle(x, pb.params[j % p].1);
+        jiggle(x);
+        *x = pb.params[j % p].fold(*x);
     }
     q
 }
@@ -227,6 +236,6 @@ pub fn in_domain(pb: &Problem, pt: &Point) -> bool {
         .params
         .iter()
         .enumerate()
-        .all(|(j, &t)| t.is_finite() && (!pb.params[j % p].1 || t >= 0.0));
+        .all(|(j, &t)| pb.params[j % p].admits(t));
     signals_in && params_in && pt.error.is_finite()
 }

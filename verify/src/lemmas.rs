@@ -17,6 +17,7 @@
 //! Tolerance: 1e-9 relative to the magnitudes compared, plus 1e-12.
 
 use lac_generator::model::TermModel;
+use lac_generator::range::Range;
 use lac_runtime::{Controller, Terms};
 use proptest::collection::vec;
 use proptest::prelude::*;
@@ -44,23 +45,24 @@ fn signed() -> impl Strategy<Value = f64> {
     (magnitude(), any::<bool>()).prop_map(|(m, s)| if s { m } else { -m })
 }
 
-/// States for a spec with `signals` signals and parameters that are ≥ 0 where `nonneg` says:
-/// x and e over several decades of both signs, θ and θ̄ log-uniform over 10⁻⁴…10³.
-pub fn states(signals: usize, nonneg: Vec<bool>) -> impl Strategy<Value = Sample> {
-    let n = nonneg.len();
-    let param = move |nn: Vec<bool>| {
-        vec((magnitude(), any::<bool>()), n).prop_map(move |v| {
+/// States for a spec with `signals` signals and parameters in `ranges` (each Θ⁰_j, the hull
+/// of the declared range and 0): x and e over several decades of both signs, θ and θ̄
+/// log-uniform over 10⁻⁴…10³ with either sign, folded into Θ⁰_j ([`Range::fold`]).
+pub fn states(signals: usize, ranges: Vec<Range>) -> impl Strategy<Value = Sample> {
+    let n = ranges.len();
+    let param = move |ranges: Vec<Range>| {
+        vec(signed(), n).prop_map(move |v| {
             v.into_iter()
-                .zip(&nn)
-                .map(|((m, s), &pos)| if pos || s { m } else { -m })
+                .zip(&ranges)
+                .map(|(t, r)| r.fold(t))
                 .collect::<Vec<f64>>()
         })
     };
     (
         vec(signed(), signals),
         signed(),
-        param(nonneg.clone()),
-        param(nonneg),
+        param(ranges.clone()),
+        param(ranges),
     )
         .prop_map(|(x, e, theta, theta_bar)| Sample {
             x,
@@ -86,7 +88,8 @@ struct ProductLayout {
 }
 
 struct Layout {
-    nonneg: Vec<bool>,
+    /// Θ⁰_j per parameter.
+    ranges: Vec<Range>,
     lipschitz: Vec<(usize, Indexed)>,
     products: Vec<ProductLayout>,
 }
@@ -154,7 +157,14 @@ fn layout(spec: &str) -> Result<Layout, String> {
         }
     }
     Ok(Layout {
-        nonneg: c.model.params.iter().map(|p| p.nonneg).collect(),
+        ranges: {
+            let mut g = c.model.graph.clone();
+            c.model
+                .params
+                .iter()
+                .map(|p| p.range.with_zero(&mut g))
+                .collect()
+        },
         lipschitz,
         products,
     })
@@ -171,12 +181,12 @@ fn arrays<C: Controller<Real = f64>>(s: &Sample) -> (C::Signals, C::Params, C::P
 }
 
 /// θ̄ ≤ θ: θ̄ lowered from θ in the parameters that are ≥ 0, equal elsewhere.
-fn below(theta: &[f64], bar: &[f64], nonneg: &[bool]) -> Vec<f64> {
+fn below(theta: &[f64], bar: &[f64], ranges: &[Range]) -> Vec<f64> {
     theta
         .iter()
         .zip(bar)
-        .zip(nonneg)
-        .map(|((&t, &b), &nn)| if nn { t.min(b) } else { t })
+        .zip(ranges)
+        .map(|((&t, &b), r)| if r.nonneg() { t.min(b) } else { t })
         .collect()
 }
 
@@ -188,7 +198,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
     let e = s.e;
     let bounds = C::bounds(&x, e);
     let l = bounds.as_ref();
-    let lower = below(&s.theta, &s.theta_bar, &lay.nonneg);
+    let lower = below(&s.theta, &s.theta_bar, &lay.ranges);
     let mut lo = C::Params::default();
     lo.as_mut().copy_from_slice(&lower);
     let dot = |idx: &[(u16, usize)], th: &[f64]| {
@@ -270,7 +280,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
             "Lemma 5 (62) fails for term {t} at {s:?}"
         );
         // Lemma 4, eq. (38), on R₊^p: only where every parameter of the term is ≥ 0.
-        if params.iter().all(|&j| lay.nonneg[j as usize]) {
+        if params.iter().all(|&j| lay.ranges[j as usize].nonneg()) {
             let sum = |th: &[f64]| params.iter().map(|&j| th[j as usize]).sum::<f64>();
             let k_at = |fv: f64, sv: f64| e * (fv - lac_runtime::sgn(e) * (w1 * sv * sv + w2 * sv));
             let fl = C::term(*t, &x, e, &lo);
@@ -288,7 +298,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
 pub fn check<C: Controller<Real = f64> + Terms>(cases: u32) -> Result<(), String> {
     let lay = layout(C::SPEC)?;
     let n = C::Signals::default().as_ref().len();
-    let strategy = states(n, lay.nonneg.clone());
+    let strategy = states(n, lay.ranges.clone());
     let mut runner = TestRunner::new(Config {
         cases,
         failure_persistence: None,

@@ -11,6 +11,7 @@
 //! Euler jump of the estimates, accounted for per sample), k·∫ē² must not exceed V(0) − V(T),
 //! and e must enter |e| ≤ ε (smooth law) or |e| ≤ |e(0)|/100 (sign law).
 
+use lac_generator::range::Range;
 use lac_runtime::Controller;
 
 use crate::rng::Rng;
@@ -71,14 +72,20 @@ fn dead_zone(e: f64, eps: Option<f64>) -> f64 {
     eps.map_or(e, |eps| lac_runtime::dead_zone(e, eps))
 }
 
-/// Which parameters are ≥ 0, read from the controller's spec (all signed for hand-written
-/// controllers without one).
-pub fn nonneg_params<C: Controller<Real = f64>>() -> Vec<bool> {
+/// Each parameter's declared range Θ_j, read from the controller's spec (all of ℝ for
+/// hand-written controllers without one).
+pub fn param_ranges<C: Controller<Real = f64>>() -> Vec<Range> {
     let n = C::Params::default().as_ref().len();
     match lac_generator::compile_str("SPEC", C::SPEC) {
-        Ok(c) => c.model.params.iter().map(|p| p.nonneg).collect(),
-        Err(_) => vec![false; n],
+        Ok(c) => c.model.params.iter().map(|p| p.range).collect(),
+        Err(_) => vec![Range::default(); n],
     }
+}
+
+/// A true θ_j in Θ_j: magnitude `m` with a random sign, folded into the range.
+fn true_theta(rng: &mut Rng, range: Option<&Range>, m: f64) -> f64 {
+    let t = rng.sign() * m;
+    range.map_or(t, |r| r.fold(t))
 }
 
 /// V' along (ė, θ̂') at one state, and its rounding tolerance.
@@ -127,7 +134,7 @@ pub fn pointwise<C: Controller<Real = f64> + Clone + Default>(
     domain: Domain,
     seed: u64,
 ) -> Pointwise {
-    let nonneg = nonneg_params::<C>();
+    let ranges = param_ranges::<C>();
     let mut rng = Rng::new(seed);
     let base = C::default();
     let eps = base.eps();
@@ -144,11 +151,7 @@ pub fn pointwise<C: Controller<Real = f64> + Clone + Default>(
         let mut theta = C::Params::default();
         for (j, t) in theta.as_mut().iter_mut().enumerate() {
             let m = rng.uniform(0.0, domain.theta);
-            *t = if nonneg.get(j).copied().unwrap_or(false) {
-                m
-            } else {
-                rng.sign() * m
-            };
+            *t = true_theta(&mut rng, ranges.get(j), m);
         }
         let mut c = base.clone();
         let mut est = C::Estimates::default();
@@ -254,17 +257,13 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
     t_end: f64,
     seed: u64,
 ) -> ClosedLoop {
-    let nonneg = nonneg_params::<C>();
+    let ranges = param_ranges::<C>();
     let mut rng = Rng::new(seed);
     let mut c = C::default();
     let mut theta = C::Params::default();
     for (j, t) in theta.as_mut().iter_mut().enumerate() {
         let m = rng.uniform(0.0, 3.0);
-        *t = if nonneg.get(j).copied().unwrap_or(false) {
-            m
-        } else {
-            rng.sign() * m
-        };
+        *t = true_theta(&mut rng, ranges.get(j), m);
     }
     let mut est = C::Estimates::default();
     for v in est.as_mut() {

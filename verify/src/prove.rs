@@ -55,6 +55,8 @@ pub struct Counterexample {
     pub point: Point,
     /// Who found it: `search` or `z3`.
     pub by: &'static str,
+    /// Why the point counts although a θ_j lies outside its declared range Θ_j.
+    pub note: Option<String>,
 }
 
 /// The outcome for one claim.
@@ -120,13 +122,14 @@ fn counterexample(
             .map(|j| {
                 let j = usize::from(j);
                 (
-                    pb.params[j].0.clone(),
+                    pb.params[j].name.clone(),
                     point.params[usize::from(offset) + j],
                 )
             })
             .collect()
     };
     let (theta, theta_bar) = (named(0), named(p));
+    let note = outside_declared(pb, &theta, &theta_bar);
     Counterexample {
         x,
         theta,
@@ -135,7 +138,29 @@ fn counterexample(
         rhs,
         point,
         by,
+        note,
     }
+}
+
+/// A note for a counterexample whose θ_j (or θ̄_j) lies in Θ⁰_j but not in the declared Θ_j.
+fn outside_declared(
+    pb: &Problem,
+    theta: &[(String, f64)],
+    theta_bar: &[(String, f64)],
+) -> Option<String> {
+    let (name, v) = theta.iter().chain(theta_bar).find(|(n, v)| {
+        pb.params
+            .iter()
+            .any(|d| d.name == *n && !d.declared.admits(*v))
+    })?;
+    let d = pb.params.iter().find(|d| d.name == *name)?;
+    Some(format!(
+        "{name} = {} is outside the declared {}, but the law compares f(x, θ) with f(x, 0) \
+         (eq. 5), so the bound must hold from 0 to the range: {}",
+        real(*v),
+        d.declared.describe(name),
+        d.range.describe(name)
+    ))
 }
 
 /// A real as text that parses back to the same f64: Rust's shortest round-trip digits, plain
@@ -198,7 +223,7 @@ fn two_point_from(pb: &Problem, claim: &Claim, at: &Point) -> Option<(Point, f64
         for s in [1.0, -1.0] {
             let mut q = base.clone();
             q.params[p + j] = base.params[j] + s * h;
-            if pb.params[j].1 && q.params[p + j] < 0.0 {
+            if !pb.params[j].admits(q.params[p + j]) {
                 continue;
             }
             if let Some(hit) = recheck(pb, claim, q) {
@@ -311,6 +336,11 @@ impl Outcome {
 }
 
 impl Report {
+    /// The verdict on the claim named `claim` (`nl.b`, `nl: θ = 0`, …).
+    pub fn verdict(&self, claim: &str) -> Option<&Verdict> {
+        self.verdicts.iter().find(|v| v.claim.name == claim)
+    }
+
     /// Panics with the table unless every claim is `Proved`: a refuted or an unknown claim
     /// fails.
     pub fn assert_all_proved(&self) {
@@ -351,8 +381,13 @@ pub const HEADER: &str =
 
 /// `REFUTED at x = …: lhs … > rhs …`, with `≥` for a strict claim.
 fn refuted(claim: &Claim, c: &Counterexample) -> String {
+    let note = c
+        .note
+        .as_ref()
+        .map(|n| format!(" ({n})"))
+        .unwrap_or_default();
     format!(
-        "REFUTED at {}: lhs {} {} rhs {}",
+        "REFUTED at {}: lhs {} {} rhs {}{note}",
         c.assignment(),
         real(c.lhs),
         claim.violation(),

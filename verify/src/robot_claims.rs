@@ -46,7 +46,9 @@ use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 use lac_generator::robot::CompiledRobot;
 use lac_generator::robot::lower::{Robot, RobotLawKind};
 
-use crate::claim::{Claim, Location, Problem, coordinate, lemma5, plain, plain_strict};
+use crate::claim::{
+    Claim, Location, ParamDomain, Problem, coordinate, lemma5, plain, plain_strict,
+};
 
 /// Half-width of the box on which a joint angle reduced modulo 2π is claimed: more than π, so
 /// the box holds a whole period whatever the rounding of π.
@@ -60,18 +62,16 @@ pub fn robot_claims(c: &CompiledRobot) -> Problem {
     signals.extend((1..=r.n).map(|i| format!("q{i} mod 2π")));
     let mut domains = vec![None; 5 * r.n];
     domains.extend(vec![Some((-PERIOD_BOX, PERIOD_BOX)); r.n]);
+    let mut graph = r.graph.clone();
+    let params = ParamDomain::of(&r.params, &mut graph);
     let mut pb = Problem {
-        graph: r.graph.clone(),
+        graph,
         signals,
         domains_outer: domains.clone(),
         domain_ends: Vec::new(),
         domains,
         error: "s".into(),
-        params: r
-            .params
-            .iter()
-            .map(|p| (p.name.to_string(), p.nonneg))
-            .collect(),
+        params,
         claims: Vec::new(),
     };
     friction_claims(&mut pb, c);
@@ -94,7 +94,7 @@ fn friction_claims(pb: &mut Problem, c: &CompiledRobot) {
         for (which, comps, maps) in [("g", &nl.g, &nl.g_bounds), ("h", &nl.h, &nl.h_bounds)] {
             for (k, (comp, m)) in comps.iter().zip(maps).enumerate() {
                 for b in m {
-                    let name = format!("{label}.{which}[{k}].{}", pb.params[b.param as usize].0);
+                    let name = format!("{label}.{which}[{k}].{}", pb.params[b.param as usize].name);
                     let claim = coordinate(pb, *comp, b, name, &format!("{which}[{k}]"));
                     pb.claims.push(claim);
                 }

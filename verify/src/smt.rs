@@ -26,7 +26,7 @@ use z3::ast::{Bool, Real};
 use z3::{Params, SatResult, Solver};
 
 use crate::axioms::{Arith, PAIRWISE, UNARY};
-use crate::claim::{Claim, Problem};
+use crate::claim::{Claim, ParamDomain, Problem};
 use crate::falsify::Point;
 
 /// The largest polynomial degree of a power the translator builds (|n| for x^n, and
@@ -71,6 +71,7 @@ impl Limits {
 }
 
 /// What z3 said.
+#[derive(Debug)]
 pub enum Answer {
     /// The negated claim is unsatisfiable.
     Proved,
@@ -328,7 +329,7 @@ pub fn refute_claim(pb: &Problem, claim: &Claim, timeout_ms: u32) -> Answer {
 struct Query {
     graph: Graph,
     signals: u16,
-    params: Vec<(String, bool)>,
+    params: Vec<ParamDomain>,
     domains: Vec<Option<(f64, f64)>>,
     domain_ends: Vec<Option<(Id, Id)>>,
     lhs: Id,
@@ -417,8 +418,16 @@ fn solve(q: &Query, limits: Limits) -> Answer {
     let vars: Vec<(Var, Real)> = tr.vars.iter().map(|(v, r)| (*v, r.clone())).collect();
     for (v, r) in &vars {
         match v {
-            Var::Param(j) if q.params[usize::from(j % p)].1 => {
-                solver.assert(r.ge(Translator::int(0)))
+            Var::Param(j) => {
+                let range = q.params[usize::from(j % p)].range;
+                if let Some(lo) = range.lo {
+                    let l = tr.term(lo.id);
+                    solver.assert(r.ge(&l));
+                }
+                if let Some(hi) = range.hi {
+                    let h = tr.term(hi.id);
+                    solver.assert(r.le(&h));
+                }
             }
             Var::Signal(i) => {
                 if let Some((lo, hi)) = q.domain_ends.get(usize::from(*i)).copied().flatten() {

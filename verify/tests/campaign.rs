@@ -236,6 +236,7 @@ fn a_false_counterexample_is_caught() {
                 params,
             },
             by: "fake",
+            note: None,
         })),
         time: Duration::ZERO,
     };

@@ -14,11 +14,8 @@ fn spec(params: &str, f: &str, bounds: &str) -> String {
 }
 
 fn verdict<'r>(report: &'r Report, claim: &str) -> &'r Verdict {
-    report
-        .verdicts
-        .iter()
-        .find(|v| v.claim.name == claim)
-        .unwrap_or_else(|| panic!("no claim {claim} in\n{report}"))
+    let found = report.verdict(claim);
+    found.unwrap_or_else(|| panic!("no claim {claim} in\n{report}"))
 }
 
 /// f = x·sgn(a − 10⁸) written through a 0/0: its derivative is 0 wherever it exists, but f

@@ -48,7 +48,7 @@ fn parse_point(pb: &Problem, assignment: &str) -> Point {
         } else if base == pb.error {
             pt.error = value;
         } else {
-            let j = pb.params.iter().position(|(n, _)| n == base).unwrap();
+            let j = pb.params.iter().position(|d| d.name == base).unwrap();
             pt.params[j + if bar { p } else { 0 }] = value;
         }
     }

@@ -298,7 +298,7 @@ pub fn derive(robot: &mut Robot) -> RobotLaw {
         let th = g.var(Var::Param(j));
         if nonneg { th } else { g.call(Fun::Abs, th) }
     };
-    let nonneg: Vec<bool> = robot.params.iter().map(|p| p.nonneg).collect();
+    let nonneg: Vec<bool> = robot.params.iter().map(|p| p.nonneg()).collect();
     let pname = |j: usize| robot.params[j].name.to_string();
     match robot.estimator {
         EstimatorKind::Full => {

@@ -143,17 +143,23 @@ fn lower_params(
     graph: &mut Graph,
     scope: &Scope,
     cx: &mut Ctxt,
-    nonneg_ok: bool,
+    ranges_ok: bool,
 ) -> Vec<Param> {
     decls
         .iter()
         .map(|p| {
-            if p.nonneg.is_some() && !nonneg_ok {
+            let written = p.range.lo.is_some() || p.range.hi.is_some();
+            if written && !ranges_ok {
                 cx.error(
-                    p.name.span(),
-                    "only the nonlinear-friction parameters θ take `>= 0`; a and α have any sign",
+                    p.range.span.unwrap_or_else(|| p.name.span()),
+                    "only the nonlinear-friction parameters θ take a range (`>= 0`, `in [lo, hi]`); a and α have any sign",
                 );
             }
+            let range = if ranges_ok {
+                crate::range::lower(graph, scope, &p.range, &p.name, cx)
+            } else {
+                crate::range::Range::default()
+            };
             let init = p
                 .init
                 .as_ref()
@@ -165,7 +171,7 @@ fn lower_params(
                 .map_or(1.0, |e| positive(graph, scope, e, cx, "a gain"));
             Param {
                 name: p.name.clone(),
-                nonneg: p.nonneg.is_some(),
+                range,
                 init,
                 gain,
             }

@@ -286,6 +286,11 @@ fn conclude(
             place(file, &v.claim),
             v.claim.name
         );
+        if let Outcome::Refuted(c) = &v.outcome {
+            if let Some(note) = &c.note {
+                eprintln!("  note: {note}");
+            }
+        }
     }
     let level = if allow_unknown { "warning" } else { "error" };
     for v in unknown {
@@ -380,7 +385,7 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
 }
 
 /// The plant's θ with the `--theta name=value` overrides: each name a parameter, given once,
-/// its value finite and, for a parameter declared `>= 0`, not negative.
+/// its value finite and within the parameter's declared range.
 fn true_theta(
     model: &lac_generator::Model,
     mut theta: Vec<f64>,
@@ -408,9 +413,11 @@ fn true_theta(
         if !v.is_finite() {
             return Err(format!("--theta {item}: the value must be a finite number"));
         }
-        if model.params[j].nonneg && v < 0.0 {
+        let range = &model.params[j].range;
+        if !range.admits(v) {
             return Err(format!(
-                "--theta {item}: `{name}` is declared `>= 0` in the spec; give a value ≥ 0"
+                "--theta {item}: the spec declares {}; give a value in that range",
+                range.describe(name)
             ));
         }
         theta[j] = v;

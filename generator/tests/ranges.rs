@@ -1,0 +1,167 @@
+//! Parameter ranges as written and as lowered: each syntax form gives its ends and their
+//! openness, membership honours open ends, the claims' hull with 0 is right, and malformed
+//! ranges are located errors.
+
+use lac_generator::compile_str;
+use lac_generator::range::Range;
+
+/// A controller whose parameters `names` (declared by `params`) each enter one linear term.
+fn spec(params: &str, names: &[&str]) -> String {
+    let terms: Vec<String> = names.iter().map(|n| format!("{n} * x")).collect();
+    format!(
+        "pub controller C {{ signals x; error e: rate 1; params {params};
+            linear {}; law sign; }}",
+        terms.join(" + ")
+    )
+}
+
+/// The range of parameter `b` (the spec also has `a`).
+fn range_of(params: &str) -> Range {
+    let c = compile_str("SPEC", &spec(&format!("a, {params}"), &["a", "b"]))
+        .unwrap_or_else(|d| panic!("{params}: {d}"));
+    let b = c.model.params.iter().find(|p| p.name == "b").expect("b");
+    b.range
+}
+
+/// (lo, lo open, hi, hi open), NaN for a missing end.
+fn ends(r: &Range) -> (f64, bool, f64, bool) {
+    (
+        r.lo.map_or(f64::NAN, |e| e.below),
+        r.lo.is_some_and(|e| e.open),
+        r.hi.map_or(f64::NAN, |e| e.above),
+        r.hi.is_some_and(|e| e.open),
+    )
+}
+
+fn same(a: (f64, bool, f64, bool), b: (f64, bool, f64, bool)) -> bool {
+    let eq = |x: f64, y: f64| x == y || (x.is_nan() && y.is_nan());
+    eq(a.0, b.0) && a.1 == b.1 && eq(a.2, b.2) && a.3 == b.3
+}
+
+#[test]
+fn every_form_gives_its_ends() {
+    let nan = f64::NAN;
+    for (written, want) in [
+        ("b", (nan, false, nan, false)),
+        ("b >= 0", (0.0, false, nan, false)),
+        ("b > 0", (0.0, true, nan, false)),
+        ("b <= 5", (nan, false, 5.0, false)),
+        ("b < 5", (nan, false, 5.0, true)),
+        ("b in [-1, 5]", (-1.0, false, 5.0, false)),
+        ("0 < b <= 5", (0.0, true, 5.0, false)),
+        ("-1 <= b < 2", (-1.0, false, 2.0, true)),
+        ("2 * 3 <= b", (6.0, false, nan, false)),
+        ("b in [2, 2]", (2.0, false, 2.0, false)),
+    ] {
+        let got = ends(&range_of(written));
+        assert!(same(got, want), "{written}: {got:?}, want {want:?}");
+    }
+}
+
+/// `pi < b <= 4` starts with a constant's name: the second relation makes it a chain.
+/// `b < pi` names the parameter first.
+#[test]
+fn a_chain_may_start_with_a_named_constant() {
+    let r = range_of("pi < b <= 4");
+    let lo = r.lo.expect("a lower end");
+    assert!(lo.open && lo.below <= std::f64::consts::PI && std::f64::consts::PI <= lo.above);
+    assert_eq!(r.hi.map(|e| e.above), Some(4.0));
+    let r = range_of("b < pi");
+    assert!(r.lo.is_none() && r.hi.is_some_and(|e| e.open && e.above > 3.14));
+}
+
+#[test]
+fn membership_honours_open_and_closed_ends() {
+    let closed = range_of("b in [0, 5]");
+    assert!(closed.admits(0.0) && closed.admits(5.0) && closed.admits(2.5));
+    assert!(!closed.admits(-1e-300) && !closed.admits(5.000000000000001));
+    let open = range_of("0 < b < 5");
+    assert!(!open.admits(0.0) && !open.admits(5.0));
+    assert!(open.admits(1e-300) && open.admits(4.999999999999999));
+    assert!(!open.admits(f64::NAN) && !range_of("b").admits(f64::INFINITY));
+    assert!(range_of("b").admits(-1e300));
+    // An inexact end (0.1 is no f64): the f64 nearest 0.1 is too close to tell, so it is refused
+    // for the open end and the next one inward taken.
+    let tenth = range_of("b > 0.1");
+    assert!(tenth.admits(0.1f64.next_up()) && !tenth.admits(0.1f64.next_down()));
+    let (lo, _) = tenth.inner();
+    assert!(tenth.admits(lo) && lo > 0.1 - 1e-16);
+}
+
+#[test]
+fn nonneg_means_the_whole_range_is_at_or_above_zero() {
+    for (written, want) in [
+        ("b >= 0", true),
+        ("b > 0", true),
+        ("b in [1, 2]", true),
+        ("b in [-1, 2]", false),
+        ("b <= 5", false),
+        ("b", false),
+        ("0 <= b < 1", true),
+    ] {
+        assert_eq!(range_of(written).nonneg(), want, "{written}");
+    }
+}
+
+/// The claims' Θ⁰ is the closed hull of Θ and 0.
+#[test]
+fn the_hull_with_zero_reaches_zero_and_closes_the_ends() {
+    let c = compile_str(
+        "SPEC",
+        &spec(
+            "a, b in [4, 5], c in [-3, -1], d in [-1, 2], 0 < f < 1",
+            &["a", "b", "c", "d", "f"],
+        ),
+    )
+    .unwrap_or_else(|d| panic!("{d}"));
+    let mut g = c.model.graph.clone();
+    let hull: Vec<(f64, bool, f64, bool)> = c.model.params[1..]
+        .iter()
+        .map(|p| ends(&p.range.with_zero(&mut g)))
+        .collect();
+    let want = [
+        (0.0, false, 5.0, false),
+        (-3.0, false, 0.0, false),
+        (-1.0, false, 2.0, false),
+        (0.0, false, 1.0, false),
+    ];
+    for (got, want) in hull.iter().zip(want) {
+        assert!(same(*got, want), "{got:?}, want {want:?}");
+    }
+}
+
+#[test]
+fn fold_and_sample_stay_inside() {
+    let r = range_of("1 <= b <= 2");
+    for t in [-5.0, 0.0, 0.5, 1.5, 2.5, 1e300, -1e300] {
+        let v = r.fold(t);
+        assert!(r.admits(v), "fold({t}) = {v}");
+    }
+    assert_eq!(r.fold(0.5), 1.5, "reflected at the lower end");
+    let half = range_of("b >= 0");
+    assert_eq!(half.fold(-3.0), 3.0, "|t| for [0, ∞)");
+    for u in [0.0, 0.25, 0.999] {
+        assert!(r.admits(r.sample(u)) && half.admits(half.sample(u)));
+    }
+}
+
+#[test]
+fn malformed_ranges_are_located_errors() {
+    for (written, message, col) in [
+        ("b in [5, 1]", "an empty range 5 ≤ b ≤ 1", 63),
+        ("2 < b < 2", "an empty range 2 < b < 2", 60),
+        ("b in [0, 1e400]", "1e400", 67),
+        ("b in [0, y]", "unknown name `y`", 67),
+        ("b >", "expected", 61),
+    ] {
+        let src = spec(&format!("a, {written}"), &["a", "b"]);
+        let err = compile_str("SPEC", &src)
+            .err()
+            .unwrap_or_else(|| panic!("{written} compiles"))
+            .to_string();
+        assert!(
+            err.contains(message) && err.contains(&format!("SPEC:1:{col}")),
+            "{written}: {err}"
+        );
+    }
+}
