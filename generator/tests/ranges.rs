@@ -67,7 +67,11 @@ fn a_chain_may_start_with_a_named_constant() {
     assert!(lo.open && lo.below <= std::f64::consts::PI && std::f64::consts::PI <= lo.above);
     assert_eq!(r.hi.map(|e| e.above), Some(4.0));
     let r = range_of("b < pi");
-    assert!(r.lo.is_none() && r.hi.is_some_and(|e| e.open && e.above > 3.14));
+    assert!(
+        r.lo.is_none()
+            && r.hi
+                .is_some_and(|e| e.open && e.above >= std::f64::consts::PI)
+    );
 }
 
 #[test]
