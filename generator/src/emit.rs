@@ -1,9 +1,15 @@
 //! The "emit" stage: plain, formatted, `no_std`, allocation-free Rust for a derived law.
+//!
+//! One function per emitted item: the struct (`Emitter::struct_item`), `impl Name` with its
+//! constants and one method per expression of the law (`Emitter::inherent_impl`), `Default`,
+//! `lac_runtime::Controller` (`Emitter::controller_impl`) and `lac_runtime::Terms`
+//! (`Emitter::terms_impl`). The `pub(crate)` helpers serve robot controllers too
+//! ([`crate::robot::emit`]).
 
 use std::fmt::Write;
 
-use crate::ir::{Constant, Id, Node, Var};
-use crate::law::Law;
+use crate::ir::{Constant, Graph, Id, Node, Var};
+use crate::law::{Estimate, Law};
 use crate::model::{LawKind, Model, Real, TermModel};
 use crate::print::{Printer, Style, let_lines};
 use crate::readable;
@@ -14,327 +20,624 @@ use crate::readable;
 pub fn emit(model: &Model, law: &Law, spec_text: &str) -> Result<String, syn::Error> {
     check_constants(model, law)?;
     check_fields(model, law)?;
-    let r = match model.real {
-        Real::F64 => "f64",
-        Real::F32 => "f32",
-    };
-    let name = model.name.to_string();
-    let vis = &model.vis;
+    let cx = Emitter::new(model, law);
+    let mut s = cx.struct_item();
+    s.push_str(&cx.inherent_impl(spec_text));
+    s.push_str(&default_impl(&cx.name));
+    s.push_str(&cx.controller_impl());
+    s.push_str(&cx.terms_impl());
+    Ok(s)
+}
+
+/// A controller's law on its way to Rust: the names everything is printed with.
+struct Emitter<'a> {
+    model: &'a Model,
+    law: &'a Law,
+    /// The float type, `f64` or `f32`.
+    r: &'static str,
+    /// The struct's name.
+    name: String,
+    /// The signals' names, in argument order.
+    sig: Vec<String>,
+    /// The error's name.
+    e: String,
+}
+
+impl<'a> Emitter<'a> {
+    fn new(model: &'a Model, law: &'a Law) -> Self {
+        Emitter {
+            model,
+            law,
+            r: match model.real {
+                Real::F64 => "f64",
+                Real::F32 => "f32",
+            },
+            name: model.name.to_string(),
+            sig: model.signals.iter().map(|s| s.to_string()).collect(),
+            e: model.error.to_string(),
+        }
+    }
+
+    /// A literal of the float type (`0.5`, or `0.5f32` under `real f32`).
+    fn lit(&self, x: f64) -> String {
+        match self.model.real {
+            Real::F64 => format!("{x:?}"),
+            Real::F32 => format!("{:?}f32", x as f32),
+        }
+    }
+
+    /// The gain fields, one per estimate.
+    fn gain_fields(&self) -> Vec<String> {
+        self.law
+            .estimates
+            .iter()
+            .map(|est| gain_name(&est.field))
+            .collect()
+    }
+
+    /// How the emitted code names a variable of the graph.
+    fn var_name(&self, v: Var) -> String {
+        let estimate = |k: u16| &self.law.estimates[usize::from(k)].field;
+        match v {
+            Var::Signal(i) => self.sig[usize::from(i)].clone(),
+            Var::Error => self.e.clone(),
+            Var::Param(j) => format!("theta[{j}]"),
+            Var::Estimate(k) => format!("self.{}", estimate(k)),
+            Var::Gain(k) => format!("self.{}", gain_name(estimate(k))),
+            Var::Eps => "self.eps".into(),
+            // The plant's variables never reach emitted code: the controller sees signals only.
+            Var::State(i) => format!("state{i}"),
+            Var::Input => "u".into(),
+            Var::Time => "t".into(),
+        }
+    }
+
+    /// The arguments of a method computing `used`: every signal, then (`with_e`) the error, each
+    /// `_`-prefixed where `used` does not depend on it.
+    fn args(&self, with_e: bool, used: &[Id]) -> String {
+        let (g, r) = (&self.model.graph, self.r);
+        let uses = |var: Var| used.iter().any(|&id| g.depends_on(id, |v| v == var));
+        let unused = |var: Var| if uses(var) { "" } else { "_" };
+        let mut a: Vec<String> = self
+            .sig
+            .iter()
+            .enumerate()
+            .map(|(i, s)| format!("{}{s}: {r}", unused(Var::Signal(i as u16))))
+            .collect();
+        if with_e {
+            a.push(format!("{}{}: {r}", unused(Var::Error), self.e));
+        }
+        a.join(", ")
+    }
+
+    /// Prints roots: the `let`s they share (σ, ē and |ē| by name) and one expression per root.
+    fn body(&self, roots: &[Id]) -> (String, Vec<String>) {
+        let law = self.law;
+        let hints = [
+            (law.sigma, "sigma"),
+            (law.ebar, "e_bar"),
+            (law.abs_ebar, "abs_e_bar"),
+        ];
+        let var_name = |v| self.var_name(v);
+        print_roots(&self.model.graph, self.model.real, &var_name, roots, &hints)
+    }
+
+    /// The struct: the spec's docs and the law in readable math above a field per estimate, its
+    /// gain γ, ε of sat(e/ε) for the smooth law and the fields of `step`'s guard.
+    fn struct_item(&self) -> String {
+        let (model, law, r) = (self.model, self.law, self.r);
+        let mut s = doc_attrs(&model.doc);
+        if !model.doc.is_empty() {
+            s.push_str("#[doc = \"\"]\n");
+        }
+        let _ = writeln!(
+            s,
+            "#[doc = {:?}]",
+            format!(
+                " Adaptive controller derived by lipschitz-ac from its spec (see [`{}::SPEC`]): paper {}.",
+                self.name,
+                law.cites.join(", ")
+            )
+        );
+        s.push_str("#[doc = \"\"]\n#[doc = \" ```text\"]\n");
+        let readable = readable::law_text(model, law);
+        s.push_str(&doc_attrs(readable.lines().map(|line| format!(" {line}"))));
+        s.push_str("#[doc = \" ```\"]\n");
+        s.push_str(&struct_head(&model.vis, &self.name));
+        let gains = self.gain_fields();
+        s.push_str(&estimate_fields(
+            &law.estimates,
+            &gains,
+            "Adaptation gain γ > 0 of",
+            r,
+        ));
+        if matches!(model.law, LawKind::Smooth { .. }) {
+            let _ = writeln!(
+                s,
+                "#[doc = \" Boundary-layer width ε > 0 of sat(e/ε), eq. (14).\"]\npub eps: {r},"
+            );
+        }
+        s.push_str(&guard_fields(r));
+        s.push_str("}\n\n");
+        s
+    }
+
+    /// `impl Name`: the constants, `new`, and one method per expression of the law and the model.
+    fn inherent_impl(&self, spec_text: &str) -> String {
+        let items = [
+            self.consts(spec_text),
+            self.new_fn(),
+            self.control_fn(),
+            self.rates_fn(),
+            self.step_fn(),
+            self.lyapunov_fn(),
+            self.model_fn(),
+            self.known_fn(),
+            self.bounds_fn(),
+        ];
+        impl_block(&self.name, &items)
+    }
+
+    /// SPEC, the rate k of ė = −k·e + φ₀ + f + u, and the names of the signals, parameters,
+    /// estimates and bounds.
+    fn consts(&self, spec_text: &str) -> String {
+        let (model, law, r) = (self.model, self.law, self.r);
+        let mut s = spec_const(
+            "The spec this controller was generated from, for re-derivation and proof.",
+            spec_text,
+        );
+        let _ = writeln!(
+            s,
+            "#[doc = \" The rate k > 0 of ė = −k·e + φ₀ + f + u.\"]\npub const RATE: {r} = {};",
+            self.lit(model.rate)
+        );
+        s.push_str(&names_const(
+            "Names of the measured signals, in argument order.",
+            "SIGNALS",
+            self.sig.clone(),
+        ));
+        s.push_str(&names_const(
+            "Names of the parameters θ, in the order of `theta` arguments.",
+            "PARAMS",
+            model.params.iter().map(|p| p.name.to_string()),
+        ));
+        s.push_str(&estimates_const(&law.estimates));
+        s.push_str(&names_const(
+            "Names of the bounds, in the order of [`Self::bounds`].",
+            "BOUNDS",
+            law.bounds.iter().map(|b| b.name.clone()),
+        ));
+        s
+    }
+
+    /// `new()`: the spec's initial estimates and gains, its ε, and the guard with nothing
+    /// clamped and nothing held.
+    fn new_fn(&self) -> String {
+        let mut rest = String::new();
+        if let LawKind::Smooth { eps } = self.model.law {
+            let _ = writeln!(rest, "eps: {},", self.lit(eps));
+        }
+        let _ = writeln!(
+            rest,
+            "limit: {}::MAX, u_held: {}, rejected: 0,",
+            self.r,
+            self.lit(0.0)
+        );
+        new_fn(
+            "The controller with the spec's initial estimates and gains.",
+            &self.law.estimates,
+            &self.gain_fields(),
+            &|x| self.lit(x),
+            &rest,
+        )
+    }
+
+    /// `control`: the control law u(x, e, θ̂), unguarded.
+    fn control_fn(&self) -> String {
+        let law = self.law;
+        let (lets, exprs) = self.body(&[law.control]);
+        format!(
+            "#[doc = \" The control law u(x, e, θ̂): paper {}.\"]
+        #[doc = \"\"]
+        #[doc = \" The law itself, not guarded: NaN or infinite where the law is (a sample whose squares\"]
+        #[doc = \" overflow); on a controller board call [`Self::step`], which rejects such samples.\"]\n#[inline]\npub fn control(&self, {}) -> {} {{ {lets} {} }}\n",
+            law.cites.join(", "),
+            self.args(true, &[law.control]),
+            self.r,
+            exprs[0]
+        )
+    }
+
+    /// `rates`: the update laws θ̂'.
+    fn rates_fn(&self) -> String {
+        let (law, r) = (self.law, self.r);
+        let (lets, exprs) = self.body(&law.rates);
+        format!(
+            "#[doc = \" The update laws θ̂', in the order of [`Self::ESTIMATES`].\"]\n#[inline]\npub fn rates(&self, {}) -> [{r}; {}] {{ {lets} {} }}\n",
+            self.args(true, &law.rates),
+            law.estimates.len(),
+            array(&exprs, "r")
+        )
+    }
+
+    /// `step`: u and the rates from one body of `let`s, u and the new estimates checked (and
+    /// clamped to the limit) by `lac_runtime::guard` and stored only if they are finite;
+    /// otherwise the estimates are held, the sample is counted and the last accepted u is
+    /// returned.
+    fn step_fn(&self) -> String {
+        let (law, r) = (self.law, self.r);
+        let mut roots = vec![law.control];
+        roots.extend(&law.rates);
+        let (lets, exprs) = self.body(&roots);
+        let args = self.args(true, &roots);
+        let next = fresh_local(self.model, "next");
+        let fields = self_fields(&law.estimates);
+        let mut s = format!(
+            "#[doc = \" One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]
+        #[doc = \"\"]
+        #[doc = \" A sample is rejected when u or a new estimate is not finite (a NaN or infinite\"]
+        #[doc = \" measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]\"]
+        #[doc = \" counts it, and the last accepted u is returned, so the actuator holds its command as\"]
+        #[doc = \" over a missed sample. Otherwise u is saturated and the estimates are projected to\"]
+        #[doc = \" ±[`Self::limit`].\"]
+        #[inline]\npub fn step(&mut self, {args}, dt: {r}) -> {r} {{ {lets} let mut u = {};",
+            exprs[0]
+        );
+        for (k, est) in law.estimates.iter().enumerate() {
+            let _ = writeln!(s, " let r{k} = {}; // {}' ", exprs[k + 1], est.field);
+        }
+        let news: Vec<String> = fields
+            .iter()
+            .enumerate()
+            .map(|(k, f)| format!("{f} + dt * r{k}"))
+            .collect();
+        let _ = write!(
+            s,
+            "let mut {next} = [{}];
+        if !::lac_runtime::guard(self.limit, &mut u, &mut {next}) {{
+            self.rejected = self.rejected.saturating_add(1);
+            return self.u_held;
+        }}
+        [{}] = {next};
+        self.u_held = u;
+        u }}\n",
+            news.join(", "),
+            fields.join(", ")
+        );
+        s
+    }
+
+    /// `lyapunov`: V(e, θ̂; θ) of the law at the true parameters.
+    fn lyapunov_fn(&self) -> String {
+        let (e, r, p) = (&self.e, self.r, self.model.params.len());
+        let (lets, exprs) = self.body(&[self.law.lyapunov]);
+        format!(
+            "#[doc = \" The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.\"]\npub fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {lets} {} }}\n",
+            exprs[0]
+        )
+    }
+
+    /// `model`: the uncertainty f(x, θ).
+    fn model_fn(&self) -> String {
+        let p = self.model.params.len();
+        let theta = format!(
+            ", {}theta: &[{}; {p}]",
+            if p == 0 { "_" } else { "" },
+            self.r
+        );
+        // The doc without the leading space the others have: emitted as `///The …`.
+        self.free_fn(
+            "model",
+            "The uncertainty f(x, θ) of the spec, for simulation and verification.",
+            self.law.model,
+            &theta,
+        )
+    }
+
+    /// `known`: the known part φ₀(x, e).
+    fn known_fn(&self) -> String {
+        self.free_fn("known", " The known part φ₀(x, e).", self.law.known, "")
+    }
+
+    /// An associated function computing one expression from the signals, the error and `theta`
+    /// (already an argument list's tail).
+    fn free_fn(&self, fname: &str, doc: &str, root: Id, theta: &str) -> String {
+        let (lets, exprs) = self.body(&[root]);
+        format!(
+            "#[doc = {doc:?}]\npub fn {fname}({}{theta}) -> {} {{ {lets} {} }}\n",
+            self.args(true, &[root]),
+            self.r,
+            exprs[0]
+        )
+    }
+
+    /// `bounds`: the declared (or derived) bounds L(x).
+    fn bounds_fn(&self) -> String {
+        let r = self.r;
+        let roots: Vec<Id> = self.law.bounds.iter().map(|b| b.expr).collect();
+        let (lets, exprs) = self.body(&roots);
+        format!(
+            "#[doc = \" The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].\"]\npub fn bounds({}) -> [{r}; {}] {{ {lets} {} }}\n",
+            self.args(true, &roots),
+            roots.len(),
+            array(&exprs, "l")
+        )
+    }
+
+    /// `impl lac_runtime::Controller`: the inherent methods with the signals in an array, and
+    /// the estimates, gains and ε as arrays.
+    fn controller_impl(&self) -> String {
+        let r = self.r;
+        let (ns, p) = (self.sig.len(), self.model.params.len());
+        let (n, m) = (self.law.estimates.len(), self.law.bounds.len());
+        let mut s = format!("impl ::lac_runtime::Controller for {} {{\n", self.name);
+        let _ = writeln!(
+            s,
+            "type Real = {r}; type Signals = [{r}; {ns}]; type Params = [{r}; {p}]; type Estimates = [{r}; {n}]; type Bounds = [{r}; {m}];"
+        );
+        let _ = writeln!(
+            s,
+            "const SPEC: &'static str = Self::SPEC; const RATE: {r} = Self::RATE;"
+        );
+        s.push_str(&self.controller_methods());
+        s.push_str(&array_accessors(
+            "estimates",
+            "set_estimates",
+            &field_names(&self.law.estimates),
+            r,
+        ));
+        s.push_str(&array_accessors(
+            "gains",
+            "set_gains",
+            &self.gain_fields(),
+            r,
+        ));
+        let smooth = matches!(self.model.law, LawKind::Smooth { .. });
+        let eps = if smooth { "Some(self.eps)" } else { "None" };
+        let _ = writeln!(s, "fn eps(&self) -> Option<{r}> {{ {eps} }}");
+        s.push_str("fn rejected(&self) -> u32 { self.rejected }\n");
+        s.push_str("}\n\n");
+        s
+    }
+
+    /// The trait's methods that compute: each calls the inherent one with `xs` unpacked.
+    fn controller_methods(&self) -> String {
+        let (name, e, r) = (&self.name, &self.e, self.r);
+        let (ns, p) = (self.sig.len(), self.model.params.len());
+        let (n, m) = (self.law.estimates.len(), self.law.bounds.len());
+        let xs = (0..ns)
+            .map(|i| format!("xs[{i}]"))
+            .chain(std::iter::once(e.clone()))
+            .collect::<Vec<_>>()
+            .join(", ");
+        format!(
+            "fn control(&self, xs: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::control(self, {xs}) }}
+fn rates(&self, xs: &[{r}; {ns}], {e}: {r}) -> [{r}; {n}] {{ {name}::rates(self, {xs}) }}
+fn step(&mut self, xs: &[{r}; {ns}], {e}: {r}, dt: {r}) -> {r} {{ {name}::step(self, {xs}, dt) }}
+fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::lyapunov(self, {e}, theta) }}
+fn model(xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::model({xs}, theta) }}
+fn known(xs: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::known({xs}) }}
+fn bounds(xs: &[{r}; {ns}], {e}: {r}) -> [{r}; {m}] {{ {name}::bounds({xs}) }}
+"
+        )
+    }
+
+    /// `impl lac_runtime::Terms`: each term's f_t, each product's g_k and h_k, and its weights,
+    /// selected by index (for the property tests of the lemmas; not on the control path).
+    fn terms_impl(&self) -> String {
+        let (name, e, r) = (&self.name, &self.e, self.r);
+        let (ns, p) = (self.sig.len(), self.model.params.len());
+        let unpack = format!("let [{}] = *xs;", self.sig.join(", "));
+        let [terms, factors, weights] = self.term_arms();
+        let nan = format!("{r}::NAN");
+        let dispatch = |on: &str, arms: &[String], default: &str| {
+            if arms.is_empty() {
+                default.to_owned()
+            } else {
+                format!(
+                    "{unpack} match {on} {{ {} _ => {default} }}",
+                    arms.join(" ")
+                )
+            }
+        };
+        format!(
+            "impl ::lac_runtime::Terms for {name} {{
+        #[allow(unused_variables)]
+        fn term(t: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {} }}
+        #[allow(unused_variables)]
+        fn factor(t: usize, which: usize, k: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {} }}
+        #[allow(unused_variables)]
+        fn weights(t: usize, xs: &[{r}; {ns}], {e}: {r}) -> [{r}; 2] {{ {} }}
+        }}\n",
+            dispatch("t", &terms, &nan),
+            dispatch("(t, which, k)", &factors, &nan),
+            dispatch("t", &weights, &format!("[{nan}, {nan}]")),
+        )
+    }
+
+    /// The match arms of [`Self::terms_impl`]: `t => f_t` per term, `(t, which, k) => g_k` (or
+    /// h_k) per product component, `t => [w₁, w₂]` per product (eq. 70).
+    fn term_arms(&self) -> [Vec<String>; 3] {
+        let arm = |pat: String, root: Id| {
+            let (lets, exprs) = self.body(&[root]);
+            format!("{pat} => {{ {lets} {} }}", exprs[0])
+        };
+        let mut terms = Vec::new();
+        let mut factors = Vec::new();
+        for (t, &f) in self.law.terms.iter().enumerate() {
+            terms.push(arm(format!("{t}"), f));
+            if let TermModel::Product { g, h, .. } = &self.model.terms[t].kind {
+                for (which, comps) in [g, h].into_iter().enumerate() {
+                    for (k, &c) in comps.iter().enumerate() {
+                        factors.push(arm(format!("({t}, {which}, {k})"), c));
+                    }
+                }
+            }
+        }
+        let weights = self
+            .law
+            .products
+            .iter()
+            .map(|w| {
+                let (lets, exprs) = self.body(&[w.w1, w.w2]);
+                format!("{} => {{ {lets} {} }}", w.term, array(&exprs, "w"))
+            })
+            .collect();
+        [terms, factors, weights]
+    }
+}
+
+/// Prints roots as Rust of the float type `real`: the `let`s they share (`hints` name some) and
+/// one expression per root.
+pub(crate) fn print_roots(
+    g: &Graph,
+    real: Real,
+    var_name: &dyn Fn(Var) -> String,
+    roots: &[Id],
+    hints: &[(Id, &str)],
+) -> (String, Vec<String>) {
+    let mut pr = Printer::new(g, Style::Rust(real), var_name);
+    let lets = pr.lets(roots, hints);
+    (
+        let_lines(&lets),
+        roots.iter().map(|&id| pr.expr(id)).collect(),
+    )
+}
+
+/// One `#[doc = "…"]` line per line of text.
+pub(crate) fn doc_attrs(lines: impl IntoIterator<Item = impl AsRef<str>>) -> String {
+    let mut s = String::new();
+    for line in lines {
+        let _ = writeln!(s, "#[doc = {:?}]", line.as_ref());
+    }
+    s
+}
+
+/// The struct's `derive` and its opening line, with the spec's visibility.
+pub(crate) fn struct_head(vis: &syn::Visibility, name: &str) -> String {
     let vis = quote::quote!(#vis).to_string();
     let vis = if vis.is_empty() {
         String::new()
     } else {
         format!("{vis} ")
     };
-    let lit = |x: f64| match model.real {
-        Real::F64 => format!("{x:?}"),
-        Real::F32 => format!("{:?}f32", x as f32),
-    };
-    let n = law.estimates.len();
-    let p = model.params.len();
-    let m = law.bounds.len();
-    let sig: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
-    let e = model.error.to_string();
-    let gain_field = |k: usize| gain_name(&law.estimates[k].field);
-    let smooth = matches!(model.law, LawKind::Smooth { .. });
+    format!("#[derive(Clone, Copy, Debug, PartialEq)]\n{vis}struct {name} {{\n")
+}
 
-    let var_name = |v: Var| match v {
-        Var::Signal(i) => sig[usize::from(i)].clone(),
-        Var::Error => e.clone(),
-        Var::Param(j) => format!("theta[{j}]"),
-        Var::Estimate(k) => format!("self.{}", law.estimates[usize::from(k)].field),
-        Var::Gain(k) => format!("self.{}", gain_field(usize::from(k))),
-        Var::Eps => "self.eps".into(),
-        // The plant's variables never reach emitted code: the controller sees signals only.
-        Var::State(i) => format!("state{i}"),
-        Var::Input => "u".into(),
-        Var::Time => "t".into(),
-    };
-    let g = &model.graph;
-    let args = |with_e: bool, used: &[Id]| -> String {
-        let mut a: Vec<String> = sig
-            .iter()
-            .enumerate()
-            .map(|(i, s)| {
-                let u = used
-                    .iter()
-                    .any(|&id| g.depends_on(id, |v| v == Var::Signal(i as u16)));
-                format!("{}{s}: {r}", if u { "" } else { "_" })
-            })
-            .collect();
-        if with_e {
-            let u = used.iter().any(|&id| g.depends_on(id, |v| v == Var::Error));
-            a.push(format!("{}{e}: {r}", if u { "" } else { "_" }));
-        }
-        a.join(", ")
-    };
-    let hints = [
-        (law.sigma, "sigma"),
-        (law.ebar, "e_bar"),
-        (law.abs_ebar, "abs_e_bar"),
-    ];
-    let body = |roots: &[Id]| -> (String, Vec<String>) {
-        let mut pr = Printer::new(g, Style::Rust(model.real), &var_name);
-        let lets = pr.lets(roots, &hints);
-        (
-            let_lines(&lets),
-            roots.iter().map(|&id| pr.expr(id)).collect(),
-        )
-    };
-    let readable = readable::law_text(model, law);
-
+/// A field per estimate, then a field per gain (`gains`, documented as `gain_doc` of the
+/// estimate), of the float type `r`.
+pub(crate) fn estimate_fields(
+    estimates: &[Estimate],
+    gains: &[String],
+    gain_doc: &str,
+    r: &str,
+) -> String {
     let mut s = String::new();
-    // --- the struct
-    for d in &model.doc {
-        let _ = writeln!(s, "#[doc = {:?}]", d);
-    }
-    if !model.doc.is_empty() {
-        s.push_str("#[doc = \"\"]\n");
-    }
-    let _ = writeln!(
-        s,
-        "#[doc = {:?}]",
-        format!(
-            " Adaptive controller derived by lipschitz-ac from its spec (see [`{name}::SPEC`]): paper {}.",
-            law.cites.join(", ")
-        )
-    );
-    s.push_str("#[doc = \"\"]\n#[doc = \" ```text\"]\n");
-    for line in readable.lines() {
-        let _ = writeln!(s, "#[doc = {:?}]", format!(" {line}"));
-    }
-    s.push_str("#[doc = \" ```\"]\n");
-    let _ = writeln!(
-        s,
-        "#[derive(Clone, Copy, Debug, PartialEq)]\n{vis}struct {name} {{"
-    );
-    for est in &law.estimates {
+    for est in estimates {
         let _ = writeln!(s, "#[doc = \" {}\"]\npub {}: {r},", est.doc, est.field);
     }
-    for (k, est) in law.estimates.iter().enumerate() {
+    for (est, gain) in estimates.iter().zip(gains) {
         let _ = writeln!(
             s,
-            "#[doc = \" Adaptation gain γ > 0 of `{}`.\"]\npub {}: {r},",
-            est.field,
-            gain_field(k)
+            "#[doc = \" {gain_doc} `{}`.\"]\npub {gain}: {r},",
+            est.field
         );
     }
-    if smooth {
-        let _ = writeln!(
-            s,
-            "#[doc = \" Boundary-layer width ε > 0 of sat(e/ε), eq. (14).\"]\npub eps: {r},"
-        );
-    }
-    s.push_str(&guard_fields(r));
-    s.push_str("}\n\n");
+    s
+}
 
-    // --- inherent impl
-    let _ = writeln!(s, "impl {name} {{");
-    let _ = writeln!(
-        s,
-        "#[doc = \" The spec this controller was generated from, for re-derivation and proof.\"]\npub const SPEC: &'static str = {};",
+/// `SPEC`: the spec's text as a raw string.
+pub(crate) fn spec_const(doc: &str, spec_text: &str) -> String {
+    format!(
+        "#[doc = \" {doc}\"]\npub const SPEC: &'static str = {};\n",
         raw_string(spec_text)
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" The rate k > 0 of ė = −k·e + φ₀ + f + u.\"]\npub const RATE: {r} = {};",
-        lit(model.rate)
-    );
-    let strs = |xs: Vec<String>| {
-        xs.iter()
-            .map(|x| format!("{x:?}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let _ = writeln!(
-        s,
-        "#[doc = \" Names of the measured signals, in argument order.\"]\npub const SIGNALS: [&'static str; {}] = [{}];",
-        sig.len(),
-        strs(sig.clone())
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" Names of the parameters θ, in the order of `theta` arguments.\"]\npub const PARAMS: [&'static str; {p}] = [{}];",
-        strs(model.params.iter().map(|p| p.name.to_string()).collect())
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" Field names of the estimates, in the order of [`Self::rates`].\"]\npub const ESTIMATES: [&'static str; {n}] = [{}];",
-        strs(law.estimates.iter().map(|e| e.field.clone()).collect())
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" Names of the bounds, in the order of [`Self::bounds`].\"]\npub const BOUNDS: [&'static str; {m}] = [{}];",
-        strs(law.bounds.iter().map(|b| b.name.clone()).collect())
-    );
+    )
+}
 
-    let _ = writeln!(
-        s,
-        "#[doc = \" The controller with the spec's initial estimates and gains.\"]\npub const fn new() -> Self {{ Self {{"
-    );
-    for (k, est) in law.estimates.iter().enumerate() {
+/// A constant array of names.
+pub(crate) fn names_const(
+    doc: &str,
+    name: &str,
+    items: impl IntoIterator<Item = String>,
+) -> String {
+    let items: Vec<String> = items.into_iter().map(|x| format!("{x:?}")).collect();
+    format!(
+        "#[doc = \" {doc}\"]\npub const {name}: [&'static str; {}] = [{}];\n",
+        items.len(),
+        items.join(", ")
+    )
+}
+
+/// `ESTIMATES`: the estimates' field names.
+pub(crate) fn estimates_const(estimates: &[Estimate]) -> String {
+    names_const(
+        "Field names of the estimates, in the order of [`Self::rates`].",
+        "ESTIMATES",
+        field_names(estimates),
+    )
+}
+
+/// The estimates' field names.
+pub(crate) fn field_names(estimates: &[Estimate]) -> Vec<String> {
+    estimates.iter().map(|est| est.field.clone()).collect()
+}
+
+/// `new()`: each estimate's initial value and gain (`lit` prints them), then `rest`, the other
+/// fields' initializers.
+pub(crate) fn new_fn(
+    doc: &str,
+    estimates: &[Estimate],
+    gains: &[String],
+    lit: &dyn Fn(f64) -> String,
+    rest: &str,
+) -> String {
+    let mut s = format!("#[doc = \" {doc}\"]\npub const fn new() -> Self {{ Self {{\n");
+    for (est, gain) in estimates.iter().zip(gains) {
         let _ = writeln!(
             s,
-            "{}: {}, {}: {},",
+            "{}: {}, {gain}: {},",
             est.field,
             lit(est.init),
-            gain_field(k),
             lit(est.gain)
         );
     }
-    if let LawKind::Smooth { eps } = model.law {
-        let _ = writeln!(s, "eps: {},", lit(eps));
-    }
-    let _ = writeln!(s, "limit: {r}::MAX, u_held: {}, rejected: 0,", lit(0.0));
+    s.push_str(rest);
     s.push_str("} }\n");
+    s
+}
 
-    let (lets, exprs) = body(&[law.control]);
-    let _ = writeln!(
-        s,
-        "#[doc = \" The control law u(x, e, θ̂): paper {}.\"]
-        #[doc = \"\"]
-        #[doc = \" The law itself, not guarded: NaN or infinite where the law is (a sample whose squares\"]
-        #[doc = \" overflow); on a controller board call [`Self::step`], which rejects such samples.\"]\n#[inline]\npub fn control(&self, {}) -> {r} {{ {lets} {} }}",
-        law.cites.join(", "),
-        args(true, &[law.control]),
-        exprs[0]
-    );
+/// `impl Name { items }`.
+pub(crate) fn impl_block(name: &str, items: &[String]) -> String {
+    format!("impl {name} {{\n{}}}\n\n", items.concat())
+}
 
-    let (lets, exprs) = body(&law.rates);
-    let _ = writeln!(
-        s,
-        "#[doc = \" The update laws θ̂', in the order of [`Self::ESTIMATES`].\"]\n#[inline]\npub fn rates(&self, {}) -> [{r}; {n}] {{ {lets} {} }}",
-        args(true, &law.rates),
-        array(&exprs, "r")
-    );
+/// `impl Default` by `new()`.
+pub(crate) fn default_impl(name: &str) -> String {
+    format!("impl Default for {name} {{ fn default() -> Self {{ Self::new() }} }}\n\n")
+}
 
-    let mut roots = vec![law.control];
-    roots.extend(&law.rates);
-    let (lets, exprs) = body(&roots);
-    s.push_str(&step_fn(model, law, &args(true, &roots), &lets, &exprs, r));
+/// A trait's getter and setter of `fields` as one array of the float type `r`.
+pub(crate) fn array_accessors(get: &str, set: &str, fields: &[String], r: &str) -> String {
+    let n = fields.len();
+    let reads: Vec<String> = fields.iter().map(|f| format!("self.{f}")).collect();
+    let writes: Vec<String> = fields
+        .iter()
+        .enumerate()
+        .map(|(k, f)| format!("self.{f} = v[{k}];"))
+        .collect();
+    format!(
+        "fn {get}(&self) -> [{r}; {n}] {{ [{}] }}\nfn {set}(&mut self, v: &[{r}; {n}]) {{ {} }}\n",
+        reads.join(", "),
+        writes.join(" ")
+    )
+}
 
-    let (lets, exprs) = body(&[law.lyapunov]);
-    let _ = writeln!(
-        s,
-        "#[doc = \" The Lyapunov function V(e, θ̂; θ) of the law, for the true parameters θ.\"]\npub fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {lets} {} }}",
-        exprs[0]
-    );
-
-    for (fname, doc, root) in [
-        (
-            "model",
-            "The uncertainty f(x, θ) of the spec, for simulation and verification.",
-            law.model,
-        ),
-        ("known", " The known part φ₀(x, e).", law.known),
-    ] {
-        let (lets, exprs) = body(&[root]);
-        let theta = if fname == "model" {
-            format!(", {}theta: &[{r}; {p}]", if p == 0 { "_" } else { "" })
-        } else {
-            String::new()
-        };
-        let _ = writeln!(
-            s,
-            "#[doc = {doc:?}]\npub fn {fname}({}{theta}) -> {r} {{ {lets} {} }}",
-            args(true, &[root]),
-            exprs[0]
-        );
-    }
-    let broots: Vec<Id> = law.bounds.iter().map(|b| b.expr).collect();
-    let (lets, exprs) = body(&broots);
-    let _ = writeln!(
-        s,
-        "#[doc = \" The declared (or derived) bounds L(x), in the order of [`Self::BOUNDS`].\"]\npub fn bounds({}) -> [{r}; {m}] {{ {lets} {} }}",
-        args(true, &broots),
-        array(&exprs, "l")
-    );
-    s.push_str("}\n\n");
-
-    let _ = writeln!(
-        s,
-        "impl Default for {name} {{ fn default() -> Self {{ Self::new() }} }}\n"
-    );
-
-    // --- the runtime trait
-    let xs = |arr: &str| {
-        (0..sig.len())
-            .map(|i| format!("{arr}[{i}]"))
-            .chain(std::iter::once(e.clone()))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let ns = sig.len();
-    let _ = writeln!(s, "impl ::lac_runtime::Controller for {name} {{");
-    let _ = writeln!(
-        s,
-        "type Real = {r}; type Signals = [{r}; {ns}]; type Params = [{r}; {p}]; type Estimates = [{r}; {n}]; type Bounds = [{r}; {m}];"
-    );
-    let _ = writeln!(
-        s,
-        "const SPEC: &'static str = Self::SPEC; const RATE: {r} = Self::RATE;"
-    );
-    let _ = writeln!(
-        s,
-        "fn control(&self, xs: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::control(self, {}) }}",
-        xs("xs")
-    );
-    let _ = writeln!(
-        s,
-        "fn rates(&self, xs: &[{r}; {ns}], {e}: {r}) -> [{r}; {n}] {{ {name}::rates(self, {}) }}",
-        xs("xs")
-    );
-    let _ = writeln!(
-        s,
-        "fn step(&mut self, xs: &[{r}; {ns}], {e}: {r}, dt: {r}) -> {r} {{ {name}::step(self, {}, dt) }}",
-        xs("xs")
-    );
-    let _ = writeln!(
-        s,
-        "fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::lyapunov(self, {e}, theta) }}"
-    );
-    let _ = writeln!(
-        s,
-        "fn model(xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::model({}, theta) }}",
-        xs("xs")
-    );
-    let _ = writeln!(
-        s,
-        "fn known(xs: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::known({}) }}",
-        xs("xs")
-    );
-    let _ = writeln!(
-        s,
-        "fn bounds(xs: &[{r}; {ns}], {e}: {r}) -> [{r}; {m}] {{ {name}::bounds({}) }}",
-        xs("xs")
-    );
-    let fields = |f: &dyn Fn(usize) -> String| (0..n).map(f).collect::<Vec<_>>();
-    let _ = writeln!(
-        s,
-        "fn estimates(&self) -> [{r}; {n}] {{ [{}] }}",
-        fields(&|k| format!("self.{}", law.estimates[k].field)).join(", ")
-    );
-    let _ = writeln!(
-        s,
-        "fn set_estimates(&mut self, v: &[{r}; {n}]) {{ {} }}",
-        fields(&|k| format!("self.{} = v[{k}];", law.estimates[k].field)).join(" ")
-    );
-    let _ = writeln!(
-        s,
-        "fn gains(&self) -> [{r}; {n}] {{ [{}] }}",
-        fields(&|k| format!("self.{}", gain_field(k))).join(", ")
-    );
-    let _ = writeln!(
-        s,
-        "fn set_gains(&mut self, v: &[{r}; {n}]) {{ {} }}",
-        fields(&|k| format!("self.{} = v[{k}];", gain_field(k))).join(" ")
-    );
-    let eps = if smooth { "Some(self.eps)" } else { "None" };
-    let _ = writeln!(s, "fn eps(&self) -> Option<{r}> {{ {eps} }}");
-    s.push_str("fn rejected(&self) -> u32 { self.rejected }\n");
-    s.push_str("}\n\n");
-    s.push_str(&terms_impl(model, law, &body, r));
-    Ok(s)
+/// `self.field` per estimate.
+pub(crate) fn self_fields(estimates: &[Estimate]) -> Vec<String> {
+    estimates
+        .iter()
+        .map(|est| format!("self.{}", est.field))
+        .collect()
 }
 
 /// The fields of the bad-sample guard of `step`: the plausibility limit, the held u and the
@@ -347,51 +650,6 @@ fn guard_fields(r: &str) -> String {
         #[doc = \" The last u `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub u_held: {r},
         #[doc = \" How many samples `step` has rejected (saturating).\"]\npub rejected: u32,\n"
     )
-}
-
-/// `step`: u and the rates from one body of `let`s, u and the new estimates checked (and
-/// clamped to the limit) by `lac_runtime::guard` and stored only if they are finite; otherwise
-/// the estimates are held, the sample is counted and the last accepted u is returned.
-fn step_fn(model: &Model, law: &Law, args: &str, lets: &str, exprs: &[String], r: &str) -> String {
-    let next = fresh_local(model, "next");
-    let fields: Vec<String> = law
-        .estimates
-        .iter()
-        .map(|est| format!("self.{}", est.field))
-        .collect();
-    let mut s = format!(
-        "#[doc = \" One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]
-        #[doc = \"\"]
-        #[doc = \" A sample is rejected when u or a new estimate is not finite (a NaN or infinite\"]
-        #[doc = \" measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]\"]
-        #[doc = \" counts it, and the last accepted u is returned, so the actuator holds its command as\"]
-        #[doc = \" over a missed sample. Otherwise u is saturated and the estimates are projected to\"]
-        #[doc = \" ±[`Self::limit`].\"]
-        #[inline]\npub fn step(&mut self, {args}, dt: {r}) -> {r} {{ {lets} let mut u = {};",
-        exprs[0]
-    );
-    for (k, est) in law.estimates.iter().enumerate() {
-        let _ = writeln!(s, " let r{k} = {}; // {}' ", exprs[k + 1], est.field);
-    }
-    let news: Vec<String> = fields
-        .iter()
-        .enumerate()
-        .map(|(k, f)| format!("{f} + dt * r{k}"))
-        .collect();
-    let _ = write!(
-        s,
-        "let mut {next} = [{}];
-        if !::lac_runtime::guard(self.limit, &mut u, &mut {next}) {{
-            self.rejected = self.rejected.saturating_add(1);
-            return self.u_held;
-        }}
-        [{}] = {next};
-        self.u_held = u;
-        u }}\n",
-        news.join(", "),
-        fields.join(", ")
-    );
-    s
 }
 
 /// `base`, or `base` with `_`s appended until no signal or the error has that name.
@@ -522,72 +780,6 @@ fn check_fields(model: &Model, law: &Law) -> Result<(), syn::Error> {
 /// The gain field of an estimate field: `gamma_` and the field without its `_hat`.
 fn gain_name(field: &str) -> String {
     format!("gamma_{}", field.strip_suffix("_hat").unwrap_or(field))
-}
-
-/// Prints roots as Rust: the `let`s they share and one expression per root.
-type Body<'a> = dyn Fn(&[Id]) -> (String, Vec<String>) + 'a;
-
-/// `impl lac_runtime::Terms`: each term's f_t, each product's g_k and h_k, and its weights,
-/// selected by index (for the property tests of the lemmas; not on the control path).
-fn terms_impl(model: &Model, law: &Law, body: &Body, r: &str) -> String {
-    let name = model.name.to_string();
-    let ns = model.signals.len();
-    let p = model.params.len();
-    let e = model.error.to_string();
-    let unpack = format!(
-        "let [{}] = *xs;",
-        model
-            .signals
-            .iter()
-            .map(|s| s.to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
-    let arm = |pat: String, root: Id| {
-        let (lets, exprs) = body(&[root]);
-        format!("{pat} => {{ {lets} {} }}", exprs[0])
-    };
-    let mut terms = Vec::new();
-    let mut factors = Vec::new();
-    let mut weights = Vec::new();
-    for (t, &f) in law.terms.iter().enumerate() {
-        terms.push(arm(format!("{t}"), f));
-        if let TermModel::Product { g, h, .. } = &model.terms[t].kind {
-            for (which, comps) in [g, h].into_iter().enumerate() {
-                for (k, &c) in comps.iter().enumerate() {
-                    factors.push(arm(format!("({t}, {which}, {k})"), c));
-                }
-            }
-        }
-    }
-    for w in &law.products {
-        let (lets, exprs) = body(&[w.w1, w.w2]);
-        weights.push(format!("{} => {{ {lets} {} }}", w.term, array(&exprs, "w")));
-    }
-    let nan = format!("{r}::NAN");
-    let dispatch = |on: &str, arms: &[String], default: &str| {
-        if arms.is_empty() {
-            default.to_owned()
-        } else {
-            format!(
-                "{unpack} match {on} {{ {} _ => {default} }}",
-                arms.join(" ")
-            )
-        }
-    };
-    format!(
-        "impl ::lac_runtime::Terms for {name} {{
-        #[allow(unused_variables)]
-        fn term(t: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {} }}
-        #[allow(unused_variables)]
-        fn factor(t: usize, which: usize, k: usize, xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {} }}
-        #[allow(unused_variables)]
-        fn weights(t: usize, xs: &[{r}; {ns}], {e}: {r}) -> [{r}; 2] {{ {} }}
-        }}\n",
-        dispatch("t", &terms, &nan),
-        dispatch("(t, which, k)", &factors, &nan),
-        dispatch("t", &weights, &format!("[{nan}, {nan}]")),
-    )
 }
 
 /// Formats emitted source with prettyplease.

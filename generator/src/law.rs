@@ -6,7 +6,8 @@
 //! V = ½ē² + Σ (target − estimate)²/(2γ).
 
 use crate::ir::{Fun, Graph, Id, Var};
-use crate::model::{Bound, EstimatorKind, LawKind, Model, TermModel};
+use crate::model::{Bound, EstimatorKind, LawKind, Model, Param, TermModel};
+use crate::robot::lower::Nonlinear;
 
 /// One adaptive estimate of the law.
 #[derive(Clone, Debug)]
@@ -78,31 +79,12 @@ pub struct Law {
     pub terms: Vec<Id>,
 }
 
-/// Derives the law of a checked model.
+/// Derives the law of a checked model: σ and ē of the law, each term's part in turn (by its
+/// kind, `derive_term`), then u and V assembled from the parts.
 pub fn derive(model: &mut Model) -> Law {
-    let g = &mut model.graph;
-    let e = g.var(Var::Error);
-    let (sigma, ebar) = match model.law {
-        LawKind::Sign => (g.call(Fun::Sgn, e), e),
-        LawKind::Smooth { .. } => {
-            let eps = g.var(Var::Eps);
-            let r = g.div(e, eps);
-            let s = g.call(Fun::Sat, r);
-            let es = g.mul(eps, s);
-            (s, g.sub(e, es))
-        }
-    };
-    let abs_ebar = g.call(Fun::Abs, ebar);
-    let mut b = Builder {
-        estimates: Vec::new(),
-        rates: Vec::new(),
-        linear: Vec::new(),
-        switched: Vec::new(),
-        v: Vec::new(),
-        bounds: Vec::new(),
-        products: Vec::new(),
-        gradient: Vec::new(),
-    };
+    let (sigma, ebar) = switching(&mut model.graph, model.law);
+    let abs_ebar = model.graph.call(Fun::Abs, ebar);
+    let mut b = Builder::default();
     let mut cites = vec![match model.law {
         LawKind::Sign => "(9)–(10)",
         LawKind::Smooth { .. } => "(12)–(15)",
@@ -119,22 +101,14 @@ pub fn derive(model: &mut Model) -> Law {
             cites.push(cite);
         }
     }
-    let g = &mut model.graph;
-    let neg_known = g.neg(model.known);
-    let lin = g.sum(std::iter::once(neg_known).chain(b.linear));
-    let sw = g.sum(b.switched);
-    let sw = g.mul(sigma, sw);
-    let control = g.sub(lin, sw);
-    let half = g.constant(0.5);
-    let e2 = g.powi(ebar, 2);
-    let ve = g.mul(half, e2);
-    let lyapunov = g.sum(std::iter::once(ve).chain(b.v));
+    let control = control_law(&mut model.graph, model.known, sigma, b.linear, b.switched);
+    let lyapunov = lyapunov(&mut model.graph, ebar, b.est.v);
     let known = model.known;
     let f = model.f();
     Law {
-        estimates: b.estimates,
+        estimates: b.est.list,
         control,
-        rates: b.rates,
+        rates: b.est.rates,
         lyapunov,
         model: f,
         known,
@@ -148,15 +122,85 @@ pub fn derive(model: &mut Model) -> Law {
     }
 }
 
+/// σ(e) and ē: sgn(e) and e for the sign law (9)–(10); sat(e/ε) and the dead-zone error
+/// e_ε = e − ε·sat(e/ε) for the smooth law (12)–(15).
+fn switching(g: &mut Graph, law: LawKind) -> (Id, Id) {
+    let e = g.var(Var::Error);
+    match law {
+        LawKind::Sign => (g.call(Fun::Sgn, e), e),
+        LawKind::Smooth { .. } => {
+            let eps = g.var(Var::Eps);
+            let r = g.div(e, eps);
+            let s = g.call(Fun::Sat, r);
+            let es = g.mul(eps, s);
+            (s, g.sub(e, es))
+        }
+    }
+}
+
+/// u = −φ₀ − f(x, 0) − Σ θ̂ᵀφ − σ(e)·B, as in (9)–(10) and (12)–(15): `linear` holds the terms
+/// outside σ(e)·B, `switched` those of B.
+fn control_law(g: &mut Graph, known: Id, sigma: Id, linear: Vec<Id>, switched: Vec<Id>) -> Id {
+    let neg_known = g.neg(known);
+    let lin = g.sum(std::iter::once(neg_known).chain(linear));
+    let sw = g.sum(switched);
+    let sw = g.mul(sigma, sw);
+    g.sub(lin, sw)
+}
+
+/// V = ½ē² + Σ (target − estimate)²/(2γ), the parts `v` of the estimates.
+fn lyapunov(g: &mut Graph, ebar: Id, v: Vec<Id>) -> Id {
+    let half = g.constant(0.5);
+    let e2 = g.powi(ebar, 2);
+    let ve = g.mul(half, e2);
+    g.sum(std::iter::once(ve).chain(v))
+}
+
+/// The estimates of a law as they are added, each with its update law θ̂' and its part of V,
+/// (target − θ̂)²/(2γ). Controllers and robots ([`crate::robot::law`]) build theirs alike.
+#[derive(Default)]
+pub(crate) struct Estimates {
+    /// The estimates, in emission order.
+    pub(crate) list: Vec<Estimate>,
+    /// θ̂' per estimate.
+    pub(crate) rates: Vec<Id>,
+    /// (target − θ̂)²/(2γ) per estimate: the terms of V besides the error's.
+    pub(crate) v: Vec<Id>,
+}
+
+impl Estimates {
+    /// Adds an estimate of `target` whose rate is `rate(γ)`; returns θ̂.
+    pub(crate) fn add(
+        &mut self,
+        g: &mut Graph,
+        est: Estimate,
+        rate: impl FnOnce(&mut Graph, Id) -> Id,
+        target: Id,
+    ) -> Id {
+        let k = self.list.len() as u16;
+        let hat = g.var(Var::Estimate(k));
+        let gamma = g.var(Var::Gain(k));
+        let r = rate(g, gamma);
+        self.rates.push(r);
+        let d = g.sub(target, hat);
+        let d2 = g.powi(d, 2);
+        let two = g.constant(2.0);
+        let den = g.mul(two, gamma);
+        let v = g.div(d2, den);
+        self.v.push(v);
+        self.list.push(est);
+        hat
+    }
+}
+
+/// The parts of the law the terms contribute, as they are derived.
+#[derive(Default)]
 struct Builder {
-    estimates: Vec<Estimate>,
-    rates: Vec<Id>,
+    est: Estimates,
     /// Terms of u outside σ(e)·(…).
     linear: Vec<Id>,
     /// Terms of B in u = … − σ(e)·B.
     switched: Vec<Id>,
-    /// Terms of V besides ½ē².
-    v: Vec<Id>,
     bounds: Vec<NamedBound>,
     products: Vec<ProductWeights>,
     /// The gradient-law estimates so far, so a parameter met again in another `linear` term
@@ -176,40 +220,31 @@ struct Gradient {
 }
 
 impl Builder {
-    /// Adds an estimate with its rate and its part of V, (target − θ̂)²/(2γ); returns θ̂.
-    fn estimate(
-        &mut self,
-        g: &mut Graph,
-        est: Estimate,
-        rate: impl FnOnce(&mut Graph, Id) -> Id,
-        target: Id,
-    ) -> Id {
-        let k = self.estimates.len() as u16;
-        let hat = g.var(Var::Estimate(k));
-        let gamma = g.var(Var::Gain(k));
-        let r = rate(g, gamma);
-        self.rates.push(r);
-        let d = g.sub(target, hat);
-        let d2 = g.powi(d, 2);
-        let two = g.constant(2.0);
-        let den = g.mul(two, gamma);
-        let v = g.div(d2, den);
-        self.v.push(v);
-        self.estimates.push(est);
-        hat
-    }
-}
-
-impl Builder {
     /// Adds φ to the regressor of gradient estimate `i`: its rate becomes γ·ē·(φ_old + φ) and
     /// its part of u −θ̂·(φ_old + φ), one estimate for the parameter as DESIGN.md's table has it.
     fn join_gradient(&mut self, g: &mut Graph, i: usize, phi: Id, ebar: Id) {
         let gr = &mut self.gradient[i];
         gr.phi = g.add(gr.phi, phi);
         let (hat, gamma) = (g.var(Var::Estimate(gr.k)), g.var(Var::Gain(gr.k)));
-        self.rates[usize::from(gr.k)] = gradient_rate(g, gamma, ebar, gr.phi);
+        self.est.rates[usize::from(gr.k)] = gradient_rate(g, gamma, ebar, gr.phi);
         let u = g.mul(hat, gr.phi);
         self.linear[gr.in_u] = g.neg(u);
+    }
+
+    /// Adds an estimate of `target` that moves with γ·|ē|·w and enters B as w·θ̂: the estimates
+    /// of Lipschitz terms (Theorems 1–4, w = L) and of products (Theorem 5, w = w₁ or w₂).
+    fn switched_estimate(&mut self, g: &mut Graph, est: Estimate, w: Id, target: Id, abs_ebar: Id) {
+        let hat = self.est.add(
+            g,
+            est,
+            |g, gamma| {
+                let aw = g.mul(abs_ebar, w);
+                g.mul(gamma, aw)
+            },
+            target,
+        );
+        let wh = g.mul(w, hat);
+        self.switched.push(wh);
     }
 }
 
@@ -273,16 +308,107 @@ pub fn product_weights(
     (w1, g.add(a, c))
 }
 
+/// [`product_weights`] of a product g·h with its bounds: a controller's product term or a
+/// robot joint's friction.
+pub(crate) fn product_weights_of(g: &mut Graph, p: &Nonlinear, params: &[u16]) -> (Id, Id) {
+    product_weights(
+        g,
+        &p.g,
+        &p.h,
+        &p.g_bounds,
+        &p.h_bounds,
+        p.gbar,
+        p.hbar,
+        params,
+    )
+}
+
+/// A product's per-component bounds by name, `{owner}.g[k].{param}` then `{owner}.h[k].{param}`
+/// (a controller's term label, a robot's `joint{i}`), as verification reports them.
+pub(crate) fn product_bound_names(
+    owner: &str,
+    g_bounds: &[Vec<Bound>],
+    h_bounds: &[Vec<Bound>],
+    param_name: impl Fn(u16) -> String,
+) -> Vec<(String, Id)> {
+    let mut out = Vec::new();
+    for (which, maps) in [("g", g_bounds), ("h", h_bounds)] {
+        for (k, m) in maps.iter().enumerate() {
+            for bd in m {
+                let name = format!("{owner}.{which}[{k}].{}", param_name(bd.param));
+                out.push((name, bd.expr));
+            }
+        }
+    }
+    out
+}
+
 /// θ*_j: θ_j for θ_j ≥ 0, |θ_j| for a parameter of unknown sign (Theorem 3).
-fn theta_star(model: &mut Model, j: u16) -> Id {
-    let th = model.graph.var(Var::Param(j));
-    if model.params[j as usize].nonneg {
-        th
-    } else {
-        model.graph.call(Fun::Abs, th)
+pub(crate) fn theta_star(g: &mut Graph, j: u16, nonneg: bool) -> Id {
+    let th = g.var(Var::Param(j));
+    if nonneg { th } else { g.call(Fun::Abs, th) }
+}
+
+/// S = Σ_j θ*_j over `params`, what scalar and product estimates estimate (Theorems 2, 4, 5;
+/// a robot's β̂ and its scalar estimates alike).
+pub(crate) fn theta_star_sum(g: &mut Graph, params: &[u16], all: &[Param]) -> Id {
+    let stars: Vec<Id> = params
+        .iter()
+        .map(|&j| theta_star(g, j, all[j as usize].nonneg))
+        .collect();
+    g.sum(stars)
+}
+
+/// The name of parameter θ_j.
+fn param_name(model: &Model, j: u16) -> String {
+    model.params[j as usize].name.to_string()
+}
+
+/// What one term's estimates are named and built from.
+struct TermInfo {
+    /// The term's index.
+    t: usize,
+    label: String,
+    /// Whether the label was written in the spec (gradient estimates then carry it).
+    labeled: bool,
+    /// The term's adaptation gain, for its scalar and product estimates.
+    gain: f64,
+    /// The parameters the term depends on.
+    params: Vec<u16>,
+    /// S = Σ_j θ*_j over them: what a scalar estimate estimates (Theorems 2, 4 and 5).
+    s: Id,
+}
+
+impl TermInfo {
+    fn new(model: &mut Model, t: usize) -> TermInfo {
+        let params = model.term_params(t);
+        let s = theta_star_sum(&mut model.graph, &params, &model.params);
+        let term = &model.terms[t];
+        TermInfo {
+            t,
+            label: term.label.clone(),
+            labeled: term.labeled,
+            gain: term.gain,
+            params,
+            s,
+        }
+    }
+
+    /// One of a product term's estimates: `{label}_{field}_hat`, initially 0.
+    fn product_estimate(&self, field: &str, symbol: &str, doc: String) -> Estimate {
+        Estimate {
+            field: format!("{}_{field}_hat", self.label),
+            symbol: format!("{symbol}_{}", self.label),
+            doc,
+            init: 0.0,
+            gain: self.gain,
+            term: self.t,
+        }
     }
 }
 
+/// Derives term `t`'s part of u, its estimates and its bounds, by the term's kind; returns the
+/// theorem it instantiates, for the docs.
 fn derive_term(
     model: &mut Model,
     t: usize,
@@ -290,210 +416,208 @@ fn derive_term(
     ebar: Id,
     abs_ebar: Id,
 ) -> &'static str {
-    let label = model.terms[t].label.clone();
-    let labeled = model.terms[t].labeled;
-    let term_gain = model.terms[t].gain;
-    let params = model.term_params(t);
-    let pname = |m: &Model, j: u16| m.params[j as usize].name.to_string();
-    let stars: Vec<Id> = params.iter().map(|&j| theta_star(model, j)).collect();
-    let s = model.graph.sum(stars.iter().copied());
-    match &model.terms[t].kind {
+    let term = TermInfo::new(model, t);
+    let mut d = TermDerivation {
+        model,
+        b,
+        term,
+        ebar,
+        abs_ebar,
+    };
+    match &d.model.terms[t].kind {
         TermModel::Linear { phi, .. } => {
             for (j, phi_j) in phi.clone() {
-                let name = pname(model, j);
-                let field = if labeled {
-                    format!("{label}_{name}_hat")
-                } else {
-                    format!("{name}_hat")
-                };
-                if let Some(i) = b
-                    .gradient
-                    .iter()
-                    .position(|gr| gr.param == j && gr.field == field)
-                {
-                    b.join_gradient(&mut model.graph, i, phi_j, ebar);
-                    continue;
-                }
-                let p = &model.params[j as usize];
-                let est = Estimate {
-                    symbol: format!("{name}̂"),
-                    doc: format!("Estimate of `{name}` in the linear term θᵀφ (gradient law)."),
-                    field: field.clone(),
-                    init: p.init,
-                    gain: p.gain,
-                    term: t,
-                };
-                let g = &mut model.graph;
-                let th = g.var(Var::Param(j));
-                let k = b.estimates.len() as u16;
-                let hat = b.estimate(g, est, |g, gamma| gradient_rate(g, gamma, ebar, phi_j), th);
-                let u = g.mul(hat, phi_j);
-                let nu = g.neg(u);
-                b.gradient.push(Gradient {
-                    param: j,
-                    field,
-                    k,
-                    phi: phi_j,
-                    in_u: b.linear.len(),
-                });
-                b.linear.push(nu);
+                d.linear_estimate(j, phi_j);
             }
             "gradient law θ̂' = γ·ē·φ"
         }
         TermModel::Lipschitz {
             bounds, derived, ..
         } => {
-            let bounds = bounds.clone();
-            let derived = *derived;
-            for bd in &bounds {
-                b.bounds.push(NamedBound {
-                    name: format!("{label}.{}", pname(model, bd.param)),
-                    expr: bd.expr,
-                });
-            }
-            match model.estimator {
-                EstimatorKind::Full => {
-                    for bd in &bounds {
-                        let name = pname(model, bd.param);
-                        let p = &model.params[bd.param as usize];
-                        let est = Estimate {
-                            field: format!("{label}_{name}_hat"),
-                            symbol: format!("θ̂[{name}]"),
-                            doc: format!(
-                                "Estimate of θ*_{name} = |{name}| in term `{label}`, Theorem 1 eq. (10)/(13)."
-                            ),
-                            init: p.init,
-                            gain: p.gain,
-                            term: t,
-                        };
-                        let target = theta_star(model, bd.param);
-                        let g = &mut model.graph;
-                        let l = bd.expr;
-                        let hat = b.estimate(
-                            g,
-                            est,
-                            |g, gamma| {
-                                let al = g.mul(abs_ebar, l);
-                                g.mul(gamma, al)
-                            },
-                            target,
-                        );
-                        let lh = g.mul(l, hat);
-                        b.switched.push(lh);
-                    }
-                    if params.iter().any(|&j| !model.params[j as usize].nonneg) {
-                        "Theorem 3 (28)"
-                    } else {
-                        "Theorem 1 (9)–(13)"
-                    }
-                }
-                EstimatorKind::Scalar => {
-                    let g = &mut model.graph;
-                    let lbar = g.max_of(bounds.iter().map(|bd| bd.expr));
-                    let est = Estimate {
-                        field: format!("{label}_hat"),
-                        symbol: format!("θ̂_{label}"),
-                        doc: format!(
-                            "Scalar estimate of Σ_j θ*_j over term `{label}`, Theorem 2 eq. (22)/(23)."
-                        ),
-                        init: 0.0,
-                        gain: term_gain,
-                        term: t,
-                    };
-                    let hat = b.estimate(
-                        g,
-                        est,
-                        |g, gamma| {
-                            let al = g.mul(abs_ebar, lbar);
-                            g.mul(gamma, al)
-                        },
-                        s,
-                    );
-                    let lh = g.mul(lbar, hat);
-                    b.switched.push(lh);
-                    if derived {
-                        "Theorem 4 (34)–(35)"
-                    } else {
-                        "Theorem 2 (19)–(23)"
-                    }
-                }
-            }
+            let (bounds, derived) = (bounds.clone(), *derived);
+            d.lipschitz_term(&bounds, derived)
         }
         TermModel::Product {
-            g: gs,
-            h: hs,
+            g,
+            h,
             g_bounds,
             h_bounds,
             gbar,
             hbar,
         } => {
-            let (gs, hs, gb, hb, gbar, hbar) = (
-                gs.clone(),
-                hs.clone(),
-                g_bounds.clone(),
-                h_bounds.clone(),
-                *gbar,
-                *hbar,
-            );
-            for (which, maps) in [("g", &gb), ("h", &hb)] {
-                for (k, m) in maps.iter().enumerate() {
-                    for bd in m {
-                        b.bounds.push(NamedBound {
-                            name: format!("{label}.{which}[{k}].{}", pname(model, bd.param)),
-                            expr: bd.expr,
-                        });
-                    }
-                }
-            }
-            let g = &mut model.graph;
-            let (w1, w2) = product_weights(g, &gs, &hs, &gb, &hb, gbar, hbar, &params);
-            b.products.push(ProductWeights { term: t, w1, w2 });
-            let s2 = g.powi(s, 2);
-            let mk = |field: &str, symbol: &str, doc: String| Estimate {
-                field: format!("{label}_{field}_hat"),
-                symbol: format!("{symbol}_{label}"),
-                doc,
-                init: 0.0,
-                gain: term_gain,
-                term: t,
+            // The robot's joint friction is the same g·h with the same bounds.
+            let product = Nonlinear {
+                g: g.clone(),
+                h: h.clone(),
+                g_bounds: g_bounds.clone(),
+                h_bounds: h_bounds.clone(),
+                gbar: *gbar,
+                hbar: *hbar,
             };
-            for (w, target, est) in [
-                (
-                    w1,
-                    s2,
-                    mk(
-                        "alpha",
-                        "α̂",
-                        format!(
-                            "Estimate of (Σ_j θ*_j)² over term `{label}`, Theorem 5 eq. (41)/(44)."
-                        ),
-                    ),
-                ),
-                (
-                    w2,
-                    s,
-                    mk(
-                        "theta",
-                        "θ̂",
-                        format!(
-                            "Estimate of Σ_j θ*_j over term `{label}`, Theorem 5 eq. (42)/(45)."
-                        ),
-                    ),
-                ),
-            ] {
-                let hat = b.estimate(
-                    g,
-                    est,
-                    |g, gamma| {
-                        let aw = g.mul(abs_ebar, w);
-                        g.mul(gamma, aw)
-                    },
-                    target,
-                );
-                let wh = g.mul(w, hat);
-                b.switched.push(wh);
-            }
-            "Theorem 5 (40)–(45)"
+            d.product_term(&product)
         }
+    }
+}
+
+/// One term's derivation: the model (whose graph grows), the parts of the law so far, the term,
+/// and ē, |ē| of the law.
+struct TermDerivation<'a> {
+    model: &'a mut Model,
+    b: &'a mut Builder,
+    term: TermInfo,
+    ebar: Id,
+    abs_ebar: Id,
+}
+
+impl TermDerivation<'_> {
+    /// θ_j of a linear term θᵀφ (gradient law): θ̂_j' = γ·ē·φ_j and −θ̂_j·φ_j in u; or, when an
+    /// earlier term's θ_j has an estimate of the same field, φ_j joins that one.
+    fn linear_estimate(&mut self, j: u16, phi_j: Id) {
+        let (term, b, ebar) = (&self.term, &mut *self.b, self.ebar);
+        let name = param_name(self.model, j);
+        let field = if term.labeled {
+            format!("{}_{name}_hat", term.label)
+        } else {
+            format!("{name}_hat")
+        };
+        if let Some(i) = b
+            .gradient
+            .iter()
+            .position(|gr| gr.param == j && gr.field == field)
+        {
+            b.join_gradient(&mut self.model.graph, i, phi_j, ebar);
+            return;
+        }
+        let p = &self.model.params[j as usize];
+        let est = Estimate {
+            symbol: format!("{name}̂"),
+            doc: format!("Estimate of `{name}` in the linear term θᵀφ (gradient law)."),
+            field: field.clone(),
+            init: p.init,
+            gain: p.gain,
+            term: term.t,
+        };
+        let g = &mut self.model.graph;
+        let th = g.var(Var::Param(j));
+        let k = b.est.list.len() as u16;
+        let hat = b
+            .est
+            .add(g, est, |g, gamma| gradient_rate(g, gamma, ebar, phi_j), th);
+        let u = g.mul(hat, phi_j);
+        let nu = g.neg(u);
+        b.gradient.push(Gradient {
+            param: j,
+            field,
+            k,
+            phi: phi_j,
+            in_u: b.linear.len(),
+        });
+        b.linear.push(nu);
+    }
+
+    /// A Lipschitz term, |f(x, θ̄) − f(x, θ)| ≤ Σ L_j·|θ̄_j − θ_j| (eq. 3): its bounds, named
+    /// `label.param`, and the estimator the spec asks for.
+    fn lipschitz_term(&mut self, bounds: &[Bound], derived: bool) -> &'static str {
+        for bd in bounds {
+            self.b.bounds.push(NamedBound {
+                name: format!("{}.{}", self.term.label, param_name(self.model, bd.param)),
+                expr: bd.expr,
+            });
+        }
+        match self.model.estimator {
+            EstimatorKind::Full => self.full_estimates(bounds),
+            EstimatorKind::Scalar => self.scalar_estimate(bounds, derived),
+        }
+    }
+
+    /// The full estimator (Theorem 1, eq. 9–13; Theorem 3, eq. 28, for a parameter of unknown
+    /// sign): one estimate of θ*_j per bound, θ̂_j' = γ·|ē|·L_j, with L_j·θ̂_j in B.
+    fn full_estimates(&mut self, bounds: &[Bound]) -> &'static str {
+        let (model, label) = (&mut *self.model, &self.term.label);
+        for bd in bounds {
+            let name = param_name(model, bd.param);
+            let p = &model.params[bd.param as usize];
+            let est = Estimate {
+                field: format!("{label}_{name}_hat"),
+                symbol: format!("θ̂[{name}]"),
+                doc: format!(
+                    "Estimate of θ*_{name} = |{name}| in term `{label}`, Theorem 1 eq. (10)/(13)."
+                ),
+                init: p.init,
+                gain: p.gain,
+                term: self.term.t,
+            };
+            let target = theta_star(&mut model.graph, bd.param, p.nonneg);
+            self.b
+                .switched_estimate(&mut model.graph, est, bd.expr, target, self.abs_ebar);
+        }
+        let params = &self.term.params;
+        if params.iter().any(|&j| !model.params[j as usize].nonneg) {
+            "Theorem 3 (28)"
+        } else {
+            "Theorem 1 (9)–(13)"
+        }
+    }
+
+    /// The scalar estimator (Theorem 2, eq. 19–23; Theorem 4, eq. 34–35, when the bounds were
+    /// derived): one estimate of S = Σ_j θ*_j, θ̂' = γ·|ē|·L̄ with L̄ = max_j L_j, and L̄·θ̂ in B.
+    fn scalar_estimate(&mut self, bounds: &[Bound], derived: bool) -> &'static str {
+        let (g, term) = (&mut self.model.graph, &self.term);
+        let label = &term.label;
+        let lbar = g.max_of(bounds.iter().map(|bd| bd.expr));
+        let est = Estimate {
+            field: format!("{label}_hat"),
+            symbol: format!("θ̂_{label}"),
+            doc: format!(
+                "Scalar estimate of Σ_j θ*_j over term `{label}`, Theorem 2 eq. (22)/(23)."
+            ),
+            init: 0.0,
+            gain: term.gain,
+            term: term.t,
+        };
+        self.b
+            .switched_estimate(g, est, lbar, term.s, self.abs_ebar);
+        if derived {
+            "Theorem 4 (34)–(35)"
+        } else {
+            "Theorem 2 (19)–(23)"
+        }
+    }
+
+    /// A product g·h (Theorem 5, eq. 40–45): its bounds, named `label.g[k].param` and
+    /// `label.h[k].param`, its weights w₁, w₂ (eq. 70), and two estimates moving with γ·|ē|·w:
+    /// α̂ of S² with w₁, θ̂ of S with w₂.
+    fn product_term(&mut self, p: &Nonlinear) -> &'static str {
+        let (model, term, b) = (&mut *self.model, &self.term, &mut *self.b);
+        let named = product_bound_names(&term.label, &p.g_bounds, &p.h_bounds, |j| {
+            param_name(model, j)
+        });
+        b.bounds.extend(
+            named
+                .into_iter()
+                .map(|(name, expr)| NamedBound { name, expr }),
+        );
+        let g = &mut model.graph;
+        let (w1, w2) = product_weights_of(g, p, &term.params);
+        b.products.push(ProductWeights {
+            term: term.t,
+            w1,
+            w2,
+        });
+        let s2 = g.powi(term.s, 2);
+        let label = &term.label;
+        let alpha = term.product_estimate(
+            "alpha",
+            "α̂",
+            format!("Estimate of (Σ_j θ*_j)² over term `{label}`, Theorem 5 eq. (41)/(44)."),
+        );
+        let theta = term.product_estimate(
+            "theta",
+            "θ̂",
+            format!("Estimate of Σ_j θ*_j over term `{label}`, Theorem 5 eq. (42)/(45)."),
+        );
+        b.switched_estimate(g, alpha, w1, s2, self.abs_ebar);
+        b.switched_estimate(g, theta, w2, term.s, self.abs_ebar);
+        "Theorem 5 (40)–(45)"
     }
 }

@@ -1,73 +1,110 @@
 //! Emitting a robot controller: nalgebra fixed-size vectors in and out, every component
 //! computed from the IR with shared subexpressions, `no_std`, no allocation, no indexing that
 //! could panic (inputs are destructured from their array storage).
+//!
+//! The items are a controller's ([`crate::emit`]) with vectors, and share its helpers: the
+//! struct (`RobotEmitter::struct_item`), `impl Name` (`RobotEmitter::inherent_impl`) with one
+//! method per expression of the law and the model, `Default`, and `lac_runtime::Manipulator`
+//! (`RobotEmitter::manipulator_impl`).
 
 use std::fmt::Write;
 
 use crate::diff::derivative;
+use crate::emit::{
+    array, array_accessors, default_impl, doc_attrs, estimate_fields, estimates_const, field_names,
+    impl_block, names_const, new_fn, print_roots, self_fields, spec_const, struct_head,
+};
 use crate::ir::{Id, Var};
-use crate::print::{Printer, Style, let_lines};
+use crate::model::Real;
+use crate::print::{Printer, Style};
 
 use super::CompiledRobot;
-use super::lower::RobotLawKind;
+use super::law::RobotLaw;
+use super::lower::{Robot, RobotLawKind};
 
 /// The controller's items as Rust source (not formatted).
 pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
-    let desired_rates = desired_derivatives(c);
-    let robot = &c.robot;
-    let law = &c.law;
-    let n = robot.n;
-    let name = robot.name.to_string();
-    let vis = &robot.vis;
-    let vis = quote::quote!(#vis).to_string();
-    let vis = if vis.is_empty() {
-        String::new()
-    } else {
-        format!("{vis} ")
-    };
-    let ne = law.estimates.len();
-    let p = robot.params.len();
-    let inputs = robot.input_names();
-    let gain_field =
-        |k: usize| format!("gamma_{}", law.estimates[k].field.trim_end_matches("_hat"));
-    let var_name = |v: Var| match v {
-        Var::Signal(i) => inputs
-            .get(usize::from(i))
-            .cloned()
-            .unwrap_or_else(|| format!("x{i}")),
-        Var::Param(j) => format!("theta[{j}]"),
-        Var::Estimate(k) => format!("self.{}", law.estimates[usize::from(k)].field),
-        Var::Gain(k) => format!("self.{}", gain_field(usize::from(k))),
-        Var::Time => "t".into(),
-        other => format!("{other:?}"),
-    };
-    let g = &robot.graph;
-    let body = |roots: &[Id]| -> (String, Vec<String>) {
-        let mut pr = Printer::new(g, Style::Rust(crate::model::Real::F64), &var_name);
-        let lets = pr.lets(roots, &[]);
-        (
-            let_lines(&lets),
-            roots.iter().map(|&id| pr.expr(id)).collect(),
-        )
-    };
-    let vec_t = format!("::nalgebra::SVector<f64, {n}>");
-    let unpack = |names: &[&str]| -> String {
+    let desired = desired_derivatives(c);
+    let cx = RobotEmitter::new(&c.robot, &c.law);
+    let mut s = cx.struct_item();
+    s.push_str(&cx.inherent_impl(spec_text, desired));
+    s.push_str(&default_impl(&cx.name));
+    s.push_str(&cx.manipulator_impl());
+    s
+}
+
+/// Every method's inputs, in argument order.
+const INPUTS: [&str; 5] = ["q", "dq", "qd", "dqd", "ddqd"];
+
+/// A robot's law on its way to Rust: the names and types everything is printed with.
+struct RobotEmitter<'a> {
+    robot: &'a Robot,
+    law: &'a RobotLaw,
+    /// The number of joints.
+    n: usize,
+    /// The struct's name.
+    name: String,
+    /// `::nalgebra::SVector<f64, n>`.
+    vec_t: String,
+    /// The inputs' components (`q1`, …, `ddqdn`), in Signal order.
+    inputs: Vec<String>,
+    /// The gain fields, one per estimate.
+    gains: Vec<String>,
+}
+
+impl<'a> RobotEmitter<'a> {
+    fn new(robot: &'a Robot, law: &'a RobotLaw) -> Self {
+        RobotEmitter {
+            robot,
+            law,
+            n: robot.n,
+            name: robot.name.to_string(),
+            vec_t: format!("::nalgebra::SVector<f64, {}>", robot.n),
+            inputs: robot.input_names(),
+            gains: law.estimates.iter().map(|e| gain_name(&e.field)).collect(),
+        }
+    }
+
+    /// How the emitted code names a variable of the graph.
+    fn var_name(&self, v: Var) -> String {
+        match v {
+            Var::Signal(i) => self
+                .inputs
+                .get(usize::from(i))
+                .cloned()
+                .unwrap_or_else(|| format!("x{i}")),
+            Var::Param(j) => format!("theta[{j}]"),
+            Var::Estimate(k) => format!("self.{}", self.law.estimates[usize::from(k)].field),
+            Var::Gain(k) => format!("self.{}", self.gains[usize::from(k)]),
+            Var::Time => "t".into(),
+            other => format!("{other:?}"),
+        }
+    }
+
+    /// Prints roots: the `let`s they share and one expression per root.
+    fn body(&self, roots: &[Id]) -> (String, Vec<String>) {
+        let var_name = |v| self.var_name(v);
+        print_roots(&self.robot.graph, Real::F64, &var_name, roots, &[])
+    }
+
+    /// Destructures each named input vector into its components (`let [[q1, q2]] = q.data.0;`).
+    fn unpack(&self, names: &[&str]) -> String {
         names
             .iter()
             .map(|v| {
                 format!(
                     "let [[{}]] = {v}.data.0;",
-                    (1..=n)
+                    (1..=self.n)
                         .map(|i| format!("{v}{i}"))
                         .collect::<Vec<_>>()
                         .join(", ")
                 )
             })
             .collect()
-    };
-    let args = "q: &VEC, dq: &VEC, qd: &VEC, dqd: &VEC, ddqd: &VEC".replace("VEC", &vec_t);
-    let all = ["q", "dq", "qd", "dqd", "ddqd"];
-    let vector = |items: &[String]| -> String {
+    }
+
+    /// A vector of expressions, each bound to a `let` first.
+    fn vector(&self, items: &[String]) -> String {
         let mut lets = String::new();
         let names: Vec<String> = items
             .iter()
@@ -78,15 +115,20 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
             })
             .collect();
         format!(
-            "{lets} ::nalgebra::SVector::<f64, {n}>::from([{}])",
+            "{lets} ::nalgebra::SVector::<f64, {}>::from([{}])",
+            self.n,
             names.join(", ")
         )
-    };
-    let matrix = |m: &[Vec<Id>]| -> String {
+    }
+
+    /// An n×n matrix of the model (row-major in `m`), printed column by column as nalgebra
+    /// stores it.
+    fn matrix(&self, m: &[Vec<Id>]) -> String {
+        let n = self.n;
         let roots: Vec<Id> = (0..n)
             .flat_map(|col| (0..n).map(move |row| m[row][col]))
             .collect();
-        let (lets, exprs) = body(&roots);
+        let (lets, exprs) = self.body(&roots);
         let cols: Vec<String> = exprs
             .chunks(n)
             .map(|c| format!("[{}]", c.join(", ")))
@@ -95,251 +137,272 @@ pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
             "{lets} ::nalgebra::SMatrix::<f64, {n}, {n}>::from([{}])",
             cols.join(", ")
         )
-    };
+    }
 
-    let mut s = String::new();
-    for d in &robot.doc {
-        let _ = writeln!(s, "#[doc = {d:?}]");
-    }
-    let _ = writeln!(
-        s,
-        "#[doc = \"\"]\n#[doc = \" Manipulator controller derived by lipschitz-ac from its spec: paper {}.\"]",
-        law.cites
-    );
-    if matches!(robot.law, RobotLawKind::Smooth(_)) {
-        s.push_str("#[doc = \"\"]\n#[doc = \" Y_ε takes ċ(s) ≈ 0 inside the transition band (√3−1)ε/2 < |s_i| < ε: the law needs no\"]\n#[doc = \" acceleration; lac-verify measures what the approximation costs.\"]\n");
-    }
-    let _ = writeln!(
-        s,
-        "#[derive(Clone, Copy, Debug, PartialEq)]\n{vis}struct {name} {{"
-    );
-    for est in &law.estimates {
-        let _ = writeln!(s, "#[doc = \" {}\"]\npub {}: f64,", est.doc, est.field);
-    }
-    for (k, est) in law.estimates.iter().enumerate() {
+    /// The struct: the spec's docs and the law's equations above a field per estimate, its
+    /// gain and the fields of `step`'s guard.
+    fn struct_item(&self) -> String {
+        let (robot, law) = (self.robot, self.law);
+        let mut s = doc_attrs(&robot.doc);
         let _ = writeln!(
             s,
-            "#[doc = \" Adaptation gain of `{}`.\"]\npub {}: f64,",
-            est.field,
-            gain_field(k)
+            "#[doc = \"\"]\n#[doc = \" Manipulator controller derived by lipschitz-ac from its spec: paper {}.\"]",
+            law.cites
         );
+        if matches!(robot.law, RobotLawKind::Smooth(_)) {
+            s.push_str("#[doc = \"\"]\n#[doc = \" Y_ε takes ċ(s) ≈ 0 inside the transition band (√3−1)ε/2 < |s_i| < ε: the law needs no\"]\n#[doc = \" acceleration; lac-verify measures what the approximation costs.\"]\n");
+        }
+        s.push_str(&struct_head(&robot.vis, &self.name));
+        s.push_str(&estimate_fields(
+            &law.estimates,
+            &self.gains,
+            "Adaptation gain of",
+            "f64",
+        ));
+        s.push_str(&guard_fields(self.n));
+        s.push_str("}\n\n");
+        s
     }
-    s.push_str(&guard_fields(n));
-    s.push_str("}\n\n");
-    let strs = |xs: Vec<String>| {
-        xs.iter()
-            .map(|x| format!("{x:?}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let _ = writeln!(s, "impl {name} {{");
-    let _ = writeln!(
-        s,
-        "#[doc = \" The spec this controller was generated from.\"]\npub const SPEC: &'static str = {};",
-        crate::emit::raw_string(spec_text)
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" Number of joints.\"]\npub const JOINTS: usize = {n};"
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" Field names of the estimates, in the order of [`Self::rates`].\"]\npub const ESTIMATES: [&'static str; {ne}] = [{}];",
-        strs(law.estimates.iter().map(|e| e.field.clone()).collect())
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" Names of a, α, θ, in the order of `theta` arguments.\"]\npub const PARAMS: [&'static str; {p}] = [{}];",
-        strs(robot.params.iter().map(|q| q.name.to_string()).collect())
-    );
-    let truth: Vec<String> = robot
-        .truth
-        .iter()
-        .map(|v| {
-            if v.is_finite() {
-                format!("{v:?}")
-            } else {
-                "f64::NAN".into()
-            }
-        })
-        .collect();
-    let _ = writeln!(
-        s,
-        "#[doc = \" The spec's true parameters (`truth`), NaN where not given.\"]\npub const TRUTH: [f64; {p}] = [{}];",
-        truth.join(", ")
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" The spec's initial estimates and gains.\"]\npub const fn new() -> Self {{ Self {{"
-    );
-    for (k, est) in law.estimates.iter().enumerate() {
+
+    /// `impl Name`: the constants, `new`, the law's methods (τ, the rates, `step`, V), the
+    /// model's (H, C, g, the friction) and, when the spec gives q_d(t), `desired`.
+    fn inherent_impl(&self, spec_text: &str, desired: Option<[Vec<Id>; 3]>) -> String {
+        let mut items = vec![
+            self.consts(spec_text),
+            self.new_fn(),
+            self.torque_fn(),
+            self.rates_fn(),
+            self.step_fn(),
+            self.lyapunov_fn(),
+            self.inertia_fn(),
+            self.coriolis_fn(),
+            self.gravity_fn(),
+            self.friction_fn(),
+        ];
+        items.extend(desired.map(|desired| self.desired_fn(desired)));
+        impl_block(&self.name, &items)
+    }
+
+    /// SPEC, the number of joints, the names of the estimates and parameters, and the spec's
+    /// true parameters.
+    fn consts(&self, spec_text: &str) -> String {
+        let robot = self.robot;
+        let mut s = spec_const("The spec this controller was generated from.", spec_text);
         let _ = writeln!(
             s,
-            "{}: {:?}, {}: {:?},",
-            est.field,
-            est.init,
-            gain_field(k),
-            est.gain
+            "#[doc = \" Number of joints.\"]\npub const JOINTS: usize = {};",
+            self.n
         );
+        s.push_str(&estimates_const(&self.law.estimates));
+        s.push_str(&names_const(
+            "Names of a, α, θ, in the order of `theta` arguments.",
+            "PARAMS",
+            robot.params.iter().map(|q| q.name.to_string()),
+        ));
+        let truth: Vec<String> = robot
+            .truth
+            .iter()
+            .map(|v| {
+                if v.is_finite() {
+                    format!("{v:?}")
+                } else {
+                    "f64::NAN".into()
+                }
+            })
+            .collect();
+        let _ = writeln!(
+            s,
+            "#[doc = \" The spec's true parameters (`truth`), NaN where not given.\"]\npub const TRUTH: [f64; {}] = [{}];",
+            robot.params.len(),
+            truth.join(", ")
+        );
+        s
     }
-    let _ = writeln!(s, "limit: f64::MAX, tau_held: [0.0; {n}], rejected: 0,");
-    s.push_str("} }\n");
 
-    let (lets, exprs) = body(&law.torque);
-    let _ = writeln!(
-        s,
-        "#[doc = \" The torque τ: paper {}.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn torque(&self, {args}) -> {vec_t} {{ {} {lets} {} }}",
-        law.cites,
-        unpack(&all),
-        vector(&exprs)
-    );
-    let (lets, exprs) = body(&law.rates);
-    let _ = writeln!(
-        s,
-        "#[doc = \" The update laws, in the order of [`Self::ESTIMATES`].\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn rates(&self, {args}) -> [f64; {ne}] {{ {} {lets} {} }}",
-        unpack(&all),
-        crate::emit::array(&exprs, "r")
-    );
-    let mut roots = law.torque.clone();
-    roots.extend(&law.rates);
-    let (lets, exprs) = body(&roots);
-    let fields: Vec<String> = law
-        .estimates
-        .iter()
-        .map(|e| format!("self.{}", e.field))
-        .collect();
-    let _ = writeln!(
-        s,
-        "{}\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn step(&mut self, {args}, dt: f64) -> {vec_t} {{ {} {lets} {} }}",
-        STEP_DOC,
-        unpack(&all),
-        guarded_update(n, &exprs, &fields)
-    );
-    let (lets, exprs) = body(&[law.lyapunov]);
-    let _ = writeln!(
-        s,
-        "#[doc = \" V of the law at the true parameters θ (a, α, θ in [`Self::PARAMS`] order).\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn lyapunov(&self, {args}, theta: &[f64; {p}]) -> f64 {{ {} {lets} {} }}",
-        unpack(&all),
-        exprs[0]
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" H(q, a) of the model.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn inertia(q: &{vec_t}, theta: &[f64; {p}]) -> ::nalgebra::SMatrix<f64, {n}, {n}> {{ {} {} }}",
-        unpack(&["q"]),
-        matrix(&robot.inertia)
-    );
-    let _ = writeln!(
-        s,
-        "#[doc = \" C(q, q̇, a) of the model.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn coriolis(q: &{vec_t}, dq: &{vec_t}, theta: &[f64; {p}]) -> ::nalgebra::SMatrix<f64, {n}, {n}> {{ {} {} }}",
-        unpack(&["q", "dq"]),
-        matrix(&robot.coriolis)
-    );
-    let (lets, exprs) = body(&robot.gravity);
-    let _ = writeln!(
-        s,
-        "#[doc = \" g(q, a) of the model.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn gravity(q: &{vec_t}, theta: &[f64; {p}]) -> {vec_t} {{ {} {lets} {} }}",
-        unpack(&["q"]),
-        vector(&exprs)
-    );
-    let fric: Vec<Id> = (0..n).map(|i| robot.friction[i]).collect();
-    let mut roots = fric;
-    roots.extend(&law.f_n);
-    let (lets, exprs) = body(&roots);
-    let total: Vec<String> = (0..n)
-        .map(|i| format!("{} + {}", exprs[i], exprs[n + i]))
-        .collect();
-    let _ = writeln!(
-        s,
-        "#[doc = \" The joint friction Zα + f_N(x, θ) of the model.\"]\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn friction(q: &{vec_t}, dq: &{vec_t}, theta: &[f64; {p}]) -> {vec_t} {{ {} {lets} {} }}",
-        unpack(&["q", "dq"]),
-        vector(&total)
-    );
-    if let Some([qd, dqd, ddqd]) = desired_rates {
-        let mut roots = qd.clone();
+    /// `new()`: the spec's initial estimates and gains, and the guard with nothing clamped and
+    /// nothing held.
+    fn new_fn(&self) -> String {
+        let rest = format!(
+            "limit: f64::MAX, tau_held: [0.0; {}], rejected: 0,\n",
+            self.n
+        );
+        new_fn(
+            "The spec's initial estimates and gains.",
+            &self.law.estimates,
+            &self.gains,
+            &|x| format!("{x:?}"),
+            &rest,
+        )
+    }
+
+    /// A method of the vectors `inputs` (unpacked first), with the attributes `doc`.
+    fn method(&self, doc: &str, signature: &str, inputs: &[&str], body: &str) -> String {
+        format!(
+            "{doc}\n#[allow(unused_variables, clippy::manual_clamp)]\npub fn {signature} {{ {} {body} }}\n",
+            self.unpack(inputs)
+        )
+    }
+
+    /// The arguments of the law's methods: q, q̇ and the desired q_d, q̇_d, q̈_d.
+    fn law_args(&self) -> String {
+        "q: &VEC, dq: &VEC, qd: &VEC, dqd: &VEC, ddqd: &VEC".replace("VEC", &self.vec_t)
+    }
+
+    /// `torque`: τ of the law.
+    fn torque_fn(&self) -> String {
+        let (lets, exprs) = self.body(&self.law.torque);
+        self.method(
+            &format!("#[doc = \" The torque τ: paper {}.\"]", self.law.cites),
+            &format!("torque(&self, {}) -> {}", self.law_args(), self.vec_t),
+            &INPUTS,
+            &format!("{lets} {}", self.vector(&exprs)),
+        )
+    }
+
+    /// `rates`: the update laws of the estimates.
+    fn rates_fn(&self) -> String {
+        let (lets, exprs) = self.body(&self.law.rates);
+        self.method(
+            "#[doc = \" The update laws, in the order of [`Self::ESTIMATES`].\"]",
+            &format!(
+                "rates(&self, {}) -> [f64; {}]",
+                self.law_args(),
+                self.law.estimates.len()
+            ),
+            &INPUTS,
+            &format!("{lets} {}", array(&exprs, "r")),
+        )
+    }
+
+    /// `step`: τ and the rates from one body of `let`s, then [`guarded_update`].
+    fn step_fn(&self) -> String {
+        let law = self.law;
+        let mut roots = law.torque.clone();
+        roots.extend(&law.rates);
+        let (lets, exprs) = self.body(&roots);
+        let fields = self_fields(&law.estimates);
+        self.method(
+            STEP_DOC,
+            &format!(
+                "step(&mut self, {}, dt: f64) -> {}",
+                self.law_args(),
+                self.vec_t
+            ),
+            &INPUTS,
+            &format!("{lets} {}", guarded_update(self.n, &exprs, &fields)),
+        )
+    }
+
+    /// `lyapunov`: V of the law at the true parameters.
+    fn lyapunov_fn(&self) -> String {
+        let (lets, exprs) = self.body(&[self.law.lyapunov]);
+        self.method(
+            "#[doc = \" V of the law at the true parameters θ (a, α, θ in [`Self::PARAMS`] order).\"]",
+            &format!(
+                "lyapunov(&self, {}, theta: &[f64; {}]) -> f64",
+                self.law_args(),
+                self.robot.params.len()
+            ),
+            &INPUTS,
+            &format!("{lets} {}", exprs[0]),
+        )
+    }
+
+    /// `inertia`: H(q, a).
+    fn inertia_fn(&self) -> String {
+        let (v, p, n) = (&self.vec_t, self.robot.params.len(), self.n);
+        self.method(
+            "#[doc = \" H(q, a) of the model.\"]",
+            &format!("inertia(q: &{v}, theta: &[f64; {p}]) -> ::nalgebra::SMatrix<f64, {n}, {n}>"),
+            &["q"],
+            &self.matrix(&self.robot.inertia),
+        )
+    }
+
+    /// `coriolis`: C(q, q̇, a).
+    fn coriolis_fn(&self) -> String {
+        let (v, p, n) = (&self.vec_t, self.robot.params.len(), self.n);
+        self.method(
+            "#[doc = \" C(q, q̇, a) of the model.\"]",
+            &format!(
+                "coriolis(q: &{v}, dq: &{v}, theta: &[f64; {p}]) -> ::nalgebra::SMatrix<f64, {n}, {n}>"
+            ),
+            &["q", "dq"],
+            &self.matrix(&self.robot.coriolis),
+        )
+    }
+
+    /// `gravity`: g(q, a).
+    fn gravity_fn(&self) -> String {
+        let (v, p) = (&self.vec_t, self.robot.params.len());
+        let (lets, exprs) = self.body(&self.robot.gravity);
+        self.method(
+            "#[doc = \" g(q, a) of the model.\"]",
+            &format!("gravity(q: &{v}, theta: &[f64; {p}]) -> {v}"),
+            &["q"],
+            &format!("{lets} {}", self.vector(&exprs)),
+        )
+    }
+
+    /// `friction`: Zα + f_N(x, θ) per joint.
+    fn friction_fn(&self) -> String {
+        let (v, p, n) = (&self.vec_t, self.robot.params.len(), self.n);
+        let mut roots: Vec<Id> = self.robot.friction[..n].to_vec();
+        roots.extend(&self.law.f_n);
+        let (lets, exprs) = self.body(&roots);
+        let total: Vec<String> = (0..n)
+            .map(|i| format!("{} + {}", exprs[i], exprs[n + i]))
+            .collect();
+        self.method(
+            "#[doc = \" The joint friction Zα + f_N(x, θ) of the model.\"]",
+            &format!("friction(q: &{v}, dq: &{v}, theta: &[f64; {p}]) -> {v}"),
+            &["q", "dq"],
+            &format!("{lets} {}", self.vector(&total)),
+        )
+    }
+
+    /// `desired`: the spec's q_d(t) with q̇_d and q̈_d ([`desired_derivatives`]).
+    fn desired_fn(&self, [qd, dqd, ddqd]: [Vec<Id>; 3]) -> String {
+        let n = self.n;
+        let mut roots = qd;
         roots.extend(&dqd);
         roots.extend(&ddqd);
-        let (lets, exprs) = body(&roots);
-        let _ = writeln!(
-            s,
-            "#[doc = \" The spec's desired trajectory q_d(t) with q̇_d and q̈_d (derived symbolically).\"]\npub fn desired(t: f64) -> [{vec_t}; 3] {{ {lets} [{}, {}, {}] }}",
+        let (lets, exprs) = self.body(&roots);
+        format!(
+            "#[doc = \" The spec's desired trajectory q_d(t) with q̇_d and q̈_d (derived symbolically).\"]\npub fn desired(t: f64) -> [{}; 3] {{ {lets} [{}, {}, {}] }}\n",
+            self.vec_t,
             vector_inline(&exprs[..n], n),
             vector_inline(&exprs[n..2 * n], n),
             vector_inline(&exprs[2 * n..], n)
-        );
-    }
-    s.push_str("}\n\n");
-    let _ = writeln!(
-        s,
-        "impl Default for {name} {{ fn default() -> Self {{ Self::new() }} }}\n"
-    );
-    s.push_str(&manipulator_impl(c_info(robot, law)));
-    s
-}
-
-struct Info {
-    name: String,
-    n: usize,
-    p: usize,
-    fields: Vec<String>,
-    lambda: Vec<f64>,
-    kd: Vec<f64>,
-    eps: Option<Vec<f64>>,
-}
-
-fn c_info(robot: &super::lower::Robot, law: &super::law::RobotLaw) -> Info {
-    Info {
-        name: robot.name.to_string(),
-        n: robot.n,
-        p: robot.params.len(),
-        fields: law.estimates.iter().map(|e| e.field.clone()).collect(),
-        lambda: robot.lambda.clone(),
-        kd: robot.kd.clone(),
-        eps: match &robot.law {
-            RobotLawKind::Smooth(e) => Some(e.clone()),
-            _ => None,
-        },
-    }
-}
-
-/// `impl lac_runtime::Manipulator<N>`: the inherent methods with arrays for vectors.
-fn manipulator_impl(i: Info) -> String {
-    let Info {
-        name,
-        n,
-        p,
-        fields,
-        lambda,
-        kd,
-        eps,
-    } = i;
-    let ne = fields.len();
-    let arr = |v: &[f64]| {
-        format!(
-            "[{}]",
-            v.iter()
-                .map(|x| format!("{x:?}"))
-                .collect::<Vec<_>>()
-                .join(", ")
         )
-    };
-    let eps = eps.map_or("None".to_string(), |e| format!("Some({})", arr(&e)));
-    let v = |x: &str| format!("&::nalgebra::SVector::<f64, {n}>::from(*{x})");
-    let five = ["q", "dq", "qd", "dqd", "ddqd"].map(v).join(", ");
-    let a = format!("[f64; {n}]");
-    let args = format!("q: &{a}, dq: &{a}, qd: &{a}, dqd: &{a}, ddqd: &{a}");
-    let rows = |m: &str| {
+    }
+
+    /// `impl lac_runtime::Manipulator<N>`: the inherent methods with arrays for vectors.
+    fn manipulator_impl(&self) -> String {
+        let (robot, name, n) = (self.robot, &self.name, self.n);
+        let p = robot.params.len();
+        let ne = self.law.estimates.len();
+        let arr = |v: &[f64]| {
+            let xs: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+            format!("[{}]", xs.join(", "))
+        };
+        let eps = match &robot.law {
+            RobotLawKind::Smooth(e) => format!("Some({})", arr(e)),
+            _ => "None".to_string(),
+        };
+        let v = |x: &str| format!("&::nalgebra::SVector::<f64, {n}>::from(*{x})");
+        let five = INPUTS.map(v).join(", ");
+        let a = format!("[f64; {n}]");
+        let args = format!("q: &{a}, dq: &{a}, qd: &{a}, dqd: &{a}, ddqd: &{a}");
+        let rows = |m: &str| {
+            format!(
+                "{{ let m = {m}; ::core::array::from_fn(|r| ::core::array::from_fn(|c| m[(r, c)])) }}"
+            )
+        };
+        let fields = field_names(&self.law.estimates);
+        let accessors = array_accessors("estimates", "set_estimates", &fields, "f64");
         format!(
-            "{{ let m = {m}; ::core::array::from_fn(|r| ::core::array::from_fn(|c| m[(r, c)])) }}"
-        )
-    };
-    let get: Vec<String> = fields.iter().map(|f| format!("self.{f}")).collect();
-    let set: String = fields
-        .iter()
-        .enumerate()
-        .map(|(k, f)| format!("self.{f} = v[{k}];"))
-        .collect();
-    format!(
-        "impl ::lac_runtime::Manipulator<{n}> for {name} {{
+            "impl ::lac_runtime::Manipulator<{n}> for {name} {{
         type Params = [f64; {p}];
         type Estimates = [f64; {ne}];
         const SPEC: &'static str = Self::SPEC;
@@ -354,19 +417,23 @@ fn manipulator_impl(i: Info) -> String {
         fn coriolis(q: &{a}, dq: &{a}, theta: &[f64; {p}]) -> [{a}; {n}] {}
         fn gravity(q: &{a}, theta: &[f64; {p}]) -> {a} {{ {name}::gravity({}, theta).data.0[0] }}
         fn friction(q: &{a}, dq: &{a}, theta: &[f64; {p}]) -> {a} {{ {name}::friction({}, {}, theta).data.0[0] }}
-        fn estimates(&self) -> [f64; {ne}] {{ [{}] }}
-        fn set_estimates(&mut self, v: &[f64; {ne}]) {{ {set} }}
-        fn rejected(&self) -> u32 {{ self.rejected }}
+        {accessors}fn rejected(&self) -> u32 {{ self.rejected }}
         }}\n",
-        arr(&lambda),
-        arr(&kd),
-        rows(&format!("{name}::inertia({}, theta)", v("q"))),
-        rows(&format!("{name}::coriolis({}, {}, theta)", v("q"), v("dq"))),
-        v("q"),
-        v("q"),
-        v("dq"),
-        get.join(", "),
-    )
+            arr(&robot.lambda),
+            arr(&robot.kd),
+            rows(&format!("{name}::inertia({}, theta)", v("q"))),
+            rows(&format!("{name}::coriolis({}, {}, theta)", v("q"), v("dq"))),
+            v("q"),
+            v("q"),
+            v("dq"),
+        )
+    }
+}
+
+/// The gain field of an estimate field: `gamma_` and the field without its trailing `_hat`s
+/// (a controller's [`crate::emit`] strips one).
+fn gain_name(field: &str) -> String {
+    format!("gamma_{}", field.trim_end_matches("_hat"))
 }
 
 /// The doc of the emitted `step`.

@@ -58,8 +58,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::ir::{Fun, Graph, Id, Var};
-use crate::law::{Estimate, product_weights};
-use crate::model::EstimatorKind;
+use crate::law::{
+    Estimate, Estimates, product_bound_names, product_weights_of, theta_star, theta_star_sum,
+};
+use crate::model::{EstimatorKind, Param};
 
 use super::lower::{Nonlinear, Robot, RobotLawKind};
 
@@ -124,18 +126,9 @@ fn estimate(field: String, symbol: String, doc: String, init: f64, gain: f64) ->
     }
 }
 
-/// (w₁, w₂) of a joint's product (eq. 70, through [`product_weights`]) and f_N(x, 0).
+/// (w₁, w₂) of a joint's product (eq. 70, through [`product_weights_of`]) and f_N(x, 0).
 fn weights(g: &mut Graph, nl: &Nonlinear, params: &[u16]) -> (Id, Id, Id) {
-    let (w1, w2) = product_weights(
-        g,
-        &nl.g,
-        &nl.h,
-        &nl.g_bounds,
-        &nl.h_bounds,
-        nl.gbar,
-        nl.hbar,
-        params,
-    );
+    let (w1, w2) = product_weights_of(g, nl, params);
     let h0: Vec<Id> = nl.h.iter().map(|&h| g.at_theta_zero(h)).collect();
     let g0: Vec<Id> = nl.g.iter().map(|&c| g.at_theta_zero(c)).collect();
     let prods: Vec<Id> = g0.iter().zip(&h0).map(|(&x, &y)| g.mul(x, y)).collect();
@@ -143,323 +136,442 @@ fn weights(g: &mut Graph, nl: &Nonlinear, params: &[u16]) -> (Id, Id, Id) {
     (w1, w2, f0)
 }
 
-/// Derives the law of a lowered robot.
+/// Derives the law of a lowered robot: s, q̇_r, q̈_r (eq. 66); s̄ and σ of the law; Y at the
+/// reference velocity; each joint's nonlinear friction; τ = −K_D s (+ f_N(x, 0)); the estimates
+/// of the full or the scalar estimator with their parts of τ; and V.
 pub fn derive(robot: &mut Robot) -> RobotLaw {
-    let n = robot.n;
-    let (n_a, n_alpha) = (robot.n_a, robot.n_alpha);
-    let vars: Vec<[Var; 5]> = (0..n)
-        .map(|i| {
-            [
+    // The graph leaves the robot while the law grows in it, so every stage can read the robot's
+    // matrices and parameters alongside; it is put back whole.
+    let mut graph = std::mem::take(&mut robot.graph);
+    let law = derive_in(&mut graph, robot);
+    robot.graph = graph;
+    law
+}
+
+/// [`derive()`]'s stages, in the order they build the graph (the order fixes the node ids, and so
+/// the emitted code).
+fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
+    let sliding = Sliding::new(g, robot);
+    let layer = BoundaryLayer::new(g, &robot.law, &sliding);
+    let y = regressor(g, robot, &layer.qrd_eps, &sliding.qrdd);
+    let friction = Friction::new(g, robot);
+    let compensate = robot.law != RobotLawKind::Lp;
+    let torque = pd_torque(
+        g,
+        robot,
+        &sliding.s,
+        compensate.then_some(friction.f_n0.as_slice()),
+    );
+    let abs_sbar: Vec<Id> = layer.s_bar.iter().map(|&x| g.call(Fun::Abs, x)).collect();
+    let mut b = Builder {
+        torque,
+        est: Estimates::default(),
+        s_bar: layer.s_bar,
+        sigma: layer.sigma,
+        abs_sbar,
+    };
+    let regressors = Regressors {
+        robot,
+        y,
+        friction,
+        compensate,
+    };
+    match robot.estimator {
+        EstimatorKind::Full => b.full_estimates(g, &regressors),
+        EstimatorKind::Scalar => b.scalar_estimates(g, &regressors),
+    }
+    let friction = regressors.friction;
+    let lyapunov = lyapunov(g, &robot.inertia, &b.s_bar, b.est.v);
+    RobotLaw {
+        estimates: b.est.list,
+        torque: b.torque,
+        rates: b.est.rates,
+        lyapunov,
+        s: sliding.s,
+        s_bar: b.s_bar,
+        f_n: friction.f_n,
+        weights: friction.weights,
+        bounds: friction.bounds,
+        cites: cites(&robot.law, robot.estimator),
+    }
+}
+
+/// Per joint, s = q̃' + Λq̃, q̇_r = q̇_d − Λq̃ and q̈_r = q̈_d − Λq̃' (eq. 66), q̃ = q − q_d.
+#[derive(Default)]
+struct Sliding {
+    s: Vec<Id>,
+    qrd: Vec<Id>,
+    qrdd: Vec<Id>,
+}
+
+impl Sliding {
+    fn new(g: &mut Graph, robot: &Robot) -> Sliding {
+        let mut out = Sliding::default();
+        for i in 0..robot.n {
+            let [q, dq, qd, dqd, ddqd] = [
                 robot.q(i),
                 robot.dq(i),
                 robot.desired_var(0, i),
                 robot.desired_var(1, i),
                 robot.desired_var(2, i),
             ]
-        })
-        .collect();
-    let law = robot.law.clone();
-    let g = &mut robot.graph;
-    // s, q̇_r, q̈_r (eq. 66)
-    let mut s = Vec::new();
-    let mut qrd = Vec::new();
-    let mut qrdd = Vec::new();
-    for (i, [q, dq, qd, dqd, ddqd]) in vars.iter().enumerate() {
-        let (q, dq, qd, dqd, ddqd) = (g.var(*q), g.var(*dq), g.var(*qd), g.var(*dqd), g.var(*ddqd));
-        let lam = g.constant(robot.lambda[i]);
-        let qt = g.sub(q, qd);
-        let dqt = g.sub(dq, dqd);
-        let lq = g.mul(lam, qt);
-        let ldq = g.mul(lam, dqt);
-        s.push(g.add(dqt, lq));
-        qrd.push(g.sub(dqd, lq));
-        qrdd.push(g.sub(ddqd, ldq));
+            .map(|v| g.var(v));
+            let lam = g.constant(robot.lambda[i]);
+            let qt = g.sub(q, qd);
+            let dqt = g.sub(dq, dqd);
+            let lq = g.mul(lam, qt);
+            let ldq = g.mul(lam, dqt);
+            out.s.push(g.add(dqt, lq));
+            out.qrd.push(g.sub(dqd, lq));
+            out.qrdd.push(g.sub(ddqd, ldq));
+        }
+        out
     }
-    // s̄ and σ per joint; q̇_r shifted by c(s)/√3 for Y_ε.
-    let mut s_bar = s.clone();
-    let mut sigma = Vec::new();
-    let mut qrd_eps = qrd.clone();
-    for i in 0..n {
-        match &law {
-            RobotLawKind::Lp | RobotLawKind::Sign => sigma.push(g.call(Fun::Sgn, s[i])),
-            RobotLawKind::Smooth(eps) => {
-                let c = c_of_s(g, s[i], eps[i]);
-                let r3 = g.constant(3f64.sqrt());
-                let shift = g.div(c, r3);
-                s_bar[i] = g.sub(s[i], shift);
-                qrd_eps[i] = g.add(qrd[i], shift);
-                let kappa = g.constant((3f64.sqrt() - 1.0) * eps[i] / 2.0);
-                let ratio = g.div(s[i], kappa);
-                sigma.push(g.call(Fun::Sat, ratio));
+}
+
+/// Per joint, s̄ and σ of the law, and the q̇_r that Y is taken at: s̄ = s, σ = sgn(s) for (72),
+/// (87) and (97); for the smooth laws s_ε = s − c(s)/√3 (78)–(79), σ = sat(s/κ) (84) and
+/// q̇_r + c(s)/√3 for Y_ε (ċ ≈ 0, see the module docs).
+struct BoundaryLayer {
+    s_bar: Vec<Id>,
+    sigma: Vec<Id>,
+    qrd_eps: Vec<Id>,
+}
+
+impl BoundaryLayer {
+    fn new(g: &mut Graph, law: &RobotLawKind, sliding: &Sliding) -> BoundaryLayer {
+        let s = &sliding.s;
+        let mut out = BoundaryLayer {
+            s_bar: s.clone(),
+            sigma: Vec::new(),
+            qrd_eps: sliding.qrd.clone(),
+        };
+        for i in 0..s.len() {
+            match law {
+                RobotLawKind::Lp | RobotLawKind::Sign => out.sigma.push(g.call(Fun::Sgn, s[i])),
+                RobotLawKind::Smooth(eps) => {
+                    let c = c_of_s(g, s[i], eps[i]);
+                    let r3 = g.constant(3f64.sqrt());
+                    let shift = g.div(c, r3);
+                    out.s_bar[i] = g.sub(s[i], shift);
+                    out.qrd_eps[i] = g.add(sliding.qrd[i], shift);
+                    let kappa = g.constant((3f64.sqrt() - 1.0) * eps[i] / 2.0);
+                    let ratio = g.div(s[i], kappa);
+                    out.sigma.push(g.call(Fun::Sat, ratio));
+                }
             }
         }
+        out
     }
-    // Y with the placeholders replaced: q̇_r (or q̇_r + c/√3) and q̈_r.
-    let y: Vec<Vec<Id>> = robot
+}
+
+/// Y with its placeholders replaced: q̇_r (or q̇_r + c(s)/√3) for Signal(5n + i), q̈_r for
+/// Signal(6n + i).
+fn regressor(g: &mut Graph, robot: &Robot, qrd: &[Id], qrdd: &[Id]) -> Vec<Vec<Id>> {
+    let n = robot.n;
+    let mut place = |_: &mut Graph, v: Var| match v {
+        Var::Signal(k) if usize::from(k) >= 5 * n && usize::from(k) < 6 * n => {
+            Some(qrd[usize::from(k) - 5 * n])
+        }
+        Var::Signal(k) if usize::from(k) >= 6 * n => Some(qrdd[usize::from(k) - 6 * n]),
+        _ => None,
+    };
+    robot
         .regressor
         .iter()
         .map(|row| {
             row.iter()
-                .map(|&yij| {
-                    g.substitute(yij, &mut |_, v| match v {
-                        Var::Signal(k) if usize::from(k) >= 5 * n && usize::from(k) < 6 * n => {
-                            Some(qrd_eps[usize::from(k) - 5 * n])
-                        }
-                        Var::Signal(k) if usize::from(k) >= 6 * n => {
-                            Some(qrdd[usize::from(k) - 6 * n])
-                        }
-                        _ => None,
-                    })
-                })
+                .map(|&yij| g.substitute(yij, &mut place))
                 .collect()
         })
-        .collect();
-    let z = robot.z.clone();
-    // Nonlinear friction per joint: parameters, weights, f_N(x, 0), f_N(x, θ).
-    let mut weights_out = Vec::new();
-    let mut f_n = Vec::new();
-    let mut f_n0 = Vec::new();
-    let mut joint_params: Vec<Vec<u16>> = Vec::new();
-    let mut bounds = Vec::new();
-    for (i, nl) in robot.nonlinear.iter().enumerate() {
-        match nl {
-            Some(nl) => {
-                let mut ps: Vec<u16> = nl
-                    .g_bounds
-                    .iter()
-                    .chain(&nl.h_bounds)
-                    .flatten()
-                    .map(|b| b.param)
-                    .collect();
-                ps.sort_unstable();
-                ps.dedup();
-                for (which, maps) in [("g", &nl.g_bounds), ("h", &nl.h_bounds)] {
-                    for (k, m) in maps.iter().enumerate() {
-                        for b in m {
-                            bounds.push((
-                                format!(
-                                    "joint{}.{which}[{k}].{}",
-                                    i + 1,
-                                    robot.params[b.param as usize].name
-                                ),
-                                b.expr,
-                            ));
-                        }
-                    }
-                }
-                let (w1, w2, f0) = weights(g, nl, &ps);
-                let prods: Vec<Id> = nl.g.iter().zip(&nl.h).map(|(&a, &b)| g.mul(a, b)).collect();
-                f_n.push(g.sum(prods));
-                f_n0.push(f0);
-                weights_out.push(Some((w1, w2)));
-                joint_params.push(ps);
-            }
-            None => {
+        .collect()
+}
+
+/// The joints' nonlinear friction f_N,i = g_i·h_i: per joint its parameters, (w_i1, w_i2)
+/// (eq. 70), f_N,i(x, 0) and f_N,i(x, θ), 0 and none for a joint without; and the bounds by name.
+#[derive(Default)]
+struct Friction {
+    weights: Vec<Option<(Id, Id)>>,
+    f_n: Vec<Id>,
+    f_n0: Vec<Id>,
+    params: Vec<Vec<u16>>,
+    bounds: Vec<(String, Id)>,
+}
+
+impl Friction {
+    fn new(g: &mut Graph, robot: &Robot) -> Friction {
+        let mut out = Friction::default();
+        for (i, nl) in robot.nonlinear.iter().enumerate() {
+            let Some(nl) = nl else {
                 let z0 = g.constant(0.0);
-                f_n.push(z0);
-                f_n0.push(z0);
-                weights_out.push(None);
-                joint_params.push(Vec::new());
-            }
+                out.f_n.push(z0);
+                out.f_n0.push(z0);
+                out.weights.push(None);
+                out.params.push(Vec::new());
+                continue;
+            };
+            let ps = friction_params(nl);
+            let owner = format!("joint{}", i + 1);
+            out.bounds.extend(product_bound_names(
+                &owner,
+                &nl.g_bounds,
+                &nl.h_bounds,
+                |j| robot.params[j as usize].name.to_string(),
+            ));
+            let (w1, w2, f0) = weights(g, nl, &ps);
+            let prods: Vec<Id> = nl.g.iter().zip(&nl.h).map(|(&a, &b)| g.mul(a, b)).collect();
+            out.f_n.push(g.sum(prods));
+            out.f_n0.push(f0);
+            out.weights.push(Some((w1, w2)));
+            out.params.push(ps);
         }
+        out
     }
-    let compensate = law != RobotLawKind::Lp;
-    let mut torque: Vec<Id> = (0..n)
+}
+
+/// The parameters a joint's friction bounds name, sorted, each once.
+fn friction_params(nl: &Nonlinear) -> Vec<u16> {
+    let mut ps: Vec<u16> = nl
+        .g_bounds
+        .iter()
+        .chain(&nl.h_bounds)
+        .flatten()
+        .map(|b| b.param)
+        .collect();
+    ps.sort_unstable();
+    ps.dedup();
+    ps
+}
+
+/// τ_i = −k_i s_i, plus f_N,i(x, 0) where the law compensates friction (all but (97)).
+fn pd_torque(g: &mut Graph, robot: &Robot, s: &[Id], f_n0: Option<&[Id]>) -> Vec<Id> {
+    (0..robot.n)
         .map(|i| {
             let k = g.constant(-robot.kd[i]);
             let ks = g.mul(k, s[i]);
-            if compensate { g.add(ks, f_n0[i]) } else { ks }
+            match f_n0 {
+                Some(f0) => g.add(ks, f0[i]),
+                None => ks,
+            }
         })
-        .collect();
-    let mut estimates = Vec::new();
-    let mut rates = Vec::new();
-    let mut v_terms = Vec::new();
-    let mut add_estimate = |g: &mut Graph,
-                            est: Estimate,
-                            rate: Id,
-                            target: Id,
-                            rates: &mut Vec<Id>,
-                            v_terms: &mut Vec<Id>|
-     -> Id {
-        let k = estimates.len() as u16;
-        let hat = g.var(Var::Estimate(k));
-        let gamma = g.var(Var::Gain(k));
-        rates.push(g.mul(gamma, rate));
-        let d = g.sub(target, hat);
-        let d2 = g.powi(d, 2);
-        let two = g.constant(2.0);
-        let den = g.mul(two, gamma);
-        v_terms.push(g.div(d2, den));
-        estimates.push(est);
-        hat
-    };
-    let abs_sbar: Vec<Id> = s_bar.iter().map(|&x| g.call(Fun::Abs, x)).collect();
-    let star = |g: &mut Graph, j: u16, nonneg: bool| {
-        let th = g.var(Var::Param(j));
-        if nonneg { th } else { g.call(Fun::Abs, th) }
-    };
-    let nonneg: Vec<bool> = robot.params.iter().map(|p| p.nonneg).collect();
-    let pname = |j: usize| robot.params[j].name.to_string();
-    match robot.estimator {
-        EstimatorKind::Full => {
-            // â_j' = −γ Σ_i Y_ij s̄_i; τ_i += Y_ij â_j
-            for j in 0..n_a {
-                let col: Vec<Id> = (0..n).map(|i| g.mul(y[i][j], s_bar[i])).collect();
-                let sum = g.sum(col);
-                let rate = g.neg(sum);
-                let target = g.var(Var::Param(j as u16));
-                let p = &robot.params[j];
-                let est = estimate(
-                    format!("{}_hat", pname(j)),
-                    format!("{}̂", pname(j)),
-                    format!(
-                        "Estimate of the dynamic parameter `{}` (â, eq. 76/86).",
-                        pname(j)
-                    ),
-                    p.init,
-                    robot.gains[0].get(j).copied().unwrap_or(1.0),
-                );
-                let hat = add_estimate(g, est, rate, target, &mut rates, &mut v_terms);
-                for i in 0..n {
-                    let t = g.mul(y[i][j], hat);
-                    torque[i] = g.add(torque[i], t);
-                }
-            }
-            for j in 0..n_alpha {
-                let pj = n_a + j;
-                let col: Vec<Id> = (0..n).map(|i| g.mul(z[i][j], s_bar[i])).collect();
-                let sum = g.sum(col);
-                let rate = g.neg(sum);
-                let target = g.var(Var::Param(pj as u16));
-                let p = &robot.params[pj];
-                let est = estimate(
-                    format!("{}_hat", pname(pj)),
-                    format!("{}̂", pname(pj)),
-                    format!(
-                        "Estimate of the linear friction parameter `{}` (α̂, eq. 95/97).",
-                        pname(pj)
-                    ),
-                    p.init,
-                    robot.gains[1].get(j).copied().unwrap_or(1.0),
-                );
-                let hat = add_estimate(g, est, rate, target, &mut rates, &mut v_terms);
-                for i in 0..n {
-                    let t = g.mul(z[i][j], hat);
-                    torque[i] = g.add(torque[i], t);
-                }
-            }
-            if compensate {
-                for i in 0..n {
-                    let Some((w1, w2)) = weights_out[i] else {
-                        continue;
-                    };
-                    let stars: Vec<Id> = joint_params[i]
-                        .iter()
-                        .map(|&j| star(g, j, nonneg[j as usize]))
-                        .collect();
-                    let sum = g.sum(stars);
-                    let sum2 = g.powi(sum, 2);
-                    let mut switched = Vec::new();
-                    for (k, (w, target)) in [(w1, sum2), (w2, sum)].into_iter().enumerate() {
-                        let rate = g.mul(w, abs_sbar[i]);
-                        let est = estimate(
-                            format!("beta{}_{}_hat", i + 1, k + 1),
-                            format!("β̂{}{}", i + 1, k + 1),
-                            format!("Estimate of β_{}{} (eq. 70, 76/86).", i + 1, k + 1),
-                            0.0,
-                            robot.gains[2].get(2 * i + k).copied().unwrap_or(1.0),
-                        );
-                        let hat = add_estimate(g, est, rate, target, &mut rates, &mut v_terms);
-                        switched.push(g.mul(w, hat));
-                    }
-                    let b = g.sum(switched);
-                    let sb = g.mul(sigma[i], b);
-                    torque[i] = g.sub(torque[i], sb);
-                }
-            }
+        .collect()
+}
+
+/// What the estimators multiply s̄ and |s̄| with: Y at the reference velocity, the robot's Z, the
+/// joints' friction weights, and whether the law compensates the friction at all.
+struct Regressors<'a> {
+    robot: &'a Robot,
+    y: Vec<Vec<Id>>,
+    friction: Friction,
+    compensate: bool,
+}
+
+/// The law as the estimates are added: τ per joint, the estimates, and the s̄, σ, |s̄| they
+/// move with.
+struct Builder {
+    torque: Vec<Id>,
+    est: Estimates,
+    s_bar: Vec<Id>,
+    sigma: Vec<Id>,
+    abs_sbar: Vec<Id>,
+}
+
+impl Builder {
+    /// The full estimator ((72)/(76), (85)/(86) with (95), (97)): â_j for each column of Y, α̂_j
+    /// for each column of Z, and where friction is compensated β̂_i1, β̂_i2 per joint.
+    fn full_estimates(&mut self, g: &mut Graph, m: &Regressors) {
+        let (robot, friction) = (m.robot, &m.friction);
+        let gain = |set: usize, j: usize| robot.gains[set].get(j).copied().unwrap_or(1.0);
+        for j in 0..robot.n_a {
+            let p = &robot.params[j];
+            let doc = format!(
+                "Estimate of the dynamic parameter `{}` (â, eq. 76/86).",
+                p.name
+            );
+            self.column_estimate(g, &m.y, j, j, param_estimate(p, doc, gain(0, j)));
         }
-        EstimatorKind::Scalar => {
-            let maxabs = |g: &mut Graph, row: &[Id]| {
-                let abs: Vec<Id> = row.iter().map(|&x| g.call(Fun::Abs, x)).collect();
-                g.max_of(abs)
-            };
-            let ymax: Vec<Id> = y.iter().map(|row| maxabs(g, row)).collect();
-            let zmax: Vec<Id> = z.iter().map(|row| maxabs(g, row)).collect();
-            let wmax: Vec<Id> = weights_out
-                .iter()
-                .map(|w| match w {
-                    Some((w1, w2)) => maxabs(g, &[*w1, *w2]),
-                    None => g.constant(0.0),
-                })
-                .collect();
-            let a_star: Vec<Id> = (0..n_a).map(|j| star(g, j as u16, false)).collect();
-            let alpha_star: Vec<Id> = (n_a..n_a + n_alpha)
-                .map(|j| star(g, j as u16, false))
-                .collect();
-            let mut beta_parts = Vec::new();
-            for ps in &joint_params {
-                if ps.is_empty() {
-                    continue;
-                }
-                let stars: Vec<Id> = ps.iter().map(|&j| star(g, j, nonneg[j as usize])).collect();
-                let sm = g.sum(stars);
-                let sm2 = g.powi(sm, 2);
-                beta_parts.push(g.add(sm2, sm));
-            }
-            let targets = [g.sum(a_star), g.sum(alpha_star), g.sum(beta_parts)];
-            let mut groups = vec![("a", ymax, 0usize), ("alpha", zmax, 1)];
-            if compensate {
-                groups.push(("beta", wmax, 2));
-            }
-            for (name, coef, k) in groups {
-                let parts: Vec<Id> = (0..n).map(|i| g.mul(coef[i], abs_sbar[i])).collect();
-                let rate = g.sum(parts);
-                let est = estimate(
-                    format!("{name}_hat"),
-                    format!("{name}̂"),
-                    format!("Scalar estimate of Σ|{name}| (eq. 87/89)."),
-                    0.0,
-                    robot.gains[k].first().copied().unwrap_or(1.0),
-                );
-                let hat = add_estimate(g, est, rate, targets[k], &mut rates, &mut v_terms);
-                for i in 0..n {
-                    let ch = g.mul(coef[i], hat);
-                    let sc = g.mul(sigma[i], ch);
-                    torque[i] = g.sub(torque[i], sc);
+        for j in 0..robot.n_alpha {
+            let pj = robot.n_a + j;
+            let p = &robot.params[pj];
+            let doc = format!(
+                "Estimate of the linear friction parameter `{}` (α̂, eq. 95/97).",
+                p.name
+            );
+            self.column_estimate(g, &robot.z, j, pj, param_estimate(p, doc, gain(1, j)));
+        }
+        if m.compensate {
+            for i in 0..robot.n {
+                if let Some(w) = friction.weights[i] {
+                    let (s, s2) = star_sums(g, &friction.params[i], &robot.params);
+                    self.beta_estimates(g, i, w, [s2, s], |k| gain(2, 2 * i + k));
                 }
             }
         }
     }
-    // V = ½ s̄ᵀ H(q, a) s̄ + Σ (target − estimate)²/(2γ)
+
+    /// The gradient estimate of parameter `param` with column `col` of M = Y or Z:
+    /// θ̂' = −γ·Σ_i M_i,col·s̄_i, and τ_i += M_i,col·θ̂.
+    fn column_estimate(
+        &mut self,
+        g: &mut Graph,
+        m: &[Vec<Id>],
+        col: usize,
+        param: usize,
+        est: Estimate,
+    ) {
+        let n = self.torque.len();
+        let terms: Vec<Id> = (0..n).map(|i| g.mul(m[i][col], self.s_bar[i])).collect();
+        let sum = g.sum(terms);
+        let rate = g.neg(sum);
+        let target = g.var(Var::Param(param as u16));
+        let hat = self.add(g, est, rate, target);
+        for i in 0..n {
+            let t = g.mul(m[i][col], hat);
+            self.torque[i] = g.add(self.torque[i], t);
+        }
+    }
+
+    /// Joint i's friction estimates β̂_i1 of S² and β̂_i2 of S (`targets`), β̂_ik' = γ·w_ik·|s̄_i|,
+    /// and τ_i −= σ_i·(w_i1·β̂_i1 + w_i2·β̂_i2) (eq. 70, 76/86).
+    fn beta_estimates(
+        &mut self,
+        g: &mut Graph,
+        i: usize,
+        (w1, w2): (Id, Id),
+        targets: [Id; 2],
+        gain: impl Fn(usize) -> f64,
+    ) {
+        let mut switched = Vec::new();
+        for (k, (w, target)) in [(w1, targets[0]), (w2, targets[1])].into_iter().enumerate() {
+            let rate = g.mul(w, self.abs_sbar[i]);
+            let (i1, k1) = (i + 1, k + 1);
+            let est = estimate(
+                format!("beta{i1}_{k1}_hat"),
+                format!("β̂{i1}{k1}"),
+                format!("Estimate of β_{i1}{k1} (eq. 70, 76/86)."),
+                0.0,
+                gain(k),
+            );
+            let hat = self.add(g, est, rate, target);
+            switched.push(g.mul(w, hat));
+        }
+        let b = g.sum(switched);
+        let sb = g.mul(self.sigma[i], b);
+        self.torque[i] = g.sub(self.torque[i], sb);
+    }
+
+    /// The scalar estimator ((87)/(89)): one estimate each of Σ|a|, Σ|α| and, where friction is
+    /// compensated, Σ_i (S_i² + S_i), with the row maxima y_max, z_max, w_max as coefficients.
+    fn scalar_estimates(&mut self, g: &mut Graph, m: &Regressors) {
+        let (robot, friction) = (m.robot, &m.friction);
+        let ymax: Vec<Id> = m.y.iter().map(|row| max_abs(g, row)).collect();
+        let zmax: Vec<Id> = robot.z.iter().map(|row| max_abs(g, row)).collect();
+        let wmax: Vec<Id> = friction
+            .weights
+            .iter()
+            .map(|w| match w {
+                Some((w1, w2)) => max_abs(g, &[*w1, *w2]),
+                None => g.constant(0.0),
+            })
+            .collect();
+        let targets = scalar_targets(g, robot, &friction.params);
+        let mut groups = vec![("a", ymax, 0usize), ("alpha", zmax, 1)];
+        if m.compensate {
+            groups.push(("beta", wmax, 2));
+        }
+        for (name, coef, k) in groups {
+            let est = estimate(
+                format!("{name}_hat"),
+                format!("{name}̂"),
+                format!("Scalar estimate of Σ|{name}| (eq. 87/89)."),
+                0.0,
+                robot.gains[k].first().copied().unwrap_or(1.0),
+            );
+            self.scalar_estimate(g, &coef, est, targets[k]);
+        }
+    }
+
+    /// One scalar estimate with coefficients c_i: θ̂' = γ·Σ_i c_i·|s̄_i|, τ_i −= σ_i·c_i·θ̂.
+    fn scalar_estimate(&mut self, g: &mut Graph, coef: &[Id], est: Estimate, target: Id) {
+        let n = self.torque.len();
+        let parts: Vec<Id> = (0..n).map(|i| g.mul(coef[i], self.abs_sbar[i])).collect();
+        let rate = g.sum(parts);
+        let hat = self.add(g, est, rate, target);
+        for i in 0..n {
+            let ch = g.mul(coef[i], hat);
+            let sc = g.mul(self.sigma[i], ch);
+            self.torque[i] = g.sub(self.torque[i], sc);
+        }
+    }
+
+    /// Adds an estimate whose rate is γ·`rate`; returns it.
+    fn add(&mut self, g: &mut Graph, est: Estimate, rate: Id, target: Id) -> Id {
+        self.est.add(g, est, |g, gamma| g.mul(gamma, rate), target)
+    }
+}
+
+/// An estimate of parameter `p` itself (â_j, α̂_j): `{name}_hat` from the parameter's initial value.
+fn param_estimate(p: &Param, doc: String, gain: f64) -> Estimate {
+    estimate(
+        format!("{}_hat", p.name),
+        format!("{}̂", p.name),
+        doc,
+        p.init,
+        gain,
+    )
+}
+
+/// S = Σ_j θ*_j over a joint's friction parameters, and S².
+fn star_sums(g: &mut Graph, params: &[u16], all: &[Param]) -> (Id, Id) {
+    let s = theta_star_sum(g, params, all);
+    (s, g.powi(s, 2))
+}
+
+/// max_k |x_k|.
+fn max_abs(g: &mut Graph, row: &[Id]) -> Id {
+    let abs: Vec<Id> = row.iter().map(|&x| g.call(Fun::Abs, x)).collect();
+    g.max_of(abs)
+}
+
+/// What the scalar estimates estimate: Σ_j |a_j|, Σ_j |α_j| and Σ_i (S_i² + S_i) over the
+/// joints with friction.
+fn scalar_targets(g: &mut Graph, robot: &Robot, joint_params: &[Vec<u16>]) -> [Id; 3] {
+    let (n_a, n_alpha) = (robot.n_a, robot.n_alpha);
+    let a_star: Vec<Id> = (0..n_a).map(|j| theta_star(g, j as u16, false)).collect();
+    let alpha_star: Vec<Id> = (n_a..n_a + n_alpha)
+        .map(|j| theta_star(g, j as u16, false))
+        .collect();
+    let mut beta_parts = Vec::new();
+    for ps in joint_params.iter().filter(|ps| !ps.is_empty()) {
+        let (s, s2) = star_sums(g, ps, &robot.params);
+        beta_parts.push(g.add(s2, s));
+    }
+    [g.sum(a_star), g.sum(alpha_star), g.sum(beta_parts)]
+}
+
+/// V = ½ s̄ᵀ H(q, a) s̄ + Σ (target − estimate)²/(2γ), the parts `v` of the estimates.
+fn lyapunov(g: &mut Graph, inertia: &[Vec<Id>], s_bar: &[Id], v: Vec<Id>) -> Id {
+    let n = s_bar.len();
     let mut quad = Vec::new();
     for i in 0..n {
         for k in 0..n {
-            let h = robot.inertia[i][k];
-            let a = g.mul(s_bar[i], h);
+            let a = g.mul(s_bar[i], inertia[i][k]);
             quad.push(g.mul(a, s_bar[k]));
         }
     }
     let q = g.sum(quad);
     let half = g.constant(0.5);
     let hq = g.mul(half, q);
-    let lyapunov = g.sum(std::iter::once(hq).chain(v_terms));
-    let cites = match (&law, robot.estimator) {
+    g.sum(std::iter::once(hq).chain(v))
+}
+
+/// The paper's equations a law and estimator instantiate.
+fn cites(law: &RobotLawKind, estimator: EstimatorKind) -> &'static str {
+    match (law, estimator) {
         (RobotLawKind::Lp, _) => "(97)",
         (RobotLawKind::Sign, EstimatorKind::Full) => "(72)/(76)",
         (RobotLawKind::Sign, EstimatorKind::Scalar) => "(87)",
         (RobotLawKind::Smooth(_), EstimatorKind::Full) => "(85)/(86), with friction (95)",
         (RobotLawKind::Smooth(_), EstimatorKind::Scalar) => "(89)",
-    };
-    RobotLaw {
-        estimates,
-        torque,
-        rates,
-        lyapunov,
-        s,
-        s_bar,
-        f_n,
-        weights: weights_out,
-        bounds,
-        cites,
     }
 }
