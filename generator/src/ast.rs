@@ -174,10 +174,10 @@ pub struct Product {
     pub h_span: Span,
     /// The components of h.
     pub h: Vec<Expr>,
-    /// `g: […]`, with the span of the `g`.
-    pub g_bounds: (Span, Vec<BoundMap>),
-    /// `h: […]`, with the span of the `h`.
-    pub h_bounds: (Span, Vec<BoundMap>),
+    /// `g: […]`, with the span of the `g`; `None`: derived (`bounds auto`, or no `bounds`).
+    pub g_bounds: Option<(Span, Vec<BoundMap>)>,
+    /// `h: […]`, with the span of the `h`; `None` with `g_bounds`.
+    pub h_bounds: Option<(Span, Vec<BoundMap>)>,
     /// Remark 2's ḡ(x).
     pub gbar: Option<Expr>,
     /// Remark 2's h̄(x).
@@ -700,9 +700,15 @@ fn term(kw_ident: Ident, input: ParseStream) -> syn::Result<TermDecl> {
         kw::LINEAR => TermKind::Linear(input.parse()?),
         kw::LIPSCHITZ => {
             let f = input.parse()?;
+            // `bounds auto` and no `bounds` alike leave them to derivation.
             let bounds = if peek_keyword(input, kw::BOUNDS) {
                 keyword(input, kw::BOUNDS)?;
-                Some(input.parse()?)
+                if peek_keyword(input, kw::AUTO) {
+                    keyword(input, kw::AUTO)?;
+                    None
+                } else {
+                    Some(input.parse()?)
+                }
             } else {
                 None
             };
@@ -747,12 +753,24 @@ impl Parse for Product {
             return Err(input.error("expected `[h₁, …]` after `*`"));
         }
         let (h_span, h) = vector(input)?;
-        keyword(input, kw::BOUNDS)?;
-        let g_bounds = bound_list(input, kw::G)?;
-        input.parse::<Token![,]>()?;
-        let h_bounds = bound_list(input, kw::H)?;
+        let (mut g_bounds, mut h_bounds) = (None, None);
         let (mut gbar, mut hbar) = (None, None);
-        while input.parse::<Option<Token![,]>>()?.is_some() {
+        // No `bounds`, or `bounds auto` (with Remark 2's `gbar:`/`hbar:` if given): derived.
+        let remark2 = if peek_keyword(input, kw::BOUNDS) {
+            keyword(input, kw::BOUNDS)?;
+            if peek_keyword(input, kw::AUTO) {
+                keyword(input, kw::AUTO)?;
+                input.peek(Token![,])
+            } else {
+                g_bounds = Some(bound_list(input, kw::G)?);
+                input.parse::<Token![,]>()?;
+                h_bounds = Some(bound_list(input, kw::H)?);
+                true
+            }
+        } else {
+            false
+        };
+        while remark2 && input.parse::<Option<Token![,]>>()?.is_some() {
             let id: Ident = input.parse()?;
             input.parse::<Token![:]>()?;
             let slot = match id.to_string().as_str() {

@@ -1,15 +1,18 @@
 //! Cross-cutting checks of a lowered model: what a bound may depend on, which parameters each
 //! term needs bounds for, linearity of `linear` terms, jumps in θ, and bounds that can be seen
 //! to be negative. Also fills in what the spec leaves to derivation: φ_j of linear terms and
-//! L_j = |∂f/∂θ_j| of Lipschitz terms that are linear in θ (Theorem 4).
+//! L_j = |∂f/∂θ_j| of Lipschitz terms that are linear in θ (Theorem 4), and bounds by
+//! [`crate::auto`] for the others.
 
 use proc_macro2::Span;
 
+use crate::auto;
 use crate::diag::Ctxt;
 use crate::diff::derivative;
 use crate::eval::{Env, eval};
 use crate::ir::{Fun, Graph, Id, Node, Var};
 use crate::model::{Bound, Model, TermModel};
+use crate::range::Range;
 
 /// Runs every check, recording each mistake in `cx`.
 pub fn check(model: &mut Model, cx: &mut Ctxt) {
@@ -64,6 +67,9 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
     let signals: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
     let error = model.error.to_string();
     let domains = model.domains.clone();
+    let ranges: Vec<Range> = (0..model.params.len())
+        .map(|j| model.params[j].range.with_zero(&mut model.graph))
+        .collect();
     let all = Names {
         params: &params_names,
         signals: &signals,
@@ -95,21 +101,28 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
             f_span,
         } => {
             if *derived {
+                let mut linear = true;
                 for &j in params {
-                    match theta_free_derivative(graph, *f, j) {
-                        Some(d) => {
-                            let l = graph.call(Fun::Abs, d);
-                            bounds.push(Bound { param: j, expr: l, span: *f_span });
+                    let l = match theta_free_derivative(graph, *f, j) {
+                        Some(d) => Ok(graph.call(Fun::Abs, d)),
+                        None => {
+                            linear = false;
+                            auto::lipschitz_bound(graph, *f, j, &derive_cx(&ranges, &all))
                         }
-                        None => cx.error(
+                    };
+                    match l {
+                        Ok(l) => bounds.push(Bound { param: j, expr: l, span: *f_span, derived: true }),
+                        Err(why) => cx.error(
                             *f_span,
                             format!(
-                                "cannot derive a bound for `{0}`: f is not linear in `{0}`; declare it, as in `bounds {{{0}: …}}`",
+                                "cannot derive a bound for `{0}`: {why}; or declare it, as in `bounds {{{0}: …}}`",
                                 names[j as usize]
                             ),
                         ),
                     }
                 }
+                // Theorem 4's scalar law is for f linear in θ; otherwise Theorem 2's.
+                *derived = linear;
             } else {
                 check_map(graph, *f, bounds, span, &all, cx, "");
             }
@@ -121,7 +134,24 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
             h_bounds,
             gbar,
             hbar,
+            derived,
         } => {
+            if *derived {
+                let dcx = derive_cx(&ranges, &all);
+                for (comps, maps) in [(&*g, &mut *g_bounds), (&*h, &mut *h_bounds)] {
+                    let (derived_maps, failed) = auto::component_bounds(graph, comps, span, &dcx);
+                    *maps = derived_maps;
+                    for (j, why) in failed {
+                        cx.error(
+                            span,
+                            format!(
+                                "cannot derive a bound for `{0}`: {why}; or declare the bounds, as in `bounds g: [{{…}}], h: [{{{0}: …}}]`",
+                                names[j as usize]
+                            ),
+                        );
+                    }
+                }
+            }
             for (which, comps, maps) in [("g", &*g, &*g_bounds), ("h", &*h, &*h_bounds)] {
                 for (k, (c, m)) in comps.iter().zip(maps).enumerate() {
                     check_map(graph, *c, m, span, &all, cx, &format!(" of {which}[{k}]"));
@@ -135,6 +165,16 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
                 }
             }
         }
+    }
+}
+
+/// What [`auto`] needs to know of the spec.
+fn derive_cx<'a>(ranges: &'a [Range], names: &'a Names) -> auto::Context<'a> {
+    auto::Context {
+        ranges,
+        domains: names.domains,
+        params: names.params,
+        signals: names.signals,
     }
 }
 

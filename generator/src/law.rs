@@ -444,6 +444,7 @@ fn derive_term(
             h_bounds,
             gbar,
             hbar,
+            ..
         } => {
             // The robot's joint friction is the same g·h with the same bounds.
             let product = Nonlinear {

@@ -23,6 +23,7 @@
 //! ```
 
 pub mod ast;
+pub mod auto;
 pub mod builder;
 pub mod check;
 pub mod diag;

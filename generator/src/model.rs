@@ -97,8 +97,10 @@ pub struct Bound {
     pub param: u16,
     /// L_j(x).
     pub expr: Id,
-    /// Where it was declared (the parameter's name in the map).
+    /// Where it was declared (the parameter's name in the map), or the term for a derived one.
     pub span: Span,
+    /// Derived by [`crate::auto`] (or as |∂f/∂θ_j| of a linear f) rather than declared.
+    pub derived: bool,
 }
 
 /// The forms of a term.
@@ -116,7 +118,8 @@ pub enum TermModel {
         f: Id,
         /// Declared bounds, or derived ones when `derived`.
         bounds: Vec<Bound>,
-        /// Whether bounds were derived as |∂f/∂θ_j| (f linear in θ, Theorem 4).
+        /// Whether the bounds were left to derivation: as |∂f/∂θ_j| where f is linear in every
+        /// θ_j (Theorem 4), else by [`crate::auto`]; [`crate::check`] sets it to the former.
         derived: bool,
         /// The span of the term's expression.
         f_span: Span,
@@ -135,6 +138,8 @@ pub enum TermModel {
         gbar: Option<Id>,
         /// Remark 2's h̄(x) ≥ ‖h(x, 0)‖∞.
         hbar: Option<Id>,
+        /// The component bounds were left to [`crate::auto`] ([`crate::check`] fills them in).
+        derived: bool,
     },
 }
 
@@ -512,8 +517,14 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
                         .map(|b| bound_map(graph, &scope, b, cx))
                         .collect::<Vec<_>>()
                 };
-                let g_bounds = maps(&mut graph, cx, &p.g_bounds, g.len(), "g");
-                let h_bounds = maps(&mut graph, cx, &p.h_bounds, h.len(), "h");
+                let derived = p.g_bounds.is_none();
+                let (g_bounds, h_bounds) = match (&p.g_bounds, &p.h_bounds) {
+                    (Some(gb), Some(hb)) => (
+                        maps(&mut graph, cx, gb, g.len(), "g"),
+                        maps(&mut graph, cx, hb, h.len(), "h"),
+                    ),
+                    _ => (vec![Vec::new(); g.len()], vec![Vec::new(); h.len()]),
+                };
                 let gbar = p.gbar.as_ref().map(|e| expr(&mut graph, &scope, e, cx));
                 let hbar = p.hbar.as_ref().map(|e| expr(&mut graph, &scope, e, cx));
                 TermModel::Product {
@@ -523,6 +534,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
                     h_bounds,
                     gbar,
                     hbar,
+                    derived,
                 }
             }
         };
@@ -612,7 +624,7 @@ pub(crate) fn bound_map(
                 if out.iter().any(|b| b.param == *j) {
                     cx.error(name.span(), format!("two bounds for `{name}` in one map"));
                 }
-                out.push(Bound { param: *j, expr: id, span: name.span() });
+                out.push(Bound { param: *j, expr: id, span: name.span(), derived: false });
             }
             Some(_) => cx.error(
                 name.span(),
@@ -623,7 +635,7 @@ pub(crate) fn bound_map(
                 // Take the likely intended parameter, so its bound is not also reported missing.
                 let guess = suggest(&name.to_string(), scope.names.keys().map(String::as_str));
                 if let Some(Resolved::Var(Var::Param(j))) = guess.and_then(|g| scope.names.get(g)) {
-                    out.push(Bound { param: *j, expr: id, span: name.span() });
+                    out.push(Bound { param: *j, expr: id, span: name.span(), derived: false });
                 }
             }
         }

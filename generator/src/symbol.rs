@@ -24,6 +24,8 @@ pub const LIPSCHITZ: &str = "lipschitz";
 pub const PRODUCT: &str = "product";
 /// `bounds` after a term.
 pub const BOUNDS: &str = "bounds";
+/// `bounds auto`: derive every bound of the term.
+pub const AUTO: &str = "auto";
 /// `g:` in the bounds of a product.
 pub const G: &str = "g";
 /// `h:` in the bounds of a product.

@@ -208,6 +208,7 @@ pub fn claims(compiled: &Compiled) -> Problem {
                 h_bounds,
                 gbar,
                 hbar,
+                ..
             } => {
                 for (which, comps, maps) in [("g", g, g_bounds), ("h", h, h_bounds)] {
                     for (k, (c, m)) in comps.iter().zip(maps).enumerate() {

@@ -8,6 +8,7 @@
 //! ```
 
 pub mod axioms;
+pub mod bounds;
 pub mod branch;
 pub mod build;
 pub mod campaign;
@@ -24,6 +25,7 @@ pub mod robot_claims;
 pub mod side;
 pub mod simulate;
 pub mod smt;
+pub mod tightness;
 
 pub use prove::{Budget, Outcome, Report, prove, prove_with};
 

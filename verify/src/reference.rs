@@ -80,6 +80,7 @@ pub fn law(model: &Model, x: &[f64], e: f64, estimates: &[f64], gains: &[f64], e
                 h_bounds,
                 gbar,
                 hbar,
+                ..
             } => {
                 let g0: Vec<f64> = g.iter().map(|&c| at(c, &zero)).collect();
                 let h0: Vec<f64> = h.iter().map(|&c| at(c, &zero)).collect();

@@ -16,6 +16,7 @@ use syn::Ident;
 
 use super::syntax::{RobotItem, RobotSpec};
 use crate::ast::{Expr, ParamDecl, Product};
+use crate::auto;
 use crate::diag::Ctxt;
 use crate::diff::derivative;
 use crate::eval::{Env, eval};
@@ -23,6 +24,7 @@ use crate::ir::{Graph, Id, Var};
 use crate::model::{
     Bound, EstimatorKind, Param, Resolved, Scope, bound_map, expr, number, positive,
 };
+use crate::range::Range;
 
 /// The law family of a robot spec.
 #[derive(Clone, Debug, PartialEq)]
@@ -421,8 +423,10 @@ fn nonlinear_shapes(cx: &mut Ctxt, decls: &[(syn::LitInt, Box<Product>)], n: usi
                 ),
             );
         }
-        for (which, (span, maps), k) in
-            [("g", &p.g_bounds, p.g.len()), ("h", &p.h_bounds, p.h.len())]
+        let declared = [("g", &p.g_bounds, p.g.len()), ("h", &p.h_bounds, p.h.len())];
+        for (which, (span, maps), k) in declared
+            .into_iter()
+            .filter_map(|(w, b, k)| b.as_ref().map(|b| (w, b, k)))
         {
             if maps.len() != k {
                 cx.error(
@@ -507,7 +511,11 @@ impl Lowering<'_> {
     }
 
     /// f_N,i per joint (shapes checked).
-    fn nonlinear(&mut self, decls: &[(syn::LitInt, Box<Product>)]) -> Vec<Option<Nonlinear>> {
+    fn nonlinear(
+        &mut self,
+        decls: &[(syn::LitInt, Box<Product>)],
+        params: &[Param],
+    ) -> Vec<Option<Nonlinear>> {
         let mut out: Vec<Option<Nonlinear>> = vec![None; self.n];
         for (joint, p) in decls {
             let Ok(i) = joint.base10_parse::<usize>() else {
@@ -518,13 +526,20 @@ impl Lowering<'_> {
                 g = g.into_iter().map(|c| self.graph.neg(c)).collect();
             }
             let h = self.exprs(&p.h);
-            let mut maps = |list: &[crate::ast::BoundMap]| -> Vec<Vec<Bound>> {
-                list.iter()
-                    .map(|b| bound_map(&mut self.graph, &self.scope, b, self.cx))
-                    .collect()
+            let (g_bounds, h_bounds) = match (&p.g_bounds, &p.h_bounds) {
+                (Some(gb), Some(hb)) => {
+                    let mut maps = |list: &[crate::ast::BoundMap]| -> Vec<Vec<Bound>> {
+                        list.iter()
+                            .map(|b| bound_map(&mut self.graph, &self.scope, b, self.cx))
+                            .collect()
+                    };
+                    (maps(&gb.1), maps(&hb.1))
+                }
+                _ => (
+                    self.derived_bounds(&g, p.g_span, params),
+                    self.derived_bounds(&h, p.h_span, params),
+                ),
             };
-            let g_bounds = maps(&p.g_bounds.1);
-            let h_bounds = maps(&p.h_bounds.1);
             let gbar = p.gbar.as_ref().map(|e| self.expr(e));
             let hbar = p.hbar.as_ref().map(|e| self.expr(e));
             out[i - 1] = Some(Nonlinear {
@@ -537,6 +552,44 @@ impl Lowering<'_> {
             });
         }
         out
+    }
+
+    /// A joint friction's component bounds, derived ([`crate::auto`]) over the parameters'
+    /// ranges with 0; q and q̇ have no domains.
+    fn derived_bounds(&mut self, comps: &[Id], span: Span, params: &[Param]) -> Vec<Vec<Bound>> {
+        let ranges: Vec<Range> = params
+            .iter()
+            .map(|p| p.range.with_zero(&mut self.graph))
+            .collect();
+        let names: Vec<String> = params.iter().map(|p| p.name.to_string()).collect();
+        let signals: Vec<String> = (0..2 * self.n)
+            .map(|k| {
+                let (prefix, i) = if k < self.n {
+                    ("q", k)
+                } else {
+                    ("dq", k - self.n)
+                };
+                format!("{prefix}{}", i + 1)
+            })
+            .collect();
+        let domains = vec![None; 2 * self.n];
+        let cx = auto::Context {
+            ranges: &ranges,
+            domains: &domains,
+            params: &names,
+            signals: &signals,
+        };
+        let (maps, failed) = auto::component_bounds(&mut self.graph, comps, span, &cx);
+        for (j, why) in failed {
+            self.cx.error(
+                span,
+                format!(
+                    "cannot derive a bound for `{}`: {why}; or declare the bounds",
+                    names[j as usize]
+                ),
+            );
+        }
+        maps
     }
 
     /// Γ_a, Γ_α, Γ_β diagonals (lengths checked), 1 where not given.
@@ -771,7 +824,7 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
     let friction = lw.vector(d.vectors.get("friction"));
     let lambda = lw.numbers(d.vectors.get("lambda"), "lambda", 1.0);
     let kd = lw.numbers(d.vectors.get("kd"), "kd", 1.0);
-    let nonlinear = lw.nonlinear(&d.nonlinear);
+    let nonlinear = lw.nonlinear(&d.nonlinear, &params);
     let gains = lw.gains(&d.gains, n_a, n_alpha);
     let law = lw.law(&spec.name, d.law.as_ref());
     let span_of = |m: Option<Span>| m.unwrap_or(spec.name.span());

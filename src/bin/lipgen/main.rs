@@ -13,6 +13,7 @@
 //! Any other failure (a spec that does not compile, a file that cannot be read) exits 1; a
 //! mistake on the command line exits 64, so that 2 always means "unknown".
 
+mod bounds;
 mod plot;
 
 use std::path::{Path, PathBuf};
@@ -54,6 +55,15 @@ enum Command {
     /// Prove or refute every bound of a spec (z3, then intervals); exit 0 only if all are proved.
     #[command(after_help = EXIT_STATUS)]
     Verify {
+        /// The spec file (`.lac`).
+        spec: PathBuf,
+        #[command(flatten)]
+        proof: ProofArgs,
+    },
+    /// Show every bound of a controller spec, derived or declared: ∂f/∂θ, L, its verdict and
+    /// how tight it is.
+    #[command(after_help = EXIT_STATUS)]
+    Bounds {
         /// The spec file (`.lac`).
         spec: PathBuf,
         #[command(flatten)]
@@ -183,6 +193,15 @@ fn run(command: Command) -> Result<Status, Failure> {
         Command::Generate { spec, output, real } => Ok(generate(&spec, output, true, real)?),
         Command::Check { spec } => Ok(generate(&spec, None, false, None)?),
         Command::Verify { spec, proof } => Ok(verify(&spec, &proof)?),
+        Command::Bounds { spec, proof } => {
+            let (refuted, unknown) = bounds::run(&spec, proof.timeout_ms)?;
+            Ok(match (refuted, unknown) {
+                (0, 0) => Status::Success,
+                (0, _) if proof.allow_unknown => Status::Success,
+                (0, _) => Status::Unknown,
+                _ => Status::Refuted,
+            })
+        }
         Command::Simulate { spec, sim } => simulate(&spec, &sim).map(|()| Status::Success),
         Command::Run {
             spec,
