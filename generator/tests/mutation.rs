@@ -17,14 +17,22 @@
 //!   a token of the spec (not the call site, which `Diagnostics` would show at 1:1), and it is
 //!   not an internal error;
 //! * every successful `generate` output, and every expansion that is not an error, parses with
-//!   `syn`.
+//!   `syn`;
+//! * a sample of the successful outputs compiles: the first 3 accepted mutants of each class of
+//!   mutation (every accepted mutant with `LAC_HEAVY=1`) and every accepted input of the corpus,
+//!   each a module of a `no_std` scratch crate depending on lac-runtime and nalgebra, built
+//!   by one nested `cargo build` (its dependencies are built once, under the target
+//!   directory's `tmp/`); an accepted mutant whose output does not compile is written to the
+//!   corpus.
 //!
 //! The random generator is seeded, so a run is reproducible. The default run is bounded
 //! (1 500 mutants); `LAC_HEAVY=1` runs 20 000, `LAC_MUTANTS=n` any count. A failing mutant is
 //! shrunk (tokens deleted while the same class of failure remains) and written to
 //! `tests/mutation-corpus/` with a comment line saying what failed; every file there is
 //! re-checked on each run. A stack overflow aborts before anything is written: such an input
-//! goes into the corpus by hand.
+//! goes into the corpus by hand. An accepted mutant whose code does not compile is written
+//! there as found (shrinking would take a build per step); the ones the generator does not
+//! refuse yet wait in `tests/mutation-corpus/open/`, under an ignored test.
 
 use std::fmt::Write as _;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -477,8 +485,8 @@ fn invalid_utf8(src: &str, rng: &mut Rng) -> Vec<u8> {
 /// What one mutant did.
 #[derive(Clone, Debug, PartialEq, Eq)]
 enum Outcome {
-    /// `generate` succeeded (its output parsed).
-    Accepted,
+    /// `generate` succeeded (its output parsed): the generated code.
+    Accepted(String),
     /// Every stage that failed gave a located error.
     Rejected,
     /// A failure: its class and a description.
@@ -490,6 +498,8 @@ enum Failure {
     Panic,
     Unlocated,
     Unparsable,
+    /// Accepted, but the generated code does not compile (found by the compiled sample).
+    Uncompilable,
 }
 
 impl Failure {
@@ -498,6 +508,7 @@ impl Failure {
             Failure::Panic => "panic",
             Failure::Unlocated => "unlocated",
             Failure::Unparsable => "unparsable",
+            Failure::Uncompilable => "uncompilable",
         }
     }
 }
@@ -544,8 +555,9 @@ fn class_of(message: String) -> (Failure, String) {
     }
 }
 
-/// The oracle for one text; `Err` on the first failure.
-fn check_text(source: &str) -> Result<bool, (Failure, String)> {
+/// The oracle for one text: the generated code if `generate` succeeded, `None` if every stage
+/// gave a located error; `Err` on the first failure.
+fn check_text(source: &str) -> Result<Option<String>, (Failure, String)> {
     for (stage, r) in [
         (
             "check",
@@ -588,11 +600,11 @@ fn check_text(source: &str) -> Result<bool, (Failure, String)> {
                     format!("generate: output does not parse: {e}"),
                 ));
             }
-            true
+            Some(g.code)
         }
         Err(d) => {
             unlocated("generate", source, &d).map_or(Ok(()), |m| Err(class_of(m)))?;
-            false
+            None
         }
     };
     if let Ok(tokens) = source.parse::<TokenStream>() {
@@ -640,12 +652,12 @@ fn check_expansion(out: TokenStream) -> Result<(), (Failure, String)> {
 }
 
 /// The oracle for a spec file's bytes, as `lipgen` reads them.
-fn check_bytes(bytes: &[u8]) -> Result<bool, (Failure, String)> {
+fn check_bytes(bytes: &[u8]) -> Result<Option<String>, (Failure, String)> {
     match lac_generator::diag::decode(FILE, bytes.to_vec()) {
         Ok(text) => check_text(&text),
         Err(d) => {
             let shown = String::from_utf8_lossy(bytes);
-            unlocated("decode", &shown, &d).map_or(Ok(false), |m| Err((Failure::Unlocated, m)))
+            unlocated("decode", &shown, &d).map_or(Ok(None), |m| Err((Failure::Unlocated, m)))
         }
     }
 }
@@ -659,7 +671,9 @@ fn outcome(bytes: &[u8]) -> Outcome {
 }
 
 /// Runs `f` as [`outcome`] runs the oracle.
-fn isolated(f: impl FnOnce() -> Result<bool, (Failure, String)> + Send + 'static) -> Outcome {
+fn isolated(
+    f: impl FnOnce() -> Result<Option<String>, (Failure, String)> + Send + 'static,
+) -> Outcome {
     static QUIET: std::sync::Once = std::sync::Once::new();
     QUIET.call_once(|| {
         // Caught panics of mutants are counted and reported; printing each would only add noise.
@@ -677,8 +691,8 @@ fn isolated(f: impl FnOnce() -> Result<bool, (Failure, String)> + Send + 'static
         .expect("spawn a mutant thread")
         .join();
     match joined {
-        Ok(Ok(Ok(true))) => Outcome::Accepted,
-        Ok(Ok(Ok(false))) => Outcome::Rejected,
+        Ok(Ok(Ok(Some(code)))) => Outcome::Accepted(code),
+        Ok(Ok(Ok(None))) => Outcome::Rejected,
         Ok(Ok(Err((f, m)))) => Outcome::Failed(f, m),
         Ok(Err(payload)) | Err(payload) => {
             let msg = payload
@@ -766,6 +780,110 @@ fn save(bytes: &[u8], class: Failure, what: &str) -> String {
     format!("tests/mutation-corpus/{name}")
 }
 
+// ---- compiling a sample of the accepted ----
+
+/// The directory of the scratch crates the sample is compiled in, and of their shared target
+/// directory (kept between runs, so the dependencies are built once).
+fn compile_dir() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("mutation-compile")
+}
+
+/// Compiles every `(name, code)` of `cases` with rustc, each as a module `name` of one `no_std`
+/// library crate `crate_name` that depends on lac-runtime and nalgebra (as the workspace pins
+/// it), as generated code does: one nested `cargo build`. Returns the names whose module has an
+/// error, each with its error lines; `Err` when the build failed but no module has an error.
+fn compile_cases(
+    crate_name: &str,
+    cases: &[(String, String)],
+) -> Result<std::collections::BTreeMap<String, Vec<String>>, String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let workspace = std::fs::read_to_string(root.join("Cargo.toml")).expect("workspace manifest");
+    let nalgebra = workspace
+        .lines()
+        .find(|l| l.starts_with("nalgebra ="))
+        .expect("the workspace pins nalgebra");
+    let dir = compile_dir().join(crate_name);
+    let src = dir.join("src");
+    let _ = std::fs::remove_dir_all(&src);
+    std::fs::create_dir_all(&src).expect("scratch crate");
+    let runtime = root.join("generator/runtime");
+    std::fs::write(
+        dir.join("Cargo.toml"),
+        format!(
+            "[package]\nname = \"{crate_name}\"\nversion = \"0.1.0\"\nedition = \"2024\"\n\n\
+             [dependencies]\nlac-runtime = {{ path = {:?} }}\n{nalgebra}\n\n[workspace]\n",
+            runtime.display().to_string()
+        ),
+    )
+    .expect("scratch manifest");
+    // The workspace's lock: the same versions, all of them already downloaded.
+    std::fs::copy(root.join("Cargo.lock"), dir.join("Cargo.lock")).expect("lock file");
+    let mut lib = String::from("#![no_std]\n");
+    for (name, code) in cases {
+        let _ = writeln!(lib, "pub mod {name};");
+        std::fs::write(src.join(format!("{name}.rs")), code).expect("module");
+    }
+    std::fs::write(src.join("lib.rs"), lib).expect("lib.rs");
+    let out = std::process::Command::new(env!("CARGO"))
+        .args([
+            "build",
+            "--lib",
+            "--offline",
+            "--quiet",
+            "--message-format",
+            "short",
+        ])
+        .arg("--target-dir")
+        .arg(compile_dir().join("target"))
+        .current_dir(&dir)
+        .output()
+        .expect("cargo runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let mut failing: std::collections::BTreeMap<String, Vec<String>> = Default::default();
+    for line in stderr.lines() {
+        // `src/<name>.rs:12:5: error[E0425]: cannot find value `inf` in this scope`
+        let Some(rest) = line.strip_prefix("src/") else {
+            continue;
+        };
+        let Some((name, _)) = rest.split_once(".rs:") else {
+            continue;
+        };
+        if line.contains(": error") && cases.iter().any(|(n, _)| n == name) {
+            failing
+                .entry(name.to_owned())
+                .or_default()
+                .push(line.to_owned());
+        }
+    }
+    if !out.status.success() && failing.is_empty() {
+        return Err(format!("the scratch crate did not build:\n{stderr}"));
+    }
+    Ok(failing)
+}
+
+/// Per class of mutation: how many mutants it made, how many of those were accepted, and the
+/// first accepted ones (their source and generated code), which are compiled.
+#[derive(Default)]
+struct Class {
+    mutants: usize,
+    accepted: usize,
+    sample: Vec<(String, String)>,
+}
+
+/// How many accepted mutants of each class are compiled: 3, every one with `LAC_HEAVY=1`.
+fn compiled_per_class() -> usize {
+    if std::env::var_os("LAC_HEAVY").is_some_and(|v| v != "0") {
+        usize::MAX
+    } else {
+        3
+    }
+}
+
+/// The module name of the `i`-th sample of class `op`.
+fn module_name(op: &str, i: usize) -> String {
+    format!("{}_{i}", op.replace('-', "_"))
+}
+
 // ---- the specs ----
 
 fn specs() -> Vec<(String, String)> {
@@ -788,6 +906,15 @@ fn specs() -> Vec<(String, String)> {
         }
     }
     out
+}
+
+/// The text of the spec whose file is `name`.
+fn spec(name: &str) -> String {
+    specs()
+        .into_iter()
+        .find(|(n, _)| n.ends_with(name))
+        .unwrap_or_else(|| panic!("no spec {name}"))
+        .1
 }
 
 // ---- the run ----
@@ -819,17 +946,18 @@ fn mutant_count() -> usize {
 #[test]
 fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
     let count = mutant_count();
-    let (counts, failures, by_op, elapsed) = {
+    let per_class = compiled_per_class();
+    let (counts, failures, mut classes, elapsed) = {
         let started = std::time::Instant::now();
         let specs = specs();
         let mut rng = Rng(0x1ac_5eed);
         let mut counts = Counts::default();
         let mut failures: Vec<String> = Vec::new();
         let mut seen: Vec<(Failure, String)> = Vec::new();
-        let mut by_op: std::collections::BTreeMap<&str, usize> = Default::default();
+        let mut classes: std::collections::BTreeMap<&str, Class> = Default::default();
         for _ in 0..count {
             let (name, src) = rng.pick(&specs);
-            let (bytes, ops) = if rng.below(40) == 0 {
+            let (bytes, mut ops) = if rng.below(40) == 0 {
                 (invalid_utf8(src, &mut rng), vec!["invalid-utf8"])
             } else if rng.below(8) == 0 {
                 let (_, other) = rng.pick(&specs);
@@ -841,18 +969,31 @@ fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
                 let ops: Vec<_> = (0..k).map(|_| mutate_once(&mut l, &mut rng)).collect();
                 (l.text().into_bytes(), ops)
             };
+            ops.sort_unstable();
+            ops.dedup();
             for op in &ops {
-                *by_op.entry(op).or_default() += 1;
+                classes.entry(op).or_default().mutants += 1;
             }
             counts.mutants += 1;
             match outcome(&bytes) {
-                Outcome::Accepted => counts.accepted += 1,
+                Outcome::Accepted(code) => {
+                    counts.accepted += 1;
+                    for op in ops.iter().filter(|&&op| op != "none") {
+                        let class = classes.get_mut(op).expect("counted above");
+                        class.accepted += 1;
+                        if class.sample.len() < per_class {
+                            let source = String::from_utf8_lossy(&bytes).into_owned();
+                            class.sample.push((source, code.clone()));
+                        }
+                    }
+                }
                 Outcome::Rejected => counts.rejected += 1,
                 Outcome::Failed(f, m) => {
                     match f {
                         Failure::Panic => counts.panics += 1,
                         Failure::Unlocated => counts.unlocated += 1,
                         Failure::Unparsable => counts.unparsable += 1,
+                        Failure::Uncompilable => unreachable!("the oracle compiles nothing"),
                     }
                     // Shrink and save the first few of each distinct message head.
                     let head: String = m
@@ -882,15 +1023,56 @@ fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
                 }
             }
         }
-        (counts, failures, by_op, started.elapsed())
+        (counts, failures, classes, started.elapsed())
     };
-    let mut ops = String::new();
-    for (op, n) in &by_op {
-        let _ = write!(ops, " {op} {n}");
+    // A sample of the accepted, the first `per_class` of each class, compiled with rustc.
+    let started = std::time::Instant::now();
+    let cases: Vec<(String, String)> = classes
+        .iter()
+        .flat_map(|(op, c)| {
+            c.sample
+                .iter()
+                .enumerate()
+                .map(|(i, (_, code))| (module_name(op, i), code.clone()))
+        })
+        .collect();
+    // In crates of at most 200 modules (about 0.06 s each), so a heavy run's thousands stay
+    // within a build's memory.
+    let mut uncompilable = std::collections::BTreeMap::new();
+    for chunk in cases.chunks(200) {
+        uncompilable.extend(compile_cases("mutants", chunk).unwrap_or_else(|e| panic!("{e}")));
+    }
+    let compile_time = started.elapsed();
+    let mut uncompiled = Vec::new();
+    let mut table = String::new();
+    let (mut sampled, mut compiled) = (0, 0);
+    for (op, c) in &mut classes {
+        let mut ok = 0;
+        for (i, (source, _)) in c.sample.iter().enumerate() {
+            match uncompilable.get(&module_name(op, i)) {
+                None => ok += 1,
+                Some(errors) => {
+                    let saved = save(source.as_bytes(), Failure::Uncompilable, &errors[0]);
+                    uncompiled.push(format!(
+                        "an accepted `{op}` mutant does not compile:\n  {}\n  input: {saved}",
+                        errors.join("\n  ")
+                    ));
+                }
+            }
+        }
+        sampled += c.sample.len();
+        compiled += ok;
+        let _ = write!(
+            table,
+            "\n  {op:<18} {:>6} mutants {:>6} accepted {:>3} compiled",
+            c.mutants, c.accepted, ok
+        );
     }
     println!(
         "mutation test: {} mutants in {:.1} s: {} accepted, {} rejected with a located error, \
-         {} panics, {} unlocated errors, {} unparsable outputs\n  mutations:{ops}",
+         {} panics, {} unlocated errors, {} unparsable outputs; {compiled} of {sampled} \
+         accepted ({}) compiled with rustc in {:.1} s\n  \
+         per class of mutation (a mutant may use several):{table}",
         counts.mutants,
         elapsed.as_secs_f64(),
         counts.accepted,
@@ -898,6 +1080,12 @@ fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
         counts.panics,
         counts.unlocated,
         counts.unparsable,
+        if per_class == usize::MAX {
+            "all".to_owned()
+        } else {
+            format!("up to {per_class} per class")
+        },
+        compile_time.as_secs_f64(),
     );
     assert!(
         counts.accepted > 0 && counts.rejected > 0,
@@ -909,11 +1097,22 @@ fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
         counts.panics + counts.unlocated + counts.unparsable,
         failures.join("\n")
     );
+    assert!(uncompiled.is_empty(), "{}", uncompiled.join("\n"));
+    // The default run has accepted mutants to compile in most classes (with this seed, 14 of 19).
+    let classes_compiled = classes.values().filter(|c| !c.sample.is_empty()).count();
+    if count >= 1_500 {
+        assert!(
+            classes_compiled >= 12,
+            "only {classes_compiled} classes had an accepted mutant to compile"
+        );
+    }
+    assert!(compiled > 0, "nothing was compiled");
 }
 
-#[test]
-fn every_input_of_the_mutation_corpus_now_passes() {
-    let mut files: Vec<_> = match std::fs::read_dir(corpus_dir()) {
+/// Every `.lac` file of `dir` through the oracle, and the accepted ones compiled (in the scratch
+/// crate `crate_name`): the number of files, of accepted ones, and each failure.
+fn check_corpus(dir: &Path, crate_name: &str) -> (usize, usize, Vec<String>) {
+    let mut files: Vec<_> = match std::fs::read_dir(dir) {
         Ok(d) => d
             .map(|e| e.unwrap().path())
             .filter(|p| p.extension().is_some_and(|x| x == "lac"))
@@ -929,17 +1128,58 @@ fn every_input_of_the_mutation_corpus_now_passes() {
             (name, outcome(&bytes))
         })
         .collect();
-    println!("mutation corpus: {} inputs", results.len());
-    let bad: Vec<_> = results
+    let module = |name: &str| {
+        let stem = name.trim_end_matches(".lac");
+        format!(
+            "m_{}",
+            stem.replace(|c: char| !c.is_ascii_alphanumeric(), "_")
+        )
+    };
+    let cases: Vec<(String, String)> = results
         .iter()
         .filter_map(|(name, o)| match o {
-            Outcome::Failed(f, m) => Some(format!("{name}: {}: {m}", f.name())),
+            Outcome::Accepted(code) => Some((module(name), code.clone())),
             _ => None,
         })
         .collect();
+    let uncompilable = compile_cases(crate_name, &cases).unwrap_or_else(|e| panic!("{e}"));
+    let bad = results
+        .iter()
+        .filter_map(|(name, o)| match o {
+            Outcome::Failed(f, m) => Some(format!("{name}: {}: {m}", f.name())),
+            Outcome::Accepted(_) => uncompilable
+                .get(&module(name))
+                .map(|errors| format!("{name}: does not compile:\n  {}", errors.join("\n  "))),
+            Outcome::Rejected => None,
+        })
+        .collect();
+    (results.len(), cases.len(), bad)
+}
+
+#[test]
+fn every_input_of_the_mutation_corpus_now_passes() {
+    let (inputs, accepted, bad) = check_corpus(&corpus_dir(), "corpus");
+    println!("mutation corpus: {inputs} inputs, {accepted} accepted and compiled");
     assert!(
         bad.is_empty(),
         "corpus inputs that fail again:\n{}",
+        bad.join("\n")
+    );
+}
+
+/// Inputs the heavy run found that `generate` accepts but whose code does not compile, not yet
+/// fixed in the generator (each file's first line says what): robot specs with a parameter
+/// where only q, q̇ may appear, q̇ where only q or t may, and an ε whose derived constant
+/// overflows. Each must become a located error or compile; then it moves up into the corpus.
+#[test]
+#[ignore = "open: robot specs whose generated code does not compile (mutation-corpus/open/)"]
+fn the_open_inputs_are_rejected_or_compile() {
+    let (inputs, _, bad) = check_corpus(&corpus_dir().join("open"), "open");
+    assert!(inputs > 0);
+    assert!(
+        bad.is_empty(),
+        "{} of {inputs} open inputs still fail:\n{}",
+        bad.len(),
         bad.join("\n")
     );
 }
@@ -988,6 +1228,28 @@ fn the_oracle_sees_panics_unlocated_errors_and_unparsable_output() {
     assert_eq!(outcome(b"pub controller \xff X {}"), Outcome::Rejected);
 }
 
+/// The compiled sample can fail: code with a bare `inf` (what `generate` once emitted for a
+/// non-finite constant such as `1e309 * abs(v)`) is caught, and only in its own module.
+#[test]
+fn the_compile_check_catches_uncompilable_output() {
+    let src = spec("stribeck_53.lac");
+    let Outcome::Accepted(code) = outcome(src.as_bytes()) else {
+        panic!("stribeck_53 is accepted");
+    };
+    assert_eq!(code.matches("eps: 0.05,").count(), 1);
+    let bad = code.replace("eps: 0.05,", "eps: inf,");
+    let cases = [("good".to_owned(), code), ("bad".to_owned(), bad)];
+    let failing = compile_cases("selftest", &cases).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(failing.keys().collect::<Vec<_>>(), ["bad"], "{failing:?}");
+    let errors = &failing["bad"];
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.contains("error[E0425]") && e.contains("`inf`")),
+        "{errors:?}"
+    );
+}
+
 #[test]
 fn the_base_specs_pass_the_oracle_unmutated() {
     for (name, src) in specs() {
@@ -1019,10 +1281,7 @@ fn a_long_chain_of_divisions_keeps_its_meaning() {
 
 #[test]
 fn shrinking_keeps_only_what_the_failure_needs() {
-    let (_, src) = specs()
-        .into_iter()
-        .find(|(n, _)| n.ends_with("stribeck_53.lac"))
-        .unwrap();
+    let src = spec("stribeck_53.lac");
     let min = shrink_while(&src, |t| t.contains("fs") && t.contains("hbar"));
     let mut left: Vec<_> = min.split_whitespace().collect();
     left.sort_unstable();
