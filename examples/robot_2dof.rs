@@ -35,11 +35,25 @@ fn desired(t: f64) -> [[f64; 2]; 3] {
 /// An error if the run diverged, saying where: the tables below print no numbers of such a run.
 fn finished(name: &str, r: &Run) -> Result<(), String> {
     match &r.diverged {
-        Some(d) => Err(format!(
-            "{name}: the loop diverged at t = {} s ({} not finite)",
-            d.t, d.what
-        )),
+        Some(_) => Err(format!("{name}: {}", r.summary(0.0))),
         None => Ok(()),
+    }
+}
+
+/// max |q̃_i| and RMS q̃_i for t ≥ `after`, and max |τ_i|, of a run that [`finished`] (every one
+/// exists then: a run that diverged has none).
+struct Stats {
+    max: [f64; 2],
+    rms: [f64; 2],
+    torque: [f64; 2],
+}
+
+fn stats(r: &Run, after: f64) -> Stats {
+    let get = |x: Option<f64>| x.unwrap_or_else(|| panic!("{}", r.summary(after)));
+    Stats {
+        max: [0, 1].map(|i| get(r.max_error(i, after))),
+        rms: [0, 1].map(|i| get(r.rms_error(i, after))),
+        torque: [0, 1].map(|i| get(r.max_torque(i))),
     }
 }
 
@@ -257,19 +271,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "| controller | estimates | max |q̃1| | RMS q̃1 | max |q̃2| | RMS q̃2 | max |τ1| | max |τ2| | µs/step |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");
+    let (lps, sms, scs) = (stats(&lp, AFTER), stats(&sm, AFTER), stats(&sc, AFTER));
     for (name, r, n, t) in [
-        ("(97) LP", &lp, Arm2Lp::ESTIMATES.len(), t97),
-        ("(95)", &sm, Arm2Smooth::ESTIMATES.len(), t95),
-        ("(89)", &sc, Arm2Scalar::ESTIMATES.len(), t89),
+        ("(97) LP", &lps, Arm2Lp::ESTIMATES.len(), t97),
+        ("(95)", &sms, Arm2Smooth::ESTIMATES.len(), t95),
+        ("(89)", &scs, Arm2Scalar::ESTIMATES.len(), t89),
     ] {
         println!(
             "| {name} | {n} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.3} | {:.3} | {:.3} |",
-            r.max_error(0, AFTER),
-            r.rms_error(0, AFTER),
-            r.max_error(1, AFTER),
-            r.rms_error(1, AFTER),
-            r.max_torque(0),
-            r.max_torque(1),
+            r.max[0],
+            r.rms[0],
+            r.max[1],
+            r.rms[1],
+            r.torque[0],
+            r.torque[1],
             t * 1e6
         );
     }
@@ -278,28 +293,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "errors after t = {AFTER} s; Theorem 6's ultimate bound (√3−1)ε/(2λ) = {bound:.5} rad"
     );
     for (name, r) in [("(95)", &sm), ("(89)", &sc)] {
+        let late = stats(r, T_END - 5.0);
         println!(
             "{name}: max |q̃| over the last 5 s = {:.2e}, {:.2e} rad",
-            r.max_error(0, T_END - 5.0),
-            r.max_error(1, T_END - 5.0)
+            late.max[0], late.max[1]
         );
     }
     println!(
         "joint-1 error, (97)/(95): max {:.1}×, RMS {:.1}×",
-        lp.max_error(0, AFTER) / sm.max_error(0, AFTER),
-        lp.rms_error(0, AFTER) / sm.rms_error(0, AFTER)
+        lps.max[0] / sms.max[0],
+        lps.rms[0] / sms.rms[0]
     );
     println!(
         "joint-2 error, (97)/(95): max {:.1}×; peak torque (97)/(95): τ1 {:.1}×, τ2 {:.1}×",
-        lp.max_error(1, AFTER) / sm.max_error(1, AFTER),
-        lp.max_torque(0) / sm.max_torque(0),
-        lp.max_torque(1) / sm.max_torque(1)
+        lps.max[1] / sms.max[1],
+        lps.torque[0] / sms.torque[0],
+        lps.torque[1] / sms.torque[1]
     );
     println!(
         "step time (89)/(95) = {:.2}, (89)/(97) = {:.2}; peak torque (89)/(95) = {:.1}×",
         t89 / t95,
         t89 / t97,
-        sc.max_torque(0).max(sc.max_torque(1)) / sm.max_torque(0).max(sm.max_torque(1))
+        scs.torque[0].max(scs.torque[1]) / sms.torque[0].max(sms.torque[1])
     );
     figure(
         &out.join("robot_fig3.svg"),
@@ -352,21 +367,17 @@ fn experiment(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
     println!();
     println!("| controller | max |q̃1| | RMS q̃1 | max |q̃2| | RMS q̃2 | max |τ1| | max |τ2| |");
     println!("|---|---|---|---|---|---|---|");
-    for (name, r) in [("(97) LP", &e97), ("(95)", &e95)] {
+    let (s97, s95) = (stats(&e97, AFTER), stats(&e95, AFTER));
+    for (name, r) in [("(97) LP", &s97), ("(95)", &s95)] {
         println!(
             "| {name} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | {:.3} | {:.3} |",
-            r.max_error(0, AFTER),
-            r.rms_error(0, AFTER),
-            r.max_error(1, AFTER),
-            r.rms_error(1, AFTER),
-            r.max_torque(0),
-            r.max_torque(1)
+            r.max[0], r.rms[0], r.max[1], r.rms[1], r.torque[0], r.torque[1]
         );
     }
     println!(
         "RMS error (97)/(95): joint 1 {:.1}×, joint 2 {:.1}×",
-        e97.rms_error(0, AFTER) / e95.rms_error(0, AFTER),
-        e97.rms_error(1, AFTER) / e95.rms_error(1, AFTER)
+        s97.rms[0] / s95.rms[0],
+        s97.rms[1] / s95.rms[1]
     );
     figure(
         &out.join("robot_fig6.svg"),

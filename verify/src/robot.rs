@@ -14,6 +14,8 @@
 // Matrices are indexed by joint, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
 
+use std::fmt::Write as _;
+
 use lac_runtime::Manipulator;
 
 use crate::rng::Rng;
@@ -392,12 +394,12 @@ impl Run {
     }
 
     /// max |q̃_i| for t ≥ `after`; `None` if the run diverged or has no sample there.
-    pub fn checked_max_error(&self, joint: usize, after: f64) -> Option<f64> {
+    pub fn max_error(&self, joint: usize, after: f64) -> Option<f64> {
         max_finite(self.tail(after)?.map(|e| e[joint].abs()))
     }
 
     /// RMS of q̃_i for t ≥ `after`; `None` if the run diverged or has no sample there.
-    pub fn checked_rms_error(&self, joint: usize, after: f64) -> Option<f64> {
+    pub fn rms_error(&self, joint: usize, after: f64) -> Option<f64> {
         let tail = self.tail(after)?;
         let n = tail.clone().count();
         if n == 0 {
@@ -408,26 +410,48 @@ impl Run {
     }
 
     /// max |τ_i| over the run; `None` if the run diverged or is empty.
-    pub fn checked_max_torque(&self, joint: usize) -> Option<f64> {
+    pub fn max_torque(&self, joint: usize) -> Option<f64> {
         if self.diverged.is_some() {
             return None;
         }
         max_finite(self.torque.iter().map(|t| t[joint].abs()))
     }
 
-    /// [`Run::checked_max_error`], NaN where that is `None` (so every comparison with it fails).
-    pub fn max_error(&self, joint: usize, after: f64) -> f64 {
-        self.checked_max_error(joint, after).unwrap_or(f64::NAN)
-    }
-
-    /// [`Run::checked_rms_error`], NaN where that is `None`.
-    pub fn rms_error(&self, joint: usize, after: f64) -> f64 {
-        self.checked_rms_error(joint, after).unwrap_or(f64::NAN)
-    }
-
-    /// [`Run::checked_max_torque`], NaN where that is `None`.
-    pub fn max_torque(&self, joint: usize) -> f64 {
-        self.checked_max_torque(joint).unwrap_or(f64::NAN)
+    /// The run in words: per joint max |q̃_i| and RMS q̃_i for t ≥ `after` and max |τ_i| — or,
+    /// for a run that diverged, when and what left the reals and after how many finite
+    /// samples, with no number computed from the part before. Never prints inf or NaN.
+    pub fn summary(&self, after: f64) -> String {
+        let n = self.t.len();
+        let samples = format!("{n} finite sample{}", if n == 1 { "" } else { "s" });
+        if let Some(d) = &self.diverged {
+            return format!(
+                "the loop diverged at t = {} s: {} became infinite or not a number after \
+                 {samples}; nothing past that point is summarised",
+                crate::simulate::number(d.t),
+                d.what
+            );
+        }
+        let joints = self.error.first().map_or(0, Vec::len);
+        let mut out = match self.t.last() {
+            Some(last) => format!("{samples}, t = 0 to {} s", crate::simulate::number(*last)),
+            None => samples,
+        };
+        let after_text = crate::simulate::number(after);
+        for i in 0..joints {
+            let j = i + 1;
+            let _ = write!(out, "\n  joint {j}: ");
+            let _ = match (self.max_error(i, after), self.rms_error(i, after)) {
+                (Some(max), Some(rms)) => write!(
+                    out,
+                    "max |q̃{j}| = {max:.4e}, RMS q̃{j} = {rms:.4e} for t ≥ {after_text} s"
+                ),
+                _ => write!(out, "no sample at t ≥ {after_text} s"),
+            };
+            if let Some(tau) = self.max_torque(i) {
+                let _ = write!(out, "; max |τ{j}| = {tau:.4e}");
+            }
+        }
+        out
     }
 }
 
@@ -442,4 +466,226 @@ fn max_finite(xs: impl Iterator<Item = f64>) -> Option<f64> {
         out = Some(out.map_or(x, |m: f64| m.max(x)));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the toy controller does wrong, from which sample on.
+    #[derive(Clone, Copy, Debug)]
+    enum Fault {
+        None,
+        InfiniteTorque(usize),
+        NanEstimate(usize),
+        /// τ = 10⁶·q̃: the loop runs away until the numbers overflow.
+        PositiveFeedback,
+    }
+
+    /// A unit mass (H = 1, no C, g or friction) under a controller that does nothing or one
+    /// thing wrong.
+    #[derive(Clone, Copy, Debug)]
+    struct Toy {
+        fault: Fault,
+        samples: usize,
+        est: [f64; 1],
+    }
+
+    impl Toy {
+        fn new(fault: Fault) -> Self {
+            Toy {
+                fault,
+                samples: 0,
+                est: [0.0],
+            }
+        }
+    }
+
+    impl Manipulator<1> for Toy {
+        type Params = [f64; 1];
+        type Estimates = [f64; 1];
+        const SPEC: &'static str = "";
+        const LAMBDA: [f64; 1] = [1.0];
+        const KD: [f64; 1] = [1.0];
+        const EPS: Option<[f64; 1]> = None;
+        fn torque(
+            &self,
+            q: &[f64; 1],
+            _: &[f64; 1],
+            qd: &[f64; 1],
+            _: &[f64; 1],
+            _: &[f64; 1],
+        ) -> [f64; 1] {
+            match self.fault {
+                Fault::InfiniteTorque(k) if self.samples >= k => [f64::INFINITY],
+                Fault::PositiveFeedback => [1e6 * (q[0] - qd[0])],
+                _ => [0.0],
+            }
+        }
+        fn rates(
+            &self,
+            _: &[f64; 1],
+            _: &[f64; 1],
+            _: &[f64; 1],
+            _: &[f64; 1],
+            _: &[f64; 1],
+        ) -> [f64; 1] {
+            [0.0]
+        }
+        fn step(
+            &mut self,
+            q: &[f64; 1],
+            dq: &[f64; 1],
+            qd: &[f64; 1],
+            dqd: &[f64; 1],
+            ddqd: &[f64; 1],
+            _: f64,
+        ) -> [f64; 1] {
+            let tau = self.torque(q, dq, qd, dqd, ddqd);
+            if matches!(self.fault, Fault::NanEstimate(k) if self.samples >= k) {
+                self.est = [f64::NAN];
+            }
+            self.samples += 1;
+            tau
+        }
+        fn lyapunov(
+            &self,
+            _: &[f64; 1],
+            _: &[f64; 1],
+            _: &[f64; 1],
+            _: &[f64; 1],
+            _: &[f64; 1],
+            _: &[f64; 1],
+        ) -> f64 {
+            0.0
+        }
+        fn inertia(_: &[f64; 1], _: &[f64; 1]) -> [[f64; 1]; 1] {
+            [[1.0]]
+        }
+        fn coriolis(_: &[f64; 1], _: &[f64; 1], _: &[f64; 1]) -> [[f64; 1]; 1] {
+            [[0.0]]
+        }
+        fn gravity(_: &[f64; 1], _: &[f64; 1]) -> [f64; 1] {
+            [0.0]
+        }
+        fn friction(_: &[f64; 1], _: &[f64; 1], _: &[f64; 1]) -> [f64; 1] {
+            [0.0]
+        }
+        fn estimates(&self) -> [f64; 1] {
+            self.est
+        }
+        fn set_estimates(&mut self, v: &[f64; 1]) {
+            self.est = *v;
+        }
+    }
+
+    /// q_d = t: with τ = 0 the mass stays at 0 and q̃ = −t.
+    fn ramp(t: f64) -> [[f64; 1]; 3] {
+        [[t], [1.0], [0.0]]
+    }
+
+    fn run(fault: Fault, dt: f64, t_end: f64) -> Run {
+        let mut c = Toy::new(fault);
+        simulate(&mut c, &[0.0], ramp, dt, t_end, 1, Hardware::default(), 1)
+    }
+
+    fn assert_no_number_past_divergence(r: &Run) {
+        assert!(r.diverged.is_some());
+        assert_eq!(r.max_error(0, 0.0), None);
+        assert_eq!(r.rms_error(0, 0.0), None);
+        assert_eq!(r.max_torque(0), None);
+        let text = r.summary(0.0);
+        // As Rust prints them: `inf`, `-inf`, `NaN`.
+        let words: Vec<&str> = text.split(|c: char| !c.is_alphanumeric()).collect();
+        assert!(!words.contains(&"inf") && !words.contains(&"NaN"), "{text}");
+    }
+
+    #[test]
+    fn a_run_that_ends_is_summarised_with_its_numbers() {
+        // Samples at t = 0, 0.5, 1, 1.5: q̃ = −t.
+        let r = run(Fault::None, 0.5, 2.0);
+        assert_eq!(r.t, [0.0, 0.5, 1.0, 1.5]);
+        assert_eq!(r.diverged, None);
+        assert_eq!(r.max_error(0, 1.0), Some(1.5));
+        assert_eq!(r.rms_error(0, 1.0), Some(1.625f64.sqrt()));
+        assert_eq!(r.max_torque(0), Some(0.0));
+        assert_eq!(r.max_error(0, 5.0), None);
+        assert_eq!(r.rms_error(0, 5.0), None);
+        assert_eq!(
+            r.summary(1.0),
+            "4 finite samples, t = 0 to 1.5 s\n  joint 1: max |q̃1| = 1.5000e0, RMS q̃1 = \
+             1.2748e0 for t ≥ 1 s; max |τ1| = 0.0000e0"
+        );
+        assert_eq!(
+            r.summary(5.0),
+            "4 finite samples, t = 0 to 1.5 s\n  joint 1: no sample at t ≥ 5 s; max |τ1| = 0.0000e0"
+        );
+    }
+
+    #[test]
+    fn an_infinite_torque_is_reported_when_and_where() {
+        let r = run(Fault::InfiniteTorque(3), 0.5, 10.0);
+        assert_eq!(
+            r.diverged,
+            Some(Divergence {
+                t: 1.5,
+                what: "τ1".into()
+            })
+        );
+        assert_eq!(r.t.len(), 3);
+        assert_no_number_past_divergence(&r);
+        assert_eq!(
+            r.summary(0.0),
+            "the loop diverged at t = 1.5 s: τ1 became infinite or not a number after 3 finite \
+             samples; nothing past that point is summarised"
+        );
+    }
+
+    #[test]
+    fn a_nan_estimate_is_reported_when_and_where() {
+        let r = run(Fault::NanEstimate(2), 0.5, 10.0);
+        assert_eq!(
+            r.diverged,
+            Some(Divergence {
+                t: 1.0,
+                what: "estimate 0".into()
+            })
+        );
+        assert_eq!(r.t.len(), 2);
+        assert_no_number_past_divergence(&r);
+    }
+
+    /// The failure of the issue: a loop that blows up to 1e300 and then to inf or NaN; the
+    /// finite samples before are huge, and no summary is computed from them.
+    #[test]
+    fn a_loop_that_runs_away_reports_its_divergence_not_a_maximum() {
+        let dt = 1e-3;
+        let r = run(Fault::PositiveFeedback, dt, 5.0);
+        let d = r.diverged.clone().expect("the loop runs away");
+        // q̃ grows like e^(1000 t) from 1e-3: it overflows f64 between t = 0.5 and 1 s.
+        assert!(d.t > 0.5 && d.t < 1.0, "{d:?}");
+        assert!(
+            ["τ1", "q1", "q̇1"].iter().any(|w| d.what.starts_with(w)),
+            "{d:?}"
+        );
+        // The run holds exactly the samples before the divergence.
+        assert!(
+            (r.t.len() as f64 * dt - d.t).abs() <= dt * 1.000_001,
+            "{} samples, diverged at {}",
+            r.t.len(),
+            d.t
+        );
+        let largest = r.error.iter().map(|e| e[0].abs()).fold(0.0, f64::max);
+        assert!(largest > 1e100, "{largest}");
+        assert_no_number_past_divergence(&r);
+        let text = r.summary(0.0);
+        assert!(
+            text.starts_with(&format!(
+                "the loop diverged at t = {} s: {}",
+                crate::simulate::number(d.t),
+                d.what
+            )),
+            "{text}"
+        );
+    }
 }

@@ -264,7 +264,9 @@ fn controller_95_reaches_theorem_6s_bound() {
     );
     let bound = (3f64.sqrt() - 1.0) * 0.05 / (2.0 * 5.0);
     for joint in 0..2 {
-        let late = run.max_error(joint, 35.0);
+        let late = run
+            .max_error(joint, 35.0)
+            .unwrap_or_else(|| panic!("{}", run.summary(35.0)));
         // Within Theorem 6's ultimate bound, up to 5% for the sampling and ċ ≈ 0.
         assert!(
             late <= 1.05 * bound,
