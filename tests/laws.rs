@@ -1,6 +1,7 @@
 //! Every controller in `generated/` against an independent evaluation of its law
 //! (`lac_verify::reference`, DESIGN.md's table applied pointwise to the spec's terms) at 1000
-//! random points each: signals, error (often inside the boundary layer), estimates and gains.
+//! random points each: signals, error (often inside the boundary layer), estimates and gains;
+//! and an inline controller with a parameter in several linear terms (one estimate).
 //! Tolerance: |emitted − reference| ≤ 1e-12·max(1, |reference|) for f64, 1e-4 for f32.
 
 use lac_generated::*;
@@ -116,6 +117,55 @@ law_tests! {
     lp_34_matches_reference: lp_34::LpPlantSign,
     lp_35_matches_reference: lp_35::LpPlantSmooth,
     full_lipschitz_matches_reference: full_lipschitz::FullLipschitz,
+}
+
+lipschitz_ac::controller! {
+    /// One parameter in several linear terms: `a` in two unlabeled ones (one estimate, its
+    /// regressor v − w²), `b` in two unlabeled ones and a Lipschitz term, and `a` again in a
+    /// labeled term (an estimate of its own).
+    pub controller RepeatedLinear {
+        signals v, w;
+        error e: rate 2, known v * w;
+        params a, b >= 0, c;
+        linear a * v + b * w;
+        linear c * v - a * w^2;
+        lipschitz fr: b * tanh(v) bounds {b: 1};
+        linear drag: a * sin(v);
+        linear b * v * w;
+        law smooth(eps = 0.1);
+    }
+}
+
+/// The reference merges repeated linear parameters as the generator does: the same five
+/// estimates in the same order, and the same law.
+#[test]
+fn repeated_linear_parameters_match_reference() {
+    assert_eq!(
+        RepeatedLinear::ESTIMATES,
+        ["a_hat", "b_hat", "c_hat", "fr_b_hat", "drag_a_hat"],
+        "one estimate per parameter of the unlabeled linear terms"
+    );
+    let compiled = lac_generator::compile_str("SPEC", RepeatedLinear::SPEC).unwrap();
+    // At v = 1, w = 2, e = 1 (outside the layer: e_ε = 0.9), estimates 1…5, gains 1:
+    // â' = (v − w²)·e_ε, b̂' = (w + v·w)·e_ε, ĉ' = v·e_ε, θ̂[b]' = |e_ε|, â_drag' = sin(v)·e_ε.
+    let want = lac_verify::reference::law(
+        &compiled.model,
+        &[1.0, 2.0],
+        1.0,
+        &[1.0, 2.0, 3.0, 4.0, 5.0],
+        &[1.0; 5],
+        0.1,
+    );
+    let ee = 0.9;
+    let rates = [-3.0 * ee, 4.0 * ee, ee, ee, 1f64.sin() * ee];
+    for (k, (got, w)) in want.rates.iter().zip(rates).enumerate() {
+        assert!((got - w).abs() < 1e-12, "rate {k}: {got} vs {w}");
+    }
+    assert_eq!(want.rates.len(), 5);
+    // u = −v·w − â·(v − w²) − b̂·(w + v·w) − ĉ·v − â_drag·sin(v) − sat(e/ε)·θ̂[b].
+    let u = -2.0 + 3.0 - 2.0 * 4.0 - 3.0 - 5.0 * 1f64.sin() - 4.0;
+    assert!((want.control - u).abs() < 1e-12, "{} vs {u}", want.control);
+    compare::<RepeatedLinear>(1e-12, id, id);
 }
 
 #[test]

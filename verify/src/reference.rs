@@ -1,7 +1,8 @@
 //! An independent evaluation of the laws: DESIGN.md's table applied in plain f64 to the spec's
 //! terms, evaluated pointwise (f(x, 0) by evaluating f at θ = 0, φ_j of a linear term as
-//! f(x, e_j) − f(x, 0), norms and maxima in Rust). It shares only the parsed model with the
-//! generator, not the derived law or the emitted code, so comparing the two checks both.
+//! f(x, e_j) − f(x, 0), norms and maxima in Rust; a parameter in two unlabeled linear terms is
+//! one estimate). It shares only the parsed model with the generator, not the derived law or
+//! the emitted code, so comparing the two checks both.
 
 use lac_generator::eval::{Env, eval};
 use lac_generator::ir::Id;
@@ -38,21 +39,35 @@ pub fn law(model: &Model, x: &[f64], e: f64, estimates: &[f64], gains: &[f64], e
     };
     let mut u = -at(model.known, &zero);
     let mut rates = Vec::new();
-    let mut k = 0;
-    let mut next = |rates: &mut Vec<f64>, r: f64| {
+    // A new estimate with rate γ·r: its value.
+    let next = |rates: &mut Vec<f64>, r: f64| {
+        let k = rates.len();
         rates.push(gains[k] * r);
-        k += 1;
-        estimates[k - 1]
+        estimates[k]
     };
+    // The gradient estimates so far: parameter, label of a labeled term, index. θ_j met again in
+    // an unlabeled linear term is the same estimate (θᵀφ₁ + θᵀφ₂ = θᵀ(φ₁ + φ₂)): its rate gains
+    // γ·ē·φ₂ and u gains −θ̂_j·φ₂; a labeled term keeps estimates of its own.
+    let mut gradient: Vec<(u16, Option<&str>, usize)> = Vec::new();
     for t in &model.terms {
         match &t.kind {
             TermModel::Linear { f, phi } => {
                 u -= at(*f, &zero);
+                let label = t.labeled.then_some(t.label.as_str());
                 for &(j, _) in phi {
                     let mut unit = zero.clone();
                     unit[j as usize] = 1.0;
                     let phi_j = at(*f, &unit) - at(*f, &zero);
-                    let hat = next(&mut rates, ebar * phi_j);
+                    let hat = match gradient.iter().find(|g| g.0 == j && g.1 == label) {
+                        Some(&(_, _, k)) => {
+                            rates[k] += gains[k] * (ebar * phi_j);
+                            estimates[k]
+                        }
+                        None => {
+                            gradient.push((j, label, rates.len()));
+                            next(&mut rates, ebar * phi_j)
+                        }
+                    };
                     u -= hat * phi_j;
                 }
             }
