@@ -1,6 +1,6 @@
 //! `lipgen simulate` on options that cannot work and on loops that diverge: a command-line
 //! error (exit 64) or a summary that says where the loop diverged, never a panic, a hang, or
-//! inf/NaN printed as a number.
+//! inf/NaN printed as a number; and on a long run, its progress when asked for.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -156,6 +156,70 @@ fn a_run_of_two_samples_reports_finite_numbers() {
         "{stdout}"
     );
     assert_no_non_finite(&stdout);
+}
+
+/// A run of 40 000 samples (over a second in a debug build) with `--progress always`: a line
+/// on standard error at each tenth, the summary on standard output exactly as without progress;
+/// and without `--progress`, into a pipe, no progress at all.
+#[test]
+fn a_long_run_shows_progress_when_asked_and_still_completes_with_its_summary() {
+    let args = ["simulate", SHAFT, "--time", "40"];
+    let with = lipgen(&[&args[..], &["--progress", "always"]].concat());
+    let without = lipgen(&args);
+    let (stdout, stderr) = text(&with);
+    assert!(with.status.success(), "{stdout}\n{stderr}");
+    assert!(without.status.success(), "{:?}", text(&without));
+    let lines: Vec<&str> = stderr.lines().collect();
+    let want: Vec<String> = (1..=10)
+        .map(|k| {
+            format!(
+                "    simulating: t = {}.0000 s of 40 s ({}%), {} of 40000 samples, ",
+                4 * k,
+                10 * k,
+                4000 * k
+            )
+        })
+        .collect();
+    assert_eq!(lines.len(), 10, "{stderr}");
+    for (line, want) in lines.iter().zip(&want) {
+        assert!(
+            line.starts_with(want.as_str()),
+            "{line:?}, expected {want:?}…"
+        );
+        assert!(line.ends_with(" s"), "{line:?}");
+    }
+    // Standard output is the summary, the same with and without progress (but the time taken).
+    let summary = |out: &Output| -> Vec<String> {
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter(|l| !l.contains("samples in"))
+            .map(str::to_owned)
+            .collect()
+    };
+    assert_eq!(summary(&with), summary(&without));
+    assert!(stdout.contains("    40000 samples in "), "{stdout}");
+    for line in [
+        "    e(0) = 1.0000, max |e| over the last quarter = 4.9994e-2",
+        "    e entered |e| ≤ ε = 0.05 at t = 3.377 s",
+        "    V: 5.2380e5 → 5.2368e5, largest rise between samples 1.16e-10",
+        "    estimates at the end: fv̂ = 0.0585, α̂_stribeck = 0.0197, θ̂_stribeck = 3.4504",
+    ] {
+        assert!(
+            stdout.lines().any(|l| l == line),
+            "{line:?} missing:\n{stdout}"
+        );
+    }
+    assert_no_non_finite(&stdout);
+    // Not asked, into a pipe: nothing on standard error.
+    assert_eq!(text(&without).1, "");
+}
+
+#[test]
+fn progress_takes_auto_always_or_never() {
+    let out = lipgen(&["simulate", SHAFT, "--time", "0.01", "--progress", "never"]);
+    assert!(out.status.success(), "{:?}", text(&out));
+    assert_eq!(text(&out).1, "");
+    rejected(&["--progress", "sometimes"], "invalid value 'sometimes'");
 }
 
 #[test]

@@ -143,6 +143,27 @@ struct Sample {
 /// setup cannot run ([`Setup::steps`]). A loop that leaves the reals stops there, reported in
 /// [`Run::diverged`].
 pub fn simulate(c: &Compiled, setup: &Setup) -> Result<Run, String> {
+    simulate_with(c, setup, |_| {})
+}
+
+/// How far a run has got, as [`simulate_with`] reports it after each sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Samples simulated so far (1 after the first).
+    pub done: usize,
+    /// Samples of the whole run.
+    pub steps: usize,
+    /// The simulated time reached, `done · dt`.
+    pub t: f64,
+}
+
+/// [`simulate`], calling `progress` after every sample the loop completes (not after the one
+/// where it diverges).
+pub fn simulate_with(
+    c: &Compiled,
+    setup: &Setup,
+    mut progress: impl FnMut(Progress),
+) -> Result<Run, String> {
     let model = &c.model;
     let law = &c.law;
     let plant = model
@@ -227,6 +248,11 @@ pub fn simulate(c: &Compiled, setup: &Setup) -> Result<Run, String> {
             });
             break;
         }
+        progress(Progress {
+            done: k + 1,
+            steps,
+            t: (k + 1) as f64 * setup.dt,
+        });
     }
     if run.diverged.is_some() {
         run.summary.tail_error = None;
@@ -355,6 +381,21 @@ mod tests {
         assert!(run.diverged.is_none());
         assert!(run.tail_error() <= 0.05 * 1.02, "{}", run.tail_error());
         assert!(run.max_rise().is_some_and(f64::is_finite));
+    }
+
+    #[test]
+    fn progress_is_reported_after_every_completed_sample() {
+        let c = shaft();
+        let mut seen = Vec::new();
+        let run = simulate_with(&c, &setup(&c, 0.25, 1.0), |p| seen.push(p)).unwrap();
+        assert_eq!(run.summary.samples, 4);
+        let done: Vec<(usize, usize, f64)> = seen.iter().map(|p| (p.done, p.steps, p.t)).collect();
+        assert_eq!(done, [(1, 4, 0.25), (2, 4, 0.5), (3, 4, 0.75), (4, 4, 1.0)]);
+        // A loop that diverges reports only the samples it completed: 16 of 40 at dt = 0.5 s.
+        let mut last = None;
+        let run = simulate_with(&c, &setup(&c, 0.5, 20.0), |p| last = Some(p)).unwrap();
+        assert!(run.diverged.is_some());
+        assert_eq!(last.map(|p| (p.done, p.steps)), Some((15, 40)));
     }
 
     #[test]

@@ -6,7 +6,8 @@
 //! - `lipgen verify SPEC` proves or refutes every bound, a table row each; exit 0 only when
 //!   every bound is proved, 1 on a refutation, 2 on an unknown bound (0 with `--allow-unknown`).
 //! - `lipgen simulate SPEC [--theta a=1,b=2] [--plot out.svg]` runs the closed loop with the
-//!   spec's plant and reports how e, V and the estimates went.
+//!   spec's plant and reports how e, V and the estimates went (progress on standard error for
+//!   runs longer than a second on a terminal; `--progress always|never`).
 //! - `lipgen run SPEC -o FILE --plot out.svg`: all three, the main job, with `verify`'s exit
 //!   status.
 //!
@@ -14,6 +15,7 @@
 //! mistake on the command line exits 64, so that 2 always means "unknown".
 
 mod plot;
+mod progress;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -114,6 +116,10 @@ struct SimArgs {
     /// Write e, u and the estimates as an SVG figure.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Progress on standard error: `auto` on a terminal for runs longer than a second,
+    /// `always` also into a pipe or a log (a line per tenth of the samples), or `never`.
+    #[arg(long, value_enum, default_value_t = progress::When::Auto)]
+    progress: progress::When,
 }
 
 /// A finite number > 0, for durations.
@@ -328,7 +334,7 @@ fn place(file: &str, claim: &lac_verify::claim::Claim) -> String {
 
 /// `lipgen simulate`: the closed loop through the law's IR, with a summary and a figure.
 fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
-    use lac_verify::simulate::{Setup, number, simulate};
+    use lac_verify::simulate::{Setup, number, simulate_with};
     let source = read_source(spec)?;
     let file = spec.display().to_string();
     if lac_generator::robot::is_robot(&source) {
@@ -366,7 +372,10 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
         number(args.time)
     );
     let start = std::time::Instant::now();
-    let result = simulate(&compiled, &setup)?;
+    let mut meter = progress::Meter::new(args.progress, args.time);
+    let result = simulate_with(&compiled, &setup, |p| meter.update(p));
+    meter.finish();
+    let result = result?;
     report(&result, start.elapsed().as_secs_f64());
     if let Some(path) = &args.plot {
         plot::run(
