@@ -3,7 +3,11 @@
 //! `generated/`: `step` always returns a finite τ and the estimates stay finite (and within
 //! `limit` when one is set), a NaN in q, q̇, q_d or q̇_d is counted as rejected, and a closed
 //! loop on the arm's own model (H q̈ = τ − C q̇ − g − friction, with the spec's true
-//! parameters) recovers from a burst of non-finite samples as a clean run does.
+//! parameters) recovers from a burst of non-finite samples as a clean run does. With the
+//! actuators' limit set, the closed loop also survives random sequences of finite spikes up to
+//! f64::MAX interleaved with NaN and ±∞ in any component: τ and the estimates finite and within
+//! the limit throughout, and the tracking error back within a tolerance stated per arm (at the
+//! end of the file). 12 cases per arm, 100 with `LAC_HEAVY=1`.
 
 use lac_generated::arm2_89::Arm2Scalar;
 use lac_generated::arm2_95::Arm2Smooth;
@@ -12,6 +16,8 @@ use lac_generated::arm2_97::Arm2Lp;
 use lac_generated::arm2_97_exp::Arm2LpExp;
 use lac_runtime::Manipulator;
 use proptest::prelude::*;
+
+mod common;
 
 /// Sample time of the open-loop sequences.
 const DT: f64 = 1e-3;
@@ -149,20 +155,58 @@ fn acceleration<A: Arm>(q: &[f64; 2], dq: &[f64; 2], tau: &[f64; 2]) -> [f64; 2]
 /// controller sees `bad` instead of q̇₁ (and q₂) during samples `burst`. Returns max |q̃| over
 /// the last 1000 samples, the number of rejected samples and whether every τ was finite.
 fn closed_loop<A: Arm>(steps: usize, burst: std::ops::Range<usize>, bad: f64) -> (f64, u32, bool) {
-    let mut c = A::default();
+    let r = run::<A>(A::default(), steps, 1000, |k, x| {
+        if burst.contains(&k) {
+            x[1][0] = bad;
+            x[0][1] = bad;
+        }
+    });
+    (r.tail, r.rejected, r.tau_finite)
+}
+
+/// What a closed loop shows.
+#[derive(Clone, Debug)]
+struct Loop {
+    /// max |q̃_i| over the tail (the last `tail_len` samples of [`run`]).
+    tail: f64,
+    /// Samples `step` rejected.
+    rejected: u32,
+    /// Whether every τ was finite.
+    tau_finite: bool,
+    /// The largest |estimate| after any sample (NaN counts as infinite).
+    worst_estimate: f64,
+    /// The largest |τ_i| `step` returned.
+    max_tau: f64,
+}
+
+/// Runs `c` for `steps` samples from rest at q = 0 (RK4, one step per sample) on the arm's
+/// model; `see(k, x)` may change what the controller sees at sample k, x = (q, q̇, q_d, q̇_d,
+/// q̈_d), while the arm follows the true q_d. The tail is the last `tail_len` samples.
+fn run<A: Arm>(
+    mut c: A,
+    steps: usize,
+    tail_len: usize,
+    see: impl Fn(usize, &mut [[f64; 2]; 5]),
+) -> Loop {
     let (mut q, mut dq) = ([0.0; 2], [0.0; 2]);
-    let (mut tail, mut finite) = (0.0f64, true);
+    let (mut tail, mut finite, mut worst, mut max_tau) = (0.0f64, true, 0.0f64, 0.0f64);
     for k in 0..steps {
         let t = k as f64 * LOOP_DT;
         let [qd, dqd, ddqd] = A::desired(t);
-        let (mut qm, mut dqm) = (q, dq);
-        if burst.contains(&k) {
-            dqm[0] = bad;
-            qm[1] = bad;
-        }
-        let tau = c.step(&qm, &dqm, &qd, &dqd, &ddqd, LOOP_DT);
+        let mut x = [q, dq, qd, dqd, ddqd];
+        see(k, &mut x);
+        let [qm, dqm, qdm, dqdm, ddqdm] = x;
+        let tau = c.step(&qm, &dqm, &qdm, &dqdm, &ddqdm, LOOP_DT);
         finite &= tau.iter().all(|v| v.is_finite());
-        if k + 1000 >= steps {
+        max_tau = max_tau.max(tau[0].abs().max(tau[1].abs()));
+        for v in c.estimates().as_ref() {
+            worst = worst.max(if v.is_finite() {
+                v.abs()
+            } else {
+                f64::INFINITY
+            });
+        }
+        if k + tail_len >= steps {
             tail = tail.max((q[0] - qd[0]).abs()).max((q[1] - qd[1]).abs());
         }
         let f = |q: &[f64; 2], dq: &[f64; 2]| acceleration::<A>(q, dq, &tau);
@@ -185,7 +229,13 @@ fn closed_loop<A: Arm>(steps: usize, burst: std::ops::Range<usize>, bad: f64) ->
             dq[i] += LOOP_DT / 6.0 * (k1.1[i] + 2.0 * k2.1[i] + 2.0 * k3.1[i] + k4.1[i]);
         }
     }
-    (tail, c.rejected(), finite)
+    Loop {
+        tail,
+        rejected: c.rejected(),
+        tau_finite: finite,
+        worst_estimate: worst,
+        max_tau,
+    }
 }
 
 /// The loop with a burst of `len` bad samples from `start` ends as close to q_d as the clean
@@ -204,6 +254,84 @@ fn recovers<A: Arm>(start: usize, len: usize, bad: f64) -> Result<(), TestCaseEr
     Ok(())
 }
 
+/// One corrupted reading: at sample `at`, component `slot` (0..10: q1, q2, q̇1, …, q̈_d2) of
+/// what the controller sees is `value`.
+#[derive(Clone, Copy, Debug)]
+struct Spike {
+    at: usize,
+    slot: usize,
+    value: f64,
+}
+
+/// The spikes fall in samples 100..4 000 (0.02 to 0.8 s) of a 20 s loop, judged over its
+/// last second.
+const SPIKES: std::ops::Range<usize> = 100..4_000;
+const SPIKE_LOOP: usize = 100_000;
+const SPIKE_TAIL: usize = 5_000;
+/// The limit of the spiked loops: the actuators' range of the paper's experiment (§4.4.3,
+/// |τ| ≤ 5 N·m), above the 3.9 N·m the clean loops need. Without a limit an accepted finite
+/// spike (q̈_d = 10⁸, say) gives a finite τ of any size, which the arm then receives.
+const SPIKE_LIMIT: f64 = 5.0;
+
+/// 1 to 40 spikes, alone or in bursts of up to 3 samples, in any component.
+fn spikes() -> impl Strategy<Value = Vec<Spike>> {
+    let one = (SPIKES, 0usize..10, common::bad_value(), 1..4usize);
+    prop::collection::vec(one, 1..40).prop_map(|v| {
+        let mut out: Vec<Spike> = v
+            .into_iter()
+            .flat_map(|(at, slot, value, burst)| {
+                (0..burst).map(move |k| Spike {
+                    at: at + k,
+                    slot,
+                    value,
+                })
+            })
+            .collect();
+        out.sort_by_key(|s| s.at);
+        out
+    })
+}
+
+/// Theorem 6's ultimate bound on |q̃_i|, (√3−1)ε_i/(2λ_i), the largest over the joints.
+fn theorem_6<A: Arm>() -> f64 {
+    let eps = A::EPS.expect("a continuous law");
+    (0..2)
+        .map(|i| (3f64.sqrt() - 1.0) * eps[i] / (2.0 * A::LAMBDA[i]))
+        .fold(0.0, f64::max)
+}
+
+/// The closed loop with `spikes` in what the controller sees and `limit` set to
+/// [`SPIKE_LIMIT`]: τ finite and within the limit at every sample, the estimates too (a finite
+/// spike the guard accepts may push them to ±limit, never past it), and over the last second
+/// of 20 s, max |q̃_i| ≤ `recovered`.
+fn recovers_from_spikes<A: Arm>(spikes: &[Spike], recovered: f64) -> Result<(), TestCaseError> {
+    let mut c = A::default();
+    c.set_limit(SPIKE_LIMIT);
+    let r = run::<A>(c, SPIKE_LOOP, SPIKE_TAIL, |k, x| {
+        for s in spikes.iter().filter(|s| s.at == k) {
+            x[s.slot / 2][s.slot % 2] = s.value;
+        }
+    });
+    prop_assert!(r.tau_finite && r.max_tau <= SPIKE_LIMIT, "{r:?}");
+    prop_assert!(r.worst_estimate <= SPIKE_LIMIT, "{r:?}");
+    prop_assert!(
+        r.tail <= recovered,
+        "max |q̃| over the last second {:.3e} > {recovered:.3e} after {} spikes: {r:?}",
+        r.tail,
+        spikes.len()
+    );
+    Ok(())
+}
+
+/// Cases of the spike test per arm: 12, 100 with `LAC_HEAVY=1`.
+fn spike_config() -> ProptestConfig {
+    let heavy = std::env::var_os("LAC_HEAVY").is_some_and(|v| v != "0");
+    ProptestConfig {
+        cases: if heavy { 100 } else { 12 },
+        ..ProptestConfig::default()
+    }
+}
+
 fn config() -> ProptestConfig {
     ProptestConfig {
         cases: 24,
@@ -212,7 +340,7 @@ fn config() -> ProptestConfig {
 }
 
 macro_rules! arm_tests {
-    ($($name:ident: $ty:ty,)*) => {$(
+    ($($name:ident: $ty:ty, recovered $recovered:expr;)*) => {$(
         mod $name {
             use super::*;
             proptest! {
@@ -237,6 +365,13 @@ macro_rules! arm_tests {
                     recovers::<$ty>(start, len, bad)?;
                 }
             }
+            proptest! {
+                #![proptest_config(spike_config())]
+                #[test]
+                fn closed_loop_recovers_after_finite_and_non_finite_spikes(spikes in spikes()) {
+                    recovers_from_spikes::<$ty>(&spikes, $recovered)?;
+                }
+            }
             #[test]
             fn huge_velocity_is_rejected_not_nan() {
                 // q̇₁ = 1.3e154: its square overflows, which made τ NaN before the guard.
@@ -252,10 +387,20 @@ macro_rules! arm_tests {
     )*};
 }
 
+// How close each arm gets back to q_d over the last second of 20 s, after spikes in its first
+// 0.8 s (max |q̃_i|; in brackets the largest of 100 random cases and the clean loop's):
+// - (89): within Theorem 6's ultimate bound (√3−1)ε/(2λ) = 3.7e-3 rad [2.7e-3; 1.7e-3];
+// - (95): within 8 times it, 2.9e-2 rad [1.8e-2; 9.4e-4]: a spike the guard accepts leaves β̂
+//   at the limit (its law only raises it) and â far from a, which the gradient law brings
+//   back over seconds;
+// - (97): 0.06 rad [3.6e-2; 1.8e-2];
+// - the experiment's gains (Table 2, Γ_a = 0.05·I, a hundredth of the others): bounded only,
+//   within 0.75 rad [0.30 for (95), 0.45 for (97); 2.2e-2 and 6.9e-2]: their â, pushed to
+//   ±limit, are still coming back after 20 s.
 arm_tests! {
-    scalar_89: Arm2Scalar,
-    smooth_95: Arm2Smooth,
-    smooth_95_exp: Arm2SmoothExp,
-    lp_97: Arm2Lp,
-    lp_97_exp: Arm2LpExp,
+    scalar_89: Arm2Scalar, recovered theorem_6::<Arm2Scalar>();
+    smooth_95: Arm2Smooth, recovered 8.0 * theorem_6::<Arm2Smooth>();
+    smooth_95_exp: Arm2SmoothExp, recovered 0.75;
+    lp_97: Arm2Lp, recovered 0.06;
+    lp_97_exp: Arm2LpExp, recovered 0.75;
 }

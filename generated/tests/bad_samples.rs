@@ -8,6 +8,7 @@
 //! e = x + ẋ (eq. 48); the others on their error dynamics ė = −k·e + φ₀(x, e) + f(x, θ) + u
 //! (eq. 33) along bounded smooth signals x(t).
 
+use common::bad_value;
 use lac_generated::full_lipschitz::FullLipschitz;
 use lac_generated::lp_34::LpPlantSign;
 use lac_generated::lp_35::LpPlantSmooth;
@@ -18,6 +19,8 @@ use lac_generated::stribeck_55::StribeckShaftReparam;
 use lac_generated::stribeck_56::StribeckShaftCoulomb;
 use lac_runtime::Controller;
 use proptest::prelude::*;
+
+mod common;
 
 /// Sample time of every run.
 const DT: f64 = 1e-3;
@@ -83,22 +86,6 @@ struct Glitch {
     at: usize,
     channel: usize,
     value: f64,
-}
-
-/// A bad value: NaN, ±∞, ±f64::MAX, or a spike of random sign and magnitude 10^(0…308).
-fn bad_value() -> impl Strategy<Value = f64> {
-    let spike = (any::<bool>(), 0.0..308.25f64).prop_map(|(neg, p)| {
-        let m = 10f64.powf(p).min(f64::MAX);
-        if neg { -m } else { m }
-    });
-    prop_oneof![
-        1 => Just(f64::NAN),
-        1 => Just(f64::INFINITY),
-        1 => Just(f64::NEG_INFINITY),
-        1 => Just(f64::MAX),
-        1 => Just(-f64::MAX),
-        6 => spike,
-    ]
 }
 
 /// NaN or ±∞: a sample that is always rejected.
