@@ -131,6 +131,16 @@ impl Bounder<'_> {
         self.g.depends_on(n, |v| v == Var::Param(j))
     }
 
+    /// a·b, with |x|·|y| = |x·y| (so |v|·|v| is v²).
+    fn mul(&mut self, a: Id, b: Id) -> Id {
+        if let (Node::Call(Fun::Abs, x), Node::Call(Fun::Abs, y)) = (self.g.node(a), self.g.node(b))
+        {
+            let p = self.g.mul(x, y);
+            return self.g.call(Fun::Abs, p);
+        }
+        self.g.mul(a, b)
+    }
+
     fn zero(&mut self) -> Id {
         self.g.constant(0.0)
     }
@@ -264,7 +274,7 @@ impl Bounder<'_> {
             return Ok(la);
         }
         let mb = self.mag(b)?;
-        Ok(self.g.mul(la, mb))
+        Ok(self.mul(la, mb))
     }
 
     fn lip_call(&mut self, f: Fun, a: Id) -> Result<Id, Why> {
@@ -296,7 +306,7 @@ impl Bounder<'_> {
                 ));
             }
         };
-        Ok(self.g.mul(outer, la))
+        Ok(self.mul(outer, la))
     }
 
     /// sup |n| over Θ⁰.
@@ -313,7 +323,7 @@ impl Bounder<'_> {
         match self.g.node(n) {
             Node::Mul(a, b) => {
                 let (ma, mb) = (self.free_mag(a), self.free_mag(b));
-                self.g.mul(ma, mb)
+                self.mul(ma, mb)
             }
             Node::Neg(a) => self.free_mag(a),
             Node::Call(Fun::Sgn, _) => self.one(),
@@ -345,7 +355,7 @@ impl Bounder<'_> {
             }
             Node::Mul(a, b) => {
                 let (ma, mb) = (self.mag(a)?, self.mag(b)?);
-                Ok(self.g.mul(ma, mb))
+                Ok(self.mul(ma, mb))
             }
             Node::Div(a, b) => {
                 let (ma, m) = (self.mag(a)?, self.floor(b)?);

@@ -1,0 +1,251 @@
+//! Bounds derived, not hand-worked: every spec of `generated/specs/` with its bounds removed
+//! derives the paper's bounds (the same law), proved; the examples of the bounds issue derive,
+//! prove and are tight; where no uniform bound exists, derivation says why.
+
+use lac_generator::{Options, compile_str, generate_with};
+use lac_verify::bounds::rows;
+use lac_verify::prove::{Budget, prove};
+
+/// The spec with every `bounds {…}` removed and every product's `bounds g: […], h: […]`
+/// replaced by `bounds auto` (Remark 2's `hbar:`/`gbar:` kept).
+fn without_bounds(spec: &str) -> String {
+    let mut out = String::new();
+    let mut rest = spec;
+    while let Some(at) = rest.find("bounds") {
+        out.push_str(&rest[..at]);
+        let after = rest[at + "bounds".len()..].trim_start();
+        if after.starts_with('{') {
+            rest = &after[closing(after, '{', '}')..];
+            out = out.trim_end().to_string();
+        } else if after.starts_with("g:") {
+            let h = after.find("h:").expect("h: after g:");
+            let open = h + after[h..].find('[').expect("h's [");
+            rest = &after[open + closing(&after[open..], '[', ']')..];
+            out.push_str("bounds auto");
+        } else {
+            out.push_str("bounds");
+            rest = &rest[at + "bounds".len()..];
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The byte just past the bracket that closes the one `text` starts with.
+fn closing(text: &str, open: char, close: char) -> usize {
+    let mut depth = 0;
+    for (i, c) in text.char_indices() {
+        if c == open {
+            depth += 1;
+        } else if c == close {
+            depth -= 1;
+            if depth == 0 {
+                return i + 1;
+            }
+        }
+    }
+    panic!("unbalanced {open}{close} in {text}")
+}
+
+fn specs() -> Vec<(String, String)> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/specs");
+    let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "lac"))
+        .map(|p| {
+            let name = p.file_stem().unwrap().to_string_lossy().into_owned();
+            (name, std::fs::read_to_string(&p).unwrap())
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+fn law(spec: &str) -> String {
+    let g = generate_with("SPEC", spec, Options::default()).unwrap_or_else(|d| panic!("{d}"));
+    g.law
+}
+
+#[test]
+fn the_stripper_removes_declared_bounds_only() {
+    let s = "lipschitz nl: a * x bounds {a: abs(x)};\nproduct p: [c] * [sin(w * v)] bounds g: [{c: 1}], h: [{w: abs(v)}], hbar: 1;";
+    assert_eq!(
+        without_bounds(s),
+        "lipschitz nl: a * x;\nproduct p: [c] * [sin(w * v)] bounds auto, hbar: 1;"
+    );
+}
+
+/// The derived law equals the paper's, except where |∂f/∂θ| of a linear f is tighter than the
+/// hand bound: stribeck_56's Coulomb term −fc·sgn(v) gets |sgn(v)| where the paper writes 1
+/// (they differ only at v = 0).
+#[test]
+fn every_generated_spec_derives_the_papers_law() {
+    let mut stripped = 0;
+    for (name, spec) in specs() {
+        let auto = without_bounds(&spec);
+        if auto == spec {
+            continue; // lp_34, lp_35: bounds already derived
+        }
+        stripped += 1;
+        let (hand, derived) = (law(&spec), law(&auto));
+        if name == "stribeck_56" {
+            assert_eq!(
+                derived,
+                hand.replace("θ̂_coulomb + ", "|sgn(v)|·θ̂_coulomb + ")
+                    .replace("θ̂_coulomb' = |e_ε|", "θ̂_coulomb' = |sgn(v)|·|e_ε|"),
+                "{name}"
+            );
+        } else {
+            assert_eq!(derived, hand, "{name}: the derived law differs");
+        }
+    }
+    assert!(stripped >= 10, "only {stripped} specs had bounds to strip");
+}
+
+/// Each derived bound of the controller specs is proved (the robot specs' friction bounds
+/// are the same as the hand ones: the law test above).
+#[test]
+fn every_derived_bound_of_the_controllers_is_proved() {
+    for (name, spec) in specs() {
+        if spec.contains("robot") {
+            continue;
+        }
+        let report = prove(&without_bounds(&spec));
+        assert!(report.all_proved(), "{name}:\n{report}");
+    }
+}
+
+fn spec(signals: &str, params: &str, f: &str) -> String {
+    format!(
+        "pub controller C {{ signals {signals}; error e: rate 1; params {params};
+            lipschitz nl: {f}; law sign; }}"
+    )
+}
+
+/// The issue's examples: (signals, params, f, expected L per parameter). Each derived bound
+/// is proved, and tight: the median ratio to the sampled supremum is 1 within sampling, and no
+/// sample falls below 1 (that would be a false bound).
+#[test]
+fn the_examples_derive_tight_proved_bounds() {
+    let cases = [
+        (
+            "v",
+            "a in [0, 2], b >= 0",
+            "a * tanh(b * v)",
+            vec!["1", "2·|v|"],
+        ),
+        (
+            "v",
+            "a in [0, 2], b >= 0",
+            "a * v / (1 + b * v^2)",
+            vec!["|v|", "v²·(2·|v|)"],
+        ),
+        (
+            "v",
+            "a in [0, 2], b >= 0",
+            "a * sgn(v) * (1 - exp(-b * abs(v)))",
+            vec!["1", "2·|v|"],
+        ),
+        ("x", "a in [-1, 1], b", "a * sin(x + b)", vec!["1", "1"]),
+        (
+            "x",
+            "a in [0, 3], b >= 0",
+            "a * x * exp(-b * x^2)",
+            vec!["|x|", "x²·(3·|x|)"],
+        ),
+        (
+            "x in [0, 10]",
+            "a in [0, 3], b >= 0",
+            "a * (1 - exp(-b * x))",
+            vec!["1", "3·x"],
+        ),
+        (
+            "x in [-1, 1]",
+            "t in [0, 5]",
+            "exp(t * x)",
+            vec!["|x|·exp(max(0, 5·x))"],
+        ),
+    ];
+    for (signals, params, f, want) in cases {
+        let src = spec(signals, params, f);
+        let compiled = compile_str("SPEC", &src).unwrap_or_else(|d| panic!("{f}: {d}"));
+        let table = rows(&compiled, Budget::default());
+        let got: Vec<&str> = table.iter().map(|r| r.bound.as_str()).collect();
+        assert_eq!(got, want, "{f}");
+        for r in &table {
+            assert!(r.derived, "{f}: {}", r.name);
+            assert!(r.verdict.outcome.is_proved(), "{f}: {}", r.verdict);
+            let t = r
+                .tightness
+                .unwrap_or_else(|| panic!("{f}: {} not measured", r.name));
+            assert!(
+                t.best >= 1.0 - 1e-9 && t.median <= 1.05,
+                "{f}: {} tightness {t:?}",
+                r.name
+            );
+        }
+    }
+}
+
+/// The paper's Stribeck product (51)/(53) with its bounds removed: h's bounds come out as the
+/// paper's v² (and 1 for g), tight.
+#[test]
+fn the_stribeck_product_derives_the_papers_bounds() {
+    let (_, spec) = specs()
+        .into_iter()
+        .find(|(n, _)| n == "stribeck_53")
+        .unwrap();
+    let compiled = compile_str("SPEC", &without_bounds(&spec)).unwrap();
+    let table = rows(&compiled, Budget::default());
+    let got: Vec<(&str, &str)> = table
+        .iter()
+        .map(|r| (r.name.as_str(), r.bound.as_str()))
+        .collect();
+    assert_eq!(
+        got,
+        [
+            ("stribeck.g[0].fc", "1"),
+            ("stribeck.g[1].fs", "1"),
+            ("stribeck.h[0].w", "v²"),
+            ("stribeck.h[1].w", "v²"),
+        ]
+    );
+    for r in &table {
+        assert!(r.verdict.outcome.is_proved(), "{}", r.verdict);
+        let t = r.tightness.expect("measured");
+        assert!(
+            t.best >= 1.0 - 1e-9 && t.median <= 1.01,
+            "{}: {t:?}",
+            r.name
+        );
+    }
+}
+
+/// Where a rule needs a range end the spec does not give, derivation refuses and says what
+/// would help, at the term.
+#[test]
+fn no_uniform_bound_is_refused_with_the_reason() {
+    for (params, f, param, why) in [
+        ("t >= 0", "exp(t * x)", "t", "`t` is unbounded above"),
+        (
+            "a >= 0, b >= 0",
+            "a * tanh(b * x)",
+            "b",
+            "`a` is unbounded above",
+        ),
+        ("a >= 0", "x / a", "a", "may come arbitrarily close to 0"),
+    ] {
+        let src = spec("x in [-1, 1]", params, f);
+        let err = compile_str("SPEC", &src)
+            .err()
+            .unwrap_or_else(|| panic!("{f} derives"))
+            .to_string();
+        assert!(
+            err.contains(&format!("cannot derive a bound for `{param}`"))
+                && err.contains(why)
+                && err.contains("SPEC:2:27"),
+            "{f}: {err}"
+        );
+    }
+}
