@@ -143,8 +143,14 @@ impl Builder {
     ) -> Result<Result<(PathBuf, String), Diagnostics>, Error> {
         let file = spec.display().to_string();
         let bytes = std::fs::read(spec).map_err(|e| Error::Io(spec.to_owned(), e))?;
-        let generated = crate::diag::decode(&file, bytes)
-            .and_then(|source| crate::generate_with(&file, &source, self.options));
+        let generated = crate::diag::decode(&file, bytes).and_then(|source| {
+            if self.cargo {
+                for w in crate::warnings_str(&file, &source) {
+                    println!("cargo:warning={w}");
+                }
+            }
+            crate::generate_with(&file, &source, self.options)
+        });
         Ok(generated.map(|g| {
             let stem = spec
                 .file_stem()

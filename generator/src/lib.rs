@@ -40,6 +40,7 @@ pub mod range;
 pub mod readable;
 pub mod robot;
 pub mod symbol;
+pub mod warn;
 
 use proc_macro2::TokenStream;
 
@@ -153,6 +154,23 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
         law: readable::law_text(&c.model, &c.law),
         name: c.model.name.to_string(),
     })
+}
+
+/// The design warnings of a spec's text ([`warn`]), each as `file:line:col: warning: …`; none
+/// for a robot spec or one that does not compile (its errors say more).
+pub fn warnings_str(file: &str, source: &str) -> Vec<String> {
+    match tokenize(file, source) {
+        Ok(tokens) if ast::item_kind(&tokens) != Some(ast::ItemKind::Robot) => {
+            match compile(tokens) {
+                Ok(c) => warn::warnings(&c.model, &c.law)
+                    .iter()
+                    .map(|w| w.render(file))
+                    .collect(),
+                Err(_) => Vec::new(),
+            }
+        }
+        _ => Vec::new(),
+    }
 }
 
 /// The proc macro's work: tokens in, the controller's items (or every error) out.

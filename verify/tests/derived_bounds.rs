@@ -174,6 +174,13 @@ fn the_examples_derive_tight_proved_bounds() {
         let got: Vec<&str> = table.iter().map(|r| r.bound.as_str()).collect();
         assert_eq!(got, want, "{f}");
         for r in &table {
+            println!(
+                "| `{f}` | {} | `{}` | {:.2} | {:.0} ms |",
+                r.name.trim_start_matches("nl."),
+                r.bound,
+                r.tightness.map_or(f64::NAN, |t| t.median),
+                r.verdict.time.as_secs_f64() * 1e3
+            );
             assert!(r.derived, "{f}: {}", r.name);
             assert!(r.verdict.outcome.is_proved(), "{f}: {}", r.verdict);
             let t = r

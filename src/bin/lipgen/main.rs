@@ -245,6 +245,9 @@ fn generate(
             println!("{text}")
         }
     };
+    for w in lac_generator::warnings_str(&spec.display().to_string(), &source) {
+        eprintln!("{w}");
+    }
     say(format!("{}: `{}`", spec.display(), generated.name));
     for line in generated.law.lines() {
         say(format!("    {line}"));
