@@ -542,3 +542,41 @@ impl Bounder<'_> {
         }
     }
 }
+
+/// Every derived bound of a model as `(name, L in the spec's notation)`, `term.param` or
+/// `term.h[k].param`, for `lipgen check`.
+pub fn listing(model: &crate::model::Model) -> Vec<(String, String)> {
+    use crate::model::TermModel;
+    let names = |v: Var| match v {
+        Var::Signal(i) => model.signals[usize::from(i)].to_string(),
+        Var::Param(j) => model.params[usize::from(j)].name.to_string(),
+        _ => "e".into(),
+    };
+    let printer = Printer::new(&model.graph, Style::Math, &names);
+    let pname = |b: &Bound| model.params[usize::from(b.param)].name.to_string();
+    let mut out = Vec::new();
+    for term in &model.terms {
+        let label = &term.label;
+        match &term.kind {
+            TermModel::Linear { .. } => {}
+            TermModel::Lipschitz { bounds, .. } => {
+                for b in bounds.iter().filter(|b| b.derived) {
+                    out.push((format!("{label}.{}", pname(b)), printer.expr(b.expr)));
+                }
+            }
+            TermModel::Product {
+                g_bounds, h_bounds, ..
+            } => {
+                for (which, maps) in [("g", g_bounds), ("h", h_bounds)] {
+                    for (k, m) in maps.iter().enumerate() {
+                        for b in m.iter().filter(|b| b.derived) {
+                            let name = format!("{label}.{which}[{k}].{}", pname(b));
+                            out.push((name, printer.expr(b.expr)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}

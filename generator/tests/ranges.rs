@@ -169,3 +169,28 @@ fn malformed_ranges_are_located_errors() {
         );
     }
 }
+
+/// The law's targets follow the range: a range within [0, ∞) is Theorem 1's θ_j ≥ 0 (target
+/// θ_j), one reaching below 0 is Theorem 3's unknown sign (target |θ_j|).
+#[test]
+fn the_law_follows_the_sign_of_the_range() {
+    let law = |params: &str| {
+        let src = format!(
+            "pub controller C {{ signals x; error e: rate 1; params {params};
+                lipschitz nl: sin(b * x); law sign; }}"
+        );
+        let c = compile_str("SPEC", &src).unwrap_or_else(|d| panic!("{params}: {d}"));
+        (c.law.cites.join(", "), c.model.params[0].nonneg())
+    };
+    for (params, theorem, nonneg) in [
+        ("b >= 0", "Theorem 1", true),
+        ("b in [1, 2]", "Theorem 1", true),
+        ("0 < b <= 3", "Theorem 1", true),
+        ("b in [-1, 2]", "Theorem 3", false),
+        ("b <= 4", "Theorem 3", false),
+    ] {
+        let (cites, nn) = law(params);
+        assert!(cites.contains(theorem), "{params}: {cites}");
+        assert_eq!(nn, nonneg, "{params}");
+    }
+}

@@ -116,6 +116,17 @@ fn every_derived_bound_of_the_controllers_is_proved() {
     }
 }
 
+/// The 2-DOF arm (95) with its joints' friction bounds removed: every claim, the derived (62)
+/// and friction bounds among them, is proved.
+#[test]
+fn the_arms_derived_friction_bounds_are_proved() {
+    let (_, spec) = specs().into_iter().find(|(n, _)| n == "arm2_95").unwrap();
+    let auto = without_bounds(&spec);
+    assert!(auto.contains("bounds auto") && !auto.contains("bounds g:"));
+    let report = prove(&auto);
+    assert!(report.all_proved(), "{report}");
+}
+
 fn spec(signals: &str, params: &str, f: &str) -> String {
     format!(
         "pub controller C {{ signals {signals}; error e: rate 1; params {params};
@@ -125,7 +136,8 @@ fn spec(signals: &str, params: &str, f: &str) -> String {
 
 /// The issue's examples: (signals, params, f, expected L per parameter). Each derived bound
 /// is proved, and tight: the median ratio to the sampled supremum is 1 within sampling, and no
-/// sample falls below 1 (that would be a false bound).
+/// sample falls below 1 (that would be a false bound; 1e-6 for rounding in the difference
+/// quotients of non-smooth terms).
 #[test]
 fn the_examples_derive_tight_proved_bounds() {
     let cases = [
@@ -166,6 +178,14 @@ fn the_examples_derive_tight_proved_bounds() {
             "exp(t * x)",
             vec!["|x|·exp(max(0, 5·x))"],
         ),
+        // Not smooth in b: the two-point form, with abs and max 1-Lipschitz.
+        (
+            "x",
+            "a in [0, 2], b in [-1, 1]",
+            "a * abs(x - b)",
+            vec!["1 + |x|", "2"],
+        ),
+        ("x", "b", "max(x, b)", vec!["1"]),
     ];
     for (signals, params, f, want) in cases {
         let src = spec(signals, params, f);
@@ -187,7 +207,7 @@ fn the_examples_derive_tight_proved_bounds() {
                 .tightness
                 .unwrap_or_else(|| panic!("{f}: {} not measured", r.name));
             assert!(
-                t.best >= 1.0 - 1e-9 && t.median <= 1.05,
+                t.best >= 1.0 - 1e-6 && t.median <= 1.05,
                 "{f}: {} tightness {t:?}",
                 r.name
             );

@@ -62,6 +62,38 @@ lyapunov_tests! {
     lp_34: lac_generated::lp_34::LpPlantSign,
     lp_35: lac_generated::lp_35::LpPlantSmooth,
     full_lipschitz: lac_generated::full_lipschitz::FullLipschitz,
+    stribeck_56_derived: derived::StribeckShaftCoulombDerived,
+    presliding_derived: derived::Presliding,
+}
+
+/// Controllers whose bounds are all derived (`bounds auto` or none): stribeck_56 with the
+/// paper's bounds removed (its Coulomb term then gets Theorem 4's |sgn(v)|), and a presliding
+/// tanh term with ranges, L derived as 1 and 2·|v|.
+mod derived {
+    lac_macros::controller! {
+        /// Controller (56) of `generated/specs/stribeck_56.lac` with every bound derived.
+        pub controller StribeckShaftCoulombDerived {
+            signals v;
+            error e: rate 1, known e + v;
+            params fc >= 0, fv, d >= 0, w >= 0;
+            lipschitz coulomb: -fc * sgn(v);
+            linear fv * (-v);
+            product stribeck: -[d] * [sgn(v) * exp(-v^2 * w)] bounds auto, hbar: 1;
+            law smooth(eps = 0.05);
+            estimator scalar;
+        }
+    }
+
+    lac_macros::controller! {
+        /// A presliding term a·tanh(b·v) with a ∈ [0, 2], b ∈ [0, 50], bounds derived.
+        pub controller Presliding {
+            signals v;
+            error e: rate 1, known e + v;
+            params a in [0, 2], b in [0, 50];
+            lipschitz presliding: a * tanh(b * v);
+            law smooth(eps = 0.05);
+        }
+    }
 }
 
 /// Controller (53) written by hand, with the viscous update law's sign flipped

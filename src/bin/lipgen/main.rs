@@ -252,6 +252,18 @@ fn generate(
     for line in generated.law.lines() {
         say(format!("    {line}"));
     }
+    if let Ok(c) = lac_generator::compile_str(&spec.display().to_string(), &source) {
+        let derived = lac_generator::auto::listing(&c.model);
+        if !derived.is_empty() {
+            say(
+                "    derived bounds (`lipgen bounds` proves them and measures their tightness):"
+                    .into(),
+            );
+        }
+        for (name, l) in derived {
+            say(format!("      {name}: L = {l}"));
+        }
+    }
     if !write {
         return Ok(Status::Success);
     }
