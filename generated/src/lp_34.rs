@@ -98,7 +98,9 @@ pub controller LpPlantSign {
     /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
     /// counts it, and the last accepted u is returned, so the actuator holds its command as
     /// over a missed sample. Otherwise u is saturated and the estimates are projected to
-    /// ±[`Self::limit`].
+    /// ±[`Self::limit`], and each estimate into the box its target lies in when θ ranges
+    /// over the spec's declared ranges, where that box has an end (the update's projection:
+    /// with the target inside, it only brings the estimate closer, so V does not grow).
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, x3: f64, r: f64, e: f64, dt: f64) -> f64 {
         let sigma = ::lac_runtime::sgn(e);

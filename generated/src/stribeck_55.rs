@@ -119,7 +119,9 @@ pub controller StribeckShaftReparam {
     /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
     /// counts it, and the last accepted u is returned, so the actuator holds its command as
     /// over a missed sample. Otherwise u is saturated and the estimates are projected to
-    /// ±[`Self::limit`].
+    /// ±[`Self::limit`], and each estimate into the box its target lies in when θ ranges
+    /// over the spec's declared ranges, where that box has an end (the update's projection:
+    /// with the target inside, it only brings the estimate closer, so V does not grow).
     #[inline]
     pub fn step(&mut self, v: f64, e: f64, dt: f64) -> f64 {
         let t1 = ::lac_runtime::sgn(v);
@@ -143,6 +145,7 @@ pub controller StribeckShaftReparam {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }
+        next[0] = ::lac_runtime::project(next[0], 0.0, f64::INFINITY);
         [self.fc_hat, self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat] = next;
         self.u_held = u;
         u

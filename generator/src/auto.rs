@@ -580,3 +580,30 @@ pub fn listing(model: &crate::model::Model) -> Vec<(String, String)> {
     }
     out
 }
+
+/// The f64 box of a θ-only expression (an estimate's target: θ_j, |θ_j|, S, S²) as θ ranges
+/// over `ranges`, ends rounded outward; `None` where the box is unbounded.
+pub fn value_range(graph: &mut Graph, id: Id, ranges: &[Range]) -> (Option<f64>, Option<f64>) {
+    let names: Vec<String> = (0..ranges.len()).map(|j| format!("θ{j}")).collect();
+    let cx = Context {
+        ranges,
+        domains: &[],
+        params: &names,
+        signals: &[],
+    };
+    let mut b = Bounder {
+        g: graph,
+        ranges,
+        domains: &[],
+        cx: &cx,
+        j: u16::MAX,
+        memo: HashMap::new(),
+    };
+    let (lo, hi) = (b.lower(id), b.upper(id));
+    let end = |g: &Graph, r: Result<Id, Why>, low: bool| {
+        let c = g.constant_of(r.ok()?)?;
+        let v = if low { c.lo } else { c.hi };
+        v.is_finite().then_some(v)
+    };
+    (end(graph, lo, true), end(graph, hi, false))
+}

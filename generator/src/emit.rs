@@ -279,7 +279,9 @@ impl<'a> Emitter<'a> {
         #[doc = \" measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]\"]
         #[doc = \" counts it, and the last accepted u is returned, so the actuator holds its command as\"]
         #[doc = \" over a missed sample. Otherwise u is saturated and the estimates are projected to\"]
-        #[doc = \" ±[`Self::limit`].\"]
+        #[doc = \" ±[`Self::limit`], and each estimate into the box its target lies in when θ ranges\"]
+        #[doc = \" over the spec's declared ranges, where that box has an end (the update's projection:\"]
+        #[doc = \" with the target inside, it only brings the estimate closer, so V does not grow).\"]
         #[inline]\npub fn step(&mut self, {args}, dt: {r}) -> {r} {{ {lets} let mut u = {};",
             exprs[0]
         );
@@ -291,6 +293,7 @@ impl<'a> Emitter<'a> {
             .enumerate()
             .map(|(k, f)| format!("{f} + dt * r{k}"))
             .collect();
+        let project = self.projection(&next);
         let _ = write!(
             s,
             "let mut {next} = [{}];
@@ -298,13 +301,51 @@ impl<'a> Emitter<'a> {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }}
-        [{}] = {next};
+        {project}[{}] = {next};
         self.u_held = u;
         u }}\n",
             news.join(", "),
             fields.join(", ")
         );
         s
+    }
+
+    /// The projection of each new estimate into its target's box (from the declared ranges):
+    /// a clamp per finite end, rounded outward in the float type so the target stays inside.
+    fn projection(&self, next: &str) -> String {
+        let mut s = String::new();
+        let r = self.r;
+        for (k, &(lo, hi)) in self.law.projection.iter().enumerate() {
+            if lo.is_none() && hi.is_none() {
+                continue;
+            }
+            let l = lo.map_or_else(
+                || format!("{r}::NEG_INFINITY"),
+                |v| self.lit_outward(v, false),
+            );
+            let h = hi.map_or_else(|| format!("{r}::INFINITY"), |v| self.lit_outward(v, true));
+            let _ = write!(
+                s,
+                "{next}[{k}] = ::lac_runtime::project({next}[{k}], {l}, {h}); "
+            );
+        }
+        s
+    }
+
+    /// A literal of the float type at or beyond `x`: above it when `up`, else below.
+    fn lit_outward(&self, x: f64, up: bool) -> String {
+        match self.model.real {
+            Real::F64 => format!("{x:?}"),
+            Real::F32 => {
+                let mut y = x as f32;
+                if up && f64::from(y) < x {
+                    y = y.next_up();
+                } else if !up && f64::from(y) > x {
+                    y = y.next_down();
+                }
+                format!("{y:?}f32")
+            }
+        }
     }
 
     /// `lyapunov`: V(e, θ̂; θ) of the law at the true parameters.

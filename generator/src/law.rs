@@ -7,6 +7,7 @@
 
 use crate::ir::{Fun, Graph, Id, Var};
 use crate::model::{Bound, EstimatorKind, LawKind, Model, Param, TermModel};
+use crate::range::Range;
 use crate::robot::lower::Nonlinear;
 
 /// One adaptive estimate of the law.
@@ -77,6 +78,9 @@ pub struct Law {
     pub products: Vec<ProductWeights>,
     /// f_t(x, θ) per term, in spec order (f is their sum).
     pub terms: Vec<Id>,
+    /// Per estimate, the f64 box its target lies in when θ ranges over the declared Θ (ends
+    /// rounded outward; `None`: unbounded), into which `step` projects it.
+    pub projection: Vec<(Option<f64>, Option<f64>)>,
 }
 
 /// Derives the law of a checked model: σ and ē of the law, each term's part in turn (by its
@@ -105,7 +109,22 @@ pub fn derive(model: &mut Model) -> Law {
     let lyapunov = lyapunov(&mut model.graph, ebar, b.est.v);
     let known = model.known;
     let f = model.f();
+    let ranges: Vec<Range> = model.params.iter().map(|p| p.range).collect();
+    // Only gradient estimates (linear terms) can decrease; the others' rates are γ·|ē|·(bounds
+    // ≥ 0), so a lower end never binds for them and is left out.
+    let projection = b
+        .est
+        .targets
+        .iter()
+        .zip(&b.est.list)
+        .map(|(&t, est)| {
+            let (lo, hi) = crate::auto::value_range(&mut model.graph, t, &ranges);
+            let gradient = matches!(model.terms[est.term].kind, TermModel::Linear { .. });
+            (lo.filter(|_| gradient), hi)
+        })
+        .collect();
     Law {
+        projection,
         estimates: b.est.list,
         control,
         rates: b.est.rates,
@@ -166,6 +185,8 @@ pub(crate) struct Estimates {
     pub(crate) rates: Vec<Id>,
     /// (target − θ̂)²/(2γ) per estimate: the terms of V besides the error's.
     pub(crate) v: Vec<Id>,
+    /// What each estimate estimates: θ_j, |θ_j|, S or S².
+    pub(crate) targets: Vec<Id>,
 }
 
 impl Estimates {
@@ -188,6 +209,7 @@ impl Estimates {
         let den = g.mul(two, gamma);
         let v = g.div(d2, den);
         self.v.push(v);
+        self.targets.push(target);
         self.list.push(est);
         hat
     }

@@ -66,6 +66,21 @@ pub fn dead_zone<R: Real>(e: R, eps: R) -> R {
     e - eps * sat(e / eps)
 }
 
+/// θ̂ projected into [`lo`, `hi`], the box its target lies in under the spec's declared
+/// parameter ranges (±∞ for a missing end): a generated `step`'s projection. Never panics
+/// (unlike `clamp` with NaN ends).
+#[inline(always)]
+#[allow(clippy::manual_clamp)]
+pub fn project<R: Real>(x: R, lo: R, hi: R) -> R {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
+}
+
 /// The test a generated `step` applies to a sample's results before it accepts them: `u` and
 /// every new estimate must be finite. Then u is saturated to ±`limit` (an actuator's range) and
 /// each estimate projected into [−`limit`, `limit`] (clamped: when the true θ* lies in that box
