@@ -1,12 +1,12 @@
 //! The typed model of a spec (the "lower" stage): names resolved, expressions in the IR, numbers
 //! checked. Simple mistakes are reported here, cross-cutting ones in [`crate::check`].
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use proc_macro2::Span;
 use syn::Ident;
 
-use crate::ast::{self, BinOp, Expr, Item, TermKind};
+use crate::ast::{self, BinOp, BoundMap, Expr, Item, TermKind};
 use crate::diag::{Ctxt, suggest};
 use crate::eval::{Env, eval};
 use crate::ir::{Fun, Graph, Id, Node, Var};
@@ -230,51 +230,103 @@ pub(crate) enum Resolved {
     Const(Id),
 }
 
-/// Lowers a parsed spec to a model, reporting every simple mistake.
+/// Lowers a parsed spec to a model, reporting every simple mistake. The items are gathered by
+/// kind (`Decls::gather`), then lowered stage by stage in this order (which is the order of the
+/// errors): the signals and parameters into scope, the constants, the error item, the
+/// parameters, the law, the estimator, the real type, the terms, the plant, the domains.
 pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
-    let mut graph = Graph::new();
-    let mut scope = Scope {
-        names: BTreeMap::new(),
-    };
-    scope.names.insert("pi".into(), Resolved::Pi);
-    let mut declared: BTreeMap<String, Span> = BTreeMap::new();
-    let mut declare = |cx: &mut Ctxt, id: &Ident| -> bool {
-        let name = id.to_string();
-        let fresh = !declared.contains_key(&name);
-        if kw::is_reserved(&name) {
-            cx.error(id.span(), format!("`{name}` is reserved (a function, a constant or a name the generated code uses); choose another name"));
-        } else if declared.contains_key(&name) {
-            cx.error(id.span(), format!("`{name}` is declared twice; names of signals, the error, parameters and constants must be unique"));
-        }
-        declared.insert(name, id.span());
-        fresh
-    };
+    let d = Decls::gather(spec.items, cx);
+    let mut lw = Lowering::new(cx);
+    lw.variables(&d.signals, &d.params);
+    lw.consts(&d.consts);
+    let (error, rate, known) = lw.error_item(&spec.name, d.error)?;
+    let params = lw.params(&d.params);
+    let law = lw.law(&spec.name, d.law.as_ref());
+    let estimator = d
+        .estimator
+        .as_ref()
+        .and_then(|k| estimator_kind(k, lw.cx))
+        .unwrap_or(EstimatorKind::Full);
+    let real = d.real.as_ref().map_or(Real::F64, |t| real_type(t, lw.cx));
+    let terms = lw.terms(&d.terms, &spec.name);
+    let plant = d.plant.map(|p| lw.plant(&p, &d.signals, &params));
+    let ends = lw.domains(&d.domains);
+    Some(Model {
+        plant,
+        domains: map_ends(&ends, |lo, hi| (lo.above, hi.below)),
+        domains_outer: map_ends(&ends, |lo, hi| (lo.below, hi.above)),
+        domain_ends: map_ends(&ends, |lo, hi| (lo.id, hi.id)),
+        name: spec.name,
+        doc: spec.doc,
+        vis: spec.vis,
+        signals: d.signals,
+        error,
+        rate,
+        known,
+        params,
+        terms,
+        law,
+        estimator,
+        real,
+        graph: lw.graph,
+    })
+}
 
-    let mut signals = Vec::new();
-    let mut error: Option<(Ident, Expr, Option<Expr>)> = None;
-    let mut params_decl = Vec::new();
-    let mut terms_decl = Vec::new();
-    let mut law: Option<(Ident, Ident, Option<Expr>)> = None;
-    let mut estimator: Option<(Ident, Ident)> = None;
-    let mut real: Option<(Ident, Ident)> = None;
-    let mut consts = Vec::new();
-    let mut domain_decl = Vec::new();
-    let mut plant_decl: Option<Box<ast::PlantDecl>> = None;
-    let once = |cx: &mut Ctxt, kw: &Ident, seen: bool| {
-        if seen {
-            cx.error(
-                kw.span(),
-                format!("a second `{kw}` item; a controller has one"),
-            );
+/// A signal's declared domain `in [lo, hi]`: the brackets' span and the two ends.
+type DomainDecl = (Span, Expr, Expr);
+
+/// The error item: the error variable e, the rate k and the known part φ₀.
+type ErrorDecl = (Ident, Expr, Option<Expr>);
+
+/// The law item: `sign` or `smooth`, with ε.
+type LawDecl = (Ident, Option<Expr>);
+
+/// The items of a controller spec, gathered by kind, in source order.
+#[derive(Default)]
+struct Decls {
+    /// The measured signals x, each declared once.
+    signals: Vec<Ident>,
+    /// Per signal, its declared domain, if any.
+    domains: Vec<Option<DomainDecl>>,
+    /// The last error item.
+    error: Option<ErrorDecl>,
+    /// The parameters θ, each declared once.
+    params: Vec<ast::ParamDecl>,
+    /// The `const`s, by name and value.
+    consts: Vec<(Ident, Expr)>,
+    /// The uncertainty terms f_i.
+    terms: Vec<ast::TermDecl>,
+    /// The last law item.
+    law: Option<LawDecl>,
+    /// The last estimator item's kind, `full` or `scalar`.
+    estimator: Option<Ident>,
+    /// The last real item's type, `f32` or `f64`.
+    real: Option<Ident>,
+    /// The last plant block.
+    plant: Option<Box<ast::PlantDecl>>,
+    /// Every name declared so far: signals, the error, parameters and constants.
+    names: BTreeSet<String>,
+}
+
+impl Decls {
+    /// Sorts the items by kind. A name declared twice (or reserved) and a second `error`,
+    /// `law`, `estimator`, `real` or `plant` item are errors, reported in source order.
+    fn gather(items: Vec<Item>, cx: &mut Ctxt) -> Decls {
+        let mut d = Decls::default();
+        for item in items {
+            d.item(item, cx);
         }
-    };
-    for item in spec.items {
+        d
+    }
+
+    /// Files one item under its kind.
+    fn item(&mut self, item: Item, cx: &mut Ctxt) {
         match item {
             Item::Signals(_, names) => {
                 for ast::SignalDecl { name, domain } in names {
-                    if declare(cx, &name) {
-                        signals.push(name);
-                        domain_decl.push(domain);
+                    if self.declare(&name, cx) {
+                        self.signals.push(name);
+                        self.domains.push(domain);
                     }
                 }
             }
@@ -284,332 +336,464 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
                 rate,
                 known,
             } => {
-                once(cx, &kw, error.is_some());
-                declare(cx, &name);
-                error = Some((name, rate, known));
+                once(cx, &kw, self.error.is_some());
+                self.declare(&name, cx);
+                self.error = Some((name, rate, known));
             }
             Item::Params(_, ps) => {
                 for p in ps {
-                    if declare(cx, &p.name) {
-                        params_decl.push(p);
+                    if self.declare(&p.name, cx) {
+                        self.params.push(p);
                     }
                 }
             }
             Item::Const(name, value) => {
-                declare(cx, &name);
-                consts.push((name, value));
+                self.declare(&name, cx);
+                self.consts.push((name, value));
             }
-            Item::Term(t) => terms_decl.push(*t),
+            Item::Term(t) => self.terms.push(*t),
             Item::Law { kw, kind, eps } => {
-                once(cx, &kw, law.is_some());
-                law = Some((kw, kind, eps));
+                once(cx, &kw, self.law.is_some());
+                self.law = Some((kind, eps));
             }
             Item::Estimator(kw, kind) => {
-                once(cx, &kw, estimator.is_some());
-                estimator = Some((kw, kind));
+                once(cx, &kw, self.estimator.is_some());
+                self.estimator = Some(kind);
             }
             Item::Real(kw, ty) => {
-                once(cx, &kw, real.is_some());
-                real = Some((kw, ty));
+                once(cx, &kw, self.real.is_some());
+                self.real = Some(ty);
             }
             Item::Plant(p) => {
-                once(cx, &p.kw, plant_decl.is_some());
-                plant_decl = Some(p);
+                once(cx, &p.kw, self.plant.is_some());
+                self.plant = Some(p);
             }
         }
     }
 
-    for (i, s) in signals.iter().enumerate() {
-        scope
-            .names
-            .insert(s.to_string(), Resolved::Var(Var::Signal(i as u16)));
+    /// Declares a name; a reserved one and one declared before are errors. `false` for the
+    /// latter, which is then left out.
+    fn declare(&mut self, id: &Ident, cx: &mut Ctxt) -> bool {
+        let name = id.to_string();
+        let fresh = !self.names.contains(&name);
+        if kw::is_reserved(&name) {
+            cx.error(id.span(), format!("`{name}` is reserved (a function, a constant or a name the generated code uses); choose another name"));
+        } else if !fresh {
+            cx.error(id.span(), format!("`{name}` is declared twice; names of signals, the error, parameters and constants must be unique"));
+        }
+        self.names.insert(name);
+        fresh
     }
-    for (j, p) in params_decl.iter().enumerate() {
-        scope
-            .names
-            .insert(p.name.to_string(), Resolved::Var(Var::Param(j as u16)));
-    }
-    for (name, value) in &consts {
-        let id = match number_node(&mut graph, &scope, value, cx, "a constant") {
-            Some((id, _)) => id,
-            None => poison(&mut graph),
-        };
-        scope.names.insert(name.to_string(), Resolved::Const(id));
-    }
-    let Some((error, rate, known)) = error else {
+}
+
+/// Reports an item a controller has once (`error`, `law`, `estimator`, `real`, `plant`) when
+/// one was `seen` before.
+fn once(cx: &mut Ctxt, kw: &Ident, seen: bool) {
+    if seen {
         cx.error(
-            spec.name.span(),
-            "missing `error e: rate k, known φ₀;`: the error variable of ė = −k·e + φ₀ + f + u",
+            kw.span(),
+            format!("a second `{kw}` item; a controller has one"),
         );
-        return None;
-    };
-    scope
-        .names
-        .insert(error.to_string(), Resolved::Var(Var::Error));
+    }
+}
 
-    let rate = positive(&mut graph, &scope, &rate, cx, "the rate k");
-    let known = match &known {
-        Some(k) => expr(&mut graph, &scope, k, cx),
-        None => graph.constant(0.0),
-    };
-    let params: Vec<Param> = params_decl
-        .iter()
-        .map(|p| {
-            let range = crate::range::lower(&mut graph, &scope, &p.range, &p.name, cx);
-            let init = p
-                .init
-                .as_ref()
-                .and_then(|e| number(&mut graph, &scope, e, cx, "an initial estimate"))
-                .unwrap_or(0.0);
-            let gain = p
-                .gain
-                .as_ref()
-                .map_or(1.0, |e| positive(&mut graph, &scope, e, cx, "a gain"));
-            Param {
-                name: p.name.clone(),
-                range,
-                init,
-                gain,
-            }
-        })
-        .collect();
+/// The state of lowering one controller: its graph, the names in scope, where errors go.
+struct Lowering<'a> {
+    graph: Graph,
+    /// π, then the signals x, the parameters θ, the constants and the error e.
+    scope: Scope,
+    cx: &'a mut Ctxt,
+}
 
-    let law = match law {
-        None => {
-            cx.error(
-                spec.name.span(),
-                "missing `law sign;` or `law smooth(eps = …);`",
-            );
-            LawKind::Sign
+impl<'a> Lowering<'a> {
+    /// An empty graph, with π in scope.
+    fn new(cx: &'a mut Ctxt) -> Self {
+        let mut names = BTreeMap::new();
+        names.insert("pi".into(), Resolved::Pi);
+        Lowering {
+            graph: Graph::new(),
+            scope: Scope { names },
+            cx,
         }
-        Some((_, kind, eps)) => match (kind.to_string().as_str(), eps) {
+    }
+
+    fn expr(&mut self, e: &Expr) -> Id {
+        expr(&mut self.graph, &self.scope, e, self.cx)
+    }
+
+    fn positive(&mut self, e: &Expr, what: &str) -> f64 {
+        positive(&mut self.graph, &self.scope, e, self.cx, what)
+    }
+
+    /// Brings the signals x_i and the parameters θ_j into scope, as Signal(i) and Param(j).
+    fn variables(&mut self, signals: &[Ident], params: &[ast::ParamDecl]) {
+        for (i, s) in signals.iter().enumerate() {
+            let v = Resolved::Var(Var::Signal(i as u16));
+            self.scope.names.insert(s.to_string(), v);
+        }
+        for (j, p) in params.iter().enumerate() {
+            let v = Resolved::Var(Var::Param(j as u16));
+            self.scope.names.insert(p.name.to_string(), v);
+        }
+    }
+
+    /// The `const`s, each a number in scope for the ones after it (a wrong one as the stand-in,
+    /// [`poison`]).
+    fn consts(&mut self, consts: &[(Ident, Expr)]) {
+        for (name, value) in consts {
+            let id = match number_node(&mut self.graph, &self.scope, value, self.cx, "a constant") {
+                Some((id, _)) => id,
+                None => poison(&mut self.graph),
+            };
+            self.scope
+                .names
+                .insert(name.to_string(), Resolved::Const(id));
+        }
+    }
+
+    /// The error item of ė = −k·e + φ₀(x, e) + f + u: e in scope, the rate k > 0 of eq. (33)
+    /// and the known part φ₀ (0 when not given). Without one lowering stops: `None`.
+    fn error_item(&mut self, name: &Ident, decl: Option<ErrorDecl>) -> Option<(Ident, f64, Id)> {
+        let Some((error, rate, known)) = decl else {
+            self.cx.error(
+                name.span(),
+                "missing `error e: rate k, known φ₀;`: the error variable of ė = −k·e + φ₀ + f + u",
+            );
+            return None;
+        };
+        self.scope
+            .names
+            .insert(error.to_string(), Resolved::Var(Var::Error));
+        let rate = self.positive(&rate, "the rate k");
+        let known = match &known {
+            Some(k) => self.expr(k),
+            None => self.graph.constant(0.0),
+        };
+        Some((error, rate, known))
+    }
+
+    /// The parameters θ_j, each with its range Θ_j ([`crate::range::lower`]).
+    fn params(&mut self, decls: &[ast::ParamDecl]) -> Vec<Param> {
+        decls
+            .iter()
+            .map(|p| {
+                let (graph, scope) = (&mut self.graph, &self.scope);
+                let range = crate::range::lower(graph, scope, &p.range, &p.name, self.cx);
+                param(graph, scope, p, range, self.cx)
+            })
+            .collect()
+    }
+
+    /// The law item: σ = sgn(e) (`sign`, eq. 9–10) or σ = sat(e/ε) with the boundary layer
+    /// ε > 0 (`smooth(eps = ε)`, eq. 12–15). A controller needs one.
+    fn law(&mut self, name: &Ident, decl: Option<&LawDecl>) -> LawKind {
+        let Some((kind, eps)) = decl else {
+            self.cx
+                .error(name.span(), "missing `law sign;` or `law smooth(eps = …);`");
+            return LawKind::Sign;
+        };
+        match (kind.to_string().as_str(), eps) {
             (kw::SIGN, None) => LawKind::Sign,
             (kw::SIGN, Some(e)) => {
-                cx.error(
+                self.cx.error(
                     e.span(),
                     "the sign law has no ε; write `law smooth(eps = …)` for a boundary layer",
                 );
                 LawKind::Sign
             }
             (kw::SMOOTH, Some(e)) => LawKind::Smooth {
-                eps: positive(&mut graph, &scope, &e, cx, "ε"),
+                eps: self.positive(e, "ε"),
             },
             (kw::SMOOTH, None) => {
-                cx.error(
+                self.cx.error(
                     kind.span(),
                     "the smooth law needs its boundary layer: `smooth(eps = 0.05)`",
                 );
                 LawKind::Smooth { eps: 1.0 }
             }
             (other, _) => {
-                cx.error(
+                self.cx.error(
                     kind.span(),
                     format!("unknown law `{other}`; expected `sign` or `smooth(eps = …)`"),
                 );
                 LawKind::Sign
             }
-        },
-    };
-    let estimator = match estimator {
-        None => EstimatorKind::Full,
-        Some((_, k)) => match k.to_string().as_str() {
-            kw::FULL => EstimatorKind::Full,
-            kw::SCALAR => EstimatorKind::Scalar,
-            other => {
-                cx.error(
-                    k.span(),
-                    format!("unknown estimator `{other}`; expected `full` or `scalar`"),
-                );
-                EstimatorKind::Full
-            }
-        },
-    };
-    let real = match real {
-        None => Real::F64,
-        Some((_, t)) => match t.to_string().as_str() {
-            "f64" => Real::F64,
-            "f32" => Real::F32,
-            other => {
-                cx.error(
-                    t.span(),
-                    format!("unknown real type `{other}`; expected `f32` or `f64`"),
-                );
-                Real::F64
-            }
-        },
-    };
-
-    let mut terms = Vec::new();
-    let mut labels: BTreeMap<String, Span> = BTreeMap::new();
-    for (i, t) in terms_decl.into_iter().enumerate() {
-        let label = t.label.as_ref().map_or_else(
-            || format!("{}{i}", &t.kw.to_string()[..3]),
-            |l| l.to_string(),
-        );
-        if let Some(l) = &t.label {
-            if labels.insert(label.clone(), l.span()).is_some() {
-                cx.error(
-                    l.span(),
-                    format!("the label `{label}` names two terms; labels must be unique"),
-                );
-            }
         }
-        let gain = t
-            .gain
-            .as_ref()
-            .map_or(1.0, |e| positive(&mut graph, &scope, e, cx, "a gain"));
+    }
+
+    /// The uncertainty terms f_i, whose sum is f; a controller needs at least one.
+    fn terms(&mut self, decls: &[ast::TermDecl], name: &Ident) -> Vec<Term> {
+        let mut labels = BTreeSet::new();
+        let terms: Vec<Term> = decls
+            .iter()
+            .enumerate()
+            .map(|(i, t)| self.term(i, t, &mut labels))
+            .collect();
+        if terms.is_empty() {
+            self.cx.error(
+                name.span(),
+                "no uncertainty term: add `linear …;`, `lipschitz …;` or `product …;`",
+            );
+        }
+        terms
+    }
+
+    /// The `i`-th term: its label ([`label`]), the gain of its own estimates, its expressions
+    /// by kind.
+    fn term(&mut self, i: usize, t: &ast::TermDecl, labels: &mut BTreeSet<String>) -> Term {
+        let label = label(t, i, labels, self.cx);
+        let gain = gain(&mut self.graph, &self.scope, t.gain.as_ref(), self.cx);
         let expr_span = match &t.kind {
             TermKind::Linear(f) | TermKind::Lipschitz(f, _) => f.span(),
             TermKind::Product(p) => p.g_span,
         };
-        let kind = match t.kind {
-            TermKind::Linear(f) => TermModel::Linear {
-                f: expr(&mut graph, &scope, &f, cx),
-                phi: Vec::new(),
-            },
-            TermKind::Lipschitz(f, bounds) => {
-                let f_span = f.span();
-                let fid = expr(&mut graph, &scope, &f, cx);
-                let derived = bounds.is_none();
-                let bounds = bounds
-                    .map(|b| bound_map(&mut graph, &scope, &b, cx))
-                    .unwrap_or_default();
-                TermModel::Lipschitz {
-                    f: fid,
-                    bounds,
-                    derived,
-                    f_span,
-                }
-            }
-            TermKind::Product(p) => {
-                let mut g: Vec<Id> =
-                    p.g.iter()
-                        .map(|e| expr(&mut graph, &scope, e, cx))
-                        .collect();
-                if p.minus.is_some() {
-                    g = g.into_iter().map(|c| graph.neg(c)).collect();
-                }
-                let h =
-                    p.h.iter()
-                        .map(|e| expr(&mut graph, &scope, e, cx))
-                        .collect::<Vec<_>>();
-                if g.is_empty() || h.is_empty() {
-                    cx.error(p.g_span, "g and h need at least one component each");
-                } else if g.len() != h.len() {
-                    cx.error(
-                        p.h_span,
-                        format!(
-                            "g has {} components and h has {}: g·h needs vectors of one length",
-                            g.len(),
-                            h.len()
-                        ),
-                    );
-                }
-                let maps = |graph: &mut Graph,
-                            cx: &mut Ctxt,
-                            (span, list): &(Span, Vec<ast::BoundMap>),
-                            n: usize,
-                            which: &str| {
-                    if list.len() != n && n > 0 {
-                        cx.error(*span, format!("{which} has {n} components but {} bound maps are given: one `{{θ_j: L_kj(x)}}` per component", list.len()));
-                    }
-                    list.iter()
-                        .map(|b| bound_map(graph, &scope, b, cx))
-                        .collect::<Vec<_>>()
-                };
-                let derived = p.g_bounds.is_none();
-                let (g_bounds, h_bounds) = match (&p.g_bounds, &p.h_bounds) {
-                    (Some(gb), Some(hb)) => (
-                        maps(&mut graph, cx, gb, g.len(), "g"),
-                        maps(&mut graph, cx, hb, h.len(), "h"),
-                    ),
-                    _ => (vec![Vec::new(); g.len()], vec![Vec::new(); h.len()]),
-                };
-                let gbar = p.gbar.as_ref().map(|e| expr(&mut graph, &scope, e, cx));
-                let hbar = p.hbar.as_ref().map(|e| expr(&mut graph, &scope, e, cx));
-                TermModel::Product {
-                    g,
-                    h,
-                    g_bounds,
-                    h_bounds,
-                    gbar,
-                    hbar,
-                    derived,
-                }
-            }
+        let kind = match &t.kind {
+            TermKind::Linear(f) => self.linear(f),
+            TermKind::Lipschitz(f, bounds) => self.lipschitz(f, bounds.as_ref()),
+            TermKind::Product(p) => self.product(p),
         };
-        terms.push(Term {
+        Term {
             label,
             labeled: t.label.is_some(),
             span: t.kw.span(),
             expr_span,
             gain,
             kind,
-        });
-    }
-    if terms.is_empty() {
-        cx.error(
-            spec.name.span(),
-            "no uncertainty term: add `linear …;`, `lipschitz …;` or `product …;`",
-        );
+        }
     }
 
-    let plant =
-        plant_decl.map(|p| crate::plant::lower(&p, &scope, &signals, &params, &mut graph, cx));
-    let ends: Vec<Option<(End, End)>> = domain_decl
-        .iter()
-        .map(|d| {
-            d.as_ref().and_then(|(span, lo, hi)| {
-                let lo = End::lower(&mut graph, &scope, lo, false, cx, "a domain end")?;
-                let hi = End::lower(&mut graph, &scope, hi, false, cx, "a domain end")?;
-                if lo.above < hi.below {
-                    Some((lo, hi))
-                } else {
-                    cx.error(
-                        *span,
-                        format!(
-                            "an empty domain [{}, {}]: the lower end must be below the upper",
-                            lo.below, hi.above
-                        ),
-                    );
-                    None
-                }
-            })
-        })
-        .collect();
-    let domains = ends
-        .iter()
-        .map(|d| d.map(|(lo, hi)| (lo.above, hi.below)))
-        .collect();
-    let domains_outer = ends
-        .iter()
-        .map(|d| d.map(|(lo, hi)| (lo.below, hi.above)))
-        .collect();
-    let domain_ends = ends
-        .iter()
-        .map(|d| d.map(|(lo, hi)| (lo.id, hi.id)))
-        .collect();
-    Some(Model {
-        plant,
-        domains,
-        domains_outer,
-        domain_ends,
-        name: spec.name,
-        doc: spec.doc,
-        vis: spec.vis,
-        signals,
-        error,
-        rate,
-        known,
-        params,
-        terms,
-        law,
-        estimator,
-        real,
-        graph,
-    })
+    /// A linear term θᵀφ(x) as its f; [`crate::check`] finds φ_j = ∂f/∂θ_j.
+    fn linear(&mut self, f: &Expr) -> TermModel {
+        TermModel::Linear {
+            f: self.expr(f),
+            phi: Vec::new(),
+        }
+    }
+
+    /// A Lipschitz term f(x, θ) (Assumption 2, eq. 3) with its bound map {θ_j: L_j(x)}, or
+    /// none: the bounds are then derived.
+    fn lipschitz(&mut self, f: &Expr, bounds: Option<&BoundMap>) -> TermModel {
+        let fid = self.expr(f);
+        let bounds = bounds.map(|b| bound_map(&mut self.graph, &self.scope, b, self.cx));
+        TermModel::Lipschitz {
+            f: fid,
+            derived: bounds.is_none(),
+            bounds: bounds.unwrap_or_default(),
+            f_span: f.span(),
+        }
+    }
+
+    /// A product term g(x, θ)·h(x, θ) (Assumption 3, eq. 36–37): g and h of one length, one
+    /// bound map per component (or none: [`crate::check`] derives them), Remark 2's ḡ and h̄.
+    fn product(&mut self, p: &ast::Product) -> TermModel {
+        let (g, h) = product_components(&mut self.graph, &self.scope, p, self.cx);
+        product_lengths(p, self.cx);
+        let derived = p.g_bounds.is_none();
+        let (g_bounds, h_bounds) = match (&p.g_bounds, &p.h_bounds) {
+            (Some(gb), Some(hb)) => (
+                self.component_bounds(gb, g.len(), "g"),
+                self.component_bounds(hb, h.len(), "h"),
+            ),
+            _ => (vec![Vec::new(); g.len()], vec![Vec::new(); h.len()]),
+        };
+        let gbar = p.gbar.as_ref().map(|e| self.expr(e));
+        let hbar = p.hbar.as_ref().map(|e| self.expr(e));
+        TermModel::Product {
+            g,
+            h,
+            g_bounds,
+            h_bounds,
+            gbar,
+            hbar,
+            derived,
+        }
+    }
+
+    /// The declared bounds L_kj(x) of g's (or h's) `n` components: one map per component.
+    fn component_bounds(
+        &mut self,
+        (span, list): &(Span, Vec<BoundMap>),
+        n: usize,
+        which: &str,
+    ) -> Vec<Vec<Bound>> {
+        if list.len() != n && n > 0 {
+            self.cx.error(*span, format!("{which} has {n} components but {} bound maps are given: one `{{θ_j: L_kj(x)}}` per component", list.len()));
+        }
+        bound_maps(&mut self.graph, &self.scope, list, self.cx)
+    }
+
+    /// The plant block, to simulate and to check the error dynamics against.
+    fn plant(
+        &mut self,
+        p: &ast::PlantDecl,
+        signals: &[Ident],
+        params: &[Param],
+    ) -> crate::plant::Plant {
+        crate::plant::lower(p, &self.scope, signals, params, &mut self.graph, self.cx)
+    }
+
+    /// The signals' declared domains; `None`: all of ℝ (none declared, or a wrong one).
+    fn domains(&mut self, decls: &[Option<DomainDecl>]) -> Vec<Option<(End, End)>> {
+        decls.iter().map(|d| self.domain(d.as_ref()?)).collect()
+    }
+
+    /// A domain lo ≤ x_i ≤ hi, each end enclosed by f64s ([`End`]); an empty one is an error.
+    fn domain(&mut self, (span, lo, hi): &DomainDecl) -> Option<(End, End)> {
+        let lo = self.domain_end(lo)?;
+        let hi = self.domain_end(hi)?;
+        if lo.above < hi.below {
+            return Some((lo, hi));
+        }
+        self.cx.error(
+            *span,
+            format!(
+                "an empty domain [{}, {}]: the lower end must be below the upper",
+                lo.below, hi.above
+            ),
+        );
+        None
+    }
+
+    fn domain_end(&mut self, e: &Expr) -> Option<End> {
+        End::lower(
+            &mut self.graph,
+            &self.scope,
+            e,
+            false,
+            self.cx,
+            "a domain end",
+        )
+    }
 }
 
+/// A term's label: as written (two terms with one label are an error), else the first three
+/// letters of its keyword and its index, such as `lin0` or `pro2`.
+fn label(t: &ast::TermDecl, i: usize, labels: &mut BTreeSet<String>, cx: &mut Ctxt) -> String {
+    let label = t.label.as_ref().map_or_else(
+        || format!("{}{i}", &t.kw.to_string()[..3]),
+        |l| l.to_string(),
+    );
+    if let Some(l) = &t.label {
+        if !labels.insert(label.clone()) {
+            cx.error(
+                l.span(),
+                format!("the label `{label}` names two terms; labels must be unique"),
+            );
+        }
+    }
+    label
+}
+
+/// The real item's type: f64 or f32 for the emitted code.
+fn real_type(t: &Ident, cx: &mut Ctxt) -> Real {
+    match t.to_string().as_str() {
+        "f64" => Real::F64,
+        "f32" => Real::F32,
+        other => {
+            cx.error(
+                t.span(),
+                format!("unknown real type `{other}`; expected `f32` or `f64`"),
+            );
+            Real::F64
+        }
+    }
+}
+
+/// One part of every declared domain's ends, such as their nodes.
+fn map_ends<T>(ends: &[Option<(End, End)>], part: impl Fn(End, End) -> T) -> Vec<Option<T>> {
+    ends.iter()
+        .map(|d| d.map(|(lo, hi)| part(lo, hi)))
+        .collect()
+}
+
+/// The estimator item's kind: one estimate per parameter (`full`, Theorem 1) or one per term
+/// (`scalar`, Theorem 2); `None` (reported) for another word.
+pub(crate) fn estimator_kind(k: &Ident, cx: &mut Ctxt) -> Option<EstimatorKind> {
+    match k.to_string().as_str() {
+        kw::FULL => Some(EstimatorKind::Full),
+        kw::SCALAR => Some(EstimatorKind::Scalar),
+        other => {
+            cx.error(
+                k.span(),
+                format!("unknown estimator `{other}`; expected `full` or `scalar`"),
+            );
+            None
+        }
+    }
+}
+
+/// A parameter θ_j with its range Θ_j (lowered by the caller), the initial value of its own
+/// estimate (0 when not given) and its adaptation gain.
+pub(crate) fn param(
+    graph: &mut Graph,
+    scope: &Scope,
+    p: &ast::ParamDecl,
+    range: Range,
+    cx: &mut Ctxt,
+) -> Param {
+    let init = p
+        .init
+        .as_ref()
+        .and_then(|e| number(graph, scope, e, cx, "an initial estimate"))
+        .unwrap_or(0.0);
+    Param {
+        name: p.name.clone(),
+        range,
+        init,
+        gain: gain(graph, scope, p.gain.as_ref(), cx),
+    }
+}
+
+/// An adaptation gain: a number > 0, 1 when not given.
+pub(crate) fn gain(graph: &mut Graph, scope: &Scope, e: Option<&Expr>, cx: &mut Ctxt) -> f64 {
+    e.map_or(1.0, |e| positive(graph, scope, e, cx, "a gain"))
+}
+
+/// A product's components g (negated for `-[…] * […]`) and h, as written.
+pub(crate) fn product_components(
+    graph: &mut Graph,
+    scope: &Scope,
+    p: &ast::Product,
+    cx: &mut Ctxt,
+) -> (Vec<Id>, Vec<Id>) {
+    let mut g: Vec<Id> = p.g.iter().map(|e| expr(graph, scope, e, cx)).collect();
+    if p.minus.is_some() {
+        g = g.into_iter().map(|c| graph.neg(c)).collect();
+    }
+    let h = p.h.iter().map(|e| expr(graph, scope, e, cx)).collect();
+    (g, h)
+}
+
+/// Reports a product whose g and h are empty or of different lengths.
+pub(crate) fn product_lengths(p: &ast::Product, cx: &mut Ctxt) {
+    if p.g.is_empty() || p.h.is_empty() {
+        cx.error(p.g_span, "g and h need at least one component each");
+    } else if p.g.len() != p.h.len() {
+        cx.error(
+            p.h_span,
+            format!(
+                "g has {} components and h has {}: g·h needs vectors of one length",
+                p.g.len(),
+                p.h.len()
+            ),
+        );
+    }
+}
+
+/// The bounds of each of a list of bound maps (see [`bound_map`]).
+pub(crate) fn bound_maps(
+    graph: &mut Graph,
+    scope: &Scope,
+    list: &[BoundMap],
+    cx: &mut Ctxt,
+) -> Vec<Vec<Bound>> {
+    list.iter()
+        .map(|b| bound_map(graph, scope, b, cx))
+        .collect()
+}
+
+/// The bounds of one map {θ_j: L_j(x), …}: a name that is not a parameter, or a parameter
+/// given twice, is an error.
 pub(crate) fn bound_map(
     graph: &mut Graph,
     scope: &Scope,
