@@ -15,6 +15,7 @@
 //! mistake on the command line exits 64, so that 2 always means "unknown".
 
 mod bounds;
+mod json;
 mod plot;
 mod progress;
 
@@ -61,6 +62,10 @@ enum Command {
         spec: PathBuf,
         #[command(flatten)]
         proof: ProofArgs,
+        /// `human`: the table as claims are decided; `json`: one document on standard output
+        /// when all are (its schema: README, "Verification").
+        #[arg(long, value_parser = ["human", "json"], default_value = "human")]
+        format: String,
     },
     /// Show every bound of a controller spec, derived or declared: ∂f/∂θ, L, its verdict and
     /// how tight it is.
@@ -198,7 +203,12 @@ fn run(command: Command) -> Result<Status, Failure> {
     match command {
         Command::Generate { spec, output, real } => Ok(generate(&spec, output, true, real)?),
         Command::Check { spec } => Ok(generate(&spec, None, false, None)?),
-        Command::Verify { spec, proof } => Ok(verify(&spec, &proof)?),
+        Command::Verify {
+            spec,
+            proof,
+            format,
+        } if format == "json" => Ok(json::verify(&spec, &proof)?),
+        Command::Verify { spec, proof, .. } => Ok(verify(&spec, &proof)?),
         Command::Bounds { spec, proof } => {
             let (refuted, unknown) = bounds::run(&spec, proof.timeout_ms)?;
             Ok(match (refuted, unknown) {
