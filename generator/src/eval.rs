@@ -44,7 +44,7 @@ impl Env<'_> {
 
 /// Deterministic pseudo-random numbers in [0, 1) (xorshift64) for the numeric identity checks
 /// of plants and regressors at sample points.
-pub(crate) fn unit_samples(mut state: u64) -> impl FnMut() -> f64 {
+pub fn unit_samples(mut state: u64) -> impl FnMut() -> f64 {
     move || {
         state ^= state << 13;
         state ^= state >> 7;

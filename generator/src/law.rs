@@ -81,6 +81,8 @@ pub struct Law {
     /// Per estimate, the f64 box its target lies in when θ ranges over the declared Θ (ends
     /// rounded outward; `None`: unbounded), into which `step` projects it.
     pub projection: Vec<(Option<f64>, Option<f64>)>,
+    /// Per estimate, its target: θ_j, |θ_j|, S = Σ_j θ*_j or S².
+    pub targets: Vec<Id>,
 }
 
 /// Derives the law of a checked model: σ and ē of the law, each term's part in turn (by its
@@ -125,6 +127,7 @@ pub fn derive(model: &mut Model) -> Law {
         .collect();
     Law {
         projection,
+        targets: b.est.targets,
         estimates: b.est.list,
         control,
         rates: b.est.rates,

@@ -194,3 +194,69 @@ fn the_law_follows_the_sign_of_the_range() {
         assert_eq!(nn, nonneg, "{params}");
     }
 }
+
+/// The projection box of every estimate contains its target (θ_j, |θ_j|, S, S²) for every θ
+/// in the declared ranges: projecting can then only bring an estimate closer to it. Sampled
+/// at the ranges' ends and inside, for each estimator.
+#[test]
+fn projection_boxes_contain_the_targets() {
+    use lac_generator::eval::{Env, eval};
+    for estimator in ["full", "scalar"] {
+        let src = format!(
+            "pub controller C {{ signals x; error e: rate 1;
+                params a in [0.5, 2], b in [-3, 1], c in [1, 4], d >= 0, f;
+                linear a * x + f * x;
+                lipschitz nl: b * sin(x) + sin(c * x) + d * tanh(x);
+                product p: [c, b] * [tanh(x), cos(x)];
+                law sign; estimator {estimator}; }}"
+        );
+        let comp = compile_str("SPEC", &src).unwrap_or_else(|d| panic!("{d}"));
+        let law = &comp.law;
+        let ranges: Vec<Range> = comp.model.params.iter().map(|p| p.range).collect();
+        let mut next = lac_generator::eval::unit_samples(5);
+        let mut bounded = 0;
+        for _ in 0..4000 {
+            let theta: Vec<f64> = ranges
+                .iter()
+                .map(|r| match r.bounded() {
+                    Some((lo, hi)) if next() < 0.2 => {
+                        if next() < 0.5 {
+                            lo
+                        } else {
+                            hi
+                        }
+                    }
+                    _ => r.sample(next()),
+                })
+                .collect();
+            let env = Env {
+                params: &theta,
+                ..Env::default()
+            };
+            for (k, (&t, &(lo, hi))) in law.targets.iter().zip(&law.projection).enumerate() {
+                let v = eval(&comp.model.graph, t, &env);
+                let est = &law.estimates[k].field;
+                assert!(
+                    lo.is_none_or(|l| l <= v),
+                    "{estimator}: {est} = {v} below {lo:?}"
+                );
+                assert!(
+                    hi.is_none_or(|h| v <= h),
+                    "{estimator}: {est} = {v} above {hi:?}"
+                );
+                bounded += usize::from(lo.is_some() || hi.is_some());
+            }
+        }
+        assert!(
+            bounded > 4000,
+            "{estimator}: the ranges give boxes ({bounded})"
+        );
+    }
+    // The gradient estimate of a ∈ [0.5, 2] is projected onto exactly that box.
+    let c = compile_str(
+        "SPEC",
+        "pub controller C { signals x; error e: rate 1; params a in [0.5, 2]; linear a * x; law sign; }",
+    )
+    .unwrap();
+    assert_eq!(c.law.projection, [(Some(0.5), Some(2.0))]);
+}
