@@ -73,7 +73,9 @@ where
                     "rate {k} = {got}, reference {w} at x = {xr:?}, e = {er_e}"
                 );
             }
-            // step = control now, then forward Euler on the rates.
+            // step = control now, then forward Euler on the rates, projected into each
+            // estimate's box (the boxes themselves are checked against the targets in
+            // generator/tests/ranges.rs).
             let dt = 1e-3;
             let u_step = to_f64(c.step(&xs, from_f64(e), from_f64(dt)));
             prop_assert!(close(u_step, u, tol));
@@ -84,7 +86,10 @@ where
                 .zip(er.iter().zip(&want.rates))
                 .enumerate()
             {
-                let want_after = before + dt * r;
+                let (lo, hi) = compiled.law.projection[k];
+                let want_after = (before + dt * r)
+                    .max(lo.unwrap_or(f64::NEG_INFINITY))
+                    .min(hi.unwrap_or(f64::INFINITY));
                 prop_assert!(
                     close(to_f64(after), want_after, tol),
                     "estimate {k} after step: {} vs {want_after}",

@@ -60,6 +60,8 @@ pub enum Item {
         rate: Expr,
         /// The known part φ₀(x, e).
         known: Option<Expr>,
+        /// The known input gain b(x) of ė = … + b(x)·u.
+        input: Option<Expr>,
     },
     /// `params …;`
     Params(Ident, Vec<ParamDecl>),
@@ -438,17 +440,22 @@ impl Parse for Item {
                 input.parse::<Token![:]>()?;
                 keyword(input, kw::RATE)?;
                 let rate = input.parse()?;
-                let known = if input.parse::<Option<Token![,]>>()?.is_some() {
-                    keyword(input, kw::KNOWN)?;
-                    Some(input.parse()?)
-                } else {
-                    None
-                };
+                let (mut known, mut gain) = (None, None);
+                while input.parse::<Option<Token![,]>>()?.is_some() {
+                    if peek_keyword(input, kw::INPUT) {
+                        keyword(input, kw::INPUT)?;
+                        gain = Some(input.parse()?);
+                    } else {
+                        keyword(input, kw::KNOWN)?;
+                        known = Some(input.parse()?);
+                    }
+                }
                 Item::Error {
                     kw: head,
                     name,
                     rate,
                     known,
+                    input: gain,
                 }
             }
             kw::PARAMS => Item::Params(head, param_list(input)?),

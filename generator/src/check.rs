@@ -23,6 +23,9 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
             "the known part φ₀ depends on a parameter; move that part into a term",
         );
     }
+    if let Some((b, span)) = model.input {
+        check_input(model, b, span, cx);
+    }
     let mut used = vec![false; model.params.len()];
     for t in 0..model.terms.len() {
         let params = model.term_params(t);
@@ -165,6 +168,61 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
                 }
             }
         }
+    }
+}
+
+/// The input gain b(x) of ė = … + b(x)·u: a function of the signals alone, of one sign and
+/// away from 0 at sample points of their domains (lac-verify proves the sign everywhere), since
+/// u divides by it.
+fn check_input(model: &Model, b: Id, span: Span, cx: &mut Ctxt) {
+    let g = &model.graph;
+    if g.depends_on(b, |v| !matches!(v, Var::Signal(_))) {
+        cx.error(
+            span,
+            "the input gain b(x) may depend on the signals only, not on e or a parameter: u divides by it",
+        );
+        return;
+    }
+    let mut next = crate::eval::unit_samples(0xB0B);
+    let mut first: Option<(f64, String)> = None;
+    for k in 0..512 {
+        let x: Vec<f64> = model
+            .domains
+            .iter()
+            .map(|d| match (d, k) {
+                (Some((lo, _)), 0) => *lo,
+                (Some((_, hi)), 1) => *hi,
+                (Some((lo, hi)), _) => lo + (hi - lo) * next(),
+                (None, _) => 20.0 * next() - 10.0,
+            })
+            .collect();
+        let env = Env {
+            signals: &x,
+            ..Env::default()
+        };
+        let v = eval(g, b, &env);
+        let at: Vec<String> = model
+            .signals
+            .iter()
+            .zip(&x)
+            .map(|(n, v)| format!("{n} = {v}"))
+            .collect();
+        let here = format!("{v} at {}", at.join(", "));
+        let why = match &first {
+            _ if !v.is_finite() || v == 0.0 => Some(format!("the input gain b(x) is {here}")),
+            Some((w, there)) if (*w > 0.0) != (v > 0.0) => {
+                Some(format!("the input gain b(x) changes sign: {there}, {here}"))
+            }
+            _ => None,
+        };
+        if let Some(why) = why {
+            cx.error(
+                span,
+                format!("{why}; it must keep one sign and stay away from 0 on the signals' domains (give them domains where it does)"),
+            );
+            return;
+        }
+        first.get_or_insert((v, here));
     }
 }
 

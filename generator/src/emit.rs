@@ -375,9 +375,19 @@ impl<'a> Emitter<'a> {
         )
     }
 
-    /// `known`: the known part φ₀(x, e).
+    /// `known`: the known part φ₀(x, e); with it, `input`: the known gain b(x) if the spec
+    /// has one.
     fn known_fn(&self) -> String {
-        self.free_fn("known", " The known part φ₀(x, e).", self.law.known, "")
+        let mut s = self.free_fn("known", " The known part φ₀(x, e).", self.law.known, "");
+        if let Some((b, _)) = self.model.input {
+            s.push_str(&self.free_fn(
+                "input",
+                " The known input gain b(x) of ė = −k·e + φ₀ + f + b(x)·u; u divides by it.",
+                b,
+                "",
+            ));
+        }
+        s
     }
 
     /// An associated function computing one expression from the signals, the error and `theta`
@@ -446,6 +456,17 @@ impl<'a> Emitter<'a> {
         let (name, e, r) = (&self.name, &self.e, self.r);
         let (ns, p) = (self.sig.len(), self.model.params.len());
         let (n, m) = (self.law.estimates.len(), self.law.bounds.len());
+        let input = if self.model.input.is_some() {
+            let e0 = self.lit(0.0);
+            let xs = (0..ns)
+                .map(|i| format!("xs[{i}]"))
+                .chain(std::iter::once(e0))
+                .collect::<Vec<_>>()
+                .join(", ");
+            format!("fn input(xs: &[{r}; {ns}]) -> {r} {{ {name}::input({xs}) }}\n")
+        } else {
+            String::new()
+        };
         let xs = (0..ns)
             .map(|i| format!("xs[{i}]"))
             .chain(std::iter::once(e.clone()))
@@ -459,7 +480,7 @@ fn lyapunov(&self, {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::lyapunov(self
 fn model(xs: &[{r}; {ns}], {e}: {r}, theta: &[{r}; {p}]) -> {r} {{ {name}::model({xs}, theta) }}
 fn known(xs: &[{r}; {ns}], {e}: {r}) -> {r} {{ {name}::known({xs}) }}
 fn bounds(xs: &[{r}; {ns}], {e}: {r}) -> [{r}; {m}] {{ {name}::bounds({xs}) }}
-"
+{input}"
         )
     }
 

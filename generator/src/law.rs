@@ -107,7 +107,11 @@ pub fn derive(model: &mut Model) -> Law {
             cites.push(cite);
         }
     }
-    let control = control_law(&mut model.graph, model.known, sigma, b.linear, b.switched);
+    let mut control = control_law(&mut model.graph, model.known, sigma, b.linear, b.switched);
+    if let Some((gain, _)) = model.input {
+        // ė = … + b(x)·u: the law's u divided by the known gain.
+        control = model.graph.div(control, gain);
+    }
     let lyapunov = lyapunov(&mut model.graph, ebar, b.est.v);
     let known = model.known;
     let f = model.f();

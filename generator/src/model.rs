@@ -38,6 +38,10 @@ pub struct Model {
     pub rate: f64,
     /// The known part φ₀(x, e).
     pub known: Id,
+    /// The known input gain b(x) of ė = … + b(x)·u (`input b(x)`), with its place in the
+    /// spec; `None`: b = 1. [`crate::check`] proves nothing but requires it free of θ and e
+    /// and of one sign at sample points; lac-verify proves the sign.
+    pub input: Option<(Id, Span)>,
     /// Unknown parameters θ.
     pub params: Vec<Param>,
     /// Uncertainty terms; f is their sum.
@@ -239,7 +243,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     let mut lw = Lowering::new(cx);
     lw.variables(&d.signals, &d.params);
     lw.consts(&d.consts);
-    let (error, rate, known) = lw.error_item(&spec.name, d.error)?;
+    let (error, rate, known, input) = lw.error_item(&spec.name, d.error)?;
     let params = lw.params(&d.params);
     let law = lw.law(&spec.name, d.law.as_ref());
     let estimator = d
@@ -263,6 +267,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         error,
         rate,
         known,
+        input,
         params,
         terms,
         law,
@@ -275,8 +280,11 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
 /// A signal's declared domain `in [lo, hi]`: the brackets' span and the two ends.
 type DomainDecl = (Span, Expr, Expr);
 
-/// The error item: the error variable e, the rate k and the known part φ₀.
-type ErrorDecl = (Ident, Expr, Option<Expr>);
+/// The error item: the error variable e, the rate k, the known part φ₀ and the input gain b.
+type ErrorDecl = (Ident, Expr, Option<Expr>, Option<Expr>);
+
+/// The lowered error item: e, k, φ₀ and b(x) with its place.
+type ErrorItem = (Ident, f64, Id, Option<(Id, Span)>);
 
 /// The law item: `sign` or `smooth`, with ε.
 type LawDecl = (Ident, Option<Expr>);
@@ -335,10 +343,11 @@ impl Decls {
                 name,
                 rate,
                 known,
+                input,
             } => {
                 once(cx, &kw, self.error.is_some());
                 self.declare(&name, cx);
-                self.error = Some((name, rate, known));
+                self.error = Some((name, rate, known, input));
             }
             Item::Params(_, ps) => {
                 for p in ps {
@@ -453,8 +462,8 @@ impl<'a> Lowering<'a> {
 
     /// The error item of ė = −k·e + φ₀(x, e) + f + u: e in scope, the rate k > 0 of eq. (33)
     /// and the known part φ₀ (0 when not given). Without one lowering stops: `None`.
-    fn error_item(&mut self, name: &Ident, decl: Option<ErrorDecl>) -> Option<(Ident, f64, Id)> {
-        let Some((error, rate, known)) = decl else {
+    fn error_item(&mut self, name: &Ident, decl: Option<ErrorDecl>) -> Option<ErrorItem> {
+        let Some((error, rate, known, input)) = decl else {
             self.cx.error(
                 name.span(),
                 "missing `error e: rate k, known φ₀;`: the error variable of ė = −k·e + φ₀ + f + u",
@@ -469,7 +478,8 @@ impl<'a> Lowering<'a> {
             Some(k) => self.expr(k),
             None => self.graph.constant(0.0),
         };
-        Some((error, rate, known))
+        let input = input.map(|b| (self.expr(&b), b.span()));
+        Some((error, rate, known, input))
     }
 
     /// The parameters θ_j, each with its range Θ_j ([`crate::range::lower`]).

@@ -173,7 +173,11 @@ fn declared_rate(model: &mut Model, plant: &Plant) -> Id {
     let k = g.constant(-model.rate);
     let ke = g.mul(k, plant.error);
     let u = g.var(Var::Input);
-    let sum = g.sum([ke, model.known, f, u]);
+    let bu = match model.input {
+        Some((b, _)) => g.mul(b, u),
+        None => u,
+    };
+    let sum = g.sum([ke, model.known, f, bu]);
     g.substitute(sum, &mut |_, v| match v {
         Var::Signal(i) => Some(plant.signals[usize::from(i)]),
         Var::Error => Some(plant.error),
@@ -195,6 +199,7 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
     let g = &mut model.graph;
     let diff = g.sub(plant_rate, declared);
     let du = derivative(g, plant_rate, Var::Input).ok();
+    let gain = derivative(g, declared, Var::Input).ok();
     let zero_u = |g: &mut Graph, id: Id| {
         g.substitute(id, &mut |g, v| (v == Var::Input).then(|| g.constant(0.0)))
     };
@@ -232,9 +237,15 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
             .collect();
         let point = point.join(", ");
         let coef = du.map_or(f64::NAN, &at);
-        let why = if (coef - 1.0).abs() > 1e-9 {
+        let want = gain.map_or(f64::NAN, &at);
+        let why = if (coef - want).abs() > 1e-9 * (1.0 + want.abs()) {
+            let item = if model.input.is_some() {
+                "the error item's `input` b(x)"
+            } else {
+                "1; a known gain is written `error e: rate k, input b(x)`"
+            };
             format!(
-                "u enters the plant's ė with coefficient {coef} at {point}; the error dynamics need ė = … + u (coefficient 1)"
+                "u enters the plant's ė with coefficient {coef} at {point}; the spec's error dynamics ė = … + b(x)·u give {want} (b is {item})"
             )
         } else if (at(p_theta) - at(d_theta)).abs() > 1e-9 * scale {
             format!(

@@ -10,6 +10,8 @@ pub const ERROR: &str = "error";
 pub const RATE: &str = "rate";
 /// `known φ₀` inside `error`.
 pub const KNOWN: &str = "known";
+/// `input b(x)` in the error item: ė = −k·e + φ₀ + f + b(x)·u.
+pub const INPUT: &str = "input";
 /// `params a >= 0, b;` — the unknown parameters θ.
 pub const PARAMS: &str = "params";
 /// `init θ̂(0)` after a parameter or term.

@@ -235,7 +235,31 @@ pub fn claims(compiled: &Compiled) -> Problem {
             }
         }
     }
+    if let Some((b, span)) = model.input {
+        let claim = input_sign(&mut pb, b, location(span));
+        pb.claims.push(claim);
+    }
     pb
+}
+
+/// The input gain keeps its sign: b(x) > 0 (or < 0, as at the domains' midpoints), strictly,
+/// everywhere — u divides by it, and ė = … + b(x)·u needs it nonzero.
+fn input_sign(pb: &mut Problem, b: Id, at: Location) -> Claim {
+    let mid: Vec<f64> = pb
+        .domains
+        .iter()
+        .map(|d| d.map_or(0.0, |(lo, hi)| lo + (hi - lo) / 2.0))
+        .collect();
+    let env = lac_generator::eval::Env {
+        signals: &mid,
+        ..Default::default()
+    };
+    let zero = pb.graph.constant(0.0);
+    if lac_generator::eval::eval(&pb.graph, b, &env) < 0.0 {
+        plain_strict("input: b(x) < 0".into(), "b(x) < 0".into(), at, b, zero)
+    } else {
+        plain_strict("input: b(x) > 0".into(), "0 < b(x)".into(), at, zero, b)
+    }
 }
 
 fn product_f(g: &mut Graph, gs: &[Id], hs: &[Id]) -> Id {

@@ -96,7 +96,7 @@ fn v_dot<C: Controller<Real = f64> + Clone>(
     theta: &C::Params,
 ) -> (f64, f64) {
     let u = c.control(x, e);
-    let e_dot = -C::RATE * e + C::known(x, e) + C::model(x, e, theta) + u;
+    let e_dot = -C::RATE * e + C::known(x, e) + C::model(x, e, theta) + C::input(x) * u;
     let r = c.rates(x, e);
     let est = c.estimates();
     let norm = e_dot.abs() + r.as_ref().iter().map(|v| v.abs()).sum::<f64>();
@@ -329,7 +329,7 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
         let rhs = |t: f64, e: f64| {
             let mut xs = C::Signals::default();
             sig.at(t, xs.as_mut());
-            -C::RATE * e + C::known(&xs, e) + C::model(&xs, e, &theta) + u
+            -C::RATE * e + C::known(&xs, e) + C::model(&xs, e, &theta) + C::input(&xs) * u
         };
         let mut cost = euler;
         for i in 0..sub {

@@ -158,6 +158,12 @@ pub trait Controller {
     fn model(x: &Self::Signals, e: Self::Real, theta: &Self::Params) -> Self::Real;
     /// The known part φ₀(x, e).
     fn known(x: &Self::Signals, e: Self::Real) -> Self::Real;
+    /// The known input gain b(x) of ė = −k·e + φ₀ + f + b(x)·u (1 unless the spec says
+    /// `input b(x)`).
+    fn input(x: &Self::Signals) -> Self::Real {
+        let _ = x;
+        Self::Real::ONE
+    }
     /// The bounds L(x).
     fn bounds(x: &Self::Signals, e: Self::Real) -> Self::Bounds;
     /// The current estimates.
