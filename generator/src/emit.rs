@@ -732,7 +732,7 @@ fn constant_roots(model: &Model, law: &Law) -> Vec<(&'static str, Vec<Id>)> {
 
 /// A constant for a message: its f64 value, or for an exact one beyond f64 its magnitude
 /// (`≈ 1.000e400`).
-fn approx(c: &Constant) -> String {
+pub(crate) fn approx(c: &Constant) -> String {
     match &c.exact {
         Some(q) if !c.value.is_finite() => {
             let digits = |n: &num_bigint::BigInt| n.magnitude().to_string();

@@ -163,7 +163,7 @@ pub fn expand(tokens: TokenStream) -> TokenStream {
     let text = tokens.to_string();
     let body = match ast::item_kind(&tokens) {
         Some(ast::ItemKind::Robot) => {
-            robot::compile(tokens).map(|mut c| robot::emit::emit(&mut c, &text))
+            robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))
         }
         _ => compile(tokens).and_then(|c| emit::emit(&c.model, &c.law, &text)),
     };

@@ -31,8 +31,7 @@
 //! `tests/mutation-corpus/` with a comment line saying what failed; every file there is
 //! re-checked on each run. A stack overflow aborts before anything is written: such an input
 //! goes into the corpus by hand. An accepted mutant whose code does not compile is written
-//! there as found (shrinking would take a build per step); the ones the generator does not
-//! refuse yet wait in `tests/mutation-corpus/open/`, under an ignored test.
+//! there as found (shrinking would take a build per step).
 
 use std::fmt::Write as _;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -1098,7 +1097,7 @@ fn mutants_of_every_spec_never_panic_and_every_error_is_located() {
         failures.join("\n")
     );
     assert!(uncompiled.is_empty(), "{}", uncompiled.join("\n"));
-    // The default run has accepted mutants to compile in most classes (with this seed, 14 of 19).
+    // The default run has accepted mutants to compile in most classes (with this seed, 15 of 19).
     let classes_compiled = classes.values().filter(|c| !c.sample.is_empty()).count();
     if count >= 1_500 {
         assert!(
@@ -1163,23 +1162,6 @@ fn every_input_of_the_mutation_corpus_now_passes() {
     assert!(
         bad.is_empty(),
         "corpus inputs that fail again:\n{}",
-        bad.join("\n")
-    );
-}
-
-/// Inputs the heavy run found that `generate` accepts but whose code does not compile, not yet
-/// fixed in the generator (each file's first line says what): robot specs with a parameter
-/// where only q, q̇ may appear, q̇ where only q or t may, and an ε whose derived constant
-/// overflows. Each must become a located error or compile; then it moves up into the corpus.
-#[test]
-#[ignore = "open: robot specs whose generated code does not compile (mutation-corpus/open/)"]
-fn the_open_inputs_are_rejected_or_compile() {
-    let (inputs, _, bad) = check_corpus(&corpus_dir().join("open"), "open");
-    assert!(inputs > 0);
-    assert!(
-        bad.is_empty(),
-        "{} of {inputs} open inputs still fail:\n{}",
-        bad.len(),
         bad.join("\n")
     );
 }
@@ -1309,4 +1291,110 @@ fn a_raw_identifier_is_an_error_at_its_place() {
         out.contains("compile_error") && out.contains("raw identifier"),
         "{out}"
     );
+}
+
+/// Robot specs the heavy run found accepted with code that did not compile (`theta`, `dq2` or
+/// `inf` not in scope: a parameter where the law has only q and q̇, q̇ where only q or t is, an
+/// ε whose derived ((√3−1)ε)² overflows): each `uncompilable-robot-*.lac` of the corpus is now
+/// one error, at the offending token, saying what the item may depend on.
+#[test]
+fn the_uncompilable_robot_inputs_are_errors_at_the_offending_token() {
+    // (file, the line's item, the token on that line, the message's start)
+    let cases = [
+        (
+            "uncompilable-robot-eps-1e308.lac",
+            "law smooth",
+            "1e308",
+            "a derived constant overflows f64: ε must be at most 1.831e154",
+        ),
+        (
+            "uncompilable-robot-parameter-in-coriolis.lac",
+            "coriolis",
+            "d1",
+            "C(q, q̇) may depend on q, q̇ and the parameters a only, not on θ (`d1` is a parameter of the nonlinear friction",
+        ),
+        (
+            "uncompilable-robot-parameter-in-friction-sign.lac",
+            "friction",
+            "w1",
+            "the friction Zα may depend on q, q̇ and the parameters α only, not on θ (`w1`",
+        ),
+        (
+            "uncompilable-robot-parameter-in-product-bound.lac",
+            "nonlinear 2",
+            "d1^2",
+            "bounds must be functions of q and q̇ alone, not of θ (`d1`",
+        ),
+        (
+            "uncompilable-robot-velocity-in-desired.lac",
+            "desired",
+            "dq2",
+            "the desired trajectory q_d(t) may depend on t only, not on q̇ (`dq2` is a joint velocity)",
+        ),
+        (
+            "uncompilable-robot-velocity-in-inertia.lac",
+            "inertia",
+            "dq2",
+            "H(q) may depend on q and the parameters a only, not on q̇ (`dq2` is a joint velocity)",
+        ),
+    ];
+    for (file, item, token, message) in cases {
+        let src = std::fs::read_to_string(corpus_dir().join(file)).expect(file);
+        let (line, text) = src
+            .lines()
+            .enumerate()
+            .find(|(_, l)| l.trim_start().starts_with(item))
+            .unwrap_or_else(|| panic!("{file}: no `{item}` line"));
+        let col = text[..text.find(token).expect("the token is on the line")]
+            .chars()
+            .count()
+            + 1;
+        for d in [
+            lac_generator::generate_str(FILE, &src).err(),
+            lac_generator::robot::compile_str(FILE, &src).err(),
+        ] {
+            let d = d.unwrap_or_else(|| panic!("{file} is accepted"));
+            assert_eq!(d.items.len(), 1, "{file}: {d}");
+            let (l, c, msg) = &d.items[0];
+            assert_eq!((*l, *c), (line + 1, col), "{file}: {d}");
+            assert!(msg.starts_with(message), "{file}: {d}");
+        }
+    }
+}
+
+/// What the new robot errors leave allowed compiles: ε at both ends of its range (the derived
+/// ((√3−1)ε)² just within f64), and a friction weight and a q̈_d just within f64.
+#[test]
+fn robot_specs_at_the_edges_of_what_is_allowed_compile() {
+    let (lo, hi) = lac_generator::robot::law::Arc::eps_range();
+    let eps = format!("eps = [{lo:e}, {hi:e}]");
+    let cases = [
+        (
+            "eps_89",
+            spec("arm2_89.lac").replace("eps = [0.05, 0.05]", &eps),
+        ),
+        (
+            "eps_95",
+            spec("arm2_95.lac").replace("eps = [0.05, 0.05]", &eps),
+        ),
+        (
+            "weight_95",
+            spec("arm2_95.lac")
+                .replacen("g: [{d1: 1}]", "g: [{d1: 1e154}]", 1)
+                .replacen("hbar: 1;", "hbar: 1e154;", 1),
+        ),
+        (
+            "desired_95",
+            spec("arm2_95.lac").replace("cos(t))", "cos(1e150 * t))"),
+        ),
+    ];
+    let mut code = Vec::new();
+    for (name, text) in cases {
+        match outcome(text.as_bytes()) {
+            Outcome::Accepted(c) => code.push((name.to_owned(), c)),
+            other => panic!("{name} is not accepted: {other:?}"),
+        }
+    }
+    let failing = compile_cases("edges", &code).unwrap_or_else(|e| panic!("{e}"));
+    assert!(failing.is_empty(), "{failing:?}");
 }

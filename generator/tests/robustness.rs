@@ -1,7 +1,9 @@
 //! Inputs that used to crash the front end: robot specs of the wrong size (an index out of
 //! bounds in lowering or in the law), specs nested deep enough to overflow the parser's stack, a
-//! controller that mentions the word `robot`, and files that are not UTF-8. Each must give a
-//! located error (or the right result), never a panic or an abort.
+//! controller that mentions the word `robot`, and files that are not UTF-8; and robot specs
+//! that used to generate code that did not compile: a name where the item may not depend on it
+//! (a parameter in C, q̇ in H or q_d(t)), a derived constant beyond f64. Each must give a
+//! located error (or the right result), never a panic, an abort or code that does not compile.
 
 use std::path::PathBuf;
 
@@ -302,6 +304,225 @@ fn robot_specs_with_items_deleted_or_joints_changed_never_panic() {
         }
     }
     assert!(tried > 50, "only {tried} mutants");
+}
+
+// ---- what each robot item may depend on ----
+
+/// A two-joint robot with an item of every kind: the base of the mistakes below.
+const ARM: &str = "pub robot A {
+    joints 2;
+    params a1, a2;
+    inertia [[a1 + a2 * cos(q2), 0], [0, a2]];
+    coriolis [[a2 * sin(q2) * dq2, 0], [0, 0]];
+    gravity [a1 * cos(q1), 0];
+    alpha fc, fv;
+    friction [fc * sgn(dq1), fv * dq2];
+    theta d >= 0, w >= 0;
+    nonlinear 1: [d] * [sgn(dq1) * exp(-dq1^2 * w)] bounds g: [{d: 1}], h: [{w: dq1^2}], hbar: 1;
+    law smooth(eps = [0.05, 0.05]);
+    desired q1 = 1 - cos(t), q2 = sin(t);
+}
+";
+
+/// [`ARM`] with `old` replaced by `new`.
+fn arm(old: &str, new: &str) -> String {
+    assert!(ARM.contains(old), "`{old}` is not in the base spec");
+    ARM.replacen(old, new, 1)
+}
+
+/// Asserts that `spec` fails with exactly one error, `message`, at `at` (from `from` on).
+fn assert_only_error_at(spec: &str, from: &str, at: &str, message: &str) {
+    let d = robot_errors(spec);
+    assert_eq!(d.items.len(), 1, "{d}");
+    assert_error_at(&d, spec, from, at, message);
+}
+
+#[test]
+fn the_base_arm_generates() {
+    lac_generator::generate_str("r.lac", ARM).unwrap_or_else(|d| panic!("{d}"));
+}
+
+#[test]
+fn a_name_an_item_may_not_depend_on_is_an_error_at_that_name() {
+    let h = "H(q) may depend on q and the parameters a only, not on";
+    let c = "C(q, q̇) may depend on q, q̇ and the parameters a only, not on";
+    let g = "g(q) may depend on q and the parameters a only, not on";
+    let z = "the friction Zα may depend on q, q̇ and the parameters α only, not on";
+    let l = "bounds must be functions of q and q̇ alone, not of";
+    let bar = "Remark 2's ḡ and h̄ must be functions of q and q̇ alone, not of";
+    let qd = "the desired trajectory q_d(t) may depend on t only, not on";
+    let velocity = "q̇ (`dq1` is a joint velocity)";
+    let theta_d = "θ (`d` is a parameter of the nonlinear friction, which enters through `nonlinear` terms only)";
+    let theta_w = "θ (`w` is a parameter of the nonlinear friction";
+    let a1 = "the parameters a (`a1` is a dynamic parameter, which enters through `inertia`, `coriolis` and `gravity` only)";
+    let fc = "α (`fc` is a linear friction parameter, which enters through `friction` only)";
+    // (old, new, the offending name in `new`, the message)
+    let cases = [
+        (
+            "[0, a2]]",
+            "[0, a2 * cos(dq1)]]",
+            "dq1",
+            format!("{h} {velocity}"),
+        ),
+        (
+            "a1 + a2 * cos(q2)",
+            "a1 + fc * a2",
+            "fc",
+            format!("{h} {fc}"),
+        ),
+        (
+            "a2 * sin(q2) * dq2",
+            "a2 * sin(q2) * d",
+            "d",
+            format!("{c} {theta_d}"),
+        ),
+        (
+            "a1 * cos(q1)",
+            "a1 * cos(q1) * dq1",
+            "dq1",
+            format!("{g} {velocity}"),
+        ),
+        ("fv * dq2", "fv * dq2 * a1", "a1", format!("{z} {a1}")),
+        (
+            "fc * sgn(dq1)",
+            "fc * sgn(w)",
+            "w",
+            format!("{z} {theta_w}"),
+        ),
+        (
+            "{w: dq1^2}",
+            "{w: dq1^2 * d}",
+            "d}",
+            format!("{l} {theta_d}"),
+        ),
+        ("{d: 1}", "{d: abs(a1)}", "a1", format!("{l} {a1}")),
+        ("hbar: 1", "hbar: w", "w", format!("{bar} {theta_w}")),
+        (
+            "sin(t)",
+            "sin(t) + q1",
+            "q1",
+            format!("{qd} q (`q1` is a joint position)"),
+        ),
+        (
+            "1 - cos(t)",
+            "1 - cos(t * dq1)",
+            "dq1",
+            format!("{qd} {velocity}"),
+        ),
+        ("1 - cos(t)", "1 - cos(t * a1)", "a1", format!("{qd} {a1}")),
+    ];
+    for (old, new, name, message) in cases {
+        assert_only_error_at(&arm(old, new), new, name, &message);
+    }
+}
+
+#[test]
+fn a_given_regressor_may_not_depend_on_a_parameter() {
+    let y = "regressor [[ddqr1 + cos(q1), cos(q2) * ddqr1 + sin(q2) * dq2 * dqr1], [0, ddqr2]];";
+    let good = arm("    law smooth", &format!("    {y}\n    law smooth"));
+    lac_generator::robot::compile_str("r.lac", &good).unwrap_or_else(|d| panic!("{d}"));
+    for (bad, name, kind) in [
+        ("[0, fc * ddqr2]", "fc", "α (`fc`"),
+        ("[0, ddqr2 + 0 * w]", "w", "θ (`w`"),
+        ("[a2, ddqr2]", "a2", "the parameters a (`a2`"),
+    ] {
+        let spec = good.replace("[0, ddqr2]", bad);
+        assert_only_error_at(
+            &spec,
+            bad,
+            name,
+            &format!(
+                "the regressor Y may depend on q, q̇, q̇_r (`dqr…`) and q̈_r (`ddqr…`) only, not on {kind}"
+            ),
+        );
+    }
+}
+
+#[test]
+fn a_friction_with_a_part_free_of_alpha_is_an_error() {
+    let spec = arm("fv * dq2]", "fv * dq2 + dq2]");
+    assert_only_error_at(
+        &spec,
+        "fv * dq2 +",
+        "fv",
+        "joint 2 of the friction Zα has a part free of α",
+    );
+}
+
+#[test]
+fn a_desired_trajectory_needs_two_derivatives_within_f64() {
+    let spec = arm("sin(t)", "abs(sin(t))");
+    assert_only_error_at(
+        &spec,
+        "q2 =",
+        "abs",
+        "q_d(t) must be twice differentiable in t",
+    );
+    // q̈_d of sin(1e300·t) is −1e600·sin(1e300·t); q̇_d's 1e300 still fits.
+    let spec = arm("sin(t)", "sin(1e300 * t)");
+    assert_only_error_at(
+        &spec,
+        "q2 =",
+        "sin",
+        "a derived constant overflows f64: q̈_d(t) of this trajectory holds",
+    );
+    let spec = arm("sin(t)", "sin(1e150 * t)");
+    lac_generator::generate_str("r.lac", &spec).unwrap_or_else(|d| panic!("{d}"));
+}
+
+#[test]
+fn eps_must_keep_the_constants_of_the_smooth_law_within_f64() {
+    use lac_generator::robot::law::Arc;
+    let (lo, hi) = Arc::eps_range();
+    // The range is exact: its ends fit, the next numbers out do not.
+    assert!(Arc::new(lo).fits() && Arc::new(hi).fits(), "{lo:e} {hi:e}");
+    assert!(!Arc::new(lo.next_down()).fits() && !Arc::new(hi.next_up()).fits());
+    // The limits the messages below show are themselves allowed.
+    assert!(Arc::new(2.038e-154).fits() && Arc::new(1.831e154).fits());
+    let spec = arm("eps = [0.05, 0.05]", "eps = [0.05, 1e155]");
+    assert_only_error_at(
+        &spec,
+        "eps",
+        "1e155",
+        "a derived constant overflows f64: ε must be at most 1.831e154, since c(s) of eq. (79) needs ((√3−1)ε)², which is inf for ε = 1e155",
+    );
+    let spec = arm("eps = [0.05, 0.05]", "eps = [1e-155, 0.05]");
+    assert_only_error_at(
+        &spec,
+        "eps",
+        "1e-155",
+        "a derived constant underflows f64: ε must be at least 2.038e-154",
+    );
+    let spec = arm("eps = [0.05, 0.05]", &format!("eps = [{lo:e}, {hi:e}]"));
+    let g = lac_generator::generate_str("r.lac", &spec).unwrap_or_else(|d| panic!("{d}"));
+    let words = g.code.split(|c: char| !c.is_alphanumeric() && c != '_');
+    assert!(!words.clone().any(|w| w == "inf"), "{}", g.code);
+}
+
+#[test]
+fn a_friction_weight_beyond_f64_is_an_error_at_the_name() {
+    // w₂ = ‖h₀‖*·L + ‖g₀‖·ℓ with h̄ = L = 1e300: 1e600.
+    let spec = arm("{d: 1}", "{d: 1e300}").replace("hbar: 1;", "hbar: 1e300;");
+    lac_generator::robot::compile_str("r.lac", &spec).unwrap_or_else(|d| panic!("{d}"));
+    let d = lac_generator::generate_str("r.lac", &spec)
+        .err()
+        .expect("1e600 is no f64");
+    assert_eq!(d.items.len(), 1, "{d}");
+    assert_error_at(
+        &d,
+        &spec,
+        "robot",
+        "A",
+        "a derived constant overflows f64: the friction weights (eq. 70) would hold ≈ 1.000e600",
+    );
+    let expanded = lac_generator::expand(spec.parse().unwrap()).to_string();
+    assert!(
+        expanded.contains("compile_error") && expanded.contains("the friction weights"),
+        "{expanded}"
+    );
+    // Each alone fits: 1e300.
+    let spec = arm("{d: 1}", "{d: 1e300}");
+    lac_generator::generate_str("r.lac", &spec).unwrap_or_else(|d| panic!("{d}"));
 }
 
 // ---- one decision point: the item keyword ----

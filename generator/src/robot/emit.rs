@@ -9,7 +9,6 @@
 
 use std::fmt::Write;
 
-use crate::diff::derivative;
 use crate::emit::{
     array, array_accessors, default_impl, doc_attrs, estimate_fields, estimates_const, field_names,
     impl_block, names_const, new_fn, print_roots, self_fields, spec_const, struct_head,
@@ -22,15 +21,47 @@ use super::CompiledRobot;
 use super::law::RobotLaw;
 use super::lower::{Robot, RobotLawKind};
 
-/// The controller's items as Rust source (not formatted).
-pub fn emit(c: &mut CompiledRobot, spec_text: &str) -> String {
-    let desired = desired_derivatives(c);
+/// The controller's items as Rust source (not formatted), or the error at the robot's name when
+/// the code could not compile: a constant beyond f64 that the law made of the spec's numbers
+/// (such as a friction weight L·ℓ of a `nonlinear` term).
+pub fn emit(c: &CompiledRobot, spec_text: &str) -> Result<String, syn::Error> {
+    check_constants(c)?;
     let cx = RobotEmitter::new(&c.robot, &c.law);
     let mut s = cx.struct_item();
-    s.push_str(&cx.inherent_impl(spec_text, desired));
+    s.push_str(&cx.inherent_impl(spec_text, desired(&c.robot)));
     s.push_str(&default_impl(&cx.name));
     s.push_str(&cx.manipulator_impl());
-    s
+    Ok(s)
+}
+
+/// Every constant the emitted code holds must be finite. The spec's own numbers are checked at
+/// their token when lowered, and so are ε and q_d(t) with its derivatives; this catches what the
+/// law makes of the rest.
+fn check_constants(c: &CompiledRobot) -> Result<(), syn::Error> {
+    let (robot, law) = (&c.robot, &c.law);
+    let flat = |m: &[Vec<Id>]| m.concat();
+    let mut model = [flat(&robot.inertia), flat(&robot.coriolis)].concat();
+    model.extend(robot.gravity.iter().chain(&robot.friction).chain(&law.f_n));
+    let weights = law.weights.iter().flatten().flat_map(|&(w1, w2)| [w1, w2]);
+    let emitted = [
+        ("the friction weights (eq. 70)", weights.collect()),
+        ("the torque τ", law.torque.clone()),
+        ("the update laws", law.rates.clone()),
+        ("V", vec![law.lyapunov]),
+        ("the model H, C, g and the friction", model),
+        ("the desired trajectory", robot.desired.concat()),
+    ];
+    for (what, roots) in emitted {
+        if let Some(shown) = super::unfit_constant(&robot.graph, &roots) {
+            return Err(syn::Error::new(
+                robot.name.span(),
+                format!(
+                    "a derived constant overflows f64: {what} would hold {shown}, which emitted code cannot; the spec's numbers, and what the law makes of them (such as the friction weights L·ℓ of a `nonlinear` term), must stay within ±1.7976931348623157e308 (f64::MAX)"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Every method's inputs, in argument order.
@@ -497,27 +528,17 @@ fn vector_inline(items: &[String], n: usize) -> String {
 }
 
 /// q_d, q̇_d, q̈_d per joint when the spec gives a desired trajectory.
-fn desired_derivatives(c: &mut CompiledRobot) -> Option<[Vec<Id>; 3]> {
-    let r = &mut c.robot;
-    if r.desired.iter().all(|&d| r.graph.as_const(d) == Some(0.0)) {
-        return None;
-    }
-    let d0 = r.desired.clone();
-    let d1: Vec<Id> = d0
+fn desired(r: &Robot) -> Option<[Vec<Id>; 3]> {
+    let given = r.desired[0]
         .iter()
-        .map(|&d| derivative(&mut r.graph, d, Var::Time).ok())
-        .collect::<Option<_>>()?;
-    let d2: Vec<Id> = d1
-        .iter()
-        .map(|&d| derivative(&mut r.graph, d, Var::Time).ok())
-        .collect::<Option<_>>()?;
-    Some([d0, d1, d2])
+        .any(|&d| r.graph.as_const(d) != Some(0.0));
+    given.then(|| r.desired.clone())
 }
 
 /// Generates a robot spec's controller, formatted, with the generated-file header.
 pub fn generate_str(file: &str, source: &str) -> Result<crate::Generated, crate::Diagnostics> {
-    let mut c = super::compile_str(file, source)?;
-    let body = emit(&mut c, source.trim());
+    let c = super::compile_str(file, source)?;
+    let body = emit(&c, source.trim()).map_err(|e| crate::Diagnostics::new(file, source, e))?;
     let code = crate::finish(file, source, &body)?;
     let law = law_text(&c);
     Ok(crate::Generated {

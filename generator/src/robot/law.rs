@@ -90,23 +90,59 @@ pub struct RobotLaw {
     pub cites: &'static str,
 }
 
+/// The constants c(s) of eq. (79) is built from, for one joint's ε: the line √3·|s| meets the arc
+/// tangentially at κ = (√3−1)ε/2, the arc has radius r = (√3−1)ε and centre height b = (2−√3)ε.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Arc {
+    /// κ, where the line meets the arc (also the width of sat(s/κ), eq. 84).
+    pub kappa: f64,
+    /// r², as emitted.
+    pub r2: f64,
+    /// b.
+    pub b: f64,
+}
+
+impl Arc {
+    /// The constants for ε.
+    pub fn new(eps: f64) -> Arc {
+        let r3 = 3f64.sqrt();
+        let r = (r3 - 1.0) * eps;
+        Arc {
+            kappa: r / 2.0,
+            r2: r * r,
+            b: (2.0 - r3) * eps,
+        }
+    }
+
+    /// Whether every constant is a normal f64 (finite, and not so small that it lost its
+    /// precision or became 0), as the emitted law needs.
+    pub fn fits(&self) -> bool {
+        [self.kappa, self.r2, self.b].iter().all(|x| x.is_normal())
+    }
+
+    /// The smallest and the largest ε whose constants all fit (r² = ((√3−1)ε)² decides both).
+    pub fn eps_range() -> (f64, f64) {
+        let r3m1 = 3f64.sqrt() - 1.0;
+        (f64::MIN_POSITIVE.sqrt() / r3m1, f64::MAX.sqrt() / r3m1)
+    }
+}
+
 /// c_i(s) of eq. (79) written as min(√3·|s|, b + √(r² − (clamp(|s|, κ, ε) − ε)²)) with its sign:
 /// the two pieces meet tangentially at κ = (√3−1)ε/2, and the arc reaches ε at |s| = ε.
 pub fn c_of_s(g: &mut Graph, s: Id, eps: f64) -> Id {
     let r3 = 3f64.sqrt();
-    let kappa = (r3 - 1.0) * eps / 2.0;
-    let (r, b) = ((r3 - 1.0) * eps, (2.0 - r3) * eps);
+    let consts = Arc::new(eps);
     let a = g.call(Fun::Abs, s);
-    let k = g.constant(kappa);
+    let k = g.constant(consts.kappa);
     let e = g.constant(eps);
     let lo = g.max(a, k);
     let cl = g.min(lo, e);
     let d = g.sub(cl, e);
     let d2 = g.powi(d, 2);
-    let r2 = g.constant(r * r);
+    let r2 = g.constant(consts.r2);
     let inside = g.sub(r2, d2);
     let root = g.call(Fun::Sqrt, inside);
-    let bb = g.constant(b);
+    let bb = g.constant(consts.b);
     let arc = g.add(bb, root);
     let c3 = g.constant(r3);
     let line = g.mul(c3, a);
@@ -255,7 +291,7 @@ impl BoundaryLayer {
                     let shift = g.div(c, r3);
                     out.s_bar[i] = g.sub(s[i], shift);
                     out.qrd_eps[i] = g.add(sliding.qrd[i], shift);
-                    let kappa = g.constant((3f64.sqrt() - 1.0) * eps[i] / 2.0);
+                    let kappa = g.constant(Arc::new(eps[i]).kappa);
                     let ratio = g.div(s[i], kappa);
                     out.sigma.push(g.call(Fun::Sat, ratio));
                 }

@@ -1,6 +1,9 @@
 //! Lowering a robot spec: joint variables, the three parameter groups (a, α, θ), H, C, g, Zα,
 //! f_N, gains; the regressor Y(q, q̇, q̇_r, q̈_r) = ∂(H q̈_r + C q̇_r + g)/∂a and Z = ∂(Zα)/∂α are
 //! derived symbolically, and a model that is not linear in a (or α) is rejected at its span.
+//! Every item's expressions may name only what the item may depend on (`depends`: H(q)
+//! no q̇, C and g no α or θ, …), each error at the offending name; q_d(t) is differentiated here,
+//! and ε checked against the constants of c(s), so what is emitted later can compile.
 //!
 //! Variables: q_i = Signal(i), q̇_i = Signal(n+i), q_d,i = Signal(2n+i), q̇_d,i = Signal(3n+i),
 //! q̈_d,i = Signal(4n+i), and while deriving Y, q̇_r,i = Signal(5n+i), q̈_r,i = Signal(6n+i).
@@ -14,6 +17,8 @@ use std::collections::BTreeMap;
 use proc_macro2::Span;
 use syn::Ident;
 
+use super::depends::{self, Layout, Rule};
+use super::law::Arc;
 use super::syntax::{RobotItem, RobotSpec};
 use crate::ast::{Expr, ParamDecl, Product};
 use crate::auto;
@@ -96,8 +101,8 @@ pub struct Robot {
     pub estimator: EstimatorKind,
     /// True values of all parameters (NaN where not given).
     pub truth: Vec<f64>,
-    /// q_d,i(t) in Var::Time, if given.
-    pub desired: Vec<Id>,
+    /// q_d,i(t), q̇_d,i(t) and q̈_d,i(t) per joint in Var::Time (all 0 where not given).
+    pub desired: [Vec<Id>; 3],
     /// Every expression.
     pub graph: Graph,
 }
@@ -452,6 +457,8 @@ struct Lowering<'a> {
     base: Scope,
     cx: &'a mut Ctxt,
     n: usize,
+    /// How the variables are numbered, for what each item may depend on.
+    layout: Layout,
     zero: Id,
 }
 
@@ -462,6 +469,13 @@ impl Lowering<'_> {
 
     fn exprs(&mut self, v: &[Expr]) -> Vec<Id> {
         v.iter().map(|e| self.expr(e)).collect()
+    }
+
+    /// An expression of an item that may depend on what `rule` allows only: a name out of place
+    /// is reported at its token ([`depends::check`]), then the expression is lowered.
+    fn restricted(&mut self, e: &Expr, rule: &Rule) -> Id {
+        depends::check(e, &self.scope, self.layout, rule, self.cx);
+        self.expr(e)
     }
 
     fn positive(&mut self, e: &Expr, what: &str) -> f64 {
@@ -486,18 +500,23 @@ impl Lowering<'_> {
         }
     }
 
-    /// An n×n matrix of the spec (its shape checked), or zeros.
-    fn matrix(&mut self, m: Option<&MatrixDecl>) -> Vec<Vec<Id>> {
+    /// An n×n matrix of the spec (its shape checked) whose entries depend on what `rule`
+    /// allows, or zeros.
+    fn matrix(&mut self, m: Option<&MatrixDecl>, rule: &Rule) -> Vec<Vec<Id>> {
         match m {
-            Some((_, rows)) => rows.iter().map(|(_, r)| self.exprs(r)).collect(),
+            Some((_, rows)) => rows
+                .iter()
+                .map(|(_, r)| r.iter().map(|e| self.restricted(e, rule)).collect())
+                .collect(),
             None => vec![vec![self.zero; self.n]; self.n],
         }
     }
 
-    /// An n-vector of the spec (its length checked), or zeros.
-    fn vector(&mut self, v: Option<&(Span, Vec<Expr>)>) -> Vec<Id> {
+    /// An n-vector of the spec (its length checked) whose entries depend on what `rule` allows,
+    /// or zeros.
+    fn vector(&mut self, v: Option<&(Span, Vec<Expr>)>, rule: &Rule) -> Vec<Id> {
         match v {
-            Some((_, v)) => self.exprs(v),
+            Some((_, v)) => v.iter().map(|e| self.restricted(e, rule)).collect(),
             None => vec![self.zero; self.n],
         }
     }
@@ -527,21 +546,14 @@ impl Lowering<'_> {
             }
             let h = self.exprs(&p.h);
             let (g_bounds, h_bounds) = match (&p.g_bounds, &p.h_bounds) {
-                (Some(gb), Some(hb)) => {
-                    let mut maps = |list: &[crate::ast::BoundMap]| -> Vec<Vec<Bound>> {
-                        list.iter()
-                            .map(|b| bound_map(&mut self.graph, &self.scope, b, self.cx))
-                            .collect()
-                    };
-                    (maps(&gb.1), maps(&hb.1))
-                }
+                (Some(gb), Some(hb)) => (self.bound_maps(&gb.1), self.bound_maps(&hb.1)),
                 _ => (
                     self.derived_bounds(&g, p.g_span, params),
                     self.derived_bounds(&h, p.h_span, params),
                 ),
             };
-            let gbar = p.gbar.as_ref().map(|e| self.expr(e));
-            let hbar = p.hbar.as_ref().map(|e| self.expr(e));
+            let gbar = p.gbar.as_ref().map(|e| self.restricted(e, &depends::BAR));
+            let hbar = p.hbar.as_ref().map(|e| self.restricted(e, &depends::BAR));
             out[i - 1] = Some(Nonlinear {
                 g,
                 h,
@@ -552,6 +564,18 @@ impl Lowering<'_> {
             });
         }
         out
+    }
+
+    /// Declared bound maps `{θ_j: L_kj(x)}`, one per component, each L_kj a function of q and q̇.
+    fn bound_maps(&mut self, list: &[crate::ast::BoundMap]) -> Vec<Vec<Bound>> {
+        list.iter()
+            .map(|b| {
+                for (_, e) in &b.entries {
+                    depends::check(e, &self.scope, self.layout, &depends::BOUND, self.cx);
+                }
+                bound_map(&mut self.graph, &self.scope, b, self.cx)
+            })
+            .collect()
     }
 
     /// A joint friction's component bounds, derived ([`crate::auto`]) over the parameters'
@@ -608,6 +632,35 @@ impl Lowering<'_> {
         gains
     }
 
+    /// One joint's ε of the smooth law: positive, and small and large enough that every
+    /// constant derived from it (c(s) of eq. 79, [`Arc`]) is a normal f64.
+    fn eps(&mut self, e: &Expr) -> f64 {
+        let eps = self.positive(e, "ε");
+        let arc = Arc::new(eps);
+        if !arc.fits() {
+            let (lo, hi) = Arc::eps_range();
+            let (flows, limit) = if eps > hi {
+                (
+                    "overflows",
+                    format!("at most {}", four_digits(hi, f64::floor)),
+                )
+            } else {
+                (
+                    "underflows",
+                    format!("at least {}", four_digits(lo, f64::ceil)),
+                )
+            };
+            self.cx.error(
+                e.span(),
+                format!(
+                    "a derived constant {flows} f64: ε must be {limit}, since c(s) of eq. (79) needs ((√3−1)ε)², which is {} for ε = {eps:e}",
+                    if arc.r2 == 0.0 { "0".to_owned() } else { format!("{:e}", arc.r2) }
+                ),
+            );
+        }
+        eps
+    }
+
     /// The law item (ε's length checked).
     fn law(&mut self, name: &Ident, decl: Option<&LawDecl>) -> RobotLawKind {
         let Some((kind, eps)) = decl else {
@@ -621,7 +674,7 @@ impl Lowering<'_> {
             ("lp", None) => RobotLawKind::Lp,
             ("sign", None) => RobotLawKind::Sign,
             ("smooth", Some((_, v))) => {
-                RobotLawKind::Smooth(v.iter().map(|e| self.positive(e, "ε")).collect())
+                RobotLawKind::Smooth(v.iter().map(|e| self.eps(e)).collect())
             }
             (other, _) => {
                 self.cx.error(kind.span(), format!("unknown or malformed law `{other}`; expected `lp`, `sign` or `smooth(eps = [ε₁, …])`"));
@@ -667,7 +720,7 @@ impl Lowering<'_> {
                     }
                 }
             }
-            if !linear_remainder_zero(&mut self.graph, e, &row, n_a) {
+            if !linear_remainder_zero(&mut self.graph, e, &row, 0, self.layout) {
                 self.cx.error(span, format!("row {} of H q̈_r + C q̇_r + g has a part free of a: every entry must be a combination of the parameters a", i + 1));
             }
             regressor.push(row);
@@ -678,12 +731,7 @@ impl Lowering<'_> {
 
     /// Y given directly (its shape checked): used as written, after checking
     /// Y·a = H q̈_r + C q̇_r + g row by row.
-    fn given_regressor(
-        &mut self,
-        (span, rows): &MatrixDecl,
-        sums: &[Id],
-        n_a: usize,
-    ) -> Vec<Vec<Id>> {
+    fn given_regressor(&mut self, (span, rows): &MatrixDecl, sums: &[Id]) -> Vec<Vec<Id>> {
         let n = self.n;
         let mut yscope = self.scope.clone();
         for k in 0..n {
@@ -696,37 +744,40 @@ impl Lowering<'_> {
                 Resolved::Var(Var::Signal((6 * n + k) as u16)),
             );
         }
-        let is_a = |v: Var| matches!(v, Var::Param(j) if usize::from(j) < n_a);
-        let given: Vec<Vec<Id>> = rows
-            .iter()
-            .map(|(_, r)| {
-                r.iter()
-                    .map(|e| expr(&mut self.graph, &yscope, e, self.cx))
-                    .collect()
-            })
-            .collect();
-        for (i, row) in given.iter().enumerate() {
-            if row.iter().any(|&y| self.graph.depends_on(y, is_a)) {
-                self.cx.error(*span, format!("row {} of the regressor depends on a; Y must be free of the parameters it multiplies", i + 1));
-            } else if !linear_remainder_zero(&mut self.graph, sums[i], row, n_a) {
+        let mut given = Vec::new();
+        for (i, (_, r)) in rows.iter().enumerate() {
+            let before = self.cx.error_count();
+            let row: Vec<Id> = r
+                .iter()
+                .map(|e| {
+                    depends::check(e, &yscope, self.layout, &depends::REGRESSOR, self.cx);
+                    expr(&mut self.graph, &yscope, e, self.cx)
+                })
+                .collect();
+            if self.cx.error_count() == before
+                && !linear_remainder_zero(&mut self.graph, sums[i], &row, 0, self.layout)
+            {
                 self.cx.error(*span, format!("row {} of the regressor does not give H q̈_r + C q̇_r + g: Y·a differs from the model", i + 1));
             }
+            given.push(row);
         }
         given
     }
 
-    /// Z = ∂(Zα)/∂α, each joint checked linear in α.
+    /// Z = ∂(Zα)/∂α, each joint checked linear in α with no part free of α; errors at the
+    /// joint's entry (`spans`).
     fn friction_regressor(
         &mut self,
         friction: &[Id],
         params: &[Param],
         [n_a, n_alpha]: [usize; 2],
-        span: Span,
+        spans: &[Span],
     ) -> Vec<Vec<Id>> {
         let is_alpha =
             |v: Var| matches!(v, Var::Param(j) if (n_a..n_a + n_alpha).contains(&usize::from(j)));
         let mut z = Vec::new();
-        for (i, &f) in friction.iter().enumerate() {
+        for (i, (&f, &span)) in friction.iter().zip(spans).enumerate() {
+            let before = self.cx.error_count();
             let mut row = Vec::new();
             for j in 0..n_alpha {
                 match derivative(&mut self.graph, f, Var::Param((n_a + j) as u16)) {
@@ -743,6 +794,17 @@ impl Lowering<'_> {
                         row.push(self.zero);
                     }
                 }
+            }
+            if self.cx.error_count() == before
+                && !linear_remainder_zero(&mut self.graph, f, &row, n_a, self.layout)
+            {
+                self.cx.error(
+                    span,
+                    format!(
+                        "joint {} of the friction Zα has a part free of α: every term must be a combination of the parameters α, as in `fc1 * sgn(dq1) + fv1 * dq1`",
+                        i + 1
+                    ),
+                );
             }
             z.push(row);
         }
@@ -765,23 +827,38 @@ impl Lowering<'_> {
         truth
     }
 
-    /// q_d,i(t) per joint from `desired` (0 where not given).
-    fn desired(&mut self, decls: &[(Ident, Expr)]) -> Vec<Id> {
+    /// q_d,i(t) per joint from `desired` (0 where not given), with q̇_d,i and q̈_d,i derived
+    /// symbolically: each a function of t alone, twice differentiable, with every constant its
+    /// derivatives need within f64.
+    fn desired(&mut self, decls: &[(Ident, Expr)]) -> [Vec<Id>; 3] {
         let n = self.n;
-        let mut time_scope = self.base.clone();
+        // Every name of the robot and t, so a joint variable or a parameter out of place is
+        // reported as that, not as an unknown name.
+        let mut time_scope = self.scope.clone();
         time_scope
             .names
             .insert("t".into(), Resolved::Var(Var::Time));
-        let mut desired = vec![self.zero; n];
+        let mut desired = [vec![self.zero; n], vec![self.zero; n], vec![self.zero; n]];
         for (name, e) in decls {
+            let before = self.cx.error_count();
+            depends::check(e, &time_scope, self.layout, &depends::DESIRED, self.cx);
             let id = expr(&mut self.graph, &time_scope, e, self.cx);
+            let clean = self.cx.error_count() == before;
             match name
                 .to_string()
                 .strip_prefix('q')
                 .and_then(|k| k.parse::<usize>().ok())
                 .filter(|&k| (1..=n).contains(&k))
             {
-                Some(k) => desired[k - 1] = id,
+                // Its error is reported; its derivatives would only repeat it.
+                Some(k) if !clean => desired[0][k - 1] = id,
+                Some(k) => {
+                    if let Some([d1, d2]) = self.time_derivatives(id, e) {
+                        desired[0][k - 1] = id;
+                        desired[1][k - 1] = d1;
+                        desired[2][k - 1] = d2;
+                    }
+                }
                 None => self.cx.error(
                     name.span(),
                     format!("`{name}` is not a joint: desired positions are q1…q{n}"),
@@ -789,6 +866,39 @@ impl Lowering<'_> {
             }
         }
         desired
+    }
+
+    /// q̇_d and q̈_d of the trajectory `id` (written as `e`), or the error at `e` when the law
+    /// could not have them: q_d not twice differentiable, or a derivative holding a constant
+    /// beyond f64 (`cos(1e300 * t)`: q̈_d holds −1e600).
+    fn time_derivatives(&mut self, id: Id, e: &Expr) -> Option<[Id; 2]> {
+        let g = &mut self.graph;
+        let Ok(d1) = derivative(g, id, Var::Time) else {
+            return self.not_twice_differentiable(e);
+        };
+        let Ok(d2) = derivative(g, d1, Var::Time) else {
+            return self.not_twice_differentiable(e);
+        };
+        for (which, d) in [("q̇_d", d1), ("q̈_d", d2)] {
+            if let Some(c) = super::unfit_constant(&self.graph, &[d]) {
+                self.cx.error(
+                    e.span(),
+                    format!(
+                        "a derived constant overflows f64: {which}(t) of this trajectory holds {c}; q_d(t) and its first two derivatives must stay within ±1.7976931348623157e308 (f64::MAX)"
+                    ),
+                );
+                return None;
+            }
+        }
+        Some([d1, d2])
+    }
+
+    fn not_twice_differentiable(&mut self, e: &Expr) -> Option<[Id; 2]> {
+        self.cx.error(
+            e.span(),
+            "q_d(t) must be twice differentiable in t: the law needs q̇_d and q̈_d, derived from it, and abs, sgn, min and max of an expression in t have none at their kinks",
+        );
+        None
     }
 }
 
@@ -804,24 +914,30 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
     let mut graph = Graph::new();
     let zero = graph.constant(0.0);
     let base = joint_scope(n);
+    let (n_a, n_alpha) = (d.groups[0].len(), d.groups[1].len());
     let mut lw = Lowering {
         graph,
         scope: base.clone(),
         base,
         cx,
         n,
+        layout: Layout {
+            n,
+            n_a,
+            n_alpha,
+            n_theta: d.groups[2].len(),
+        },
         zero,
     };
     let mut params = Vec::new();
     for (k, group) in d.groups.iter().enumerate() {
         params.extend(lower_params(group, &mut lw.graph, &lw.base, lw.cx, k == 2));
     }
-    let (n_a, n_alpha) = (d.groups[0].len(), d.groups[1].len());
     lw.declare(&params);
-    let inertia = lw.matrix(d.matrices.get("inertia"));
-    let coriolis = lw.matrix(d.matrices.get("coriolis"));
-    let gravity = lw.vector(d.vectors.get("gravity"));
-    let friction = lw.vector(d.vectors.get("friction"));
+    let inertia = lw.matrix(d.matrices.get("inertia"), &depends::INERTIA);
+    let coriolis = lw.matrix(d.matrices.get("coriolis"), &depends::CORIOLIS);
+    let gravity = lw.vector(d.vectors.get("gravity"), &depends::GRAVITY);
+    let friction = lw.vector(d.vectors.get("friction"), &depends::FRICTION);
     let lambda = lw.numbers(d.vectors.get("lambda"), "lambda", 1.0);
     let kd = lw.numbers(d.vectors.get("kd"), "kd", 1.0);
     let nonlinear = lw.nonlinear(&d.nonlinear, &params);
@@ -832,10 +948,13 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
     let (mut regressor, sums) =
         lw.regressor([&inertia, &coriolis], &gravity, &params, n_a, inertia_span);
     if let Some(m) = d.matrices.get("regressor") {
-        regressor = lw.given_regressor(m, &sums, n_a);
+        regressor = lw.given_regressor(m, &sums);
     }
-    let friction_span = span_of(d.vectors.get("friction").map(|v| v.0));
-    let z = lw.friction_regressor(&friction, &params, [n_a, n_alpha], friction_span);
+    let friction_spans: Vec<Span> = match d.vectors.get("friction") {
+        Some((_, v)) => v.iter().map(Expr::span).collect(),
+        None => vec![spec.name.span(); n],
+    };
+    let z = lw.friction_regressor(&friction, &params, [n_a, n_alpha], &friction_spans);
     let truth = lw.truth(&d.truth, &params);
     let desired = lw.desired(&d.desired);
     Some(Robot {
@@ -864,14 +983,24 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
     })
 }
 
-/// Whether E − Σ_j Y_j a_j vanishes at sample points (E is linear in a, with no part free of a).
-fn linear_remainder_zero(graph: &mut Graph, e: Id, row: &[Id], n_a: usize) -> bool {
+/// x > 0 to four significant digits, rounded by `round` (floor or ceil), so a limit shown is
+/// itself within the limit: `1.831e154`.
+fn four_digits(x: f64, round: fn(f64) -> f64) -> String {
+    let exp = x.log10().floor();
+    let mantissa = round(x / 10f64.powf(exp) * 1000.0) / 1000.0;
+    format!("{mantissa:.3}e{exp}")
+}
+
+/// Whether E − Σ_j Y_j p_j vanishes at sample points, p_j the parameters from `first` on (E is
+/// linear in them, with no part free of them): Y·a for H q̈_r + C q̇_r + g (`first` = 0), Zα for
+/// the friction (`first` = n_a). Every variable of the robot gets a sample value.
+fn linear_remainder_zero(graph: &mut Graph, e: Id, row: &[Id], first: usize, at: Layout) -> bool {
     let parts: Vec<Id> = row
         .iter()
         .enumerate()
         .map(|(j, &y)| {
-            let a = graph.var(Var::Param(j as u16));
-            graph.mul(y, a)
+            let p = graph.var(Var::Param((first + j) as u16));
+            graph.mul(y, p)
         })
         .collect();
     let ya = graph.sum(parts);
@@ -879,8 +1008,8 @@ fn linear_remainder_zero(graph: &mut Graph, e: Id, row: &[Id], n_a: usize) -> bo
     let mut unit = crate::eval::unit_samples(0x9E37_79B9_7F4A_7C15);
     let mut next = || unit() * 4.0 - 2.0;
     (0..64).all(|_| {
-        let signals: Vec<f64> = (0..64).map(|_| next()).collect();
-        let params: Vec<f64> = (0..n_a.max(1) + 64).map(|_| next()).collect();
+        let signals: Vec<f64> = (0..7 * at.n).map(|_| next()).collect();
+        let params: Vec<f64> = (0..at.params()).map(|_| next()).collect();
         let env = Env {
             signals: &signals,
             params: &params,

@@ -2,10 +2,11 @@
 //! linear in the dynamic parameters a, from a spec to the controllers (72)/(76), (85)/(86) with
 //! friction (95), (87)/(89) and the LP baseline (97).
 //!
-//! The same stages as controllers: [`syntax`] → [`lower`] (names, the regressor Y derived
-//! symbolically and checked linear in a, Z in α) → [`law`] → [`emit`] (nalgebra fixed-size
-//! types, `no_std`).
+//! The same stages as controllers: [`syntax`] → [`lower`] (names; what each item may depend
+//! on, in `depends`; the regressor Y derived symbolically and checked linear in a, Z in α) →
+//! [`law`] → [`emit`] (nalgebra fixed-size types, `no_std`).
 
+mod depends;
 pub mod emit;
 pub mod law;
 pub mod lower;
@@ -15,6 +16,7 @@ use proc_macro2::TokenStream;
 use syn::parse::{Parse, Parser};
 
 use crate::diag::{Ctxt, Diagnostics};
+use crate::ir::{Graph, Id, Node};
 
 /// A robot spec through every stage.
 pub struct CompiledRobot {
@@ -53,4 +55,21 @@ pub fn is_robot(source: &str) -> bool {
     source
         .parse::<TokenStream>()
         .is_ok_and(|ts| crate::ast::item_kind(&ts) == Some(crate::ast::ItemKind::Robot))
+}
+
+/// The first constant reachable from `roots` that is not finite, for a message (its magnitude
+/// when it is exact, `≈ 1.000e600`), if any: emitted code cannot hold it (`inf` is no Rust
+/// literal).
+fn unfit_constant(graph: &Graph, roots: &[Id]) -> Option<String> {
+    let live = graph.reachable_from(roots);
+    graph
+        .nodes()
+        .iter()
+        .zip(live)
+        .find_map(|(node, live)| match node {
+            Node::Const(k) if live && !graph.constant_at(*k).value.is_finite() => {
+                Some(crate::emit::approx(graph.constant_at(*k)))
+            }
+            _ => None,
+        })
 }

@@ -1,0 +1,12 @@
+lipschitz_ac::controller! {
+    /// UI test: a desired trajectory with a kink: no q̈_d.
+    pub robot Arm {
+        joints 2;
+        params a1, a2, a3;
+        inertia [[a2 + a3 + 2 * a1 * cos(q2), a3 + a1 * cos(q2)], [a3 + a1 * cos(q2), a3]];
+        law lp;
+        desired q1 = 1 - cos(t), q2 = abs(sin(t));
+    }
+}
+
+fn main() {}

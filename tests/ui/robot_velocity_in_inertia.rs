@@ -1,0 +1,11 @@
+lipschitz_ac::controller! {
+    /// UI test: H(q) with q̇ in it.
+    pub robot Arm {
+        joints 2;
+        params a1, a2, a3;
+        inertia [[a2 + a3 + 2 * a1 * cos(q2), a3 + a1 * cos(dq2)], [a3 + a1 * cos(q2), a3]];
+        law lp;
+    }
+}
+
+fn main() {}
