@@ -299,3 +299,35 @@ fn a_spec_that_is_not_utf8_is_located_by_every_command() {
         );
     }
 }
+
+/// Sensor realism: noise and quantisation of what the controller measures. The summary says
+/// so; the shaft still enters its band, and the error stays within twice it late in the run.
+#[test]
+fn a_noisy_quantised_sensor_is_simulated_and_reported() {
+    let out = lipgen(&[
+        "simulate",
+        SHAFT,
+        "--noise",
+        "0.01",
+        "--quantize",
+        "0.001",
+        "--time",
+        "20",
+    ]);
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains("sensor noise ±0.01, quantised to 0.001"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("e entered |e| ≤ ε = 0.05"), "{stdout}");
+    let late: f64 = stdout
+        .split("max |e| over the last quarter = ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .expect("the late error");
+    assert!(late < 0.1, "late |e| {late}");
+    rejected(&["--noise=-1"], "must be a finite number ≥ 0");
+    rejected(&["--quantize", "inf"], "must be a finite number ≥ 0");
+}

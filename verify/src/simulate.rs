@@ -82,6 +82,35 @@ pub struct Setup {
     pub t_end: f64,
     /// RK4 sub-steps per sample.
     pub substeps: usize,
+    /// What the controller measures of x and e.
+    pub sensor: Sensor,
+}
+
+/// Sensor realism: the controller sees each signal and e with uniform noise of amplitude
+/// `noise`, then rounded to multiples of `quantum` (0: none); the plant and the recorded e are
+/// the true ones.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sensor {
+    /// Amplitude of uniform noise, ≥ 0.
+    pub noise: f64,
+    /// Quantisation step, ≥ 0.
+    pub quantum: f64,
+}
+
+impl Sensor {
+    /// A measurement of `v`.
+    fn read(&self, v: f64, rng: &mut crate::rng::Rng) -> f64 {
+        let noisy = if self.noise > 0.0 {
+            v + self.noise * rng.uniform(-1.0, 1.0)
+        } else {
+            v
+        };
+        if self.quantum > 0.0 {
+            (noisy / self.quantum).round() * self.quantum
+        } else {
+            noisy
+        }
+    }
 }
 
 impl Setup {
@@ -194,6 +223,7 @@ pub fn simulate_with(
         ..Run::default()
     };
     let h = setup.dt / setup.substeps as f64;
+    let mut rng = crate::rng::Rng::new(0x5E45);
     let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
         let env = Env {
             states: s,
@@ -212,11 +242,15 @@ pub fn simulate_with(
             time: t,
             ..Env::default()
         };
-        let x = eval_many(g, &plant.signals, &at_t);
+        let x: Vec<f64> = eval_many(g, &plant.signals, &at_t)
+            .into_iter()
+            .map(|v| setup.sensor.read(v, &mut rng))
+            .collect();
         let e = eval(g, plant.error, &at_t);
+        let e_read = setup.sensor.read(e, &mut rng);
         let env = Env {
             signals: &x,
-            error: e,
+            error: e_read,
             params: theta,
             estimates: &est,
             gains: &gains,
@@ -235,8 +269,13 @@ pub fn simulate_with(
             break;
         }
         run.record(k, steps, &sample, &est);
-        for (v, r) in est.iter_mut().zip(&sample.rates) {
-            *v += setup.dt * r;
+        // Forward Euler, then the emitted step's projection into each estimate's box.
+        for ((v, r), &(lo, hi)) in est.iter_mut().zip(&sample.rates).zip(&law.projection) {
+            *v = lac_runtime::project(
+                *v + setup.dt * r,
+                lo.unwrap_or(f64::NEG_INFINITY),
+                hi.unwrap_or(f64::INFINITY),
+            );
         }
         for i in 0..setup.substeps {
             s = rk4(&deriv, &s, sample.u, t + i as f64 * h, h);
@@ -366,6 +405,7 @@ mod tests {
             dt,
             t_end,
             substeps: 4,
+            sensor: Default::default(),
         }
     }
 

@@ -99,6 +99,7 @@ fn the_shaft_with_a_mass_converges_on_its_plant() {
         dt: 1e-3,
         t_end: 20.0,
         substeps: 4,
+        sensor: Default::default(),
     };
     let run = simulate(&c, &setup).unwrap();
     assert!(

@@ -15,6 +15,7 @@ fn shaft_53_enters_the_boundary_layer_and_matches_the_emitted_controller() {
         dt: 1e-3,
         t_end: 20.0,
         substeps: 4,
+        sensor: Default::default(),
     };
     let run = simulate(&c, &setup).unwrap();
     assert!(

@@ -128,6 +128,13 @@ struct SimArgs {
     /// Controller sample time in seconds, > 0 (the plant takes 4 RK4 steps per sample).
     #[arg(long, default_value_t = 1e-3, value_parser = positive)]
     dt: f64,
+    /// Sensor noise: the controller sees each signal and e with uniform noise of this
+    /// amplitude (≥ 0; the plant and the reported e are the true ones).
+    #[arg(long, default_value_t = 0.0, value_parser = nonnegative)]
+    noise: f64,
+    /// Sensor quantisation: signals and e rounded to multiples of this step (≥ 0; 0: none).
+    #[arg(long, default_value_t = 0.0, value_parser = nonnegative)]
+    quantize: f64,
     /// Write e, u and the estimates as an SVG figure.
     #[arg(long)]
     plot: Option<PathBuf>,
@@ -135,6 +142,27 @@ struct SimArgs {
     /// `always` also into a pipe or a log (a line per tenth of the samples), or `never`.
     #[arg(long, value_enum, default_value_t = progress::When::Auto)]
     progress: progress::When,
+}
+
+/// `, sensor noise ±σ, quantised to q` when the run has sensor realism.
+fn sensor_text(s: &lac_verify::simulate::Sensor) -> String {
+    let mut out = String::new();
+    if s.noise > 0.0 {
+        out.push_str(&format!(", sensor noise ±{}", s.noise));
+    }
+    if s.quantum > 0.0 {
+        out.push_str(&format!(", quantised to {}", s.quantum));
+    }
+    out
+}
+
+/// A finite number ≥ 0, for sensor noise and quantisation.
+fn nonnegative(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        Ok(v) => Err(format!("must be a finite number ≥ 0, found {v}")),
+        Err(e) => Err(e.to_string()),
+    }
 }
 
 /// A finite number > 0, for durations.
@@ -403,6 +431,10 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
         dt: args.dt,
         t_end: args.time,
         substeps: 4,
+        sensor: lac_verify::simulate::Sensor {
+            noise: args.noise,
+            quantum: args.quantize,
+        },
     };
     setup
         .steps()
@@ -414,11 +446,12 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
         .map(|(p, v)| format!("{} = {}", p.name, fixed(*v)))
         .collect();
     println!(
-        "simulating `{}`: θ = ({}), dt = {} s, {} s",
+        "simulating `{}`: θ = ({}), dt = {} s, {} s{}",
         model.name,
         shown.join(", "),
         number(args.dt),
-        number(args.time)
+        number(args.time),
+        sensor_text(&setup.sensor)
     );
     let start = std::time::Instant::now();
     let mut meter = progress::Meter::new(args.progress, args.time);
