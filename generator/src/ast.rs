@@ -80,6 +80,8 @@ pub enum Item {
     },
     /// `estimator full;` / `estimator scalar;`
     Estimator(Ident, Ident),
+    /// `limit u in [lo, hi];`: the actuator's range, with the bracket's span.
+    Limit(Ident, (Span, Expr, Expr)),
     /// `real f32;`
     Real(Ident, Ident),
     /// `plant { … }`: the plant to simulate and to check the error dynamics against.
@@ -395,6 +397,17 @@ pub(crate) fn keyword(input: ParseStream, word: &str) -> syn::Result<Ident> {
     }
 }
 
+/// `in [lo, hi]`, with the bracket's span.
+fn in_brackets(input: ParseStream) -> syn::Result<(Span, Expr, Expr)> {
+    input.parse::<Token![in]>()?;
+    let inner;
+    let b = bracketed!(inner in input);
+    let lo = inner.parse()?;
+    inner.parse::<Token![,]>()?;
+    let hi = inner.parse()?;
+    Ok((b.span.join(), lo, hi))
+}
+
 fn peek_keyword(input: ParseStream, word: &str) -> bool {
     input.fork().parse::<Ident>().is_ok_and(|id| id == word)
 }
@@ -418,13 +431,7 @@ impl Parse for Item {
                 loop {
                     let name: Ident = input.parse()?;
                     let domain = if input.peek(Token![in]) {
-                        input.parse::<Token![in]>()?;
-                        let inner;
-                        let b = bracketed!(inner in input);
-                        let lo = inner.parse()?;
-                        inner.parse::<Token![,]>()?;
-                        let hi = inner.parse()?;
-                        Some((b.span.join(), lo, hi))
+                        Some(in_brackets(input)?)
                     } else {
                         None
                     };
@@ -487,6 +494,16 @@ impl Parse for Item {
                 }
             }
             kw::ESTIMATOR => Item::Estimator(head, input.parse()?),
+            kw::LIMIT => {
+                let u: Ident = input.parse()?;
+                if u != "u" {
+                    return Err(syn::Error::new(
+                        u.span(),
+                        "expected `limit u in [lo, hi];`: the actuator's range for u",
+                    ));
+                }
+                Item::Limit(head, in_brackets(input)?)
+            }
             kw::REAL => Item::Real(head, input.parse()?),
             kw::PLANT => {
                 let plant = plant(head, input)?;

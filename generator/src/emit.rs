@@ -293,10 +293,24 @@ impl<'a> Emitter<'a> {
             .enumerate()
             .map(|(k, f)| format!("{f} + dt * r{k}"))
             .collect();
+        let news = match self.model.limit {
+            // Anti-windup: on a sample where u is clipped to the actuator's range, the
+            // estimates are held.
+            Some((lo, hi)) => {
+                let (l, h) = (self.lit_outward(lo, true), self.lit_outward(hi, false));
+                let _ = write!(s, "let clipped = ::lac_runtime::clip(&mut u, {l}, {h});");
+                format!(
+                    "if clipped {{ [{}] }} else {{ [{}] }}",
+                    fields.join(", "),
+                    news.join(", ")
+                )
+            }
+            None => format!("[{}]", news.join(", ")),
+        };
         let project = self.projection(&next);
         let _ = write!(
             s,
-            "let mut {next} = [{}];
+            "let mut {next} = {};
         if !::lac_runtime::guard(self.limit, &mut u, &mut {next}) {{
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
@@ -304,7 +318,7 @@ impl<'a> Emitter<'a> {
         {project}[{}] = {next};
         self.u_held = u;
         u }}\n",
-            news.join(", "),
+            news,
             fields.join(", ")
         );
         s

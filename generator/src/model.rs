@@ -52,6 +52,9 @@ pub struct Model {
     pub estimator: EstimatorKind,
     /// The floating-point type of the emitted code.
     pub real: Real,
+    /// `limit u in [lo, hi]`: the actuator's range (f64 ends inside the real ones). `step`
+    /// clips u to it and freezes adaptation on the samples where it clips (anti-windup).
+    pub limit: Option<(f64, f64)>,
     /// Every expression of the spec.
     pub graph: Graph,
     /// The plant block, if the spec has one.
@@ -252,6 +255,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         .and_then(|k| estimator_kind(k, lw.cx))
         .unwrap_or(EstimatorKind::Full);
     let real = d.real.as_ref().map_or(Real::F64, |t| real_type(t, lw.cx));
+    let limit = d.limit.as_ref().and_then(|l| lw.limit(l));
     let terms = lw.terms(&d.terms, &spec.name);
     let plant = d.plant.map(|p| lw.plant(&p, &d.signals, &params));
     let ends = lw.domains(&d.domains);
@@ -273,6 +277,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         law,
         estimator,
         real,
+        limit,
         graph: lw.graph,
     })
 }
@@ -310,6 +315,8 @@ struct Decls {
     estimator: Option<Ident>,
     /// The last real item's type, `f32` or `f64`.
     real: Option<Ident>,
+    /// The last `limit u in [lo, hi]`.
+    limit: Option<DomainDecl>,
     /// The last plant block.
     plant: Option<Box<ast::PlantDecl>>,
     /// Every name declared so far: signals, the error, parameters and constants.
@@ -372,6 +379,10 @@ impl Decls {
             Item::Real(kw, ty) => {
                 once(cx, &kw, self.real.is_some());
                 self.real = Some(ty);
+            }
+            Item::Limit(kw, range) => {
+                once(cx, &kw, self.limit.is_some());
+                self.limit = Some(range);
             }
             Item::Plant(p) => {
                 once(cx, &p.kw, self.plant.is_some());
@@ -662,6 +673,20 @@ impl<'a> Lowering<'a> {
             ),
         );
         None
+    }
+
+    /// `limit u in [lo, hi]`: an actuator range, its f64 ends inside the real ones (the
+    /// actuator must be able to give every clipped u), containing 0.
+    fn limit(&mut self, decl: &DomainDecl) -> Option<(f64, f64)> {
+        let (lo, hi) = self.domain(decl)?;
+        if lo.above > 0.0 || hi.below < 0.0 {
+            self.cx.error(
+                decl.0,
+                "the actuator range must contain u = 0 (the law's u is 0 where nothing is to be done)",
+            );
+            return None;
+        }
+        Some((lo.above, hi.below))
     }
 
     fn domain_end(&mut self, e: &Expr) -> Option<End> {

@@ -12,6 +12,8 @@ pub const RATE: &str = "rate";
 pub const KNOWN: &str = "known";
 /// `input b(x)` in the error item: ė = −k·e + φ₀ + f + b(x)·u.
 pub const INPUT: &str = "input";
+/// `limit u in [lo, hi];`: the actuator range, with adaptation frozen while u is clipped.
+pub const LIMIT: &str = "limit";
 /// `params a >= 0, b;` — the unknown parameters θ.
 pub const PARAMS: &str = "params";
 /// `init θ̂(0)` after a parameter or term.

@@ -257,13 +257,20 @@ pub fn simulate_with(
             eps: eps.unwrap_or(f64::NAN),
             ..Env::default()
         };
-        let sample = Sample {
+        let mut sample = Sample {
             t,
             e,
             u: eval(g, law.control, &env),
             v: eval(g, law.lyapunov, &env),
             rates: eval_many(g, &law.rates, &env),
         };
+        // `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
+        if let Some((lo, hi)) = model.limit {
+            if sample.u < lo || sample.u > hi {
+                sample.u = lac_runtime::project(sample.u, lo, hi);
+                sample.rates.iter_mut().for_each(|r| *r = 0.0);
+            }
+        }
         if let Some(what) = non_finite(&sample, &est, &run.names) {
             run.diverged = Some(Divergence { t, what });
             break;

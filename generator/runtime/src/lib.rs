@@ -81,6 +81,17 @@ pub fn project<R: Real>(x: R, lo: R, hi: R) -> R {
     }
 }
 
+/// `u` clipped to [`lo`, `hi`], the actuator's range of `limit u in [lo, hi]`; returns whether
+/// it was outside (a NaN u counts as outside and is left to [`guard`]).
+#[inline(always)]
+pub fn clip<R: Real>(u: &mut R, lo: R, hi: R) -> bool {
+    let inside = (*u >= lo) & (*u <= hi);
+    if !inside {
+        *u = project(*u, lo, hi);
+    }
+    !inside
+}
+
 /// The test a generated `step` applies to a sample's results before it accepts them: `u` and
 /// every new estimate must be finite. Then u is saturated to ±`limit` (an actuator's range) and
 /// each estimate projected into [−`limit`, `limit`] (clamped: when the true θ* lies in that box
