@@ -1,7 +1,7 @@
 //! Parameter drift under sensor noise, and projection as its cure: the sign law (52) on the
 //! shaft with a noisy, quantised sensor at a 2 ms period. Its estimates only rise (θ̂' = γ·|e|·…
-//! ≥ 0) and noise keeps |e| > 0, so without ranges they drift without bound; with declared
-//! ranges each is projected into the box of its target and stays there.
+//! ≥ 0) and noise keeps |e| > 0, so without ranges they drift until the loop leaves the reals;
+//! with declared ranges each is projected into the box of its target and stays there.
 
 use lac_verify::simulate::{Run, Sensor, Setup, simulate};
 
@@ -46,9 +46,15 @@ fn projection_bounds_the_estimates_that_noise_makes_drift() {
     );
     assert_ne!(ranged, shaft);
     let (free, held) = (run(&shaft, samples), run(&ranged, samples));
-    let last = |r: &Run| -> Vec<f64> { r.estimates.iter().map(|e| *e.last().unwrap()).collect() };
-    let (f, h) = (last(&free), last(&held));
-    println!("after {samples} samples: without ranges {f:?}, with ranges {h:?}");
+    let (f, h) = (
+        free.summary.estimates.clone(),
+        held.summary.estimates.clone(),
+    );
+    println!(
+        "after {samples} samples: without ranges {f:?} (diverged: {:?}), with ranges {h:?}",
+        free.diverged
+    );
+    assert!(held.diverged.is_none(), "{:?}", held.diverged);
     // θ̂_stribeck estimates S = fc + fs + w ≤ 35 (true 32), α̂ estimates S² ≤ 1225.
     assert!(h[2] <= 35.0 && h[1] <= 1225.0, "{h:?}");
     assert!(f[2] > 2.0 * 35.0, "no drift to cure: {f:?}");
