@@ -40,14 +40,7 @@ pub struct Context<'a> {
 
 /// L_j(x) for f and θ_j, or why there is none.
 pub fn lipschitz_bound(graph: &mut Graph, f: Id, j: u16, cx: &Context) -> Result<Id, Why> {
-    let mut b = Bounder {
-        g: graph,
-        ranges: cx.ranges,
-        domains: cx.domains,
-        cx,
-        j,
-        memo: HashMap::new(),
-    };
+    let mut b = Bounder::new(graph, cx, j);
     b.lip(f)
 }
 
@@ -100,14 +93,22 @@ enum Kind {
 
 struct Bounder<'a> {
     g: &'a mut Graph,
-    ranges: &'a [Range],
-    domains: &'a [Option<(f64, f64)>],
     cx: &'a Context<'a>,
     j: u16,
     memo: HashMap<(Kind, Id), Result<Id, Why>>,
 }
 
-impl Bounder<'_> {
+impl<'a> Bounder<'a> {
+    /// A bounder of Lipschitz constants in θ_j (`j`) and of values over Θ⁰.
+    fn new(g: &'a mut Graph, cx: &'a Context<'a>, j: u16) -> Self {
+        Bounder {
+            g,
+            cx,
+            j,
+            memo: HashMap::new(),
+        }
+    }
+
     fn param(&self, k: u16) -> String {
         self.cx.params[usize::from(k)].clone()
     }
@@ -159,12 +160,17 @@ impl Bounder<'_> {
         match self.g.node(n) {
             Node::Const(_) => self.g.as_const(n).is_some_and(|c| c >= 0.0),
             Node::Var(Var::Signal(i)) => self
+                .cx
                 .domains
                 .get(usize::from(i))
                 .copied()
                 .flatten()
                 .is_some_and(|(lo, _)| lo >= 0.0),
-            Node::Var(Var::Param(k)) => self.ranges.get(usize::from(k)).is_some_and(Range::nonneg),
+            Node::Var(Var::Param(k)) => self
+                .cx
+                .ranges
+                .get(usize::from(k))
+                .is_some_and(Range::nonneg),
             Node::Var(_) => false,
             Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Min(a, b) => {
                 self.nonneg(a) && self.nonneg(b)
@@ -414,7 +420,7 @@ impl Bounder<'_> {
 
     /// Θ⁰_k's ends as nodes, or why a rule needs one Θ⁰_k lacks.
     fn ends(&mut self, k: u16) -> Result<(Id, Id), Why> {
-        let r = self.ranges[usize::from(k)];
+        let r = self.cx.ranges[usize::from(k)];
         match (r.lo, r.hi) {
             (Some(lo), Some(hi)) => Ok((lo.id, hi.id)),
             _ => Err(self.unbounded(k)),
@@ -423,7 +429,7 @@ impl Bounder<'_> {
 
     fn unbounded(&self, k: u16) -> Why {
         let name = self.param(k);
-        let missing = if self.ranges[usize::from(k)].hi.is_none() {
+        let missing = if self.cx.ranges[usize::from(k)].hi.is_none() {
             "above"
         } else {
             "below"
@@ -456,7 +462,7 @@ impl Bounder<'_> {
         let other = |s: &mut Self, a: Id| if up { s.lower(a) } else { s.upper(a) };
         match self.g.node(n) {
             Node::Var(Var::Param(k)) => {
-                let r = self.ranges[usize::from(k)];
+                let r = self.cx.ranges[usize::from(k)];
                 let end = if up { r.hi } else { r.lo };
                 end.map(|e| e.id).ok_or_else(|| self.unbounded(k))
             }
@@ -591,14 +597,7 @@ pub fn value_range(graph: &mut Graph, id: Id, ranges: &[Range]) -> (Option<f64>,
         params: &names,
         signals: &[],
     };
-    let mut b = Bounder {
-        g: graph,
-        ranges,
-        domains: &[],
-        cx: &cx,
-        j: u16::MAX,
-        memo: HashMap::new(),
-    };
+    let mut b = Bounder::new(graph, &cx, u16::MAX);
     let (lo, hi) = (b.lower(id), b.upper(id));
     let end = |g: &Graph, r: Result<Id, Why>, low: bool| {
         let c = g.constant_of(r.ok()?)?;

@@ -70,9 +70,7 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
     let signals: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
     let error = model.error.to_string();
     let domains = model.domains.clone();
-    let ranges: Vec<Range> = (0..model.params.len())
-        .map(|j| model.params[j].range.with_zero(&mut model.graph))
-        .collect();
+    let ranges = crate::model::Param::hulls(&model.params, &mut model.graph);
     let all = Names {
         params: &params_names,
         signals: &signals,

@@ -79,6 +79,12 @@ impl Param {
     pub fn nonneg(&self) -> bool {
         self.range.nonneg()
     }
+
+    /// Θ⁰_j of each parameter, the hull of its range and 0, where bounds must hold
+    /// ([`Range::with_zero`]); the ends are added to `graph`.
+    pub fn hulls(params: &[Param], graph: &mut Graph) -> Vec<Range> {
+        params.iter().map(|p| p.range.with_zero(graph)).collect()
+    }
 }
 
 /// One uncertainty term f_i.

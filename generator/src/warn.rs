@@ -12,7 +12,6 @@ use crate::auto;
 use crate::eval::{Env, eval};
 use crate::law::Law;
 use crate::model::{Bound, Model, TermModel};
-use crate::range::Range;
 
 /// A declared bound this many times the derived one (median over sampled x) is warned of.
 pub const LOOSE: f64 = 10.0;
@@ -123,11 +122,7 @@ fn term_bounds(kind: &TermModel) -> Vec<&Bound> {
 /// Declared Lipschitz bounds more than [`LOOSE`] times the derived ones at sampled x.
 fn loose_bounds(model: &Model) -> Vec<Warning> {
     let mut g = model.graph.clone();
-    let ranges: Vec<Range> = model
-        .params
-        .iter()
-        .map(|p| p.range.with_zero(&mut g))
-        .collect();
+    let ranges = crate::model::Param::hulls(&model.params, &mut g);
     let params: Vec<String> = model.params.iter().map(|p| p.name.to_string()).collect();
     let signals: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
     let cx = auto::Context {

@@ -6,9 +6,8 @@ use std::fmt;
 use lac_generator::Compiled;
 use lac_generator::diff::derivative;
 use lac_generator::ir::{Graph, Id, Var};
-use lac_generator::model::{Bound, TermModel};
+use lac_generator::model::{Bound, Param, TermModel};
 use lac_generator::print::{Printer, Style};
-use lac_generator::range::Range;
 
 use crate::claim::claims;
 use crate::prove::{Budget, Verdict, check};
@@ -35,11 +34,8 @@ pub fn rows(compiled: &Compiled, budget: Budget) -> Vec<Row> {
     let model = &compiled.model;
     let pb = claims(compiled);
     let mut graph = model.graph.clone();
-    let ranges: Vec<Range> = model
-        .params
-        .iter()
-        .map(|p| p.range.with_zero(&mut graph))
-        .collect();
+    let ranges = Param::hulls(&model.params, &mut graph);
+    let names = names(compiled);
     let mut out = Vec::new();
     for term in &model.terms {
         let label = &term.label;
@@ -47,7 +43,6 @@ pub fn rows(compiled: &Compiled, budget: Budget) -> Vec<Row> {
             let Some(claim) = pb.claims.iter().find(|c| c.name == name) else {
                 return;
             };
-            let names = names(compiled);
             let text = |g: &Graph, id: Id| Printer::new(g, Style::Math, &names).expr(id);
             let d = derivative(graph, f, Var::Param(b.param)).ok();
             out.push(Row {

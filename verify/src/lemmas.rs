@@ -159,11 +159,7 @@ fn layout(spec: &str) -> Result<Layout, String> {
     Ok(Layout {
         ranges: {
             let mut g = c.model.graph.clone();
-            c.model
-                .params
-                .iter()
-                .map(|p| p.range.with_zero(&mut g))
-                .collect()
+            lac_generator::model::Param::hulls(&c.model.params, &mut g)
         },
         lipschitz,
         products,

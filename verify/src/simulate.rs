@@ -114,6 +114,18 @@ impl Sensor {
 }
 
 impl Setup {
+    /// A run of `t_end` s at sample time `dt` with the spec's plant's true θ, 4 RK4 sub-steps
+    /// and an ideal sensor; `None` when the spec has no plant.
+    pub fn of_plant(c: &Compiled, dt: f64, t_end: f64) -> Option<Setup> {
+        Some(Setup {
+            theta: c.model.plant.as_ref()?.theta.clone(),
+            dt,
+            t_end,
+            substeps: 4,
+            sensor: Sensor::default(),
+        })
+    }
+
     /// The number of samples, round(t_end / dt), or why the setup cannot run: dt and t_end must
     /// be finite and > 0, give at least one sample and at most [`MAX_STEPS`]; 1 to 1000
     /// sub-steps.
@@ -407,13 +419,7 @@ mod tests {
     }
 
     fn setup(c: &Compiled, dt: f64, t_end: f64) -> Setup {
-        Setup {
-            theta: c.model.plant.as_ref().unwrap().theta.clone(),
-            dt,
-            t_end,
-            substeps: 4,
-            sensor: Default::default(),
-        }
+        Setup::of_plant(c, dt, t_end).unwrap()
     }
 
     #[test]

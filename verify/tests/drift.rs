@@ -18,16 +18,13 @@ fn shaft() -> String {
 
 fn run(spec: &str, samples: usize) -> Run {
     let c = lac_generator::compile_str("SPEC", spec).unwrap_or_else(|d| panic!("{d}"));
-    let plant = c.model.plant.clone().unwrap();
     let setup = Setup {
-        theta: plant.theta.clone(),
-        dt: 2e-3,
-        t_end: 2e-3 * samples as f64,
         substeps: 2,
         sensor: Sensor {
             noise: 0.02,
             quantum: 0.005,
         },
+        ..Setup::of_plant(&c, 2e-3, 2e-3 * samples as f64).expect("the spec has its plant")
     };
     simulate(&c, &setup).unwrap()
 }

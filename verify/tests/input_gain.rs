@@ -93,14 +93,7 @@ fn a_wrong_gain_or_a_gain_with_theta_is_a_located_error() {
 fn the_shaft_with_a_mass_converges_on_its_plant() {
     use lac_verify::simulate::{Setup, simulate};
     let c = lac_generator::compile_str("shaft_mass.lac", SHAFT_MASS).unwrap();
-    let plant = c.model.plant.clone().expect("the spec has its plant");
-    let setup = Setup {
-        theta: plant.theta.clone(),
-        dt: 1e-3,
-        t_end: 20.0,
-        substeps: 4,
-        sensor: Default::default(),
-    };
+    let setup = Setup::of_plant(&c, 1e-3, 20.0).expect("the spec has its plant");
     let run = simulate(&c, &setup).unwrap();
     assert!(
         run.entered().is_some_and(|t| t < 10.0),

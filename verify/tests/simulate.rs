@@ -10,13 +10,7 @@ fn shaft_53_enters_the_boundary_layer_and_matches_the_emitted_controller() {
     let c = lac_generator::compile_str("stribeck_53.lac", StribeckShaft::SPEC)
         .unwrap_or_else(|d| panic!("{d}"));
     let plant = c.model.plant.clone().expect("the spec has its plant");
-    let setup = Setup {
-        theta: plant.theta.clone(),
-        dt: 1e-3,
-        t_end: 20.0,
-        substeps: 4,
-        sensor: Default::default(),
-    };
+    let setup = Setup::of_plant(&c, 1e-3, 20.0).unwrap();
     let run = simulate(&c, &setup).unwrap();
     assert!(
         run.entered().is_some_and(|t| t < 10.0),

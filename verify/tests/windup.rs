@@ -9,14 +9,7 @@ const SHAFT: &str = include_str!("../../generated/specs/stribeck_53.lac");
 
 fn run(spec: &str) -> Run {
     let c = lac_generator::compile_str("SPEC", spec).unwrap_or_else(|d| panic!("{d}"));
-    let plant = c.model.plant.clone().unwrap();
-    let setup = Setup {
-        theta: plant.theta.clone(),
-        dt: 1e-3,
-        t_end: 40.0,
-        substeps: 4,
-        sensor: Default::default(),
-    };
+    let setup = Setup::of_plant(&c, 1e-3, 40.0).expect("the spec has its plant");
     simulate(&c, &setup).unwrap()
 }
 

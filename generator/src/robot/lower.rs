@@ -29,7 +29,6 @@ use crate::ir::{Graph, Id, Var};
 use crate::model::{
     Bound, EstimatorKind, Param, Resolved, Scope, bound_map, expr, number, positive,
 };
-use crate::range::Range;
 
 /// The law family of a robot spec.
 #[derive(Clone, Debug, PartialEq)]
@@ -581,10 +580,7 @@ impl Lowering<'_> {
     /// A joint friction's component bounds, derived ([`crate::auto`]) over the parameters'
     /// ranges with 0; q and q̇ have no domains.
     fn derived_bounds(&mut self, comps: &[Id], span: Span, params: &[Param]) -> Vec<Vec<Bound>> {
-        let ranges: Vec<Range> = params
-            .iter()
-            .map(|p| p.range.with_zero(&mut self.graph))
-            .collect();
+        let ranges = Param::hulls(params, &mut self.graph);
         let names: Vec<String> = params.iter().map(|p| p.name.to_string()).collect();
         let signals: Vec<String> = (0..2 * self.n)
             .map(|k| {
