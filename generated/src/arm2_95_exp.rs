@@ -380,6 +380,50 @@ pub robot Arm2SmoothExp {
         self.tau_held = tau;
         ::nalgebra::SVector::<f64, 2>::from(tau)
     }
+    /// s = q̃' + Λq̃ (eq. 66) and the s̄ the law adapts with (s, s_ε of eq. 78, or s − u for the layer).
+    #[allow(unused_variables, clippy::manual_clamp)]
+    pub fn sliding(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        dq: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+        dqd: &::nalgebra::SVector<f64, 2>,
+        ddqd: &::nalgebra::SVector<f64, 2>,
+    ) -> [::nalgebra::SVector<f64, 2>; 2] {
+        let [[q1, q2]] = q.data.0;
+        let [[dq1, dq2]] = dq.data.0;
+        let [[qd1, qd2]] = qd.data.0;
+        let [[dqd1, dqd2]] = dqd.data.0;
+        let [[ddqd1, ddqd2]] = ddqd.data.0;
+        let t1 = dq1 - dqd1 + 3.0 * (q1 - qd1);
+        let t2 = dq2 - dqd2 + 3.0 * (q2 - qd2);
+        let t3 = ::lac_runtime::libm::fabs(t1);
+        let t4 = f64::min(0.1, f64::max(t3, 0.03660254037844386)) - 0.1;
+        let t5 = ::lac_runtime::libm::fabs(t2);
+        let t6 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t5));
+        [
+            {
+                let o0 = t1;
+                let o1 = t2;
+                ::nalgebra::SVector::<f64, 2>::from([o0, o1])
+            },
+            {
+                let o0 = t1
+                    - f64::min(
+                        ::lac_runtime::libm::sqrt(0.005358983848622454 - t4 * t4)
+                            + 0.02679491924311228,
+                        1.7320508075688772 * t3,
+                    ) * ::lac_runtime::sgn(t1) / 1.7320508075688772;
+                let o1 = t2
+                    - f64::min(
+                        0.02679491924311228
+                            + ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6),
+                        1.7320508075688772 * t5,
+                    ) * ::lac_runtime::sgn(t2) / 1.7320508075688772;
+                ::nalgebra::SVector::<f64, 2>::from([o0, o1])
+            },
+        ]
+    }
     /// V of the law at the true parameters θ (a, α, θ in [`Self::PARAMS`] order).
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn lyapunov(
@@ -546,6 +590,7 @@ impl ::lac_runtime::Manipulator<2> for Arm2SmoothExp {
     const LAMBDA: [f64; 2] = [3.0, 3.0];
     const KD: [f64; 2] = [3.0, 3.0];
     const EPS: Option<[f64; 2]> = Some([0.1, 0.1]);
+    const LAYER: bool = false;
     fn torque(
         &self,
         q: &[f64; 2],
@@ -621,6 +666,24 @@ impl ::lac_runtime::Manipulator<2> for Arm2SmoothExp {
             &::nalgebra::SVector::<f64, 2>::from(*ddqd),
             theta,
         )
+    }
+    fn sliding(
+        &self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+    ) -> [[f64; 2]; 2] {
+        Arm2SmoothExp::sliding(
+                self,
+                &::nalgebra::SVector::<f64, 2>::from(*q),
+                &::nalgebra::SVector::<f64, 2>::from(*dq),
+                &::nalgebra::SVector::<f64, 2>::from(*qd),
+                &::nalgebra::SVector::<f64, 2>::from(*dqd),
+                &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+            )
+            .map(|v| v.data.0[0])
     }
     fn inertia(q: &[f64; 2], theta: &[f64; 11]) -> [[f64; 2]; 2] {
         let m = Arm2SmoothExp::inertia(&::nalgebra::SVector::<f64, 2>::from(*q), theta);

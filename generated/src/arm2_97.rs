@@ -273,6 +273,36 @@ pub robot Arm2Lp {
         self.tau_held = tau;
         ::nalgebra::SVector::<f64, 2>::from(tau)
     }
+    /// s = q̃' + Λq̃ (eq. 66) and the s̄ the law adapts with (s, s_ε of eq. 78, or s − u for the layer).
+    #[allow(unused_variables, clippy::manual_clamp)]
+    pub fn sliding(
+        &self,
+        q: &::nalgebra::SVector<f64, 2>,
+        dq: &::nalgebra::SVector<f64, 2>,
+        qd: &::nalgebra::SVector<f64, 2>,
+        dqd: &::nalgebra::SVector<f64, 2>,
+        ddqd: &::nalgebra::SVector<f64, 2>,
+    ) -> [::nalgebra::SVector<f64, 2>; 2] {
+        let [[q1, q2]] = q.data.0;
+        let [[dq1, dq2]] = dq.data.0;
+        let [[qd1, qd2]] = qd.data.0;
+        let [[dqd1, dqd2]] = dqd.data.0;
+        let [[ddqd1, ddqd2]] = ddqd.data.0;
+        let t1 = dq1 - dqd1 + 5.0 * (q1 - qd1);
+        let t2 = dq2 - dqd2 + 5.0 * (q2 - qd2);
+        [
+            {
+                let o0 = t1;
+                let o1 = t2;
+                ::nalgebra::SVector::<f64, 2>::from([o0, o1])
+            },
+            {
+                let o0 = t1;
+                let o1 = t2;
+                ::nalgebra::SVector::<f64, 2>::from([o0, o1])
+            },
+        ]
+    }
     /// V of the law at the true parameters θ (a, α, θ in [`Self::PARAMS`] order).
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn lyapunov(
@@ -413,6 +443,7 @@ impl ::lac_runtime::Manipulator<2> for Arm2Lp {
     const LAMBDA: [f64; 2] = [5.0, 5.0];
     const KD: [f64; 2] = [10.0, 10.0];
     const EPS: Option<[f64; 2]> = None;
+    const LAYER: bool = false;
     fn torque(
         &self,
         q: &[f64; 2],
@@ -488,6 +519,24 @@ impl ::lac_runtime::Manipulator<2> for Arm2Lp {
             &::nalgebra::SVector::<f64, 2>::from(*ddqd),
             theta,
         )
+    }
+    fn sliding(
+        &self,
+        q: &[f64; 2],
+        dq: &[f64; 2],
+        qd: &[f64; 2],
+        dqd: &[f64; 2],
+        ddqd: &[f64; 2],
+    ) -> [[f64; 2]; 2] {
+        Arm2Lp::sliding(
+                self,
+                &::nalgebra::SVector::<f64, 2>::from(*q),
+                &::nalgebra::SVector::<f64, 2>::from(*dq),
+                &::nalgebra::SVector::<f64, 2>::from(*qd),
+                &::nalgebra::SVector::<f64, 2>::from(*dqd),
+                &::nalgebra::SVector::<f64, 2>::from(*ddqd),
+            )
+            .map(|v| v.data.0[0])
     }
     fn inertia(q: &[f64; 2], theta: &[f64; 11]) -> [[f64; 2]; 2] {
         let m = Arm2Lp::inertia(&::nalgebra::SVector::<f64, 2>::from(*q), theta);

@@ -724,3 +724,83 @@ fn a_robot_given_to_the_controller_compiler_says_which_it_is() {
         "{d}"
     );
 }
+
+#[test]
+fn the_layer_laws_arguments_are_each_checked_where_they_are() {
+    let good = "law layer(eps = [0.05, 0.05], gamma = [10, 10], gamma_h = [100, 100]);";
+    lac_generator::robot::compile_str("r.lac", &mutate("law lp;", good))
+        .unwrap_or_else(|d| panic!("{d}"));
+    let spec = mutate(
+        "law lp;",
+        "law layer(eps = [0.05, 0.05], gamma = [10, 10]);",
+    );
+    let d = robot_errors(&spec);
+    assert_error_at(
+        &d,
+        &spec,
+        "law",
+        "layer",
+        "`law layer` needs `gamma_h = […]`",
+    );
+    let spec = mutate(
+        "law lp;",
+        "law layer(eps = [0.05, 0.05], gamma = [10], gamma_h = [100, 100]);",
+    );
+    let d = robot_errors(&spec);
+    assert_error_at(
+        &d,
+        &spec,
+        "gamma",
+        "[",
+        "γ needs 2 entries, one per joint, found 1",
+    );
+    let spec = mutate(
+        "law lp;",
+        "law layer(eps = [0.05, 0.05], gamma = [10, -1], gamma_h = [100, 100]);",
+    );
+    let d = robot_errors(&spec);
+    assert_error_at(&d, &spec, "gamma", "-1", "γ");
+    let spec = mutate(
+        "law lp;",
+        "law layer(eps = [0.05, 0.05], gain = [10, 10], gamma_h = [100, 100]);",
+    );
+    let d = robot_errors(&spec);
+    assert_error_at(
+        &d,
+        &spec,
+        "law",
+        "gain",
+        "`law layer` takes no `gain`; its arguments are `eps = […]`, `gamma = […]`, `gamma_h = […]`",
+    );
+    let spec = mutate("law lp;", "law smooth(eps = [0.05, 0.05], eps = [1, 1]);");
+    let d = robot_errors(&spec);
+    assert_error_at(&d, &spec, "eps = [1", "eps", "`eps` is given twice");
+    let spec = mutate("law lp;", "law sign(eps = [0.05, 0.05]);");
+    let d = robot_errors(&spec);
+    assert_error_at(&d, &spec, "law", "eps", "`law sign` takes no arguments");
+    let spec = mutate("law lp;", "law smoth(eps = [0.05, 0.05]);");
+    let d = robot_errors(&spec);
+    assert_error_at(&d, &spec, "law", "smoth", "unknown law `smoth`");
+}
+
+#[test]
+fn a_parameter_named_like_the_controllers_own_fields_is_an_error() {
+    for name in ["beta1_2", "layer_u1"] {
+        let spec = mutate("params a1, a2;", &format!("params a1, a2, {name};"));
+        let d = robot_errors(&spec);
+        assert_error_at(
+            &d,
+            &spec,
+            "params",
+            name,
+            "the name of a field the generated controller has",
+        );
+    }
+    for fine in ["beta1", "layer_u", "beta_1"] {
+        let spec = mutate(
+            "params a1, a2;",
+            &format!("params a1, a2;\n    alpha {fine};\n    friction [{fine} * dq1, 0];"),
+        );
+        lac_generator::robot::compile_str("r.lac", &spec).unwrap_or_else(|d| panic!("{fine}: {d}"));
+    }
+}

@@ -94,21 +94,6 @@ pub fn c_of_s(s: f64, eps: f64) -> f64 {
     lac_runtime::sgn(s) * m
 }
 
-/// s and s̄ per joint.
-pub fn s_and_bar<M: Manipulator<N>, const N: usize>(
-    q: &[f64; N],
-    dq: &[f64; N],
-    qd: &[f64; N],
-    dqd: &[f64; N],
-) -> ([f64; N], [f64; N]) {
-    let s: [f64; N] = std::array::from_fn(|i| dq[i] - dqd[i] + M::LAMBDA[i] * (q[i] - qd[i]));
-    let bar = match M::EPS {
-        Some(eps) => std::array::from_fn(|i| s[i] - c_of_s(s[i], eps[i]) / 3f64.sqrt()),
-        None => s,
-    };
-    (s, bar)
-}
-
 /// Whether ċ enters V_ε' (eq. 80–82): some joint has s_ε,i ≠ 0 (|s_i| > κ_i) while some joint
 /// has c′(s_k) ≠ 0 (|s_k| < ε_k) — a joint inside its transition band, or one joint outside its
 /// inner zone and another within ε (the off-diagonal s_ε,i H_ik D_k ṡ_k).
@@ -125,10 +110,10 @@ fn in_band<const N: usize>(s: &[f64; N], eps: Option<[f64; N]>) -> bool {
 pub struct Pointwise {
     /// Points checked.
     pub points: usize,
-    /// A state outside the band (where ċ does not enter V_ε') with V' > −s̄ᵀK_D s̄:
-    /// (q, q̇, q_d, q̇_d, V', bound).
+    /// A state outside the band (where ċ does not enter V_ε'), or anywhere for a layer law
+    /// ([`Manipulator::LAYER`]), with V' > −s̄ᵀK_D s̄: (q, q̇, q_d, q̇_d, V', bound).
     pub violation: Option<(Vec<f64>, f64, f64)>,
-    /// The largest V' + s̄ᵀK_D s̄ outside the band (≤ 0 when the law holds).
+    /// The largest V' + s̄ᵀK_D s̄ less its tolerance where the law must hold (≤ 0 when it does).
     pub worst: f64,
     /// The largest V' + s̄ᵀK_D s̄ inside the band (where ċ enters V_ε'): what ċ ≈ 0 costs.
     pub band_cost: f64,
@@ -145,6 +130,27 @@ fn random_state<const N: usize>(rng: &mut Rng) -> [[f64; N]; 5] {
     let dqd = std::array::from_fn(|i| dq[i] + scale * rng.uniform(-1.0, 1.0));
     let ddqd = std::array::from_fn(|_| rng.uniform(-2.0, 2.0));
     [q, dq, qd, dqd, ddqd]
+}
+
+/// A layer law's states u (its first N estimates) where the check can tell a wrong law: u
+/// draws a large −(γ_h/γ)·Σ k_i u_i z_i(u_i) into V' as soon as |u_i| > ε_i, which would hide a
+/// missing term, so each u_i is near s_i (s̄_i small) or within its zone (|u_i| ≤ 2ε_i), half
+/// and half.
+fn layer_states<M: Manipulator<N>, const N: usize>(
+    rng: &mut Rng,
+    x: &[[f64; N]; 4],
+    u: &mut [f64],
+) {
+    let [q, dq, qd, dqd] = x;
+    let eps = M::EPS.unwrap_or([1.0; N]);
+    for i in 0..N {
+        let s = dq[i] - dqd[i] + M::LAMBDA[i] * (q[i] - qd[i]);
+        u[i] = if rng.uniform(0.0, 1.0) < 0.5 {
+            s + rng.decades(-4.0, -1.0) * rng.uniform(-1.0, 1.0)
+        } else {
+            rng.uniform(-2.0, 2.0) * eps[i]
+        };
+    }
 }
 
 /// Pointwise check at `points` random states, with the true parameters `theta` and random
@@ -169,6 +175,9 @@ pub fn pointwise<M: Manipulator<N> + Clone, const N: usize>(
         let mut est = M::Estimates::default();
         for v in est.as_mut() {
             *v = rng.uniform(-estimate, estimate);
+        }
+        if M::LAYER {
+            layer_states::<M, N>(&mut rng, &[q, dq, qd, dqd], est.as_mut());
         }
         c.set_estimates(&est);
         let tau = c.torque(&q, &dq, &qd, &dqd, &ddqd);
@@ -206,13 +215,16 @@ pub fn pointwise<M: Manipulator<N> + Clone, const N: usize>(
         let d2 = (at(h / 2.0) - at(-h / 2.0)) / h;
         let v = at(0.0).abs();
         let tol = 2.0 * (d1 - d2).abs() + 128.0 * f64::EPSILON * (1.0 + v) / h;
-        let (s, bar) = s_and_bar::<M, N>(&q, &dq, &qd, &dqd);
+        let [s, bar] = c.sliding(&q, &dq, &qd, &dqd, &ddqd);
         let bound = -(0..N).map(|i| M::KD[i] * bar[i] * bar[i]).sum::<f64>();
         let excess = d2 - bound;
-        if in_band(&s, M::EPS) {
+        let band = in_band(&s, M::EPS);
+        if band {
             out.band_points += 1;
             out.band_cost = out.band_cost.max(excess);
-        } else {
+        }
+        // The paper's smooth laws neglect ċ in the band; a layer law must hold there too.
+        if !band || M::LAYER {
             out.worst = out.worst.max(excess - tol);
             if excess > tol && out.violation.is_none() {
                 let state: Vec<f64> = q
@@ -584,6 +596,17 @@ mod tests {
             _: &[f64; 1],
         ) -> f64 {
             0.0
+        }
+        fn sliding(
+            &self,
+            q: &[f64; 1],
+            dq: &[f64; 1],
+            qd: &[f64; 1],
+            dqd: &[f64; 1],
+            _: &[f64; 1],
+        ) -> [[f64; 1]; 2] {
+            let s = [dq[0] - dqd[0] + (q[0] - qd[0])];
+            [s, s]
         }
         fn inertia(_: &[f64; 1], _: &[f64; 1]) -> [[f64; 1]; 1] {
             [[1.0]]

@@ -53,10 +53,7 @@ impl Spec<'_> {
                 LawKind::Smooth { eps } => Some(vec![eps]),
                 LawKind::Sign => None,
             },
-            Spec::Robot(r) => match &r.robot.law {
-                RobotLawKind::Smooth(eps) => Some(eps.clone()),
-                _ => None,
-            },
+            Spec::Robot(r) => r.robot.law.eps().map(<[f64]>::to_vec),
         }
     }
 
@@ -65,7 +62,15 @@ impl Spec<'_> {
         let list = |v: &[f64]| v.iter().map(|x| format!("{x}")).collect::<Vec<_>>();
         match self {
             Spec::Controller(_) => format!("law smooth(eps = {});", list(eps)[0]),
-            Spec::Robot(_) => format!("law smooth(eps = [{}]);", list(eps).join(", ")),
+            Spec::Robot(r) => match &r.robot.law {
+                RobotLawKind::Layer(l) => format!(
+                    "law layer(eps = [{}], gamma = [{}], gamma_h = [{}]);",
+                    list(eps).join(", "),
+                    list(&l.gamma).join(", "),
+                    list(&l.gamma_h).join(", ")
+                ),
+                _ => format!("law smooth(eps = [{}]);", list(eps).join(", ")),
+            },
         }
     }
 }
@@ -272,10 +277,10 @@ fn list(v: &[f64]) -> String {
     format!("({})", items.join(", "))
 }
 
-/// The smooth robot law re-derived with ε per joint.
+/// The continuous robot law (smooth or layer) re-derived with ε per joint.
 pub fn with_eps(r: &CompiledRobot, eps: &[f64]) -> Result<CompiledRobot, String> {
-    if !matches!(r.robot.law, RobotLawKind::Smooth(_)) || eps.len() != r.robot.n {
-        return Err("only the smooth law has an ε, one per joint".into());
+    if r.robot.law.eps().is_none() || eps.len() != r.robot.n {
+        return Err("only the smooth and layer laws have an ε, one per joint".into());
     }
     if let Some(e) = eps.iter().find(|&&e| !(e > 0.0 && Arc::new(e).fits())) {
         let (lo, hi) = Arc::eps_range();
@@ -284,7 +289,7 @@ pub fn with_eps(r: &CompiledRobot, eps: &[f64]) -> Result<CompiledRobot, String>
         ));
     }
     let mut robot = r.robot.clone();
-    robot.law = RobotLawKind::Smooth(eps.to_vec());
+    robot.law = robot.law.with_eps(eps);
     let law = lac_generator::robot::law::derive(&mut robot);
     Ok(CompiledRobot { robot, law })
 }
@@ -438,10 +443,7 @@ fn robot_run(r: &CompiledRobot, setup: &ArmSetup, label: String) -> Result<Outco
     let mut scratch = Vec::new();
     let theta = setup.theta.clone();
     let n = r.robot.n;
-    let eps = match &r.robot.law {
-        RobotLawKind::Smooth(eps) => eps.clone(),
-        _ => Vec::new(),
-    };
+    let eps = r.robot.law.eps().map(<[f64]>::to_vec).unwrap_or_default();
     let (mut entered, mut closest) = (None, f64::INFINITY);
     let run = arm::simulate_with(r, setup, |a, s| {
         if s.k % 8 == 0 {
@@ -468,12 +470,11 @@ fn robot_run(r: &CompiledRobot, setup: &ArmSetup, label: String) -> Result<Outco
         run.v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     ) {
         Some(why)
-    } else if let (RobotLawKind::Smooth(eps), None) = (&r.robot.law, entered) {
+    } else if !eps.is_empty() && entered.is_none() {
         Some(format!(
             "s never entered its band, every |s_i| ≤ ε_i at once (closest: max_i |s_i|/ε_i = {:.3})",
             closest
         ))
-        .filter(|_| !eps.is_empty())
     } else {
         None
     };

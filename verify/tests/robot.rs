@@ -43,7 +43,7 @@ fn continuous_laws_decrease_v_outside_the_transition_band() {
 }
 
 macro_rules! arm3 {
-    ($name:ident $($extra:tt)*) => {
+    ($name:ident [$($law:tt)*] $($extra:tt)*) => {
         lac_macros::controller! {
             pub robot $name {
     joints 3;
@@ -66,7 +66,7 @@ macro_rules! arm3 {
     lambda [5, 5, 5];
     kd [10, 10, 10];
     gains a [5, 5, 5, 5, 5, 5, 5, 5, 5], alpha [3, 3, 3, 3, 3, 3], beta [50, 50, 50, 50, 50, 50];
-    law smooth(eps = [0.05, 0.05, 0.05]);
+    $($law)*
     truth a1 = 1.061667, a2 = 0.27, a3 = 0.03, a4 = 0.35, a5 = 0.075, a6 = 0.06,
         a7 = 17.1675, a8 = 6.867, a9 = 1.4715,
         fc1 = 0.49, fv1 = 0.15, fc2 = 0.49, fv2 = 0.15, fc3 = 0.49, fv3 = 0.15,
@@ -78,10 +78,12 @@ macro_rules! arm3 {
 }
 
 mod arm3 {
-    arm3!(Arm3Gravity);
-    arm3!(Arm3GravityScalar estimator scalar;);
+    arm3!(Arm3Gravity [law smooth(eps = [0.05, 0.05, 0.05]);]);
+    arm3!(Arm3GravityScalar [law smooth(eps = [0.05, 0.05, 0.05]);] estimator scalar;);
+    arm3!(Arm3Layer [law layer(eps = [0.05, 0.05, 0.05], gamma = [10, 10, 10], gamma_h = [100, 100, 100]);]);
+    arm3!(Arm3LayerScalar [law layer(eps = [0.05, 0.05, 0.05], gamma = [10, 10, 10], gamma_h = [100, 100, 100]);] estimator scalar;);
 }
-use arm3::{Arm3Gravity, Arm3GravityScalar};
+use arm3::{Arm3Gravity, Arm3GravityScalar, Arm3Layer, Arm3LayerScalar};
 
 #[test]
 fn the_three_link_spec_is_the_file() {
@@ -94,6 +96,10 @@ fn the_three_link_spec_is_the_file() {
         norm(Arm3Gravity::SPEC),
         norm(include_str!("specs/arm3_gravity.lac"))
     );
+    assert_eq!(
+        norm(Arm3Layer::SPEC),
+        norm(include_str!("specs/arm3_gravity_layer.lac"))
+    );
 }
 
 /// The 3-link arm's truth without gravity (a7 = a8 = a9 = 0).
@@ -105,8 +111,8 @@ fn without_gravity() -> [f64; 21] {
 
 /// A measurement, not a proof of the law: (95) and (89) keep V' ≤ −s̄ᵀK_D s̄ on the 3-link arm
 /// wherever ċ does not enter V_ε', and inside the band the ċ ≈ 0 of Y_ε fails it by a wide
-/// margin (the README reports the numbers; the generator's `robot::law` says why no practical
-/// exact law was found).
+/// margin (the README reports the numbers; the generator's `robot::law` says why the static
+/// layer has no exact q̈-free law, and `law layer` below is the one that is exact).
 #[test]
 fn on_a_three_link_arm_with_gravity_c_dot_zero_fails_inside_the_band() {
     for (name, theta) in [
@@ -127,6 +133,38 @@ fn on_a_three_link_arm_with_gravity_c_dot_zero_fails_inside_the_band() {
             r.band_cost > 1.0,
             "(95), {name}: ċ ≈ 0 costs {}",
             r.band_cost
+        );
+    }
+}
+
+/// The dynamic boundary layer closes the gap: on the same 3-link arm, at the same states,
+/// V' ≤ −s̄ᵀK_D s̄ holds everywhere, inside the band included, with and without gravity, for the
+/// full and the scalar estimator (the layer states u are drawn at random like the estimates).
+#[test]
+fn on_a_three_link_arm_with_gravity_the_layer_holds_inside_the_band() {
+    // Without the Stribeck part (θ = 0) the friction estimates' slack |s̄_i|·w_i·β*_i is 0 too,
+    // so V' + s̄ᵀK_D s̄ is the layer's own −(γ_h/γ)·Σ k_i u_i z_i(u_i) and nothing hides a wrong term.
+    let mut no_stribeck = Arm3Layer::TRUTH;
+    no_stribeck[15..].fill(0.0);
+    for (name, theta) in [
+        ("gravity", Arm3Layer::TRUTH),
+        ("no gravity", without_gravity()),
+        ("gravity, no Stribeck", no_stribeck),
+    ] {
+        let r = pointwise(&Arm3Layer::new(), &theta, 4000, 5.0, 7);
+        assert!(r.violation.is_none(), "layer, {name}: {:?}", r.violation);
+        assert!(r.band_points > 100, "the samples reach the band");
+        assert!(r.worst <= 0.0, "layer, {name}: worst {}", r.worst);
+        let rs = pointwise(&Arm3LayerScalar::new(), &theta, 4000, 5.0, 8);
+        assert!(
+            rs.violation.is_none(),
+            "layer scalar, {name}: {:?}",
+            rs.violation
+        );
+        assert!(rs.band_points > 100, "the samples reach the band");
+        println!(
+            "3-link layer, {name}: largest V' + s̄ᵀK_D s̄ inside the band {:.3e} (full) and {:.3e} (scalar), {} and {} of 4000 states there",
+            r.band_cost, rs.band_cost, r.band_points, rs.band_points
         );
     }
 }
@@ -207,6 +245,16 @@ impl Manipulator<1> for PaperSign {
         theta: &[f64; 3],
     ) -> f64 {
         Manipulator::lyapunov(&self.0, q, dq, qd, dqd, ddqd, theta)
+    }
+    fn sliding(
+        &self,
+        q: &[f64; 1],
+        dq: &[f64; 1],
+        qd: &[f64; 1],
+        dqd: &[f64; 1],
+        ddqd: &[f64; 1],
+    ) -> [[f64; 1]; 2] {
+        Manipulator::sliding(&self.0, q, dq, qd, dqd, ddqd)
     }
     fn inertia(q: &[f64; 1], theta: &[f64; 3]) -> [[f64; 1]; 1] {
         <OneJoint as Manipulator<1>>::inertia(q, theta)
@@ -339,6 +387,74 @@ fn v_does_not_rise_in_closed_loop_beyond_the_sampling() {
         assert!(
             run.v[run.v.len() - 1] <= run.v[0],
             "{name}: V grew over the run"
+        );
+    }
+}
+
+/// q_d(t) of the 3-link runs: the 2-DOF arm's trajectory with a third joint.
+fn arm3_desired(t: f64) -> [[f64; 3]; 3] {
+    let amp = [
+        std::f64::consts::PI / 6.0,
+        std::f64::consts::PI / 4.0,
+        std::f64::consts::PI / 8.0,
+    ];
+    let (c, s) = (t.cos(), t.sin());
+    [
+        amp.map(|a| a * (1.0 - c)),
+        amp.map(|a| a * s),
+        amp.map(|a| a * c),
+    ]
+}
+
+/// In closed loop from zero estimates, sampled at 20 µs (at 0.1 ms both (95) and the layer
+/// diverge within 20 s): the layer keeps V from rising beyond what the sampling explains and
+/// tracks within 1 cm·rad of (95)'s error.
+#[test]
+fn the_layer_tracks_the_three_link_arm_with_gravity() {
+    let hw = Hardware::default();
+    let theta = Arm3Layer::TRUTH;
+    let layer = simulate(
+        &mut Arm3Layer::new(),
+        &theta,
+        arm3_desired,
+        2e-5,
+        20.0,
+        1,
+        hw,
+        1,
+    );
+    let smooth = simulate(
+        &mut Arm3Gravity::new(),
+        &theta,
+        arm3_desired,
+        2e-5,
+        20.0,
+        1,
+        hw,
+        1,
+    );
+    for (name, run) in [("layer", &layer), ("(95)", &smooth)] {
+        println!("{name}: {}", run.summary(15.0));
+    }
+    let rise = layer
+        .v
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let (v0, v_end) = (layer.v[0], layer.v[layer.v.len() - 1]);
+    println!("layer: V {v0:.4e} → {v_end:.4e}, largest rise in one sample {rise:.3e}");
+    assert!(rise <= 1e-6 * v0, "V rose by {rise} in one 20 µs sample");
+    assert!(v_end < v0, "V {v0} → {v_end}");
+    for joint in 0..3 {
+        let late = |r: &lac_verify::robot::Run| {
+            r.max_error(joint, 15.0)
+                .unwrap_or_else(|| panic!("{}", r.summary(15.0)))
+        };
+        let (l, s) = (late(&layer), late(&smooth));
+        assert!(
+            l <= s + 0.01,
+            "joint {}: the layer's max |q̃| over the last 5 s is {l}, (95)'s {s}",
+            joint + 1
         );
     }
 }

@@ -228,6 +228,9 @@ pub trait Manipulator<const N: usize> {
     const KD: [f64; N];
     /// ε per joint for the continuous laws.
     const EPS: Option<[f64; N]>;
+    /// Whether the law has a dynamic boundary layer (s̄ = s − u with controller states u, the
+    /// first N entries of the estimates), so V' ≤ −s̄ᵀK_D s̄ holds inside the transition band too.
+    const LAYER: bool = false;
     /// τ(q, q̇, q_d, q̇_d, q̈_d).
     fn torque(
         &self,
@@ -268,6 +271,16 @@ pub trait Manipulator<const N: usize> {
         ddqd: &[f64; N],
         theta: &Self::Params,
     ) -> f64;
+    /// s = q̃' + Λq̃ (eq. 66) and the s̄ the law adapts with: s, s_ε = s − c(s)/√3 (eqs. 78–79),
+    /// or s − u for a dynamic boundary layer.
+    fn sliding(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+    ) -> [[f64; N]; 2];
     /// H(q, a).
     fn inertia(q: &[f64; N], theta: &Self::Params) -> [[f64; N]; N];
     /// C(q, q̇, a).

@@ -190,8 +190,10 @@ impl<'a> RobotEmitter<'a> {
             "#[doc = \"\"]\n#[doc = \" Manipulator controller derived by lipschitz-ac from its spec: paper {}.\"]",
             law.cites
         );
-        if matches!(robot.law, RobotLawKind::Smooth(_)) {
-            s.push_str("#[doc = \"\"]\n#[doc = \" Y_ε takes ċ(s) ≈ 0 inside the transition band (√3−1)ε/2 < |s_i| < ε: the law needs no\"]\n#[doc = \" acceleration; lac-verify measures what the approximation costs.\"]\n");
+        match robot.law {
+            RobotLawKind::Smooth(_) => s.push_str("#[doc = \"\"]\n#[doc = \" Y_ε takes ċ(s) ≈ 0 inside the transition band (√3−1)ε/2 < |s_i| < ε: the law needs no\"]\n#[doc = \" acceleration; lac-verify measures what the approximation costs.\"]\n"),
+            RobotLawKind::Layer(_) => s.push_str("#[doc = \"\"]\n#[doc = \" s̄ = s − u with a state u_i per joint, u̇ = γ(s − u) − γ_h·z(u), and Y at (q̇_r + u, q̈_r + u̇):\"]\n#[doc = \" V = ½s̄ᵀHs̄ + Σ k_i·u_i²/(2γ_i) + ½ãᵀΓ⁻¹ã has V' ≤ −s̄ᵀK_D s̄ everywhere, with no acceleration.\"]\n"),
+            _ => {}
         }
         s.push_str(&struct_head(&robot.vis, &self.name));
         s.push_str(&estimate_fields(
@@ -214,6 +216,7 @@ impl<'a> RobotEmitter<'a> {
             self.torque_fn(),
             self.rates_fn(),
             self.step_fn(),
+            self.sliding_fn(),
             self.lyapunov_fn(),
             self.inertia_fn(),
             self.coriolis_fn(),
@@ -344,6 +347,23 @@ impl<'a> RobotEmitter<'a> {
         )
     }
 
+    /// `sliding`: s and the s̄ the law adapts with.
+    fn sliding_fn(&self) -> String {
+        let roots: Vec<Id> = self.law.s.iter().chain(&self.law.s_bar).copied().collect();
+        let (lets, exprs) = self.body(&roots);
+        let n = self.n;
+        self.method(
+            "#[doc = \" s = q̃' + Λq̃ (eq. 66) and the s̄ the law adapts with (s, s_ε of eq. 78, or s − u for the layer).\"]",
+            &format!("sliding(&self, {}) -> [{}; 2]", self.law_args(), self.vec_t),
+            &INPUTS,
+            &format!(
+                "{lets} [{{ {} }}, {{ {} }}]",
+                self.vector(&exprs[..n]),
+                self.vector(&exprs[n..])
+            ),
+        )
+    }
+
     /// `lyapunov`: V of the law at the true parameters.
     fn lyapunov_fn(&self) -> String {
         let (lets, exprs) = self.body(&[self.law.lyapunov]);
@@ -437,10 +457,11 @@ impl<'a> RobotEmitter<'a> {
             let xs: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
             format!("[{}]", xs.join(", "))
         };
-        let eps = match &robot.law {
-            RobotLawKind::Smooth(e) => format!("Some({})", arr(e)),
-            _ => "None".to_string(),
+        let eps = match robot.law.eps() {
+            Some(e) => format!("Some({})", arr(e)),
+            None => "None".to_string(),
         };
+        let layer = matches!(robot.law, RobotLawKind::Layer(_));
         let v = |x: &str| format!("&::nalgebra::SVector::<f64, {n}>::from(*{x})");
         let five = INPUTS.map(v).join(", ");
         let a = format!("[f64; {n}]");
@@ -460,10 +481,12 @@ impl<'a> RobotEmitter<'a> {
         const LAMBDA: [f64; {n}] = {};
         const KD: [f64; {n}] = {};
         const EPS: Option<[f64; {n}]> = {eps};
+        const LAYER: bool = {layer};
         fn torque(&self, {args}) -> {a} {{ {name}::torque(self, {five}).data.0[0] }}
         fn rates(&self, {args}) -> [f64; {ne}] {{ {name}::rates(self, {five}) }}
         fn step(&mut self, {args}, dt: f64) -> {a} {{ {name}::step(self, {five}, dt).data.0[0] }}
         fn lyapunov(&self, {args}, theta: &[f64; {p}]) -> f64 {{ {name}::lyapunov(self, {five}, theta) }}
+        fn sliding(&self, {args}) -> [{a}; 2] {{ {name}::sliding(self, {five}).map(|v| v.data.0[0]) }}
         fn inertia(q: &{a}, theta: &[f64; {p}]) -> [{a}; {n}] {}
         fn coriolis(q: &{a}, dq: &{a}, theta: &[f64; {p}]) -> [{a}; {n}] {}
         fn gravity(q: &{a}, theta: &[f64; {p}]) -> {a} {{ {name}::gravity({}, theta).data.0[0] }}

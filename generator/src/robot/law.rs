@@ -8,12 +8,14 @@
 //!   f_N(x, 0) − Φ_ε β̂, â' = −Γ_a Y_εᵀ s_ε, α̂' = −Γ_α Zᵀ s_ε, β̂' = Γ_β Wᵀ|s_ε|;
 //! - (87)/(89): τ_i = −k_i s_i + f_N,i(x, 0) − σ_i·(y_max,i â + z_max,i α̂ + w_max,i β̂) with
 //!   scalar updates γ·Σ_i (·)_i |s̄_i|.
+//! - `law layer` (beyond the paper, fact 4 below): s̄ = s − u with a state u_i per joint,
+//!   σ = sgn(s̄), Y at (q̇_r + u, q̈_r + u̇), and either estimator.
 //!
 //! Y_ε needs ċ(s) = c′(s)·ṡ, an acceleration, inside the transition band
-//! (√3−1)ε/2 < |s_i| < ε. The generated code takes **ċ ≈ 0** there: Y_ε = Y(q, q̇, q̇_r + c(s)/√3,
+//! (√3−1)ε/2 < |s_i| < ε. The generated code of `law smooth` takes **ċ ≈ 0** there: Y_ε = Y(q, q̇, q̇_r + c(s)/√3,
 //! q̈_r). `lac-verify` measures what that costs.
 //!
-//! # What ċ ≈ 0 leaves open, and why no exact law is emitted
+//! # What ċ ≈ 0 leaves open, and the exact law with a dynamic layer
 //!
 //! With u = c(s)/√3, D = diag(u′_i(s_i)) (1 for |s_i| ≤ κ_i = (√3−1)ε_i/2, 0 for |s_i| ≥ ε_i) and
 //! ṡ = q̈ − q̈_r, (78) gives ṡ_ε = (I − D)ṡ, and V = ½ s_εᵀHs_ε (81) with (58) and Ḣ − 2C skew has
@@ -59,14 +61,19 @@
 //!    V′ = −s̄ᵀK_D s̄ − (γ_h/γ)·Σ k_i u_i z_i(u_i) ≤ −s̄ᵀK_D s̄ for any arm; on the 3-link arm with
 //!    gravity the pointwise check gives ≤ 5e-6 inside the band (finite differences) against
 //!    +267 for ċ ≈ 0 at the same states (an experiment outside the repository, friction off).
-//!    Open before it can be emitted: the nonlinear-friction term −Φβ̂ needs σ_i = sgn(s̄_i) for
-//!    the inequality (sat(s_i/κ) no longer matches the sign of s̄_i), so (95) with friction would
-//!    switch; noise faster than γ reaches s̄ and drives adaptation (projection bounds it); and
-//!    γ·‖H⁻¹(Ĥ − H)‖ must stay below the damping or the loop gets stiff.
+//!    This is `law layer`: u_i is Estimate(i) (first, before â), its rate u̇_i is Y's q̈_r slot,
+//!    and its part of V is u_i²/(2γ'_i) with γ'_i = γ_i/k_i its gain, so V' stays exact whatever
+//!    γ'_i is set to at run time (u̇_i = γ'_i k_i (s̄_i − (γ_h,i/γ_i) z_i)). What it costs: the
+//!    nonlinear-friction term −Φβ̂ needs σ_i = sgn(s̄_i) for the inequality (sat(s_i/κ) no
+//!    longer matches the sign of s̄_i), so with friction the law switches; noise faster than γ
+//!    reaches s̄ and drives adaptation; and γ·‖H⁻¹(Ĥ − H)‖ must stay below the damping or the
+//!    loop gets stiff. `verify/tests/robot.rs` checks it pointwise everywhere, the band
+//!    included, and in closed loop on the 3-link arm with gravity.
 //!
 //! A robust term on the static layer is circular: its bound on ṡ depends on τ, itself, with gain
 //! ≥ 1 when a joint is deep in its zone (on the 3-link arm the symmetric part of the coupling has
-//! eigenvalue −13.5). So the law keeps ċ ≈ 0 and the gap stays measured, not covered.
+//! eigenvalue −13.5). So `law smooth` keeps ċ ≈ 0 and its gap stays measured, not covered;
+//! `law layer` is the exact alternative.
 
 // Matrices are indexed by joint and parameter, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
@@ -77,7 +84,7 @@ use crate::law::{
 };
 use crate::model::{EstimatorKind, Param};
 
-use super::lower::{Nonlinear, Robot, RobotLawKind};
+use super::lower::{Layer, Nonlinear, Robot, RobotLawKind};
 
 /// The derived robot law.
 #[derive(Clone, Debug)]
@@ -202,8 +209,8 @@ pub fn derive(robot: &mut Robot) -> RobotLaw {
 /// the emitted code).
 fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
     let sliding = Sliding::new(g, robot);
-    let layer = BoundaryLayer::new(g, &robot.law, &sliding);
-    let y = regressor(g, robot, &layer.qrd_eps, &sliding.qrdd);
+    let layer = BoundaryLayer::new(g, robot, &sliding);
+    let y = regressor(g, robot, &layer.qrd_eps, &layer.qrdd_eps);
     let friction = Friction::new(g, robot);
     let compensate = robot.law != RobotLawKind::Lp;
     let torque = pd_torque(
@@ -220,6 +227,7 @@ fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
         sigma: layer.sigma,
         abs_sbar,
     };
+    b.layer_states(g, robot, &layer.states);
     let regressors = Regressors {
         robot,
         y,
@@ -279,35 +287,47 @@ impl Sliding {
     }
 }
 
-/// Per joint, s̄ and σ of the law, and the q̇_r that Y is taken at: s̄ = s, σ = sgn(s) for (72),
-/// (87) and (97); for the smooth laws s_ε = s − c(s)/√3 (78)–(79), σ = sat(s/κ) (84) and
-/// q̇_r + c(s)/√3 for Y_ε (ċ ≈ 0, see the module docs).
+/// Per joint, s̄ and σ of the law, and the q̇_r, q̈_r that Y is taken at: s̄ = s, σ = sgn(s) for
+/// (72), (87) and (97); for the smooth laws s_ε = s − c(s)/√3 (78)–(79), σ = sat(s/κ) (84) and
+/// q̇_r + c(s)/√3 for Y_ε (ċ ≈ 0, see the module docs); for the layer (fact 4 of the module
+/// docs) s̄ = s − u, σ = sgn(s̄) and Y at (q̇_r + u, q̈_r + u̇).
 struct BoundaryLayer {
     s_bar: Vec<Id>,
     sigma: Vec<Id>,
     qrd_eps: Vec<Id>,
+    qrdd_eps: Vec<Id>,
+    /// The layer's states (u_i, u̇_i), Estimate(i) and their rates; empty for the paper's laws.
+    states: Vec<(Id, Id)>,
 }
 
 impl BoundaryLayer {
-    fn new(g: &mut Graph, law: &RobotLawKind, sliding: &Sliding) -> BoundaryLayer {
+    fn new(g: &mut Graph, robot: &Robot, sliding: &Sliding) -> BoundaryLayer {
         let s = &sliding.s;
         let mut out = BoundaryLayer {
             s_bar: s.clone(),
             sigma: Vec::new(),
             qrd_eps: sliding.qrd.clone(),
+            qrdd_eps: sliding.qrdd.clone(),
+            states: Vec::new(),
         };
         for i in 0..s.len() {
-            match law {
+            match &robot.law {
                 RobotLawKind::Lp | RobotLawKind::Sign => out.sigma.push(g.call(Fun::Sgn, s[i])),
                 RobotLawKind::Smooth(eps) => {
-                    let c = c_of_s(g, s[i], eps[i]);
-                    let r3 = g.constant(3f64.sqrt());
-                    let shift = g.div(c, r3);
+                    let shift = c_over_root3(g, s[i], eps[i]);
                     out.s_bar[i] = g.sub(s[i], shift);
                     out.qrd_eps[i] = g.add(sliding.qrd[i], shift);
                     let kappa = g.constant(Arc::new(eps[i]).kappa);
                     let ratio = g.div(s[i], kappa);
                     out.sigma.push(g.call(Fun::Sat, ratio));
+                }
+                RobotLawKind::Layer(layer) => {
+                    let (u, u_dot) = layer_state(g, layer, i, robot.kd[i], s[i]);
+                    out.s_bar[i] = g.sub(s[i], u);
+                    out.qrd_eps[i] = g.add(sliding.qrd[i], u);
+                    out.qrdd_eps[i] = g.add(sliding.qrdd[i], u_dot);
+                    out.sigma.push(g.call(Fun::Sgn, out.s_bar[i]));
+                    out.states.push((u, u_dot));
                 }
             }
         }
@@ -315,8 +335,33 @@ impl BoundaryLayer {
     }
 }
 
-/// Y with its placeholders replaced: q̇_r (or q̇_r + c(s)/√3) for Signal(5n + i), q̈_r for
-/// Signal(6n + i).
+/// c(s)/√3 of eq. (78)–(79).
+fn c_over_root3(g: &mut Graph, s: Id, eps: f64) -> Id {
+    let c = c_of_s(g, s, eps);
+    let r3 = g.constant(3f64.sqrt());
+    g.div(c, r3)
+}
+
+/// Joint i's layer state u_i = Estimate(i) and its rate
+/// u̇_i = γ'_i·k_i·(s̄_i − ρ_i·z_i(u_i)), z_i(u) = u − c(u)/√3, ρ_i = γ_h,i/γ_i, with γ'_i =
+/// Gain(i) (γ_i/k_i by default): u̇ = γ(s − u) − γ_h·z(u) at the default, and whatever γ'_i is
+/// set to at run time, u_i²/(2γ'_i) in V keeps V' ≤ −s̄ᵀK_D s̄ (the module docs' fact 4).
+fn layer_state(g: &mut Graph, layer: &Layer, i: usize, kd: f64, s: Id) -> (Id, Id) {
+    let u = g.var(Var::Estimate(i as u16));
+    let s_bar = g.sub(s, u);
+    let shift = c_over_root3(g, u, layer.eps[i]);
+    let z = g.sub(u, shift);
+    let rho = g.constant(layer.gamma_h[i] / layer.gamma[i]);
+    let rz = g.mul(rho, z);
+    let pull = g.sub(s_bar, rz);
+    let gain = g.var(Var::Gain(i as u16));
+    let k = g.constant(kd);
+    let gk = g.mul(gain, k);
+    (u, g.mul(gk, pull))
+}
+
+/// Y with its placeholders replaced: the law's q̇_r (q̇_r, q̇_r + c(s)/√3 or q̇_r + u) for
+/// Signal(5n + i), its q̈_r (q̈_r or q̈_r + u̇) for Signal(6n + i).
 fn regressor(g: &mut Graph, robot: &Robot, qrd: &[Id], qrdd: &[Id]) -> Vec<Vec<Id>> {
     let n = robot.n;
     let mut place = |_: &mut Graph, v: Var| match v {
@@ -427,6 +472,29 @@ struct Builder {
 }
 
 impl Builder {
+    /// The layer's states first, as Estimate(0…n−1), each with its rate u̇_i and target 0, so V
+    /// gets u_i²/(2γ'_i) = k_i·u_i²/(2γ_i) at the default gain.
+    fn layer_states(&mut self, g: &mut Graph, robot: &Robot, states: &[(Id, Id)]) {
+        let RobotLawKind::Layer(layer) = &robot.law else {
+            return;
+        };
+        for (i, &(u, u_dot)) in states.iter().enumerate() {
+            let i1 = i + 1;
+            let est = estimate(
+                format!("layer_u{i1}"),
+                format!("u{i1}"),
+                format!(
+                    "Boundary-layer state u_{i1}: s̄_{i1} = s_{i1} − u_{i1} (a controller state, not an estimate; its target is 0)."
+                ),
+                0.0,
+                layer.gamma[i] / robot.kd[i],
+            );
+            let zero = g.constant(0.0);
+            let hat = self.est.add(g, est, |_, _| u_dot, zero);
+            debug_assert_eq!(hat, u, "the layer's states come first");
+        }
+    }
+
     /// The full estimator ((72)/(76), (85)/(86) with (95), (97)): â_j for each column of Y, α̂_j
     /// for each column of Z, and where friction is compensated β̂_i1, β̂_i2 per joint.
     fn full_estimates(&mut self, g: &mut Graph, m: &Regressors) {
@@ -623,5 +691,11 @@ fn cites(law: &RobotLawKind, estimator: EstimatorKind) -> &'static str {
         (RobotLawKind::Sign, EstimatorKind::Scalar) => "(87)",
         (RobotLawKind::Smooth(_), EstimatorKind::Full) => "(85)/(86), with friction (95)",
         (RobotLawKind::Smooth(_), EstimatorKind::Scalar) => "(89)",
+        (RobotLawKind::Layer(_), EstimatorKind::Full) => {
+            "(76) with a dynamic boundary layer (beyond the paper)"
+        }
+        (RobotLawKind::Layer(_), EstimatorKind::Scalar) => {
+            "(87) with a dynamic boundary layer (beyond the paper)"
+        }
     }
 }

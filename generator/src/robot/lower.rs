@@ -19,7 +19,7 @@ use syn::Ident;
 
 use super::depends::{self, Layout, Rule};
 use super::law::Arc;
-use super::syntax::{RobotItem, RobotSpec};
+use super::syntax::{LawArg, RobotItem, RobotSpec};
 use crate::ast::{Expr, ParamDecl, Product};
 use crate::auto;
 use crate::diag::Ctxt;
@@ -39,7 +39,52 @@ pub enum RobotLawKind {
     Sign,
     /// (78)–(86): s_ε, c(s), sat_ε with ε_i per joint.
     Smooth(Vec<f64>),
+    /// The dynamic boundary layer (beyond the paper; [`crate::robot::law`]'s module docs):
+    /// s̄ = s − u with a controller state u per joint.
+    Layer(Layer),
 }
+
+/// The dynamic boundary layer's constants, per joint: u̇_i = γ_i·(s_i − u_i) − γ_h,i·z_i(u_i),
+/// z_i(u) = u − c_i(u)/√3 the s_ε map (78)–(79) of ε_i applied to u.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    /// ε_i of z_i.
+    pub eps: Vec<f64>,
+    /// γ_i: how fast u_i follows s_i.
+    pub gamma: Vec<f64>,
+    /// γ_h,i: how fast u_i returns to |u_i| ≤ ε_i/√3 once outside.
+    pub gamma_h: Vec<f64>,
+}
+
+impl RobotLawKind {
+    /// ε per joint for the continuous laws ((85)/(86), (89) and the layer).
+    pub fn eps(&self) -> Option<&[f64]> {
+        match self {
+            RobotLawKind::Smooth(eps) | RobotLawKind::Layer(Layer { eps, .. }) => Some(eps),
+            RobotLawKind::Lp | RobotLawKind::Sign => None,
+        }
+    }
+
+    /// The same law with ε replaced (for a continuous law; others are returned unchanged).
+    pub fn with_eps(&self, eps: &[f64]) -> RobotLawKind {
+        match self {
+            RobotLawKind::Smooth(_) => RobotLawKind::Smooth(eps.to_vec()),
+            RobotLawKind::Layer(l) => RobotLawKind::Layer(Layer {
+                eps: eps.to_vec(),
+                ..l.clone()
+            }),
+            other => other.clone(),
+        }
+    }
+}
+
+/// The arguments each law takes, in the order the spec writes them.
+const LAW_ARGS: [(&str, &[&str]); 4] = [
+    ("lp", &[]),
+    ("sign", &[]),
+    ("smooth", &["eps"]),
+    ("layer", &["eps", "gamma", "gamma_h"]),
+];
 
 /// A joint's nonlinear friction f_N,i = g_i·h_i with per-component bounds.
 #[derive(Clone, Debug)]
@@ -189,14 +234,30 @@ fn lower_params(
         .collect()
 }
 
+/// Whether a parameter named `name` would give its estimate or gain the name of a field the
+/// emitted struct has anyway: `beta{i}_{k}_hat` (friction estimates) or `layer_u{i}` with
+/// `gamma_layer_u{i}` (the layer's states).
+fn names_a_field(name: &str) -> bool {
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    let beta = name
+        .strip_prefix("beta")
+        .and_then(|r| r.split_once('_'))
+        .is_some_and(|(i, k)| digits(i) && digits(k));
+    let layer = name.strip_prefix("layer_u").is_some_and(digits);
+    beta || layer
+}
+
+/// `eps = […]`, `gamma = […]` as a list for a message.
+fn arg_list(keys: &[&str]) -> String {
+    let each: Vec<String> = keys.iter().map(|k| format!("`{k} = […]`")).collect();
+    each.join(", ")
+}
+
 /// A matrix item: its outer bracket and its rows, each with its bracket.
 type MatrixDecl = (Span, Vec<(Span, Vec<Expr>)>);
 
-/// A vector item: its bracket and its entries.
-type VectorDecl = (Span, Vec<Expr>);
-
-/// The law item: `lp`, `sign` or `smooth` with its ε vector.
-type LawDecl = (Ident, Option<VectorDecl>);
+/// The law item: its name and its `key = […]` arguments.
+type LawDecl = (Ident, Vec<LawArg>);
 
 /// The items of a robot spec, gathered by kind.
 #[derive(Default)]
@@ -244,8 +305,8 @@ impl Decls {
                 }
                 RobotItem::Nonlinear(_, joint, p) => d.nonlinear.push((joint, p)),
                 RobotItem::Gains(_, g) => d.gains.extend(g),
-                RobotItem::Law(kw, kind, eps) => {
-                    if d.law.replace((kind, eps)).is_some() {
+                RobotItem::Law(kw, kind, args) => {
+                    if d.law.replace((kind, args)).is_some() {
                         twice(cx, &kw);
                     }
                 }
@@ -324,11 +385,20 @@ fn check_shapes(d: &Decls, name: &Ident, n: usize, cx: &mut Ctxt) -> bool {
             );
         }
     }
-    if let Some((_, Some((span, eps)))) = &d.law {
-        if eps.len() != n {
+    for (key, span, v) in d.law.iter().flat_map(|(_, args)| args) {
+        if v.len() != n {
             cx.error(
                 *span,
-                format!("ε needs {n} entries, one per joint, found {}", eps.len()),
+                format!(
+                    "{} needs {n} entries, one per joint, found {}",
+                    match key.to_string().as_str() {
+                        "eps" => "ε".to_owned(),
+                        "gamma" => "γ".to_owned(),
+                        "gamma_h" => "γ_h".to_owned(),
+                        other => format!("`{other}`"),
+                    },
+                    v.len()
+                ),
             );
         }
     }
@@ -492,6 +562,12 @@ impl Lowering<'_> {
     fn declare(&mut self, params: &[Param]) {
         for (j, p) in params.iter().enumerate() {
             let name = p.name.to_string();
+            if names_a_field(&name) {
+                self.cx.error(
+                    p.name.span(),
+                    format!("`{name}` is the name of a field the generated controller has for its own states (`beta{{i}}_{{k}}_hat`, `layer_u{{i}}` and their gains); choose another name"),
+                );
+            }
             if self
                 .scope
                 .names
@@ -687,25 +763,84 @@ impl Lowering<'_> {
         eps
     }
 
-    /// The law item (ε's length checked).
+    /// The law item (each argument's length checked): its name known, its arguments exactly the
+    /// law's, each once.
     fn law(&mut self, name: &Ident, decl: Option<&LawDecl>) -> RobotLawKind {
-        let Some((kind, eps)) = decl else {
+        const EXPECTED: &str = "`lp`, `sign`, `smooth(eps = [ε₁, …])` or `layer(eps = […], gamma = […], gamma_h = […])`";
+        let Some((kind, args)) = decl else {
             self.cx.error(
                 name.span(),
-                "missing `law lp;`, `law sign;` or `law smooth(eps = […]);`",
+                format!("missing `law …;`: expected {EXPECTED}"),
             );
             return RobotLawKind::Lp;
         };
-        match (kind.to_string().as_str(), eps) {
-            ("lp", None) => RobotLawKind::Lp,
-            ("sign", None) => RobotLawKind::Sign,
-            ("smooth", Some((_, v))) => {
-                RobotLawKind::Smooth(v.iter().map(|e| self.eps(e)).collect())
+        let kind_name = kind.to_string();
+        let Some(&(_, wanted)) = LAW_ARGS.iter().find(|(k, _)| *k == kind_name) else {
+            self.cx.error(
+                kind.span(),
+                format!("unknown law `{kind_name}`; expected {EXPECTED}"),
+            );
+            return RobotLawKind::Lp;
+        };
+        let mut given: BTreeMap<&str, &[Expr]> = BTreeMap::new();
+        for (key, _, v) in args {
+            let key_name = key.to_string();
+            match wanted.iter().find(|w| **w == key_name) {
+                None if wanted.is_empty() => self.cx.error(
+                    key.span(),
+                    format!("`law {kind_name}` takes no arguments: write `law {kind_name};`"),
+                ),
+                None => self.cx.error(
+                    key.span(),
+                    format!(
+                        "`law {kind_name}` takes no `{key_name}`; its arguments are {}",
+                        arg_list(wanted)
+                    ),
+                ),
+                Some(w) => {
+                    if given.insert(w, v).is_some() {
+                        self.cx
+                            .error(key.span(), format!("`{key_name}` is given twice"));
+                    }
+                }
             }
-            (other, _) => {
-                self.cx.error(kind.span(), format!("unknown or malformed law `{other}`; expected `lp`, `sign` or `smooth(eps = [ε₁, …])`"));
-                RobotLawKind::Lp
-            }
+        }
+        let missing: Vec<&str> = wanted
+            .iter()
+            .copied()
+            .filter(|w| !given.contains_key(w))
+            .collect();
+        if !missing.is_empty() {
+            self.cx.error(
+                kind.span(),
+                format!(
+                    "`law {kind_name}` needs {}, one entry per joint",
+                    arg_list(&missing)
+                ),
+            );
+            return RobotLawKind::Lp;
+        }
+        let arg = |lw: &mut Self, key: &str, what: &str| -> Vec<f64> {
+            given[key]
+                .iter()
+                .map(|e| {
+                    if key == "eps" {
+                        lw.eps(e)
+                    } else {
+                        lw.positive(e, what)
+                    }
+                })
+                .collect()
+        };
+        match kind_name.as_str() {
+            "lp" => RobotLawKind::Lp,
+            "sign" => RobotLawKind::Sign,
+            "smooth" => RobotLawKind::Smooth(arg(self, "eps", "ε")),
+            _ => RobotLawKind::Layer(Layer {
+                eps: arg(self, "eps", "ε"),
+                gamma: arg(self, "gamma", "γ"),
+                gamma_h: arg(self, "gamma_h", "γ_h"),
+            }),
         }
     }
 

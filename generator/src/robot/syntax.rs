@@ -13,7 +13,8 @@
 //!          | "nonlinear" i ":" product ";"                   f_Ni = g_i·h_i with bounds, as in controllers
 //!          | "lambda" vec ";"  "kd" vec ";"                  Λ, K_D (diagonal)
 //!          | "gains" name vec ("," name vec)* ";"            Γ_a, Γ_α, Γ_β (diagonal), by `a`, `alpha`, `beta`
-//!          | "law" ("lp" | "sign" | "smooth" "(" "eps" "=" vec ")") ";"
+//!          | "law" ("lp" | "sign" | "smooth" "(" "eps" "=" vec ")"
+//!                  | "layer" "(" "eps" "=" vec "," "gamma" "=" vec "," "gamma_h" "=" vec ")") ";"
 //!          | "estimator" ("full" | "scalar") ";"
 //!          | "limit" "tau" "in" "[" ("[" lo "," hi "]"),+ "]" ";"  each joint's torque range (containing 0)
 //!          | "truth" name "=" expr,+ ";"                     the true a, α, θ (simulation)
@@ -38,6 +39,9 @@ pub struct RobotSpec {
     pub items: Vec<RobotItem>,
 }
 
+/// One `key = […]` argument of a law: the key, the vector's bracket and its entries.
+pub type LawArg = (Ident, Span, Vec<Expr>);
+
 /// One item of a robot spec.
 pub enum RobotItem {
     /// `joints n;`
@@ -53,8 +57,10 @@ pub enum RobotItem {
     Nonlinear(Ident, syn::LitInt, Box<Product>),
     /// `gains a […], alpha […], beta […];`
     Gains(Ident, Vec<(Ident, Span, Vec<Expr>)>),
-    /// `law lp;` / `law sign;` / `law smooth(eps = […]);`
-    Law(Ident, Ident, Option<(Span, Vec<Expr>)>),
+    /// `law lp;` / `law sign;` / `law smooth(eps = […]);` /
+    /// `law layer(eps = […], gamma = […], gamma_h = […]);`: the law's name, then each `key = […]`
+    /// argument in order.
+    Law(Ident, Ident, Vec<LawArg>),
     /// `estimator full;` / `estimator scalar;`
     Estimator(Ident, Ident),
     /// `truth a1 = …, …;` / `desired q1 = …, …;`
@@ -145,16 +151,24 @@ impl Parse for RobotItem {
             }
             "law" => {
                 let kind: Ident = input.parse()?;
-                let eps = if input.peek(syn::token::Paren) {
+                let mut args = Vec::new();
+                if input.peek(syn::token::Paren) {
                     let inner;
                     syn::parenthesized!(inner in input);
-                    keyword(&inner, "eps")?;
-                    inner.parse::<Token![=]>()?;
-                    Some(vector(&inner)?)
-                } else {
-                    None
-                };
-                RobotItem::Law(head, kind, eps)
+                    while !inner.is_empty() {
+                        let key: Ident = inner.parse()?;
+                        inner.parse::<Token![=]>()?;
+                        let (span, v) = vector(&inner)?;
+                        args.push((key, span, v));
+                        if inner.parse::<Option<Token![,]>>()?.is_none() {
+                            break;
+                        }
+                    }
+                    if !inner.is_empty() {
+                        return Err(inner.error("expected `,` between the law's arguments, as in `(eps = […], gamma = […])`"));
+                    }
+                }
+                RobotItem::Law(head, kind, args)
             }
             "estimator" => RobotItem::Estimator(head, input.parse()?),
             "truth" | "desired" => RobotItem::Assign(head, assignments(input)?),
