@@ -465,7 +465,7 @@ impl Run {
             return format!(
                 "the loop diverged at t = {} s: {} became infinite or not a number after \
                  {samples}; nothing past that point is summarised",
-                crate::simulate::number(d.t),
+                crate::simulate::time(d.t),
                 d.what
             );
         }
@@ -731,7 +731,7 @@ mod tests {
         assert!(
             text.starts_with(&format!(
                 "the loop diverged at t = {} s: {}",
-                crate::simulate::number(d.t),
+                crate::simulate::time(d.t),
                 d.what
             )),
             "{text}"
