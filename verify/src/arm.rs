@@ -3,8 +3,9 @@
 //! update rates sampled every `dt` (zero-order hold, estimates by forward Euler, as the emitted
 //! `step`), the model H(q)q̈ + C(q, q̇)q̇ + g(q) + Zα + f_N = τ at the spec's `truth` integrated
 //! with RK4 in sub-steps, q_d(t) from the spec's `desired`, τ clipped to the spec's `limit tau`
-//! with the estimates held where it clips. [`crate::robot`] does the same for
-//! a compiled [`lac_runtime::Manipulator`]; the tests check that the two agree.
+//! with the estimates held where it clips, and the estimates projected into their boxes.
+//! [`crate::robot`] does the same for a compiled [`lac_runtime::Manipulator`]; the tests check
+//! that the two agree.
 
 // Matrices are indexed by joint, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
@@ -307,8 +308,13 @@ pub fn simulate_with(
         for (tr, v) in run.estimates.iter_mut().zip(&est) {
             tr.push(*v);
         }
-        for (e, r) in est.iter_mut().zip(&rates) {
-            *e += setup.dt * r;
+        // The update, then the projection into each estimate's box, as `step`.
+        for ((e, r), &(lo, hi)) in est.iter_mut().zip(&rates).zip(&c.law.projection) {
+            *e = lac_runtime::project(
+                *e + setup.dt * r,
+                lo.unwrap_or(f64::NEG_INFINITY),
+                hi.unwrap_or(f64::INFINITY),
+            );
         }
         for _ in 0..setup.substeps {
             let mut f = |q: &[f64], dq: &[f64]| arm.acceleration(q, dq, &tau, theta, &mut scratch);

@@ -325,13 +325,18 @@ impl<'a> RobotEmitter<'a> {
         roots.extend(&law.rates);
         let (lets, exprs) = self.body(&roots);
         let fields = self_fields(&law.estimates);
-        let doc = match &self.robot.limits {
+        let mut doc = match &self.robot.limits {
             Some(_) => format!(
                 "{STEP_DOC}\n#[doc = \"\"]\n#[doc = \" With the spec's `limit tau`, each τ_i is first clipped to its joint's range, and on a sample \
                  where any is clipped the estimates are held (anti-windup).\"]"
             ),
             None => STEP_DOC.to_string(),
         };
+        let project = projection(&law.projection);
+        if !project.is_empty() {
+            doc.push_str("\n#[doc = \"\"]\n#[doc = \" Each estimate whose parameters have declared ranges is then projected into the box its \
+                 target lies in (the update's projection: V' with it is at most V' without).\"]");
+        }
         self.method(
             &doc,
             &format!(
@@ -342,7 +347,13 @@ impl<'a> RobotEmitter<'a> {
             &INPUTS,
             &format!(
                 "{lets} {}",
-                guarded_update(self.n, &exprs, &fields, self.robot.limits.as_deref())
+                guarded_update(
+                    self.n,
+                    &exprs,
+                    &fields,
+                    self.robot.limits.as_deref(),
+                    &project
+                )
             ),
         )
     }
@@ -541,6 +552,7 @@ fn guarded_update(
     exprs: &[String],
     fields: &[String],
     limits: Option<&[(f64, f64)]>,
+    project: &str,
 ) -> String {
     let news: Vec<String> = fields
         .iter()
@@ -579,12 +591,30 @@ fn guarded_update(
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, {n}>::from(self.tau_held);
         }}
-        [{}] = next;
+        {project}[{}] = next;
         self.tau_held = tau;
         ::nalgebra::SVector::<f64, {n}>::from(tau)",
         taus.join(", "),
         fields.join(", ")
     )
+}
+
+/// The projection of each new estimate `next[k]` into its box, a clamp per finite end (the ends
+/// are f64 already, rounded outward, and print exactly).
+fn projection(boxes: &[(Option<f64>, Option<f64>)]) -> String {
+    let mut s = String::new();
+    for (k, &(lo, hi)) in boxes.iter().enumerate() {
+        if lo.is_none() && hi.is_none() {
+            continue;
+        }
+        let l = lo.map_or_else(|| "f64::NEG_INFINITY".to_string(), |v| format!("{v:?}"));
+        let h = hi.map_or_else(|| "f64::INFINITY".to_string(), |v| format!("{v:?}"));
+        let _ = write!(
+            s,
+            "next[{k}] = ::lac_runtime::project(next[{k}], {l}, {h}); "
+        );
+    }
+    s
 }
 
 fn vector_inline(items: &[String], n: usize) -> String {

@@ -107,6 +107,10 @@ pub struct RobotLaw {
     pub weights: Vec<Option<(Id, Id)>>,
     /// Every declared bound by name (`joint1.h[0].w1`).
     pub bounds: Vec<(String, Id)>,
+    /// Per estimate, the f64 box its target lies in when the parameters range over their
+    /// declared ranges (`None`: unbounded), into which `step` projects it; a layer state has
+    /// none.
+    pub projection: Vec<(Option<f64>, Option<f64>)>,
     /// The paper's equations.
     pub cites: &'static str,
 }
@@ -226,6 +230,7 @@ fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
         s_bar: layer.s_bar,
         sigma: layer.sigma,
         abs_sbar,
+        sides: Vec::new(),
     };
     b.layer_states(g, robot, &layer.states);
     let regressors = Regressors {
@@ -240,7 +245,15 @@ fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
     }
     let friction = regressors.friction;
     let lyapunov = lyapunov(g, &robot.inertia, &b.s_bar, b.est.v);
+    let projection = projection(g, robot, &b.est.targets, &b.sides);
+    // An estimate starts at its `init` brought into its box, where the projection keeps it.
+    for (est, &(lo, hi)) in b.est.list.iter_mut().zip(&projection) {
+        est.init = est
+            .init
+            .clamp(lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY));
+    }
     RobotLaw {
+        projection,
         estimates: b.est.list,
         torque: b.torque,
         rates: b.est.rates,
@@ -469,6 +482,38 @@ struct Builder {
     s_bar: Vec<Id>,
     sigma: Vec<Id>,
     abs_sbar: Vec<Id>,
+    /// Per estimate, which ends of its target's box `step` projects onto.
+    sides: Vec<Sides>,
+}
+
+/// Which ends of an estimate's box bind: both for a gradient estimate (â, α̂: its rate has
+/// either sign), the upper for the others (β̂ and the scalar estimates: rate γ·(·)·|s̄| ≥ 0, so
+/// the lower end never binds), none for a layer state (its target 0 is no box for u).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Sides {
+    Both,
+    Upper,
+    None,
+}
+
+/// Each estimate's box: its target's range over the parameters' declared ranges
+/// ([`crate::auto::value_range`], ends rounded outward), the ends `sides` allows.
+fn projection(
+    g: &mut Graph,
+    robot: &Robot,
+    targets: &[Id],
+    sides: &[Sides],
+) -> Vec<(Option<f64>, Option<f64>)> {
+    let ranges: Vec<crate::range::Range> = robot.params.iter().map(|p| p.range).collect();
+    targets
+        .iter()
+        .zip(sides)
+        .map(|(&t, side)| match side {
+            Sides::None => (None, None),
+            Sides::Upper => (None, crate::auto::value_range(g, t, &ranges).1),
+            Sides::Both => crate::auto::value_range(g, t, &ranges),
+        })
+        .collect()
 }
 
 impl Builder {
@@ -491,6 +536,7 @@ impl Builder {
             );
             let zero = g.constant(0.0);
             let hat = self.est.add(g, est, |_, _| u_dot, zero);
+            self.sides.push(Sides::None);
             debug_assert_eq!(hat, u, "the layer's states come first");
         }
     }
@@ -543,6 +589,7 @@ impl Builder {
         let rate = g.neg(sum);
         let target = g.var(Var::Param(param as u16));
         let hat = self.add(g, est, rate, target);
+        self.sides.push(Sides::Both);
         for i in 0..n {
             let t = g.mul(m[i][col], hat);
             self.torque[i] = g.add(self.torque[i], t);
@@ -571,6 +618,7 @@ impl Builder {
                 gain(k),
             );
             let hat = self.add(g, est, rate, target);
+            self.sides.push(Sides::Upper);
             switched.push(g.mul(w, hat));
         }
         let b = g.sum(switched);
@@ -615,6 +663,7 @@ impl Builder {
         let parts: Vec<Id> = (0..n).map(|i| g.mul(coef[i], self.abs_sbar[i])).collect();
         let rate = g.sum(parts);
         let hat = self.add(g, est, rate, target);
+        self.sides.push(Sides::Upper);
         for i in 0..n {
             let ch = g.mul(coef[i], hat);
             let sc = g.mul(self.sigma[i], ch);

@@ -198,23 +198,11 @@ fn lower_params(
     graph: &mut Graph,
     scope: &Scope,
     cx: &mut Ctxt,
-    ranges_ok: bool,
 ) -> Vec<Param> {
     decls
         .iter()
         .map(|p| {
-            let written = p.range.lo.is_some() || p.range.hi.is_some();
-            if written && !ranges_ok {
-                cx.error(
-                    p.range.span.unwrap_or_else(|| p.name.span()),
-                    "only the nonlinear-friction parameters θ take a range (`>= 0`, `in [lo, hi]`); a and α have any sign",
-                );
-            }
-            let range = if ranges_ok {
-                crate::range::lower(graph, scope, &p.range, &p.name, cx)
-            } else {
-                crate::range::Range::default()
-            };
+            let range = crate::range::lower(graph, scope, &p.range, &p.name, cx);
             let init = p
                 .init
                 .as_ref()
@@ -979,7 +967,17 @@ impl Lowering<'_> {
             let v =
                 number(&mut self.graph, &self.base, e, self.cx, "a true value").unwrap_or(f64::NAN);
             match params.iter().position(|p| p.name == *name) {
-                Some(j) => truth[j] = v,
+                Some(j) => {
+                    truth[j] = v;
+                    let r = params[j].range;
+                    if (r.lo.is_some() || r.hi.is_some()) && v.is_finite() && !r.admits(v) {
+                        let (lo, hi) = r.inner();
+                        self.cx.error(
+                            e.span(),
+                            format!("the true `{name}` = {v} is outside its declared range [{lo}, {hi}]: the estimates are projected into that range, so the law could never reach it"),
+                        );
+                    }
+                }
                 None => self
                     .cx
                     .error(name.span(), format!("`{name}` is not a parameter")),
@@ -1091,8 +1089,8 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
         zero,
     };
     let mut params = Vec::new();
-    for (k, group) in d.groups.iter().enumerate() {
-        params.extend(lower_params(group, &mut lw.graph, &lw.base, lw.cx, k == 2));
+    for group in &d.groups {
+        params.extend(lower_params(group, &mut lw.graph, &lw.base, lw.cx));
     }
     lw.declare(&params);
     let inertia = lw.matrix(d.matrices.get("inertia"), &depends::INERTIA);

@@ -3,7 +3,9 @@
 //! ```text
 //! robot   := doc* vis? "robot" Name "{" item* "}"
 //! item    := "joints" n ";"                                  q1…qn, dq1…dqn are the joint variables
-//!          | "params" name,+ ";"                             a: dynamic parameters, linear in H, C, g
+//!          | "params" param,+ ";"                            a: dynamic parameters, linear in H, C, g
+//!                                                            (param: name, optional range and init,
+//!                                                            as in controllers; `step` projects)
 //!          | "inertia" "[" row,+ "]" ";"                     H(q, a), rows of expressions
 //!          | "coriolis" "[" row,+ "]" ";"                    C(q, q̇, a)
 //!          | "regressor" "[" row,+ "]" ";"                   Y(q, q̇, q̇_r, q̈_r) given (dqr_i, ddqr_i), checked against H, C, g

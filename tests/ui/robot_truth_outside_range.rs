@@ -1,5 +1,6 @@
 lipschitz_ac::controller! {
-    /// UI test: the regressor's parameters a take no range.
+    /// UI test: a true value outside its parameter's declared range (the projection would keep
+    /// the estimate from ever reaching it).
     pub robot Joint {
         joints 1;
         params a1 in [0, 2];
@@ -7,6 +8,7 @@ lipschitz_ac::controller! {
         lambda [2];
         kd [3];
         law lp;
+        truth a1 = 3;
     }
 }
 
