@@ -1,7 +1,8 @@
 //! `lipgen verify SPEC --dt T`: the sampled-data check after the proofs — the verdict at T, the
 //! largest period that passes beside the predicted one, the ε to write when T fails, and exit
-//! status 1 when it fails. On the Stribeck shaft, whose loop is cheap to run; the 2-DOF arm's
-//! check (a minute in a debug build) is the library test `verify/tests/sampled.rs`.
+//! status 1 when it fails, in the human format and in `--format json`. On the Stribeck shaft,
+//! whose loop is cheap to run; the 2-DOF arm's check (a minute in a debug build) is the library
+//! test `verify/tests/sampled.rs`.
 
 use std::process::Command;
 
@@ -43,11 +44,44 @@ fn a_period_the_shaft_does_not_tolerate_fails_with_the_eps_to_write() {
 }
 
 #[test]
-fn json_and_dt_together_are_a_usage_error() {
-    let (code, _) = verify_dt(
+fn json_carries_the_sampled_check_and_its_status() {
+    let (code, out) = verify_dt(
+        "generated/specs/stribeck_53.lac",
+        "0.2",
+        &["--format", "json"],
+    );
+    assert_eq!(code, Some(1), "the loop fails at 0.2 s: {out}");
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("one JSON document");
+    assert_eq!(doc["refuted"], 0, "{doc}");
+    let s = &doc["sampled"];
+    assert_eq!(s["dt"], 0.2);
+    assert_eq!(s["passed"], false);
+    assert_eq!(s["scenarios"][0]["passed"], false, "{s}");
+    assert!(s["scenarios"][0]["failure"].is_string(), "{s}");
+    let largest = s["largest_passing_dt"].as_f64().expect("a number");
+    let failing = s["smallest_failing_dt"].as_f64().expect("a number");
+    assert!(
+        (0.1..0.11).contains(&largest) && failing > largest && failing <= 1.03 * largest,
+        "{s}"
+    );
+    assert!(s["predicted_dt"].as_f64().is_some_and(|p| p > 0.0), "{s}");
+    assert_eq!(s["suggestion"]["line"], 12, "{s}");
+    assert_eq!(s["suggestion"]["replace"], "law smooth(eps = 0.05);");
+    assert_eq!(s["suggestion"]["with"], "law smooth(eps = 0.17);");
+    assert_eq!(s["suggestion"]["eps"][0], 0.17);
+    // A period it tolerates: exit 0, no search unless asked, no suggestion.
+    let (code, out) = verify_dt(
         "generated/specs/stribeck_53.lac",
         "0.001",
         &["--format", "json"],
     );
-    assert_eq!(code, Some(64));
+    assert_eq!(code, Some(0), "{out}");
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("one JSON document");
+    let s = &doc["sampled"];
+    assert_eq!(s["passed"], true, "{s}");
+    assert_eq!(s["searched"], false, "{s}");
+    assert!(
+        s["largest_passing_dt"].is_null() && s["suggestion"].is_null(),
+        "{s}"
+    );
 }

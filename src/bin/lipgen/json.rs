@@ -10,8 +10,14 @@
 //!                 "search" | null, "time_ms", "verdict": "proved" | "refuted" | "unknown",
 //!                 "why": reason (unknown only),
 //!                 "counterexample": { "x": {name: value}, "theta": {…}, "theta_bar": {…},
-//!                                     "lhs", "rhs", "note" } (refuted only) } ] }
+//!                                     "lhs", "rhs", "note" } (refuted only) } ],
+//!   "sampled": (with --dt only) { "dt", "passed",
+//!               "scenarios": [ { "scenario", "passed", "failure", "k_eff" } ],
+//!               "searched", "largest_passing_dt", "smallest_failing_dt", "predicted_dt",
+//!               "suggestion": { "eps": [..], "line", "replace", "with" } or null } }
 //! ```
+//!
+//! With `--dt`, a loop that fails at T makes the status 1, as in the human format.
 //!
 //! Numbers are f64 at round-trip precision; a non-finite one is written as a string.
 
@@ -21,10 +27,11 @@ use lac_verify::claim::Form;
 use lac_verify::prove::{Budget, Counterexample, Outcome, Verdict, check, problem};
 use serde_json::{Map, Value, json};
 
-use super::{ProofArgs, Status, conclude, read_source};
+use super::{DeployArgs, ProofArgs, Status, conclude, read_source, sampled, with_sampled_spec};
 
-/// Decides every claim and prints the document; the status as `verify`'s.
-pub fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
+/// Decides every claim (and with `--dt` runs the sampled-data check) and prints the document;
+/// the status as `verify`'s.
+pub fn verify(spec: &Path, args: &ProofArgs, deploy: &DeployArgs) -> Result<Status, String> {
     let source = read_source(spec)?;
     let file = spec.display().to_string();
     let (name, pb) = problem(&file, &source).map_err(|d| d.to_string())?;
@@ -34,7 +41,7 @@ pub fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
     };
     let verdicts: Vec<Verdict> = pb.claims.iter().map(|c| check(&pb, c, budget)).collect();
     let count = |f: fn(&Outcome) -> bool| verdicts.iter().filter(|v| f(&v.outcome)).count();
-    let doc = json!({
+    let mut doc = json!({
         "spec": file,
         "name": name,
         "proved": count(Outcome::is_proved),
@@ -42,6 +49,15 @@ pub fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
         "unknown": count(Outcome::is_unknown),
         "claims": verdicts.iter().map(record).collect::<Vec<_>>(),
     });
+    let mut loop_passed = true;
+    if let Some(dt) = deploy.dt {
+        let part = with_sampled_spec(spec, |_, source, s| {
+            let a = sampled::assess(s, dt, deploy.max_dt, deploy.progress)?;
+            loop_passed = a.at.passed();
+            Ok(sampled::json(source, s, dt, &a))
+        })?;
+        doc["sampled"] = part;
+    }
     println!(
         "{}",
         serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?
@@ -50,7 +66,8 @@ pub fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
         .into_iter()
         .filter(|v| !v.outcome.is_proved())
         .partition(|v| v.outcome.is_refuted());
-    Ok(conclude(&file, &refuted, &unknown, args.allow_unknown))
+    let status = conclude(&file, &refuted, &unknown, args.allow_unknown);
+    Ok(if loop_passed { status } else { Status::Refuted })
 }
 
 fn record(v: &Verdict) -> Value {
@@ -98,6 +115,6 @@ fn counterexample(cx: &Counterexample) -> Value {
 
 /// An f64 as a JSON number (serde_json writes the shortest round-trip digits), or as a string
 /// when it is not finite.
-fn number(v: f64) -> Value {
+pub fn number(v: f64) -> Value {
     serde_json::Number::from_f64(v).map_or_else(|| json!(v.to_string()), Value::Number)
 }

@@ -264,14 +264,7 @@ fn run(command: Command) -> Result<Status, Failure> {
             proof,
             format,
             deploy,
-        } if format == "json" => {
-            if deploy.dt.is_some() {
-                return Err(Failure::Usage(
-                    "--dt reports in the human format only; drop --format json".into(),
-                ));
-            }
-            Ok(json::verify(&spec, &proof)?)
-        }
+        } if format == "json" => Ok(json::verify(&spec, &proof, &deploy)?),
         Command::Verify {
             spec,
             proof,
@@ -400,15 +393,26 @@ fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
 
 /// `lipgen verify --dt`: the sampled-data check of a controller or manipulator spec.
 fn deploy_check(spec: &Path, dt: f64, max_dt: bool, when: progress::When) -> Result<bool, String> {
+    with_sampled_spec(spec, |file, source, s| {
+        sampled::report(file, source, s, dt, max_dt, when)
+    })
+}
+
+/// `f(file, source, spec)` on the spec compiled for the sampled-data check, a controller or a
+/// manipulator; its errors prefixed with the file.
+fn with_sampled_spec<R>(
+    spec: &Path,
+    f: impl FnOnce(&str, &str, lac_verify::sampled::Spec) -> Result<R, String>,
+) -> Result<R, String> {
     use lac_verify::sampled::Spec;
     let source = read_source(spec)?;
     let file = spec.display().to_string();
     if lac_generator::robot::is_robot(&source) {
         let c = lac_generator::robot::compile_str(&file, &source).map_err(|d| d.to_string())?;
-        sampled::report(&file, &source, Spec::Robot(&c), dt, max_dt, when)
+        f(&file, &source, Spec::Robot(&c))
     } else {
         let c = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
-        sampled::report(&file, &source, Spec::Controller(&c), dt, max_dt, when)
+        f(&file, &source, Spec::Controller(&c))
     }
     .map_err(|e| format!("{file}: sampled-data check: {e}"))
 }

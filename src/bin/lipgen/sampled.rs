@@ -29,18 +29,22 @@ fn sig3(x: f64) -> String {
     }
 }
 
-/// Runs the check on a compiled spec and prints the report; `Ok(true)` when the loop passes at
-/// `dt`.
-pub fn report(
-    file: &str,
-    source: &str,
-    spec: Spec,
-    dt: f64,
-    max_dt: bool,
-    when: When,
-) -> Result<bool, String> {
+/// What the check found at the period T: the verdict, where asked or when T fails the bracket
+/// of the largest passing period, and for a failing loop the ε that passes (`Some(None)`: none
+/// does).
+pub struct Assessment {
+    /// The verdict at T.
+    pub at: Verdict,
+    /// (largest passing, smallest failing) period, when searched.
+    pub bracket: Option<(Option<f64>, Option<f64>)>,
+    /// The ε that passes at T, when T fails.
+    pub suggestion: Option<Option<Vec<f64>>>,
+}
+
+/// Runs the check on a compiled spec at `dt` (each probe of the searches on standard error as
+/// `when` says), searching the largest period when `max_dt` or when `dt` fails.
+pub fn assess(spec: Spec, dt: f64, max_dt: bool, when: When) -> Result<Assessment, String> {
     let opts = Options::default();
-    // Each probe of the searches on standard error: on a terminal, or always when asked.
     let noisy = match when {
         When::Always => true,
         When::Auto => std::io::IsTerminal::is_terminal(&std::io::stderr()),
@@ -60,19 +64,52 @@ pub fn report(
             );
         }
     };
+    let at = sampled::check(spec, dt, None, &opts)?;
+    let passed = at.passed();
+    let bracket = if max_dt || !passed {
+        Some(sampled::max_dt(spec, None, dt, &opts, |v| {
+            probe("trying", v)
+        })?)
+    } else {
+        None
+    };
+    let suggestion = if passed {
+        None
+    } else {
+        Some(sampled::suggest_eps(spec, dt, &opts, |v| {
+            probe("trying", v)
+        })?)
+    };
+    Ok(Assessment {
+        at,
+        bracket,
+        suggestion,
+    })
+}
+
+/// Runs the check on a compiled spec and prints the report; `Ok(true)` when the loop passes at
+/// `dt`.
+pub fn report(
+    file: &str,
+    source: &str,
+    spec: Spec,
+    dt: f64,
+    max_dt: bool,
+    when: When,
+) -> Result<bool, String> {
     println!(
         "sampled-data check at T = {} ({} scenarios, zero-order hold, the plant by RK4 in 4 sub-steps):",
         period(dt),
-        opts.scenarios
+        Options::default().scenarios
     );
-    let at = sampled::check(spec, dt, None, &opts)?;
-    for o in &at.outcomes {
+    let a = assess(spec, dt, max_dt, when)?;
+    for o in &a.at.outcomes {
         match &o.failure {
             None => println!("    passes: {}", o.label),
             Some(why) => println!("    FAILS:  {}: {why}", o.label),
         }
     }
-    let passed = at.passed();
+    let passed = a.at.passed();
     println!(
         "    {}",
         if passed {
@@ -84,9 +121,8 @@ pub fn report(
             format!("the loop fails at {}", period(dt))
         }
     );
-    if max_dt || !passed {
-        let (lo, hi) = sampled::max_dt(spec, None, dt, &opts, |v| probe("trying", v))?;
-        let predicted = at.predicted();
+    if let Some((lo, hi)) = a.bracket {
+        let predicted = a.at.predicted();
         let k = if predicted.is_finite() {
             format!(
                 "predicted {} (2/k_eff, k_eff = {} /s, the fastest linearised mode seen)",
@@ -112,26 +148,68 @@ pub fn report(
             ),
         }
     }
-    if !passed {
-        match sampled::suggest_eps(spec, dt, &opts, |v| probe("trying", v))? {
-            Some(eps) => {
-                let (line, text) = law_line(source);
-                println!(
-                    "    suggestion: a wider boundary layer passes at {}; change {file}:{line}\n        {text}\n      to\n        {}",
-                    period(dt),
-                    spec.law_line(&eps)
-                );
-            }
-            None if spec.eps().is_some() => println!(
-                "    no ε up to 1000 times the spec's passes at {}; lower the gains or the period",
-                period(dt)
-            ),
-            None => println!(
-                "    this law has no ε to widen; use a shorter period, lower gains, or `law smooth(eps = …)`"
-            ),
+    match &a.suggestion {
+        None => {}
+        Some(Some(eps)) => {
+            let (line, text) = law_line(source);
+            println!(
+                "    suggestion: a wider boundary layer passes at {}; change {file}:{line}\n        {text}\n      to\n        {}",
+                period(dt),
+                spec.law_line(eps)
+            );
         }
+        Some(None) if spec.eps().is_some() => println!(
+            "    no ε up to 1000 times the spec's passes at {}; lower the gains or the period",
+            period(dt)
+        ),
+        Some(None) => println!(
+            "    this law has no ε to widen; use a shorter period, lower gains, or `law smooth(eps = …)`"
+        ),
     }
     Ok(passed)
+}
+
+/// The assessment as the `sampled` member of `lipgen verify --format json` (README,
+/// "Running it on a board"): periods in seconds, a bound that was not found as null.
+pub fn json(source: &str, spec: Spec, dt: f64, a: &Assessment) -> serde_json::Value {
+    use serde_json::json;
+    let num = |v: f64| crate::json::number(v);
+    let scenarios: Vec<serde_json::Value> =
+        a.at.outcomes
+            .iter()
+            .map(|o| {
+                json!({
+                    "scenario": o.label,
+                    "passed": o.failure.is_none(),
+                    "failure": o.failure,
+                    "k_eff": num(o.k_eff),
+                })
+            })
+            .collect();
+    let predicted = a.at.predicted();
+    let (largest, failing) = a.bracket.unwrap_or((None, None));
+    let suggestion = match &a.suggestion {
+        Some(Some(eps)) => {
+            let (line, text) = law_line(source);
+            json!({
+                "eps": eps.iter().map(|&e| num(e)).collect::<Vec<_>>(),
+                "line": line,
+                "replace": text,
+                "with": spec.law_line(eps),
+            })
+        }
+        _ => serde_json::Value::Null,
+    };
+    json!({
+        "dt": num(dt),
+        "passed": a.at.passed(),
+        "scenarios": scenarios,
+        "searched": a.bracket.is_some(),
+        "largest_passing_dt": largest.map(num),
+        "smallest_failing_dt": failing.map(num),
+        "predicted_dt": if predicted.is_finite() { num(predicted) } else { serde_json::Value::Null },
+        "suggestion": suggestion,
+    })
 }
 
 /// The line number and text of the spec's `law` item (0 and an empty text if none is found).
