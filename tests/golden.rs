@@ -1,6 +1,7 @@
-//! The checked-in controllers in `generated/src/` are exactly what the generator makes of
-//! `generated/specs/`. Edit a generated file by hand and this fails; change a spec or the
-//! generator and regenerate with `LAC_BLESS=1 cargo test --test golden`.
+//! The checked-in controllers in `generated/src/` (Rust) and `generated/c/` (C99, the controller
+//! specs) are exactly what the generator makes of `generated/specs/`. Edit a generated file by
+//! hand and this fails; change a spec or the generator and regenerate with
+//! `LAC_BLESS=1 cargo test --test golden`.
 
 use std::path::{Path, PathBuf};
 
@@ -45,16 +46,26 @@ fn generated_controllers_are_fresh() {
         let name = format!("{stem}.lac");
         let generated =
             lac_generator::generate_str(&name, &source).unwrap_or_else(|d| panic!("{d}"));
-        let target = root.join("generated/src").join(format!("{stem}.rs"));
-        let current = std::fs::read_to_string(&target).unwrap_or_default();
-        if current != generated.code {
-            if bless {
-                std::fs::write(&target, &generated.code).unwrap();
-            } else {
-                stale.push(format!(
-                    "generated/src/{stem}.rs differs from its spec, {}",
-                    first_difference(&current, &generated.code)
-                ));
+        let mut files = vec![(format!("src/{stem}.rs"), generated.code)];
+        if !lac_generator::robot::is_robot(&source) {
+            let c = lac_generator::generate_c(&name, &source, Default::default(), &stem)
+                .unwrap_or_else(|d| panic!("{d}"));
+            files.push((format!("c/{stem}.h"), c.header));
+            files.push((format!("c/{stem}.c"), c.source));
+        }
+        for (path, code) in files {
+            let target = root.join("generated").join(&path);
+            let current = std::fs::read_to_string(&target).unwrap_or_default();
+            if current != code {
+                if bless {
+                    std::fs::create_dir_all(target.parent().unwrap()).unwrap();
+                    std::fs::write(&target, &code).unwrap();
+                } else {
+                    stale.push(format!(
+                        "generated/{path} differs from its spec, {}",
+                        first_difference(&current, &code)
+                    ));
+                }
             }
         }
     }

@@ -216,3 +216,45 @@ fn run_generates_verifies_simulates_and_plots() {
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     assert!(code.exists());
 }
+
+#[test]
+fn generate_lang_c_writes_the_checked_in_header_and_source() {
+    let dir = temp_dir("lipgen-generate-c");
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--lang",
+        "c",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for ext in ["h", "c"] {
+        let written = std::fs::read_to_string(dir.join(format!("stribeck_53.{ext}"))).unwrap();
+        let golden =
+            std::fs::read_to_string(root.join(format!("generated/c/stribeck_53.{ext}"))).unwrap();
+        assert_eq!(written, golden, "stribeck_53.{ext}");
+    }
+    // A robot spec is not emitted as C: a located error, nothing written.
+    let robot = temp_dir("lipgen-generate-c-robot");
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/arm2_95.lac",
+        "--lang",
+        "c",
+        "-o",
+        robot.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("arm2_95.lac:4:11: error: C output is for controller specs"),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_dir(&robot).unwrap().count(), 0);
+}

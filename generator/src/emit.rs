@@ -350,15 +350,7 @@ impl<'a> Emitter<'a> {
     fn lit_outward(&self, x: f64, up: bool) -> String {
         match self.model.real {
             Real::F64 => format!("{x:?}"),
-            Real::F32 => {
-                let mut y = x as f32;
-                if up && f64::from(y) < x {
-                    y = y.next_up();
-                } else if !up && f64::from(y) > x {
-                    y = y.next_down();
-                }
-                format!("{y:?}f32")
-            }
+            Real::F32 => format!("{:?}f32", f32_outward(x, up)),
         }
     }
 
@@ -729,7 +721,18 @@ fn guard_fields(r: &str) -> String {
 }
 
 /// `base`, or `base` with `_`s appended until no signal or the error has that name.
-fn fresh_local(model: &Model, base: &str) -> String {
+/// The f32 at or beyond `x`: above it when `up`, else below (a box's end rounded outward).
+pub(crate) fn f32_outward(x: f64, up: bool) -> f32 {
+    let mut y = x as f32;
+    if up && f64::from(y) < x {
+        y = y.next_up();
+    } else if !up && f64::from(y) > x {
+        y = y.next_down();
+    }
+    y
+}
+
+pub(crate) fn fresh_local(model: &Model, base: &str) -> String {
     let mut name = base.to_owned();
     while model.signals.iter().any(|x| *x == name) || model.error == name {
         name.push('_');
@@ -854,7 +857,7 @@ fn check_fields(model: &Model, law: &Law) -> Result<(), syn::Error> {
 }
 
 /// The gain field of an estimate field: `gamma_` and the field without its `_hat`.
-fn gain_name(field: &str) -> String {
+pub(crate) fn gain_name(field: &str) -> String {
     format!("gamma_{}", field.strip_suffix("_hat").unwrap_or(field))
 }
 

@@ -29,6 +29,7 @@ pub mod check;
 pub mod diag;
 pub mod diff;
 pub mod emit;
+pub mod emit_c;
 pub mod eval;
 pub mod exact;
 pub mod ir;
@@ -154,6 +155,41 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
         law: readable::law_text(&c.model, &c.law),
         name: c.model.name.to_string(),
     })
+}
+
+/// The C99 of a controller spec file's text ([`emit_c`]), as `{base}.h` and `{base}.c`
+/// (`base`: the spec file's stem when empty). Robot specs are not emitted as C yet: an error at
+/// the spec's name.
+pub fn generate_c(
+    file: &str,
+    source: &str,
+    options: Options,
+    base: &str,
+) -> Result<emit_c::CSource, Diagnostics> {
+    let tokens = tokenize(file, source)?;
+    if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
+        let name = tokens.clone().into_iter().find_map(|t| match t {
+            proc_macro2::TokenTree::Ident(i) if i != "pub" && i != "robot" => Some(i),
+            _ => None,
+        });
+        let span = name.map_or_else(proc_macro2::Span::call_site, |i| i.span());
+        let e = syn::Error::new(
+            span,
+            "C output is for controller specs; a robot spec is emitted as Rust only (for now)",
+        );
+        return Err(Diagnostics::new(file, source, e));
+    }
+    let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+    if let Some(real) = options.real {
+        c.model.real = real;
+    }
+    let stem = std::path::Path::new(file).file_stem().map_or_else(
+        || "controller".to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    let base = if base.is_empty() { stem.as_str() } else { base };
+    emit_c::emit(&c.model, &c.law, source.trim(), base)
+        .map_err(|e| Diagnostics::new(file, source, e))
 }
 
 /// The design warnings of a spec's text ([`warn`]), each as `file:line:col: warning: …`; none

@@ -1,5 +1,6 @@
-//! Printing IR expressions: as Rust (with `let`s for shared subexpressions, so exp(−v²w) is
-//! computed once) or as readable math for people (`lipgen generate` and doc comments).
+//! Printing IR expressions: as Rust or C99 (with `let`s — `const` locals in C — for shared
+//! subexpressions, so exp(−v²w) is computed once) or as readable math for people (`lipgen
+//! generate` and doc comments).
 
 use std::collections::HashMap;
 use std::fmt::Write;
@@ -12,6 +13,9 @@ use crate::model::Real;
 pub enum Style {
     /// Rust source for the given float type.
     Rust(Real),
+    /// C99 source for the given float type (`double` or `float`, `<math.h>`, the `lac_sgn` and
+    /// `lac_sat` helpers [`crate::emit_c`] defines).
+    C(Real),
     /// Unicode math: −, ·, ², sat(e/ε).
     Math,
 }
@@ -122,7 +126,10 @@ impl<'a> Printer<'a> {
     /// For sin(x) (or cos(x)) in Rust style, the live cos(x) (or sin(x)) of the same x, and
     /// whether `id` is the sine.
     fn sincos_partner(&self, id: Id, live: &[bool]) -> Option<(Id, bool)> {
-        self.rust()?;
+        // C99 has no sincos; each is its own call there.
+        if !matches!(self.style, Style::Rust(_)) {
+            return None;
+        }
         let (f, x) = match self.graph.node(id) {
             Node::Call(f @ (Fun::Sin | Fun::Cos), x) => (f, x),
             _ => return None,
@@ -138,14 +145,26 @@ impl<'a> Printer<'a> {
         (is_live && !self.bound.contains_key(&partner)).then_some((partner, f == Fun::Sin))
     }
 
+    /// The float type of code (Rust or C); `None` for math.
     fn rust(&self) -> Option<Real> {
         match self.style {
-            Style::Rust(r) => Some(r),
+            Style::Rust(r) | Style::C(r) => Some(r),
             Style::Math => None,
         }
     }
 
+    fn is_c(&self) -> bool {
+        matches!(self.style, Style::C(_))
+    }
+
     fn lit(&self, x: f64) -> String {
+        if self.is_c() {
+            // Shortest round-trip digits; `1.0` rather than `1`, so the literal is a double.
+            return match self.rust() {
+                Some(Real::F32) => format!("{:?}f", x as f32),
+                _ => format!("{x:?}"),
+            };
+        }
         if let Some(ty) = self
             .rust()
             .map(|r| if r == Real::F64 { "f64" } else { "f32" })
@@ -163,24 +182,29 @@ impl<'a> Printer<'a> {
     }
 
     fn func(&self, f: Fun) -> String {
-        let f32 = self.rust() == Some(Real::F32);
-        match (self.rust(), f) {
-            (None, _) => f.name().to_owned(),
-            (Some(_), Fun::Sgn) => "::lac_runtime::sgn".into(),
-            (Some(_), Fun::Sat) => "::lac_runtime::sat".into(),
-            (Some(_), _) => {
-                let base = match f {
-                    Fun::Exp => "exp",
-                    Fun::Ln => "log",
-                    Fun::Sqrt => "sqrt",
-                    Fun::Sin => "sin",
-                    Fun::Cos => "cos",
-                    Fun::Tanh => "tanh",
-                    Fun::Abs => "fabs",
-                    Fun::Sgn | Fun::Sat => unreachable!("handled above"),
-                };
-                format!("::lac_runtime::libm::{base}{}", if f32 { "f" } else { "" })
-            }
+        let suffix = if self.rust() == Some(Real::F32) {
+            "f"
+        } else {
+            ""
+        };
+        // The C math library's names, which `libm` shares.
+        let base = match f {
+            Fun::Exp => "exp",
+            Fun::Ln => "log",
+            Fun::Sqrt => "sqrt",
+            Fun::Sin => "sin",
+            Fun::Cos => "cos",
+            Fun::Tanh => "tanh",
+            Fun::Abs => "fabs",
+            Fun::Sgn => "sgn",
+            Fun::Sat => "sat",
+        };
+        match (self.style, f) {
+            (Style::Math, _) => f.name().to_owned(),
+            (Style::C(_), Fun::Sgn | Fun::Sat) => format!("lac_{base}"),
+            (Style::C(_), _) => format!("{base}{suffix}"),
+            (Style::Rust(_), Fun::Sgn | Fun::Sat) => format!("::lac_runtime::{base}"),
+            (Style::Rust(_), _) => format!("::lac_runtime::libm::{base}{suffix}"),
         }
     }
 
@@ -250,6 +274,10 @@ impl<'a> Printer<'a> {
                 let d = if math { "/" } else { " / " };
                 (format!("{l}{d}{}", self.wrap(self.prec(b), ATOM)), MUL)
             }
+            // C reads `--x` as a decrement: a negative operand gets parentheses there.
+            Node::Neg(a) if self.is_c() && self.prec(a).0.starts_with('-') => {
+                (format!("-({})", self.prec(a).0), NEG)
+            }
             // −(a·b) = (−a)·b exactly in IEEE arithmetic, so no parentheses are needed.
             Node::Neg(a)
                 if matches!(self.graph.node(a), Node::Mul(..) | Node::Div(..))
@@ -278,10 +306,18 @@ impl<'a> Printer<'a> {
                 } else {
                     "max"
                 };
-                let ty = match self.rust() {
-                    Some(Real::F64) => "f64::",
-                    Some(Real::F32) => "f32::",
-                    None => "",
+                let ty = match (self.style, self.rust()) {
+                    // fmin/fmax return the other operand for a NaN, as Rust's min/max do.
+                    (Style::C(_), Some(r)) => {
+                        let f = if r == Real::F32 { "f" } else { "" };
+                        return (
+                            format!("f{name}{f}({}, {})", self.expr(a), self.expr(b)),
+                            ATOM,
+                        );
+                    }
+                    (_, Some(Real::F64)) => "f64::",
+                    (_, Some(Real::F32)) => "f32::",
+                    (_, None) => "",
                 };
                 if math {
                     // Flatten nested max/min into one list, as the paper writes max_j L_j.
@@ -381,11 +417,13 @@ impl<'a> Printer<'a> {
             } else {
                 "pow"
             };
+            let path = if self.is_c() {
+                ""
+            } else {
+                "::lac_runtime::libm::"
+            };
             (
-                format!(
-                    "::lac_runtime::libm::{f}({base}, {})",
-                    self.lit(f64::from(n))
-                ),
+                format!("{path}{f}({base}, {})", self.lit(f64::from(n))),
                 ATOM,
             )
         }

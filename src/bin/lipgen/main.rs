@@ -41,16 +41,20 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Derive a spec's controller: print the law, write the Rust code.
+    /// Derive a spec's controller: print the law, write the Rust (or C99) code.
     Generate {
         /// The spec file (`.lac`).
         spec: PathBuf,
-        /// Where to write the code; standard output when absent.
+        /// Where to write the code — a file for Rust, a directory for C (`NAME.h` and `NAME.c`
+        /// in it, NAME the spec file's stem); standard output when absent.
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Emit this float type instead of the spec's (`f64` unless it says `real f32;`).
         #[arg(long, value_parser = ["f32", "f64"])]
         real: Option<String>,
+        /// The language: `rust`, or `c` for a C99 header and source (controller specs).
+        #[arg(long, value_parser = ["rust", "c"], default_value = "rust")]
+        lang: String,
     },
     /// Check a spec and print its law, writing nothing.
     Check {
@@ -257,7 +261,15 @@ fn read_source(spec: &Path) -> Result<String, String> {
 
 fn run(command: Command) -> Result<Status, Failure> {
     match command {
-        Command::Generate { spec, output, real } => Ok(generate(&spec, output, true, real)?),
+        Command::Generate {
+            spec,
+            output,
+            real,
+            lang,
+        } if lang == "c" => Ok(generate_c(&spec, output, real)?),
+        Command::Generate {
+            spec, output, real, ..
+        } => Ok(generate(&spec, output, true, real)?),
         Command::Check { spec } => Ok(generate(&spec, None, false, None)?),
         Command::Verify {
             spec,
@@ -355,6 +367,40 @@ fn generate(
             std::fs::write(&tmp, &generated.code).map_err(|e| format!("{}: {e}", tmp.display()))?;
             std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
             println!("wrote {}", path.display());
+        }
+    }
+    Ok(Status::Success)
+}
+
+/// `lipgen generate --lang c`: the header and source into directory `output` (each written
+/// next to its target, then renamed), or both to standard output.
+fn generate_c(
+    spec: &Path,
+    output: Option<PathBuf>,
+    real: Option<String>,
+) -> Result<Status, String> {
+    let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
+    let source = read_source(spec)?;
+    let file = spec.display().to_string();
+    let c = lac_generator::generate_c(&file, &source, Options { real }, "")
+        .map_err(|d| d.to_string())?;
+    let base = spec
+        .file_stem()
+        .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned());
+    match output {
+        None => print!(
+            "/* ---- {base}.h ---- */\n{}\n/* ---- {base}.c ---- */\n{}",
+            c.header, c.source
+        ),
+        Some(dir) => {
+            std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            for (ext, text) in [("h", &c.header), ("c", &c.source)] {
+                let path = dir.join(format!("{base}.{ext}"));
+                let tmp = dir.join(format!("{base}.{ext}.tmp"));
+                std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+                std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+                println!("wrote {}", path.display());
+            }
         }
     }
     Ok(Status::Success)
