@@ -9,8 +9,10 @@
 //! ```
 //!
 //! and in the crate, `include!(concat!(env!("OUT_DIR"), "/shaft.rs"));`. Each spec `x.lac`
-//! becomes `x.rs` in the output directory; Cargo reruns the build when a spec changes; a spec
-//! with mistakes fails the build with `file:line:col: error: …` for every one of them.
+//! becomes `x.rs` in the output directory — and with [`Builder::c_output`] also `x.h` and
+//! `x.c`, the C99 of a controller spec ([`crate::emit_c`]) for a `cc` build next to it; Cargo
+//! reruns the build when a spec changes; a spec with mistakes fails the build with
+//! `file:line:col: error: …` for every one of them.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -23,6 +25,7 @@ pub struct Builder {
     specs: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
     cargo: bool,
+    c: bool,
     options: crate::Options,
 }
 
@@ -73,6 +76,7 @@ impl Builder {
             specs: Vec::new(),
             out_dir: None,
             cargo: true,
+            c: false,
             options: crate::Options::default(),
         }
     }
@@ -92,6 +96,13 @@ impl Builder {
     /// Emits `f32` (or `f64`) code whatever the specs say.
     pub fn real(mut self, real: crate::model::Real) -> Self {
         self.options.real = Some(real);
+        self
+    }
+
+    /// Whether to write each spec's C99 too, `x.h` and `x.c` beside `x.rs` (default false; a
+    /// robot spec is then an error, as it has no C output yet).
+    pub fn c_output(mut self, on: bool) -> Self {
+        self.c = on;
         self
     }
 
@@ -118,7 +129,7 @@ impl Builder {
                 println!("cargo:rerun-if-changed={}", spec.display());
             }
             match self.generate(spec, &out_dir)? {
-                Ok(output) => outputs.push(output),
+                Ok(files) => outputs.extend(files),
                 Err(d) => failures.push(d),
             }
         }
@@ -135,12 +146,13 @@ impl Builder {
 }
 
 impl Builder {
-    /// One spec's output path and code, or its mistakes (a file that is not UTF-8 among them).
+    /// One spec's output paths and texts (`x.rs`, then `x.h` and `x.c` with C output), or its
+    /// mistakes (a file that is not UTF-8 among them).
     fn generate(
         &self,
         spec: &Path,
         out_dir: &Path,
-    ) -> Result<Result<(PathBuf, String), Diagnostics>, Error> {
+    ) -> Result<Result<Vec<(PathBuf, String)>, Diagnostics>, Error> {
         let file = spec.display().to_string();
         let bytes = std::fs::read(spec).map_err(|e| Error::Io(spec.to_owned(), e))?;
         let generated = crate::diag::decode(&file, bytes).and_then(|source| {
@@ -149,14 +161,19 @@ impl Builder {
                     println!("cargo:warning={w}");
                 }
             }
-            crate::generate_with(&file, &source, self.options)
-        });
-        Ok(generated.map(|g| {
+            let g = crate::generate_with(&file, &source, self.options)?;
             let stem = spec
                 .file_stem()
                 .map_or_else(|| g.name.clone(), |s| s.to_string_lossy().into_owned());
-            (out_dir.join(format!("{stem}.rs")), g.code)
-        }))
+            let mut files = vec![(out_dir.join(format!("{stem}.rs")), g.code)];
+            if self.c {
+                let c = crate::generate_c(&file, &source, self.options, &stem)?;
+                files.push((out_dir.join(format!("{stem}.h")), c.header));
+                files.push((out_dir.join(format!("{stem}.c")), c.source));
+            }
+            Ok(files)
+        });
+        Ok(generated)
     }
 }
 

@@ -72,3 +72,36 @@ fn good_and_bad_specs() {
         "nothing is written when any spec fails"
     );
 }
+
+#[test]
+fn c_output_writes_the_header_and_source_beside_the_rust() {
+    let dir = temp_dir("builder-c");
+    std::fs::write(dir.join("good.lac"), GOOD).unwrap();
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let written = lac_generator::Builder::new()
+        .spec(dir.join("good.lac"))
+        .out_dir(&out)
+        .cargo_directives(false)
+        .c_output(true)
+        .compile()
+        .unwrap();
+    assert_eq!(
+        written,
+        vec![out.join("good.rs"), out.join("good.h"), out.join("good.c")]
+    );
+    let c = lac_generator::generate_c("good.lac", GOOD, Default::default(), "good").unwrap();
+    assert_eq!(
+        std::fs::read_to_string(out.join("good.h")).unwrap(),
+        c.header
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("good.c")).unwrap(),
+        c.source
+    );
+    assert!(c.source.contains("#include \"good.h\""));
+    assert!(
+        c.header
+            .contains("double lp_step(Lp *self, double x1, double x2, double e, double dt);")
+    );
+}
