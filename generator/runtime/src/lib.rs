@@ -1,10 +1,16 @@
 //! The small, dependency-free (but for `libm`) `no_std` runtime that generated controllers use:
 //! the [`Controller`] trait every generated controller implements, the helpers of the laws,
 //! [`sgn`], [`sat`] (eq. 14) and [`dead_zone`] (eq. 15), and [`guard`] (for manipulators
-//! [`guard_all`]), the test `step` applies to a sample's results before it accepts them.
+//! [`guard_all`]), the test `step` applies to a sample's results before it accepts them; and
+//! [`libm`], the math the emitted code calls — `std`'s with the default `std` feature, the
+//! `libm` crate's without it.
 #![no_std]
 
-pub use libm;
+#[cfg(feature = "std")]
+extern crate std;
+
+#[path = "math.rs"]
+pub mod libm;
 
 /// The float types controllers are generated for.
 pub trait Real:
