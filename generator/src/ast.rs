@@ -521,6 +521,12 @@ impl Parse for Item {
             }
         };
         if !input.peek(Token![;]) {
+            let list = matches!(word.as_str(), "signals" | "params");
+            if list && input.peek(Ident) {
+                return Err(input.error(format!(
+                    "expected `,` between the names of the `{word}` item (or `;` to end it)"
+                )));
+            }
             return Err(input.error(format!("expected `;` to end the `{word}` item")));
         }
         input.parse::<Token![;]>()?;
@@ -967,6 +973,14 @@ fn primary(input: ParseStream, depth: usize) -> syn::Result<Expr> {
             return Ok(Expr::Call(name, arguments(&inner, depth)?));
         }
         return Ok(Expr::Name(name));
+    }
+    if input.peek(Token![*]) {
+        return Err(input.error(
+            "`**` is not a power here: write powers with `^` and an integer exponent, like `v^2`",
+        ));
+    }
+    if input.peek(Token![|]) {
+        return Err(input.error("write |x| as `abs(x)`"));
     }
     Err(input.error("expected a number, a name, a function call or `(`"))
 }

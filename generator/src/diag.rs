@@ -149,6 +149,127 @@ impl fmt::Debug for Diagnostics {
 
 impl std::error::Error for Diagnostics {}
 
+/// The first bracket of `source` that does not pair up, as (line, column, message), 1-based:
+/// an opener closed by the wrong bracket or never closed (located at the opener, where the
+/// mistake usually is, naming the closer that came first), or a closer with nothing open.
+/// Comments and string literals are skipped. `None` when every bracket pairs.
+pub fn unbalanced(source: &str) -> Option<(usize, usize, String)> {
+    let mut open: Vec<(char, usize, usize)> = Vec::new();
+    let (mut line, mut col) = (1, 0);
+    let mut chars = source.chars().peekable();
+    let closer = |c: char| match c {
+        '(' => ')',
+        '[' => ']',
+        _ => '}',
+    };
+    // Consumes up to and including `end` (a newline counts lines), for comments and strings.
+    let skip_to = |chars: &mut std::iter::Peekable<std::str::Chars>,
+                   line: &mut usize,
+                   col: &mut usize,
+                   end: &str| {
+        let mut prev = ' ';
+        let mut escaped = false;
+        for d in chars.by_ref() {
+            *col += 1;
+            if d == '\n' {
+                *line += 1;
+                *col = 0;
+            }
+            let done = match end {
+                "\n" => d == '\n',
+                "*/" => prev == '*' && d == '/',
+                _ => d == '"' && !escaped,
+            };
+            if done {
+                return;
+            }
+            escaped = d == '\\' && !escaped;
+            prev = d;
+        }
+    };
+    while let Some(c) = chars.next() {
+        col += 1;
+        match c {
+            '\n' => {
+                line += 1;
+                col = 0;
+            }
+            '/' if chars.peek() == Some(&'/') => skip_to(&mut chars, &mut line, &mut col, "\n"),
+            '/' if chars.peek() == Some(&'*') => {
+                chars.next();
+                col += 1;
+                skip_to(&mut chars, &mut line, &mut col, "*/");
+            }
+            '"' => skip_to(&mut chars, &mut line, &mut col, "\""),
+            '(' | '[' | '{' => open.push((c, line, col)),
+            ')' | ']' | '}' => match open.pop() {
+                // A closer that starts its line but is indented unlike the opener's line closes
+                // an outer item: the bracket it seems to pair with was left open.
+                Some((o, l, k))
+                    if closer(o) == c
+                        && l != line
+                        && starts_line(source, line, col)
+                        && indent(source, line) != indent(source, l) =>
+                {
+                    let want = closer(o);
+                    return Some((
+                        l,
+                        k,
+                        format!(
+                            "this `{o}` is not closed: the `{c}` at {line}:{col} is indented as an outer item's; add `{want}` where this one ends"
+                        ),
+                    ));
+                }
+                Some((o, ..)) if closer(o) == c => {}
+                Some((o, l, k)) => {
+                    let want = closer(o);
+                    return Some((
+                        l,
+                        k,
+                        format!(
+                            "this `{o}` is not closed: the `{c}` at {line}:{col} comes first; add `{want}` before it"
+                        ),
+                    ));
+                }
+                None => {
+                    return Some((
+                        line,
+                        col,
+                        format!("this `{c}` closes nothing: remove it or add its opening bracket"),
+                    ));
+                }
+            },
+            _ => {}
+        }
+    }
+    open.pop().map(|(o, l, k)| {
+        (
+            l,
+            k,
+            format!(
+                "this `{o}` is never closed: add `{}` where it ends",
+                closer(o)
+            ),
+        )
+    })
+}
+
+/// The indentation (leading spaces and tabs) of 1-based `line` of `source`.
+fn indent(source: &str, line: usize) -> usize {
+    source
+        .lines()
+        .nth(line - 1)
+        .map_or(0, |l| l.len() - l.trim_start_matches([' ', '\t']).len())
+}
+
+/// Whether the character at 1-based (`line`, `col`) is the first non-blank of its line.
+fn starts_line(source: &str, line: usize, col: usize) -> bool {
+    source
+        .lines()
+        .nth(line - 1)
+        .is_some_and(|l| l.chars().take(col - 1).all(|c| c == ' ' || c == '\t'))
+}
+
 /// The closest of `candidates` to `name`, if one is close enough to be a likely typo.
 pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     candidates

@@ -84,13 +84,17 @@ pub fn compile_str(file: &str, source: &str) -> Result<Compiled, Diagnostics> {
 /// A spec's text as tokens (with line and column spans), or where it fails to tokenize.
 /// Brackets nested deeper than [`ast::MAX_DEPTH`] are refused here, at `line:col`.
 pub(crate) fn tokenize(file: &str, source: &str) -> Result<TokenStream, Diagnostics> {
-    let tokens: TokenStream = source.parse().map_err(|e: proc_macro2::LexError| {
-        Diagnostics::new(
-            file,
-            source,
-            syn::Error::new(e.span(), format!("cannot tokenize the spec: {e}")),
-        )
-    })?;
+    let tokens: TokenStream =
+        source
+            .parse()
+            .map_err(|e: proc_macro2::LexError| match diag::unbalanced(source) {
+                Some((line, col, message)) => Diagnostics::at(file, source, line, col, message),
+                None => Diagnostics::new(
+                    file,
+                    source,
+                    syn::Error::new(e.span(), format!("cannot tokenize the spec: {e}")),
+                ),
+            })?;
     ast::check_nesting(&tokens).map_err(|e| Diagnostics::new(file, source, e))?;
     Ok(tokens)
 }

@@ -1,0 +1,114 @@
+//! Messages that used to leave a user guessing, each now saying what to write, at the token
+//! where the mistake is: `**` for a power, `|x|` for abs, a missing comma in a name list, and an
+//! unbalanced bracket (located at the bracket that is not closed, not where the text ends).
+
+use lac_generator::Diagnostics;
+
+const BASE: &str = "pub controller C {
+    signals v;
+    error e: rate 1, known 0;
+    params a, b;
+    lipschitz nl: a * v^2 + b * v bounds {a: v^2, b: abs(v)};
+    law sign;
+}
+";
+
+fn errors(old: &str, new: &str) -> (String, Diagnostics) {
+    assert!(BASE.contains(old), "`{old}` is in the base spec");
+    let spec = BASE.replacen(old, new, 1);
+    match lac_generator::compile_str("c.lac", &spec) {
+        Ok(_) => panic!("compiled:\n{spec}"),
+        Err(d) => (spec, d),
+    }
+}
+
+/// The (line, column) of the first `at` at or after the first `from`.
+fn at(spec: &str, from: &str, at: &str) -> (usize, usize) {
+    let start = spec.find(from).expect("`from` is in the spec");
+    let offset = start + spec[start..].find(at).expect("`at` follows `from`");
+    let before = &spec[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before[before.rfind('\n').map_or(0, |i| i + 1)..]
+        .chars()
+        .count()
+        + 1;
+    (line, col)
+}
+
+fn assert_message(d: &Diagnostics, place: (usize, usize), message: &str) {
+    assert!(
+        d.items
+            .iter()
+            .any(|(l, c, m)| (*l, *c) == place && m.contains(message)),
+        "no `{message}` at {place:?}:\n{d}"
+    );
+}
+
+#[test]
+fn the_base_spec_compiles() {
+    lac_generator::compile_str("c.lac", BASE).unwrap_or_else(|d| panic!("{d}"));
+}
+
+#[test]
+fn a_double_star_power_says_to_write_a_caret() {
+    let (spec, d) = errors("a * v^2 + b", "a * v ** 2 + b");
+    assert_message(
+        &d,
+        at(&spec, "v **", "* 2"),
+        "write powers with `^` and an integer exponent, like `v^2`",
+    );
+}
+
+#[test]
+fn bars_for_abs_say_to_write_abs() {
+    let (spec, d) = errors("b: abs(v)", "b: |v|");
+    assert_message(&d, at(&spec, "b: |v|", "|v|"), "write |x| as `abs(x)`");
+}
+
+#[test]
+fn a_missing_comma_between_names_says_so() {
+    let (spec, d) = errors("params a, b;", "params a b;");
+    assert_message(
+        &d,
+        at(&spec, "params a b", "b;"),
+        "expected `,` between the names of the `params` item",
+    );
+    let (spec, d) = errors("signals v;", "signals v w;");
+    assert_message(
+        &d,
+        at(&spec, "signals v w", "w;"),
+        "expected `,` between the names of the `signals` item",
+    );
+}
+
+#[test]
+fn an_unclosed_bracket_is_located_where_it_opens() {
+    let (spec, d) = errors("{a: v^2, b: abs(v)}", "{a: v^2, b: abs(v)");
+    assert_message(
+        &d,
+        at(&spec, "bounds", "{"),
+        "this `{` is not closed: the `}` at 7:1 is indented as an outer item's",
+    );
+}
+
+#[test]
+fn brackets_report_where_they_fail_to_pair() {
+    let (spec, d) = errors("abs(v)}", "abs(v)]");
+    assert_message(
+        &d,
+        at(&spec, "bounds", "{"),
+        "this `{` is not closed: the `]` at 5:60 comes first; add `}` before it",
+    );
+    let (spec, d) = errors("    law sign;\n}\n", "    law sign;\n}\n}\n");
+    assert_message(&d, (8, 1), "this `}` closes nothing");
+    let _ = spec;
+    let (spec, d) = errors("    law sign;\n}\n", "    law sign;\n");
+    assert_message(
+        &d,
+        at(&spec, "pub controller", "{"),
+        "this `{` is never closed: add `}` where it ends",
+    );
+    // Brackets inside comments do not count.
+    let commented = BASE.replace("signals v;", "signals v; // a ( [ { in a comment");
+    lac_generator::compile_str("c.lac", &commented).unwrap_or_else(|d| panic!("{d}"));
+}
