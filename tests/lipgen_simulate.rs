@@ -400,3 +400,34 @@ fn a_robot_spec_at_a_period_it_does_not_tolerate_says_where_it_diverged_and_what
         "{stdout}"
     );
 }
+
+#[test]
+fn a_plant_without_a_true_value_is_a_located_usage_error_before_anything_runs() {
+    let dir = temp_dir("lipgen-simulate-no-truth");
+    let source = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(SHAFT))
+        .unwrap()
+        .replace(
+            "theta fc = 0.49, fs = 3.5, fv = 0.15, w = 1 / 0.189^2;",
+            "theta fc = 0.49, fs = 3.5, w = 1 / 0.189^2;",
+        );
+    assert!(!source.contains("fv = 0.15"), "the truth of fv is gone");
+    let spec = dir.join("shaft.lac");
+    std::fs::write(&spec, &source).unwrap();
+    let out = lipgen(&["simulate", spec.to_str().unwrap()]);
+    let (stdout, stderr) = text(&out);
+    assert_eq!(out.status.code(), Some(64), "{stdout}{stderr}");
+    assert!(stdout.is_empty(), "nothing simulated or printed: {stdout}");
+    assert!(
+        stderr.contains("shaft.lac:13:5: the plant gives no true value for `fv`: add it to the plant's `theta` item, or run with --theta fv=…"),
+        "{stderr}"
+    );
+    let out = lipgen(&[
+        "simulate",
+        spec.to_str().unwrap(),
+        "--theta",
+        "fv=0.15",
+        "--time",
+        "1",
+    ]);
+    assert!(out.status.success(), "{}", text(&out).1);
+}

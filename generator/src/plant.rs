@@ -140,7 +140,16 @@ pub(crate) fn lower(
                 }
                 theta[j] = value;
             }
-            None => cx.error(name.span(), format!("`{name}` is not a parameter")),
+            None => {
+                let names: Vec<String> = params.iter().map(|q| q.name.to_string()).collect();
+                let hint =
+                    match crate::diag::suggest(&name.to_string(), names.iter().map(String::as_str))
+                    {
+                        Some(near) => format!("; did you mean `{near}`?"),
+                        None => format!("; the parameters are {}", names.join(", ")),
+                    };
+                cx.error(name.span(), format!("`{name}` is not a parameter{hint}"));
+            }
         }
     }
     Plant {

@@ -42,8 +42,35 @@ pub fn warnings(model: &Model, law: &Law) -> Vec<Warning> {
     let mut out = still_estimates(model, law);
     out.extend(unidentifiable(model));
     out.extend(loose_bounds(model));
+    out.extend(missing_truth(model));
     out.sort_by_key(|w| (w.span.start().line, w.span.start().column));
     out
+}
+
+/// A plant block that leaves some true θ_j out: `lipgen simulate` then needs it on the command
+/// line, which is better said when the spec is checked than when it is simulated.
+fn missing_truth(model: &Model) -> Vec<Warning> {
+    let Some(plant) = &model.plant else {
+        return Vec::new();
+    };
+    let missing: Vec<String> = model
+        .params
+        .iter()
+        .zip(&plant.theta)
+        .filter(|(_, v)| v.is_nan())
+        .map(|(p, _)| format!("`{}`", p.name))
+        .collect();
+    if missing.is_empty() {
+        return Vec::new();
+    }
+    vec![Warning {
+        span: plant.span,
+        message: format!(
+            "the plant gives no true value for {}: add it to the plant's `theta` item, or give it to `lipgen simulate --theta {}=…`",
+            missing.join(", "),
+            missing[0].trim_matches('`')
+        ),
+    }]
 }
 
 /// Estimates whose θ̂' is the constant 0.

@@ -112,3 +112,55 @@ fn brackets_report_where_they_fail_to_pair() {
     let commented = BASE.replace("signals v;", "signals v; // a ( [ { in a comment");
     lac_generator::compile_str("c.lac", &commented).unwrap_or_else(|d| panic!("{d}"));
 }
+
+const PLANT: &str = "pub controller S {
+    signals v;
+    error e: rate 1, known e + v;
+    params fv;
+    linear fv * (-v);
+    law smooth(eps = 0.05);
+    plant {
+        states x = 1, xd = 0;
+        der(x) = xd;
+        der(xd) = u - fv * xd;
+        signal v = xd;
+        error = x + xd;
+        theta fv = 0.15;
+    }
+}
+";
+
+#[test]
+fn a_misspelt_plant_parameter_gets_a_suggestion() {
+    let spec = PLANT.replace("theta fv = 0.15", "theta bv = 0.15");
+    let d = lac_generator::compile_str("s.lac", &spec)
+        .err()
+        .expect("bv is not a parameter");
+    assert_message(
+        &d,
+        at(&spec, "theta bv", "bv"),
+        "`bv` is not a parameter; did you mean `fv`?",
+    );
+    let spec = PLANT.replace("theta fv = 0.15", "theta zeta = 0.15");
+    let d = lac_generator::compile_str("s.lac", &spec)
+        .err()
+        .expect("zeta is not a parameter");
+    assert_message(
+        &d,
+        at(&spec, "theta zeta", "zeta"),
+        "`zeta` is not a parameter; the parameters are fv",
+    );
+}
+
+#[test]
+fn a_plant_without_a_true_value_is_warned_of_at_the_plant() {
+    assert!(lac_generator::warnings_str("s.lac", PLANT).is_empty());
+    let spec = PLANT.replace("        theta fv = 0.15;\n", "");
+    let w = lac_generator::warnings_str("s.lac", &spec);
+    assert_eq!(
+        w,
+        [
+            "s.lac:7:5: warning: the plant gives no true value for `fv`: add it to the plant's `theta` item, or give it to `lipgen simulate --theta fv=…`"
+        ],
+    );
+}

@@ -540,6 +540,15 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
         .ok_or_else(|| format!("{file}: no `plant {{ … }}` block to simulate"))?;
     let theta =
         true_theta(&model.params, plant.theta.clone(), &args.theta).map_err(Failure::Usage)?;
+    if let Some(j) = theta.iter().position(|v| v.is_nan()) {
+        let at = plant.span.start();
+        let name = &model.params[j].name;
+        return Err(Failure::Usage(format!(
+            "{file}:{}:{}: the plant gives no true value for `{name}`: add it to the plant's `theta` item, or run with --theta {name}=…",
+            at.line,
+            at.column + 1
+        )));
+    }
     let setup = Setup {
         theta,
         dt: args.dt,
