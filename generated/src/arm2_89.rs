@@ -31,6 +31,7 @@ pub struct Arm2Scalar {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl Arm2Scalar {
     /// The spec this controller was generated from.
     pub const SPEC: &'static str = r"/// The paper's planar 2-DOF arm (Appendix, eq. 98, Table 3) with Armstrong-Hélouvry friction

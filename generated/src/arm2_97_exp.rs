@@ -43,6 +43,7 @@ pub struct Arm2LpExp {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl Arm2LpExp {
     /// The spec this controller was generated from.
     pub const SPEC: &'static str = r"/// The 2-DOF arm's LP baseline (97) with the experiment's gains (§4.4.3, Table 2): K_D = Λ = 3·I,

@@ -33,6 +33,7 @@ pub struct FullLipschitz {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl FullLipschitz {
     /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Theorems 1 and 3: a general Lipschitz term with one estimate per parameter, one of them of

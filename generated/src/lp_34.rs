@@ -26,6 +26,7 @@ pub struct LpPlantSign {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl LpPlantSign {
     /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Theorem 4, controller (34): a linearly parameterised 3-state plant

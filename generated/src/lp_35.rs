@@ -27,6 +27,7 @@ pub struct LpPlantSmooth {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl LpPlantSmooth {
     /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Theorem 4, controller (35): as (34) with the boundary layer,

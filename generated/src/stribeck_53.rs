@@ -39,6 +39,7 @@ pub struct StribeckShaft {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl StribeckShaft {
     /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Motor shaft with Stribeck friction, paper §2.8, controller (53).

@@ -39,6 +39,7 @@ pub struct StribeckShaftF32 {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl StribeckShaftF32 {
     /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Motor shaft with Stribeck friction, paper §2.8, controller (53), in f32 for a 32-bit board.

@@ -44,6 +44,7 @@ pub struct StribeckShaftReparam {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl StribeckShaftReparam {
     /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Motor shaft with Stribeck friction re-parameterised as eq. (54), paper §2.8, controller (55).

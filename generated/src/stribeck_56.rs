@@ -45,6 +45,7 @@ pub struct StribeckShaftCoulomb {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
+#[allow(dead_code)]
 impl StribeckShaftCoulomb {
     /// The spec this controller was generated from, for re-derivation and proof.
     pub const SPEC: &'static str = r"/// Motor shaft with Stribeck friction, paper §2.8, controller (56): as (55), but the Coulomb

@@ -675,8 +675,14 @@ pub(crate) fn new_fn(
 }
 
 /// `impl Name { items }`.
+/// `impl Name { … }`. Dead code is allowed in it: a user's binary crate that calls only `step`
+/// must not be warned of the constants and helpers it does not use (`-D warnings` would fail
+/// the build).
 pub(crate) fn impl_block(name: &str, items: &[String]) -> String {
-    format!("impl {name} {{\n{}}}\n\n", items.concat())
+    format!(
+        "#[allow(dead_code)]\nimpl {name} {{\n{}}}\n\n",
+        items.concat()
+    )
 }
 
 /// `impl Default` by `new()`.
