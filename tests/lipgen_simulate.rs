@@ -431,3 +431,26 @@ fn a_plant_without_a_true_value_is_a_located_usage_error_before_anything_runs() 
     ]);
     assert!(out.status.success(), "{}", text(&out).1);
 }
+
+#[test]
+fn e_that_does_not_enter_its_band_is_told_how_near_it_came() {
+    // The shaft's e enters |e| ≤ 0.05 at t ≈ 3.4 s: by 2 s it has not.
+    let out = lipgen(&["simulate", SHAFT, "--time", "2"]);
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stderr}");
+    let line = stdout
+        .lines()
+        .find(|l| l.contains("e did not enter |e| ≤ ε = 0.05: the closest was |e| = "))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    let number = |after: &str, before: &str| -> f64 {
+        let rest = &line[line.find(after).unwrap() + after.len()..];
+        rest[..rest.find(before).unwrap()].parse().unwrap()
+    };
+    let (closest, t, above) = (
+        number("|e| = ", " at"),
+        number("at t = ", " s,"),
+        number(" s, ", " above"),
+    );
+    assert!(closest > 0.05 && (0.0..=2.0).contains(&t), "{line}");
+    assert!((above - (closest - 0.05)).abs() <= 1e-3 * above, "{line}");
+}

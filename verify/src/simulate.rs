@@ -58,6 +58,9 @@ pub struct Summary {
     pub tail_error: Option<f64>,
     /// The first time |e| ≤ ε (smooth law).
     pub entered: Option<f64>,
+    /// The smallest |e| over the run and when it was first reached (how near a band e that did
+    /// not enter it came).
+    pub closest: Option<(f64, f64)>,
     /// The estimates at the last finite sample.
     pub estimates: Vec<f64>,
 }
@@ -432,6 +435,9 @@ impl Run {
         if sm.entered.is_none() && self.eps.is_some_and(|band| x.e.abs() <= band) {
             sm.entered = Some(x.t);
         }
+        if sm.closest.is_none_or(|(m, _)| x.e.abs() < m) {
+            sm.closest = Some((x.e.abs(), x.t));
+        }
         sm.samples += 1;
         sm.estimates = est.to_vec();
         if k % self.stride.max(1) == 0 || k + 1 == steps {
@@ -453,6 +459,11 @@ impl Run {
     /// The first time |e| ≤ ε (smooth law), if e got there.
     pub fn entered(&self) -> Option<f64> {
         self.summary.entered
+    }
+
+    /// The smallest |e| of the run and the first time it was reached.
+    pub fn closest(&self) -> Option<(f64, f64)> {
+        self.summary.closest
     }
 
     /// The largest rise of V between two samples, if there were two.

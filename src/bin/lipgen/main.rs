@@ -674,9 +674,14 @@ fn report(result: &lac_verify::simulate::Run, seconds: f64) {
     }
     match (result.eps, result.entered()) {
         (Some(eps), Some(t)) => println!("    e entered |e| ≤ ε = {eps} at t = {t:.3} s"),
-        (Some(eps), None) if result.diverged.is_none() => {
-            println!("    e did not enter |e| ≤ ε = {eps}")
-        }
+        (Some(eps), None) if result.diverged.is_none() => match result.closest() {
+            Some((m, t)) => println!(
+                "    e did not enter |e| ≤ ε = {eps}: the closest was |e| = {m:.6e} at t = {} s, {:.3e} above ε",
+                lac_verify::simulate::time(t),
+                m - eps
+            ),
+            None => println!("    e did not enter |e| ≤ ε = {eps}"),
+        },
         _ => {}
     }
     if let (Some(first), Some(last)) = (sm.v_first, sm.v_last) {
