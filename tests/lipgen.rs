@@ -100,6 +100,11 @@ fn verify_proves_a_paper_controller_and_refutes_a_wrong_bound() {
         err.contains("tests/specs/half_bound.lac:7:44: error: bound `stribeck.h[0].w` is refuted"),
         "{err}"
     );
+    // (62) still holds here (g(x, 0) = 0 and |h| ≤ h̄ = 1, whatever ℓ), and the message says so.
+    assert!(
+        err.contains("2 declared bound(s) refuted; the guarantee stands on the proved (62)"),
+        "{err}"
+    );
     // --allow-unknown does not excuse a refutation.
     let still_bad = lipgen(&["verify", "--allow-unknown", "tests/specs/half_bound.lac"]);
     assert_eq!(still_bad.status.code(), Some(1));
@@ -257,4 +262,50 @@ fn generate_lang_c_writes_the_checked_in_header_and_source() {
         "{stderr}"
     );
     assert_eq!(std::fs::read_dir(&robot).unwrap().count(), 0);
+}
+
+#[test]
+fn a_refuted_component_bound_says_whether_the_guarantee_stands() {
+    // h[1]'s bound lowered below the truth: refuted, but (62) with the law's weights still holds.
+    let dir = temp_dir("lipgen-guarantee");
+    let source = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/specs/stribeck_53.lac"),
+    )
+    .unwrap();
+    let lowered = source.replace("h: [{w: v^2}, {w: v^2}]", "h: [{w: v^2}, {w: 0.3 * v^2}]");
+    assert_ne!(lowered, source);
+    let spec = dir.join("lowered.lac");
+    std::fs::write(&spec, lowered).unwrap();
+    let run = lipgen(&["verify", spec.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("error: bound `stribeck.h[1].w` is refuted"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains(
+            "`stribeck: (62)`, the bound the law's Lyapunov argument uses for `stribeck`, is proved"
+        ),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("the guarantee stands on the proved (62), but fix the bounds"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("does not hold"), "{stderr}");
+    // A Lipschitz term's bound carries the law by itself: refuted, the guarantee is gone.
+    let wrong = dir.join("wrong.lac");
+    std::fs::write(
+        &wrong,
+        "pub controller W { signals v; error e: rate 1; params a; lipschitz nl: a * sin(v) bounds {a: 0.5}; law sign; }",
+    )
+    .unwrap();
+    let run = lipgen(&["verify", wrong.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("the law's adaptation rests on this bound: the controller's stability guarantee does not hold"),
+        "{stderr}"
+    );
 }

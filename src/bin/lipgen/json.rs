@@ -62,11 +62,16 @@ pub fn verify(spec: &Path, args: &ProofArgs, deploy: &DeployArgs) -> Result<Stat
         "{}",
         serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?
     );
+    let proved: Vec<String> = verdicts
+        .iter()
+        .filter(|v| v.outcome.is_proved())
+        .map(|v| v.claim.name.clone())
+        .collect();
     let (refuted, unknown): (Vec<Verdict>, Vec<Verdict>) = verdicts
         .into_iter()
         .filter(|v| !v.outcome.is_proved())
         .partition(|v| v.outcome.is_refuted());
-    let status = conclude(&file, &refuted, &unknown, args.allow_unknown);
+    let status = conclude(&file, &proved, &refuted, &unknown, args.allow_unknown);
     Ok(if loop_passed { status } else { Status::Refuted })
 }
 

@@ -16,6 +16,7 @@
 
 mod arm;
 mod bounds;
+mod guarantee;
 mod json;
 mod plot;
 mod progress;
@@ -419,22 +420,29 @@ fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
         z3_timeout_ms: args.timeout_ms,
         ..Budget::default()
     };
-    let (mut proved, mut refuted, mut unknown) = (0, Vec::new(), Vec::new());
+    let (mut proved, mut refuted, mut unknown) = (Vec::new(), Vec::new(), Vec::new());
     for claim in &problem.claims {
         let v = check(&problem, claim, budget);
         println!("{v}");
         match &v.outcome {
-            Outcome::Proved { .. } => proved += 1,
+            Outcome::Proved { .. } => proved.push(claim.name.clone()),
             Outcome::Refuted(_) => refuted.push(v),
             Outcome::Unknown { .. } => unknown.push(v),
         }
     }
     println!(
-        "{proved} proved, {} refuted, {} unknown",
+        "{} proved, {} refuted, {} unknown",
+        proved.len(),
         refuted.len(),
         unknown.len()
     );
-    Ok(conclude(&file, &refuted, &unknown, args.allow_unknown))
+    Ok(conclude(
+        &file,
+        &proved,
+        &refuted,
+        &unknown,
+        args.allow_unknown,
+    ))
 }
 
 /// `lipgen verify --dt`: the sampled-data check of a controller or manipulator spec.
@@ -467,11 +475,13 @@ fn with_sampled_spec<R>(
 /// before unknown, unknown only if not allowed.
 fn conclude(
     file: &str,
+    proved: &[String],
     refuted: &[lac_verify::prove::Verdict],
     unknown: &[lac_verify::prove::Verdict],
     allow_unknown: bool,
 ) -> Status {
     use lac_verify::prove::Outcome;
+    let mut broken = 0;
     for v in refuted {
         eprintln!(
             "{}: error: bound `{}` is refuted",
@@ -483,6 +493,9 @@ fn conclude(
                 eprintln!("  note: {note}");
             }
         }
+        let (stands, why) = guarantee::consequence(&v.claim.name, proved);
+        broken += usize::from(!stands);
+        eprintln!("  = {why}");
     }
     let level = if allow_unknown { "warning" } else { "error" };
     for v in unknown {
@@ -496,9 +509,15 @@ fn conclude(
     }
     let (r, u) = (refuted.len(), unknown.len());
     if r > 0 {
-        eprintln!(
-            "{file}: {r} bound(s) refuted: the controller's stability guarantee does not hold"
-        );
+        if broken > 0 {
+            eprintln!(
+                "{file}: {r} bound(s) refuted: the controller's stability guarantee does not hold"
+            );
+        } else {
+            eprintln!(
+                "{file}: {r} declared bound(s) refuted; the guarantee stands on the proved (62), but fix the bounds"
+            );
+        }
         Status::Refuted
     } else if u > 0 && !allow_unknown {
         eprintln!(
