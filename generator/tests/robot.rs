@@ -80,6 +80,36 @@ fn the_derived_regressor_is_printed() {
     assert!(text.contains("  [q̈r1, cos(q1)·q̈r1]"), "{text}");
 }
 
+#[test]
+fn the_torque_and_update_laws_are_printed_for_each_law() {
+    let laws = [
+        (
+            "law lp;",
+            "τ = −K_D·s + Y·â + Z·α̂",
+            "s̄ = s; σ = sgn(s); Y at (q̇r, q̈r)",
+        ),
+        (
+            "law smooth(eps = [0.05]);",
+            "â' = −Γ_a·Yᵀ·s̄",
+            "s̄ = s_ε = s − c(s)/√3 (eq. 78–79); σ = sat(s/κ)",
+        ),
+        (
+            "law layer(eps = [0.05], gamma = [10], gamma_h = [100]);",
+            "estimates and 1 layer states",
+            "s̄ = s − u, u̇ = γ(s − u) − γ_h·z(u), z(u) = u − c(u)/√3; σ = sgn(s̄); Y at (q̇r + u, q̈r + u̇)",
+        ),
+    ];
+    let base = "pub robot One { joints 1; params a1; inertia [[a1]]; lambda [2]; kd [3]; LAW }";
+    for (law, a, b) in laws {
+        let spec = base.replace("LAW", law);
+        let c =
+            lac_generator::robot::compile_str("one.lac", &spec).unwrap_or_else(|d| panic!("{d}"));
+        let text = lac_generator::robot::emit::law_text(&c);
+        assert!(text.contains("Λ = diag[2], K_D = diag[3]"), "{law}: {text}");
+        assert!(text.contains(a) && text.contains(b), "{law}: {text}");
+    }
+}
+
 /// `limit tau in [[lo, hi], …]`: one range per joint, each containing τ = 0, located at the row
 /// or the item that is wrong; a correct one is lowered as written.
 #[test]

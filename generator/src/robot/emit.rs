@@ -14,7 +14,7 @@ use crate::emit::{
     impl_block, names_const, new_fn, print_roots, self_fields, spec_const, struct_head,
 };
 use crate::ir::{Id, Var};
-use crate::model::Real;
+use crate::model::{EstimatorKind, Real};
 use crate::print::{Printer, Style};
 
 use super::CompiledRobot;
@@ -649,6 +649,58 @@ pub fn generate_str(file: &str, source: &str) -> Result<crate::Generated, crate:
     })
 }
 
+/// The law's torque and update laws as the paper writes them, with the law's s̄, σ and the
+/// reference Y is taken at, and the estimates by name.
+fn structure(c: &CompiledRobot) -> String {
+    let r = &c.robot;
+    let vec = |v: &[f64]| {
+        let xs: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+        format!("[{}]", xs.join(", "))
+    };
+    let friction = r.nonlinear.iter().any(Option::is_some);
+    let mut s = format!(
+        "s = q̃' + Λq̃, q̇r = q̇d − Λq̃, q̈r = q̈d − Λq̃' (eq. 66), Λ = diag{}, K_D = diag{}\n",
+        vec(&r.lambda),
+        vec(&r.kd)
+    );
+    let (sbar, sigma, at) = match &r.law {
+        RobotLawKind::Lp | RobotLawKind::Sign => ("s̄ = s", "σ = sgn(s)", "(q̇r, q̈r)".to_string()),
+        RobotLawKind::Smooth(eps) => (
+            "s̄ = s_ε = s − c(s)/√3 (eq. 78–79)",
+            "σ = sat(s/κ), κ = (√3−1)ε/2 (eq. 84)",
+            format!("(q̇r + c(s)/√3, q̈r) with ċ ≈ 0, ε = {}", vec(eps)),
+        ),
+        RobotLawKind::Layer(l) => (
+            "s̄ = s − u, u̇ = γ(s − u) − γ_h·z(u), z(u) = u − c(u)/√3",
+            "σ = sgn(s̄)",
+            format!(
+                "(q̇r + u, q̈r + u̇), ε = {}, γ = {}, γ_h = {}",
+                vec(&l.eps),
+                vec(&l.gamma),
+                vec(&l.gamma_h)
+            ),
+        ),
+    };
+    let compensate = r.law != RobotLawKind::Lp && friction;
+    let tau = match (r.estimator, compensate) {
+        (EstimatorKind::Full, true) => "τ = −K_D·s + Y·â + Z·α̂ + f_N(x, 0) − σ∘(W·β̂)",
+        (EstimatorKind::Full, false) => "τ = −K_D·s + Y·â + Z·α̂",
+        (EstimatorKind::Scalar, true) => {
+            "τ_i = −k_i·s_i + f_N,i(x, 0) − σ_i·(y_max,i·â + z_max,i·α̂ + w_max,i·β̂)"
+        }
+        (EstimatorKind::Scalar, false) => "τ_i = −k_i·s_i − σ_i·(y_max,i·â + z_max,i·α̂)",
+    };
+    let rates = match (r.estimator, compensate) {
+        (EstimatorKind::Full, true) => "â' = −Γ_a·Yᵀ·s̄, α̂' = −Γ_α·Zᵀ·s̄, β̂' = Γ_β·Wᵀ·|s̄|",
+        (EstimatorKind::Full, false) => "â' = −Γ_a·Yᵀ·s̄, α̂' = −Γ_α·Zᵀ·s̄",
+        (EstimatorKind::Scalar, _) => "θ̂' = γ·Σ_i (·)_max,i·|s̄_i| for each scalar estimate",
+    };
+    let _ = writeln!(s, "{tau}\n{rates}\n{sbar}; {sigma}; Y at {at}");
+    let names: Vec<&str> = c.law.estimates.iter().map(|e| e.symbol.as_str()).collect();
+    let _ = writeln!(s, "estimates: {}", names.join(", "));
+    s
+}
+
 /// The derived structure in readable math: the regressor Y (in q, q̇, q̇_r, q̈_r), Z and the
 /// friction weights w_i, as `lipgen generate` prints them.
 pub fn law_text(c: &CompiledRobot) -> String {
@@ -675,12 +727,23 @@ pub fn law_text(c: &CompiledRobot) -> String {
             .collect::<Vec<_>>()
             .join(", ")
     };
+    let states = if matches!(r.law, RobotLawKind::Layer(_)) {
+        n
+    } else {
+        0
+    };
     let mut s = format!(
-        "robot `{}` ({n} joints), paper {}: {} estimates\n",
+        "robot `{}` ({n} joints), paper {}: {} estimates{}\n",
         r.name,
         c.law.cites,
-        c.law.estimates.len()
+        c.law.estimates.len() - states,
+        if states > 0 {
+            format!(" and {states} layer states")
+        } else {
+            String::new()
+        }
     );
+    s.push_str(&structure(c));
     let a: Vec<String> = r.params[..r.n_a]
         .iter()
         .map(|p| p.name.to_string())
