@@ -184,27 +184,33 @@ pub robot Arm2SmoothExp {
         let t9 = t8 + 3.0 * t7;
         let t10 = ddqd2 - 3.0 * t8;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = f64::min(0.1, f64::max(t11, 0.03660254037844386)) - 0.1;
+        let t12 = t11 - 0.1;
         let t13 = dqd1 - 3.0 * t3
-            + f64::min(
+            + (if t11 - 0.03660254037844386 <= 0.0 {
+                1.7320508075688772 * t11
+            } else if 0.1 - t11 <= 0.0 {
+                0.1
+            } else {
                 ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
-                    + 0.02679491924311228,
-                1.7320508075688772 * t11,
-            ) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+                    + 0.02679491924311228
+            }) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
         let t14 = ::lac_runtime::libm::fabs(t9);
-        let t15 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t14));
+        let t15 = -0.1 + t14;
         let t16 = (t6 + t10) * self.a3_hat;
         let o0 = -3.0 * t5
             + (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t13)
                 - t1 * (dq2 + dq1)
                     * (dqd2 - 3.0 * t7
-                        + f64::min(
+                        + (if -0.03660254037844386 + t14 <= 0.0 {
+                            1.7320508075688772 * t14
+                        } else if 0.1 - t14 <= 0.0 {
+                            0.1
+                        } else {
                             0.02679491924311228
                                 + ::lac_runtime::libm::sqrt(
                                     0.005358983848622454 - t15 * t15,
-                                ),
-                            1.7320508075688772 * t14,
-                        ) * ::lac_runtime::sgn(t9) / 1.7320508075688772)) * self.a1_hat
+                                )
+                        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772)) * self.a1_hat
             + t6 * self.a2_hat + t16 + ::lac_runtime::sgn(dq1) * self.fc1_hat
             + dq1 * self.fv1_hat
             - ::lac_runtime::sat(t5 / 0.03660254037844386)
@@ -240,21 +246,27 @@ pub robot Arm2SmoothExp {
         let t9 = t8 + 3.0 * t7;
         let t10 = ddqd2 - 3.0 * t8;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = f64::min(0.1, f64::max(t11, 0.03660254037844386)) - 0.1;
-        let t13 = f64::min(
+        let t12 = t11 - 0.1;
+        let t13 = (if t11 - 0.03660254037844386 <= 0.0 {
+            1.7320508075688772 * t11
+        } else if 0.1 - t11 <= 0.0 {
+            0.1
+        } else {
             ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
-                + 0.02679491924311228,
-            1.7320508075688772 * t11,
-        ) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+                + 0.02679491924311228
+        }) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
         let t14 = t5 - t13;
         let t15 = dqd1 - 3.0 * t3 + t13;
         let t16 = ::lac_runtime::libm::fabs(t9);
-        let t17 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t16));
-        let t18 = f64::min(
+        let t17 = -0.1 + t16;
+        let t18 = (if -0.03660254037844386 + t16 <= 0.0 {
+            1.7320508075688772 * t16
+        } else if 0.1 - t16 <= 0.0 {
+            0.1
+        } else {
             0.02679491924311228
-                + ::lac_runtime::libm::sqrt(0.005358983848622454 - t17 * t17),
-            1.7320508075688772 * t16,
-        ) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+                + ::lac_runtime::libm::sqrt(0.005358983848622454 - t17 * t17)
+        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
         let t19 = t9 - t18;
         let t20 = t6 + t10;
         let t21 = ::lac_runtime::libm::fabs(t14);
@@ -311,21 +323,27 @@ pub robot Arm2SmoothExp {
         let t13 = t12 + 3.0 * t11;
         let t14 = ddqd2 - 3.0 * t12;
         let t15 = ::lac_runtime::libm::fabs(t9);
-        let t16 = f64::min(0.1, f64::max(t15, 0.03660254037844386)) - 0.1;
-        let t17 = f64::min(
+        let t16 = t15 - 0.1;
+        let t17 = (if t15 - 0.03660254037844386 <= 0.0 {
+            1.7320508075688772 * t15
+        } else if 0.1 - t15 <= 0.0 {
+            0.1
+        } else {
             ::lac_runtime::libm::sqrt(0.005358983848622454 - t16 * t16)
-                + 0.02679491924311228,
-            1.7320508075688772 * t15,
-        ) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+                + 0.02679491924311228
+        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
         let t18 = t9 - t17;
         let t19 = dqd1 - 3.0 * t7 + t17;
         let t20 = ::lac_runtime::libm::fabs(t13);
-        let t21 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t20));
-        let t22 = f64::min(
+        let t21 = -0.1 + t20;
+        let t22 = (if -0.03660254037844386 + t20 <= 0.0 {
+            1.7320508075688772 * t20
+        } else if 0.1 - t20 <= 0.0 {
+            0.1
+        } else {
             0.02679491924311228
-                + ::lac_runtime::libm::sqrt(0.005358983848622454 - t21 * t21),
-            1.7320508075688772 * t20,
-        ) * ::lac_runtime::sgn(t13) / 1.7320508075688772;
+                + ::lac_runtime::libm::sqrt(0.005358983848622454 - t21 * t21)
+        }) * ::lac_runtime::sgn(t13) / 1.7320508075688772;
         let t23 = t13 - t22;
         let t24 = t2 * t14 + (2.0 * t2 * t10 - t1 * dq2 * t19)
             - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t11 + t22);
@@ -399,9 +417,9 @@ pub robot Arm2SmoothExp {
         let t1 = dq1 - dqd1 + 3.0 * (q1 - qd1);
         let t2 = dq2 - dqd2 + 3.0 * (q2 - qd2);
         let t3 = ::lac_runtime::libm::fabs(t1);
-        let t4 = f64::min(0.1, f64::max(t3, 0.03660254037844386)) - 0.1;
+        let t4 = t3 - 0.1;
         let t5 = ::lac_runtime::libm::fabs(t2);
-        let t6 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t5));
+        let t6 = -0.1 + t5;
         [
             {
                 let o0 = t1;
@@ -410,17 +428,23 @@ pub robot Arm2SmoothExp {
             },
             {
                 let o0 = t1
-                    - f64::min(
+                    - (if t3 - 0.03660254037844386 <= 0.0 {
+                        1.7320508075688772 * t3
+                    } else if 0.1 - t3 <= 0.0 {
+                        0.1
+                    } else {
                         ::lac_runtime::libm::sqrt(0.005358983848622454 - t4 * t4)
-                            + 0.02679491924311228,
-                        1.7320508075688772 * t3,
-                    ) * ::lac_runtime::sgn(t1) / 1.7320508075688772;
+                            + 0.02679491924311228
+                    }) * ::lac_runtime::sgn(t1) / 1.7320508075688772;
                 let o1 = t2
-                    - f64::min(
+                    - (if -0.03660254037844386 + t5 <= 0.0 {
+                        1.7320508075688772 * t5
+                    } else if 0.1 - t5 <= 0.0 {
+                        0.1
+                    } else {
                         0.02679491924311228
-                            + ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6),
-                        1.7320508075688772 * t5,
-                    ) * ::lac_runtime::sgn(t2) / 1.7320508075688772;
+                            + ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6)
+                    }) * ::lac_runtime::sgn(t2) / 1.7320508075688772;
                 ::nalgebra::SVector::<f64, 2>::from([o0, o1])
             },
         ]
@@ -446,21 +470,27 @@ pub robot Arm2SmoothExp {
         let t3 = dq1 - dqd1 + 3.0 * (q1 - qd1);
         let t4 = dq2 - dqd2 + 3.0 * (q2 - qd2);
         let t5 = ::lac_runtime::libm::fabs(t3);
-        let t6 = f64::min(0.1, f64::max(t5, 0.03660254037844386)) - 0.1;
+        let t6 = t5 - 0.1;
         let t7 = t3
-            - f64::min(
+            - (if t5 - 0.03660254037844386 <= 0.0 {
+                1.7320508075688772 * t5
+            } else if 0.1 - t5 <= 0.0 {
+                0.1
+            } else {
                 ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6)
-                    + 0.02679491924311228,
-                1.7320508075688772 * t5,
-            ) * ::lac_runtime::sgn(t3) / 1.7320508075688772;
+                    + 0.02679491924311228
+            }) * ::lac_runtime::sgn(t3) / 1.7320508075688772;
         let t8 = ::lac_runtime::libm::fabs(t4);
-        let t9 = -0.1 + f64::min(0.1, f64::max(0.03660254037844386, t8));
+        let t9 = -0.1 + t8;
         let t10 = t4
-            - f64::min(
+            - (if -0.03660254037844386 + t8 <= 0.0 {
+                1.7320508075688772 * t8
+            } else if 0.1 - t8 <= 0.0 {
+                0.1
+            } else {
                 0.02679491924311228
-                    + ::lac_runtime::libm::sqrt(0.005358983848622454 - t9 * t9),
-                1.7320508075688772 * t8,
-            ) * ::lac_runtime::sgn(t4) / 1.7320508075688772;
+                    + ::lac_runtime::libm::sqrt(0.005358983848622454 - t9 * t9)
+            }) * ::lac_runtime::sgn(t4) / 1.7320508075688772;
         let t11 = theta[0] - self.a1_hat;
         let t12 = theta[1] - self.a2_hat;
         let t13 = theta[2] - self.a3_hat;

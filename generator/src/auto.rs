@@ -176,6 +176,7 @@ impl<'a> Bounder<'a> {
                 self.nonneg(a) && self.nonneg(b)
             }
             Node::Max(a, b) => self.nonneg(a) || self.nonneg(b),
+            Node::Select(_, a, b) => self.nonneg(a) && self.nonneg(b),
             Node::Neg(a) => self.nonpos(a),
             Node::Powi(a, k) => k % 2 == 0 || self.nonneg(a),
             Node::Call(Fun::Abs | Fun::Exp | Fun::Sqrt, _) => true,
@@ -264,6 +265,16 @@ impl<'a> Bounder<'a> {
             }
             Node::Call(f, a) => self.lip_call(f, a),
             Node::Min(a, b) | Node::Max(a, b) => {
+                let (la, lb) = (self.lip(a)?, self.lip(b)?);
+                Ok(self.g.max(la, lb))
+            }
+            // A condition that moves with θ_j can switch branches: a jump, no bound.
+            Node::Select(c, ..) if self.uses_j(c) => Err(format!(
+                "`{}` switches branches as `{}` moves, so it can jump",
+                self.text(n),
+                self.param(self.j)
+            )),
+            Node::Select(_, a, b) => {
                 let (la, lb) = (self.lip(a)?, self.lip(b)?);
                 Ok(self.g.max(la, lb))
             }
@@ -386,7 +397,7 @@ impl<'a> Bounder<'a> {
                 let (al, ah) = (self.g.call(Fun::Abs, lo), self.g.call(Fun::Abs, hi));
                 Ok(self.g.max(al, ah))
             }
-            Node::Min(a, b) | Node::Max(a, b) => {
+            Node::Min(a, b) | Node::Max(a, b) | Node::Select(_, a, b) => {
                 let (ma, mb) = (self.mag(a)?, self.mag(b)?);
                 Ok(self.g.max(ma, mb))
             }
@@ -495,6 +506,15 @@ impl<'a> Bounder<'a> {
                     self.g.min(x, y)
                 } else {
                     self.g.max(x, y)
+                })
+            }
+            // Either branch may be taken: the outer of their bounds.
+            Node::Select(_, a, b) => {
+                let (x, y) = (same(self, a)?, same(self, b)?);
+                Ok(if up {
+                    self.g.max(x, y)
+                } else {
+                    self.g.min(x, y)
                 })
             }
             _ => {

@@ -99,6 +99,13 @@ fn d(g: &mut Graph, id: Id, var: Var, memo: &mut HashMap<Id, Id>) -> Result<Id, 
             g.mul(outer, da)
         }
         Node::Min(..) | Node::Max(..) => return Err(NotSmooth::Kink(id)),
+        // Piecewise: exact where the condition does not move with `var`; otherwise the
+        // expression may switch branches, a jump.
+        Node::Select(c, ..) if g.depends_on(c, |v| v == var) => return Err(NotSmooth::Jump(id)),
+        Node::Select(c, a, b) => {
+            let (da, db) = (d(g, a, var, memo)?, d(g, b, var, memo)?);
+            g.select(c, da, db)
+        }
     };
     memo.insert(id, out);
     Ok(out)

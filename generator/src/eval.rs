@@ -84,6 +84,13 @@ fn eval_node(graph: &Graph, node: Node, vals: &[f64], env: &Env) -> f64 {
         Node::Call(f, a) => f.apply(v(a)),
         Node::Min(a, b) => v(a).min(v(b)),
         Node::Max(a, b) => v(a).max(v(b)),
+        Node::Select(c, a, b) => {
+            if v(c) <= 0.0 {
+                v(a)
+            } else {
+                v(b)
+            }
+        }
     }
 }
 

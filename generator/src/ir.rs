@@ -173,21 +173,26 @@ pub enum Node {
     Min(Id, Id),
     /// max(a, b).
     Max(Id, Id),
+    /// `if c ≤ 0 { a } else { b }` (a NaN c takes b): a piecewise expression whose branches are
+    /// evaluated only where they are taken (in emitted code), so the common branch of c(s) of
+    /// eq. (79) costs no square root.
+    Select(Id, Id, Id),
 }
 
 impl Node {
     /// The node's children, in order.
     pub fn children(&self) -> impl Iterator<Item = Id> {
-        let (a, b) = match *self {
-            Node::Const(_) | Node::Var(_) => (None, None),
-            Node::Neg(a) | Node::Powi(a, _) | Node::Call(_, a) => (Some(a), None),
+        let (a, b, c) = match *self {
+            Node::Const(_) | Node::Var(_) => (None, None, None),
+            Node::Neg(a) | Node::Powi(a, _) | Node::Call(_, a) => (Some(a), None, None),
             Node::Add(a, b)
             | Node::Mul(a, b)
             | Node::Div(a, b)
             | Node::Min(a, b)
-            | Node::Max(a, b) => (Some(a), Some(b)),
+            | Node::Max(a, b) => (Some(a), Some(b), None),
+            Node::Select(c, a, b) => (Some(c), Some(a), Some(b)),
         };
-        a.into_iter().chain(b)
+        a.into_iter().chain(b).chain(c)
     }
 }
 
@@ -583,6 +588,18 @@ impl Graph {
         self.intern(Node::Min(a, b))
     }
 
+    /// `if c ≤ 0 { a } else { b }`: the branch itself when c is an exact constant or both
+    /// branches are one node.
+    pub fn select(&mut self, c: Id, a: Id, b: Id) -> Id {
+        if a == b {
+            return a;
+        }
+        if let Some(x) = self.exact(c) {
+            return if *x <= BigRational::zero() { a } else { b };
+        }
+        self.intern(Node::Select(c, a, b))
+    }
+
     /// Whether the expression is ≥ 0 by its form (|x|, even powers, exp, sqrt, constants ≥ 0).
     pub fn nonnegative(&self, id: Id) -> bool {
         match self.node(id) {
@@ -591,6 +608,7 @@ impl Graph {
             Node::Powi(_, n) => n % 2 == 0,
             Node::Mul(a, b) => self.nonnegative(a) && self.nonnegative(b),
             Node::Add(a, b) | Node::Max(a, b) => self.nonnegative(a) && self.nonnegative(b),
+            Node::Select(_, a, b) => self.nonnegative(a) && self.nonnegative(b),
             _ => false,
         }
     }
@@ -702,6 +720,10 @@ impl Graph {
             Node::Max(a, b) => {
                 let (a, b) = (r(self, a, map), r(self, b, map));
                 self.max(a, b)
+            }
+            Node::Select(c, a, b) => {
+                let (c, a, b) = (r(self, c, map), r(self, a, map), r(self, b, map));
+                self.select(c, a, b)
             }
             Node::Neg(a) => {
                 let a = r(self, a, map);

@@ -1029,6 +1029,13 @@ fn constant_node_value(graph: &Graph, id: Id) -> Option<f64> {
         Node::Div(..) => v[0] / v[1],
         Node::Min(..) => v[0].min(v[1]),
         Node::Max(..) => v[0].max(v[1]),
+        Node::Select(..) => {
+            if v[0] <= 0.0 {
+                v[1]
+            } else {
+                v[2]
+            }
+        }
         Node::Neg(_) => -v[0],
         Node::Powi(_, n) => v[0].powi(n),
         Node::Call(f, _) => f.apply(v[0]),

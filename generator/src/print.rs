@@ -300,6 +300,18 @@ impl<'a> Printer<'a> {
             },
             Node::Call(Fun::Abs, a) if math => (format!("|{}|", self.expr(a)), ATOM),
             Node::Call(f, a) => (format!("{}({})", self.func(f), self.expr(a)), ATOM),
+            Node::Select(c, a, b) => {
+                let (cond, x, y) = (self.expr(c), self.expr(a), self.expr(b));
+                let text = match self.style {
+                    Style::Rust(_) => format!("({})", self.rust_chain(id)),
+                    Style::C(r) => {
+                        let zero = if r == Real::F32 { "0.0f" } else { "0.0" };
+                        format!("({cond} <= {zero} ? {x} : {y})")
+                    }
+                    Style::Math => format!("({x} if {cond} ≤ 0, else {y})"),
+                };
+                (text, ATOM)
+            }
             Node::Min(a, b) | Node::Max(a, b) => {
                 let name = if matches!(self.graph.node(id), Node::Min(..)) {
                     "min"
@@ -331,6 +343,26 @@ impl<'a> Printer<'a> {
                     ATOM,
                 )
             }
+        }
+    }
+
+    /// A Rust `if … { … } else if … { … } else { … }` for a select, its else-branch selects
+    /// (not bound to a name) continuing the chain: no parentheses inside, which rustc would
+    /// call unused.
+    fn rust_chain(&self, id: Id) -> String {
+        let Node::Select(c, a, b) = self.graph.node(id) else {
+            return self.expr(id);
+        };
+        let zero = if self.rust() == Some(Real::F32) {
+            "0.0f32"
+        } else {
+            "0.0"
+        };
+        let head = format!("if {} <= {zero} {{ {} }}", self.expr(c), self.expr(a));
+        if matches!(self.graph.node(b), Node::Select(..)) && !self.bound.contains_key(&b) {
+            format!("{head} else {}", self.rust_chain(b))
+        } else {
+            format!("{head} else {{ {} }}", self.expr(b))
         }
     }
 

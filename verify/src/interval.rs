@@ -334,6 +334,18 @@ impl Interval {
         Interval::new(self.lo.clamp(-1.0, 1.0), self.hi.clamp(-1.0, 1.0))
     }
 
+    /// `if c ≤ 0 { a } else { b }` over c = `self`: the branch c's enclosure decides, the hull
+    /// of both where it straddles 0 (the live branches).
+    pub fn select(self, a: Self, b: Self) -> Self {
+        if self.hi <= 0.0 {
+            a
+        } else if self.lo > 0.0 {
+            b
+        } else {
+            Interval::new(a.lo.min(b.lo), a.hi.max(b.hi))
+        }
+    }
+
     /// min(x, y), exact: nondecreasing in each argument.
     pub fn min(self, o: Self) -> Self {
         Interval::new(self.lo.min(o.lo), self.hi.min(o.hi))
@@ -557,6 +569,7 @@ pub fn eval_nodes(graph: &Graph, top: usize, b: &Boxed) -> Vec<Interval> {
             Node::Call(f, a) => v(a).call(f),
             Node::Min(a, c) => v(a).min(v(c)),
             Node::Max(a, c) => v(a).max(v(c)),
+            Node::Select(c, a, e) => v(c).select(v(a), v(e)),
         };
         vals.push(r);
     }

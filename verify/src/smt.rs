@@ -222,6 +222,10 @@ impl Translator<'_> {
                 let (a, b) = (self.term(a), self.term(b));
                 a.ge(&b).ite(&a, &b)
             }
+            Node::Select(c, a, b) => {
+                let (c, a, b) = (self.term(c), self.term(a), self.term(b));
+                c.le(Self::int(0)).ite(&a, &b)
+            }
             Node::Call(f, a) => {
                 let a = self.term(a);
                 let (zero, one) = (Self::int(0), Self::int(1));
@@ -257,6 +261,7 @@ impl Translator<'_> {
             Node::Add(a, b) | Node::Min(a, b) | Node::Max(a, b) => {
                 self.degree(a).max(self.degree(b))
             }
+            Node::Select(c, a, b) => self.degree(c).max(self.degree(a)).max(self.degree(b)),
             Node::Mul(a, b) | Node::Div(a, b) => self.degree(a).saturating_add(self.degree(b)),
             Node::Neg(a) => self.degree(a),
             Node::Powi(a, n) => self.degree(a).saturating_mul(u64::from(n.unsigned_abs())),

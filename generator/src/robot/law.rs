@@ -152,17 +152,17 @@ impl Arc {
     }
 }
 
-/// c_i(s) of eq. (79) written as min(√3·|s|, b + √(r² − (clamp(|s|, κ, ε) − ε)²)) with its sign:
-/// the two pieces meet tangentially at κ = (√3−1)ε/2, and the arc reaches ε at |s| = ε.
+/// c_i(s) of eq. (79), piece by piece with its sign: √3·|s| up to κ = (√3−1)ε/2, where the
+/// line meets the arc tangentially; ε from |s| = ε on, where the arc ends; the arc
+/// b + √(r² − (|s| − ε)²) between. The pieces are [`Graph::select`]s, so the emitted code takes
+/// the square root only inside the transition band.
 pub fn c_of_s(g: &mut Graph, s: Id, eps: f64) -> Id {
     let r3 = 3f64.sqrt();
     let consts = Arc::new(eps);
     let a = g.call(Fun::Abs, s);
     let k = g.constant(consts.kappa);
     let e = g.constant(eps);
-    let lo = g.max(a, k);
-    let cl = g.min(lo, e);
-    let d = g.sub(cl, e);
+    let d = g.sub(a, e);
     let d2 = g.powi(d, 2);
     let r2 = g.constant(consts.r2);
     let inside = g.sub(r2, d2);
@@ -171,7 +171,12 @@ pub fn c_of_s(g: &mut Graph, s: Id, eps: f64) -> Id {
     let arc = g.add(bb, root);
     let c3 = g.constant(r3);
     let line = g.mul(c3, a);
-    let mag = g.min(line, arc);
+    // |s| ≥ ε ⇔ ε − |s| ≤ 0: the plateau; otherwise the arc.
+    let past = g.sub(e, a);
+    let outer = g.select(past, e, arc);
+    // |s| ≤ κ ⇔ |s| − κ ≤ 0: the line.
+    let within = g.sub(a, k);
+    let mag = g.select(within, line, outer);
     let sg = g.call(Fun::Sgn, s);
     g.mul(sg, mag)
 }
