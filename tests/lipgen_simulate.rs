@@ -454,3 +454,60 @@ fn e_that_does_not_enter_its_band_is_told_how_near_it_came() {
     assert!(closest > 0.05 && (0.0..=2.0).contains(&t), "{line}");
     assert!((above - (closest - 0.05)).abs() <= 1e-3 * above, "{line}");
 }
+
+#[test]
+fn csv_writes_the_stored_trajectory_with_a_header() {
+    let dir = temp_dir("lipgen-simulate-csv");
+    let path = dir.join("shaft.csv");
+    let out = lipgen(&[
+        "simulate",
+        SHAFT,
+        "--time",
+        "1",
+        "--csv",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out).1);
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("t,e,u,V,fv_hat,stribeck_alpha_hat,stribeck_theta_hat")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // 1 s at 1 ms: every sample is stored.
+    assert_eq!(rows.len(), 1000);
+    assert!(
+        rows.iter()
+            .all(|r| r.len() == 7 && r.iter().all(|v| v.is_finite()))
+    );
+    assert_eq!(
+        (rows[0][0], rows[0][1]),
+        (0.0, 1.0),
+        "t = 0, e(0) = 1 from the plant"
+    );
+    assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "t increases");
+    // V never rises by more than the run's own bound between samples.
+    assert!(rows.windows(2).all(|w| w[1][3] <= w[0][3] + 1e-6));
+    // A robot run: q̃ and τ per joint, then V and the estimates.
+    let arm = dir.join("arm.csv");
+    let out = lipgen(&[
+        "simulate",
+        "generated/specs/arm2_95.lac",
+        "--time",
+        "0.01",
+        "--dt",
+        "0.0001",
+        "--csv",
+        arm.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out).1);
+    let csv = std::fs::read_to_string(&arm).unwrap();
+    assert!(
+        csv.starts_with("t,q_err1,q_err2,tau1,tau2,V,a1_hat,"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 101, "a header and 100 samples");
+}

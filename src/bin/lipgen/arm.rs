@@ -73,6 +73,11 @@ pub fn simulate(
             .collect();
         println!("    estimates at the end: {}", last.join(", "));
     }
+    if let Some(path) = &args.csv {
+        let fields: Vec<String> = c.law.estimates.iter().map(|e| e.field.clone()).collect();
+        super::csv::robot(&run, &fields, path)?;
+        println!("    wrote {}", path.display());
+    }
     if let Some(path) = &args.plot {
         plot::arm(
             &run,

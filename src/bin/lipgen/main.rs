@@ -16,6 +16,7 @@
 
 mod arm;
 mod bounds;
+mod csv;
 mod guarantee;
 mod json;
 mod plot;
@@ -168,6 +169,10 @@ struct SimArgs {
     /// Write e, u and the estimates as an SVG figure.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Write the stored trajectory as CSV: t, e, u, V and the estimates (for a robot: t, q̃_i,
+    /// τ_i, V and the estimates), one row per stored sample.
+    #[arg(long)]
+    csv: Option<PathBuf>,
     /// Progress on standard error: `auto` on a terminal for runs longer than a second,
     /// `always` also into a pipe or a log (a line per tenth of the samples), or `never`.
     #[arg(long, value_enum, default_value_t = progress::When::Auto)]
@@ -598,6 +603,16 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
     meter.finish();
     let result = result?;
     report(&result, start.elapsed().as_secs_f64());
+    if let Some(path) = &args.csv {
+        let fields: Vec<String> = compiled
+            .law
+            .estimates
+            .iter()
+            .map(|e| e.field.clone())
+            .collect();
+        csv::controller(&result, &fields, path)?;
+        println!("    wrote {}", path.display());
+    }
     if let Some(path) = &args.plot {
         plot::run(
             &result,

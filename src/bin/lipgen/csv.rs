@@ -1,0 +1,74 @@
+//! `lipgen simulate --csv FILE`: the stored trajectory as comma-separated values, one row per
+//! stored sample, numbers at round-trip precision, a header naming each column (the estimates
+//! by their field names, as the generated struct has them).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The table as text: `header`, then one row per sample of `columns` (equal lengths).
+fn table(header: &[String], columns: &[&[f64]]) -> String {
+    let mut s = header.join(",");
+    s.push('\n');
+    let rows = columns.first().map_or(0, |c| c.len());
+    for k in 0..rows {
+        for (i, c) in columns.iter().enumerate() {
+            if i > 0 {
+                s.push(',');
+            }
+            let _ = write!(s, "{}", c[k]);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn write(path: &Path, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// A controller's run: t, e, u, V and each estimate.
+pub fn controller(
+    run: &lac_verify::simulate::Run,
+    fields: &[String],
+    path: &Path,
+) -> Result<(), String> {
+    let mut header: Vec<String> = ["t", "e", "u", "V"].map(String::from).to_vec();
+    header.extend(fields.iter().cloned());
+    let mut columns: Vec<&[f64]> = vec![&run.t, &run.e, &run.u, &run.v];
+    columns.extend(run.estimates.iter().map(Vec::as_slice));
+    write(path, &table(&header, &columns))
+}
+
+/// A robot's run: t, q̃_i and τ_i per joint, V and each estimate.
+pub fn robot(run: &lac_verify::robot::Run, fields: &[String], path: &Path) -> Result<(), String> {
+    let n = run.error.first().map_or(0, Vec::len);
+    let per_joint =
+        |rows: &[Vec<f64>], i: usize| -> Vec<f64> { rows.iter().map(|r| r[i]).collect() };
+    let errors: Vec<Vec<f64>> = (0..n).map(|i| per_joint(&run.error, i)).collect();
+    let torques: Vec<Vec<f64>> = (0..n).map(|i| per_joint(&run.torque, i)).collect();
+    let mut header = vec!["t".to_string()];
+    header.extend((1..=n).map(|i| format!("q_err{i}")));
+    header.extend((1..=n).map(|i| format!("tau{i}")));
+    header.push("V".into());
+    header.extend(fields.iter().cloned());
+    let mut columns: Vec<&[f64]> = vec![&run.t];
+    columns.extend(errors.iter().map(Vec::as_slice));
+    columns.extend(torques.iter().map(Vec::as_slice));
+    columns.push(&run.v);
+    columns.extend(run.estimates.iter().map(Vec::as_slice));
+    write(path, &table(&header, &columns))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_table_is_a_header_and_a_row_per_sample() {
+        let (a, b) = ([0.0, 0.5], [1.0, 0.1 + 0.2]);
+        assert_eq!(
+            table(&["t".into(), "x".into()], &[&a, &b]),
+            "t,x\n0,1\n0.5,0.30000000000000004\n"
+        );
+    }
+}
