@@ -511,3 +511,60 @@ fn csv_writes_the_stored_trajectory_with_a_header() {
     );
     assert_eq!(csv.lines().count(), 101, "a header and 100 samples");
 }
+
+#[test]
+fn x0_sets_the_initial_state_by_name() {
+    let dir = temp_dir("lipgen-simulate-x0");
+    let path = dir.join("shaft.csv");
+    let out = lipgen(&[
+        "simulate",
+        SHAFT,
+        "--time",
+        "0.01",
+        "--x0",
+        "x=0.3,xd=0.1",
+        "--csv",
+        path.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out).1);
+    let (stdout, _) = text(&out);
+    // e = x + ẋ (the spec's plant): 0.3 + 0.1.
+    assert!(stdout.contains("e(0) = 0.4000"), "{stdout}");
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let first: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!((first[1] - 0.4).abs() < 1e-12, "{first:?}");
+    for (bad, says) in [
+        ("y=1", "`y` is not a state; the states are x, xd"),
+        ("x=1,x=2", "`x` is given twice"),
+        ("x=inf", "must be a finite number"),
+        ("x", "expected name=value"),
+    ] {
+        let out = lipgen(&["simulate", SHAFT, "--x0", bad]);
+        let (_, stderr) = text(&out);
+        assert_eq!(out.status.code(), Some(64), "{bad}: {stderr}");
+        assert!(stderr.contains(says), "{bad}: {stderr}");
+    }
+    // A robot: q and q̇ by joint.
+    let arm = dir.join("arm.csv");
+    let out = lipgen(&[
+        "simulate",
+        "generated/specs/arm2_95.lac",
+        "--time",
+        "0.001",
+        "--dt",
+        "0.0001",
+        "--x0",
+        "q1=0.2,dq2=-0.1",
+        "--csv",
+        arm.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out).1);
+    let csv = std::fs::read_to_string(&arm).unwrap();
+    assert!(csv.lines().nth(1).unwrap().starts_with("0,0.2,0,"), "{csv}");
+}

@@ -16,15 +16,28 @@ pub fn simulate(
 ) -> Result<(), Failure> {
     let r = &c.robot;
     let theta = true_theta(&r.params, r.truth.clone(), &args.theta).map_err(Failure::Usage)?;
+    let base = ArmSetup::of_spec(c, args.dt, args.time);
+    let names: Vec<String> = (1..=r.n)
+        .map(|i| format!("q{i}"))
+        .chain((1..=r.n).map(|i| format!("dq{i}")))
+        .collect();
+    let x0 = crate::initial_state(
+        &names,
+        [base.q0.clone(), base.dq0.clone()].concat(),
+        &args.x0,
+    )
+    .map_err(Failure::Usage)?;
     let setup = ArmSetup {
         theta,
+        q0: x0[..r.n].to_vec(),
+        dq0: x0[r.n..].to_vec(),
         hardware: Hardware {
             quantum: args.quantize,
             noise: args.noise,
             velocity_filter: args.velocity_filter,
             ..Hardware::default()
         },
-        ..ArmSetup::of_spec(c, args.dt, args.time)
+        ..base
     };
     let sensor = crate::sensor_text(&lac_verify::simulate::Sensor {
         noise: args.noise,

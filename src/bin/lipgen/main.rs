@@ -148,6 +148,10 @@ struct SimArgs {
     /// True parameters, overriding the plant's `theta` (e.g. `fc=0.5,w=30`).
     #[arg(long, value_delimiter = ',')]
     theta: Vec<String>,
+    /// Initial state, overriding the plant's `states` values (e.g. `x=0.5,xd=0`); for a robot,
+    /// `q1=0.5,dq1=0` (zeros by default).
+    #[arg(long, value_delimiter = ',')]
+    x0: Vec<String>,
     /// Simulated time in seconds (> 0).
     #[arg(long, default_value_t = 20.0, value_parser = positive)]
     time: f64,
@@ -562,6 +566,7 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
         .plant
         .as_ref()
         .ok_or_else(|| format!("{file}: no `plant {{ … }}` block to simulate"))?;
+    let state_names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
     let theta =
         true_theta(&model.params, plant.theta.clone(), &args.theta).map_err(Failure::Usage)?;
     if let Some(j) = theta.iter().position(|v| v.is_nan()) {
@@ -584,7 +589,9 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
             filter: args.velocity_filter,
         },
         eps: None,
-        init: None,
+        init: Some(
+            initial_state(&state_names, plant.init.clone(), &args.x0).map_err(Failure::Usage)?,
+        ),
     };
     setup
         .steps()
@@ -672,6 +679,41 @@ fn true_theta(
         theta[j] = v;
     }
     Ok(theta)
+}
+
+/// The initial state: `defaults` per name of `names`, with the `--x0 name=value` overrides
+/// (each name once, a finite value).
+fn initial_state(
+    names: &[String],
+    mut state: Vec<f64>,
+    overrides: &[String],
+) -> Result<Vec<f64>, String> {
+    let mut given: Vec<usize> = Vec::new();
+    for item in overrides {
+        let (name, value) = item
+            .split_once('=')
+            .ok_or_else(|| format!("--x0 {item}: expected name=value"))?;
+        let name = name.trim();
+        let k = names.iter().position(|n| n == name).ok_or_else(|| {
+            format!(
+                "--x0: `{name}` is not a state; the states are {}",
+                names.join(", ")
+            )
+        })?;
+        if given.contains(&k) {
+            return Err(format!("--x0: `{name}` is given twice"));
+        }
+        given.push(k);
+        let v: f64 = value
+            .trim()
+            .parse()
+            .map_err(|e| format!("--x0 {item}: {e}"))?;
+        if !v.is_finite() {
+            return Err(format!("--x0 {item}: the value must be a finite number"));
+        }
+        state[k] = v;
+    }
+    Ok(state)
 }
 
 /// A value with 4 decimals, or 4 significant digits and an exponent when very large or small.
