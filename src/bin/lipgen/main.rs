@@ -641,39 +641,56 @@ fn shown(params: &[lac_generator::model::Param], theta: &[f64]) -> String {
     items.join(", ")
 }
 
-/// The plant's θ with the `--theta name=value` overrides: each name a parameter, given once,
-/// its value finite and within the parameter's declared range.
+/// `name=value` items of the command-line `flag`: each name one of `names` (else
+/// `unknown(name)`), given once, its value a finite number; (index, value) pairs in order.
+fn assignments(
+    flag: &str,
+    names: &[String],
+    items: &[String],
+    unknown: impl Fn(&str) -> String,
+) -> Result<Vec<(usize, f64)>, String> {
+    let mut out: Vec<(usize, f64)> = Vec::new();
+    for item in items {
+        let (name, value) = item
+            .split_once('=')
+            .ok_or_else(|| format!("{flag} {item}: expected name=value"))?;
+        let name = name.trim();
+        let k = names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| format!("{flag}: {}", unknown(name)))?;
+        if out.iter().any(|&(j, _)| j == k) {
+            return Err(format!("{flag}: `{name}` is given twice"));
+        }
+        let v: f64 = value
+            .trim()
+            .parse()
+            .map_err(|e| format!("{flag} {item}: {e}"))?;
+        if !v.is_finite() {
+            return Err(format!("{flag} {item}: the value must be a finite number"));
+        }
+        out.push((k, v));
+    }
+    Ok(out)
+}
+
+/// The true parameters: `theta` with the `--theta name=value` overrides, each in its range.
 fn true_theta(
     params: &[lac_generator::model::Param],
     mut theta: Vec<f64>,
     overrides: &[String],
 ) -> Result<Vec<f64>, String> {
-    let mut given: Vec<usize> = Vec::new();
-    for item in overrides {
-        let (name, value) = item
-            .split_once('=')
-            .ok_or_else(|| format!("--theta {item}: expected name=value"))?;
-        let name = name.trim();
-        let j = params
-            .iter()
-            .position(|p| p.name == name)
-            .ok_or_else(|| format!("--theta: `{name}` is not a parameter of the spec"))?;
-        if given.contains(&j) {
-            return Err(format!("--theta: `{name}` is given twice"));
-        }
-        given.push(j);
-        let v: f64 = value
-            .trim()
-            .parse()
-            .map_err(|e| format!("--theta {item}: {e}"))?;
-        if !v.is_finite() {
-            return Err(format!("--theta {item}: the value must be a finite number"));
-        }
+    let names: Vec<String> = params.iter().map(|p| p.name.to_string()).collect();
+    let given = assignments("--theta", &names, overrides, |name| {
+        format!("`{name}` is not a parameter of the spec")
+    })?;
+    for (j, v) in given {
         let range = &params[j].range;
         if !range.admits(v) {
             return Err(format!(
-                "--theta {item}: the spec declares {}; give a value in that range",
-                range.describe(name)
+                "--theta {}={v}: the spec declares {}; give a value in that range",
+                names[j],
+                range.describe(&names[j])
             ));
         }
         theta[j] = v;
@@ -681,36 +698,19 @@ fn true_theta(
     Ok(theta)
 }
 
-/// The initial state: `defaults` per name of `names`, with the `--x0 name=value` overrides
-/// (each name once, a finite value).
+/// The initial state: `state` per name of `names`, with the `--x0 name=value` overrides.
 fn initial_state(
     names: &[String],
     mut state: Vec<f64>,
     overrides: &[String],
 ) -> Result<Vec<f64>, String> {
-    let mut given: Vec<usize> = Vec::new();
-    for item in overrides {
-        let (name, value) = item
-            .split_once('=')
-            .ok_or_else(|| format!("--x0 {item}: expected name=value"))?;
-        let name = name.trim();
-        let k = names.iter().position(|n| n == name).ok_or_else(|| {
-            format!(
-                "--x0: `{name}` is not a state; the states are {}",
-                names.join(", ")
-            )
-        })?;
-        if given.contains(&k) {
-            return Err(format!("--x0: `{name}` is given twice"));
-        }
-        given.push(k);
-        let v: f64 = value
-            .trim()
-            .parse()
-            .map_err(|e| format!("--x0 {item}: {e}"))?;
-        if !v.is_finite() {
-            return Err(format!("--x0 {item}: the value must be a finite number"));
-        }
+    let given = assignments("--x0", names, overrides, |name| {
+        format!(
+            "`{name}` is not a state; the states are {}",
+            names.join(", ")
+        )
+    })?;
+    for (k, v) in given {
         state[k] = v;
     }
     Ok(state)
