@@ -9,7 +9,8 @@
 //! (95), with the FFT of the tracking errors (cf. Figure 9).
 //!
 //! `cargo run --release --example robot_2dof [-- OUT_DIR]` writes figures like the paper's
-//! Figures 3, 4, 6 and 9 as SVG and prints the comparison tables.
+//! Figures 3, 4, 6 and 9 as SVG into OUT_DIR (default `target/robot_2dof`, outside the
+//! sources; `-- docs` regenerates the README's) and prints the comparison tables.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -255,7 +256,7 @@ fn figure(
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args()
         .nth(1)
-        .map_or_else(|| PathBuf::from("docs"), PathBuf::from);
+        .map_or_else(|| PathBuf::from("target/robot_2dof"), PathBuf::from);
     std::fs::create_dir_all(&out)?;
     let theta = Arm2Smooth::TRUTH;
     println!("2-DOF arm, §4.4.2: {T_END} s at dt = {DT} s (RK4), zero initial estimates");
