@@ -92,6 +92,8 @@ struct Layout {
     ranges: Vec<Range>,
     lipschitz: Vec<(usize, Indexed)>,
     products: Vec<ProductLayout>,
+    /// Each term's label, as the spec (and every message) names it.
+    labels: Vec<String>,
 }
 
 /// Reads from the spec which emitted bound (by its index in `bounds`) belongs to which term.
@@ -156,7 +158,9 @@ fn layout(spec: &str) -> Result<Layout, String> {
             }
         }
     }
+    let labels = c.model.terms.iter().map(|t| t.label.to_string()).collect();
     Ok(Layout {
+        labels,
         ranges: {
             let mut g = c.model.graph.clone();
             lac_generator::model::Param::hulls(&c.model.params, &mut g)
@@ -201,6 +205,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         idx.iter().map(|&(j, i)| l[i] * th[j as usize]).sum::<f64>()
     };
     for (t, idx) in &lay.lipschitz {
+        let label = &lay.labels[*t];
         let (f, fb, fl) = (
             C::term(*t, &x, e, &th),
             C::term(*t, &x, e, &tb),
@@ -214,7 +219,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
             .sum();
         prop_assert!(
             le((fb - f).abs(), rhs, scale + rhs),
-            "Assumption 2 fails for term {t}: |Δf| = {} > {rhs} at {s:?}",
+            "Assumption 2 fails for term `{label}`: |Δf| = {} > {rhs} at {s:?}",
             (fb - f).abs()
         );
         // Lemma 1: f − Lθ decreasing, f + Lθ increasing (θ ≥ θ̄ = lower).
@@ -222,17 +227,17 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         let sc = scale + lt.abs() + ll.abs();
         prop_assert!(
             le(f - lt, fl - ll, sc),
-            "Lemma 1 (f − Lθ decreasing) fails for term {t} at {s:?}"
+            "Lemma 1 (f − Lθ decreasing) fails for term `{label}` at {s:?}"
         );
         prop_assert!(
             le(fl + ll, f + lt, sc),
-            "Lemma 1 (f + Lθ increasing) fails for term {t} at {s:?}"
+            "Lemma 1 (f + Lθ increasing) fails for term `{label}` at {s:?}"
         );
         // Lemma 2: e·[f − sgn(e)·Lθ] decreasing.
         let sg = lac_runtime::sgn(e);
         prop_assert!(
             le(e * (f - sg * lt), e * (fl - sg * ll), e.abs() * sc),
-            "Lemma 2 fails for term {t} at {s:?}"
+            "Lemma 2 fails for term `{label}` at {s:?}"
         );
         // Lemma 3: with L̄ = max_j L_j and Σθ.
         let lbar = idx.iter().map(|&(_, i)| l[i]).fold(0.0, f64::max);
@@ -241,11 +246,12 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         let sc = scale + st.abs() + sl.abs();
         prop_assert!(
             le(f - st, fl - sl, sc) && le(fl + sl, f + st, sc),
-            "Lemma 3 fails for term {t} at {s:?}"
+            "Lemma 3 fails for term `{label}` at {s:?}"
         );
     }
     for pl in &lay.products {
         let (t, m, params) = (&pl.term, &pl.components, &pl.params);
+        let label = &lay.labels[*t];
         // Assumption 3, eq. (37), per component.
         for (which, maps) in [(0, &pl.g), (1, &pl.h)] {
             for (k, idx) in maps.iter().enumerate().take(*m) {
@@ -259,7 +265,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
                     .sum();
                 prop_assert!(
                     le((b - a).abs(), rhs, a.abs() + b.abs() + rhs),
-                    "Assumption 3 fails for {}[{k}] of term {t} at {s:?}",
+                    "Assumption 3 fails for {}[{k}] of term `{label}` at {s:?}",
                     ["g", "h"][which]
                 );
             }
@@ -273,7 +279,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         let rhs = e * f0 + e.abs() * (w1 * s_abs * s_abs + w2 * s_abs);
         prop_assert!(
             le(e * f, rhs, e.abs() * (f.abs() + f0.abs()) + rhs.abs()),
-            "Lemma 5 (62) fails for term {t} at {s:?}"
+            "Lemma 5 (62) fails for term `{label}` at {s:?}"
         );
         // Lemma 4, eq. (38), on R₊^p: only where every parameter of the term is ≥ 0.
         if params.iter().all(|&j| lay.ranges[j as usize].nonneg()) {
@@ -283,7 +289,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
             let (kt, kl) = (k_at(f, sum(&s.theta)), k_at(fl, sum(&lower)));
             prop_assert!(
                 le(kt, kl, kt.abs() + kl.abs()),
-                "Lemma 4 (38) fails for term {t} at {s:?}"
+                "Lemma 4 (38) fails for term `{label}` at {s:?}"
             );
         }
     }

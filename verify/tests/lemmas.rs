@@ -33,4 +33,6 @@ lac_macros::controller! {
 fn a_wrong_bound_fails_the_property_tests() {
     let err = lac_verify::lemmas::check::<HalfBound>(1000).expect_err("ℓ = v²/2 must fail");
     assert!(err.contains("Assumption 3 fails for h["), "{err}");
+    // Named by the term's label, as the spec writes it.
+    assert!(err.contains("] of term `stribeck` at"), "{err}");
 }
