@@ -283,6 +283,11 @@ fn a_refuted_component_bound_says_whether_the_guarantee_stands() {
         stderr.contains("error: bound `stribeck.h[1].w` is refuted"),
         "{stderr}"
     );
+    // The derivative that was bounded, with the bound it broke.
+    assert!(
+        stderr.contains("note: the derivative bounded: |sgn(v)·(v²·exp(−v²·w))| ≤ 0.3·v²"),
+        "{stderr}"
+    );
     assert!(
         stderr.contains(
             "`stribeck: (62)`, the bound the law's Lyapunov argument uses for `stribeck`, is proved"

@@ -73,4 +73,11 @@ fn a_refuted_claim_carries_its_counterexample() {
             * (cx["theta_bar"]["a"].as_f64().unwrap() - cx["theta"]["a"].as_f64().unwrap()).abs(),
         "{cx:#}"
     );
+    // The derivative form's claim: the derivative that was bounded, in the spec's names.
+    if claim["form"] == "derivative" {
+        let d = cx["derivative"].as_str().expect("the bounded derivative");
+        assert!(d.contains("cos(") && d.contains("0.5·|v|"), "{d}");
+    } else {
+        assert!(cx["derivative"].is_null(), "{cx:#}");
+    }
 }

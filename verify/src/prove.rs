@@ -57,6 +57,9 @@ pub struct Counterexample {
     pub by: &'static str,
     /// Why the point counts although a θ_j lies outside its declared range Θ_j.
     pub note: Option<String>,
+    /// For a claim in the derivative form, the derivative that was bounded and its bound, in
+    /// readable math (`|∂f/∂θ_j| = |…| ≤ L(x) = …`).
+    pub bounded: Option<String>,
 }
 
 /// The outcome for one claim.
@@ -139,7 +142,30 @@ fn counterexample(
         point,
         by,
         note,
+        bounded: bounded(pb, claim),
     }
+}
+
+/// The derivative a derivative-form claim bounds and the bound, printed in the spec's names.
+fn bounded(pb: &Problem, claim: &Claim) -> Option<String> {
+    if claim.form != Form::Derivative {
+        return None;
+    }
+    let names = |v: Var| match v {
+        Var::Signal(i) => pb.signals.get(usize::from(i)).cloned().unwrap_or_default(),
+        Var::Error => pb.error.clone(),
+        Var::Param(j) => match pb.params.get(usize::from(j)) {
+            Some(p) => p.name.clone(),
+            None => format!(
+                "{}̄",
+                pb.params[usize::from(j) % pb.params.len().max(1)].name
+            ),
+        },
+        other => format!("{other:?}"),
+    };
+    let pr =
+        lac_generator::print::Printer::new(&pb.graph, lac_generator::print::Style::Math, &names);
+    Some(format!("{} ≤ {}", pr.expr(claim.lhs), pr.expr(claim.rhs)))
 }
 
 /// A note for a counterexample whose θ_j (or θ̄_j) lies in Θ⁰_j but not in the declared Θ_j.

@@ -237,6 +237,7 @@ fn a_false_counterexample_is_caught() {
             },
             by: "fake",
             note: None,
+            bounded: None,
         })),
         time: Duration::ZERO,
     };

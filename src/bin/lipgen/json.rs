@@ -10,7 +10,7 @@
 //!                 "search" | null, "time_ms", "verdict": "proved" | "refuted" | "unknown",
 //!                 "why": reason (unknown only),
 //!                 "counterexample": { "x": {name: value}, "theta": {…}, "theta_bar": {…},
-//!                                     "lhs", "rhs", "note" } (refuted only) } ],
+//!                                     "lhs", "rhs", "note", "derivative" } (refuted only) } ],
 //!   "sampled": (with --dt only) { "dt", "passed",
 //!               "scenarios": [ { "scenario", "passed", "failure", "k_eff" } ],
 //!               "searched", "largest_passing_dt", "smallest_failing_dt", "predicted_dt",
@@ -115,6 +115,7 @@ fn counterexample(cx: &Counterexample) -> Value {
         "lhs": number(cx.lhs),
         "rhs": number(cx.rhs),
         "note": cx.note,
+        "derivative": cx.bounded,
     })
 }
 

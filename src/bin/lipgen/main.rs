@@ -498,6 +498,9 @@ fn conclude(
             v.claim.name
         );
         if let Outcome::Refuted(c) = &v.outcome {
+            if let Some(b) = &c.bounded {
+                eprintln!("  note: the derivative bounded: {b}");
+            }
             if let Some(note) = &c.note {
                 eprintln!("  note: {note}");
             }
