@@ -39,7 +39,7 @@ fn harness(stem: &str, c: &lac_generator::Compiled) -> String {
         "    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta_in[j]) != 1) return 1; theta[j] = ({r})theta_in[j]; }}\n    if (scanf(\"%lf %lf\", &limit, &scale) != 2) return 1;\n    c.limit = ({r})limit;"
     );
     for est in &c.law.estimates {
-        let g = format!("gamma_{}", est.field.trim_end_matches("_hat"));
+        let g = lac_generator::emit::gain_name(&est.field);
         let _ = writeln!(s, "    c.{g} = c.{g} * ({r})scale;");
     }
     let _ = writeln!(

@@ -327,23 +327,17 @@ impl<'a> Emitter<'a> {
     /// The projection of each new estimate into its target's box (from the declared ranges):
     /// a clamp per finite end, rounded outward in the float type so the target stays inside.
     fn projection(&self, next: &str) -> String {
-        let mut s = String::new();
         let r = self.r;
-        for (k, &(lo, hi)) in self.law.projection.iter().enumerate() {
-            if lo.is_none() && hi.is_none() {
-                continue;
-            }
-            let l = lo.map_or_else(
-                || format!("{r}::NEG_INFINITY"),
-                |v| self.lit_outward(v, false),
-            );
-            let h = hi.map_or_else(|| format!("{r}::INFINITY"), |v| self.lit_outward(v, true));
-            let _ = write!(
-                s,
-                "{next}[{k}] = ::lac_runtime::project({next}[{k}], {l}, {h}); "
-            );
-        }
-        s
+        let ends = box_ends(
+            &self.law.projection,
+            [&format!("{r}::NEG_INFINITY"), &format!("{r}::INFINITY")],
+            |v, up| self.lit_outward(v, up),
+        );
+        ends.iter()
+            .map(|(k, l, h)| {
+                format!("{next}[{k}] = ::lac_runtime::project({next}[{k}], {l}, {h}); ")
+            })
+            .collect()
     }
 
     /// A literal of the float type at or beyond `x`: above it when `up`, else below.
@@ -727,6 +721,26 @@ fn guard_fields(r: &str) -> String {
 }
 
 /// `base`, or `base` with `_`s appended until no signal or the error has that name.
+/// Per estimate whose box has an end, (index, lower end, upper end) as literals: `lit(end, up)`
+/// for an end (rounded outward: `up` for the upper one), `missing[0]`/`missing[1]` for an absent
+/// lower/upper end. What each emitter's projection clamps to.
+pub(crate) fn box_ends(
+    boxes: &[(Option<f64>, Option<f64>)],
+    missing: [&str; 2],
+    lit: impl Fn(f64, bool) -> String,
+) -> Vec<(usize, String, String)> {
+    boxes
+        .iter()
+        .enumerate()
+        .filter(|(_, (lo, hi))| lo.is_some() || hi.is_some())
+        .map(|(k, &(lo, hi))| {
+            let l = lo.map_or_else(|| missing[0].to_string(), |v| lit(v, false));
+            let h = hi.map_or_else(|| missing[1].to_string(), |v| lit(v, true));
+            (k, l, h)
+        })
+        .collect()
+}
+
 /// The f32 at or beyond `x`: above it when `up`, else below (a box's end rounded outward).
 pub(crate) fn f32_outward(x: f64, up: bool) -> f32 {
     let mut y = x as f32;
@@ -863,7 +877,7 @@ fn check_fields(model: &Model, law: &Law) -> Result<(), syn::Error> {
 }
 
 /// The gain field of an estimate field: `gamma_` and the field without its `_hat`.
-pub(crate) fn gain_name(field: &str) -> String {
+pub fn gain_name(field: &str) -> String {
     format!("gamma_{}", field.strip_suffix("_hat").unwrap_or(field))
 }
 

@@ -438,15 +438,11 @@ static inline {r} lac_limit({r} x, {r} limit)
                 "    for (int k = 0; k < {n}; k++) {{\n        {next}[k] = lac_limit({next}[k], self->limit);\n    }}"
             );
         }
-        for (k, &(lo, hi)) in law.projection.iter().enumerate() {
-            if lo.is_none() && hi.is_none() {
-                continue;
-            }
-            let l = lo.map_or_else(
-                || format!("-{}", self.inf()),
-                |v| self.lit_outward(v, false),
-            );
-            let h = hi.map_or_else(|| self.inf(), |v| self.lit_outward(v, true));
+        let inf = self.inf();
+        let ends = crate::emit::box_ends(&law.projection, [&format!("-{inf}"), &inf], |v, up| {
+            self.lit_outward(v, up)
+        });
+        for (k, l, h) in ends {
             let _ = writeln!(s, "    {next}[{k}] = lac_project({next}[{k}], {l}, {h});");
         }
         for (k, f) in self.fields.iter().enumerate() {

@@ -301,14 +301,19 @@ impl<'a> Printer<'a> {
             Node::Call(Fun::Abs, a) if math => (format!("|{}|", self.expr(a)), ATOM),
             Node::Call(f, a) => (format!("{}({})", self.func(f), self.expr(a)), ATOM),
             Node::Select(c, a, b) => {
-                let (cond, x, y) = (self.expr(c), self.expr(a), self.expr(b));
                 let text = match self.style {
                     Style::Rust(_) => format!("({})", self.rust_chain(id)),
                     Style::C(r) => {
                         let zero = if r == Real::F32 { "0.0f" } else { "0.0" };
+                        let (cond, x, y) = (self.expr(c), self.expr(a), self.expr(b));
                         format!("({cond} <= {zero} ? {x} : {y})")
                     }
-                    Style::Math => format!("({x} if {cond} ≤ 0, else {y})"),
+                    Style::Math => format!(
+                        "({} if {} ≤ 0, else {})",
+                        self.expr(a),
+                        self.expr(c),
+                        self.expr(b)
+                    ),
                 };
                 (text, ATOM)
             }

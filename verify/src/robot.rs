@@ -136,17 +136,11 @@ fn random_state<const N: usize>(rng: &mut Rng) -> [[f64; N]; 5] {
 /// draws a large −(γ_h/γ)·Σ k_i u_i z_i(u_i) into V' as soon as |u_i| > ε_i, which would hide a
 /// missing term, so each u_i is near s_i (s̄_i small) or within its zone (|u_i| ≤ 2ε_i), half
 /// and half.
-fn layer_states<M: Manipulator<N>, const N: usize>(
-    rng: &mut Rng,
-    x: &[[f64; N]; 4],
-    u: &mut [f64],
-) {
-    let [q, dq, qd, dqd] = x;
+fn layer_states<M: Manipulator<N>, const N: usize>(rng: &mut Rng, s: &[f64; N], u: &mut [f64]) {
     let eps = M::EPS.unwrap_or([1.0; N]);
     for i in 0..N {
-        let s = dq[i] - dqd[i] + M::LAMBDA[i] * (q[i] - qd[i]);
         u[i] = if rng.uniform(0.0, 1.0) < 0.5 {
-            s + rng.decades(-4.0, -1.0) * rng.uniform(-1.0, 1.0)
+            s[i] + rng.decades(-4.0, -1.0) * rng.uniform(-1.0, 1.0)
         } else {
             rng.uniform(-2.0, 2.0) * eps[i]
         };
@@ -177,7 +171,9 @@ pub fn pointwise<M: Manipulator<N> + Clone, const N: usize>(
             *v = rng.uniform(-estimate, estimate);
         }
         if M::LAYER {
-            layer_states::<M, N>(&mut rng, &[q, dq, qd, dqd], est.as_mut());
+            // s does not depend on the estimates: the controller's own, at any of them.
+            let [s, _] = c.sliding(&q, &dq, &qd, &dqd, &ddqd);
+            layer_states::<M, N>(&mut rng, &s, est.as_mut());
         }
         c.set_estimates(&est);
         let tau = c.torque(&q, &dq, &qd, &dqd, &ddqd);

@@ -602,19 +602,12 @@ fn guarded_update(
 /// The projection of each new estimate `next[k]` into its box, a clamp per finite end (the ends
 /// are f64 already, rounded outward, and print exactly).
 fn projection(boxes: &[(Option<f64>, Option<f64>)]) -> String {
-    let mut s = String::new();
-    for (k, &(lo, hi)) in boxes.iter().enumerate() {
-        if lo.is_none() && hi.is_none() {
-            continue;
-        }
-        let l = lo.map_or_else(|| "f64::NEG_INFINITY".to_string(), |v| format!("{v:?}"));
-        let h = hi.map_or_else(|| "f64::INFINITY".to_string(), |v| format!("{v:?}"));
-        let _ = write!(
-            s,
-            "next[{k}] = ::lac_runtime::project(next[{k}], {l}, {h}); "
-        );
-    }
-    s
+    let ends = crate::emit::box_ends(boxes, ["f64::NEG_INFINITY", "f64::INFINITY"], |v, _| {
+        format!("{v:?}")
+    });
+    ends.iter()
+        .map(|(k, l, h)| format!("next[{k}] = ::lac_runtime::project(next[{k}], {l}, {h}); "))
+        .collect()
 }
 
 fn vector_inline(items: &[String], n: usize) -> String {
