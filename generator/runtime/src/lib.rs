@@ -28,18 +28,28 @@ pub trait Real:
     const ONE: Self;
     /// The largest finite value.
     const MAX: Self;
+    /// The bits of the value (`to_bits`), the sign in bit 63 (f32's shifted up).
+    fn bits(self) -> u64;
 }
 
 impl Real for f64 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
     const MAX: Self = f64::MAX;
+    #[inline(always)]
+    fn bits(self) -> u64 {
+        self.to_bits()
+    }
 }
 
 impl Real for f32 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
     const MAX: Self = f32::MAX;
+    #[inline(always)]
+    fn bits(self) -> u64 {
+        u64::from(self.to_bits()) << 32
+    }
 }
 
 /// sgn(x) with sgn(0) = 0, as the paper uses it (NaN stays NaN).
@@ -117,16 +127,24 @@ pub fn guard<R: Real, const N: usize>(limit: R, u: &mut R, next: &mut [R; N]) ->
 /// each estimate projected into [−`limit`, `limit`]. Returns whether the sample is accepted;
 /// `u` and `next` are meaningful only then. A NaN or infinite `limit` clamps nothing.
 #[inline(always)]
+#[allow(clippy::eq_op)] // x - x is the point: it is NaN exactly when x is not finite
 pub fn guard_all<R: Real, const M: usize, const N: usize>(
     limit: R,
     u: &mut [R; M],
     next: &mut [R; N],
 ) -> bool {
-    let finite = |x: R| (x >= -R::MAX) & (x <= R::MAX);
-    let mut ok = true;
-    for &x in u.iter().chain(next.iter()) {
-        ok &= finite(x);
+    // x − x is ±0 (no bit set but the sign, bit 63) for every finite x and NaN (exponent bits
+    // set) for ±∞ and NaN: OR-ing the bits of the differences tests every value at once, in
+    // integer operations the compiler may reorder and vectorise (a chain of float comparisons
+    // it may not). (−0 arises only under a directed rounding mode.)
+    let mut bad = 0u64;
+    for &x in u.iter() {
+        bad |= (x - x).bits();
     }
+    for &x in next.iter() {
+        bad |= (x - x).bits();
+    }
+    let ok = bad << 1 == 0;
     if limit < R::MAX {
         let clamp = |x: R| {
             if x > limit {
@@ -137,7 +155,10 @@ pub fn guard_all<R: Real, const M: usize, const N: usize>(
                 x
             }
         };
-        for x in u.iter_mut().chain(next.iter_mut()) {
+        for x in u.iter_mut() {
+            *x = clamp(*x);
+        }
+        for x in next.iter_mut() {
             *x = clamp(*x);
         }
     }
@@ -368,5 +389,16 @@ mod tests {
         assert!(guard_all(10.0f32, &mut u, &mut n) && u == [10.0]);
         assert!(!run(f64::INFINITY, [f64::INFINITY, 0.0], [0.0; 3]).0);
         assert!(run(f64::NAN, [1e300, 0.0], [0.0; 3]).0);
+        // Zeros of either sign and subnormals are finite; f32 is tested on its own bits.
+        assert!(run(f64::MAX, [-0.0, 5e-324], [-5e-324, 0.0, -f64::MIN_POSITIVE]).0);
+        let run32 = |u: [f32; 2], n: [f32; 2]| {
+            let (mut u, mut n) = (u, n);
+            guard_all(f32::INFINITY, &mut u, &mut n)
+        };
+        assert!(run32([f32::MAX, -0.0], [-f32::MAX, 1e-45]));
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            assert!(!run32([0.0, bad], [0.0; 2]));
+            assert!(!run32([0.0; 2], [bad, 1.0]));
+        }
     }
 }
