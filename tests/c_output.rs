@@ -12,7 +12,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use lac_runtime::Controller;
+use lac_runtime::{Controller, Manipulator};
 use lac_verify::rng::Rng;
 
 /// The harness for `stem`'s C: reads θ, the limit and the gains' scale, then one sample per
@@ -63,13 +63,17 @@ fn harness(stem: &str, c: &lac_generator::Compiled) -> String {
     s
 }
 
-/// Compiles `stem`'s C with its harness into an executable in a fresh directory.
-fn build(stem: &str, c: &lac_generator::Compiled) -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+/// The directory of the checked-in C.
+fn checked_in() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/c")
+}
+
+/// Compiles `stem`'s C in `c_dir` with its harness into an executable in a fresh directory.
+fn build(stem: &str, c_dir: &Path, harness: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("c_output_{stem}"));
     std::fs::create_dir_all(&dir).unwrap();
     let main = dir.join("main.c");
-    std::fs::write(&main, harness(stem, c)).unwrap();
+    std::fs::write(&main, harness).unwrap();
     let exe = dir.join("harness");
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let out = Command::new(&cc)
@@ -82,8 +86,8 @@ fn build(stem: &str, c: &lac_generator::Compiled) -> PathBuf {
             "-O2",
             "-I",
         ])
-        .arg(root.join("generated/c"))
-        .arg(root.join(format!("generated/c/{stem}.c")))
+        .arg(c_dir)
+        .arg(c_dir.join(format!("{stem}.c")))
         .arg(&main)
         .arg("-lm")
         .arg("-o")
@@ -96,6 +100,47 @@ fn build(stem: &str, c: &lac_generator::Compiled) -> PathBuf {
         String::from_utf8_lossy(&out.stderr)
     );
     exe
+}
+
+/// Runs a harness on `input`, its standard output.
+fn run(exe: &Path, input: &str, stem: &str) -> String {
+    let mut child = Command::new(exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("the harness runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{stem}: the harness failed");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Checks one line of the harness's output against the Rust's `expected` numbers (a NaN must
+/// be a NaN, counted in `nan_seen`); the rejected count that ends the line.
+fn agree(line: &str, expected: &[f64], tol: f64, nan_seen: &mut usize, what: &str) -> u32 {
+    let got: Vec<&str> = line.split(' ').collect();
+    assert_eq!(got.len(), expected.len() + 1, "{what}: {line}");
+    for (i, (g, want)) in got.iter().zip(expected).enumerate() {
+        let g: f64 = if g.contains("nan") {
+            f64::NAN
+        } else {
+            g.parse()
+                .unwrap_or_else(|_| panic!("{what}: `{g}` is a number"))
+        };
+        let same = if want.is_nan() {
+            *nan_seen += 1;
+            g.is_nan()
+        } else {
+            g == *want || (g - want).abs() <= tol * want.abs().max(1.0)
+        };
+        assert!(same, "{what}, output {i}: C {g} vs Rust {want}\n{line}");
+    }
+    got[expected.len()].parse().unwrap()
 }
 
 /// A sample value: mostly moderate, sometimes tiny or huge, now and then NaN or ±∞.
@@ -119,7 +164,7 @@ fn compare<C: Controller + Default>(
     set_limit: fn(&mut C, C::Real),
 ) {
     let c = lac_generator::compile_str("SPEC", C::SPEC).unwrap_or_else(|d| panic!("{d}"));
-    let exe = build(stem, &c);
+    let exe = build(stem, &checked_in(), &harness(stem, &c));
     let mut rng = Rng::new(17);
     let ns = C::Signals::default().as_ref().len();
     let p = C::Params::default().as_ref().len();
@@ -147,20 +192,7 @@ fn compare<C: Controller + Default>(
         input.push('\n');
         rows.push(row);
     }
-    let mut child = Command::new(&exe)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("the harness runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "{stem}: the harness failed");
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = run(&exe, &input, stem);
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), rows.len(), "{stem}: one line per sample");
     let mut rust = C::default();
@@ -186,27 +218,13 @@ fn compare<C: Controller + Default>(
         expected.push(to_f64(rust.step(&xs, e, dt)));
         expected.extend(rust.estimates().as_ref().iter().map(|&v| to_f64(v)));
         expected.push(to_f64(rust.lyapunov(e, &params)));
-        let got: Vec<&str> = line.split(' ').collect();
-        assert_eq!(got.len(), expected.len() + 1, "{stem}, sample {k}: {line}");
-        for (i, (g, want)) in got.iter().zip(&expected).enumerate() {
-            let g: f64 = if g.contains("nan") {
-                f64::NAN
-            } else {
-                g.parse()
-                    .unwrap_or_else(|_| panic!("{stem}: `{g}` is a number"))
-            };
-            let agree = if want.is_nan() {
-                nan_seen += 1;
-                g.is_nan()
-            } else {
-                g == *want || (g - want).abs() <= tol * want.abs().max(1.0)
-            };
-            assert!(
-                agree,
-                "{stem}, sample {k} ({row:?}), output {i}: C {g} vs Rust {want}\n{line}"
-            );
-        }
-        let rejected: u32 = got[expected.len()].parse().unwrap();
+        let rejected = agree(
+            line,
+            &expected,
+            tol,
+            &mut nan_seen,
+            &format!("{stem}, sample {k} ({row:?})"),
+        );
         assert_eq!(rejected, rust.rejected(), "{stem}, sample {k}: rejected");
         rejected_seen = rejected;
     }
@@ -243,17 +261,186 @@ c_matches_rust! {
     stribeck_56: "stribeck_56" => lac_generated::stribeck_56::StribeckShaftCoulomb, f64;
 }
 
-/// Every controller spec of `generated/specs/` has its C checked here.
+/// The harness for a robot's C: reads θ, the limit and the initial estimates, then one sample
+/// per line (q, q̇, q_d, q̇_d, q̈_d, dt), and prints τ, the rates, step's τ, the estimates after
+/// it, s, s̄ and V.
+fn robot_harness(stem: &str, c: &lac_generator::robot::CompiledRobot) -> String {
+    let ty = c.robot.name.to_string();
+    let prefix = lac_generator::emit_c::snake(&ty);
+    let (n, p, m) = (c.robot.n, c.robot.params.len(), c.law.estimates.len());
+    let mut s = format!(
+        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double theta[{p}], limit, est[{m}], x[{}], dt, tau[{n}], r[{m}], s[{n}], sb[{n}];\n    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta[j]) != 1) return 1; }}\n    if (scanf(\"%lf\", &limit) != 1) return 1;\n    c.limit = limit;\n    for (int k = 0; k < {m}; k++) {{ if (scanf(\"%lf\", &est[k]) != 1) return 1; }}\n",
+        5 * n
+    );
+    for (k, e) in c.law.estimates.iter().enumerate() {
+        let _ = writeln!(s, "    c.{} = est[{k}];", e.field);
+    }
+    let args = format!("x, x + {n}, x + {}, x + {}, x + {}", 2 * n, 3 * n, 4 * n);
+    let print = |v: &str, len: usize| {
+        format!("        for (int i = 0; i < {len}; i++) printf(\"%.17g \", {v}[i]);\n")
+    };
+    let _ = write!(
+        s,
+        "    for (;;) {{\n        for (int i = 0; i < {}; i++) {{ if (scanf(\"%lf\", &x[i]) != 1) return 0; }}\n        if (scanf(\"%lf\", &dt) != 1) return 1;\n        {prefix}_torque(&c, {args}, tau);\n{}        {prefix}_rates(&c, {args}, r);\n{}        {prefix}_step(&c, {args}, dt, tau);\n{}",
+        5 * n,
+        print("tau", n),
+        print("r", m),
+        print("tau", n)
+    );
+    for e in &c.law.estimates {
+        let _ = writeln!(s, "        printf(\"%.17g \", c.{});", e.field);
+    }
+    let _ = write!(
+        s,
+        "        {prefix}_sliding(&c, {args}, s, sb);\n{}{}        printf(\"%.17g %u\\n\", {prefix}_lyapunov(&c, {args}, theta), (unsigned)c.rejected);\n    }}\n}}\n",
+        print("s", n),
+        print("sb", n)
+    );
+    s
+}
+
+/// Runs a robot's C and Rust over the same samples and compares every printed number.
+fn compare_robot<const N: usize, M: Manipulator<N> + Default>(
+    stem: &str,
+    c_dir: &Path,
+    set_limit: fn(&mut M, f64),
+) {
+    let c = lac_generator::robot::compile_str("SPEC", M::SPEC).unwrap_or_else(|d| panic!("{d}"));
+    let exe = build(stem, c_dir, &robot_harness(stem, &c));
+    let mut rng = Rng::new(29);
+    let p = M::Params::default().as_ref().len();
+    let limit = 60.0;
+    let theta: Vec<f64> = (0..p).map(|_| rng.uniform(0.0, 2.0)).collect();
+    let mut est = M::Estimates::default();
+    for v in est.as_mut() {
+        *v = rng.uniform(-3.0, 3.0);
+    }
+    let mut input = String::new();
+    for t in theta.iter().chain(&[limit]).chain(est.as_ref()) {
+        let _ = write!(input, "{t:e} ");
+    }
+    input.push('\n');
+    let mut rows = Vec::new();
+    for _ in 0..400 {
+        // s near its boundary layer often: q close to q_d, q̇ close to q̇_d.
+        let q: Vec<f64> = (0..N).map(|_| value(&mut rng, 3.0)).collect();
+        let dq: Vec<f64> = (0..N).map(|_| value(&mut rng, 4.0)).collect();
+        let near = rng.uniform(0.0, 1.0) < 0.5;
+        let d = |rng: &mut Rng, x: f64| {
+            if near {
+                x + rng.uniform(-0.02, 0.02)
+            } else {
+                value(rng, 3.0)
+            }
+        };
+        let qd: Vec<f64> = q.iter().map(|&x| d(&mut rng, x)).collect();
+        let dqd: Vec<f64> = dq.iter().map(|&x| d(&mut rng, x)).collect();
+        let ddqd: Vec<f64> = (0..N).map(|_| value(&mut rng, 5.0)).collect();
+        let mut row = [q, dq, qd, dqd, ddqd].concat();
+        row.push(rng.uniform(1e-4, 0.02));
+        for v in &row {
+            let _ = write!(input, "{v:e} ");
+        }
+        input.push('\n');
+        rows.push(row);
+    }
+    let text = run(&exe, &input, stem);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), rows.len(), "{stem}: one line per sample");
+    let mut rust = M::default();
+    set_limit(&mut rust, limit);
+    rust.set_estimates(&est);
+    let mut params = M::Params::default();
+    params.as_mut().copy_from_slice(&theta);
+    let (mut rejected_seen, mut nan_seen) = (0u32, 0usize);
+    for (k, (row, line)) in rows.iter().zip(&lines).enumerate() {
+        let v = |i: usize| -> [f64; N] { std::array::from_fn(|j| row[i * N + j]) };
+        let (q, dq, qd, dqd, ddqd) = (v(0), v(1), v(2), v(3), v(4));
+        let mut expected = rust.torque(&q, &dq, &qd, &dqd, &ddqd).to_vec();
+        expected.extend(rust.rates(&q, &dq, &qd, &dqd, &ddqd).as_ref());
+        expected.extend(rust.step(&q, &dq, &qd, &dqd, &ddqd, row[5 * N]));
+        expected.extend(rust.estimates().as_ref());
+        let [s, s_bar] = rust.sliding(&q, &dq, &qd, &dqd, &ddqd);
+        expected.extend(s.iter().chain(&s_bar));
+        expected.push(rust.lyapunov(&q, &dq, &qd, &dqd, &ddqd, &params));
+        let what = format!("{stem}, sample {k} ({row:?})");
+        let rejected = agree(line.trim_end(), &expected, 1e-12, &mut nan_seen, &what);
+        assert_eq!(rejected, rust.rejected(), "{what}: rejected");
+        rejected_seen = rejected;
+    }
+    assert!(
+        rejected_seen > 10,
+        "{stem}: bad samples were rejected ({rejected_seen})"
+    );
+    assert!(nan_seen > 0, "{stem}: some outputs were NaN");
+}
+
+macro_rules! c_robot_matches_rust {
+    ($($test:ident: $stem:literal => $ty:ty;)*) => {$(
+        #[test]
+        fn $test() {
+            compare_robot::<2, $ty>($stem, &checked_in(), |c, l| c.limit = l);
+        }
+    )*};
+}
+
+c_robot_matches_rust! {
+    arm2_89: "arm2_89" => lac_generated::arm2_89::Arm2Scalar;
+    arm2_95: "arm2_95" => lac_generated::arm2_95::Arm2Smooth;
+    arm2_95_exp: "arm2_95_exp" => lac_generated::arm2_95_exp::Arm2SmoothExp;
+    arm2_97: "arm2_97" => lac_generated::arm2_97::Arm2Lp;
+    arm2_97_exp: "arm2_97_exp" => lac_generated::arm2_97_exp::Arm2LpExp;
+}
+
+lac_macros::controller! {
+    /// The paper's 2-DOF arm with (95), a range for every parameter and the joints' torque
+    /// limited: the C's projection and its clip with anti-windup against the Rust's.
+    pub robot Arm2Bounded {
+        joints 2;
+        params a1 in [0, 0.01], a2 in [0.2, 0.3], a3 in [0, 0.05];
+        inertia [[a2 + a3 + 2 * a1 * cos(q2), a3 + a1 * cos(q2)], [a3 + a1 * cos(q2), a3]];
+        coriolis [[-a1 * sin(q2) * dq2, -a1 * sin(q2) * (dq1 + dq2)], [a1 * sin(q2) * dq1, 0]];
+        alpha fc1 in [0, 1], fv1 in [0, 1], fc2 in [0, 1], fv2 in [0, 1];
+        friction [fc1 * sgn(dq1) + fv1 * dq1, fc2 * sgn(dq2) + fv2 * dq2];
+        theta d1 in [0, 4], w1 in [0, 40], d2 in [0, 4], w2 in [0, 40];
+        nonlinear 1: [d1] * [sgn(dq1) * exp(-dq1^2 * w1)] bounds g: [{d1: 1}], h: [{w1: dq1^2}], hbar: 1;
+        nonlinear 2: [d2] * [sgn(dq2) * exp(-dq2^2 * w2)] bounds g: [{d2: 1}], h: [{w2: dq2^2}], hbar: 1;
+        lambda [5, 5];
+        kd [10, 10];
+        gains a [5, 5, 5], alpha [3, 3, 3, 3], beta [50, 50, 50, 50];
+        law smooth(eps = [0.05, 0.05]);
+        limit tau in [[-20, 20], [-8, 8]];
+    }
+}
+
 #[test]
-fn every_controller_spec_is_compared() {
+fn arm2_bounded() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("c_output_arm2_bounded_src");
+    std::fs::create_dir_all(&dir).unwrap();
+    let c = lac_generator::generate_c(
+        "arm2_bounded.lac",
+        Arm2Bounded::SPEC,
+        Default::default(),
+        "",
+    )
+    .unwrap_or_else(|d| panic!("{d}"));
+    assert!(
+        c.source.contains("lac_project(next[7], -HUGE_VAL, "),
+        "β̂'s box has no lower end"
+    );
+    assert!(c.source.contains("clipped |= lac_clip(&u[1], -8.0, 8.0);"));
+    std::fs::write(dir.join("arm2_bounded.h"), &c.header).unwrap();
+    std::fs::write(dir.join("arm2_bounded.c"), &c.source).unwrap();
+    compare_robot::<2, Arm2Bounded>("arm2_bounded", &dir, |c, l| c.limit = l);
+}
+
+/// Every spec of `generated/specs/` has its C checked here.
+#[test]
+fn every_spec_is_compared() {
     let listed = include_str!("c_output.rs");
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/specs");
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
-        let source = std::fs::read_to_string(&path).unwrap();
-        if lac_generator::robot::is_robot(&source) {
-            continue;
-        }
         let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
         assert!(
             listed.contains(&format!("{stem}: \"{stem}\" =>")),

@@ -47,12 +47,10 @@ fn generated_controllers_are_fresh() {
         let generated =
             lac_generator::generate_str(&name, &source).unwrap_or_else(|d| panic!("{d}"));
         let mut files = vec![(format!("src/{stem}.rs"), generated.code)];
-        if !lac_generator::robot::is_robot(&source) {
-            let c = lac_generator::generate_c(&name, &source, Default::default(), &stem)
-                .unwrap_or_else(|d| panic!("{d}"));
-            files.push((format!("c/{stem}.h"), c.header));
-            files.push((format!("c/{stem}.c"), c.source));
-        }
+        let c = lac_generator::generate_c(&name, &source, Default::default(), &stem)
+            .unwrap_or_else(|d| panic!("{d}"));
+        files.push((format!("c/{stem}.h"), c.header));
+        files.push((format!("c/{stem}.c"), c.source));
         for (path, code) in files {
             let target = root.join("generated").join(&path);
             let current = std::fs::read_to_string(&target).unwrap_or_default();

@@ -245,7 +245,7 @@ fn generate_lang_c_writes_the_checked_in_header_and_source() {
             std::fs::read_to_string(root.join(format!("generated/c/stribeck_53.{ext}"))).unwrap();
         assert_eq!(written, golden, "stribeck_53.{ext}");
     }
-    // A robot spec is not emitted as C: a located error, nothing written.
+    // A robot spec's C is the checked-in one too.
     let robot = temp_dir("lipgen-generate-c-robot");
     let run = lipgen(&[
         "generate",
@@ -255,13 +255,13 @@ fn generate_lang_c_writes_the_checked_in_header_and_source() {
         "-o",
         robot.to_str().unwrap(),
     ]);
-    assert_eq!(run.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(
-        stderr.contains("arm2_95.lac:4:11: error: C output is for controller specs"),
-        "{stderr}"
-    );
-    assert_eq!(std::fs::read_dir(&robot).unwrap().count(), 0);
+    assert_eq!(run.status.code(), Some(0), "{run:?}");
+    for ext in ["h", "c"] {
+        let written = std::fs::read_to_string(robot.join(format!("arm2_95.{ext}"))).unwrap();
+        let golden =
+            std::fs::read_to_string(root.join(format!("generated/c/arm2_95.{ext}"))).unwrap();
+        assert_eq!(written, golden, "arm2_95.{ext}");
+    }
 }
 
 #[test]

@@ -10,7 +10,7 @@
 //!
 //! and in the crate, `include!(concat!(env!("OUT_DIR"), "/shaft.rs"));`. Each spec `x.lac`
 //! becomes `x.rs` in the output directory — and with [`Builder::c_output`] also `x.h` and
-//! `x.c`, the C99 of a controller spec ([`crate::emit_c`]) for a `cc` build next to it; Cargo
+//! `x.c`, the C99 of the spec ([`crate::emit_c`], [`crate::robot::emit_c`]) for a `cc` build next to it; Cargo
 //! reruns the build when a spec changes; a spec with mistakes fails the build with
 //! `file:line:col: error: …` for every one of them.
 
@@ -99,8 +99,7 @@ impl Builder {
         self
     }
 
-    /// Whether to write each spec's C99 too, `x.h` and `x.c` beside `x.rs` (default false; a
-    /// robot spec is then an error, as it has no C output yet).
+    /// Whether to write each spec's C99 too, `x.h` and `x.c` beside `x.rs` (default false).
     pub fn c_output(mut self, on: bool) -> Self {
         self.c = on;
         self

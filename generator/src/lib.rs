@@ -162,8 +162,8 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
 }
 
 /// The C99 of a controller spec file's text ([`emit_c`]), as `{base}.h` and `{base}.c`
-/// (`base`: the spec file's stem when empty). Robot specs are not emitted as C yet: an error at
-/// the spec's name.
+/// (`base`: the spec file's stem when empty); a robot spec's by [`robot::emit_c`] (f64 whatever
+/// `options` say, as its Rust).
 pub fn generate_c(
     file: &str,
     source: &str,
@@ -171,27 +171,20 @@ pub fn generate_c(
     base: &str,
 ) -> Result<emit_c::CSource, Diagnostics> {
     let tokens = tokenize(file, source)?;
-    if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
-        let name = tokens.clone().into_iter().find_map(|t| match t {
-            proc_macro2::TokenTree::Ident(i) if i != "pub" && i != "robot" => Some(i),
-            _ => None,
-        });
-        let span = name.map_or_else(proc_macro2::Span::call_site, |i| i.span());
-        let e = syn::Error::new(
-            span,
-            "C output is for controller specs; a robot spec is emitted as Rust only (for now)",
-        );
-        return Err(Diagnostics::new(file, source, e));
-    }
-    let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
-    if let Some(real) = options.real {
-        c.model.real = real;
-    }
     let stem = std::path::Path::new(file).file_stem().map_or_else(
         || "controller".to_string(),
         |s| s.to_string_lossy().into_owned(),
     );
     let base = if base.is_empty() { stem.as_str() } else { base };
+    if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
+        let c = robot::compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+        return robot::emit_c::emit(&c, source.trim(), base)
+            .map_err(|e| Diagnostics::new(file, source, e));
+    }
+    let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+    if let Some(real) = options.real {
+        c.model.real = real;
+    }
     emit_c::emit(&c.model, &c.law, source.trim(), base)
         .map_err(|e| Diagnostics::new(file, source, e))
 }

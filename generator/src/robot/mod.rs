@@ -8,6 +8,7 @@
 
 mod depends;
 pub mod emit;
+pub mod emit_c;
 pub mod law;
 pub mod lower;
 pub mod syntax;

@@ -54,7 +54,7 @@ enum Command {
         /// Emit this float type instead of the spec's (`f64` unless it says `real f32;`).
         #[arg(long, value_parser = ["f32", "f64"])]
         real: Option<String>,
-        /// The language: `rust`, or `c` for a C99 header and source (controller specs).
+        /// The language: `rust`, or `c` for a C99 header and source.
         #[arg(long, value_parser = ["rust", "c"], default_value = "rust")]
         lang: String,
     },

@@ -1,0 +1,342 @@
+//! C99 for a robot controller: `name.h` and `name.c` from the same IR the Rust is emitted from
+//! ([`super::emit`]), for motor-control boards whose firmware is C.
+//!
+//! Joint vectors are `const double v[N]` arrays (q, q̇, q_d, q̇_d, q̈_d), τ is written into the
+//! caller's `double tau[N]`. The header declares the state struct (estimates, gains, the
+//! bad-sample guard) and `prefix_init`, `prefix_torque`, `prefix_rates`, `prefix_step`,
+//! `prefix_sliding` and `prefix_lyapunov`; the source defines them with the `static inline`
+//! helpers a controller's C uses ([`crate::emit_c::helpers`]). `step` does what the Rust `step`
+//! does, operation for operation: τ and the rates from one body of locals, the joints' clip with
+//! anti-windup when the spec has `limit tau`, the finiteness test, the ±limit clamp, the
+//! projection into the boxes, the store.
+
+use std::fmt::Write;
+
+use crate::emit_c::{
+    CSource, check_keywords, comment_safe, header_bottom, header_top, helpers, snake, struct_open,
+};
+use crate::ir::{Id, Node, Var};
+use crate::model::Real;
+use crate::print::{Printer, Style};
+
+use super::CompiledRobot;
+
+/// The joint vectors every law function takes, in argument order.
+const INPUTS: [&str; 5] = ["q", "dq", "qd", "dqd", "ddqd"];
+
+/// Emits the robot controller as C99, the files named `{base}.h` and `{base}.c`; the error at
+/// the robot's name when a name the C uses is a C keyword.
+pub fn emit(c: &CompiledRobot, spec_text: &str, base: &str) -> Result<CSource, syn::Error> {
+    let cx = RobotC::new(c, base);
+    check_keywords(
+        cx.fields.iter().chain(&cx.gains).map(String::as_str),
+        &c.robot.name,
+    )?;
+    Ok(CSource {
+        header: cx.header(spec_text),
+        source: cx.source(),
+    })
+}
+
+/// A robot's law on its way to C: the names everything is printed with.
+struct RobotC<'a> {
+    c: &'a CompiledRobot,
+    /// The number of joints.
+    n: usize,
+    /// The struct's type name, the spec's.
+    ty: String,
+    /// The functions' prefix: the name in snake case.
+    prefix: String,
+    /// `{base}.h`.
+    base: String,
+    /// The inputs' components (`q1`, …, `ddqdn`), in Signal order.
+    inputs: Vec<String>,
+    fields: Vec<String>,
+    gains: Vec<String>,
+}
+
+impl<'a> RobotC<'a> {
+    fn new(c: &'a CompiledRobot, base: &str) -> Self {
+        let fields: Vec<String> = c.law.estimates.iter().map(|e| e.field.clone()).collect();
+        RobotC {
+            c,
+            n: c.robot.n,
+            ty: c.robot.name.to_string(),
+            prefix: snake(&c.robot.name.to_string()),
+            base: base.to_owned(),
+            inputs: c.robot.input_names(),
+            gains: fields
+                .iter()
+                .map(|f| format!("gamma_{}", f.trim_end_matches("_hat")))
+                .collect(),
+            fields,
+        }
+    }
+
+    fn var_name(&self, v: Var) -> String {
+        match v {
+            Var::Signal(i) => self.inputs[usize::from(i)].clone(),
+            Var::Param(j) => format!("theta[{j}]"),
+            Var::Estimate(k) => format!("self->{}", self.fields[usize::from(k)]),
+            Var::Gain(k) => format!("self->{}", self.gains[usize::from(k)]),
+            Var::Time => "t".into(),
+            other => format!("{other:?}"),
+        }
+    }
+
+    /// The components of the joint vectors `roots` use (`const double q2 = q[1];`), then the
+    /// shared `const` locals of `roots`, and one expression per root.
+    fn body(&self, roots: &[Id]) -> (String, Vec<String>) {
+        let graph = &self.c.robot.graph;
+        let live = graph.reachable_from(roots);
+        let mut used = vec![false; self.inputs.len()];
+        for (node, live) in graph.nodes().iter().zip(&live) {
+            if let (Node::Var(Var::Signal(i)), true) = (node, live) {
+                used[usize::from(*i)] = true;
+            }
+        }
+        let mut s = String::new();
+        for (k, name) in self.inputs.iter().enumerate() {
+            if used[k] {
+                let _ = writeln!(
+                    s,
+                    "    const double {name} = {}[{}];",
+                    INPUTS[k / self.n],
+                    k % self.n
+                );
+            }
+        }
+        let var_name = |v| self.var_name(v);
+        let mut pr = Printer::new(graph, Style::C(Real::F64), &var_name);
+        for (name, value) in pr.lets(roots, &[]) {
+            let _ = writeln!(s, "    const double {name} = {value};");
+        }
+        (s, roots.iter().map(|&id| pr.expr(id)).collect())
+    }
+
+    /// `const double q[N], …, const double ddqd[N]`.
+    fn law_args(&self) -> String {
+        INPUTS
+            .iter()
+            .map(|v| format!("const double {v}[{}]", self.n))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// `(void)self; (void)q; … (void)ddqd;`: a law may ignore some inputs, which `-Wextra`
+    /// flags.
+    fn voids(&self) -> String {
+        std::iter::once("self")
+            .chain(INPUTS)
+            .map(|a| format!("    (void){a};\n"))
+            .collect()
+    }
+
+    fn signatures(&self) -> [String; 6] {
+        let (ty, p, n) = (&self.ty, &self.prefix, self.n);
+        let args = self.law_args();
+        [
+            format!("void {p}_init({ty} *self)"),
+            format!("void {p}_torque(const {ty} *self, {args}, double tau[{n}])"),
+            format!("void {p}_rates(const {ty} *self, {args}, double *out)"),
+            format!("void {p}_step({ty} *self, {args}, double dt, double tau[{n}])"),
+            format!("void {p}_sliding(const {ty} *self, {args}, double s[{n}], double s_bar[{n}])"),
+            format!("double {p}_lyapunov(const {ty} *self, {args}, const double *theta)"),
+        ]
+    }
+
+    fn header(&self, spec_text: &str) -> String {
+        let (robot, law) = (&self.c.robot, &self.c.law);
+        let (mut s, guard) = header_top(
+            &self.base,
+            &robot.doc,
+            &format!(
+                "Manipulator controller derived by lipschitz-ac: paper {}.",
+                law.cites
+            ),
+            &super::emit::law_text(self.c),
+            spec_text,
+        );
+        let p = self.prefix.to_uppercase();
+        let params: Vec<String> = robot.params.iter().map(|q| q.name.to_string()).collect();
+        let _ = writeln!(
+            s,
+            "/* Joints: q, dq, qd, dqd and ddqd are arrays of this many. */\n#define {p}_JOINTS {}",
+            self.n
+        );
+        let _ = writeln!(
+            s,
+            "/* Parameters (a, alpha, theta), in the order of `theta` arguments: {}. */\n#define {p}_PARAMS {}",
+            params.join(", "),
+            params.len()
+        );
+        let _ = writeln!(
+            s,
+            "/* Estimates, in the order of `{}_rates`: {}. */\n#define {p}_ESTIMATES {}\n",
+            self.prefix,
+            self.fields.join(", "),
+            self.fields.len()
+        );
+        s.push_str(&struct_open(
+            "double",
+            &self.prefix,
+            &law.estimates,
+            &self.fields,
+            &self.gains,
+        ));
+        let _ = writeln!(
+            s,
+            "    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */\n    double tau_held[{}]; /* the last tau `step` accepted: what it returns for a rejected sample */\n    uint32_t rejected; /* samples `step` rejected (saturating) */\n}} {};\n",
+            self.n, self.ty
+        );
+        let docs = [
+            "The spec's initial estimates (in their boxes) and gains, nothing clamped or held.",
+            "The torque tau of the law into tau[0 .. JOINTS), unguarded.",
+            "The update laws into out[0 .. ESTIMATES).",
+            "One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).\n * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,\n * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped\n * to its joint's range (holding the estimates, when the spec has `limit tau`), saturated to\n * +-limit with the estimates, and each estimate projected into its box.",
+            "s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with.",
+            "V of the law for the true parameters theta[0 .. PARAMS).",
+        ];
+        for (sig, doc) in self.signatures().iter().zip(docs) {
+            let _ = writeln!(s, "/* {} */\n{sig};\n", comment_safe(doc));
+        }
+        s.push_str(&header_bottom(&guard));
+        s
+    }
+
+    fn source(&self) -> String {
+        let mut s = format!(
+            "/* @generated by lipschitz-ac; do not edit: change the spec and regenerate. */\n#include \"{}.h\"\n\n#include <float.h>\n#include <math.h>\n\n",
+            self.base
+        );
+        s.push_str(&helpers(Real::F64));
+        let law = &self.c.law;
+        let [init, torque, rates, step, sliding, lyapunov] = self.signatures();
+        let _ = write!(s, "{init}\n{{\n{}}}\n\n", self.init_body());
+        let _ = write!(s, "{torque}\n{{\n{}}}\n\n", self.store(&law.torque, "tau"));
+        let _ = write!(s, "{rates}\n{{\n{}}}\n\n", self.store(&law.rates, "out"));
+        let _ = write!(s, "{step}\n{{\n{}}}\n\n", self.step_body());
+        let both: Vec<Id> = law.s.iter().chain(&law.s_bar).copied().collect();
+        let _ = write!(s, "{sliding}\n{{\n{}}}\n\n", self.sliding_body(&both));
+        let (lets, exprs) = self.body(&[law.lyapunov]);
+        let _ = write!(
+            s,
+            "{lyapunov}\n{{\n{}    (void)theta;\n{lets}    return {};\n}}\n",
+            self.voids(),
+            exprs[0]
+        );
+        s
+    }
+
+    fn init_body(&self) -> String {
+        let mut s = String::new();
+        for (est, (f, g)) in self
+            .c
+            .law
+            .estimates
+            .iter()
+            .zip(self.fields.iter().zip(&self.gains))
+        {
+            let _ = writeln!(s, "    self->{f} = {:?};", est.init);
+            let _ = writeln!(s, "    self->{g} = {:?};", est.gain);
+        }
+        let _ = writeln!(
+            s,
+            "    self->limit = DBL_MAX;\n    for (int i = 0; i < {}; i++) {{\n        self->tau_held[i] = 0.0;\n    }}\n    self->rejected = 0;",
+            self.n
+        );
+        s
+    }
+
+    /// The expressions of `roots` into `out[0 ..)`.
+    fn store(&self, roots: &[Id], out: &str) -> String {
+        let (lets, exprs) = self.body(roots);
+        let mut s = format!("{}{lets}", self.voids());
+        for (k, x) in exprs.iter().enumerate() {
+            let _ = writeln!(s, "    {out}[{k}] = {x};");
+        }
+        if exprs.is_empty() {
+            let _ = writeln!(s, "    (void){out};");
+        }
+        s
+    }
+
+    fn sliding_body(&self, roots: &[Id]) -> String {
+        let (lets, exprs) = self.body(roots);
+        let mut s = format!("{}{lets}", self.voids());
+        for (k, x) in exprs.iter().enumerate() {
+            let (out, i) = if k < self.n {
+                ("s", k)
+            } else {
+                ("s_bar", k - self.n)
+            };
+            let _ = writeln!(s, "    {out}[{i}] = {x};");
+        }
+        s
+    }
+
+    /// As the Rust `step` (`super::emit`'s `guarded_update`).
+    fn step_body(&self) -> String {
+        let (law, n) = (&self.c.law, self.n);
+        let mut roots = law.torque.clone();
+        roots.extend(&law.rates);
+        let (lets, exprs) = self.body(&roots);
+        let m = law.estimates.len();
+        let mut s = format!("{}{lets}", self.voids());
+        let _ = writeln!(s, "    double u[{n}] = {{{}}};", exprs[..n].join(", "));
+        let _ = writeln!(s, "    double next[{}];", m.max(1));
+        let held = match &self.c.robot.limits {
+            Some(limits) => {
+                let _ = writeln!(s, "    int clipped = 0;");
+                for (i, (lo, hi)) in limits.iter().enumerate() {
+                    let _ = writeln!(s, "    clipped |= lac_clip(&u[{i}], {lo:?}, {hi:?});");
+                }
+                true
+            }
+            None => false,
+        };
+        for (k, (f, r)) in self.fields.iter().zip(&exprs[n..]).enumerate() {
+            let value = format!("self->{f} + dt * ({r})");
+            let value = if held {
+                format!("clipped ? self->{f} : {value}")
+            } else {
+                value
+            };
+            let _ = writeln!(s, "    next[{k}] = {value};");
+        }
+        let _ = writeln!(
+            s,
+            "    int ok = 1;\n    for (int i = 0; i < {n}; i++) {{\n        ok &= lac_finite(u[i]);\n    }}"
+        );
+        if m > 0 {
+            let _ = writeln!(
+                s,
+                "    for (int k = 0; k < {m}; k++) {{\n        ok &= lac_finite(next[k]);\n    }}"
+            );
+        }
+        let _ = writeln!(
+            s,
+            "    if (!ok) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        for (int i = 0; i < {n}; i++) {{\n            tau[i] = self->tau_held[i];\n        }}\n        return;\n    }}\n    for (int i = 0; i < {n}; i++) {{\n        u[i] = lac_limit(u[i], self->limit);\n    }}"
+        );
+        if m > 0 {
+            let _ = writeln!(
+                s,
+                "    for (int k = 0; k < {m}; k++) {{\n        next[k] = lac_limit(next[k], self->limit);\n    }}"
+            );
+        }
+        let ends = crate::emit::box_ends(&law.projection, ["-HUGE_VAL", "HUGE_VAL"], |v, _| {
+            format!("{v:?}")
+        });
+        for (k, l, h) in ends {
+            let _ = writeln!(s, "    next[{k}] = lac_project(next[{k}], {l}, {h});");
+        }
+        for (k, f) in self.fields.iter().enumerate() {
+            let _ = writeln!(s, "    self->{f} = next[{k}];");
+        }
+        let _ = writeln!(
+            s,
+            "    for (int i = 0; i < {n}; i++) {{\n        self->tau_held[i] = u[i];\n        tau[i] = u[i];\n    }}"
+        );
+        s
+    }
+}
