@@ -1,0 +1,28 @@
+//! Compiles the checked-in C — the emitted `stribeck_53.c` and `arm2_95.c`, CasADi's
+//! `casadi_53.c` and `casadi_95.c`, and the loops that drive them (`src/loops.c`) — each its own
+//! translation unit at -O3, as a firmware build would.
+
+fn main() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let emitted = root.join("../c");
+    let casadi = root.join("casadi");
+    let files = [
+        emitted.join("stribeck_53.c"),
+        emitted.join("arm2_95.c"),
+        casadi.join("casadi_53.c"),
+        casadi.join("casadi_95.c"),
+        root.join("src/loops.c"),
+    ];
+    for f in &files {
+        println!("cargo:rerun-if-changed={}", f.display());
+    }
+    cc::Build::new()
+        .files(&files)
+        .include(&emitted)
+        .include(&casadi)
+        .std("c99")
+        .opt_level(3)
+        .warnings(false)
+        .compile("lac_peers_c");
+    println!("cargo:rustc-link-lib=m");
+}

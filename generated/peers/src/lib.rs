@@ -1,0 +1,188 @@
+//! The emitted controllers of (53) and (95) — the Rust in `lac-generated` and the C in
+//! `generated/c/` — against their peers on the same inputs: CasADi's generated C of the same
+//! laws (`casadi/`, made by `casadi/generate.py`) and a hand-written plain-array reference
+//! (`hand/`). `benches/peers.rs` times them in one criterion group per law;
+//! `tests/agree.rs` checks that all four compute the same law, so the times compare like with
+//! like.
+//!
+//! The C is compiled by `build.rs` at -O3, each file its own translation unit, and driven
+//! through the loops of `src/loops.c`: [`CPeers`] is their safe face.
+
+use std::ffi::c_int;
+use std::ptr::NonNull;
+
+/// The hand-written reference: plain arrays, one pass (the project's benchmark opponent).
+#[allow(clippy::all, clippy::pedantic, missing_docs)]
+#[path = "../hand/arm2_95_hand.rs"]
+pub mod hand;
+
+/// 256 samples (v, e) of the shaft, along a smooth path, inside and outside the boundary layer.
+pub fn shaft_states() -> Vec<[f64; 2]> {
+    (0..256)
+        .map(|k| {
+            let t = f64::from(k) * 0.05;
+            [1.5 * t.sin(), 0.2 * (0.7 * t).cos()]
+        })
+        .collect()
+}
+
+/// 256 samples (q, q̇, q_d, q̇_d, q̈_d) of the arm along a smooth path, some inside the boundary
+/// layer, some outside.
+pub fn arm_states() -> Vec<[f64; 10]> {
+    (0..256)
+        .map(|k| {
+            let t = f64::from(k) * 0.05;
+            let (s, c) = (t.sin(), (1.3 * t).cos());
+            [
+                0.5 * s,
+                0.7 * c,
+                0.3 * s,
+                -0.2 * c,
+                0.51 * s,
+                0.69 * c,
+                0.31 * s,
+                -0.21 * c,
+                0.2 * s,
+                0.1 * c,
+            ]
+        })
+        .collect()
+}
+
+#[allow(unsafe_code)]
+mod ffi {
+    use std::ffi::{c_int, c_void};
+
+    unsafe extern "C" {
+        pub fn peers_new() -> *mut c_void;
+        pub fn peers_free(p: *mut c_void);
+        pub fn peers_reset(p: *mut c_void);
+        pub fn peers_c53_run(p: *mut c_void, xs: *const f64, n: c_int, dt: f64) -> f64;
+        pub fn peers_casadi53_run(p: *mut c_void, xs: *const f64, n: c_int, dt: f64) -> f64;
+        pub fn peers_c95_run(p: *mut c_void, xs: *const f64, n: c_int, dt: f64, acc: *mut f64);
+        pub fn peers_casadi95_run(p: *mut c_void, xs: *const f64, n: c_int, dt: f64, acc: *mut f64);
+        pub fn peers_estimates(
+            p: *const c_void,
+            c53: *mut f64,
+            casadi53: *mut f64,
+            c95: *mut f64,
+            casadi95: *mut f64,
+        );
+    }
+}
+
+/// One state of each C implementation: the emitted `StribeckShaft` and `Arm2Smooth`, and the
+/// estimates CasADi's functions carry from sample to sample.
+pub struct CPeers(NonNull<std::ffi::c_void>);
+
+/// The estimates of every C implementation ([`CPeers::estimates`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CEstimates {
+    /// The emitted C of (53).
+    pub c53: [f64; 3],
+    /// CasADi's (53).
+    pub casadi53: [f64; 3],
+    /// The emitted C of (95).
+    pub c95: [f64; 11],
+    /// CasADi's (95).
+    pub casadi95: [f64; 11],
+}
+
+fn len(n: usize) -> c_int {
+    c_int::try_from(n).expect("fewer than 2^31 samples")
+}
+
+#[allow(unsafe_code)]
+impl CPeers {
+    /// Every state at its initial estimates.
+    pub fn new() -> Self {
+        // SAFETY: `peers_new` takes nothing; it returns an owned allocation or NULL.
+        let p = unsafe { ffi::peers_new() };
+        CPeers(NonNull::new(p).expect("the C states are allocated"))
+    }
+
+    /// Back to the initial estimates.
+    pub fn reset(&mut self) {
+        // SAFETY: `self.0` is a live `Peers` owned by `self`.
+        unsafe { ffi::peers_reset(self.0.as_ptr()) }
+    }
+
+    /// The emitted C of (53) over `xs` (v, e); the sum of u.
+    pub fn c53(&mut self, xs: &[[f64; 2]], dt: f64) -> f64 {
+        // SAFETY: `xs` holds `2·len` f64s, read only; `self.0` is live and exclusively borrowed.
+        unsafe { ffi::peers_c53_run(self.0.as_ptr(), xs.as_ptr().cast(), len(xs.len()), dt) }
+    }
+
+    /// CasADi's (53) over `xs`; the sum of u.
+    pub fn casadi53(&mut self, xs: &[[f64; 2]], dt: f64) -> f64 {
+        // SAFETY: as in `c53`.
+        unsafe { ffi::peers_casadi53_run(self.0.as_ptr(), xs.as_ptr().cast(), len(xs.len()), dt) }
+    }
+
+    /// The emitted C of (95) over `xs` (q, q̇, q_d, q̇_d, q̈_d); the sum of τ.
+    pub fn c95(&mut self, xs: &[[f64; 10]], dt: f64) -> [f64; 2] {
+        let mut acc = [0.0; 2];
+        // SAFETY: `xs` holds `10·len` f64s, `acc` two; `self.0` is live and exclusive.
+        unsafe {
+            ffi::peers_c95_run(
+                self.0.as_ptr(),
+                xs.as_ptr().cast(),
+                len(xs.len()),
+                dt,
+                acc.as_mut_ptr(),
+            );
+        }
+        acc
+    }
+
+    /// CasADi's (95) over `xs`; the sum of τ.
+    pub fn casadi95(&mut self, xs: &[[f64; 10]], dt: f64) -> [f64; 2] {
+        let mut acc = [0.0; 2];
+        // SAFETY: as in `c95`.
+        unsafe {
+            ffi::peers_casadi95_run(
+                self.0.as_ptr(),
+                xs.as_ptr().cast(),
+                len(xs.len()),
+                dt,
+                acc.as_mut_ptr(),
+            );
+        }
+        acc
+    }
+
+    /// The estimates of each, in the specs' order.
+    pub fn estimates(&self) -> CEstimates {
+        let mut e = CEstimates {
+            c53: [0.0; 3],
+            casadi53: [0.0; 3],
+            c95: [0.0; 11],
+            casadi95: [0.0; 11],
+        };
+        // SAFETY: the four arrays have the lengths `peers_estimates` writes; `self.0` is live.
+        unsafe {
+            ffi::peers_estimates(
+                self.0.as_ptr(),
+                e.c53.as_mut_ptr(),
+                e.casadi53.as_mut_ptr(),
+                e.c95.as_mut_ptr(),
+                e.casadi95.as_mut_ptr(),
+            );
+        }
+        e
+    }
+}
+
+impl Default for CPeers {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+#[allow(unsafe_code)]
+impl Drop for CPeers {
+    fn drop(&mut self) {
+        // SAFETY: `self.0` came from `peers_new` and is freed once, here.
+        unsafe { ffi::peers_free(self.0.as_ptr()) }
+    }
+}
