@@ -23,8 +23,18 @@ static inline int lac_clip(double *u, double lo, double hi)
     return !inside;
 }
 
-/* Whether x is finite. */
-static inline int lac_finite(double x) { return (x >= -DBL_MAX) & (x <= DBL_MAX); }
+/* The bits of x - x, the sign in bit 63: no bit but the sign set exactly when x is finite (x - x
+ * is +-0 then, NaN for an infinite or NaN x). OR them over every value and shift out the sign:
+ * one test for all, as the Rust guard does. */
+static inline uint64_t lac_nonfinite(double x)
+{
+    union {
+        double x;
+        uint64_t b;
+    } v;
+    v.x = x - x;
+    return (uint64_t)v.b;
+}
 
 /* x saturated to +-limit (a limit of the type's largest value or beyond clamps nothing). */
 static inline double lac_limit(double x, double limit)
@@ -80,13 +90,13 @@ void arm2_scalar_torque(const Arm2Scalar *self, const double q[2], const double 
     const double t10 = ddqd2 - 5.0 * t8;
     const double t11 = fabs(t5);
     const double t12 = t11 - 0.05;
-    const double t13 = dqd1 - 5.0 * t3 + (t11 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t11 : (0.05 - t11 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t12 * t12) + 0.01339745962155614)) * lac_sgn(t5) / 1.7320508075688772;
+    const double t13 = dqd1 - 5.0 * t3 + (t11 - 0.01830127018922193 <= 0.0 ? t11 : (0.05 - t11 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t12 * t12) + 0.0077350269189625795)) * lac_sgn(t5);
     const double t14 = lac_sat(t5 / 0.01830127018922193);
     const double t15 = fabs(t9);
     const double t16 = -0.05 + t15;
     const double t17 = lac_sat(t9 / 0.01830127018922193);
     const double t18 = fabs(t6 + t10);
-    tau[0] = -10.0 * t5 - t14 * (fmax(t18, fmax(fabs(t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + (-0.01830127018922193 + t15 <= 0.0 ? 1.7320508075688772 * t15 : (0.05 - t15 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t16 * t16))) * lac_sgn(t9) / 1.7320508075688772)), fabs(t6))) * self->a_hat) - t14 * (fmax(fabs(lac_sgn(dq1)), fabs(dq1)) * self->alpha_hat) - t14 * (fmax(dq1 * dq1, 1.0) * self->beta_hat);
+    tau[0] = -10.0 * t5 - t14 * (fmax(t18, fmax(fabs(t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + (-0.01830127018922193 + t15 <= 0.0 ? t15 : (0.05 - t15 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t16 * t16))) * lac_sgn(t9))), fabs(t6))) * self->a_hat) - t14 * (fmax(fabs(lac_sgn(dq1)), fabs(dq1)) * self->alpha_hat) - t14 * (fmax(dq1 * dq1, 1.0) * self->beta_hat);
     tau[1] = -10.0 * t9 - t17 * (fmax(t18, fabs(t1 * t6 + t2 * dq1 * t13)) * self->a_hat) - t17 * (fmax(fabs(lac_sgn(dq2)), fabs(dq2)) * self->alpha_hat) - t17 * (fmax(1.0, dq2 * dq2) * self->beta_hat);
 }
 
@@ -120,11 +130,11 @@ void arm2_scalar_rates(const Arm2Scalar *self, const double q[2], const double d
     const double t10 = ddqd2 - 5.0 * t8;
     const double t11 = fabs(t5);
     const double t12 = t11 - 0.05;
-    const double t13 = (t11 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t11 : (0.05 - t11 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t12 * t12) + 0.01339745962155614)) * lac_sgn(t5) / 1.7320508075688772;
+    const double t13 = (t11 - 0.01830127018922193 <= 0.0 ? t11 : (0.05 - t11 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t12 * t12) + 0.0077350269189625795)) * lac_sgn(t5);
     const double t14 = dqd1 - 5.0 * t3 + t13;
     const double t15 = fabs(t9);
     const double t16 = -0.05 + t15;
-    const double t17 = (-0.01830127018922193 + t15 <= 0.0 ? 1.7320508075688772 * t15 : (0.05 - t15 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t16 * t16))) * lac_sgn(t9) / 1.7320508075688772;
+    const double t17 = (-0.01830127018922193 + t15 <= 0.0 ? t15 : (0.05 - t15 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t16 * t16))) * lac_sgn(t9);
     const double t18 = fabs(t5 - t13);
     const double t19 = fabs(t9 - t17);
     const double t20 = fabs(t6 + t10);
@@ -163,12 +173,12 @@ void arm2_scalar_step(Arm2Scalar *self, const double q[2], const double dq[2], c
     const double t10 = ddqd2 - 5.0 * t8;
     const double t11 = fabs(t5);
     const double t12 = t11 - 0.05;
-    const double t13 = (t11 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t11 : (0.05 - t11 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t12 * t12) + 0.01339745962155614)) * lac_sgn(t5) / 1.7320508075688772;
+    const double t13 = (t11 - 0.01830127018922193 <= 0.0 ? t11 : (0.05 - t11 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t12 * t12) + 0.0077350269189625795)) * lac_sgn(t5);
     const double t14 = dqd1 - 5.0 * t3 + t13;
     const double t15 = lac_sat(t5 / 0.01830127018922193);
     const double t16 = fabs(t9);
     const double t17 = -0.05 + t16;
-    const double t18 = (-0.01830127018922193 + t16 <= 0.0 ? 1.7320508075688772 * t16 : (0.05 - t16 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t17 * t17))) * lac_sgn(t9) / 1.7320508075688772;
+    const double t18 = (-0.01830127018922193 + t16 <= 0.0 ? t16 : (0.05 - t16 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t17 * t17))) * lac_sgn(t9);
     const double t19 = lac_sat(t9 / 0.01830127018922193);
     const double t20 = fabs(t5 - t13);
     const double t21 = fabs(t9 - t18);
@@ -184,14 +194,14 @@ void arm2_scalar_step(Arm2Scalar *self, const double q[2], const double dq[2], c
     next[0] = self->a_hat + dt * ((t20 * t23 + t21 * t24) * self->gamma_a);
     next[1] = self->alpha_hat + dt * ((t20 * t25 + t21 * t26) * self->gamma_alpha);
     next[2] = self->beta_hat + dt * ((t20 * t27 + t21 * t28) * self->gamma_beta);
-    int ok = 1;
+    uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
-        ok &= lac_finite(u[i]);
+        bad |= lac_nonfinite(u[i]);
     }
     for (int k = 0; k < 3; k++) {
-        ok &= lac_finite(next[k]);
+        bad |= lac_nonfinite(next[k]);
     }
-    if (!ok) {
+    if (bad << 1 != 0) {
         if (self->rejected < UINT32_MAX) {
             self->rejected++;
         }
@@ -239,8 +249,8 @@ void arm2_scalar_sliding(const Arm2Scalar *self, const double q[2], const double
     const double t6 = -0.05 + t5;
     s[0] = t1;
     s[1] = t2;
-    s_bar[0] = t1 - (t3 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t3 : (0.05 - t3 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t4 * t4) + 0.01339745962155614)) * lac_sgn(t1) / 1.7320508075688772;
-    s_bar[1] = t2 - (-0.01830127018922193 + t5 <= 0.0 ? 1.7320508075688772 * t5 : (0.05 - t5 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t6 * t6))) * lac_sgn(t2) / 1.7320508075688772;
+    s_bar[0] = t1 - (t3 - 0.01830127018922193 <= 0.0 ? t3 : (0.05 - t3 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t4 * t4) + 0.0077350269189625795)) * lac_sgn(t1);
+    s_bar[1] = t2 - (-0.01830127018922193 + t5 <= 0.0 ? t5 : (0.05 - t5 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t6 * t6))) * lac_sgn(t2);
 }
 
 double arm2_scalar_lyapunov(const Arm2Scalar *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], const double *theta)
@@ -266,10 +276,10 @@ double arm2_scalar_lyapunov(const Arm2Scalar *self, const double q[2], const dou
     const double t4 = dq2 - dqd2 + 5.0 * (q2 - qd2);
     const double t5 = fabs(t3);
     const double t6 = t5 - 0.05;
-    const double t7 = t3 - (t5 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t5 : (0.05 - t5 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t6 * t6) + 0.01339745962155614)) * lac_sgn(t3) / 1.7320508075688772;
+    const double t7 = t3 - (t5 - 0.01830127018922193 <= 0.0 ? t5 : (0.05 - t5 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t6 * t6) + 0.0077350269189625795)) * lac_sgn(t3);
     const double t8 = fabs(t4);
     const double t9 = -0.05 + t8;
-    const double t10 = t4 - (-0.01830127018922193 + t8 <= 0.0 ? 1.7320508075688772 * t8 : (0.05 - t8 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t9 * t9))) * lac_sgn(t4) / 1.7320508075688772;
+    const double t10 = t4 - (-0.01830127018922193 + t8 <= 0.0 ? t8 : (0.05 - t8 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t9 * t9))) * lac_sgn(t4);
     const double t11 = theta[7] + theta[8];
     const double t12 = theta[9] + theta[10];
     const double t13 = fabs(theta[2]) + (fabs(theta[0]) + fabs(theta[1])) - self->a_hat;

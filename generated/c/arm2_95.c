@@ -23,8 +23,18 @@ static inline int lac_clip(double *u, double lo, double hi)
     return !inside;
 }
 
-/* Whether x is finite. */
-static inline int lac_finite(double x) { return (x >= -DBL_MAX) & (x <= DBL_MAX); }
+/* The bits of x - x, the sign in bit 63: no bit but the sign set exactly when x is finite (x - x
+ * is +-0 then, NaN for an infinite or NaN x). OR them over every value and shift out the sign:
+ * one test for all, as the Rust guard does. */
+static inline uint64_t lac_nonfinite(double x)
+{
+    union {
+        double x;
+        uint64_t b;
+    } v;
+    v.x = x - x;
+    return (uint64_t)v.b;
+}
 
 /* x saturated to +-limit (a limit of the type's largest value or beyond clamps nothing). */
 static inline double lac_limit(double x, double limit)
@@ -96,11 +106,11 @@ void arm2_smooth_torque(const Arm2Smooth *self, const double q[2], const double 
     const double t10 = ddqd2 - 5.0 * t8;
     const double t11 = fabs(t5);
     const double t12 = t11 - 0.05;
-    const double t13 = dqd1 - 5.0 * t3 + (t11 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t11 : (0.05 - t11 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t12 * t12) + 0.01339745962155614)) * lac_sgn(t5) / 1.7320508075688772;
+    const double t13 = dqd1 - 5.0 * t3 + (t11 - 0.01830127018922193 <= 0.0 ? t11 : (0.05 - t11 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t12 * t12) + 0.0077350269189625795)) * lac_sgn(t5);
     const double t14 = fabs(t9);
     const double t15 = -0.05 + t14;
     const double t16 = (t6 + t10) * self->a3_hat;
-    tau[0] = -10.0 * t5 + (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + (-0.01830127018922193 + t14 <= 0.0 ? 1.7320508075688772 * t14 : (0.05 - t14 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t15 * t15))) * lac_sgn(t9) / 1.7320508075688772)) * self->a1_hat + t6 * self->a2_hat + t16 + lac_sgn(dq1) * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t5 / 0.01830127018922193) * (dq1 * dq1 * self->beta1_1_hat + self->beta1_2_hat);
+    tau[0] = -10.0 * t5 + (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + (-0.01830127018922193 + t14 <= 0.0 ? t14 : (0.05 - t14 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t15 * t15))) * lac_sgn(t9))) * self->a1_hat + t6 * self->a2_hat + t16 + lac_sgn(dq1) * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t5 / 0.01830127018922193) * (dq1 * dq1 * self->beta1_1_hat + self->beta1_2_hat);
     tau[1] = -10.0 * t9 + (t1 * t6 + t2 * dq1 * t13) * self->a1_hat + t16 + lac_sgn(dq2) * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t9 / 0.01830127018922193) * (dq2 * dq2 * self->beta2_1_hat + self->beta2_2_hat);
 }
 
@@ -134,12 +144,12 @@ void arm2_smooth_rates(const Arm2Smooth *self, const double q[2], const double d
     const double t10 = ddqd2 - 5.0 * t8;
     const double t11 = fabs(t5);
     const double t12 = t11 - 0.05;
-    const double t13 = (t11 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t11 : (0.05 - t11 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t12 * t12) + 0.01339745962155614)) * lac_sgn(t5) / 1.7320508075688772;
+    const double t13 = (t11 - 0.01830127018922193 <= 0.0 ? t11 : (0.05 - t11 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t12 * t12) + 0.0077350269189625795)) * lac_sgn(t5);
     const double t14 = t5 - t13;
     const double t15 = dqd1 - 5.0 * t3 + t13;
     const double t16 = fabs(t9);
     const double t17 = -0.05 + t16;
-    const double t18 = (-0.01830127018922193 + t16 <= 0.0 ? 1.7320508075688772 * t16 : (0.05 - t16 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t17 * t17))) * lac_sgn(t9) / 1.7320508075688772;
+    const double t18 = (-0.01830127018922193 + t16 <= 0.0 ? t16 : (0.05 - t16 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t17 * t17))) * lac_sgn(t9);
     const double t19 = t9 - t18;
     const double t20 = t6 + t10;
     const double t21 = fabs(t14);
@@ -191,12 +201,12 @@ void arm2_smooth_step(Arm2Smooth *self, const double q[2], const double dq[2], c
     const double t14 = ddqd2 - 5.0 * t12;
     const double t15 = fabs(t9);
     const double t16 = t15 - 0.05;
-    const double t17 = (t15 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t15 : (0.05 - t15 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t16 * t16) + 0.01339745962155614)) * lac_sgn(t9) / 1.7320508075688772;
+    const double t17 = (t15 - 0.01830127018922193 <= 0.0 ? t15 : (0.05 - t15 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t16 * t16) + 0.0077350269189625795)) * lac_sgn(t9);
     const double t18 = t9 - t17;
     const double t19 = dqd1 - 5.0 * t7 + t17;
     const double t20 = fabs(t13);
     const double t21 = -0.05 + t20;
-    const double t22 = (-0.01830127018922193 + t20 <= 0.0 ? 1.7320508075688772 * t20 : (0.05 - t20 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t21 * t21))) * lac_sgn(t13) / 1.7320508075688772;
+    const double t22 = (-0.01830127018922193 + t20 <= 0.0 ? t20 : (0.05 - t20 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t21 * t21))) * lac_sgn(t13);
     const double t23 = t13 - t22;
     const double t24 = t1 * t14 + (2.0 * t1 * t10 - t2 * dq2 * t19) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t11 + t22);
     const double t25 = t10 + t14;
@@ -217,14 +227,14 @@ void arm2_smooth_step(Arm2Smooth *self, const double q[2], const double dq[2], c
     next[8] = self->beta1_2_hat + dt * (t27 * self->gamma_beta1_2);
     next[9] = self->beta2_1_hat + dt * (t6 * t28 * self->gamma_beta2_1);
     next[10] = self->beta2_2_hat + dt * (t28 * self->gamma_beta2_2);
-    int ok = 1;
+    uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
-        ok &= lac_finite(u[i]);
+        bad |= lac_nonfinite(u[i]);
     }
     for (int k = 0; k < 11; k++) {
-        ok &= lac_finite(next[k]);
+        bad |= lac_nonfinite(next[k]);
     }
-    if (!ok) {
+    if (bad << 1 != 0) {
         if (self->rejected < UINT32_MAX) {
             self->rejected++;
         }
@@ -280,8 +290,8 @@ void arm2_smooth_sliding(const Arm2Smooth *self, const double q[2], const double
     const double t6 = -0.05 + t5;
     s[0] = t1;
     s[1] = t2;
-    s_bar[0] = t1 - (t3 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t3 : (0.05 - t3 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t4 * t4) + 0.01339745962155614)) * lac_sgn(t1) / 1.7320508075688772;
-    s_bar[1] = t2 - (-0.01830127018922193 + t5 <= 0.0 ? 1.7320508075688772 * t5 : (0.05 - t5 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t6 * t6))) * lac_sgn(t2) / 1.7320508075688772;
+    s_bar[0] = t1 - (t3 - 0.01830127018922193 <= 0.0 ? t3 : (0.05 - t3 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t4 * t4) + 0.0077350269189625795)) * lac_sgn(t1);
+    s_bar[1] = t2 - (-0.01830127018922193 + t5 <= 0.0 ? t5 : (0.05 - t5 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t6 * t6))) * lac_sgn(t2);
 }
 
 double arm2_smooth_lyapunov(const Arm2Smooth *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], const double *theta)
@@ -307,10 +317,10 @@ double arm2_smooth_lyapunov(const Arm2Smooth *self, const double q[2], const dou
     const double t4 = dq2 - dqd2 + 5.0 * (q2 - qd2);
     const double t5 = fabs(t3);
     const double t6 = t5 - 0.05;
-    const double t7 = t3 - (t5 - 0.01830127018922193 <= 0.0 ? 1.7320508075688772 * t5 : (0.05 - t5 <= 0.0 ? 0.05 : sqrt(0.0013397459621556135 - t6 * t6) + 0.01339745962155614)) * lac_sgn(t3) / 1.7320508075688772;
+    const double t7 = t3 - (t5 - 0.01830127018922193 <= 0.0 ? t5 : (0.05 - t5 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t6 * t6) + 0.0077350269189625795)) * lac_sgn(t3);
     const double t8 = fabs(t4);
     const double t9 = -0.05 + t8;
-    const double t10 = t4 - (-0.01830127018922193 + t8 <= 0.0 ? 1.7320508075688772 * t8 : (0.05 - t8 <= 0.0 ? 0.05 : 0.01339745962155614 + sqrt(0.0013397459621556135 - t9 * t9))) * lac_sgn(t4) / 1.7320508075688772;
+    const double t10 = t4 - (-0.01830127018922193 + t8 <= 0.0 ? t8 : (0.05 - t8 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t9 * t9))) * lac_sgn(t4);
     const double t11 = theta[0] - self->a1_hat;
     const double t12 = theta[1] - self->a2_hat;
     const double t13 = theta[2] - self->a3_hat;

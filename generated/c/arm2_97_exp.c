@@ -23,8 +23,18 @@ static inline int lac_clip(double *u, double lo, double hi)
     return !inside;
 }
 
-/* Whether x is finite. */
-static inline int lac_finite(double x) { return (x >= -DBL_MAX) & (x <= DBL_MAX); }
+/* The bits of x - x, the sign in bit 63: no bit but the sign set exactly when x is finite (x - x
+ * is +-0 then, NaN for an infinite or NaN x). OR them over every value and shift out the sign:
+ * one test for all, as the Rust guard does. */
+static inline uint64_t lac_nonfinite(double x)
+{
+    union {
+        double x;
+        uint64_t b;
+    } v;
+    v.x = x - x;
+    return (uint64_t)v.b;
+}
 
 /* x saturated to +-limit (a limit of the type's largest value or beyond clamps nothing). */
 static inline double lac_limit(double x, double limit)
@@ -173,14 +183,14 @@ void arm2_lp_exp_step(Arm2LpExp *self, const double q[2], const double dq[2], co
     next[4] = self->fv1_hat + dt * (-dq1 * t7 * self->gamma_fv1);
     next[5] = self->fc2_hat + dt * (-t4 * t12 * self->gamma_fc2);
     next[6] = self->fv2_hat + dt * (-dq2 * t12 * self->gamma_fv2);
-    int ok = 1;
+    uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
-        ok &= lac_finite(u[i]);
+        bad |= lac_nonfinite(u[i]);
     }
     for (int k = 0; k < 7; k++) {
-        ok &= lac_finite(next[k]);
+        bad |= lac_nonfinite(next[k]);
     }
-    if (!ok) {
+    if (bad << 1 != 0) {
         if (self->rejected < UINT32_MAX) {
             self->rejected++;
         }

@@ -23,8 +23,18 @@ static inline int lac_clip(double *u, double lo, double hi)
     return !inside;
 }
 
-/* Whether x is finite. */
-static inline int lac_finite(double x) { return (x >= -DBL_MAX) & (x <= DBL_MAX); }
+/* The bits of x - x, the sign in bit 63: no bit but the sign set exactly when x is finite (x - x
+ * is +-0 then, NaN for an infinite or NaN x). OR them over every value and shift out the sign:
+ * one test for all, as the Rust guard does. */
+static inline uint64_t lac_nonfinite(double x)
+{
+    union {
+        double x;
+        uint64_t b;
+    } v;
+    v.x = x - x;
+    return (uint64_t)v.b;
+}
 
 /* x saturated to +-limit (a limit of the type's largest value or beyond clamps nothing). */
 static inline double lac_limit(double x, double limit)
@@ -87,11 +97,11 @@ double stribeck_shaft_coulomb_step(StribeckShaftCoulomb *self, double v, double 
     next[1] = self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
     next[2] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
     next[3] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
-    int ok = lac_finite(u);
+    uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 4; k++) {
-        ok &= lac_finite(next[k]);
+        bad |= lac_nonfinite(next[k]);
     }
-    if (!ok) {
+    if (bad << 1 != 0) {
         if (self->rejected < UINT32_MAX) {
             self->rejected++;
         }

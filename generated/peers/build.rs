@@ -1,6 +1,9 @@
 //! Compiles the checked-in C — the emitted `stribeck_53.c` and `arm2_95.c`, CasADi's
 //! `casadi_53.c` and `casadi_95.c`, and the loops that drive them (`src/loops.c`) — each its own
-//! translation unit at -O3, as a firmware build would.
+//! translation unit at -O3, as a firmware build would. The objects are position-independent (cc's
+//! default, as the benchmark executables are PIE) but without semantic interposition: with it, a
+//! call from one of CasADi's exported functions to another goes through the PLT and CasADi's (53)
+//! takes twice as long — not how firmware, linked statically, runs it.
 
 fn main() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -22,6 +25,7 @@ fn main() {
         .include(&casadi)
         .std("c99")
         .opt_level(3)
+        .flag_if_supported("-fno-semantic-interposition")
         .warnings(false)
         .compile("lac_peers_c");
     println!("cargo:rustc-link-lib=m");

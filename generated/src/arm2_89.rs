@@ -130,13 +130,14 @@ pub robot Arm2Scalar {
         let t12 = t11 - 0.05;
         let t13 = dqd1 - 5.0 * t3
             + (if t11 - 0.01830127018922193 <= 0.0 {
-                1.7320508075688772 * t11
+                t11
             } else if 0.05 - t11 <= 0.0 {
-                0.05
+                0.02886751345948129
             } else {
-                ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
-                    + 0.01339745962155614
-            }) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+                0.5773502691896258
+                    * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
+                    + 0.0077350269189625795
+            }) * ::lac_runtime::sgn(t5);
         let t14 = ::lac_runtime::sat(t5 / 0.01830127018922193);
         let t15 = ::lac_runtime::libm::fabs(t9);
         let t16 = -0.05 + t15;
@@ -152,15 +153,16 @@ pub robot Arm2Scalar {
                                 - t1 * (dq2 + dq1)
                                     * (dqd2 - 5.0 * t7
                                         + (if -0.01830127018922193 + t15 <= 0.0 {
-                                            1.7320508075688772 * t15
+                                            t15
                                         } else if 0.05 - t15 <= 0.0 {
-                                            0.05
+                                            0.02886751345948129
                                         } else {
-                                            0.01339745962155614
-                                                + ::lac_runtime::libm::sqrt(
-                                                    0.0013397459621556135 - t16 * t16,
-                                                )
-                                        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772),
+                                            0.0077350269189625795
+                                                + 0.5773502691896258
+                                                    * ::lac_runtime::libm::sqrt(
+                                                        0.0013397459621556135 - t16 * t16,
+                                                    )
+                                        }) * ::lac_runtime::sgn(t9)),
                         ),
                         ::lac_runtime::libm::fabs(t6),
                     ),
@@ -208,24 +210,26 @@ pub robot Arm2Scalar {
         let t11 = ::lac_runtime::libm::fabs(t5);
         let t12 = t11 - 0.05;
         let t13 = (if t11 - 0.01830127018922193 <= 0.0 {
-            1.7320508075688772 * t11
+            t11
         } else if 0.05 - t11 <= 0.0 {
-            0.05
+            0.02886751345948129
         } else {
-            ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
-                + 0.01339745962155614
-        }) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+            0.5773502691896258
+                * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
+                + 0.0077350269189625795
+        }) * ::lac_runtime::sgn(t5);
         let t14 = dqd1 - 5.0 * t3 + t13;
         let t15 = ::lac_runtime::libm::fabs(t9);
         let t16 = -0.05 + t15;
         let t17 = (if -0.01830127018922193 + t15 <= 0.0 {
-            1.7320508075688772 * t15
+            t15
         } else if 0.05 - t15 <= 0.0 {
-            0.05
+            0.02886751345948129
         } else {
-            0.01339745962155614
-                + ::lac_runtime::libm::sqrt(0.0013397459621556135 - t16 * t16)
-        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+            0.0077350269189625795
+                + 0.5773502691896258
+                    * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t16 * t16)
+        }) * ::lac_runtime::sgn(t9);
         let t18 = ::lac_runtime::libm::fabs(t5 - t13);
         let t19 = ::lac_runtime::libm::fabs(t9 - t17);
         let t20 = ::lac_runtime::libm::fabs(t6 + t10);
@@ -289,25 +293,27 @@ pub robot Arm2Scalar {
         let t11 = ::lac_runtime::libm::fabs(t5);
         let t12 = t11 - 0.05;
         let t13 = (if t11 - 0.01830127018922193 <= 0.0 {
-            1.7320508075688772 * t11
+            t11
         } else if 0.05 - t11 <= 0.0 {
-            0.05
+            0.02886751345948129
         } else {
-            ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
-                + 0.01339745962155614
-        }) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+            0.5773502691896258
+                * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
+                + 0.0077350269189625795
+        }) * ::lac_runtime::sgn(t5);
         let t14 = dqd1 - 5.0 * t3 + t13;
         let t15 = ::lac_runtime::sat(t5 / 0.01830127018922193);
         let t16 = ::lac_runtime::libm::fabs(t9);
         let t17 = -0.05 + t16;
         let t18 = (if -0.01830127018922193 + t16 <= 0.0 {
-            1.7320508075688772 * t16
+            t16
         } else if 0.05 - t16 <= 0.0 {
-            0.05
+            0.02886751345948129
         } else {
-            0.01339745962155614
-                + ::lac_runtime::libm::sqrt(0.0013397459621556135 - t17 * t17)
-        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+            0.0077350269189625795
+                + 0.5773502691896258
+                    * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t17 * t17)
+        }) * ::lac_runtime::sgn(t9);
         let t19 = ::lac_runtime::sat(t9 / 0.01830127018922193);
         let t20 = ::lac_runtime::libm::fabs(t5 - t13);
         let t21 = ::lac_runtime::libm::fabs(t9 - t18);
@@ -386,22 +392,24 @@ pub robot Arm2Scalar {
             {
                 let o0 = t1
                     - (if t3 - 0.01830127018922193 <= 0.0 {
-                        1.7320508075688772 * t3
+                        t3
                     } else if 0.05 - t3 <= 0.0 {
-                        0.05
+                        0.02886751345948129
                     } else {
-                        ::lac_runtime::libm::sqrt(0.0013397459621556135 - t4 * t4)
-                            + 0.01339745962155614
-                    }) * ::lac_runtime::sgn(t1) / 1.7320508075688772;
+                        0.5773502691896258
+                            * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t4 * t4)
+                            + 0.0077350269189625795
+                    }) * ::lac_runtime::sgn(t1);
                 let o1 = t2
                     - (if -0.01830127018922193 + t5 <= 0.0 {
-                        1.7320508075688772 * t5
+                        t5
                     } else if 0.05 - t5 <= 0.0 {
-                        0.05
+                        0.02886751345948129
                     } else {
-                        0.01339745962155614
-                            + ::lac_runtime::libm::sqrt(0.0013397459621556135 - t6 * t6)
-                    }) * ::lac_runtime::sgn(t2) / 1.7320508075688772;
+                        0.0077350269189625795
+                            + 0.5773502691896258
+                                * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t6 * t6)
+                    }) * ::lac_runtime::sgn(t2);
                 ::nalgebra::SVector::<f64, 2>::from([o0, o1])
             },
         ]
@@ -430,24 +438,26 @@ pub robot Arm2Scalar {
         let t6 = t5 - 0.05;
         let t7 = t3
             - (if t5 - 0.01830127018922193 <= 0.0 {
-                1.7320508075688772 * t5
+                t5
             } else if 0.05 - t5 <= 0.0 {
-                0.05
+                0.02886751345948129
             } else {
-                ::lac_runtime::libm::sqrt(0.0013397459621556135 - t6 * t6)
-                    + 0.01339745962155614
-            }) * ::lac_runtime::sgn(t3) / 1.7320508075688772;
+                0.5773502691896258
+                    * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t6 * t6)
+                    + 0.0077350269189625795
+            }) * ::lac_runtime::sgn(t3);
         let t8 = ::lac_runtime::libm::fabs(t4);
         let t9 = -0.05 + t8;
         let t10 = t4
             - (if -0.01830127018922193 + t8 <= 0.0 {
-                1.7320508075688772 * t8
+                t8
             } else if 0.05 - t8 <= 0.0 {
-                0.05
+                0.02886751345948129
             } else {
-                0.01339745962155614
-                    + ::lac_runtime::libm::sqrt(0.0013397459621556135 - t9 * t9)
-            }) * ::lac_runtime::sgn(t4) / 1.7320508075688772;
+                0.0077350269189625795
+                    + 0.5773502691896258
+                        * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t9 * t9)
+            }) * ::lac_runtime::sgn(t4);
         let t11 = theta[7] + theta[8];
         let t12 = theta[9] + theta[10];
         let t13 = ::lac_runtime::libm::fabs(theta[2])

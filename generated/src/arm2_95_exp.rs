@@ -187,13 +187,14 @@ pub robot Arm2SmoothExp {
         let t12 = t11 - 0.1;
         let t13 = dqd1 - 3.0 * t3
             + (if t11 - 0.03660254037844386 <= 0.0 {
-                1.7320508075688772 * t11
+                t11
             } else if 0.1 - t11 <= 0.0 {
-                0.1
+                0.05773502691896258
             } else {
-                ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
-                    + 0.02679491924311228
-            }) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+                0.5773502691896258
+                    * ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
+                    + 0.015470053837925159
+            }) * ::lac_runtime::sgn(t5);
         let t14 = ::lac_runtime::libm::fabs(t9);
         let t15 = -0.1 + t14;
         let t16 = (t6 + t10) * self.a3_hat;
@@ -202,17 +203,17 @@ pub robot Arm2SmoothExp {
                 - t1 * (dq2 + dq1)
                     * (dqd2 - 3.0 * t7
                         + (if -0.03660254037844386 + t14 <= 0.0 {
-                            1.7320508075688772 * t14
+                            t14
                         } else if 0.1 - t14 <= 0.0 {
-                            0.1
+                            0.05773502691896258
                         } else {
-                            0.02679491924311228
-                                + ::lac_runtime::libm::sqrt(
-                                    0.005358983848622454 - t15 * t15,
-                                )
-                        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772)) * self.a1_hat
-            + t6 * self.a2_hat + t16 + ::lac_runtime::sgn(dq1) * self.fc1_hat
-            + dq1 * self.fv1_hat
+                            0.015470053837925159
+                                + 0.5773502691896258
+                                    * ::lac_runtime::libm::sqrt(
+                                        0.005358983848622454 - t15 * t15,
+                                    )
+                        }) * ::lac_runtime::sgn(t9))) * self.a1_hat + t6 * self.a2_hat
+            + t16 + ::lac_runtime::sgn(dq1) * self.fc1_hat + dq1 * self.fv1_hat
             - ::lac_runtime::sat(t5 / 0.03660254037844386)
                 * (dq1 * dq1 * self.beta1_1_hat + self.beta1_2_hat);
         let o1 = -3.0 * t9 + (t2 * t6 + t1 * dq1 * t13) * self.a1_hat + t16
@@ -248,25 +249,27 @@ pub robot Arm2SmoothExp {
         let t11 = ::lac_runtime::libm::fabs(t5);
         let t12 = t11 - 0.1;
         let t13 = (if t11 - 0.03660254037844386 <= 0.0 {
-            1.7320508075688772 * t11
+            t11
         } else if 0.1 - t11 <= 0.0 {
-            0.1
+            0.05773502691896258
         } else {
-            ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
-                + 0.02679491924311228
-        }) * ::lac_runtime::sgn(t5) / 1.7320508075688772;
+            0.5773502691896258
+                * ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
+                + 0.015470053837925159
+        }) * ::lac_runtime::sgn(t5);
         let t14 = t5 - t13;
         let t15 = dqd1 - 3.0 * t3 + t13;
         let t16 = ::lac_runtime::libm::fabs(t9);
         let t17 = -0.1 + t16;
         let t18 = (if -0.03660254037844386 + t16 <= 0.0 {
-            1.7320508075688772 * t16
+            t16
         } else if 0.1 - t16 <= 0.0 {
-            0.1
+            0.05773502691896258
         } else {
-            0.02679491924311228
-                + ::lac_runtime::libm::sqrt(0.005358983848622454 - t17 * t17)
-        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+            0.015470053837925159
+                + 0.5773502691896258
+                    * ::lac_runtime::libm::sqrt(0.005358983848622454 - t17 * t17)
+        }) * ::lac_runtime::sgn(t9);
         let t19 = t9 - t18;
         let t20 = t6 + t10;
         let t21 = ::lac_runtime::libm::fabs(t14);
@@ -325,25 +328,27 @@ pub robot Arm2SmoothExp {
         let t15 = ::lac_runtime::libm::fabs(t9);
         let t16 = t15 - 0.1;
         let t17 = (if t15 - 0.03660254037844386 <= 0.0 {
-            1.7320508075688772 * t15
+            t15
         } else if 0.1 - t15 <= 0.0 {
-            0.1
+            0.05773502691896258
         } else {
-            ::lac_runtime::libm::sqrt(0.005358983848622454 - t16 * t16)
-                + 0.02679491924311228
-        }) * ::lac_runtime::sgn(t9) / 1.7320508075688772;
+            0.5773502691896258
+                * ::lac_runtime::libm::sqrt(0.005358983848622454 - t16 * t16)
+                + 0.015470053837925159
+        }) * ::lac_runtime::sgn(t9);
         let t18 = t9 - t17;
         let t19 = dqd1 - 3.0 * t7 + t17;
         let t20 = ::lac_runtime::libm::fabs(t13);
         let t21 = -0.1 + t20;
         let t22 = (if -0.03660254037844386 + t20 <= 0.0 {
-            1.7320508075688772 * t20
+            t20
         } else if 0.1 - t20 <= 0.0 {
-            0.1
+            0.05773502691896258
         } else {
-            0.02679491924311228
-                + ::lac_runtime::libm::sqrt(0.005358983848622454 - t21 * t21)
-        }) * ::lac_runtime::sgn(t13) / 1.7320508075688772;
+            0.015470053837925159
+                + 0.5773502691896258
+                    * ::lac_runtime::libm::sqrt(0.005358983848622454 - t21 * t21)
+        }) * ::lac_runtime::sgn(t13);
         let t23 = t13 - t22;
         let t24 = t2 * t14 + (2.0 * t2 * t10 - t1 * dq2 * t19)
             - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t11 + t22);
@@ -429,22 +434,24 @@ pub robot Arm2SmoothExp {
             {
                 let o0 = t1
                     - (if t3 - 0.03660254037844386 <= 0.0 {
-                        1.7320508075688772 * t3
+                        t3
                     } else if 0.1 - t3 <= 0.0 {
-                        0.1
+                        0.05773502691896258
                     } else {
-                        ::lac_runtime::libm::sqrt(0.005358983848622454 - t4 * t4)
-                            + 0.02679491924311228
-                    }) * ::lac_runtime::sgn(t1) / 1.7320508075688772;
+                        0.5773502691896258
+                            * ::lac_runtime::libm::sqrt(0.005358983848622454 - t4 * t4)
+                            + 0.015470053837925159
+                    }) * ::lac_runtime::sgn(t1);
                 let o1 = t2
                     - (if -0.03660254037844386 + t5 <= 0.0 {
-                        1.7320508075688772 * t5
+                        t5
                     } else if 0.1 - t5 <= 0.0 {
-                        0.1
+                        0.05773502691896258
                     } else {
-                        0.02679491924311228
-                            + ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6)
-                    }) * ::lac_runtime::sgn(t2) / 1.7320508075688772;
+                        0.015470053837925159
+                            + 0.5773502691896258
+                                * ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6)
+                    }) * ::lac_runtime::sgn(t2);
                 ::nalgebra::SVector::<f64, 2>::from([o0, o1])
             },
         ]
@@ -473,24 +480,26 @@ pub robot Arm2SmoothExp {
         let t6 = t5 - 0.1;
         let t7 = t3
             - (if t5 - 0.03660254037844386 <= 0.0 {
-                1.7320508075688772 * t5
+                t5
             } else if 0.1 - t5 <= 0.0 {
-                0.1
+                0.05773502691896258
             } else {
-                ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6)
-                    + 0.02679491924311228
-            }) * ::lac_runtime::sgn(t3) / 1.7320508075688772;
+                0.5773502691896258
+                    * ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6)
+                    + 0.015470053837925159
+            }) * ::lac_runtime::sgn(t3);
         let t8 = ::lac_runtime::libm::fabs(t4);
         let t9 = -0.1 + t8;
         let t10 = t4
             - (if -0.03660254037844386 + t8 <= 0.0 {
-                1.7320508075688772 * t8
+                t8
             } else if 0.1 - t8 <= 0.0 {
-                0.1
+                0.05773502691896258
             } else {
-                0.02679491924311228
-                    + ::lac_runtime::libm::sqrt(0.005358983848622454 - t9 * t9)
-            }) * ::lac_runtime::sgn(t4) / 1.7320508075688772;
+                0.015470053837925159
+                    + 0.5773502691896258
+                        * ::lac_runtime::libm::sqrt(0.005358983848622454 - t9 * t9)
+            }) * ::lac_runtime::sgn(t4);
         let t11 = theta[0] - self.a1_hat;
         let t12 = theta[1] - self.a2_hat;
         let t13 = theta[2] - self.a3_hat;

@@ -343,16 +343,16 @@ impl<'a> CEmitter<'a> {
             };
             let _ = writeln!(s, "    {next}[{k}] = {value};");
         }
-        let _ = writeln!(s, "    int ok = lac_finite(u);");
+        let _ = writeln!(s, "    uint64_t bad = lac_nonfinite(u);");
         if n > 0 {
             let _ = writeln!(
                 s,
-                "    for (int k = 0; k < {n}; k++) {{\n        ok &= lac_finite({next}[k]);\n    }}"
+                "    for (int k = 0; k < {n}; k++) {{\n        bad |= lac_nonfinite({next}[k]);\n    }}"
             );
         }
         let _ = write!(
             s,
-            "    if (!ok) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        return self->u_held;\n    }}\n    u = lac_limit(u, self->limit);\n"
+            "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        return self->u_held;\n    }}\n    u = lac_limit(u, self->limit);\n"
         );
         if n > 0 {
             let _ = writeln!(
@@ -478,6 +478,11 @@ pub(crate) fn helpers(real: Real) -> String {
     };
     let (one, zero) = (lit(real, 1.0), lit(real, 0.0));
     let max = if r == "double" { "DBL_MAX" } else { "FLT_MAX" };
+    let (bits, shift) = if r == "double" {
+        ("uint64_t", "")
+    } else {
+        ("uint32_t", " << 32")
+    };
     format!(
         "/* sgn(x) with sgn(0) = 0; NaN stays NaN. */
 static inline {r} lac_sgn({r} x) {{ return x > {zero} ? {one} : (x < {zero} ? -{one} : x); }}
@@ -498,8 +503,18 @@ static inline int lac_clip({r} *u, {r} lo, {r} hi)
     return !inside;
 }}
 
-/* Whether x is finite. */
-static inline int lac_finite({r} x) {{ return (x >= -{max}) & (x <= {max}); }}
+/* The bits of x - x, the sign in bit 63: no bit but the sign set exactly when x is finite (x - x
+ * is +-0 then, NaN for an infinite or NaN x). OR them over every value and shift out the sign:
+ * one test for all, as the Rust guard does. */
+static inline uint64_t lac_nonfinite({r} x)
+{{
+    union {{
+        {r} x;
+        {bits} b;
+    }} v;
+    v.x = x - x;
+    return (uint64_t)v.b{shift};
+}}
 
 /* x saturated to +-limit (a limit of the type's largest value or beyond clamps nothing). */
 static inline {r} lac_limit({r} x, {r} limit)

@@ -306,17 +306,17 @@ impl<'a> RobotC<'a> {
         }
         let _ = writeln!(
             s,
-            "    int ok = 1;\n    for (int i = 0; i < {n}; i++) {{\n        ok &= lac_finite(u[i]);\n    }}"
+            "    uint64_t bad = 0;\n    for (int i = 0; i < {n}; i++) {{\n        bad |= lac_nonfinite(u[i]);\n    }}"
         );
         if m > 0 {
             let _ = writeln!(
                 s,
-                "    for (int k = 0; k < {m}; k++) {{\n        ok &= lac_finite(next[k]);\n    }}"
+                "    for (int k = 0; k < {m}; k++) {{\n        bad |= lac_nonfinite(next[k]);\n    }}"
             );
         }
         let _ = writeln!(
             s,
-            "    if (!ok) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        for (int i = 0; i < {n}; i++) {{\n            tau[i] = self->tau_held[i];\n        }}\n        return;\n    }}\n    for (int i = 0; i < {n}; i++) {{\n        u[i] = lac_limit(u[i], self->limit);\n    }}"
+            "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        for (int i = 0; i < {n}; i++) {{\n            tau[i] = self->tau_held[i];\n        }}\n        return;\n    }}\n    for (int i = 0; i < {n}; i++) {{\n        u[i] = lac_limit(u[i], self->limit);\n    }}"
         );
         if m > 0 {
             let _ = writeln!(

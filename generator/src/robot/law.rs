@@ -152,11 +152,13 @@ impl Arc {
     }
 }
 
-/// c_i(s) of eq. (79), piece by piece with its sign: √3·|s| up to κ = (√3−1)ε/2, where the
-/// line meets the arc tangentially; ε from |s| = ε on, where the arc ends; the arc
-/// b + √(r² − (|s| − ε)²) between. The pieces are [`Graph::select`]s, so the emitted code takes
-/// the square root only inside the transition band.
-pub fn c_of_s(g: &mut Graph, s: Id, eps: f64) -> Id {
+/// c_i(s)/√3 of eqs. (78)–(79), piece by piece with its sign: c(s) is √3·|s| up to
+/// κ = (√3−1)ε/2, where the line meets the arc tangentially; ε from |s| = ε on, where the arc
+/// ends; the arc b + √(r² − (|s| − ε)²) between. Each piece is divided by √3 here, exactly in
+/// the reals: the line becomes |s| itself, the plateau the constant ε/√3 and the arc
+/// b/√3 + √(r² − (|s| − ε)²)/√3, so the emitted code divides by nothing. The pieces are
+/// [`Graph::select`]s, so it takes the square root only inside the transition band.
+pub fn c_over_root3(g: &mut Graph, s: Id, eps: f64) -> Id {
     let r3 = 3f64.sqrt();
     let consts = Arc::new(eps);
     let a = g.call(Fun::Abs, s);
@@ -167,16 +169,17 @@ pub fn c_of_s(g: &mut Graph, s: Id, eps: f64) -> Id {
     let r2 = g.constant(consts.r2);
     let inside = g.sub(r2, d2);
     let root = g.call(Fun::Sqrt, inside);
-    let bb = g.constant(consts.b);
-    let arc = g.add(bb, root);
-    let c3 = g.constant(r3);
-    let line = g.mul(c3, a);
+    let inv_r3 = g.constant(1.0 / r3);
+    let scaled = g.mul(inv_r3, root);
+    let bb = g.constant(consts.b / r3);
+    let arc = g.add(bb, scaled);
     // |s| ≥ ε ⇔ ε − |s| ≤ 0: the plateau; otherwise the arc.
     let past = g.sub(e, a);
-    let outer = g.select(past, e, arc);
+    let plateau = g.constant(eps / r3);
+    let outer = g.select(past, plateau, arc);
     // |s| ≤ κ ⇔ |s| − κ ≤ 0: the line.
     let within = g.sub(a, k);
-    let mag = g.select(within, line, outer);
+    let mag = g.select(within, a, outer);
     let sg = g.call(Fun::Sgn, s);
     g.mul(sg, mag)
 }
@@ -351,13 +354,6 @@ impl BoundaryLayer {
         }
         out
     }
-}
-
-/// c(s)/√3 of eq. (78)–(79).
-fn c_over_root3(g: &mut Graph, s: Id, eps: f64) -> Id {
-    let c = c_of_s(g, s, eps);
-    let r3 = g.constant(3f64.sqrt());
-    g.div(c, r3)
 }
 
 /// Joint i's layer state u_i = Estimate(i) and its rate
