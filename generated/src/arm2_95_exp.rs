@@ -297,6 +297,7 @@ pub robot Arm2SmoothExp {
     /// counts it, and the last accepted τ is returned, so the actuators hold their command as
     /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
     /// to ±[`Self::limit`].
+    #[inline]
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn step(
         &mut self,

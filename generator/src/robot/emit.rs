@@ -337,6 +337,9 @@ impl<'a> RobotEmitter<'a> {
             doc.push_str("\n#[doc = \"\"]\n#[doc = \" Each estimate whose parameters have declared ranges is then projected into the box its \
                  target lies in (the update's projection: V' with it is at most V' without).\"]");
         }
+        // `#[inline]`, as a controller's `step`: a control loop that calls it can keep the
+        // estimates in registers across samples.
+        doc.push_str("\n#[inline]");
         self.method(
             &doc,
             &format!(
