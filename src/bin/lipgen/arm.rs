@@ -6,13 +6,15 @@ use lac_verify::arm::{ArmSetup, simulate_with};
 use lac_verify::robot::Hardware;
 use lac_verify::simulate::number;
 
-use crate::{Failure, SimArgs, fixed, plot, shown, true_theta};
+use crate::machine::{Format, SimKind, Simulated};
+use crate::{Failure, SimArgs, fixed, plot, say, shown, true_theta};
 
 /// Simulates the compiled manipulator `c` of `file` as `args` say.
 pub fn simulate(
     file: &str,
     c: &lac_generator::robot::CompiledRobot,
     args: &SimArgs,
+    format: Format,
 ) -> Result<(), Failure> {
     let r = &c.robot;
     let theta = true_theta(&r.params, r.truth.clone(), &args.theta).map_err(Failure::Usage)?;
@@ -52,16 +54,58 @@ pub fn simulate(
     } else {
         String::new()
     };
-    println!(
-        "simulating `{}` ({} joints) from rest along its desired trajectory: truth ({}), dt = {} s, {} s{sensor}{lag}",
-        r.name,
-        r.n,
-        shown(&r.params, &setup.theta),
-        number(args.dt),
-        number(args.time)
+    say(
+        format,
+        format!(
+            "simulating `{}` ({} joints) from rest along its desired trajectory: truth ({}), dt = {} s, {} s{sensor}{lag}",
+            r.name,
+            r.n,
+            shown(&r.params, &setup.theta),
+            number(args.dt),
+            number(args.time)
+        ),
     );
     let start = std::time::Instant::now();
     let run = simulate_with(c, &setup, |_, _| {}).map_err(Failure::Usage)?;
+    let fields: Vec<String> = c.law.estimates.iter().map(|e| e.field.clone()).collect();
+    if format != Format::Human {
+        let params: Vec<String> = r.params.iter().map(|p| p.name.to_string()).collect();
+        crate::machine::simulated(
+            format,
+            &Simulated {
+                file: file.to_owned(),
+                name: r.name.to_string(),
+                theta: params
+                    .into_iter()
+                    .zip(setup.theta.iter().copied())
+                    .collect(),
+                dt: args.dt,
+                time: args.time,
+                seconds: start.elapsed().as_secs_f64(),
+                samples: run.t.len(),
+                diverged: run.diverged.as_ref().map(|d| (d.t, d.what.clone())),
+                estimates: fields
+                    .iter()
+                    .zip(&run.estimates)
+                    .filter_map(|(n, tr)| tr.last().map(|v| (n.clone(), *v)))
+                    .collect(),
+                kind: SimKind::Robot {
+                    after: args.time / 2.0,
+                    joints: (0..r.n)
+                        .map(|i| {
+                            let after = args.time / 2.0;
+                            (
+                                run.max_error(i, after),
+                                run.rms_error(i, after),
+                                run.max_torque(i),
+                            )
+                        })
+                        .collect(),
+                },
+            },
+        )?;
+        return write_files(file, c, &run, args, format);
+    }
     println!(
         "    {} samples in {:.2} s",
         run.t.len(),
@@ -86,19 +130,31 @@ pub fn simulate(
             .collect();
         println!("    estimates at the end: {}", last.join(", "));
     }
+    write_files(file, c, &run, args, format)
+}
+
+/// The `--csv` and `--plot` files of a run, each announced as `format` says.
+fn write_files(
+    file: &str,
+    c: &lac_generator::robot::CompiledRobot,
+    run: &lac_verify::robot::Run,
+    args: &SimArgs,
+    format: Format,
+) -> Result<(), Failure> {
     if let Some(path) = &args.csv {
         let fields: Vec<String> = c.law.estimates.iter().map(|e| e.field.clone()).collect();
-        super::csv::robot(&run, &fields, path)?;
-        println!("    wrote {}", path.display());
+        super::csv::robot(run, &fields, path)?;
+        say(format, format!("    wrote {}", path.display()));
     }
     if let Some(path) = &args.plot {
+        let names: Vec<String> = c.law.estimates.iter().map(|e| e.symbol.clone()).collect();
         plot::arm(
-            &run,
+            run,
             &names,
-            &format!("{} — closed loop, {file}", r.name),
+            &format!("{} — closed loop, {}", c.robot.name, file),
             path,
         )?;
-        println!("    wrote {}", path.display());
+        say(format, format!("    wrote {}", path.display()));
     }
     Ok(())
 }

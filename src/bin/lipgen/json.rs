@@ -1,78 +1,109 @@
-//! `lipgen verify --format json`: one JSON document for CI, on standard output once every
-//! claim is decided; the exit status is the human format's. The schema (README,
-//! "Verification"):
-//!
-//! ```text
-//! { "spec": file, "name": controller or robot,
-//!   "proved": n, "refuted": n, "unknown": n,
-//!   "claims": [ { "name", "line", "column", "claim" (the inequality in words),
-//!                 "form": "derivative" | "two-point", "method": "z3" | "intervals" |
-//!                 "search" | null, "time_ms", "verdict": "proved" | "refuted" | "unknown",
-//!                 "why": reason (unknown only),
-//!                 "counterexample": { "x": {name: value}, "theta": {…}, "theta_bar": {…},
-//!                                     "lhs", "rhs", "note", "derivative" } (refuted only) } ],
-//!   "sampled": (with --dt only) { "dt", "passed",
-//!               "scenarios": [ { "scenario", "passed", "failure", "k_eff" } ],
-//!               "searched", "largest_passing_dt", "smallest_failing_dt", "predicted_dt",
-//!               "suggestion": { "eps": [..], "line", "replace", "with" } or null } }
-//! ```
-//!
-//! With `--dt`, a loop that fails at T makes the status 1, as in the human format.
+//! `--format json`: one JSON document on standard output once the command is done
+//! ([`crate::machine`]); the exit status is the human format's. The schemas are the README's
+//! ("Machine-readable output"), which `tests/lipgen_formats.rs` checks member by member.
 //!
 //! Numbers are f64 at round-trip precision; a non-finite one is written as a string.
 
-use std::path::Path;
-
 use lac_verify::claim::Form;
-use lac_verify::prove::{Budget, Counterexample, Outcome, Verdict, check, problem};
+use lac_verify::prove::{Counterexample, Outcome, Verdict};
 use serde_json::{Map, Value, json};
 
-use super::{DeployArgs, ProofArgs, Status, conclude, read_source, sampled, with_sampled_spec};
+use crate::machine::{CheckOutcome, Decided, SimKind, Simulated};
 
-/// Decides every claim (and with `--dt` runs the sampled-data check) and prints the document;
-/// the status as `verify`'s.
-pub fn verify(spec: &Path, args: &ProofArgs, deploy: &DeployArgs) -> Result<Status, String> {
-    let source = read_source(spec)?;
-    let file = spec.display().to_string();
-    let (name, pb) = problem(&file, &source).map_err(|d| d.to_string())?;
-    let budget = Budget {
-        z3_timeout_ms: args.timeout_ms,
-        ..Budget::default()
-    };
-    let verdicts: Vec<Verdict> = pb.claims.iter().map(|c| check(&pb, c, budget)).collect();
-    let count = |f: fn(&Outcome) -> bool| verdicts.iter().filter(|v| f(&v.outcome)).count();
+/// The document of `verify`: the counts, a record per claim, and `sampled` with `--dt`.
+pub fn verify(d: &Decided) -> Value {
+    let count = |f: fn(&Outcome) -> bool| d.verdicts.iter().filter(|v| f(&v.outcome)).count();
     let mut doc = json!({
-        "spec": file,
-        "name": name,
+        "spec": d.file,
+        "name": d.name,
         "proved": count(Outcome::is_proved),
         "refuted": count(Outcome::is_refuted),
         "unknown": count(Outcome::is_unknown),
-        "claims": verdicts.iter().map(record).collect::<Vec<_>>(),
+        "claims": d.verdicts.iter().map(record).collect::<Vec<_>>(),
     });
-    let mut loop_passed = true;
-    if let Some(dt) = deploy.dt {
-        let part = with_sampled_spec(spec, |_, source, s| {
-            let a = sampled::assess(s, dt, deploy.max_dt, deploy.progress)?;
-            loop_passed = a.at.passed();
-            Ok(sampled::json(source, s, dt, &a))
-        })?;
-        doc["sampled"] = part;
+    if let Some(s) = &d.sampled {
+        doc["sampled"] = s.json.clone();
     }
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?
-    );
-    let proved: Vec<String> = verdicts
-        .iter()
-        .filter(|v| v.outcome.is_proved())
-        .map(|v| v.claim.name.clone())
-        .collect();
-    let (refuted, unknown): (Vec<Verdict>, Vec<Verdict>) = verdicts
-        .into_iter()
-        .filter(|v| !v.outcome.is_proved())
-        .partition(|v| v.outcome.is_refuted());
-    let status = conclude(&file, &proved, &refuted, &unknown, args.allow_unknown);
-    Ok(if loop_passed { status } else { Status::Refuted })
+    doc
+}
+
+/// The document of `check`: the law, or every mistake at its line and column.
+pub fn check(file: &str, c: &CheckOutcome) -> Value {
+    match c {
+        Ok(c) => json!({
+            "spec": file,
+            "name": c.name,
+            "ok": true,
+            "law": c.law,
+            "derived": c.derived.iter().map(|(n, l)| json!({"name": n, "bound": l})).collect::<Vec<_>>(),
+            "warnings": c.warnings,
+            "errors": [],
+        }),
+        Err(d) => json!({
+            "spec": file,
+            "name": null,
+            "ok": false,
+            "law": [],
+            "derived": [],
+            "warnings": [],
+            "errors": d.items.iter().map(|(line, column, message)| json!({
+                "line": line, "column": column, "message": message,
+            })).collect::<Vec<_>>(),
+        }),
+    }
+}
+
+/// The document of `simulate`: the setup, whether and where the loop left the reals, the
+/// final estimates, and the controller's or the robot's figures.
+pub fn simulate(s: &Simulated) -> Value {
+    let named = |vs: &[(String, f64)]| -> Value {
+        Value::Object(vs.iter().map(|(n, v)| (n.clone(), number(*v))).collect())
+    };
+    let opt = |v: Option<f64>| v.map_or(Value::Null, number);
+    let mut doc = json!({
+        "spec": s.file,
+        "name": s.name,
+        "theta": named(&s.theta),
+        "dt": number(s.dt),
+        "time": number(s.time),
+        "seconds": number(s.seconds),
+        "samples": s.samples,
+        "diverged": s.diverged.as_ref().map_or(Value::Null, |(t, what)| json!({"t": number(*t), "what": what})),
+        "estimates": named(&s.estimates),
+    });
+    match &s.kind {
+        SimKind::Controller {
+            e0,
+            v_first,
+            v_last,
+            max_rise,
+            tail,
+            band,
+        } => {
+            doc["kind"] = json!("controller");
+            doc["e0"] = opt(*e0);
+            doc["v_first"] = opt(*v_first);
+            doc["v_last"] = opt(*v_last);
+            doc["max_rise"] = opt(*max_rise);
+            doc["tail_max_abs_e"] = opt(*tail);
+            doc["band"] = band.map_or(Value::Null, |b| {
+                json!({
+                    "eps": number(b.eps),
+                    "entered_at": opt(b.entered),
+                    "closest": b.closest.map_or(Value::Null, |(m, t)| json!({"abs_e": number(m), "t": number(t)})),
+                })
+            });
+        }
+        SimKind::Robot { after, joints } => {
+            doc["kind"] = json!("robot");
+            doc["after"] = number(*after);
+            doc["joints"] = joints
+                .iter()
+                .map(|(e, rms, tau)| json!({"max_abs_error": opt(*e), "rms_error": opt(*rms), "max_abs_torque": opt(*tau)}))
+                .collect();
+        }
+    }
+    doc
 }
 
 fn record(v: &Verdict) -> Value {

@@ -11,17 +11,24 @@
 //! - `lipgen run SPEC -o FILE --plot out.svg`: all three, the main job, with `verify`'s exit
 //!   status.
 //!
+//! `check`, `verify` and `simulate` take `--format human|json|junit` ([`machine`]): one JSON
+//! document or one JUnit report on standard output, the same exit status.
+//!
 //! Any other failure (a spec that does not compile, a file that cannot be read) exits 1; a
 //! mistake on the command line exits 64, so that 2 always means "unknown".
 
 mod arm;
 mod bounds;
+mod cases;
 mod csv;
 mod guarantee;
 mod json;
+mod junit;
+mod machine;
 mod plot;
 mod progress;
 mod sampled;
+mod xml;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -29,6 +36,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use lac_generator::Options;
 use lac_generator::model::Real;
+use machine::Format;
 
 #[derive(Parser)]
 #[command(
@@ -62,6 +70,9 @@ enum Command {
     Check {
         /// The spec file (`.lac`).
         spec: PathBuf,
+        /// `human`: the law; `json`: one document; `junit`: one test case, `compiles`.
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
     },
     /// Prove or refute every bound of a spec (z3, then intervals); exit 0 only if all are proved.
     #[command(after_help = EXIT_STATUS)]
@@ -71,9 +82,10 @@ enum Command {
         #[command(flatten)]
         proof: ProofArgs,
         /// `human`: the table as claims are decided; `json`: one document on standard output
-        /// when all are (its schema: README, "Verification").
-        #[arg(long, value_parser = ["human", "json"], default_value = "human")]
-        format: String,
+        /// when all are (its schema: README, "Machine-readable output"); `junit`: a JUnit
+        /// report, a test case per claim (unknown ones as errors, never passes).
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
         #[command(flatten)]
         deploy: DeployArgs,
     },
@@ -92,6 +104,10 @@ enum Command {
         spec: PathBuf,
         #[command(flatten)]
         sim: SimArgs,
+        /// `human`: the summary; `json`: one document; `junit`: the loop's outcomes as test
+        /// cases (the exit status of a run that completes stays 0).
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
     },
     /// Generate, verify and simulate: the whole job on one spec, with a report.
     #[command(after_help = EXIT_STATUS)]
@@ -280,13 +296,17 @@ fn run(command: Command) -> Result<Status, Failure> {
         Command::Generate {
             spec, output, real, ..
         } => Ok(generate(&spec, output, true, real)?),
-        Command::Check { spec } => Ok(generate(&spec, None, false, None)?),
+        Command::Check {
+            spec,
+            format: Format::Human,
+        } => Ok(generate(&spec, None, false, None)?),
+        Command::Check { spec, format } => Ok(machine::check_spec(&spec, format)?),
         Command::Verify {
             spec,
             proof,
             format,
             deploy,
-        } if format == "json" => Ok(json::verify(&spec, &proof, &deploy)?),
+        } if format != Format::Human => Ok(machine::verify(&spec, &proof, &deploy, format)?),
         Command::Verify {
             spec,
             proof,
@@ -310,7 +330,9 @@ fn run(command: Command) -> Result<Status, Failure> {
                 _ => Status::Refuted,
             })
         }
-        Command::Simulate { spec, sim } => simulate(&spec, &sim).map(|()| Status::Success),
+        Command::Simulate { spec, sim, format } => {
+            simulate(&spec, &sim, format).map(|()| Status::Success)
+        }
         Command::Run {
             spec,
             output,
@@ -321,7 +343,7 @@ fn run(command: Command) -> Result<Status, Failure> {
             println!();
             let verified = verify(&spec, &proof);
             println!();
-            simulate(&spec, &sim)?;
+            simulate(&spec, &sim, Format::Human)?;
             Ok(verified?)
         }
     }
@@ -555,13 +577,13 @@ fn place(file: &str, claim: &lac_verify::claim::Claim) -> String {
 }
 
 /// `lipgen simulate`: the closed loop through the law's IR, with a summary and a figure.
-fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
+fn simulate(spec: &Path, args: &SimArgs, format: Format) -> Result<(), Failure> {
     use lac_verify::simulate::{Setup, number, simulate_with};
     let source = read_source(spec)?;
     let file = spec.display().to_string();
     if lac_generator::robot::is_robot(&source) {
         let c = lac_generator::robot::compile_str(&file, &source).map_err(|d| d.to_string())?;
-        return arm::simulate(&file, &c, args);
+        return arm::simulate(&file, &c, args, format);
     }
     let compiled = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
     let model = &compiled.model;
@@ -599,29 +621,63 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
     setup
         .steps()
         .map_err(|e| Failure::Usage(format!("--time, --dt: {e}")))?;
-    println!(
-        "simulating `{}`: θ = ({}), dt = {} s, {} s{}",
-        model.name,
-        shown(&model.params, &setup.theta),
-        number(args.dt),
-        number(args.time),
-        sensor_text(&setup.sensor)
+    say(
+        format,
+        format!(
+            "simulating `{}`: θ = ({}), dt = {} s, {} s{}",
+            model.name,
+            shown(&model.params, &setup.theta),
+            number(args.dt),
+            number(args.time),
+            sensor_text(&setup.sensor)
+        ),
     );
     let start = std::time::Instant::now();
     let mut meter = progress::Meter::new(args.progress, args.time);
     let result = simulate_with(&compiled, &setup, |p| meter.update(p));
     meter.finish();
     let result = result?;
-    report(&result, start.elapsed().as_secs_f64());
+    let fields: Vec<String> = compiled
+        .law
+        .estimates
+        .iter()
+        .map(|e| e.field.clone())
+        .collect();
+    if format == Format::Human {
+        report(&result, start.elapsed().as_secs_f64());
+    } else {
+        let sm = &result.summary;
+        let names: Vec<String> = model.params.iter().map(|p| p.name.to_string()).collect();
+        machine::simulated(
+            format,
+            &machine::Simulated {
+                file: file.clone(),
+                name: model.name.to_string(),
+                theta: names.into_iter().zip(setup.theta.iter().copied()).collect(),
+                dt: args.dt,
+                time: args.time,
+                seconds: start.elapsed().as_secs_f64(),
+                samples: sm.samples,
+                diverged: result.diverged.as_ref().map(|d| (d.t, d.what.clone())),
+                estimates: fields.iter().cloned().zip(sm.estimates.clone()).collect(),
+                kind: machine::SimKind::Controller {
+                    e0: sm.e0,
+                    v_first: sm.v_first,
+                    v_last: sm.v_last,
+                    max_rise: sm.max_rise,
+                    tail: sm.tail_error,
+                    band: result.eps.map(|eps| machine::Band {
+                        eps,
+                        entered: result.entered(),
+                        closest: result.closest(),
+                    }),
+                },
+            },
+        )?;
+    }
     if let Some(path) = &args.csv {
-        let fields: Vec<String> = compiled
-            .law
-            .estimates
-            .iter()
-            .map(|e| e.field.clone())
-            .collect();
         csv::controller(&result, &fields, path)?;
-        println!("    wrote {}", path.display());
+        say(format, format!("    wrote {}", path.display()));
     }
     if let Some(path) = &args.plot {
         plot::run(
@@ -629,9 +685,19 @@ fn simulate(spec: &Path, args: &SimArgs) -> Result<(), Failure> {
             &format!("{} — closed loop, {file}", model.name),
             path,
         )?;
-        println!("    wrote {}", path.display());
+        say(format, format!("    wrote {}", path.display()));
     }
     Ok(())
+}
+
+/// A line for a person: on standard output in the human format, else on standard error (the
+/// machine formats keep standard output to their document).
+fn say(format: Format, text: String) {
+    if format == Format::Human {
+        println!("{text}");
+    } else {
+        eprintln!("{text}");
+    }
 }
 
 /// `name = value, …` of the true parameters, for a run's header.
