@@ -5,6 +5,8 @@
 use std::path::Path;
 use std::process::Command;
 
+use lac_generator::diag::short;
+
 fn lipgen(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_lipgen"))
         .args(args)
@@ -71,7 +73,7 @@ fn a_spec_with_mistakes_exits_non_zero_reports_each_at_its_place_and_writes_noth
         "tests/specs/mistakes.lac:8:22: error: ε must be > 0, found -1",
     ] {
         assert!(
-            stderr.contains(expected),
+            short(&stderr).contains(expected),
             "missing {expected:?} in:\n{stderr}"
         );
     }
@@ -97,7 +99,8 @@ fn verify_proves_a_paper_controller_and_refutes_a_wrong_bound() {
     assert!(out.contains("2 refuted"), "{out}");
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(
-        err.contains("tests/specs/half_bound.lac:7:44: error: bound `stribeck.h[0].w` is refuted"),
+        short(&err)
+            .contains("tests/specs/half_bound.lac:7:44: error: bound `stribeck.h[0].w` is refuted"),
         "{err}"
     );
     // (62) still holds here (g(x, 0) = 0 and |h| ≤ h̄ = 1, whatever ℓ), and the message says so.
@@ -120,7 +123,7 @@ fn an_unknown_bound_exits_2_unless_allowed_and_is_listed_either_way() {
     assert_eq!(strict.status.code(), Some(2), "{out}");
     let err = String::from_utf8_lossy(&strict.stderr);
     assert!(
-        err.contains(&format!("{spec}:8:48: error: bound `nl.a` is unknown")),
+        short(&err).contains(&format!("{spec}:8:48: error: bound `nl.a` is unknown")),
         "{err}"
     );
 
@@ -129,7 +132,7 @@ fn an_unknown_bound_exits_2_unless_allowed_and_is_listed_either_way() {
     let err = String::from_utf8_lossy(&allowed.stderr);
     for (at, name) in [("8:48", "nl.a"), ("8:19", "nl: θ = 0")] {
         assert!(
-            err.contains(&format!("{spec}:{at}: warning: bound `{name}` is unknown")),
+            short(&err).contains(&format!("{spec}:{at}: warning: bound `{name}` is unknown")),
             "{err}"
         );
     }
@@ -258,7 +261,7 @@ fn generate_lang_c_writes_the_checked_in_header_and_source() {
     assert_eq!(run.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(
-        stderr.contains("arm2_95.lac:4:11: error: C output is for controller specs"),
+        short(&stderr).contains("arm2_95.lac:4:11: error: C output is for controller specs"),
         "{stderr}"
     );
     assert_eq!(std::fs::read_dir(&robot).unwrap().count(), 0);

@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
+use lac_generator::diag::short;
+
 const SHAFT: &str = "generated/specs/stribeck_53.lac";
 
 fn lipgen(args: &[&str]) -> Output {
@@ -292,7 +294,7 @@ fn a_spec_that_is_not_utf8_is_located_by_every_command() {
         let (_, stderr) = text(&out);
         assert_eq!(out.status.code(), Some(1), "{cmd}: {stderr}");
         assert!(
-            stderr.contains(&format!(
+            short(&stderr).contains(&format!(
                 "{path}:6:14: error: the spec is not UTF-8 text: byte 0xe9"
             )),
             "{cmd}: {stderr}"

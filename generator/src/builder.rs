@@ -12,7 +12,7 @@
 //! becomes `x.rs` in the output directory — and with [`Builder::c_output`] also `x.h` and
 //! `x.c`, the C99 of a controller spec ([`crate::emit_c`]) for a `cc` build next to it; Cargo
 //! reruns the build when a spec changes; a spec with mistakes fails the build with
-//! `file:line:col: error: …` for every one of them.
+//! a rustc-style error for every one of them (` --> file:line:col`, the line, a caret).
 
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -1,5 +1,19 @@
 //! Errors for a person: every mistake of a spec at once, each at its token, rendered as
-//! `file:line:col: error: …` with the offending line (files) or as `compile_error!` (proc macro).
+//! rustc renders its own (files: [`render`]) or as `compile_error!` (proc macro):
+//!
+//! ```text
+//! error: bound `stribeck.h[0].w` is refuted: |∂h[0]/∂w| ≤ L fails at v = 1.5, w = 0, w̄ = 0.1
+//!  --> specs/shaft.lac:7:44
+//!   |
+//! 7 |         bounds g: [{fc: 1}, {fs: 1}], h: [{w: v^2 / 2}, {w: v^2 / 2}], hbar: 1;
+//!   |                                            ^^^^^^^ the bound declared here
+//!   |
+//!   = note: the derivative bounded: |sgn(v)·(v²·exp(−v²·w))| ≤ v²/2
+//!   = help: …
+//! ```
+//!
+//! The layout is annotate-snippets', the renderer rustc and cargo use, so a `build.rs` failure
+//! reads like the compiler's errors around it.
 
 use std::fmt;
 
@@ -52,6 +66,8 @@ pub struct Diagnostics {
     pub file: String,
     /// `(line, column, message)`, 1-based, in source order.
     pub items: Vec<(usize, usize, String)>,
+    /// How many characters each item's token spans on its line (at least 1), for the carets.
+    widths: Vec<usize>,
     /// The source, to show the offending lines.
     source: String,
 }
@@ -62,15 +78,22 @@ impl Diagnostics {
         let mut items: Vec<_> = err
             .into_iter()
             .map(|e| {
-                let start = e.span().start();
-                (start.line.max(1), start.column + 1, e.to_string())
+                let (start, end) = (e.span().start(), e.span().end());
+                let width = if end.line == start.line && end.column > start.column {
+                    end.column - start.column
+                } else {
+                    1
+                };
+                ((start.line.max(1), start.column + 1, e.to_string()), width)
             })
             .collect();
         items.sort();
-        items.dedup();
+        items.dedup_by(|a, b| a.0 == b.0);
+        let (items, widths) = items.into_iter().unzip();
         Diagnostics {
             file: file.to_owned(),
             items,
+            widths,
             source: source.to_owned(),
         }
     }
@@ -82,9 +105,135 @@ impl Diagnostics {
         Diagnostics {
             file: file.to_owned(),
             items: vec![(line, col, message)],
+            widths: vec![1],
             source: source.to_owned(),
         }
     }
+}
+
+/// How serious a [`Diagnostic`] is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    /// Fails the build or the command.
+    Error,
+    /// Reported, and let pass.
+    Warning,
+}
+
+/// One message at a place of a spec, with what to show under it: the rustc layout of
+/// [`render`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// Error or warning.
+    pub severity: Severity,
+    /// The headline, `error: {message}`.
+    pub message: String,
+    /// 1-based line; 0 for a message with no place in the spec (no snippet is shown).
+    pub line: usize,
+    /// 1-based column, in characters.
+    pub column: usize,
+    /// How many characters the carets underline (at least 1).
+    pub width: usize,
+    /// The label beside the carets.
+    pub label: Option<String>,
+    /// `= note: …` lines: facts about the failure.
+    pub notes: Vec<String>,
+    /// `= help: …` lines: what to write or do instead.
+    pub help: Vec<String>,
+}
+
+impl Diagnostic {
+    /// An error at `line:column` with nothing under it yet.
+    pub fn error(line: usize, column: usize, message: impl Into<String>) -> Self {
+        Diagnostic {
+            severity: Severity::Error,
+            message: message.into(),
+            line,
+            column,
+            width: 1,
+            label: None,
+            notes: Vec::new(),
+            help: Vec::new(),
+        }
+    }
+}
+
+/// `d` rendered as rustc renders its diagnostics (through annotate-snippets, plain text):
+/// the headline, ` --> file:line:col`, the source line with carets under the span and the
+/// label, then the notes and the help. A place outside `source` shows the location alone.
+pub fn render(file: &str, source: &str, d: &Diagnostic) -> String {
+    use annotate_snippets::{Level, Renderer, Snippet};
+    let level = match d.severity {
+        Severity::Error => Level::Error,
+        Severity::Warning => Level::Warning,
+    };
+    let text = d
+        .line
+        .checked_sub(1)
+        .and_then(|i| source.split('\n').nth(i))
+        .map(|l| l.strip_suffix('\r').unwrap_or(l));
+    let mut message = level.title(&d.message);
+    let origin;
+    match text {
+        Some(text) => {
+            let span = char_span(text, d.column, d.width);
+            let mut mark = level.span(span);
+            if let Some(label) = &d.label {
+                mark = mark.label(label);
+            }
+            message = message.snippet(
+                Snippet::source(text)
+                    .line_start(d.line)
+                    .origin(file)
+                    .annotation(mark),
+            );
+        }
+        None => {
+            origin = located(file, d.line, d.column);
+            message = message.footer(Level::Note.title(&origin));
+        }
+    }
+    for note in &d.notes {
+        message = message.footer(Level::Note.title(note));
+    }
+    for help in &d.help {
+        message = message.footer(Level::Help.title(help));
+    }
+    Renderer::plain().render(message).to_string()
+}
+
+/// The one-line form of every diagnostic in rendered `text`, `file:line:col: error: message`
+/// (each a headline directly followed by its ` --> ` line), one per line: what cargo's
+/// `--message-format short` shows, for logs and for tests that look for a message at a place.
+pub fn short(text: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let items: Vec<String> = lines
+        .windows(2)
+        .filter_map(|w| {
+            let at = w[1].trim_start().strip_prefix("--> ")?;
+            let (level, message) = w[0].split_once(": ")?;
+            matches!(level, "error" | "warning").then(|| format!("{at}: {level}: {message}"))
+        })
+        .collect();
+    items.join("\n")
+}
+
+/// `at file:line:col` (or `in file`) for a message whose place the source does not show.
+fn located(file: &str, line: usize, column: usize) -> String {
+    if line == 0 {
+        format!("in {file}")
+    } else {
+        format!("at {file}:{line}:{column}")
+    }
+}
+
+/// The byte range of `width` characters from 1-based character `column` of `line`, clamped
+/// to the line (a column past its end marks the end).
+fn char_span(line: &str, column: usize, width: usize) -> std::ops::Range<usize> {
+    let byte = |k: usize| line.char_indices().nth(k).map_or(line.len(), |(b, _)| b);
+    let start = byte(column.saturating_sub(1));
+    let end = byte(column.saturating_sub(1) + width.max(1));
+    start..end.max(start)
 }
 
 /// A spec file's bytes as text, or the error at the first byte that is not UTF-8 (its line, and
@@ -116,20 +265,12 @@ pub fn decode(file: &str, bytes: Vec<u8>) -> Result<String, Diagnostics> {
 
 impl fmt::Display for Diagnostics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, (line, col, msg)) in self.items.iter().enumerate() {
-            if i > 0 {
-                writeln!(f)?;
-            }
-            writeln!(f, "{}:{line}:{col}: error: {msg}", self.file)?;
-            if let Some(text) = self.source.lines().nth(line - 1) {
-                let pad = text
-                    .chars()
-                    .take(col - 1)
-                    .map(|c| if c == '\t' { '\t' } else { ' ' });
-                writeln!(f, "    | {text}")?;
-                write!(f, "    | {}^", pad.collect::<String>())?;
-                writeln!(f)?;
-            }
+        for ((line, col, msg), width) in self.items.iter().zip(&self.widths) {
+            let d = Diagnostic {
+                width: *width,
+                ..Diagnostic::error(*line, *col, msg.clone())
+            };
+            writeln!(f, "{}\n", render(&self.file, &self.source, &d))?;
         }
         let n = self.items.len();
         write!(
@@ -310,7 +451,11 @@ mod tests {
         let (line, col, msg) = &d.items[0];
         assert_eq!((*line, *col), (2, 14), "{msg}");
         assert!(msg.contains("0xff"), "{msg}");
-        assert!(d.to_string().starts_with("x.lac:2:14: error: "), "{d}");
+        assert!(
+            d.to_string().starts_with("error: the spec is not UTF-8"),
+            "{d}"
+        );
+        assert!(d.to_string().contains("\n --> x.lac:2:14\n"), "{d}");
         assert_eq!(decode("x.lac", b"ok".to_vec()).unwrap(), "ok");
     }
 
@@ -318,5 +463,67 @@ mod tests {
     fn suggests_near_names_only() {
         assert_eq!(suggest("fcc", ["fc", "fs", "w"]), Some("fc"));
         assert_eq!(suggest("velocity", ["fc", "fs", "w"]), None);
+    }
+}
+
+#[cfg(test)]
+mod render_tests {
+    use super::*;
+
+    #[test]
+    fn renders_as_rustc_does() {
+        let source = "line one\n  let x = bad + 1;\n";
+        let mut d = Diagnostic::error(2, 11, "unknown name `bad`");
+        d.width = 3;
+        d.label = Some("not declared".into());
+        d.notes.push("names are declared in `signals`".into());
+        d.help.push("write `good`".into());
+        assert_eq!(
+            render("f.lac", source, &d),
+            "error: unknown name `bad`\n --> f.lac:2:11\n  |\n2 |   let x = bad + 1;\n  |           ^^^ not declared\n  |\n  = note: names are declared in `signals`\n  = help: write `good`"
+        );
+    }
+
+    #[test]
+    fn carets_count_characters_not_bytes() {
+        let d = Diagnostic {
+            width: 2,
+            ..Diagnostic::error(1, 6, "here")
+        };
+        let shown = render("f.lac", "θ̂ = ab;", &d);
+        assert!(shown.contains(" --> f.lac:1:6\n"), "{shown}");
+        // θ̂ is two characters (θ and the combining hat), one column wide to the eye: `ab`,
+        // the 6th and 7th characters, are underlined at the 5th and 6th columns of the text.
+        let lines: Vec<&str> = shown.lines().collect();
+        assert_eq!(lines[3], "1 | θ̂ = ab;", "{shown}");
+        assert_eq!(lines[4], "  |     ^^", "{shown}");
+    }
+
+    #[test]
+    fn the_short_form_pairs_each_headline_with_its_place() {
+        let source = "a\nb\nc\nd\ne\nf\ng\nh\ni\nj\nk\n";
+        let text = format!(
+            "{}\n\n{}",
+            render("f.lac", source, &Diagnostic::error(2, 1, "first: x")),
+            render(
+                "f.lac",
+                source,
+                &Diagnostic {
+                    severity: Severity::Warning,
+                    ..Diagnostic::error(11, 1, "second")
+                }
+            )
+        );
+        assert_eq!(
+            short(&text),
+            "f.lac:2:1: error: first: x\nf.lac:11:1: warning: second"
+        );
+        assert_eq!(short("error: no place\n = note: x"), "");
+    }
+
+    #[test]
+    fn a_place_past_the_source_is_named_without_a_snippet() {
+        let shown = render("f.lac", "x", &Diagnostic::error(9, 1, "past the end"));
+        assert_eq!(shown, "error: past the end\n = note: at f.lac:9:1");
     }
 }

@@ -1,7 +1,10 @@
 //! The `build.rs` path: a good spec becomes `<stem>.rs` in the output directory; a spec with
-//! mistakes fails with `file:line:col: error: …` for each one and writes nothing.
+//! mistakes fails with a rustc-style error (` --> file:line:col`, the line, a caret) for each
+//! one and writes nothing.
 
 use std::path::PathBuf;
+
+use lac_generator::diag::short;
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
@@ -58,13 +61,13 @@ fn good_and_bad_specs() {
     let text = err.to_string();
     let bad = dir.join("bad.lac").display().to_string();
     assert!(
-        text.contains(&format!(
+        short(&text).contains(&format!(
             "{bad}:5:19: error: unknown name `x3`; did you mean `x1`?"
         )),
         "{text}"
     );
     assert!(
-        text.contains(&format!("{bad}:6:22: error: ε must be > 0, found 0")),
+        short(&text).contains(&format!("{bad}:6:22: error: ε must be > 0, found 0")),
         "{text}"
     );
     assert!(

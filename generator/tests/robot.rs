@@ -1,5 +1,7 @@
 //! Robot specs: the regressor Y is derived and checked linear in a, mistakes are located.
 
+use lac_generator::diag::short;
+
 const ONE: &str = "pub robot One {
     joints 1;
     params a1, a2;
@@ -42,7 +44,7 @@ fn a_model_not_linear_in_a_is_rejected_at_the_matrix() {
         .err()
         .expect("a2² is not linear")
         .to_string();
-    assert!(err.contains("one.lac:4:13: error: H, C and g must be linear in the dynamic parameters a; row 1 is not linear in `a2`"), "{err}");
+    assert!(short(&err).contains("one.lac:4:13: error: H, C and g must be linear in the dynamic parameters a; row 1 is not linear in `a2`"), "{err}");
     let spec = ONE.replace("a1 + a2", "1 + a1 + a2");
     let err = lac_generator::robot::compile_str("one.lac", &spec)
         .err()
@@ -67,7 +69,9 @@ fn a_regressor_given_directly_is_checked_against_the_model() {
         .expect("sin is not cos")
         .to_string();
     assert!(
-        err.contains("one.lac:5:15: error: row 1 of the regressor does not give H q̈_r + C q̇_r + g"),
+        short(&err).contains(
+            "one.lac:5:15: error: row 1 of the regressor does not give H q̈_r + C q̇_r + g"
+        ),
         "{err}"
     );
 }
@@ -133,7 +137,7 @@ fn torque_limits_are_a_range_per_joint_containing_zero() {
     );
     let e = err("limit tau in [[1, 2]];");
     assert!(
-        e.contains("one.lac:5:19: error: joint 1's torque range [1, 2] must contain τ = 0"),
+        short(&e).contains("one.lac:5:19: error: joint 1's torque range [1, 2] must contain τ = 0"),
         "{e}"
     );
     let e = err("limit tau in [[0, 0]];");
@@ -143,5 +147,8 @@ fn torque_limits_are_a_range_per_joint_containing_zero() {
     let e = err("limit tau in [[-1]];");
     assert!(e.contains("one per end of [lo, hi] is needed"), "{e}");
     let e = err("limit u in [[-1, 1]];");
-    assert!(e.contains("one.lac:5:11: error: expected `tau`"), "{e}");
+    assert!(
+        short(&e).contains("one.lac:5:11: error: expected `tau`"),
+        "{e}"
+    );
 }

@@ -8,6 +8,7 @@
 use std::path::PathBuf;
 
 use lac_generator::Diagnostics;
+use lac_generator::diag::short;
 
 /// A well-formed two-joint robot, the base of the shape mistakes below.
 const ROBOT: &str = "pub robot R {
@@ -577,7 +578,7 @@ fn neither_keyword_says_what_was_expected() {
         .err()
         .expect("not a spec");
     assert!(
-        d.to_string()
+        short(&d.to_string())
             .contains("x.lac:1:5: error: expected `controller Name { … }` or `robot Name { … }`"),
         "{d}"
     );
@@ -705,7 +706,7 @@ fn a_spec_file_that_is_not_utf8_fails_the_build_at_its_first_bad_byte() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains(&format!(
+        short(&err).contains(&format!(
             "{}:2:14: error: the spec is not UTF-8 text: byte 0xe9",
             spec.display()
         )),
@@ -719,8 +720,7 @@ fn a_robot_given_to_the_controller_compiler_says_which_it_is() {
         .err()
         .expect("a robot is not a controller");
     assert!(
-        d.to_string()
-            .contains("r.lac:1:5: error: a robot spec, not a controller"),
+        short(&d.to_string()).contains("r.lac:1:5: error: a robot spec, not a controller"),
         "{d}"
     );
 }

@@ -3,6 +3,19 @@
 //! bound's place in the spec, when a declared bound is refuted or cannot be decided. Unknown
 //! bounds may be allowed with [`Builder::allow_unknown`]; each is then a `cargo:warning`.
 //!
+//! A failure reads as rustc's errors do (cargo shows a failing build script's output):
+//!
+//! ```text
+//! error: bound `stribeck.h[0].w` is refuted: |∂h[0]/∂w| ≤ L fails at v = -1.17, w = 0.0015, w̄ = 0
+//!  --> specs/shaft.lac:7:44
+//!   |
+//! 7 |         bounds g: [{fc: 1}, {fs: 1}], h: [{w: v^2 / 2}, {w: v^2 / 2}], hbar: 1;
+//!   |                                            ^ there 0.0021 > 0.0011, found by search
+//!   |
+//!   = note: the derivative bounded: |sgn(v)·(v²·exp(−v²·w))| ≤ v²/2
+//!   = help: declare a bound L(x) at least the left side at every point, or remove it …
+//! ```
+//!
 //! ```no_run
 //! // build.rs
 //! fn main() -> Result<(), lac_verify::build::Error> {
@@ -14,8 +27,11 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use lac_generator::diag::{Severity, render};
+
 use crate::claim::Claim;
-use crate::prove::{Budget, Outcome, check, problem, real};
+use crate::diagnose;
+use crate::prove::{Budget, Outcome, check, problem};
 
 /// Generates and verifies a set of specs.
 #[derive(Clone, Debug)]
@@ -32,7 +48,8 @@ pub enum Error {
     /// The generator's error (a spec mistake, or I/O).
     Generate(lac_generator::builder::Error),
     /// Bounds not proved: refuted ones with their counterexample, and unknown ones unless
-    /// allowed, each as `file:line:col: error: …`.
+    /// allowed, each rendered as rustc renders an error (the source line, a caret under the
+    /// bound, notes and help).
     Unproved(Vec<String>),
     /// A spec could not be read.
     Io(PathBuf, std::io::Error),
@@ -42,7 +59,7 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Generate(e) => write!(f, "{e}"),
-            Error::Unproved(lines) => write!(f, "{}", lines.join("\n")),
+            Error::Unproved(errors) => write!(f, "{}", errors.join("\n\n")),
             Error::Io(p, e) => write!(f, "{}: {e}", p.display()),
         }
     }
@@ -125,7 +142,7 @@ impl Builder {
             };
             for claim in &pb.claims {
                 let outcome = check(&pb, claim, self.budget).outcome;
-                match self.judge(&file, claim, outcome) {
+                match self.judge(&file, &source, claim, outcome) {
                     Some(Ok(warning)) => warnings.push(warning),
                     Some(Err(error)) => errors.push(error),
                     None => {}
@@ -139,31 +156,39 @@ impl Builder {
         }
     }
 
-    /// One claim's line: nothing when proved, a warning when unknown and allowed, an error
-    /// otherwise.
-    fn judge(&self, file: &str, claim: &Claim, outcome: Outcome) -> Option<Result<String, String>> {
-        let at = format!("{file}:{}:{}", claim.at.line, claim.at.column);
+    /// One claim's report: nothing when proved, a one-line warning (a `cargo:warning` holds
+    /// one line) when unknown and allowed, a rendered error otherwise.
+    fn judge(
+        &self,
+        file: &str,
+        source: &str,
+        claim: &Claim,
+        outcome: Outcome,
+    ) -> Option<Result<String, String>> {
         let (name, what) = (&claim.name, &claim.what);
         match outcome {
             Outcome::Proved { .. } => None,
-            Outcome::Refuted(c) => Some(Err(format!(
-                "{at}: error: bound `{name}` is refuted: {what} fails at {}: {} {} {}{}",
-                c.assignment(),
-                real(c.lhs),
-                claim.violation(),
-                real(c.rhs),
-                c.note
-                    .as_ref()
-                    .map(|n| format!("; note: {n}"))
-                    .unwrap_or_default()
-            ))),
+            Outcome::Refuted(c) => {
+                let mut d = diagnose::refuted(claim, &c);
+                d.help.push(
+                    "the declared L(x) must be at least the left side at every point of the \
+                     domain: raise it where the counterexample shows"
+                        .into(),
+                );
+                Some(Err(render(file, source, &d)))
+            }
             Outcome::Unknown { why } if self.allow_unknown => Some(Ok(format!(
-                "{at}: bound `{name}` is unknown, allowed by allow_unknown(true): {what} ({why})"
+                "{file}:{}:{}: bound `{name}` is unknown, allowed by allow_unknown(true): {what} ({why})",
+                claim.at.line, claim.at.column
             ))),
-            Outcome::Unknown { why } => Some(Err(format!(
-                "{at}: error: bound `{name}` is neither proved nor refuted: {what} ({why}); \
-                 give it more budget, or allow it with `.allow_unknown(true)`"
-            ))),
+            Outcome::Unknown { why } => {
+                let mut d = diagnose::unknown(claim, &why, Severity::Error);
+                d.help.push(
+                    "give it more budget (`.budget(…)`), or allow it with `.allow_unknown(true)`"
+                        .into(),
+                );
+                Some(Err(render(file, source, &d)))
+            }
         }
     }
 

@@ -1368,7 +1368,9 @@ impl Tally {
 
 /// A rejection message without its variable parts (names, numbers), to group by.
 fn reason(why: &str) -> String {
-    let msg = why.split_once(": error: ").map_or(why, |(_, m)| m);
+    // The headline of the first error: `error: {message}`, then its ` --> file:line:col`.
+    let first = why.lines().next().unwrap_or(why);
+    let msg = first.strip_prefix("error: ").unwrap_or(first);
     msg.split(['`', ';', ',', '('])
         .next()
         .unwrap_or("")

@@ -14,6 +14,7 @@ pub mod branch;
 pub mod build;
 pub mod campaign;
 pub mod claim;
+pub mod diagnose;
 pub mod falsify;
 pub mod interval;
 pub mod lemmas;

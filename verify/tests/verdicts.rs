@@ -112,16 +112,29 @@ fn the_builders_message_parses_back_to_a_violation_too() {
         .unwrap_err()
         .to_string();
     let (_, pb) = problem("half.lac", HALF).unwrap();
-    let line = text
-        .lines()
-        .find(|l| l.contains("bound `nl.a` is refuted"))
+    // The headline names the point; the label under the caret gives both sides there.
+    let lines: Vec<&str> = text.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.starts_with("error: bound `nl.a` is refuted: "))
         .unwrap_or_else(|| panic!("{text}"));
-    let (assignment, lhs, rhs) = split_report(line, " fails at ");
+    let assignment = lines[at].split_once(" fails at ").unwrap().1;
+    let label = lines[at + 4]
+        .split_once("^ there ")
+        .unwrap_or_else(|| panic!("{text}"))
+        .1;
+    let (l, r) = label
+        .split_once(", found by ")
+        .unwrap()
+        .0
+        .split_once(" > ")
+        .unwrap();
+    let (lhs, rhs): (f64, f64) = (l.parse().unwrap(), r.parse().unwrap());
     let pt = parse_point(&pb, assignment);
     let (l, r) = sides(&pb, claim(&pb, "nl.a").falsify, &pt);
-    assert!(violates(l, r), "{line}");
-    assert_eq!((l, r), (lhs, rhs), "{line}");
-    assert!(!assignment.contains("y = "), "{line}");
+    assert!(violates(l, r), "{text}");
+    assert_eq!((l, r), (lhs, rhs), "{text}");
+    assert!(!assignment.contains("y = "), "{text}");
 }
 
 #[test]

@@ -24,6 +24,8 @@ pub enum Format {
 pub struct Decided {
     /// The spec file, as given.
     pub file: String,
+    /// Its text.
+    pub source: String,
     /// The controller's or robot's name.
     pub name: String,
     /// One verdict per claim, in claim order.
@@ -70,7 +72,14 @@ pub fn verify(
         .into_iter()
         .filter(|v| !v.outcome.is_proved())
         .partition(|v| v.outcome.is_refuted());
-    let status = conclude(&d.file, &proved, &refuted, &unknown, args.allow_unknown);
+    let status = conclude(
+        &d.file,
+        &d.source,
+        &proved,
+        &refuted,
+        &unknown,
+        args.allow_unknown,
+    );
     Ok(if loop_passed { status } else { Status::Refuted })
 }
 
@@ -103,6 +112,7 @@ fn decide(spec: &Path, args: &ProofArgs, deploy: &DeployArgs) -> Result<Decided,
     };
     Ok(Decided {
         file,
+        source,
         name,
         verdicts,
         sampled,

@@ -439,7 +439,8 @@ fn generate_c(
 }
 
 /// `lipgen verify`: one table row per claim as soon as it is decided, then every bound that
-/// is not proved as `file:line:col: error: …` (or `warning:` for unknown ones when allowed).
+/// is not proved as a rustc-style error at its bound (or a warning for unknown ones when
+/// allowed).
 fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
     use lac_verify::prove::{Budget, HEADER, Outcome, check, problem};
     let source = read_source(spec)?;
@@ -469,6 +470,7 @@ fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
     );
     Ok(conclude(
         &file,
+        &source,
         &proved,
         &refuted,
         &unknown,
@@ -506,39 +508,38 @@ fn with_sampled_spec<R>(
 /// before unknown, unknown only if not allowed.
 fn conclude(
     file: &str,
+    source: &str,
     proved: &[String],
     refuted: &[lac_verify::prove::Verdict],
     unknown: &[lac_verify::prove::Verdict],
     allow_unknown: bool,
 ) -> Status {
-    use lac_verify::prove::Outcome;
+    use lac_generator::diag::{Severity, render};
+    use lac_verify::{diagnose, prove::Outcome};
     let mut broken = 0;
     for v in refuted {
-        eprintln!(
-            "{}: error: bound `{}` is refuted",
-            place(file, &v.claim),
-            v.claim.name
-        );
-        if let Outcome::Refuted(c) = &v.outcome {
-            if let Some(b) = &c.bounded {
-                eprintln!("  note: the derivative bounded: {b}");
-            }
-            if let Some(note) = &c.note {
-                eprintln!("  note: {note}");
-            }
-        }
+        let Outcome::Refuted(c) = &v.outcome else {
+            continue;
+        };
+        let mut d = diagnose::refuted(&v.claim, c);
         let (stands, why) = guarantee::consequence(&v.claim.name, proved);
         broken += usize::from(!stands);
-        eprintln!("  = {why}");
+        d.notes.push(why);
+        eprintln!("{}\n", render(file, source, &d));
     }
-    let level = if allow_unknown { "warning" } else { "error" };
+    let severity = if allow_unknown {
+        Severity::Warning
+    } else {
+        Severity::Error
+    };
     for v in unknown {
         if let Outcome::Unknown { why } = &v.outcome {
-            eprintln!(
-                "{}: {level}: bound `{}` is unknown, neither proved nor refuted: {why}",
-                place(file, &v.claim),
-                v.claim.name
-            );
+            let mut d = diagnose::unknown(&v.claim, why, severity);
+            if !allow_unknown {
+                d.help
+                    .push("a larger --timeout-ms may decide it; --allow-unknown accepts it".into());
+            }
+            eprintln!("{}\n", render(file, source, &d));
         }
     }
     let (r, u) = (refuted.len(), unknown.len());
@@ -564,15 +565,6 @@ fn conclude(
             eprintln!("{file}: {u} bound(s) unknown, accepted by --allow-unknown");
         }
         Status::Success
-    }
-}
-
-/// `file:line:col` of a claim, or `file` for a claim with no place in the spec.
-fn place(file: &str, claim: &lac_verify::claim::Claim) -> String {
-    if claim.at.line == 0 {
-        file.to_string()
-    } else {
-        format!("{file}:{}:{}", claim.at.line, claim.at.column)
     }
 }
 
