@@ -545,3 +545,17 @@ fn verify_dt_adds_the_sampled_check_in_both_formats() {
     assert_eq!((sampled.failures, sampled.errors), (0, 0));
     assert_eq!(report.tests, 6 + scenarios.len());
 }
+
+#[test]
+fn an_unknown_format_is_a_command_line_mistake() {
+    for cmd in ["check", "verify", "simulate"] {
+        let out = lipgen(&[cmd, "--format", "xml", "generated/specs/stribeck_53.lac"]);
+        assert_eq!(out.status.code(), Some(64), "{cmd}");
+        assert!(out.stdout.is_empty(), "{cmd}: nothing on standard output");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("'xml'") && err.contains("junit"),
+            "{cmd}: {err}"
+        );
+    }
+}
