@@ -99,6 +99,13 @@ impl Builder {
         self
     }
 
+    /// The path of the runtime in the crate that includes the code (default `::lac_runtime`;
+    /// [`crate::runtime_path::FACADE`] for a crate that depends on `lipschitz-ac` alone).
+    pub fn runtime(mut self, path: &'static str) -> Self {
+        self.options.runtime = Some(path);
+        self
+    }
+
     /// Whether to write each spec's C99 too, `x.h` and `x.c` beside `x.rs` (default false; a
     /// robot spec is then an error, as it has no C output yet).
     pub fn c_output(mut self, on: bool) -> Self {

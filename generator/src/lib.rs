@@ -40,6 +40,7 @@ pub mod print;
 pub mod range;
 pub mod readable;
 pub mod robot;
+pub mod runtime_path;
 pub mod symbol;
 pub mod warn;
 
@@ -100,8 +101,17 @@ pub(crate) fn tokenize(file: &str, source: &str) -> Result<TokenStream, Diagnost
 }
 
 /// Formats emitted items and puts the generated-file header naming `file` on top.
-pub(crate) fn finish(file: &str, source: &str, body: &str) -> Result<String, Diagnostics> {
-    let code = emit::format(body).map_err(|e| {
+/// The runtime is reached through `options.runtime` ([`runtime_path`]).
+pub(crate) fn finish(
+    file: &str,
+    source: &str,
+    body: &str,
+    options: Options,
+) -> Result<String, Diagnostics> {
+    let runtime = options.runtime.unwrap_or(runtime_path::DEFAULT);
+    let body =
+        runtime_path::rewrite_str(body, runtime).map_err(|e| Diagnostics::new(file, source, e))?;
+    let code = emit::format(&body).map_err(|e| {
         Diagnostics::new(
             file,
             source,
@@ -134,6 +144,10 @@ pub struct Generated {
 pub struct Options {
     /// The float type of the emitted code (the spec's `real` item, else f64).
     pub real: Option<model::Real>,
+    /// The path of the runtime in the crate that includes the code ([`runtime_path`]):
+    /// `::lac_runtime` when absent, [`runtime_path::FACADE`] for a crate that depends on the
+    /// `lipschitz-ac` façade alone.
+    pub runtime: Option<&'static str>,
 }
 
 /// Generates the controller of a spec file's text, formatted, with a header naming `file`.
@@ -145,7 +159,7 @@ pub fn generate_str(file: &str, source: &str) -> Result<Generated, Diagnostics> 
 pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Generated, Diagnostics> {
     let tokens = tokenize(file, source)?;
     if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
-        return robot::emit::generate_str(file, source);
+        return robot::emit::generate_with(file, source, options);
     }
     let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
     if let Some(real) = options.real {
@@ -153,7 +167,7 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     }
     let body = emit::emit(&c.model, &c.law, source.trim())
         .map_err(|e| Diagnostics::new(file, source, e))?;
-    let code = finish(file, source, &body)?;
+    let code = finish(file, source, &body, options)?;
     Ok(Generated {
         code,
         law: readable::law_text(&c.model, &c.law),
@@ -213,8 +227,36 @@ pub fn warnings_str(file: &str, source: &str) -> Vec<String> {
     }
 }
 
-/// The proc macro's work: tokens in, the controller's items (or every error) out.
+/// The proc macro's work: tokens in, the controller's items (or every error) out, the runtime
+/// reached through `::lac_runtime`.
 pub fn expand(tokens: TokenStream) -> TokenStream {
+    expand_in(tokens, runtime_path::DEFAULT)
+}
+
+/// [`expand`] with the runtime reached through `runtime` (a path such as
+/// [`runtime_path::FACADE`]), or through the path of a leading `#![runtime = path]`.
+pub fn expand_in(tokens: TokenStream, runtime: &str) -> TokenStream {
+    let (given, tokens) = match runtime_path::header(tokens) {
+        Ok(split) => split,
+        Err(e) => return e.to_compile_error(),
+    };
+    let path = match given {
+        Some(path) => Some(path),
+        None if runtime == runtime_path::DEFAULT => None,
+        None => match runtime.parse::<TokenStream>() {
+            Ok(path) => Some(path),
+            Err(e) => return syn::Error::new(e.span(), e.to_string()).to_compile_error(),
+        },
+    };
+    let items = expand_items(tokens);
+    match path {
+        Some(path) => runtime_path::rewrite(items, &path),
+        None => items,
+    }
+}
+
+/// The controller's items, every token with a mixed-site span, or every error.
+fn expand_items(tokens: TokenStream) -> TokenStream {
     if let Err(e) = ast::check_nesting(&tokens) {
         return e.to_compile_error();
     }

@@ -11,8 +11,15 @@ fn spec(body: &str) -> String {
 
 /// Generates `source` for `real`: the code, which must parse as a file, or the error text.
 fn generate(source: &str, real: Real) -> Result<String, String> {
-    let out = generate_with("case.lac", source, Options { real: Some(real) })
-        .map_err(|d| d.to_string())?;
+    let out = generate_with(
+        "case.lac",
+        source,
+        Options {
+            real: Some(real),
+            ..Options::default()
+        },
+    )
+    .map_err(|d| d.to_string())?;
     if let Err(e) = syn::parse_file(&out.code) {
         panic!(
             "generated code does not parse ({e}) for\n{source}\n---\n{}",

@@ -91,6 +91,14 @@ impl Builder {
         self
     }
 
+    /// The path of the runtime in the crate that includes the code (default `::lac_runtime`;
+    /// [`lac_generator::runtime_path::FACADE`] for a crate that depends on `lipschitz-ac`
+    /// alone).
+    pub fn runtime(mut self, path: &'static str) -> Self {
+        self.generator = self.generator.runtime(path);
+        self
+    }
+
     /// Whether to print Cargo directives (default true). Without them, warnings go to
     /// standard error as `warning: …`.
     pub fn cargo_directives(mut self, on: bool) -> Self {

@@ -631,9 +631,18 @@ fn desired(r: &Robot) -> Option<[Vec<Id>; 3]> {
 
 /// Generates a robot spec's controller, formatted, with the generated-file header.
 pub fn generate_str(file: &str, source: &str) -> Result<crate::Generated, crate::Diagnostics> {
+    generate_with(file, source, crate::Options::default())
+}
+
+/// [`generate_str`] with the runtime reached through `options.runtime`.
+pub fn generate_with(
+    file: &str,
+    source: &str,
+    options: crate::Options,
+) -> Result<crate::Generated, crate::Diagnostics> {
     let c = super::compile_str(file, source)?;
     let body = emit(&c, source.trim()).map_err(|e| crate::Diagnostics::new(file, source, e))?;
-    let code = crate::finish(file, source, &body)?;
+    let code = crate::finish(file, source, &body, options)?;
     let law = law_text(&c);
     Ok(crate::Generated {
         code,

@@ -57,6 +57,10 @@ enum Command {
         /// The language: `rust`, or `c` for a C99 header and source (controller specs).
         #[arg(long, value_parser = ["rust", "c"], default_value = "rust")]
         lang: String,
+        /// The path of the runtime in the crate that includes the Rust code:
+        /// `::lipschitz_ac::runtime` for a crate that depends on the `lipschitz-ac` façade.
+        #[arg(long, default_value = lac_generator::runtime_path::DEFAULT, value_parser = runtime_path)]
+        runtime: String,
     },
     /// Check a spec and print its law, writing nothing.
     Check {
@@ -198,6 +202,11 @@ fn sensor_text(s: &lac_verify::simulate::Sensor) -> String {
     out
 }
 
+/// A Rust path, for `--runtime`.
+fn runtime_path(text: &str) -> Result<String, String> {
+    lac_generator::runtime_path::parse(text).map(|_| text.to_string())
+}
+
 /// A finite number ≥ 0, for sensor noise and quantisation.
 fn nonnegative(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -276,11 +285,24 @@ fn run(command: Command) -> Result<Status, Failure> {
             output,
             real,
             lang,
+            ..
         } if lang == "c" => Ok(generate_c(&spec, output, real)?),
         Command::Generate {
-            spec, output, real, ..
-        } => Ok(generate(&spec, output, true, real)?),
-        Command::Check { spec } => Ok(generate(&spec, None, false, None)?),
+            spec,
+            output,
+            real,
+            runtime,
+            ..
+        } => {
+            // One path for the one run of the process.
+            let runtime: &'static str = Box::leak(runtime.into_boxed_str());
+            let options = Options {
+                real: real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 }),
+                runtime: Some(runtime),
+            };
+            Ok(generate(&spec, output, true, options)?)
+        }
+        Command::Check { spec } => Ok(generate(&spec, None, false, Options::default())?),
         Command::Verify {
             spec,
             proof,
@@ -317,7 +339,7 @@ fn run(command: Command) -> Result<Status, Failure> {
             proof,
             sim,
         } => {
-            generate(&spec, Some(output), true, None)?;
+            generate(&spec, Some(output), true, Options::default())?;
             println!();
             let verified = verify(&spec, &proof);
             println!();
@@ -332,13 +354,11 @@ fn generate(
     spec: &Path,
     output: Option<PathBuf>,
     write: bool,
-    real: Option<String>,
+    options: Options,
 ) -> Result<Status, String> {
-    let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = read_source(spec)?;
-    let generated =
-        lac_generator::generate_with(&spec.display().to_string(), &source, Options { real })
-            .map_err(|d| d.to_string())?;
+    let generated = lac_generator::generate_with(&spec.display().to_string(), &source, options)
+        .map_err(|d| d.to_string())?;
     // The law goes to standard error only when the code goes to standard output.
     let say = |text: String| {
         if write && output.is_none() {
@@ -392,8 +412,16 @@ fn generate_c(
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = read_source(spec)?;
     let file = spec.display().to_string();
-    let c = lac_generator::generate_c(&file, &source, Options { real }, "")
-        .map_err(|d| d.to_string())?;
+    let c = lac_generator::generate_c(
+        &file,
+        &source,
+        Options {
+            real,
+            ..Options::default()
+        },
+        "",
+    )
+    .map_err(|d| d.to_string())?;
     let base = spec
         .file_stem()
         .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned());

@@ -1,0 +1,71 @@
+//! A crate that depends on the `lipschitz-ac` façade alone, with its default features:
+//! `lipschitz_ac::controller! { … }` compiles and computes what the checked-in (53) computes,
+//! and its dependency tree (`cargo tree -e normal`) has no z3, clap or plotters. A real
+//! offline Cargo build of a scratch crate, in the target directory the user-crate tests share.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The scratch crate's manifest: the façade by path, default features.
+fn manifest(root: &Path) -> String {
+    format!(
+        "[package]\nname = \"facade-only\"\nversion = \"0.1.0\"\nedition = \"2024\"\n\n\
+         [dependencies]\nlipschitz-ac = {{ path = {:?} }}\n\n[workspace]\n",
+        root.display().to_string()
+    )
+}
+
+/// Its `main`: (53) through the macro, one step printed at round-trip precision.
+fn main_rs() -> String {
+    format!(
+        "lipschitz_ac::controller! {{\n{}\n}}\n\nfn main() {{\n    let mut c = StribeckShaft::new();\n    println!(\"{{}}\", c.step(0.3, 0.2, 1e-3));\n}}\n",
+        include_str!("../generated/specs/stribeck_53.lac")
+    )
+}
+
+/// `cargo ARGS --offline` in `dir`, with the shared target directory.
+fn cargo(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO"))
+        .args(args)
+        .arg("--offline")
+        .current_dir(dir)
+        .env("CARGO_TARGET_DIR", shared_target())
+        .output()
+        .expect("cargo runs")
+}
+
+/// The target directory of the scratch crates, under this workspace's.
+fn shared_target() -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join("user-crates")
+}
+
+#[test]
+fn the_macro_compiles_from_the_facade_alone_without_z3() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("facade-only");
+    std::fs::create_dir_all(dir.join("src")).unwrap();
+    std::fs::write(dir.join("Cargo.toml"), manifest(root)).unwrap();
+    std::fs::write(dir.join("src/main.rs"), main_rs()).unwrap();
+    // The workspace's versions, so the shared target directory is reused.
+    std::fs::copy(root.join("Cargo.lock"), dir.join("Cargo.lock")).unwrap();
+
+    let run = cargo(&dir, &["run", "--quiet"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "the scratch crate fails:\n{stderr}");
+    let u: f64 = String::from_utf8_lossy(&run.stdout).trim().parse().unwrap();
+    let expected = lac_generated::stribeck_53::StribeckShaft::new().step(0.3, 0.2, 1e-3);
+    assert_eq!(
+        u, expected,
+        "the macro's (53) and the checked-in one differ"
+    );
+
+    let tree = cargo(&dir, &["tree", "-e", "normal"]);
+    assert!(tree.status.success());
+    let tree = String::from_utf8_lossy(&tree.stdout);
+    for needed in ["lipschitz-ac v", "lac-runtime v", "lac-macros v", "libm v"] {
+        assert!(tree.contains(needed), "`{needed}` is missing from\n{tree}");
+    }
+    for absent in ["z3", "clap", "plotters", "lac-verify", "serde_json"] {
+        assert!(!tree.contains(absent), "`{absent}` is in the tree:\n{tree}");
+    }
+}
