@@ -1,5 +1,5 @@
 //! `lipgen generate --runtime PATH`: the code reaches its runtime through PATH — every
-//! `::lac_runtime` path rewritten, nothing else changed — and a PATH that is not a Rust path is
+//! `::lac_runtime` path rewritten, nothing else changed but line breaks — and a PATH that is not a Rust path is
 //! a command-line mistake (exit 64).
 
 use std::process::Command;
@@ -23,10 +23,12 @@ fn the_runtime_path_replaces_lac_runtime_and_nothing_else() {
     let (_, default, _) = generate(&[]);
     assert!(default.contains("::lac_runtime::sat("), "{default}");
     assert!(!facade.contains("::lac_runtime::"), "{facade}");
+    // The longer path may move a line break: compare without white space.
+    let squeeze = |s: &str| s.split_whitespace().collect::<String>();
     assert_eq!(
-        facade,
-        default.replace("::lac_runtime::", "::lipschitz_ac::runtime::"),
-        "the two outputs differ elsewhere than the runtime path"
+        squeeze(&facade),
+        squeeze(&default.replace("::lac_runtime::", "::lipschitz_ac::runtime::")),
+        "the two outputs differ elsewhere than the runtime path and line breaks"
     );
 }
 
