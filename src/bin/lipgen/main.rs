@@ -10,6 +10,9 @@
 //!   runs longer than a second on a terminal; `--progress always|never`).
 //! - `lipgen run SPEC -o FILE --plot out.svg`: all three, the main job, with `verify`'s exit
 //!   status.
+//! - `lipgen init NAME [--path CHECKOUT]` writes a crate of the user's own into `./NAME`: a spec
+//!   with its plant, a verifying `build.rs`, the closed loop and tests; exit 2 when `./NAME`
+//!   exists and is not empty, 64 when NAME is not a crate name.
 //!
 //! Any other failure (a spec that does not compile, a file that cannot be read) exits 1; a
 //! mistake on the command line exits 64, so that 2 always means "unknown".
@@ -18,6 +21,7 @@ mod arm;
 mod bounds;
 mod csv;
 mod guarantee;
+mod init;
 mod json;
 mod plot;
 mod progress;
@@ -109,6 +113,16 @@ enum Command {
         proof: ProofArgs,
         #[command(flatten)]
         sim: SimArgs,
+    },
+    /// Create a crate of your own in ./NAME: a spec with its plant block, a build.rs that
+    /// proves the bounds and generates the controller, the closed loop, and tests.
+    Init {
+        /// The crate's name, and its directory (which must not exist, or be empty).
+        name: String,
+        /// The lipschitz-ac checkout the crate depends on by path (default: the one this
+        /// lipgen was built from).
+        #[arg(long, visible_alias = "lac-path")]
+        path: Option<PathBuf>,
     },
 }
 
@@ -255,6 +269,10 @@ fn main() -> ExitCode {
             eprintln!("{msg}");
             ExitCode::FAILURE
         }
+        Err(Failure::Taken(msg)) => {
+            eprintln!("{msg}");
+            ExitCode::from(2)
+        }
     }
 }
 
@@ -264,6 +282,8 @@ enum Failure {
     Usage(String),
     /// A spec that does not compile, a file that cannot be read or written, …
     Other(String),
+    /// `lipgen init` into a directory that exists and is not empty (exit 2).
+    Taken(String),
 }
 
 impl From<String> for Failure {
@@ -346,6 +366,12 @@ fn run(command: Command) -> Result<Status, Failure> {
             simulate(&spec, &sim)?;
             Ok(verified?)
         }
+        Command::Init { name, path } => match init::run(&name, path.as_deref()) {
+            Ok(()) => Ok(Status::Success),
+            Err(init::Refusal::Name(msg)) => Err(Failure::Usage(format!("lipgen init: {msg}"))),
+            Err(init::Refusal::Exists(msg)) => Err(Failure::Taken(format!("lipgen init: {msg}"))),
+            Err(init::Refusal::Other(msg)) => Err(Failure::Other(format!("lipgen init: {msg}"))),
+        },
     }
 }
 
