@@ -1,7 +1,8 @@
 //! A crate that depends on the `lipschitz-ac` façade alone, with its default features:
 //! `lipschitz_ac::controller! { … }` compiles and computes what the checked-in (53) computes,
-//! and its dependency tree (`cargo tree -e normal`) has no z3, clap or plotters. A real
-//! offline Cargo build of a scratch crate, in the target directory the user-crate tests share.
+//! and its dependency tree (`cargo tree -e normal`) has no z3, clap or plotters — the tree the
+//! README shows. A real offline Cargo build of a scratch crate, in the target directory the
+//! user-crate tests share.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -39,6 +40,17 @@ fn shared_target() -> PathBuf {
     Path::new(env!("CARGO_TARGET_TMPDIR")).join("user-crates")
 }
 
+/// The README's `cargo tree` of the scratch crate ("Three ways in").
+fn readme_tree() -> &'static str {
+    let readme = include_str!("../README.md");
+    let start = readme
+        .find("```text\nfacade-only v")
+        .expect("the README shows the tree")
+        + "```text\n".len();
+    let len = readme[start..].find("```").expect("the block ends");
+    &readme[start..start + len]
+}
+
 #[test]
 fn the_macro_compiles_from_the_facade_alone_without_z3() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -68,4 +80,13 @@ fn the_macro_compiles_from_the_facade_alone_without_z3() {
     for absent in ["z3", "clap", "plotters", "lac-verify", "serde_json"] {
         assert!(!tree.contains(absent), "`{absent}` is in the tree:\n{tree}");
     }
+    // The scratch directory is inside the checkout: replace it first.
+    let shown = tree
+        .replace(&dir.display().to_string(), "/path/to/facade-only")
+        .replace(&root.display().to_string(), "/path/to/lipschitz-ac");
+    assert_eq!(
+        shown.trim_end(),
+        readme_tree().trim_end(),
+        "the README's tree is not this one: update it"
+    );
 }
