@@ -10,6 +10,9 @@
 //!   runs longer than a second on a terminal; `--progress always|never`).
 //! - `lipgen run SPEC -o FILE --plot out.svg`: all three, the main job, with `verify`'s exit
 //!   status.
+//! - `lipgen init NAME [--path CHECKOUT]` writes a crate of the user's own into `./NAME`: a spec
+//!   with its plant, a verifying `build.rs`, the closed loop and tests; exit 2 when `./NAME`
+//!   exists and is not empty, 64 when NAME is not a crate name.
 //!
 //! `check`, `verify` and `simulate` take `--format human|json|junit` ([`machine`]): one JSON
 //! document or one JUnit report on standard output, the same exit status.
@@ -22,6 +25,7 @@ mod bounds;
 mod cases;
 mod csv;
 mod guarantee;
+mod init;
 mod json;
 mod junit;
 mod machine;
@@ -65,6 +69,10 @@ enum Command {
         /// The language: `rust`, or `c` for a C99 header and source.
         #[arg(long, value_parser = ["rust", "c"], default_value = "rust")]
         lang: String,
+        /// The path of the runtime in the crate that includes the Rust code:
+        /// `::lipschitz_ac::runtime` for a crate that depends on the `lipschitz-ac` façade.
+        #[arg(long, default_value = lac_generator::runtime_path::DEFAULT, value_parser = runtime_path)]
+        runtime: String,
     },
     /// Check a spec and print its law, writing nothing.
     Check {
@@ -121,6 +129,16 @@ enum Command {
         proof: ProofArgs,
         #[command(flatten)]
         sim: SimArgs,
+    },
+    /// Create a crate of your own in ./NAME: a spec with its plant block, a build.rs that
+    /// proves the bounds and generates the controller, the closed loop, and tests.
+    Init {
+        /// The crate's name, and its directory (which must not exist, or be empty).
+        name: String,
+        /// The lipschitz-ac checkout the crate depends on by path (default: the one this
+        /// lipgen was built from).
+        #[arg(long, visible_alias = "lac-path")]
+        path: Option<PathBuf>,
     },
 }
 
@@ -214,6 +232,11 @@ fn sensor_text(s: &lac_verify::simulate::Sensor) -> String {
     out
 }
 
+/// A Rust path, for `--runtime`.
+fn runtime_path(text: &str) -> Result<String, String> {
+    lac_generator::runtime_path::parse(text).map(|_| text.to_string())
+}
+
 /// A finite number ≥ 0, for sensor noise and quantisation.
 fn nonnegative(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -262,6 +285,10 @@ fn main() -> ExitCode {
             eprintln!("{msg}");
             ExitCode::FAILURE
         }
+        Err(Failure::Taken(msg)) => {
+            eprintln!("{msg}");
+            ExitCode::from(2)
+        }
     }
 }
 
@@ -271,6 +298,8 @@ enum Failure {
     Usage(String),
     /// A spec that does not compile, a file that cannot be read or written, …
     Other(String),
+    /// `lipgen init` into a directory that exists and is not empty (exit 2).
+    Taken(String),
 }
 
 impl From<String> for Failure {
@@ -292,14 +321,27 @@ fn run(command: Command) -> Result<Status, Failure> {
             output,
             real,
             lang,
+            ..
         } if lang == "c" => Ok(generate_c(&spec, output, real)?),
         Command::Generate {
-            spec, output, real, ..
-        } => Ok(generate(&spec, output, true, real)?),
+            spec,
+            output,
+            real,
+            runtime,
+            ..
+        } => {
+            // One path for the one run of the process.
+            let runtime: &'static str = Box::leak(runtime.into_boxed_str());
+            let options = Options {
+                real: real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 }),
+                runtime: Some(runtime),
+            };
+            Ok(generate(&spec, output, true, options)?)
+        }
         Command::Check {
             spec,
             format: Format::Human,
-        } => Ok(generate(&spec, None, false, None)?),
+        } => Ok(generate(&spec, None, false, Options::default())?),
         Command::Check { spec, format } => Ok(machine::check_spec(&spec, format)?),
         Command::Verify {
             spec,
@@ -339,13 +381,19 @@ fn run(command: Command) -> Result<Status, Failure> {
             proof,
             sim,
         } => {
-            generate(&spec, Some(output), true, None)?;
+            generate(&spec, Some(output), true, Options::default())?;
             println!();
             let verified = verify(&spec, &proof);
             println!();
             simulate(&spec, &sim, Format::Human)?;
             Ok(verified?)
         }
+        Command::Init { name, path } => match init::run(&name, path.as_deref()) {
+            Ok(()) => Ok(Status::Success),
+            Err(init::Refusal::Name(msg)) => Err(Failure::Usage(format!("lipgen init: {msg}"))),
+            Err(init::Refusal::Exists(msg)) => Err(Failure::Taken(format!("lipgen init: {msg}"))),
+            Err(init::Refusal::Other(msg)) => Err(Failure::Other(format!("lipgen init: {msg}"))),
+        },
     }
 }
 
@@ -354,13 +402,11 @@ fn generate(
     spec: &Path,
     output: Option<PathBuf>,
     write: bool,
-    real: Option<String>,
+    options: Options,
 ) -> Result<Status, String> {
-    let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = read_source(spec)?;
-    let generated =
-        lac_generator::generate_with(&spec.display().to_string(), &source, Options { real })
-            .map_err(|d| d.to_string())?;
+    let generated = lac_generator::generate_with(&spec.display().to_string(), &source, options)
+        .map_err(|d| d.to_string())?;
     // The law goes to standard error only when the code goes to standard output.
     let say = |text: String| {
         if write && output.is_none() {
@@ -414,8 +460,16 @@ fn generate_c(
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = read_source(spec)?;
     let file = spec.display().to_string();
-    let c = lac_generator::generate_c(&file, &source, Options { real }, "")
-        .map_err(|d| d.to_string())?;
+    let c = lac_generator::generate_c(
+        &file,
+        &source,
+        Options {
+            real,
+            ..Options::default()
+        },
+        "",
+    )
+    .map_err(|d| d.to_string())?;
     let base = spec
         .file_stem()
         .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned());
