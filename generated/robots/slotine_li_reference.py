@@ -8,6 +8,8 @@ recursive Newton–Euler algorithm of docs/urdf.md (one forward and one backward
 * ``sl(q, dq, dqr, ddqr)`` = H(q)·ddqr + C(q, dq)·dqr + g(q) for the C with dH/dt − 2C skew,
 * the regressor Y_SL(q, dq, dqr, ddqr) (n × 10n) with Y_SL·a = sl(...), and
 * Yᵀs and Y·â without forming Y (O(n) each),
+* H, C·dq + g, g and the matrix C from the same recursion (and checks that C is the
+  Christoffel-symbol C and that dH/dt = C + Cᵀ, by finite differences),
 
 then compares with what Pinocchio wrote: ``slotine_li`` (Pinocchio's own C), ``tau``, ``nle``,
 ``g``, ``H``, ``C`` and the joint torque regressor ``Y``. It is the executable form of the
@@ -151,6 +153,39 @@ class Chain:
                 f[P][1] = f[P][1] + fn
         return tau
 
+    def sl3(self, q, dq, dqr, ddqr):
+        """The same value by the 3-vector recursion written out in docs/urdf.md (revolute)."""
+        cr, n = np.cross, self.n
+        X = self.kinematics(q)
+        w, wr, al, rho = [None] * n, [None] * n, [None] * n, [None] * n
+        for i in range(n):
+            R, r = X[i]
+            z, P = self.axis[i], self.parent[i]
+            if P < 0:
+                wp, wrp, alp, rhop = np.zeros(3), np.zeros(3), np.zeros(3), -self.gravity
+            else:
+                wp, wrp, alp, rhop = w[P], wr[P], al[P], rho[P]
+            w[i] = R.T @ wp + z * dq[i]
+            wr[i] = R.T @ wrp + z * dqr[i]
+            al[i] = R.T @ alp + z * ddqr[i] + cr(R.T @ wp, z * dqr[i])
+            rho[i] = R.T @ (rhop + cr(alp, r) + cr(wrp, cr(wp, r)))
+        F, N, tau = [None] * n, [None] * n, np.zeros(n)
+        for i in range(n):
+            m, h = self.params[i][0], self.params[i][1:4]
+            Ixx, Ixy, Iyy, Ixz, Iyz, Izz = self.params[i][4:10]
+            I = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
+            F[i] = m * rho[i] + cr(al[i], h) + cr(wr[i], cr(w[i], h))
+            N[i] = (I @ al[i] + 0.5 * (cr(w[i], I @ wr[i]) + cr(wr[i], I @ w[i])
+                                       - I @ cr(w[i], wr[i])) + cr(h, rho[i]))
+        for i in reversed(range(n)):
+            tau[i] = self.axis[i] @ N[i]
+            P = self.parent[i]
+            if P >= 0:
+                R, r = X[i]
+                F[P] = F[P] + R @ F[i]
+                N[P] = N[P] + R @ N[i] + cr(r, R @ F[i])
+        return tau
+
     def regressor(self, q, dq, dqr, ddqr):
         """Y_SL (n × 10n): column block i = A_i carried to every ancestor j, times S_jᵀ."""
         X, v, vr, ar = self.forward(q, dq, dqr, ddqr)
@@ -217,11 +252,12 @@ def check(robot):
     def note(key, err):
         worst[key] = max(worst.get(key, 0.0), err)
 
-    for st in fx["states"]:
+    for index, st in enumerate(fx["states"]):
         q, dq, ddq = (np.array(st[k]) for k in ("q", "dq", "ddq"))
         dqr, ddqr = np.array(st["dqr"]), np.array(st["ddqr"])
         z = np.zeros(n)
         note("slotine_li (Pinocchio's C)", rel(chain.sl(q, dq, dqr, ddqr), st["slotine_li"]))
+        note("3-vector form (docs/urdf.md)", rel(chain.sl3(q, dq, dqr, ddqr), st["slotine_li"]))
         note("tau", rel(chain.sl(q, dq, dq, ddq), st["tau"]))
         note("nle", rel(chain.sl(q, dq, dq, z), st["nle"]))
         note("g", rel(chain.sl(q, z, z, z), st["g"]))
@@ -234,6 +270,14 @@ def check(robot):
         Hp = np.column_stack([chain.sl(q + h * dq, z, z, e, gravity=False) for e in np.eye(n)])
         Hm = np.column_stack([chain.sl(q - h * dq, z, z, e, gravity=False) for e in np.eye(n)])
         note("dH/dt - (C + C^T) [finite differences]", rel((Hp - Hm) / (2 * h), C + C.T))
+        if index < 10:
+            # C is the Christoffel-symbol C: C_ij = Σ_k ½(∂_k H_ij + ∂_j H_ik − ∂_i H_jk) dq_k.
+            def Hat(x):
+                return np.column_stack([chain.sl(x, z, z, e, gravity=False) for e in np.eye(n)])
+            dH = [(Hat(q + h * e) - Hat(q - h * e)) / (2 * h) for e in np.eye(n)]
+            Cc = np.array([[sum(0.5 * (dH[k][i, j] + dH[j][i, k] - dH[i][j, k]) * dq[k]
+                                for k in range(n)) for j in range(n)] for i in range(n)])
+            note("C - Christoffel C [finite differences]", rel(C, Cc))
         Y = chain.regressor(q, dq, dqr, ddqr)
         note("Y_SL a", rel(Y @ a, st["slotine_li"]))
         note("Y_SL(dqr=dq, ddqr=ddq) = Pinocchio's Y", rel(chain.regressor(q, dq, dq, ddq),
