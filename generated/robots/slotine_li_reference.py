@@ -153,8 +153,12 @@ class Chain:
                 f[P][1] = f[P][1] + fn
         return tau
 
-    def sl3(self, q, dq, dqr, ddqr):
-        """The same value by the 3-vector recursion written out in docs/urdf.md (revolute)."""
+    def sl3(self, q, dq, dqr, ddqr, careless=False, gravity=True):
+        """The same value by the 3-vector recursion written out in docs/urdf.md (revolute).
+
+        `careless`: the standard RNEA with the reference rates put in the second slot only
+        (ω × (ω_r × r), ω × (ω_r × h), ω × (Ī ω_r)); same C·dq, but dH/dt − 2C not skew.
+        """
         cr, n = np.cross, self.n
         X = self.kinematics(q)
         w, wr, al, rho = [None] * n, [None] * n, [None] * n, [None] * n
@@ -162,21 +166,29 @@ class Chain:
             R, r = X[i]
             z, P = self.axis[i], self.parent[i]
             if P < 0:
-                wp, wrp, alp, rhop = np.zeros(3), np.zeros(3), np.zeros(3), -self.gravity
+                g0 = -self.gravity if gravity else np.zeros(3)
+                wp, wrp, alp, rhop = np.zeros(3), np.zeros(3), np.zeros(3), g0
             else:
                 wp, wrp, alp, rhop = w[P], wr[P], al[P], rho[P]
             w[i] = R.T @ wp + z * dq[i]
             wr[i] = R.T @ wrp + z * dqr[i]
             al[i] = R.T @ alp + z * ddqr[i] + cr(R.T @ wp, z * dqr[i])
-            rho[i] = R.T @ (rhop + cr(alp, r) + cr(wrp, cr(wp, r)))
+            if careless:
+                rho[i] = R.T @ (rhop + cr(alp, r) + cr(wp, cr(wrp, r)))
+            else:
+                rho[i] = R.T @ (rhop + cr(alp, r) + cr(wrp, cr(wp, r)))
         F, N, tau = [None] * n, [None] * n, np.zeros(n)
         for i in range(n):
             m, h = self.params[i][0], self.params[i][1:4]
             Ixx, Ixy, Iyy, Ixz, Iyz, Izz = self.params[i][4:10]
             I = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
-            F[i] = m * rho[i] + cr(al[i], h) + cr(wr[i], cr(w[i], h))
-            N[i] = (I @ al[i] + 0.5 * (cr(w[i], I @ wr[i]) + cr(wr[i], I @ w[i])
-                                       - I @ cr(w[i], wr[i])) + cr(h, rho[i]))
+            if careless:
+                F[i] = m * rho[i] + cr(al[i], h) + cr(w[i], cr(wr[i], h))
+                N[i] = I @ al[i] + cr(w[i], I @ wr[i]) + cr(h, rho[i])
+            else:
+                F[i] = m * rho[i] + cr(al[i], h) + cr(wr[i], cr(w[i], h))
+                N[i] = (I @ al[i] + 0.5 * (cr(w[i], I @ wr[i]) + cr(wr[i], I @ w[i])
+                                           - I @ cr(w[i], wr[i])) + cr(h, rho[i]))
         for i in reversed(range(n)):
             tau[i] = self.axis[i] @ N[i]
             P = self.parent[i]
@@ -247,6 +259,7 @@ def check(robot):
     n = chain.n
     a = np.concatenate(chain.params)
     worst = {}
+    careless_defect = []
     rng = np.random.default_rng(1)
 
     def note(key, err):
@@ -278,6 +291,12 @@ def check(robot):
             Cc = np.array([[sum(0.5 * (dH[k][i, j] + dH[j][i, k] - dH[i][j, k]) * dq[k]
                                 for k in range(n)) for j in range(n)] for i in range(n)])
             note("C - Christoffel C [finite differences]", rel(C, Cc))
+            # The careless substitution: the same C·dq, another C, dH/dt − 2C' not skew.
+            Cp = np.column_stack([chain.sl3(q, dq, e, z, careless=True, gravity=False)
+                                  for e in np.eye(n)])
+            note("careless C' dq = C dq", rel(Cp @ dq, C @ dq))
+            Np = C + C.T - 2 * Cp
+            careless_defect.append(np.abs(Np + Np.T).max() / np.abs(C + C.T).max())
         Y = chain.regressor(q, dq, dqr, ddqr)
         note("Y_SL a", rel(Y @ a, st["slotine_li"]))
         note("Y_SL(dqr=dq, ddqr=ddq) = Pinocchio's Y", rel(chain.regressor(q, dq, dq, ddq),
@@ -286,18 +305,21 @@ def check(robot):
         note("Y^T s in O(n)", rel(chain.regressor_transpose_times(q, dq, dqr, ddqr, s), Y.T @ s))
         ahat = a * rng.uniform(0.5, 1.5, a.size)
         note("Y ahat in O(n)", rel(chain.sl(q, dq, dqr, ddqr, np.split(ahat, n)), Y @ ahat))
-    return worst
+    return worst, min(careless_defect)
 
 
 def main():
     ok = True
     for robot in ("panda", "ur5"):
-        worst = check(robot)
+        worst, careless = check(robot)
         print(robot)
         for k, e in worst.items():
             bound = 1e-6 if "finite" in k else 1e-12
             ok &= e <= bound
             print(f"  {k:45s} {e:.2e}  {'ok' if e <= bound else 'FAIL'}")
+        ok &= careless > 0.1
+        print(f"  {'careless: skew defect of dH/dt - 2C (min)':45s} {careless:.2e}  "
+              f"{'ok (not skew, as expected)' if careless > 0.1 else 'FAIL'}")
     sys.exit(0 if ok else 1)
 
 
