@@ -802,6 +802,13 @@ impl Parse for Product {
         };
         while remark2 && input.parse::<Option<Token![,]>>()?.is_some() {
             let id: Ident = input.parse()?;
+            if id == kw::GAIN {
+                return Err(syn::Error::new(
+                    id.span(),
+                    "`gain γ` ends the item, after the bounds and without a comma before it: \
+                     write `…, hbar: 1 gain 2;`",
+                ));
+            }
             input.parse::<Token![:]>()?;
             let slot = match id.to_string().as_str() {
                 kw::GBAR => &mut gbar,

@@ -133,6 +133,7 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
             h,
             g_bounds,
             h_bounds,
+            map_spans,
             gbar,
             hbar,
             derived,
@@ -153,9 +154,15 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
                     }
                 }
             }
-            for (which, comps, maps) in [("g", &*g, &*g_bounds), ("h", &*h, &*h_bounds)] {
+            let [g_spans, h_spans] = &*map_spans;
+            for (which, comps, maps, spans) in [
+                ("g", &*g, &*g_bounds, g_spans),
+                ("h", &*h, &*h_bounds, h_spans),
+            ] {
                 for (k, (c, m)) in comps.iter().zip(maps).enumerate() {
-                    check_map(graph, *c, m, span, &all, cx, &format!(" of {which}[{k}]"));
+                    // At the component's own map when it was declared, else at the term.
+                    let at = spans.get(k).copied().unwrap_or(span);
+                    check_map(graph, *c, m, at, &all, cx, &format!(" of {which}[{k}]"));
                 }
             }
             for (name, bar) in [("gbar", gbar), ("hbar", hbar)] {

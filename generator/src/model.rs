@@ -148,6 +148,9 @@ pub enum TermModel {
         g_bounds: Vec<Vec<Bound>>,
         /// Per component of h, per parameter.
         h_bounds: Vec<Vec<Bound>>,
+        /// The span of each declared bound map of g, then of h (none when derived): where a
+        /// missing bound is reported.
+        map_spans: [Vec<Span>; 2],
         /// Remark 2's ḡ(x) ≥ ‖g(x, 0)‖₁.
         gbar: Option<Id>,
         /// Remark 2's h̄(x) ≥ ‖h(x, 0)‖∞.
@@ -626,11 +629,16 @@ impl<'a> Lowering<'a> {
         };
         let gbar = p.gbar.as_ref().map(|e| self.expr(e));
         let hbar = p.hbar.as_ref().map(|e| self.expr(e));
+        let spans = |b: &Option<(Span, Vec<BoundMap>)>| {
+            b.as_ref()
+                .map_or_else(Vec::new, |(_, l)| l.iter().map(|m| m.span).collect())
+        };
         TermModel::Product {
             g,
             h,
             g_bounds,
             h_bounds,
+            map_spans: [spans(&p.g_bounds), spans(&p.h_bounds)],
             gbar,
             hbar,
             derived,

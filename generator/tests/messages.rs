@@ -1,6 +1,7 @@
 //! Messages that used to leave a user guessing, each now saying what to write, at the token
 //! where the mistake is: `**` for a power, `|x|` for abs, a missing comma in a name list, and an
-//! unbalanced bracket (located at the bracket that is not closed, not where the text ends).
+//! unbalanced bracket (located at the bracket that is not closed, not where the text ends), a
+//! product's `gain` among its bounds, and a missing component bound (located at its own map).
 
 use lac_generator::Diagnostics;
 
@@ -162,5 +163,39 @@ fn a_plant_without_a_true_value_is_warned_of_at_the_plant() {
         [
             "s.lac:7:5: warning: the plant gives no true value for `fv`: add it to the plant's `theta` item, or give it to `lipgen simulate --theta fv=…`"
         ],
+    );
+}
+
+/// The base spec's term as a product g·h with declared bounds (`extra` spliced before `;`).
+fn product(extra: &str, h_maps: &str) -> (String, Diagnostics) {
+    errors(
+        "lipschitz nl: a * v^2 + b * v bounds {a: v^2, b: abs(v)};",
+        &format!(
+            "product nl: [a, 1] * [v^2, sin(b * v)] bounds g: [{{a: 1}}, {{}}], h: [{h_maps}]{extra};"
+        ),
+    )
+}
+
+#[test]
+fn a_gain_among_the_bounds_says_where_it_goes() {
+    let (spec, d) = product(", gain 2, hbar: 1", "{}, {b: abs(v)}");
+    assert_message(
+        &d,
+        at(&spec, "], gain", "gain"),
+        "`gain γ` ends the item, after the bounds and without a comma before it",
+    );
+    // Where it goes, it compiles.
+    let fixed = spec.replace(", gain 2, hbar: 1;", ", hbar: 1 gain 2;");
+    lac_generator::compile_str("c.lac", &fixed).unwrap_or_else(|d| panic!("{d}"));
+}
+
+#[test]
+fn a_missing_component_bound_is_located_at_its_map() {
+    let (spec, d) = product("", "{}, {}");
+    // h[1] = sin(b·v) uses b; its map is the second `{}` of h, not the term's g.
+    assert_message(
+        &d,
+        at(&spec, "h: [{}, {}]", "{}]"),
+        "missing bound for `b` of h[1], which the term uses: add `b: L(x)`",
     );
 }
