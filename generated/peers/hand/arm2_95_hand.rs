@@ -7,7 +7,8 @@
 //! Plain arrays, one pass, the way one would write them for a DSP. Same laws as the generated
 //! `stribeck_53` (control and rates; gains 1, eps 0.05) and `arm2_95` (torque and rates; Table 1
 //! gains, eps 0.05, lambda 5, K_D 10, Y_eps with q_r' including c(s)/sqrt(3)). At the states tried,
-//! `robot95`'s torque is bit-identical to `Arm2Smooth::torque` with the same estimates.
+//! `robot95`'s torque was bit-identical to `Arm2Smooth::torque` with the same estimates; since the
+//! emitted c(s)/sqrt(3) divides by nothing, the two agree to rounding instead (`tests/agree.rs`).
 //! A step is the law plus forward Euler on the estimates:
 //!
 //! ```text
