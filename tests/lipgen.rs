@@ -68,7 +68,7 @@ fn a_spec_with_mistakes_exits_non_zero_reports_each_at_its_place_and_writes_noth
     for expected in [
         "tests/specs/mistakes.lac:4:19: error: the rate k must be > 0, found 0",
         "tests/specs/mistakes.lac:6:21: error: g has 1 components and h has 2",
-        "tests/specs/mistakes.lac:7:21: error: unknown parameter `fcc`; did you mean `fc`?",
+        "tests/specs/mistakes.lac:7:21: error: unknown parameter `fcc`",
         "tests/specs/mistakes.lac:7:36: error: the bound for `w` of h[0] depends on the parameter `w`",
         "tests/specs/mistakes.lac:8:22: error: ε must be > 0, found -1",
     ] {
@@ -77,6 +77,12 @@ fn a_spec_with_mistakes_exits_non_zero_reports_each_at_its_place_and_writes_noth
             "missing {expected:?} in:\n{stderr}"
         );
     }
+    // The suggestion is a help line under the error, as rustc shows its own.
+    assert!(
+        stderr.contains("unknown parameter `fcc`\n --> tests/specs/mistakes.lac:7:21")
+            && stderr.contains("  = help: did you mean `fc`?"),
+        "{stderr}"
+    );
 }
 
 #[test]

@@ -464,7 +464,7 @@ fn check_junit_is_one_case_failed_with_every_mistake() {
     );
     let text = description.as_deref().unwrap();
     assert!(
-        text.contains("unknown parameter `fcc`; did you mean `fc`?"),
+        text.contains("unknown parameter `fcc`") && text.contains("help: did you mean `fc`?"),
         "{text}"
     );
 }

@@ -266,9 +266,11 @@ pub fn decode(file: &str, bytes: Vec<u8>) -> Result<String, Diagnostics> {
 impl fmt::Display for Diagnostics {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for ((line, col, msg), width) in self.items.iter().zip(&self.widths) {
+            let (headline, help) = split_help(msg);
             let d = Diagnostic {
                 width: *width,
-                ..Diagnostic::error(*line, *col, msg.clone())
+                help: help.into_iter().collect(),
+                ..Diagnostic::error(*line, *col, headline)
             };
             writeln!(f, "{}\n", render(&self.file, &self.source, &d))?;
         }
@@ -289,6 +291,15 @@ impl fmt::Debug for Diagnostics {
 }
 
 impl std::error::Error for Diagnostics {}
+
+/// A message's headline and its suggestion, if it ends with one (`…; did you mean `x`?`): the
+/// suggestion is shown as a `= help:` line, as rustc shows its own.
+fn split_help(message: &str) -> (&str, Option<String>) {
+    match message.find("; did you mean ") {
+        Some(i) => (&message[..i], Some(message[i + 2..].to_string())),
+        None => (message, None),
+    }
+}
 
 /// The first bracket of `source` that does not pair up, as (line, column, message), 1-based:
 /// an opener closed by the wrong bracket or never closed (located at the opener, where the
@@ -481,6 +492,27 @@ mod render_tests {
         assert_eq!(
             render("f.lac", source, &d),
             "error: unknown name `bad`\n --> f.lac:2:11\n  |\n2 |   let x = bad + 1;\n  |           ^^^ not declared\n  |\n  = note: names are declared in `signals`\n  = help: write `good`"
+        );
+    }
+
+    #[test]
+    fn a_suggestion_is_a_help_line() {
+        let d = Diagnostics::at(
+            "f.lac",
+            "params fc;\nlinear fcc * v;\n",
+            2,
+            8,
+            "unknown parameter `fcc`; did you mean `fc`?".into(),
+        );
+        let text = d.to_string();
+        assert!(
+            text.starts_with("error: unknown parameter `fcc`\n --> f.lac:2:8\n"),
+            "{text}"
+        );
+        assert!(text.contains("\n  = help: did you mean `fc`?"), "{text}");
+        assert_eq!(
+            split_help("no suggestion here"),
+            ("no suggestion here", None)
         );
     }
 

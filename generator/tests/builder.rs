@@ -61,11 +61,10 @@ fn good_and_bad_specs() {
     let text = err.to_string();
     let bad = dir.join("bad.lac").display().to_string();
     assert!(
-        short(&text).contains(&format!(
-            "{bad}:5:19: error: unknown name `x3`; did you mean `x1`?"
-        )),
+        short(&text).contains(&format!("{bad}:5:19: error: unknown name `x3`")),
         "{text}"
     );
+    assert!(text.contains("  = help: did you mean `x1`?"), "{text}");
     assert!(
         short(&text).contains(&format!("{bad}:6:22: error: ε must be > 0, found 0")),
         "{text}"
