@@ -1,7 +1,8 @@
 //! Messages that used to leave a user guessing, each now saying what to write, at the token
 //! where the mistake is: `**` for a power, `|x|` for abs, a missing comma in a name list, and an
 //! unbalanced bracket (located at the bracket that is not closed, not where the text ends), a
-//! product's `gain` among its bounds, and a missing component bound (located at its own map).
+//! product's `gain` among its bounds, a missing component bound (located at its own map), and a
+//! misspelt name in a bound map (one error with a suggestion, not a cascade).
 
 use lac_generator::Diagnostics;
 
@@ -197,5 +198,16 @@ fn a_missing_component_bound_is_located_at_its_map() {
         &d,
         at(&spec, "h: [{}, {}]", "{}]"),
         "missing bound for `b` of h[1], which the term uses: add `b: L(x)`",
+    );
+}
+
+#[test]
+fn a_misspelt_bound_name_is_one_error_with_a_suggestion() {
+    let (spec, d) = errors("{a: v^2, b: abs(v)}", "{A: v^2, b: abs(v)}");
+    assert_eq!(d.items.len(), 1, "one error, not a cascade:\n{d}");
+    assert_message(
+        &d,
+        at(&spec, "{A:", "A:"),
+        "unknown parameter `A`; did you mean `a`?",
     );
 }
