@@ -8,7 +8,7 @@
 //! velocities from a filtered difference (10 ms), torques limited to ±5 N·m; (97) against
 //! (95), with the FFT of the tracking errors (cf. Figure 9).
 //!
-//! `cargo run --release --example robot_2dof [-- OUT_DIR]` writes figures like the paper's
+//! `cargo run --release --example robot_2dof [-- [--out-dir] OUT_DIR]` writes figures like the paper's
 //! Figures 3, 4, 6 and 9 as SVG into OUT_DIR (default `target/robot_2dof`, outside the
 //! sources; `-- docs` regenerates the README's) and prints the comparison tables.
 
@@ -253,10 +253,23 @@ fn figure(
     Ok(())
 }
 
+/// The output directory: `--out-dir DIR`, or `DIR` alone, else `target/robot_2dof`.
+fn out_dir(mut args: impl Iterator<Item = String>) -> Result<PathBuf, String> {
+    let usage = "usage: robot_2dof [--out-dir DIR | DIR]";
+    let dir = match (args.next(), args.next()) {
+        (None, _) => "target/robot_2dof".to_string(),
+        (Some(flag), Some(dir)) if flag == "--out-dir" => dir,
+        (Some(dir), None) if !dir.starts_with('-') => dir,
+        _ => return Err(usage.into()),
+    };
+    match args.next() {
+        None => Ok(PathBuf::from(dir)),
+        Some(_) => Err(usage.into()),
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = std::env::args()
-        .nth(1)
-        .map_or_else(|| PathBuf::from("target/robot_2dof"), PathBuf::from);
+    let out = out_dir(std::env::args().skip(1))?;
     std::fs::create_dir_all(&out)?;
     let theta = Arm2Smooth::TRUTH;
     println!("2-DOF arm, §4.4.2: {T_END} s at dt = {DT} s (RK4), zero initial estimates");
