@@ -12,6 +12,7 @@ pub mod emit_c;
 pub mod law;
 pub mod lower;
 pub mod syntax;
+pub mod urdf;
 
 use proc_macro2::TokenStream;
 use syn::parse::{Parse, Parser};
