@@ -442,3 +442,135 @@ fn rpy_is_yaw_pitch_roll_about_fixed_axes() {
         }
     }
 }
+
+#[test]
+fn a_movable_joint_left_out_of_the_chain_is_an_error() {
+    let e = err_with(
+        UR5,
+        Some(&["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint"]),
+        &[],
+    );
+    assert_eq!(
+        e.message,
+        "joint `wrist_1_joint` moves a part of joint `elbow_joint`'s body but is neither in the \
+         chain nor locked (name it among the chain's joints, or lock it)"
+    );
+    assert_eq!(at(&e), (145, 3));
+}
+
+#[test]
+fn a_branch_from_the_base_is_ignored_unless_a_chosen_joint_hangs_from_it() {
+    let text = two_links(
+        "<link name=\"c\"/><link name=\"d\"/>\n\
+         <joint name=\"side\" type=\"continuous\"><parent link=\"a\"/><child link=\"c\"/></joint>\n\
+         <joint name=\"tip\" type=\"continuous\"><parent link=\"c\"/><child link=\"d\"/></joint>\n",
+    );
+    let chain = Chain::from_urdf(&text, Some(&["j1"]), &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(chain.joints.len(), 1);
+    let e = err_with(&text, Some(&["j1", "tip"]), &[]);
+    assert_eq!(
+        e.message,
+        "joint `tip` hangs from joint `side`, which is neither in the chain nor locked"
+    );
+    assert_eq!(at(&e), (7, 1));
+}
+
+#[test]
+fn a_chosen_joint_twice_locked_or_fixed_is_an_error() {
+    let text = two_links(
+        "<link name=\"c\"/><joint name=\"f\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>\n",
+    );
+    let e = err_with(&text, Some(&["j1", "j1"]), &[]);
+    assert_eq!(
+        (e.message.as_str(), at(&e)),
+        ("joint `j1` is named twice", (1, 1))
+    );
+    let e = err_with(&text, Some(&["j1"]), &["j1"]);
+    assert_eq!(
+        (e.message.as_str(), at(&e)),
+        ("joint `j1` is also locked", (1, 1))
+    );
+    let e = err_with(&text, Some(&["j1", "f"]), &[]);
+    assert_eq!((e.message.as_str(), at(&e)), ("joint `f` is fixed", (1, 1)));
+}
+
+#[test]
+fn a_revolute_joint_needs_a_limit() {
+    let e = err(&two_links(
+        "<link name=\"c\"/>\n<joint name=\"j2\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/></joint>\n",
+    ));
+    assert_eq!(
+        e.message,
+        "joint `j2` has no `<limit>` (a revolute or prismatic joint needs one)"
+    );
+    assert_eq!(at(&e), (6, 1));
+}
+
+/// A prismatic joint `j1` (axis (0, 3, 4)) moves `b`; `c` is fixed to `b` at (1, 0, 0) turned by
+/// π/2 about z, 2 kg with its centre of mass at (0, 1, 0) in `c` and I_C = [[1, ½, 0], [½, 2, 0],
+/// [0, 0, 3]] in axes turned by π/2 about x; `d`
+/// hangs from `c` by the revolute `j3`, 1 kg at its origin, (0, 0, 1) in `c`.
+const FOLD: &str = r#"<robot name="fold">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j1" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="0 3 4"/>
+    <limit effort="1" velocity="1"/></joint>
+  <link name="c"><inertial><origin xyz="0 1 0" rpy="1.5707963267948966 0 0"/><mass value="2"/>
+    <inertia ixx="1" ixy="0.5" ixz="0" iyy="2" iyz="0" izz="3"/></inertial></link>
+  <joint name="fix" type="fixed"><parent link="b"/><child link="c"/>
+    <origin xyz="1 0 0" rpy="0 0 1.5707963267948966"/></joint>
+  <link name="d"><inertial><mass value="1"/>
+    <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <joint name="j3" type="revolute"><parent link="c"/><child link="d"/><origin xyz="0 0 1"/>
+    <limit effort="1" velocity="1" lower="-1" upper="1"/></joint>
+</robot>"#;
+
+fn close(got: &[f64], want: &[f64]) {
+    assert_eq!(got.len(), want.len());
+    for (a, b) in got.iter().zip(want) {
+        assert!((a - b).abs() < 1e-14, "{got:?} against {want:?}");
+    }
+}
+
+#[test]
+fn fixed_and_locked_links_fold_by_hand() {
+    // `c`'s centre of mass lands on b's origin: (1, 0, 0) + R_z(π/2)(0, 1, 0) = 0; its inertia
+    // turned by R = R_z(π/2)·R_x(π/2) (x ↦ y, y ↦ z, z ↦ x), R I Rᵀ is
+    // [[3, 0, 0], [0, 1, ½], [0, ½, 2]].
+    let chain = Chain::from_urdf(FOLD, None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(chain.joints.len(), 2);
+    let j1 = &chain.joints[0];
+    assert_eq!(j1.kind, JointKind::Prismatic);
+    close(&j1.axis, &[0.0, 0.6, 0.8]);
+    close(
+        &j1.parameters,
+        &[2.0, 0.0, 0.0, 0.0, 3.0, 0.0, 1.0, 0.0, 0.5, 2.0],
+    );
+    // j3's frame in j1's: (1, 0, 0) + R_z(π/2)(0, 0, 1) = (1, 0, 1), turned by π/2 about z.
+    let j3 = &chain.joints[1];
+    assert_eq!(j3.parent, Some(0));
+    close(&j3.translation, &[1.0, 0.0, 1.0]);
+    close(
+        &j3.rotation.concat(),
+        &[0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    );
+    close(
+        &j3.parameters,
+        &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    );
+
+    // j3 locked: `d`'s 1 kg at (1, 0, 1) joins j1's body — h = (1, 0, 1), and
+    // m·(|c|²·1 − c cᵀ) = [[1, 0, −1], [0, 2, 0], [−1, 0, 1]] joins the inertia.
+    let chain = Chain::from_urdf(FOLD, None, &["j3"]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(chain.joints.len(), 1);
+    close(
+        &chain.joints[0].parameters,
+        &[3.0, 1.0, 0.0, 1.0, 4.0, 0.0, 3.0, -1.0, 0.5, 3.0],
+    );
+    let links: Vec<&str> = chain.joints[0]
+        .links
+        .iter()
+        .map(|(l, _)| l.as_str())
+        .collect();
+    assert_eq!(links, ["b", "c", "d"]);
+}

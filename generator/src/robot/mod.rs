@@ -5,6 +5,9 @@
 //! The same stages as controllers: [`syntax`] → [`lower`] (names; what each item may depend
 //! on, in `depends`; the regressor Y derived symbolically and checked linear in a, Z in α) →
 //! [`law`] → [`emit`] (nalgebra fixed-size types, `no_std`).
+//!
+//! [`urdf`] reads a URDF file into a kinematic chain with folded inertial parameters (issue 13;
+//! not yet reachable from a spec).
 
 mod depends;
 pub mod emit;
