@@ -574,3 +574,32 @@ fn fixed_and_locked_links_fold_by_hand() {
         .collect();
     assert_eq!(links, ["b", "c", "d"]);
 }
+
+#[test]
+fn no_prefix_of_the_panda_panics() {
+    // Every prefix (at a step, on character boundaries) is read to an error or a chain, never a
+    // panic; the whole file too, with and without its fingers locked.
+    for end in (0..PANDA.len())
+        .step_by(7)
+        .filter(|&e| PANDA.is_char_boundary(e))
+    {
+        let text = &PANDA[..end];
+        let _ = Chain::from_urdf(text, None, &["panda_finger_joint1", "panda_finger_joint2"]);
+        let _ = Chain::from_urdf(text, Some(&["panda_joint1"]), &[]);
+    }
+    // Unlocked, the fingers are movable joints on link 7's body: an error, not a panic.
+    let arm: Vec<String> = (1..=7).map(|k| format!("panda_joint{k}")).collect();
+    let arm: Vec<&str> = arm.iter().map(String::as_str).collect();
+    let e = err_with(PANDA, Some(&arm), &[]);
+    assert_eq!(
+        e.message,
+        "joint `panda_finger_joint1` moves a part of joint `panda_joint7`'s body but is neither in \
+         the chain nor locked (name it among the chain's joints, or lock it)"
+    );
+    let e = err_with(PANDA, Some(&arm), &["panda_finger_joint1"]);
+    assert_eq!(
+        e.message,
+        "joint `panda_finger_joint2` moves a part of joint `panda_joint7`'s body but is neither in \
+         the chain nor locked (it mimics `panda_finger_joint1`: lock it)"
+    );
+}

@@ -748,8 +748,10 @@ impl Urdf {
             let children: Vec<usize> = (0..self.joints.len())
                 .filter(|&j| self.joints[j].parent == l)
                 .collect();
-            // Reversed so the stack pops them in document order.
-            for &j in children.iter().rev() {
+            // In document order (so the first mistake in the text is the one reported), then
+            // pushed reversed so the stack pops them in document order.
+            let at = stack.len();
+            for &j in &children {
                 let joint = &self.joints[j];
                 let next = match (slot[j], owner) {
                     (Some(_), Owner::Ignored(i)) => {
@@ -811,6 +813,7 @@ impl Urdf {
                 };
                 stack.push((joint.child, next.0, next.1));
             }
+            stack[at..].reverse();
         }
         let joints: Vec<ChainJoint> = bodies.into_iter().flatten().collect();
         if joints.len() != n {
