@@ -334,42 +334,22 @@ impl<'a> CEmitter<'a> {
             }
             None => false,
         };
-        for (k, f) in self.fields.iter().enumerate() {
-            let value = format!("self->{f} + dt * ({})", exprs[k + 1]);
-            let value = if held {
-                format!("clipped ? self->{f} : {value}")
-            } else {
-                value
-            };
-            let _ = writeln!(s, "    {next}[{k}] = {value};");
-        }
+        s.push_str(&next_estimates(&next, &self.fields, &exprs[1..], held));
         let _ = writeln!(s, "    uint64_t bad = lac_nonfinite(u);");
-        if n > 0 {
-            let _ = writeln!(
-                s,
-                "    for (int k = 0; k < {n}; k++) {{\n        bad |= lac_nonfinite({next}[k]);\n    }}"
-            );
-        }
+        s.push_str(&for_each(
+            "k",
+            n,
+            &format!("bad |= lac_nonfinite({next}[k]);"),
+        ));
         let _ = write!(
             s,
             "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        return self->u_held;\n    }}\n    u = lac_limit(u, self->limit);\n"
         );
-        if n > 0 {
-            let _ = writeln!(
-                s,
-                "    for (int k = 0; k < {n}; k++) {{\n        {next}[k] = lac_limit({next}[k], self->limit);\n    }}"
-            );
-        }
         let inf = self.inf();
         let ends = crate::emit::box_ends(&law.projection, [&format!("-{inf}"), &inf], |v, up| {
             self.lit_outward(v, up)
         });
-        for (k, l, h) in ends {
-            let _ = writeln!(s, "    {next}[{k}] = lac_project({next}[{k}], {l}, {h});");
-        }
-        for (k, f) in self.fields.iter().enumerate() {
-            let _ = writeln!(s, "    self->{f} = {next}[{k}];");
-        }
+        s.push_str(&limit_project_store(&next, &self.fields, &ends));
         s.push_str("    self->u_held = u;\n    return u;\n");
         s
     }
@@ -391,6 +371,56 @@ impl<'a> CEmitter<'a> {
             exprs[0]
         )
     }
+}
+
+/// The new estimates `next[k] = self->f + dt * (rate)`, each held at `self->f` when `held` (a
+/// `clipped` flag is then in scope): the update both C `step`s share.
+pub(crate) fn next_estimates(
+    next: &str,
+    fields: &[String],
+    rates: &[String],
+    held: bool,
+) -> String {
+    let mut s = String::new();
+    for (k, (f, r)) in fields.iter().zip(rates).enumerate() {
+        let value = format!("self->{f} + dt * ({r})");
+        let value = if held {
+            format!("clipped ? self->{f} : {value}")
+        } else {
+            value
+        };
+        let _ = writeln!(s, "    {next}[{k}] = {value};");
+    }
+    s
+}
+
+/// `for (int {i} = 0; {i} < n; {i}++) { stmt }` on lines of its own; nothing when n is 0.
+pub(crate) fn for_each(i: &str, n: usize, stmt: &str) -> String {
+    if n == 0 {
+        return String::new();
+    }
+    format!("    for (int {i} = 0; {i} < {n}; {i}++) {{\n        {stmt}\n    }}\n")
+}
+
+/// After the guard: every new estimate saturated to ±limit, projected into its box (`ends`,
+/// from [`crate::emit::box_ends`]) and stored.
+pub(crate) fn limit_project_store(
+    next: &str,
+    fields: &[String],
+    ends: &[(usize, String, String)],
+) -> String {
+    let mut s = for_each(
+        "k",
+        fields.len(),
+        &format!("{next}[k] = lac_limit({next}[k], self->limit);"),
+    );
+    for (k, l, h) in ends {
+        let _ = writeln!(s, "    {next}[{k}] = lac_project({next}[{k}], {l}, {h});");
+    }
+    for (k, f) in fields.iter().enumerate() {
+        let _ = writeln!(s, "    self->{f} = {next}[{k}];");
+    }
+    s
 }
 
 /// A header's opening: the comment (`doc`, `what`, the law, the spec), the include guard (its

@@ -53,6 +53,11 @@ pub fn arm_states() -> Vec<[f64; 10]> {
 mod ffi {
     use std::ffi::{c_int, c_void};
 
+    /// A shaft loop: state, samples (v, e), their count, dt; the sum of u.
+    pub type ShaftRun = unsafe extern "C" fn(*mut c_void, *const f64, c_int, f64) -> f64;
+    /// An arm loop: state, samples, their count, dt, the sum of τ (two numbers) to add to.
+    pub type ArmRun = unsafe extern "C" fn(*mut c_void, *const f64, c_int, f64, *mut f64);
+
     unsafe extern "C" {
         pub fn peers_new() -> *mut c_void;
         pub fn peers_free(p: *mut c_void);
@@ -109,38 +114,36 @@ impl CPeers {
 
     /// The emitted C of (53) over `xs` (v, e); the sum of u.
     pub fn c53(&mut self, xs: &[[f64; 2]], dt: f64) -> f64 {
-        // SAFETY: `xs` holds `2·len` f64s, read only; `self.0` is live and exclusively borrowed.
-        unsafe { ffi::peers_c53_run(self.0.as_ptr(), xs.as_ptr().cast(), len(xs.len()), dt) }
+        self.shaft(ffi::peers_c53_run, xs, dt)
     }
 
     /// CasADi's (53) over `xs`; the sum of u.
     pub fn casadi53(&mut self, xs: &[[f64; 2]], dt: f64) -> f64 {
-        // SAFETY: as in `c53`.
-        unsafe { ffi::peers_casadi53_run(self.0.as_ptr(), xs.as_ptr().cast(), len(xs.len()), dt) }
+        self.shaft(ffi::peers_casadi53_run, xs, dt)
     }
 
     /// The emitted C of (95) over `xs` (q, q̇, q_d, q̇_d, q̈_d); the sum of τ.
     pub fn c95(&mut self, xs: &[[f64; 10]], dt: f64) -> [f64; 2] {
-        let mut acc = [0.0; 2];
-        // SAFETY: `xs` holds `10·len` f64s, `acc` two; `self.0` is live and exclusive.
-        unsafe {
-            ffi::peers_c95_run(
-                self.0.as_ptr(),
-                xs.as_ptr().cast(),
-                len(xs.len()),
-                dt,
-                acc.as_mut_ptr(),
-            );
-        }
-        acc
+        self.arm(ffi::peers_c95_run, xs, dt)
     }
 
     /// CasADi's (95) over `xs`; the sum of τ.
     pub fn casadi95(&mut self, xs: &[[f64; 10]], dt: f64) -> [f64; 2] {
+        self.arm(ffi::peers_casadi95_run, xs, dt)
+    }
+
+    /// One of the shaft's loops of `src/loops.c` over `xs`.
+    fn shaft(&mut self, run: ffi::ShaftRun, xs: &[[f64; 2]], dt: f64) -> f64 {
+        // SAFETY: `xs` holds `2·len` f64s, read only; `self.0` is live and exclusively borrowed.
+        unsafe { run(self.0.as_ptr(), xs.as_ptr().cast(), len(xs.len()), dt) }
+    }
+
+    /// One of the arm's loops of `src/loops.c` over `xs`.
+    fn arm(&mut self, run: ffi::ArmRun, xs: &[[f64; 10]], dt: f64) -> [f64; 2] {
         let mut acc = [0.0; 2];
-        // SAFETY: as in `c95`.
+        // SAFETY: `xs` holds `10·len` f64s, `acc` two; `self.0` is live and exclusive.
         unsafe {
-            ffi::peers_casadi95_run(
+            run(
                 self.0.as_ptr(),
                 xs.as_ptr().cast(),
                 len(xs.len()),

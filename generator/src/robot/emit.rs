@@ -520,7 +520,7 @@ impl<'a> RobotEmitter<'a> {
 
 /// The gain field of an estimate field: `gamma_` and the field without its trailing `_hat`s
 /// (a controller's [`crate::emit`] strips one).
-fn gain_name(field: &str) -> String {
+pub(super) fn gain_name(field: &str) -> String {
     format!("gamma_{}", field.trim_end_matches("_hat"))
 }
 

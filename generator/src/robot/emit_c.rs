@@ -13,7 +13,8 @@
 use std::fmt::Write;
 
 use crate::emit_c::{
-    CSource, check_keywords, comment_safe, header_bottom, header_top, helpers, snake, struct_open,
+    CSource, check_keywords, comment_safe, for_each, header_bottom, header_top, helpers,
+    limit_project_store, next_estimates, snake, struct_open,
 };
 use crate::ir::{Id, Node, Var};
 use crate::model::Real;
@@ -65,10 +66,7 @@ impl<'a> RobotC<'a> {
             prefix: snake(&c.robot.name.to_string()),
             base: base.to_owned(),
             inputs: c.robot.input_names(),
-            gains: fields
-                .iter()
-                .map(|f| format!("gamma_{}", f.trim_end_matches("_hat")))
-                .collect(),
+            gains: fields.iter().map(|f| super::emit::gain_name(f)).collect(),
             fields,
         }
     }
@@ -295,44 +293,19 @@ impl<'a> RobotC<'a> {
             }
             None => false,
         };
-        for (k, (f, r)) in self.fields.iter().zip(&exprs[n..]).enumerate() {
-            let value = format!("self->{f} + dt * ({r})");
-            let value = if held {
-                format!("clipped ? self->{f} : {value}")
-            } else {
-                value
-            };
-            let _ = writeln!(s, "    next[{k}] = {value};");
-        }
+        s.push_str(&next_estimates("next", &self.fields, &exprs[n..], held));
+        s.push_str("    uint64_t bad = 0;\n");
+        s.push_str(&for_each("i", n, "bad |= lac_nonfinite(u[i]);"));
+        s.push_str(&for_each("k", m, "bad |= lac_nonfinite(next[k]);"));
         let _ = writeln!(
             s,
-            "    uint64_t bad = 0;\n    for (int i = 0; i < {n}; i++) {{\n        bad |= lac_nonfinite(u[i]);\n    }}"
+            "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        for (int i = 0; i < {n}; i++) {{\n            tau[i] = self->tau_held[i];\n        }}\n        return;\n    }}"
         );
-        if m > 0 {
-            let _ = writeln!(
-                s,
-                "    for (int k = 0; k < {m}; k++) {{\n        bad |= lac_nonfinite(next[k]);\n    }}"
-            );
-        }
-        let _ = writeln!(
-            s,
-            "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        for (int i = 0; i < {n}; i++) {{\n            tau[i] = self->tau_held[i];\n        }}\n        return;\n    }}\n    for (int i = 0; i < {n}; i++) {{\n        u[i] = lac_limit(u[i], self->limit);\n    }}"
-        );
-        if m > 0 {
-            let _ = writeln!(
-                s,
-                "    for (int k = 0; k < {m}; k++) {{\n        next[k] = lac_limit(next[k], self->limit);\n    }}"
-            );
-        }
+        s.push_str(&for_each("i", n, "u[i] = lac_limit(u[i], self->limit);"));
         let ends = crate::emit::box_ends(&law.projection, ["-HUGE_VAL", "HUGE_VAL"], |v, _| {
             format!("{v:?}")
         });
-        for (k, l, h) in ends {
-            let _ = writeln!(s, "    next[{k}] = lac_project(next[{k}], {l}, {h});");
-        }
-        for (k, f) in self.fields.iter().enumerate() {
-            let _ = writeln!(s, "    self->{f} = next[{k}];");
-        }
+        s.push_str(&limit_project_store("next", &self.fields, &ends));
         let _ = writeln!(
             s,
             "    for (int i = 0; i < {n}; i++) {{\n        self->tau_held[i] = u[i];\n        tau[i] = u[i];\n    }}"
