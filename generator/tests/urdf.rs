@@ -5,33 +5,12 @@
 use lac_generator::robot::urdf::{Chain, JointKind, UrdfError};
 use serde_json::Value;
 
-const PANDA: &str = include_str!("../../generated/robots/panda/panda.urdf");
-const UR5: &str = include_str!("../../generated/robots/ur5/ur5_robot.urdf");
+mod pinocchio;
+use pinocchio::{PANDA, UR5, floats, strings};
 
 fn meta(robot: &str) -> Value {
-    let path = format!(
-        "{}/../generated/robots/{robot}/pinocchio_fixtures.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let mut all: Value = serde_json::from_str(&text).expect("the fixtures are JSON");
+    let mut all = pinocchio::fixtures(robot);
     all["meta"].take()
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
-
-fn strings(v: &Value) -> Vec<String> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_str().expect("a string").to_string())
-        .collect()
 }
 
 /// Reads `urdf` with the fixtures' locked joints and checks names, placements, axes, parents,

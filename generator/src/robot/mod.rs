@@ -14,6 +14,7 @@ pub mod emit;
 pub mod emit_c;
 pub mod law;
 pub mod lower;
+pub mod rnea;
 pub mod syntax;
 pub mod urdf;
 

@@ -1,0 +1,39 @@
+//! The vendored arms and the fixtures Pinocchio wrote for them (`generated/robots/fixtures.py`),
+//! shared by the URDF reader's and the recursion's tests.
+
+#![allow(dead_code)]
+
+use serde_json::Value;
+
+/// The Franka Panda's URDF.
+pub const PANDA: &str = include_str!("../../../generated/robots/panda/panda.urdf");
+/// The UR5's URDF.
+pub const UR5: &str = include_str!("../../../generated/robots/ur5/ur5_robot.urdf");
+
+/// A robot's whole fixture file: `meta` and `states`.
+pub fn fixtures(robot: &str) -> Value {
+    let path = format!(
+        "{}/../generated/robots/{robot}/pinocchio_fixtures.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    serde_json::from_str(&text).expect("the fixtures are JSON")
+}
+
+/// An array of numbers.
+pub fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+/// An array of strings.
+pub fn strings(v: &Value) -> Vec<String> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_str().expect("a string").to_string())
+        .collect()
+}
