@@ -308,10 +308,10 @@ fn compare_robot<const N: usize, M: Manipulator<N> + Default>(
     let c = lac_generator::robot::compile_str("SPEC", M::SPEC).unwrap_or_else(|d| panic!("{d}"));
     let exe = build(stem, c_dir, &robot_harness(stem, &c));
     let mut rng = Rng::new(29);
-    let p = M::Params::default().as_ref().len();
+    let p = <M::Params as lac_runtime::Zeroed>::zeroed().as_ref().len();
     let limit = 60.0;
     let theta: Vec<f64> = (0..p).map(|_| rng.uniform(0.0, 2.0)).collect();
-    let mut est = M::Estimates::default();
+    let mut est = <M::Estimates as lac_runtime::Zeroed>::zeroed();
     for v in est.as_mut() {
         *v = rng.uniform(-3.0, 3.0);
     }
@@ -350,7 +350,7 @@ fn compare_robot<const N: usize, M: Manipulator<N> + Default>(
     let mut rust = M::default();
     set_limit(&mut rust, limit);
     rust.set_estimates(&est);
-    let mut params = M::Params::default();
+    let mut params = <M::Params as lac_runtime::Zeroed>::zeroed();
     params.as_mut().copy_from_slice(&theta);
     let (mut rejected_seen, mut nan_seen) = (0u32, 0usize);
     for (k, (row, line)) in rows.iter().zip(&lines).enumerate() {

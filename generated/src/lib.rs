@@ -27,6 +27,9 @@ pub mod lp_34;
 /// Theorem 4, controller (35): as (34) with the boundary layer.
 #[rustfmt::skip]
 pub mod lp_35;
+/// Issue 13: controller (95) for the Franka Panda, H, C, g and Y derived from its URDF.
+#[rustfmt::skip]
+pub mod panda_95;
 /// §2.8, controller (52): Stribeck friction, sign law.
 #[rustfmt::skip]
 pub mod stribeck_52;

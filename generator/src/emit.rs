@@ -11,7 +11,7 @@ use std::fmt::Write;
 use crate::ir::{Constant, Graph, Id, Node, Var};
 use crate::law::{Estimate, Law};
 use crate::model::{LawKind, Model, Real, TermModel};
-use crate::print::{Printer, Style, let_lines};
+use crate::print::{Printer, Style};
 use crate::readable;
 
 /// Emits the controller's items as Rust source (not yet formatted), or the error at the
@@ -559,11 +559,8 @@ pub(crate) fn print_roots(
     hints: &[(Id, &str)],
 ) -> (String, Vec<String>) {
     let mut pr = Printer::new(g, Style::Rust(real), var_name);
-    let lets = pr.lets(roots, hints);
-    (
-        let_lines(&lets),
-        roots.iter().map(|&id| pr.expr(id)).collect(),
-    )
+    let lets = pr.let_statements(roots, hints);
+    (lets, roots.iter().map(|&id| pr.expr(id)).collect())
 }
 
 /// One `#[doc = "…"]` line per line of text.

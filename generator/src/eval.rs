@@ -99,33 +99,49 @@ fn eval_node(graph: &Graph, node: Node, vals: &[f64], env: &Env) -> f64 {
 /// its regressor's derivation and every claim besides the law). Same values as [`eval_many`].
 #[derive(Clone, Debug)]
 pub struct Tape {
-    nodes: Vec<u32>,
-    roots: Vec<Id>,
-    top: usize,
+    /// The needed nodes in arena order, their children renumbered to positions in this list.
+    nodes: Vec<Node>,
+    /// The roots' positions in `nodes`.
+    roots: Vec<usize>,
 }
 
 impl Tape {
     /// The tape of `roots`.
     pub fn new(graph: &Graph, roots: &[Id]) -> Tape {
         let live = graph.reachable_from(roots);
+        let mut slot = vec![u32::MAX; live.len()];
+        let mut nodes = Vec::new();
+        let at = |slot: &[u32], c: Id| Id(slot[c.0 as usize]);
+        for (i, _) in live.iter().enumerate().filter(|(_, l)| **l) {
+            let node = match graph.nodes()[i] {
+                n @ (Node::Const(_) | Node::Var(_)) => n,
+                Node::Add(a, b) => Node::Add(at(&slot, a), at(&slot, b)),
+                Node::Mul(a, b) => Node::Mul(at(&slot, a), at(&slot, b)),
+                Node::Div(a, b) => Node::Div(at(&slot, a), at(&slot, b)),
+                Node::Min(a, b) => Node::Min(at(&slot, a), at(&slot, b)),
+                Node::Max(a, b) => Node::Max(at(&slot, a), at(&slot, b)),
+                Node::Neg(a) => Node::Neg(at(&slot, a)),
+                Node::Powi(a, n) => Node::Powi(at(&slot, a), n),
+                Node::Call(f, a) => Node::Call(f, at(&slot, a)),
+                Node::Select(c, a, b) => Node::Select(at(&slot, c), at(&slot, a), at(&slot, b)),
+            };
+            slot[i] = nodes.len() as u32;
+            nodes.push(node);
+        }
         Tape {
-            nodes: (0..live.len() as u32)
-                .filter(|&i| live[i as usize])
-                .collect(),
-            roots: roots.to_vec(),
-            top: live.len(),
+            roots: roots.iter().map(|r| slot[r.0 as usize] as usize).collect(),
+            nodes,
         }
     }
 
     /// The roots' values at `env`, in the order they were given; `scratch` is reused storage.
     pub fn eval(&self, graph: &Graph, env: &Env, scratch: &mut Vec<f64>) -> Vec<f64> {
         scratch.clear();
-        scratch.resize(self.top, 0.0);
-        let nodes = graph.nodes();
-        for &i in &self.nodes {
-            scratch[i as usize] = eval_node(graph, nodes[i as usize], scratch, env);
+        for &node in &self.nodes {
+            let x = eval_node(graph, node, scratch, env);
+            scratch.push(x);
         }
-        self.roots.iter().map(|r| scratch[r.0 as usize]).collect()
+        self.roots.iter().map(|&r| scratch[r]).collect()
     }
 }
 
@@ -158,7 +174,7 @@ mod tests {
         let mut g = Graph::new();
         let x = g.var(Var::Signal(0));
         let y = g.var(Var::Signal(1));
-        let unused = g.call(Fun::Ln, y); // NaN at y < 0: would poison nothing, but is skipped
+        g.call(Fun::Ln, y); // NaN at y < 0: would poison nothing, but is skipped
         let x2 = g.powi(x, 3);
         let s = g.call(Fun::Sin, x);
         let r1 = g.add(x2, s);
@@ -178,6 +194,12 @@ mod tests {
             6,
             "x, y, x³, sin x, their sum and the product"
         );
-        assert!(!tape.nodes.contains(&unused.0));
+        assert!(
+            !tape
+                .nodes
+                .iter()
+                .any(|n| matches!(n, Node::Call(Fun::Ln, _))),
+            "ln y is not needed"
+        );
     }
 }

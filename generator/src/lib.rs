@@ -191,7 +191,8 @@ pub fn generate_c(
     );
     let base = if base.is_empty() { stem.as_str() } else { base };
     if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
-        let c = robot::compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+        let c = robot::compile_in(tokens, &robot::spec_dir(file))
+            .map_err(|e| Diagnostics::new(file, source, e))?;
         return robot::emit_c::emit(&c, source.trim(), base)
             .map_err(|e| Diagnostics::new(file, source, e));
     }

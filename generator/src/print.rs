@@ -59,6 +59,69 @@ impl<'a> Printer<'a> {
     /// twice by a small power), in dependency order; binds each to a fresh `t{n}` name unless
     /// `hints` names it.
     pub fn lets(&mut self, roots: &[Id], hints: &[(Id, &str)]) -> Vec<(String, String)> {
+        self.lets_of(roots, hints)
+            .into_iter()
+            .map(|(_, name, value)| (name, value))
+            .collect()
+    }
+
+    /// [`Printer::lets`] as Rust statements. More than [`GROUP_ABOVE`] of them are grouped by
+    /// depth — every `let` whose value needs only earlier groups goes into one tuple binding,
+    /// `let (t1, t2, …) = (…, …, …);` — so a body of thousands of shared subexpressions (a URDF
+    /// arm's H or C) nests as many scopes as the expression is deep rather than one per `let`:
+    /// rustc's debug info recurses once per nested scope, and overflows its stack on ~4000.
+    pub fn let_statements(&mut self, roots: &[Id], hints: &[(Id, &str)]) -> String {
+        let lets = self.lets_of(roots, hints);
+        if lets.len() <= GROUP_ABOVE {
+            let flat: Vec<(String, String)> = lets.into_iter().map(|(_, n, v)| (n, v)).collect();
+            return let_lines(&flat);
+        }
+        // depth[i]: the deepest group node i's printed expression refers to (0: none); a
+        // `let` sits one group deeper than its value.
+        let top = lets
+            .iter()
+            .flat_map(|(ids, _, _)| ids.iter().map(|id| id.0 as usize + 1))
+            .max()
+            .unwrap_or(0);
+        let mut is_let = vec![false; top];
+        for (ids, _, _) in &lets {
+            for id in ids {
+                is_let[id.0 as usize] = true;
+            }
+        }
+        let mut depth = vec![0usize; top];
+        for i in 0..top {
+            let inner = self.graph.nodes()[i]
+                .children()
+                .map(|c| depth[c.0 as usize])
+                .max()
+                .unwrap_or(0);
+            depth[i] = inner + usize::from(is_let[i]);
+        }
+        let mut groups: std::collections::BTreeMap<usize, Vec<(String, String)>> =
+            std::collections::BTreeMap::new();
+        for ([id, _], name, value) in lets {
+            groups
+                .entry(depth[id.0 as usize])
+                .or_default()
+                .push((name, value));
+        }
+        let mut out = String::new();
+        for group in groups.values() {
+            if let [(name, value)] = group.as_slice() {
+                let _ = writeln!(out, "let {name} = {value};");
+            } else {
+                let names: Vec<&str> = group.iter().map(|(n, _)| n.as_str()).collect();
+                let values: Vec<&str> = group.iter().map(|(_, v)| v.as_str()).collect();
+                let _ = writeln!(out, "let ({}) = ({});", names.join(", "), values.join(", "));
+            }
+        }
+        out
+    }
+
+    /// The `let`s of [`Printer::lets`], each with the nodes it binds (one twice, or a `sincos`
+    /// pair).
+    fn lets_of(&mut self, roots: &[Id], hints: &[(Id, &str)]) -> Vec<([Id; 2], String, String)> {
         let live = self.graph.reachable_from(roots);
         let mut uses = vec![0u32; live.len()];
         for (i, node) in self.graph.nodes()[..live.len()].iter().enumerate() {
@@ -107,7 +170,7 @@ impl<'a> Printer<'a> {
                 };
                 self.bind(sin_id, a.clone());
                 self.bind(cos_id, b.clone());
-                out.push((format!("({a}, {b})"), call));
+                out.push(([id, partner], format!("({a}, {b})"), call));
                 continue;
             }
             if used >= 2 || (hint.is_some() && used >= 1) {
@@ -117,7 +180,7 @@ impl<'a> Printer<'a> {
                 });
                 let value = self.expr(id);
                 self.bind(id, name.clone());
-                out.push((name, value));
+                out.push(([id, id], name, value));
             }
         }
         out
@@ -507,6 +570,9 @@ fn superscript(c: char) -> char {
         _ => '⁹',
     }
 }
+
+/// How many `let`s a Rust body may have before [`Printer::let_statements`] groups them.
+pub const GROUP_ABOVE: usize = 256;
 
 /// Renders `let` statements followed by nothing: `let t1 = …;` lines for Rust bodies.
 pub fn let_lines(lets: &[(String, String)]) -> String {

@@ -58,6 +58,18 @@ impl End {
         })
     }
 
+    /// A closed end at the f64 `v`, as the graph's constant of it.
+    pub fn exact(graph: &mut Graph, v: f64) -> End {
+        let id = graph.constant(v);
+        let (below, above) = graph.constant_of(id).map_or((v, v), |c| (c.lo, c.hi));
+        End {
+            id,
+            below,
+            above,
+            open: false,
+        }
+    }
+
     /// Whether the end is one f64 exactly.
     fn is_point(&self) -> bool {
         self.below == self.above

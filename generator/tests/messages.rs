@@ -6,6 +6,9 @@
 
 use lac_generator::Diagnostics;
 
+mod places;
+use places::{assert_message, at};
+
 const BASE: &str = "pub controller C {
     signals v;
     error e: rate 1, known 0;
@@ -22,28 +25,6 @@ fn errors(old: &str, new: &str) -> (String, Diagnostics) {
         Ok(_) => panic!("compiled:\n{spec}"),
         Err(d) => (spec, d),
     }
-}
-
-/// The (line, column) of the first `at` at or after the first `from`.
-fn at(spec: &str, from: &str, at: &str) -> (usize, usize) {
-    let start = spec.find(from).expect("`from` is in the spec");
-    let offset = start + spec[start..].find(at).expect("`at` follows `from`");
-    let before = &spec[..offset];
-    let line = before.matches('\n').count() + 1;
-    let col = before[before.rfind('\n').map_or(0, |i| i + 1)..]
-        .chars()
-        .count()
-        + 1;
-    (line, col)
-}
-
-fn assert_message(d: &Diagnostics, place: (usize, usize), message: &str) {
-    assert!(
-        d.items
-            .iter()
-            .any(|(l, c, m)| (*l, *c) == place && m.contains(message)),
-        "no `{message}` at {place:?}:\n{d}"
-    );
 }
 
 #[test]

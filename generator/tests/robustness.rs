@@ -10,6 +10,9 @@ use std::path::PathBuf;
 use lac_generator::Diagnostics;
 use lac_generator::diag::short;
 
+mod places;
+use places::line_col;
+
 /// A well-formed two-joint robot, the base of the shape mistakes below.
 const ROBOT: &str = "pub robot R {
     joints 2;
@@ -18,17 +21,6 @@ const ROBOT: &str = "pub robot R {
     law lp;
 }
 ";
-
-/// 1-based line and column of byte `at` of `text`.
-fn line_col(text: &str, at: usize) -> (usize, usize) {
-    let before = &text[..at];
-    let line = before.matches('\n').count() + 1;
-    let col = before[before.rfind('\n').map_or(0, |i| i + 1)..]
-        .chars()
-        .count()
-        + 1;
-    (line, col)
-}
 
 /// Compiles a robot spec that must fail; its diagnostics.
 fn robot_errors(spec: &str) -> Diagnostics {

@@ -3,7 +3,7 @@
 //! 10⁻⁴…10⁴ (signed where the sign is unknown, sometimes exactly 0), θ̄ near and far from θ;
 //! the best points are then refined locally. A hit is re-evaluated before it is reported.
 
-use lac_generator::eval::{Env, eval_many};
+use lac_generator::eval::{Env, Tape, eval_many};
 use lac_generator::ir::Id;
 
 use crate::claim::{Claim, ParamDomain, Problem};
@@ -152,6 +152,19 @@ fn perturb(pb: &Problem, at: &Point, rng: &mut Rng) -> Point {
 /// Searches `samples` random points then refines the best; returns a re-checked violation.
 pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<(Point, f64, f64)> {
     let mut rng = Rng::new(seed);
+    // The claim's own nodes only: a robot's arena holds its whole law besides.
+    let tape = Tape::new(&pb.graph, &[claim.falsify.0, claim.falsify.1]);
+    let mut scratch = Vec::new();
+    let mut sides = |_: &Problem, _: (Id, Id), at: &Point| {
+        let env = Env {
+            signals: &at.signals,
+            error: at.error,
+            params: &at.params,
+            ..Env::default()
+        };
+        let v = tape.eval(&pb.graph, &env, &mut scratch);
+        (v[0], v[1])
+    };
     let score = |l: f64, r: f64| score(claim, l, r);
     let mut best: Vec<(f64, Point)> = Vec::new();
     for _ in 0..samples {

@@ -166,7 +166,7 @@ pub fn pointwise<M: Manipulator<N> + Clone, const N: usize>(
     for _ in 0..points {
         let [q, dq, qd, dqd, ddqd] = random_state::<N>(&mut rng);
         let mut c = ctl.clone();
-        let mut est = M::Estimates::default();
+        let mut est = <M::Estimates as lac_runtime::Zeroed>::zeroed();
         for v in est.as_mut() {
             *v = rng.uniform(-estimate, estimate);
         }

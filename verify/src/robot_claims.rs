@@ -75,6 +75,11 @@ pub fn robot_claims(c: &CompiledRobot) -> Problem {
         claims: Vec::new(),
     };
     friction_claims(&mut pb, c);
+    if r.urdf.is_some() {
+        let bodies = body_inertias(&mut pb, r);
+        pb.claims.extend(bodies);
+        return pb;
+    }
     let sym = symmetry(&mut pb, r);
     pb.claims.extend(sym);
     let pd = positive_definite(&mut pb, r);
@@ -82,6 +87,65 @@ pub fn robot_claims(c: &CompiledRobot) -> Problem {
     let skew = skew_symmetry(&mut pb, r);
     pb.claims.extend(skew);
     pb
+}
+
+/// For a chain derived from a URDF: each body's spatial inertia positive definite at the true
+/// parameters — m > 0 and the rotational inertia about the centre of mass I_C ≻ 0, by
+/// Sylvester's criterion on m·I_C = m·Ī − (|h|²·1 − h hᵀ) (three strict claims on constants).
+///
+/// This replaces the symbolic claims of Properties 2.1–2.2, which for 6–7 joints are
+/// determinants and derivatives far too large to prove: the recursion gives H = Σ_i J_iᵀ I_i J_i
+/// (symmetric by construction) and the C with Ḣ − 2C skew (docs/urdf.md §3, checked against
+/// Pinocchio and at 1000 random states in the generator's tests), and H ≻ 0 follows from every
+/// I_i ≻ 0: q̇ᵀHq̇ = Σ_i v_iᵀ I_i v_i, and v_1 = … = v_n = 0 forces q̇ = 0 joint by joint
+/// (v_i = X_i v_p + S_i q̇_i with S_i ≠ 0). A refuted claim means that sufficient condition
+/// fails for that body (a massless or flat link), not that H is singular.
+fn body_inertias(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
+    let g = &mut pb.graph;
+    let zero = g.constant(0.0);
+    let mut out = Vec::new();
+    for (k, pi) in r.truth[..r.n_a].chunks(10).enumerate() {
+        let c: Vec<Id> = pi.iter().map(|&v| g.constant(v)).collect();
+        let (m, h) = (c[0], [c[1], c[2], c[3]]);
+        // Ī in [m, h_x, h_y, h_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz] order.
+        let bar = [[c[4], c[5], c[7]], [c[5], c[6], c[8]], [c[7], c[8], c[9]]];
+        let hh: Vec<Id> = h.iter().map(|&x| g.powi(x, 2)).collect();
+        let h2 = g.sum(hh);
+        let mic: Vec<Vec<Id>> = (0..3)
+            .map(|a| {
+                (0..3)
+                    .map(|b| {
+                        let mi = g.mul(m, bar[a][b]);
+                        let hab = g.mul(h[a], h[b]);
+                        let cross = if a == b { g.sub(h2, hab) } else { g.neg(hab) };
+                        g.sub(mi, cross)
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut memo = HashMap::new();
+        let body = k + 1;
+        out.push(plain_strict(
+            format!("body {body}: m > 0"),
+            format!(
+                "0 < m_{body} (its spatial inertia ≻ 0, sufficient with every body's for H ≻ 0)"
+            ),
+            Location::default(),
+            zero,
+            m,
+        ));
+        for d in 1..=3 {
+            let delta = minor(g, &mic, (1u32 << d) - 1, &mut memo);
+            out.push(plain_strict(
+                format!("body {body}: I_C ≻ 0: Δ{d}"),
+                format!("0 < Δ{d} of m·I_C, the rotational inertia of body {body} about its centre of mass (true a)"),
+                Location::default(),
+                zero,
+                delta,
+            ));
+        }
+    }
+    out
 }
 
 /// Per joint with nonlinear friction: Assumption 3 per component and parameter, Remark 2's

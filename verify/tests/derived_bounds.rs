@@ -62,8 +62,12 @@ fn specs() -> Vec<(String, String)> {
     out
 }
 
-fn law(spec: &str) -> String {
-    let g = generate_with("SPEC", spec, Options::default()).unwrap_or_else(|d| panic!("{d}"));
+/// The law `lipgen generate` prints for `spec`, as if it were `generated/specs/{name}.lac`
+/// (so a robot's `urdf "…"` resolves beside it).
+fn law(name: &str, spec: &str) -> String {
+    let file =
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/specs/").to_string() + name + ".lac";
+    let g = generate_with(&file, spec, Options::default()).unwrap_or_else(|d| panic!("{d}"));
     g.law
 }
 
@@ -88,7 +92,7 @@ fn every_generated_spec_derives_the_papers_law() {
             continue; // lp_34, lp_35: bounds already derived
         }
         stripped += 1;
-        let (hand, derived) = (law(&spec), law(&auto));
+        let (hand, derived) = (law(&name, &spec), law(&name, &auto));
         if name == "stribeck_56" {
             assert_eq!(
                 derived,

@@ -239,14 +239,27 @@ pub trait Terms: Controller {
     fn weights(t: usize, x: &Self::Signals, e: Self::Real) -> [Self::Real; 2];
 }
 
+/// Arrays of any length that start at zero: `[f64; K]::default()` exists only for K ≤ 32, and a
+/// URDF arm has 10 dynamic parameters per link (70 for a 7-joint arm).
+pub trait Zeroed {
+    /// Every entry 0.
+    fn zeroed() -> Self;
+}
+
+impl<const K: usize> Zeroed for [f64; K] {
+    fn zeroed() -> Self {
+        [0.0; K]
+    }
+}
+
 /// What every generated manipulator controller offers (paper §4), with plain arrays so that
 /// simulators and verifiers need no matrix library: the law, its V, and the model it was
 /// derived from (H, C, g, Zα + f_N) for simulation. Matrices are row-major.
 pub trait Manipulator<const N: usize> {
     /// a, α, θ in spec order.
-    type Params: Copy + Default + AsRef<[f64]> + AsMut<[f64]>;
+    type Params: Copy + Zeroed + AsRef<[f64]> + AsMut<[f64]>;
     /// The estimates, in the order of `rates`.
-    type Estimates: Copy + Default + AsRef<[f64]> + AsMut<[f64]>;
+    type Estimates: Copy + Zeroed + AsRef<[f64]> + AsMut<[f64]>;
     /// The spec.
     const SPEC: &'static str;
     /// Λ.

@@ -706,6 +706,9 @@ fn structure(c: &CompiledRobot) -> String {
     s
 }
 
+/// How many characters of Y's rows [`law_text`] prints; a longer Y is summarised.
+const PRINTED_AT_MOST: usize = 20_000;
+
 /// The derived structure in readable math: the regressor Y (in q, q̇, q̇_r, q̈_r), Z and the
 /// friction weights w_i, as `lipgen generate` prints them.
 pub fn law_text(c: &CompiledRobot) -> String {
@@ -753,9 +756,35 @@ pub fn law_text(c: &CompiledRobot) -> String {
         .iter()
         .map(|p| p.name.to_string())
         .collect();
-    let _ = writeln!(s, "Y = ∂(H·q̈r + C·q̇r + g)/∂({}):", a.join(", "));
-    for y in &r.regressor {
-        let _ = writeln!(s, "  [{}]", row(y));
+    let rows: Vec<String> = r.regressor.iter().map(|y| row(y)).collect();
+    if rows.iter().map(String::len).sum::<usize>() <= PRINTED_AT_MOST {
+        let _ = writeln!(s, "Y = ∂(H·q̈r + C·q̇r + g)/∂({}):", a.join(", "));
+        for y in &rows {
+            let _ = writeln!(s, "  [{y}]");
+        }
+    } else {
+        let entries: Vec<Id> = r.regressor.concat();
+        let nonzero = entries
+            .iter()
+            .filter(|&&y| r.graph.as_const(y) != Some(0.0))
+            .count();
+        let operations = r
+            .graph
+            .reachable_from(&entries)
+            .iter()
+            .filter(|&&l| l)
+            .count();
+        let from = match &r.urdf {
+            Some(file) => format!("derived from `{file}` by the Slotine–Li recursion"),
+            None => "derived".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "Y: {n} × {} (a = {} … {}), {nonzero} entries not identically 0, {operations} distinct operations ({from}; too long to print: `lipgen generate` emits it)",
+            r.n_a,
+            a.first().map_or("", String::as_str),
+            a.last().map_or("", String::as_str),
+        );
     }
     if r.n_alpha > 0 {
         let _ = writeln!(s, "Z = ∂(Zα)/∂α:");

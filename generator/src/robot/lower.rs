@@ -18,8 +18,10 @@ use proc_macro2::Span;
 use syn::Ident;
 
 use super::depends::{self, Layout, Rule};
+use super::from_urdf;
 use super::law::Arc;
-use super::syntax::{LawArg, RobotItem, RobotSpec};
+use super::rnea;
+use super::syntax::{LawArg, RobotItem, RobotSpec, UrdfDecl};
 use crate::ast::{Expr, ParamDecl, Product};
 use crate::auto;
 use crate::diag::Ctxt;
@@ -151,6 +153,8 @@ pub struct Robot {
     pub truth: Vec<f64>,
     /// q_d,i(t), q̇_d,i(t) and q̈_d,i(t) per joint in Var::Time (all 0 where not given).
     pub desired: [Vec<Id>; 3],
+    /// The URDF file H, C, g and Y were derived from, as the spec names it (`None`: written).
+    pub urdf: Option<String>,
     /// Every expression.
     pub graph: Graph,
 }
@@ -251,6 +255,9 @@ type LawDecl = (Ident, Vec<LawArg>);
 #[derive(Default)]
 struct Decls {
     joints: Option<syn::LitInt>,
+    urdf: Option<Box<UrdfDecl>>,
+    /// `params standard`: the keyword, and `within P%`.
+    standard: Option<(Ident, Option<(f64, Span)>)>,
     groups: [Vec<ParamDecl>; 3],
     matrices: BTreeMap<String, MatrixDecl>,
     vectors: BTreeMap<String, (Span, Vec<Expr>)>,
@@ -271,6 +278,16 @@ impl Decls {
             match item {
                 RobotItem::Joints(kw, lit) => {
                     if d.joints.replace(lit).is_some() {
+                        twice(cx, &kw);
+                    }
+                }
+                RobotItem::Urdf(u) => {
+                    if let Some(old) = d.urdf.replace(u) {
+                        twice(cx, &old.kw);
+                    }
+                }
+                RobotItem::Standard(kw, within) => {
+                    if d.standard.replace((kw.clone(), within)).is_some() {
                         twice(cx, &kw);
                     }
                 }
@@ -318,6 +335,38 @@ impl Decls {
         d
     }
 
+    /// n of a chain of `n` joints read from a URDF: `joints n;` may confirm it; H, C, g, Y and
+    /// `params` are derived from the file and so are errors here.
+    fn urdf_items(&self, n: usize, cx: &mut Ctxt) -> Option<usize> {
+        let before = cx.error_count();
+        if let Some(lit) = &self.joints {
+            if lit.base10_parse::<usize>().ok() != Some(n) {
+                cx.error(
+                    lit.span(),
+                    format!("the URDF's chain has {n} joints, not {lit}: write `joints {n};` or leave the item out"),
+                );
+            }
+        }
+        for key in ["inertia", "coriolis", "regressor"] {
+            if let Some((span, _)) = self.matrices.get(key) {
+                cx.error(
+                    *span,
+                    format!("`{key}` is derived from the URDF: remove this item"),
+                );
+            }
+        }
+        if let Some((span, _)) = self.vectors.get("gravity") {
+            cx.error(*span, "`gravity` is derived from the URDF (g₀ = 9.81 m/s² along −z of its root link): remove this item");
+        }
+        if let Some(p) = self.groups[0].first() {
+            cx.error(
+                p.name.span(),
+                "with `urdf`, the dynamic parameters are the links' standard parameters: write `params standard;` (or `params standard within 50%;`) instead of naming them",
+            );
+        }
+        (cx.error_count() == before).then_some(n)
+    }
+
     /// n from `joints n;`, 1 to 16.
     fn joints(&self, name: &Ident, cx: &mut Ctxt) -> Option<usize> {
         let Some(lit) = &self.joints else {
@@ -346,12 +395,13 @@ fn twice(cx: &mut Ctxt, kw: &Ident) {
 /// regressor n×n_a), vectors of n entries, product components and bound maps that agree, gains
 /// of the right length. Each mistake is reported where it is, with the size that would be right;
 /// `false` when any was found: lowering stops there, so no later stage sees a wrong size.
-fn check_shapes(d: &Decls, name: &Ident, n: usize, cx: &mut Ctxt) -> bool {
+fn check_shapes(d: &Decls, name: &Ident, n: usize, n_a: usize, cx: &mut Ctxt) -> bool {
     let before = cx.error_count();
-    let (n_a, n_alpha) = (d.groups[0].len(), d.groups[1].len());
+    let n_alpha = d.groups[1].len();
     match d.matrices.get("inertia") {
         Some(m) => matrix_shape(cx, "inertia", m, n, n, "joint"),
-        None => cx.error(name.span(), "missing `inertia [[…], …];`"),
+        None if d.urdf.is_none() => cx.error(name.span(), "missing `inertia [[…], …];`"),
+        None => {}
     }
     if let Some(m) = d.matrices.get("coriolis") {
         matrix_shape(cx, "coriolis", m, n, n, "joint");
@@ -1064,16 +1114,35 @@ impl Lowering<'_> {
 /// Lowers a robot spec, reporting every mistake found; `None` (with the errors in `cx`) at a
 /// structural mistake — a size, a length or a count that disagrees with `joints` — before any
 /// expression is lowered, so nothing downstream indexes past a short matrix or vector.
-pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
+pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<Robot> {
     let d = Decls::gather(spec.items, cx);
-    let n = d.joints(&spec.name, cx)?;
-    if !check_shapes(&d, &spec.name, n, cx) {
+    let chain = match d.urdf.as_deref() {
+        Some(u) => Some(from_urdf::read(u, base, cx)?),
+        None => None,
+    };
+    let n = match &chain {
+        Some(c) => d.urdf_items(c.joints.len(), cx)?,
+        None => {
+            if let Some((kw, _)) = &d.standard {
+                cx.error(
+                    kw.span(),
+                    "`params standard` names the standard parameters of a URDF's links: add `urdf \"file\";`",
+                );
+            }
+            d.joints(&spec.name, cx)?
+        }
+    };
+    let n_a = match &chain {
+        Some(_) => rnea::PER_BODY * n,
+        None => d.groups[0].len(),
+    };
+    if !check_shapes(&d, &spec.name, n, n_a, cx) {
         return None;
     }
     let mut graph = Graph::new();
     let zero = graph.constant(0.0);
     let base = joint_scope(n);
-    let (n_a, n_alpha) = (d.groups[0].len(), d.groups[1].len());
+    let n_alpha = d.groups[1].len();
     let mut lw = Lowering {
         graph,
         scope: base.clone(),
@@ -1089,13 +1158,35 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
         zero,
     };
     let mut params = Vec::new();
-    for group in &d.groups {
+    let mut urdf_truth = Vec::new();
+    match &chain {
+        Some(c) => {
+            let (span, within) = match &d.standard {
+                Some((kw, within)) => (kw.span(), within.map(|w| w.0)),
+                None => (
+                    d.urdf.as_ref().map_or(spec.name.span(), |u| u.kw.span()),
+                    None,
+                ),
+            };
+            let (standard, truth) = from_urdf::standard(c, within, span, &mut lw.graph);
+            params.extend(standard);
+            urdf_truth = truth;
+        }
+        None => params.extend(lower_params(&d.groups[0], &mut lw.graph, &lw.base, lw.cx)),
+    }
+    for group in &d.groups[1..] {
         params.extend(lower_params(group, &mut lw.graph, &lw.base, lw.cx));
     }
     lw.declare(&params);
-    let inertia = lw.matrix(d.matrices.get("inertia"), &depends::INERTIA);
-    let coriolis = lw.matrix(d.matrices.get("coriolis"), &depends::CORIOLIS);
-    let gravity = lw.vector(d.vectors.get("gravity"), &depends::GRAVITY);
+    let derived = chain.as_ref().map(|c| from_urdf::derive(c, &mut lw.graph));
+    let (inertia, coriolis, gravity) = match &derived {
+        Some(dv) => (dv.inertia.clone(), dv.coriolis.clone(), dv.gravity.clone()),
+        None => (
+            lw.matrix(d.matrices.get("inertia"), &depends::INERTIA),
+            lw.matrix(d.matrices.get("coriolis"), &depends::CORIOLIS),
+            lw.vector(d.vectors.get("gravity"), &depends::GRAVITY),
+        ),
+    };
     let friction = lw.vector(d.vectors.get("friction"), &depends::FRICTION);
     let lambda = lw.numbers(d.vectors.get("lambda"), "lambda", 1.0);
     let kd = lw.numbers(d.vectors.get("kd"), "kd", 1.0);
@@ -1104,18 +1195,29 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
     let law = lw.law(&spec.name, d.law.as_ref());
     let span_of = |m: Option<Span>| m.unwrap_or(spec.name.span());
     let inertia_span = span_of(d.matrices.get("inertia").map(|m| m.0));
-    let (mut regressor, sums) =
-        lw.regressor([&inertia, &coriolis], &gravity, &params, n_a, inertia_span);
-    if let Some(m) = d.matrices.get("regressor") {
-        regressor = lw.given_regressor(m, &sums);
-    }
+    let regressor = match derived {
+        Some(dv) => dv.regressor,
+        None => {
+            let (regressor, sums) =
+                lw.regressor([&inertia, &coriolis], &gravity, &params, n_a, inertia_span);
+            match d.matrices.get("regressor") {
+                Some(m) => lw.given_regressor(m, &sums),
+                None => regressor,
+            }
+        }
+    };
     let friction_spans: Vec<Span> = match d.vectors.get("friction") {
         Some((_, v)) => v.iter().map(Expr::span).collect(),
         None => vec![spec.name.span(); n],
     };
     let z = lw.friction_regressor(&friction, &params, [n_a, n_alpha], &friction_spans);
     let limits = d.matrices.get("limit").map(|m| lw.limits(m));
-    let truth = lw.truth(&d.truth, &params);
+    let mut truth = lw.truth(&d.truth, &params);
+    for (t, u) in truth.iter_mut().zip(urdf_truth) {
+        if t.is_nan() {
+            *t = u;
+        }
+    }
     let desired = lw.desired(&d.desired);
     Some(Robot {
         name: spec.name,
@@ -1140,6 +1242,7 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt) -> Option<Robot> {
         limits,
         truth,
         desired,
+        urdf: d.urdf.as_ref().map(|u| u.path.value()),
         graph: lw.graph,
     })
 }

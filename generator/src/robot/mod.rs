@@ -6,17 +6,20 @@
 //! on, in `depends`; the regressor Y derived symbolically and checked linear in a, Z in α) →
 //! [`law`] → [`emit`] (nalgebra fixed-size types, `no_std`).
 //!
-//! [`urdf`] reads a URDF file into a kinematic chain with folded inertial parameters (issue 13;
-//! not yet reachable from a spec).
+//! A spec with a `urdf` item ([`from_urdf`]) reads the chain from a URDF file ([`urdf`]) and
+//! derives H, C, g and Y by the Slotine–Li recursion ([`rnea`]) instead of taking them written.
 
 mod depends;
 pub mod emit;
 pub mod emit_c;
+pub mod from_urdf;
 pub mod law;
 pub mod lower;
 pub mod rnea;
 pub mod syntax;
 pub mod urdf;
+
+use std::path::Path;
 
 use proc_macro2::TokenStream;
 use syn::parse::{Parse, Parser};
@@ -36,11 +39,19 @@ pub struct CompiledRobot {
 ///
 /// Lowering stops at a structural mistake (a matrix or vector of the wrong size, a count out of
 /// range), so the law is only ever derived for a robot whose every size agrees with `joints`.
+///
+/// A relative `urdf` path is resolved against [`from_urdf::default_base`]; [`compile_in`] takes
+/// the directory.
 pub fn compile(tokens: TokenStream) -> syn::Result<CompiledRobot> {
+    compile_in(tokens, &from_urdf::default_base())
+}
+
+/// [`compile`] with a relative `urdf` path resolved against `base` (the spec file's directory).
+pub fn compile_in(tokens: TokenStream, base: &Path) -> syn::Result<CompiledRobot> {
     crate::ast::check_nesting(&tokens)?;
     let spec = <syntax::RobotSpec as Parse>::parse.parse2(tokens)?;
     let mut cx = Ctxt::new();
-    let robot = lower::lower(spec, &mut cx);
+    let robot = lower::lower(spec, &mut cx, base);
     match robot {
         Some(mut robot) if !cx.has_errors() => {
             let law = law::derive(&mut robot);
@@ -50,9 +61,19 @@ pub fn compile(tokens: TokenStream) -> syn::Result<CompiledRobot> {
     }
 }
 
-/// Compiles a robot spec's text; errors located in `file`.
+/// Compiles a robot spec's text; errors located in `file`, a relative `urdf` path resolved
+/// against `file`'s directory.
 pub fn compile_str(file: &str, source: &str) -> Result<CompiledRobot, Diagnostics> {
-    compile(crate::tokenize(file, source)?).map_err(|e| Diagnostics::new(file, source, e))
+    let base = spec_dir(file);
+    compile_in(crate::tokenize(file, source)?, &base).map_err(|e| Diagnostics::new(file, source, e))
+}
+
+/// The directory of a spec file (the working directory for a bare name).
+pub fn spec_dir(file: &str) -> std::path::PathBuf {
+    Path::new(file)
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map_or_else(|| ".".into(), Path::to_path_buf)
 }
 
 /// Whether a spec's text declares a robot (`pub robot Name { … }`) rather than a controller:

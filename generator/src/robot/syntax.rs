@@ -3,6 +3,10 @@
 //! ```text
 //! robot   := doc* vis? "robot" Name "{" item* "}"
 //! item    := "joints" n ";"                                  q1…qn, dq1…dqn are the joint variables
+//!          | "urdf" "file" ("joints" "[" joint,+ "]")? ("lock" "[" joint,+ "]")? ";"
+//!                                                            H, C, g and Y derived from a URDF (path relative
+//!                                                            to the spec file); a joint: a name or "name"
+//!          | "params" "standard" ("within" P "%")? ";"       with `urdf`: the 10 standard parameters per body
 //!          | "params" param,+ ";"                            a: dynamic parameters, linear in H, C, g
 //!                                                            (param: name, optional range and init,
 //!                                                            as in controllers; `step` projects)
@@ -44,8 +48,27 @@ pub struct RobotSpec {
 /// One `key = […]` argument of a law: the key, the vector's bracket and its entries.
 pub type LawArg = (Ident, Span, Vec<Expr>);
 
+/// A joint of a URDF as the spec names it (an identifier or a string) and where.
+pub type JointName = (String, Span);
+
+/// `urdf "file" joints [...] lock [...];`
+pub struct UrdfDecl {
+    /// The `urdf` keyword.
+    pub kw: Ident,
+    /// The file, relative to the spec's.
+    pub path: syn::LitStr,
+    /// `joints [...]`: the chain's joints in q's order (absent: every movable joint, depth first).
+    pub joints: Option<(Span, Vec<JointName>)>,
+    /// `lock [...]`: joints held at 0 and folded into their parents.
+    pub lock: Vec<JointName>,
+}
+
 /// One item of a robot spec.
 pub enum RobotItem {
+    /// `urdf "file" …;`
+    Urdf(Box<UrdfDecl>),
+    /// `params standard within P%;`: the keyword `standard`, then P and where it stands.
+    Standard(Ident, Option<(f64, Span)>),
     /// `joints n;`
     Joints(Ident, syn::LitInt),
     /// `params …;` (a), `alpha …;` (α) or `theta …;` (θ).
@@ -112,6 +135,34 @@ impl Parse for RobotItem {
         let word = head.to_string();
         let item = match word.as_str() {
             "joints" => RobotItem::Joints(head, input.parse()?),
+            "urdf" => RobotItem::Urdf(Box::new(urdf(head, input)?)),
+            "params" if standard_ahead(input) => {
+                let kw: Ident = input.parse()?;
+                let within = if input.peek(Ident) {
+                    keyword(input, "within")?;
+                    let lit: syn::Lit = input.parse()?;
+                    let value = match &lit {
+                        syn::Lit::Int(i) => i.base10_parse::<f64>()?,
+                        syn::Lit::Float(f) => f.base10_parse::<f64>()?,
+                        _ => {
+                            return Err(syn::Error::new(
+                                lit.span(),
+                                "expected a percentage, as in `within 50%`",
+                            ));
+                        }
+                    };
+                    if !input.peek(Token![%]) {
+                        return Err(
+                            input.error("expected `%` after the percentage, as in `within 50%`")
+                        );
+                    }
+                    input.parse::<Token![%]>()?;
+                    Some((value, lit.span()))
+                } else {
+                    None
+                };
+                RobotItem::Standard(kw, within)
+            }
             "params" | "alpha" | "theta" => RobotItem::Params(head, param_list(input)?),
             "inertia" | "coriolis" | "regressor" | "limit" => {
                 if word == "limit" {
@@ -178,7 +229,7 @@ impl Parse for RobotItem {
                 return Err(syn::Error::new(
                     head.span(),
                     format!(
-                        "unknown robot item `{other}`; expected joints, params, inertia, coriolis, gravity, alpha, \
+                        "unknown robot item `{other}`; expected joints, urdf, params, inertia, coriolis, gravity, alpha, \
                          friction, theta, nonlinear, lambda, kd, gains, law, estimator, limit, truth or desired"
                     ),
                 ));
@@ -190,4 +241,73 @@ impl Parse for RobotItem {
         input.parse::<Token![;]>()?;
         Ok(item)
     }
+}
+
+/// Whether `params` is followed by `standard` and then `;` or `within`.
+fn standard_ahead(input: ParseStream) -> bool {
+    let fork = input.fork();
+    fork.parse::<Ident>().is_ok_and(|w| w == "standard")
+        && (fork.peek(Token![;])
+            || fork.peek(Ident) && fork.parse::<Ident>().is_ok_and(|w| w == "within"))
+}
+
+/// The rest of `urdf "file" joints [...] lock [...]`.
+fn urdf(kw: Ident, input: ParseStream) -> syn::Result<UrdfDecl> {
+    let path: syn::LitStr = input.parse().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            "expected the URDF file as a string, as in `urdf \"arm.urdf\"`",
+        )
+    })?;
+    let mut decl = UrdfDecl {
+        kw,
+        path,
+        joints: None,
+        lock: Vec::new(),
+    };
+    while input.peek(Ident) {
+        let word: Ident = input.parse()?;
+        let slot = match word.to_string().as_str() {
+            "joints" if decl.joints.is_none() => 0,
+            "lock" if decl.lock.is_empty() => 1,
+            "joints" | "lock" => {
+                return Err(syn::Error::new(
+                    word.span(),
+                    format!("`{word}` is given twice"),
+                ));
+            }
+            other => {
+                return Err(syn::Error::new(
+                    word.span(),
+                    format!(
+                        "unknown part `{other}` of the `urdf` item; expected `joints […]` or `lock […]`"
+                    ),
+                ));
+            }
+        };
+        let inner;
+        let b = bracketed!(inner in input);
+        let mut names = Vec::new();
+        while !inner.is_empty() {
+            names.push(if inner.peek(syn::LitStr) {
+                let s: syn::LitStr = inner.parse()?;
+                (s.value(), s.span())
+            } else {
+                let i: Ident = inner.call(syn::ext::IdentExt::parse_any)?;
+                (i.to_string(), i.span())
+            });
+            if inner.parse::<Option<Token![,]>>()?.is_none() {
+                break;
+            }
+        }
+        if !inner.is_empty() {
+            return Err(inner.error("expected `,` between joint names"));
+        }
+        if slot == 0 {
+            decl.joints = Some((b.span.join(), names));
+        } else {
+            decl.lock = names;
+        }
+    }
+    Ok(decl)
 }

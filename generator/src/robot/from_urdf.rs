@@ -1,0 +1,181 @@
+//! The `urdf` item of a robot spec: the chain read from the file ([`super::urdf`]), its
+//! standard parameters as the dynamic parameters a (`params standard`), and H, C, g and the
+//! Slotine–Li regressor Y derived by the recursion of [`super::rnea`] (docs/urdf.md).
+//!
+//! Mistakes are reported where the spec writes them: an unreadable file or a URDF error at the
+//! file's string (with the URDF's own `line:column`), a joint the URDF lacks at its name.
+
+use std::path::Path;
+
+use proc_macro2::Span;
+use syn::Ident;
+
+use super::rnea::{self, GRAVITY, Kinematics, PARAMETER_NAMES, PER_BODY, Rates};
+use super::syntax::UrdfDecl;
+use super::urdf::{Chain, Urdf};
+use crate::diag::Ctxt;
+use crate::ir::{Graph, Id, Var};
+use crate::model::Param;
+use crate::range::{End, Range};
+
+/// Where a spec's relative `urdf` path is resolved when the spec has no file of its own (the
+/// proc macro): the crate being compiled (`CARGO_MANIFEST_DIR`), else the working directory.
+pub fn default_base() -> std::path::PathBuf {
+    std::env::var_os("CARGO_MANIFEST_DIR").map_or_else(|| ".".into(), Into::into)
+}
+
+/// The chain of a `urdf` item, its file resolved against `base`.
+pub(super) fn read(decl: &UrdfDecl, base: &Path, cx: &mut Ctxt) -> Option<Chain> {
+    let at = decl.path.span();
+    let name = decl.path.value();
+    let path = base.join(&name);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) => {
+            cx.error(
+                at,
+                format!(
+                    "cannot read the URDF `{name}` ({}; the path is relative to the spec's file): {e}",
+                    path.display()
+                ),
+            );
+            return None;
+        }
+    };
+    let urdf = match Urdf::parse(&text) {
+        Ok(u) => u,
+        Err(e) => {
+            cx.error(at, format!("`{name}`:{e}"));
+            return None;
+        }
+    };
+    let known = |list: &[(String, Span)], cx: &mut Ctxt| {
+        let before = cx.error_count();
+        for (joint, span) in list {
+            if !urdf.joints.iter().any(|j| j.name == *joint) {
+                let hint = crate::diag::suggest(joint, urdf.joints.iter().map(|j| j.name.as_str()))
+                    .map_or(String::new(), |s| format!(" (did you mean `{s}`?)"));
+                cx.error(
+                    *span,
+                    format!("`{name}` has no joint named `{joint}`{hint}"),
+                );
+            }
+        }
+        cx.error_count() == before
+    };
+    let chosen = decl.joints.as_ref().map(|(_, j)| j.as_slice());
+    let (ok_chosen, ok_locked) = (known(chosen.unwrap_or(&[]), cx), known(&decl.lock, cx));
+    if !ok_chosen || !ok_locked {
+        return None;
+    }
+    let names: Option<Vec<&str>> = chosen.map(|j| j.iter().map(|(s, _)| s.as_str()).collect());
+    let locked: Vec<&str> = decl.lock.iter().map(|(s, _)| s.as_str()).collect();
+    match urdf.chain(names.as_deref(), &locked) {
+        Ok(chain) if chain.joints.is_empty() => {
+            cx.error(at, format!("`{name}` has no movable joint to control"));
+            None
+        }
+        Ok(chain) if chain.joints.len() > 16 => {
+            cx.error(
+                at,
+                format!(
+                    "`{name}` gives a chain of {} joints; at most 16 are supported",
+                    chain.joints.len()
+                ),
+            );
+            None
+        }
+        Ok(chain) => Some(chain),
+        Err(e) => {
+            cx.error(at, format!("`{name}`:{e}"));
+            None
+        }
+    }
+}
+
+/// The 10 standard parameters of each body as the dynamic parameters a, named `m_k`, `hx_k`,
+/// …, `izz_k` for joint k (docs/urdf.md notation), with their URDF values as the truth; with
+/// `within P%`, each ranges over [v − P|v| − δ, v + P|v| + δ], δ = [`SLACK`]·P (so a parameter
+/// the URDF has at 0 gets a range too).
+pub(super) fn standard(
+    chain: &Chain,
+    within: Option<f64>,
+    span: Span,
+    graph: &mut Graph,
+) -> (Vec<Param>, Vec<f64>) {
+    let mut params = Vec::new();
+    let mut truth = Vec::new();
+    for (k, joint) in chain.joints.iter().enumerate() {
+        for (name, &v) in PARAMETER_NAMES.iter().zip(&joint.parameters) {
+            let range = match within {
+                Some(p) => {
+                    let w = p / 100.0 * v.abs() + SLACK * p / 100.0;
+                    let mut end = |x: f64| End::exact(graph, x);
+                    Range {
+                        lo: Some(end(v - w)),
+                        hi: Some(end(v + w)),
+                    }
+                }
+                None => Range::default(),
+            };
+            // Estimates start at 0, or at the end of the range nearest 0.
+            let (lo, hi) = range.inner();
+            let init = 0.0f64.clamp(lo, hi);
+            params.push(Param {
+                name: Ident::new(&format!("{name}_{}", k + 1), span),
+                range,
+                init,
+                gain: 1.0,
+            });
+            truth.push(v);
+        }
+    }
+    (params, truth)
+}
+
+/// δ/P of [`standard`]'s ranges, in SI units (kg, kg·m, kg·m²).
+pub const SLACK: f64 = 1e-2;
+
+/// H(q, a), C(q, q̇, a), g(q, a) and Y(q, q̇, q̇_r, q̈_r) of the chain in the robot's variables
+/// (q_i = Signal(i), q̇_i = Signal(n+i), the placeholders q̇_r,i = Signal(5n+i) and
+/// q̈_r,i = Signal(6n+i), a = Param(0 … 10n − 1)).
+pub(super) struct Derived {
+    pub inertia: Vec<Vec<Id>>,
+    pub coriolis: Vec<Vec<Id>>,
+    pub gravity: Vec<Id>,
+    pub regressor: Vec<Vec<Id>>,
+}
+
+pub(super) fn derive(chain: &Chain, graph: &mut Graph) -> Derived {
+    let n = chain.joints.len();
+    let signals = |g: &mut Graph, k: usize| -> Vec<Id> {
+        (0..n)
+            .map(|i| g.var(Var::Signal((k * n + i) as u16)))
+            .collect()
+    };
+    let (q, dq, dqr, ddqr) = (
+        signals(graph, 0),
+        signals(graph, 1),
+        signals(graph, 5),
+        signals(graph, 6),
+    );
+    let k = Kinematics::new(graph, chain, &q);
+    let regressor = rnea::regressor(
+        graph,
+        &k,
+        &Rates {
+            dq: &dq,
+            dqr: &dqr,
+            ddqr: &ddqr,
+            gravity: GRAVITY,
+        },
+    );
+    debug_assert!(regressor.iter().all(|row| row.len() == PER_BODY * n));
+    let d = rnea::dynamics(graph, &k, &dq, GRAVITY);
+    Derived {
+        inertia: d.inertia,
+        coriolis: d.coriolis,
+        gravity: d.gravity,
+        regressor,
+    }
+}
