@@ -5,7 +5,11 @@ What it writes
 --------------
 For each vendored URDF (``panda/panda.urdf`` with its two finger joints locked at 0, so the
 chain is the 7 revolute arm joints; ``ur5/ur5_robot.urdf``, 6 revolute joints) one JSON file
-next to the URDF, ``<robot>/pinocchio_fixtures.json``:
+next to the URDF, ``<robot>/pinocchio_fixtures.json``; and for the synthetic
+revolute–prismatic–revolute–prismatic chain ``synthetic/chain_rp.urdf`` (written by
+``synthetic/make_chains.py``) ``synthetic/chain_rp.pinocchio_fixtures.json``, the only
+fixture with prismatic joints (their q is in metres, dq in m/s, their τ a force in N and
+``joint_placements[].kind`` is ``JointModelPX`` … or ``JointModelPrismaticUnaligned``):
 
 ``meta``
     versions (pinocchio, numpy, python), the seed, the number of states, the URDF file and its
@@ -30,13 +34,14 @@ All floats are written with Python's ``repr`` (shortest string that reads back t
 double), so the fixtures carry full precision.
 
 States: q uniform within the joint limits of the URDF (the UR5's ±2π, its elbow ±π), dq, ddq,
-dqr, ddqr uniform in ±2 rad/s (rad/s²). numpy's ``default_rng(SEED)`` (PCG64), one generator
+dqr, ddqr uniform in ±2 rad/s (rad/s²; m/s and m/s² for a prismatic joint). numpy's ``default_rng(SEED)`` (PCG64), one generator
 per robot, drawn in the order q, dq, ddq, dqr, ddqr per state.
 
 How to run (not needed for ``cargo test``; the outputs are committed)
 -------------------------------------------------------------------
     python3 -m venv venv && venv/bin/pip install pin==4.1.0 numpy==2.4.6
-    venv/bin/python generated/robots/fixtures.py
+    venv/bin/python generated/robots/fixtures.py            # all three
+    venv/bin/python generated/robots/fixtures.py chain_rp   # or only the named ones
 
 from the repository root (or any directory: paths are relative to this file). The committed
 fixtures were written with pin 4.1.0 (Pinocchio 4.1.0, from PyPI, with eigenpy 3.13.0 and
@@ -66,9 +71,12 @@ RATE = 2.0  # bound on |dq|, |ddq|, |dqr|, |ddqr|
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 ROBOTS = [
-    # (directory, URDF file, joints to lock at 0)
-    ("panda", "panda.urdf", ["panda_finger_joint1", "panda_finger_joint2"]),
-    ("ur5", "ur5_robot.urdf", []),
+    # (name, directory, URDF file, joints to lock at 0, output file in the directory)
+    ("panda", "panda", "panda.urdf", ["panda_finger_joint1", "panda_finger_joint2"],
+     "pinocchio_fixtures.json"),
+    ("ur5", "ur5", "ur5_robot.urdf", [], "pinocchio_fixtures.json"),
+    # revolute–prismatic–revolute–prismatic, from synthetic/make_chains.py
+    ("chain_rp", "synthetic", "chain_rp.urdf", [], "chain_rp.pinocchio_fixtures.json"),
 ]
 
 PARAMETER_ORDER = ["m", "mc_x", "mc_y", "mc_z", "I_xx", "I_xy", "I_yy", "I_xz", "I_yz", "I_zz"]
@@ -149,10 +157,10 @@ def placements(model):
     for j in range(1, model.njoints):
         m = model.jointPlacements[j]
         kind = model.joints[j].shortname()
-        axes = {"JointModelRX": [1.0, 0.0, 0.0], "JointModelRY": [0.0, 1.0, 0.0],
-                "JointModelRZ": [0.0, 0.0, 1.0]}
-        if kind in axes:
-            axis = axes[kind]
+        axes = {"X": [1.0, 0.0, 0.0], "Y": [0.0, 1.0, 0.0], "Z": [0.0, 0.0, 1.0]}
+        if kind in ("JointModelRX", "JointModelRY", "JointModelRZ",
+                    "JointModelPX", "JointModelPY", "JointModelPZ"):
+            axis = axes[kind[-1]]
         else:
             axis = floats(model.joints[j].extract().axis)
         out.append({
@@ -166,7 +174,7 @@ def placements(model):
     return out
 
 
-def fixtures(directory, urdf, locked):
+def fixtures(name, directory, urdf, locked, output):
     path, full, model = load(directory, urdf, locked)
     data = model.createData()
     n = model.nv
@@ -226,7 +234,7 @@ def fixtures(directory, urdf, locked):
         sha = hashlib.sha256(f.read()).hexdigest()
 
     meta = {
-        "robot": directory,
+        "robot": name,
         "urdf": urdf,
         "urdf_sha256": sha,
         "generator": "fixtures.py",
@@ -272,7 +280,7 @@ def fixtures(directory, urdf, locked):
             "slotine_li": "H(q) ddqr + C(q,dq) dqr + g(q) with Pinocchio's C",
         },
     }
-    out = os.path.join(HERE, directory, "pinocchio_fixtures.json")
+    out = os.path.join(HERE, directory, output)
     with open(out, "w") as f:
         json.dump({"meta": meta, "states": states}, f, separators=(",", ":"))
         f.write("\n")
@@ -282,8 +290,13 @@ def fixtures(directory, urdf, locked):
 
 def main():
     print(f"pinocchio {pin.__version__}, numpy {np.__version__}, python {sys.version.split()[0]}")
-    for directory, urdf, locked in ROBOTS:
-        fixtures(directory, urdf, locked)
+    wanted = sys.argv[1:] or [robot[0] for robot in ROBOTS]
+    unknown = set(wanted) - {robot[0] for robot in ROBOTS}
+    if unknown:
+        sys.exit(f"unknown robot(s) {sorted(unknown)}; known: {[r[0] for r in ROBOTS]}")
+    for robot in ROBOTS:
+        if robot[0] in wanted:
+            fixtures(*robot)
 
 
 if __name__ == "__main__":

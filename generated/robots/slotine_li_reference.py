@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """A reference implementation of the recursion of docs/urdf.md, checked against the fixtures.
 
-numpy only (no Pinocchio): it reads ``<robot>/pinocchio_fixtures.json`` (joint placements,
-axes and the 10 standard parameters per joint from its ``meta``) and computes, by the modified
+numpy only (no Pinocchio): it reads ``panda/pinocchio_fixtures.json``,
+``ur5/pinocchio_fixtures.json`` and ``synthetic/chain_rp.pinocchio_fixtures.json`` (joint
+placements, axes, kinds — revolute or prismatic — and the 10 standard parameters per joint
+from their ``meta``) and computes, by the modified
 recursive Newton–Euler algorithm of docs/urdf.md (one forward and one backward pass, O(n)):
 
 * ``sl(q, dq, dqr, ddqr)`` = H(q)·ddqr + C(q, dq)·dqr + g(q) for the C with dH/dt − 2C skew,
@@ -25,6 +27,8 @@ import sys
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+FIXTURES = ["panda/pinocchio_fixtures.json", "ur5/pinocchio_fixtures.json",
+            "synthetic/chain_rp.pinocchio_fixtures.json"]
 
 
 def skew(x):
@@ -89,6 +93,7 @@ class Chain:
         self.R0 = [np.array(j["rotation"]) for j in meta["joint_placements"]]
         self.p0 = [np.array(j["translation"]) for j in meta["joint_placements"]]
         self.axis = [np.array(j["axis"]) for j in meta["joint_placements"]]
+        self.prismatic = [joint_is_prismatic(j["kind"]) for j in meta["joint_placements"]]
         names = [j["joint"] for j in meta["joint_placements"]]
         self.parent = [names.index(j["parent"]) if j["parent"] in names else -1
                        for j in meta["joint_placements"]]
@@ -96,8 +101,20 @@ class Chain:
         self.gravity = np.array(meta["gravity"])
 
     def kinematics(self, q):
-        """(R_i, p_i): frame i in its parent's frame after the joint's rotation."""
-        return [(self.R0[i] @ rot(self.axis[i], q[i]), self.p0[i]) for i in range(self.n)]
+        """(R_i, p_i): frame i in its parent's frame after the joint's motion: a rotation by q_i
+        about the axis (revolute) or a translation by q_i along it (prismatic)."""
+        return [(self.R0[i], self.p0[i] + self.R0[i] @ (self.axis[i] * q[i]))
+                if self.prismatic[i] else (self.R0[i] @ rot(self.axis[i], q[i]), self.p0[i])
+                for i in range(self.n)]
+
+    def motion_subspace(self, i):
+        """S_i = (linear, angular): (z_i, 0) for a prismatic joint, (0, z_i) for a revolute one."""
+        zero = np.zeros(3)
+        return (self.axis[i], zero) if self.prismatic[i] else (zero, self.axis[i])
+
+    def project(self, i, f):
+        """S_iᵀ f for a force (or the rows of a 6×k block) f = (linear, angular)."""
+        return self.axis[i] @ (f[0] if self.prismatic[i] else f[1])
 
     def forward(self, q, dq, dqr, ddqr, gravity=True):
         """Forward pass: v_i, v_r,i, a_r,i per body (body coordinates)."""
@@ -109,14 +126,14 @@ class Chain:
             R, p = X[i]
             P = self.parent[i]
             vp, vrp, arp = (zero, zero, a0) if P < 0 else (v[P], vr[P], ar[P])
-            S = (np.zeros(3), self.axis[i])             # revolute: (0, z)
+            S = self.motion_subspace(i)
             vi = motion_in_child(R, p, vp)
-            vi = (vi[0], vi[1] + S[1] * dq[i])
+            vi = (vi[0] + S[0] * dq[i], vi[1] + S[1] * dq[i])
             vri = motion_in_child(R, p, vrp)
-            vri = (vri[0], vri[1] + S[1] * dqr[i])
+            vri = (vri[0] + S[0] * dqr[i], vri[1] + S[1] * dqr[i])
             ari = motion_in_child(R, p, arp)
             c = cross_motion(vi, (S[0] * dqr[i], S[1] * dqr[i]))
-            ari = (ari[0] + c[0], ari[1] + S[1] * ddqr[i] + c[1])
+            ari = (ari[0] + S[0] * ddqr[i] + c[0], ari[1] + S[1] * ddqr[i] + c[1])
             v.append(vi), vr.append(vri), ar.append(ari)
         return X, v, vr, ar
 
@@ -145,7 +162,7 @@ class Chain:
             f.append([Ia[0] + 0.5 * (t1[0] + t2[0]), Ia[1] + 0.5 * (t1[1] + t2[1])])
         tau = np.zeros(self.n)
         for i in reversed(range(self.n)):
-            tau[i] = self.axis[i] @ f[i][1]
+            tau[i] = self.project(i, f[i])
             P = self.parent[i]
             if P >= 0:
                 fl, fn = force_in_parent(*X[i], f[i])
@@ -154,7 +171,8 @@ class Chain:
         return tau
 
     def sl3(self, q, dq, dqr, ddqr, careless=False, gravity=True):
-        """The same value by the 3-vector recursion written out in docs/urdf.md (revolute).
+        """The same value by the 3-vector recursion written out in docs/urdf.md (§2 for revolute
+        joints, §5 for prismatic ones).
 
         `careless`: the standard RNEA with the reference rates put in the second slot only
         (ω × (ω_r × r), ω × (ω_r × h), ω × (Ī ω_r)); same C·dq, but dH/dt − 2C not skew.
@@ -170,13 +188,24 @@ class Chain:
                 wp, wrp, alp, rhop = np.zeros(3), np.zeros(3), np.zeros(3), g0
             else:
                 wp, wrp, alp, rhop = w[P], wr[P], al[P], rho[P]
-            w[i] = R.T @ wp + z * dq[i]
-            wr[i] = R.T @ wrp + z * dqr[i]
-            al[i] = R.T @ alp + z * ddqr[i] + cr(R.T @ wp, z * dqr[i])
+            if self.prismatic[i]:
+                w[i] = R.T @ wp
+                wr[i] = R.T @ wrp
+                al[i] = R.T @ alp
+            else:
+                w[i] = R.T @ wp + z * dq[i]
+                wr[i] = R.T @ wrp + z * dqr[i]
+                al[i] = R.T @ alp + z * ddqr[i] + cr(R.T @ wp, z * dqr[i])
             if careless:
                 rho[i] = R.T @ (rhop + cr(alp, r) + cr(wp, cr(wrp, r)))
             else:
                 rho[i] = R.T @ (rhop + cr(alp, r) + cr(wrp, cr(wp, r)))
+            if self.prismatic[i]:
+                if careless:
+                    rho[i] = rho[i] + z * ddqr[i] + 2 * cr(w[i], z * dqr[i])
+                else:
+                    rho[i] = (rho[i] + z * ddqr[i] + cr(w[i], z * dqr[i])
+                              + cr(wr[i], z * dq[i]))
         F, N, tau = [None] * n, [None] * n, np.zeros(n)
         for i in range(n):
             m, h = self.params[i][0], self.params[i][1:4]
@@ -190,7 +219,7 @@ class Chain:
                 N[i] = (I @ al[i] + 0.5 * (cr(w[i], I @ wr[i]) + cr(wr[i], I @ w[i])
                                            - I @ cr(w[i], wr[i])) + cr(h, rho[i]))
         for i in reversed(range(n)):
-            tau[i] = self.axis[i] @ N[i]
+            tau[i] = self.axis[i] @ (F[i] if self.prismatic[i] else N[i])
             P = self.parent[i]
             if P >= 0:
                 R, r = X[i]
@@ -206,7 +235,7 @@ class Chain:
         for i in range(self.n):
             block, j = A[i], i
             while j >= 0:
-                Y[j, 10 * i:10 * i + 10] = self.axis[j] @ block[3:6]
+                Y[j, 10 * i:10 * i + 10] = self.project(j, (block[0:3], block[3:6]))
                 P = self.parent[j]
                 if P >= 0:
                     block = force_matrix_in_parent(*X[j], block)
@@ -222,10 +251,20 @@ class Chain:
             P = self.parent[i]
             wp = (np.zeros(3), np.zeros(3)) if P < 0 else w[P]
             wi = motion_in_child(*X[i], wp)
-            wi = (wi[0], wi[1] + self.axis[i] * s[i])
+            S = self.motion_subspace(i)
+            wi = (wi[0] + S[0] * s[i], wi[1] + S[1] * s[i])
             w.append(wi)
             out.append(A[i].T @ np.concatenate(wi))
         return np.concatenate(out)
+
+
+def joint_is_prismatic(kind):
+    """Pinocchio's joint model name (meta.joint_placements[].kind) → prismatic or revolute."""
+    if kind in ("JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned"):
+        return True
+    if kind in ("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"):
+        return False
+    raise ValueError(f"joint kind {kind} not supported (revolute and prismatic only)")
 
 
 def motion_in_child(R, p, m):
@@ -252,8 +291,8 @@ def rel(a, b):
     return np.abs(a - b).max() / max(1.0, np.abs(b).max())
 
 
-def check(robot):
-    with open(os.path.join(HERE, robot, "pinocchio_fixtures.json")) as f:
+def check(fixture):
+    with open(os.path.join(HERE, fixture)) as f:
         fx = json.load(f)
     chain = Chain(fx["meta"])
     n = chain.n
@@ -310,9 +349,9 @@ def check(robot):
 
 def main():
     ok = True
-    for robot in ("panda", "ur5"):
-        worst, careless = check(robot)
-        print(robot)
+    for fixture in FIXTURES:
+        worst, careless = check(fixture)
+        print(fixture)
         for k, e in worst.items():
             bound = 1e-6 if "finite" in k else 1e-12
             ok &= e <= bound
