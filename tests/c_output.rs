@@ -1,5 +1,6 @@
-//! The C99 output of every controller in `generated/c/` against its Rust twin in
-//! `generated/src/`: each `.c` is compiled by the system C compiler (`$CC`, else `cc`) with
+//! The C99 output of every controller in `generated/c/` (and its header-only twin in
+//! `generated/c/inline/`) against its Rust twin in `generated/src/`: each `.c` (each inline
+//! `.h`) is compiled by the system C compiler (`$CC`, else `cc`) with
 //! `-std=c99 -pedantic -Wall -Wextra -Werror` together with a small harness that runs 400
 //! samples — random signals, errors (often inside the boundary layer) and periods, with NaN, ±∞
 //! and huge values mixed in, `limit` set so it binds — through `control`, `rates`, `step` and
@@ -68,9 +69,17 @@ fn checked_in() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/c")
 }
 
-/// Compiles `stem`'s C in `c_dir` with its harness into an executable in a fresh directory.
+/// The directory of the checked-in header-only C.
+fn checked_in_inline() -> PathBuf {
+    checked_in().join("inline")
+}
+
+/// Compiles `stem`'s C in `c_dir` with its harness into an executable in a fresh directory:
+/// `{stem}.c` with it, or the harness alone when `c_dir` has only the header (header-only).
 fn build(stem: &str, c_dir: &Path, harness: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("c_output_{stem}"));
+    let source = c_dir.join(format!("{stem}.c"));
+    let tag = if source.exists() { "" } else { "_inline" };
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("c_output_{stem}{tag}"));
     std::fs::create_dir_all(&dir).unwrap();
     let main = dir.join("main.c");
     std::fs::write(&main, harness).unwrap();
@@ -87,7 +96,7 @@ fn build(stem: &str, c_dir: &Path, harness: &str) -> PathBuf {
             "-I",
         ])
         .arg(c_dir)
-        .arg(c_dir.join(format!("{stem}.c")))
+        .args(source.exists().then_some(&source))
         .arg(&main)
         .arg("-lm")
         .arg("-o")
@@ -96,7 +105,8 @@ fn build(stem: &str, c_dir: &Path, harness: &str) -> PathBuf {
         .unwrap_or_else(|e| panic!("{cc} runs: {e}"));
     assert!(
         out.status.success(),
-        "{stem}.c does not compile cleanly:\n{}",
+        "{stem}'s C in {} does not compile cleanly:\n{}",
+        c_dir.display(),
         String::from_utf8_lossy(&out.stderr)
     );
     exe
@@ -155,16 +165,18 @@ fn value(rng: &mut Rng, scale: f64) -> f64 {
     }
 }
 
-/// Runs `C`'s C and Rust over the same samples and compares every printed number.
+/// Runs `C`'s C in `c_dir` and its Rust over the same samples and compares every printed
+/// number.
 fn compare<C: Controller + Default>(
     stem: &str,
+    c_dir: &Path,
     tol: f64,
     to_f64: fn(C::Real) -> f64,
     from_f64: fn(f64) -> C::Real,
     set_limit: fn(&mut C, C::Real),
 ) {
     let c = lac_generator::compile_str("SPEC", C::SPEC).unwrap_or_else(|d| panic!("{d}"));
-    let exe = build(stem, &checked_in(), &harness(stem, &c));
+    let exe = build(stem, c_dir, &harness(stem, &c));
     let mut rng = Rng::new(17);
     let ns = C::Signals::default().as_ref().len();
     let p = C::Params::default().as_ref().len();
@@ -239,13 +251,16 @@ macro_rules! c_matches_rust {
     ($($test:ident: $stem:literal => $ty:ty, $real:ty;)*) => {$(
         #[test]
         fn $test() {
-            compare::<$ty>(
-                $stem,
-                if std::mem::size_of::<$real>() == 8 { 1e-12 } else { 1e-5 },
-                |v| v as f64,
-                |v| v as $real,
-                |c, l| c.limit = l,
-            );
+            for dir in [checked_in(), checked_in_inline()] {
+                compare::<$ty>(
+                    $stem,
+                    &dir,
+                    if std::mem::size_of::<$real>() == 8 { 1e-12 } else { 1e-5 },
+                    |v| v as f64,
+                    |v| v as $real,
+                    |c, l| c.limit = l,
+                );
+            }
         }
     )*};
 }
@@ -379,7 +394,9 @@ macro_rules! c_robot_matches_rust {
     ($($test:ident: $stem:literal => $ty:ty;)*) => {$(
         #[test]
         fn $test() {
-            compare_robot::<2, $ty>($stem, &checked_in(), |c, l| c.limit = l);
+            for dir in [checked_in(), checked_in_inline()] {
+                compare_robot::<2, $ty>($stem, &dir, |c, l| c.limit = l);
+            }
         }
     )*};
 }
@@ -424,13 +441,14 @@ fn arm2_bounded() {
         "",
     )
     .unwrap_or_else(|d| panic!("{d}"));
+    let source = c.source.as_deref().expect("a source file");
     assert!(
-        c.source.contains("lac_project(next[7], -HUGE_VAL, "),
+        source.contains("lac_project(next[7], -HUGE_VAL, "),
         "β̂'s box has no lower end"
     );
-    assert!(c.source.contains("clipped |= lac_clip(&u[1], -8.0, 8.0);"));
+    assert!(source.contains("clipped |= lac_clip(&u[1], -8.0, 8.0);"));
     std::fs::write(dir.join("arm2_bounded.h"), &c.header).unwrap();
-    std::fs::write(dir.join("arm2_bounded.c"), &c.source).unwrap();
+    std::fs::write(dir.join("arm2_bounded.c"), source).unwrap();
     compare_robot::<2, Arm2Bounded>("arm2_bounded", &dir, |c, l| c.limit = l);
 }
 
@@ -447,4 +465,55 @@ fn every_spec_is_compared() {
             "generated/specs/{stem}.lac has no C comparison in tests/c_output.rs"
         );
     }
+}
+
+/// Header-only controllers of both float types, a robot among them, in one translation unit:
+/// the helpers are defined once per type, the file compiles cleanly and each `step` links.
+#[test]
+fn header_only_controllers_share_a_file() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("c_output_header_only_together");
+    std::fs::create_dir_all(&dir).unwrap();
+    let main = dir.join("main.c");
+    std::fs::write(
+        &main,
+        "#include <stdio.h>\n#include \"stribeck_53.h\"\n#include \"stribeck_53_f32.h\"\n#include \"arm2_95.h\"\n#include \"stribeck_53.h\"\nint main(void)\n{\n    StribeckShaft a;\n    StribeckShaftF32 b;\n    Arm2Smooth c;\n    const double q[2] = {0.1, 0.2}, z[2] = {0.0, 0.0};\n    double tau[2];\n    stribeck_shaft_init(&a);\n    stribeck_shaft_f32_init(&b);\n    arm2_smooth_init(&c);\n    arm2_smooth_step(&c, q, z, z, z, z, 0.001, tau);\n    printf(\"%.17g %.9g %.17g\\n\", stribeck_shaft_step(&a, 0.5, 0.2, 0.001), (double)stribeck_shaft_f32_step(&b, 0.5f, 0.2f, 0.001f), tau[0]);\n    return 0;\n}\n",
+    )
+    .unwrap();
+    let exe = dir.join("together");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let out = Command::new(&cc)
+        .args(["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-I"])
+        .arg(checked_in_inline())
+        .arg(&main)
+        .args(["-lm", "-o"])
+        .arg(&exe)
+        .output()
+        .unwrap_or_else(|e| panic!("{cc} runs: {e}"));
+    assert!(
+        out.status.success(),
+        "three header-only controllers in one file:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = run(&exe, "", "together");
+    let got: Vec<f64> = text
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let mut a = lac_generated::stribeck_53::StribeckShaft::new();
+    let mut b = lac_generated::stribeck_53_f32::StribeckShaftF32::new();
+    let mut c = lac_generated::arm2_95::Arm2Smooth::new();
+    let (q, z) = (nalgebra::Vector2::new(0.1, 0.2), nalgebra::Vector2::zeros());
+    let tau = c.step(&q, &z, &z, &z, &z, 0.001);
+    let want = [
+        a.step(0.5, 0.2, 0.001),
+        f64::from(b.step(0.5, 0.2, 0.001)),
+        tau[0],
+    ];
+    for (g, w) in got.iter().zip(want) {
+        assert!(
+            (g - w).abs() <= 1e-6 * w.abs().max(1.0),
+            "C {g} vs Rust {w}"
+        );
+    }
+    assert_eq!(got.len(), 3);
 }

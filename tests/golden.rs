@@ -1,5 +1,6 @@
-//! The checked-in controllers in `generated/src/` (Rust) and `generated/c/` (C99, the controller
-//! specs) are exactly what the generator makes of `generated/specs/`. Edit a generated file by
+//! The checked-in controllers in `generated/src/` (Rust), `generated/c/` (C99, a header and a
+//! source each) and `generated/c/inline/` (C99 header-only) are exactly what the generator
+//! makes of `generated/specs/`. Edit a generated file by
 //! hand and this fails; change a spec or the generator and regenerate with
 //! `LAC_BLESS=1 cargo test --test golden`.
 
@@ -47,10 +48,17 @@ fn generated_controllers_are_fresh() {
         let generated =
             lac_generator::generate_str(&name, &source).unwrap_or_else(|d| panic!("{d}"));
         let mut files = vec![(format!("src/{stem}.rs"), generated.code)];
-        let c = lac_generator::generate_c(&name, &source, Default::default(), &stem)
-            .unwrap_or_else(|d| panic!("{d}"));
-        files.push((format!("c/{stem}.h"), c.header));
-        files.push((format!("c/{stem}.c"), c.source));
+        for (dir, header_only) in [("c", false), ("c/inline", true)] {
+            let options = lac_generator::Options {
+                c_header_only: header_only,
+                ..Default::default()
+            };
+            let c = lac_generator::generate_c(&name, &source, options, &stem)
+                .unwrap_or_else(|d| panic!("{d}"));
+            for (ext, text) in c.files() {
+                files.push((format!("{dir}/{stem}.{ext}"), text.to_owned()));
+            }
+        }
         for (path, code) in files {
             let target = root.join("generated").join(&path);
             let current = std::fs::read_to_string(&target).unwrap_or_default();

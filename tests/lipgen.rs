@@ -274,6 +274,34 @@ fn generate_lang_c_writes_the_checked_in_header_and_source() {
 }
 
 #[test]
+fn generate_header_only_writes_the_checked_in_inline_header_alone() {
+    let dir = temp_dir("lipgen-generate-c-inline");
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--lang",
+        "c",
+        "--header-only",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{run:?}");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let written = std::fs::read_to_string(dir.join("stribeck_53.h")).unwrap();
+    let golden = std::fs::read_to_string(root.join("generated/c/inline/stribeck_53.h")).unwrap();
+    assert_eq!(written, golden);
+    assert!(!dir.join("stribeck_53.c").exists(), "no source file");
+    // Only C has a header-only form.
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--header-only",
+    ]);
+    assert_eq!(run.status.code(), Some(64), "{run:?}");
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--lang c"));
+}
+
+#[test]
 fn a_refuted_component_bound_says_whether_the_guarantee_stands() {
     // h[1]'s bound lowered below the truth: refuted, but (62) with the law's weights still holds.
     let dir = temp_dir("lipgen-guarantee");

@@ -5,20 +5,20 @@
 #include <math.h>
 
 /* sgn(x) with sgn(0) = 0; NaN stays NaN. */
-static inline float lac_sgn(float x) { return x > 0.0f ? 1.0f : (x < 0.0f ? -1.0f : x); }
+static inline float lac_sgnf(float x) { return x > 0.0f ? 1.0f : (x < 0.0f ? -1.0f : x); }
 
 /* x clamped to [-1, 1] (eq. 14 is sat(e/eps)); NaN stays NaN. */
-static inline float lac_sat(float x) { return x > 1.0f ? 1.0f : (x < -1.0f ? -1.0f : x); }
+static inline float lac_satf(float x) { return x > 1.0f ? 1.0f : (x < -1.0f ? -1.0f : x); }
 
 /* x projected into [lo, hi]. */
-static inline float lac_project(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+static inline float lac_projectf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
 /* u clipped to [lo, hi]; whether it was outside (a NaN counts as outside). */
-static inline int lac_clip(float *u, float lo, float hi)
+static inline int lac_clipf(float *u, float lo, float hi)
 {
     int inside = (*u >= lo) & (*u <= hi);
     if (!inside) {
-        *u = lac_project(*u, lo, hi);
+        *u = lac_projectf(*u, lo, hi);
     }
     return !inside;
 }
@@ -26,7 +26,7 @@ static inline int lac_clip(float *u, float lo, float hi)
 /* The bits of x - x, the sign in bit 63: no bit but the sign set exactly when x is finite (x - x
  * is +-0 then, NaN for an infinite or NaN x). OR them over every value and shift out the sign:
  * one test for all, as the Rust guard does. */
-static inline uint64_t lac_nonfinite(float x)
+static inline uint64_t lac_nonfinitef(float x)
 {
     union {
         float x;
@@ -37,7 +37,7 @@ static inline uint64_t lac_nonfinite(float x)
 }
 
 /* x saturated to +-limit (a limit of the type's largest value or beyond clamps nothing). */
-static inline float lac_limit(float x, float limit)
+static inline float lac_limitf(float x, float limit)
 {
     if (!(limit < FLT_MAX)) {
         return x;
@@ -63,7 +63,7 @@ float stribeck_shaft_f32_control(const StribeckShaftF32 *self, float v, float e)
 {
     (void)v;
     (void)e;
-    const float sigma = lac_sat(e / self->eps);
+    const float sigma = lac_satf(e / self->eps);
     return v * self->fv_hat + (-e - v) - sigma * (v * v * self->stribeck_alpha_hat + self->stribeck_theta_hat);
 }
 
@@ -71,7 +71,7 @@ void stribeck_shaft_f32_rates(const StribeckShaftF32 *self, float v, float e, fl
 {
     (void)v;
     (void)e;
-    const float sigma = lac_sat(e / self->eps);
+    const float sigma = lac_satf(e / self->eps);
     const float e_bar = e - self->eps * sigma;
     const float abs_e_bar = fabsf(e_bar);
     out[0] = -self->gamma_fv * (v * e_bar);
@@ -85,7 +85,7 @@ float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt
     (void)e;
     (void)dt;
     const float t1 = v * v;
-    const float sigma = lac_sat(e / self->eps);
+    const float sigma = lac_satf(e / self->eps);
     const float e_bar = e - self->eps * sigma;
     const float abs_e_bar = fabsf(e_bar);
     float u = v * self->fv_hat + (-e - v) - sigma * (t1 * self->stribeck_alpha_hat + self->stribeck_theta_hat);
@@ -93,9 +93,9 @@ float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt
     next[0] = self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
     next[1] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
     next[2] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
-    uint64_t bad = lac_nonfinite(u);
+    uint64_t bad = lac_nonfinitef(u);
     for (int k = 0; k < 3; k++) {
-        bad |= lac_nonfinite(next[k]);
+        bad |= lac_nonfinitef(next[k]);
     }
     if (bad << 1 != 0) {
         if (self->rejected < UINT32_MAX) {
@@ -103,9 +103,9 @@ float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt
         }
         return self->u_held;
     }
-    u = lac_limit(u, self->limit);
+    u = lac_limitf(u, self->limit);
     for (int k = 0; k < 3; k++) {
-        next[k] = lac_limit(next[k], self->limit);
+        next[k] = lac_limitf(next[k], self->limit);
     }
     self->fv_hat = next[0];
     self->stribeck_alpha_hat = next[1];
@@ -118,7 +118,7 @@ float stribeck_shaft_f32_lyapunov(const StribeckShaftF32 *self, float e, const f
 {
     (void)e;
     (void)theta;
-    const float sigma = lac_sat(e / self->eps);
+    const float sigma = lac_satf(e / self->eps);
     const float e_bar = e - self->eps * sigma;
     const float t1 = theta[2] - self->fv_hat;
     const float t2 = theta[3] + (theta[0] + theta[1]);

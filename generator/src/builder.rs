@@ -112,6 +112,15 @@ impl Builder {
         self
     }
 
+    /// Whether the C is one header, `x.h`, that defines every function `static inline` (no
+    /// `x.c`), so that a control loop in any file can have `step` inlined (default false); on
+    /// implies [`Builder::c_output`].
+    pub fn c_header_only(mut self, on: bool) -> Self {
+        self.options.c_header_only = on;
+        self.c |= on;
+        self
+    }
+
     /// Whether to print `cargo:rerun-if-changed` lines (default true).
     pub fn cargo_directives(mut self, on: bool) -> Self {
         self.cargo = on;
@@ -152,7 +161,8 @@ impl Builder {
 }
 
 impl Builder {
-    /// One spec's output paths and texts (`x.rs`, then `x.h` and `x.c` with C output), or its
+    /// One spec's output paths and texts (`x.rs`, then `x.h` and `x.c` with C output, `x.h`
+    /// alone header-only), or its
     /// mistakes (a file that is not UTF-8 among them).
     fn generate(
         &self,
@@ -174,8 +184,9 @@ impl Builder {
             let mut files = vec![(out_dir.join(format!("{stem}.rs")), g.code)];
             if self.c {
                 let c = crate::generate_c(&file, &source, self.options, &stem)?;
-                files.push((out_dir.join(format!("{stem}.h")), c.header));
-                files.push((out_dir.join(format!("{stem}.c")), c.source));
+                for (ext, text) in c.files() {
+                    files.push((out_dir.join(format!("{stem}.{ext}")), text.to_owned()));
+                }
             }
             Ok(files)
         });

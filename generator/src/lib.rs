@@ -148,6 +148,9 @@ pub struct Options {
     /// `::lac_runtime` when absent, [`runtime_path::FACADE`] for a crate that depends on the
     /// `lipschitz-ac` façade alone.
     pub runtime: Option<&'static str>,
+    /// C only ([`generate_c`]): one header that defines every function `static inline`, no
+    /// source file, so the caller's loop may inline `step` ([`emit_c`]).
+    pub c_header_only: bool,
 }
 
 /// Generates the controller of a spec file's text, formatted, with a header naming `file`.
@@ -175,8 +178,8 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     })
 }
 
-/// The C99 of a controller spec file's text ([`emit_c`]), as `{base}.h` and `{base}.c`
-/// (`base`: the spec file's stem when empty); a robot spec's by [`robot::emit_c`] (f64 whatever
+/// The C99 of a controller spec file's text ([`emit_c`]), as `{base}.h` and `{base}.c`, or
+/// `{base}.h` alone with [`Options::c_header_only`] (`base`: the spec file's stem when empty); a robot spec's by [`robot::emit_c`] (f64 whatever
 /// `options` say, as its Rust).
 pub fn generate_c(
     file: &str,
@@ -192,14 +195,14 @@ pub fn generate_c(
     let base = if base.is_empty() { stem.as_str() } else { base };
     if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
         let c = robot::compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
-        return robot::emit_c::emit(&c, source.trim(), base)
+        return robot::emit_c::emit(&c, source.trim(), base, options.c_header_only)
             .map_err(|e| Diagnostics::new(file, source, e));
     }
     let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    emit_c::emit(&c.model, &c.law, source.trim(), base)
+    emit_c::emit(&c.model, &c.law, source.trim(), base, options.c_header_only)
         .map_err(|e| Diagnostics::new(file, source, e))
 }
 

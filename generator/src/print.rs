@@ -201,7 +201,7 @@ impl<'a> Printer<'a> {
         };
         match (self.style, f) {
             (Style::Math, _) => f.name().to_owned(),
-            (Style::C(_), Fun::Sgn | Fun::Sat) => format!("lac_{base}"),
+            (Style::C(real), Fun::Sgn | Fun::Sat) => crate::emit_c::helper(real, base),
             (Style::C(_), _) => format!("{base}{suffix}"),
             (Style::Rust(_), Fun::Sgn | Fun::Sat) => format!("::lac_runtime::{base}"),
             (Style::Rust(_), _) => format!("::lac_runtime::libm::{base}{suffix}"),

@@ -75,19 +75,27 @@ fn good_and_bad_specs() {
     );
 }
 
-#[test]
-fn c_output_writes_the_header_and_source_beside_the_rust() {
-    let dir = temp_dir("builder-c");
+/// `GOOD` built into a fresh `name/out` by a Builder that `with` configures: the directory and
+/// the paths written.
+fn build_good(
+    name: &str,
+    with: impl FnOnce(lac_generator::Builder) -> lac_generator::Builder,
+) -> (PathBuf, Vec<PathBuf>) {
+    let dir = temp_dir(name);
     std::fs::write(dir.join("good.lac"), GOOD).unwrap();
     let out = dir.join("out");
     std::fs::create_dir_all(&out).unwrap();
-    let written = lac_generator::Builder::new()
+    let builder = lac_generator::Builder::new()
         .spec(dir.join("good.lac"))
         .out_dir(&out)
-        .cargo_directives(false)
-        .c_output(true)
-        .compile()
-        .unwrap();
+        .cargo_directives(false);
+    let written = with(builder).compile().unwrap();
+    (out, written)
+}
+
+#[test]
+fn c_output_writes_the_header_and_source_beside_the_rust() {
+    let (out, written) = build_good("builder-c", |b| b.c_output(true));
     assert_eq!(
         written,
         vec![out.join("good.rs"), out.join("good.h"), out.join("good.c")]
@@ -97,13 +105,31 @@ fn c_output_writes_the_header_and_source_beside_the_rust() {
         std::fs::read_to_string(out.join("good.h")).unwrap(),
         c.header
     );
-    assert_eq!(
-        std::fs::read_to_string(out.join("good.c")).unwrap(),
-        c.source
-    );
-    assert!(c.source.contains("#include \"good.h\""));
+    let source = c.source.expect("a source file");
+    assert_eq!(std::fs::read_to_string(out.join("good.c")).unwrap(), source);
+    assert!(source.contains("#include \"good.h\""));
     assert!(
         c.header
             .contains("double lp_step(Lp *self, double x1, double x2, double e, double dt);")
+    );
+}
+
+#[test]
+fn c_header_only_writes_one_header_that_defines_everything() {
+    let (out, written) = build_good("builder-c-inline", |b| b.c_header_only(true));
+    assert_eq!(written, vec![out.join("good.rs"), out.join("good.h")]);
+    let options = lac_generator::Options {
+        c_header_only: true,
+        ..Default::default()
+    };
+    let c = lac_generator::generate_c("good.lac", GOOD, options, "good").unwrap();
+    assert_eq!(c.source, None);
+    let header = std::fs::read_to_string(out.join("good.h")).unwrap();
+    assert_eq!(header, c.header);
+    assert!(header.contains(
+        "static inline double lp_step(Lp *self, double x1, double x2, double e, double dt)\n{"
+    ));
+    assert!(
+        !header.contains("double lp_step(Lp *self, double x1, double x2, double e, double dt);")
     );
 }

@@ -69,6 +69,10 @@ enum Command {
         /// The language: `rust`, or `c` for a C99 header and source.
         #[arg(long, value_parser = ["rust", "c"], default_value = "rust")]
         lang: String,
+        /// With `--lang c`: one header, NAME.h, that defines every function `static inline`
+        /// (no NAME.c), so that a control loop in any file can have `step` inlined.
+        #[arg(long)]
+        header_only: bool,
         /// The path of the runtime in the crate that includes the Rust code:
         /// `::lipschitz_ac::runtime` for a crate that depends on the `lipschitz-ac` façade.
         #[arg(long, default_value = lac_generator::runtime_path::DEFAULT, value_parser = runtime_path)]
@@ -321,8 +325,14 @@ fn run(command: Command) -> Result<Status, Failure> {
             output,
             real,
             lang,
+            header_only,
             ..
-        } if lang == "c" => Ok(generate_c(&spec, output, real)?),
+        } if lang == "c" => Ok(generate_c(&spec, output, real, header_only)?),
+        Command::Generate {
+            header_only: true, ..
+        } => Err(Failure::Usage(
+            "lipgen generate: --header-only is for C: add --lang c".into(),
+        )),
         Command::Generate {
             spec,
             output,
@@ -335,6 +345,7 @@ fn run(command: Command) -> Result<Status, Failure> {
             let options = Options {
                 real: real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 }),
                 runtime: Some(runtime),
+                c_header_only: false,
             };
             Ok(generate(&spec, output, true, options)?)
         }
@@ -450,12 +461,13 @@ fn generate(
     Ok(Status::Success)
 }
 
-/// `lipgen generate --lang c`: the header and source into directory `output` (each written
-/// next to its target, then renamed), or both to standard output.
+/// `lipgen generate --lang c`: the header and source (the header alone, `header_only`) into
+/// directory `output` (each written next to its target, then renamed), or to standard output.
 fn generate_c(
     spec: &Path,
     output: Option<PathBuf>,
     real: Option<String>,
+    header_only: bool,
 ) -> Result<Status, String> {
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = read_source(spec)?;
@@ -465,6 +477,7 @@ fn generate_c(
         &source,
         Options {
             real,
+            c_header_only: header_only,
             ..Options::default()
         },
         "",
@@ -474,13 +487,17 @@ fn generate_c(
         .file_stem()
         .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned());
     match output {
-        None => print!(
-            "/* ---- {base}.h ---- */\n{}\n/* ---- {base}.c ---- */\n{}",
-            c.header, c.source
-        ),
+        None => {
+            let files: Vec<String> = c
+                .files()
+                .iter()
+                .map(|(ext, text)| format!("/* ---- {base}.{ext} ---- */\n{text}"))
+                .collect();
+            print!("{}", files.join("\n"));
+        }
         Some(dir) => {
             std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-            for (ext, text) in [("h", &c.header), ("c", &c.source)] {
+            for (ext, text) in c.files() {
                 let path = dir.join(format!("{base}.{ext}"));
                 let tmp = dir.join(format!("{base}.{ext}.tmp"));
                 std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
