@@ -1,8 +1,9 @@
 //! One criterion group per law, the implementations alternating on the same 256 samples held
 //! in memory: the emitted Rust (`lac-generated`), the emitted C (`generated/c/`), CasADi's
-//! generated C (`casadi/`) and the hand-written plain-array reference (`hand/`). Each sample is
-//! a whole `step`: the law, then the estimates over dt. `tests/agree.rs` checks that the four
-//! compute the same numbers.
+//! generated C (`casadi/`) — each also built for inlining (`_inline`: the header-only C,
+//! CasADi's source in the loops' unit) — and the hand-written plain-array reference (`hand/`).
+//! Each sample is a whole `step`: the law, then the estimates over dt. `tests/agree.rs` checks
+//! that they compute the same numbers.
 //!
 //! `cargo bench -p lac-peers --features std` measures the emitted Rust with std's math (hosted);
 //! without `--features std` with the libm crate's (`no_std`), where the hand-written (95) is
@@ -21,6 +22,7 @@ fn bench(c: &mut Criterion) {
     let suffix = if std_math { "std" } else { "libm" };
     let dt = 1e-5;
     let mut peers = CPeers::new();
+    let mut inlined = CPeers::inlined();
 
     let xs = shaft_states();
     let mut g = c.benchmark_group(format!("step53_x256_{suffix}"));
@@ -41,6 +43,14 @@ fn bench(c: &mut Criterion) {
     g.bench_function("casadi_c", |b| {
         peers.reset();
         b.iter(|| black_box(peers.casadi53(black_box(&xs), dt)))
+    });
+    g.bench_function("emitted_c_inline", |b| {
+        inlined.reset();
+        b.iter(|| black_box(inlined.c53(black_box(&xs), dt)))
+    });
+    g.bench_function("casadi_c_inline", |b| {
+        inlined.reset();
+        b.iter(|| black_box(inlined.casadi53(black_box(&xs), dt)))
     });
     g.bench_function("hand_written", |b| {
         let mut est = [0.0; 3];
@@ -78,6 +88,14 @@ fn bench(c: &mut Criterion) {
     g.bench_function("casadi_c", |b| {
         peers.reset();
         b.iter(|| black_box(peers.casadi95(black_box(&xs), dt)))
+    });
+    g.bench_function("emitted_c_inline", |b| {
+        inlined.reset();
+        b.iter(|| black_box(inlined.c95(black_box(&xs), dt)))
+    });
+    g.bench_function("casadi_c_inline", |b| {
+        inlined.reset();
+        b.iter(|| black_box(inlined.casadi95(black_box(&xs), dt)))
     });
     let hand = |b: &mut criterion::Bencher, libm: bool| {
         let (mut ah, mut alh, mut bh) = ([0.0; 3], [0.0; 4], [0.0; 4]);

@@ -4,6 +4,10 @@
 //! fastest round is the one least disturbed by whatever else the machine did; alternating
 //! within a round puts every implementation under the same conditions.
 //!
+//! The C runs twice: each step a call into its own translation unit (`emitted_c`, `casadi_c`),
+//! and in the loops' unit (`emitted_c_inline`: the header-only C; `casadi_c_inline`: CasADi's
+//! source included), where gcc may inline either.
+//!
 //! Last, the 2-DOF arm's (89), (95) and (97) as emitted, for the paper's load ratios.
 //!
 //! `cargo bench -p lac-peers --bench ratios --features std` (hosted math in the emitted Rust),
@@ -51,10 +55,10 @@ fn report(law: &str, runs: &[Run<'_>], times: &[(f64, f64)], against: &[&str]) {
     println!("{law}: ns per step, fastest (median) of {ROUNDS} rounds");
     let find = |name: &str| runs.iter().position(|(n, _)| *n == name).expect("a run");
     for ((name, _), (min, med)) in runs.iter().zip(times) {
-        let mut line = format!("  {name:<20} {min:7.2} ({med:7.2})");
+        let mut line = format!("  {name:<18} {min:6.2} ({med:6.2})");
         for a in against {
             let (amin, amed) = times[find(a)];
-            line.push_str(&format!("   {:.2} ({:.2})× {a}", min / amin, med / amed));
+            line.push_str(&format!("  {:.2} ({:.2})× {a}", min / amin, med / amed));
         }
         println!("{line}");
     }
@@ -63,11 +67,13 @@ fn report(law: &str, runs: &[Run<'_>], times: &[(f64, f64)], against: &[&str]) {
 fn main() {
     let suffix = if cfg!(feature = "std") { "std" } else { "libm" };
     let mut peers = CPeers::new();
+    let mut inlined = CPeers::inlined();
 
     let xs = shaft_states();
     let mut rust = StribeckShaft::new();
     let mut est = [0.0; 3];
     let c_peers = std::cell::RefCell::new(&mut peers);
+    let c_inline = std::cell::RefCell::new(&mut inlined);
     let mut runs: Vec<Run<'_>> = vec![
         (
             "emitted_rust",
@@ -92,6 +98,18 @@ fn main() {
             }),
         ),
         (
+            "emitted_c_inline",
+            Box::new(|| {
+                black_box(c_inline.borrow_mut().c53(black_box(&xs), DT));
+            }),
+        ),
+        (
+            "casadi_c_inline",
+            Box::new(|| {
+                black_box(c_inline.borrow_mut().casadi53(black_box(&xs), DT));
+            }),
+        ),
+        (
             "hand_written",
             Box::new(|| {
                 let mut acc = 0.0;
@@ -111,7 +129,7 @@ fn main() {
         &format!("(53), {suffix}"),
         &runs,
         &times,
-        &["hand_written", "casadi_c"],
+        &["hand_written", "casadi_c", "casadi_c_inline"],
     );
     drop(runs);
 
@@ -167,14 +185,26 @@ fn main() {
                 black_box(c_peers.borrow_mut().casadi95(black_box(&xs), DT));
             }),
         ),
+        (
+            "emitted_c_inline",
+            Box::new(|| {
+                black_box(c_inline.borrow_mut().c95(black_box(&xs), DT));
+            }),
+        ),
+        (
+            "casadi_c_inline",
+            Box::new(|| {
+                black_box(c_inline.borrow_mut().casadi95(black_box(&xs), DT));
+            }),
+        ),
         ("hand_written", Box::new(hand_run(false))),
         ("hand_written_libm", Box::new(hand_run(true))),
     ];
     let times = measure(&mut runs, xs.len());
     let against: &[&str] = if cfg!(feature = "std") {
-        &["hand_written", "casadi_c"]
+        &["hand_written", "casadi_c", "casadi_c_inline"]
     } else {
-        &["hand_written_libm", "casadi_c"]
+        &["hand_written_libm", "casadi_c", "casadi_c_inline"]
     };
     report(&format!("(95), {suffix}"), &runs, &times, against);
     drop(runs);

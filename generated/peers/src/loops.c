@@ -1,104 +1,10 @@
-/* The loops the benchmark and the agreement test drive the C through: each runs n samples of one
- * implementation, in this translation unit, calling the step compiled in its own (as firmware
- * calls a controller from its control loop). A `Peers` holds one state of each. */
-#include <stdlib.h>
-#include <string.h>
-
+/* The loops of `loops_body.h` with each controller in its own translation unit: the emitted
+ * `stribeck_53.c` and `arm2_95.c`, CasADi's `casadi_53.c` and `casadi_95.c` (compiled apart by
+ * the build script), called as firmware built from separate files calls a controller. */
 #include "arm2_95.h"
 #include "casadi_53.h"
 #include "casadi_95.h"
 #include "stribeck_53.h"
 
-typedef struct {
-    StribeckShaft shaft;
-    Arm2Smooth arm;
-    double casadi53_est[3];
-    double casadi95_est[11];
-} Peers;
-
-/* Back to the initial estimates (the specs': zero). */
-void peers_reset(Peers *p)
-{
-    stribeck_shaft_init(&p->shaft);
-    arm2_smooth_init(&p->arm);
-    memset(p->casadi53_est, 0, sizeof p->casadi53_est);
-    memset(p->casadi95_est, 0, sizeof p->casadi95_est);
-}
-
-/* A new set of states at their initial estimates; NULL when out of memory. */
-Peers *peers_new(void)
-{
-    Peers *p = malloc(sizeof *p);
-    if (p) {
-        peers_reset(p);
-    }
-    return p;
-}
-
-void peers_free(Peers *p) { free(p); }
-
-/* xs: n samples of (v, e). Returns the sum of u. */
-double peers_c53_run(Peers *p, const double *xs, int n, double dt)
-{
-    double acc = 0.0;
-    for (int k = 0; k < n; k++) {
-        acc += stribeck_shaft_step(&p->shaft, xs[2 * k], xs[2 * k + 1], dt);
-    }
-    return acc;
-}
-
-double peers_casadi53_run(Peers *p, const double *xs, int n, double dt)
-{
-    double acc = 0.0, u, next[3];
-    for (int k = 0; k < n; k++) {
-        const casadi_real *arg[4] = {&xs[2 * k], &xs[2 * k + 1], p->casadi53_est, &dt};
-        casadi_real *res[2] = {&u, next};
-        casadi53_step(arg, res, 0, 0, 0);
-        memcpy(p->casadi53_est, next, sizeof next);
-        acc += u;
-    }
-    return acc;
-}
-
-/* xs: n samples of (q, dq, qd, dqd, ddqd), 10 numbers each. Adds each tau to acc[0 .. 2). */
-void peers_c95_run(Peers *p, const double *xs, int n, double dt, double *acc)
-{
-    double tau[2];
-    for (int k = 0; k < n; k++) {
-        const double *x = &xs[10 * k];
-        arm2_smooth_step(&p->arm, x, x + 2, x + 4, x + 6, x + 8, dt, tau);
-        acc[0] += tau[0];
-        acc[1] += tau[1];
-    }
-}
-
-void peers_casadi95_run(Peers *p, const double *xs, int n, double dt, double *acc)
-{
-    double tau[2], next[11];
-    for (int k = 0; k < n; k++) {
-        const double *x = &xs[10 * k];
-        const casadi_real *arg[9] = {
-            x, x + 2, x + 4, x + 6, x + 8, p->casadi95_est, p->casadi95_est + 3, p->casadi95_est + 7, &dt,
-        };
-        casadi_real *res[4] = {tau, next, next + 3, next + 7};
-        casadi95_step(arg, res, 0, 0, 0);
-        memcpy(p->casadi95_est, next, sizeof next);
-        acc[0] += tau[0];
-        acc[1] += tau[1];
-    }
-}
-
-/* The estimates of each, in the specs' order (as the hand-written reference's). */
-void peers_estimates(const Peers *p, double *c53, double *casadi53, double *c95, double *casadi95)
-{
-    c53[0] = p->shaft.fv_hat;
-    c53[1] = p->shaft.stribeck_alpha_hat;
-    c53[2] = p->shaft.stribeck_theta_hat;
-    memcpy(casadi53, p->casadi53_est, sizeof p->casadi53_est);
-    const double arm_est[11] = {
-        p->arm.a1_hat, p->arm.a2_hat, p->arm.a3_hat, p->arm.fc1_hat, p->arm.fv1_hat, p->arm.fc2_hat,
-        p->arm.fv2_hat, p->arm.beta1_1_hat, p->arm.beta1_2_hat, p->arm.beta2_1_hat, p->arm.beta2_2_hat,
-    };
-    memcpy(c95, arm_est, sizeof arm_est);
-    memcpy(casadi95, p->casadi95_est, sizeof p->casadi95_est);
-}
+#define PEERS(name) peers_##name
+#include "loops_body.h"

@@ -2,7 +2,9 @@
 //! emitted Rust, the emitted C, CasADi's C and the hand-written reference give the same u (τ)
 //! and, after every sample, the same estimates — so the benchmark compares like with like.
 //! The emitted C runs the Rust's operations in the Rust's order (1e-12); CasADi and the hand
-//! order them their own way (1e-9, relative, over 256 samples of a moving estimate).
+//! order them their own way (1e-9, relative, over 256 samples of a moving estimate). The C built
+//! for inlining (the emitted header-only C, CasADi's source in the loops' unit) computes what
+//! the C built apart does (1e-12).
 
 use lac_generated::{arm2_95::Arm2Smooth, stribeck_53::StribeckShaft};
 use lac_peers::{CPeers, arm_states, hand, shaft_states};
@@ -149,4 +151,37 @@ fn reset_restores_the_initial_estimates() {
     assert_ne!(c.estimates(), fresh);
     c.reset();
     assert_eq!(c.estimates(), fresh);
+}
+
+#[test]
+fn the_c_built_for_inlining_computes_what_the_c_built_apart_does() {
+    let (mut apart, mut inlined) = (CPeers::new(), CPeers::inlined());
+    for (k, x) in shaft_states().iter().enumerate() {
+        let what = format!("(53), sample {k}");
+        close(inlined.c53(&[*x], DT), apart.c53(&[*x], DT), 1e-12, &what);
+        let u = apart.casadi53(&[*x], DT);
+        close(inlined.casadi53(&[*x], DT), u, 1e-12, &what);
+    }
+    for (k, x) in arm_states().iter().enumerate() {
+        let what = format!("(95), sample {k}");
+        let (a, b) = (apart.c95(&[*x], DT), inlined.c95(&[*x], DT));
+        let (c, d) = (apart.casadi95(&[*x], DT), inlined.casadi95(&[*x], DT));
+        for i in 0..2 {
+            close(b[i], a[i], 1e-12, &what);
+            close(d[i], c[i], 1e-12, &what);
+        }
+    }
+    let (a, b) = (apart.estimates(), inlined.estimates());
+    let pairs = [
+        (&a.c53[..], &b.c53[..]),
+        (&a.casadi53[..], &b.casadi53[..]),
+        (&a.c95[..], &b.c95[..]),
+        (&a.casadi95[..], &b.casadi95[..]),
+    ];
+    for (x, y) in pairs {
+        for (p, q) in x.iter().zip(y) {
+            close(*q, *p, 1e-12, "estimates after every sample");
+        }
+    }
+    assert_ne!(a, CPeers::new().estimates(), "the estimates moved");
 }
