@@ -1,10 +1,13 @@
-//! The checked-in controllers in `generated/src/` (Rust), `generated/c/` (C99, a header and a
-//! source each) and `generated/c/inline/` (C99 header-only) are exactly what the generator
-//! makes of `generated/specs/`. Edit a generated file by
+//! The checked-in controllers in `generated/src/` (Rust; `_fixed` with fixed tuning),
+//! `generated/c/` (C99, a header and a source each) and `generated/c/inline/` (C99
+//! header-only) are exactly what the generator makes of `generated/specs/`. Edit a generated file by
 //! hand and this fails; change a spec or the generator and regenerate with
 //! `LAC_BLESS=1 cargo test --test golden`.
 
 use std::path::{Path, PathBuf};
+
+/// The specs whose Rust is checked in with fixed tuning too, as `src/{stem}_fixed.rs`.
+const FIXED_TUNING: [&str; 1] = ["stribeck_53"];
 
 fn specs() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/specs");
@@ -48,6 +51,15 @@ fn generated_controllers_are_fresh() {
         let generated =
             lac_generator::generate_str(&name, &source).unwrap_or_else(|d| panic!("{d}"));
         let mut files = vec![(format!("src/{stem}.rs"), generated.code)];
+        if FIXED_TUNING.contains(&stem.as_str()) {
+            let options = lac_generator::Options {
+                fixed_tuning: true,
+                ..Default::default()
+            };
+            let fixed = lac_generator::generate_with(&name, &source, options)
+                .unwrap_or_else(|d| panic!("{d}"));
+            files.push((format!("src/{stem}_fixed.rs"), fixed.code));
+        }
         for (dir, header_only) in [("c", false), ("c/inline", true)] {
             let options = lac_generator::Options {
                 c_header_only: header_only,

@@ -51,6 +51,39 @@ fn generate_writes_the_checked_in_controller_and_prints_the_law() {
 }
 
 #[test]
+fn generate_fixed_tuning_writes_the_checked_in_fixed_controller() {
+    let dir = temp_dir("lipgen-generate-fixed");
+    let out = dir.join("stribeck_53.rs");
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--fixed-tuning",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{run:?}");
+    let written = std::fs::read_to_string(&out).unwrap();
+    let checked_in = std::fs::read_to_string("generated/src/stribeck_53_fixed.rs").unwrap();
+    assert_eq!(written, checked_in);
+    // Rust controllers only: with C it is a usage error, a robot spec is refused at its name.
+    let c = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--fixed-tuning",
+        "--lang",
+        "c",
+    ]);
+    assert_eq!(c.status.code(), Some(64), "{c:?}");
+    let robot = lipgen(&["generate", "generated/specs/arm2_95.lac", "--fixed-tuning"]);
+    assert_eq!(robot.status.code(), Some(1), "{robot:?}");
+    let stderr = String::from_utf8_lossy(&robot.stderr);
+    assert!(
+        stderr.contains("fixed tuning is for controller specs"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn a_spec_with_mistakes_exits_non_zero_reports_each_at_its_place_and_writes_nothing() {
     let out = temp_dir("lipgen-errors").join("broken.rs");
     let run = lipgen(&[

@@ -33,6 +33,10 @@ pub mod stribeck_52;
 /// §2.8, controller (53): Stribeck friction, smooth law.
 #[rustfmt::skip]
 pub mod stribeck_53;
+/// §2.8, controller (53) with fixed tuning: its gains, ε and limit are associated constants
+/// the compiler folds into `step` (generated from `specs/stribeck_53.lac` with fixed tuning).
+#[rustfmt::skip]
+pub mod stribeck_53_fixed;
 /// §2.8, controller (53) in f32.
 #[rustfmt::skip]
 pub mod stribeck_53_f32;

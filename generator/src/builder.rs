@@ -121,6 +121,14 @@ impl Builder {
         self
     }
 
+    /// Whether the Rust of a controller spec has fixed tuning (default false): its gains, ε and
+    /// limit as associated constants the compiler folds into `step`, not fields
+    /// ([`crate::Options::fixed_tuning`]).
+    pub fn fixed_tuning(mut self, on: bool) -> Self {
+        self.options.fixed_tuning = on;
+        self
+    }
+
     /// Whether to print `cargo:rerun-if-changed` lines (default true).
     pub fn cargo_directives(mut self, on: bool) -> Self {
         self.cargo = on;

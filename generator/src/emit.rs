@@ -17,10 +17,10 @@ use crate::readable;
 /// Emits the controller's items as Rust source (not yet formatted), or the error at the
 /// controller's name when the code could not compile: a constant the float type cannot hold, or
 /// two estimates with one field name.
-pub fn emit(model: &Model, law: &Law, spec_text: &str) -> Result<String, syn::Error> {
+pub fn emit(model: &Model, law: &Law, spec_text: &str, fixed: bool) -> Result<String, syn::Error> {
     check_constants(model, law)?;
     check_fields(model, law)?;
-    let cx = Emitter::new(model, law);
+    let cx = Emitter::new(model, law, fixed);
     let mut s = cx.struct_item();
     s.push_str(&cx.inherent_impl(spec_text));
     s.push_str(&default_impl(&cx.name));
@@ -41,13 +41,17 @@ struct Emitter<'a> {
     sig: Vec<String>,
     /// The error's name.
     e: String,
+    /// Fixed tuning ([`crate::Options::fixed_tuning`]): the gains, ε and the limit are
+    /// associated constants, not fields.
+    fixed: bool,
 }
 
 impl<'a> Emitter<'a> {
-    fn new(model: &'a Model, law: &'a Law) -> Self {
+    fn new(model: &'a Model, law: &'a Law, fixed: bool) -> Self {
         Emitter {
             model,
             law,
+            fixed,
             r: match model.real {
                 Real::F64 => "f64",
                 Real::F32 => "f32",
@@ -75,6 +79,46 @@ impl<'a> Emitter<'a> {
             .collect()
     }
 
+    /// How the emitted code reads a tunable (a gain, `eps`, `limit`): `self.gamma_fv`, or
+    /// `Self::GAMMA_FV` under fixed tuning.
+    fn tunable(&self, field: &str) -> String {
+        if self.fixed {
+            format!("Self::{}", field.to_uppercase())
+        } else {
+            format!("self.{field}")
+        }
+    }
+
+    /// The tunables' values as `(field, doc, value)`: each gain, ε of the smooth law, the
+    /// limit (the type's largest value: nothing clamped).
+    fn tunables(&self) -> Vec<(String, String, String)> {
+        let mut t: Vec<(String, String, String)> = self
+            .law
+            .estimates
+            .iter()
+            .map(|est| {
+                (
+                    gain_name(&est.field),
+                    format!("Adaptation gain γ > 0 of `{}`.", est.field),
+                    self.lit(est.gain),
+                )
+            })
+            .collect();
+        if let LawKind::Smooth { eps } = self.model.law {
+            t.push((
+                "eps".into(),
+                "Boundary-layer width ε > 0 of sat(e/ε), eq. (14).".into(),
+                self.lit(eps),
+            ));
+        }
+        t.push((
+            "limit".into(),
+            "Largest |u| and |estimate| (`step` saturates u and the estimates to ±limit): the type's largest value, nothing clamped.".into(),
+            format!("{}::MAX", self.r),
+        ));
+        t
+    }
+
     /// How the emitted code names a variable of the graph.
     fn var_name(&self, v: Var) -> String {
         let estimate = |k: u16| &self.law.estimates[usize::from(k)].field;
@@ -83,8 +127,8 @@ impl<'a> Emitter<'a> {
             Var::Error => self.e.clone(),
             Var::Param(j) => format!("theta[{j}]"),
             Var::Estimate(k) => format!("self.{}", estimate(k)),
-            Var::Gain(k) => format!("self.{}", gain_name(estimate(k))),
-            Var::Eps => "self.eps".into(),
+            Var::Gain(k) => self.tunable(&gain_name(estimate(k))),
+            Var::Eps => self.tunable("eps"),
             // The plant's variables never reach emitted code: the controller sees signals only.
             Var::State(i) => format!("state{i}"),
             Var::Input => "u".into(),
@@ -144,6 +188,12 @@ impl<'a> Emitter<'a> {
         s.push_str(&doc_attrs(readable.lines().map(|line| format!(" {line}"))));
         s.push_str("#[doc = \" ```\"]\n");
         s.push_str(&struct_head(&model.vis, &self.name));
+        if self.fixed {
+            s.push_str(&estimate_fields(&law.estimates, &[], "", r));
+            s.push_str(&held_fields(r));
+            s.push_str("}\n\n");
+            return s;
+        }
         let gains = self.gain_fields();
         s.push_str(&estimate_fields(
             &law.estimates,
@@ -207,12 +257,32 @@ impl<'a> Emitter<'a> {
             "BOUNDS",
             law.bounds.iter().map(|b| b.name.clone()),
         ));
+        if self.fixed {
+            for (field, doc, value) in self.tunables() {
+                let _ = writeln!(
+                    s,
+                    "#[doc = {:?}]\npub const {}: {r} = {value};",
+                    format!(" {doc} Fixed at generation (fixed tuning)."),
+                    field.to_uppercase()
+                );
+            }
+        }
         s
     }
 
     /// `new()`: the spec's initial estimates and gains, its ε, and the guard with nothing
     /// clamped and nothing held.
     fn new_fn(&self) -> String {
+        if self.fixed {
+            let rest = format!("u_held: {}, rejected: 0,", self.lit(0.0));
+            return new_fn(
+                "The controller with the spec's initial estimates.",
+                &self.law.estimates,
+                &[],
+                &|x| self.lit(x),
+                &rest,
+            );
+        }
         let mut rest = String::new();
         if let LawKind::Smooth { eps } = self.model.law {
             let _ = writeln!(rest, "eps: {},", self.lit(eps));
@@ -279,10 +349,15 @@ impl<'a> Emitter<'a> {
         #[doc = \" measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]\"]
         #[doc = \" counts it, and the last accepted u is returned, so the actuator holds its command as\"]
         #[doc = \" over a missed sample. Otherwise u is saturated and the estimates are projected to\"]
-        #[doc = \" ±[`Self::limit`], and each estimate into the box its target lies in when θ ranges\"]
+        #[doc = \" ±{}, and each estimate into the box its target lies in when θ ranges\"]
         #[doc = \" over the spec's declared ranges, where that box has an end (the update's projection:\"]
         #[doc = \" with the target inside, it only brings the estimate closer, so V does not grow).\"]
         #[inline]\npub fn step(&mut self, {args}, dt: {r}) -> {r} {{ {lets} let mut u = {};",
+            if self.fixed {
+                "[`Self::LIMIT`]"
+            } else {
+                "[`Self::limit`]"
+            },
             exprs[0]
         );
         for (k, est) in law.estimates.iter().enumerate() {
@@ -311,7 +386,7 @@ impl<'a> Emitter<'a> {
         let _ = write!(
             s,
             "let mut {next} = {};
-        if !::lac_runtime::guard(self.limit, &mut u, &mut {next}) {{
+        if !::lac_runtime::guard({}, &mut u, &mut {next}) {{
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }}
@@ -319,6 +394,7 @@ impl<'a> Emitter<'a> {
         self.u_held = u;
         u }}\n",
             news,
+            self.tunable("limit"),
             fields.join(", ")
         );
         s
@@ -437,14 +513,31 @@ impl<'a> Emitter<'a> {
             &field_names(&self.law.estimates),
             r,
         ));
-        s.push_str(&array_accessors(
-            "gains",
-            "set_gains",
-            &self.gain_fields(),
-            r,
-        ));
+        if self.fixed {
+            let gains: Vec<String> = self.gain_fields().iter().map(|g| self.tunable(g)).collect();
+            let n = gains.len();
+            let _ = writeln!(
+                s,
+                "fn gains(&self) -> [{r}; {n}] {{ [{}] }}
+                #[doc = \" The gains are fixed at generation (fixed tuning): this panics unless `v` is them.\"]
+                fn set_gains(&mut self, v: &[{r}; {n}]) {{ assert!(*v == self.gains(), \"the gains of `{}` are fixed at generation (fixed tuning): regenerate without it to tune them\"); }}",
+                gains.join(", "),
+                self.name
+            );
+        } else {
+            s.push_str(&array_accessors(
+                "gains",
+                "set_gains",
+                &self.gain_fields(),
+                r,
+            ));
+        }
         let smooth = matches!(self.model.law, LawKind::Smooth { .. });
-        let eps = if smooth { "Some(self.eps)" } else { "None" };
+        let eps = if smooth {
+            format!("Some({})", self.tunable("eps"))
+        } else {
+            "None".into()
+        };
         let _ = writeln!(s, "fn eps(&self) -> Option<{r}> {{ {eps} }}");
         s.push_str("fn rejected(&self) -> u32 { self.rejected }\n");
         s.push_str("}\n\n");
@@ -644,8 +737,8 @@ pub(crate) fn field_names(estimates: &[Estimate]) -> Vec<String> {
     estimates.iter().map(|est| est.field.clone()).collect()
 }
 
-/// `new()`: each estimate's initial value and gain (`lit` prints them), then `rest`, the other
-/// fields' initializers.
+/// `new()`: each estimate's initial value and gain (`lit` prints them; no gains when `gains` is
+/// empty), then `rest`, the other fields' initializers.
 pub(crate) fn new_fn(
     doc: &str,
     estimates: &[Estimate],
@@ -654,14 +747,12 @@ pub(crate) fn new_fn(
     rest: &str,
 ) -> String {
     let mut s = format!("#[doc = \" {doc}\"]\npub const fn new() -> Self {{ Self {{\n");
-    for (est, gain) in estimates.iter().zip(gains) {
-        let _ = writeln!(
-            s,
-            "{}: {}, {gain}: {},",
-            est.field,
-            lit(est.init),
-            lit(est.gain)
-        );
+    for (k, est) in estimates.iter().enumerate() {
+        let _ = write!(s, "{}: {},", est.field, lit(est.init));
+        if let Some(gain) = gains.get(k) {
+            let _ = write!(s, " {gain}: {},", lit(est.gain));
+        }
+        s.push('\n');
     }
     s.push_str(rest);
     s.push_str("} }\n");
@@ -715,7 +806,15 @@ fn guard_fields(r: &str) -> String {
         "#[doc = \" Largest |u| and |estimate|: `step` saturates u to ±limit and projects the\"]
         #[doc = \" estimates into [−limit, limit]. `{r}::MAX` by default (nothing clamped); set it to\"]
         #[doc = \" the actuator's range, and above the parameters the plant can plausibly have.\"]\npub limit: {r},
-        #[doc = \" The last u `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub u_held: {r},
+        {}",
+        held_fields(r)
+    )
+}
+
+/// The held u and the count of rejected samples (the guard's fields but the limit).
+fn held_fields(r: &str) -> String {
+    format!(
+        "#[doc = \" The last u `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub u_held: {r},
         #[doc = \" How many samples `step` has rejected (saturating).\"]\npub rejected: u32,\n"
     )
 }

@@ -151,6 +151,12 @@ pub struct Options {
     /// C only ([`generate_c`]): one header that defines every function `static inline`, no
     /// source file, so the caller's loop may inline `step` ([`emit_c`]).
     pub c_header_only: bool,
+    /// Rust controllers only: the spec's adaptation gains, its ε and the limit (the type's
+    /// largest value) emitted as associated constants (`GAMMA_FV`, `EPS`, `LIMIT`) instead of
+    /// fields, so the compiler folds them into `step` (a gain of 1 costs nothing). The
+    /// controller cannot be retuned at run time: `Controller::set_gains` panics unless given
+    /// the fixed gains. A robot spec is refused with it; the C ignores it.
+    pub fixed_tuning: bool,
 }
 
 /// Generates the controller of a spec file's text, formatted, with a header naming `file`.
@@ -168,7 +174,7 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    let body = emit::emit(&c.model, &c.law, source.trim())
+    let body = emit::emit(&c.model, &c.law, source.trim(), options.fixed_tuning)
         .map_err(|e| Diagnostics::new(file, source, e))?;
     let code = finish(file, source, &body, options)?;
     Ok(Generated {
@@ -261,7 +267,7 @@ fn expand_items(tokens: TokenStream) -> TokenStream {
         Some(ast::ItemKind::Robot) => {
             robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))
         }
-        _ => compile(tokens).and_then(|c| emit::emit(&c.model, &c.law, &text)),
+        _ => compile(tokens).and_then(|c| emit::emit(&c.model, &c.law, &text, false)),
     };
     match body {
         Ok(body) => match body.parse::<TokenStream>() {

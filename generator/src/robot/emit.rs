@@ -644,6 +644,13 @@ pub fn generate_with(
     options: crate::Options,
 ) -> Result<crate::Generated, crate::Diagnostics> {
     let c = super::compile_str(file, source)?;
+    if options.fixed_tuning {
+        let e = syn::Error::new(
+            c.robot.name.span(),
+            "fixed tuning is for controller specs: a robot's gains stay fields",
+        );
+        return Err(crate::Diagnostics::new(file, source, e));
+    }
     let body = emit(&c, source.trim()).map_err(|e| crate::Diagnostics::new(file, source, e))?;
     let code = crate::finish(file, source, &body, options)?;
     let law = law_text(&c);

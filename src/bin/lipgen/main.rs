@@ -73,6 +73,10 @@ enum Command {
         /// (no NAME.c), so that a control loop in any file can have `step` inlined.
         #[arg(long)]
         header_only: bool,
+        /// Rust controllers: the spec's gains, ε and limit as associated constants, not fields,
+        /// so the compiler folds them into `step`; the controller cannot be retuned at run time.
+        #[arg(long)]
+        fixed_tuning: bool,
         /// The path of the runtime in the crate that includes the Rust code:
         /// `::lipschitz_ac::runtime` for a crate that depends on the `lipschitz-ac` façade.
         #[arg(long, default_value = lac_generator::runtime_path::DEFAULT, value_parser = runtime_path)]
@@ -326,8 +330,12 @@ fn run(command: Command) -> Result<Status, Failure> {
             real,
             lang,
             header_only,
+            fixed_tuning: false,
             ..
         } if lang == "c" => Ok(generate_c(&spec, output, real, header_only)?),
+        Command::Generate { lang, .. } if lang == "c" => Err(Failure::Usage(
+            "lipgen generate: --fixed-tuning is for Rust: drop --lang c".into(),
+        )),
         Command::Generate {
             header_only: true, ..
         } => Err(Failure::Usage(
@@ -338,6 +346,7 @@ fn run(command: Command) -> Result<Status, Failure> {
             output,
             real,
             runtime,
+            fixed_tuning,
             ..
         } => {
             // One path for the one run of the process.
@@ -346,6 +355,7 @@ fn run(command: Command) -> Result<Status, Failure> {
                 real: real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 }),
                 runtime: Some(runtime),
                 c_header_only: false,
+                fixed_tuning,
             };
             Ok(generate(&spec, output, true, options)?)
         }
