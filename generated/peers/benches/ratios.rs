@@ -4,7 +4,8 @@
 //! fastest round is the one least disturbed by whatever else the machine did; alternating
 //! within a round puts every implementation under the same conditions.
 //!
-//! The C runs twice: each step a call into its own translation unit (`emitted_c`, `casadi_c`),
+//! For (53) the emitted Rust runs twice too: as checked in, and with fixed tuning
+//! (`emitted_rust_fixed`: the gains, ε and limit as constants). The C runs twice: each step a call into its own translation unit (`emitted_c`, `casadi_c`),
 //! and in the loops' unit (`emitted_c_inline`: the header-only C; `casadi_c_inline`: CasADi's
 //! source included), where gcc may inline either.
 //!
@@ -18,6 +19,7 @@ use std::time::Instant;
 
 use lac_generated::{
     arm2_89::Arm2Scalar, arm2_95::Arm2Smooth, arm2_97::Arm2Lp, stribeck_53::StribeckShaft,
+    stribeck_53_fixed::StribeckShaft as StribeckShaftFixed,
 };
 use lac_peers::{CPeers, arm_states, hand, shaft_states};
 use nalgebra::Vector2;
@@ -71,6 +73,7 @@ fn main() {
 
     let xs = shaft_states();
     let mut rust = StribeckShaft::new();
+    let mut fixed = StribeckShaftFixed::new();
     let mut est = [0.0; 3];
     let c_peers = std::cell::RefCell::new(&mut peers);
     let c_inline = std::cell::RefCell::new(&mut inlined);
@@ -81,6 +84,16 @@ fn main() {
                 let mut acc = 0.0;
                 for &[v, e] in black_box(&xs) {
                     acc += rust.step(v, e, DT);
+                }
+                black_box(acc);
+            }),
+        ),
+        (
+            "emitted_rust_fixed",
+            Box::new(|| {
+                let mut acc = 0.0;
+                for &[v, e] in black_box(&xs) {
+                    acc += fixed.step(v, e, DT);
                 }
                 black_box(acc);
             }),

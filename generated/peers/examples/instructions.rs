@@ -1,7 +1,7 @@
 //! The implementations of `benches/ratios.rs`, one round (256 samples) per call of a function
 //! of its own, for an instruction counter and a disassembler: `instructions WHICH ROUNDS` runs
-//! ROUNDS rounds of WHICH (`rust53`, `c53`, `casadi53`, `hand53`, `rust95`, `c95`, `casadi95`,
-//! `hand95`). Under `valgrind --tool=callgrind`, the inclusive count of the round function
+//! ROUNDS rounds of WHICH (`rust53`, `fixed53` — with fixed tuning —, `c53`, `casadi53`,
+//! `hand53`, `rust95`, `c95`, `casadi95`, `hand95`). Under `valgrind --tool=callgrind`, the inclusive count of the round function
 //! (`instructions::rust53`, …) over ROUNDS × 256 is the instructions per step:
 //!
 //! ```sh
@@ -14,7 +14,10 @@
 
 use std::hint::black_box;
 
-use lac_generated::{arm2_95::Arm2Smooth, stribeck_53::StribeckShaft};
+use lac_generated::{
+    arm2_95::Arm2Smooth, stribeck_53::StribeckShaft,
+    stribeck_53_fixed::StribeckShaft as StribeckShaftFixed,
+};
 use lac_peers::{CPeers, arm_states, hand, shaft_states};
 use nalgebra::Vector2;
 
@@ -31,6 +34,15 @@ struct Hand {
 
 #[inline(never)]
 fn rust53(ctl: &mut StribeckShaft, xs: &[[f64; 2]]) -> f64 {
+    let mut acc = 0.0;
+    for &[v, e] in xs {
+        acc += ctl.step(v, e, DT);
+    }
+    acc
+}
+
+#[inline(never)]
+fn fixed53(ctl: &mut StribeckShaftFixed, xs: &[[f64; 2]]) -> f64 {
     let mut acc = 0.0;
     for &[v, e] in xs {
         acc += ctl.step(v, e, DT);
@@ -92,10 +104,12 @@ fn main() {
     let (shaft, arm) = (shaft_states(), arm_states());
     let mut peers = CPeers::new();
     let (mut s53, mut s95, mut h) = (StribeckShaft::new(), Arm2Smooth::new(), Hand::default());
+    let mut f53 = StribeckShaftFixed::new();
     let mut acc = 0.0;
     for _ in 0..rounds {
         acc += match which {
             "rust53" => rust53(&mut s53, black_box(&shaft)),
+            "fixed53" => fixed53(&mut f53, black_box(&shaft)),
             "c53" => peers.c53(black_box(&shaft), DT),
             "casadi53" => peers.casadi53(black_box(&shaft), DT),
             "hand53" => hand53(&mut h, black_box(&shaft)),
