@@ -1,14 +1,19 @@
 //! The implementations of `benches/ratios.rs`, one round (256 samples) per call of a function
 //! of its own, for an instruction counter and a disassembler: `instructions WHICH ROUNDS` runs
 //! ROUNDS rounds of WHICH (`rust53`, `fixed53` — with fixed tuning —, `c53`, `casadi53`,
-//! `hand53`, `rust95`, `c95`, `casadi95`, `hand95`). Under `valgrind --tool=callgrind`, the inclusive count of the round function
-//! (`instructions::rust53`, …) over ROUNDS × 256 is the instructions per step:
+//! `hand53`, `rust95`, `c95`, `casadi95`, `hand95`; and `c53_inline`, `casadi53_inline`,
+//! `c95_inline`, `casadi95_inline`, the C built for inlining). Under
+//! `valgrind --tool=callgrind`, the inclusive count of the round function
+//! (`instructions::rust53`, …; for the C its loop, `peers_c53_run`, `peers_inline_c53_run`, …)
+//! over ROUNDS × 256 is the instructions per step:
 //!
 //! ```sh
 //! cargo build --release -p lac-peers --features std --example instructions
 //! valgrind --tool=callgrind --callgrind-out-file=cg.out target/release/examples/instructions rust53 200
-//! callgrind_annotate --inclusive=yes cg.out | grep instructions::rust53
+//! callgrind_annotate --inclusive=yes cg.out | grep 'instructions::rust53 '
 //! ```
+//!
+//! (the count that line starts with, over 200 × 256 = 51 200 steps).
 
 #![allow(clippy::needless_range_loop)] // the loops of `benches/ratios.rs`, as they are there
 
@@ -102,7 +107,7 @@ fn main() {
         }
     };
     let (shaft, arm) = (shaft_states(), arm_states());
-    let mut peers = CPeers::new();
+    let (mut peers, mut inlined) = (CPeers::new(), CPeers::inlined());
     let (mut s53, mut s95, mut h) = (StribeckShaft::new(), Arm2Smooth::new(), Hand::default());
     let mut f53 = StribeckShaftFixed::new();
     let mut acc = 0.0;
@@ -116,6 +121,10 @@ fn main() {
             "rust95" => rust95(&mut s95, black_box(&arm)),
             "c95" => peers.c95(black_box(&arm), DT).iter().sum(),
             "casadi95" => peers.casadi95(black_box(&arm), DT).iter().sum(),
+            "c53_inline" => inlined.c53(black_box(&shaft), DT),
+            "casadi53_inline" => inlined.casadi53(black_box(&shaft), DT),
+            "c95_inline" => inlined.c95(black_box(&arm), DT).iter().sum(),
+            "casadi95_inline" => inlined.casadi95(black_box(&arm), DT).iter().sum(),
             "hand95" => hand95(&mut h, black_box(&arm)),
             _ => {
                 eprintln!("instructions: no implementation `{which}`");
