@@ -18,7 +18,9 @@ use lac_verify::rng::Rng;
 
 /// The harness for `stem`'s C: reads θ, the limit and the gains' scale, then one sample per
 /// line (signals, e, dt), and prints control, rates, step's u, the estimates after it and V.
-fn harness(stem: &str, c: &lac_generator::Compiled) -> String {
+/// Under fixed tuning (`fixed`) the limit and the scale are read but not applied: the C has
+/// them as macros.
+fn harness(stem: &str, c: &lac_generator::Compiled, fixed: bool) -> String {
     let ty = c.model.name.to_string();
     let prefix = lac_generator::emit_c::snake(&ty);
     let r = match c.model.real {
@@ -37,11 +39,16 @@ fn harness(stem: &str, c: &lac_generator::Compiled) -> String {
     );
     let _ = writeln!(
         s,
-        "    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta_in[j]) != 1) return 1; theta[j] = ({r})theta_in[j]; }}\n    if (scanf(\"%lf %lf\", &limit, &scale) != 2) return 1;\n    c.limit = ({r})limit;"
+        "    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta_in[j]) != 1) return 1; theta[j] = ({r})theta_in[j]; }}\n    if (scanf(\"%lf %lf\", &limit, &scale) != 2) return 1;"
     );
-    for est in &c.law.estimates {
-        let g = lac_generator::emit::gain_name(&est.field);
-        let _ = writeln!(s, "    c.{g} = c.{g} * ({r})scale;");
+    if fixed {
+        s.push_str("    (void)limit;\n    (void)scale;\n");
+    } else {
+        let _ = writeln!(s, "    c.limit = ({r})limit;");
+        for est in &c.law.estimates {
+            let g = lac_generator::emit::gain_name(&est.field);
+            let _ = writeln!(s, "    c.{g} = c.{g} * ({r})scale;");
+        }
     }
     let _ = writeln!(
         s,
@@ -166,21 +173,26 @@ fn value(rng: &mut Rng, scale: f64) -> f64 {
 }
 
 /// Runs `C`'s C in `c_dir` and its Rust over the same samples and compares every printed
-/// number.
+/// number. `set_limit` is `None` under fixed tuning: the limit stays the type's largest value
+/// and the gains the spec's.
 fn compare<C: Controller + Default>(
     stem: &str,
     c_dir: &Path,
     tol: f64,
     to_f64: fn(C::Real) -> f64,
     from_f64: fn(f64) -> C::Real,
-    set_limit: fn(&mut C, C::Real),
+    set_limit: Option<fn(&mut C, C::Real)>,
 ) {
     let c = lac_generator::compile_str("SPEC", C::SPEC).unwrap_or_else(|d| panic!("{d}"));
-    let exe = build(stem, c_dir, &harness(stem, &c));
+    let exe = build(stem, c_dir, &harness(stem, &c, set_limit.is_none()));
     let mut rng = Rng::new(17);
     let ns = C::Signals::default().as_ref().len();
     let p = C::Params::default().as_ref().len();
-    let (limit, scale) = (50.0, 3.0);
+    let (limit, scale) = if set_limit.is_some() {
+        (50.0, 3.0)
+    } else {
+        (f64::MAX, 1.0)
+    };
     let theta: Vec<f64> = (0..p).map(|_| rng.uniform(0.0, 2.0)).collect();
     let mut input = String::new();
     for t in &theta {
@@ -208,7 +220,9 @@ fn compare<C: Controller + Default>(
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), rows.len(), "{stem}: one line per sample");
     let mut rust = C::default();
-    set_limit(&mut rust, from_f64(limit));
+    if let Some(set) = set_limit {
+        set(&mut rust, from_f64(limit));
+    }
     let mut gains = rust.gains();
     for g in gains.as_mut() {
         *g = from_f64(to_f64(*g) * scale);
@@ -258,7 +272,7 @@ macro_rules! c_matches_rust {
                     if std::mem::size_of::<$real>() == 8 { 1e-12 } else { 1e-5 },
                     |v| v as f64,
                     |v| v as $real,
-                    |c, l| c.limit = l,
+                    Some(|c, l| c.limit = l),
                 );
             }
         }
@@ -388,6 +402,21 @@ fn compare_robot<const N: usize, M: Manipulator<N> + Default>(
         "{stem}: bad samples were rejected ({rejected_seen})"
     );
     assert!(nan_seen > 0, "{stem}: some outputs were NaN");
+}
+
+/// (53) with fixed tuning: its C (the pair and the header-only) against its Rust.
+#[test]
+fn stribeck_53_fixed() {
+    for dir in [checked_in(), checked_in_inline()] {
+        compare::<lac_generated::stribeck_53_fixed::StribeckShaft>(
+            "stribeck_53_fixed",
+            &dir,
+            1e-12,
+            |v| v,
+            |v| v,
+            None,
+        );
+    }
 }
 
 macro_rules! c_robot_matches_rust {

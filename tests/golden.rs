@@ -6,7 +6,8 @@
 
 use std::path::{Path, PathBuf};
 
-/// The specs whose Rust is checked in with fixed tuning too, as `src/{stem}_fixed.rs`.
+/// The specs checked in with fixed tuning too, as `src/{stem}_fixed.rs`, `c/{stem}_fixed.h`
+/// and `.c`, and `c/inline/{stem}_fixed.h`.
 const FIXED_TUNING: [&str; 1] = ["stribeck_53"];
 
 fn specs() -> Vec<PathBuf> {
@@ -60,15 +61,27 @@ fn generated_controllers_are_fresh() {
                 .unwrap_or_else(|d| panic!("{d}"));
             files.push((format!("src/{stem}_fixed.rs"), fixed.code));
         }
-        for (dir, header_only) in [("c", false), ("c/inline", true)] {
-            let options = lac_generator::Options {
-                c_header_only: header_only,
-                ..Default::default()
+        let fixed = FIXED_TUNING.contains(&stem.as_str());
+        for fixed_tuning in [false, true] {
+            if fixed_tuning && !fixed {
+                continue;
+            }
+            let base = if fixed_tuning {
+                format!("{stem}_fixed")
+            } else {
+                stem.clone()
             };
-            let c = lac_generator::generate_c(&name, &source, options, &stem)
-                .unwrap_or_else(|d| panic!("{d}"));
-            for (ext, text) in c.files() {
-                files.push((format!("{dir}/{stem}.{ext}"), text.to_owned()));
+            for (dir, header_only) in [("c", false), ("c/inline", true)] {
+                let options = lac_generator::Options {
+                    c_header_only: header_only,
+                    fixed_tuning,
+                    ..Default::default()
+                };
+                let c = lac_generator::generate_c(&name, &source, options, &base)
+                    .unwrap_or_else(|d| panic!("{d}"));
+                for (ext, text) in c.files() {
+                    files.push((format!("{dir}/{base}.{ext}"), text.to_owned()));
+                }
             }
         }
         for (path, code) in files {

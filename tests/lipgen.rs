@@ -51,7 +51,7 @@ fn generate_writes_the_checked_in_controller_and_prints_the_law() {
 }
 
 #[test]
-fn generate_fixed_tuning_writes_the_checked_in_fixed_controller() {
+fn generate_fixed_tuning_writes_the_checked_in_fixed_controllers() {
     let dir = temp_dir("lipgen-generate-fixed");
     let out = dir.join("stribeck_53.rs");
     let run = lipgen(&[
@@ -65,15 +65,25 @@ fn generate_fixed_tuning_writes_the_checked_in_fixed_controller() {
     let written = std::fs::read_to_string(&out).unwrap();
     let checked_in = std::fs::read_to_string("generated/src/stribeck_53_fixed.rs").unwrap();
     assert_eq!(written, checked_in);
-    // Rust controllers only: with C it is a usage error, a robot spec is refused at its name.
+    // The C too; a robot spec is refused at its name.
     let c = lipgen(&[
         "generate",
         "generated/specs/stribeck_53.lac",
         "--fixed-tuning",
         "--lang",
         "c",
+        "--header-only",
+        "-o",
+        dir.to_str().unwrap(),
     ]);
-    assert_eq!(c.status.code(), Some(64), "{c:?}");
+    assert_eq!(c.status.code(), Some(0), "{c:?}");
+    let header = std::fs::read_to_string(dir.join("stribeck_53.h")).unwrap();
+    let golden = std::fs::read_to_string("generated/c/inline/stribeck_53_fixed.h").unwrap();
+    // The same but for the file's name in the include guard.
+    assert_eq!(
+        header.replace("LAC_STRIBECK_53_H", "LAC_STRIBECK_53_FIXED_H"),
+        golden
+    );
     let robot = lipgen(&["generate", "generated/specs/arm2_95.lac", "--fixed-tuning"]);
     assert_eq!(robot.status.code(), Some(1), "{robot:?}");
     let stderr = String::from_utf8_lossy(&robot.stderr);

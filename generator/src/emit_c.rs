@@ -120,17 +120,28 @@ const C_KEYWORDS: [&str; 22] = [
     "restrict", "case", "void",
 ];
 
+/// How the C is laid out and tuned ([`crate::Options`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Layout {
+    /// One header defining everything `static inline`, no source file.
+    pub header_only: bool,
+    /// The gains, ε and the limit as macros (`NAME_GAMMA_FV`, `NAME_EPS`, `NAME_LIMIT`), not
+    /// members of the struct: fixed tuning.
+    pub fixed: bool,
+}
+
 /// Emits the controller as C99, the files named `{base}.h` and `{base}.c` (the header alone,
-/// defining everything `static inline`, when `header_only`); the error at the controller's name
-/// when a name the C uses is a C keyword.
+/// defining everything `static inline`, when `layout.header_only`); the error at the
+/// controller's name when a name the C uses is a C keyword.
 pub fn emit(
     model: &Model,
     law: &Law,
     spec_text: &str,
     base: &str,
-    header_only: bool,
+    layout: Layout,
 ) -> Result<CSource, syn::Error> {
-    let cx = CEmitter::new(model, law, base);
+    let header_only = layout.header_only;
+    let cx = CEmitter::new(model, law, base, layout.fixed);
     cx.check_names()?;
     let (top, guard) = cx.header_types(spec_text, header_only);
     Ok(files(
@@ -160,10 +171,12 @@ struct CEmitter<'a> {
     /// The estimates' fields, then their gains'.
     fields: Vec<String>,
     gains: Vec<String>,
+    /// Fixed tuning: the gains, ε and the limit are macros.
+    fixed: bool,
 }
 
 impl<'a> CEmitter<'a> {
-    fn new(model: &'a Model, law: &'a Law, base: &str) -> Self {
+    fn new(model: &'a Model, law: &'a Law, base: &str, fixed: bool) -> Self {
         let fields: Vec<String> = law.estimates.iter().map(|e| e.field.clone()).collect();
         let gains = fields.iter().map(|f| crate::emit::gain_name(f)).collect();
         CEmitter {
@@ -180,7 +193,56 @@ impl<'a> CEmitter<'a> {
             e: model.error.to_string(),
             fields,
             gains,
+            fixed,
         }
+    }
+
+    /// How the C reads a tunable (a gain, `eps`, `limit`): `self->gamma_fv`, or the macro
+    /// `STRIBECK_SHAFT_GAMMA_FV` under fixed tuning.
+    fn tunable(&self, member: &str) -> String {
+        if self.fixed {
+            format!("{}_{}", self.prefix.to_uppercase(), member.to_uppercase())
+        } else {
+            format!("self->{member}")
+        }
+    }
+
+    /// Fixed tuning's macros, each with its comment: the gains, ε, the limit.
+    fn tunable_macros(&self) -> String {
+        let mut s = String::new();
+        let mut put = |member: &str, doc: &str, value: String| {
+            let _ = writeln!(
+                s,
+                "/* {doc}, fixed at generation (fixed tuning). */\n#define {} ({value})",
+                self.tunable(member)
+            );
+        };
+        for (est, (f, g)) in self
+            .law
+            .estimates
+            .iter()
+            .zip(self.fields.iter().zip(&self.gains))
+        {
+            put(g, &format!("Adaptation gain of {f}"), self.lit(est.gain));
+        }
+        if let LawKind::Smooth { eps } = self.model.law {
+            put(
+                "eps",
+                "Boundary-layer width ε > 0 of sat(e/ε), eq. (14)",
+                self.lit(eps),
+            );
+        }
+        let max = match self.model.real {
+            Real::F64 => format!("{:?}", f64::MAX),
+            Real::F32 => format!("{:?}f", f32::MAX),
+        };
+        put(
+            "limit",
+            "Largest |u| and |estimate|, the type's largest value: nothing clamped",
+            max,
+        );
+        s.push('\n');
+        s
     }
 
     fn check_names(&self) -> Result<(), syn::Error> {
@@ -213,8 +275,8 @@ impl<'a> CEmitter<'a> {
             Var::Error => self.e.clone(),
             Var::Param(j) => format!("theta[{j}]"),
             Var::Estimate(k) => format!("self->{}", self.fields[usize::from(k)]),
-            Var::Gain(k) => format!("self->{}", self.gains[usize::from(k)]),
-            Var::Eps => "self->eps".into(),
+            Var::Gain(k) => self.tunable(&self.gains[usize::from(k)]),
+            Var::Eps => self.tunable("eps"),
             Var::State(i) => format!("state{i}"),
             Var::Input => "u".into(),
             Var::Time => "t".into(),
@@ -239,9 +301,17 @@ impl<'a> CEmitter<'a> {
         (s, roots.iter().map(|&id| pr.expr(id)).collect())
     }
 
-    /// `(void)x;` for each argument, so `-Wextra` does not flag the ones a function ignores.
+    /// `(void)x;` for each argument (and `self` under fixed tuning), so `-Wextra` does not flag
+    /// the ones a function ignores.
     fn voids(&self, args: &[&str]) -> String {
-        args.iter().map(|a| format!("    (void){a};\n")).collect()
+        // Under fixed tuning a function may read nothing of the state (rates of a law whose
+        // rates depend on the signals alone).
+        let state = self.fixed.then_some("self");
+        state
+            .iter()
+            .chain(args)
+            .map(|a| format!("    (void){a};\n"))
+            .collect()
     }
 
     /// `double v, double e` (every signal, then the error).
@@ -313,22 +383,32 @@ impl<'a> CEmitter<'a> {
             self.fields.join(", "),
             self.fields.len()
         );
+        if self.fixed {
+            s.push_str(&self.tunable_macros());
+        }
+        let gains: &[String] = if self.fixed { &[] } else { &self.gains };
         s.push_str(&struct_open(
             r,
             &self.prefix,
             &law.estimates,
             &self.fields,
-            &self.gains,
+            gains,
         ));
-        if matches!(model.law, LawKind::Smooth { .. }) {
+        if matches!(model.law, LawKind::Smooth { .. }) && !self.fixed {
             let _ = writeln!(
                 s,
                 "    {r} eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */"
             );
         }
+        if !self.fixed {
+            let _ = writeln!(
+                s,
+                "    {r} limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */"
+            );
+        }
         let _ = writeln!(
             s,
-            "    {r} limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */\n    {r} u_held; /* the last u `step` accepted: what it returns for a rejected sample */\n    uint32_t rejected; /* samples `step` rejected (saturating) */\n}} {};\n",
+            "    {r} u_held; /* the last u `step` accepted: what it returns for a rejected sample */\n    uint32_t rejected; /* samples `step` rejected (saturating) */\n}} {};\n",
             self.ty
         );
         (s, guard)
@@ -362,7 +442,17 @@ impl<'a> CEmitter<'a> {
             .zip(self.fields.iter().zip(&self.gains))
         {
             let _ = writeln!(s, "    self->{f} = {};", self.lit(est.init));
-            let _ = writeln!(s, "    self->{g} = {};", self.lit(est.gain));
+            if !self.fixed {
+                let _ = writeln!(s, "    self->{g} = {};", self.lit(est.gain));
+            }
+        }
+        if self.fixed {
+            let _ = writeln!(
+                s,
+                "    self->u_held = {};\n    self->rejected = 0;",
+                self.lit(0.0)
+            );
+            return s;
         }
         if let LawKind::Smooth { eps } = self.model.law {
             let _ = writeln!(s, "    self->eps = {};", self.lit(eps));
@@ -442,13 +532,20 @@ impl<'a> CEmitter<'a> {
         ));
         let _ = write!(
             s,
-            "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        return self->u_held;\n    }}\n    u = {limit}(u, self->limit);\n"
+            "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        return self->u_held;\n    }}\n    u = {limit}(u, {});\n",
+            self.tunable("limit")
         );
         let inf = self.inf();
         let ends = crate::emit::box_ends(&law.projection, [&format!("-{inf}"), &inf], |v, up| {
             self.lit_outward(v, up)
         });
-        s.push_str(&limit_project_store(real, &next, &self.fields, &ends));
+        s.push_str(&limit_project_store(
+            real,
+            &self.tunable("limit"),
+            &next,
+            &self.fields,
+            &ends,
+        ));
         s.push_str("    self->u_held = u;\n    return u;\n");
         s
     }
@@ -501,10 +598,11 @@ pub(crate) fn for_each(i: &str, n: usize, stmt: &str) -> String {
     format!("    for (int {i} = 0; {i} < {n}; {i}++) {{\n        {stmt}\n    }}\n")
 }
 
-/// After the guard: every new estimate saturated to ±limit, projected into its box (`ends`,
-/// from [`crate::emit::box_ends`]) and stored.
+/// After the guard: every new estimate saturated to ±limit (`limit_value`: the member or the
+/// macro), projected into its box (`ends`, from [`crate::emit::box_ends`]) and stored.
 pub(crate) fn limit_project_store(
     real: Real,
+    limit_value: &str,
     next: &str,
     fields: &[String],
     ends: &[(usize, String, String)],
@@ -513,7 +611,7 @@ pub(crate) fn limit_project_store(
     let mut s = for_each(
         "k",
         fields.len(),
-        &format!("{next}[k] = {limit}({next}[k], self->limit);"),
+        &format!("{next}[k] = {limit}({next}[k], {limit_value});"),
     );
     for (k, l, h) in ends {
         let _ = writeln!(s, "    {next}[{k}] = {project}({next}[{k}], {l}, {h});");
@@ -562,7 +660,8 @@ pub(crate) fn header_top(
     (s, guard)
 }
 
-/// The state struct's opening and its estimate and gain members (`r`: the float type).
+/// The state struct's opening and its estimate and gain members (`r`: the float type; no gain
+/// members when `gains` is empty).
 pub(crate) fn struct_open(
     r: &str,
     prefix: &str,
@@ -573,9 +672,11 @@ pub(crate) fn struct_open(
     let mut s = format!(
         "/* The controller's state: `{prefix}_init` sets the spec's values. */\ntypedef struct {{\n"
     );
-    for (est, (f, g)) in estimates.iter().zip(fields.iter().zip(gains)) {
+    for (k, (est, f)) in estimates.iter().zip(fields).enumerate() {
         let _ = writeln!(s, "    {r} {f}; /* {} */", comment_safe(&est.doc));
-        let _ = writeln!(s, "    {r} {g}; /* adaptation gain of {f} */");
+        if let Some(g) = gains.get(k) {
+            let _ = writeln!(s, "    {r} {g}; /* adaptation gain of {f} */");
+        }
     }
     s
 }
@@ -744,10 +845,11 @@ mod tests {
     fn a_c_keyword_as_a_name_is_an_error() {
         let spec = "pub controller K { signals double; error e: rate 1; params a; linear a * double; law sign; }";
         let c = crate::compile_str("k.lac", spec).expect("valid as Rust");
-        let err = emit(&c.model, &c.law, spec, "k", false).expect_err("`double` is a C keyword");
+        let err = emit(&c.model, &c.law, spec, "k", Layout::default())
+            .expect_err("`double` is a C keyword");
         assert!(err.to_string().contains("`double` is a C keyword"), "{err}");
         let fine = spec.replace("double", "speed");
         let c = crate::compile_str("k.lac", &fine).expect("compiles");
-        assert!(emit(&c.model, &c.law, &fine, "k", false).is_ok());
+        assert!(emit(&c.model, &c.law, &fine, "k", Layout::default()).is_ok());
     }
 }

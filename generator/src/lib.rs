@@ -151,11 +151,12 @@ pub struct Options {
     /// C only ([`generate_c`]): one header that defines every function `static inline`, no
     /// source file, so the caller's loop may inline `step` ([`emit_c`]).
     pub c_header_only: bool,
-    /// Rust controllers only: the spec's adaptation gains, its ε and the limit (the type's
-    /// largest value) emitted as associated constants (`GAMMA_FV`, `EPS`, `LIMIT`) instead of
-    /// fields, so the compiler folds them into `step` (a gain of 1 costs nothing). The
-    /// controller cannot be retuned at run time: `Controller::set_gains` panics unless given
-    /// the fixed gains. A robot spec is refused with it; the C ignores it.
+    /// Controller specs only: the spec's adaptation gains, its ε and the limit (the type's
+    /// largest value) emitted as associated constants (`GAMMA_FV`, `EPS`, `LIMIT`; in C the
+    /// macros `NAME_GAMMA_FV`, …) instead of fields, so the compiler folds them into `step` (a
+    /// gain of 1 costs nothing). The controller cannot be retuned at run time:
+    /// `Controller::set_gains` panics unless given the fixed gains. A robot spec is refused
+    /// with it.
     pub fixed_tuning: bool,
 }
 
@@ -201,6 +202,13 @@ pub fn generate_c(
     let base = if base.is_empty() { stem.as_str() } else { base };
     if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
         let c = robot::compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+        if options.fixed_tuning {
+            let e = syn::Error::new(
+                c.robot.name.span(),
+                "fixed tuning is for controller specs: a robot's gains stay fields",
+            );
+            return Err(Diagnostics::new(file, source, e));
+        }
         return robot::emit_c::emit(&c, source.trim(), base, options.c_header_only)
             .map_err(|e| Diagnostics::new(file, source, e));
     }
@@ -208,7 +216,11 @@ pub fn generate_c(
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    emit_c::emit(&c.model, &c.law, source.trim(), base, options.c_header_only)
+    let layout = emit_c::Layout {
+        header_only: options.c_header_only,
+        fixed: options.fixed_tuning,
+    };
+    emit_c::emit(&c.model, &c.law, source.trim(), base, layout)
         .map_err(|e| Diagnostics::new(file, source, e))
 }
 

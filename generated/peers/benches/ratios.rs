@@ -5,7 +5,8 @@
 //! within a round puts every implementation under the same conditions.
 //!
 //! For (53) the emitted Rust runs twice too: as checked in, and with fixed tuning
-//! (`emitted_rust_fixed`: the gains, ε and limit as constants). The C runs twice: each step a call into its own translation unit (`emitted_c`, `casadi_c`),
+//! (`emitted_rust_fixed`: the gains, ε and limit as constants), and so does its C
+//! (`emitted_c_fixed_inline`, header-only). The C runs twice: each step a call into its own translation unit (`emitted_c`, `casadi_c`),
 //! and in the loops' unit (`emitted_c_inline`: the header-only C; `casadi_c_inline`: CasADi's
 //! source included), where gcc may inline either.
 //!
@@ -57,7 +58,7 @@ fn report(law: &str, runs: &[Run<'_>], times: &[(f64, f64)], against: &[&str]) {
     println!("{law}: ns per step, fastest (median) of {ROUNDS} rounds");
     let find = |name: &str| runs.iter().position(|(n, _)| *n == name).expect("a run");
     for ((name, _), (min, med)) in runs.iter().zip(times) {
-        let mut line = format!("  {name:<18} {min:6.2} ({med:6.2})");
+        let mut line = format!("  {name:<22} {min:6.2} ({med:6.2})");
         for a in against {
             let (amin, amed) = times[find(a)];
             line.push_str(&format!("  {:.2} ({:.2})× {a}", min / amin, med / amed));
@@ -70,6 +71,7 @@ fn main() {
     let suffix = if cfg!(feature = "std") { "std" } else { "libm" };
     let mut peers = CPeers::new();
     let mut inlined = CPeers::inlined();
+    let mut fixed_c = CPeers::fixed_inlined();
 
     let xs = shaft_states();
     let mut rust = StribeckShaft::new();
@@ -114,6 +116,12 @@ fn main() {
             "emitted_c_inline",
             Box::new(|| {
                 black_box(c_inline.borrow_mut().c53(black_box(&xs), DT));
+            }),
+        ),
+        (
+            "emitted_c_fixed_inline",
+            Box::new(|| {
+                black_box(fixed_c.c53(black_box(&xs), DT));
             }),
         ),
         (

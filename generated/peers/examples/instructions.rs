@@ -1,8 +1,8 @@
 //! The implementations of `benches/ratios.rs`, one round (256 samples) per call of a function
 //! of its own, for an instruction counter and a disassembler: `instructions WHICH ROUNDS` runs
 //! ROUNDS rounds of WHICH (`rust53`, `fixed53` — with fixed tuning —, `c53`, `casadi53`,
-//! `hand53`, `rust95`, `c95`, `casadi95`, `hand95`; and `c53_inline`, `casadi53_inline`,
-//! `c95_inline`, `casadi95_inline`, the C built for inlining). Under
+//! `hand53`, `rust95`, `c95`, `casadi95`, `hand95`; and `c53_inline`, `c53_fixed_inline`,
+//! `casadi53_inline`, `c95_inline`, `casadi95_inline`, the C built for inlining). Under
 //! `valgrind --tool=callgrind`, the inclusive count of the round function
 //! (`instructions::rust53`, …; for the C its loop, `peers_c53_run`, `peers_inline_c53_run`, …)
 //! over ROUNDS × 256 is the instructions per step:
@@ -108,6 +108,7 @@ fn main() {
     };
     let (shaft, arm) = (shaft_states(), arm_states());
     let (mut peers, mut inlined) = (CPeers::new(), CPeers::inlined());
+    let mut fixed_c = CPeers::fixed_inlined();
     let (mut s53, mut s95, mut h) = (StribeckShaft::new(), Arm2Smooth::new(), Hand::default());
     let mut f53 = StribeckShaftFixed::new();
     let mut acc = 0.0;
@@ -122,6 +123,7 @@ fn main() {
             "c95" => peers.c95(black_box(&arm), DT).iter().sum(),
             "casadi95" => peers.casadi95(black_box(&arm), DT).iter().sum(),
             "c53_inline" => inlined.c53(black_box(&shaft), DT),
+            "c53_fixed_inline" => fixed_c.c53(black_box(&shaft), DT),
             "casadi53_inline" => inlined.casadi53(black_box(&shaft), DT),
             "c95_inline" => inlined.c95(black_box(&arm), DT).iter().sum(),
             "casadi95_inline" => inlined.casadi95(black_box(&arm), DT).iter().sum(),

@@ -63,7 +63,7 @@ mod ffi {
     pub type Estimates =
         unsafe extern "C" fn(*const c_void, *mut f64, *mut f64, *mut f64, *mut f64);
 
-    /// One build of `src/loops_body.h`: `loops.c` or `loops_inline.c`.
+    /// One build of `src/loops_body.h`: `loops.c`, `loops_inline.c` or `loops_fixed.c`.
     pub struct Loops {
         pub new: unsafe extern "C" fn() -> *mut c_void,
         pub free: unsafe extern "C" fn(*mut c_void),
@@ -111,6 +111,17 @@ mod ffi {
         peers_c95_run,
         peers_casadi95_run,
         peers_estimates
+    );
+    loops!(
+        FIXED,
+        peers_fixed_new,
+        peers_fixed_free,
+        peers_fixed_reset,
+        peers_fixed_c53_run,
+        peers_fixed_casadi53_run,
+        peers_fixed_c95_run,
+        peers_fixed_casadi95_run,
+        peers_fixed_estimates
     );
     loops!(
         INLINE,
@@ -162,6 +173,11 @@ impl CPeers {
     /// Every state at its initial estimates, each step in the loops' translation unit.
     pub fn inlined() -> Self {
         Self::with(&ffi::INLINE)
+    }
+
+    /// As [`CPeers::inlined`], but (53) is the emitted C of fixed tuning.
+    pub fn fixed_inlined() -> Self {
+        Self::with(&ffi::FIXED)
     }
 
     fn with(loops: &'static ffi::Loops) -> Self {

@@ -3,8 +3,8 @@
 //! and, after every sample, the same estimates — so the benchmark compares like with like.
 //! The emitted C runs the Rust's operations in the Rust's order (1e-12); CasADi and the hand
 //! order them their own way (1e-9, relative, over 256 samples of a moving estimate). The C built
-//! for inlining (the emitted header-only C, CasADi's source in the loops' unit) computes what
-//! the C built apart does (1e-12).
+//! for inlining (the emitted header-only C, with fixed tuning too, CasADi's source in the
+//! loops' unit) computes what the C built apart does (1e-12).
 
 use lac_generated::{arm2_95::Arm2Smooth, stribeck_53::StribeckShaft};
 use lac_peers::{CPeers, arm_states, hand, shaft_states};
@@ -155,7 +155,14 @@ fn reset_restores_the_initial_estimates() {
 
 #[test]
 fn the_c_built_for_inlining_computes_what_the_c_built_apart_does() {
-    let (mut apart, mut inlined) = (CPeers::new(), CPeers::inlined());
+    for make in [CPeers::inlined, CPeers::fixed_inlined] {
+        inlined_agrees(make());
+    }
+}
+
+/// `inlined` against the C built apart, sample by sample.
+fn inlined_agrees(mut inlined: CPeers) {
+    let mut apart = CPeers::new();
     for (k, x) in shaft_states().iter().enumerate() {
         let what = format!("(53), sample {k}");
         close(inlined.c53(&[*x], DT), apart.c53(&[*x], DT), 1e-12, &what);

@@ -311,7 +311,13 @@ impl<'a> RobotC<'a> {
         let ends = crate::emit::box_ends(&law.projection, ["-HUGE_VAL", "HUGE_VAL"], |v, _| {
             format!("{v:?}")
         });
-        s.push_str(&limit_project_store(Real::F64, "next", &self.fields, &ends));
+        s.push_str(&limit_project_store(
+            Real::F64,
+            "self->limit",
+            "next",
+            &self.fields,
+            &ends,
+        ));
         let _ = writeln!(
             s,
             "    for (int i = 0; i < {n}; i++) {{\n        self->tau_held[i] = u[i];\n        tau[i] = u[i];\n    }}"

@@ -73,8 +73,8 @@ enum Command {
         /// (no NAME.c), so that a control loop in any file can have `step` inlined.
         #[arg(long)]
         header_only: bool,
-        /// Rust controllers: the spec's gains, ε and limit as associated constants, not fields,
-        /// so the compiler folds them into `step`; the controller cannot be retuned at run time.
+        /// Controller specs: the spec's gains, ε and limit as constants (Rust) or macros (C),
+        /// not fields, so the compiler folds them into `step`; no retuning at run time.
         #[arg(long)]
         fixed_tuning: bool,
         /// The path of the runtime in the crate that includes the Rust code:
@@ -330,12 +330,9 @@ fn run(command: Command) -> Result<Status, Failure> {
             real,
             lang,
             header_only,
-            fixed_tuning: false,
+            fixed_tuning,
             ..
-        } if lang == "c" => Ok(generate_c(&spec, output, real, header_only)?),
-        Command::Generate { lang, .. } if lang == "c" => Err(Failure::Usage(
-            "lipgen generate: --fixed-tuning is for Rust: drop --lang c".into(),
-        )),
+        } if lang == "c" => Ok(generate_c(&spec, output, real, header_only, fixed_tuning)?),
         Command::Generate {
             header_only: true, ..
         } => Err(Failure::Usage(
@@ -478,6 +475,7 @@ fn generate_c(
     output: Option<PathBuf>,
     real: Option<String>,
     header_only: bool,
+    fixed_tuning: bool,
 ) -> Result<Status, String> {
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = read_source(spec)?;
@@ -488,6 +486,7 @@ fn generate_c(
         Options {
             real,
             c_header_only: header_only,
+            fixed_tuning,
             ..Options::default()
         },
         "",
