@@ -1,9 +1,14 @@
-//! The checked-in controllers in `generated/src/` (Rust) and `generated/c/` (C99, the controller
-//! specs) are exactly what the generator makes of `generated/specs/`. Edit a generated file by
+//! The checked-in controllers in `generated/src/` (Rust; `_fixed` with fixed tuning),
+//! `generated/c/` (C99, a header and a source each) and `generated/c/inline/` (C99
+//! header-only) are exactly what the generator makes of `generated/specs/`. Edit a generated file by
 //! hand and this fails; change a spec or the generator and regenerate with
 //! `LAC_BLESS=1 cargo test --test golden`.
 
 use std::path::{Path, PathBuf};
+
+/// The specs checked in with fixed tuning too, as `src/{stem}_fixed.rs`, `c/{stem}_fixed.h`
+/// and `.c`, and `c/inline/{stem}_fixed.h`.
+const FIXED_TUNING: [&str; 1] = ["stribeck_53"];
 
 fn specs() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/specs");
@@ -49,10 +54,38 @@ fn generated_controllers_are_fresh() {
         let generated =
             lac_generator::generate_str(&name, &source).unwrap_or_else(|d| panic!("{d}"));
         let mut files = vec![(format!("src/{stem}.rs"), generated.code)];
-        let c = lac_generator::generate_c(&name, &source, Default::default(), &stem)
-            .unwrap_or_else(|d| panic!("{d}"));
-        files.push((format!("c/{stem}.h"), c.header));
-        files.push((format!("c/{stem}.c"), c.source));
+        if FIXED_TUNING.contains(&stem.as_str()) {
+            let options = lac_generator::Options {
+                fixed_tuning: true,
+                ..Default::default()
+            };
+            let fixed = lac_generator::generate_with(&name, &source, options)
+                .unwrap_or_else(|d| panic!("{d}"));
+            files.push((format!("src/{stem}_fixed.rs"), fixed.code));
+        }
+        let fixed = FIXED_TUNING.contains(&stem.as_str());
+        for fixed_tuning in [false, true] {
+            if fixed_tuning && !fixed {
+                continue;
+            }
+            let base = if fixed_tuning {
+                format!("{stem}_fixed")
+            } else {
+                stem.clone()
+            };
+            for (dir, header_only) in [("c", false), ("c/inline", true)] {
+                let options = lac_generator::Options {
+                    c_header_only: header_only,
+                    fixed_tuning,
+                    ..Default::default()
+                };
+                let c = lac_generator::generate_c(&name, &source, options, &base)
+                    .unwrap_or_else(|d| panic!("{d}"));
+                for (ext, text) in c.files() {
+                    files.push((format!("{dir}/{base}.{ext}"), text.to_owned()));
+                }
+            }
+        }
         for (path, code) in files {
             let target = root.join("generated").join(&path);
             let current = std::fs::read_to_string(&target).unwrap_or_default();

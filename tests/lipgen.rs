@@ -51,6 +51,49 @@ fn generate_writes_the_checked_in_controller_and_prints_the_law() {
 }
 
 #[test]
+fn generate_fixed_tuning_writes_the_checked_in_fixed_controllers() {
+    let dir = temp_dir("lipgen-generate-fixed");
+    let out = dir.join("stribeck_53.rs");
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--fixed-tuning",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{run:?}");
+    let written = std::fs::read_to_string(&out).unwrap();
+    let checked_in = std::fs::read_to_string("generated/src/stribeck_53_fixed.rs").unwrap();
+    assert_eq!(written, checked_in);
+    // The C too; a robot spec is refused at its name.
+    let c = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--fixed-tuning",
+        "--lang",
+        "c",
+        "--header-only",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(c.status.code(), Some(0), "{c:?}");
+    let header = std::fs::read_to_string(dir.join("stribeck_53.h")).unwrap();
+    let golden = std::fs::read_to_string("generated/c/inline/stribeck_53_fixed.h").unwrap();
+    // The same but for the file's name in the include guard.
+    assert_eq!(
+        header.replace("LAC_STRIBECK_53_H", "LAC_STRIBECK_53_FIXED_H"),
+        golden
+    );
+    let robot = lipgen(&["generate", "generated/specs/arm2_95.lac", "--fixed-tuning"]);
+    assert_eq!(robot.status.code(), Some(1), "{robot:?}");
+    let stderr = String::from_utf8_lossy(&robot.stderr);
+    assert!(
+        stderr.contains("fixed tuning is for controller specs"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn a_spec_with_mistakes_exits_non_zero_reports_each_at_its_place_and_writes_nothing() {
     let out = temp_dir("lipgen-errors").join("broken.rs");
     let run = lipgen(&[
@@ -271,6 +314,34 @@ fn generate_lang_c_writes_the_checked_in_header_and_source() {
             std::fs::read_to_string(root.join(format!("generated/c/arm2_95.{ext}"))).unwrap();
         assert_eq!(written, golden, "arm2_95.{ext}");
     }
+}
+
+#[test]
+fn generate_header_only_writes_the_checked_in_inline_header_alone() {
+    let dir = temp_dir("lipgen-generate-c-inline");
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--lang",
+        "c",
+        "--header-only",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{run:?}");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let written = std::fs::read_to_string(dir.join("stribeck_53.h")).unwrap();
+    let golden = std::fs::read_to_string(root.join("generated/c/inline/stribeck_53.h")).unwrap();
+    assert_eq!(written, golden);
+    assert!(!dir.join("stribeck_53.c").exists(), "no source file");
+    // Only C has a header-only form.
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--header-only",
+    ]);
+    assert_eq!(run.status.code(), Some(64), "{run:?}");
+    assert!(String::from_utf8_lossy(&run.stderr).contains("--lang c"));
 }
 
 #[test]

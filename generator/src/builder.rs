@@ -10,7 +10,8 @@
 //!
 //! and in the crate, `include!(concat!(env!("OUT_DIR"), "/shaft.rs"));`. Each spec `x.lac`
 //! becomes `x.rs` in the output directory — and with [`Builder::c_output`] also `x.h` and
-//! `x.c`, the C99 of the spec ([`crate::emit_c`], [`crate::robot::emit_c`]) for a `cc` build next to it; Cargo
+//! `x.c`, the C99 of the spec ([`crate::emit_c`], [`crate::robot::emit_c`]) for a `cc` build
+//! next to it (`x.h` alone, everything `static inline`, with [`Builder::c_header_only`]); Cargo
 //! reruns the build when a spec changes; a spec with mistakes fails the build with
 //! a rustc-style error for every one of them (` --> file:line:col`, the line, a caret).
 
@@ -112,6 +113,23 @@ impl Builder {
         self
     }
 
+    /// Whether the C is one header, `x.h`, that defines every function `static inline` (no
+    /// `x.c`), so that a control loop in any file can have `step` inlined (default false); on
+    /// implies [`Builder::c_output`].
+    pub fn c_header_only(mut self, on: bool) -> Self {
+        self.options.c_header_only = on;
+        self.c |= on;
+        self
+    }
+
+    /// Whether the Rust of a controller spec has fixed tuning (default false): its gains, ε and
+    /// limit as associated constants the compiler folds into `step`, not fields
+    /// ([`crate::Options::fixed_tuning`]).
+    pub fn fixed_tuning(mut self, on: bool) -> Self {
+        self.options.fixed_tuning = on;
+        self
+    }
+
     /// Whether to print `cargo:rerun-if-changed` lines (default true).
     pub fn cargo_directives(mut self, on: bool) -> Self {
         self.cargo = on;
@@ -152,7 +170,8 @@ impl Builder {
 }
 
 impl Builder {
-    /// One spec's output paths and texts (`x.rs`, then `x.h` and `x.c` with C output), or its
+    /// One spec's output paths and texts (`x.rs`, then `x.h` and `x.c` with C output, `x.h`
+    /// alone header-only), or its
     /// mistakes (a file that is not UTF-8 among them).
     fn generate(
         &self,
@@ -174,8 +193,9 @@ impl Builder {
             let mut files = vec![(out_dir.join(format!("{stem}.rs")), g.code)];
             if self.c {
                 let c = crate::generate_c(&file, &source, self.options, &stem)?;
-                files.push((out_dir.join(format!("{stem}.h")), c.header));
-                files.push((out_dir.join(format!("{stem}.c")), c.source));
+                for (ext, text) in c.files() {
+                    files.push((out_dir.join(format!("{stem}.{ext}")), text.to_owned()));
+                }
             }
             Ok(files)
         });

@@ -148,6 +148,16 @@ pub struct Options {
     /// `::lac_runtime` when absent, [`runtime_path::FACADE`] for a crate that depends on the
     /// `lipschitz-ac` façade alone.
     pub runtime: Option<&'static str>,
+    /// C only ([`generate_c`]): one header that defines every function `static inline`, no
+    /// source file, so the caller's loop may inline `step` ([`emit_c`]).
+    pub c_header_only: bool,
+    /// Controller specs only: the spec's adaptation gains, its ε and the limit (the type's
+    /// largest value) emitted as associated constants (`GAMMA_FV`, `EPS`, `LIMIT`; in C the
+    /// macros `NAME_GAMMA_FV`, …) instead of fields, so the compiler folds them into `step` (a
+    /// gain of 1 costs nothing). The controller cannot be retuned at run time:
+    /// `Controller::set_gains` panics unless given the fixed gains. A robot spec is refused
+    /// with it.
+    pub fixed_tuning: bool,
 }
 
 /// Generates the controller of a spec file's text, formatted, with a header naming `file`.
@@ -165,7 +175,7 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    let body = emit::emit(&c.model, &c.law, source.trim())
+    let body = emit::emit(&c.model, &c.law, source.trim(), options.fixed_tuning)
         .map_err(|e| Diagnostics::new(file, source, e))?;
     let code = finish(file, source, &body, options)?;
     Ok(Generated {
@@ -175,8 +185,8 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     })
 }
 
-/// The C99 of a controller spec file's text ([`emit_c`]), as `{base}.h` and `{base}.c`
-/// (`base`: the spec file's stem when empty); a robot spec's by [`robot::emit_c`] (f64 whatever
+/// The C99 of a controller spec file's text ([`emit_c`]), as `{base}.h` and `{base}.c`, or
+/// `{base}.h` alone with [`Options::c_header_only`] (`base`: the spec file's stem when empty); a robot spec's by [`robot::emit_c`] (f64 whatever
 /// `options` say, as its Rust).
 pub fn generate_c(
     file: &str,
@@ -193,14 +203,25 @@ pub fn generate_c(
     if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
         let c = robot::compile_in(tokens, &robot::spec_dir(file))
             .map_err(|e| Diagnostics::new(file, source, e))?;
-        return robot::emit_c::emit(&c, source.trim(), base)
+        if options.fixed_tuning {
+            let e = syn::Error::new(
+                c.robot.name.span(),
+                "fixed tuning is for controller specs: a robot's gains stay fields",
+            );
+            return Err(Diagnostics::new(file, source, e));
+        }
+        return robot::emit_c::emit(&c, source.trim(), base, options.c_header_only)
             .map_err(|e| Diagnostics::new(file, source, e));
     }
     let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    emit_c::emit(&c.model, &c.law, source.trim(), base)
+    let layout = emit_c::Layout {
+        header_only: options.c_header_only,
+        fixed: options.fixed_tuning,
+    };
+    emit_c::emit(&c.model, &c.law, source.trim(), base, layout)
         .map_err(|e| Diagnostics::new(file, source, e))
 }
 
@@ -259,7 +280,7 @@ fn expand_items(tokens: TokenStream) -> TokenStream {
         Some(ast::ItemKind::Robot) => {
             robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))
         }
-        _ => compile(tokens).and_then(|c| emit::emit(&c.model, &c.law, &text)),
+        _ => compile(tokens).and_then(|c| emit::emit(&c.model, &c.law, &text, false)),
     };
     match body {
         Ok(body) => match body.parse::<TokenStream>() {

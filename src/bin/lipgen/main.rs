@@ -69,6 +69,14 @@ enum Command {
         /// The language: `rust`, or `c` for a C99 header and source.
         #[arg(long, value_parser = ["rust", "c"], default_value = "rust")]
         lang: String,
+        /// With `--lang c`: one header, NAME.h, that defines every function `static inline`
+        /// (no NAME.c), so that a control loop in any file can have `step` inlined.
+        #[arg(long)]
+        header_only: bool,
+        /// Controller specs: the spec's gains, ε and limit as constants (Rust) or macros (C),
+        /// not fields, so the compiler folds them into `step`; no retuning at run time.
+        #[arg(long)]
+        fixed_tuning: bool,
         /// The path of the runtime in the crate that includes the Rust code:
         /// `::lipschitz_ac::runtime` for a crate that depends on the `lipschitz-ac` façade.
         #[arg(long, default_value = lac_generator::runtime_path::DEFAULT, value_parser = runtime_path)]
@@ -321,13 +329,21 @@ fn run(command: Command) -> Result<Status, Failure> {
             output,
             real,
             lang,
+            header_only,
+            fixed_tuning,
             ..
-        } if lang == "c" => Ok(generate_c(&spec, output, real)?),
+        } if lang == "c" => Ok(generate_c(&spec, output, real, header_only, fixed_tuning)?),
+        Command::Generate {
+            header_only: true, ..
+        } => Err(Failure::Usage(
+            "lipgen generate: --header-only is for C: add --lang c".into(),
+        )),
         Command::Generate {
             spec,
             output,
             real,
             runtime,
+            fixed_tuning,
             ..
         } => {
             // One path for the one run of the process.
@@ -335,6 +351,8 @@ fn run(command: Command) -> Result<Status, Failure> {
             let options = Options {
                 real: real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 }),
                 runtime: Some(runtime),
+                c_header_only: false,
+                fixed_tuning,
             };
             Ok(generate(&spec, output, true, options)?)
         }
@@ -450,12 +468,14 @@ fn generate(
     Ok(Status::Success)
 }
 
-/// `lipgen generate --lang c`: the header and source into directory `output` (each written
-/// next to its target, then renamed), or both to standard output.
+/// `lipgen generate --lang c`: the header and source (the header alone, `header_only`) into
+/// directory `output` (each written next to its target, then renamed), or to standard output.
 fn generate_c(
     spec: &Path,
     output: Option<PathBuf>,
     real: Option<String>,
+    header_only: bool,
+    fixed_tuning: bool,
 ) -> Result<Status, String> {
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = read_source(spec)?;
@@ -465,6 +485,8 @@ fn generate_c(
         &source,
         Options {
             real,
+            c_header_only: header_only,
+            fixed_tuning,
             ..Options::default()
         },
         "",
@@ -474,13 +496,17 @@ fn generate_c(
         .file_stem()
         .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned());
     match output {
-        None => print!(
-            "/* ---- {base}.h ---- */\n{}\n/* ---- {base}.c ---- */\n{}",
-            c.header, c.source
-        ),
+        None => {
+            let files: Vec<String> = c
+                .files()
+                .iter()
+                .map(|(ext, text)| format!("/* ---- {base}.{ext} ---- */\n{text}"))
+                .collect();
+            print!("{}", files.join("\n"));
+        }
         Some(dir) => {
             std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-            for (ext, text) in [("h", &c.header), ("c", &c.source)] {
+            for (ext, text) in c.files() {
                 let path = dir.join(format!("{base}.{ext}"));
                 let tmp = dir.join(format!("{base}.{ext}.tmp"));
                 std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
