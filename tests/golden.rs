@@ -43,7 +43,9 @@ fn generated_controllers_are_fresh() {
     for spec in &specs {
         let stem = spec.file_stem().unwrap().to_string_lossy().into_owned();
         let source = std::fs::read_to_string(spec).unwrap();
-        let name = format!("{stem}.lac");
+        // Named as from the workspace's root, as `lipgen generate generated/specs/….lac` and
+        // rustc name files: the path the generated `SPEC` carries.
+        let name = format!("generated/specs/{stem}.lac");
         let generated =
             lac_generator::generate_str(&name, &source).unwrap_or_else(|d| panic!("{d}"));
         let mut files = vec![(format!("src/{stem}.rs"), generated.code)];

@@ -67,7 +67,8 @@ pub robot Arm2Lp {
     truth a1 = 0.0043, a2 = 0.2602, a3 = 0.0188, fc1 = 0.49, fv1 = 0.15, fc2 = 0.49, fv2 = 0.15,
         d1 = 3.5 - 0.49, w1 = 1 / 0.189^2, d2 = 3.5 - 0.49, w2 = 1 / 0.189^2;
     desired q1 = pi / 6 * (1 - cos(t)), q2 = pi / 4 * (1 - cos(t));
-}";
+}
+// lipschitz-ac spec, written in generated/specs/arm2_97.lac";
     /// Number of joints.
     pub const JOINTS: usize = 2;
     /// Field names of the estimates, in the order of [`Self::rates`].

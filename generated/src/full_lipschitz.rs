@@ -46,7 +46,8 @@ pub controller FullLipschitz {
     lipschitz nl: sin(a * x1) + x2 * tanh(b * x2) bounds {a: abs(x1), b: x2^2};
     law smooth(eps = 0.02);
     estimator full;
-}";
+}
+// lipschitz-ac spec, written in generated/specs/full_lipschitz.lac";
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.5;
     /// Names of the measured signals, in argument order.

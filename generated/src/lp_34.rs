@@ -40,7 +40,8 @@ pub controller LpPlantSign {
     lipschitz alpha: a1 * x1 + a2 * x2 + a3 * x3;
     law sign;
     estimator scalar;
-}";
+}
+// lipschitz-ac spec, written in generated/specs/lp_34.lac";
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 2.0;
     /// Names of the measured signals, in argument order.

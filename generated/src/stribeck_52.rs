@@ -49,7 +49,8 @@ pub controller StribeckShaftSign {
     product stribeck: -[fc, fs] * [sgn(v) * (1 - exp(-v^2 * w)), sgn(v) * exp(-v^2 * w)]
         bounds g: [{fc: 1}, {fs: 1}], h: [{w: v^2}, {w: v^2}], hbar: 1;
     law sign;
-}";
+}
+// lipschitz-ac spec, written in generated/specs/stribeck_52.lac";
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.0;
     /// Names of the measured signals, in argument order.

@@ -62,7 +62,8 @@ pub controller StribeckShaft {
         error = x + xd;
         theta fc = 0.49, fs = 3.5, fv = 0.15, w = 1 / 0.189^2;   // the 2-DOF arm's joints
     }
-}";
+}
+// lipschitz-ac spec, written in generated/specs/stribeck_53.lac";
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.0;
     /// Names of the measured signals, in argument order.

@@ -55,7 +55,8 @@ pub controller StribeckShaftF32 {
         bounds g: [{fc: 1}, {fs: 1}], h: [{w: v^2}, {w: v^2}], hbar: 1;
     law smooth(eps = 0.05);
     real f32;
-}";
+}
+// lipschitz-ac spec, written in generated/specs/stribeck_53_f32.lac";
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f32 = 1.0f32;
     /// Names of the measured signals, in argument order.

@@ -59,7 +59,8 @@ pub controller StribeckShaftReparam {
     product stribeck: -[d] * [sgn(v) * exp(-v^2 * w)]
         bounds g: [{d: 1}], h: [{w: v^2}], hbar: 1;
     law smooth(eps = 0.05);
-}";
+}
+// lipschitz-ac spec, written in generated/specs/stribeck_55.lac";
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.0;
     /// Names of the measured signals, in argument order.

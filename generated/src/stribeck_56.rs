@@ -63,7 +63,8 @@ pub controller StribeckShaftCoulomb {
         bounds g: [{d: 1}], h: [{w: v^2}], hbar: 1;
     law smooth(eps = 0.05);
     estimator scalar;
-}";
+}
+// lipschitz-ac spec, written in generated/specs/stribeck_56.lac";
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
     pub const RATE: f64 = 1.0;
     /// Names of the measured signals, in argument order.

@@ -35,6 +35,7 @@ pub mod exact;
 pub mod ir;
 pub mod law;
 pub mod model;
+pub mod origin;
 pub mod plant;
 pub mod print;
 pub mod range;
@@ -165,7 +166,7 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    let body = emit::emit(&c.model, &c.law, source.trim())
+    let body = emit::emit(&c.model, &c.law, &origin::tagged(file, source))
         .map_err(|e| Diagnostics::new(file, source, e))?;
     let code = finish(file, source, &body, options)?;
     Ok(Generated {
@@ -253,7 +254,7 @@ fn expand_items(tokens: TokenStream) -> TokenStream {
     if let Err(e) = ast::check_nesting(&tokens) {
         return e.to_compile_error();
     }
-    let text = tokens.to_string();
+    let text = origin::of_tokens(&tokens);
     let body = match ast::item_kind(&tokens) {
         Some(ast::ItemKind::Robot) => {
             robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))

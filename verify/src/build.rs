@@ -178,11 +178,7 @@ impl Builder {
             Outcome::Proved { .. } => None,
             Outcome::Refuted(c) => {
                 let mut d = diagnose::refuted(claim, &c);
-                d.help.push(
-                    "the declared L(x) must be at least the left side at every point of the \
-                     domain: raise it where the counterexample shows"
-                        .into(),
-                );
+                d.help.push(diagnose::RAISE_BOUND.into());
                 Some(Err(render(file, source, &d)))
             }
             Outcome::Unknown { why } if self.allow_unknown => Some(Ok(format!(

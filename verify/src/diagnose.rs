@@ -8,6 +8,10 @@ use lac_generator::diag::{Diagnostic, Severity};
 use crate::claim::Claim;
 use crate::prove::{Counterexample, real};
 
+/// What to do about a refuted bound (the help under it in `build.rs` and `prove`).
+pub const RAISE_BOUND: &str = "the declared L(x) must be at least the left side at every point \
+     of the domain: raise it where the counterexample shows";
+
 /// The refutation of `claim` by `c`: the headline names the claim and the point (only the
 /// variables the claim uses), the carets sit under the declared bound with both sides there.
 pub fn refuted(claim: &Claim, c: &Counterexample) -> Diagnostic {

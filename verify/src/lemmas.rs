@@ -98,7 +98,8 @@ struct Layout {
 
 /// Reads from the spec which emitted bound (by its index in `bounds`) belongs to which term.
 fn layout(spec: &str) -> Result<Layout, String> {
-    let c = lac_generator::compile_str("SPEC", spec).map_err(|d| d.to_string())?;
+    let c = lac_generator::compile_str(lac_generator::origin::name(spec), spec)
+        .map_err(|d| d.to_string())?;
     let index = |name: String| c.law.bounds.iter().position(|b| b.name == name);
     let pname = |j: u16| c.model.params[j as usize].name.to_string();
     let mut lipschitz = Vec::new();

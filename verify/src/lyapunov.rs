@@ -76,7 +76,7 @@ fn dead_zone(e: f64, eps: Option<f64>) -> f64 {
 /// hand-written controllers without one).
 pub fn param_ranges<C: Controller<Real = f64>>() -> Vec<Range> {
     let n = C::Params::default().as_ref().len();
-    match lac_generator::compile_str("SPEC", C::SPEC) {
+    match lac_generator::compile_str(lac_generator::origin::name(C::SPEC), C::SPEC) {
         Ok(c) => c.model.params.iter().map(|p| p.range).collect(),
         Err(_) => vec![Range::default(); n],
     }

@@ -95,6 +95,11 @@ pub struct Verdict {
 pub struct Report {
     /// The controller's name.
     pub name: String,
+    /// Where the spec was written, as its diagnostics name it: the file its `SPEC` names
+    /// ([`lac_generator::origin`]), else `SPEC`.
+    pub file: String,
+    /// The spec's text, whose lines the diagnostics show.
+    pub source: String,
     /// Results in claim order.
     pub verdicts: Vec<Verdict>,
 }
@@ -329,17 +334,22 @@ pub fn problem(file: &str, source: &str) -> Result<(String, Problem), Diagnostic
     }
 }
 
-/// Proves or refutes every bound of a spec (its source text, e.g. a generated `SPEC`).
+/// Proves or refutes every bound of a spec (its source text, e.g. a generated `SPEC`); a
+/// claim that is not proved is located in the file the `SPEC` names
+/// ([`Report::diagnostics`]).
 pub fn prove(spec: &str) -> Report {
     prove_with(spec, Budget::default())
 }
 
 /// [`prove`] with a budget.
 pub fn prove_with(spec: &str, budget: Budget) -> Report {
+    let file = lac_generator::origin::name(spec);
     let (name, pb) =
-        problem("SPEC", spec).unwrap_or_else(|d| panic!("the spec does not compile:\n{d}"));
+        problem(file, spec).unwrap_or_else(|d| panic!("the spec does not compile:\n{d}"));
     Report {
         name,
+        file: file.to_owned(),
+        source: spec.to_owned(),
         verdicts: check_all(&pb, budget),
     }
 }
@@ -368,13 +378,45 @@ impl Report {
     }
 
     /// Panics with the table unless every claim is `Proved`: a refuted or an unknown claim
-    /// fails.
+    /// fails. The panic lists the table, then each claim not proved at its place in the file
+    /// the spec was written in ([`Report::diagnostics`]), and names the caller's line.
+    #[track_caller]
     pub fn assert_all_proved(&self) {
         assert!(
             self.all_proved(),
-            "not every bound of {} is proved:\n{self}",
-            self.name
+            "not every bound of `{}` ({}) is proved:\n{self}\n{}",
+            self.name,
+            self.file,
+            self.diagnostics().join("\n\n")
         );
+    }
+
+    /// Each claim that is not proved, rendered as rustc renders an error at its bound
+    /// ([`crate::diagnose`]): ` --> file:line:col` in the file the spec was written in, the
+    /// line, a caret, the notes and what to do.
+    pub fn diagnostics(&self) -> Vec<String> {
+        use lac_generator::diag::{Severity, render};
+        let diagnostic = |v: &Verdict| match &v.outcome {
+            Outcome::Proved { .. } => None,
+            Outcome::Refuted(c) => {
+                let mut d = crate::diagnose::refuted(&v.claim, c);
+                d.help.push(crate::diagnose::RAISE_BOUND.into());
+                Some(d)
+            }
+            Outcome::Unknown { why } => {
+                let mut d = crate::diagnose::unknown(&v.claim, why, Severity::Error);
+                d.help.push(
+                    "give it more budget: `prove_with(SPEC, Budget { z3_timeout_ms: …, .. })`"
+                        .into(),
+                );
+                Some(d)
+            }
+        };
+        self.verdicts
+            .iter()
+            .filter_map(diagnostic)
+            .map(|d| render(&self.file, &self.source, &d))
+            .collect()
     }
 
     /// Whether every claim was proved.

@@ -644,7 +644,8 @@ pub fn generate_with(
     options: crate::Options,
 ) -> Result<crate::Generated, crate::Diagnostics> {
     let c = super::compile_str(file, source)?;
-    let body = emit(&c, source.trim()).map_err(|e| crate::Diagnostics::new(file, source, e))?;
+    let body = emit(&c, &crate::origin::tagged(file, source))
+        .map_err(|e| crate::Diagnostics::new(file, source, e))?;
     let code = crate::finish(file, source, &body, options)?;
     let law = law_text(&c);
     Ok(crate::Generated {
