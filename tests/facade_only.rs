@@ -2,8 +2,10 @@
 //! `lipschitz_ac::controller! { … }` compiles and computes what the checked-in (53) computes,
 //! and its dependency tree (`cargo tree -e normal`) has no z3, clap or plotters — the tree the
 //! README shows. A real offline Cargo build of a scratch crate, in the target directory the
-//! user-crate tests share.
+//! user-crate tests share. And each opt-in feature of the façade pulls in what the README's
+//! feature table says (`cargo tree` of the façade with that feature alone).
 
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -89,4 +91,89 @@ fn the_macro_compiles_from_the_facade_alone_without_z3() {
         readme_tree().trim_end(),
         "the README's tree is not this one: update it"
     );
+}
+
+/// The crates the README's feature table speaks of ("pulls in").
+const WATCHED: [&str; 7] = [
+    "z3",
+    "proptest",
+    "clap",
+    "plotters",
+    "serde_json",
+    "syn",
+    "prettyplease",
+];
+
+/// The README's feature table: (feature, its "pulls in" cell).
+fn readme_features() -> Vec<(String, String)> {
+    let readme = include_str!("../README.md");
+    let start = readme
+        .find("| feature | gives | pulls in |")
+        .expect("the README has the feature table");
+    readme[start..]
+        .lines()
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|row| {
+            let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+            let name = cells[1].trim_matches('`');
+            let name = name.split(['`', ' ']).next().unwrap_or(name);
+            (name.to_string(), cells[3].to_string())
+        })
+        .collect()
+}
+
+/// The watched crates the table says `feature` pulls in, through the features its cell names.
+fn said(feature: &str, table: &[(String, String)]) -> BTreeSet<&'static str> {
+    let (_, cell) = table
+        .iter()
+        .find(|(f, _)| f == feature)
+        .unwrap_or_else(|| panic!("the README's feature table has no row `{feature}`"));
+    let words: Vec<&str> = cell
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .collect();
+    let mut crates: BTreeSet<&str> = WATCHED.into_iter().filter(|c| words.contains(c)).collect();
+    for (other, _) in table {
+        if other != feature && cell.contains(&format!("`{other}`")) {
+            crates.extend(said(other, table));
+        }
+    }
+    crates
+}
+
+#[test]
+fn each_opt_in_feature_pulls_in_what_the_readme_says() {
+    let table = readme_features();
+    for feature in ["generator", "verify", "cli"] {
+        let tree = Command::new(env!("CARGO"))
+            .args([
+                "tree",
+                "-p",
+                "lipschitz-ac",
+                "-e",
+                "normal",
+                "--prefix",
+                "none",
+            ])
+            .args(["--no-default-features", "--features", feature, "--offline"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("cargo runs");
+        assert!(
+            tree.status.success(),
+            "{}",
+            String::from_utf8_lossy(&tree.stderr)
+        );
+        let tree = String::from_utf8_lossy(&tree.stdout);
+        let found: BTreeSet<&str> = WATCHED
+            .into_iter()
+            .filter(|c| tree.lines().any(|l| l.split(' ').next() == Some(*c)))
+            .collect();
+        assert_eq!(
+            found,
+            said(feature, &table),
+            "feature `{feature}`: `cargo tree` (left) and the README's feature table, \"Three ways \
+             in\" (right), disagree: update the table or the features"
+        );
+    }
 }
