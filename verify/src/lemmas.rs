@@ -92,7 +92,8 @@ struct Layout {
     ranges: Vec<Range>,
     lipschitz: Vec<(usize, Indexed)>,
     products: Vec<ProductLayout>,
-    /// Each term's label, as the spec (and every message) names it.
+    /// Each term as the messages name it: its label, as the spec writes it, and where the
+    /// term is written (`` `stribeck` (specs/shaft.lac:6:5) ``, the file the `SPEC` names).
     labels: Vec<String>,
 }
 
@@ -159,7 +160,16 @@ fn layout(spec: &str) -> Result<Layout, String> {
             }
         }
     }
-    let labels = c.model.terms.iter().map(|t| t.label.to_string()).collect();
+    let file = lac_generator::origin::name(spec);
+    let labels = c
+        .model
+        .terms
+        .iter()
+        .map(|t| {
+            let at = t.span.start();
+            format!("`{}` ({file}:{}:{})", t.label, at.line, at.column + 1)
+        })
+        .collect();
     Ok(Layout {
         labels,
         ranges: {
@@ -220,7 +230,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
             .sum();
         prop_assert!(
             le((fb - f).abs(), rhs, scale + rhs),
-            "Assumption 2 fails for term `{label}`: |Δf| = {} > {rhs} at {s:?}",
+            "Assumption 2 fails for term {label}: |Δf| = {} > {rhs} at {s:?}",
             (fb - f).abs()
         );
         // Lemma 1: f − Lθ decreasing, f + Lθ increasing (θ ≥ θ̄ = lower).
@@ -228,17 +238,17 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         let sc = scale + lt.abs() + ll.abs();
         prop_assert!(
             le(f - lt, fl - ll, sc),
-            "Lemma 1 (f − Lθ decreasing) fails for term `{label}` at {s:?}"
+            "Lemma 1 (f − Lθ decreasing) fails for term {label} at {s:?}"
         );
         prop_assert!(
             le(fl + ll, f + lt, sc),
-            "Lemma 1 (f + Lθ increasing) fails for term `{label}` at {s:?}"
+            "Lemma 1 (f + Lθ increasing) fails for term {label} at {s:?}"
         );
         // Lemma 2: e·[f − sgn(e)·Lθ] decreasing.
         let sg = lac_runtime::sgn(e);
         prop_assert!(
             le(e * (f - sg * lt), e * (fl - sg * ll), e.abs() * sc),
-            "Lemma 2 fails for term `{label}` at {s:?}"
+            "Lemma 2 fails for term {label} at {s:?}"
         );
         // Lemma 3: with L̄ = max_j L_j and Σθ.
         let lbar = idx.iter().map(|&(_, i)| l[i]).fold(0.0, f64::max);
@@ -247,7 +257,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         let sc = scale + st.abs() + sl.abs();
         prop_assert!(
             le(f - st, fl - sl, sc) && le(fl + sl, f + st, sc),
-            "Lemma 3 fails for term `{label}` at {s:?}"
+            "Lemma 3 fails for term {label} at {s:?}"
         );
     }
     for pl in &lay.products {
@@ -266,7 +276,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
                     .sum();
                 prop_assert!(
                     le((b - a).abs(), rhs, a.abs() + b.abs() + rhs),
-                    "Assumption 3 fails for {}[{k}] of term `{label}` at {s:?}",
+                    "Assumption 3 fails for {}[{k}] of term {label} at {s:?}",
                     ["g", "h"][which]
                 );
             }
@@ -280,7 +290,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         let rhs = e * f0 + e.abs() * (w1 * s_abs * s_abs + w2 * s_abs);
         prop_assert!(
             le(e * f, rhs, e.abs() * (f.abs() + f0.abs()) + rhs.abs()),
-            "Lemma 5 (62) fails for term `{label}` at {s:?}"
+            "Lemma 5 (62) fails for term {label} at {s:?}"
         );
         // Lemma 4, eq. (38), on R₊^p: only where every parameter of the term is ≥ 0.
         if params.iter().all(|&j| lay.ranges[j as usize].nonneg()) {
@@ -290,7 +300,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
             let (kt, kl) = (k_at(f, sum(&s.theta)), k_at(fl, sum(&lower)));
             prop_assert!(
                 le(kt, kl, kt.abs() + kl.abs()),
-                "Lemma 4 (38) fails for term `{label}` at {s:?}"
+                "Lemma 4 (38) fails for term {label} at {s:?}"
             );
         }
     }

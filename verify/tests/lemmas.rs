@@ -33,6 +33,13 @@ lac_macros::controller! {
 fn a_wrong_bound_fails_the_property_tests() {
     let err = lac_verify::lemmas::check::<HalfBound>(1000).expect_err("ℓ = v²/2 must fail");
     assert!(err.contains("Assumption 3 fails for h["), "{err}");
-    // Named by the term's label, as the spec writes it.
-    assert!(err.contains("] of term `stribeck` at"), "{err}");
+    // Named by the term's label, as the spec writes it, at the line of this file where the
+    // term is written (the needle is built so that this line does not contain it).
+    let source = include_str!("lemmas.rs");
+    let needle = ["product stribeck:", "-[fc, fs]"].join(" ");
+    let before = &source[..source.find(&needle).expect("the term is in this file")];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().unwrap().chars().count() + 1;
+    let at = format!("] of term `stribeck` ({}:{line}:{column}) at", file!());
+    assert!(err.contains(&at), "expected `{at}` in: {err}");
 }
