@@ -96,10 +96,15 @@ fn a_spec_with_quote_hashes_keeps_its_raw_string_whole() {
         );
         let code = generate(&source, Real::F64).unwrap();
         assert!(code.contains(&format!("\"{hashes} inside")), "{n} hashes");
-        // The SPEC constant holds the text exactly.
+        // The SPEC constant holds the text exactly, then the line naming its file.
         let file = syn::parse_file(&code).unwrap();
         let text = spec_const(&file).expect("a SPEC constant");
-        assert_eq!(text, source.trim(), "{n} hashes");
+        let tagged = format!(
+            "{}\n{}case.lac",
+            source.trim_end(),
+            lac_generator::origin::MARK
+        );
+        assert_eq!(text, tagged, "{n} hashes");
     }
 }
 
