@@ -447,7 +447,8 @@ pub robot Panda95 {
     desired q1 = 0.4 * (1 - cos(t)), q2 = -0.3 + 0.3 * (1 - cos(t)), q3 = 0.3 * (1 - cos(t)),
         q4 = -2.2 + 0.4 * (1 - cos(t)), q5 = 0.3 * (1 - cos(t)), q6 = 2 - 0.3 * (1 - cos(t)),
         q7 = 0.8 + 0.4 * (1 - cos(t));
-}"#;
+}
+// lipschitz-ac spec, written in generated/specs/panda_95.lac"#;
     /// Number of joints.
     pub const JOINTS: usize = 7;
     /// Field names of the estimates, in the order of [`Self::rates`].

@@ -35,6 +35,7 @@ pub mod exact;
 pub mod ir;
 pub mod law;
 pub mod model;
+pub mod origin;
 pub mod plant;
 pub mod print;
 pub mod range;
@@ -175,8 +176,13 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    let body = emit::emit(&c.model, &c.law, source.trim(), options.fixed_tuning)
-        .map_err(|e| Diagnostics::new(file, source, e))?;
+    let body = emit::emit(
+        &c.model,
+        &c.law,
+        &origin::tagged(file, source),
+        options.fixed_tuning,
+    )
+    .map_err(|e| Diagnostics::new(file, source, e))?;
     let code = finish(file, source, &body, options)?;
     Ok(Generated {
         code,
@@ -275,7 +281,7 @@ fn expand_items(tokens: TokenStream) -> TokenStream {
     if let Err(e) = ast::check_nesting(&tokens) {
         return e.to_compile_error();
     }
-    let text = tokens.to_string();
+    let text = origin::of_tokens(&tokens);
     let body = match ast::item_kind(&tokens) {
         Some(ast::ItemKind::Robot) => {
             robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))

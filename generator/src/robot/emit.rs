@@ -651,7 +651,8 @@ pub fn generate_with(
         );
         return Err(crate::Diagnostics::new(file, source, e));
     }
-    let body = emit(&c, source.trim()).map_err(|e| crate::Diagnostics::new(file, source, e))?;
+    let body = emit(&c, &crate::origin::tagged(file, source))
+        .map_err(|e| crate::Diagnostics::new(file, source, e))?;
     let code = crate::finish(file, source, &body, options)?;
     let law = law_text(&c);
     Ok(crate::Generated {
