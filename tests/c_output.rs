@@ -441,6 +441,14 @@ fn panda_95() {
     }
 }
 
+/// The UR5's (95), from its URDF: 6 joints, 84 estimates.
+#[test]
+fn ur5_95() {
+    for dir in [checked_in(), checked_in_inline()] {
+        compare_robot::<6, lac_generated::ur5_95::Ur595>("ur5_95", &dir, |c, l| c.limit = l);
+    }
+}
+
 c_robot_matches_rust! {
     arm2_89: "arm2_89" => lac_generated::arm2_89::Arm2Scalar;
     arm2_95: "arm2_95" => lac_generated::arm2_95::Arm2Smooth;
@@ -448,7 +456,7 @@ c_robot_matches_rust! {
     arm2_97: "arm2_97" => lac_generated::arm2_97::Arm2Lp;
     arm2_97_exp: "arm2_97_exp" => lac_generated::arm2_97_exp::Arm2LpExp;
 }
-// panda_95: "panda_95" => (its own test above, 7 joints)
+// panda_95: "panda_95" => and ur5_95: "ur5_95" => have their own tests above (6 and 7 joints).
 
 lac_macros::controller! {
     /// The paper's 2-DOF arm with (95), a range for every parameter and the joints' torque

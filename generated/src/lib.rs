@@ -30,6 +30,9 @@ pub mod lp_35;
 /// Issue 13: controller (95) for the Franka Panda, H, C, g and Y derived from its URDF.
 #[rustfmt::skip]
 pub mod panda_95;
+/// Issue 13: controller (95) for the UR5, H, C, g and Y derived from its URDF.
+#[rustfmt::skip]
+pub mod ur5_95;
 /// §2.8, controller (52): Stribeck friction, sign law.
 #[rustfmt::skip]
 pub mod stribeck_52;
