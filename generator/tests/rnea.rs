@@ -10,7 +10,7 @@ use lac_generator::robot::urdf::Chain;
 use serde_json::Value;
 
 mod pinocchio;
-use pinocchio::{PANDA, UR5, fixtures, floats, strings};
+use pinocchio::{CHAIN_RP, PANDA, UR5, fixtures, floats, strings};
 
 fn matrix(v: &Value) -> Vec<f64> {
     v.as_array()
@@ -169,6 +169,22 @@ fn the_panda_recursion_agrees_with_pinocchio() {
 #[test]
 fn the_ur5_recursion_agrees_with_pinocchio() {
     agrees_with_pinocchio("ur5", UR5);
+}
+
+/// Prismatic joints (docs/urdf.md §5), along x and along an unaligned axis, between revolute
+/// ones.
+#[test]
+fn the_prismatic_chains_recursion_agrees_with_pinocchio() {
+    let chain = chain("chain_rp", CHAIN_RP);
+    let kinds: Vec<_> = chain.joints.iter().map(|j| j.kind).collect();
+    use lac_generator::robot::urdf::JointKind::{Prismatic, Revolute};
+    assert_eq!(kinds, [Revolute, Prismatic, Revolute, Prismatic]);
+    agrees_with_pinocchio("chain_rp", CHAIN_RP);
+}
+
+#[test]
+fn the_prismatic_chains_regressor_and_skew_symmetry_hold_at_1000_states() {
+    properties_hold("chain_rp", CHAIN_RP, 1000);
 }
 
 /// At `states` random states (q in [−π, π], rates in [−2, 2], π the URDF's): Y·π equals

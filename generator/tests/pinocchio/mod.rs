@@ -10,12 +10,17 @@ pub const PANDA: &str = include_str!("../../../generated/robots/panda/panda.urdf
 /// The UR5's URDF.
 pub const UR5: &str = include_str!("../../../generated/robots/ur5/ur5_robot.urdf");
 
-/// A robot's whole fixture file: `meta` and `states`.
+/// A revolute–prismatic–revolute–prismatic chain with a fixed tool
+/// (`generated/robots/synthetic/make_chains.py`).
+pub const CHAIN_RP: &str = include_str!("../../../generated/robots/synthetic/chain_rp.urdf");
+
+/// A robot's whole fixture file: `meta` and `states` (`chain_rp`: the synthetic chain's).
 pub fn fixtures(robot: &str) -> Value {
-    let path = format!(
-        "{}/../generated/robots/{robot}/pinocchio_fixtures.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let file = match robot {
+        "chain_rp" => "synthetic/chain_rp.pinocchio_fixtures.json".to_string(),
+        arm => format!("{arm}/pinocchio_fixtures.json"),
+    };
+    let path = format!("{}/../generated/robots/{file}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     serde_json::from_str(&text).expect("the fixtures are JSON")
 }
