@@ -22,6 +22,10 @@ use lac_runtime::Manipulator;
 use lac_verify::robot::{Hardware, Run, simulate};
 use plotters::prelude::*;
 
+#[path = "shared/figure.rs"]
+mod figure;
+use figure::figure;
+
 const T_END: f64 = 40.0;
 /// The sample time: sat_ε's slope β̂₂/κ on an inertia of 0.0188 makes the loop stiff, so the
 /// continuous-time laws are simulated at 10 µs (the paper used a variable-step solver).
@@ -170,89 +174,6 @@ fn fft_figure(
     Ok(())
 }
 
-fn figure(
-    path: &Path,
-    title: &str,
-    runs: &[(&str, &Run)],
-    estimates: bool,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new(path, (1100, 330 * (2 + usize::from(estimates)) as u32))
-        .into_drawing_area();
-    root.fill(&WHITE)?;
-    let root = root.titled(title, ("sans-serif", 22))?;
-    let rows = 2 + usize::from(estimates);
-    let cells = root.split_evenly((rows, runs.len()));
-    for (col, (name, r)) in runs.iter().enumerate() {
-        let series: Vec<(String, Vec<Vec<f64>>, Vec<String>)> = {
-            let mut v = vec![
-                (
-                    format!("{name}: tracking errors q̃ [rad]"),
-                    (0..2)
-                        .map(|j| r.error.iter().map(|e| e[j]).collect())
-                        .collect(),
-                    vec!["q̃1".into(), "q̃2".into()],
-                ),
-                (
-                    format!("{name}: torques τ [N·m]"),
-                    (0..2)
-                        .map(|j| r.torque.iter().map(|e| e[j]).collect())
-                        .collect(),
-                    vec!["τ1".into(), "τ2".into()],
-                ),
-            ];
-            if estimates {
-                v.push((
-                    format!("{name}: estimates"),
-                    r.estimates.clone(),
-                    (1..=r.estimates.len()).map(|k| format!("({k})")).collect(),
-                ));
-            }
-            v
-        };
-        for (row, (caption, lines, names)) in series.into_iter().enumerate() {
-            let area = &cells[row * runs.len() + col];
-            let (lo, hi) = lines
-                .iter()
-                .flatten()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                    (a.min(*v), b.max(*v))
-                });
-            let pad = 0.05 * (hi - lo).max(1e-9);
-            let mut chart = ChartBuilder::on(area)
-                .caption(caption, ("sans-serif", 16))
-                .margin(8)
-                .x_label_area_size(30)
-                .y_label_area_size(60)
-                .build_cartesian_2d(
-                    0.0..r.t.last().copied().unwrap_or(T_END),
-                    (lo - pad)..(hi + pad),
-                )?;
-            chart.configure_mesh().x_desc("t [s]").draw()?;
-            let colors = [BLUE, RED, GREEN, MAGENTA];
-            for (k, (line, label)) in lines.iter().zip(&names).enumerate() {
-                let color = colors[k % colors.len()];
-                let pts: Vec<(f64, f64)> =
-                    r.t.iter()
-                        .copied()
-                        .zip(line.iter().copied())
-                        .step_by((r.t.len() / 4000).max(1))
-                        .collect();
-                chart
-                    .draw_series(LineSeries::new(pts, color.stroke_width(1)))?
-                    .label(label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
-            }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()?;
-        }
-    }
-    root.present()?;
-    Ok(())
-}
-
 /// The output directory: `--out-dir DIR`, or `DIR` alone, else `target/robot_2dof`.
 fn out_dir(mut args: impl Iterator<Item = String>) -> Result<PathBuf, String> {
     let usage = "usage: robot_2dof [--out-dir DIR | DIR]";
@@ -335,12 +256,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "2-DOF arm: LP baseline (97) vs proposed (95) — cf. the paper's Figure 3",
         &[("(97)", &lp), ("(95)", &sm)],
         false,
+        T_END,
     )?;
     figure(
         &out.join("robot_fig4.svg"),
         "2-DOF arm: scalar estimators (89) — cf. the paper's Figure 4",
         &[("(89)", &sc)],
         true,
+        T_END,
     )?;
     println!(
         "wrote {} and {}",
@@ -398,6 +321,7 @@ fn experiment(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
         "Experiment-like run: (97) vs (95) — cf. the paper's Figures 5 and 6",
         &[("(97)", &e97), ("(95)", &e95)],
         false,
+        T_END,
     )?;
     fft_figure(
         &out.join("robot_fig9.svg"),
