@@ -50,6 +50,43 @@ fn generate_writes_the_checked_in_controller_and_prints_the_law() {
     assert_eq!(written, checked_in);
 }
 
+/// `-o` naming something that is not a regular file — here a named pipe, as `/dev/null` or a
+/// terminal would be — is written in place: renaming a temporary file over it (as a regular
+/// file is replaced, so a failed run never leaves half a file) would destroy the pipe. (A test
+/// on `/dev/null` itself would destroy the machine's when it fails.)
+#[test]
+fn generate_into_a_pipe_writes_through_it_and_keeps_it() {
+    use std::os::unix::fs::FileTypeExt;
+    let fifo = temp_dir("lipgen-generate-fifo").join("out.rs");
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success(), "mkfifo");
+    let reader = {
+        let fifo = fifo.clone();
+        // Opening a pipe for reading waits for its writer; if lipgen replaced the pipe, this
+        // thread waits forever and the assertions below fail first.
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "-o",
+        fifo.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the pipe was replaced by a {kind:?}");
+    let read = reader.join().unwrap();
+    let checked_in = std::fs::read_to_string("generated/src/stribeck_53.rs").unwrap();
+    assert_eq!(read, checked_in, "the code came through the pipe");
+}
+
 #[test]
 fn generate_fixed_tuning_writes_the_checked_in_fixed_controllers() {
     let dir = temp_dir("lipgen-generate-fixed");

@@ -458,14 +458,28 @@ fn generate(
     match output {
         None => print!("{}", generated.code),
         Some(path) => {
-            // Write next to the target, then rename, so a failed run never leaves half a file.
-            let tmp = path.with_extension("rs.tmp");
-            std::fs::write(&tmp, &generated.code).map_err(|e| format!("{}: {e}", tmp.display()))?;
-            std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+            write_output(&path, &path.with_extension("rs.tmp"), &generated.code)?;
             println!("wrote {}", path.display());
         }
     }
     Ok(Status::Success)
+}
+
+/// Writes `text` to `path`. A regular file (or a path where nothing is yet) is written as `tmp`
+/// next to it and renamed over it, so a failed run never leaves half a file; anything else —
+/// `/dev/null`, a pipe, a terminal, a symbolic link — is written in place, since a rename would
+/// replace the device, the pipe or the link itself with a regular file.
+fn write_output(path: &Path, tmp: &Path, text: &str) -> Result<(), String> {
+    let replaceable = match std::fs::symlink_metadata(path) {
+        Ok(m) => m.file_type().is_file(),
+        Err(_) => true,
+    };
+    if replaceable {
+        std::fs::write(tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+        std::fs::rename(tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+    } else {
+        std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+    }
 }
 
 /// `lipgen generate --lang c`: the header and source (the header alone, `header_only`) into
@@ -508,9 +522,7 @@ fn generate_c(
             std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             for (ext, text) in c.files() {
                 let path = dir.join(format!("{base}.{ext}"));
-                let tmp = dir.join(format!("{base}.{ext}.tmp"));
-                std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-                std::fs::rename(&tmp, &path).map_err(|e| format!("{}: {e}", path.display()))?;
+                write_output(&path, &dir.join(format!("{base}.{ext}.tmp")), text)?;
                 println!("wrote {}", path.display());
             }
         }
