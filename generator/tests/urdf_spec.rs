@@ -265,6 +265,17 @@ fn items_the_urdf_replaces_are_errors_at_their_place() {
 }
 
 #[test]
+fn an_unbounded_percentage_is_an_error_at_it() {
+    let spec = SPEC.replace("within 50%", "within 1e999%");
+    let (spec, d) = errors("percent", &spec, TWO_LINKS);
+    assert_message(
+        &d,
+        at(&spec, "1e999"),
+        "the percentage must be a finite number",
+    );
+}
+
+#[test]
 fn params_standard_needs_a_urdf() {
     let spec = "pub robot R {
     joints 1;

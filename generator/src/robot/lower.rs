@@ -1162,6 +1162,15 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
     match &chain {
         Some(c) => {
             let (span, within) = match &d.standard {
+                Some((kw, Some((p, at)))) if !(p.is_finite() && *p <= 1e6) => {
+                    lw.cx.error(
+                        *at,
+                        format!(
+                            "`within {p}%`: the percentage must be a finite number from 0 to 1e6"
+                        ),
+                    );
+                    (kw.span(), None)
+                }
                 Some((kw, within)) => (kw.span(), within.map(|w| w.0)),
                 None => (
                     d.urdf.as_ref().map_or(spec.name.span(), |u| u.kw.span()),
