@@ -24,14 +24,18 @@ pub struct Point {
 
 /// lhs and rhs of `(lhs, rhs)` at a point.
 pub fn sides(pb: &Problem, (lhs, rhs): (Id, Id), at: &Point) -> (f64, f64) {
-    let env = Env {
+    let v = eval_many(&pb.graph, &[lhs, rhs], &env(at));
+    (v[0], v[1])
+}
+
+/// The point's values as an evaluation environment.
+fn env(at: &Point) -> Env<'_> {
+    Env {
         signals: &at.signals,
         error: at.error,
         params: &at.params,
         ..Env::default()
-    };
-    let v = eval_many(&pb.graph, &[lhs, rhs], &env);
-    (v[0], v[1])
+    }
 }
 
 /// Whether lhs > rhs beyond rounding: by a relative 10⁻⁷ and an absolute 10⁻¹².
@@ -155,21 +159,15 @@ pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<
     // The claim's own nodes only: a robot's arena holds its whole law besides.
     let tape = Tape::new(&pb.graph, &[claim.falsify.0, claim.falsify.1]);
     let mut scratch = Vec::new();
-    let mut sides = |_: &Problem, _: (Id, Id), at: &Point| {
-        let env = Env {
-            signals: &at.signals,
-            error: at.error,
-            params: &at.params,
-            ..Env::default()
-        };
-        let v = tape.eval(&pb.graph, &env, &mut scratch);
+    let mut claim_sides = |at: &Point| {
+        let v = tape.eval(&pb.graph, &env(at), &mut scratch);
         (v[0], v[1])
     };
     let score = |l: f64, r: f64| score(claim, l, r);
     let mut best: Vec<(f64, Point)> = Vec::new();
     for _ in 0..samples {
         let pt = sample(pb, claim, &mut rng);
-        let (l, r) = sides(pb, claim.falsify, &pt);
+        let (l, r) = claim_sides(&pt);
         if violated(claim, l, r) {
             if let Some(hit) = recheck(pb, claim, pt.clone()) {
                 return Some(hit);
@@ -186,7 +184,7 @@ pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<
     for (mut s, mut pt) in best {
         for _ in 0..samples / 16 {
             let q = perturb(pb, &pt, &mut rng);
-            let (l, r) = sides(pb, claim.falsify, &q);
+            let (l, r) = claim_sides(&q);
             if violated(claim, l, r) {
                 if let Some(hit) = recheck(pb, claim, q.clone()) {
                     return Some(hit);

@@ -53,8 +53,8 @@ pub(super) fn read(decl: &UrdfDecl, base: &Path, cx: &mut Ctxt) -> Option<Chain>
         let before = cx.error_count();
         for (joint, span) in list {
             if !urdf.joints.iter().any(|j| j.name == *joint) {
-                let hint = crate::diag::suggest(joint, urdf.joints.iter().map(|j| j.name.as_str()))
-                    .map_or(String::new(), |s| format!(" (did you mean `{s}`?)"));
+                let hint =
+                    super::urdf::did_you_mean(joint, urdf.joints.iter().map(|j| j.name.as_str()));
                 cx.error(
                     *span,
                     format!("`{name}` has no joint named `{joint}`{hint}"),

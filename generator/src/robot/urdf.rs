@@ -358,7 +358,11 @@ fn child<'a, 'input>(node: Node<'a, 'input>, tag: &str) -> Option<Node<'a, 'inpu
         .find(|c| c.is_element() && c.tag_name().name() == tag)
 }
 
-fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+/// ` (did you mean `x`?)` for the closest of `candidates`, or nothing.
+pub(crate) fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> String {
     match crate::diag::suggest(name, candidates) {
         Some(s) => format!(" (did you mean `{s}`?)"),
         None => String::new(),
