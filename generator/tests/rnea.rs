@@ -38,6 +38,12 @@ struct Model {
     h: Vec<Id>,
     c: Vec<Id>,
     g: Vec<Id>,
+    /// Y·π by `rnea::times` (O(n)).
+    y_pi: Vec<Id>,
+    /// Yᵀy by `rnea::transpose_times` (O(n)), y = Signal(4n..5n).
+    y_t: Vec<Id>,
+    /// H x by `rnea::times` with q̈_r = x = Signal(4n..5n), nothing moving, no gravity.
+    h_x: Vec<Id>,
 }
 
 impl Model {
@@ -55,18 +61,29 @@ impl Model {
             vars(&mut graph, 2),
             vars(&mut graph, 3),
         );
+        let x = vars(&mut graph, 4);
         let k = Kinematics::new(&mut graph, chain, &q);
-        let y = rnea::regressor(
-            &mut graph,
-            &k,
-            &Rates {
-                dq: &dq,
-                dqr: &dqr,
-                ddqr: &ddqr,
-                gravity: GRAVITY,
-            },
-        );
+        let rates = Rates {
+            dq: &dq,
+            dqr: &dqr,
+            ddqr: &ddqr,
+            gravity: GRAVITY,
+        };
+        let y = rnea::regressor(&mut graph, &k, &rates);
         let d = rnea::dynamics(&mut graph, &k, &dq, GRAVITY);
+        let pi: Vec<Id> = (0..rnea::PER_BODY * n)
+            .map(|p| graph.var(Var::Param(p as u16)))
+            .collect();
+        let y_pi = rnea::times(&mut graph, &k, &rates, &pi);
+        let y_t = rnea::transpose_times(&mut graph, &k, &rates, &x);
+        let zeros = vec![graph.constant(0.0); n];
+        let still = Rates {
+            dq: &zeros,
+            dqr: &zeros,
+            ddqr: &x,
+            gravity: [0.0; 3],
+        };
+        let h_x = rnea::times(&mut graph, &k, &still, &pi);
         Model {
             graph,
             n,
@@ -74,6 +91,9 @@ impl Model {
             h: d.inertia.concat(),
             c: d.coriolis.concat(),
             g: d.gravity,
+            y_pi,
+            y_t,
+            h_x,
         }
     }
 
@@ -251,4 +271,63 @@ fn the_panda_regressor_and_skew_symmetry_hold_at_1000_states() {
 #[test]
 fn the_ur5_regressor_and_skew_symmetry_hold_at_1000_states() {
     properties_hold("ur5", UR5, 1000);
+}
+
+/// At `states` random states, random π in [−1, 1] and random y: the O(n) recursions the laws
+/// emit agree with Y's entries — `times` with Y·π, `transpose_times` with Yᵀy, and `times`
+/// with q̈_r = x and nothing moving with H x — to 1e-12 of the largest entry.
+fn operators_agree(robot: &str, urdf: &str, states: usize) {
+    let chain = chain(robot, urdf);
+    let model = Model::new(&chain);
+    let n = model.n;
+    let mut unit = unit_samples(0x0E7A_0013 ^ n as u64);
+    let mut draw = |lo: f64, hi: f64| lo + (hi - lo) * unit();
+    for k in 0..states {
+        let q: Vec<f64> = (0..n)
+            .map(|_| draw(-std::f64::consts::PI, std::f64::consts::PI))
+            .collect();
+        let rates: Vec<f64> = (0..4 * n).map(|_| draw(-2.0, 2.0)).collect();
+        let pi: Vec<f64> = (0..rnea::PER_BODY * n).map(|_| draw(-1.0, 1.0)).collect();
+        let signals = [q.as_slice(), &rates].concat();
+        let x = &rates[3 * n..];
+        let y = model.eval(&model.y, &signals, &pi);
+        let yt_x: Vec<f64> = (0..rnea::PER_BODY * n)
+            .map(|c| (0..n).map(|i| y[i * model.y.len() / n + c] * x[i]).sum())
+            .collect();
+        let at = format!("{robot} random state {k}");
+        close(
+            &format!("{at}: times = Y·π"),
+            &model.eval(&model.y_pi, &signals, &pi),
+            &mat_vec(&y, &pi),
+            1e-12,
+        );
+        close(
+            &format!("{at}: transpose_times = Yᵀy"),
+            &model.eval(&model.y_t, &signals, &pi),
+            &yt_x,
+            1e-12,
+        );
+        let h = model.eval(&model.h, &signals, &pi);
+        close(
+            &format!("{at}: times at q̈_r = x, still = H x"),
+            &model.eval(&model.h_x, &signals, &pi),
+            &mat_vec(&h, x),
+            1e-12,
+        );
+    }
+}
+
+#[test]
+fn the_panda_operators_agree_with_the_regressor_at_300_states() {
+    operators_agree("panda", PANDA, 300);
+}
+
+#[test]
+fn the_ur5_operators_agree_with_the_regressor_at_300_states() {
+    operators_agree("ur5", UR5, 300);
+}
+
+#[test]
+fn the_prismatic_chains_operators_agree_with_the_regressor_at_300_states() {
+    operators_agree("chain_rp", CHAIN_RP, 300);
 }

@@ -85,6 +85,8 @@ use crate::law::{
 use crate::model::{EstimatorKind, Param};
 
 use super::lower::{Layer, Nonlinear, Robot, RobotLawKind};
+use super::rnea::{self, GRAVITY, Kinematics, Rates};
+use super::urdf::Chain;
 
 /// The derived robot law.
 #[derive(Clone, Debug)]
@@ -222,7 +224,15 @@ pub fn derive(robot: &mut Robot) -> RobotLaw {
 fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
     let sliding = Sliding::new(g, robot);
     let layer = BoundaryLayer::new(g, robot, &sliding);
-    let y = regressor(g, robot, &layer.qrd_eps, &layer.qrdd_eps);
+    let operator = match (&robot.chain, robot.estimator) {
+        (Some(chain), EstimatorKind::Full) => Some(Operator::new(g, chain, &layer)),
+        _ => None,
+    };
+    // The entries of Y, for a law that needs them (written models, row maxima).
+    let y = match operator {
+        Some(_) => Vec::new(),
+        None => regressor(g, robot, &layer.qrd_eps, &layer.qrdd_eps),
+    };
     let friction = Friction::new(g, robot);
     let compensate = robot.law != RobotLawKind::Lp;
     let torque = pd_torque(
@@ -244,6 +254,7 @@ fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
     let regressors = Regressors {
         robot,
         y,
+        operator,
         friction,
         compensate,
     };
@@ -251,8 +262,12 @@ fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
         EstimatorKind::Full => b.full_estimates(g, &regressors),
         EstimatorKind::Scalar => b.scalar_estimates(g, &regressors),
     }
+    let quad = match &regressors.operator {
+        Some(op) => op.inertia_quadratic(g, &b.s_bar),
+        None => quadratic(g, &robot.inertia, &b.s_bar),
+    };
     let friction = regressors.friction;
-    let lyapunov = lyapunov(g, &robot.inertia, &b.s_bar, b.est.v);
+    let lyapunov = lyapunov(g, quad, b.est.v);
     let projection = projection(g, robot, &b.est.targets, &b.sides);
     // An estimate starts at its `init` brought into its box, where the projection keeps it.
     for (est, &(lo, hi)) in b.est.list.iter_mut().zip(&projection) {
@@ -470,7 +485,9 @@ fn pd_torque(g: &mut Graph, robot: &Robot, s: &[Id], f_n0: Option<&[Id]>) -> Vec
 /// joints' friction weights, and whether the law compensates the friction at all.
 struct Regressors<'a> {
     robot: &'a Robot,
+    /// Y's entries, or none where `operator` gives Y·â and Yᵀs̄.
     y: Vec<Vec<Id>>,
+    operator: Option<Operator>,
     friction: Friction,
     compensate: bool,
 }
@@ -547,13 +564,30 @@ impl Builder {
     fn full_estimates(&mut self, g: &mut Graph, m: &Regressors) {
         let (robot, friction) = (m.robot, &m.friction);
         let gain = |set: usize, j: usize| robot.gains[set].get(j).copied().unwrap_or(1.0);
-        for j in 0..robot.n_a {
+        let a_estimate = |j: usize| {
             let p = &robot.params[j];
             let doc = format!(
                 "Estimate of the dynamic parameter `{}` (â, eq. 76/86).",
                 p.name
             );
-            self.column_estimate(g, &m.y, j, j, param_estimate(p, doc, gain(0, j)));
+            param_estimate(p, doc, gain(0, j))
+        };
+        match &m.operator {
+            Some(op) => {
+                let ys = op.transpose_times(g, &self.s_bar);
+                let hats: Vec<Id> = (0..robot.n_a)
+                    .map(|j| self.parameter_estimate(g, ys[j], j, a_estimate(j)))
+                    .collect();
+                let ya = op.times(g, &hats);
+                for (tau, y) in self.torque.iter_mut().zip(ya) {
+                    *tau = g.add(*tau, y);
+                }
+            }
+            None => {
+                for j in 0..robot.n_a {
+                    self.column_estimate(g, &m.y, j, j, a_estimate(j));
+                }
+            }
         }
         for j in 0..robot.n_alpha {
             let pj = robot.n_a + j;
@@ -587,14 +621,21 @@ impl Builder {
         let n = self.torque.len();
         let terms: Vec<Id> = (0..n).map(|i| g.mul(m[i][col], self.s_bar[i])).collect();
         let sum = g.sum(terms);
-        let rate = g.neg(sum);
-        let target = g.var(Var::Param(param as u16));
-        let hat = self.add(g, est, rate, target);
-        self.sides.push(Sides::Both);
+        let hat = self.parameter_estimate(g, sum, param, est);
         for i in 0..n {
             let t = g.mul(m[i][col], hat);
             self.torque[i] = g.add(self.torque[i], t);
         }
+    }
+
+    /// The gradient estimate of parameter `param` whose column of Yᵀs̄ (or Zᵀs̄) is `mts`:
+    /// θ̂' = −γ·mts, projected onto the parameter's range; returns θ̂.
+    fn parameter_estimate(&mut self, g: &mut Graph, mts: Id, param: usize, est: Estimate) -> Id {
+        let rate = g.neg(mts);
+        let target = g.var(Var::Param(param as u16));
+        let hat = self.add(g, est, rate, target);
+        self.sides.push(Sides::Both);
+        hat
     }
 
     /// Joint i's friction estimates β̂_i1 of S² and β̂_i2 of S (`targets`), β̂_ik' = γ·w_ik·|s̄_i|,
@@ -717,8 +758,8 @@ fn scalar_targets(g: &mut Graph, robot: &Robot, joint_params: &[Vec<u16>]) -> [I
     [g.sum(a_star), g.sum(alpha_star), g.sum(beta_parts)]
 }
 
-/// V = ½ s̄ᵀ H(q, a) s̄ + Σ (target − estimate)²/(2γ), the parts `v` of the estimates.
-fn lyapunov(g: &mut Graph, inertia: &[Vec<Id>], s_bar: &[Id], v: Vec<Id>) -> Id {
+/// s̄ᵀ H(q, a) s̄ from H's entries.
+fn quadratic(g: &mut Graph, inertia: &[Vec<Id>], s_bar: &[Id]) -> Id {
     let n = s_bar.len();
     let mut quad = Vec::new();
     for i in 0..n {
@@ -727,10 +768,79 @@ fn lyapunov(g: &mut Graph, inertia: &[Vec<Id>], s_bar: &[Id], v: Vec<Id>) -> Id 
             quad.push(g.mul(a, s_bar[k]));
         }
     }
-    let q = g.sum(quad);
+    g.sum(quad)
+}
+
+/// V = ½ s̄ᵀ H(q, a) s̄ + Σ (target − estimate)²/(2γ) from the quadratic form `quad` and the
+/// parts `v` of the estimates.
+fn lyapunov(g: &mut Graph, quad: Id, v: Vec<Id>) -> Id {
     let half = g.constant(0.5);
-    let hq = g.mul(half, q);
+    let hq = g.mul(half, quad);
     g.sum(std::iter::once(hq).chain(v))
+}
+
+/// Y·x and Yᵀy of a URDF chain at the law's q̇_r and q̈_r, by the O(n) recursions of
+/// [`rnea::times`] and [`rnea::transpose_times`] instead of Y's O(n²) entries.
+struct Operator {
+    kinematics: Kinematics,
+    dq: Vec<Id>,
+    dqr: Vec<Id>,
+    ddqr: Vec<Id>,
+}
+
+impl Operator {
+    fn new(g: &mut Graph, chain: &Chain, layer: &BoundaryLayer) -> Operator {
+        let n = chain.joints.len();
+        let signals = |g: &mut Graph, k: usize| -> Vec<Id> {
+            (0..n)
+                .map(|i| g.var(Var::Signal((k * n + i) as u16)))
+                .collect()
+        };
+        let q = signals(g, 0);
+        let dq = signals(g, 1);
+        Operator {
+            kinematics: Kinematics::new(g, chain, &q),
+            dq,
+            dqr: layer.qrd_eps.clone(),
+            ddqr: layer.qrdd_eps.clone(),
+        }
+    }
+
+    fn rates(&self) -> Rates<'_> {
+        Rates {
+            dq: &self.dq,
+            dqr: &self.dqr,
+            ddqr: &self.ddqr,
+            gravity: GRAVITY,
+        }
+    }
+
+    /// Y·x.
+    fn times(&self, g: &mut Graph, x: &[Id]) -> Vec<Id> {
+        rnea::times(g, &self.kinematics, &self.rates(), x)
+    }
+
+    /// Yᵀy.
+    fn transpose_times(&self, g: &mut Graph, y: &[Id]) -> Vec<Id> {
+        rnea::transpose_times(g, &self.kinematics, &self.rates(), y)
+    }
+
+    /// s̄ᵀ H(q, a) s̄ with H s̄ by one recursion (q̈_r = s̄, nothing moving, no gravity).
+    fn inertia_quadratic(&self, g: &mut Graph, s_bar: &[Id]) -> Id {
+        let zeros = vec![g.constant(0.0); s_bar.len()];
+        let pi: Vec<Id> = (0..rnea::PER_BODY * s_bar.len())
+            .map(|p| g.var(Var::Param(p as u16)))
+            .collect();
+        let rates = Rates {
+            dq: &zeros,
+            dqr: &zeros,
+            ddqr: s_bar,
+            gravity: [0.0; 3],
+        };
+        let h_s = rnea::times(g, &self.kinematics, &rates, &pi);
+        let parts: Vec<Id> = s_bar.iter().zip(h_s).map(|(&s, hs)| g.mul(s, hs)).collect();
+        g.sum(parts)
+    }
 }
 
 /// The paper's equations a law and estimator instantiate.

@@ -155,6 +155,8 @@ pub struct Robot {
     pub desired: [Vec<Id>; 3],
     /// The URDF file H, C, g and Y were derived from, as the spec names it (`None`: written).
     pub urdf: Option<String>,
+    /// Its kinematic chain, from which the law computes Y·â and Yᵀs̄ in O(n) (`None`: written).
+    pub chain: Option<super::urdf::Chain>,
     /// Every expression.
     pub graph: Graph,
 }
@@ -1252,6 +1254,7 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
         truth,
         desired,
         urdf: d.urdf.as_ref().map(|u| u.path.value()),
+        chain,
         graph: lw.graph,
     })
 }

@@ -177,14 +177,22 @@ pub struct Rates<'a> {
     pub gravity: Vec3,
 }
 
-/// Y(q, q̇, q̇_r, q̈_r): n rows of 10 n entries, with H q̈_r + C q̇_r + g = Y·π (docs/urdf.md §2:
-/// the symmetrised forward and backward passes, the forces kept linear in π).
-pub fn regressor(g: &mut Graph, k: &Kinematics, rates: &Rates) -> Vec<Vec<Id>> {
+/// The forward pass's kinematics of every body, in its own frame (docs/urdf.md §2): ω, the
+/// reference ω_r, the reference angular acceleration α_r and ρ (the reference linear
+/// acceleration with gravity's −g folded in at the root).
+struct Motion {
+    w: Vec<V3>,
+    wr: Vec<V3>,
+    al: Vec<V3>,
+    rho: Vec<V3>,
+}
+
+/// The forward pass: [`Motion`] of each body for `rates`.
+fn motion(g: &mut Graph, k: &Kinematics, rates: &Rates) -> Motion {
     let n = k.n();
     let zero = g.constant(0.0);
     let z3 = [zero; 3];
     let rho0 = constant3(g, rates.gravity.map(|x| -x));
-    // Forward pass: ω, ω_r, α_r, ρ of each body, in its frame.
     let (mut w, mut wr, mut al, mut rho) = (vec![z3; n], vec![z3; n], vec![z3; n], vec![z3; n]);
     for i in 0..n {
         let j = &k.joints[i];
@@ -229,46 +237,52 @@ pub fn regressor(g: &mut Graph, k: &Kinematics, rates: &Rates) -> Vec<Vec<Id>> {
             rho[i] = rho_i;
         }
     }
-    // Per body: F_i and N_i as linear forms in π_i.
+    Motion { w, wr, al, rho }
+}
+
+/// Body i's own force F_i and moment N_i about its frame's origin, as linear forms in its
+/// parameters π_i (docs/urdf.md §2):
+/// F = m ρ + α_r × h + ω_r × (ω × h),
+/// N = Ī α_r + ½[ω × (Ī ω_r) + ω_r × (Ī ω) − Ī (ω × ω_r)] + h × ρ.
+fn body_wrench(g: &mut Graph, m: &Motion, i: usize) -> (L3, L3) {
     let half = g.constant(0.5);
-    let mut force: Vec<L3> = Vec::with_capacity(n);
-    let mut moment: Vec<L3> = Vec::with_capacity(n);
-    for i in 0..n {
-        let base = (PER_BODY * i) as u16;
-        let one = g.constant(1.0);
-        let unit = |k: u16| Lin::from([(base + k, one)]);
-        let h: L3 = [unit(1), unit(2), unit(3)];
-        // F = m ρ + α_r × h + ω_r × (ω × h)
-        let mut f: L3 = std::array::from_fn(|a| Lin::from([(base, rho[i][a])]));
-        let axh = cross_l(g, &al[i], &h);
-        let wxh = cross_l(g, &w[i], &h);
-        let wr_wxh = cross_l(g, &wr[i], &wxh);
-        add_l(g, &mut f, &axh);
-        add_l(g, &mut f, &wr_wxh);
-        // N = Ī α_r + ½[ω × (Ī ω_r) + ω_r × (Ī ω) − Ī (ω × ω_r)] + h × ρ
-        let mut nm = inertia_times(g, base, &al[i]);
-        let iwr = inertia_times(g, base, &wr[i]);
-        let iw = inertia_times(g, base, &w[i]);
-        let wxwr = cross(g, &w[i], &wr[i]);
-        let mut bracket = cross_l(g, &w[i], &iwr);
-        let b2 = cross_l(g, &wr[i], &iw);
-        add_l(g, &mut bracket, &b2);
-        let b3 = inertia_times(g, base, &wxwr);
-        let minus = g.constant(-1.0);
-        for a in 0..3 {
-            axpy(g, &mut bracket[a], minus, &b3[a]);
-            axpy(g, &mut nm[a], half, &bracket[a]);
-        }
-        // h × ρ = −(ρ × h)
-        let rxh = cross_l(g, &rho[i], &h);
-        for a in 0..3 {
-            axpy(g, &mut nm[a], minus, &rxh[a]);
-        }
-        force.push(f);
-        moment.push(nm);
+    let base = (PER_BODY * i) as u16;
+    let one = g.constant(1.0);
+    let unit = |k: u16| Lin::from([(base + k, one)]);
+    let h: L3 = [unit(1), unit(2), unit(3)];
+    let (w, wr, al, rho) = (&m.w[i], &m.wr[i], &m.al[i], &m.rho[i]);
+    let mut f: L3 = std::array::from_fn(|a| Lin::from([(base, rho[a])]));
+    let axh = cross_l(g, al, &h);
+    let wxh = cross_l(g, w, &h);
+    let wr_wxh = cross_l(g, wr, &wxh);
+    add_l(g, &mut f, &axh);
+    add_l(g, &mut f, &wr_wxh);
+    let mut nm = inertia_times(g, base, al);
+    let iwr = inertia_times(g, base, wr);
+    let iw = inertia_times(g, base, w);
+    let wxwr = cross(g, w, wr);
+    let mut bracket = cross_l(g, w, &iwr);
+    let b2 = cross_l(g, wr, &iw);
+    add_l(g, &mut bracket, &b2);
+    let b3 = inertia_times(g, base, &wxwr);
+    let minus = g.constant(-1.0);
+    for a in 0..3 {
+        axpy(g, &mut bracket[a], minus, &b3[a]);
+        axpy(g, &mut nm[a], half, &bracket[a]);
     }
-    // Backward pass: τ_i = z_iᵀ N_i (revolute) or z_iᵀ F_i (prismatic); the parent collects
-    // R F and R N + r × (R F).
+    // h × ρ = −(ρ × h)
+    let rxh = cross_l(g, rho, &h);
+    for a in 0..3 {
+        axpy(g, &mut nm[a], minus, &rxh[a]);
+    }
+    (f, nm)
+}
+
+/// The backward pass: τ_i = z_iᵀ N_i (revolute) or z_iᵀ F_i (prismatic) of the subtree's
+/// totals, the parent collecting R F and R N + r × (R F); each τ_i a linear form.
+fn backward(g: &mut Graph, k: &Kinematics, wrenches: Vec<(L3, L3)>) -> Vec<Lin> {
+    let n = k.n();
+    let (mut force, mut moment): (Vec<L3>, Vec<L3>) = wrenches.into_iter().unzip();
     let mut rows: Vec<Lin> = vec![Lin::new(); n];
     for i in (0..n).rev() {
         let j = &k.joints[i];
@@ -293,6 +307,17 @@ pub fn regressor(g: &mut Graph, k: &Kinematics, rates: &Rates) -> Vec<Vec<Id>> {
             add_l(g, &mut moment[p], &rxrf);
         }
     }
+    rows
+}
+
+/// Y(q, q̇, q̇_r, q̈_r): n rows of 10 n entries, with H q̈_r + C q̇_r + g = Y·π (docs/urdf.md §2:
+/// the symmetrised forward and backward passes, the forces kept linear in π). O(n²) entries.
+pub fn regressor(g: &mut Graph, k: &Kinematics, rates: &Rates) -> Vec<Vec<Id>> {
+    let n = k.n();
+    let zero = g.constant(0.0);
+    let m = motion(g, k, rates);
+    let wrenches = (0..n).map(|i| body_wrench(g, &m, i)).collect();
+    let rows = backward(g, k, wrenches);
     rows.into_iter()
         .map(|row| {
             (0..PER_BODY * n)
@@ -300,6 +325,90 @@ pub fn regressor(g: &mut Graph, k: &Kinematics, rates: &Rates) -> Vec<Vec<Id>> {
                 .collect()
         })
         .collect()
+}
+
+/// Y·π for π given as expressions (`pi[10 i + k]`), in O(n) (docs/urdf.md §4): each body's own
+/// wrench is evaluated at its π_i first, so the backward pass carries plain vectors (a linear
+/// form with one key) instead of forms over the whole subtree. The same numbers as
+/// [`regressor`]'s rows times π, up to rounding.
+pub fn times(g: &mut Graph, k: &Kinematics, rates: &Rates, pi: &[Id]) -> Vec<Id> {
+    let n = k.n();
+    assert_eq!(pi.len(), PER_BODY * n, "π has 10 entries per body");
+    let zero = g.constant(0.0);
+    let m = motion(g, k, rates);
+    let wrenches = (0..n)
+        .map(|i| {
+            let (f, nm) = body_wrench(g, &m, i);
+            (at(g, &f, pi), at(g, &nm, pi))
+        })
+        .collect();
+    backward(g, k, wrenches)
+        .into_iter()
+        .map(|row| row.get(&0).copied().unwrap_or(zero))
+        .collect()
+}
+
+/// Yᵀy for y given per joint, in O(n) (docs/urdf.md §4): Σ_i y_i τ_i = Σ_j φ_jᵀ F_j + ψ_jᵀ N_j
+/// over the bodies' own wrenches, with the duals of the backward pass's totals carried forward,
+/// ψ_j = R_jᵀ ψ_p + y_j z_j (revolute), φ_j = R_jᵀ (φ_p + ψ_p × r_j) (+ y_j z_j, prismatic);
+/// then (Yᵀy)_{10 j + k} = φ_jᵀ ∂F_j/∂π_jk + ψ_jᵀ ∂N_j/∂π_jk.
+pub fn transpose_times(g: &mut Graph, k: &Kinematics, rates: &Rates, y: &[Id]) -> Vec<Id> {
+    let n = k.n();
+    assert_eq!(y.len(), n, "y has one entry per joint");
+    let zero = g.constant(0.0);
+    let z3 = [zero; 3];
+    let m = motion(g, k, rates);
+    let (mut phi, mut psi) = (vec![z3; n], vec![z3; n]);
+    let mut out = vec![zero; PER_BODY * n];
+    for j in 0..n {
+        let joint = &k.joints[j];
+        let (mut f, mut t) = match joint.parent {
+            Some(p) => {
+                let pxr = cross(g, &psi[p], &joint.r);
+                let sum = add3(g, &phi[p], &pxr);
+                (k.to_child(g, j, &sum), k.to_child(g, j, &psi[p]))
+            }
+            None => (z3, z3),
+        };
+        let z = constant3(g, joint.z);
+        let yz = scale3(g, y[j], &z);
+        if joint.kind == JointKind::Prismatic {
+            f = add3(g, &f, &yz);
+        } else {
+            t = add3(g, &t, &yz);
+        }
+        (phi[j], psi[j]) = (f, t);
+        let (force, moment) = body_wrench(g, &m, j);
+        let mut parts: BTreeMap<u16, Vec<Id>> = BTreeMap::new();
+        for (dual, form) in [(&phi[j], &force), (&psi[j], &moment)] {
+            for a in 0..3 {
+                for (&p, &c) in &form[a] {
+                    let term = g.mul(dual[a], c);
+                    parts.entry(p).or_default().push(term);
+                }
+            }
+        }
+        for (p, terms) in parts {
+            out[usize::from(p)] = g.sum(terms);
+        }
+    }
+    out
+}
+
+/// A vector of linear forms at π: one key (0) holding Σ_p c_p π_p per component.
+fn at(g: &mut Graph, l: &L3, pi: &[Id]) -> L3 {
+    std::array::from_fn(|a| {
+        let terms: Vec<Id> = l[a]
+            .iter()
+            .map(|(&p, &c)| g.mul(c, pi[usize::from(p)]))
+            .collect();
+        let v = g.sum(terms);
+        if g.as_const(v) == Some(0.0) {
+            Lin::new()
+        } else {
+            Lin::from([(0, v)])
+        }
+    })
 }
 
 /// H(q, π), C(q, q̇, π) and g(q, π) of a chain, π = `Param(0 … 10 n − 1)`, by the recursion of
