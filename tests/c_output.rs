@@ -423,40 +423,27 @@ fn stribeck_53_fixed() {
 }
 
 macro_rules! c_robot_matches_rust {
-    ($($test:ident: $stem:literal => $ty:ty;)*) => {$(
+    ($($test:ident: $stem:literal => $ty:ty, $n:literal joints;)*) => {$(
         #[test]
         fn $test() {
             for dir in [checked_in(), checked_in_inline()] {
-                compare_robot::<2, $ty>($stem, &dir, |c, l| c.limit = l);
+                compare_robot::<$n, $ty>($stem, &dir, |c, l| c.limit = l);
             }
         }
     )*};
 }
 
-/// The Panda's (95), H, C, g and Y derived from its URDF: 7 joints, 98 estimates.
-#[test]
-fn panda_95() {
-    for dir in [checked_in(), checked_in_inline()] {
-        compare_robot::<7, lac_generated::panda_95::Panda95>("panda_95", &dir, |c, l| c.limit = l);
-    }
-}
-
-/// The UR5's (95), from its URDF: 6 joints, 84 estimates.
-#[test]
-fn ur5_95() {
-    for dir in [checked_in(), checked_in_inline()] {
-        compare_robot::<6, lac_generated::ur5_95::Ur595>("ur5_95", &dir, |c, l| c.limit = l);
-    }
-}
-
 c_robot_matches_rust! {
-    arm2_89: "arm2_89" => lac_generated::arm2_89::Arm2Scalar;
-    arm2_95: "arm2_95" => lac_generated::arm2_95::Arm2Smooth;
-    arm2_95_exp: "arm2_95_exp" => lac_generated::arm2_95_exp::Arm2SmoothExp;
-    arm2_97: "arm2_97" => lac_generated::arm2_97::Arm2Lp;
-    arm2_97_exp: "arm2_97_exp" => lac_generated::arm2_97_exp::Arm2LpExp;
+    arm2_89: "arm2_89" => lac_generated::arm2_89::Arm2Scalar, 2 joints;
+    arm2_95: "arm2_95" => lac_generated::arm2_95::Arm2Smooth, 2 joints;
+    arm2_95_exp: "arm2_95_exp" => lac_generated::arm2_95_exp::Arm2SmoothExp, 2 joints;
+    arm2_97: "arm2_97" => lac_generated::arm2_97::Arm2Lp, 2 joints;
+    arm2_97_exp: "arm2_97_exp" => lac_generated::arm2_97_exp::Arm2LpExp, 2 joints;
+    // H, C, g and Y derived from the URDFs: the Panda's 98 and 84 estimates, the UR5's 84.
+    panda_95: "panda_95" => lac_generated::panda_95::Panda95, 7 joints;
+    panda_97: "panda_97" => lac_generated::panda_97::Panda97, 7 joints;
+    ur5_95: "ur5_95" => lac_generated::ur5_95::Ur595, 6 joints;
 }
-// panda_95: "panda_95" => and ur5_95: "ur5_95" => have their own tests above (6 and 7 joints).
 
 lac_macros::controller! {
     /// The paper's 2-DOF arm with (95), a range for every parameter and the joints' torque
