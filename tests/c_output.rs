@@ -439,9 +439,11 @@ c_robot_matches_rust! {
     arm2_95_exp: "arm2_95_exp" => lac_generated::arm2_95_exp::Arm2SmoothExp, 2 joints;
     arm2_97: "arm2_97" => lac_generated::arm2_97::Arm2Lp, 2 joints;
     arm2_97_exp: "arm2_97_exp" => lac_generated::arm2_97_exp::Arm2LpExp, 2 joints;
-    // H, C, g and Y derived from the URDFs: the Panda's 98 and 84 estimates, the UR5's 84.
+    // H, C, g and Y derived from the URDFs: the Panda's 98, 84 and (base parameters) 71
+    // estimates, the UR5's 84.
     panda_95: "panda_95" => lac_generated::panda_95::Panda95, 7 joints;
     panda_97: "panda_97" => lac_generated::panda_97::Panda97, 7 joints;
+    panda_base_95: "panda_base_95" => lac_generated::panda_base_95::PandaBase95, 7 joints;
     ur5_95: "ur5_95" => lac_generated::ur5_95::Ur595, 6 joints;
 }
 

@@ -55,7 +55,7 @@
  *       nonlinear 7: [d7] * [sgn(dq7) * exp(-dq7^2 * w7)] bounds g: [{d7: 1}], h: [{w7: dq7^2}], hbar: 1;
  *       lambda [5, 5, 5, 5, 5, 5, 5];
  *       kd [20, 20, 20, 20, 10, 10, 5];
- *       gains a [2], alpha [3], beta [20];
+ *       gains a [1], alpha [1], beta [1];
  *       law smooth(eps = [0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05]);
  *       truth fc1 = 0.5, fv1 = 0.2, fc2 = 0.5, fv2 = 0.2, fc3 = 0.5, fv3 = 0.2, fc4 = 0.5, fv4 = 0.2,
  *           fc5 = 0.3, fv5 = 0.1, fc6 = 0.3, fv6 = 0.1, fc7 = 0.2, fv7 = 0.05,

@@ -48,7 +48,7 @@ static inline double lac_limit(double x, double limit)
 void panda97_init(Panda97 *self)
 {
     self->m_1_hat = 2.4803420000000003;
-    self->gamma_m_1 = 2.0;
+    self->gamma_m_1 = 1.0;
     self->hx_1_hat = 0.004630700250000001;
     self->gamma_hx_1 = 1.0;
     self->hy_1_hat = 0.00017199670200000045;
@@ -188,7 +188,7 @@ void panda97_init(Panda97 *self)
     self->izz_7_hat = 0.0;
     self->gamma_izz_7 = 1.0;
     self->fc1_hat = 0.0;
-    self->gamma_fc1 = 3.0;
+    self->gamma_fc1 = 1.0;
     self->fv1_hat = 0.0;
     self->gamma_fv1 = 1.0;
     self->fc2_hat = 0.0;

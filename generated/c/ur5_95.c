@@ -48,7 +48,7 @@ static inline double lac_limit(double x, double limit)
 void ur595_init(Ur595 *self)
 {
     self->m_1_hat = 1.8450000000000002;
-    self->gamma_m_1 = 2.0;
+    self->gamma_m_1 = 1.0;
     self->hx_1_hat = 0.0;
     self->gamma_hx_1 = 1.0;
     self->hy_1_hat = 0.0;
@@ -168,7 +168,7 @@ void ur595_init(Ur595 *self)
     self->izz_6_hat = 0.011910999999999998;
     self->gamma_izz_6 = 1.0;
     self->fc1_hat = 0.0;
-    self->gamma_fc1 = 3.0;
+    self->gamma_fc1 = 1.0;
     self->fv1_hat = 0.0;
     self->gamma_fv1 = 1.0;
     self->fc2_hat = 0.0;
@@ -192,7 +192,7 @@ void ur595_init(Ur595 *self)
     self->fv6_hat = 0.0;
     self->gamma_fv6 = 1.0;
     self->beta1_1_hat = 0.0;
-    self->gamma_beta1_1 = 20.0;
+    self->gamma_beta1_1 = 1.0;
     self->beta1_2_hat = 0.0;
     self->gamma_beta1_2 = 1.0;
     self->beta2_1_hat = 0.0;

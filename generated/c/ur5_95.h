@@ -50,7 +50,7 @@
  *       nonlinear 6: [d6] * [sgn(dq6) * exp(-dq6^2 * w6)] bounds g: [{d6: 1}], h: [{w6: dq6^2}], hbar: 1;
  *       lambda [5, 5, 5, 5, 5, 5];
  *       kd [40, 40, 20, 10, 10, 5];
- *       gains a [2], alpha [3], beta [20];
+ *       gains a [1], alpha [1], beta [1];
  *       law smooth(eps = [0.05, 0.05, 0.05, 0.05, 0.05, 0.05]);
  *       truth fc1 = 1, fv1 = 0.5, fc2 = 1, fv2 = 0.5, fc3 = 0.8, fv3 = 0.4,
  *           fc4 = 0.3, fv4 = 0.1, fc5 = 0.3, fv5 = 0.1, fc6 = 0.2, fv6 = 0.05,

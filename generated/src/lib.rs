@@ -33,6 +33,9 @@ pub mod panda_95;
 /// Issue 13: the LP baseline (97) for the Franka Panda, from the same URDF and spec as (95).
 #[rustfmt::skip]
 pub mod panda_97;
+/// Issue 13: controller (95) for the Franka Panda with its 43 base parameters.
+#[rustfmt::skip]
+pub mod panda_base_95;
 /// Issue 13: controller (95) for the UR5, H, C, g and Y derived from its URDF.
 #[rustfmt::skip]
 pub mod ur5_95;

@@ -10,7 +10,7 @@ use lac_generator::robot::urdf::Chain;
 use serde_json::Value;
 
 mod pinocchio;
-use pinocchio::{CHAIN_RP, PANDA, UR5, fixtures, floats, strings};
+use pinocchio::{CHAIN_RP, PANDA, UR5, chain, fixtures, floats};
 
 fn matrix(v: &Value) -> Vec<f64> {
     v.as_array()
@@ -18,13 +18,6 @@ fn matrix(v: &Value) -> Vec<f64> {
         .iter()
         .flat_map(floats)
         .collect()
-}
-
-fn chain(robot: &str, urdf: &str) -> Chain {
-    let meta = &fixtures(robot)["meta"];
-    let locked = strings(&meta["locked_joints_at_zero"]);
-    let locked: Vec<&str> = locked.iter().map(String::as_str).collect();
-    Chain::from_urdf(urdf, None, &locked).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The chain's expressions with q = Signal(0..n), q̇ = Signal(n..2n), q̇_r = Signal(2n..3n),
@@ -70,10 +63,10 @@ impl Model {
             gravity: GRAVITY,
         };
         let y = rnea::regressor(&mut graph, &k, &rates);
-        let d = rnea::dynamics(&mut graph, &k, &dq, GRAVITY);
         let pi: Vec<Id> = (0..rnea::PER_BODY * n)
             .map(|p| graph.var(Var::Param(p as u16)))
             .collect();
+        let d = rnea::dynamics(&mut graph, &k, &dq, GRAVITY, &pi);
         let y_pi = rnea::times(&mut graph, &k, &rates, &pi);
         let y_t = rnea::transpose_times(&mut graph, &k, &rates, &x);
         let zeros = vec![graph.constant(0.0); n];

@@ -152,3 +152,29 @@ fn torque_limits_are_a_range_per_joint_containing_zero() {
         "{e}"
     );
 }
+
+/// `gains a [g]` is g for every a, as `gains a [g1, g2]` is one each (and the friction sets
+/// alike): one gain written is not the first of a list with the rest left at 1.
+#[test]
+fn one_gain_is_for_the_whole_set() {
+    let spec = |gains: &str| {
+        format!(
+            "pub robot Two {{
+    joints 1;
+    params a1, a2;
+    inertia [[a1 + a2 * cos(q1)]];
+    alpha fc1, fv1;
+    friction [fc1 * sgn(dq1) + fv1 * dq1];
+    gains {gains};
+    law lp;
+}}"
+        )
+    };
+    let gains_of = |g: &str| -> Vec<f64> {
+        let c = lac_generator::robot::compile_str("two.lac", &spec(g))
+            .unwrap_or_else(|d| panic!("{d}"));
+        c.law.estimates.iter().map(|e| e.gain).collect()
+    };
+    assert_eq!(gains_of("a [4], alpha [3]"), vec![4.0, 4.0, 3.0, 3.0]);
+    assert_eq!(gains_of("a [4, 5], alpha [3, 2]"), vec![4.0, 5.0, 3.0, 2.0]);
+}

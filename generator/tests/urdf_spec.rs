@@ -287,3 +287,20 @@ fn params_standard_needs_a_urdf() {
     let d = robot::compile_str("r.lac", spec).err().expect("an error");
     assert_message(&d, at(spec, "standard"), "add `urdf \"file\";`");
 }
+
+#[test]
+fn params_base_needs_a_urdf() {
+    let spec = "pub robot R {
+    joints 1;
+    params base within 10%;
+    inertia [[1]];
+    law lp;
+}
+";
+    let d = robot::compile_str("r.lac", spec).err().expect("an error");
+    assert_message(
+        &d,
+        at(spec, "base"),
+        "`params base` names the base parameters",
+    );
+}

@@ -104,7 +104,15 @@ fn body_inertias(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
     let g = &mut pb.graph;
     let zero = g.constant(0.0);
     let mut out = Vec::new();
-    for (k, pi) in r.truth[..r.n_a].chunks(10).enumerate() {
+    // With base parameters a = β, the bodies' own π are the URDF's.
+    let (standard, of): (Vec<f64>, _) = match (&r.base, &r.chain) {
+        (Some(_), Some(chain)) => (
+            chain.joints.iter().flat_map(|j| j.parameters).collect(),
+            "the URDF's parameters",
+        ),
+        _ => (r.truth[..r.n_a].to_vec(), "true a"),
+    };
+    for (k, pi) in standard.chunks(10).enumerate() {
         let c: Vec<Id> = pi.iter().map(|&v| g.constant(v)).collect();
         let (m, h) = (c[0], [c[1], c[2], c[3]]);
         // Ī in [m, h_x, h_y, h_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz] order.
@@ -138,7 +146,7 @@ fn body_inertias(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
             let delta = minor(g, &mic, (1u32 << d) - 1, &mut memo);
             out.push(plain_strict(
                 format!("body {body}: I_C ≻ 0: Δ{d}"),
-                format!("0 < Δ{d} of m·I_C, the rotational inertia of body {body} about its centre of mass (true a)"),
+                format!("0 < Δ{d} of m·I_C, the rotational inertia of body {body} about its centre of mass ({of})"),
                 Location::default(),
                 zero,
                 delta,

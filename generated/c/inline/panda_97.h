@@ -57,7 +57,7 @@
  *       nonlinear 7: [d7] * [sgn(dq7) * exp(-dq7^2 * w7)] bounds g: [{d7: 1}], h: [{w7: dq7^2}], hbar: 1;
  *       lambda [5, 5, 5, 5, 5, 5, 5];
  *       kd [20, 20, 20, 20, 10, 10, 5];
- *       gains a [2], alpha [3], beta [20];
+ *       gains a [1], alpha [1], beta [1];
  *       law lp;
  *       truth fc1 = 0.5, fv1 = 0.2, fc2 = 0.5, fv2 = 0.2, fc3 = 0.5, fv3 = 0.2, fc4 = 0.5, fv4 = 0.2,
  *           fc5 = 0.3, fv5 = 0.1, fc6 = 0.3, fv6 = 0.1, fc7 = 0.2, fv7 = 0.05,
@@ -311,7 +311,7 @@ static inline double lac_limit(double x, double limit)
 static inline void panda97_init(Panda97 *self)
 {
     self->m_1_hat = 2.4803420000000003;
-    self->gamma_m_1 = 2.0;
+    self->gamma_m_1 = 1.0;
     self->hx_1_hat = 0.004630700250000001;
     self->gamma_hx_1 = 1.0;
     self->hy_1_hat = 0.00017199670200000045;
@@ -451,7 +451,7 @@ static inline void panda97_init(Panda97 *self)
     self->izz_7_hat = 0.0;
     self->gamma_izz_7 = 1.0;
     self->fc1_hat = 0.0;
-    self->gamma_fc1 = 3.0;
+    self->gamma_fc1 = 1.0;
     self->fv1_hat = 0.0;
     self->gamma_fv1 = 1.0;
     self->fc2_hat = 0.0;

@@ -50,7 +50,7 @@
  *       nonlinear 6: [d6] * [sgn(dq6) * exp(-dq6^2 * w6)] bounds g: [{d6: 1}], h: [{w6: dq6^2}], hbar: 1;
  *       lambda [5, 5, 5, 5, 5, 5];
  *       kd [40, 40, 20, 10, 10, 5];
- *       gains a [2], alpha [3], beta [20];
+ *       gains a [1], alpha [1], beta [1];
  *       law smooth(eps = [0.05, 0.05, 0.05, 0.05, 0.05, 0.05]);
  *       truth fc1 = 1, fv1 = 0.5, fc2 = 1, fv2 = 0.5, fc3 = 0.8, fv3 = 0.4,
  *           fc4 = 0.3, fv4 = 0.1, fc5 = 0.3, fv5 = 0.1, fc6 = 0.2, fv6 = 0.05,
@@ -303,7 +303,7 @@ static inline double lac_limit(double x, double limit)
 static inline void ur595_init(Ur595 *self)
 {
     self->m_1_hat = 1.8450000000000002;
-    self->gamma_m_1 = 2.0;
+    self->gamma_m_1 = 1.0;
     self->hx_1_hat = 0.0;
     self->gamma_hx_1 = 1.0;
     self->hy_1_hat = 0.0;
@@ -423,7 +423,7 @@ static inline void ur595_init(Ur595 *self)
     self->izz_6_hat = 0.011910999999999998;
     self->gamma_izz_6 = 1.0;
     self->fc1_hat = 0.0;
-    self->gamma_fc1 = 3.0;
+    self->gamma_fc1 = 1.0;
     self->fv1_hat = 0.0;
     self->gamma_fv1 = 1.0;
     self->fc2_hat = 0.0;
@@ -447,7 +447,7 @@ static inline void ur595_init(Ur595 *self)
     self->fv6_hat = 0.0;
     self->gamma_fv6 = 1.0;
     self->beta1_1_hat = 0.0;
-    self->gamma_beta1_1 = 20.0;
+    self->gamma_beta1_1 = 1.0;
     self->beta1_2_hat = 0.0;
     self->gamma_beta1_2 = 1.0;
     self->beta2_1_hat = 0.0;

@@ -794,6 +794,9 @@ pub fn law_text(c: &CompiledRobot) -> String {
             a.last().map_or("", String::as_str),
         );
     }
+    if let (Some(b), Some(chain)) = (&r.base, &r.chain) {
+        s.push_str(&base_text(b, chain.joints.len(), &r.params[..r.n_a]));
+    }
     if r.n_alpha > 0 {
         let _ = writeln!(s, "Z = ∂(Zα)/∂α:");
         for z in &r.z {
@@ -804,6 +807,37 @@ pub fn law_text(c: &CompiledRobot) -> String {
         if let Some((w1, w2)) = w {
             let _ = writeln!(s, "w{} = [{}, {}]", i + 1, pr.expr(*w1), pr.expr(*w2));
         }
+    }
+    s
+}
+
+/// What `params base` reduced: how many of the standard parameters are identifiable, how clear
+/// the rank was, and each β_j as its combination of them.
+fn base_text(b: &super::base::BaseSet, n: usize, beta: &[crate::model::Param]) -> String {
+    use super::rnea::{PARAMETER_NAMES, PER_BODY};
+    let name = |p: usize| format!("{}_{}", PARAMETER_NAMES[p % PER_BODY], p / PER_BODY + 1);
+    let mut s = format!(
+        "base parameters: {} of the {} standard ones (Y at {} random states: a dependent column keeps at most {:.1e} of its norm, an independent one at least {:.1e}; tolerance {:e}):\n",
+        b.kept.len(),
+        PER_BODY * n,
+        super::base::STATES,
+        b.gap.0,
+        b.gap.1,
+        super::base::TOLERANCE
+    );
+    for ((&k, group), p) in b.kept.iter().zip(&b.grouped).zip(beta) {
+        let mut line = format!("  {} = {}", p.name, name(k));
+        for &(d, c) in group {
+            let sign = if c < 0.0 { '−' } else { '+' };
+            let mag = c.abs();
+            if mag == 1.0 {
+                let _ = write!(line, " {sign} {}", name(d));
+            } else {
+                let _ = write!(line, " {sign} {mag}·{}", name(d));
+            }
+        }
+        s.push_str(&line);
+        s.push('\n');
     }
     s
 }

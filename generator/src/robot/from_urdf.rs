@@ -10,6 +10,7 @@ use std::path::Path;
 use proc_macro2::Span;
 use syn::Ident;
 
+use super::base::BaseSet;
 use super::rnea::{self, GRAVITY, Kinematics, PARAMETER_NAMES, PER_BODY, Rates};
 use super::syntax::UrdfDecl;
 use super::urdf::{Chain, Urdf};
@@ -146,7 +147,7 @@ pub(super) struct Derived {
     pub regressor: Vec<Vec<Id>>,
 }
 
-pub(super) fn derive(chain: &Chain, graph: &mut Graph) -> Derived {
+pub(super) fn derive(chain: &Chain, base: Option<&BaseSet>, graph: &mut Graph) -> Derived {
     let n = chain.joints.len();
     let signals = |g: &mut Graph, k: usize| -> Vec<Id> {
         (0..n)
@@ -171,11 +172,87 @@ pub(super) fn derive(chain: &Chain, graph: &mut Graph) -> Derived {
         },
     );
     debug_assert!(regressor.iter().all(|row| row.len() == PER_BODY * n));
-    let d = rnea::dynamics(graph, &k, &dq, GRAVITY);
+    let pi = standard_in(graph, n, base);
+    let d = rnea::dynamics(graph, &k, &dq, GRAVITY, &pi);
+    let regressor = match base {
+        Some(b) => regressor
+            .iter()
+            .map(|row| b.kept.iter().map(|&c| row[c]).collect())
+            .collect(),
+        None => regressor,
+    };
     Derived {
         inertia: d.inertia,
         coriolis: d.coriolis,
         gravity: d.gravity,
         regressor,
     }
+}
+
+/// The standard parameters π of a chain of `n` bodies as the robot's a: `Param(p)` each, or
+/// with base parameters `Param(j)` at β_j's leading parameter and 0 at the others — H, C, g
+/// and Y·π are the same functions of β then, since Y π = Y_b β (docs/urdf.md §6).
+pub(super) fn standard_in(graph: &mut Graph, n: usize, base: Option<&BaseSet>) -> Vec<Id> {
+    match base {
+        Some(b) => {
+            let mut pi = vec![graph.constant(0.0); PER_BODY * n];
+            for (j, &c) in b.kept.iter().enumerate() {
+                pi[c] = graph.var(Var::Param(j as u16));
+            }
+            pi
+        }
+        None => (0..PER_BODY * n)
+            .map(|p| graph.var(Var::Param(p as u16)))
+            .collect(),
+    }
+}
+
+/// The base parameters β of `set` as the dynamic parameters a, from the standard ones
+/// `standard` with their `truth`: β_j is named `b_` and its leading parameter's name, its
+/// truth is β(π) and its range, where every standard parameter has one, the interval sum
+/// of π_kept + Σ k_d π_d over their ranges.
+pub(super) fn base(
+    set: &BaseSet,
+    standard: &[Param],
+    truth: &[f64],
+    span: Span,
+    graph: &mut Graph,
+) -> (Vec<Param>, Vec<f64>) {
+    let params = set
+        .kept
+        .iter()
+        .zip(&set.grouped)
+        .map(|(&k, group)| {
+            let ends = |p: &Param| p.range.lo.zip(p.range.hi).map(|_| p.range.outer());
+            let mut range = Range::default();
+            let parts: Option<Vec<(f64, f64)>> = std::iter::once((k, 1.0))
+                .chain(group.iter().copied())
+                .map(|(p, c)| {
+                    ends(&standard[p]).map(|(lo, hi)| {
+                        let (a, b) = (c * lo, c * hi);
+                        (a.min(b), a.max(b))
+                    })
+                })
+                .collect();
+            if let Some(parts) = parts {
+                let (lo, hi) = parts
+                    .iter()
+                    .fold((0.0, 0.0), |(l, h), &(a, b)| (l + a, h + b));
+                // Outward by the rounding of the sums.
+                let slack = 1e-12 * lo.abs().max(hi.abs()).max(1e-300);
+                range = Range {
+                    lo: Some(End::exact(graph, lo - slack)),
+                    hi: Some(End::exact(graph, hi + slack)),
+                };
+            }
+            let (lo, hi) = range.inner();
+            Param {
+                name: Ident::new(&format!("b_{}", standard[k].name), span),
+                range,
+                init: 0.0f64.clamp(lo, hi),
+                gain: 1.0,
+            }
+        })
+        .collect();
+    (params, set.beta(truth))
 }

@@ -225,7 +225,7 @@ fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
     let sliding = Sliding::new(g, robot);
     let layer = BoundaryLayer::new(g, robot, &sliding);
     let operator = match (&robot.chain, robot.estimator) {
-        (Some(chain), EstimatorKind::Full) => Some(Operator::new(g, chain, &layer)),
+        (Some(chain), EstimatorKind::Full) => Some(Operator::new(g, chain, robot, &layer)),
         _ => None,
     };
     // The entries of Y, for a law that needs them (written models, row maxima).
@@ -781,15 +781,19 @@ fn lyapunov(g: &mut Graph, quad: Id, v: Vec<Id>) -> Id {
 
 /// Y·x and Yᵀy of a URDF chain at the law's q̇_r and q̈_r, by the O(n) recursions of
 /// [`rnea::times`] and [`rnea::transpose_times`] instead of Y's O(n²) entries.
+/// With base parameters, β_j stands at π's leading parameter `kept[j]` and 0 at the others
+/// (docs/urdf.md §6): Y_b β = Y·π(β), (Y_bᵀy)_j = (Yᵀy)_{kept j}.
 struct Operator {
     kinematics: Kinematics,
     dq: Vec<Id>,
     dqr: Vec<Id>,
     ddqr: Vec<Id>,
+    /// The standard parameter of each a_j (itself without base parameters).
+    kept: Vec<usize>,
 }
 
 impl Operator {
-    fn new(g: &mut Graph, chain: &Chain, layer: &BoundaryLayer) -> Operator {
+    fn new(g: &mut Graph, chain: &Chain, robot: &Robot, layer: &BoundaryLayer) -> Operator {
         let n = chain.joints.len();
         let signals = |g: &mut Graph, k: usize| -> Vec<Id> {
             (0..n)
@@ -803,7 +807,20 @@ impl Operator {
             dq,
             dqr: layer.qrd_eps.clone(),
             ddqr: layer.qrdd_eps.clone(),
+            kept: match &robot.base {
+                Some(b) => b.kept.clone(),
+                None => (0..rnea::PER_BODY * n).collect(),
+            },
         }
+    }
+
+    /// π with a_j = `x[j]` at its standard parameter and 0 elsewhere.
+    fn standard(&self, g: &mut Graph, x: &[Id]) -> Vec<Id> {
+        let mut pi = vec![g.constant(0.0); rnea::PER_BODY * self.kinematics.n()];
+        for (&c, &xj) in self.kept.iter().zip(x) {
+            pi[c] = xj;
+        }
+        pi
     }
 
     fn rates(&self) -> Rates<'_> {
@@ -817,20 +834,23 @@ impl Operator {
 
     /// Y·x.
     fn times(&self, g: &mut Graph, x: &[Id]) -> Vec<Id> {
-        rnea::times(g, &self.kinematics, &self.rates(), x)
+        let pi = self.standard(g, x);
+        rnea::times(g, &self.kinematics, &self.rates(), &pi)
     }
 
     /// Yᵀy.
     fn transpose_times(&self, g: &mut Graph, y: &[Id]) -> Vec<Id> {
-        rnea::transpose_times(g, &self.kinematics, &self.rates(), y)
+        let all = rnea::transpose_times(g, &self.kinematics, &self.rates(), y);
+        self.kept.iter().map(|&c| all[c]).collect()
     }
 
     /// s̄ᵀ H(q, a) s̄ with H s̄ by one recursion (q̈_r = s̄, nothing moving, no gravity).
     fn inertia_quadratic(&self, g: &mut Graph, s_bar: &[Id]) -> Id {
         let zeros = vec![g.constant(0.0); s_bar.len()];
-        let pi: Vec<Id> = (0..rnea::PER_BODY * s_bar.len())
-            .map(|p| g.var(Var::Param(p as u16)))
+        let a: Vec<Id> = (0..self.kept.len())
+            .map(|j| g.var(Var::Param(j as u16)))
             .collect();
+        let pi = self.standard(g, &a);
         let rates = Rates {
             dq: &zeros,
             dqr: &zeros,

@@ -17,6 +17,7 @@ use std::collections::BTreeMap;
 use proc_macro2::Span;
 use syn::Ident;
 
+use super::base;
 use super::depends::{self, Layout, Rule};
 use super::from_urdf;
 use super::law::Arc;
@@ -157,6 +158,9 @@ pub struct Robot {
     pub urdf: Option<String>,
     /// Its kinematic chain, from which the law computes Y·â and Yᵀs̄ in O(n) (`None`: written).
     pub chain: Option<super::urdf::Chain>,
+    /// `params base`: a are the chain's base parameters β, Y's columns those of their leading
+    /// standard parameters (`None`: the standard parameters, or written).
+    pub base: Option<super::base::BaseSet>,
     /// Every expression.
     pub graph: Graph,
 }
@@ -768,7 +772,12 @@ impl Lowering<'_> {
         let mut gains = [vec![1.0; n_a], vec![1.0; n_alpha], vec![1.0; 2 * self.n]];
         for (which, _, v) in decls {
             if let Some(k) = ["a", "alpha", "beta"].iter().position(|w| which == w) {
-                gains[k] = v.iter().map(|e| self.positive(e, "a gain")).collect();
+                let given: Vec<f64> = v.iter().map(|e| self.positive(e, "a gain")).collect();
+                // One gain is for all of the set (`gain_shapes`).
+                gains[k] = match given.as_slice() {
+                    [one] => vec![*one; gains[k].len()],
+                    _ => given,
+                };
             }
         }
         gains
@@ -1128,15 +1137,30 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
             if let Some((kw, _)) = &d.standard {
                 cx.error(
                     kw.span(),
-                    "`params standard` names the standard parameters of a URDF's links: add `urdf \"file\";`",
+                    format!(
+                        "`params {kw}` names the {} parameters of a URDF's links: add `urdf \"file\";`",
+                        if kw == "base" { "base" } else { "standard" }
+                    ),
                 );
             }
             d.joints(&spec.name, cx)?
         }
     };
-    let n_a = match &chain {
-        Some(_) => rnea::PER_BODY * n,
-        None => d.groups[0].len(),
+    // `params base`: the identifiable combinations of the standard parameters.
+    let base_params = match (&chain, &d.standard) {
+        (Some(c), Some((kw, _))) if kw == "base" => match base::base_set(c) {
+            Ok(set) => Some(set),
+            Err(e) => {
+                cx.error(kw.span(), format!("`params base`: {e}"));
+                return None;
+            }
+        },
+        _ => None,
+    };
+    let n_a = match (&chain, &base_params) {
+        (Some(_), Some(set)) => set.kept.len(),
+        (Some(_), None) => rnea::PER_BODY * n,
+        (None, _) => d.groups[0].len(),
     };
     if !check_shapes(&d, &spec.name, n, n_a, cx) {
         return None;
@@ -1180,7 +1204,11 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
                 ),
             };
             let (standard, truth) = from_urdf::standard(c, within, span, &mut lw.graph);
-            params.extend(standard);
+            let (a, truth) = match &base_params {
+                Some(set) => from_urdf::base(set, &standard, &truth, span, &mut lw.graph),
+                None => (standard, truth),
+            };
+            params.extend(a);
             urdf_truth = truth;
         }
         None => params.extend(lower_params(&d.groups[0], &mut lw.graph, &lw.base, lw.cx)),
@@ -1189,7 +1217,9 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
         params.extend(lower_params(group, &mut lw.graph, &lw.base, lw.cx));
     }
     lw.declare(&params);
-    let derived = chain.as_ref().map(|c| from_urdf::derive(c, &mut lw.graph));
+    let derived = chain
+        .as_ref()
+        .map(|c| from_urdf::derive(c, base_params.as_ref(), &mut lw.graph));
     let (inertia, coriolis, gravity) = match &derived {
         Some(dv) => (dv.inertia.clone(), dv.coriolis.clone(), dv.gravity.clone()),
         None => (
@@ -1255,6 +1285,7 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
         desired,
         urdf: d.urdf.as_ref().map(|u| u.path.value()),
         chain,
+        base: base_params,
         graph: lw.graph,
     })
 }

@@ -7,8 +7,10 @@
 //! [`law`] → [`emit`] (nalgebra fixed-size types, `no_std`).
 //!
 //! A spec with a `urdf` item ([`from_urdf`]) reads the chain from a URDF file ([`urdf`]) and
-//! derives H, C, g and Y by the Slotine–Li recursion ([`rnea`]) instead of taking them written.
+//! derives H, C, g and Y by the Slotine–Li recursion ([`rnea`]) instead of taking them written;
+//! `params base` reduces its standard parameters to the identifiable ones ([`base`]).
 
+pub mod base;
 mod depends;
 pub mod emit;
 pub mod emit_c;

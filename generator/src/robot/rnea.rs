@@ -20,7 +20,7 @@
 use std::collections::BTreeMap;
 
 use super::urdf::{Chain, JointKind, Mat3, Vec3};
-use crate::ir::{Fun, Graph, Id, Var};
+use crate::ir::{Fun, Graph, Id};
 
 /// Standard gravity along −z of the root link's frame (Pinocchio's default), m/s².
 pub const GRAVITY: Vec3 = [0.0, 0.0, -9.81];
@@ -411,7 +411,7 @@ fn at(g: &mut Graph, l: &L3, pi: &[Id]) -> L3 {
     })
 }
 
-/// H(q, π), C(q, q̇, π) and g(q, π) of a chain, π = `Param(0 … 10 n − 1)`, by the recursion of
+/// H(q, π), C(q, q̇, π) and g(q, π) of a chain, π given as expressions, by the recursion of
 /// [`regressor`]: H e_k with q̈_r = e_k (nothing moving, no gravity), C e_k with q̇_r = e_k (no
 /// gravity), g with nothing moving. O(n²) entries, each a sum over the parameters of a subtree.
 pub struct Dynamics {
@@ -423,8 +423,8 @@ pub struct Dynamics {
     pub gravity: Vec<Id>,
 }
 
-/// [`Dynamics`] of `k` with velocities `dq`.
-pub fn dynamics(g: &mut Graph, k: &Kinematics, dq: &[Id], gravity: Vec3) -> Dynamics {
+/// [`Dynamics`] of `k` with velocities `dq` and parameters `pi` (`pi[10 i + k]`).
+pub fn dynamics(g: &mut Graph, k: &Kinematics, dq: &[Id], gravity: Vec3, pi: &[Id]) -> Dynamics {
     let n = k.n();
     let zero = g.constant(0.0);
     let one = g.constant(1.0);
@@ -436,10 +436,7 @@ pub fn dynamics(g: &mut Graph, k: &Kinematics, dq: &[Id], gravity: Vec3) -> Dyna
                 let parts: Vec<Id> = row
                     .into_iter()
                     .enumerate()
-                    .map(|(j, c)| {
-                        let p = g.var(Var::Param(j as u16));
-                        g.mul(c, p)
-                    })
+                    .map(|(j, c)| g.mul(c, pi[j]))
                     .collect();
                 g.sum(parts)
             })

@@ -7,6 +7,7 @@
 //!                                                            H, C, g and Y derived from a URDF (path relative
 //!                                                            to the spec file); a joint: a name or "name"
 //!          | "params" "standard" ("within" P "%")? ";"       with `urdf`: the 10 standard parameters per body
+//!          | "params" "base" ("within" P "%")? ";"           … reduced to the identifiable ones (β)
 //!          | "params" param,+ ";"                            a: dynamic parameters, linear in H, C, g
 //!                                                            (param: name, optional range and init,
 //!                                                            as in controllers; `step` projects)
@@ -67,7 +68,7 @@ pub struct UrdfDecl {
 pub enum RobotItem {
     /// `urdf "file" …;`
     Urdf(Box<UrdfDecl>),
-    /// `params standard within P%;`: the keyword `standard`, then P and where it stands.
+    /// `params standard within P%;` or `params base …`: the keyword, then P and where it stands.
     Standard(Ident, Option<(f64, Span)>),
     /// `joints n;`
     Joints(Ident, syn::LitInt),
@@ -243,10 +244,11 @@ impl Parse for RobotItem {
     }
 }
 
-/// Whether `params` is followed by `standard` and then `;` or `within`.
+/// Whether `params` is followed by `standard` or `base` and then `;` or `within`.
 fn standard_ahead(input: ParseStream) -> bool {
     let fork = input.fork();
-    fork.parse::<Ident>().is_ok_and(|w| w == "standard")
+    fork.parse::<Ident>()
+        .is_ok_and(|w| w == "standard" || w == "base")
         && (fork.peek(Token![;])
             || fork.peek(Ident) && fork.parse::<Ident>().is_ok_and(|w| w == "within"))
 }

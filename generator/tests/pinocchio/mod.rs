@@ -42,3 +42,12 @@ pub fn strings(v: &Value) -> Vec<String> {
         .map(|x| x.as_str().expect("a string").to_string())
         .collect()
 }
+
+/// The chain of `urdf` with the joints the fixtures of `robot` lock held at 0.
+pub fn chain(robot: &str, urdf: &str) -> lac_generator::robot::urdf::Chain {
+    let meta = &fixtures(robot)["meta"];
+    let locked = strings(&meta["locked_joints_at_zero"]);
+    let locked: Vec<&str> = locked.iter().map(String::as_str).collect();
+    lac_generator::robot::urdf::Chain::from_urdf(urdf, None, &locked)
+        .unwrap_or_else(|e| panic!("{e}"))
+}
