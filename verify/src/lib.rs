@@ -19,6 +19,7 @@ pub mod falsify;
 pub mod interval;
 pub mod lemmas;
 pub mod lyapunov;
+pub mod plant;
 pub mod prove;
 pub mod reference;
 pub mod rng;

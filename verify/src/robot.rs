@@ -1,7 +1,8 @@
 //! Manipulators (paper §4) against their own model: closed-loop simulation of
 //! H(q)q̈ + C(q, q̇)q̇ + g(q) + Zα + f_N = τ with the controller sampled every `dt`, and the
 //! pointwise Lyapunov check V' ≤ −s̄ᵀK_D s̄ with the true H and C, for any
-//! [`lac_runtime::Manipulator`].
+//! [`lac_runtime::Manipulator`]; and closed loops on a plant that is not the model
+//! ([`simulate_on`], [`crate::plant`]).
 //!
 //! s̄ is s for the LP and sign laws and s_ε = s − c(s)/√3 (eq. 78–79, computed here from the
 //! piecewise definition, independently of the generator) for the continuous ones. Those take
@@ -18,6 +19,7 @@ use std::fmt::Write as _;
 
 use lac_runtime::Manipulator;
 
+pub use crate::plant::{Model, Plant};
 use crate::rng::Rng;
 pub use crate::simulate::Divergence;
 
@@ -248,7 +250,8 @@ pub struct Run {
     pub torque: Vec<Vec<f64>>,
     /// Each estimate's trajectory.
     pub estimates: Vec<Vec<f64>>,
-    /// V per sample.
+    /// V per sample at the plant's true parameters; empty for a plant outside the model's
+    /// family ([`simulate_on`] without them), where V is not defined.
     pub v: Vec<f64>,
     /// The first sample at which q, q̇, τ or an estimate was not finite; the run stops there
     /// and holds only the samples before it.
@@ -303,14 +306,47 @@ impl Hardware {
     }
 }
 
-/// Simulates `t_end` s: the controller samples every `dt` (zero-order hold), the arm integrates
-/// with RK4 in `substeps`; `desired(t)` gives q_d, q̇_d, q̈_d. The run stops at the first
-/// sample whose q, q̇, τ or estimates are not finite, or when the arm's state leaves the reals
-/// during a sample, and records when and what in [`Run::diverged`].
+/// Simulates `t_end` s of the controller on its own model at the true parameters `theta`: the
+/// controller samples every `dt` (zero-order hold), the arm integrates with RK4 in `substeps`;
+/// `desired(t)` gives q_d, q̇_d, q̈_d. The run stops at the first sample whose q, q̇, τ or
+/// estimates are not finite, or when the arm's state leaves the reals during a sample, and
+/// records when and what in [`Run::diverged`]. [`simulate_on`] with the plant
+/// [`Model`]`::new(*theta)` and V at `theta`.
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<M: Manipulator<N>, const N: usize>(
     ctl: &mut M,
     theta: &M::Params,
+    desired: impl Fn(f64) -> [[f64; N]; 3],
+    dt: f64,
+    t_end: f64,
+    substeps: usize,
+    hw: Hardware,
+    seed: u64,
+) -> Run {
+    let plant = Model::<M, N>::new(*theta);
+    simulate_on(
+        ctl,
+        &plant,
+        Some(theta),
+        desired,
+        dt,
+        t_end,
+        substeps,
+        hw,
+        seed,
+    )
+}
+
+/// As [`simulate`], on any [`Plant`] — the model at other parameters (a payload:
+/// [`crate::plant::add_point_mass`]), another arm, or one with friction the model lacks. `v_at`
+/// is the θ at which [`Run::v`] records the controller's V: the plant's true parameters when
+/// it is in the model's family; `None` when it is not (V is not defined there) and `Run::v`
+/// stays empty.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_on<M: Manipulator<N>, P: Plant<N>, const N: usize>(
+    ctl: &mut M,
+    plant: &P,
+    v_at: Option<&M::Params>,
     desired: impl Fn(f64) -> [[f64; N]; 3],
     dt: f64,
     t_end: f64,
@@ -340,7 +376,7 @@ pub fn simulate<M: Manipulator<N>, const N: usize>(
             run.diverged = Some(Divergence { t, what });
             break;
         }
-        let v = ctl.lyapunov(&q, &dq, &qd, &dqd, &ddqd, theta);
+        let v = v_at.map(|theta| ctl.lyapunov(&q, &dq, &qd, &dqd, &ddqd, theta));
         let mut tau = ctl.step(&meas, &vel, &qd, &dqd, &ddqd, dt);
         if hw.torque_limit > 0.0 {
             for x in &mut tau {
@@ -351,7 +387,7 @@ pub fn simulate<M: Manipulator<N>, const N: usize>(
             run.diverged = Some(Divergence { t, what });
             break;
         }
-        run.v.push(v);
+        run.v.extend(v);
         run.t.push(t);
         run.error.push((0..N).map(|i| q[i] - qd[i]).collect());
         run.torque.push(tau.to_vec());
@@ -359,7 +395,7 @@ pub fn simulate<M: Manipulator<N>, const N: usize>(
             tr.push(*v);
         }
         let h = dt / substeps as f64;
-        let f = |q: &[f64; N], dq: &[f64; N]| acceleration::<M, N>(q, dq, &tau, theta);
+        let f = |q: &[f64; N], dq: &[f64; N]| plant.acceleration(q, dq, &tau);
         for _ in 0..substeps {
             let add = |x: &[f64; N], d: &[f64; N], w: f64| -> [f64; N] {
                 std::array::from_fn(|i| x[i] + w * d[i])
@@ -389,6 +425,99 @@ pub fn simulate<M: Manipulator<N>, const N: usize>(
         }
     }
     run
+}
+
+/// A manipulator controller with adaptation off: the same law's τ at estimates held where
+/// they are when it is wrapped (or set with `set_estimates`) — the fixed-model controller the
+/// adaptive one is compared with. Its `rates` are 0 and `step` returns the law's τ and puts the
+/// estimates back.
+#[derive(Clone, Debug)]
+pub struct Held<M>(pub M);
+
+impl<M: Manipulator<N>, const N: usize> Manipulator<N> for Held<M> {
+    type Params = M::Params;
+    type Estimates = M::Estimates;
+    const SPEC: &'static str = M::SPEC;
+    const LAMBDA: [f64; N] = M::LAMBDA;
+    const KD: [f64; N] = M::KD;
+    const EPS: Option<[f64; N]> = M::EPS;
+    const LAYER: bool = M::LAYER;
+    fn torque(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+    ) -> [f64; N] {
+        self.0.torque(q, dq, qd, dqd, ddqd)
+    }
+    fn rates(
+        &self,
+        _: &[f64; N],
+        _: &[f64; N],
+        _: &[f64; N],
+        _: &[f64; N],
+        _: &[f64; N],
+    ) -> M::Estimates {
+        <M::Estimates as lac_runtime::Zeroed>::zeroed()
+    }
+    fn step(
+        &mut self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+        dt: f64,
+    ) -> [f64; N] {
+        let held = self.0.estimates();
+        let tau = self.0.step(q, dq, qd, dqd, ddqd, dt);
+        self.0.set_estimates(&held);
+        tau
+    }
+    fn lyapunov(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+        theta: &M::Params,
+    ) -> f64 {
+        self.0.lyapunov(q, dq, qd, dqd, ddqd, theta)
+    }
+    fn sliding(
+        &self,
+        q: &[f64; N],
+        dq: &[f64; N],
+        qd: &[f64; N],
+        dqd: &[f64; N],
+        ddqd: &[f64; N],
+    ) -> [[f64; N]; 2] {
+        self.0.sliding(q, dq, qd, dqd, ddqd)
+    }
+    fn inertia(q: &[f64; N], theta: &M::Params) -> [[f64; N]; N] {
+        M::inertia(q, theta)
+    }
+    fn coriolis(q: &[f64; N], dq: &[f64; N], theta: &M::Params) -> [[f64; N]; N] {
+        M::coriolis(q, dq, theta)
+    }
+    fn gravity(q: &[f64; N], theta: &M::Params) -> [f64; N] {
+        M::gravity(q, theta)
+    }
+    fn friction(q: &[f64; N], dq: &[f64; N], theta: &M::Params) -> [f64; N] {
+        M::friction(q, dq, theta)
+    }
+    fn estimates(&self) -> M::Estimates {
+        self.0.estimates()
+    }
+    fn set_estimates(&mut self, v: &M::Estimates) {
+        self.0.set_estimates(v);
+    }
+    fn rejected(&self) -> u32 {
+        self.0.rejected()
+    }
 }
 
 /// Which of q, q̇ is not finite, if one is: `q2`, `q̇1`, ….

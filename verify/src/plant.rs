@@ -1,0 +1,270 @@
+//! The arm a robot controller is simulated against, when it is not the controller's model
+//! (issue 13, "a plant that is not the model").
+//!
+//! A [`Plant`] answers one question: the acceleration q̈ it takes under a torque τ at (q, q̇).
+//! [`Model`] is a [`Manipulator`] type's own H(q)q̈ + C(q, q̇)q̇ + g(q) + Zα + f_N = τ at
+//! parameters θ — what [`crate::robot::simulate`] integrates, at the true θ, and, with another
+//! type than the controller's, an arm of another family. [`add_point_mass`] changes one body's
+//! standard parameters by a payload, exactly, so a payload plant is [`Model`] at the changed θ:
+//! still in the model's family, with a true θ at which the controller's V is defined (though
+//! the estimates' projection may not contain it). [`ExtraFriction`] adds joint friction the
+//! model does not have: that plant is outside the family, no θ describes it and V is not
+//! defined; [`crate::robot::simulate_on`] then records no V.
+
+use std::marker::PhantomData;
+
+use lac_runtime::Manipulator;
+
+/// An arm to simulate: q̈ of H(q)q̈ + C(q, q̇)q̇ + g(q) + f(q, q̇) = τ, whatever its H, C, g and
+/// friction f are. Not finite (NaN) when the plant cannot say (a singular H).
+pub trait Plant<const N: usize> {
+    /// q̈ at (q, q̇) under the torque τ.
+    fn acceleration(&self, q: &[f64; N], dq: &[f64; N], tau: &[f64; N]) -> [f64; N];
+}
+
+/// The manipulator type `M`'s own dynamics — its `inertia`, `coriolis`, `gravity` and
+/// `friction` — at the parameters θ (a, α, θ in spec order).
+pub struct Model<M: Manipulator<N>, const N: usize> {
+    /// The plant's parameters.
+    pub theta: M::Params,
+    model: PhantomData<fn() -> M>,
+}
+
+impl<M: Manipulator<N>, const N: usize> Model<M, N> {
+    /// `M`'s dynamics at `theta`.
+    pub fn new(theta: M::Params) -> Self {
+        Model {
+            theta,
+            model: PhantomData,
+        }
+    }
+}
+
+impl<M: Manipulator<N>, const N: usize> Clone for Model<M, N> {
+    fn clone(&self) -> Self {
+        Model::new(self.theta)
+    }
+}
+
+impl<M: Manipulator<N>, const N: usize> Plant<N> for Model<M, N> {
+    fn acceleration(&self, q: &[f64; N], dq: &[f64; N], tau: &[f64; N]) -> [f64; N] {
+        crate::robot::acceleration::<M, N>(q, dq, tau, &self.theta)
+    }
+}
+
+/// The standard parameters of one body, π = [m, h_x, h_y, h_z, I_xx, I_xy, I_yy, I_xz, I_yz,
+/// I_zz] (h = m·c, Ī the inertia about the body frame's origin; the order of `docs/urdf.md`
+/// and of `params standard`), found at `theta[first..first + 10]`, with a point mass m_p added
+/// at c (in the body's frame, rigidly attached to it):
+///
+///   m += m_p,   h += m_p·c,   Ī += m_p·(|c|²·1 − c cᵀ)
+///
+/// — exact, since π is additive over the mass a body carries and a point mass at c has
+/// Ī = m_p·S(c)ᵀS(c) about the origin. `first` is the index of the body's `m_k` (for a spec
+/// with `params standard`, 10·(k − 1) for joint k's body). A negative m_p takes mass away; the
+/// body must keep a positive mass. Errors, leaving `theta` unchanged: a body that does not fit
+/// in `theta`, an m_p or c that is not finite, a body left with m ≤ 0 or a parameter that
+/// overflows.
+pub fn add_point_mass(
+    theta: &mut [f64],
+    first: usize,
+    mass: f64,
+    at: [f64; 3],
+) -> Result<(), String> {
+    let len = theta.len();
+    let Some(pi) = first
+        .checked_add(10)
+        .filter(|&end| end <= len)
+        .map(|end| &mut theta[first..end])
+    else {
+        return Err(format!(
+            "no body at index {first}: its 10 standard parameters would end past the {len} of θ"
+        ));
+    };
+    if !mass.is_finite() || at.iter().any(|x| !x.is_finite()) {
+        return Err(format!(
+            "a point mass needs a finite mass and position, not {mass} at {at:?}"
+        ));
+    }
+    let [x, y, z] = at;
+    let r2 = x * x + y * y + z * z;
+    // m, h, then Ī's [xx, xy, yy, xz, yz, zz] of m_p·(|c|²·1 − c cᵀ).
+    let add = [
+        1.0,
+        x,
+        y,
+        z,
+        r2 - x * x,
+        -x * y,
+        r2 - y * y,
+        -x * z,
+        -y * z,
+        r2 - z * z,
+    ]
+    .map(|v| mass * v);
+    let new: Vec<f64> = pi.iter().zip(&add).map(|(p, d)| p + d).collect();
+    if new[0] <= 0.0 || new[0].is_nan() {
+        return Err(format!(
+            "the body's mass would be {} (it has {}, the point mass {mass}): it must stay positive",
+            new[0], pi[0]
+        ));
+    }
+    if new.iter().any(|v| !v.is_finite()) {
+        return Err(format!(
+            "the body's parameters would overflow with a point mass {mass} at {at:?}"
+        ));
+    }
+    pi.copy_from_slice(&new);
+    Ok(())
+}
+
+/// A plant with joint friction its model lacks, added in the plant only: per joint
+/// f_u,i = b_i·q̇_i + F_i·tanh(q̇_i / v_i) — viscous, plus a smooth Coulomb-like term that
+/// reaches F_i once |q̇_i| ≫ v_i — so the arm is H q̈ + C q̇ + g + Zα + f_N + f_u = τ. No
+/// parameters of the model's family describe it: V is not defined along its runs.
+#[derive(Clone, Debug)]
+pub struct ExtraFriction<P, const N: usize> {
+    plant: P,
+    viscous: [f64; N],
+    coulomb: [f64; N],
+    speed: [f64; N],
+}
+
+impl<P: Plant<N>, const N: usize> ExtraFriction<P, N> {
+    /// `plant` with the friction of b = `viscous` [N·m·s/rad], F = `coulomb` [N·m] and
+    /// v = `speed` [rad/s] per joint added. Errors: a b or F that is negative or not finite
+    /// (friction that feeds energy in is not friction), a v that is not positive and finite.
+    pub fn new(
+        plant: P,
+        viscous: [f64; N],
+        coulomb: [f64; N],
+        speed: [f64; N],
+    ) -> Result<Self, String> {
+        let bad = |name: &str, xs: &[f64; N], ok: fn(f64) -> bool| {
+            xs.iter().position(|&x| !ok(x)).map(|i| {
+                format!(
+                    "joint {}'s {name} is {}; it must be finite and {}",
+                    i + 1,
+                    xs[i],
+                    if name == "speed" {
+                        "positive"
+                    } else {
+                        "at least 0"
+                    }
+                )
+            })
+        };
+        let nonnegative = |x: f64| x.is_finite() && x >= 0.0;
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if let Some(e) = bad("viscous coefficient", &viscous, nonnegative)
+            .or_else(|| bad("Coulomb level", &coulomb, nonnegative))
+            .or_else(|| bad("speed", &speed, positive))
+        {
+            return Err(e);
+        }
+        Ok(ExtraFriction {
+            plant,
+            viscous,
+            coulomb,
+            speed,
+        })
+    }
+
+    /// f_u(q̇), the friction the model does not know.
+    pub fn torque(&self, dq: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| {
+            self.viscous[i] * dq[i] + self.coulomb[i] * (dq[i] / self.speed[i]).tanh()
+        })
+    }
+}
+
+impl<P: Plant<N>, const N: usize> Plant<N> for ExtraFriction<P, N> {
+    fn acceleration(&self, q: &[f64; N], dq: &[f64; N], tau: &[f64; N]) -> [f64; N] {
+        let f = self.torque(dq);
+        self.plant
+            .acceleration(q, dq, &std::array::from_fn(|i| tau[i] - f[i]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_point_mass_adds_its_own_parameters_in_the_documented_order() {
+        let (m, c) = (2.0, [0.1, -0.2, 0.3]);
+        let mut theta = [0.0; 23];
+        theta[3] = 1.0; // the body's own mass; entries outside it must not move
+        add_point_mass(&mut theta, 3, m, c).unwrap();
+        // m·S(c)ᵀS(c) written out: [[y²+z², −xy, −xz], [−xy, x²+z², −yz], [−xz, −yz, x²+y²]].
+        let want = [
+            1.0 + m,
+            m * 0.1,
+            m * -0.2,
+            m * 0.3,
+            m * (0.04 + 0.09),
+            m * 0.02,
+            m * (0.01 + 0.09),
+            m * -0.03,
+            m * 0.06,
+            m * (0.01 + 0.04),
+        ];
+        for (k, w) in want.iter().enumerate() {
+            assert!(
+                (theta[3 + k] - w).abs() < 1e-15,
+                "π[{k}] = {}",
+                theta[3 + k]
+            );
+        }
+        assert!(theta[..3].iter().chain(&theta[13..]).all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn a_bad_point_mass_is_an_error_and_leaves_theta_unchanged() {
+        let mut theta = [1.0; 20];
+        let before = theta;
+        for (first, m, c) in [
+            (11, 1.0, [0.0; 3]),
+            (usize::MAX, 1.0, [0.0; 3]),
+            (0, f64::NAN, [0.0; 3]),
+            (0, 1.0, [0.0, f64::INFINITY, 0.0]),
+            (10, -1.0, [0.0; 3]),
+            (0, 1e300, [1e10, 0.0, 0.0]),
+        ] {
+            assert!(add_point_mass(&mut theta, first, m, c).is_err());
+            assert_eq!(theta, before);
+        }
+        // Taking away less than the body has is fine.
+        add_point_mass(&mut theta, 10, -0.5, [0.0; 3]).unwrap();
+        assert_eq!(theta[10], 0.5);
+    }
+
+    /// A unit mass with no friction: q̈ = τ.
+    struct Unit;
+    impl Plant<2> for Unit {
+        fn acceleration(&self, _: &[f64; 2], _: &[f64; 2], tau: &[f64; 2]) -> [f64; 2] {
+            *tau
+        }
+    }
+
+    #[test]
+    fn extra_friction_opposes_the_motion_and_bad_coefficients_are_errors() {
+        let p = ExtraFriction::new(Unit, [0.5, 0.0], [1.0, 2.0], [0.01, 0.1]).unwrap();
+        let a = p.acceleration(&[0.0; 2], &[0.2, -1.0], &[0.0; 2]);
+        // −(b q̇ + F tanh(q̇/v)): tanh(20) and tanh(−10) are 1 and −1 to 1e-8.
+        assert!((a[0] + 0.1 + 1.0).abs() < 1e-8, "{a:?}");
+        assert!((a[1] - 2.0).abs() < 1e-8, "{a:?}");
+        assert_eq!(
+            p.acceleration(&[0.0; 2], &[0.0; 2], &[3.0, 4.0]),
+            [3.0, 4.0]
+        );
+        for (b, f, v) in [
+            ([-0.1, 0.0], [0.0; 2], [1.0; 2]),
+            ([0.0; 2], [0.0, f64::NAN], [1.0; 2]),
+            ([0.0; 2], [0.0; 2], [1.0, 0.0]),
+            ([0.0; 2], [0.0; 2], [f64::INFINITY, 1.0]),
+        ] {
+            assert!(ExtraFriction::new(Unit, b, f, v).is_err());
+        }
+    }
+}
