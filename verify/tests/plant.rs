@@ -257,7 +257,7 @@ fn range_of(name: &str) -> (usize, f64, f64) {
 /// | controller, plant | max \|q̃\| for t ≥ 8 s |
 /// |---|---|
 /// | (95) adapting, 1 kg payload | 1.21e-2 |
-/// | (95) adapting, no payload | 1.20e-2 |
+/// | (95) adapting, no payload (`panda.rs`) | 1.20e-2 |
 /// | held at the URDF's a and α (β̂ = 0), no payload | 2.89e-3 |
 /// | held at the URDF's a and α, 1 kg payload | 2.99e-2 |
 /// | (95) adapting, 5 kg payload | 5.95e-2 |
