@@ -260,7 +260,7 @@ fn range_of(name: &str) -> (usize, f64, f64) {
 /// | (95) adapting, no payload (`panda.rs`) | 1.19e-2 |
 /// | held at the URDF's a and α (β̂ = 0), no payload | 2.89e-3 |
 /// | held at the URDF's a and α, 1 kg payload | 2.99e-2 |
-/// | (95) adapting, 5 kg payload | 5.95e-2 |
+/// | (95) adapting, 5 kg payload | 5.93e-2 |
 ///
 /// The adaptive law is as good with the payload as without (ε/λ = 0.01 is its design), while
 /// a fixed model that is exact without the payload loses 10× to it; 5 kg breaks the bound,
