@@ -411,9 +411,9 @@ fn at(g: &mut Graph, l: &L3, pi: &[Id]) -> L3 {
     })
 }
 
-/// H(q, π), C(q, q̇, π) and g(q, π) of a chain, π given as expressions, by the recursion of
-/// [`regressor`]: H e_k with q̈_r = e_k (nothing moving, no gravity), C e_k with q̇_r = e_k (no
-/// gravity), g with nothing moving. O(n²) entries, each a sum over the parameters of a subtree.
+/// H(q, π), C(q, q̇, π) and g(q, π) of a chain, π given as expressions, by the O(n) recursion
+/// of [`times`]: H e_k with q̈_r = e_k (nothing moving, no gravity), C e_k with q̇_r = e_k (no
+/// gravity), g with nothing moving — one pass per column, O(n²) for H and C.
 pub struct Dynamics {
     /// H(q, π), row-major.
     pub inertia: Vec<Vec<Id>>,
@@ -430,18 +430,6 @@ pub fn dynamics(g: &mut Graph, k: &Kinematics, dq: &[Id], gravity: Vec3, pi: &[I
     let one = g.constant(1.0);
     let zeros = vec![zero; n];
     let unit = |c: usize| -> Vec<Id> { (0..n).map(|i| if i == c { one } else { zero }).collect() };
-    let times_pi = |g: &mut Graph, y: Vec<Vec<Id>>| -> Vec<Id> {
-        y.into_iter()
-            .map(|row| {
-                let parts: Vec<Id> = row
-                    .into_iter()
-                    .enumerate()
-                    .map(|(j, c)| g.mul(c, pi[j]))
-                    .collect();
-                g.sum(parts)
-            })
-            .collect()
-    };
     let columns = |g: &mut Graph, moving: bool| -> Vec<Vec<Id>> {
         let cols: Vec<Vec<Id>> = (0..n)
             .map(|c| {
@@ -461,8 +449,7 @@ pub fn dynamics(g: &mut Graph, k: &Kinematics, dq: &[Id], gravity: Vec3, pi: &[I
                         gravity: [0.0; 3],
                     }
                 };
-                let y = regressor(g, k, &rates);
-                times_pi(g, y)
+                times(g, k, &rates, pi)
             })
             .collect();
         (0..n)
@@ -471,17 +458,13 @@ pub fn dynamics(g: &mut Graph, k: &Kinematics, dq: &[Id], gravity: Vec3, pi: &[I
     };
     let inertia = columns(g, false);
     let coriolis = columns(g, true);
-    let y = regressor(
-        g,
-        k,
-        &Rates {
-            dq: &zeros,
-            dqr: &zeros,
-            ddqr: &zeros,
-            gravity,
-        },
-    );
-    let gravity = times_pi(g, y);
+    let still = Rates {
+        dq: &zeros,
+        dqr: &zeros,
+        ddqr: &zeros,
+        gravity,
+    };
+    let gravity = times(g, k, &still, pi);
     Dynamics {
         inertia,
         coriolis,
