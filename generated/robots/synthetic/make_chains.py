@@ -16,6 +16,12 @@ bytes on every run):
     (``JointModelPrismaticUnaligned``), so both of Pinocchio's prismatic kinds are covered;
     each joint kind sits on a body moved by the other kind. Its Pinocchio fixtures are
     ``chain_rp.pinocchio_fixtures.json`` (written by ``../fixtures.py chain_rp``).
+``chain_N_95.lac`` for N = 2, 3, 4, 6, 7
+    the robot spec of controller (95) on ``chain_N.urdf``, written as ``../../specs/panda_95.lac``
+    is (``params standard within 50%``, per joint Coulomb and viscous friction in Zα and a
+    Stribeck part as a ``nonlinear`` term, the Panda's gains and ε, the first N of its per-joint
+    tuning and friction), so that the scaling benchmark (``../../scaling/``) compares like with
+    like across N and with the Panda.
 
 Construction (what makes the chains "realistic" and "varied"):
 
@@ -98,6 +104,19 @@ RP = [
 ]
 
 TOOL = dict(mass=0.2, xyz=(0.0, 0.0, 0.04), width=0.05)
+
+# Per joint k of the master arm, for the specs: K_D, true Coulomb and viscous friction, true
+# Stribeck excess d = F_s − F_c, and the desired q_d,k(t) = offset + amplitude·(1 − cos t)
+# (within the joint limits). The Panda's values (`panda_95.lac`) joint by joint.
+SPEC_JOINTS = [
+    dict(kd=20, fc=0.5, fv=0.2, d=0.3, offset=0.0, amplitude=0.4),
+    dict(kd=20, fc=0.5, fv=0.2, d=0.3, offset=-0.3, amplitude=0.3),
+    dict(kd=20, fc=0.5, fv=0.2, d=0.3, offset=0.0, amplitude=0.3),
+    dict(kd=20, fc=0.5, fv=0.2, d=0.3, offset=-1.0, amplitude=0.4),
+    dict(kd=10, fc=0.3, fv=0.1, d=0.2, offset=0.0, amplitude=0.3),
+    dict(kd=10, fc=0.3, fv=0.1, d=0.2, offset=1.0, amplitude=-0.3),
+    dict(kd=5, fc=0.2, fv=0.05, d=0.1, offset=0.5, amplitude=0.4),
+]
 
 
 def num(x):
@@ -205,6 +224,60 @@ def urdf(name, joints, comment):
     return "".join(out)
 
 
+def wrap(head, items, indent, width=100):
+    """`head` then the comma-separated `items`, lines broken before `width`, continuation lines
+    indented by `indent` spaces; ends with ";"."""
+    lines, line = [], head
+    for k, item in enumerate(items):
+        piece = item + ("," if k + 1 < len(items) else ";")
+        if len(line) + 1 + len(piece) > width and line.strip():
+            lines.append(line.rstrip())
+            line = " " * indent
+        line += (" " if line.strip() and not line.endswith((" ", "[")) else "") + piece
+    lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def spec(n):
+    """The robot spec of controller (95) on chain_n.urdf."""
+    joints = SPEC_JOINTS[:n]
+    ks = range(1, n + 1)
+    name = f"Chain{n}Smooth"
+    out = [f"/// Synthetic {n}-joint chain (`chain_{n}.urdf`, written by make_chains.py) with controller\n",
+           "/// (95), as `generated/specs/panda_95.lac` is: the scaling benchmark's spec for n = "
+           f"{n}.\n",
+           "/// Written by make_chains.py (deterministic); do not edit.\n",
+           f"pub robot {name} {{\n",
+           f'    urdf "chain_{n}.urdf"\n',
+           wrap("        joints [", [f"joint_{k}" for k in ks], 16)[:-2] + "];\n",
+           "    params standard within 50%;\n"]
+    out.append(wrap("    alpha", [f"fc{k}, fv{k}" for k in ks], 10))
+    out.append(wrap("    friction [", [f"fc{k} * sgn(dq{k}) + fv{k} * dq{k}" for k in ks], 14)[:-2]
+               + "];\n")
+    out.append(wrap("    theta", [f"d{k} >= 0, w{k} >= 0" for k in ks], 10))
+    for k in ks:
+        out.append(f"    nonlinear {k}: [d{k}] * [sgn(dq{k}) * exp(-dq{k}^2 * w{k})] "
+                   f"bounds g: [{{d{k}: 1}}], h: [{{w{k}: dq{k}^2}}], hbar: 1;\n")
+    out.append(f"    lambda [{', '.join('5' for _ in ks)}];\n")
+    out.append(f"    kd [{', '.join(str(j['kd']) for j in joints)}];\n")
+    out.append("    gains a [2], alpha [3], beta [20];\n")
+    out.append(f"    law smooth(eps = [{', '.join('0.05' for _ in ks)}]);\n")
+    truth = [f"fc{k} = {num(j['fc'])}, fv{k} = {num(j['fv'])}" for k, j in zip(ks, joints)]
+    truth += [f"d{k} = {num(j['d'])}, w{k} = 100" for k, j in zip(ks, joints)]
+    out.append(wrap("    truth", truth, 8))
+
+    def desired(k, j):
+        a = j["amplitude"]
+        wave = f"{num(abs(a))} * (1 - cos(t))"
+        if j["offset"] == 0:
+            return f"q{k} = {wave}" if a > 0 else f"q{k} = -{wave}"
+        return f"q{k} = {num(j['offset'])} {'+' if a > 0 else '-'} {wave}"
+
+    out.append(wrap("    desired", [desired(k, j) for k, j in zip(ks, joints)], 8))
+    out.append("}\n")
+    return "".join(out)
+
+
 def main():
     for n in SIZES:
         path = os.path.join(HERE, f"chain_{n}.urdf")
@@ -214,6 +287,11 @@ def main():
         with open(path, "w") as f:
             f.write(text)
         print(f"{os.path.relpath(path)}: {n} revolute joints, {len(text)} bytes")
+        path = os.path.join(HERE, f"chain_{n}_95.lac")
+        text = spec(n)
+        with open(path, "w") as f:
+            f.write(text)
+        print(f"{os.path.relpath(path)}: controller (95), {len(text)} bytes")
     path = os.path.join(HERE, "chain_rp.urdf")
     text = urdf("chain_rp", RP, "Synthetic revolute-prismatic-revolute-prismatic chain, "
                 "with a fixed tool.")
