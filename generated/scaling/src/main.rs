@@ -6,7 +6,7 @@
 //!
 //! 1. builds `lipgen` (`cargo build --release --features cli --bin lipgen` in the repository);
 //! 2. per arm of `lac_scaling::ROBOTS`: times `lipgen generate SPEC -o FILE` (`--repeats` runs,
-//!    the median kept), measures the Rust's bytes, the `let`s of its `step` and, with
+//!    the median kept), measures the Rust's bytes, the temporaries of its `step` and, with
 //!    `lipgen generate --lang c`, the C's bytes (header and source);
 //! 3. runs the criterion benchmark `benches/step.rs` (`cargo bench --bench step`, the
 //!    arguments after a second `--` passed to criterion), unless `--no-bench`, and reads its
@@ -99,7 +99,7 @@ struct Measured {
     generate_c_s: f64,
     rust_bytes: usize,
     c_bytes: usize,
-    step_lets: Option<usize>,
+    step_temporaries: Option<usize>,
     step_ns: Option<(f64, f64)>,
     pinocchio: Option<Pinocchio>,
 }
@@ -296,7 +296,7 @@ fn measure_generation(
         generate_c_s,
         rust_bytes: code.len(),
         c_bytes,
-        step_lets: step_lets(&code),
+        step_temporaries: step_temporaries(&code),
         step_ns: None,
         pinocchio: None,
     })
@@ -308,14 +308,22 @@ fn estimates(code: &str) -> Option<usize> {
     code[at..].split(']').next()?.trim().parse().ok()
 }
 
-/// The `let` statements of the emitted `pub fn step(`: the straight-line code of one sample.
-fn step_lets(code: &str) -> Option<usize> {
+/// The temporaries `t1`, `t2`, … of the emitted `pub fn step(`: one per IR node the straight-line
+/// code of a sample binds (a node used once is written in place and not counted).
+fn step_temporaries(code: &str) -> Option<usize> {
     let mut lines = code
         .lines()
         .skip_while(|l| !l.starts_with("    pub fn step("));
     lines.next()?;
-    let body = lines.take_while(|l| *l != "    }");
-    Some(body.filter(|l| l.trim_start().starts_with("let ")).count())
+    let names: std::collections::BTreeSet<&str> = lines
+        .take_while(|l| *l != "    }")
+        .flat_map(|l| l.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')))
+        .filter(|w| {
+            w.strip_prefix('t')
+                .is_some_and(|d| !d.is_empty() && d.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .collect();
+    Some(names.len())
 }
 
 /// criterion's (fastest sample, median) per step, in ns, from `dir/new/`.
@@ -382,7 +390,7 @@ const QUANTITIES: [(&str, Quantity); 9] = [
     ("generate_s_median", |m| Some(median(&m.generate_s))),
     ("rust_bytes", |m| Some(m.rust_bytes as f64)),
     ("c_bytes", |m| Some(m.c_bytes as f64)),
-    ("step_lets", |m| m.step_lets.map(|l| l as f64)),
+    ("step_temporaries", |m| m.step_temporaries.map(|l| l as f64)),
     ("estimates", |m| m.estimates.map(|e| e as f64)),
     ("pinocchio_regressor_ns_fastest", |m| {
         m.pinocchio.map(|p| p.regressor.0)
@@ -504,7 +512,7 @@ fn results_json(
                 "generate_c_s": m.generate_c_s,
                 "rust_bytes": m.rust_bytes,
                 "c_bytes": m.c_bytes,
-                "step_lets": m.step_lets,
+                "step_temporaries": m.step_temporaries,
                 "step_ns": m.step_ns.map(pair),
                 "pinocchio": m.pinocchio.map(|p| json!({
                     "rnea_ns": pair(p.rnea),
@@ -519,7 +527,7 @@ fn results_json(
         .collect();
     Ok(json!({
         "notes": {
-            "what": "controller (95) as emitted for each arm: the time of `lipgen generate` (release), the bytes of its Rust and of its C (header and source, `--lang c`), the `let`s of its `step`, and the ns per `step` (criterion, benches/step.rs: 256 samples in memory per iteration, dt = 1 ms, std's math), beside Pinocchio's rnea and computeJointTorqueRegressor from generated/robots/pinocchio_bench/timings.json",
+            "what": "controller (95) as emitted for each arm: the time of `lipgen generate` (release), the bytes of its Rust and of its C (header and source, `--lang c`), the temporaries of its `step`, and the ns per `step` (criterion, benches/step.rs: 256 samples in memory per iteration, dt = 1 ms, std's math), beside Pinocchio's rnea and computeJointTorqueRegressor from generated/robots/pinocchio_bench/timings.json",
             "command": "cargo run --release --manifest-path generated/scaling/Cargo.toml",
             "statistics": "generate_s.median: median of the runs (one run where the first took longer than 30 s); step_ns.median: criterion's median estimate per step; step_ns.fastest: criterion's fastest sample per step (the statistic of Pinocchio's 'fastest': the machine's speed, least disturbed by other load)",
             "pinocchio_variant": VARIANT,
@@ -553,7 +561,7 @@ fn fmt_ns(v: Option<f64>) -> String {
 /// The README's table and the exponents, as Markdown.
 fn table(measured: &[Measured], fits: &Fits) -> String {
     let mut out = String::from(
-        "| arm | n | estimates | `lipgen generate` [s] | Rust [kB] | C [kB] | `let`s in `step` \
+        "| arm | n | estimates | `lipgen generate` [s] | Rust [kB] | C [kB] | temporaries of `step` \
          | `step`, fastest [ns] | `step`, median [ns] | Pinocchio regressor [ns] \
          | Pinocchio rnea [ns] | `step` / regressor |\n\
          | --- | -: | -: | -: | -: | -: | -: | -: | -: | -: | -: | -: |\n",
@@ -579,7 +587,8 @@ fn table(measured: &[Measured], fits: &Fits) -> String {
             median(&m.generate_s),
             m.rust_bytes as f64 / 1000.0,
             m.c_bytes as f64 / 1000.0,
-            m.step_lets.map_or_else(|| "—".into(), |l| l.to_string()),
+            m.step_temporaries
+                .map_or_else(|| "—".into(), |l| l.to_string()),
             fmt_ns(fastest),
             fmt_ns(m.step_ns.map(|s| s.1)),
             fmt_ns(m.pinocchio.map(|p| p.regressor.0)),
@@ -589,14 +598,14 @@ fn table(measured: &[Measured], fits: &Fits) -> String {
     let e = |name| fmt_exp(exponent(fits, name));
     out += &format!(
         "\nGrowth over the synthetic chains (least squares on log-log): `step` {} (fastest), {} \
-         (median); `lipgen generate` {}; Rust {}, C {}; `let`s in `step` {}; Pinocchio's \
+         (median); `lipgen generate` {}; Rust {}, C {}; temporaries of `step` {}; Pinocchio's \
          regressor {}, rnea {} ({VARIANT}, fastest).",
         e("step_ns_fastest"),
         e("step_ns_median"),
         e("generate_s_median"),
         e("rust_bytes"),
         e("c_bytes"),
-        e("step_lets"),
+        e("step_temporaries"),
         e("pinocchio_regressor_ns_fastest"),
         e("pinocchio_rnea_ns_fastest"),
     );
@@ -741,10 +750,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_step_lets_are_those_of_step_alone() {
-        let code = "    pub fn rates() {\n        let a = 1;\n    }\n    pub fn step(\n        x: f64,\n    ) -> f64 {\n        let a = 1;\n        let (b, c) = (\n            a, a);\n        a\n    }\n    pub fn other() {\n        let z = 0;\n    }\n";
-        assert_eq!(step_lets(code), Some(2));
-        assert_eq!(step_lets("fn main() {}"), None);
+    fn the_temporaries_are_those_of_step_alone() {
+        let code = "    pub fn rates() {\n        let t9 = 1;\n    }\n    pub fn step(\n        x: f64,\n    ) -> f64 {\n        let t1 = tau1;\n        let (t2, t3) = (\n            t1, t1 * t10x);\n        t2 + t3\n    }\n    pub fn other() {\n        let t4 = 0;\n    }\n";
+        assert_eq!(step_temporaries(code), Some(3));
+        assert_eq!(step_temporaries("fn main() {}"), None);
         assert_eq!(
             estimates("pub const ESTIMATES: [&'static str; 98] = ["),
             Some(98)
