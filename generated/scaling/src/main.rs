@@ -715,7 +715,13 @@ fn draw(
             .margin(10)
             .x_label_area_size(35)
             .y_label_area_size(65)
-            .build_cartesian_2d((1.8f64..8.0).log_scale(), (lo..hi).log_scale())?;
+            .build_cartesian_2d(
+                // A log axis from 1.8 to 8 has no power of 10 to mark: mark the chains' n.
+                (1.8f64..8.0)
+                    .log_scale()
+                    .with_key_points(vec![2.0, 3.0, 4.0, 6.0, 7.0]),
+                (lo..hi).log_scale(),
+            )?;
         chart
             .configure_mesh()
             .x_desc("joints n")
