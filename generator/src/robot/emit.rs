@@ -764,14 +764,21 @@ pub fn law_text(c: &CompiledRobot) -> String {
         .iter()
         .map(|p| p.name.to_string())
         .collect();
-    let rows: Vec<String> = r.regressor.iter().map(|y| row(y)).collect();
-    if rows.iter().map(String::len).sum::<usize>() <= PRINTED_AT_MOST {
+    // Printed in full, a shared node is printed at every use: count the nodes so first (each
+    // prints as at least one character), so that a dense 7-joint Y is not written out to
+    // megabytes only to be summarised.
+    let entries: Vec<Id> = r.regressor.concat();
+    let rows: Vec<String> = if expanded_size(&r.graph, &entries) <= PRINTED_AT_MOST as u64 {
+        r.regressor.iter().map(|y| row(y)).collect()
+    } else {
+        Vec::new()
+    };
+    if !rows.is_empty() && rows.iter().map(String::len).sum::<usize>() <= PRINTED_AT_MOST {
         let _ = writeln!(s, "Y = ∂(H·q̈r + C·q̇r + g)/∂({}):", a.join(", "));
         for y in &rows {
             let _ = writeln!(s, "  [{y}]");
         }
     } else {
-        let entries: Vec<Id> = r.regressor.concat();
         let nonzero = entries
             .iter()
             .filter(|&&y| r.graph.as_const(y) != Some(0.0))
@@ -840,4 +847,21 @@ fn base_text(b: &super::base::BaseSet, n: usize, beta: &[crate::model::Param]) -
         s.push('\n');
     }
     s
+}
+
+/// How many nodes `roots` have when every shared node is counted at each use (saturating).
+fn expanded_size(graph: &crate::ir::Graph, roots: &[Id]) -> u64 {
+    let Some(top) = roots.iter().map(|r| r.0).max() else {
+        return 0;
+    };
+    let mut size: Vec<u64> = Vec::with_capacity(top as usize + 1);
+    for node in &graph.nodes()[..=top as usize] {
+        let below = node
+            .children()
+            .fold(1u64, |acc, c| acc.saturating_add(size[c.0 as usize]));
+        size.push(below);
+    }
+    roots
+        .iter()
+        .fold(0u64, |acc, r| acc.saturating_add(size[r.0 as usize]))
 }
