@@ -29,6 +29,8 @@ pub type State<const N: usize> = [[f64; N]; 5];
 /// [`SAMPLES`] samples along a smooth path (q_d,i = 0.4 sin(t + i)), the tracking error
 /// q̃_i = 0.01 sin(1.3t + 0.7i) and its rate such that s = q̃' + 5q̃ sweeps through ±0.1: some
 /// samples inside (95)'s transition band (ε = 0.05), some outside, as a running loop's are.
+// The five signals of joint i are written together, as the formulas give them.
+#[allow(clippy::needless_range_loop)]
 pub fn states<const N: usize>() -> Vec<State<N>> {
     (0..SAMPLES)
         .map(|k| {
@@ -77,9 +79,37 @@ pub fn loglog_fit(points: &[(f64, f64)]) -> Option<(f64, f64)> {
     Some((k, my - k * mx))
 }
 
+/// The cost of each added joint: (y_{k+1} − y_k)/(x_{k+1} − x_k) between consecutive points
+/// in x's order. Linear growth with an offset, y = a + b·x, gives b throughout, where a log-log
+/// slope over small x reads more than 1 (a < 0: the first joints cost less, their parents'
+/// motion being zero or about one axis).
+pub fn increments(points: &[(f64, f64)]) -> Vec<f64> {
+    let mut p = points.to_vec();
+    p.sort_by(|a, b| a.0.total_cmp(&b.0));
+    p.windows(2)
+        .filter(|w| w[1].0 > w[0].0)
+        .map(|w| (w[1].1 - w[0].1) / (w[1].0 - w[0].0))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_increments_of_a_line_are_its_slope() {
+        let pts: Vec<(f64, f64)> = [7.0, 2.0, 4.0, 3.0, 6.0]
+            .iter()
+            .map(|&n| (n, 80.0 * n - 110.0))
+            .collect();
+        let inc = increments(&pts);
+        assert_eq!(inc.len(), 4);
+        assert!(inc.iter().all(|d| (d - 80.0).abs() < 1e-12), "{inc:?}");
+        // The same line read on log-log axes: a slope well above 1.
+        let (k, _) = loglog_fit(&pts).unwrap();
+        assert!(k > 1.3, "{k}");
+        assert_eq!(increments(&[(2.0, 1.0), (2.0, 3.0)]), Vec::<f64>::new());
+    }
 
     #[test]
     fn the_fit_recovers_a_power_law() {

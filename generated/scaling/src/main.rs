@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 use std::time::{Instant, SystemTime};
 
-use lac_scaling::{ROBOTS, Robot, SAMPLES, loglog_fit};
+use lac_scaling::{ROBOTS, Robot, SAMPLES, increments, loglog_fit};
 use plotters::prelude::*;
 use serde_json::{Value, json};
 
@@ -608,6 +608,32 @@ fn table(measured: &[Measured], fits: &Fits) -> String {
         e("step_temporaries"),
         e("pinocchio_regressor_ns_fastest"),
         e("pinocchio_rnea_ns_fastest"),
+    );
+    // What each added joint costs, chain to chain.
+    let per_joint = |name: &str| -> String {
+        let f = QUANTITIES.iter().find(|(n, _)| *n == name).map(|&(_, f)| f);
+        let pts: Vec<(f64, f64)> = measured
+            .iter()
+            .filter(|m| m.robot.synthetic)
+            .filter_map(|m| Some((m.robot.n as f64, f?(m)?)))
+            .collect();
+        let inc: Vec<String> = increments(&pts).iter().map(|d| format!("{d:.0}")).collect();
+        inc.join(", ")
+    };
+    let ns: Vec<String> = measured
+        .iter()
+        .filter(|m| m.robot.synthetic)
+        .map(|m| m.robot.n.to_string())
+        .collect();
+    out += &format!(
+        "\n\nPer added joint (the difference between consecutive chains over their \
+         difference in n, n = {}): `step` {} ns (fastest); temporaries of `step` {}; \
+         Pinocchio's regressor {} ns, rnea {} ns.",
+        ns.join(" → "),
+        per_joint("step_ns_fastest"),
+        per_joint("step_temporaries"),
+        per_joint("pinocchio_regressor_ns_fastest"),
+        per_joint("pinocchio_rnea_ns_fastest"),
     );
     out
 }
