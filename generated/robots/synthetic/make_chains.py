@@ -9,6 +9,9 @@ bytes on every run):
     plus a fixed ``tool`` link on link N (so every chain also exercises the folding of a fixed
     joint). chain_N is therefore a prefix of chain_7, except that the tool's 0.2 kg is folded
     into link N instead of link 7: the scaling in N compares like with like.
+``chain_N.urdf`` for N = 10, 13, 16
+    the first N revolute joints of ``LONG``: the master arm followed by its joints 2–7 again,
+    each repeat smaller and lighter, for the step's growth past n = 7 (no Pinocchio timings).
 ``chain_rp.urdf``
     a 4-joint revolute–prismatic–revolute–prismatic chain (``RP`` below) with a fixed tool.
     The first prismatic joint (joint_2) slides along its frame's x axis (Pinocchio builds a
@@ -16,7 +19,7 @@ bytes on every run):
     (``JointModelPrismaticUnaligned``), so both of Pinocchio's prismatic kinds are covered;
     each joint kind sits on a body moved by the other kind. Its Pinocchio fixtures are
     ``chain_rp.pinocchio_fixtures.json`` (written by ``../fixtures.py chain_rp``).
-``chain_N_95.lac`` for N = 2, 3, 4, 6, 7
+``chain_N_95.lac`` for N = 2, 3, 4, 6, 7, 10, 13, 16
     the robot spec of controller (95) on ``chain_N.urdf``, written as ``../../specs/panda_95.lac``
     is (``params standard within 50%``, per joint Coulomb and viscous friction in Zα and a
     Stribeck part as a ``nonlinear`` term, the Panda's gains and ε, the first N of its per-joint
@@ -83,6 +86,26 @@ MASTER = [
 ]
 SIZES = [2, 3, 4, 6, 7]
 
+# Longer chains, for the step's growth past n = 7 (Pinocchio's timings cover only SIZES):
+# prefixes of LONG, which is MASTER followed by its joints 2–7 again and again, each repeat
+# at 0.8 of the length and 0.6 of the mass of the one it copies (a snake-like arm whose
+# outer links get lighter, as an arm's do).
+LONG_SIZES = [10, 13, 16]
+
+
+def _repeat(j, k):
+    c = dict(j)
+    scale = 0.8 ** (1 + (k - 7) // 6)
+    c["xyz"] = tuple(scale * x for x in j["xyz"])
+    c["length"] = scale * j["length"]
+    c["width"] = scale * j["width"]
+    c["offset"] = tuple(scale * x for x in j["offset"])
+    c["mass"] = (0.6 ** (1 + (k - 7) // 6)) * j["mass"]
+    return c
+
+
+LONG = MASTER + [_repeat(MASTER[1 + (k - 7) % 6], k) for k in range(7, 16)]
+
 # The revolute–prismatic–revolute–prismatic chain.
 RP = [
     dict(kind="revolute", xyz=(0.0, 0.0, 0.25), rpy=(0.0, 0.0, 0.0), axis=(0, 0, 1),
@@ -116,6 +139,10 @@ SPEC_JOINTS = [
     dict(kd=10, fc=0.3, fv=0.1, d=0.2, offset=0.0, amplitude=0.3),
     dict(kd=10, fc=0.3, fv=0.1, d=0.2, offset=1.0, amplitude=-0.3),
     dict(kd=5, fc=0.2, fv=0.05, d=0.1, offset=0.5, amplitude=0.4),
+]
+# Joints 8–16 of LONG: the trajectories of the joints they copy, the wrist's gain and friction.
+SPEC_JOINTS_LONG = SPEC_JOINTS + [
+    dict(SPEC_JOINTS[1 + (k - 7) % 6], kd=5, fc=0.2, fv=0.05, d=0.1) for k in range(7, 16)
 ]
 
 
@@ -240,7 +267,7 @@ def wrap(head, items, indent, width=100):
 
 def spec(n):
     """The robot spec of controller (95) on chain_n.urdf."""
-    joints = SPEC_JOINTS[:n]
+    joints = SPEC_JOINTS_LONG[:n]
     ks = range(1, n + 1)
     name = f"Chain{n}Smooth"
     out = [f"/// Synthetic {n}-joint chain (`chain_{n}.urdf`, written by make_chains.py) with controller\n",
@@ -279,11 +306,15 @@ def spec(n):
 
 
 def main():
-    for n in SIZES:
+    for n in SIZES + LONG_SIZES:
         path = os.path.join(HERE, f"chain_{n}.urdf")
-        text = urdf(f"chain_{n}", MASTER[:n],
-                    f"Synthetic {n}-joint revolute chain: the first {n} joints of the "
+        if n <= len(MASTER):
+            what = (f"Synthetic {n}-joint revolute chain: the first {n} joints of the "
                     f"7-joint master arm, with a fixed tool.")
+        else:
+            what = (f"Synthetic {n}-joint revolute chain: the 7-joint master arm and its joints "
+                    f"2-7 repeated, smaller and lighter, with a fixed tool.")
+        text = urdf(f"chain_{n}", LONG[:n], what)
         with open(path, "w") as f:
             f.write(text)
         print(f"{os.path.relpath(path)}: {n} revolute joints, {len(text)} bytes")

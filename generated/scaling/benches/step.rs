@@ -1,5 +1,5 @@
 //! One `step` of controller (95) as emitted now (the build script generates it from the specs)
-//! for each arm of `lac_scaling::ROBOTS`: the synthetic chains of 2, 3, 4, 6, 7 joints, the UR5
+//! for each arm of `lac_scaling::ROBOTS`: the synthetic chains of 2, 3, 4, 6, 7, 10, 13, 16 joints, the UR5
 //! and the Panda. Each iteration runs the 256 samples of `lac_scaling::states`, held in memory,
 //! through one controller (its estimates carried from sample to sample, dt = 1 ms), as
 //! `generated/peers/benches/peers.rs` does. `src/main.rs` reads criterion's results; run it, or
@@ -44,6 +44,9 @@ arms! {
     chain_4_95::Chain4Smooth, 4;
     chain_6_95::Chain6Smooth, 6;
     chain_7_95::Chain7Smooth, 7;
+    chain_10_95::Chain10Smooth, 10;
+    chain_13_95::Chain13Smooth, 13;
+    chain_16_95::Chain16Smooth, 16;
     ur5_95::Ur595, 6;
     panda_95::Panda95, 7;
 }

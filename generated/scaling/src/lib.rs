@@ -1,5 +1,5 @@
 //! The scaling benchmark of the robot controllers (issue 13): for the synthetic chains of
-//! n = 2, 3, 4, 6, 7 revolute joints and the vendored UR5 and Panda, controller (95) as the
+//! n = 2, 3, 4, 6, 7, 10, 13, 16 revolute joints and the vendored UR5 and Panda, controller (95) as the
 //! generator emits it now — its generation time, the size of its Rust and C, the temporaries of its
 //! `step` and the time of one `step` — against Pinocchio's `rnea` and
 //! `computeJointTorqueRegressor` (`generated/robots/pinocchio_bench/timings.json`).

@@ -404,12 +404,13 @@ fn fits(measured: &[Measured]) -> Fits {
     QUANTITIES
         .iter()
         .map(|&(name, f)| {
-            let pts: Option<Vec<(f64, f64)>> = measured
+            // Over the chains that have the quantity (Pinocchio's times stop at n = 7).
+            let pts: Vec<(f64, f64)> = measured
                 .iter()
                 .filter(|m| m.robot.synthetic)
-                .map(|m| Some((m.robot.n as f64, f(m)?)))
+                .filter_map(|m| Some((m.robot.n as f64, f(m)?)))
                 .collect();
-            (name, pts.and_then(|p| loglog_fit(&p)))
+            (name, loglog_fit(&pts))
         })
         .collect()
 }
@@ -532,7 +533,7 @@ fn results_json(
             "statistics": "generate_s.median: median of the runs (one run where the first took longer than 30 s); step_ns.median: criterion's median estimate per step; step_ns.fastest: criterion's fastest sample per step (the statistic of Pinocchio's 'fastest': the machine's speed, least disturbed by other load)",
             "pinocchio_variant": VARIANT,
             "pinocchio_variant_note": "header-only, -O3, portable x86-64: the counterpart of a `cargo bench` without -C target-cpu=native (timings.json has 'native' and 'wheel' too)",
-            "exponents": "least-squares slope k of ln y on ln n over the synthetic chains (n = 2, 3, 4, 6, 7): y ∝ n^k",
+            "exponents": "least-squares slope k of ln y on ln n over the synthetic chains (n = 2, 3, 4, 6, 7, 10, 13, 16; Pinocchio's up to 7): y ∝ n^k",
             "tree": {
                 "commit": commit,
                 "uncommitted_changes": dirty,
@@ -625,6 +626,16 @@ fn table(measured: &[Measured], fits: &Fits) -> String {
         .filter(|m| m.robot.synthetic)
         .map(|m| m.robot.n.to_string())
         .collect();
+    // The slope once the first, cheaper joints are behind: over the chains from n = 6 on.
+    let tail: Vec<(f64, f64)> = measured
+        .iter()
+        .filter(|m| m.robot.synthetic && m.robot.n >= 6)
+        .filter_map(|m| Some((m.robot.n as f64, m.step_ns?.0)))
+        .collect();
+    out += &format!(
+        " Over the chains from n = 6 on: `step` {} (fastest).",
+        fmt_exp(loglog_fit(&tail).map(|(k, _)| k))
+    );
     out += &format!(
         "\n\nPer added joint (the difference between consecutive chains over their \
          difference in n, n = {}): `step` {} ns (fastest); temporaries of `step` {}; \
@@ -742,10 +753,10 @@ fn draw(
             .x_label_area_size(35)
             .y_label_area_size(65)
             .build_cartesian_2d(
-                // A log axis from 1.8 to 8 has no power of 10 to mark: mark the chains' n.
-                (1.8f64..8.0)
+                // A log axis from 1.8 to 18 has one power of 10 to mark: mark the chains' n.
+                (1.8f64..18.0)
                     .log_scale()
-                    .with_key_points(vec![2.0, 3.0, 4.0, 6.0, 7.0]),
+                    .with_key_points(vec![2.0, 3.0, 4.0, 6.0, 7.0, 10.0, 13.0, 16.0]),
                 (lo..hi).log_scale(),
             )?;
         chart

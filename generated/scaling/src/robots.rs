@@ -16,9 +16,9 @@ pub struct Robot {
     pub synthetic: bool,
 }
 
-/// The synthetic chains (prefixes of one 7-joint arm, `generated/robots/synthetic/`), then the
-/// vendored arms.
-pub const ROBOTS: [Robot; 7] = [
+/// The synthetic chains (prefixes of one 7-joint arm, then of that arm with its joints 2–7
+/// repeated: `generated/robots/synthetic/`), then the vendored arms.
+pub const ROBOTS: [Robot; 10] = [
     chain(
         "chain_2_95",
         "chain_2",
@@ -48,6 +48,24 @@ pub const ROBOTS: [Robot; 7] = [
         "chain_7",
         7,
         "generated/robots/synthetic/chain_7_95.lac",
+    ),
+    chain(
+        "chain_10_95",
+        "chain_10",
+        10,
+        "generated/robots/synthetic/chain_10_95.lac",
+    ),
+    chain(
+        "chain_13_95",
+        "chain_13",
+        13,
+        "generated/robots/synthetic/chain_13_95.lac",
+    ),
+    chain(
+        "chain_16_95",
+        "chain_16",
+        16,
+        "generated/robots/synthetic/chain_16_95.lac",
     ),
     Robot {
         stem: "ur5_95",
