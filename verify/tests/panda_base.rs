@@ -6,6 +6,7 @@
 use lac_generated::{panda_95::Panda95, panda_base_95::PandaBase95};
 use lac_generator::robot::base::BaseSet;
 use lac_runtime::Manipulator;
+use lac_verify::rng::Rng;
 use lac_verify::robot::{Hardware, pointwise, simulate};
 
 /// The base set the generator reduced the spec with.
@@ -17,13 +18,6 @@ fn base_set() -> BaseSet {
     let source = std::fs::read_to_string(file).expect("the spec");
     let c = lac_generator::robot::compile_str(file, &source).unwrap_or_else(|e| panic!("{e}"));
     c.robot.base.expect("`params base`")
-}
-
-fn unit(state: &mut u64) -> f64 {
-    *state ^= *state << 13;
-    *state ^= *state >> 7;
-    *state ^= *state << 17;
-    (*state >> 11) as f64 / (1u64 << 53) as f64
 }
 
 fn close(what: &str, got: &[f64], want: &[f64]) {
@@ -45,10 +39,10 @@ fn the_base_law_is_the_standard_law_at_beta_of_pi() {
         PandaBase95::ESTIMATES.len(),
         Panda95::ESTIMATES.len() - (na - nb)
     );
-    let mut rng = 0x00BA_5E95_u64;
+    let mut rng = Rng::new(0x00BA_5E95);
     let (mut std, mut red) = (Panda95::new(), PandaBase95::new());
     for k in 0..300 {
-        let mut draw = |lo: f64, hi: f64| lo + (hi - lo) * unit(&mut rng);
+        let mut draw = |lo: f64, hi: f64| rng.uniform(lo, hi);
         let x: [[f64; 7]; 5] = std::array::from_fn(|_| std::array::from_fn(|_| draw(-1.5, 1.5)));
         // π̂ about the truth, the friction estimates anywhere.
         let mut e_std = std.estimates();

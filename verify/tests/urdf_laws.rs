@@ -6,6 +6,7 @@
 use lac_generator::eval::{Env, eval_many};
 use lac_generator::robot::{self, CompiledRobot};
 use lac_verify::arm::Arm;
+use lac_verify::rng::Rng;
 
 /// A checked-in spec of `arm` with its law line replaced (and `params` too, when given).
 fn variant(arm: &str, law: &str, params: Option<&str>) -> CompiledRobot {
@@ -32,13 +33,6 @@ fn variant(arm: &str, law: &str, params: Option<&str>) -> CompiledRobot {
     robot::compile_str(&file, &text).unwrap_or_else(|d| panic!("{d}"))
 }
 
-fn unit(state: &mut u64) -> f64 {
-    *state ^= *state << 13;
-    *state ^= *state >> 7;
-    *state ^= *state << 17;
-    (*state >> 11) as f64 / (1u64 << 53) as f64
-}
-
 /// At 100 random states: (97)'s τ at â = a, α̂ = α against the model's H, C, g and Zα.
 fn lp_is_the_model_at_the_truth(c: &CompiledRobot) {
     let r = &c.robot;
@@ -50,7 +44,7 @@ fn lp_is_the_model_at_the_truth(c: &CompiledRobot) {
         "every a and α has a truth"
     );
     assert_eq!(c.law.estimates.len(), est.len(), "(97): â and α̂ only");
-    let mut rng = 0x0097_0013_u64 ^ n as u64;
+    let mut rng = Rng::new(0x0097_0013 ^ n as u64);
     let mut scratch = Vec::new();
     let model: Vec<_> = r
         .inertia
@@ -62,7 +56,7 @@ fn lp_is_the_model_at_the_truth(c: &CompiledRobot) {
         .copied()
         .collect();
     for k in 0..100 {
-        let mut draw = |lo: f64, hi: f64| lo + (hi - lo) * unit(&mut rng);
+        let mut draw = |lo: f64, hi: f64| rng.uniform(lo, hi);
         let inputs: Vec<f64> = (0..5 * n).map(|_| draw(-1.5, 1.5)).collect();
         let (tau, _) = arm.law(&inputs, est, &mut scratch);
         let (q, dq) = (&inputs[..n], &inputs[n..2 * n]);

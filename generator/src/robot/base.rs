@@ -18,7 +18,7 @@
 use super::rnea::{self, Kinematics, PER_BODY, Rates};
 use super::urdf::Chain;
 use crate::eval::{Env, eval_many, unit_samples};
-use crate::ir::{Graph, Id, Var};
+use crate::ir::Graph;
 
 /// How many random states W stacks: n rows each, well above the 10 n columns.
 pub const STATES: usize = 40;
@@ -135,12 +135,11 @@ pub fn base_set(chain: &Chain) -> Result<BaseSet, String> {
 fn stacked(chain: &Chain) -> Vec<f64> {
     let n = chain.joints.len();
     let mut g = Graph::new();
-    let vars = |g: &mut Graph, k: usize| -> Vec<Id> {
-        (0..n)
-            .map(|i| g.var(Var::Signal((k * n + i) as u16)))
-            .collect()
-    };
-    let (q, dq, ddq) = (vars(&mut g, 0), vars(&mut g, 1), vars(&mut g, 2));
+    let (q, dq, ddq) = (
+        rnea::signals(&mut g, n, 0),
+        rnea::signals(&mut g, n, 1),
+        rnea::signals(&mut g, n, 2),
+    );
     let k = Kinematics::new(&mut g, chain, &q);
     let y = rnea::regressor(
         &mut g,

@@ -821,8 +821,7 @@ pub fn law_text(c: &CompiledRobot) -> String {
 /// What `params base` reduced: how many of the standard parameters are identifiable, how clear
 /// the rank was, and each β_j as its combination of them.
 fn base_text(b: &super::base::BaseSet, n: usize, beta: &[crate::model::Param]) -> String {
-    use super::rnea::{PARAMETER_NAMES, PER_BODY};
-    let name = |p: usize| format!("{}_{}", PARAMETER_NAMES[p % PER_BODY], p / PER_BODY + 1);
+    use super::rnea::{PER_BODY, standard_name as name};
     let mut s = format!(
         "base parameters: {} of the {} standard ones (Y at {} random states: a dependent column keeps at most {:.1e} of its norm, an independent one at least {:.1e}; tolerance {:e}):\n",
         b.kept.len(),

@@ -11,7 +11,7 @@ use proc_macro2::Span;
 use syn::Ident;
 
 use super::base::BaseSet;
-use super::rnea::{self, GRAVITY, Kinematics, PARAMETER_NAMES, PER_BODY, Rates};
+use super::rnea::{self, GRAVITY, Kinematics, PER_BODY, Rates};
 use super::syntax::UrdfDecl;
 use super::urdf::{Chain, Urdf};
 use crate::diag::Ctxt;
@@ -107,7 +107,7 @@ pub(super) fn standard(
     let mut params = Vec::new();
     let mut truth = Vec::new();
     for (k, joint) in chain.joints.iter().enumerate() {
-        for (name, &v) in PARAMETER_NAMES.iter().zip(&joint.parameters) {
+        for (j, &v) in joint.parameters.iter().enumerate() {
             let range = match within {
                 Some(p) => {
                     let w = p / 100.0 * v.abs() + SLACK * p / 100.0;
@@ -123,7 +123,7 @@ pub(super) fn standard(
             let (lo, hi) = range.inner();
             let init = 0.0f64.clamp(lo, hi);
             params.push(Param {
-                name: Ident::new(&format!("{name}_{}", k + 1), span),
+                name: Ident::new(&rnea::standard_name(PER_BODY * k + j), span),
                 range,
                 init,
                 gain: 1.0,
@@ -149,16 +149,11 @@ pub(super) struct Derived {
 
 pub(super) fn derive(chain: &Chain, base: Option<&BaseSet>, graph: &mut Graph) -> Derived {
     let n = chain.joints.len();
-    let signals = |g: &mut Graph, k: usize| -> Vec<Id> {
-        (0..n)
-            .map(|i| g.var(Var::Signal((k * n + i) as u16)))
-            .collect()
-    };
     let (q, dq, dqr, ddqr) = (
-        signals(graph, 0),
-        signals(graph, 1),
-        signals(graph, 5),
-        signals(graph, 6),
+        rnea::signals(graph, n, 0),
+        rnea::signals(graph, n, 1),
+        rnea::signals(graph, n, 5),
+        rnea::signals(graph, n, 6),
     );
     let k = Kinematics::new(graph, chain, &q);
     let regressor = rnea::regressor(

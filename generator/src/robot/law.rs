@@ -86,7 +86,6 @@ use crate::model::{EstimatorKind, Param};
 
 use super::lower::{Layer, Nonlinear, Robot, RobotLawKind};
 use super::rnea::{self, GRAVITY, Kinematics, Rates};
-use super::urdf::Chain;
 
 /// The derived robot law.
 #[derive(Clone, Debug)]
@@ -224,10 +223,7 @@ pub fn derive(robot: &mut Robot) -> RobotLaw {
 fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
     let sliding = Sliding::new(g, robot);
     let layer = BoundaryLayer::new(g, robot, &sliding);
-    let operator = match (&robot.chain, robot.estimator) {
-        (Some(chain), EstimatorKind::Full) => Some(Operator::new(g, chain, robot, &layer)),
-        _ => None,
-    };
+    let operator = Operator::new(g, robot, &layer);
     // The entries of Y, for a law that needs them (written models, row maxima).
     let y = match operator {
         Some(_) => Vec::new(),
@@ -793,16 +789,17 @@ struct Operator {
 }
 
 impl Operator {
-    fn new(g: &mut Graph, chain: &Chain, robot: &Robot, layer: &BoundaryLayer) -> Operator {
+    /// The operator of a URDF robot with the full estimator; `None` for a written robot or the
+    /// scalar estimator, whose law takes Y's entries.
+    fn new(g: &mut Graph, robot: &Robot, layer: &BoundaryLayer) -> Option<Operator> {
+        let chain = robot.chain.as_ref()?;
+        if robot.estimator != EstimatorKind::Full {
+            return None;
+        }
         let n = chain.joints.len();
-        let signals = |g: &mut Graph, k: usize| -> Vec<Id> {
-            (0..n)
-                .map(|i| g.var(Var::Signal((k * n + i) as u16)))
-                .collect()
-        };
-        let q = signals(g, 0);
-        let dq = signals(g, 1);
-        Operator {
+        let q = rnea::signals(g, n, 0);
+        let dq = rnea::signals(g, n, 1);
+        Some(Operator {
             kinematics: Kinematics::new(g, chain, &q),
             dq,
             dqr: layer.qrd_eps.clone(),
@@ -811,7 +808,7 @@ impl Operator {
                 Some(b) => b.kept.clone(),
                 None => (0..rnea::PER_BODY * n).collect(),
             },
-        }
+        })
     }
 
     /// π with a_j = `x[j]` at its standard parameter and 0 elsewhere.

@@ -20,7 +20,7 @@
 use std::collections::BTreeMap;
 
 use super::urdf::{Chain, JointKind, Mat3, Vec3};
-use crate::ir::{Fun, Graph, Id};
+use crate::ir::{Fun, Graph, Id, Var};
 
 /// Standard gravity along −z of the root link's frame (Pinocchio's default), m/s².
 pub const GRAVITY: Vec3 = [0.0, 0.0, -9.81];
@@ -32,6 +32,11 @@ pub const PER_BODY: usize = 10;
 pub const PARAMETER_NAMES: [&str; PER_BODY] = [
     "m", "hx", "hy", "hz", "ixx", "ixy", "iyy", "ixz", "iyz", "izz",
 ];
+
+/// The name of standard parameter `p` (= 10 i + k): `m_1`, `hx_1`, …, `izz_n`, joint i + 1's.
+pub fn standard_name(p: usize) -> String {
+    format!("{}_{}", PARAMETER_NAMES[p % PER_BODY], p / PER_BODY + 1)
+}
 
 /// A scalar linear in π: parameter index → coefficient.
 type Lin = BTreeMap<u16, Id>;
@@ -163,6 +168,14 @@ impl Kinematics {
             out
         })
     }
+}
+
+/// The robot's variables of block `k`, Signal(k n + i) for joints i = 0 … n − 1: q (k = 0), q̇
+/// (1), the placeholders q̇_r (5) and q̈_r (6) (`lower::Robot`'s layout).
+pub fn signals(g: &mut Graph, n: usize, k: usize) -> Vec<Id> {
+    (0..n)
+        .map(|i| g.var(Var::Signal((k * n + i) as u16)))
+        .collect()
 }
 
 /// The rates one recursion runs with.
