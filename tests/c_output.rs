@@ -22,7 +22,7 @@ use lac_verify::rng::Rng;
 /// them as macros.
 fn harness(stem: &str, c: &lac_generator::Compiled, fixed: bool) -> String {
     let ty = c.model.name.to_string();
-    let prefix = lac_generator::emit_c::snake(&ty);
+    let prefix = lac_generator::emit::c::snake(&ty);
     let r = match c.model.real {
         lac_generator::model::Real::F64 => "double",
         lac_generator::model::Real::F32 => "float",
@@ -46,7 +46,7 @@ fn harness(stem: &str, c: &lac_generator::Compiled, fixed: bool) -> String {
     } else {
         let _ = writeln!(s, "    c.limit = ({r})limit;");
         for est in &c.law.estimates {
-            let g = lac_generator::emit::gain_name(&est.field);
+            let g = lac_generator::emit::rust::gain_name(&est.field);
             let _ = writeln!(s, "    c.{g} = c.{g} * ({r})scale;");
         }
     }
@@ -295,7 +295,7 @@ c_matches_rust! {
 /// it, s, s̄ and V.
 fn robot_harness(stem: &str, c: &lac_generator::robot::CompiledRobot) -> String {
     let ty = c.robot.name.to_string();
-    let prefix = lac_generator::emit_c::snake(&ty);
+    let prefix = lac_generator::emit::c::snake(&ty);
     let (n, p, m) = (c.robot.n, c.robot.params.len(), c.law.estimates.len());
     let mut s = format!(
         "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double theta[{p}], limit, est[{m}], x[{}], dt, tau[{n}], r[{m}], s[{n}], sb[{n}];\n    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta[j]) != 1) return 1; }}\n    if (scanf(\"%lf\", &limit) != 1) return 1;\n    c.limit = limit;\n    for (int k = 0; k < {m}; k++) {{ if (scanf(\"%lf\", &est[k]) != 1) return 1; }}\n",

@@ -10,7 +10,7 @@
 //!
 //! and in the crate, `include!(concat!(env!("OUT_DIR"), "/shaft.rs"));`. Each spec `x.lac`
 //! becomes `x.rs` in the output directory — and with [`Builder::c_output`] also `x.h` and
-//! `x.c`, the C99 of the spec ([`crate::emit_c`], [`crate::robot::emit_c`]) for a `cc` build
+//! `x.c`, the C99 of the spec ([`crate::emit::c`], [`crate::robot::emit_c`]) for a `cc` build
 //! next to it (`x.h` alone, everything `static inline`, with [`Builder::c_header_only`]); Cargo
 //! reruns the build when a spec changes; a spec with mistakes fails the build with
 //! a rustc-style error for every one of them (` --> file:line:col`, the line, a caret).

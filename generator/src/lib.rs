@@ -22,28 +22,16 @@
 //! assert!(out.code.contains("pub struct StribeckShaft"));
 //! ```
 
-pub mod ast;
-pub mod auto;
 pub mod builder;
-pub mod check;
 pub mod diag;
-pub mod diff;
 pub mod emit;
-pub mod emit_c;
-pub mod eval;
-pub mod exact;
 pub mod ir;
 pub mod law;
 pub mod model;
 pub mod origin;
-pub mod plant;
-pub mod print;
-pub mod range;
-pub mod readable;
 pub mod robot;
 pub mod runtime_path;
-pub mod symbol;
-pub mod warn;
+pub mod syntax;
 
 use proc_macro2::TokenStream;
 
@@ -63,15 +51,15 @@ pub struct Compiled {
 /// parse → lower → check → derive, for tokens (the proc macro's input or a parsed file) of a
 /// controller; a robot spec is an error here (see [`robot::compile`]).
 pub fn compile(tokens: TokenStream) -> syn::Result<Compiled> {
-    let spec = ast::parse(tokens)?;
+    let spec = syntax::ast::parse(tokens)?;
     let mut cx = diag::Ctxt::new();
     let model = model::lower(spec, &mut cx);
     let Some(mut model) = model else {
         return Err(cx.check().expect_err("lowering failed without an error"));
     };
-    check::check(&mut model, &mut cx);
+    model::check::check(&mut model, &mut cx);
     if !cx.has_errors() {
-        plant::check(&mut model, &mut cx);
+        model::plant::check(&mut model, &mut cx);
     }
     cx.check()?;
     let law = law::derive(&mut model);
@@ -84,7 +72,7 @@ pub fn compile_str(file: &str, source: &str) -> Result<Compiled, Diagnostics> {
 }
 
 /// A spec's text as tokens (with line and column spans), or where it fails to tokenize.
-/// Brackets nested deeper than [`ast::MAX_DEPTH`] are refused here, at `line:col`.
+/// Brackets nested deeper than [`syntax::ast::MAX_DEPTH`] are refused here, at `line:col`.
 pub(crate) fn tokenize(file: &str, source: &str) -> Result<TokenStream, Diagnostics> {
     let tokens: TokenStream =
         source
@@ -97,7 +85,7 @@ pub(crate) fn tokenize(file: &str, source: &str) -> Result<TokenStream, Diagnost
                     syn::Error::new(e.span(), format!("cannot tokenize the spec: {e}")),
                 ),
             })?;
-    ast::check_nesting(&tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+    syntax::ast::check_nesting(&tokens).map_err(|e| Diagnostics::new(file, source, e))?;
     Ok(tokens)
 }
 
@@ -112,7 +100,7 @@ pub(crate) fn finish(
     let runtime = options.runtime.unwrap_or(runtime_path::DEFAULT);
     let body =
         runtime_path::rewrite_str(body, runtime).map_err(|e| Diagnostics::new(file, source, e))?;
-    let code = emit::format(&body).map_err(|e| {
+    let code = emit::rust::format(&body).map_err(|e| {
         Diagnostics::new(
             file,
             source,
@@ -169,14 +157,14 @@ pub fn generate_str(file: &str, source: &str) -> Result<Generated, Diagnostics> 
 /// [`generate_str`] with overrides.
 pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Generated, Diagnostics> {
     let tokens = tokenize(file, source)?;
-    if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
+    if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Robot) {
         return robot::emit::generate_with(file, source, options);
     }
     let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    let body = emit::emit(
+    let body = emit::rust::emit(
         &c.model,
         &c.law,
         &origin::tagged(file, source),
@@ -186,7 +174,7 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     let code = finish(file, source, &body, options)?;
     Ok(Generated {
         code,
-        law: readable::law_text(&c.model, &c.law),
+        law: law::readable::law_text(&c.model, &c.law),
         name: c.model.name.to_string(),
     })
 }
@@ -199,14 +187,14 @@ pub fn generate_c(
     source: &str,
     options: Options,
     base: &str,
-) -> Result<emit_c::CSource, Diagnostics> {
+) -> Result<emit::c::CSource, Diagnostics> {
     let tokens = tokenize(file, source)?;
     let stem = std::path::Path::new(file).file_stem().map_or_else(
         || "controller".to_string(),
         |s| s.to_string_lossy().into_owned(),
     );
     let base = if base.is_empty() { stem.as_str() } else { base };
-    if ast::item_kind(&tokens) == Some(ast::ItemKind::Robot) {
+    if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Robot) {
         let c = robot::compile_in(tokens, &robot::spec_dir(file))
             .map_err(|e| Diagnostics::new(file, source, e))?;
         if options.fixed_tuning {
@@ -223,11 +211,11 @@ pub fn generate_c(
     if let Some(real) = options.real {
         c.model.real = real;
     }
-    let layout = emit_c::Layout {
+    let layout = emit::c::Layout {
         header_only: options.c_header_only,
         fixed: options.fixed_tuning,
     };
-    emit_c::emit(&c.model, &c.law, source.trim(), base, layout)
+    emit::c::emit(&c.model, &c.law, source.trim(), base, layout)
         .map_err(|e| Diagnostics::new(file, source, e))
 }
 
@@ -235,9 +223,9 @@ pub fn generate_c(
 /// for a robot spec or one that does not compile (its errors say more).
 pub fn warnings_str(file: &str, source: &str) -> Vec<String> {
     match tokenize(file, source) {
-        Ok(tokens) if ast::item_kind(&tokens) != Some(ast::ItemKind::Robot) => {
+        Ok(tokens) if syntax::ast::item_kind(&tokens) != Some(syntax::ast::ItemKind::Robot) => {
             match compile(tokens) {
-                Ok(c) => warn::warnings(&c.model, &c.law)
+                Ok(c) => law::warn::warnings(&c.model, &c.law)
                     .iter()
                     .map(|w| w.render(file))
                     .collect(),
@@ -278,15 +266,15 @@ pub fn expand_in(tokens: TokenStream, runtime: &str) -> TokenStream {
 
 /// The controller's items, every token with a mixed-site span, or every error.
 fn expand_items(tokens: TokenStream) -> TokenStream {
-    if let Err(e) = ast::check_nesting(&tokens) {
+    if let Err(e) = syntax::ast::check_nesting(&tokens) {
         return e.to_compile_error();
     }
     let text = origin::of_tokens(&tokens);
-    let body = match ast::item_kind(&tokens) {
-        Some(ast::ItemKind::Robot) => {
+    let body = match syntax::ast::item_kind(&tokens) {
+        Some(syntax::ast::ItemKind::Robot) => {
             robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))
         }
-        _ => compile(tokens).and_then(|c| emit::emit(&c.model, &c.law, &text, false)),
+        _ => compile(tokens).and_then(|c| emit::rust::emit(&c.model, &c.law, &text, false)),
     };
     match body {
         Ok(body) => match body.parse::<TokenStream>() {

@@ -3,7 +3,7 @@
 
 mod pinocchio;
 
-use lac_generator::eval::{Env, eval_many, unit_samples};
+use lac_generator::ir::eval::{Env, eval_many, unit_samples};
 use lac_generator::ir::{Graph, Var};
 use lac_generator::robot::base::base_set;
 use lac_generator::robot::rnea::{self, GRAVITY, Kinematics, PER_BODY, Rates};

@@ -188,10 +188,10 @@ fn the_joined_estimate_has_the_law_of_one_term_with_phi_summed() {
             .collect::<Vec<_>>()
     );
     let at = |c: &lac_generator::Compiled, id, v: f64, e: f64| {
-        lac_generator::eval::eval(
+        lac_generator::ir::eval::eval(
             &c.model.graph,
             id,
-            &lac_generator::eval::Env {
+            &lac_generator::ir::eval::Env {
                 signals: &[v],
                 error: e,
                 params: &[0.15, 2.0],

@@ -54,13 +54,13 @@ fn a_long_sum_means_what_it_says() {
     let lac_generator::model::TermModel::Linear { f, .. } = &c.model.terms[0].kind else {
         panic!("a linear term")
     };
-    let env = lac_generator::eval::Env {
+    let env = lac_generator::ir::eval::Env {
         signals: &[2.0],
         params: &[3.0],
         ..Default::default()
     };
     assert_eq!(
-        lac_generator::eval::eval(&c.model.graph, *f, &env),
+        lac_generator::ir::eval::eval(&c.model.graph, *f, &env),
         3.0 * 819.0 * 2.0
     );
 }

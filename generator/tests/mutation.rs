@@ -1366,7 +1366,7 @@ fn the_uncompilable_robot_inputs_are_errors_at_the_offending_token() {
 /// ((√3−1)ε)² just within f64), and a friction weight and a q̈_d just within f64.
 #[test]
 fn robot_specs_at_the_edges_of_what_is_allowed_compile() {
-    let (lo, hi) = lac_generator::robot::law::Arc::eps_range();
+    let (lo, hi) = lac_generator::robot::arc::Arc::eps_range();
     let eps = format!("eps = [{lo:e}, {hi:e}]");
     let cases = [
         (

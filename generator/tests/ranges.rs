@@ -3,7 +3,7 @@
 //! ranges are located errors.
 
 use lac_generator::compile_str;
-use lac_generator::range::Range;
+use lac_generator::model::range::Range;
 
 /// A controller whose parameters `names` (declared by `params`) each enter one linear term.
 fn spec(params: &str, names: &[&str]) -> String {
@@ -200,7 +200,7 @@ fn the_law_follows_the_sign_of_the_range() {
 /// at the ranges' ends and inside, for each estimator.
 #[test]
 fn projection_boxes_contain_the_targets() {
-    use lac_generator::eval::{Env, eval};
+    use lac_generator::ir::eval::{Env, eval};
     for estimator in ["full", "scalar"] {
         let src = format!(
             "pub controller C {{ signals x; error e: rate 1;
@@ -213,7 +213,7 @@ fn projection_boxes_contain_the_targets() {
         let comp = compile_str("SPEC", &src).unwrap_or_else(|d| panic!("{d}"));
         let law = &comp.law;
         let ranges: Vec<Range> = comp.model.params.iter().map(|p| p.range).collect();
-        let mut next = lac_generator::eval::unit_samples(5);
+        let mut next = lac_generator::ir::eval::unit_samples(5);
         let mut bounded = 0;
         for _ in 0..4000 {
             let theta: Vec<f64> = ranges

@@ -3,7 +3,7 @@
 //! the joint torque regressor and H q̈_r + C q̇_r + g, at each fixture's 200 states, to 1e-10
 //! relative; and, at 1000 random states of their own, Y·π = H q̈_r + C q̇_r + g and Ḣ − 2C skew.
 
-use lac_generator::eval::{Env, eval_many, unit_samples};
+use lac_generator::ir::eval::{Env, eval_many, unit_samples};
 use lac_generator::ir::{Graph, Id, Var};
 use lac_generator::robot::rnea::{self, GRAVITY, Kinematics, Rates};
 use lac_generator::robot::urdf::Chain;

@@ -25,13 +25,13 @@ fn regressor_of_a_one_joint_arm() {
             }
         })
         .collect();
-    let env = lac_generator::eval::Env {
+    let env = lac_generator::ir::eval::Env {
         signals: &signals,
         ..Default::default()
     };
     let y: Vec<f64> = r.regressor[0]
         .iter()
-        .map(|&id| lac_generator::eval::eval(&r.graph, id, &env))
+        .map(|&id| lac_generator::ir::eval::eval(&r.graph, id, &env))
         .collect();
     assert_eq!(y, vec![2.0, 0.5f64.cos() * 2.0]);
     assert_eq!(c.law.estimates.len(), 2);

@@ -465,7 +465,7 @@ fn a_desired_trajectory_needs_two_derivatives_within_f64() {
 
 #[test]
 fn eps_must_keep_the_constants_of_the_smooth_law_within_f64() {
-    use lac_generator::robot::law::Arc;
+    use lac_generator::robot::arc::Arc;
     let (lo, hi) = Arc::eps_range();
     // The range is exact: its ends fit, the next numbers out do not.
     assert!(Arc::new(lo).fits() && Arc::new(hi).fits(), "{lo:e} {hi:e}");
@@ -545,7 +545,7 @@ fn a_controller_with_a_signal_named_robot_is_a_controller() {
 
 #[test]
 fn the_item_keyword_decides_after_docs_and_visibility() {
-    use lac_generator::ast::{ItemKind, item_kind};
+    use lac_generator::syntax::ast::{ItemKind, item_kind};
     let kind = |s: &str| item_kind(&s.parse().unwrap());
     assert_eq!(
         kind("/// a controller\npub(crate) robot R {}"),
@@ -671,7 +671,7 @@ fn lexing_deep_text_does_not_overflow() {
     let text = format!("{}{}", "(".repeat(200_000), ")".repeat(200_000));
     let n = on_small_stack(move || {
         let tokens: proc_macro2::TokenStream = text.parse().unwrap();
-        let err = lac_generator::ast::check_nesting(&tokens).unwrap_err();
+        let err = lac_generator::syntax::ast::check_nesting(&tokens).unwrap_err();
         (err.span().start().column, tokens.into_iter().count())
     });
     assert_eq!(n, (256, 1));

@@ -10,7 +10,7 @@ mod places;
 use std::path::PathBuf;
 
 use lac_generator::Diagnostics;
-use lac_generator::eval::{Env, eval_many};
+use lac_generator::ir::eval::{Env, eval_many};
 use lac_generator::robot::{self, CompiledRobot};
 use pinocchio::{fixtures, floats};
 use places::assert_message;

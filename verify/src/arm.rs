@@ -10,7 +10,7 @@
 // Matrices are indexed by joint, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
 
-use lac_generator::eval::{Env, Tape};
+use lac_generator::ir::eval::{Env, Tape};
 use lac_generator::robot::CompiledRobot;
 
 use crate::rng::Rng;

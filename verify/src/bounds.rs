@@ -4,10 +4,10 @@
 use std::fmt;
 
 use lac_generator::Compiled;
-use lac_generator::diff::derivative;
+use lac_generator::ir::diff::derivative;
+use lac_generator::ir::print::{Printer, Style};
 use lac_generator::ir::{Graph, Id, Var};
 use lac_generator::model::{Bound, Param, TermModel};
-use lac_generator::print::{Printer, Style};
 
 use crate::claim::claims;
 use crate::prove::{Budget, Verdict, check};

@@ -6,10 +6,10 @@
 //! number of parameters.
 
 use lac_generator::Compiled;
-use lac_generator::diff::derivative;
+use lac_generator::ir::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Var};
+use lac_generator::model::range::Range;
 use lac_generator::model::{Bound, Param, TermModel};
-use lac_generator::range::Range;
 
 pub use crate::robot_claims::robot_claims;
 use crate::side;
@@ -250,12 +250,12 @@ fn input_sign(pb: &mut Problem, b: Id, at: Location) -> Claim {
         .iter()
         .map(|d| d.map_or(0.0, |(lo, hi)| lo + (hi - lo) / 2.0))
         .collect();
-    let env = lac_generator::eval::Env {
+    let env = lac_generator::ir::eval::Env {
         signals: &mid,
         ..Default::default()
     };
     let zero = pb.graph.constant(0.0);
-    if lac_generator::eval::eval(&pb.graph, b, &env) < 0.0 {
+    if lac_generator::ir::eval::eval(&pb.graph, b, &env) < 0.0 {
         plain_strict("input: b(x) < 0".into(), "b(x) < 0".into(), at, b, zero)
     } else {
         plain_strict("input: b(x) > 0".into(), "0 < b(x)".into(), at, zero, b)

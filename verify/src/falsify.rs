@@ -3,8 +3,8 @@
 //! 10⁻⁴…10⁴ (signed where the sign is unknown, sometimes exactly 0), θ̄ near and far from θ;
 //! the best points are then refined locally. A hit is re-evaluated before it is reported.
 
-use lac_generator::eval::{Env, Tape, eval_many};
 use lac_generator::ir::Id;
+use lac_generator::ir::eval::{Env, Tape, eval_many};
 
 use crate::claim::{Claim, ParamDomain, Problem};
 use crate::interval::{self, Boxed, Interval};

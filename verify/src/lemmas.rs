@@ -17,7 +17,7 @@
 //! Tolerance: 1e-9 relative to the magnitudes compared, plus 1e-12.
 
 use lac_generator::model::TermModel;
-use lac_generator::range::Range;
+use lac_generator::model::range::Range;
 use lac_runtime::{Controller, Terms};
 use proptest::collection::vec;
 use proptest::prelude::*;

@@ -11,7 +11,7 @@
 //! Euler jump of the estimates, accounted for per sample), k·∫ē² must not exceed V(0) − V(T),
 //! and e must enter |e| ≤ ε (smooth law) or |e| ≤ |e(0)|/100 (sign law).
 
-use lac_generator::range::Range;
+use lac_generator::model::range::Range;
 use lac_runtime::Controller;
 
 use crate::rng::Rng;

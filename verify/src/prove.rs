@@ -168,8 +168,11 @@ fn bounded(pb: &Problem, claim: &Claim) -> Option<String> {
         },
         other => format!("{other:?}"),
     };
-    let pr =
-        lac_generator::print::Printer::new(&pb.graph, lac_generator::print::Style::Math, &names);
+    let pr = lac_generator::ir::print::Printer::new(
+        &pb.graph,
+        lac_generator::ir::print::Style::Math,
+        &names,
+    );
     Some(format!("{} ≤ {}", pr.expr(claim.lhs), pr.expr(claim.rhs)))
 }
 

@@ -4,8 +4,8 @@
 //! one estimate). It shares only the parsed model with the generator, not the derived law or
 //! the emitted code, so comparing the two checks both.
 
-use lac_generator::eval::{Env, eval};
 use lac_generator::ir::Id;
+use lac_generator::ir::eval::{Env, eval};
 use lac_generator::model::{EstimatorKind, LawKind, Model, TermModel};
 
 /// The law at one point: u and θ̂' (in the generator's estimate order).

@@ -41,7 +41,7 @@
 
 use std::collections::HashMap;
 
-use lac_generator::diff::derivative;
+use lac_generator::ir::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 use lac_generator::robot::CompiledRobot;
 use lac_generator::robot::lower::{Robot, RobotLawKind};

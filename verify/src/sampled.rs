@@ -23,10 +23,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use lac_generator::Compiled;
-use lac_generator::eval::{Env, Tape};
+use lac_generator::ir::eval::{Env, Tape};
 use lac_generator::model::LawKind;
 use lac_generator::robot::CompiledRobot;
-use lac_generator::robot::law::Arc;
+use lac_generator::robot::arc::Arc;
 use lac_generator::robot::lower::RobotLawKind;
 
 use crate::arm::{self, ArmSetup};
@@ -261,7 +261,7 @@ pub fn check(spec: Spec, dt: f64, eps: Option<&[f64]>, opts: &Options) -> Result
 }
 
 /// θ_j moved by a factor in [0.5, 1.5] (a free parameter at 0 by ±0.5), kept inside Θ_j.
-fn perturb(range: &lac_generator::range::Range, t: f64, rng: &mut Rng) -> f64 {
+fn perturb(range: &lac_generator::model::range::Range, t: f64, rng: &mut Rng) -> f64 {
     let v = if t == 0.0 {
         rng.uniform(-0.5, 0.5)
     } else {

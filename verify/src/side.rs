@@ -2,7 +2,7 @@
 //!
 //! The derivative form ∀ξ: |∂f/∂θ_j(x, ξ)| ≤ L_j(x) implies the two-point bound only where
 //! f(x, ·) is continuous on every segment of Θ (and differentiable off a countable set, which
-//! holds for the smooth functions the derivative form admits: [`lac_generator::diff`] refuses
+//! holds for the smooth functions the derivative form admits: [`lac_generator::ir::diff`] refuses
 //! abs, min, max, sgn and sat of θ). f is continuous in θ_j wherever every θ_j-dependent
 //! denominator is non-zero, every θ_j-dependent ln argument is positive and every θ_j-dependent
 //! sqrt argument is non-negative; `x·(a−c)³/((a−c)²·|a−c|)` is x·sgn(a − c), a jump through
@@ -121,7 +121,7 @@ pub fn defined_at(g: &Graph, roots: &[Id], vals: &[Interval]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use lac_generator::eval::{Env, eval};
+    use lac_generator::ir::eval::{Env, eval};
 
     fn holds(g: &Graph, c: &Condition, x: f64) -> bool {
         let env = Env {

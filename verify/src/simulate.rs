@@ -4,7 +4,7 @@
 //! forward Euler, as the emitted `step` does.
 
 use lac_generator::Compiled;
-use lac_generator::eval::{Env, eval, eval_many};
+use lac_generator::ir::eval::{Env, eval, eval_many};
 use lac_generator::model::LawKind;
 
 /// The most samples a run may take (10⁸): beyond it a run takes minutes to hours; choose a

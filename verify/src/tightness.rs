@@ -2,10 +2,10 @@
 //! of the difference quotient where f is not smooth in θ_j), at a spread of x. A ratio of 1.0
 //! is tight; the median and the largest ratio over the x samples are reported.
 
-use lac_generator::diff::derivative;
-use lac_generator::eval::{Env, eval};
+use lac_generator::ir::diff::derivative;
+use lac_generator::ir::eval::{Env, eval};
 use lac_generator::ir::{Graph, Id, Var};
-use lac_generator::range::Range;
+use lac_generator::model::range::Range;
 
 use crate::rng::Rng;
 

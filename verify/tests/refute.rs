@@ -1,8 +1,8 @@
 //! Wrong bounds are refuted, each with a counterexample that violates the bound when the
 //! spec's own expressions are evaluated again in f64 at that point.
 
-use lac_generator::eval::{Env, eval};
 use lac_generator::ir::Id;
+use lac_generator::ir::eval::{Env, eval};
 use lac_generator::model::TermModel;
 use lac_verify::claim::{Norm, Problem, at_zero, claims, vector};
 use lac_verify::prove::{Budget, Counterexample, Outcome, check};

@@ -3,11 +3,11 @@
 //! that swapping the branches or flipping the comparison fails it. (The robot laws' c(s) of
 //! eq. 79 is built from it.)
 
-use lac_generator::diff::{NotSmooth, derivative};
-use lac_generator::eval::{Env, eval};
+use lac_generator::ir::diff::{NotSmooth, derivative};
+use lac_generator::ir::eval::{Env, eval};
+use lac_generator::ir::print::{Printer, Style};
 use lac_generator::ir::{Graph, Id, Var};
 use lac_generator::model::Real;
-use lac_generator::print::{Printer, Style};
 use lac_verify::interval::{Boxed, Interval, eval as enclose};
 use lac_verify::smt::{Answer, refute};
 
@@ -131,7 +131,7 @@ fn derived_bounds_take_the_larger_branch_and_refuse_a_moving_condition() {
     let c = lac_generator::compile_str("c.lac", spec).unwrap_or_else(|d| panic!("{d}"));
     let mut g = c.model.graph.clone();
     let ranges: Vec<_> = c.model.params.iter().map(|p| p.range).collect();
-    let cx = lac_generator::auto::Context {
+    let cx = lac_generator::model::auto::Context {
         ranges: &ranges,
         domains: &[Some((-2.0, 2.0))],
         params: &["a".to_string()],
@@ -141,7 +141,7 @@ fn derived_bounds_take_the_larger_branch_and_refuse_a_moving_condition() {
     let three = g.constant(3.0);
     let a3 = g.mul(three, th);
     let s = select_in_x(&mut g, th, a3);
-    let l = lac_generator::auto::lipschitz_bound(&mut g, s, 0, &cx).expect("a bound");
+    let l = lac_generator::model::auto::lipschitz_bound(&mut g, s, 0, &cx).expect("a bound");
     assert_eq!(
         at(&g, l, 0.0, 0.0),
         3.0,
@@ -151,7 +151,7 @@ fn derived_bounds_take_the_larger_branch_and_refuse_a_moving_condition() {
     let c = g.sub(th, one);
     let x = g.var(Var::Signal(0));
     let jumpy = g.select(c, x, th);
-    assert!(lac_generator::auto::lipschitz_bound(&mut g, jumpy, 0, &cx).is_err());
+    assert!(lac_generator::model::auto::lipschitz_bound(&mut g, jumpy, 0, &cx).is_err());
 }
 
 #[test]

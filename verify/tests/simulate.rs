@@ -2,7 +2,7 @@
 //! trajectory through the law's IR is the trajectory of the emitted controller.
 
 use lac_generated::stribeck_53::StribeckShaft;
-use lac_generator::eval::{Env, eval, eval_many};
+use lac_generator::ir::eval::{Env, eval, eval_many};
 use lac_verify::simulate::{Setup, simulate};
 
 #[test]

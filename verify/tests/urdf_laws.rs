@@ -3,7 +3,7 @@
 //! own (its O(n²) entries), on the Panda and the UR5, with standard and with base parameters;
 //! and the scalar estimator (89) derives for both arms.
 
-use lac_generator::eval::{Env, eval_many};
+use lac_generator::ir::eval::{Env, eval_many};
 use lac_generator::robot::{self, CompiledRobot};
 use lac_verify::arm::Arm;
 use lac_verify::rng::Rng;

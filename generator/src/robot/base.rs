@@ -17,8 +17,8 @@
 
 use super::rnea::{self, Kinematics, PER_BODY, Rates};
 use super::urdf::Chain;
-use crate::eval::{Env, eval_many, unit_samples};
 use crate::ir::Graph;
+use crate::ir::eval::{Env, eval_many, unit_samples};
 
 /// How many random states W stacks: n rows each, well above the 10 n columns.
 pub const STATES: usize = 40;

@@ -9,10 +9,10 @@
 //! mistake of the spec, reported at the first offending name of each expression, with what the
 //! item may depend on.
 
-use crate::ast::Expr;
 use crate::diag::Ctxt;
 use crate::ir::Var;
 use crate::model::{Resolved, Scope};
+use crate::syntax::ast::Expr;
 
 /// The kinds of variable a robot's expressions can name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

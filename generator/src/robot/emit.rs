@@ -2,20 +2,20 @@
 //! computed from the IR with shared subexpressions, `no_std`, no allocation, no indexing that
 //! could panic (inputs are destructured from their array storage).
 //!
-//! The items are a controller's ([`crate::emit`]) with vectors, and share its helpers: the
+//! The items are a controller's ([`crate::emit::rust`]) with vectors, and share its helpers: the
 //! struct (`RobotEmitter::struct_item`), `impl Name` (`RobotEmitter::inherent_impl`) with one
 //! method per expression of the law and the model, `Default`, and `lac_runtime::Manipulator`
 //! (`RobotEmitter::manipulator_impl`).
 
 use std::fmt::Write;
 
-use crate::emit::{
+use crate::emit::rust::{
     array, array_accessors, default_impl, doc_attrs, estimate_fields, estimates_const, field_names,
     impl_block, names_const, new_fn, print_roots, self_fields, spec_const, struct_head,
 };
+use crate::ir::print::{Printer, Style};
 use crate::ir::{Id, Var};
 use crate::model::{EstimatorKind, Real};
-use crate::print::{Printer, Style};
 
 use super::CompiledRobot;
 use super::law::RobotLaw;
@@ -519,7 +519,7 @@ impl<'a> RobotEmitter<'a> {
 }
 
 /// The gain field of an estimate field: `gamma_` and the field without its trailing `_hat`s
-/// (a controller's [`crate::emit`] strips one).
+/// (a controller's [`crate::emit::rust`] strips one).
 pub(super) fn gain_name(field: &str) -> String {
     format!("gamma_{}", field.trim_end_matches("_hat"))
 }
@@ -605,9 +605,10 @@ fn guarded_update(
 /// The projection of each new estimate `next[k]` into its box, a clamp per finite end (the ends
 /// are f64 already, rounded outward, and print exactly).
 fn projection(boxes: &[(Option<f64>, Option<f64>)]) -> String {
-    let ends = crate::emit::box_ends(boxes, ["f64::NEG_INFINITY", "f64::INFINITY"], |v, _| {
-        format!("{v:?}")
-    });
+    let ends =
+        crate::emit::rust::box_ends(boxes, ["f64::NEG_INFINITY", "f64::INFINITY"], |v, _| {
+            format!("{v:?}")
+        });
     ends.iter()
         .map(|(k, l, h)| format!("next[{k}] = ::lac_runtime::project(next[{k}], {l}, {h}); "))
         .collect()

@@ -5,20 +5,20 @@
 //! caller's `double tau[N]`. The header declares the state struct (estimates, gains, the
 //! bad-sample guard) and `prefix_init`, `prefix_torque`, `prefix_rates`, `prefix_step`,
 //! `prefix_sliding` and `prefix_lyapunov`; the source defines them with the `static inline`
-//! helpers a controller's C uses ([`crate::emit_c::helpers`]). `step` does what the Rust `step`
+//! helpers a controller's C uses ([`crate::emit::c::helpers`]). `step` does what the Rust `step`
 //! does, operation for operation: τ and the rates from one body of locals, the joints' clip with
 //! anti-windup when the spec has `limit tau`, the finiteness test, the ±limit clamp, the
 //! projection into the boxes, the store.
 
 use std::fmt::Write;
 
-use crate::emit_c::{
+use crate::emit::c::{
     CFn, CSource, check_keywords, for_each, header_top, limit_project_store, next_estimates, snake,
     struct_open,
 };
+use crate::ir::print::{Printer, Style};
 use crate::ir::{Id, Node, Var};
 use crate::model::Real;
-use crate::print::{Printer, Style};
 
 use super::CompiledRobot;
 
@@ -40,7 +40,7 @@ pub fn emit(
         &c.robot.name,
     )?;
     let (top, guard) = cx.header_types(spec_text, header_only);
-    Ok(crate::emit_c::files(
+    Ok(crate::emit::c::files(
         top,
         &guard,
         base,
@@ -308,9 +308,10 @@ impl<'a> RobotC<'a> {
             "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        for (int i = 0; i < {n}; i++) {{\n            tau[i] = self->tau_held[i];\n        }}\n        return;\n    }}"
         );
         s.push_str(&for_each("i", n, "u[i] = lac_limit(u[i], self->limit);"));
-        let ends = crate::emit::box_ends(&law.projection, ["-HUGE_VAL", "HUGE_VAL"], |v, _| {
-            format!("{v:?}")
-        });
+        let ends =
+            crate::emit::rust::box_ends(&law.projection, ["-HUGE_VAL", "HUGE_VAL"], |v, _| {
+                format!("{v:?}")
+            });
         s.push_str(&limit_project_store(
             Real::F64,
             "self->limit",

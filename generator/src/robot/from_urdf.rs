@@ -17,7 +17,7 @@ use super::urdf::{Chain, Urdf};
 use crate::diag::Ctxt;
 use crate::ir::{Graph, Id, Var};
 use crate::model::Param;
-use crate::range::{End, Range};
+use crate::model::range::{End, Range};
 
 /// Where a spec's relative `urdf` path is resolved when the spec has no file of its own (the
 /// proc macro): the crate being compiled (`CARGO_MANIFEST_DIR`), else the working directory.

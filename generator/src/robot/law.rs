@@ -80,11 +80,13 @@
 
 use crate::ir::{Fun, Graph, Id, Var};
 use crate::law::{
-    Estimate, Estimates, product_bound_names, product_weights_of, theta_star, theta_star_sum,
+    Estimate, Estimates, Nonlinear, product_bound_names, product_weights_of, theta_star,
+    theta_star_sum,
 };
 use crate::model::{EstimatorKind, Param};
 
-use super::lower::{Layer, Nonlinear, Robot, RobotLawKind};
+use super::arc::Arc;
+use super::lower::{Layer, Robot, RobotLawKind};
 use super::rnea::{self, GRAVITY, Kinematics, Rates};
 
 /// The derived robot law.
@@ -114,43 +116,6 @@ pub struct RobotLaw {
     pub projection: Vec<(Option<f64>, Option<f64>)>,
     /// The paper's equations.
     pub cites: &'static str,
-}
-
-/// The constants c(s) of eq. (79) is built from, for one joint's ε: the line √3·|s| meets the arc
-/// tangentially at κ = (√3−1)ε/2, the arc has radius r = (√3−1)ε and centre height b = (2−√3)ε.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Arc {
-    /// κ, where the line meets the arc (also the width of sat(s/κ), eq. 84).
-    pub kappa: f64,
-    /// r², as emitted.
-    pub r2: f64,
-    /// b.
-    pub b: f64,
-}
-
-impl Arc {
-    /// The constants for ε.
-    pub fn new(eps: f64) -> Arc {
-        let r3 = 3f64.sqrt();
-        let r = (r3 - 1.0) * eps;
-        Arc {
-            kappa: r / 2.0,
-            r2: r * r,
-            b: (2.0 - r3) * eps,
-        }
-    }
-
-    /// Whether every constant is a normal f64 (finite, and not so small that it lost its
-    /// precision or became 0), as the emitted law needs.
-    pub fn fits(&self) -> bool {
-        [self.kappa, self.r2, self.b].iter().all(|x| x.is_normal())
-    }
-
-    /// The smallest and the largest ε whose constants all fit (r² = ((√3−1)ε)² decides both).
-    pub fn eps_range() -> (f64, f64) {
-        let r3m1 = 3f64.sqrt() - 1.0;
-        (f64::MIN_POSITIVE.sqrt() / r3m1, f64::MAX.sqrt() / r3m1)
-    }
 }
 
 /// c_i(s)/√3 of eqs. (78)–(79), piece by piece with its sign: c(s) is √3·|s| up to
@@ -511,21 +476,21 @@ enum Sides {
 }
 
 /// Each estimate's box: its target's range over the parameters' declared ranges
-/// ([`crate::auto::value_range`], ends rounded outward), the ends `sides` allows.
+/// ([`crate::model::auto::value_range`], ends rounded outward), the ends `sides` allows.
 fn projection(
     g: &mut Graph,
     robot: &Robot,
     targets: &[Id],
     sides: &[Sides],
 ) -> Vec<(Option<f64>, Option<f64>)> {
-    let ranges: Vec<crate::range::Range> = robot.params.iter().map(|p| p.range).collect();
+    let ranges: Vec<crate::model::range::Range> = robot.params.iter().map(|p| p.range).collect();
     targets
         .iter()
         .zip(sides)
         .map(|(&t, side)| match side {
             Sides::None => (None, None),
-            Sides::Upper => (None, crate::auto::value_range(g, t, &ranges).1),
-            Sides::Both => crate::auto::value_range(g, t, &ranges),
+            Sides::Upper => (None, crate::model::auto::value_range(g, t, &ranges).1),
+            Sides::Both => crate::model::auto::value_range(g, t, &ranges),
         })
         .collect()
 }

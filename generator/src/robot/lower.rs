@@ -17,21 +17,22 @@ use std::collections::BTreeMap;
 use proc_macro2::Span;
 use syn::Ident;
 
+use super::arc::Arc;
 use super::base;
 use super::depends::{self, Layout, Rule};
 use super::from_urdf;
-use super::law::Arc;
 use super::rnea;
 use super::syntax::{LawArg, RobotItem, RobotSpec, UrdfDecl};
-use crate::ast::{Expr, ParamDecl, Product};
-use crate::auto;
 use crate::diag::Ctxt;
-use crate::diff::derivative;
-use crate::eval::{Env, eval};
+use crate::ir::diff::derivative;
+use crate::ir::eval::{Env, eval};
 use crate::ir::{Graph, Id, Var};
+use crate::law::Nonlinear;
+use crate::model::auto;
 use crate::model::{
     Bound, EstimatorKind, Param, Resolved, Scope, bound_map, expr, number, positive,
 };
+use crate::syntax::ast::{Expr, ParamDecl, Product};
 
 /// The law family of a robot spec.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,23 +89,6 @@ const LAW_ARGS: [(&str, &[&str]); 4] = [
     ("smooth", &["eps"]),
     ("layer", &["eps", "gamma", "gamma_h"]),
 ];
-
-/// A joint's nonlinear friction f_N,i = g_i·h_i with per-component bounds.
-#[derive(Clone, Debug)]
-pub struct Nonlinear {
-    /// Components of g_i.
-    pub g: Vec<Id>,
-    /// Components of h_i.
-    pub h: Vec<Id>,
-    /// Bounds per component of g_i.
-    pub g_bounds: Vec<Vec<Bound>>,
-    /// Bounds per component of h_i.
-    pub h_bounds: Vec<Vec<Bound>>,
-    /// Remark 2's ḡ.
-    pub gbar: Option<Id>,
-    /// Remark 2's h̄.
-    pub hbar: Option<Id>,
-}
 
 /// A lowered manipulator.
 #[derive(Clone)]
@@ -212,7 +196,7 @@ fn lower_params(
     decls
         .iter()
         .map(|p| {
-            let range = crate::range::lower(graph, scope, &p.range, &p.name, cx);
+            let range = crate::model::range::lower(graph, scope, &p.range, &p.name, cx);
             let init = p
                 .init
                 .as_ref()
@@ -716,7 +700,7 @@ impl Lowering<'_> {
     }
 
     /// Declared bound maps `{θ_j: L_kj(x)}`, one per component, each L_kj a function of q and q̇.
-    fn bound_maps(&mut self, list: &[crate::ast::BoundMap]) -> Vec<Vec<Bound>> {
+    fn bound_maps(&mut self, list: &[crate::syntax::ast::BoundMap]) -> Vec<Vec<Bound>> {
         list.iter()
             .map(|b| {
                 for (_, e) in &b.entries {
@@ -727,7 +711,7 @@ impl Lowering<'_> {
             .collect()
     }
 
-    /// A joint friction's component bounds, derived ([`crate::auto`]) over the parameters'
+    /// A joint friction's component bounds, derived ([`crate::model::auto`]) over the parameters'
     /// ranges with 0; q and q̇ have no domains.
     fn derived_bounds(&mut self, comps: &[Id], span: Span, params: &[Param]) -> Vec<Vec<Bound>> {
         let ranges = Param::hulls(params, &mut self.graph);
@@ -1312,7 +1296,7 @@ fn linear_remainder_zero(graph: &mut Graph, e: Id, row: &[Id], first: usize, at:
         .collect();
     let ya = graph.sum(parts);
     let rest = graph.sub(e, ya);
-    let mut unit = crate::eval::unit_samples(0x9E37_79B9_7F4A_7C15);
+    let mut unit = crate::ir::eval::unit_samples(0x9E37_79B9_7F4A_7C15);
     let mut next = || unit() * 4.0 - 2.0;
     (0..64).all(|_| {
         let signals: Vec<f64> = (0..7 * at.n).map(|_| next()).collect();

@@ -10,6 +10,7 @@
 //! derives H, C, g and Y by the Slotine–Li recursion ([`rnea`]) instead of taking them written;
 //! `params base` reduces its standard parameters to the identifiable ones ([`base`]).
 
+pub mod arc;
 pub mod base;
 mod depends;
 pub mod emit;
@@ -50,7 +51,7 @@ pub fn compile(tokens: TokenStream) -> syn::Result<CompiledRobot> {
 
 /// [`compile`] with a relative `urdf` path resolved against `base` (the spec file's directory).
 pub fn compile_in(tokens: TokenStream, base: &Path) -> syn::Result<CompiledRobot> {
-    crate::ast::check_nesting(&tokens)?;
+    crate::syntax::ast::check_nesting(&tokens)?;
     let spec = <syntax::RobotSpec as Parse>::parse.parse2(tokens)?;
     let mut cx = Ctxt::new();
     let robot = lower::lower(spec, &mut cx, base);
@@ -79,11 +80,11 @@ pub fn spec_dir(file: &str) -> std::path::PathBuf {
 }
 
 /// Whether a spec's text declares a robot (`pub robot Name { … }`) rather than a controller:
-/// decided by the item's keyword ([`crate::ast::item_kind`]), never by words inside it.
+/// decided by the item's keyword ([`crate::syntax::ast::item_kind`]), never by words inside it.
 pub fn is_robot(source: &str) -> bool {
-    source
-        .parse::<TokenStream>()
-        .is_ok_and(|ts| crate::ast::item_kind(&ts) == Some(crate::ast::ItemKind::Robot))
+    source.parse::<TokenStream>().is_ok_and(|ts| {
+        crate::syntax::ast::item_kind(&ts) == Some(crate::syntax::ast::ItemKind::Robot)
+    })
 }
 
 /// The first constant reachable from `roots` that is not finite, for a message (its magnitude
@@ -97,7 +98,7 @@ fn unfit_constant(graph: &Graph, roots: &[Id]) -> Option<String> {
         .zip(live)
         .find_map(|(node, live)| match node {
             Node::Const(k) if live && !graph.constant_at(*k).value.is_finite() => {
-                Some(crate::emit::approx(graph.constant_at(*k)))
+                Some(crate::emit::rust::approx(graph.constant_at(*k)))
             }
             _ => None,
         })

@@ -32,7 +32,7 @@ use proc_macro2::Span;
 use syn::parse::{Parse, ParseStream};
 use syn::{Ident, Token, bracketed};
 
-use crate::ast::{Expr, ParamDecl, Product, assignments, keyword, param_list, vector};
+use crate::syntax::ast::{Expr, ParamDecl, Product, assignments, keyword, param_list, vector};
 
 /// A whole robot spec.
 pub struct RobotSpec {

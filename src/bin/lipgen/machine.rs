@@ -129,7 +129,7 @@ pub fn check_spec(spec: &Path, format: Format) -> Result<Status, String> {
             name: g.name,
             law: g.law.lines().map(str::to_owned).collect(),
             derived: lac_generator::compile_str(&file, &source)
-                .map(|c| lac_generator::auto::listing(&c.model))
+                .map(|c| lac_generator::model::auto::listing(&c.model))
                 .unwrap_or_default(),
             warnings: lac_generator::warnings_str(&file, &source),
         });

@@ -441,7 +441,7 @@ fn generate(
         say(format!("    {line}"));
     }
     if let Ok(c) = lac_generator::compile_str(&spec.display().to_string(), &source) {
-        let derived = lac_generator::auto::listing(&c.model);
+        let derived = lac_generator::model::auto::listing(&c.model);
         if !derived.is_empty() {
             say(
                 "    derived bounds (`lipgen bounds` proves them and measures their tightness):"

@@ -8,9 +8,9 @@
 
 use proc_macro2::Span;
 
-use crate::auto;
-use crate::eval::{Env, eval};
+use crate::ir::eval::{Env, eval};
 use crate::law::Law;
+use crate::model::auto;
 use crate::model::{Bound, Model, TermModel};
 
 /// A declared bound this many times the derived one (median over sampled x) is warned of.
@@ -193,7 +193,7 @@ fn median_ratio(
     derived: crate::ir::Id,
     domains: &[Option<(f64, f64)>],
 ) -> Option<f64> {
-    let mut next = crate::eval::unit_samples(0x10_05E);
+    let mut next = crate::ir::eval::unit_samples(0x10_05E);
     let mut ratios = Vec::new();
     for _ in 0..64 {
         let x: Vec<f64> = domains

@@ -14,7 +14,7 @@ pub enum Style {
     /// Rust source for the given float type.
     Rust(Real),
     /// C99 source for the given float type (`double` or `float`, `<math.h>`, the `lac_sgn` and
-    /// `lac_sat` helpers [`crate::emit_c`] defines).
+    /// `lac_sat` helpers [`crate::emit::c`] defines).
     C(Real),
     /// Unicode math: −, ·, ², sat(e/ε).
     Math,
@@ -264,7 +264,7 @@ impl<'a> Printer<'a> {
         };
         match (self.style, f) {
             (Style::Math, _) => f.name().to_owned(),
-            (Style::C(real), Fun::Sgn | Fun::Sat) => crate::emit_c::helper(real, base),
+            (Style::C(real), Fun::Sgn | Fun::Sat) => helper(real, base),
             (Style::C(_), _) => format!("{base}{suffix}"),
             (Style::Rust(_), Fun::Sgn | Fun::Sat) => format!("::lac_runtime::{base}"),
             (Style::Rust(_), _) => format!("::lac_runtime::libm::{base}{suffix}"),
@@ -581,4 +581,14 @@ pub fn let_lines(lets: &[(String, String)]) -> String {
         let _ = writeln!(s, "let {name} = {value};");
     }
     s
+}
+
+/// The name of helper `lac_{name}` for the float type: `lac_sat` for `double`, `lac_satf` for
+/// `float` (as `<math.h>` names `exp` and `expf`), so that a file may include header-only
+/// controllers of both types.
+pub(crate) fn helper(real: Real, name: &str) -> String {
+    match real {
+        Real::F64 => format!("lac_{name}"),
+        Real::F32 => format!("lac_{name}f"),
+    }
 }

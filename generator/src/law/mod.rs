@@ -5,10 +5,30 @@
 //! every estimate moves with γ·|ē|·(its bound), the linear ones with γ·ē·φ; and
 //! V = ½ē² + Σ (target − estimate)²/(2γ).
 
+pub mod readable;
+pub mod warn;
+
 use crate::ir::{Fun, Graph, Id, Var};
+use crate::model::range::Range;
 use crate::model::{Bound, EstimatorKind, LawKind, Model, Param, TermModel};
-use crate::range::Range;
-use crate::robot::lower::Nonlinear;
+
+/// A product term g·h with per-component bounds: a controller's `product` (eq. 30) and a
+/// joint's nonlinear friction f_N,i = g_i·h_i.
+#[derive(Clone, Debug)]
+pub struct Nonlinear {
+    /// Components of g_i.
+    pub g: Vec<Id>,
+    /// Components of h_i.
+    pub h: Vec<Id>,
+    /// Bounds per component of g_i.
+    pub g_bounds: Vec<Vec<Bound>>,
+    /// Bounds per component of h_i.
+    pub h_bounds: Vec<Vec<Bound>>,
+    /// Remark 2's ḡ.
+    pub gbar: Option<Id>,
+    /// Remark 2's h̄.
+    pub hbar: Option<Id>,
+}
 
 /// One adaptive estimate of the law.
 #[derive(Clone, Debug)]
@@ -124,7 +144,7 @@ pub fn derive(model: &mut Model) -> Law {
         .iter()
         .zip(&b.est.list)
         .map(|(&t, est)| {
-            let (lo, hi) = crate::auto::value_range(&mut model.graph, t, &ranges);
+            let (lo, hi) = crate::model::auto::value_range(&mut model.graph, t, &ranges);
             let gradient = matches!(model.terms[est.term].kind, TermModel::Linear { .. });
             (lo.filter(|_| gradient), hi)
         })

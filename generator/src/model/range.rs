@@ -8,10 +8,10 @@
 
 use proc_macro2::Span;
 
-use crate::ast::{Expr, RangeDecl};
 use crate::diag::Ctxt;
 use crate::ir::{Graph, Id};
 use crate::model::{Scope, number_node};
+use crate::syntax::ast::{Expr, RangeDecl};
 
 /// One end of a range: its node and a rigorous f64 enclosure below ≤ end ≤ above; `open` when
 /// the end itself is excluded.
@@ -242,7 +242,7 @@ pub(crate) fn lower(
     name: &syn::Ident,
     cx: &mut Ctxt,
 ) -> Range {
-    let mut end = |e: &Option<crate::ast::RangeEnd>, what| {
+    let mut end = |e: &Option<crate::syntax::ast::RangeEnd>, what| {
         e.as_ref()
             .and_then(|e| End::lower(graph, scope, &e.value, e.open, cx, what))
     };

@@ -2,17 +2,17 @@
 //! term needs bounds for, linearity of `linear` terms, jumps in θ, and bounds that can be seen
 //! to be negative. Also fills in what the spec leaves to derivation: φ_j of linear terms and
 //! L_j = |∂f/∂θ_j| of Lipschitz terms that are linear in θ (Theorem 4), and bounds by
-//! [`crate::auto`] for the others.
+//! [`crate::model::auto`] for the others.
 
 use proc_macro2::Span;
 
-use crate::auto;
 use crate::diag::Ctxt;
-use crate::diff::derivative;
-use crate::eval::{Env, eval};
+use crate::ir::diff::derivative;
+use crate::ir::eval::{Env, eval};
 use crate::ir::{Fun, Graph, Id, Node, Var};
+use crate::model::auto;
+use crate::model::range::Range;
 use crate::model::{Bound, Model, TermModel};
-use crate::range::Range;
 
 /// Runs every check, recording each mistake in `cx`.
 pub fn check(model: &mut Model, cx: &mut Ctxt) {
@@ -188,7 +188,7 @@ fn check_input(model: &Model, b: Id, span: Span, cx: &mut Ctxt) {
         );
         return;
     }
-    let mut next = crate::eval::unit_samples(0xB0B);
+    let mut next = crate::ir::eval::unit_samples(0xB0B);
     let mut first: Option<(f64, String)> = None;
     for k in 0..512 {
         let x: Vec<f64> = model

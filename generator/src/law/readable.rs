@@ -4,9 +4,9 @@
 use std::fmt::Write;
 
 use crate::ir::Var;
+use crate::ir::print::{Printer, Style};
 use crate::law::Law;
 use crate::model::{LawKind, Model};
-use crate::print::{Printer, Style};
 
 /// The control law and update laws, one per line.
 pub fn law_text(model: &Model, law: &Law) -> String {

@@ -1,18 +1,21 @@
 //! The expression IR: an arena of hash-consed nodes, children before parents (like egg's
 //! `RecExpr`). Every law, bound and model of a spec lives in one [`Graph`]; evaluation
-//! ([`crate::eval`]), differentiation ([`crate::diff`]), emission ([`crate::emit`]) and the
+//! ([`crate::ir::eval`]), differentiation ([`crate::ir::diff`]), emission ([`crate::emit::rust`]) and the
 //! verifier all read the same nodes, so what is proved is what is emitted.
 //!
 //! The constructors simplify as they build (constant folding, neutral elements, canonical order
 //! of commutative operands), so equal subexpressions share one node and are computed once in the
 //! emitted code.
 
+pub mod diff;
+pub mod eval;
+pub mod exact;
+pub mod print;
+
 use std::collections::HashMap;
 
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
-
-use crate::exact;
 
 /// Sums and products of more operands than this are built as balanced trees, so that a sum of
 /// thousands of terms nests log₂ n deep in the IR and in the emitted code, not n deep; shorter
@@ -844,7 +847,7 @@ mod tests {
         let m = g.powi(x, -65536);
         let min = g.powi(m, 32768);
         assert_eq!(g.node(min), Node::Powi(x, i32::MIN));
-        let d = crate::diff::derivative(&mut g, min, Var::Signal(0));
+        let d = crate::ir::diff::derivative(&mut g, min, Var::Signal(0));
         assert!(d.is_ok());
     }
 

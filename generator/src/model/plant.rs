@@ -6,12 +6,12 @@
 use proc_macro2::Span;
 use syn::Ident;
 
-use crate::ast::PlantDecl;
 use crate::diag::Ctxt;
-use crate::diff::derivative;
-use crate::eval::{Env, eval};
+use crate::ir::diff::derivative;
+use crate::ir::eval::{Env, eval};
 use crate::ir::{Graph, Id, Var};
 use crate::model::{Model, Param, Resolved, Scope, expr, number};
+use crate::syntax::ast::PlantDecl;
 
 /// A lowered plant block.
 #[derive(Clone, Debug)]
@@ -219,7 +219,7 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
     let p_theta = g.sub(p0, p00);
     let d_theta = g.sub(d0, d00);
     let names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
-    let mut next = crate::eval::unit_samples(0x2545_F491_4F6C_DD1D);
+    let mut next = crate::ir::eval::unit_samples(0x2545_F491_4F6C_DD1D);
     for _ in 0..200 {
         let states: Vec<f64> = names.iter().map(|_| 6.0 * next() - 3.0).collect();
         let params: Vec<f64> = model

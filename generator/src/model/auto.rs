@@ -18,10 +18,10 @@
 
 use std::collections::HashMap;
 
+use crate::ir::print::{Printer, Style};
 use crate::ir::{Fun, Graph, Id, Node, Var};
 use crate::model::Bound;
-use crate::print::{Printer, Style};
-use crate::range::Range;
+use crate::model::range::Range;
 
 /// Why no bound was derived: a sentence naming the sub-expression and the missing fact.
 pub type Why = String;

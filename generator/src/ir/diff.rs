@@ -114,7 +114,7 @@ fn d(g: &mut Graph, id: Id, var: Var, memo: &mut HashMap<Id, Id>) -> Result<Id, 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eval::{Env, eval};
+    use crate::ir::eval::{Env, eval};
 
     #[test]
     fn derivative_of_stribeck_h2_in_w() {

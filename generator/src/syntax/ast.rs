@@ -31,8 +31,8 @@ use syn::parse::{Parse, ParseStream, Parser};
 use syn::spanned::Spanned;
 use syn::{Ident, Token, braced, bracketed, parenthesized};
 
-use crate::exact;
-use crate::symbol as kw;
+use crate::ir::exact;
+use crate::syntax::symbol as kw;
 
 /// A whole spec.
 pub struct Spec {

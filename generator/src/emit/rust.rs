@@ -8,11 +8,11 @@
 
 use std::fmt::Write;
 
+use crate::ir::print::{Printer, Style};
 use crate::ir::{Constant, Graph, Id, Node, Var};
+use crate::law::readable;
 use crate::law::{Estimate, Law};
 use crate::model::{LawKind, Model, Real, TermModel};
-use crate::print::{Printer, Style};
-use crate::readable;
 
 /// Emits the controller's items as Rust source (not yet formatted), or the error at the
 /// controller's name when the code could not compile: a constant the float type cannot hold, or

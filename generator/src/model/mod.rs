@@ -1,17 +1,22 @@
 //! The typed model of a spec (the "lower" stage): names resolved, expressions in the IR, numbers
-//! checked. Simple mistakes are reported here, cross-cutting ones in [`crate::check`].
+//! checked. Simple mistakes are reported here, cross-cutting ones in [`crate::model::check`].
+
+pub mod auto;
+pub mod check;
+pub mod plant;
+pub mod range;
 
 use std::collections::{BTreeMap, BTreeSet};
 
 use proc_macro2::Span;
 use syn::Ident;
 
-use crate::ast::{self, BinOp, BoundMap, Expr, Item, TermKind};
 use crate::diag::{Ctxt, suggest};
-use crate::eval::{Env, eval};
+use crate::ir::eval::{Env, eval};
 use crate::ir::{Fun, Graph, Id, Node, Var};
-use crate::range::{End, Range};
-use crate::symbol as kw;
+use crate::model::range::{End, Range};
+use crate::syntax::ast::{self, BinOp, BoundMap, Expr, Item, TermKind};
+use crate::syntax::symbol as kw;
 
 /// A controller's model: ė = −k·e + φ₀(x, e) + Σ f_i(x, θ) + u.
 pub struct Model {
@@ -39,7 +44,7 @@ pub struct Model {
     /// The known part φ₀(x, e).
     pub known: Id,
     /// The known input gain b(x) of ė = … + b(x)·u (`input b(x)`), with its place in the
-    /// spec; `None`: b = 1. [`crate::check`] proves nothing but requires it free of θ and e
+    /// spec; `None`: b = 1. [`crate::model::check`] proves nothing but requires it free of θ and e
     /// and of one sign at sample points; lac-verify proves the sign.
     pub input: Option<(Id, Span)>,
     /// Unknown parameters θ.
@@ -58,7 +63,7 @@ pub struct Model {
     /// Every expression of the spec.
     pub graph: Graph,
     /// The plant block, if the spec has one.
-    pub plant: Option<crate::plant::Plant>,
+    pub plant: Option<crate::model::plant::Plant>,
 }
 
 /// An unknown parameter θ_j.
@@ -113,13 +118,13 @@ pub struct Bound {
     pub expr: Id,
     /// Where it was declared (the parameter's name in the map), or the term for a derived one.
     pub span: Span,
-    /// Derived by [`crate::auto`] (or as |∂f/∂θ_j| of a linear f) rather than declared.
+    /// Derived by [`crate::model::auto`] (or as |∂f/∂θ_j| of a linear f) rather than declared.
     pub derived: bool,
 }
 
 /// The forms of a term.
 pub enum TermModel {
-    /// θᵀφ(x), gradient law; φ_j = ∂f/∂θ_j is filled in by [`crate::check`].
+    /// θᵀφ(x), gradient law; φ_j = ∂f/∂θ_j is filled in by [`crate::model::check`].
     Linear {
         /// f as written.
         f: Id,
@@ -133,7 +138,7 @@ pub enum TermModel {
         /// Declared bounds, or derived ones when `derived`.
         bounds: Vec<Bound>,
         /// Whether the bounds were left to derivation: as |∂f/∂θ_j| where f is linear in every
-        /// θ_j (Theorem 4), else by [`crate::auto`]; [`crate::check`] sets it to the former.
+        /// θ_j (Theorem 4), else by [`crate::model::auto`]; [`crate::model::check`] sets it to the former.
         derived: bool,
         /// The span of the term's expression.
         f_span: Span,
@@ -155,7 +160,7 @@ pub enum TermModel {
         gbar: Option<Id>,
         /// Remark 2's h̄(x) ≥ ‖h(x, 0)‖∞.
         hbar: Option<Id>,
-        /// The component bounds were left to [`crate::auto`] ([`crate::check`] fills them in).
+        /// The component bounds were left to [`crate::model::auto`] ([`crate::model::check`] fills them in).
         derived: bool,
     },
 }
@@ -503,13 +508,13 @@ impl<'a> Lowering<'a> {
         Some((error, rate, known, input))
     }
 
-    /// The parameters θ_j, each with its range Θ_j ([`crate::range::lower`]).
+    /// The parameters θ_j, each with its range Θ_j ([`crate::model::range::lower`]).
     fn params(&mut self, decls: &[ast::ParamDecl]) -> Vec<Param> {
         decls
             .iter()
             .map(|p| {
                 let (graph, scope) = (&mut self.graph, &self.scope);
-                let range = crate::range::lower(graph, scope, &p.range, &p.name, self.cx);
+                let range = crate::model::range::lower(graph, scope, &p.range, &p.name, self.cx);
                 param(graph, scope, p, range, self.cx)
             })
             .collect()
@@ -593,7 +598,7 @@ impl<'a> Lowering<'a> {
         }
     }
 
-    /// A linear term θᵀφ(x) as its f; [`crate::check`] finds φ_j = ∂f/∂θ_j.
+    /// A linear term θᵀφ(x) as its f; [`crate::model::check`] finds φ_j = ∂f/∂θ_j.
     fn linear(&mut self, f: &Expr) -> TermModel {
         TermModel::Linear {
             f: self.expr(f),
@@ -615,7 +620,7 @@ impl<'a> Lowering<'a> {
     }
 
     /// A product term g(x, θ)·h(x, θ) (Assumption 3, eq. 36–37): g and h of one length, one
-    /// bound map per component (or none: [`crate::check`] derives them), Remark 2's ḡ and h̄.
+    /// bound map per component (or none: [`crate::model::check`] derives them), Remark 2's ḡ and h̄.
     fn product(&mut self, p: &ast::Product) -> TermModel {
         let (g, h) = product_components(&mut self.graph, &self.scope, p, self.cx);
         product_lengths(p, self.cx);
@@ -664,8 +669,8 @@ impl<'a> Lowering<'a> {
         p: &ast::PlantDecl,
         signals: &[Ident],
         params: &[Param],
-    ) -> crate::plant::Plant {
-        crate::plant::lower(p, &self.scope, signals, params, &mut self.graph, self.cx)
+    ) -> crate::model::plant::Plant {
+        crate::model::plant::lower(p, &self.scope, signals, params, &mut self.graph, self.cx)
     }
 
     /// The signals' declared domains; `None`: all of ℝ (none declared, or a wrong one).

@@ -17,12 +17,12 @@
 
 use std::fmt::Write;
 
-use crate::emit::fresh_local;
+use crate::emit::rust::fresh_local;
+use crate::ir::print::{Printer, Style, helper};
 use crate::ir::{Id, Var};
 use crate::law::Law;
+use crate::law::readable;
 use crate::model::{LawKind, Model, Real};
-use crate::print::{Printer, Style};
-use crate::readable;
 
 /// A controller as C: `name.h` and `name.c`, or `name.h` alone when header-only.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -178,7 +178,10 @@ struct CEmitter<'a> {
 impl<'a> CEmitter<'a> {
     fn new(model: &'a Model, law: &'a Law, base: &str, fixed: bool) -> Self {
         let fields: Vec<String> = law.estimates.iter().map(|e| e.field.clone()).collect();
-        let gains = fields.iter().map(|f| crate::emit::gain_name(f)).collect();
+        let gains = fields
+            .iter()
+            .map(|f| crate::emit::rust::gain_name(f))
+            .collect();
         CEmitter {
             model,
             law,
@@ -265,7 +268,7 @@ impl<'a> CEmitter<'a> {
     fn lit_outward(&self, x: f64, up: bool) -> String {
         match self.model.real {
             Real::F64 => format!("{x:?}"),
-            Real::F32 => format!("{:?}f", crate::emit::f32_outward(x, up)),
+            Real::F32 => format!("{:?}f", crate::emit::rust::f32_outward(x, up)),
         }
     }
 
@@ -536,9 +539,10 @@ impl<'a> CEmitter<'a> {
             self.tunable("limit")
         );
         let inf = self.inf();
-        let ends = crate::emit::box_ends(&law.projection, [&format!("-{inf}"), &inf], |v, up| {
-            self.lit_outward(v, up)
-        });
+        let ends =
+            crate::emit::rust::box_ends(&law.projection, [&format!("-{inf}"), &inf], |v, up| {
+                self.lit_outward(v, up)
+            });
         s.push_str(&limit_project_store(
             real,
             &self.tunable("limit"),
@@ -599,7 +603,7 @@ pub(crate) fn for_each(i: &str, n: usize, stmt: &str) -> String {
 }
 
 /// After the guard: every new estimate saturated to ±limit (`limit_value`: the member or the
-/// macro), projected into its box (`ends`, from [`crate::emit::box_ends`]) and stored.
+/// macro), projected into its box (`ends`, from [`crate::emit::rust::box_ends`]) and stored.
 pub(crate) fn limit_project_store(
     real: Real,
     limit_value: &str,
@@ -705,16 +709,6 @@ pub(crate) fn lit(real: Real, x: f64) -> String {
     match real {
         Real::F64 => format!("{x:?}"),
         Real::F32 => format!("{:?}f", x as f32),
-    }
-}
-
-/// The name of helper `lac_{name}` for the float type: `lac_sat` for `double`, `lac_satf` for
-/// `float` (as `<math.h>` names `exp` and `expf`), so that a file may include header-only
-/// controllers of both types.
-pub(crate) fn helper(real: Real, name: &str) -> String {
-    match real {
-        Real::F64 => format!("lac_{name}"),
-        Real::F32 => format!("lac_{name}f"),
     }
 }
 
