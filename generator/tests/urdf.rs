@@ -377,6 +377,39 @@ fn a_zero_axis_is_an_error() {
 }
 
 #[test]
+fn a_zero_axis_on_a_fixed_joint_is_ignored() {
+    // As urdfdom does (the Kinova's and TIAGo's URDFs carry such axes): a fixed joint's `axis`
+    // is not read, even a malformed one, and `c` folds into j1's body as without it.
+    let fixed = |axis: &str| {
+        two_links(&format!(
+            "<link name=\"c\"><inertial><mass value=\"2\"/>\
+             <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/></inertial></link>\n\
+             <joint name=\"f\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/>{axis}\
+             <origin xyz=\"0 0 1\"/></joint>\n"
+        ))
+    };
+    let without = Chain::from_urdf(&fixed(""), None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    for axis in ["<axis xyz=\"0 0 0\"/>", "<axis xyz=\"0 0\"/>"] {
+        let chain = Chain::from_urdf(&fixed(axis), None, &[]).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(chain, without, "{axis}");
+    }
+    assert_eq!(without.joints.len(), 1);
+    // 2 kg at (0, 0, 1) in j1's frame: m = 2, h_z = 2, I_xx = I_yy = 2.
+    assert_eq!(
+        without.joints[0].parameters,
+        [2.0, 0.0, 0.0, 2.0, 2.0, 0.0, 2.0, 0.0, 0.0, 0.0]
+    );
+    // On a movable joint the zero axis stays an error.
+    let revolute = fixed("<axis xyz=\"0 0 0\"/>").replace("type=\"fixed\"", "type=\"revolute\"");
+    let revolute = revolute.replacen(
+        "<origin xyz=\"0 0 1\"/>",
+        &format!("<origin xyz=\"0 0 1\"/>{LIMIT}"),
+        1,
+    );
+    assert_eq!(err(&revolute).message, "joint `f`: the axis is zero");
+}
+
+#[test]
 fn an_unlocked_mimic_joint_on_the_chain_is_an_error() {
     let text = two_links(&format!(
         "<link name=\"c\"/>\n<joint name=\"m\" type=\"prismatic\"><parent link=\"b\"/><child link=\"c\"/>{LIMIT}<mimic joint=\"j1\"/></joint>\n"

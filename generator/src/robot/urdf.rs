@@ -12,7 +12,8 @@
 //!
 //! - `origin` is `xyz` (metres) and `rpy` (radians, fixed axes): R = R_z(yaw)·R_y(pitch)·R_x(roll);
 //!   a missing `origin` is the identity, a missing `axis` is (1, 0, 0) (normalised here; a zero
-//!   axis is an error);
+//!   axis is an error on a movable joint, and a fixed joint's `axis` is not read, as urdfdom
+//!   does not read it);
 //! - a link without `<inertial>` has zero mass; `<inertial><origin>` places the centre of mass
 //!   and the axes of `<inertia>` (about the centre of mass) in the link's frame;
 //! - a joint's frame is its child link's frame.
@@ -467,7 +468,9 @@ impl Urdf {
             };
             let parent = end("parent")?;
             let child_link = end("child")?;
-            let axis = match child(node, "axis") {
+            // A fixed joint has no axis: urdfdom does not read it, so neither does this (the
+            // Kinova and TIAGo URDFs carry `<axis xyz="0 0 0"/>` on fixed joints).
+            let axis = match child(node, "axis").filter(|_| kind != JointKind::Fixed) {
                 None => [1.0, 0.0, 0.0],
                 Some(a) => {
                     let v: Vec3 = r.numbers(a, "xyz")?;
