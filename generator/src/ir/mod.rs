@@ -237,7 +237,9 @@ impl Graph {
         &self.consts[k as usize]
     }
 
-    /// The f64 value of a node, if it is a constant (the nearest f64 to its exact value).
+    /// The f64 value of a node, if it is a constant (the nearest f64 to its exact value): for
+    /// evaluation and emission only. A decision on a constant (zero, sign, integer, equality)
+    /// reads its exact value ([`Graph::exact`], [`Graph::is_zero`], [`Graph::is_int`]).
     pub fn as_const(&self, id: Id) -> Option<f64> {
         self.constant_of(id).map(|c| c.value)
     }
@@ -247,8 +249,30 @@ impl Graph {
         self.constant_of(id).and_then(|c| c.exact.as_ref())
     }
 
+    /// Whether the node is a constant (of any value: no f64 is looked at).
+    pub fn is_const(&self, id: Id) -> bool {
+        self.constant_of(id).is_some()
+    }
+
+    /// Whether the node is exactly the constant 0, decided on its exact rational: 10⁻⁴⁰⁰ is
+    /// not 0 though its nearest f64 is. A constant without an exact value (π − 3.14159…) is
+    /// never called 0: that is the conservative answer, since its rigorous enclosure only
+    /// bounds it.
+    pub fn is_zero(&self, id: Id) -> bool {
+        self.is_int(id, 0)
+    }
+
+    /// Whether the node is a constant that is certainly < 0: exactly, or by its rigorous upper
+    /// end where it has no exact value.
+    pub fn is_negative(&self, id: Id) -> bool {
+        self.constant_of(id).is_some_and(|c| match &c.exact {
+            Some(q) => q.is_negative(),
+            None => c.hi < 0.0,
+        })
+    }
+
     /// Whether the node is the exact constant k.
-    fn is_int(&self, id: Id, k: i64) -> bool {
+    pub fn is_int(&self, id: Id, k: i64) -> bool {
         self.exact(id)
             .is_some_and(|q| *q == BigRational::from_integer(k.into()))
     }
@@ -256,9 +280,14 @@ impl Graph {
     /// Whether either operand is the stand-in of an expression already reported wrong (a NaN
     /// constant): such a node is kept whole, so the parameters around it still count as used.
     fn poisoned(&self, a: Id, b: Id) -> bool {
-        [a, b]
-            .into_iter()
-            .any(|x| self.as_const(x).is_some_and(f64::is_nan))
+        [a, b].into_iter().any(|x| self.is_poison(x))
+    }
+
+    /// Whether the node is the stand-in of an expression already reported wrong: the inexact
+    /// constant whose value is NaN (a marker, not a number decided in f64).
+    pub fn is_poison(&self, id: Id) -> bool {
+        self.constant_of(id)
+            .is_some_and(|c| c.exact.is_none() && c.value.is_nan())
     }
 
     fn intern(&mut self, node: Node) -> Id {
@@ -436,7 +465,7 @@ impl Graph {
             (_, true) => return self.neg(a),
             _ => {}
         }
-        if self.as_const(a).is_none() && self.as_const(b).is_some() {
+        if !self.is_const(a) && self.is_const(b) {
             return self.mul(b, a);
         }
         match (self.node(a), self.node(b)) {
@@ -454,9 +483,9 @@ impl Graph {
         if a == b {
             return self.powi(a, 2);
         }
-        if self.as_const(a).is_some() {
+        if self.is_const(a) {
             if let Node::Mul(c, rest) = self.node(b) {
-                if self.as_const(c).is_some() {
+                if self.is_const(c) {
                     let k = self.mul(a, c);
                     return self.mul(k, rest);
                 }
@@ -490,7 +519,7 @@ impl Graph {
                 return c;
             }
         }
-        if self.is_int(a, 0) && self.as_const(b).is_none() {
+        if self.is_int(a, 0) && !self.is_const(b) {
             return self.constant(0.0);
         }
         if self.is_int(b, 1) {
@@ -527,7 +556,7 @@ impl Graph {
                 let (nx, ny) = (self.neg(x), self.neg(y));
                 self.add(nx, ny)
             }
-            Node::Mul(c, rest) if self.as_const(c).is_some() => {
+            Node::Mul(c, rest) if self.is_const(c) => {
                 let k = self.neg(c);
                 self.mul(k, rest)
             }

@@ -450,17 +450,16 @@ impl<'a> Printer<'a> {
             Node::Const(k) if self.graph.constant_at(k).value < 0.0 => {
                 Some(self.lit(-self.graph.constant_at(k).value))
             }
-            Node::Mul(c, rest) => match self.graph.as_const(c) {
-                Some(k) if k < 0.0 && !self.bound.contains_key(&c) => {
-                    let r = self.wrap(self.prec(rest), NEG);
-                    Some(if k == -1.0 {
-                        r
-                    } else {
-                        format!("{}{times}{r}", self.lit(-k))
-                    })
-                }
-                _ => None,
-            },
+            Node::Mul(c, rest) if self.graph.is_negative(c) && !self.bound.contains_key(&c) => {
+                let r = self.wrap(self.prec(rest), NEG);
+                Some(if self.graph.is_int(c, -1) {
+                    r
+                } else {
+                    // An evaluation: the printed digits of the coefficient's magnitude.
+                    let k = self.graph.constant_of(c).map_or(f64::NAN, |c| c.value);
+                    format!("{}{times}{r}", self.lit(-k))
+                })
+            }
             _ => None,
         }
     }

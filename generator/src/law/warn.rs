@@ -104,7 +104,7 @@ fn still_estimates(model: &Model, law: &Law) -> Vec<Warning> {
 fn identically_zero(g: &crate::ir::Graph, id: crate::ir::Id) -> bool {
     use crate::ir::Node;
     match g.node(id) {
-        Node::Const(_) => g.as_const(id) == Some(0.0),
+        Node::Const(_) => g.is_zero(id),
         Node::Mul(a, b) => identically_zero(g, a) || identically_zero(g, b),
         Node::Div(a, _) | Node::Neg(a) => identically_zero(g, a),
         _ => false,
@@ -122,9 +122,7 @@ fn unidentifiable(model: &Model) -> Vec<Warning> {
     bounds
         .iter()
         .enumerate()
-        .filter(|(_, bs)| {
-            !bs.is_empty() && bs.iter().all(|b| model.graph.as_const(b.expr) == Some(0.0))
-        })
+        .filter(|(_, bs)| !bs.is_empty() && bs.iter().all(|b| model.graph.is_zero(b.expr)))
         .map(|(j, bs)| Warning {
             span: bs[0].span,
             message: format!(

@@ -82,7 +82,7 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
     match &mut model.terms[t].kind {
         TermModel::Linear { f, phi } => {
             let f0 = graph.at_theta_zero(*f);
-            if graph.as_const(f0) != Some(0.0) {
+            if !graph.is_zero(f0) {
                 cx.error(span, "a linear term must be θᵀφ(x) with no part free of θ; move that part into `known`");
             }
             for &j in params {

@@ -1034,6 +1034,7 @@ fn constant_node_value(graph: &Graph, id: Id) -> Option<f64> {
     }
     let mut operands = node.children().peekable();
     operands.peek()?;
+    // An evaluation: the question is what emitted f64 code would compute.
     let vals: Option<Vec<f64>> = operands.map(|c| graph.as_const(c)).collect();
     let v = vals?;
     Some(match node {
@@ -1131,7 +1132,7 @@ fn lower_chain(graph: &mut Graph, scope: &Scope, e: &Expr, cx: &mut Ctxt) -> Id 
     // Over a constant, a product by its reciprocal, so constants still fold together.
     let one = graph.constant(1.0);
     let inverse = graph.div(one, den);
-    if graph.as_const(inverse).is_some() {
+    if graph.is_const(inverse) {
         graph.mul(num, inverse)
     } else {
         graph.div(num, den)

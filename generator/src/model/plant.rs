@@ -205,6 +205,7 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
         return;
     };
     let declared = declared_rate(model, &plant);
+    let domains = model.domains.clone();
     let g = &mut model.graph;
     let diff = g.sub(plant_rate, declared);
     let du = derivative(g, plant_rate, Var::Input).ok();
@@ -220,8 +221,16 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
     let d_theta = g.sub(d0, d00);
     let names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
     let mut next = crate::ir::eval::unit_samples(0x2545_F491_4F6C_DD1D);
-    for _ in 0..200 {
-        let states: Vec<f64> = names.iter().map(|_| 6.0 * next() - 3.0).collect();
+    let (mut checked, mut tries) = (0, 0);
+    while checked < SAMPLES && tries < SAMPLES * 20 {
+        tries += 1;
+        // Around the declared start at three scales, so that a narrow signal domain is met too.
+        let scale = [3.0, 0.3, 30.0][tries % 3];
+        let states: Vec<f64> = plant
+            .init
+            .iter()
+            .map(|x0| x0 + scale * (2.0 * next() - 1.0))
+            .collect();
         let params: Vec<f64> = model
             .params
             .iter()
@@ -234,15 +243,24 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
             time: 10.0 * next(),
             ..Env::default()
         };
+        if !in_domains(g, &plant.signals, &domains, &env) {
+            continue;
+        }
         let at = |id: Id| eval(g, id, &env);
-        let scale = 1.0 + at(plant_rate).abs() + at(declared).abs();
+        let (pr, dr) = (at(plant_rate), at(declared));
+        if !(pr.is_finite() && dr.is_finite()) {
+            // An overflow far from the start is no evidence either way.
+            continue;
+        }
+        checked += 1;
+        let scale = 1.0 + pr.abs() + dr.abs();
         if (at(diff)).abs() <= 1e-9 * scale {
             continue;
         }
         let point: Vec<String> = names
             .iter()
             .zip(&states)
-            .map(|(n, v)| format!("{n} = {v:.4}"))
+            .map(|(n, v)| format!("{n} = {v}"))
             .collect();
         let point = point.join(", ");
         let coef = du.map_or(f64::NAN, &at);
@@ -258,13 +276,13 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
             )
         } else if (at(p_theta) - at(d_theta)).abs() > 1e-9 * scale {
             format!(
-                "the part of the plant's ė that depends on θ is {:.6} at {point}, but the spec's terms f(x, θ) − f(x, 0) give {:.6}",
+                "the part of the plant's ė that depends on θ is {} at {point}, but the spec's terms f(x, θ) − f(x, 0) give {}",
                 at(p_theta),
                 at(d_theta)
             )
         } else {
             format!(
-                "the part of the plant's ė free of θ and u is {:.6} at {point}, but −k·e + φ₀ + f(x, 0) gives {:.6}",
+                "the part of the plant's ė free of θ and u is {} at {point}, but −k·e + φ₀ + f(x, 0) gives {}",
                 at(p00),
                 at(d00)
             )
@@ -272,4 +290,24 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
         cx.error(plant.span, why);
         return;
     }
+    if checked < SAMPLES / 10 {
+        cx.error(
+            plant.span,
+            format!(
+                "only {checked} of {tries} states drawn around the plant's start give signals inside their declared domains (and finite rates), too few to check the plant against the spec; start the plant (`init`) inside the domains"
+            ),
+        );
+    }
+}
+
+/// Points the plant is checked at.
+const SAMPLES: usize = 200;
+
+/// Whether every signal of the plant lies in its declared domain at `env`: the spec's terms
+/// need hold only there (`sqrt(v)` with `v in [0, 10]` is NaN below 0).
+fn in_domains(g: &Graph, signals: &[Id], domains: &[Option<(f64, f64)>], env: &Env) -> bool {
+    signals.iter().zip(domains).all(|(&s, d)| {
+        let v = eval(g, s, env);
+        v.is_finite() && d.is_none_or(|(lo, hi)| lo <= v && v <= hi)
+    })
 }

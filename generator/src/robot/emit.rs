@@ -627,9 +627,7 @@ fn vector_inline(items: &[String], n: usize) -> String {
 
 /// q_d, q̇_d, q̈_d per joint when the spec gives a desired trajectory.
 fn desired(r: &Robot) -> Option<[Vec<Id>; 3]> {
-    let given = r.desired[0]
-        .iter()
-        .any(|&d| r.graph.as_const(d) != Some(0.0));
+    let given = r.desired[0].iter().any(|&d| !r.graph.is_zero(d));
     given.then(|| r.desired.clone())
 }
 
@@ -780,10 +778,7 @@ pub fn law_text(c: &CompiledRobot) -> String {
             let _ = writeln!(s, "  [{y}]");
         }
     } else {
-        let nonzero = entries
-            .iter()
-            .filter(|&&y| r.graph.as_const(y) != Some(0.0))
-            .count();
+        let nonzero = entries.iter().filter(|&&y| !r.graph.is_zero(y)).count();
         let operations = r
             .graph
             .reachable_from(&entries)

@@ -416,7 +416,7 @@ fn at(g: &mut Graph, l: &L3, pi: &[Id]) -> L3 {
             .map(|(&p, &c)| g.mul(c, pi[usize::from(p)]))
             .collect();
         let v = g.sum(terms);
-        if g.as_const(v) == Some(0.0) {
+        if g.is_zero(v) {
             Lin::new()
         } else {
             Lin::from([(0, v)])
@@ -533,7 +533,7 @@ fn axpy(g: &mut Graph, acc: &mut Lin, k: Id, x: &Lin) {
             Some(&old) => g.add(old, t),
             None => t,
         };
-        if g.as_const(sum) == Some(0.0) {
+        if g.is_zero(sum) {
             acc.remove(&p);
         } else {
             acc.insert(p, sum);
@@ -568,7 +568,7 @@ fn inertia_times(g: &mut Graph, base: u16, v: &V3) -> L3 {
     std::array::from_fn(|a| {
         let mut out = Lin::new();
         for b in 0..3 {
-            if g.as_const(v[b]) != Some(0.0) {
+            if !g.is_zero(v[b]) {
                 out.insert(base + INDEX[a][b], v[b]);
             }
         }
