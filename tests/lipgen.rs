@@ -212,6 +212,8 @@ fn an_unknown_bound_exits_2_unless_allowed_and_is_listed_either_way() {
         short(&err).contains(&format!("{spec}:8:48: error: bound `nl.a` is unknown")),
         "{err}"
     );
+    // z3 answered (a spurious model) and the boxes ran out: more time would not help.
+    assert!(!err.contains("--timeout-ms"), "{err}");
 
     let allowed = lipgen(&["verify", "--allow-unknown", spec]);
     assert_eq!(allowed.status.code(), Some(0));

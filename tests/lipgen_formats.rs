@@ -366,7 +366,7 @@ fn verify_junit_fails_each_refuted_claim_with_the_jsons_counterexample() {
         let message = message.as_deref().unwrap();
         let prefix = format!(
             "bound `{name}` is refuted: {} fails at ",
-            claim["claim"].as_str().unwrap()
+            claim["counterexample"]["checked"].as_str().unwrap()
         );
         let point = message
             .strip_prefix(&prefix)

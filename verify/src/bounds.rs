@@ -109,10 +109,13 @@ impl fmt::Display for Row {
             crate::prove::Outcome::Refuted(_) => "REFUTED".into(),
             crate::prove::Outcome::Unknown { .. } => "unknown".into(),
         };
-        let tight = self.tightness.map_or_else(
-            || "-".into(),
-            |t| format!("{:.2} (≤ {:.2})", t.median, t.worst),
-        );
+        // A tightness says how far above sup|∂f/∂θ| a true bound lies: only a proved one has it.
+        let proved = matches!(self.verdict.outcome, crate::prove::Outcome::Proved { .. });
+        let tight = match self.tightness {
+            Some(t) if proved => format!("{:.2} (≤ {:.2})", t.median, t.worst),
+            Some(_) => "not given (the bound is not proved)".into(),
+            None => "-".into(),
+        };
         writeln!(f, "{}  [{origin}]", self.name)?;
         if let Some(d) = &self.derivative {
             writeln!(f, "    ∂f/∂θ = {d}")?;

@@ -181,16 +181,17 @@ impl Builder {
                 d.help.push(diagnose::RAISE_BOUND.into());
                 Some(Err(render(file, source, &d)))
             }
-            Outcome::Unknown { why } if self.allow_unknown => Some(Ok(format!(
+            Outcome::Unknown { why, .. } if self.allow_unknown => Some(Ok(format!(
                 "{file}:{}:{}: bound `{name}` is unknown, allowed by allow_unknown(true): {what} ({why})",
                 claim.at.line, claim.at.column
             ))),
-            Outcome::Unknown { why } => {
+            Outcome::Unknown { why, timed_out } => {
                 let mut d = diagnose::unknown(claim, &why, Severity::Error);
-                d.help.push(
-                    "give it more budget (`.budget(…)`), or allow it with `.allow_unknown(true)`"
-                        .into(),
-                );
+                d.help.push(if timed_out {
+                    "z3 ran out of time: a larger timeout (`.budget(…)`) may decide it, or allow it with `.allow_unknown(true)`".into()
+                } else {
+                    "more interval boxes (`.budget(…)`) or a simpler bound may decide it, or allow it with `.allow_unknown(true)`".into()
+                });
                 Some(Err(render(file, source, &d)))
             }
         }

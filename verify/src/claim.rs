@@ -322,12 +322,22 @@ pub fn two_point(claim: &Claim) -> Claim {
         c.form = Form::TwoPoint;
         (c.lhs, c.rhs) = c.falsify;
         c.side.clear();
-        c.what = c
-            .what
-            .replacen("|∂", "|Δ", 1)
-            .replacen("| ≤ L", "| ≤ L·|Δθ|", 1);
+        c.what = two_point_words(&c.what);
     }
     c
+}
+
+/// `|∂f/∂a| ≤ L` (as [`coordinate`] words a derivative claim) in its two-point form,
+/// `|Δf| ≤ L·|Δa|`.
+fn two_point_words(what: &str) -> String {
+    let parts = what
+        .strip_prefix("|∂")
+        .and_then(|w| w.strip_suffix("| ≤ L"))
+        .and_then(|w| w.split_once("/∂"));
+    match parts {
+        Some((f, param)) => format!("|Δ{f}| ≤ L·|Δ{param}|"),
+        None => what.to_string(),
+    }
 }
 
 /// That f(x, 0) is defined wherever the law evaluates it (at θ = 0 every denominator is
@@ -491,5 +501,17 @@ pub fn vector(pb: &mut Problem, comps: &[Id], j: u16, ell: Id, norm: Norm, name:
         moved: vec![j],
         side: Vec::new(),
         strict: false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::two_point_words;
+
+    #[test]
+    fn a_derivative_claim_reads_as_its_two_point_form() {
+        assert_eq!(two_point_words("|∂f/∂a| ≤ L"), "|Δf| ≤ L·|Δa|");
+        assert_eq!(two_point_words("|∂h[0]/∂w1| ≤ L"), "|Δh[0]| ≤ L·|Δw1|");
+        assert_eq!(two_point_words("b(x) < 0"), "b(x) < 0");
     }
 }

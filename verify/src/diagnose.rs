@@ -21,7 +21,7 @@ pub fn refuted(claim: &Claim, c: &Counterexample) -> Diagnostic {
         format!(
             "bound `{}` is refuted: {} fails at {}",
             claim.name,
-            claim.what,
+            c.checked,
             c.assignment()
         ),
     );

@@ -47,7 +47,10 @@ pub struct Counterexample {
     pub theta: Vec<(String, f64)>,
     /// The θ̄_j the claim uses (where θ̄ may differ from θ), by θ_j's name.
     pub theta_bar: Vec<(String, f64)>,
-    /// The claim's left side there.
+    /// The inequality `lhs` and `rhs` are the sides of, as checked at the point: the two-point
+    /// form |Δf| ≤ L·|Δθ| (with θ and θ̄) whenever the claim is stated for ∂f/∂θ.
+    pub checked: String,
+    /// The checked inequality's left side there.
     pub lhs: f64,
     /// Its right side (the bound).
     pub rhs: f64,
@@ -76,6 +79,8 @@ pub enum Outcome {
     Unknown {
         /// Why not.
         why: String,
+        /// Whether z3 ran out of time, so that a larger timeout may decide the claim.
+        timed_out: bool,
     },
 }
 
@@ -142,6 +147,7 @@ fn counterexample(
         x,
         theta,
         theta_bar,
+        checked: claim::two_point(claim).what,
         lhs,
         rhs,
         point,
@@ -300,6 +306,7 @@ pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
         ))));
     }
     let z3 = refute_claim(pb, claim, budget.z3_timeout_ms);
+    let timed_out = matches!(z3, Answer::TimedOut(_));
     let why = match z3 {
         Answer::Proved => return done(Outcome::Proved { by: "z3" }),
         Answer::Candidate(pt) => match two_point_from(pb, claim, &pt) {
@@ -310,13 +317,14 @@ pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
             }
             None => "z3's model is spurious (not a counterexample in f64)".to_string(),
         },
-        Answer::Unknown(why) => format!("z3: {why}"),
+        Answer::Unknown(why) | Answer::TimedOut(why) => format!("z3: {why}"),
     };
     if branch::prove_claim(pb, claim, budget.boxes) {
         return done(Outcome::Proved { by: "intervals" });
     }
     done(Outcome::Unknown {
         why: format!("{why}; intervals: not shown within {} boxes", budget.boxes),
+        timed_out,
     })
 }
 
@@ -406,12 +414,13 @@ impl Report {
                 d.help.push(crate::diagnose::RAISE_BOUND.into());
                 Some(d)
             }
-            Outcome::Unknown { why } => {
+            Outcome::Unknown { why, timed_out } => {
                 let mut d = crate::diagnose::unknown(&v.claim, why, Severity::Error);
-                d.help.push(
-                    "give it more budget: `prove_with(SPEC, Budget { z3_timeout_ms: …, .. })`"
-                        .into(),
-                );
+                d.help.push(if *timed_out {
+                    "z3 ran out of time: a larger `prove_with(SPEC, Budget { z3_timeout_ms: …, .. })` may decide it".into()
+                } else {
+                    "more interval boxes (`Budget { boxes: …, .. }`) or a simpler bound may decide it".into()
+                });
                 Some(d)
             }
         };
@@ -450,13 +459,18 @@ fn fmt_at(at: Location) -> String {
 pub const HEADER: &str =
     "bound                    at      claim                          method        time  result";
 
-/// `REFUTED at x = …: lhs … > rhs …`, with `≥` for a strict claim.
+/// `REFUTED at x = …: lhs … > rhs …`, with `≥` for a strict claim, and the form checked there
+/// when it is not the claim's own.
 fn refuted(claim: &Claim, c: &Counterexample) -> String {
-    let note = c
-        .note
-        .as_ref()
-        .map(|n| format!(" ({n})"))
-        .unwrap_or_default();
+    let mut notes: Vec<&str> = c.note.iter().map(String::as_str).collect();
+    if c.checked != claim.what {
+        notes.insert(0, &c.checked);
+    }
+    let note = if notes.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", notes.join("; "))
+    };
     format!(
         "REFUTED at {}: lhs {} {} rhs {}{note}",
         c.assignment(),
@@ -471,7 +485,7 @@ impl fmt::Display for Verdict {
         let (method, result) = match &self.outcome {
             Outcome::Proved { by } => (by.to_string(), "proved".to_string()),
             Outcome::Refuted(c) => (c.by.to_string(), refuted(&self.claim, c)),
-            Outcome::Unknown { why } => ("-".into(), format!("unknown: {why}")),
+            Outcome::Unknown { why, .. } => ("-".into(), format!("unknown: {why}")),
         };
         let ms = self.time.as_secs_f64() * 1e3;
         write!(

@@ -77,8 +77,10 @@ pub enum Answer {
     Proved,
     /// A model of the negated claim: a candidate counterexample.
     Candidate(Point),
-    /// z3 gave up (timeout, incompleteness) or the claim could not be translated.
+    /// z3 gave up (incompleteness, its resource limit) or the claim could not be translated.
     Unknown(String),
+    /// z3 ran out of time: a larger timeout may decide the claim.
+    TimedOut(String),
 }
 
 struct Translator<'g> {
@@ -352,7 +354,7 @@ pub fn refute_within(pb: &Problem, lhs: Id, rhs: Id, limits: Limits) -> Answer {
 /// [`refute_within`] of lhs ≤ rhs, or of lhs < rhs when `strict`.
 fn negation_within(pb: &Problem, lhs: Id, rhs: Id, strict: bool, limits: Limits) -> Answer {
     if limits.timeout_ms == 0 {
-        return Answer::Unknown("a timeout of 0 ms leaves z3 no time".into());
+        return Answer::TimedOut("a timeout of 0 ms leaves z3 no time".into());
     }
     let query = Query {
         graph: pb.graph.clone(),
@@ -374,7 +376,7 @@ fn negation_within(pb: &Problem, lhs: Id, rhs: Id, strict: bool, limits: Limits)
     let deadline = Duration::from_millis(u64::from(limits.timeout_ms));
     match wait.recv_timeout(deadline + GRACE) {
         Ok(a) => a,
-        Err(RecvTimeoutError::Timeout) => Answer::Unknown(format!(
+        Err(RecvTimeoutError::Timeout) => Answer::TimedOut(format!(
             "z3 did not stop at its deadline of {} ms (abandoned)",
             limits.timeout_ms
         )),
@@ -382,19 +384,21 @@ fn negation_within(pb: &Problem, lhs: Id, rhs: Id, strict: bool, limits: Limits)
     }
 }
 
-/// `solver.check()`, interrupted at `deadline` by a watchdog thread.
-fn check_until(solver: &Solver, deadline: Duration) -> SatResult {
+/// `solver.check()`, interrupted at `deadline` by a watchdog thread; whether it was.
+fn check_until(solver: &Solver, deadline: Duration) -> (SatResult, bool) {
     let handle = solver.get_context().handle();
     let (done, wait) = mpsc::channel::<()>();
     thread::scope(|s| {
-        s.spawn(move || {
-            if let Err(RecvTimeoutError::Timeout) = wait.recv_timeout(deadline) {
+        let watchdog = s.spawn(move || {
+            let fired = matches!(wait.recv_timeout(deadline), Err(RecvTimeoutError::Timeout));
+            if fired {
                 handle.interrupt();
             }
+            fired
         });
         let result = solver.check();
         drop(done);
-        result
+        (result, watchdog.join().unwrap_or(false))
     })
 }
 
@@ -459,13 +463,16 @@ fn solve(q: &Query, limits: Limits) -> Answer {
     solver.assert(if q.strict { l.ge(&r) } else { l.gt(&r) });
     let deadline = Duration::from_millis(u64::from(limits.timeout_ms));
     match check_until(&solver, deadline) {
-        SatResult::Unsat => Answer::Proved,
-        SatResult::Unknown => Answer::Unknown(
+        (SatResult::Unsat, _) => Answer::Proved,
+        (SatResult::Unknown, true) => {
+            Answer::TimedOut(format!("timed out after {} ms", limits.timeout_ms))
+        }
+        (SatResult::Unknown, false) => Answer::Unknown(
             solver
                 .get_reason_unknown()
                 .unwrap_or_else(|| "unknown".into()),
         ),
-        SatResult::Sat => {
+        (SatResult::Sat, _) => {
             let Some(model) = solver.get_model() else {
                 return Answer::Unknown("sat without a model".into());
             };

@@ -95,7 +95,7 @@ fn a_robot_spec_is_verified_too() {
     let file = spec.display().to_string();
     assert!(
         short(&text).contains(&format!(
-            "{file}:11:81: error: bound `joint1.h[0].w1` is refuted: |∂h[0]/∂w1| ≤ L fails at dq1 = "
+            "{file}:11:81: error: bound `joint1.h[0].w1` is refuted: |Δh[0]| ≤ L·|Δw1| fails at dq1 = "
         )),
         "{text}"
     );
@@ -119,7 +119,7 @@ fn a_refutation_shows_the_source_line_and_a_caret_under_the_bound() {
     let lines: Vec<&str> = text.lines().collect();
     let at = lines
         .iter()
-        .position(|l| l.starts_with("error: bound `nl.a` is refuted: |∂f/∂a| ≤ L fails at "))
+        .position(|l| l.starts_with("error: bound `nl.a` is refuted: |Δf| ≤ L·|Δa| fails at "))
         .unwrap_or_else(|| panic!("no refutation of nl.a in:\n{text}"));
     assert_eq!(
         lines[at + 1],

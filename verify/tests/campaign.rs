@@ -228,6 +228,7 @@ fn a_false_counterexample_is_caught() {
             x: Vec::new(),
             theta: Vec::new(),
             theta_bar: Vec::new(),
+            checked: claim.what.clone(),
             lhs: 1.0,
             rhs: 0.0,
             point: Point {

@@ -26,6 +26,7 @@ fn describe(a: &Answer) -> String {
         Answer::Proved => "proved".into(),
         Answer::Candidate(p) => format!("candidate {p:?}"),
         Answer::Unknown(why) => format!("unknown: {why}"),
+        Answer::TimedOut(why) => format!("timed out: {why}"),
     }
 }
 
@@ -172,8 +173,8 @@ fn powers_within_the_limit_are_still_proved() {
 fn a_timeout_of_zero_is_not_no_timeout() {
     let pb = problem(TWO_EXP_TRUE);
     let c = &pb.claims[0];
-    let Answer::Unknown(why) = refute(&pb, c.lhs, c.rhs, 0) else {
-        panic!("a timeout of 0 ms must give unknown")
+    let Answer::TimedOut(why) = refute(&pb, c.lhs, c.rhs, 0) else {
+        panic!("a timeout of 0 ms must give a time-out")
     };
     assert!(why.contains("0 ms"), "{why}");
 }

@@ -98,7 +98,7 @@ fn z3_refutes_lhs_at_or_above_rhs_for_a_strict_claim() {
     match refute_claim(&pb, &strict, 10_000) {
         Answer::Candidate(pt) => assert_eq!(pt.signals[0], 0.0, "x² ≤ 0 only at x = 0"),
         Answer::Proved => panic!("z3 proved 0 < x², false at x = 0"),
-        Answer::Unknown(why) => panic!("z3: {why}"),
+        Answer::Unknown(why) | Answer::TimedOut(why) => panic!("z3: {why}"),
     }
     let twin = zero_below_square(&mut pb, x, false);
     assert!(matches!(refute_claim(&pb, &twin, 10_000), Answer::Proved));

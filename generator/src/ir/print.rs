@@ -240,6 +240,9 @@ impl<'a> Printer<'a> {
             Some(Real::F64) => format!("{x:?}"),
             Some(Real::F32) => format!("{:?}f32", x as f32),
             None if x.fract() == 0.0 && x.abs() < 1e15 => format!("{}", x as i64),
+            // Shortest round-trip digits, in exponent form beyond moderate magnitudes: 2e200,
+            // not two hundred digits.
+            None if x != 0.0 && !(1e-4..1e15).contains(&x.abs()) => format!("{x:e}"),
             None => format!("{x}"),
         }
     }

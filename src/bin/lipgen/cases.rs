@@ -61,7 +61,7 @@ fn claim(file: &str, v: &Verdict) -> Case {
             let mut detail = format!(
                 "{}: {} fails at {}: {} {} {}",
                 at,
-                c.what,
+                cx.checked,
                 cx.assignment(),
                 real(cx.lhs),
                 c.violation(),
@@ -79,13 +79,13 @@ fn claim(file: &str, v: &Verdict) -> Case {
                 message: format!(
                     "bound `{}` is refuted: {} fails at {}",
                     c.name,
-                    c.what,
+                    cx.checked,
                     cx.assignment()
                 ),
                 detail,
             })
         }
-        Outcome::Unknown { why } => Result::Error(Fault {
+        Outcome::Unknown { why, .. } => Result::Error(Fault {
             kind: "unknown",
             message: format!(
                 "bound `{}` is unknown, neither proved nor refuted: {why}",

@@ -125,7 +125,7 @@ fn record(v: &Verdict) -> Value {
             r.insert("counterexample".into(), counterexample(cx));
             ("refuted", json!(cx.by))
         }
-        Outcome::Unknown { why } => {
+        Outcome::Unknown { why, .. } => {
             r.insert("why".into(), json!(why));
             ("unknown", Value::Null)
         }
@@ -143,6 +143,7 @@ fn counterexample(cx: &Counterexample) -> Value {
         "x": named(&cx.x),
         "theta": named(&cx.theta),
         "theta_bar": named(&cx.theta_bar),
+        "checked": cx.checked,
         "lhs": number(cx.lhs),
         "rhs": number(cx.rhs),
         "note": cx.note,

@@ -624,12 +624,17 @@ fn conclude(
     } else {
         Severity::Error
     };
+    let mut timed_out = 0;
     for v in unknown {
-        if let Outcome::Unknown { why } = &v.outcome {
+        if let Outcome::Unknown { why, timed_out: t } = &v.outcome {
+            timed_out += usize::from(*t);
             let mut d = diagnose::unknown(&v.claim, why, severity);
-            if !allow_unknown {
+            if *t {
                 d.help
-                    .push("a larger --timeout-ms may decide it; --allow-unknown accepts it".into());
+                    .push("z3 ran out of time: a larger --timeout-ms may decide it".into());
+            }
+            if !allow_unknown {
+                d.help.push("--allow-unknown accepts it".into());
             }
             eprintln!("{}\n", render(file, source, &d));
         }
@@ -647,9 +652,14 @@ fn conclude(
         }
         Status::Refuted
     } else if u > 0 && !allow_unknown {
+        let time = if timed_out > 0 {
+            format!("{timed_out} ran out of time, a larger --timeout-ms may decide them; ")
+        } else {
+            String::new()
+        };
         eprintln!(
             "{file}: {u} bound(s) unknown: the stability guarantee is not established \
-             (a larger --timeout-ms may decide them; --allow-unknown accepts them)"
+             ({time}--allow-unknown accepts them)"
         );
         Status::Unknown
     } else {
