@@ -76,7 +76,7 @@ use lac_generator::ir::{Id, Node};
 use proptest::prelude::*;
 use proptest::sample::select;
 
-use crate::claim::{self, Claim, ParamDomain, Problem};
+use crate::claim::{self, Claim, Form, ParamDomain, Problem};
 use crate::falsify::{Point, sides};
 use crate::interval::{self, Boxed, Interval};
 use crate::prove::{self, Budget, Counterexample, Outcome, Verdict};
@@ -1087,6 +1087,14 @@ pub fn audit(pb: &Problem, claim: &Claim, cx: &Counterexample) -> Result<bool, S
                 d.range.describe(&d.name)
             ));
         }
+    }
+    if cx.checked == claim.what && claim.form == Form::Derivative {
+        // A refutation by the mean value theorem: its own certificate, re-run.
+        return if crate::mean_value::certifies(pb, claim, pt) {
+            Ok(true)
+        } else {
+            Err("the mean-value certificate does not hold there".into())
+        };
     }
     let e = enclose(pb, claim, pt);
     let (l, r) = (e.lhs, e.rhs);

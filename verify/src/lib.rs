@@ -19,6 +19,7 @@ pub mod falsify;
 pub mod interval;
 pub mod lemmas;
 pub mod lyapunov;
+pub mod mean_value;
 pub mod plant;
 pub mod prove;
 pub mod reference;

@@ -11,6 +11,7 @@ use lac_generator::ir::{Id, Var};
 use crate::branch;
 use crate::claim::{self, Claim, Form, Location, Problem, claims, robot_claims};
 use crate::falsify::{Point, recheck, search};
+use crate::mean_value;
 use crate::smt::{Answer, refute, refute_claim};
 
 /// How hard to try.
@@ -155,6 +156,29 @@ fn counterexample(
         note,
         bounded: bounded(pb, claim),
     }
+}
+
+/// A counterexample of [`mean_value`]: the derivative and the bound at θ, with the segment
+/// to θ̄ over which the enclosures show the two-point claim failing.
+fn by_mean_value(
+    pb: &Problem,
+    claim: &Claim,
+    point: Point,
+    lhs: f64,
+    rhs: f64,
+    by: &'static str,
+) -> Counterexample {
+    let mut c = counterexample(pb, claim, point, lhs, rhs, by);
+    c.checked = claim.what.clone();
+    let two = claim::two_point(claim).what;
+    let why = format!(
+        "the enclosure of the derivative lies above the bound's all along the segment from θ to θ̄, so {two} fails there by the mean value theorem"
+    );
+    c.note = Some(match c.note.take() {
+        Some(n) => format!("{why}; {n}"),
+        None => why,
+    });
+    c
 }
 
 /// The derivative a derivative-form claim bounds and the bound, printed in the spec's names.
@@ -305,18 +329,28 @@ pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
             pb, claim, pt, l, r, "search",
         ))));
     }
+    if let Some((pt, l, r)) = mean_value::corners(pb, claim) {
+        return done(Outcome::Refuted(Box::new(by_mean_value(
+            pb, claim, pt, l, r, "search",
+        ))));
+    }
     let z3 = refute_claim(pb, claim, budget.z3_timeout_ms);
     let timed_out = matches!(z3, Answer::TimedOut(_));
     let why = match z3 {
         Answer::Proved => return done(Outcome::Proved { by: "z3" }),
-        Answer::Candidate(pt) => match two_point_from(pb, claim, &pt) {
-            Some((q, l, r)) => {
+        Answer::Candidate(pt) => {
+            if let Some((q, l, r)) = two_point_from(pb, claim, &pt) {
                 return done(Outcome::Refuted(Box::new(counterexample(
                     pb, claim, q, l, r, "z3",
                 ))));
             }
-            None => "z3's model is spurious (not a counterexample in f64)".to_string(),
-        },
+            if let Some((q, l, r)) = mean_value::refute_at(pb, claim, &pt) {
+                return done(Outcome::Refuted(Box::new(by_mean_value(
+                    pb, claim, q, l, r, "z3",
+                ))));
+            }
+            "z3's model is spurious (not a counterexample in f64)".to_string()
+        }
         Answer::Unknown(why) | Answer::TimedOut(why) => format!("z3: {why}"),
     };
     if branch::prove_claim(pb, claim, budget.boxes) {
