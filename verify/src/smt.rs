@@ -31,9 +31,12 @@ use crate::falsify::Point;
 
 /// The largest polynomial degree of a power the translator builds (|n| for x^n, and
 /// deg(a)·|n| for a^n): z3 4.8's nonlinear arithmetic stops answering interruptions at a few
-/// hundred (x⁵¹² takes seconds to stop, x¹⁰⁰⁰ does not stop at all), so larger powers are
-/// refused with [`Answer::Unknown`] ("exponent too large for z3").
-pub const MAX_DEGREE: u32 = 256;
+/// hundred (x⁵¹² takes seconds to stop, x¹⁰⁰⁰ does not stop at all), and already above 128
+/// it runs into its timeout on claims it decides in under a second at 128 (|a·x²⁵⁵| ≤ |a|
+/// on [−1, 1] timed out at 10 s; `a * x^128` is proved in 0.6 s), so larger powers are
+/// refused at once with [`Answer::Unknown`] ("exponent too large for z3") and left to the
+/// intervals.
+pub const MAX_DEGREE: u32 = 128;
 
 /// z3's deterministic resource limit per claim (its `rlimit` parameter), besides the
 /// deadline, so that a claim's answer does not depend on the machine's speed or load. The
@@ -93,6 +96,8 @@ struct Translator<'g> {
     /// Facts about fresh constants (enclosures of inexact constants).
     facts: Vec<Bool>,
     untranslatable: Option<String>,
+    /// π, one constant for the whole query (between the rationals of `PI` and the next f64).
+    pi: Option<Real>,
 }
 
 /// A z3 numeral for an exact rational.
@@ -181,6 +186,11 @@ impl Translator<'_> {
         if let Some(q) = &c.exact {
             return exact_real(q);
         }
+        if let Some(m) = &c.pi {
+            let pi = self.pi();
+            let b_pi = Real::mul(&[exact_real(&m.b), pi]);
+            return Real::add(&[exact_real(&m.a), b_pi]);
+        }
         match (rational(c.lo), rational(c.hi)) {
             (Some(lo), Some(hi)) => {
                 let y = Real::fresh_const("c");
@@ -193,6 +203,21 @@ impl Translator<'_> {
                 Self::int(0)
             }
         }
+    }
+
+    /// The query's π.
+    fn pi(&mut self) -> Real {
+        if let Some(pi) = &self.pi {
+            return pi.clone();
+        }
+        use std::f64::consts::PI;
+        let pi = Real::fresh_const("pi");
+        let ends = rational(PI).zip(rational(PI.next_up()));
+        let (lo, hi) = ends.expect("the f64s around π are finite");
+        self.facts.push(pi.gt(&lo));
+        self.facts.push(pi.lt(&hi));
+        self.pi = Some(pi.clone());
+        pi
     }
 
     fn term(&mut self, id: Id) -> Real {
@@ -413,6 +438,7 @@ fn solve(q: &Query, limits: Limits) -> Answer {
         apps: Vec::new(),
         facts: Vec::new(),
         untranslatable: None,
+        pi: None,
     };
     let l = tr.term(q.lhs);
     let r = tr.term(q.rhs);

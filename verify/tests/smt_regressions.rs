@@ -138,6 +138,23 @@ fn the_whole_check_of_x_1000_finishes_soundly() {
     assert!(start.elapsed() < Duration::from_secs(30), "{report}");
 }
 
+/// Trust, round three: `a * x^255` ran into z3's 10 s timeout; it is refused at once now.
+#[test]
+fn a_power_above_128_is_refused_not_timed_out() {
+    let spec = "pub controller C { signals x in [-1, 1]; error e: rate 1; params a;
+        lipschitz nl: a * x^255 bounds {a: 1};
+        law sign; }";
+    for (name, a) in z3_answers(spec, Limits::with_timeout(10_000)) {
+        let Answer::Unknown(why) = &a else {
+            panic!("{name}: {}", describe(&a))
+        };
+        assert!(
+            why.starts_with("exponent too large for z3"),
+            "{name}: {why}"
+        );
+    }
+}
+
 #[test]
 fn exponents_of_billions_give_unknown_not_an_abort() {
     let spec = "pub controller C { signals x in [-1, 1]; error e: rate 1; params a;

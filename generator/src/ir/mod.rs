@@ -144,13 +144,67 @@ pub struct Constant {
     pub lo: f64,
     /// A rigorous upper end: the constant ≤ hi.
     pub hi: f64,
+    /// For a constant without an exact rational, its exact value as a + b·π where it is one
+    /// (π, 2π, π/2, 1 + π): z3 names π once, so `a in [0, pi]` and a bound `2 * pi * x`
+    /// speak of the same π, where two separate enclosures could not be compared.
+    pub pi: Option<PiMultiple>,
 }
 
-/// How constants are interned: by exact value, or by value and enclosure.
+/// a + b·π with rational a and b.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct PiMultiple {
+    /// The rational part a.
+    pub a: BigRational,
+    /// The coefficient b of π.
+    pub b: BigRational,
+}
+
+impl PiMultiple {
+    /// The form of a constant: its exact rational as a + 0·π, or its π-multiple.
+    fn of(c: &Constant) -> Option<PiMultiple> {
+        match (&c.exact, &c.pi) {
+            (Some(q), _) => Some(PiMultiple {
+                a: q.clone(),
+                b: BigRational::zero(),
+            }),
+            (None, pi) => pi.clone(),
+        }
+    }
+
+    fn add(x: &PiMultiple, y: &PiMultiple) -> Option<PiMultiple> {
+        Some(PiMultiple {
+            a: &x.a + &y.a,
+            b: &x.b + &y.b,
+        })
+    }
+
+    /// (a + b·π)(c + d·π), when b·d = 0 (π² is not a π-multiple).
+    fn mul(x: &PiMultiple, y: &PiMultiple) -> Option<PiMultiple> {
+        (x.b.is_zero() || y.b.is_zero()).then(|| PiMultiple {
+            a: &x.a * &y.a,
+            b: &x.a * &y.b + &x.b * &y.a,
+        })
+    }
+
+    /// (a + b·π)/c for a rational c ≠ 0.
+    fn div(x: &PiMultiple, y: &PiMultiple) -> Option<PiMultiple> {
+        (y.b.is_zero() && !y.a.is_zero()).then(|| PiMultiple {
+            a: &x.a / &y.a,
+            b: &x.b / &y.a,
+        })
+    }
+
+    /// Whether both parts stay within [`exact::MAX_BITS`].
+    fn small(&self) -> bool {
+        exact::bits(&self.a) <= exact::MAX_BITS && exact::bits(&self.b) <= exact::MAX_BITS
+    }
+}
+
+/// How constants are interned: by exact value, or by value, enclosure and π-multiple.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 enum ConstKey {
     Exact(BigRational),
-    Inexact(u64, u64, u64),
+    Inexact(u64, u64, u64, Option<PiMultiple>),
 }
 
 /// One node of the arena.
@@ -322,18 +376,25 @@ impl Graph {
             value,
             lo,
             hi,
+            pi: None,
         };
         self.intern_constant(ConstKey::Exact(q), c)
     }
 
     /// A constant known only by its nearest value and an enclosure lo ≤ c ≤ hi (π).
     pub fn inexact(&mut self, value: f64, lo: f64, hi: f64) -> Id {
-        let key = ConstKey::Inexact(value.to_bits(), lo.to_bits(), hi.to_bits());
+        self.inexact_pi(value, lo, hi, None)
+    }
+
+    /// [`Graph::inexact`], with its exact value a + b·π where it is one.
+    fn inexact_pi(&mut self, value: f64, lo: f64, hi: f64, pi: Option<PiMultiple>) -> Id {
+        let key = ConstKey::Inexact(value.to_bits(), lo.to_bits(), hi.to_bits(), pi.clone());
         let c = Constant {
             exact: None,
             value,
             lo,
             hi,
+            pi,
         };
         self.intern_constant(key, c)
     }
@@ -341,7 +402,11 @@ impl Graph {
     /// π: the f64 `PI` lies below it, the next f64 above.
     pub fn pi(&mut self) -> Id {
         use std::f64::consts::PI;
-        self.inexact(PI, PI, PI.next_up())
+        let one = PiMultiple {
+            a: BigRational::zero(),
+            b: BigRational::one(),
+        };
+        self.inexact_pi(PI, PI, PI.next_up(), Some(one))
     }
 
     /// The constant equal to the f64 `value` (exactly: every finite f64 is a rational); a
@@ -361,6 +426,7 @@ impl Graph {
         b: Id,
         exact_op: fn(&BigRational, &BigRational) -> Option<BigRational>,
         float_op: fn(f64, f64) -> f64,
+        pi_op: fn(&PiMultiple, &PiMultiple) -> Option<PiMultiple>,
     ) -> Option<Id> {
         let (ca, cb) = (self.constant_of(a)?, self.constant_of(b)?);
         if let (Some(x), Some(y)) = (&ca.exact, &cb.exact) {
@@ -368,9 +434,18 @@ impl Graph {
                 .filter(|q| exact::bits(q) <= exact::MAX_BITS)
                 .map(|q| self.rational(q));
         }
+        let pi = match (PiMultiple::of(ca), PiMultiple::of(cb)) {
+            (Some(x), Some(y)) => pi_op(&x, &y).filter(PiMultiple::small),
+            _ => None,
+        };
+        if let Some(m) = pi.as_ref().filter(|m| m.b.is_zero()) {
+            // π cancelled (π − π, 0·π): the exact rational.
+            let q = m.a.clone();
+            return Some(self.rational(q));
+        }
         let value = float_op(ca.value, cb.value);
         let (lo, hi) = exact::hull(float_op, (ca.lo, ca.hi), (cb.lo, cb.hi));
-        Some(self.inexact(value, lo, hi))
+        Some(self.inexact_pi(value, lo, hi, pi))
     }
 
     /// A variable.
@@ -383,7 +458,7 @@ impl Graph {
         if self.poisoned(a, b) {
             return self.intern(Node::Add(a, b));
         }
-        if let Some(c) = self.fold(a, b, |x, y| Some(x + y), |x, y| x + y) {
+        if let Some(c) = self.fold(a, b, |x, y| Some(x + y), |x, y| x + y, PiMultiple::add) {
             return c;
         }
         if self.is_int(a, 0) {
@@ -452,7 +527,7 @@ impl Graph {
         if self.is_int(a, 0) || self.is_int(b, 0) {
             return self.constant(0.0);
         }
-        if let Some(c) = self.fold(a, b, |x, y| Some(x * y), |x, y| x * y) {
+        if let Some(c) = self.fold(a, b, |x, y| Some(x * y), |x, y| x * y, PiMultiple::mul) {
             return c;
         }
         match (self.is_int(a, 1), self.is_int(b, 1)) {
@@ -515,7 +590,7 @@ impl Graph {
             .is_some_and(|c| c.lo > 0.0 || c.hi < 0.0);
         if nonzero {
             let q = |x: &BigRational, y: &BigRational| (!y.is_zero()).then(|| x / y);
-            if let Some(c) = self.fold(a, b, q, |x, y| x / y) {
+            if let Some(c) = self.fold(a, b, q, |x, y| x / y, PiMultiple::div) {
                 return c;
             }
         }
@@ -545,7 +620,8 @@ impl Graph {
                 }
                 None => {
                     let (v, lo, hi) = (-c.value, -c.hi, -c.lo);
-                    self.inexact(v, lo, hi)
+                    let pi = c.pi.as_ref().map(|m| PiMultiple { a: -&m.a, b: -&m.b });
+                    self.inexact_pi(v, lo, hi, pi)
                 }
             };
         }
@@ -801,6 +877,41 @@ fn exact_call(f: Fun, q: &BigRational) -> Option<BigRational> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The a + b·π of a constant node, as (a, b) in f64.
+    fn pi_form(g: &Graph, id: Id) -> Option<(f64, f64)> {
+        let m = g.constant_of(id)?.pi.as_ref()?;
+        Some((exact::nearest(&m.a), exact::nearest(&m.b)))
+    }
+
+    #[test]
+    fn folds_of_pi_keep_their_exact_form_and_pi_squared_has_none() {
+        let mut g = Graph::new();
+        let pi = g.pi();
+        let (one, two) = (g.constant(1.0), g.constant(2.0));
+        assert_eq!(pi_form(&g, pi), Some((0.0, 1.0)));
+        let two_pi = g.mul(two, pi);
+        assert_eq!(pi_form(&g, two_pi), Some((0.0, 2.0)));
+        let half_pi = g.div(pi, two);
+        assert_eq!(pi_form(&g, half_pi), Some((0.0, 0.5)));
+        let one_plus_pi = g.add(one, pi);
+        assert_eq!(pi_form(&g, one_plus_pi), Some((1.0, 1.0)));
+        let minus_pi = g.neg(pi);
+        assert_eq!(pi_form(&g, minus_pi), Some((0.0, -1.0)));
+        let zero = g.add(pi, minus_pi);
+        assert!(g.is_zero(zero), "π − π is exactly 0");
+        let z = g.constant(0.0);
+        let nought = g.mul(z, pi);
+        assert!(g.is_zero(nought));
+        let pi2 = g.mul(pi, pi);
+        assert!(g.constant_of(pi2).is_some() && pi_form(&g, pi2).is_none());
+        let over_pi = g.div(one, pi);
+        assert!(pi_form(&g, over_pi).is_none());
+        // The values and enclosures are those of the f64 folds, as before.
+        let c = g.constant_of(two_pi).unwrap();
+        assert_eq!(c.value, 2.0 * std::f64::consts::PI);
+        assert!(c.lo < c.value && c.value < c.hi);
+    }
 
     #[test]
     fn equal_subexpressions_share_one_node() {
