@@ -205,6 +205,55 @@ pub enum Pairwise {
     Pythagoras,
 }
 
+/// An identity the translator rewrites by, so that z3 sees one argument where the spec wrote
+/// two: f(2u) in terms of s = sin u and c = cos u (then Pythagoras ties s and c). A C written
+/// with sin(2q)/2 meets an Ḣ with sin q·cos q this way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DoubleAngle {
+    /// sin 2u = 2·sin u·cos u.
+    Sin,
+    /// cos 2u = cos² u − sin² u.
+    Cos,
+}
+
+/// Every double-angle identity.
+pub const DOUBLE_ANGLE: [DoubleAngle; 2] = [DoubleAngle::Sin, DoubleAngle::Cos];
+
+impl DoubleAngle {
+    /// The identity for f(2u), if f has one.
+    pub fn of(f: Fun) -> Option<DoubleAngle> {
+        match f {
+            Fun::Sin => Some(DoubleAngle::Sin),
+            Fun::Cos => Some(DoubleAngle::Cos),
+            _ => None,
+        }
+    }
+
+    /// The function of 2u.
+    pub fn fun(self) -> Fun {
+        match self {
+            DoubleAngle::Sin => Fun::Sin,
+            DoubleAngle::Cos => Fun::Cos,
+        }
+    }
+
+    /// f(2u) from s = sin u and c = cos u.
+    pub fn expand<T: Arith>(self, s: &T, c: &T) -> T {
+        match self {
+            DoubleAngle::Sin => int::<T>(2).times(s).times(c),
+            DoubleAngle::Cos => square(c).minus(&square(s)),
+        }
+    }
+
+    /// The identity as a formula, for test reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            DoubleAngle::Sin => "sin 2u = 2·sin u·cos u",
+            DoubleAngle::Cos => "cos 2u = cos² u − sin² u",
+        }
+    }
+}
+
 /// Every pairwise schema.
 pub const PAIRWISE: [Pairwise; 9] = [
     Pairwise::Monotone(Fun::Exp),

@@ -25,7 +25,7 @@ use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 use z3::ast::{Bool, Real};
 use z3::{Params, SatResult, Solver};
 
-use crate::axioms::{Arith, PAIRWISE, UNARY};
+use crate::axioms::{Arith, DoubleAngle, PAIRWISE, UNARY};
 use crate::claim::{Claim, ParamDomain, Problem};
 use crate::falsify::Point;
 
@@ -98,6 +98,8 @@ struct Translator<'g> {
     untranslatable: Option<String>,
     /// π, one constant for the whole query (between the rationals of `PI` and the next f64).
     pi: Option<Real>,
+    /// The fresh constant of each application f(u), by f and the node u.
+    applied: HashMap<(Fun, Id), Real>,
 }
 
 /// A z3 numeral for an exact rational.
@@ -253,8 +255,8 @@ impl Translator<'_> {
                 let (c, a, b) = (self.term(c), self.term(a), self.term(b));
                 c.le(Self::int(0)).ite(&a, &b)
             }
-            Node::Call(f, a) => {
-                let a = self.term(a);
+            Node::Call(f, arg) => {
+                let a = self.term(arg);
                 let (zero, one) = (Self::int(0), Self::int(1));
                 match f {
                     Fun::Abs => a.ge(&zero).ite(&a, &a.unary_minus()),
@@ -264,11 +266,14 @@ impl Translator<'_> {
                     Fun::Sat => a
                         .gt(&one)
                         .ite(&one, &a.lt(one.unary_minus()).ite(&one.unary_minus(), &a)),
-                    _ => {
-                        let y = Real::fresh_const(f.name());
-                        self.apps.push((f, a, y.clone()));
-                        y
-                    }
+                    _ => match self.halved(f, arg) {
+                        Some((rule, half)) => {
+                            let s = self.application(Fun::Sin, half);
+                            let c = self.application(Fun::Cos, half);
+                            rule.expand(&s, &c)
+                        }
+                        None => self.application(f, arg),
+                    },
                 }
             }
         };
@@ -276,8 +281,29 @@ impl Translator<'_> {
         r
     }
 
+    /// y = f(u) for the node u: a fresh constant the axioms speak of, one per (f, u).
+    fn application(&mut self, f: Fun, u: Id) -> Real {
+        if let Some(y) = self.applied.get(&(f, u)) {
+            return y.clone();
+        }
+        let arg = self.term(u);
+        let y = Real::fresh_const(f.name());
+        self.apps.push((f, arg, y.clone()));
+        self.applied.insert((f, u), y.clone());
+        y
+    }
+
+    /// For sin or cos of 2·u (the exact constant 2 times u): the identity and u.
+    fn halved(&self, f: Fun, arg: Id) -> Option<(DoubleAngle, Id)> {
+        let rule = DoubleAngle::of(f)?;
+        match self.graph.node(arg) {
+            Node::Mul(k, u) if self.graph.is_int(k, 2) => Some((rule, u)),
+            _ => None,
+        }
+    }
+
     /// An upper bound of the polynomial degree of `id` (a transcendental application counts
-    /// as a variable).
+    /// as a variable, a double angle as a product of two).
     fn degree(&mut self, id: Id) -> u64 {
         if let Some(d) = self.degrees.get(&id) {
             return *d;
@@ -293,6 +319,7 @@ impl Translator<'_> {
             Node::Neg(a) => self.degree(a),
             Node::Powi(a, n) => self.degree(a).saturating_mul(u64::from(n.unsigned_abs())),
             Node::Call(Fun::Abs | Fun::Sgn | Fun::Sat, a) => self.degree(a),
+            Node::Call(f, u) if self.halved(f, u).is_some() => 2,
             Node::Call(..) => 1,
         };
         self.degrees.insert(id, d);
@@ -439,6 +466,7 @@ fn solve(q: &Query, limits: Limits) -> Answer {
         facts: Vec::new(),
         untranslatable: None,
         pi: None,
+        applied: HashMap::new(),
     };
     let l = tr.term(q.lhs);
     let r = tr.term(q.rhs);

@@ -261,3 +261,38 @@ fn false_schemas_are_caught() {
     );
     assert!(hit.is_some());
 }
+
+/// The first argument, among `n`, where f(2u) and the identity's expansion in sin u, cos u
+/// certainly differ: 2u is exact in f64 (up to overflow, avoided by halving the argument).
+fn double_angle_violation(
+    expand: impl Fn(&Enclosure, &Enclosure) -> Enclosure,
+    f: Fun,
+    n: u32,
+    seed: u64,
+) -> Option<f64> {
+    let mut rng = Rng::new(seed);
+    (0..n).find_map(|_| {
+        let u = argument(&mut rng, Fun::Sin) / 2.0;
+        let y = Enclosure::of(f, 2.0 * u)?;
+        let (s, c) = (Enclosure::of(Fun::Sin, u)?, Enclosure::of(Fun::Cos, u)?);
+        (y.same(&expand(&s, &c)) == Truth::Impossible).then_some(u)
+    })
+}
+
+#[test]
+fn every_double_angle_identity_holds_at_random_points() {
+    use lac_verify::axioms::DOUBLE_ANGLE;
+    for (k, rule) in DOUBLE_ANGLE.into_iter().enumerate() {
+        let bad = double_angle_violation(|s, c| rule.expand(s, c), rule.fun(), count(), k as u64);
+        assert_eq!(bad, None, "{} fails at u = {bad:?}", rule.name());
+    }
+}
+
+/// The check is not vacuous: the identities with a sign or a factor wrong are caught.
+#[test]
+fn wrong_double_angle_identities_are_caught() {
+    let half_sin = |s: &Enclosure, c: &Enclosure| s.times(c);
+    assert!(double_angle_violation(half_sin, Fun::Sin, 10_000, 7).is_some());
+    let swapped_cos = |s: &Enclosure, c: &Enclosure| s.times(s).minus(&c.times(c));
+    assert!(double_angle_violation(swapped_cos, Fun::Cos, 10_000, 8).is_some());
+}

@@ -1,0 +1,41 @@
+//! A Coriolis matrix written with sin(2·q)/2 where Ḣ has sin q·cos q: z3 rewrites sin 2u and
+//! cos 2u by the double-angle identities (tested in `axioms.rs`), so skew-symmetry of Ḣ − 2C
+//! is proved; with the factor ½ left out it is refuted.
+
+use lac_verify::claim::robot_claims;
+use lac_verify::prove::check;
+use lac_verify::{Budget, Outcome};
+
+const ARM: &str = include_str!("specs/double_angle_arm.lac");
+
+fn skew_verdicts(spec: &str) -> Vec<lac_verify::prove::Verdict> {
+    let c = lac_generator::robot::compile_str("arm.lac", spec).unwrap_or_else(|d| panic!("{d}"));
+    let pb = robot_claims(&c);
+    let skew: Vec<_> = pb
+        .claims
+        .iter()
+        .filter(|c| c.name.starts_with("Ḣ − 2C: skew"))
+        .collect();
+    assert_eq!(skew.len(), 3, "skew 11, 12, 22");
+    skew.into_iter()
+        .map(|c| check(&pb, c, Budget::default()))
+        .collect()
+}
+
+#[test]
+fn a_coriolis_matrix_with_double_angles_is_skew_proved() {
+    for v in skew_verdicts(ARM) {
+        assert!(matches!(v.outcome, Outcome::Proved { .. }), "{v}");
+    }
+}
+
+#[test]
+fn the_same_matrix_without_its_half_is_refuted() {
+    let wrong = ARM.replace("[[a2 * sin(2 * q2) / 2 * dq2,", "[[a2 * sin(2 * q2) * dq2,");
+    assert_ne!(wrong, ARM);
+    let refuted = skew_verdicts(&wrong)
+        .into_iter()
+        .filter(|v| matches!(v.outcome, Outcome::Refuted(_)))
+        .count();
+    assert!(refuted >= 1);
+}
