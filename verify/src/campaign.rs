@@ -38,6 +38,10 @@
 //! is true when every coordinate bound is. Constructed truth is only used for the statistics —
 //! the campaign's verdict never trusts it.
 //!
+//! A quarter of the cases say `bounds auto` instead: the generator derives every bound
+//! (`generator/src/model/auto.rs`), the claims are decided and cross-examined the same way, and
+//! a derived bound refuted is counted apart ([`Tally::derived_claims`]): it must never happen.
+//!
 //! φ and ψ are *total* when every ln, sqrt and ÷ gets an argument that is positive by its form
 //! (`k + u²`, `k + |u|`, `exp(u)`); a small share of raw `ln u`, `sqrt u`, `u / v` is drawn too
 //! (partial cases), where the claim is only asserted where f is defined and "true by
@@ -374,6 +378,9 @@ pub struct Case {
     pub params: Vec<(Declared, Piece)>,
     /// A θ-free part of f.
     pub offset: Option<Ex>,
+    /// `bounds auto`: the generator derives every bound, and a refuted one is a generator bug
+    /// the campaign counts apart.
+    pub derived: bool,
 }
 
 impl Case {
@@ -430,19 +437,26 @@ impl Case {
         let bounds: Vec<String> = (0..self.params.len())
             .map(|j| format!("{}: {}", PARAMS[j], self.bound(j)))
             .collect();
+        let bounds = if self.derived {
+            "auto".to_string()
+        } else {
+            format!("{{{}}}", bounds.join(", "))
+        };
         format!(
             "pub controller C {{\n    signals {};\n    error e: rate 1;\n    params {};\n    \
-             lipschitz nl: {}\n        bounds {{{}}};\n    law sign;\n}}\n",
+             lipschitz nl: {}\n        bounds {bounds};\n    law sign;\n}}\n",
             signals.join(", "),
             params.join(", "),
             f.join(" + "),
-            bounds.join(", ")
         )
     }
 
     /// What the construction says of parameter j's coordinate claim.
     pub fn truth(&self, j: usize) -> Truth {
         let (_, piece) = &self.params[j];
+        if self.derived {
+            return Truth::Derived;
+        }
         if piece.shape == Shape::Wild {
             return Truth::Wild;
         }
@@ -475,6 +489,8 @@ impl fmt::Debug for Case {
 /// What a case's construction says of a claim (for the statistics only).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Truth {
+    /// A bound the generator derived (`bounds auto`): true unless the generator is wrong.
+    Derived,
     /// A wild piece: nothing is known.
     Wild,
     /// Not known: a multiple below 1, a partial φ or ψ, or a sampled bound below 1.1×.
@@ -700,11 +716,13 @@ pub fn case() -> impl Strategy<Value = Case> {
             proptest::collection::vec(domain(), usize::from(n)),
             proptest::collection::vec((declared(), piece(n)), p),
             proptest::option::of(expr(n)),
+            proptest::bool::weighted(0.25),
         )
-            .prop_map(|(domains, params, offset)| Case {
+            .prop_map(|(domains, params, offset, derived)| Case {
                 domains,
                 params,
                 offset,
+                derived,
             })
     })
 }
@@ -1183,6 +1201,14 @@ pub struct Examined {
     pub unaudited: bool,
 }
 
+impl Examined {
+    /// Whether the claim is about the declared or derived bounds: a coordinate claim, or the
+    /// θ = 0 claim.
+    pub fn is_bound(&self) -> bool {
+        self.param.is_some() || self.name.contains(": θ = ")
+    }
+}
+
 /// The result of examining one spec.
 #[derive(Clone, Debug)]
 pub enum Examination {
@@ -1195,6 +1221,19 @@ pub enum Examination {
 }
 
 impl Examination {
+    /// The names of the refuted bound claims (a coordinate bound or the θ = 0 claim; not the
+    /// side claims such as f(x, 0) being defined, which no bound can make true).
+    pub fn refuted_bounds(&self) -> Vec<&str> {
+        match self {
+            Examination::Checked(claims) => claims
+                .iter()
+                .filter(|c| c.class == Class::Refuted && c.is_bound())
+                .map(|c| c.name.as_str())
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+
     /// Every disagreement.
     pub fn disagreements(&self) -> Vec<Disagreement> {
         match self {
@@ -1323,6 +1362,8 @@ pub struct Tally {
     pub other_claims: Rate,
     /// Claims with a wild piece (random f, sampled constant bound).
     pub wild_claims: Rate,
+    /// Claims of bounds the generator derived (`bounds auto`): a refuted one is its bug.
+    pub derived_claims: Rate,
     /// The verifier's time over all claims.
     pub time: Duration,
     /// Rejection reasons by their first words, with counts (the ten most common are printed).
@@ -1370,6 +1411,8 @@ impl Tally {
             Truth::Likely => self.likely_claims.add(c.class),
             Truth::Unclear => self.other_claims.add(c.class),
             Truth::Wild => self.wild_claims.add(c.class),
+            Truth::Derived if c.is_bound() => self.derived_claims.add(c.class),
+            Truth::Derived => self.other_claims.add(c.class),
         }
     }
 }
@@ -1428,6 +1471,11 @@ impl fmt::Display for Tally {
             f,
             "  wild (random f, sampled constant bound):   {}",
             self.wild_claims
+        )?;
+        writeln!(
+            f,
+            "  derived by the generator (bounds auto):    {}",
+            self.derived_claims
         )?;
         let ms = self.time.as_secs_f64() * 1e3 / self.claims.max(1) as f64;
         writeln!(f, "  verifier time: {ms:.1} ms per claim")?;

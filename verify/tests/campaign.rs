@@ -71,11 +71,17 @@ fn campaign() {
         if !*failed.borrow() {
             tally.borrow_mut().record(&c, &ex);
         }
-        if ex.disagreements().is_empty() {
+        let derived_refuted = c.derived && !ex.refuted_bounds().is_empty();
+        if ex.disagreements().is_empty() && !derived_refuted {
             Ok(())
         } else {
             *failed.borrow_mut() = true;
-            Err(TestCaseError::fail(report(&spec, &ex)))
+            let why = if derived_refuted {
+                format!("a derived bound is refuted: {:?}\n", ex.refuted_bounds())
+            } else {
+                String::new()
+            };
+            Err(TestCaseError::fail(format!("{why}{}", report(&spec, &ex))))
         }
     });
     let tally = tally.into_inner();
@@ -109,7 +115,7 @@ fn survey() {
         let spec = c.spec();
         let ex = watchdog.watch(&spec, || examine(&spec, small_budget(), Attack::default()));
         tally.record(&c, &ex);
-        if !ex.disagreements().is_empty() {
+        if !ex.disagreements().is_empty() || (c.derived && !ex.refuted_bounds().is_empty()) {
             println!(
                 "survey: disagreement {}:\n{}",
                 found.len() + 1,
