@@ -297,8 +297,8 @@ void panda95_rates(const Panda95 *self, const double q[7], const double dq[7], c
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, when the spec has `limit tau`), saturated to
- * +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
+ * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
 void panda95_step(Panda95 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], double dt, double tau[7]);
 
 /* s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with. */

@@ -107,6 +107,26 @@ fn within_a_percentage_ranges_each_standard_parameter_around_the_urdfs_value() {
     );
 }
 
+/// The URDF's `effort` of each joint is the robot's torque range when the spec writes no
+/// `limit tau` (87 N·m on the Panda's joints 1–4, 12 on 5–7); a written one replaces it.
+#[test]
+fn the_urdfs_effort_limits_the_torque_unless_the_spec_writes_limit_tau() {
+    let (file, source) = panda_spec();
+    let c = compiled(&file, &source);
+    let efforts = [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0];
+    let want: Vec<(f64, f64)> = efforts.iter().map(|&e| (-e, e)).collect();
+    assert_eq!(c.robot.limits.as_deref(), Some(&want[..]));
+    let narrowed = source.replace(
+        "    lambda [5",
+        "    limit tau in [[-50, 50], [-50, 50], [-50, 50], [-50, 50], [-5, 5], [-5, 5], [-5, 5]];\n    lambda [5",
+    );
+    assert_ne!(narrowed, source);
+    let c = compiled(&file, &narrowed);
+    let limits = c.robot.limits.expect("the written limits");
+    assert_eq!(limits[0], (-50.0, 50.0));
+    assert_eq!(limits[6], (-5.0, 5.0));
+}
+
 /// A scratch directory of this test binary's own, holding `files`.
 fn scratch(name: &str, files: &[(&str, &str)]) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("lac-urdf-spec-{}-{name}", std::process::id()));

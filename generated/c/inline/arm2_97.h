@@ -230,8 +230,8 @@ static inline void arm2_lp_rates(const Arm2Lp *self, const double q[2], const do
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, when the spec has `limit tau`), saturated to
- * +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
+ * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
 static inline void arm2_lp_step(Arm2Lp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double dt, double tau[2])
 {
     (void)self;

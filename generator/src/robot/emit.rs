@@ -327,8 +327,9 @@ impl<'a> RobotEmitter<'a> {
         let fields = self_fields(&law.estimates);
         let mut doc = match &self.robot.limits {
             Some(_) => format!(
-                "{STEP_DOC}\n#[doc = \"\"]\n#[doc = \" With the spec's `limit tau`, each τ_i is first clipped to its joint's range, and on a sample \
-                 where any is clipped the estimates are held (anti-windup).\"]"
+                "{STEP_DOC}\n#[doc = \"\"]\n#[doc = \" With torque limits (the spec's `limit tau`, else each URDF joint's `effort`), each τ_i is first \
+                 clipped to its joint's range, and on a sample where any is clipped the estimates are held \
+                 (anti-windup).\"]"
             ),
             None => STEP_DOC.to_string(),
         };

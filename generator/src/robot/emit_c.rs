@@ -210,7 +210,7 @@ impl<'a> RobotC<'a> {
             "The spec's initial estimates (in their boxes) and gains, nothing clamped or held.",
             "The torque tau of the law into tau[0 .. JOINTS), unguarded.",
             "The update laws into out[0 .. ESTIMATES).",
-            "One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).\n * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,\n * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped\n * to its joint's range (holding the estimates, when the spec has `limit tau`), saturated to\n * +-limit with the estimates, and each estimate projected into its box.",
+            "One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).\n * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,\n * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped\n * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's\n * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box.",
             "s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with.",
             "V of the law for the true parameters theta[0 .. PARAMS).",
         ];

@@ -131,8 +131,9 @@ pub struct Robot {
     pub law: RobotLawKind,
     /// Full or scalar estimators.
     pub estimator: EstimatorKind,
-    /// `limit tau in [[lo, hi], …]`: each joint's torque range, containing 0. `step` clips τ to
-    /// it and holds every estimate on a sample where some τ_i is clipped (anti-windup).
+    /// `limit tau in [[lo, hi], …]`: each joint's torque range, containing 0 (for an arm from
+    /// a URDF without the item, ±`effort` of each joint's `<limit>`). `step` clips τ to it and
+    /// holds every estimate on a sample where some τ_i is clipped (anti-windup).
     pub limits: Option<Vec<(f64, f64)>>,
     /// True values of all parameters (NaN where not given).
     pub truth: Vec<f64>,
@@ -1236,7 +1237,10 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
         None => vec![spec.name.span(); n],
     };
     let z = lw.friction_regressor(&friction, &params, [n_a, n_alpha], &friction_spans);
-    let limits = d.matrices.get("limit").map(|m| lw.limits(m));
+    let limits = match d.matrices.get("limit") {
+        Some(m) => Some(lw.limits(m)),
+        None => chain.as_ref().and_then(effort_limits),
+    };
     let mut truth = lw.truth(&d.truth, &params);
     for (t, u) in truth.iter_mut().zip(urdf_truth) {
         if t.is_nan() {
@@ -1272,6 +1276,19 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
         base: base_params,
         graph: lw.graph,
     })
+}
+
+/// The URDF's torque range of every joint, ±`effort`, when each joint gives a positive one: the
+/// robot's own limits, which `step` clips τ to unless the spec writes `limit tau`.
+fn effort_limits(chain: &super::urdf::Chain) -> Option<Vec<(f64, f64)>> {
+    chain
+        .joints
+        .iter()
+        .map(|j| {
+            let effort = j.limits?.effort;
+            (effort > 0.0 && effort.is_finite()).then_some((-effort, effort))
+        })
+        .collect()
 }
 
 /// x > 0 to four significant digits, rounded by `round` (floor or ceil), so a limit shown is
