@@ -9,32 +9,26 @@
 //! - Property 2.1: H(q) symmetric, H_ij − H_ji = 0, and positive definite at the true a, by
 //!   Sylvester's criterion: every leading principal minor strictly positive, 0 < Δ_k(q), a
 //!   strict claim ([`Claim::strict`]) with no margin ([`positive_definite`]);
+//! - Property 2.1 uniformly: m·I ≺ H(q) ≺ M·I for every q, with explicit 0 < m and M
+//!   ([`uniform_bounds`]);
 //! - Property 2.2: Ḣ − 2C skew-symmetric, (N + Nᵀ)_ij = 0 for N = Ḣ − 2C with
-//!   Ḣ = Σ_k ∂H/∂q_k·q̇_k built symbolically.
+//!   Ḣ = Σ_k ∂H/∂q_k·q̇_k built symbolically (a refusal where H is not differentiable).
 //!
 //! Signals are the controller's inputs q, q̇, q_d, q̇_d, q̈_d (5n, see [`Robot::input_names`])
 //! followed by n copies of q reduced modulo 2π (`q1 mod 2π`, …, on [−3.2, 3.2], a whole
-//! period): the positive-definiteness claims use the reduced copy of each joint in which H is
-//! 2π-periodic (q_i only inside sin and cos of arguments with an integer coefficient of q_i),
-//! so that intervals and z3 work on a bounded box. (The graph's q̇_r placeholders of the
-//! regressor share those indices; no claim mentions the regressor.)
+//! period): the claims on H use the reduced copy of each joint in which H is 2π-periodic (q_i
+//! only inside sin and cos of arguments whose coefficient of q_i is an exact integer, decided
+//! on the exact rational, [`periodic`]), so that intervals and z3 work on a bounded box; the
+//! other joints range over ℝ and the claims say why they were not reduced. (The graph's q̇_r
+//! placeholders of the regressor share those indices; no claim mentions the regressor.)
 //!
-//! **Why 0 < Δ_k(q), and why it is enough.** A refutation must be as true as a proof: it
-//! must show a state where H is not positive definite, some Δ_k(q) ≤ 0. A margin claim
-//! δ_k ≤ Δ_k(q) with δ_k taken from samples (half the sampled minimum, as once here) is
-//! refuted wherever the true minimum dips below δ_k, with H positive definite all the same;
-//! the strict claim is refuted only at a real failure. The Lyapunov argument needs more than
-//! pointwise positivity, λ_min(H(q)) ≥ m > 0 for every q; the strict claim gives it where the
-//! claim's domain is compact — every joint H depends on reduced to its period box, every
-//! parameter at its true value (the claim text then reads "one period"): Δ_k is continuous
-//! there, so 0 < Δ_k everywhere means min Δ_k = m_k > 0, and with ‖H‖ ≤ M on the box
-//! λ_min ≥ Δ_n / M^(n−1) > 0. A claim Δ_k ≥ m for an m found by bisection with the prover
-//! would only add a number whose failure refutes nothing. Where the domain is unbounded (a
-//! joint H is not periodic in, or a parameter without a true value; the text reads
-//! "pointwise") a proved 0 < Δ_k is pointwise only — 1/(1 + q²) > 0 has infimum 0 — unless
-//! intervals proved it (finitely many boxes, each with Δ_k.lo > 0, bound Δ_k below
-//! uniformly, see [`crate::branch`]); such an H would need a uniform claim Δ_k ≥ m with a
-//! proved m > 0. No manipulator spec of this repository has one.
+//! **Why 0 < Δ_k(q) with no margin, and the uniform bounds beside it.** A refutation must be
+//! as true as a proof: 0 < Δ_k(q) is refuted only at a state where H is not positive
+//! definite. The Lyapunov argument of §4 needs more than pointwise positivity, λ_min(H(q)) ≥
+//! m > 0 and λ_max(H(q)) ≤ M for every q: 1/(1 + q²) > 0 has infimum 0. That is the separate
+//! claim H − m·I ≻ 0 and M·I − H ≻ 0 with the numbers stated in the claim, derived from
+//! samples with a factor 2 of room and then proved (or refuted at a q where the stated number
+//! fails, with the pointwise claims telling whether H itself is positive definite there).
 
 // Matrices are indexed by joint, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
@@ -42,6 +36,7 @@
 use std::collections::HashMap;
 
 use lac_generator::ir::diff::derivative;
+use lac_generator::ir::eval::{Env, eval_many};
 use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 use lac_generator::robot::CompiledRobot;
 use lac_generator::robot::lower::{Robot, RobotLawKind};
@@ -49,6 +44,7 @@ use lac_generator::robot::lower::{Robot, RobotLawKind};
 use crate::claim::{
     Claim, Location, ParamDomain, Problem, coordinate, lemma5, plain, plain_strict,
 };
+use crate::prove::real;
 
 /// Half-width of the box on which a joint angle reduced modulo 2π is claimed: more than π, so
 /// the box holds a whole period whatever the rounding of π.
@@ -248,26 +244,40 @@ fn symmetry(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
     out
 }
 
-/// Ḣ_ij = Σ_k ∂H_ij/∂q_k·q̇_k, or `None` where H is not differentiable in q.
-fn h_dot(g: &mut Graph, r: &Robot, h: Id) -> Option<Id> {
+/// Ḣ_ij = Σ_k ∂H_ij/∂q_k·q̇_k, or the first k in which H_ij is not differentiable.
+fn h_dot(g: &mut Graph, r: &Robot, h: Id) -> Result<Id, usize> {
     let mut parts = Vec::new();
     for k in 0..r.n {
-        let d = derivative(g, h, r.q(k)).ok()?;
+        let d = derivative(g, h, r.q(k)).map_err(|_| k)?;
         let dq = g.var(r.dq(k));
         parts.push(g.mul(d, dq));
     }
-    Some(g.sum(parts))
+    Ok(g.sum(parts))
 }
 
-/// Property 2.2: (N + Nᵀ)_ij = 0 for i ≤ j with N = Ḣ − 2C, for every q, q̇ and a. Empty when H
-/// is not differentiable in q (lowering should reject such an H).
+/// Property 2.2: (N + Nᵀ)_ij = 0 for i ≤ j with N = Ḣ − 2C, for every q, q̇ and a. Where H is
+/// not differentiable in q (lowering rejects `abs`, `sgn`, `min` and `max` of q in H, so only
+/// an H built otherwise), the one claim `Ḣ − 2C: not differentiable`, the refusal 1 ≤ 0 —
+/// refuted at every point, so that verification fails — and never an empty list.
 fn skew_symmetry(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
     let g = &mut pb.graph;
     let mut n_mat = vec![vec![None; r.n]; r.n];
     for i in 0..r.n {
         for j in 0..r.n {
-            let Some(hd) = h_dot(g, r, r.inertia[i][j]) else {
-                return Vec::new();
+            let hd = match h_dot(g, r, r.inertia[i][j]) {
+                Ok(hd) => hd,
+                Err(k) => {
+                    let (one, zero) = (g.constant(1.0), g.constant(0.0));
+                    let what = format!(
+                        "refused, 1 ≤ 0: H{}{} is not differentiable in q{}, so Ḣ − 2C \
+                         cannot be formed and its skew-symmetry cannot be claimed",
+                        i + 1,
+                        j + 1,
+                        k + 1
+                    );
+                    let name = "Ḣ − 2C: not differentiable".to_string();
+                    return vec![plain(name, what, Location::default(), one, zero)];
+                }
             };
             let two = g.constant(2.0);
             let c2 = g.mul(two, r.coriolis[i][j]);
@@ -290,40 +300,71 @@ fn skew_symmetry(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
     out
 }
 
-/// Whether `id` depends on q_i only through sin(u) and cos(u) with ∂u/∂q_i an integer
-/// constant, so that it is 2π-periodic in q_i.
-fn periodic(g: &mut Graph, id: Id, q: Var, memo: &mut HashMap<Id, bool>) -> bool {
-    if let Some(&p) = memo.get(&id) {
-        return p;
+/// Whether `id` is 2π-periodic in q_i: it depends on q_i only through sin(u) and cos(u) with
+/// ∂u/∂q_i an exact integer (decided on the exact rational, never on its nearest f64: the
+/// coefficient 1 + 10⁻¹⁷ rounds to 1.0 but is not an integer). `Err` says why not — the first
+/// place q_i enters otherwise, or a coefficient that is not an integer or is known only by an
+/// enclosure (π, and folds involving it), where no reduction is made.
+fn periodic(
+    g: &mut Graph,
+    id: Id,
+    q: Var,
+    name: &str,
+    memo: &mut HashMap<Id, Result<(), String>>,
+) -> Result<(), String> {
+    if let Some(p) = memo.get(&id) {
+        return p.clone();
     }
     let p = if !g.depends_on(id, |v| v == q) {
-        true
+        Ok(())
     } else {
         match g.node(id) {
-            Node::Call(Fun::Sin | Fun::Cos, u) => derivative(g, u, q)
-                .ok()
-                .and_then(|d| g.as_const(d))
-                .is_some_and(|k| k.fract() == 0.0),
-            Node::Var(_) => false,
+            Node::Call(f @ (Fun::Sin | Fun::Cos), u) => match derivative(g, u, q) {
+                Err(_) => Err(format!("{name} enters {} non-smoothly", f.name())),
+                Ok(d) => match (g.exact(d), g.as_const(d)) {
+                    (Some(k), _) if k.is_integer() => Ok(()),
+                    (Some(k), _) => Err(format!(
+                        "the coefficient of {name} in {} is {k}, not an integer",
+                        f.name()
+                    )),
+                    // An evaluation, for the message only: the decision is that it is not exact.
+                    (None, Some(v)) => Err(format!(
+                        "the coefficient of {name} in {} (≈ {v}) is not known exactly",
+                        f.name()
+                    )),
+                    (None, None) => Err(format!(
+                        "the coefficient of {name} in {} is not a constant",
+                        f.name()
+                    )),
+                },
+            },
+            Node::Var(_) => Err(format!("{name} enters other than through sin and cos")),
             node => {
                 let children: Vec<Id> = node.children().collect();
-                children.into_iter().all(|c| periodic(g, c, q, memo))
+                children
+                    .into_iter()
+                    .try_for_each(|c| periodic(g, c, q, name, memo))
             }
         }
     };
-    memo.insert(id, p);
+    memo.insert(id, p.clone());
     p
 }
 
 /// H at the spec's true a (a parameter without a true value stays free), with each joint in
-/// which the whole of H is 2π-periodic replaced by its reduced copy `q_i mod 2π`.
-fn true_inertia(pb: &mut Problem, r: &Robot) -> Vec<Vec<Id>> {
+/// which the whole of H is 2π-periodic replaced by its reduced copy `q_i mod 2π`; with, per
+/// joint, why it is not reduced (`None` where it is).
+fn true_inertia(pb: &mut Problem, r: &Robot) -> (Vec<Vec<Id>>, Vec<Option<String>>) {
     let g = &mut pb.graph;
     let entries: Vec<Id> = r.inertia.iter().flatten().copied().collect();
-    let reduced: Vec<bool> = (0..r.n)
+    let why_not: Vec<Option<String>> = (0..r.n)
         .map(|i| {
             let mut memo = HashMap::new();
-            entries.iter().all(|&h| periodic(g, h, r.q(i), &mut memo))
+            let name = format!("q{}", i + 1);
+            entries
+                .iter()
+                .try_for_each(|&h| periodic(g, h, r.q(i), &name, &mut memo))
+                .err()
         })
         .collect();
     let n = r.n;
@@ -333,15 +374,17 @@ fn true_inertia(pb: &mut Problem, r: &Robot) -> Vec<Vec<Id>> {
         Var::Param(j) if usize::from(j) < n_a && truth[usize::from(j)].is_finite() => {
             Some(g.constant(truth[usize::from(j)]))
         }
-        Var::Signal(i) if usize::from(i) < n && reduced[usize::from(i)] => {
+        Var::Signal(i) if usize::from(i) < n && why_not[usize::from(i)].is_none() => {
             Some(g.var(Var::Signal((5 * n) as u16 + i)))
         }
         _ => None,
     };
-    r.inertia
+    let h = r
+        .inertia
         .iter()
         .map(|row| row.iter().map(|&h| g.substitute(h, &mut subst)).collect())
-        .collect()
+        .collect();
+    (h, why_not)
 }
 
 /// The determinant of the rows 0…|cols|−1 and the columns in the bit set `cols` of `m`, by
@@ -382,22 +425,219 @@ fn on_compact(pb: &Problem, id: Id) -> bool {
 
 /// Property 2.1, H(q) ≻ 0 at the true a, by Sylvester's criterion on the symmetric H (its
 /// symmetry is claimed separately): the strict claims 0 < Δ_k(q) for k = 1…n, with no margin
-/// (see the module doc for why this is also the uniform bound the proof needs).
+/// (a refutation is a q where H is not positive definite); then the uniform bounds
+/// ([`uniform_bounds`]).
 fn positive_definite(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
-    let h = true_inertia(pb, r);
+    let (h, why_not) = true_inertia(pb, r);
     let mut memo = HashMap::new();
     let zero = pb.graph.constant(0.0);
     let mut out = Vec::new();
+    let unreduced: Vec<String> = why_not.iter().flatten().cloned().collect();
     for k in 1..=r.n {
         let delta = minor(&mut pb.graph, &h, (1u32 << k) - 1, &mut memo);
         let scope = if on_compact(pb, delta) {
-            "true a, one period"
+            "true a, one period".to_string()
+        } else if unreduced.is_empty() {
+            "true a; pointwise".to_string()
         } else {
-            "true a; pointwise"
+            format!("true a; pointwise, not reduced: {}", unreduced.join("; "))
         };
         let name = format!("H ≻ 0: Δ{k}");
         let what = format!("0 < Δ{k}(q) ({scope})");
         out.push(plain_strict(name, what, Location::default(), zero, delta));
     }
+    out.extend(uniform_bounds(pb, r, &h, &why_not));
     out
+}
+
+/// How many points of the q domain [`uniform_bounds`] samples for its m and M.
+const UNIFORM_SAMPLES: usize = 4096;
+
+/// m is this fraction of the smallest sampled λ_min(H) (rounded down), M the largest sampled
+/// λ_max(H) divided by it (rounded up), so that the claims hold with room between the samples
+/// and the leading minors of H − m·I stay far enough from 0 for intervals to show it.
+const UNIFORM_MARGIN: f64 = 0.5;
+
+/// Property 2.1 as the Lyapunov argument of §4 uses it, uniformly in q: m·I ≺ H(q) ≺ M·I for
+/// every q at the true a, with explicit numbers 0 < m and M — the strict claims 0 < Δ_k(H − m·I)
+/// and 0 < Δ_k(M·I − H) for k = 1…n (Sylvester), over one period of each joint H is
+/// 2π-periodic in (decided exactly, [`periodic`]) and over the whole real line for the others.
+///
+/// m and M are derived: the extremes of the eigenvalues of H at [`UNIFORM_SAMPLES`] points
+/// (a grid-free deterministic sample of the period box, and points out to |q| = 10⁶ for the
+/// joints not reduced), rounded outwards to two digits past [`UNIFORM_MARGIN`]. The claims are
+/// then proved, or refuted at a q where the stated bound fails: `a1 / (1 + q1²)` has
+/// infimum 0 and no m > 0 holds. Where a sample shows H not positive definite (or not finite),
+/// m is 10⁻⁹, refuted where the Δ_k claims are.
+fn uniform_bounds(
+    pb: &mut Problem,
+    r: &Robot,
+    h: &[Vec<Id>],
+    why_not: &[Option<String>],
+) -> Vec<Claim> {
+    let (lo, hi) = eigen_extremes(pb, r, h, why_not);
+    let m = if lo > 0.0 && lo.is_finite() {
+        two_digits(lo * UNIFORM_MARGIN, false)
+    } else {
+        1e-9
+    };
+    let big_m = if hi.is_finite() && hi > 0.0 {
+        two_digits(hi / UNIFORM_MARGIN, true)
+    } else {
+        1.0
+    };
+    let scope = if why_not.iter().all(Option::is_none) {
+        "over one period of every joint".to_string()
+    } else {
+        let free: Vec<String> = (0..r.n)
+            .filter(|&i| why_not[i].is_some())
+            .map(|i| format!("q{}", i + 1))
+            .collect();
+        format!("over q ∈ ℝ for {}", free.join(", "))
+    };
+    let g = &mut pb.graph;
+    let (mc, bc) = (g.constant(m), g.constant(big_m));
+    let shifted: Vec<Vec<Id>> = (0..r.n)
+        .map(|i| {
+            (0..r.n)
+                .map(|j| if i == j { g.sub(h[i][j], mc) } else { h[i][j] })
+                .collect()
+        })
+        .collect();
+    let below: Vec<Vec<Id>> = (0..r.n)
+        .map(|i| {
+            (0..r.n)
+                .map(|j| {
+                    if i == j {
+                        g.sub(bc, h[i][j])
+                    } else {
+                        g.neg(h[i][j])
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let zero = g.constant(0.0);
+    let mut out = Vec::new();
+    for (mat, name, what) in [
+        (
+            &shifted,
+            "H ⪰ m·I",
+            format!("H − m·I ≻ 0, m = {} (true a, {scope})", real(m)),
+        ),
+        (
+            &below,
+            "H ⪯ M·I",
+            format!("M·I − H ≻ 0, M = {} (true a, {scope})", real(big_m)),
+        ),
+    ] {
+        let mut memo = HashMap::new();
+        for k in 1..=r.n {
+            let delta = minor(&mut pb.graph, mat, (1u32 << k) - 1, &mut memo);
+            out.push(plain_strict(
+                format!("{name}: Δ{k}"),
+                format!("0 < Δ{k}: {what}"),
+                Location::default(),
+                zero,
+                delta,
+            ));
+        }
+    }
+    out
+}
+
+/// The smallest λ_min and the largest λ_max of H over the sample of [`uniform_bounds`] (an
+/// evaluation in f64: the numbers only choose m and M, which the claims then decide). A
+/// parameter without a true value is sampled in [0, 1] of its range.
+fn eigen_extremes(
+    pb: &Problem,
+    r: &Robot,
+    h: &[Vec<Id>],
+    why_not: &[Option<String>],
+) -> (f64, f64) {
+    let n = r.n;
+    let roots: Vec<Id> = h.iter().flatten().copied().collect();
+    let mut rng = crate::rng::Rng::new(0x4832_5f75_6e69);
+    let mut signals = vec![0.0; pb.signals.len()];
+    let mut params = vec![0.0; 2 * pb.params.len()];
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in 0..UNIFORM_SAMPLES {
+        for i in 0..n {
+            signals[5 * n + i] = rng.uniform(-std::f64::consts::PI, std::f64::consts::PI);
+            signals[i] = if why_not[i].is_none() {
+                signals[5 * n + i]
+            } else if s % 4 == 0 {
+                rng.sign() * rng.decades(-3.0, 6.0)
+            } else {
+                rng.uniform(-10.0, 10.0)
+            };
+        }
+        for (j, d) in pb.params.iter().enumerate() {
+            let a = d.declared.lo.map_or(0.0, |e| e.above);
+            let b = d.declared.hi.map_or(a + 1.0, |e| e.below);
+            params[j] = rng.uniform(a, b);
+        }
+        let env = Env {
+            signals: &signals,
+            params: &params,
+            ..Env::default()
+        };
+        let v = eval_many(&pb.graph, &roots, &env);
+        let mat: Vec<Vec<f64>> = v.chunks(n).map(<[f64]>::to_vec).collect();
+        let (a, b) = symmetric_eigen_extremes(mat);
+        if !(a.is_finite() && b.is_finite()) {
+            return (f64::NAN, f64::NAN);
+        }
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    (lo, hi)
+}
+
+/// λ_min and λ_max of a symmetric matrix, by cyclic Jacobi rotations (an evaluation).
+fn symmetric_eigen_extremes(mut a: Vec<Vec<f64>>) -> (f64, f64) {
+    let n = a.len();
+    for _sweep in 0..50 {
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[i][j] * a[i][j])
+            .sum();
+        if off <= 1e-300 || off.is_nan() {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                if a[p][q] == 0.0 {
+                    continue;
+                }
+                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (a[k][p], a[k][q]);
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (a[p][k], a[q][k]);
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+            }
+        }
+    }
+    let d = (0..n).map(|i| a[i][i]);
+    d.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+        (l.min(x), h.max(x))
+    })
+}
+
+/// `x` rounded to two significant digits, up or down.
+fn two_digits(x: f64, up: bool) -> f64 {
+    let e = 10f64.powi(x.abs().log10().floor() as i32 - 1);
+    let k = if up { (x / e).ceil() } else { (x / e).floor() };
+    // Two digits in decimal, so that the claim prints `0.0021`, not a binary neighbour's digits.
+    format!("{:.1e}", k * e).parse().unwrap_or(x)
 }

@@ -111,6 +111,9 @@ pub(super) struct Rule {
     not: &'static str,
     /// The kinds the item may name.
     allowed: &'static [Kind],
+    /// For H, C and g: the item's symbol, and that it must be differentiable in q
+    /// ([`smooth_in_q`]).
+    pub(super) smooth_in_q: Option<&'static str>,
 }
 
 /// H(q) (`inertia`): q and a.
@@ -118,6 +121,7 @@ pub(super) const INERTIA: Rule = Rule {
     says: "H(q) may depend on q and the parameters a only",
     not: "on",
     allowed: &[Kind::Position, Kind::Dynamic],
+    smooth_in_q: Some("H(q)"),
 };
 
 /// C(q, q̇) (`coriolis`): q, q̇ and a.
@@ -125,6 +129,7 @@ pub(super) const CORIOLIS: Rule = Rule {
     says: "C(q, q̇) may depend on q, q̇ and the parameters a only",
     not: "on",
     allowed: &[Kind::Position, Kind::Velocity, Kind::Dynamic],
+    smooth_in_q: Some("C(q, q̇)"),
 };
 
 /// g(q) (`gravity`): q and a.
@@ -132,6 +137,7 @@ pub(super) const GRAVITY: Rule = Rule {
     says: "g(q) may depend on q and the parameters a only",
     not: "on",
     allowed: &[Kind::Position, Kind::Dynamic],
+    smooth_in_q: Some("g(q)"),
 };
 
 /// Zα (`friction`): q, q̇ and α.
@@ -139,6 +145,7 @@ pub(super) const FRICTION: Rule = Rule {
     says: "the friction Zα may depend on q, q̇ and the parameters α only",
     not: "on",
     allowed: &[Kind::Position, Kind::Velocity, Kind::Friction],
+    smooth_in_q: None,
 };
 
 /// Y given directly (`regressor`): q, q̇, q̇_r and q̈_r.
@@ -146,6 +153,7 @@ pub(super) const REGRESSOR: Rule = Rule {
     says: "the regressor Y may depend on q, q̇, q̇_r (`dqr…`) and q̈_r (`ddqr…`) only",
     not: "on",
     allowed: &[Kind::Position, Kind::Velocity, Kind::Reference],
+    smooth_in_q: None,
 };
 
 /// A bound L_kj(x) of a `nonlinear` term: q and q̇.
@@ -153,6 +161,7 @@ pub(super) const BOUND: Rule = Rule {
     says: "bounds must be functions of q and q̇ alone",
     not: "of",
     allowed: &[Kind::Position, Kind::Velocity],
+    smooth_in_q: None,
 };
 
 /// Remark 2's ḡ or h̄ of a `nonlinear` term: q and q̇.
@@ -160,6 +169,7 @@ pub(super) const BAR: Rule = Rule {
     says: "Remark 2's ḡ and h̄ must be functions of q and q̇ alone",
     not: "of",
     allowed: &[Kind::Position, Kind::Velocity],
+    smooth_in_q: None,
 };
 
 /// q_d(t) (`desired`): t.
@@ -167,6 +177,7 @@ pub(super) const DESIRED: Rule = Rule {
     says: "the desired trajectory q_d(t) may depend on t only",
     not: "on",
     allowed: &[Kind::Time],
+    smooth_in_q: None,
 };
 
 /// Reports the first name of `e`, in reading order, that `scope` resolves to a variable `rule`
@@ -203,6 +214,78 @@ pub(super) fn check(e: &Expr, scope: &Scope, layout: Layout, rule: &Rule, cx: &m
                 stack.push(a);
             }
             Expr::Call(_, args) => stack.extend(args.iter().rev()),
+        }
+    }
+    false
+}
+
+/// The spec's functions that are not differentiable where their argument crosses a point:
+/// |x| and min/max (a kink), sgn (a jump).
+const NON_SMOOTH: [&str; 4] = ["abs", "sgn", "min", "max"];
+
+/// H, C and g must be differentiable in q: Property 2.2 is claimed on Ḣ = Σ_k ∂H/∂q_k·q̇_k, and
+/// a kink of H in q (`abs(sin(q1))`) would leave Ḣ − 2C unclaimed where the Lyapunov argument
+/// of §4 needs it. Reports the outermost call of `abs`, `sgn`, `min` or `max` whose arguments
+/// name a joint position, at the call, with what would be right; whether there was one.
+/// (Such calls of q̇ alone are left alone: C may be non-smooth in q̇.)
+pub(super) fn smooth_in_q(
+    e: &Expr,
+    scope: &Scope,
+    layout: Layout,
+    item: &str,
+    cx: &mut Ctxt,
+) -> bool {
+    let names_q = |e: &Expr| {
+        let mut stack = vec![e];
+        while let Some(e) = stack.pop() {
+            match e {
+                Expr::Num(..) => {}
+                Expr::Name(id) => {
+                    if let Some(Resolved::Var(v)) = scope.names.get(&id.to_string()) {
+                        if layout.kind(*v) == Some(Kind::Position) {
+                            return Some(id.to_string());
+                        }
+                    }
+                }
+                Expr::Neg(_, a) | Expr::Pow(a, ..) => stack.push(a),
+                Expr::Bin(_, _, a, b) => {
+                    stack.push(b);
+                    stack.push(a);
+                }
+                Expr::Call(_, args) => stack.extend(args.iter().rev()),
+            }
+        }
+        None
+    };
+    let mut stack = vec![e];
+    while let Some(e) = stack.pop() {
+        match e {
+            Expr::Num(..) | Expr::Name(_) => {}
+            Expr::Neg(_, a) | Expr::Pow(a, ..) => stack.push(a),
+            Expr::Bin(_, _, a, b) => {
+                stack.push(b);
+                stack.push(a);
+            }
+            Expr::Call(f, args) => {
+                let q = NON_SMOOTH
+                    .contains(&f.to_string().as_str())
+                    .then(|| args.iter().find_map(names_q))
+                    .flatten();
+                if let Some(q) = q {
+                    let what = if *f == "sgn" { "jump" } else { "kink" };
+                    cx.error(
+                        f.span(),
+                        format!(
+                            "{item} must be differentiable in q (Property 2.2 is claimed on \
+                             Ḣ = Σ ∂H/∂q_k·q̇_k), but `{f}` of an expression in `{q}` has a \
+                             {what}; write a smooth expression of q here, and put a non-smooth \
+                             effect of q in `friction` or a `nonlinear` term"
+                        ),
+                    );
+                    return true;
+                }
+                stack.extend(args.iter().rev());
+            }
         }
     }
     false

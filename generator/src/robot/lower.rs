@@ -578,7 +578,10 @@ impl Lowering<'_> {
     /// An expression of an item that may depend on what `rule` allows only: a name out of place
     /// is reported at its token ([`depends::check`]), then the expression is lowered.
     fn restricted(&mut self, e: &Expr, rule: &Rule) -> Id {
-        depends::check(e, &self.scope, self.layout, rule, self.cx);
+        let wrong = depends::check(e, &self.scope, self.layout, rule, self.cx);
+        if let (false, Some(item)) = (wrong, rule.smooth_in_q) {
+            depends::smooth_in_q(e, &self.scope, self.layout, item, self.cx);
+        }
         self.expr(e)
     }
 
