@@ -40,6 +40,7 @@ use lac_generator::ir::eval::{Env, eval_many};
 use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 use lac_generator::robot::CompiledRobot;
 use lac_generator::robot::lower::{Robot, RobotLawKind};
+use lac_generator::robot::urdf::{Chain, JointKind};
 
 use crate::claim::{
     Claim, Location, ParamDomain, Problem, coordinate, lemma5, plain, plain_strict,
@@ -71,9 +72,13 @@ pub fn robot_claims(c: &CompiledRobot) -> Problem {
         claims: Vec::new(),
     };
     friction_claims(&mut pb, c);
-    if r.urdf.is_some() {
+    if let (Some(_), Some(chain)) = (&r.urdf, &r.chain) {
         let bodies = body_inertias(&mut pb, r);
         pb.claims.extend(bodies);
+        let physical = physical_consistency(&mut pb, r, chain);
+        pb.claims.extend(physical);
+        let uniform = chain_uniform_bounds(&mut pb, r, chain);
+        pb.claims.extend(uniform);
         return pb;
     }
     let sym = symmetry(&mut pb, r);
@@ -149,6 +154,364 @@ fn body_inertias(pb: &mut Problem, r: &Robot) -> Vec<Claim> {
             ));
         }
     }
+    out
+}
+
+/// The 10 standard parameters of each body at which the body claims are made: the truth for
+/// `params standard`, the URDF's for `params base` (whose a are the base parameters β).
+fn body_parameters(r: &Robot, chain: &Chain) -> Vec<[f64; 10]> {
+    match r.base {
+        Some(_) => chain.joints.iter().map(|j| j.parameters).collect(),
+        None => r.truth[..r.n_a]
+            .chunks(10)
+            .map(|c| std::array::from_fn(|i| c[i]))
+            .collect(),
+    }
+}
+
+/// The URDF file's name as the spec writes it, for the messages.
+fn urdf_name(r: &Robot) -> String {
+    let path = r.urdf.as_deref().unwrap_or("the URDF");
+    path.rsplit('/').next().unwrap_or(path).to_string()
+}
+
+/// The principal minors of the symmetric matrix `m`, one per non-empty subset of its rows.
+fn principal_minors(g: &mut Graph, m: &[Vec<Id>]) -> Vec<Id> {
+    let n = m.len();
+    (1u32..1 << n)
+        .map(|set| {
+            let rows: Vec<usize> = (0..n).filter(|&i| set & (1 << i) != 0).collect();
+            let sub: Vec<Vec<Id>> = rows
+                .iter()
+                .map(|&i| rows.iter().map(|&j| m[i][j]).collect())
+                .collect();
+            let all = (1u32 << sub.len()) - 1;
+            minor(g, &sub, all, &mut HashMap::new())
+        })
+        .collect()
+}
+
+/// The smallest of `ids` (a node of the graph).
+fn smallest(g: &mut Graph, ids: Vec<Id>) -> Id {
+    let mut it = ids.into_iter();
+    let first = it.next().expect("at least one");
+    it.fold(first, |acc, x| g.min(acc, x))
+}
+
+/// The smallest principal minor of the 4×4 pseudo-inertia J = [[Σ, h], [hᵀ, m]], Σ =
+/// ½tr(Ī)·1 − Ī, of a body's standard parameters [m, h, Ī] about its frame's origin
+/// (Wensing, Kim and Slotine 2017): J ⪰ 0 exactly when some mass distribution has these
+/// parameters — m ≥ 0 and the principal moments about the centre of mass satisfy the triangle
+/// inequalities.
+fn pseudo_inertia_minor(g: &mut Graph, pi: &[f64; 10]) -> Id {
+    let c: Vec<Id> = pi.iter().map(|&v| g.constant(v)).collect();
+    let bar = [[c[4], c[5], c[7]], [c[5], c[6], c[8]], [c[7], c[8], c[9]]];
+    let half_trace = {
+        let t = g.sum(vec![c[4], c[6], c[9]]);
+        let half = g.constant(0.5);
+        g.mul(half, t)
+    };
+    let mut j = vec![vec![c[0]; 4]; 4];
+    for a in 0..3 {
+        for b in 0..3 {
+            j[a][b] = if a == b {
+                g.sub(half_trace, bar[a][b])
+            } else {
+                g.neg(bar[a][b])
+            };
+        }
+        j[a][3] = c[1 + a];
+        j[3][a] = c[1 + a];
+    }
+    let minors = principal_minors(g, &j);
+    smallest(g, minors)
+}
+
+/// Physical consistency of the URDF's inertias (Wensing, Kim and Slotine 2017), which neither
+/// the recursion nor H ≻ 0 checks: a link with izz > ixx + iyy is no rigid body, though its
+/// spatial inertia can be positive definite.
+///
+/// - Per link with an `<inertial>`, at the URDF's values: m ≥ 0 and ½tr(I_C)·1 − I_C ⪰ 0 for
+///   its inertia I_C about the centre of mass — the triangle inequalities I₁ ≤ I₂ + I₃ … of its
+///   principal moments — as 0 ≤ the smallest principal minor of that matrix and m, named by
+///   the link and its line in the URDF.
+/// - Per body, the pseudo-inertia J ⪰ 0 of its standard parameters ([`pseudo_inertia_minor`])
+///   at the truth (the URDF's values with `params base`), which also covers a spec's `truth`
+///   that differs from the URDF.
+///
+/// Not claimed: J ⪰ 0 at the ends of the `within` ranges. Those ranges bound the estimates
+/// (the projection), which the Lyapunov argument does not need physically consistent, and a
+/// real body's J is nearly singular (its smallest principal minor at the truth is 10⁻¹¹ to
+/// 10⁻⁵ for the Panda's and the UR5's links), so moving any one parameter by 50% breaks it:
+/// such a claim would be refuted for every arm of this repository while saying nothing about
+/// the controller.
+fn physical_consistency(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim> {
+    let file = urdf_name(r);
+    let mut out = Vec::new();
+    let g = &mut pb.graph;
+    let zero = g.constant(0.0);
+    for joint in &chain.joints {
+        for (name, at, inertial) in &joint.inertials {
+            let [ixx, ixy, ixz, iyy, iyz, izz] = inertial.inertia;
+            let ic = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
+            let c: Vec<Vec<Id>> = ic
+                .iter()
+                .map(|row| row.iter().map(|&v| g.constant(v)).collect())
+                .collect();
+            let half_trace = g.constant(0.5 * (ixx + iyy + izz));
+            let sigma: Vec<Vec<Id>> = (0..3)
+                .map(|a| {
+                    (0..3)
+                        .map(|b| {
+                            if a == b {
+                                g.sub(half_trace, c[a][b])
+                            } else {
+                                g.neg(c[a][b])
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let mut minors = principal_minors(g, &sigma);
+            minors.push(g.constant(inertial.mass));
+            let rhs = smallest(g, minors);
+            out.push(plain(
+                format!("link {name}: physical"),
+                format!(
+                    "0 ≤ m and ½tr(I_C)·1 − I_C ⪰ 0 (the triangle inequalities of the principal \
+                     moments), link `{name}` at {file}:{}",
+                    at.line
+                ),
+                Location::default(),
+                zero,
+                rhs,
+            ));
+        }
+    }
+    let params = body_parameters(r, chain);
+    for (k, (joint, pi)) in chain.joints.iter().zip(&params).enumerate() {
+        let body = k + 1;
+        let link = joint.inertials.first().map_or_else(
+            || joint.links[0].0.clone(),
+            |(name, at, _)| format!("{name}` at {file}:{}", at.line),
+        );
+        let link = if link.contains('`') {
+            format!("`{link}")
+        } else {
+            format!("`{link}`")
+        };
+        let rhs = pseudo_inertia_minor(&mut pb.graph, pi);
+        out.push(plain(
+            format!("body {body}: J ⪰ 0"),
+            format!(
+                "0 ≤ the principal minors of the pseudo-inertia of body {body} ({link}), at the \
+                 truth"
+            ),
+            Location::default(),
+            zero,
+            rhs,
+        ));
+    }
+    out
+}
+
+/// The 6×6 spatial inertia [[Ī, S(h)], [S(h)ᵀ, m·1]] of standard parameters [m, h, Ī] about a
+/// body frame's origin, as numbers (the sign convention of S(h) does not change its
+/// eigenvalues).
+fn spatial_inertia(pi: &[f64; 10]) -> [[f64; 6]; 6] {
+    let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = *pi;
+    let s = [[0.0, -hz, hy], [hz, 0.0, -hx], [-hy, hx, 0.0]];
+    let bar = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
+    let mut out = [[0.0; 6]; 6];
+    for a in 0..3 {
+        for b in 0..3 {
+            out[a][b] = bar[a][b];
+            out[a][3 + b] = s[a][b];
+            out[3 + b][a] = s[a][b];
+        }
+        out[3 + a][3 + a] = m;
+    }
+    out
+}
+
+/// Property 2.1 uniformly for a chain from a URDF: m·I ⪯ H(q) ⪯ M·I for every q at the
+/// bodies' parameters ([`body_parameters`]), with explicit m > 0 and M derived from the
+/// recursion v_k = X_k(q_k)·v_p(k) + S_k·q̇_k and q̇ᵀHq̇ = Σ_k v_kᵀ I_k v_k (docs/urdf.md §3):
+///
+/// - per body, μ_k·1 ≺ I_k ≺ λ̄_k·1 for numbers μ_k > 0 and λ̄_k (the strict Sylvester claims
+///   on I_k − μ_k·1 and λ̄_k·1 − I_k, one claim each, on constants);
+/// - ‖X_k(q)‖ ≤ c_k for every q: X_k is the joint's motion (a rotation, norm 1, for a revolute
+///   joint; a translation by q_k along the axis, norm ≤ 1 + |q_k| within the URDF's limits, for
+///   a prismatic one) after the fixed placement [[E, 0], [−E·S(r), E]], of norm ≤ 1 + |r| ≤
+///   1 + |r|₁; |S_k| = 1;
+/// - below: |q̇_k| ≤ |v_k| + c_k|v_p| gives q̇_k² ≤ (1 + c_k²)(|v_k|² + |v_p|²) (only |v_k|²
+///   at the base), so |q̇|² ≤ Σ_k W_k|v_k|² with W_k the sum of (1 + c²) over k (when it has a
+///   parent) and its children, and q̇ᵀHq̇ ≥ Σ_k μ_k|v_k|² ≥ min_k(μ_k/W_k)·|q̇|²;
+/// - above: |v_k| ≤ Σ_{j ≤ k on its path} P_kj|q̇_j| with P_kk = 1 and P_kj the product of
+///   c between, so q̇ᵀHq̇ ≤ Σ_k λ̄_k Σ_j P_kj²·|q̇|².
+///
+/// The claims m ≤ min_k μ_k/W_k and Σ_k λ̄_k Σ_j P_kj² ≤ M are then the arithmetic on
+/// constants; both bounds are far from tight (m is small, M large) but hold for every q.
+fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim> {
+    let params = body_parameters(r, chain);
+    let n = chain.joints.len();
+    let mut out = Vec::new();
+    let mut mu = Vec::new();
+    let mut top = Vec::new();
+    for (k, pi) in params.iter().enumerate() {
+        let body = k + 1;
+        let ik = spatial_inertia(pi);
+        let (lo, hi) = symmetric_eigen_extremes(ik.iter().map(|r| r.to_vec()).collect());
+        let m_k = if lo > 0.0 {
+            two_digits(lo * 0.9, false)
+        } else {
+            1e-9
+        };
+        let l_k = if hi > 0.0 {
+            two_digits(hi / 0.9, true)
+        } else {
+            1.0
+        };
+        mu.push(m_k);
+        top.push(l_k);
+        let g = &mut pb.graph;
+        let zero = g.constant(0.0);
+        for (bound, name, what) in [
+            (
+                m_k,
+                format!("body {body}: μ·1 ≺ I"),
+                format!("I_{body} − μ·1 ≻ 0, μ = {}", real(m_k)),
+            ),
+            (
+                l_k,
+                format!("body {body}: I ≺ λ̄·1"),
+                format!("λ̄·1 − I_{body} ≻ 0, λ̄ = {}", real(l_k)),
+            ),
+        ] {
+            let b = g.constant(bound);
+            let below = name.contains('μ');
+            let mat: Vec<Vec<Id>> = (0..6)
+                .map(|a| {
+                    (0..6)
+                        .map(|c| {
+                            let v = g.constant(ik[a][c]);
+                            match (a == c, below) {
+                                (true, true) => g.sub(v, b),
+                                (true, false) => g.sub(b, v),
+                                (false, true) => v,
+                                (false, false) => g.neg(v),
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let mut memo = HashMap::new();
+            let minors: Vec<Id> = (1..=6)
+                .map(|d| minor(g, &mat, (1u32 << d) - 1, &mut memo))
+                .collect();
+            let rhs = smallest(g, minors);
+            let what = format!("0 < Δ1…Δ6: {what} (the spatial inertia of body {body})");
+            out.push(plain_strict(name, what, Location::default(), zero, rhs));
+        }
+    }
+    // c_k, exactly on the f64 values: 1 + |r|₁, times 1 + max|q_k| for a prismatic joint.
+    let g = &mut pb.graph;
+    let one = g.constant(1.0);
+    let c: Vec<Id> = chain
+        .joints
+        .iter()
+        .map(|j| {
+            let parts: Vec<Id> = j.translation.iter().map(|&t| g.constant(t.abs())).collect();
+            let mut ck = g.sum(std::iter::once(one).chain(parts).collect::<Vec<Id>>());
+            if j.kind == JointKind::Prismatic {
+                let reach = j
+                    .limits
+                    .map_or(f64::INFINITY, |l| l.lower.abs().max(l.upper.abs()));
+                let reach = g.constant(1.0 + reach);
+                ck = g.mul(ck, reach);
+            }
+            ck
+        })
+        .collect();
+    let sq: Vec<Id> = c
+        .iter()
+        .map(|&ck| {
+            let c2 = g.powi(ck, 2);
+            g.add(one, c2)
+        })
+        .collect();
+    let ratios: Vec<Id> = (0..n)
+        .map(|k| {
+            let mut w = vec![if chain.joints[k].parent.is_some() {
+                sq[k]
+            } else {
+                one
+            }];
+            w.extend(
+                (0..n)
+                    .filter(|&i| chain.joints[i].parent == Some(k))
+                    .map(|i| sq[i]),
+            );
+            let wk = g.sum(w);
+            let mk = g.constant(mu[k]);
+            g.div(mk, wk)
+        })
+        .collect();
+    let m_expr = smallest(g, ratios);
+    let mut terms = Vec::new();
+    for k in 0..n {
+        let mut p = one;
+        let mut path = vec![one];
+        let mut j = k;
+        while let Some(parent) = chain.joints[j].parent {
+            p = g.mul(p, c[j]);
+            path.push(g.powi(p, 2));
+            j = parent;
+        }
+        let lk = g.constant(top[k]);
+        let s = g.sum(path);
+        terms.push(g.mul(lk, s));
+    }
+    let big_m_expr = g.sum(terms);
+    let env = Env::default();
+    let v = eval_many(g, &[m_expr, big_m_expr], &env);
+    // Evaluations that only choose the stated numbers; the claims decide them exactly.
+    let m = if v[0] > 0.0 {
+        two_digits(v[0] * 0.99, false)
+    } else {
+        1e-9
+    };
+    let big_m = if v[1].is_finite() {
+        two_digits(v[1] / 0.99, true)
+    } else {
+        f64::MAX
+    };
+    let (mc, bc) = (g.constant(m), g.constant(big_m));
+    let of = if r.base.is_some() {
+        "the URDF's parameters"
+    } else {
+        "true a"
+    };
+    out.push(plain(
+        "H ⪰ m·I".to_string(),
+        format!(
+            "m ≤ min_k μ_k/W_k, m = {} ({of}, every q: q̇ᵀHq̇ ≥ Σ μ_k|v_k|² ≥ m|q̇|²)",
+            real(m)
+        ),
+        Location::default(),
+        mc,
+        m_expr,
+    ));
+    out.push(plain(
+        "H ⪯ M·I".to_string(),
+        format!(
+            "Σ_k λ̄_k Σ_j P_kj² ≤ M, M = {} ({of}, every q: q̇ᵀHq̇ ≤ Σ λ̄_k|v_k|² ≤ M|q̇|²)",
+            real(big_m)
+        ),
+        Location::default(),
+        big_m_expr,
+        bc,
+    ));
     out
 }
 
@@ -595,7 +958,7 @@ fn eigen_extremes(
 }
 
 /// λ_min and λ_max of a symmetric matrix, by cyclic Jacobi rotations (an evaluation).
-fn symmetric_eigen_extremes(mut a: Vec<Vec<f64>>) -> (f64, f64) {
+pub fn symmetric_eigen_extremes(mut a: Vec<Vec<f64>>) -> (f64, f64) {
     let n = a.len();
     for _sweep in 0..50 {
         let off: f64 = (0..n)

@@ -191,3 +191,202 @@ fn a_non_differentiable_h_is_a_refused_skew_claim_never_none() {
     let pb = robot(&spec);
     assert!(proved(&verdict(&pb, "Ḣ − 2C: skew 11")));
 }
+
+/// A one-link arm from a URDF in `verify/tests/specs/`.
+fn one_link(urdf: &str) -> Problem {
+    let file = format!("{}/tests/specs/one_link.lac", env!("CARGO_MANIFEST_DIR"));
+    let spec = format!(
+        "pub robot OneLink {{
+            urdf \"{urdf}\" joints [j1];
+            params standard within 50%;
+            lambda [5];
+            kd [10];
+            gains a [5];
+            law lp;
+            desired q1 = sin(t);
+        }}"
+    );
+    let c = lac_generator::robot::compile_str(&file, &spec).unwrap_or_else(|d| panic!("{d}"));
+    robot_claims(&c)
+}
+
+#[test]
+fn a_link_violating_the_triangle_inequality_is_refuted_at_its_line() {
+    // Issue 22: izz = 0.05 > ixx + iyy = 0.02 is no rigid body, though its spatial inertia is
+    // positive definite (every other claim is proved).
+    let pb = one_link("flat_link.urdf");
+    let v = verdict(&pb, "link arm: physical");
+    let Outcome::Refuted(cx) = &v.outcome else {
+        panic!("{v}");
+    };
+    // The smallest of m and the principal minors of ½tr(I_C)·1 − I_C: its (3, 3) entry,
+    // ½(ixx + iyy − izz) = −0.015.
+    assert!((cx.rhs - -0.015).abs() < 1e-12 && cx.lhs == 0.0, "{v}");
+    let text = include_str!("specs/flat_link.urdf");
+    let line = position(text, "<link name=\"arm\">").0;
+    assert!(
+        v.claim
+            .what
+            .contains(&format!("link `arm` at flat_link.urdf:{line}")),
+        "{v}"
+    );
+    // The body's pseudo-inertia (about the joint's origin) is not positive semidefinite either.
+    assert!(matches!(
+        verdict(&pb, "body 1: J ⪰ 0").outcome,
+        Outcome::Refuted(_)
+    ));
+    for name in ["body 1: m > 0", "body 1: μ·1 ≺ I", "H ⪰ m·I", "H ⪯ M·I"] {
+        assert!(proved(&verdict(&pb, name)), "{name}");
+    }
+    // izz = 0.015 ≤ 0.02: consistent.
+    let pb = one_link("solid_link.urdf");
+    for name in ["link arm: physical", "body 1: J ⪰ 0"] {
+        assert!(proved(&verdict(&pb, name)), "{name}");
+    }
+}
+
+/// The names of a problem's claims.
+fn names(pb: &Problem) -> Vec<&str> {
+    pb.claims.iter().map(|c| c.name.as_str()).collect()
+}
+
+/// The number a claim states after `key = ` in its text (`m = 0.0021 (…`).
+fn stated(pb: &Problem, name: &str, key: &str) -> f64 {
+    let c = pb.claims.iter().find(|c| c.name == name).unwrap();
+    let tail = &c.what[c.what.find(&format!("{key} = ")).unwrap() + key.len() + 3..];
+    let end = tail.find([' ', ',', ')']).unwrap_or(tail.len());
+    tail[..end]
+        .parse()
+        .unwrap_or_else(|e| panic!("{}: {e}", c.what))
+}
+
+#[test]
+fn every_claim_kind_of_a_written_arm_exists() {
+    // One test per kind: a kind that disappears (as the skew claim did for a kinked H) fails.
+    const ARM2_95: &str = include_str!("../../generated/specs/arm2_95.lac");
+    let with_gbar = ARM2_95.replacen("hbar: 1;", "hbar: 1, gbar: 1;", 1);
+    assert_ne!(with_gbar, ARM2_95);
+    let pb = robot(&with_gbar);
+    let have = names(&pb);
+    for (kind, want) in [
+        (
+            "Assumption 3",
+            vec!["joint1.g[0].d1", "joint1.h[0].w1", "joint2.h[0].w2"],
+        ),
+        ("Remark 2", vec!["joint1: h̄", "joint1: ḡ", "joint2: h̄"]),
+        ("(62)", vec!["joint1: (62)", "joint2: (62)"]),
+        ("H = Hᵀ", vec!["H: H12 = H21"]),
+        ("H ≻ 0", vec!["H ≻ 0: Δ1", "H ≻ 0: Δ2"]),
+        ("m·I ≺ H", vec!["H ⪰ m·I: Δ1", "H ⪰ m·I: Δ2"]),
+        ("H ≺ M·I", vec!["H ⪯ M·I: Δ1", "H ⪯ M·I: Δ2"]),
+        (
+            "Ḣ − 2C",
+            vec!["Ḣ − 2C: skew 11", "Ḣ − 2C: skew 12", "Ḣ − 2C: skew 22"],
+        ),
+    ] {
+        for w in want {
+            assert!(have.contains(&w), "{kind}: no `{w}` in {have:?}");
+        }
+    }
+    for name in ["joint1: ḡ", "H ⪰ m·I: Δ2", "H ⪯ M·I: Δ2"] {
+        assert!(proved(&verdict(&pb, name)), "{name}");
+    }
+}
+
+#[test]
+fn every_claim_kind_of_a_urdf_arm_exists() {
+    let file = format!(
+        "{}/../generated/specs/ur5_95.lac",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let source = std::fs::read_to_string(&file).unwrap();
+    let c = lac_generator::robot::compile_str(&file, &source).unwrap();
+    let pb = robot_claims(&c);
+    let have = names(&pb);
+    for want in [
+        "body 1: m > 0",
+        "body 6: I_C ≻ 0: Δ3",
+        "link shoulder_link: physical",
+        "link wrist_3_link: physical",
+        "body 1: J ⪰ 0",
+        "body 6: J ⪰ 0",
+        "body 1: μ·1 ≺ I",
+        "body 6: I ≺ λ̄·1",
+        "H ⪰ m·I",
+        "H ⪯ M·I",
+    ] {
+        assert!(have.contains(&want), "no `{want}` in {have:?}");
+    }
+}
+
+/// λ_min and λ_max of H(q) at the truth over `samples` random q in [−π, π]ⁿ.
+fn sampled_spectrum(c: &lac_generator::robot::CompiledRobot, samples: usize) -> (f64, f64) {
+    let arm = lac_verify::arm::Arm::new(c);
+    let r = &c.robot;
+    let mut rng = lac_verify::rng::Rng::new(22);
+    let theta: Vec<f64> = r
+        .truth
+        .iter()
+        .map(|t| if t.is_finite() { *t } else { 0.0 })
+        .collect();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut scratch = Vec::new();
+    for _ in 0..samples {
+        let q: Vec<f64> = (0..r.n).map(|_| rng.uniform(-3.2, 3.2)).collect();
+        let (h, _) = arm.model(&q, &vec![0.0; r.n], &theta, &mut scratch);
+        let (a, b) = lac_verify::robot_claims::symmetric_eigen_extremes(h);
+        lo = lo.min(a);
+        hi = hi.max(b);
+    }
+    (lo, hi)
+}
+
+#[test]
+fn the_stated_m_and_m_bound_the_spectrum_of_h_at_random_states() {
+    // The derivation for URDF chains (‖X_k‖ ≤ 1 + |r|₁, μ_k·1 ≺ I_k ≺ λ̄_k·1) checked against
+    // the model's own H: every sampled eigenvalue lies in [m, M].
+    for arm in ["ur5_95", "panda_95"] {
+        let file = format!(
+            "{}/../generated/specs/{arm}.lac",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let source = std::fs::read_to_string(&file).unwrap();
+        let c = lac_generator::robot::compile_str(&file, &source).unwrap();
+        let pb = robot_claims(&c);
+        let (m, big_m) = (stated(&pb, "H ⪰ m·I", "m"), stated(&pb, "H ⪯ M·I", "M"));
+        let (lo, hi) = sampled_spectrum(&c, 300);
+        assert!(
+            0.0 < m && m <= lo && hi <= big_m,
+            "{arm}: m = {m}, M = {big_m}, sampled [{lo}, {hi}]"
+        );
+    }
+    // A written arm: the claims' m and M bracket the sampled spectrum too, with the factor 2.
+    const ARM2_95: &str = include_str!("../../generated/specs/arm2_95.lac");
+    let c = lac_generator::robot::compile_str("spec.lac", ARM2_95).unwrap();
+    let pb = robot_claims(&c);
+    let (m, big_m) = (
+        stated(&pb, "H ⪰ m·I: Δ1", "m"),
+        stated(&pb, "H ⪯ M·I: Δ1", "M"),
+    );
+    let (lo, hi) = sampled_spectrum(&c, 2000);
+    assert!(
+        0.0 < m && m <= lo / 2.0 && 2.0 * hi <= big_m && big_m <= 2.2 * hi,
+        "m = {m}, M = {big_m}, [{lo}, {hi}]"
+    );
+}
+
+#[test]
+fn an_inertia_with_infimum_zero_is_refuted_uniformly() {
+    // Issue 22 item 3: a1/(1 + q1²) > 0 everywhere (the pointwise claim is proved), but no
+    // m > 0 bounds it below: the uniform claim is refuted at a large q1.
+    let spec = one_joint("a1 / (1 + q1^2)", "-a1 * q1 / (1 + q1^2)^2 * dq1");
+    let pb = robot(&spec);
+    assert!(proved(&verdict(&pb, "H ≻ 0: Δ1")));
+    let v = verdict(&pb, "H ⪰ m·I: Δ1");
+    let Outcome::Refuted(cx) = &v.outcome else {
+        panic!("{v}");
+    };
+    let q1 = cx.x.iter().find(|(n, _)| n == "q1").unwrap().1;
+    let m = stated(&pb, "H ⪰ m·I: Δ1", "m");
+    assert!(0.5 / (1.0 + q1 * q1) <= m, "q1 = {q1}, m = {m}: {v}");
+}

@@ -323,6 +323,19 @@ fn a_pd_claim_over_an_unbounded_joint_says_it_is_pointwise() {
     }";
     let v = pd_verdicts(spec);
     assert_eq!(v.len(), 1);
-    assert_eq!(v[0].claim.what, "0 < Δ1(q) (true a; pointwise)");
+    assert_eq!(
+        v[0].claim.what,
+        "0 < Δ1(q) (true a; pointwise, not reduced: q1 enters other than through sin and cos)"
+    );
     assert!(v[0].outcome.is_proved(), "{}", v[0]);
+    // Uniformly: 1 + q1² ≥ 1 has an m > 0, and no M (it is unbounded above).
+    let pb = robot(spec);
+    let check_named = |name: &str| {
+        let c = pb.claims.iter().find(|c| c.name == name).unwrap();
+        check(&pb, c, Budget::default())
+    };
+    let low = check_named("H ⪰ m·I: Δ1");
+    assert!(low.outcome.is_proved(), "{low}");
+    let high = check_named("H ⪯ M·I: Δ1");
+    assert!(matches!(high.outcome, Outcome::Refuted(_)), "{high}");
 }

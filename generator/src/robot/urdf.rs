@@ -640,6 +640,9 @@ pub struct ChainJoint {
     /// The links of the body: the joint's child link first, then those folded into it, each
     /// with its frame in the joint's frame.
     pub links: Vec<(String, Pose)>,
+    /// The `<inertial>` of each of those links that has one, as the URDF writes it, with the
+    /// link's name and where its element starts (for the physical-consistency claims).
+    pub inertials: Vec<(String, Position, Inertial)>,
 }
 
 /// The movable joints of a URDF in order, parents first, with fixed and locked joints folded.
@@ -742,6 +745,9 @@ impl Urdf {
                 if let Some(body) = bodies[b].as_mut() {
                     body.links.push((self.links[l].name.clone(), pose));
                     if let Some(inertial) = &self.links[l].inertial {
+                        let link = &self.links[l];
+                        body.inertials
+                            .push((link.name.clone(), link.position, *inertial));
                         let p = folded(inertial, &pose);
                         for (x, y) in body.parameters.iter_mut().zip(p) {
                             *x += y;
@@ -793,6 +799,7 @@ impl Urdf {
                             limits: joint.limits,
                             parameters: [0.0; 10],
                             links: Vec::new(),
+                            inertials: Vec::new(),
                         });
                         (Owner::Body(k), Pose::IDENTITY)
                     }
