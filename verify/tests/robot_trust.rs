@@ -355,6 +355,7 @@ fn the_stated_m_and_m_bound_the_spectrum_of_h_at_random_states() {
         let pb = robot_claims(&c);
         let (m, big_m) = (stated(&pb, "H ⪰ m·I", "m"), stated(&pb, "H ⪯ M·I", "M"));
         let (lo, hi) = sampled_spectrum(&c, 300);
+        println!("{arm}: m = {m}, M = {big_m}, sampled spectrum of H [{lo:.3e}, {hi:.3e}]");
         assert!(
             0.0 < m && m <= lo && hi <= big_m,
             "{arm}: m = {m}, M = {big_m}, sampled [{lo}, {hi}]"
@@ -369,6 +370,7 @@ fn the_stated_m_and_m_bound_the_spectrum_of_h_at_random_states() {
         stated(&pb, "H ⪯ M·I: Δ1", "M"),
     );
     let (lo, hi) = sampled_spectrum(&c, 2000);
+    println!("arm2_95: m = {m}, M = {big_m}, sampled spectrum of H [{lo:.3e}, {hi:.3e}]");
     assert!(
         0.0 < m && m <= lo / 2.0 && 2.0 * hi <= big_m && big_m <= 2.2 * hi,
         "m = {m}, M = {big_m}, [{lo}, {hi}]"
