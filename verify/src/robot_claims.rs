@@ -492,10 +492,15 @@ fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim
     } else {
         "true a"
     };
+    let within = if chain.joints.iter().any(|j| j.kind == JointKind::Prismatic) {
+        ", prismatic joints within their URDF limits"
+    } else {
+        ""
+    };
     out.push(plain(
         "H ⪰ m·I".to_string(),
         format!(
-            "m ≤ min_k μ_k/W_k, m = {} ({of}, every q: q̇ᵀHq̇ ≥ Σ μ_k|v_k|² ≥ m|q̇|²)",
+            "m ≤ min_k μ_k/W_k, m = {} ({of}, every q{within}: q̇ᵀHq̇ ≥ Σ μ_k|v_k|² ≥ m|q̇|²)",
             real(m)
         ),
         Location::default(),
@@ -505,7 +510,7 @@ fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim
     out.push(plain(
         "H ⪯ M·I".to_string(),
         format!(
-            "Σ_k λ̄_k Σ_j P_kj² ≤ M, M = {} ({of}, every q: q̇ᵀHq̇ ≤ Σ λ̄_k|v_k|² ≤ M|q̇|²)",
+            "Σ_k λ̄_k Σ_j P_kj² ≤ M, M = {} ({of}, every q{within}: q̇ᵀHq̇ ≤ Σ λ̄_k|v_k|² ≤ M|q̇|²)",
             real(big_m)
         ),
         Location::default(),

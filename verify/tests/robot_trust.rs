@@ -319,10 +319,19 @@ fn every_claim_kind_of_a_urdf_arm_exists() {
     }
 }
 
-/// λ_min and λ_max of H(q) at the truth over `samples` random q in [−π, π]ⁿ.
+/// λ_min and λ_max of H(q) at the truth over `samples` random q: in [−3.2, 3.2] for a revolute
+/// joint (a whole period) and within its URDF limits for a prismatic one.
 fn sampled_spectrum(c: &lac_generator::robot::CompiledRobot, samples: usize) -> (f64, f64) {
+    use lac_generator::robot::urdf::JointKind;
     let arm = lac_verify::arm::Arm::new(c);
     let r = &c.robot;
+    let range = |i: usize| match r.chain.as_ref().map(|ch| &ch.joints[i]) {
+        Some(j) if j.kind == JointKind::Prismatic => {
+            let l = j.limits.unwrap();
+            (l.lower, l.upper)
+        }
+        _ => (-3.2, 3.2),
+    };
     let mut rng = lac_verify::rng::Rng::new(22);
     let theta: Vec<f64> = r
         .truth
@@ -332,7 +341,12 @@ fn sampled_spectrum(c: &lac_generator::robot::CompiledRobot, samples: usize) -> 
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut scratch = Vec::new();
     for _ in 0..samples {
-        let q: Vec<f64> = (0..r.n).map(|_| rng.uniform(-3.2, 3.2)).collect();
+        let q: Vec<f64> = (0..r.n)
+            .map(|i| {
+                let (a, b) = range(i);
+                rng.uniform(a, b)
+            })
+            .collect();
         let (h, _) = arm.model(&q, &vec![0.0; r.n], &theta, &mut scratch);
         let (a, b) = lac_verify::robot_claims::symmetric_eigen_extremes(h);
         lo = lo.min(a);
@@ -360,6 +374,37 @@ fn the_stated_m_and_m_bound_the_spectrum_of_h_at_random_states() {
             0.0 < m && m <= lo && hi <= big_m,
             "{arm}: m = {m}, M = {big_m}, sampled [{lo}, {hi}]"
         );
+    }
+    // A revolute–prismatic chain: the bounds hold within the prismatic joints' limits.
+    let file = format!(
+        "{}/../generated/robots/synthetic/chain_rp.lac",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let spec = "pub robot ChainRp {
+        urdf \"chain_rp.urdf\" joints [joint_1, joint_2, joint_3, joint_4];
+        params standard within 50%;
+        lambda [5, 5, 5, 5];
+        kd [10, 10, 10, 10];
+        gains a [1];
+        law lp;
+        desired q1 = sin(t), q2 = 0.1 * sin(t), q3 = sin(t), q4 = 0.1 * sin(t);
+    }";
+    let c = lac_generator::robot::compile_str(&file, spec).unwrap_or_else(|d| panic!("{d}"));
+    let pb = robot_claims(&c);
+    let (m, big_m) = (stated(&pb, "H ⪰ m·I", "m"), stated(&pb, "H ⪯ M·I", "M"));
+    assert!(
+        pb.claims
+            .iter()
+            .any(|c| c.what.contains("prismatic joints within their URDF limits"))
+    );
+    let (lo, hi) = sampled_spectrum(&c, 1000);
+    println!("chain_rp: m = {m}, M = {big_m}, sampled spectrum of H [{lo:.3e}, {hi:.3e}]");
+    assert!(
+        0.0 < m && m <= lo && hi <= big_m,
+        "chain_rp: m = {m}, M = {big_m}, [{lo}, {hi}]"
+    );
+    for name in ["H ⪰ m·I", "H ⪯ M·I"] {
+        assert!(proved(&verdict(&pb, name)), "{name}");
     }
     // A written arm: the claims' m and M bracket the sampled spectrum too, with the factor 2.
     const ARM2_95: &str = include_str!("../../generated/specs/arm2_95.lac");
