@@ -431,3 +431,77 @@ fn a_refuted_component_bound_says_whether_the_guarantee_stands() {
         "{stderr}"
     );
 }
+
+#[test]
+fn no_robot_spec_of_issue_22_exits_as_proved() {
+    // Each of these verified with exit 0 before: a period decided in f64, a kink of H in q
+    // (its skew claim dropped), a pointwise H ≻ 0 with infimum 0, a link violating the
+    // triangle inequality.
+    let dir = temp_dir("lipgen-robot-trust");
+    let one = |h: &str, c: &str| {
+        format!(
+            "pub robot One {{ joints 1; params a1, a2; inertia [[{h}]]; coriolis [[{c}]];
+             lambda [5]; kd [10]; gains a [5, 5]; law lp; truth a1 = 0.5, a2 = 1;
+             desired q1 = sin(t); }}"
+        )
+    };
+    let k = "(1 + 1e-17)";
+    let cases = [
+        (
+            "period.lac",
+            one(
+                &format!("a1 + a2 * cos(q1) * cos({k} * q1)"),
+                &format!(
+                    "-a2 * (sin(q1) * cos({k} * q1) + {k} * cos(q1) * sin({k} * q1)) * dq1 / 2"
+                ),
+            ),
+            Some(2),
+        ),
+        ("kink.lac", one("a1 + a2 * abs(sin(q1))", "0"), None),
+        (
+            "infimum.lac",
+            one("a1 / (1 + q1^2)", "-a1 * q1 / (1 + q1^2)^2 * dq1"),
+            Some(1),
+        ),
+    ];
+    for (name, text, code) in cases {
+        let spec = dir.join(name);
+        std::fs::write(&spec, text).unwrap();
+        let run = lipgen(&["verify", spec.to_str().unwrap()]);
+        let out = format!(
+            "{}{}",
+            String::from_utf8_lossy(&run.stdout),
+            String::from_utf8_lossy(&run.stderr)
+        );
+        assert_ne!(run.status.code(), Some(0), "{name}: {out}");
+        if let Some(code) = code {
+            assert_eq!(run.status.code(), Some(code), "{name}: {out}");
+        } else {
+            assert!(
+                out.contains("H(q) must be differentiable in q"),
+                "{name}: {out}"
+            );
+        }
+    }
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("verify/tests/specs/flat_link.urdf");
+    std::fs::copy(urdf, dir.join("flat_link.urdf")).unwrap();
+    let spec = dir.join("flat.lac");
+    std::fs::write(
+        &spec,
+        "pub robot Flat { urdf \"flat_link.urdf\" joints [j1]; params standard within 50%;
+         lambda [5]; kd [10]; gains a [5]; law lp; desired q1 = sin(t); }",
+    )
+    .unwrap();
+    let run = lipgen(&["verify", spec.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("error: bound `link arm: physical` is refuted"),
+        "{stderr}"
+    );
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        stdout.contains("m = ") && stdout.contains("M = "),
+        "{stdout}"
+    );
+}
