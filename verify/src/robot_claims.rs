@@ -341,9 +341,9 @@ fn spatial_inertia(pi: &[f64; 10]) -> [[f64; 6]; 6] {
 /// - per body, μ_k·1 ≺ I_k ≺ λ̄_k·1 for numbers μ_k > 0 and λ̄_k (the strict Sylvester claims
 ///   on I_k − μ_k·1 and λ̄_k·1 − I_k, one claim each, on constants);
 /// - ‖X_k(q)‖ ≤ c_k for every q: X_k is the joint's motion (a rotation, norm 1, for a revolute
-///   joint; a translation by q_k along the axis, norm ≤ 1 + |q_k| within the URDF's limits, for
-///   a prismatic one) after the fixed placement [[E, 0], [−E·S(r), E]], of norm ≤ 1 + |r| ≤
-///   1 + |r|₁; |S_k| = 1;
+///   joint; a translation by q_k along the axis for a prismatic one, bounded at the largest
+///   |q_k| within the URDF's limits) after the fixed placement [[E, 0], [−E·S(r), E]], whose
+///   norm (|r| + √(|r|² + 4))/2 is at most 1 + |r|₁/2 + |r|²/8 (rational); |S_k| = 1;
 /// - below: |q̇_k| ≤ |v_k| + c_k|v_p| gives q̇_k² ≤ (1 + c_k²)(|v_k|² + |v_p|²) (only |v_k|²
 ///   at the base), so |q̇|² ≤ Σ_k W_k|v_k|² with W_k the sum of (1 + c²) over k (when it has a
 ///   parent) and its children, and q̇ᵀHq̇ ≥ Σ_k μ_k|v_k|² ≥ min_k(μ_k/W_k)·|q̇|²;
@@ -414,21 +414,40 @@ fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim
             out.push(plain_strict(name, what, Location::default(), zero, rhs));
         }
     }
-    // c_k, exactly on the f64 values: 1 + |r|₁, times 1 + max|q_k| for a prismatic joint.
+    // c_k ≥ ‖xlt(r_k)‖ = (|r| + √(|r|² + 4))/2, the norm of [[1, 0], [−S(r), 1]] (S(r) has
+    // singular values |r|, |r|, 0): by √(1 + x) ≤ 1 + x/2 and |r| ≤ |r|₁, ‖xlt(r)‖ ≤ 1 +
+    // |r|₁/2 + |r|²/8, rational in the f64 values (z3 decides it at once, where square roots
+    // known by enclosures took it seconds). For a prismatic joint, times the same bound of
+    // ‖xlt(q_k·axis)‖ at the largest |q_k| within its limits.
     let g = &mut pb.graph;
     let one = g.constant(1.0);
+    let (half, eighth) = (g.constant(0.5), g.constant(0.125));
+    let xlt_norm = |g: &mut Graph, r: &[f64]| {
+        let abs: Vec<Id> = r.iter().map(|&t| g.constant(t.abs())).collect();
+        let l1 = g.sum(abs);
+        let squares: Vec<Id> = r
+            .iter()
+            .map(|&t| {
+                let t = g.constant(t);
+                g.powi(t, 2)
+            })
+            .collect();
+        let r2 = g.sum(squares);
+        let lin = g.mul(half, l1);
+        let quad = g.mul(eighth, r2);
+        g.sum(vec![one, lin, quad])
+    };
     let c: Vec<Id> = chain
         .joints
         .iter()
         .map(|j| {
-            let parts: Vec<Id> = j.translation.iter().map(|&t| g.constant(t.abs())).collect();
-            let mut ck = g.sum(std::iter::once(one).chain(parts).collect::<Vec<Id>>());
+            let mut ck = xlt_norm(g, &j.translation);
             if j.kind == JointKind::Prismatic {
                 let reach = j
                     .limits
                     .map_or(f64::INFINITY, |l| l.lower.abs().max(l.upper.abs()));
-                let reach = g.constant(1.0 + reach);
-                ck = g.mul(ck, reach);
+                let travel = xlt_norm(g, &[reach]);
+                ck = g.mul(ck, travel);
             }
             ck
         })
@@ -832,11 +851,12 @@ const UNIFORM_MARGIN: f64 = 0.5;
 /// 2π-periodic in (decided exactly, [`periodic`]) and over the whole real line for the others.
 ///
 /// m and M are derived: the extremes of the eigenvalues of H at [`UNIFORM_SAMPLES`] points
-/// (a grid-free deterministic sample of the period box, and points out to |q| = 10⁶ for the
-/// joints not reduced), rounded outwards to two digits past [`UNIFORM_MARGIN`]. The claims are
-/// then proved, or refuted at a q where the stated bound fails: `a1 / (1 + q1²)` has
-/// infimum 0 and no m > 0 holds. Where a sample shows H not positive definite (or not finite),
-/// m is 10⁻⁹, refuted where the Δ_k claims are.
+/// (seeded random points of the period box, and out to |q| = 10⁶ for the joints not reduced),
+/// rounded outwards to two digits past [`UNIFORM_MARGIN`]: evaluations that only choose the
+/// numbers. The claims are then proved, or refuted at a q where the stated bound fails:
+/// `a1 / (1 + q1²)` has infimum 0 and no m > 0 holds. Where a sample shows H not positive
+/// definite, m is 10⁻⁹, refuted where the Δ_k claims are; where H is not finite at a sample,
+/// m is 10⁻⁹ and M is 1, for the prover to decide.
 fn uniform_bounds(
     pb: &mut Problem,
     r: &Robot,

@@ -357,7 +357,7 @@ fn sampled_spectrum(c: &lac_generator::robot::CompiledRobot, samples: usize) -> 
 
 #[test]
 fn the_stated_m_and_m_bound_the_spectrum_of_h_at_random_states() {
-    // The derivation for URDF chains (‖X_k‖ ≤ 1 + |r|₁, μ_k·1 ≺ I_k ≺ λ̄_k·1) checked against
+    // The derivation for URDF chains (‖X_k‖ ≤ 1 + |r|₁/2 + |r|²/8, μ_k·1 ≺ I_k ≺ λ̄_k·1) checked against
     // the model's own H: every sampled eigenvalue lies in [m, M].
     for arm in ["ur5_95", "panda_95"] {
         let file = format!(
