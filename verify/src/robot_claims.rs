@@ -52,7 +52,9 @@ use crate::prove::real;
 pub const PERIOD_BOX: f64 = 3.2;
 
 /// Builds every claim of a manipulator spec: Assumption 3 per bound, Remark 2's h̄ and ḡ, (62)
-/// per joint, then H = Hᵀ, H ≻ 0 and the skew-symmetry of Ḣ − 2C (Properties 2.1–2.2).
+/// per joint, then H = Hᵀ, H ≻ 0, m·I ≺ H ≺ M·I and the skew-symmetry of Ḣ − 2C (Properties
+/// 2.1–2.2); for an arm from a URDF, each body's spatial inertia ≻ 0, each link's physical
+/// consistency and the chain's m and M instead.
 pub fn robot_claims(c: &CompiledRobot) -> Problem {
     let r = &c.robot;
     let mut signals = r.input_names();
@@ -72,7 +74,8 @@ pub fn robot_claims(c: &CompiledRobot) -> Problem {
         claims: Vec::new(),
     };
     friction_claims(&mut pb, c);
-    if let (Some(_), Some(chain)) = (&r.urdf, &r.chain) {
+    if r.urdf.is_some() {
+        let chain = r.chain.as_ref().expect("an arm from a URDF has its chain");
         let bodies = body_inertias(&mut pb, r);
         pb.claims.extend(bodies);
         let physical = physical_consistency(&mut pb, r, chain);
