@@ -280,3 +280,74 @@ fn no_uniform_bound_is_refused_with_the_reason() {
         );
     }
 }
+
+/// An odd negative power of a negative base (issue 22, item 6): (a − 3)⁻¹ over a ∈ [0, 1]
+/// lies in [−1/2, −1/3], its sup at a = 0 and its inf at a = 1, not 0. The bounds derived
+/// through it are the true suprema (e^{1/2}/4·|x| and |x|), proved, and no sample exceeds them.
+#[test]
+fn odd_negative_powers_of_a_negative_base_derive_true_bounds() {
+    for (f, want, sup) in [
+        (
+            "x * exp(-(a - 3)^-1)",
+            "0.25·exp(0.5)·|x|",
+            0.5f64.exp() / 4.0,
+        ),
+        ("x / ((a - 3)^-1 + 1)", "0.25·|x|/0.25", 1.0),
+    ] {
+        let src = spec("x in [-1, 1]", "a in [0, 1]", f);
+        let compiled = compile_str("SPEC", &src).unwrap_or_else(|d| panic!("{f}: {d}"));
+        let table = rows(&compiled, Budget::default());
+        assert_eq!(table.len(), 1, "{f}");
+        let r = &table[0];
+        assert_eq!(r.bound, want, "{f}");
+        assert!(r.verdict.outcome.is_proved(), "{f}: {}", r.verdict);
+        let t = r.tightness.expect("measured");
+        assert!(t.best >= 1.0 - 1e-6, "{f}: a sample above the bound: {t:?}");
+        // The derived L at x = 1 is the supremum of |∂f/∂a| there.
+        let g = &compiled.model.graph;
+        let lipschitz = compiled
+            .model
+            .terms
+            .iter()
+            .find_map(|t| match &t.kind {
+                lac_generator::model::TermModel::Lipschitz { bounds, .. } => Some(bounds[0].expr),
+                _ => None,
+            })
+            .expect("a Lipschitz term");
+        let at_one = lac_generator::ir::eval::eval(
+            g,
+            lipschitz,
+            &lac_generator::ir::eval::Env {
+                signals: &[1.0],
+                ..Default::default()
+            },
+        );
+        assert!(
+            (at_one - sup).abs() < 1e-12,
+            "{f}: L(1) = {at_one}, sup = {sup}"
+        );
+    }
+}
+
+/// A derived bound with a pole on the declared domain is a located error that names the
+/// floor and the point: over ks ∈ [0, 10] and s ∈ [0, 100], |∂/∂ks (s/(ks + s))| ≤ s/s²,
+/// which is unbounded at s = 0 — not a claim left unknown.
+#[test]
+fn a_derived_bound_with_a_pole_on_the_domain_is_refused_there() {
+    let src = spec("s in [0, 100]", "ks in [0, 10]", "s / (ks + s)");
+    let err = compile_str("SPEC", &src)
+        .err()
+        .expect("no bound derives")
+        .to_string();
+    assert!(
+        err.contains("cannot derive a bound for `ks`")
+            && err.contains("least |s + ks| over the parameters' ranges, `s`, which is 0 at s = 0")
+            && err.contains("unbounded on the signals' domains")
+            && err.contains("SPEC:2:27"),
+        "{err}"
+    );
+    // Away from 0 the same term derives a bound and it is proved.
+    let src = spec("s in [1, 100]", "ks in [0, 10]", "s / (ks + s)");
+    let report = prove(&src);
+    assert!(report.all_proved(), "{report}");
+}

@@ -11,12 +11,20 @@
 //! - a θ-free factor is kept as written (|v²| = v², |sgn(v)| ≤ 1), so the paper's hand bounds
 //!   come out as the paper writes them (v², |x|, 1).
 //!
-//! Where a rule needs an end that Θ⁰ does not have (θ·x·exp(θx) over θ ≥ 0) or a denominator
-//! that may vanish, derivation stops with the reason, located by the caller. The result is a
+//! - inf and sup over Θ⁰ follow monotonicity: odd powers, exp, ln, sqrt, tanh, sgn, sat rise
+//!   with their argument, an odd negative power falls on each side of 0 (so its sup is at the
+//!   base's inf), even powers and |·| are ≥ 0.
+//!
+//! Where a rule needs an end that Θ⁰ does not have (θ·x·exp(θx) over θ ≥ 0), or a denominator
+//! whose least magnitude over Θ⁰ is not above 0 everywhere on the signals' domains (a pole of
+//! L, as s/s² at s = 0), derivation stops with the reason, located by the caller. Every rule
+//! has a property test (`auto/tests.rs`) against sampled values over random boxes. The result is a
 //! proposal, not a proof: it becomes a claim like a declared bound, proved or refuted by
 //! lac-verify before the law may rest on it.
 
 use std::collections::HashMap;
+
+use num_traits::Zero;
 
 use crate::ir::print::{Printer, Style};
 use crate::ir::{Fun, Graph, Id, Node, Var};
@@ -150,22 +158,17 @@ impl<'a> Bounder<'a> {
         self.g.constant(1.0)
     }
 
+    /// Whether n is the exact constant 0 (an inexact constant near 0 is not).
     fn is_zero(&self, n: Id) -> bool {
-        self.g.as_const(n) == Some(0.0)
+        self.g.exact(n).is_some_and(|q| q.is_zero())
     }
 
     /// Whether n ≥ 0 wherever x lies in its domains, for any θ: syntactically, with the signs
     /// of the signals' declared domains.
     fn nonneg(&self, n: Id) -> bool {
         match self.g.node(n) {
-            Node::Const(_) => self.g.as_const(n).is_some_and(|c| c >= 0.0),
-            Node::Var(Var::Signal(i)) => self
-                .cx
-                .domains
-                .get(usize::from(i))
-                .copied()
-                .flatten()
-                .is_some_and(|(lo, _)| lo >= 0.0),
+            Node::Const(_) => self.g.constant_of(n).is_some_and(|c| c.lo >= 0.0),
+            Node::Var(Var::Signal(i)) => self.domain(i).is_some_and(|(lo, _)| lo >= 0.0),
             Node::Var(Var::Param(k)) => self
                 .cx
                 .ranges
@@ -187,10 +190,67 @@ impl<'a> Bounder<'a> {
 
     fn nonpos(&self, n: Id) -> bool {
         match self.g.node(n) {
-            Node::Const(_) => self.g.as_const(n).is_some_and(|c| c <= 0.0),
+            Node::Const(_) => self.g.constant_of(n).is_some_and(|c| c.hi <= 0.0),
             Node::Neg(a) => self.nonneg(a),
             _ => false,
         }
+    }
+
+    /// Whether n > 0 wherever x lies in its domains, for any θ: syntactically, as
+    /// [`Self::nonneg`], with an end of a domain or a range above 0 where a variable must be.
+    /// What a quotient may divide by: a bound with 1/n has no pole on the domains.
+    fn positive(&self, n: Id) -> bool {
+        match self.g.node(n) {
+            Node::Const(_) => self.g.constant_of(n).is_some_and(|c| c.lo > 0.0),
+            Node::Var(Var::Signal(i)) => self.domain(i).is_some_and(|(lo, _)| lo > 0.0),
+            Node::Var(Var::Param(k)) => self
+                .cx
+                .ranges
+                .get(usize::from(k))
+                .and_then(|r| r.lo)
+                .is_some_and(|e| e.below > 0.0),
+            Node::Var(_) => false,
+            Node::Add(a, b) => {
+                (self.positive(a) && self.nonneg(b)) || (self.nonneg(a) && self.positive(b))
+            }
+            Node::Mul(a, b) | Node::Div(a, b) | Node::Min(a, b) => {
+                self.positive(a) && self.positive(b)
+            }
+            Node::Max(a, b) => self.positive(a) || self.positive(b),
+            Node::Select(_, a, b) => self.positive(a) && self.positive(b),
+            Node::Neg(a) => self.negative(a),
+            Node::Powi(a, _) => self.positive(a),
+            Node::Call(Fun::Exp, _) => true,
+            Node::Call(Fun::Abs, a) => self.positive(a) || self.negative(a),
+            Node::Call(Fun::Sqrt | Fun::Tanh | Fun::Sgn | Fun::Sat, a) => self.positive(a),
+            Node::Call(..) => false,
+        }
+    }
+
+    /// Whether n < 0 wherever x lies in its domains, for any θ (syntactically, as
+    /// [`Self::positive`]).
+    fn negative(&self, n: Id) -> bool {
+        match self.g.node(n) {
+            Node::Const(_) => self.g.constant_of(n).is_some_and(|c| c.hi < 0.0),
+            Node::Var(Var::Signal(i)) => self.domain(i).is_some_and(|(_, hi)| hi < 0.0),
+            Node::Var(Var::Param(k)) => self
+                .cx
+                .ranges
+                .get(usize::from(k))
+                .and_then(|r| r.hi)
+                .is_some_and(|e| e.above < 0.0),
+            Node::Add(a, b) => {
+                (self.negative(a) && self.nonpos(b)) || (self.nonpos(a) && self.negative(b))
+            }
+            Node::Neg(a) => self.positive(a),
+            Node::Powi(a, k) => k % 2 != 0 && self.negative(a),
+            _ => false,
+        }
+    }
+
+    /// Signal i's declared domain (inner f64 ends), if it has one.
+    fn domain(&self, i: u16) -> Option<(f64, f64)> {
+        self.cx.domains.get(usize::from(i)).copied().flatten()
     }
 
     fn memo(
@@ -335,15 +395,26 @@ impl<'a> Bounder<'a> {
     }
 
     /// |n| for a θ-free n, split through products so the paper's forms come out: |v²| = v²,
-    /// |sgn(v)| ≤ 1.
+    /// |sgn(v)| ≤ 1 (an upper bound of |n|, not |n| itself: see [`Self::free_abs`]).
     fn free_mag(&mut self, n: Id) -> Id {
+        self.free_abs_or_mag(n, true)
+    }
+
+    /// |n| itself for a θ-free n, split through products as [`Self::free_mag`] (but keeping
+    /// |sgn(v)|, which is 0 at v = 0): what a quotient's floor may be.
+    fn free_abs(&mut self, n: Id) -> Id {
+        self.free_abs_or_mag(n, false)
+    }
+
+    fn free_abs_or_mag(&mut self, n: Id, sgn_at_most_one: bool) -> Id {
         match self.g.node(n) {
             Node::Mul(a, b) => {
-                let (ma, mb) = (self.free_mag(a), self.free_mag(b));
+                let ma = self.free_abs_or_mag(a, sgn_at_most_one);
+                let mb = self.free_abs_or_mag(b, sgn_at_most_one);
                 self.mul(ma, mb)
             }
-            Node::Neg(a) => self.free_mag(a),
-            Node::Call(Fun::Sgn, _) => self.one(),
+            Node::Neg(a) => self.free_abs_or_mag(a, sgn_at_most_one),
+            Node::Call(Fun::Sgn, _) if sgn_at_most_one => self.one(),
             _ if self.nonneg(n) => n,
             _ => self.g.call(Fun::Abs, n),
         }
@@ -363,8 +434,13 @@ impl<'a> Bounder<'a> {
             Node::Add(a, b) => {
                 // Constant value bounds when both ends fold (1 − tanh² ∈ [0, 1]), else the sum.
                 if let (Ok(lo), Ok(hi)) = (self.lower(n), self.upper(n)) {
-                    if let (Some(l), Some(h)) = (self.g.as_const(lo), self.g.as_const(hi)) {
-                        return Ok(self.g.constant(l.abs().max(h.abs())));
+                    // From the constants' enclosures, so an inexact end is not rounded inward.
+                    if let (Some(l), Some(h)) = (self.g.constant_of(lo), self.g.constant_of(hi)) {
+                        let ends = [l.lo, l.hi, h.lo, h.hi];
+                        if ends.iter().all(|v| v.is_finite()) {
+                            let m = ends.into_iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+                            return Ok(self.g.constant(m));
+                        }
                     }
                 }
                 let (ma, mb) = (self.mag(a)?, self.mag(b)?);
@@ -405,28 +481,92 @@ impl<'a> Bounder<'a> {
         }
     }
 
-    /// inf |n| over Θ⁰, which must be > 0: what a quotient or a negative power divides by.
+    /// inf |n| over Θ⁰, which must be > 0 on the signals' domains: what a quotient or a
+    /// negative power divides by. A floor that reaches 0 at a point of the domains (`s` for
+    /// `ks + s` with ks ≥ 0 and s ≥ 0) would put a pole in the bound, so it is refused.
     fn floor(&mut self, n: Id) -> Result<Id, Why> {
         let m = if !self.uses_theta(n) {
-            self.free_mag(n)
+            self.free_abs(n)
         } else if self.nonneg(n) || self.lower(n).is_ok_and(|l| self.nonneg(l)) {
             self.lower(n)?
         } else {
             let u = self.upper(n)?;
             self.g.neg(u)
         };
-        match self.g.as_const(m) {
-            Some(c) if c <= 0.0 => Err(self.vanishes(n)),
-            None if !self.nonneg(m) => Err(self.vanishes(n)),
-            _ => Ok(m),
+        if self.positive(m) {
+            Ok(m)
+        } else {
+            Err(self.vanishes(n, m))
         }
     }
 
-    fn vanishes(&self, n: Id) -> Why {
+    /// Why `n` cannot be divided by: its floor `m` over the parameters' ranges is not above 0
+    /// everywhere on the signals' domains, with a point where it is 0 when one is found.
+    fn vanishes(&self, n: Id, m: Id) -> Why {
+        let n_text = self.text(n);
+        if self.g.constant_of(m).is_some() || !self.g.depends_on(m, |v| matches!(v, Var::Signal(_)))
+        {
+            return format!(
+                "`{n_text}` may come arbitrarily close to 0 over the parameters' ranges, so the quotient has no bound"
+            );
+        }
+        let at = match self.zero_of(m) {
+            Some(point) => format!(", which is 0 at {point}"),
+            None => ", which is not bounded away from 0 there".into(),
+        };
         format!(
-            "`{}` may come arbitrarily close to 0 over the parameters' ranges, so the quotient has no bound",
-            self.text(n)
+            "the bound would divide by the least |{n_text}| over the parameters' ranges, `{}`{at}: \
+             it is unbounded on the signals' domains; narrow a domain or a range so that `{n_text}` stays away from 0",
+            self.text(m)
         )
+    }
+
+    /// A point of the signals' domains, among their ends and 0, where the θ-free `m` is ≤ 0
+    /// or undefined, in the spec's notation (`s = 0`).
+    fn zero_of(&self, m: Id) -> Option<String> {
+        let used: Vec<u16> = (0..self.cx.signals.len() as u16)
+            .filter(|&i| self.g.depends_on(m, |v| v == Var::Signal(i)))
+            .collect();
+        let candidates: Vec<Vec<f64>> = used
+            .iter()
+            .map(|&i| {
+                let (lo, hi) = self.domain(i).unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+                let mut c: Vec<f64> = [0.0, lo, hi, -1.0, 1.0]
+                    .into_iter()
+                    .filter(|v| v.is_finite() && lo <= *v && *v <= hi)
+                    .collect();
+                c.dedup();
+                c
+            })
+            .collect();
+        let count: usize = candidates.iter().map(Vec::len).product();
+        let mut signals = vec![0.0; self.cx.signals.len()];
+        for k in 0..count.min(4096) {
+            let mut rest = k;
+            for (&i, c) in used.iter().zip(&candidates) {
+                signals[usize::from(i)] = c[rest % c.len()];
+                rest /= c.len();
+            }
+            let env = crate::ir::eval::Env {
+                signals: &signals,
+                ..Default::default()
+            };
+            let v = crate::ir::eval::eval(self.g, m, &env);
+            if v.is_nan() || v <= 0.0 {
+                let point: Vec<String> = used
+                    .iter()
+                    .map(|&i| {
+                        format!(
+                            "{} = {}",
+                            self.cx.signals[usize::from(i)],
+                            signals[usize::from(i)]
+                        )
+                    })
+                    .collect();
+                return Some(point.join(", "));
+            }
+        }
+        None
     }
 
     /// Θ⁰_k's ends as nodes, or why a rule needs one Θ⁰_k lacks.
@@ -486,17 +626,45 @@ impl<'a> Bounder<'a> {
                 Ok(self.g.neg(x))
             }
             Node::Mul(a, b) => self.extreme_product(a, b, up),
+            // An odd positive power rises with its base.
             Node::Powi(a, k) if k % 2 != 0 && k > 0 => {
                 let x = same(self, a)?;
                 Ok(self.g.powi(x, k))
             }
+            // An odd negative power falls on each side of 0, so over a base of one sign away
+            // from 0 (the floor checks it) its sup is at the base's inf and its inf at the sup.
+            Node::Powi(a, k) if k % 2 != 0 => {
+                self.floor(a)?;
+                let x = other(self, a)?;
+                Ok(self.g.powi(x, k))
+            }
+            // Even powers and |·| are ≥ 0.
             Node::Powi(..) | Node::Call(Fun::Abs, _) if !up => Ok(self.zero()),
+            // ln has no inf where its argument may come to 0.
+            Node::Call(Fun::Ln, a) if !up => {
+                let x = self.lower(a)?;
+                if !self.positive(x) {
+                    return Err(self.vanishes(a, x));
+                }
+                Ok(self.g.call(Fun::Ln, x))
+            }
+            // sqrt is ≥ 0 even where its argument's inf is a (loose) negative bound.
+            Node::Call(Fun::Sqrt, a) if !up => match self.lower(a) {
+                Ok(x) if self.nonneg(x) => Ok(self.g.call(Fun::Sqrt, x)),
+                Ok(x) => {
+                    let zero = self.zero();
+                    let x = self.g.max(x, zero);
+                    Ok(self.g.call(Fun::Sqrt, x))
+                }
+                Err(_) => Ok(self.zero()),
+            },
+            // Non-decreasing functions.
             Node::Call(
                 f @ (Fun::Exp | Fun::Tanh | Fun::Sqrt | Fun::Ln | Fun::Sgn | Fun::Sat),
                 a,
             ) => match same(self, a) {
                 Ok(x) => Ok(self.g.call(f, x)),
-                Err(_) if !up && matches!(f, Fun::Exp | Fun::Sqrt) => Ok(self.zero()),
+                Err(_) if !up && f == Fun::Exp => Ok(self.zero()),
                 Err(w) => Err(w),
             },
             Node::Call(Fun::Sin | Fun::Cos, _) => Ok(self.g.constant(if up { 1.0 } else { -1.0 })),
@@ -524,6 +692,15 @@ impl<'a> Bounder<'a> {
         }
     }
 
+    /// max(x, 0), or x where it is ≥ 0 by its form.
+    fn at_least_zero(&mut self, x: Id) -> Id {
+        if self.nonneg(x) {
+            return x;
+        }
+        let zero = self.zero();
+        self.g.max(x, zero)
+    }
+
     /// sup (`up`) or inf of a·b over Θ⁰, by the sign of a θ-free factor where one is known.
     fn extreme_product(&mut self, a: Id, b: Id, up: bool) -> Result<Id, Why> {
         let (free, moving) = match (self.uses_theta(a), self.uses_theta(b)) {
@@ -531,10 +708,13 @@ impl<'a> Bounder<'a> {
             (_, false) => (b, a),
             _ => {
                 if self.nonneg(a) && self.nonneg(b) {
+                    // Both ≥ 0: sup at the sups; inf at the infs, each at least 0 (a loose
+                    // negative inf of each would make a positive, too large product).
                     let (x, y) = if up {
                         (self.upper(a)?, self.upper(b)?)
                     } else {
-                        (self.lower(a)?, self.lower(b)?)
+                        let (x, y) = (self.lower(a)?, self.lower(b)?);
+                        (self.at_least_zero(x), self.at_least_zero(y))
                     };
                     return Ok(self.g.mul(x, y));
                 }
@@ -626,3 +806,6 @@ pub fn value_range(graph: &mut Graph, id: Id, ranges: &[Range]) -> (Option<f64>,
     };
     (end(graph, lo, true), end(graph, hi, false))
 }
+
+#[cfg(test)]
+mod tests;
