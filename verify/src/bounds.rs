@@ -7,7 +7,7 @@ use lac_generator::Compiled;
 use lac_generator::ir::diff::derivative;
 use lac_generator::ir::print::{Printer, Style};
 use lac_generator::ir::{Graph, Id, Var};
-use lac_generator::model::{Bound, Param, TermModel};
+use lac_generator::model::{Bound, TermModel};
 
 use crate::claim::claims;
 use crate::prove::{Budget, Verdict, check};
@@ -34,7 +34,7 @@ pub fn rows(compiled: &Compiled, budget: Budget) -> Vec<Row> {
     let model = &compiled.model;
     let pb = claims(compiled);
     let mut graph = model.graph.clone();
-    let ranges = Param::hulls(&model.params, &mut graph);
+    let ranges = lac_generator::model::claim_ranges(&model.params, &model.references, &mut graph);
     let names = names(compiled);
     let mut out = Vec::new();
     for term in &model.terms {

@@ -9,7 +9,7 @@ use lac_generator::Compiled;
 use lac_generator::ir::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Var};
 use lac_generator::model::range::Range;
-use lac_generator::model::{Bound, Param, TermModel};
+use lac_generator::model::{Bound, Model, Param, Reference, TermModel, claim_ranges};
 
 pub use crate::robot_claims::robot_claims;
 use crate::side;
@@ -76,8 +76,9 @@ impl Claim {
     }
 }
 
-/// A parameter of the claims: its name and Θ⁰_j, the closed hull of its declared range and 0
-/// ([`Range::with_zero`]), where both θ_j and θ̄_j range.
+/// A parameter of the claims: its name and Θ⁰_j, the closed hull of its declared range and its
+/// reference point θ₀_j ([`Range::with_zero`] where θ₀_j = 0, else Θ_j's closure), where both
+/// θ_j and θ̄_j range.
 #[derive(Clone, Debug)]
 pub struct ParamDomain {
     /// The parameter's name.
@@ -86,19 +87,28 @@ pub struct ParamDomain {
     pub range: Range,
     /// Θ_j as declared.
     pub declared: Range,
+    /// θ₀_j, the point the laws compare f with.
+    pub reference: Reference,
 }
 
 impl ParamDomain {
-    /// Θ⁰_j of a declared range, its ends added to `graph`.
+    /// Θ⁰_j of a declared range about θ₀_j = 0, its ends added to `graph`.
     pub fn new(name: String, declared: &Range, graph: &mut Graph) -> ParamDomain {
+        let reference = Reference {
+            id: graph.constant(0.0),
+            value: 0.0,
+            nonneg: declared.nonneg(),
+            zero: true,
+        };
         ParamDomain {
             name,
             range: declared.with_zero(graph),
             declared: *declared,
+            reference,
         }
     }
 
-    /// Θ⁰ of each parameter of a spec, their ends added to `graph`.
+    /// Θ⁰ of each parameter about θ₀ = 0, their ends added to `graph` (a robot's parameters).
     pub fn of(params: &[Param], graph: &mut Graph) -> Vec<ParamDomain> {
         params
             .iter()
@@ -106,9 +116,26 @@ impl ParamDomain {
             .collect()
     }
 
-    /// θ_j ≥ 0 throughout.
+    /// Θ⁰ of each parameter of a controller about its reference point θ₀_j.
+    pub fn of_model(model: &Model, graph: &mut Graph) -> Vec<ParamDomain> {
+        let ranges = claim_ranges(&model.params, &model.references, graph);
+        model
+            .params
+            .iter()
+            .zip(ranges)
+            .zip(&model.references)
+            .map(|((p, range), r)| ParamDomain {
+                name: p.name.to_string(),
+                range,
+                declared: p.range,
+                reference: *r,
+            })
+            .collect()
+    }
+
+    /// δ_j = θ_j − θ₀_j ≥ 0 throughout (θ_j ≥ 0 where θ₀_j = 0).
     pub fn nonneg(&self) -> bool {
-        self.range.nonneg()
+        self.reference.nonneg
     }
 
     /// `t` brought into Θ⁰_j ([`Range::fold`]).
@@ -174,7 +201,7 @@ fn location(span: proc_macro2::Span) -> Location {
 pub fn claims(compiled: &Compiled) -> Problem {
     let model = &compiled.model;
     let mut graph = model.graph.clone();
-    let params = ParamDomain::of(&model.params, &mut graph);
+    let params = ParamDomain::of_model(model, &mut graph);
     let mut pb = Problem {
         graph,
         signals: model.signals.iter().map(|s| s.to_string()).collect(),
@@ -226,7 +253,12 @@ pub fn claims(compiled: &Compiled) -> Problem {
                 let f = product_f(&mut pb.graph, g, h);
                 let defined = defined_at_zero(&mut pb, f, label, at);
                 pb.claims.extend(defined);
-                let bars = crate::robot_claims::remark2(&mut pb, g, h, *gbar, *hbar, label, at);
+                // Remark 2's bounds are of g(x, θ₀) and h(x, θ₀): the components at θ₀.
+                let (g0, h0): (Vec<Id>, Vec<Id>) = (
+                    g.iter().map(|&c| at_reference(&mut pb, c)).collect(),
+                    h.iter().map(|&c| at_reference(&mut pb, c)).collect(),
+                );
+                let bars = crate::robot_claims::remark2(&mut pb, &g0, &h0, *gbar, *hbar, label, at);
                 pb.claims.extend(bars);
                 if let Some(w) = compiled.law.products.iter().find(|w| w.term == t) {
                     let claim = lemma5(&mut pb, f, w.w1, w.w2, label, location(term.expr_span));
@@ -330,21 +362,37 @@ pub fn two_point(claim: &Claim) -> Claim {
     c
 }
 
-/// That f(x, 0) is defined wherever the law evaluates it (at θ = 0 every denominator is
+/// That f(x, θ₀) is defined wherever the law evaluates it (at θ = θ₀ every denominator is
 /// non-zero, every ln argument positive and every sqrt argument non-negative): u contains
-/// −f(x, 0), so `ln a` with a ≥ 0 would make it infinite. One claim per condition.
+/// −f(x, θ₀), so `ln a` with a ≥ 0 and θ₀ = 0 would make it infinite. One claim per condition.
 pub fn defined_at_zero(pb: &mut Problem, f: Id, label: &str, at: Location) -> Vec<Claim> {
-    let f0 = pb.graph.at_theta_zero(f);
+    let f0 = at_reference(pb, f);
+    let (point, zero) = if at_zero_reference(pb) {
+        ("0", "θ = 0")
+    } else {
+        ("θ₀", "θ = θ₀")
+    };
     side::conditions(&mut pb.graph, f0, None)
         .into_iter()
         .enumerate()
         .map(|(k, (kind, c))| {
             let cond = side::condition(&mut pb.graph, kind, c);
-            let name = format!("{label}: f(x,0) defined [{k}]");
-            let what = format!("at θ = 0: {}", kind.words());
+            let name = format!("{label}: f(x,{point}) defined [{k}]");
+            let what = format!("at {zero}: {}", kind.words());
             plain(name, what, at, cond.lhs, cond.rhs)
         })
         .collect()
+}
+
+/// Whether every parameter's reference point is 0 (the paper's case: claims named as before).
+fn at_zero_reference(pb: &Problem) -> bool {
+    pb.params.iter().all(|d| d.reference.zero)
+}
+
+/// f(x, θ₀) in the claims' graph.
+fn at_reference(pb: &mut Problem, f: Id) -> Id {
+    let refs: Vec<Reference> = pb.params.iter().map(|d| d.reference).collect();
+    lac_generator::model::at_reference(&mut pb.graph, f, &refs)
 }
 
 /// A claim lhs ≤ rhs with no θ̄ copy: the falsifier and the provers see the same inequality.
@@ -372,19 +420,22 @@ pub fn plain_strict(name: String, what: String, at: Location, lhs: Id, rhs: Id) 
     }
 }
 
-/// θ*_j: θ_j, or |θ_j| for a parameter of unknown sign.
+/// δ*_j: δ_j = θ_j − θ₀_j (θ_j where θ₀_j = 0), or |δ_j| where δ_j may be negative.
 fn star(pb: &mut Problem, j: u16) -> Id {
     let th = pb.graph.var(Var::Param(j));
-    if pb.params[j as usize].nonneg() {
-        th
+    let r = pb.params[j as usize].reference;
+    let d = if r.zero { th } else { pb.graph.sub(th, r.id) };
+    if r.nonneg {
+        d
     } else {
-        pb.graph.call(Fun::Abs, th)
+        pb.graph.call(Fun::Abs, d)
     }
 }
 
-/// |f(x, θ) − f(x, 0)| ≤ Σ_j L_j(x)·|θ_j|: the bound the Lyapunov proof of Theorems 1–3 uses.
+/// |f(x, θ) − f(x, θ₀)| ≤ Σ_j L_j(x)·|θ_j − θ₀_j|: the bound the Lyapunov proof of Theorems
+/// 1–3 uses (θ₀ = 0 in the paper).
 pub fn at_zero(pb: &mut Problem, f: Id, bounds: &[Bound], label: &str, at: Location) -> Claim {
-    let f0 = pb.graph.at_theta_zero(f);
+    let f0 = at_reference(pb, f);
     let diff = pb.graph.sub(f, f0);
     let lhs = pb.graph.call(Fun::Abs, diff);
     let parts: Vec<Id> = bounds
@@ -396,18 +447,18 @@ pub fn at_zero(pb: &mut Problem, f: Id, bounds: &[Bound], label: &str, at: Locat
         })
         .collect();
     let rhs = pb.graph.sum(parts);
-    plain(
-        format!("{label}: θ = 0"),
-        "|f(θ) − f(0)| ≤ Σ L_j·|θ_j|".into(),
-        at,
-        lhs,
-        rhs,
-    )
+    let (name, what) = if at_zero_reference(pb) {
+        ("θ = 0", "|f(θ) − f(0)| ≤ Σ L_j·|θ_j|")
+    } else {
+        ("θ = θ₀", "|f(θ) − f(θ₀)| ≤ Σ L_j·|θ_j − θ₀_j|")
+    };
+    plain(format!("{label}: {name}"), what.into(), at, lhs, rhs)
 }
 
-/// Lemma 4/5, eq. (62): |g·h(θ) − g·h(0)| ≤ w₁·S² + w₂·S with S = Σ_j θ*_j over the term.
+/// Lemma 4/5, eq. (62): |g·h(θ) − g·h(θ₀)| ≤ w₁·S² + w₂·S with S = Σ_j δ*_j over the term
+/// (θ₀ = 0 and S = Σ_j θ*_j in the paper).
 pub fn lemma5(pb: &mut Problem, f: Id, w1: Id, w2: Id, label: &str, at: Location) -> Claim {
-    let f0 = pb.graph.at_theta_zero(f);
+    let f0 = at_reference(pb, f);
     let diff = pb.graph.sub(f, f0);
     let lhs = pb.graph.call(Fun::Abs, diff);
     let used: Vec<u16> = (0..pb.p())
@@ -420,13 +471,12 @@ pub fn lemma5(pb: &mut Problem, f: Id, w1: Id, w2: Id, label: &str, at: Location
     let a = g.mul(w1, s2);
     let b = g.mul(w2, s);
     let rhs = g.add(a, b);
-    plain(
-        format!("{label}: (62)"),
-        "|gh(θ) − gh(0)| ≤ w₁S² + w₂S".into(),
-        at,
-        lhs,
-        rhs,
-    )
+    let what = if at_zero_reference(pb) {
+        "|gh(θ) − gh(0)| ≤ w₁S² + w₂S"
+    } else {
+        "|gh(θ) − gh(θ₀)| ≤ w₁S² + w₂S"
+    };
+    plain(format!("{label}: (62)"), what.into(), at, lhs, rhs)
 }
 
 /// The norm of a vector claim.

@@ -188,9 +188,17 @@ fn outside_declared(
             .any(|d| d.name == *n && !d.declared.admits(*v))
     })?;
     let d = pb.params.iter().find(|d| d.name == *name)?;
+    let (point, from) = if d.reference.zero {
+        ("0".to_string(), "0".to_string())
+    } else {
+        (
+            "θ₀".to_string(),
+            format!("{name}₀ = {}", real(d.reference.value)),
+        )
+    };
     Some(format!(
-        "{name} = {} is outside the declared {}, but the law compares f(x, θ) with f(x, 0) \
-         (eq. 5), so the bound must hold from 0 to the range: {}",
+        "{name} = {} is outside the declared {}, but the law compares f(x, θ) with f(x, {point}) \
+         (eq. 5), so the bound must hold from {from} to the range: {}",
         real(*v),
         d.declared.describe(name),
         d.range.describe(name)

@@ -1,5 +1,6 @@
 //! An independent evaluation of the laws: DESIGN.md's table applied in plain f64 to the spec's
-//! terms, evaluated pointwise (f(x, 0) by evaluating f at θ = 0, φ_j of a linear term as
+//! terms, evaluated pointwise (f(x, θ₀) by evaluating f at the reference point, 0 in the
+//! paper's case; φ_j of a linear term as
 //! f(x, e_j) − f(x, 0), norms and maxima in Rust; a parameter in two unlabeled linear terms is
 //! one estimate). It shares only the parsed model with the generator, not the derived law or
 //! the emitted code, so comparing the two checks both.
@@ -21,6 +22,8 @@ pub struct Point {
 pub fn law(model: &Model, x: &[f64], e: f64, estimates: &[f64], gains: &[f64], eps: f64) -> Point {
     let np = model.params.len();
     let zero = vec![0.0; np];
+    // θ₀: where the Lipschitz and product terms' laws compare f (0 in the paper's case).
+    let theta0: Vec<f64> = model.references.iter().map(|r| r.value).collect();
     let at = |id: Id, theta: &[f64]| {
         eval(
             &model.graph,
@@ -72,7 +75,7 @@ pub fn law(model: &Model, x: &[f64], e: f64, estimates: &[f64], gains: &[f64], e
                 }
             }
             TermModel::Lipschitz { f, bounds, .. } => {
-                u -= at(*f, &zero);
+                u -= at(*f, &theta0);
                 let ls: Vec<f64> = bounds.iter().map(|b| at(b.expr, &zero)).collect();
                 match model.estimator {
                     EstimatorKind::Full => {
@@ -97,8 +100,8 @@ pub fn law(model: &Model, x: &[f64], e: f64, estimates: &[f64], gains: &[f64], e
                 hbar,
                 ..
             } => {
-                let g0: Vec<f64> = g.iter().map(|&c| at(c, &zero)).collect();
-                let h0: Vec<f64> = h.iter().map(|&c| at(c, &zero)).collect();
+                let g0: Vec<f64> = g.iter().map(|&c| at(c, &theta0)).collect();
+                let h0: Vec<f64> = h.iter().map(|&c| at(c, &theta0)).collect();
                 u -= g0.iter().zip(&h0).map(|(a, b)| a * b).sum::<f64>();
                 // ℓ₁ aggregation for g (column sums), ℓ∞ for h.
                 let mut cols = vec![0.0; np];

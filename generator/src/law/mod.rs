@@ -10,7 +10,7 @@ pub mod warn;
 
 use crate::ir::{Fun, Graph, Id, Var};
 use crate::model::range::Range;
-use crate::model::{Bound, EstimatorKind, LawKind, Model, Param, TermModel};
+use crate::model::{Bound, EstimatorKind, LawKind, Model, Param, Reference, TermModel};
 
 /// A product term g·h with per-component bounds: a controller's `product` (eq. 30) and a
 /// joint's nonlinear friction f_N,i = g_i·h_i.
@@ -119,7 +119,12 @@ pub fn derive(model: &mut Model) -> Law {
     for t in 0..model.terms.len() {
         let f = model.term_f(t);
         terms.push(f);
-        let f0 = model.graph.at_theta_zero(f);
+        // A linear term's gradient law estimates θ itself (f(x, 0) = 0); the others compare
+        // f(x, θ) with f(x, θ₀).
+        let f0 = match model.terms[t].kind {
+            TermModel::Linear { .. } => model.graph.at_theta_zero(f),
+            _ => crate::model::at_reference(&mut model.graph, f, &model.references),
+        };
         let nf0 = model.graph.neg(f0);
         b.linear.push(nf0);
         let cite = derive_term(model, t, &mut b, ebar, abs_ebar);
@@ -318,6 +323,23 @@ pub fn product_weights(
     hbar: Option<Id>,
     params: &[u16],
 ) -> (Id, Id) {
+    let at_zero = &mut |g: &mut Graph, c: Id| g.at_theta_zero(c);
+    weights(g, gs, hs, g_bounds, h_bounds, gbar, hbar, params, at_zero)
+}
+
+/// [`product_weights`] with h₀, g₀ taken at the reference point: `at(g, c)` is c(x, θ₀).
+#[allow(clippy::too_many_arguments)]
+fn weights(
+    g: &mut Graph,
+    gs: &[Id],
+    hs: &[Id],
+    g_bounds: &[Vec<Bound>],
+    h_bounds: &[Vec<Bound>],
+    gbar: Option<Id>,
+    hbar: Option<Id>,
+    params: &[u16],
+    at: &mut dyn FnMut(&mut Graph, Id) -> Id,
+) -> (Id, Id) {
     let cols: Vec<Id> = params
         .iter()
         .map(|&j| {
@@ -338,7 +360,7 @@ pub fn product_weights(
     let h0_norm = match hbar {
         Some(hb) => hb,
         None => {
-            let h0: Vec<Id> = hs.iter().map(|&h| g.at_theta_zero(h)).collect();
+            let h0: Vec<Id> = hs.iter().map(|&h| at(g, h)).collect();
             let abs: Vec<Id> = h0.into_iter().map(|h| g.call(Fun::Abs, h)).collect();
             g.max_of(abs)
         }
@@ -346,7 +368,7 @@ pub fn product_weights(
     let g0_norm = match gbar {
         Some(gb) => gb,
         None => {
-            let g0: Vec<Id> = gs.iter().map(|&c| g.at_theta_zero(c)).collect();
+            let g0: Vec<Id> = gs.iter().map(|&c| at(g, c)).collect();
             let abs: Vec<Id> = g0.into_iter().map(|c| g.call(Fun::Abs, c)).collect();
             g.sum(abs)
         }
@@ -408,6 +430,27 @@ pub(crate) fn theta_star_sum(g: &mut Graph, params: &[u16], all: &[Param]) -> Id
     g.sum(stars)
 }
 
+/// δ*_j of a controller's parameter: θ*_j where θ₀_j = 0 ([`theta_star`]), else
+/// δ_j = θ_j − θ₀_j where δ_j ≥ 0 throughout Θ_j (Theorem 1) and |δ_j| otherwise (Theorem 3).
+pub(crate) fn delta_star(g: &mut Graph, j: u16, r: &Reference) -> Id {
+    if r.zero {
+        return theta_star(g, j, r.nonneg);
+    }
+    let th = g.var(Var::Param(j));
+    let d = g.sub(th, r.id);
+    if r.nonneg { d } else { g.call(Fun::Abs, d) }
+}
+
+/// S = Σ_j δ*_j over `params` ([`delta_star`]): what a controller's scalar and product
+/// estimates estimate (Theorems 2, 4, 5).
+pub(crate) fn delta_star_sum(g: &mut Graph, params: &[u16], refs: &[Reference]) -> Id {
+    let stars: Vec<Id> = params
+        .iter()
+        .map(|&j| delta_star(g, j, &refs[j as usize]))
+        .collect();
+    g.sum(stars)
+}
+
 /// The name of parameter θ_j.
 fn param_name(model: &Model, j: u16) -> String {
     model.params[j as usize].name.to_string()
@@ -431,7 +474,7 @@ struct TermInfo {
 impl TermInfo {
     fn new(model: &mut Model, t: usize) -> TermInfo {
         let params = model.term_params(t);
-        let s = theta_star_sum(&mut model.graph, &params, &model.params);
+        let s = delta_star_sum(&mut model.graph, &params, &model.references);
         let term = &model.terms[t];
         TermInfo {
             t,
@@ -587,22 +630,31 @@ impl TermDerivation<'_> {
         for bd in bounds {
             let name = param_name(model, bd.param);
             let p = &model.params[bd.param as usize];
+            let r = model.references[bd.param as usize];
+            let doc = if r.zero {
+                format!(
+                    "Estimate of θ*_{name} = |{name}| in term `{label}`, Theorem 1 eq. (10)/(13)."
+                )
+            } else {
+                format!(
+                    "Estimate of |{name} − {name}₀| about the reference point {name}₀ = {} in term `{label}`, Theorem 1 eq. (10)/(13).",
+                    r.value
+                )
+            };
             let est = Estimate {
                 field: format!("{label}_{name}_hat"),
                 symbol: format!("θ̂[{name}]"),
-                doc: format!(
-                    "Estimate of θ*_{name} = |{name}| in term `{label}`, Theorem 1 eq. (10)/(13)."
-                ),
+                doc,
                 init: p.init,
                 gain: p.gain,
                 term: self.term.t,
             };
-            let target = theta_star(&mut model.graph, bd.param, p.nonneg());
+            let target = delta_star(&mut model.graph, bd.param, &r);
             self.b
                 .switched_estimate(&mut model.graph, est, bd.expr, target, self.abs_ebar);
         }
         let params = &self.term.params;
-        if params.iter().any(|&j| !model.params[j as usize].nonneg()) {
+        if params.iter().any(|&j| !model.references[j as usize].nonneg) {
             "Theorem 3 (28)"
         } else {
             "Theorem 1 (9)–(13)"
@@ -647,8 +699,19 @@ impl TermDerivation<'_> {
                 .into_iter()
                 .map(|(name, expr)| NamedBound { name, expr }),
         );
-        let g = &mut model.graph;
-        let (w1, w2) = product_weights_of(g, p, &term.params);
+        let (g, refs) = (&mut model.graph, &model.references);
+        let at = &mut |g: &mut Graph, c: Id| crate::model::at_reference(g, c, refs);
+        let (w1, w2) = weights(
+            g,
+            &p.g,
+            &p.h,
+            &p.g_bounds,
+            &p.h_bounds,
+            p.gbar,
+            p.hbar,
+            &term.params,
+            at,
+        );
         b.products.push(ProductWeights {
             term: term.t,
             w1,

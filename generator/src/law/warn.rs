@@ -149,7 +149,7 @@ fn term_bounds(kind: &TermModel) -> Vec<&Bound> {
 /// Declared Lipschitz bounds more than [`LOOSE`] times the derived ones at sampled x.
 fn loose_bounds(model: &Model) -> Vec<Warning> {
     let mut g = model.graph.clone();
-    let ranges = crate::model::Param::hulls(&model.params, &mut g);
+    let ranges = crate::model::claim_ranges(&model.params, &model.references, &mut g);
     let params: Vec<String> = model.params.iter().map(|p| p.name.to_string()).collect();
     let signals: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
     let cx = auto::Context {

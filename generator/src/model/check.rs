@@ -70,7 +70,7 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
     let signals: Vec<String> = model.signals.iter().map(|s| s.to_string()).collect();
     let error = model.error.to_string();
     let domains = model.domains.clone();
-    let ranges = crate::model::Param::hulls(&model.params, &mut model.graph);
+    let ranges = crate::model::claim_ranges(&model.params, &model.references, &mut model.graph);
     let all = Names {
         params: &params_names,
         signals: &signals,

@@ -49,6 +49,8 @@ pub struct Model {
     pub input: Option<(Id, Span)>,
     /// Unknown parameters θ.
     pub params: Vec<Param>,
+    /// θ₀_j per parameter, the reference point the laws compare f(x, θ) with.
+    pub references: Vec<Reference>,
     /// Uncertainty terms; f is their sum.
     pub terms: Vec<Term>,
     /// `law sign` or `law smooth(eps = …)`.
@@ -91,6 +93,109 @@ impl Param {
     pub fn hulls(params: &[Param], graph: &mut Graph) -> Vec<Range> {
         params.iter().map(|p| p.range.with_zero(graph)).collect()
     }
+}
+
+/// A parameter's reference point θ₀_j: the laws compare f(x, θ) with f(x, θ₀), the estimates
+/// track δ_j = θ_j − θ₀_j, and the claims range over Θ_j itself. θ₀_j is 0 where 0 lies in
+/// Θ_j's closure (the paper's case, eq. 5 and Theorem 3), otherwise the end of Θ_j nearest 0, or
+/// the declared `ref θ₀`.
+#[derive(Clone, Copy, Debug)]
+pub struct Reference {
+    /// θ₀_j, a constant node (the exact 0 in the paper's case).
+    pub id: Id,
+    /// Its f64 value.
+    pub value: f64,
+    /// δ_j ≥ 0 throughout Θ_j (θ₀_j is its lower end, or 0 with θ_j ≥ 0): the estimates track
+    /// δ_j (Theorem 1); otherwise |δ_j| (Theorem 3).
+    pub nonneg: bool,
+    /// θ₀_j = 0: the laws and claims are the paper's, unchanged.
+    pub zero: bool,
+}
+
+impl Reference {
+    /// θ₀_j of a parameter with range `range` and, if declared, `ref` at `declared` (an error at
+    /// it unless it lies certainly in Θ_j's closure).
+    pub(crate) fn lower(
+        graph: &mut Graph,
+        scope: &Scope,
+        p: &ast::ParamDecl,
+        range: &Range,
+        cx: &mut Ctxt,
+    ) -> Reference {
+        let at_zero = Reference {
+            id: graph.constant(0.0),
+            value: 0.0,
+            nonneg: range.nonneg(),
+            zero: true,
+        };
+        let of_end = |e: End, nonneg: bool| Reference {
+            id: e.id,
+            value: e.nearest(),
+            nonneg,
+            zero: false,
+        };
+        let Some(decl) = &p.reference else {
+            return match (range.lo, range.hi) {
+                (Some(lo), _) if lo.below > 0.0 => of_end(lo, true),
+                (_, Some(hi)) if hi.above < 0.0 => of_end(hi, false),
+                _ => at_zero,
+            };
+        };
+        let Some(r) = End::lower(graph, scope, decl, false, cx, "a reference point") else {
+            return at_zero;
+        };
+        let above_lo = range.lo.is_none_or(|lo| lo.above <= r.below);
+        let below_hi = range.hi.is_none_or(|hi| r.above <= hi.below);
+        if !(above_lo && below_hi) {
+            cx.error(
+                decl.span(),
+                format!(
+                    "the reference point {} must lie in the range {} (its ends included)",
+                    r.nearest(),
+                    range.describe(&p.name.to_string())
+                ),
+            );
+            return at_zero;
+        }
+        if graph.exact(r.id).is_some_and(num_traits::Zero::is_zero) {
+            return at_zero;
+        }
+        // δ = θ − θ₀ ≥ 0 only where θ₀ is the lower end itself.
+        let at_lo = range.lo.is_some_and(|lo| r.above <= lo.below);
+        of_end(r, at_lo)
+    }
+}
+
+/// f(x, θ₀): the expression with each parameter θ_j at its reference point; with every θ₀_j = 0
+/// exactly [`Graph::at_theta_zero`].
+pub fn at_reference(graph: &mut Graph, id: Id, references: &[Reference]) -> Id {
+    if references.iter().all(|r| r.zero) {
+        return graph.at_theta_zero(id);
+    }
+    graph.substitute(id, &mut |g, v| match v {
+        Var::Param(j) => Some(
+            references
+                .get(usize::from(j))
+                .map_or_else(|| g.constant(0.0), |r| r.id),
+        ),
+        _ => None,
+    })
+}
+
+/// Where the bounds of a controller must hold, per parameter: the hull of Θ_j and θ₀_j, closed
+/// ([`Range::with_zero`] where θ₀_j = 0, else Θ_j's closure, which holds θ₀_j).
+pub fn claim_ranges(params: &[Param], references: &[Reference], graph: &mut Graph) -> Vec<Range> {
+    params
+        .iter()
+        .zip(references)
+        .map(|(p, r)| {
+            if r.zero {
+                p.range.with_zero(graph)
+            } else {
+                p.range.closure()
+            }
+        })
+        .collect()
 }
 
 /// One uncertainty term f_i.
@@ -262,7 +367,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
     lw.variables(&d.signals, &d.params);
     lw.consts(&d.consts);
     let (error, rate, known, input) = lw.error_item(&spec.name, d.error)?;
-    let params = lw.params(&d.params);
+    let (params, references) = lw.params(&d.params);
     let law = lw.law(&spec.name, d.law.as_ref());
     let estimator = d
         .estimator
@@ -288,6 +393,7 @@ pub fn lower(spec: ast::Spec, cx: &mut Ctxt) -> Option<Model> {
         known,
         input,
         params,
+        references,
         terms,
         law,
         estimator,
@@ -508,16 +614,18 @@ impl<'a> Lowering<'a> {
         Some((error, rate, known, input))
     }
 
-    /// The parameters θ_j, each with its range Θ_j ([`crate::model::range::lower`]).
-    fn params(&mut self, decls: &[ast::ParamDecl]) -> Vec<Param> {
+    /// The parameters θ_j, each with its range Θ_j ([`crate::model::range::lower`]) and its
+    /// reference point θ₀_j ([`Reference::lower`]).
+    fn params(&mut self, decls: &[ast::ParamDecl]) -> (Vec<Param>, Vec<Reference>) {
         decls
             .iter()
             .map(|p| {
                 let (graph, scope) = (&mut self.graph, &self.scope);
                 let range = crate::model::range::lower(graph, scope, &p.range, &p.name, self.cx);
-                param(graph, scope, p, range, self.cx)
+                let reference = Reference::lower(graph, scope, p, &range, self.cx);
+                (param(graph, scope, p, range, self.cx), reference)
             })
-            .collect()
+            .unzip()
     }
 
     /// The law item: σ = sgn(e) (`sign`, eq. 9–10) or σ = sat(e/ε) with the boundary layer

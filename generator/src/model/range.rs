@@ -2,9 +2,10 @@
 //! (`θ in [lo, hi]`, `θ > lo`, `lo <= θ < hi`, …), each end a node of the graph (exact for z3)
 //! with a rigorous f64 enclosure.
 //!
-//! The laws compare f(x, θ) with f(x, 0) (eq. 5, Theorem 3), so every bound the proofs use
-//! must hold on the segment from 0 to θ: claims range over [`Range::with_zero`], the hull of
-//! Θ_j and 0, while true values and samples of θ come from Θ_j itself.
+//! The laws compare f(x, θ) with f(x, θ₀) (eq. 5, Theorem 3, with the reference point θ₀ of
+//! [`crate::model::Reference`]), so every bound the proofs use must hold on the segment from θ₀
+//! to θ: claims range over the hull of Θ_j and θ₀_j — [`Range::with_zero`] where θ₀_j = 0, else
+//! [`Range::closure`] — while true values and samples of θ come from Θ_j itself.
 
 use proc_macro2::Span;
 
@@ -67,6 +68,15 @@ impl End {
             below,
             above,
             open: false,
+        }
+    }
+
+    /// The end's f64 value: itself where it is one f64, else its enclosure's midpoint.
+    pub fn nearest(&self) -> f64 {
+        if self.is_point() {
+            self.below
+        } else {
+            self.below / 2.0 + self.above / 2.0
         }
     }
 
@@ -170,6 +180,16 @@ impl Range {
         Range {
             lo: self.lo.map(|e| end_with_zero(graph, e, true)),
             hi: self.hi.map(|e| end_with_zero(graph, e, false)),
+        }
+    }
+
+    /// Θ_j's closure: its ends closed. Where the claims of a parameter whose reference point
+    /// θ₀_j lies in it hold (see [`crate::model::Reference`]).
+    pub fn closure(&self) -> Range {
+        let closed = |e: End| End { open: false, ..e };
+        Range {
+            lo: self.lo.map(closed),
+            hi: self.hi.map(closed),
         }
     }
 

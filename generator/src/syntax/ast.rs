@@ -5,7 +5,7 @@
 //! spec     := doc* vis? "controller" Name "{" item* "}"
 //! item     := "signals" (name ("in" "[" lo "," hi "]")?),+ ";"
 //!           | "error" name ":" "rate" expr ("," "known" expr)? ";"
-//!           | "params" param,+ ";"            param := name (">=" "0")? ("init" expr)? ("gain" expr)?
+//!           | "params" param,+ ";"            param := name range? ("ref" expr)? ("init" expr)? ("gain" expr)?
 //!           | "const" name "=" expr ";"
 //!           | "linear" label? expr ";"
 //!           | "lipschitz" label? expr ("bounds" map)? ("gain" expr)? ";"
@@ -118,6 +118,8 @@ pub struct ParamDecl {
     pub name: Ident,
     /// Its range Θ_j as written (both ends absent: any real).
     pub range: RangeDecl,
+    /// `ref θ₀`: the reference point the laws compare f(x, θ) with, in Θ_j's closure.
+    pub reference: Option<Expr>,
     /// `init θ̂(0)`.
     pub init: Option<Expr>,
     /// `gain γ`.
@@ -543,11 +545,23 @@ impl Parse for ParamDecl {
             let range = range_after_name(input)?;
             (name, range)
         };
+        // `ref` is a Rust keyword, so it is read as any identifier.
+        let reference = if input
+            .fork()
+            .call(<Ident as syn::ext::IdentExt>::parse_any)
+            .is_ok_and(|id: Ident| id == kw::REF)
+        {
+            input.call(<Ident as syn::ext::IdentExt>::parse_any)?;
+            Some(input.parse()?)
+        } else {
+            None
+        };
         let init = option(input, kw::INIT)?;
         let gain = option(input, kw::GAIN)?;
         Ok(ParamDecl {
             name,
             range,
+            reference,
             init,
             gain,
         })

@@ -16,6 +16,8 @@ pub const INPUT: &str = "input";
 pub const LIMIT: &str = "limit";
 /// `params a >= 0, b;` — the unknown parameters θ.
 pub const PARAMS: &str = "params";
+/// `ref θ₀` after a parameter's range: the reference point the laws compare f(x, θ) with.
+pub const REF: &str = "ref";
 /// `init θ̂(0)` after a parameter or term.
 pub const INIT: &str = "init";
 /// `gain γ` after a parameter or term.
