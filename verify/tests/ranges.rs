@@ -1,6 +1,7 @@
 //! Parameter ranges Θ_j (`params b in [lo, hi]`, `b > 0`, `lo <= b < hi`) through every
 //! decider: z3, intervals and the falsifier prove and refute over Θ⁰_j, the hull of the declared
-//! range and 0 (the law compares f(x, θ) with f(x, 0)), never beyond it and never less.
+//! range and its reference point θ₀_j (the law compares f(x, θ) with f(x, θ₀); θ₀_j = 0 where
+//! the range holds 0), never beyond it and never less.
 
 use lac_verify::branch;
 use lac_verify::claim::Problem;
@@ -109,20 +110,20 @@ fn a_bound_false_on_the_range_is_refuted_inside_it() {
     }
 }
 
-/// Θ_j = [4, 5] does not contain 0, so the claims cover [0, 5]: f = x·(b − 4)² has
-/// |∂f/∂b| = 2x|b − 4| ≤ 4 on [4, 5] but 16 at b = 0, x = 2. A bound of 5 is refuted at a
-/// b below 4, as the law's comparison with f(x, 0) needs.
+/// Θ_j = [4, 5] does not contain 0, so its reference point is θ₀ = 4 and the claims cover
+/// [4, 5] itself, not [0, 5]: f = x·(b − 4)² has |∂f/∂b| = 2x|b − 4| ≤ 4 on [4, 5] (16 at
+/// b = 0, x = 2, outside). A bound of 5 is proved; 3.9 is refuted at a b in [4, 5].
 #[test]
-fn claims_cover_the_segment_from_zero() {
+fn claims_cover_the_range_from_its_reference_point() {
     let src = spec("b in [4, 5]", "x * (b - 4)^2", "5");
     let r = prove(&src);
-    let at = refuted_at(&r, "nl.b");
+    assert!(verdict(&r, "nl.b").outcome.is_proved(), "{r}");
+    let tight = prove(&spec("b in [4, 5]", "x * (b - 4)^2", "3.9"));
+    let at = refuted_at(&tight, "nl.b");
     assert!(
-        at.iter().all(|&b| (0.0..=5.0).contains(&b)) && at.iter().any(|&b| b < 4.0),
-        "refuted at b = {at:?}\n{r}"
+        at.iter().all(|&b| (4.0..=5.0).contains(&b)) && at.iter().any(|&b| b > 4.9),
+        "refuted at b = {at:?}\n{tight}"
     );
-    let proved = prove(&spec("b in [4, 5]", "x * (b - 4)^2", "17"));
-    assert!(verdict(&proved, "nl.b").outcome.is_proved(), "{proved}");
 }
 
 /// exp(θ·x) has no uniform bound over θ ≥ 0 but one over θ ∈ [0, 5] on x ∈ [1, 2]:

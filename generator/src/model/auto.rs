@@ -1,6 +1,7 @@
 //! Derived bounds (`bounds auto`, or no `bounds` at all): for a term f(x, θ) and a parameter
 //! θ_j, a θ-free L_j(x) with |f(x, θ̄) − f(x, θ)| ≤ L_j(x)·|θ̄_j − θ_j| whenever θ̄ and θ differ
-//! in θ_j only, both in Θ⁰ (each parameter's range with 0, [`Range::with_zero`]) — Assumption 2's
+//! in θ_j only, both in Θ⁰ (each parameter's range with its reference point θ₀_j,
+//! [`crate::model::claim_ranges`]) — Assumption 2's
 //! bound, built by a calculus of Lipschitz constants over the IR:
 //!
 //! - sums add, products take L(a)·|b| + |a|·L(b) (a factor free of θ_j contributes |a| only),

@@ -88,8 +88,9 @@ impl Param {
         self.range.nonneg()
     }
 
-    /// Θ⁰_j of each parameter, the hull of its range and 0, where bounds must hold
-    /// ([`Range::with_zero`]); the ends are added to `graph`.
+    /// Θ⁰_j of each parameter, the hull of its range and 0 ([`Range::with_zero`]): where a
+    /// robot's bounds must hold (a controller's: [`claim_ranges`], about θ₀); the ends are
+    /// added to `graph`.
     pub fn hulls(params: &[Param], graph: &mut Graph) -> Vec<Range> {
         params.iter().map(|p| p.range.with_zero(graph)).collect()
     }
