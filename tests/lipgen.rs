@@ -431,3 +431,31 @@ fn a_refuted_component_bound_says_whether_the_guarantee_stands() {
         "{stderr}"
     );
 }
+
+/// `x / a` with a ∈ [1, 2] (issue 22): the law compares f with f(x, a₀) at a's reference point
+/// a₀ = 1, so `lipgen check` prints u = −x − …, never x/0, and names the reference point.
+#[test]
+fn check_prints_the_law_about_the_reference_point() {
+    let dir = temp_dir("lipgen-check-reference");
+    let spec = dir.join("quotient.lac");
+    std::fs::write(
+        &spec,
+        "pub controller C { signals x in [-1, 1]; error e: rate 1; params a in [1, 2];\n    lipschitz nl: x / a; law sign; }\n",
+    )
+    .unwrap();
+    let run = lipgen(&["check", spec.to_str().unwrap()]);
+    let out = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        out.contains("    u = −x − sgn(e)·(|x|·θ̂[a])\n") && !out.contains("x/0"),
+        "{out}"
+    );
+    assert!(
+        out.contains("reference point (the law compares f(x, θ) with f(x, θ₀), the estimates track θ − θ₀): a₀ = 1\n"),
+        "{out}"
+    );
+}

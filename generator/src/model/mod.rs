@@ -183,6 +183,18 @@ pub fn at_reference(graph: &mut Graph, id: Id, references: &[Reference]) -> Id {
     })
 }
 
+/// The reference points that are not 0, as `(name, θ₀_j)` in declaration order: what
+/// `lipgen check` lists (none in the paper's case).
+pub fn reference_listing(model: &Model) -> Vec<(String, f64)> {
+    model
+        .params
+        .iter()
+        .zip(&model.references)
+        .filter(|(_, r)| !r.zero)
+        .map(|(p, r)| (p.name.to_string(), r.value))
+        .collect()
+}
+
 /// Where the bounds of a controller must hold, per parameter: the hull of Θ_j and θ₀_j, closed
 /// ([`Range::with_zero`] where θ₀_j = 0, else Θ_j's closure, which holds θ₀_j).
 pub fn claim_ranges(params: &[Param], references: &[Reference], graph: &mut Graph) -> Vec<Range> {

@@ -451,6 +451,16 @@ fn generate(
         for (name, l) in derived {
             say(format!("      {name}: L = {l}"));
         }
+        let refs: Vec<String> = lac_generator::model::reference_listing(&c.model)
+            .into_iter()
+            .map(|(name, v)| format!("{name}₀ = {v}"))
+            .collect();
+        if !refs.is_empty() {
+            say(format!(
+                "    reference point (the law compares f(x, θ) with f(x, θ₀), the estimates track θ − θ₀): {}",
+                refs.join(", ")
+            ));
+        }
     }
     if !write {
         return Ok(Status::Success);
