@@ -201,3 +201,59 @@ fn a_reference_outside_the_range_is_an_error() {
     .unwrap_or_else(|d| panic!("{d}"));
     assert!(c.model.references[1].zero);
 }
+
+/// The estimate tracks δ = a − a₀, not a: for x/a with a ∈ [1, 2] (a₀ = 1, Theorem 1) its
+/// target is a − 1 and `step` projects it into [·, 1]; with a ∈ [−2, −1] (a₀ = −1, the end
+/// nearest 0) the law compares with f(x, −1) = x/(−1), the target is |a + 1| (Theorem 3), also at
+/// most 1; both prove every claim and emit Rust and C.
+#[test]
+fn the_estimates_track_the_offset_from_the_reference_point() {
+    for (range, a0, nonneg, law, cite) in [
+        (
+            "a in [1, 2]",
+            1.0,
+            true,
+            "u = −x − sgn(e)·(|x|·θ̂[a])",
+            "Theorem 1",
+        ),
+        (
+            "a in [-2, -1]",
+            -1.0,
+            false,
+            "u = −x/(−1) − sgn(e)·(|x|·θ̂[a])",
+            "Theorem 3",
+        ),
+    ] {
+        let src = format!(
+            "pub controller C {{ signals x in [-1, 1]; error e: rate 1; params {range};
+                lipschitz nl: x / a; law sign; }}"
+        );
+        let c = compile_str("c.lac", &src).unwrap_or_else(|d| panic!("{d}"));
+        let r = c.model.references[0];
+        assert_eq!((r.value, r.nonneg), (a0, nonneg), "{range}");
+        assert_eq!(c.law.projection, [(None, Some(1.0))], "{range}");
+        let theta = |a: f64| {
+            eval(
+                &c.model.graph,
+                c.law.targets[0],
+                &Env {
+                    params: &[a],
+                    ..Env::default()
+                },
+            )
+        };
+        assert_eq!((theta(a0), theta(a0 + a0.signum())), (0.0, 1.0), "{range}");
+        let g = generate_str("c.lac", &src).unwrap_or_else(|d| panic!("{d}"));
+        assert!(g.law.starts_with(law), "{range}: {}", g.law);
+        assert!(
+            c.law.cites.iter().any(|t| t.starts_with(cite)),
+            "{range}: {:?}",
+            c.law.cites
+        );
+        let cs = lac_generator::generate_c("c.lac", &src, Default::default(), "")
+            .unwrap_or_else(|d| panic!("{d}"));
+        assert!(!cs.header.is_empty(), "{range}");
+        let report = prove(&src);
+        assert!(report.all_proved(), "{range}:\n{report}");
+    }
+}
