@@ -90,6 +90,12 @@ struct ProductLayout {
 struct Layout {
     /// Θ⁰_j per parameter.
     ranges: Vec<Range>,
+    /// θ₀_j per parameter, where the laws compare f (0 in the paper's case).
+    theta0: Vec<f64>,
+    /// δ_j = θ_j − θ₀_j ≥ 0 throughout Θ_j.
+    delta_nonneg: Vec<bool>,
+    /// Each signal's declared domain (`None`: all of ℝ).
+    domains: Vec<Option<(f64, f64)>>,
     lipschitz: Vec<(usize, Indexed)>,
     products: Vec<ProductLayout>,
     /// Each term as the messages name it: its label, as the spec writes it, and where the
@@ -174,8 +180,11 @@ fn layout(spec: &str) -> Result<Layout, String> {
         labels,
         ranges: {
             let mut g = c.model.graph.clone();
-            lac_generator::model::Param::hulls(&c.model.params, &mut g)
+            lac_generator::model::claim_ranges(&c.model.params, &c.model.references, &mut g)
         },
+        theta0: c.model.references.iter().map(|r| r.value).collect(),
+        delta_nonneg: c.model.references.iter().map(|r| r.nonneg).collect(),
+        domains: c.model.domains.clone(),
         lipschitz,
         products,
     })
@@ -283,18 +292,20 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         }
         let [w1, w2] = C::weights(*t, &x, e);
         let f = C::term(*t, &x, e, &th);
-        let zero = C::Params::default();
-        let f0 = C::term(*t, &x, e, &zero);
-        // Lemma 5, eq. (62), with S = Σ|θ_j|.
-        let s_abs: f64 = params.iter().map(|&j| s.theta[j as usize].abs()).sum();
+        let mut theta0 = C::Params::default();
+        theta0.as_mut().copy_from_slice(&lay.theta0);
+        let f0 = C::term(*t, &x, e, &theta0);
+        // Lemma 5, eq. (62), with S = Σ|θ_j − θ₀_j| (Σ|θ_j| in the paper's case).
+        let delta = |th: &[f64], j: u16| th[j as usize] - lay.theta0[j as usize];
+        let s_abs: f64 = params.iter().map(|&j| delta(&s.theta, j).abs()).sum();
         let rhs = e * f0 + e.abs() * (w1 * s_abs * s_abs + w2 * s_abs);
         prop_assert!(
             le(e * f, rhs, e.abs() * (f.abs() + f0.abs()) + rhs.abs()),
             "Lemma 5 (62) fails for term {label} at {s:?}"
         );
-        // Lemma 4, eq. (38), on R₊^p: only where every parameter of the term is ≥ 0.
-        if params.iter().all(|&j| lay.ranges[j as usize].nonneg()) {
-            let sum = |th: &[f64]| params.iter().map(|&j| th[j as usize]).sum::<f64>();
+        // Lemma 4, eq. (38), on R₊^p in δ: only where every δ_j of the term is ≥ 0.
+        if params.iter().all(|&j| lay.delta_nonneg[j as usize]) {
+            let sum = |th: &[f64]| params.iter().map(|&j| delta(th, j)).sum::<f64>();
             let k_at = |fv: f64, sv: f64| e * (fv - lac_runtime::sgn(e) * (w1 * sv * sv + w2 * sv));
             let fl = C::term(*t, &x, e, &lo);
             let (kt, kl) = (k_at(f, sum(&s.theta)), k_at(fl, sum(&lower)));
@@ -311,7 +322,23 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
 pub fn check<C: Controller<Real = f64> + Terms>(cases: u32) -> Result<(), String> {
     let lay = layout(C::SPEC)?;
     let n = C::Signals::default().as_ref().len();
-    let strategy = states(n, lay.ranges.clone());
+    let domains = lay.domains.clone();
+    // The signals brought into their declared domains, where the bounds are claimed.
+    let strategy = states(n, lay.ranges.clone()).prop_map(move |mut s| {
+        for (x, d) in s.x.iter_mut().zip(&domains) {
+            if let Some((lo, hi)) = *d {
+                let mut v = *x;
+                if v < lo {
+                    v = lo + (lo - v);
+                }
+                if v > hi {
+                    v = hi - (v - hi);
+                }
+                *x = v.clamp(lo, hi);
+            }
+        }
+        s
+    });
     let mut runner = TestRunner::new(Config {
         cases,
         failure_persistence: None,

@@ -43,3 +43,17 @@ fn a_wrong_bound_fails_the_property_tests() {
     let at = format!("] of term `stribeck` ({}:{line}:{column}) at", file!());
     assert!(err.contains(&at), "expected `{at}` in: {err}");
 }
+
+lac_macros::controller! {
+    /// Monod uptake with ks ∈ [0.1, 10], away from 0: the law compares with f(x, θ₀) at
+    /// θ₀ = (0, 0.1), and Lemma 5's (62) holds with S = μ + (ks − 0.1).
+    pub controller MonodReference {
+        signals s in [0, 100];
+        error e: rate 1;
+        params mu in [0, 10], ks in [0.1, 10];
+        product uptake: -[mu] * [s / (ks + s)] bounds auto;
+        law smooth(eps = 0.01);
+    }
+}
+
+lemma_tests!(monod_reference, MonodReference);
