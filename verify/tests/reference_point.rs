@@ -85,6 +85,14 @@ fn monod_with_ks_away_from_0_derives_and_proves_every_claim() {
         .map(|v| v.claim.name.as_str())
         .collect();
     assert!(names.contains(&"uptake: (62)"), "{names:?}");
+    // The emitted controller says what its estimates track.
+    let code = generate_str("monod.lac", &src)
+        .unwrap_or_else(|d| panic!("{d}"))
+        .code;
+    assert!(
+        code.contains("(θ*_j = |θ_j − θ₀_j| about the reference point ks₀ = 0.1)"),
+        "{code}"
+    );
     // The claims range over Θ itself: ks ∈ [0.1, 10], not [0, 10].
     let pb = claims(&c);
     assert_eq!(pb.params[1].range.bounded(), Some((0.1, 10.0)));

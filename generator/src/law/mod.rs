@@ -469,12 +469,30 @@ struct TermInfo {
     params: Vec<u16>,
     /// S = Σ_j θ*_j over them: what a scalar estimate estimates (Theorems 2, 4 and 5).
     s: Id,
+    /// For the estimates' docs: empty in the paper's case, else how θ* is taken about θ₀.
+    about: String,
 }
 
 impl TermInfo {
     fn new(model: &mut Model, t: usize) -> TermInfo {
         let params = model.term_params(t);
         let s = delta_star_sum(&mut model.graph, &params, &model.references);
+        let shifted: Vec<String> = params
+            .iter()
+            .filter(|&&j| !model.references[j as usize].zero)
+            .map(|&j| {
+                let name = param_name(model, j);
+                format!("{name}₀ = {}", model.references[j as usize].value)
+            })
+            .collect();
+        let about = if shifted.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " (θ*_j = |θ_j − θ₀_j| about the reference point {})",
+                shifted.join(", ")
+            )
+        };
         let term = &model.terms[t];
         TermInfo {
             t,
@@ -483,6 +501,7 @@ impl TermInfo {
             gain: term.gain,
             params,
             s,
+            about,
         }
     }
 
@@ -671,7 +690,8 @@ impl TermDerivation<'_> {
             field: format!("{label}_hat"),
             symbol: format!("θ̂_{label}"),
             doc: format!(
-                "Scalar estimate of Σ_j θ*_j over term `{label}`, Theorem 2 eq. (22)/(23)."
+                "Scalar estimate of Σ_j θ*_j over term `{label}`{}, Theorem 2 eq. (22)/(23).",
+                term.about
             ),
             init: 0.0,
             gain: term.gain,
@@ -722,12 +742,18 @@ impl TermDerivation<'_> {
         let alpha = term.product_estimate(
             "alpha",
             "α̂",
-            format!("Estimate of (Σ_j θ*_j)² over term `{label}`, Theorem 5 eq. (41)/(44)."),
+            format!(
+                "Estimate of (Σ_j θ*_j)² over term `{label}`{}, Theorem 5 eq. (41)/(44).",
+                term.about
+            ),
         );
         let theta = term.product_estimate(
             "theta",
             "θ̂",
-            format!("Estimate of Σ_j θ*_j over term `{label}`, Theorem 5 eq. (42)/(45)."),
+            format!(
+                "Estimate of Σ_j θ*_j over term `{label}`{}, Theorem 5 eq. (42)/(45).",
+                term.about
+            ),
         );
         b.switched_estimate(g, alpha, w1, s2, self.abs_ebar);
         b.switched_estimate(g, theta, w2, term.s, self.abs_ebar);
