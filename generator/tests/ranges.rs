@@ -260,3 +260,64 @@ fn projection_boxes_contain_the_targets() {
     .unwrap();
     assert_eq!(c.law.projection, [(Some(0.5), Some(2.0))]);
 }
+
+/// The reference point θ₀ of b per range: 0 where 0 lies in the range's closure (open ends
+/// included), the end nearest 0 otherwise, or the declared `ref`; with whether δ = b − θ₀ ≥ 0
+/// throughout. The claims' ranges are the hull with 0 in the paper's case and the closure
+/// otherwise.
+#[test]
+fn each_range_gets_its_reference_point() {
+    for (params, value, nonneg, zero, claims) in [
+        ("b in [0, 1]", 0.0, true, true, (0.0, 1.0)),
+        ("b > 0", 0.0, true, true, (0.0, f64::INFINITY)),
+        ("-1 <= b < 2", 0.0, false, true, (-1.0, 2.0)),
+        ("b in [2, 3]", 2.0, true, false, (2.0, 3.0)),
+        ("2 < b < 3", 2.0, true, false, (2.0, 3.0)),
+        ("b >= 1", 1.0, true, false, (1.0, f64::INFINITY)),
+        ("b <= -1", -1.0, false, false, (f64::NEG_INFINITY, -1.0)),
+        ("b in [-3, -1] ref -2", -2.0, false, false, (-3.0, -1.0)),
+        ("b in [2, 3] ref 2", 2.0, true, false, (2.0, 3.0)),
+        ("b in [-1, 1] ref 0.5", 0.5, false, false, (-1.0, 1.0)),
+        ("b in [0, 1] ref 0", 0.0, true, true, (0.0, 1.0)),
+    ] {
+        let src = spec(&format!("a, {params}"), &["a", "b"]);
+        let mut c = compile_str("SPEC", &src).unwrap_or_else(|d| panic!("{params}: {d}"));
+        let r = c.model.references[1];
+        assert_eq!(
+            (r.value, r.nonneg, r.zero),
+            (value, nonneg, zero),
+            "{params}"
+        );
+        let m = &mut c.model;
+        let ranges = lac_generator::model::claim_ranges(&m.params, &m.references, &mut m.graph);
+        let (lo, hi) = ranges[1].outer();
+        assert_eq!((lo, hi), claims, "{params}");
+        assert!(ranges[1].lo.is_none_or(|e| !e.open), "{params}: closed");
+    }
+}
+
+/// A `ref` outside the range, or not a number, is an error at it.
+#[test]
+fn a_reference_point_outside_the_range_is_located() {
+    for (params, message) in [
+        (
+            "b in [2, 3] ref 1",
+            "the reference point 1 must lie in the range 2 ≤ b ≤ 3",
+        ),
+        (
+            "b > 2 ref -5",
+            "the reference point -5 must lie in the range b > 2",
+        ),
+        ("b in [2, 3] ref x", "a reference point"),
+    ] {
+        let src = spec(&format!("a, {params}"), &["a", "b"]);
+        let err = compile_str("SPEC", &src)
+            .err()
+            .unwrap_or_else(|| panic!("{params} compiles"))
+            .to_string();
+        assert!(
+            err.contains(message) && err.contains("SPEC:1:"),
+            "{params}: {err}"
+        );
+    }
+}
