@@ -114,8 +114,8 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// θ₀_j of a parameter with range `range` and, if declared, `ref` at `declared` (an error at
-    /// it unless it lies certainly in Θ_j's closure).
+    /// θ₀_j of parameter `p` with range `range`: its declared `ref` where it has one (an error
+    /// at it unless it lies certainly in Θ_j's closure), else 0 or the end of Θ_j nearest 0.
     pub(crate) fn lower(
         graph: &mut Graph,
         scope: &Scope,
