@@ -178,3 +178,20 @@ fn one_gain_is_for_the_whole_set() {
     assert_eq!(gains_of("a [4], alpha [3]"), vec![4.0, 4.0, 3.0, 3.0]);
     assert_eq!(gains_of("a [4, 5], alpha [3, 2]"), vec![4.0, 5.0, 3.0, 2.0]);
 }
+
+/// A reference point θ₀ is a controller's: a robot's laws compare with θ = 0, so `ref` on a
+/// robot's parameter is an error at it, not silently ignored.
+#[test]
+fn a_reference_point_on_a_robot_parameter_is_an_error_at_it() {
+    let base =
+        "pub robot One { joints 1; params a1 PARAM; inertia [[a1]]; lambda [2]; kd [3]; law lp; }";
+    let err =
+        lac_generator::robot::compile_str("one.lac", &base.replace("PARAM", "in [1, 2] ref 1.5"))
+            .err()
+            .expect("`ref` on a robot compiles")
+            .to_string();
+    assert!(err.contains("takes no reference point"), "{err}");
+    assert!(err.contains("one.lac:1:"), "{err}");
+    lac_generator::robot::compile_str("one.lac", &base.replace("PARAM", "in [1, 2]"))
+        .unwrap_or_else(|d| panic!("{d}"));
+}

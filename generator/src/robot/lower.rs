@@ -197,6 +197,12 @@ fn lower_params(
     decls
         .iter()
         .map(|p| {
+            if let Some(r) = &p.reference {
+                cx.error(
+                    r.span(),
+                    "a robot's laws compare with θ = 0, so it takes no reference point: `ref` is for controllers; remove it",
+                );
+            }
             let range = crate::model::range::lower(graph, scope, &p.range, &p.name, cx);
             let init = p
                 .init
