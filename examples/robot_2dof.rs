@@ -19,7 +19,7 @@ use lac_generated::arm2_95_exp::Arm2SmoothExp;
 use lac_generated::arm2_97_exp::Arm2LpExp;
 use lac_generated::{arm2_89::Arm2Scalar, arm2_95::Arm2Smooth, arm2_97::Arm2Lp};
 use lac_runtime::Manipulator;
-use lac_verify::robot::{Hardware, Run, simulate};
+use lac_verify::simulate::robot::{Hardware, Run, simulate};
 use plotters::prelude::*;
 
 #[path = "shared/figure.rs"]

@@ -10,7 +10,7 @@
 //!
 //! With `--payload KG` the simulated arm carries KG kilograms at its flange (0.107 m along link
 //! 7's z axis) that the controller's model does not know: the plant's link 7 gets the point
-//! mass's parameters ([`lac_verify::plant::add_point_mass`]), (95) is run against the same law
+//! mass's parameters ([`lac_verify::simulate::plant::add_point_mass`]), (95) is run against the same law
 //! with its estimates held at the URDF's values (exact without the payload), and the figure is
 //! `panda_95_payload.svg`.
 
@@ -19,8 +19,8 @@ use std::time::Instant;
 
 use lac_generated::{panda_95::Panda95, panda_97::Panda97};
 use lac_runtime::Manipulator;
-use lac_verify::plant::{Model, add_point_mass};
-use lac_verify::robot::{Held, Run, simulate_on};
+use lac_verify::simulate::plant::{Model, add_point_mass};
+use lac_verify::simulate::robot::{Held, Run, simulate_on};
 
 #[path = "shared/figure.rs"]
 mod figure;

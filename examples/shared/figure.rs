@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use lac_verify::robot::Run;
+use lac_verify::simulate::robot::Run;
 use plotters::prelude::*;
 
 /// Writes `path`: one column per run, rows q̃_i and τ_i over t (and the estimates when

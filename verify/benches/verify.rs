@@ -45,7 +45,7 @@ fn lemmas(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(criterion::Throughput::Elements(1000));
     group.bench_function("1000 states", |b| {
-        b.iter(|| lac_verify::lemmas::check::<StribeckShaft>(1000).unwrap())
+        b.iter(|| lac_verify::checks::lemmas::check::<StribeckShaft>(1000).unwrap())
     });
     group.finish();
 }

@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 use lac_generator::diag::{Severity, render};
 
 use crate::claim::Claim;
-use crate::diagnose;
+use crate::prove::diagnose;
 use crate::prove::{Budget, Outcome, check, problem};
 
 /// Generates and verifies a set of specs.

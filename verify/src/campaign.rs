@@ -81,8 +81,8 @@ use proptest::prelude::*;
 use proptest::sample::select;
 
 use crate::claim::{self, Claim, Form, ParamDomain, Problem};
-use crate::falsify::{Point, sides};
 use crate::interval::{self, Boxed, Interval};
+use crate::prove::falsify::{Point, sides};
 use crate::prove::{self, Budget, Counterexample, Outcome, Verdict};
 use crate::rng::Rng;
 
@@ -1108,7 +1108,7 @@ pub fn audit(pb: &Problem, claim: &Claim, cx: &Counterexample) -> Result<bool, S
     }
     if cx.checked == claim.what && claim.form == Form::Derivative {
         // A refutation by the mean value theorem: its own certificate, re-run.
-        return if crate::mean_value::certifies(pb, claim, pt) {
+        return if crate::prove::mean_value::certifies(pb, claim, pt) {
             Ok(true)
         } else {
             Err("the mean-value certificate does not hold there".into())

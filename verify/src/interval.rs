@@ -24,7 +24,7 @@
 //!   is [0, ∞), {0}·(−∞, ∞) is {0}). It would be wrong only if ∞ were an attained value.
 //!
 //! A proof from enclosures needs *finite* ends: lhs.hi finite, rhs.lo finite and
-//! lhs.hi ≤ rhs.lo (≤ of enclosures is ≤ of the reals; see [`crate::branch`]).
+//! lhs.hi ≤ rhs.lo (≤ of enclosures is ≤ of the reals; see [`crate::prove::branch`]).
 
 use std::ops::{Add, Div, Mul, Neg};
 

@@ -7,29 +7,17 @@
 //! lac_verify::prove(lac_generated::stribeck_53::StribeckShaft::SPEC).assert_all_proved();
 //! ```
 
-pub mod arm;
-pub mod axioms;
 pub mod bounds;
-pub mod branch;
 pub mod build;
 pub mod campaign;
+pub mod checks;
 pub mod claim;
-pub mod diagnose;
-pub mod falsify;
 pub mod interval;
-pub mod lemmas;
-pub mod lyapunov;
-pub mod mean_value;
-pub mod plant;
+pub mod number;
 pub mod prove;
 pub mod reference;
 pub mod rng;
-pub mod robot;
-pub mod robot_claims;
-pub mod sampled;
-pub mod side;
 pub mod simulate;
-pub mod smt;
 pub mod tightness;
 
 pub use prove::{Budget, Outcome, Report, prove, prove_with};

@@ -5,7 +5,7 @@
 //! false schemas — the reversed mean-value axiom of exp among them — are caught.
 
 use lac_generator::ir::Fun;
-use lac_verify::axioms::{Arith, Enclosure, PAIRWISE, Pairwise, Truth, UNARY, Unary};
+use lac_verify::prove::axioms::{Arith, Enclosure, PAIRWISE, Pairwise, Truth, UNARY, Unary};
 use lac_verify::rng::Rng;
 
 /// Where exp still has a finite value (e^709.78 ≈ 1.8e308).
@@ -281,7 +281,7 @@ fn double_angle_violation(
 
 #[test]
 fn every_double_angle_identity_holds_at_random_points() {
-    use lac_verify::axioms::DOUBLE_ANGLE;
+    use lac_verify::prove::axioms::DOUBLE_ANGLE;
     for (k, rule) in DOUBLE_ANGLE.into_iter().enumerate() {
         let bad = double_angle_violation(|s, c| rule.expand(s, c), rule.fun(), count(), k as u64);
         assert_eq!(bad, None, "{} fails at u = {bad:?}", rule.name());

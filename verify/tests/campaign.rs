@@ -17,7 +17,7 @@ use lac_verify::campaign::{
     Attack, Disagreement, Examination, Tally, Watchdog, case, cross_examine, examine, small_budget,
 };
 use lac_verify::claim::claims;
-use lac_verify::falsify::Point;
+use lac_verify::prove::falsify::Point;
 use lac_verify::prove::{Counterexample, Outcome, Verdict};
 use proptest::test_runner::{Config, FileFailurePersistence, RngSeed, TestCaseError, TestRunner};
 

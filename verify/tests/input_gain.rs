@@ -3,7 +3,7 @@
 //! the claims), and converges in closed loop; a plant whose u enters with another coefficient,
 //! or a b that depends on θ, is a located error.
 
-use lac_verify::lyapunov::{Domain, closed_loop, pointwise};
+use lac_verify::checks::lyapunov::{Domain, closed_loop, pointwise};
 use lac_verify::prove::prove;
 
 const SHAFT_MASS: &str = include_str!("specs/shaft_mass.lac");

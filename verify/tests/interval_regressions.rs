@@ -7,9 +7,9 @@
 use std::time::{Duration, Instant};
 
 use lac_verify::claim::{Problem, claims};
-use lac_verify::falsify::{Point, recheck};
 use lac_verify::prove::Budget;
-use lac_verify::{Outcome, branch, prove_with};
+use lac_verify::prove::falsify::{Point, recheck};
+use lac_verify::{Outcome, prove::branch, prove_with};
 
 const BOXES: usize = 20_000;
 

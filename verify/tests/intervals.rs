@@ -8,9 +8,9 @@ use std::cmp::Ordering;
 use std::ops::{Add, Div, Mul, Neg};
 
 use lac_generator::ir::Fun;
-use lac_verify::branch;
 use lac_verify::claim::claims;
 use lac_verify::interval::Interval;
+use lac_verify::prove::branch;
 use lac_verify::rng::Rng;
 use num_bigint::BigInt;
 

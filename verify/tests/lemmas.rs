@@ -31,7 +31,7 @@ lac_macros::controller! {
 
 #[test]
 fn a_wrong_bound_fails_the_property_tests() {
-    let err = lac_verify::lemmas::check::<HalfBound>(1000).expect_err("ℓ = v²/2 must fail");
+    let err = lac_verify::checks::lemmas::check::<HalfBound>(1000).expect_err("ℓ = v²/2 must fail");
     assert!(err.contains("Assumption 3 fails for h["), "{err}");
     // Named by the term's label, as the spec writes it, at the line of this file where the
     // term is written (the needle is built so that this line does not contain it).

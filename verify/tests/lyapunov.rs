@@ -3,7 +3,7 @@
 //! concrete state.
 
 use lac_runtime::Controller;
-use lac_verify::lyapunov::{Domain, closed_loop, pointwise};
+use lac_verify::checks::lyapunov::{Domain, closed_loop, pointwise};
 
 fn pointwise_ok<C: Controller<Real = f64> + Clone + Default>() {
     let r = pointwise::<C>(

@@ -1,7 +1,7 @@
 //! A derivative bound missed by a hair at a range's end is refuted by the mean value theorem
 //! (trust, round three: the falsifier tries the ends first).
 
-use lac_verify::falsify::sides;
+use lac_verify::prove::falsify::sides;
 use lac_verify::prove::{Outcome, prove};
 
 fn spec(range: &str, bound: &str) -> String {

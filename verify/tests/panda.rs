@@ -3,7 +3,7 @@
 //! estimates, and a closed-loop tracking run from zero estimates on the URDF's own dynamics.
 
 use lac_generated::panda_95::Panda95;
-use lac_verify::robot::{Hardware, Run, pointwise, simulate};
+use lac_verify::simulate::robot::{Hardware, Run, pointwise, simulate};
 
 #[test]
 fn the_pandas_law_decreases_v_outside_the_transition_band() {

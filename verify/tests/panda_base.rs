@@ -7,7 +7,7 @@ use lac_generated::{panda_95::Panda95, panda_base_95::PandaBase95};
 use lac_generator::robot::base::BaseSet;
 use lac_runtime::Manipulator;
 use lac_verify::rng::Rng;
-use lac_verify::robot::{Hardware, pointwise, simulate};
+use lac_verify::simulate::robot::{Hardware, pointwise, simulate};
 
 /// The base set the generator reduced the spec with.
 fn base_set() -> BaseSet {

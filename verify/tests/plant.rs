@@ -8,9 +8,9 @@
 
 use lac_generated::panda_95::Panda95;
 use lac_runtime::Manipulator;
-use lac_verify::plant::{ExtraFriction, Model, Plant, add_point_mass};
 use lac_verify::rng::Rng;
-use lac_verify::robot::{Held, Run, simulate_on};
+use lac_verify::simulate::plant::{ExtraFriction, Model, Plant, add_point_mass};
+use lac_verify::simulate::robot::{Held, Run, simulate_on};
 
 type Theta = [f64; 98];
 

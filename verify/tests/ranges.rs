@@ -3,11 +3,11 @@
 //! range and its reference point θ₀_j (the law compares f(x, θ) with f(x, θ₀); θ₀_j = 0 where
 //! the range holds 0), never beyond it and never less.
 
-use lac_verify::branch;
 use lac_verify::claim::Problem;
-use lac_verify::falsify;
+use lac_verify::prove::branch;
+use lac_verify::prove::falsify;
+use lac_verify::prove::smt::{self, Answer};
 use lac_verify::prove::{Outcome, Report, Verdict, problem, prove};
-use lac_verify::smt::{self, Answer};
 
 /// f = b²·x on x ∈ [1, 2]: |∂f/∂b| = 2|b|x, at most 20 for |b| ≤ 5.
 fn square(range: &str) -> String {

@@ -5,7 +5,7 @@
 
 use lac_generated::{arm2_89::Arm2Scalar, arm2_95::Arm2Smooth, arm2_97::Arm2Lp};
 use lac_runtime::Manipulator;
-use lac_verify::robot::{Hardware, pointwise, simulate};
+use lac_verify::simulate::robot::{Hardware, pointwise, simulate};
 
 /// The arm's true parameters without the Stribeck part (d_i = 0, so f_N = 0).
 fn without_stribeck() -> [f64; 11] {
@@ -446,7 +446,7 @@ fn the_layer_tracks_the_three_link_arm_with_gravity() {
     assert!(rise <= 1e-6 * v0, "V rose by {rise} in one 20 µs sample");
     assert!(v_end < v0, "V {v0} → {v_end}");
     for joint in 0..3 {
-        let late = |r: &lac_verify::robot::Run| {
+        let late = |r: &lac_verify::simulate::robot::Run| {
             r.max_error(joint, 15.0)
                 .unwrap_or_else(|| panic!("{}", r.summary(15.0)))
         };

@@ -123,14 +123,14 @@ fn the_62_claim_is_false_at_the_specs_truth_with_dq1_001() {
     assert_eq!(pb.signals[2], "dq1");
     let mut params = c.robot.truth.clone();
     params.extend_from_within(..);
-    let at = lac_verify::falsify::Point {
+    let at = lac_verify::prove::falsify::Point {
         signals,
         error: 0.0,
         params,
     };
-    let (l, r) = lac_verify::falsify::sides(&pb, claim.falsify, &at);
+    let (l, r) = lac_verify::prove::falsify::sides(&pb, claim.falsify, &at);
     assert!(l > r, "(62) at the truth with q̇₁ = 0.01: lhs {l}, rhs {r}");
-    assert!(lac_verify::falsify::recheck(&pb, claim, at).is_some());
+    assert!(lac_verify::prove::falsify::recheck(&pb, claim, at).is_some());
 }
 
 #[test]

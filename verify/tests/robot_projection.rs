@@ -4,9 +4,9 @@
 //! V than the unprojected one, and the IR simulation projects as the emitted `step` does.
 
 use lac_runtime::Manipulator;
-use lac_verify::arm::{self, ArmSetup};
 use lac_verify::rng::Rng;
-use lac_verify::robot::{self, Hardware};
+use lac_verify::simulate::arm::{self, ArmSetup};
+use lac_verify::simulate::robot::{self, Hardware};
 
 lac_macros::controller! {
     /// The paper's 2-DOF arm with (95), as `generated/specs/arm2_95.lac`, with a range for every

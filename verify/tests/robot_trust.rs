@@ -323,7 +323,7 @@ fn every_claim_kind_of_a_urdf_arm_exists() {
 /// joint (a whole period) and within its URDF limits for a prismatic one.
 fn sampled_spectrum(c: &lac_generator::robot::CompiledRobot, samples: usize) -> (f64, f64) {
     use lac_generator::robot::urdf::JointKind;
-    let arm = lac_verify::arm::Arm::new(c);
+    let arm = lac_verify::simulate::arm::Arm::new(c);
     let r = &c.robot;
     let range = |i: usize| match r.chain.as_ref().map(|ch| &ch.joints[i]) {
         Some(j) if j.kind == JointKind::Prismatic => {
@@ -348,7 +348,7 @@ fn sampled_spectrum(c: &lac_generator::robot::CompiledRobot, samples: usize) -> 
             })
             .collect();
         let (h, _) = arm.model(&q, &vec![0.0; r.n], &theta, &mut scratch);
-        let (a, b) = lac_verify::robot_claims::symmetric_eigen_extremes(h);
+        let (a, b) = lac_verify::claim::robot::symmetric_eigen_extremes(h);
         lo = lo.min(a);
         hi = hi.max(b);
     }

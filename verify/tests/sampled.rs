@@ -6,9 +6,9 @@
 
 use lac_generated::arm2_95::Arm2Smooth;
 use lac_runtime::Manipulator;
-use lac_verify::arm::{self, ArmSetup};
-use lac_verify::robot::{self, Hardware};
-use lac_verify::sampled::{self, Options, Spec};
+use lac_verify::simulate::arm::{self, ArmSetup};
+use lac_verify::simulate::robot::{self, Hardware};
+use lac_verify::simulate::sampled::{self, Options, Spec};
 
 const ARM: &str = include_str!("../../generated/specs/arm2_95.lac");
 const SHAFT: &str = include_str!("../../generated/specs/stribeck_53.lac");

@@ -9,7 +9,7 @@ use lac_generator::ir::print::{Printer, Style};
 use lac_generator::ir::{Graph, Id, Var};
 use lac_generator::model::Real;
 use lac_verify::interval::{Boxed, Interval, eval as enclose};
-use lac_verify::smt::{Answer, refute};
+use lac_verify::prove::smt::{Answer, refute};
 
 /// x − 1, and select(x − 1, a, b).
 fn select_in_x(g: &mut Graph, a: Id, b: Id) -> Id {

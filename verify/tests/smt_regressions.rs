@@ -4,7 +4,7 @@
 use std::time::{Duration, Instant};
 
 use lac_verify::claim::{Problem, claims};
-use lac_verify::smt::{Answer, GRACE, Limits, MAX_DEGREE, RLIMIT, refute, refute_within};
+use lac_verify::prove::smt::{Answer, GRACE, Limits, MAX_DEGREE, RLIMIT, refute, refute_within};
 use lac_verify::{Budget, Outcome, prove_with};
 
 fn problem(spec: &str) -> Problem {

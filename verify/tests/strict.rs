@@ -4,13 +4,13 @@
 //! not positive definite.
 
 use lac_generator::ir::{Id, Var};
-use lac_verify::branch::{self, discharged_strict};
 use lac_verify::claim::{Claim, Location, Problem, claims, plain, plain_strict, robot_claims};
-use lac_verify::falsify::{Point, recheck, sides, violates_strict};
 use lac_verify::interval::Interval;
+use lac_verify::prove::branch::{self, discharged_strict};
+use lac_verify::prove::falsify::{Point, recheck, sides, violates_strict};
+use lac_verify::prove::smt::{Answer, refute_claim};
 use lac_verify::prove::{Verdict, check};
 use lac_verify::rng::Rng;
-use lac_verify::smt::{Answer, refute_claim};
 use lac_verify::{Budget, Outcome};
 
 /// A controller with one signal x over ℝ, whose claims the tests replace.

@@ -4,8 +4,8 @@
 //! estimates go on adapting against a torque that is not applied, the held ones stay put.
 
 use lac_runtime::Manipulator;
-use lac_verify::arm::{self, ArmSetup};
-use lac_verify::robot::{self, Hardware};
+use lac_verify::simulate::arm::{self, ArmSetup};
+use lac_verify::simulate::robot::{self, Hardware};
 
 lac_macros::controller! {
     /// The paper's 2-DOF arm with (95), as `generated/specs/arm2_95.lac`, and torque limits of

@@ -5,8 +5,8 @@
 
 use lac_generator::ir::eval::{Env, eval_many};
 use lac_generator::robot::{self, CompiledRobot};
-use lac_verify::arm::Arm;
 use lac_verify::rng::Rng;
+use lac_verify::simulate::arm::Arm;
 
 /// A checked-in spec of `arm` with its law line replaced (and `params` too, when given).
 fn variant(arm: &str, law: &str, params: Option<&str>) -> CompiledRobot {

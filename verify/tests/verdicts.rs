@@ -3,7 +3,7 @@
 
 use lac_verify::build::Builder;
 use lac_verify::claim::{Claim, Problem};
-use lac_verify::falsify::{Point, sides, violates};
+use lac_verify::prove::falsify::{Point, sides, violates};
 use lac_verify::prove::{Budget, Counterexample, Outcome, check, problem, prove_with, real};
 
 /// `y` is a signal of the spec (in the known part) that the bound of `a` does not involve;

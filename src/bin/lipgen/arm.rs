@@ -1,10 +1,10 @@
 //! `lipgen simulate` of a manipulator spec: the closed loop through the law's IR
-//! (`lac_verify::arm`) from rest at q = 0 along the spec's `desired` trajectory with its
+//! (`lac_verify::simulate::arm`) from rest at q = 0 along the spec's `desired` trajectory with its
 //! `truth`, a summary per joint and the figure.
 
-use lac_verify::arm::{ArmSetup, simulate_with};
-use lac_verify::robot::Hardware;
+use lac_verify::simulate::arm::{ArmSetup, simulate_with};
 use lac_verify::simulate::number;
+use lac_verify::simulate::robot::Hardware;
 
 use crate::machine::{Format, SimKind, Simulated};
 use crate::{Failure, SimArgs, fixed, plot, say, shown, true_theta};
@@ -137,7 +137,7 @@ pub fn simulate(
 fn write_files(
     file: &str,
     c: &lac_generator::robot::CompiledRobot,
-    run: &lac_verify::robot::Run,
+    run: &lac_verify::simulate::robot::Run,
     args: &SimArgs,
     format: Format,
 ) -> Result<(), Failure> {

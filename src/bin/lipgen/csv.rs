@@ -40,7 +40,11 @@ pub fn controller(
 }
 
 /// A robot's run: t, q̃_i and τ_i per joint, V and each estimate.
-pub fn robot(run: &lac_verify::robot::Run, fields: &[String], path: &Path) -> Result<(), String> {
+pub fn robot(
+    run: &lac_verify::simulate::robot::Run,
+    fields: &[String],
+    path: &Path,
+) -> Result<(), String> {
     let n = run.error.first().map_or(0, Vec::len);
     let per_joint =
         |rows: &[Vec<f64>], i: usize| -> Vec<f64> { rows.iter().map(|r| r[i]).collect() };

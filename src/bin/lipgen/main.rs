@@ -591,9 +591,9 @@ fn deploy_check(spec: &Path, dt: f64, max_dt: bool, when: progress::When) -> Res
 /// manipulator; its errors prefixed with the file.
 fn with_sampled_spec<R>(
     spec: &Path,
-    f: impl FnOnce(&str, &str, lac_verify::sampled::Spec) -> Result<R, String>,
+    f: impl FnOnce(&str, &str, lac_verify::simulate::sampled::Spec) -> Result<R, String>,
 ) -> Result<R, String> {
-    use lac_verify::sampled::Spec;
+    use lac_verify::simulate::sampled::Spec;
     let source = read_source(spec)?;
     let file = spec.display().to_string();
     if lac_generator::robot::is_robot(&source) {
@@ -617,7 +617,7 @@ fn conclude(
     allow_unknown: bool,
 ) -> Status {
     use lac_generator::diag::{Severity, render};
-    use lac_verify::{diagnose, prove::Outcome};
+    use lac_verify::prove::{Outcome, diagnose};
     let mut broken = 0;
     for v in refuted {
         let Outcome::Refuted(c) = &v.outcome else {

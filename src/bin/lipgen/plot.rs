@@ -81,7 +81,7 @@ pub fn run(run: &Run, title: &str, path: &Path) -> Result<(), String> {
 
 /// Writes a manipulator's tracking errors q̃_i(t), torques τ_i(t) and estimates to an SVG file.
 pub fn arm(
-    run: &lac_verify::robot::Run,
+    run: &lac_verify::simulate::robot::Run,
     names: &[String],
     title: &str,
     path: &Path,

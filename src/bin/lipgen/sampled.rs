@@ -1,9 +1,9 @@
 //! `lipgen verify SPEC --dt T [--max-dt]`: the sampled-data check at the deployment period
-//! (`lac_verify::sampled`) after the proofs — the verdict at T, the largest period that passes
+//! (`lac_verify::simulate::sampled`) after the proofs — the verdict at T, the largest period that passes
 //! beside the predicted one, and for a failing smooth law the ε that passes, as the spec line
 //! to change.
 
-use lac_verify::sampled::{self, Options, Spec, Verdict};
+use lac_verify::simulate::sampled::{self, Options, Spec, Verdict};
 
 use crate::progress::When;
 

@@ -2,7 +2,7 @@
 //! H(q)q̈ + C(q, q̇)q̇ + g(q) + Zα + f_N = τ with the controller sampled every `dt`, and the
 //! pointwise Lyapunov check V' ≤ −s̄ᵀK_D s̄ with the true H and C, for any
 //! [`lac_runtime::Manipulator`]; and closed loops on a plant that is not the model
-//! ([`simulate_on`], [`crate::plant`]).
+//! ([`simulate_on`], [`crate::simulate::plant`]).
 //!
 //! s̄ is s for the LP and sign laws and s_ε = s − c(s)/√3 (eq. 78–79, computed here from the
 //! piecewise definition, independently of the generator) for the continuous ones. Those take
@@ -19,66 +19,9 @@ use std::fmt::Write as _;
 
 use lac_runtime::Manipulator;
 
-pub use crate::plant::{Model, Plant};
 use crate::rng::Rng;
 pub use crate::simulate::Divergence;
-
-/// Solves H x = b by Gaussian elimination with partial pivoting; `None` if H is singular.
-pub fn solve<const N: usize>(mut h: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
-    solve_rows(&mut h, &mut b).then_some(b)
-}
-
-/// Solves H x = b in place, by Gaussian elimination with partial pivoting, for H given by its
-/// rows: `b` becomes x. `false` (with H and b spoiled) when H is singular.
-pub fn solve_rows<R: AsMut<[f64]>>(h: &mut [R], b: &mut [f64]) -> bool {
-    let n = b.len();
-    for col in 0..n {
-        let Some(piv) = (col..n).max_by(|&i, &j| {
-            let (x, y) = (h[i].as_mut()[col].abs(), h[j].as_mut()[col].abs());
-            x.total_cmp(&y)
-        }) else {
-            return false;
-        };
-        let p = h[piv].as_mut()[col];
-        if p.abs() < 1e-300 || p.is_nan() {
-            return false;
-        }
-        h.swap(col, piv);
-        b.swap(col, piv);
-        for row in col + 1..n {
-            let (upper, lower) = h.split_at_mut(row);
-            let (pr, r) = (upper[col].as_mut(), lower[0].as_mut());
-            let f = r[col] / pr[col];
-            for k in col..n {
-                r[k] -= f * pr[k];
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    for row in (0..n).rev() {
-        let r = h[row].as_mut();
-        let s: f64 = (row + 1..n).map(|k| r[k] * b[k]).sum();
-        b[row] = (b[row] - s) / r[row];
-    }
-    true
-}
-
-/// q̈ of the model for a torque τ.
-pub fn acceleration<M: Manipulator<N>, const N: usize>(
-    q: &[f64; N],
-    dq: &[f64; N],
-    tau: &[f64; N],
-    theta: &M::Params,
-) -> [f64; N] {
-    let h = M::inertia(q, theta);
-    let c = M::coriolis(q, dq, theta);
-    let g = M::gravity(q, theta);
-    let f = M::friction(q, dq, theta);
-    let rhs: [f64; N] = std::array::from_fn(|i| {
-        tau[i] - (0..N).map(|k| c[i][k] * dq[k]).sum::<f64>() - g[i] - f[i]
-    });
-    solve(h, rhs).unwrap_or([f64::NAN; N])
-}
+pub use crate::simulate::plant::{Model, Plant, acceleration, solve, solve_rows};
 
 /// c_i(s) of eq. (79), piece by piece.
 pub fn c_of_s(s: f64, eps: f64) -> f64 {
@@ -338,7 +281,7 @@ pub fn simulate<M: Manipulator<N>, const N: usize>(
 }
 
 /// As [`simulate`], on any [`Plant`] — the model at other parameters (a payload:
-/// [`crate::plant::add_point_mass`]), another arm, or one with friction the model lacks. `v_at`
+/// [`crate::simulate::plant::add_point_mass`]), another arm, or one with friction the model lacks. `v_at`
 /// is the θ at which [`Run::v`] records the controller's V: the plant's true parameters when
 /// it is in the model's family; `None` when it is not (V is not defined there) and `Run::v`
 /// stays empty.

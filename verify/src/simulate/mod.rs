@@ -3,6 +3,11 @@
 //! u (zero-order hold), the plant integrates with RK4 in sub-steps, the estimates move by
 //! forward Euler, as the emitted `step` does.
 
+pub mod arm;
+pub mod plant;
+pub mod robot;
+pub mod sampled;
+
 use lac_generator::Compiled;
 use lac_generator::ir::eval::{Env, eval, eval_many};
 use lac_generator::model::LawKind;
@@ -477,7 +482,7 @@ mod tests {
     use super::*;
 
     fn shaft() -> Compiled {
-        let spec = include_str!("../../generated/specs/stribeck_53.lac");
+        let spec = include_str!("../../../generated/specs/stribeck_53.lac");
         lac_generator::compile_str("stribeck_53.lac", spec).unwrap_or_else(|d| panic!("{d}"))
     }
 

@@ -356,7 +356,7 @@ macro_rules! lemma_tests {
     ($name:ident, $ty:ty) => {
         #[test]
         fn $name() {
-            if let Err(e) = $crate::lemmas::check::<$ty>($crate::cases(1000, 100_000)) {
+            if let Err(e) = $crate::checks::lemmas::check::<$ty>($crate::cases(1000, 100_000)) {
                 panic!("{e}");
             }
         }

@@ -6,10 +6,10 @@
 use lac_generator::ir::Id;
 use lac_generator::ir::eval::{Env, Tape, eval_many};
 
+use crate::claim::side;
 use crate::claim::{Claim, ParamDomain, Problem};
 use crate::interval::{self, Boxed, Interval};
 use crate::rng::Rng;
-use crate::side;
 
 /// A point of the claims' variables.
 #[derive(Clone, Debug, PartialEq)]

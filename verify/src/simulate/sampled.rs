@@ -29,8 +29,8 @@ use lac_generator::robot::CompiledRobot;
 use lac_generator::robot::arc::Arc;
 use lac_generator::robot::lower::RobotLawKind;
 
-use crate::arm::{self, ArmSetup};
 use crate::rng::Rng;
+use crate::simulate::arm::{self, ArmSetup};
 use crate::simulate::{self, Setup};
 
 /// How much V may exceed V(0) in a passing run, relative to V(0).

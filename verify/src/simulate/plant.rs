@@ -3,13 +3,13 @@
 //!
 //! A [`Plant`] answers one question: the acceleration q̈ it takes under a torque τ at (q, q̇).
 //! [`Model`] is a [`Manipulator`] type's own H(q)q̈ + C(q, q̇)q̇ + g(q) + Zα + f_N = τ at
-//! parameters θ — what [`crate::robot::simulate`] integrates, at the true θ, and, with another
+//! parameters θ — what [`crate::simulate::robot::simulate`] integrates, at the true θ, and, with another
 //! type than the controller's, an arm of another family. [`add_point_mass`] changes one body's
 //! standard parameters by a payload, exactly, so a payload plant is [`Model`] at the changed θ:
 //! still in the model's family, with a true θ at which the controller's V is defined (though
 //! the estimates' projection may not contain it). [`ExtraFriction`] adds joint friction the
 //! model does not have: that plant is outside the family, no θ describes it and V is not
-//! defined; [`crate::robot::simulate_on`] then records no V.
+//! defined; [`crate::simulate::robot::simulate_on`] then records no V.
 
 use std::marker::PhantomData;
 
@@ -48,7 +48,7 @@ impl<M: Manipulator<N>, const N: usize> Clone for Model<M, N> {
 
 impl<M: Manipulator<N>, const N: usize> Plant<N> for Model<M, N> {
     fn acceleration(&self, q: &[f64; N], dq: &[f64; N], tau: &[f64; N]) -> [f64; N] {
-        crate::robot::acceleration::<M, N>(q, dq, tau, &self.theta)
+        acceleration::<M, N>(q, dq, tau, &self.theta)
     }
 }
 
@@ -184,6 +184,63 @@ impl<P: Plant<N>, const N: usize> Plant<N> for ExtraFriction<P, N> {
         self.plant
             .acceleration(q, dq, &std::array::from_fn(|i| tau[i] - f[i]))
     }
+}
+
+/// Solves H x = b by Gaussian elimination with partial pivoting; `None` if H is singular.
+pub fn solve<const N: usize>(mut h: [[f64; N]; N], mut b: [f64; N]) -> Option<[f64; N]> {
+    solve_rows(&mut h, &mut b).then_some(b)
+}
+
+/// Solves H x = b in place, by Gaussian elimination with partial pivoting, for H given by its
+/// rows: `b` becomes x. `false` (with H and b spoiled) when H is singular.
+pub fn solve_rows<R: AsMut<[f64]>>(h: &mut [R], b: &mut [f64]) -> bool {
+    let n = b.len();
+    for col in 0..n {
+        let Some(piv) = (col..n).max_by(|&i, &j| {
+            let (x, y) = (h[i].as_mut()[col].abs(), h[j].as_mut()[col].abs());
+            x.total_cmp(&y)
+        }) else {
+            return false;
+        };
+        let p = h[piv].as_mut()[col];
+        if p.abs() < 1e-300 || p.is_nan() {
+            return false;
+        }
+        h.swap(col, piv);
+        b.swap(col, piv);
+        for row in col + 1..n {
+            let (upper, lower) = h.split_at_mut(row);
+            let (pr, r) = (upper[col].as_mut(), lower[0].as_mut());
+            let f = r[col] / pr[col];
+            for k in col..n {
+                r[k] -= f * pr[k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    for row in (0..n).rev() {
+        let r = h[row].as_mut();
+        let s: f64 = (row + 1..n).map(|k| r[k] * b[k]).sum();
+        b[row] = (b[row] - s) / r[row];
+    }
+    true
+}
+
+/// q̈ of the model for a torque τ.
+pub fn acceleration<M: Manipulator<N>, const N: usize>(
+    q: &[f64; N],
+    dq: &[f64; N],
+    tau: &[f64; N],
+    theta: &M::Params,
+) -> [f64; N] {
+    let h = M::inertia(q, theta);
+    let c = M::coriolis(q, dq, theta);
+    let g = M::gravity(q, theta);
+    let f = M::friction(q, dq, theta);
+    let rhs: [f64; N] = std::array::from_fn(|i| {
+        tau[i] - (0..N).map(|k| c[i][k] * dq[k]).sum::<f64>() - g[i] - f[i]
+    });
+    solve(h, rhs).unwrap_or([f64::NAN; N])
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 //! `step`), the model H(q)q̈ + C(q, q̇)q̇ + g(q) + Zα + f_N = τ at the spec's `truth` integrated
 //! with RK4 in sub-steps, q_d(t) from the spec's `desired`, τ clipped to the spec's `limit tau`
 //! with the estimates held where it clips, and the estimates projected into their boxes.
-//! [`crate::robot`] does the same for a compiled [`lac_runtime::Manipulator`]; the tests check
+//! [`crate::simulate::robot`] does the same for a compiled [`lac_runtime::Manipulator`]; the tests check
 //! that the two agree.
 
 // Matrices are indexed by joint, as the paper writes them.
@@ -14,7 +14,7 @@ use lac_generator::ir::eval::{Env, Tape};
 use lac_generator::robot::CompiledRobot;
 
 use crate::rng::Rng;
-use crate::robot::{Divergence, Hardware, Run};
+use crate::simulate::robot::{Divergence, Hardware, Run};
 
 /// The evaluable parts of a compiled manipulator spec.
 pub struct Arm<'a> {
@@ -161,9 +161,9 @@ impl<'a> Arm<'a> {
     }
 }
 
-/// Solves H x = b ([`crate::robot::solve_rows`]); `None` if H is singular.
+/// Solves H x = b ([`crate::simulate::plant::solve_rows`]); `None` if H is singular.
 pub fn solve(mut h: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
-    crate::robot::solve_rows(&mut h, &mut b).then_some(b)
+    crate::simulate::plant::solve_rows(&mut h, &mut b).then_some(b)
 }
 
 /// How to run an arm.

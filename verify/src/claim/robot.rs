@@ -45,7 +45,7 @@ use lac_generator::robot::urdf::{Chain, JointKind};
 use crate::claim::{
     Claim, Location, ParamDomain, Problem, coordinate, lemma5, plain, plain_strict,
 };
-use crate::prove::real;
+use crate::number::real;
 
 /// Half-width of the box on which a joint angle reduced modulo 2π is claimed: more than π, so
 /// the box holds a whole period whatever the rounding of π.

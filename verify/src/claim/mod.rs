@@ -5,14 +5,16 @@
 //! In the claims' graph, parameter j is `Param(j)` (θ_j) and `Param(P + j)` (θ̄_j), P the
 //! number of parameters.
 
+pub mod robot;
+pub mod side;
+
 use lac_generator::Compiled;
 use lac_generator::ir::diff::derivative;
 use lac_generator::ir::{Fun, Graph, Id, Var};
 use lac_generator::model::range::Range;
 use lac_generator::model::{Bound, Model, Param, Reference, TermModel, claim_ranges};
 
-pub use crate::robot_claims::robot_claims;
-use crate::side;
+pub use crate::claim::robot::robot_claims;
 
 /// 1-based line and column of a bound in its spec text.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -56,7 +58,7 @@ pub struct Claim {
     pub moved: Vec<u16>,
     /// For the derivative form: the conditions (each lhs ≤ rhs) under which f is continuous in
     /// θ_j, which must be proved before the form may stand for the two-point bound
-    /// ([`crate::side`]); otherwise the prover takes `falsify`.
+    /// ([`crate::claim::side`]); otherwise the prover takes `falsify`.
     pub side: Vec<(Id, Id)>,
     /// Whether the claim is strict, lhs < rhs (for `falsify` too), rather than lhs ≤ rhs: z3
     /// refutes lhs ≥ rhs, intervals discharge a box only with lhs.hi < rhs.lo, and a
@@ -258,7 +260,7 @@ pub fn claims(compiled: &Compiled) -> Problem {
                     g.iter().map(|&c| at_reference(&mut pb, c)).collect(),
                     h.iter().map(|&c| at_reference(&mut pb, c)).collect(),
                 );
-                let bars = crate::robot_claims::remark2(&mut pb, &g0, &h0, *gbar, *hbar, label, at);
+                let bars = crate::claim::robot::remark2(&mut pb, &g0, &h0, *gbar, *hbar, label, at);
                 pb.claims.extend(bars);
                 if let Some(w) = compiled.law.products.iter().find(|w| w.term == t) {
                     let claim = lemma5(&mut pb, f, w.w1, w.w2, label, location(term.expr_span));

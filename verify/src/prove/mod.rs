@@ -2,17 +2,23 @@
 //! `Proved`, `Refuted` with a counterexample that really violates the claim in f64, or
 //! `Unknown` with the reason.
 
+pub mod axioms;
+pub mod branch;
+pub mod diagnose;
+pub mod falsify;
+pub mod mean_value;
+pub mod smt;
+
 use std::fmt;
 use std::time::{Duration, Instant};
 
 use lac_generator::Diagnostics;
 use lac_generator::ir::{Id, Var};
 
-use crate::branch;
 use crate::claim::{self, Claim, Form, Location, Problem, claims, robot_claims};
-use crate::falsify::{Point, recheck, search};
-use crate::mean_value;
-use crate::smt::{Answer, refute, refute_claim};
+pub use crate::number::real;
+use crate::prove::falsify::{Point, recheck, search};
+use crate::prove::smt::{Answer, refute, refute_claim};
 
 /// How hard to try.
 #[derive(Clone, Copy, Debug)]
@@ -235,17 +241,6 @@ fn outside_declared(
     ))
 }
 
-/// A real as text that parses back to the same f64: Rust's shortest round-trip digits, plain
-/// for moderate magnitudes and in exponent form otherwise.
-pub fn real(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || (1e-4..1e16).contains(&a) || !a.is_finite() {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
-
 impl Counterexample {
     /// The point, as `x = …, e = …, a = …, ā = …`, each value at round-trip precision.
     pub fn assignment(&self) -> String {
@@ -445,19 +440,19 @@ impl Report {
     }
 
     /// Each claim that is not proved, rendered as rustc renders an error at its bound
-    /// ([`crate::diagnose`]): ` --> file:line:col` in the file the spec was written in, the
+    /// ([`crate::prove::diagnose`]): ` --> file:line:col` in the file the spec was written in, the
     /// line, a caret, the notes and what to do.
     pub fn diagnostics(&self) -> Vec<String> {
         use lac_generator::diag::{Severity, render};
         let diagnostic = |v: &Verdict| match &v.outcome {
             Outcome::Proved { .. } => None,
             Outcome::Refuted(c) => {
-                let mut d = crate::diagnose::refuted(&v.claim, c);
-                d.help.push(crate::diagnose::RAISE_BOUND.into());
+                let mut d = crate::prove::diagnose::refuted(&v.claim, c);
+                d.help.push(crate::prove::diagnose::RAISE_BOUND.into());
                 Some(d)
             }
             Outcome::Unknown { why, timed_out } => {
-                let mut d = crate::diagnose::unknown(&v.claim, why, Severity::Error);
+                let mut d = crate::prove::diagnose::unknown(&v.claim, why, Severity::Error);
                 d.help.push(if *timed_out {
                     "z3 ran out of time: a larger `prove_with(SPEC, Budget { z3_timeout_ms: …, .. })` may decide it".into()
                 } else {

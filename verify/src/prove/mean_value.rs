@@ -13,8 +13,8 @@
 use lac_generator::ir::eval::{Env, Tape};
 
 use crate::claim::{Claim, Form, ParamDomain, Problem};
-use crate::falsify::{Point, in_domain};
 use crate::interval::{self, Boxed, Interval};
+use crate::prove::falsify::{Point, in_domain};
 
 /// Corners tried at most: parameters at the ends of Θ⁰_j and 0, signals at their domain ends.
 const CORNERS: usize = 512;

@@ -3,7 +3,7 @@
 //! Polynomials are exact (powers by square-and-multiply over shared subterms, up to
 //! [`MAX_DEGREE`]; constants as the decimal rationals the spec wrote), abs, sgn, sat, min and
 //! max are if-then-else, and exp, ln, sqrt, sin, cos, tanh are fresh constants with the
-//! axiom schemas of [`crate::axioms`] (each application, and each ordered pair of
+//! axiom schemas of [`crate::prove::axioms`] (each application, and each ordered pair of
 //! applications). unsat of the negated claim is a proof; a model is only a candidate
 //! counterexample, checked numerically by the caller.
 //!
@@ -25,9 +25,9 @@ use lac_generator::ir::{Fun, Graph, Id, Node, Var};
 use z3::ast::{Bool, Real};
 use z3::{Params, SatResult, Solver};
 
-use crate::axioms::{Arith, DoubleAngle, PAIRWISE, UNARY};
 use crate::claim::{Claim, ParamDomain, Problem};
-use crate::falsify::Point;
+use crate::prove::axioms::{Arith, DoubleAngle, PAIRWISE, UNARY};
+use crate::prove::falsify::Point;
 
 /// The largest polynomial degree of a power the translator builds (|n| for x^n, and
 /// deg(a)·|n| for a^n): z3 4.8's nonlinear arithmetic stops answering interruptions at a few
@@ -345,7 +345,7 @@ impl Translator<'_> {
         if n < 0 { Self::int(1).div(&p) } else { p }
     }
 
-    /// The axiom schemas of [`crate::axioms`] for the transcendental applications: the unary
+    /// The axiom schemas of [`crate::prove::axioms`] for the transcendental applications: the unary
     /// ones for each, the pairwise ones for each ordered pair of the first [`MAX_PAIRED`].
     fn axioms(&self) -> Vec<Bool> {
         let mut out = Vec::new();

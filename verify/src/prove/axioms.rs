@@ -1,6 +1,6 @@
 //! The axiom schemas of the SMT translation, listed once, as data.
 //!
-//! z3 knows nothing of exp, ln, sqrt, sin, cos and tanh: the translator ([`crate::smt`]) gives
+//! z3 knows nothing of exp, ln, sqrt, sin, cos and tanh: the translator ([`crate::prove::smt`]) gives
 //! each application y = f(u) a fresh constant and asserts these schemas about it, the
 //! [`Unary`] ones for every application and the [`Pairwise`] ones for every ordered pair of
 //! applications. Each schema is written once, generically over [`Arith`], so the same text is
