@@ -355,6 +355,32 @@ fn generate_lang_c_writes_the_checked_in_header_and_source() {
     }
 }
 
+/// `-o firmware/ctrl.c` names the pair: ctrl.h and ctrl.c beside each other, the source
+/// including `ctrl.h`; no directory called `ctrl.c` is made.
+#[test]
+fn generate_lang_c_to_a_c_path_writes_the_pair_beside_it() {
+    let dir = temp_dir("lipgen-generate-c-path");
+    let target = dir.join("ctrl.c");
+    let run = lipgen(&[
+        "generate",
+        "generated/specs/stribeck_53.lac",
+        "--lang",
+        "c",
+        "-o",
+        target.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(target.is_file(), "{} is not a file", target.display());
+    let header = std::fs::read_to_string(dir.join("ctrl.h")).unwrap();
+    assert!(header.contains("StribeckShaft"), "{header}");
+    let source = std::fs::read_to_string(&target).unwrap();
+    assert!(source.contains("#include \"ctrl.h\""), "{source}");
+}
+
 #[test]
 fn generate_header_only_writes_the_checked_in_inline_header_alone() {
     let dir = temp_dir("lipgen-generate-c-inline");

@@ -59,8 +59,9 @@ enum Command {
     Generate {
         /// The spec file (`.lac`).
         spec: PathBuf,
-        /// Where to write the code — a file for Rust, a directory for C (`NAME.h` and `NAME.c`
-        /// in it, NAME the spec file's stem); standard output when absent.
+        /// Where to write the code — a file for Rust; for C a directory (`NAME.h` and `NAME.c`
+        /// in it, NAME the spec file's stem) or a `.c` or `.h` path (the pair beside it, NAME
+        /// its stem); standard output when absent.
         #[arg(short, long)]
         output: Option<PathBuf>,
         /// Emit this float type instead of the spec's (`f64` unless it says `real f32;`).
@@ -504,6 +505,22 @@ fn generate_c(
     let real = real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 });
     let source = read_source(spec)?;
     let file = spec.display().to_string();
+    // `-o firmware/ctrl.c` (or `.h`) names the pair: ctrl.h and ctrl.c in firmware/.
+    let (output, named) = match output {
+        Some(path) if path.extension().is_some_and(|e| e == "c" || e == "h") => {
+            let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+            let dir = path
+                .parent()
+                .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+            let dir = if dir.as_os_str().is_empty() {
+                PathBuf::from(".")
+            } else {
+                dir
+            };
+            (Some(dir), stem)
+        }
+        other => (other, None),
+    };
     let c = lac_generator::generate_c(
         &file,
         &source,
@@ -513,12 +530,13 @@ fn generate_c(
             fixed_tuning,
             ..Options::default()
         },
-        "",
+        named.as_deref().unwrap_or(""),
     )
     .map_err(|d| d.to_string())?;
-    let base = spec
-        .file_stem()
-        .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned());
+    let base = named.unwrap_or_else(|| {
+        spec.file_stem()
+            .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned())
+    });
     match output {
         None => {
             let files: Vec<String> = c
