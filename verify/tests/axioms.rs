@@ -151,6 +151,31 @@ fn every_function_with_axioms_is_tested() {
         assert!(Enclosure::of(f, 0.5).is_some(), "no enclosure for {f:?}");
     }
     assert!(PAIRWISE.contains(&Pairwise::ExpMeanValue));
+    assert!(PAIRWISE.contains(&Pairwise::LnMeanValue));
+}
+
+/// The ln mean-value schema with its bounds swapped, u₂(ln u₂ − ln u₁) ≤ u₂ − u₁ ≤
+/// u₁(ln u₂ − ln u₁), is false wherever u₁ < u₂: the checker finds it.
+#[test]
+fn a_swapped_ln_mean_value_schema_is_caught() {
+    fn swapped<T: Arith>((u1, y1): (&T, &T), (u2, y2): (&T, &T)) -> T::Bool {
+        let (du, dy) = (u2.minus(u1), y2.minus(y1));
+        T::imply(
+            T::all(vec![T::ratio(0, 1).below(u1), u1.at_most(u2)]),
+            T::all(vec![u2.times(&dy).at_most(&du), du.at_most(&u1.times(&dy))]),
+        )
+    }
+    let hit = pairwise_violation(
+        (Fun::Ln, Fun::Ln),
+        false,
+        swapped::<Enclosure>,
+        count(),
+        0x1A,
+    );
+    assert!(
+        hit.is_some(),
+        "the swapped ln mean-value schema was not caught"
+    );
 }
 
 #[test]

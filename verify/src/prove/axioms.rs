@@ -198,6 +198,9 @@ pub enum Pairwise {
     Monotone(Fun),
     /// The mean-value bounds of exp: u₁ ≤ u₂ ⇒ e^{u₁}(u₂ − u₁) ≤ e^{u₂} − e^{u₁} ≤ e^{u₂}(u₂ − u₁).
     ExpMeanValue,
+    /// The mean-value bounds of ln: 0 < u₁ ≤ u₂ ⇒ (u₂ − u₁)/u₂ ≤ ln u₂ − ln u₁ ≤ (u₂ − u₁)/u₁,
+    /// multiplied out as u₁(ln u₂ − ln u₁) ≤ u₂ − u₁ ≤ u₂(ln u₂ − ln u₁).
+    LnMeanValue,
     /// 1-Lipschitz: u₁ ≤ u₂ ⇒ |f(u₂) − f(u₁)| ≤ u₂ − u₁.
     Lipschitz(Fun),
     /// sin² u + cos² u = 1: u₁ = u₂ ⇒ sin² u₁ + cos² u₂ = 1 (instantiated only for the same
@@ -255,12 +258,13 @@ impl DoubleAngle {
 }
 
 /// Every pairwise schema.
-pub const PAIRWISE: [Pairwise; 9] = [
+pub const PAIRWISE: [Pairwise; 10] = [
     Pairwise::Monotone(Fun::Exp),
     Pairwise::Monotone(Fun::Tanh),
     Pairwise::Monotone(Fun::Sqrt),
     Pairwise::Monotone(Fun::Ln),
     Pairwise::ExpMeanValue,
+    Pairwise::LnMeanValue,
     Pairwise::Lipschitz(Fun::Sin),
     Pairwise::Lipschitz(Fun::Cos),
     Pairwise::Lipschitz(Fun::Tanh),
@@ -273,6 +277,7 @@ impl Pairwise {
         match self {
             Pairwise::Monotone(f) | Pairwise::Lipschitz(f) => (f, f),
             Pairwise::ExpMeanValue => (Fun::Exp, Fun::Exp),
+            Pairwise::LnMeanValue => (Fun::Ln, Fun::Ln),
             Pairwise::Pythagoras => (Fun::Sin, Fun::Cos),
         }
     }
@@ -289,6 +294,9 @@ impl Pairwise {
             Pairwise::Monotone(f) => format!("u₁ ≤ u₂ ⇒ {0} u₁ ≤ {0} u₂", f.name()),
             Pairwise::ExpMeanValue => {
                 "u₁ ≤ u₂ ⇒ e^u₁(u₂ − u₁) ≤ e^u₂ − e^u₁ ≤ e^u₂(u₂ − u₁)".to_string()
+            }
+            Pairwise::LnMeanValue => {
+                "0 < u₁ ≤ u₂ ⇒ u₁(ln u₂ − ln u₁) ≤ u₂ − u₁ ≤ u₂(ln u₂ − ln u₁)".to_string()
             }
             Pairwise::Lipschitz(f) => format!("u₁ ≤ u₂ ⇒ |{0} u₂ − {0} u₁| ≤ u₂ − u₁", f.name()),
             Pairwise::Pythagoras => "u₁ = u₂ ⇒ sin² u₁ + cos² u₂ = 1".to_string(),
@@ -311,6 +319,10 @@ impl Pairwise {
             Pairwise::ExpMeanValue => T::imply(
                 u1.at_most(u2),
                 T::all(vec![y1.times(&du).at_most(&dy), dy.at_most(&y2.times(&du))]),
+            ),
+            Pairwise::LnMeanValue => T::imply(
+                T::all(vec![int::<T>(0).below(u1), u1.at_most(u2)]),
+                T::all(vec![u1.times(&dy).at_most(&du), du.at_most(&u2.times(&dy))]),
             ),
             Pairwise::Lipschitz(_) => T::imply(
                 u1.at_most(u2),
