@@ -192,3 +192,27 @@ fn a_misspelt_bound_name_is_one_error_with_a_suggestion() {
         "unknown parameter `A`; did you mean `a`?",
     );
 }
+
+/// A misspelt item or law gets a suggestion, and the list of items is the parser's own
+/// (`limit` among them), every one of which the parser accepts as an item.
+#[test]
+fn a_misspelt_item_or_law_is_told_the_nearest_one() {
+    let (_, d) = errors("    error e:", "    eror e:");
+    let text = d.to_string();
+    assert!(text.contains("unknown item `eror`"), "{text}");
+    assert!(text.contains("did you mean `error`?"), "{text}");
+    assert!(text.contains("limit"), "{text}");
+    let (_, d) = errors("law sign;", "law sigm;");
+    assert!(d.to_string().contains("did you mean `sign`?"), "{d}");
+    for item in lac_generator::syntax::symbol::ITEMS {
+        let spec = BASE.replacen("    law sign;", &format!("    law sign;\n    {item} x;"), 1);
+        let text = match lac_generator::compile_str("c.lac", &spec) {
+            Ok(_) => String::new(),
+            Err(d) => d.to_string(),
+        };
+        assert!(
+            !text.contains("unknown item"),
+            "`{item}` is an item:\n{text}"
+        );
+    }
+}

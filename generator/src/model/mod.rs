@@ -671,7 +671,12 @@ impl<'a> Lowering<'a> {
             (other, _) => {
                 self.cx.error(
                     kind.span(),
-                    format!("unknown law `{other}`; expected `sign` or `smooth(eps = …)`"),
+                    format!(
+                        "unknown law `{other}`; expected `sign` or `smooth(eps = …)`{}",
+                        crate::diag::suggest(other, [kw::SIGN, kw::SMOOTH])
+                            .map(|n| format!("; did you mean `{n}`?"))
+                            .unwrap_or_default()
+                    ),
                 );
                 LawKind::Sign
             }

@@ -513,11 +513,14 @@ impl Parse for Item {
                 return Ok(Item::Plant(Box::new(plant)));
             }
             other => {
+                let near = crate::diag::suggest(other, kw::ITEMS.iter().copied())
+                    .map(|n| format!("; did you mean `{n}`?"))
+                    .unwrap_or_default();
                 return Err(syn::Error::new(
                     head.span(),
                     format!(
-                        "unknown item `{other}`; expected one of: signals, error, params, const, \
-                         linear, lipschitz, product, law, estimator, real, plant"
+                        "unknown item `{other}`; expected one of: {}{near}",
+                        kw::ITEMS.join(", ")
                     ),
                 ));
             }

@@ -69,6 +69,12 @@ pub const SIGNAL: &str = "signal";
 /// `theta θ_j = …;` in the plant: the true parameters.
 pub const THETA: &str = "theta";
 
+/// The items of a controller spec: what the parser accepts at the head of an item, and the
+/// list an unknown one is told.
+pub const ITEMS: &[&str] = &[
+    SIGNALS, ERROR, PARAMS, CONST, LINEAR, LIPSCHITZ, PRODUCT, LAW, ESTIMATOR, LIMIT, REAL, PLANT,
+];
+
 /// Names the spec cannot use for its own signals, parameters or constants.
 pub const RESERVED: &[&str] = &[
     "exp",
