@@ -321,3 +321,49 @@ fn wrong_double_angle_identities_are_caught() {
     let swapped_cos = |s: &Enclosure, c: &Enclosure| s.times(s).minus(&c.times(c));
     assert!(double_angle_violation(swapped_cos, Fun::Cos, 10_000, 8).is_some());
 }
+
+/// The first pair (a, b), among `n`, where f(a + b) and the angle-sum expansion certainly
+/// differ (a + b computed in f64 and enclosed as a point only where it is exact).
+fn angle_sum_violation(
+    expand: impl Fn((&Enclosure, &Enclosure), (&Enclosure, &Enclosure)) -> Enclosure,
+    f: Fun,
+    n: u32,
+    seed: u64,
+) -> Option<(f64, f64)> {
+    let mut rng = Rng::new(seed);
+    (0..n).find_map(|_| {
+        let a = argument(&mut rng, Fun::Sin) / 2.0;
+        let b = second(&mut rng, Fun::Sin, a) / 2.0;
+        let sum = a + b;
+        // Only sums f64 adds exactly: then sum is the real a + b.
+        if sum - a != b || sum - b != a {
+            return None;
+        }
+        let y = Enclosure::of(f, sum)?;
+        let at = |u: f64| Some((Enclosure::of(Fun::Sin, u)?, Enclosure::of(Fun::Cos, u)?));
+        let ((sa, ca), (sb, cb)) = (at(a)?, at(b)?);
+        (y.same(&expand((&sa, &ca), (&sb, &cb))) == Truth::Impossible).then_some((a, b))
+    })
+}
+
+#[test]
+fn every_angle_sum_identity_holds_at_random_points() {
+    use lac_verify::prove::axioms::ANGLE_SUM;
+    for (k, rule) in ANGLE_SUM.into_iter().enumerate() {
+        let bad = angle_sum_violation(|a, b| rule.expand(a, b), rule.fun(), count(), 40 + k as u64);
+        assert_eq!(bad, None, "{} fails at {bad:?}", rule.name());
+    }
+}
+
+/// The check is not vacuous: the identities with a sign flipped are caught.
+#[test]
+fn wrong_angle_sum_identities_are_caught() {
+    let sin_minus = |(sa, ca): (&Enclosure, &Enclosure), (sb, cb): (&Enclosure, &Enclosure)| {
+        sa.times(cb).minus(&ca.times(sb))
+    };
+    assert!(angle_sum_violation(sin_minus, Fun::Sin, 10_000, 9).is_some());
+    let cos_plus = |(sa, ca): (&Enclosure, &Enclosure), (sb, cb): (&Enclosure, &Enclosure)| {
+        ca.times(cb).plus(&sa.times(sb))
+    };
+    assert!(angle_sum_violation(cos_plus, Fun::Cos, 10_000, 10).is_some());
+}

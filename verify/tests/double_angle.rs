@@ -1,6 +1,7 @@
-//! A Coriolis matrix written with sin(2·q)/2 where Ḣ has sin q·cos q: z3 rewrites sin 2u and
-//! cos 2u by the double-angle identities (tested in `axioms.rs`), so skew-symmetry of Ḣ − 2C
-//! is proved; with the factor ½ left out it is refuted.
+//! Trigonometric identities z3 rewrites by (each tested in `axioms.rs`): a Coriolis matrix
+//! written with sin(2·q)/2 where Ḣ has sin q·cos q is skew-proved by the double-angle
+//! identities, and with the factor ½ left out it is refuted; a slope that only the angle-sum
+//! identity shows is proved, and half of it refuted.
 
 use lac_verify::claim::robot_claims;
 use lac_verify::prove::check;
@@ -38,4 +39,22 @@ fn the_same_matrix_without_its_half_is_refuted() {
         .filter(|v| matches!(v.outcome, Outcome::Refuted(_)))
         .count();
     assert!(refuted >= 1);
+}
+
+/// sin(a + x) − sin a·cos x is cos a·sin x: its slope in a is bounded by |sin x| only through
+/// the angle-sum identity, which z3 rewrites by (tested in `axioms.rs`); half the bound is
+/// refuted.
+#[test]
+fn a_sum_of_angles_is_expanded_for_z3() {
+    let spec = |bound: &str| {
+        format!(
+            "pub controller S {{ signals x; error e: rate 1; params a;
+                lipschitz nl: sin(a + x) - sin(a) * cos(x) bounds {{a: {bound}}}; law sign; }}"
+        )
+    };
+    let r = lac_verify::prove(&spec("abs(sin(x))"));
+    assert!(r.all_proved(), "{r}");
+    let r = lac_verify::prove(&spec("0.5 * abs(sin(x))"));
+    let v = r.verdict("nl.a").unwrap();
+    assert!(matches!(v.outcome, Outcome::Refuted(_)), "{v}");
 }

@@ -257,6 +257,55 @@ impl DoubleAngle {
     }
 }
 
+/// An identity the translator rewrites by for sin and cos of a sum: f(a + b) in terms of sin
+/// and cos of a and b, so that H written with cos q₂ and C with sin(q₁ + q₂) − … meet (the
+/// product-to-sum identities follow from these and Pythagoras).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AngleSum {
+    /// sin(a + b) = sin a·cos b + cos a·sin b.
+    Sin,
+    /// cos(a + b) = cos a·cos b − sin a·sin b.
+    Cos,
+}
+
+/// Every angle-sum identity.
+pub const ANGLE_SUM: [AngleSum; 2] = [AngleSum::Sin, AngleSum::Cos];
+
+impl AngleSum {
+    /// The identity for f(a + b), if f has one.
+    pub fn of(f: Fun) -> Option<AngleSum> {
+        match f {
+            Fun::Sin => Some(AngleSum::Sin),
+            Fun::Cos => Some(AngleSum::Cos),
+            _ => None,
+        }
+    }
+
+    /// The function of a + b.
+    pub fn fun(self) -> Fun {
+        match self {
+            AngleSum::Sin => Fun::Sin,
+            AngleSum::Cos => Fun::Cos,
+        }
+    }
+
+    /// f(a + b) from (sin a, cos a) and (sin b, cos b).
+    pub fn expand<T: Arith>(self, (sa, ca): (&T, &T), (sb, cb): (&T, &T)) -> T {
+        match self {
+            AngleSum::Sin => sa.times(cb).plus(&ca.times(sb)),
+            AngleSum::Cos => ca.times(cb).minus(&sa.times(sb)),
+        }
+    }
+
+    /// The identity as a formula, for test reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            AngleSum::Sin => "sin(a + b) = sin a·cos b + cos a·sin b",
+            AngleSum::Cos => "cos(a + b) = cos a·cos b − sin a·sin b",
+        }
+    }
+}
+
 /// Every pairwise schema.
 pub const PAIRWISE: [Pairwise; 10] = [
     Pairwise::Monotone(Fun::Exp),

@@ -26,7 +26,7 @@ use z3::ast::{Bool, Real};
 use z3::{Params, SatResult, Solver};
 
 use crate::claim::{Claim, ParamDomain, Problem};
-use crate::prove::axioms::{Arith, DoubleAngle, PAIRWISE, UNARY};
+use crate::prove::axioms::{AngleSum, Arith, DoubleAngle, PAIRWISE, UNARY};
 use crate::prove::falsify::Point;
 
 /// The largest polynomial degree of a power the translator builds (|n| for x^n, and
@@ -266,14 +266,7 @@ impl Translator<'_> {
                     Fun::Sat => a
                         .gt(&one)
                         .ite(&one, &a.lt(one.unary_minus()).ite(&one.unary_minus(), &a)),
-                    _ => match self.halved(f, arg) {
-                        Some((rule, half)) => {
-                            let s = self.application(Fun::Sin, half);
-                            let c = self.application(Fun::Cos, half);
-                            rule.expand(&s, &c)
-                        }
-                        None => self.application(f, arg),
-                    },
+                    _ => self.trig(f, arg),
                 }
             }
         };
@@ -302,6 +295,45 @@ impl Translator<'_> {
         }
     }
 
+    /// For sin or cos of a + b with neither a constant: the identity and a, b. (With a
+    /// constant part, sin(u + k) stays one application: z3 would know nothing of sin k.)
+    fn split(&self, f: Fun, arg: Id) -> Option<(AngleSum, Id, Id)> {
+        let rule = AngleSum::of(f)?;
+        match self.graph.node(arg) {
+            Node::Add(a, b) if !self.graph.is_const(a) && !self.graph.is_const(b) => {
+                Some((rule, a, b))
+            }
+            _ => None,
+        }
+    }
+
+    /// f(u) for a transcendental f: sin and cos of 2·v and of v + w rewritten by the
+    /// double-angle and angle-sum identities (down to their smallest arguments), the rest
+    /// one application.
+    fn trig(&mut self, f: Fun, u: Id) -> Real {
+        if let Some((rule, v)) = self.halved(f, u) {
+            let (s, c) = (self.trig(Fun::Sin, v), self.trig(Fun::Cos, v));
+            return rule.expand(&s, &c);
+        }
+        if let Some((rule, a, b)) = self.split(f, u) {
+            let (sa, ca) = (self.trig(Fun::Sin, a), self.trig(Fun::Cos, a));
+            let (sb, cb) = (self.trig(Fun::Sin, b), self.trig(Fun::Cos, b));
+            return rule.expand((&sa, &ca), (&sb, &cb));
+        }
+        self.application(f, u)
+    }
+
+    /// The polynomial degree of [`Translator::trig`]'s term for f(u).
+    fn trig_degree(&self, f: Fun, u: Id) -> u64 {
+        if let Some((_, v)) = self.halved(f, u) {
+            return 2 * self.trig_degree(Fun::Sin, v);
+        }
+        if let Some((_, a, b)) = self.split(f, u) {
+            return self.trig_degree(Fun::Sin, a) + self.trig_degree(Fun::Sin, b);
+        }
+        1
+    }
+
     /// An upper bound of the polynomial degree of `id` (a transcendental application counts
     /// as a variable, a double angle as a product of two).
     fn degree(&mut self, id: Id) -> u64 {
@@ -319,8 +351,7 @@ impl Translator<'_> {
             Node::Neg(a) => self.degree(a),
             Node::Powi(a, n) => self.degree(a).saturating_mul(u64::from(n.unsigned_abs())),
             Node::Call(Fun::Abs | Fun::Sgn | Fun::Sat, a) => self.degree(a),
-            Node::Call(f, u) if self.halved(f, u).is_some() => 2,
-            Node::Call(..) => 1,
+            Node::Call(f, u) => self.trig_degree(f, u),
         };
         self.degrees.insert(id, d);
         d
