@@ -511,12 +511,8 @@ fn generate_c(
             let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
             let dir = path
                 .parent()
+                .filter(|d| !d.as_os_str().is_empty())
                 .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
-            let dir = if dir.as_os_str().is_empty() {
-                PathBuf::from(".")
-            } else {
-                dir
-            };
             (Some(dir), stem)
         }
         other => (other, None),

@@ -28,6 +28,23 @@ pub fn sides(pb: &Problem, (lhs, rhs): (Id, Id), at: &Point) -> (f64, f64) {
     (v[0], v[1])
 }
 
+/// `at` with θ̄ = θ: its first P parameter values copied over the second P.
+pub fn unmoved(at: &Point, p: usize) -> Point {
+    let mut base = at.clone();
+    base.params.truncate(p);
+    base.params.extend_from_within(..);
+    base
+}
+
+/// The θ̄_j to try near ξ, each decade on both sides, nearest last: ξ ± 10⁻ᵏ·max(|ξ|, 1) for
+/// k in 0..decades.
+pub fn steps_near(xi: f64, decades: i32) -> impl Iterator<Item = f64> {
+    (0..decades).flat_map(move |k| {
+        let h = 10f64.powi(-k) * xi.abs().max(1.0);
+        [xi + h, xi - h]
+    })
+}
+
 /// The point's values as an evaluation environment.
 fn env(at: &Point) -> Env<'_> {
     Env {

@@ -14,7 +14,7 @@ use lac_generator::ir::eval::{Env, Tape};
 
 use crate::claim::{Claim, Form, ParamDomain, Problem};
 use crate::interval::{self, Boxed, Interval};
-use crate::prove::falsify::{Point, in_domain};
+use crate::prove::falsify::{Point, in_domain, sides, steps_near, unmoved};
 
 /// Corners tried at most: parameters at the ends of Θ⁰_j and 0, signals at their domain ends.
 const CORNERS: usize = 512;
@@ -27,33 +27,20 @@ pub fn refute_at(pb: &Problem, claim: &Claim, at: &Point) -> Option<(Point, f64,
     }
     let j = usize::from(claim.param?);
     let p = pb.params.len();
-    let mut base = at.clone();
-    base.params.truncate(p);
-    base.params.extend_from_within(..);
+    let base = unmoved(at, p);
     let xi = base.params[j];
-    let env = Env {
-        signals: &base.signals,
-        error: base.error,
-        params: &base.params,
-        ..Env::default()
-    };
-    let v = lac_generator::ir::eval::eval_many(&pb.graph, &[claim.lhs, claim.rhs], &env);
-    let (l, r) = (v[0], v[1]);
+    let (l, r) = sides(pb, (claim.lhs, claim.rhs), &base);
     if !(l.is_finite() && r.is_finite() && l > r) {
         return None;
     }
-    for k in 0..=14 {
-        let h = 10f64.powi(-k) * xi.abs().max(1.0);
-        for s in [1.0, -1.0] {
-            let bar = xi + s * h;
-            if bar == xi || !pb.params[j].range.admits(bar) {
-                continue;
-            }
-            let mut q = base.clone();
-            q.params[p + j] = bar;
-            if in_domain(pb, &q) && above_on_segment(pb, claim, &q, j, xi.min(bar), xi.max(bar)) {
-                return Some((q, l, r));
-            }
+    for bar in steps_near(xi, 15) {
+        if bar == xi || !pb.params[j].range.admits(bar) {
+            continue;
+        }
+        let mut q = base.clone();
+        q.params[p + j] = bar;
+        if in_domain(pb, &q) && above_on_segment(pb, claim, &q, j, xi.min(bar), xi.max(bar)) {
+            return Some((q, l, r));
         }
     }
     None

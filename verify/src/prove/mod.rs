@@ -17,7 +17,7 @@ use lac_generator::ir::{Id, Var};
 
 use crate::claim::{self, Claim, Form, Location, Problem, claims, robot_claims};
 pub use crate::number::real;
-use crate::prove::falsify::{Point, recheck, search};
+use crate::prove::falsify::{Point, recheck, search, steps_near, unmoved};
 use crate::prove::smt::{Answer, refute, refute_claim};
 
 /// How hard to try.
@@ -278,24 +278,19 @@ impl fmt::Display for Counterexample {
 /// θ = ξ, θ̄ = ξ ± h·e_j for shrinking h, re-checked in f64.
 fn two_point_from(pb: &Problem, claim: &Claim, at: &Point) -> Option<(Point, f64, f64)> {
     let p = pb.params.len();
-    let mut base = at.clone();
-    base.params.truncate(p);
-    base.params.extend_from_within(..);
+    let base = unmoved(at, p);
     if claim.form == Form::TwoPoint {
         return recheck(pb, claim, at.clone());
     }
     let j = claim.param? as usize;
-    for k in 0..12 {
-        let h = 10f64.powi(-k) * base.params[j].abs().max(1.0);
-        for s in [1.0, -1.0] {
-            let mut q = base.clone();
-            q.params[p + j] = base.params[j] + s * h;
-            if !pb.params[j].admits(q.params[p + j]) {
-                continue;
-            }
-            if let Some(hit) = recheck(pb, claim, q) {
-                return Some(hit);
-            }
+    for bar in steps_near(base.params[j], 12) {
+        if !pb.params[j].admits(bar) {
+            continue;
+        }
+        let mut q = base.clone();
+        q.params[p + j] = bar;
+        if let Some(hit) = recheck(pb, claim, q) {
+            return Some(hit);
         }
     }
     None
