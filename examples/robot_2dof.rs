@@ -10,7 +10,7 @@
 //!
 //! `cargo run --release --example robot_2dof [-- [--out-dir] OUT_DIR]` writes figures like the paper's
 //! Figures 3, 4, 6 and 9 as SVG into OUT_DIR (default `target/robot_2dof`, outside the
-//! sources; `-- docs` regenerates the README's) and prints the comparison tables.
+//! sources; `-- docs` regenerates those of docs/paper.md) and prints the comparison tables.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -6,7 +6,7 @@
 //! `cargo run --release --example robot_panda [-- [--payload KG] [--out-dir] OUT_DIR]` prints
 //! the per-joint errors and torques of both laws and their step times, and writes
 //! `panda_95.svg` (q̃ and τ per joint, both laws) into OUT_DIR (default `target/robot_panda`;
-//! `-- docs` regenerates the README's figure).
+//! `-- docs` regenerates the figure of docs/robots.md).
 //!
 //! With `--payload KG` the simulated arm carries KG kilograms at its flange (0.107 m along link
 //! 7's z axis) that the controller's model does not know: the plant's link 7 gets the point

@@ -30,11 +30,12 @@ fn harness(stem: &str, c: &lac_generator::Compiled, fixed: bool) -> String {
     let (ns, p) = (c.model.signals.len(), c.model.params.len());
     let n = c.law.estimates.len();
     let mut s = format!(
-        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double theta_in[{}], limit, scale, x[{}], dt;\n    {r} theta[{}], xs[{}], rates[{}];\n",
+        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double theta_in[{}], limit, scale, x[{}], dt;\n    {r} theta[{}], xs[{}], rates[{}], est[{}];\n",
         p.max(1),
         ns + 1,
         p.max(1),
         ns + 1,
+        n.max(1),
         n.max(1)
     );
     let _ = writeln!(
@@ -61,9 +62,10 @@ fn harness(stem: &str, c: &lac_generator::Compiled, fixed: bool) -> String {
         s,
         "        printf(\"%.17g\", (double){prefix}_control(&c, {args}));\n        {prefix}_rates(&c, {args}, rates);\n        for (int k = 0; k < {n}; k++) printf(\" %.17g\", (double)rates[k]);\n        printf(\" %.17g\", (double){prefix}_step(&c, {args}, ({r})dt));"
     );
-    for est in &c.law.estimates {
-        let _ = writeln!(s, "        printf(\" %.17g\", (double)c.{});", est.field);
-    }
+    let _ = writeln!(
+        s,
+        "        {prefix}_estimates(&c, est);\n        for (int k = 0; k < {n}; k++) printf(\" %.17g\", (double)est[k]);"
+    );
     let _ = writeln!(
         s,
         "        printf(\" %.17g %u\\n\", (double){prefix}_lyapunov(&c, xs[{ns}], theta), (unsigned)c.rejected);\n    }}\n}}"
@@ -84,9 +86,15 @@ fn checked_in_inline() -> PathBuf {
 /// Compiles `stem`'s C in `c_dir` with its harness into an executable in a fresh directory:
 /// `{stem}.c` with it, or the harness alone when `c_dir` has only the header (header-only).
 fn build(stem: &str, c_dir: &Path, harness: &str) -> PathBuf {
+    build_as("", stem, c_dir, harness)
+}
+
+/// [`build`] in a directory of its own for the harness `label` (tests run in parallel: two
+/// harnesses of one spec must not share a directory).
+fn build_as(label: &str, stem: &str, c_dir: &Path, harness: &str) -> PathBuf {
     let source = c_dir.join(format!("{stem}.c"));
     let tag = if source.exists() { "" } else { "_inline" };
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("c_output_{stem}{tag}"));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("c_output_{stem}{tag}{label}"));
     std::fs::create_dir_all(&dir).unwrap();
     let main = dir.join("main.c");
     std::fs::write(&main, harness).unwrap();
@@ -301,9 +309,7 @@ fn robot_harness(stem: &str, c: &lac_generator::robot::CompiledRobot) -> String 
         "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double theta[{p}], limit, est[{m}], x[{}], dt, tau[{n}], r[{m}], s[{n}], sb[{n}];\n    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta[j]) != 1) return 1; }}\n    if (scanf(\"%lf\", &limit) != 1) return 1;\n    c.limit = limit;\n    for (int k = 0; k < {m}; k++) {{ if (scanf(\"%lf\", &est[k]) != 1) return 1; }}\n",
         5 * n
     );
-    for (k, e) in c.law.estimates.iter().enumerate() {
-        let _ = writeln!(s, "    c.{} = est[{k}];", e.field);
-    }
+    let _ = writeln!(s, "    {prefix}_set_estimates(&c, est);");
     let args = format!("x, x + {n}, x + {}, x + {}, x + {}", 2 * n, 3 * n, 4 * n);
     let print = |v: &str, len: usize| {
         format!("        for (int i = 0; i < {len}; i++) printf(\"%.17g \", {v}[i]);\n")
@@ -316,9 +322,11 @@ fn robot_harness(stem: &str, c: &lac_generator::robot::CompiledRobot) -> String 
         print("r", m),
         print("tau", n)
     );
-    for e in &c.law.estimates {
-        let _ = writeln!(s, "        printf(\"%.17g \", c.{});", e.field);
-    }
+    let _ = write!(
+        s,
+        "        {prefix}_estimates(&c, est);\n{}",
+        print("est", m)
+    );
     let _ = write!(
         s,
         "        {prefix}_sliding(&c, {args}, s, sb);\n{}{}        printf(\"%.17g %u\\n\", {prefix}_lyapunov(&c, {args}, theta), (unsigned)c.rejected);\n    }}\n}}\n",
@@ -484,7 +492,8 @@ fn arm2_bounded() {
         source.contains("lac_project(next[7], -HUGE_VAL, "),
         "β̂'s box has no lower end"
     );
-    assert!(source.contains("clipped |= lac_clip(&u[1], -8.0, 8.0);"));
+    assert!(source.contains("self->tau_min[1] = -8.0;\n    self->tau_max[1] = 8.0;"));
+    assert!(source.contains("clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);"));
     std::fs::write(dir.join("arm2_bounded.h"), &c.header).unwrap();
     std::fs::write(dir.join("arm2_bounded.c"), source).unwrap();
     compare_robot::<2, Arm2Bounded>("arm2_bounded", &dir, |c, l| c.limit = l);
@@ -554,4 +563,450 @@ fn header_only_controllers_share_a_file() {
         );
     }
     assert_eq!(got.len(), 3);
+}
+
+/// The harness of the estimate API: prints the count, the names, the estimates after `init`,
+/// then `set_estimates(in)` and prints `estimates` and each field named by the Rust's
+/// `ESTIMATE_NAMES` (so a name in the wrong place, or a setter that writes the wrong field,
+/// shows).
+fn estimate_api_harness(stem: &str, ty: &str, real: &str, names: &[&str], input: &[f64]) -> String {
+    let prefix = lac_generator::emit::c::snake(ty);
+    let upper = prefix.to_uppercase();
+    let n = names.len();
+    let values: Vec<String> = input.iter().map(|v| format!("{v:?}")).collect();
+    let mut s = format!(
+        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    const {real} in[{n}] = {{{}}};\n    {real} out[{n}];\n    {prefix}_init(&c);\n    printf(\"%d\\n\", (int){upper}_ESTIMATE_COUNT);\n    for (int k = 0; k < {upper}_ESTIMATE_COUNT; k++) printf(\"%s\\n\", {upper}_ESTIMATE_NAMES[k]);\n    {prefix}_estimates(&c, out);\n    for (int k = 0; k < {n}; k++) printf(\"%.17g\\n\", (double)out[k]);\n    {prefix}_set_estimates(&c, in);\n    {prefix}_estimates(&c, out);\n    for (int k = 0; k < {n}; k++) printf(\"%.17g\\n\", (double)out[k]);\n",
+        values.join(", ")
+    );
+    for name in names {
+        let _ = writeln!(s, "    printf(\"%.17g\\n\", (double)c.{name});");
+    }
+    s.push_str("    return 0;\n}\n");
+    s
+}
+
+/// Checks a spec's C estimate API against its Rust: the count and names are the Rust's, the
+/// estimates after `init` are the Rust's `new().estimates()`, and `set_estimates` then
+/// `estimates` gives back exactly what was set, in the Rust's order, in both languages.
+fn check_estimate_api(
+    stem: &str,
+    ty: &str,
+    real: &str,
+    names: &[&str],
+    initial: &[f64],
+    rust_round_trip: &dyn Fn(&[f64]) -> Vec<f64>,
+) {
+    let n = names.len();
+    // Dyadic values, exact in f32 as in f64, and each different.
+    let input: Vec<f64> = (0..n)
+        .map(|k| 0.25 * k as f64 - 1.5 + (k * k) as f64 / 1024.0)
+        .collect();
+    assert_eq!(
+        rust_round_trip(&input),
+        input,
+        "{stem}: the Rust round trip"
+    );
+    let harness = estimate_api_harness(stem, ty, real, names, &input);
+    for dir in [checked_in(), checked_in_inline()] {
+        let exe = build_as("_estimate_api", stem, &dir, &harness);
+        let text = run(&exe, "", stem);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 1 + 4 * n, "{stem}: {text}");
+        assert_eq!(lines[0], n.to_string(), "{stem}: ESTIMATE_COUNT");
+        assert_eq!(&lines[1..=n], names, "{stem}: ESTIMATE_NAMES");
+        let numbers: Vec<f64> = lines[n + 1..].iter().map(|x| x.parse().unwrap()).collect();
+        assert_eq!(&numbers[..n], initial, "{stem}: the estimates after init");
+        assert_eq!(&numbers[n..2 * n], &input[..], "{stem}: set then get");
+        assert_eq!(&numbers[2 * n..], &input[..], "{stem}: the fields by name");
+    }
+}
+
+macro_rules! estimate_api_matches_rust {
+    ($($test:ident: $stem:literal => $ty:ty, $real:ident;)*) => {$(
+        #[test]
+        fn $test() {
+            type T = $ty;
+            assert_eq!(T::ESTIMATE_COUNT, T::ESTIMATE_NAMES.len());
+            assert_eq!(T::ESTIMATE_NAMES, T::ESTIMATES);
+            let initial: Vec<f64> = T::new().estimates().iter().map(|&v| v as f64).collect();
+            let name = std::any::type_name::<T>().rsplit("::").next().unwrap();
+            let real = if stringify!($real) == "f64" { "double" } else { "float" };
+            check_estimate_api($stem, name, real, &T::ESTIMATE_NAMES, &initial, &|v| {
+                let mut c = T::new();
+                let mut a = [0.0 as $real; T::ESTIMATE_COUNT];
+                for (d, s) in a.iter_mut().zip(v) {
+                    *d = *s as $real;
+                }
+                c.set_estimates(&a);
+                c.estimates().iter().map(|&x| x as f64).collect()
+            });
+        }
+    )*};
+}
+
+estimate_api_matches_rust! {
+    estimate_api_stribeck_53: "stribeck_53" => lac_generated::stribeck_53::StribeckShaft, f64;
+    estimate_api_stribeck_53_f32: "stribeck_53_f32" => lac_generated::stribeck_53_f32::StribeckShaftF32, f32;
+    estimate_api_stribeck_53_fixed: "stribeck_53_fixed" => lac_generated::stribeck_53_fixed::StribeckShaft, f64;
+    estimate_api_full_lipschitz: "full_lipschitz" => lac_generated::full_lipschitz::FullLipschitz, f64;
+    estimate_api_arm2_95: "arm2_95" => lac_generated::arm2_95::Arm2Smooth, f64;
+    estimate_api_ur5_95: "ur5_95" => lac_generated::ur5_95::Ur595, f64;
+}
+
+/// The harness of a robot's model functions: prints `PREFIX_TRUTH`, then reads θ and one
+/// sample per line (q, q̇, t) and prints H (row-major), C·q̇ + g, g, the friction and q_d, q̇_d,
+/// q̈_d at t.
+fn model_harness(stem: &str, ty: &str, n: usize, p: usize) -> String {
+    let prefix = lac_generator::emit::c::snake(ty);
+    let upper = prefix.to_uppercase();
+    let print = |v: &str, len: usize| {
+        format!("        for (int i = 0; i < {len}; i++) printf(\"%.17g \", {v}[i]);\n")
+    };
+    format!(
+        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    double theta[{p}], q[{n}], dq[{n}], t, H[{nn}], b[{n}], g[{n}], f[{n}], qd[{n}], dqd[{n}], ddqd[{n}];\n    for (int j = 0; j < {p}; j++) printf(\"%.17g \", {upper}_TRUTH[j]);\n    printf(\"\\n\");\n    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta[j]) != 1) return 1; }}\n    for (;;) {{\n        for (int i = 0; i < {n}; i++) {{ if (scanf(\"%lf\", &q[i]) != 1) return 0; }}\n        for (int i = 0; i < {n}; i++) {{ if (scanf(\"%lf\", &dq[i]) != 1) return 1; }}\n        if (scanf(\"%lf\", &t) != 1) return 1;\n        {prefix}_inertia(q, theta, H);\n        {prefix}_bias(q, dq, theta, b);\n        {prefix}_gravity(q, theta, g);\n        {prefix}_friction(q, dq, theta, f);\n        {prefix}_desired(t, qd, dqd, ddqd);\n{}{}{}{}{}{}{}        printf(\"\\n\");\n    }}\n}}\n",
+        print("H", n * n),
+        print("b", n),
+        print("g", n),
+        print("f", n),
+        print("qd", n),
+        print("dqd", n),
+        print("ddqd", n),
+        nn = n * n
+    )
+}
+
+/// Parses a line of numbers printed with `%.17g` (`nan` as NaN).
+fn numbers(line: &str) -> Vec<f64> {
+    line.split_whitespace()
+        .map(|x| {
+            if x.contains("nan") {
+                f64::NAN
+            } else {
+                x.parse().unwrap()
+            }
+        })
+        .collect()
+}
+
+/// `a` and `b` agree to `tol` relative to max(1, |b|), NaN with NaN.
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a.is_nan() && b.is_nan()) || a == b || (a - b).abs() <= tol * b.abs().max(1.0)
+}
+
+macro_rules! model_matches_rust {
+    ($($test:ident: $stem:literal => $ty:ty, $n:literal joints;)*) => {$(
+        /// The robot's C `inertia`, `bias`, `gravity`, `friction`, `desired` and `TRUTH` against the Rust's
+        /// to round-off (1e-12 relative), over random states and parameters.
+        #[test]
+        fn $test() {
+            type T = $ty;
+            const N: usize = $n;
+            let p = T::PARAMS.len();
+            let name = std::any::type_name::<T>().rsplit("::").next().unwrap();
+            let harness = model_harness($stem, name, N, p);
+            let mut rng = Rng::new(41);
+            let theta: Vec<f64> = (0..p).map(|_| rng.uniform(0.0, 2.0)).collect();
+            let mut input: String = theta.iter().map(|t| format!("{t:e} ")).collect();
+            input.push('\n');
+            let mut rows = Vec::new();
+            for _ in 0..60 {
+                let row: Vec<f64> = (0..2 * N + 1).map(|_| rng.uniform(-3.0, 3.0)).collect();
+                input.extend(row.iter().map(|v| format!("{v:e} ")));
+                input.push('\n');
+                rows.push(row);
+            }
+            let theta: [f64; T::PARAMS.len()] = theta.try_into().unwrap();
+            for dir in [checked_in(), checked_in_inline()] {
+                let exe = build_as("_model", $stem, &dir, &harness);
+                let text = run(&exe, &input, $stem);
+                let mut lines = text.lines();
+                let truth = numbers(lines.next().unwrap());
+                assert_eq!(truth.len(), p);
+                for (c, r) in truth.iter().zip(T::TRUTH) {
+                    assert!(close(*c, r, 0.0), "{}: TRUTH {c} vs {r}", $stem);
+                }
+                let lines: Vec<&str> = lines.collect();
+                assert_eq!(lines.len(), rows.len(), "{}: one line per sample", $stem);
+                for (row, line) in rows.iter().zip(lines) {
+                    let q = nalgebra::SVector::<f64, N>::from_fn(|i, _| row[i]);
+                    let dq = nalgebra::SVector::<f64, N>::from_fn(|i, _| row[N + i]);
+                    let h = T::inertia(&q, &theta);
+                    let g = T::gravity(&q, &theta);
+                    let b = T::bias(&q, &dq, &theta);
+                    let f = T::friction(&q, &dq, &theta);
+                    let [qd, dqd, ddqd] = T::desired(row[2 * N]);
+                    let mut want: Vec<f64> = (0..N * N).map(|k| h[(k / N, k % N)]).collect();
+                    want.extend(b.iter().chain(&g).chain(&f).chain(&qd).chain(&dqd).chain(&ddqd));
+                    let got = numbers(line);
+                    assert_eq!(got.len(), want.len(), "{}: {line}", $stem);
+                    for (k, (c_val, r_val)) in got.iter().zip(&want).enumerate() {
+                        assert!(
+                            close(*c_val, *r_val, 1e-12),
+                            "{}, output {k}: C {c_val} vs Rust {r_val} at {row:?}", $stem
+                        );
+                    }
+                }
+            }
+        }
+    )*};
+}
+
+model_matches_rust! {
+    model_arm2_95: "arm2_95" => lac_generated::arm2_95::Arm2Smooth, 2 joints;
+    model_ur5_95: "ur5_95" => lac_generated::ur5_95::Ur595, 6 joints;
+}
+
+/// The tuning `config_*` sets, as C statements on `c` and as the same on the Rust's fields.
+const STRIBECK_TUNING: &str = "c.gamma_fv = 2.0; c.gamma_stribeck_alpha = 3.0; c.gamma_stribeck_theta = 0.5; c.eps = 0.2; c.u_min = -0.7; c.u_max = 0.4; c.limit = 50.0;";
+
+/// A controller's tunables (gains, ε, the actuator range, the limit) are members the C reads
+/// at run time: set to other values than the spec's, the C's control, step and estimates are
+/// the Rust's with its fields set alike (1e-12 relative); u stays in [u_min, u_max] and is
+/// clipped at both ends on some samples; and the new ε changes the control inside the layer.
+#[test]
+fn config_fields_tune_a_controller() {
+    use lac_generated::stribeck_53::StribeckShaft as T;
+    let harness = format!(
+        "#include <stdio.h>\n#include \"stribeck_53.h\"\nint main(void)\n{{\n    StribeckShaft c;\n    double v, e, dt, est[3];\n    stribeck_shaft_init(&c);\n    {STRIBECK_TUNING}\n    while (scanf(\"%lf %lf %lf\", &v, &e, &dt) == 3) {{\n        printf(\"%.17g \", stribeck_shaft_control(&c, v, e));\n        printf(\"%.17g \", stribeck_shaft_step(&c, v, e, dt));\n        stribeck_shaft_estimates(&c, est);\n        printf(\"%.17g %.17g %.17g\\n\", est[0], est[1], est[2]);\n    }}\n    return 0;\n}}\n"
+    );
+    let tune = |c: &mut T| {
+        c.gamma_fv = 2.0;
+        c.gamma_stribeck_alpha = 3.0;
+        c.gamma_stribeck_theta = 0.5;
+        c.eps = 0.2;
+        c.u_min = -0.7;
+        c.u_max = 0.4;
+        c.limit = 50.0;
+    };
+    let mut rng = Rng::new(7);
+    let rows: Vec<[f64; 3]> = (0..300)
+        .map(|_| {
+            [
+                rng.uniform(-2.0, 2.0),
+                rng.uniform(-0.3, 0.3),
+                rng.uniform(1e-3, 0.05),
+            ]
+        })
+        .collect();
+    let input: String = rows
+        .iter()
+        .map(|r| format!("{:e} {:e} {:e}\n", r[0], r[1], r[2]))
+        .collect();
+    for dir in [checked_in(), checked_in_inline()] {
+        let exe = build_as("_config", "stribeck_53", &dir, &harness);
+        let text = run(&exe, &input, "stribeck_53");
+        let (mut rust, mut spec) = (T::new(), T::new());
+        tune(&mut rust);
+        let (mut low, mut high, mut eps_shows) = (0, 0, 0);
+        for (row, line) in rows.iter().zip(text.lines()) {
+            let [v, e, dt] = *row;
+            let before = rust.estimates();
+            let control = rust.control(v, e);
+            spec.set_estimates(&before);
+            if e.abs() < 0.2 && (control - spec.control(v, e)).abs() > 1e-6 {
+                eps_shows += 1;
+            }
+            let u = rust.step(v, e, dt);
+            let mut want = vec![control, u];
+            want.extend(rust.estimates());
+            let got = numbers(line);
+            assert_eq!(got.len(), want.len(), "{line}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!(close(*g, *w, 1e-12), "C {g} vs Rust {w} at {row:?}");
+            }
+            assert!((-0.7..=0.4).contains(&u), "u = {u} outside [u_min, u_max]");
+            if u == -0.7 || u == 0.4 {
+                assert_eq!(
+                    rust.estimates(),
+                    before,
+                    "estimates held on a clipped sample"
+                );
+                if u < 0.0 { low += 1 } else { high += 1 }
+            }
+        }
+        assert_eq!(text.lines().count(), rows.len());
+        assert!(
+            low > 0 && high > 0,
+            "clipped at both ends: {low} low, {high} high"
+        );
+        assert!(
+            eps_shows > 0,
+            "the new ε changes the control inside the layer"
+        );
+    }
+}
+
+/// A robot's per-joint torque ranges are members the C reads at run time: set to different
+/// ranges per joint (with some gains retuned), the C's step and estimates are the Rust's with
+/// its fields set alike; each τ_i stays in its own joint's range, each joint is clipped on some
+/// sample where the other is not, and the estimates are held on every clipped sample.
+#[test]
+fn per_joint_limits_clip_per_joint() {
+    use lac_generated::arm2_95::Arm2Smooth as T;
+    let tuning = "c.tau_min[0] = -0.8; c.tau_max[0] = 0.6; c.tau_min[1] = -0.3; c.tau_max[1] = 1.5; c.gamma_a1 = 20.0; c.gamma_beta1_1 = 5.0;";
+    let harness = format!(
+        "#include <stdio.h>\n#include \"arm2_95.h\"\nint main(void)\n{{\n    Arm2Smooth c;\n    double x[10], dt, tau[2], est[ARM2_SMOOTH_ESTIMATE_COUNT];\n    arm2_smooth_init(&c);\n    {tuning}\n    for (;;) {{\n        for (int i = 0; i < 10; i++) {{ if (scanf(\"%lf\", &x[i]) != 1) return 0; }}\n        if (scanf(\"%lf\", &dt) != 1) return 1;\n        arm2_smooth_step(&c, x, x + 2, x + 4, x + 6, x + 8, dt, tau);\n        arm2_smooth_estimates(&c, est);\n        printf(\"%.17g %.17g\", tau[0], tau[1]);\n        for (int k = 0; k < ARM2_SMOOTH_ESTIMATE_COUNT; k++) printf(\" %.17g\", est[k]);\n        printf(\"\\n\");\n    }}\n}}\n"
+    );
+    let mut rng = Rng::new(11);
+    let rows: Vec<Vec<f64>> = (0..300)
+        .map(|_| {
+            let mut r: Vec<f64> = (0..4).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            let near: Vec<f64> = r.iter().map(|x| x + rng.uniform(-0.1, 0.1)).collect();
+            r.extend(near);
+            r.extend((0..2).map(|_| rng.uniform(-2.0, 2.0)));
+            r.push(rng.uniform(1e-3, 0.01));
+            r
+        })
+        .collect();
+    let input: String = rows
+        .iter()
+        .map(|r| r.iter().map(|v| format!("{v:e} ")).collect::<String>() + "\n")
+        .collect();
+    let (lo, hi) = ([-0.8, -0.3], [0.6, 1.5]);
+    for dir in [checked_in(), checked_in_inline()] {
+        let exe = build_as("_per_joint", "arm2_95", &dir, &harness);
+        let text = run(&exe, &input, "arm2_95");
+        let mut rust = T::new();
+        (rust.tau_min, rust.tau_max) = (lo, hi);
+        (rust.gamma_a1, rust.gamma_beta1_1) = (20.0, 5.0);
+        let mut only = [0, 0];
+        for (row, line) in rows.iter().zip(text.lines()) {
+            let v = |i: usize| nalgebra::Vector2::new(row[2 * i], row[2 * i + 1]);
+            let before = rust.estimates();
+            let tau = rust.step(&v(0), &v(1), &v(2), &v(3), &v(4), row[10]);
+            let mut want = vec![tau[0], tau[1]];
+            want.extend(rust.estimates());
+            let got = numbers(line);
+            assert_eq!(got.len(), want.len(), "{line}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!(close(*g, *w, 1e-12), "C {g} vs Rust {w} at {row:?}");
+            }
+            let at_end: Vec<bool> = (0..2)
+                .map(|i| {
+                    assert!((lo[i]..=hi[i]).contains(&tau[i]), "τ{i} = {}", tau[i]);
+                    tau[i] == lo[i] || tau[i] == hi[i]
+                })
+                .collect();
+            if at_end[0] || at_end[1] {
+                assert_eq!(
+                    rust.estimates(),
+                    before,
+                    "estimates held on a clipped sample"
+                );
+            }
+            for i in 0..2 {
+                if at_end[i] && !at_end[1 - i] {
+                    only[i] += 1;
+                }
+            }
+        }
+        assert_eq!(text.lines().count(), rows.len());
+        assert!(
+            only[0] > 0 && only[1] > 0,
+            "each joint clipped alone: {only:?}"
+        );
+    }
+}
+
+/// The README's firmware example (the `c` block under "## On a board, in C"): a 1 kHz loop on
+/// the 2-DOF arm's C (`generated/c/arm2_95.h` and `.c`), with the desired trajectory, a torque
+/// range per joint and the estimates logged by name. The board's `read_joints` and
+/// `apply_torque` are the caller's.
+fn firmware_snippet() -> &'static str {
+    let readme = include_str!("../README.md");
+    let section = &readme[readme
+        .find("## On a board, in C")
+        .expect("the README has the firmware section")..];
+    let start = section.find("```c\n").expect("a C block") + 5;
+    let len = section[start..].find("```").expect("the block ends");
+    &section[start..start + len]
+}
+
+/// The board under [`firmware_snippet`] in the test: the arm itself (H, C·q̇ + g and the
+/// friction of the model at its `TRUTH`), integrated by forward Euler at the loop's 1 ms for
+/// 5 s; then the joint angles and rates, and the log.
+const FIRMWARE_BOARD: &str = r#"
+#define TICKS 5000
+static double arm_q[2], arm_dq[2], arm_tau[2];
+
+void read_joints(double q[2], double dq[2])
+{
+    q[0] = arm_q[0]; q[1] = arm_q[1]; dq[0] = arm_dq[0]; dq[1] = arm_dq[1];
+}
+
+void apply_torque(const double tau[2]) { arm_tau[0] = tau[0]; arm_tau[1] = tau[1]; }
+
+int main(void)
+{
+    controller_start();
+    for (unsigned long tick = 0; tick < TICKS; tick++) {
+        double H[4], b[2], f[2];
+        controller_tick(tick);
+        arm2_smooth_inertia(arm_q, ARM2_SMOOTH_TRUTH, H);
+        arm2_smooth_bias(arm_q, arm_dq, ARM2_SMOOTH_TRUTH, b);
+        arm2_smooth_friction(arm_q, arm_dq, ARM2_SMOOTH_TRUTH, f);
+        const double r0 = arm_tau[0] - b[0] - f[0], r1 = arm_tau[1] - b[1] - f[1];
+        const double det = H[0] * H[3] - H[1] * H[2];
+        const double a0 = (H[3] * r0 - H[1] * r1) / det, a1 = (H[0] * r1 - H[2] * r0) / det;
+        arm_q[0] += 0.001 * arm_dq[0]; arm_q[1] += 0.001 * arm_dq[1];
+        arm_dq[0] += 0.001 * a0; arm_dq[1] += 0.001 * a1;
+    }
+    printf("%.17g %.17g %.17g %.17g\n", arm_q[0], arm_q[1], arm_dq[0], arm_dq[1]);
+    controller_log();
+    return 0;
+}
+"#;
+
+/// [`firmware_snippet`] compiles cleanly against the checked-in C (both layouts) and, run on
+/// the simulated arm of [`FIRMWARE_BOARD`], does what the same loop on the Rust does: the
+/// final state and every logged estimate agree to 1e-9 relative, the names are the Rust's, and
+/// the arm tracks q_d (every joint within 0.05 rad of it over the last 3 s of the 5, where q_d swings over 1 rad; this run reaches 0.027).
+#[test]
+fn firmware_snippet_runs() {
+    use lac_generated::arm2_95::Arm2Smooth as T;
+    let program = format!("{}{FIRMWARE_BOARD}", firmware_snippet());
+    let mut c = T::new();
+    (c.tau_min, c.tau_max) = ([-10.0, -5.0], [10.0, 5.0]);
+    let (mut q, mut dq) = (nalgebra::Vector2::zeros(), nalgebra::Vector2::zeros());
+    let mut worst = 0.0f64;
+    for tick in 0..5000u32 {
+        let t = f64::from(tick) * 0.001;
+        let [qd, dqd, ddqd] = T::desired(t);
+        let tau = c.step(&q, &dq, &qd, &dqd, &ddqd, 0.001);
+        let h = T::inertia(&q, &T::TRUTH);
+        let b = T::bias(&q, &dq, &T::TRUTH);
+        let f = T::friction(&q, &dq, &T::TRUTH);
+        let (r0, r1) = (tau[0] - b[0] - f[0], tau[1] - b[1] - f[1]);
+        let det = h[(0, 0)] * h[(1, 1)] - h[(0, 1)] * h[(1, 0)];
+        let a0 = (h[(1, 1)] * r0 - h[(0, 1)] * r1) / det;
+        let a1 = (h[(0, 0)] * r1 - h[(1, 0)] * r0) / det;
+        if tick >= 2000 {
+            worst = worst.max((q - qd).abs().max());
+        }
+        q += 0.001 * dq;
+        dq += 0.001 * nalgebra::Vector2::new(a0, a1);
+    }
+    println!("largest |q − q_d| over the last 3 s: {worst:e} rad");
+    assert!(
+        worst < 0.05,
+        "the arm tracks q_d: |q − q_d| reaches {worst} rad"
+    );
+    for dir in [checked_in(), checked_in_inline()] {
+        let exe = build_as("_firmware", "arm2_95", &dir, &program);
+        let text = run(&exe, "", "firmware");
+        let mut lines = text.lines();
+        let state = numbers(lines.next().unwrap());
+        let want = [q[0], q[1], dq[0], dq[1]];
+        for (g, w) in state.iter().zip(want) {
+            assert!(close(*g, w, 1e-9), "the arm's state: C {g} vs Rust {w}");
+        }
+        let log: Vec<&str> = lines.collect();
+        assert_eq!(log.len(), T::ESTIMATE_COUNT);
+        for ((line, name), value) in log.iter().zip(T::ESTIMATE_NAMES).zip(c.estimates()) {
+            let (n, v) = line.split_once(" = ").unwrap();
+            assert_eq!(n, name);
+            let v: f64 = v.parse().unwrap();
+            assert!(close(v, value, 1e-9), "{name}: C {v} vs Rust {value}");
+        }
+    }
 }

@@ -1,9 +1,10 @@
 //! A crate that depends on the `lipschitz-ac` façade alone, with its default features:
 //! `lipschitz_ac::controller! { … }` compiles and computes what the checked-in (53) computes,
 //! and its dependency tree (`cargo tree -e normal`) has no z3, clap or plotters — the tree the
-//! README shows. A real offline Cargo build of a scratch crate, in the target directory the
-//! user-crate tests share. And each opt-in feature of the façade pulls in what the README's
-//! feature table says (`cargo tree` of the façade with that feature alone).
+//! guide shows (docs/guide.md, "Three ways in"). A real offline Cargo build of a scratch crate,
+//! in the target directory the user-crate tests share. And each opt-in feature of the façade
+//! pulls in what the guide's feature table says (`cargo tree` of the façade with that feature
+//! alone).
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -42,15 +43,15 @@ fn shared_target() -> PathBuf {
     Path::new(env!("CARGO_TARGET_TMPDIR")).join("user-crates")
 }
 
-/// The README's `cargo tree` of the scratch crate ("Three ways in").
-fn readme_tree() -> &'static str {
-    let readme = include_str!("../README.md");
-    let start = readme
+/// The guide's `cargo tree` of the scratch crate ("Three ways in").
+fn guide_tree() -> &'static str {
+    let guide = include_str!("../docs/guide.md");
+    let start = guide
         .find("```text\nfacade-only v")
-        .expect("the README shows the tree")
+        .expect("the guide shows the tree")
         + "```text\n".len();
-    let len = readme[start..].find("```").expect("the block ends");
-    &readme[start..start + len]
+    let len = guide[start..].find("```").expect("the block ends");
+    &guide[start..start + len]
 }
 
 #[test]
@@ -88,12 +89,12 @@ fn the_macro_compiles_from_the_facade_alone_without_z3() {
         .replace(&root.display().to_string(), "/path/to/lipschitz-ac");
     assert_eq!(
         shown.trim_end(),
-        readme_tree().trim_end(),
-        "the README's tree is not this one: update it"
+        guide_tree().trim_end(),
+        "the guide's tree is not this one: update it"
     );
 }
 
-/// The crates the README's feature table speaks of ("pulls in").
+/// The crates the guide's feature table speaks of ("pulls in").
 const WATCHED: [&str; 7] = [
     "z3",
     "proptest",
@@ -104,13 +105,13 @@ const WATCHED: [&str; 7] = [
     "prettyplease",
 ];
 
-/// The README's feature table: (feature, its "pulls in" cell).
-fn readme_features() -> Vec<(String, String)> {
-    let readme = include_str!("../README.md");
-    let start = readme
+/// The guide's feature table: (feature, its "pulls in" cell).
+fn guide_features() -> Vec<(String, String)> {
+    let guide = include_str!("../docs/guide.md");
+    let start = guide
         .find("| feature | gives | pulls in |")
-        .expect("the README has the feature table");
-    readme[start..]
+        .expect("the guide has the feature table");
+    guide[start..]
         .lines()
         .skip(2)
         .take_while(|l| l.starts_with('|'))
@@ -128,7 +129,7 @@ fn said(feature: &str, table: &[(String, String)]) -> BTreeSet<&'static str> {
     let (_, cell) = table
         .iter()
         .find(|(f, _)| f == feature)
-        .unwrap_or_else(|| panic!("the README's feature table has no row `{feature}`"));
+        .unwrap_or_else(|| panic!("the guide's feature table has no row `{feature}`"));
     let words: Vec<&str> = cell
         .split(|c: char| !(c.is_alphanumeric() || c == '_'))
         .collect();
@@ -142,8 +143,8 @@ fn said(feature: &str, table: &[(String, String)]) -> BTreeSet<&'static str> {
 }
 
 #[test]
-fn each_opt_in_feature_pulls_in_what_the_readme_says() {
-    let table = readme_features();
+fn each_opt_in_feature_pulls_in_what_the_guide_says() {
+    let table = guide_features();
     for feature in ["generator", "verify", "cli"] {
         let tree = Command::new(env!("CARGO"))
             .args([
@@ -172,7 +173,7 @@ fn each_opt_in_feature_pulls_in_what_the_readme_says() {
         assert_eq!(
             found,
             said(feature, &table),
-            "feature `{feature}`: `cargo tree` (left) and the README's feature table, \"Three ways \
+            "feature `{feature}`: `cargo tree` (left) and the guide's feature table, \"Three ways \
              in\" (right), disagree: update the table or the features"
         );
     }

@@ -1,5 +1,5 @@
 //! `--format json|junit` of `lipgen check`, `verify` and `simulate`: every JSON document has
-//! exactly the members the README's schema tables list, with their types; every JUnit report
+//! exactly the members the reference's schema tables list (docs/reference.md), with their types; every JUnit report
 //! is read by quick-junit (cargo-nextest's JUnit parser) and agrees with the same run in JSON —
 //! counts, names, verdicts, counterexamples — and with the exit status.
 
@@ -39,19 +39,19 @@ fn junit(args: &[&str]) -> (Option<i32>, Report, String) {
     (out.status.code(), report, text)
 }
 
-// ---- the README's schemas ----
+// ---- the reference's schemas ----
 
 /// A schema: each member's path (`claims[].name`) and its allowed types.
 type Schema = Vec<(String, Vec<String>)>;
 
-/// The table under the README heading `#### `title``.
+/// The table under the reference's heading `### `title``.
 fn schema(title: &str) -> Schema {
-    let readme = include_str!("../README.md");
-    let heading = format!("#### `{title}`\n");
-    let at = readme
+    let reference = include_str!("../docs/reference.md");
+    let heading = format!("\n### `{title}`\n");
+    let at = reference
         .find(&heading)
-        .unwrap_or_else(|| panic!("README has no {heading}"));
-    let rows: Schema = readme[at + heading.len()..]
+        .unwrap_or_else(|| panic!("docs/reference.md has no {heading}"));
+    let rows: Schema = reference[at + heading.len()..]
         .lines()
         .skip_while(|l| !l.starts_with('|'))
         .take_while(|l| l.starts_with('|'))
@@ -84,7 +84,7 @@ fn is(ty: &str, v: &Value) -> bool {
         "array" => v.is_array(),
         "map of number" => v.as_object().is_some_and(|m| m.values().all(number)),
         lit if lit.starts_with('"') => v.as_str() == Some(lit.trim_matches('"')),
-        other => panic!("the README's schema has an unknown type `{other}`"),
+        other => panic!("the reference's schema has an unknown type `{other}`"),
     }
 }
 

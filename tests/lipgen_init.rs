@@ -187,3 +187,107 @@ fn a_path_that_is_not_a_checkout_is_refused() {
     );
     assert!(!dir.join("demo").exists());
 }
+
+/// `lipgen init NAME --spec FILE` in a fresh directory, the lock file beside it; the crate.
+fn init_around(test: &str, name: &str, spec: &str) -> PathBuf {
+    let dir = scratch(test);
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join(spec);
+    let out = lipgen(&dir, &["init", name, "--spec", spec.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let krate = dir.join(name);
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.lock"),
+        krate.join("Cargo.lock"),
+    )
+    .unwrap();
+    krate
+}
+
+#[test]
+fn a_crate_around_your_own_controller_simulates_its_plant_block() {
+    // The tracking tutorial's spec (docs/guide.md, "Tracking a reference").
+    let krate = init_around("own-controller", "own", "examples/tracking/joint.lac");
+    assert!(krate.join("specs/joint.lac").is_file());
+    let tests = cargo(&krate, &["test"]);
+    for test in [
+        "every_bound_is_proved ... ok",
+        "lemmas_hold_at_random_states ... ok",
+        "the_closed_loop_settles ... ok",
+    ] {
+        assert!(tests.contains(test), "no `{test}` in\n{tests}");
+    }
+    // The loop is the plant block's, emitted: it settles as `lipgen simulate` says it does
+    // (0.164 s there, with 4 RK4 sub-steps to the crate's 10).
+    let report = cargo(&krate, &["run", "--quiet"]);
+    assert!(
+        report.starts_with("`TrackingJoint` on its plant, 20 s at dt = 0.001 s:")
+            && report.contains("e entered |e| ≤ ε = 0.05 at t = 0.16"),
+        "{report}"
+    );
+    cargo(
+        &krate,
+        &["clippy", "--all-targets", "--quiet", "--", "-D", "warnings"],
+    );
+}
+
+#[test]
+fn a_crate_around_your_own_robot_tracks_its_trajectory() {
+    let krate = init_around("own-robot", "arm", "generated/specs/arm2_95.lac");
+    let tests = cargo(&krate, &["test"]);
+    for test in [
+        "every_bound_is_proved ... ok",
+        "the_arm_tracks_its_trajectory ... ok",
+    ] {
+        assert!(tests.contains(test), "no `{test}` in\n{tests}");
+    }
+    let report = cargo(&krate, &["run", "--quiet"]);
+    assert!(
+        report
+            .starts_with("`Arm2Smooth` on its model, 10 s at dt = 0.0002 s, from rest at q_d(0):")
+            && report.contains("joint 2: max |q̃| over the second half = "),
+        "{report}"
+    );
+    cargo(
+        &krate,
+        &["clippy", "--all-targets", "--quiet", "--", "-D", "warnings"],
+    );
+    let out = Command::new("rustfmt")
+        .args(["--check", "--edition", "2024"])
+        .args([
+            "build.rs",
+            "src/lib.rs",
+            "src/main.rs",
+            "src/closed_loop.rs",
+            "tests/robot.rs",
+        ])
+        .current_dir(&krate)
+        .output()
+        .expect("rustfmt runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+#[test]
+fn a_spec_without_a_plant_block_is_refused_with_what_to_add() {
+    let dir = scratch("own-no-plant");
+    std::fs::write(
+        dir.join("bare.lac"),
+        "pub controller Bare {\n    signals v;\n    error e: rate 1;\n    params a;\n    linear a * v;\n    law smooth(eps = 0.1);\n}\n",
+    )
+    .unwrap();
+    let out = lipgen(&dir, &["init", "bare", "--spec", "bare.lac"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("bare.lac: the crate simulates the closed loop on the spec's plant, and it has no `plant { … }` block"),
+        "{stderr}"
+    );
+    assert!(!dir.join("bare").exists(), "a refused init wrote files");
+}

@@ -85,3 +85,37 @@ fn json_carries_the_sampled_check_and_its_status() {
         "{s}"
     );
 }
+
+#[test]
+fn no_search_checks_at_the_period_only() {
+    let (code, out) = verify_dt("generated/specs/stribeck_53.lac", "0.2", &["--no-search"]);
+    assert_eq!(code, Some(1), "the loop fails at 0.2 s: {out}");
+    assert!(out.contains("the loop fails at 0.2 s"), "{out}");
+    assert!(
+        !out.contains("largest period")
+            && !out.contains("predicted")
+            && !out.contains("suggestion"),
+        "{out}"
+    );
+    let (code, out) = verify_dt(
+        "generated/specs/stribeck_53.lac",
+        "0.2",
+        &["--no-search", "--format", "json"],
+    );
+    assert_eq!(code, Some(1), "{out}");
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("one JSON document");
+    let s = &doc["sampled"];
+    assert_eq!(s["passed"], false, "{s}");
+    assert_eq!(s["searched"], false, "{s}");
+    assert!(
+        s["predicted_dt"].is_null() && s["suggestion"].is_null(),
+        "{s}"
+    );
+    // --no-search and --max-dt ask for opposite things.
+    let (code, _) = verify_dt(
+        "generated/specs/stribeck_53.lac",
+        "0.2",
+        &["--no-search", "--max-dt"],
+    );
+    assert_eq!(code, Some(64), "a usage mistake");
+}

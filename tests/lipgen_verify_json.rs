@@ -1,5 +1,6 @@
-//! `lipgen verify --format json`: the document parses, follows the README's schema, and agrees
-//! with the exit status; a refutation carries a counterexample that violates the claim.
+//! `lipgen verify --format json`: the document parses, follows the reference's schema
+//! (docs/reference.md), and agrees with the exit status; a refutation carries a counterexample
+//! that violates the claim.
 
 use std::process::Command;
 

@@ -1,6 +1,7 @@
 //! One control step of the 2-DOF arm's controllers (97), (95) and (89) as generated, and a
 //! careful hand-written nalgebra implementation of (95) with the same gains and the same ċ ≈ 0.
-//! Run `cargo bench -p lac-generated --bench robot`; the README reports the ratios.
+//! Run `cargo bench -p lac-generated --bench robot`; docs/performance.md reports the
+//! ratios.
 
 use std::hint::black_box;
 

@@ -1,6 +1,7 @@
 //! One sample of controller (53) — `step`: control now, then the estimates over `dt` — as
 //! generated, against a careful hand-written implementation of the same law with the same
-//! gains. Run `cargo bench -p lac-generated --bench step`; the README reports the ratio.
+//! gains. Run `cargo bench -p lac-generated --bench step`; docs/performance.md reports
+//! the ratio.
 
 use std::hint::black_box;
 

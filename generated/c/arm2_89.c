@@ -45,6 +45,41 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const ARM2_SCALAR_ESTIMATE_NAMES[3] = {
+    "a_hat",
+    "alpha_hat",
+    "beta_hat",
+};
+
+const double ARM2_SCALAR_TRUTH[11] = {
+    0.0043,
+    0.2602,
+    0.0188,
+    0.49,
+    0.15,
+    0.49,
+    0.15,
+    3.01,
+    27.994736989445983,
+    3.01,
+    27.994736989445983,
+};
+
+const double ARM2_SCALAR_LAMBDA[2] = {
+    5.0,
+    5.0,
+};
+
+const double ARM2_SCALAR_KD[2] = {
+    10.0,
+    10.0,
+};
+
+const double ARM2_SCALAR_EPS[2] = {
+    0.05,
+    0.05,
+};
+
 void arm2_scalar_init(Arm2Scalar *self)
 {
     self->a_hat = 0.0;
@@ -53,6 +88,10 @@ void arm2_scalar_init(Arm2Scalar *self)
     self->gamma_alpha = 3.0;
     self->beta_hat = 0.0;
     self->gamma_beta = 50.0;
+    self->tau_min[0] = -HUGE_VAL;
+    self->tau_max[0] = HUGE_VAL;
+    self->tau_min[1] = -HUGE_VAL;
+    self->tau_max[1] = HUGE_VAL;
     self->limit = DBL_MAX;
     for (int i = 0; i < 2; i++) {
         self->tau_held[i] = 0.0;
@@ -191,9 +230,12 @@ void arm2_scalar_step(Arm2Scalar *self, const double q[2], const double dq[2], c
     const double t28 = fmax(1.0, dq2 * dq2);
     double u[2] = {-10.0 * t5 - t15 * (t23 * self->a_hat) - t15 * (t25 * self->alpha_hat) - t15 * (t27 * self->beta_hat), -10.0 * t9 - t19 * (t24 * self->a_hat) - t19 * (t26 * self->alpha_hat) - t19 * (t28 * self->beta_hat)};
     double next[3];
-    next[0] = self->a_hat + dt * ((t20 * t23 + t21 * t24) * self->gamma_a);
-    next[1] = self->alpha_hat + dt * ((t20 * t25 + t21 * t26) * self->gamma_alpha);
-    next[2] = self->beta_hat + dt * ((t20 * t27 + t21 * t28) * self->gamma_beta);
+    int clipped = 0;
+    clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
+    clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
+    next[0] = clipped ? self->a_hat : self->a_hat + dt * ((t20 * t23 + t21 * t24) * self->gamma_a);
+    next[1] = clipped ? self->alpha_hat : self->alpha_hat + dt * ((t20 * t25 + t21 * t26) * self->gamma_alpha);
+    next[2] = clipped ? self->beta_hat : self->beta_hat + dt * ((t20 * t27 + t21 * t28) * self->gamma_beta);
     uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
         bad |= lac_nonfinite(u[i]);
@@ -286,4 +328,82 @@ double arm2_scalar_lyapunov(const Arm2Scalar *self, const double q[2], const dou
     const double t14 = fabs(theta[6]) + (fabs(theta[5]) + (fabs(theta[3]) + fabs(theta[4]))) - self->alpha_hat;
     const double t15 = t11 + t11 * t11 + (t12 + t12 * t12) - self->beta_hat;
     return t15 * t15 / (2.0 * self->gamma_beta) + (t14 * t14 / (2.0 * self->gamma_alpha) + (t13 * t13 / (2.0 * self->gamma_a) + 0.5 * (t10 * (theta[2] * t10) + (t7 * (t2 * t10) + (t7 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t7) + t10 * (t2 * t7))))));
+}
+
+void arm2_scalar_estimates(const Arm2Scalar *self, double *out)
+{
+    out[0] = self->a_hat;
+    out[1] = self->alpha_hat;
+    out[2] = self->beta_hat;
+}
+
+void arm2_scalar_set_estimates(Arm2Scalar *self, const double *in)
+{
+    self->a_hat = in[0];
+    self->alpha_hat = in[1];
+    self->beta_hat = in[2];
+}
+
+void arm2_scalar_inertia(const double q[2], const double *theta, double H[4])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double t1 = cos(q2);
+    const double t2 = theta[2] + theta[0] * t1;
+    H[0] = theta[1] + theta[2] + 2.0 * theta[0] * t1;
+    H[1] = t2;
+    H[2] = t2;
+    H[3] = theta[2];
+}
+
+void arm2_scalar_bias(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double q2 = q[1];
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = theta[0] * sin(q2);
+    const double b0 = -t1 * dq2;
+    const double b1 = -t1 * (dq2 + dq1);
+    const double b2 = t1 * dq1;
+    out[0] = b0 * dq[0] + b1 * dq[1];
+    out[1] = b2 * dq[0];
+}
+
+void arm2_scalar_gravity(const double q[2], const double *theta, double g[2])
+{
+    (void)q;
+    (void)theta;
+    g[0] = 0.0;
+    g[1] = 0.0;
+}
+
+void arm2_scalar_friction(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = lac_sgn(dq1);
+    const double t2 = lac_sgn(dq2);
+    out[0] = (theta[3] * t1 + dq1 * theta[4]) + (theta[7] * (t1 * exp(-dq1 * dq1 * theta[8])));
+    out[1] = (theta[5] * t2 + dq2 * theta[6]) + (theta[9] * (t2 * exp(-dq2 * dq2 * theta[10])));
+}
+
+void arm2_scalar_desired(double t, double q[2], double dq[2], double ddq[2])
+{
+    (void)t;
+    const double t1 = cos(t);
+    const double t2 = 1.0 - t1;
+    const double t3 = sin(t);
+    q[0] = 0.5235987755982988 * t2;
+    q[1] = 0.7853981633974483 * t2;
+    dq[0] = 0.5235987755982988 * t3;
+    dq[1] = 0.7853981633974483 * t3;
+    ddq[0] = 0.5235987755982988 * t1;
+    ddq[1] = 0.7853981633974483 * t1;
 }

@@ -59,23 +59,42 @@ extern "C" {
 #define ARM2_SCALAR_JOINTS 2
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: a1, a2, a3, fc1, fv1, fc2, fv2, d1, w1, d2, w2. */
 #define ARM2_SCALAR_PARAMS 11
-/* Estimates, in the order of `arm2_scalar_rates`: a_hat, alpha_hat, beta_hat. */
+/* Estimates, in the order of `arm2_scalar_rates` and `arm2_scalar_estimates`: a_hat, alpha_hat, beta_hat. */
 #define ARM2_SCALAR_ESTIMATES 3
+/* How many estimates `arm2_scalar_estimates` reads and `arm2_scalar_set_estimates` writes. */
+#define ARM2_SCALAR_ESTIMATE_COUNT 3
 
 /* The controller's state: `arm2_scalar_init` sets the spec's values. */
 typedef struct {
     double a_hat; /* Scalar estimate of Σ|a| (eq. 87/89). */
-    double gamma_a; /* adaptation gain of a_hat */
     double alpha_hat; /* Scalar estimate of Σ|alpha| (eq. 87/89). */
-    double gamma_alpha; /* adaptation gain of alpha_hat */
     double beta_hat; /* Scalar estimate of Σ|beta| (eq. 87/89). */
+    double gamma_a; /* adaptation gain of a_hat */
+    double gamma_alpha; /* adaptation gain of alpha_hat */
     double gamma_beta; /* adaptation gain of beta_hat */
+    double tau_min[2]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[2]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[2]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Arm2Scalar;
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The estimates' names, in the order of `arm2_scalar_estimates` and `arm2_scalar_set_estimates`. */
+extern const char *const ARM2_SCALAR_ESTIMATE_NAMES[3];
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+extern const double ARM2_SCALAR_TRUTH[11];
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+extern const double ARM2_SCALAR_LAMBDA[2];
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+extern const double ARM2_SCALAR_KD[2];
+
+/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
+extern const double ARM2_SCALAR_EPS[2];
+
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 void arm2_scalar_init(Arm2Scalar *self);
 
 /* The torque tau of the law into tau[0 .. JOINTS), unguarded. */
@@ -87,8 +106,8 @@ void arm2_scalar_rates(const Arm2Scalar *self, const double q[2], const double d
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 void arm2_scalar_step(Arm2Scalar *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double dt, double tau[2]);
 
 /* s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with. */
@@ -96,6 +115,27 @@ void arm2_scalar_sliding(const Arm2Scalar *self, const double q[2], const double
 
 /* V of the law for the true parameters theta[0 .. PARAMS). */
 double arm2_scalar_lyapunov(const Arm2Scalar *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], const double *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void arm2_scalar_estimates(const Arm2Scalar *self, double *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void arm2_scalar_set_estimates(Arm2Scalar *self, const double *in);
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+void arm2_scalar_inertia(const double q[2], const double *theta, double H[4]);
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+void arm2_scalar_bias(const double q[2], const double dq[2], const double *theta, double out[2]);
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+void arm2_scalar_gravity(const double q[2], const double *theta, double g[2]);
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+void arm2_scalar_friction(const double q[2], const double dq[2], const double *theta, double out[2]);
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+void arm2_scalar_desired(double t, double q[2], double dq[2], double ddq[2]);
 
 #ifdef __cplusplus
 }

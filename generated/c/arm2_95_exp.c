@@ -45,6 +45,49 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const ARM2_SMOOTH_EXP_ESTIMATE_NAMES[11] = {
+    "a1_hat",
+    "a2_hat",
+    "a3_hat",
+    "fc1_hat",
+    "fv1_hat",
+    "fc2_hat",
+    "fv2_hat",
+    "beta1_1_hat",
+    "beta1_2_hat",
+    "beta2_1_hat",
+    "beta2_2_hat",
+};
+
+const double ARM2_SMOOTH_EXP_TRUTH[11] = {
+    0.0043,
+    0.2602,
+    0.0188,
+    0.49,
+    0.15,
+    0.49,
+    0.15,
+    3.01,
+    27.994736989445983,
+    3.01,
+    27.994736989445983,
+};
+
+const double ARM2_SMOOTH_EXP_LAMBDA[2] = {
+    3.0,
+    3.0,
+};
+
+const double ARM2_SMOOTH_EXP_KD[2] = {
+    3.0,
+    3.0,
+};
+
+const double ARM2_SMOOTH_EXP_EPS[2] = {
+    0.1,
+    0.1,
+};
+
 void arm2_smooth_exp_init(Arm2SmoothExp *self)
 {
     self->a1_hat = 0.0;
@@ -69,6 +112,10 @@ void arm2_smooth_exp_init(Arm2SmoothExp *self)
     self->gamma_beta2_1 = 1.0;
     self->beta2_2_hat = 0.0;
     self->gamma_beta2_2 = 1.0;
+    self->tau_min[0] = -HUGE_VAL;
+    self->tau_max[0] = HUGE_VAL;
+    self->tau_min[1] = -HUGE_VAL;
+    self->tau_max[1] = HUGE_VAL;
     self->limit = DBL_MAX;
     for (int i = 0; i < 2; i++) {
         self->tau_held[i] = 0.0;
@@ -216,17 +263,20 @@ void arm2_smooth_exp_step(Arm2SmoothExp *self, const double q[2], const double d
     const double t29 = t25 * self->a3_hat;
     double u[2] = {-3.0 * t9 + t24 * self->a1_hat + t10 * self->a2_hat + t29 + t3 * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t9 / 0.03660254037844386) * (t5 * self->beta1_1_hat + self->beta1_2_hat), -3.0 * t13 + t26 * self->a1_hat + t29 + t4 * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t13 / 0.03660254037844386) * (t6 * self->beta2_1_hat + self->beta2_2_hat)};
     double next[11];
-    next[0] = self->a1_hat + dt * ((-t18 * t24 - t23 * t26) * self->gamma_a1);
-    next[1] = self->a2_hat + dt * (-t10 * t18 * self->gamma_a2);
-    next[2] = self->a3_hat + dt * ((-t18 * t25 - t23 * t25) * self->gamma_a3);
-    next[3] = self->fc1_hat + dt * (-t3 * t18 * self->gamma_fc1);
-    next[4] = self->fv1_hat + dt * (-dq1 * t18 * self->gamma_fv1);
-    next[5] = self->fc2_hat + dt * (-t4 * t23 * self->gamma_fc2);
-    next[6] = self->fv2_hat + dt * (-dq2 * t23 * self->gamma_fv2);
-    next[7] = self->beta1_1_hat + dt * (t5 * t27 * self->gamma_beta1_1);
-    next[8] = self->beta1_2_hat + dt * (t27 * self->gamma_beta1_2);
-    next[9] = self->beta2_1_hat + dt * (t6 * t28 * self->gamma_beta2_1);
-    next[10] = self->beta2_2_hat + dt * (t28 * self->gamma_beta2_2);
+    int clipped = 0;
+    clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
+    clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
+    next[0] = clipped ? self->a1_hat : self->a1_hat + dt * ((-t18 * t24 - t23 * t26) * self->gamma_a1);
+    next[1] = clipped ? self->a2_hat : self->a2_hat + dt * (-t10 * t18 * self->gamma_a2);
+    next[2] = clipped ? self->a3_hat : self->a3_hat + dt * ((-t18 * t25 - t23 * t25) * self->gamma_a3);
+    next[3] = clipped ? self->fc1_hat : self->fc1_hat + dt * (-t3 * t18 * self->gamma_fc1);
+    next[4] = clipped ? self->fv1_hat : self->fv1_hat + dt * (-dq1 * t18 * self->gamma_fv1);
+    next[5] = clipped ? self->fc2_hat : self->fc2_hat + dt * (-t4 * t23 * self->gamma_fc2);
+    next[6] = clipped ? self->fv2_hat : self->fv2_hat + dt * (-dq2 * t23 * self->gamma_fv2);
+    next[7] = clipped ? self->beta1_1_hat : self->beta1_1_hat + dt * (t5 * t27 * self->gamma_beta1_1);
+    next[8] = clipped ? self->beta1_2_hat : self->beta1_2_hat + dt * (t27 * self->gamma_beta1_2);
+    next[9] = clipped ? self->beta2_1_hat : self->beta2_1_hat + dt * (t6 * t28 * self->gamma_beta2_1);
+    next[10] = clipped ? self->beta2_2_hat : self->beta2_2_hat + dt * (t28 * self->gamma_beta2_2);
     uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
         bad |= lac_nonfinite(u[i]);
@@ -335,4 +385,98 @@ double arm2_smooth_exp_lyapunov(const Arm2SmoothExp *self, const double q[2], co
     const double t22 = t21 * t21 - self->beta2_1_hat;
     const double t23 = t21 - self->beta2_2_hat;
     return t23 * t23 / (2.0 * self->gamma_beta2_2) + (t22 * t22 / (2.0 * self->gamma_beta2_1) + (t20 * t20 / (2.0 * self->gamma_beta1_2) + (t19 * t19 / (2.0 * self->gamma_beta1_1) + (t17 * t17 / (2.0 * self->gamma_fv2) + (t16 * t16 / (2.0 * self->gamma_fc2) + (t15 * t15 / (2.0 * self->gamma_fv1) + (t14 * t14 / (2.0 * self->gamma_fc1) + (t13 * t13 / (2.0 * self->gamma_a3) + (t12 * t12 / (2.0 * self->gamma_a2) + (t11 * t11 / (2.0 * self->gamma_a1) + 0.5 * (t10 * (theta[2] * t10) + (t7 * (t2 * t10) + (t7 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t7) + t10 * (t2 * t7))))))))))))));
+}
+
+void arm2_smooth_exp_estimates(const Arm2SmoothExp *self, double *out)
+{
+    out[0] = self->a1_hat;
+    out[1] = self->a2_hat;
+    out[2] = self->a3_hat;
+    out[3] = self->fc1_hat;
+    out[4] = self->fv1_hat;
+    out[5] = self->fc2_hat;
+    out[6] = self->fv2_hat;
+    out[7] = self->beta1_1_hat;
+    out[8] = self->beta1_2_hat;
+    out[9] = self->beta2_1_hat;
+    out[10] = self->beta2_2_hat;
+}
+
+void arm2_smooth_exp_set_estimates(Arm2SmoothExp *self, const double *in)
+{
+    self->a1_hat = in[0];
+    self->a2_hat = in[1];
+    self->a3_hat = in[2];
+    self->fc1_hat = in[3];
+    self->fv1_hat = in[4];
+    self->fc2_hat = in[5];
+    self->fv2_hat = in[6];
+    self->beta1_1_hat = in[7];
+    self->beta1_2_hat = in[8];
+    self->beta2_1_hat = in[9];
+    self->beta2_2_hat = in[10];
+}
+
+void arm2_smooth_exp_inertia(const double q[2], const double *theta, double H[4])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double t1 = cos(q2);
+    const double t2 = theta[2] + theta[0] * t1;
+    H[0] = theta[1] + theta[2] + 2.0 * theta[0] * t1;
+    H[1] = t2;
+    H[2] = t2;
+    H[3] = theta[2];
+}
+
+void arm2_smooth_exp_bias(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double q2 = q[1];
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = theta[0] * sin(q2);
+    const double b0 = -t1 * dq2;
+    const double b1 = -t1 * (dq2 + dq1);
+    const double b2 = t1 * dq1;
+    out[0] = b0 * dq[0] + b1 * dq[1];
+    out[1] = b2 * dq[0];
+}
+
+void arm2_smooth_exp_gravity(const double q[2], const double *theta, double g[2])
+{
+    (void)q;
+    (void)theta;
+    g[0] = 0.0;
+    g[1] = 0.0;
+}
+
+void arm2_smooth_exp_friction(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = lac_sgn(dq1);
+    const double t2 = lac_sgn(dq2);
+    out[0] = (theta[3] * t1 + dq1 * theta[4]) + (theta[7] * (t1 * exp(-dq1 * dq1 * theta[8])));
+    out[1] = (theta[5] * t2 + dq2 * theta[6]) + (theta[9] * (t2 * exp(-dq2 * dq2 * theta[10])));
+}
+
+void arm2_smooth_exp_desired(double t, double q[2], double dq[2], double ddq[2])
+{
+    (void)t;
+    const double t1 = cos(t);
+    const double t2 = 1.0 - t1;
+    const double t3 = sin(t);
+    q[0] = 0.5235987755982988 * t2;
+    q[1] = 0.7853981633974483 * t2;
+    dq[0] = 0.5235987755982988 * t3;
+    dq[1] = 0.7853981633974483 * t3;
+    ddq[0] = 0.5235987755982988 * t1;
+    ddq[1] = 0.7853981633974483 * t1;
 }

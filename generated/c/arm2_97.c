@@ -45,6 +45,40 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const ARM2_LP_ESTIMATE_NAMES[7] = {
+    "a1_hat",
+    "a2_hat",
+    "a3_hat",
+    "fc1_hat",
+    "fv1_hat",
+    "fc2_hat",
+    "fv2_hat",
+};
+
+const double ARM2_LP_TRUTH[11] = {
+    0.0043,
+    0.2602,
+    0.0188,
+    0.49,
+    0.15,
+    0.49,
+    0.15,
+    3.01,
+    27.994736989445983,
+    3.01,
+    27.994736989445983,
+};
+
+const double ARM2_LP_LAMBDA[2] = {
+    5.0,
+    5.0,
+};
+
+const double ARM2_LP_KD[2] = {
+    10.0,
+    10.0,
+};
+
 void arm2_lp_init(Arm2Lp *self)
 {
     self->a1_hat = 0.0;
@@ -61,6 +95,10 @@ void arm2_lp_init(Arm2Lp *self)
     self->gamma_fc2 = 3.0;
     self->fv2_hat = 0.0;
     self->gamma_fv2 = 3.0;
+    self->tau_min[0] = -HUGE_VAL;
+    self->tau_max[0] = HUGE_VAL;
+    self->tau_min[1] = -HUGE_VAL;
+    self->tau_max[1] = HUGE_VAL;
     self->limit = DBL_MAX;
     for (int i = 0; i < 2; i++) {
         self->tau_held[i] = 0.0;
@@ -176,13 +214,16 @@ void arm2_lp_step(Arm2Lp *self, const double q[2], const double dq[2], const dou
     const double t17 = t15 * self->a3_hat;
     double u[2] = {-10.0 * t7 + t14 * self->a1_hat + t9 * self->a2_hat + t17 + t3 * self->fc1_hat + dq1 * self->fv1_hat, -10.0 * t12 + t16 * self->a1_hat + t17 + t4 * self->fc2_hat + dq2 * self->fv2_hat};
     double next[7];
-    next[0] = self->a1_hat + dt * ((-t7 * t14 - t12 * t16) * self->gamma_a1);
-    next[1] = self->a2_hat + dt * (-t7 * t9 * self->gamma_a2);
-    next[2] = self->a3_hat + dt * ((-t7 * t15 - t12 * t15) * self->gamma_a3);
-    next[3] = self->fc1_hat + dt * (-t3 * t7 * self->gamma_fc1);
-    next[4] = self->fv1_hat + dt * (-dq1 * t7 * self->gamma_fv1);
-    next[5] = self->fc2_hat + dt * (-t4 * t12 * self->gamma_fc2);
-    next[6] = self->fv2_hat + dt * (-dq2 * t12 * self->gamma_fv2);
+    int clipped = 0;
+    clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
+    clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
+    next[0] = clipped ? self->a1_hat : self->a1_hat + dt * ((-t7 * t14 - t12 * t16) * self->gamma_a1);
+    next[1] = clipped ? self->a2_hat : self->a2_hat + dt * (-t7 * t9 * self->gamma_a2);
+    next[2] = clipped ? self->a3_hat : self->a3_hat + dt * ((-t7 * t15 - t12 * t15) * self->gamma_a3);
+    next[3] = clipped ? self->fc1_hat : self->fc1_hat + dt * (-t3 * t7 * self->gamma_fc1);
+    next[4] = clipped ? self->fv1_hat : self->fv1_hat + dt * (-dq1 * t7 * self->gamma_fv1);
+    next[5] = clipped ? self->fc2_hat : self->fc2_hat + dt * (-t4 * t12 * self->gamma_fc2);
+    next[6] = clipped ? self->fv2_hat : self->fv2_hat + dt * (-dq2 * t12 * self->gamma_fv2);
     uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
         bad |= lac_nonfinite(u[i]);
@@ -271,4 +312,90 @@ double arm2_lp_lyapunov(const Arm2Lp *self, const double q[2], const double dq[2
     const double t10 = theta[5] - self->fc2_hat;
     const double t11 = theta[6] - self->fv2_hat;
     return t11 * t11 / (2.0 * self->gamma_fv2) + (t10 * t10 / (2.0 * self->gamma_fc2) + (t9 * t9 / (2.0 * self->gamma_fv1) + (t8 * t8 / (2.0 * self->gamma_fc1) + (t7 * t7 / (2.0 * self->gamma_a3) + (t6 * t6 / (2.0 * self->gamma_a2) + (t5 * t5 / (2.0 * self->gamma_a1) + 0.5 * (t4 * (theta[2] * t4) + (t3 * (t2 * t4) + (t3 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t3) + t4 * (t2 * t3))))))))));
+}
+
+void arm2_lp_estimates(const Arm2Lp *self, double *out)
+{
+    out[0] = self->a1_hat;
+    out[1] = self->a2_hat;
+    out[2] = self->a3_hat;
+    out[3] = self->fc1_hat;
+    out[4] = self->fv1_hat;
+    out[5] = self->fc2_hat;
+    out[6] = self->fv2_hat;
+}
+
+void arm2_lp_set_estimates(Arm2Lp *self, const double *in)
+{
+    self->a1_hat = in[0];
+    self->a2_hat = in[1];
+    self->a3_hat = in[2];
+    self->fc1_hat = in[3];
+    self->fv1_hat = in[4];
+    self->fc2_hat = in[5];
+    self->fv2_hat = in[6];
+}
+
+void arm2_lp_inertia(const double q[2], const double *theta, double H[4])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double t1 = cos(q2);
+    const double t2 = theta[2] + theta[0] * t1;
+    H[0] = theta[1] + theta[2] + 2.0 * theta[0] * t1;
+    H[1] = t2;
+    H[2] = t2;
+    H[3] = theta[2];
+}
+
+void arm2_lp_bias(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double q2 = q[1];
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = theta[0] * sin(q2);
+    const double b0 = -t1 * dq2;
+    const double b1 = -t1 * (dq2 + dq1);
+    const double b2 = t1 * dq1;
+    out[0] = b0 * dq[0] + b1 * dq[1];
+    out[1] = b2 * dq[0];
+}
+
+void arm2_lp_gravity(const double q[2], const double *theta, double g[2])
+{
+    (void)q;
+    (void)theta;
+    g[0] = 0.0;
+    g[1] = 0.0;
+}
+
+void arm2_lp_friction(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = lac_sgn(dq1);
+    const double t2 = lac_sgn(dq2);
+    out[0] = (theta[3] * t1 + dq1 * theta[4]) + (theta[7] * (t1 * exp(-dq1 * dq1 * theta[8])));
+    out[1] = (theta[5] * t2 + dq2 * theta[6]) + (theta[9] * (t2 * exp(-dq2 * dq2 * theta[10])));
+}
+
+void arm2_lp_desired(double t, double q[2], double dq[2], double ddq[2])
+{
+    (void)t;
+    const double t1 = cos(t);
+    const double t2 = 1.0 - t1;
+    const double t3 = sin(t);
+    q[0] = 0.5235987755982988 * t2;
+    q[1] = 0.7853981633974483 * t2;
+    dq[0] = 0.5235987755982988 * t3;
+    dq[1] = 0.7853981633974483 * t3;
+    ddq[0] = 0.5235987755982988 * t1;
+    ddq[1] = 0.7853981633974483 * t1;
 }

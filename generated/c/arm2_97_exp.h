@@ -56,31 +56,47 @@ extern "C" {
 #define ARM2_LP_EXP_JOINTS 2
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: a1, a2, a3, fc1, fv1, fc2, fv2, d1, w1, d2, w2. */
 #define ARM2_LP_EXP_PARAMS 11
-/* Estimates, in the order of `arm2_lp_exp_rates`: a1_hat, a2_hat, a3_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat. */
+/* Estimates, in the order of `arm2_lp_exp_rates` and `arm2_lp_exp_estimates`: a1_hat, a2_hat, a3_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat. */
 #define ARM2_LP_EXP_ESTIMATES 7
+/* How many estimates `arm2_lp_exp_estimates` reads and `arm2_lp_exp_set_estimates` writes. */
+#define ARM2_LP_EXP_ESTIMATE_COUNT 7
 
 /* The controller's state: `arm2_lp_exp_init` sets the spec's values. */
 typedef struct {
     double a1_hat; /* Estimate of the dynamic parameter `a1` (â, eq. 76/86). */
-    double gamma_a1; /* adaptation gain of a1_hat */
     double a2_hat; /* Estimate of the dynamic parameter `a2` (â, eq. 76/86). */
-    double gamma_a2; /* adaptation gain of a2_hat */
     double a3_hat; /* Estimate of the dynamic parameter `a3` (â, eq. 76/86). */
-    double gamma_a3; /* adaptation gain of a3_hat */
     double fc1_hat; /* Estimate of the linear friction parameter `fc1` (α̂, eq. 95/97). */
-    double gamma_fc1; /* adaptation gain of fc1_hat */
     double fv1_hat; /* Estimate of the linear friction parameter `fv1` (α̂, eq. 95/97). */
-    double gamma_fv1; /* adaptation gain of fv1_hat */
     double fc2_hat; /* Estimate of the linear friction parameter `fc2` (α̂, eq. 95/97). */
-    double gamma_fc2; /* adaptation gain of fc2_hat */
     double fv2_hat; /* Estimate of the linear friction parameter `fv2` (α̂, eq. 95/97). */
+    double gamma_a1; /* adaptation gain of a1_hat */
+    double gamma_a2; /* adaptation gain of a2_hat */
+    double gamma_a3; /* adaptation gain of a3_hat */
+    double gamma_fc1; /* adaptation gain of fc1_hat */
+    double gamma_fv1; /* adaptation gain of fv1_hat */
+    double gamma_fc2; /* adaptation gain of fc2_hat */
     double gamma_fv2; /* adaptation gain of fv2_hat */
+    double tau_min[2]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[2]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[2]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Arm2LpExp;
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The estimates' names, in the order of `arm2_lp_exp_estimates` and `arm2_lp_exp_set_estimates`. */
+extern const char *const ARM2_LP_EXP_ESTIMATE_NAMES[7];
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+extern const double ARM2_LP_EXP_TRUTH[11];
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+extern const double ARM2_LP_EXP_LAMBDA[2];
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+extern const double ARM2_LP_EXP_KD[2];
+
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 void arm2_lp_exp_init(Arm2LpExp *self);
 
 /* The torque tau of the law into tau[0 .. JOINTS), unguarded. */
@@ -92,8 +108,8 @@ void arm2_lp_exp_rates(const Arm2LpExp *self, const double q[2], const double dq
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 void arm2_lp_exp_step(Arm2LpExp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double dt, double tau[2]);
 
 /* s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with. */
@@ -101,6 +117,27 @@ void arm2_lp_exp_sliding(const Arm2LpExp *self, const double q[2], const double 
 
 /* V of the law for the true parameters theta[0 .. PARAMS). */
 double arm2_lp_exp_lyapunov(const Arm2LpExp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], const double *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void arm2_lp_exp_estimates(const Arm2LpExp *self, double *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void arm2_lp_exp_set_estimates(Arm2LpExp *self, const double *in);
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+void arm2_lp_exp_inertia(const double q[2], const double *theta, double H[4]);
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+void arm2_lp_exp_bias(const double q[2], const double dq[2], const double *theta, double out[2]);
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+void arm2_lp_exp_gravity(const double q[2], const double *theta, double g[2]);
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+void arm2_lp_exp_friction(const double q[2], const double dq[2], const double *theta, double out[2]);
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+void arm2_lp_exp_desired(double t, double q[2], double dq[2], double ddq[2]);
 
 #ifdef __cplusplus
 }

@@ -45,6 +45,11 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const FULL_LIPSCHITZ_ESTIMATE_NAMES[2] = {
+    "nl_a_hat",
+    "nl_b_hat",
+};
+
 void full_lipschitz_init(FullLipschitz *self)
 {
     self->nl_a_hat = 0.5;
@@ -52,6 +57,8 @@ void full_lipschitz_init(FullLipschitz *self)
     self->nl_b_hat = 0.0;
     self->gamma_nl_b = 0.5;
     self->eps = 0.02;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -91,8 +98,9 @@ double full_lipschitz_step(FullLipschitz *self, double x1, double x2, double e, 
     const double abs_e_bar = fabs(e_bar);
     double u = -x1 * x2 - sigma * (t1 * self->nl_a_hat + t2 * self->nl_b_hat);
     double next[2];
-    next[0] = self->nl_a_hat + dt * (self->gamma_nl_a * (t1 * abs_e_bar));
-    next[1] = self->nl_b_hat + dt * (self->gamma_nl_b * (t2 * abs_e_bar));
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->nl_a_hat : self->nl_a_hat + dt * (self->gamma_nl_a * (t1 * abs_e_bar));
+    next[1] = clipped ? self->nl_b_hat : self->nl_b_hat + dt * (self->gamma_nl_b * (t2 * abs_e_bar));
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 2; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -122,4 +130,16 @@ double full_lipschitz_lyapunov(const FullLipschitz *self, double e, const double
     const double t1 = fabs(theta[0]) - self->nl_a_hat;
     const double t2 = theta[1] - self->nl_b_hat;
     return t2 * t2 / (2.0 * self->gamma_nl_b) + (t1 * t1 / (2.0 * self->gamma_nl_a) + 0.5 * (e_bar * e_bar));
+}
+
+void full_lipschitz_estimates(const FullLipschitz *self, double *out)
+{
+    out[0] = self->nl_a_hat;
+    out[1] = self->nl_b_hat;
+}
+
+void full_lipschitz_set_estimates(FullLipschitz *self, const double *in)
+{
+    self->nl_a_hat = in[0];
+    self->nl_b_hat = in[1];
 }

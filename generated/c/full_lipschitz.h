@@ -38,22 +38,29 @@ extern "C" {
 #define FULL_LIPSCHITZ_SIGNALS 2
 /* Parameters θ, in the order of `theta` arguments: a, b. */
 #define FULL_LIPSCHITZ_PARAMS 2
-/* Estimates, in the order of `full_lipschitz_rates`: nl_a_hat, nl_b_hat. */
+/* Estimates, in the order of `full_lipschitz_rates` and `full_lipschitz_estimates`: nl_a_hat, nl_b_hat. */
 #define FULL_LIPSCHITZ_ESTIMATES 2
+/* How many estimates `full_lipschitz_estimates` reads and `full_lipschitz_set_estimates` writes. */
+#define FULL_LIPSCHITZ_ESTIMATE_COUNT 2
 
 /* The controller's state: `full_lipschitz_init` sets the spec's values. */
 typedef struct {
     double nl_a_hat; /* Estimate of θ*_a = |a| in term `nl`, Theorem 1 eq. (10)/(13). */
-    double gamma_nl_a; /* adaptation gain of nl_a_hat */
     double nl_b_hat; /* Estimate of θ*_b = |b| in term `nl`, Theorem 1 eq. (10)/(13). */
+    double gamma_nl_a; /* adaptation gain of nl_a_hat */
     double gamma_nl_b; /* adaptation gain of nl_b_hat */
     double eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
+    double u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    double u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     double limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     double u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } FullLipschitz;
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The estimates' names, in the order of `full_lipschitz_estimates` and `full_lipschitz_set_estimates`. */
+extern const char *const FULL_LIPSCHITZ_ESTIMATE_NAMES[2];
+
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 void full_lipschitz_init(FullLipschitz *self);
 
 /* The control law u(x, e, θ̂), unguarded: NaN or infinite where the law is. */
@@ -64,13 +71,19 @@ void full_lipschitz_rates(const FullLipschitz *self, double x1, double x2, doubl
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 double full_lipschitz_step(FullLipschitz *self, double x1, double x2, double e, double dt);
 
 /* V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS). */
 double full_lipschitz_lyapunov(const FullLipschitz *self, double e, const double *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void full_lipschitz_estimates(const FullLipschitz *self, double *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void full_lipschitz_set_estimates(FullLipschitz *self, const double *in);
 
 #ifdef __cplusplus
 }

@@ -45,10 +45,16 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const LP_PLANT_SIGN_ESTIMATE_NAMES[1] = {
+    "alpha_hat",
+};
+
 void lp_plant_sign_init(LpPlantSign *self)
 {
     self->alpha_hat = 0.0;
     self->gamma_alpha = 1.0;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -89,7 +95,8 @@ double lp_plant_sign_step(LpPlantSign *self, double x1, double x2, double x3, do
     const double t1 = fmax(fabs(x3), fmax(fabs(x1), fabs(x2)));
     double u = r - sigma * (t1 * self->alpha_hat);
     double next[1];
-    next[0] = self->alpha_hat + dt * (self->gamma_alpha * (abs_e_bar * t1));
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->alpha_hat : self->alpha_hat + dt * (self->gamma_alpha * (abs_e_bar * t1));
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 1; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -115,4 +122,14 @@ double lp_plant_sign_lyapunov(const LpPlantSign *self, double e, const double *t
     (void)theta;
     const double t1 = fabs(theta[2]) + (fabs(theta[0]) + fabs(theta[1])) - self->alpha_hat;
     return t1 * t1 / (2.0 * self->gamma_alpha) + 0.5 * (e * e);
+}
+
+void lp_plant_sign_estimates(const LpPlantSign *self, double *out)
+{
+    out[0] = self->alpha_hat;
+}
+
+void lp_plant_sign_set_estimates(LpPlantSign *self, const double *in)
+{
+    self->alpha_hat = in[0];
 }

@@ -38,19 +38,26 @@ extern "C" {
 #define LP_PLANT_SIGN_SIGNALS 4
 /* Parameters θ, in the order of `theta` arguments: a1, a2, a3. */
 #define LP_PLANT_SIGN_PARAMS 3
-/* Estimates, in the order of `lp_plant_sign_rates`: alpha_hat. */
+/* Estimates, in the order of `lp_plant_sign_rates` and `lp_plant_sign_estimates`: alpha_hat. */
 #define LP_PLANT_SIGN_ESTIMATES 1
+/* How many estimates `lp_plant_sign_estimates` reads and `lp_plant_sign_set_estimates` writes. */
+#define LP_PLANT_SIGN_ESTIMATE_COUNT 1
 
 /* The controller's state: `lp_plant_sign_init` sets the spec's values. */
 typedef struct {
     double alpha_hat; /* Scalar estimate of Σ_j θ*_j over term `alpha`, Theorem 2 eq. (22)/(23). */
     double gamma_alpha; /* adaptation gain of alpha_hat */
+    double u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    double u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     double limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     double u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } LpPlantSign;
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The estimates' names, in the order of `lp_plant_sign_estimates` and `lp_plant_sign_set_estimates`. */
+extern const char *const LP_PLANT_SIGN_ESTIMATE_NAMES[1];
+
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 void lp_plant_sign_init(LpPlantSign *self);
 
 /* The control law u(x, e, θ̂), unguarded: NaN or infinite where the law is. */
@@ -61,13 +68,19 @@ void lp_plant_sign_rates(const LpPlantSign *self, double x1, double x2, double x
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 double lp_plant_sign_step(LpPlantSign *self, double x1, double x2, double x3, double r, double e, double dt);
 
 /* V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS). */
 double lp_plant_sign_lyapunov(const LpPlantSign *self, double e, const double *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void lp_plant_sign_estimates(const LpPlantSign *self, double *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void lp_plant_sign_set_estimates(LpPlantSign *self, const double *in);
 
 #ifdef __cplusplus
 }

@@ -81,185 +81,201 @@ extern "C" {
 #define PANDA97_JOINTS 7
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: m_1, hx_1, hy_1, hz_1, ixx_1, ixy_1, iyy_1, ixz_1, iyz_1, izz_1, m_2, hx_2, hy_2, hz_2, ixx_2, ixy_2, iyy_2, ixz_2, iyz_2, izz_2, m_3, hx_3, hy_3, hz_3, ixx_3, ixy_3, iyy_3, ixz_3, iyz_3, izz_3, m_4, hx_4, hy_4, hz_4, ixx_4, ixy_4, iyy_4, ixz_4, iyz_4, izz_4, m_5, hx_5, hy_5, hz_5, ixx_5, ixy_5, iyy_5, ixz_5, iyz_5, izz_5, m_6, hx_6, hy_6, hz_6, ixx_6, ixy_6, iyy_6, ixz_6, iyz_6, izz_6, m_7, hx_7, hy_7, hz_7, ixx_7, ixy_7, iyy_7, ixz_7, iyz_7, izz_7, fc1, fv1, fc2, fv2, fc3, fv3, fc4, fv4, fc5, fv5, fc6, fv6, fc7, fv7, d1, w1, d2, w2, d3, w3, d4, w4, d5, w5, d6, w6, d7, w7. */
 #define PANDA97_PARAMS 98
-/* Estimates, in the order of `panda97_rates`: m_1_hat, hx_1_hat, hy_1_hat, hz_1_hat, ixx_1_hat, ixy_1_hat, iyy_1_hat, ixz_1_hat, iyz_1_hat, izz_1_hat, m_2_hat, hx_2_hat, hy_2_hat, hz_2_hat, ixx_2_hat, ixy_2_hat, iyy_2_hat, ixz_2_hat, iyz_2_hat, izz_2_hat, m_3_hat, hx_3_hat, hy_3_hat, hz_3_hat, ixx_3_hat, ixy_3_hat, iyy_3_hat, ixz_3_hat, iyz_3_hat, izz_3_hat, m_4_hat, hx_4_hat, hy_4_hat, hz_4_hat, ixx_4_hat, ixy_4_hat, iyy_4_hat, ixz_4_hat, iyz_4_hat, izz_4_hat, m_5_hat, hx_5_hat, hy_5_hat, hz_5_hat, ixx_5_hat, ixy_5_hat, iyy_5_hat, ixz_5_hat, iyz_5_hat, izz_5_hat, m_6_hat, hx_6_hat, hy_6_hat, hz_6_hat, ixx_6_hat, ixy_6_hat, iyy_6_hat, ixz_6_hat, iyz_6_hat, izz_6_hat, m_7_hat, hx_7_hat, hy_7_hat, hz_7_hat, ixx_7_hat, ixy_7_hat, iyy_7_hat, ixz_7_hat, iyz_7_hat, izz_7_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, fc7_hat, fv7_hat. */
+/* Estimates, in the order of `panda97_rates` and `panda97_estimates`: m_1_hat, hx_1_hat, hy_1_hat, hz_1_hat, ixx_1_hat, ixy_1_hat, iyy_1_hat, ixz_1_hat, iyz_1_hat, izz_1_hat, m_2_hat, hx_2_hat, hy_2_hat, hz_2_hat, ixx_2_hat, ixy_2_hat, iyy_2_hat, ixz_2_hat, iyz_2_hat, izz_2_hat, m_3_hat, hx_3_hat, hy_3_hat, hz_3_hat, ixx_3_hat, ixy_3_hat, iyy_3_hat, ixz_3_hat, iyz_3_hat, izz_3_hat, m_4_hat, hx_4_hat, hy_4_hat, hz_4_hat, ixx_4_hat, ixy_4_hat, iyy_4_hat, ixz_4_hat, iyz_4_hat, izz_4_hat, m_5_hat, hx_5_hat, hy_5_hat, hz_5_hat, ixx_5_hat, ixy_5_hat, iyy_5_hat, ixz_5_hat, iyz_5_hat, izz_5_hat, m_6_hat, hx_6_hat, hy_6_hat, hz_6_hat, ixx_6_hat, ixy_6_hat, iyy_6_hat, ixz_6_hat, iyz_6_hat, izz_6_hat, m_7_hat, hx_7_hat, hy_7_hat, hz_7_hat, ixx_7_hat, ixy_7_hat, iyy_7_hat, ixz_7_hat, iyz_7_hat, izz_7_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, fc7_hat, fv7_hat. */
 #define PANDA97_ESTIMATES 84
+/* How many estimates `panda97_estimates` reads and `panda97_set_estimates` writes. */
+#define PANDA97_ESTIMATE_COUNT 84
 
 /* The controller's state: `panda97_init` sets the spec's values. */
 typedef struct {
     double m_1_hat; /* Estimate of the dynamic parameter `m_1` (â, eq. 76/86). */
-    double gamma_m_1; /* adaptation gain of m_1_hat */
     double hx_1_hat; /* Estimate of the dynamic parameter `hx_1` (â, eq. 76/86). */
-    double gamma_hx_1; /* adaptation gain of hx_1_hat */
     double hy_1_hat; /* Estimate of the dynamic parameter `hy_1` (â, eq. 76/86). */
-    double gamma_hy_1; /* adaptation gain of hy_1_hat */
     double hz_1_hat; /* Estimate of the dynamic parameter `hz_1` (â, eq. 76/86). */
-    double gamma_hz_1; /* adaptation gain of hz_1_hat */
     double ixx_1_hat; /* Estimate of the dynamic parameter `ixx_1` (â, eq. 76/86). */
-    double gamma_ixx_1; /* adaptation gain of ixx_1_hat */
     double ixy_1_hat; /* Estimate of the dynamic parameter `ixy_1` (â, eq. 76/86). */
-    double gamma_ixy_1; /* adaptation gain of ixy_1_hat */
     double iyy_1_hat; /* Estimate of the dynamic parameter `iyy_1` (â, eq. 76/86). */
-    double gamma_iyy_1; /* adaptation gain of iyy_1_hat */
     double ixz_1_hat; /* Estimate of the dynamic parameter `ixz_1` (â, eq. 76/86). */
-    double gamma_ixz_1; /* adaptation gain of ixz_1_hat */
     double iyz_1_hat; /* Estimate of the dynamic parameter `iyz_1` (â, eq. 76/86). */
-    double gamma_iyz_1; /* adaptation gain of iyz_1_hat */
     double izz_1_hat; /* Estimate of the dynamic parameter `izz_1` (â, eq. 76/86). */
-    double gamma_izz_1; /* adaptation gain of izz_1_hat */
     double m_2_hat; /* Estimate of the dynamic parameter `m_2` (â, eq. 76/86). */
-    double gamma_m_2; /* adaptation gain of m_2_hat */
     double hx_2_hat; /* Estimate of the dynamic parameter `hx_2` (â, eq. 76/86). */
-    double gamma_hx_2; /* adaptation gain of hx_2_hat */
     double hy_2_hat; /* Estimate of the dynamic parameter `hy_2` (â, eq. 76/86). */
-    double gamma_hy_2; /* adaptation gain of hy_2_hat */
     double hz_2_hat; /* Estimate of the dynamic parameter `hz_2` (â, eq. 76/86). */
-    double gamma_hz_2; /* adaptation gain of hz_2_hat */
     double ixx_2_hat; /* Estimate of the dynamic parameter `ixx_2` (â, eq. 76/86). */
-    double gamma_ixx_2; /* adaptation gain of ixx_2_hat */
     double ixy_2_hat; /* Estimate of the dynamic parameter `ixy_2` (â, eq. 76/86). */
-    double gamma_ixy_2; /* adaptation gain of ixy_2_hat */
     double iyy_2_hat; /* Estimate of the dynamic parameter `iyy_2` (â, eq. 76/86). */
-    double gamma_iyy_2; /* adaptation gain of iyy_2_hat */
     double ixz_2_hat; /* Estimate of the dynamic parameter `ixz_2` (â, eq. 76/86). */
-    double gamma_ixz_2; /* adaptation gain of ixz_2_hat */
     double iyz_2_hat; /* Estimate of the dynamic parameter `iyz_2` (â, eq. 76/86). */
-    double gamma_iyz_2; /* adaptation gain of iyz_2_hat */
     double izz_2_hat; /* Estimate of the dynamic parameter `izz_2` (â, eq. 76/86). */
-    double gamma_izz_2; /* adaptation gain of izz_2_hat */
     double m_3_hat; /* Estimate of the dynamic parameter `m_3` (â, eq. 76/86). */
-    double gamma_m_3; /* adaptation gain of m_3_hat */
     double hx_3_hat; /* Estimate of the dynamic parameter `hx_3` (â, eq. 76/86). */
-    double gamma_hx_3; /* adaptation gain of hx_3_hat */
     double hy_3_hat; /* Estimate of the dynamic parameter `hy_3` (â, eq. 76/86). */
-    double gamma_hy_3; /* adaptation gain of hy_3_hat */
     double hz_3_hat; /* Estimate of the dynamic parameter `hz_3` (â, eq. 76/86). */
-    double gamma_hz_3; /* adaptation gain of hz_3_hat */
     double ixx_3_hat; /* Estimate of the dynamic parameter `ixx_3` (â, eq. 76/86). */
-    double gamma_ixx_3; /* adaptation gain of ixx_3_hat */
     double ixy_3_hat; /* Estimate of the dynamic parameter `ixy_3` (â, eq. 76/86). */
-    double gamma_ixy_3; /* adaptation gain of ixy_3_hat */
     double iyy_3_hat; /* Estimate of the dynamic parameter `iyy_3` (â, eq. 76/86). */
-    double gamma_iyy_3; /* adaptation gain of iyy_3_hat */
     double ixz_3_hat; /* Estimate of the dynamic parameter `ixz_3` (â, eq. 76/86). */
-    double gamma_ixz_3; /* adaptation gain of ixz_3_hat */
     double iyz_3_hat; /* Estimate of the dynamic parameter `iyz_3` (â, eq. 76/86). */
-    double gamma_iyz_3; /* adaptation gain of iyz_3_hat */
     double izz_3_hat; /* Estimate of the dynamic parameter `izz_3` (â, eq. 76/86). */
-    double gamma_izz_3; /* adaptation gain of izz_3_hat */
     double m_4_hat; /* Estimate of the dynamic parameter `m_4` (â, eq. 76/86). */
-    double gamma_m_4; /* adaptation gain of m_4_hat */
     double hx_4_hat; /* Estimate of the dynamic parameter `hx_4` (â, eq. 76/86). */
-    double gamma_hx_4; /* adaptation gain of hx_4_hat */
     double hy_4_hat; /* Estimate of the dynamic parameter `hy_4` (â, eq. 76/86). */
-    double gamma_hy_4; /* adaptation gain of hy_4_hat */
     double hz_4_hat; /* Estimate of the dynamic parameter `hz_4` (â, eq. 76/86). */
-    double gamma_hz_4; /* adaptation gain of hz_4_hat */
     double ixx_4_hat; /* Estimate of the dynamic parameter `ixx_4` (â, eq. 76/86). */
-    double gamma_ixx_4; /* adaptation gain of ixx_4_hat */
     double ixy_4_hat; /* Estimate of the dynamic parameter `ixy_4` (â, eq. 76/86). */
-    double gamma_ixy_4; /* adaptation gain of ixy_4_hat */
     double iyy_4_hat; /* Estimate of the dynamic parameter `iyy_4` (â, eq. 76/86). */
-    double gamma_iyy_4; /* adaptation gain of iyy_4_hat */
     double ixz_4_hat; /* Estimate of the dynamic parameter `ixz_4` (â, eq. 76/86). */
-    double gamma_ixz_4; /* adaptation gain of ixz_4_hat */
     double iyz_4_hat; /* Estimate of the dynamic parameter `iyz_4` (â, eq. 76/86). */
-    double gamma_iyz_4; /* adaptation gain of iyz_4_hat */
     double izz_4_hat; /* Estimate of the dynamic parameter `izz_4` (â, eq. 76/86). */
-    double gamma_izz_4; /* adaptation gain of izz_4_hat */
     double m_5_hat; /* Estimate of the dynamic parameter `m_5` (â, eq. 76/86). */
-    double gamma_m_5; /* adaptation gain of m_5_hat */
     double hx_5_hat; /* Estimate of the dynamic parameter `hx_5` (â, eq. 76/86). */
-    double gamma_hx_5; /* adaptation gain of hx_5_hat */
     double hy_5_hat; /* Estimate of the dynamic parameter `hy_5` (â, eq. 76/86). */
-    double gamma_hy_5; /* adaptation gain of hy_5_hat */
     double hz_5_hat; /* Estimate of the dynamic parameter `hz_5` (â, eq. 76/86). */
-    double gamma_hz_5; /* adaptation gain of hz_5_hat */
     double ixx_5_hat; /* Estimate of the dynamic parameter `ixx_5` (â, eq. 76/86). */
-    double gamma_ixx_5; /* adaptation gain of ixx_5_hat */
     double ixy_5_hat; /* Estimate of the dynamic parameter `ixy_5` (â, eq. 76/86). */
-    double gamma_ixy_5; /* adaptation gain of ixy_5_hat */
     double iyy_5_hat; /* Estimate of the dynamic parameter `iyy_5` (â, eq. 76/86). */
-    double gamma_iyy_5; /* adaptation gain of iyy_5_hat */
     double ixz_5_hat; /* Estimate of the dynamic parameter `ixz_5` (â, eq. 76/86). */
-    double gamma_ixz_5; /* adaptation gain of ixz_5_hat */
     double iyz_5_hat; /* Estimate of the dynamic parameter `iyz_5` (â, eq. 76/86). */
-    double gamma_iyz_5; /* adaptation gain of iyz_5_hat */
     double izz_5_hat; /* Estimate of the dynamic parameter `izz_5` (â, eq. 76/86). */
-    double gamma_izz_5; /* adaptation gain of izz_5_hat */
     double m_6_hat; /* Estimate of the dynamic parameter `m_6` (â, eq. 76/86). */
-    double gamma_m_6; /* adaptation gain of m_6_hat */
     double hx_6_hat; /* Estimate of the dynamic parameter `hx_6` (â, eq. 76/86). */
-    double gamma_hx_6; /* adaptation gain of hx_6_hat */
     double hy_6_hat; /* Estimate of the dynamic parameter `hy_6` (â, eq. 76/86). */
-    double gamma_hy_6; /* adaptation gain of hy_6_hat */
     double hz_6_hat; /* Estimate of the dynamic parameter `hz_6` (â, eq. 76/86). */
-    double gamma_hz_6; /* adaptation gain of hz_6_hat */
     double ixx_6_hat; /* Estimate of the dynamic parameter `ixx_6` (â, eq. 76/86). */
-    double gamma_ixx_6; /* adaptation gain of ixx_6_hat */
     double ixy_6_hat; /* Estimate of the dynamic parameter `ixy_6` (â, eq. 76/86). */
-    double gamma_ixy_6; /* adaptation gain of ixy_6_hat */
     double iyy_6_hat; /* Estimate of the dynamic parameter `iyy_6` (â, eq. 76/86). */
-    double gamma_iyy_6; /* adaptation gain of iyy_6_hat */
     double ixz_6_hat; /* Estimate of the dynamic parameter `ixz_6` (â, eq. 76/86). */
-    double gamma_ixz_6; /* adaptation gain of ixz_6_hat */
     double iyz_6_hat; /* Estimate of the dynamic parameter `iyz_6` (â, eq. 76/86). */
-    double gamma_iyz_6; /* adaptation gain of iyz_6_hat */
     double izz_6_hat; /* Estimate of the dynamic parameter `izz_6` (â, eq. 76/86). */
-    double gamma_izz_6; /* adaptation gain of izz_6_hat */
     double m_7_hat; /* Estimate of the dynamic parameter `m_7` (â, eq. 76/86). */
-    double gamma_m_7; /* adaptation gain of m_7_hat */
     double hx_7_hat; /* Estimate of the dynamic parameter `hx_7` (â, eq. 76/86). */
-    double gamma_hx_7; /* adaptation gain of hx_7_hat */
     double hy_7_hat; /* Estimate of the dynamic parameter `hy_7` (â, eq. 76/86). */
-    double gamma_hy_7; /* adaptation gain of hy_7_hat */
     double hz_7_hat; /* Estimate of the dynamic parameter `hz_7` (â, eq. 76/86). */
-    double gamma_hz_7; /* adaptation gain of hz_7_hat */
     double ixx_7_hat; /* Estimate of the dynamic parameter `ixx_7` (â, eq. 76/86). */
-    double gamma_ixx_7; /* adaptation gain of ixx_7_hat */
     double ixy_7_hat; /* Estimate of the dynamic parameter `ixy_7` (â, eq. 76/86). */
-    double gamma_ixy_7; /* adaptation gain of ixy_7_hat */
     double iyy_7_hat; /* Estimate of the dynamic parameter `iyy_7` (â, eq. 76/86). */
-    double gamma_iyy_7; /* adaptation gain of iyy_7_hat */
     double ixz_7_hat; /* Estimate of the dynamic parameter `ixz_7` (â, eq. 76/86). */
-    double gamma_ixz_7; /* adaptation gain of ixz_7_hat */
     double iyz_7_hat; /* Estimate of the dynamic parameter `iyz_7` (â, eq. 76/86). */
-    double gamma_iyz_7; /* adaptation gain of iyz_7_hat */
     double izz_7_hat; /* Estimate of the dynamic parameter `izz_7` (â, eq. 76/86). */
-    double gamma_izz_7; /* adaptation gain of izz_7_hat */
     double fc1_hat; /* Estimate of the linear friction parameter `fc1` (α̂, eq. 95/97). */
-    double gamma_fc1; /* adaptation gain of fc1_hat */
     double fv1_hat; /* Estimate of the linear friction parameter `fv1` (α̂, eq. 95/97). */
-    double gamma_fv1; /* adaptation gain of fv1_hat */
     double fc2_hat; /* Estimate of the linear friction parameter `fc2` (α̂, eq. 95/97). */
-    double gamma_fc2; /* adaptation gain of fc2_hat */
     double fv2_hat; /* Estimate of the linear friction parameter `fv2` (α̂, eq. 95/97). */
-    double gamma_fv2; /* adaptation gain of fv2_hat */
     double fc3_hat; /* Estimate of the linear friction parameter `fc3` (α̂, eq. 95/97). */
-    double gamma_fc3; /* adaptation gain of fc3_hat */
     double fv3_hat; /* Estimate of the linear friction parameter `fv3` (α̂, eq. 95/97). */
-    double gamma_fv3; /* adaptation gain of fv3_hat */
     double fc4_hat; /* Estimate of the linear friction parameter `fc4` (α̂, eq. 95/97). */
-    double gamma_fc4; /* adaptation gain of fc4_hat */
     double fv4_hat; /* Estimate of the linear friction parameter `fv4` (α̂, eq. 95/97). */
-    double gamma_fv4; /* adaptation gain of fv4_hat */
     double fc5_hat; /* Estimate of the linear friction parameter `fc5` (α̂, eq. 95/97). */
-    double gamma_fc5; /* adaptation gain of fc5_hat */
     double fv5_hat; /* Estimate of the linear friction parameter `fv5` (α̂, eq. 95/97). */
-    double gamma_fv5; /* adaptation gain of fv5_hat */
     double fc6_hat; /* Estimate of the linear friction parameter `fc6` (α̂, eq. 95/97). */
-    double gamma_fc6; /* adaptation gain of fc6_hat */
     double fv6_hat; /* Estimate of the linear friction parameter `fv6` (α̂, eq. 95/97). */
-    double gamma_fv6; /* adaptation gain of fv6_hat */
     double fc7_hat; /* Estimate of the linear friction parameter `fc7` (α̂, eq. 95/97). */
-    double gamma_fc7; /* adaptation gain of fc7_hat */
     double fv7_hat; /* Estimate of the linear friction parameter `fv7` (α̂, eq. 95/97). */
+    double gamma_m_1; /* adaptation gain of m_1_hat */
+    double gamma_hx_1; /* adaptation gain of hx_1_hat */
+    double gamma_hy_1; /* adaptation gain of hy_1_hat */
+    double gamma_hz_1; /* adaptation gain of hz_1_hat */
+    double gamma_ixx_1; /* adaptation gain of ixx_1_hat */
+    double gamma_ixy_1; /* adaptation gain of ixy_1_hat */
+    double gamma_iyy_1; /* adaptation gain of iyy_1_hat */
+    double gamma_ixz_1; /* adaptation gain of ixz_1_hat */
+    double gamma_iyz_1; /* adaptation gain of iyz_1_hat */
+    double gamma_izz_1; /* adaptation gain of izz_1_hat */
+    double gamma_m_2; /* adaptation gain of m_2_hat */
+    double gamma_hx_2; /* adaptation gain of hx_2_hat */
+    double gamma_hy_2; /* adaptation gain of hy_2_hat */
+    double gamma_hz_2; /* adaptation gain of hz_2_hat */
+    double gamma_ixx_2; /* adaptation gain of ixx_2_hat */
+    double gamma_ixy_2; /* adaptation gain of ixy_2_hat */
+    double gamma_iyy_2; /* adaptation gain of iyy_2_hat */
+    double gamma_ixz_2; /* adaptation gain of ixz_2_hat */
+    double gamma_iyz_2; /* adaptation gain of iyz_2_hat */
+    double gamma_izz_2; /* adaptation gain of izz_2_hat */
+    double gamma_m_3; /* adaptation gain of m_3_hat */
+    double gamma_hx_3; /* adaptation gain of hx_3_hat */
+    double gamma_hy_3; /* adaptation gain of hy_3_hat */
+    double gamma_hz_3; /* adaptation gain of hz_3_hat */
+    double gamma_ixx_3; /* adaptation gain of ixx_3_hat */
+    double gamma_ixy_3; /* adaptation gain of ixy_3_hat */
+    double gamma_iyy_3; /* adaptation gain of iyy_3_hat */
+    double gamma_ixz_3; /* adaptation gain of ixz_3_hat */
+    double gamma_iyz_3; /* adaptation gain of iyz_3_hat */
+    double gamma_izz_3; /* adaptation gain of izz_3_hat */
+    double gamma_m_4; /* adaptation gain of m_4_hat */
+    double gamma_hx_4; /* adaptation gain of hx_4_hat */
+    double gamma_hy_4; /* adaptation gain of hy_4_hat */
+    double gamma_hz_4; /* adaptation gain of hz_4_hat */
+    double gamma_ixx_4; /* adaptation gain of ixx_4_hat */
+    double gamma_ixy_4; /* adaptation gain of ixy_4_hat */
+    double gamma_iyy_4; /* adaptation gain of iyy_4_hat */
+    double gamma_ixz_4; /* adaptation gain of ixz_4_hat */
+    double gamma_iyz_4; /* adaptation gain of iyz_4_hat */
+    double gamma_izz_4; /* adaptation gain of izz_4_hat */
+    double gamma_m_5; /* adaptation gain of m_5_hat */
+    double gamma_hx_5; /* adaptation gain of hx_5_hat */
+    double gamma_hy_5; /* adaptation gain of hy_5_hat */
+    double gamma_hz_5; /* adaptation gain of hz_5_hat */
+    double gamma_ixx_5; /* adaptation gain of ixx_5_hat */
+    double gamma_ixy_5; /* adaptation gain of ixy_5_hat */
+    double gamma_iyy_5; /* adaptation gain of iyy_5_hat */
+    double gamma_ixz_5; /* adaptation gain of ixz_5_hat */
+    double gamma_iyz_5; /* adaptation gain of iyz_5_hat */
+    double gamma_izz_5; /* adaptation gain of izz_5_hat */
+    double gamma_m_6; /* adaptation gain of m_6_hat */
+    double gamma_hx_6; /* adaptation gain of hx_6_hat */
+    double gamma_hy_6; /* adaptation gain of hy_6_hat */
+    double gamma_hz_6; /* adaptation gain of hz_6_hat */
+    double gamma_ixx_6; /* adaptation gain of ixx_6_hat */
+    double gamma_ixy_6; /* adaptation gain of ixy_6_hat */
+    double gamma_iyy_6; /* adaptation gain of iyy_6_hat */
+    double gamma_ixz_6; /* adaptation gain of ixz_6_hat */
+    double gamma_iyz_6; /* adaptation gain of iyz_6_hat */
+    double gamma_izz_6; /* adaptation gain of izz_6_hat */
+    double gamma_m_7; /* adaptation gain of m_7_hat */
+    double gamma_hx_7; /* adaptation gain of hx_7_hat */
+    double gamma_hy_7; /* adaptation gain of hy_7_hat */
+    double gamma_hz_7; /* adaptation gain of hz_7_hat */
+    double gamma_ixx_7; /* adaptation gain of ixx_7_hat */
+    double gamma_ixy_7; /* adaptation gain of ixy_7_hat */
+    double gamma_iyy_7; /* adaptation gain of iyy_7_hat */
+    double gamma_ixz_7; /* adaptation gain of ixz_7_hat */
+    double gamma_iyz_7; /* adaptation gain of iyz_7_hat */
+    double gamma_izz_7; /* adaptation gain of izz_7_hat */
+    double gamma_fc1; /* adaptation gain of fc1_hat */
+    double gamma_fv1; /* adaptation gain of fv1_hat */
+    double gamma_fc2; /* adaptation gain of fc2_hat */
+    double gamma_fv2; /* adaptation gain of fv2_hat */
+    double gamma_fc3; /* adaptation gain of fc3_hat */
+    double gamma_fv3; /* adaptation gain of fv3_hat */
+    double gamma_fc4; /* adaptation gain of fc4_hat */
+    double gamma_fv4; /* adaptation gain of fv4_hat */
+    double gamma_fc5; /* adaptation gain of fc5_hat */
+    double gamma_fv5; /* adaptation gain of fv5_hat */
+    double gamma_fc6; /* adaptation gain of fc6_hat */
+    double gamma_fv6; /* adaptation gain of fv6_hat */
+    double gamma_fc7; /* adaptation gain of fc7_hat */
     double gamma_fv7; /* adaptation gain of fv7_hat */
+    double tau_min[7]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[7]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[7]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Panda97;
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The estimates' names, in the order of `panda97_estimates` and `panda97_set_estimates`. */
+extern const char *const PANDA97_ESTIMATE_NAMES[84];
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+extern const double PANDA97_TRUTH[98];
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+extern const double PANDA97_LAMBDA[7];
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+extern const double PANDA97_KD[7];
+
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 void panda97_init(Panda97 *self);
 
 /* The torque tau of the law into tau[0 .. JOINTS), unguarded. */
@@ -271,8 +287,8 @@ void panda97_rates(const Panda97 *self, const double q[7], const double dq[7], c
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 void panda97_step(Panda97 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], double dt, double tau[7]);
 
 /* s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with. */
@@ -280,6 +296,27 @@ void panda97_sliding(const Panda97 *self, const double q[7], const double dq[7],
 
 /* V of the law for the true parameters theta[0 .. PARAMS). */
 double panda97_lyapunov(const Panda97 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], const double *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void panda97_estimates(const Panda97 *self, double *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void panda97_set_estimates(Panda97 *self, const double *in);
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+void panda97_inertia(const double q[7], const double *theta, double H[49]);
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+void panda97_bias(const double q[7], const double dq[7], const double *theta, double out[7]);
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+void panda97_gravity(const double q[7], const double *theta, double g[7]);
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+void panda97_friction(const double q[7], const double dq[7], const double *theta, double out[7]);
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+void panda97_desired(double t, double q[7], double dq[7], double ddq[7]);
 
 #ifdef __cplusplus
 }

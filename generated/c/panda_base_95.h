@@ -125,159 +125,178 @@ extern "C" {
 #define PANDA_BASE95_JOINTS 7
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: b_izz_1, b_hx_2, b_hy_2, b_ixx_2, b_ixy_2, b_ixz_2, b_iyz_2, b_izz_2, b_hx_3, b_hy_3, b_ixx_3, b_ixy_3, b_ixz_3, b_iyz_3, b_izz_3, b_hx_4, b_hy_4, b_ixx_4, b_ixy_4, b_ixz_4, b_iyz_4, b_izz_4, b_hx_5, b_hy_5, b_ixx_5, b_ixy_5, b_ixz_5, b_iyz_5, b_izz_5, b_hx_6, b_hy_6, b_ixx_6, b_ixy_6, b_ixz_6, b_iyz_6, b_izz_6, b_hx_7, b_hy_7, b_ixx_7, b_ixy_7, b_ixz_7, b_iyz_7, b_izz_7, fc1, fv1, fc2, fv2, fc3, fv3, fc4, fv4, fc5, fv5, fc6, fv6, fc7, fv7, d1, w1, d2, w2, d3, w3, d4, w4, d5, w5, d6, w6, d7, w7. */
 #define PANDA_BASE95_PARAMS 71
-/* Estimates, in the order of `panda_base95_rates`: b_izz_1_hat, b_hx_2_hat, b_hy_2_hat, b_ixx_2_hat, b_ixy_2_hat, b_ixz_2_hat, b_iyz_2_hat, b_izz_2_hat, b_hx_3_hat, b_hy_3_hat, b_ixx_3_hat, b_ixy_3_hat, b_ixz_3_hat, b_iyz_3_hat, b_izz_3_hat, b_hx_4_hat, b_hy_4_hat, b_ixx_4_hat, b_ixy_4_hat, b_ixz_4_hat, b_iyz_4_hat, b_izz_4_hat, b_hx_5_hat, b_hy_5_hat, b_ixx_5_hat, b_ixy_5_hat, b_ixz_5_hat, b_iyz_5_hat, b_izz_5_hat, b_hx_6_hat, b_hy_6_hat, b_ixx_6_hat, b_ixy_6_hat, b_ixz_6_hat, b_iyz_6_hat, b_izz_6_hat, b_hx_7_hat, b_hy_7_hat, b_ixx_7_hat, b_ixy_7_hat, b_ixz_7_hat, b_iyz_7_hat, b_izz_7_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, fc7_hat, fv7_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat, beta3_1_hat, beta3_2_hat, beta4_1_hat, beta4_2_hat, beta5_1_hat, beta5_2_hat, beta6_1_hat, beta6_2_hat, beta7_1_hat, beta7_2_hat. */
+/* Estimates, in the order of `panda_base95_rates` and `panda_base95_estimates`: b_izz_1_hat, b_hx_2_hat, b_hy_2_hat, b_ixx_2_hat, b_ixy_2_hat, b_ixz_2_hat, b_iyz_2_hat, b_izz_2_hat, b_hx_3_hat, b_hy_3_hat, b_ixx_3_hat, b_ixy_3_hat, b_ixz_3_hat, b_iyz_3_hat, b_izz_3_hat, b_hx_4_hat, b_hy_4_hat, b_ixx_4_hat, b_ixy_4_hat, b_ixz_4_hat, b_iyz_4_hat, b_izz_4_hat, b_hx_5_hat, b_hy_5_hat, b_ixx_5_hat, b_ixy_5_hat, b_ixz_5_hat, b_iyz_5_hat, b_izz_5_hat, b_hx_6_hat, b_hy_6_hat, b_ixx_6_hat, b_ixy_6_hat, b_ixz_6_hat, b_iyz_6_hat, b_izz_6_hat, b_hx_7_hat, b_hy_7_hat, b_ixx_7_hat, b_ixy_7_hat, b_ixz_7_hat, b_iyz_7_hat, b_izz_7_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, fc7_hat, fv7_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat, beta3_1_hat, beta3_2_hat, beta4_1_hat, beta4_2_hat, beta5_1_hat, beta5_2_hat, beta6_1_hat, beta6_2_hat, beta7_1_hat, beta7_2_hat. */
 #define PANDA_BASE95_ESTIMATES 71
+/* How many estimates `panda_base95_estimates` reads and `panda_base95_set_estimates` writes. */
+#define PANDA_BASE95_ESTIMATE_COUNT 71
 
 /* The controller's state: `panda_base95_init` sets the spec's values. */
 typedef struct {
     double b_izz_1_hat; /* Estimate of the dynamic parameter `b_izz_1` (â, eq. 76/86). */
-    double gamma_b_izz_1; /* adaptation gain of b_izz_1_hat */
     double b_hx_2_hat; /* Estimate of the dynamic parameter `b_hx_2` (â, eq. 76/86). */
-    double gamma_b_hx_2; /* adaptation gain of b_hx_2_hat */
     double b_hy_2_hat; /* Estimate of the dynamic parameter `b_hy_2` (â, eq. 76/86). */
-    double gamma_b_hy_2; /* adaptation gain of b_hy_2_hat */
     double b_ixx_2_hat; /* Estimate of the dynamic parameter `b_ixx_2` (â, eq. 76/86). */
-    double gamma_b_ixx_2; /* adaptation gain of b_ixx_2_hat */
     double b_ixy_2_hat; /* Estimate of the dynamic parameter `b_ixy_2` (â, eq. 76/86). */
-    double gamma_b_ixy_2; /* adaptation gain of b_ixy_2_hat */
     double b_ixz_2_hat; /* Estimate of the dynamic parameter `b_ixz_2` (â, eq. 76/86). */
-    double gamma_b_ixz_2; /* adaptation gain of b_ixz_2_hat */
     double b_iyz_2_hat; /* Estimate of the dynamic parameter `b_iyz_2` (â, eq. 76/86). */
-    double gamma_b_iyz_2; /* adaptation gain of b_iyz_2_hat */
     double b_izz_2_hat; /* Estimate of the dynamic parameter `b_izz_2` (â, eq. 76/86). */
-    double gamma_b_izz_2; /* adaptation gain of b_izz_2_hat */
     double b_hx_3_hat; /* Estimate of the dynamic parameter `b_hx_3` (â, eq. 76/86). */
-    double gamma_b_hx_3; /* adaptation gain of b_hx_3_hat */
     double b_hy_3_hat; /* Estimate of the dynamic parameter `b_hy_3` (â, eq. 76/86). */
-    double gamma_b_hy_3; /* adaptation gain of b_hy_3_hat */
     double b_ixx_3_hat; /* Estimate of the dynamic parameter `b_ixx_3` (â, eq. 76/86). */
-    double gamma_b_ixx_3; /* adaptation gain of b_ixx_3_hat */
     double b_ixy_3_hat; /* Estimate of the dynamic parameter `b_ixy_3` (â, eq. 76/86). */
-    double gamma_b_ixy_3; /* adaptation gain of b_ixy_3_hat */
     double b_ixz_3_hat; /* Estimate of the dynamic parameter `b_ixz_3` (â, eq. 76/86). */
-    double gamma_b_ixz_3; /* adaptation gain of b_ixz_3_hat */
     double b_iyz_3_hat; /* Estimate of the dynamic parameter `b_iyz_3` (â, eq. 76/86). */
-    double gamma_b_iyz_3; /* adaptation gain of b_iyz_3_hat */
     double b_izz_3_hat; /* Estimate of the dynamic parameter `b_izz_3` (â, eq. 76/86). */
-    double gamma_b_izz_3; /* adaptation gain of b_izz_3_hat */
     double b_hx_4_hat; /* Estimate of the dynamic parameter `b_hx_4` (â, eq. 76/86). */
-    double gamma_b_hx_4; /* adaptation gain of b_hx_4_hat */
     double b_hy_4_hat; /* Estimate of the dynamic parameter `b_hy_4` (â, eq. 76/86). */
-    double gamma_b_hy_4; /* adaptation gain of b_hy_4_hat */
     double b_ixx_4_hat; /* Estimate of the dynamic parameter `b_ixx_4` (â, eq. 76/86). */
-    double gamma_b_ixx_4; /* adaptation gain of b_ixx_4_hat */
     double b_ixy_4_hat; /* Estimate of the dynamic parameter `b_ixy_4` (â, eq. 76/86). */
-    double gamma_b_ixy_4; /* adaptation gain of b_ixy_4_hat */
     double b_ixz_4_hat; /* Estimate of the dynamic parameter `b_ixz_4` (â, eq. 76/86). */
-    double gamma_b_ixz_4; /* adaptation gain of b_ixz_4_hat */
     double b_iyz_4_hat; /* Estimate of the dynamic parameter `b_iyz_4` (â, eq. 76/86). */
-    double gamma_b_iyz_4; /* adaptation gain of b_iyz_4_hat */
     double b_izz_4_hat; /* Estimate of the dynamic parameter `b_izz_4` (â, eq. 76/86). */
-    double gamma_b_izz_4; /* adaptation gain of b_izz_4_hat */
     double b_hx_5_hat; /* Estimate of the dynamic parameter `b_hx_5` (â, eq. 76/86). */
-    double gamma_b_hx_5; /* adaptation gain of b_hx_5_hat */
     double b_hy_5_hat; /* Estimate of the dynamic parameter `b_hy_5` (â, eq. 76/86). */
-    double gamma_b_hy_5; /* adaptation gain of b_hy_5_hat */
     double b_ixx_5_hat; /* Estimate of the dynamic parameter `b_ixx_5` (â, eq. 76/86). */
-    double gamma_b_ixx_5; /* adaptation gain of b_ixx_5_hat */
     double b_ixy_5_hat; /* Estimate of the dynamic parameter `b_ixy_5` (â, eq. 76/86). */
-    double gamma_b_ixy_5; /* adaptation gain of b_ixy_5_hat */
     double b_ixz_5_hat; /* Estimate of the dynamic parameter `b_ixz_5` (â, eq. 76/86). */
-    double gamma_b_ixz_5; /* adaptation gain of b_ixz_5_hat */
     double b_iyz_5_hat; /* Estimate of the dynamic parameter `b_iyz_5` (â, eq. 76/86). */
-    double gamma_b_iyz_5; /* adaptation gain of b_iyz_5_hat */
     double b_izz_5_hat; /* Estimate of the dynamic parameter `b_izz_5` (â, eq. 76/86). */
-    double gamma_b_izz_5; /* adaptation gain of b_izz_5_hat */
     double b_hx_6_hat; /* Estimate of the dynamic parameter `b_hx_6` (â, eq. 76/86). */
-    double gamma_b_hx_6; /* adaptation gain of b_hx_6_hat */
     double b_hy_6_hat; /* Estimate of the dynamic parameter `b_hy_6` (â, eq. 76/86). */
-    double gamma_b_hy_6; /* adaptation gain of b_hy_6_hat */
     double b_ixx_6_hat; /* Estimate of the dynamic parameter `b_ixx_6` (â, eq. 76/86). */
-    double gamma_b_ixx_6; /* adaptation gain of b_ixx_6_hat */
     double b_ixy_6_hat; /* Estimate of the dynamic parameter `b_ixy_6` (â, eq. 76/86). */
-    double gamma_b_ixy_6; /* adaptation gain of b_ixy_6_hat */
     double b_ixz_6_hat; /* Estimate of the dynamic parameter `b_ixz_6` (â, eq. 76/86). */
-    double gamma_b_ixz_6; /* adaptation gain of b_ixz_6_hat */
     double b_iyz_6_hat; /* Estimate of the dynamic parameter `b_iyz_6` (â, eq. 76/86). */
-    double gamma_b_iyz_6; /* adaptation gain of b_iyz_6_hat */
     double b_izz_6_hat; /* Estimate of the dynamic parameter `b_izz_6` (â, eq. 76/86). */
-    double gamma_b_izz_6; /* adaptation gain of b_izz_6_hat */
     double b_hx_7_hat; /* Estimate of the dynamic parameter `b_hx_7` (â, eq. 76/86). */
-    double gamma_b_hx_7; /* adaptation gain of b_hx_7_hat */
     double b_hy_7_hat; /* Estimate of the dynamic parameter `b_hy_7` (â, eq. 76/86). */
-    double gamma_b_hy_7; /* adaptation gain of b_hy_7_hat */
     double b_ixx_7_hat; /* Estimate of the dynamic parameter `b_ixx_7` (â, eq. 76/86). */
-    double gamma_b_ixx_7; /* adaptation gain of b_ixx_7_hat */
     double b_ixy_7_hat; /* Estimate of the dynamic parameter `b_ixy_7` (â, eq. 76/86). */
-    double gamma_b_ixy_7; /* adaptation gain of b_ixy_7_hat */
     double b_ixz_7_hat; /* Estimate of the dynamic parameter `b_ixz_7` (â, eq. 76/86). */
-    double gamma_b_ixz_7; /* adaptation gain of b_ixz_7_hat */
     double b_iyz_7_hat; /* Estimate of the dynamic parameter `b_iyz_7` (â, eq. 76/86). */
-    double gamma_b_iyz_7; /* adaptation gain of b_iyz_7_hat */
     double b_izz_7_hat; /* Estimate of the dynamic parameter `b_izz_7` (â, eq. 76/86). */
-    double gamma_b_izz_7; /* adaptation gain of b_izz_7_hat */
     double fc1_hat; /* Estimate of the linear friction parameter `fc1` (α̂, eq. 95/97). */
-    double gamma_fc1; /* adaptation gain of fc1_hat */
     double fv1_hat; /* Estimate of the linear friction parameter `fv1` (α̂, eq. 95/97). */
-    double gamma_fv1; /* adaptation gain of fv1_hat */
     double fc2_hat; /* Estimate of the linear friction parameter `fc2` (α̂, eq. 95/97). */
-    double gamma_fc2; /* adaptation gain of fc2_hat */
     double fv2_hat; /* Estimate of the linear friction parameter `fv2` (α̂, eq. 95/97). */
-    double gamma_fv2; /* adaptation gain of fv2_hat */
     double fc3_hat; /* Estimate of the linear friction parameter `fc3` (α̂, eq. 95/97). */
-    double gamma_fc3; /* adaptation gain of fc3_hat */
     double fv3_hat; /* Estimate of the linear friction parameter `fv3` (α̂, eq. 95/97). */
-    double gamma_fv3; /* adaptation gain of fv3_hat */
     double fc4_hat; /* Estimate of the linear friction parameter `fc4` (α̂, eq. 95/97). */
-    double gamma_fc4; /* adaptation gain of fc4_hat */
     double fv4_hat; /* Estimate of the linear friction parameter `fv4` (α̂, eq. 95/97). */
-    double gamma_fv4; /* adaptation gain of fv4_hat */
     double fc5_hat; /* Estimate of the linear friction parameter `fc5` (α̂, eq. 95/97). */
-    double gamma_fc5; /* adaptation gain of fc5_hat */
     double fv5_hat; /* Estimate of the linear friction parameter `fv5` (α̂, eq. 95/97). */
-    double gamma_fv5; /* adaptation gain of fv5_hat */
     double fc6_hat; /* Estimate of the linear friction parameter `fc6` (α̂, eq. 95/97). */
-    double gamma_fc6; /* adaptation gain of fc6_hat */
     double fv6_hat; /* Estimate of the linear friction parameter `fv6` (α̂, eq. 95/97). */
-    double gamma_fv6; /* adaptation gain of fv6_hat */
     double fc7_hat; /* Estimate of the linear friction parameter `fc7` (α̂, eq. 95/97). */
-    double gamma_fc7; /* adaptation gain of fc7_hat */
     double fv7_hat; /* Estimate of the linear friction parameter `fv7` (α̂, eq. 95/97). */
-    double gamma_fv7; /* adaptation gain of fv7_hat */
     double beta1_1_hat; /* Estimate of β_11 (eq. 70, 76/86). */
-    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
     double beta1_2_hat; /* Estimate of β_12 (eq. 70, 76/86). */
-    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
     double beta2_1_hat; /* Estimate of β_21 (eq. 70, 76/86). */
-    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
     double beta2_2_hat; /* Estimate of β_22 (eq. 70, 76/86). */
-    double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
     double beta3_1_hat; /* Estimate of β_31 (eq. 70, 76/86). */
-    double gamma_beta3_1; /* adaptation gain of beta3_1_hat */
     double beta3_2_hat; /* Estimate of β_32 (eq. 70, 76/86). */
-    double gamma_beta3_2; /* adaptation gain of beta3_2_hat */
     double beta4_1_hat; /* Estimate of β_41 (eq. 70, 76/86). */
-    double gamma_beta4_1; /* adaptation gain of beta4_1_hat */
     double beta4_2_hat; /* Estimate of β_42 (eq. 70, 76/86). */
-    double gamma_beta4_2; /* adaptation gain of beta4_2_hat */
     double beta5_1_hat; /* Estimate of β_51 (eq. 70, 76/86). */
-    double gamma_beta5_1; /* adaptation gain of beta5_1_hat */
     double beta5_2_hat; /* Estimate of β_52 (eq. 70, 76/86). */
-    double gamma_beta5_2; /* adaptation gain of beta5_2_hat */
     double beta6_1_hat; /* Estimate of β_61 (eq. 70, 76/86). */
-    double gamma_beta6_1; /* adaptation gain of beta6_1_hat */
     double beta6_2_hat; /* Estimate of β_62 (eq. 70, 76/86). */
-    double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
     double beta7_1_hat; /* Estimate of β_71 (eq. 70, 76/86). */
-    double gamma_beta7_1; /* adaptation gain of beta7_1_hat */
     double beta7_2_hat; /* Estimate of β_72 (eq. 70, 76/86). */
+    double gamma_b_izz_1; /* adaptation gain of b_izz_1_hat */
+    double gamma_b_hx_2; /* adaptation gain of b_hx_2_hat */
+    double gamma_b_hy_2; /* adaptation gain of b_hy_2_hat */
+    double gamma_b_ixx_2; /* adaptation gain of b_ixx_2_hat */
+    double gamma_b_ixy_2; /* adaptation gain of b_ixy_2_hat */
+    double gamma_b_ixz_2; /* adaptation gain of b_ixz_2_hat */
+    double gamma_b_iyz_2; /* adaptation gain of b_iyz_2_hat */
+    double gamma_b_izz_2; /* adaptation gain of b_izz_2_hat */
+    double gamma_b_hx_3; /* adaptation gain of b_hx_3_hat */
+    double gamma_b_hy_3; /* adaptation gain of b_hy_3_hat */
+    double gamma_b_ixx_3; /* adaptation gain of b_ixx_3_hat */
+    double gamma_b_ixy_3; /* adaptation gain of b_ixy_3_hat */
+    double gamma_b_ixz_3; /* adaptation gain of b_ixz_3_hat */
+    double gamma_b_iyz_3; /* adaptation gain of b_iyz_3_hat */
+    double gamma_b_izz_3; /* adaptation gain of b_izz_3_hat */
+    double gamma_b_hx_4; /* adaptation gain of b_hx_4_hat */
+    double gamma_b_hy_4; /* adaptation gain of b_hy_4_hat */
+    double gamma_b_ixx_4; /* adaptation gain of b_ixx_4_hat */
+    double gamma_b_ixy_4; /* adaptation gain of b_ixy_4_hat */
+    double gamma_b_ixz_4; /* adaptation gain of b_ixz_4_hat */
+    double gamma_b_iyz_4; /* adaptation gain of b_iyz_4_hat */
+    double gamma_b_izz_4; /* adaptation gain of b_izz_4_hat */
+    double gamma_b_hx_5; /* adaptation gain of b_hx_5_hat */
+    double gamma_b_hy_5; /* adaptation gain of b_hy_5_hat */
+    double gamma_b_ixx_5; /* adaptation gain of b_ixx_5_hat */
+    double gamma_b_ixy_5; /* adaptation gain of b_ixy_5_hat */
+    double gamma_b_ixz_5; /* adaptation gain of b_ixz_5_hat */
+    double gamma_b_iyz_5; /* adaptation gain of b_iyz_5_hat */
+    double gamma_b_izz_5; /* adaptation gain of b_izz_5_hat */
+    double gamma_b_hx_6; /* adaptation gain of b_hx_6_hat */
+    double gamma_b_hy_6; /* adaptation gain of b_hy_6_hat */
+    double gamma_b_ixx_6; /* adaptation gain of b_ixx_6_hat */
+    double gamma_b_ixy_6; /* adaptation gain of b_ixy_6_hat */
+    double gamma_b_ixz_6; /* adaptation gain of b_ixz_6_hat */
+    double gamma_b_iyz_6; /* adaptation gain of b_iyz_6_hat */
+    double gamma_b_izz_6; /* adaptation gain of b_izz_6_hat */
+    double gamma_b_hx_7; /* adaptation gain of b_hx_7_hat */
+    double gamma_b_hy_7; /* adaptation gain of b_hy_7_hat */
+    double gamma_b_ixx_7; /* adaptation gain of b_ixx_7_hat */
+    double gamma_b_ixy_7; /* adaptation gain of b_ixy_7_hat */
+    double gamma_b_ixz_7; /* adaptation gain of b_ixz_7_hat */
+    double gamma_b_iyz_7; /* adaptation gain of b_iyz_7_hat */
+    double gamma_b_izz_7; /* adaptation gain of b_izz_7_hat */
+    double gamma_fc1; /* adaptation gain of fc1_hat */
+    double gamma_fv1; /* adaptation gain of fv1_hat */
+    double gamma_fc2; /* adaptation gain of fc2_hat */
+    double gamma_fv2; /* adaptation gain of fv2_hat */
+    double gamma_fc3; /* adaptation gain of fc3_hat */
+    double gamma_fv3; /* adaptation gain of fv3_hat */
+    double gamma_fc4; /* adaptation gain of fc4_hat */
+    double gamma_fv4; /* adaptation gain of fv4_hat */
+    double gamma_fc5; /* adaptation gain of fc5_hat */
+    double gamma_fv5; /* adaptation gain of fv5_hat */
+    double gamma_fc6; /* adaptation gain of fc6_hat */
+    double gamma_fv6; /* adaptation gain of fv6_hat */
+    double gamma_fc7; /* adaptation gain of fc7_hat */
+    double gamma_fv7; /* adaptation gain of fv7_hat */
+    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
+    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
+    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
+    double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
+    double gamma_beta3_1; /* adaptation gain of beta3_1_hat */
+    double gamma_beta3_2; /* adaptation gain of beta3_2_hat */
+    double gamma_beta4_1; /* adaptation gain of beta4_1_hat */
+    double gamma_beta4_2; /* adaptation gain of beta4_2_hat */
+    double gamma_beta5_1; /* adaptation gain of beta5_1_hat */
+    double gamma_beta5_2; /* adaptation gain of beta5_2_hat */
+    double gamma_beta6_1; /* adaptation gain of beta6_1_hat */
+    double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
+    double gamma_beta7_1; /* adaptation gain of beta7_1_hat */
     double gamma_beta7_2; /* adaptation gain of beta7_2_hat */
+    double tau_min[7]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[7]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[7]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } PandaBase95;
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The estimates' names, in the order of `panda_base95_estimates` and `panda_base95_set_estimates`. */
+extern const char *const PANDA_BASE95_ESTIMATE_NAMES[71];
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+extern const double PANDA_BASE95_TRUTH[71];
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+extern const double PANDA_BASE95_LAMBDA[7];
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+extern const double PANDA_BASE95_KD[7];
+
+/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
+extern const double PANDA_BASE95_EPS[7];
+
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 void panda_base95_init(PandaBase95 *self);
 
 /* The torque tau of the law into tau[0 .. JOINTS), unguarded. */
@@ -289,8 +308,8 @@ void panda_base95_rates(const PandaBase95 *self, const double q[7], const double
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 void panda_base95_step(PandaBase95 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], double dt, double tau[7]);
 
 /* s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with. */
@@ -298,6 +317,27 @@ void panda_base95_sliding(const PandaBase95 *self, const double q[7], const doub
 
 /* V of the law for the true parameters theta[0 .. PARAMS). */
 double panda_base95_lyapunov(const PandaBase95 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], const double *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void panda_base95_estimates(const PandaBase95 *self, double *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void panda_base95_set_estimates(PandaBase95 *self, const double *in);
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+void panda_base95_inertia(const double q[7], const double *theta, double H[49]);
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+void panda_base95_bias(const double q[7], const double dq[7], const double *theta, double out[7]);
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+void panda_base95_gravity(const double q[7], const double *theta, double g[7]);
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+void panda_base95_friction(const double q[7], const double dq[7], const double *theta, double out[7]);
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+void panda_base95_desired(double t, double q[7], double dq[7], double ddq[7]);
 
 #ifdef __cplusplus
 }

@@ -45,6 +45,12 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const STRIBECK_SHAFT_SIGN_ESTIMATE_NAMES[3] = {
+    "fv_hat",
+    "stribeck_alpha_hat",
+    "stribeck_theta_hat",
+};
+
 void stribeck_shaft_sign_init(StribeckShaftSign *self)
 {
     self->fv_hat = 0.0;
@@ -53,6 +59,8 @@ void stribeck_shaft_sign_init(StribeckShaftSign *self)
     self->gamma_stribeck_alpha = 1.0;
     self->stribeck_theta_hat = 0.0;
     self->gamma_stribeck_theta = 1.0;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -86,9 +94,10 @@ double stribeck_shaft_sign_step(StribeckShaftSign *self, double v, double e, dou
     const double abs_e_bar = fabs(e);
     double u = v * self->fv_hat + (-e - v) - sigma * (t1 * self->stribeck_alpha_hat + self->stribeck_theta_hat);
     double next[3];
-    next[0] = self->fv_hat + dt * (-self->gamma_fv * (e * v));
-    next[1] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
-    next[2] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->fv_hat : self->fv_hat + dt * (-self->gamma_fv * (e * v));
+    next[1] = clipped ? self->stribeck_alpha_hat : self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
+    next[2] = clipped ? self->stribeck_theta_hat : self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 3; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -119,4 +128,18 @@ double stribeck_shaft_sign_lyapunov(const StribeckShaftSign *self, double e, con
     const double t3 = t2 * t2 - self->stribeck_alpha_hat;
     const double t4 = t2 - self->stribeck_theta_hat;
     return t4 * t4 / (2.0 * self->gamma_stribeck_theta) + (t3 * t3 / (2.0 * self->gamma_stribeck_alpha) + (t1 * t1 / (2.0 * self->gamma_fv) + 0.5 * (e * e)));
+}
+
+void stribeck_shaft_sign_estimates(const StribeckShaftSign *self, double *out)
+{
+    out[0] = self->fv_hat;
+    out[1] = self->stribeck_alpha_hat;
+    out[2] = self->stribeck_theta_hat;
+}
+
+void stribeck_shaft_sign_set_estimates(StribeckShaftSign *self, const double *in)
+{
+    self->fv_hat = in[0];
+    self->stribeck_alpha_hat = in[1];
+    self->stribeck_theta_hat = in[2];
 }

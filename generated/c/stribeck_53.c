@@ -45,6 +45,12 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const STRIBECK_SHAFT_ESTIMATE_NAMES[3] = {
+    "fv_hat",
+    "stribeck_alpha_hat",
+    "stribeck_theta_hat",
+};
+
 void stribeck_shaft_init(StribeckShaft *self)
 {
     self->fv_hat = 0.0;
@@ -54,6 +60,8 @@ void stribeck_shaft_init(StribeckShaft *self)
     self->stribeck_theta_hat = 0.0;
     self->gamma_stribeck_theta = 1.0;
     self->eps = 0.05;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -90,9 +98,10 @@ double stribeck_shaft_step(StribeckShaft *self, double v, double e, double dt)
     const double abs_e_bar = fabs(e_bar);
     double u = v * self->fv_hat + (-e - v) - sigma * (t1 * self->stribeck_alpha_hat + self->stribeck_theta_hat);
     double next[3];
-    next[0] = self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
-    next[1] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
-    next[2] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->fv_hat : self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
+    next[1] = clipped ? self->stribeck_alpha_hat : self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
+    next[2] = clipped ? self->stribeck_theta_hat : self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 3; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -125,4 +134,33 @@ double stribeck_shaft_lyapunov(const StribeckShaft *self, double e, const double
     const double t3 = t2 * t2 - self->stribeck_alpha_hat;
     const double t4 = t2 - self->stribeck_theta_hat;
     return t4 * t4 / (2.0 * self->gamma_stribeck_theta) + (t3 * t3 / (2.0 * self->gamma_stribeck_alpha) + (t1 * t1 / (2.0 * self->gamma_fv) + 0.5 * (e_bar * e_bar)));
+}
+
+void stribeck_shaft_estimates(const StribeckShaft *self, double *out)
+{
+    out[0] = self->fv_hat;
+    out[1] = self->stribeck_alpha_hat;
+    out[2] = self->stribeck_theta_hat;
+}
+
+void stribeck_shaft_set_estimates(StribeckShaft *self, const double *in)
+{
+    self->fv_hat = in[0];
+    self->stribeck_alpha_hat = in[1];
+    self->stribeck_theta_hat = in[2];
+}
+
+void stribeck_shaft_signals(const double lac_x[2], double t, double out[1])
+{
+    const double xd = lac_x[1];
+    (void)t;
+    out[0] = xd;
+}
+
+double stribeck_shaft_error(const double lac_x[2], double t)
+{
+    const double x = lac_x[0];
+    const double xd = lac_x[1];
+    (void)t;
+    return xd + x;
 }

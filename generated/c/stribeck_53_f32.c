@@ -45,6 +45,12 @@ static inline float lac_limitf(float x, float limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const STRIBECK_SHAFT_F32_ESTIMATE_NAMES[3] = {
+    "fv_hat",
+    "stribeck_alpha_hat",
+    "stribeck_theta_hat",
+};
+
 void stribeck_shaft_f32_init(StribeckShaftF32 *self)
 {
     self->fv_hat = 0.0f;
@@ -54,6 +60,8 @@ void stribeck_shaft_f32_init(StribeckShaftF32 *self)
     self->stribeck_theta_hat = 0.0f;
     self->gamma_stribeck_theta = 1.0f;
     self->eps = 0.05f;
+    self->u_min = -HUGE_VALF;
+    self->u_max = HUGE_VALF;
     self->limit = FLT_MAX;
     self->u_held = 0.0f;
     self->rejected = 0;
@@ -90,9 +98,10 @@ float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt
     const float abs_e_bar = fabsf(e_bar);
     float u = v * self->fv_hat + (-e - v) - sigma * (t1 * self->stribeck_alpha_hat + self->stribeck_theta_hat);
     float next[3];
-    next[0] = self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
-    next[1] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
-    next[2] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
+    const int clipped = lac_clipf(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->fv_hat : self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
+    next[1] = clipped ? self->stribeck_alpha_hat : self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
+    next[2] = clipped ? self->stribeck_theta_hat : self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
     uint64_t bad = lac_nonfinitef(u);
     for (int k = 0; k < 3; k++) {
         bad |= lac_nonfinitef(next[k]);
@@ -125,4 +134,18 @@ float stribeck_shaft_f32_lyapunov(const StribeckShaftF32 *self, float e, const f
     const float t3 = t2 * t2 - self->stribeck_alpha_hat;
     const float t4 = t2 - self->stribeck_theta_hat;
     return t4 * t4 / (2.0f * self->gamma_stribeck_theta) + (t3 * t3 / (2.0f * self->gamma_stribeck_alpha) + (t1 * t1 / (2.0f * self->gamma_fv) + 0.5f * (e_bar * e_bar)));
+}
+
+void stribeck_shaft_f32_estimates(const StribeckShaftF32 *self, float *out)
+{
+    out[0] = self->fv_hat;
+    out[1] = self->stribeck_alpha_hat;
+    out[2] = self->stribeck_theta_hat;
+}
+
+void stribeck_shaft_f32_set_estimates(StribeckShaftF32 *self, const float *in)
+{
+    self->fv_hat = in[0];
+    self->stribeck_alpha_hat = in[1];
+    self->stribeck_theta_hat = in[2];
 }

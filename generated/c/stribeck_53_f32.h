@@ -43,24 +43,31 @@ extern "C" {
 #define STRIBECK_SHAFT_F32_SIGNALS 1
 /* Parameters θ, in the order of `theta` arguments: fc, fs, fv, w. */
 #define STRIBECK_SHAFT_F32_PARAMS 4
-/* Estimates, in the order of `stribeck_shaft_f32_rates`: fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
+/* Estimates, in the order of `stribeck_shaft_f32_rates` and `stribeck_shaft_f32_estimates`: fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
 #define STRIBECK_SHAFT_F32_ESTIMATES 3
+/* How many estimates `stribeck_shaft_f32_estimates` reads and `stribeck_shaft_f32_set_estimates` writes. */
+#define STRIBECK_SHAFT_F32_ESTIMATE_COUNT 3
 
 /* The controller's state: `stribeck_shaft_f32_init` sets the spec's values. */
 typedef struct {
     float fv_hat; /* Estimate of `fv` in the linear term θᵀφ (gradient law). */
-    float gamma_fv; /* adaptation gain of fv_hat */
     float stribeck_alpha_hat; /* Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44). */
-    float gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     float stribeck_theta_hat; /* Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45). */
+    float gamma_fv; /* adaptation gain of fv_hat */
+    float gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     float gamma_stribeck_theta; /* adaptation gain of stribeck_theta_hat */
     float eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
+    float u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    float u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     float limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     float u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaftF32;
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The estimates' names, in the order of `stribeck_shaft_f32_estimates` and `stribeck_shaft_f32_set_estimates`. */
+extern const char *const STRIBECK_SHAFT_F32_ESTIMATE_NAMES[3];
+
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 void stribeck_shaft_f32_init(StribeckShaftF32 *self);
 
 /* The control law u(x, e, θ̂), unguarded: NaN or infinite where the law is. */
@@ -71,13 +78,19 @@ void stribeck_shaft_f32_rates(const StribeckShaftF32 *self, float v, float e, fl
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt);
 
 /* V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS). */
 float stribeck_shaft_f32_lyapunov(const StribeckShaftF32 *self, float e, const float *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void stribeck_shaft_f32_estimates(const StribeckShaftF32 *self, float *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void stribeck_shaft_f32_set_estimates(StribeckShaftF32 *self, const float *in);
 
 #ifdef __cplusplus
 }

@@ -45,6 +45,12 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const STRIBECK_SHAFT_ESTIMATE_NAMES[3] = {
+    "fv_hat",
+    "stribeck_alpha_hat",
+    "stribeck_theta_hat",
+};
+
 void stribeck_shaft_init(StribeckShaft *self)
 {
     self->fv_hat = 0.0;
@@ -124,4 +130,33 @@ double stribeck_shaft_lyapunov(const StribeckShaft *self, double e, const double
     const double t3 = t2 * t2 - self->stribeck_alpha_hat;
     const double t4 = t2 - self->stribeck_theta_hat;
     return t4 * t4 / (2.0 * STRIBECK_SHAFT_GAMMA_STRIBECK_THETA) + (t3 * t3 / (2.0 * STRIBECK_SHAFT_GAMMA_STRIBECK_ALPHA) + (t1 * t1 / (2.0 * STRIBECK_SHAFT_GAMMA_FV) + 0.5 * (e_bar * e_bar)));
+}
+
+void stribeck_shaft_estimates(const StribeckShaft *self, double *out)
+{
+    out[0] = self->fv_hat;
+    out[1] = self->stribeck_alpha_hat;
+    out[2] = self->stribeck_theta_hat;
+}
+
+void stribeck_shaft_set_estimates(StribeckShaft *self, const double *in)
+{
+    self->fv_hat = in[0];
+    self->stribeck_alpha_hat = in[1];
+    self->stribeck_theta_hat = in[2];
+}
+
+void stribeck_shaft_signals(const double lac_x[2], double t, double out[1])
+{
+    const double xd = lac_x[1];
+    (void)t;
+    out[0] = xd;
+}
+
+double stribeck_shaft_error(const double lac_x[2], double t)
+{
+    const double x = lac_x[0];
+    const double xd = lac_x[1];
+    (void)t;
+    return xd + x;
 }

@@ -50,8 +50,10 @@ extern "C" {
 #define STRIBECK_SHAFT_SIGNALS 1
 /* Parameters θ, in the order of `theta` arguments: fc, fs, fv, w. */
 #define STRIBECK_SHAFT_PARAMS 4
-/* Estimates, in the order of `stribeck_shaft_rates`: fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
+/* Estimates, in the order of `stribeck_shaft_rates` and `stribeck_shaft_estimates`: fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
 #define STRIBECK_SHAFT_ESTIMATES 3
+/* How many estimates `stribeck_shaft_estimates` reads and `stribeck_shaft_set_estimates` writes. */
+#define STRIBECK_SHAFT_ESTIMATE_COUNT 3
 
 /* Adaptation gain of fv_hat, fixed at generation (fixed tuning). */
 #define STRIBECK_SHAFT_GAMMA_FV (1.0)
@@ -73,7 +75,14 @@ typedef struct {
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaft;
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The plant block's states, in the order `stribeck_shaft_signals` and `stribeck_shaft_error` take them:
+ * x, xd. */
+#define STRIBECK_SHAFT_STATES 2
+
+/* The estimates' names, in the order of `stribeck_shaft_estimates` and `stribeck_shaft_set_estimates`. */
+extern const char *const STRIBECK_SHAFT_ESTIMATE_NAMES[3];
+
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 void stribeck_shaft_init(StribeckShaft *self);
 
 /* The control law u(x, e, θ̂), unguarded: NaN or infinite where the law is. */
@@ -84,13 +93,25 @@ void stribeck_shaft_rates(const StribeckShaft *self, double v, double e, double 
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 double stribeck_shaft_step(StribeckShaft *self, double v, double e, double dt);
 
 /* V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS). */
 double stribeck_shaft_lyapunov(const StribeckShaft *self, double e, const double *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void stribeck_shaft_estimates(const StribeckShaft *self, double *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void stribeck_shaft_set_estimates(StribeckShaft *self, const double *in);
+
+/* The controller's signals from the plant's states x at time t into out[0 .. SIGNALS): the spec's `signal` lines. */
+void stribeck_shaft_signals(const double lac_x[2], double t, double out[1]);
+
+/* The error e from the plant's states x at time t: the spec's `error =` line. */
+double stribeck_shaft_error(const double lac_x[2], double t);
 
 #ifdef __cplusplus
 }

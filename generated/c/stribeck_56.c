@@ -45,6 +45,13 @@ static inline double lac_limit(double x, double limit)
     return x > limit ? limit : (x < -limit ? -limit : x);
 }
 
+const char *const STRIBECK_SHAFT_COULOMB_ESTIMATE_NAMES[4] = {
+    "coulomb_hat",
+    "fv_hat",
+    "stribeck_alpha_hat",
+    "stribeck_theta_hat",
+};
+
 void stribeck_shaft_coulomb_init(StribeckShaftCoulomb *self)
 {
     self->coulomb_hat = 0.0;
@@ -56,6 +63,8 @@ void stribeck_shaft_coulomb_init(StribeckShaftCoulomb *self)
     self->stribeck_theta_hat = 0.0;
     self->gamma_stribeck_theta = 1.0;
     self->eps = 0.05;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -93,10 +102,11 @@ double stribeck_shaft_coulomb_step(StribeckShaftCoulomb *self, double v, double 
     const double abs_e_bar = fabs(e_bar);
     double u = v * self->fv_hat + (-e - v) - sigma * (self->stribeck_theta_hat + (self->coulomb_hat + t1 * self->stribeck_alpha_hat));
     double next[4];
-    next[0] = self->coulomb_hat + dt * (abs_e_bar * self->gamma_coulomb);
-    next[1] = self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
-    next[2] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
-    next[3] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->coulomb_hat : self->coulomb_hat + dt * (abs_e_bar * self->gamma_coulomb);
+    next[1] = clipped ? self->fv_hat : self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
+    next[2] = clipped ? self->stribeck_alpha_hat : self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
+    next[3] = clipped ? self->stribeck_theta_hat : self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 4; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -131,4 +141,20 @@ double stribeck_shaft_coulomb_lyapunov(const StribeckShaftCoulomb *self, double 
     const double t4 = t3 * t3 - self->stribeck_alpha_hat;
     const double t5 = t3 - self->stribeck_theta_hat;
     return t5 * t5 / (2.0 * self->gamma_stribeck_theta) + (t4 * t4 / (2.0 * self->gamma_stribeck_alpha) + (t2 * t2 / (2.0 * self->gamma_fv) + (t1 * t1 / (2.0 * self->gamma_coulomb) + 0.5 * (e_bar * e_bar))));
+}
+
+void stribeck_shaft_coulomb_estimates(const StribeckShaftCoulomb *self, double *out)
+{
+    out[0] = self->coulomb_hat;
+    out[1] = self->fv_hat;
+    out[2] = self->stribeck_alpha_hat;
+    out[3] = self->stribeck_theta_hat;
+}
+
+void stribeck_shaft_coulomb_set_estimates(StribeckShaftCoulomb *self, const double *in)
+{
+    self->coulomb_hat = in[0];
+    self->fv_hat = in[1];
+    self->stribeck_alpha_hat = in[2];
+    self->stribeck_theta_hat = in[3];
 }

@@ -47,26 +47,33 @@ extern "C" {
 #define STRIBECK_SHAFT_COULOMB_SIGNALS 1
 /* Parameters θ, in the order of `theta` arguments: fc, fv, d, w. */
 #define STRIBECK_SHAFT_COULOMB_PARAMS 4
-/* Estimates, in the order of `stribeck_shaft_coulomb_rates`: coulomb_hat, fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
+/* Estimates, in the order of `stribeck_shaft_coulomb_rates` and `stribeck_shaft_coulomb_estimates`: coulomb_hat, fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
 #define STRIBECK_SHAFT_COULOMB_ESTIMATES 4
+/* How many estimates `stribeck_shaft_coulomb_estimates` reads and `stribeck_shaft_coulomb_set_estimates` writes. */
+#define STRIBECK_SHAFT_COULOMB_ESTIMATE_COUNT 4
 
 /* The controller's state: `stribeck_shaft_coulomb_init` sets the spec's values. */
 typedef struct {
     double coulomb_hat; /* Scalar estimate of Σ_j θ*_j over term `coulomb`, Theorem 2 eq. (22)/(23). */
-    double gamma_coulomb; /* adaptation gain of coulomb_hat */
     double fv_hat; /* Estimate of `fv` in the linear term θᵀφ (gradient law). */
-    double gamma_fv; /* adaptation gain of fv_hat */
     double stribeck_alpha_hat; /* Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44). */
-    double gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     double stribeck_theta_hat; /* Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45). */
+    double gamma_coulomb; /* adaptation gain of coulomb_hat */
+    double gamma_fv; /* adaptation gain of fv_hat */
+    double gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     double gamma_stribeck_theta; /* adaptation gain of stribeck_theta_hat */
     double eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
+    double u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    double u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     double limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     double u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaftCoulomb;
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The estimates' names, in the order of `stribeck_shaft_coulomb_estimates` and `stribeck_shaft_coulomb_set_estimates`. */
+extern const char *const STRIBECK_SHAFT_COULOMB_ESTIMATE_NAMES[4];
+
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 void stribeck_shaft_coulomb_init(StribeckShaftCoulomb *self);
 
 /* The control law u(x, e, θ̂), unguarded: NaN or infinite where the law is. */
@@ -77,13 +84,19 @@ void stribeck_shaft_coulomb_rates(const StribeckShaftCoulomb *self, double v, do
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 double stribeck_shaft_coulomb_step(StribeckShaftCoulomb *self, double v, double e, double dt);
 
 /* V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS). */
 double stribeck_shaft_coulomb_lyapunov(const StribeckShaftCoulomb *self, double e, const double *theta);
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void stribeck_shaft_coulomb_estimates(const StribeckShaftCoulomb *self, double *out);
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+void stribeck_shaft_coulomb_set_estimates(StribeckShaftCoulomb *self, const double *in);
 
 #ifdef __cplusplus
 }

@@ -22,6 +22,11 @@ pub struct Arm2Scalar {
     pub gamma_alpha: f64,
     /// Adaptation gain of `beta_hat`.
     pub gamma_beta: f64,
+    /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
+    /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
+    pub tau_min: [f64; 2],
+    /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
+    pub tau_max: [f64; 2],
     /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuators' range, and above the parameters the arm can plausibly have.
@@ -61,6 +66,22 @@ pub robot Arm2Scalar {
     pub const JOINTS: usize = 2;
     /// Field names of the estimates, in the order of [`Self::rates`].
     pub const ESTIMATES: [&'static str; 3] = ["a_hat", "alpha_hat", "beta_hat"];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 3] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 3;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 3] {
+        [self.a_hat, self.alpha_hat, self.beta_hat]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 3]) {
+        self.a_hat = v[0];
+        self.alpha_hat = v[1];
+        self.beta_hat = v[2];
+    }
     /// Names of a, α, θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 11] = [
         "a1",
@@ -98,6 +119,8 @@ pub robot Arm2Scalar {
             gamma_alpha: 3.0,
             beta_hat: 0.0,
             gamma_beta: 50.0,
+            tau_min: [f64::NEG_INFINITY, f64::NEG_INFINITY],
+            tau_max: [f64::INFINITY, f64::INFINITY],
             limit: f64::MAX,
             tau_held: [0.0; 2],
             rejected: 0,
@@ -267,6 +290,8 @@ pub robot Arm2Scalar {
     /// counts it, and the last accepted τ is returned, so the actuators hold their command as
     /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
     /// to ±[`Self::limit`].
+    ///
+    /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     #[inline]
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn step(
@@ -351,11 +376,17 @@ pub robot Arm2Scalar {
                     - t19 * (t28 * self.beta_hat)
             },
         ];
+        let mut clipped = false;
+        clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
+        clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
         let mut next = [
             { self.a_hat + dt * ((t20 * t23 + t21 * t24) * self.gamma_a) },
             { self.alpha_hat + dt * ((t20 * t25 + t21 * t26) * self.gamma_alpha) },
             { self.beta_hat + dt * ((t20 * t27 + t21 * t28) * self.gamma_beta) },
         ];
+        if clipped {
+            next = [self.a_hat, self.alpha_hat, self.beta_hat];
+        }
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 2>::from(self.tau_held);
@@ -520,6 +551,14 @@ pub robot Arm2Scalar {
         let o0 = 0.0;
         let o1 = 0.0;
         ::nalgebra::SVector::<f64, 2>::from([o0, o1])
+    }
+    /// The bias torque C(q, q̇, a)·q̇ + g(q, a) of the model (the C's `bias`).
+    pub fn bias(
+        q: &::nalgebra::SVector<f64, 2>,
+        dq: &::nalgebra::SVector<f64, 2>,
+        theta: &[f64; 11],
+    ) -> ::nalgebra::SVector<f64, 2> {
+        Self::coriolis(q, dq, theta) * dq + Self::gravity(q, theta)
     }
     /// The joint friction Zα + f_N(x, θ) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]
@@ -699,12 +738,10 @@ impl ::lac_runtime::Manipulator<2> for Arm2Scalar {
             .0[0]
     }
     fn estimates(&self) -> [f64; 3] {
-        [self.a_hat, self.alpha_hat, self.beta_hat]
+        Arm2Scalar::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 3]) {
-        self.a_hat = v[0];
-        self.alpha_hat = v[1];
-        self.beta_hat = v[2];
+        Arm2Scalar::set_estimates(self, v)
     }
     fn rejected(&self) -> u32 {
         self.rejected

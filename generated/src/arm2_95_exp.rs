@@ -53,6 +53,11 @@ pub struct Arm2SmoothExp {
     pub gamma_beta2_1: f64,
     /// Adaptation gain of `beta2_2_hat`.
     pub gamma_beta2_2: f64,
+    /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
+    /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
+    pub tau_min: [f64; 2],
+    /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
+    pub tau_max: [f64; 2],
     /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuators' range, and above the parameters the arm can plausibly have.
@@ -102,6 +107,42 @@ pub robot Arm2SmoothExp {
         "beta2_1_hat",
         "beta2_2_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 11] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 11;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 11] {
+        [
+            self.a1_hat,
+            self.a2_hat,
+            self.a3_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+            self.beta1_1_hat,
+            self.beta1_2_hat,
+            self.beta2_1_hat,
+            self.beta2_2_hat,
+        ]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 11]) {
+        self.a1_hat = v[0];
+        self.a2_hat = v[1];
+        self.a3_hat = v[2];
+        self.fc1_hat = v[3];
+        self.fv1_hat = v[4];
+        self.fc2_hat = v[5];
+        self.fv2_hat = v[6];
+        self.beta1_1_hat = v[7];
+        self.beta1_2_hat = v[8];
+        self.beta2_1_hat = v[9];
+        self.beta2_2_hat = v[10];
+    }
     /// Names of a, α, θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 11] = [
         "a1",
@@ -155,6 +196,8 @@ pub robot Arm2SmoothExp {
             gamma_beta2_1: 1.0,
             beta2_2_hat: 0.0,
             gamma_beta2_2: 1.0,
+            tau_min: [f64::NEG_INFINITY, f64::NEG_INFINITY],
+            tau_max: [f64::INFINITY, f64::INFINITY],
             limit: f64::MAX,
             tau_held: [0.0; 2],
             rejected: 0,
@@ -298,6 +341,8 @@ pub robot Arm2SmoothExp {
     /// counts it, and the last accepted τ is returned, so the actuators hold their command as
     /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
     /// to ±[`Self::limit`].
+    ///
+    /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     #[inline]
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn step(
@@ -373,6 +418,9 @@ pub robot Arm2SmoothExp {
                         * (t6 * self.beta2_1_hat + self.beta2_2_hat)
             },
         ];
+        let mut clipped = false;
+        clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
+        clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
         let mut next = [
             { self.a1_hat + dt * ((-t18 * t24 - t23 * t26) * self.gamma_a1) },
             { self.a2_hat + dt * (-t10 * t18 * self.gamma_a2) },
@@ -386,6 +434,21 @@ pub robot Arm2SmoothExp {
             { self.beta2_1_hat + dt * (t6 * t28 * self.gamma_beta2_1) },
             { self.beta2_2_hat + dt * (t28 * self.gamma_beta2_2) },
         ];
+        if clipped {
+            next = [
+                self.a1_hat,
+                self.a2_hat,
+                self.a3_hat,
+                self.fc1_hat,
+                self.fv1_hat,
+                self.fc2_hat,
+                self.fv2_hat,
+                self.beta1_1_hat,
+                self.beta1_2_hat,
+                self.beta2_1_hat,
+                self.beta2_2_hat,
+            ];
+        }
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 2>::from(self.tau_held);
@@ -574,6 +637,14 @@ pub robot Arm2SmoothExp {
         let o1 = 0.0;
         ::nalgebra::SVector::<f64, 2>::from([o0, o1])
     }
+    /// The bias torque C(q, q̇, a)·q̇ + g(q, a) of the model (the C's `bias`).
+    pub fn bias(
+        q: &::nalgebra::SVector<f64, 2>,
+        dq: &::nalgebra::SVector<f64, 2>,
+        theta: &[f64; 11],
+    ) -> ::nalgebra::SVector<f64, 2> {
+        Self::coriolis(q, dq, theta) * dq + Self::gravity(q, theta)
+    }
     /// The joint friction Zα + f_N(x, θ) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn friction(
@@ -752,32 +823,10 @@ impl ::lac_runtime::Manipulator<2> for Arm2SmoothExp {
             .0[0]
     }
     fn estimates(&self) -> [f64; 11] {
-        [
-            self.a1_hat,
-            self.a2_hat,
-            self.a3_hat,
-            self.fc1_hat,
-            self.fv1_hat,
-            self.fc2_hat,
-            self.fv2_hat,
-            self.beta1_1_hat,
-            self.beta1_2_hat,
-            self.beta2_1_hat,
-            self.beta2_2_hat,
-        ]
+        Arm2SmoothExp::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 11]) {
-        self.a1_hat = v[0];
-        self.a2_hat = v[1];
-        self.a3_hat = v[2];
-        self.fc1_hat = v[3];
-        self.fv1_hat = v[4];
-        self.fc2_hat = v[5];
-        self.fv2_hat = v[6];
-        self.beta1_1_hat = v[7];
-        self.beta1_2_hat = v[8];
-        self.beta2_1_hat = v[9];
-        self.beta2_2_hat = v[10];
+        Arm2SmoothExp::set_estimates(self, v)
     }
     fn rejected(&self) -> u32 {
         self.rejected

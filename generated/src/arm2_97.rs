@@ -35,6 +35,11 @@ pub struct Arm2Lp {
     pub gamma_fc2: f64,
     /// Adaptation gain of `fv2_hat`.
     pub gamma_fv2: f64,
+    /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
+    /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
+    pub tau_min: [f64; 2],
+    /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
+    pub tau_max: [f64; 2],
     /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuators' range, and above the parameters the arm can plausibly have.
@@ -81,6 +86,34 @@ pub robot Arm2Lp {
         "fc2_hat",
         "fv2_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 7] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 7;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 7] {
+        [
+            self.a1_hat,
+            self.a2_hat,
+            self.a3_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+        ]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 7]) {
+        self.a1_hat = v[0];
+        self.a2_hat = v[1];
+        self.a3_hat = v[2];
+        self.fc1_hat = v[3];
+        self.fv1_hat = v[4];
+        self.fc2_hat = v[5];
+        self.fv2_hat = v[6];
+    }
     /// Names of a, α, θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 11] = [
         "a1",
@@ -126,6 +159,8 @@ pub robot Arm2Lp {
             gamma_fc2: 3.0,
             fv2_hat: 0.0,
             gamma_fv2: 3.0,
+            tau_min: [f64::NEG_INFINITY, f64::NEG_INFINITY],
+            tau_max: [f64::INFINITY, f64::INFINITY],
             limit: f64::MAX,
             tau_held: [0.0; 2],
             rejected: 0,
@@ -208,6 +243,8 @@ pub robot Arm2Lp {
     /// counts it, and the last accepted τ is returned, so the actuators hold their command as
     /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
     /// to ±[`Self::limit`].
+    ///
+    /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     #[inline]
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn step(
@@ -251,6 +288,9 @@ pub robot Arm2Lp {
                     + dq2 * self.fv2_hat
             },
         ];
+        let mut clipped = false;
+        clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
+        clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
         let mut next = [
             { self.a1_hat + dt * ((-t7 * t14 - t12 * t16) * self.gamma_a1) },
             { self.a2_hat + dt * (-t7 * t9 * self.gamma_a2) },
@@ -260,6 +300,17 @@ pub robot Arm2Lp {
             { self.fc2_hat + dt * (-t4 * t12 * self.gamma_fc2) },
             { self.fv2_hat + dt * (-dq2 * t12 * self.gamma_fv2) },
         ];
+        if clipped {
+            next = [
+                self.a1_hat,
+                self.a2_hat,
+                self.a3_hat,
+                self.fc1_hat,
+                self.fv1_hat,
+                self.fc2_hat,
+                self.fv2_hat,
+            ];
+        }
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 2>::from(self.tau_held);
@@ -387,6 +438,14 @@ pub robot Arm2Lp {
         let o0 = 0.0;
         let o1 = 0.0;
         ::nalgebra::SVector::<f64, 2>::from([o0, o1])
+    }
+    /// The bias torque C(q, q̇, a)·q̇ + g(q, a) of the model (the C's `bias`).
+    pub fn bias(
+        q: &::nalgebra::SVector<f64, 2>,
+        dq: &::nalgebra::SVector<f64, 2>,
+        theta: &[f64; 11],
+    ) -> ::nalgebra::SVector<f64, 2> {
+        Self::coriolis(q, dq, theta) * dq + Self::gravity(q, theta)
     }
     /// The joint friction Zα + f_N(x, θ) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]
@@ -566,24 +625,10 @@ impl ::lac_runtime::Manipulator<2> for Arm2Lp {
             .0[0]
     }
     fn estimates(&self) -> [f64; 7] {
-        [
-            self.a1_hat,
-            self.a2_hat,
-            self.a3_hat,
-            self.fc1_hat,
-            self.fv1_hat,
-            self.fc2_hat,
-            self.fv2_hat,
-        ]
+        Arm2Lp::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 7]) {
-        self.a1_hat = v[0];
-        self.a2_hat = v[1];
-        self.a3_hat = v[2];
-        self.fc1_hat = v[3];
-        self.fv1_hat = v[4];
-        self.fc2_hat = v[5];
-        self.fv2_hat = v[6];
+        Arm2Lp::set_estimates(self, v)
     }
     fn rejected(&self) -> u32 {
         self.rejected

@@ -24,6 +24,11 @@ pub struct FullLipschitz {
     pub gamma_nl_b: f64,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
+    /// Lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates
+    /// on a sample it clips (anti-windup). The spec's `limit u`, else −∞.
+    pub u_min: f64,
+    /// Upper end of the actuator's range (see [`Self::u_min`]); the spec's `limit u`, else +∞.
+    pub u_max: f64,
     /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuator's range, and above the parameters the plant can plausibly have.
@@ -56,6 +61,21 @@ pub controller FullLipschitz {
     pub const PARAMS: [&'static str; 2] = ["a", "b"];
     /// Field names of the estimates, in the order of [`Self::rates`].
     pub const ESTIMATES: [&'static str; 2] = ["nl_a_hat", "nl_b_hat"];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 2] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 2;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 2] {
+        [self.nl_a_hat, self.nl_b_hat]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 2]) {
+        self.nl_a_hat = v[0];
+        self.nl_b_hat = v[1];
+    }
     /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 2] = ["nl.a", "nl.b"];
     /// The controller with the spec's initial estimates and gains.
@@ -66,6 +86,8 @@ pub controller FullLipschitz {
             nl_b_hat: 0.0,
             gamma_nl_b: 0.5,
             eps: 0.02,
+            u_min: f64::NEG_INFINITY,
+            u_max: f64::INFINITY,
             limit: f64::MAX,
             u_held: 0.0,
             rejected: 0,
@@ -112,7 +134,12 @@ pub controller FullLipschitz {
         let mut u = -x1 * x2 - sigma * (t1 * self.nl_a_hat + t2 * self.nl_b_hat);
         let r0 = self.gamma_nl_a * (t1 * abs_e_bar);
         let r1 = self.gamma_nl_b * (t2 * abs_e_bar);
-        let mut next = [self.nl_a_hat + dt * r0, self.nl_b_hat + dt * r1];
+        let clipped = ::lac_runtime::clip(&mut u, self.u_min, self.u_max);
+        let mut next = if clipped {
+            [self.nl_a_hat, self.nl_b_hat]
+        } else {
+            [self.nl_a_hat + dt * r0, self.nl_b_hat + dt * r1]
+        };
         if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
@@ -181,11 +208,10 @@ impl ::lac_runtime::Controller for FullLipschitz {
         FullLipschitz::bounds(xs[0], xs[1], e)
     }
     fn estimates(&self) -> [f64; 2] {
-        [self.nl_a_hat, self.nl_b_hat]
+        FullLipschitz::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 2]) {
-        self.nl_a_hat = v[0];
-        self.nl_b_hat = v[1];
+        FullLipschitz::set_estimates(self, v)
     }
     fn gains(&self) -> [f64; 2] {
         [self.gamma_nl_a, self.gamma_nl_b]

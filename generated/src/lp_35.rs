@@ -18,6 +18,11 @@ pub struct LpPlantSmooth {
     pub gamma_alpha: f64,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
+    /// Lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates
+    /// on a sample it clips (anti-windup). The spec's `limit u`, else −∞.
+    pub u_min: f64,
+    /// Upper end of the actuator's range (see [`Self::u_min`]); the spec's `limit u`, else +∞.
+    pub u_max: f64,
     /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuator's range, and above the parameters the plant can plausibly have.
@@ -49,6 +54,20 @@ pub controller LpPlantSmooth {
     pub const PARAMS: [&'static str; 3] = ["a1", "a2", "a3"];
     /// Field names of the estimates, in the order of [`Self::rates`].
     pub const ESTIMATES: [&'static str; 1] = ["alpha_hat"];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 1] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 1;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 1] {
+        [self.alpha_hat]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 1]) {
+        self.alpha_hat = v[0];
+    }
     /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 3] = ["alpha.a1", "alpha.a2", "alpha.a3"];
     /// The controller with the spec's initial estimates and gains.
@@ -57,6 +76,8 @@ pub controller LpPlantSmooth {
             alpha_hat: 0.0,
             gamma_alpha: 1.0,
             eps: 0.05,
+            u_min: f64::NEG_INFINITY,
+            u_max: f64::INFINITY,
             limit: f64::MAX,
             u_held: 0.0,
             rejected: 0,
@@ -116,7 +137,12 @@ pub controller LpPlantSmooth {
         );
         let mut u = r - sigma * (t1 * self.alpha_hat);
         let r0 = self.gamma_alpha * (abs_e_bar * t1);
-        let mut next = [self.alpha_hat + dt * r0];
+        let clipped = ::lac_runtime::clip(&mut u, self.u_min, self.u_max);
+        let mut next = if clipped {
+            [self.alpha_hat]
+        } else {
+            [self.alpha_hat + dt * r0]
+        };
         if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
@@ -185,10 +211,10 @@ impl ::lac_runtime::Controller for LpPlantSmooth {
         LpPlantSmooth::bounds(xs[0], xs[1], xs[2], xs[3], e)
     }
     fn estimates(&self) -> [f64; 1] {
-        [self.alpha_hat]
+        LpPlantSmooth::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 1]) {
-        self.alpha_hat = v[0];
+        LpPlantSmooth::set_estimates(self, v)
     }
     fn gains(&self) -> [f64; 1] {
         [self.gamma_alpha]

@@ -402,6 +402,11 @@ pub struct Panda95 {
     pub gamma_beta7_1: f64,
     /// Adaptation gain of `beta7_2_hat`.
     pub gamma_beta7_2: f64,
+    /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
+    /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
+    pub tau_min: [f64; 7],
+    /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
+    pub tau_max: [f64; 7],
     /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuators' range, and above the parameters the arm can plausibly have.
@@ -552,6 +557,216 @@ pub robot Panda95 {
         "beta7_1_hat",
         "beta7_2_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 98] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 98;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 98] {
+        [
+            self.m_1_hat,
+            self.hx_1_hat,
+            self.hy_1_hat,
+            self.hz_1_hat,
+            self.ixx_1_hat,
+            self.ixy_1_hat,
+            self.iyy_1_hat,
+            self.ixz_1_hat,
+            self.iyz_1_hat,
+            self.izz_1_hat,
+            self.m_2_hat,
+            self.hx_2_hat,
+            self.hy_2_hat,
+            self.hz_2_hat,
+            self.ixx_2_hat,
+            self.ixy_2_hat,
+            self.iyy_2_hat,
+            self.ixz_2_hat,
+            self.iyz_2_hat,
+            self.izz_2_hat,
+            self.m_3_hat,
+            self.hx_3_hat,
+            self.hy_3_hat,
+            self.hz_3_hat,
+            self.ixx_3_hat,
+            self.ixy_3_hat,
+            self.iyy_3_hat,
+            self.ixz_3_hat,
+            self.iyz_3_hat,
+            self.izz_3_hat,
+            self.m_4_hat,
+            self.hx_4_hat,
+            self.hy_4_hat,
+            self.hz_4_hat,
+            self.ixx_4_hat,
+            self.ixy_4_hat,
+            self.iyy_4_hat,
+            self.ixz_4_hat,
+            self.iyz_4_hat,
+            self.izz_4_hat,
+            self.m_5_hat,
+            self.hx_5_hat,
+            self.hy_5_hat,
+            self.hz_5_hat,
+            self.ixx_5_hat,
+            self.ixy_5_hat,
+            self.iyy_5_hat,
+            self.ixz_5_hat,
+            self.iyz_5_hat,
+            self.izz_5_hat,
+            self.m_6_hat,
+            self.hx_6_hat,
+            self.hy_6_hat,
+            self.hz_6_hat,
+            self.ixx_6_hat,
+            self.ixy_6_hat,
+            self.iyy_6_hat,
+            self.ixz_6_hat,
+            self.iyz_6_hat,
+            self.izz_6_hat,
+            self.m_7_hat,
+            self.hx_7_hat,
+            self.hy_7_hat,
+            self.hz_7_hat,
+            self.ixx_7_hat,
+            self.ixy_7_hat,
+            self.iyy_7_hat,
+            self.ixz_7_hat,
+            self.iyz_7_hat,
+            self.izz_7_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+            self.fc3_hat,
+            self.fv3_hat,
+            self.fc4_hat,
+            self.fv4_hat,
+            self.fc5_hat,
+            self.fv5_hat,
+            self.fc6_hat,
+            self.fv6_hat,
+            self.fc7_hat,
+            self.fv7_hat,
+            self.beta1_1_hat,
+            self.beta1_2_hat,
+            self.beta2_1_hat,
+            self.beta2_2_hat,
+            self.beta3_1_hat,
+            self.beta3_2_hat,
+            self.beta4_1_hat,
+            self.beta4_2_hat,
+            self.beta5_1_hat,
+            self.beta5_2_hat,
+            self.beta6_1_hat,
+            self.beta6_2_hat,
+            self.beta7_1_hat,
+            self.beta7_2_hat,
+        ]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 98]) {
+        self.m_1_hat = v[0];
+        self.hx_1_hat = v[1];
+        self.hy_1_hat = v[2];
+        self.hz_1_hat = v[3];
+        self.ixx_1_hat = v[4];
+        self.ixy_1_hat = v[5];
+        self.iyy_1_hat = v[6];
+        self.ixz_1_hat = v[7];
+        self.iyz_1_hat = v[8];
+        self.izz_1_hat = v[9];
+        self.m_2_hat = v[10];
+        self.hx_2_hat = v[11];
+        self.hy_2_hat = v[12];
+        self.hz_2_hat = v[13];
+        self.ixx_2_hat = v[14];
+        self.ixy_2_hat = v[15];
+        self.iyy_2_hat = v[16];
+        self.ixz_2_hat = v[17];
+        self.iyz_2_hat = v[18];
+        self.izz_2_hat = v[19];
+        self.m_3_hat = v[20];
+        self.hx_3_hat = v[21];
+        self.hy_3_hat = v[22];
+        self.hz_3_hat = v[23];
+        self.ixx_3_hat = v[24];
+        self.ixy_3_hat = v[25];
+        self.iyy_3_hat = v[26];
+        self.ixz_3_hat = v[27];
+        self.iyz_3_hat = v[28];
+        self.izz_3_hat = v[29];
+        self.m_4_hat = v[30];
+        self.hx_4_hat = v[31];
+        self.hy_4_hat = v[32];
+        self.hz_4_hat = v[33];
+        self.ixx_4_hat = v[34];
+        self.ixy_4_hat = v[35];
+        self.iyy_4_hat = v[36];
+        self.ixz_4_hat = v[37];
+        self.iyz_4_hat = v[38];
+        self.izz_4_hat = v[39];
+        self.m_5_hat = v[40];
+        self.hx_5_hat = v[41];
+        self.hy_5_hat = v[42];
+        self.hz_5_hat = v[43];
+        self.ixx_5_hat = v[44];
+        self.ixy_5_hat = v[45];
+        self.iyy_5_hat = v[46];
+        self.ixz_5_hat = v[47];
+        self.iyz_5_hat = v[48];
+        self.izz_5_hat = v[49];
+        self.m_6_hat = v[50];
+        self.hx_6_hat = v[51];
+        self.hy_6_hat = v[52];
+        self.hz_6_hat = v[53];
+        self.ixx_6_hat = v[54];
+        self.ixy_6_hat = v[55];
+        self.iyy_6_hat = v[56];
+        self.ixz_6_hat = v[57];
+        self.iyz_6_hat = v[58];
+        self.izz_6_hat = v[59];
+        self.m_7_hat = v[60];
+        self.hx_7_hat = v[61];
+        self.hy_7_hat = v[62];
+        self.hz_7_hat = v[63];
+        self.ixx_7_hat = v[64];
+        self.ixy_7_hat = v[65];
+        self.iyy_7_hat = v[66];
+        self.ixz_7_hat = v[67];
+        self.iyz_7_hat = v[68];
+        self.izz_7_hat = v[69];
+        self.fc1_hat = v[70];
+        self.fv1_hat = v[71];
+        self.fc2_hat = v[72];
+        self.fv2_hat = v[73];
+        self.fc3_hat = v[74];
+        self.fv3_hat = v[75];
+        self.fc4_hat = v[76];
+        self.fv4_hat = v[77];
+        self.fc5_hat = v[78];
+        self.fv5_hat = v[79];
+        self.fc6_hat = v[80];
+        self.fv6_hat = v[81];
+        self.fc7_hat = v[82];
+        self.fv7_hat = v[83];
+        self.beta1_1_hat = v[84];
+        self.beta1_2_hat = v[85];
+        self.beta2_1_hat = v[86];
+        self.beta2_2_hat = v[87];
+        self.beta3_1_hat = v[88];
+        self.beta3_2_hat = v[89];
+        self.beta4_1_hat = v[90];
+        self.beta4_2_hat = v[91];
+        self.beta5_1_hat = v[92];
+        self.beta5_2_hat = v[93];
+        self.beta6_1_hat = v[94];
+        self.beta6_2_hat = v[95];
+        self.beta7_1_hat = v[96];
+        self.beta7_2_hat = v[97];
+    }
     /// Names of a, α, θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 98] = [
         "m_1",
@@ -953,6 +1168,8 @@ pub robot Panda95 {
             gamma_beta7_1: 1.0,
             beta7_2_hat: 0.0,
             gamma_beta7_2: 1.0,
+            tau_min: [-87.0, -87.0, -87.0, -87.0, -12.0, -12.0, -12.0],
+            tau_max: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0],
             limit: f64::MAX,
             tau_held: [0.0; 7],
             rejected: 0,
@@ -3542,7 +3759,7 @@ pub robot Panda95 {
     /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
     /// to ±[`Self::limit`].
     ///
-    /// With torque limits (the spec's `limit tau`, else each URDF joint's `effort`), each τ_i is first clipped to its joint's range, and on a sample where any is clipped the estimates are held (anti-windup).
+    /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     ///
     /// Each estimate whose parameters have declared ranges is then projected into the box its target lies in (the update's projection: V' with it is at most V' without).
     #[inline]
@@ -5304,15 +5521,346 @@ pub robot Panda95 {
             },
         ];
         let mut clipped = false;
-        clipped |= ::lac_runtime::clip(&mut tau[0], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[1], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[2], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[3], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[4], -12.0, 12.0);
-        clipped |= ::lac_runtime::clip(&mut tau[5], -12.0, 12.0);
-        clipped |= ::lac_runtime::clip(&mut tau[6], -12.0, 12.0);
-        let mut next = if clipped {
-            [
+        clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
+        clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
+        clipped |= ::lac_runtime::clip(&mut tau[2], self.tau_min[2], self.tau_max[2]);
+        clipped |= ::lac_runtime::clip(&mut tau[3], self.tau_min[3], self.tau_max[3]);
+        clipped |= ::lac_runtime::clip(&mut tau[4], self.tau_min[4], self.tau_max[4]);
+        clipped |= ::lac_runtime::clip(&mut tau[5], self.tau_min[5], self.tau_max[5]);
+        clipped |= ::lac_runtime::clip(&mut tau[6], self.tau_min[6], self.tau_max[6]);
+        let mut next = [
+            { self.m_1_hat + dt * (0.0) },
+            { self.hx_1_hat + dt * (0.0) },
+            { self.hy_1_hat + dt * (0.0) },
+            { self.hz_1_hat + dt * (0.0) },
+            { self.ixx_1_hat + dt * (0.0) },
+            { self.ixy_1_hat + dt * (0.0) },
+            { self.iyy_1_hat + dt * (0.0) },
+            { self.ixz_1_hat + dt * (0.0) },
+            { self.iyz_1_hat + dt * (0.0) },
+            { self.izz_1_hat + dt * (-t98 * t135 * self.gamma_izz_1) },
+            { self.m_2_hat + dt * (0.0) },
+            { self.hx_2_hat + dt * (-t14 * t140 * self.gamma_hx_2) },
+            { self.hy_2_hat + dt * (-t67 * t140 * self.gamma_hy_2) },
+            { self.hz_2_hat + dt * ((-t19 * t332 - t13 * t333) * self.gamma_hz_2) },
+            {
+                self.ixx_2_hat
+                    + dt
+                        * ((-t332 * t355 - t333 * t361 - t140 * t367) * self.gamma_ixx_2)
+            },
+            {
+                self.ixy_2_hat
+                    + dt
+                        * ((-t332 * t356 - t333 * t362 - t140 * t368) * self.gamma_ixy_2)
+            },
+            {
+                self.iyy_2_hat
+                    + dt
+                        * ((-t332 * t357 - t333 * t363 - t140 * t369) * self.gamma_iyy_2)
+            },
+            {
+                self.ixz_2_hat
+                    + dt
+                        * ((-t332 * t358 - t333 * t364 - t140 * t370) * self.gamma_ixz_2)
+            },
+            {
+                self.iyz_2_hat
+                    + dt
+                        * ((-t332 * t359 - t333 * t365 - t140 * t371) * self.gamma_iyz_2)
+            },
+            {
+                self.izz_2_hat
+                    + dt
+                        * ((-t332 * t360 - t333 * t366 - t140 * t372) * self.gamma_izz_2)
+            },
+            { self.m_3_hat + dt * ((-t198 * t375 - t201 * t378) * self.gamma_m_3) },
+            {
+                self.hx_3_hat
+                    + dt
+                        * ((-t375 * t388 - t378 * t397 - t193 * t382 - t201 * t383)
+                            * self.gamma_hx_3)
+            },
+            {
+                self.hy_3_hat
+                    + dt
+                        * ((-t375 * t395 - t378 * t393 - t195 * t379 - t383 * t429)
+                            * self.gamma_hy_3)
+            },
+            {
+                self.hz_3_hat
+                    + dt
+                        * ((-t375 * t396 - t378 * t398 - t222 * t379 - t198 * t382)
+                            * self.gamma_hz_3)
+            },
+            {
+                self.ixx_3_hat
+                    + dt
+                        * ((-t379 * t411 - t382 * t417 - t383 * t423) * self.gamma_ixx_3)
+            },
+            {
+                self.ixy_3_hat
+                    + dt
+                        * ((-t379 * t412 - t382 * t418 - t383 * t424) * self.gamma_ixy_3)
+            },
+            {
+                self.iyy_3_hat
+                    + dt
+                        * ((-t379 * t413 - t382 * t419 - t383 * t425) * self.gamma_iyy_3)
+            },
+            {
+                self.ixz_3_hat
+                    + dt
+                        * ((-t379 * t414 - t382 * t420 - t383 * t426) * self.gamma_ixz_3)
+            },
+            {
+                self.iyz_3_hat
+                    + dt
+                        * ((-t379 * t415 - t382 * t421 - t383 * t427) * self.gamma_iyz_3)
+            },
+            {
+                self.izz_3_hat
+                    + dt
+                        * ((-t379 * t416 - t382 * t422 - t383 * t428) * self.gamma_izz_3)
+            },
+            {
+                self.m_4_hat
+                    + dt * ((-t226 * t432 - t229 * t433 - t223 * t431) * self.gamma_m_4)
+            },
+            {
+                self.hx_4_hat
+                    + dt
+                        * ((-t432 * t441 - t433 * t454 - t431 * t456 - t220 * t435
+                            - t229 * t436) * self.gamma_hx_4)
+            },
+            {
+                self.hy_4_hat
+                    + dt
+                        * ((-t432 * t452 - t433 * t446 - t431 * t457 - t223 * t434
+                            - t436 * t488) * self.gamma_hy_4)
+            },
+            {
+                self.hz_4_hat
+                    + dt
+                        * ((-t432 * t453 - t433 * t455 - t431 * t451 - t434 * t489
+                            - t226 * t435) * self.gamma_hz_4)
+            },
+            {
+                self.ixx_4_hat
+                    + dt
+                        * ((-t434 * t470 - t435 * t476 - t436 * t482) * self.gamma_ixx_4)
+            },
+            {
+                self.ixy_4_hat
+                    + dt
+                        * ((-t434 * t471 - t435 * t477 - t436 * t483) * self.gamma_ixy_4)
+            },
+            {
+                self.iyy_4_hat
+                    + dt
+                        * ((-t434 * t472 - t435 * t478 - t436 * t484) * self.gamma_iyy_4)
+            },
+            {
+                self.ixz_4_hat
+                    + dt
+                        * ((-t434 * t473 - t435 * t479 - t436 * t485) * self.gamma_ixz_4)
+            },
+            {
+                self.iyz_4_hat
+                    + dt
+                        * ((-t434 * t474 - t435 * t480 - t436 * t486) * self.gamma_iyz_4)
+            },
+            {
+                self.izz_4_hat
+                    + dt
+                        * ((-t434 * t475 - t435 * t481 - t436 * t487) * self.gamma_izz_4)
+            },
+            {
+                self.m_5_hat
+                    + dt * ((-t254 * t493 - t257 * t496 - t250 * t491) * self.gamma_m_5)
+            },
+            {
+                self.hx_5_hat
+                    + dt
+                        * ((-t493 * t507 - t496 * t519 - t491 * t521 - t501 * t553
+                            - t257 * t502) * self.gamma_hx_5)
+            },
+            {
+                self.hy_5_hat
+                    + dt
+                        * ((-t493 * t517 - t496 * t512 - t491 * t522 - t250 * t498
+                            - t502 * t554) * self.gamma_hy_5)
+            },
+            {
+                self.hz_5_hat
+                    + dt
+                        * ((-t493 * t518 - t496 * t520 - t491 * t516 - t276 * t498
+                            - t254 * t501) * self.gamma_hz_5)
+            },
+            {
+                self.ixx_5_hat
+                    + dt
+                        * ((-t498 * t535 - t501 * t541 - t502 * t547) * self.gamma_ixx_5)
+            },
+            {
+                self.ixy_5_hat
+                    + dt
+                        * ((-t498 * t536 - t501 * t542 - t502 * t548) * self.gamma_ixy_5)
+            },
+            {
+                self.iyy_5_hat
+                    + dt
+                        * ((-t498 * t537 - t501 * t543 - t502 * t549) * self.gamma_iyy_5)
+            },
+            {
+                self.ixz_5_hat
+                    + dt
+                        * ((-t498 * t538 - t501 * t544 - t502 * t550) * self.gamma_ixz_5)
+            },
+            {
+                self.iyz_5_hat
+                    + dt
+                        * ((-t498 * t539 - t501 * t545 - t502 * t551) * self.gamma_iyz_5)
+            },
+            {
+                self.izz_5_hat
+                    + dt
+                        * ((-t498 * t540 - t501 * t546 - t502 * t552) * self.gamma_izz_5)
+            },
+            {
+                self.m_6_hat
+                    + dt * ((-t279 * t556 - t282 * t559 - t276 * t555) * self.gamma_m_6)
+            },
+            {
+                self.hx_6_hat
+                    + dt
+                        * ((-t556 * t569 - t559 * t581 - t555 * t583 - t257 * t563
+                            - t282 * t564) * self.gamma_hx_6)
+            },
+            {
+                self.hy_6_hat
+                    + dt
+                        * ((-t556 * t579 - t559 * t574 - t555 * t584 - t276 * t560
+                            - t564 * t615) * self.gamma_hy_6)
+            },
+            {
+                self.hz_6_hat
+                    + dt
+                        * ((-t556 * t580 - t559 * t582 - t555 * t578 - t305 * t560
+                            - t279 * t563) * self.gamma_hz_6)
+            },
+            {
+                self.ixx_6_hat
+                    + dt
+                        * ((-t560 * t597 - t563 * t603 - t564 * t609) * self.gamma_ixx_6)
+            },
+            {
+                self.ixy_6_hat
+                    + dt
+                        * ((-t560 * t598 - t563 * t604 - t564 * t610) * self.gamma_ixy_6)
+            },
+            {
+                self.iyy_6_hat
+                    + dt
+                        * ((-t560 * t599 - t563 * t605 - t564 * t611) * self.gamma_iyy_6)
+            },
+            {
+                self.ixz_6_hat
+                    + dt
+                        * ((-t560 * t600 - t563 * t606 - t564 * t612) * self.gamma_ixz_6)
+            },
+            {
+                self.iyz_6_hat
+                    + dt
+                        * ((-t560 * t601 - t563 * t607 - t564 * t613) * self.gamma_iyz_6)
+            },
+            {
+                self.izz_6_hat
+                    + dt
+                        * ((-t560 * t602 - t563 * t608 - t564 * t614) * self.gamma_izz_6)
+            },
+            {
+                self.m_7_hat
+                    + dt * ((-t309 * t618 - t312 * t619 - t306 * t617) * self.gamma_m_7)
+            },
+            {
+                self.hx_7_hat
+                    + dt
+                        * ((-t618 * t627 - t619 * t640 - t617 * t642 - t303 * t621
+                            - t312 * t622) * self.gamma_hx_7)
+            },
+            {
+                self.hy_7_hat
+                    + dt
+                        * ((-t618 * t638 - t619 * t632 - t617 * t643 - t306 * t620
+                            - t622 * t674) * self.gamma_hy_7)
+            },
+            {
+                self.hz_7_hat
+                    + dt
+                        * ((-t618 * t639 - t619 * t641 - t617 * t637 - t620 * t675
+                            - t309 * t621) * self.gamma_hz_7)
+            },
+            {
+                self.ixx_7_hat
+                    + dt
+                        * ((-t620 * t656 - t621 * t662 - t622 * t668) * self.gamma_ixx_7)
+            },
+            {
+                self.ixy_7_hat
+                    + dt
+                        * ((-t620 * t657 - t621 * t663 - t622 * t669) * self.gamma_ixy_7)
+            },
+            {
+                self.iyy_7_hat
+                    + dt
+                        * ((-t620 * t658 - t621 * t664 - t622 * t670) * self.gamma_iyy_7)
+            },
+            {
+                self.ixz_7_hat
+                    + dt
+                        * ((-t620 * t659 - t621 * t665 - t622 * t671) * self.gamma_ixz_7)
+            },
+            {
+                self.iyz_7_hat
+                    + dt
+                        * ((-t620 * t660 - t621 * t666 - t622 * t672) * self.gamma_iyz_7)
+            },
+            {
+                self.izz_7_hat
+                    + dt
+                        * ((-t620 * t661 - t621 * t667 - t622 * t673) * self.gamma_izz_7)
+            },
+            { self.fc1_hat + dt * (-t79 * t135 * self.gamma_fc1) },
+            { self.fv1_hat + dt * (-dq1 * t135 * self.gamma_fv1) },
+            { self.fc2_hat + dt * (-t80 * t140 * self.gamma_fc2) },
+            { self.fv2_hat + dt * (-dq2 * t140 * self.gamma_fv2) },
+            { self.fc3_hat + dt * (-t81 * t146 * self.gamma_fc3) },
+            { self.fv3_hat + dt * (-dq3 * t146 * self.gamma_fv3) },
+            { self.fc4_hat + dt * (-t82 * t152 * self.gamma_fc4) },
+            { self.fv4_hat + dt * (-dq4 * t152 * self.gamma_fv4) },
+            { self.fc5_hat + dt * (-t83 * t158 * self.gamma_fc5) },
+            { self.fv5_hat + dt * (-dq5 * t158 * self.gamma_fv5) },
+            { self.fc6_hat + dt * (-t84 * t164 * self.gamma_fc6) },
+            { self.fv6_hat + dt * (-dq6 * t164 * self.gamma_fv6) },
+            { self.fc7_hat + dt * (-t85 * t170 * self.gamma_fc7) },
+            { self.fv7_hat + dt * (-dq7 * t170 * self.gamma_fv7) },
+            { self.beta1_1_hat + dt * (t86 * t172 * self.gamma_beta1_1) },
+            { self.beta1_2_hat + dt * (t172 * self.gamma_beta1_2) },
+            { self.beta2_1_hat + dt * (t87 * t173 * self.gamma_beta2_1) },
+            { self.beta2_2_hat + dt * (t173 * self.gamma_beta2_2) },
+            { self.beta3_1_hat + dt * (t88 * t174 * self.gamma_beta3_1) },
+            { self.beta3_2_hat + dt * (t174 * self.gamma_beta3_2) },
+            { self.beta4_1_hat + dt * (t89 * t175 * self.gamma_beta4_1) },
+            { self.beta4_2_hat + dt * (t175 * self.gamma_beta4_2) },
+            { self.beta5_1_hat + dt * (t90 * t176 * self.gamma_beta5_1) },
+            { self.beta5_2_hat + dt * (t176 * self.gamma_beta5_2) },
+            { self.beta6_1_hat + dt * (t91 * t177 * self.gamma_beta6_1) },
+            { self.beta6_2_hat + dt * (t177 * self.gamma_beta6_2) },
+            { self.beta7_1_hat + dt * (t92 * t178 * self.gamma_beta7_1) },
+            { self.beta7_2_hat + dt * (t178 * self.gamma_beta7_2) },
+        ];
+        if clipped {
+            next = [
                 self.m_1_hat,
                 self.hx_1_hat,
                 self.hy_1_hat,
@@ -5411,384 +5959,8 @@ pub robot Panda95 {
                 self.beta6_2_hat,
                 self.beta7_1_hat,
                 self.beta7_2_hat,
-            ]
-        } else {
-            [
-                { self.m_1_hat + dt * (0.0) },
-                { self.hx_1_hat + dt * (0.0) },
-                { self.hy_1_hat + dt * (0.0) },
-                { self.hz_1_hat + dt * (0.0) },
-                { self.ixx_1_hat + dt * (0.0) },
-                { self.ixy_1_hat + dt * (0.0) },
-                { self.iyy_1_hat + dt * (0.0) },
-                { self.ixz_1_hat + dt * (0.0) },
-                { self.iyz_1_hat + dt * (0.0) },
-                { self.izz_1_hat + dt * (-t98 * t135 * self.gamma_izz_1) },
-                { self.m_2_hat + dt * (0.0) },
-                { self.hx_2_hat + dt * (-t14 * t140 * self.gamma_hx_2) },
-                { self.hy_2_hat + dt * (-t67 * t140 * self.gamma_hy_2) },
-                { self.hz_2_hat + dt * ((-t19 * t332 - t13 * t333) * self.gamma_hz_2) },
-                {
-                    self.ixx_2_hat
-                        + dt
-                            * ((-t332 * t355 - t333 * t361 - t140 * t367)
-                                * self.gamma_ixx_2)
-                },
-                {
-                    self.ixy_2_hat
-                        + dt
-                            * ((-t332 * t356 - t333 * t362 - t140 * t368)
-                                * self.gamma_ixy_2)
-                },
-                {
-                    self.iyy_2_hat
-                        + dt
-                            * ((-t332 * t357 - t333 * t363 - t140 * t369)
-                                * self.gamma_iyy_2)
-                },
-                {
-                    self.ixz_2_hat
-                        + dt
-                            * ((-t332 * t358 - t333 * t364 - t140 * t370)
-                                * self.gamma_ixz_2)
-                },
-                {
-                    self.iyz_2_hat
-                        + dt
-                            * ((-t332 * t359 - t333 * t365 - t140 * t371)
-                                * self.gamma_iyz_2)
-                },
-                {
-                    self.izz_2_hat
-                        + dt
-                            * ((-t332 * t360 - t333 * t366 - t140 * t372)
-                                * self.gamma_izz_2)
-                },
-                { self.m_3_hat + dt * ((-t198 * t375 - t201 * t378) * self.gamma_m_3) },
-                {
-                    self.hx_3_hat
-                        + dt
-                            * ((-t375 * t388 - t378 * t397 - t193 * t382 - t201 * t383)
-                                * self.gamma_hx_3)
-                },
-                {
-                    self.hy_3_hat
-                        + dt
-                            * ((-t375 * t395 - t378 * t393 - t195 * t379 - t383 * t429)
-                                * self.gamma_hy_3)
-                },
-                {
-                    self.hz_3_hat
-                        + dt
-                            * ((-t375 * t396 - t378 * t398 - t222 * t379 - t198 * t382)
-                                * self.gamma_hz_3)
-                },
-                {
-                    self.ixx_3_hat
-                        + dt
-                            * ((-t379 * t411 - t382 * t417 - t383 * t423)
-                                * self.gamma_ixx_3)
-                },
-                {
-                    self.ixy_3_hat
-                        + dt
-                            * ((-t379 * t412 - t382 * t418 - t383 * t424)
-                                * self.gamma_ixy_3)
-                },
-                {
-                    self.iyy_3_hat
-                        + dt
-                            * ((-t379 * t413 - t382 * t419 - t383 * t425)
-                                * self.gamma_iyy_3)
-                },
-                {
-                    self.ixz_3_hat
-                        + dt
-                            * ((-t379 * t414 - t382 * t420 - t383 * t426)
-                                * self.gamma_ixz_3)
-                },
-                {
-                    self.iyz_3_hat
-                        + dt
-                            * ((-t379 * t415 - t382 * t421 - t383 * t427)
-                                * self.gamma_iyz_3)
-                },
-                {
-                    self.izz_3_hat
-                        + dt
-                            * ((-t379 * t416 - t382 * t422 - t383 * t428)
-                                * self.gamma_izz_3)
-                },
-                {
-                    self.m_4_hat
-                        + dt
-                            * ((-t226 * t432 - t229 * t433 - t223 * t431)
-                                * self.gamma_m_4)
-                },
-                {
-                    self.hx_4_hat
-                        + dt
-                            * ((-t432 * t441 - t433 * t454 - t431 * t456 - t220 * t435
-                                - t229 * t436) * self.gamma_hx_4)
-                },
-                {
-                    self.hy_4_hat
-                        + dt
-                            * ((-t432 * t452 - t433 * t446 - t431 * t457 - t223 * t434
-                                - t436 * t488) * self.gamma_hy_4)
-                },
-                {
-                    self.hz_4_hat
-                        + dt
-                            * ((-t432 * t453 - t433 * t455 - t431 * t451 - t434 * t489
-                                - t226 * t435) * self.gamma_hz_4)
-                },
-                {
-                    self.ixx_4_hat
-                        + dt
-                            * ((-t434 * t470 - t435 * t476 - t436 * t482)
-                                * self.gamma_ixx_4)
-                },
-                {
-                    self.ixy_4_hat
-                        + dt
-                            * ((-t434 * t471 - t435 * t477 - t436 * t483)
-                                * self.gamma_ixy_4)
-                },
-                {
-                    self.iyy_4_hat
-                        + dt
-                            * ((-t434 * t472 - t435 * t478 - t436 * t484)
-                                * self.gamma_iyy_4)
-                },
-                {
-                    self.ixz_4_hat
-                        + dt
-                            * ((-t434 * t473 - t435 * t479 - t436 * t485)
-                                * self.gamma_ixz_4)
-                },
-                {
-                    self.iyz_4_hat
-                        + dt
-                            * ((-t434 * t474 - t435 * t480 - t436 * t486)
-                                * self.gamma_iyz_4)
-                },
-                {
-                    self.izz_4_hat
-                        + dt
-                            * ((-t434 * t475 - t435 * t481 - t436 * t487)
-                                * self.gamma_izz_4)
-                },
-                {
-                    self.m_5_hat
-                        + dt
-                            * ((-t254 * t493 - t257 * t496 - t250 * t491)
-                                * self.gamma_m_5)
-                },
-                {
-                    self.hx_5_hat
-                        + dt
-                            * ((-t493 * t507 - t496 * t519 - t491 * t521 - t501 * t553
-                                - t257 * t502) * self.gamma_hx_5)
-                },
-                {
-                    self.hy_5_hat
-                        + dt
-                            * ((-t493 * t517 - t496 * t512 - t491 * t522 - t250 * t498
-                                - t502 * t554) * self.gamma_hy_5)
-                },
-                {
-                    self.hz_5_hat
-                        + dt
-                            * ((-t493 * t518 - t496 * t520 - t491 * t516 - t276 * t498
-                                - t254 * t501) * self.gamma_hz_5)
-                },
-                {
-                    self.ixx_5_hat
-                        + dt
-                            * ((-t498 * t535 - t501 * t541 - t502 * t547)
-                                * self.gamma_ixx_5)
-                },
-                {
-                    self.ixy_5_hat
-                        + dt
-                            * ((-t498 * t536 - t501 * t542 - t502 * t548)
-                                * self.gamma_ixy_5)
-                },
-                {
-                    self.iyy_5_hat
-                        + dt
-                            * ((-t498 * t537 - t501 * t543 - t502 * t549)
-                                * self.gamma_iyy_5)
-                },
-                {
-                    self.ixz_5_hat
-                        + dt
-                            * ((-t498 * t538 - t501 * t544 - t502 * t550)
-                                * self.gamma_ixz_5)
-                },
-                {
-                    self.iyz_5_hat
-                        + dt
-                            * ((-t498 * t539 - t501 * t545 - t502 * t551)
-                                * self.gamma_iyz_5)
-                },
-                {
-                    self.izz_5_hat
-                        + dt
-                            * ((-t498 * t540 - t501 * t546 - t502 * t552)
-                                * self.gamma_izz_5)
-                },
-                {
-                    self.m_6_hat
-                        + dt
-                            * ((-t279 * t556 - t282 * t559 - t276 * t555)
-                                * self.gamma_m_6)
-                },
-                {
-                    self.hx_6_hat
-                        + dt
-                            * ((-t556 * t569 - t559 * t581 - t555 * t583 - t257 * t563
-                                - t282 * t564) * self.gamma_hx_6)
-                },
-                {
-                    self.hy_6_hat
-                        + dt
-                            * ((-t556 * t579 - t559 * t574 - t555 * t584 - t276 * t560
-                                - t564 * t615) * self.gamma_hy_6)
-                },
-                {
-                    self.hz_6_hat
-                        + dt
-                            * ((-t556 * t580 - t559 * t582 - t555 * t578 - t305 * t560
-                                - t279 * t563) * self.gamma_hz_6)
-                },
-                {
-                    self.ixx_6_hat
-                        + dt
-                            * ((-t560 * t597 - t563 * t603 - t564 * t609)
-                                * self.gamma_ixx_6)
-                },
-                {
-                    self.ixy_6_hat
-                        + dt
-                            * ((-t560 * t598 - t563 * t604 - t564 * t610)
-                                * self.gamma_ixy_6)
-                },
-                {
-                    self.iyy_6_hat
-                        + dt
-                            * ((-t560 * t599 - t563 * t605 - t564 * t611)
-                                * self.gamma_iyy_6)
-                },
-                {
-                    self.ixz_6_hat
-                        + dt
-                            * ((-t560 * t600 - t563 * t606 - t564 * t612)
-                                * self.gamma_ixz_6)
-                },
-                {
-                    self.iyz_6_hat
-                        + dt
-                            * ((-t560 * t601 - t563 * t607 - t564 * t613)
-                                * self.gamma_iyz_6)
-                },
-                {
-                    self.izz_6_hat
-                        + dt
-                            * ((-t560 * t602 - t563 * t608 - t564 * t614)
-                                * self.gamma_izz_6)
-                },
-                {
-                    self.m_7_hat
-                        + dt
-                            * ((-t309 * t618 - t312 * t619 - t306 * t617)
-                                * self.gamma_m_7)
-                },
-                {
-                    self.hx_7_hat
-                        + dt
-                            * ((-t618 * t627 - t619 * t640 - t617 * t642 - t303 * t621
-                                - t312 * t622) * self.gamma_hx_7)
-                },
-                {
-                    self.hy_7_hat
-                        + dt
-                            * ((-t618 * t638 - t619 * t632 - t617 * t643 - t306 * t620
-                                - t622 * t674) * self.gamma_hy_7)
-                },
-                {
-                    self.hz_7_hat
-                        + dt
-                            * ((-t618 * t639 - t619 * t641 - t617 * t637 - t620 * t675
-                                - t309 * t621) * self.gamma_hz_7)
-                },
-                {
-                    self.ixx_7_hat
-                        + dt
-                            * ((-t620 * t656 - t621 * t662 - t622 * t668)
-                                * self.gamma_ixx_7)
-                },
-                {
-                    self.ixy_7_hat
-                        + dt
-                            * ((-t620 * t657 - t621 * t663 - t622 * t669)
-                                * self.gamma_ixy_7)
-                },
-                {
-                    self.iyy_7_hat
-                        + dt
-                            * ((-t620 * t658 - t621 * t664 - t622 * t670)
-                                * self.gamma_iyy_7)
-                },
-                {
-                    self.ixz_7_hat
-                        + dt
-                            * ((-t620 * t659 - t621 * t665 - t622 * t671)
-                                * self.gamma_ixz_7)
-                },
-                {
-                    self.iyz_7_hat
-                        + dt
-                            * ((-t620 * t660 - t621 * t666 - t622 * t672)
-                                * self.gamma_iyz_7)
-                },
-                {
-                    self.izz_7_hat
-                        + dt
-                            * ((-t620 * t661 - t621 * t667 - t622 * t673)
-                                * self.gamma_izz_7)
-                },
-                { self.fc1_hat + dt * (-t79 * t135 * self.gamma_fc1) },
-                { self.fv1_hat + dt * (-dq1 * t135 * self.gamma_fv1) },
-                { self.fc2_hat + dt * (-t80 * t140 * self.gamma_fc2) },
-                { self.fv2_hat + dt * (-dq2 * t140 * self.gamma_fv2) },
-                { self.fc3_hat + dt * (-t81 * t146 * self.gamma_fc3) },
-                { self.fv3_hat + dt * (-dq3 * t146 * self.gamma_fv3) },
-                { self.fc4_hat + dt * (-t82 * t152 * self.gamma_fc4) },
-                { self.fv4_hat + dt * (-dq4 * t152 * self.gamma_fv4) },
-                { self.fc5_hat + dt * (-t83 * t158 * self.gamma_fc5) },
-                { self.fv5_hat + dt * (-dq5 * t158 * self.gamma_fv5) },
-                { self.fc6_hat + dt * (-t84 * t164 * self.gamma_fc6) },
-                { self.fv6_hat + dt * (-dq6 * t164 * self.gamma_fv6) },
-                { self.fc7_hat + dt * (-t85 * t170 * self.gamma_fc7) },
-                { self.fv7_hat + dt * (-dq7 * t170 * self.gamma_fv7) },
-                { self.beta1_1_hat + dt * (t86 * t172 * self.gamma_beta1_1) },
-                { self.beta1_2_hat + dt * (t172 * self.gamma_beta1_2) },
-                { self.beta2_1_hat + dt * (t87 * t173 * self.gamma_beta2_1) },
-                { self.beta2_2_hat + dt * (t173 * self.gamma_beta2_2) },
-                { self.beta3_1_hat + dt * (t88 * t174 * self.gamma_beta3_1) },
-                { self.beta3_2_hat + dt * (t174 * self.gamma_beta3_2) },
-                { self.beta4_1_hat + dt * (t89 * t175 * self.gamma_beta4_1) },
-                { self.beta4_2_hat + dt * (t175 * self.gamma_beta4_2) },
-                { self.beta5_1_hat + dt * (t90 * t176 * self.gamma_beta5_1) },
-                { self.beta5_2_hat + dt * (t176 * self.gamma_beta5_2) },
-                { self.beta6_1_hat + dt * (t91 * t177 * self.gamma_beta6_1) },
-                { self.beta6_2_hat + dt * (t177 * self.gamma_beta6_2) },
-                { self.beta7_1_hat + dt * (t92 * t178 * self.gamma_beta7_1) },
-                { self.beta7_2_hat + dt * (t178 * self.gamma_beta7_2) },
-            ]
-        };
+            ];
+        }
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 7>::from(self.tau_held);
@@ -11540,6 +11712,14 @@ pub robot Panda95 {
         let o6 = t56 + t57;
         ::nalgebra::SVector::<f64, 7>::from([o0, o1, o2, o3, o4, o5, o6])
     }
+    /// The bias torque C(q, q̇, a)·q̇ + g(q, a) of the model (the C's `bias`).
+    pub fn bias(
+        q: &::nalgebra::SVector<f64, 7>,
+        dq: &::nalgebra::SVector<f64, 7>,
+        theta: &[f64; 98],
+    ) -> ::nalgebra::SVector<f64, 7> {
+        Self::coriolis(q, dq, theta) * dq + Self::gravity(q, theta)
+    }
     /// The joint friction Zα + f_N(x, θ) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn friction(
@@ -11738,206 +11918,10 @@ impl ::lac_runtime::Manipulator<7> for Panda95 {
             .0[0]
     }
     fn estimates(&self) -> [f64; 98] {
-        [
-            self.m_1_hat,
-            self.hx_1_hat,
-            self.hy_1_hat,
-            self.hz_1_hat,
-            self.ixx_1_hat,
-            self.ixy_1_hat,
-            self.iyy_1_hat,
-            self.ixz_1_hat,
-            self.iyz_1_hat,
-            self.izz_1_hat,
-            self.m_2_hat,
-            self.hx_2_hat,
-            self.hy_2_hat,
-            self.hz_2_hat,
-            self.ixx_2_hat,
-            self.ixy_2_hat,
-            self.iyy_2_hat,
-            self.ixz_2_hat,
-            self.iyz_2_hat,
-            self.izz_2_hat,
-            self.m_3_hat,
-            self.hx_3_hat,
-            self.hy_3_hat,
-            self.hz_3_hat,
-            self.ixx_3_hat,
-            self.ixy_3_hat,
-            self.iyy_3_hat,
-            self.ixz_3_hat,
-            self.iyz_3_hat,
-            self.izz_3_hat,
-            self.m_4_hat,
-            self.hx_4_hat,
-            self.hy_4_hat,
-            self.hz_4_hat,
-            self.ixx_4_hat,
-            self.ixy_4_hat,
-            self.iyy_4_hat,
-            self.ixz_4_hat,
-            self.iyz_4_hat,
-            self.izz_4_hat,
-            self.m_5_hat,
-            self.hx_5_hat,
-            self.hy_5_hat,
-            self.hz_5_hat,
-            self.ixx_5_hat,
-            self.ixy_5_hat,
-            self.iyy_5_hat,
-            self.ixz_5_hat,
-            self.iyz_5_hat,
-            self.izz_5_hat,
-            self.m_6_hat,
-            self.hx_6_hat,
-            self.hy_6_hat,
-            self.hz_6_hat,
-            self.ixx_6_hat,
-            self.ixy_6_hat,
-            self.iyy_6_hat,
-            self.ixz_6_hat,
-            self.iyz_6_hat,
-            self.izz_6_hat,
-            self.m_7_hat,
-            self.hx_7_hat,
-            self.hy_7_hat,
-            self.hz_7_hat,
-            self.ixx_7_hat,
-            self.ixy_7_hat,
-            self.iyy_7_hat,
-            self.ixz_7_hat,
-            self.iyz_7_hat,
-            self.izz_7_hat,
-            self.fc1_hat,
-            self.fv1_hat,
-            self.fc2_hat,
-            self.fv2_hat,
-            self.fc3_hat,
-            self.fv3_hat,
-            self.fc4_hat,
-            self.fv4_hat,
-            self.fc5_hat,
-            self.fv5_hat,
-            self.fc6_hat,
-            self.fv6_hat,
-            self.fc7_hat,
-            self.fv7_hat,
-            self.beta1_1_hat,
-            self.beta1_2_hat,
-            self.beta2_1_hat,
-            self.beta2_2_hat,
-            self.beta3_1_hat,
-            self.beta3_2_hat,
-            self.beta4_1_hat,
-            self.beta4_2_hat,
-            self.beta5_1_hat,
-            self.beta5_2_hat,
-            self.beta6_1_hat,
-            self.beta6_2_hat,
-            self.beta7_1_hat,
-            self.beta7_2_hat,
-        ]
+        Panda95::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 98]) {
-        self.m_1_hat = v[0];
-        self.hx_1_hat = v[1];
-        self.hy_1_hat = v[2];
-        self.hz_1_hat = v[3];
-        self.ixx_1_hat = v[4];
-        self.ixy_1_hat = v[5];
-        self.iyy_1_hat = v[6];
-        self.ixz_1_hat = v[7];
-        self.iyz_1_hat = v[8];
-        self.izz_1_hat = v[9];
-        self.m_2_hat = v[10];
-        self.hx_2_hat = v[11];
-        self.hy_2_hat = v[12];
-        self.hz_2_hat = v[13];
-        self.ixx_2_hat = v[14];
-        self.ixy_2_hat = v[15];
-        self.iyy_2_hat = v[16];
-        self.ixz_2_hat = v[17];
-        self.iyz_2_hat = v[18];
-        self.izz_2_hat = v[19];
-        self.m_3_hat = v[20];
-        self.hx_3_hat = v[21];
-        self.hy_3_hat = v[22];
-        self.hz_3_hat = v[23];
-        self.ixx_3_hat = v[24];
-        self.ixy_3_hat = v[25];
-        self.iyy_3_hat = v[26];
-        self.ixz_3_hat = v[27];
-        self.iyz_3_hat = v[28];
-        self.izz_3_hat = v[29];
-        self.m_4_hat = v[30];
-        self.hx_4_hat = v[31];
-        self.hy_4_hat = v[32];
-        self.hz_4_hat = v[33];
-        self.ixx_4_hat = v[34];
-        self.ixy_4_hat = v[35];
-        self.iyy_4_hat = v[36];
-        self.ixz_4_hat = v[37];
-        self.iyz_4_hat = v[38];
-        self.izz_4_hat = v[39];
-        self.m_5_hat = v[40];
-        self.hx_5_hat = v[41];
-        self.hy_5_hat = v[42];
-        self.hz_5_hat = v[43];
-        self.ixx_5_hat = v[44];
-        self.ixy_5_hat = v[45];
-        self.iyy_5_hat = v[46];
-        self.ixz_5_hat = v[47];
-        self.iyz_5_hat = v[48];
-        self.izz_5_hat = v[49];
-        self.m_6_hat = v[50];
-        self.hx_6_hat = v[51];
-        self.hy_6_hat = v[52];
-        self.hz_6_hat = v[53];
-        self.ixx_6_hat = v[54];
-        self.ixy_6_hat = v[55];
-        self.iyy_6_hat = v[56];
-        self.ixz_6_hat = v[57];
-        self.iyz_6_hat = v[58];
-        self.izz_6_hat = v[59];
-        self.m_7_hat = v[60];
-        self.hx_7_hat = v[61];
-        self.hy_7_hat = v[62];
-        self.hz_7_hat = v[63];
-        self.ixx_7_hat = v[64];
-        self.ixy_7_hat = v[65];
-        self.iyy_7_hat = v[66];
-        self.ixz_7_hat = v[67];
-        self.iyz_7_hat = v[68];
-        self.izz_7_hat = v[69];
-        self.fc1_hat = v[70];
-        self.fv1_hat = v[71];
-        self.fc2_hat = v[72];
-        self.fv2_hat = v[73];
-        self.fc3_hat = v[74];
-        self.fv3_hat = v[75];
-        self.fc4_hat = v[76];
-        self.fv4_hat = v[77];
-        self.fc5_hat = v[78];
-        self.fv5_hat = v[79];
-        self.fc6_hat = v[80];
-        self.fv6_hat = v[81];
-        self.fc7_hat = v[82];
-        self.fv7_hat = v[83];
-        self.beta1_1_hat = v[84];
-        self.beta1_2_hat = v[85];
-        self.beta2_1_hat = v[86];
-        self.beta2_2_hat = v[87];
-        self.beta3_1_hat = v[88];
-        self.beta3_2_hat = v[89];
-        self.beta4_1_hat = v[90];
-        self.beta4_2_hat = v[91];
-        self.beta5_1_hat = v[92];
-        self.beta5_2_hat = v[93];
-        self.beta6_1_hat = v[94];
-        self.beta6_2_hat = v[95];
-        self.beta7_1_hat = v[96];
-        self.beta7_2_hat = v[97];
+        Panda95::set_estimates(self, v)
     }
     fn rejected(&self) -> u32 {
         self.rejected

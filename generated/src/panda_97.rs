@@ -344,6 +344,11 @@ pub struct Panda97 {
     pub gamma_fc7: f64,
     /// Adaptation gain of `fv7_hat`.
     pub gamma_fv7: f64,
+    /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
+    /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
+    pub tau_min: [f64; 7],
+    /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
+    pub tau_max: [f64; 7],
     /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuators' range, and above the parameters the arm can plausibly have.
@@ -481,6 +486,188 @@ pub robot Panda97 {
         "fc7_hat",
         "fv7_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 84] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 84;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 84] {
+        [
+            self.m_1_hat,
+            self.hx_1_hat,
+            self.hy_1_hat,
+            self.hz_1_hat,
+            self.ixx_1_hat,
+            self.ixy_1_hat,
+            self.iyy_1_hat,
+            self.ixz_1_hat,
+            self.iyz_1_hat,
+            self.izz_1_hat,
+            self.m_2_hat,
+            self.hx_2_hat,
+            self.hy_2_hat,
+            self.hz_2_hat,
+            self.ixx_2_hat,
+            self.ixy_2_hat,
+            self.iyy_2_hat,
+            self.ixz_2_hat,
+            self.iyz_2_hat,
+            self.izz_2_hat,
+            self.m_3_hat,
+            self.hx_3_hat,
+            self.hy_3_hat,
+            self.hz_3_hat,
+            self.ixx_3_hat,
+            self.ixy_3_hat,
+            self.iyy_3_hat,
+            self.ixz_3_hat,
+            self.iyz_3_hat,
+            self.izz_3_hat,
+            self.m_4_hat,
+            self.hx_4_hat,
+            self.hy_4_hat,
+            self.hz_4_hat,
+            self.ixx_4_hat,
+            self.ixy_4_hat,
+            self.iyy_4_hat,
+            self.ixz_4_hat,
+            self.iyz_4_hat,
+            self.izz_4_hat,
+            self.m_5_hat,
+            self.hx_5_hat,
+            self.hy_5_hat,
+            self.hz_5_hat,
+            self.ixx_5_hat,
+            self.ixy_5_hat,
+            self.iyy_5_hat,
+            self.ixz_5_hat,
+            self.iyz_5_hat,
+            self.izz_5_hat,
+            self.m_6_hat,
+            self.hx_6_hat,
+            self.hy_6_hat,
+            self.hz_6_hat,
+            self.ixx_6_hat,
+            self.ixy_6_hat,
+            self.iyy_6_hat,
+            self.ixz_6_hat,
+            self.iyz_6_hat,
+            self.izz_6_hat,
+            self.m_7_hat,
+            self.hx_7_hat,
+            self.hy_7_hat,
+            self.hz_7_hat,
+            self.ixx_7_hat,
+            self.ixy_7_hat,
+            self.iyy_7_hat,
+            self.ixz_7_hat,
+            self.iyz_7_hat,
+            self.izz_7_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+            self.fc3_hat,
+            self.fv3_hat,
+            self.fc4_hat,
+            self.fv4_hat,
+            self.fc5_hat,
+            self.fv5_hat,
+            self.fc6_hat,
+            self.fv6_hat,
+            self.fc7_hat,
+            self.fv7_hat,
+        ]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 84]) {
+        self.m_1_hat = v[0];
+        self.hx_1_hat = v[1];
+        self.hy_1_hat = v[2];
+        self.hz_1_hat = v[3];
+        self.ixx_1_hat = v[4];
+        self.ixy_1_hat = v[5];
+        self.iyy_1_hat = v[6];
+        self.ixz_1_hat = v[7];
+        self.iyz_1_hat = v[8];
+        self.izz_1_hat = v[9];
+        self.m_2_hat = v[10];
+        self.hx_2_hat = v[11];
+        self.hy_2_hat = v[12];
+        self.hz_2_hat = v[13];
+        self.ixx_2_hat = v[14];
+        self.ixy_2_hat = v[15];
+        self.iyy_2_hat = v[16];
+        self.ixz_2_hat = v[17];
+        self.iyz_2_hat = v[18];
+        self.izz_2_hat = v[19];
+        self.m_3_hat = v[20];
+        self.hx_3_hat = v[21];
+        self.hy_3_hat = v[22];
+        self.hz_3_hat = v[23];
+        self.ixx_3_hat = v[24];
+        self.ixy_3_hat = v[25];
+        self.iyy_3_hat = v[26];
+        self.ixz_3_hat = v[27];
+        self.iyz_3_hat = v[28];
+        self.izz_3_hat = v[29];
+        self.m_4_hat = v[30];
+        self.hx_4_hat = v[31];
+        self.hy_4_hat = v[32];
+        self.hz_4_hat = v[33];
+        self.ixx_4_hat = v[34];
+        self.ixy_4_hat = v[35];
+        self.iyy_4_hat = v[36];
+        self.ixz_4_hat = v[37];
+        self.iyz_4_hat = v[38];
+        self.izz_4_hat = v[39];
+        self.m_5_hat = v[40];
+        self.hx_5_hat = v[41];
+        self.hy_5_hat = v[42];
+        self.hz_5_hat = v[43];
+        self.ixx_5_hat = v[44];
+        self.ixy_5_hat = v[45];
+        self.iyy_5_hat = v[46];
+        self.ixz_5_hat = v[47];
+        self.iyz_5_hat = v[48];
+        self.izz_5_hat = v[49];
+        self.m_6_hat = v[50];
+        self.hx_6_hat = v[51];
+        self.hy_6_hat = v[52];
+        self.hz_6_hat = v[53];
+        self.ixx_6_hat = v[54];
+        self.ixy_6_hat = v[55];
+        self.iyy_6_hat = v[56];
+        self.ixz_6_hat = v[57];
+        self.iyz_6_hat = v[58];
+        self.izz_6_hat = v[59];
+        self.m_7_hat = v[60];
+        self.hx_7_hat = v[61];
+        self.hy_7_hat = v[62];
+        self.hz_7_hat = v[63];
+        self.ixx_7_hat = v[64];
+        self.ixy_7_hat = v[65];
+        self.iyy_7_hat = v[66];
+        self.ixz_7_hat = v[67];
+        self.iyz_7_hat = v[68];
+        self.izz_7_hat = v[69];
+        self.fc1_hat = v[70];
+        self.fv1_hat = v[71];
+        self.fc2_hat = v[72];
+        self.fv2_hat = v[73];
+        self.fc3_hat = v[74];
+        self.fv3_hat = v[75];
+        self.fc4_hat = v[76];
+        self.fv4_hat = v[77];
+        self.fc5_hat = v[78];
+        self.fv5_hat = v[79];
+        self.fc6_hat = v[80];
+        self.fv6_hat = v[81];
+        self.fc7_hat = v[82];
+        self.fv7_hat = v[83];
+    }
     /// Names of a, α, θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 98] = [
         "m_1",
@@ -854,6 +1041,8 @@ pub robot Panda97 {
             gamma_fc7: 1.0,
             fv7_hat: 0.0,
             gamma_fv7: 1.0,
+            tau_min: [-87.0, -87.0, -87.0, -87.0, -12.0, -12.0, -12.0],
+            tau_max: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0],
             limit: f64::MAX,
             tau_held: [0.0; 7],
             rejected: 0,
@@ -3169,7 +3358,7 @@ pub robot Panda97 {
     /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
     /// to ±[`Self::limit`].
     ///
-    /// With torque limits (the spec's `limit tau`, else each URDF joint's `effort`), each τ_i is first clipped to its joint's range, and on a sample where any is clipped the estimates are held (anti-windup).
+    /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     ///
     /// Each estimate whose parameters have declared ranges is then projected into the box its target lies in (the update's projection: V' with it is at most V' without).
     #[inline]
@@ -4759,15 +4948,326 @@ pub robot Panda97 {
             },
         ];
         let mut clipped = false;
-        clipped |= ::lac_runtime::clip(&mut tau[0], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[1], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[2], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[3], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[4], -12.0, 12.0);
-        clipped |= ::lac_runtime::clip(&mut tau[5], -12.0, 12.0);
-        clipped |= ::lac_runtime::clip(&mut tau[6], -12.0, 12.0);
-        let mut next = if clipped {
-            [
+        clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
+        clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
+        clipped |= ::lac_runtime::clip(&mut tau[2], self.tau_min[2], self.tau_max[2]);
+        clipped |= ::lac_runtime::clip(&mut tau[3], self.tau_min[3], self.tau_max[3]);
+        clipped |= ::lac_runtime::clip(&mut tau[4], self.tau_min[4], self.tau_max[4]);
+        clipped |= ::lac_runtime::clip(&mut tau[5], self.tau_min[5], self.tau_max[5]);
+        clipped |= ::lac_runtime::clip(&mut tau[6], self.tau_min[6], self.tau_max[6]);
+        let mut next = [
+            { self.m_1_hat + dt * (0.0) },
+            { self.hx_1_hat + dt * (0.0) },
+            { self.hy_1_hat + dt * (0.0) },
+            { self.hz_1_hat + dt * (0.0) },
+            { self.ixx_1_hat + dt * (0.0) },
+            { self.ixy_1_hat + dt * (0.0) },
+            { self.iyy_1_hat + dt * (0.0) },
+            { self.ixz_1_hat + dt * (0.0) },
+            { self.iyz_1_hat + dt * (0.0) },
+            { self.izz_1_hat + dt * (-t90 * t91 * self.gamma_izz_1) },
+            { self.m_2_hat + dt * (0.0) },
+            { self.hx_2_hat + dt * (-t14 * t96 * self.gamma_hx_2) },
+            { self.hy_2_hat + dt * (-t67 * t96 * self.gamma_hy_2) },
+            { self.hz_2_hat + dt * ((-t19 * t283 - t13 * t284) * self.gamma_hz_2) },
+            {
+                self.ixx_2_hat
+                    + dt * ((-t283 * t306 - t284 * t312 - t96 * t318) * self.gamma_ixx_2)
+            },
+            {
+                self.ixy_2_hat
+                    + dt * ((-t283 * t307 - t284 * t313 - t96 * t319) * self.gamma_ixy_2)
+            },
+            {
+                self.iyy_2_hat
+                    + dt * ((-t283 * t308 - t284 * t314 - t96 * t320) * self.gamma_iyy_2)
+            },
+            {
+                self.ixz_2_hat
+                    + dt * ((-t283 * t309 - t284 * t315 - t96 * t321) * self.gamma_ixz_2)
+            },
+            {
+                self.iyz_2_hat
+                    + dt * ((-t283 * t310 - t284 * t316 - t96 * t322) * self.gamma_iyz_2)
+            },
+            {
+                self.izz_2_hat
+                    + dt * ((-t283 * t311 - t284 * t317 - t96 * t323) * self.gamma_izz_2)
+            },
+            { self.m_3_hat + dt * ((-t149 * t326 - t152 * t329) * self.gamma_m_3) },
+            {
+                self.hx_3_hat
+                    + dt
+                        * ((-t326 * t339 - t329 * t348 - t144 * t333 - t152 * t334)
+                            * self.gamma_hx_3)
+            },
+            {
+                self.hy_3_hat
+                    + dt
+                        * ((-t326 * t346 - t329 * t344 - t146 * t330 - t334 * t380)
+                            * self.gamma_hy_3)
+            },
+            {
+                self.hz_3_hat
+                    + dt
+                        * ((-t326 * t347 - t329 * t349 - t173 * t330 - t149 * t333)
+                            * self.gamma_hz_3)
+            },
+            {
+                self.ixx_3_hat
+                    + dt
+                        * ((-t330 * t362 - t333 * t368 - t334 * t374) * self.gamma_ixx_3)
+            },
+            {
+                self.ixy_3_hat
+                    + dt
+                        * ((-t330 * t363 - t333 * t369 - t334 * t375) * self.gamma_ixy_3)
+            },
+            {
+                self.iyy_3_hat
+                    + dt
+                        * ((-t330 * t364 - t333 * t370 - t334 * t376) * self.gamma_iyy_3)
+            },
+            {
+                self.ixz_3_hat
+                    + dt
+                        * ((-t330 * t365 - t333 * t371 - t334 * t377) * self.gamma_ixz_3)
+            },
+            {
+                self.iyz_3_hat
+                    + dt
+                        * ((-t330 * t366 - t333 * t372 - t334 * t378) * self.gamma_iyz_3)
+            },
+            {
+                self.izz_3_hat
+                    + dt
+                        * ((-t330 * t367 - t333 * t373 - t334 * t379) * self.gamma_izz_3)
+            },
+            {
+                self.m_4_hat
+                    + dt * ((-t177 * t383 - t180 * t384 - t174 * t382) * self.gamma_m_4)
+            },
+            {
+                self.hx_4_hat
+                    + dt
+                        * ((-t383 * t392 - t384 * t405 - t382 * t407 - t171 * t386
+                            - t180 * t387) * self.gamma_hx_4)
+            },
+            {
+                self.hy_4_hat
+                    + dt
+                        * ((-t383 * t403 - t384 * t397 - t382 * t408 - t174 * t385
+                            - t387 * t439) * self.gamma_hy_4)
+            },
+            {
+                self.hz_4_hat
+                    + dt
+                        * ((-t383 * t404 - t384 * t406 - t382 * t402 - t385 * t440
+                            - t177 * t386) * self.gamma_hz_4)
+            },
+            {
+                self.ixx_4_hat
+                    + dt
+                        * ((-t385 * t421 - t386 * t427 - t387 * t433) * self.gamma_ixx_4)
+            },
+            {
+                self.ixy_4_hat
+                    + dt
+                        * ((-t385 * t422 - t386 * t428 - t387 * t434) * self.gamma_ixy_4)
+            },
+            {
+                self.iyy_4_hat
+                    + dt
+                        * ((-t385 * t423 - t386 * t429 - t387 * t435) * self.gamma_iyy_4)
+            },
+            {
+                self.ixz_4_hat
+                    + dt
+                        * ((-t385 * t424 - t386 * t430 - t387 * t436) * self.gamma_ixz_4)
+            },
+            {
+                self.iyz_4_hat
+                    + dt
+                        * ((-t385 * t425 - t386 * t431 - t387 * t437) * self.gamma_iyz_4)
+            },
+            {
+                self.izz_4_hat
+                    + dt
+                        * ((-t385 * t426 - t386 * t432 - t387 * t438) * self.gamma_izz_4)
+            },
+            {
+                self.m_5_hat
+                    + dt * ((-t205 * t444 - t208 * t447 - t201 * t442) * self.gamma_m_5)
+            },
+            {
+                self.hx_5_hat
+                    + dt
+                        * ((-t444 * t458 - t447 * t470 - t442 * t472 - t452 * t504
+                            - t208 * t453) * self.gamma_hx_5)
+            },
+            {
+                self.hy_5_hat
+                    + dt
+                        * ((-t444 * t468 - t447 * t463 - t442 * t473 - t201 * t449
+                            - t453 * t505) * self.gamma_hy_5)
+            },
+            {
+                self.hz_5_hat
+                    + dt
+                        * ((-t444 * t469 - t447 * t471 - t442 * t467 - t227 * t449
+                            - t205 * t452) * self.gamma_hz_5)
+            },
+            {
+                self.ixx_5_hat
+                    + dt
+                        * ((-t449 * t486 - t452 * t492 - t453 * t498) * self.gamma_ixx_5)
+            },
+            {
+                self.ixy_5_hat
+                    + dt
+                        * ((-t449 * t487 - t452 * t493 - t453 * t499) * self.gamma_ixy_5)
+            },
+            {
+                self.iyy_5_hat
+                    + dt
+                        * ((-t449 * t488 - t452 * t494 - t453 * t500) * self.gamma_iyy_5)
+            },
+            {
+                self.ixz_5_hat
+                    + dt
+                        * ((-t449 * t489 - t452 * t495 - t453 * t501) * self.gamma_ixz_5)
+            },
+            {
+                self.iyz_5_hat
+                    + dt
+                        * ((-t449 * t490 - t452 * t496 - t453 * t502) * self.gamma_iyz_5)
+            },
+            {
+                self.izz_5_hat
+                    + dt
+                        * ((-t449 * t491 - t452 * t497 - t453 * t503) * self.gamma_izz_5)
+            },
+            {
+                self.m_6_hat
+                    + dt * ((-t230 * t507 - t233 * t510 - t227 * t506) * self.gamma_m_6)
+            },
+            {
+                self.hx_6_hat
+                    + dt
+                        * ((-t507 * t520 - t510 * t532 - t506 * t534 - t208 * t514
+                            - t233 * t515) * self.gamma_hx_6)
+            },
+            {
+                self.hy_6_hat
+                    + dt
+                        * ((-t507 * t530 - t510 * t525 - t506 * t535 - t227 * t511
+                            - t515 * t566) * self.gamma_hy_6)
+            },
+            {
+                self.hz_6_hat
+                    + dt
+                        * ((-t507 * t531 - t510 * t533 - t506 * t529 - t256 * t511
+                            - t230 * t514) * self.gamma_hz_6)
+            },
+            {
+                self.ixx_6_hat
+                    + dt
+                        * ((-t511 * t548 - t514 * t554 - t515 * t560) * self.gamma_ixx_6)
+            },
+            {
+                self.ixy_6_hat
+                    + dt
+                        * ((-t511 * t549 - t514 * t555 - t515 * t561) * self.gamma_ixy_6)
+            },
+            {
+                self.iyy_6_hat
+                    + dt
+                        * ((-t511 * t550 - t514 * t556 - t515 * t562) * self.gamma_iyy_6)
+            },
+            {
+                self.ixz_6_hat
+                    + dt
+                        * ((-t511 * t551 - t514 * t557 - t515 * t563) * self.gamma_ixz_6)
+            },
+            {
+                self.iyz_6_hat
+                    + dt
+                        * ((-t511 * t552 - t514 * t558 - t515 * t564) * self.gamma_iyz_6)
+            },
+            {
+                self.izz_6_hat
+                    + dt
+                        * ((-t511 * t553 - t514 * t559 - t515 * t565) * self.gamma_izz_6)
+            },
+            {
+                self.m_7_hat
+                    + dt * ((-t260 * t569 - t263 * t570 - t257 * t568) * self.gamma_m_7)
+            },
+            {
+                self.hx_7_hat
+                    + dt
+                        * ((-t569 * t578 - t570 * t591 - t568 * t593 - t254 * t572
+                            - t263 * t573) * self.gamma_hx_7)
+            },
+            {
+                self.hy_7_hat
+                    + dt
+                        * ((-t569 * t589 - t570 * t583 - t568 * t594 - t257 * t571
+                            - t573 * t625) * self.gamma_hy_7)
+            },
+            {
+                self.hz_7_hat
+                    + dt
+                        * ((-t569 * t590 - t570 * t592 - t568 * t588 - t571 * t626
+                            - t260 * t572) * self.gamma_hz_7)
+            },
+            {
+                self.ixx_7_hat
+                    + dt
+                        * ((-t571 * t607 - t572 * t613 - t573 * t619) * self.gamma_ixx_7)
+            },
+            {
+                self.ixy_7_hat
+                    + dt
+                        * ((-t571 * t608 - t572 * t614 - t573 * t620) * self.gamma_ixy_7)
+            },
+            {
+                self.iyy_7_hat
+                    + dt
+                        * ((-t571 * t609 - t572 * t615 - t573 * t621) * self.gamma_iyy_7)
+            },
+            {
+                self.ixz_7_hat
+                    + dt
+                        * ((-t571 * t610 - t572 * t616 - t573 * t622) * self.gamma_ixz_7)
+            },
+            {
+                self.iyz_7_hat
+                    + dt
+                        * ((-t571 * t611 - t572 * t617 - t573 * t623) * self.gamma_iyz_7)
+            },
+            {
+                self.izz_7_hat
+                    + dt
+                        * ((-t571 * t612 - t572 * t618 - t573 * t624) * self.gamma_izz_7)
+            },
+            { self.fc1_hat + dt * (-t79 * t90 * self.gamma_fc1) },
+            { self.fv1_hat + dt * (-dq1 * t90 * self.gamma_fv1) },
+            { self.fc2_hat + dt * (-t80 * t96 * self.gamma_fc2) },
+            { self.fv2_hat + dt * (-dq2 * t96 * self.gamma_fv2) },
+            { self.fc3_hat + dt * (-t81 * t103 * self.gamma_fc3) },
+            { self.fv3_hat + dt * (-dq3 * t103 * self.gamma_fv3) },
+            { self.fc4_hat + dt * (-t82 * t109 * self.gamma_fc4) },
+            { self.fv4_hat + dt * (-dq4 * t109 * self.gamma_fv4) },
+            { self.fc5_hat + dt * (-t83 * t116 * self.gamma_fc5) },
+            { self.fv5_hat + dt * (-dq5 * t116 * self.gamma_fv5) },
+            { self.fc6_hat + dt * (-t84 * t122 * self.gamma_fc6) },
+            { self.fv6_hat + dt * (-dq6 * t122 * self.gamma_fv6) },
+            { self.fc7_hat + dt * (-t85 * t128 * self.gamma_fc7) },
+            { self.fv7_hat + dt * (-dq7 * t128 * self.gamma_fv7) },
+        ];
+        if clipped {
+            next = [
                 self.m_1_hat,
                 self.hx_1_hat,
                 self.hy_1_hat,
@@ -4852,370 +5352,8 @@ pub robot Panda97 {
                 self.fv6_hat,
                 self.fc7_hat,
                 self.fv7_hat,
-            ]
-        } else {
-            [
-                { self.m_1_hat + dt * (0.0) },
-                { self.hx_1_hat + dt * (0.0) },
-                { self.hy_1_hat + dt * (0.0) },
-                { self.hz_1_hat + dt * (0.0) },
-                { self.ixx_1_hat + dt * (0.0) },
-                { self.ixy_1_hat + dt * (0.0) },
-                { self.iyy_1_hat + dt * (0.0) },
-                { self.ixz_1_hat + dt * (0.0) },
-                { self.iyz_1_hat + dt * (0.0) },
-                { self.izz_1_hat + dt * (-t90 * t91 * self.gamma_izz_1) },
-                { self.m_2_hat + dt * (0.0) },
-                { self.hx_2_hat + dt * (-t14 * t96 * self.gamma_hx_2) },
-                { self.hy_2_hat + dt * (-t67 * t96 * self.gamma_hy_2) },
-                { self.hz_2_hat + dt * ((-t19 * t283 - t13 * t284) * self.gamma_hz_2) },
-                {
-                    self.ixx_2_hat
-                        + dt
-                            * ((-t283 * t306 - t284 * t312 - t96 * t318)
-                                * self.gamma_ixx_2)
-                },
-                {
-                    self.ixy_2_hat
-                        + dt
-                            * ((-t283 * t307 - t284 * t313 - t96 * t319)
-                                * self.gamma_ixy_2)
-                },
-                {
-                    self.iyy_2_hat
-                        + dt
-                            * ((-t283 * t308 - t284 * t314 - t96 * t320)
-                                * self.gamma_iyy_2)
-                },
-                {
-                    self.ixz_2_hat
-                        + dt
-                            * ((-t283 * t309 - t284 * t315 - t96 * t321)
-                                * self.gamma_ixz_2)
-                },
-                {
-                    self.iyz_2_hat
-                        + dt
-                            * ((-t283 * t310 - t284 * t316 - t96 * t322)
-                                * self.gamma_iyz_2)
-                },
-                {
-                    self.izz_2_hat
-                        + dt
-                            * ((-t283 * t311 - t284 * t317 - t96 * t323)
-                                * self.gamma_izz_2)
-                },
-                { self.m_3_hat + dt * ((-t149 * t326 - t152 * t329) * self.gamma_m_3) },
-                {
-                    self.hx_3_hat
-                        + dt
-                            * ((-t326 * t339 - t329 * t348 - t144 * t333 - t152 * t334)
-                                * self.gamma_hx_3)
-                },
-                {
-                    self.hy_3_hat
-                        + dt
-                            * ((-t326 * t346 - t329 * t344 - t146 * t330 - t334 * t380)
-                                * self.gamma_hy_3)
-                },
-                {
-                    self.hz_3_hat
-                        + dt
-                            * ((-t326 * t347 - t329 * t349 - t173 * t330 - t149 * t333)
-                                * self.gamma_hz_3)
-                },
-                {
-                    self.ixx_3_hat
-                        + dt
-                            * ((-t330 * t362 - t333 * t368 - t334 * t374)
-                                * self.gamma_ixx_3)
-                },
-                {
-                    self.ixy_3_hat
-                        + dt
-                            * ((-t330 * t363 - t333 * t369 - t334 * t375)
-                                * self.gamma_ixy_3)
-                },
-                {
-                    self.iyy_3_hat
-                        + dt
-                            * ((-t330 * t364 - t333 * t370 - t334 * t376)
-                                * self.gamma_iyy_3)
-                },
-                {
-                    self.ixz_3_hat
-                        + dt
-                            * ((-t330 * t365 - t333 * t371 - t334 * t377)
-                                * self.gamma_ixz_3)
-                },
-                {
-                    self.iyz_3_hat
-                        + dt
-                            * ((-t330 * t366 - t333 * t372 - t334 * t378)
-                                * self.gamma_iyz_3)
-                },
-                {
-                    self.izz_3_hat
-                        + dt
-                            * ((-t330 * t367 - t333 * t373 - t334 * t379)
-                                * self.gamma_izz_3)
-                },
-                {
-                    self.m_4_hat
-                        + dt
-                            * ((-t177 * t383 - t180 * t384 - t174 * t382)
-                                * self.gamma_m_4)
-                },
-                {
-                    self.hx_4_hat
-                        + dt
-                            * ((-t383 * t392 - t384 * t405 - t382 * t407 - t171 * t386
-                                - t180 * t387) * self.gamma_hx_4)
-                },
-                {
-                    self.hy_4_hat
-                        + dt
-                            * ((-t383 * t403 - t384 * t397 - t382 * t408 - t174 * t385
-                                - t387 * t439) * self.gamma_hy_4)
-                },
-                {
-                    self.hz_4_hat
-                        + dt
-                            * ((-t383 * t404 - t384 * t406 - t382 * t402 - t385 * t440
-                                - t177 * t386) * self.gamma_hz_4)
-                },
-                {
-                    self.ixx_4_hat
-                        + dt
-                            * ((-t385 * t421 - t386 * t427 - t387 * t433)
-                                * self.gamma_ixx_4)
-                },
-                {
-                    self.ixy_4_hat
-                        + dt
-                            * ((-t385 * t422 - t386 * t428 - t387 * t434)
-                                * self.gamma_ixy_4)
-                },
-                {
-                    self.iyy_4_hat
-                        + dt
-                            * ((-t385 * t423 - t386 * t429 - t387 * t435)
-                                * self.gamma_iyy_4)
-                },
-                {
-                    self.ixz_4_hat
-                        + dt
-                            * ((-t385 * t424 - t386 * t430 - t387 * t436)
-                                * self.gamma_ixz_4)
-                },
-                {
-                    self.iyz_4_hat
-                        + dt
-                            * ((-t385 * t425 - t386 * t431 - t387 * t437)
-                                * self.gamma_iyz_4)
-                },
-                {
-                    self.izz_4_hat
-                        + dt
-                            * ((-t385 * t426 - t386 * t432 - t387 * t438)
-                                * self.gamma_izz_4)
-                },
-                {
-                    self.m_5_hat
-                        + dt
-                            * ((-t205 * t444 - t208 * t447 - t201 * t442)
-                                * self.gamma_m_5)
-                },
-                {
-                    self.hx_5_hat
-                        + dt
-                            * ((-t444 * t458 - t447 * t470 - t442 * t472 - t452 * t504
-                                - t208 * t453) * self.gamma_hx_5)
-                },
-                {
-                    self.hy_5_hat
-                        + dt
-                            * ((-t444 * t468 - t447 * t463 - t442 * t473 - t201 * t449
-                                - t453 * t505) * self.gamma_hy_5)
-                },
-                {
-                    self.hz_5_hat
-                        + dt
-                            * ((-t444 * t469 - t447 * t471 - t442 * t467 - t227 * t449
-                                - t205 * t452) * self.gamma_hz_5)
-                },
-                {
-                    self.ixx_5_hat
-                        + dt
-                            * ((-t449 * t486 - t452 * t492 - t453 * t498)
-                                * self.gamma_ixx_5)
-                },
-                {
-                    self.ixy_5_hat
-                        + dt
-                            * ((-t449 * t487 - t452 * t493 - t453 * t499)
-                                * self.gamma_ixy_5)
-                },
-                {
-                    self.iyy_5_hat
-                        + dt
-                            * ((-t449 * t488 - t452 * t494 - t453 * t500)
-                                * self.gamma_iyy_5)
-                },
-                {
-                    self.ixz_5_hat
-                        + dt
-                            * ((-t449 * t489 - t452 * t495 - t453 * t501)
-                                * self.gamma_ixz_5)
-                },
-                {
-                    self.iyz_5_hat
-                        + dt
-                            * ((-t449 * t490 - t452 * t496 - t453 * t502)
-                                * self.gamma_iyz_5)
-                },
-                {
-                    self.izz_5_hat
-                        + dt
-                            * ((-t449 * t491 - t452 * t497 - t453 * t503)
-                                * self.gamma_izz_5)
-                },
-                {
-                    self.m_6_hat
-                        + dt
-                            * ((-t230 * t507 - t233 * t510 - t227 * t506)
-                                * self.gamma_m_6)
-                },
-                {
-                    self.hx_6_hat
-                        + dt
-                            * ((-t507 * t520 - t510 * t532 - t506 * t534 - t208 * t514
-                                - t233 * t515) * self.gamma_hx_6)
-                },
-                {
-                    self.hy_6_hat
-                        + dt
-                            * ((-t507 * t530 - t510 * t525 - t506 * t535 - t227 * t511
-                                - t515 * t566) * self.gamma_hy_6)
-                },
-                {
-                    self.hz_6_hat
-                        + dt
-                            * ((-t507 * t531 - t510 * t533 - t506 * t529 - t256 * t511
-                                - t230 * t514) * self.gamma_hz_6)
-                },
-                {
-                    self.ixx_6_hat
-                        + dt
-                            * ((-t511 * t548 - t514 * t554 - t515 * t560)
-                                * self.gamma_ixx_6)
-                },
-                {
-                    self.ixy_6_hat
-                        + dt
-                            * ((-t511 * t549 - t514 * t555 - t515 * t561)
-                                * self.gamma_ixy_6)
-                },
-                {
-                    self.iyy_6_hat
-                        + dt
-                            * ((-t511 * t550 - t514 * t556 - t515 * t562)
-                                * self.gamma_iyy_6)
-                },
-                {
-                    self.ixz_6_hat
-                        + dt
-                            * ((-t511 * t551 - t514 * t557 - t515 * t563)
-                                * self.gamma_ixz_6)
-                },
-                {
-                    self.iyz_6_hat
-                        + dt
-                            * ((-t511 * t552 - t514 * t558 - t515 * t564)
-                                * self.gamma_iyz_6)
-                },
-                {
-                    self.izz_6_hat
-                        + dt
-                            * ((-t511 * t553 - t514 * t559 - t515 * t565)
-                                * self.gamma_izz_6)
-                },
-                {
-                    self.m_7_hat
-                        + dt
-                            * ((-t260 * t569 - t263 * t570 - t257 * t568)
-                                * self.gamma_m_7)
-                },
-                {
-                    self.hx_7_hat
-                        + dt
-                            * ((-t569 * t578 - t570 * t591 - t568 * t593 - t254 * t572
-                                - t263 * t573) * self.gamma_hx_7)
-                },
-                {
-                    self.hy_7_hat
-                        + dt
-                            * ((-t569 * t589 - t570 * t583 - t568 * t594 - t257 * t571
-                                - t573 * t625) * self.gamma_hy_7)
-                },
-                {
-                    self.hz_7_hat
-                        + dt
-                            * ((-t569 * t590 - t570 * t592 - t568 * t588 - t571 * t626
-                                - t260 * t572) * self.gamma_hz_7)
-                },
-                {
-                    self.ixx_7_hat
-                        + dt
-                            * ((-t571 * t607 - t572 * t613 - t573 * t619)
-                                * self.gamma_ixx_7)
-                },
-                {
-                    self.ixy_7_hat
-                        + dt
-                            * ((-t571 * t608 - t572 * t614 - t573 * t620)
-                                * self.gamma_ixy_7)
-                },
-                {
-                    self.iyy_7_hat
-                        + dt
-                            * ((-t571 * t609 - t572 * t615 - t573 * t621)
-                                * self.gamma_iyy_7)
-                },
-                {
-                    self.ixz_7_hat
-                        + dt
-                            * ((-t571 * t610 - t572 * t616 - t573 * t622)
-                                * self.gamma_ixz_7)
-                },
-                {
-                    self.iyz_7_hat
-                        + dt
-                            * ((-t571 * t611 - t572 * t617 - t573 * t623)
-                                * self.gamma_iyz_7)
-                },
-                {
-                    self.izz_7_hat
-                        + dt
-                            * ((-t571 * t612 - t572 * t618 - t573 * t624)
-                                * self.gamma_izz_7)
-                },
-                { self.fc1_hat + dt * (-t79 * t90 * self.gamma_fc1) },
-                { self.fv1_hat + dt * (-dq1 * t90 * self.gamma_fv1) },
-                { self.fc2_hat + dt * (-t80 * t96 * self.gamma_fc2) },
-                { self.fv2_hat + dt * (-dq2 * t96 * self.gamma_fv2) },
-                { self.fc3_hat + dt * (-t81 * t103 * self.gamma_fc3) },
-                { self.fv3_hat + dt * (-dq3 * t103 * self.gamma_fv3) },
-                { self.fc4_hat + dt * (-t82 * t109 * self.gamma_fc4) },
-                { self.fv4_hat + dt * (-dq4 * t109 * self.gamma_fv4) },
-                { self.fc5_hat + dt * (-t83 * t116 * self.gamma_fc5) },
-                { self.fv5_hat + dt * (-dq5 * t116 * self.gamma_fv5) },
-                { self.fc6_hat + dt * (-t84 * t122 * self.gamma_fc6) },
-                { self.fv6_hat + dt * (-dq6 * t122 * self.gamma_fv6) },
-                { self.fc7_hat + dt * (-t85 * t128 * self.gamma_fc7) },
-                { self.fv7_hat + dt * (-dq7 * t128 * self.gamma_fv7) },
-            ]
-        };
+            ];
+        }
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 7>::from(self.tau_held);
@@ -10563,6 +10701,14 @@ pub robot Panda97 {
         let o6 = t56 + t57;
         ::nalgebra::SVector::<f64, 7>::from([o0, o1, o2, o3, o4, o5, o6])
     }
+    /// The bias torque C(q, q̇, a)·q̇ + g(q, a) of the model (the C's `bias`).
+    pub fn bias(
+        q: &::nalgebra::SVector<f64, 7>,
+        dq: &::nalgebra::SVector<f64, 7>,
+        theta: &[f64; 98],
+    ) -> ::nalgebra::SVector<f64, 7> {
+        Self::coriolis(q, dq, theta) * dq + Self::gravity(q, theta)
+    }
     /// The joint friction Zα + f_N(x, θ) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn friction(
@@ -10761,178 +10907,10 @@ impl ::lac_runtime::Manipulator<7> for Panda97 {
             .0[0]
     }
     fn estimates(&self) -> [f64; 84] {
-        [
-            self.m_1_hat,
-            self.hx_1_hat,
-            self.hy_1_hat,
-            self.hz_1_hat,
-            self.ixx_1_hat,
-            self.ixy_1_hat,
-            self.iyy_1_hat,
-            self.ixz_1_hat,
-            self.iyz_1_hat,
-            self.izz_1_hat,
-            self.m_2_hat,
-            self.hx_2_hat,
-            self.hy_2_hat,
-            self.hz_2_hat,
-            self.ixx_2_hat,
-            self.ixy_2_hat,
-            self.iyy_2_hat,
-            self.ixz_2_hat,
-            self.iyz_2_hat,
-            self.izz_2_hat,
-            self.m_3_hat,
-            self.hx_3_hat,
-            self.hy_3_hat,
-            self.hz_3_hat,
-            self.ixx_3_hat,
-            self.ixy_3_hat,
-            self.iyy_3_hat,
-            self.ixz_3_hat,
-            self.iyz_3_hat,
-            self.izz_3_hat,
-            self.m_4_hat,
-            self.hx_4_hat,
-            self.hy_4_hat,
-            self.hz_4_hat,
-            self.ixx_4_hat,
-            self.ixy_4_hat,
-            self.iyy_4_hat,
-            self.ixz_4_hat,
-            self.iyz_4_hat,
-            self.izz_4_hat,
-            self.m_5_hat,
-            self.hx_5_hat,
-            self.hy_5_hat,
-            self.hz_5_hat,
-            self.ixx_5_hat,
-            self.ixy_5_hat,
-            self.iyy_5_hat,
-            self.ixz_5_hat,
-            self.iyz_5_hat,
-            self.izz_5_hat,
-            self.m_6_hat,
-            self.hx_6_hat,
-            self.hy_6_hat,
-            self.hz_6_hat,
-            self.ixx_6_hat,
-            self.ixy_6_hat,
-            self.iyy_6_hat,
-            self.ixz_6_hat,
-            self.iyz_6_hat,
-            self.izz_6_hat,
-            self.m_7_hat,
-            self.hx_7_hat,
-            self.hy_7_hat,
-            self.hz_7_hat,
-            self.ixx_7_hat,
-            self.ixy_7_hat,
-            self.iyy_7_hat,
-            self.ixz_7_hat,
-            self.iyz_7_hat,
-            self.izz_7_hat,
-            self.fc1_hat,
-            self.fv1_hat,
-            self.fc2_hat,
-            self.fv2_hat,
-            self.fc3_hat,
-            self.fv3_hat,
-            self.fc4_hat,
-            self.fv4_hat,
-            self.fc5_hat,
-            self.fv5_hat,
-            self.fc6_hat,
-            self.fv6_hat,
-            self.fc7_hat,
-            self.fv7_hat,
-        ]
+        Panda97::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 84]) {
-        self.m_1_hat = v[0];
-        self.hx_1_hat = v[1];
-        self.hy_1_hat = v[2];
-        self.hz_1_hat = v[3];
-        self.ixx_1_hat = v[4];
-        self.ixy_1_hat = v[5];
-        self.iyy_1_hat = v[6];
-        self.ixz_1_hat = v[7];
-        self.iyz_1_hat = v[8];
-        self.izz_1_hat = v[9];
-        self.m_2_hat = v[10];
-        self.hx_2_hat = v[11];
-        self.hy_2_hat = v[12];
-        self.hz_2_hat = v[13];
-        self.ixx_2_hat = v[14];
-        self.ixy_2_hat = v[15];
-        self.iyy_2_hat = v[16];
-        self.ixz_2_hat = v[17];
-        self.iyz_2_hat = v[18];
-        self.izz_2_hat = v[19];
-        self.m_3_hat = v[20];
-        self.hx_3_hat = v[21];
-        self.hy_3_hat = v[22];
-        self.hz_3_hat = v[23];
-        self.ixx_3_hat = v[24];
-        self.ixy_3_hat = v[25];
-        self.iyy_3_hat = v[26];
-        self.ixz_3_hat = v[27];
-        self.iyz_3_hat = v[28];
-        self.izz_3_hat = v[29];
-        self.m_4_hat = v[30];
-        self.hx_4_hat = v[31];
-        self.hy_4_hat = v[32];
-        self.hz_4_hat = v[33];
-        self.ixx_4_hat = v[34];
-        self.ixy_4_hat = v[35];
-        self.iyy_4_hat = v[36];
-        self.ixz_4_hat = v[37];
-        self.iyz_4_hat = v[38];
-        self.izz_4_hat = v[39];
-        self.m_5_hat = v[40];
-        self.hx_5_hat = v[41];
-        self.hy_5_hat = v[42];
-        self.hz_5_hat = v[43];
-        self.ixx_5_hat = v[44];
-        self.ixy_5_hat = v[45];
-        self.iyy_5_hat = v[46];
-        self.ixz_5_hat = v[47];
-        self.iyz_5_hat = v[48];
-        self.izz_5_hat = v[49];
-        self.m_6_hat = v[50];
-        self.hx_6_hat = v[51];
-        self.hy_6_hat = v[52];
-        self.hz_6_hat = v[53];
-        self.ixx_6_hat = v[54];
-        self.ixy_6_hat = v[55];
-        self.iyy_6_hat = v[56];
-        self.ixz_6_hat = v[57];
-        self.iyz_6_hat = v[58];
-        self.izz_6_hat = v[59];
-        self.m_7_hat = v[60];
-        self.hx_7_hat = v[61];
-        self.hy_7_hat = v[62];
-        self.hz_7_hat = v[63];
-        self.ixx_7_hat = v[64];
-        self.ixy_7_hat = v[65];
-        self.iyy_7_hat = v[66];
-        self.ixz_7_hat = v[67];
-        self.iyz_7_hat = v[68];
-        self.izz_7_hat = v[69];
-        self.fc1_hat = v[70];
-        self.fv1_hat = v[71];
-        self.fc2_hat = v[72];
-        self.fv2_hat = v[73];
-        self.fc3_hat = v[74];
-        self.fv3_hat = v[75];
-        self.fc4_hat = v[76];
-        self.fv4_hat = v[77];
-        self.fc5_hat = v[78];
-        self.fv5_hat = v[79];
-        self.fc6_hat = v[80];
-        self.fv6_hat = v[81];
-        self.fc7_hat = v[82];
-        self.fv7_hat = v[83];
+        Panda97::set_estimates(self, v)
     }
     fn rejected(&self) -> u32 {
         self.rejected

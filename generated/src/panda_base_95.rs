@@ -295,6 +295,11 @@ pub struct PandaBase95 {
     pub gamma_beta7_1: f64,
     /// Adaptation gain of `beta7_2_hat`.
     pub gamma_beta7_2: f64,
+    /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
+    /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
+    pub tau_min: [f64; 7],
+    /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
+    pub tau_max: [f64; 7],
     /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuators' range, and above the parameters the arm can plausibly have.
@@ -419,6 +424,162 @@ pub robot PandaBase95 {
         "beta7_1_hat",
         "beta7_2_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 71] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 71;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 71] {
+        [
+            self.b_izz_1_hat,
+            self.b_hx_2_hat,
+            self.b_hy_2_hat,
+            self.b_ixx_2_hat,
+            self.b_ixy_2_hat,
+            self.b_ixz_2_hat,
+            self.b_iyz_2_hat,
+            self.b_izz_2_hat,
+            self.b_hx_3_hat,
+            self.b_hy_3_hat,
+            self.b_ixx_3_hat,
+            self.b_ixy_3_hat,
+            self.b_ixz_3_hat,
+            self.b_iyz_3_hat,
+            self.b_izz_3_hat,
+            self.b_hx_4_hat,
+            self.b_hy_4_hat,
+            self.b_ixx_4_hat,
+            self.b_ixy_4_hat,
+            self.b_ixz_4_hat,
+            self.b_iyz_4_hat,
+            self.b_izz_4_hat,
+            self.b_hx_5_hat,
+            self.b_hy_5_hat,
+            self.b_ixx_5_hat,
+            self.b_ixy_5_hat,
+            self.b_ixz_5_hat,
+            self.b_iyz_5_hat,
+            self.b_izz_5_hat,
+            self.b_hx_6_hat,
+            self.b_hy_6_hat,
+            self.b_ixx_6_hat,
+            self.b_ixy_6_hat,
+            self.b_ixz_6_hat,
+            self.b_iyz_6_hat,
+            self.b_izz_6_hat,
+            self.b_hx_7_hat,
+            self.b_hy_7_hat,
+            self.b_ixx_7_hat,
+            self.b_ixy_7_hat,
+            self.b_ixz_7_hat,
+            self.b_iyz_7_hat,
+            self.b_izz_7_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+            self.fc3_hat,
+            self.fv3_hat,
+            self.fc4_hat,
+            self.fv4_hat,
+            self.fc5_hat,
+            self.fv5_hat,
+            self.fc6_hat,
+            self.fv6_hat,
+            self.fc7_hat,
+            self.fv7_hat,
+            self.beta1_1_hat,
+            self.beta1_2_hat,
+            self.beta2_1_hat,
+            self.beta2_2_hat,
+            self.beta3_1_hat,
+            self.beta3_2_hat,
+            self.beta4_1_hat,
+            self.beta4_2_hat,
+            self.beta5_1_hat,
+            self.beta5_2_hat,
+            self.beta6_1_hat,
+            self.beta6_2_hat,
+            self.beta7_1_hat,
+            self.beta7_2_hat,
+        ]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 71]) {
+        self.b_izz_1_hat = v[0];
+        self.b_hx_2_hat = v[1];
+        self.b_hy_2_hat = v[2];
+        self.b_ixx_2_hat = v[3];
+        self.b_ixy_2_hat = v[4];
+        self.b_ixz_2_hat = v[5];
+        self.b_iyz_2_hat = v[6];
+        self.b_izz_2_hat = v[7];
+        self.b_hx_3_hat = v[8];
+        self.b_hy_3_hat = v[9];
+        self.b_ixx_3_hat = v[10];
+        self.b_ixy_3_hat = v[11];
+        self.b_ixz_3_hat = v[12];
+        self.b_iyz_3_hat = v[13];
+        self.b_izz_3_hat = v[14];
+        self.b_hx_4_hat = v[15];
+        self.b_hy_4_hat = v[16];
+        self.b_ixx_4_hat = v[17];
+        self.b_ixy_4_hat = v[18];
+        self.b_ixz_4_hat = v[19];
+        self.b_iyz_4_hat = v[20];
+        self.b_izz_4_hat = v[21];
+        self.b_hx_5_hat = v[22];
+        self.b_hy_5_hat = v[23];
+        self.b_ixx_5_hat = v[24];
+        self.b_ixy_5_hat = v[25];
+        self.b_ixz_5_hat = v[26];
+        self.b_iyz_5_hat = v[27];
+        self.b_izz_5_hat = v[28];
+        self.b_hx_6_hat = v[29];
+        self.b_hy_6_hat = v[30];
+        self.b_ixx_6_hat = v[31];
+        self.b_ixy_6_hat = v[32];
+        self.b_ixz_6_hat = v[33];
+        self.b_iyz_6_hat = v[34];
+        self.b_izz_6_hat = v[35];
+        self.b_hx_7_hat = v[36];
+        self.b_hy_7_hat = v[37];
+        self.b_ixx_7_hat = v[38];
+        self.b_ixy_7_hat = v[39];
+        self.b_ixz_7_hat = v[40];
+        self.b_iyz_7_hat = v[41];
+        self.b_izz_7_hat = v[42];
+        self.fc1_hat = v[43];
+        self.fv1_hat = v[44];
+        self.fc2_hat = v[45];
+        self.fv2_hat = v[46];
+        self.fc3_hat = v[47];
+        self.fv3_hat = v[48];
+        self.fc4_hat = v[49];
+        self.fv4_hat = v[50];
+        self.fc5_hat = v[51];
+        self.fv5_hat = v[52];
+        self.fc6_hat = v[53];
+        self.fv6_hat = v[54];
+        self.fc7_hat = v[55];
+        self.fv7_hat = v[56];
+        self.beta1_1_hat = v[57];
+        self.beta1_2_hat = v[58];
+        self.beta2_1_hat = v[59];
+        self.beta2_2_hat = v[60];
+        self.beta3_1_hat = v[61];
+        self.beta3_2_hat = v[62];
+        self.beta4_1_hat = v[63];
+        self.beta4_2_hat = v[64];
+        self.beta5_1_hat = v[65];
+        self.beta5_2_hat = v[66];
+        self.beta6_1_hat = v[67];
+        self.beta6_2_hat = v[68];
+        self.beta7_1_hat = v[69];
+        self.beta7_2_hat = v[70];
+    }
     /// Names of a, α, θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 71] = [
         "b_izz_1",
@@ -712,6 +873,8 @@ pub robot PandaBase95 {
             gamma_beta7_1: 1.0,
             beta7_2_hat: 0.0,
             gamma_beta7_2: 1.0,
+            tau_min: [-87.0, -87.0, -87.0, -87.0, -12.0, -12.0, -12.0],
+            tau_max: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0],
             limit: f64::MAX,
             tau_held: [0.0; 7],
             rejected: 0,
@@ -3018,7 +3181,7 @@ pub robot PandaBase95 {
     /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
     /// to ±[`Self::limit`].
     ///
-    /// With torque limits (the spec's `limit tau`, else each URDF joint's `effort`), each τ_i is first clipped to its joint's range, and on a sample where any is clipped the estimates are held (anti-windup).
+    /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     ///
     /// Each estimate whose parameters have declared ranges is then projected into the box its target lies in (the update's projection: V' with it is at most V' without).
     #[inline]
@@ -4573,15 +4736,288 @@ pub robot PandaBase95 {
             },
         ];
         let mut clipped = false;
-        clipped |= ::lac_runtime::clip(&mut tau[0], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[1], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[2], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[3], -87.0, 87.0);
-        clipped |= ::lac_runtime::clip(&mut tau[4], -12.0, 12.0);
-        clipped |= ::lac_runtime::clip(&mut tau[5], -12.0, 12.0);
-        clipped |= ::lac_runtime::clip(&mut tau[6], -12.0, 12.0);
-        let mut next = if clipped {
-            [
+        clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
+        clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
+        clipped |= ::lac_runtime::clip(&mut tau[2], self.tau_min[2], self.tau_max[2]);
+        clipped |= ::lac_runtime::clip(&mut tau[3], self.tau_min[3], self.tau_max[3]);
+        clipped |= ::lac_runtime::clip(&mut tau[4], self.tau_min[4], self.tau_max[4]);
+        clipped |= ::lac_runtime::clip(&mut tau[5], self.tau_min[5], self.tau_max[5]);
+        clipped |= ::lac_runtime::clip(&mut tau[6], self.tau_min[6], self.tau_max[6]);
+        let mut next = [
+            { self.b_izz_1_hat + dt * (-t96 * t133 * self.gamma_b_izz_1) },
+            { self.b_hx_2_hat + dt * (-t13 * t138 * self.gamma_b_hx_2) },
+            { self.b_hy_2_hat + dt * (-t65 * t138 * self.gamma_b_hy_2) },
+            {
+                self.b_ixx_2_hat
+                    + dt
+                        * ((-t305 * t326 - t306 * t331 - t138 * t336)
+                            * self.gamma_b_ixx_2)
+            },
+            {
+                self.b_ixy_2_hat
+                    + dt
+                        * ((-t305 * t327 - t306 * t332 - t138 * t337)
+                            * self.gamma_b_ixy_2)
+            },
+            {
+                self.b_ixz_2_hat
+                    + dt
+                        * ((-t305 * t328 - t306 * t333 - t138 * t338)
+                            * self.gamma_b_ixz_2)
+            },
+            {
+                self.b_iyz_2_hat
+                    + dt
+                        * ((-t305 * t329 - t306 * t334 - t138 * t339)
+                            * self.gamma_b_iyz_2)
+            },
+            {
+                self.b_izz_2_hat
+                    + dt
+                        * ((-t305 * t330 - t306 * t335 - t138 * t340)
+                            * self.gamma_b_izz_2)
+            },
+            {
+                self.b_hx_3_hat
+                    + dt
+                        * ((-t343 * t356 - t346 * t364 - t191 * t350 - t198 * t351)
+                            * self.gamma_b_hx_3)
+            },
+            {
+                self.b_hy_3_hat
+                    + dt
+                        * ((-t343 * t363 - t346 * t361 - t193 * t347 - t351 * t391)
+                            * self.gamma_b_hy_3)
+            },
+            {
+                self.b_ixx_3_hat
+                    + dt
+                        * ((-t347 * t376 - t350 * t381 - t351 * t386)
+                            * self.gamma_b_ixx_3)
+            },
+            {
+                self.b_ixy_3_hat
+                    + dt
+                        * ((-t347 * t377 - t350 * t382 - t351 * t387)
+                            * self.gamma_b_ixy_3)
+            },
+            {
+                self.b_ixz_3_hat
+                    + dt
+                        * ((-t347 * t378 - t350 * t383 - t351 * t388)
+                            * self.gamma_b_ixz_3)
+            },
+            {
+                self.b_iyz_3_hat
+                    + dt
+                        * ((-t347 * t379 - t350 * t384 - t351 * t389)
+                            * self.gamma_b_iyz_3)
+            },
+            {
+                self.b_izz_3_hat
+                    + dt
+                        * ((-t347 * t380 - t350 * t385 - t351 * t390)
+                            * self.gamma_b_izz_3)
+            },
+            {
+                self.b_hx_4_hat
+                    + dt
+                        * ((-t394 * t403 - t395 * t412 - t393 * t413 - t214 * t397
+                            - t221 * t398) * self.gamma_b_hx_4)
+            },
+            {
+                self.b_hy_4_hat
+                    + dt
+                        * ((-t394 * t411 - t395 * t408 - t393 * t414 - t216 * t396
+                            - t398 * t441) * self.gamma_b_hy_4)
+            },
+            {
+                self.b_ixx_4_hat
+                    + dt
+                        * ((-t396 * t426 - t397 * t431 - t398 * t436)
+                            * self.gamma_b_ixx_4)
+            },
+            {
+                self.b_ixy_4_hat
+                    + dt
+                        * ((-t396 * t427 - t397 * t432 - t398 * t437)
+                            * self.gamma_b_ixy_4)
+            },
+            {
+                self.b_ixz_4_hat
+                    + dt
+                        * ((-t396 * t428 - t397 * t433 - t398 * t438)
+                            * self.gamma_b_ixz_4)
+            },
+            {
+                self.b_iyz_4_hat
+                    + dt
+                        * ((-t396 * t429 - t397 * t434 - t398 * t439)
+                            * self.gamma_b_iyz_4)
+            },
+            {
+                self.b_izz_4_hat
+                    + dt
+                        * ((-t396 * t430 - t397 * t435 - t398 * t440)
+                            * self.gamma_b_izz_4)
+            },
+            {
+                self.b_hx_5_hat
+                    + dt
+                        * ((-t445 * t459 - t448 * t467 - t443 * t468 - t453 * t496
+                            - t246 * t454) * self.gamma_b_hx_5)
+            },
+            {
+                self.b_hy_5_hat
+                    + dt
+                        * ((-t445 * t466 - t448 * t464 - t443 * t469 - t239 * t450
+                            - t454 * t497) * self.gamma_b_hy_5)
+            },
+            {
+                self.b_ixx_5_hat
+                    + dt
+                        * ((-t450 * t481 - t453 * t486 - t454 * t491)
+                            * self.gamma_b_ixx_5)
+            },
+            {
+                self.b_ixy_5_hat
+                    + dt
+                        * ((-t450 * t482 - t453 * t487 - t454 * t492)
+                            * self.gamma_b_ixy_5)
+            },
+            {
+                self.b_ixz_5_hat
+                    + dt
+                        * ((-t450 * t483 - t453 * t488 - t454 * t493)
+                            * self.gamma_b_ixz_5)
+            },
+            {
+                self.b_iyz_5_hat
+                    + dt
+                        * ((-t450 * t484 - t453 * t489 - t454 * t494)
+                            * self.gamma_b_iyz_5)
+            },
+            {
+                self.b_izz_5_hat
+                    + dt
+                        * ((-t450 * t485 - t453 * t490 - t454 * t495)
+                            * self.gamma_b_izz_5)
+            },
+            {
+                self.b_hx_6_hat
+                    + dt
+                        * ((-t499 * t512 - t502 * t520 - t498 * t521 - t246 * t506
+                            - t267 * t507) * self.gamma_b_hx_6)
+            },
+            {
+                self.b_hy_6_hat
+                    + dt
+                        * ((-t499 * t519 - t502 * t517 - t498 * t522 - t262 * t503
+                            - t507 * t549) * self.gamma_b_hy_6)
+            },
+            {
+                self.b_ixx_6_hat
+                    + dt
+                        * ((-t503 * t534 - t506 * t539 - t507 * t544)
+                            * self.gamma_b_ixx_6)
+            },
+            {
+                self.b_ixy_6_hat
+                    + dt
+                        * ((-t503 * t535 - t506 * t540 - t507 * t545)
+                            * self.gamma_b_ixy_6)
+            },
+            {
+                self.b_ixz_6_hat
+                    + dt
+                        * ((-t503 * t536 - t506 * t541 - t507 * t546)
+                            * self.gamma_b_ixz_6)
+            },
+            {
+                self.b_iyz_6_hat
+                    + dt
+                        * ((-t503 * t537 - t506 * t542 - t507 * t547)
+                            * self.gamma_b_iyz_6)
+            },
+            {
+                self.b_izz_6_hat
+                    + dt
+                        * ((-t503 * t538 - t506 * t543 - t507 * t548)
+                            * self.gamma_b_izz_6)
+            },
+            {
+                self.b_hx_7_hat
+                    + dt
+                        * ((-t552 * t561 - t553 * t570 - t551 * t571 - t285 * t555
+                            - t288 * t556) * self.gamma_b_hx_7)
+            },
+            {
+                self.b_hy_7_hat
+                    + dt
+                        * ((-t552 * t569 - t553 * t566 - t551 * t572 - t287 * t554
+                            - t556 * t599) * self.gamma_b_hy_7)
+            },
+            {
+                self.b_ixx_7_hat
+                    + dt
+                        * ((-t554 * t584 - t555 * t589 - t556 * t594)
+                            * self.gamma_b_ixx_7)
+            },
+            {
+                self.b_ixy_7_hat
+                    + dt
+                        * ((-t554 * t585 - t555 * t590 - t556 * t595)
+                            * self.gamma_b_ixy_7)
+            },
+            {
+                self.b_ixz_7_hat
+                    + dt
+                        * ((-t554 * t586 - t555 * t591 - t556 * t596)
+                            * self.gamma_b_ixz_7)
+            },
+            {
+                self.b_iyz_7_hat
+                    + dt
+                        * ((-t554 * t587 - t555 * t592 - t556 * t597)
+                            * self.gamma_b_iyz_7)
+            },
+            {
+                self.b_izz_7_hat
+                    + dt
+                        * ((-t554 * t588 - t555 * t593 - t556 * t598)
+                            * self.gamma_b_izz_7)
+            },
+            { self.fc1_hat + dt * (-t77 * t133 * self.gamma_fc1) },
+            { self.fv1_hat + dt * (-dq1 * t133 * self.gamma_fv1) },
+            { self.fc2_hat + dt * (-t78 * t138 * self.gamma_fc2) },
+            { self.fv2_hat + dt * (-dq2 * t138 * self.gamma_fv2) },
+            { self.fc3_hat + dt * (-t79 * t144 * self.gamma_fc3) },
+            { self.fv3_hat + dt * (-dq3 * t144 * self.gamma_fv3) },
+            { self.fc4_hat + dt * (-t80 * t150 * self.gamma_fc4) },
+            { self.fv4_hat + dt * (-dq4 * t150 * self.gamma_fv4) },
+            { self.fc5_hat + dt * (-t81 * t156 * self.gamma_fc5) },
+            { self.fv5_hat + dt * (-dq5 * t156 * self.gamma_fv5) },
+            { self.fc6_hat + dt * (-t82 * t162 * self.gamma_fc6) },
+            { self.fv6_hat + dt * (-dq6 * t162 * self.gamma_fv6) },
+            { self.fc7_hat + dt * (-t83 * t168 * self.gamma_fc7) },
+            { self.fv7_hat + dt * (-dq7 * t168 * self.gamma_fv7) },
+            { self.beta1_1_hat + dt * (t84 * t170 * self.gamma_beta1_1) },
+            { self.beta1_2_hat + dt * (t170 * self.gamma_beta1_2) },
+            { self.beta2_1_hat + dt * (t85 * t171 * self.gamma_beta2_1) },
+            { self.beta2_2_hat + dt * (t171 * self.gamma_beta2_2) },
+            { self.beta3_1_hat + dt * (t86 * t172 * self.gamma_beta3_1) },
+            { self.beta3_2_hat + dt * (t172 * self.gamma_beta3_2) },
+            { self.beta4_1_hat + dt * (t87 * t173 * self.gamma_beta4_1) },
+            { self.beta4_2_hat + dt * (t173 * self.gamma_beta4_2) },
+            { self.beta5_1_hat + dt * (t88 * t174 * self.gamma_beta5_1) },
+            { self.beta5_2_hat + dt * (t174 * self.gamma_beta5_2) },
+            { self.beta6_1_hat + dt * (t89 * t175 * self.gamma_beta6_1) },
+            { self.beta6_2_hat + dt * (t175 * self.gamma_beta6_2) },
+            { self.beta7_1_hat + dt * (t90 * t176 * self.gamma_beta7_1) },
+            { self.beta7_2_hat + dt * (t176 * self.gamma_beta7_2) },
+        ];
+        if clipped {
+            next = [
                 self.b_izz_1_hat,
                 self.b_hx_2_hat,
                 self.b_hy_2_hat,
@@ -4653,282 +5089,8 @@ pub robot PandaBase95 {
                 self.beta6_2_hat,
                 self.beta7_1_hat,
                 self.beta7_2_hat,
-            ]
-        } else {
-            [
-                { self.b_izz_1_hat + dt * (-t96 * t133 * self.gamma_b_izz_1) },
-                { self.b_hx_2_hat + dt * (-t13 * t138 * self.gamma_b_hx_2) },
-                { self.b_hy_2_hat + dt * (-t65 * t138 * self.gamma_b_hy_2) },
-                {
-                    self.b_ixx_2_hat
-                        + dt
-                            * ((-t305 * t326 - t306 * t331 - t138 * t336)
-                                * self.gamma_b_ixx_2)
-                },
-                {
-                    self.b_ixy_2_hat
-                        + dt
-                            * ((-t305 * t327 - t306 * t332 - t138 * t337)
-                                * self.gamma_b_ixy_2)
-                },
-                {
-                    self.b_ixz_2_hat
-                        + dt
-                            * ((-t305 * t328 - t306 * t333 - t138 * t338)
-                                * self.gamma_b_ixz_2)
-                },
-                {
-                    self.b_iyz_2_hat
-                        + dt
-                            * ((-t305 * t329 - t306 * t334 - t138 * t339)
-                                * self.gamma_b_iyz_2)
-                },
-                {
-                    self.b_izz_2_hat
-                        + dt
-                            * ((-t305 * t330 - t306 * t335 - t138 * t340)
-                                * self.gamma_b_izz_2)
-                },
-                {
-                    self.b_hx_3_hat
-                        + dt
-                            * ((-t343 * t356 - t346 * t364 - t191 * t350 - t198 * t351)
-                                * self.gamma_b_hx_3)
-                },
-                {
-                    self.b_hy_3_hat
-                        + dt
-                            * ((-t343 * t363 - t346 * t361 - t193 * t347 - t351 * t391)
-                                * self.gamma_b_hy_3)
-                },
-                {
-                    self.b_ixx_3_hat
-                        + dt
-                            * ((-t347 * t376 - t350 * t381 - t351 * t386)
-                                * self.gamma_b_ixx_3)
-                },
-                {
-                    self.b_ixy_3_hat
-                        + dt
-                            * ((-t347 * t377 - t350 * t382 - t351 * t387)
-                                * self.gamma_b_ixy_3)
-                },
-                {
-                    self.b_ixz_3_hat
-                        + dt
-                            * ((-t347 * t378 - t350 * t383 - t351 * t388)
-                                * self.gamma_b_ixz_3)
-                },
-                {
-                    self.b_iyz_3_hat
-                        + dt
-                            * ((-t347 * t379 - t350 * t384 - t351 * t389)
-                                * self.gamma_b_iyz_3)
-                },
-                {
-                    self.b_izz_3_hat
-                        + dt
-                            * ((-t347 * t380 - t350 * t385 - t351 * t390)
-                                * self.gamma_b_izz_3)
-                },
-                {
-                    self.b_hx_4_hat
-                        + dt
-                            * ((-t394 * t403 - t395 * t412 - t393 * t413 - t214 * t397
-                                - t221 * t398) * self.gamma_b_hx_4)
-                },
-                {
-                    self.b_hy_4_hat
-                        + dt
-                            * ((-t394 * t411 - t395 * t408 - t393 * t414 - t216 * t396
-                                - t398 * t441) * self.gamma_b_hy_4)
-                },
-                {
-                    self.b_ixx_4_hat
-                        + dt
-                            * ((-t396 * t426 - t397 * t431 - t398 * t436)
-                                * self.gamma_b_ixx_4)
-                },
-                {
-                    self.b_ixy_4_hat
-                        + dt
-                            * ((-t396 * t427 - t397 * t432 - t398 * t437)
-                                * self.gamma_b_ixy_4)
-                },
-                {
-                    self.b_ixz_4_hat
-                        + dt
-                            * ((-t396 * t428 - t397 * t433 - t398 * t438)
-                                * self.gamma_b_ixz_4)
-                },
-                {
-                    self.b_iyz_4_hat
-                        + dt
-                            * ((-t396 * t429 - t397 * t434 - t398 * t439)
-                                * self.gamma_b_iyz_4)
-                },
-                {
-                    self.b_izz_4_hat
-                        + dt
-                            * ((-t396 * t430 - t397 * t435 - t398 * t440)
-                                * self.gamma_b_izz_4)
-                },
-                {
-                    self.b_hx_5_hat
-                        + dt
-                            * ((-t445 * t459 - t448 * t467 - t443 * t468 - t453 * t496
-                                - t246 * t454) * self.gamma_b_hx_5)
-                },
-                {
-                    self.b_hy_5_hat
-                        + dt
-                            * ((-t445 * t466 - t448 * t464 - t443 * t469 - t239 * t450
-                                - t454 * t497) * self.gamma_b_hy_5)
-                },
-                {
-                    self.b_ixx_5_hat
-                        + dt
-                            * ((-t450 * t481 - t453 * t486 - t454 * t491)
-                                * self.gamma_b_ixx_5)
-                },
-                {
-                    self.b_ixy_5_hat
-                        + dt
-                            * ((-t450 * t482 - t453 * t487 - t454 * t492)
-                                * self.gamma_b_ixy_5)
-                },
-                {
-                    self.b_ixz_5_hat
-                        + dt
-                            * ((-t450 * t483 - t453 * t488 - t454 * t493)
-                                * self.gamma_b_ixz_5)
-                },
-                {
-                    self.b_iyz_5_hat
-                        + dt
-                            * ((-t450 * t484 - t453 * t489 - t454 * t494)
-                                * self.gamma_b_iyz_5)
-                },
-                {
-                    self.b_izz_5_hat
-                        + dt
-                            * ((-t450 * t485 - t453 * t490 - t454 * t495)
-                                * self.gamma_b_izz_5)
-                },
-                {
-                    self.b_hx_6_hat
-                        + dt
-                            * ((-t499 * t512 - t502 * t520 - t498 * t521 - t246 * t506
-                                - t267 * t507) * self.gamma_b_hx_6)
-                },
-                {
-                    self.b_hy_6_hat
-                        + dt
-                            * ((-t499 * t519 - t502 * t517 - t498 * t522 - t262 * t503
-                                - t507 * t549) * self.gamma_b_hy_6)
-                },
-                {
-                    self.b_ixx_6_hat
-                        + dt
-                            * ((-t503 * t534 - t506 * t539 - t507 * t544)
-                                * self.gamma_b_ixx_6)
-                },
-                {
-                    self.b_ixy_6_hat
-                        + dt
-                            * ((-t503 * t535 - t506 * t540 - t507 * t545)
-                                * self.gamma_b_ixy_6)
-                },
-                {
-                    self.b_ixz_6_hat
-                        + dt
-                            * ((-t503 * t536 - t506 * t541 - t507 * t546)
-                                * self.gamma_b_ixz_6)
-                },
-                {
-                    self.b_iyz_6_hat
-                        + dt
-                            * ((-t503 * t537 - t506 * t542 - t507 * t547)
-                                * self.gamma_b_iyz_6)
-                },
-                {
-                    self.b_izz_6_hat
-                        + dt
-                            * ((-t503 * t538 - t506 * t543 - t507 * t548)
-                                * self.gamma_b_izz_6)
-                },
-                {
-                    self.b_hx_7_hat
-                        + dt
-                            * ((-t552 * t561 - t553 * t570 - t551 * t571 - t285 * t555
-                                - t288 * t556) * self.gamma_b_hx_7)
-                },
-                {
-                    self.b_hy_7_hat
-                        + dt
-                            * ((-t552 * t569 - t553 * t566 - t551 * t572 - t287 * t554
-                                - t556 * t599) * self.gamma_b_hy_7)
-                },
-                {
-                    self.b_ixx_7_hat
-                        + dt
-                            * ((-t554 * t584 - t555 * t589 - t556 * t594)
-                                * self.gamma_b_ixx_7)
-                },
-                {
-                    self.b_ixy_7_hat
-                        + dt
-                            * ((-t554 * t585 - t555 * t590 - t556 * t595)
-                                * self.gamma_b_ixy_7)
-                },
-                {
-                    self.b_ixz_7_hat
-                        + dt
-                            * ((-t554 * t586 - t555 * t591 - t556 * t596)
-                                * self.gamma_b_ixz_7)
-                },
-                {
-                    self.b_iyz_7_hat
-                        + dt
-                            * ((-t554 * t587 - t555 * t592 - t556 * t597)
-                                * self.gamma_b_iyz_7)
-                },
-                {
-                    self.b_izz_7_hat
-                        + dt
-                            * ((-t554 * t588 - t555 * t593 - t556 * t598)
-                                * self.gamma_b_izz_7)
-                },
-                { self.fc1_hat + dt * (-t77 * t133 * self.gamma_fc1) },
-                { self.fv1_hat + dt * (-dq1 * t133 * self.gamma_fv1) },
-                { self.fc2_hat + dt * (-t78 * t138 * self.gamma_fc2) },
-                { self.fv2_hat + dt * (-dq2 * t138 * self.gamma_fv2) },
-                { self.fc3_hat + dt * (-t79 * t144 * self.gamma_fc3) },
-                { self.fv3_hat + dt * (-dq3 * t144 * self.gamma_fv3) },
-                { self.fc4_hat + dt * (-t80 * t150 * self.gamma_fc4) },
-                { self.fv4_hat + dt * (-dq4 * t150 * self.gamma_fv4) },
-                { self.fc5_hat + dt * (-t81 * t156 * self.gamma_fc5) },
-                { self.fv5_hat + dt * (-dq5 * t156 * self.gamma_fv5) },
-                { self.fc6_hat + dt * (-t82 * t162 * self.gamma_fc6) },
-                { self.fv6_hat + dt * (-dq6 * t162 * self.gamma_fv6) },
-                { self.fc7_hat + dt * (-t83 * t168 * self.gamma_fc7) },
-                { self.fv7_hat + dt * (-dq7 * t168 * self.gamma_fv7) },
-                { self.beta1_1_hat + dt * (t84 * t170 * self.gamma_beta1_1) },
-                { self.beta1_2_hat + dt * (t170 * self.gamma_beta1_2) },
-                { self.beta2_1_hat + dt * (t85 * t171 * self.gamma_beta2_1) },
-                { self.beta2_2_hat + dt * (t171 * self.gamma_beta2_2) },
-                { self.beta3_1_hat + dt * (t86 * t172 * self.gamma_beta3_1) },
-                { self.beta3_2_hat + dt * (t172 * self.gamma_beta3_2) },
-                { self.beta4_1_hat + dt * (t87 * t173 * self.gamma_beta4_1) },
-                { self.beta4_2_hat + dt * (t173 * self.gamma_beta4_2) },
-                { self.beta5_1_hat + dt * (t88 * t174 * self.gamma_beta5_1) },
-                { self.beta5_2_hat + dt * (t174 * self.gamma_beta5_2) },
-                { self.beta6_1_hat + dt * (t89 * t175 * self.gamma_beta6_1) },
-                { self.beta6_2_hat + dt * (t175 * self.gamma_beta6_2) },
-                { self.beta7_1_hat + dt * (t90 * t176 * self.gamma_beta7_1) },
-                { self.beta7_2_hat + dt * (t176 * self.gamma_beta7_2) },
-            ]
-        };
+            ];
+        }
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 7>::from(self.tau_held);
@@ -9494,6 +9656,14 @@ pub robot PandaBase95 {
         let o6 = t45 + t46;
         ::nalgebra::SVector::<f64, 7>::from([o0, o1, o2, o3, o4, o5, o6])
     }
+    /// The bias torque C(q, q̇, a)·q̇ + g(q, a) of the model (the C's `bias`).
+    pub fn bias(
+        q: &::nalgebra::SVector<f64, 7>,
+        dq: &::nalgebra::SVector<f64, 7>,
+        theta: &[f64; 71],
+    ) -> ::nalgebra::SVector<f64, 7> {
+        Self::coriolis(q, dq, theta) * dq + Self::gravity(q, theta)
+    }
     /// The joint friction Zα + f_N(x, θ) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn friction(
@@ -9692,152 +9862,10 @@ impl ::lac_runtime::Manipulator<7> for PandaBase95 {
             .0[0]
     }
     fn estimates(&self) -> [f64; 71] {
-        [
-            self.b_izz_1_hat,
-            self.b_hx_2_hat,
-            self.b_hy_2_hat,
-            self.b_ixx_2_hat,
-            self.b_ixy_2_hat,
-            self.b_ixz_2_hat,
-            self.b_iyz_2_hat,
-            self.b_izz_2_hat,
-            self.b_hx_3_hat,
-            self.b_hy_3_hat,
-            self.b_ixx_3_hat,
-            self.b_ixy_3_hat,
-            self.b_ixz_3_hat,
-            self.b_iyz_3_hat,
-            self.b_izz_3_hat,
-            self.b_hx_4_hat,
-            self.b_hy_4_hat,
-            self.b_ixx_4_hat,
-            self.b_ixy_4_hat,
-            self.b_ixz_4_hat,
-            self.b_iyz_4_hat,
-            self.b_izz_4_hat,
-            self.b_hx_5_hat,
-            self.b_hy_5_hat,
-            self.b_ixx_5_hat,
-            self.b_ixy_5_hat,
-            self.b_ixz_5_hat,
-            self.b_iyz_5_hat,
-            self.b_izz_5_hat,
-            self.b_hx_6_hat,
-            self.b_hy_6_hat,
-            self.b_ixx_6_hat,
-            self.b_ixy_6_hat,
-            self.b_ixz_6_hat,
-            self.b_iyz_6_hat,
-            self.b_izz_6_hat,
-            self.b_hx_7_hat,
-            self.b_hy_7_hat,
-            self.b_ixx_7_hat,
-            self.b_ixy_7_hat,
-            self.b_ixz_7_hat,
-            self.b_iyz_7_hat,
-            self.b_izz_7_hat,
-            self.fc1_hat,
-            self.fv1_hat,
-            self.fc2_hat,
-            self.fv2_hat,
-            self.fc3_hat,
-            self.fv3_hat,
-            self.fc4_hat,
-            self.fv4_hat,
-            self.fc5_hat,
-            self.fv5_hat,
-            self.fc6_hat,
-            self.fv6_hat,
-            self.fc7_hat,
-            self.fv7_hat,
-            self.beta1_1_hat,
-            self.beta1_2_hat,
-            self.beta2_1_hat,
-            self.beta2_2_hat,
-            self.beta3_1_hat,
-            self.beta3_2_hat,
-            self.beta4_1_hat,
-            self.beta4_2_hat,
-            self.beta5_1_hat,
-            self.beta5_2_hat,
-            self.beta6_1_hat,
-            self.beta6_2_hat,
-            self.beta7_1_hat,
-            self.beta7_2_hat,
-        ]
+        PandaBase95::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 71]) {
-        self.b_izz_1_hat = v[0];
-        self.b_hx_2_hat = v[1];
-        self.b_hy_2_hat = v[2];
-        self.b_ixx_2_hat = v[3];
-        self.b_ixy_2_hat = v[4];
-        self.b_ixz_2_hat = v[5];
-        self.b_iyz_2_hat = v[6];
-        self.b_izz_2_hat = v[7];
-        self.b_hx_3_hat = v[8];
-        self.b_hy_3_hat = v[9];
-        self.b_ixx_3_hat = v[10];
-        self.b_ixy_3_hat = v[11];
-        self.b_ixz_3_hat = v[12];
-        self.b_iyz_3_hat = v[13];
-        self.b_izz_3_hat = v[14];
-        self.b_hx_4_hat = v[15];
-        self.b_hy_4_hat = v[16];
-        self.b_ixx_4_hat = v[17];
-        self.b_ixy_4_hat = v[18];
-        self.b_ixz_4_hat = v[19];
-        self.b_iyz_4_hat = v[20];
-        self.b_izz_4_hat = v[21];
-        self.b_hx_5_hat = v[22];
-        self.b_hy_5_hat = v[23];
-        self.b_ixx_5_hat = v[24];
-        self.b_ixy_5_hat = v[25];
-        self.b_ixz_5_hat = v[26];
-        self.b_iyz_5_hat = v[27];
-        self.b_izz_5_hat = v[28];
-        self.b_hx_6_hat = v[29];
-        self.b_hy_6_hat = v[30];
-        self.b_ixx_6_hat = v[31];
-        self.b_ixy_6_hat = v[32];
-        self.b_ixz_6_hat = v[33];
-        self.b_iyz_6_hat = v[34];
-        self.b_izz_6_hat = v[35];
-        self.b_hx_7_hat = v[36];
-        self.b_hy_7_hat = v[37];
-        self.b_ixx_7_hat = v[38];
-        self.b_ixy_7_hat = v[39];
-        self.b_ixz_7_hat = v[40];
-        self.b_iyz_7_hat = v[41];
-        self.b_izz_7_hat = v[42];
-        self.fc1_hat = v[43];
-        self.fv1_hat = v[44];
-        self.fc2_hat = v[45];
-        self.fv2_hat = v[46];
-        self.fc3_hat = v[47];
-        self.fv3_hat = v[48];
-        self.fc4_hat = v[49];
-        self.fv4_hat = v[50];
-        self.fc5_hat = v[51];
-        self.fv5_hat = v[52];
-        self.fc6_hat = v[53];
-        self.fv6_hat = v[54];
-        self.fc7_hat = v[55];
-        self.fv7_hat = v[56];
-        self.beta1_1_hat = v[57];
-        self.beta1_2_hat = v[58];
-        self.beta2_1_hat = v[59];
-        self.beta2_2_hat = v[60];
-        self.beta3_1_hat = v[61];
-        self.beta3_2_hat = v[62];
-        self.beta4_1_hat = v[63];
-        self.beta4_2_hat = v[64];
-        self.beta5_1_hat = v[65];
-        self.beta5_2_hat = v[66];
-        self.beta6_1_hat = v[67];
-        self.beta6_2_hat = v[68];
-        self.beta7_1_hat = v[69];
-        self.beta7_2_hat = v[70];
+        PandaBase95::set_estimates(self, v)
     }
     fn rejected(&self) -> u32 {
         self.rejected

@@ -30,6 +30,11 @@ pub struct StribeckShaft {
     pub gamma_stribeck_theta: f64,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
+    /// Lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates
+    /// on a sample it clips (anti-windup). The spec's `limit u`, else −∞.
+    pub u_min: f64,
+    /// Upper end of the actuator's range (see [`Self::u_min`]); the spec's `limit u`, else +∞.
+    pub u_max: f64,
     /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuator's range, and above the parameters the plant can plausibly have.
@@ -76,6 +81,22 @@ pub controller StribeckShaft {
         "stribeck_alpha_hat",
         "stribeck_theta_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 3] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 3;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 3] {
+        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 3]) {
+        self.fv_hat = v[0];
+        self.stribeck_alpha_hat = v[1];
+        self.stribeck_theta_hat = v[2];
+    }
     /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 4] = [
         "stribeck.g[0].fc",
@@ -93,6 +114,8 @@ pub controller StribeckShaft {
             stribeck_theta_hat: 0.0,
             gamma_stribeck_theta: 1.0,
             eps: 0.05,
+            u_min: f64::NEG_INFINITY,
+            u_max: f64::INFINITY,
             limit: f64::MAX,
             u_held: 0.0,
             rejected: 0,
@@ -139,11 +162,16 @@ pub controller StribeckShaft {
         let r0 = -self.gamma_fv * (v * e_bar);
         let r1 = self.gamma_stribeck_alpha * (t1 * abs_e_bar);
         let r2 = abs_e_bar * self.gamma_stribeck_theta;
-        let mut next = [
-            self.fv_hat + dt * r0,
-            self.stribeck_alpha_hat + dt * r1,
-            self.stribeck_theta_hat + dt * r2,
-        ];
+        let clipped = ::lac_runtime::clip(&mut u, self.u_min, self.u_max);
+        let mut next = if clipped {
+            [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+        } else {
+            [
+                self.fv_hat + dt * r0,
+                self.stribeck_alpha_hat + dt * r1,
+                self.stribeck_theta_hat + dt * r2,
+            ]
+        };
         if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
@@ -215,12 +243,10 @@ impl ::lac_runtime::Controller for StribeckShaft {
         StribeckShaft::bounds(xs[0], e)
     }
     fn estimates(&self) -> [f64; 3] {
-        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+        StribeckShaft::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 3]) {
-        self.fv_hat = v[0];
-        self.stribeck_alpha_hat = v[1];
-        self.stribeck_theta_hat = v[2];
+        StribeckShaft::set_estimates(self, v)
     }
     fn gains(&self) -> [f64; 3] {
         [self.gamma_fv, self.gamma_stribeck_alpha, self.gamma_stribeck_theta]
@@ -284,5 +310,32 @@ impl ::lac_runtime::Terms for StribeckShaft {
             }
             _ => [f64::NAN, f64::NAN],
         }
+    }
+}
+#[allow(dead_code)]
+impl StribeckShaft {
+    /// The plant block's states, in the order `signals`, `error` and `plant_rate` take them.
+    pub const STATES: [&'static str; 2] = ["x", "xd"];
+    /// The plant block's initial state (its `states` item).
+    pub const PLANT_START: [f64; 2] = [1.0, 0.0];
+    /// The plant block's true parameters (its `theta` item; NaN where it gives none).
+    pub const PLANT_THETA: [f64; 4] = [0.49, 3.5, 0.15, 27.994736989445983];
+    /// The controller's signals from the plant's states `x` at time `t`: the spec's `signal` lines.
+    pub fn signals(x: &[f64; 2], _t: f64) -> [f64; 1] {
+        let [_x, xd] = *x;
+        [xd]
+    }
+    /// The error e from the plant's states `x` at time `t`: the spec's `error =` line.
+    pub fn error(x: &[f64; 2], _t: f64) -> f64 {
+        let [x, xd] = *x;
+        xd + x
+    }
+    /// The plant's rates ẋ at the states `x`, the input `u`, time `t` and the true parameters
+    /// `theta`: its `der(…)` lines, for simulating the closed loop.
+    pub fn plant_rate(x: &[f64; 2], u: f64, _t: f64, theta: &[f64; 4]) -> [f64; 2] {
+        let [_x, xd] = *x;
+        let t1 = ::lac_runtime::sgn(xd);
+        let t2 = ::lac_runtime::libm::exp(-theta[3] * (xd * xd));
+        [xd, u + (-theta[0] * t1 * (1.0 - t2) - t2 * (theta[1] * t1) - theta[2] * xd)]
     }
 }

@@ -30,6 +30,11 @@ pub struct StribeckShaftF32 {
     pub gamma_stribeck_theta: f32,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f32,
+    /// Lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates
+    /// on a sample it clips (anti-windup). The spec's `limit u`, else −∞.
+    pub u_min: f32,
+    /// Upper end of the actuator's range (see [`Self::u_min`]); the spec's `limit u`, else +∞.
+    pub u_max: f32,
     /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
     /// estimates into [−limit, limit]. `f32::MAX` by default (nothing clamped); set it to
     /// the actuator's range, and above the parameters the plant can plausibly have.
@@ -69,6 +74,22 @@ pub controller StribeckShaftF32 {
         "stribeck_alpha_hat",
         "stribeck_theta_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 3] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 3;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f32; 3] {
+        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f32; 3]) {
+        self.fv_hat = v[0];
+        self.stribeck_alpha_hat = v[1];
+        self.stribeck_theta_hat = v[2];
+    }
     /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 4] = [
         "stribeck.g[0].fc",
@@ -86,6 +107,8 @@ pub controller StribeckShaftF32 {
             stribeck_theta_hat: 0.0f32,
             gamma_stribeck_theta: 1.0f32,
             eps: 0.05f32,
+            u_min: f32::NEG_INFINITY,
+            u_max: f32::INFINITY,
             limit: f32::MAX,
             u_held: 0.0f32,
             rejected: 0,
@@ -132,11 +155,16 @@ pub controller StribeckShaftF32 {
         let r0 = -self.gamma_fv * (v * e_bar);
         let r1 = self.gamma_stribeck_alpha * (t1 * abs_e_bar);
         let r2 = abs_e_bar * self.gamma_stribeck_theta;
-        let mut next = [
-            self.fv_hat + dt * r0,
-            self.stribeck_alpha_hat + dt * r1,
-            self.stribeck_theta_hat + dt * r2,
-        ];
+        let clipped = ::lac_runtime::clip(&mut u, self.u_min, self.u_max);
+        let mut next = if clipped {
+            [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+        } else {
+            [
+                self.fv_hat + dt * r0,
+                self.stribeck_alpha_hat + dt * r1,
+                self.stribeck_theta_hat + dt * r2,
+            ]
+        };
         if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
@@ -208,12 +236,10 @@ impl ::lac_runtime::Controller for StribeckShaftF32 {
         StribeckShaftF32::bounds(xs[0], e)
     }
     fn estimates(&self) -> [f32; 3] {
-        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+        StribeckShaftF32::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f32; 3]) {
-        self.fv_hat = v[0];
-        self.stribeck_alpha_hat = v[1];
-        self.stribeck_theta_hat = v[2];
+        StribeckShaftF32::set_estimates(self, v)
     }
     fn gains(&self) -> [f32; 3] {
         [self.gamma_fv, self.gamma_stribeck_alpha, self.gamma_stribeck_theta]

@@ -64,6 +64,22 @@ pub controller StribeckShaft {
         "stribeck_alpha_hat",
         "stribeck_theta_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 3] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 3;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 3] {
+        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 3]) {
+        self.fv_hat = v[0];
+        self.stribeck_alpha_hat = v[1];
+        self.stribeck_theta_hat = v[2];
+    }
     /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 4] = [
         "stribeck.g[0].fc",
@@ -208,12 +224,10 @@ impl ::lac_runtime::Controller for StribeckShaft {
         StribeckShaft::bounds(xs[0], e)
     }
     fn estimates(&self) -> [f64; 3] {
-        [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+        StribeckShaft::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 3]) {
-        self.fv_hat = v[0];
-        self.stribeck_alpha_hat = v[1];
-        self.stribeck_theta_hat = v[2];
+        StribeckShaft::set_estimates(self, v)
     }
     fn gains(&self) -> [f64; 3] {
         [Self::GAMMA_FV, Self::GAMMA_STRIBECK_ALPHA, Self::GAMMA_STRIBECK_THETA]
@@ -279,5 +293,32 @@ impl ::lac_runtime::Terms for StribeckShaft {
             }
             _ => [f64::NAN, f64::NAN],
         }
+    }
+}
+#[allow(dead_code)]
+impl StribeckShaft {
+    /// The plant block's states, in the order `signals`, `error` and `plant_rate` take them.
+    pub const STATES: [&'static str; 2] = ["x", "xd"];
+    /// The plant block's initial state (its `states` item).
+    pub const PLANT_START: [f64; 2] = [1.0, 0.0];
+    /// The plant block's true parameters (its `theta` item; NaN where it gives none).
+    pub const PLANT_THETA: [f64; 4] = [0.49, 3.5, 0.15, 27.994736989445983];
+    /// The controller's signals from the plant's states `x` at time `t`: the spec's `signal` lines.
+    pub fn signals(x: &[f64; 2], _t: f64) -> [f64; 1] {
+        let [_x, xd] = *x;
+        [xd]
+    }
+    /// The error e from the plant's states `x` at time `t`: the spec's `error =` line.
+    pub fn error(x: &[f64; 2], _t: f64) -> f64 {
+        let [x, xd] = *x;
+        xd + x
+    }
+    /// The plant's rates ẋ at the states `x`, the input `u`, time `t` and the true parameters
+    /// `theta`: its `der(…)` lines, for simulating the closed loop.
+    pub fn plant_rate(x: &[f64; 2], u: f64, _t: f64, theta: &[f64; 4]) -> [f64; 2] {
+        let [_x, xd] = *x;
+        let t1 = ::lac_runtime::sgn(xd);
+        let t2 = ::lac_runtime::libm::exp(-theta[3] * (xd * xd));
+        [xd, u + (-theta[0] * t1 * (1.0 - t2) - t2 * (theta[1] * t1) - theta[2] * xd)]
     }
 }

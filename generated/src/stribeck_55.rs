@@ -35,6 +35,11 @@ pub struct StribeckShaftReparam {
     pub gamma_stribeck_theta: f64,
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14).
     pub eps: f64,
+    /// Lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates
+    /// on a sample it clips (anti-windup). The spec's `limit u`, else −∞.
+    pub u_min: f64,
+    /// Upper end of the actuator's range (see [`Self::u_min`]); the spec's `limit u`, else +∞.
+    pub u_max: f64,
     /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuator's range, and above the parameters the plant can plausibly have.
@@ -74,6 +79,23 @@ pub controller StribeckShaftReparam {
         "stribeck_alpha_hat",
         "stribeck_theta_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 4] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 4;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 4] {
+        [self.fc_hat, self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 4]) {
+        self.fc_hat = v[0];
+        self.fv_hat = v[1];
+        self.stribeck_alpha_hat = v[2];
+        self.stribeck_theta_hat = v[3];
+    }
     /// Names of the bounds, in the order of [`Self::bounds`].
     pub const BOUNDS: [&'static str; 2] = ["stribeck.g[0].d", "stribeck.h[0].w"];
     /// The controller with the spec's initial estimates and gains.
@@ -88,6 +110,8 @@ pub controller StribeckShaftReparam {
             stribeck_theta_hat: 0.0,
             gamma_stribeck_theta: 1.0,
             eps: 0.05,
+            u_min: f64::NEG_INFINITY,
+            u_max: f64::INFINITY,
             limit: f64::MAX,
             u_held: 0.0,
             rejected: 0,
@@ -137,12 +161,17 @@ pub controller StribeckShaftReparam {
         let r1 = -self.gamma_fv * (v * e_bar);
         let r2 = self.gamma_stribeck_alpha * (t2 * abs_e_bar);
         let r3 = abs_e_bar * self.gamma_stribeck_theta;
-        let mut next = [
-            self.fc_hat + dt * r0,
-            self.fv_hat + dt * r1,
-            self.stribeck_alpha_hat + dt * r2,
-            self.stribeck_theta_hat + dt * r3,
-        ];
+        let clipped = ::lac_runtime::clip(&mut u, self.u_min, self.u_max);
+        let mut next = if clipped {
+            [self.fc_hat, self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+        } else {
+            [
+                self.fc_hat + dt * r0,
+                self.fv_hat + dt * r1,
+                self.stribeck_alpha_hat + dt * r2,
+                self.stribeck_theta_hat + dt * r3,
+            ]
+        };
         if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
@@ -217,13 +246,10 @@ impl ::lac_runtime::Controller for StribeckShaftReparam {
         StribeckShaftReparam::bounds(xs[0], e)
     }
     fn estimates(&self) -> [f64; 4] {
-        [self.fc_hat, self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat]
+        StribeckShaftReparam::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 4]) {
-        self.fc_hat = v[0];
-        self.fv_hat = v[1];
-        self.stribeck_alpha_hat = v[2];
-        self.stribeck_theta_hat = v[3];
+        StribeckShaftReparam::set_estimates(self, v)
     }
     fn gains(&self) -> [f64; 4] {
         [

@@ -346,6 +346,11 @@ pub struct Ur595 {
     pub gamma_beta6_1: f64,
     /// Adaptation gain of `beta6_2_hat`.
     pub gamma_beta6_2: f64,
+    /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
+    /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
+    pub tau_min: [f64; 6],
+    /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
+    pub tau_max: [f64; 6],
     /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
     /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
     /// the actuators' range, and above the parameters the arm can plausibly have.
@@ -478,6 +483,188 @@ pub robot Ur595 {
         "beta6_1_hat",
         "beta6_2_hat",
     ];
+    /// The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).
+    pub const ESTIMATE_NAMES: [&'static str; 84] = Self::ESTIMATES;
+    /// How many estimates the state holds.
+    pub const ESTIMATE_COUNT: usize = 84;
+    /// The estimates, in the order of [`Self::ESTIMATE_NAMES`].
+    #[inline]
+    pub fn estimates(&self) -> [f64; 84] {
+        [
+            self.m_1_hat,
+            self.hx_1_hat,
+            self.hy_1_hat,
+            self.hz_1_hat,
+            self.ixx_1_hat,
+            self.ixy_1_hat,
+            self.iyy_1_hat,
+            self.ixz_1_hat,
+            self.iyz_1_hat,
+            self.izz_1_hat,
+            self.m_2_hat,
+            self.hx_2_hat,
+            self.hy_2_hat,
+            self.hz_2_hat,
+            self.ixx_2_hat,
+            self.ixy_2_hat,
+            self.iyy_2_hat,
+            self.ixz_2_hat,
+            self.iyz_2_hat,
+            self.izz_2_hat,
+            self.m_3_hat,
+            self.hx_3_hat,
+            self.hy_3_hat,
+            self.hz_3_hat,
+            self.ixx_3_hat,
+            self.ixy_3_hat,
+            self.iyy_3_hat,
+            self.ixz_3_hat,
+            self.iyz_3_hat,
+            self.izz_3_hat,
+            self.m_4_hat,
+            self.hx_4_hat,
+            self.hy_4_hat,
+            self.hz_4_hat,
+            self.ixx_4_hat,
+            self.ixy_4_hat,
+            self.iyy_4_hat,
+            self.ixz_4_hat,
+            self.iyz_4_hat,
+            self.izz_4_hat,
+            self.m_5_hat,
+            self.hx_5_hat,
+            self.hy_5_hat,
+            self.hz_5_hat,
+            self.ixx_5_hat,
+            self.ixy_5_hat,
+            self.iyy_5_hat,
+            self.ixz_5_hat,
+            self.iyz_5_hat,
+            self.izz_5_hat,
+            self.m_6_hat,
+            self.hx_6_hat,
+            self.hy_6_hat,
+            self.hz_6_hat,
+            self.ixx_6_hat,
+            self.ixy_6_hat,
+            self.iyy_6_hat,
+            self.ixz_6_hat,
+            self.iyz_6_hat,
+            self.izz_6_hat,
+            self.fc1_hat,
+            self.fv1_hat,
+            self.fc2_hat,
+            self.fv2_hat,
+            self.fc3_hat,
+            self.fv3_hat,
+            self.fc4_hat,
+            self.fv4_hat,
+            self.fc5_hat,
+            self.fv5_hat,
+            self.fc6_hat,
+            self.fv6_hat,
+            self.beta1_1_hat,
+            self.beta1_2_hat,
+            self.beta2_1_hat,
+            self.beta2_2_hat,
+            self.beta3_1_hat,
+            self.beta3_2_hat,
+            self.beta4_1_hat,
+            self.beta4_2_hat,
+            self.beta5_1_hat,
+            self.beta5_2_hat,
+            self.beta6_1_hat,
+            self.beta6_2_hat,
+        ]
+    }
+    /// Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).
+    #[inline]
+    pub fn set_estimates(&mut self, v: &[f64; 84]) {
+        self.m_1_hat = v[0];
+        self.hx_1_hat = v[1];
+        self.hy_1_hat = v[2];
+        self.hz_1_hat = v[3];
+        self.ixx_1_hat = v[4];
+        self.ixy_1_hat = v[5];
+        self.iyy_1_hat = v[6];
+        self.ixz_1_hat = v[7];
+        self.iyz_1_hat = v[8];
+        self.izz_1_hat = v[9];
+        self.m_2_hat = v[10];
+        self.hx_2_hat = v[11];
+        self.hy_2_hat = v[12];
+        self.hz_2_hat = v[13];
+        self.ixx_2_hat = v[14];
+        self.ixy_2_hat = v[15];
+        self.iyy_2_hat = v[16];
+        self.ixz_2_hat = v[17];
+        self.iyz_2_hat = v[18];
+        self.izz_2_hat = v[19];
+        self.m_3_hat = v[20];
+        self.hx_3_hat = v[21];
+        self.hy_3_hat = v[22];
+        self.hz_3_hat = v[23];
+        self.ixx_3_hat = v[24];
+        self.ixy_3_hat = v[25];
+        self.iyy_3_hat = v[26];
+        self.ixz_3_hat = v[27];
+        self.iyz_3_hat = v[28];
+        self.izz_3_hat = v[29];
+        self.m_4_hat = v[30];
+        self.hx_4_hat = v[31];
+        self.hy_4_hat = v[32];
+        self.hz_4_hat = v[33];
+        self.ixx_4_hat = v[34];
+        self.ixy_4_hat = v[35];
+        self.iyy_4_hat = v[36];
+        self.ixz_4_hat = v[37];
+        self.iyz_4_hat = v[38];
+        self.izz_4_hat = v[39];
+        self.m_5_hat = v[40];
+        self.hx_5_hat = v[41];
+        self.hy_5_hat = v[42];
+        self.hz_5_hat = v[43];
+        self.ixx_5_hat = v[44];
+        self.ixy_5_hat = v[45];
+        self.iyy_5_hat = v[46];
+        self.ixz_5_hat = v[47];
+        self.iyz_5_hat = v[48];
+        self.izz_5_hat = v[49];
+        self.m_6_hat = v[50];
+        self.hx_6_hat = v[51];
+        self.hy_6_hat = v[52];
+        self.hz_6_hat = v[53];
+        self.ixx_6_hat = v[54];
+        self.ixy_6_hat = v[55];
+        self.iyy_6_hat = v[56];
+        self.ixz_6_hat = v[57];
+        self.iyz_6_hat = v[58];
+        self.izz_6_hat = v[59];
+        self.fc1_hat = v[60];
+        self.fv1_hat = v[61];
+        self.fc2_hat = v[62];
+        self.fv2_hat = v[63];
+        self.fc3_hat = v[64];
+        self.fv3_hat = v[65];
+        self.fc4_hat = v[66];
+        self.fv4_hat = v[67];
+        self.fc5_hat = v[68];
+        self.fv5_hat = v[69];
+        self.fc6_hat = v[70];
+        self.fv6_hat = v[71];
+        self.beta1_1_hat = v[72];
+        self.beta1_2_hat = v[73];
+        self.beta2_1_hat = v[74];
+        self.beta2_2_hat = v[75];
+        self.beta3_1_hat = v[76];
+        self.beta3_2_hat = v[77];
+        self.beta4_1_hat = v[78];
+        self.beta4_2_hat = v[79];
+        self.beta5_1_hat = v[80];
+        self.beta5_2_hat = v[81];
+        self.beta6_1_hat = v[82];
+        self.beta6_2_hat = v[83];
+    }
     /// Names of a, α, θ, in the order of `theta` arguments.
     pub const PARAMS: [&'static str; 84] = [
         "m_1",
@@ -823,6 +1010,8 @@ pub robot Ur595 {
             gamma_beta6_1: 1.0,
             beta6_2_hat: 0.0,
             gamma_beta6_2: 1.0,
+            tau_min: [-150.0, -150.0, -150.0, -28.0, -28.0, -28.0],
+            tau_max: [150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
             limit: f64::MAX,
             tau_held: [0.0; 6],
             rejected: 0,
@@ -3187,7 +3376,7 @@ pub robot Ur595 {
     /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
     /// to ±[`Self::limit`].
     ///
-    /// With torque limits (the spec's `limit tau`, else each URDF joint's `effort`), each τ_i is first clipped to its joint's range, and on a sample where any is clipped the estimates are held (anti-windup).
+    /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     ///
     /// Each estimate whose parameters have declared ranges is then projected into the box its target lies in (the update's projection: V' with it is at most V' without).
     #[inline]
@@ -4758,14 +4947,307 @@ pub robot Ur595 {
             },
         ];
         let mut clipped = false;
-        clipped |= ::lac_runtime::clip(&mut tau[0], -150.0, 150.0);
-        clipped |= ::lac_runtime::clip(&mut tau[1], -150.0, 150.0);
-        clipped |= ::lac_runtime::clip(&mut tau[2], -150.0, 150.0);
-        clipped |= ::lac_runtime::clip(&mut tau[3], -28.0, 28.0);
-        clipped |= ::lac_runtime::clip(&mut tau[4], -28.0, 28.0);
-        clipped |= ::lac_runtime::clip(&mut tau[5], -28.0, 28.0);
-        let mut next = if clipped {
-            [
+        clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
+        clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
+        clipped |= ::lac_runtime::clip(&mut tau[2], self.tau_min[2], self.tau_max[2]);
+        clipped |= ::lac_runtime::clip(&mut tau[3], self.tau_min[3], self.tau_max[3]);
+        clipped |= ::lac_runtime::clip(&mut tau[4], self.tau_min[4], self.tau_max[4]);
+        clipped |= ::lac_runtime::clip(&mut tau[5], self.tau_min[5], self.tau_max[5]);
+        let mut next = [
+            { self.m_1_hat + dt * (0.0) },
+            { self.hx_1_hat + dt * (0.0) },
+            { self.hy_1_hat + dt * (0.0) },
+            { self.hz_1_hat + dt * (0.0) },
+            { self.ixx_1_hat + dt * (0.0) },
+            { self.ixy_1_hat + dt * (0.0) },
+            { self.iyy_1_hat + dt * (0.0) },
+            { self.ixz_1_hat + dt * (0.0) },
+            { self.iyz_1_hat + dt * (0.0) },
+            { self.izz_1_hat + dt * (-t89 * t120 * self.gamma_izz_1) },
+            { self.m_2_hat + dt * ((-t163 * t300 - t166 * t301) * self.gamma_m_2) },
+            {
+                self.hx_2_hat
+                    + dt
+                        * ((-t300 * t312 - t301 * t322 - t126 * t353 - t158 * t305)
+                            * self.gamma_hx_2)
+            },
+            {
+                self.hy_2_hat
+                    + dt
+                        * ((-t300 * t320 - t301 * t323 - t166 * t304 - t305 * t354)
+                            * self.gamma_hy_2)
+            },
+            {
+                self.hz_2_hat
+                    + dt
+                        * ((t158 * t304 + (-t300 * t321 - t301 * t319) - t126 * t163)
+                            * self.gamma_hz_2)
+            },
+            {
+                self.ixx_2_hat
+                    + dt
+                        * ((-t304 * t335 - t126 * t341 - t305 * t347) * self.gamma_ixx_2)
+            },
+            {
+                self.ixy_2_hat
+                    + dt
+                        * ((-t304 * t336 - t126 * t342 - t305 * t348) * self.gamma_ixy_2)
+            },
+            {
+                self.iyy_2_hat
+                    + dt
+                        * ((-t304 * t337 - t126 * t343 - t305 * t349) * self.gamma_iyy_2)
+            },
+            {
+                self.ixz_2_hat
+                    + dt
+                        * ((-t304 * t338 - t126 * t344 - t305 * t350) * self.gamma_ixz_2)
+            },
+            {
+                self.iyz_2_hat
+                    + dt
+                        * ((-t304 * t339 - t126 * t345 - t305 * t351) * self.gamma_iyz_2)
+            },
+            {
+                self.izz_2_hat
+                    + dt
+                        * ((-t304 * t340 - t126 * t346 - t305 * t352) * self.gamma_izz_2)
+            },
+            {
+                self.m_3_hat
+                    + dt * ((-t190 * t358 - t186 * t355 - t193 * t361) * self.gamma_m_3)
+            },
+            {
+                self.hx_3_hat
+                    + dt
+                        * ((-t358 * t371 - t355 * t384 - t361 * t386 - t215 * t366
+                            - t186 * t365) * self.gamma_hx_3)
+            },
+            {
+                self.hy_3_hat
+                    + dt
+                        * ((-t358 * t382 - t355 * t376 - t361 * t387 - t193 * t362
+                            - t365 * t418) * self.gamma_hy_3)
+            },
+            {
+                self.hz_3_hat
+                    + dt
+                        * ((-t358 * t383 - t355 * t385 - t361 * t381 - t362 * t419
+                            - t190 * t366) * self.gamma_hz_3)
+            },
+            {
+                self.ixx_3_hat
+                    + dt
+                        * ((-t362 * t400 - t366 * t406 - t365 * t412) * self.gamma_ixx_3)
+            },
+            {
+                self.ixy_3_hat
+                    + dt
+                        * ((-t362 * t401 - t366 * t407 - t365 * t413) * self.gamma_ixy_3)
+            },
+            {
+                self.iyy_3_hat
+                    + dt
+                        * ((-t362 * t402 - t366 * t408 - t365 * t414) * self.gamma_iyy_3)
+            },
+            {
+                self.ixz_3_hat
+                    + dt
+                        * ((-t362 * t403 - t366 * t409 - t365 * t415) * self.gamma_ixz_3)
+            },
+            {
+                self.iyz_3_hat
+                    + dt
+                        * ((-t362 * t404 - t366 * t410 - t365 * t416) * self.gamma_iyz_3)
+            },
+            {
+                self.izz_3_hat
+                    + dt
+                        * ((-t362 * t405 - t366 * t411 - t365 * t417) * self.gamma_izz_3)
+            },
+            {
+                self.m_4_hat
+                    + dt * ((-t220 * t424 - t214 * t421 - t223 * t425) * self.gamma_m_4)
+            },
+            {
+                self.hx_4_hat
+                    + dt
+                        * ((-t424 * t436 - t421 * t449 - t425 * t451 - t430 * t483
+                            - t214 * t429) * self.gamma_hx_4)
+            },
+            {
+                self.hy_4_hat
+                    + dt
+                        * ((-t424 * t447 - t421 * t441 - t425 * t452 - t223 * t428
+                            - t429 * t484) * self.gamma_hy_4)
+            },
+            {
+                self.hz_4_hat
+                    + dt
+                        * ((-t424 * t448 - t421 * t450 - t425 * t446 - t428 * t485
+                            - t220 * t430) * self.gamma_hz_4)
+            },
+            {
+                self.ixx_4_hat
+                    + dt
+                        * ((-t428 * t465 - t430 * t471 - t429 * t477) * self.gamma_ixx_4)
+            },
+            {
+                self.ixy_4_hat
+                    + dt
+                        * ((-t428 * t466 - t430 * t472 - t429 * t478) * self.gamma_ixy_4)
+            },
+            {
+                self.iyy_4_hat
+                    + dt
+                        * ((-t428 * t467 - t430 * t473 - t429 * t479) * self.gamma_iyy_4)
+            },
+            {
+                self.ixz_4_hat
+                    + dt
+                        * ((-t428 * t468 - t430 * t474 - t429 * t480) * self.gamma_ixz_4)
+            },
+            {
+                self.iyz_4_hat
+                    + dt
+                        * ((-t428 * t469 - t430 * t475 - t429 * t481) * self.gamma_iyz_4)
+            },
+            {
+                self.izz_4_hat
+                    + dt
+                        * ((-t428 * t470 - t430 * t476 - t429 * t482) * self.gamma_izz_4)
+            },
+            {
+                self.m_5_hat
+                    + dt * ((-t252 * t488 - t255 * t489 - t249 * t487) * self.gamma_m_5)
+            },
+            {
+                self.hx_5_hat
+                    + dt
+                        * ((-t488 * t498 - t489 * t511 - t487 * t513 - t491 * t545
+                            - t255 * t492) * self.gamma_hx_5)
+            },
+            {
+                self.hy_5_hat
+                    + dt
+                        * ((-t488 * t509 - t489 * t503 - t487 * t514 - t249 * t490
+                            - t492 * t546) * self.gamma_hy_5)
+            },
+            {
+                self.hz_5_hat
+                    + dt
+                        * ((-t488 * t510 - t489 * t512 - t487 * t508 - t490 * t547
+                            - t252 * t491) * self.gamma_hz_5)
+            },
+            {
+                self.ixx_5_hat
+                    + dt
+                        * ((-t490 * t527 - t491 * t533 - t492 * t539) * self.gamma_ixx_5)
+            },
+            {
+                self.ixy_5_hat
+                    + dt
+                        * ((-t490 * t528 - t491 * t534 - t492 * t540) * self.gamma_ixy_5)
+            },
+            {
+                self.iyy_5_hat
+                    + dt
+                        * ((-t490 * t529 - t491 * t535 - t492 * t541) * self.gamma_iyy_5)
+            },
+            {
+                self.ixz_5_hat
+                    + dt
+                        * ((-t490 * t530 - t491 * t536 - t492 * t542) * self.gamma_ixz_5)
+            },
+            {
+                self.iyz_5_hat
+                    + dt
+                        * ((-t490 * t531 - t491 * t537 - t492 * t543) * self.gamma_iyz_5)
+            },
+            {
+                self.izz_5_hat
+                    + dt
+                        * ((-t490 * t532 - t491 * t538 - t492 * t544) * self.gamma_izz_5)
+            },
+            {
+                self.m_6_hat
+                    + dt * ((-t278 * t550 - t274 * t549 - t281 * t551) * self.gamma_m_6)
+            },
+            {
+                self.hx_6_hat
+                    + dt
+                        * ((-t550 * t559 - t549 * t572 - t551 * t574 - t554 * t606
+                            - t274 * t553) * self.gamma_hx_6)
+            },
+            {
+                self.hy_6_hat
+                    + dt
+                        * ((-t550 * t570 - t549 * t564 - t551 * t575 - t281 * t552
+                            - t553 * t607) * self.gamma_hy_6)
+            },
+            {
+                self.hz_6_hat
+                    + dt
+                        * ((-t550 * t571 - t549 * t573 - t551 * t569 - t552 * t608
+                            - t278 * t554) * self.gamma_hz_6)
+            },
+            {
+                self.ixx_6_hat
+                    + dt
+                        * ((-t552 * t588 - t554 * t594 - t553 * t600) * self.gamma_ixx_6)
+            },
+            {
+                self.ixy_6_hat
+                    + dt
+                        * ((-t552 * t589 - t554 * t595 - t553 * t601) * self.gamma_ixy_6)
+            },
+            {
+                self.iyy_6_hat
+                    + dt
+                        * ((-t552 * t590 - t554 * t596 - t553 * t602) * self.gamma_iyy_6)
+            },
+            {
+                self.ixz_6_hat
+                    + dt
+                        * ((-t552 * t591 - t554 * t597 - t553 * t603) * self.gamma_ixz_6)
+            },
+            {
+                self.iyz_6_hat
+                    + dt
+                        * ((-t552 * t592 - t554 * t598 - t553 * t604) * self.gamma_iyz_6)
+            },
+            {
+                self.izz_6_hat
+                    + dt
+                        * ((-t552 * t593 - t554 * t599 - t553 * t605) * self.gamma_izz_6)
+            },
+            { self.fc1_hat + dt * (-t71 * t120 * self.gamma_fc1) },
+            { self.fv1_hat + dt * (-dq1 * t120 * self.gamma_fv1) },
+            { self.fc2_hat + dt * (-t72 * t126 * self.gamma_fc2) },
+            { self.fv2_hat + dt * (-dq2 * t126 * self.gamma_fv2) },
+            { self.fc3_hat + dt * (-t73 * t132 * self.gamma_fc3) },
+            { self.fv3_hat + dt * (-dq3 * t132 * self.gamma_fv3) },
+            { self.fc4_hat + dt * (-t74 * t138 * self.gamma_fc4) },
+            { self.fv4_hat + dt * (-dq4 * t138 * self.gamma_fv4) },
+            { self.fc5_hat + dt * (-t75 * t144 * self.gamma_fc5) },
+            { self.fv5_hat + dt * (-dq5 * t144 * self.gamma_fv5) },
+            { self.fc6_hat + dt * (-t76 * t150 * self.gamma_fc6) },
+            { self.fv6_hat + dt * (-dq6 * t150 * self.gamma_fv6) },
+            { self.beta1_1_hat + dt * (t77 * t152 * self.gamma_beta1_1) },
+            { self.beta1_2_hat + dt * (t152 * self.gamma_beta1_2) },
+            { self.beta2_1_hat + dt * (t78 * t153 * self.gamma_beta2_1) },
+            { self.beta2_2_hat + dt * (t153 * self.gamma_beta2_2) },
+            { self.beta3_1_hat + dt * (t79 * t154 * self.gamma_beta3_1) },
+            { self.beta3_2_hat + dt * (t154 * self.gamma_beta3_2) },
+            { self.beta4_1_hat + dt * (t80 * t155 * self.gamma_beta4_1) },
+            { self.beta4_2_hat + dt * (t155 * self.gamma_beta4_2) },
+            { self.beta5_1_hat + dt * (t81 * t156 * self.gamma_beta5_1) },
+            { self.beta5_2_hat + dt * (t156 * self.gamma_beta5_2) },
+            { self.beta6_1_hat + dt * (t82 * t157 * self.gamma_beta6_1) },
+            { self.beta6_2_hat + dt * (t157 * self.gamma_beta6_2) },
+        ];
+        if clipped {
+            next = [
                 self.m_1_hat,
                 self.hx_1_hat,
                 self.hy_1_hat,
@@ -4850,340 +5332,8 @@ pub robot Ur595 {
                 self.beta5_2_hat,
                 self.beta6_1_hat,
                 self.beta6_2_hat,
-            ]
-        } else {
-            [
-                { self.m_1_hat + dt * (0.0) },
-                { self.hx_1_hat + dt * (0.0) },
-                { self.hy_1_hat + dt * (0.0) },
-                { self.hz_1_hat + dt * (0.0) },
-                { self.ixx_1_hat + dt * (0.0) },
-                { self.ixy_1_hat + dt * (0.0) },
-                { self.iyy_1_hat + dt * (0.0) },
-                { self.ixz_1_hat + dt * (0.0) },
-                { self.iyz_1_hat + dt * (0.0) },
-                { self.izz_1_hat + dt * (-t89 * t120 * self.gamma_izz_1) },
-                { self.m_2_hat + dt * ((-t163 * t300 - t166 * t301) * self.gamma_m_2) },
-                {
-                    self.hx_2_hat
-                        + dt
-                            * ((-t300 * t312 - t301 * t322 - t126 * t353 - t158 * t305)
-                                * self.gamma_hx_2)
-                },
-                {
-                    self.hy_2_hat
-                        + dt
-                            * ((-t300 * t320 - t301 * t323 - t166 * t304 - t305 * t354)
-                                * self.gamma_hy_2)
-                },
-                {
-                    self.hz_2_hat
-                        + dt
-                            * ((t158 * t304 + (-t300 * t321 - t301 * t319) - t126 * t163)
-                                * self.gamma_hz_2)
-                },
-                {
-                    self.ixx_2_hat
-                        + dt
-                            * ((-t304 * t335 - t126 * t341 - t305 * t347)
-                                * self.gamma_ixx_2)
-                },
-                {
-                    self.ixy_2_hat
-                        + dt
-                            * ((-t304 * t336 - t126 * t342 - t305 * t348)
-                                * self.gamma_ixy_2)
-                },
-                {
-                    self.iyy_2_hat
-                        + dt
-                            * ((-t304 * t337 - t126 * t343 - t305 * t349)
-                                * self.gamma_iyy_2)
-                },
-                {
-                    self.ixz_2_hat
-                        + dt
-                            * ((-t304 * t338 - t126 * t344 - t305 * t350)
-                                * self.gamma_ixz_2)
-                },
-                {
-                    self.iyz_2_hat
-                        + dt
-                            * ((-t304 * t339 - t126 * t345 - t305 * t351)
-                                * self.gamma_iyz_2)
-                },
-                {
-                    self.izz_2_hat
-                        + dt
-                            * ((-t304 * t340 - t126 * t346 - t305 * t352)
-                                * self.gamma_izz_2)
-                },
-                {
-                    self.m_3_hat
-                        + dt
-                            * ((-t190 * t358 - t186 * t355 - t193 * t361)
-                                * self.gamma_m_3)
-                },
-                {
-                    self.hx_3_hat
-                        + dt
-                            * ((-t358 * t371 - t355 * t384 - t361 * t386 - t215 * t366
-                                - t186 * t365) * self.gamma_hx_3)
-                },
-                {
-                    self.hy_3_hat
-                        + dt
-                            * ((-t358 * t382 - t355 * t376 - t361 * t387 - t193 * t362
-                                - t365 * t418) * self.gamma_hy_3)
-                },
-                {
-                    self.hz_3_hat
-                        + dt
-                            * ((-t358 * t383 - t355 * t385 - t361 * t381 - t362 * t419
-                                - t190 * t366) * self.gamma_hz_3)
-                },
-                {
-                    self.ixx_3_hat
-                        + dt
-                            * ((-t362 * t400 - t366 * t406 - t365 * t412)
-                                * self.gamma_ixx_3)
-                },
-                {
-                    self.ixy_3_hat
-                        + dt
-                            * ((-t362 * t401 - t366 * t407 - t365 * t413)
-                                * self.gamma_ixy_3)
-                },
-                {
-                    self.iyy_3_hat
-                        + dt
-                            * ((-t362 * t402 - t366 * t408 - t365 * t414)
-                                * self.gamma_iyy_3)
-                },
-                {
-                    self.ixz_3_hat
-                        + dt
-                            * ((-t362 * t403 - t366 * t409 - t365 * t415)
-                                * self.gamma_ixz_3)
-                },
-                {
-                    self.iyz_3_hat
-                        + dt
-                            * ((-t362 * t404 - t366 * t410 - t365 * t416)
-                                * self.gamma_iyz_3)
-                },
-                {
-                    self.izz_3_hat
-                        + dt
-                            * ((-t362 * t405 - t366 * t411 - t365 * t417)
-                                * self.gamma_izz_3)
-                },
-                {
-                    self.m_4_hat
-                        + dt
-                            * ((-t220 * t424 - t214 * t421 - t223 * t425)
-                                * self.gamma_m_4)
-                },
-                {
-                    self.hx_4_hat
-                        + dt
-                            * ((-t424 * t436 - t421 * t449 - t425 * t451 - t430 * t483
-                                - t214 * t429) * self.gamma_hx_4)
-                },
-                {
-                    self.hy_4_hat
-                        + dt
-                            * ((-t424 * t447 - t421 * t441 - t425 * t452 - t223 * t428
-                                - t429 * t484) * self.gamma_hy_4)
-                },
-                {
-                    self.hz_4_hat
-                        + dt
-                            * ((-t424 * t448 - t421 * t450 - t425 * t446 - t428 * t485
-                                - t220 * t430) * self.gamma_hz_4)
-                },
-                {
-                    self.ixx_4_hat
-                        + dt
-                            * ((-t428 * t465 - t430 * t471 - t429 * t477)
-                                * self.gamma_ixx_4)
-                },
-                {
-                    self.ixy_4_hat
-                        + dt
-                            * ((-t428 * t466 - t430 * t472 - t429 * t478)
-                                * self.gamma_ixy_4)
-                },
-                {
-                    self.iyy_4_hat
-                        + dt
-                            * ((-t428 * t467 - t430 * t473 - t429 * t479)
-                                * self.gamma_iyy_4)
-                },
-                {
-                    self.ixz_4_hat
-                        + dt
-                            * ((-t428 * t468 - t430 * t474 - t429 * t480)
-                                * self.gamma_ixz_4)
-                },
-                {
-                    self.iyz_4_hat
-                        + dt
-                            * ((-t428 * t469 - t430 * t475 - t429 * t481)
-                                * self.gamma_iyz_4)
-                },
-                {
-                    self.izz_4_hat
-                        + dt
-                            * ((-t428 * t470 - t430 * t476 - t429 * t482)
-                                * self.gamma_izz_4)
-                },
-                {
-                    self.m_5_hat
-                        + dt
-                            * ((-t252 * t488 - t255 * t489 - t249 * t487)
-                                * self.gamma_m_5)
-                },
-                {
-                    self.hx_5_hat
-                        + dt
-                            * ((-t488 * t498 - t489 * t511 - t487 * t513 - t491 * t545
-                                - t255 * t492) * self.gamma_hx_5)
-                },
-                {
-                    self.hy_5_hat
-                        + dt
-                            * ((-t488 * t509 - t489 * t503 - t487 * t514 - t249 * t490
-                                - t492 * t546) * self.gamma_hy_5)
-                },
-                {
-                    self.hz_5_hat
-                        + dt
-                            * ((-t488 * t510 - t489 * t512 - t487 * t508 - t490 * t547
-                                - t252 * t491) * self.gamma_hz_5)
-                },
-                {
-                    self.ixx_5_hat
-                        + dt
-                            * ((-t490 * t527 - t491 * t533 - t492 * t539)
-                                * self.gamma_ixx_5)
-                },
-                {
-                    self.ixy_5_hat
-                        + dt
-                            * ((-t490 * t528 - t491 * t534 - t492 * t540)
-                                * self.gamma_ixy_5)
-                },
-                {
-                    self.iyy_5_hat
-                        + dt
-                            * ((-t490 * t529 - t491 * t535 - t492 * t541)
-                                * self.gamma_iyy_5)
-                },
-                {
-                    self.ixz_5_hat
-                        + dt
-                            * ((-t490 * t530 - t491 * t536 - t492 * t542)
-                                * self.gamma_ixz_5)
-                },
-                {
-                    self.iyz_5_hat
-                        + dt
-                            * ((-t490 * t531 - t491 * t537 - t492 * t543)
-                                * self.gamma_iyz_5)
-                },
-                {
-                    self.izz_5_hat
-                        + dt
-                            * ((-t490 * t532 - t491 * t538 - t492 * t544)
-                                * self.gamma_izz_5)
-                },
-                {
-                    self.m_6_hat
-                        + dt
-                            * ((-t278 * t550 - t274 * t549 - t281 * t551)
-                                * self.gamma_m_6)
-                },
-                {
-                    self.hx_6_hat
-                        + dt
-                            * ((-t550 * t559 - t549 * t572 - t551 * t574 - t554 * t606
-                                - t274 * t553) * self.gamma_hx_6)
-                },
-                {
-                    self.hy_6_hat
-                        + dt
-                            * ((-t550 * t570 - t549 * t564 - t551 * t575 - t281 * t552
-                                - t553 * t607) * self.gamma_hy_6)
-                },
-                {
-                    self.hz_6_hat
-                        + dt
-                            * ((-t550 * t571 - t549 * t573 - t551 * t569 - t552 * t608
-                                - t278 * t554) * self.gamma_hz_6)
-                },
-                {
-                    self.ixx_6_hat
-                        + dt
-                            * ((-t552 * t588 - t554 * t594 - t553 * t600)
-                                * self.gamma_ixx_6)
-                },
-                {
-                    self.ixy_6_hat
-                        + dt
-                            * ((-t552 * t589 - t554 * t595 - t553 * t601)
-                                * self.gamma_ixy_6)
-                },
-                {
-                    self.iyy_6_hat
-                        + dt
-                            * ((-t552 * t590 - t554 * t596 - t553 * t602)
-                                * self.gamma_iyy_6)
-                },
-                {
-                    self.ixz_6_hat
-                        + dt
-                            * ((-t552 * t591 - t554 * t597 - t553 * t603)
-                                * self.gamma_ixz_6)
-                },
-                {
-                    self.iyz_6_hat
-                        + dt
-                            * ((-t552 * t592 - t554 * t598 - t553 * t604)
-                                * self.gamma_iyz_6)
-                },
-                {
-                    self.izz_6_hat
-                        + dt
-                            * ((-t552 * t593 - t554 * t599 - t553 * t605)
-                                * self.gamma_izz_6)
-                },
-                { self.fc1_hat + dt * (-t71 * t120 * self.gamma_fc1) },
-                { self.fv1_hat + dt * (-dq1 * t120 * self.gamma_fv1) },
-                { self.fc2_hat + dt * (-t72 * t126 * self.gamma_fc2) },
-                { self.fv2_hat + dt * (-dq2 * t126 * self.gamma_fv2) },
-                { self.fc3_hat + dt * (-t73 * t132 * self.gamma_fc3) },
-                { self.fv3_hat + dt * (-dq3 * t132 * self.gamma_fv3) },
-                { self.fc4_hat + dt * (-t74 * t138 * self.gamma_fc4) },
-                { self.fv4_hat + dt * (-dq4 * t138 * self.gamma_fv4) },
-                { self.fc5_hat + dt * (-t75 * t144 * self.gamma_fc5) },
-                { self.fv5_hat + dt * (-dq5 * t144 * self.gamma_fv5) },
-                { self.fc6_hat + dt * (-t76 * t150 * self.gamma_fc6) },
-                { self.fv6_hat + dt * (-dq6 * t150 * self.gamma_fv6) },
-                { self.beta1_1_hat + dt * (t77 * t152 * self.gamma_beta1_1) },
-                { self.beta1_2_hat + dt * (t152 * self.gamma_beta1_2) },
-                { self.beta2_1_hat + dt * (t78 * t153 * self.gamma_beta2_1) },
-                { self.beta2_2_hat + dt * (t153 * self.gamma_beta2_2) },
-                { self.beta3_1_hat + dt * (t79 * t154 * self.gamma_beta3_1) },
-                { self.beta3_2_hat + dt * (t154 * self.gamma_beta3_2) },
-                { self.beta4_1_hat + dt * (t80 * t155 * self.gamma_beta4_1) },
-                { self.beta4_2_hat + dt * (t155 * self.gamma_beta4_2) },
-                { self.beta5_1_hat + dt * (t81 * t156 * self.gamma_beta5_1) },
-                { self.beta5_2_hat + dt * (t156 * self.gamma_beta5_2) },
-                { self.beta6_1_hat + dt * (t82 * t157 * self.gamma_beta6_1) },
-                { self.beta6_2_hat + dt * (t157 * self.gamma_beta6_2) },
-            ]
-        };
+            ];
+        }
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 6>::from(self.tau_held);
@@ -9001,6 +9151,14 @@ pub robot Ur595 {
         let o5 = t41;
         ::nalgebra::SVector::<f64, 6>::from([o0, o1, o2, o3, o4, o5])
     }
+    /// The bias torque C(q, q̇, a)·q̇ + g(q, a) of the model (the C's `bias`).
+    pub fn bias(
+        q: &::nalgebra::SVector<f64, 6>,
+        dq: &::nalgebra::SVector<f64, 6>,
+        theta: &[f64; 84],
+    ) -> ::nalgebra::SVector<f64, 6> {
+        Self::coriolis(q, dq, theta) * dq + Self::gravity(q, theta)
+    }
     /// The joint friction Zα + f_N(x, θ) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn friction(
@@ -9188,178 +9346,10 @@ impl ::lac_runtime::Manipulator<6> for Ur595 {
             .0[0]
     }
     fn estimates(&self) -> [f64; 84] {
-        [
-            self.m_1_hat,
-            self.hx_1_hat,
-            self.hy_1_hat,
-            self.hz_1_hat,
-            self.ixx_1_hat,
-            self.ixy_1_hat,
-            self.iyy_1_hat,
-            self.ixz_1_hat,
-            self.iyz_1_hat,
-            self.izz_1_hat,
-            self.m_2_hat,
-            self.hx_2_hat,
-            self.hy_2_hat,
-            self.hz_2_hat,
-            self.ixx_2_hat,
-            self.ixy_2_hat,
-            self.iyy_2_hat,
-            self.ixz_2_hat,
-            self.iyz_2_hat,
-            self.izz_2_hat,
-            self.m_3_hat,
-            self.hx_3_hat,
-            self.hy_3_hat,
-            self.hz_3_hat,
-            self.ixx_3_hat,
-            self.ixy_3_hat,
-            self.iyy_3_hat,
-            self.ixz_3_hat,
-            self.iyz_3_hat,
-            self.izz_3_hat,
-            self.m_4_hat,
-            self.hx_4_hat,
-            self.hy_4_hat,
-            self.hz_4_hat,
-            self.ixx_4_hat,
-            self.ixy_4_hat,
-            self.iyy_4_hat,
-            self.ixz_4_hat,
-            self.iyz_4_hat,
-            self.izz_4_hat,
-            self.m_5_hat,
-            self.hx_5_hat,
-            self.hy_5_hat,
-            self.hz_5_hat,
-            self.ixx_5_hat,
-            self.ixy_5_hat,
-            self.iyy_5_hat,
-            self.ixz_5_hat,
-            self.iyz_5_hat,
-            self.izz_5_hat,
-            self.m_6_hat,
-            self.hx_6_hat,
-            self.hy_6_hat,
-            self.hz_6_hat,
-            self.ixx_6_hat,
-            self.ixy_6_hat,
-            self.iyy_6_hat,
-            self.ixz_6_hat,
-            self.iyz_6_hat,
-            self.izz_6_hat,
-            self.fc1_hat,
-            self.fv1_hat,
-            self.fc2_hat,
-            self.fv2_hat,
-            self.fc3_hat,
-            self.fv3_hat,
-            self.fc4_hat,
-            self.fv4_hat,
-            self.fc5_hat,
-            self.fv5_hat,
-            self.fc6_hat,
-            self.fv6_hat,
-            self.beta1_1_hat,
-            self.beta1_2_hat,
-            self.beta2_1_hat,
-            self.beta2_2_hat,
-            self.beta3_1_hat,
-            self.beta3_2_hat,
-            self.beta4_1_hat,
-            self.beta4_2_hat,
-            self.beta5_1_hat,
-            self.beta5_2_hat,
-            self.beta6_1_hat,
-            self.beta6_2_hat,
-        ]
+        Ur595::estimates(self)
     }
     fn set_estimates(&mut self, v: &[f64; 84]) {
-        self.m_1_hat = v[0];
-        self.hx_1_hat = v[1];
-        self.hy_1_hat = v[2];
-        self.hz_1_hat = v[3];
-        self.ixx_1_hat = v[4];
-        self.ixy_1_hat = v[5];
-        self.iyy_1_hat = v[6];
-        self.ixz_1_hat = v[7];
-        self.iyz_1_hat = v[8];
-        self.izz_1_hat = v[9];
-        self.m_2_hat = v[10];
-        self.hx_2_hat = v[11];
-        self.hy_2_hat = v[12];
-        self.hz_2_hat = v[13];
-        self.ixx_2_hat = v[14];
-        self.ixy_2_hat = v[15];
-        self.iyy_2_hat = v[16];
-        self.ixz_2_hat = v[17];
-        self.iyz_2_hat = v[18];
-        self.izz_2_hat = v[19];
-        self.m_3_hat = v[20];
-        self.hx_3_hat = v[21];
-        self.hy_3_hat = v[22];
-        self.hz_3_hat = v[23];
-        self.ixx_3_hat = v[24];
-        self.ixy_3_hat = v[25];
-        self.iyy_3_hat = v[26];
-        self.ixz_3_hat = v[27];
-        self.iyz_3_hat = v[28];
-        self.izz_3_hat = v[29];
-        self.m_4_hat = v[30];
-        self.hx_4_hat = v[31];
-        self.hy_4_hat = v[32];
-        self.hz_4_hat = v[33];
-        self.ixx_4_hat = v[34];
-        self.ixy_4_hat = v[35];
-        self.iyy_4_hat = v[36];
-        self.ixz_4_hat = v[37];
-        self.iyz_4_hat = v[38];
-        self.izz_4_hat = v[39];
-        self.m_5_hat = v[40];
-        self.hx_5_hat = v[41];
-        self.hy_5_hat = v[42];
-        self.hz_5_hat = v[43];
-        self.ixx_5_hat = v[44];
-        self.ixy_5_hat = v[45];
-        self.iyy_5_hat = v[46];
-        self.ixz_5_hat = v[47];
-        self.iyz_5_hat = v[48];
-        self.izz_5_hat = v[49];
-        self.m_6_hat = v[50];
-        self.hx_6_hat = v[51];
-        self.hy_6_hat = v[52];
-        self.hz_6_hat = v[53];
-        self.ixx_6_hat = v[54];
-        self.ixy_6_hat = v[55];
-        self.iyy_6_hat = v[56];
-        self.ixz_6_hat = v[57];
-        self.iyz_6_hat = v[58];
-        self.izz_6_hat = v[59];
-        self.fc1_hat = v[60];
-        self.fv1_hat = v[61];
-        self.fc2_hat = v[62];
-        self.fv2_hat = v[63];
-        self.fc3_hat = v[64];
-        self.fv3_hat = v[65];
-        self.fc4_hat = v[66];
-        self.fv4_hat = v[67];
-        self.fc5_hat = v[68];
-        self.fv5_hat = v[69];
-        self.fc6_hat = v[70];
-        self.fv6_hat = v[71];
-        self.beta1_1_hat = v[72];
-        self.beta1_2_hat = v[73];
-        self.beta2_1_hat = v[74];
-        self.beta2_2_hat = v[75];
-        self.beta3_1_hat = v[76];
-        self.beta3_2_hat = v[77];
-        self.beta4_1_hat = v[78];
-        self.beta4_2_hat = v[79];
-        self.beta5_1_hat = v[80];
-        self.beta5_2_hat = v[81];
-        self.beta6_1_hat = v[82];
-        self.beta6_2_hat = v[83];
+        Ur595::set_estimates(self, v)
     }
     fn rejected(&self) -> u32 {
         self.rejected

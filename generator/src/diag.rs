@@ -269,7 +269,7 @@ impl fmt::Display for Diagnostics {
             let (headline, help) = split_help(msg);
             let d = Diagnostic {
                 width: *width,
-                help: help.into_iter().collect(),
+                help,
                 ..Diagnostic::error(*line, *col, headline)
             };
             writeln!(f, "{}\n", render(&self.file, &self.source, &d))?;
@@ -294,10 +294,23 @@ impl std::error::Error for Diagnostics {}
 
 /// A message's headline and its suggestion, if it ends with one (`…; did you mean `x`?`): the
 /// suggestion is shown as a `= help:` line, as rustc shows its own.
-fn split_help(message: &str) -> (&str, Option<String>) {
-    match message.find("; did you mean ") {
-        Some(i) => (&message[..i], Some(message[i + 2..].to_string())),
-        None => (message, None),
+fn split_help(message: &str) -> (&str, Vec<String>) {
+    let (head, mut help) = match message.find("\nhelp: ") {
+        Some(i) => (
+            &message[..i],
+            message[i + 1..]
+                .split("\nhelp: ")
+                .map(|h| h.trim_start_matches("help: ").to_string())
+                .collect(),
+        ),
+        None => (message, Vec::new()),
+    };
+    match head.find("; did you mean ") {
+        Some(i) => {
+            help.insert(0, head[i + 2..].to_string());
+            (&head[..i], help)
+        }
+        None => (head, help),
     }
 }
 
@@ -512,7 +525,15 @@ mod render_tests {
         assert!(text.contains("\n  = help: did you mean `fc`?"), "{text}");
         assert_eq!(
             split_help("no suggestion here"),
-            ("no suggestion here", None)
+            ("no suggestion here", Vec::new())
+        );
+        // `\nhelp: ` lines become help lines, after a "did you mean".
+        assert_eq!(
+            split_help("bad `x`; did you mean `y`?\nhelp: one\nhelp: two"),
+            (
+                "bad `x`",
+                vec!["did you mean `y`?".to_string(), "one".into(), "two".into()]
+            )
         );
     }
 

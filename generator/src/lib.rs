@@ -29,6 +29,7 @@ pub mod ir;
 pub mod law;
 pub mod model;
 pub mod origin;
+pub mod plan;
 pub mod robot;
 pub mod runtime_path;
 pub mod syntax;
@@ -58,6 +59,7 @@ pub fn compile(tokens: TokenStream) -> syn::Result<Compiled> {
         return Err(cx.check().expect_err("lowering failed without an error"));
     };
     model::check::check(&mut model, &mut cx);
+    plan::names::check(&model, &mut cx);
     if !cx.has_errors() {
         model::plant::check(&mut model, &mut cx);
     }
@@ -164,6 +166,7 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     if let Some(real) = options.real {
         c.model.real = real;
     }
+    plan::constants::check(&c.model, &c.law).map_err(|e| Diagnostics::new(file, source, e))?;
     let body = emit::rust::emit(
         &c.model,
         &c.law,
@@ -211,6 +214,7 @@ pub fn generate_c(
     if let Some(real) = options.real {
         c.model.real = real;
     }
+    plan::constants::check(&c.model, &c.law).map_err(|e| Diagnostics::new(file, source, e))?;
     let layout = emit::c::Layout {
         header_only: options.c_header_only,
         fixed: options.fixed_tuning,
@@ -274,7 +278,10 @@ fn expand_items(tokens: TokenStream) -> TokenStream {
         Some(syntax::ast::ItemKind::Robot) => {
             robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))
         }
-        _ => compile(tokens).and_then(|c| emit::rust::emit(&c.model, &c.law, &text, false)),
+        _ => compile(tokens).and_then(|c| {
+            plan::constants::check(&c.model, &c.law)?;
+            emit::rust::emit(&c.model, &c.law, &text, false)
+        }),
     };
     match body {
         Ok(body) => match body.parse::<TokenStream>() {

@@ -159,7 +159,10 @@ fn step_guards_every_sample() {
     // A signal named `next` moves the local out of its way.
     let source = "pub controller C {\n    signals next;\n    error e: rate 1, known next;\n    params a;\n    linear a * next;\n    law sign;\n}";
     let code = generate(source, Real::F64).unwrap();
-    assert!(code.contains("let mut next_ = ["), "{code}");
+    assert!(
+        code.contains("let mut next_ = ") && !code.contains("let mut next ="),
+        "{code}"
+    );
 }
 
 #[test]

@@ -65,3 +65,49 @@ fn each_kind_of_mismatch_is_named() {
         assert!(text.contains("shaft.lac:"), "errors are located: {text}");
     }
 }
+
+/// The 1-based line of the first line of `spec` containing `needle`.
+fn line_of(spec: &str, needle: &str) -> usize {
+    1 + spec.lines().position(|l| l.contains(needle)).unwrap()
+}
+
+#[test]
+fn a_mismatch_is_located_at_the_line_that_carries_it_with_help() {
+    // u and θ reach ė only through der(xd): a wrong u or θ term is reported there.
+    for (from, to, first) in [
+        ("der(xd) = u - (fc", "der(xd) = 2 * u - (fc", "u enters"),
+        (
+            "u - (fc * sgn(xd) + fv * xd)",
+            "u - (fc * sgn(xd) - fv * xd)",
+            "the part of the plant's ė that depends on θ",
+        ),
+    ] {
+        let spec = SHAFT.replace(from, to);
+        let text = errors(&spec);
+        let at = format!("shaft.lac:{}:13", line_of(&spec, "der(xd)"));
+        assert!(text.contains(&at), "{first}: not at {at}:\n{text}");
+        assert!(
+            text.contains("= help: ") && text.contains("reaches ė through this line only"),
+            "{text}"
+        );
+    }
+    // θ missing from every line: reported at `error =`, saying so.
+    let spec = SHAFT.replace("u - (fc * sgn(xd) + fv * xd)", "u");
+    let text = errors(&spec);
+    let at = format!("shaft.lac:{}:9", line_of(&spec, "error = x"));
+    assert!(text.contains(&at), "not at {at}:\n{text}");
+    assert!(
+        text.contains("θ enters no `der` line the error depends on"),
+        "{text}"
+    );
+    // A mismatch free of θ and u spreads over lines: at `error =`, each line's share listed.
+    let spec = SHAFT.replace("error = x + xd;", "error = 2 * x + xd;");
+    let text = errors(&spec);
+    let at = format!("shaft.lac:{}:9", line_of(&spec, "error = 2"));
+    assert!(text.contains(&at), "not at {at}:\n{text}");
+    assert!(text.contains("help: by line, der(x) gives "), "{text}");
+    assert!(
+        text.contains("der(xd) gives ") && text.contains("∂e/∂t gives 0"),
+        "{text}"
+    );
+}

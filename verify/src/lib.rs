@@ -14,16 +14,18 @@ pub mod checks;
 pub mod claim;
 pub mod interval;
 pub mod number;
+pub mod parallel;
 pub mod prove;
 pub mod reference;
 pub mod rng;
 pub mod simulate;
 pub mod tightness;
+pub mod tune;
 
 pub use prove::{Budget, Outcome, Report, prove, prove_with};
 
 /// `light` normally, `heavy` when the environment variable `LAC_HEAVY` is set: the count of
-/// random cases of the property and Lyapunov tests (see the README's "Heavier runs").
+/// random cases of the property and Lyapunov tests (see docs/soundness.md, "Heavier runs").
 pub fn cases(light: u32, heavy: u32) -> u32 {
     if std::env::var_os("LAC_HEAVY").is_some() {
         heavy

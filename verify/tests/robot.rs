@@ -35,7 +35,7 @@ fn continuous_laws_decrease_v_outside_the_transition_band() {
     assert!(r.band_points > 100, "the samples reach the transition band");
     let r89 = pointwise(&Arm2Scalar::new(), &Arm2Scalar::TRUTH, 4000, 5.0, 5);
     assert!(r89.violation.is_none(), "(89): {:?}", r89.violation);
-    // What ċ ≈ 0 costs inside the band, measured (the README reports it).
+    // What ċ ≈ 0 costs inside the band, measured (docs/robots.md reports it).
     println!(
         "2-DOF: ċ ≈ 0 costs at most {:.3e} (95) and {:.3e} (89) in V' + s̄ᵀK_D s̄ inside the band",
         r.band_cost, r89.band_cost
@@ -111,7 +111,7 @@ fn without_gravity() -> [f64; 21] {
 
 /// A measurement, not a proof of the law: (95) and (89) keep V' ≤ −s̄ᵀK_D s̄ on the 3-link arm
 /// wherever ċ does not enter V_ε', and inside the band the ċ ≈ 0 of Y_ε fails it by a wide
-/// margin (the README reports the numbers; the generator's `robot::law` says why the static
+/// margin (docs/robots.md reports the numbers; the generator's `robot::law` says why the static
 /// layer has no exact q̈-free law, and `law layer` below is the one that is exact).
 #[test]
 fn on_a_three_link_arm_with_gravity_c_dot_zero_fails_inside_the_band() {

@@ -103,15 +103,11 @@ fn the_arm_at_1_ms_and_2_ms_fails_and_the_suggested_eps_passes() {
         let at = sampled::check(Spec::Robot(&c), dt, None, &opts).unwrap();
         let why = at.failure().and_then(|o| o.failure.clone());
         assert!(!at.passed(), "ε = 0.05 at {dt} s: {:?}", at.outcomes);
-        println!(
-            "arm2_95 at {dt} s: {why:?}; predicted limit {:.3e} s",
-            at.predicted()
-        );
-        assert!(
-            at.predicted() > 0.0 && at.predicted() < dt,
-            "predicted {}",
-            at.predicted()
-        );
+        let predicted = sampled::predict(Spec::Robot(&c), &at, &opts)
+            .unwrap()
+            .expect("a period the linearisation holds");
+        println!("arm2_95 at {dt} s: {why:?}; predicted limit {predicted:.3e} s");
+        assert!(predicted > 0.0 && predicted < dt, "predicted {predicted}");
         let eps = sampled::suggest_eps(Spec::Robot(&c), dt, &opts, |_| {})
             .unwrap()
             .expect("a wider layer passes");
@@ -160,7 +156,7 @@ fn the_shaft_at_a_fifth_of_a_second_fails_and_the_suggested_eps_passes() {
     let dt = 0.2;
     let at = sampled::check(Spec::Controller(&c), dt, None, &opts).unwrap();
     assert!(!at.passed(), "{:?}", at.outcomes);
-    let k = 2.0 / at.predicted();
+    let k = 2.0 / at.continuous_limit();
     // Inside the band k_eff = k + σ′·Σβ̂w: well above the rate k = 1 of the error dynamics.
     assert!(k > 10.0, "k_eff = {k}");
     let eps = sampled::suggest_eps(Spec::Controller(&c), dt, &opts, |_| {})

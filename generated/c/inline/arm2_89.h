@@ -61,21 +61,65 @@ extern "C" {
 #define ARM2_SCALAR_JOINTS 2
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: a1, a2, a3, fc1, fv1, fc2, fv2, d1, w1, d2, w2. */
 #define ARM2_SCALAR_PARAMS 11
-/* Estimates, in the order of `arm2_scalar_rates`: a_hat, alpha_hat, beta_hat. */
+/* Estimates, in the order of `arm2_scalar_rates` and `arm2_scalar_estimates`: a_hat, alpha_hat, beta_hat. */
 #define ARM2_SCALAR_ESTIMATES 3
+/* How many estimates `arm2_scalar_estimates` reads and `arm2_scalar_set_estimates` writes. */
+#define ARM2_SCALAR_ESTIMATE_COUNT 3
 
 /* The controller's state: `arm2_scalar_init` sets the spec's values. */
 typedef struct {
     double a_hat; /* Scalar estimate of Σ|a| (eq. 87/89). */
-    double gamma_a; /* adaptation gain of a_hat */
     double alpha_hat; /* Scalar estimate of Σ|alpha| (eq. 87/89). */
-    double gamma_alpha; /* adaptation gain of alpha_hat */
     double beta_hat; /* Scalar estimate of Σ|beta| (eq. 87/89). */
+    double gamma_a; /* adaptation gain of a_hat */
+    double gamma_alpha; /* adaptation gain of alpha_hat */
     double gamma_beta; /* adaptation gain of beta_hat */
+    double tau_min[2]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[2]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[2]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Arm2Scalar;
+
+/* The estimates' names, in the order of `arm2_scalar_estimates` and `arm2_scalar_set_estimates`. */
+static const char *const ARM2_SCALAR_ESTIMATE_NAMES[3] = {
+    "a_hat",
+    "alpha_hat",
+    "beta_hat",
+};
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+static const double ARM2_SCALAR_TRUTH[11] = {
+    0.0043,
+    0.2602,
+    0.0188,
+    0.49,
+    0.15,
+    0.49,
+    0.15,
+    3.01,
+    27.994736989445983,
+    3.01,
+    27.994736989445983,
+};
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+static const double ARM2_SCALAR_LAMBDA[2] = {
+    5.0,
+    5.0,
+};
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+static const double ARM2_SCALAR_KD[2] = {
+    10.0,
+    10.0,
+};
+
+/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
+static const double ARM2_SCALAR_EPS[2] = {
+    0.05,
+    0.05,
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -123,7 +167,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 static inline void arm2_scalar_init(Arm2Scalar *self)
 {
     self->a_hat = 0.0;
@@ -132,6 +176,10 @@ static inline void arm2_scalar_init(Arm2Scalar *self)
     self->gamma_alpha = 3.0;
     self->beta_hat = 0.0;
     self->gamma_beta = 50.0;
+    self->tau_min[0] = -HUGE_VAL;
+    self->tau_max[0] = HUGE_VAL;
+    self->tau_min[1] = -HUGE_VAL;
+    self->tau_max[1] = HUGE_VAL;
     self->limit = DBL_MAX;
     for (int i = 0; i < 2; i++) {
         self->tau_held[i] = 0.0;
@@ -227,8 +275,8 @@ static inline void arm2_scalar_rates(const Arm2Scalar *self, const double q[2], 
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 static inline void arm2_scalar_step(Arm2Scalar *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double dt, double tau[2])
 {
     (void)self;
@@ -277,9 +325,12 @@ static inline void arm2_scalar_step(Arm2Scalar *self, const double q[2], const d
     const double t28 = fmax(1.0, dq2 * dq2);
     double u[2] = {-10.0 * t5 - t15 * (t23 * self->a_hat) - t15 * (t25 * self->alpha_hat) - t15 * (t27 * self->beta_hat), -10.0 * t9 - t19 * (t24 * self->a_hat) - t19 * (t26 * self->alpha_hat) - t19 * (t28 * self->beta_hat)};
     double next[3];
-    next[0] = self->a_hat + dt * ((t20 * t23 + t21 * t24) * self->gamma_a);
-    next[1] = self->alpha_hat + dt * ((t20 * t25 + t21 * t26) * self->gamma_alpha);
-    next[2] = self->beta_hat + dt * ((t20 * t27 + t21 * t28) * self->gamma_beta);
+    int clipped = 0;
+    clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
+    clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
+    next[0] = clipped ? self->a_hat : self->a_hat + dt * ((t20 * t23 + t21 * t24) * self->gamma_a);
+    next[1] = clipped ? self->alpha_hat : self->alpha_hat + dt * ((t20 * t25 + t21 * t26) * self->gamma_alpha);
+    next[2] = clipped ? self->beta_hat : self->beta_hat + dt * ((t20 * t27 + t21 * t28) * self->gamma_beta);
     uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
         bad |= lac_nonfinite(u[i]);
@@ -374,6 +425,91 @@ static inline double arm2_scalar_lyapunov(const Arm2Scalar *self, const double q
     const double t14 = fabs(theta[6]) + (fabs(theta[5]) + (fabs(theta[3]) + fabs(theta[4]))) - self->alpha_hat;
     const double t15 = t11 + t11 * t11 + (t12 + t12 * t12) - self->beta_hat;
     return t15 * t15 / (2.0 * self->gamma_beta) + (t14 * t14 / (2.0 * self->gamma_alpha) + (t13 * t13 / (2.0 * self->gamma_a) + 0.5 * (t10 * (theta[2] * t10) + (t7 * (t2 * t10) + (t7 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t7) + t10 * (t2 * t7))))));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void arm2_scalar_estimates(const Arm2Scalar *self, double *out)
+{
+    out[0] = self->a_hat;
+    out[1] = self->alpha_hat;
+    out[2] = self->beta_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void arm2_scalar_set_estimates(Arm2Scalar *self, const double *in)
+{
+    self->a_hat = in[0];
+    self->alpha_hat = in[1];
+    self->beta_hat = in[2];
+}
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+static inline void arm2_scalar_inertia(const double q[2], const double *theta, double H[4])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double t1 = cos(q2);
+    const double t2 = theta[2] + theta[0] * t1;
+    H[0] = theta[1] + theta[2] + 2.0 * theta[0] * t1;
+    H[1] = t2;
+    H[2] = t2;
+    H[3] = theta[2];
+}
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void arm2_scalar_bias(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double q2 = q[1];
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = theta[0] * sin(q2);
+    const double b0 = -t1 * dq2;
+    const double b1 = -t1 * (dq2 + dq1);
+    const double b2 = t1 * dq1;
+    out[0] = b0 * dq[0] + b1 * dq[1];
+    out[1] = b2 * dq[0];
+}
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+static inline void arm2_scalar_gravity(const double q[2], const double *theta, double g[2])
+{
+    (void)q;
+    (void)theta;
+    g[0] = 0.0;
+    g[1] = 0.0;
+}
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void arm2_scalar_friction(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = lac_sgn(dq1);
+    const double t2 = lac_sgn(dq2);
+    out[0] = (theta[3] * t1 + dq1 * theta[4]) + (theta[7] * (t1 * exp(-dq1 * dq1 * theta[8])));
+    out[1] = (theta[5] * t2 + dq2 * theta[6]) + (theta[9] * (t2 * exp(-dq2 * dq2 * theta[10])));
+}
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+static inline void arm2_scalar_desired(double t, double q[2], double dq[2], double ddq[2])
+{
+    (void)t;
+    const double t1 = cos(t);
+    const double t2 = 1.0 - t1;
+    const double t3 = sin(t);
+    q[0] = 0.5235987755982988 * t2;
+    q[1] = 0.7853981633974483 * t2;
+    dq[0] = 0.5235987755982988 * t3;
+    dq[1] = 0.7853981633974483 * t3;
+    ddq[0] = 0.5235987755982988 * t1;
+    ddq[1] = 0.7853981633974483 * t1;
 }
 
 #ifdef __cplusplus

@@ -58,37 +58,89 @@ extern "C" {
 #define ARM2_SMOOTH_EXP_JOINTS 2
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: a1, a2, a3, fc1, fv1, fc2, fv2, d1, w1, d2, w2. */
 #define ARM2_SMOOTH_EXP_PARAMS 11
-/* Estimates, in the order of `arm2_smooth_exp_rates`: a1_hat, a2_hat, a3_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat. */
+/* Estimates, in the order of `arm2_smooth_exp_rates` and `arm2_smooth_exp_estimates`: a1_hat, a2_hat, a3_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat. */
 #define ARM2_SMOOTH_EXP_ESTIMATES 11
+/* How many estimates `arm2_smooth_exp_estimates` reads and `arm2_smooth_exp_set_estimates` writes. */
+#define ARM2_SMOOTH_EXP_ESTIMATE_COUNT 11
 
 /* The controller's state: `arm2_smooth_exp_init` sets the spec's values. */
 typedef struct {
     double a1_hat; /* Estimate of the dynamic parameter `a1` (â, eq. 76/86). */
-    double gamma_a1; /* adaptation gain of a1_hat */
     double a2_hat; /* Estimate of the dynamic parameter `a2` (â, eq. 76/86). */
-    double gamma_a2; /* adaptation gain of a2_hat */
     double a3_hat; /* Estimate of the dynamic parameter `a3` (â, eq. 76/86). */
-    double gamma_a3; /* adaptation gain of a3_hat */
     double fc1_hat; /* Estimate of the linear friction parameter `fc1` (α̂, eq. 95/97). */
-    double gamma_fc1; /* adaptation gain of fc1_hat */
     double fv1_hat; /* Estimate of the linear friction parameter `fv1` (α̂, eq. 95/97). */
-    double gamma_fv1; /* adaptation gain of fv1_hat */
     double fc2_hat; /* Estimate of the linear friction parameter `fc2` (α̂, eq. 95/97). */
-    double gamma_fc2; /* adaptation gain of fc2_hat */
     double fv2_hat; /* Estimate of the linear friction parameter `fv2` (α̂, eq. 95/97). */
-    double gamma_fv2; /* adaptation gain of fv2_hat */
     double beta1_1_hat; /* Estimate of β_11 (eq. 70, 76/86). */
-    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
     double beta1_2_hat; /* Estimate of β_12 (eq. 70, 76/86). */
-    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
     double beta2_1_hat; /* Estimate of β_21 (eq. 70, 76/86). */
-    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
     double beta2_2_hat; /* Estimate of β_22 (eq. 70, 76/86). */
+    double gamma_a1; /* adaptation gain of a1_hat */
+    double gamma_a2; /* adaptation gain of a2_hat */
+    double gamma_a3; /* adaptation gain of a3_hat */
+    double gamma_fc1; /* adaptation gain of fc1_hat */
+    double gamma_fv1; /* adaptation gain of fv1_hat */
+    double gamma_fc2; /* adaptation gain of fc2_hat */
+    double gamma_fv2; /* adaptation gain of fv2_hat */
+    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
+    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
+    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
     double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
+    double tau_min[2]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[2]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[2]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Arm2SmoothExp;
+
+/* The estimates' names, in the order of `arm2_smooth_exp_estimates` and `arm2_smooth_exp_set_estimates`. */
+static const char *const ARM2_SMOOTH_EXP_ESTIMATE_NAMES[11] = {
+    "a1_hat",
+    "a2_hat",
+    "a3_hat",
+    "fc1_hat",
+    "fv1_hat",
+    "fc2_hat",
+    "fv2_hat",
+    "beta1_1_hat",
+    "beta1_2_hat",
+    "beta2_1_hat",
+    "beta2_2_hat",
+};
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+static const double ARM2_SMOOTH_EXP_TRUTH[11] = {
+    0.0043,
+    0.2602,
+    0.0188,
+    0.49,
+    0.15,
+    0.49,
+    0.15,
+    3.01,
+    27.994736989445983,
+    3.01,
+    27.994736989445983,
+};
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+static const double ARM2_SMOOTH_EXP_LAMBDA[2] = {
+    3.0,
+    3.0,
+};
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+static const double ARM2_SMOOTH_EXP_KD[2] = {
+    3.0,
+    3.0,
+};
+
+/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
+static const double ARM2_SMOOTH_EXP_EPS[2] = {
+    0.1,
+    0.1,
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -136,7 +188,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 static inline void arm2_smooth_exp_init(Arm2SmoothExp *self)
 {
     self->a1_hat = 0.0;
@@ -161,6 +213,10 @@ static inline void arm2_smooth_exp_init(Arm2SmoothExp *self)
     self->gamma_beta2_1 = 1.0;
     self->beta2_2_hat = 0.0;
     self->gamma_beta2_2 = 1.0;
+    self->tau_min[0] = -HUGE_VAL;
+    self->tau_max[0] = HUGE_VAL;
+    self->tau_min[1] = -HUGE_VAL;
+    self->tau_max[1] = HUGE_VAL;
     self->limit = DBL_MAX;
     for (int i = 0; i < 2; i++) {
         self->tau_held[i] = 0.0;
@@ -264,8 +320,8 @@ static inline void arm2_smooth_exp_rates(const Arm2SmoothExp *self, const double
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 static inline void arm2_smooth_exp_step(Arm2SmoothExp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double dt, double tau[2])
 {
     (void)self;
@@ -315,17 +371,20 @@ static inline void arm2_smooth_exp_step(Arm2SmoothExp *self, const double q[2], 
     const double t29 = t25 * self->a3_hat;
     double u[2] = {-3.0 * t9 + t24 * self->a1_hat + t10 * self->a2_hat + t29 + t3 * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t9 / 0.03660254037844386) * (t5 * self->beta1_1_hat + self->beta1_2_hat), -3.0 * t13 + t26 * self->a1_hat + t29 + t4 * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t13 / 0.03660254037844386) * (t6 * self->beta2_1_hat + self->beta2_2_hat)};
     double next[11];
-    next[0] = self->a1_hat + dt * ((-t18 * t24 - t23 * t26) * self->gamma_a1);
-    next[1] = self->a2_hat + dt * (-t10 * t18 * self->gamma_a2);
-    next[2] = self->a3_hat + dt * ((-t18 * t25 - t23 * t25) * self->gamma_a3);
-    next[3] = self->fc1_hat + dt * (-t3 * t18 * self->gamma_fc1);
-    next[4] = self->fv1_hat + dt * (-dq1 * t18 * self->gamma_fv1);
-    next[5] = self->fc2_hat + dt * (-t4 * t23 * self->gamma_fc2);
-    next[6] = self->fv2_hat + dt * (-dq2 * t23 * self->gamma_fv2);
-    next[7] = self->beta1_1_hat + dt * (t5 * t27 * self->gamma_beta1_1);
-    next[8] = self->beta1_2_hat + dt * (t27 * self->gamma_beta1_2);
-    next[9] = self->beta2_1_hat + dt * (t6 * t28 * self->gamma_beta2_1);
-    next[10] = self->beta2_2_hat + dt * (t28 * self->gamma_beta2_2);
+    int clipped = 0;
+    clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
+    clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
+    next[0] = clipped ? self->a1_hat : self->a1_hat + dt * ((-t18 * t24 - t23 * t26) * self->gamma_a1);
+    next[1] = clipped ? self->a2_hat : self->a2_hat + dt * (-t10 * t18 * self->gamma_a2);
+    next[2] = clipped ? self->a3_hat : self->a3_hat + dt * ((-t18 * t25 - t23 * t25) * self->gamma_a3);
+    next[3] = clipped ? self->fc1_hat : self->fc1_hat + dt * (-t3 * t18 * self->gamma_fc1);
+    next[4] = clipped ? self->fv1_hat : self->fv1_hat + dt * (-dq1 * t18 * self->gamma_fv1);
+    next[5] = clipped ? self->fc2_hat : self->fc2_hat + dt * (-t4 * t23 * self->gamma_fc2);
+    next[6] = clipped ? self->fv2_hat : self->fv2_hat + dt * (-dq2 * t23 * self->gamma_fv2);
+    next[7] = clipped ? self->beta1_1_hat : self->beta1_1_hat + dt * (t5 * t27 * self->gamma_beta1_1);
+    next[8] = clipped ? self->beta1_2_hat : self->beta1_2_hat + dt * (t27 * self->gamma_beta1_2);
+    next[9] = clipped ? self->beta2_1_hat : self->beta2_1_hat + dt * (t6 * t28 * self->gamma_beta2_1);
+    next[10] = clipped ? self->beta2_2_hat : self->beta2_2_hat + dt * (t28 * self->gamma_beta2_2);
     uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
         bad |= lac_nonfinite(u[i]);
@@ -436,6 +495,107 @@ static inline double arm2_smooth_exp_lyapunov(const Arm2SmoothExp *self, const d
     const double t22 = t21 * t21 - self->beta2_1_hat;
     const double t23 = t21 - self->beta2_2_hat;
     return t23 * t23 / (2.0 * self->gamma_beta2_2) + (t22 * t22 / (2.0 * self->gamma_beta2_1) + (t20 * t20 / (2.0 * self->gamma_beta1_2) + (t19 * t19 / (2.0 * self->gamma_beta1_1) + (t17 * t17 / (2.0 * self->gamma_fv2) + (t16 * t16 / (2.0 * self->gamma_fc2) + (t15 * t15 / (2.0 * self->gamma_fv1) + (t14 * t14 / (2.0 * self->gamma_fc1) + (t13 * t13 / (2.0 * self->gamma_a3) + (t12 * t12 / (2.0 * self->gamma_a2) + (t11 * t11 / (2.0 * self->gamma_a1) + 0.5 * (t10 * (theta[2] * t10) + (t7 * (t2 * t10) + (t7 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t7) + t10 * (t2 * t7))))))))))))));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void arm2_smooth_exp_estimates(const Arm2SmoothExp *self, double *out)
+{
+    out[0] = self->a1_hat;
+    out[1] = self->a2_hat;
+    out[2] = self->a3_hat;
+    out[3] = self->fc1_hat;
+    out[4] = self->fv1_hat;
+    out[5] = self->fc2_hat;
+    out[6] = self->fv2_hat;
+    out[7] = self->beta1_1_hat;
+    out[8] = self->beta1_2_hat;
+    out[9] = self->beta2_1_hat;
+    out[10] = self->beta2_2_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void arm2_smooth_exp_set_estimates(Arm2SmoothExp *self, const double *in)
+{
+    self->a1_hat = in[0];
+    self->a2_hat = in[1];
+    self->a3_hat = in[2];
+    self->fc1_hat = in[3];
+    self->fv1_hat = in[4];
+    self->fc2_hat = in[5];
+    self->fv2_hat = in[6];
+    self->beta1_1_hat = in[7];
+    self->beta1_2_hat = in[8];
+    self->beta2_1_hat = in[9];
+    self->beta2_2_hat = in[10];
+}
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+static inline void arm2_smooth_exp_inertia(const double q[2], const double *theta, double H[4])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double t1 = cos(q2);
+    const double t2 = theta[2] + theta[0] * t1;
+    H[0] = theta[1] + theta[2] + 2.0 * theta[0] * t1;
+    H[1] = t2;
+    H[2] = t2;
+    H[3] = theta[2];
+}
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void arm2_smooth_exp_bias(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double q2 = q[1];
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = theta[0] * sin(q2);
+    const double b0 = -t1 * dq2;
+    const double b1 = -t1 * (dq2 + dq1);
+    const double b2 = t1 * dq1;
+    out[0] = b0 * dq[0] + b1 * dq[1];
+    out[1] = b2 * dq[0];
+}
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+static inline void arm2_smooth_exp_gravity(const double q[2], const double *theta, double g[2])
+{
+    (void)q;
+    (void)theta;
+    g[0] = 0.0;
+    g[1] = 0.0;
+}
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void arm2_smooth_exp_friction(const double q[2], const double dq[2], const double *theta, double out[2])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double t1 = lac_sgn(dq1);
+    const double t2 = lac_sgn(dq2);
+    out[0] = (theta[3] * t1 + dq1 * theta[4]) + (theta[7] * (t1 * exp(-dq1 * dq1 * theta[8])));
+    out[1] = (theta[5] * t2 + dq2 * theta[6]) + (theta[9] * (t2 * exp(-dq2 * dq2 * theta[10])));
+}
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+static inline void arm2_smooth_exp_desired(double t, double q[2], double dq[2], double ddq[2])
+{
+    (void)t;
+    const double t1 = cos(t);
+    const double t2 = 1.0 - t1;
+    const double t3 = sin(t);
+    q[0] = 0.5235987755982988 * t2;
+    q[1] = 0.7853981633974483 * t2;
+    dq[0] = 0.5235987755982988 * t3;
+    dq[1] = 0.7853981633974483 * t3;
+    ddq[0] = 0.5235987755982988 * t1;
+    ddq[1] = 0.7853981633974483 * t1;
 }
 
 #ifdef __cplusplus

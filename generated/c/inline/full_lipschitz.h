@@ -40,20 +40,30 @@ extern "C" {
 #define FULL_LIPSCHITZ_SIGNALS 2
 /* Parameters θ, in the order of `theta` arguments: a, b. */
 #define FULL_LIPSCHITZ_PARAMS 2
-/* Estimates, in the order of `full_lipschitz_rates`: nl_a_hat, nl_b_hat. */
+/* Estimates, in the order of `full_lipschitz_rates` and `full_lipschitz_estimates`: nl_a_hat, nl_b_hat. */
 #define FULL_LIPSCHITZ_ESTIMATES 2
+/* How many estimates `full_lipschitz_estimates` reads and `full_lipschitz_set_estimates` writes. */
+#define FULL_LIPSCHITZ_ESTIMATE_COUNT 2
 
 /* The controller's state: `full_lipschitz_init` sets the spec's values. */
 typedef struct {
     double nl_a_hat; /* Estimate of θ*_a = |a| in term `nl`, Theorem 1 eq. (10)/(13). */
-    double gamma_nl_a; /* adaptation gain of nl_a_hat */
     double nl_b_hat; /* Estimate of θ*_b = |b| in term `nl`, Theorem 1 eq. (10)/(13). */
+    double gamma_nl_a; /* adaptation gain of nl_a_hat */
     double gamma_nl_b; /* adaptation gain of nl_b_hat */
     double eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
+    double u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    double u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     double limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     double u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } FullLipschitz;
+
+/* The estimates' names, in the order of `full_lipschitz_estimates` and `full_lipschitz_set_estimates`. */
+static const char *const FULL_LIPSCHITZ_ESTIMATE_NAMES[2] = {
+    "nl_a_hat",
+    "nl_b_hat",
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -101,7 +111,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 static inline void full_lipschitz_init(FullLipschitz *self)
 {
     self->nl_a_hat = 0.5;
@@ -109,6 +119,8 @@ static inline void full_lipschitz_init(FullLipschitz *self)
     self->nl_b_hat = 0.0;
     self->gamma_nl_b = 0.5;
     self->eps = 0.02;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -139,8 +151,8 @@ static inline void full_lipschitz_rates(const FullLipschitz *self, double x1, do
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 static inline double full_lipschitz_step(FullLipschitz *self, double x1, double x2, double e, double dt)
 {
@@ -155,8 +167,9 @@ static inline double full_lipschitz_step(FullLipschitz *self, double x1, double 
     const double abs_e_bar = fabs(e_bar);
     double u = -x1 * x2 - sigma * (t1 * self->nl_a_hat + t2 * self->nl_b_hat);
     double next[2];
-    next[0] = self->nl_a_hat + dt * (self->gamma_nl_a * (t1 * abs_e_bar));
-    next[1] = self->nl_b_hat + dt * (self->gamma_nl_b * (t2 * abs_e_bar));
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->nl_a_hat : self->nl_a_hat + dt * (self->gamma_nl_a * (t1 * abs_e_bar));
+    next[1] = clipped ? self->nl_b_hat : self->nl_b_hat + dt * (self->gamma_nl_b * (t2 * abs_e_bar));
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 2; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -187,6 +200,20 @@ static inline double full_lipschitz_lyapunov(const FullLipschitz *self, double e
     const double t1 = fabs(theta[0]) - self->nl_a_hat;
     const double t2 = theta[1] - self->nl_b_hat;
     return t2 * t2 / (2.0 * self->gamma_nl_b) + (t1 * t1 / (2.0 * self->gamma_nl_a) + 0.5 * (e_bar * e_bar));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void full_lipschitz_estimates(const FullLipschitz *self, double *out)
+{
+    out[0] = self->nl_a_hat;
+    out[1] = self->nl_b_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void full_lipschitz_set_estimates(FullLipschitz *self, const double *in)
+{
+    self->nl_a_hat = in[0];
+    self->nl_b_hat = in[1];
 }
 
 #ifdef __cplusplus

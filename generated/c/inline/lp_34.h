@@ -40,17 +40,26 @@ extern "C" {
 #define LP_PLANT_SIGN_SIGNALS 4
 /* Parameters θ, in the order of `theta` arguments: a1, a2, a3. */
 #define LP_PLANT_SIGN_PARAMS 3
-/* Estimates, in the order of `lp_plant_sign_rates`: alpha_hat. */
+/* Estimates, in the order of `lp_plant_sign_rates` and `lp_plant_sign_estimates`: alpha_hat. */
 #define LP_PLANT_SIGN_ESTIMATES 1
+/* How many estimates `lp_plant_sign_estimates` reads and `lp_plant_sign_set_estimates` writes. */
+#define LP_PLANT_SIGN_ESTIMATE_COUNT 1
 
 /* The controller's state: `lp_plant_sign_init` sets the spec's values. */
 typedef struct {
     double alpha_hat; /* Scalar estimate of Σ_j θ*_j over term `alpha`, Theorem 2 eq. (22)/(23). */
     double gamma_alpha; /* adaptation gain of alpha_hat */
+    double u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    double u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     double limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     double u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } LpPlantSign;
+
+/* The estimates' names, in the order of `lp_plant_sign_estimates` and `lp_plant_sign_set_estimates`. */
+static const char *const LP_PLANT_SIGN_ESTIMATE_NAMES[1] = {
+    "alpha_hat",
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -98,11 +107,13 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 static inline void lp_plant_sign_init(LpPlantSign *self)
 {
     self->alpha_hat = 0.0;
     self->gamma_alpha = 1.0;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -134,8 +145,8 @@ static inline void lp_plant_sign_rates(const LpPlantSign *self, double x1, doubl
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 static inline double lp_plant_sign_step(LpPlantSign *self, double x1, double x2, double x3, double r, double e, double dt)
 {
@@ -150,7 +161,8 @@ static inline double lp_plant_sign_step(LpPlantSign *self, double x1, double x2,
     const double t1 = fmax(fabs(x3), fmax(fabs(x1), fabs(x2)));
     double u = r - sigma * (t1 * self->alpha_hat);
     double next[1];
-    next[0] = self->alpha_hat + dt * (self->gamma_alpha * (abs_e_bar * t1));
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->alpha_hat : self->alpha_hat + dt * (self->gamma_alpha * (abs_e_bar * t1));
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 1; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -177,6 +189,18 @@ static inline double lp_plant_sign_lyapunov(const LpPlantSign *self, double e, c
     (void)theta;
     const double t1 = fabs(theta[2]) + (fabs(theta[0]) + fabs(theta[1])) - self->alpha_hat;
     return t1 * t1 / (2.0 * self->gamma_alpha) + 0.5 * (e * e);
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void lp_plant_sign_estimates(const LpPlantSign *self, double *out)
+{
+    out[0] = self->alpha_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void lp_plant_sign_set_estimates(LpPlantSign *self, const double *in)
+{
+    self->alpha_hat = in[0];
 }
 
 #ifdef __cplusplus

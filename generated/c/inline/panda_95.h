@@ -81,211 +81,452 @@ extern "C" {
 #define PANDA95_JOINTS 7
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: m_1, hx_1, hy_1, hz_1, ixx_1, ixy_1, iyy_1, ixz_1, iyz_1, izz_1, m_2, hx_2, hy_2, hz_2, ixx_2, ixy_2, iyy_2, ixz_2, iyz_2, izz_2, m_3, hx_3, hy_3, hz_3, ixx_3, ixy_3, iyy_3, ixz_3, iyz_3, izz_3, m_4, hx_4, hy_4, hz_4, ixx_4, ixy_4, iyy_4, ixz_4, iyz_4, izz_4, m_5, hx_5, hy_5, hz_5, ixx_5, ixy_5, iyy_5, ixz_5, iyz_5, izz_5, m_6, hx_6, hy_6, hz_6, ixx_6, ixy_6, iyy_6, ixz_6, iyz_6, izz_6, m_7, hx_7, hy_7, hz_7, ixx_7, ixy_7, iyy_7, ixz_7, iyz_7, izz_7, fc1, fv1, fc2, fv2, fc3, fv3, fc4, fv4, fc5, fv5, fc6, fv6, fc7, fv7, d1, w1, d2, w2, d3, w3, d4, w4, d5, w5, d6, w6, d7, w7. */
 #define PANDA95_PARAMS 98
-/* Estimates, in the order of `panda95_rates`: m_1_hat, hx_1_hat, hy_1_hat, hz_1_hat, ixx_1_hat, ixy_1_hat, iyy_1_hat, ixz_1_hat, iyz_1_hat, izz_1_hat, m_2_hat, hx_2_hat, hy_2_hat, hz_2_hat, ixx_2_hat, ixy_2_hat, iyy_2_hat, ixz_2_hat, iyz_2_hat, izz_2_hat, m_3_hat, hx_3_hat, hy_3_hat, hz_3_hat, ixx_3_hat, ixy_3_hat, iyy_3_hat, ixz_3_hat, iyz_3_hat, izz_3_hat, m_4_hat, hx_4_hat, hy_4_hat, hz_4_hat, ixx_4_hat, ixy_4_hat, iyy_4_hat, ixz_4_hat, iyz_4_hat, izz_4_hat, m_5_hat, hx_5_hat, hy_5_hat, hz_5_hat, ixx_5_hat, ixy_5_hat, iyy_5_hat, ixz_5_hat, iyz_5_hat, izz_5_hat, m_6_hat, hx_6_hat, hy_6_hat, hz_6_hat, ixx_6_hat, ixy_6_hat, iyy_6_hat, ixz_6_hat, iyz_6_hat, izz_6_hat, m_7_hat, hx_7_hat, hy_7_hat, hz_7_hat, ixx_7_hat, ixy_7_hat, iyy_7_hat, ixz_7_hat, iyz_7_hat, izz_7_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, fc7_hat, fv7_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat, beta3_1_hat, beta3_2_hat, beta4_1_hat, beta4_2_hat, beta5_1_hat, beta5_2_hat, beta6_1_hat, beta6_2_hat, beta7_1_hat, beta7_2_hat. */
+/* Estimates, in the order of `panda95_rates` and `panda95_estimates`: m_1_hat, hx_1_hat, hy_1_hat, hz_1_hat, ixx_1_hat, ixy_1_hat, iyy_1_hat, ixz_1_hat, iyz_1_hat, izz_1_hat, m_2_hat, hx_2_hat, hy_2_hat, hz_2_hat, ixx_2_hat, ixy_2_hat, iyy_2_hat, ixz_2_hat, iyz_2_hat, izz_2_hat, m_3_hat, hx_3_hat, hy_3_hat, hz_3_hat, ixx_3_hat, ixy_3_hat, iyy_3_hat, ixz_3_hat, iyz_3_hat, izz_3_hat, m_4_hat, hx_4_hat, hy_4_hat, hz_4_hat, ixx_4_hat, ixy_4_hat, iyy_4_hat, ixz_4_hat, iyz_4_hat, izz_4_hat, m_5_hat, hx_5_hat, hy_5_hat, hz_5_hat, ixx_5_hat, ixy_5_hat, iyy_5_hat, ixz_5_hat, iyz_5_hat, izz_5_hat, m_6_hat, hx_6_hat, hy_6_hat, hz_6_hat, ixx_6_hat, ixy_6_hat, iyy_6_hat, ixz_6_hat, iyz_6_hat, izz_6_hat, m_7_hat, hx_7_hat, hy_7_hat, hz_7_hat, ixx_7_hat, ixy_7_hat, iyy_7_hat, ixz_7_hat, iyz_7_hat, izz_7_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, fc7_hat, fv7_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat, beta3_1_hat, beta3_2_hat, beta4_1_hat, beta4_2_hat, beta5_1_hat, beta5_2_hat, beta6_1_hat, beta6_2_hat, beta7_1_hat, beta7_2_hat. */
 #define PANDA95_ESTIMATES 98
+/* How many estimates `panda95_estimates` reads and `panda95_set_estimates` writes. */
+#define PANDA95_ESTIMATE_COUNT 98
 
 /* The controller's state: `panda95_init` sets the spec's values. */
 typedef struct {
     double m_1_hat; /* Estimate of the dynamic parameter `m_1` (â, eq. 76/86). */
-    double gamma_m_1; /* adaptation gain of m_1_hat */
     double hx_1_hat; /* Estimate of the dynamic parameter `hx_1` (â, eq. 76/86). */
-    double gamma_hx_1; /* adaptation gain of hx_1_hat */
     double hy_1_hat; /* Estimate of the dynamic parameter `hy_1` (â, eq. 76/86). */
-    double gamma_hy_1; /* adaptation gain of hy_1_hat */
     double hz_1_hat; /* Estimate of the dynamic parameter `hz_1` (â, eq. 76/86). */
-    double gamma_hz_1; /* adaptation gain of hz_1_hat */
     double ixx_1_hat; /* Estimate of the dynamic parameter `ixx_1` (â, eq. 76/86). */
-    double gamma_ixx_1; /* adaptation gain of ixx_1_hat */
     double ixy_1_hat; /* Estimate of the dynamic parameter `ixy_1` (â, eq. 76/86). */
-    double gamma_ixy_1; /* adaptation gain of ixy_1_hat */
     double iyy_1_hat; /* Estimate of the dynamic parameter `iyy_1` (â, eq. 76/86). */
-    double gamma_iyy_1; /* adaptation gain of iyy_1_hat */
     double ixz_1_hat; /* Estimate of the dynamic parameter `ixz_1` (â, eq. 76/86). */
-    double gamma_ixz_1; /* adaptation gain of ixz_1_hat */
     double iyz_1_hat; /* Estimate of the dynamic parameter `iyz_1` (â, eq. 76/86). */
-    double gamma_iyz_1; /* adaptation gain of iyz_1_hat */
     double izz_1_hat; /* Estimate of the dynamic parameter `izz_1` (â, eq. 76/86). */
-    double gamma_izz_1; /* adaptation gain of izz_1_hat */
     double m_2_hat; /* Estimate of the dynamic parameter `m_2` (â, eq. 76/86). */
-    double gamma_m_2; /* adaptation gain of m_2_hat */
     double hx_2_hat; /* Estimate of the dynamic parameter `hx_2` (â, eq. 76/86). */
-    double gamma_hx_2; /* adaptation gain of hx_2_hat */
     double hy_2_hat; /* Estimate of the dynamic parameter `hy_2` (â, eq. 76/86). */
-    double gamma_hy_2; /* adaptation gain of hy_2_hat */
     double hz_2_hat; /* Estimate of the dynamic parameter `hz_2` (â, eq. 76/86). */
-    double gamma_hz_2; /* adaptation gain of hz_2_hat */
     double ixx_2_hat; /* Estimate of the dynamic parameter `ixx_2` (â, eq. 76/86). */
-    double gamma_ixx_2; /* adaptation gain of ixx_2_hat */
     double ixy_2_hat; /* Estimate of the dynamic parameter `ixy_2` (â, eq. 76/86). */
-    double gamma_ixy_2; /* adaptation gain of ixy_2_hat */
     double iyy_2_hat; /* Estimate of the dynamic parameter `iyy_2` (â, eq. 76/86). */
-    double gamma_iyy_2; /* adaptation gain of iyy_2_hat */
     double ixz_2_hat; /* Estimate of the dynamic parameter `ixz_2` (â, eq. 76/86). */
-    double gamma_ixz_2; /* adaptation gain of ixz_2_hat */
     double iyz_2_hat; /* Estimate of the dynamic parameter `iyz_2` (â, eq. 76/86). */
-    double gamma_iyz_2; /* adaptation gain of iyz_2_hat */
     double izz_2_hat; /* Estimate of the dynamic parameter `izz_2` (â, eq. 76/86). */
-    double gamma_izz_2; /* adaptation gain of izz_2_hat */
     double m_3_hat; /* Estimate of the dynamic parameter `m_3` (â, eq. 76/86). */
-    double gamma_m_3; /* adaptation gain of m_3_hat */
     double hx_3_hat; /* Estimate of the dynamic parameter `hx_3` (â, eq. 76/86). */
-    double gamma_hx_3; /* adaptation gain of hx_3_hat */
     double hy_3_hat; /* Estimate of the dynamic parameter `hy_3` (â, eq. 76/86). */
-    double gamma_hy_3; /* adaptation gain of hy_3_hat */
     double hz_3_hat; /* Estimate of the dynamic parameter `hz_3` (â, eq. 76/86). */
-    double gamma_hz_3; /* adaptation gain of hz_3_hat */
     double ixx_3_hat; /* Estimate of the dynamic parameter `ixx_3` (â, eq. 76/86). */
-    double gamma_ixx_3; /* adaptation gain of ixx_3_hat */
     double ixy_3_hat; /* Estimate of the dynamic parameter `ixy_3` (â, eq. 76/86). */
-    double gamma_ixy_3; /* adaptation gain of ixy_3_hat */
     double iyy_3_hat; /* Estimate of the dynamic parameter `iyy_3` (â, eq. 76/86). */
-    double gamma_iyy_3; /* adaptation gain of iyy_3_hat */
     double ixz_3_hat; /* Estimate of the dynamic parameter `ixz_3` (â, eq. 76/86). */
-    double gamma_ixz_3; /* adaptation gain of ixz_3_hat */
     double iyz_3_hat; /* Estimate of the dynamic parameter `iyz_3` (â, eq. 76/86). */
-    double gamma_iyz_3; /* adaptation gain of iyz_3_hat */
     double izz_3_hat; /* Estimate of the dynamic parameter `izz_3` (â, eq. 76/86). */
-    double gamma_izz_3; /* adaptation gain of izz_3_hat */
     double m_4_hat; /* Estimate of the dynamic parameter `m_4` (â, eq. 76/86). */
-    double gamma_m_4; /* adaptation gain of m_4_hat */
     double hx_4_hat; /* Estimate of the dynamic parameter `hx_4` (â, eq. 76/86). */
-    double gamma_hx_4; /* adaptation gain of hx_4_hat */
     double hy_4_hat; /* Estimate of the dynamic parameter `hy_4` (â, eq. 76/86). */
-    double gamma_hy_4; /* adaptation gain of hy_4_hat */
     double hz_4_hat; /* Estimate of the dynamic parameter `hz_4` (â, eq. 76/86). */
-    double gamma_hz_4; /* adaptation gain of hz_4_hat */
     double ixx_4_hat; /* Estimate of the dynamic parameter `ixx_4` (â, eq. 76/86). */
-    double gamma_ixx_4; /* adaptation gain of ixx_4_hat */
     double ixy_4_hat; /* Estimate of the dynamic parameter `ixy_4` (â, eq. 76/86). */
-    double gamma_ixy_4; /* adaptation gain of ixy_4_hat */
     double iyy_4_hat; /* Estimate of the dynamic parameter `iyy_4` (â, eq. 76/86). */
-    double gamma_iyy_4; /* adaptation gain of iyy_4_hat */
     double ixz_4_hat; /* Estimate of the dynamic parameter `ixz_4` (â, eq. 76/86). */
-    double gamma_ixz_4; /* adaptation gain of ixz_4_hat */
     double iyz_4_hat; /* Estimate of the dynamic parameter `iyz_4` (â, eq. 76/86). */
-    double gamma_iyz_4; /* adaptation gain of iyz_4_hat */
     double izz_4_hat; /* Estimate of the dynamic parameter `izz_4` (â, eq. 76/86). */
-    double gamma_izz_4; /* adaptation gain of izz_4_hat */
     double m_5_hat; /* Estimate of the dynamic parameter `m_5` (â, eq. 76/86). */
-    double gamma_m_5; /* adaptation gain of m_5_hat */
     double hx_5_hat; /* Estimate of the dynamic parameter `hx_5` (â, eq. 76/86). */
-    double gamma_hx_5; /* adaptation gain of hx_5_hat */
     double hy_5_hat; /* Estimate of the dynamic parameter `hy_5` (â, eq. 76/86). */
-    double gamma_hy_5; /* adaptation gain of hy_5_hat */
     double hz_5_hat; /* Estimate of the dynamic parameter `hz_5` (â, eq. 76/86). */
-    double gamma_hz_5; /* adaptation gain of hz_5_hat */
     double ixx_5_hat; /* Estimate of the dynamic parameter `ixx_5` (â, eq. 76/86). */
-    double gamma_ixx_5; /* adaptation gain of ixx_5_hat */
     double ixy_5_hat; /* Estimate of the dynamic parameter `ixy_5` (â, eq. 76/86). */
-    double gamma_ixy_5; /* adaptation gain of ixy_5_hat */
     double iyy_5_hat; /* Estimate of the dynamic parameter `iyy_5` (â, eq. 76/86). */
-    double gamma_iyy_5; /* adaptation gain of iyy_5_hat */
     double ixz_5_hat; /* Estimate of the dynamic parameter `ixz_5` (â, eq. 76/86). */
-    double gamma_ixz_5; /* adaptation gain of ixz_5_hat */
     double iyz_5_hat; /* Estimate of the dynamic parameter `iyz_5` (â, eq. 76/86). */
-    double gamma_iyz_5; /* adaptation gain of iyz_5_hat */
     double izz_5_hat; /* Estimate of the dynamic parameter `izz_5` (â, eq. 76/86). */
-    double gamma_izz_5; /* adaptation gain of izz_5_hat */
     double m_6_hat; /* Estimate of the dynamic parameter `m_6` (â, eq. 76/86). */
-    double gamma_m_6; /* adaptation gain of m_6_hat */
     double hx_6_hat; /* Estimate of the dynamic parameter `hx_6` (â, eq. 76/86). */
-    double gamma_hx_6; /* adaptation gain of hx_6_hat */
     double hy_6_hat; /* Estimate of the dynamic parameter `hy_6` (â, eq. 76/86). */
-    double gamma_hy_6; /* adaptation gain of hy_6_hat */
     double hz_6_hat; /* Estimate of the dynamic parameter `hz_6` (â, eq. 76/86). */
-    double gamma_hz_6; /* adaptation gain of hz_6_hat */
     double ixx_6_hat; /* Estimate of the dynamic parameter `ixx_6` (â, eq. 76/86). */
-    double gamma_ixx_6; /* adaptation gain of ixx_6_hat */
     double ixy_6_hat; /* Estimate of the dynamic parameter `ixy_6` (â, eq. 76/86). */
-    double gamma_ixy_6; /* adaptation gain of ixy_6_hat */
     double iyy_6_hat; /* Estimate of the dynamic parameter `iyy_6` (â, eq. 76/86). */
-    double gamma_iyy_6; /* adaptation gain of iyy_6_hat */
     double ixz_6_hat; /* Estimate of the dynamic parameter `ixz_6` (â, eq. 76/86). */
-    double gamma_ixz_6; /* adaptation gain of ixz_6_hat */
     double iyz_6_hat; /* Estimate of the dynamic parameter `iyz_6` (â, eq. 76/86). */
-    double gamma_iyz_6; /* adaptation gain of iyz_6_hat */
     double izz_6_hat; /* Estimate of the dynamic parameter `izz_6` (â, eq. 76/86). */
-    double gamma_izz_6; /* adaptation gain of izz_6_hat */
     double m_7_hat; /* Estimate of the dynamic parameter `m_7` (â, eq. 76/86). */
-    double gamma_m_7; /* adaptation gain of m_7_hat */
     double hx_7_hat; /* Estimate of the dynamic parameter `hx_7` (â, eq. 76/86). */
-    double gamma_hx_7; /* adaptation gain of hx_7_hat */
     double hy_7_hat; /* Estimate of the dynamic parameter `hy_7` (â, eq. 76/86). */
-    double gamma_hy_7; /* adaptation gain of hy_7_hat */
     double hz_7_hat; /* Estimate of the dynamic parameter `hz_7` (â, eq. 76/86). */
-    double gamma_hz_7; /* adaptation gain of hz_7_hat */
     double ixx_7_hat; /* Estimate of the dynamic parameter `ixx_7` (â, eq. 76/86). */
-    double gamma_ixx_7; /* adaptation gain of ixx_7_hat */
     double ixy_7_hat; /* Estimate of the dynamic parameter `ixy_7` (â, eq. 76/86). */
-    double gamma_ixy_7; /* adaptation gain of ixy_7_hat */
     double iyy_7_hat; /* Estimate of the dynamic parameter `iyy_7` (â, eq. 76/86). */
-    double gamma_iyy_7; /* adaptation gain of iyy_7_hat */
     double ixz_7_hat; /* Estimate of the dynamic parameter `ixz_7` (â, eq. 76/86). */
-    double gamma_ixz_7; /* adaptation gain of ixz_7_hat */
     double iyz_7_hat; /* Estimate of the dynamic parameter `iyz_7` (â, eq. 76/86). */
-    double gamma_iyz_7; /* adaptation gain of iyz_7_hat */
     double izz_7_hat; /* Estimate of the dynamic parameter `izz_7` (â, eq. 76/86). */
-    double gamma_izz_7; /* adaptation gain of izz_7_hat */
     double fc1_hat; /* Estimate of the linear friction parameter `fc1` (α̂, eq. 95/97). */
-    double gamma_fc1; /* adaptation gain of fc1_hat */
     double fv1_hat; /* Estimate of the linear friction parameter `fv1` (α̂, eq. 95/97). */
-    double gamma_fv1; /* adaptation gain of fv1_hat */
     double fc2_hat; /* Estimate of the linear friction parameter `fc2` (α̂, eq. 95/97). */
-    double gamma_fc2; /* adaptation gain of fc2_hat */
     double fv2_hat; /* Estimate of the linear friction parameter `fv2` (α̂, eq. 95/97). */
-    double gamma_fv2; /* adaptation gain of fv2_hat */
     double fc3_hat; /* Estimate of the linear friction parameter `fc3` (α̂, eq. 95/97). */
-    double gamma_fc3; /* adaptation gain of fc3_hat */
     double fv3_hat; /* Estimate of the linear friction parameter `fv3` (α̂, eq. 95/97). */
-    double gamma_fv3; /* adaptation gain of fv3_hat */
     double fc4_hat; /* Estimate of the linear friction parameter `fc4` (α̂, eq. 95/97). */
-    double gamma_fc4; /* adaptation gain of fc4_hat */
     double fv4_hat; /* Estimate of the linear friction parameter `fv4` (α̂, eq. 95/97). */
-    double gamma_fv4; /* adaptation gain of fv4_hat */
     double fc5_hat; /* Estimate of the linear friction parameter `fc5` (α̂, eq. 95/97). */
-    double gamma_fc5; /* adaptation gain of fc5_hat */
     double fv5_hat; /* Estimate of the linear friction parameter `fv5` (α̂, eq. 95/97). */
-    double gamma_fv5; /* adaptation gain of fv5_hat */
     double fc6_hat; /* Estimate of the linear friction parameter `fc6` (α̂, eq. 95/97). */
-    double gamma_fc6; /* adaptation gain of fc6_hat */
     double fv6_hat; /* Estimate of the linear friction parameter `fv6` (α̂, eq. 95/97). */
-    double gamma_fv6; /* adaptation gain of fv6_hat */
     double fc7_hat; /* Estimate of the linear friction parameter `fc7` (α̂, eq. 95/97). */
-    double gamma_fc7; /* adaptation gain of fc7_hat */
     double fv7_hat; /* Estimate of the linear friction parameter `fv7` (α̂, eq. 95/97). */
-    double gamma_fv7; /* adaptation gain of fv7_hat */
     double beta1_1_hat; /* Estimate of β_11 (eq. 70, 76/86). */
-    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
     double beta1_2_hat; /* Estimate of β_12 (eq. 70, 76/86). */
-    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
     double beta2_1_hat; /* Estimate of β_21 (eq. 70, 76/86). */
-    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
     double beta2_2_hat; /* Estimate of β_22 (eq. 70, 76/86). */
-    double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
     double beta3_1_hat; /* Estimate of β_31 (eq. 70, 76/86). */
-    double gamma_beta3_1; /* adaptation gain of beta3_1_hat */
     double beta3_2_hat; /* Estimate of β_32 (eq. 70, 76/86). */
-    double gamma_beta3_2; /* adaptation gain of beta3_2_hat */
     double beta4_1_hat; /* Estimate of β_41 (eq. 70, 76/86). */
-    double gamma_beta4_1; /* adaptation gain of beta4_1_hat */
     double beta4_2_hat; /* Estimate of β_42 (eq. 70, 76/86). */
-    double gamma_beta4_2; /* adaptation gain of beta4_2_hat */
     double beta5_1_hat; /* Estimate of β_51 (eq. 70, 76/86). */
-    double gamma_beta5_1; /* adaptation gain of beta5_1_hat */
     double beta5_2_hat; /* Estimate of β_52 (eq. 70, 76/86). */
-    double gamma_beta5_2; /* adaptation gain of beta5_2_hat */
     double beta6_1_hat; /* Estimate of β_61 (eq. 70, 76/86). */
-    double gamma_beta6_1; /* adaptation gain of beta6_1_hat */
     double beta6_2_hat; /* Estimate of β_62 (eq. 70, 76/86). */
-    double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
     double beta7_1_hat; /* Estimate of β_71 (eq. 70, 76/86). */
-    double gamma_beta7_1; /* adaptation gain of beta7_1_hat */
     double beta7_2_hat; /* Estimate of β_72 (eq. 70, 76/86). */
+    double gamma_m_1; /* adaptation gain of m_1_hat */
+    double gamma_hx_1; /* adaptation gain of hx_1_hat */
+    double gamma_hy_1; /* adaptation gain of hy_1_hat */
+    double gamma_hz_1; /* adaptation gain of hz_1_hat */
+    double gamma_ixx_1; /* adaptation gain of ixx_1_hat */
+    double gamma_ixy_1; /* adaptation gain of ixy_1_hat */
+    double gamma_iyy_1; /* adaptation gain of iyy_1_hat */
+    double gamma_ixz_1; /* adaptation gain of ixz_1_hat */
+    double gamma_iyz_1; /* adaptation gain of iyz_1_hat */
+    double gamma_izz_1; /* adaptation gain of izz_1_hat */
+    double gamma_m_2; /* adaptation gain of m_2_hat */
+    double gamma_hx_2; /* adaptation gain of hx_2_hat */
+    double gamma_hy_2; /* adaptation gain of hy_2_hat */
+    double gamma_hz_2; /* adaptation gain of hz_2_hat */
+    double gamma_ixx_2; /* adaptation gain of ixx_2_hat */
+    double gamma_ixy_2; /* adaptation gain of ixy_2_hat */
+    double gamma_iyy_2; /* adaptation gain of iyy_2_hat */
+    double gamma_ixz_2; /* adaptation gain of ixz_2_hat */
+    double gamma_iyz_2; /* adaptation gain of iyz_2_hat */
+    double gamma_izz_2; /* adaptation gain of izz_2_hat */
+    double gamma_m_3; /* adaptation gain of m_3_hat */
+    double gamma_hx_3; /* adaptation gain of hx_3_hat */
+    double gamma_hy_3; /* adaptation gain of hy_3_hat */
+    double gamma_hz_3; /* adaptation gain of hz_3_hat */
+    double gamma_ixx_3; /* adaptation gain of ixx_3_hat */
+    double gamma_ixy_3; /* adaptation gain of ixy_3_hat */
+    double gamma_iyy_3; /* adaptation gain of iyy_3_hat */
+    double gamma_ixz_3; /* adaptation gain of ixz_3_hat */
+    double gamma_iyz_3; /* adaptation gain of iyz_3_hat */
+    double gamma_izz_3; /* adaptation gain of izz_3_hat */
+    double gamma_m_4; /* adaptation gain of m_4_hat */
+    double gamma_hx_4; /* adaptation gain of hx_4_hat */
+    double gamma_hy_4; /* adaptation gain of hy_4_hat */
+    double gamma_hz_4; /* adaptation gain of hz_4_hat */
+    double gamma_ixx_4; /* adaptation gain of ixx_4_hat */
+    double gamma_ixy_4; /* adaptation gain of ixy_4_hat */
+    double gamma_iyy_4; /* adaptation gain of iyy_4_hat */
+    double gamma_ixz_4; /* adaptation gain of ixz_4_hat */
+    double gamma_iyz_4; /* adaptation gain of iyz_4_hat */
+    double gamma_izz_4; /* adaptation gain of izz_4_hat */
+    double gamma_m_5; /* adaptation gain of m_5_hat */
+    double gamma_hx_5; /* adaptation gain of hx_5_hat */
+    double gamma_hy_5; /* adaptation gain of hy_5_hat */
+    double gamma_hz_5; /* adaptation gain of hz_5_hat */
+    double gamma_ixx_5; /* adaptation gain of ixx_5_hat */
+    double gamma_ixy_5; /* adaptation gain of ixy_5_hat */
+    double gamma_iyy_5; /* adaptation gain of iyy_5_hat */
+    double gamma_ixz_5; /* adaptation gain of ixz_5_hat */
+    double gamma_iyz_5; /* adaptation gain of iyz_5_hat */
+    double gamma_izz_5; /* adaptation gain of izz_5_hat */
+    double gamma_m_6; /* adaptation gain of m_6_hat */
+    double gamma_hx_6; /* adaptation gain of hx_6_hat */
+    double gamma_hy_6; /* adaptation gain of hy_6_hat */
+    double gamma_hz_6; /* adaptation gain of hz_6_hat */
+    double gamma_ixx_6; /* adaptation gain of ixx_6_hat */
+    double gamma_ixy_6; /* adaptation gain of ixy_6_hat */
+    double gamma_iyy_6; /* adaptation gain of iyy_6_hat */
+    double gamma_ixz_6; /* adaptation gain of ixz_6_hat */
+    double gamma_iyz_6; /* adaptation gain of iyz_6_hat */
+    double gamma_izz_6; /* adaptation gain of izz_6_hat */
+    double gamma_m_7; /* adaptation gain of m_7_hat */
+    double gamma_hx_7; /* adaptation gain of hx_7_hat */
+    double gamma_hy_7; /* adaptation gain of hy_7_hat */
+    double gamma_hz_7; /* adaptation gain of hz_7_hat */
+    double gamma_ixx_7; /* adaptation gain of ixx_7_hat */
+    double gamma_ixy_7; /* adaptation gain of ixy_7_hat */
+    double gamma_iyy_7; /* adaptation gain of iyy_7_hat */
+    double gamma_ixz_7; /* adaptation gain of ixz_7_hat */
+    double gamma_iyz_7; /* adaptation gain of iyz_7_hat */
+    double gamma_izz_7; /* adaptation gain of izz_7_hat */
+    double gamma_fc1; /* adaptation gain of fc1_hat */
+    double gamma_fv1; /* adaptation gain of fv1_hat */
+    double gamma_fc2; /* adaptation gain of fc2_hat */
+    double gamma_fv2; /* adaptation gain of fv2_hat */
+    double gamma_fc3; /* adaptation gain of fc3_hat */
+    double gamma_fv3; /* adaptation gain of fv3_hat */
+    double gamma_fc4; /* adaptation gain of fc4_hat */
+    double gamma_fv4; /* adaptation gain of fv4_hat */
+    double gamma_fc5; /* adaptation gain of fc5_hat */
+    double gamma_fv5; /* adaptation gain of fv5_hat */
+    double gamma_fc6; /* adaptation gain of fc6_hat */
+    double gamma_fv6; /* adaptation gain of fv6_hat */
+    double gamma_fc7; /* adaptation gain of fc7_hat */
+    double gamma_fv7; /* adaptation gain of fv7_hat */
+    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
+    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
+    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
+    double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
+    double gamma_beta3_1; /* adaptation gain of beta3_1_hat */
+    double gamma_beta3_2; /* adaptation gain of beta3_2_hat */
+    double gamma_beta4_1; /* adaptation gain of beta4_1_hat */
+    double gamma_beta4_2; /* adaptation gain of beta4_2_hat */
+    double gamma_beta5_1; /* adaptation gain of beta5_1_hat */
+    double gamma_beta5_2; /* adaptation gain of beta5_2_hat */
+    double gamma_beta6_1; /* adaptation gain of beta6_1_hat */
+    double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
+    double gamma_beta7_1; /* adaptation gain of beta7_1_hat */
     double gamma_beta7_2; /* adaptation gain of beta7_2_hat */
+    double tau_min[7]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[7]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[7]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Panda95;
+
+/* The estimates' names, in the order of `panda95_estimates` and `panda95_set_estimates`. */
+static const char *const PANDA95_ESTIMATE_NAMES[98] = {
+    "m_1_hat",
+    "hx_1_hat",
+    "hy_1_hat",
+    "hz_1_hat",
+    "ixx_1_hat",
+    "ixy_1_hat",
+    "iyy_1_hat",
+    "ixz_1_hat",
+    "iyz_1_hat",
+    "izz_1_hat",
+    "m_2_hat",
+    "hx_2_hat",
+    "hy_2_hat",
+    "hz_2_hat",
+    "ixx_2_hat",
+    "ixy_2_hat",
+    "iyy_2_hat",
+    "ixz_2_hat",
+    "iyz_2_hat",
+    "izz_2_hat",
+    "m_3_hat",
+    "hx_3_hat",
+    "hy_3_hat",
+    "hz_3_hat",
+    "ixx_3_hat",
+    "ixy_3_hat",
+    "iyy_3_hat",
+    "ixz_3_hat",
+    "iyz_3_hat",
+    "izz_3_hat",
+    "m_4_hat",
+    "hx_4_hat",
+    "hy_4_hat",
+    "hz_4_hat",
+    "ixx_4_hat",
+    "ixy_4_hat",
+    "iyy_4_hat",
+    "ixz_4_hat",
+    "iyz_4_hat",
+    "izz_4_hat",
+    "m_5_hat",
+    "hx_5_hat",
+    "hy_5_hat",
+    "hz_5_hat",
+    "ixx_5_hat",
+    "ixy_5_hat",
+    "iyy_5_hat",
+    "ixz_5_hat",
+    "iyz_5_hat",
+    "izz_5_hat",
+    "m_6_hat",
+    "hx_6_hat",
+    "hy_6_hat",
+    "hz_6_hat",
+    "ixx_6_hat",
+    "ixy_6_hat",
+    "iyy_6_hat",
+    "ixz_6_hat",
+    "iyz_6_hat",
+    "izz_6_hat",
+    "m_7_hat",
+    "hx_7_hat",
+    "hy_7_hat",
+    "hz_7_hat",
+    "ixx_7_hat",
+    "ixy_7_hat",
+    "iyy_7_hat",
+    "ixz_7_hat",
+    "iyz_7_hat",
+    "izz_7_hat",
+    "fc1_hat",
+    "fv1_hat",
+    "fc2_hat",
+    "fv2_hat",
+    "fc3_hat",
+    "fv3_hat",
+    "fc4_hat",
+    "fv4_hat",
+    "fc5_hat",
+    "fv5_hat",
+    "fc6_hat",
+    "fv6_hat",
+    "fc7_hat",
+    "fv7_hat",
+    "beta1_1_hat",
+    "beta1_2_hat",
+    "beta2_1_hat",
+    "beta2_2_hat",
+    "beta3_1_hat",
+    "beta3_2_hat",
+    "beta4_1_hat",
+    "beta4_2_hat",
+    "beta5_1_hat",
+    "beta5_2_hat",
+    "beta6_1_hat",
+    "beta6_2_hat",
+    "beta7_1_hat",
+    "beta7_2_hat",
+};
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+static const double PANDA95_TRUTH[98] = {
+    4.970684,
+    0.0192614005,
+    0.010343993404000001,
+    -0.23670397208000002,
+    0.7146633690007234,
+    -0.00017908297444049997,
+    0.7179564810773871,
+    0.007689227891810001,
+    0.019661580965898477,
+    0.009213163777211224,
+    0.646926,
+    -0.002031994566,
+    -0.018579714719999998,
+    0.0022610063699999997,
+    0.00850351162402155,
+    -0.00398335888393552,
+    0.028124284712194955,
+    0.01026110182100817,
+    0.0007689361029464,
+    0.026534991901690206,
+    3.228604,
+    0.088844724872,
+    0.126729164208,
+    -0.214708623208,
+    0.05649492601407083,
+    -0.008248333140675744,
+    0.05287838199960611,
+    -0.005487648106562256,
+    -0.004377257121839584,
+    0.01824920229252011,
+    3.587895,
+    -0.19076837715,
+    0.374644408005,
+    0.09850206933,
+    0.06767727025085991,
+    0.02771584317362585,
+    0.03239943042445132,
+    0.0039053550262761003,
+    -0.0016444875773692705,
+    0.0775861490525396,
+    1.225946,
+    -0.014653732538,
+    0.05034347249,
+    -0.047121686402,
+    0.03942757095803552,
+    -0.0015152444733270301,
+    0.03146037232526039,
+    -0.004600245517563105,
+    0.0021640520520981297,
+    0.010869510762828563,
+    1.666555,
+    0.10024161669500001,
+    -0.023526756935,
+    -0.017527158935000002,
+    0.0024804603581707893,
+    0.001524110902883315,
+    0.01056776613310695,
+    -0.00010375891721868492,
+    9.3569097314605e-5,
+    0.011794560230238949,
+    1.4955219999999998,
+    0.002573605371338202,
+    0.0020344399586617965,
+    0.150277948634,
+    0.031633343190949584,
+    0.00039139128168424797,
+    0.02921239941242836,
+    -0.0009653051699191117,
+    -0.0012555365982728983,
+    0.006684151967360945,
+    0.5,
+    0.2,
+    0.5,
+    0.2,
+    0.5,
+    0.2,
+    0.5,
+    0.2,
+    0.3,
+    0.1,
+    0.3,
+    0.1,
+    0.2,
+    0.05,
+    0.3,
+    100.0,
+    0.3,
+    100.0,
+    0.3,
+    100.0,
+    0.3,
+    100.0,
+    0.2,
+    100.0,
+    0.2,
+    100.0,
+    0.1,
+    100.0,
+};
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+static const double PANDA95_LAMBDA[7] = {
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+};
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+static const double PANDA95_KD[7] = {
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    10.0,
+    10.0,
+    5.0,
+};
+
+/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
+static const double PANDA95_EPS[7] = {
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -333,7 +574,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 static inline void panda95_init(Panda95 *self)
 {
     self->m_1_hat = 2.4803420000000003;
@@ -532,6 +773,20 @@ static inline void panda95_init(Panda95 *self)
     self->gamma_beta7_1 = 1.0;
     self->beta7_2_hat = 0.0;
     self->gamma_beta7_2 = 1.0;
+    self->tau_min[0] = -87.0;
+    self->tau_max[0] = 87.0;
+    self->tau_min[1] = -87.0;
+    self->tau_max[1] = 87.0;
+    self->tau_min[2] = -87.0;
+    self->tau_max[2] = 87.0;
+    self->tau_min[3] = -87.0;
+    self->tau_max[3] = 87.0;
+    self->tau_min[4] = -12.0;
+    self->tau_max[4] = 12.0;
+    self->tau_min[5] = -12.0;
+    self->tau_max[5] = 12.0;
+    self->tau_min[6] = -12.0;
+    self->tau_max[6] = 12.0;
     self->limit = DBL_MAX;
     for (int i = 0; i < 7; i++) {
         self->tau_held[i] = 0.0;
@@ -1731,8 +1986,8 @@ static inline void panda95_rates(const Panda95 *self, const double q[7], const d
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 static inline void panda95_step(Panda95 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], double dt, double tau[7])
 {
     (void)self;
@@ -2522,13 +2777,13 @@ static inline void panda95_step(Panda95 *self, const double q[7], const double d
     double u[7] = {-20.0 * t97 + (t98 * self->izz_1_hat + (-t2 * (-0.316 * (t4 * t740 + t3 * t741) + (t360 * self->izz_2_hat + (t359 * self->iyz_2_hat + (t358 * self->ixz_2_hat + (t357 * self->iyy_2_hat + (t356 * self->ixy_2_hat + (t19 * self->hz_2_hat + t355 * self->ixx_2_hat))))) + (t3 * t742 - t4 * t743))) - t1 * (t366 * self->izz_2_hat + (t365 * self->iyz_2_hat + (t364 * self->ixz_2_hat + (t363 * self->iyy_2_hat + (t362 * self->ixy_2_hat + (t13 * self->hz_2_hat + t361 * self->ixx_2_hat))))) + (-0.0825 * t737 + (-t676 - t677 - t678 - t679 - t680 - t681 - t682 - t683 + (-t738 - t739)))))) + t79 * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t97 / 0.01830127018922193) * (t86 * self->beta1_1_hat + self->beta1_2_hat), -20.0 * t103 + (0.316 * (t3 * t740 - t4 * t741) + (t372 * self->izz_2_hat + (t371 * self->iyz_2_hat + (t370 * self->ixz_2_hat + (t369 * self->iyy_2_hat + (t368 * self->ixy_2_hat + (t367 * self->ixx_2_hat + (t14 * self->hx_2_hat + t67 * self->hy_2_hat)))))) + (t4 * t742 + t3 * t743))) + t80 * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t103 / 0.01830127018922193) * (t87 * self->beta2_1_hat + self->beta2_2_hat), -20.0 * t109 + (0.0825 * t737 + (t683 + (t682 + (t681 + (t680 + (t679 + (t678 + (t676 + t677)))))) + (t738 + t739))) + t81 * self->fc3_hat + dq3 * self->fv3_hat - lac_sat(t109 / 0.01830127018922193) * (t88 * self->beta3_1_hat + self->beta3_2_hat), -20.0 * t114 + (-0.0825 * t723 - 0.384 * t727 + (t691 + (t690 + (t689 + (t688 + (t687 + (t686 + (t684 + t685)))))) + (-t731 - t732))) + t82 * self->fc4_hat + dq4 * self->fv4_hat - lac_sat(t114 / 0.01830127018922193) * (t89 * self->beta4_1_hat + self->beta4_2_hat), -10.0 * t120 + t726 + t83 * self->fc5_hat + dq5 * self->fv5_hat - lac_sat(t120 / 0.01830127018922193) * (t90 * self->beta5_1_hat + self->beta5_2_hat), -10.0 * t125 + (0.088 * t714 + (t699 + (t698 + (t697 + (t696 + (t695 + (t694 + (t692 + t693)))))) + (t715 + t716))) + t84 * self->fc6_hat + dq6 * self->fv6_hat - lac_sat(t125 / 0.01830127018922193) * (t91 * self->beta6_1_hat + self->beta6_2_hat), -5.0 * t130 + (t711 + (t710 + (t709 + (t708 + (t707 + (t706 + (t704 + t705))))))) + t85 * self->fc7_hat + dq7 * self->fv7_hat - lac_sat(t130 / 0.01830127018922193) * (t92 * self->beta7_1_hat + self->beta7_2_hat)};
     double next[98];
     int clipped = 0;
-    clipped |= lac_clip(&u[0], -87.0, 87.0);
-    clipped |= lac_clip(&u[1], -87.0, 87.0);
-    clipped |= lac_clip(&u[2], -87.0, 87.0);
-    clipped |= lac_clip(&u[3], -87.0, 87.0);
-    clipped |= lac_clip(&u[4], -12.0, 12.0);
-    clipped |= lac_clip(&u[5], -12.0, 12.0);
-    clipped |= lac_clip(&u[6], -12.0, 12.0);
+    clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
+    clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
+    clipped |= lac_clip(&u[2], self->tau_min[2], self->tau_max[2]);
+    clipped |= lac_clip(&u[3], self->tau_min[3], self->tau_max[3]);
+    clipped |= lac_clip(&u[4], self->tau_min[4], self->tau_max[4]);
+    clipped |= lac_clip(&u[5], self->tau_min[5], self->tau_max[5]);
+    clipped |= lac_clip(&u[6], self->tau_min[6], self->tau_max[6]);
     next[0] = clipped ? self->m_1_hat : self->m_1_hat + dt * (0.0);
     next[1] = clipped ? self->hx_1_hat : self->hx_1_hat + dt * (0.0);
     next[2] = clipped ? self->hy_1_hat : self->hy_1_hat + dt * (0.0);
@@ -3235,6 +3490,2380 @@ static inline double panda95_lyapunov(const Panda95 *self, const double q[7], co
     const double t298 = theta[27] * t70 + (theta[25] * t69 + (theta[23] * t73 + theta[24] * t66)) + (t5 * t291 - t6 * t292);
     const double t299 = -0.0825 * (t6 * t289 + t5 * t290) + (theta[28] * t70 + (theta[26] * t69 + (theta[23] * t60 + theta[25] * t66)) + (0.0825 * t279 + 0.384 * t283 + (t287 + t288 + (-t249 - t250 - t251 - t252 - t253))));
     return t147 * t147 / (2.0 * self->gamma_m_2) + (t146 * t146 / (2.0 * self->gamma_izz_1) + (t145 * t145 / (2.0 * self->gamma_iyz_1) + (t144 * t144 / (2.0 * self->gamma_ixz_1) + (t143 * t143 / (2.0 * self->gamma_iyy_1) + (t142 * t142 / (2.0 * self->gamma_ixy_1) + (t141 * t141 / (2.0 * self->gamma_ixx_1) + (t140 * t140 / (2.0 * self->gamma_hz_1) + (t139 * t139 / (2.0 * self->gamma_hy_1) + (t138 * t138 / (2.0 * self->gamma_hx_1) + (t137 * t137 / (2.0 * self->gamma_m_1) + 0.5 * (t52 * (t267 + (t266 + (t265 + (t263 + t264)))) + (t48 * (0.088 * t270 + (t258 + (t257 + (t256 + (t254 + t255))) + (t271 + t272))) + (t44 * t282 + (t40 * (-0.0825 * t279 - 0.384 * t283 + (t253 + (t252 + (t251 + (t249 + t250))) + (-t287 - t288))) + (t36 * (0.0825 * t293 + (t246 + (t245 + (t244 + (t242 + t243))) + (t294 + t295))) + (t29 * (theta[9] * t29 + (-t2 * (-0.316 * (t4 * t296 + t3 * t297) + (theta[17] * t32 + (theta[14] * t54 + theta[15] * t55) + (t3 * t298 - t4 * t299))) - t1 * (theta[18] * t32 + (theta[15] * t54 + theta[16] * t55) + (-0.0825 * t293 + (-t242 - t243 - t244 - t245 - t246 + (-t294 - t295)))))) + t32 * (0.316 * (t3 * t296 - t4 * t297) + (theta[19] * t32 + (theta[17] * t54 + theta[18] * t55) + (t4 * t298 + t3 * t299))))))))))))))))))) + (t159 * t159 / (2.0 * self->gamma_hy_3) + (t158 * t158 / (2.0 * self->gamma_hx_3) + (t157 * t157 / (2.0 * self->gamma_m_3) + (t156 * t156 / (2.0 * self->gamma_izz_2) + (t155 * t155 / (2.0 * self->gamma_iyz_2) + (t154 * t154 / (2.0 * self->gamma_ixz_2) + (t153 * t153 / (2.0 * self->gamma_iyy_2) + (t152 * t152 / (2.0 * self->gamma_ixy_2) + (t151 * t151 / (2.0 * self->gamma_ixx_2) + (t150 * t150 / (2.0 * self->gamma_hz_2) + (t148 * t148 / (2.0 * self->gamma_hx_2) + t149 * t149 / (2.0 * self->gamma_hy_2)))))))))))) + (t171 * t171 / (2.0 * self->gamma_ixx_4) + (t170 * t170 / (2.0 * self->gamma_hz_4) + (t169 * t169 / (2.0 * self->gamma_hy_4) + (t168 * t168 / (2.0 * self->gamma_hx_4) + (t167 * t167 / (2.0 * self->gamma_m_4) + (t166 * t166 / (2.0 * self->gamma_izz_3) + (t165 * t165 / (2.0 * self->gamma_iyz_3) + (t164 * t164 / (2.0 * self->gamma_ixz_3) + (t163 * t163 / (2.0 * self->gamma_iyy_3) + (t162 * t162 / (2.0 * self->gamma_ixy_3) + (t160 * t160 / (2.0 * self->gamma_hz_3) + t161 * t161 / (2.0 * self->gamma_ixx_3))))))))))) + (t184 * t184 / (2.0 * self->gamma_ixz_5) + (t183 * t183 / (2.0 * self->gamma_iyy_5) + (t182 * t182 / (2.0 * self->gamma_ixy_5) + (t181 * t181 / (2.0 * self->gamma_ixx_5) + (t180 * t180 / (2.0 * self->gamma_hz_5) + (t179 * t179 / (2.0 * self->gamma_hy_5) + (t178 * t178 / (2.0 * self->gamma_hx_5) + (t177 * t177 / (2.0 * self->gamma_m_5) + (t176 * t176 / (2.0 * self->gamma_izz_4) + (t175 * t175 / (2.0 * self->gamma_iyz_4) + (t174 * t174 / (2.0 * self->gamma_ixz_4) + (t172 * t172 / (2.0 * self->gamma_ixy_4) + t173 * t173 / (2.0 * self->gamma_iyy_4)))))))))))))) + (t196 * t196 / (2.0 * self->gamma_izz_6) + (t195 * t195 / (2.0 * self->gamma_iyz_6) + (t194 * t194 / (2.0 * self->gamma_ixz_6) + (t193 * t193 / (2.0 * self->gamma_iyy_6) + (t192 * t192 / (2.0 * self->gamma_ixy_6) + (t191 * t191 / (2.0 * self->gamma_ixx_6) + (t190 * t190 / (2.0 * self->gamma_hz_6) + (t189 * t189 / (2.0 * self->gamma_hy_6) + (t188 * t188 / (2.0 * self->gamma_hx_6) + (t187 * t187 / (2.0 * self->gamma_m_6) + (t185 * t185 / (2.0 * self->gamma_iyz_5) + t186 * t186 / (2.0 * self->gamma_izz_5))))))))))) + (t209 * t209 / (2.0 * self->gamma_fc2) + (t208 * t208 / (2.0 * self->gamma_fv1) + (t207 * t207 / (2.0 * self->gamma_fc1) + (t206 * t206 / (2.0 * self->gamma_izz_7) + (t205 * t205 / (2.0 * self->gamma_iyz_7) + (t204 * t204 / (2.0 * self->gamma_ixz_7) + (t203 * t203 / (2.0 * self->gamma_iyy_7) + (t202 * t202 / (2.0 * self->gamma_ixy_7) + (t201 * t201 / (2.0 * self->gamma_ixx_7) + (t200 * t200 / (2.0 * self->gamma_hz_7) + (t199 * t199 / (2.0 * self->gamma_hy_7) + (t197 * t197 / (2.0 * self->gamma_m_7) + t198 * t198 / (2.0 * self->gamma_hx_7))))))))))))) + (t222 * t222 / (2.0 * self->gamma_beta1_1) + (t220 * t220 / (2.0 * self->gamma_fv7) + (t219 * t219 / (2.0 * self->gamma_fc7) + (t218 * t218 / (2.0 * self->gamma_fv6) + (t217 * t217 / (2.0 * self->gamma_fc6) + (t216 * t216 / (2.0 * self->gamma_fv5) + (t215 * t215 / (2.0 * self->gamma_fc5) + (t214 * t214 / (2.0 * self->gamma_fv4) + (t213 * t213 / (2.0 * self->gamma_fc4) + (t212 * t212 / (2.0 * self->gamma_fv3) + (t210 * t210 / (2.0 * self->gamma_fv2) + t211 * t211 / (2.0 * self->gamma_fc3))))))))))) + (t241 * t241 / (2.0 * self->gamma_beta7_2) + (t240 * t240 / (2.0 * self->gamma_beta7_1) + (t238 * t238 / (2.0 * self->gamma_beta6_2) + (t237 * t237 / (2.0 * self->gamma_beta6_1) + (t235 * t235 / (2.0 * self->gamma_beta5_2) + (t234 * t234 / (2.0 * self->gamma_beta5_1) + (t232 * t232 / (2.0 * self->gamma_beta4_2) + (t231 * t231 / (2.0 * self->gamma_beta4_1) + (t229 * t229 / (2.0 * self->gamma_beta3_2) + (t228 * t228 / (2.0 * self->gamma_beta3_1) + (t226 * t226 / (2.0 * self->gamma_beta2_2) + (t223 * t223 / (2.0 * self->gamma_beta1_2) + t225 * t225 / (2.0 * self->gamma_beta2_1)))))))))))))));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void panda95_estimates(const Panda95 *self, double *out)
+{
+    out[0] = self->m_1_hat;
+    out[1] = self->hx_1_hat;
+    out[2] = self->hy_1_hat;
+    out[3] = self->hz_1_hat;
+    out[4] = self->ixx_1_hat;
+    out[5] = self->ixy_1_hat;
+    out[6] = self->iyy_1_hat;
+    out[7] = self->ixz_1_hat;
+    out[8] = self->iyz_1_hat;
+    out[9] = self->izz_1_hat;
+    out[10] = self->m_2_hat;
+    out[11] = self->hx_2_hat;
+    out[12] = self->hy_2_hat;
+    out[13] = self->hz_2_hat;
+    out[14] = self->ixx_2_hat;
+    out[15] = self->ixy_2_hat;
+    out[16] = self->iyy_2_hat;
+    out[17] = self->ixz_2_hat;
+    out[18] = self->iyz_2_hat;
+    out[19] = self->izz_2_hat;
+    out[20] = self->m_3_hat;
+    out[21] = self->hx_3_hat;
+    out[22] = self->hy_3_hat;
+    out[23] = self->hz_3_hat;
+    out[24] = self->ixx_3_hat;
+    out[25] = self->ixy_3_hat;
+    out[26] = self->iyy_3_hat;
+    out[27] = self->ixz_3_hat;
+    out[28] = self->iyz_3_hat;
+    out[29] = self->izz_3_hat;
+    out[30] = self->m_4_hat;
+    out[31] = self->hx_4_hat;
+    out[32] = self->hy_4_hat;
+    out[33] = self->hz_4_hat;
+    out[34] = self->ixx_4_hat;
+    out[35] = self->ixy_4_hat;
+    out[36] = self->iyy_4_hat;
+    out[37] = self->ixz_4_hat;
+    out[38] = self->iyz_4_hat;
+    out[39] = self->izz_4_hat;
+    out[40] = self->m_5_hat;
+    out[41] = self->hx_5_hat;
+    out[42] = self->hy_5_hat;
+    out[43] = self->hz_5_hat;
+    out[44] = self->ixx_5_hat;
+    out[45] = self->ixy_5_hat;
+    out[46] = self->iyy_5_hat;
+    out[47] = self->ixz_5_hat;
+    out[48] = self->iyz_5_hat;
+    out[49] = self->izz_5_hat;
+    out[50] = self->m_6_hat;
+    out[51] = self->hx_6_hat;
+    out[52] = self->hy_6_hat;
+    out[53] = self->hz_6_hat;
+    out[54] = self->ixx_6_hat;
+    out[55] = self->ixy_6_hat;
+    out[56] = self->iyy_6_hat;
+    out[57] = self->ixz_6_hat;
+    out[58] = self->iyz_6_hat;
+    out[59] = self->izz_6_hat;
+    out[60] = self->m_7_hat;
+    out[61] = self->hx_7_hat;
+    out[62] = self->hy_7_hat;
+    out[63] = self->hz_7_hat;
+    out[64] = self->ixx_7_hat;
+    out[65] = self->ixy_7_hat;
+    out[66] = self->iyy_7_hat;
+    out[67] = self->ixz_7_hat;
+    out[68] = self->iyz_7_hat;
+    out[69] = self->izz_7_hat;
+    out[70] = self->fc1_hat;
+    out[71] = self->fv1_hat;
+    out[72] = self->fc2_hat;
+    out[73] = self->fv2_hat;
+    out[74] = self->fc3_hat;
+    out[75] = self->fv3_hat;
+    out[76] = self->fc4_hat;
+    out[77] = self->fv4_hat;
+    out[78] = self->fc5_hat;
+    out[79] = self->fv5_hat;
+    out[80] = self->fc6_hat;
+    out[81] = self->fv6_hat;
+    out[82] = self->fc7_hat;
+    out[83] = self->fv7_hat;
+    out[84] = self->beta1_1_hat;
+    out[85] = self->beta1_2_hat;
+    out[86] = self->beta2_1_hat;
+    out[87] = self->beta2_2_hat;
+    out[88] = self->beta3_1_hat;
+    out[89] = self->beta3_2_hat;
+    out[90] = self->beta4_1_hat;
+    out[91] = self->beta4_2_hat;
+    out[92] = self->beta5_1_hat;
+    out[93] = self->beta5_2_hat;
+    out[94] = self->beta6_1_hat;
+    out[95] = self->beta6_2_hat;
+    out[96] = self->beta7_1_hat;
+    out[97] = self->beta7_2_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void panda95_set_estimates(Panda95 *self, const double *in)
+{
+    self->m_1_hat = in[0];
+    self->hx_1_hat = in[1];
+    self->hy_1_hat = in[2];
+    self->hz_1_hat = in[3];
+    self->ixx_1_hat = in[4];
+    self->ixy_1_hat = in[5];
+    self->iyy_1_hat = in[6];
+    self->ixz_1_hat = in[7];
+    self->iyz_1_hat = in[8];
+    self->izz_1_hat = in[9];
+    self->m_2_hat = in[10];
+    self->hx_2_hat = in[11];
+    self->hy_2_hat = in[12];
+    self->hz_2_hat = in[13];
+    self->ixx_2_hat = in[14];
+    self->ixy_2_hat = in[15];
+    self->iyy_2_hat = in[16];
+    self->ixz_2_hat = in[17];
+    self->iyz_2_hat = in[18];
+    self->izz_2_hat = in[19];
+    self->m_3_hat = in[20];
+    self->hx_3_hat = in[21];
+    self->hy_3_hat = in[22];
+    self->hz_3_hat = in[23];
+    self->ixx_3_hat = in[24];
+    self->ixy_3_hat = in[25];
+    self->iyy_3_hat = in[26];
+    self->ixz_3_hat = in[27];
+    self->iyz_3_hat = in[28];
+    self->izz_3_hat = in[29];
+    self->m_4_hat = in[30];
+    self->hx_4_hat = in[31];
+    self->hy_4_hat = in[32];
+    self->hz_4_hat = in[33];
+    self->ixx_4_hat = in[34];
+    self->ixy_4_hat = in[35];
+    self->iyy_4_hat = in[36];
+    self->ixz_4_hat = in[37];
+    self->iyz_4_hat = in[38];
+    self->izz_4_hat = in[39];
+    self->m_5_hat = in[40];
+    self->hx_5_hat = in[41];
+    self->hy_5_hat = in[42];
+    self->hz_5_hat = in[43];
+    self->ixx_5_hat = in[44];
+    self->ixy_5_hat = in[45];
+    self->iyy_5_hat = in[46];
+    self->ixz_5_hat = in[47];
+    self->iyz_5_hat = in[48];
+    self->izz_5_hat = in[49];
+    self->m_6_hat = in[50];
+    self->hx_6_hat = in[51];
+    self->hy_6_hat = in[52];
+    self->hz_6_hat = in[53];
+    self->ixx_6_hat = in[54];
+    self->ixy_6_hat = in[55];
+    self->iyy_6_hat = in[56];
+    self->ixz_6_hat = in[57];
+    self->iyz_6_hat = in[58];
+    self->izz_6_hat = in[59];
+    self->m_7_hat = in[60];
+    self->hx_7_hat = in[61];
+    self->hy_7_hat = in[62];
+    self->hz_7_hat = in[63];
+    self->ixx_7_hat = in[64];
+    self->ixy_7_hat = in[65];
+    self->iyy_7_hat = in[66];
+    self->ixz_7_hat = in[67];
+    self->iyz_7_hat = in[68];
+    self->izz_7_hat = in[69];
+    self->fc1_hat = in[70];
+    self->fv1_hat = in[71];
+    self->fc2_hat = in[72];
+    self->fv2_hat = in[73];
+    self->fc3_hat = in[74];
+    self->fv3_hat = in[75];
+    self->fc4_hat = in[76];
+    self->fv4_hat = in[77];
+    self->fc5_hat = in[78];
+    self->fv5_hat = in[79];
+    self->fc6_hat = in[80];
+    self->fv6_hat = in[81];
+    self->fc7_hat = in[82];
+    self->fv7_hat = in[83];
+    self->beta1_1_hat = in[84];
+    self->beta1_2_hat = in[85];
+    self->beta2_1_hat = in[86];
+    self->beta2_2_hat = in[87];
+    self->beta3_1_hat = in[88];
+    self->beta3_2_hat = in[89];
+    self->beta4_1_hat = in[90];
+    self->beta4_2_hat = in[91];
+    self->beta5_1_hat = in[92];
+    self->beta5_2_hat = in[93];
+    self->beta6_1_hat = in[94];
+    self->beta6_2_hat = in[95];
+    self->beta7_1_hat = in[96];
+    self->beta7_2_hat = in[97];
+}
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+static inline void panda95_inertia(const double q[7], const double *theta, double H[49])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double q7 = q[6];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = cos(q7);
+    const double t12 = sin(q7);
+    const double t13 = 0.316 * t2;
+    const double t14 = t4 * t13;
+    const double t15 = t3 * t13;
+    const double t16 = t2 * t3;
+    const double t17 = t2 * t4;
+    const double t18 = -0.0825 * t17;
+    const double t19 = t15 + 0.0825 * t1;
+    const double t20 = -0.0825 * t1 - t15;
+    const double t21 = t5 * t14;
+    const double t22 = t6 * t18;
+    const double t23 = t21 + t22;
+    const double t24 = t6 * t14;
+    const double t25 = t5 * t18;
+    const double t26 = t25 - t24;
+    const double t27 = t5 * t16;
+    const double t28 = t1 * t6;
+    const double t29 = t28 - t27;
+    const double t30 = t6 * t16;
+    const double t31 = t1 * t5;
+    const double t32 = t30 + t31;
+    const double t33 = t23 + 0.384 * t17;
+    const double t34 = 0.0825 * t17 + t26;
+    const double t35 = t19 + (-0.0825 * t32 - 0.384 * t29);
+    const double t36 = t7 * t33;
+    const double t37 = t8 * t35;
+    const double t38 = t36 + t37;
+    const double t39 = t8 * t33;
+    const double t40 = t7 * t35;
+    const double t41 = t40 - t39;
+    const double t42 = t7 * t29;
+    const double t43 = t8 * t17;
+    const double t44 = t42 + t43;
+    const double t45 = t8 * t29;
+    const double t46 = t7 * t17;
+    const double t47 = t46 - t45;
+    const double t48 = t39 - t40;
+    const double t49 = t9 * t38;
+    const double t50 = t10 * t34;
+    const double t51 = t49 + t50;
+    const double t52 = t10 * t38;
+    const double t53 = t9 * t34;
+    const double t54 = t53 - t52;
+    const double t55 = t45 - t46;
+    const double t56 = t9 * t44;
+    const double t57 = t10 * t32;
+    const double t58 = t56 + t57;
+    const double t59 = t10 * t44;
+    const double t60 = t9 * t32;
+    const double t61 = t60 - t59;
+    const double t62 = t48 - 0.088 * t61;
+    const double t63 = t52 - t53;
+    const double t64 = t63 - 0.088 * t55;
+    const double t65 = t11 * t51;
+    const double t66 = t12 * t62;
+    const double t67 = t65 + t66;
+    const double t68 = t12 * t51;
+    const double t69 = t11 * t62;
+    const double t70 = t69 - t68;
+    const double t71 = t59 - t60;
+    const double t72 = t11 * t58;
+    const double t73 = t12 * t55;
+    const double t74 = t72 + t73;
+    const double t75 = t12 * t58;
+    const double t76 = t11 * t55;
+    const double t77 = t76 - t75;
+    const double t78 = theta[21] * t15;
+    const double t79 = theta[22] * t14;
+    const double t80 = theta[27] * t16;
+    const double t81 = theta[28] * t17;
+    const double t82 = t1 * theta[29];
+    const double t83 = -t30 - t31;
+    const double t84 = t24 - t25;
+    const double t85 = theta[31] * t26;
+    const double t86 = theta[32] * (-t21 - t22);
+    const double t87 = theta[37] * t29;
+    const double t88 = theta[38] * t32;
+    const double t89 = theta[39] * t17;
+    const double t90 = theta[51] * t54;
+    const double t91 = theta[52] * (-t49 - t50);
+    const double t92 = theta[57] * t58;
+    const double t93 = theta[58] * t61;
+    const double t94 = theta[59] * t55;
+    const double t95 = theta[63] * t77 + (theta[60] * t67 + theta[62] * t61);
+    const double t96 = theta[63] * (-t72 - t73) + (theta[60] * t70 + theta[61] * t71);
+    const double t97 = theta[67] * t71 + (theta[65] * t77 + (theta[64] * t74 + (theta[62] * t64 + theta[63] * (t68 - t69))));
+    const double t98 = theta[68] * t71 + (theta[66] * t77 + (theta[65] * t74 + (theta[61] * (t54 + 0.088 * t55) + theta[63] * t67)));
+    const double t99 = theta[61] * t70;
+    const double t100 = theta[62] * (-t65 - t66);
+    const double t101 = theta[67] * t74;
+    const double t102 = theta[68] * t77;
+    const double t103 = theta[69] * t71;
+    const double t104 = t12 * t95;
+    const double t105 = t11 * t96;
+    const double t106 = -theta[60] * t64 - theta[61] * (t75 - t76) - theta[62] * t74;
+    const double t107 = t12 * t97;
+    const double t108 = t11 * t98;
+    const double t109 = theta[53] * t61 + (theta[50] * t51 + theta[52] * t47) + (t11 * t95 - t12 * t96);
+    const double t110 = theta[53] * (-t56 - t57) + (theta[50] * t54 + theta[51] * t55) + t106;
+    const double t111 = theta[57] * t55 + (theta[55] * t61 + (theta[54] * t58 + (theta[52] * t48 + theta[53] * t63))) + (t11 * t97 - t12 * t98);
+    const double t112 = -0.088 * (t104 + t105) + (theta[58] * t55 + (theta[56] * t61 + (theta[55] * t58 + (theta[51] * t41 + theta[53] * t51))) + (-t99 - t100 - t101 - t102 - t103));
+    const double t113 = theta[43] * t47 + (theta[40] * t38 + theta[42] * t83) + (t9 * t109 - t10 * t110);
+    const double t114 = theta[43] * (-t42 - t43) + (theta[40] * t41 + theta[41] * t32) + (-theta[50] * t48 - theta[51] * t71 - theta[52] * t58 + (-t104 - t105));
+    const double t115 = theta[42] * t44 + (theta[40] * t34 + theta[41] * t55) + (t10 * t109 + t9 * t110);
+    const double t116 = theta[47] * t32 + (theta[45] * t47 + (theta[44] * t44 + (theta[42] * t34 + theta[43] * t48))) + (t9 * t111 - t10 * t112);
+    const double t117 = theta[48] * t32 + (theta[46] * t47 + (theta[45] * t44 + (theta[41] * (t18 + t84) + theta[43] * t38))) + (-0.088 * t106 + (-t90 - t91 - t92 - t93 - t94 + (-t107 - t108)));
+    const double t118 = theta[49] * t32 + (theta[48] * t47 + (theta[47] * t44 + (theta[41] * t41 + theta[42] * (-t36 - t37)))) + (t10 * t111 + t9 * t112);
+    const double t119 = t7 * t113 - t8 * t114;
+    const double t120 = t8 * t113;
+    const double t121 = t7 * t114;
+    const double t122 = -t120 - t121;
+    const double t123 = t8 * t116;
+    const double t124 = t7 * t117;
+    const double t125 = theta[33] * t32 + (theta[30] * t23 + theta[32] * t17) + t119;
+    const double t126 = theta[33] * (t27 - t28) + (theta[30] * t26 - theta[31] * t17) + t115;
+    const double t127 = 0.384 * t122 + (theta[35] * t32 + (theta[34] * t29 + (theta[32] * t20 + theta[33] * t84)) - theta[37] * t17 + (t7 * t116 - t8 * t117));
+    const double t128 = 0.0825 * t122 + (theta[36] * t32 + (theta[35] * t29 + (theta[31] * t19 + theta[33] * t23)) - theta[38] * t17 + t118);
+    const double t129 = t120 + t121 + (-theta[30] * t20 - theta[31] * t83 - theta[32] * t29);
+    const double t130 = t6 * t127;
+    const double t131 = t5 * t128;
+    const double t132 = theta[23] * t17 + (theta[20] * t14 - t1 * theta[22]) + (t5 * t125 - t6 * t126);
+    const double t133 = theta[23] * t16 + (theta[20] * t15 + t1 * theta[21]) + t129;
+    const double t134 = t1 * theta[27] + (theta[25] * t17 + (-theta[23] * t15 - theta[24] * t16)) + (t5 * t127 - t6 * t128);
+    const double t135 = -0.0825 * (t6 * t125 + t5 * t126) + (t1 * theta[28] + (theta[26] * t17 + (theta[23] * t14 - theta[25] * t16)) + (0.0825 * t115 + 0.384 * t119 + (t123 + t124 + (t89 + (-t85 - t86 - t87 - t88)))));
+    const double t136 = 0.316 * t3;
+    const double t137 = 0.316 * t4;
+    const double t138 = -0.316 * t4;
+    const double t139 = -0.0825 * t3;
+    const double t140 = t5 * t136;
+    const double t141 = t6 * t139;
+    const double t142 = t140 + t141;
+    const double t143 = t6 * t136;
+    const double t144 = t5 * t139;
+    const double t145 = t144 - t143;
+    const double t146 = t4 * t5;
+    const double t147 = t4 * t6;
+    const double t148 = t142 + 0.384 * t3;
+    const double t149 = 0.0825 * t3 + t145;
+    const double t150 = t138 + (0.0825 * t147 - 0.384 * t146);
+    const double t151 = t7 * t148;
+    const double t152 = t8 * t150;
+    const double t153 = t151 + t152;
+    const double t154 = t8 * t148;
+    const double t155 = t7 * t150;
+    const double t156 = t155 - t154;
+    const double t157 = t7 * t146;
+    const double t158 = t3 * t8;
+    const double t159 = t157 + t158;
+    const double t160 = t8 * t146;
+    const double t161 = t3 * t7;
+    const double t162 = t161 - t160;
+    const double t163 = t154 - t155;
+    const double t164 = t9 * t153;
+    const double t165 = t10 * t149;
+    const double t166 = t164 + t165;
+    const double t167 = t10 * t153;
+    const double t168 = t9 * t149;
+    const double t169 = t168 - t167;
+    const double t170 = t160 - t161;
+    const double t171 = t9 * t159;
+    const double t172 = t10 * t147;
+    const double t173 = t171 - t172;
+    const double t174 = t10 * t159;
+    const double t175 = t9 * t147;
+    const double t176 = -t174 - t175;
+    const double t177 = t163 - 0.088 * t176;
+    const double t178 = t167 - t168;
+    const double t179 = t178 - 0.088 * t170;
+    const double t180 = t11 * t166;
+    const double t181 = t12 * t177;
+    const double t182 = t180 + t181;
+    const double t183 = t12 * t166;
+    const double t184 = t11 * t177;
+    const double t185 = t184 - t183;
+    const double t186 = t174 + t175;
+    const double t187 = t11 * t173;
+    const double t188 = t12 * t170;
+    const double t189 = t187 + t188;
+    const double t190 = t12 * t173;
+    const double t191 = t11 * t170;
+    const double t192 = t191 - t190;
+    const double t193 = theta[21] * t138;
+    const double t194 = theta[22] * (-0.316 * t3);
+    const double t195 = t4 * theta[27];
+    const double t196 = t3 * theta[28];
+    const double t197 = t143 - t144;
+    const double t198 = theta[31] * t145;
+    const double t199 = theta[32] * (-t140 - t141);
+    const double t200 = theta[37] * t146;
+    const double t201 = theta[38] * t147;
+    const double t202 = t3 * theta[39];
+    const double t203 = theta[51] * t169;
+    const double t204 = theta[52] * (-t164 - t165);
+    const double t205 = theta[57] * t173;
+    const double t206 = theta[58] * t176;
+    const double t207 = theta[59] * t170;
+    const double t208 = theta[63] * t192 + (theta[60] * t182 + theta[62] * t176);
+    const double t209 = theta[63] * (-t187 - t188) + (theta[60] * t185 + theta[61] * t186);
+    const double t210 = theta[67] * t186 + (theta[65] * t192 + (theta[64] * t189 + (theta[62] * t179 + theta[63] * (t183 - t184))));
+    const double t211 = theta[68] * t186 + (theta[66] * t192 + (theta[65] * t189 + (theta[61] * (t169 + 0.088 * t170) + theta[63] * t182)));
+    const double t212 = theta[61] * t185;
+    const double t213 = theta[62] * (-t180 - t181);
+    const double t214 = theta[67] * t189;
+    const double t215 = theta[68] * t192;
+    const double t216 = theta[69] * t186;
+    const double t217 = t12 * t208;
+    const double t218 = t11 * t209;
+    const double t219 = -theta[60] * t179 - theta[61] * (t190 - t191) - theta[62] * t189;
+    const double t220 = t12 * t210;
+    const double t221 = t11 * t211;
+    const double t222 = theta[53] * t176 + (theta[50] * t166 + theta[52] * t162) + (t11 * t208 - t12 * t209);
+    const double t223 = theta[53] * (t172 - t171) + (theta[50] * t169 + theta[51] * t170) + t219;
+    const double t224 = theta[57] * t170 + (theta[55] * t176 + (theta[54] * t173 + (theta[52] * t163 + theta[53] * t178))) + (t11 * t210 - t12 * t211);
+    const double t225 = -0.088 * (t217 + t218) + (theta[58] * t170 + (theta[56] * t176 + (theta[55] * t173 + (theta[51] * t156 + theta[53] * t166))) + (-t212 - t213 - t214 - t215 - t216));
+    const double t226 = theta[43] * t162 + (theta[40] * t153 + theta[42] * t147) + (t9 * t222 - t10 * t223);
+    const double t227 = theta[43] * (-t157 - t158) + (theta[40] * t156 - theta[41] * t147) + (-theta[50] * t163 - theta[51] * t186 - theta[52] * t173 + (-t217 - t218));
+    const double t228 = theta[42] * t159 + (theta[40] * t149 + theta[41] * t170) + (t10 * t222 + t9 * t223);
+    const double t229 = theta[45] * t162 + (theta[44] * t159 + (theta[42] * t149 + theta[43] * t163)) - theta[47] * t147 + (t9 * t224 - t10 * t225);
+    const double t230 = theta[46] * t162 + (theta[45] * t159 + (theta[41] * (t139 + t197) + theta[43] * t153)) - theta[48] * t147 + (-0.088 * t219 + (-t203 - t204 - t205 - t206 - t207 + (-t220 - t221)));
+    const double t231 = theta[48] * t162 + (theta[47] * t159 + (theta[41] * t156 + theta[42] * (-t151 - t152))) - theta[49] * t147 + (t10 * t224 + t9 * t225);
+    const double t232 = t7 * t226 - t8 * t227;
+    const double t233 = t8 * t226;
+    const double t234 = t7 * t227;
+    const double t235 = -t233 - t234;
+    const double t236 = t8 * t229;
+    const double t237 = t7 * t230;
+    const double t238 = theta[30] * t142 + t3 * theta[32] - theta[33] * t147 + t232;
+    const double t239 = theta[30] * t145 - t3 * theta[31] - theta[33] * t146 + t228;
+    const double t240 = 0.384 * t235 + (theta[34] * t146 + (theta[32] * t137 + theta[33] * t197) - theta[35] * t147 - t3 * theta[37] + (t7 * t229 - t8 * t230));
+    const double t241 = 0.0825 * t235 + (theta[35] * t146 + (theta[31] * t138 + theta[33] * t142) - theta[36] * t147 - t3 * theta[38] + t231);
+    const double t242 = t233 + t234 + (-theta[30] * t137 - theta[31] * t147 - theta[32] * t146);
+    const double t243 = t6 * t240;
+    const double t244 = t5 * t241;
+    const double t245 = theta[20] * t136 + t3 * theta[23] + (t5 * t238 - t6 * t239);
+    const double t246 = theta[20] * t138 - t4 * theta[23] + t242;
+    const double t247 = t3 * theta[25] + (theta[23] * t137 + t4 * theta[24]) + (t5 * t240 - t6 * t241);
+    const double t248 = -0.0825 * (t6 * t238 + t5 * t239) + (t3 * theta[26] + (theta[23] * t136 + t4 * theta[25]) + (0.0825 * t228 + 0.384 * t232 + (t236 + t237 + (t202 + (t201 + (-t198 - t199 - t200))))));
+    const double t249 = 0.0825 + (-0.0825 * t5 - 0.384 * t6);
+    const double t250 = t8 * t249;
+    const double t251 = t7 * t249;
+    const double t252 = t6 * t7;
+    const double t253 = t6 * t8;
+    const double t254 = t9 * t250;
+    const double t255 = t10 * t250;
+    const double t256 = t9 * t252;
+    const double t257 = t5 * t10;
+    const double t258 = t256 + t257;
+    const double t259 = t10 * t252;
+    const double t260 = t5 * t9;
+    const double t261 = t260 - t259;
+    const double t262 = -0.088 * t261 - t251;
+    const double t263 = t255 - 0.088 * t253;
+    const double t264 = t11 * t254;
+    const double t265 = t12 * t262;
+    const double t266 = t264 + t265;
+    const double t267 = t12 * t254;
+    const double t268 = t11 * t262;
+    const double t269 = t268 - t267;
+    const double t270 = t259 - t260;
+    const double t271 = t11 * t258;
+    const double t272 = t12 * t253;
+    const double t273 = t271 + t272;
+    const double t274 = t12 * t258;
+    const double t275 = t11 * t253;
+    const double t276 = t275 - t274;
+    const double t277 = t6 * theta[37];
+    const double t278 = t5 * theta[38];
+    const double t279 = theta[51] * t255;
+    const double t280 = theta[52] * t254;
+    const double t281 = theta[57] * t258;
+    const double t282 = theta[58] * t261;
+    const double t283 = theta[59] * t253;
+    const double t284 = theta[63] * t276 + (theta[60] * t266 + theta[62] * t261);
+    const double t285 = theta[63] * (-t271 - t272) + (theta[60] * t269 + theta[61] * t270);
+    const double t286 = theta[67] * t270 + (theta[65] * t276 + (theta[64] * t273 + (theta[62] * t263 + theta[63] * (t267 - t268))));
+    const double t287 = theta[68] * t270 + (theta[66] * t276 + (theta[65] * t273 + (theta[61] * (0.088 * t253 - t255) + theta[63] * t266)));
+    const double t288 = theta[61] * t269;
+    const double t289 = theta[62] * (-t264 - t265);
+    const double t290 = theta[67] * t273;
+    const double t291 = theta[68] * t276;
+    const double t292 = theta[69] * t270;
+    const double t293 = t12 * t284;
+    const double t294 = t11 * t285;
+    const double t295 = -theta[60] * t263 - theta[61] * (t274 - t275) - theta[62] * t273;
+    const double t296 = t12 * t286;
+    const double t297 = t11 * t287;
+    const double t298 = theta[53] * t261 + (theta[50] * t254 - theta[52] * t253) + (t11 * t284 - t12 * t285);
+    const double t299 = theta[53] * (-t256 - t257) + (theta[51] * t253 - theta[50] * t255) + t295;
+    const double t300 = theta[57] * t253 + (theta[55] * t261 + (theta[54] * t258 + (theta[53] * t255 - theta[52] * t251))) + (t11 * t286 - t12 * t287);
+    const double t301 = -0.088 * (t293 + t294) + (theta[58] * t253 + (theta[56] * t261 + (theta[55] * t258 + (theta[51] * t251 + theta[53] * t254))) + (-t288 - t289 - t290 - t291 - t292));
+    const double t302 = theta[40] * t250 - t5 * theta[42] - theta[43] * t253 + (t9 * t298 - t10 * t299);
+    const double t303 = theta[40] * t251 + t5 * theta[41] - theta[43] * t252 + (theta[50] * t251 - theta[51] * t270 - theta[52] * t258 + (-t293 - t294));
+    const double t304 = theta[41] * t253 + theta[42] * t252 + (t10 * t298 + t9 * t299);
+    const double t305 = t5 * theta[47] + (theta[44] * t252 - theta[43] * t251 - theta[45] * t253) + (t9 * t300 - t10 * t301);
+    const double t306 = t5 * theta[48] + (theta[43] * t250 + theta[45] * t252 - theta[46] * t253) + (-0.088 * t295 + (t279 + t280 - t281 - t282 - t283 + (-t296 - t297)));
+    const double t307 = t5 * theta[49] + (theta[47] * t252 + (theta[41] * t251 - theta[42] * t250) - theta[48] * t253) + (t10 * t300 + t9 * t301);
+    const double t308 = t7 * t302 - t8 * t303;
+    const double t309 = t8 * t302;
+    const double t310 = t7 * t303;
+    const double t311 = -t309 - t310;
+    const double t312 = t8 * t305;
+    const double t313 = t7 * t306;
+    const double t314 = t5 * theta[33] + t308;
+    const double t315 = t304 - t6 * theta[33];
+    const double t316 = 0.384 * t311 + (t5 * theta[35] + (-0.0825 * theta[32] + t6 * theta[34]) + (t7 * t305 - t8 * t306));
+    const double t317 = 0.0825 * t311 + (t5 * theta[36] + (0.0825 * theta[31] + t6 * theta[35]) + t307);
+    const double t318 = t309 + t310 + (t5 * theta[31] + 0.0825 * theta[30] - t6 * theta[32]);
+    const double t319 = t6 * t316;
+    const double t320 = t5 * t317;
+    const double t321 = t5 * t314 - t6 * t315 - theta[22];
+    const double t322 = theta[21] + t318;
+    const double t323 = theta[27] + (t5 * t316 - t6 * t317);
+    const double t324 = -0.0825 * (t6 * t314 + t5 * t315) + (theta[28] + (0.0825 * t304 + 0.384 * t308 + (t312 + t313 + (-t277 - t278))));
+    const double t325 = -0.384 * t7;
+    const double t326 = -0.384 * t8;
+    const double t327 = 0.384 * t8;
+    const double t328 = t9 * t325;
+    const double t329 = t328 - 0.0825 * t10;
+    const double t330 = t10 * t325;
+    const double t331 = -0.0825 * t9 - t330;
+    const double t332 = t8 * t9;
+    const double t333 = t8 * t10;
+    const double t334 = t326 - 0.088 * t333;
+    const double t335 = t330 + 0.0825 * t9;
+    const double t336 = t335 - 0.088 * t7;
+    const double t337 = t11 * t329;
+    const double t338 = t12 * t334;
+    const double t339 = t337 + t338;
+    const double t340 = t12 * t329;
+    const double t341 = t11 * t334;
+    const double t342 = t341 - t340;
+    const double t343 = t11 * t332;
+    const double t344 = t7 * t12;
+    const double t345 = t344 - t343;
+    const double t346 = t12 * t332;
+    const double t347 = t7 * t11;
+    const double t348 = t346 + t347;
+    const double t349 = theta[51] * t331;
+    const double t350 = theta[52] * (0.0825 * t10 - t328);
+    const double t351 = theta[57] * t332;
+    const double t352 = theta[58] * t333;
+    const double t353 = t7 * theta[59];
+    const double t354 = theta[63] * t348 + (theta[60] * t339 + theta[62] * t333);
+    const double t355 = theta[63] * (t343 - t344) + (theta[60] * t342 - theta[61] * t333);
+    const double t356 = theta[65] * t348 + (theta[64] * t345 + (theta[62] * t336 + theta[63] * (t340 - t341))) - theta[67] * t333;
+    const double t357 = theta[66] * t348 + (theta[65] * t345 + (theta[61] * (t331 + 0.088 * t7) + theta[63] * t339)) - theta[68] * t333;
+    const double t358 = theta[61] * t342;
+    const double t359 = theta[62] * (-t337 - t338);
+    const double t360 = theta[67] * t345;
+    const double t361 = theta[68] * t348;
+    const double t362 = theta[69] * t333;
+    const double t363 = t12 * t354;
+    const double t364 = t11 * t355;
+    const double t365 = -theta[60] * t336 - theta[61] * (-t346 - t347) - theta[62] * t345;
+    const double t366 = t12 * t356;
+    const double t367 = t11 * t357;
+    const double t368 = theta[53] * t333 + (theta[50] * t329 - t7 * theta[52]) + (t11 * t354 - t12 * t355);
+    const double t369 = theta[53] * t332 + (theta[50] * t331 + t7 * theta[51]) + t365;
+    const double t370 = t7 * theta[57] + (theta[55] * t333 + (theta[52] * t326 + theta[53] * t335 - theta[54] * t332)) + (t11 * t356 - t12 * t357);
+    const double t371 = -0.088 * (t363 + t364) + (t7 * theta[58] + (theta[56] * t333 + (theta[51] * t327 + theta[53] * t329 - theta[55] * t332)) + (t362 + (-t358 - t359 - t360 - t361)));
+    const double t372 = theta[40] * t325 - t7 * theta[43] + (t9 * t368 - t10 * t369);
+    const double t373 = theta[40] * t327 + t8 * theta[43] + (theta[52] * t332 + (theta[51] * t333 - theta[50] * t326) + (-t363 - t364));
+    const double t374 = -0.0825 * theta[40] + t7 * theta[41] - t8 * theta[42] + (t10 * t368 + t9 * t369);
+    const double t375 = -0.0825 * theta[42] + theta[43] * t326 - t8 * theta[44] - t7 * theta[45] + (t9 * t370 - t10 * t371);
+    const double t376 = 0.0825 * theta[41] + theta[43] * t325 - t8 * theta[45] - t7 * theta[46] + (-0.088 * t365 + (t351 + (-t349 - t350) - t352 - t353 + (-t366 - t367)));
+    const double t377 = theta[41] * t327 + theta[42] * (0.384 * t7) - t8 * theta[47] - t7 * theta[48] + (t10 * t370 + t9 * t371);
+    const double t378 = t7 * t372 - t8 * t373;
+    const double t379 = t8 * t372;
+    const double t380 = t7 * t373;
+    const double t381 = t379 + t380;
+    const double t382 = -t379 - t380;
+    const double t383 = t8 * t375;
+    const double t384 = t7 * t376;
+    const double t385 = t378 - theta[32];
+    const double t386 = theta[31] + t374;
+    const double t387 = 0.384 * t382 + (theta[37] + (t7 * t375 - t8 * t376));
+    const double t388 = 0.0825 * t382 + (theta[38] + t377);
+    const double t389 = t5 * t385 - t6 * t386;
+    const double t390 = t5 * t387 - t6 * t388;
+    const double t391 = t6 * t387;
+    const double t392 = t5 * t388;
+    const double t393 = 0.0825 * t374 + 0.384 * t378 + (t383 + t384 - theta[39]) - 0.0825 * (t6 * t385 + t5 * t386);
+    const double t394 = -0.088 * t9;
+    const double t395 = t12 * t394;
+    const double t396 = t11 * t394;
+    const double t397 = t10 * t11;
+    const double t398 = t10 * t12;
+    const double t399 = t10 * theta[57];
+    const double t400 = t9 * theta[58];
+    const double t401 = theta[60] * t395 + t9 * theta[62] - theta[63] * t398;
+    const double t402 = theta[60] * t396 - t9 * theta[61] - theta[63] * t397;
+    const double t403 = theta[64] * t397 - theta[63] * t396 - theta[65] * t398 - t9 * theta[67];
+    const double t404 = theta[63] * t395 + theta[65] * t397 - theta[66] * t398 - t9 * theta[68];
+    const double t405 = theta[61] * t396;
+    const double t406 = theta[62] * t395;
+    const double t407 = theta[67] * t397;
+    const double t408 = theta[68] * t398;
+    const double t409 = t9 * theta[69];
+    const double t410 = t12 * t401;
+    const double t411 = t11 * t402;
+    const double t412 = -theta[61] * t398 - theta[62] * t397;
+    const double t413 = t12 * t403;
+    const double t414 = t11 * t404;
+    const double t415 = t9 * theta[53] + (t11 * t401 - t12 * t402);
+    const double t416 = t412 - t10 * theta[53];
+    const double t417 = t10 * theta[54] + t9 * theta[55] + (t11 * t403 - t12 * t404);
+    const double t418 = -0.088 * (t410 + t411) + (t10 * theta[55] + t9 * theta[56] + (t409 + (t408 + (t406 - t405 - t407))));
+    const double t419 = t10 * t415 + t9 * t416;
+    const double t420 = t9 * t415 - t10 * t416 - theta[42];
+    const double t421 = theta[41] + (t9 * theta[51] - t10 * theta[52] + (-t410 - t411));
+    const double t422 = theta[47] + (t9 * t417 - t10 * t418);
+    const double t423 = theta[48] + (-0.088 * t412 + (-t399 - t400 + (-t413 - t414)));
+    const double t424 = theta[49] + (t10 * t417 + t9 * t418);
+    const double t425 = t7 * t420 - t8 * t421;
+    const double t426 = t8 * t420;
+    const double t427 = t7 * t421;
+    const double t428 = t426 + t427;
+    const double t429 = -t426 - t427;
+    const double t430 = t8 * t422;
+    const double t431 = t7 * t423;
+    const double t432 = t7 * t422 - t8 * t423 + 0.384 * t429;
+    const double t433 = t424 + 0.0825 * t429;
+    const double t434 = t5 * t425 - t6 * t419;
+    const double t435 = t5 * t432 - t6 * t433;
+    const double t436 = t6 * t432;
+    const double t437 = t5 * t433;
+    const double t438 = t430 + t431 + (0.0825 * t419 + 0.384 * t425) - 0.0825 * (t6 * t425 + t5 * t419);
+    const double t439 = t11 * theta[63];
+    const double t440 = t12 * theta[63];
+    const double t441 = t11 * theta[61];
+    const double t442 = t12 * theta[62];
+    const double t443 = t11 * theta[65] + (-0.088 * theta[62] + t12 * theta[64]);
+    const double t444 = t11 * theta[66] + (0.088 * theta[61] + t12 * theta[65]);
+    const double t445 = t12 * theta[67];
+    const double t446 = t11 * theta[68];
+    const double t447 = t445 + t446;
+    const double t448 = t12 * t439;
+    const double t449 = t11 * t440;
+    const double t450 = -t442;
+    const double t451 = t441 + 0.088 * theta[60] + t450;
+    const double t452 = t12 * t443;
+    const double t453 = t11 * t444;
+    const double t454 = -t445 - t446;
+    const double t455 = t11 * t439 + t12 * t440 - theta[52];
+    const double t456 = theta[51] + t451;
+    const double t457 = theta[57] + (t11 * t443 - t12 * t444);
+    const double t458 = -0.088 * (t448 - t449) + (theta[58] + t454);
+    const double t459 = t9 * t455 - t10 * t456;
+    const double t460 = t10 * t455 + t9 * t456;
+    const double t461 = t449 - t448;
+    const double t462 = t9 * t457 - t10 * t458;
+    const double t463 = t10 * t457 + t9 * t458;
+    const double t464 = -0.088 * t451 + (-t452 - t453 - theta[59]);
+    const double t465 = t7 * t459 - t8 * t461;
+    const double t466 = t8 * t459;
+    const double t467 = t7 * t461;
+    const double t468 = t466 + t467;
+    const double t469 = -t466 - t467;
+    const double t470 = t8 * t462;
+    const double t471 = t7 * t464;
+    const double t472 = t7 * t462 - t8 * t464 + 0.384 * t469;
+    const double t473 = t463 + 0.0825 * t469;
+    const double t474 = t5 * t465 - t6 * t460;
+    const double t475 = t5 * t472 - t6 * t473;
+    const double t476 = t6 * t472;
+    const double t477 = t5 * t473;
+    const double t478 = t470 + t471 + (0.0825 * t460 + 0.384 * t465) - 0.0825 * (t6 * t465 + t5 * t460);
+    const double t479 = -t11 * theta[62] - t12 * theta[61];
+    const double t480 = t11 * theta[67] - t12 * theta[68];
+    const double t481 = -0.088 * (t441 + t450) - theta[69];
+    const double t482 = t9 * t479;
+    const double t483 = t10 * t479;
+    const double t484 = t442 - t441;
+    const double t485 = t9 * t480 - t10 * t481;
+    const double t486 = t10 * t480 + t9 * t481;
+    const double t487 = t7 * t482 - t8 * t484;
+    const double t488 = t8 * t482;
+    const double t489 = t7 * t484;
+    const double t490 = t488 + t489;
+    const double t491 = -t488 - t489;
+    const double t492 = t8 * t485;
+    const double t493 = t7 * t454;
+    const double t494 = t7 * t485 - t8 * t454 + 0.384 * t491;
+    const double t495 = t486 + 0.0825 * t491;
+    const double t496 = t5 * t487 - t6 * t483;
+    const double t497 = t5 * t494 - t6 * t495;
+    const double t498 = t6 * t494;
+    const double t499 = t5 * t495;
+    const double t500 = t492 + t493 + (0.0825 * t483 + 0.384 * t487) - 0.0825 * (t6 * t487 + t5 * t483);
+    H[0] = theta[9] + (-t2 * (-0.316 * (t4 * t132 + t3 * t133) + (-t2 * theta[14] - t1 * theta[15] + (t3 * t134 - t4 * t135))) - t1 * (-t2 * theta[15] - t1 * theta[16] + (-0.0825 * t129 + (t80 + (t79 - t78) - t81 - t82 + (-t130 - t131)))));
+    H[1] = -t2 * (-0.316 * (t4 * t245 + t3 * t246) + (theta[17] + (t3 * t247 - t4 * t248))) - t1 * (theta[18] + (-0.0825 * t242 + (-t193 - t194 - t195 - t196 + (-t243 - t244))));
+    H[2] = -t2 * (t3 * t323 - t4 * t324 - 0.316 * (t4 * t321 + t3 * t322)) - t1 * (-0.0825 * t318 + (-t319 - t320 - theta[29]));
+    H[3] = -t2 * (t3 * t390 - t4 * t393 - 0.316 * (t4 * t389 + t3 * t381)) - t1 * (-t391 - t392 - 0.0825 * t381);
+    H[4] = -t2 * (t3 * t435 - t4 * t438 - 0.316 * (t4 * t434 + t3 * t428)) - t1 * (-t436 - t437 - 0.0825 * t428);
+    H[5] = -t2 * (t3 * t475 - t4 * t478 - 0.316 * (t4 * t474 + t3 * t468)) - t1 * (-t476 - t477 - 0.0825 * t468);
+    H[6] = -t2 * (t3 * t497 - t4 * t500 - 0.316 * (t4 * t496 + t3 * t490)) - t1 * (-t498 - t499 - 0.0825 * t490);
+    H[7] = 0.316 * (t3 * t132 - t4 * t133) + (-t2 * theta[17] - t1 * theta[18] + (t4 * t134 + t3 * t135));
+    H[8] = 0.316 * (t3 * t245 - t4 * t246) + (theta[19] + (t4 * t247 + t3 * t248));
+    H[9] = t4 * t323 + t3 * t324 + 0.316 * (t3 * t321 - t4 * t322);
+    H[10] = t4 * t390 + t3 * t393 + 0.316 * (t3 * t389 - t4 * t381);
+    H[11] = t4 * t435 + t3 * t438 + 0.316 * (t3 * t434 - t4 * t428);
+    H[12] = t4 * t475 + t3 * t478 + 0.316 * (t3 * t474 - t4 * t468);
+    H[13] = t4 * t497 + t3 * t500 + 0.316 * (t3 * t496 - t4 * t490);
+    H[14] = 0.0825 * t129 + (t82 + (t81 + (t78 - t79 - t80)) + (t130 + t131));
+    H[15] = 0.0825 * t242 + (t196 + (t195 + (t193 + t194)) + (t243 + t244));
+    H[16] = 0.0825 * t318 + (theta[29] + (t319 + t320));
+    H[17] = t391 + t392 + 0.0825 * t381;
+    H[18] = t436 + t437 + 0.0825 * t428;
+    H[19] = t476 + t477 + 0.0825 * t468;
+    H[20] = t498 + t499 + 0.0825 * t490;
+    H[21] = -0.0825 * t115 - 0.384 * t119 + (t88 + (t87 + (t85 + t86)) - t89 + (-t123 - t124));
+    H[22] = -0.0825 * t228 - 0.384 * t232 + (t200 + (t198 + t199) - t201 - t202 + (-t236 - t237));
+    H[23] = -0.0825 * t304 - 0.384 * t308 + (t277 + t278 + (-t312 - t313));
+    H[24] = -0.0825 * t374 - 0.384 * t378 + (theta[39] + (-t383 - t384));
+    H[25] = -t430 - t431 + (-0.0825 * t419 - 0.384 * t425);
+    H[26] = -t470 - t471 + (-0.0825 * t460 - 0.384 * t465);
+    H[27] = -t492 - t493 + (-0.0825 * t483 - 0.384 * t487);
+    H[28] = t118;
+    H[29] = t231;
+    H[30] = t307;
+    H[31] = t377;
+    H[32] = t424;
+    H[33] = t463;
+    H[34] = t486;
+    H[35] = 0.088 * t106 + (t94 + (t93 + (t92 + (t90 + t91))) + (t107 + t108));
+    H[36] = 0.088 * t219 + (t207 + (t206 + (t205 + (t203 + t204))) + (t220 + t221));
+    H[37] = 0.088 * t295 + (t283 + (t282 + (t281 + (-t279 - t280))) + (t296 + t297));
+    H[38] = 0.088 * t365 + (t353 + (t352 + (t349 + t350 - t351)) + (t366 + t367));
+    H[39] = 0.088 * t412 + (t399 + t400 + (t413 + t414));
+    H[40] = 0.088 * t451 + (theta[59] + (t452 + t453));
+    H[41] = t447;
+    H[42] = t103 + (t102 + (t101 + (t99 + t100)));
+    H[43] = t216 + (t215 + (t214 + (t212 + t213)));
+    H[44] = t292 + (t291 + (t290 + (t288 + t289)));
+    H[45] = t361 + (t360 + (t358 + t359)) - t362;
+    H[46] = t407 + (t405 - t406) - t408 - t409;
+    H[47] = t447;
+    H[48] = theta[69];
+}
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void panda95_bias(const double q[7], const double dq[7], const double *theta, double out[7])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double q7 = q[6];
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double dq3 = dq[2];
+    const double dq4 = dq[3];
+    const double dq5 = dq[4];
+    const double dq6 = dq[5];
+    const double dq7 = dq[6];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = cos(q7);
+    const double t12 = sin(q7);
+    const double t13 = -9.81 * t2;
+    const double t14 = -9.81 * t1;
+    const double t15 = dq1 * t2;
+    const double t16 = -t15;
+    const double t17 = dq1 * t1;
+    const double t18 = -t17;
+    const double t19 = -0.316 * dq2;
+    const double t20 = 0.316 * dq2;
+    const double t21 = 0.316 * t15;
+    const double t22 = 9.81 * t1;
+    const double t23 = t3 * t15;
+    const double t24 = dq2 * t4;
+    const double t25 = t24 - t23;
+    const double t26 = t4 * t15;
+    const double t27 = dq2 * t3;
+    const double t28 = t26 + t27;
+    const double t29 = dq3 + t17;
+    const double t30 = 0.0825 * t29;
+    const double t31 = -0.0825 * t28;
+    const double t32 = -t26 - t27;
+    const double t33 = t5 * t25;
+    const double t34 = t6 * t29;
+    const double t35 = t33 + t34;
+    const double t36 = t6 * t25;
+    const double t37 = t5 * t29;
+    const double t38 = t37 - t36;
+    const double t39 = dq4 + t32;
+    const double t40 = -0.384 * t39;
+    const double t41 = -0.0825 * t39;
+    const double t42 = 0.384 * t35 + 0.0825 * t38;
+    const double t43 = t28 - dq4;
+    const double t44 = t7 * t35;
+    const double t45 = t8 * t43;
+    const double t46 = t44 + t45;
+    const double t47 = t8 * t35;
+    const double t48 = t7 * t43;
+    const double t49 = t48 - t47;
+    const double t50 = dq5 + t38;
+    const double t51 = t47 - t48;
+    const double t52 = t9 * t46;
+    const double t53 = t10 * t50;
+    const double t54 = t52 + t53;
+    const double t55 = t10 * t46;
+    const double t56 = t9 * t50;
+    const double t57 = t56 - t55;
+    const double t58 = dq6 + t51;
+    const double t59 = 0.088 * t58;
+    const double t60 = -0.088 * t57;
+    const double t61 = t55 - t56;
+    const double t62 = t11 * t54;
+    const double t63 = t12 * t58;
+    const double t64 = t62 + t63;
+    const double t65 = t12 * t54;
+    const double t66 = t11 * t58;
+    const double t67 = t66 - t65;
+    const double t68 = dq7 + t61;
+    const double t69 = -dq2;
+    const double t70 = -dq3 + t18;
+    const double t71 = t23 - t24;
+    const double t72 = -t33 - t34;
+    const double t73 = t36 - t37;
+    const double t74 = t73 - dq5;
+    const double t75 = -t44 - t45;
+    const double t76 = t49 - dq6;
+    const double t77 = -t52 - t53;
+    const double t78 = t57 - dq7;
+    const double t79 = -t62 - t63;
+    const double t80 = t65 - t66;
+    const double t81 = t2 * t3;
+    const double t82 = t2 * t4;
+    const double t83 = t5 * t81;
+    const double t84 = t1 * t6;
+    const double t85 = t84 - t83;
+    const double t86 = t6 * t81;
+    const double t87 = t1 * t5;
+    const double t88 = t86 + t87;
+    const double t89 = t7 * t85;
+    const double t90 = t8 * t82;
+    const double t91 = t89 + t90;
+    const double t92 = t8 * t85;
+    const double t93 = t7 * t82;
+    const double t94 = t93 - t92;
+    const double t95 = t92 - t93;
+    const double t96 = t9 * t91;
+    const double t97 = t10 * t88;
+    const double t98 = t96 + t97;
+    const double t99 = t10 * t91;
+    const double t100 = t9 * t88;
+    const double t101 = t100 - t99;
+    const double t102 = t99 - t100;
+    const double t103 = t11 * t98;
+    const double t104 = t12 * t95;
+    const double t105 = t103 + t104;
+    const double t106 = t12 * t98;
+    const double t107 = t11 * t95;
+    const double t108 = t107 - t106;
+    const double t109 = t83 - t84;
+    const double t110 = -t86 - t87;
+    const double t111 = -t89 - t90;
+    const double t112 = -t96 - t97;
+    const double t113 = -t103 - t104;
+    const double t114 = t106 - t107;
+    const double t115 = t4 * t5;
+    const double t116 = t4 * t6;
+    const double t117 = t7 * t115;
+    const double t118 = t3 * t8;
+    const double t119 = t117 + t118;
+    const double t120 = t8 * t115;
+    const double t121 = t3 * t7;
+    const double t122 = t121 - t120;
+    const double t123 = t120 - t121;
+    const double t124 = t9 * t119;
+    const double t125 = t10 * t116;
+    const double t126 = t124 - t125;
+    const double t127 = t10 * t119;
+    const double t128 = t9 * t116;
+    const double t129 = -t127 - t128;
+    const double t130 = t127 + t128;
+    const double t131 = t11 * t126;
+    const double t132 = t12 * t123;
+    const double t133 = t131 + t132;
+    const double t134 = t12 * t126;
+    const double t135 = t11 * t123;
+    const double t136 = t135 - t134;
+    const double t137 = -t117 - t118;
+    const double t138 = t125 - t124;
+    const double t139 = -t131 - t132;
+    const double t140 = t134 - t135;
+    const double t141 = t6 * t7;
+    const double t142 = t6 * t8;
+    const double t143 = t9 * t141;
+    const double t144 = t5 * t10;
+    const double t145 = t143 + t144;
+    const double t146 = t10 * t141;
+    const double t147 = t5 * t9;
+    const double t148 = t147 - t146;
+    const double t149 = t146 - t147;
+    const double t150 = t11 * t145;
+    const double t151 = t12 * t142;
+    const double t152 = t150 + t151;
+    const double t153 = t12 * t145;
+    const double t154 = t11 * t142;
+    const double t155 = t154 - t153;
+    const double t156 = -t143 - t144;
+    const double t157 = -t150 - t151;
+    const double t158 = t153 - t154;
+    const double t159 = t8 * t9;
+    const double t160 = t8 * t10;
+    const double t161 = t11 * t159;
+    const double t162 = t7 * t12;
+    const double t163 = t162 - t161;
+    const double t164 = t12 * t159;
+    const double t165 = t7 * t11;
+    const double t166 = t164 + t165;
+    const double t167 = t161 - t162;
+    const double t168 = -t164 - t165;
+    const double t169 = t10 * t11;
+    const double t170 = t10 * t12;
+    const double t171 = t1 * t21;
+    const double t172 = t2 * t21;
+    const double t173 = t1 * t20;
+    const double t174 = t3 * t171;
+    const double t175 = t4 * t173;
+    const double t176 = t175 - t174;
+    const double t177 = t4 * t171;
+    const double t178 = t3 * t173;
+    const double t179 = t177 + t178;
+    const double t180 = t31 * t81;
+    const double t181 = t176 + (t31 * t82 - t1 * t30);
+    const double t182 = t179 + t180;
+    const double t183 = -t172 - t30 * t81;
+    const double t184 = -t177 - t178;
+    const double t185 = t184 - t180;
+    const double t186 = t5 * t181;
+    const double t187 = t6 * t183;
+    const double t188 = t186 + t187;
+    const double t189 = t6 * t181;
+    const double t190 = t5 * t183;
+    const double t191 = t190 - t189;
+    const double t192 = t40 * t82;
+    const double t193 = t42 * t85;
+    const double t194 = t188 + (t42 * t88 + t41 * t82);
+    const double t195 = t191 + (-t192 - t193);
+    const double t196 = t182 + (t40 * t88 - t41 * t85);
+    const double t197 = t7 * t194;
+    const double t198 = t8 * t196;
+    const double t199 = t197 + t198;
+    const double t200 = t8 * t194;
+    const double t201 = t7 * t196;
+    const double t202 = t201 - t200;
+    const double t203 = t200 - t201;
+    const double t204 = t9 * t199;
+    const double t205 = t10 * t195;
+    const double t206 = t204 + t205;
+    const double t207 = t10 * t199;
+    const double t208 = t9 * t195;
+    const double t209 = t208 - t207;
+    const double t210 = t60 * t98;
+    const double t211 = t206 + (t60 * t101 - t59 * t95);
+    const double t212 = t203 + t59 * t98;
+    const double t213 = t207 - t208;
+    const double t214 = t210 + t213;
+    const double t215 = t11 * t211;
+    const double t216 = t12 * t212;
+    const double t217 = t215 + t216;
+    const double t218 = t12 * t211;
+    const double t219 = t11 * t212;
+    const double t220 = t219 - t218;
+    const double t221 = t1 * t17;
+    const double t222 = t1 * t15;
+    const double t223 = t2 * t17;
+    const double t224 = t2 * t15;
+    const double t225 = -t224;
+    const double t226 = dq2 * t2;
+    const double t227 = dq2 * t1;
+    const double t228 = -t227;
+    const double t229 = -t223;
+    const double t230 = -t222;
+    const double t231 = t224 - t221;
+    const double t232 = t222 + t223;
+    const double t233 = t223 + t230;
+    const double t234 = -0.5 * t227;
+    const double t235 = 0.5 * t226;
+    const double t236 = t32 * t82;
+    const double t237 = t25 * t82;
+    const double t238 = t1 * t29;
+    const double t239 = -t238;
+    const double t240 = t1 * t71;
+    const double t241 = t1 * t70;
+    const double t242 = t1 * t28;
+    const double t243 = t32 * t81;
+    const double t244 = t25 * t81;
+    const double t245 = t29 * t81;
+    const double t246 = t28 * t82;
+    const double t247 = t29 * t82;
+    const double t248 = t1 * t25;
+    const double t249 = t28 * t81;
+    const double t250 = -t249;
+    const double t251 = -t244;
+    const double t252 = -t242;
+    const double t253 = -t237;
+    const double t254 = t237 + t250;
+    const double t255 = t242 + t247;
+    const double t256 = t248 - t245;
+    const double t257 = t247 + t252;
+    const double t258 = t245 + t248;
+    const double t259 = t253 + t250;
+    const double t260 = theta[21] * t179;
+    const double t261 = theta[22] * (t174 - t175);
+    const double t262 = theta[24] * (0.5 * (-t243 + t253));
+    const double t263 = theta[25] * (0.5 * (t236 + t251 + (t251 - t246)));
+    const double t264 = theta[26] * (0.5 * t254);
+    const double t265 = theta[27] * (0.5 * (t1 * t32 - t247 + t257));
+    const double t266 = theta[28] * (0.5 * (t256 + t258));
+    const double t267 = theta[29] * (0.5 * t259);
+    const double t268 = t73 * t88;
+    const double t269 = t35 * t88;
+    const double t270 = t39 * t82;
+    const double t271 = t72 * t82;
+    const double t272 = -t43 * t82;
+    const double t273 = t38 * t82;
+    const double t274 = t35 * t109;
+    const double t275 = t39 * t85;
+    const double t276 = t72 * t85;
+    const double t277 = t38 * t110;
+    const double t278 = t39 * t88;
+    const double t279 = t35 * t82;
+    const double t280 = -t279;
+    const double t281 = t38 * t85;
+    const double t282 = t38 * t88;
+    const double t283 = -t270;
+    const double t284 = t35 * t85;
+    const double t285 = t269 + t281;
+    const double t286 = t278 - t273;
+    const double t287 = t275 + t280;
+    const double t288 = t273 + t278;
+    const double t289 = -t275 + t280;
+    const double t290 = t281 - t269;
+    const double t291 = t189 - t190;
+    const double t292 = theta[31] * t191;
+    const double t293 = theta[32] * (-t186 - t187);
+    const double t294 = theta[34] * (0.5 * (t73 * t85 + t35 * t110));
+    const double t295 = theta[35] * (0.5 * (t268 + t284 + (t277 + t284)));
+    const double t296 = theta[36] * (0.5 * t285);
+    const double t297 = theta[37] * (0.5 * (t39 * t110 - t73 * t82 + t288));
+    const double t298 = theta[38] * (0.5 * (t287 + t289));
+    const double t299 = theta[39] * (0.5 * t290);
+    const double t300 = t51 * t94;
+    const double t301 = t46 * t94;
+    const double t302 = t50 * t110;
+    const double t303 = t74 * t88;
+    const double t304 = t49 * t88;
+    const double t305 = t46 * t111;
+    const double t306 = t50 * t91;
+    const double t307 = t75 * t91;
+    const double t308 = t49 * t95;
+    const double t309 = t50 * t94;
+    const double t310 = t46 * t88;
+    const double t311 = t49 * t91;
+    const double t312 = t49 * t94;
+    const double t313 = t50 * t88;
+    const double t314 = t46 * t91;
+    const double t315 = t301 + t311;
+    const double t316 = t304 + t309;
+    const double t317 = t306 + t310;
+    const double t318 = t309 - t304;
+    const double t319 = t310 - t306;
+    const double t320 = t311 - t301;
+    const double t321 = t61 * t101;
+    const double t322 = t54 * t101;
+    const double t323 = t58 * t94;
+    const double t324 = t76 * t95;
+    const double t325 = t57 * t95;
+    const double t326 = t54 * t112;
+    const double t327 = t58 * t98;
+    const double t328 = t77 * t98;
+    const double t329 = t57 * t102;
+    const double t330 = t58 * t101;
+    const double t331 = t54 * t95;
+    const double t332 = t57 * t98;
+    const double t333 = t57 * t101;
+    const double t334 = t58 * t95;
+    const double t335 = t54 * t98;
+    const double t336 = t322 + t332;
+    const double t337 = t325 + t330;
+    const double t338 = t327 + t331;
+    const double t339 = t330 - t325;
+    const double t340 = t331 - t327;
+    const double t341 = t332 - t322;
+    const double t342 = theta[51] * t209;
+    const double t343 = theta[52] * (-t204 - t205);
+    const double t344 = theta[54] * (0.5 * (t61 * t98 + t54 * t102));
+    const double t345 = theta[55] * (0.5 * (t321 + t335 + (t329 + t335)));
+    const double t346 = theta[56] * (0.5 * t336);
+    const double t347 = theta[57] * (0.5 * (t61 * t95 + t58 * t102 + t339));
+    const double t348 = theta[58] * (0.5 * (t338 + t340));
+    const double t349 = theta[59] * (0.5 * t341);
+    const double t350 = t80 * t108;
+    const double t351 = t64 * t108;
+    const double t352 = t68 * t101;
+    const double t353 = t78 * t102;
+    const double t354 = t67 * t102;
+    const double t355 = t64 * t113;
+    const double t356 = t68 * t105;
+    const double t357 = t79 * t105;
+    const double t358 = t67 * t114;
+    const double t359 = t68 * t108;
+    const double t360 = t64 * t102;
+    const double t361 = t67 * t105;
+    const double t362 = t67 * t108;
+    const double t363 = t68 * t102;
+    const double t364 = t64 * t105;
+    const double t365 = t351 + t361;
+    const double t366 = t354 + t359;
+    const double t367 = t356 + t360;
+    const double t368 = t359 - t354;
+    const double t369 = t360 - t356;
+    const double t370 = t361 - t351;
+    const double t371 = theta[63] * (t79 * t101) + (theta[62] * t351 + (theta[60] * t217 + theta[61] * (t350 + t352)));
+    const double t372 = theta[63] * t354 + (theta[62] * (t353 + t355) + (theta[60] * t220 + theta[61] * (t80 * t113)));
+    const double t373 = theta[69] * (0.5 * t366) + (theta[68] * (0.5 * (t353 + t362 + (t352 + t362))) + (theta[67] * (0.5 * (t365 + t370)) + (theta[66] * (0.5 * (t78 * t108 + t67 * t101)) + (theta[65] * (0.5 * (t78 * t105 + t64 * t101 + t369)) + (theta[64] * (0.5 * t368) + (theta[62] * t214 + theta[63] * (t218 - t219)))))));
+    const double t374 = theta[69] * (0.5 * (t79 * t102 + t68 * t113)) + (theta[68] * (0.5 * (t79 * t108 + t67 * t113 + t370)) + (theta[67] * (0.5 * (t357 + t363 + (t355 + t363))) + (theta[66] * (0.5 * t369) + (theta[65] * (0.5 * (t366 + t368)) + (theta[64] * (0.5 * t367) + (theta[61] * (t209 - t210) + theta[63] * t217))))));
+    const double t375 = theta[61] * t220;
+    const double t376 = theta[62] * (-t215 - t216);
+    const double t377 = theta[64] * (0.5 * (t80 * t105 + t64 * t114));
+    const double t378 = theta[65] * (0.5 * (t350 + t364 + (t358 + t364)));
+    const double t379 = theta[66] * (0.5 * t365);
+    const double t380 = theta[67] * (0.5 * (t80 * t102 + t68 * t114 + t368));
+    const double t381 = theta[68] * (0.5 * (t367 + t369));
+    const double t382 = theta[69] * (0.5 * t370);
+    const double t383 = t12 * t371;
+    const double t384 = t11 * t372;
+    const double t385 = -theta[60] * t214 - theta[61] * t356 - theta[62] * (t78 * t114) - theta[63] * (t357 + t358);
+    const double t386 = t12 * t373;
+    const double t387 = t11 * t374;
+    const double t388 = theta[53] * (t77 * t94) + (theta[52] * t322 + (theta[50] * t206 + theta[51] * (t321 + t323))) + (t11 * t371 - t12 * t372);
+    const double t389 = theta[53] * t325 + (theta[52] * (t324 + t326) + (theta[50] * t209 + theta[51] * (t61 * t112))) + t385;
+    const double t390 = theta[59] * (0.5 * t337) + (theta[58] * (0.5 * (t324 + t333 + (t323 + t333))) + (theta[57] * (0.5 * (t336 + t341)) + (theta[56] * (0.5 * (t76 * t101 + t57 * t94)) + (theta[55] * (0.5 * (t76 * t98 + t54 * t94 + t340)) + (theta[54] * (0.5 * t339) + (theta[52] * t203 + theta[53] * t213)))))) + (t11 * t373 - t12 * t374);
+    const double t391 = -0.088 * (t383 + t384) + (theta[59] * (0.5 * (t77 * t95 + t58 * t112)) + (theta[58] * (0.5 * (t77 * t101 + t57 * t112 + t341)) + (theta[57] * (0.5 * (t328 + t334 + (t326 + t334))) + (theta[56] * (0.5 * t340) + (theta[55] * (0.5 * (t337 + t339)) + (theta[54] * (0.5 * t338) + (theta[51] * t202 + theta[53] * t206)))))) + (-t375 - t376 - t377 - t378 - t379 - t380 - t381 - t382));
+    const double t392 = theta[43] * (t75 * t110) + (theta[42] * t301 + (theta[40] * t199 + theta[41] * (t300 + t302))) + (t9 * t388 - t10 * t389);
+    const double t393 = theta[43] * t304 + (theta[42] * (t303 + t305) + (theta[40] * t202 + theta[41] * (t51 * t111))) + (-theta[50] * t203 - theta[51] * t327 - theta[52] * (t76 * t102) - theta[53] * (t328 + t329) + (-t383 - t384));
+    const double t394 = theta[43] * (t307 + t308) + (theta[42] * (t74 * t95) + (theta[40] * t195 + theta[41] * t306)) + (t10 * t388 + t9 * t389);
+    const double t395 = theta[49] * (0.5 * t316) + (theta[48] * (0.5 * (t303 + t312 + (t302 + t312))) + (theta[47] * (0.5 * (t315 + t320)) + (theta[46] * (0.5 * (t74 * t94 + t49 * t110)) + (theta[45] * (0.5 * (t74 * t91 + t46 * t110 + t319)) + (theta[44] * (0.5 * t318) + (theta[42] * t195 + theta[43] * t203)))))) + (t9 * t390 - t10 * t391);
+    const double t396 = theta[49] * (0.5 * (t75 * t88 + t50 * t111)) + (theta[48] * (0.5 * (t75 * t94 + t49 * t111 + t320)) + (theta[47] * (0.5 * (t307 + t313 + (t305 + t313))) + (theta[46] * (0.5 * t319) + (theta[45] * (0.5 * (t316 + t318)) + (theta[44] * (0.5 * t317) + (theta[41] * (t291 + (t192 + t193)) + theta[43] * t199)))))) + (-0.088 * t385 + (-t342 - t343 - t344 - t345 - t346 - t347 - t348 - t349 + (-t386 - t387)));
+    const double t397 = theta[49] * (0.5 * t320) + (theta[48] * (0.5 * (t317 + t319)) + (theta[47] * (0.5 * (t51 * t88 + t50 * t95 + t318)) + (theta[46] * (0.5 * t315) + (theta[45] * (0.5 * (t300 + t314 + (t308 + t314))) + (theta[44] * (0.5 * (t51 * t91 + t46 * t95)) + (theta[41] * t202 + theta[42] * (-t197 - t198))))))) + (t10 * t390 + t9 * t391);
+    const double t398 = t7 * t392 - t8 * t393;
+    const double t399 = t8 * t392;
+    const double t400 = t7 * t393;
+    const double t401 = -t399 - t400;
+    const double t402 = t8 * t395;
+    const double t403 = t7 * t396;
+    const double t404 = theta[33] * t271 + (theta[32] * t269 + (theta[30] * t188 + theta[31] * (t268 + t270))) + t398;
+    const double t405 = theta[32] * (t274 + t272) + (theta[30] * t191 + theta[31] * (t73 * t109)) - theta[33] * t273 + t394;
+    const double t406 = 0.384 * t401 + (theta[39] * (0.5 * t286) + (theta[38] * (0.5 * (t282 + t272 + (t270 + t282))) + (theta[37] * (0.5 * (t285 + t290)) + (theta[36] * (0.5 * (t273 + t43 * t88)) + (theta[35] * (0.5 * (t279 + t43 * t85 + t289)) + (theta[34] * (0.5 * t288) + (theta[32] * t185 + theta[33] * t291)))))) + (t7 * t395 - t8 * t396));
+    const double t407 = 0.0825 * t401 + (theta[39] * (0.5 * (t39 * t109 - t271)) + (theta[38] * (0.5 * (t72 * t88 + t38 * t109 + t290)) + (theta[37] * (0.5 * (t276 + t283 + (t274 + t283))) + (theta[36] * (0.5 * t289) + (theta[35] * (0.5 * (t286 + t288)) + (theta[34] * (0.5 * t287) + (theta[31] * t182 + theta[33] * t188)))))) + t397);
+    const double t408 = t399 + t400 + (-theta[30] * t185 - theta[31] * t275 - theta[32] * (t43 * t110) - theta[33] * (t276 + t277));
+    const double t409 = t6 * t406;
+    const double t410 = t5 * t407;
+    const double t411 = theta[22] * t237 + (theta[20] * t176 + theta[21] * (t236 + t239)) - theta[23] * t240 + (t5 * t404 - t6 * t405);
+    const double t412 = theta[23] * t242 + (theta[22] * (t241 + t244) + (theta[20] * t179 + theta[21] * t243)) + t408;
+    const double t413 = theta[29] * (0.5 * t255) + (theta[28] * (0.5 * (t241 + t246 + (t246 + t239))) + (theta[27] * (0.5 * (t254 + t259)) + (theta[26] * (0.5 * (t70 * t82 + t252)) + (theta[25] * (0.5 * (-t70 * t81 - t248 + t258)) + (theta[24] * (0.5 * t257) + (theta[23] * t184 - theta[22] * t172)))))) + (t5 * t406 - t6 * t407);
+    const double t414 = -0.0825 * (t6 * t404 + t5 * t405) + (theta[29] * (0.5 * (t240 + t245)) + (theta[28] * (0.5 * (t249 + t71 * t82 + t259)) + (theta[27] * (0.5 * (t238 - t71 * t81 + (t238 + t244))) + (theta[26] * (0.5 * t258) + (theta[25] * (0.5 * (t255 + t257)) + (theta[24] * (0.5 * t256) + (theta[21] * t172 + theta[23] * t176)))))) + (0.0825 * t394 + 0.384 * t398 + (t402 + t403 + (-t292 - t293 - t294 - t295 - t296 - t297 - t298 - t299))));
+    const double t415 = 0.316 * t17;
+    const double t416 = t4 * t415;
+    const double t417 = t3 * t415;
+    const double t418 = t3 * t17;
+    const double t419 = -t418;
+    const double t420 = t4 * t17;
+    const double t421 = -0.0825 * t420;
+    const double t422 = t4 * t31;
+    const double t423 = t416 + t3 * t31;
+    const double t424 = t417 - 0.0825 * t15 - t422;
+    const double t425 = t4 * t30 + (t19 + t421);
+    const double t426 = t422 + (0.0825 * t15 - t417);
+    const double t427 = t5 * t423;
+    const double t428 = t6 * t425;
+    const double t429 = t427 + t428;
+    const double t430 = t6 * t423;
+    const double t431 = t5 * t425;
+    const double t432 = t431 - t430;
+    const double t433 = -t420;
+    const double t434 = t5 * t418;
+    const double t435 = t6 * t15;
+    const double t436 = -t434 - t435;
+    const double t437 = t6 * t418;
+    const double t438 = t5 * t15;
+    const double t439 = t437 - t438;
+    const double t440 = t3 * t40;
+    const double t441 = t42 * t115;
+    const double t442 = t3 * t41 - t42 * t116 + (t429 + 0.384 * t420);
+    const double t443 = -t440 - t441 + (0.0825 * t420 + t432);
+    const double t444 = -t41 * t115 - t40 * t116 + (t424 + (-0.0825 * t439 - 0.384 * t436));
+    const double t445 = t7 * t442;
+    const double t446 = t8 * t444;
+    const double t447 = t445 + t446;
+    const double t448 = t8 * t442;
+    const double t449 = t7 * t444;
+    const double t450 = t449 - t448;
+    const double t451 = t7 * t436;
+    const double t452 = t8 * t420;
+    const double t453 = t451 + t452;
+    const double t454 = t8 * t436;
+    const double t455 = t7 * t420;
+    const double t456 = t455 - t454;
+    const double t457 = t448 - t449;
+    const double t458 = t9 * t447;
+    const double t459 = t10 * t443;
+    const double t460 = t458 + t459;
+    const double t461 = t10 * t447;
+    const double t462 = t9 * t443;
+    const double t463 = t462 - t461;
+    const double t464 = t454 - t455;
+    const double t465 = t9 * t453;
+    const double t466 = t10 * t439;
+    const double t467 = t465 + t466;
+    const double t468 = t10 * t453;
+    const double t469 = t9 * t439;
+    const double t470 = t469 - t468;
+    const double t471 = t60 * t126;
+    const double t472 = t460 + (t60 * t129 - t59 * t123);
+    const double t473 = t59 * t126 + (t457 - 0.088 * t470);
+    const double t474 = t461 - t462;
+    const double t475 = t471 + (t474 - 0.088 * t464);
+    const double t476 = t11 * t472;
+    const double t477 = t12 * t473;
+    const double t478 = t476 + t477;
+    const double t479 = t12 * t472;
+    const double t480 = t11 * t473;
+    const double t481 = t480 - t479;
+    const double t482 = t468 - t469;
+    const double t483 = t11 * t467;
+    const double t484 = t12 * t464;
+    const double t485 = t483 + t484;
+    const double t486 = t12 * t467;
+    const double t487 = t11 * t464;
+    const double t488 = t487 - t486;
+    const double t489 = 0.5 * t17;
+    const double t490 = -0.5 * t15;
+    const double t491 = t3 * t32;
+    const double t492 = t3 * t25;
+    const double t493 = t4 * t32;
+    const double t494 = t4 * t25;
+    const double t495 = t4 * t29;
+    const double t496 = t3 * t28;
+    const double t497 = t3 * t29;
+    const double t498 = t4 * t28;
+    const double t499 = -t492;
+    const double t500 = t492 + t498;
+    const double t501 = t498 + t499;
+    const double t502 = 0.5 * t497;
+    const double t503 = -0.5 * t495;
+    const double t504 = theta[21] * t417;
+    const double t505 = theta[22] * t416;
+    const double t506 = theta[24] * (0.5 * (t493 + t499));
+    const double t507 = theta[25] * (0.5 * (t491 + t494 + (t494 - t496)));
+    const double t508 = theta[26] * (0.5 * t500);
+    const double t509 = theta[27] * t418;
+    const double t510 = theta[28] * t420;
+    const double t511 = theta[29] * (0.5 * t501 + t16);
+    const double t512 = t438 - t437;
+    const double t513 = -t73 * t116;
+    const double t514 = t35 * t116;
+    const double t515 = -t514;
+    const double t516 = t3 * t39;
+    const double t517 = t3 * t72;
+    const double t518 = -t3 * t43;
+    const double t519 = t3 * t38;
+    const double t520 = -t519;
+    const double t521 = t73 * t115;
+    const double t522 = t35 * t115;
+    const double t523 = -t522;
+    const double t524 = t39 * t115;
+    const double t525 = t72 * t115;
+    const double t526 = t43 * t116;
+    const double t527 = t38 * t116;
+    const double t528 = t39 * t116;
+    const double t529 = -t528;
+    const double t530 = t3 * t35;
+    const double t531 = -t530;
+    const double t532 = t38 * t115;
+    const double t533 = -t527;
+    const double t534 = -t516;
+    const double t535 = -t524;
+    const double t536 = t532 + t515;
+    const double t537 = t524 + t531;
+    const double t538 = t519 + t529;
+    const double t539 = t535 + t531;
+    const double t540 = t514 + t532;
+    const double t541 = t430 - t431;
+    const double t542 = theta[31] * t432;
+    const double t543 = theta[32] * (-t427 - t428);
+    const double t544 = theta[34] * (0.5 * (t514 + t521));
+    const double t545 = theta[35] * (0.5 * (t522 + t513 + (t522 + t527)));
+    const double t546 = theta[36] * (0.5 * t536);
+    const double t547 = theta[37] * (t436 + 0.5 * (t528 - t3 * t73 + t538));
+    const double t548 = theta[38] * (t439 + 0.5 * (t537 + t539));
+    const double t549 = theta[39] * (0.5 * t540 + t433);
+    const double t550 = t51 * t122;
+    const double t551 = t46 * t122;
+    const double t552 = t50 * t116;
+    const double t553 = t75 * t116;
+    const double t554 = -t74 * t116;
+    const double t555 = t49 * t116;
+    const double t556 = -t555;
+    const double t557 = t46 * t137;
+    const double t558 = t50 * t119;
+    const double t559 = t75 * t119;
+    const double t560 = t49 * t123;
+    const double t561 = t50 * t122;
+    const double t562 = t46 * t116;
+    const double t563 = -t562;
+    const double t564 = t49 * t119;
+    const double t565 = t49 * t122;
+    const double t566 = -t552;
+    const double t567 = t46 * t119;
+    const double t568 = t551 + t564;
+    const double t569 = t561 + t556;
+    const double t570 = t558 + t563;
+    const double t571 = t555 + t561;
+    const double t572 = -t558 + t563;
+    const double t573 = t564 - t551;
+    const double t574 = t61 * t129;
+    const double t575 = t54 * t129;
+    const double t576 = t58 * t122;
+    const double t577 = t76 * t123;
+    const double t578 = t57 * t123;
+    const double t579 = t54 * t138;
+    const double t580 = t58 * t126;
+    const double t581 = t77 * t126;
+    const double t582 = t57 * t130;
+    const double t583 = t58 * t129;
+    const double t584 = t54 * t123;
+    const double t585 = t57 * t126;
+    const double t586 = t57 * t129;
+    const double t587 = t58 * t123;
+    const double t588 = t54 * t126;
+    const double t589 = t575 + t585;
+    const double t590 = t578 + t583;
+    const double t591 = t580 + t584;
+    const double t592 = t583 - t578;
+    const double t593 = t584 - t580;
+    const double t594 = t585 - t575;
+    const double t595 = theta[51] * t463;
+    const double t596 = theta[52] * (-t458 - t459);
+    const double t597 = theta[54] * (0.5 * (t61 * t126 + t54 * t130));
+    const double t598 = theta[55] * (0.5 * (t574 + t588 + (t582 + t588)));
+    const double t599 = theta[56] * (0.5 * t589);
+    const double t600 = theta[57] * (t467 + 0.5 * (t61 * t123 + t58 * t130 + t592));
+    const double t601 = theta[58] * (t470 + 0.5 * (t591 + t593));
+    const double t602 = theta[59] * (t464 + 0.5 * t594);
+    const double t603 = t80 * t136;
+    const double t604 = t64 * t136;
+    const double t605 = t68 * t129;
+    const double t606 = t78 * t130;
+    const double t607 = t67 * t130;
+    const double t608 = t64 * t139;
+    const double t609 = t68 * t133;
+    const double t610 = t79 * t133;
+    const double t611 = t67 * t140;
+    const double t612 = t68 * t136;
+    const double t613 = t64 * t130;
+    const double t614 = t67 * t133;
+    const double t615 = t67 * t136;
+    const double t616 = t68 * t130;
+    const double t617 = t64 * t133;
+    const double t618 = t604 + t614;
+    const double t619 = t607 + t612;
+    const double t620 = t609 + t613;
+    const double t621 = t612 - t607;
+    const double t622 = t613 - t609;
+    const double t623 = t614 - t604;
+    const double t624 = theta[63] * (t488 + t79 * t129) + (theta[62] * (t470 + t604) + (theta[60] * t478 + theta[61] * (t603 + t605)));
+    const double t625 = theta[63] * (-t483 - t484 + t607) + (theta[62] * (t606 + t608) + (theta[60] * t481 + theta[61] * (t482 + t80 * t139)));
+    const double t626 = theta[69] * (0.5 * t619) + (theta[68] * (0.5 * (t606 + t615 + (t605 + t615))) + (theta[67] * (t482 + 0.5 * (t618 + t623)) + (theta[66] * (0.5 * (t78 * t136 + t67 * t129)) + (theta[65] * (t488 + 0.5 * (t78 * t133 + t64 * t129 + t622)) + (theta[64] * (t485 + 0.5 * t621) + (theta[62] * t475 + theta[63] * (t479 - t480)))))));
+    const double t627 = theta[69] * (0.5 * (t79 * t130 + t68 * t139)) + (theta[68] * (t482 + 0.5 * (t79 * t136 + t67 * t139 + t623)) + (theta[67] * (0.5 * (t610 + t616 + (t608 + t616))) + (theta[66] * (t488 + 0.5 * t622) + (theta[65] * (t485 + 0.5 * (t619 + t621)) + (theta[64] * (0.5 * t620) + (theta[61] * (t463 + 0.088 * t464 - t471) + theta[63] * t478))))));
+    const double t628 = theta[61] * t481;
+    const double t629 = theta[62] * (-t476 - t477);
+    const double t630 = theta[64] * (0.5 * (t80 * t133 + t64 * t140));
+    const double t631 = theta[65] * (0.5 * (t603 + t617 + (t611 + t617)));
+    const double t632 = theta[66] * (0.5 * t618);
+    const double t633 = theta[67] * (t485 + 0.5 * (t80 * t130 + t68 * t140 + t621));
+    const double t634 = theta[68] * (t488 + 0.5 * (t620 + t622));
+    const double t635 = theta[69] * (t482 + 0.5 * t623);
+    const double t636 = t12 * t624;
+    const double t637 = t11 * t625;
+    const double t638 = -theta[60] * t475 - theta[61] * (t486 - t487 + t609) - theta[62] * (t485 + t78 * t140) - theta[63] * (t610 + t611);
+    const double t639 = t12 * t626;
+    const double t640 = t11 * t627;
+    const double t641 = theta[53] * (t470 + t77 * t122) + (theta[52] * (t456 + t575) + (theta[50] * t460 + theta[51] * (t574 + t576))) + (t11 * t624 - t12 * t625);
+    const double t642 = theta[53] * (-t465 - t466 + t578) + (theta[52] * (t577 + t579) + (theta[50] * t463 + theta[51] * (t464 + t61 * t138))) + t638;
+    const double t643 = theta[59] * (0.5 * t590) + (theta[58] * (0.5 * (t577 + t586 + (t576 + t586))) + (theta[57] * (t464 + 0.5 * (t589 + t594)) + (theta[56] * (0.5 * (t76 * t129 + t57 * t122)) + (theta[55] * (t470 + 0.5 * (t76 * t126 + t54 * t122 + t593)) + (theta[54] * (t467 + 0.5 * t592) + (theta[52] * t457 + theta[53] * t474)))))) + (t11 * t626 - t12 * t627);
+    const double t644 = -0.088 * (t636 + t637) + (theta[59] * (0.5 * (t77 * t123 + t58 * t138)) + (theta[58] * (t464 + 0.5 * (t77 * t129 + t57 * t138 + t594)) + (theta[57] * (0.5 * (t581 + t587 + (t579 + t587))) + (theta[56] * (t470 + 0.5 * t593) + (theta[55] * (t467 + 0.5 * (t590 + t592)) + (theta[54] * (0.5 * t591) + (theta[51] * t450 + theta[53] * t460)))))) + (-t628 - t629 - t630 - t631 - t632 - t633 - t634 - t635));
+    const double t645 = theta[43] * (t456 + t553) + (theta[42] * (t512 + t551) + (theta[40] * t447 + theta[41] * (t550 + t552))) + (t9 * t641 - t10 * t642);
+    const double t646 = theta[43] * (-t451 - t452 + t556) + (theta[42] * (t557 + t554) + (theta[40] * t450 + theta[41] * (t439 + t51 * t137))) + (-theta[50] * t457 - theta[51] * (t482 + t580) - theta[52] * (t467 + t76 * t130) - theta[53] * (t581 + t582) + (-t636 - t637));
+    const double t647 = theta[43] * (t559 + t560) + (theta[42] * (t453 + t74 * t123) + (theta[40] * t443 + theta[41] * (t464 + t558))) + (t10 * t641 + t9 * t642);
+    const double t648 = theta[49] * (0.5 * t569) + (theta[48] * (0.5 * (t565 + t554 + (t552 + t565))) + (theta[47] * (t439 + 0.5 * (t568 + t573)) + (theta[46] * (0.5 * (t555 + t74 * t122)) + (theta[45] * (t456 + 0.5 * (t562 + t74 * t119 + t572)) + (theta[44] * (t453 + 0.5 * t571) + (theta[42] * t443 + theta[43] * t457)))))) + (t9 * t643 - t10 * t644);
+    const double t649 = theta[49] * (0.5 * (t50 * t137 - t553)) + (theta[48] * (t439 + 0.5 * (t75 * t122 + t49 * t137 + t573)) + (theta[47] * (0.5 * (t559 + t566 + (t557 + t566))) + (theta[46] * (t456 + 0.5 * t572) + (theta[45] * (t453 + 0.5 * (t569 + t571)) + (theta[44] * (0.5 * t570) + (theta[41] * (t440 + t441 + (t421 + t541)) + theta[43] * t447)))))) + (-0.088 * t638 + (-t595 - t596 - t597 - t598 - t599 - t600 - t601 - t602 + (-t639 - t640)));
+    const double t650 = theta[49] * (t439 + 0.5 * t573) + (theta[48] * (t456 + 0.5 * (t570 + t572)) + (theta[47] * (t453 + 0.5 * (t50 * t123 - t51 * t116 + t571)) + (theta[46] * (0.5 * t568) + (theta[45] * (0.5 * (t550 + t567 + (t560 + t567))) + (theta[44] * (0.5 * (t51 * t119 + t46 * t123)) + (theta[41] * t450 + theta[42] * (-t445 - t446))))))) + (t10 * t643 + t9 * t644);
+    const double t651 = t7 * t645 - t8 * t646;
+    const double t652 = t8 * t645;
+    const double t653 = t7 * t646;
+    const double t654 = -t652 - t653;
+    const double t655 = t8 * t648;
+    const double t656 = t7 * t649;
+    const double t657 = theta[33] * (t439 + t517) + (theta[32] * (t420 + t515) + (theta[30] * t429 + theta[31] * (t516 + t513))) + t651;
+    const double t658 = theta[33] * (t434 + t435 + t520) + (theta[32] * (t518 + t523) + (theta[30] * t432 + theta[31] * (t433 - t521))) + t647;
+    const double t659 = 0.384 * t654 + (theta[39] * (0.5 * (t520 + t529)) + (theta[38] * (0.5 * (t533 + t518 + (t516 + t533))) + (theta[37] * (0.5 * (t536 + t540) + t433) + (theta[36] * (0.5 * (t519 - t526)) + (theta[35] * (t439 + 0.5 * (t530 + t43 * t115 + t539)) + (theta[34] * (t436 + 0.5 * t538) + (theta[32] * t426 + theta[33] * t541)))))) + (t7 * t648 - t8 * t649));
+    const double t660 = 0.0825 * t654 + (theta[39] * (0.5 * (-t517 + t535)) + (theta[38] * (0.5 * (-t72 * t116 - t532 + t540) + t433) + (theta[37] * (0.5 * (t525 + t534 + (t534 + t523))) + (theta[36] * (t439 + 0.5 * t539) + (theta[35] * (t436 + 0.5 * (t529 + t520 + t538)) + (theta[34] * (0.5 * t537) + (theta[31] * t424 + theta[33] * t429)))))) + t650);
+    const double t661 = t652 + t653 + (-theta[30] * t426 - theta[31] * (t512 + t524) - theta[32] * (t436 + t526) - theta[33] * (t525 + t527));
+    const double t662 = t6 * t659;
+    const double t663 = t5 * t660;
+    const double t664 = theta[23] * t420 + (theta[22] * (t15 + t492) + (theta[20] * t416 + theta[21] * t491)) + (t5 * t657 - t6 * t658);
+    const double t665 = theta[23] * t418 + (theta[20] * t417 + theta[21] * (t16 - t493) - theta[22] * t494) + t661;
+    const double t666 = theta[29] * t502 + (theta[28] * (0.5 * (t496 + t496)) + (theta[27] * (0.5 * (t500 + t501) + t16) + (theta[26] * (0.5 * (t3 * t70)) + (theta[25] * (t420 + 0.5 * (t4 * t70 - t495)) + (theta[24] * (t502 + t419) + (t19 * theta[22] - theta[23] * t417)))))) + (t5 * t659 - t6 * t660);
+    const double t667 = -0.0825 * (t6 * t657 + t5 * t658) + (theta[29] * t503 + (theta[28] * (0.5 * (t3 * t71 - t498 + t501) + t16) + (theta[27] * (0.5 * (t4 * t71 - t494)) + (theta[26] * (t420 + t503) + (theta[25] * (0.5 * (t497 + t497) + t419) + (theta[24] * (0.5 * t495) + (t20 * theta[21] + theta[23] * t416)))))) + (0.0825 * t647 + 0.384 * t651 + (t655 + t656 + (-t542 - t543 - t544 - t545 - t546 - t547 - t548 - t549))));
+    const double t668 = -0.0825 * t71;
+    const double t669 = -0.0825 * t29;
+    const double t670 = t5 * t669;
+    const double t671 = t6 * t668;
+    const double t672 = t670 + t671;
+    const double t673 = t6 * t669;
+    const double t674 = t5 * t668;
+    const double t675 = t674 - t673;
+    const double t676 = t5 * t28;
+    const double t677 = t6 * t28;
+    const double t678 = -t677;
+    const double t679 = t6 * t42;
+    const double t680 = t5 * t42 + (t672 - 0.384 * t25);
+    const double t681 = t675 - 0.0825 * t25 - t679;
+    const double t682 = 0.0825 * t677 - 0.384 * t676 + (t5 * t40 - t6 * t41);
+    const double t683 = t7 * t680;
+    const double t684 = t8 * t682;
+    const double t685 = t683 + t684;
+    const double t686 = t8 * t680;
+    const double t687 = t7 * t682;
+    const double t688 = t687 - t686;
+    const double t689 = t7 * t676;
+    const double t690 = t8 * t71;
+    const double t691 = t689 + t690;
+    const double t692 = t8 * t676;
+    const double t693 = t7 * t71;
+    const double t694 = t693 - t692;
+    const double t695 = t686 - t687;
+    const double t696 = t9 * t685;
+    const double t697 = t10 * t681;
+    const double t698 = t696 + t697;
+    const double t699 = t10 * t685;
+    const double t700 = t9 * t681;
+    const double t701 = t700 - t699;
+    const double t702 = t692 - t693;
+    const double t703 = t9 * t691;
+    const double t704 = t10 * t677;
+    const double t705 = t703 - t704;
+    const double t706 = t10 * t691;
+    const double t707 = t9 * t677;
+    const double t708 = -t706 - t707;
+    const double t709 = t60 * t145;
+    const double t710 = t698 + (t60 * t148 - t59 * t142);
+    const double t711 = t59 * t145 + (t695 - 0.088 * t708);
+    const double t712 = t699 - t700;
+    const double t713 = t709 + (t712 - 0.088 * t702);
+    const double t714 = t11 * t710;
+    const double t715 = t12 * t711;
+    const double t716 = t714 + t715;
+    const double t717 = t12 * t710;
+    const double t718 = t11 * t711;
+    const double t719 = t718 - t717;
+    const double t720 = t706 + t707;
+    const double t721 = t11 * t705;
+    const double t722 = t12 * t702;
+    const double t723 = t721 + t722;
+    const double t724 = t12 * t705;
+    const double t725 = t11 * t702;
+    const double t726 = t725 - t724;
+    const double t727 = t25 + t71;
+    const double t728 = t28 + t32;
+    const double t729 = 0.5 * t32;
+    const double t730 = 0.5 * t25;
+    const double t731 = theta[27] * (t28 + 0.5 * (t32 + t32));
+    const double t732 = theta[28] * (t71 + 0.5 * (t25 + t25));
+    const double t733 = t5 * t73;
+    const double t734 = t5 * t35;
+    const double t735 = t6 * t73;
+    const double t736 = t6 * t35;
+    const double t737 = t6 * t39;
+    const double t738 = t6 * t72;
+    const double t739 = t5 * t43;
+    const double t740 = t5 * t38;
+    const double t741 = -t740;
+    const double t742 = t5 * t39;
+    const double t743 = t6 * t38;
+    const double t744 = -t734;
+    const double t745 = t734 + t743;
+    const double t746 = t743 + t744;
+    const double t747 = 0.5 * t742;
+    const double t748 = -0.5 * t737;
+    const double t749 = t673 - t674;
+    const double t750 = theta[31] * t675;
+    const double t751 = theta[32] * (-t670 - t671);
+    const double t752 = theta[34] * (0.5 * (t735 + t744));
+    const double t753 = theta[35] * (0.5 * (t733 + t736 + (t736 + t741)));
+    const double t754 = theta[36] * (0.5 * t745);
+    const double t755 = theta[37] * t676;
+    const double t756 = theta[38] * t677;
+    const double t757 = theta[39] * (t25 + 0.5 * t746);
+    const double t758 = -t51 * t142;
+    const double t759 = t46 * t142;
+    const double t760 = -t759;
+    const double t761 = t5 * t50;
+    const double t762 = -t761;
+    const double t763 = t5 * t75;
+    const double t764 = t5 * t74;
+    const double t765 = t5 * t49;
+    const double t766 = t51 * t141;
+    const double t767 = t46 * t141;
+    const double t768 = -t767;
+    const double t769 = t50 * t141;
+    const double t770 = t75 * t141;
+    const double t771 = t74 * t142;
+    const double t772 = t49 * t142;
+    const double t773 = t50 * t142;
+    const double t774 = -t773;
+    const double t775 = t5 * t46;
+    const double t776 = t49 * t141;
+    const double t777 = -t772;
+    const double t778 = -t765;
+    const double t779 = -t769;
+    const double t780 = t776 + t760;
+    const double t781 = t765 + t774;
+    const double t782 = t769 + t775;
+    const double t783 = t778 + t774;
+    const double t784 = t775 + t779;
+    const double t785 = t759 + t776;
+    const double t786 = t61 * t148;
+    const double t787 = t54 * t148;
+    const double t788 = t58 * t142;
+    const double t789 = -t788;
+    const double t790 = t77 * t142;
+    const double t791 = t76 * t142;
+    const double t792 = t57 * t142;
+    const double t793 = t54 * t156;
+    const double t794 = t58 * t145;
+    const double t795 = t77 * t145;
+    const double t796 = t57 * t149;
+    const double t797 = t58 * t148;
+    const double t798 = t54 * t142;
+    const double t799 = t57 * t145;
+    const double t800 = t57 * t148;
+    const double t801 = t54 * t145;
+    const double t802 = -t792;
+    const double t803 = t787 + t799;
+    const double t804 = t792 + t797;
+    const double t805 = t794 + t798;
+    const double t806 = t797 + t802;
+    const double t807 = t798 - t794;
+    const double t808 = t799 - t787;
+    const double t809 = theta[51] * t701;
+    const double t810 = theta[52] * (-t696 - t697);
+    const double t811 = theta[54] * (0.5 * (t61 * t145 + t54 * t149));
+    const double t812 = theta[55] * (0.5 * (t786 + t801 + (t796 + t801)));
+    const double t813 = theta[56] * (0.5 * t803);
+    const double t814 = theta[57] * (t705 + 0.5 * (t61 * t142 + t58 * t149 + t806));
+    const double t815 = theta[58] * (t708 + 0.5 * (t805 + t807));
+    const double t816 = theta[59] * (t702 + 0.5 * t808);
+    const double t817 = t80 * t155;
+    const double t818 = t64 * t155;
+    const double t819 = t68 * t148;
+    const double t820 = t78 * t149;
+    const double t821 = t67 * t149;
+    const double t822 = t64 * t157;
+    const double t823 = t68 * t152;
+    const double t824 = t79 * t152;
+    const double t825 = t67 * t158;
+    const double t826 = t68 * t155;
+    const double t827 = t64 * t149;
+    const double t828 = t67 * t152;
+    const double t829 = t67 * t155;
+    const double t830 = t68 * t149;
+    const double t831 = t64 * t152;
+    const double t832 = t818 + t828;
+    const double t833 = t821 + t826;
+    const double t834 = t823 + t827;
+    const double t835 = t826 - t821;
+    const double t836 = t827 - t823;
+    const double t837 = t828 - t818;
+    const double t838 = theta[63] * (t726 + t79 * t148) + (theta[62] * (t708 + t818) + (theta[60] * t716 + theta[61] * (t817 + t819)));
+    const double t839 = theta[63] * (-t721 - t722 + t821) + (theta[62] * (t820 + t822) + (theta[60] * t719 + theta[61] * (t720 + t80 * t157)));
+    const double t840 = theta[69] * (0.5 * t833) + (theta[68] * (0.5 * (t820 + t829 + (t819 + t829))) + (theta[67] * (t720 + 0.5 * (t832 + t837)) + (theta[66] * (0.5 * (t78 * t155 + t67 * t148)) + (theta[65] * (t726 + 0.5 * (t78 * t152 + t64 * t148 + t836)) + (theta[64] * (t723 + 0.5 * t835) + (theta[62] * t713 + theta[63] * (t717 - t718)))))));
+    const double t841 = theta[69] * (0.5 * (t79 * t149 + t68 * t157)) + (theta[68] * (t720 + 0.5 * (t79 * t155 + t67 * t157 + t837)) + (theta[67] * (0.5 * (t824 + t830 + (t822 + t830))) + (theta[66] * (t726 + 0.5 * t836) + (theta[65] * (t723 + 0.5 * (t833 + t835)) + (theta[64] * (0.5 * t834) + (theta[61] * (t701 + 0.088 * t702 - t709) + theta[63] * t716))))));
+    const double t842 = theta[61] * t719;
+    const double t843 = theta[62] * (-t714 - t715);
+    const double t844 = theta[64] * (0.5 * (t80 * t152 + t64 * t158));
+    const double t845 = theta[65] * (0.5 * (t817 + t831 + (t825 + t831)));
+    const double t846 = theta[66] * (0.5 * t832);
+    const double t847 = theta[67] * (t723 + 0.5 * (t80 * t149 + t68 * t158 + t835));
+    const double t848 = theta[68] * (t726 + 0.5 * (t834 + t836));
+    const double t849 = theta[69] * (t720 + 0.5 * t837);
+    const double t850 = t12 * t838;
+    const double t851 = t11 * t839;
+    const double t852 = -theta[60] * t713 - theta[61] * (t724 - t725 + t823) - theta[62] * (t723 + t78 * t158) - theta[63] * (t824 + t825);
+    const double t853 = t12 * t840;
+    const double t854 = t11 * t841;
+    const double t855 = theta[53] * (t708 - t790) + (theta[52] * (t694 + t787) + (theta[50] * t698 + theta[51] * (t786 + t789))) + (t11 * t838 - t12 * t839);
+    const double t856 = theta[53] * (t704 - t703 + t792) + (theta[52] * (t791 + t793) + (theta[50] * t701 + theta[51] * (t702 + t61 * t156))) + t852;
+    const double t857 = theta[59] * (0.5 * t804) + (theta[58] * (0.5 * (t791 + t800 + (t800 + t789))) + (theta[57] * (t702 + 0.5 * (t803 + t808)) + (theta[56] * (0.5 * (t76 * t148 + t802)) + (theta[55] * (t708 + 0.5 * (t76 * t145 - t798 + t807)) + (theta[54] * (t705 + 0.5 * t806) + (theta[52] * t695 + theta[53] * t712)))))) + (t11 * t840 - t12 * t841);
+    const double t858 = -0.088 * (t850 + t851) + (theta[59] * (0.5 * (t790 + t58 * t156)) + (theta[58] * (t702 + 0.5 * (t77 * t148 + t57 * t156 + t808)) + (theta[57] * (0.5 * (t788 + t795 + (t788 + t793))) + (theta[56] * (t708 + 0.5 * t807) + (theta[55] * (t705 + 0.5 * (t804 + t806)) + (theta[54] * (0.5 * t805) + (theta[51] * t688 + theta[53] * t698)))))) + (-t842 - t843 - t844 - t845 - t846 - t847 - t848 - t849));
+    const double t859 = theta[43] * (t694 - t763) + (theta[42] * (t677 + t760) + (theta[40] * t685 + theta[41] * (t758 + t762))) + (t9 * t855 - t10 * t856);
+    const double t860 = theta[43] * (-t689 - t690 + t765) + (theta[42] * (t764 + t768) + (theta[40] * t688 + theta[41] * (t678 - t766))) + (-theta[50] * t695 - theta[51] * (t720 + t794) - theta[52] * (t705 + t76 * t149) - theta[53] * (t795 + t796) + (-t850 - t851));
+    const double t861 = theta[43] * (t770 + t772) + (theta[42] * (t691 + t771) + (theta[40] * t681 + theta[41] * (t702 + t769))) + (t10 * t855 + t9 * t856);
+    const double t862 = theta[49] * (0.5 * t781) + (theta[48] * (0.5 * (t764 + t777 + (t777 + t762))) + (theta[47] * (0.5 * (t780 + t785) + t678) + (theta[46] * (0.5 * (-t771 + t778)) + (theta[45] * (t694 + 0.5 * (t74 * t141 - t775 + t784)) + (theta[44] * (t691 + 0.5 * t783) + (theta[42] * t681 + theta[43] * t695)))))) + (t9 * t857 - t10 * t858);
+    const double t863 = theta[49] * (0.5 * (t763 + t779)) + (theta[48] * (0.5 * (-t75 * t142 - t776 + t785) + t678) + (theta[47] * (0.5 * (t761 + t770 + (t761 + t768))) + (theta[46] * (t694 + 0.5 * t784) + (theta[45] * (t691 + 0.5 * (t781 + t783)) + (theta[44] * (0.5 * t782) + (theta[41] * (t679 + (t749 + 0.0825 * t25)) + theta[43] * t685)))))) + (-0.088 * t852 + (-t809 - t810 - t811 - t812 - t813 - t814 - t815 - t816 + (-t853 - t854)));
+    const double t864 = theta[49] * (0.5 * t785 + t678) + (theta[48] * (t694 + 0.5 * (t782 + t784)) + (theta[47] * (t691 + 0.5 * (t773 + t5 * t51 + t783)) + (theta[46] * (0.5 * t780) + (theta[45] * (0.5 * (t767 + t758 + (t767 + t772))) + (theta[44] * (0.5 * (t759 + t766)) + (theta[41] * t688 + theta[42] * (-t683 - t684))))))) + (t10 * t857 + t9 * t858);
+    const double t865 = t7 * t859 - t8 * t860;
+    const double t866 = t8 * t859;
+    const double t867 = t7 * t860;
+    const double t868 = -t866 - t867;
+    const double t869 = t8 * t862;
+    const double t870 = t7 * t863;
+    const double t871 = theta[32] * (t71 + t734) + (theta[30] * t672 + theta[31] * t733) - theta[33] * t677 + t865;
+    const double t872 = theta[30] * t675 + theta[31] * (t25 - t735) - theta[32] * t736 - theta[33] * t676 + t861;
+    const double t873 = 0.384 * t868 + (theta[39] * t747 + (theta[38] * (0.5 * (t740 + t740)) + (theta[37] * (t25 + 0.5 * (t745 + t746)) + (theta[36] * (0.5 * t739) + (theta[35] * (0.5 * (t6 * t43 - t737) + t678) + (theta[33] * t749 + theta[34] * (t676 + t747)))))) + (t7 * t862 - t8 * t863));
+    const double t874 = 0.0825 * t868 + (theta[39] * t748 + (theta[38] * (t25 + 0.5 * (t5 * t72 - t743 + t746)) + (theta[37] * (0.5 * (t738 - t736)) + (theta[36] * (t748 + t678) + (theta[35] * (t676 + 0.5 * (t742 + t742)) + (theta[33] * t672 + theta[34] * (0.5 * t737)))))) + t864);
+    const double t875 = t866 + t867 + (-theta[31] * (t677 + t737) - theta[32] * (t676 - t739) - theta[33] * (t738 + t741));
+    const double t876 = t6 * t873;
+    const double t877 = t5 * t874;
+    const double t878 = t70 * theta[21] + theta[23] * t727 + (t5 * t871 - t6 * t872);
+    const double t879 = t70 * theta[22] + theta[23] * t728 + t875;
+    const double t880 = theta[29] * (0.5 * t28) + (theta[28] * (0.5 * (t70 + t70)) + (theta[26] * t729 + (theta[24] * (t28 + t729) + theta[25] * (t71 + 0.5 * t727)))) + (t5 * t873 - t6 * t874);
+    const double t881 = -0.0825 * (t6 * t871 + t5 * t872) + (theta[29] * (0.5 * t71) + (theta[27] * (0.5 * (t29 + t29)) + (theta[26] * (t71 + t730) + (theta[24] * t730 + theta[25] * (t28 + 0.5 * t728)))) + (0.0825 * t861 + 0.384 * t865 + (t869 + t870 + (t756 + (-t750 - t751 - t752 - t753 - t754 - t755) - t757))));
+    const double t882 = 0.0825 * t39;
+    const double t883 = -0.0825 * t72 - 0.384 * t38;
+    const double t884 = t7 * t882;
+    const double t885 = t8 * t883;
+    const double t886 = t884 + t885;
+    const double t887 = t8 * t882;
+    const double t888 = t7 * t883;
+    const double t889 = t888 - t887;
+    const double t890 = t7 * t38;
+    const double t891 = t8 * t38;
+    const double t892 = -t891;
+    const double t893 = t887 - t888;
+    const double t894 = t9 * t886;
+    const double t895 = t10 * t40;
+    const double t896 = t894 + t895;
+    const double t897 = t10 * t886;
+    const double t898 = t9 * t40;
+    const double t899 = t898 - t897;
+    const double t900 = t9 * t890;
+    const double t901 = t10 * t72;
+    const double t902 = t900 + t901;
+    const double t903 = t10 * t890;
+    const double t904 = t9 * t72;
+    const double t905 = t904 - t903;
+    const double t906 = t60 * t159;
+    const double t907 = t896 + (t60 * t160 - t7 * t59);
+    const double t908 = t893 - 0.088 * t905 - t59 * t159;
+    const double t909 = t897 - t898;
+    const double t910 = t909 - 0.088 * t891 - t906;
+    const double t911 = t11 * t907;
+    const double t912 = t12 * t908;
+    const double t913 = t911 + t912;
+    const double t914 = t12 * t907;
+    const double t915 = t11 * t908;
+    const double t916 = t915 - t914;
+    const double t917 = t903 - t904;
+    const double t918 = t11 * t902;
+    const double t919 = t12 * t891;
+    const double t920 = t918 + t919;
+    const double t921 = t12 * t902;
+    const double t922 = t11 * t891;
+    const double t923 = t922 - t921;
+    const double t924 = t35 + t72;
+    const double t925 = t38 + t73;
+    const double t926 = 0.5 * t73;
+    const double t927 = 0.5 * t35;
+    const double t928 = theta[37] * (t38 + 0.5 * (t73 + t73));
+    const double t929 = theta[38] * (t72 + 0.5 * (t35 + t35));
+    const double t930 = t7 * t51;
+    const double t931 = t7 * t46;
+    const double t932 = -t931;
+    const double t933 = t8 * t51;
+    const double t934 = t8 * t46;
+    const double t935 = t8 * t50;
+    const double t936 = -t8 * t75;
+    const double t937 = t7 * t74;
+    const double t938 = t7 * t49;
+    const double t939 = t7 * t50;
+    const double t940 = -t939;
+    const double t941 = t8 * t49;
+    const double t942 = -t941;
+    const double t943 = -t938;
+    const double t944 = -t934;
+    const double t945 = t931 + t942;
+    const double t946 = -0.5 * t939;
+    const double t947 = 0.5 * t935;
+    const double t948 = t61 * t160;
+    const double t949 = t54 * t160;
+    const double t950 = t7 * t58;
+    const double t951 = -t950;
+    const double t952 = t7 * t77;
+    const double t953 = t7 * t76;
+    const double t954 = t7 * t57;
+    const double t955 = t61 * t159;
+    const double t956 = t54 * t159;
+    const double t957 = t58 * t159;
+    const double t958 = -t957;
+    const double t959 = -t77 * t159;
+    const double t960 = t76 * t160;
+    const double t961 = t57 * t160;
+    const double t962 = -t961;
+    const double t963 = t58 * t160;
+    const double t964 = t7 * t54;
+    const double t965 = t57 * t159;
+    const double t966 = -t965;
+    const double t967 = -t956;
+    const double t968 = -t954;
+    const double t969 = -t949;
+    const double t970 = t949 + t966;
+    const double t971 = t954 + t963;
+    const double t972 = t964 + t958;
+    const double t973 = t963 + t968;
+    const double t974 = t957 + t964;
+    const double t975 = t969 + t966;
+    const double t976 = theta[51] * t899;
+    const double t977 = theta[52] * (-t894 - t895);
+    const double t978 = theta[54] * (0.5 * (-t955 + t969));
+    const double t979 = theta[55] * (0.5 * (t948 + t967 + (t967 + t962)));
+    const double t980 = theta[56] * (0.5 * t970);
+    const double t981 = theta[57] * (t902 + 0.5 * (t7 * t61 - t963 + t973));
+    const double t982 = theta[58] * (t905 + 0.5 * (t972 + t974));
+    const double t983 = theta[59] * (t891 + 0.5 * t975);
+    const double t984 = t80 * t166;
+    const double t985 = t64 * t166;
+    const double t986 = t68 * t160;
+    const double t987 = t79 * t160;
+    const double t988 = -t78 * t160;
+    const double t989 = t67 * t160;
+    const double t990 = -t989;
+    const double t991 = t64 * t167;
+    const double t992 = t68 * t163;
+    const double t993 = t79 * t163;
+    const double t994 = t67 * t168;
+    const double t995 = t68 * t166;
+    const double t996 = t64 * t160;
+    const double t997 = -t996;
+    const double t998 = t67 * t163;
+    const double t999 = t67 * t166;
+    const double t1000 = -t986;
+    const double t1001 = t64 * t163;
+    const double t1002 = t985 + t998;
+    const double t1003 = t995 + t990;
+    const double t1004 = t992 + t997;
+    const double t1005 = t989 + t995;
+    const double t1006 = -t992 + t997;
+    const double t1007 = t998 - t985;
+    const double t1008 = theta[63] * (t923 + t987) + (theta[62] * (t905 + t985) + (theta[60] * t913 + theta[61] * (t984 + t986)));
+    const double t1009 = theta[63] * (-t918 - t919 + t990) + (theta[62] * (t991 + t988) + (theta[60] * t916 + theta[61] * (t917 + t80 * t167)));
+    const double t1010 = theta[69] * (0.5 * t1003) + (theta[68] * (0.5 * (t999 + t988 + (t986 + t999))) + (theta[67] * (t917 + 0.5 * (t1002 + t1007)) + (theta[66] * (0.5 * (t989 + t78 * t166)) + (theta[65] * (t923 + 0.5 * (t996 + t78 * t163 + t1006)) + (theta[64] * (t920 + 0.5 * t1005) + (theta[62] * t910 + theta[63] * (t914 - t915)))))));
+    const double t1011 = theta[69] * (0.5 * (t68 * t167 - t987)) + (theta[68] * (t917 + 0.5 * (t79 * t166 + t67 * t167 + t1007)) + (theta[67] * (0.5 * (t993 + t1000 + (t991 + t1000))) + (theta[66] * (t923 + 0.5 * t1006) + (theta[65] * (t920 + 0.5 * (t1003 + t1005)) + (theta[64] * (0.5 * t1004) + (theta[61] * (t906 + (t899 + 0.088 * t891)) + theta[63] * t913))))));
+    const double t1012 = theta[61] * t916;
+    const double t1013 = theta[62] * (-t911 - t912);
+    const double t1014 = theta[64] * (0.5 * (t80 * t163 + t64 * t168));
+    const double t1015 = theta[65] * (0.5 * (t984 + t1001 + (t994 + t1001)));
+    const double t1016 = theta[66] * (0.5 * t1002);
+    const double t1017 = theta[67] * (t920 + 0.5 * (t68 * t168 - t80 * t160 + t1005));
+    const double t1018 = theta[68] * (t923 + 0.5 * (t1004 + t1006));
+    const double t1019 = theta[69] * (t917 + 0.5 * t1007);
+    const double t1020 = t12 * t1008;
+    const double t1021 = t11 * t1009;
+    const double t1022 = -theta[60] * t910 - theta[61] * (t921 - t922 + t992) - theta[62] * (t920 + t78 * t168) - theta[63] * (t993 + t994);
+    const double t1023 = t12 * t1010;
+    const double t1024 = t11 * t1011;
+    const double t1025 = theta[53] * (t905 - t952) + (theta[52] * (t949 + t892) + (theta[50] * t896 + theta[51] * (t948 + t951))) + (t11 * t1008 - t12 * t1009);
+    const double t1026 = theta[53] * (-t900 - t901 + t954) + (theta[52] * (t953 + t956) + (theta[50] * t899 + theta[51] * (t891 + t955))) + t1022;
+    const double t1027 = theta[59] * (0.5 * t971) + (theta[58] * (0.5 * (t953 + t961 + (t961 + t951))) + (theta[57] * (t891 + 0.5 * (t970 + t975)) + (theta[56] * (0.5 * (t960 + t968)) + (theta[55] * (t905 + 0.5 * (-t76 * t159 - t964 + t974)) + (theta[54] * (t902 + 0.5 * t973) + (theta[52] * t893 + theta[53] * t909)))))) + (t11 * t1010 - t12 * t1011);
+    const double t1028 = -0.088 * (t1020 + t1021) + (theta[59] * (0.5 * (t952 + t957)) + (theta[58] * (t891 + 0.5 * (t965 + t77 * t160 + t975)) + (theta[57] * (0.5 * (t950 + t959 + (t950 + t956))) + (theta[56] * (t905 + 0.5 * t974) + (theta[55] * (t902 + 0.5 * (t971 + t973)) + (theta[54] * (0.5 * t972) + (theta[51] * t889 + theta[53] * t896)))))) + (-t1012 - t1013 - t1014 - t1015 - t1016 - t1017 - t1018 - t1019));
+    const double t1029 = theta[42] * (t35 + t932) + (theta[40] * t886 - theta[41] * t930) - theta[43] * t891 + (t9 * t1025 - t10 * t1026);
+    const double t1030 = theta[42] * t934 + (theta[40] * t889 + theta[41] * (t72 + t933)) - theta[43] * t890 + (-theta[50] * t893 - theta[51] * (t917 + t958) - theta[52] * (t902 - t960) - theta[53] * (t959 + t962) + (-t1020 - t1021));
+    const double t1031 = theta[43] * (t938 + t936) + (theta[42] * (t890 + t937) + (t40 * theta[40] + theta[41] * (t891 - t935))) + (t10 * t1025 + t9 * t1026);
+    const double t1032 = theta[49] * t946 + (theta[48] * (0.5 * (t943 + t943)) + (theta[47] * (t72 + 0.5 * (t942 + t932 + t945)) + (theta[46] * (-0.5 * t937) + (theta[45] * (0.5 * (t935 - t8 * t74) + t892) + (theta[44] * (t890 + t946) + (t40 * theta[42] + theta[43] * t893)))))) + (t9 * t1027 - t10 * t1028);
+    const double t1033 = theta[49] * t947 + (theta[48] * (t72 + 0.5 * (t941 - t7 * t75 + t945)) + (theta[47] * (0.5 * (t934 + t936)) + (theta[46] * (t947 + t892) + (theta[45] * (t890 + 0.5 * (t940 + t940)) + (theta[44] * (-0.5 * t935) + (0.384 * t39 * theta[41] + theta[43] * t886)))))) + (-0.088 * t1022 + (-t976 - t977 - t978 - t979 - t980 - t981 - t982 - t983 + (-t1023 - t1024)));
+    const double t1034 = theta[49] * (t72 + 0.5 * t945) + (theta[47] * t890 + (theta[46] * (0.5 * (t932 + t942)) + (theta[45] * (0.5 * (t944 - t930 + (t938 + t944))) + (theta[44] * (0.5 * (t931 - t933)) + (theta[41] * t889 + theta[42] * (-t884 - t885))))) - theta[48] * t891) + (t10 * t1027 + t9 * t1028);
+    const double t1035 = t7 * t1029 - t8 * t1030;
+    const double t1036 = t8 * t1029;
+    const double t1037 = t7 * t1030;
+    const double t1038 = -t1036 - t1037;
+    const double t1039 = t8 * t1032;
+    const double t1040 = t7 * t1033;
+    const double t1041 = t43 * theta[31] + theta[33] * t924 + t1035;
+    const double t1042 = t43 * theta[32] + theta[33] * t925 + t1031;
+    const double t1043 = 0.384 * t1038 + (theta[39] * (0.5 * t38) + (theta[38] * (0.5 * (t43 + t43)) + (theta[36] * t926 + (theta[34] * (t38 + t926) + theta[35] * (t72 + 0.5 * t924)))) + (t7 * t1032 - t8 * t1033));
+    const double t1044 = 0.0825 * t1038 + (theta[39] * (0.5 * t72) + (theta[37] * (0.5 * (t39 + t39)) + (theta[36] * (t72 + t927) + (theta[34] * t927 + theta[35] * (t38 + 0.5 * t925)))) + t1034);
+    const double t1045 = t5 * t1041 - t6 * t1042;
+    const double t1046 = t1036 + t1037 + (-t35 * theta[31] - t38 * theta[32]);
+    const double t1047 = t5 * t1043 - t6 * t1044;
+    const double t1048 = t6 * t1043;
+    const double t1049 = t5 * t1044;
+    const double t1050 = 0.0825 * t1031 + 0.384 * t1035 + (t1039 + t1040 + (-t928 - t929)) - 0.0825 * (t6 * t1041 + t5 * t1042);
+    const double t1051 = t9 * t49;
+    const double t1052 = t10 * t49;
+    const double t1053 = -t1052;
+    const double t1054 = t9 * t60;
+    const double t1055 = t10 * t60;
+    const double t1056 = 0.088 * t1052 + t10 * t59;
+    const double t1057 = t1055 - 0.088 * t46;
+    const double t1058 = t11 * t1054;
+    const double t1059 = t12 * t1056;
+    const double t1060 = t1058 + t1059;
+    const double t1061 = t12 * t1054;
+    const double t1062 = t11 * t1056;
+    const double t1063 = t1062 - t1061;
+    const double t1064 = t11 * t1051;
+    const double t1065 = t12 * t46;
+    const double t1066 = t1064 + t1065;
+    const double t1067 = t12 * t1051;
+    const double t1068 = t11 * t46;
+    const double t1069 = t1068 - t1067;
+    const double t1070 = t46 + t75;
+    const double t1071 = t49 + t51;
+    const double t1072 = 0.5 * t51;
+    const double t1073 = 0.5 * t46;
+    const double t1074 = t9 * t61;
+    const double t1075 = t9 * t54;
+    const double t1076 = t10 * t61;
+    const double t1077 = t10 * t54;
+    const double t1078 = t10 * t58;
+    const double t1079 = t10 * t77;
+    const double t1080 = t9 * t76;
+    const double t1081 = t9 * t57;
+    const double t1082 = -t1081;
+    const double t1083 = t9 * t58;
+    const double t1084 = t10 * t57;
+    const double t1085 = -t1075;
+    const double t1086 = t1075 + t1084;
+    const double t1087 = t1084 + t1085;
+    const double t1088 = 0.5 * t1083;
+    const double t1089 = -0.5 * t1078;
+    const double t1090 = theta[54] * (0.5 * (t1076 + t1085));
+    const double t1091 = theta[55] * (0.5 * (t1074 + t1077 + (t1077 + t1082)));
+    const double t1092 = theta[56] * (0.5 * t1086);
+    const double t1093 = theta[57] * t1051;
+    const double t1094 = theta[58] * t1052;
+    const double t1095 = theta[59] * (t46 + 0.5 * t1087);
+    const double t1096 = -t80 * t170;
+    const double t1097 = t64 * t170;
+    const double t1098 = -t1097;
+    const double t1099 = t9 * t68;
+    const double t1100 = t9 * t79;
+    const double t1101 = -t9 * t78;
+    const double t1102 = t9 * t67;
+    const double t1103 = -t1102;
+    const double t1104 = t80 * t169;
+    const double t1105 = t64 * t169;
+    const double t1106 = -t1105;
+    const double t1107 = t68 * t169;
+    const double t1108 = t79 * t169;
+    const double t1109 = t78 * t170;
+    const double t1110 = t67 * t170;
+    const double t1111 = t68 * t170;
+    const double t1112 = -t1111;
+    const double t1113 = t9 * t64;
+    const double t1114 = -t1113;
+    const double t1115 = t67 * t169;
+    const double t1116 = -t1110;
+    const double t1117 = -t1099;
+    const double t1118 = -t1107;
+    const double t1119 = t1115 + t1098;
+    const double t1120 = t1107 + t1114;
+    const double t1121 = t1102 + t1112;
+    const double t1122 = t1118 + t1114;
+    const double t1123 = t1097 + t1115;
+    const double t1124 = theta[63] * (t1069 + t1100) + (theta[62] * (t1053 + t1098) + (theta[60] * t1060 + theta[61] * (t1099 + t1096)));
+    const double t1125 = theta[63] * (-t1064 - t1065 + t1103) + (theta[62] * (t1101 + t1106) + (theta[60] * t1063 + theta[61] * (t1052 - t1104)));
+    const double t1126 = theta[69] * (0.5 * (t1103 + t1112)) + (theta[68] * (0.5 * (t1116 + t1101 + (t1099 + t1116))) + (theta[67] * (t1052 + 0.5 * (t1119 + t1123)) + (theta[66] * (0.5 * (t1102 - t1109)) + (theta[65] * (t1069 + 0.5 * (t1113 + t78 * t169 + t1122)) + (theta[64] * (t1066 + 0.5 * t1121) + (theta[62] * t1057 + theta[63] * (t1061 - t1062)))))));
+    const double t1127 = theta[69] * (0.5 * (-t1100 + t1118)) + (theta[68] * (t1052 + 0.5 * (-t79 * t170 - t1115 + t1123)) + (theta[67] * (0.5 * (t1108 + t1117 + (t1117 + t1106))) + (theta[66] * (t1069 + 0.5 * t1122) + (theta[65] * (t1066 + 0.5 * (t1112 + t1103 + t1121)) + (theta[64] * (0.5 * t1120) + (theta[61] * (0.088 * t46 - t1055) + theta[63] * t1060))))));
+    const double t1128 = theta[61] * t1063;
+    const double t1129 = theta[62] * (-t1058 - t1059);
+    const double t1130 = theta[64] * (0.5 * (t1097 + t1104));
+    const double t1131 = theta[65] * (0.5 * (t1105 + t1096 + (t1105 + t1110)));
+    const double t1132 = theta[66] * (0.5 * t1119);
+    const double t1133 = theta[67] * (t1066 + 0.5 * (t1111 - t9 * t80 + t1121));
+    const double t1134 = theta[68] * (t1069 + 0.5 * (t1120 + t1122));
+    const double t1135 = theta[69] * (t1052 + 0.5 * t1123);
+    const double t1136 = t12 * t1124;
+    const double t1137 = t11 * t1125;
+    const double t1138 = -theta[60] * t1057 - theta[61] * (t1067 - t1068 + t1107) - theta[62] * (t1066 + t1109) - theta[63] * (t1108 + t1110);
+    const double t1139 = t12 * t1126;
+    const double t1140 = t11 * t1127;
+    const double t1141 = theta[51] * t1074 + theta[52] * (t75 + t1075) - theta[53] * t1052 + (t11 * t1124 - t12 * t1125);
+    const double t1142 = theta[51] * (t46 - t1076) - theta[52] * t1077 - theta[53] * t1051 + t1138;
+    const double t1143 = theta[59] * t1088 + (theta[58] * (0.5 * (t1081 + t1081)) + (theta[57] * (t46 + 0.5 * (t1086 + t1087)) + (theta[56] * (0.5 * t1080) + (theta[54] * (t1051 + t1088) + theta[55] * (0.5 * (t10 * t76 - t1078) + t1053))))) + (t11 * t1126 - t12 * t1127);
+    const double t1144 = -0.088 * (t1136 + t1137) + (theta[59] * t1089 + (theta[58] * (t46 + 0.5 * (t9 * t77 - t1084 + t1087)) + (theta[57] * (0.5 * (t1079 - t1077)) + (theta[56] * (t1089 + t1053) + (theta[54] * (0.5 * t1078) + theta[55] * (t1051 + 0.5 * (t1083 + t1083)))))) + (-t1128 - t1129 - t1130 - t1131 - t1132 - t1133 - t1134 - t1135));
+    const double t1145 = t74 * theta[41] + theta[43] * t1070 + (t9 * t1141 - t10 * t1142);
+    const double t1146 = t74 * theta[42] + theta[43] * t1071 + (-theta[51] * (t1052 + t1078) - theta[52] * (t1051 - t1080) - theta[53] * (t1079 + t1082) + (-t1136 - t1137));
+    const double t1147 = t46 * theta[41] + t49 * theta[42] + (t10 * t1141 + t9 * t1142);
+    const double t1148 = theta[49] * (0.5 * t49) + (theta[48] * (0.5 * (t74 + t74)) + (theta[46] * t1072 + (theta[44] * (t49 + t1072) + theta[45] * (t75 + 0.5 * t1070)))) + (t9 * t1143 - t10 * t1144);
+    const double t1149 = theta[49] * (0.5 * t75) + (theta[47] * (0.5 * (t50 + t50)) + (theta[46] * (t75 + t1073) + (theta[44] * t1073 + theta[45] * (t49 + 0.5 * t1071)))) + (-0.088 * t1138 + (t1094 + (-t1090 - t1091 - t1092 - t1093) - t1095 + (-t1139 - t1140)));
+    const double t1150 = theta[47] * (t49 + 0.5 * (t51 + t51)) + theta[48] * (t75 + 0.5 * (t46 + t46)) + (t10 * t1143 + t9 * t1144);
+    const double t1151 = t7 * t1145 - t8 * t1146;
+    const double t1152 = t8 * t1145;
+    const double t1153 = t7 * t1146;
+    const double t1154 = t1152 + t1153;
+    const double t1155 = -t1152 - t1153;
+    const double t1156 = t8 * t1148;
+    const double t1157 = t7 * t1149;
+    const double t1158 = t7 * t1148 - t8 * t1149 + 0.384 * t1155;
+    const double t1159 = t1150 + 0.0825 * t1155;
+    const double t1160 = t5 * t1151 - t6 * t1147;
+    const double t1161 = t5 * t1158 - t6 * t1159;
+    const double t1162 = t6 * t1158;
+    const double t1163 = t5 * t1159;
+    const double t1164 = t1156 + t1157 + (0.0825 * t1147 + 0.384 * t1151) - 0.0825 * (t6 * t1151 + t5 * t1147);
+    const double t1165 = -0.088 * t77;
+    const double t1166 = -0.088 * t58;
+    const double t1167 = t11 * t1166;
+    const double t1168 = t12 * t1165;
+    const double t1169 = t1167 + t1168;
+    const double t1170 = t12 * t1166;
+    const double t1171 = t11 * t1165;
+    const double t1172 = t1171 - t1170;
+    const double t1173 = t11 * t57;
+    const double t1174 = t12 * t57;
+    const double t1175 = -t1174;
+    const double t1176 = t54 + t77;
+    const double t1177 = t57 + t61;
+    const double t1178 = 0.5 * t61;
+    const double t1179 = 0.5 * t54;
+    const double t1180 = theta[57] * (t57 + 0.5 * (t61 + t61));
+    const double t1181 = theta[58] * (t77 + 0.5 * (t54 + t54));
+    const double t1182 = t11 * t80;
+    const double t1183 = t11 * t64;
+    const double t1184 = t12 * t80;
+    const double t1185 = t12 * t64;
+    const double t1186 = t12 * t68;
+    const double t1187 = t12 * t79;
+    const double t1188 = t11 * t78;
+    const double t1189 = t11 * t67;
+    const double t1190 = -t1189;
+    const double t1191 = t11 * t68;
+    const double t1192 = t12 * t67;
+    const double t1193 = -t1183;
+    const double t1194 = t1183 + t1192;
+    const double t1195 = t1192 + t1193;
+    const double t1196 = 0.5 * t1191;
+    const double t1197 = -0.5 * t1186;
+    const double t1198 = theta[62] * (t77 + t1183) + (theta[60] * t1169 + theta[61] * t1182) - theta[63] * t1174;
+    const double t1199 = theta[60] * t1172 + theta[61] * (t54 - t1184) - theta[62] * t1185 - theta[63] * t1173;
+    const double t1200 = theta[69] * t1196 + (theta[68] * (0.5 * (t1189 + t1189)) + (theta[67] * (t54 + 0.5 * (t1194 + t1195)) + (theta[66] * (0.5 * t1188) + (theta[65] * (0.5 * (t12 * t78 - t1186) + t1175) + (theta[63] * (t1170 - t1171) + theta[64] * (t1173 + t1196))))));
+    const double t1201 = theta[69] * t1197 + (theta[68] * (t54 + 0.5 * (t11 * t79 - t1192 + t1195)) + (theta[67] * (0.5 * (t1187 - t1185)) + (theta[66] * (t1197 + t1175) + (theta[65] * (t1173 + 0.5 * (t1191 + t1191)) + (theta[63] * t1169 + theta[64] * (0.5 * t1186))))));
+    const double t1202 = theta[61] * t1172;
+    const double t1203 = theta[62] * (-t1167 - t1168);
+    const double t1204 = theta[64] * (0.5 * (t1184 + t1193));
+    const double t1205 = theta[65] * (0.5 * (t1182 + t1185 + (t1185 + t1190)));
+    const double t1206 = theta[66] * (0.5 * t1194);
+    const double t1207 = theta[67] * t1173;
+    const double t1208 = theta[68] * t1174;
+    const double t1209 = theta[69] * (t54 + 0.5 * t1195);
+    const double t1210 = t12 * t1198;
+    const double t1211 = t11 * t1199;
+    const double t1212 = -theta[61] * (t1174 + t1186) - theta[62] * (t1173 - t1188) - theta[63] * (t1187 + t1190);
+    const double t1213 = t12 * t1200;
+    const double t1214 = t11 * t1201;
+    const double t1215 = t76 * theta[51] + theta[53] * t1176 + (t11 * t1198 - t12 * t1199);
+    const double t1216 = t76 * theta[52] + theta[53] * t1177 + t1212;
+    const double t1217 = theta[59] * (0.5 * t57) + (theta[58] * (0.5 * (t76 + t76)) + (theta[56] * t1178 + (theta[54] * (t57 + t1178) + theta[55] * (t77 + 0.5 * t1176)))) + (t11 * t1200 - t12 * t1201);
+    const double t1218 = -0.088 * (t1210 + t1211) + (theta[59] * (0.5 * t77) + (theta[57] * (0.5 * (t58 + t58)) + (theta[56] * (t77 + t1179) + (theta[54] * t1179 + theta[55] * (t57 + 0.5 * t1177)))) + (t1208 + (-t1202 - t1203 - t1204 - t1205 - t1206 - t1207) - t1209));
+    const double t1219 = t9 * t1215 - t10 * t1216;
+    const double t1220 = t10 * t1215 + t9 * t1216;
+    const double t1221 = -t54 * theta[51] - t57 * theta[52] + (-t1210 - t1211);
+    const double t1222 = t9 * t1217 - t10 * t1218;
+    const double t1223 = t10 * t1217 + t9 * t1218;
+    const double t1224 = -0.088 * t1212 + (-t1180 - t1181 + (-t1213 - t1214));
+    const double t1225 = t7 * t1219 - t8 * t1221;
+    const double t1226 = t8 * t1219;
+    const double t1227 = t7 * t1221;
+    const double t1228 = t1226 + t1227;
+    const double t1229 = -t1226 - t1227;
+    const double t1230 = t8 * t1222;
+    const double t1231 = t7 * t1224;
+    const double t1232 = t7 * t1222 - t8 * t1224 + 0.384 * t1229;
+    const double t1233 = t1223 + 0.0825 * t1229;
+    const double t1234 = t5 * t1225 - t6 * t1220;
+    const double t1235 = t5 * t1232 - t6 * t1233;
+    const double t1236 = t6 * t1232;
+    const double t1237 = t5 * t1233;
+    const double t1238 = t1230 + t1231 + (0.0825 * t1220 + 0.384 * t1225) - 0.0825 * (t6 * t1225 + t5 * t1220);
+    const double t1239 = t64 + t79;
+    const double t1240 = t67 + t80;
+    const double t1241 = 0.5 * t80;
+    const double t1242 = 0.5 * t64;
+    const double t1243 = t78 * theta[61] + theta[63] * t1239;
+    const double t1244 = t78 * theta[62] + theta[63] * t1240;
+    const double t1245 = theta[69] * (0.5 * t67) + (theta[68] * (0.5 * (t78 + t78)) + (theta[66] * t1241 + (theta[64] * (t67 + t1241) + theta[65] * (t79 + 0.5 * t1239))));
+    const double t1246 = theta[69] * (0.5 * t79) + (theta[67] * (0.5 * (t68 + t68)) + (theta[66] * (t79 + t1242) + (theta[64] * t1242 + theta[65] * (t67 + 0.5 * t1240))));
+    const double t1247 = theta[67] * (t67 + 0.5 * (t80 + t80));
+    const double t1248 = theta[68] * (t79 + 0.5 * (t64 + t64));
+    const double t1249 = t11 * t1243 - t12 * t1244;
+    const double t1250 = t12 * t1243;
+    const double t1251 = t11 * t1244;
+    const double t1252 = -t64 * theta[61] - t67 * theta[62];
+    const double t1253 = t11 * t1245 - t12 * t1246;
+    const double t1254 = t12 * t1245;
+    const double t1255 = t11 * t1246;
+    const double t1256 = -t1247 - t1248 - 0.088 * (t1250 + t1251);
+    const double t1257 = t9 * t1249 - t10 * t1252;
+    const double t1258 = t10 * t1249 + t9 * t1252;
+    const double t1259 = -t1250 - t1251;
+    const double t1260 = t9 * t1253 - t10 * t1256;
+    const double t1261 = t10 * t1253 + t9 * t1256;
+    const double t1262 = -t1254 - t1255 - 0.088 * t1252;
+    const double t1263 = t7 * t1257 - t8 * t1259;
+    const double t1264 = t8 * t1257;
+    const double t1265 = t7 * t1259;
+    const double t1266 = t1264 + t1265;
+    const double t1267 = -t1264 - t1265;
+    const double t1268 = t8 * t1260;
+    const double t1269 = t7 * t1262;
+    const double t1270 = t7 * t1260 - t8 * t1262 + 0.384 * t1267;
+    const double t1271 = t1261 + 0.0825 * t1267;
+    const double t1272 = t5 * t1263 - t6 * t1258;
+    const double t1273 = t5 * t1270 - t6 * t1271;
+    const double t1274 = t6 * t1270;
+    const double t1275 = t5 * t1271;
+    const double t1276 = t1268 + t1269 + (0.0825 * t1258 + 0.384 * t1263) - 0.0825 * (t6 * t1263 + t5 * t1258);
+    const double t1277 = t3 * t13;
+    const double t1278 = t4 * t13;
+    const double t1279 = t5 * t1277;
+    const double t1280 = t6 * t22;
+    const double t1281 = t1279 + t1280;
+    const double t1282 = t6 * t1277;
+    const double t1283 = t5 * t22;
+    const double t1284 = t1283 - t1282;
+    const double t1285 = t7 * t1281;
+    const double t1286 = t8 * t1278;
+    const double t1287 = t1285 - t1286;
+    const double t1288 = t8 * t1281;
+    const double t1289 = t7 * t1278;
+    const double t1290 = -t1288 - t1289;
+    const double t1291 = t1288 + t1289;
+    const double t1292 = t9 * t1287;
+    const double t1293 = t10 * t1284;
+    const double t1294 = t1292 + t1293;
+    const double t1295 = t10 * t1287;
+    const double t1296 = t9 * t1284;
+    const double t1297 = t1296 - t1295;
+    const double t1298 = t1295 - t1296;
+    const double t1299 = t11 * t1294;
+    const double t1300 = t12 * t1291;
+    const double t1301 = t1299 + t1300;
+    const double t1302 = t12 * t1294;
+    const double t1303 = t11 * t1291;
+    const double t1304 = t1303 - t1302;
+    const double t1305 = theta[21] * t1278;
+    const double t1306 = theta[22] * t1277;
+    const double t1307 = t1282 - t1283;
+    const double t1308 = theta[31] * t1284;
+    const double t1309 = theta[32] * (-t1279 - t1280);
+    const double t1310 = theta[51] * t1297;
+    const double t1311 = theta[52] * (-t1292 - t1293);
+    const double t1312 = theta[60] * t1301;
+    const double t1313 = theta[60] * t1304;
+    const double t1314 = theta[60] * t1298;
+    const double t1315 = theta[62] * t1298 + theta[63] * (t1302 - t1303);
+    const double t1316 = theta[61] * t1297 + theta[63] * t1301;
+    const double t1317 = theta[61] * t1304;
+    const double t1318 = theta[62] * (-t1299 - t1300);
+    const double t1319 = t12 * t1312;
+    const double t1320 = t11 * t1313;
+    const double t1321 = t12 * t1315;
+    const double t1322 = t11 * t1316;
+    const double t1323 = theta[50] * t1294 + (t11 * t1312 - t12 * t1313);
+    const double t1324 = theta[50] * t1297 - t1314;
+    const double t1325 = theta[52] * t1291 + theta[53] * t1298 + (t11 * t1315 - t12 * t1316);
+    const double t1326 = -0.088 * (t1319 + t1320) + (theta[51] * t1290 + theta[53] * t1294 + (-t1317 - t1318));
+    const double t1327 = theta[40] * t1287 + (t9 * t1323 - t10 * t1324);
+    const double t1328 = theta[40] * t1290 + (-t1319 - t1320 - theta[50] * t1291);
+    const double t1329 = theta[40] * t1284 + (t10 * t1323 + t9 * t1324);
+    const double t1330 = theta[42] * t1284 + theta[43] * t1291 + (t9 * t1325 - t10 * t1326);
+    const double t1331 = theta[41] * t1307 + theta[43] * t1287 + (0.088 * t1314 + (-t1310 - t1311 + (-t1321 - t1322)));
+    const double t1332 = theta[41] * t1290 + theta[42] * (t1286 - t1285) + (t10 * t1325 + t9 * t1326);
+    const double t1333 = t7 * t1327 - t8 * t1328;
+    const double t1334 = t8 * t1327;
+    const double t1335 = t7 * t1328;
+    const double t1336 = -t1334 - t1335;
+    const double t1337 = t8 * t1330;
+    const double t1338 = t7 * t1331;
+    const double t1339 = theta[30] * t1281 + t1333;
+    const double t1340 = theta[30] * t1284 + t1329;
+    const double t1341 = 0.384 * t1336 + (theta[32] * t1278 + theta[33] * t1307 + (t7 * t1330 - t8 * t1331));
+    const double t1342 = 0.0825 * t1336 + (theta[33] * t1281 - theta[31] * t1278 + t1332);
+    const double t1343 = t1334 + t1335 - theta[30] * t1278;
+    const double t1344 = t6 * t1341;
+    const double t1345 = t5 * t1342;
+    const double t1346 = theta[20] * t1277 + (t5 * t1339 - t6 * t1340);
+    const double t1347 = t1343 - theta[20] * t1278;
+    const double t1348 = t22 * theta[22] + theta[23] * t1278 + (t5 * t1341 - t6 * t1342);
+    const double t1349 = -0.0825 * (t6 * t1339 + t5 * t1340) + (t14 * theta[21] + theta[23] * t1277 + (0.0825 * t1329 + 0.384 * t1333 + (t1337 + t1338 + (-t1308 - t1309))));
+    const double b0 = -t2 * (-0.316 * (t4 * t411 + t3 * t412) + (theta[19] * t234 + (theta[18] * (0.5 * (t221 + t221)) + (theta[17] * (0.5 * (t232 + t233)) + (theta[16] * (0.5 * t227) + (theta[14] * t234 + theta[15] * (0.5 * (t226 + t226)))))) + (t3 * t413 - t4 * t414))) - t1 * (theta[19] * t235 + (theta[18] * (0.5 * (t230 + t229 + t233)) + (theta[17] * (0.5 * (t225 + t225)) + (theta[16] * t235 + (theta[14] * (-0.5 * t226) + theta[15] * (0.5 * (t228 + t228)))))) + (-0.0825 * t408 + (-t260 - t261 - t262 - t263 - t264 - t265 - t266 - t267 + (-t409 - t410))));
+    const double b1 = -t2 * (-0.316 * (t4 * t664 + t3 * t665) + (theta[19] * (-0.5 * t17) + (theta[18] * (0.5 * (t69 + t69)) + (theta[16] * t489 + (theta[14] * (t489 + t18) + t15 * theta[15]))) + (t3 * t666 - t4 * t667))) - t1 * (theta[19] * (0.5 * t15) + (theta[17] * (0.5 * (dq2 + dq2)) + (theta[16] * (t15 + t490) + (theta[14] * t490 - t17 * theta[15]))) + (-0.0825 * t661 + (t509 + (t505 - t504 - t506 - t507 - t508) - t510 - t511 + (-t662 - t663))));
+    const double b2 = -t2 * (t3 * t880 - t4 * t881 - 0.316 * (t4 * t878 + t3 * t879)) - t1 * (-0.0825 * t875 + (-t731 - t732 + (-t876 - t877)));
+    const double b3 = -t2 * (t3 * t1047 - t4 * t1050 - 0.316 * (t4 * t1045 + t3 * t1046)) - t1 * (-t1048 - t1049 - 0.0825 * t1046);
+    const double b4 = -t2 * (t3 * t1161 - t4 * t1164 - 0.316 * (t4 * t1160 + t3 * t1154)) - t1 * (-t1162 - t1163 - 0.0825 * t1154);
+    const double b5 = -t2 * (t3 * t1235 - t4 * t1238 - 0.316 * (t4 * t1234 + t3 * t1228)) - t1 * (-t1236 - t1237 - 0.0825 * t1228);
+    const double b6 = -t2 * (t3 * t1273 - t4 * t1276 - 0.316 * (t4 * t1272 + t3 * t1266)) - t1 * (-t1274 - t1275 - 0.0825 * t1266);
+    const double b7 = -t2 * (-0.316 * (t4 * t1346 + t3 * t1347) + (t22 * theta[13] + (t3 * t1348 - t4 * t1349))) - t1 * (t13 * theta[13] + (-0.0825 * t1343 + (t1305 + t1306 + (-t1344 - t1345))));
+    const double b8 = 0.316 * (t3 * t411 - t4 * t412) + (theta[19] * (0.5 * t233) + (theta[16] * (0.5 * t232) + (theta[14] * (0.5 * (t229 + t230)) + theta[15] * (0.5 * (t231 + t231)))) + (t4 * t413 + t3 * t414));
+    const double b9 = 0.316 * (t3 * t664 - t4 * t665) + (theta[17] * (0.5 * (t17 + t17) + t18) + theta[18] * (t15 + 0.5 * (t16 + t16)) + (t4 * t666 + t3 * t667));
+    const double b10 = t4 * t880 + t3 * t881 + 0.316 * (t3 * t878 - t4 * t879);
+    const double b11 = t4 * t1047 + t3 * t1050 + 0.316 * (t3 * t1045 - t4 * t1046);
+    const double b12 = t4 * t1161 + t3 * t1164 + 0.316 * (t3 * t1160 - t4 * t1154);
+    const double b13 = t4 * t1235 + t3 * t1238 + 0.316 * (t3 * t1234 - t4 * t1228);
+    const double b14 = t4 * t1273 + t3 * t1276 + 0.316 * (t3 * t1272 - t4 * t1266);
+    const double b15 = 0.316 * (t3 * t1346 - t4 * t1347) + (t14 * theta[11] + 9.81 * t2 * theta[12] + (t4 * t1348 + t3 * t1349));
+    const double b16 = 0.0825 * t408 + (t267 + (t266 + (t265 + (t264 + (t263 + (t262 + (t260 + t261)))))) + (t409 + t410));
+    const double b17 = 0.0825 * t661 + (t511 + (t510 + (t508 + (t507 + (t506 + (t504 - t505))) - t509)) + (t662 + t663));
+    const double b18 = 0.0825 * t875 + (t731 + t732 + (t876 + t877));
+    const double b19 = t1048 + t1049 + 0.0825 * t1046;
+    const double b20 = t1162 + t1163 + 0.0825 * t1154;
+    const double b21 = t1236 + t1237 + 0.0825 * t1228;
+    const double b22 = t1274 + t1275 + 0.0825 * t1266;
+    const double b23 = 0.0825 * t1343 + (-t1305 - t1306 + (t1344 + t1345));
+    const double b24 = -0.0825 * t394 - 0.384 * t398 + (t299 + (t298 + (t297 + (t296 + (t295 + (t294 + (t292 + t293)))))) + (-t402 - t403));
+    const double b25 = -0.0825 * t647 - 0.384 * t651 + (t549 + (t548 + (t547 + (t546 + (t545 + (t544 + (t542 + t543)))))) + (-t655 - t656));
+    const double b26 = -0.0825 * t861 - 0.384 * t865 + (t757 + (t755 + (t754 + (t753 + (t752 + (t750 + t751)))) - t756) + (-t869 - t870));
+    const double b27 = -0.0825 * t1031 - 0.384 * t1035 + (t928 + t929 + (-t1039 - t1040));
+    const double b28 = -t1156 - t1157 + (-0.0825 * t1147 - 0.384 * t1151);
+    const double b29 = -t1230 - t1231 + (-0.0825 * t1220 - 0.384 * t1225);
+    const double b30 = -t1268 - t1269 + (-0.0825 * t1258 - 0.384 * t1263);
+    const double b31 = -0.0825 * t1329 - 0.384 * t1333 + (t1308 + t1309 + (-t1337 - t1338));
+    const double b32 = t397;
+    const double b33 = t650;
+    const double b34 = t864;
+    const double b35 = t1034;
+    const double b36 = t1150;
+    const double b37 = t1223;
+    const double b38 = t1261;
+    const double b39 = t1332;
+    const double b40 = 0.088 * t385 + (t349 + (t348 + (t347 + (t346 + (t345 + (t344 + (t342 + t343)))))) + (t386 + t387));
+    const double b41 = 0.088 * t638 + (t602 + (t601 + (t600 + (t599 + (t598 + (t597 + (t595 + t596)))))) + (t639 + t640));
+    const double b42 = 0.088 * t852 + (t816 + (t815 + (t814 + (t813 + (t812 + (t811 + (t809 + t810)))))) + (t853 + t854));
+    const double b43 = 0.088 * t1022 + (t983 + (t982 + (t981 + (t980 + (t979 + (t978 + (t976 + t977)))))) + (t1023 + t1024));
+    const double b44 = 0.088 * t1138 + (t1095 + (t1093 + (t1092 + (t1090 + t1091)) - t1094) + (t1139 + t1140));
+    const double b45 = 0.088 * t1212 + (t1180 + t1181 + (t1213 + t1214));
+    const double b46 = t1254 + t1255 + 0.088 * t1252;
+    const double b47 = -0.088 * t1314 + (t1310 + t1311 + (t1321 + t1322));
+    const double b48 = t382 + (t381 + (t380 + (t379 + (t378 + (t377 + (t375 + t376))))));
+    const double b49 = t635 + (t634 + (t633 + (t632 + (t631 + (t630 + (t628 + t629))))));
+    const double b50 = t849 + (t848 + (t847 + (t846 + (t845 + (t844 + (t842 + t843))))));
+    const double b51 = t1019 + (t1018 + (t1017 + (t1016 + (t1015 + (t1014 + (t1012 + t1013))))));
+    const double b52 = t1135 + (t1134 + (t1133 + (t1132 + (t1131 + (t1130 + (t1128 + t1129))))));
+    const double b53 = t1209 + (t1207 + (t1206 + (t1205 + (t1204 + (t1202 + t1203)))) - t1208);
+    const double b54 = t1247 + t1248;
+    const double b55 = t1317 + t1318;
+    out[0] = b0 * dq[0] + b1 * dq[1] + b2 * dq[2] + b3 * dq[3] + b4 * dq[4] + b5 * dq[5] + b6 * dq[6] + b7;
+    out[1] = b8 * dq[0] + b9 * dq[1] + b10 * dq[2] + b11 * dq[3] + b12 * dq[4] + b13 * dq[5] + b14 * dq[6] + b15;
+    out[2] = b16 * dq[0] + b17 * dq[1] + b18 * dq[2] + b19 * dq[3] + b20 * dq[4] + b21 * dq[5] + b22 * dq[6] + b23;
+    out[3] = b24 * dq[0] + b25 * dq[1] + b26 * dq[2] + b27 * dq[3] + b28 * dq[4] + b29 * dq[5] + b30 * dq[6] + b31;
+    out[4] = b32 * dq[0] + b33 * dq[1] + b34 * dq[2] + b35 * dq[3] + b36 * dq[4] + b37 * dq[5] + b38 * dq[6] + b39;
+    out[5] = b40 * dq[0] + b41 * dq[1] + b42 * dq[2] + b43 * dq[3] + b44 * dq[4] + b45 * dq[5] + b46 * dq[6] + b47;
+    out[6] = b48 * dq[0] + b49 * dq[1] + b50 * dq[2] + b51 * dq[3] + b52 * dq[4] + b53 * dq[5] + b54 * dq[6] + b55;
+}
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+static inline void panda95_gravity(const double q[7], const double *theta, double g[7])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double q7 = q[6];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = cos(q7);
+    const double t12 = sin(q7);
+    const double t13 = -9.81 * t2;
+    const double t14 = -9.81 * t1;
+    const double t15 = 9.81 * t1;
+    const double t16 = t3 * t13;
+    const double t17 = t4 * t13;
+    const double t18 = t5 * t16;
+    const double t19 = t6 * t15;
+    const double t20 = t18 + t19;
+    const double t21 = t6 * t16;
+    const double t22 = t5 * t15;
+    const double t23 = t22 - t21;
+    const double t24 = t7 * t20;
+    const double t25 = t8 * t17;
+    const double t26 = t24 - t25;
+    const double t27 = t8 * t20;
+    const double t28 = t7 * t17;
+    const double t29 = -t27 - t28;
+    const double t30 = t27 + t28;
+    const double t31 = t9 * t26;
+    const double t32 = t10 * t23;
+    const double t33 = t31 + t32;
+    const double t34 = t10 * t26;
+    const double t35 = t9 * t23;
+    const double t36 = t35 - t34;
+    const double t37 = t34 - t35;
+    const double t38 = t11 * t33;
+    const double t39 = t12 * t30;
+    const double t40 = t38 + t39;
+    const double t41 = t12 * t33;
+    const double t42 = t11 * t30;
+    const double t43 = t42 - t41;
+    const double t44 = theta[21] * t17;
+    const double t45 = theta[22] * t16;
+    const double t46 = t21 - t22;
+    const double t47 = theta[31] * t23;
+    const double t48 = theta[32] * (-t18 - t19);
+    const double t49 = theta[51] * t36;
+    const double t50 = theta[52] * (-t31 - t32);
+    const double t51 = theta[60] * t40;
+    const double t52 = theta[60] * t43;
+    const double t53 = theta[60] * t37;
+    const double t54 = theta[62] * t37 + theta[63] * (t41 - t42);
+    const double t55 = theta[61] * t36 + theta[63] * t40;
+    const double t56 = theta[61] * t43;
+    const double t57 = theta[62] * (-t38 - t39);
+    const double t58 = t12 * t51;
+    const double t59 = t11 * t52;
+    const double t60 = t12 * t54;
+    const double t61 = t11 * t55;
+    const double t62 = theta[50] * t33 + (t11 * t51 - t12 * t52);
+    const double t63 = theta[50] * t36 - t53;
+    const double t64 = theta[52] * t30 + theta[53] * t37 + (t11 * t54 - t12 * t55);
+    const double t65 = -0.088 * (t58 + t59) + (theta[51] * t29 + theta[53] * t33 + (-t56 - t57));
+    const double t66 = theta[40] * t26 + (t9 * t62 - t10 * t63);
+    const double t67 = theta[40] * t29 + (-t58 - t59 - theta[50] * t30);
+    const double t68 = theta[40] * t23 + (t10 * t62 + t9 * t63);
+    const double t69 = theta[42] * t23 + theta[43] * t30 + (t9 * t64 - t10 * t65);
+    const double t70 = theta[41] * t46 + theta[43] * t26 + (0.088 * t53 + (-t49 - t50 + (-t60 - t61)));
+    const double t71 = theta[41] * t29 + theta[42] * (t25 - t24) + (t10 * t64 + t9 * t65);
+    const double t72 = t7 * t66 - t8 * t67;
+    const double t73 = t8 * t66;
+    const double t74 = t7 * t67;
+    const double t75 = -t73 - t74;
+    const double t76 = t8 * t69;
+    const double t77 = t7 * t70;
+    const double t78 = theta[30] * t20 + t72;
+    const double t79 = theta[30] * t23 + t68;
+    const double t80 = 0.384 * t75 + (theta[32] * t17 + theta[33] * t46 + (t7 * t69 - t8 * t70));
+    const double t81 = 0.0825 * t75 + (theta[33] * t20 - theta[31] * t17 + t71);
+    const double t82 = t73 + t74 - theta[30] * t17;
+    const double t83 = t6 * t80;
+    const double t84 = t5 * t81;
+    const double t85 = theta[20] * t16 + (t5 * t78 - t6 * t79);
+    const double t86 = t82 - theta[20] * t17;
+    const double t87 = t15 * theta[22] + theta[23] * t17 + (t5 * t80 - t6 * t81);
+    const double t88 = -0.0825 * (t6 * t78 + t5 * t79) + (t14 * theta[21] + theta[23] * t16 + (0.0825 * t68 + 0.384 * t72 + (t76 + t77 + (-t47 - t48))));
+    g[0] = -t2 * (-0.316 * (t4 * t85 + t3 * t86) + (t15 * theta[13] + (t3 * t87 - t4 * t88))) - t1 * (t13 * theta[13] + (-0.0825 * t82 + (t44 + t45 + (-t83 - t84))));
+    g[1] = 0.316 * (t3 * t85 - t4 * t86) + (t14 * theta[11] + 9.81 * t2 * theta[12] + (t4 * t87 + t3 * t88));
+    g[2] = 0.0825 * t82 + (-t44 - t45 + (t83 + t84));
+    g[3] = -0.0825 * t68 - 0.384 * t72 + (t47 + t48 + (-t76 - t77));
+    g[4] = t71;
+    g[5] = -0.088 * t53 + (t49 + t50 + (t60 + t61));
+    g[6] = t56 + t57;
+}
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void panda95_friction(const double q[7], const double dq[7], const double *theta, double out[7])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double dq3 = dq[2];
+    const double dq4 = dq[3];
+    const double dq5 = dq[4];
+    const double dq6 = dq[5];
+    const double dq7 = dq[6];
+    const double t1 = lac_sgn(dq1);
+    const double t2 = lac_sgn(dq2);
+    const double t3 = lac_sgn(dq3);
+    const double t4 = lac_sgn(dq4);
+    const double t5 = lac_sgn(dq5);
+    const double t6 = lac_sgn(dq6);
+    const double t7 = lac_sgn(dq7);
+    out[0] = (theta[70] * t1 + dq1 * theta[71]) + (theta[84] * (t1 * exp(-dq1 * dq1 * theta[85])));
+    out[1] = (theta[72] * t2 + dq2 * theta[73]) + (theta[86] * (t2 * exp(-dq2 * dq2 * theta[87])));
+    out[2] = (theta[74] * t3 + dq3 * theta[75]) + (theta[88] * (t3 * exp(-dq3 * dq3 * theta[89])));
+    out[3] = (theta[76] * t4 + dq4 * theta[77]) + (theta[90] * (t4 * exp(-dq4 * dq4 * theta[91])));
+    out[4] = (theta[78] * t5 + dq5 * theta[79]) + (theta[92] * (t5 * exp(-dq5 * dq5 * theta[93])));
+    out[5] = (theta[80] * t6 + dq6 * theta[81]) + (theta[94] * (t6 * exp(-dq6 * dq6 * theta[95])));
+    out[6] = (theta[82] * t7 + dq7 * theta[83]) + (theta[96] * (t7 * exp(-dq7 * dq7 * theta[97])));
+}
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+static inline void panda95_desired(double t, double q[7], double dq[7], double ddq[7])
+{
+    (void)t;
+    const double t1 = cos(t);
+    const double t2 = 1.0 - t1;
+    const double t3 = 0.4 * t2;
+    const double t4 = sin(t);
+    const double t5 = 0.4 * t4;
+    const double t6 = 0.4 * t1;
+    const double t7 = 0.3 * t2;
+    const double t8 = 0.3 * t4;
+    const double t9 = 0.3 * t1;
+    q[0] = t3;
+    q[1] = -0.3 + t7;
+    q[2] = t7;
+    q[3] = t3 - 2.2;
+    q[4] = t7;
+    q[5] = 2.0 - 0.3 * t2;
+    q[6] = t3 + 0.8;
+    dq[0] = t5;
+    dq[1] = t8;
+    dq[2] = t8;
+    dq[3] = t5;
+    dq[4] = t8;
+    dq[5] = -0.3 * t4;
+    dq[6] = t5;
+    ddq[0] = t6;
+    ddq[1] = t9;
+    ddq[2] = t9;
+    ddq[3] = t6;
+    ddq[4] = t9;
+    ddq[5] = -0.3 * t1;
+    ddq[6] = t6;
 }
 
 #ifdef __cplusplus

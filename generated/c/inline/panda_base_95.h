@@ -127,157 +127,344 @@ extern "C" {
 #define PANDA_BASE95_JOINTS 7
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: b_izz_1, b_hx_2, b_hy_2, b_ixx_2, b_ixy_2, b_ixz_2, b_iyz_2, b_izz_2, b_hx_3, b_hy_3, b_ixx_3, b_ixy_3, b_ixz_3, b_iyz_3, b_izz_3, b_hx_4, b_hy_4, b_ixx_4, b_ixy_4, b_ixz_4, b_iyz_4, b_izz_4, b_hx_5, b_hy_5, b_ixx_5, b_ixy_5, b_ixz_5, b_iyz_5, b_izz_5, b_hx_6, b_hy_6, b_ixx_6, b_ixy_6, b_ixz_6, b_iyz_6, b_izz_6, b_hx_7, b_hy_7, b_ixx_7, b_ixy_7, b_ixz_7, b_iyz_7, b_izz_7, fc1, fv1, fc2, fv2, fc3, fv3, fc4, fv4, fc5, fv5, fc6, fv6, fc7, fv7, d1, w1, d2, w2, d3, w3, d4, w4, d5, w5, d6, w6, d7, w7. */
 #define PANDA_BASE95_PARAMS 71
-/* Estimates, in the order of `panda_base95_rates`: b_izz_1_hat, b_hx_2_hat, b_hy_2_hat, b_ixx_2_hat, b_ixy_2_hat, b_ixz_2_hat, b_iyz_2_hat, b_izz_2_hat, b_hx_3_hat, b_hy_3_hat, b_ixx_3_hat, b_ixy_3_hat, b_ixz_3_hat, b_iyz_3_hat, b_izz_3_hat, b_hx_4_hat, b_hy_4_hat, b_ixx_4_hat, b_ixy_4_hat, b_ixz_4_hat, b_iyz_4_hat, b_izz_4_hat, b_hx_5_hat, b_hy_5_hat, b_ixx_5_hat, b_ixy_5_hat, b_ixz_5_hat, b_iyz_5_hat, b_izz_5_hat, b_hx_6_hat, b_hy_6_hat, b_ixx_6_hat, b_ixy_6_hat, b_ixz_6_hat, b_iyz_6_hat, b_izz_6_hat, b_hx_7_hat, b_hy_7_hat, b_ixx_7_hat, b_ixy_7_hat, b_ixz_7_hat, b_iyz_7_hat, b_izz_7_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, fc7_hat, fv7_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat, beta3_1_hat, beta3_2_hat, beta4_1_hat, beta4_2_hat, beta5_1_hat, beta5_2_hat, beta6_1_hat, beta6_2_hat, beta7_1_hat, beta7_2_hat. */
+/* Estimates, in the order of `panda_base95_rates` and `panda_base95_estimates`: b_izz_1_hat, b_hx_2_hat, b_hy_2_hat, b_ixx_2_hat, b_ixy_2_hat, b_ixz_2_hat, b_iyz_2_hat, b_izz_2_hat, b_hx_3_hat, b_hy_3_hat, b_ixx_3_hat, b_ixy_3_hat, b_ixz_3_hat, b_iyz_3_hat, b_izz_3_hat, b_hx_4_hat, b_hy_4_hat, b_ixx_4_hat, b_ixy_4_hat, b_ixz_4_hat, b_iyz_4_hat, b_izz_4_hat, b_hx_5_hat, b_hy_5_hat, b_ixx_5_hat, b_ixy_5_hat, b_ixz_5_hat, b_iyz_5_hat, b_izz_5_hat, b_hx_6_hat, b_hy_6_hat, b_ixx_6_hat, b_ixy_6_hat, b_ixz_6_hat, b_iyz_6_hat, b_izz_6_hat, b_hx_7_hat, b_hy_7_hat, b_ixx_7_hat, b_ixy_7_hat, b_ixz_7_hat, b_iyz_7_hat, b_izz_7_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, fc7_hat, fv7_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat, beta3_1_hat, beta3_2_hat, beta4_1_hat, beta4_2_hat, beta5_1_hat, beta5_2_hat, beta6_1_hat, beta6_2_hat, beta7_1_hat, beta7_2_hat. */
 #define PANDA_BASE95_ESTIMATES 71
+/* How many estimates `panda_base95_estimates` reads and `panda_base95_set_estimates` writes. */
+#define PANDA_BASE95_ESTIMATE_COUNT 71
 
 /* The controller's state: `panda_base95_init` sets the spec's values. */
 typedef struct {
     double b_izz_1_hat; /* Estimate of the dynamic parameter `b_izz_1` (â, eq. 76/86). */
-    double gamma_b_izz_1; /* adaptation gain of b_izz_1_hat */
     double b_hx_2_hat; /* Estimate of the dynamic parameter `b_hx_2` (â, eq. 76/86). */
-    double gamma_b_hx_2; /* adaptation gain of b_hx_2_hat */
     double b_hy_2_hat; /* Estimate of the dynamic parameter `b_hy_2` (â, eq. 76/86). */
-    double gamma_b_hy_2; /* adaptation gain of b_hy_2_hat */
     double b_ixx_2_hat; /* Estimate of the dynamic parameter `b_ixx_2` (â, eq. 76/86). */
-    double gamma_b_ixx_2; /* adaptation gain of b_ixx_2_hat */
     double b_ixy_2_hat; /* Estimate of the dynamic parameter `b_ixy_2` (â, eq. 76/86). */
-    double gamma_b_ixy_2; /* adaptation gain of b_ixy_2_hat */
     double b_ixz_2_hat; /* Estimate of the dynamic parameter `b_ixz_2` (â, eq. 76/86). */
-    double gamma_b_ixz_2; /* adaptation gain of b_ixz_2_hat */
     double b_iyz_2_hat; /* Estimate of the dynamic parameter `b_iyz_2` (â, eq. 76/86). */
-    double gamma_b_iyz_2; /* adaptation gain of b_iyz_2_hat */
     double b_izz_2_hat; /* Estimate of the dynamic parameter `b_izz_2` (â, eq. 76/86). */
-    double gamma_b_izz_2; /* adaptation gain of b_izz_2_hat */
     double b_hx_3_hat; /* Estimate of the dynamic parameter `b_hx_3` (â, eq. 76/86). */
-    double gamma_b_hx_3; /* adaptation gain of b_hx_3_hat */
     double b_hy_3_hat; /* Estimate of the dynamic parameter `b_hy_3` (â, eq. 76/86). */
-    double gamma_b_hy_3; /* adaptation gain of b_hy_3_hat */
     double b_ixx_3_hat; /* Estimate of the dynamic parameter `b_ixx_3` (â, eq. 76/86). */
-    double gamma_b_ixx_3; /* adaptation gain of b_ixx_3_hat */
     double b_ixy_3_hat; /* Estimate of the dynamic parameter `b_ixy_3` (â, eq. 76/86). */
-    double gamma_b_ixy_3; /* adaptation gain of b_ixy_3_hat */
     double b_ixz_3_hat; /* Estimate of the dynamic parameter `b_ixz_3` (â, eq. 76/86). */
-    double gamma_b_ixz_3; /* adaptation gain of b_ixz_3_hat */
     double b_iyz_3_hat; /* Estimate of the dynamic parameter `b_iyz_3` (â, eq. 76/86). */
-    double gamma_b_iyz_3; /* adaptation gain of b_iyz_3_hat */
     double b_izz_3_hat; /* Estimate of the dynamic parameter `b_izz_3` (â, eq. 76/86). */
-    double gamma_b_izz_3; /* adaptation gain of b_izz_3_hat */
     double b_hx_4_hat; /* Estimate of the dynamic parameter `b_hx_4` (â, eq. 76/86). */
-    double gamma_b_hx_4; /* adaptation gain of b_hx_4_hat */
     double b_hy_4_hat; /* Estimate of the dynamic parameter `b_hy_4` (â, eq. 76/86). */
-    double gamma_b_hy_4; /* adaptation gain of b_hy_4_hat */
     double b_ixx_4_hat; /* Estimate of the dynamic parameter `b_ixx_4` (â, eq. 76/86). */
-    double gamma_b_ixx_4; /* adaptation gain of b_ixx_4_hat */
     double b_ixy_4_hat; /* Estimate of the dynamic parameter `b_ixy_4` (â, eq. 76/86). */
-    double gamma_b_ixy_4; /* adaptation gain of b_ixy_4_hat */
     double b_ixz_4_hat; /* Estimate of the dynamic parameter `b_ixz_4` (â, eq. 76/86). */
-    double gamma_b_ixz_4; /* adaptation gain of b_ixz_4_hat */
     double b_iyz_4_hat; /* Estimate of the dynamic parameter `b_iyz_4` (â, eq. 76/86). */
-    double gamma_b_iyz_4; /* adaptation gain of b_iyz_4_hat */
     double b_izz_4_hat; /* Estimate of the dynamic parameter `b_izz_4` (â, eq. 76/86). */
-    double gamma_b_izz_4; /* adaptation gain of b_izz_4_hat */
     double b_hx_5_hat; /* Estimate of the dynamic parameter `b_hx_5` (â, eq. 76/86). */
-    double gamma_b_hx_5; /* adaptation gain of b_hx_5_hat */
     double b_hy_5_hat; /* Estimate of the dynamic parameter `b_hy_5` (â, eq. 76/86). */
-    double gamma_b_hy_5; /* adaptation gain of b_hy_5_hat */
     double b_ixx_5_hat; /* Estimate of the dynamic parameter `b_ixx_5` (â, eq. 76/86). */
-    double gamma_b_ixx_5; /* adaptation gain of b_ixx_5_hat */
     double b_ixy_5_hat; /* Estimate of the dynamic parameter `b_ixy_5` (â, eq. 76/86). */
-    double gamma_b_ixy_5; /* adaptation gain of b_ixy_5_hat */
     double b_ixz_5_hat; /* Estimate of the dynamic parameter `b_ixz_5` (â, eq. 76/86). */
-    double gamma_b_ixz_5; /* adaptation gain of b_ixz_5_hat */
     double b_iyz_5_hat; /* Estimate of the dynamic parameter `b_iyz_5` (â, eq. 76/86). */
-    double gamma_b_iyz_5; /* adaptation gain of b_iyz_5_hat */
     double b_izz_5_hat; /* Estimate of the dynamic parameter `b_izz_5` (â, eq. 76/86). */
-    double gamma_b_izz_5; /* adaptation gain of b_izz_5_hat */
     double b_hx_6_hat; /* Estimate of the dynamic parameter `b_hx_6` (â, eq. 76/86). */
-    double gamma_b_hx_6; /* adaptation gain of b_hx_6_hat */
     double b_hy_6_hat; /* Estimate of the dynamic parameter `b_hy_6` (â, eq. 76/86). */
-    double gamma_b_hy_6; /* adaptation gain of b_hy_6_hat */
     double b_ixx_6_hat; /* Estimate of the dynamic parameter `b_ixx_6` (â, eq. 76/86). */
-    double gamma_b_ixx_6; /* adaptation gain of b_ixx_6_hat */
     double b_ixy_6_hat; /* Estimate of the dynamic parameter `b_ixy_6` (â, eq. 76/86). */
-    double gamma_b_ixy_6; /* adaptation gain of b_ixy_6_hat */
     double b_ixz_6_hat; /* Estimate of the dynamic parameter `b_ixz_6` (â, eq. 76/86). */
-    double gamma_b_ixz_6; /* adaptation gain of b_ixz_6_hat */
     double b_iyz_6_hat; /* Estimate of the dynamic parameter `b_iyz_6` (â, eq. 76/86). */
-    double gamma_b_iyz_6; /* adaptation gain of b_iyz_6_hat */
     double b_izz_6_hat; /* Estimate of the dynamic parameter `b_izz_6` (â, eq. 76/86). */
-    double gamma_b_izz_6; /* adaptation gain of b_izz_6_hat */
     double b_hx_7_hat; /* Estimate of the dynamic parameter `b_hx_7` (â, eq. 76/86). */
-    double gamma_b_hx_7; /* adaptation gain of b_hx_7_hat */
     double b_hy_7_hat; /* Estimate of the dynamic parameter `b_hy_7` (â, eq. 76/86). */
-    double gamma_b_hy_7; /* adaptation gain of b_hy_7_hat */
     double b_ixx_7_hat; /* Estimate of the dynamic parameter `b_ixx_7` (â, eq. 76/86). */
-    double gamma_b_ixx_7; /* adaptation gain of b_ixx_7_hat */
     double b_ixy_7_hat; /* Estimate of the dynamic parameter `b_ixy_7` (â, eq. 76/86). */
-    double gamma_b_ixy_7; /* adaptation gain of b_ixy_7_hat */
     double b_ixz_7_hat; /* Estimate of the dynamic parameter `b_ixz_7` (â, eq. 76/86). */
-    double gamma_b_ixz_7; /* adaptation gain of b_ixz_7_hat */
     double b_iyz_7_hat; /* Estimate of the dynamic parameter `b_iyz_7` (â, eq. 76/86). */
-    double gamma_b_iyz_7; /* adaptation gain of b_iyz_7_hat */
     double b_izz_7_hat; /* Estimate of the dynamic parameter `b_izz_7` (â, eq. 76/86). */
-    double gamma_b_izz_7; /* adaptation gain of b_izz_7_hat */
     double fc1_hat; /* Estimate of the linear friction parameter `fc1` (α̂, eq. 95/97). */
-    double gamma_fc1; /* adaptation gain of fc1_hat */
     double fv1_hat; /* Estimate of the linear friction parameter `fv1` (α̂, eq. 95/97). */
-    double gamma_fv1; /* adaptation gain of fv1_hat */
     double fc2_hat; /* Estimate of the linear friction parameter `fc2` (α̂, eq. 95/97). */
-    double gamma_fc2; /* adaptation gain of fc2_hat */
     double fv2_hat; /* Estimate of the linear friction parameter `fv2` (α̂, eq. 95/97). */
-    double gamma_fv2; /* adaptation gain of fv2_hat */
     double fc3_hat; /* Estimate of the linear friction parameter `fc3` (α̂, eq. 95/97). */
-    double gamma_fc3; /* adaptation gain of fc3_hat */
     double fv3_hat; /* Estimate of the linear friction parameter `fv3` (α̂, eq. 95/97). */
-    double gamma_fv3; /* adaptation gain of fv3_hat */
     double fc4_hat; /* Estimate of the linear friction parameter `fc4` (α̂, eq. 95/97). */
-    double gamma_fc4; /* adaptation gain of fc4_hat */
     double fv4_hat; /* Estimate of the linear friction parameter `fv4` (α̂, eq. 95/97). */
-    double gamma_fv4; /* adaptation gain of fv4_hat */
     double fc5_hat; /* Estimate of the linear friction parameter `fc5` (α̂, eq. 95/97). */
-    double gamma_fc5; /* adaptation gain of fc5_hat */
     double fv5_hat; /* Estimate of the linear friction parameter `fv5` (α̂, eq. 95/97). */
-    double gamma_fv5; /* adaptation gain of fv5_hat */
     double fc6_hat; /* Estimate of the linear friction parameter `fc6` (α̂, eq. 95/97). */
-    double gamma_fc6; /* adaptation gain of fc6_hat */
     double fv6_hat; /* Estimate of the linear friction parameter `fv6` (α̂, eq. 95/97). */
-    double gamma_fv6; /* adaptation gain of fv6_hat */
     double fc7_hat; /* Estimate of the linear friction parameter `fc7` (α̂, eq. 95/97). */
-    double gamma_fc7; /* adaptation gain of fc7_hat */
     double fv7_hat; /* Estimate of the linear friction parameter `fv7` (α̂, eq. 95/97). */
-    double gamma_fv7; /* adaptation gain of fv7_hat */
     double beta1_1_hat; /* Estimate of β_11 (eq. 70, 76/86). */
-    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
     double beta1_2_hat; /* Estimate of β_12 (eq. 70, 76/86). */
-    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
     double beta2_1_hat; /* Estimate of β_21 (eq. 70, 76/86). */
-    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
     double beta2_2_hat; /* Estimate of β_22 (eq. 70, 76/86). */
-    double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
     double beta3_1_hat; /* Estimate of β_31 (eq. 70, 76/86). */
-    double gamma_beta3_1; /* adaptation gain of beta3_1_hat */
     double beta3_2_hat; /* Estimate of β_32 (eq. 70, 76/86). */
-    double gamma_beta3_2; /* adaptation gain of beta3_2_hat */
     double beta4_1_hat; /* Estimate of β_41 (eq. 70, 76/86). */
-    double gamma_beta4_1; /* adaptation gain of beta4_1_hat */
     double beta4_2_hat; /* Estimate of β_42 (eq. 70, 76/86). */
-    double gamma_beta4_2; /* adaptation gain of beta4_2_hat */
     double beta5_1_hat; /* Estimate of β_51 (eq. 70, 76/86). */
-    double gamma_beta5_1; /* adaptation gain of beta5_1_hat */
     double beta5_2_hat; /* Estimate of β_52 (eq. 70, 76/86). */
-    double gamma_beta5_2; /* adaptation gain of beta5_2_hat */
     double beta6_1_hat; /* Estimate of β_61 (eq. 70, 76/86). */
-    double gamma_beta6_1; /* adaptation gain of beta6_1_hat */
     double beta6_2_hat; /* Estimate of β_62 (eq. 70, 76/86). */
-    double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
     double beta7_1_hat; /* Estimate of β_71 (eq. 70, 76/86). */
-    double gamma_beta7_1; /* adaptation gain of beta7_1_hat */
     double beta7_2_hat; /* Estimate of β_72 (eq. 70, 76/86). */
+    double gamma_b_izz_1; /* adaptation gain of b_izz_1_hat */
+    double gamma_b_hx_2; /* adaptation gain of b_hx_2_hat */
+    double gamma_b_hy_2; /* adaptation gain of b_hy_2_hat */
+    double gamma_b_ixx_2; /* adaptation gain of b_ixx_2_hat */
+    double gamma_b_ixy_2; /* adaptation gain of b_ixy_2_hat */
+    double gamma_b_ixz_2; /* adaptation gain of b_ixz_2_hat */
+    double gamma_b_iyz_2; /* adaptation gain of b_iyz_2_hat */
+    double gamma_b_izz_2; /* adaptation gain of b_izz_2_hat */
+    double gamma_b_hx_3; /* adaptation gain of b_hx_3_hat */
+    double gamma_b_hy_3; /* adaptation gain of b_hy_3_hat */
+    double gamma_b_ixx_3; /* adaptation gain of b_ixx_3_hat */
+    double gamma_b_ixy_3; /* adaptation gain of b_ixy_3_hat */
+    double gamma_b_ixz_3; /* adaptation gain of b_ixz_3_hat */
+    double gamma_b_iyz_3; /* adaptation gain of b_iyz_3_hat */
+    double gamma_b_izz_3; /* adaptation gain of b_izz_3_hat */
+    double gamma_b_hx_4; /* adaptation gain of b_hx_4_hat */
+    double gamma_b_hy_4; /* adaptation gain of b_hy_4_hat */
+    double gamma_b_ixx_4; /* adaptation gain of b_ixx_4_hat */
+    double gamma_b_ixy_4; /* adaptation gain of b_ixy_4_hat */
+    double gamma_b_ixz_4; /* adaptation gain of b_ixz_4_hat */
+    double gamma_b_iyz_4; /* adaptation gain of b_iyz_4_hat */
+    double gamma_b_izz_4; /* adaptation gain of b_izz_4_hat */
+    double gamma_b_hx_5; /* adaptation gain of b_hx_5_hat */
+    double gamma_b_hy_5; /* adaptation gain of b_hy_5_hat */
+    double gamma_b_ixx_5; /* adaptation gain of b_ixx_5_hat */
+    double gamma_b_ixy_5; /* adaptation gain of b_ixy_5_hat */
+    double gamma_b_ixz_5; /* adaptation gain of b_ixz_5_hat */
+    double gamma_b_iyz_5; /* adaptation gain of b_iyz_5_hat */
+    double gamma_b_izz_5; /* adaptation gain of b_izz_5_hat */
+    double gamma_b_hx_6; /* adaptation gain of b_hx_6_hat */
+    double gamma_b_hy_6; /* adaptation gain of b_hy_6_hat */
+    double gamma_b_ixx_6; /* adaptation gain of b_ixx_6_hat */
+    double gamma_b_ixy_6; /* adaptation gain of b_ixy_6_hat */
+    double gamma_b_ixz_6; /* adaptation gain of b_ixz_6_hat */
+    double gamma_b_iyz_6; /* adaptation gain of b_iyz_6_hat */
+    double gamma_b_izz_6; /* adaptation gain of b_izz_6_hat */
+    double gamma_b_hx_7; /* adaptation gain of b_hx_7_hat */
+    double gamma_b_hy_7; /* adaptation gain of b_hy_7_hat */
+    double gamma_b_ixx_7; /* adaptation gain of b_ixx_7_hat */
+    double gamma_b_ixy_7; /* adaptation gain of b_ixy_7_hat */
+    double gamma_b_ixz_7; /* adaptation gain of b_ixz_7_hat */
+    double gamma_b_iyz_7; /* adaptation gain of b_iyz_7_hat */
+    double gamma_b_izz_7; /* adaptation gain of b_izz_7_hat */
+    double gamma_fc1; /* adaptation gain of fc1_hat */
+    double gamma_fv1; /* adaptation gain of fv1_hat */
+    double gamma_fc2; /* adaptation gain of fc2_hat */
+    double gamma_fv2; /* adaptation gain of fv2_hat */
+    double gamma_fc3; /* adaptation gain of fc3_hat */
+    double gamma_fv3; /* adaptation gain of fv3_hat */
+    double gamma_fc4; /* adaptation gain of fc4_hat */
+    double gamma_fv4; /* adaptation gain of fv4_hat */
+    double gamma_fc5; /* adaptation gain of fc5_hat */
+    double gamma_fv5; /* adaptation gain of fv5_hat */
+    double gamma_fc6; /* adaptation gain of fc6_hat */
+    double gamma_fv6; /* adaptation gain of fv6_hat */
+    double gamma_fc7; /* adaptation gain of fc7_hat */
+    double gamma_fv7; /* adaptation gain of fv7_hat */
+    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
+    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
+    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
+    double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
+    double gamma_beta3_1; /* adaptation gain of beta3_1_hat */
+    double gamma_beta3_2; /* adaptation gain of beta3_2_hat */
+    double gamma_beta4_1; /* adaptation gain of beta4_1_hat */
+    double gamma_beta4_2; /* adaptation gain of beta4_2_hat */
+    double gamma_beta5_1; /* adaptation gain of beta5_1_hat */
+    double gamma_beta5_2; /* adaptation gain of beta5_2_hat */
+    double gamma_beta6_1; /* adaptation gain of beta6_1_hat */
+    double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
+    double gamma_beta7_1; /* adaptation gain of beta7_1_hat */
     double gamma_beta7_2; /* adaptation gain of beta7_2_hat */
+    double tau_min[7]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[7]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[7]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } PandaBase95;
+
+/* The estimates' names, in the order of `panda_base95_estimates` and `panda_base95_set_estimates`. */
+static const char *const PANDA_BASE95_ESTIMATE_NAMES[71] = {
+    "b_izz_1_hat",
+    "b_hx_2_hat",
+    "b_hy_2_hat",
+    "b_ixx_2_hat",
+    "b_ixy_2_hat",
+    "b_ixz_2_hat",
+    "b_iyz_2_hat",
+    "b_izz_2_hat",
+    "b_hx_3_hat",
+    "b_hy_3_hat",
+    "b_ixx_3_hat",
+    "b_ixy_3_hat",
+    "b_ixz_3_hat",
+    "b_iyz_3_hat",
+    "b_izz_3_hat",
+    "b_hx_4_hat",
+    "b_hy_4_hat",
+    "b_ixx_4_hat",
+    "b_ixy_4_hat",
+    "b_ixz_4_hat",
+    "b_iyz_4_hat",
+    "b_izz_4_hat",
+    "b_hx_5_hat",
+    "b_hy_5_hat",
+    "b_ixx_5_hat",
+    "b_ixy_5_hat",
+    "b_ixz_5_hat",
+    "b_iyz_5_hat",
+    "b_izz_5_hat",
+    "b_hx_6_hat",
+    "b_hy_6_hat",
+    "b_ixx_6_hat",
+    "b_ixy_6_hat",
+    "b_ixz_6_hat",
+    "b_iyz_6_hat",
+    "b_izz_6_hat",
+    "b_hx_7_hat",
+    "b_hy_7_hat",
+    "b_ixx_7_hat",
+    "b_ixy_7_hat",
+    "b_ixz_7_hat",
+    "b_iyz_7_hat",
+    "b_izz_7_hat",
+    "fc1_hat",
+    "fv1_hat",
+    "fc2_hat",
+    "fv2_hat",
+    "fc3_hat",
+    "fv3_hat",
+    "fc4_hat",
+    "fv4_hat",
+    "fc5_hat",
+    "fv5_hat",
+    "fc6_hat",
+    "fv6_hat",
+    "fc7_hat",
+    "fv7_hat",
+    "beta1_1_hat",
+    "beta1_2_hat",
+    "beta2_1_hat",
+    "beta2_2_hat",
+    "beta3_1_hat",
+    "beta3_2_hat",
+    "beta4_1_hat",
+    "beta4_2_hat",
+    "beta5_1_hat",
+    "beta5_2_hat",
+    "beta6_1_hat",
+    "beta6_2_hat",
+    "beta7_1_hat",
+    "beta7_2_hat",
+};
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+static const double PANDA_BASE95_TRUTH[71] = {
+    0.03733744848940618,
+    -0.002031994566,
+    -3.344500043512,
+    1.0706865997634767,
+    -0.00398335888393552,
+    0.01026110182100817,
+    0.0007689361029464,
+    1.1168423647533403,
+    0.746857959872,
+    0.028227094878000014,
+    0.011595864095166046,
+    -0.00012191242095074308,
+    -0.005487648106562256,
+    -0.004377257121839584,
+    0.13480070614822143,
+    -0.55278027465,
+    2.0125235536029997,
+    0.647723094939183,
+    0.16284087268546085,
+    0.0039053550262761003,
+    -0.0016444875773692705,
+    0.7497633672528139,
+    -0.014653732538,
+    0.067870631425,
+    0.030116287133882078,
+    -0.0015152444733270301,
+    -0.004600245517563105,
+    0.0021640520520981297,
+    0.03301859926393551,
+    0.231847552695,
+    -0.17380470556900002,
+    0.009543771269492199,
+    0.014748570382675316,
+    -0.00010375891721868492,
+    9.3569097314605e-5,
+    0.05258828201066731,
+    0.002573605371338202,
+    0.0020344399586617965,
+    0.002420943778521225,
+    0.00039139128168424797,
+    -0.0009653051699191117,
+    -0.0012555365982728983,
+    0.006684151967360945,
+    0.5,
+    0.2,
+    0.5,
+    0.2,
+    0.5,
+    0.2,
+    0.5,
+    0.2,
+    0.3,
+    0.1,
+    0.3,
+    0.1,
+    0.2,
+    0.05,
+    0.3,
+    100.0,
+    0.3,
+    100.0,
+    0.3,
+    100.0,
+    0.3,
+    100.0,
+    0.2,
+    100.0,
+    0.2,
+    100.0,
+    0.1,
+    100.0,
+};
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+static const double PANDA_BASE95_LAMBDA[7] = {
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+};
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+static const double PANDA_BASE95_KD[7] = {
+    20.0,
+    20.0,
+    20.0,
+    20.0,
+    10.0,
+    10.0,
+    5.0,
+};
+
+/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
+static const double PANDA_BASE95_EPS[7] = {
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -325,7 +512,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 static inline void panda_base95_init(PandaBase95 *self)
 {
     self->b_izz_1_hat = 0.008668724244637082;
@@ -470,6 +657,20 @@ static inline void panda_base95_init(PandaBase95 *self)
     self->gamma_beta7_1 = 1.0;
     self->beta7_2_hat = 0.0;
     self->gamma_beta7_2 = 1.0;
+    self->tau_min[0] = -87.0;
+    self->tau_max[0] = 87.0;
+    self->tau_min[1] = -87.0;
+    self->tau_max[1] = 87.0;
+    self->tau_min[2] = -87.0;
+    self->tau_max[2] = 87.0;
+    self->tau_min[3] = -87.0;
+    self->tau_max[3] = 87.0;
+    self->tau_min[4] = -12.0;
+    self->tau_max[4] = 12.0;
+    self->tau_min[5] = -12.0;
+    self->tau_max[5] = 12.0;
+    self->tau_min[6] = -12.0;
+    self->tau_max[6] = 12.0;
     self->limit = DBL_MAX;
     for (int i = 0; i < 7; i++) {
         self->tau_held[i] = 0.0;
@@ -1546,8 +1747,8 @@ static inline void panda_base95_rates(const PandaBase95 *self, const double q[7]
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 static inline void panda_base95_step(PandaBase95 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], double dt, double tau[7])
 {
     (void)self;
@@ -2257,13 +2458,13 @@ static inline void panda_base95_step(PandaBase95 *self, const double q[7], const
     double u[7] = {-20.0 * t95 + (t96 * self->b_izz_1_hat + (-t2 * (-0.316 * (t4 * t660 + t3 * t661) + (t330 * self->b_izz_2_hat + (t329 * self->b_iyz_2_hat + (t328 * self->b_ixz_2_hat + (t326 * self->b_ixx_2_hat + t327 * self->b_ixy_2_hat))) + (t3 * t662 - t4 * t663))) - t1 * (t335 * self->b_izz_2_hat + (t334 * self->b_iyz_2_hat + (t333 * self->b_ixz_2_hat + (t331 * self->b_ixx_2_hat + t332 * self->b_ixy_2_hat))) + (-0.0825 * t657 + (-t600 - t601 - t602 - t603 - t604 - t605 - t606 + (-t658 - t659)))))) + t77 * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t95 / 0.01830127018922193) * (t84 * self->beta1_1_hat + self->beta1_2_hat), -20.0 * t101 + (0.316 * (t3 * t660 - t4 * t661) + (t340 * self->b_izz_2_hat + (t339 * self->b_iyz_2_hat + (t338 * self->b_ixz_2_hat + (t337 * self->b_ixy_2_hat + (t336 * self->b_ixx_2_hat + (t13 * self->b_hx_2_hat + t65 * self->b_hy_2_hat))))) + (t4 * t662 + t3 * t663))) + t78 * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t101 / 0.01830127018922193) * (t85 * self->beta2_1_hat + self->beta2_2_hat), -20.0 * t107 + (0.0825 * t657 + (t606 + (t605 + (t604 + (t603 + (t602 + (t600 + t601))))) + (t658 + t659))) + t79 * self->fc3_hat + dq3 * self->fv3_hat - lac_sat(t107 / 0.01830127018922193) * (t86 * self->beta3_1_hat + self->beta3_2_hat), -20.0 * t112 + (-0.0825 * t643 - 0.384 * t647 + (t613 + (t612 + (t611 + (t610 + (t609 + (t607 + t608))))) + (-t651 - t652))) + t80 * self->fc4_hat + dq4 * self->fv4_hat - lac_sat(t112 / 0.01830127018922193) * (t87 * self->beta4_1_hat + self->beta4_2_hat), -10.0 * t118 + t646 + t81 * self->fc5_hat + dq5 * self->fv5_hat - lac_sat(t118 / 0.01830127018922193) * (t88 * self->beta5_1_hat + self->beta5_2_hat), -10.0 * t123 + (0.088 * t634 + (t620 + (t619 + (t618 + (t617 + (t616 + (t614 + t615))))) + (t635 + t636))) + t82 * self->fc6_hat + dq6 * self->fv6_hat - lac_sat(t123 / 0.01830127018922193) * (t89 * self->beta6_1_hat + self->beta6_2_hat), -5.0 * t128 + (t631 + (t630 + (t629 + (t628 + (t627 + (t625 + t626)))))) + t83 * self->fc7_hat + dq7 * self->fv7_hat - lac_sat(t128 / 0.01830127018922193) * (t90 * self->beta7_1_hat + self->beta7_2_hat)};
     double next[71];
     int clipped = 0;
-    clipped |= lac_clip(&u[0], -87.0, 87.0);
-    clipped |= lac_clip(&u[1], -87.0, 87.0);
-    clipped |= lac_clip(&u[2], -87.0, 87.0);
-    clipped |= lac_clip(&u[3], -87.0, 87.0);
-    clipped |= lac_clip(&u[4], -12.0, 12.0);
-    clipped |= lac_clip(&u[5], -12.0, 12.0);
-    clipped |= lac_clip(&u[6], -12.0, 12.0);
+    clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
+    clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
+    clipped |= lac_clip(&u[2], self->tau_min[2], self->tau_max[2]);
+    clipped |= lac_clip(&u[3], self->tau_min[3], self->tau_max[3]);
+    clipped |= lac_clip(&u[4], self->tau_min[4], self->tau_max[4]);
+    clipped |= lac_clip(&u[5], self->tau_min[5], self->tau_max[5]);
+    clipped |= lac_clip(&u[6], self->tau_min[6], self->tau_max[6]);
     next[0] = clipped ? self->b_izz_1_hat : self->b_izz_1_hat + dt * (-t96 * t133 * self->gamma_b_izz_1);
     next[1] = clipped ? self->b_hx_2_hat : self->b_hx_2_hat + dt * (-t13 * t138 * self->gamma_b_hx_2);
     next[2] = clipped ? self->b_hy_2_hat : self->b_hy_2_hat + dt * (-t65 * t138 * self->gamma_b_hy_2);
@@ -2840,6 +3041,2003 @@ static inline double panda_base95_lyapunov(const PandaBase95 *self, const double
     const double t249 = theta[12] * t68 + (theta[10] * t64 + theta[11] * t67) + (t5 * t242 - t6 * t243);
     const double t250 = -0.0825 * (t6 * t240 + t5 * t241) + (theta[11] * t64 + theta[13] * t68 + (0.0825 * t230 + 0.384 * t234 + (t238 + t239 + (-t200 - t201 - t202 - t203 - t204))));
     return t123 * t123 / (2.0 * self->gamma_b_izz_2) + (t122 * t122 / (2.0 * self->gamma_b_iyz_2) + (t121 * t121 / (2.0 * self->gamma_b_ixz_2) + (t120 * t120 / (2.0 * self->gamma_b_ixy_2) + (t119 * t119 / (2.0 * self->gamma_b_ixx_2) + (t118 * t118 / (2.0 * self->gamma_b_hy_2) + (t117 * t117 / (2.0 * self->gamma_b_hx_2) + (t116 * t116 / (2.0 * self->gamma_b_izz_1) + 0.5 * (t52 * (t218 + (t217 + (t216 + (t214 + t215)))) + (t48 * (0.088 * t221 + (t209 + (t208 + (t207 + (t205 + t206))) + (t222 + t223))) + (t44 * t233 + (t40 * (-0.0825 * t230 - 0.384 * t234 + (t204 + (t203 + (t202 + (t200 + t201))) + (-t238 - t239))) + (t36 * (0.0825 * t244 + (t198 + (t197 + (t196 + (t194 + t195))) + (t245 + t246))) + (t29 * (theta[0] * t29 + (-t2 * (-0.316 * (t4 * t247 + t3 * t248) + (theta[5] * t32 + (theta[3] * t54 + theta[4] * t55) + (t3 * t249 - t4 * t250))) - t1 * (theta[4] * t54 + theta[6] * t32 + (-0.0825 * t244 + (-t194 - t195 - t196 - t197 - t198 + (-t245 - t246)))))) + t32 * (0.316 * (t3 * t247 - t4 * t248) + (theta[7] * t32 + (theta[5] * t54 + theta[6] * t55) + (t4 * t249 + t3 * t250)))))))))))))))) + (t132 * t132 / (2.0 * self->gamma_b_hy_4) + (t131 * t131 / (2.0 * self->gamma_b_hx_4) + (t130 * t130 / (2.0 * self->gamma_b_izz_3) + (t129 * t129 / (2.0 * self->gamma_b_iyz_3) + (t128 * t128 / (2.0 * self->gamma_b_ixz_3) + (t127 * t127 / (2.0 * self->gamma_b_ixy_3) + (t126 * t126 / (2.0 * self->gamma_b_ixx_3) + (t124 * t124 / (2.0 * self->gamma_b_hx_3) + t125 * t125 / (2.0 * self->gamma_b_hy_3))))))))) + (t141 * t141 / (2.0 * self->gamma_b_ixy_5) + (t140 * t140 / (2.0 * self->gamma_b_ixx_5) + (t139 * t139 / (2.0 * self->gamma_b_hy_5) + (t138 * t138 / (2.0 * self->gamma_b_hx_5) + (t137 * t137 / (2.0 * self->gamma_b_izz_4) + (t136 * t136 / (2.0 * self->gamma_b_iyz_4) + (t135 * t135 / (2.0 * self->gamma_b_ixz_4) + (t133 * t133 / (2.0 * self->gamma_b_ixx_4) + t134 * t134 / (2.0 * self->gamma_b_ixy_4)))))))) + (t150 * t150 / (2.0 * self->gamma_b_iyz_6) + (t149 * t149 / (2.0 * self->gamma_b_ixz_6) + (t148 * t148 / (2.0 * self->gamma_b_ixy_6) + (t147 * t147 / (2.0 * self->gamma_b_ixx_6) + (t146 * t146 / (2.0 * self->gamma_b_hy_6) + (t145 * t145 / (2.0 * self->gamma_b_hx_6) + (t144 * t144 / (2.0 * self->gamma_b_izz_5) + (t142 * t142 / (2.0 * self->gamma_b_ixz_5) + t143 * t143 / (2.0 * self->gamma_b_iyz_5)))))))))) + (t159 * t159 / (2.0 * self->gamma_fc1) + (t158 * t158 / (2.0 * self->gamma_b_izz_7) + (t157 * t157 / (2.0 * self->gamma_b_iyz_7) + (t156 * t156 / (2.0 * self->gamma_b_ixz_7) + (t155 * t155 / (2.0 * self->gamma_b_ixy_7) + (t154 * t154 / (2.0 * self->gamma_b_ixx_7) + (t153 * t153 / (2.0 * self->gamma_b_hy_7) + (t151 * t151 / (2.0 * self->gamma_b_izz_6) + t152 * t152 / (2.0 * self->gamma_b_hx_7)))))))) + (t168 * t168 / (2.0 * self->gamma_fv5) + (t167 * t167 / (2.0 * self->gamma_fc5) + (t166 * t166 / (2.0 * self->gamma_fv4) + (t165 * t165 / (2.0 * self->gamma_fc4) + (t164 * t164 / (2.0 * self->gamma_fv3) + (t163 * t163 / (2.0 * self->gamma_fc3) + (t162 * t162 / (2.0 * self->gamma_fv2) + (t160 * t160 / (2.0 * self->gamma_fv1) + t161 * t161 / (2.0 * self->gamma_fc2))))))))) + (t180 * t180 / (2.0 * self->gamma_beta3_1) + (t178 * t178 / (2.0 * self->gamma_beta2_2) + (t177 * t177 / (2.0 * self->gamma_beta2_1) + (t175 * t175 / (2.0 * self->gamma_beta1_2) + (t174 * t174 / (2.0 * self->gamma_beta1_1) + (t172 * t172 / (2.0 * self->gamma_fv7) + (t171 * t171 / (2.0 * self->gamma_fc7) + (t169 * t169 / (2.0 * self->gamma_fc6) + t170 * t170 / (2.0 * self->gamma_fv6)))))))) + (t193 * t193 / (2.0 * self->gamma_beta7_2) + (t192 * t192 / (2.0 * self->gamma_beta7_1) + (t190 * t190 / (2.0 * self->gamma_beta6_2) + (t189 * t189 / (2.0 * self->gamma_beta6_1) + (t187 * t187 / (2.0 * self->gamma_beta5_2) + (t186 * t186 / (2.0 * self->gamma_beta5_1) + (t184 * t184 / (2.0 * self->gamma_beta4_2) + (t181 * t181 / (2.0 * self->gamma_beta3_2) + t183 * t183 / (2.0 * self->gamma_beta4_1)))))))))));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void panda_base95_estimates(const PandaBase95 *self, double *out)
+{
+    out[0] = self->b_izz_1_hat;
+    out[1] = self->b_hx_2_hat;
+    out[2] = self->b_hy_2_hat;
+    out[3] = self->b_ixx_2_hat;
+    out[4] = self->b_ixy_2_hat;
+    out[5] = self->b_ixz_2_hat;
+    out[6] = self->b_iyz_2_hat;
+    out[7] = self->b_izz_2_hat;
+    out[8] = self->b_hx_3_hat;
+    out[9] = self->b_hy_3_hat;
+    out[10] = self->b_ixx_3_hat;
+    out[11] = self->b_ixy_3_hat;
+    out[12] = self->b_ixz_3_hat;
+    out[13] = self->b_iyz_3_hat;
+    out[14] = self->b_izz_3_hat;
+    out[15] = self->b_hx_4_hat;
+    out[16] = self->b_hy_4_hat;
+    out[17] = self->b_ixx_4_hat;
+    out[18] = self->b_ixy_4_hat;
+    out[19] = self->b_ixz_4_hat;
+    out[20] = self->b_iyz_4_hat;
+    out[21] = self->b_izz_4_hat;
+    out[22] = self->b_hx_5_hat;
+    out[23] = self->b_hy_5_hat;
+    out[24] = self->b_ixx_5_hat;
+    out[25] = self->b_ixy_5_hat;
+    out[26] = self->b_ixz_5_hat;
+    out[27] = self->b_iyz_5_hat;
+    out[28] = self->b_izz_5_hat;
+    out[29] = self->b_hx_6_hat;
+    out[30] = self->b_hy_6_hat;
+    out[31] = self->b_ixx_6_hat;
+    out[32] = self->b_ixy_6_hat;
+    out[33] = self->b_ixz_6_hat;
+    out[34] = self->b_iyz_6_hat;
+    out[35] = self->b_izz_6_hat;
+    out[36] = self->b_hx_7_hat;
+    out[37] = self->b_hy_7_hat;
+    out[38] = self->b_ixx_7_hat;
+    out[39] = self->b_ixy_7_hat;
+    out[40] = self->b_ixz_7_hat;
+    out[41] = self->b_iyz_7_hat;
+    out[42] = self->b_izz_7_hat;
+    out[43] = self->fc1_hat;
+    out[44] = self->fv1_hat;
+    out[45] = self->fc2_hat;
+    out[46] = self->fv2_hat;
+    out[47] = self->fc3_hat;
+    out[48] = self->fv3_hat;
+    out[49] = self->fc4_hat;
+    out[50] = self->fv4_hat;
+    out[51] = self->fc5_hat;
+    out[52] = self->fv5_hat;
+    out[53] = self->fc6_hat;
+    out[54] = self->fv6_hat;
+    out[55] = self->fc7_hat;
+    out[56] = self->fv7_hat;
+    out[57] = self->beta1_1_hat;
+    out[58] = self->beta1_2_hat;
+    out[59] = self->beta2_1_hat;
+    out[60] = self->beta2_2_hat;
+    out[61] = self->beta3_1_hat;
+    out[62] = self->beta3_2_hat;
+    out[63] = self->beta4_1_hat;
+    out[64] = self->beta4_2_hat;
+    out[65] = self->beta5_1_hat;
+    out[66] = self->beta5_2_hat;
+    out[67] = self->beta6_1_hat;
+    out[68] = self->beta6_2_hat;
+    out[69] = self->beta7_1_hat;
+    out[70] = self->beta7_2_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void panda_base95_set_estimates(PandaBase95 *self, const double *in)
+{
+    self->b_izz_1_hat = in[0];
+    self->b_hx_2_hat = in[1];
+    self->b_hy_2_hat = in[2];
+    self->b_ixx_2_hat = in[3];
+    self->b_ixy_2_hat = in[4];
+    self->b_ixz_2_hat = in[5];
+    self->b_iyz_2_hat = in[6];
+    self->b_izz_2_hat = in[7];
+    self->b_hx_3_hat = in[8];
+    self->b_hy_3_hat = in[9];
+    self->b_ixx_3_hat = in[10];
+    self->b_ixy_3_hat = in[11];
+    self->b_ixz_3_hat = in[12];
+    self->b_iyz_3_hat = in[13];
+    self->b_izz_3_hat = in[14];
+    self->b_hx_4_hat = in[15];
+    self->b_hy_4_hat = in[16];
+    self->b_ixx_4_hat = in[17];
+    self->b_ixy_4_hat = in[18];
+    self->b_ixz_4_hat = in[19];
+    self->b_iyz_4_hat = in[20];
+    self->b_izz_4_hat = in[21];
+    self->b_hx_5_hat = in[22];
+    self->b_hy_5_hat = in[23];
+    self->b_ixx_5_hat = in[24];
+    self->b_ixy_5_hat = in[25];
+    self->b_ixz_5_hat = in[26];
+    self->b_iyz_5_hat = in[27];
+    self->b_izz_5_hat = in[28];
+    self->b_hx_6_hat = in[29];
+    self->b_hy_6_hat = in[30];
+    self->b_ixx_6_hat = in[31];
+    self->b_ixy_6_hat = in[32];
+    self->b_ixz_6_hat = in[33];
+    self->b_iyz_6_hat = in[34];
+    self->b_izz_6_hat = in[35];
+    self->b_hx_7_hat = in[36];
+    self->b_hy_7_hat = in[37];
+    self->b_ixx_7_hat = in[38];
+    self->b_ixy_7_hat = in[39];
+    self->b_ixz_7_hat = in[40];
+    self->b_iyz_7_hat = in[41];
+    self->b_izz_7_hat = in[42];
+    self->fc1_hat = in[43];
+    self->fv1_hat = in[44];
+    self->fc2_hat = in[45];
+    self->fv2_hat = in[46];
+    self->fc3_hat = in[47];
+    self->fv3_hat = in[48];
+    self->fc4_hat = in[49];
+    self->fv4_hat = in[50];
+    self->fc5_hat = in[51];
+    self->fv5_hat = in[52];
+    self->fc6_hat = in[53];
+    self->fv6_hat = in[54];
+    self->fc7_hat = in[55];
+    self->fv7_hat = in[56];
+    self->beta1_1_hat = in[57];
+    self->beta1_2_hat = in[58];
+    self->beta2_1_hat = in[59];
+    self->beta2_2_hat = in[60];
+    self->beta3_1_hat = in[61];
+    self->beta3_2_hat = in[62];
+    self->beta4_1_hat = in[63];
+    self->beta4_2_hat = in[64];
+    self->beta5_1_hat = in[65];
+    self->beta5_2_hat = in[66];
+    self->beta6_1_hat = in[67];
+    self->beta6_2_hat = in[68];
+    self->beta7_1_hat = in[69];
+    self->beta7_2_hat = in[70];
+}
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+static inline void panda_base95_inertia(const double q[7], const double *theta, double H[49])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double q7 = q[6];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = cos(q7);
+    const double t12 = sin(q7);
+    const double t13 = 0.316 * t2;
+    const double t14 = t4 * t13;
+    const double t15 = t3 * t13;
+    const double t16 = t2 * t3;
+    const double t17 = t2 * t4;
+    const double t18 = -0.0825 * t17;
+    const double t19 = t15 + 0.0825 * t1;
+    const double t20 = t5 * t14;
+    const double t21 = t6 * t18;
+    const double t22 = t6 * t14;
+    const double t23 = t5 * t18;
+    const double t24 = t23 - t22;
+    const double t25 = t1 * t6 - t5 * t16;
+    const double t26 = t6 * t16;
+    const double t27 = t1 * t5;
+    const double t28 = t26 + t27;
+    const double t29 = t20 + t21 + 0.384 * t17;
+    const double t30 = 0.0825 * t17 + t24;
+    const double t31 = t19 + (-0.0825 * t28 - 0.384 * t25);
+    const double t32 = t7 * t29;
+    const double t33 = t8 * t31;
+    const double t34 = t32 + t33;
+    const double t35 = t8 * t29;
+    const double t36 = t7 * t31;
+    const double t37 = t36 - t35;
+    const double t38 = t7 * t25 + t8 * t17;
+    const double t39 = t8 * t25;
+    const double t40 = t7 * t17;
+    const double t41 = t40 - t39;
+    const double t42 = t35 - t36;
+    const double t43 = t9 * t34;
+    const double t44 = t10 * t30;
+    const double t45 = t43 + t44;
+    const double t46 = t10 * t34;
+    const double t47 = t9 * t30;
+    const double t48 = t47 - t46;
+    const double t49 = t39 - t40;
+    const double t50 = t9 * t38 + t10 * t28;
+    const double t51 = t10 * t38;
+    const double t52 = t9 * t28;
+    const double t53 = t52 - t51;
+    const double t54 = t42 - 0.088 * t53;
+    const double t55 = t51 - t52;
+    const double t56 = t11 * t50 + t12 * t49;
+    const double t57 = t12 * t50;
+    const double t58 = t11 * t49;
+    const double t59 = t58 - t57;
+    const double t60 = theta[8] * t15;
+    const double t61 = theta[9] * t14;
+    const double t62 = theta[12] * t16;
+    const double t63 = theta[13] * t17;
+    const double t64 = t1 * theta[14];
+    const double t65 = -t26 - t27;
+    const double t66 = theta[15] * t24;
+    const double t67 = theta[16] * (-t20 - t21);
+    const double t68 = theta[19] * t25;
+    const double t69 = theta[20] * t28;
+    const double t70 = theta[21] * t17;
+    const double t71 = theta[29] * t48;
+    const double t72 = theta[30] * (-t43 - t44);
+    const double t73 = theta[33] * t50;
+    const double t74 = theta[34] * t53;
+    const double t75 = theta[35] * t49;
+    const double t76 = theta[37] * t53;
+    const double t77 = theta[36] * t55;
+    const double t78 = theta[40] * t55 + (theta[39] * t59 + (theta[37] * (t46 - t47 - 0.088 * t49) + theta[38] * t56));
+    const double t79 = theta[41] * t55 + (theta[36] * (t48 + 0.088 * t49) + theta[39] * t56);
+    const double t80 = theta[36] * (t11 * t54 - t12 * t45);
+    const double t81 = theta[37] * (-t11 * t45 - t12 * t54);
+    const double t82 = theta[40] * t56;
+    const double t83 = theta[41] * t59;
+    const double t84 = theta[42] * t55;
+    const double t85 = t12 * t76;
+    const double t86 = t11 * t77;
+    const double t87 = -theta[36] * (t57 - t58) - theta[37] * t56;
+    const double t88 = t12 * t78;
+    const double t89 = t11 * t79;
+    const double t90 = theta[30] * t41 + (t11 * t76 - t12 * t77);
+    const double t91 = theta[29] * t49 + t87;
+    const double t92 = theta[33] * t49 + (theta[32] * t53 + (theta[30] * t42 + theta[31] * t50)) + (t11 * t78 - t12 * t79);
+    const double t93 = -0.088 * (t85 + t86) + (theta[34] * t49 + (theta[29] * t37 + theta[32] * t50) + (-t80 - t81 - t82 - t83 - t84));
+    const double t94 = theta[23] * t65 + (t9 * t90 - t10 * t91);
+    const double t95 = theta[22] * t28 + (-theta[29] * t55 - theta[30] * t50 + (-t85 - t86));
+    const double t96 = theta[22] * t49 + theta[23] * t38 + (t10 * t90 + t9 * t91);
+    const double t97 = theta[26] * t28 + (theta[25] * t41 + (theta[23] * t30 + theta[24] * t38)) + (t9 * t92 - t10 * t93);
+    const double t98 = theta[27] * t28 + (theta[22] * (t18 + (t22 - t23)) + theta[25] * t38) + (-0.088 * t87 + (-t71 - t72 - t73 - t74 - t75 + (-t88 - t89)));
+    const double t99 = theta[28] * t28 + (theta[27] * t41 + (theta[26] * t38 + (theta[22] * t37 + theta[23] * (-t32 - t33)))) + (t10 * t92 + t9 * t93);
+    const double t100 = t7 * t94 - t8 * t95;
+    const double t101 = t8 * t94;
+    const double t102 = t7 * t95;
+    const double t103 = -t101 - t102;
+    const double t104 = t8 * t97;
+    const double t105 = t7 * t98;
+    const double t106 = theta[16] * t17 + t100;
+    const double t107 = t96 - theta[15] * t17;
+    const double t108 = 0.384 * t103 + (theta[18] * t28 + (theta[16] * (-0.0825 * t1 - t15) + theta[17] * t25) - theta[19] * t17 + (t7 * t97 - t8 * t98));
+    const double t109 = 0.0825 * t103 + (theta[15] * t19 + theta[18] * t25 - theta[20] * t17 + t99);
+    const double t110 = t101 + t102 + (-theta[15] * t65 - theta[16] * t25);
+    const double t111 = t6 * t108;
+    const double t112 = t5 * t109;
+    const double t113 = t5 * t106 - t6 * t107 - t1 * theta[9];
+    const double t114 = t1 * theta[8] + t110;
+    const double t115 = t1 * theta[12] + (theta[11] * t17 - theta[10] * t16) + (t5 * t108 - t6 * t109);
+    const double t116 = -0.0825 * (t6 * t106 + t5 * t107) + (t1 * theta[13] - theta[11] * t16 + (0.0825 * t96 + 0.384 * t100 + (t104 + t105 + (t70 + (-t66 - t67 - t68 - t69)))));
+    const double t117 = 0.316 * t3;
+    const double t118 = -0.316 * t4;
+    const double t119 = -0.0825 * t3;
+    const double t120 = t5 * t117;
+    const double t121 = t6 * t119;
+    const double t122 = t6 * t117;
+    const double t123 = t5 * t119;
+    const double t124 = t123 - t122;
+    const double t125 = t4 * t5;
+    const double t126 = t4 * t6;
+    const double t127 = t120 + t121 + 0.384 * t3;
+    const double t128 = 0.0825 * t3 + t124;
+    const double t129 = t118 + (0.0825 * t126 - 0.384 * t125);
+    const double t130 = t7 * t127;
+    const double t131 = t8 * t129;
+    const double t132 = t130 + t131;
+    const double t133 = t8 * t127;
+    const double t134 = t7 * t129;
+    const double t135 = t134 - t133;
+    const double t136 = t7 * t125 + t3 * t8;
+    const double t137 = t8 * t125;
+    const double t138 = t3 * t7;
+    const double t139 = t138 - t137;
+    const double t140 = t133 - t134;
+    const double t141 = t9 * t132;
+    const double t142 = t10 * t128;
+    const double t143 = t141 + t142;
+    const double t144 = t10 * t132;
+    const double t145 = t9 * t128;
+    const double t146 = t145 - t144;
+    const double t147 = t137 - t138;
+    const double t148 = t9 * t136 - t10 * t126;
+    const double t149 = t10 * t136;
+    const double t150 = t9 * t126;
+    const double t151 = -t149 - t150;
+    const double t152 = t140 - 0.088 * t151;
+    const double t153 = t149 + t150;
+    const double t154 = t11 * t148 + t12 * t147;
+    const double t155 = t12 * t148;
+    const double t156 = t11 * t147;
+    const double t157 = t156 - t155;
+    const double t158 = theta[8] * t118;
+    const double t159 = theta[9] * (-0.316 * t3);
+    const double t160 = t4 * theta[12];
+    const double t161 = t3 * theta[13];
+    const double t162 = theta[15] * t124;
+    const double t163 = theta[16] * (-t120 - t121);
+    const double t164 = theta[19] * t125;
+    const double t165 = theta[20] * t126;
+    const double t166 = t3 * theta[21];
+    const double t167 = theta[29] * t146;
+    const double t168 = theta[30] * (-t141 - t142);
+    const double t169 = theta[33] * t148;
+    const double t170 = theta[34] * t151;
+    const double t171 = theta[35] * t147;
+    const double t172 = theta[37] * t151;
+    const double t173 = theta[36] * t153;
+    const double t174 = theta[40] * t153 + (theta[39] * t157 + (theta[37] * (t144 - t145 - 0.088 * t147) + theta[38] * t154));
+    const double t175 = theta[41] * t153 + (theta[36] * (t146 + 0.088 * t147) + theta[39] * t154);
+    const double t176 = theta[36] * (t11 * t152 - t12 * t143);
+    const double t177 = theta[37] * (-t11 * t143 - t12 * t152);
+    const double t178 = theta[40] * t154;
+    const double t179 = theta[41] * t157;
+    const double t180 = theta[42] * t153;
+    const double t181 = t12 * t172;
+    const double t182 = t11 * t173;
+    const double t183 = -theta[36] * (t155 - t156) - theta[37] * t154;
+    const double t184 = t12 * t174;
+    const double t185 = t11 * t175;
+    const double t186 = theta[30] * t139 + (t11 * t172 - t12 * t173);
+    const double t187 = theta[29] * t147 + t183;
+    const double t188 = theta[33] * t147 + (theta[32] * t151 + (theta[30] * t140 + theta[31] * t148)) + (t11 * t174 - t12 * t175);
+    const double t189 = -0.088 * (t181 + t182) + (theta[34] * t147 + (theta[29] * t135 + theta[32] * t148) + (-t176 - t177 - t178 - t179 - t180));
+    const double t190 = theta[23] * t126 + (t9 * t186 - t10 * t187);
+    const double t191 = -theta[29] * t153 - theta[30] * t148 + (-t181 - t182) - theta[22] * t126;
+    const double t192 = theta[22] * t147 + theta[23] * t136 + (t10 * t186 + t9 * t187);
+    const double t193 = theta[25] * t139 + (theta[23] * t128 + theta[24] * t136) - theta[26] * t126 + (t9 * t188 - t10 * t189);
+    const double t194 = theta[22] * (t119 + (t122 - t123)) + theta[25] * t136 - theta[27] * t126 + (-0.088 * t183 + (-t167 - t168 - t169 - t170 - t171 + (-t184 - t185)));
+    const double t195 = theta[27] * t139 + (theta[26] * t136 + (theta[22] * t135 + theta[23] * (-t130 - t131))) - theta[28] * t126 + (t10 * t188 + t9 * t189);
+    const double t196 = t7 * t190 - t8 * t191;
+    const double t197 = t8 * t190;
+    const double t198 = t7 * t191;
+    const double t199 = -t197 - t198;
+    const double t200 = t8 * t193;
+    const double t201 = t7 * t194;
+    const double t202 = t3 * theta[16] + t196;
+    const double t203 = t192 - t3 * theta[15];
+    const double t204 = 0.384 * t199 + (theta[16] * (0.316 * t4) + theta[17] * t125 - theta[18] * t126 - t3 * theta[19] + (t7 * t193 - t8 * t194));
+    const double t205 = 0.0825 * t199 + (theta[15] * t118 + theta[18] * t125 - t3 * theta[20] + t195);
+    const double t206 = t5 * t202 - t6 * t203;
+    const double t207 = t197 + t198 + (-theta[15] * t126 - theta[16] * t125);
+    const double t208 = t6 * t204;
+    const double t209 = t5 * t205;
+    const double t210 = t4 * theta[10] + t3 * theta[11] + (t5 * t204 - t6 * t205);
+    const double t211 = -0.0825 * (t6 * t202 + t5 * t203) + (t4 * theta[11] + (0.0825 * t192 + 0.384 * t196 + (t200 + t201 + (t166 + (t165 + (-t162 - t163 - t164))))));
+    const double t212 = 0.0825 + (-0.0825 * t5 - 0.384 * t6);
+    const double t213 = t8 * t212;
+    const double t214 = t7 * t212;
+    const double t215 = t6 * t7;
+    const double t216 = t6 * t8;
+    const double t217 = t9 * t213;
+    const double t218 = t10 * t213;
+    const double t219 = t9 * t215 + t5 * t10;
+    const double t220 = t10 * t215;
+    const double t221 = t5 * t9;
+    const double t222 = t221 - t220;
+    const double t223 = -0.088 * t222 - t214;
+    const double t224 = t220 - t221;
+    const double t225 = t11 * t219 + t12 * t216;
+    const double t226 = t12 * t219;
+    const double t227 = t11 * t216;
+    const double t228 = t227 - t226;
+    const double t229 = t6 * theta[19];
+    const double t230 = t5 * theta[20];
+    const double t231 = theta[29] * t218;
+    const double t232 = theta[30] * t217;
+    const double t233 = theta[33] * t219;
+    const double t234 = theta[34] * t222;
+    const double t235 = theta[35] * t216;
+    const double t236 = theta[37] * t222;
+    const double t237 = theta[36] * t224;
+    const double t238 = theta[40] * t224 + (theta[39] * t228 + (theta[37] * (t218 - 0.088 * t216) + theta[38] * t225));
+    const double t239 = theta[41] * t224 + (theta[36] * (0.088 * t216 - t218) + theta[39] * t225);
+    const double t240 = theta[36] * (t11 * t223 - t12 * t217);
+    const double t241 = theta[37] * (-t11 * t217 - t12 * t223);
+    const double t242 = theta[40] * t225;
+    const double t243 = theta[41] * t228;
+    const double t244 = theta[42] * t224;
+    const double t245 = t12 * t236;
+    const double t246 = t11 * t237;
+    const double t247 = -theta[36] * (t226 - t227) - theta[37] * t225;
+    const double t248 = t12 * t238;
+    const double t249 = t11 * t239;
+    const double t250 = t11 * t236 - t12 * t237 - theta[30] * t216;
+    const double t251 = theta[29] * t216 + t247;
+    const double t252 = theta[33] * t216 + (theta[32] * t222 + (theta[31] * t219 - theta[30] * t214)) + (t11 * t238 - t12 * t239);
+    const double t253 = -0.088 * (t245 + t246) + (theta[34] * t216 + (theta[29] * t214 + theta[32] * t219) + (-t240 - t241 - t242 - t243 - t244));
+    const double t254 = t9 * t250 - t10 * t251 - t5 * theta[23];
+    const double t255 = t5 * theta[22] + (-theta[29] * t224 - theta[30] * t219 + (-t245 - t246));
+    const double t256 = theta[22] * t216 + theta[23] * t215 + (t10 * t250 + t9 * t251);
+    const double t257 = t5 * theta[26] + (theta[24] * t215 - theta[25] * t216) + (t9 * t252 - t10 * t253);
+    const double t258 = theta[25] * t215 + t5 * theta[27] + (-0.088 * t247 + (t231 + t232 - t233 - t234 - t235 + (-t248 - t249)));
+    const double t259 = t5 * theta[28] + (theta[26] * t215 + (theta[22] * t214 - theta[23] * t213) - theta[27] * t216) + (t10 * t252 + t9 * t253);
+    const double t260 = t7 * t254 - t8 * t255;
+    const double t261 = t8 * t254;
+    const double t262 = t7 * t255;
+    const double t263 = -t261 - t262;
+    const double t264 = t8 * t257;
+    const double t265 = t7 * t258;
+    const double t266 = 0.384 * t263 + (t5 * theta[18] + (-0.0825 * theta[16] + t6 * theta[17]) + (t7 * t257 - t8 * t258));
+    const double t267 = 0.0825 * t263 + (0.0825 * theta[15] + t6 * theta[18] + t259);
+    const double t268 = t261 + t262 + (t5 * theta[15] - t6 * theta[16]);
+    const double t269 = t6 * t266;
+    const double t270 = t5 * t267;
+    const double t271 = t5 * t260 - t6 * t256 - theta[9];
+    const double t272 = theta[8] + t268;
+    const double t273 = theta[12] + (t5 * t266 - t6 * t267);
+    const double t274 = -0.0825 * (t6 * t260 + t5 * t256) + (theta[13] + (0.0825 * t256 + 0.384 * t260 + (t264 + t265 + (-t229 - t230))));
+    const double t275 = -0.384 * t7;
+    const double t276 = -0.384 * t8;
+    const double t277 = 0.384 * t8;
+    const double t278 = t9 * t275;
+    const double t279 = t278 - 0.0825 * t10;
+    const double t280 = t10 * t275;
+    const double t281 = -0.0825 * t9 - t280;
+    const double t282 = t8 * t9;
+    const double t283 = t8 * t10;
+    const double t284 = t276 - 0.088 * t283;
+    const double t285 = t7 * t12 - t11 * t282;
+    const double t286 = t12 * t282;
+    const double t287 = t7 * t11;
+    const double t288 = t286 + t287;
+    const double t289 = theta[29] * t281;
+    const double t290 = theta[30] * (0.0825 * t10 - t278);
+    const double t291 = theta[33] * t282;
+    const double t292 = theta[34] * t283;
+    const double t293 = t7 * theta[35];
+    const double t294 = theta[37] * t283;
+    const double t295 = theta[36] * t283;
+    const double t296 = theta[39] * t288 + (theta[37] * (t280 + 0.0825 * t9 - 0.088 * t7) + theta[38] * t285) - theta[40] * t283;
+    const double t297 = theta[36] * (t281 + 0.088 * t7) + theta[39] * t285 - theta[41] * t283;
+    const double t298 = theta[36] * (t11 * t284 - t12 * t279);
+    const double t299 = theta[37] * (-t11 * t279 - t12 * t284);
+    const double t300 = theta[40] * t285;
+    const double t301 = theta[41] * t288;
+    const double t302 = theta[42] * t283;
+    const double t303 = t12 * t294;
+    const double t304 = t11 * t295;
+    const double t305 = -theta[36] * (-t286 - t287) - theta[37] * t285;
+    const double t306 = t12 * t296;
+    const double t307 = t11 * t297;
+    const double t308 = t11 * t294 + t12 * t295 - t7 * theta[30];
+    const double t309 = t7 * theta[29] + t305;
+    const double t310 = t7 * theta[33] + (theta[32] * t283 + (theta[30] * t276 - theta[31] * t282)) + (t11 * t296 - t12 * t297);
+    const double t311 = -0.088 * (t303 - t304) + (t7 * theta[34] + (theta[29] * t277 - theta[32] * t282) + (t302 + (-t298 - t299 - t300 - t301)));
+    const double t312 = t9 * t308 - t10 * t309;
+    const double t313 = theta[29] * t283 + theta[30] * t282 + (t304 - t303);
+    const double t314 = t7 * theta[22] - t8 * theta[23] + (t10 * t308 + t9 * t309);
+    const double t315 = -0.0825 * theta[23] - t8 * theta[24] - t7 * theta[25] + (t9 * t310 - t10 * t311);
+    const double t316 = 0.0825 * theta[22] - t8 * theta[25] + (-0.088 * t305 + (t291 + (-t289 - t290) - t292 - t293 + (-t306 - t307)));
+    const double t317 = theta[22] * t277 + theta[23] * (0.384 * t7) - t8 * theta[26] - t7 * theta[27] + (t10 * t310 + t9 * t311);
+    const double t318 = t7 * t312 - t8 * t313;
+    const double t319 = t8 * t312;
+    const double t320 = t7 * t313;
+    const double t321 = t319 + t320;
+    const double t322 = -t319 - t320;
+    const double t323 = t8 * t315;
+    const double t324 = t7 * t316;
+    const double t325 = t318 - theta[16];
+    const double t326 = theta[15] + t314;
+    const double t327 = 0.384 * t322 + (theta[19] + (t7 * t315 - t8 * t316));
+    const double t328 = 0.0825 * t322 + (theta[20] + t317);
+    const double t329 = t5 * t325 - t6 * t326;
+    const double t330 = t5 * t327 - t6 * t328;
+    const double t331 = t6 * t327;
+    const double t332 = t5 * t328;
+    const double t333 = 0.0825 * t314 + 0.384 * t318 + (t323 + t324 - theta[21]) - 0.0825 * (t6 * t325 + t5 * t326);
+    const double t334 = -0.088 * t9;
+    const double t335 = t10 * t11;
+    const double t336 = t10 * t12;
+    const double t337 = t10 * theta[33];
+    const double t338 = t9 * theta[34];
+    const double t339 = t9 * theta[37];
+    const double t340 = t9 * theta[36];
+    const double t341 = theta[38] * t335 - theta[39] * t336 - t9 * theta[40];
+    const double t342 = theta[39] * t335 - t9 * theta[41];
+    const double t343 = theta[36] * (t11 * t334);
+    const double t344 = theta[37] * (t12 * t334);
+    const double t345 = theta[40] * t335;
+    const double t346 = theta[41] * t336;
+    const double t347 = t9 * theta[42];
+    const double t348 = t11 * t339 + t12 * t340;
+    const double t349 = t12 * t339;
+    const double t350 = t11 * t340;
+    const double t351 = -theta[36] * t336 - theta[37] * t335;
+    const double t352 = t12 * t341;
+    const double t353 = t11 * t342;
+    const double t354 = t10 * theta[31] + t9 * theta[32] + (t11 * t341 - t12 * t342);
+    const double t355 = -0.088 * (t349 - t350) + (t10 * theta[32] + (t347 + (t346 + (t344 - t343 - t345))));
+    const double t356 = t10 * t348 + t9 * t351;
+    const double t357 = -t10 * theta[30];
+    const double t358 = t9 * t348 - t10 * t351 - theta[23];
+    const double t359 = theta[22] + (t9 * theta[29] + t357 + (t350 - t349));
+    const double t360 = theta[26] + (t9 * t354 - t10 * t355);
+    const double t361 = theta[27] + (-0.088 * t351 + (-t337 - t338 + (-t352 - t353)));
+    const double t362 = theta[28] + (t10 * t354 + t9 * t355);
+    const double t363 = t7 * t358 - t8 * t359;
+    const double t364 = t8 * t358;
+    const double t365 = t7 * t359;
+    const double t366 = t364 + t365;
+    const double t367 = -t364 - t365;
+    const double t368 = t8 * t360;
+    const double t369 = t7 * t361;
+    const double t370 = t7 * t360 - t8 * t361 + 0.384 * t367;
+    const double t371 = t362 + 0.0825 * t367;
+    const double t372 = t5 * t363 - t6 * t356;
+    const double t373 = t5 * t370 - t6 * t371;
+    const double t374 = t6 * t370;
+    const double t375 = t5 * t371;
+    const double t376 = t368 + t369 + (0.0825 * t356 + 0.384 * t363) - 0.0825 * (t6 * t363 + t5 * t356);
+    const double t377 = t11 * theta[36];
+    const double t378 = t12 * theta[37];
+    const double t379 = t378 - t377;
+    const double t380 = t11 * theta[39] + (-0.088 * theta[37] + t12 * theta[38]);
+    const double t381 = 0.088 * theta[36] + t12 * theta[39];
+    const double t382 = t12 * theta[40];
+    const double t383 = t11 * theta[41];
+    const double t384 = t382 + t383;
+    const double t385 = t377 - t378;
+    const double t386 = t12 * t380;
+    const double t387 = t11 * t381;
+    const double t388 = -t382 - t383;
+    const double t389 = theta[29] + t385;
+    const double t390 = theta[33] + (t11 * t380 - t12 * t381);
+    const double t391 = theta[34] + t388;
+    const double t392 = -t9 * theta[30] - t10 * t389;
+    const double t393 = t9 * t389 + t357;
+    const double t394 = t9 * t390 - t10 * t391;
+    const double t395 = t10 * t390 + t9 * t391;
+    const double t396 = -0.088 * t385;
+    const double t397 = t396 + (-t386 - t387 - theta[35]);
+    const double t398 = t7 * t392;
+    const double t399 = t8 * t392;
+    const double t400 = t8 * t394;
+    const double t401 = t7 * t397;
+    const double t402 = -0.0825 * t399;
+    const double t403 = t7 * t394 - t8 * t397 - 0.384 * t399;
+    const double t404 = t395 + t402;
+    const double t405 = t5 * t398 - t6 * t393;
+    const double t406 = t5 * t403 - t6 * t404;
+    const double t407 = t6 * t403;
+    const double t408 = t5 * t404;
+    const double t409 = t400 + t401 + (0.0825 * t393 + 0.384 * t398) - 0.0825 * (t6 * t398 + t5 * t393);
+    const double t410 = -t11 * theta[37] - t12 * theta[36];
+    const double t411 = t11 * theta[40] - t12 * theta[41];
+    const double t412 = t396 - theta[42];
+    const double t413 = t9 * t410;
+    const double t414 = t10 * t410;
+    const double t415 = t9 * t411 - t10 * t412;
+    const double t416 = t10 * t411 + t9 * t412;
+    const double t417 = t7 * t413 - t8 * t379;
+    const double t418 = t8 * t413;
+    const double t419 = t7 * t379;
+    const double t420 = t418 + t419;
+    const double t421 = -t418 - t419;
+    const double t422 = t8 * t415;
+    const double t423 = t7 * t388;
+    const double t424 = t7 * t415 - t8 * t388 + 0.384 * t421;
+    const double t425 = t416 + 0.0825 * t421;
+    const double t426 = t5 * t417 - t6 * t414;
+    const double t427 = t5 * t424 - t6 * t425;
+    const double t428 = t6 * t424;
+    const double t429 = t5 * t425;
+    const double t430 = t422 + t423 + (0.0825 * t414 + 0.384 * t417) - 0.0825 * (t6 * t417 + t5 * t414);
+    H[0] = theta[0] + (-t2 * (-0.316 * (t4 * t113 + t3 * t114) + (-t2 * theta[3] - t1 * theta[4] + (t3 * t115 - t4 * t116))) - t1 * (-0.0825 * t110 + (t62 + (t61 - t60) - t63 - t64 + (-t111 - t112)) - t2 * theta[4]));
+    H[1] = -t2 * (-0.316 * (t4 * t206 + t3 * t207) + (theta[5] + (t3 * t210 - t4 * t211))) - t1 * (theta[6] + (-0.0825 * t207 + (-t158 - t159 - t160 - t161 + (-t208 - t209))));
+    H[2] = -t2 * (t3 * t273 - t4 * t274 - 0.316 * (t4 * t271 + t3 * t272)) - t1 * (-0.0825 * t268 + (-t269 - t270 - theta[14]));
+    H[3] = -t2 * (t3 * t330 - t4 * t333 - 0.316 * (t4 * t329 + t3 * t321)) - t1 * (-t331 - t332 - 0.0825 * t321);
+    H[4] = -t2 * (t3 * t373 - t4 * t376 - 0.316 * (t4 * t372 + t3 * t366)) - t1 * (-t374 - t375 - 0.0825 * t366);
+    H[5] = -t2 * (t3 * t406 - t4 * t409 - 0.316 * (t4 * t405 + t3 * t399)) - t1 * (t402 + (-t407 - t408));
+    H[6] = -t2 * (t3 * t427 - t4 * t430 - 0.316 * (t4 * t426 + t3 * t420)) - t1 * (-t428 - t429 - 0.0825 * t420);
+    H[7] = 0.316 * (t3 * t113 - t4 * t114) + (-t2 * theta[5] - t1 * theta[6] + (t4 * t115 + t3 * t116));
+    H[8] = 0.316 * (t3 * t206 - t4 * t207) + (theta[7] + (t4 * t210 + t3 * t211));
+    H[9] = t4 * t273 + t3 * t274 + 0.316 * (t3 * t271 - t4 * t272);
+    H[10] = t4 * t330 + t3 * t333 + 0.316 * (t3 * t329 - t4 * t321);
+    H[11] = t4 * t373 + t3 * t376 + 0.316 * (t3 * t372 - t4 * t366);
+    H[12] = t4 * t406 + t3 * t409 + 0.316 * (t3 * t405 - t4 * t399);
+    H[13] = t4 * t427 + t3 * t430 + 0.316 * (t3 * t426 - t4 * t420);
+    H[14] = 0.0825 * t110 + (t64 + (t63 + (t60 - t61 - t62)) + (t111 + t112));
+    H[15] = 0.0825 * t207 + (t161 + (t160 + (t158 + t159)) + (t208 + t209));
+    H[16] = 0.0825 * t268 + (theta[14] + (t269 + t270));
+    H[17] = t331 + t332 + 0.0825 * t321;
+    H[18] = t374 + t375 + 0.0825 * t366;
+    H[19] = 0.0825 * t399 + (t407 + t408);
+    H[20] = t428 + t429 + 0.0825 * t420;
+    H[21] = -0.0825 * t96 - 0.384 * t100 + (t69 + (t68 + (t66 + t67)) - t70 + (-t104 - t105));
+    H[22] = -0.0825 * t192 - 0.384 * t196 + (t164 + (t162 + t163) - t165 - t166 + (-t200 - t201));
+    H[23] = -0.0825 * t256 - 0.384 * t260 + (t229 + t230 + (-t264 - t265));
+    H[24] = -0.0825 * t314 - 0.384 * t318 + (theta[21] + (-t323 - t324));
+    H[25] = -t368 - t369 + (-0.0825 * t356 - 0.384 * t363);
+    H[26] = -t400 - t401 + (-0.0825 * t393 - 0.384 * t398);
+    H[27] = -t422 - t423 + (-0.0825 * t414 - 0.384 * t417);
+    H[28] = t99;
+    H[29] = t195;
+    H[30] = t259;
+    H[31] = t317;
+    H[32] = t362;
+    H[33] = t395;
+    H[34] = t416;
+    H[35] = 0.088 * t87 + (t75 + (t74 + (t73 + (t71 + t72))) + (t88 + t89));
+    H[36] = 0.088 * t183 + (t171 + (t170 + (t169 + (t167 + t168))) + (t184 + t185));
+    H[37] = 0.088 * t247 + (t235 + (t234 + (t233 + (-t231 - t232))) + (t248 + t249));
+    H[38] = 0.088 * t305 + (t293 + (t292 + (t289 + t290 - t291)) + (t306 + t307));
+    H[39] = 0.088 * t351 + (t337 + t338 + (t352 + t353));
+    H[40] = 0.088 * t385 + (theta[35] + (t386 + t387));
+    H[41] = t384;
+    H[42] = t84 + (t83 + (t82 + (t80 + t81)));
+    H[43] = t180 + (t179 + (t178 + (t176 + t177)));
+    H[44] = t244 + (t243 + (t242 + (t240 + t241)));
+    H[45] = t301 + (t300 + (t298 + t299)) - t302;
+    H[46] = t345 + (t343 - t344) - t346 - t347;
+    H[47] = t384;
+    H[48] = theta[42];
+}
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void panda_base95_bias(const double q[7], const double dq[7], const double *theta, double out[7])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double q7 = q[6];
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double dq3 = dq[2];
+    const double dq4 = dq[3];
+    const double dq5 = dq[4];
+    const double dq6 = dq[5];
+    const double dq7 = dq[6];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = cos(q7);
+    const double t12 = sin(q7);
+    const double t13 = -9.81 * t2;
+    const double t14 = -9.81 * t1;
+    const double t15 = dq1 * t2;
+    const double t16 = -t15;
+    const double t17 = dq1 * t1;
+    const double t18 = -t17;
+    const double t19 = -0.316 * dq2;
+    const double t20 = 0.316 * dq2;
+    const double t21 = 0.316 * t15;
+    const double t22 = 9.81 * t1;
+    const double t23 = t3 * t15;
+    const double t24 = dq2 * t4;
+    const double t25 = t24 - t23;
+    const double t26 = t4 * t15;
+    const double t27 = dq2 * t3;
+    const double t28 = t26 + t27;
+    const double t29 = dq3 + t17;
+    const double t30 = 0.0825 * t29;
+    const double t31 = -0.0825 * t28;
+    const double t32 = -t26 - t27;
+    const double t33 = t5 * t25;
+    const double t34 = t6 * t29;
+    const double t35 = t33 + t34;
+    const double t36 = t6 * t25;
+    const double t37 = t5 * t29;
+    const double t38 = t37 - t36;
+    const double t39 = dq4 + t32;
+    const double t40 = -0.384 * t39;
+    const double t41 = -0.0825 * t39;
+    const double t42 = 0.384 * t35 + 0.0825 * t38;
+    const double t43 = t28 - dq4;
+    const double t44 = t7 * t35;
+    const double t45 = t8 * t43;
+    const double t46 = t44 + t45;
+    const double t47 = t8 * t35;
+    const double t48 = t7 * t43;
+    const double t49 = t48 - t47;
+    const double t50 = dq5 + t38;
+    const double t51 = t47 - t48;
+    const double t52 = t9 * t46;
+    const double t53 = t10 * t50;
+    const double t54 = t52 + t53;
+    const double t55 = t10 * t46;
+    const double t56 = t9 * t50;
+    const double t57 = t56 - t55;
+    const double t58 = dq6 + t51;
+    const double t59 = 0.088 * t58;
+    const double t60 = -0.088 * t57;
+    const double t61 = t55 - t56;
+    const double t62 = t11 * t54;
+    const double t63 = t12 * t58;
+    const double t64 = t62 + t63;
+    const double t65 = t12 * t54;
+    const double t66 = t11 * t58;
+    const double t67 = t66 - t65;
+    const double t68 = dq7 + t61;
+    const double t69 = -dq2;
+    const double t70 = -dq3 + t18;
+    const double t71 = t23 - t24;
+    const double t72 = -t33 - t34;
+    const double t73 = t36 - t37;
+    const double t74 = t73 - dq5;
+    const double t75 = -t44 - t45;
+    const double t76 = t49 - dq6;
+    const double t77 = -t52 - t53;
+    const double t78 = t57 - dq7;
+    const double t79 = -t62 - t63;
+    const double t80 = t65 - t66;
+    const double t81 = t2 * t3;
+    const double t82 = t2 * t4;
+    const double t83 = t5 * t81;
+    const double t84 = t1 * t6;
+    const double t85 = t84 - t83;
+    const double t86 = t6 * t81;
+    const double t87 = t1 * t5;
+    const double t88 = t86 + t87;
+    const double t89 = t7 * t85;
+    const double t90 = t8 * t82;
+    const double t91 = t89 + t90;
+    const double t92 = t8 * t85;
+    const double t93 = t7 * t82;
+    const double t94 = t93 - t92;
+    const double t95 = t92 - t93;
+    const double t96 = t9 * t91;
+    const double t97 = t10 * t88;
+    const double t98 = t96 + t97;
+    const double t99 = t10 * t91;
+    const double t100 = t9 * t88;
+    const double t101 = t100 - t99;
+    const double t102 = t99 - t100;
+    const double t103 = t11 * t98;
+    const double t104 = t12 * t95;
+    const double t105 = t103 + t104;
+    const double t106 = t12 * t98;
+    const double t107 = t11 * t95;
+    const double t108 = t107 - t106;
+    const double t109 = t83 - t84;
+    const double t110 = -t86 - t87;
+    const double t111 = -t89 - t90;
+    const double t112 = -t96 - t97;
+    const double t113 = -t103 - t104;
+    const double t114 = t106 - t107;
+    const double t115 = t4 * t5;
+    const double t116 = t4 * t6;
+    const double t117 = t7 * t115;
+    const double t118 = t3 * t8;
+    const double t119 = t117 + t118;
+    const double t120 = t8 * t115;
+    const double t121 = t3 * t7;
+    const double t122 = t121 - t120;
+    const double t123 = t120 - t121;
+    const double t124 = t9 * t119;
+    const double t125 = t10 * t116;
+    const double t126 = t124 - t125;
+    const double t127 = t10 * t119;
+    const double t128 = t9 * t116;
+    const double t129 = -t127 - t128;
+    const double t130 = t127 + t128;
+    const double t131 = t11 * t126;
+    const double t132 = t12 * t123;
+    const double t133 = t131 + t132;
+    const double t134 = t12 * t126;
+    const double t135 = t11 * t123;
+    const double t136 = t135 - t134;
+    const double t137 = -t117 - t118;
+    const double t138 = t125 - t124;
+    const double t139 = -t131 - t132;
+    const double t140 = t134 - t135;
+    const double t141 = t6 * t7;
+    const double t142 = t6 * t8;
+    const double t143 = t9 * t141;
+    const double t144 = t5 * t10;
+    const double t145 = t143 + t144;
+    const double t146 = t10 * t141;
+    const double t147 = t5 * t9;
+    const double t148 = t147 - t146;
+    const double t149 = t146 - t147;
+    const double t150 = t11 * t145;
+    const double t151 = t12 * t142;
+    const double t152 = t150 + t151;
+    const double t153 = t12 * t145;
+    const double t154 = t11 * t142;
+    const double t155 = t154 - t153;
+    const double t156 = -t143 - t144;
+    const double t157 = -t150 - t151;
+    const double t158 = t153 - t154;
+    const double t159 = t8 * t9;
+    const double t160 = t8 * t10;
+    const double t161 = t11 * t159;
+    const double t162 = t7 * t12;
+    const double t163 = t162 - t161;
+    const double t164 = t12 * t159;
+    const double t165 = t7 * t11;
+    const double t166 = t164 + t165;
+    const double t167 = t161 - t162;
+    const double t168 = -t164 - t165;
+    const double t169 = t10 * t11;
+    const double t170 = t10 * t12;
+    const double t171 = t1 * t21;
+    const double t172 = t2 * t21;
+    const double t173 = t1 * t20;
+    const double t174 = t3 * t171;
+    const double t175 = t4 * t173;
+    const double t176 = t4 * t171;
+    const double t177 = t3 * t173;
+    const double t178 = t176 + t177;
+    const double t179 = t31 * t81;
+    const double t180 = t175 - t174 + (t31 * t82 - t1 * t30);
+    const double t181 = t178 + t179;
+    const double t182 = -t172 - t30 * t81;
+    const double t183 = t5 * t180;
+    const double t184 = t6 * t182;
+    const double t185 = t6 * t180;
+    const double t186 = t5 * t182;
+    const double t187 = t186 - t185;
+    const double t188 = t40 * t82;
+    const double t189 = t42 * t85;
+    const double t190 = t183 + t184 + (t42 * t88 + t41 * t82);
+    const double t191 = t187 + (-t188 - t189);
+    const double t192 = t181 + (t40 * t88 - t41 * t85);
+    const double t193 = t7 * t190;
+    const double t194 = t8 * t192;
+    const double t195 = t193 + t194;
+    const double t196 = t8 * t190;
+    const double t197 = t7 * t192;
+    const double t198 = t197 - t196;
+    const double t199 = t196 - t197;
+    const double t200 = t9 * t195;
+    const double t201 = t10 * t191;
+    const double t202 = t10 * t195;
+    const double t203 = t9 * t191;
+    const double t204 = t203 - t202;
+    const double t205 = t60 * t98;
+    const double t206 = t200 + t201 + (t60 * t101 - t59 * t95);
+    const double t207 = t199 + t59 * t98;
+    const double t208 = t1 * t17;
+    const double t209 = t1 * t15;
+    const double t210 = t2 * t17;
+    const double t211 = t2 * t15;
+    const double t212 = -t211;
+    const double t213 = dq2 * t2;
+    const double t214 = dq2 * t1;
+    const double t215 = -t214;
+    const double t216 = -t210;
+    const double t217 = -t209;
+    const double t218 = t211 - t208;
+    const double t219 = t210 + t217;
+    const double t220 = -0.5 * t214;
+    const double t221 = t32 * t82;
+    const double t222 = t25 * t82;
+    const double t223 = t1 * t29;
+    const double t224 = -t223;
+    const double t225 = t1 * t70;
+    const double t226 = t1 * t28;
+    const double t227 = t32 * t81;
+    const double t228 = t25 * t81;
+    const double t229 = t29 * t81;
+    const double t230 = t28 * t82;
+    const double t231 = t29 * t82;
+    const double t232 = t1 * t25;
+    const double t233 = t28 * t81;
+    const double t234 = -t233;
+    const double t235 = -t228;
+    const double t236 = -t222;
+    const double t237 = t226 + t231;
+    const double t238 = t232 - t229;
+    const double t239 = t231 - t226;
+    const double t240 = t229 + t232;
+    const double t241 = t236 + t234;
+    const double t242 = theta[8] * t178;
+    const double t243 = theta[9] * (t174 - t175);
+    const double t244 = theta[10] * (0.5 * (-t227 + t236));
+    const double t245 = theta[11] * (0.5 * (t221 + t235 + (t235 - t230)));
+    const double t246 = theta[12] * (0.5 * (t1 * t32 - t231 + t239));
+    const double t247 = theta[13] * (0.5 * (t238 + t240));
+    const double t248 = theta[14] * (0.5 * t241);
+    const double t249 = t73 * t88;
+    const double t250 = t35 * t88;
+    const double t251 = t39 * t82;
+    const double t252 = -t43 * t82;
+    const double t253 = t38 * t82;
+    const double t254 = t35 * t109;
+    const double t255 = t39 * t85;
+    const double t256 = t39 * t88;
+    const double t257 = t35 * t82;
+    const double t258 = -t257;
+    const double t259 = t38 * t85;
+    const double t260 = t38 * t88;
+    const double t261 = -t251;
+    const double t262 = t35 * t85;
+    const double t263 = t256 - t253;
+    const double t264 = t255 + t258;
+    const double t265 = t253 + t256;
+    const double t266 = -t255 + t258;
+    const double t267 = t259 - t250;
+    const double t268 = theta[15] * t187;
+    const double t269 = theta[16] * (-t183 - t184);
+    const double t270 = theta[17] * (0.5 * (t73 * t85 + t35 * t110));
+    const double t271 = theta[18] * (0.5 * (t249 + t262 + (t38 * t110 + t262)));
+    const double t272 = theta[19] * (0.5 * (t39 * t110 - t73 * t82 + t265));
+    const double t273 = theta[20] * (0.5 * (t264 + t266));
+    const double t274 = theta[21] * (0.5 * t267);
+    const double t275 = t51 * t94;
+    const double t276 = t46 * t94;
+    const double t277 = t50 * t110;
+    const double t278 = t74 * t88;
+    const double t279 = t49 * t88;
+    const double t280 = t46 * t111;
+    const double t281 = t50 * t91;
+    const double t282 = t50 * t94;
+    const double t283 = t46 * t88;
+    const double t284 = t49 * t91;
+    const double t285 = t49 * t94;
+    const double t286 = t50 * t88;
+    const double t287 = t46 * t91;
+    const double t288 = t279 + t282;
+    const double t289 = t281 + t283;
+    const double t290 = t282 - t279;
+    const double t291 = t283 - t281;
+    const double t292 = t284 - t276;
+    const double t293 = t61 * t101;
+    const double t294 = t54 * t101;
+    const double t295 = t58 * t94;
+    const double t296 = t76 * t95;
+    const double t297 = t57 * t95;
+    const double t298 = t54 * t112;
+    const double t299 = t58 * t98;
+    const double t300 = t58 * t101;
+    const double t301 = t54 * t95;
+    const double t302 = t57 * t98;
+    const double t303 = t57 * t101;
+    const double t304 = t58 * t95;
+    const double t305 = t54 * t98;
+    const double t306 = t297 + t300;
+    const double t307 = t299 + t301;
+    const double t308 = t300 - t297;
+    const double t309 = t301 - t299;
+    const double t310 = t302 - t294;
+    const double t311 = theta[29] * t204;
+    const double t312 = theta[30] * (-t200 - t201);
+    const double t313 = theta[31] * (0.5 * (t61 * t98 + t54 * t102));
+    const double t314 = theta[32] * (0.5 * (t293 + t305 + (t57 * t102 + t305)));
+    const double t315 = theta[33] * (0.5 * (t61 * t95 + t58 * t102 + t308));
+    const double t316 = theta[34] * (0.5 * (t307 + t309));
+    const double t317 = theta[35] * (0.5 * t310);
+    const double t318 = t80 * t108;
+    const double t319 = t64 * t108;
+    const double t320 = t68 * t101;
+    const double t321 = t78 * t102;
+    const double t322 = t67 * t102;
+    const double t323 = t64 * t113;
+    const double t324 = t68 * t105;
+    const double t325 = t68 * t108;
+    const double t326 = t64 * t102;
+    const double t327 = t67 * t105;
+    const double t328 = t67 * t108;
+    const double t329 = t68 * t102;
+    const double t330 = t64 * t105;
+    const double t331 = t322 + t325;
+    const double t332 = t324 + t326;
+    const double t333 = t325 - t322;
+    const double t334 = t326 - t324;
+    const double t335 = t327 - t319;
+    const double t336 = theta[36] * (t318 + t320) + theta[37] * t319;
+    const double t337 = theta[36] * (t80 * t113) + theta[37] * (t321 + t323);
+    const double t338 = theta[42] * (0.5 * t331) + (theta[41] * (0.5 * (t321 + t328 + (t320 + t328))) + (theta[40] * (0.5 * (t319 + t327 + t335)) + (theta[39] * (0.5 * (t78 * t105 + t64 * t101 + t334)) + (theta[37] * (t205 + (t202 - t203)) + theta[38] * (0.5 * t333)))));
+    const double t339 = theta[42] * (0.5 * (t79 * t102 + t68 * t113)) + (theta[41] * (0.5 * (t79 * t108 + t67 * t113 + t335)) + (theta[40] * (0.5 * (t79 * t105 + t329 + (t323 + t329))) + (theta[39] * (0.5 * (t331 + t333)) + (theta[36] * (t204 - t205) + theta[38] * (0.5 * t332)))));
+    const double t340 = theta[36] * (t11 * t207 - t12 * t206);
+    const double t341 = theta[37] * (-t11 * t206 - t12 * t207);
+    const double t342 = theta[38] * (0.5 * (t80 * t105 + t64 * t114));
+    const double t343 = theta[39] * (0.5 * (t318 + t330 + (t67 * t114 + t330)));
+    const double t344 = theta[40] * (0.5 * (t80 * t102 + t68 * t114 + t333));
+    const double t345 = theta[41] * (0.5 * (t332 + t334));
+    const double t346 = theta[42] * (0.5 * t335);
+    const double t347 = t12 * t336;
+    const double t348 = t11 * t337;
+    const double t349 = -theta[36] * t324 - theta[37] * (t78 * t114);
+    const double t350 = t12 * t338;
+    const double t351 = t11 * t339;
+    const double t352 = theta[29] * (t293 + t295) + theta[30] * t294 + (t11 * t336 - t12 * t337);
+    const double t353 = theta[29] * (t61 * t112) + theta[30] * (t296 + t298) + t349;
+    const double t354 = theta[35] * (0.5 * t306) + (theta[34] * (0.5 * (t296 + t303 + (t295 + t303))) + (theta[33] * (0.5 * (t294 + t302 + t310)) + (theta[32] * (0.5 * (t76 * t98 + t54 * t94 + t309)) + (theta[30] * t199 + theta[31] * (0.5 * t308))))) + (t11 * t338 - t12 * t339);
+    const double t355 = -0.088 * (t347 + t348) + (theta[35] * (0.5 * (t77 * t95 + t58 * t112)) + (theta[34] * (0.5 * (t77 * t101 + t57 * t112 + t310)) + (theta[33] * (0.5 * (t77 * t98 + t304 + (t298 + t304))) + (theta[32] * (0.5 * (t306 + t308)) + (theta[29] * t198 + theta[31] * (0.5 * t307))))) + (-t340 - t341 - t342 - t343 - t344 - t345 - t346));
+    const double t356 = theta[22] * (t275 + t277) + theta[23] * t276 + (t9 * t352 - t10 * t353);
+    const double t357 = theta[22] * (t51 * t111) + theta[23] * (t278 + t280) + (-theta[29] * t299 - theta[30] * (t76 * t102) + (-t347 - t348));
+    const double t358 = theta[22] * t281 + theta[23] * (t74 * t95) + (t10 * t352 + t9 * t353);
+    const double t359 = theta[28] * (0.5 * t288) + (theta[27] * (0.5 * (t278 + t285 + (t277 + t285))) + (theta[26] * (0.5 * (t276 + t284 + t292)) + (theta[25] * (0.5 * (t74 * t91 + t46 * t110 + t291)) + (theta[23] * t191 + theta[24] * (0.5 * t290))))) + (t9 * t354 - t10 * t355);
+    const double t360 = theta[28] * (0.5 * (t75 * t88 + t50 * t111)) + (theta[27] * (0.5 * (t75 * t94 + t49 * t111 + t292)) + (theta[26] * (0.5 * (t75 * t91 + t286 + (t280 + t286))) + (theta[25] * (0.5 * (t288 + t290)) + (theta[22] * (t185 - t186 + (t188 + t189)) + theta[24] * (0.5 * t289))))) + (-0.088 * t349 + (-t311 - t312 - t313 - t314 - t315 - t316 - t317 + (-t350 - t351)));
+    const double t361 = theta[28] * (0.5 * t292) + (theta[27] * (0.5 * (t289 + t291)) + (theta[26] * (0.5 * (t51 * t88 + t50 * t95 + t290)) + (theta[25] * (0.5 * (t275 + t287 + (t49 * t95 + t287))) + (theta[24] * (0.5 * (t51 * t91 + t46 * t95)) + (theta[22] * t198 + theta[23] * (-t193 - t194)))))) + (t10 * t354 + t9 * t355);
+    const double t362 = t7 * t356 - t8 * t357;
+    const double t363 = t8 * t356;
+    const double t364 = t7 * t357;
+    const double t365 = -t363 - t364;
+    const double t366 = t8 * t359;
+    const double t367 = t7 * t360;
+    const double t368 = theta[15] * (t249 + t251) + theta[16] * t250 + t362;
+    const double t369 = theta[15] * (t73 * t109) + theta[16] * (t254 + t252) + t358;
+    const double t370 = 0.384 * t365 + (theta[21] * (0.5 * t263) + (theta[20] * (0.5 * (t260 + t252 + (t251 + t260))) + (theta[19] * (0.5 * (t250 + t259 + t267)) + (theta[18] * (0.5 * (t257 + t43 * t85 + t266)) + (theta[16] * (-t176 - t177 - t179) + theta[17] * (0.5 * t265))))) + (t7 * t359 - t8 * t360));
+    const double t371 = 0.0825 * t365 + (theta[21] * (0.5 * (t39 * t109 - t72 * t82)) + (theta[20] * (0.5 * (t72 * t88 + t38 * t109 + t267)) + (theta[19] * (0.5 * (t72 * t85 + t261 + (t254 + t261))) + (theta[18] * (0.5 * (t263 + t265)) + (theta[15] * t181 + theta[17] * (0.5 * t264))))) + t361);
+    const double t372 = t363 + t364 + (-theta[15] * t255 - theta[16] * (t43 * t110));
+    const double t373 = t6 * t370;
+    const double t374 = t5 * t371;
+    const double t375 = theta[8] * (t221 + t224) + theta[9] * t222 + (t5 * t368 - t6 * t369);
+    const double t376 = theta[8] * t227 + theta[9] * (t225 + t228) + t372;
+    const double t377 = theta[14] * (0.5 * t237) + (theta[13] * (0.5 * (t225 + t230 + (t230 + t224))) + (theta[12] * (0.5 * (t222 + t234 + t241)) + (theta[11] * (0.5 * (-t70 * t81 - t232 + t240)) + (theta[10] * (0.5 * t239) - theta[9] * t172)))) + (t5 * t370 - t6 * t371);
+    const double t378 = -0.0825 * (t6 * t368 + t5 * t369) + (theta[14] * (0.5 * (t1 * t71 + t229)) + (theta[13] * (0.5 * (t233 + t71 * t82 + t241)) + (theta[12] * (0.5 * (t223 - t71 * t81 + (t223 + t228))) + (theta[11] * (0.5 * (t237 + t239)) + (theta[8] * t172 + theta[10] * (0.5 * t238))))) + (0.0825 * t358 + 0.384 * t362 + (t366 + t367 + (-t268 - t269 - t270 - t271 - t272 - t273 - t274))));
+    const double t379 = 0.316 * t17;
+    const double t380 = t4 * t379;
+    const double t381 = t3 * t379;
+    const double t382 = t3 * t17;
+    const double t383 = -t382;
+    const double t384 = t4 * t17;
+    const double t385 = -0.0825 * t384;
+    const double t386 = t4 * t31;
+    const double t387 = t380 + t3 * t31;
+    const double t388 = t381 - 0.0825 * t15 - t386;
+    const double t389 = t4 * t30 + (t19 + t385);
+    const double t390 = t5 * t387;
+    const double t391 = t6 * t389;
+    const double t392 = t6 * t387;
+    const double t393 = t5 * t389;
+    const double t394 = t393 - t392;
+    const double t395 = -t384;
+    const double t396 = -t5 * t382 - t6 * t15;
+    const double t397 = t6 * t382;
+    const double t398 = t5 * t15;
+    const double t399 = t397 - t398;
+    const double t400 = t3 * t40;
+    const double t401 = t42 * t115;
+    const double t402 = t3 * t41 - t42 * t116 + (t390 + t391 + 0.384 * t384);
+    const double t403 = -t400 - t401 + (0.0825 * t384 + t394);
+    const double t404 = -t41 * t115 - t40 * t116 + (t388 + (-0.0825 * t399 - 0.384 * t396));
+    const double t405 = t7 * t402;
+    const double t406 = t8 * t404;
+    const double t407 = t405 + t406;
+    const double t408 = t8 * t402;
+    const double t409 = t7 * t404;
+    const double t410 = t409 - t408;
+    const double t411 = t7 * t396 + t8 * t384;
+    const double t412 = t8 * t396;
+    const double t413 = t7 * t384;
+    const double t414 = t413 - t412;
+    const double t415 = t408 - t409;
+    const double t416 = t9 * t407;
+    const double t417 = t10 * t403;
+    const double t418 = t10 * t407;
+    const double t419 = t9 * t403;
+    const double t420 = t419 - t418;
+    const double t421 = t412 - t413;
+    const double t422 = t9 * t411 + t10 * t399;
+    const double t423 = t10 * t411;
+    const double t424 = t9 * t399;
+    const double t425 = t424 - t423;
+    const double t426 = t60 * t126;
+    const double t427 = t416 + t417 + (t60 * t129 - t59 * t123);
+    const double t428 = t59 * t126 + (t415 - 0.088 * t425);
+    const double t429 = t423 - t424;
+    const double t430 = t11 * t422 + t12 * t421;
+    const double t431 = t12 * t422;
+    const double t432 = t11 * t421;
+    const double t433 = t432 - t431;
+    const double t434 = t3 * t32;
+    const double t435 = t3 * t25;
+    const double t436 = t4 * t32;
+    const double t437 = t4 * t25;
+    const double t438 = t4 * t29;
+    const double t439 = t3 * t28;
+    const double t440 = t3 * t29;
+    const double t441 = t4 * t28;
+    const double t442 = -t435;
+    const double t443 = t441 + t442;
+    const double t444 = 0.5 * t440;
+    const double t445 = theta[8] * t381;
+    const double t446 = theta[9] * t380;
+    const double t447 = theta[10] * (0.5 * (t436 + t442));
+    const double t448 = theta[11] * (0.5 * (t434 + t437 + (t437 - t439)));
+    const double t449 = theta[12] * t382;
+    const double t450 = theta[13] * t384;
+    const double t451 = theta[14] * (0.5 * t443 + t16);
+    const double t452 = t398 - t397;
+    const double t453 = -t73 * t116;
+    const double t454 = t35 * t116;
+    const double t455 = -t454;
+    const double t456 = t3 * t39;
+    const double t457 = -t3 * t43;
+    const double t458 = t3 * t38;
+    const double t459 = -t458;
+    const double t460 = t73 * t115;
+    const double t461 = t35 * t115;
+    const double t462 = -t461;
+    const double t463 = t39 * t115;
+    const double t464 = t38 * t116;
+    const double t465 = t39 * t116;
+    const double t466 = -t465;
+    const double t467 = t3 * t35;
+    const double t468 = -t467;
+    const double t469 = t38 * t115;
+    const double t470 = -t464;
+    const double t471 = -t456;
+    const double t472 = -t463;
+    const double t473 = t463 + t468;
+    const double t474 = t458 + t466;
+    const double t475 = t472 + t468;
+    const double t476 = t454 + t469;
+    const double t477 = theta[15] * t394;
+    const double t478 = theta[16] * (-t390 - t391);
+    const double t479 = theta[17] * (0.5 * (t454 + t460));
+    const double t480 = theta[18] * (0.5 * (t461 + t453 + (t461 + t464)));
+    const double t481 = theta[19] * (t396 + 0.5 * (t465 - t3 * t73 + t474));
+    const double t482 = theta[20] * (t399 + 0.5 * (t473 + t475));
+    const double t483 = theta[21] * (0.5 * t476 + t395);
+    const double t484 = t51 * t122;
+    const double t485 = t46 * t122;
+    const double t486 = t50 * t116;
+    const double t487 = -t74 * t116;
+    const double t488 = t49 * t116;
+    const double t489 = t46 * t137;
+    const double t490 = t50 * t119;
+    const double t491 = t50 * t122;
+    const double t492 = t46 * t116;
+    const double t493 = -t492;
+    const double t494 = t49 * t119;
+    const double t495 = t49 * t122;
+    const double t496 = -t486;
+    const double t497 = t46 * t119;
+    const double t498 = t491 - t488;
+    const double t499 = t490 + t493;
+    const double t500 = t488 + t491;
+    const double t501 = -t490 + t493;
+    const double t502 = t494 - t485;
+    const double t503 = t61 * t129;
+    const double t504 = t54 * t129;
+    const double t505 = t58 * t122;
+    const double t506 = t76 * t123;
+    const double t507 = t57 * t123;
+    const double t508 = t54 * t138;
+    const double t509 = t58 * t126;
+    const double t510 = t58 * t129;
+    const double t511 = t54 * t123;
+    const double t512 = t57 * t126;
+    const double t513 = t57 * t129;
+    const double t514 = t58 * t123;
+    const double t515 = t54 * t126;
+    const double t516 = t507 + t510;
+    const double t517 = t509 + t511;
+    const double t518 = t510 - t507;
+    const double t519 = t511 - t509;
+    const double t520 = t512 - t504;
+    const double t521 = theta[29] * t420;
+    const double t522 = theta[30] * (-t416 - t417);
+    const double t523 = theta[31] * (0.5 * (t61 * t126 + t54 * t130));
+    const double t524 = theta[32] * (0.5 * (t503 + t515 + (t57 * t130 + t515)));
+    const double t525 = theta[33] * (t422 + 0.5 * (t61 * t123 + t58 * t130 + t518));
+    const double t526 = theta[34] * (t425 + 0.5 * (t517 + t519));
+    const double t527 = theta[35] * (t421 + 0.5 * t520);
+    const double t528 = t80 * t136;
+    const double t529 = t64 * t136;
+    const double t530 = t68 * t129;
+    const double t531 = t78 * t130;
+    const double t532 = t67 * t130;
+    const double t533 = t64 * t139;
+    const double t534 = t68 * t133;
+    const double t535 = t68 * t136;
+    const double t536 = t64 * t130;
+    const double t537 = t67 * t133;
+    const double t538 = t67 * t136;
+    const double t539 = t68 * t130;
+    const double t540 = t64 * t133;
+    const double t541 = t532 + t535;
+    const double t542 = t534 + t536;
+    const double t543 = t535 - t532;
+    const double t544 = t536 - t534;
+    const double t545 = t537 - t529;
+    const double t546 = theta[36] * (t528 + t530) + theta[37] * (t425 + t529);
+    const double t547 = theta[36] * (t429 + t80 * t139) + theta[37] * (t531 + t533);
+    const double t548 = theta[42] * (0.5 * t541) + (theta[41] * (0.5 * (t531 + t538 + (t530 + t538))) + (theta[40] * (t429 + 0.5 * (t529 + t537 + t545)) + (theta[39] * (t433 + 0.5 * (t78 * t133 + t64 * t129 + t544)) + (theta[37] * (t426 + (t418 - t419 - 0.088 * t421)) + theta[38] * (t430 + 0.5 * t543)))));
+    const double t549 = theta[42] * (0.5 * (t79 * t130 + t68 * t139)) + (theta[41] * (t429 + 0.5 * (t79 * t136 + t67 * t139 + t545)) + (theta[40] * (0.5 * (t79 * t133 + t539 + (t533 + t539))) + (theta[39] * (t430 + 0.5 * (t541 + t543)) + (theta[36] * (t420 + 0.088 * t421 - t426) + theta[38] * (0.5 * t542)))));
+    const double t550 = theta[36] * (t11 * t428 - t12 * t427);
+    const double t551 = theta[37] * (-t11 * t427 - t12 * t428);
+    const double t552 = theta[38] * (0.5 * (t80 * t133 + t64 * t140));
+    const double t553 = theta[39] * (0.5 * (t528 + t540 + (t67 * t140 + t540)));
+    const double t554 = theta[40] * (t430 + 0.5 * (t80 * t130 + t68 * t140 + t543));
+    const double t555 = theta[41] * (t433 + 0.5 * (t542 + t544));
+    const double t556 = theta[42] * (t429 + 0.5 * t545);
+    const double t557 = t12 * t546;
+    const double t558 = t11 * t547;
+    const double t559 = -theta[36] * (t431 - t432 + t534) - theta[37] * (t430 + t78 * t140);
+    const double t560 = t12 * t548;
+    const double t561 = t11 * t549;
+    const double t562 = theta[29] * (t503 + t505) + theta[30] * (t414 + t504) + (t11 * t546 - t12 * t547);
+    const double t563 = theta[29] * (t421 + t61 * t138) + theta[30] * (t506 + t508) + t559;
+    const double t564 = theta[35] * (0.5 * t516) + (theta[34] * (0.5 * (t506 + t513 + (t505 + t513))) + (theta[33] * (t421 + 0.5 * (t504 + t512 + t520)) + (theta[32] * (t425 + 0.5 * (t76 * t126 + t54 * t122 + t519)) + (theta[30] * t415 + theta[31] * (t422 + 0.5 * t518))))) + (t11 * t548 - t12 * t549);
+    const double t565 = -0.088 * (t557 + t558) + (theta[35] * (0.5 * (t77 * t123 + t58 * t138)) + (theta[34] * (t421 + 0.5 * (t77 * t129 + t57 * t138 + t520)) + (theta[33] * (0.5 * (t77 * t126 + t514 + (t508 + t514))) + (theta[32] * (t422 + 0.5 * (t516 + t518)) + (theta[29] * t410 + theta[31] * (0.5 * t517))))) + (-t550 - t551 - t552 - t553 - t554 - t555 - t556));
+    const double t566 = theta[22] * (t484 + t486) + theta[23] * (t452 + t485) + (t9 * t562 - t10 * t563);
+    const double t567 = theta[22] * (t399 + t51 * t137) + theta[23] * (t489 + t487) + (-theta[29] * (t429 + t509) - theta[30] * (t422 + t76 * t130) + (-t557 - t558));
+    const double t568 = theta[22] * (t421 + t490) + theta[23] * (t411 + t74 * t123) + (t10 * t562 + t9 * t563);
+    const double t569 = theta[28] * (0.5 * t498) + (theta[27] * (0.5 * (t495 + t487 + (t486 + t495))) + (theta[26] * (t399 + 0.5 * (t485 + t494 + t502)) + (theta[25] * (t414 + 0.5 * (t492 + t74 * t119 + t501)) + (theta[23] * t403 + theta[24] * (t411 + 0.5 * t500))))) + (t9 * t564 - t10 * t565);
+    const double t570 = theta[28] * (0.5 * (t50 * t137 - t75 * t116)) + (theta[27] * (t399 + 0.5 * (t75 * t122 + t49 * t137 + t502)) + (theta[26] * (0.5 * (t75 * t119 + t496 + (t489 + t496))) + (theta[25] * (t411 + 0.5 * (t498 + t500)) + (theta[22] * (t400 + t401 + (t385 + (t392 - t393))) + theta[24] * (0.5 * t499))))) + (-0.088 * t559 + (-t521 - t522 - t523 - t524 - t525 - t526 - t527 + (-t560 - t561)));
+    const double t571 = theta[28] * (t399 + 0.5 * t502) + (theta[27] * (t414 + 0.5 * (t499 + t501)) + (theta[26] * (t411 + 0.5 * (t50 * t123 - t51 * t116 + t500)) + (theta[25] * (0.5 * (t484 + t497 + (t49 * t123 + t497))) + (theta[24] * (0.5 * (t51 * t119 + t46 * t123)) + (theta[22] * t410 + theta[23] * (-t405 - t406)))))) + (t10 * t564 + t9 * t565);
+    const double t572 = t7 * t566 - t8 * t567;
+    const double t573 = t8 * t566;
+    const double t574 = t7 * t567;
+    const double t575 = -t573 - t574;
+    const double t576 = t8 * t569;
+    const double t577 = t7 * t570;
+    const double t578 = theta[15] * (t456 + t453) + theta[16] * (t384 + t455) + t572;
+    const double t579 = theta[15] * (t395 - t460) + theta[16] * (t457 + t462) + t568;
+    const double t580 = 0.384 * t575 + (theta[21] * (0.5 * (t459 + t466)) + (theta[20] * (0.5 * (t470 + t457 + (t456 + t470))) + (theta[19] * (0.5 * (t469 + t455 + t476) + t395) + (theta[18] * (t399 + 0.5 * (t467 + t43 * t115 + t475)) + (theta[16] * (t386 + (0.0825 * t15 - t381)) + theta[17] * (t396 + 0.5 * t474))))) + (t7 * t569 - t8 * t570));
+    const double t581 = 0.0825 * t575 + (theta[21] * (0.5 * (-t3 * t72 + t472)) + (theta[20] * (0.5 * (-t72 * t116 - t469 + t476) + t395) + (theta[19] * (0.5 * (t72 * t115 + t471 + (t471 + t462))) + (theta[18] * (t396 + 0.5 * (t466 + t459 + t474)) + (theta[15] * t388 + theta[17] * (0.5 * t473))))) + t571);
+    const double t582 = t573 + t574 + (-theta[15] * (t452 + t463) - theta[16] * (t396 + t43 * t116));
+    const double t583 = t6 * t580;
+    const double t584 = t5 * t581;
+    const double t585 = theta[8] * t434 + theta[9] * (t15 + t435) + (t5 * t578 - t6 * t579);
+    const double t586 = theta[8] * (t16 - t436) - theta[9] * t437 + t582;
+    const double t587 = theta[14] * t444 + (theta[13] * (0.5 * (t439 + t439)) + (theta[12] * (0.5 * (t435 + t441 + t443) + t16) + (theta[11] * (t384 + 0.5 * (t4 * t70 - t438)) + (t19 * theta[9] + theta[10] * (t444 + t383))))) + (t5 * t580 - t6 * t581);
+    const double t588 = -0.0825 * (t6 * t578 + t5 * t579) + (theta[14] * (-0.5 * t438) + (theta[13] * (0.5 * (t3 * t71 - t441 + t443) + t16) + (theta[12] * (0.5 * (t4 * t71 - t437)) + (theta[11] * (0.5 * (t440 + t440) + t383) + (t20 * theta[8] + theta[10] * (0.5 * t438))))) + (0.0825 * t568 + 0.384 * t572 + (t576 + t577 + (-t477 - t478 - t479 - t480 - t481 - t482 - t483))));
+    const double t589 = -0.0825 * t71;
+    const double t590 = -0.0825 * t29;
+    const double t591 = t5 * t590;
+    const double t592 = t6 * t589;
+    const double t593 = t6 * t590;
+    const double t594 = t5 * t589;
+    const double t595 = t594 - t593;
+    const double t596 = t5 * t28;
+    const double t597 = t6 * t28;
+    const double t598 = -t597;
+    const double t599 = t6 * t42;
+    const double t600 = t5 * t42 + (t591 + t592 - 0.384 * t25);
+    const double t601 = t595 - 0.0825 * t25 - t599;
+    const double t602 = 0.0825 * t597 - 0.384 * t596 + (t5 * t40 - t6 * t41);
+    const double t603 = t7 * t600;
+    const double t604 = t8 * t602;
+    const double t605 = t603 + t604;
+    const double t606 = t8 * t600;
+    const double t607 = t7 * t602;
+    const double t608 = t607 - t606;
+    const double t609 = t7 * t596 + t8 * t71;
+    const double t610 = t8 * t596;
+    const double t611 = t7 * t71;
+    const double t612 = t611 - t610;
+    const double t613 = t606 - t607;
+    const double t614 = t9 * t605;
+    const double t615 = t10 * t601;
+    const double t616 = t10 * t605;
+    const double t617 = t9 * t601;
+    const double t618 = t617 - t616;
+    const double t619 = t610 - t611;
+    const double t620 = t9 * t609 - t10 * t597;
+    const double t621 = t10 * t609;
+    const double t622 = t9 * t597;
+    const double t623 = -t621 - t622;
+    const double t624 = t60 * t145;
+    const double t625 = t614 + t615 + (t60 * t148 - t59 * t142);
+    const double t626 = t59 * t145 + (t613 - 0.088 * t623);
+    const double t627 = t621 + t622;
+    const double t628 = t11 * t620 + t12 * t619;
+    const double t629 = t12 * t620;
+    const double t630 = t11 * t619;
+    const double t631 = t630 - t629;
+    const double t632 = theta[12] * (t28 + 0.5 * (t32 + t32));
+    const double t633 = theta[13] * (t71 + 0.5 * (t25 + t25));
+    const double t634 = t5 * t73;
+    const double t635 = t5 * t35;
+    const double t636 = t6 * t73;
+    const double t637 = t6 * t35;
+    const double t638 = t6 * t39;
+    const double t639 = t5 * t38;
+    const double t640 = t5 * t39;
+    const double t641 = t6 * t38;
+    const double t642 = -t635;
+    const double t643 = t641 + t642;
+    const double t644 = 0.5 * t640;
+    const double t645 = theta[15] * t595;
+    const double t646 = theta[16] * (-t591 - t592);
+    const double t647 = theta[17] * (0.5 * (t636 + t642));
+    const double t648 = theta[18] * (0.5 * (t634 + t637 + (t637 - t639)));
+    const double t649 = theta[19] * t596;
+    const double t650 = theta[20] * t597;
+    const double t651 = theta[21] * (t25 + 0.5 * t643);
+    const double t652 = -t51 * t142;
+    const double t653 = t46 * t142;
+    const double t654 = -t653;
+    const double t655 = t5 * t50;
+    const double t656 = -t655;
+    const double t657 = t5 * t74;
+    const double t658 = t5 * t49;
+    const double t659 = t51 * t141;
+    const double t660 = t46 * t141;
+    const double t661 = -t660;
+    const double t662 = t50 * t141;
+    const double t663 = t49 * t142;
+    const double t664 = t50 * t142;
+    const double t665 = -t664;
+    const double t666 = t5 * t46;
+    const double t667 = t49 * t141;
+    const double t668 = -t663;
+    const double t669 = -t662;
+    const double t670 = t658 + t665;
+    const double t671 = t662 + t666;
+    const double t672 = -t658 + t665;
+    const double t673 = t666 + t669;
+    const double t674 = t653 + t667;
+    const double t675 = t61 * t148;
+    const double t676 = t54 * t148;
+    const double t677 = t58 * t142;
+    const double t678 = -t677;
+    const double t679 = t76 * t142;
+    const double t680 = t57 * t142;
+    const double t681 = t54 * t156;
+    const double t682 = t58 * t145;
+    const double t683 = t58 * t148;
+    const double t684 = t54 * t142;
+    const double t685 = t57 * t145;
+    const double t686 = t57 * t148;
+    const double t687 = t54 * t145;
+    const double t688 = t680 + t683;
+    const double t689 = t682 + t684;
+    const double t690 = t683 - t680;
+    const double t691 = t684 - t682;
+    const double t692 = t685 - t676;
+    const double t693 = theta[29] * t618;
+    const double t694 = theta[30] * (-t614 - t615);
+    const double t695 = theta[31] * (0.5 * (t61 * t145 + t54 * t149));
+    const double t696 = theta[32] * (0.5 * (t675 + t687 + (t57 * t149 + t687)));
+    const double t697 = theta[33] * (t620 + 0.5 * (t61 * t142 + t58 * t149 + t690));
+    const double t698 = theta[34] * (t623 + 0.5 * (t689 + t691));
+    const double t699 = theta[35] * (t619 + 0.5 * t692);
+    const double t700 = t80 * t155;
+    const double t701 = t64 * t155;
+    const double t702 = t68 * t148;
+    const double t703 = t78 * t149;
+    const double t704 = t67 * t149;
+    const double t705 = t64 * t157;
+    const double t706 = t68 * t152;
+    const double t707 = t68 * t155;
+    const double t708 = t64 * t149;
+    const double t709 = t67 * t152;
+    const double t710 = t67 * t155;
+    const double t711 = t68 * t149;
+    const double t712 = t64 * t152;
+    const double t713 = t704 + t707;
+    const double t714 = t706 + t708;
+    const double t715 = t707 - t704;
+    const double t716 = t708 - t706;
+    const double t717 = t709 - t701;
+    const double t718 = theta[36] * (t700 + t702) + theta[37] * (t623 + t701);
+    const double t719 = theta[36] * (t627 + t80 * t157) + theta[37] * (t703 + t705);
+    const double t720 = theta[42] * (0.5 * t713) + (theta[41] * (0.5 * (t703 + t710 + (t702 + t710))) + (theta[40] * (t627 + 0.5 * (t701 + t709 + t717)) + (theta[39] * (t631 + 0.5 * (t78 * t152 + t64 * t148 + t716)) + (theta[37] * (t624 + (t616 - t617 - 0.088 * t619)) + theta[38] * (t628 + 0.5 * t715)))));
+    const double t721 = theta[42] * (0.5 * (t79 * t149 + t68 * t157)) + (theta[41] * (t627 + 0.5 * (t79 * t155 + t67 * t157 + t717)) + (theta[40] * (0.5 * (t79 * t152 + t711 + (t705 + t711))) + (theta[39] * (t628 + 0.5 * (t713 + t715)) + (theta[36] * (t618 + 0.088 * t619 - t624) + theta[38] * (0.5 * t714)))));
+    const double t722 = theta[36] * (t11 * t626 - t12 * t625);
+    const double t723 = theta[37] * (-t11 * t625 - t12 * t626);
+    const double t724 = theta[38] * (0.5 * (t80 * t152 + t64 * t158));
+    const double t725 = theta[39] * (0.5 * (t700 + t712 + (t67 * t158 + t712)));
+    const double t726 = theta[40] * (t628 + 0.5 * (t80 * t149 + t68 * t158 + t715));
+    const double t727 = theta[41] * (t631 + 0.5 * (t714 + t716));
+    const double t728 = theta[42] * (t627 + 0.5 * t717);
+    const double t729 = t12 * t718;
+    const double t730 = t11 * t719;
+    const double t731 = -theta[36] * (t629 - t630 + t706) - theta[37] * (t628 + t78 * t158);
+    const double t732 = t12 * t720;
+    const double t733 = t11 * t721;
+    const double t734 = theta[29] * (t675 + t678) + theta[30] * (t612 + t676) + (t11 * t718 - t12 * t719);
+    const double t735 = theta[29] * (t619 + t61 * t156) + theta[30] * (t679 + t681) + t731;
+    const double t736 = theta[35] * (0.5 * t688) + (theta[34] * (0.5 * (t679 + t686 + (t686 + t678))) + (theta[33] * (t619 + 0.5 * (t676 + t685 + t692)) + (theta[32] * (t623 + 0.5 * (t76 * t145 - t684 + t691)) + (theta[30] * t613 + theta[31] * (t620 + 0.5 * t690))))) + (t11 * t720 - t12 * t721);
+    const double t737 = -0.088 * (t729 + t730) + (theta[35] * (0.5 * (t77 * t142 + t58 * t156)) + (theta[34] * (t619 + 0.5 * (t77 * t148 + t57 * t156 + t692)) + (theta[33] * (0.5 * (t677 + t77 * t145 + (t677 + t681))) + (theta[32] * (t620 + 0.5 * (t688 + t690)) + (theta[29] * t608 + theta[31] * (0.5 * t689))))) + (-t722 - t723 - t724 - t725 - t726 - t727 - t728));
+    const double t738 = theta[22] * (t652 + t656) + theta[23] * (t597 + t654) + (t9 * t734 - t10 * t735);
+    const double t739 = theta[22] * (t598 - t659) + theta[23] * (t657 + t661) + (-theta[29] * (t627 + t682) - theta[30] * (t620 + t76 * t149) + (-t729 - t730));
+    const double t740 = theta[22] * (t619 + t662) + theta[23] * (t609 + t74 * t142) + (t10 * t734 + t9 * t735);
+    const double t741 = theta[28] * (0.5 * t670) + (theta[27] * (0.5 * (t657 + t668 + (t668 + t656))) + (theta[26] * (0.5 * (t667 + t654 + t674) + t598) + (theta[25] * (t612 + 0.5 * (t74 * t141 - t666 + t673)) + (theta[23] * t601 + theta[24] * (t609 + 0.5 * t672))))) + (t9 * t736 - t10 * t737);
+    const double t742 = theta[28] * (0.5 * (t5 * t75 + t669)) + (theta[27] * (0.5 * (-t75 * t142 - t667 + t674) + t598) + (theta[26] * (0.5 * (t655 + t75 * t141 + (t655 + t661))) + (theta[25] * (t609 + 0.5 * (t670 + t672)) + (theta[22] * (t599 + (t593 - t594 + 0.0825 * t25)) + theta[24] * (0.5 * t671))))) + (-0.088 * t731 + (-t693 - t694 - t695 - t696 - t697 - t698 - t699 + (-t732 - t733)));
+    const double t743 = theta[28] * (0.5 * t674 + t598) + (theta[27] * (t612 + 0.5 * (t671 + t673)) + (theta[26] * (t609 + 0.5 * (t664 + t5 * t51 + t672)) + (theta[25] * (0.5 * (t660 + t652 + (t660 + t663))) + (theta[24] * (0.5 * (t653 + t659)) + (theta[22] * t608 + theta[23] * (-t603 - t604)))))) + (t10 * t736 + t9 * t737);
+    const double t744 = t7 * t738 - t8 * t739;
+    const double t745 = t8 * t738;
+    const double t746 = t7 * t739;
+    const double t747 = -t745 - t746;
+    const double t748 = t8 * t741;
+    const double t749 = t7 * t742;
+    const double t750 = theta[15] * t634 + theta[16] * (t71 + t635) + t744;
+    const double t751 = theta[15] * (t25 - t636) - theta[16] * t637 + t740;
+    const double t752 = 0.384 * t747 + (theta[21] * t644 + (theta[20] * (0.5 * (t639 + t639)) + (theta[19] * (t25 + 0.5 * (t635 + t641 + t643)) + (theta[17] * (t596 + t644) + theta[18] * (0.5 * (t6 * t43 - t638) + t598)))) + (t7 * t741 - t8 * t742));
+    const double t753 = 0.0825 * t747 + (theta[21] * (-0.5 * t638) + (theta[20] * (t25 + 0.5 * (t5 * t72 - t641 + t643)) + (theta[19] * (0.5 * (t6 * t72 - t637)) + (theta[17] * (0.5 * t638) + theta[18] * (t596 + 0.5 * (t640 + t640))))) + t743);
+    const double t754 = t745 + t746 + (-theta[15] * (t597 + t638) - theta[16] * (t596 - t5 * t43));
+    const double t755 = t6 * t752;
+    const double t756 = t5 * t753;
+    const double t757 = t70 * theta[8] + (t5 * t750 - t6 * t751);
+    const double t758 = t70 * theta[9] + t754;
+    const double t759 = theta[14] * (0.5 * t28) + (theta[13] * (0.5 * (t70 + t70)) + (theta[10] * (t28 + 0.5 * t32) + theta[11] * (t71 + 0.5 * (t25 + t71)))) + (t5 * t752 - t6 * t753);
+    const double t760 = -0.0825 * (t6 * t750 + t5 * t751) + (theta[14] * (0.5 * t71) + (theta[12] * (0.5 * (t29 + t29)) + (theta[10] * (0.5 * t25) + theta[11] * (t28 + 0.5 * (t28 + t32)))) + (0.0825 * t740 + 0.384 * t744 + (t748 + t749 + (t650 + (-t645 - t646 - t647 - t648 - t649) - t651))));
+    const double t761 = 0.0825 * t39;
+    const double t762 = -0.0825 * t72 - 0.384 * t38;
+    const double t763 = t7 * t761;
+    const double t764 = t8 * t762;
+    const double t765 = t763 + t764;
+    const double t766 = t8 * t761;
+    const double t767 = t7 * t762;
+    const double t768 = t767 - t766;
+    const double t769 = t7 * t38;
+    const double t770 = t8 * t38;
+    const double t771 = -t770;
+    const double t772 = t766 - t767;
+    const double t773 = t9 * t765;
+    const double t774 = t10 * t40;
+    const double t775 = t10 * t765;
+    const double t776 = t9 * t40;
+    const double t777 = t776 - t775;
+    const double t778 = t9 * t769 + t10 * t72;
+    const double t779 = t10 * t769;
+    const double t780 = t9 * t72;
+    const double t781 = t780 - t779;
+    const double t782 = t60 * t159;
+    const double t783 = t773 + t774 + (t60 * t160 - t7 * t59);
+    const double t784 = t772 - 0.088 * t781 - t59 * t159;
+    const double t785 = t779 - t780;
+    const double t786 = t11 * t778 + t12 * t770;
+    const double t787 = t12 * t778;
+    const double t788 = t11 * t770;
+    const double t789 = t788 - t787;
+    const double t790 = theta[19] * (t38 + 0.5 * (t73 + t73));
+    const double t791 = theta[20] * (t72 + 0.5 * (t35 + t35));
+    const double t792 = t7 * t51;
+    const double t793 = t7 * t46;
+    const double t794 = -t793;
+    const double t795 = t8 * t51;
+    const double t796 = t8 * t46;
+    const double t797 = t8 * t50;
+    const double t798 = t7 * t49;
+    const double t799 = t7 * t50;
+    const double t800 = -t799;
+    const double t801 = t8 * t49;
+    const double t802 = -t801;
+    const double t803 = -t798;
+    const double t804 = -t796;
+    const double t805 = t793 + t802;
+    const double t806 = -0.5 * t799;
+    const double t807 = t61 * t160;
+    const double t808 = t54 * t160;
+    const double t809 = t7 * t58;
+    const double t810 = -t809;
+    const double t811 = t7 * t76;
+    const double t812 = t7 * t57;
+    const double t813 = t61 * t159;
+    const double t814 = t54 * t159;
+    const double t815 = t58 * t159;
+    const double t816 = -t815;
+    const double t817 = t57 * t160;
+    const double t818 = t58 * t160;
+    const double t819 = t7 * t54;
+    const double t820 = t57 * t159;
+    const double t821 = -t820;
+    const double t822 = -t814;
+    const double t823 = -t808;
+    const double t824 = t812 + t818;
+    const double t825 = t819 + t816;
+    const double t826 = t818 - t812;
+    const double t827 = t815 + t819;
+    const double t828 = t823 + t821;
+    const double t829 = theta[29] * t777;
+    const double t830 = theta[30] * (-t773 - t774);
+    const double t831 = theta[31] * (0.5 * (-t813 + t823));
+    const double t832 = theta[32] * (0.5 * (t807 + t822 + (t822 - t817)));
+    const double t833 = theta[33] * (t778 + 0.5 * (t7 * t61 - t818 + t826));
+    const double t834 = theta[34] * (t781 + 0.5 * (t825 + t827));
+    const double t835 = theta[35] * (t770 + 0.5 * t828);
+    const double t836 = t80 * t166;
+    const double t837 = t64 * t166;
+    const double t838 = t68 * t160;
+    const double t839 = -t78 * t160;
+    const double t840 = t67 * t160;
+    const double t841 = t64 * t167;
+    const double t842 = t68 * t163;
+    const double t843 = t68 * t166;
+    const double t844 = t64 * t160;
+    const double t845 = -t844;
+    const double t846 = t67 * t163;
+    const double t847 = t67 * t166;
+    const double t848 = -t838;
+    const double t849 = t64 * t163;
+    const double t850 = t843 - t840;
+    const double t851 = t842 + t845;
+    const double t852 = t840 + t843;
+    const double t853 = -t842 + t845;
+    const double t854 = t846 - t837;
+    const double t855 = theta[36] * (t836 + t838) + theta[37] * (t781 + t837);
+    const double t856 = theta[36] * (t785 + t80 * t167) + theta[37] * (t841 + t839);
+    const double t857 = theta[42] * (0.5 * t850) + (theta[41] * (0.5 * (t847 + t839 + (t838 + t847))) + (theta[40] * (t785 + 0.5 * (t837 + t846 + t854)) + (theta[39] * (t789 + 0.5 * (t844 + t78 * t163 + t853)) + (theta[37] * (t775 - t776 - 0.088 * t770 - t782) + theta[38] * (t786 + 0.5 * t852)))));
+    const double t858 = theta[42] * (0.5 * (t68 * t167 - t79 * t160)) + (theta[41] * (t785 + 0.5 * (t79 * t166 + t67 * t167 + t854)) + (theta[40] * (0.5 * (t79 * t163 + t848 + (t841 + t848))) + (theta[39] * (t786 + 0.5 * (t850 + t852)) + (theta[36] * (t782 + (t777 + 0.088 * t770)) + theta[38] * (0.5 * t851)))));
+    const double t859 = theta[36] * (t11 * t784 - t12 * t783);
+    const double t860 = theta[37] * (-t11 * t783 - t12 * t784);
+    const double t861 = theta[38] * (0.5 * (t80 * t163 + t64 * t168));
+    const double t862 = theta[39] * (0.5 * (t836 + t849 + (t67 * t168 + t849)));
+    const double t863 = theta[40] * (t786 + 0.5 * (t68 * t168 - t80 * t160 + t852));
+    const double t864 = theta[41] * (t789 + 0.5 * (t851 + t853));
+    const double t865 = theta[42] * (t785 + 0.5 * t854);
+    const double t866 = t12 * t855;
+    const double t867 = t11 * t856;
+    const double t868 = -theta[36] * (t787 - t788 + t842) - theta[37] * (t786 + t78 * t168);
+    const double t869 = t12 * t857;
+    const double t870 = t11 * t858;
+    const double t871 = theta[29] * (t807 + t810) + theta[30] * (t808 + t771) + (t11 * t855 - t12 * t856);
+    const double t872 = theta[29] * (t770 + t813) + theta[30] * (t811 + t814) + t868;
+    const double t873 = theta[35] * (0.5 * t824) + (theta[34] * (0.5 * (t811 + t817 + (t817 + t810))) + (theta[33] * (t770 + 0.5 * (t808 + t821 + t828)) + (theta[32] * (t781 + 0.5 * (-t76 * t159 - t819 + t827)) + (theta[30] * t772 + theta[31] * (t778 + 0.5 * t826))))) + (t11 * t857 - t12 * t858);
+    const double t874 = -0.088 * (t866 + t867) + (theta[35] * (0.5 * (t7 * t77 + t815)) + (theta[34] * (t770 + 0.5 * (t820 + t77 * t160 + t828)) + (theta[33] * (0.5 * (t809 - t77 * t159 + (t809 + t814))) + (theta[32] * (t778 + 0.5 * (t824 + t826)) + (theta[29] * t768 + theta[31] * (0.5 * t825))))) + (-t859 - t860 - t861 - t862 - t863 - t864 - t865));
+    const double t875 = theta[23] * (t35 + t794) - theta[22] * t792 + (t9 * t871 - t10 * t872);
+    const double t876 = theta[22] * (t72 + t795) + theta[23] * t796 + (-theta[29] * (t785 + t816) - theta[30] * (t778 - t76 * t160) + (-t866 - t867));
+    const double t877 = theta[22] * (t770 - t797) + theta[23] * (t769 + t7 * t74) + (t10 * t871 + t9 * t872);
+    const double t878 = theta[28] * t806 + (theta[27] * (0.5 * (t803 + t803)) + (theta[26] * (t72 + 0.5 * (t802 + t794 + t805)) + (theta[25] * (0.5 * (t797 - t8 * t74) + t771) + (t40 * theta[23] + theta[24] * (t769 + t806))))) + (t9 * t873 - t10 * t874);
+    const double t879 = theta[28] * (0.5 * t797) + (theta[27] * (t72 + 0.5 * (t801 - t7 * t75 + t805)) + (theta[26] * (0.5 * (t796 - t8 * t75)) + (theta[25] * (t769 + 0.5 * (t800 + t800)) + (0.384 * t39 * theta[22] + theta[24] * (-0.5 * t797))))) + (-0.088 * t868 + (-t829 - t830 - t831 - t832 - t833 - t834 - t835 + (-t869 - t870)));
+    const double t880 = theta[28] * (t72 + 0.5 * t805) + (theta[26] * t769 + (theta[25] * (0.5 * (t804 - t792 + (t798 + t804))) + (theta[24] * (0.5 * (t793 - t795)) + (theta[22] * t768 + theta[23] * (-t763 - t764)))) - theta[27] * t770) + (t10 * t873 + t9 * t874);
+    const double t881 = t7 * t875 - t8 * t876;
+    const double t882 = t8 * t875;
+    const double t883 = t7 * t876;
+    const double t884 = -t882 - t883;
+    const double t885 = t8 * t878;
+    const double t886 = t7 * t879;
+    const double t887 = t43 * theta[15] + t881;
+    const double t888 = t43 * theta[16] + t877;
+    const double t889 = 0.384 * t884 + (theta[21] * (0.5 * t38) + (theta[20] * (0.5 * (t43 + t43)) + (theta[17] * (t38 + 0.5 * t73) + theta[18] * (t72 + 0.5 * (t35 + t72)))) + (t7 * t878 - t8 * t879));
+    const double t890 = 0.0825 * t884 + (theta[21] * (0.5 * t72) + (theta[19] * (0.5 * (t39 + t39)) + (theta[17] * (0.5 * t35) + theta[18] * (t38 + 0.5 * (t38 + t73)))) + t880);
+    const double t891 = t5 * t887 - t6 * t888;
+    const double t892 = t882 + t883 + (-t35 * theta[15] - t38 * theta[16]);
+    const double t893 = t5 * t889 - t6 * t890;
+    const double t894 = t6 * t889;
+    const double t895 = t5 * t890;
+    const double t896 = 0.0825 * t877 + 0.384 * t881 + (t885 + t886 + (-t790 - t791)) - 0.0825 * (t6 * t887 + t5 * t888);
+    const double t897 = t9 * t49;
+    const double t898 = t10 * t49;
+    const double t899 = -t898;
+    const double t900 = t9 * t60;
+    const double t901 = t10 * t60;
+    const double t902 = 0.088 * t898 + t10 * t59;
+    const double t903 = t11 * t897 + t12 * t46;
+    const double t904 = t12 * t897;
+    const double t905 = t11 * t46;
+    const double t906 = t905 - t904;
+    const double t907 = t9 * t61;
+    const double t908 = t9 * t54;
+    const double t909 = t10 * t61;
+    const double t910 = t10 * t54;
+    const double t911 = t10 * t58;
+    const double t912 = t9 * t57;
+    const double t913 = t9 * t58;
+    const double t914 = t10 * t57;
+    const double t915 = -t908;
+    const double t916 = t914 + t915;
+    const double t917 = 0.5 * t913;
+    const double t918 = theta[31] * (0.5 * (t909 + t915));
+    const double t919 = theta[32] * (0.5 * (t907 + t910 + (t910 - t912)));
+    const double t920 = theta[33] * t897;
+    const double t921 = theta[34] * t898;
+    const double t922 = theta[35] * (t46 + 0.5 * t916);
+    const double t923 = -t80 * t170;
+    const double t924 = t64 * t170;
+    const double t925 = -t924;
+    const double t926 = t9 * t68;
+    const double t927 = -t9 * t78;
+    const double t928 = t9 * t67;
+    const double t929 = -t928;
+    const double t930 = t80 * t169;
+    const double t931 = t64 * t169;
+    const double t932 = -t931;
+    const double t933 = t68 * t169;
+    const double t934 = t67 * t170;
+    const double t935 = t68 * t170;
+    const double t936 = -t935;
+    const double t937 = t9 * t64;
+    const double t938 = -t937;
+    const double t939 = t67 * t169;
+    const double t940 = -t934;
+    const double t941 = -t926;
+    const double t942 = -t933;
+    const double t943 = t933 + t938;
+    const double t944 = t928 + t936;
+    const double t945 = t942 + t938;
+    const double t946 = t924 + t939;
+    const double t947 = theta[36] * (t926 + t923) + theta[37] * (t899 + t925);
+    const double t948 = theta[36] * (t898 - t930) + theta[37] * (t927 + t932);
+    const double t949 = theta[42] * (0.5 * (t929 + t936)) + (theta[41] * (0.5 * (t940 + t927 + (t926 + t940))) + (theta[40] * (t898 + 0.5 * (t939 + t925 + t946)) + (theta[39] * (t906 + 0.5 * (t937 + t78 * t169 + t945)) + (theta[37] * (t901 - 0.088 * t46) + theta[38] * (t903 + 0.5 * t944)))));
+    const double t950 = theta[42] * (0.5 * (-t9 * t79 + t942)) + (theta[41] * (t898 + 0.5 * (-t79 * t170 - t939 + t946)) + (theta[40] * (0.5 * (t79 * t169 + t941 + (t941 + t932))) + (theta[39] * (t903 + 0.5 * (t936 + t929 + t944)) + (theta[36] * (0.088 * t46 - t901) + theta[38] * (0.5 * t943)))));
+    const double t951 = theta[36] * (t11 * t902 - t12 * t900);
+    const double t952 = theta[37] * (-t11 * t900 - t12 * t902);
+    const double t953 = theta[38] * (0.5 * (t924 + t930));
+    const double t954 = theta[39] * (0.5 * (t931 + t923 + (t931 + t934)));
+    const double t955 = theta[40] * (t903 + 0.5 * (t935 - t9 * t80 + t944));
+    const double t956 = theta[41] * (t906 + 0.5 * (t943 + t945));
+    const double t957 = theta[42] * (t898 + 0.5 * t946);
+    const double t958 = t12 * t947;
+    const double t959 = t11 * t948;
+    const double t960 = -theta[36] * (t904 - t905 + t933) - theta[37] * (t903 + t78 * t170);
+    const double t961 = t12 * t949;
+    const double t962 = t11 * t950;
+    const double t963 = theta[29] * t907 + theta[30] * (t75 + t908) + (t11 * t947 - t12 * t948);
+    const double t964 = theta[29] * (t46 - t909) - theta[30] * t910 + t960;
+    const double t965 = theta[35] * t917 + (theta[34] * (0.5 * (t912 + t912)) + (theta[33] * (t46 + 0.5 * (t908 + t914 + t916)) + (theta[31] * (t897 + t917) + theta[32] * (0.5 * (t10 * t76 - t911) + t899)))) + (t11 * t949 - t12 * t950);
+    const double t966 = -0.088 * (t958 + t959) + (theta[35] * (-0.5 * t911) + (theta[34] * (t46 + 0.5 * (t9 * t77 - t914 + t916)) + (theta[33] * (0.5 * (t10 * t77 - t910)) + (theta[31] * (0.5 * t911) + theta[32] * (t897 + 0.5 * (t913 + t913))))) + (-t951 - t952 - t953 - t954 - t955 - t956 - t957));
+    const double t967 = t74 * theta[22] + (t9 * t963 - t10 * t964);
+    const double t968 = t74 * theta[23] + (-theta[29] * (t898 + t911) - theta[30] * (t897 - t9 * t76) + (-t958 - t959));
+    const double t969 = t46 * theta[22] + t49 * theta[23] + (t10 * t963 + t9 * t964);
+    const double t970 = theta[28] * (0.5 * t49) + (theta[27] * (0.5 * (t74 + t74)) + (theta[24] * (t49 + 0.5 * t51) + theta[25] * (t75 + 0.5 * (t46 + t75)))) + (t9 * t965 - t10 * t966);
+    const double t971 = theta[28] * (0.5 * t75) + (theta[26] * (0.5 * (t50 + t50)) + (theta[24] * (0.5 * t46) + theta[25] * (t49 + 0.5 * (t49 + t51)))) + (-0.088 * t960 + (t921 + (-t918 - t919 - t920) - t922 + (-t961 - t962)));
+    const double t972 = theta[26] * (t49 + 0.5 * (t51 + t51)) + theta[27] * (t75 + 0.5 * (t46 + t46)) + (t10 * t965 + t9 * t966);
+    const double t973 = t7 * t967 - t8 * t968;
+    const double t974 = t8 * t967;
+    const double t975 = t7 * t968;
+    const double t976 = t974 + t975;
+    const double t977 = -t974 - t975;
+    const double t978 = t8 * t970;
+    const double t979 = t7 * t971;
+    const double t980 = t7 * t970 - t8 * t971 + 0.384 * t977;
+    const double t981 = t972 + 0.0825 * t977;
+    const double t982 = t5 * t973 - t6 * t969;
+    const double t983 = t5 * t980 - t6 * t981;
+    const double t984 = t6 * t980;
+    const double t985 = t5 * t981;
+    const double t986 = t978 + t979 + (0.0825 * t969 + 0.384 * t973) - 0.0825 * (t6 * t973 + t5 * t969);
+    const double t987 = -0.088 * t77;
+    const double t988 = -0.088 * t58;
+    const double t989 = t11 * t57;
+    const double t990 = t12 * t57;
+    const double t991 = theta[33] * (t57 + 0.5 * (t61 + t61));
+    const double t992 = theta[34] * (t77 + 0.5 * (t54 + t54));
+    const double t993 = t11 * t80;
+    const double t994 = t11 * t64;
+    const double t995 = t12 * t80;
+    const double t996 = t12 * t64;
+    const double t997 = t12 * t68;
+    const double t998 = t11 * t67;
+    const double t999 = t11 * t68;
+    const double t1000 = t12 * t67;
+    const double t1001 = -t994;
+    const double t1002 = t1000 + t1001;
+    const double t1003 = 0.5 * t999;
+    const double t1004 = theta[36] * t993 + theta[37] * (t77 + t994);
+    const double t1005 = theta[36] * (t54 - t995) - theta[37] * t996;
+    const double t1006 = theta[42] * t1003 + (theta[41] * (0.5 * (t998 + t998)) + (theta[40] * (t54 + 0.5 * (t994 + t1000 + t1002)) + (theta[38] * (t989 + t1003) + theta[39] * (0.5 * (t12 * t78 - t997) - t990))));
+    const double t1007 = theta[42] * (-0.5 * t997) + (theta[41] * (t54 + 0.5 * (t11 * t79 - t1000 + t1002)) + (theta[40] * (0.5 * (t12 * t79 - t996)) + (theta[38] * (0.5 * t997) + theta[39] * (t989 + 0.5 * (t999 + t999)))));
+    const double t1008 = theta[36] * (t11 * t987 - t12 * t988);
+    const double t1009 = theta[37] * (-t11 * t988 - t12 * t987);
+    const double t1010 = theta[38] * (0.5 * (t995 + t1001));
+    const double t1011 = theta[39] * (0.5 * (t993 + t996 + (t996 - t998)));
+    const double t1012 = theta[40] * t989;
+    const double t1013 = theta[41] * t990;
+    const double t1014 = theta[42] * (t54 + 0.5 * t1002);
+    const double t1015 = t12 * t1004;
+    const double t1016 = t11 * t1005;
+    const double t1017 = -theta[36] * (t990 + t997) - theta[37] * (t989 - t11 * t78);
+    const double t1018 = t12 * t1006;
+    const double t1019 = t11 * t1007;
+    const double t1020 = t76 * theta[29] + (t11 * t1004 - t12 * t1005);
+    const double t1021 = t76 * theta[30] + t1017;
+    const double t1022 = theta[35] * (0.5 * t57) + (theta[34] * (0.5 * (t76 + t76)) + (theta[31] * (t57 + 0.5 * t61) + theta[32] * (t77 + 0.5 * (t54 + t77)))) + (t11 * t1006 - t12 * t1007);
+    const double t1023 = -0.088 * (t1015 + t1016) + (theta[35] * (0.5 * t77) + (theta[33] * (0.5 * (t58 + t58)) + (theta[31] * (0.5 * t54) + theta[32] * (t57 + 0.5 * (t57 + t61)))) + (t1013 + (-t1008 - t1009 - t1010 - t1011 - t1012) - t1014));
+    const double t1024 = t9 * t1020 - t10 * t1021;
+    const double t1025 = t10 * t1020 + t9 * t1021;
+    const double t1026 = -t54 * theta[29] - t57 * theta[30] + (-t1015 - t1016);
+    const double t1027 = t9 * t1022 - t10 * t1023;
+    const double t1028 = t10 * t1022 + t9 * t1023;
+    const double t1029 = -0.088 * t1017 + (-t991 - t992 + (-t1018 - t1019));
+    const double t1030 = t7 * t1024 - t8 * t1026;
+    const double t1031 = t8 * t1024;
+    const double t1032 = t7 * t1026;
+    const double t1033 = t1031 + t1032;
+    const double t1034 = -t1031 - t1032;
+    const double t1035 = t8 * t1027;
+    const double t1036 = t7 * t1029;
+    const double t1037 = t7 * t1027 - t8 * t1029 + 0.384 * t1034;
+    const double t1038 = t1028 + 0.0825 * t1034;
+    const double t1039 = t5 * t1030 - t6 * t1025;
+    const double t1040 = t5 * t1037 - t6 * t1038;
+    const double t1041 = t6 * t1037;
+    const double t1042 = t5 * t1038;
+    const double t1043 = t1035 + t1036 + (0.0825 * t1025 + 0.384 * t1030) - 0.0825 * (t6 * t1030 + t5 * t1025);
+    const double t1044 = t78 * theta[36];
+    const double t1045 = t78 * theta[37];
+    const double t1046 = theta[42] * (0.5 * t67) + (theta[41] * (0.5 * (t78 + t78)) + (theta[38] * (t67 + 0.5 * t80) + theta[39] * (t79 + 0.5 * (t64 + t79))));
+    const double t1047 = theta[42] * (0.5 * t79) + (theta[40] * (0.5 * (t68 + t68)) + (theta[38] * (0.5 * t64) + theta[39] * (t67 + 0.5 * (t67 + t80))));
+    const double t1048 = theta[40] * (t67 + 0.5 * (t80 + t80));
+    const double t1049 = theta[41] * (t79 + 0.5 * (t64 + t64));
+    const double t1050 = t11 * t1044 - t12 * t1045;
+    const double t1051 = t12 * t1044;
+    const double t1052 = t11 * t1045;
+    const double t1053 = -t64 * theta[36] - t67 * theta[37];
+    const double t1054 = t11 * t1046 - t12 * t1047;
+    const double t1055 = t12 * t1046;
+    const double t1056 = t11 * t1047;
+    const double t1057 = -t1048 - t1049 - 0.088 * (t1051 + t1052);
+    const double t1058 = t9 * t1050 - t10 * t1053;
+    const double t1059 = t10 * t1050 + t9 * t1053;
+    const double t1060 = -t1051 - t1052;
+    const double t1061 = t9 * t1054 - t10 * t1057;
+    const double t1062 = t10 * t1054 + t9 * t1057;
+    const double t1063 = -t1055 - t1056 - 0.088 * t1053;
+    const double t1064 = t7 * t1058 - t8 * t1060;
+    const double t1065 = t8 * t1058;
+    const double t1066 = t7 * t1060;
+    const double t1067 = t1065 + t1066;
+    const double t1068 = -t1065 - t1066;
+    const double t1069 = t8 * t1061;
+    const double t1070 = t7 * t1063;
+    const double t1071 = t7 * t1061 - t8 * t1063 + 0.384 * t1068;
+    const double t1072 = t1062 + 0.0825 * t1068;
+    const double t1073 = t5 * t1064 - t6 * t1059;
+    const double t1074 = t5 * t1071 - t6 * t1072;
+    const double t1075 = t6 * t1071;
+    const double t1076 = t5 * t1072;
+    const double t1077 = t1069 + t1070 + (0.0825 * t1059 + 0.384 * t1064) - 0.0825 * (t6 * t1064 + t5 * t1059);
+    const double t1078 = t3 * t13;
+    const double t1079 = t4 * t13;
+    const double t1080 = t5 * t1078;
+    const double t1081 = t6 * t22;
+    const double t1082 = t1080 + t1081;
+    const double t1083 = t6 * t1078;
+    const double t1084 = t5 * t22;
+    const double t1085 = t1084 - t1083;
+    const double t1086 = t7 * t1082;
+    const double t1087 = t8 * t1079;
+    const double t1088 = t1086 - t1087;
+    const double t1089 = t8 * t1082;
+    const double t1090 = t7 * t1079;
+    const double t1091 = -t1089 - t1090;
+    const double t1092 = t1089 + t1090;
+    const double t1093 = t9 * t1088;
+    const double t1094 = t10 * t1085;
+    const double t1095 = t1093 + t1094;
+    const double t1096 = t10 * t1088;
+    const double t1097 = t9 * t1085;
+    const double t1098 = t1097 - t1096;
+    const double t1099 = theta[8] * t1079;
+    const double t1100 = theta[9] * t1078;
+    const double t1101 = theta[15] * t1085;
+    const double t1102 = theta[16] * (-t1080 - t1081);
+    const double t1103 = theta[29] * t1098;
+    const double t1104 = theta[30] * (-t1093 - t1094);
+    const double t1105 = theta[37] * (t1096 - t1097);
+    const double t1106 = theta[36] * t1098;
+    const double t1107 = theta[36] * (t11 * t1092 - t12 * t1095);
+    const double t1108 = theta[37] * (-t11 * t1095 - t12 * t1092);
+    const double t1109 = t12 * t1105;
+    const double t1110 = t11 * t1106;
+    const double t1111 = theta[30] * t1092 + (t11 * t1105 - t12 * t1106);
+    const double t1112 = theta[29] * t1091 + (-t1107 - t1108);
+    const double t1113 = theta[23] * t1085 + (t9 * t1111 - t10 * t1112);
+    const double t1114 = theta[22] * (t1083 - t1084) + (-t1103 - t1104 + (-t1109 - t1110));
+    const double t1115 = theta[22] * t1091 + theta[23] * (t1087 - t1086) + (t10 * t1111 + t9 * t1112);
+    const double t1116 = t8 * t1113;
+    const double t1117 = t7 * t1114;
+    const double t1118 = theta[16] * t1079 + (t7 * t1113 - t8 * t1114);
+    const double t1119 = t1115 - theta[15] * t1079;
+    const double t1120 = t6 * t1118;
+    const double t1121 = t5 * t1119;
+    const double t1122 = t22 * theta[9] + (t5 * t1118 - t6 * t1119);
+    const double t1123 = t14 * theta[8] + (t1116 + t1117 + (-t1101 - t1102));
+    const double b0 = -t2 * (-0.316 * (t4 * t375 + t3 * t376) + (theta[7] * t220 + (theta[6] * (0.5 * (t208 + t208)) + (theta[5] * (0.5 * (t209 + t210 + t219)) + (theta[3] * t220 + theta[4] * (0.5 * (t213 + t213))))) + (t3 * t377 - t4 * t378))) - t1 * (theta[7] * (0.5 * t213) + (theta[6] * (0.5 * (t217 + t216 + t219)) + (theta[5] * (0.5 * (t212 + t212)) + (theta[3] * (-0.5 * t213) + theta[4] * (0.5 * (t215 + t215))))) + (-0.0825 * t372 + (-t242 - t243 - t244 - t245 - t246 - t247 - t248 + (-t373 - t374))));
+    const double b1 = -t2 * (-0.316 * (t4 * t585 + t3 * t586) + (theta[7] * (-0.5 * t17) + (theta[6] * (0.5 * (t69 + t69)) + (theta[3] * (0.5 * t17 + t18) + t15 * theta[4])) + (t3 * t587 - t4 * t588))) - t1 * (theta[7] * (0.5 * t15) + (theta[5] * (0.5 * (dq2 + dq2)) + (theta[3] * (-0.5 * t15) - t17 * theta[4])) + (-0.0825 * t582 + (t449 + (t446 - t445 - t447 - t448) - t450 - t451 + (-t583 - t584))));
+    const double b2 = -t2 * (t3 * t759 - t4 * t760 - 0.316 * (t4 * t757 + t3 * t758)) - t1 * (-0.0825 * t754 + (-t632 - t633 + (-t755 - t756)));
+    const double b3 = -t2 * (t3 * t893 - t4 * t896 - 0.316 * (t4 * t891 + t3 * t892)) - t1 * (-t894 - t895 - 0.0825 * t892);
+    const double b4 = -t2 * (t3 * t983 - t4 * t986 - 0.316 * (t4 * t982 + t3 * t976)) - t1 * (-t984 - t985 - 0.0825 * t976);
+    const double b5 = -t2 * (t3 * t1040 - t4 * t1043 - 0.316 * (t4 * t1039 + t3 * t1033)) - t1 * (-t1041 - t1042 - 0.0825 * t1033);
+    const double b6 = -t2 * (t3 * t1074 - t4 * t1077 - 0.316 * (t4 * t1073 + t3 * t1067)) - t1 * (-t1075 - t1076 - 0.0825 * t1067);
+    const double b7 = -t2 * (t3 * t1122 - t4 * t1123) - t1 * (t1099 + t1100 + (-t1120 - t1121));
+    const double b8 = 0.316 * (t3 * t375 - t4 * t376) + (theta[7] * (0.5 * t219) + (theta[3] * (0.5 * (t216 + t217)) + theta[4] * (0.5 * (t218 + t218))) + (t4 * t377 + t3 * t378));
+    const double b9 = 0.316 * (t3 * t585 - t4 * t586) + (theta[5] * (0.5 * (t17 + t17) + t18) + theta[6] * (t15 + 0.5 * (t16 + t16)) + (t4 * t587 + t3 * t588));
+    const double b10 = t4 * t759 + t3 * t760 + 0.316 * (t3 * t757 - t4 * t758);
+    const double b11 = t4 * t893 + t3 * t896 + 0.316 * (t3 * t891 - t4 * t892);
+    const double b12 = t4 * t983 + t3 * t986 + 0.316 * (t3 * t982 - t4 * t976);
+    const double b13 = t4 * t1040 + t3 * t1043 + 0.316 * (t3 * t1039 - t4 * t1033);
+    const double b14 = t4 * t1074 + t3 * t1077 + 0.316 * (t3 * t1073 - t4 * t1067);
+    const double b15 = t14 * theta[1] + 9.81 * t2 * theta[2] + (t4 * t1122 + t3 * t1123);
+    const double b16 = 0.0825 * t372 + (t248 + (t247 + (t246 + (t245 + (t244 + (t242 + t243))))) + (t373 + t374));
+    const double b17 = 0.0825 * t582 + (t451 + (t450 + (t448 + (t447 + (t445 - t446)) - t449)) + (t583 + t584));
+    const double b18 = 0.0825 * t754 + (t632 + t633 + (t755 + t756));
+    const double b19 = t894 + t895 + 0.0825 * t892;
+    const double b20 = t984 + t985 + 0.0825 * t976;
+    const double b21 = t1041 + t1042 + 0.0825 * t1033;
+    const double b22 = t1075 + t1076 + 0.0825 * t1067;
+    const double b23 = -t1099 - t1100 + (t1120 + t1121);
+    const double b24 = -0.0825 * t358 - 0.384 * t362 + (t274 + (t273 + (t272 + (t271 + (t270 + (t268 + t269))))) + (-t366 - t367));
+    const double b25 = -0.0825 * t568 - 0.384 * t572 + (t483 + (t482 + (t481 + (t480 + (t479 + (t477 + t478))))) + (-t576 - t577));
+    const double b26 = -0.0825 * t740 - 0.384 * t744 + (t651 + (t649 + (t648 + (t647 + (t645 + t646))) - t650) + (-t748 - t749));
+    const double b27 = -0.0825 * t877 - 0.384 * t881 + (t790 + t791 + (-t885 - t886));
+    const double b28 = -t978 - t979 + (-0.0825 * t969 - 0.384 * t973);
+    const double b29 = -t1035 - t1036 + (-0.0825 * t1025 - 0.384 * t1030);
+    const double b30 = -t1069 - t1070 + (-0.0825 * t1059 - 0.384 * t1064);
+    const double b31 = t1101 + t1102 + (-t1116 - t1117);
+    const double b32 = t361;
+    const double b33 = t571;
+    const double b34 = t743;
+    const double b35 = t880;
+    const double b36 = t972;
+    const double b37 = t1028;
+    const double b38 = t1062;
+    const double b39 = t1115;
+    const double b40 = 0.088 * t349 + (t317 + (t316 + (t315 + (t314 + (t313 + (t311 + t312))))) + (t350 + t351));
+    const double b41 = 0.088 * t559 + (t527 + (t526 + (t525 + (t524 + (t523 + (t521 + t522))))) + (t560 + t561));
+    const double b42 = 0.088 * t731 + (t699 + (t698 + (t697 + (t696 + (t695 + (t693 + t694))))) + (t732 + t733));
+    const double b43 = 0.088 * t868 + (t835 + (t834 + (t833 + (t832 + (t831 + (t829 + t830))))) + (t869 + t870));
+    const double b44 = 0.088 * t960 + (t922 + (t920 + (t918 + t919) - t921) + (t961 + t962));
+    const double b45 = 0.088 * t1017 + (t991 + t992 + (t1018 + t1019));
+    const double b46 = t1055 + t1056 + 0.088 * t1053;
+    const double b47 = t1103 + t1104 + (t1109 + t1110);
+    const double b48 = t346 + (t345 + (t344 + (t343 + (t342 + (t340 + t341)))));
+    const double b49 = t556 + (t555 + (t554 + (t553 + (t552 + (t550 + t551)))));
+    const double b50 = t728 + (t727 + (t726 + (t725 + (t724 + (t722 + t723)))));
+    const double b51 = t865 + (t864 + (t863 + (t862 + (t861 + (t859 + t860)))));
+    const double b52 = t957 + (t956 + (t955 + (t954 + (t953 + (t951 + t952)))));
+    const double b53 = t1014 + (t1012 + (t1011 + (t1010 + (t1008 + t1009))) - t1013);
+    const double b54 = t1048 + t1049;
+    const double b55 = t1107 + t1108;
+    out[0] = b0 * dq[0] + b1 * dq[1] + b2 * dq[2] + b3 * dq[3] + b4 * dq[4] + b5 * dq[5] + b6 * dq[6] + b7;
+    out[1] = b8 * dq[0] + b9 * dq[1] + b10 * dq[2] + b11 * dq[3] + b12 * dq[4] + b13 * dq[5] + b14 * dq[6] + b15;
+    out[2] = b16 * dq[0] + b17 * dq[1] + b18 * dq[2] + b19 * dq[3] + b20 * dq[4] + b21 * dq[5] + b22 * dq[6] + b23;
+    out[3] = b24 * dq[0] + b25 * dq[1] + b26 * dq[2] + b27 * dq[3] + b28 * dq[4] + b29 * dq[5] + b30 * dq[6] + b31;
+    out[4] = b32 * dq[0] + b33 * dq[1] + b34 * dq[2] + b35 * dq[3] + b36 * dq[4] + b37 * dq[5] + b38 * dq[6] + b39;
+    out[5] = b40 * dq[0] + b41 * dq[1] + b42 * dq[2] + b43 * dq[3] + b44 * dq[4] + b45 * dq[5] + b46 * dq[6] + b47;
+    out[6] = b48 * dq[0] + b49 * dq[1] + b50 * dq[2] + b51 * dq[3] + b52 * dq[4] + b53 * dq[5] + b54 * dq[6] + b55;
+}
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+static inline void panda_base95_gravity(const double q[7], const double *theta, double g[7])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double q7 = q[6];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = cos(q7);
+    const double t12 = sin(q7);
+    const double t13 = -9.81 * t2;
+    const double t14 = -9.81 * t1;
+    const double t15 = 9.81 * t1;
+    const double t16 = t3 * t13;
+    const double t17 = t4 * t13;
+    const double t18 = t5 * t16;
+    const double t19 = t6 * t15;
+    const double t20 = t18 + t19;
+    const double t21 = t6 * t16;
+    const double t22 = t5 * t15;
+    const double t23 = t22 - t21;
+    const double t24 = t7 * t20;
+    const double t25 = t8 * t17;
+    const double t26 = t24 - t25;
+    const double t27 = t8 * t20;
+    const double t28 = t7 * t17;
+    const double t29 = -t27 - t28;
+    const double t30 = t27 + t28;
+    const double t31 = t9 * t26;
+    const double t32 = t10 * t23;
+    const double t33 = t31 + t32;
+    const double t34 = t10 * t26;
+    const double t35 = t9 * t23;
+    const double t36 = t35 - t34;
+    const double t37 = theta[8] * t17;
+    const double t38 = theta[9] * t16;
+    const double t39 = theta[15] * t23;
+    const double t40 = theta[16] * (-t18 - t19);
+    const double t41 = theta[29] * t36;
+    const double t42 = theta[30] * (-t31 - t32);
+    const double t43 = theta[37] * (t34 - t35);
+    const double t44 = theta[36] * t36;
+    const double t45 = theta[36] * (t11 * t30 - t12 * t33);
+    const double t46 = theta[37] * (-t11 * t33 - t12 * t30);
+    const double t47 = t12 * t43;
+    const double t48 = t11 * t44;
+    const double t49 = theta[30] * t30 + (t11 * t43 - t12 * t44);
+    const double t50 = theta[29] * t29 + (-t45 - t46);
+    const double t51 = theta[23] * t23 + (t9 * t49 - t10 * t50);
+    const double t52 = theta[22] * (t21 - t22) + (-t41 - t42 + (-t47 - t48));
+    const double t53 = theta[22] * t29 + theta[23] * (t25 - t24) + (t10 * t49 + t9 * t50);
+    const double t54 = t8 * t51;
+    const double t55 = t7 * t52;
+    const double t56 = theta[16] * t17 + (t7 * t51 - t8 * t52);
+    const double t57 = t53 - theta[15] * t17;
+    const double t58 = t6 * t56;
+    const double t59 = t5 * t57;
+    const double t60 = t15 * theta[9] + (t5 * t56 - t6 * t57);
+    const double t61 = t14 * theta[8] + (t54 + t55 + (-t39 - t40));
+    g[0] = -t2 * (t3 * t60 - t4 * t61) - t1 * (t37 + t38 + (-t58 - t59));
+    g[1] = t14 * theta[1] + 9.81 * t2 * theta[2] + (t4 * t60 + t3 * t61);
+    g[2] = -t37 - t38 + (t58 + t59);
+    g[3] = t39 + t40 + (-t54 - t55);
+    g[4] = t53;
+    g[5] = t41 + t42 + (t47 + t48);
+    g[6] = t45 + t46;
+}
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void panda_base95_friction(const double q[7], const double dq[7], const double *theta, double out[7])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double dq3 = dq[2];
+    const double dq4 = dq[3];
+    const double dq5 = dq[4];
+    const double dq6 = dq[5];
+    const double dq7 = dq[6];
+    const double t1 = lac_sgn(dq1);
+    const double t2 = lac_sgn(dq2);
+    const double t3 = lac_sgn(dq3);
+    const double t4 = lac_sgn(dq4);
+    const double t5 = lac_sgn(dq5);
+    const double t6 = lac_sgn(dq6);
+    const double t7 = lac_sgn(dq7);
+    out[0] = (theta[43] * t1 + dq1 * theta[44]) + (theta[57] * (t1 * exp(-dq1 * dq1 * theta[58])));
+    out[1] = (theta[45] * t2 + dq2 * theta[46]) + (theta[59] * (t2 * exp(-dq2 * dq2 * theta[60])));
+    out[2] = (theta[47] * t3 + dq3 * theta[48]) + (theta[61] * (t3 * exp(-dq3 * dq3 * theta[62])));
+    out[3] = (theta[49] * t4 + dq4 * theta[50]) + (theta[63] * (t4 * exp(-dq4 * dq4 * theta[64])));
+    out[4] = (theta[51] * t5 + dq5 * theta[52]) + (theta[65] * (t5 * exp(-dq5 * dq5 * theta[66])));
+    out[5] = (theta[53] * t6 + dq6 * theta[54]) + (theta[67] * (t6 * exp(-dq6 * dq6 * theta[68])));
+    out[6] = (theta[55] * t7 + dq7 * theta[56]) + (theta[69] * (t7 * exp(-dq7 * dq7 * theta[70])));
+}
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+static inline void panda_base95_desired(double t, double q[7], double dq[7], double ddq[7])
+{
+    (void)t;
+    const double t1 = cos(t);
+    const double t2 = 1.0 - t1;
+    const double t3 = 0.4 * t2;
+    const double t4 = sin(t);
+    const double t5 = 0.4 * t4;
+    const double t6 = 0.4 * t1;
+    const double t7 = 0.3 * t2;
+    const double t8 = 0.3 * t4;
+    const double t9 = 0.3 * t1;
+    q[0] = t3;
+    q[1] = -0.3 + t7;
+    q[2] = t7;
+    q[3] = t3 - 2.2;
+    q[4] = t7;
+    q[5] = 2.0 - 0.3 * t2;
+    q[6] = t3 + 0.8;
+    dq[0] = t5;
+    dq[1] = t8;
+    dq[2] = t8;
+    dq[3] = t5;
+    dq[4] = t8;
+    dq[5] = -0.3 * t4;
+    dq[6] = t5;
+    ddq[0] = t6;
+    ddq[1] = t9;
+    ddq[2] = t9;
+    ddq[3] = t6;
+    ddq[4] = t9;
+    ddq[5] = -0.3 * t1;
+    ddq[6] = t6;
 }
 
 #ifdef __cplusplus

@@ -52,22 +52,37 @@ extern "C" {
 #define STRIBECK_SHAFT_SIGNALS 1
 /* Parameters θ, in the order of `theta` arguments: fc, fs, fv, w. */
 #define STRIBECK_SHAFT_PARAMS 4
-/* Estimates, in the order of `stribeck_shaft_rates`: fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
+/* Estimates, in the order of `stribeck_shaft_rates` and `stribeck_shaft_estimates`: fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
 #define STRIBECK_SHAFT_ESTIMATES 3
+/* How many estimates `stribeck_shaft_estimates` reads and `stribeck_shaft_set_estimates` writes. */
+#define STRIBECK_SHAFT_ESTIMATE_COUNT 3
 
 /* The controller's state: `stribeck_shaft_init` sets the spec's values. */
 typedef struct {
     double fv_hat; /* Estimate of `fv` in the linear term θᵀφ (gradient law). */
-    double gamma_fv; /* adaptation gain of fv_hat */
     double stribeck_alpha_hat; /* Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44). */
-    double gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     double stribeck_theta_hat; /* Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45). */
+    double gamma_fv; /* adaptation gain of fv_hat */
+    double gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     double gamma_stribeck_theta; /* adaptation gain of stribeck_theta_hat */
     double eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
+    double u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    double u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     double limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     double u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaft;
+
+/* The plant block's states, in the order `stribeck_shaft_signals` and `stribeck_shaft_error` take them:
+ * x, xd. */
+#define STRIBECK_SHAFT_STATES 2
+
+/* The estimates' names, in the order of `stribeck_shaft_estimates` and `stribeck_shaft_set_estimates`. */
+static const char *const STRIBECK_SHAFT_ESTIMATE_NAMES[3] = {
+    "fv_hat",
+    "stribeck_alpha_hat",
+    "stribeck_theta_hat",
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -115,7 +130,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 static inline void stribeck_shaft_init(StribeckShaft *self)
 {
     self->fv_hat = 0.0;
@@ -125,6 +140,8 @@ static inline void stribeck_shaft_init(StribeckShaft *self)
     self->stribeck_theta_hat = 0.0;
     self->gamma_stribeck_theta = 1.0;
     self->eps = 0.05;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -154,8 +171,8 @@ static inline void stribeck_shaft_rates(const StribeckShaft *self, double v, dou
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 static inline double stribeck_shaft_step(StribeckShaft *self, double v, double e, double dt)
 {
@@ -168,9 +185,10 @@ static inline double stribeck_shaft_step(StribeckShaft *self, double v, double e
     const double abs_e_bar = fabs(e_bar);
     double u = v * self->fv_hat + (-e - v) - sigma * (t1 * self->stribeck_alpha_hat + self->stribeck_theta_hat);
     double next[3];
-    next[0] = self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
-    next[1] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
-    next[2] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->fv_hat : self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
+    next[1] = clipped ? self->stribeck_alpha_hat : self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
+    next[2] = clipped ? self->stribeck_theta_hat : self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 3; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -204,6 +222,39 @@ static inline double stribeck_shaft_lyapunov(const StribeckShaft *self, double e
     const double t3 = t2 * t2 - self->stribeck_alpha_hat;
     const double t4 = t2 - self->stribeck_theta_hat;
     return t4 * t4 / (2.0 * self->gamma_stribeck_theta) + (t3 * t3 / (2.0 * self->gamma_stribeck_alpha) + (t1 * t1 / (2.0 * self->gamma_fv) + 0.5 * (e_bar * e_bar)));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void stribeck_shaft_estimates(const StribeckShaft *self, double *out)
+{
+    out[0] = self->fv_hat;
+    out[1] = self->stribeck_alpha_hat;
+    out[2] = self->stribeck_theta_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void stribeck_shaft_set_estimates(StribeckShaft *self, const double *in)
+{
+    self->fv_hat = in[0];
+    self->stribeck_alpha_hat = in[1];
+    self->stribeck_theta_hat = in[2];
+}
+
+/* The controller's signals from the plant's states x at time t into out[0 .. SIGNALS): the spec's `signal` lines. */
+static inline void stribeck_shaft_signals(const double lac_x[2], double t, double out[1])
+{
+    const double xd = lac_x[1];
+    (void)t;
+    out[0] = xd;
+}
+
+/* The error e from the plant's states x at time t: the spec's `error =` line. */
+static inline double stribeck_shaft_error(const double lac_x[2], double t)
+{
+    const double x = lac_x[0];
+    const double xd = lac_x[1];
+    (void)t;
+    return xd + x;
 }
 
 #ifdef __cplusplus

@@ -45,22 +45,33 @@ extern "C" {
 #define STRIBECK_SHAFT_F32_SIGNALS 1
 /* Parameters θ, in the order of `theta` arguments: fc, fs, fv, w. */
 #define STRIBECK_SHAFT_F32_PARAMS 4
-/* Estimates, in the order of `stribeck_shaft_f32_rates`: fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
+/* Estimates, in the order of `stribeck_shaft_f32_rates` and `stribeck_shaft_f32_estimates`: fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
 #define STRIBECK_SHAFT_F32_ESTIMATES 3
+/* How many estimates `stribeck_shaft_f32_estimates` reads and `stribeck_shaft_f32_set_estimates` writes. */
+#define STRIBECK_SHAFT_F32_ESTIMATE_COUNT 3
 
 /* The controller's state: `stribeck_shaft_f32_init` sets the spec's values. */
 typedef struct {
     float fv_hat; /* Estimate of `fv` in the linear term θᵀφ (gradient law). */
-    float gamma_fv; /* adaptation gain of fv_hat */
     float stribeck_alpha_hat; /* Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44). */
-    float gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     float stribeck_theta_hat; /* Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45). */
+    float gamma_fv; /* adaptation gain of fv_hat */
+    float gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     float gamma_stribeck_theta; /* adaptation gain of stribeck_theta_hat */
     float eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
+    float u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    float u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     float limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     float u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaftF32;
+
+/* The estimates' names, in the order of `stribeck_shaft_f32_estimates` and `stribeck_shaft_f32_set_estimates`. */
+static const char *const STRIBECK_SHAFT_F32_ESTIMATE_NAMES[3] = {
+    "fv_hat",
+    "stribeck_alpha_hat",
+    "stribeck_theta_hat",
+};
 
 #ifndef LAC_HELPERS_FLOAT
 #define LAC_HELPERS_FLOAT
@@ -108,7 +119,7 @@ static inline float lac_limitf(float x, float limit)
 
 #endif /* LAC_HELPERS_FLOAT */
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 static inline void stribeck_shaft_f32_init(StribeckShaftF32 *self)
 {
     self->fv_hat = 0.0f;
@@ -118,6 +129,8 @@ static inline void stribeck_shaft_f32_init(StribeckShaftF32 *self)
     self->stribeck_theta_hat = 0.0f;
     self->gamma_stribeck_theta = 1.0f;
     self->eps = 0.05f;
+    self->u_min = -HUGE_VALF;
+    self->u_max = HUGE_VALF;
     self->limit = FLT_MAX;
     self->u_held = 0.0f;
     self->rejected = 0;
@@ -147,8 +160,8 @@ static inline void stribeck_shaft_f32_rates(const StribeckShaftF32 *self, float 
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 static inline float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt)
 {
@@ -161,9 +174,10 @@ static inline float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, flo
     const float abs_e_bar = fabsf(e_bar);
     float u = v * self->fv_hat + (-e - v) - sigma * (t1 * self->stribeck_alpha_hat + self->stribeck_theta_hat);
     float next[3];
-    next[0] = self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
-    next[1] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
-    next[2] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
+    const int clipped = lac_clipf(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->fv_hat : self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
+    next[1] = clipped ? self->stribeck_alpha_hat : self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t1 * abs_e_bar));
+    next[2] = clipped ? self->stribeck_theta_hat : self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
     uint64_t bad = lac_nonfinitef(u);
     for (int k = 0; k < 3; k++) {
         bad |= lac_nonfinitef(next[k]);
@@ -197,6 +211,22 @@ static inline float stribeck_shaft_f32_lyapunov(const StribeckShaftF32 *self, fl
     const float t3 = t2 * t2 - self->stribeck_alpha_hat;
     const float t4 = t2 - self->stribeck_theta_hat;
     return t4 * t4 / (2.0f * self->gamma_stribeck_theta) + (t3 * t3 / (2.0f * self->gamma_stribeck_alpha) + (t1 * t1 / (2.0f * self->gamma_fv) + 0.5f * (e_bar * e_bar)));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void stribeck_shaft_f32_estimates(const StribeckShaftF32 *self, float *out)
+{
+    out[0] = self->fv_hat;
+    out[1] = self->stribeck_alpha_hat;
+    out[2] = self->stribeck_theta_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void stribeck_shaft_f32_set_estimates(StribeckShaftF32 *self, const float *in)
+{
+    self->fv_hat = in[0];
+    self->stribeck_alpha_hat = in[1];
+    self->stribeck_theta_hat = in[2];
 }
 
 #ifdef __cplusplus

@@ -45,24 +45,36 @@ extern "C" {
 #define STRIBECK_SHAFT_REPARAM_SIGNALS 1
 /* Parameters θ, in the order of `theta` arguments: fc, fv, d, w. */
 #define STRIBECK_SHAFT_REPARAM_PARAMS 4
-/* Estimates, in the order of `stribeck_shaft_reparam_rates`: fc_hat, fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
+/* Estimates, in the order of `stribeck_shaft_reparam_rates` and `stribeck_shaft_reparam_estimates`: fc_hat, fv_hat, stribeck_alpha_hat, stribeck_theta_hat. */
 #define STRIBECK_SHAFT_REPARAM_ESTIMATES 4
+/* How many estimates `stribeck_shaft_reparam_estimates` reads and `stribeck_shaft_reparam_set_estimates` writes. */
+#define STRIBECK_SHAFT_REPARAM_ESTIMATE_COUNT 4
 
 /* The controller's state: `stribeck_shaft_reparam_init` sets the spec's values. */
 typedef struct {
     double fc_hat; /* Estimate of `fc` in the linear term θᵀφ (gradient law). */
-    double gamma_fc; /* adaptation gain of fc_hat */
     double fv_hat; /* Estimate of `fv` in the linear term θᵀφ (gradient law). */
-    double gamma_fv; /* adaptation gain of fv_hat */
     double stribeck_alpha_hat; /* Estimate of (Σ_j θ*_j)² over term `stribeck`, Theorem 5 eq. (41)/(44). */
-    double gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     double stribeck_theta_hat; /* Estimate of Σ_j θ*_j over term `stribeck`, Theorem 5 eq. (42)/(45). */
+    double gamma_fc; /* adaptation gain of fc_hat */
+    double gamma_fv; /* adaptation gain of fv_hat */
+    double gamma_stribeck_alpha; /* adaptation gain of stribeck_alpha_hat */
     double gamma_stribeck_theta; /* adaptation gain of stribeck_theta_hat */
     double eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
+    double u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
+    double u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
     double limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
     double u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaftReparam;
+
+/* The estimates' names, in the order of `stribeck_shaft_reparam_estimates` and `stribeck_shaft_reparam_set_estimates`. */
+static const char *const STRIBECK_SHAFT_REPARAM_ESTIMATE_NAMES[4] = {
+    "fc_hat",
+    "fv_hat",
+    "stribeck_alpha_hat",
+    "stribeck_theta_hat",
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -110,7 +122,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates and gains, its ε, nothing clamped or held. */
+/* The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held. */
 static inline void stribeck_shaft_reparam_init(StribeckShaftReparam *self)
 {
     self->fc_hat = 0.0;
@@ -122,6 +134,8 @@ static inline void stribeck_shaft_reparam_init(StribeckShaftReparam *self)
     self->stribeck_theta_hat = 0.0;
     self->gamma_stribeck_theta = 1.0;
     self->eps = 0.05;
+    self->u_min = -HUGE_VAL;
+    self->u_max = HUGE_VAL;
     self->limit = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
@@ -152,8 +166,8 @@ static inline void stribeck_shaft_reparam_rates(const StribeckShaftReparam *self
 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
- * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the
- * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each
+ * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
+ * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
  * estimate projected into its box. */
 static inline double stribeck_shaft_reparam_step(StribeckShaftReparam *self, double v, double e, double dt)
 {
@@ -167,10 +181,11 @@ static inline double stribeck_shaft_reparam_step(StribeckShaftReparam *self, dou
     const double abs_e_bar = fabs(e_bar);
     double u = v * self->fv_hat + (t1 * self->fc_hat + (-e - v)) - sigma * (t2 * self->stribeck_alpha_hat + self->stribeck_theta_hat);
     double next[4];
-    next[0] = self->fc_hat + dt * (-self->gamma_fc * (t1 * e_bar));
-    next[1] = self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
-    next[2] = self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t2 * abs_e_bar));
-    next[3] = self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
+    const int clipped = lac_clip(&u, self->u_min, self->u_max);
+    next[0] = clipped ? self->fc_hat : self->fc_hat + dt * (-self->gamma_fc * (t1 * e_bar));
+    next[1] = clipped ? self->fv_hat : self->fv_hat + dt * (-self->gamma_fv * (v * e_bar));
+    next[2] = clipped ? self->stribeck_alpha_hat : self->stribeck_alpha_hat + dt * (self->gamma_stribeck_alpha * (t2 * abs_e_bar));
+    next[3] = clipped ? self->stribeck_theta_hat : self->stribeck_theta_hat + dt * (abs_e_bar * self->gamma_stribeck_theta);
     uint64_t bad = lac_nonfinite(u);
     for (int k = 0; k < 4; k++) {
         bad |= lac_nonfinite(next[k]);
@@ -207,6 +222,24 @@ static inline double stribeck_shaft_reparam_lyapunov(const StribeckShaftReparam 
     const double t4 = t3 * t3 - self->stribeck_alpha_hat;
     const double t5 = t3 - self->stribeck_theta_hat;
     return t5 * t5 / (2.0 * self->gamma_stribeck_theta) + (t4 * t4 / (2.0 * self->gamma_stribeck_alpha) + (t2 * t2 / (2.0 * self->gamma_fv) + (t1 * t1 / (2.0 * self->gamma_fc) + 0.5 * (e_bar * e_bar))));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void stribeck_shaft_reparam_estimates(const StribeckShaftReparam *self, double *out)
+{
+    out[0] = self->fc_hat;
+    out[1] = self->fv_hat;
+    out[2] = self->stribeck_alpha_hat;
+    out[3] = self->stribeck_theta_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void stribeck_shaft_reparam_set_estimates(StribeckShaftReparam *self, const double *in)
+{
+    self->fc_hat = in[0];
+    self->fv_hat = in[1];
+    self->stribeck_alpha_hat = in[2];
+    self->stribeck_theta_hat = in[3];
 }
 
 #ifdef __cplusplus

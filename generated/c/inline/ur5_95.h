@@ -75,183 +75,393 @@ extern "C" {
 #define UR595_JOINTS 6
 /* Parameters (a, alpha, theta), in the order of `theta` arguments: m_1, hx_1, hy_1, hz_1, ixx_1, ixy_1, iyy_1, ixz_1, iyz_1, izz_1, m_2, hx_2, hy_2, hz_2, ixx_2, ixy_2, iyy_2, ixz_2, iyz_2, izz_2, m_3, hx_3, hy_3, hz_3, ixx_3, ixy_3, iyy_3, ixz_3, iyz_3, izz_3, m_4, hx_4, hy_4, hz_4, ixx_4, ixy_4, iyy_4, ixz_4, iyz_4, izz_4, m_5, hx_5, hy_5, hz_5, ixx_5, ixy_5, iyy_5, ixz_5, iyz_5, izz_5, m_6, hx_6, hy_6, hz_6, ixx_6, ixy_6, iyy_6, ixz_6, iyz_6, izz_6, fc1, fv1, fc2, fv2, fc3, fv3, fc4, fv4, fc5, fv5, fc6, fv6, d1, w1, d2, w2, d3, w3, d4, w4, d5, w5, d6, w6. */
 #define UR595_PARAMS 84
-/* Estimates, in the order of `ur595_rates`: m_1_hat, hx_1_hat, hy_1_hat, hz_1_hat, ixx_1_hat, ixy_1_hat, iyy_1_hat, ixz_1_hat, iyz_1_hat, izz_1_hat, m_2_hat, hx_2_hat, hy_2_hat, hz_2_hat, ixx_2_hat, ixy_2_hat, iyy_2_hat, ixz_2_hat, iyz_2_hat, izz_2_hat, m_3_hat, hx_3_hat, hy_3_hat, hz_3_hat, ixx_3_hat, ixy_3_hat, iyy_3_hat, ixz_3_hat, iyz_3_hat, izz_3_hat, m_4_hat, hx_4_hat, hy_4_hat, hz_4_hat, ixx_4_hat, ixy_4_hat, iyy_4_hat, ixz_4_hat, iyz_4_hat, izz_4_hat, m_5_hat, hx_5_hat, hy_5_hat, hz_5_hat, ixx_5_hat, ixy_5_hat, iyy_5_hat, ixz_5_hat, iyz_5_hat, izz_5_hat, m_6_hat, hx_6_hat, hy_6_hat, hz_6_hat, ixx_6_hat, ixy_6_hat, iyy_6_hat, ixz_6_hat, iyz_6_hat, izz_6_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat, beta3_1_hat, beta3_2_hat, beta4_1_hat, beta4_2_hat, beta5_1_hat, beta5_2_hat, beta6_1_hat, beta6_2_hat. */
+/* Estimates, in the order of `ur595_rates` and `ur595_estimates`: m_1_hat, hx_1_hat, hy_1_hat, hz_1_hat, ixx_1_hat, ixy_1_hat, iyy_1_hat, ixz_1_hat, iyz_1_hat, izz_1_hat, m_2_hat, hx_2_hat, hy_2_hat, hz_2_hat, ixx_2_hat, ixy_2_hat, iyy_2_hat, ixz_2_hat, iyz_2_hat, izz_2_hat, m_3_hat, hx_3_hat, hy_3_hat, hz_3_hat, ixx_3_hat, ixy_3_hat, iyy_3_hat, ixz_3_hat, iyz_3_hat, izz_3_hat, m_4_hat, hx_4_hat, hy_4_hat, hz_4_hat, ixx_4_hat, ixy_4_hat, iyy_4_hat, ixz_4_hat, iyz_4_hat, izz_4_hat, m_5_hat, hx_5_hat, hy_5_hat, hz_5_hat, ixx_5_hat, ixy_5_hat, iyy_5_hat, ixz_5_hat, iyz_5_hat, izz_5_hat, m_6_hat, hx_6_hat, hy_6_hat, hz_6_hat, ixx_6_hat, ixy_6_hat, iyy_6_hat, ixz_6_hat, iyz_6_hat, izz_6_hat, fc1_hat, fv1_hat, fc2_hat, fv2_hat, fc3_hat, fv3_hat, fc4_hat, fv4_hat, fc5_hat, fv5_hat, fc6_hat, fv6_hat, beta1_1_hat, beta1_2_hat, beta2_1_hat, beta2_2_hat, beta3_1_hat, beta3_2_hat, beta4_1_hat, beta4_2_hat, beta5_1_hat, beta5_2_hat, beta6_1_hat, beta6_2_hat. */
 #define UR595_ESTIMATES 84
+/* How many estimates `ur595_estimates` reads and `ur595_set_estimates` writes. */
+#define UR595_ESTIMATE_COUNT 84
 
 /* The controller's state: `ur595_init` sets the spec's values. */
 typedef struct {
     double m_1_hat; /* Estimate of the dynamic parameter `m_1` (â, eq. 76/86). */
-    double gamma_m_1; /* adaptation gain of m_1_hat */
     double hx_1_hat; /* Estimate of the dynamic parameter `hx_1` (â, eq. 76/86). */
-    double gamma_hx_1; /* adaptation gain of hx_1_hat */
     double hy_1_hat; /* Estimate of the dynamic parameter `hy_1` (â, eq. 76/86). */
-    double gamma_hy_1; /* adaptation gain of hy_1_hat */
     double hz_1_hat; /* Estimate of the dynamic parameter `hz_1` (â, eq. 76/86). */
-    double gamma_hz_1; /* adaptation gain of hz_1_hat */
     double ixx_1_hat; /* Estimate of the dynamic parameter `ixx_1` (â, eq. 76/86). */
-    double gamma_ixx_1; /* adaptation gain of ixx_1_hat */
     double ixy_1_hat; /* Estimate of the dynamic parameter `ixy_1` (â, eq. 76/86). */
-    double gamma_ixy_1; /* adaptation gain of ixy_1_hat */
     double iyy_1_hat; /* Estimate of the dynamic parameter `iyy_1` (â, eq. 76/86). */
-    double gamma_iyy_1; /* adaptation gain of iyy_1_hat */
     double ixz_1_hat; /* Estimate of the dynamic parameter `ixz_1` (â, eq. 76/86). */
-    double gamma_ixz_1; /* adaptation gain of ixz_1_hat */
     double iyz_1_hat; /* Estimate of the dynamic parameter `iyz_1` (â, eq. 76/86). */
-    double gamma_iyz_1; /* adaptation gain of iyz_1_hat */
     double izz_1_hat; /* Estimate of the dynamic parameter `izz_1` (â, eq. 76/86). */
-    double gamma_izz_1; /* adaptation gain of izz_1_hat */
     double m_2_hat; /* Estimate of the dynamic parameter `m_2` (â, eq. 76/86). */
-    double gamma_m_2; /* adaptation gain of m_2_hat */
     double hx_2_hat; /* Estimate of the dynamic parameter `hx_2` (â, eq. 76/86). */
-    double gamma_hx_2; /* adaptation gain of hx_2_hat */
     double hy_2_hat; /* Estimate of the dynamic parameter `hy_2` (â, eq. 76/86). */
-    double gamma_hy_2; /* adaptation gain of hy_2_hat */
     double hz_2_hat; /* Estimate of the dynamic parameter `hz_2` (â, eq. 76/86). */
-    double gamma_hz_2; /* adaptation gain of hz_2_hat */
     double ixx_2_hat; /* Estimate of the dynamic parameter `ixx_2` (â, eq. 76/86). */
-    double gamma_ixx_2; /* adaptation gain of ixx_2_hat */
     double ixy_2_hat; /* Estimate of the dynamic parameter `ixy_2` (â, eq. 76/86). */
-    double gamma_ixy_2; /* adaptation gain of ixy_2_hat */
     double iyy_2_hat; /* Estimate of the dynamic parameter `iyy_2` (â, eq. 76/86). */
-    double gamma_iyy_2; /* adaptation gain of iyy_2_hat */
     double ixz_2_hat; /* Estimate of the dynamic parameter `ixz_2` (â, eq. 76/86). */
-    double gamma_ixz_2; /* adaptation gain of ixz_2_hat */
     double iyz_2_hat; /* Estimate of the dynamic parameter `iyz_2` (â, eq. 76/86). */
-    double gamma_iyz_2; /* adaptation gain of iyz_2_hat */
     double izz_2_hat; /* Estimate of the dynamic parameter `izz_2` (â, eq. 76/86). */
-    double gamma_izz_2; /* adaptation gain of izz_2_hat */
     double m_3_hat; /* Estimate of the dynamic parameter `m_3` (â, eq. 76/86). */
-    double gamma_m_3; /* adaptation gain of m_3_hat */
     double hx_3_hat; /* Estimate of the dynamic parameter `hx_3` (â, eq. 76/86). */
-    double gamma_hx_3; /* adaptation gain of hx_3_hat */
     double hy_3_hat; /* Estimate of the dynamic parameter `hy_3` (â, eq. 76/86). */
-    double gamma_hy_3; /* adaptation gain of hy_3_hat */
     double hz_3_hat; /* Estimate of the dynamic parameter `hz_3` (â, eq. 76/86). */
-    double gamma_hz_3; /* adaptation gain of hz_3_hat */
     double ixx_3_hat; /* Estimate of the dynamic parameter `ixx_3` (â, eq. 76/86). */
-    double gamma_ixx_3; /* adaptation gain of ixx_3_hat */
     double ixy_3_hat; /* Estimate of the dynamic parameter `ixy_3` (â, eq. 76/86). */
-    double gamma_ixy_3; /* adaptation gain of ixy_3_hat */
     double iyy_3_hat; /* Estimate of the dynamic parameter `iyy_3` (â, eq. 76/86). */
-    double gamma_iyy_3; /* adaptation gain of iyy_3_hat */
     double ixz_3_hat; /* Estimate of the dynamic parameter `ixz_3` (â, eq. 76/86). */
-    double gamma_ixz_3; /* adaptation gain of ixz_3_hat */
     double iyz_3_hat; /* Estimate of the dynamic parameter `iyz_3` (â, eq. 76/86). */
-    double gamma_iyz_3; /* adaptation gain of iyz_3_hat */
     double izz_3_hat; /* Estimate of the dynamic parameter `izz_3` (â, eq. 76/86). */
-    double gamma_izz_3; /* adaptation gain of izz_3_hat */
     double m_4_hat; /* Estimate of the dynamic parameter `m_4` (â, eq. 76/86). */
-    double gamma_m_4; /* adaptation gain of m_4_hat */
     double hx_4_hat; /* Estimate of the dynamic parameter `hx_4` (â, eq. 76/86). */
-    double gamma_hx_4; /* adaptation gain of hx_4_hat */
     double hy_4_hat; /* Estimate of the dynamic parameter `hy_4` (â, eq. 76/86). */
-    double gamma_hy_4; /* adaptation gain of hy_4_hat */
     double hz_4_hat; /* Estimate of the dynamic parameter `hz_4` (â, eq. 76/86). */
-    double gamma_hz_4; /* adaptation gain of hz_4_hat */
     double ixx_4_hat; /* Estimate of the dynamic parameter `ixx_4` (â, eq. 76/86). */
-    double gamma_ixx_4; /* adaptation gain of ixx_4_hat */
     double ixy_4_hat; /* Estimate of the dynamic parameter `ixy_4` (â, eq. 76/86). */
-    double gamma_ixy_4; /* adaptation gain of ixy_4_hat */
     double iyy_4_hat; /* Estimate of the dynamic parameter `iyy_4` (â, eq. 76/86). */
-    double gamma_iyy_4; /* adaptation gain of iyy_4_hat */
     double ixz_4_hat; /* Estimate of the dynamic parameter `ixz_4` (â, eq. 76/86). */
-    double gamma_ixz_4; /* adaptation gain of ixz_4_hat */
     double iyz_4_hat; /* Estimate of the dynamic parameter `iyz_4` (â, eq. 76/86). */
-    double gamma_iyz_4; /* adaptation gain of iyz_4_hat */
     double izz_4_hat; /* Estimate of the dynamic parameter `izz_4` (â, eq. 76/86). */
-    double gamma_izz_4; /* adaptation gain of izz_4_hat */
     double m_5_hat; /* Estimate of the dynamic parameter `m_5` (â, eq. 76/86). */
-    double gamma_m_5; /* adaptation gain of m_5_hat */
     double hx_5_hat; /* Estimate of the dynamic parameter `hx_5` (â, eq. 76/86). */
-    double gamma_hx_5; /* adaptation gain of hx_5_hat */
     double hy_5_hat; /* Estimate of the dynamic parameter `hy_5` (â, eq. 76/86). */
-    double gamma_hy_5; /* adaptation gain of hy_5_hat */
     double hz_5_hat; /* Estimate of the dynamic parameter `hz_5` (â, eq. 76/86). */
-    double gamma_hz_5; /* adaptation gain of hz_5_hat */
     double ixx_5_hat; /* Estimate of the dynamic parameter `ixx_5` (â, eq. 76/86). */
-    double gamma_ixx_5; /* adaptation gain of ixx_5_hat */
     double ixy_5_hat; /* Estimate of the dynamic parameter `ixy_5` (â, eq. 76/86). */
-    double gamma_ixy_5; /* adaptation gain of ixy_5_hat */
     double iyy_5_hat; /* Estimate of the dynamic parameter `iyy_5` (â, eq. 76/86). */
-    double gamma_iyy_5; /* adaptation gain of iyy_5_hat */
     double ixz_5_hat; /* Estimate of the dynamic parameter `ixz_5` (â, eq. 76/86). */
-    double gamma_ixz_5; /* adaptation gain of ixz_5_hat */
     double iyz_5_hat; /* Estimate of the dynamic parameter `iyz_5` (â, eq. 76/86). */
-    double gamma_iyz_5; /* adaptation gain of iyz_5_hat */
     double izz_5_hat; /* Estimate of the dynamic parameter `izz_5` (â, eq. 76/86). */
-    double gamma_izz_5; /* adaptation gain of izz_5_hat */
     double m_6_hat; /* Estimate of the dynamic parameter `m_6` (â, eq. 76/86). */
-    double gamma_m_6; /* adaptation gain of m_6_hat */
     double hx_6_hat; /* Estimate of the dynamic parameter `hx_6` (â, eq. 76/86). */
-    double gamma_hx_6; /* adaptation gain of hx_6_hat */
     double hy_6_hat; /* Estimate of the dynamic parameter `hy_6` (â, eq. 76/86). */
-    double gamma_hy_6; /* adaptation gain of hy_6_hat */
     double hz_6_hat; /* Estimate of the dynamic parameter `hz_6` (â, eq. 76/86). */
-    double gamma_hz_6; /* adaptation gain of hz_6_hat */
     double ixx_6_hat; /* Estimate of the dynamic parameter `ixx_6` (â, eq. 76/86). */
-    double gamma_ixx_6; /* adaptation gain of ixx_6_hat */
     double ixy_6_hat; /* Estimate of the dynamic parameter `ixy_6` (â, eq. 76/86). */
-    double gamma_ixy_6; /* adaptation gain of ixy_6_hat */
     double iyy_6_hat; /* Estimate of the dynamic parameter `iyy_6` (â, eq. 76/86). */
-    double gamma_iyy_6; /* adaptation gain of iyy_6_hat */
     double ixz_6_hat; /* Estimate of the dynamic parameter `ixz_6` (â, eq. 76/86). */
-    double gamma_ixz_6; /* adaptation gain of ixz_6_hat */
     double iyz_6_hat; /* Estimate of the dynamic parameter `iyz_6` (â, eq. 76/86). */
-    double gamma_iyz_6; /* adaptation gain of iyz_6_hat */
     double izz_6_hat; /* Estimate of the dynamic parameter `izz_6` (â, eq. 76/86). */
-    double gamma_izz_6; /* adaptation gain of izz_6_hat */
     double fc1_hat; /* Estimate of the linear friction parameter `fc1` (α̂, eq. 95/97). */
-    double gamma_fc1; /* adaptation gain of fc1_hat */
     double fv1_hat; /* Estimate of the linear friction parameter `fv1` (α̂, eq. 95/97). */
-    double gamma_fv1; /* adaptation gain of fv1_hat */
     double fc2_hat; /* Estimate of the linear friction parameter `fc2` (α̂, eq. 95/97). */
-    double gamma_fc2; /* adaptation gain of fc2_hat */
     double fv2_hat; /* Estimate of the linear friction parameter `fv2` (α̂, eq. 95/97). */
-    double gamma_fv2; /* adaptation gain of fv2_hat */
     double fc3_hat; /* Estimate of the linear friction parameter `fc3` (α̂, eq. 95/97). */
-    double gamma_fc3; /* adaptation gain of fc3_hat */
     double fv3_hat; /* Estimate of the linear friction parameter `fv3` (α̂, eq. 95/97). */
-    double gamma_fv3; /* adaptation gain of fv3_hat */
     double fc4_hat; /* Estimate of the linear friction parameter `fc4` (α̂, eq. 95/97). */
-    double gamma_fc4; /* adaptation gain of fc4_hat */
     double fv4_hat; /* Estimate of the linear friction parameter `fv4` (α̂, eq. 95/97). */
-    double gamma_fv4; /* adaptation gain of fv4_hat */
     double fc5_hat; /* Estimate of the linear friction parameter `fc5` (α̂, eq. 95/97). */
-    double gamma_fc5; /* adaptation gain of fc5_hat */
     double fv5_hat; /* Estimate of the linear friction parameter `fv5` (α̂, eq. 95/97). */
-    double gamma_fv5; /* adaptation gain of fv5_hat */
     double fc6_hat; /* Estimate of the linear friction parameter `fc6` (α̂, eq. 95/97). */
-    double gamma_fc6; /* adaptation gain of fc6_hat */
     double fv6_hat; /* Estimate of the linear friction parameter `fv6` (α̂, eq. 95/97). */
-    double gamma_fv6; /* adaptation gain of fv6_hat */
     double beta1_1_hat; /* Estimate of β_11 (eq. 70, 76/86). */
-    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
     double beta1_2_hat; /* Estimate of β_12 (eq. 70, 76/86). */
-    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
     double beta2_1_hat; /* Estimate of β_21 (eq. 70, 76/86). */
-    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
     double beta2_2_hat; /* Estimate of β_22 (eq. 70, 76/86). */
-    double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
     double beta3_1_hat; /* Estimate of β_31 (eq. 70, 76/86). */
-    double gamma_beta3_1; /* adaptation gain of beta3_1_hat */
     double beta3_2_hat; /* Estimate of β_32 (eq. 70, 76/86). */
-    double gamma_beta3_2; /* adaptation gain of beta3_2_hat */
     double beta4_1_hat; /* Estimate of β_41 (eq. 70, 76/86). */
-    double gamma_beta4_1; /* adaptation gain of beta4_1_hat */
     double beta4_2_hat; /* Estimate of β_42 (eq. 70, 76/86). */
-    double gamma_beta4_2; /* adaptation gain of beta4_2_hat */
     double beta5_1_hat; /* Estimate of β_51 (eq. 70, 76/86). */
-    double gamma_beta5_1; /* adaptation gain of beta5_1_hat */
     double beta5_2_hat; /* Estimate of β_52 (eq. 70, 76/86). */
-    double gamma_beta5_2; /* adaptation gain of beta5_2_hat */
     double beta6_1_hat; /* Estimate of β_61 (eq. 70, 76/86). */
-    double gamma_beta6_1; /* adaptation gain of beta6_1_hat */
     double beta6_2_hat; /* Estimate of β_62 (eq. 70, 76/86). */
+    double gamma_m_1; /* adaptation gain of m_1_hat */
+    double gamma_hx_1; /* adaptation gain of hx_1_hat */
+    double gamma_hy_1; /* adaptation gain of hy_1_hat */
+    double gamma_hz_1; /* adaptation gain of hz_1_hat */
+    double gamma_ixx_1; /* adaptation gain of ixx_1_hat */
+    double gamma_ixy_1; /* adaptation gain of ixy_1_hat */
+    double gamma_iyy_1; /* adaptation gain of iyy_1_hat */
+    double gamma_ixz_1; /* adaptation gain of ixz_1_hat */
+    double gamma_iyz_1; /* adaptation gain of iyz_1_hat */
+    double gamma_izz_1; /* adaptation gain of izz_1_hat */
+    double gamma_m_2; /* adaptation gain of m_2_hat */
+    double gamma_hx_2; /* adaptation gain of hx_2_hat */
+    double gamma_hy_2; /* adaptation gain of hy_2_hat */
+    double gamma_hz_2; /* adaptation gain of hz_2_hat */
+    double gamma_ixx_2; /* adaptation gain of ixx_2_hat */
+    double gamma_ixy_2; /* adaptation gain of ixy_2_hat */
+    double gamma_iyy_2; /* adaptation gain of iyy_2_hat */
+    double gamma_ixz_2; /* adaptation gain of ixz_2_hat */
+    double gamma_iyz_2; /* adaptation gain of iyz_2_hat */
+    double gamma_izz_2; /* adaptation gain of izz_2_hat */
+    double gamma_m_3; /* adaptation gain of m_3_hat */
+    double gamma_hx_3; /* adaptation gain of hx_3_hat */
+    double gamma_hy_3; /* adaptation gain of hy_3_hat */
+    double gamma_hz_3; /* adaptation gain of hz_3_hat */
+    double gamma_ixx_3; /* adaptation gain of ixx_3_hat */
+    double gamma_ixy_3; /* adaptation gain of ixy_3_hat */
+    double gamma_iyy_3; /* adaptation gain of iyy_3_hat */
+    double gamma_ixz_3; /* adaptation gain of ixz_3_hat */
+    double gamma_iyz_3; /* adaptation gain of iyz_3_hat */
+    double gamma_izz_3; /* adaptation gain of izz_3_hat */
+    double gamma_m_4; /* adaptation gain of m_4_hat */
+    double gamma_hx_4; /* adaptation gain of hx_4_hat */
+    double gamma_hy_4; /* adaptation gain of hy_4_hat */
+    double gamma_hz_4; /* adaptation gain of hz_4_hat */
+    double gamma_ixx_4; /* adaptation gain of ixx_4_hat */
+    double gamma_ixy_4; /* adaptation gain of ixy_4_hat */
+    double gamma_iyy_4; /* adaptation gain of iyy_4_hat */
+    double gamma_ixz_4; /* adaptation gain of ixz_4_hat */
+    double gamma_iyz_4; /* adaptation gain of iyz_4_hat */
+    double gamma_izz_4; /* adaptation gain of izz_4_hat */
+    double gamma_m_5; /* adaptation gain of m_5_hat */
+    double gamma_hx_5; /* adaptation gain of hx_5_hat */
+    double gamma_hy_5; /* adaptation gain of hy_5_hat */
+    double gamma_hz_5; /* adaptation gain of hz_5_hat */
+    double gamma_ixx_5; /* adaptation gain of ixx_5_hat */
+    double gamma_ixy_5; /* adaptation gain of ixy_5_hat */
+    double gamma_iyy_5; /* adaptation gain of iyy_5_hat */
+    double gamma_ixz_5; /* adaptation gain of ixz_5_hat */
+    double gamma_iyz_5; /* adaptation gain of iyz_5_hat */
+    double gamma_izz_5; /* adaptation gain of izz_5_hat */
+    double gamma_m_6; /* adaptation gain of m_6_hat */
+    double gamma_hx_6; /* adaptation gain of hx_6_hat */
+    double gamma_hy_6; /* adaptation gain of hy_6_hat */
+    double gamma_hz_6; /* adaptation gain of hz_6_hat */
+    double gamma_ixx_6; /* adaptation gain of ixx_6_hat */
+    double gamma_ixy_6; /* adaptation gain of ixy_6_hat */
+    double gamma_iyy_6; /* adaptation gain of iyy_6_hat */
+    double gamma_ixz_6; /* adaptation gain of ixz_6_hat */
+    double gamma_iyz_6; /* adaptation gain of iyz_6_hat */
+    double gamma_izz_6; /* adaptation gain of izz_6_hat */
+    double gamma_fc1; /* adaptation gain of fc1_hat */
+    double gamma_fv1; /* adaptation gain of fv1_hat */
+    double gamma_fc2; /* adaptation gain of fc2_hat */
+    double gamma_fv2; /* adaptation gain of fv2_hat */
+    double gamma_fc3; /* adaptation gain of fc3_hat */
+    double gamma_fv3; /* adaptation gain of fv3_hat */
+    double gamma_fc4; /* adaptation gain of fc4_hat */
+    double gamma_fv4; /* adaptation gain of fv4_hat */
+    double gamma_fc5; /* adaptation gain of fc5_hat */
+    double gamma_fv5; /* adaptation gain of fv5_hat */
+    double gamma_fc6; /* adaptation gain of fc6_hat */
+    double gamma_fv6; /* adaptation gain of fv6_hat */
+    double gamma_beta1_1; /* adaptation gain of beta1_1_hat */
+    double gamma_beta1_2; /* adaptation gain of beta1_2_hat */
+    double gamma_beta2_1; /* adaptation gain of beta2_1_hat */
+    double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
+    double gamma_beta3_1; /* adaptation gain of beta3_1_hat */
+    double gamma_beta3_2; /* adaptation gain of beta3_2_hat */
+    double gamma_beta4_1; /* adaptation gain of beta4_1_hat */
+    double gamma_beta4_2; /* adaptation gain of beta4_2_hat */
+    double gamma_beta5_1; /* adaptation gain of beta5_1_hat */
+    double gamma_beta5_2; /* adaptation gain of beta5_2_hat */
+    double gamma_beta6_1; /* adaptation gain of beta6_1_hat */
     double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
+    double tau_min[6]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
+    double tau_max[6]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
     double tau_held[6]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Ur595;
+
+/* The estimates' names, in the order of `ur595_estimates` and `ur595_set_estimates`. */
+static const char *const UR595_ESTIMATE_NAMES[84] = {
+    "m_1_hat",
+    "hx_1_hat",
+    "hy_1_hat",
+    "hz_1_hat",
+    "ixx_1_hat",
+    "ixy_1_hat",
+    "iyy_1_hat",
+    "ixz_1_hat",
+    "iyz_1_hat",
+    "izz_1_hat",
+    "m_2_hat",
+    "hx_2_hat",
+    "hy_2_hat",
+    "hz_2_hat",
+    "ixx_2_hat",
+    "ixy_2_hat",
+    "iyy_2_hat",
+    "ixz_2_hat",
+    "iyz_2_hat",
+    "izz_2_hat",
+    "m_3_hat",
+    "hx_3_hat",
+    "hy_3_hat",
+    "hz_3_hat",
+    "ixx_3_hat",
+    "ixy_3_hat",
+    "iyy_3_hat",
+    "ixz_3_hat",
+    "iyz_3_hat",
+    "izz_3_hat",
+    "m_4_hat",
+    "hx_4_hat",
+    "hy_4_hat",
+    "hz_4_hat",
+    "ixx_4_hat",
+    "ixy_4_hat",
+    "iyy_4_hat",
+    "ixz_4_hat",
+    "iyz_4_hat",
+    "izz_4_hat",
+    "m_5_hat",
+    "hx_5_hat",
+    "hy_5_hat",
+    "hz_5_hat",
+    "ixx_5_hat",
+    "ixy_5_hat",
+    "iyy_5_hat",
+    "ixz_5_hat",
+    "iyz_5_hat",
+    "izz_5_hat",
+    "m_6_hat",
+    "hx_6_hat",
+    "hy_6_hat",
+    "hz_6_hat",
+    "ixx_6_hat",
+    "ixy_6_hat",
+    "iyy_6_hat",
+    "ixz_6_hat",
+    "iyz_6_hat",
+    "izz_6_hat",
+    "fc1_hat",
+    "fv1_hat",
+    "fc2_hat",
+    "fv2_hat",
+    "fc3_hat",
+    "fv3_hat",
+    "fc4_hat",
+    "fv4_hat",
+    "fc5_hat",
+    "fv5_hat",
+    "fc6_hat",
+    "fv6_hat",
+    "beta1_1_hat",
+    "beta1_2_hat",
+    "beta2_1_hat",
+    "beta2_2_hat",
+    "beta3_1_hat",
+    "beta3_2_hat",
+    "beta4_1_hat",
+    "beta4_2_hat",
+    "beta5_1_hat",
+    "beta5_2_hat",
+    "beta6_1_hat",
+    "beta6_2_hat",
+};
+
+/* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
+static const double UR595_TRUTH[84] = {
+    3.7,
+    0.0,
+    0.0,
+    0.0,
+    0.010267495893,
+    0.0,
+    0.010267495893,
+    0.0,
+    0.0,
+    0.00666,
+    8.393,
+    0.0,
+    0.0,
+    2.3500400000000004,
+    0.8849018759100001,
+    0.0,
+    0.8849018759100001,
+    0.0,
+    0.0,
+    0.0151074,
+    2.275,
+    0.0,
+    0.0,
+    0.56875,
+    0.19163081355599998,
+    0.0,
+    0.19163081355599998,
+    0.0,
+    0.0,
+    0.004095,
+    1.219,
+    0.0,
+    0.0,
+    0.0,
+    0.111172755531,
+    0.0,
+    0.111172755531,
+    0.0,
+    0.0,
+    0.21942,
+    1.219,
+    0.0,
+    0.0,
+    0.0,
+    0.111172755531,
+    0.0,
+    0.111172755531,
+    0.0,
+    0.0,
+    0.21942,
+    0.1879,
+    0.0,
+    0.0,
+    0.0,
+    0.0171364731454,
+    0.0,
+    0.0171364731454,
+    0.0,
+    0.0,
+    0.033822,
+    1.0,
+    0.5,
+    1.0,
+    0.5,
+    0.8,
+    0.4,
+    0.3,
+    0.1,
+    0.3,
+    0.1,
+    0.2,
+    0.05,
+    0.5,
+    100.0,
+    0.5,
+    100.0,
+    0.4,
+    100.0,
+    0.2,
+    100.0,
+    0.2,
+    100.0,
+    0.1,
+    100.0,
+};
+
+/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
+static const double UR595_LAMBDA[6] = {
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+    5.0,
+};
+
+/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
+static const double UR595_KD[6] = {
+    40.0,
+    40.0,
+    20.0,
+    10.0,
+    10.0,
+    5.0,
+};
+
+/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
+static const double UR595_EPS[6] = {
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+    0.05,
+};
 
 #ifndef LAC_HELPERS_DOUBLE
 #define LAC_HELPERS_DOUBLE
@@ -299,7 +509,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates (in their boxes) and gains, nothing clamped or held. */
+/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
 static inline void ur595_init(Ur595 *self)
 {
     self->m_1_hat = 1.8450000000000002;
@@ -470,6 +680,18 @@ static inline void ur595_init(Ur595 *self)
     self->gamma_beta6_1 = 1.0;
     self->beta6_2_hat = 0.0;
     self->gamma_beta6_2 = 1.0;
+    self->tau_min[0] = -150.0;
+    self->tau_max[0] = 150.0;
+    self->tau_min[1] = -150.0;
+    self->tau_max[1] = 150.0;
+    self->tau_min[2] = -150.0;
+    self->tau_max[2] = 150.0;
+    self->tau_min[3] = -28.0;
+    self->tau_max[3] = 28.0;
+    self->tau_min[4] = -28.0;
+    self->tau_max[4] = 28.0;
+    self->tau_min[5] = -28.0;
+    self->tau_max[5] = 28.0;
     self->limit = DBL_MAX;
     for (int i = 0; i < 6; i++) {
         self->tau_held[i] = 0.0;
@@ -1534,8 +1756,8 @@ static inline void ur595_rates(const Ur595 *self, const double q[6], const doubl
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
- * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's
- * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
+ * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
 static inline void ur595_step(Ur595 *self, const double q[6], const double dq[6], const double qd[6], const double dqd[6], const double ddqd[6], double dt, double tau[6])
 {
     (void)self;
@@ -2223,12 +2445,12 @@ static inline void ur595_step(Ur595 *self, const double q[6], const double dq[6]
     double u[6] = {-40.0 * t87 + (-0.13585 * (t1 * t644 - t2 * t643 + 4.8965888601467475e-12 * (t1 * t643 + t2 * t644)) + (t89 * self->izz_1_hat + (-t1 * t645 - t2 * t646 + 4.8965888601467475e-12 * (t1 * t646 - t2 * t645)))) + t71 * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t87 / 0.01830127018922193) * (t77 * self->beta1_1_hat + self->beta1_2_hat), -40.0 * t94 + (0.425 * t641 + (t346 * self->izz_2_hat + (t345 * self->iyz_2_hat + (t344 * self->ixz_2_hat + (t343 * self->iyy_2_hat + (t342 * self->ixy_2_hat + (t341 * self->ixx_2_hat + (t353 * self->hx_2_hat + t163 * self->hz_2_hat)))))) + t640)) + t72 * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t94 / 0.01830127018922193) * (t78 * self->beta2_1_hat + self->beta2_2_hat), -20.0 * t100 + t640 + t73 * self->fc3_hat + dq3 * self->fv3_hat - lac_sat(t100 / 0.01830127018922193) * (t79 * self->beta3_1_hat + self->beta3_2_hat), -10.0 * t105 + t626 + t74 * self->fc4_hat + dq4 * self->fv4_hat - lac_sat(t105 / 0.01830127018922193) * (t80 * self->beta4_1_hat + self->beta4_2_hat), -10.0 * t110 + t619 + t75 * self->fc5_hat + dq5 * self->fv5_hat - lac_sat(t110 / 0.01830127018922193) * (t81 * self->beta5_1_hat + self->beta5_2_hat), -5.0 * t115 + t613 + t76 * self->fc6_hat + dq6 * self->fv6_hat - lac_sat(t115 / 0.01830127018922193) * (t82 * self->beta6_1_hat + self->beta6_2_hat)};
     double next[84];
     int clipped = 0;
-    clipped |= lac_clip(&u[0], -150.0, 150.0);
-    clipped |= lac_clip(&u[1], -150.0, 150.0);
-    clipped |= lac_clip(&u[2], -150.0, 150.0);
-    clipped |= lac_clip(&u[3], -28.0, 28.0);
-    clipped |= lac_clip(&u[4], -28.0, 28.0);
-    clipped |= lac_clip(&u[5], -28.0, 28.0);
+    clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
+    clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
+    clipped |= lac_clip(&u[2], self->tau_min[2], self->tau_max[2]);
+    clipped |= lac_clip(&u[3], self->tau_min[3], self->tau_max[3]);
+    clipped |= lac_clip(&u[4], self->tau_min[4], self->tau_max[4]);
+    clipped |= lac_clip(&u[5], self->tau_min[5], self->tau_max[5]);
     next[0] = clipped ? self->m_1_hat : self->m_1_hat + dt * (0.0);
     next[1] = clipped ? self->hx_1_hat : self->hx_1_hat + dt * (0.0);
     next[2] = clipped ? self->hy_1_hat : self->hy_1_hat + dt * (0.0);
@@ -2847,6 +3069,1598 @@ static inline double ur595_lyapunov(const Ur595 *self, const double q[6], const 
     const double t261 = -0.1197 * t258 - 0.425 * (theta[23] * (t72 - t71) + (theta[20] * t62 + theta[21] * t76) + t240) + (theta[17] * t60 + (theta[15] * t30 + (theta[12] * t54 + theta[14] * t57)) + (t3 * t255 + t4 * t254));
     const double t262 = 0.1197 * t257 + (theta[19] * t60 + (theta[18] * t30 + (theta[12] * (t50 - t49) + theta[17] * t57)) + (t3 * t254 - t4 * t255));
     return t137 * t137 / (2.0 * self->gamma_iyz_1) + (t136 * t136 / (2.0 * self->gamma_ixz_1) + (t135 * t135 / (2.0 * self->gamma_iyy_1) + (t134 * t134 / (2.0 * self->gamma_ixy_1) + (t133 * t133 / (2.0 * self->gamma_ixx_1) + (t132 * t132 / (2.0 * self->gamma_hz_1) + (t131 * t131 / (2.0 * self->gamma_hy_1) + (t130 * t130 / (2.0 * self->gamma_hx_1) + (t129 * t129 / (2.0 * self->gamma_m_1) + 0.5 * (t46 * t229 + (t42 * t235 + (t38 * t242 + (t34 * t256 + (t26 * (-0.13585 * (t1 * t260 - t2 * t259 + 4.8965888601467475e-12 * (t1 * t259 + t2 * t260)) + (theta[9] * t26 + (-t1 * t261 - t2 * t262 + 4.8965888601467475e-12 * (t1 * t262 - t2 * t261)))) + t30 * (0.425 * t257 + (theta[18] * t60 + (theta[16] * t30 + (theta[15] * t57 + (theta[11] * (-t52 - t53) + theta[13] * t51))) + t256))))))))))))))) + (t148 * t148 / (2.0 * self->gamma_izz_2) + (t147 * t147 / (2.0 * self->gamma_iyz_2) + (t146 * t146 / (2.0 * self->gamma_ixz_2) + (t145 * t145 / (2.0 * self->gamma_iyy_2) + (t144 * t144 / (2.0 * self->gamma_ixy_2) + (t143 * t143 / (2.0 * self->gamma_ixx_2) + (t142 * t142 / (2.0 * self->gamma_hz_2) + (t141 * t141 / (2.0 * self->gamma_hy_2) + (t140 * t140 / (2.0 * self->gamma_hx_2) + (t138 * t138 / (2.0 * self->gamma_izz_1) + t139 * t139 / (2.0 * self->gamma_m_2))))))))))) + (t158 * t158 / (2.0 * self->gamma_izz_3) + (t157 * t157 / (2.0 * self->gamma_iyz_3) + (t156 * t156 / (2.0 * self->gamma_ixz_3) + (t155 * t155 / (2.0 * self->gamma_iyy_3) + (t154 * t154 / (2.0 * self->gamma_ixy_3) + (t153 * t153 / (2.0 * self->gamma_ixx_3) + (t152 * t152 / (2.0 * self->gamma_hz_3) + (t151 * t151 / (2.0 * self->gamma_hy_3) + (t149 * t149 / (2.0 * self->gamma_m_3) + t150 * t150 / (2.0 * self->gamma_hx_3))))))))) + (t169 * t169 / (2.0 * self->gamma_m_5) + (t168 * t168 / (2.0 * self->gamma_izz_4) + (t167 * t167 / (2.0 * self->gamma_iyz_4) + (t166 * t166 / (2.0 * self->gamma_ixz_4) + (t165 * t165 / (2.0 * self->gamma_iyy_4) + (t164 * t164 / (2.0 * self->gamma_ixy_4) + (t163 * t163 / (2.0 * self->gamma_ixx_4) + (t162 * t162 / (2.0 * self->gamma_hz_4) + (t161 * t161 / (2.0 * self->gamma_hy_4) + (t159 * t159 / (2.0 * self->gamma_m_4) + t160 * t160 / (2.0 * self->gamma_hx_4)))))))))))) + (t179 * t179 / (2.0 * self->gamma_m_6) + (t178 * t178 / (2.0 * self->gamma_izz_5) + (t177 * t177 / (2.0 * self->gamma_iyz_5) + (t176 * t176 / (2.0 * self->gamma_ixz_5) + (t175 * t175 / (2.0 * self->gamma_iyy_5) + (t174 * t174 / (2.0 * self->gamma_ixy_5) + (t173 * t173 / (2.0 * self->gamma_ixx_5) + (t172 * t172 / (2.0 * self->gamma_hz_5) + (t170 * t170 / (2.0 * self->gamma_hx_5) + t171 * t171 / (2.0 * self->gamma_hy_5))))))))) + (t190 * t190 / (2.0 * self->gamma_fv1) + (t189 * t189 / (2.0 * self->gamma_fc1) + (t188 * t188 / (2.0 * self->gamma_izz_6) + (t187 * t187 / (2.0 * self->gamma_iyz_6) + (t186 * t186 / (2.0 * self->gamma_ixz_6) + (t185 * t185 / (2.0 * self->gamma_iyy_6) + (t184 * t184 / (2.0 * self->gamma_ixy_6) + (t183 * t183 / (2.0 * self->gamma_ixx_6) + (t182 * t182 / (2.0 * self->gamma_hz_6) + (t180 * t180 / (2.0 * self->gamma_hx_6) + t181 * t181 / (2.0 * self->gamma_hy_6))))))))))) + (t202 * t202 / (2.0 * self->gamma_beta1_1) + (t200 * t200 / (2.0 * self->gamma_fv6) + (t199 * t199 / (2.0 * self->gamma_fc6) + (t198 * t198 / (2.0 * self->gamma_fv5) + (t197 * t197 / (2.0 * self->gamma_fc5) + (t196 * t196 / (2.0 * self->gamma_fv4) + (t195 * t195 / (2.0 * self->gamma_fc4) + (t194 * t194 / (2.0 * self->gamma_fv3) + (t193 * t193 / (2.0 * self->gamma_fc3) + (t191 * t191 / (2.0 * self->gamma_fc2) + t192 * t192 / (2.0 * self->gamma_fv2)))))))))) + (t218 * t218 / (2.0 * self->gamma_beta6_2) + (t217 * t217 / (2.0 * self->gamma_beta6_1) + (t215 * t215 / (2.0 * self->gamma_beta5_2) + (t214 * t214 / (2.0 * self->gamma_beta5_1) + (t212 * t212 / (2.0 * self->gamma_beta4_2) + (t211 * t211 / (2.0 * self->gamma_beta4_1) + (t209 * t209 / (2.0 * self->gamma_beta3_2) + (t208 * t208 / (2.0 * self->gamma_beta3_1) + (t206 * t206 / (2.0 * self->gamma_beta2_2) + (t203 * t203 / (2.0 * self->gamma_beta1_2) + t205 * t205 / (2.0 * self->gamma_beta2_1)))))))))))));
+}
+
+/* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void ur595_estimates(const Ur595 *self, double *out)
+{
+    out[0] = self->m_1_hat;
+    out[1] = self->hx_1_hat;
+    out[2] = self->hy_1_hat;
+    out[3] = self->hz_1_hat;
+    out[4] = self->ixx_1_hat;
+    out[5] = self->ixy_1_hat;
+    out[6] = self->iyy_1_hat;
+    out[7] = self->ixz_1_hat;
+    out[8] = self->iyz_1_hat;
+    out[9] = self->izz_1_hat;
+    out[10] = self->m_2_hat;
+    out[11] = self->hx_2_hat;
+    out[12] = self->hy_2_hat;
+    out[13] = self->hz_2_hat;
+    out[14] = self->ixx_2_hat;
+    out[15] = self->ixy_2_hat;
+    out[16] = self->iyy_2_hat;
+    out[17] = self->ixz_2_hat;
+    out[18] = self->iyz_2_hat;
+    out[19] = self->izz_2_hat;
+    out[20] = self->m_3_hat;
+    out[21] = self->hx_3_hat;
+    out[22] = self->hy_3_hat;
+    out[23] = self->hz_3_hat;
+    out[24] = self->ixx_3_hat;
+    out[25] = self->ixy_3_hat;
+    out[26] = self->iyy_3_hat;
+    out[27] = self->ixz_3_hat;
+    out[28] = self->iyz_3_hat;
+    out[29] = self->izz_3_hat;
+    out[30] = self->m_4_hat;
+    out[31] = self->hx_4_hat;
+    out[32] = self->hy_4_hat;
+    out[33] = self->hz_4_hat;
+    out[34] = self->ixx_4_hat;
+    out[35] = self->ixy_4_hat;
+    out[36] = self->iyy_4_hat;
+    out[37] = self->ixz_4_hat;
+    out[38] = self->iyz_4_hat;
+    out[39] = self->izz_4_hat;
+    out[40] = self->m_5_hat;
+    out[41] = self->hx_5_hat;
+    out[42] = self->hy_5_hat;
+    out[43] = self->hz_5_hat;
+    out[44] = self->ixx_5_hat;
+    out[45] = self->ixy_5_hat;
+    out[46] = self->iyy_5_hat;
+    out[47] = self->ixz_5_hat;
+    out[48] = self->iyz_5_hat;
+    out[49] = self->izz_5_hat;
+    out[50] = self->m_6_hat;
+    out[51] = self->hx_6_hat;
+    out[52] = self->hy_6_hat;
+    out[53] = self->hz_6_hat;
+    out[54] = self->ixx_6_hat;
+    out[55] = self->ixy_6_hat;
+    out[56] = self->iyy_6_hat;
+    out[57] = self->ixz_6_hat;
+    out[58] = self->iyz_6_hat;
+    out[59] = self->izz_6_hat;
+    out[60] = self->fc1_hat;
+    out[61] = self->fv1_hat;
+    out[62] = self->fc2_hat;
+    out[63] = self->fv2_hat;
+    out[64] = self->fc3_hat;
+    out[65] = self->fv3_hat;
+    out[66] = self->fc4_hat;
+    out[67] = self->fv4_hat;
+    out[68] = self->fc5_hat;
+    out[69] = self->fv5_hat;
+    out[70] = self->fc6_hat;
+    out[71] = self->fv6_hat;
+    out[72] = self->beta1_1_hat;
+    out[73] = self->beta1_2_hat;
+    out[74] = self->beta2_1_hat;
+    out[75] = self->beta2_2_hat;
+    out[76] = self->beta3_1_hat;
+    out[77] = self->beta3_2_hat;
+    out[78] = self->beta4_1_hat;
+    out[79] = self->beta4_2_hat;
+    out[80] = self->beta5_1_hat;
+    out[81] = self->beta5_2_hat;
+    out[82] = self->beta6_1_hat;
+    out[83] = self->beta6_2_hat;
+}
+
+/* Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */
+static inline void ur595_set_estimates(Ur595 *self, const double *in)
+{
+    self->m_1_hat = in[0];
+    self->hx_1_hat = in[1];
+    self->hy_1_hat = in[2];
+    self->hz_1_hat = in[3];
+    self->ixx_1_hat = in[4];
+    self->ixy_1_hat = in[5];
+    self->iyy_1_hat = in[6];
+    self->ixz_1_hat = in[7];
+    self->iyz_1_hat = in[8];
+    self->izz_1_hat = in[9];
+    self->m_2_hat = in[10];
+    self->hx_2_hat = in[11];
+    self->hy_2_hat = in[12];
+    self->hz_2_hat = in[13];
+    self->ixx_2_hat = in[14];
+    self->ixy_2_hat = in[15];
+    self->iyy_2_hat = in[16];
+    self->ixz_2_hat = in[17];
+    self->iyz_2_hat = in[18];
+    self->izz_2_hat = in[19];
+    self->m_3_hat = in[20];
+    self->hx_3_hat = in[21];
+    self->hy_3_hat = in[22];
+    self->hz_3_hat = in[23];
+    self->ixx_3_hat = in[24];
+    self->ixy_3_hat = in[25];
+    self->iyy_3_hat = in[26];
+    self->ixz_3_hat = in[27];
+    self->iyz_3_hat = in[28];
+    self->izz_3_hat = in[29];
+    self->m_4_hat = in[30];
+    self->hx_4_hat = in[31];
+    self->hy_4_hat = in[32];
+    self->hz_4_hat = in[33];
+    self->ixx_4_hat = in[34];
+    self->ixy_4_hat = in[35];
+    self->iyy_4_hat = in[36];
+    self->ixz_4_hat = in[37];
+    self->iyz_4_hat = in[38];
+    self->izz_4_hat = in[39];
+    self->m_5_hat = in[40];
+    self->hx_5_hat = in[41];
+    self->hy_5_hat = in[42];
+    self->hz_5_hat = in[43];
+    self->ixx_5_hat = in[44];
+    self->ixy_5_hat = in[45];
+    self->iyy_5_hat = in[46];
+    self->ixz_5_hat = in[47];
+    self->iyz_5_hat = in[48];
+    self->izz_5_hat = in[49];
+    self->m_6_hat = in[50];
+    self->hx_6_hat = in[51];
+    self->hy_6_hat = in[52];
+    self->hz_6_hat = in[53];
+    self->ixx_6_hat = in[54];
+    self->ixy_6_hat = in[55];
+    self->iyy_6_hat = in[56];
+    self->ixz_6_hat = in[57];
+    self->iyz_6_hat = in[58];
+    self->izz_6_hat = in[59];
+    self->fc1_hat = in[60];
+    self->fv1_hat = in[61];
+    self->fc2_hat = in[62];
+    self->fv2_hat = in[63];
+    self->fc3_hat = in[64];
+    self->fv3_hat = in[65];
+    self->fc4_hat = in[66];
+    self->fv4_hat = in[67];
+    self->fc5_hat = in[68];
+    self->fv5_hat = in[69];
+    self->fc6_hat = in[70];
+    self->fv6_hat = in[71];
+    self->beta1_1_hat = in[72];
+    self->beta1_2_hat = in[73];
+    self->beta2_1_hat = in[74];
+    self->beta2_2_hat = in[75];
+    self->beta3_1_hat = in[76];
+    self->beta3_2_hat = in[77];
+    self->beta4_1_hat = in[78];
+    self->beta4_2_hat = in[79];
+    self->beta5_1_hat = in[80];
+    self->beta5_2_hat = in[81];
+    self->beta6_1_hat = in[82];
+    self->beta6_2_hat = in[83];
+}
+
+/* H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij. */
+static inline void ur595_inertia(const double q[6], const double *theta, double H[36])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = -6.652015966509357e-13 * t1 + 0.13585 * t2;
+    const double t12 = -6.652015966509357e-13 * t2 - 0.13585 * t1;
+    const double t13 = -4.8965888601467475e-12 * t2 - t1;
+    const double t14 = 4.8965888601467475e-12 * t1 - t2;
+    const double t15 = 0.425 * t13;
+    const double t16 = -0.425 * t13;
+    const double t17 = t11 + 0.1197 * t14;
+    const double t18 = t12 - 0.1197 * t13;
+    const double t19 = t3 * t17;
+    const double t20 = t4 * t18;
+    const double t21 = t19 - t20;
+    const double t22 = t4 * t17;
+    const double t23 = t3 * t18;
+    const double t24 = t22 + t23;
+    const double t25 = t3 * t13;
+    const double t26 = t4 * t14;
+    const double t27 = t25 - t26;
+    const double t28 = t4 * t13;
+    const double t29 = t3 * t14;
+    const double t30 = t28 + t29;
+    const double t31 = t16 - 0.39225 * t27;
+    const double t32 = -t22 - t23;
+    const double t33 = 4.8965888601467475e-12 * t21 + t32;
+    const double t34 = t21 + 4.8965888601467475e-12 * t24;
+    const double t35 = t5 * t33;
+    const double t36 = t6 * t34;
+    const double t37 = t35 - t36;
+    const double t38 = t6 * t33;
+    const double t39 = t5 * t34;
+    const double t40 = t38 + t39;
+    const double t41 = -t28 - t29;
+    const double t42 = 4.8965888601467475e-12 * t27 + t41;
+    const double t43 = t27 + 4.8965888601467475e-12 * t30;
+    const double t44 = t5 * t42;
+    const double t45 = t6 * t43;
+    const double t46 = t44 - t45;
+    const double t47 = t6 * t42;
+    const double t48 = t5 * t43;
+    const double t49 = t47 + t48;
+    const double t50 = t37 - 0.093 * t49;
+    const double t51 = t40 + 0.093 * t46;
+    const double t52 = t7 * t50;
+    const double t53 = t8 * t31;
+    const double t54 = t52 + t53;
+    const double t55 = t8 * t50;
+    const double t56 = t7 * t31;
+    const double t57 = t56 - t55;
+    const double t58 = t7 * t46;
+    const double t59 = t8 * t46;
+    const double t60 = t54 - 0.09465 * t59;
+    const double t61 = t57 - 0.09465 * t58;
+    const double t62 = t9 * t60;
+    const double t63 = t10 * t51;
+    const double t64 = t62 - t63;
+    const double t65 = t10 * t60;
+    const double t66 = t9 * t51;
+    const double t67 = t65 + t66;
+    const double t68 = t9 * t58;
+    const double t69 = t10 * t49;
+    const double t70 = t68 - t69;
+    const double t71 = t10 * t58;
+    const double t72 = t9 * t49;
+    const double t73 = t71 + t72;
+    const double t74 = -t47 - t48;
+    const double t75 = -t38 - t39;
+    const double t76 = t55 - t56;
+    const double t77 = theta[50] * t64 + theta[52] * (-t71 - t72) - theta[53] * t59;
+    const double t78 = theta[53] * (t69 - t68) + (theta[50] * t61 + theta[51] * t73);
+    const double t79 = theta[52] * t70 + (theta[50] * t67 + theta[51] * t59);
+    const double t80 = theta[57] * t73 + (theta[54] * t70 + (theta[52] * t67 + theta[53] * (0.09465 * t58 + t76)) - theta[55] * t59);
+    const double t81 = theta[58] * t73 + (theta[55] * t70 + (theta[51] * (-t65 - t66) + theta[53] * t64) - theta[56] * t59);
+    const double t82 = theta[59] * t73 + (theta[57] * t70 + (theta[51] * t61 + theta[52] * (t63 - t62)) - theta[58] * t59);
+    const double t83 = t9 * t77 + t10 * t79;
+    const double t84 = theta[40] * t54 + theta[42] * t74 - theta[43] * t59 + t83;
+    const double t85 = theta[40] * t57 + theta[41] * t49 - theta[43] * t58 + t78;
+    const double t86 = theta[42] * t58 + (theta[40] * t51 + theta[41] * t59) + (t9 * t79 - t10 * t77);
+    const double t87 = theta[49] * t49 + (theta[47] * t58 + (theta[41] * t57 + theta[42] * (-t52 - t53)) - theta[48] * t59) + (t9 * t82 - t10 * t80);
+    const double t88 = -0.09465 * t78 + (theta[47] * t49 + (theta[44] * t58 + (theta[42] * t51 + theta[43] * t76) - theta[45] * t59) + (t9 * t80 + t10 * t82));
+    const double t89 = 0.09465 * t83 + (theta[48] * t49 + (theta[45] * t58 + (theta[41] * (t75 - 0.093 * t46) + theta[43] * t54) - theta[46] * t59) + t81);
+    const double t90 = t7 * t84 - t8 * t85;
+    const double t91 = theta[30] * t37 + theta[32] * t74 + t90;
+    const double t92 = theta[33] * (t45 - t44) + (theta[30] * t31 + theta[31] * t49) + (t8 * t84 + t7 * t85);
+    const double t93 = theta[30] * t40 + theta[32] * t46 + t86;
+    const double t94 = theta[38] * t49 + (theta[35] * t46 + (theta[31] * t75 + theta[33] * t37)) + (t8 * t88 + t7 * t89);
+    const double t95 = 0.093 * t86 + (theta[37] * t49 + (theta[34] * t46 + (theta[32] * t40 + theta[33] * (t15 + 0.39225 * t27))) + (t7 * t88 - t8 * t89));
+    const double t96 = -0.093 * t90 + (theta[39] * t49 + (theta[37] * t46 + (theta[31] * t31 + theta[32] * (t36 - t35))) + t87);
+    const double t97 = t5 * t91;
+    const double t98 = t6 * t93;
+    const double t99 = t5 * t93 - t6 * t91;
+    const double t100 = t99 + 4.8965888601467475e-12 * (t97 + t98);
+    const double t101 = t5 * t95;
+    const double t102 = t6 * t96;
+    const double t103 = t5 * t96 - t6 * t95;
+    const double t104 = theta[20] * t21 + theta[22] * t41 + t100;
+    const double t105 = theta[20] * t24 + theta[22] * t27 + (-t97 - t98 + 4.8965888601467475e-12 * t99);
+    const double t106 = theta[29] * t30 + (theta[27] * t27 + (theta[21] * t16 + theta[22] * (t20 - t19))) + (-t101 - t102 + 4.8965888601467475e-12 * t103);
+    const double t107 = -0.39225 * t92 + (theta[27] * t30 + (theta[24] * t27 + (theta[22] * t24 + theta[23] * t15)) + (t103 + 4.8965888601467475e-12 * (t101 + t102)));
+    const double t108 = 0.39225 * t100 + (theta[28] * t30 + (theta[25] * t27 + (theta[21] * t32 + theta[23] * t21)) + t94);
+    const double t109 = t3 * t104 + t4 * t105;
+    const double t110 = t3 * t105 - t4 * t104;
+    const double t111 = theta[10] * t11 + theta[12] * (t2 - 4.8965888601467475e-12 * t1) + t109;
+    const double t112 = theta[10] * t12 + theta[12] * t13 + t110;
+    const double t113 = -0.1197 * t110 - 0.425 * (theta[23] * (t26 - t25) + (theta[20] * t16 + theta[21] * t30) + t92) + (theta[17] * t14 + (theta[12] * t12 + theta[14] * t13) + (t3 * t107 + t4 * t106));
+    const double t114 = 0.1197 * t109 + (theta[19] * t14 + (theta[12] * (-0.13585 * t2 + 6.652015966509357e-13 * t1) + theta[17] * t13) + (t3 * t106 - t4 * t107));
+    const double t115 = 0.425 * t3;
+    const double t116 = 0.425 * t4;
+    const double t117 = 0.39225 + t115;
+    const double t118 = -0.425 * t4;
+    const double t119 = 4.8965888601467475e-12 * t117 + t118;
+    const double t120 = t117 + 2.0810502655623677e-12 * t4;
+    const double t121 = t5 * t119;
+    const double t122 = t6 * t120;
+    const double t123 = t121 - t122;
+    const double t124 = t6 * t119;
+    const double t125 = t5 * t120;
+    const double t126 = t124 + t125;
+    const double t127 = t7 * t123;
+    const double t128 = t8 * t123;
+    const double t129 = 0.09465 * t7;
+    const double t130 = 0.09465 * t8;
+    const double t131 = -0.09465 * t8;
+    const double t132 = t127 + t129;
+    const double t133 = t131 - t128;
+    const double t134 = t9 * t132;
+    const double t135 = t10 * t126;
+    const double t136 = t134 - t135;
+    const double t137 = t10 * t132;
+    const double t138 = t9 * t126;
+    const double t139 = t137 + t138;
+    const double t140 = t8 * t9;
+    const double t141 = t8 * t10;
+    const double t142 = -theta[21];
+    const double t143 = -t124 - t125;
+    const double t144 = -theta[31];
+    const double t145 = t7 * theta[43];
+    const double t146 = -t8 * theta[43];
+    const double t147 = -t7 * theta[41];
+    const double t148 = t8 * theta[42];
+    const double t149 = t8 * theta[44];
+    const double t150 = t7 * theta[45];
+    const double t151 = t8 * theta[45];
+    const double t152 = t7 * theta[46];
+    const double t153 = t8 * theta[47];
+    const double t154 = t7 * theta[48];
+    const double t155 = -theta[52] * t141;
+    const double t156 = t7 * theta[53];
+    const double t157 = t156 + (theta[50] * t136 + t155);
+    const double t158 = theta[51] * t141;
+    const double t159 = -theta[53] * t140;
+    const double t160 = theta[50] * t133 + t158 + t159;
+    const double t161 = -t7 * theta[51];
+    const double t162 = theta[52] * t140;
+    const double t163 = t162 + (theta[50] * t139 + t161);
+    const double t164 = theta[54] * t140;
+    const double t165 = t7 * theta[55];
+    const double t166 = theta[57] * t141;
+    const double t167 = t166 + (t165 + (t164 + (theta[52] * t139 + theta[53] * (t128 + t130))));
+    const double t168 = theta[55] * t140;
+    const double t169 = t7 * theta[56];
+    const double t170 = theta[58] * t141;
+    const double t171 = t170 + (t169 + (t168 + (theta[51] * (-t137 - t138) + theta[53] * t136)));
+    const double t172 = theta[57] * t140;
+    const double t173 = t7 * theta[58];
+    const double t174 = theta[59] * t141;
+    const double t175 = t174 + (t173 + (t172 + (theta[51] * t133 + theta[52] * (t135 - t134))));
+    const double t176 = t9 * t157 + t10 * t163;
+    const double t177 = theta[40] * t127 + t145 + t176;
+    const double t178 = -theta[40] * t128 + t146 + t160;
+    const double t179 = t148 + (theta[40] * t126 + t147) + (t9 * t163 - t10 * t157);
+    const double t180 = t154 + (t153 + (-theta[41] * t128 - theta[42] * t127)) + (t9 * t175 - t10 * t167);
+    const double t181 = -0.09465 * t160 + (t150 + (t149 + (theta[42] * t126 + theta[43] * t128)) + (t9 * t167 + t10 * t175));
+    const double t182 = 0.09465 * t176 + (t152 + (t151 + (theta[41] * t143 + theta[43] * t127)) + t171);
+    const double t183 = t7 * t177 - t8 * t178;
+    const double t184 = t8 * t177 + t7 * t178;
+    const double t185 = theta[33] + theta[30] * t123 + t183;
+    const double t186 = theta[30] * t126 + t144 + t179;
+    const double t187 = theta[36] + (theta[31] * t143 + theta[33] * t123) + (t8 * t181 + t7 * t182);
+    const double t188 = 0.093 * t179 + (theta[35] + theta[32] * t126 + (t7 * t181 - t8 * t182));
+    const double t189 = -0.093 * t183 + (theta[38] + theta[32] * (t122 - t121) + t180);
+    const double t190 = t5 * t185;
+    const double t191 = t6 * t186;
+    const double t192 = t5 * t186 - t6 * t185;
+    const double t193 = t192 + 4.8965888601467475e-12 * (t190 + t191);
+    const double t194 = t5 * t188;
+    const double t195 = t6 * t189;
+    const double t196 = t5 * t189 - t6 * t188;
+    const double t197 = theta[23] + theta[20] * t115 + t193;
+    const double t198 = theta[20] * t116 + t142 + (-t190 - t191 + 4.8965888601467475e-12 * t192);
+    const double t199 = theta[28] + theta[22] * (-0.425 * t3) + (-t194 - t195 + 4.8965888601467475e-12 * t196);
+    const double t200 = -0.39225 * t184 + (theta[25] + theta[22] * t116 + (t196 + 4.8965888601467475e-12 * (t194 + t195)));
+    const double t201 = 0.39225 * t193 + (theta[26] + (theta[21] * t118 + theta[23] * t115) + t187);
+    const double t202 = t3 * t197 + t4 * t198;
+    const double t203 = t3 * t198 - t4 * t197;
+    const double t204 = theta[13] + t202;
+    const double t205 = t203 - theta[11];
+    const double t206 = -0.1197 * t203 - 0.425 * t184 + (theta[15] + (t3 * t200 + t4 * t199));
+    const double t207 = 0.1197 * t202 + (theta[18] + (t3 * t199 - t4 * t200));
+    const double t208 = 1.9206869803925615e-12 * t5 - 0.39225 * t6;
+    const double t209 = 1.9206869803925615e-12 * t6 + 0.39225 * t5;
+    const double t210 = t7 * t208;
+    const double t211 = t8 * t208;
+    const double t212 = t129 + t210;
+    const double t213 = t131 - t211;
+    const double t214 = t9 * t212;
+    const double t215 = t10 * t209;
+    const double t216 = t214 - t215;
+    const double t217 = t10 * t212;
+    const double t218 = t9 * t209;
+    const double t219 = t217 + t218;
+    const double t220 = -1.9206869803925615e-12 * t6 - 0.39225 * t5;
+    const double t221 = t156 + (theta[50] * t216 + t155);
+    const double t222 = t158 + theta[50] * t213 + t159;
+    const double t223 = t162 + (theta[50] * t219 + t161);
+    const double t224 = t166 + (t165 + (t164 + (theta[52] * t219 + theta[53] * (t130 + t211))));
+    const double t225 = t170 + (t169 + (t168 + (theta[51] * (-t217 - t218) + theta[53] * t216)));
+    const double t226 = t174 + (t173 + (t172 + (theta[51] * t213 + theta[52] * (t215 - t214))));
+    const double t227 = t9 * t221 + t10 * t223;
+    const double t228 = t145 + theta[40] * t210 + t227;
+    const double t229 = -theta[40] * t211 + t146 + t222;
+    const double t230 = t148 + (theta[40] * t209 + t147) + (t9 * t223 - t10 * t221);
+    const double t231 = t154 + (t153 + (-theta[41] * t211 - theta[42] * t210)) + (t9 * t226 - t10 * t224);
+    const double t232 = -0.09465 * t222 + (t150 + (t149 + (theta[42] * t209 + theta[43] * t211)) + (t9 * t224 + t10 * t226));
+    const double t233 = 0.09465 * t227 + (t152 + (t151 + (theta[41] * t220 + theta[43] * t210)) + t225);
+    const double t234 = t7 * t228 - t8 * t229;
+    const double t235 = t8 * t228 + t7 * t229;
+    const double t236 = theta[33] + theta[30] * t208 + t234;
+    const double t237 = theta[30] * t209 + t144 + t230;
+    const double t238 = theta[36] + (theta[31] * t220 + theta[33] * t208) + (t8 * t232 + t7 * t233);
+    const double t239 = 0.093 * t230 + (theta[35] + theta[32] * t209 + (t7 * t232 - t8 * t233));
+    const double t240 = -0.093 * t234 + (theta[38] + theta[32] * (0.39225 * t6 - 1.9206869803925615e-12 * t5) + t231);
+    const double t241 = t5 * t236;
+    const double t242 = t6 * t237;
+    const double t243 = t5 * t237 - t6 * t236;
+    const double t244 = t243 + 4.8965888601467475e-12 * (t241 + t242);
+    const double t245 = t5 * t239;
+    const double t246 = t6 * t240;
+    const double t247 = t5 * t240 - t6 * t239;
+    const double t248 = theta[23] + t244;
+    const double t249 = -t241 - t242 + 4.8965888601467475e-12 * t243 + t142;
+    const double t250 = theta[28] + (-t245 - t246 + 4.8965888601467475e-12 * t247);
+    const double t251 = -0.39225 * t235 + (theta[25] + (t247 + 4.8965888601467475e-12 * (t245 + t246)));
+    const double t252 = 0.39225 * t244 + (theta[26] + t238);
+    const double t253 = t3 * t248 + t4 * t249;
+    const double t254 = t3 * t249 - t4 * t248;
+    const double t255 = t3 * t251 + t4 * t250 + (-0.1197 * t254 - 0.425 * t235);
+    const double t256 = t3 * t250 - t4 * t251 + 0.1197 * t253;
+    const double t257 = t9 * t129;
+    const double t258 = t10 * t129;
+    const double t259 = t156 + (theta[50] * t257 + t155);
+    const double t260 = t158 + theta[50] * t131 + t159;
+    const double t261 = t162 + (theta[50] * t258 + t161);
+    const double t262 = t166 + (t165 + (t164 + (theta[52] * t258 + theta[53] * t130)));
+    const double t263 = t170 + (t169 + (t168 + (theta[53] * t257 - theta[51] * t258)));
+    const double t264 = t174 + (t173 + (t172 + (theta[51] * t131 - theta[52] * t257)));
+    const double t265 = t9 * t259 + t10 * t261;
+    const double t266 = t145 + t265;
+    const double t267 = t260 + t146;
+    const double t268 = t148 + t147 + (t9 * t261 - t10 * t259);
+    const double t269 = t153 + t154 + (t9 * t264 - t10 * t262);
+    const double t270 = -0.09465 * t260 + (t149 + t150 + (t9 * t262 + t10 * t264));
+    const double t271 = 0.09465 * t265 + (t151 + t152 + t263);
+    const double t272 = t7 * t266 - t8 * t267;
+    const double t273 = t8 * t266 + t7 * t267;
+    const double t274 = theta[33] + t272;
+    const double t275 = t268 + t144;
+    const double t276 = theta[36] + (t8 * t270 + t7 * t271);
+    const double t277 = 0.093 * t268 + (theta[35] + (t7 * t270 - t8 * t271));
+    const double t278 = -0.093 * t272 + (theta[38] + t269);
+    const double t279 = t5 * t274;
+    const double t280 = t6 * t275;
+    const double t281 = t5 * t275 - t6 * t274;
+    const double t282 = t281 + 4.8965888601467475e-12 * (t279 + t280);
+    const double t283 = -t279 - t280 + 4.8965888601467475e-12 * t281;
+    const double t284 = t5 * t277;
+    const double t285 = t6 * t278;
+    const double t286 = t5 * t278 - t6 * t277;
+    const double t287 = -t284 - t285 + 4.8965888601467475e-12 * t286;
+    const double t288 = t286 + 4.8965888601467475e-12 * (t284 + t285) - 0.39225 * t273;
+    const double t289 = t276 + 0.39225 * t282;
+    const double t290 = t3 * t282 + t4 * t283;
+    const double t291 = t3 * t283 - t4 * t282;
+    const double t292 = t3 * t288 + t4 * t287 + (-0.1197 * t291 - 0.425 * t273);
+    const double t293 = t3 * t287 - t4 * t288 + 0.1197 * t290;
+    const double t294 = t9 * theta[52];
+    const double t295 = t9 * theta[51];
+    const double t296 = t10 * theta[53];
+    const double t297 = t295 + t296;
+    const double t298 = t10 * theta[52];
+    const double t299 = t9 * theta[57] - t10 * theta[54];
+    const double t300 = t9 * theta[58] - t10 * theta[55];
+    const double t301 = t9 * theta[59] - t10 * theta[57];
+    const double t302 = -t9 * t294 - t10 * t298;
+    const double t303 = t10 * t294 - t9 * t298;
+    const double t304 = t302 - theta[42];
+    const double t305 = theta[41] + t297;
+    const double t306 = theta[49] + (t9 * t301 - t10 * t299);
+    const double t307 = -0.09465 * t297 + (theta[47] + (t9 * t299 + t10 * t301));
+    const double t308 = 0.09465 * t302 + (theta[48] + t300);
+    const double t309 = t7 * t304 - t8 * t305;
+    const double t310 = t8 * t304 + t7 * t305;
+    const double t311 = t8 * t307 + t7 * t308;
+    const double t312 = t7 * t307 - t8 * t308 + 0.093 * t303;
+    const double t313 = t306 - 0.093 * t309;
+    const double t314 = t5 * t309;
+    const double t315 = t6 * t303;
+    const double t316 = t5 * t303 - t6 * t309;
+    const double t317 = t316 + 4.8965888601467475e-12 * (t314 + t315);
+    const double t318 = -t314 - t315 + 4.8965888601467475e-12 * t316;
+    const double t319 = t5 * t312;
+    const double t320 = t6 * t313;
+    const double t321 = t5 * t313 - t6 * t312;
+    const double t322 = -t319 - t320 + 4.8965888601467475e-12 * t321;
+    const double t323 = t321 + 4.8965888601467475e-12 * (t319 + t320) - 0.39225 * t310;
+    const double t324 = t311 + 0.39225 * t317;
+    const double t325 = t3 * t317 + t4 * t318;
+    const double t326 = t3 * t318 - t4 * t317;
+    const double t327 = t3 * t323 + t4 * t322 + (-0.1197 * t326 - 0.425 * t310);
+    const double t328 = t3 * t322 - t4 * t323 + 0.1197 * t325;
+    const double t329 = t9 * theta[53] - t10 * theta[51];
+    const double t330 = -t296 - t295;
+    const double t331 = t9 * theta[55] + t10 * theta[58];
+    const double t332 = theta[56] + 0.09465 * t329;
+    const double t333 = t7 * t329;
+    const double t334 = t8 * t329;
+    const double t335 = t8 * t331 + t7 * t332;
+    const double t336 = t7 * t331 - t8 * t332 + 0.093 * t330;
+    const double t337 = t300 - 0.093 * t333;
+    const double t338 = t5 * t333;
+    const double t339 = t6 * t330;
+    const double t340 = t5 * t330 - t6 * t333;
+    const double t341 = t340 + 4.8965888601467475e-12 * (t338 + t339);
+    const double t342 = -t338 - t339 + 4.8965888601467475e-12 * t340;
+    const double t343 = t5 * t336;
+    const double t344 = t6 * t337;
+    const double t345 = t5 * t337 - t6 * t336;
+    const double t346 = -t343 - t344 + 4.8965888601467475e-12 * t345;
+    const double t347 = t345 + 4.8965888601467475e-12 * (t343 + t344) - 0.39225 * t334;
+    const double t348 = t335 + 0.39225 * t341;
+    const double t349 = t3 * t341 + t4 * t342;
+    const double t350 = t3 * t342 - t4 * t341;
+    const double t351 = t3 * t347 + t4 * t346 + (-0.1197 * t350 - 0.425 * t334);
+    const double t352 = t3 * t346 - t4 * t347 + 0.1197 * t349;
+    H[0] = -0.13585 * (t1 * t112 - t2 * t111 + 4.8965888601467475e-12 * (t1 * t111 + t2 * t112)) + (theta[9] + (-t1 * t113 - t2 * t114 + 4.8965888601467475e-12 * (t1 * t114 - t2 * t113)));
+    H[1] = -t1 * t206 - t2 * t207 + 4.8965888601467475e-12 * (t1 * t207 - t2 * t206) - 0.13585 * (t1 * t205 - t2 * t204 + 4.8965888601467475e-12 * (t1 * t204 + t2 * t205));
+    H[2] = -t1 * t255 - t2 * t256 + 4.8965888601467475e-12 * (t1 * t256 - t2 * t255) - 0.13585 * (t1 * t254 - t2 * t253 + 4.8965888601467475e-12 * (t1 * t253 + t2 * t254));
+    H[3] = -t1 * t292 - t2 * t293 + 4.8965888601467475e-12 * (t1 * t293 - t2 * t292) - 0.13585 * (t1 * t291 - t2 * t290 + 4.8965888601467475e-12 * (t1 * t290 + t2 * t291));
+    H[4] = -t1 * t327 - t2 * t328 + 4.8965888601467475e-12 * (t1 * t328 - t2 * t327) - 0.13585 * (t1 * t326 - t2 * t325 + 4.8965888601467475e-12 * (t1 * t325 + t2 * t326));
+    H[5] = -t1 * t351 - t2 * t352 + 4.8965888601467475e-12 * (t1 * t352 - t2 * t351) - 0.13585 * (t1 * t350 - t2 * t349 + 4.8965888601467475e-12 * (t1 * t349 + t2 * t350));
+    H[6] = 0.425 * t109 + (theta[18] * t14 + (theta[15] * t13 + (theta[11] * (6.652015966509357e-13 * t2 + 0.13585 * t1) + theta[13] * t11)) + t108);
+    H[7] = 0.425 * t202 + (theta[16] + t201);
+    H[8] = t252 + 0.425 * t253;
+    H[9] = t289 + 0.425 * t290;
+    H[10] = t324 + 0.425 * t325;
+    H[11] = t348 + 0.425 * t349;
+    H[12] = t108;
+    H[13] = t201;
+    H[14] = t252;
+    H[15] = t289;
+    H[16] = t324;
+    H[17] = t348;
+    H[18] = t94;
+    H[19] = t187;
+    H[20] = t238;
+    H[21] = t276;
+    H[22] = t311;
+    H[23] = t335;
+    H[24] = t87;
+    H[25] = t180;
+    H[26] = t231;
+    H[27] = t269;
+    H[28] = t306;
+    H[29] = t300;
+    H[30] = t81;
+    H[31] = t171;
+    H[32] = t225;
+    H[33] = t263;
+    H[34] = t300;
+    H[35] = theta[56];
+}
+
+/* The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void ur595_bias(const double q[6], const double dq[6], const double *theta, double out[6])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double dq3 = dq[2];
+    const double dq4 = dq[3];
+    const double dq5 = dq[4];
+    const double dq6 = dq[5];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = 0.13585 * dq1;
+    const double t12 = -0.13585 * dq1;
+    const double t13 = 4.8965888601467475e-12 * dq1;
+    const double t14 = dq1 * t1;
+    const double t15 = t2 * t13;
+    const double t16 = -t14 - t15;
+    const double t17 = dq1 * t2;
+    const double t18 = t1 * t13;
+    const double t19 = t18 - t17;
+    const double t20 = -0.425 * t16;
+    const double t21 = -0.1197 * t16;
+    const double t22 = t3 * t16;
+    const double t23 = t4 * t19;
+    const double t24 = t22 - t23;
+    const double t25 = t4 * t16;
+    const double t26 = t3 * t19;
+    const double t27 = t25 + t26;
+    const double t28 = dq2 + dq3;
+    const double t29 = 0.39225 * t28;
+    const double t30 = -0.39225 * t24;
+    const double t31 = -t25;
+    const double t32 = t31 - t26;
+    const double t33 = 4.8965888601467475e-12 * t24 + t32;
+    const double t34 = t24 + 4.8965888601467475e-12 * t27;
+    const double t35 = t5 * t33;
+    const double t36 = t6 * t34;
+    const double t37 = t35 - t36;
+    const double t38 = t6 * t33;
+    const double t39 = t5 * t34;
+    const double t40 = t38 + t39;
+    const double t41 = dq4 + t28;
+    const double t42 = 0.093 * t40;
+    const double t43 = -0.093 * t40;
+    const double t44 = 0.093 * t37;
+    const double t45 = t7 * t37;
+    const double t46 = t8 * t41;
+    const double t47 = t45 + t46;
+    const double t48 = t8 * t37;
+    const double t49 = t7 * t41;
+    const double t50 = t49 - t48;
+    const double t51 = dq5 + t40;
+    const double t52 = 0.09465 * t50;
+    const double t53 = -0.09465 * t47;
+    const double t54 = t9 * t47;
+    const double t55 = t10 * t51;
+    const double t56 = t54 - t55;
+    const double t57 = t10 * t47;
+    const double t58 = t9 * t51;
+    const double t59 = t57 + t58;
+    const double t60 = dq6 + t50;
+    const double t61 = t17 - t18;
+    const double t62 = t14 + t15;
+    const double t63 = -dq2;
+    const double t64 = -t22;
+    const double t65 = t23 + t64;
+    const double t66 = t63 - dq3;
+    const double t67 = -t38;
+    const double t68 = t67 - t39;
+    const double t69 = -t35;
+    const double t70 = t36 + t69;
+    const double t71 = t66 - dq4;
+    const double t72 = t68 - dq5;
+    const double t73 = -t45 - t46;
+    const double t74 = t48 - t49;
+    const double t75 = -t57 - t58;
+    const double t76 = t55 - t54;
+    const double t77 = t74 - dq6;
+    const double t78 = -4.8965888601467475e-12 * t2 - t1;
+    const double t79 = 4.8965888601467475e-12 * t1 - t2;
+    const double t80 = t3 * t78;
+    const double t81 = t4 * t79;
+    const double t82 = t80 - t81;
+    const double t83 = t4 * t78;
+    const double t84 = t3 * t79;
+    const double t85 = t83 + t84;
+    const double t86 = -t83 - t84;
+    const double t87 = 4.8965888601467475e-12 * t82 + t86;
+    const double t88 = t82 + 4.8965888601467475e-12 * t85;
+    const double t89 = t5 * t87;
+    const double t90 = t6 * t88;
+    const double t91 = t89 - t90;
+    const double t92 = t6 * t87;
+    const double t93 = t5 * t88;
+    const double t94 = t92 + t93;
+    const double t95 = t7 * t91;
+    const double t96 = t8 * t91;
+    const double t97 = t9 * t95;
+    const double t98 = t10 * t94;
+    const double t99 = t97 - t98;
+    const double t100 = t10 * t95;
+    const double t101 = t9 * t94;
+    const double t102 = t100 + t101;
+    const double t103 = t2 - 4.8965888601467475e-12 * t1;
+    const double t104 = t1 + 4.8965888601467475e-12 * t2;
+    const double t105 = t81 - t80;
+    const double t106 = -t92 - t93;
+    const double t107 = t90 - t89;
+    const double t108 = -t100 - t101;
+    const double t109 = t98 - t97;
+    const double t110 = t8 * t9;
+    const double t111 = t8 * t10;
+    const double t112 = t20 * t79;
+    const double t113 = (0.425 * dq2 + 0.1197 * t19) * t79;
+    const double t114 = t21 * t78;
+    const double t115 = t20 * t78;
+    const double t116 = t12 + (t113 - t114);
+    const double t117 = t3 * t112;
+    const double t118 = t4 * t115;
+    const double t119 = -t117 - t118;
+    const double t120 = t4 * t112;
+    const double t121 = t3 * t115;
+    const double t122 = t121 - t120;
+    const double t123 = t29 * t85;
+    const double t124 = t30 * t82;
+    const double t125 = t119 - t30 * t85;
+    const double t126 = t116 + t123;
+    const double t127 = t120 - t121;
+    const double t128 = 4.8965888601467475e-12 * t125 + (t127 - t124);
+    const double t129 = t125 + 4.8965888601467475e-12 * (t122 + t124);
+    const double t130 = t5 * t128;
+    const double t131 = t6 * t129;
+    const double t132 = t130 - t131;
+    const double t133 = t6 * t128;
+    const double t134 = t5 * t129;
+    const double t135 = t133 + t134;
+    const double t136 = t126 + (t43 * t94 - t44 * t91);
+    const double t137 = t7 * t132;
+    const double t138 = t8 * t136;
+    const double t139 = t137 + t138;
+    const double t140 = t8 * t132;
+    const double t141 = t7 * t136;
+    const double t142 = t141 - t140;
+    const double t143 = t52 * t94;
+    const double t144 = t139 - t53 * t94;
+    const double t145 = t142 + t143;
+    const double t146 = t135 + (t53 * t95 + t52 * t96);
+    const double t147 = t9 * t144;
+    const double t148 = t10 * t146;
+    const double t149 = t147 - t148;
+    const double t150 = t10 * t144;
+    const double t151 = t9 * t146;
+    const double t152 = t150 + t151;
+    const double t153 = t19 * t103;
+    const double t154 = dq2 * t79;
+    const double t155 = t19 * t78;
+    const double t156 = t62 * t78;
+    const double t157 = t16 * t79;
+    const double t158 = dq2 * t78;
+    const double t159 = t19 * t79;
+    const double t160 = t16 * t78;
+    const double t161 = -t154;
+    const double t162 = t155 + t157;
+    const double t163 = t157 - t155;
+    const double t164 = 0.5 * t158;
+    const double t165 = t27 * t86;
+    const double t166 = t32 * t85;
+    const double t167 = t28 * t85;
+    const double t168 = t24 * t105;
+    const double t169 = t27 * t82;
+    const double t170 = t65 * t82;
+    const double t171 = t24 * t85;
+    const double t172 = t28 * t82;
+    const double t173 = t27 * t85;
+    const double t174 = t24 * t82;
+    const double t175 = t169 + t171;
+    const double t176 = t171 - t169;
+    const double t177 = 0.5 * t172;
+    const double t178 = t11 + (t114 - t113);
+    const double t179 = t40 * t106;
+    const double t180 = t68 * t94;
+    const double t181 = t41 * t94;
+    const double t182 = t37 * t107;
+    const double t183 = t40 * t91;
+    const double t184 = t70 * t91;
+    const double t185 = t37 * t94;
+    const double t186 = t41 * t91;
+    const double t187 = t40 * t94;
+    const double t188 = t37 * t91;
+    const double t189 = t183 + t185;
+    const double t190 = t185 - t183;
+    const double t191 = 0.5 * t186;
+    const double t192 = -t133 - t134;
+    const double t193 = -t74 * t96;
+    const double t194 = t47 * t96;
+    const double t195 = t51 * t106;
+    const double t196 = t72 * t94;
+    const double t197 = t50 * t94;
+    const double t198 = t74 * t95;
+    const double t199 = t47 * t95;
+    const double t200 = -t199;
+    const double t201 = t51 * t95;
+    const double t202 = t73 * t95;
+    const double t203 = t72 * t96;
+    const double t204 = t50 * t96;
+    const double t205 = t51 * t96;
+    const double t206 = -t205;
+    const double t207 = t47 * t94;
+    const double t208 = t50 * t95;
+    const double t209 = -t204;
+    const double t210 = t51 * t94;
+    const double t211 = -t201;
+    const double t212 = t208 - t194;
+    const double t213 = t197 + t206;
+    const double t214 = t201 + t207;
+    const double t215 = -t197 + t206;
+    const double t216 = t207 + t211;
+    const double t217 = t194 + t208;
+    const double t218 = t140 - t141;
+    const double t219 = -t77 * t96;
+    const double t220 = t56 * t96;
+    const double t221 = t59 * t108;
+    const double t222 = t75 * t102;
+    const double t223 = t60 * t102;
+    const double t224 = t56 * t109;
+    const double t225 = t59 * t99;
+    const double t226 = t76 * t99;
+    const double t227 = t75 * t96;
+    const double t228 = t60 * t96;
+    const double t229 = t59 * t96;
+    const double t230 = -t229;
+    const double t231 = t56 * t102;
+    const double t232 = t60 * t99;
+    const double t233 = -t228;
+    const double t234 = t59 * t102;
+    const double t235 = t56 * t99;
+    const double t236 = t232 - t220;
+    const double t237 = t223 + t230;
+    const double t238 = t225 + t231;
+    const double t239 = -t223 + t230;
+    const double t240 = t231 - t225;
+    const double t241 = t220 + t232;
+    const double t242 = theta[53] * (t76 * t108) + (theta[50] * t149 + theta[51] * (t221 + t219) - theta[52] * t220);
+    const double t243 = theta[53] * t223 + (theta[52] * (t222 + t224) + (theta[50] * t145 + theta[51] * (t77 * t109)));
+    const double t244 = theta[53] * (t226 + t228) + (theta[52] * t227 + (theta[50] * t152 + theta[51] * t225));
+    const double t245 = theta[59] * (0.5 * t237) + (theta[58] * (0.5 * (t222 + t233 + (t221 + t233))) + (theta[57] * (0.5 * (t236 + t241)) + (theta[56] * (0.5 * (t60 * t108 - t227)) + (theta[55] * (0.5 * (t75 * t99 + t56 * t108 + t240)) + (theta[54] * (0.5 * t239) + (theta[52] * t152 + theta[53] * (t218 - t143)))))));
+    const double t246 = theta[59] * (0.5 * (t76 * t102 + t59 * t109)) + (theta[58] * (0.5 * (t60 * t109 - t76 * t96 + t241)) + (theta[57] * (0.5 * (t226 + t234 + (t224 + t234))) + (theta[56] * (0.5 * t240) + (theta[55] * (0.5 * (t237 + t239)) + (theta[54] * (0.5 * t238) + (theta[51] * (-t150 - t151) + theta[53] * t149))))));
+    const double t247 = theta[59] * (0.5 * t241) + (theta[58] * (0.5 * (t238 + t240)) + (theta[57] * (0.5 * (t229 + t77 * t102 + t239)) + (theta[56] * (0.5 * t236) + (theta[55] * (0.5 * (t235 + t219 + (t228 + t235))) + (theta[54] * (0.5 * (t220 + t77 * t99)) + (theta[51] * t145 + theta[52] * (t148 - t147)))))));
+    const double t248 = t9 * t242 + t10 * t244;
+    const double t249 = theta[43] * (t73 * t106) + (theta[40] * t139 + theta[41] * (t195 + t193) - theta[42] * t194) + t248;
+    const double t250 = theta[43] * t197 + (theta[42] * (t196 + t200) + (theta[40] * t142 - theta[41] * t198)) + t243;
+    const double t251 = theta[43] * (t202 + t204) + (theta[42] * t203 + (theta[40] * t135 + theta[41] * t201)) + (t9 * t244 - t10 * t242);
+    const double t252 = theta[49] * (0.5 * t217) + (theta[48] * (0.5 * (t214 + t216)) + (theta[47] * (0.5 * (t205 + t74 * t94 + t215)) + (theta[46] * (0.5 * t212) + (theta[45] * (0.5 * (t199 + t193 + (t199 + t204))) + (theta[44] * (0.5 * (t194 + t198)) + (theta[41] * t142 + theta[42] * (-t137 - t138))))))) + (t9 * t247 - t10 * t245);
+    const double t253 = -0.09465 * t243 + (theta[49] * (0.5 * t213) + (theta[48] * (0.5 * (t196 + t209 + (t195 + t209))) + (theta[47] * (0.5 * (t212 + t217)) + (theta[46] * (0.5 * (t50 * t106 - t203)) + (theta[45] * (0.5 * (t72 * t95 + t47 * t106 + t216)) + (theta[44] * (0.5 * t215) + (theta[42] * t135 + theta[43] * t218)))))) + (t9 * t245 + t10 * t247));
+    const double t254 = 0.09465 * t248 + (theta[49] * (0.5 * (t73 * t94 + t211)) + (theta[48] * (0.5 * (-t73 * t96 - t208 + t217)) + (theta[47] * (0.5 * (t202 + t210 + (t210 + t200))) + (theta[46] * (0.5 * t216) + (theta[45] * (0.5 * (t213 + t215)) + (theta[44] * (0.5 * t214) + (theta[41] * t192 + theta[43] * t139)))))) + t246);
+    const double t255 = t7 * t249 - t8 * t250;
+    const double t256 = theta[33] * (t70 * t106) + (theta[30] * t132 + theta[31] * t179) + t255;
+    const double t257 = theta[33] * t181 + (theta[32] * (t180 + t182) + (theta[30] * t126 + theta[31] * (t71 * t107))) + (t8 * t249 + t7 * t250);
+    const double t258 = theta[33] * t184 + (theta[30] * t135 + theta[31] * t183) + t251;
+    const double t259 = theta[39] * (0.5 * (t70 * t94 + t40 * t107)) + (theta[38] * (0.5 * (t186 + t41 * t107)) + (theta[37] * (0.5 * (t184 + t187 + (t182 + t187))) + (theta[36] * (0.5 * t190) + (theta[34] * (0.5 * t189) + (theta[31] * t192 + theta[33] * t132))))) + (t8 * t253 + t7 * t254);
+    const double t260 = 0.093 * t251 + (theta[39] * (0.5 * t181) + (theta[38] * (0.5 * (t179 + t180)) + (theta[37] * (0.5 * (t186 + t186)) + (theta[36] * (0.5 * (t41 * t106)) + (theta[35] * (0.5 * (t68 * t91 + t37 * t106 + t190)) + (theta[34] * (-0.5 * t181) + (theta[32] * t135 + theta[33] * (t178 - t123))))))) + (t7 * t253 - t8 * t254));
+    const double t261 = -0.093 * t255 + (theta[39] * t191 + (theta[38] * (0.5 * (t189 + t190)) + (theta[37] * (0.5 * (t71 * t94 - t181)) + (theta[36] * t191 + (theta[35] * (0.5 * (t188 + t188)) + (theta[34] * (0.5 * (t71 * t91)) + (theta[31] * t126 + theta[32] * (t131 - t130))))))) + t252);
+    const double t262 = t5 * t256;
+    const double t263 = t6 * t258;
+    const double t264 = t5 * t258 - t6 * t256;
+    const double t265 = t264 + 4.8965888601467475e-12 * (t262 + t263);
+    const double t266 = t5 * t260;
+    const double t267 = t6 * t261;
+    const double t268 = t5 * t261 - t6 * t260;
+    const double t269 = theta[23] * (t65 * t86) + (theta[20] * t119 + theta[21] * t165) + t265;
+    const double t270 = theta[23] * t170 + (theta[20] * t122 + theta[21] * t169) + (-t262 - t263 + 4.8965888601467475e-12 * t264);
+    const double t271 = theta[29] * t177 + (theta[28] * (0.5 * (t175 + t176)) + (theta[27] * (0.5 * (t66 * t85 - t167)) + (theta[26] * t177 + (theta[25] * (0.5 * (t174 + t174)) + (theta[24] * (0.5 * (t66 * t82)) + (theta[21] * t116 + theta[22] * (t117 + t118))))))) + (-t266 - t267 + 4.8965888601467475e-12 * t268);
+    const double t272 = -0.39225 * t257 + (theta[29] * (0.5 * t167) + (theta[28] * (0.5 * (t165 + t166)) + (theta[27] * (0.5 * (t172 + t172)) + (theta[26] * (0.5 * (t28 * t86)) + (theta[25] * (0.5 * (t32 * t82 + t24 * t86 + t176)) + (theta[24] * (-0.5 * t167) + (theta[22] * t122 + theta[23] * t178)))))) + (t268 + 4.8965888601467475e-12 * (t266 + t267)));
+    const double t273 = 0.39225 * t265 + (theta[29] * (0.5 * (t65 * t85 + t27 * t105)) + (theta[28] * (0.5 * (t172 + t28 * t105)) + (theta[27] * (0.5 * (t170 + t173 + (t168 + t173))) + (theta[26] * (0.5 * t176) + (theta[24] * (0.5 * t175) + (theta[21] * t127 + theta[23] * t119))))) + t259);
+    const double t274 = t3 * t269 + t4 * t270;
+    const double t275 = t3 * t270 - t4 * t269;
+    const double t276 = theta[11] * t153 + theta[13] * (t62 * t103) + t274;
+    const double t277 = theta[11] * t155 + theta[13] * t156 + t275;
+    const double t278 = -0.1197 * t275 - 0.425 * (theta[23] * t167 + (theta[22] * (t166 + t168) + (theta[20] * t116 + theta[21] * (t66 * t105))) + t257) + (theta[19] * (0.5 * t154) + (theta[18] * (0.5 * (t153 + t61 * t79)) + (theta[17] * (0.5 * (t158 + t158)) + (theta[16] * (0.5 * (dq2 * t103)) + (theta[15] * (0.5 * (t61 * t78 + t16 * t103 + t163)) + (t11 * theta[13] + theta[14] * (-0.5 * t154)))))) + (t3 * t272 + t4 * t271));
+    const double t279 = 0.1197 * t274 + (theta[19] * t164 + (theta[18] * (0.5 * (t162 + t163)) + (theta[17] * (0.5 * (t161 + t161)) + (theta[16] * t164 + (theta[15] * (0.5 * (t160 + t160)) + (t12 * theta[11] + theta[14] * (-0.5 * t158)))))) + (t3 * t271 - t4 * t272));
+    const double t280 = 0.425 * t61;
+    const double t281 = -0.425 * t61;
+    const double t282 = t21 + 0.1197 * t16;
+    const double t283 = -0.1197 * t61 + (-0.1197 * t19 - 0.425 * dq2);
+    const double t284 = t3 * t282;
+    const double t285 = t4 * t283;
+    const double t286 = t284 - t285;
+    const double t287 = t4 * t282;
+    const double t288 = t3 * t283;
+    const double t289 = t287 + t288;
+    const double t290 = t3 * t61;
+    const double t291 = t290 + t31;
+    const double t292 = t4 * t61;
+    const double t293 = t22 + t292;
+    const double t294 = t281 - 0.39225 * t291;
+    const double t295 = -t287 - t288;
+    const double t296 = 4.8965888601467475e-12 * t286 + (t29 + t295);
+    const double t297 = t286 + 4.8965888601467475e-12 * (t289 - 0.39225 * t28);
+    const double t298 = t5 * t296;
+    const double t299 = t6 * t297;
+    const double t300 = t298 - t299;
+    const double t301 = t6 * t296;
+    const double t302 = t5 * t297;
+    const double t303 = t301 + t302;
+    const double t304 = t64 - t292;
+    const double t305 = 4.8965888601467475e-12 * t291 + t304;
+    const double t306 = t291 + 4.8965888601467475e-12 * t293;
+    const double t307 = t5 * t305;
+    const double t308 = t6 * t306;
+    const double t309 = t307 - t308;
+    const double t310 = t6 * t305;
+    const double t311 = t5 * t306;
+    const double t312 = t310 + t311;
+    const double t313 = t44 + (t300 - 0.093 * t312);
+    const double t314 = t42 + (t303 + 0.093 * t309);
+    const double t315 = t7 * t313;
+    const double t316 = t8 * t294;
+    const double t317 = t315 + t316;
+    const double t318 = t8 * t313;
+    const double t319 = t7 * t294;
+    const double t320 = t319 - t318;
+    const double t321 = t7 * t309;
+    const double t322 = t8 * t309;
+    const double t323 = -t322;
+    const double t324 = t8 * t53 - t7 * t52;
+    const double t325 = t317 - 0.09465 * t322;
+    const double t326 = t320 - 0.09465 * t321;
+    const double t327 = t314 + t324;
+    const double t328 = t9 * t325;
+    const double t329 = t10 * t327;
+    const double t330 = t328 - t329;
+    const double t331 = t10 * t325;
+    const double t332 = t9 * t327;
+    const double t333 = t331 + t332;
+    const double t334 = t9 * t321;
+    const double t335 = t10 * t312;
+    const double t336 = t334 - t335;
+    const double t337 = t10 * t321;
+    const double t338 = t9 * t312;
+    const double t339 = t337 + t338;
+    const double t340 = t16 + t62;
+    const double t341 = t19 + t61;
+    const double t342 = 0.5 * t19;
+    const double t343 = 0.5 * t62;
+    const double t344 = t24 + t65;
+    const double t345 = 0.5 * t27;
+    const double t346 = 0.5 * t344;
+    const double t347 = 0.5 * (t27 + t27);
+    const double t348 = 0.5 * (t65 + t65);
+    const double t349 = t27 + t32;
+    const double t350 = 0.5 * t65;
+    const double t351 = 0.5 * t349;
+    const double t352 = t66 * theta[21];
+    const double t353 = t66 * theta[23];
+    const double t354 = theta[26] * (0.5 * t32);
+    const double t355 = theta[28] * (0.5 * (t28 + t28));
+    const double t356 = theta[29] * t345;
+    const double t357 = theta[24] * t350;
+    const double t358 = theta[25] * (0.5 * (t66 + t66));
+    const double t359 = theta[26] * (0.5 * t24);
+    const double t360 = -t310 - t311;
+    const double t361 = t37 + t70;
+    const double t362 = 0.5 * t40;
+    const double t363 = 0.5 * t361;
+    const double t364 = 0.5 * (t40 + t40);
+    const double t365 = 0.5 * (t70 + t70);
+    const double t366 = t40 + t68;
+    const double t367 = 0.5 * t70;
+    const double t368 = 0.5 * t366;
+    const double t369 = -t301 - t302;
+    const double t370 = t71 * theta[31];
+    const double t371 = t71 * theta[33];
+    const double t372 = theta[36] * (0.5 * t68);
+    const double t373 = theta[38] * (0.5 * (t41 + t41));
+    const double t374 = theta[39] * t362;
+    const double t375 = theta[34] * t367;
+    const double t376 = theta[35] * (0.5 * (t71 + t71));
+    const double t377 = theta[36] * (0.5 * t37);
+    const double t378 = t7 * t74;
+    const double t379 = t7 * t47;
+    const double t380 = t8 * t74;
+    const double t381 = -t380;
+    const double t382 = t8 * t47;
+    const double t383 = t8 * t51;
+    const double t384 = t8 * t73;
+    const double t385 = t7 * t72;
+    const double t386 = -t385;
+    const double t387 = t7 * t50;
+    const double t388 = -t387;
+    const double t389 = t7 * t51;
+    const double t390 = t8 * t50;
+    const double t391 = -t379;
+    const double t392 = t379 + t390;
+    const double t393 = t390 + t391;
+    const double t394 = 0.5 * t389;
+    const double t395 = 0.5 * (t8 * t72 - t383);
+    const double t396 = 0.5 * (t392 + t393);
+    const double t397 = 0.5 * (t389 + t389);
+    const double t398 = -0.5 * t383;
+    const double t399 = 0.5 * (t7 * t73 - t390 + t393);
+    const double t400 = 0.5 * t393;
+    const double t401 = t318 - t319;
+    const double t402 = theta[41] * t378;
+    const double t403 = -theta[42] * t382;
+    const double t404 = theta[43] * (t384 + t388);
+    const double t405 = theta[46] * (0.5 * t385);
+    const double t406 = theta[48] * (0.5 * (t387 + t387));
+    const double t407 = theta[49] * t394;
+    const double t408 = theta[44] * (0.5 * t383);
+    const double t409 = theta[47] * (0.5 * (t384 - t382));
+    const double t410 = theta[49] * t398;
+    const double t411 = theta[44] * (0.5 * (t380 + t391));
+    const double t412 = theta[45] * (0.5 * (t378 + t382 + (t382 + t388)));
+    const double t413 = theta[46] * (0.5 * t392);
+    const double t414 = t7 * t77;
+    const double t415 = t7 * t56;
+    const double t416 = t59 * t111;
+    const double t417 = -t416;
+    const double t418 = t76 * t111;
+    const double t419 = -t418;
+    const double t420 = t75 * t111;
+    const double t421 = t60 * t111;
+    const double t422 = t77 * t110;
+    const double t423 = -t422;
+    const double t424 = t56 * t110;
+    const double t425 = -t424;
+    const double t426 = t59 * t110;
+    const double t427 = t76 * t110;
+    const double t428 = t7 * t75;
+    const double t429 = -t428;
+    const double t430 = t7 * t60;
+    const double t431 = -t430;
+    const double t432 = t7 * t59;
+    const double t433 = t56 * t111;
+    const double t434 = t60 * t110;
+    const double t435 = -t421;
+    const double t436 = -t426;
+    const double t437 = -t415;
+    const double t438 = t415 + t434;
+    const double t439 = t421 + t432;
+    const double t440 = t426 + t433;
+    const double t441 = t432 + t435;
+    const double t442 = t433 + t436;
+    const double t443 = t434 + t437;
+    const double t444 = 0.5 * t441;
+    const double t445 = 0.5 * (t75 * t110 - t433 + t442);
+    const double t446 = 0.5 * (t438 + t443);
+    const double t447 = 0.5 * (t439 + t441);
+    const double t448 = 0.5 * t442;
+    const double t449 = 0.5 * (t7 * t76 - t434 + t443);
+    const double t450 = 0.5 * (t77 * t111 - t432 + t441);
+    const double t451 = 0.5 * (t440 + t442);
+    const double t452 = 0.5 * t443;
+    const double t453 = theta[51] * (t414 + t417);
+    const double t454 = theta[53] * (t323 + t419) + (theta[52] * (-t337 - t338 + t415) + (theta[50] * t330 + t453));
+    const double t455 = theta[52] * (t420 + t425);
+    const double t456 = theta[53] * (t335 - t334 + t421) + (t455 + (theta[50] * t326 + theta[51] * (t339 + t423)));
+    const double t457 = theta[53] * (t427 + t431);
+    const double t458 = t457 + (theta[52] * (t336 + t429) + (theta[50] * t333 + theta[51] * (t322 + t426)));
+    const double t459 = theta[56] * (0.5 * (t428 + t435));
+    const double t460 = theta[58] * (0.5 * (t420 + t430 + (t430 + t417)));
+    const double t461 = theta[59] * (0.5 * t439);
+    const double t462 = t461 + (t460 + (theta[57] * (t339 + t446) + (t459 + (theta[55] * (t445 + t323) + (theta[54] * (t336 + t444) + (theta[52] * t333 + theta[53] * (0.09465 * t321 + t401)))))));
+    const double t463 = theta[54] * (0.5 * t440);
+    const double t464 = theta[57] * (0.5 * (t416 + t427 + (t416 + t425)));
+    const double t465 = theta[59] * (0.5 * (t418 + t436));
+    const double t466 = t465 + (theta[58] * (t339 + t449) + (t464 + (theta[56] * (t448 + t323) + (theta[55] * (t336 + t447) + (t463 + (theta[51] * (-t331 - t332) + theta[53] * t330))))));
+    const double t467 = theta[54] * (0.5 * (t422 + t437));
+    const double t468 = theta[55] * (0.5 * (t414 + t424 + (t424 + t431)));
+    const double t469 = theta[56] * (0.5 * t438);
+    const double t470 = theta[59] * (t339 + t452) + (theta[58] * (t451 + t323) + (theta[57] * (t336 + t450) + (t469 + (t468 + (t467 + (theta[51] * t326 + theta[52] * (t329 - t328)))))));
+    const double t471 = t9 * t454 + t10 * t458;
+    const double t472 = theta[42] * (t360 + t379) + (theta[40] * t317 + t402) - theta[43] * t322 + t471;
+    const double t473 = theta[40] * t320 + theta[41] * (t312 + t381) + t403 - theta[43] * t321 + t456;
+    const double t474 = t404 + (theta[42] * (t321 + t386) + (theta[40] * t314 + theta[41] * (t322 + t383))) + (t9 * t458 - t10 * t454);
+    const double t475 = theta[49] * (t312 + t400) + (theta[47] * t321 + (t413 + (t412 + (t411 + (theta[41] * t320 + theta[42] * (-t315 - t316))))) - theta[48] * t322) + (t9 * t470 - t10 * t462);
+    const double t476 = -0.09465 * t456 + (t407 + (t406 + (theta[47] * (t312 + t396) + (t405 + (theta[45] * (t395 + t323) + (theta[44] * (t321 + t394) + (theta[42] * t314 + theta[43] * t401)))))) + (t9 * t462 + t10 * t470));
+    const double t477 = 0.09465 * t471 + (t410 + (theta[48] * (t312 + t399) + (t409 + (theta[46] * (t398 + t323) + (theta[45] * (t321 + t397) + (t408 + (theta[41] * (t43 + (t369 - 0.093 * t309)) + theta[43] * t317)))))) + t466);
+    const double t478 = t7 * t472 - t8 * t473;
+    const double t479 = theta[32] * (t37 + t360) + (theta[30] * t300 + t370) + t478;
+    const double t480 = theta[33] * (t308 - t307) + (theta[30] * t294 + theta[31] * t312) + (t8 * t472 + t7 * t473);
+    const double t481 = t371 + (theta[30] * t303 + theta[32] * (t40 + t309)) + t474;
+    const double t482 = theta[38] * (t312 + t365) + (theta[35] * (t309 + t364) + (theta[31] * t369 + theta[33] * t300)) + (t8 * t476 + t7 * t477);
+    const double t483 = 0.093 * t474 + (t374 + (t373 + (theta[37] * (t312 + t363) + (t372 + (theta[34] * (t309 + t362) + (theta[32] * t303 + theta[33] * (t280 + 0.39225 * t291)))))) + (t7 * t476 - t8 * t477));
+    const double t484 = -0.093 * t478 + (theta[39] * (t312 + t367) + (theta[37] * (t309 + t368) + (t377 + (t376 + (t375 + (theta[31] * t294 + theta[32] * (t299 - t298)))))) + t475);
+    const double t485 = t5 * t479;
+    const double t486 = t6 * t481;
+    const double t487 = t5 * t481 - t6 * t479;
+    const double t488 = t487 + 4.8965888601467475e-12 * (t485 + t486);
+    const double t489 = t5 * t483;
+    const double t490 = t6 * t484;
+    const double t491 = t5 * t484 - t6 * t483;
+    const double t492 = theta[22] * (t24 + t304) + (theta[20] * t286 + t352) + t488;
+    const double t493 = t353 + (theta[20] * t289 + theta[22] * (t27 + t291)) + (-t485 - t486 + 4.8965888601467475e-12 * t487);
+    const double t494 = theta[29] * (t293 + t350) + (theta[27] * (t291 + t351) + (t359 + (t358 + (t357 + (theta[21] * t281 + theta[22] * (t285 - t284)))))) + (-t489 - t490 + 4.8965888601467475e-12 * t491);
+    const double t495 = -0.39225 * t480 + (t356 + (t355 + (theta[27] * (t293 + t346) + (t354 + (theta[24] * (t291 + t345) + (theta[22] * t289 + theta[23] * t280))))) + (t491 + 4.8965888601467475e-12 * (t489 + t490)));
+    const double t496 = 0.39225 * t488 + (theta[28] * (t293 + t348) + (theta[25] * (t291 + t347) + (theta[21] * t295 + theta[23] * t286)) + t482);
+    const double t497 = t3 * t492 + t4 * t493;
+    const double t498 = t3 * t493 - t4 * t492;
+    const double t499 = theta[12] * t340 - dq2 * theta[11] + t497;
+    const double t500 = theta[12] * t341 - dq2 * theta[13] + t498;
+    const double t501 = -0.1197 * t498 - 0.425 * (theta[23] * (t25 - t290) + (theta[20] * t281 + theta[21] * t293) + t480) + (theta[19] * t342 + (theta[18] * (0.5 * (dq2 + dq2)) + (theta[17] * (t16 + 0.5 * t340) + (theta[14] * (t61 + t342) + theta[16] * (0.5 * t61)))) + (t3 * t495 + t4 * t494));
+    const double t502 = 0.1197 * t497 + (theta[19] * (t16 + t343) + (theta[17] * (t61 + 0.5 * t341) + (theta[16] * (0.5 * t16) + (theta[14] * t343 + theta[15] * (0.5 * (t63 + t63))))) + (t3 * t494 - t4 * t495));
+    const double t503 = -0.39225 * t32;
+    const double t504 = -1.9206869803925615e-12 * t28;
+    const double t505 = t5 * t29;
+    const double t506 = t6 * t504;
+    const double t507 = t505 - t506;
+    const double t508 = t6 * t29;
+    const double t509 = t5 * t504;
+    const double t510 = t508 + t509;
+    const double t511 = t65 + 4.8965888601467475e-12 * t32;
+    const double t512 = t5 * t511;
+    const double t513 = t512 + t67;
+    const double t514 = t6 * t511;
+    const double t515 = t35 + t514;
+    const double t516 = t44 + (t507 - 0.093 * t515);
+    const double t517 = t42 + (t510 + 0.093 * t513);
+    const double t518 = t7 * t516;
+    const double t519 = t8 * t503;
+    const double t520 = t518 + t519;
+    const double t521 = t8 * t516;
+    const double t522 = t7 * t503;
+    const double t523 = t522 - t521;
+    const double t524 = t7 * t513;
+    const double t525 = t8 * t513;
+    const double t526 = -t525;
+    const double t527 = t520 - 0.09465 * t525;
+    const double t528 = t523 - 0.09465 * t524;
+    const double t529 = t324 + t517;
+    const double t530 = t9 * t527;
+    const double t531 = t10 * t529;
+    const double t532 = t530 - t531;
+    const double t533 = t10 * t527;
+    const double t534 = t9 * t529;
+    const double t535 = t533 + t534;
+    const double t536 = t9 * t524;
+    const double t537 = t10 * t515;
+    const double t538 = t536 - t537;
+    const double t539 = t10 * t524;
+    const double t540 = t9 * t515;
+    const double t541 = t539 + t540;
+    const double t542 = t69 - t514;
+    const double t543 = -t508 - t509;
+    const double t544 = t521 - t522;
+    const double t545 = theta[53] * (t526 + t419) + (theta[52] * (t415 + (-t539 - t540)) + (t453 + theta[50] * t532));
+    const double t546 = theta[53] * (t421 + (t537 - t536)) + (t455 + (theta[50] * t528 + theta[51] * (t541 + t423)));
+    const double t547 = t457 + (theta[52] * (t538 + t429) + (theta[50] * t535 + theta[51] * (t426 + t525)));
+    const double t548 = t461 + (t460 + (theta[57] * (t446 + t541) + (t459 + (theta[55] * (t445 + t526) + (theta[54] * (t444 + t538) + (theta[52] * t535 + theta[53] * (0.09465 * t524 + t544)))))));
+    const double t549 = t465 + (theta[58] * (t449 + t541) + (t464 + (theta[56] * (t448 + t526) + (theta[55] * (t447 + t538) + (t463 + (theta[51] * (-t533 - t534) + theta[53] * t532))))));
+    const double t550 = theta[59] * (t452 + t541) + (theta[58] * (t451 + t526) + (theta[57] * (t450 + t538) + (t469 + (t468 + (t467 + (theta[51] * t528 + theta[52] * (t531 - t530)))))));
+    const double t551 = t9 * t545 + t10 * t547;
+    const double t552 = theta[42] * (t379 + t542) + (t402 + theta[40] * t520) - theta[43] * t525 + t551;
+    const double t553 = theta[40] * t523 + theta[41] * (t515 + t381) + t403 - theta[43] * t524 + t546;
+    const double t554 = t404 + (theta[42] * (t524 + t386) + (theta[40] * t517 + theta[41] * (t383 + t525))) + (t9 * t547 - t10 * t545);
+    const double t555 = theta[49] * (t400 + t515) + (theta[47] * t524 + (t413 + (t412 + (t411 + (theta[41] * t523 + theta[42] * (-t518 - t519))))) - theta[48] * t525) + (t9 * t550 - t10 * t548);
+    const double t556 = -0.09465 * t546 + (t407 + (t406 + (theta[47] * (t396 + t515) + (t405 + (theta[45] * (t395 + t526) + (theta[44] * (t394 + t524) + (theta[42] * t517 + theta[43] * t544)))))) + (t9 * t548 + t10 * t550));
+    const double t557 = 0.09465 * t551 + (t410 + (theta[48] * (t399 + t515) + (t409 + (theta[46] * (t398 + t526) + (theta[45] * (t397 + t524) + (t408 + (theta[41] * (t43 + (t543 - 0.093 * t513)) + theta[43] * t520)))))) + t549);
+    const double t558 = t7 * t552 - t8 * t553;
+    const double t559 = theta[32] * (t37 + t542) + (t370 + theta[30] * t507) + t558;
+    const double t560 = theta[33] * (t38 - t512) + (theta[30] * t503 + theta[31] * t515) + (t8 * t552 + t7 * t553);
+    const double t561 = t371 + (theta[30] * t510 + theta[32] * (t40 + t513)) + t554;
+    const double t562 = theta[38] * (t365 + t515) + (theta[35] * (t364 + t513) + (theta[31] * t543 + theta[33] * t507)) + (t8 * t556 + t7 * t557);
+    const double t563 = 0.093 * t554 + (t374 + (t373 + (theta[37] * (t363 + t515) + (t372 + (theta[34] * (t362 + t513) + (theta[32] * t510 + theta[33] * (0.39225 * t32)))))) + (t7 * t556 - t8 * t557));
+    const double t564 = -0.093 * t558 + (theta[39] * (t367 + t515) + (theta[37] * (t368 + t513) + (t377 + (t376 + (t375 + (theta[31] * t503 + theta[32] * (t506 - t505)))))) + t555);
+    const double t565 = t5 * t559;
+    const double t566 = t6 * t561;
+    const double t567 = t5 * t561 - t6 * t559;
+    const double t568 = t567 + 4.8965888601467475e-12 * (t565 + t566);
+    const double t569 = t5 * t563;
+    const double t570 = t6 * t564;
+    const double t571 = t5 * t564 - t6 * t563;
+    const double t572 = t352 + theta[22] * t344 + t568;
+    const double t573 = t353 + theta[22] * t349 + (-t565 - t566 + 4.8965888601467475e-12 * t567);
+    const double t574 = theta[29] * (t24 + t350) + (theta[27] * (t32 + t351) + (t359 + (t357 + t358))) + (-t569 - t570 + 4.8965888601467475e-12 * t571);
+    const double t575 = -0.39225 * t560 + (t356 + (t355 + (theta[27] * (t24 + t346) + (t354 + theta[24] * (t32 + t345)))) + (t571 + 4.8965888601467475e-12 * (t569 + t570)));
+    const double t576 = 0.39225 * t568 + (theta[25] * (t32 + t347) + theta[28] * (t24 + t348) + t562);
+    const double t577 = t3 * t572 + t4 * t573;
+    const double t578 = t3 * t573 - t4 * t572;
+    const double t579 = t3 * t575 + t4 * t574 + (-0.1197 * t578 - 0.425 * (t24 * theta[21] + t27 * theta[23] + t560));
+    const double t580 = t3 * t574 - t4 * t575 + 0.1197 * t577;
+    const double t581 = t44 - 0.093 * t37;
+    const double t582 = t42 + 0.093 * t68;
+    const double t583 = t7 * t581;
+    const double t584 = t8 * t581;
+    const double t585 = t7 * t68;
+    const double t586 = t8 * t68;
+    const double t587 = -t586;
+    const double t588 = t583 - 0.09465 * t586;
+    const double t589 = -0.09465 * t585 - t584;
+    const double t590 = t324 + t582;
+    const double t591 = t9 * t588;
+    const double t592 = t10 * t590;
+    const double t593 = t591 - t592;
+    const double t594 = t10 * t588;
+    const double t595 = t9 * t590;
+    const double t596 = t594 + t595;
+    const double t597 = t9 * t585;
+    const double t598 = t10 * t37;
+    const double t599 = t597 - t598;
+    const double t600 = t10 * t585;
+    const double t601 = t9 * t37;
+    const double t602 = t600 + t601;
+    const double t603 = theta[53] * (t587 + t419) + (theta[52] * (t415 + (-t600 - t601)) + (t453 + theta[50] * t593));
+    const double t604 = theta[53] * (t421 + (t598 - t597)) + (t455 + (theta[50] * t589 + theta[51] * (t602 + t423)));
+    const double t605 = t457 + (theta[52] * (t599 + t429) + (theta[50] * t596 + theta[51] * (t426 + t586)));
+    const double t606 = t461 + (t460 + (theta[57] * (t446 + t602) + (t459 + (theta[55] * (t445 + t587) + (theta[54] * (t444 + t599) + (theta[52] * t596 + theta[53] * (t584 + 0.09465 * t585)))))));
+    const double t607 = t465 + (theta[58] * (t449 + t602) + (t464 + (theta[56] * (t448 + t587) + (theta[55] * (t447 + t599) + (t463 + (theta[51] * (-t594 - t595) + theta[53] * t593))))));
+    const double t608 = theta[59] * (t452 + t602) + (theta[58] * (t451 + t587) + (theta[57] * (t450 + t599) + (t469 + (t468 + (t467 + (theta[51] * t589 + theta[52] * (t592 - t591)))))));
+    const double t609 = t9 * t603 + t10 * t605;
+    const double t610 = theta[42] * (t70 + t379) + (t402 + theta[40] * t583) - theta[43] * t586 + t609;
+    const double t611 = theta[41] * (t37 + t381) - theta[40] * t584 + t403 - theta[43] * t585 + t604;
+    const double t612 = t404 + (theta[42] * (t585 + t386) + (theta[40] * t582 + theta[41] * (t383 + t586))) + (t9 * t605 - t10 * t603);
+    const double t613 = theta[49] * (t37 + t400) + (theta[47] * t585 + (t413 + (t412 + (t411 + (-theta[41] * t584 - theta[42] * t583)))) - theta[48] * t586) + (t9 * t608 - t10 * t606);
+    const double t614 = -0.09465 * t604 + (t407 + (t406 + (theta[47] * (t37 + t396) + (t405 + (theta[45] * (t395 + t587) + (theta[44] * (t394 + t585) + (theta[42] * t582 + theta[43] * t584)))))) + (t9 * t606 + t10 * t608));
+    const double t615 = 0.09465 * t609 + (t410 + (theta[48] * (t37 + t399) + (t409 + (theta[46] * (t398 + t587) + (theta[45] * (t397 + t585) + (t408 + (theta[41] * (t43 - 0.093 * t68) + theta[43] * t583)))))) + t607);
+    const double t616 = t7 * t610 - t8 * t611;
+    const double t617 = t370 + theta[32] * t361 + t616;
+    const double t618 = t37 * theta[31] + t40 * theta[33] + (t8 * t610 + t7 * t611);
+    const double t619 = t371 + theta[32] * t366 + t612;
+    const double t620 = theta[35] * (t68 + t364) + theta[38] * (t37 + t365) + (t8 * t614 + t7 * t615);
+    const double t621 = 0.093 * t612 + (t374 + (t373 + (theta[37] * (t37 + t363) + (t372 + theta[34] * (t68 + t362)))) + (t7 * t614 - t8 * t615));
+    const double t622 = -0.093 * t616 + (theta[39] * (t37 + t367) + (theta[37] * (t68 + t368) + (t377 + (t375 + t376))) + t613);
+    const double t623 = t5 * t617;
+    const double t624 = t6 * t619;
+    const double t625 = t5 * t619 - t6 * t617;
+    const double t626 = t625 + 4.8965888601467475e-12 * (t623 + t624);
+    const double t627 = -t623 - t624 + 4.8965888601467475e-12 * t625;
+    const double t628 = t5 * t621;
+    const double t629 = t6 * t622;
+    const double t630 = t5 * t622 - t6 * t621;
+    const double t631 = -t628 - t629 + 4.8965888601467475e-12 * t630;
+    const double t632 = t630 + 4.8965888601467475e-12 * (t628 + t629) - 0.39225 * t618;
+    const double t633 = t620 + 0.39225 * t626;
+    const double t634 = t3 * t626 + t4 * t627;
+    const double t635 = t3 * t627 - t4 * t626;
+    const double t636 = t3 * t632 + t4 * t631 + (-0.1197 * t635 - 0.425 * t618);
+    const double t637 = t3 * t631 - t4 * t632 + 0.1197 * t634;
+    const double t638 = 0.09465 * t47 + 0.09465 * t73;
+    const double t639 = t52 - 0.09465 * t50;
+    const double t640 = t9 * t638;
+    const double t641 = t10 * t638;
+    const double t642 = t9 * t50;
+    const double t643 = t10 * t50;
+    const double t644 = t47 + t73;
+    const double t645 = t50 + t74;
+    const double t646 = 0.5 * t74;
+    const double t647 = 0.5 * t47;
+    const double t648 = t9 * t59;
+    const double t649 = t9 * t76;
+    const double t650 = t9 * t75;
+    const double t651 = t9 * t60;
+    const double t652 = t10 * t77;
+    const double t653 = t10 * t56;
+    const double t654 = t10 * t59;
+    const double t655 = -t654;
+    const double t656 = t10 * t76;
+    const double t657 = t9 * t56;
+    const double t658 = t10 * t60;
+    const double t659 = -t658;
+    const double t660 = -t653;
+    const double t661 = t657 + t655;
+    const double t662 = t654 + t657;
+    const double t663 = -0.5 * t651;
+    const double t664 = -0.5 * t658;
+    const double t665 = theta[53] * (t73 - t649) + (theta[50] * t640 - theta[51] * t648 - theta[52] * t643);
+    const double t666 = theta[53] * (t651 - t642) + (theta[52] * (t650 + t653) + (theta[50] * t639 + theta[51] * (t643 + t652)));
+    const double t667 = theta[52] * t642 + (theta[50] * t641 + theta[51] * (t47 + t655)) - theta[53] * t656;
+    const double t668 = theta[59] * (0.5 * t651) + (theta[58] * (0.5 * (t650 - t648)) + (theta[57] * (t643 + 0.5 * (t659 + t659)) + (theta[56] * t663 + (theta[55] * (t73 + 0.5 * (-t10 * t75 - t657 + t662)) + (theta[54] * (t642 + t663) + (theta[52] * t641 + theta[53] * t639))))));
+    const double t669 = theta[59] * (0.5 * (t649 + t654)) + (theta[58] * t643 + (theta[57] * (0.5 * (t648 - t656 + (t648 + t653))) + (theta[56] * (t73 + 0.5 * t662) + (theta[55] * t642 + (theta[54] * (0.5 * t661) + (theta[53] * t640 - theta[51] * t641))))));
+    const double t670 = theta[59] * (t643 + t664) + (theta[58] * (t73 + 0.5 * (t661 + t662)) + (theta[57] * (t642 + 0.5 * (t9 * t77 - t651)) + (theta[56] * t664 + (theta[55] * (0.5 * (t660 + t660)) + (theta[54] * (-0.5 * t652) + (theta[51] * t639 - theta[52] * t640))))));
+    const double t671 = t9 * t665 + t10 * t667;
+    const double t672 = t72 * theta[41] + theta[43] * t644 + t671;
+    const double t673 = t72 * theta[42] + theta[43] * t645 + t666;
+    const double t674 = t47 * theta[41] + t50 * theta[42] + (t9 * t667 - t10 * t665);
+    const double t675 = theta[47] * (t50 + 0.5 * (t74 + t74)) + theta[48] * (t73 + 0.5 * (t47 + t47)) + (t9 * t670 - t10 * t668);
+    const double t676 = -0.09465 * t666 + (theta[49] * (0.5 * t50) + (theta[48] * (0.5 * (t72 + t72)) + (theta[46] * t646 + (theta[44] * (t50 + t646) + theta[45] * (t73 + 0.5 * t644)))) + (t9 * t668 + t10 * t670));
+    const double t677 = 0.09465 * t671 + (theta[49] * (0.5 * t73) + (theta[47] * (0.5 * (t51 + t51)) + (theta[46] * (t73 + t647) + (theta[44] * t647 + theta[45] * (t50 + 0.5 * t645)))) + t669);
+    const double t678 = t7 * t672 - t8 * t673;
+    const double t679 = t8 * t672 + t7 * t673;
+    const double t680 = t8 * t676 + t7 * t677;
+    const double t681 = t7 * t676 - t8 * t677 + 0.093 * t674;
+    const double t682 = t675 - 0.093 * t678;
+    const double t683 = t5 * t678;
+    const double t684 = t6 * t674;
+    const double t685 = t5 * t674 - t6 * t678;
+    const double t686 = t685 + 4.8965888601467475e-12 * (t683 + t684);
+    const double t687 = -t683 - t684 + 4.8965888601467475e-12 * t685;
+    const double t688 = t5 * t681;
+    const double t689 = t6 * t682;
+    const double t690 = t5 * t682 - t6 * t681;
+    const double t691 = -t688 - t689 + 4.8965888601467475e-12 * t690;
+    const double t692 = t690 + 4.8965888601467475e-12 * (t688 + t689) - 0.39225 * t679;
+    const double t693 = t680 + 0.39225 * t686;
+    const double t694 = t3 * t686 + t4 * t687;
+    const double t695 = t3 * t687 - t4 * t686;
+    const double t696 = t3 * t692 + t4 * t691 + (-0.1197 * t695 - 0.425 * t679);
+    const double t697 = t3 * t691 - t4 * t692 + 0.1197 * t694;
+    const double t698 = t56 + t76;
+    const double t699 = t59 + t75;
+    const double t700 = 0.5 * t59;
+    const double t701 = 0.5 * t76;
+    const double t702 = t77 * theta[51] + theta[52] * t698;
+    const double t703 = t56 * theta[51] + t59 * theta[53];
+    const double t704 = theta[52] * t699 + t77 * theta[53];
+    const double t705 = theta[59] * t700 + (theta[58] * (0.5 * (t60 + t60)) + (theta[57] * (t56 + 0.5 * t698) + (theta[54] * (t75 + t700) + theta[56] * (0.5 * t75))));
+    const double t706 = theta[55] * (t75 + 0.5 * (t59 + t59)) + theta[58] * (t56 + 0.5 * (t76 + t76));
+    const double t707 = theta[59] * (t56 + t701) + (theta[57] * (t75 + 0.5 * t699) + (theta[56] * (0.5 * t56) + (theta[54] * t701 + theta[55] * (0.5 * (t77 + t77)))));
+    const double t708 = t9 * t702 + t10 * t704;
+    const double t709 = t9 * t704 - t10 * t702;
+    const double t710 = t9 * t707 - t10 * t705;
+    const double t711 = t9 * t705 + t10 * t707 - 0.09465 * t703;
+    const double t712 = t706 + 0.09465 * t708;
+    const double t713 = t7 * t708 - t8 * t703;
+    const double t714 = t8 * t708 + t7 * t703;
+    const double t715 = t8 * t711 + t7 * t712;
+    const double t716 = t7 * t711 - t8 * t712 + 0.093 * t709;
+    const double t717 = t710 - 0.093 * t713;
+    const double t718 = t5 * t713;
+    const double t719 = t6 * t709;
+    const double t720 = t5 * t709 - t6 * t713;
+    const double t721 = t720 + 4.8965888601467475e-12 * (t718 + t719);
+    const double t722 = -t718 - t719 + 4.8965888601467475e-12 * t720;
+    const double t723 = t5 * t716;
+    const double t724 = t6 * t717;
+    const double t725 = t5 * t717 - t6 * t716;
+    const double t726 = -t723 - t724 + 4.8965888601467475e-12 * t725;
+    const double t727 = t725 + 4.8965888601467475e-12 * (t723 + t724) - 0.39225 * t714;
+    const double t728 = t715 + 0.39225 * t721;
+    const double t729 = t3 * t721 + t4 * t722;
+    const double t730 = t3 * t722 - t4 * t721;
+    const double t731 = t3 * t727 + t4 * t726 + (-0.1197 * t730 - 0.425 * t714);
+    const double t732 = t3 * t726 - t4 * t727 + 0.1197 * t729;
+    const double t733 = -9.81 * t1 - 4.8035536718039596e-11 * t2;
+    const double t734 = -9.81 * t2 + 4.8035536718039596e-11 * t1;
+    const double t735 = t3 * t733;
+    const double t736 = t4 * t734;
+    const double t737 = t735 - t736;
+    const double t738 = t4 * t733;
+    const double t739 = t3 * t734;
+    const double t740 = t738 + t739;
+    const double t741 = -t738 - t739;
+    const double t742 = 4.8965888601467475e-12 * t737 + t741;
+    const double t743 = t737 + 4.8965888601467475e-12 * t740;
+    const double t744 = t5 * t742;
+    const double t745 = t6 * t743;
+    const double t746 = t744 - t745;
+    const double t747 = t6 * t742;
+    const double t748 = t5 * t743;
+    const double t749 = t747 + t748;
+    const double t750 = t7 * t746;
+    const double t751 = t8 * t746;
+    const double t752 = t9 * t750;
+    const double t753 = t10 * t749;
+    const double t754 = t752 - t753;
+    const double t755 = t10 * t750;
+    const double t756 = t9 * t749;
+    const double t757 = t755 + t756;
+    const double t758 = -t747 - t748;
+    const double t759 = theta[50] * t754;
+    const double t760 = theta[50] * t751;
+    const double t761 = theta[50] * t757;
+    const double t762 = theta[52] * t757 + theta[53] * t751;
+    const double t763 = theta[51] * (-t755 - t756) + theta[53] * t754;
+    const double t764 = theta[52] * (t753 - t752) - theta[51] * t751;
+    const double t765 = t9 * t759 + t10 * t761;
+    const double t766 = theta[40] * t750 + t765;
+    const double t767 = -theta[40] * t751 - t760;
+    const double t768 = theta[40] * t749 + (t9 * t761 - t10 * t759);
+    const double t769 = -theta[41] * t751 - theta[42] * t750 + (t9 * t764 - t10 * t762);
+    const double t770 = 0.09465 * t760 + (theta[42] * t749 + theta[43] * t751 + (t9 * t762 + t10 * t764));
+    const double t771 = 0.09465 * t765 + (theta[41] * t758 + theta[43] * t750 + t763);
+    const double t772 = t7 * t766 - t8 * t767;
+    const double t773 = t8 * t766 + t7 * t767;
+    const double t774 = theta[30] * t746 + t772;
+    const double t775 = theta[30] * t749 + t768;
+    const double t776 = theta[31] * t758 + theta[33] * t746 + (t8 * t770 + t7 * t771);
+    const double t777 = 0.093 * t768 + (theta[32] * t749 + (t7 * t770 - t8 * t771));
+    const double t778 = -0.093 * t772 + (theta[32] * (t745 - t744) + t769);
+    const double t779 = t5 * t774;
+    const double t780 = t6 * t775;
+    const double t781 = t5 * t775 - t6 * t774;
+    const double t782 = t781 + 4.8965888601467475e-12 * (t779 + t780);
+    const double t783 = t5 * t777;
+    const double t784 = t6 * t778;
+    const double t785 = t5 * t778 - t6 * t777;
+    const double t786 = theta[20] * t737 + t782;
+    const double t787 = theta[20] * t740 + (-t779 - t780 + 4.8965888601467475e-12 * t781);
+    const double t788 = theta[22] * (t736 - t735) + (-t783 - t784 + 4.8965888601467475e-12 * t785);
+    const double t789 = -0.39225 * t773 + (theta[22] * t740 + (t785 + 4.8965888601467475e-12 * (t783 + t784)));
+    const double t790 = 0.39225 * t782 + (theta[21] * t741 + theta[23] * t737 + t776);
+    const double t791 = t3 * t786 + t4 * t787;
+    const double t792 = t3 * t787 - t4 * t786;
+    const double t793 = theta[10] * t733 + t791;
+    const double t794 = theta[10] * t734 + t792;
+    const double t795 = -0.1197 * t792 - 0.425 * t773 + (theta[12] * t734 + (t3 * t789 + t4 * t788));
+    const double t796 = 0.1197 * t791 + (theta[12] * (4.8035536718039596e-11 * t2 + 9.81 * t1) + (t3 * t788 - t4 * t789));
+    const double b0 = -t1 * t278 - t2 * t279 + 4.8965888601467475e-12 * (t1 * t279 - t2 * t278) - 0.13585 * (t1 * t277 - t2 * t276 + 4.8965888601467475e-12 * (t1 * t276 + t2 * t277));
+    const double b1 = -t1 * t501 - t2 * t502 + 4.8965888601467475e-12 * (t1 * t502 - t2 * t501) - 0.13585 * (t1 * t500 - t2 * t499 + 4.8965888601467475e-12 * (t1 * t499 + t2 * t500));
+    const double b2 = -t1 * t579 - t2 * t580 + 4.8965888601467475e-12 * (t1 * t580 - t2 * t579) - 0.13585 * (t1 * t578 - t2 * t577 + 4.8965888601467475e-12 * (t1 * t577 + t2 * t578));
+    const double b3 = -t1 * t636 - t2 * t637 + 4.8965888601467475e-12 * (t1 * t637 - t2 * t636) - 0.13585 * (t1 * t635 - t2 * t634 + 4.8965888601467475e-12 * (t1 * t634 + t2 * t635));
+    const double b4 = -t1 * t696 - t2 * t697 + 4.8965888601467475e-12 * (t1 * t697 - t2 * t696) - 0.13585 * (t1 * t695 - t2 * t694 + 4.8965888601467475e-12 * (t1 * t694 + t2 * t695));
+    const double b5 = -t1 * t731 - t2 * t732 + 4.8965888601467475e-12 * (t1 * t732 - t2 * t731) - 0.13585 * (t1 * t730 - t2 * t729 + 4.8965888601467475e-12 * (t1 * t729 + t2 * t730));
+    const double b6 = -t1 * t795 - t2 * t796 + 4.8965888601467475e-12 * (t1 * t796 - t2 * t795) - 0.13585 * (t1 * t794 - t2 * t793 + 4.8965888601467475e-12 * (t1 * t793 + t2 * t794));
+    const double b7 = 0.425 * t274 + (theta[19] * (0.5 * (t62 * t79 + t19 * t104)) + (theta[18] * (0.5 * (dq2 * t104 + t158)) + (theta[17] * (0.5 * (t156 + t159 + (t16 * t104 + t159))) + (theta[14] * (0.5 * t162) + theta[16] * (0.5 * t163)))) + t273);
+    const double b8 = 0.425 * t497 + (theta[15] * (t61 + 0.5 * (t19 + t19)) + theta[18] * (t16 + 0.5 * (t62 + t62)) + t496);
+    const double b9 = t576 + 0.425 * t577;
+    const double b10 = t633 + 0.425 * t634;
+    const double b11 = t693 + 0.425 * t694;
+    const double b12 = t728 + 0.425 * t729;
+    const double b13 = 0.425 * t791 + (theta[11] * (9.81 * t2 - 4.8035536718039596e-11 * t1) + theta[13] * t733 + t790);
+    const double b14 = t273;
+    const double b15 = t496;
+    const double b16 = t576;
+    const double b17 = t633;
+    const double b18 = t693;
+    const double b19 = t728;
+    const double b20 = t790;
+    const double b21 = t259;
+    const double b22 = t482;
+    const double b23 = t562;
+    const double b24 = t620;
+    const double b25 = t680;
+    const double b26 = t715;
+    const double b27 = t776;
+    const double b28 = t252;
+    const double b29 = t475;
+    const double b30 = t555;
+    const double b31 = t613;
+    const double b32 = t675;
+    const double b33 = t710;
+    const double b34 = t769;
+    const double b35 = t246;
+    const double b36 = t466;
+    const double b37 = t549;
+    const double b38 = t607;
+    const double b39 = t669;
+    const double b40 = t706;
+    const double b41 = t763;
+    out[0] = b0 * dq[0] + b1 * dq[1] + b2 * dq[2] + b3 * dq[3] + b4 * dq[4] + b5 * dq[5] + b6;
+    out[1] = b7 * dq[0] + b8 * dq[1] + b9 * dq[2] + b10 * dq[3] + b11 * dq[4] + b12 * dq[5] + b13;
+    out[2] = b14 * dq[0] + b15 * dq[1] + b16 * dq[2] + b17 * dq[3] + b18 * dq[4] + b19 * dq[5] + b20;
+    out[3] = b21 * dq[0] + b22 * dq[1] + b23 * dq[2] + b24 * dq[3] + b25 * dq[4] + b26 * dq[5] + b27;
+    out[4] = b28 * dq[0] + b29 * dq[1] + b30 * dq[2] + b31 * dq[3] + b32 * dq[4] + b33 * dq[5] + b34;
+    out[5] = b35 * dq[0] + b36 * dq[1] + b37 * dq[2] + b38 * dq[3] + b39 * dq[4] + b40 * dq[5] + b41;
+}
+
+/* g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS). */
+static inline void ur595_gravity(const double q[6], const double *theta, double g[6])
+{
+    (void)q;
+    (void)theta;
+    const double q2 = q[1];
+    const double q3 = q[2];
+    const double q4 = q[3];
+    const double q5 = q[4];
+    const double q6 = q[5];
+    const double t1 = cos(q2);
+    const double t2 = sin(q2);
+    const double t3 = cos(q3);
+    const double t4 = sin(q3);
+    const double t5 = cos(q4);
+    const double t6 = sin(q4);
+    const double t7 = cos(q5);
+    const double t8 = sin(q5);
+    const double t9 = cos(q6);
+    const double t10 = sin(q6);
+    const double t11 = -9.81 * t1 - 4.8035536718039596e-11 * t2;
+    const double t12 = -9.81 * t2 + 4.8035536718039596e-11 * t1;
+    const double t13 = t3 * t11;
+    const double t14 = t4 * t12;
+    const double t15 = t13 - t14;
+    const double t16 = t4 * t11;
+    const double t17 = t3 * t12;
+    const double t18 = t16 + t17;
+    const double t19 = -t16 - t17;
+    const double t20 = 4.8965888601467475e-12 * t15 + t19;
+    const double t21 = t15 + 4.8965888601467475e-12 * t18;
+    const double t22 = t5 * t20;
+    const double t23 = t6 * t21;
+    const double t24 = t22 - t23;
+    const double t25 = t6 * t20;
+    const double t26 = t5 * t21;
+    const double t27 = t25 + t26;
+    const double t28 = t7 * t24;
+    const double t29 = t8 * t24;
+    const double t30 = t9 * t28;
+    const double t31 = t10 * t27;
+    const double t32 = t30 - t31;
+    const double t33 = t10 * t28;
+    const double t34 = t9 * t27;
+    const double t35 = t33 + t34;
+    const double t36 = -t25 - t26;
+    const double t37 = theta[50] * t32;
+    const double t38 = theta[50] * t29;
+    const double t39 = theta[50] * t35;
+    const double t40 = theta[52] * t35 + theta[53] * t29;
+    const double t41 = theta[51] * (-t33 - t34) + theta[53] * t32;
+    const double t42 = theta[52] * (t31 - t30) - theta[51] * t29;
+    const double t43 = t9 * t37 + t10 * t39;
+    const double t44 = theta[40] * t28 + t43;
+    const double t45 = -theta[40] * t29 - t38;
+    const double t46 = theta[40] * t27 + (t9 * t39 - t10 * t37);
+    const double t47 = -theta[41] * t29 - theta[42] * t28 + (t9 * t42 - t10 * t40);
+    const double t48 = 0.09465 * t38 + (theta[42] * t27 + theta[43] * t29 + (t9 * t40 + t10 * t42));
+    const double t49 = 0.09465 * t43 + (theta[41] * t36 + theta[43] * t28 + t41);
+    const double t50 = t7 * t44 - t8 * t45;
+    const double t51 = t8 * t44 + t7 * t45;
+    const double t52 = theta[30] * t24 + t50;
+    const double t53 = theta[30] * t27 + t46;
+    const double t54 = theta[31] * t36 + theta[33] * t24 + (t8 * t48 + t7 * t49);
+    const double t55 = 0.093 * t46 + (theta[32] * t27 + (t7 * t48 - t8 * t49));
+    const double t56 = -0.093 * t50 + (theta[32] * (t23 - t22) + t47);
+    const double t57 = t5 * t52;
+    const double t58 = t6 * t53;
+    const double t59 = t5 * t53 - t6 * t52;
+    const double t60 = t59 + 4.8965888601467475e-12 * (t57 + t58);
+    const double t61 = t5 * t55;
+    const double t62 = t6 * t56;
+    const double t63 = t5 * t56 - t6 * t55;
+    const double t64 = theta[20] * t15 + t60;
+    const double t65 = theta[20] * t18 + (-t57 - t58 + 4.8965888601467475e-12 * t59);
+    const double t66 = theta[22] * (t14 - t13) + (-t61 - t62 + 4.8965888601467475e-12 * t63);
+    const double t67 = -0.39225 * t51 + (theta[22] * t18 + (t63 + 4.8965888601467475e-12 * (t61 + t62)));
+    const double t68 = 0.39225 * t60 + (theta[21] * t19 + theta[23] * t15 + t54);
+    const double t69 = t3 * t64 + t4 * t65;
+    const double t70 = t3 * t65 - t4 * t64;
+    const double t71 = theta[10] * t11 + t69;
+    const double t72 = theta[10] * t12 + t70;
+    const double t73 = -0.1197 * t70 - 0.425 * t51 + (theta[12] * t12 + (t3 * t67 + t4 * t66));
+    const double t74 = 0.1197 * t69 + (theta[12] * (4.8035536718039596e-11 * t2 + 9.81 * t1) + (t3 * t66 - t4 * t67));
+    g[0] = -t1 * t73 - t2 * t74 + 4.8965888601467475e-12 * (t1 * t74 - t2 * t73) - 0.13585 * (t1 * t72 - t2 * t71 + 4.8965888601467475e-12 * (t1 * t71 + t2 * t72));
+    g[1] = 0.425 * t69 + (theta[11] * (9.81 * t2 - 4.8035536718039596e-11 * t1) + theta[13] * t11 + t68);
+    g[2] = t68;
+    g[3] = t54;
+    g[4] = t47;
+    g[5] = t41;
+}
+
+/* The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS). */
+static inline void ur595_friction(const double q[6], const double dq[6], const double *theta, double out[6])
+{
+    (void)q;
+    (void)dq;
+    (void)theta;
+    const double dq1 = dq[0];
+    const double dq2 = dq[1];
+    const double dq3 = dq[2];
+    const double dq4 = dq[3];
+    const double dq5 = dq[4];
+    const double dq6 = dq[5];
+    const double t1 = lac_sgn(dq1);
+    const double t2 = lac_sgn(dq2);
+    const double t3 = lac_sgn(dq3);
+    const double t4 = lac_sgn(dq4);
+    const double t5 = lac_sgn(dq5);
+    const double t6 = lac_sgn(dq6);
+    out[0] = (theta[60] * t1 + dq1 * theta[61]) + (theta[72] * (t1 * exp(-dq1 * dq1 * theta[73])));
+    out[1] = (theta[62] * t2 + dq2 * theta[63]) + (theta[74] * (t2 * exp(-dq2 * dq2 * theta[75])));
+    out[2] = (theta[64] * t3 + dq3 * theta[65]) + (theta[76] * (t3 * exp(-dq3 * dq3 * theta[77])));
+    out[3] = (theta[66] * t4 + dq4 * theta[67]) + (theta[78] * (t4 * exp(-dq4 * dq4 * theta[79])));
+    out[4] = (theta[68] * t5 + dq5 * theta[69]) + (theta[80] * (t5 * exp(-dq5 * dq5 * theta[81])));
+    out[5] = (theta[70] * t6 + dq6 * theta[71]) + (theta[82] * (t6 * exp(-dq6 * dq6 * theta[83])));
+}
+
+/* The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically. */
+static inline void ur595_desired(double t, double q[6], double dq[6], double ddq[6])
+{
+    (void)t;
+    const double t1 = cos(t);
+    const double t2 = 1.0 - t1;
+    const double t3 = 0.4 * t2;
+    const double t4 = sin(t);
+    const double t5 = 0.4 * t4;
+    const double t6 = 0.4 * t1;
+    const double t7 = -1.57 + 0.3 * t2;
+    const double t8 = 0.3 * t4;
+    const double t9 = 0.3 * t1;
+    q[0] = t3;
+    q[1] = t7;
+    q[2] = 1.57 - 0.3 * t2;
+    q[3] = t7;
+    q[4] = t7;
+    q[5] = t3;
+    dq[0] = t5;
+    dq[1] = t8;
+    dq[2] = -0.3 * t4;
+    dq[3] = t8;
+    dq[4] = t8;
+    dq[5] = t5;
+    ddq[0] = t6;
+    ddq[1] = t9;
+    ddq[2] = -0.3 * t1;
+    ddq[3] = t9;
+    ddq[4] = t9;
+    ddq[5] = t6;
 }
 
 #ifdef __cplusplus

@@ -8,7 +8,7 @@
 //! `cargo bench -p lac-peers --features std` measures the emitted Rust with std's math (hosted);
 //! without `--features std` with the libm crate's (`no_std`), where the hand-written (95) is
 //! measured with libm's sincos too. The C always uses the C library's math (gcc -O3). The
-//! README reports the ratios.
+//! docs/performance.md reports the ratios.
 
 use std::hint::black_box;
 

@@ -1,4 +1,4 @@
-//! The ratios the README reports, measured so that a noisy machine cannot fake them: the
+//! The ratios docs/performance.md reports, measured so that a noisy machine cannot fake them: the
 //! implementations of `benches/peers.rs` run 256 samples each in turn, round after round (1000
 //! rounds, after 100 to warm up), and each one's fastest round and median round are kept. The
 //! fastest round is the one least disturbed by whatever else the machine did; alternating

@@ -9,7 +9,7 @@ bytes on every run):
     plus a fixed ``tool`` link on link N (so every chain also exercises the folding of a fixed
     joint). chain_N is therefore a prefix of chain_7, except that the tool's 0.2 kg is folded
     into link N instead of link 7: the scaling in N compares like with like.
-``chain_N.urdf`` for N = 10, 13, 16
+``chain_N.urdf`` for N = 10, 13, 16, 24, 32
     the first N revolute joints of ``LONG``: the master arm followed by its joints 2–7 again,
     each repeat smaller and lighter, for the step's growth past n = 7 (no Pinocchio timings).
 ``chain_rp.urdf``
@@ -19,7 +19,7 @@ bytes on every run):
     (``JointModelPrismaticUnaligned``), so both of Pinocchio's prismatic kinds are covered;
     each joint kind sits on a body moved by the other kind. Its Pinocchio fixtures are
     ``chain_rp.pinocchio_fixtures.json`` (written by ``../fixtures.py chain_rp``).
-``chain_N_95.lac`` for N = 2, 3, 4, 6, 7, 10, 13, 16
+``chain_N_95.lac`` for N = 2, 3, 4, 6, 7, 10, 13, 16, 24, 32
     the robot spec of controller (95) on ``chain_N.urdf``, written as ``../../specs/panda_95.lac``
     is (``params standard within 50%``, per joint Coulomb and viscous friction in Zα and a
     Stribeck part as a ``nonlinear`` term, the Panda's gains and ε, the first N of its per-joint
@@ -90,7 +90,7 @@ SIZES = [2, 3, 4, 6, 7]
 # prefixes of LONG, which is MASTER followed by its joints 2–7 again and again, each repeat
 # at 0.8 of the length and 0.6 of the mass of the one it copies (a snake-like arm whose
 # outer links get lighter, as an arm's do).
-LONG_SIZES = [10, 13, 16]
+LONG_SIZES = [10, 13, 16, 24, 32]
 
 
 def _repeat(j, k):
@@ -104,7 +104,7 @@ def _repeat(j, k):
     return c
 
 
-LONG = MASTER + [_repeat(MASTER[1 + (k - 7) % 6], k) for k in range(7, 16)]
+LONG = MASTER + [_repeat(MASTER[1 + (k - 7) % 6], k) for k in range(7, 32)]
 
 # The revolute–prismatic–revolute–prismatic chain.
 RP = [
@@ -140,9 +140,9 @@ SPEC_JOINTS = [
     dict(kd=10, fc=0.3, fv=0.1, d=0.2, offset=1.0, amplitude=-0.3),
     dict(kd=5, fc=0.2, fv=0.05, d=0.1, offset=0.5, amplitude=0.4),
 ]
-# Joints 8–16 of LONG: the trajectories of the joints they copy, the wrist's gain and friction.
+# Joints 8–32 of LONG: the trajectories of the joints they copy, the wrist's gain and friction.
 SPEC_JOINTS_LONG = SPEC_JOINTS + [
-    dict(SPEC_JOINTS[1 + (k - 7) % 6], kd=5, fc=0.2, fv=0.05, d=0.1) for k in range(7, 16)
+    dict(SPEC_JOINTS[1 + (k - 7) % 6], kd=5, fc=0.2, fv=0.05, d=0.1) for k in range(7, 32)
 ]
 
 

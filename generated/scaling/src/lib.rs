@@ -6,7 +6,7 @@
 //!
 //! `benches/step.rs` is the criterion benchmark (the build script generates the controllers);
 //! `src/main.rs` the driver that measures everything, fits the exponents and writes
-//! `results.json`, `docs/scaling.svg` and the README's table:
+//! `results.json`, `docs/scaling.svg` and the table of docs/performance.md:
 //!
 //! ```sh
 //! cargo run --release --manifest-path generated/scaling/Cargo.toml

@@ -16,8 +16,8 @@
 //!    header-only, portable x86-64, the counterpart of a `cargo bench` without
 //!    `-C target-cpu=native`);
 //! 5. fits time ∝ nᵏ by least squares on log-log over the synthetic chains;
-//! 6. writes `generated/scaling/results.json` and `docs/scaling.svg`, and prints the README's
-//!    table.
+//! 6. writes `generated/scaling/results.json` and `docs/scaling.svg`, and prints the table of
+//!    docs/performance.md.
 //!
 //! Options: `--repeats N` (generation runs per arm, default 5; an arm whose first run takes
 //! longer than [`SLOW_S`] is run once), `--no-bench` (use criterion's last results), `--help`.
@@ -559,7 +559,7 @@ fn fmt_ns(v: Option<f64>) -> String {
     v.map_or_else(|| "—".into(), |v| format!("{v:.0}"))
 }
 
-/// The README's table and the exponents, as Markdown.
+/// The table of docs/performance.md and the exponents, as Markdown.
 fn table(measured: &[Measured], fits: &Fits) -> String {
     let mut out = String::from(
         "| arm | n | estimates | `lipgen generate` [s] | Rust [kB] | C [kB] | temporaries of `step` \

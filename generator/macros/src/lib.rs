@@ -9,14 +9,14 @@
 
 use proc_macro::TokenStream;
 
-/// Generates an adaptive controller from a spec; see the README for the language. The
+/// Generates an adaptive controller from a spec; the language is in docs/reference.md. The
 /// expansion reaches the runtime through `::lac_runtime` (or a leading `#![runtime = path]`).
 #[proc_macro]
 pub fn controller(input: TokenStream) -> TokenStream {
     lac_generator::expand(input.into()).into()
 }
 
-/// Generates an adaptive controller from a spec; see the README for the language. The
+/// Generates an adaptive controller from a spec; the language is in docs/reference.md. The
 /// expansion reaches the runtime through `::lipschitz_ac::runtime` (or a leading
 /// `#![runtime = path]`): the `lipschitz-ac` façade's `controller!`.
 #[proc_macro]

@@ -11,6 +11,7 @@ extern crate std;
 
 #[path = "math.rs"]
 pub mod libm;
+pub mod startup;
 
 /// The float types controllers are generated for.
 pub trait Real:
@@ -336,6 +337,14 @@ pub trait Manipulator<const N: usize> {
     /// How many samples `step` has rejected so far (0 for controllers that never reject).
     fn rejected(&self) -> u32 {
         0
+    }
+    /// The start-up blend's duration T in seconds, the spec's `startup T;` (0: none).
+    const STARTUP: f64 = 0.0;
+    /// The start-up blend from the measured q(0), q̇(0) to q_d(0), q̇_d(0) over
+    /// [`Manipulator::STARTUP`]: apply it to q_d, q̇_d, q̈_d before each `step`
+    /// ([`startup::Startup::apply`]).
+    fn startup(q: &[f64; N], dq: &[f64; N], qd: &[f64; N], dqd: &[f64; N]) -> startup::Startup<N> {
+        startup::Startup::begin(Self::STARTUP, q, dq, qd, dqd)
     }
 }
 

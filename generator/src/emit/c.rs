@@ -1,8 +1,11 @@
 //! C99 for a derived controller law: a header and a source file from the same IR the Rust is
 //! emitted from, for boards whose firmware is C.
 //!
-//! The header declares a state struct (estimates, gains, ε, the bad-sample guard) and
-//! `prefix_init`, `prefix_control`, `prefix_rates`, `prefix_step` and `prefix_lyapunov`; the
+//! The header declares a state struct (the estimates, then the tunables the Rust has as fields:
+//! gains, ε, the actuator range `u_min`/`u_max`, the limit; then the bad-sample guard), the
+//! estimates' names `PREFIX_ESTIMATE_NAMES` and count `PREFIX_ESTIMATE_COUNT`, and
+//! `prefix_init`, `prefix_control`, `prefix_rates`, `prefix_step`, `prefix_lyapunov`,
+//! `prefix_estimates` and `prefix_set_estimates` ([`estimate_api`]); the
 //! source defines them with `static inline` helpers for sgn, sat, the projection, the actuator
 //! clip and the guard, each the C twin of `lac_runtime`'s. No allocation, no globals, `double` or
 //! `float` as the spec's `real` says, and nothing beyond `<math.h>` and `<stdint.h>`: the code is
@@ -66,17 +69,117 @@ impl CFn {
     }
 }
 
+/// A constant table of the emitted C (the estimates' names, a robot's true parameters): declared
+/// `extern` in the header and defined in the source, or defined `static const` in the header
+/// when header-only.
+pub(crate) struct CTable {
+    pub doc: String,
+    /// The element type, const-qualified: `const char *const` or `const double`.
+    pub ty: &'static str,
+    /// The table's name, `NAME_ESTIMATE_NAMES`.
+    pub name: String,
+    /// The elements as C source.
+    pub items: Vec<String>,
+}
+
+impl CTable {
+    /// `ty name[len]` (at least one element: C has no empty arrays; a lone `0` then).
+    fn declarator(&self) -> String {
+        format!("{} {}[{}]", self.ty, self.name, self.items.len().max(1))
+    }
+
+    fn initializer(&self) -> String {
+        if self.items.is_empty() {
+            return "{0}".into();
+        }
+        let rows: Vec<String> = self.items.iter().map(|x| format!("    {x},\n")).collect();
+        format!("{{\n{}}}", rows.concat())
+    }
+
+    /// The header's declaration (`header_only`: the definition).
+    fn in_header(&self, header_only: bool) -> String {
+        let doc = comment_safe(&self.doc);
+        if header_only {
+            format!(
+                "/* {doc} */\nstatic {} = {};\n\n",
+                self.declarator(),
+                self.initializer()
+            )
+        } else {
+            format!("/* {doc} */\nextern {};\n\n", self.declarator())
+        }
+    }
+
+    /// The source's definition.
+    fn in_source(&self) -> String {
+        format!("{} = {};\n\n", self.declarator(), self.initializer())
+    }
+}
+
+/// A C string literal of a name (names are identifiers: nothing to escape).
+pub(crate) fn c_string(name: &str) -> String {
+    format!("\"{name}\"")
+}
+
+/// The names table and the `get`/`set` pair of the estimates shared by controllers and robots:
+/// `PREFIX_ESTIMATE_NAMES` and `prefix_estimates(const T *self, r *out)`,
+/// `prefix_set_estimates(T *self, const r *in)`, in the state's estimate order (that of
+/// `rates`, and of the Rust's `estimates`).
+pub(crate) fn estimate_api(
+    prefix: &str,
+    ty: &str,
+    r: &str,
+    fields: &[String],
+) -> (CTable, [CFn; 2]) {
+    let table = CTable {
+        doc: format!(
+            "The estimates' names, in the order of `{prefix}_estimates` and `{prefix}_set_estimates`."
+        ),
+        ty: "const char *const",
+        name: format!("{}_ESTIMATE_NAMES", prefix.to_uppercase()),
+        items: fields.iter().map(|f| c_string(f)).collect(),
+    };
+    let mut get = String::new();
+    let mut set = String::new();
+    for (k, f) in fields.iter().enumerate() {
+        let _ = writeln!(get, "    out[{k}] = self->{f};");
+        let _ = writeln!(set, "    self->{f} = in[{k}];");
+    }
+    if fields.is_empty() {
+        get = "    (void)self;\n    (void)out;\n".into();
+        set = "    (void)self;\n    (void)in;\n".into();
+    }
+    let funs = [
+        CFn {
+            doc: "The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES.",
+            sig: format!("void {prefix}_estimates(const {ty} *self, {r} *out)"),
+            body: get,
+        },
+        CFn {
+            doc: "Sets the estimates from in[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES.",
+            sig: format!("void {prefix}_set_estimates({ty} *self, const {r} *in)"),
+            body: set,
+        },
+    ];
+    (table, funs)
+}
+
 /// The files: `top` (the header's comment, include guard `guard` and types, from
-/// [`header_top`]) and `funs`, declared there and defined in `{base}.c` — or, `header_only`,
-/// defined `static inline` in the header itself after the helpers.
+/// [`header_top`]), `tables` and `funs`, declared there and defined in `{base}.c` — or,
+/// `header_only`, defined (`static const`, `static inline`) in the header itself after the
+/// helpers.
 pub(crate) fn files(
     mut top: String,
     guard: &str,
     base: &str,
     real: Real,
+    tables: &[CTable],
     funs: &[CFn],
     header_only: bool,
 ) -> CSource {
+    for t in tables {
+        top.push_str(&t.in_header(header_only));
+    }
     if header_only {
         top.push_str(&guarded_helpers(real));
         for f in funs {
@@ -102,6 +205,9 @@ pub(crate) fn files(
         "/* @generated by lipschitz-ac; do not edit: change the spec and regenerate. */\n#include \"{base}.h\"\n\n#include <float.h>\n#include <math.h>\n\n"
     );
     source.push_str(&helpers(real));
+    for t in tables {
+        source.push_str(&t.in_source());
+    }
     let defs: Vec<String> = funs
         .iter()
         .map(|f| format!("{}\n{{\n{}}}\n", f.sig, f.body))
@@ -143,13 +249,24 @@ pub fn emit(
     let header_only = layout.header_only;
     let cx = CEmitter::new(model, law, base, layout.fixed);
     cx.check_names()?;
-    let (top, guard) = cx.header_types(spec_text, header_only);
+    let (mut top, guard) = cx.header_types(spec_text, header_only);
+    let (names, accessors) = estimate_api(&cx.prefix, &cx.ty, cx.r, &cx.fields);
+    let mut funs = cx.functions();
+    funs.extend(accessors);
+    let (states, measure) = super::measure::c(model, &cx.prefix);
+    top.push_str(&states);
+    funs.extend(
+        measure
+            .into_iter()
+            .map(|(sig, doc, body)| CFn { doc, sig, body }),
+    );
     Ok(files(
         top,
         &guard,
         base,
         model.real,
-        &cx.functions(),
+        &[names],
+        &funs,
         header_only,
     ))
 }
@@ -379,13 +496,7 @@ impl<'a> CEmitter<'a> {
             params.join(", "),
             params.len()
         );
-        let _ = writeln!(
-            s,
-            "/* Estimates, in the order of `{}_rates`: {}. */\n#define {p}_ESTIMATES {}\n",
-            self.prefix,
-            self.fields.join(", "),
-            self.fields.len()
-        );
+        s.push_str(&estimate_macros(&p, &self.prefix, &self.fields));
         if self.fixed {
             s.push_str(&self.tunable_macros());
         }
@@ -406,6 +517,10 @@ impl<'a> CEmitter<'a> {
         if !self.fixed {
             let _ = writeln!(
                 s,
+                "    {r} u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */\n    {r} u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */"
+            );
+            let _ = writeln!(
+                s,
                 "    {r} limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */"
             );
         }
@@ -420,10 +535,10 @@ impl<'a> CEmitter<'a> {
     /// init, control, rates, step and lyapunov.
     fn functions(&self) -> Vec<CFn> {
         let docs = [
-            "The spec's initial estimates and gains, its ε, nothing clamped or held.",
+            "The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held.",
             "The control law u(x, e, θ̂), unguarded: NaN or infinite where the law is.",
             "The update laws θ̂' into out[0 .. ESTIMATES).",
-            "One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new\n * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the\n * last accepted u is returned. Otherwise u is clipped to the actuator's range (holding the\n * estimates, when the spec has `limit u`), saturated to ±limit with the estimates, and each\n * estimate projected into its box.",
+            "One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new\n * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the\n * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]\n * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each\n * estimate projected into its box.",
             "V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS).",
         ];
         let bodies = [
@@ -465,6 +580,8 @@ impl<'a> CEmitter<'a> {
         } else {
             "FLT_MAX"
         };
+        let (lo, hi) = self.u_range_init();
+        let _ = writeln!(s, "    self->u_min = {lo};\n    self->u_max = {hi};");
         let _ = writeln!(
             s,
             "    self->limit = {max};\n    self->u_held = {};\n    self->rejected = 0;",
@@ -512,9 +629,8 @@ impl<'a> CEmitter<'a> {
         );
         let size = n.max(1);
         let _ = writeln!(s, "    {} {next}[{size}];", self.r);
-        let held = match self.model.limit {
-            Some((lo, hi)) => {
-                let (l, h) = (self.lit_outward(lo, true), self.lit_outward(hi, false));
+        let held = match self.u_range() {
+            Some((l, h)) => {
                 let _ = writeln!(
                     s,
                     "    const int clipped = {}(&u, {l}, {h});",
@@ -552,6 +668,25 @@ impl<'a> CEmitter<'a> {
         ));
         s.push_str("    self->u_held = u;\n    return u;\n");
         s
+    }
+
+    /// The actuator's range `[u_min, u_max]` as `init` sets it: the spec's `limit u` rounded
+    /// outward in the float type (as the Rust's), else ±∞.
+    fn u_range_init(&self) -> (String, String) {
+        match self.model.limit {
+            Some((lo, hi)) => (self.lit_outward(lo, true), self.lit_outward(hi, false)),
+            None => (format!("-{}", self.inf()), self.inf()),
+        }
+    }
+
+    /// The range `step` clips u to: the members `self->u_min`, `self->u_max`; under fixed
+    /// tuning the spec's `limit u` as literals, or none.
+    fn u_range(&self) -> Option<(String, String)> {
+        if self.fixed {
+            self.model.limit.map(|_| self.u_range_init())
+        } else {
+            Some(("self->u_min".into(), "self->u_max".into()))
+        }
     }
 
     /// ∞ of the float type (C99's `HUGE_VAL`/`HUGE_VALF` from `<math.h>`).
@@ -637,7 +772,7 @@ pub(crate) fn header_top(
     law_text: &str,
     spec_text: &str,
 ) -> (String, String) {
-    let guard = format!("LAC_{}_H", base.to_uppercase().replace(['-', '.'], "_"));
+    let guard = include_guard(base);
     let mut s = String::from(
         "/* @generated by lipschitz-ac from its spec; do not edit: change the spec and regenerate.\n *\n",
     );
@@ -664,8 +799,18 @@ pub(crate) fn header_top(
     (s, guard)
 }
 
-/// The state struct's opening and its estimate and gain members (`r`: the float type; no gain
-/// members when `gains` is empty).
+/// The estimates' count, twice: `PREFIX_ESTIMATES` (as before) and `PREFIX_ESTIMATE_COUNT`, the
+/// length of `PREFIX_ESTIMATE_NAMES` and of the arrays `prefix_estimates` fills.
+pub(crate) fn estimate_macros(upper: &str, prefix: &str, fields: &[String]) -> String {
+    let n = fields.len();
+    format!(
+        "/* Estimates, in the order of `{prefix}_rates` and `{prefix}_estimates`: {}. */\n#define {upper}_ESTIMATES {n}\n/* How many estimates `{prefix}_estimates` reads and `{prefix}_set_estimates` writes. */\n#define {upper}_ESTIMATE_COUNT {n}\n\n",
+        fields.join(", ")
+    )
+}
+
+/// The state struct's opening and its estimate members, then the gains' (`r`: the float type;
+/// no gain members when `gains` is empty): the Rust struct's order.
 pub(crate) fn struct_open(
     r: &str,
     prefix: &str,
@@ -676,11 +821,11 @@ pub(crate) fn struct_open(
     let mut s = format!(
         "/* The controller's state: `{prefix}_init` sets the spec's values. */\ntypedef struct {{\n"
     );
-    for (k, (est, f)) in estimates.iter().zip(fields).enumerate() {
+    for (est, f) in estimates.iter().zip(fields) {
         let _ = writeln!(s, "    {r} {f}; /* {} */", comment_safe(&est.doc));
-        if let Some(g) = gains.get(k) {
-            let _ = writeln!(s, "    {r} {g}; /* adaptation gain of {f} */");
-        }
+    }
+    for (f, g) in fields.iter().zip(gains) {
+        let _ = writeln!(s, "    {r} {g}; /* adaptation gain of {f} */");
     }
     s
 }
@@ -702,6 +847,22 @@ pub(crate) fn check_keywords<'n>(
         )),
         None => Ok(()),
     }
+}
+
+/// The include guard of `{base}.h`: `LAC_`, the stem in capitals with every character a C
+/// identifier cannot hold (a space, `+`, `(`, a non-ASCII letter, …) as `_`, then `_H`.
+pub(crate) fn include_guard(base: &str) -> String {
+    let stem: String = base
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_uppercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    format!("LAC_{stem}_H")
 }
 
 /// A C literal of the float type.
@@ -833,6 +994,69 @@ mod tests {
             let text = pr.expr(Id(id as u32));
             assert!(!text.contains("--"), "{text}");
         }
+    }
+
+    #[test]
+    fn include_guards_are_c_identifiers_whatever_the_stem() {
+        assert_eq!(include_guard("stribeck_53"), "LAC_STRIBECK_53_H");
+        assert_eq!(include_guard("my spec"), "LAC_MY_SPEC_H");
+        assert_eq!(
+            include_guard("a+b(c)'d,e#f~g@h=i!j%k\tl"),
+            "LAC_A_B_C__D_E_F_G_H_I_J_K_L_H"
+        );
+        assert_eq!(include_guard("arm-2.v1"), "LAC_ARM_2_V1_H");
+        assert_eq!(include_guard("θ"), "LAC___H");
+    }
+
+    #[test]
+    fn capi_tables_are_extern_or_static_by_layout() {
+        let t = CTable {
+            doc: "Names.".into(),
+            ty: "const char *const",
+            name: "N_ESTIMATE_NAMES".into(),
+            items: vec![c_string("a_hat"), c_string("b_hat")],
+        };
+        assert_eq!(
+            t.in_header(false),
+            "/* Names. */\nextern const char *const N_ESTIMATE_NAMES[2];\n\n"
+        );
+        assert_eq!(
+            t.in_source(),
+            "const char *const N_ESTIMATE_NAMES[2] = {\n    \"a_hat\",\n    \"b_hat\",\n};\n\n"
+        );
+        assert!(
+            t.in_header(true)
+                .starts_with("/* Names. */\nstatic const char *const N_ESTIMATE_NAMES[2] = {")
+        );
+        let empty = CTable { items: vec![], ..t };
+        assert_eq!(
+            empty.in_source(),
+            "const char *const N_ESTIMATE_NAMES[1] = {0};\n\n"
+        );
+    }
+
+    #[test]
+    fn capi_the_estimate_api_follows_the_fields_order() {
+        let fields = ["fv_hat".to_string(), "s_hat".to_string()];
+        let (table, [get, set]) = estimate_api("shaft", "Shaft", "float", &fields);
+        assert_eq!(table.name, "SHAFT_ESTIMATE_NAMES");
+        assert_eq!(table.items, ["\"fv_hat\"", "\"s_hat\""]);
+        assert_eq!(
+            get.sig,
+            "void shaft_estimates(const Shaft *self, float *out)"
+        );
+        assert_eq!(
+            get.body,
+            "    out[0] = self->fv_hat;\n    out[1] = self->s_hat;\n"
+        );
+        assert_eq!(
+            set.sig,
+            "void shaft_set_estimates(Shaft *self, const float *in)"
+        );
+        assert_eq!(
+            set.body,
+            "    self->fv_hat = in[0];\n    self->s_hat = in[1];\n"
+        );
     }
 
     #[test]

@@ -9,7 +9,7 @@
 use std::fmt::Write;
 
 use crate::ir::print::{Printer, Style};
-use crate::ir::{Constant, Graph, Id, Node, Var};
+use crate::ir::{Graph, Id, Var};
 use crate::law::readable;
 use crate::law::{Estimate, Law};
 use crate::model::{LawKind, Model, Real, TermModel};
@@ -18,14 +18,13 @@ use crate::model::{LawKind, Model, Real, TermModel};
 /// controller's name when the code could not compile: a constant the float type cannot hold, or
 /// two estimates with one field name.
 pub fn emit(model: &Model, law: &Law, spec_text: &str, fixed: bool) -> Result<String, syn::Error> {
-    check_constants(model, law)?;
-    check_fields(model, law)?;
     let cx = Emitter::new(model, law, fixed);
     let mut s = cx.struct_item();
     s.push_str(&cx.inherent_impl(spec_text));
     s.push_str(&default_impl(&cx.name));
     s.push_str(&cx.controller_impl());
     s.push_str(&cx.terms_impl());
+    s.push_str(&super::measure::rust(model));
     Ok(s)
 }
 
@@ -119,6 +118,28 @@ impl<'a> Emitter<'a> {
         t
     }
 
+    /// The actuator's range `[u_min, u_max]` as `new()` sets it: the spec's `limit u` rounded
+    /// outward in the float type, else ±∞.
+    fn u_range_init(&self) -> (String, String) {
+        match self.model.limit {
+            Some((lo, hi)) => (self.lit_outward(lo, true), self.lit_outward(hi, false)),
+            None => (
+                format!("{}::NEG_INFINITY", self.r),
+                format!("{}::INFINITY", self.r),
+            ),
+        }
+    }
+
+    /// The range `step` clips u to: the fields `self.u_min`, `self.u_max`; under fixed tuning
+    /// the spec's `limit u` as literals, or none.
+    fn u_range(&self) -> Option<(String, String)> {
+        if self.fixed {
+            self.model.limit.map(|_| self.u_range_init())
+        } else {
+            Some(("self.u_min".into(), "self.u_max".into()))
+        }
+    }
+
     /// How the emitted code names a variable of the graph.
     fn var_name(&self, v: Var) -> String {
         let estimate = |k: u16| &self.law.estimates[usize::from(k)].field;
@@ -207,6 +228,12 @@ impl<'a> Emitter<'a> {
                 "#[doc = \" Boundary-layer width ε > 0 of sat(e/ε), eq. (14).\"]\npub eps: {r},"
             );
         }
+        let _ = writeln!(
+            s,
+            "#[doc = \" Lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates\"]
+            #[doc = \" on a sample it clips (anti-windup). The spec's `limit u`, else −∞.\"]\npub u_min: {r},
+            #[doc = \" Upper end of the actuator's range (see [`Self::u_min`]); the spec's `limit u`, else +∞.\"]\npub u_max: {r},"
+        );
         s.push_str(&guard_fields(r));
         s.push_str("}\n\n");
         s
@@ -252,6 +279,7 @@ impl<'a> Emitter<'a> {
             model.params.iter().map(|p| p.name.to_string()),
         ));
         s.push_str(&estimates_const(&law.estimates));
+        s.push_str(&estimate_api(&law.estimates, r));
         s.push_str(&names_const(
             "Names of the bounds, in the order of [`Self::bounds`].",
             "BOUNDS",
@@ -287,6 +315,8 @@ impl<'a> Emitter<'a> {
         if let LawKind::Smooth { eps } = self.model.law {
             let _ = writeln!(rest, "eps: {},", self.lit(eps));
         }
+        let (lo, hi) = self.u_range_init();
+        let _ = writeln!(rest, "u_min: {lo}, u_max: {hi},");
         let _ = writeln!(
             rest,
             "limit: {}::MAX, u_held: {}, rejected: 0,",
@@ -368,11 +398,10 @@ impl<'a> Emitter<'a> {
             .enumerate()
             .map(|(k, f)| format!("{f} + dt * r{k}"))
             .collect();
-        let news = match self.model.limit {
+        let news = match self.u_range() {
             // Anti-windup: on a sample where u is clipped to the actuator's range, the
             // estimates are held.
-            Some((lo, hi)) => {
-                let (l, h) = (self.lit_outward(lo, true), self.lit_outward(hi, false));
+            Some((l, h)) => {
                 let _ = write!(s, "let clipped = ::lac_runtime::clip(&mut u, {l}, {h});");
                 format!(
                     "if clipped {{ [{}] }} else {{ [{}] }}",
@@ -507,12 +536,7 @@ impl<'a> Emitter<'a> {
             "const SPEC: &'static str = Self::SPEC; const RATE: {r} = Self::RATE;"
         );
         s.push_str(&self.controller_methods());
-        s.push_str(&array_accessors(
-            "estimates",
-            "set_estimates",
-            &field_names(&self.law.estimates),
-            r,
-        ));
+        s.push_str(&estimate_accessors(&self.name, r, n));
         if self.fixed {
             let gains: Vec<String> = self.gain_fields().iter().map(|g| self.tunable(g)).collect();
             let n = gains.len();
@@ -729,6 +753,42 @@ pub(crate) fn estimates_const(estimates: &[Estimate]) -> String {
     )
 }
 
+/// The estimate API shared by controllers and robots, in the state's estimate order (that of
+/// [`estimates_const`] and of the rates): `ESTIMATE_NAMES`, `ESTIMATE_COUNT`, and `estimates` /
+/// `set_estimates` reading and writing them as one array of the float type `r`.
+pub(crate) fn estimate_api(estimates: &[Estimate], r: &str) -> String {
+    let fields = field_names(estimates);
+    let n = fields.len();
+    let reads: Vec<String> = fields.iter().map(|f| format!("self.{f}")).collect();
+    let writes: Vec<String> = fields
+        .iter()
+        .enumerate()
+        .map(|(k, f)| format!("self.{f} = v[{k}];"))
+        .collect();
+    format!(
+        "#[doc = \" The estimates' names, in the order of [`Self::estimates`] (the C's `ESTIMATE_NAMES`).\"]
+        pub const ESTIMATE_NAMES: [&'static str; {n}] = Self::ESTIMATES;
+        #[doc = \" How many estimates the state holds.\"]
+        pub const ESTIMATE_COUNT: usize = {n};
+        #[doc = \" The estimates, in the order of [`Self::ESTIMATE_NAMES`].\"]
+        #[inline]
+        pub fn estimates(&self) -> [{r}; {n}] {{ [{}] }}
+        #[doc = \" Sets the estimates, in the order of [`Self::ESTIMATE_NAMES`] (as [`Self::estimates`] reads them).\"]
+        #[inline]
+        pub fn set_estimates(&mut self, v: &[{r}; {n}]) {{ {} }}\n",
+        reads.join(", "),
+        writes.join(" ")
+    )
+}
+
+/// A trait's `estimates` and `set_estimates`, calling the inherent ones of `name`
+/// ([`estimate_api`]).
+pub(crate) fn estimate_accessors(name: &str, r: &str, n: usize) -> String {
+    format!(
+        "fn estimates(&self) -> [{r}; {n}] {{ {name}::estimates(self) }}\nfn set_estimates(&mut self, v: &[{r}; {n}]) {{ {name}::set_estimates(self, v) }}\n"
+    )
+}
+
 /// The estimates' field names.
 pub(crate) fn field_names(estimates: &[Estimate]) -> Vec<String> {
     estimates.iter().map(|est| est.field.clone()).collect()
@@ -837,8 +897,13 @@ pub(crate) fn box_ends(
         .collect()
 }
 
-/// The f32 at or beyond `x`: above it when `up`, else below (a box's end rounded outward).
+/// The f32 at or beyond `x`: above it when `up`, else below (a box's end rounded outward). An
+/// end beyond f32's range is ±f32::MAX: no f32 estimate lies past it, so the box is the same,
+/// and the literal stays finite.
 pub(crate) fn f32_outward(x: f64, up: bool) -> f32 {
+    if x.abs() > f64::from(f32::MAX) {
+        return if x > 0.0 { f32::MAX } else { -f32::MAX };
+    }
     let mut y = x as f32;
     if up && f64::from(y) < x {
         y = y.next_up();
@@ -854,122 +919,6 @@ pub(crate) fn fresh_local(model: &Model, base: &str) -> String {
         name.push('_');
     }
     name
-}
-
-/// Every constant the emitted code holds must be finite in its float type. The spec's own
-/// numbers are checked at their token when lowered; this catches what the derivation makes of
-/// them (L·ℓ of a product term) and what `real f32` cannot hold (beyond f32::MAX).
-fn check_constants(model: &Model, law: &Law) -> Result<(), syn::Error> {
-    let fits = |x: f64| match model.real {
-        Real::F64 => x.is_finite(),
-        Real::F32 => (x as f32).is_finite(),
-    };
-    let limit = match model.real {
-        Real::F64 => "±1.7976931348623157e308 (f64::MAX)",
-        Real::F32 => "±3.4028235e38 (f32::MAX) under `real f32`",
-    };
-    let fail = |what: &str, shown: String| {
-        Err(syn::Error::new(
-            model.name.span(),
-            format!(
-                "{what} needs the constant {shown}, which emitted code cannot hold: the spec's numbers, and what the law makes of them (such as L·ℓ of a product term), must stay within {limit}"
-            ),
-        ))
-    };
-    for (what, roots) in constant_roots(model, law) {
-        let live = model.graph.reachable_from(&roots);
-        for (i, node) in model.graph.nodes()[..live.len()].iter().enumerate() {
-            if let (true, Node::Const(k)) = (live[i], node) {
-                let c = model.graph.constant_at(*k);
-                if !fits(c.value) {
-                    return fail(what, approx(c));
-                }
-            }
-        }
-    }
-    let eps = match model.law {
-        LawKind::Smooth { eps } => eps,
-        LawKind::Sign => 1.0,
-    };
-    let mut scalars = vec![("the rate k".to_owned(), model.rate), ("ε".into(), eps)];
-    for est in &law.estimates {
-        scalars.push((format!("the initial value of `{}`", est.field), est.init));
-        scalars.push((format!("the gain of `{}`", est.field), est.gain));
-    }
-    match scalars.into_iter().find(|&(_, x)| !fits(x)) {
-        Some((what, x)) => fail(&what, format!("{x:e}")),
-        None => Ok(()),
-    }
-}
-
-/// The expressions emitted, by what a reader would call them.
-fn constant_roots(model: &Model, law: &Law) -> Vec<(&'static str, Vec<Id>)> {
-    let mut factors = Vec::new();
-    for term in &model.terms {
-        if let TermModel::Product { g, h, .. } = &term.kind {
-            factors.extend(g.iter().chain(h));
-        }
-    }
-    vec![
-        ("the control law", vec![law.control]),
-        ("the update laws", law.rates.clone()),
-        ("the Lyapunov function", vec![law.lyapunov]),
-        ("the model f", vec![law.model, law.known]),
-        ("the bounds", law.bounds.iter().map(|b| b.expr).collect()),
-        ("the terms", law.terms.clone()),
-        ("the product factors", factors),
-        (
-            "the product weights",
-            law.products.iter().flat_map(|w| [w.w1, w.w2]).collect(),
-        ),
-    ]
-}
-
-/// A constant for a message: its f64 value, or for an exact one beyond f64 its magnitude
-/// (`≈ 1.000e400`).
-pub(crate) fn approx(c: &Constant) -> String {
-    match &c.exact {
-        Some(q) if !c.value.is_finite() => {
-            let digits = |n: &num_bigint::BigInt| n.magnitude().to_string();
-            let (n, d) = (digits(q.numer()), digits(q.denom()));
-            let lead = |s: &str| {
-                let m = s.len().min(16);
-                s[..m].parse::<f64>().unwrap_or(1.0) / 10f64.powi(m as i32 - 1)
-            };
-            let mut m = lead(&n) / lead(&d);
-            let mut exp = n.len() as i64 - d.len() as i64;
-            if m < 1.0 {
-                m *= 10.0;
-                exp -= 1;
-            }
-            let sign = if q.numer().sign() == num_bigint::Sign::Minus {
-                "-"
-            } else {
-                ""
-            };
-            format!("≈ {sign}{m:.3}e{exp}")
-        }
-        _ => format!("{:e}", c.value),
-    }
-}
-
-/// The struct's field names must be distinct: two estimates can meet in one name (a labeled
-/// term's `label_a_hat` and a parameter `label_a`), which no valid Rust struct allows.
-fn check_fields(model: &Model, law: &Law) -> Result<(), syn::Error> {
-    let mut fields: Vec<String> = law.estimates.iter().map(|e| e.field.clone()).collect();
-    fields.extend((0..law.estimates.len()).map(|k| gain_name(&law.estimates[k].field)));
-    fields.extend(["eps", "limit", "u_held", "rejected"].map(String::from));
-    for (i, f) in fields.iter().enumerate() {
-        if fields[..i].contains(f) {
-            return Err(syn::Error::new(
-                model.name.span(),
-                format!(
-                    "two of the controller's fields would be named `{f}` (estimates are named after their term's label and parameter): rename a label or a parameter"
-                ),
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// The gain field of an estimate field: `gamma_` and the field without its `_hat`.

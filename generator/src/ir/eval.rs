@@ -99,8 +99,11 @@ fn eval_node(graph: &Graph, node: Node, vals: &[f64], env: &Env) -> f64 {
 /// its regressor's derivation and every claim besides the law). Same values as [`eval_many`].
 #[derive(Clone, Debug)]
 pub struct Tape {
-    /// The needed nodes in arena order, their children renumbered to positions in this list.
+    /// The needed nodes in arena order, their children renumbered to positions in this list,
+    /// and a constant's index renumbered to its place in `values`.
     nodes: Vec<Node>,
+    /// The constants' f64 values, read without a look-up in the graph's table.
+    values: Vec<f64>,
     /// The roots' positions in `nodes`.
     roots: Vec<usize>,
 }
@@ -110,11 +113,15 @@ impl Tape {
     pub fn new(graph: &Graph, roots: &[Id]) -> Tape {
         let live = graph.reachable_from(roots);
         let mut slot = vec![u32::MAX; live.len()];
-        let mut nodes = Vec::new();
+        let (mut nodes, mut values) = (Vec::new(), Vec::new());
         let at = |slot: &[u32], c: Id| Id(slot[c.0 as usize]);
         for (i, _) in live.iter().enumerate().filter(|(_, l)| **l) {
             let node = match graph.nodes()[i] {
-                n @ (Node::Const(_) | Node::Var(_)) => n,
+                Node::Const(k) => {
+                    values.push(graph.constant_at(k).value);
+                    Node::Const(values.len() as u32 - 1)
+                }
+                n @ Node::Var(_) => n,
                 Node::Add(a, b) => Node::Add(at(&slot, a), at(&slot, b)),
                 Node::Mul(a, b) => Node::Mul(at(&slot, a), at(&slot, b)),
                 Node::Div(a, b) => Node::Div(at(&slot, a), at(&slot, b)),
@@ -131,14 +138,19 @@ impl Tape {
         Tape {
             roots: roots.iter().map(|r| slot[r.0 as usize] as usize).collect(),
             nodes,
+            values,
         }
     }
 
     /// The roots' values at `env`, in the order they were given; `scratch` is reused storage.
     pub fn eval(&self, graph: &Graph, env: &Env, scratch: &mut Vec<f64>) -> Vec<f64> {
         scratch.clear();
+        scratch.reserve(self.nodes.len());
         for &node in &self.nodes {
-            let x = eval_node(graph, node, scratch, env);
+            let x = match node {
+                Node::Const(k) => self.values[k as usize],
+                n => eval_node(graph, n, scratch, env),
+            };
             scratch.push(x);
         }
         self.roots.iter().map(|&r| scratch[r]).collect()
@@ -201,5 +213,26 @@ mod tests {
                 .any(|n| matches!(n, Node::Call(Fun::Ln, _))),
             "ln y is not needed"
         );
+    }
+
+    #[test]
+    fn a_tape_reads_its_constants_as_the_graph_holds_them() {
+        let mut g = Graph::new();
+        let x = g.var(Var::Signal(0));
+        let skipped = g.constant(7.25);
+        g.mul(skipped, x); // not a root's: its constant is not on the tape
+        let a = g.constant(0.1);
+        let b = g.constant(-3.5);
+        let ax = g.mul(a, x);
+        let r = g.add(ax, b);
+        let env = Env {
+            signals: &[2.0],
+            ..Env::default()
+        };
+        let tape = Tape::new(&g, &[r, a]);
+        assert_eq!(tape.values, [0.1, -3.5]);
+        let got = tape.eval(&g, &env, &mut Vec::new());
+        assert_eq!(got, eval_many(&g, &[r, a], &env));
+        assert_eq!(got, [0.1 * 2.0 - 3.5, 0.1]);
     }
 }

@@ -1010,6 +1010,24 @@ pub(crate) fn bound_map(
 
 fn unknown_name(scope: &Scope, name: &Ident, cx: &mut Ctxt, what: &str) {
     let n = name.to_string();
+    if n == "t" || n == "u" {
+        let (which, how) = if n == "t" {
+            (
+                "the time t",
+                "a reference r(t) enters the controller as a signal: write `signal rd = …(t);` in the plant block and list `rd` in `signals`",
+            )
+        } else {
+            (
+                "the input u",
+                "the law is what computes u; the error dynamics take it through `input b(x)`",
+            )
+        };
+        cx.error(
+            name.span(),
+            format!("unknown {what} `{n}`: {which} is a name of the plant block only\nhelp: {how}"),
+        );
+        return;
+    }
     let hint = suggest(&n, scope.names.keys().map(String::as_str))
         .map(|s| format!("; did you mean `{s}`?"))
         .unwrap_or_else(|| {
@@ -1187,6 +1205,11 @@ fn constant_node_value(graph: &Graph, id: Id) -> Option<f64> {
 /// 0/0) at its token: emitted code could not hold it. The reported part becomes the stand-in,
 /// so the enclosing expression is not reported again.
 fn finite_constant(graph: &mut Graph, id: Id, e: &Expr, cx: &mut Ctxt) -> Id {
+    // An operand already reported (an unknown name, a constant out of range) is not reported
+    // again through every expression around it.
+    if graph.node(id).children().any(|c| graph.is_poison(c)) {
+        return id;
+    }
     match constant_node_value(graph, id) {
         Some(v) if v.is_nan() && matches!(graph.node(id), Node::Const(_)) => id,
         Some(v) if !v.is_finite() => {

@@ -30,6 +30,10 @@ pub struct Plant {
     pub theta: Vec<f64>,
     /// The `plant` keyword.
     pub span: Span,
+    /// Each state's `der(s)` line, at its state name (the `plant` keyword when missing).
+    pub der_spans: Vec<Span>,
+    /// The `error` keyword of `error = …;` (the `plant` keyword when missing).
+    pub error_span: Span,
 }
 
 /// Lowers a plant block; every state needs one `der`, every signal one `signal`.
@@ -152,7 +156,19 @@ pub(crate) fn lower(
             }
         }
     }
+    let der_spans = p
+        .states
+        .iter()
+        .map(|(s, _)| {
+            p.derivs
+                .iter()
+                .find(|(name, _)| name == s)
+                .map_or(p.kw.span(), |(name, _)| name.span())
+        })
+        .collect();
     Plant {
+        der_spans,
+        error_span: p.error.as_ref().map_or(p.kw.span(), |(kw, _)| kw.span()),
         states: p.states.iter().map(|(n, _)| n.clone()).collect(),
         init,
         derivs,
@@ -265,29 +281,52 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
         let point = point.join(", ");
         let coef = du.map_or(f64::NAN, &at);
         let want = gain.map_or(f64::NAN, &at);
-        let why = if (coef - want).abs() > 1e-9 * (1.0 + want.abs()) {
-            let item = if model.input.is_some() {
-                "the error item's `input` b(x)"
-            } else {
-                "1; a known gain is written `error e: rate k, input b(x)`"
-            };
-            format!(
-                "u enters the plant's ė with coefficient {coef} at {point}; the spec's error dynamics ė = … + b(x)·u give {want} (b is {item})"
-            )
+        let part = if (coef - want).abs() > 1e-9 * (1.0 + want.abs()) {
+            Part::Input
         } else if (at(p_theta) - at(d_theta)).abs() > 1e-9 * scale {
-            format!(
-                "the part of the plant's ė that depends on θ is {} at {point}, but the spec's terms f(x, θ) − f(x, 0) give {}",
-                at(p_theta),
-                at(d_theta)
-            )
+            Part::Theta
         } else {
-            format!(
-                "the part of the plant's ė free of θ and u is {} at {point}, but −k·e + φ₀ + f(x, 0) gives {}",
-                at(p00),
-                at(d00)
-            )
+            Part::Rest
         };
-        cx.error(plant.span, why);
+        let (pt, dt, p_rest, d_rest) = (at(p_theta), at(d_theta), at(p00), at(d00));
+        let lines = contributions(g, &plant, part, &env);
+        let (span, why) = match part {
+            Part::Input => {
+                let item = if model.input.is_some() {
+                    "the error item's `input` b(x)"
+                } else {
+                    "1; a known gain is written `error e: rate k, input b(x)`"
+                };
+                locate(
+                    &plant,
+                    &names,
+                    &lines,
+                    format!(
+                        "u enters the plant's ė with coefficient {coef} at {point}; the spec's error dynamics ė = … + b(x)·u give {want} (b is {item})"
+                    ),
+                    "u",
+                )
+            }
+            Part::Theta => locate(
+                &plant,
+                &names,
+                &lines,
+                format!(
+                    "the part of the plant's ė that depends on θ is {pt} at {point}, but the spec's terms f(x, θ) − f(x, 0) give {dt}"
+                ),
+                "θ",
+            ),
+            Part::Rest => locate(
+                &plant,
+                &names,
+                &lines,
+                format!(
+                    "the part of the plant's ė free of θ and u is {p_rest} at {point}, but −k·e + φ₀ + f(x, 0) gives {d_rest}"
+                ),
+                "the rest",
+            ),
+        };
+        cx.error(span, why);
         return;
     }
     if checked < SAMPLES / 10 {
@@ -297,6 +336,98 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
                 "only {checked} of {tries} states drawn around the plant's start give signals inside their declared domains (and finite rates), too few to check the plant against the spec; start the plant (`init`) inside the domains"
             ),
         );
+    }
+}
+
+/// The part of ė in which the plant and the spec differ.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Part {
+    /// The coefficient of u.
+    Input,
+    /// What depends on θ (at u = 0): f(x, θ) − f(x, 0).
+    Theta,
+    /// What is free of θ and u: −k·e + φ₀ + f(x, 0).
+    Rest,
+}
+
+/// Each `der` line's share of `part` of the plant's ė at `env`, ∂e/∂s_i times that part of
+/// ṡ_i (the u coefficient, the θ-dependent part or the rest), then ∂e/∂t's for the rest.
+fn contributions(g: &mut Graph, plant: &Plant, part: Part, env: &Env) -> Vec<f64> {
+    let zero = |g: &mut Graph, id: Id, theta_too: bool| {
+        let id = g.substitute(id, &mut |g, v| (v == Var::Input).then(|| g.constant(0.0)));
+        if theta_too { g.at_theta_zero(id) } else { id }
+    };
+    let mut out = Vec::new();
+    for (i, &d) in plant.derivs.iter().enumerate() {
+        let Ok(de) = derivative(g, plant.error, Var::State(i as u16)) else {
+            out.push(f64::NAN);
+            continue;
+        };
+        let share = match part {
+            Part::Input => derivative(g, d, Var::Input).unwrap_or(d),
+            Part::Theta => {
+                let (u0, both) = (zero(g, d, false), zero(g, d, true));
+                g.sub(u0, both)
+            }
+            Part::Rest => zero(g, d, true),
+        };
+        let c = g.mul(de, share);
+        out.push(eval(g, c, env));
+    }
+    if part == Part::Rest {
+        let dt = derivative(g, plant.error, Var::Time).unwrap_or(plant.error);
+        out.push(eval(g, dt, env));
+    }
+    out
+}
+
+/// Where to report a mismatch in `what` (u, θ or the rest) and the message with its help: at
+/// the one `der` line that carries that part of ė, or — when none or several do — at the
+/// `error =` line, with every line's share listed.
+fn locate(
+    plant: &Plant,
+    names: &[String],
+    shares: &[f64],
+    message: String,
+    what: &str,
+) -> (Span, String) {
+    let carrying: Vec<usize> = (0..plant.derivs.len())
+        .filter(|&i| shares[i] != 0.0)
+        .collect();
+    let listed: Vec<String> = shares
+        .iter()
+        .enumerate()
+        .map(|(i, v)| match names.get(i) {
+            Some(n) => format!("der({n}) gives {v}"),
+            None => format!("∂e/∂t gives {v}"),
+        })
+        .collect();
+    let listed = listed.join(", ");
+    match (carrying.as_slice(), what) {
+        ([i], "u") => (
+            plant.der_spans[*i],
+            format!(
+                "{message}\nhelp: u reaches ė through this line only ({listed}): check how u enters it"
+            ),
+        ),
+        ([i], "θ") => (
+            plant.der_spans[*i],
+            format!(
+                "{message}\nhelp: θ reaches ė through this line only ({listed}): check its terms in θ against the spec's `linear`, `lipschitz` and `product` terms"
+            ),
+        ),
+        ([], "u" | "θ") => (
+            plant.error_span,
+            format!(
+                "{message}\nhelp: {what} enters no `der` line the error depends on ({listed}): the spec's ė has it, the plant's does not"
+            ),
+        ),
+        _ => (
+            plant.error_span,
+            format!(
+                "{message}\nhelp: by line, {listed}; compare each with the spec's −k·e + φ₀ (`known`) and its terms at θ = 0"
+            ),
+        ),
     }
 }
 

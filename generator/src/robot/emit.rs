@@ -10,8 +10,9 @@
 use std::fmt::Write;
 
 use crate::emit::rust::{
-    array, array_accessors, default_impl, doc_attrs, estimate_fields, estimates_const, field_names,
-    impl_block, names_const, new_fn, print_roots, self_fields, spec_const, struct_head,
+    array, default_impl, doc_attrs, estimate_accessors, estimate_api, estimate_fields,
+    estimates_const, impl_block, names_const, new_fn, print_roots, self_fields, spec_const,
+    struct_head,
 };
 use crate::ir::print::{Printer, Style};
 use crate::ir::{Id, Var};
@@ -221,6 +222,7 @@ impl<'a> RobotEmitter<'a> {
             self.inertia_fn(),
             self.coriolis_fn(),
             self.gravity_fn(),
+            self.bias_fn(),
             self.friction_fn(),
         ];
         items.extend(desired.map(|desired| self.desired_fn(desired)));
@@ -238,6 +240,7 @@ impl<'a> RobotEmitter<'a> {
             self.n
         );
         s.push_str(&estimates_const(&self.law.estimates));
+        s.push_str(&estimate_api(&self.law.estimates, "f64"));
         s.push_str(&names_const(
             "Names of a, α, θ, in the order of `theta` arguments.",
             "PARAMS",
@@ -266,8 +269,14 @@ impl<'a> RobotEmitter<'a> {
     /// `new()`: the spec's initial estimates and gains, and the guard with nothing clamped and
     /// nothing held.
     fn new_fn(&self) -> String {
+        let [lo, hi] = joint_ranges(self.robot).map(|ends| {
+            ends.iter()
+                .map(|&x| rust_f64(x))
+                .collect::<Vec<_>>()
+                .join(", ")
+        });
         let rest = format!(
-            "limit: f64::MAX, tau_held: [0.0; {}], rejected: 0,\n",
+            "tau_min: [{lo}], tau_max: [{hi}], limit: f64::MAX, tau_held: [0.0; {}], rejected: 0,\n",
             self.n
         );
         new_fn(
@@ -325,14 +334,11 @@ impl<'a> RobotEmitter<'a> {
         roots.extend(&law.rates);
         let (lets, exprs) = self.body(&roots);
         let fields = self_fields(&law.estimates);
-        let mut doc = match &self.robot.limits {
-            Some(_) => format!(
-                "{STEP_DOC}\n#[doc = \"\"]\n#[doc = \" With torque limits (the spec's `limit tau`, else each URDF joint's `effort`), each τ_i is first \
-                 clipped to its joint's range, and on a sample where any is clipped the estimates are held \
-                 (anti-windup).\"]"
-            ),
-            None => STEP_DOC.to_string(),
-        };
+        let mut doc = format!(
+            "{STEP_DOC}\n#[doc = \"\"]\n#[doc = \" Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's \
+             `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped \
+             the estimates are held (anti-windup).\"]"
+        );
         let project = projection(&law.projection);
         if !project.is_empty() {
             doc.push_str("\n#[doc = \"\"]\n#[doc = \" Each estimate whose parameters have declared ranges is then projected into the box its \
@@ -351,13 +357,7 @@ impl<'a> RobotEmitter<'a> {
             &INPUTS,
             &format!(
                 "{lets} {}",
-                guarded_update(
-                    self.n,
-                    &exprs,
-                    &fields,
-                    self.robot.limits.as_deref(),
-                    &project
-                )
+                guarded_update(self.n, &exprs, &fields, &project)
             ),
         )
     }
@@ -430,6 +430,15 @@ impl<'a> RobotEmitter<'a> {
         )
     }
 
+    /// `bias`: C(q, q̇, a)·q̇ + g(q, a), from the model's own `coriolis` and `gravity` (the C
+    /// prints the same entries, [`super::bias`]).
+    fn bias_fn(&self) -> String {
+        let (v, p) = (&self.vec_t, self.robot.params.len());
+        format!(
+            "#[doc = \" The bias torque C(q, q̇, a)·q̇ + g(q, a) of the model (the C's `bias`).\"]\npub fn bias(q: &{v}, dq: &{v}, theta: &[f64; {p}]) -> {v} {{ Self::coriolis(q, dq, theta) * dq + Self::gravity(q, theta) }}\n"
+        )
+    }
+
     /// `friction`: Zα + f_N(x, θ) per joint.
     fn friction_fn(&self) -> String {
         let (v, p, n) = (&self.vec_t, self.robot.params.len(), self.n);
@@ -477,6 +486,11 @@ impl<'a> RobotEmitter<'a> {
             None => "None".to_string(),
         };
         let layer = matches!(robot.law, RobotLawKind::Layer(_));
+        // `startup T;`: the blend's duration; without the item the trait's 0 (no blend).
+        let startup = robot
+            .startup
+            .map(|t| format!("const STARTUP: f64 = {t:?};\n        "))
+            .unwrap_or_default();
         let v = |x: &str| format!("&::nalgebra::SVector::<f64, {n}>::from(*{x})");
         let five = INPUTS.map(v).join(", ");
         let a = format!("[f64; {n}]");
@@ -486,8 +500,7 @@ impl<'a> RobotEmitter<'a> {
                 "{{ let m = {m}; ::core::array::from_fn(|r| ::core::array::from_fn(|c| m[(r, c)])) }}"
             )
         };
-        let fields = field_names(&self.law.estimates);
-        let accessors = array_accessors("estimates", "set_estimates", &fields, "f64");
+        let accessors = estimate_accessors(name, "f64", ne);
         format!(
             "impl ::lac_runtime::Manipulator<{n}> for {name} {{
         type Params = [f64; {p}];
@@ -497,7 +510,7 @@ impl<'a> RobotEmitter<'a> {
         const KD: [f64; {n}] = {};
         const EPS: Option<[f64; {n}]> = {eps};
         const LAYER: bool = {layer};
-        fn torque(&self, {args}) -> {a} {{ {name}::torque(self, {five}).data.0[0] }}
+        {startup}fn torque(&self, {args}) -> {a} {{ {name}::torque(self, {five}).data.0[0] }}
         fn rates(&self, {args}) -> [f64; {ne}] {{ {name}::rates(self, {five}) }}
         fn step(&mut self, {args}, dt: f64) -> {a} {{ {name}::step(self, {five}, dt).data.0[0] }}
         fn lyapunov(&self, {args}, theta: &[f64; {p}]) -> f64 {{ {name}::lyapunov(self, {five}, theta) }}
@@ -538,7 +551,10 @@ const STEP_DOC: &str = "#[doc = \" One sample: τ now, then the estimates over `
 /// count of rejected samples.
 fn guard_fields(n: usize) -> String {
     format!(
-        "#[doc = \" Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the\"]
+        "#[doc = \" Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds\"]
+        #[doc = \" the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).\"]\npub tau_min: [f64; {n}],
+        #[doc = \" Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).\"]\npub tau_max: [f64; {n}],
+        #[doc = \" Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the\"]
         #[doc = \" estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to\"]
         #[doc = \" the actuators' range, and above the parameters the arm can plausibly have.\"]\npub limit: f64,
         #[doc = \" The last τ `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub tau_held: [f64; {n}],
@@ -549,15 +565,10 @@ fn guard_fields(n: usize) -> String {
 /// The end of `step`, after the shared `let`s: τ (`exprs[..n]`) and the new estimates
 /// (`fields` plus `dt` times `exprs[n..]`) checked and clamped by `lac_runtime::guard_all`,
 /// stored only if all are finite; otherwise the sample is counted and the held τ returned.
-/// With `limit tau in […]` each τ_i is first clipped to its range, and on a sample where any
-/// is clipped the estimates are held (anti-windup: the law's V argument assumes τ is applied).
-fn guarded_update(
-    n: usize,
-    exprs: &[String],
-    fields: &[String],
-    limits: Option<&[(f64, f64)]>,
-    project: &str,
-) -> String {
+/// Each τ_i is first clipped to its joint's range (the fields `tau_min`, `tau_max`), and on a
+/// sample where any is clipped the estimates are held (anti-windup: the law's V argument
+/// assumes τ is applied).
+fn guarded_update(n: usize, exprs: &[String], fields: &[String], project: &str) -> String {
     let news: Vec<String> = fields
         .iter()
         .zip(&exprs[n..])
@@ -566,31 +577,23 @@ fn guarded_update(
     // Each element in braces, as in `vector_inline`: a bare `a\n - b` element reads to clippy
     // as a missing comma in the proc macro's expansion.
     let taus: Vec<String> = exprs[..n].iter().map(|e| format!("{{ {e} }}")).collect();
-    let (clip, next) = match limits {
-        Some(limits) => {
-            // One statement per joint: every τ_i is clipped, whichever clipped first.
-            let clips: String = limits
-                .iter()
-                .enumerate()
-                .map(|(i, (lo, hi))| {
-                    format!("clipped |= ::lac_runtime::clip(&mut tau[{i}], {lo:?}, {hi:?});")
-                })
-                .collect();
-            (
-                format!("let mut clipped = false; {clips}"),
-                format!(
-                    "if clipped {{ [{}] }} else {{ [{}] }}",
-                    fields.join(", "),
-                    news.join(", ")
-                ),
+    // One statement per joint: every τ_i is clipped, whichever clipped first.
+    let clips: String = (0..n)
+        .map(|i| {
+            format!(
+                "clipped |= ::lac_runtime::clip(&mut tau[{i}], self.tau_min[{i}], self.tau_max[{i}]);"
             )
-        }
-        None => (String::new(), format!("[{}]", news.join(", "))),
-    };
+        })
+        .collect();
+    let clip = format!("let mut clipped = false; {clips}");
+    // The new estimates computed whatever the clip, then replaced on a clipped sample: the
+    // arithmetic stays straight-line and the rare path is one copy.
+    let hold = format!("if clipped {{ next = [{}]; }}", fields.join(", "));
     format!(
         "let mut tau = [{}];
         {clip}
-        let mut next = {next};
+        let mut next = [{}];
+        {hold}
         if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {{
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, {n}>::from(self.tau_held);
@@ -599,8 +602,33 @@ fn guarded_update(
         self.tau_held = tau;
         ::nalgebra::SVector::<f64, {n}>::from(tau)",
         taus.join(", "),
+        news.join(", "),
         fields.join(", ")
     )
+}
+
+/// Each joint's torque range, the lower ends then the upper: the spec's `limit tau` (or the
+/// URDF's `effort`), else ±∞. What `new()` and `_init` set `tau_min` and `tau_max` to.
+pub(super) fn joint_ranges(robot: &Robot) -> [Vec<f64>; 2] {
+    match &robot.limits {
+        Some(limits) => [
+            limits.iter().map(|l| l.0).collect(),
+            limits.iter().map(|l| l.1).collect(),
+        ],
+        None => [
+            vec![f64::NEG_INFINITY; robot.n],
+            vec![f64::INFINITY; robot.n],
+        ],
+    }
+}
+
+/// An f64 as Rust source: `f64::INFINITY` and `f64::NEG_INFINITY` for the infinities.
+fn rust_f64(x: f64) -> String {
+    match x {
+        f64::INFINITY => "f64::INFINITY".into(),
+        f64::NEG_INFINITY => "f64::NEG_INFINITY".into(),
+        _ => format!("{x:?}"),
+    }
 }
 
 /// The projection of each new estimate `next[k]` into its box, a clamp per finite end (the ends
@@ -627,7 +655,7 @@ fn vector_inline(items: &[String], n: usize) -> String {
 }
 
 /// q_d, q̇_d, q̈_d per joint when the spec gives a desired trajectory.
-fn desired(r: &Robot) -> Option<[Vec<Id>; 3]> {
+pub(super) fn desired(r: &Robot) -> Option<[Vec<Id>; 3]> {
     let given = r.desired[0].iter().any(|&d| !r.graph.is_zero(d));
     given.then(|| r.desired.clone())
 }

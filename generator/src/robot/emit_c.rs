@@ -2,19 +2,24 @@
 //! ([`super::emit`]), for motor-control boards whose firmware is C.
 //!
 //! Joint vectors are `const double v[N]` arrays (q, q̇, q_d, q̇_d, q̈_d), τ is written into the
-//! caller's `double tau[N]`. The header declares the state struct (estimates, gains, the
-//! bad-sample guard) and `prefix_init`, `prefix_torque`, `prefix_rates`, `prefix_step`,
-//! `prefix_sliding` and `prefix_lyapunov`; the source defines them with the `static inline`
-//! helpers a controller's C uses ([`crate::emit::c::helpers`]). `step` does what the Rust `step`
-//! does, operation for operation: τ and the rates from one body of locals, the joints' clip with
-//! anti-windup when the spec has `limit tau`, the finiteness test, the ±limit clamp, the
-//! projection into the boxes, the store.
+//! caller's `double tau[N]`. The header declares the state struct (estimates, gains, each
+//! joint's torque range `tau_min`/`tau_max`, the bad-sample guard), the tables
+//! `PREFIX_ESTIMATE_NAMES`, `PREFIX_TRUTH`, `PREFIX_LAMBDA`, `PREFIX_KD` (and `PREFIX_EPS`), and
+//! `prefix_init`, `prefix_torque`, `prefix_rates`, `prefix_step`, `prefix_sliding`,
+//! `prefix_lyapunov`, `prefix_estimates`, `prefix_set_estimates`, and the model's
+//! `prefix_inertia` (row-major), `prefix_bias` (C·q̇ + g), `prefix_gravity`, `prefix_friction`
+//! and, when the spec gives q_d(t), `prefix_desired`; the source defines them with the
+//! `static inline` helpers a controller's C uses ([`crate::emit::c::helpers`]). Λ, K_D and ε
+//! are built into the law's code (its constants are derived from them), so they are tables to
+//! read, not members to set. `step` does what the Rust `step` does, operation for operation: τ
+//! and the rates from one body of locals, each joint's clip to its range with anti-windup, the
+//! finiteness test, the ±limit clamp, the projection into the boxes, the store.
 
 use std::fmt::Write;
 
 use crate::emit::c::{
-    CFn, CSource, check_keywords, for_each, header_top, limit_project_store, next_estimates, snake,
-    struct_open,
+    CFn, CSource, CTable, check_keywords, estimate_api, estimate_macros, for_each, header_top,
+    limit_project_store, next_estimates, snake, struct_open,
 };
 use crate::ir::print::{Printer, Style};
 use crate::ir::{Id, Node, Var};
@@ -40,12 +45,17 @@ pub fn emit(
         &c.robot.name,
     )?;
     let (top, guard) = cx.header_types(spec_text, header_only);
+    let (names, accessors) = estimate_api(&cx.prefix, &cx.ty, "double", &cx.fields);
+    let mut funs = cx.functions();
+    funs.extend(accessors);
+    funs.extend(cx.model_functions());
     Ok(crate::emit::c::files(
         top,
         &guard,
         base,
         Real::F64,
-        &cx.functions(),
+        &cx.tables(names),
+        &funs,
         header_only,
     ))
 }
@@ -182,13 +192,7 @@ impl<'a> RobotC<'a> {
             params.join(", "),
             params.len()
         );
-        let _ = writeln!(
-            s,
-            "/* Estimates, in the order of `{}_rates`: {}. */\n#define {p}_ESTIMATES {}\n",
-            self.prefix,
-            self.fields.join(", "),
-            self.fields.len()
-        );
+        s.push_str(&estimate_macros(&p, &self.prefix, &self.fields));
         s.push_str(&struct_open(
             "double",
             &self.prefix,
@@ -198,19 +202,27 @@ impl<'a> RobotC<'a> {
         ));
         let _ = writeln!(
             s,
-            "    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */\n    double tau_held[{}]; /* the last tau `step` accepted: what it returns for a rejected sample */\n    uint32_t rejected; /* samples `step` rejected (saturating) */\n}} {};\n",
-            self.n, self.ty
+            "    double tau_min[{n}]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */\n    double tau_max[{n}]; /* each joint's highest torque (HUGE_VAL when none is given) */\n    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */\n    double tau_held[{}]; /* the last tau `step` accepted: what it returns for a rejected sample */\n    uint32_t rejected; /* samples `step` rejected (saturating) */\n}} {};\n",
+            self.n,
+            self.ty,
+            n = self.n
         );
+        s.push_str(&super::startup::c_type(
+            &self.ty,
+            &self.prefix,
+            self.n,
+            robot.startup,
+        ));
         (s, guard)
     }
 
     /// init, torque, rates, step, sliding and lyapunov.
     fn functions(&self) -> Vec<CFn> {
         let docs = [
-            "The spec's initial estimates (in their boxes) and gains, nothing clamped or held.",
+            "The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held.",
             "The torque tau of the law into tau[0 .. JOINTS), unguarded.",
             "The update laws into out[0 .. ESTIMATES).",
-            "One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).\n * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,\n * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped\n * to its joint's range (holding the estimates, with the spec's `limit tau` or a URDF's\n * `effort`), saturated to +-limit with the estimates, and each estimate projected into its box.",
+            "One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).\n * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,\n * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped\n * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is\n * clipped), saturated to +-limit with the estimates, and each estimate projected into its box.",
             "s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with.",
             "V of the law for the true parameters theta[0 .. PARAMS).",
         ];
@@ -229,7 +241,14 @@ impl<'a> RobotC<'a> {
                 exprs[0]
             ),
         ];
-        CFn::all(self.signatures(), docs, bodies)
+        let mut funs = CFn::all(self.signatures(), docs, bodies);
+        funs.extend(super::startup::c_functions(
+            &self.ty,
+            &self.prefix,
+            self.n,
+            self.c.robot.startup,
+        ));
+        funs
     }
 
     fn init_body(&self) -> String {
@@ -244,12 +263,167 @@ impl<'a> RobotC<'a> {
             let _ = writeln!(s, "    self->{f} = {:?};", est.init);
             let _ = writeln!(s, "    self->{g} = {:?};", est.gain);
         }
+        let [lo, hi] = super::emit::joint_ranges(&self.c.robot);
+        for (i, (lo, hi)) in lo.iter().zip(&hi).enumerate() {
+            let _ = writeln!(
+                s,
+                "    self->tau_min[{i}] = {};\n    self->tau_max[{i}] = {};",
+                c_f64(*lo),
+                c_f64(*hi)
+            );
+        }
         let _ = writeln!(
             s,
             "    self->limit = DBL_MAX;\n    for (int i = 0; i < {}; i++) {{\n        self->tau_held[i] = 0.0;\n    }}\n    self->rejected = 0;",
             self.n
         );
         s
+    }
+
+    /// The model's functions, from the IR the Rust's `inertia`, `bias`, `gravity` and `desired`
+    /// are printed from: H row-major, C·q̇ + g, g, and q_d(t) with its derivatives when the spec
+    /// gives it.
+    fn model_functions(&self) -> Vec<CFn> {
+        let (p, n) = (&self.prefix, self.n);
+        let robot = &self.c.robot;
+        let mut funs = vec![
+            CFn {
+                doc: "H(q, a) of the model at the parameters theta[0 .. PARAMS), row-major: H[i*JOINTS + j] = H_ij.",
+                sig: format!(
+                    "void {p}_inertia(const double q[{n}], const double *theta, double H[{}])",
+                    n * n
+                ),
+                body: self.model_body(&["q", "theta"], &robot.inertia.concat(), "H"),
+            },
+            CFn {
+                doc: "The bias torque C(q, dq, a)·dq + g(q, a) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS).",
+                sig: format!(
+                    "void {p}_bias(const double q[{n}], const double dq[{n}], const double *theta, double out[{n}])"
+                ),
+                body: self.bias_body(),
+            },
+            CFn {
+                doc: "g(q, a) of the model at theta[0 .. PARAMS) into g[0 .. JOINTS).",
+                sig: format!(
+                    "void {p}_gravity(const double q[{n}], const double *theta, double g[{n}])"
+                ),
+                body: self.model_body(&["q", "theta"], &robot.gravity, "g"),
+            },
+        ];
+        funs.push(CFn {
+            doc: "The joint friction Z(dq)·alpha + f_N(x, theta) of the model at theta[0 .. PARAMS) into out[0 .. JOINTS).",
+            sig: format!(
+                "void {p}_friction(const double q[{n}], const double dq[{n}], const double *theta, double out[{n}])"
+            ),
+            body: self.friction_body(),
+        });
+        if let Some([qd, dqd, ddqd]) = super::emit::desired(robot) {
+            let roots = [qd, dqd, ddqd].concat();
+            let (lets, exprs) = self.body(&roots);
+            let mut body = format!("    (void)t;\n{lets}");
+            for (k, x) in exprs.iter().enumerate() {
+                let out = ["q", "dq", "ddq"][k / n];
+                let _ = writeln!(body, "    {out}[{}] = {x};", k % n);
+            }
+            funs.push(CFn {
+                doc: "The spec's desired trajectory at time t: q_d into q, its rate into dq and its acceleration into ddq (each [0 .. JOINTS)), derived symbolically.",
+                sig: format!("void {p}_desired(double t, double q[{n}], double dq[{n}], double ddq[{n}])"),
+                body,
+            });
+        }
+        funs
+    }
+
+    /// `(void)` each of `args`, then the expressions of `roots` into `out[0 ..)`.
+    fn model_body(&self, args: &[&str], roots: &[Id], out: &str) -> String {
+        let (lets, exprs) = self.body(roots);
+        let mut s: String = args.iter().map(|a| format!("    (void){a};\n")).collect();
+        s.push_str(&lets);
+        for (k, x) in exprs.iter().enumerate() {
+            let _ = writeln!(s, "    {out}[{k}] = {x};");
+        }
+        s
+    }
+
+    /// As the Rust `friction`: Zα and f_N(x, θ) per joint, added (each parenthesised: a C
+    /// conditional binds looser than `+`).
+    fn friction_body(&self) -> String {
+        let n = self.n;
+        let mut roots: Vec<Id> = self.c.robot.friction[..n].to_vec();
+        roots.extend(&self.c.law.f_n);
+        let (lets, exprs) = self.body(&roots);
+        let mut s = format!("    (void)q;\n    (void)dq;\n    (void)theta;\n{lets}");
+        for i in 0..n {
+            let _ = writeln!(s, "    out[{i}] = ({}) + ({});", exprs[i], exprs[n + i]);
+        }
+        s
+    }
+
+    /// As the Rust `bias` ([`super::bias`]): each printed C entry and g bound to a local, then
+    /// summed per row in the same order.
+    fn bias_body(&self) -> String {
+        let bias = super::bias::Bias::of(&self.c.robot);
+        let (lets, exprs) = self.body(&bias.roots);
+        let mut s = format!("    (void)q;\n    (void)dq;\n    (void)theta;\n{lets}");
+        for (k, e) in exprs.iter().enumerate() {
+            let _ = writeln!(s, "    const double b{k} = {e};");
+        }
+        for i in 0..self.n {
+            let sum = bias.sum(i, |k| format!("b{k}"), |j| format!("dq[{j}]"), "0.0");
+            let _ = writeln!(s, "    out[{i}] = {sum};");
+        }
+        s
+    }
+
+    /// The header's tables: the estimates' `names`, the true parameters, and Λ, K_D and ε (the
+    /// law's, built into its code: read-only, for the firmware to see what it runs).
+    fn tables(&self, names: CTable) -> Vec<CTable> {
+        let robot = &self.c.robot;
+        let upper = self.prefix.to_uppercase();
+        let fixed = |what: &str, name: &str, v: &[f64]| CTable {
+            doc: format!("{what} per joint, fixed at generation (the law's code is built on it)."),
+            ty: "const double",
+            name: format!("{upper}_{name}"),
+            items: v.iter().map(|x| format!("{x:?}")).collect(),
+        };
+        let mut tables = vec![
+            names,
+            self.truth_table(),
+            fixed(
+                "Lambda of s = dq~ + Lambda q~ (eq. 66)",
+                "LAMBDA",
+                &robot.lambda,
+            ),
+            fixed("K_D of the torque's -K_D s", "KD", &robot.kd),
+        ];
+        if let Some(eps) = robot.law.eps() {
+            tables.push(fixed("The boundary-layer width epsilon", "EPS", eps));
+        }
+        tables
+    }
+
+    /// `PREFIX_TRUTH`: the spec's true parameters (`truth`), NaN where not given, in `theta`
+    /// order — an argument for `inertia`, `bias` and `gravity`.
+    fn truth_table(&self) -> CTable {
+        let items = self
+            .c
+            .robot
+            .truth
+            .iter()
+            .map(|v| {
+                if v.is_finite() {
+                    format!("{v:?}")
+                } else {
+                    "NAN".into()
+                }
+            })
+            .collect();
+        CTable {
+            doc: "The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model.".into(),
+            ty: "const double",
+            name: format!("{}_TRUTH", self.prefix.to_uppercase()),
+            items,
+        }
     }
 
     /// The expressions of `roots` into `out[0 ..)`.
@@ -289,17 +463,14 @@ impl<'a> RobotC<'a> {
         let mut s = format!("{}{lets}", self.voids());
         let _ = writeln!(s, "    double u[{n}] = {{{}}};", exprs[..n].join(", "));
         let _ = writeln!(s, "    double next[{}];", m.max(1));
-        let held = match &self.c.robot.limits {
-            Some(limits) => {
-                let _ = writeln!(s, "    int clipped = 0;");
-                for (i, (lo, hi)) in limits.iter().enumerate() {
-                    let _ = writeln!(s, "    clipped |= lac_clip(&u[{i}], {lo:?}, {hi:?});");
-                }
-                true
-            }
-            None => false,
-        };
-        s.push_str(&next_estimates("next", &self.fields, &exprs[n..], held));
+        let _ = writeln!(s, "    int clipped = 0;");
+        for i in 0..n {
+            let _ = writeln!(
+                s,
+                "    clipped |= lac_clip(&u[{i}], self->tau_min[{i}], self->tau_max[{i}]);"
+            );
+        }
+        s.push_str(&next_estimates("next", &self.fields, &exprs[n..], true));
         s.push_str("    uint64_t bad = 0;\n");
         s.push_str(&for_each("i", n, "bad |= lac_nonfinite(u[i]);"));
         s.push_str(&for_each("k", m, "bad |= lac_nonfinite(next[k]);"));
@@ -324,5 +495,14 @@ impl<'a> RobotC<'a> {
             "    for (int i = 0; i < {n}; i++) {{\n        self->tau_held[i] = u[i];\n        tau[i] = u[i];\n    }}"
         );
         s
+    }
+}
+
+/// An f64 as C source: `HUGE_VAL` and `-HUGE_VAL` for the infinities.
+fn c_f64(x: f64) -> String {
+    match x {
+        f64::INFINITY => "HUGE_VAL".into(),
+        f64::NEG_INFINITY => "-HUGE_VAL".into(),
+        _ => format!("{x:?}"),
     }
 }

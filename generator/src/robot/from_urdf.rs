@@ -76,12 +76,13 @@ pub(super) fn read(decl: &UrdfDecl, base: &Path, cx: &mut Ctxt) -> Option<Chain>
             cx.error(at, format!("`{name}` has no movable joint to control"));
             None
         }
-        Ok(chain) if chain.joints.len() > 16 => {
+        Ok(chain) if chain.joints.len() > super::MAX_JOINTS => {
             cx.error(
                 at,
                 format!(
-                    "`{name}` gives a chain of {} joints; at most 16 are supported",
-                    chain.joints.len()
+                    "`{name}` gives a chain of {} joints; at most {} are supported",
+                    chain.joints.len(),
+                    super::MAX_JOINTS
                 ),
             );
             None
@@ -182,6 +183,24 @@ pub(super) fn derive(chain: &Chain, base: Option<&BaseSet>, graph: &mut Graph) -
         gravity: d.gravity,
         regressor,
     }
+}
+
+/// C(q, q̇)q̇ + g(q) of the chain in the robot's variables (as [`Derived`]), by one pass of
+/// the recursion ([`rnea::times`] with q̇_r = q̇, q̈_r = 0): the bias a simulation needs beside
+/// H, in O(n) nodes where C alone takes n passes. Equal to Σ_k C_ik q̇_k + g_i up to rounding.
+pub fn bias(chain: &Chain, base: Option<&BaseSet>, graph: &mut Graph) -> Vec<Id> {
+    let n = chain.joints.len();
+    let (q, dq) = (rnea::signals(graph, n, 0), rnea::signals(graph, n, 1));
+    let still = vec![graph.constant(0.0); n];
+    let k = Kinematics::new(graph, chain, &q);
+    let pi = standard_in(graph, n, base);
+    let rates = Rates {
+        dq: &dq,
+        dqr: &dq,
+        ddqr: &still,
+        gravity: GRAVITY,
+    };
+    rnea::times(graph, &k, &rates, &pi)
 }
 
 /// The standard parameters π of a chain of `n` bodies as the robot's a: `Param(p)` each, or

@@ -135,6 +135,14 @@ pub struct Robot {
     /// a URDF without the item, ±`effort` of each joint's `<limit>`). `step` clips τ to it and
     /// holds every estimate on a sample where some τ_i is clipped (anti-windup).
     pub limits: Option<Vec<(f64, f64)>>,
+    /// Each joint's position range [lo, hi] (`limit q in …`, else a URDF revolute or prismatic
+    /// joint's `lower`/`upper`; `None`: unbounded, as a continuous joint).
+    pub ranges: Vec<Option<(f64, f64)>>,
+    /// Each joint's largest speed |q̇_i| (a URDF's `velocity`; `None`: not given).
+    pub speeds: Vec<Option<f64>>,
+    /// `startup T;`: the start-up blend's duration in seconds (`robot::startup`); `None`: no
+    /// blend.
+    pub startup: Option<f64>,
     /// True values of all parameters (NaN where not given).
     pub truth: Vec<f64>,
     /// q_d,i(t), q̇_d,i(t) and q̈_d,i(t) per joint in Var::Time (all 0 where not given).
@@ -265,6 +273,8 @@ struct Decls {
     estimator: Option<EstimatorKind>,
     truth: Vec<(Ident, Expr)>,
     desired: Vec<(Ident, Expr)>,
+    /// `startup T;`
+    startup: Option<(Ident, Expr)>,
 }
 
 impl Decls {
@@ -320,6 +330,11 @@ impl Decls {
                         format!("unknown estimator `{other}`; expected `full` or `scalar`"),
                     ),
                 },
+                RobotItem::Startup(kw, e) => {
+                    if d.startup.replace((kw.clone(), e)).is_some() {
+                        twice(cx, &kw);
+                    }
+                }
                 RobotItem::Assign(kw, list) => {
                     if kw == "truth" {
                         d.truth.extend(list);
@@ -364,7 +379,7 @@ impl Decls {
         (cx.error_count() == before).then_some(n)
     }
 
-    /// n from `joints n;`, 1 to 16.
+    /// n from `joints n;`, 1 to [`super::MAX_JOINTS`].
     fn joints(&self, name: &Ident, cx: &mut Ctxt) -> Option<usize> {
         let Some(lit) = &self.joints else {
             cx.error(name.span(), "missing `joints n;`");
@@ -373,18 +388,25 @@ impl Decls {
         let n = lit
             .base10_parse::<usize>()
             .ok()
-            .filter(|k| (1..=16).contains(k));
+            .filter(|k| (1..=super::MAX_JOINTS).contains(k));
         if n.is_none() {
-            cx.error(lit.span(), "joints must be a whole number from 1 to 16");
+            cx.error(
+                lit.span(),
+                format!(
+                    "joints must be a whole number from 1 to {}",
+                    super::MAX_JOINTS
+                ),
+            );
         }
         n
     }
 }
 
 fn twice(cx: &mut Ctxt, kw: &Ident) {
+    let item = kw.to_string().replace('_', " ");
     cx.error(
         kw.span(),
-        format!("`{kw}` is given twice; a robot spec has one"),
+        format!("`{item}` is given twice; a robot spec has one"),
     );
 }
 
@@ -408,6 +430,9 @@ fn check_shapes(d: &Decls, name: &Ident, n: usize, n_a: usize, cx: &mut Ctxt) ->
     }
     if let Some(m) = d.matrices.get("limit") {
         matrix_shape(cx, "limit", m, n, 2, "end of [lo, hi]");
+    }
+    if let Some(m) = d.matrices.get("limit_q") {
+        matrix_shape(cx, "limit q", m, n, 2, "end of [lo, hi]");
     }
     for (key, (span, v)) in &d.vectors {
         if v.len() != n {
@@ -668,6 +693,29 @@ impl Lowering<'_> {
                 );
             }
             out.push((lo, hi));
+        }
+        out
+    }
+
+    /// Each joint's position range [lo, hi] (shape checked): numbers with lo < hi, each mistake at
+    /// its row.
+    fn ranges(&mut self, (_, rows): &MatrixDecl) -> Vec<Option<(f64, f64)>> {
+        let mut out = Vec::new();
+        for (i, (span, row)) in rows.iter().enumerate() {
+            let what = "a joint position limit";
+            let lo = number(&mut self.graph, &self.base, &row[0], self.cx, what);
+            let hi = number(&mut self.graph, &self.base, &row[1], self.cx, what);
+            let (lo, hi) = (lo.unwrap_or(f64::NAN), hi.unwrap_or(f64::NAN));
+            if lo.is_finite() && hi.is_finite() && lo >= hi {
+                self.cx.error(
+                    *span,
+                    format!(
+                        "joint {}'s position range [{lo}, {hi}] needs lo < hi",
+                        i + 1
+                    ),
+                );
+            }
+            out.push(Some((lo, hi)));
         }
         out
     }
@@ -1182,7 +1230,7 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
     match &chain {
         Some(c) => {
             let (span, within) = match &d.standard {
-                Some((kw, Some((p, at)))) if !(p.is_finite() && *p <= 1e6) => {
+                Some((kw, Some((p, at)))) if !(p.is_finite() && (0.0..=1e6).contains(p)) => {
                     lw.cx.error(
                         *at,
                         format!(
@@ -1250,6 +1298,29 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
         Some(m) => Some(lw.limits(m)),
         None => chain.as_ref().and_then(effort_limits),
     };
+    let ranges = match d.matrices.get("limit_q") {
+        Some(m) => lw.ranges(m),
+        None => chain
+            .as_ref()
+            .map_or_else(|| vec![None; n], position_ranges),
+    };
+    let speeds = chain.as_ref().map_or_else(
+        || vec![None; n],
+        |c| {
+            c.joints
+                .iter()
+                .map(|j| {
+                    j.limits
+                        .map(|l| l.velocity)
+                        .filter(|v| *v > 0.0 && v.is_finite())
+                })
+                .collect()
+        },
+    );
+    let startup = d
+        .startup
+        .as_ref()
+        .map(|(_, e)| lw.positive(e, "the start-up blend's duration"));
     let mut truth = lw.truth(&d.truth, &params);
     for (t, u) in truth.iter_mut().zip(urdf_truth) {
         if t.is_nan() {
@@ -1278,6 +1349,9 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
         law,
         estimator: d.estimator.unwrap_or(EstimatorKind::Full),
         limits,
+        ranges,
+        speeds,
+        startup,
         truth,
         desired,
         urdf: d.urdf.as_ref().map(|u| u.path.value()),
@@ -1296,6 +1370,24 @@ fn effort_limits(chain: &super::urdf::Chain) -> Option<Vec<(f64, f64)>> {
         .map(|j| {
             let effort = j.limits?.effort;
             (effort > 0.0 && effort.is_finite()).then_some((-effort, effort))
+        })
+        .collect()
+}
+
+/// The URDF's position range of every joint: `lower`/`upper` of a revolute or prismatic joint
+/// with lower < upper; a continuous joint (or one without a usable range) has none.
+fn position_ranges(chain: &super::urdf::Chain) -> Vec<Option<(f64, f64)>> {
+    use super::urdf::JointKind;
+    chain
+        .joints
+        .iter()
+        .map(|j| match (j.kind, j.limits) {
+            (JointKind::Revolute | JointKind::Prismatic, Some(l))
+                if l.lower < l.upper && l.lower.is_finite() && l.upper.is_finite() =>
+            {
+                Some((l.lower, l.upper))
+            }
+            _ => None,
         })
         .collect()
 }

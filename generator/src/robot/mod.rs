@@ -10,8 +10,12 @@
 //! derives H, C, g and Y by the Slotine–Li recursion ([`rnea`]) instead of taking them written;
 //! `params base` reduces its standard parameters to the identifiable ones ([`base`]).
 
+/// The most joints a robot spec may have (a humanoid has about 32).
+pub const MAX_JOINTS: usize = 64;
+
 pub mod arc;
 pub mod base;
+mod bias;
 mod depends;
 pub mod emit;
 pub mod emit_c;
@@ -19,6 +23,7 @@ pub mod from_urdf;
 pub mod law;
 pub mod lower;
 pub mod rnea;
+mod startup;
 pub mod syntax;
 pub mod urdf;
 
@@ -98,7 +103,7 @@ fn unfit_constant(graph: &Graph, roots: &[Id]) -> Option<String> {
         .zip(live)
         .find_map(|(node, live)| match node {
             Node::Const(k) if live && !graph.constant_at(*k).value.is_finite() => {
-                Some(crate::emit::rust::approx(graph.constant_at(*k)))
+                Some(crate::plan::constants::approx(graph.constant_at(*k)))
             }
             _ => None,
         })

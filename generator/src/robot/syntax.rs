@@ -24,6 +24,8 @@
 //!                  | "layer" "(" "eps" "=" vec "," "gamma" "=" vec "," "gamma_h" "=" vec ")") ";"
 //!          | "estimator" ("full" | "scalar") ";"
 //!          | "limit" "tau" "in" "[" ("[" lo "," hi "]"),+ "]" ";"  each joint's torque range (containing 0)
+//!          | "limit" "q" "in" "[" ("[" lo "," hi "]"),+ "]" ";"    each joint's position range (a URDF's by default)
+//!          | "startup" seconds ";"                           the start-up blend's duration (see `robot::startup`)
 //!          | "truth" name "=" expr,+ ";"                     the true a, α, θ (simulation)
 //!          | "desired" name "=" expr,+ ";"                   q_d,i(t) per joint (simulation)
 //! ```
@@ -89,6 +91,8 @@ pub enum RobotItem {
     Law(Ident, Ident, Vec<LawArg>),
     /// `estimator full;` / `estimator scalar;`
     Estimator(Ident, Ident),
+    /// `startup T;`: the keyword and the duration.
+    Startup(Ident, Expr),
     /// `truth a1 = …, …;` / `desired q1 = …, …;`
     Assign(Ident, Vec<(Ident, Expr)>),
 }
@@ -166,9 +170,21 @@ impl Parse for RobotItem {
             }
             "params" | "alpha" | "theta" => RobotItem::Params(head, param_list(input)?),
             "inertia" | "coriolis" | "regressor" | "limit" => {
+                let mut head = head;
                 if word == "limit" {
-                    // `limit tau in [[lo, hi], …]`: a row [lo, hi] per joint.
-                    keyword(input, "tau")?;
+                    // `limit tau in [[lo, hi], …]` or `limit q in …`: a row [lo, hi] per joint.
+                    let what: Ident = input.call(syn::ext::IdentExt::parse_any)?;
+                    if what != "tau" && what != "q" {
+                        return Err(syn::Error::new(
+                            what.span(),
+                            format!(
+                                "expected `tau` (torque ranges) or `q` (joint position ranges) after `limit`, found `{what}`"
+                            ),
+                        ));
+                    }
+                    if what == "q" {
+                        head = Ident::new("limit_q", head.span());
+                    }
                     input.parse::<Token![in]>()?;
                 }
                 let inner;
@@ -225,13 +241,14 @@ impl Parse for RobotItem {
                 RobotItem::Law(head, kind, args)
             }
             "estimator" => RobotItem::Estimator(head, input.parse()?),
+            "startup" => RobotItem::Startup(head, input.parse()?),
             "truth" | "desired" => RobotItem::Assign(head, assignments(input)?),
             other => {
                 return Err(syn::Error::new(
                     head.span(),
                     format!(
                         "unknown robot item `{other}`; expected joints, urdf, params, inertia, coriolis, gravity, alpha, \
-                         friction, theta, nonlinear, lambda, kd, gains, law, estimator, limit, truth or desired"
+                         friction, theta, nonlinear, lambda, kd, gains, law, estimator, limit, startup, truth or desired"
                     ),
                 ));
             }

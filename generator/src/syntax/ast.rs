@@ -744,7 +744,21 @@ fn term(kw_ident: Ident, input: ParseStream) -> syn::Result<TermDecl> {
         None
     };
     let kind = match kw_ident.to_string().as_str() {
-        kw::LINEAR => TermKind::Linear(input.parse()?),
+        kw::LINEAR => {
+            let e = input.parse()?;
+            if peek_keyword(input, kw::GAIN) {
+                // A linear term has no estimate of its own: its parameters' estimates θ̂_j
+                // adapt with their `params` gains.
+                let at: Ident = input.fork().parse()?;
+                return Err(syn::Error::new(
+                    at.span(),
+                    "a linear term has no estimate of its own, so `gain` here would do nothing: \
+                     each parameter θ_j of it is estimated with its own gain, written where it \
+                     is declared (`params a gain 50;`)",
+                ));
+            }
+            TermKind::Linear(e)
+        }
         kw::LIPSCHITZ => {
             let f = input.parse()?;
             // `bounds auto` and no `bounds` alike leave them to derivation.

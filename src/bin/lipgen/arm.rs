@@ -1,13 +1,15 @@
 //! `lipgen simulate` of a manipulator spec: the closed loop through the law's IR
-//! (`lac_verify::simulate::arm`) from rest at q = 0 along the spec's `desired` trajectory with its
-//! `truth`, a summary per joint and the figure.
+//! (`lac_verify::simulate::arm`) from rest at q_d(0) (or `--x0`) along the spec's `desired`
+//! trajectory with its `truth`, a summary per joint and the figure. A trajectory or a start
+//! outside the joints' limits is a warning first; an offset start without `startup T;` a note.
 
 use lac_verify::simulate::arm::{ArmSetup, simulate_with};
 use lac_verify::simulate::number;
 use lac_verify::simulate::robot::Hardware;
 
 use crate::machine::{Format, SimKind, Simulated};
-use crate::{Failure, SimArgs, fixed, plot, say, shown, true_theta};
+use crate::sim_args::{SimArgs, fixed, say, shown, true_theta};
+use crate::{Failure, plot};
 
 /// Simulates the compiled manipulator `c` of `file` as `args` say.
 pub fn simulate(
@@ -23,7 +25,7 @@ pub fn simulate(
         .map(|i| format!("q{i}"))
         .chain((1..=r.n).map(|i| format!("dq{i}")))
         .collect();
-    let x0 = crate::initial_state(
+    let x0 = crate::sim_args::initial_state(
         &names,
         [base.q0.clone(), base.dq0.clone()].concat(),
         &args.x0,
@@ -41,11 +43,12 @@ pub fn simulate(
         },
         ..base
     };
-    let sensor = crate::sensor_text(&lac_verify::simulate::Sensor {
+    let sensor = crate::sim_args::sensor_text(&lac_verify::simulate::Sensor {
         noise: args.noise,
         quantum: args.quantize,
         filter: 0.0,
     });
+    limit_warnings(file, c, &setup, &base.q0, args.time);
     let lag = if args.velocity_filter > 0.0 {
         format!(
             ", q̇ from a difference filtered with τ = {} s",
@@ -57,9 +60,13 @@ pub fn simulate(
     say(
         format,
         format!(
-            "simulating `{}` ({} joints) from rest along its desired trajectory: truth ({}), dt = {} s, {} s{sensor}{lag}",
+            "simulating `{}` ({} joints) {} along its desired trajectory{}: truth ({}), dt = {} s, {} s{sensor}{lag}",
             r.name,
             r.n,
+            start_text(&setup, &base.q0),
+            r.startup
+                .map(|t| format!(", blended in over {} s (`startup`)", number(t)))
+                .unwrap_or_default(),
             shown(&r.params, &setup.theta),
             number(args.dt),
             number(args.time)
@@ -131,6 +138,54 @@ pub fn simulate(
         println!("    estimates at the end: {}", last.join(", "));
     }
     write_files(file, c, &run, args, format)
+}
+
+/// `from rest at q_d(0)`, or the start `--x0` gave.
+fn start_text(setup: &ArmSetup, qd0: &[f64]) -> String {
+    let at_rest = setup.dq0.iter().all(|&v| v == 0.0);
+    match (setup.q0.as_slice() == qd0, at_rest) {
+        (true, true) => "from rest at q_d(0)".into(),
+        _ => {
+            let q: Vec<String> = setup.q0.iter().map(|v| fixed(*v)).collect();
+            let dq: Vec<String> = setup.dq0.iter().map(|v| fixed(*v)).collect();
+            format!("from q(0) = ({}), q̇(0) = ({})", q.join(", "), dq.join(", "))
+        }
+    }
+}
+
+/// Warnings on standard error: where q_d leaves a joint's range or speed limit, a start outside
+/// a range, and a start away from q_d(0) that no start-up blend eases.
+fn limit_warnings(
+    file: &str,
+    c: &lac_generator::robot::CompiledRobot,
+    setup: &ArmSetup,
+    qd0: &[f64],
+    t_end: f64,
+) {
+    use lac_verify::simulate::joint_limits;
+    for e in joint_limits::trajectory(c, t_end, 1e-3) {
+        eprintln!("{file}: warning: the desired trajectory {e}");
+    }
+    for (i, (lo, hi)) in joint_limits::outside(c, &setup.q0) {
+        eprintln!(
+            "{file}: warning: the start q{} = {} lies outside the joint's range [{lo}, {hi}]",
+            i + 1,
+            setup.q0[i]
+        );
+    }
+    let offset = setup
+        .q0
+        .iter()
+        .zip(qd0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    if offset > 0.0 && c.robot.startup.is_none() {
+        eprintln!(
+            "{file}: note: the start is {} rad from q_d(0) and the law meets that step at once; \
+             a `startup T;` line blends the reference in from the measured start over T seconds",
+            fixed(offset)
+        );
+    }
 }
 
 /// The `--csv` and `--plot` files of a run, each announced as `format` says.

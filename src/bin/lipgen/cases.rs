@@ -14,7 +14,7 @@
 use lac_verify::prove::{Outcome, Verdict, real};
 
 use crate::junit::{Case, Fault, Result, Suite, document};
-use crate::machine::{CheckOutcome, Decided, SimKind, Simulated};
+use crate::outcome::{CheckOutcome, Decided, SimKind, Simulated};
 
 /// The report of `verify`.
 pub fn verify(d: &Decided) -> String {

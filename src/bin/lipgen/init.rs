@@ -1,4 +1,4 @@
-//! `lipgen init NAME`: a crate of the user's own in the style the README recommends — the spec
+//! `lipgen init NAME`: a crate of the user's own in the style docs/guide.md recommends — the spec
 //! of controller (53) with its plant block to edit, a `build.rs` that proves the bounds and
 //! generates the controller, the closed loop in `src/`, and tests that prove the bounds again
 //! and run the lemma property tests. It depends on this checkout of lipschitz-ac by path.
@@ -24,6 +24,35 @@ const SPEC: &str = concat!(
     include_str!("../../../generated/specs/stribeck_53.lac")
 );
 
+/// The files of a crate around a spec of the user's own (`--spec`), by kind: closed loop, main,
+/// tests.
+const CONTROLLER_FILES: [&str; 3] = [
+    include_str!("init/spec/controller_loop.rs"),
+    include_str!("init/spec/controller_main.rs"),
+    include_str!("init/spec/controller_tests.rs"),
+];
+const ROBOT_FILES: [&str; 3] = [
+    include_str!("init/spec/robot_loop.rs"),
+    include_str!("init/spec/robot_main.rs"),
+    include_str!("init/spec/robot_tests.rs"),
+];
+
+/// What a crate around a user's spec is filled in with.
+struct Own {
+    /// The spec file's stem: `specs/{stem}.lac`, `$OUT_DIR/{stem}.rs`.
+    stem: String,
+    /// The spec's text.
+    text: String,
+    /// The controller's (or robot's) type name.
+    ty: String,
+    /// A robot: its joint count; `None` for a controller.
+    joints: Option<usize>,
+    /// A controller: its plant's state count.
+    states: usize,
+    /// Files to copy beside the spec (a robot's URDF): (path in the crate, source).
+    extra: Vec<(PathBuf, PathBuf)>,
+}
+
 /// Why `init` refused.
 pub enum Refusal {
     /// NAME is not a crate name; what would be right.
@@ -35,19 +64,38 @@ pub enum Refusal {
 }
 
 /// Writes the crate `name` into `./name` (which must not exist or be empty), depending on
-/// the checkout at `lac` (this binary's own when `None`).
-pub fn run(name: &str, lac: Option<&Path>) -> Result<(), Refusal> {
+/// the checkout at `lac` (this binary's own when `None`): around the shaft of (53), or with
+/// `spec`, around the user's own spec (a controller with a plant block, or a robot).
+pub fn run(name: &str, lac: Option<&Path>, spec: Option<&Path>) -> Result<(), Refusal> {
     check_name(name).map_err(Refusal::Name)?;
     let lac = checkout(lac).map_err(Refusal::Other)?;
+    let own = spec.map(own).transpose().map_err(Refusal::Other)?;
     let dir = Path::new(name);
     if dir.exists() && !is_empty_dir(dir) {
         return Err(Refusal::Exists(format!(
             "`{name}` already exists and is not empty: choose another name, or remove it first"
         )));
     }
-    for (file, text) in FILES {
-        write(&dir.join(file), &fill(file, text, name, &lac)).map_err(Refusal::Other)?;
+    let files: Vec<(String, String)> = match &own {
+        None => FILES
+            .iter()
+            .map(|(file, text)| (file.to_string(), fill(file, text, name, &lac)))
+            .collect(),
+        Some(own) => own_files(own, name, &lac),
+    };
+    for (file, text) in &files {
+        write(&dir.join(file), text).map_err(Refusal::Other)?;
         println!("wrote {name}/{file}");
+    }
+    for (to, from) in own.iter().flat_map(|o| &o.extra) {
+        let target = dir.join(to);
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent)
+                .map_err(|e| Refusal::Other(format!("{}: {e}", parent.display())))?;
+        }
+        std::fs::copy(from, &target)
+            .map_err(|e| Refusal::Other(format!("{}: {e}", from.display())))?;
+        println!("wrote {name}/{}", to.display());
     }
     println!(
         "\n`{name}` depends on lipschitz-ac at {}.\nNext: cd {name} && cargo run  (proves the \
@@ -55,6 +103,137 @@ pub fn run(name: &str, lac: Option<&Path>) -> Result<(), Refusal> {
         lac.display()
     );
     Ok(())
+}
+
+/// Reads and compiles the user's spec: what its crate is filled in with, or why it cannot have
+/// one.
+fn own(spec: &Path) -> Result<Own, String> {
+    let file = spec.display().to_string();
+    let text = crate::read_source(spec)?;
+    let stem = spec
+        .file_stem()
+        .map(|s| s.to_string_lossy().replace(['-', ' ', '.'], "_"))
+        .filter(|s| !s.is_empty())
+        .ok_or_else(|| format!("{file}: the spec file needs a name"))?;
+    if lac_generator::robot::is_robot(&text) {
+        let c = lac_generator::robot::compile_str(&file, &text).map_err(|d| d.to_string())?;
+        let r = &c.robot;
+        if let Some(j) = r.truth.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "{file}: the closed loop runs the arm at its `truth`, which gives no value for `{}`: add it",
+                r.params[j].name
+            ));
+        }
+        let mut extra = Vec::new();
+        if let Some(urdf) = &r.urdf {
+            let from = spec.parent().unwrap_or(Path::new(".")).join(urdf);
+            let to = normalized(&Path::new("specs").join(urdf)).ok_or_else(|| {
+                format!("{file}: its URDF `{urdf}` lies outside the spec's folder tree; put it beside the spec (or below) to make a crate of it")
+            })?;
+            extra.push((to, from));
+        }
+        return Ok(Own {
+            stem,
+            text,
+            ty: r.name.to_string(),
+            joints: Some(r.n),
+            states: 0,
+            extra,
+        });
+    }
+    let c = lac_generator::compile_str(&file, &text).map_err(|d| d.to_string())?;
+    let Some(plant) = &c.model.plant else {
+        return Err(format!(
+            "{file}: the crate simulates the closed loop on the spec's plant, and it has no `plant {{ … }}` block: add one (docs/guide.md, \"The error dynamics and the plant\")"
+        ));
+    };
+    if c.model.real != lac_generator::model::Real::F64 {
+        return Err(format!(
+            "{file}: the crate's closed loop is in f64: remove `real f32;` (the board's f32 controller is `lipgen generate --real f32`)"
+        ));
+    }
+    if let Some(j) = plant.theta.iter().position(|v| !v.is_finite()) {
+        return Err(format!(
+            "{file}: the plant gives no true value for `{}`: add it to the plant's `theta` item",
+            c.model.params[j].name
+        ));
+    }
+    Ok(Own {
+        stem,
+        text,
+        ty: c.model.name.to_string(),
+        joints: None,
+        states: plant.states.len(),
+        extra: Vec::new(),
+    })
+}
+
+/// `path` with `.` and `..` resolved, if it stays inside (does not climb above its start).
+fn normalized(path: &Path) -> Option<PathBuf> {
+    let mut out = PathBuf::new();
+    for part in path.components() {
+        match part {
+            std::path::Component::Normal(p) => out.push(p),
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir => {
+                if !out.pop() {
+                    return None;
+                }
+            }
+            _ => return None,
+        }
+    }
+    Some(out)
+}
+
+/// The files of a crate around the user's spec.
+fn own_files(own: &Own, name: &str, lac: &Path) -> Vec<(String, String)> {
+    let lib_name = name.replace('-', "_");
+    let spec = format!("specs/{}.lac", own.stem);
+    let put = |text: &str| {
+        text.replace("your_crate", &lib_name)
+            .replace("YourType", &own.ty)
+            .replace("your_spec", &own.stem)
+            .replace("YOUR_STATES", &own.states.to_string())
+            .replace("YOUR_JOINTS", &own.joints.unwrap_or(0).to_string())
+            .replace("YOUR_DT", "2e-4")
+    };
+    let [closed_loop, main, tests] = match own.joints {
+        Some(_) => ROBOT_FILES,
+        None => CONTROLLER_FILES,
+    };
+    let mut manifest = fill("Cargo.toml", include_str!("init/Cargo.toml.in"), name, lac)
+        .replace("specs/shaft.lac", &spec);
+    if own.joints.is_some() {
+        // The robot's emitted code names its vectors in nalgebra's types.
+        manifest = manifest.replace(
+            "[build-dependencies]",
+            "nalgebra = { version = \"0.35\", default-features = false }\n\n[build-dependencies]",
+        );
+    }
+    let shaft = |text: &str| {
+        text.replace("specs/shaft.lac", &spec)
+            .replace("/shaft.rs", &format!("/{}.rs", own.stem))
+            .replace("shaft.rs", &format!("{}.rs", own.stem))
+    };
+    let test_file = if own.joints.is_some() {
+        "tests/robot.rs"
+    } else {
+        "tests/controller.rs"
+    };
+    vec![
+        ("Cargo.toml".into(), manifest),
+        (".gitignore".into(), include_str!("init/gitignore").into()),
+        (spec.clone(), own.text.clone()),
+        ("build.rs".into(), shaft(include_str!("init/build.rs"))),
+        (
+            "src/lib.rs".into(),
+            shaft(include_str!("init/lib.rs")).replace("closed loop on its plant", "closed loop"),
+        ),
+        ("src/closed_loop.rs".into(), put(closed_loop)),
+        ("src/main.rs".into(), put(main)),
+        (test_file.into(), put(tests)),
+    ]
 }
 
 /// A file's text for crate `name` depending on the checkout `lac`: the manifest's `{name}`,

@@ -1,6 +1,7 @@
 //! `--format json`: one JSON document on standard output once the command is done
-//! ([`crate::machine`]); the exit status is the human format's. The schemas are the README's
-//! ("Machine-readable output"), which `tests/lipgen_formats.rs` checks member by member.
+//! ([`crate::machine`]); the exit status is the human format's. The schemas are in
+//! docs/reference.md ("Machine-readable output"), which `tests/lipgen_formats.rs` checks member
+//! by member.
 //!
 //! Numbers are f64 at round-trip precision; a non-finite one is written as a string.
 
@@ -8,7 +9,7 @@ use lac_verify::claim::Form;
 use lac_verify::prove::{Counterexample, Outcome, Verdict};
 use serde_json::{Map, Value, json};
 
-use crate::machine::{CheckOutcome, Decided, SimKind, Simulated};
+use crate::outcome::{CheckOutcome, Decided, SimKind, Simulated};
 
 /// The document of `verify`: the counts, a record per claim, and `sampled` with `--dt`.
 pub fn verify(d: &Decided) -> Value {

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use lac_verify::simulate::Run;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -108,17 +109,68 @@ pub fn arm(
     draw(&run.t, series, title, path)
 }
 
-/// The panels over time `t`, one above the other, as an SVG file.
+/// A qualitative palette (Tableau 10): ten colours told apart by most readers, cycled with
+/// [`DASHES`] so that any number of traces stay distinct.
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// Line styles, (dash, gap) in pixels; (0, 0) is solid. Trace i has colour i mod 10 and style
+/// ⌊i/10⌋ mod 4.
+const DASHES: [(u32, u32); 4] = [(0, 0), (8, 4), (2, 3), (12, 3)];
+
+/// How many legend entries a panel shows; the rest are counted in one line.
+const LEGEND_ROWS: usize = 12;
+
+/// A tick label in engineering notation: at most three significant digits and an exponent that
+/// is a multiple of 3 (`1.25e-3`, `40`, `-2.5e6`), never a long decimal.
+pub fn eng(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return if v == 0.0 { "0".into() } else { format!("{v}") };
+    }
+    let exp = (v.abs().log10().floor() / 3.0).floor() as i32 * 3;
+    let mantissa = v / 10f64.powi(exp);
+    let decimals = (2 - mantissa.abs().log10().floor() as i32).clamp(0, 2) as usize;
+    let digits = format!("{mantissa:.decimals$}");
+    let digits = if digits.contains('.') {
+        digits.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &digits
+    };
+    match exp {
+        0 => digits.to_string(),
+        e => format!("{digits}e{e}"),
+    }
+}
+
+/// Trace `i`'s colour and dash.
+fn style(i: usize) -> (RGBColor, (u32, u32)) {
+    (
+        PALETTE[i % PALETTE.len()],
+        DASHES[(i / PALETTE.len()) % DASHES.len()],
+    )
+}
+
+/// The panels over time `t`, one above the other, as an SVG file: each chart on the left, its
+/// legend beside it (never over the data), ticks in engineering notation.
 fn draw(t: &[f64], series: Vec<Panel>, title: &str, path: &Path) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let root = SVGBackend::new(path, (960, 900)).into_drawing_area();
+    let root = SVGBackend::new(path, (1100, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root
         .titled(title, ("sans-serif", 22))
         .map_err(|e| err(&e))?;
     let panels = root.split_evenly((series.len(), 1));
     let t_end = t.last().copied().unwrap_or(1.0);
-    let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
     for (
         panel,
         Panel {
@@ -128,36 +180,97 @@ fn draw(t: &[f64], series: Vec<Panel>, title: &str, path: &Path) -> Result<(), S
         },
     ) in panels.iter().zip(series)
     {
+        let (plot_area, legend_area) = panel.split_horizontally(900);
         let (lo, hi) = range(lines.iter().flatten().copied());
-        let mut chart = ChartBuilder::on(panel)
+        let mut chart = ChartBuilder::on(&plot_area)
             .caption(label, ("sans-serif", 18))
             .margin(10)
             .x_label_area_size(35)
-            .y_label_area_size(60)
+            .y_label_area_size(70)
             .build_cartesian_2d(0.0..t_end, lo..hi)
             .map_err(|e| err(&e))?;
         chart
             .configure_mesh()
             .x_desc("t [s]")
+            .x_label_formatter(&|v| eng(*v))
+            .y_label_formatter(&|v| eng(*v))
             .draw()
             .map_err(|e| err(&e))?;
-        for (i, (line, name)) in lines.iter().zip(&names).enumerate() {
-            let color = colors[i % colors.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    decimate(t, line, 1500),
-                    color.stroke_width(1),
-                ))
-                .map_err(|e| err(&e))?
-                .label(name.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color));
+        for (i, line) in lines.iter().enumerate() {
+            let (color, (dash, gap)) = style(i);
+            let points = decimate(t, line, 1500);
+            let stroke = color.stroke_width(1);
+            if dash == 0 {
+                chart.draw_series(LineSeries::new(points, stroke))
+            } else {
+                chart.draw_series(DashedLineSeries::new(points, dash, gap, stroke))
+            }
+            .map_err(|e| err(&e))?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| err(&e))?;
+        legend(&legend_area, &names).map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))
+}
+
+/// The legend of one panel in its own area: a sample of each trace's colour and dash, then its
+/// name; past [`LEGEND_ROWS`] entries, how many more there are.
+fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    names: &[String],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let font = ("sans-serif", 13).into_font();
+    let shown = names.len().min(LEGEND_ROWS);
+    for (i, name) in names.iter().take(shown).enumerate() {
+        let y = 40 + 16 * i as i32;
+        let (color, (dash, gap)) = style(i);
+        let stroke = color.stroke_width(2);
+        if dash == 0 {
+            area.draw(&PathElement::new(vec![(6, y), (34, y)], stroke))?;
+        } else {
+            area.draw(&DashedPathElement::new(
+                vec![(6, y), (34, y)],
+                dash,
+                gap,
+                stroke,
+            ))?;
+        }
+        area.draw(&Text::new(name.clone(), (40, y - 7), font.clone()))?;
+    }
+    if names.len() > shown {
+        let y = 40 + 16 * shown as i32;
+        area.draw(&Text::new(
+            format!("… and {} more", names.len() - shown),
+            (6, y - 7),
+            font,
+        ))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_in_engineering_notation() {
+        assert_eq!(eng(0.0), "0");
+        assert_eq!(eng(40.0), "40");
+        assert_eq!(eng(0.00125), "1.25e-3");
+        assert_eq!(eng(-2_500_000.0), "-2.5e6");
+        assert_eq!(eng(0.1), "100e-3");
+        assert_eq!(eng(123.456), "123");
+        assert_eq!(eng(1234.0), "1.23e3");
+        assert_eq!(eng(-0.0456), "-45.6e-3");
+    }
+
+    #[test]
+    fn every_trace_of_forty_has_its_own_look() {
+        let looks: std::collections::HashSet<_> = (0..40)
+            .map(|i| {
+                let (c, d) = style(i);
+                (c.0, c.1, c.2, d)
+            })
+            .collect();
+        assert_eq!(looks.len(), 40);
+    }
 }

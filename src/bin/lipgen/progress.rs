@@ -99,7 +99,7 @@ impl<W: Write> Meter<W> {
         self.last = Some(now);
         let line = format!(
             "    simulating: t = {} s of {} s ({}%), {} of {} samples, {:.1} s",
-            super::fixed(p.t),
+            crate::sim_args::fixed(p.t),
             number(self.t_end),
             p.done * 100 / p.steps.max(1),
             p.done,
@@ -119,6 +119,77 @@ impl<W: Write> Meter<W> {
         if self.redraw && self.last.is_some() {
             let _ = write!(self.out, "\r\x1b[2K");
             let _ = self.out.flush();
+        }
+    }
+}
+
+/// Progress of a long job made of steps (the sampled-data check's scenarios and probes) on
+/// standard error: nothing for the first second unless `always`; then on a terminal one line
+/// redrawn in place and cleared at the end, into a pipe or a log a line per step.
+pub struct Ticker<W: Write = std::io::Stderr> {
+    out: W,
+    on: bool,
+    redraw: bool,
+    delay: Duration,
+    start: Instant,
+    drawn: bool,
+}
+
+impl Ticker {
+    /// A ticker for `when` on standard error, its clock started now.
+    pub fn new(when: When) -> Self {
+        let err = std::io::stderr();
+        let terminal = err.is_terminal();
+        Ticker::on(err, when, terminal, Instant::now())
+    }
+
+    /// Shows `what` with the time since the start, once past the delay.
+    pub fn show(&mut self, what: &str) {
+        self.show_at(what, Instant::now());
+    }
+}
+
+impl<W: Write> Ticker<W> {
+    fn on(out: W, when: When, terminal: bool, start: Instant) -> Self {
+        Ticker {
+            out,
+            on: match when {
+                When::Auto => terminal,
+                When::Always => true,
+                When::Never => false,
+            },
+            redraw: terminal,
+            delay: if when == When::Always {
+                Duration::ZERO
+            } else {
+                Duration::from_secs(1)
+            },
+            start,
+            drawn: false,
+        }
+    }
+
+    fn show_at(&mut self, what: &str, now: Instant) {
+        let elapsed = now - self.start;
+        if !self.on || elapsed < self.delay {
+            return;
+        }
+        let line = format!("  {what} ({:.1} s)", elapsed.as_secs_f64());
+        let _ = if self.redraw {
+            write!(self.out, "\r\x1b[2K{line}")
+        } else {
+            writeln!(self.out, "{line}")
+        };
+        let _ = self.out.flush();
+        self.drawn = true;
+    }
+
+    /// Clears a redrawn line, if one was drawn.
+    pub fn finish(&mut self) {
+        if self.redraw && self.drawn {
+            let _ = write!(self.out, "\r\x1b[2K");
+            let _ = self.out.flush();
+            self.drawn = false;
         }
     }
 }
@@ -228,5 +299,26 @@ mod tests {
             lines[9],
             "    simulating: t = 0.1000 s of 0.1 s (100%), 100 of 100 samples, 0.1 s"
         );
+    }
+
+    #[test]
+    fn a_ticker_is_silent_for_a_second_then_shows_each_step() {
+        let start = Instant::now();
+        let mut t = Ticker::on(Vec::new(), When::Auto, false, start);
+        t.on = true; // as `auto` on a terminal, but written line by line
+        t.show_at("first", start + Duration::from_millis(400));
+        t.show_at("second", start + Duration::from_millis(1500));
+        t.finish();
+        assert_eq!(String::from_utf8(t.out).unwrap(), "  second (1.5 s)\n");
+        let mut t = Ticker::on(Vec::new(), When::Always, true, start);
+        t.show_at("probe", start + Duration::from_millis(100));
+        t.finish();
+        assert_eq!(
+            String::from_utf8(t.out).unwrap(),
+            format!("{CLEAR}  probe (0.1 s){CLEAR}")
+        );
+        let mut t = Ticker::on(Vec::new(), When::Never, true, start);
+        t.show_at("probe", start + Duration::from_secs(5));
+        assert!(t.out.is_empty());
     }
 }

@@ -5,7 +5,7 @@
 
 use lac_verify::simulate::sampled::{self, Options, Spec, Verdict};
 
-use crate::progress::When;
+use crate::progress::Ticker;
 
 /// Seconds as a person reads a sample period: `1 ms`, `285 µs`, `0.104 s`.
 fn period(t: f64) -> String {
@@ -29,50 +29,97 @@ fn sig3(x: f64) -> String {
     }
 }
 
-/// What the check found at the period T: the verdict, where asked or when T fails the bracket
-/// of the largest passing period, and for a failing loop the ε that passes (`Some(None)`: none
-/// does).
+/// What the check found at the period T: the verdict, and where asked (`--max-dt`) or when T
+/// fails, the period the sampled map's linearisation predicts, the bracket of the largest
+/// passing period, and for a failing loop the ε that passes (`Some(None)`: none does). With
+/// `--no-search` only the verdict.
 pub struct Assessment {
     /// The verdict at T.
     pub at: Verdict,
+    /// The predicted largest period (`sampled::predict`), when searched.
+    pub predicted: Option<f64>,
     /// (largest passing, smallest failing) period, when searched.
     pub bracket: Option<(Option<f64>, Option<f64>)>,
     /// The ε that passes at T, when T fails.
     pub suggestion: Option<Option<Vec<f64>>>,
 }
 
-/// Runs the check on a compiled spec at `dt` (each probe of the searches on standard error as
-/// `when` says), searching the largest period when `max_dt` or when `dt` fails.
-pub fn assess(spec: Spec, dt: f64, max_dt: bool, when: When) -> Result<Assessment, String> {
+/// Runs the check on a compiled spec at `dt` (progress on standard error as `--progress`
+/// says): the verdict at `dt`; then, with `--max-dt` or when `dt` fails, and unless
+/// `--no-search`, the predicted period, the largest period that passes warm-started from it,
+/// and the ε that passes at a failing `dt`.
+pub fn assess(
+    spec: Spec,
+    dt: f64,
+    deploy: &crate::verify::DeployArgs,
+) -> Result<Assessment, String> {
     let opts = Options::default();
-    let noisy = match when {
-        When::Always => true,
-        When::Auto => std::io::IsTerminal::is_terminal(&std::io::stderr()),
-        When::Never => false,
-    };
+    let ticker = std::cell::RefCell::new(Ticker::new(deploy.progress));
     let probe = |what: &str, v: &Verdict| {
-        if noisy {
-            let eps = v
-                .eps
-                .as_ref()
-                .map(|e| format!(", ε = {}", spec.law_line(e)))
-                .unwrap_or_default();
-            eprintln!(
-                "  {what} {}{eps}: {}",
-                period(v.dt),
-                if v.passed() { "passes" } else { "fails" }
-            );
-        }
+        let eps = v
+            .eps
+            .as_ref()
+            .map(|e| format!(", {}", spec.law_line(e)))
+            .unwrap_or_default();
+        ticker.borrow_mut().show(&format!(
+            "{what} {}{eps}: {}",
+            period(v.dt),
+            if v.passed() { "passes" } else { "fails" }
+        ));
     };
-    let at = sampled::check(spec, dt, None, &opts)?;
+    let mut scenarios = |done: usize, all: usize| {
+        ticker.borrow_mut().show(&format!(
+            "checking {}: {done} of {all} scenarios pass",
+            period(dt)
+        ));
+    };
+    let at = sampled::check_with(spec, dt, None, &opts, &mut scenarios)?;
+    probe("checked", &at);
     let passed = at.passed();
-    let bracket = if max_dt || !passed {
-        Some(sampled::max_dt(spec, None, dt, &opts, |v| {
+    if deploy.no_search || (passed && !deploy.max_dt) {
+        ticker.borrow_mut().finish();
+        return Ok(Assessment {
+            at,
+            predicted: None,
+            bracket: None,
+            suggestion: None,
+        });
+    }
+    // A passing T: the prediction from its runs, and the search from it by steps of √2.
+    // A failing T: its late states measure the damage the period did (a ringing loop pumps up
+    // β̂), so the search goes from T by 2, and the prediction is made from the runs of the
+    // largest period found to pass.
+    let linearising = "linearising the sampled map along the runs";
+    let (predicted, bracket) = if passed {
+        ticker.borrow_mut().show(linearising);
+        let predicted = sampled::predict(spec, &at, &opts)?;
+        let start = predicted.map_or(dt, |p| p.max(dt / 8.0));
+        let step = if predicted.is_some() {
+            std::f64::consts::SQRT_2
+        } else {
+            2.0
+        };
+        let known = [(dt, passed)];
+        let bracket = sampled::max_dt_from(spec, None, start, step, &known, &opts, |v| {
             probe("trying", v)
-        })?)
+        })?;
+        (predicted, bracket)
     } else {
-        None
+        let mut healthy: Option<Verdict> = None;
+        let bracket = sampled::max_dt_from(spec, None, dt, 2.0, &[(dt, false)], &opts, |v| {
+            probe("trying", v);
+            if v.passed() && healthy.as_ref().is_none_or(|h| h.dt < v.dt) {
+                healthy = Some(v.clone());
+            }
+        })?;
+        ticker.borrow_mut().show(linearising);
+        let predicted = match &healthy {
+            Some(h) => sampled::predict(spec, h, &opts)?,
+            None => None,
+        };
+        (predicted, bracket)
     };
+    let bracket = Some(bracket);
     let suggestion = if passed {
         None
     } else {
@@ -80,8 +127,10 @@ pub fn assess(spec: Spec, dt: f64, max_dt: bool, when: When) -> Result<Assessmen
             probe("trying", v)
         })?)
     };
+    ticker.borrow_mut().finish();
     Ok(Assessment {
         at,
+        predicted,
         bracket,
         suggestion,
     })
@@ -94,15 +143,14 @@ pub fn report(
     source: &str,
     spec: Spec,
     dt: f64,
-    max_dt: bool,
-    when: When,
+    deploy: &crate::verify::DeployArgs,
 ) -> Result<bool, String> {
     println!(
         "sampled-data check at T = {} ({} scenarios, zero-order hold, the plant by RK4 in 4 sub-steps):",
         period(dt),
         Options::default().scenarios
     );
-    let a = assess(spec, dt, max_dt, when)?;
+    let a = assess(spec, dt, deploy)?;
     for o in &a.at.outcomes {
         match &o.failure {
             None => println!("    passes: {}", o.label),
@@ -122,15 +170,12 @@ pub fn report(
         }
     );
     if let Some((lo, hi)) = a.bracket {
-        let predicted = a.at.predicted();
-        let k = if predicted.is_finite() {
-            format!(
-                "predicted {} (2/k_eff, k_eff = {} /s, the fastest linearised mode seen)",
-                period(predicted),
-                sig3(2.0 / predicted)
-            )
-        } else {
-            "no fast mode seen to predict from".into()
+        let k = match a.predicted {
+            Some(p) => format!(
+                "predicted {} (the largest T at which the ZOH-sampled loop's linearisation along the runs keeps its left-half-plane eigenvalues in the unit circle)",
+                period(p)
+            ),
+            None => "no prediction: the linearisation is unstable at every period tried".into(),
         };
         match (lo, hi) {
             (Some(lo), Some(hi)) => println!(
@@ -169,7 +214,7 @@ pub fn report(
     Ok(passed)
 }
 
-/// The assessment as the `sampled` member of `lipgen verify --format json` (README,
+/// The assessment as the `sampled` member of `lipgen verify --format json` (docs/guide.md,
 /// "Running it on a board"): periods in seconds, a bound that was not found as null.
 pub fn json(source: &str, spec: Spec, dt: f64, a: &Assessment) -> serde_json::Value {
     use serde_json::json;
@@ -186,7 +231,6 @@ pub fn json(source: &str, spec: Spec, dt: f64, a: &Assessment) -> serde_json::Va
                 })
             })
             .collect();
-    let predicted = a.at.predicted();
     let (largest, failing) = a.bracket.unwrap_or((None, None));
     let suggestion = match &a.suggestion {
         Some(Some(eps)) => {
@@ -207,7 +251,7 @@ pub fn json(source: &str, spec: Spec, dt: f64, a: &Assessment) -> serde_json::Va
         "searched": a.bracket.is_some(),
         "largest_passing_dt": largest.map(num),
         "smallest_failing_dt": failing.map(num),
-        "predicted_dt": if predicted.is_finite() { num(predicted) } else { serde_json::Value::Null },
+        "predicted_dt": a.predicted.map(num),
         "suggestion": suggestion,
     })
 }

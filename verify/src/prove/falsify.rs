@@ -3,11 +3,11 @@
 //! 10⁻⁴…10⁴ (signed where the sign is unknown, sometimes exactly 0), θ̄ near and far from θ;
 //! the best points are then refined locally. A hit is re-evaluated before it is reported.
 
-use lac_generator::ir::Id;
 use lac_generator::ir::eval::{Env, Tape, eval_many};
+use lac_generator::ir::{Id, Node, Var};
 
 use crate::claim::side;
-use crate::claim::{Claim, ParamDomain, Problem};
+use crate::claim::{Claim, Problem};
 use crate::interval::{self, Boxed, Interval};
 use crate::rng::Rng;
 
@@ -101,23 +101,108 @@ fn signal(rng: &mut Rng) -> f64 {
 
 /// θ_j in Θ⁰_j: 0 or an end at times, else spread over decades (or uniform between bounded
 /// ends).
-fn theta(rng: &mut Rng, d: &ParamDomain) -> f64 {
-    let (lo, hi) = d.range.inner();
+/// `(lo, hi)` the ends inside Θ_j ([`lac_generator::model::range::Range::inner`]).
+fn theta(rng: &mut Rng, (lo, hi): (f64, f64)) -> f64 {
     match rng.unit() {
         u if u < 0.1 => return 0.0,
         u if u < 0.15 && lo.is_finite() => return lo,
         u if u < 0.2 && hi.is_finite() => return hi,
         _ => {}
     }
-    if let Some((lo, hi)) = d.bounded() {
-        if rng.chance(0.5) {
-            return rng.uniform(lo, hi);
-        }
+    if lo.is_finite() && hi.is_finite() && rng.chance(0.5) {
+        return rng.uniform(lo, hi);
     }
-    d.fold(rng.sign() * rng.decades(-4.0, 4.0))
+    fold(rng.sign() * rng.decades(-4.0, 4.0), (lo, hi))
 }
 
-fn sample(pb: &Problem, claim: &Claim, rng: &mut Rng) -> Point {
+/// `t` reflected into [lo, hi] ([`lac_generator::model::range::Range::fold`], its ends given).
+fn fold(t: f64, (lo, hi): (f64, f64)) -> f64 {
+    let mut v = t;
+    if v < lo {
+        v = lo + (lo - v);
+    }
+    if v > hi {
+        v = hi - (v - hi);
+    }
+    v.clamp(lo, hi)
+}
+
+/// Each parameter's ends inside Θ_j, computed once per search.
+fn ends(pb: &Problem) -> Vec<(f64, f64)> {
+    pb.params.iter().map(|d| d.range.inner()).collect()
+}
+
+/// Which signals and parameters a claim's sides read (θ_j where θ_j or θ̄_j is read): the
+/// others a sample draws for, to keep the random stream, without computing them.
+struct Needed {
+    signals: Vec<bool>,
+    /// θ_j, then θ̄_j (2P).
+    params: Vec<bool>,
+    /// Each parameter's ends inside Θ_j.
+    ends: Vec<(f64, f64)>,
+}
+
+impl Needed {
+    fn of(pb: &Problem, claim: &Claim) -> Needed {
+        let live = pb.graph.reachable_from(&[claim.falsify.0, claim.falsify.1]);
+        let p = pb.params.len();
+        let (mut signals, mut params) = (vec![false; pb.signals.len()], vec![false; 2 * p]);
+        for (node, _) in pb.graph.nodes().iter().zip(&live).filter(|(_, l)| **l) {
+            match *node {
+                Node::Var(Var::Signal(i)) => signals[usize::from(i)] = true,
+                Node::Var(Var::Param(j)) => params[usize::from(j)] = true,
+                _ => {}
+            }
+        }
+        for j in 0..p {
+            params[j] |= params[p + j];
+        }
+        Needed {
+            signals,
+            params,
+            ends: ends(pb),
+        }
+    }
+
+    /// Every variable, as a reported point holds them.
+    fn all(pb: &Problem) -> Needed {
+        Needed {
+            signals: vec![true; pb.signals.len()],
+            params: vec![true; 2 * pb.params.len()],
+            ends: ends(pb),
+        }
+    }
+}
+
+/// [`signal`]'s draws without its value (NaN).
+fn skip_signal(rng: &mut Rng) -> f64 {
+    if !rng.chance(0.05) {
+        rng.sign();
+        rng.unit();
+    }
+    f64::NAN
+}
+
+/// [`theta`]'s draws without its value (NaN).
+fn skip_theta(rng: &mut Rng, (lo, hi): (f64, f64)) -> f64 {
+    match rng.unit() {
+        u if u < 0.1 => return f64::NAN,
+        u if u < 0.15 && lo.is_finite() => return f64::NAN,
+        u if u < 0.2 && hi.is_finite() => return f64::NAN,
+        _ => {}
+    }
+    if lo.is_finite() && hi.is_finite() && rng.chance(0.5) {
+        rng.unit();
+        return f64::NAN;
+    }
+    rng.sign();
+    rng.unit();
+    f64::NAN
+}
+
+/// A random point, the variables the claim does not read left NaN (`need`), with the same draws
+/// as the whole point takes: [`Needed::all`] gives the whole point from the same state.
+fn sample(pb: &Problem, claim: &Claim, need: &Needed, rng: &mut Rng) -> Point {
     let p = pb.params.len();
     let signals = (0..pb.signals.len())
         .map(|i| match pb.domains.get(i).copied().flatten() {
@@ -126,20 +211,37 @@ fn sample(pb: &Problem, claim: &Claim, rng: &mut Rng) -> Point {
                 u if u < 0.1 => hi,
                 _ => rng.uniform(lo, hi),
             },
-            None => signal(rng),
+            None if need.signals[i] => signal(rng),
+            None => skip_signal(rng),
         })
         .collect();
     let error = signal(rng);
-    let mut params: Vec<f64> = pb.params.iter().map(|d| theta(rng, d)).collect();
+    let mut params: Vec<f64> = (0..p)
+        .map(|j| {
+            if need.params[j] {
+                theta(rng, need.ends[j])
+            } else {
+                skip_theta(rng, need.ends[j])
+            }
+        })
+        .collect();
     params.extend_from_within(..);
     for &j in &claim.moved {
-        let d = &pb.params[j as usize];
         let j = j as usize;
+        let (needed, ends) = (need.params[p + j], need.ends[j]);
         params[p + j] = if rng.chance(0.5) {
-            theta(rng, d)
-        } else {
+            if needed {
+                theta(rng, ends)
+            } else {
+                skip_theta(rng, ends)
+            }
+        } else if needed {
             let step = rng.sign() * rng.decades(-6.0, 1.0) * params[j].abs().max(1e-3);
-            d.fold(params[j] + step)
+            fold(params[j] + step, ends)
+        } else {
+            rng.sign();
+            rng.unit();
+            f64::NAN
         };
     }
     Point {
@@ -149,7 +251,7 @@ fn sample(pb: &Problem, claim: &Claim, rng: &mut Rng) -> Point {
     }
 }
 
-fn perturb(pb: &Problem, at: &Point, rng: &mut Rng) -> Point {
+fn perturb(pb: &Problem, ends: &[(f64, f64)], at: &Point, rng: &mut Rng) -> Point {
     let mut q = at.clone();
     let scale = rng.decades(-4.0, 0.0);
     let mut jiggle = |x: &mut f64| {
@@ -165,7 +267,7 @@ fn perturb(pb: &Problem, at: &Point, rng: &mut Rng) -> Point {
     let p = pb.params.len();
     for (j, x) in q.params.iter_mut().enumerate() {
         jiggle(x);
-        *x = pb.params[j % p].fold(*x);
+        *x = fold(*x, ends[j % p]);
     }
     q
 }
@@ -181,16 +283,21 @@ pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<
         (v[0], v[1])
     };
     let score = |l: f64, r: f64| score(claim, l, r);
-    let mut best: Vec<(f64, Point)> = Vec::new();
+    // Points are drawn with only what the claim reads computed (a robot's claim reads a few of
+    // its 100 parameters), and drawn again whole, from the same state, where one is kept.
+    let (need, all) = (Needed::of(pb, claim), Needed::all(pb));
+    let whole = |state: &Rng| sample(pb, claim, &all, &mut state.clone());
+    let mut best: Vec<(f64, Rng)> = Vec::new();
     for _ in 0..samples {
-        let pt = sample(pb, claim, &mut rng);
+        let state = rng.clone();
+        let pt = sample(pb, claim, &need, &mut rng);
         let (l, r) = claim_sides(&pt);
         if violated(claim, l, r) {
-            if let Some(hit) = recheck(pb, claim, pt.clone()) {
+            if let Some(hit) = recheck(pb, claim, whole(&state)) {
                 return Some(hit);
             }
         }
-        best.push((score(l, r), pt));
+        best.push((score(l, r), state));
         if best.len() > 64 {
             best.sort_by(|a, b| b.0.total_cmp(&a.0));
             best.truncate(8);
@@ -198,9 +305,10 @@ pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<
     }
     best.sort_by(|a, b| b.0.total_cmp(&a.0));
     best.truncate(8);
+    let best: Vec<(f64, Point)> = best.iter().map(|(s, st)| (*s, whole(st))).collect();
     for (mut s, mut pt) in best {
         for _ in 0..samples / 16 {
-            let q = perturb(pb, &pt, &mut rng);
+            let q = perturb(pb, &need.ends, &pt, &mut rng);
             let (l, r) = claim_sides(&q);
             if violated(claim, l, r) {
                 if let Some(hit) = recheck(pb, claim, q.clone()) {

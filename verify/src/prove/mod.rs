@@ -360,9 +360,24 @@ pub fn check(pb: &Problem, claim: &Claim, budget: Budget) -> Verdict {
     })
 }
 
-/// Checks every claim of a problem.
+/// Checks every claim of a problem, on every core, in the claims' order.
 pub fn check_all(pb: &Problem, budget: Budget) -> Vec<Verdict> {
-    pb.claims.iter().map(|c| check(pb, c, budget)).collect()
+    let mut out = Vec::with_capacity(pb.claims.len());
+    check_each(pb, budget, 0, |v| out.push(v));
+    out
+}
+
+/// Checks every claim of a problem on `threads` workers (0: every core), calling `emit` with
+/// each verdict in the claims' order as soon as it and those before it are decided: the same
+/// verdicts, in the same order, as one thread gives. Each worker decides its claims in a z3
+/// context of its own (z3's contexts are not `Send`; the z3 crate keeps one per thread).
+pub fn check_each(pb: &Problem, budget: Budget, threads: usize, mut emit: impl FnMut(Verdict)) {
+    crate::parallel::for_each_ordered(
+        &pb.claims,
+        threads,
+        |_, claim| check(pb, claim, budget),
+        |_, v| emit(v),
+    );
 }
 
 /// The claims of a spec's source text, a controller's or a manipulator's, with its name;

@@ -10,37 +10,59 @@
 // Matrices are indexed by joint, as the paper writes them.
 #![allow(clippy::needless_range_loop)]
 
+use lac_generator::ir::Graph;
 use lac_generator::ir::eval::{Env, Tape};
-use lac_generator::robot::CompiledRobot;
+use lac_generator::robot::{CompiledRobot, from_urdf};
 
 use crate::rng::Rng;
 use crate::simulate::robot::{Divergence, Hardware, Run};
 
 /// The evaluable parts of a compiled manipulator spec.
-pub struct Arm<'a> {
-    c: &'a CompiledRobot,
+/// It holds what a run needs and nothing of the spec's syntax, so one arm serves many threads.
+pub struct Arm {
+    /// The spec's arena, with C(q, q̇)q̇ + g(q) added for a chain ([`from_urdf::bias`]).
+    graph: Graph,
     /// Joints.
     pub n: usize,
     /// τ, then the estimate rates.
     law: Tape,
     /// V.
     lyapunov: Tape,
-    /// H row-major, C row-major, g, Zα + f_N.
+    /// H row-major, then C row-major and g (a written model) or C q̇ + g (a chain), then Zα and
+    /// f_N per joint.
     model: Tape,
+    /// Whether the model tape gives C q̇ + g in one (a chain's recursion).
+    biased: bool,
     /// q_d, q̇_d, q̈_d.
     desired: Tape,
     gains: Vec<f64>,
+    /// The estimates' initial values, readable symbols and projection boxes.
+    init: Vec<f64>,
+    names: Vec<String>,
+    projection: Vec<(Option<f64>, Option<f64>)>,
+    /// The parameters' names (for a missing true value).
+    params: Vec<String>,
+    /// `limit tau in […]` per joint.
+    limits: Option<Vec<(f64, f64)>>,
+    /// `startup T;`: the start-up blend's duration.
+    startup: Option<f64>,
 }
 
-impl<'a> Arm<'a> {
+impl Arm {
     /// The arm of a compiled spec.
-    pub fn new(c: &'a CompiledRobot) -> Arm<'a> {
+    pub fn new(c: &CompiledRobot) -> Arm {
         let (r, l) = (&c.robot, &c.law);
-        let g = &r.graph;
+        let mut graph = r.graph.clone();
         let law: Vec<_> = l.torque.iter().chain(&l.rates).copied().collect();
         let mut model: Vec<_> = r.inertia.iter().flatten().copied().collect();
-        model.extend(r.coriolis.iter().flatten());
-        model.extend(&r.gravity);
+        match &r.chain {
+            Some(chain) => model.extend(from_urdf::bias(chain, r.base.as_ref(), &mut graph)),
+            None => {
+                model.extend(r.coriolis.iter().flatten());
+                model.extend(&r.gravity);
+            }
+        }
+        let g = &graph;
         // Zα and f_N per joint (f_N is 0 without nonlinear friction), summed after evaluation.
         for i in 0..r.n {
             model.push(r.friction[i]);
@@ -48,29 +70,31 @@ impl<'a> Arm<'a> {
         }
         let desired: Vec<_> = r.desired.iter().flatten().copied().collect();
         Arm {
-            c,
             n: r.n,
             law: Tape::new(g, &law),
             lyapunov: Tape::new(g, &[l.lyapunov]),
             model: Tape::new(g, &model),
+            biased: r.chain.is_some(),
             desired: Tape::new(g, &desired),
             gains: l.estimates.iter().map(|e| e.gain).collect(),
+            init: l.estimates.iter().map(|e| e.init).collect(),
+            names: l.estimates.iter().map(|e| e.symbol.clone()).collect(),
+            projection: l.projection.clone(),
+            params: r.params.iter().map(|p| p.name.to_string()).collect(),
+            limits: r.limits.clone(),
+            startup: r.startup,
+            graph,
         }
     }
 
     /// The initial estimates.
     pub fn initial_estimates(&self) -> Vec<f64> {
-        self.c.law.estimates.iter().map(|e| e.init).collect()
+        self.init.clone()
     }
 
     /// The estimates' readable symbols.
     pub fn estimate_names(&self) -> Vec<String> {
-        self.c
-            .law
-            .estimates
-            .iter()
-            .map(|e| e.symbol.clone())
-            .collect()
+        self.names.clone()
     }
 
     /// [q_d, q̇_d, q̈_d] at time t.
@@ -79,7 +103,7 @@ impl<'a> Arm<'a> {
             time: t,
             ..Env::default()
         };
-        let v = self.desired.eval(&self.c.robot.graph, &env, scratch);
+        let v = self.desired.eval(&self.graph, &env, scratch);
         let n = self.n;
         [0, 1, 2].map(|k| v[k * n..(k + 1) * n].to_vec())
     }
@@ -93,7 +117,7 @@ impl<'a> Arm<'a> {
             gains: &self.gains,
             ..Env::default()
         };
-        let mut v = self.law.eval(&self.c.robot.graph, &env, scratch);
+        let mut v = self.law.eval(&self.graph, &env, scratch);
         let rates = v.split_off(self.n);
         (v, rates)
     }
@@ -113,7 +137,7 @@ impl<'a> Arm<'a> {
             params: theta,
             ..Env::default()
         };
-        self.lyapunov.eval(&self.c.robot.graph, &env, scratch)[0]
+        self.lyapunov.eval(&self.graph, &env, scratch)[0]
     }
 
     /// H(q) and the rest of the model, C(q, q̇)q̇ + g(q) + Zα + f_N, at `theta`.
@@ -132,17 +156,17 @@ impl<'a> Arm<'a> {
             params: theta,
             ..Env::default()
         };
-        let v = self.model.eval(&self.c.robot.graph, &env, scratch);
+        let v = self.model.eval(&self.graph, &env, scratch);
         let h: Vec<Vec<f64>> = (0..n).map(|i| v[i * n..(i + 1) * n].to_vec()).collect();
-        let c = &v[n * n..2 * n * n];
-        let g = &v[2 * n * n..2 * n * n + n];
-        let f = &v[2 * n * n + n..];
-        let rest = (0..n)
-            .map(|i| {
-                let cq: f64 = (0..n).map(|k| c[i * n + k] * dq[k]).sum();
-                cq + g[i] + f[2 * i] + f[2 * i + 1]
-            })
-            .collect();
+        let (bias, f) = if self.biased {
+            (v[n * n..n * n + n].to_vec(), &v[n * n + n..])
+        } else {
+            let c = &v[n * n..2 * n * n];
+            let g = &v[2 * n * n..2 * n * n + n];
+            let cq = (0..n).map(|i| (0..n).map(|k| c[i * n + k] * dq[k]).sum::<f64>() + g[i]);
+            (cq.collect(), &v[2 * n * n + n..])
+        };
+        let rest = (0..n).map(|i| bias[i] + f[2 * i] + f[2 * i + 1]).collect();
         (h, rest)
     }
 
@@ -158,6 +182,78 @@ impl<'a> Arm<'a> {
         let (h, rest) = self.model(q, dq, theta, scratch);
         let b: Vec<f64> = tau.iter().zip(&rest).map(|(t, r)| t - r).collect();
         solve(h, b).unwrap_or_else(|| vec![f64::NAN; self.n])
+    }
+}
+
+impl Arm {
+    /// τ clipped per joint to `limit tau in […]`; whether any joint clipped.
+    pub fn clip(&self, tau: &mut [f64]) -> bool {
+        let mut clipped = false;
+        if let Some(limits) = &self.limits {
+            for (x, &(lo, hi)) in tau.iter_mut().zip(limits) {
+                clipped |= lac_runtime::clip(x, lo, hi);
+            }
+        }
+        clipped
+    }
+
+    /// The plant over one sample with τ held: `substeps` RK4 steps of `h` from (q, q̇) at
+    /// `theta`, in place.
+    #[allow(clippy::too_many_arguments)]
+    pub fn hold(
+        &self,
+        q: &mut [f64],
+        dq: &mut [f64],
+        tau: &[f64],
+        theta: &[f64],
+        h: f64,
+        substeps: usize,
+        scratch: &mut Vec<f64>,
+    ) {
+        let n = self.n;
+        for _ in 0..substeps {
+            let mut f = |q: &[f64], dq: &[f64]| self.acceleration(q, dq, tau, theta, scratch);
+            let add = |x: &[f64], d: &[f64], w: f64| -> Vec<f64> {
+                x.iter().zip(d).map(|(a, b)| a + w * b).collect()
+            };
+            let k1v = f(q, dq);
+            let k1q = dq.to_vec();
+            let (q2, v2) = (add(q, &k1q, h / 2.0), add(dq, &k1v, h / 2.0));
+            let k2v = f(&q2, &v2);
+            let (q3, v3) = (add(q, &v2, h / 2.0), add(dq, &k2v, h / 2.0));
+            let k3v = f(&q3, &v3);
+            let (q4, v4) = (add(q, &v3, h), add(dq, &k3v, h));
+            let k4v = f(&q4, &v4);
+            for i in 0..n {
+                q[i] += h / 6.0 * (k1q[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
+                dq[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+            }
+        }
+    }
+
+    /// The sampled map of the loop over one period `dt`: from x = (q, q̇) (2n values) with the
+    /// reference `desired` (q_d, q̇_d, q̈_d, 3n values) and the estimates held, τ of the law
+    /// (clipped) held over the period, the state after it.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sampled_map(
+        &self,
+        x: &[f64],
+        desired: &[f64],
+        est: &[f64],
+        theta: &[f64],
+        dt: f64,
+        substeps: usize,
+        scratch: &mut Vec<f64>,
+    ) -> Vec<f64> {
+        let n = self.n;
+        let inputs = [x, desired].concat();
+        let (mut tau, _) = self.law(&inputs, est, scratch);
+        self.clip(&mut tau);
+        let (mut q, mut dq) = (x[..n].to_vec(), x[n..2 * n].to_vec());
+        let h = dt / substeps as f64;
+        self.hold(&mut q, &mut dq, &tau, theta, h, substeps, scratch);
+        q.extend(dq);
+        q
     }
 }
 
@@ -177,11 +273,12 @@ pub struct ArmSetup {
     pub t_end: f64,
     /// RK4 sub-steps per sample.
     pub substeps: usize,
-    /// Initial q and q̇ (zeros by default).
+    /// Initial q (q_d(0) by default: the arm at rest on its trajectory's start).
     pub q0: Vec<f64>,
     /// Initial q̇.
     pub dq0: Vec<f64>,
-    /// q_d(t) scaled by this factor (1: the spec's trajectory).
+    /// The trajectory's motion scaled by this factor about its start: q_d(0) + k·(q_d(t) − q_d(0))
+    /// (1: the spec's trajectory).
     pub desired_scale: f64,
     /// Sensors and actuators.
     pub hardware: Hardware,
@@ -194,12 +291,22 @@ impl ArmSetup {
     /// sensors.
     pub fn of_spec(c: &CompiledRobot, dt: f64, t_end: f64) -> ArmSetup {
         let n = c.robot.n;
+        // q_d(0) straight from the graph: building the arm's tapes only for this would cost
+        // more than the run of a small arm.
+        let at_zero = Env {
+            time: 0.0,
+            ..Env::default()
+        };
+        let q0 = c.robot.desired[0]
+            .iter()
+            .map(|&id| lac_generator::ir::eval::eval(&c.robot.graph, id, &at_zero))
+            .collect();
         ArmSetup {
             theta: c.robot.truth.clone(),
             dt,
             t_end,
             substeps: 4,
-            q0: vec![0.0; n],
+            q0,
             dq0: vec![0.0; n],
             desired_scale: 1.0,
             hardware: Hardware::default(),
@@ -221,131 +328,144 @@ pub fn simulate(c: &CompiledRobot, setup: &ArmSetup) -> Result<Run, String> {
 pub fn simulate_with(
     c: &CompiledRobot,
     setup: &ArmSetup,
-    mut observe: impl FnMut(&Arm, ArmSample),
+    observe: impl FnMut(&Arm, ArmSample),
 ) -> Result<Run, String> {
-    let arm = Arm::new(c);
-    let n = arm.n;
-    if let Some(j) = setup.theta.iter().position(|v| !v.is_finite()) {
-        return Err(format!(
-            "no true value for `{}`: give it in the spec's `truth`",
-            c.robot.params[j].name
-        ));
-    }
-    let steps = crate::simulate::steps(setup.dt, setup.t_end, setup.substeps)?;
-    let theta = &setup.theta;
-    let hw = setup.hardware;
-    let mut rng = Rng::new(setup.seed);
-    let (mut q, mut dq) = (setup.q0.clone(), setup.dq0.clone());
-    let mut est = arm.initial_estimates();
-    let mut run = Run {
-        estimates: vec![Vec::new(); est.len()],
-        ..Run::default()
-    };
-    let mut scratch = Vec::new();
-    let mut prev_meas = q.clone();
-    let mut dq_filt = vec![0.0; n];
-    let h = setup.dt / setup.substeps as f64;
-    for k in 0..steps {
-        let t = k as f64 * setup.dt;
-        let [mut qd, mut dqd, mut ddqd] = arm.desired(t, &mut scratch);
-        for x in qd.iter_mut().chain(&mut dqd).chain(&mut ddqd) {
-            *x *= setup.desired_scale;
+    Arm::new(c).run(setup, observe)
+}
+
+impl Arm {
+    /// [`simulate_with`] on this arm.
+    pub fn run(
+        &self,
+        setup: &ArmSetup,
+        mut observe: impl FnMut(&Arm, ArmSample),
+    ) -> Result<Run, String> {
+        let arm = self;
+        let n = arm.n;
+        if let Some(j) = setup.theta.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "no true value for `{}`: give it in the spec's `truth`",
+                self.params[j]
+            ));
         }
-        if let Some(what) = non_finite_state(&q, &dq) {
-            run.diverged = Some(Divergence { t, what });
-            break;
-        }
-        let meas: Vec<f64> = q.iter().map(|&x| hw.read(x, &mut rng)).collect();
-        let vel: Vec<f64> = (0..n)
-            .map(|i| hw.velocity(k, meas[i], prev_meas[i], dq[i], &mut dq_filt[i], setup.dt))
-            .collect();
-        prev_meas.clone_from(&meas);
-        let inputs = |q: &[f64], dq: &[f64]| -> Vec<f64> { [q, dq, &qd, &dqd, &ddqd].concat() };
-        let v = arm.lyapunov(&inputs(&q, &dq), &est, theta, &mut scratch);
-        let seen = inputs(&meas, &vel);
-        observe(
-            &arm,
-            ArmSample {
-                k,
-                inputs: &seen,
-                estimates: &est,
-            },
-        );
-        let (mut tau, mut rates) = arm.law(&seen, &est, &mut scratch);
-        // `limit tau in […]`: τ clipped per joint, the estimates held on that sample, as `step`.
-        if let Some(limits) = &c.robot.limits {
-            let mut clipped = false;
-            for (x, &(lo, hi)) in tau.iter_mut().zip(limits) {
-                clipped |= lac_runtime::clip(x, lo, hi);
+        let steps = crate::simulate::steps(setup.dt, setup.t_end, setup.substeps)?;
+        let theta = &setup.theta;
+        let hw = setup.hardware;
+        let mut rng = Rng::new(setup.seed);
+        let (mut q, mut dq) = (setup.q0.clone(), setup.dq0.clone());
+        let mut est = arm.initial_estimates();
+        let mut run = Run {
+            estimates: vec![Vec::new(); est.len()],
+            ..Run::default()
+        };
+        let mut scratch = Vec::new();
+        let mut prev_meas = q.clone();
+        let mut dq_filt = vec![0.0; n];
+        let h = setup.dt / setup.substeps as f64;
+        let [start, _, _] = arm.desired(0.0, &mut scratch);
+        // `startup T;`: the blend's offsets, measured at the first sample.
+        let mut blend: Option<[Vec<f64>; 2]> = None;
+        for k in 0..steps {
+            let t = k as f64 * setup.dt;
+            let [mut qd, mut dqd, mut ddqd] = arm.desired(t, &mut scratch);
+            for (x, x0) in qd.iter_mut().zip(&start) {
+                *x = x0 + setup.desired_scale * (*x - x0);
             }
-            if clipped {
+            for x in dqd.iter_mut().chain(&mut ddqd) {
+                *x *= setup.desired_scale;
+            }
+            if let Some(what) = non_finite_state(&q, &dq) {
+                run.diverged = Some(Divergence { t, what });
+                break;
+            }
+            let meas: Vec<f64> = q.iter().map(|&x| hw.read(x, &mut rng)).collect();
+            let vel: Vec<f64> = (0..n)
+                .map(|i| hw.velocity(k, meas[i], prev_meas[i], dq[i], &mut dq_filt[i], setup.dt))
+                .collect();
+            prev_meas.clone_from(&meas);
+            if let Some(duration) = self.startup {
+                let [offset, rate] = blend.get_or_insert_with(|| {
+                    [
+                        (0..n).map(|i| meas[i] - qd[i]).collect(),
+                        (0..n).map(|i| vel[i] - dqd[i]).collect(),
+                    ]
+                });
+                lac_runtime::startup::apply(
+                    duration, offset, rate, t, &mut qd, &mut dqd, &mut ddqd,
+                );
+            }
+            let inputs = |q: &[f64], dq: &[f64]| -> Vec<f64> { [q, dq, &qd, &dqd, &ddqd].concat() };
+            let v = arm.lyapunov(&inputs(&q, &dq), &est, theta, &mut scratch);
+            let seen = inputs(&meas, &vel);
+            observe(
+                arm,
+                ArmSample {
+                    k,
+                    inputs: &seen,
+                    estimates: &est,
+                },
+            );
+            let (mut tau, mut rates) = arm.law(&seen, &est, &mut scratch);
+            // `limit tau in […]`: τ clipped per joint, the estimates held on that sample, as `step`.
+            if self.clip(&mut tau) {
                 rates.iter_mut().for_each(|r| *r = 0.0);
             }
-        }
-        if hw.torque_limit > 0.0 {
-            for x in &mut tau {
-                *x = lac_runtime::project(*x, -hw.torque_limit, hw.torque_limit);
+            if hw.torque_limit > 0.0 {
+                for x in &mut tau {
+                    *x = lac_runtime::project(*x, -hw.torque_limit, hw.torque_limit);
+                }
             }
-        }
-        if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
-            run.diverged = Some(Divergence {
-                t,
-                what: format!("τ{}", i + 1),
-            });
-            break;
-        }
-        if let Some(j) = rates.iter().position(|v| !v.is_finite()) {
-            run.diverged = Some(Divergence {
-                t,
-                what: format!("the rate of {}", arm.estimate_names()[j]),
-            });
-            break;
-        }
-        run.v.push(v);
-        run.t.push(t);
-        run.error.push((0..n).map(|i| q[i] - qd[i]).collect());
-        run.torque.push(tau.clone());
-        for (tr, v) in run.estimates.iter_mut().zip(&est) {
-            tr.push(*v);
-        }
-        // The update, then the projection into each estimate's box, as `step`.
-        for ((e, r), &(lo, hi)) in est.iter_mut().zip(&rates).zip(&c.law.projection) {
-            *e = lac_runtime::project(
-                *e + setup.dt * r,
-                lo.unwrap_or(f64::NEG_INFINITY),
-                hi.unwrap_or(f64::INFINITY),
+            if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
+                run.diverged = Some(Divergence {
+                    t,
+                    what: format!("τ{}", i + 1),
+                });
+                break;
+            }
+            if let Some(j) = rates.iter().position(|v| !v.is_finite()) {
+                run.diverged = Some(Divergence {
+                    t,
+                    what: format!("the rate of {}", arm.estimate_names()[j]),
+                });
+                break;
+            }
+            run.v.push(v);
+            run.t.push(t);
+            run.error.push((0..n).map(|i| q[i] - qd[i]).collect());
+            run.torque.push(tau.clone());
+            for (tr, v) in run.estimates.iter_mut().zip(&est) {
+                tr.push(*v);
+            }
+            // The update, then the projection into each estimate's box, as `step`.
+            for ((e, r), &(lo, hi)) in est.iter_mut().zip(&rates).zip(&self.projection) {
+                *e = lac_runtime::project(
+                    *e + setup.dt * r,
+                    lo.unwrap_or(f64::NEG_INFINITY),
+                    hi.unwrap_or(f64::INFINITY),
+                );
+            }
+            arm.hold(
+                &mut q,
+                &mut dq,
+                &tau,
+                theta,
+                h,
+                setup.substeps,
+                &mut scratch,
             );
-        }
-        for _ in 0..setup.substeps {
-            let mut f = |q: &[f64], dq: &[f64]| arm.acceleration(q, dq, &tau, theta, &mut scratch);
-            let add = |x: &[f64], d: &[f64], w: f64| -> Vec<f64> {
-                x.iter().zip(d).map(|(a, b)| a + w * b).collect()
-            };
-            let k1v = f(&q, &dq);
-            let k1q = dq.clone();
-            let (q2, v2) = (add(&q, &k1q, h / 2.0), add(&dq, &k1v, h / 2.0));
-            let k2v = f(&q2, &v2);
-            let (q3, v3) = (add(&q, &v2, h / 2.0), add(&dq, &k2v, h / 2.0));
-            let k3v = f(&q3, &v3);
-            let (q4, v4) = (add(&q, &v3, h), add(&dq, &k3v, h));
-            let k4v = f(&q4, &v4);
-            for i in 0..n {
-                q[i] += h / 6.0 * (k1q[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
-                dq[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+            if let Some(what) = non_finite_state(&q, &dq) {
+                run.diverged = Some(Divergence {
+                    t: t + setup.dt,
+                    what: format!(
+                        "{what} (during the sample from t = {})",
+                        crate::simulate::time(t)
+                    ),
+                });
+                break;
             }
         }
-        if let Some(what) = non_finite_state(&q, &dq) {
-            run.diverged = Some(Divergence {
-                t: t + setup.dt,
-                what: format!(
-                    "{what} (during the sample from t = {})",
-                    crate::simulate::time(t)
-                ),
-            });
-            break;
-        }
+        Ok(run)
     }
-    Ok(run)
 }
 
 /// One sample of an arm's run, as [`simulate_with`] shows it.

@@ -4,12 +4,14 @@
 //! forward Euler, as the emitted `step` does.
 
 pub mod arm;
+pub mod joint_limits;
+pub mod linearised;
 pub mod plant;
 pub mod robot;
 pub mod sampled;
 
 use lac_generator::Compiled;
-use lac_generator::ir::eval::{Env, eval, eval_many};
+use lac_generator::ir::eval::{Env, Tape};
 use lac_generator::model::LawKind;
 
 /// The most samples a run may take (10⁸): beyond it a run takes minutes to hours; choose a
@@ -242,140 +244,265 @@ pub fn simulate_with(
 pub fn simulate_observed(
     c: &Compiled,
     setup: &Setup,
-    mut progress: impl FnMut(Progress),
-    mut observe: impl FnMut(&Env),
+    progress: impl FnMut(Progress),
+    observe: impl FnMut(&Env),
 ) -> Result<Run, String> {
-    let model = &c.model;
-    let law = &c.law;
-    let plant = model
-        .plant
-        .as_ref()
-        .ok_or("the spec has no `plant { … }` block to simulate")?;
-    let theta = &setup.theta;
-    if let Some(j) = theta.iter().position(|v| !v.is_finite()) {
-        return Err(format!(
-            "no true value for `{}`: give it in the plant's `theta` or with --theta",
-            model.params[j].name
-        ));
+    Loop::new(c)?.run(setup, progress, observe)
+}
+
+/// A controller spec's closed loop made ready to run: the plant's derivatives, its measured
+/// signals and e, and the law's u, V and rates each on a [`Tape`] of the nodes they need (the
+/// arena also holds every claim and derivation), with what a run reads of the spec copied out
+/// of it, so that one loop serves many threads.
+pub struct Loop<'g> {
+    graph: &'g lac_generator::ir::Graph,
+    /// The plant's state derivatives.
+    derivs: Tape,
+    /// The plant's signals, then e.
+    measure: Tape,
+    /// u, V, then the estimates' rates.
+    control: Tape,
+    /// The plant's initial state.
+    init: Vec<f64>,
+    /// The parameters' names.
+    params: Vec<String>,
+    /// The estimates' gains, initial values, symbols and boxes.
+    gains: Vec<f64>,
+    est0: Vec<f64>,
+    names: Vec<String>,
+    projection: Vec<(Option<f64>, Option<f64>)>,
+    /// ε of the smooth law (the spec's).
+    eps: Option<f64>,
+    /// `limit u in [lo, hi]`.
+    limit: Option<(f64, f64)>,
+}
+
+impl<'g> Loop<'g> {
+    /// The loop of a spec; `Err` when it has no plant block.
+    pub fn new(c: &'g Compiled) -> Result<Loop<'g>, String> {
+        let (model, law) = (&c.model, &c.law);
+        let plant = model
+            .plant
+            .as_ref()
+            .ok_or("the spec has no `plant { … }` block to simulate")?;
+        let g = &model.graph;
+        let mut measured = plant.signals.clone();
+        measured.push(plant.error);
+        let mut roots = vec![law.control, law.lyapunov];
+        roots.extend(&law.rates);
+        Ok(Loop {
+            graph: g,
+            derivs: Tape::new(g, &plant.derivs),
+            measure: Tape::new(g, &measured),
+            control: Tape::new(g, &roots),
+            init: plant.init.clone(),
+            params: model.params.iter().map(|p| p.name.to_string()).collect(),
+            gains: law.estimates.iter().map(|e| e.gain).collect(),
+            est0: law.estimates.iter().map(|e| e.init).collect(),
+            names: law.estimates.iter().map(|e| e.symbol.clone()).collect(),
+            projection: law.projection.clone(),
+            eps: match model.law {
+                LawKind::Smooth { eps } => Some(eps),
+                LawKind::Sign => None,
+            },
+            limit: model.limit,
+        })
     }
-    let steps = setup.steps()?;
-    let gains: Vec<f64> = law.estimates.iter().map(|e| e.gain).collect();
-    let eps = match model.law {
-        LawKind::Smooth { eps } => Some(setup.eps.unwrap_or(eps)),
-        LawKind::Sign => None,
-    };
-    let g = &model.graph;
-    let mut est: Vec<f64> = law.estimates.iter().map(|e| e.init).collect();
-    let mut s = setup.init.clone().unwrap_or_else(|| plant.init.clone());
-    if s.len() != plant.init.len() {
-        return Err(format!(
-            "the plant has {} states, the initial state gives {}",
-            plant.init.len(),
-            s.len()
-        ));
+
+    /// [`simulate_observed`] on this loop.
+    pub fn run(
+        &self,
+        setup: &Setup,
+        mut progress: impl FnMut(Progress),
+        mut observe: impl FnMut(&Env),
+    ) -> Result<Run, String> {
+        let theta = &setup.theta;
+        if let Some(j) = theta.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "no true value for `{}`: give it in the plant's `theta` or with --theta",
+                self.params[j]
+            ));
+        }
+        let steps = setup.steps()?;
+        let gains = &self.gains;
+        let eps = self.eps.map(|eps| setup.eps.unwrap_or(eps));
+        let g = self.graph;
+        let mut est: Vec<f64> = self.est0.clone();
+        let mut s = setup.init.clone().unwrap_or_else(|| self.init.clone());
+        if s.len() != self.init.len() {
+            return Err(format!(
+                "the plant has {} states, the initial state gives {}",
+                self.init.len(),
+                s.len()
+            ));
+        }
+        let mut run = Run {
+            names: self.names.clone(),
+            eps,
+            estimates: vec![Vec::new(); est.len()],
+            stride: steps.div_ceil(MAX_STORED),
+            ..Run::default()
+        };
+        let h = setup.dt / setup.substeps as f64;
+        let mut rng = crate::rng::Rng::new(0x5E45);
+        let (derivs, measure, control) = (&self.derivs, &self.measure, &self.control);
+        let scratch = std::cell::RefCell::new(Vec::new());
+        let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
+            let env = Env {
+                states: s,
+                params: theta,
+                input: u,
+                time: t,
+                ..Env::default()
+            };
+            derivs.eval(g, &env, &mut scratch.borrow_mut())
+        };
+        // The low-pass's output for the signals, then e.
+        let mut filtered: Option<Vec<f64>> = None;
+        for k in 0..steps {
+            let t = k as f64 * setup.dt;
+            let at_t = Env {
+                states: &s,
+                params: theta,
+                time: t,
+                ..Env::default()
+            };
+            let truth = measure.eval(g, &at_t, &mut scratch.borrow_mut());
+            let e = truth[truth.len() - 1];
+            let mut x: Vec<f64> = truth
+                .iter()
+                .map(|&v| setup.sensor.read(v, &mut rng))
+                .collect();
+            if setup.sensor.filter > 0.0 {
+                // y ← y + dt/(τ + dt)·(reading − y), from the first reading on.
+                let a = setup.dt / (setup.sensor.filter + setup.dt);
+                let y = filtered.get_or_insert_with(|| x.clone());
+                for (y, r) in y.iter_mut().zip(&x) {
+                    *y += a * (r - *y);
+                }
+                x.clone_from(y);
+            }
+            let e_read = x.pop().expect("e was pushed");
+            let env = Env {
+                signals: &x,
+                error: e_read,
+                params: theta,
+                estimates: &est,
+                gains,
+                eps: eps.unwrap_or(f64::NAN),
+                // The plant's state and time, for observers (the law reads neither).
+                states: &s,
+                time: t,
+                ..Env::default()
+            };
+            observe(&env);
+            let mut acts = control.eval(g, &env, &mut scratch.borrow_mut());
+            let mut sample = Sample {
+                t,
+                e,
+                u: acts[0],
+                v: acts[1],
+                rates: acts.split_off(2),
+            };
+            // `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
+            if let Some((lo, hi)) = self.limit {
+                if sample.u < lo || sample.u > hi {
+                    sample.u = lac_runtime::project(sample.u, lo, hi);
+                    sample.rates.iter_mut().for_each(|r| *r = 0.0);
+                }
+            }
+            if let Some(what) = non_finite(&sample, &est, &run.names) {
+                run.diverged = Some(Divergence { t, what });
+                break;
+            }
+            run.record(k, steps, &sample, &est);
+            // Forward Euler, then the emitted step's projection into each estimate's box.
+            for ((v, r), &(lo, hi)) in est.iter_mut().zip(&sample.rates).zip(&self.projection) {
+                *v = lac_runtime::project(
+                    *v + setup.dt * r,
+                    lo.unwrap_or(f64::NEG_INFINITY),
+                    hi.unwrap_or(f64::INFINITY),
+                );
+            }
+            for i in 0..setup.substeps {
+                s = rk4(&deriv, &s, sample.u, t + i as f64 * h, h);
+            }
+            if s.iter().any(|v| !v.is_finite()) {
+                run.diverged = Some(Divergence {
+                    t: t + setup.dt,
+                    what: "the plant's state".into(),
+                });
+                break;
+            }
+            progress(Progress {
+                done: k + 1,
+                steps,
+                t: (k + 1) as f64 * setup.dt,
+            });
+        }
+        if run.diverged.is_some() {
+            run.summary.tail_error = None;
+        }
+        Ok(run)
     }
-    let mut run = Run {
-        names: law.estimates.iter().map(|e| e.symbol.clone()).collect(),
-        eps,
-        estimates: vec![Vec::new(); est.len()],
-        stride: steps.div_ceil(MAX_STORED),
-        ..Run::default()
-    };
-    let h = setup.dt / setup.substeps as f64;
-    let mut rng = crate::rng::Rng::new(0x5E45);
-    let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
-        let env = Env {
+}
+
+impl Loop<'_> {
+    /// The sampled map of the loop over one period `dt` from the plant's state `s` at time `t`
+    /// with the estimates `est` held and an ideal sensor: u of the law at the sample (clipped
+    /// to `limit u`) held over the period, the state after `substeps` RK4 steps.
+    #[allow(clippy::too_many_arguments)]
+    pub fn sampled_map(
+        &self,
+        s: &[f64],
+        t: f64,
+        est: &[f64],
+        theta: &[f64],
+        eps: f64,
+        dt: f64,
+        substeps: usize,
+        scratch: &mut Vec<f64>,
+    ) -> Vec<f64> {
+        let g = self.graph;
+        let at_t = Env {
             states: s,
             params: theta,
-            input: u,
             time: t,
             ..Env::default()
         };
-        eval_many(g, &plant.derivs, &env)
-    };
-    // The low-pass's output for the signals, then e.
-    let mut filtered: Option<Vec<f64>> = None;
-    for k in 0..steps {
-        let t = k as f64 * setup.dt;
-        let at_t = Env {
-            states: &s,
-            params: theta,
-            time: t,
-            ..Env::default()
-        };
-        let mut x: Vec<f64> = eval_many(g, &plant.signals, &at_t)
-            .into_iter()
-            .map(|v| setup.sensor.read(v, &mut rng))
-            .collect();
-        let e = eval(g, plant.error, &at_t);
-        x.push(setup.sensor.read(e, &mut rng));
-        if setup.sensor.filter > 0.0 {
-            // y ← y + dt/(τ + dt)·(reading − y), from the first reading on.
-            let a = setup.dt / (setup.sensor.filter + setup.dt);
-            let y = filtered.get_or_insert_with(|| x.clone());
-            for (y, r) in y.iter_mut().zip(&x) {
-                *y += a * (r - *y);
-            }
-            x.clone_from(y);
-        }
-        let e_read = x.pop().expect("e was pushed");
+        let mut x = self.measure.eval(g, &at_t, scratch);
+        let e = x.pop().expect("e is measured");
         let env = Env {
             signals: &x,
-            error: e_read,
+            error: e,
             params: theta,
-            estimates: &est,
-            gains: &gains,
-            eps: eps.unwrap_or(f64::NAN),
+            estimates: est,
+            gains: &self.gains,
+            eps,
             ..Env::default()
         };
-        observe(&env);
-        let mut sample = Sample {
-            t,
-            e,
-            u: eval(g, law.control, &env),
-            v: eval(g, law.lyapunov, &env),
-            rates: eval_many(g, &law.rates, &env),
+        let mut u = self.control.eval(g, &env, scratch)[0];
+        if let Some((lo, hi)) = self.limit {
+            u = lac_runtime::project(u, lo, hi);
+        }
+        let scratch = std::cell::RefCell::new(std::mem::take(scratch));
+        let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
+            let env = Env {
+                states: s,
+                params: theta,
+                input: u,
+                time: t,
+                ..Env::default()
+            };
+            self.derivs.eval(g, &env, &mut scratch.borrow_mut())
         };
-        // `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
-        if let Some((lo, hi)) = model.limit {
-            if sample.u < lo || sample.u > hi {
-                sample.u = lac_runtime::project(sample.u, lo, hi);
-                sample.rates.iter_mut().for_each(|r| *r = 0.0);
-            }
+        let h = dt / substeps as f64;
+        let mut s = s.to_vec();
+        for i in 0..substeps {
+            s = rk4(&deriv, &s, u, t + i as f64 * h, h);
         }
-        if let Some(what) = non_finite(&sample, &est, &run.names) {
-            run.diverged = Some(Divergence { t, what });
-            break;
-        }
-        run.record(k, steps, &sample, &est);
-        // Forward Euler, then the emitted step's projection into each estimate's box.
-        for ((v, r), &(lo, hi)) in est.iter_mut().zip(&sample.rates).zip(&law.projection) {
-            *v = lac_runtime::project(
-                *v + setup.dt * r,
-                lo.unwrap_or(f64::NEG_INFINITY),
-                hi.unwrap_or(f64::INFINITY),
-            );
-        }
-        for i in 0..setup.substeps {
-            s = rk4(&deriv, &s, sample.u, t + i as f64 * h, h);
-        }
-        if s.iter().any(|v| !v.is_finite()) {
-            run.diverged = Some(Divergence {
-                t: t + setup.dt,
-                what: "the plant's state".into(),
-            });
-            break;
-        }
-        progress(Progress {
-            done: k + 1,
-            steps,
-            t: (k + 1) as f64 * setup.dt,
-        });
+        s
     }
-    if run.diverged.is_some() {
-        run.summary.tail_error = None;
-    }
-    Ok(run)
 }
 
 /// What of a sample (or of the estimates it starts from) is not a real number, if any.

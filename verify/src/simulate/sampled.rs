@@ -31,7 +31,7 @@ use lac_generator::robot::lower::RobotLawKind;
 
 use crate::rng::Rng;
 use crate::simulate::arm::{self, ArmSetup};
-use crate::simulate::{self, Setup};
+use crate::simulate::{self, Setup, linearised};
 
 /// How much V may exceed V(0) in a passing run, relative to V(0).
 pub const V_RISE: f64 = 1e-3;
@@ -86,6 +86,8 @@ pub struct Options {
     pub seed: u64,
     /// RK4 sub-steps per sample.
     pub substeps: usize,
+    /// Worker threads for the scenarios (0: every core); the verdict is the same on any.
+    pub threads: usize,
 }
 
 impl Default for Options {
@@ -95,6 +97,7 @@ impl Default for Options {
             scenarios: 4,
             seed: 0x5A3D1E,
             substeps: 4,
+            threads: 0,
         }
     }
 }
@@ -108,6 +111,74 @@ pub struct Outcome {
     pub failure: Option<String>,
     /// The largest k_eff along it.
     pub k_eff: f64,
+    /// States recorded along it for the linearisation of the sampled map: the [`POINTS`] / 2
+    /// of the largest k_eff, then about [`POINTS`] spread over the run.
+    pub points: Vec<Point>,
+}
+
+/// How many states a scenario records for the linearisation.
+pub const POINTS: usize = 16;
+
+/// A state of a run where the sampled map is linearised, with what it holds over the period.
+#[derive(Clone, Debug)]
+pub enum Point {
+    /// A controller's plant state at time t, the estimates, the true θ and ε.
+    Controller {
+        /// The plant's state.
+        s: Vec<f64>,
+        /// The time.
+        t: f64,
+        /// The estimates.
+        est: Vec<f64>,
+        /// The true θ.
+        theta: Vec<f64>,
+        /// ε (NaN for the sign law).
+        eps: f64,
+    },
+    /// A manipulator's (q, q̇), (q_d, q̇_d, q̈_d), the estimates and the true parameters.
+    Robot {
+        /// q then q̇.
+        x: Vec<f64>,
+        /// q_d, q̇_d, q̈_d.
+        desired: Vec<f64>,
+        /// The estimates.
+        est: Vec<f64>,
+        /// The true a, α, θ.
+        theta: Vec<f64>,
+    },
+}
+
+/// The states of a run with the largest k_eff (at most [`POINTS`] / 2): where the fast mode a
+/// period destabilises is fastest, which states spread evenly over the run can miss.
+#[derive(Default)]
+struct Fastest(Vec<(f64, Point)>);
+
+impl Fastest {
+    /// Keeps the state `point()` if its rate `k` is among the largest seen.
+    fn offer(&mut self, k: f64, point: impl FnOnce() -> Point) {
+        let keep = POINTS / 2;
+        if !k.is_finite() || (self.0.len() >= keep && self.0.iter().all(|(m, _)| *m >= k)) {
+            return;
+        }
+        self.0.push((k, point()));
+        self.0.sort_by(|a, b| b.0.total_cmp(&a.0));
+        self.0.truncate(keep);
+    }
+
+    fn into_points(self) -> impl Iterator<Item = Point> {
+        self.0.into_iter().map(|(_, p)| p)
+    }
+}
+
+impl Point {
+    /// Whether every value is finite and moderate (a ringing run's last states are neither).
+    fn usable(&self) -> bool {
+        let ok = |v: &[f64]| v.iter().all(|x| x.is_finite() && x.abs() < 1e6);
+        match self {
+            Point::Controller { s, est, .. } => ok(s) && ok(est),
+            Point::Robot { x, est, .. } => ok(x) && ok(est),
+        }
+    }
 }
 
 /// The check at one period.
@@ -132,68 +203,44 @@ impl Verdict {
         self.outcomes.iter().find(|o| o.failure.is_some())
     }
 
-    /// The predicted largest period, 2 / max k_eff (∞ when no fast mode was seen).
-    pub fn predicted(&self) -> f64 {
+    /// The continuous-time estimate of the largest period, 2 / max k_eff (∞ when no fast mode
+    /// was seen): what a designer computes by hand; [`predict`] is the sampled map's.
+    pub fn continuous_limit(&self) -> f64 {
         let k = self.outcomes.iter().map(|o| o.k_eff).fold(0.0, f64::max);
         if k > 0.0 { 2.0 / k } else { f64::INFINITY }
     }
 }
 
-/// Runs the campaign at period `dt` with ε `eps` (`None`: the spec's); stops at the first
-/// scenario that fails. `Err` when the spec cannot be simulated (no plant or truth, a period
-/// the simulator refuses, an ε the law's constants cannot hold).
+/// Runs the campaign at period `dt` with ε `eps` (`None`: the spec's), the scenarios in
+/// parallel ([`Options::threads`]) a wave of one per thread at a time, reported in their order
+/// and up to the first that fails (the scenarios after it in its wave are dropped unseen, so
+/// the verdict does not depend on the number of threads). `Err` when the spec cannot be
+/// simulated (no plant or truth, a period the simulator refuses, an ε the law's constants
+/// cannot hold).
 pub fn check(spec: Spec, dt: f64, eps: Option<&[f64]>, opts: &Options) -> Result<Verdict, String> {
-    let mut outcomes = Vec::new();
-    match spec {
+    check_with(spec, dt, eps, opts, &mut |_, _| {})
+}
+
+/// [`check`], calling `done(scenarios run, scenarios)` after each wave.
+pub fn check_with(
+    spec: Spec,
+    dt: f64,
+    eps: Option<&[f64]>,
+    opts: &Options,
+    done: &mut dyn FnMut(usize, usize),
+) -> Result<Verdict, String> {
+    let outcomes = match spec {
         Spec::Controller(c) => {
-            let t_end = opts.t_end.unwrap_or(40.0);
-            let base = Setup::of_plant(c, dt, t_end)
-                .ok_or("the spec has no `plant { … }` block to simulate")?;
-            let plant = c.model.plant.as_ref().expect("a setup implies a plant");
-            let mut rng = Rng::new(opts.seed);
-            for k in 0..opts.scenarios.max(1) {
-                let (setup, init, label) = if k == 0 {
-                    (
-                        base.clone(),
-                        plant.init.clone(),
-                        "the plant block's own".to_string(),
-                    )
-                } else {
-                    let f = rng.uniform(-2.0, 2.0);
-                    let theta: Vec<f64> = c
-                        .model
-                        .params
-                        .iter()
-                        .zip(&base.theta)
-                        .map(|(p, &t)| perturb(&p.range, t, &mut rng))
-                        .collect();
-                    let init: Vec<f64> = plant.init.iter().map(|x| x * f).collect();
-                    let label = format!("initial state ×{f:.2}, θ = {}", list(&theta));
-                    (
-                        Setup {
-                            theta,
-                            ..base.clone()
-                        },
-                        init,
-                        label,
-                    )
-                };
-                let setup = Setup {
-                    eps: eps.map(|e| e[0]),
-                    init: Some(init),
-                    substeps: opts.substeps,
-                    ..setup
-                };
-                let outcome = controller_run(c, &setup, label)?;
-                let failed = outcome.failure.is_some();
-                outcomes.push(outcome);
-                if failed {
-                    break;
-                }
-            }
+            let runs = controller_scenarios(c, dt, eps, opts)?;
+            let parts = ControllerParts {
+                closed: simulate::Loop::new(c)?,
+                rate: ErrorRate::new(c),
+            };
+            in_waves(&runs, opts.threads, done, |(setup, label)| {
+                controller_run(&parts, setup, label.clone())
+            })?
         }
         Spec::Robot(r) => {
-            let t_end = opts.t_end.unwrap_or(10.0);
             let redesigned;
             let r = match eps {
                 Some(e) => {
@@ -202,62 +249,156 @@ pub fn check(spec: Spec, dt: f64, eps: Option<&[f64]>, opts: &Options) -> Result
                 }
                 None => r,
             };
-            let base = ArmSetup {
-                substeps: opts.substeps,
-                ..ArmSetup::of_spec(r, dt, t_end)
-            };
-            let mut rng = Rng::new(opts.seed);
-            for k in 0..opts.scenarios.max(1) {
-                let (setup, label) = if k == 0 {
-                    (
-                        base.clone(),
-                        "the spec's truth and trajectory, from rest".to_string(),
-                    )
-                } else {
-                    let n_a = r.robot.n_a;
-                    let mass = rng.uniform(0.8, 1.25);
-                    let theta: Vec<f64> = base
-                        .theta
-                        .iter()
-                        .enumerate()
-                        .map(|(j, &t)| {
-                            if j < n_a {
-                                t * mass
-                            } else {
-                                t * rng.uniform(0.8, 1.25)
-                            }
-                        })
-                        .collect();
-                    let q0: Vec<f64> = (0..r.robot.n).map(|_| rng.uniform(-0.2, 0.2)).collect();
-                    let scale = rng.uniform(0.5, 1.5);
-                    let label = format!(
-                        "q(0) = {}, a ×{mass:.2}, friction ×0.8–1.25, trajectory ×{scale:.2}",
-                        list(&q0)
-                    );
-                    (
-                        ArmSetup {
-                            theta,
-                            q0,
-                            desired_scale: scale,
-                            ..base.clone()
-                        },
-                        label,
-                    )
-                };
-                let outcome = robot_run(r, &setup, label)?;
-                let failed = outcome.failure.is_some();
-                outcomes.push(outcome);
-                if failed {
-                    break;
-                }
-            }
+            let runs = robot_scenarios(r, dt, opts);
+            let parts = RobotParts::new(r);
+            in_waves(&runs, opts.threads, done, |(setup, label)| {
+                robot_run(&parts, setup, label.clone())
+            })?
         }
-    }
+    };
     Ok(Verdict {
         dt,
         eps: eps.map(<[f64]>::to_vec).or_else(|| spec.eps()),
         outcomes,
     })
+}
+
+/// `run` over `jobs` in waves of `threads` (0: every core), in order, up to the first failure;
+/// `done(run so far, jobs)` after each wave.
+fn in_waves<T: Sync>(
+    jobs: &[T],
+    threads: usize,
+    done: &mut dyn FnMut(usize, usize),
+    run: impl Fn(&T) -> Result<Outcome, String> + Sync,
+) -> Result<Vec<Outcome>, String> {
+    let wave = crate::parallel::threads(threads, jobs.len());
+    let mut outcomes = Vec::new();
+    for (k, chunk) in jobs.chunks(wave).enumerate() {
+        if k > 0 {
+            done(outcomes.len(), jobs.len());
+        }
+        for outcome in crate::parallel::map(chunk, wave, |_, job| run(job)) {
+            let outcome = outcome?;
+            let failed = outcome.failure.is_some();
+            outcomes.push(outcome);
+            if failed {
+                return Ok(outcomes);
+            }
+        }
+    }
+    Ok(outcomes)
+}
+
+/// A controller's scenarios at `dt`: the plant block's own, then perturbed θ and initial
+/// states (drawn in order from the seed, so the same whatever runs them).
+fn controller_scenarios(
+    c: &Compiled,
+    dt: f64,
+    eps: Option<&[f64]>,
+    opts: &Options,
+) -> Result<Vec<(Setup, String)>, String> {
+    let t_end = opts.t_end.unwrap_or(40.0);
+    let base =
+        Setup::of_plant(c, dt, t_end).ok_or("the spec has no `plant { … }` block to simulate")?;
+    let plant = c.model.plant.as_ref().expect("a setup implies a plant");
+    let mut rng = Rng::new(opts.seed);
+    let mut out = Vec::new();
+    for k in 0..opts.scenarios.max(1) {
+        let (setup, init, label) = if k == 0 {
+            (
+                base.clone(),
+                plant.init.clone(),
+                "the plant block's own".to_string(),
+            )
+        } else {
+            let f = rng.uniform(-2.0, 2.0);
+            let theta: Vec<f64> = c
+                .model
+                .params
+                .iter()
+                .zip(&base.theta)
+                .map(|(p, &t)| perturb(&p.range, t, &mut rng))
+                .collect();
+            let init: Vec<f64> = plant.init.iter().map(|x| x * f).collect();
+            let label = format!("initial state ×{f:.2}, θ = {}", list(&theta));
+            (
+                Setup {
+                    theta,
+                    ..base.clone()
+                },
+                init,
+                label,
+            )
+        };
+        let setup = Setup {
+            eps: eps.map(|e| e[0]),
+            init: Some(init),
+            substeps: opts.substeps,
+            ..setup
+        };
+        out.push((setup, label));
+    }
+    Ok(out)
+}
+
+/// A manipulator's scenarios at `dt`: the spec's truth and trajectory from rest, then scaled
+/// masses and friction, a displaced start and a scaled trajectory.
+pub fn robot_scenarios(r: &CompiledRobot, dt: f64, opts: &Options) -> Vec<(ArmSetup, String)> {
+    let t_end = opts.t_end.unwrap_or(10.0);
+    let base = ArmSetup {
+        substeps: opts.substeps,
+        ..ArmSetup::of_spec(r, dt, t_end)
+    };
+    let mut rng = Rng::new(opts.seed);
+    let mut out = Vec::new();
+    for k in 0..opts.scenarios.max(1) {
+        if k == 0 {
+            out.push((
+                base.clone(),
+                "the spec's truth and trajectory, from rest".to_string(),
+            ));
+            continue;
+        }
+        let n_a = r.robot.n_a;
+        let mass = rng.uniform(0.8, 1.25);
+        let theta: Vec<f64> = base
+            .theta
+            .iter()
+            .enumerate()
+            .map(|(j, &t)| {
+                if j < n_a {
+                    t * mass
+                } else {
+                    t * rng.uniform(0.8, 1.25)
+                }
+            })
+            .collect();
+        // Within 0.2 rad of the trajectory's start, inside each joint's range.
+        let q0: Vec<f64> = (0..r.robot.n)
+            .map(|i| {
+                let q = base.q0[i] + rng.uniform(-0.2, 0.2);
+                match r.robot.ranges[i] {
+                    Some((lo, hi)) => q.clamp(lo, hi),
+                    None => q,
+                }
+            })
+            .collect();
+        let scale = rng.uniform(0.5, 1.5);
+        let label = format!(
+            "q(0) = {}, a ×{mass:.2}, friction ×0.8–1.25, trajectory ×{scale:.2}",
+            list(&q0)
+        );
+        out.push((
+            ArmSetup {
+                theta,
+                q0,
+                desired_scale: scale,
+                ..base.clone()
+            },
+            label,
+        ));
+    }
+    out
 }
 
 /// θ_j moved by a factor in [0.5, 1.5] (a free parameter at 0 by ±0.5), kept inside Θ_j.
@@ -303,31 +444,33 @@ fn one_sided(up: f64, down: f64, h: f64) -> f64 {
 }
 
 /// ė = −k·e + φ₀(x, e) + f(x, e, θ) + b(x)·u(x, e, θ̂) of a controller, by its parts.
-struct ErrorRate<'c> {
-    c: &'c Compiled,
+struct ErrorRate<'g> {
+    graph: &'g lac_generator::ir::Graph,
+    /// k.
+    rate: f64,
     /// φ₀, f, u and b (when the spec gives one).
     parts: Tape,
 }
 
-impl<'c> ErrorRate<'c> {
-    fn new(c: &'c Compiled) -> ErrorRate<'c> {
+impl<'g> ErrorRate<'g> {
+    fn new(c: &'g Compiled) -> ErrorRate<'g> {
         let (m, l) = (&c.model, &c.law);
         let mut roots = vec![l.known, l.model, l.control];
         roots.extend(m.input.map(|(b, _)| b));
         ErrorRate {
-            c,
+            graph: &m.graph,
+            rate: m.rate,
             parts: Tape::new(&m.graph, &roots),
         }
     }
 
     /// ė at `env` with e replaced by `e`.
     fn at(&self, env: &Env, e: f64, scratch: &mut Vec<f64>) -> f64 {
-        let m = &self.c.model;
         let v = self
             .parts
-            .eval(&m.graph, &Env { error: e, ..*env }, scratch);
+            .eval(self.graph, &Env { error: e, ..*env }, scratch);
         let b = v.get(3).copied().unwrap_or(1.0);
-        -m.rate * e + v[0] + v[1] + b * v[2]
+        -self.rate * e + v[0] + v[1] + b * v[2]
     }
 
     /// k_eff = −∂ė/∂e at a sample.
@@ -339,17 +482,42 @@ impl<'c> ErrorRate<'c> {
     }
 }
 
-fn controller_run(c: &Compiled, setup: &Setup, label: String) -> Result<Outcome, String> {
-    let rate = ErrorRate::new(c);
+/// A controller spec made ready for the campaign's threads: its loop and its error rate.
+struct ControllerParts<'g> {
+    closed: simulate::Loop<'g>,
+    rate: ErrorRate<'g>,
+}
+
+fn controller_run(
+    parts: &ControllerParts,
+    setup: &Setup,
+    label: String,
+) -> Result<Outcome, String> {
+    let rate = &parts.rate;
     let (mut k_eff, mut scratch) = (0.0f64, Vec::new());
-    let run = simulate::simulate_observed(
-        c,
+    let stride = (setup.steps()? / POINTS).max(1);
+    let (mut seen, mut points, mut fastest) = (0, Vec::new(), Fastest::default());
+    let run = parts.closed.run(
         setup,
         |_| {},
         |env| {
-            k_eff = k_eff.max(rate.k_eff(env, &mut scratch));
+            let k = rate.k_eff(env, &mut scratch);
+            k_eff = k_eff.max(k);
+            let point = || Point::Controller {
+                s: env.states.to_vec(),
+                t: env.time,
+                est: env.estimates.to_vec(),
+                theta: env.params.to_vec(),
+                eps: env.eps,
+            };
+            if seen % stride == 0 {
+                points.push(point());
+            }
+            fastest.offer(k, point);
+            seen += 1;
         },
     )?;
+    let points: Vec<Point> = fastest.into_points().chain(points).collect();
     let failure = if let Some(d) = &run.diverged {
         Some(left_the_reals(d))
     } else {
@@ -372,6 +540,7 @@ fn controller_run(c: &Compiled, setup: &Setup, label: String) -> Result<Outcome,
         label,
         failure,
         k_eff,
+        points,
     })
 }
 
@@ -438,22 +607,69 @@ fn robot_k_eff(
     lambda
 }
 
-fn robot_run(r: &CompiledRobot, setup: &ArmSetup, label: String) -> Result<Outcome, String> {
+/// A manipulator spec made ready for the campaign's threads: its arm, Λ and ε per joint (none
+/// for the laws without a layer).
+/// What a manipulator's scenarios read: its arm, Λ and ε (empty for laws without one).
+pub struct RobotParts {
+    arm: arm::Arm,
+    lambda: Vec<f64>,
+    eps: Vec<f64>,
+}
+
+impl RobotParts {
+    /// The parts of a compiled robot.
+    pub fn new(r: &CompiledRobot) -> RobotParts {
+        RobotParts {
+            arm: arm::Arm::new(r),
+            lambda: r.robot.lambda.clone(),
+            eps: r.robot.law.eps().map(<[f64]>::to_vec).unwrap_or_default(),
+        }
+    }
+}
+
+fn robot_run(parts: &RobotParts, setup: &ArmSetup, label: String) -> Result<Outcome, String> {
+    robot_scenario(parts, setup, label).map(|(outcome, _)| outcome)
+}
+
+/// One scenario of the check as [`check`] judges it, with its run: what `lipgen tune` scores a
+/// design on, so that a design it accepts passes the check.
+pub fn robot_scenario(
+    parts: &RobotParts,
+    setup: &ArmSetup,
+    label: String,
+) -> Result<(Outcome, crate::simulate::robot::Run), String> {
     let mut k_eff = 0.0f64;
     let mut scratch = Vec::new();
     let theta = setup.theta.clone();
-    let n = r.robot.n;
-    let eps = r.robot.law.eps().map(<[f64]>::to_vec).unwrap_or_default();
+    let n = parts.arm.n;
+    let eps = &parts.eps;
     let (mut entered, mut closest) = (None, f64::INFINITY);
-    let run = arm::simulate_with(r, setup, |a, s| {
+    let stride = (crate::simulate::steps(setup.dt, setup.t_end, setup.substeps)? / POINTS).max(1);
+    let (mut points, mut fastest) = (Vec::new(), Fastest::default());
+    let run = parts.arm.run(setup, |a, s| {
+        if s.k % stride == 0 {
+            points.push(Point::Robot {
+                x: s.inputs[..2 * n].to_vec(),
+                desired: s.inputs[2 * n..].to_vec(),
+                est: s.estimates.to_vec(),
+                theta: theta.clone(),
+            });
+        }
         if s.k % 8 == 0 {
-            k_eff = k_eff.max(robot_k_eff(a, s.inputs, s.estimates, &theta, &mut scratch));
+            let k = robot_k_eff(a, s.inputs, s.estimates, &theta, &mut scratch);
+            k_eff = k_eff.max(k);
+            fastest.offer(k, || Point::Robot {
+                x: s.inputs[..2 * n].to_vec(),
+                desired: s.inputs[2 * n..].to_vec(),
+                est: s.estimates.to_vec(),
+                theta: theta.clone(),
+            });
         }
         if !eps.is_empty() && entered.is_none() {
             let x = s.inputs;
             let worst = (0..n)
                 .map(|i| {
-                    let si = x[n + i] - x[3 * n + i] + r.robot.lambda[i] * (x[i] - x[2 * n + i]);
+                    let si = x[n + i] - x[3 * n + i] + parts.lambda[i] * (x[i] - x[2 * n + i]);
                     si.abs() / eps[i]
                 })
                 .fold(0.0, f64::max);
@@ -463,6 +679,7 @@ fn robot_run(r: &CompiledRobot, setup: &ArmSetup, label: String) -> Result<Outco
             }
         }
     })?;
+    let points: Vec<Point> = fastest.into_points().chain(points).collect();
     let failure = if let Some(d) = &run.diverged {
         Some(left_the_reals(d))
     } else if let Some(why) = v_rise(
@@ -478,10 +695,89 @@ fn robot_run(r: &CompiledRobot, setup: &ArmSetup, label: String) -> Result<Outco
     } else {
         None
     };
-    Ok(Outcome {
-        label,
-        failure,
-        k_eff,
+    Ok((
+        Outcome {
+            label,
+            failure,
+            k_eff,
+            points,
+        },
+        run,
+    ))
+}
+
+/// The predicted largest period of the verdict's loop (module doc of
+/// [`crate::simulate::linearised`]): the largest T at which the sampled map's Jacobian has no
+/// eigenvalue in the left half-plane beyond 1 + [`linearised::MARGIN`] at up to [`POINTS`] states recorded
+/// along the verdict's scenarios (spread over them; states that left the reals, and states
+/// where the map has no derivative, are skipped),
+/// found from the verdict's period by doubling or halving, then bisection to 3%. `None` when no
+/// state was usable or even T / 2¹⁶ is unstable.
+pub fn predict(spec: Spec, verdict: &Verdict, opts: &Options) -> Result<Option<f64>, String> {
+    // Of each scenario, its fastest states and every fourth of the spread ones.
+    let points: Vec<&Point> = verdict
+        .outcomes
+        .iter()
+        .flat_map(|o| {
+            let (fast, spread) = o.points.split_at((POINTS / 2).min(o.points.len()));
+            fast.iter().chain(spread.iter().step_by(4))
+        })
+        .filter(|p| p.usable())
+        .collect();
+    if points.is_empty() {
+        return Ok(None);
+    }
+    let substeps = opts.substeps;
+    let radius = |rho: &(dyn Fn(&Point, f64, &mut Vec<f64>) -> f64 + Sync), t: f64| -> f64 {
+        crate::parallel::map(&points, opts.threads, |_, p| rho(p, t, &mut Vec::new()))
+            .into_iter()
+            .fold(0.0, f64::max)
+    };
+    let stable = |rho: &(dyn Fn(&Point, f64, &mut Vec<f64>) -> f64 + Sync)| {
+        linearised::largest_stable(verdict.dt, |t| radius(rho, t) <= 1.0 + linearised::MARGIN)
+    };
+    Ok(match spec {
+        Spec::Controller(c) => {
+            let closed = simulate::Loop::new(c)?;
+            stable(&|p, t, scratch| match p {
+                Point::Controller {
+                    s,
+                    t: at,
+                    est,
+                    theta,
+                    eps,
+                } => linearised::jacobian(
+                    |x| closed.sampled_map(x, *at, est, theta, *eps, t, substeps, scratch),
+                    s,
+                )
+                .map_or(0.0, |j| linearised::sampling_radius(&j)),
+                Point::Robot { .. } => 0.0,
+            })
+        }
+        Spec::Robot(r) => {
+            let redesigned;
+            let r = match &verdict.eps {
+                Some(e) if Some(e) != spec.eps().as_ref() => {
+                    redesigned = with_eps(r, e)?;
+                    &redesigned
+                }
+                _ => r,
+            };
+            let arm = arm::Arm::new(r);
+            stable(&|p, t, scratch| match p {
+                Point::Robot {
+                    x,
+                    desired,
+                    est,
+                    theta,
+                } => linearised::jacobian(
+                    |x| arm.sampled_map(x, desired, est, theta, t, substeps, scratch),
+                    x,
+                )
+                .map_or(0.0, |j| linearised::sampling_radius(&j)),
+                Point::Controller { .. } => 0.0,
+            })
+        }
     })
 }
 
@@ -493,21 +789,44 @@ pub fn max_dt(
     eps: Option<&[f64]>,
     start: f64,
     opts: &Options,
+    progress: impl FnMut(&Verdict),
+) -> Result<(Option<f64>, Option<f64>), String> {
+    max_dt_from(spec, eps, start, 2.0, &[], opts, progress)
+}
+
+/// [`max_dt`] warm-started: from `start` (the prediction, say) by steps of the factor `step`
+/// (> 1) up to the same reach (2¹⁰ up, 2⁻¹⁶ down), with the periods already checked in `known`
+/// (period, passed) taken as they are and used to narrow the bracket.
+pub fn max_dt_from(
+    spec: Spec,
+    eps: Option<&[f64]>,
+    start: f64,
+    step: f64,
+    known: &[(f64, bool)],
+    opts: &Options,
     mut progress: impl FnMut(&Verdict),
 ) -> Result<(Option<f64>, Option<f64>), String> {
     let mut probe = |dt: f64| -> Result<bool, String> {
+        if let Some(&(_, passed)) = known.iter().find(|(t, _)| *t == dt) {
+            return Ok(passed);
+        }
         let v = check(spec, dt, eps, opts)?;
         progress(&v);
         Ok(v.passed())
     };
+    let (up, down) = (
+        // Less a hair, so that a step of 2 takes exactly 10 and 16.
+        (10.0 * 2f64.ln() / step.ln() - 1e-9).ceil() as usize,
+        (16.0 * 2f64.ln() / step.ln() - 1e-9).ceil() as usize,
+    );
     // A bracket: `lo` passes, `hi` fails.
     let (mut lo, mut hi) = if probe(start)? {
         let (mut lo, mut hi) = (start, None);
-        for _ in 0..10 {
-            if probe(2.0 * lo)? {
-                lo *= 2.0;
+        for _ in 0..up {
+            if probe(step * lo)? {
+                lo *= step;
             } else {
-                hi = Some(2.0 * lo);
+                hi = Some(step * lo);
                 break;
             }
         }
@@ -517,18 +836,27 @@ pub fn max_dt(
         }
     } else {
         let (mut lo, mut hi) = (None, start);
-        for _ in 0..16 {
-            if probe(hi / 2.0)? {
-                lo = Some(hi / 2.0);
+        for _ in 0..down {
+            if probe(hi / step)? {
+                lo = Some(hi / step);
                 break;
             }
-            hi /= 2.0;
+            hi /= step;
         }
         match lo {
             Some(lo) => (lo, hi),
             None => return Ok((None, Some(hi))),
         }
     };
+    for &(t, passed) in known {
+        if t > lo && t < hi {
+            if passed {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        }
+    }
     while hi / lo > 1.03 {
         let mid = (lo * hi).sqrt();
         if probe(mid)? {

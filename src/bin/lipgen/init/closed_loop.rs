@@ -5,8 +5,6 @@
 //! For a plant of your own, edit `THETA`, `friction`, `derivative` and `measure` along with
 //! the spec's `plant { … }` block.
 
-use lipschitz_ac::runtime::Controller;
-
 use crate::StribeckShaft;
 
 /// The plant's true parameters, unknown to the controller: F_C, F_S, F_v and w = 1/v_s², as

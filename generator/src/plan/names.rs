@@ -1,0 +1,503 @@
+//! The names the emitted code cannot give a spec's identifiers: the keywords of Rust and of C99,
+//! the names the headers the C includes (`math.h`, `stdint.h`, `float.h`) and Rust's prelude
+//! define, the runtime's, and characters C99 cannot spell. One table for both back ends, so
+//! that a spec accepted for one is accepted for the other.
+
+/// Why a name is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Taken {
+    /// A keyword (or reserved word) of Rust.
+    RustKeyword,
+    /// A name of Rust's prelude or a primitive type (`Some`, `Ok`, `f64`, …), which a
+    /// parameter or a type of that name would shadow or fail to bind.
+    RustPrelude,
+    /// A keyword of C99 (or C11's, which a C99 compiler in a newer mode reserves).
+    CKeyword,
+    /// A name `math.h`, `stdint.h` or `float.h` declares or defines (a function or a macro).
+    CLibrary,
+    /// The runtime's and the emitted code's own prefix, `lac_` (any case).
+    Runtime,
+    /// A character C99 does not allow in an identifier (not ASCII, or not a letter, digit or
+    /// `_`).
+    Unspellable,
+}
+
+impl Taken {
+    /// What a message says the name is.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Taken::RustKeyword => "a Rust keyword",
+            Taken::RustPrelude => "a name of Rust's prelude",
+            Taken::CKeyword => "a C keyword",
+            Taken::CLibrary => "a name the C library headers (math.h, stdint.h, float.h) define",
+            Taken::Runtime => "in the runtime's namespace (`lac_…`)",
+            Taken::Unspellable => "not a C99 identifier (ASCII letters, digits and `_` only)",
+        }
+    }
+}
+
+/// Rust's strict and reserved keywords (2024 edition), with `Self`.
+const RUST_KEYWORDS: &[&str] = &[
+    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern",
+    "false", "fn", "for", "gen", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut",
+    "pub", "ref", "return", "self", "Self", "static", "struct", "super", "trait", "true", "type",
+    "unsafe", "use", "where", "while", "abstract", "become", "box", "do", "final", "macro",
+    "override", "priv", "try", "typeof", "unsized", "virtual", "yield", "union",
+];
+
+/// Rust's prelude names and primitive types an emitted parameter, field or type would clash
+/// with.
+const RUST_PRELUDE: &[&str] = &[
+    "Some",
+    "None",
+    "Ok",
+    "Err",
+    "Option",
+    "Result",
+    "Default",
+    "Clone",
+    "Copy",
+    "Send",
+    "Sync",
+    "Sized",
+    "Drop",
+    "Fn",
+    "FnMut",
+    "FnOnce",
+    "Box",
+    "Vec",
+    "String",
+    "ToString",
+    "Iterator",
+    "IntoIterator",
+    "Into",
+    "From",
+    "AsRef",
+    "AsMut",
+    "PartialEq",
+    "Eq",
+    "PartialOrd",
+    "Ord",
+    "Debug",
+    "drop",
+    "f32",
+    "f64",
+    "i8",
+    "i16",
+    "i32",
+    "i64",
+    "i128",
+    "isize",
+    "u8",
+    "u16",
+    "u32",
+    "u64",
+    "u128",
+    "usize",
+    "bool",
+    "char",
+    "str",
+];
+
+/// C99's keywords, and C11's and C23's that newer compilers reserve in every mode.
+const C_KEYWORDS: &[&str] = &[
+    "auto",
+    "break",
+    "case",
+    "char",
+    "const",
+    "continue",
+    "default",
+    "do",
+    "double",
+    "else",
+    "enum",
+    "extern",
+    "float",
+    "for",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "register",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "struct",
+    "switch",
+    "typedef",
+    "union",
+    "unsigned",
+    "void",
+    "volatile",
+    "while",
+    "_Bool",
+    "_Complex",
+    "_Imaginary",
+    "_Alignas",
+    "_Alignof",
+    "_Atomic",
+    "_Generic",
+    "_Noreturn",
+    "_Static_assert",
+    "_Thread_local",
+    "bool",
+    "true",
+    "false",
+    "alignas",
+    "alignof",
+    "nullptr",
+    "static_assert",
+    "thread_local",
+    "typeof",
+    "constexpr",
+];
+
+/// What the emitted C's headers declare: math.h's functions (with their `f` and `l` forms) and
+/// macros, stdint.h's types and limits, float.h's limits.
+const C_LIBRARY: &[&str] = &[
+    // math.h
+    "acos",
+    "asin",
+    "atan",
+    "atan2",
+    "cos",
+    "sin",
+    "tan",
+    "acosh",
+    "asinh",
+    "atanh",
+    "cosh",
+    "sinh",
+    "tanh",
+    "exp",
+    "exp2",
+    "expm1",
+    "frexp",
+    "ilogb",
+    "ldexp",
+    "log",
+    "log10",
+    "log1p",
+    "log2",
+    "logb",
+    "modf",
+    "scalbn",
+    "scalbln",
+    "cbrt",
+    "fabs",
+    "hypot",
+    "pow",
+    "sqrt",
+    "erf",
+    "erfc",
+    "lgamma",
+    "tgamma",
+    "ceil",
+    "floor",
+    "nearbyint",
+    "rint",
+    "lrint",
+    "llrint",
+    "round",
+    "lround",
+    "llround",
+    "trunc",
+    "fmod",
+    "remainder",
+    "remquo",
+    "copysign",
+    "nan",
+    "nextafter",
+    "nexttoward",
+    "fdim",
+    "fmax",
+    "fmin",
+    "fma",
+    "fpclassify",
+    "isfinite",
+    "isinf",
+    "isnan",
+    "isnormal",
+    "signbit",
+    "isgreater",
+    "isgreaterequal",
+    "isless",
+    "islessequal",
+    "islessgreater",
+    "isunordered",
+    "sincos",
+    "HUGE_VAL",
+    "HUGE_VALF",
+    "HUGE_VALL",
+    "INFINITY",
+    "NAN",
+    "FP_INFINITE",
+    "FP_NAN",
+    "FP_NORMAL",
+    "FP_SUBNORMAL",
+    "FP_ZERO",
+    "FP_FAST_FMA",
+    "FP_ILOGB0",
+    "FP_ILOGBNAN",
+    "MATH_ERRNO",
+    "MATH_ERREXCEPT",
+    "math_errhandling",
+    "float_t",
+    "double_t",
+    "M_PI",
+    "M_E",
+    // stdint.h
+    "int8_t",
+    "int16_t",
+    "int32_t",
+    "int64_t",
+    "uint8_t",
+    "uint16_t",
+    "uint32_t",
+    "uint64_t",
+    "int_least8_t",
+    "int_least16_t",
+    "int_least32_t",
+    "int_least64_t",
+    "uint_least8_t",
+    "uint_least16_t",
+    "uint_least32_t",
+    "uint_least64_t",
+    "int_fast8_t",
+    "int_fast16_t",
+    "int_fast32_t",
+    "int_fast64_t",
+    "uint_fast8_t",
+    "uint_fast16_t",
+    "uint_fast32_t",
+    "uint_fast64_t",
+    "intptr_t",
+    "uintptr_t",
+    "intmax_t",
+    "uintmax_t",
+    "INT8_MIN",
+    "INT8_MAX",
+    "INT16_MIN",
+    "INT16_MAX",
+    "INT32_MIN",
+    "INT32_MAX",
+    "INT64_MIN",
+    "INT64_MAX",
+    "UINT8_MAX",
+    "UINT16_MAX",
+    "UINT32_MAX",
+    "UINT64_MAX",
+    "INTPTR_MIN",
+    "INTPTR_MAX",
+    "UINTPTR_MAX",
+    "INTMAX_MIN",
+    "INTMAX_MAX",
+    "UINTMAX_MAX",
+    "PTRDIFF_MIN",
+    "PTRDIFF_MAX",
+    "SIZE_MAX",
+    "SIG_ATOMIC_MIN",
+    "SIG_ATOMIC_MAX",
+    "WCHAR_MIN",
+    "WCHAR_MAX",
+    "WINT_MIN",
+    "WINT_MAX",
+    "INT8_C",
+    "INT16_C",
+    "INT32_C",
+    "INT64_C",
+    "UINT8_C",
+    "UINT16_C",
+    "UINT32_C",
+    "UINT64_C",
+    "INTMAX_C",
+    "UINTMAX_C",
+    // float.h
+    "FLT_RADIX",
+    "FLT_ROUNDS",
+    "FLT_EVAL_METHOD",
+    "DECIMAL_DIG",
+    "FLT_MANT_DIG",
+    "DBL_MANT_DIG",
+    "LDBL_MANT_DIG",
+    "FLT_DIG",
+    "DBL_DIG",
+    "LDBL_DIG",
+    "FLT_MIN_EXP",
+    "DBL_MIN_EXP",
+    "LDBL_MIN_EXP",
+    "FLT_MIN_10_EXP",
+    "DBL_MIN_10_EXP",
+    "LDBL_MIN_10_EXP",
+    "FLT_MAX_EXP",
+    "DBL_MAX_EXP",
+    "LDBL_MAX_EXP",
+    "FLT_MAX_10_EXP",
+    "DBL_MAX_10_EXP",
+    "LDBL_MAX_10_EXP",
+    "FLT_MAX",
+    "DBL_MAX",
+    "LDBL_MAX",
+    "FLT_EPSILON",
+    "DBL_EPSILON",
+    "LDBL_EPSILON",
+    "FLT_MIN",
+    "DBL_MIN",
+    "LDBL_MIN",
+    "FLT_TRUE_MIN",
+    "DBL_TRUE_MIN",
+    "LDBL_TRUE_MIN",
+    // what every C program has: the entry point and the names C reserves for assert and errno
+    "main",
+    "errno",
+    "assert",
+    "NULL",
+    "size_t",
+    "ptrdiff_t",
+];
+
+/// Why `name` cannot be an identifier of the emitted code, if it cannot.
+pub fn taken(name: &str) -> Option<Taken> {
+    if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        || name.is_empty()
+        || name.starts_with(|c: char| c.is_ascii_digit())
+    {
+        return Some(Taken::Unspellable);
+    }
+    if name.to_ascii_lowercase().starts_with("lac_") {
+        return Some(Taken::Runtime);
+    }
+    if RUST_KEYWORDS.contains(&name) {
+        return Some(Taken::RustKeyword);
+    }
+    if C_KEYWORDS.contains(&name) {
+        return Some(Taken::CKeyword);
+    }
+    if RUST_PRELUDE.contains(&name) {
+        return Some(Taken::RustPrelude);
+    }
+    if C_LIBRARY.contains(&name) || is_c_reserved(name) {
+        return Some(Taken::CLibrary);
+    }
+    None
+}
+
+/// The identifiers C reserves for the implementation everywhere: a leading underscore with a
+/// capital or a second underscore.
+fn is_c_reserved(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next() == Some('_')
+        && chars
+            .next()
+            .is_some_and(|c| c == '_' || c.is_ascii_uppercase())
+}
+
+/// `name` itself when it is free and not in `used`; else `name` with `_` appended until it is
+/// (a signal's name in the emitted code, where only the code sees it: parameters and locals).
+/// `None` when the name cannot be spelled at all.
+pub fn mangled(name: &str, used: &dyn Fn(&str) -> bool) -> Option<String> {
+    if taken(name) == Some(Taken::Unspellable) {
+        return None;
+    }
+    let mut out = name.to_string();
+    while taken(&out).is_some() || used(&out) {
+        out.push('_');
+    }
+    Some(out)
+}
+
+/// Reports, at its token, every identifier of `model` that neither back end can emit: a
+/// controller name that is taken (it names the emitted type), and a signal, error, parameter or
+/// term label that is not a C99 identifier or lies in the runtime's namespace. (A signal or the
+/// error named like a keyword or a library name is fine: the emitted code spells it otherwise,
+/// see [`mangled`].)
+pub fn check(model: &crate::model::Model, cx: &mut crate::diag::Ctxt) {
+    let name = model.name.to_string();
+    if let Some(why) = taken(&name) {
+        cx.error(
+            model.name.span(),
+            format!(
+                "`{name}` is {}, and it would name the emitted controller's type: choose another name",
+                why.describe()
+            ),
+        );
+    }
+    let spelled = |why: Option<Taken>| matches!(why, Some(Taken::Unspellable | Taken::Runtime));
+    let mut check_one = |ident: &str, span: proc_macro2::Span, what: &str| {
+        let why = taken(ident);
+        if spelled(why) {
+            cx.error(
+                span,
+                format!(
+                    "`{ident}` is {}, and it would name {what} in the emitted code: choose another name",
+                    why.expect("taken").describe()
+                ),
+            );
+        }
+    };
+    for s in &model.signals {
+        check_one(&s.to_string(), s.span(), "a signal");
+    }
+    check_one(&model.error.to_string(), model.error.span(), "the error");
+    for p in &model.params {
+        check_one(&p.name.to_string(), p.name.span(), "a parameter's estimate");
+    }
+    for t in &model.terms {
+        if t.labeled {
+            check_one(&t.label, t.span, "a term's estimates");
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_list_is_consulted() {
+        assert_eq!(taken("gen"), Some(Taken::RustKeyword));
+        assert_eq!(taken("Self"), Some(Taken::RustKeyword));
+        assert_eq!(taken("Some"), Some(Taken::RustPrelude));
+        assert_eq!(taken("f64"), Some(Taken::RustPrelude));
+        assert_eq!(taken("int"), Some(Taken::CKeyword));
+        assert_eq!(taken("_Bool"), Some(Taken::CKeyword));
+        assert_eq!(taken("fabs"), Some(Taken::CLibrary));
+        assert_eq!(taken("NAN"), Some(Taken::CLibrary));
+        assert_eq!(taken("UINT32_MAX"), Some(Taken::CLibrary));
+        assert_eq!(taken("uint64_t"), Some(Taken::CLibrary));
+        assert_eq!(taken("DBL_MAX"), Some(Taken::CLibrary));
+        assert_eq!(taken("__x"), Some(Taken::CLibrary));
+        assert_eq!(taken("_X"), Some(Taken::CLibrary));
+        assert_eq!(taken("lac_sat"), Some(Taken::Runtime));
+        assert_eq!(taken("LAC_SAT"), Some(Taken::Runtime));
+        assert_eq!(taken("𝑥"), Some(Taken::Unspellable));
+        assert_eq!(taken("vé"), Some(Taken::Unspellable));
+        assert_eq!(taken("1x"), Some(Taken::Unspellable));
+        assert_eq!(taken(""), Some(Taken::Unspellable));
+    }
+
+    #[test]
+    fn ordinary_names_are_free() {
+        for name in [
+            "v", "x1", "fc", "e", "omega", "_x", "a_b", "Bad", "out", "k", "exp_", "sinh2",
+        ] {
+            assert_eq!(taken(name), None, "{name}");
+        }
+    }
+
+    #[test]
+    fn mangling_appends_underscores_until_free() {
+        let none = |_: &str| false;
+        assert_eq!(mangled("v", &none).as_deref(), Some("v"));
+        assert_eq!(mangled("int", &none).as_deref(), Some("int_"));
+        assert_eq!(mangled("Some", &none).as_deref(), Some("Some_"));
+        let used = |n: &str| n == "k" || n == "k_";
+        assert_eq!(mangled("k", &used).as_deref(), Some("k__"));
+        assert_eq!(mangled("𝑥", &none), None);
+    }
+}

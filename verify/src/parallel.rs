@@ -1,0 +1,112 @@
+//! Independent jobs on the machine's cores, with results in the jobs' order whatever the number
+//! of threads: the sampled-data check's scenarios and the claims of `lipgen verify` are
+//! independent, and their reports must read the same on one core as on many.
+//!
+//! Each worker is a scoped thread that takes the next job index from a shared counter, so a
+//! long job does not hold back the others; whatever a job needs per thread (a z3 context is
+//! one, and it is not `Send`) it creates on the thread that runs it.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+/// The number of worker threads: `requested` when it is not 0, else what the machine offers
+/// (`std::thread::available_parallelism`, 1 when unknown); at most `jobs` and at least 1.
+pub fn threads(requested: usize, jobs: usize) -> usize {
+    let offered = if requested > 0 {
+        requested
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    };
+    offered.min(jobs).max(1)
+}
+
+/// `f(i, &items[i])` for every item on `threads` workers (0: [`threads`]'s default), with
+/// `emit(i, result)` called on the calling thread in index order, each as soon as it and every
+/// earlier one are done. On one thread (or one item) no thread is started.
+pub fn for_each_ordered<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: impl Fn(usize, &T) -> R + Sync,
+    mut emit: impl FnMut(usize, R),
+) {
+    let workers = self::threads(threads, items.len());
+    if workers <= 1 {
+        for (i, item) in items.iter().enumerate() {
+            emit(i, f(i, item));
+        }
+        return;
+    }
+    let next = AtomicUsize::new(0);
+    let (tx, rx) = mpsc::channel::<(usize, R)>();
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            let tx = tx.clone();
+            let (next, f) = (&next, &f);
+            s.spawn(move || {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(item) = items.get(i) else { break };
+                    if tx.send((i, f(i, item))).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        let mut pending: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
+        let mut due = 0;
+        for (i, r) in rx {
+            pending[i] = Some(r);
+            while let Some(r) = pending.get_mut(due).and_then(Option::take) {
+                emit(due, r);
+                due += 1;
+            }
+        }
+    });
+}
+
+/// `f(i, &items[i])` for every item on `threads` workers (0: the default), in index order.
+pub fn map<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: impl Fn(usize, &T) -> R + Sync,
+) -> Vec<R> {
+    let mut out = Vec::with_capacity(items.len());
+    for_each_ordered(items, threads, f, |_, r| out.push(r));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn results_come_in_the_items_order_on_any_number_of_threads() {
+        let items: Vec<u64> = (0..37).collect();
+        // Later items finish first: the slow ones are at the front.
+        let slow = |_: usize, &x: &u64| {
+            let mut acc = x;
+            for k in 0..(40 - x) * 2000 {
+                acc = acc.wrapping_mul(6364136223846793005).wrapping_add(k);
+            }
+            (x, acc)
+        };
+        let one = map(&items, 1, slow);
+        for threads in [2, 3, 8] {
+            let mut seen = Vec::new();
+            for_each_ordered(&items, threads, slow, |i, r| seen.push((i, r)));
+            let order: Vec<usize> = seen.iter().map(|(i, _)| *i).collect();
+            assert_eq!(order, (0..37).collect::<Vec<_>>(), "{threads} threads");
+            let got: Vec<(u64, u64)> = seen.into_iter().map(|(_, r)| r).collect();
+            assert_eq!(got, one, "{threads} threads");
+        }
+    }
+
+    #[test]
+    fn the_thread_count_is_what_was_asked_within_the_jobs() {
+        assert_eq!(threads(3, 10), 3);
+        assert_eq!(threads(3, 2), 2);
+        assert_eq!(threads(5, 0), 1);
+        assert!(threads(0, 1000) >= 1);
+    }
+}

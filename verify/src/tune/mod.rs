@@ -1,0 +1,275 @@
+//! `lipgen tune`: the design knobs of a manipulator spec chosen for the board's period T.
+//!
+//! The knobs are K_D and Λ per joint, one factor per adaptation-gain set (Γ_a, Γ_α, Γ_β), one
+//! factor on every joint's ε (smooth and layer laws) and, when the spec has one, the start-up
+//! blend's duration. Each design is run as the board runs it — the law sampled every T with
+//! its torque held, the arm integrated between samples ([`crate::simulate::arm`]) — over the
+//! sampled-data check's own scenarios and an offset start ([`scenarios`]); its cost is the
+//! largest RMS tracking error of any joint over the second half of any scenario ([`Score`]). A
+//! design is **admissible** when every scenario passes as `lipgen verify --dt` judges it (the
+//! loop stays finite, V never rises above V(0) by more than the sampling allowance
+//! [`crate::simulate::sampled::V_RISE`], a smooth law's s enters its band), no joint spends more
+//! than [`SATURATED`] of the samples at its torque limit, and, when one is given, no torque
+//! changes faster than the declared rate. A tuned design therefore passes the check at T. The search ([`search`]) is a coordinate search in log space from the spec's
+//! own design: each knob is tried ×f and ÷f, the best admissible improvement kept; when a whole
+//! pass improves nothing f shrinks (2 → √2 → …) until it is below 1.05 or the budget is spent.
+//! It is deterministic: the same spec, period and budget give the same design, unless the budget
+//! (wall-clock) cuts it short.
+//!
+//! Tuning is simulation, not proof: the tuned spec's bounds are proved as any spec's are, and
+//! `lipgen verify --dt` checks it over its own campaign.
+
+mod knobs;
+
+use std::time::{Duration, Instant};
+
+use lac_generator::robot::CompiledRobot;
+
+pub use knobs::{Knobs, rewrite};
+
+use crate::simulate::arm::ArmSetup;
+use crate::simulate::robot::Run;
+use crate::simulate::sampled;
+
+/// The largest share of samples a joint may spend at its torque limit in an admissible run.
+pub const SATURATED: f64 = 0.01;
+
+/// What a tuning run is asked for.
+#[derive(Clone, Debug)]
+pub struct Request {
+    /// The board's period T in seconds.
+    pub dt: f64,
+    /// The simulated time of each scenario in seconds.
+    pub time: f64,
+    /// Wall-clock budget for the search.
+    pub budget: Duration,
+    /// The largest |dτ_i/dt| allowed, N·m/s (`None`: not bounded).
+    pub max_torque_rate: Option<f64>,
+}
+
+/// How one design did over the scenarios.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Score {
+    /// max over scenarios and joints of the RMS q̃_i over the second half (∞ when not finite).
+    pub rms: f64,
+    /// max |q̃_i| over the second half, any scenario, any joint.
+    pub max_error: f64,
+    /// max |τ_i| over every scenario.
+    pub peak_torque: f64,
+    /// max |τ_i(k+1) − τ_i(k)|/T over every scenario.
+    pub peak_rate: f64,
+    /// Simulated seconds lost to divergence, summed over the scenarios (0 when none diverged).
+    pub lost: f64,
+    /// Why the design is not admissible, if it is not: the first reason found.
+    pub fault: Option<String>,
+}
+
+impl Score {
+    /// Whether the design meets every constraint.
+    pub fn admissible(&self) -> bool {
+        self.fault.is_none()
+    }
+
+    /// Lower is better: admissible designs by their error; then finite ones that break a
+    /// constraint, by their error; then diverging ones, by the time they lose — so a search
+    /// from a design that diverges still moves towards one that does not.
+    fn cost(&self) -> (u8, f64) {
+        match (&self.fault, self.lost > 0.0) {
+            (None, _) => (0, self.rms),
+            (Some(_), false) => (1, self.rms),
+            (Some(_), true) => (2, self.lost),
+        }
+    }
+
+    /// Whether `self` is a better design than `other`.
+    fn beats(&self, other: &Score) -> bool {
+        let (a, b) = (self.cost(), other.cost());
+        a.0 < b.0 || a.0 == b.0 && a.1 < b.1
+    }
+}
+
+/// The outcome of [`search`].
+#[derive(Clone, Debug)]
+pub struct Tuned {
+    /// The spec's own design and how it did.
+    pub before: (Knobs, Score),
+    /// The best design found and how it did.
+    pub after: (Knobs, Score),
+    /// Designs evaluated.
+    pub evaluations: usize,
+    /// Whether the budget ran out before the search converged.
+    pub cut_short: bool,
+}
+
+/// The scenarios every design runs, in order: (label, setup) — the sampled-data check's own
+/// campaign at T over `req.time` ([`sampled::robot_scenarios`]: the spec's truth and trajectory
+/// from rest, then perturbed masses, friction, starts and trajectories), then the lighter arm
+/// from 0.1 rad off q_d(0) on every joint (inside its range), the start a blend is for.
+pub fn scenarios(c: &CompiledRobot, req: &Request) -> Vec<(String, ArmSetup)> {
+    let opts = sampled::Options {
+        t_end: Some(req.time),
+        ..sampled::Options::default()
+    };
+    let mut out: Vec<(String, ArmSetup)> = sampled::robot_scenarios(c, req.dt, &opts)
+        .into_iter()
+        .map(|(setup, label)| (label, setup))
+        .collect();
+    let base = ArmSetup {
+        substeps: opts.substeps,
+        ..ArmSetup::of_spec(c, req.dt, req.time)
+    };
+    let offset: Vec<f64> = base
+        .q0
+        .iter()
+        .zip(&c.robot.ranges)
+        .map(|(q, r)| match r {
+            Some((lo, hi)) => (q + 0.1).clamp(*lo, *hi),
+            None => q + 0.1,
+        })
+        .collect();
+    out.push((
+        "a and friction ×0.8, from 0.1 rad off q_d(0)".into(),
+        ArmSetup {
+            theta: base.theta.iter().map(|t| t * 0.8).collect(),
+            q0: offset,
+            ..base
+        },
+    ));
+    out
+}
+
+/// Runs every scenario of the design `knobs` on the machine's cores and scores it, each judged
+/// first as the sampled-data check judges it; `Err` when the design cannot be built.
+pub fn evaluate(c: &CompiledRobot, knobs: &Knobs, req: &Request) -> Result<Score, String> {
+    let design = knobs.apply(c)?;
+    let cases = scenarios(&design, req);
+    let parts = sampled::RobotParts::new(&design);
+    let runs = crate::parallel::map(&cases, 0, |_, (label, setup)| {
+        sampled::robot_scenario(&parts, setup, label.clone())
+    });
+    let mut score = Score {
+        rms: 0.0,
+        max_error: 0.0,
+        peak_torque: 0.0,
+        peak_rate: 0.0,
+        lost: 0.0,
+        fault: None,
+    };
+    let limits = design.robot.limits.as_deref();
+    for ((label, _), run) in cases.iter().zip(runs) {
+        let (outcome, run) = run?;
+        judge(&run, label, limits, req, &mut score);
+        if let (Some(why), None) = (outcome.failure, &score.fault) {
+            score.fault = Some(format!("{label}: {why}"));
+        }
+    }
+    Ok(score)
+}
+
+/// Folds one scenario's run into `score`: its errors and torques, a divergence's lost time, and
+/// the faults the check itself does not judge (the torque limits and rate).
+fn judge(run: &Run, label: &str, limits: Option<&[(f64, f64)]>, req: &Request, score: &mut Score) {
+    let fault = |score: &mut Score, why: String| {
+        if score.fault.is_none() {
+            score.fault = Some(format!("{label}: {why}"));
+        }
+    };
+    if let Some(d) = &run.diverged {
+        score.rms = f64::INFINITY;
+        score.lost += (req.time - d.t).max(f64::MIN_POSITIVE);
+        fault(score, format!("diverged at t = {:.3} s ({})", d.t, d.what));
+        return;
+    }
+    let after = req.time / 2.0;
+    let n = run.error.first().map_or(0, Vec::len);
+    for i in 0..n {
+        score.rms = score
+            .rms
+            .max(run.rms_error(i, after).unwrap_or(f64::INFINITY));
+        score.max_error = score
+            .max_error
+            .max(run.max_error(i, after).unwrap_or(f64::INFINITY));
+        let tau: Vec<f64> = run.torque.iter().map(|t| t[i]).collect();
+        let peak = tau.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        score.peak_torque = score.peak_torque.max(peak);
+        let rate = tau
+            .windows(2)
+            .fold(0.0f64, |m, w| m.max((w[1] - w[0]).abs() / req.dt));
+        score.peak_rate = score.peak_rate.max(rate);
+        if let Some(&(lo, hi)) = limits.and_then(|l| l.get(i)) {
+            let at = tau
+                .iter()
+                .filter(|&&x| x <= lo * (1.0 - 1e-9) || x >= hi * (1.0 - 1e-9))
+                .count();
+            let share = at as f64 / tau.len().max(1) as f64;
+            if share > SATURATED {
+                fault(
+                    score,
+                    format!(
+                        "τ{} at its limit in {:.1} % of the samples",
+                        i + 1,
+                        100.0 * share
+                    ),
+                );
+            }
+        }
+        if let Some(max) = req.max_torque_rate {
+            if rate > max {
+                fault(
+                    score,
+                    format!("τ{} changes at {rate:.4e} N·m/s, above {max}", i + 1),
+                );
+            }
+        }
+    }
+}
+
+/// The coordinate search from the spec's design, calling `progress(evaluations, best)` after
+/// each evaluation.
+pub fn search(
+    c: &CompiledRobot,
+    req: &Request,
+    mut progress: impl FnMut(usize, &Score),
+) -> Result<Tuned, String> {
+    let start = Instant::now();
+    let origin = Knobs::of(c);
+    let first = evaluate(c, &origin, req)?;
+    let mut evaluations = 1;
+    progress(evaluations, &first);
+    let (mut best, mut best_score) = (origin.clone(), first.clone());
+    let mut factor = 2.0f64;
+    let mut cut_short = false;
+    'search: while factor >= 1.05 {
+        let mut improved = false;
+        for k in 0..best.len() {
+            for f in [factor, 1.0 / factor] {
+                if start.elapsed() >= req.budget {
+                    cut_short = true;
+                    break 'search;
+                }
+                let Some(trial) = best.scaled(k, f) else {
+                    continue;
+                };
+                let Ok(score) = evaluate(c, &trial, req) else {
+                    continue;
+                };
+                evaluations += 1;
+                if score.beats(&best_score) {
+                    best = trial;
+                    best_score = score;
+                    improved = true;
+                }
+                progress(evaluations, &best_score);
+            }
+        }
+        if !improved {
+            factor = factor.sqrt();
+        }
+    }
+    Ok(Tuned {
+        before: (origin, first),
+        after: (best, best_score),
+        evaluations,
+        cut_short,
+    })
+}
