@@ -101,3 +101,50 @@ fn the_search_makes_the_paper_arm_track_at_2_ms_and_writes_what_it_scored() {
         .collect();
     assert!(failed.is_empty(), "{failed:?}");
 }
+
+#[test]
+fn a_trial_stops_only_once_it_cannot_win_and_is_judged_as_a_full_one() {
+    let c = compile(ARM2);
+    let req = request(2e-4, 0.5);
+    let origin = Knobs::of(&c);
+    let bar = tune::evaluate(&c, &origin, &req).unwrap();
+    assert!(bar.admissible() && !bar.stopped, "{:?}", bar.fault);
+    let n = tune::scenarios(&c, &req).len();
+    let in_rounds = lac_verify::parallel::threads(0, n) < n;
+    // A bar no design can reach: every trial loses, and stops after its first round when the
+    // scenarios take more than one.
+    let unbeatable = tune::Score {
+        rms: 1e-12,
+        ..bar.clone()
+    };
+    let trials: Vec<Knobs> = [(0, 2.0), (0, 0.5), (origin.len() - 1, 2.0)]
+        .iter()
+        .filter_map(|&(k, f)| origin.scaled(k, f))
+        .collect();
+    assert_eq!(trials.len(), 3);
+    for trial in &trials {
+        let full = tune::evaluate(&c, trial, &req).unwrap();
+        assert!(!full.stopped);
+        for against in [&bar, &unbeatable] {
+            let quick = tune::evaluate_against(&c, trial, &req, Some(against)).unwrap();
+            assert_eq!(quick.beats(against), full.beats(against), "{trial:?}");
+            if quick.stopped {
+                assert!(
+                    !full.beats(against),
+                    "a stopped trial would have won: {trial:?}"
+                );
+            } else {
+                assert_eq!(
+                    (quick.rms, quick.peak_torque, &quick.fault),
+                    (full.rms, full.peak_torque, &full.fault)
+                );
+            }
+        }
+        let hopeless = tune::evaluate_against(&c, trial, &req, Some(&unbeatable)).unwrap();
+        assert_eq!(hopeless.stopped, in_rounds, "{trial:?}");
+    }
+    // The scenario that set the bar's error runs first and is named as the worst.
+    assert!(bar.worst < n);
+    let again = tune::evaluate_against(&c, &origin, &req, Some(&unbeatable)).unwrap();
+    assert_eq!(again.worst, bar.worst);
+}

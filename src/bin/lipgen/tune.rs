@@ -110,8 +110,9 @@ pub fn run(spec: &Path, args: &TuneArgs) -> Result<bool, Failure> {
         eprint!("\r\x1b[K");
     }
     println!(
-        "    {} designs in {:.1} s{}",
+        "    {} designs ({} stopped once they could not win) in {:.1} s{}",
         tuned.evaluations,
+        tuned.stopped,
         start.elapsed().as_secs_f64(),
         if tuned.cut_short {
             " (the budget ran out before the search converged: --budget gives it more)"

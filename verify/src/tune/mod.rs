@@ -16,6 +16,13 @@
 //! It is deterministic: the same spec, period and budget give the same design, unless the budget
 //! (wall-clock) cuts it short.
 //!
+//! Most trials of a coordinate search lose, and a loss shows before every scenario has run: once
+//! the best design is admissible, a trial's scenarios run in rounds of the machine's cores, the
+//! scenario that set the best design's error first, and the trial stops after the first round
+//! with a fault or an RMS error at or above the best one ([`evaluate_against`]). The cost is a
+//! maximum over the scenarios, so a stopped trial could not have won: the search takes the same
+//! path as one that runs every scenario of every trial.
+//!
 //! Tuning is simulation, not proof: the tuned spec's bounds are proved as any spec's are, and
 //! `lipgen verify --dt` checks it over its own campaign.
 
@@ -62,6 +69,11 @@ pub struct Score {
     pub lost: f64,
     /// Why the design is not admissible, if it is not: the first reason found.
     pub fault: Option<String>,
+    /// The scenario (index in [`scenarios`]) whose RMS error is `rms`.
+    pub worst: usize,
+    /// Whether the evaluation stopped before every scenario ran, the design having lost
+    /// ([`evaluate_against`]): then the numbers cover only the scenarios that ran.
+    pub stopped: bool,
 }
 
 impl Score {
@@ -82,7 +94,7 @@ impl Score {
     }
 
     /// Whether `self` is a better design than `other`.
-    fn beats(&self, other: &Score) -> bool {
+    pub fn beats(&self, other: &Score) -> bool {
         let (a, b) = (self.cost(), other.cost());
         a.0 < b.0 || a.0 == b.0 && a.1 < b.1
     }
@@ -97,6 +109,8 @@ pub struct Tuned {
     pub after: (Knobs, Score),
     /// Designs evaluated.
     pub evaluations: usize,
+    /// Of those, the ones stopped once they could not win ([`evaluate_against`]).
+    pub stopped: usize,
     /// Whether the budget ran out before the search converged.
     pub cut_short: bool,
 }
@@ -141,12 +155,33 @@ pub fn scenarios(c: &CompiledRobot, req: &Request) -> Vec<(String, ArmSetup)> {
 /// Runs every scenario of the design `knobs` on the machine's cores and scores it, each judged
 /// first as the sampled-data check judges it; `Err` when the design cannot be built.
 pub fn evaluate(c: &CompiledRobot, knobs: &Knobs, req: &Request) -> Result<Score, String> {
+    evaluate_against(c, knobs, req, None)
+}
+
+/// [`evaluate`], stopped as soon as the design is known to lose against `bar`, an admissible
+/// score of the same scenarios: they run in rounds of the machine's cores, `bar.worst` first,
+/// and the evaluation ends after a round that leaves a fault or an RMS error at or above
+/// `bar.rms` (the score is then [`Score::stopped`] and does not beat `bar`). With `bar` `None`
+/// or not admissible, every scenario runs.
+pub fn evaluate_against(
+    c: &CompiledRobot,
+    knobs: &Knobs,
+    req: &Request,
+    bar: Option<&Score>,
+) -> Result<Score, String> {
     let design = knobs.apply(c)?;
     let cases = scenarios(&design, req);
     let parts = sampled::RobotParts::new(&design);
-    let runs = crate::parallel::map(&cases, 0, |_, (label, setup)| {
-        sampled::robot_scenario(&parts, setup, label.clone())
-    });
+    let bar = bar.filter(|b| b.admissible());
+    let mut order: Vec<usize> = (0..cases.len()).collect();
+    let round = match bar {
+        Some(b) if b.worst < cases.len() => {
+            order.retain(|&i| i != b.worst);
+            order.insert(0, b.worst);
+            crate::parallel::threads(0, cases.len())
+        }
+        _ => cases.len(),
+    };
     let mut score = Score {
         rms: 0.0,
         max_error: 0.0,
@@ -154,13 +189,31 @@ pub fn evaluate(c: &CompiledRobot, knobs: &Knobs, req: &Request) -> Result<Score
         peak_rate: 0.0,
         lost: 0.0,
         fault: None,
+        worst: order.first().copied().unwrap_or(0),
+        stopped: false,
     };
     let limits = design.robot.limits.as_deref();
-    for ((label, _), run) in cases.iter().zip(runs) {
-        let (outcome, run) = run?;
-        judge(&run, label, limits, req, &mut score);
-        if let (Some(why), None) = (outcome.failure, &score.fault) {
-            score.fault = Some(format!("{label}: {why}"));
+    for (r, chunk) in order.chunks(round).enumerate() {
+        let runs = crate::parallel::map(chunk, 0, |_, &i| {
+            let (label, setup) = &cases[i];
+            sampled::robot_scenario(&parts, setup, label.clone())
+        });
+        for (&i, run) in chunk.iter().zip(runs) {
+            let (outcome, run) = run?;
+            let label = &cases[i].0;
+            let before = score.rms;
+            judge(&run, label, limits, req, &mut score);
+            if score.rms > before {
+                score.worst = i;
+            }
+            if let (Some(why), None) = (outcome.failure, &score.fault) {
+                score.fault = Some(format!("{label}: {why}"));
+            }
+        }
+        let lost = bar.is_some_and(|b| score.fault.is_some() || score.rms >= b.rms);
+        if lost && (r + 1) * round < order.len() {
+            score.stopped = true;
+            break;
         }
     }
     Ok(score)
@@ -234,7 +287,7 @@ pub fn search(
     let start = Instant::now();
     let origin = Knobs::of(c);
     let first = evaluate(c, &origin, req)?;
-    let mut evaluations = 1;
+    let (mut evaluations, mut stopped) = (1, 0);
     progress(evaluations, &first);
     let (mut best, mut best_score) = (origin.clone(), first.clone());
     let mut factor = 2.0f64;
@@ -250,10 +303,11 @@ pub fn search(
                 let Some(trial) = best.scaled(k, f) else {
                     continue;
                 };
-                let Ok(score) = evaluate(c, &trial, req) else {
+                let Ok(score) = evaluate_against(c, &trial, req, Some(&best_score)) else {
                     continue;
                 };
                 evaluations += 1;
+                stopped += usize::from(score.stopped);
                 if score.beats(&best_score) {
                     best = trial;
                     best_score = score;
@@ -270,6 +324,7 @@ pub fn search(
         before: (origin, first),
         after: (best, best_score),
         evaluations,
+        stopped,
         cut_short,
     })
 }
