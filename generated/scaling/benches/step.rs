@@ -1,9 +1,9 @@
 //! One `step` of controller (95) as emitted now (the build script generates it from the specs)
-//! for each arm of `lac_scaling::ROBOTS`: the synthetic chains of 2, 3, 4, 6, 7, 10, 13, 16 joints, the UR5
-//! and the Panda. Each iteration runs the 256 samples of `lac_scaling::states`, held in memory,
-//! through one controller (its estimates carried from sample to sample, dt = 1 ms), as
-//! `generated/peers/benches/peers.rs` does. `src/main.rs` reads criterion's results; run it, or
-//! `cargo bench --manifest-path generated/scaling/Cargo.toml`.
+//! for each arm of `lac_scaling::ROBOTS`: the synthetic chains of 2, 3, 4, 6, 7, 10, 13, 16, 24
+//! and 32 joints, the UR5 and the Panda. Each iteration runs the 256 samples of
+//! `lac_scaling::states`, held in memory, through one controller (its estimates carried from
+//! sample to sample, dt = 1 ms), as `generated/peers/benches/peers.rs` does. `src/main.rs` reads
+//! criterion's results; run it, or `cargo bench --manifest-path generated/scaling/Cargo.toml`.
 
 use std::hint::black_box;
 
@@ -47,6 +47,8 @@ arms! {
     chain_10_95::Chain10Smooth, 10;
     chain_13_95::Chain13Smooth, 13;
     chain_16_95::Chain16Smooth, 16;
+    chain_24_95::Chain24Smooth, 24;
+    chain_32_95::Chain32Smooth, 32;
     ur5_95::Ur595, 6;
     panda_95::Panda95, 7;
 }

@@ -18,7 +18,7 @@ pub struct Robot {
 
 /// The synthetic chains (prefixes of one 7-joint arm, then of that arm with its joints 2–7
 /// repeated: `generated/robots/synthetic/`), then the vendored arms.
-pub const ROBOTS: [Robot; 10] = [
+pub const ROBOTS: [Robot; 12] = [
     chain(
         "chain_2_95",
         "chain_2",
@@ -66,6 +66,18 @@ pub const ROBOTS: [Robot; 10] = [
         "chain_16",
         16,
         "generated/robots/synthetic/chain_16_95.lac",
+    ),
+    chain(
+        "chain_24_95",
+        "chain_24",
+        24,
+        "generated/robots/synthetic/chain_24_95.lac",
+    ),
+    chain(
+        "chain_32_95",
+        "chain_32",
+        32,
+        "generated/robots/synthetic/chain_32_95.lac",
     ),
     Robot {
         stem: "ur5_95",

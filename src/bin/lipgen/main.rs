@@ -63,36 +63,40 @@ struct Cli {
     command: Command,
 }
 
+/// The options of `generate`.
+#[derive(clap::Args)]
+struct GenerateArgs {
+    /// The spec file (`.lac`).
+    spec: PathBuf,
+    /// Where to write the code — a file for Rust; for C a directory (`NAME.h` and `NAME.c`
+    /// in it, NAME the spec file's stem) or a `.c` or `.h` path (the pair beside it, NAME
+    /// its stem); standard output when absent.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Emit this float type instead of the spec's (`f64` unless it says `real f32;`).
+    #[arg(long, value_parser = ["f32", "f64"])]
+    real: Option<String>,
+    /// The language: `rust`, or `c` for a C99 header and source.
+    #[arg(long, value_parser = ["rust", "c"], default_value = "rust")]
+    lang: String,
+    /// With `--lang c`: one header, NAME.h, that defines every function `static inline`
+    /// (no NAME.c), so that a control loop in any file can have `step` inlined.
+    #[arg(long)]
+    header_only: bool,
+    /// Controller specs: the spec's gains, ε and limit as constants (Rust) or macros (C),
+    /// not fields, so the compiler folds them into `step`; no retuning at run time.
+    #[arg(long)]
+    fixed_tuning: bool,
+    /// The path of the runtime in the crate that includes the Rust code:
+    /// `::lipschitz_ac::runtime` for a crate that depends on the `lipschitz-ac` façade.
+    #[arg(long, default_value = lac_generator::runtime_path::DEFAULT, value_parser = runtime_path)]
+    runtime: String,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Derive a spec's controller: print the law, write the Rust (or C99) code.
-    Generate {
-        /// The spec file (`.lac`).
-        spec: PathBuf,
-        /// Where to write the code — a file for Rust; for C a directory (`NAME.h` and `NAME.c`
-        /// in it, NAME the spec file's stem) or a `.c` or `.h` path (the pair beside it, NAME
-        /// its stem); standard output when absent.
-        #[arg(short, long)]
-        output: Option<PathBuf>,
-        /// Emit this float type instead of the spec's (`f64` unless it says `real f32;`).
-        #[arg(long, value_parser = ["f32", "f64"])]
-        real: Option<String>,
-        /// The language: `rust`, or `c` for a C99 header and source.
-        #[arg(long, value_parser = ["rust", "c"], default_value = "rust")]
-        lang: String,
-        /// With `--lang c`: one header, NAME.h, that defines every function `static inline`
-        /// (no NAME.c), so that a control loop in any file can have `step` inlined.
-        #[arg(long)]
-        header_only: bool,
-        /// Controller specs: the spec's gains, ε and limit as constants (Rust) or macros (C),
-        /// not fields, so the compiler folds them into `step`; no retuning at run time.
-        #[arg(long)]
-        fixed_tuning: bool,
-        /// The path of the runtime in the crate that includes the Rust code:
-        /// `::lipschitz_ac::runtime` for a crate that depends on the `lipschitz-ac` façade.
-        #[arg(long, default_value = lac_generator::runtime_path::DEFAULT, value_parser = runtime_path)]
-        runtime: String,
-    },
+    Generate(GenerateArgs),
     /// Check a spec and print its law, writing nothing.
     Check {
         /// The spec file (`.lac`).
@@ -264,46 +268,55 @@ fn read_source(spec: &Path) -> Result<String, String> {
     lac_generator::diag::decode(&spec.display().to_string(), bytes).map_err(|d| d.to_string())
 }
 
-fn run(command: Command) -> Result<Status, Failure> {
-    match command {
-        Command::Generate {
-            spec,
-            output,
-            real,
-            lang,
-            header_only,
-            fixed_tuning,
-            ..
-        } if lang == "c" => Ok(generate::generate_c(
+/// `lipgen generate`, Rust or C.
+fn run_generate(args: GenerateArgs) -> Result<Status, Failure> {
+    let GenerateArgs {
+        spec,
+        output,
+        real,
+        lang,
+        header_only,
+        fixed_tuning,
+        runtime,
+    } = args;
+    if lang == "c" {
+        return Ok(generate::generate_c(
             &spec,
             output,
             real,
             header_only,
             fixed_tuning,
-        )?),
-        Command::Generate {
-            header_only: true, ..
-        } => Err(Failure::Usage(
+        )?);
+    }
+    if header_only {
+        return Err(Failure::Usage(
             "lipgen generate: --header-only is for C: add --lang c".into(),
-        )),
-        Command::Generate {
-            spec,
-            output,
-            real,
-            runtime,
-            fixed_tuning,
-            ..
-        } => {
-            // One path for the one run of the process.
-            let runtime: &'static str = Box::leak(runtime.into_boxed_str());
-            let options = Options {
-                real: real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 }),
-                runtime: Some(runtime),
-                c_header_only: false,
-                fixed_tuning,
-            };
-            Ok(generate::generate(&spec, output, true, options)?)
-        }
+        ));
+    }
+    // One path for the one run of the process.
+    let runtime: &'static str = Box::leak(runtime.into_boxed_str());
+    let options = Options {
+        real: real.map(|r| if r == "f32" { Real::F32 } else { Real::F64 }),
+        runtime: Some(runtime),
+        c_header_only: false,
+        fixed_tuning,
+    };
+    Ok(generate::generate(&spec, output, true, options)?)
+}
+
+/// `lipgen init`, its refusals mapped to their exit codes.
+fn run_init(name: &str, path: Option<&Path>, spec: Option<&Path>) -> Result<Status, Failure> {
+    match init::run(name, path, spec) {
+        Ok(()) => Ok(Status::Success),
+        Err(init::Refusal::Name(msg)) => Err(Failure::Usage(format!("lipgen init: {msg}"))),
+        Err(init::Refusal::Exists(msg)) => Err(Failure::Taken(format!("lipgen init: {msg}"))),
+        Err(init::Refusal::Other(msg)) => Err(Failure::Other(format!("lipgen init: {msg}"))),
+    }
+}
+
+fn run(command: Command) -> Result<Status, Failure> {
+    match command {
+        Command::Generate(args) => run_generate(args),
         Command::Check {
             spec,
             format: Format::Human,
@@ -359,17 +372,6 @@ fn run(command: Command) -> Result<Status, Failure> {
         } else {
             Status::Refuted
         }),
-        Command::Init { name, path, spec } => {
-            match init::run(&name, path.as_deref(), spec.as_deref()) {
-                Ok(()) => Ok(Status::Success),
-                Err(init::Refusal::Name(msg)) => Err(Failure::Usage(format!("lipgen init: {msg}"))),
-                Err(init::Refusal::Exists(msg)) => {
-                    Err(Failure::Taken(format!("lipgen init: {msg}")))
-                }
-                Err(init::Refusal::Other(msg)) => {
-                    Err(Failure::Other(format!("lipgen init: {msg}")))
-                }
-            }
-        }
+        Command::Init { name, path, spec } => run_init(&name, path.as_deref(), spec.as_deref()),
     }
 }

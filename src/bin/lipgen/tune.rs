@@ -6,8 +6,9 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use lac_generator::robot::CompiledRobot;
 use lac_verify::simulate::number;
-use lac_verify::tune::{self, Request, Score};
+use lac_verify::tune::{self, Request, Score, Tuned};
 
 use crate::{Failure, positive, progress, read_source};
 
@@ -59,38 +60,55 @@ pub fn run(spec: &Path, args: &TuneArgs) -> Result<bool, Failure> {
         budget: args.budget,
         max_torque_rate: args.max_torque_rate,
     };
-    let knobs = tune::Knobs::of(&c);
+    print_plan(&c, &req);
+    let tuned = search(&c, &req, args.progress).map_err(|e| format!("{file}: {e}"))?;
+    let changed = print_result(&c, &tuned);
+    if let Some(path) = &args.output {
+        let mut text = tune::rewrite(&source, &changed);
+        if let Some(urdf) = &c.robot.urdf {
+            text = moved_urdf(&text, urdf, spec, path)?;
+        }
+        std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("    wrote {}", path.display());
+    }
+    Ok(tuned.after.1.admissible())
+}
+
+/// The search's first lines: the knobs, the scenarios, the budget.
+fn print_plan(c: &CompiledRobot, req: &Request) {
+    let knobs = tune::Knobs::of(c);
+    let some = |on: bool, what: &'static str| if on { what } else { "" };
     println!(
         "tuning `{}` for T = {} s: {} knobs (K_D and Λ per joint{}{}{}), {} scenarios of {} s, budget {} s",
         c.robot.name,
-        number(args.dt),
+        number(req.dt),
         knobs.len(),
-        if knobs.gains.iter().any(Option::is_some) {
+        some(
+            knobs.gains.iter().any(Option::is_some),
             ", a factor per gain set"
-        } else {
-            ""
-        },
-        if knobs.eps.is_some() { ", ε" } else { "" },
-        if knobs.startup.is_some() {
-            ", the start-up blend"
-        } else {
-            ""
-        },
-        tune::scenarios(&c, &req).len(),
-        number(args.time),
-        number(args.budget.as_secs_f64())
+        ),
+        some(knobs.eps.is_some(), ", ε"),
+        some(knobs.startup.is_some(), ", the start-up blend"),
+        tune::scenarios(c, req).len(),
+        number(req.time),
+        number(req.budget.as_secs_f64())
     );
-    for (label, _) in tune::scenarios(&c, &req) {
+    for (label, _) in tune::scenarios(c, req) {
         println!("    scenario: {label}");
     }
-    let show = match args.progress {
+}
+
+/// [`tune::search`] with a progress line per design on standard error when `when` says so,
+/// and the count of designs after it.
+fn search(c: &CompiledRobot, req: &Request, when: progress::When) -> Result<Tuned, String> {
+    let show = match when {
         progress::When::Always => true,
         progress::When::Never => false,
         progress::When::Auto => std::io::stderr().is_terminal(),
     };
     let redraw = std::io::stderr().is_terminal();
     let start = Instant::now();
-    let tuned = tune::search(&c, &req, |k, best| {
+    let tuned = tune::search(c, req, |k, best| {
         if show {
             let line = format!(
                 "  {k} designs in {:.0} s, best RMS q̃ = {}",
@@ -104,8 +122,7 @@ pub fn run(spec: &Path, args: &TuneArgs) -> Result<bool, Failure> {
                 writeln!(err, "{line}")
             };
         }
-    })
-    .map_err(|e| format!("{file}: {e}"))?;
+    })?;
     if show && redraw {
         eprint!("\r\x1b[K");
     }
@@ -120,6 +137,11 @@ pub fn run(spec: &Path, args: &TuneArgs) -> Result<bool, Failure> {
             ", converged"
         }
     );
+    Ok(tuned)
+}
+
+/// The table before and after and the spec lines to change, which it returns.
+fn print_result(c: &CompiledRobot, tuned: &Tuned) -> Vec<(&'static str, String)> {
     println!();
     println!(
         "    {:<8} {:>14} {:>16} {:>14} {:>20}  admissible",
@@ -129,7 +151,7 @@ pub fn run(spec: &Path, args: &TuneArgs) -> Result<bool, Failure> {
         println!("    {}", row(name, score));
     }
     println!();
-    let (before, after) = (tuned.before.0.lines(&c), tuned.after.0.lines(&c));
+    let (before, after) = (tuned.before.0.lines(c), tuned.after.0.lines(c));
     let changed: Vec<(&str, String)> = after
         .iter()
         .filter(|l| !before.contains(l))
@@ -149,15 +171,7 @@ pub fn run(spec: &Path, args: &TuneArgs) -> Result<bool, Failure> {
             tuned.after.1.fault.as_deref().unwrap_or("")
         );
     }
-    if let Some(path) = &args.output {
-        let mut text = tune::rewrite(&source, &changed);
-        if let Some(urdf) = &c.robot.urdf {
-            text = moved_urdf(&text, urdf, spec, path)?;
-        }
-        std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))?;
-        println!("    wrote {}", path.display());
-    }
-    Ok(tuned.after.1.admissible())
+    changed
 }
 
 /// A value in milliradians, 3 significant digits (∞ for a design that diverged).

@@ -357,7 +357,61 @@ fn spatial_inertia(pi: &[f64; 10]) -> [[f64; 6]; 6] {
 /// constants; both bounds are far from tight (m is small, M large) but hold for every q.
 fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim> {
     let params = body_parameters(r, chain);
-    let n = chain.joints.len();
+    let (mu, top, mut out) = body_inertia_claims(pb, &params);
+    let g = &mut pb.graph;
+    let c = joint_norm_bounds(g, chain);
+    let m_expr = lower_bound(g, chain, &c, &mu);
+    let big_m_expr = upper_bound(g, chain, &c, &top);
+    let env = Env::default();
+    let v = eval_many(g, &[m_expr, big_m_expr], &env);
+    // Evaluations that only choose the stated numbers; the claims decide them exactly.
+    let m = if v[0] > 0.0 {
+        two_digits(v[0] * 0.99, false)
+    } else {
+        1e-9
+    };
+    let big_m = if v[1].is_finite() {
+        two_digits(v[1] / 0.99, true)
+    } else {
+        f64::MAX
+    };
+    let (mc, bc) = (g.constant(m), g.constant(big_m));
+    let of = if r.base.is_some() {
+        "the URDF's parameters"
+    } else {
+        "true a"
+    };
+    let within = if chain.joints.iter().any(|j| j.kind == JointKind::Prismatic) {
+        ", prismatic joints within their URDF limits"
+    } else {
+        ""
+    };
+    out.push(plain(
+        "H ⪰ m·I".to_string(),
+        format!(
+            "m ≤ min_k μ_k/W_k, m = {} ({of}, every q{within}: q̇ᵀHq̇ ≥ Σ μ_k|v_k|² ≥ m|q̇|²)",
+            real(m)
+        ),
+        Location::default(),
+        mc,
+        m_expr,
+    ));
+    out.push(plain(
+        "H ⪯ M·I".to_string(),
+        format!(
+            "Σ_k λ̄_k Σ_j P_kj² ≤ M, M = {} ({of}, every q{within}: q̇ᵀHq̇ ≤ Σ λ̄_k|v_k|² ≤ M|q̇|²)",
+            real(big_m)
+        ),
+        Location::default(),
+        big_m_expr,
+        bc,
+    ));
+    out
+}
+
+/// Per body k, numbers μ_k > 0 and λ̄_k with μ_k·1 ≺ I_k ≺ λ̄_k·1, and the strict Sylvester
+/// claims that say so ([`chain_uniform_bounds`]).
+fn body_inertia_claims(pb: &mut Problem, params: &[[f64; 10]]) -> (Vec<f64>, Vec<f64>, Vec<Claim>) {
     let mut out = Vec::new();
     let mut mu = Vec::new();
     let mut top = Vec::new();
@@ -417,12 +471,16 @@ fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim
             out.push(plain_strict(name, what, Location::default(), zero, rhs));
         }
     }
+    (mu, top, out)
+}
+
+/// c_k ≥ ‖X_k(q)‖ for every q, per joint ([`chain_uniform_bounds`]).
+fn joint_norm_bounds(g: &mut Graph, chain: &Chain) -> Vec<Id> {
     // c_k ≥ ‖xlt(r_k)‖ = (|r| + √(|r|² + 4))/2, the norm of [[1, 0], [−S(r), 1]] (S(r) has
     // singular values |r|, |r|, 0): by √(1 + x) ≤ 1 + x/2 and |r| ≤ |r|₁, ‖xlt(r)‖ ≤ 1 +
     // |r|₁/2 + |r|²/8, rational in the f64 values (z3 decides it at once, where square roots
     // known by enclosures took it seconds). For a prismatic joint, times the same bound of
     // ‖xlt(q_k·axis)‖ at the largest |q_k| within its limits.
-    let g = &mut pb.graph;
     let one = g.constant(1.0);
     let (half, eighth) = (g.constant(0.5), g.constant(0.125));
     let xlt_norm = |g: &mut Graph, r: &[f64]| {
@@ -440,7 +498,7 @@ fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim
         let quad = g.mul(eighth, r2);
         g.sum(vec![one, lin, quad])
     };
-    let c: Vec<Id> = chain
+    chain
         .joints
         .iter()
         .map(|j| {
@@ -454,7 +512,13 @@ fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim
             }
             ck
         })
-        .collect();
+        .collect()
+}
+
+/// min_k μ_k/W_k: the m of q̇ᵀHq̇ ≥ m|q̇|² ([`chain_uniform_bounds`]).
+fn lower_bound(g: &mut Graph, chain: &Chain, c: &[Id], mu: &[f64]) -> Id {
+    let n = chain.joints.len();
+    let one = g.constant(1.0);
     let sq: Vec<Id> = c
         .iter()
         .map(|&ck| {
@@ -479,9 +543,14 @@ fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim
             g.div(mk, wk)
         })
         .collect();
-    let m_expr = smallest(g, ratios);
+    smallest(g, ratios)
+}
+
+/// Σ_k λ̄_k Σ_j P_kj²: the M of q̇ᵀHq̇ ≤ M|q̇|² ([`chain_uniform_bounds`]).
+fn upper_bound(g: &mut Graph, chain: &Chain, c: &[Id], top: &[f64]) -> Id {
+    let one = g.constant(1.0);
     let mut terms = Vec::new();
-    for k in 0..n {
+    for k in 0..chain.joints.len() {
         let mut p = one;
         let mut path = vec![one];
         let mut j = k;
@@ -494,52 +563,7 @@ fn chain_uniform_bounds(pb: &mut Problem, r: &Robot, chain: &Chain) -> Vec<Claim
         let s = g.sum(path);
         terms.push(g.mul(lk, s));
     }
-    let big_m_expr = g.sum(terms);
-    let env = Env::default();
-    let v = eval_many(g, &[m_expr, big_m_expr], &env);
-    // Evaluations that only choose the stated numbers; the claims decide them exactly.
-    let m = if v[0] > 0.0 {
-        two_digits(v[0] * 0.99, false)
-    } else {
-        1e-9
-    };
-    let big_m = if v[1].is_finite() {
-        two_digits(v[1] / 0.99, true)
-    } else {
-        f64::MAX
-    };
-    let (mc, bc) = (g.constant(m), g.constant(big_m));
-    let of = if r.base.is_some() {
-        "the URDF's parameters"
-    } else {
-        "true a"
-    };
-    let within = if chain.joints.iter().any(|j| j.kind == JointKind::Prismatic) {
-        ", prismatic joints within their URDF limits"
-    } else {
-        ""
-    };
-    out.push(plain(
-        "H ⪰ m·I".to_string(),
-        format!(
-            "m ≤ min_k μ_k/W_k, m = {} ({of}, every q{within}: q̇ᵀHq̇ ≥ Σ μ_k|v_k|² ≥ m|q̇|²)",
-            real(m)
-        ),
-        Location::default(),
-        mc,
-        m_expr,
-    ));
-    out.push(plain(
-        "H ⪯ M·I".to_string(),
-        format!(
-            "Σ_k λ̄_k Σ_j P_kj² ≤ M, M = {} ({of}, every q{within}: q̇ᵀHq̇ ≤ Σ λ̄_k|v_k|² ≤ M|q̇|²)",
-            real(big_m)
-        ),
-        Location::default(),
-        big_m_expr,
-        bc,
-    ));
-    out
+    g.sum(terms)
 }
 
 /// Per joint with nonlinear friction: Assumption 3 per component and parameter, Remark 2's
