@@ -508,9 +508,45 @@ fn solve(q: &Query, limits: Limits) -> Answer {
     let mut params = Params::new();
     params.set_u32("rlimit", limits.rlimit);
     solver.set_params(&params);
-    let p = q.params.len() as u16;
     let vars: Vec<(Var, Real)> = tr.vars.iter().map(|(v, r)| (*v, r.clone())).collect();
-    for (v, r) in &vars {
+    if let Err(why) = assert_domains(&mut tr, &solver, q, &vars) {
+        return Answer::Unknown(why);
+    }
+    for a in tr.axioms().iter().chain(&tr.facts) {
+        solver.assert(a);
+    }
+    // The negated claim: lhs > rhs, or lhs ≥ rhs for a strict claim.
+    solver.assert(if q.strict { l.ge(&r) } else { l.gt(&r) });
+    let deadline = Duration::from_millis(u64::from(limits.timeout_ms));
+    match check_until(&solver, deadline) {
+        (SatResult::Unsat, _) => Answer::Proved,
+        (SatResult::Unknown, true) => {
+            Answer::TimedOut(format!("timed out after {} ms", limits.timeout_ms))
+        }
+        (SatResult::Unknown, false) => Answer::Unknown(
+            solver
+                .get_reason_unknown()
+                .unwrap_or_else(|| "unknown".into()),
+        ),
+        (SatResult::Sat, _) => {
+            let Some(model) = solver.get_model() else {
+                return Answer::Unknown("sat without a model".into());
+            };
+            Answer::Candidate(counterexample(q, &model, &vars))
+        }
+    }
+}
+
+/// The ranges of the parameters and the domains of the signals that occur, asserted; `Err`
+/// when a domain end has no rational value.
+fn assert_domains(
+    tr: &mut Translator,
+    solver: &Solver,
+    q: &Query,
+    vars: &[(Var, Real)],
+) -> Result<(), String> {
+    let p = q.params.len() as u16;
+    for (v, r) in vars {
         match v {
             Var::Param(j) => {
                 let range = q.params[usize::from(j % p)].range;
@@ -534,47 +570,30 @@ fn solve(q: &Query, limits: Limits) -> Answer {
                             solver.assert(r.ge(&l));
                             solver.assert(r.le(&h));
                         }
-                        _ => return Answer::Unknown("a domain end has no rational value".into()),
+                        _ => return Err("a domain end has no rational value".into()),
                     }
                 }
             }
             _ => {}
         }
     }
-    for a in tr.axioms().iter().chain(&tr.facts) {
-        solver.assert(a);
-    }
-    // The negated claim: lhs > rhs, or lhs ≥ rhs for a strict claim.
-    solver.assert(if q.strict { l.ge(&r) } else { l.gt(&r) });
-    let deadline = Duration::from_millis(u64::from(limits.timeout_ms));
-    match check_until(&solver, deadline) {
-        (SatResult::Unsat, _) => Answer::Proved,
-        (SatResult::Unknown, true) => {
-            Answer::TimedOut(format!("timed out after {} ms", limits.timeout_ms))
-        }
-        (SatResult::Unknown, false) => Answer::Unknown(
-            solver
-                .get_reason_unknown()
-                .unwrap_or_else(|| "unknown".into()),
-        ),
-        (SatResult::Sat, _) => {
-            let Some(model) = solver.get_model() else {
-                return Answer::Unknown("sat without a model".into());
-            };
-            let value = |v: Var| -> f64 {
-                vars.iter()
-                    .find(|(w, _)| *w == v)
-                    .and_then(|(_, r)| model.eval(r, true))
-                    .and_then(|x| x.approx(20).trim_end_matches('?').parse().ok())
-                    .unwrap_or(0.0)
-            };
-            let point = Point {
-                signals: (0..q.signals).map(|i| value(Var::Signal(i))).collect(),
-                error: value(Var::Error),
-                params: (0..2 * p).map(|j| value(Var::Param(j))).collect(),
-            };
-            Answer::Candidate(point)
-        }
+    Ok(())
+}
+
+/// z3's model as a point: the prover checks it in f64 before it counts as a counterexample.
+fn counterexample(q: &Query, model: &z3::Model, vars: &[(Var, Real)]) -> Point {
+    let p = q.params.len() as u16;
+    let value = |v: Var| -> f64 {
+        vars.iter()
+            .find(|(w, _)| *w == v)
+            .and_then(|(_, r)| model.eval(r, true))
+            .and_then(|x| x.approx(20).trim_end_matches('?').parse().ok())
+            .unwrap_or(0.0)
+    };
+    Point {
+        signals: (0..q.signals).map(|i| value(Var::Signal(i))).collect(),
+        error: value(Var::Error),
+        params: (0..2 * p).map(|j| value(Var::Param(j))).collect(),
     }
 }
 
