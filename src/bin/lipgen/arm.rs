@@ -5,7 +5,7 @@
 
 use lac_verify::simulate::arm::{ArmSetup, simulate_with};
 use lac_verify::simulate::number;
-use lac_verify::simulate::robot::Hardware;
+use lac_verify::simulate::robot::{Hardware, Run};
 
 use crate::machine::{Format, SimKind, Simulated};
 use crate::sim_args::{SimArgs, fixed, say, shown, true_theta};
@@ -18,9 +18,30 @@ pub fn simulate(
     args: &SimArgs,
     format: Format,
 ) -> Result<(), Failure> {
+    let base = ArmSetup::of_spec(c, args.dt, args.time);
+    let setup = setup_of(c, &base, args)?;
+    limit_warnings(file, c, &setup, &base.q0, args.time);
+    announce(c, &setup, &base.q0, args, format);
+    let start = std::time::Instant::now();
+    let run = simulate_with(c, &setup, |_, _| {}).map_err(Failure::Usage)?;
+    let seconds = start.elapsed().as_secs_f64();
+    if format != Format::Human {
+        crate::machine::simulated(format, &simulated(file, c, &setup, &run, args, seconds))?;
+    } else {
+        print_summary(file, c, &run, args, seconds);
+    }
+    write_files(file, c, &run, args, format)
+}
+
+/// The run `args` ask for: the spec's truth unless `--theta`, the start `--x0` or rest at
+/// q_d(0) (`base`), the sensor's noise, quantum and velocity filter.
+fn setup_of(
+    c: &lac_generator::robot::CompiledRobot,
+    base: &ArmSetup,
+    args: &SimArgs,
+) -> Result<ArmSetup, Failure> {
     let r = &c.robot;
     let theta = true_theta(&r.params, r.truth.clone(), &args.theta).map_err(Failure::Usage)?;
-    let base = ArmSetup::of_spec(c, args.dt, args.time);
     let names: Vec<String> = (1..=r.n)
         .map(|i| format!("q{i}"))
         .chain((1..=r.n).map(|i| format!("dq{i}")))
@@ -31,7 +52,7 @@ pub fn simulate(
         &args.x0,
     )
     .map_err(Failure::Usage)?;
-    let setup = ArmSetup {
+    Ok(ArmSetup {
         theta,
         q0: x0[..r.n].to_vec(),
         dq0: x0[r.n..].to_vec(),
@@ -41,14 +62,24 @@ pub fn simulate(
             velocity_filter: args.velocity_filter,
             ..Hardware::default()
         },
-        ..base
-    };
+        ..base.clone()
+    })
+}
+
+/// The line that says what is simulated.
+fn announce(
+    c: &lac_generator::robot::CompiledRobot,
+    setup: &ArmSetup,
+    qd0: &[f64],
+    args: &SimArgs,
+    format: Format,
+) {
+    let r = &c.robot;
     let sensor = crate::sim_args::sensor_text(&lac_verify::simulate::Sensor {
         noise: args.noise,
         quantum: args.quantize,
         filter: 0.0,
     });
-    limit_warnings(file, c, &setup, &base.q0, args.time);
     let lag = if args.velocity_filter > 0.0 {
         format!(
             ", q̇ from a difference filtered with τ = {} s",
@@ -63,7 +94,7 @@ pub fn simulate(
             "simulating `{}` ({} joints) {} along its desired trajectory{}: truth ({}), dt = {} s, {} s{sensor}{lag}",
             r.name,
             r.n,
-            start_text(&setup, &base.q0),
+            start_text(setup, qd0),
             r.startup
                 .map(|t| format!(", blended in over {} s (`startup`)", number(t)))
                 .unwrap_or_default(),
@@ -72,55 +103,66 @@ pub fn simulate(
             number(args.time)
         ),
     );
-    let start = std::time::Instant::now();
-    let run = simulate_with(c, &setup, |_, _| {}).map_err(Failure::Usage)?;
-    let fields: Vec<String> = c.law.estimates.iter().map(|e| e.field.clone()).collect();
-    if format != Format::Human {
-        let params: Vec<String> = r.params.iter().map(|p| p.name.to_string()).collect();
-        crate::machine::simulated(
-            format,
-            &Simulated {
-                file: file.to_owned(),
-                name: r.name.to_string(),
-                theta: params
-                    .into_iter()
-                    .zip(setup.theta.iter().copied())
-                    .collect(),
-                dt: args.dt,
-                time: args.time,
-                seconds: start.elapsed().as_secs_f64(),
-                samples: run.t.len(),
-                diverged: run.diverged.as_ref().map(|d| (d.t, d.what.clone())),
-                estimates: fields
-                    .iter()
-                    .zip(&run.estimates)
-                    .filter_map(|(n, tr)| tr.last().map(|v| (n.clone(), *v)))
-                    .collect(),
-                kind: SimKind::Robot {
-                    after: args.time / 2.0,
-                    joints: (0..r.n)
-                        .map(|i| {
-                            let after = args.time / 2.0;
-                            (
-                                run.max_error(i, after),
-                                run.rms_error(i, after),
-                                run.max_torque(i),
-                            )
-                        })
-                        .collect(),
-                },
-            },
-        )?;
-        return write_files(file, c, &run, args, format);
-    }
-    println!(
-        "    {} samples in {:.2} s",
-        run.t.len(),
-        start.elapsed().as_secs_f64()
-    );
-    let names: Vec<String> = c.law.estimates.iter().map(|e| e.symbol.clone()).collect();
+}
+
+/// The run for `--format json|junit`.
+fn simulated(
+    file: &str,
+    c: &lac_generator::robot::CompiledRobot,
+    setup: &ArmSetup,
+    run: &Run,
+    args: &SimArgs,
+    seconds: f64,
+) -> Simulated {
+    let r = &c.robot;
     let after = args.time / 2.0;
-    for line in run.summary(after).lines() {
+    Simulated {
+        file: file.to_owned(),
+        name: r.name.to_string(),
+        theta: r
+            .params
+            .iter()
+            .map(|p| p.name.to_string())
+            .zip(setup.theta.iter().copied())
+            .collect(),
+        dt: args.dt,
+        time: args.time,
+        seconds,
+        samples: run.t.len(),
+        diverged: run.diverged.as_ref().map(|d| (d.t, d.what.clone())),
+        estimates: c
+            .law
+            .estimates
+            .iter()
+            .zip(&run.estimates)
+            .filter_map(|(e, tr)| tr.last().map(|v| (e.field.clone(), *v)))
+            .collect(),
+        kind: SimKind::Robot {
+            after,
+            joints: (0..r.n)
+                .map(|i| {
+                    (
+                        run.max_error(i, after),
+                        run.rms_error(i, after),
+                        run.max_torque(i),
+                    )
+                })
+                .collect(),
+        },
+    }
+}
+
+/// The summary for a person: per joint, and the estimates at the end (or what to run when
+/// the loop diverged).
+fn print_summary(
+    file: &str,
+    c: &lac_generator::robot::CompiledRobot,
+    run: &Run,
+    args: &SimArgs,
+    seconds: f64,
+) {
+    println!("    {} samples in {seconds:.2} s", run.t.len());
+    for line in run.summary(args.time / 2.0).lines() {
         println!("    {line}");
     }
     if run.diverged.is_some() {
@@ -132,12 +174,11 @@ pub fn simulate(
         let last: Vec<String> = run
             .estimates
             .iter()
-            .zip(&names)
-            .filter_map(|(tr, n)| tr.last().map(|v| format!("{n} = {}", fixed(*v))))
+            .zip(&c.law.estimates)
+            .filter_map(|(tr, e)| tr.last().map(|v| format!("{} = {}", e.symbol, fixed(*v))))
             .collect();
         println!("    estimates at the end: {}", last.join(", "));
     }
-    write_files(file, c, &run, args, format)
 }
 
 /// `from rest at q_d(0)`, or the start `--x0` gave.
