@@ -10,11 +10,14 @@
 //! loop stays finite, V never rises above V(0) by more than the sampling allowance
 //! [`crate::simulate::sampled::V_RISE`], a smooth law's s enters its band), no joint spends more
 //! than [`SATURATED`] of the samples at its torque limit, and, when one is given, no torque
-//! changes faster than the declared rate. A tuned design therefore passes the check at T. The search ([`search`]) is a coordinate search in log space from the spec's
-//! own design: each knob is tried ×f and ÷f, the best admissible improvement kept; when a whole
-//! pass improves nothing f shrinks (2 → √2 → …) until it is below 1.05 or the budget is spent.
-//! It is deterministic: the same spec, period and budget give the same design, unless the budget
-//! (wall-clock) cuts it short.
+//! changes faster than the declared rate. A tuned design therefore passes the check at T.
+//!
+//! The search ([`search`]) is a coordinate search in log space from the spec's own design: each
+//! knob is tried ×f and ÷f (the design-wide knobs first, [`visiting_order`]), and a trial that
+//! beats the best design so far replaces it at once; when a whole pass improves nothing f
+//! shrinks (2 → √2 → …) until it is below 1.05 or the budget is spent. It is deterministic: the
+//! same spec, period and budget give the same design, unless the budget (wall-clock) cuts it
+//! short.
 //!
 //! Most trials of a coordinate search lose, and a loss shows before every scenario has run: once
 //! the best design is admissible, a trial's scenarios run in rounds of the machine's cores, the
@@ -98,6 +101,16 @@ impl Score {
         let (a, b) = (self.cost(), other.cost());
         a.0 < b.0 || a.0 == b.0 && a.1 < b.1
     }
+}
+
+/// The order a pass of [`search`] tries the knobs in: the design-wide ones first (the
+/// adaptation-gain factors, ε, the blend), then K_D and Λ per joint. One step of ε or of a gain
+/// set moves every joint's fastest mode at once, which is what a design that saturates or
+/// diverges at T needs first; a pass over a 7-joint arm's 14 per-joint knobs costs 28 designs
+/// before ε would otherwise be tried.
+fn visiting_order(k: &Knobs) -> Vec<usize> {
+    let per_joint = 2 * k.kd.len();
+    (per_joint..k.len()).chain(0..per_joint).collect()
 }
 
 /// The outcome of [`search`].
@@ -294,7 +307,7 @@ pub fn search(
     let mut cut_short = false;
     'search: while factor >= 1.05 {
         let mut improved = false;
-        for k in 0..best.len() {
+        for k in visiting_order(&best) {
             for f in [factor, 1.0 / factor] {
                 if start.elapsed() >= req.budget {
                     cut_short = true;
@@ -327,4 +340,26 @@ pub fn search(
         stopped,
         cut_short,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_pass_tries_the_design_wide_knobs_before_the_joints() {
+        let k = Knobs {
+            kd: vec![10.0, 20.0],
+            lambda: vec![5.0, 5.0],
+            gains: [Some(1.0), None, Some(1.0)],
+            eps: Some(vec![0.05, 0.05]),
+            startup: Some(0.5),
+        };
+        let order = visiting_order(&k);
+        assert_eq!(order, [4, 5, 6, 7, 0, 1, 2, 3]);
+        // Each index moves what its place says: ε at 6, K_D of joint 1 at 0.
+        let eps = k.scaled(order[2], 2.0).unwrap();
+        assert_eq!(eps.eps, Some(vec![0.1, 0.1]));
+        assert_eq!(k.scaled(order[4], 2.0).unwrap().kd, [20.0, 20.0]);
+    }
 }
