@@ -65,6 +65,54 @@ pub fn for_each_ordered<T: Sync, R: Send>(
     });
 }
 
+/// The results of `f` over `items` in index order up to and including the first that `stop`
+/// picks (a failing scenario, an error), on `threads` workers (0: the default): what one
+/// thread gives going through them in order and stopping there. The jobs after a stopping one
+/// are not started, and those running are told to give up: `f(i, item, cancelled)` may return
+/// `None` once `cancelled()` is true (its result would be dropped unseen). `emit(k)` is called
+/// on the calling thread as each of the first k results is known.
+pub fn until_first<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: impl Fn(usize, &T, &dyn Fn() -> bool) -> Option<R> + Sync,
+    stop: impl Fn(&R) -> bool + Sync,
+    mut emit: impl FnMut(usize),
+) -> Vec<R> {
+    // The smallest index whose result stops the sequence, found so far.
+    let cut = AtomicUsize::new(usize::MAX);
+    let mut out = Vec::new();
+    let mut stopped = false;
+    for_each_ordered(
+        items,
+        threads,
+        |i, item| {
+            if i > cut.load(Ordering::Relaxed) {
+                return None;
+            }
+            let cancelled = || i > cut.load(Ordering::Relaxed);
+            let r = f(i, item, &cancelled)?;
+            if stop(&r) {
+                cut.fetch_min(i, Ordering::Relaxed);
+            }
+            Some(r)
+        },
+        |_, r| {
+            if stopped {
+                return;
+            }
+            // Every job up to the first stop runs to its end: only later ones are cancelled.
+            let Some(r) = r else {
+                stopped = true;
+                return;
+            };
+            stopped = stop(&r);
+            out.push(r);
+            emit(out.len());
+        },
+    );
+    out
+}
+
 /// `f(i, &items[i])` for every item on `threads` workers (0: the default), in index order.
 pub fn map<T: Sync, R: Send>(
     items: &[T],
@@ -100,6 +148,40 @@ mod tests {
             let got: Vec<(u64, u64)> = seen.into_iter().map(|(_, r)| r).collect();
             assert_eq!(got, one, "{threads} threads");
         }
+    }
+
+    #[test]
+    fn until_first_stops_where_one_thread_stops_and_cancels_the_rest() {
+        // Job 3 fails slowly, job 5 fast; 6 and later would take long unless cancelled.
+        let items: Vec<u64> = (0..12).collect();
+        let started = AtomicUsize::new(0);
+        let job = |_: usize, &x: &u64, cancelled: &dyn Fn() -> bool| -> Option<(u64, bool)> {
+            started.fetch_add(1, Ordering::Relaxed);
+            let rounds = if x == 3 { 200 } else if x >= 6 { 100_000 } else { 1 };
+            for _ in 0..rounds {
+                if cancelled() {
+                    return None;
+                }
+                std::thread::sleep(std::time::Duration::from_micros(50));
+            }
+            Some((x, x == 3 || x == 5))
+        };
+        for threads in [1, 2, 4] {
+            let mut seen = Vec::new();
+            let got = until_first(&items, threads, job, |r| r.1, |k| seen.push(k));
+            assert_eq!(
+                got,
+                [(0, false), (1, false), (2, false), (3, true)],
+                "{threads} threads"
+            );
+            assert_eq!(seen, [1, 2, 3, 4], "{threads} threads");
+            if threads == 1 {
+                assert_eq!(started.load(Ordering::Relaxed), 4, "nothing after job 3 starts");
+            }
+            started.store(0, Ordering::Relaxed);
+        }
+        let none = until_first(&items[..3], 2, job, |r| r.1, |_| {});
+        assert_eq!(none.len(), 3);
     }
 
     #[test]

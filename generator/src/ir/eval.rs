@@ -71,6 +71,7 @@ pub fn eval(graph: &Graph, root: Id, env: &Env) -> f64 {
     eval_many(graph, &[root], env)[0]
 }
 
+#[inline]
 fn eval_node(graph: &Graph, node: Node, vals: &[f64], env: &Env) -> f64 {
     let v = |id: Id| vals[id.0 as usize];
     match node {
@@ -144,6 +145,24 @@ impl Tape {
 
     /// The roots' values at `env`, in the order they were given; `scratch` is reused storage.
     pub fn eval(&self, graph: &Graph, env: &Env, scratch: &mut Vec<f64>) -> Vec<f64> {
+        let mut out = vec![0.0; self.roots.len()];
+        self.eval_to(graph, env, scratch, &mut out);
+        out
+    }
+
+    /// How many roots the tape gives.
+    pub fn len(&self) -> usize {
+        self.roots.len()
+    }
+
+    /// Whether the tape has no roots.
+    pub fn is_empty(&self) -> bool {
+        self.roots.is_empty()
+    }
+
+    /// [`Tape::eval`] into `out` (one slot per root), allocating nothing once `scratch` has
+    /// grown: for the loops that evaluate a tape at every sample.
+    pub fn eval_to(&self, graph: &Graph, env: &Env, scratch: &mut Vec<f64>, out: &mut [f64]) {
         scratch.clear();
         scratch.reserve(self.nodes.len());
         for &node in &self.nodes {
@@ -153,7 +172,9 @@ impl Tape {
             };
             scratch.push(x);
         }
-        self.roots.iter().map(|&r| scratch[r]).collect()
+        for (o, &r) in out.iter_mut().zip(&self.roots) {
+            *o = scratch[r];
+        }
     }
 }
 

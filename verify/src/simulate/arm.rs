@@ -148,26 +148,45 @@ impl Arm {
         theta: &[f64],
         scratch: &mut Vec<f64>,
     ) -> (Vec<Vec<f64>>, Vec<f64>) {
+        let mut work = Work::new(self.n);
+        std::mem::swap(&mut work.vals, scratch);
+        self.model_into(q, dq, theta, &mut work);
+        std::mem::swap(&mut work.vals, scratch);
+        (work.h, work.b)
+    }
+
+    /// [`Arm::model`] into `work`: H by rows in `work.h`, the rest in `work.b`.
+    fn model_into(&self, q: &[f64], dq: &[f64], theta: &[f64], work: &mut Work) {
         let n = self.n;
-        let mut signals = q.to_vec();
-        signals.extend_from_slice(dq);
+        work.signals.clear();
+        work.signals.extend_from_slice(q);
+        work.signals.extend_from_slice(dq);
         let env = Env {
-            signals: &signals,
+            signals: &work.signals,
             params: theta,
             ..Env::default()
         };
-        let v = self.model.eval(&self.graph, &env, scratch);
-        let h: Vec<Vec<f64>> = (0..n).map(|i| v[i * n..(i + 1) * n].to_vec()).collect();
-        let (bias, f) = if self.biased {
-            (v[n * n..n * n + n].to_vec(), &v[n * n + n..])
+        work.out.resize(self.model.len(), 0.0);
+        self.model
+            .eval_to(&self.graph, &env, &mut work.vals, &mut work.out);
+        let v = &work.out;
+        for (i, row) in work.h.iter_mut().enumerate() {
+            row.copy_from_slice(&v[i * n..(i + 1) * n]);
+        }
+        let f = if self.biased {
+            &v[n * n + n..]
         } else {
-            let c = &v[n * n..2 * n * n];
-            let g = &v[2 * n * n..2 * n * n + n];
-            let cq = (0..n).map(|i| (0..n).map(|k| c[i * n + k] * dq[k]).sum::<f64>() + g[i]);
-            (cq.collect(), &v[2 * n * n + n..])
+            &v[2 * n * n + n..]
         };
-        let rest = (0..n).map(|i| bias[i] + f[2 * i] + f[2 * i + 1]).collect();
-        (h, rest)
+        for i in 0..n {
+            let bias = if self.biased {
+                v[n * n + i]
+            } else {
+                let c = &v[n * n..2 * n * n];
+                (0..n).map(|k| c[i * n + k] * dq[k]).sum::<f64>() + v[2 * n * n + i]
+            };
+            work.b[i] = bias + f[2 * i] + f[2 * i + 1];
+        }
     }
 
     /// q̈ = H⁻¹(τ − C q̇ − g − Zα − f_N) at `theta` (NaN where H is singular).
@@ -179,9 +198,59 @@ impl Arm {
         theta: &[f64],
         scratch: &mut Vec<f64>,
     ) -> Vec<f64> {
-        let (h, rest) = self.model(q, dq, theta, scratch);
-        let b: Vec<f64> = tau.iter().zip(&rest).map(|(t, r)| t - r).collect();
-        solve(h, b).unwrap_or_else(|| vec![f64::NAN; self.n])
+        let mut work = Work::new(self.n);
+        std::mem::swap(&mut work.vals, scratch);
+        let mut ddq = vec![0.0; self.n];
+        self.acceleration_into(q, dq, tau, theta, &mut work, &mut ddq);
+        std::mem::swap(&mut work.vals, scratch);
+        ddq
+    }
+
+    /// [`Arm::acceleration`] into `ddq`, with `work`'s storage.
+    fn acceleration_into(
+        &self,
+        q: &[f64],
+        dq: &[f64],
+        tau: &[f64],
+        theta: &[f64],
+        work: &mut Work,
+        ddq: &mut [f64],
+    ) {
+        self.model_into(q, dq, theta, work);
+        for (r, t) in work.b.iter_mut().zip(tau) {
+            *r = t - *r;
+        }
+        if crate::simulate::plant::solve_rows(&mut work.h, &mut work.b) {
+            ddq.copy_from_slice(&work.b);
+        } else {
+            ddq.fill(f64::NAN);
+        }
+    }
+}
+
+/// Storage reused by an arm's plant between evaluations: the tape's values and outputs, the
+/// model's signals, H by rows and the right-hand side.
+pub struct Work {
+    vals: Vec<f64>,
+    out: Vec<f64>,
+    signals: Vec<f64>,
+    h: Vec<Vec<f64>>,
+    b: Vec<f64>,
+    /// RK4's stages: q̇ and q̈ at each, and the states they are taken at.
+    stages: [Vec<f64>; 8],
+}
+
+impl Work {
+    /// Storage for `n` joints.
+    pub fn new(n: usize) -> Work {
+        Work {
+            vals: Vec::new(),
+            out: Vec::new(),
+            signals: Vec::with_capacity(2 * n),
+            h: vec![vec![0.0; n]; n],
+            b: vec![0.0; n],
+            stages: std::array::from_fn(|_| vec![0.0; n]),
+        }
     }
 }
 
@@ -210,25 +279,50 @@ impl Arm {
         substeps: usize,
         scratch: &mut Vec<f64>,
     ) {
+        let mut work = Work::new(self.n);
+        std::mem::swap(&mut work.vals, scratch);
+        self.hold_with(q, dq, tau, theta, h, substeps, &mut work);
+        std::mem::swap(&mut work.vals, scratch);
+    }
+
+    /// [`Arm::hold`] with `work`'s storage: no allocation once it has grown.
+    #[allow(clippy::too_many_arguments)]
+    pub fn hold_with(
+        &self,
+        q: &mut [f64],
+        dq: &mut [f64],
+        tau: &[f64],
+        theta: &[f64],
+        h: f64,
+        substeps: usize,
+        work: &mut Work,
+    ) {
         let n = self.n;
+        let mut st = std::mem::take(&mut work.stages);
         for _ in 0..substeps {
-            let mut f = |q: &[f64], dq: &[f64]| self.acceleration(q, dq, tau, theta, scratch);
-            let add = |x: &[f64], d: &[f64], w: f64| -> Vec<f64> {
-                x.iter().zip(d).map(|(a, b)| a + w * b).collect()
+            let [k1v, k2v, k3v, k4v, qs, vs, v2, v3] = &mut st;
+            // x + w·d, as RK4 takes its stages.
+            let add = |out: &mut [f64], x: &[f64], d: &[f64], w: f64| {
+                for ((o, a), b) in out.iter_mut().zip(x).zip(d) {
+                    *o = a + w * b;
+                }
             };
-            let k1v = f(q, dq);
-            let k1q = dq.to_vec();
-            let (q2, v2) = (add(q, &k1q, h / 2.0), add(dq, &k1v, h / 2.0));
-            let k2v = f(&q2, &v2);
-            let (q3, v3) = (add(q, &v2, h / 2.0), add(dq, &k2v, h / 2.0));
-            let k3v = f(&q3, &v3);
-            let (q4, v4) = (add(q, &v3, h), add(dq, &k3v, h));
-            let k4v = f(&q4, &v4);
+            self.acceleration_into(q, dq, tau, theta, work, k1v);
+            add(qs, q, dq, h / 2.0);
+            add(v2, dq, k1v, h / 2.0);
+            self.acceleration_into(qs, v2, tau, theta, work, k2v);
+            add(qs, q, v2, h / 2.0);
+            add(v3, dq, k2v, h / 2.0);
+            self.acceleration_into(qs, v3, tau, theta, work, k3v);
+            add(qs, q, v3, h);
+            add(vs, dq, k3v, h);
+            self.acceleration_into(qs, vs, tau, theta, work, k4v);
             for i in 0..n {
-                q[i] += h / 6.0 * (k1q[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
+                q[i] += h / 6.0 * (dq[i] + 2.0 * v2[i] + 2.0 * v3[i] + vs[i]);
                 dq[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
             }
         }
+        work.stages = st;
     }
 
     /// The sampled map of the loop over one period `dt`: from x = (q, q̇) (2n values) with the
@@ -340,6 +434,20 @@ impl Arm {
         setup: &ArmSetup,
         mut observe: impl FnMut(&Arm, ArmSample),
     ) -> Result<Run, String> {
+        let run = self.run_while(setup, |a, s| {
+            observe(a, s);
+            true
+        })?;
+        Ok(run.unwrap_or_default())
+    }
+
+    /// [`Arm::run`], stopped (`None`) at the first sample where `observe` says `false`: for a
+    /// run whose result is no longer wanted.
+    pub fn run_while(
+        &self,
+        setup: &ArmSetup,
+        mut observe: impl FnMut(&Arm, ArmSample) -> bool,
+    ) -> Result<Option<Run>, String> {
         let arm = self;
         let n = arm.n;
         if let Some(j) = setup.theta.iter().position(|v| !v.is_finite()) {
@@ -358,7 +466,7 @@ impl Arm {
             estimates: vec![Vec::new(); est.len()],
             ..Run::default()
         };
-        let mut scratch = Vec::new();
+        let (mut scratch, mut work) = (Vec::new(), Work::new(n));
         let mut prev_meas = q.clone();
         let mut dq_filt = vec![0.0; n];
         let h = setup.dt / setup.substeps as f64;
@@ -397,14 +505,18 @@ impl Arm {
             let inputs = |q: &[f64], dq: &[f64]| -> Vec<f64> { [q, dq, &qd, &dqd, &ddqd].concat() };
             let v = arm.lyapunov(&inputs(&q, &dq), &est, theta, &mut scratch);
             let seen = inputs(&meas, &vel);
-            observe(
+            let wanted = observe(
                 arm,
                 ArmSample {
                     k,
                     inputs: &seen,
                     estimates: &est,
+                    v,
                 },
             );
+            if !wanted {
+                return Ok(None);
+            }
             let (mut tau, mut rates) = arm.law(&seen, &est, &mut scratch);
             // `limit tau in […]`: τ clipped per joint, the estimates held on that sample, as `step`.
             if self.clip(&mut tau) {
@@ -444,15 +556,7 @@ impl Arm {
                     hi.unwrap_or(f64::INFINITY),
                 );
             }
-            arm.hold(
-                &mut q,
-                &mut dq,
-                &tau,
-                theta,
-                h,
-                setup.substeps,
-                &mut scratch,
-            );
+            arm.hold_with(&mut q, &mut dq, &tau, theta, h, setup.substeps, &mut work);
             if let Some(what) = non_finite_state(&q, &dq) {
                 run.diverged = Some(Divergence {
                     t: t + setup.dt,
@@ -464,7 +568,7 @@ impl Arm {
                 break;
             }
         }
-        Ok(run)
+        Ok(Some(run))
     }
 }
 
@@ -477,6 +581,8 @@ pub struct ArmSample<'s> {
     pub inputs: &'s [f64],
     /// The estimates.
     pub estimates: &'s [f64],
+    /// V at the true parameters and the true state.
+    pub v: f64,
 }
 
 /// Which of q, q̇ is not finite, if one is: `q2`, `q̇1`, ….

@@ -88,6 +88,11 @@ pub struct Options {
     pub substeps: usize,
     /// Worker threads for the scenarios (0: every core); the verdict is the same on any.
     pub threads: usize,
+    /// Stop a manipulator's scenario at the first sample where V exceeds its allowance
+    /// ([`V_RISE`]), which fails it whatever follows: the same verdict sooner, for the period
+    /// and ε searches, which read only whether a period passes (its failure then names the
+    /// rise, where the whole run might later have left the reals).
+    pub stop_at_failure: bool,
 }
 
 impl Default for Options {
@@ -98,6 +103,7 @@ impl Default for Options {
             seed: 0x5A3D1E,
             substeps: 4,
             threads: 0,
+            stop_at_failure: false,
         }
     }
 }
@@ -236,8 +242,8 @@ pub fn check_with(
                 closed: simulate::Loop::new(c)?,
                 rate: ErrorRate::new(c),
             };
-            in_waves(&runs, opts.threads, done, |(setup, label)| {
-                controller_run(&parts, setup, label.clone())
+            in_order(&runs, opts.threads, done, |(setup, label), _| {
+                Some(controller_run(&parts, setup, label.clone()))
             })?
         }
         Spec::Robot(r) => {
@@ -250,9 +256,13 @@ pub fn check_with(
                 None => r,
             };
             let runs = robot_scenarios(r, dt, opts);
-            let parts = RobotParts::new(r);
-            in_waves(&runs, opts.threads, done, |(setup, label)| {
-                robot_run(&parts, setup, label.clone())
+            let parts = RobotParts {
+                stop_at_failure: opts.stop_at_failure,
+                ..RobotParts::new(r)
+            };
+            in_order(&runs, opts.threads, done, |(setup, label), cancelled| {
+                robot_scenario_until(&parts, setup, label.clone(), cancelled)
+                    .map(|r| r.map(|(outcome, _)| outcome))
             })?
         }
     };
@@ -263,30 +273,29 @@ pub fn check_with(
     })
 }
 
-/// `run` over `jobs` in waves of `threads` (0: every core), in order, up to the first failure;
-/// `done(run so far, jobs)` after each wave.
-fn in_waves<T: Sync>(
+/// `run` over `jobs` on `threads` workers (0: every core), in order, up to the first failure
+/// or error ([`crate::parallel::until_first`]: the jobs after it are cancelled, the verdict is
+/// what one thread gives); `done(run so far, jobs)` as each outcome is known, but the last.
+fn in_order<T: Sync>(
     jobs: &[T],
     threads: usize,
     done: &mut dyn FnMut(usize, usize),
-    run: impl Fn(&T) -> Result<Outcome, String> + Sync,
+    run: impl Fn(&T, &dyn Fn() -> bool) -> Option<Result<Outcome, String>> + Sync,
 ) -> Result<Vec<Outcome>, String> {
-    let wave = crate::parallel::threads(threads, jobs.len());
-    let mut outcomes = Vec::new();
-    for (k, chunk) in jobs.chunks(wave).enumerate() {
-        if k > 0 {
-            done(outcomes.len(), jobs.len());
-        }
-        for outcome in crate::parallel::map(chunk, wave, |_, job| run(job)) {
-            let outcome = outcome?;
-            let failed = outcome.failure.is_some();
-            outcomes.push(outcome);
-            if failed {
-                return Ok(outcomes);
+    let stops = |r: &Result<Outcome, String>| r.as_ref().map_or(true, |o| o.failure.is_some());
+    let all = jobs.len();
+    let results = crate::parallel::until_first(
+        jobs,
+        threads,
+        |_, job, cancelled| run(job, cancelled),
+        stops,
+        |k| {
+            if k < all {
+                done(k, all)
             }
-        }
-    }
-    Ok(outcomes)
+        },
+    );
+    results.into_iter().collect()
 }
 
 /// A controller's scenarios at `dt`: the plant block's own, then perturbed θ and initial
@@ -588,21 +597,26 @@ fn robot_k_eff(
     let ks: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|k| 0.5 * (jac[i][k] + jac[k][i])).collect())
         .collect();
-    let mut v = vec![1.0; n];
+    let (mut v, mut w, mut hw) = (vec![1.0; n], vec![0.0; n], hm.clone());
     let mut lambda = 0.0;
     for _ in 0..60 {
-        let kv: Vec<f64> = (0..n)
-            .map(|i| (0..n).map(|k| ks[i][k] * v[k]).sum())
-            .collect();
-        let Some(w) = arm::solve(hm.clone(), kv) else {
+        for i in 0..n {
+            w[i] = (0..n).map(|k| ks[i][k] * v[k]).sum();
+        }
+        for (row, h) in hw.iter_mut().zip(&hm) {
+            row.copy_from_slice(h);
+        }
+        if !crate::simulate::plant::solve_rows(&mut hw, &mut w) {
             return 0.0;
-        };
+        }
         let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
         if !(norm.is_finite() && norm > 0.0) {
             return 0.0;
         }
         lambda = norm / v.iter().map(|x| x * x).sum::<f64>().sqrt();
-        v = w.iter().map(|x| x / norm).collect();
+        for (vk, wk) in v.iter_mut().zip(&w) {
+            *vk = wk / norm;
+        }
     }
     lambda
 }
@@ -614,6 +628,8 @@ pub struct RobotParts {
     arm: arm::Arm,
     lambda: Vec<f64>,
     eps: Vec<f64>,
+    /// [`Options::stop_at_failure`].
+    stop_at_failure: bool,
 }
 
 impl RobotParts {
@@ -623,12 +639,9 @@ impl RobotParts {
             arm: arm::Arm::new(r),
             lambda: r.robot.lambda.clone(),
             eps: r.robot.law.eps().map(<[f64]>::to_vec).unwrap_or_default(),
+            stop_at_failure: false,
         }
     }
-}
-
-fn robot_run(parts: &RobotParts, setup: &ArmSetup, label: String) -> Result<Outcome, String> {
-    robot_scenario(parts, setup, label).map(|(outcome, _)| outcome)
 }
 
 /// One scenario of the check as [`check`] judges it, with its run: what `lipgen tune` scores a
@@ -638,6 +651,26 @@ pub fn robot_scenario(
     setup: &ArmSetup,
     label: String,
 ) -> Result<(Outcome, crate::simulate::robot::Run), String> {
+    robot_scenario_until(parts, setup, label, &|| false)
+        .unwrap_or_else(|| Err("the scenario was cancelled".into()))
+}
+
+/// [`robot_scenario`], given up (`None`) at the first sample where `cancelled()` holds.
+fn robot_scenario_until(
+    parts: &RobotParts,
+    setup: &ArmSetup,
+    label: String,
+    cancelled: &dyn Fn() -> bool,
+) -> Option<Result<(Outcome, crate::simulate::robot::Run), String>> {
+    scenario_run(parts, setup, label, cancelled).transpose()
+}
+
+fn scenario_run(
+    parts: &RobotParts,
+    setup: &ArmSetup,
+    label: String,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Option<(Outcome, crate::simulate::robot::Run)>, String> {
     let mut k_eff = 0.0f64;
     let mut scratch = Vec::new();
     let theta = setup.theta.clone();
@@ -646,7 +679,16 @@ pub fn robot_scenario(
     let (mut entered, mut closest) = (None, f64::INFINITY);
     let stride = (crate::simulate::steps(setup.dt, setup.t_end, setup.substeps)? / POINTS).max(1);
     let (mut points, mut fastest) = (Vec::new(), Fastest::default());
-    let run = parts.arm.run(setup, |a, s| {
+    let (mut v0, mut rose) = (None, None);
+    let run = parts.arm.run_while(setup, |a, s| {
+        if cancelled() {
+            return false;
+        }
+        let v0 = *v0.get_or_insert(s.v);
+        if parts.stop_at_failure && v_rise(v0, s.v).is_some() {
+            rose = v_rise(v0, s.v);
+            return false;
+        }
         if s.k % stride == 0 {
             points.push(Point::Robot {
                 x: s.inputs[..2 * n].to_vec(),
@@ -678,7 +720,22 @@ pub fn robot_scenario(
                 entered = Some(s.k);
             }
         }
+        true
     })?;
+    let Some(run) = run else {
+        let Some(why) = rose else {
+            return Ok(None);
+        };
+        let failure = Some(format!("{why}, where the run was stopped"));
+        let points = Vec::new();
+        let outcome = Outcome {
+            label,
+            failure,
+            k_eff,
+            points,
+        };
+        return Ok(Some((outcome, crate::simulate::robot::Run::default())));
+    };
     let points: Vec<Point> = fastest.into_points().chain(points).collect();
     let failure = if let Some(d) = &run.diverged {
         Some(left_the_reals(d))
@@ -695,7 +752,7 @@ pub fn robot_scenario(
     } else {
         None
     };
-    Ok((
+    Ok(Some((
         Outcome {
             label,
             failure,
@@ -703,7 +760,7 @@ pub fn robot_scenario(
             points,
         },
         run,
-    ))
+    )))
 }
 
 /// The predicted largest period of the verdict's loop (module doc of
@@ -806,6 +863,7 @@ pub fn max_dt_from(
     opts: &Options,
     mut progress: impl FnMut(&Verdict),
 ) -> Result<(Option<f64>, Option<f64>), String> {
+    let opts = &searching(opts);
     let mut probe = |dt: f64| -> Result<bool, String> {
         if let Some(&(_, passed)) = known.iter().find(|(t, _)| *t == dt) {
             return Ok(passed);
@@ -868,6 +926,14 @@ pub fn max_dt_from(
     Ok((Some(lo), Some(hi)))
 }
 
+/// The options of a search's probes: `opts` with [`Options::stop_at_failure`].
+fn searching(opts: &Options) -> Options {
+    Options {
+        stop_at_failure: true,
+        ..opts.clone()
+    }
+}
+
 /// For a period at which the smooth law fails, the smallest common factor c ≥ 1 on every ε
 /// (to within 3%, then rounded up to two significant digits per ε) with which the check
 /// passes, re-checked as rounded; `None` when even 1000·ε fails or ε cannot grow that far.
@@ -881,6 +947,7 @@ pub fn suggest_eps(
         return Ok(None);
     };
     let scaled = |c: f64| -> Vec<f64> { eps.iter().map(|e| e * c).collect() };
+    let opts = &searching(opts);
     let mut probe = |e: &[f64]| -> Result<bool, String> {
         let v = check(spec, dt, Some(e), opts)?;
         progress(&v);
