@@ -157,7 +157,13 @@ mod tests {
         let started = AtomicUsize::new(0);
         let job = |_: usize, &x: &u64, cancelled: &dyn Fn() -> bool| -> Option<(u64, bool)> {
             started.fetch_add(1, Ordering::Relaxed);
-            let rounds = if x == 3 { 200 } else if x >= 6 { 100_000 } else { 1 };
+            let rounds = if x == 3 {
+                200
+            } else if x >= 6 {
+                100_000
+            } else {
+                1
+            };
             for _ in 0..rounds {
                 if cancelled() {
                     return None;
@@ -176,7 +182,11 @@ mod tests {
             );
             assert_eq!(seen, [1, 2, 3, 4], "{threads} threads");
             if threads == 1 {
-                assert_eq!(started.load(Ordering::Relaxed), 4, "nothing after job 3 starts");
+                assert_eq!(
+                    started.load(Ordering::Relaxed),
+                    4,
+                    "nothing after job 3 starts"
+                );
             }
             started.store(0, Ordering::Relaxed);
         }

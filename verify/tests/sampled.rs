@@ -187,3 +187,66 @@ fn a_loop_that_never_reaches_its_band_fails_and_the_sign_law_has_no_eps_to_sugge
         None
     );
 }
+
+/// What a verdict says, to compare: each scenario's label, failure and largest k_eff, bit
+/// for bit, and the fastest mode.
+fn reading(v: &sampled::Verdict) -> Vec<(String, Option<String>, u64, Option<String>)> {
+    v.outcomes
+        .iter()
+        .map(|o| {
+            let mode = o.mode.as_ref().map(|m| m.sentence());
+            (o.label.clone(), o.failure.clone(), o.k_eff.to_bits(), mode)
+        })
+        .collect()
+}
+
+#[test]
+fn the_verdict_is_the_same_on_any_number_of_threads() {
+    let c = arm_spec(ARM);
+    let base = Options {
+        t_end: Some(2.5),
+        scenarios: 4,
+        ..Options::default()
+    };
+    for dt in [1e-3, 5e-4] {
+        let on = |threads: usize| {
+            let opts = Options {
+                threads,
+                ..base.clone()
+            };
+            sampled::check(Spec::Robot(&c), dt, None, &opts).unwrap()
+        };
+        let one = on(1);
+        for threads in [2, 3, 4] {
+            assert_eq!(
+                reading(&on(threads)),
+                reading(&one),
+                "{dt} s, {threads} threads"
+            );
+        }
+        // The searches' early stop gives the same pass or fail.
+        let early = Options {
+            stop_at_failure: true,
+            threads: 2,
+            ..base.clone()
+        };
+        let stopped = sampled::check(Spec::Robot(&c), dt, None, &early).unwrap();
+        assert_eq!(stopped.passed(), one.passed(), "{dt} s");
+    }
+}
+
+#[test]
+fn a_failing_period_names_the_knob_of_the_fastest_mode() {
+    let c = arm_spec(ARM);
+    let v = sampled::check(Spec::Robot(&c), 1e-3, None, &arm_options()).unwrap();
+    assert!(!v.passed());
+    let m = v.fastest_mode().expect("the arm has a fastest mode");
+    println!("arm2_95 at 1 ms: {}", m.sentence());
+    assert!(m.joint < 2);
+    assert_eq!(m.kd, 10.0, "the spec's K_D");
+    assert!(m.gain >= m.kd * (1.0 - 1e-6), "−∂τ/∂q̇ holds K_D: {m:?}");
+    // Within the proved m·I ⪯ H ⪯ M·I (m = 0.0084, M = 0.58 at the true a).
+    assert!((0.0084..=0.58).contains(&m.lambda_min_h), "{m:?}");
+    assert!(m.k_eff >= m.gain / 0.58 * 0.5, "{m:?}");
+    assert!(m.sentence().contains(&format!("joint {}", m.joint + 1)));
+}

@@ -95,51 +95,90 @@ fn eval_node(graph: &Graph, node: Node, vals: &[f64], env: &Env) -> f64 {
     }
 }
 
-/// The nodes some roots need, in arena order: [`eval_many`] for loops that evaluate the same
-/// roots many times (simulations), skipping the rest of a large arena (a robot's graph holds
-/// its regressor's derivation and every claim besides the law). Same values as [`eval_many`].
+/// The nodes some roots need: [`eval_many`] for loops that evaluate the same roots many times
+/// (simulations), skipping the rest of a large arena (a robot's graph holds its regressor's
+/// derivation and every claim besides the law). Same values as [`eval_many`], bit for bit.
+///
+/// It is compiled to a flat program over one array of value slots: the constants first (copied
+/// in at once), then the variables (read from the environment once each), then one operation per
+/// remaining node in arena order, each reading earlier slots by position. An evaluation is one
+/// pass of a single `match` per operation, with nothing looked up in the graph.
 #[derive(Clone, Debug)]
 pub struct Tape {
-    /// The needed nodes in arena order, their children renumbered to positions in this list,
-    /// and a constant's index renumbered to its place in `values`.
-    nodes: Vec<Node>,
-    /// The constants' f64 values, read without a look-up in the graph's table.
+    /// The constants' f64 values: slots `0..values.len()`.
     values: Vec<f64>,
-    /// The roots' positions in `nodes`.
+    /// The variables, in the slots after the constants.
+    vars: Vec<Var>,
+    /// The operations, in the slots after the variables, in arena order.
+    ops: Vec<Op>,
+    /// The roots' slots.
     roots: Vec<usize>,
+}
+
+/// A tape operation: [`Node`] with its children as slots (`Square` is `Powi(a, 2)`, which
+/// `powi` computes as a · a).
+#[derive(Clone, Copy, Debug)]
+enum Op {
+    Add(u32, u32),
+    Mul(u32, u32),
+    Div(u32, u32),
+    Neg(u32),
+    Square(u32),
+    Powi(u32, i32),
+    Call(crate::ir::Fun, u32),
+    Min(u32, u32),
+    Max(u32, u32),
+    Select(u32, u32, u32),
 }
 
 impl Tape {
     /// The tape of `roots`.
     pub fn new(graph: &Graph, roots: &[Id]) -> Tape {
         let live = graph.reachable_from(roots);
+        let needed = || {
+            live.iter()
+                .enumerate()
+                .filter(|(_, l)| **l)
+                .map(|(i, _)| (i, graph.nodes()[i]))
+        };
         let mut slot = vec![u32::MAX; live.len()];
-        let (mut nodes, mut values) = (Vec::new(), Vec::new());
-        let at = |slot: &[u32], c: Id| Id(slot[c.0 as usize]);
-        for (i, _) in live.iter().enumerate().filter(|(_, l)| **l) {
-            let node = match graph.nodes()[i] {
-                Node::Const(k) => {
-                    values.push(graph.constant_at(k).value);
-                    Node::Const(values.len() as u32 - 1)
-                }
-                n @ Node::Var(_) => n,
-                Node::Add(a, b) => Node::Add(at(&slot, a), at(&slot, b)),
-                Node::Mul(a, b) => Node::Mul(at(&slot, a), at(&slot, b)),
-                Node::Div(a, b) => Node::Div(at(&slot, a), at(&slot, b)),
-                Node::Min(a, b) => Node::Min(at(&slot, a), at(&slot, b)),
-                Node::Max(a, b) => Node::Max(at(&slot, a), at(&slot, b)),
-                Node::Neg(a) => Node::Neg(at(&slot, a)),
-                Node::Powi(a, n) => Node::Powi(at(&slot, a), n),
-                Node::Call(f, a) => Node::Call(f, at(&slot, a)),
-                Node::Select(c, a, b) => Node::Select(at(&slot, c), at(&slot, a), at(&slot, b)),
+        let (mut values, mut vars) = (Vec::new(), Vec::new());
+        for (i, node) in needed() {
+            if let Node::Const(k) = node {
+                slot[i] = values.len() as u32;
+                values.push(graph.constant_at(k).value);
+            }
+        }
+        for (i, node) in needed() {
+            if let Node::Var(v) = node {
+                slot[i] = (values.len() + vars.len()) as u32;
+                vars.push(v);
+            }
+        }
+        let mut ops = Vec::new();
+        for (i, node) in needed() {
+            let at = |c: Id| slot[c.0 as usize];
+            let op = match node {
+                Node::Const(_) | Node::Var(_) => continue,
+                Node::Add(a, b) => Op::Add(at(a), at(b)),
+                Node::Mul(a, b) => Op::Mul(at(a), at(b)),
+                Node::Div(a, b) => Op::Div(at(a), at(b)),
+                Node::Min(a, b) => Op::Min(at(a), at(b)),
+                Node::Max(a, b) => Op::Max(at(a), at(b)),
+                Node::Neg(a) => Op::Neg(at(a)),
+                Node::Powi(a, 2) => Op::Square(at(a)),
+                Node::Powi(a, n) => Op::Powi(at(a), n),
+                Node::Call(f, a) => Op::Call(f, at(a)),
+                Node::Select(c, a, b) => Op::Select(at(c), at(a), at(b)),
             };
-            slot[i] = nodes.len() as u32;
-            nodes.push(node);
+            slot[i] = (values.len() + vars.len() + ops.len()) as u32;
+            ops.push(op);
         }
         Tape {
             roots: roots.iter().map(|r| slot[r.0 as usize] as usize).collect(),
-            nodes,
             values,
+            vars,
+            ops,
         }
     }
 
@@ -160,15 +199,40 @@ impl Tape {
         self.roots.is_empty()
     }
 
+    /// How many nodes the tape evaluates: its constants, variables and operations.
+    pub fn nodes(&self) -> usize {
+        self.values.len() + self.vars.len() + self.ops.len()
+    }
+
     /// [`Tape::eval`] into `out` (one slot per root), allocating nothing once `scratch` has
-    /// grown: for the loops that evaluate a tape at every sample.
-    pub fn eval_to(&self, graph: &Graph, env: &Env, scratch: &mut Vec<f64>, out: &mut [f64]) {
+    /// grown: for the loops that evaluate a tape at every sample. `_graph` is the arena the
+    /// tape was built from (the tape holds all it needs of it).
+    pub fn eval_to(&self, _graph: &Graph, env: &Env, scratch: &mut Vec<f64>, out: &mut [f64]) {
         scratch.clear();
-        scratch.reserve(self.nodes.len());
-        for &node in &self.nodes {
-            let x = match node {
-                Node::Const(k) => self.values[k as usize],
-                n => eval_node(graph, n, scratch, env),
+        scratch.reserve(self.nodes());
+        scratch.extend_from_slice(&self.values);
+        scratch.extend(self.vars.iter().map(|&v| env.var(v)));
+        for &op in &self.ops {
+            let x = {
+                let v = |i: u32| scratch[i as usize];
+                match op {
+                    Op::Add(a, b) => v(a) + v(b),
+                    Op::Mul(a, b) => v(a) * v(b),
+                    Op::Div(a, b) => v(a) / v(b),
+                    Op::Neg(a) => -v(a),
+                    Op::Square(a) => v(a) * v(a),
+                    Op::Powi(a, n) => v(a).powi(n),
+                    Op::Call(f, a) => f.apply(v(a)),
+                    Op::Min(a, b) => v(a).min(v(b)),
+                    Op::Max(a, b) => v(a).max(v(b)),
+                    Op::Select(c, a, b) => {
+                        if v(c) <= 0.0 {
+                            v(a)
+                        } else {
+                            v(b)
+                        }
+                    }
+                }
             };
             scratch.push(x);
         }
@@ -223,17 +287,34 @@ mod tests {
             eval_many(&g, &[r2, r1], &env)
         );
         assert_eq!(
-            tape.nodes.len(),
+            tape.nodes(),
             6,
             "x, y, x³, sin x, their sum and the product"
         );
         assert!(
-            !tape
-                .nodes
-                .iter()
-                .any(|n| matches!(n, Node::Call(Fun::Ln, _))),
+            !tape.ops.iter().any(|n| matches!(n, Op::Call(Fun::Ln, _))),
             "ln y is not needed"
         );
+    }
+
+    #[test]
+    fn a_tapes_square_is_powi_2_bit_for_bit() {
+        let mut g = Graph::new();
+        let x = g.var(Var::Signal(0));
+        let roots: Vec<Id> = [2, 3, -2].iter().map(|&n| g.powi(x, n)).collect();
+        let tape = Tape::new(&g, &roots);
+        assert!(matches!(tape.ops[0], Op::Square(_)));
+        let mut scratch = Vec::new();
+        for x in [0.1, -1.7e-3, 3.0f64.sqrt(), 1e200, -0.0, f64::NAN] {
+            let env = Env {
+                signals: &[x],
+                ..Env::default()
+            };
+            let got = tape.eval(&g, &env, &mut scratch);
+            let want = eval_many(&g, &roots, &env);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "at {x}");
+        }
     }
 
     #[test]

@@ -3,6 +3,7 @@
 //! beside the predicted one, and for a failing smooth law the ε that passes, as the spec line
 //! to change.
 
+use lac_verify::simulate::fastest_mode::Mode;
 use lac_verify::simulate::sampled::{self, Options, Spec, Verdict};
 
 use crate::progress::Ticker;
@@ -42,6 +43,9 @@ pub struct Assessment {
     pub bracket: Option<(Option<f64>, Option<f64>)>,
     /// The ε that passes at T, when T fails.
     pub suggestion: Option<Option<Vec<f64>>>,
+    /// A manipulator's fastest mode, when T fails: that of the largest passing period's runs
+    /// where one was found (a failing period's late states are the damage it did), else T's.
+    pub mode: Option<Mode>,
 }
 
 /// Runs the check on a compiled spec at `dt` (progress on standard error as `--progress`
@@ -78,11 +82,13 @@ pub fn assess(
     let passed = at.passed();
     if deploy.no_search || (passed && !deploy.max_dt) {
         ticker.borrow_mut().finish();
+        let mode = (!passed).then(|| at.fastest_mode().cloned()).flatten();
         return Ok(Assessment {
             at,
             predicted: None,
             bracket: None,
             suggestion: None,
+            mode,
         });
     }
     // A passing T: the prediction from its runs, and the search from it by steps of √2.
@@ -90,6 +96,7 @@ pub fn assess(
     // β̂), so the search goes from T by 2, and the prediction is made from the runs of the
     // largest period found to pass.
     let linearising = "linearising the sampled map along the runs";
+    let mut mode = None;
     let (predicted, bracket) = if passed {
         ticker.borrow_mut().show(linearising);
         let predicted = sampled::predict(spec, &at, &opts)?;
@@ -117,6 +124,11 @@ pub fn assess(
             Some(h) => sampled::predict(spec, h, &opts)?,
             None => None,
         };
+        mode = healthy
+            .as_ref()
+            .and_then(Verdict::fastest_mode)
+            .or(at.fastest_mode())
+            .cloned();
         (predicted, bracket)
     };
     let bracket = Some(bracket);
@@ -133,6 +145,7 @@ pub fn assess(
         predicted,
         bracket,
         suggestion,
+        mode,
     })
 }
 
@@ -169,6 +182,9 @@ pub fn report(
             format!("the loop fails at {}", period(dt))
         }
     );
+    if let Some(m) = &a.mode {
+        println!("    fastest mode: {}", m.sentence());
+    }
     if let Some((lo, hi)) = a.bracket {
         let k = match a.predicted {
             Some(p) => format!(
@@ -253,6 +269,18 @@ pub fn json(source: &str, spec: Spec, dt: f64, a: &Assessment) -> serde_json::Va
         "smallest_failing_dt": failing.map(num),
         "predicted_dt": a.predicted.map(num),
         "suggestion": suggestion,
+        "fastest_mode": a.mode.as_ref().map(|m| json!({
+            "joint": m.joint + 1,
+            "knob": match m.knob() {
+                lac_verify::simulate::fastest_mode::Knob::Kd => "kd",
+                lac_verify::simulate::fastest_mode::Knob::Eps => "eps",
+            },
+            "k_eff": num(m.k_eff),
+            "gain": num(m.gain),
+            "kd": num(m.kd),
+            "lambda_min_h": num(m.lambda_min_h),
+            "sentence": m.sentence(),
+        })),
     })
 }
 

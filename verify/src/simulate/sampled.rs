@@ -31,6 +31,7 @@ use lac_generator::robot::lower::RobotLawKind;
 
 use crate::rng::Rng;
 use crate::simulate::arm::{self, ArmSetup};
+use crate::simulate::fastest_mode::{self, Mode};
 use crate::simulate::{self, Setup, linearised};
 
 /// How much V may exceed V(0) in a passing run, relative to V(0).
@@ -120,6 +121,8 @@ pub struct Outcome {
     /// States recorded along it for the linearisation of the sampled map: the [`POINTS`] / 2
     /// of the largest k_eff, then about [`POINTS`] spread over the run.
     pub points: Vec<Point>,
+    /// A manipulator's fastest mode, at the sample of the largest k_eff.
+    pub mode: Option<Mode>,
 }
 
 /// How many states a scenario records for the linearisation.
@@ -207,6 +210,15 @@ impl Verdict {
     /// The first failure, if any.
     pub fn failure(&self) -> Option<&Outcome> {
         self.outcomes.iter().find(|o| o.failure.is_some())
+    }
+
+    /// A manipulator's fastest mode over the scenarios run (the one of the largest k_eff), with
+    /// the knob that sets it: what to change when the period fails.
+    pub fn fastest_mode(&self) -> Option<&Mode> {
+        self.outcomes
+            .iter()
+            .filter_map(|o| o.mode.as_ref())
+            .max_by(|a, b| a.k_eff.total_cmp(&b.k_eff))
     }
 
     /// The continuous-time estimate of the largest period, 2 / max k_eff (∞ when no fast mode
@@ -550,6 +562,7 @@ fn controller_run(
         failure,
         k_eff,
         points,
+        mode: None,
     })
 }
 
@@ -569,58 +582,6 @@ fn v_rise(v0: f64, vmax: f64) -> Option<String> {
     })
 }
 
-/// The spectral radius of H⁻¹·K for K = −∂τ/∂q̇ at a sample, by power iteration on the
-/// symmetric part of K (real eigenvalues, since H is symmetric positive definite).
-fn robot_k_eff(
-    a: &arm::Arm,
-    inputs: &[f64],
-    est: &[f64],
-    theta: &[f64],
-    scratch: &mut Vec<f64>,
-) -> f64 {
-    let n = a.n;
-    let mut jac = vec![vec![0.0; n]; n];
-    let (t0, _) = a.law(inputs, est, scratch);
-    for k in 0..n {
-        let h = 1e-6 * (1.0 + inputs[n + k].abs());
-        let mut up = inputs.to_vec();
-        let mut dn = inputs.to_vec();
-        up[n + k] += h;
-        dn[n + k] -= h;
-        let (tu, _) = a.law(&up, est, scratch);
-        let (td, _) = a.law(&dn, est, scratch);
-        for i in 0..n {
-            jac[i][k] = -one_sided(tu[i] - t0[i], t0[i] - td[i], h);
-        }
-    }
-    let (hm, _) = a.model(&inputs[..n], &inputs[n..2 * n], theta, scratch);
-    let ks: Vec<Vec<f64>> = (0..n)
-        .map(|i| (0..n).map(|k| 0.5 * (jac[i][k] + jac[k][i])).collect())
-        .collect();
-    let (mut v, mut w, mut hw) = (vec![1.0; n], vec![0.0; n], hm.clone());
-    let mut lambda = 0.0;
-    for _ in 0..60 {
-        for i in 0..n {
-            w[i] = (0..n).map(|k| ks[i][k] * v[k]).sum();
-        }
-        for (row, h) in hw.iter_mut().zip(&hm) {
-            row.copy_from_slice(h);
-        }
-        if !crate::simulate::plant::solve_rows(&mut hw, &mut w) {
-            return 0.0;
-        }
-        let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if !(norm.is_finite() && norm > 0.0) {
-            return 0.0;
-        }
-        lambda = norm / v.iter().map(|x| x * x).sum::<f64>().sqrt();
-        for (vk, wk) in v.iter_mut().zip(&w) {
-            *vk = wk / norm;
-        }
-    }
-    lambda
-}
-
 /// A manipulator spec made ready for the campaign's threads: its arm, Λ and ε per joint (none
 /// for the laws without a layer).
 /// What a manipulator's scenarios read: its arm, Λ and ε (empty for laws without one).
@@ -628,6 +589,8 @@ pub struct RobotParts {
     arm: arm::Arm,
     lambda: Vec<f64>,
     eps: Vec<f64>,
+    /// K_D per joint, which [`Mode`] weighs against the rest of the damping.
+    kd: Vec<f64>,
     /// [`Options::stop_at_failure`].
     stop_at_failure: bool,
 }
@@ -639,6 +602,7 @@ impl RobotParts {
             arm: arm::Arm::new(r),
             lambda: r.robot.lambda.clone(),
             eps: r.robot.law.eps().map(<[f64]>::to_vec).unwrap_or_default(),
+            kd: r.robot.kd.clone(),
             stop_at_failure: false,
         }
     }
@@ -671,7 +635,7 @@ fn scenario_run(
     label: String,
     cancelled: &dyn Fn() -> bool,
 ) -> Result<Option<(Outcome, crate::simulate::robot::Run)>, String> {
-    let mut k_eff = 0.0f64;
+    let (mut k_eff, mut mode) = (0.0f64, None);
     let mut scratch = Vec::new();
     let theta = setup.theta.clone();
     let n = parts.arm.n;
@@ -698,7 +662,12 @@ fn scenario_run(
             });
         }
         if s.k % 8 == 0 {
-            let k = robot_k_eff(a, s.inputs, s.estimates, &theta, &mut scratch);
+            let rate =
+                fastest_mode::rate(a, s.inputs, s.estimates, &theta, one_sided, &mut scratch);
+            let k = rate.k_eff;
+            if k > k_eff {
+                mode = Some(rate.mode(&parts.kd));
+            }
             k_eff = k_eff.max(k);
             fastest.offer(k, || Point::Robot {
                 x: s.inputs[..2 * n].to_vec(),
@@ -733,6 +702,7 @@ fn scenario_run(
             failure,
             k_eff,
             points,
+            mode,
         };
         return Ok(Some((outcome, crate::simulate::robot::Run::default())));
     };
@@ -758,6 +728,7 @@ fn scenario_run(
             failure,
             k_eff,
             points,
+            mode,
         },
         run,
     )))
