@@ -86,23 +86,30 @@ fn verify_panda(c: &mut Criterion) {
 /// runs and the ε that passes; without `search`, the prediction from `dt`'s runs.
 fn deploy(spec: Spec, dt: f64, opts: &Options, search: bool) -> usize {
     let at = sampled::check(spec, dt, None, opts).unwrap();
-    let mut probes = 1;
     if search && !at.passed() {
-        let mut healthy = None;
-        sampled::max_dt_from(spec, None, dt, 2.0, &[(dt, false)], opts, |v| {
-            probes += 1;
-            if v.passed() {
-                healthy = Some(v.clone());
-            }
-        })
-        .unwrap();
-        if let Some(h) = &healthy {
-            black_box(sampled::predict(spec, h, opts).unwrap());
-        }
-        sampled::suggest_eps(spec, dt, opts, |_| probes += 1).unwrap();
+        1 + searches(spec, dt, opts)
     } else {
         black_box(sampled::predict(spec, &at, opts).unwrap());
+        1
     }
+}
+
+/// What `--dt` does after a failing check at `dt`: the largest period from `dt`, the
+/// prediction from the largest passing period's runs and the ε that passes; the probes run.
+fn searches(spec: Spec, dt: f64, opts: &Options) -> usize {
+    let mut probes = 0;
+    let mut healthy = None;
+    sampled::max_dt_from(spec, None, dt, 2.0, &[(dt, false)], opts, |v| {
+        probes += 1;
+        if v.passed() {
+            healthy = Some(v.clone());
+        }
+    })
+    .unwrap();
+    if let Some(h) = &healthy {
+        black_box(sampled::predict(spec, h, opts).unwrap());
+    }
+    sampled::suggest_eps(spec, dt, opts, |_| probes += 1).unwrap();
     probes
 }
 
@@ -139,5 +146,61 @@ fn deploy_checks(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, proofs, lemmas, verify_panda, deploy_checks);
+/// A spec's text by path relative to this crate, with its path.
+fn spec_at(relative: &str) -> (String, String) {
+    let path = format!("{}/{relative}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("a spec");
+    (path, text)
+}
+
+/// All of `lipgen verify SPEC --dt T` (docs/performance.md, "Sampled-data check"): every claim
+/// decided on every core, then the check at T and, where T fails, the period search from T,
+/// the prediction from the largest passing period's runs and the ε search — the CLI's steps.
+fn verify_at(path: &str, text: &str, dt: f64) -> usize {
+    let (_, pb) = problem(path, text).unwrap_or_else(|d| panic!("{d}"));
+    black_box(check_all(&pb, Budget::default()));
+    let opts = Options::default();
+    let robot = lac_generator::robot::compile_str(path, text).unwrap_or_else(|d| panic!("{d}"));
+    let spec = Spec::Robot(&robot);
+    let at = sampled::check(spec, dt, None, &opts).unwrap();
+    if at.passed() {
+        return 1;
+    }
+    1 + searches(spec, dt, &opts)
+}
+
+/// The four targets on two cores: `verify --dt 0.001` on the 2-DOF arm (≤ 3 s), the
+/// Panda (≤ 60 s) and a 1-DOF joint (≤ 1 s), and `verify` on the Panda (≤ 4 s). Run
+/// `cargo bench -p lac-verify --bench verify -- targets`.
+fn targets(c: &mut Criterion) {
+    let mut group = c.benchmark_group("targets");
+    group.sample_size(10);
+    for (name, relative) in [
+        ("joint1_95 --dt 0.001", "tests/specs/joint1_95.lac"),
+        ("arm2_95 --dt 0.001", "../generated/specs/arm2_95.lac"),
+        ("panda_95 --dt 0.001", "../generated/specs/panda_95.lac"),
+    ] {
+        let (path, text) = spec_at(relative);
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(verify_at(&path, &text, 1e-3)))
+        });
+    }
+    let (path, text) = spec("panda_95");
+    group.bench_function("panda_95", |b| {
+        b.iter(|| {
+            let (_, pb) = problem(&path, &text).unwrap_or_else(|d| panic!("{d}"));
+            black_box(check_all(&pb, Budget::default()))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    proofs,
+    lemmas,
+    verify_panda,
+    deploy_checks,
+    targets
+);
 criterion_main!(benches);

@@ -6,7 +6,7 @@
 //! long job does not hold back the others; whatever a job needs per thread (a z3 context is
 //! one, and it is not `Send`) it creates on the thread that runs it.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
 /// The number of worker threads: `requested` when it is not 0, else what the machine offers
@@ -113,6 +113,45 @@ pub fn until_first<T: Sync, R: Send>(
     out
 }
 
+/// The results of `f` over `items` on `threads` workers (0: the default), in index order, when
+/// `stop` picks none of them; else just one that it picks, the jobs not yet started dropped and
+/// those running told to give up (`f(i, item, cancelled)` may return `None` once `cancelled()`
+/// is true). Which one is returned, when several would be picked, depends on the timing: for
+/// a caller that reads only whether any is (a period search's probe).
+pub fn until_any<T: Sync, R: Send>(
+    items: &[T],
+    threads: usize,
+    f: impl Fn(usize, &T, &dyn Fn() -> bool) -> Option<R> + Sync,
+    stop: impl Fn(&R) -> bool + Sync,
+) -> Vec<R> {
+    let hit = AtomicBool::new(false);
+    let (mut all, mut picked) = (Vec::new(), None);
+    for_each_ordered(
+        items,
+        threads,
+        |i, item| {
+            let cancelled = || hit.load(Ordering::Relaxed);
+            if cancelled() {
+                return None;
+            }
+            let r = f(i, item, &cancelled)?;
+            if stop(&r) {
+                hit.store(true, Ordering::Relaxed);
+            }
+            Some(r)
+        },
+        |_, r| match r {
+            Some(r) if picked.is_none() && stop(&r) => picked = Some(r),
+            Some(r) => all.push(r),
+            None => {}
+        },
+    );
+    match picked {
+        Some(r) => vec![r],
+        None => all,
+    }
+}
+
 /// `f(i, &items[i])` for every item on `threads` workers (0: the default), in index order.
 pub fn map<T: Sync, R: Send>(
     items: &[T],
@@ -192,6 +231,32 @@ mod tests {
         }
         let none = until_first(&items[..3], 2, job, |r| r.1, |_| {});
         assert_eq!(none.len(), 3);
+    }
+
+    #[test]
+    fn until_any_gives_every_result_or_one_that_stops() {
+        let items: Vec<u64> = (0..9).collect();
+        let job = |_: usize, &x: &u64, cancelled: &dyn Fn() -> bool| -> Option<u64> {
+            // 7 fails at once; the others would take long unless cancelled.
+            for _ in 0..if x == 7 { 0 } else { 400 } {
+                if cancelled() {
+                    return None;
+                }
+                std::thread::sleep(std::time::Duration::from_micros(50));
+            }
+            Some(x)
+        };
+        for threads in [1, 2, 4] {
+            assert_eq!(
+                until_any(&items, threads, job, |&x| x == 7),
+                [7],
+                "{threads}"
+            );
+            let none = until_any(&items[..3], threads, job, |&x| x == 7);
+            assert_eq!(none, [0, 1, 2], "{threads} threads");
+        }
+        let odd = until_any(&items, 2, |_, &x, _| Some(x), |&x| x % 2 == 1);
+        assert!(odd.len() == 1 && odd[0] % 2 == 1, "{odd:?}");
     }
 
     #[test]

@@ -28,6 +28,8 @@ pub struct Arm {
     law: Tape,
     /// V.
     lyapunov: Tape,
+    /// τ, the estimate rates and V in one pass over their shared nodes.
+    law_and_v: Tape,
     /// H row-major, then C row-major and g (a written model) or C q̇ + g (a chain), then Zα and
     /// f_N per joint.
     model: Tape,
@@ -73,6 +75,7 @@ impl Arm {
             n: r.n,
             law: Tape::new(g, &law),
             lyapunov: Tape::new(g, &[l.lyapunov]),
+            law_and_v: Tape::new(g, &[law.as_slice(), &[l.lyapunov]].concat()),
             model: Tape::new(g, &model),
             biased: r.chain.is_some(),
             desired: Tape::new(g, &desired),
@@ -138,6 +141,28 @@ impl Arm {
             ..Env::default()
         };
         self.lyapunov.eval(&self.graph, &env, scratch)[0]
+    }
+
+    /// [`Arm::law`] and [`Arm::lyapunov`] at the same inputs, in one pass: τ, the rates and V,
+    /// each the value the two give (a node's value does not depend on which roots share it).
+    pub fn law_and_lyapunov(
+        &self,
+        inputs: &[f64],
+        est: &[f64],
+        theta: &[f64],
+        scratch: &mut Vec<f64>,
+    ) -> (Vec<f64>, Vec<f64>, f64) {
+        let env = Env {
+            signals: inputs,
+            estimates: est,
+            gains: &self.gains,
+            params: theta,
+            ..Env::default()
+        };
+        let mut v = self.law_and_v.eval(&self.graph, &env, scratch);
+        let lyapunov = v.pop().unwrap_or(f64::NAN);
+        let rates = v.split_off(self.n);
+        (v, rates, lyapunov)
     }
 
     /// H(q) and the rest of the model, C(q, q̇)q̇ + g(q) + Zα + f_N, at `theta`.
@@ -503,8 +528,18 @@ impl Arm {
                 );
             }
             let inputs = |q: &[f64], dq: &[f64]| -> Vec<f64> { [q, dq, &qd, &dqd, &ddqd].concat() };
-            let v = arm.lyapunov(&inputs(&q, &dq), &est, theta, &mut scratch);
-            let seen = inputs(&meas, &vel);
+            let (truth, seen) = (inputs(&q, &dq), inputs(&meas, &vel));
+            // Ideal sensors: the controller sees the true state, and τ and V come in one pass.
+            let same = truth
+                .iter()
+                .zip(&seen)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+            let (v, law) = if same {
+                let (tau, rates, v) = arm.law_and_lyapunov(&seen, &est, theta, &mut scratch);
+                (v, Some((tau, rates)))
+            } else {
+                (arm.lyapunov(&truth, &est, theta, &mut scratch), None)
+            };
             let wanted = observe(
                 arm,
                 ArmSample {
@@ -517,7 +552,7 @@ impl Arm {
             if !wanted {
                 return Ok(None);
             }
-            let (mut tau, mut rates) = arm.law(&seen, &est, &mut scratch);
+            let (mut tau, mut rates) = law.unwrap_or_else(|| arm.law(&seen, &est, &mut scratch));
             // `limit tau in […]`: τ clipped per joint, the estimates held on that sample, as `step`.
             if self.clip(&mut tau) {
                 rates.iter_mut().for_each(|r| *r = 0.0);

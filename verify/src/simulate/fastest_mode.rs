@@ -12,7 +12,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::simulate::arm::Arm;
-use crate::simulate::plant::solve_rows;
+use crate::simulate::plant::Eliminated;
 
 /// The fastest mode at one sample.
 #[derive(Clone, Debug, PartialEq)]
@@ -158,24 +158,22 @@ pub fn rate(
         .map(|i| (0..n).map(|k| 0.5 * (jac[i][k] + jac[k][i])).collect())
         .collect();
     let k_diag = (0..n).map(|i| ks[i][i]).collect();
-    let (mut v, mut w, mut hw) = (vec![1.0; n], vec![0.0; n], hm.clone());
+    let (mut v, mut w) = (vec![1.0; n], vec![0.0; n]);
     let vanished = |v, h| Rate {
         k_eff: 0.0,
         v,
         k_diag: vec![0.0; n],
         h,
     };
+    let Some(eliminated) = Eliminated::new(&hm) else {
+        return vanished(v, hm);
+    };
     let mut lambda = 0.0;
     for _ in 0..60 {
         for i in 0..n {
             w[i] = (0..n).map(|k| ks[i][k] * v[k]).sum();
         }
-        for (row, h) in hw.iter_mut().zip(&hm) {
-            row.copy_from_slice(h);
-        }
-        if !solve_rows(&mut hw, &mut w) {
-            return vanished(v, hm);
-        }
+        eliminated.solve(&mut w);
         let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
         if !(norm.is_finite() && norm > 0.0) {
             return vanished(v, hm);

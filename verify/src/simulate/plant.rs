@@ -226,6 +226,68 @@ pub fn solve_rows<R: AsMut<[f64]>>(h: &mut [R], b: &mut [f64]) -> bool {
     true
 }
 
+/// H eliminated once, as [`solve_rows`] eliminates it, for many right-hand sides: each
+/// [`Eliminated::solve`] does to b the operations `solve_rows` does, in its order, so x is the
+/// same bit for bit (a power iteration solves with one H sixty times).
+pub struct Eliminated {
+    /// The upper triangle, by rows, after the row swaps.
+    rows: Vec<Vec<f64>>,
+    /// The row swapped into place at each column.
+    pivots: Vec<usize>,
+    /// The multiplier of each row below the pivot, per column.
+    factors: Vec<Vec<f64>>,
+}
+
+impl Eliminated {
+    /// H eliminated; `None` where [`solve_rows`] finds it singular.
+    pub fn new(h: &[Vec<f64>]) -> Option<Eliminated> {
+        let mut h = h.to_vec();
+        let n = h.len();
+        let (mut pivots, mut factors) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for col in 0..n {
+            let piv = (col..n).max_by(|&i, &j| h[i][col].abs().total_cmp(&h[j][col].abs()))?;
+            let p = h[piv][col];
+            if p.abs() < 1e-300 || p.is_nan() {
+                return None;
+            }
+            h.swap(col, piv);
+            pivots.push(piv);
+            let mut fs = Vec::with_capacity(n - col);
+            for row in col + 1..n {
+                let (upper, lower) = h.split_at_mut(row);
+                let (pr, r) = (&upper[col], &mut lower[0]);
+                let f = r[col] / pr[col];
+                for k in col..n {
+                    r[k] -= f * pr[k];
+                }
+                fs.push(f);
+            }
+            factors.push(fs);
+        }
+        Some(Eliminated {
+            rows: h,
+            pivots,
+            factors,
+        })
+    }
+
+    /// b becomes x with H x = b.
+    pub fn solve(&self, b: &mut [f64]) {
+        let n = b.len();
+        for col in 0..n {
+            b.swap(col, self.pivots[col]);
+            for (row, f) in (col + 1..n).zip(&self.factors[col]) {
+                b[row] -= f * b[col];
+            }
+        }
+        for row in (0..n).rev() {
+            let r = &self.rows[row];
+            let s: f64 = (row + 1..n).map(|k| r[k] * b[k]).sum();
+            b[row] = (b[row] - s) / r[row];
+        }
+    }
+}
+
 /// q̈ of the model for a torque τ.
 pub fn acceleration<M: Manipulator<N>, const N: usize>(
     q: &[f64; N],
@@ -323,5 +385,30 @@ mod tests {
         ] {
             assert!(ExtraFriction::new(Unit, b, f, v).is_err());
         }
+    }
+
+    #[test]
+    fn eliminating_once_solves_as_solve_rows_does_bit_for_bit() {
+        let mut rng = crate::rng::Rng::new(7);
+        for n in 1..8 {
+            for _ in 0..20 {
+                let h: Vec<Vec<f64>> = (0..n)
+                    .map(|_| (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect())
+                    .collect();
+                let e = Eliminated::new(&h).expect("a random matrix is regular");
+                for _ in 0..3 {
+                    let b: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+                    let (mut want, mut hw) = (b.clone(), h.clone());
+                    assert!(solve_rows(&mut hw, &mut want));
+                    let mut got = b;
+                    e.solve(&mut got);
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(&got), bits(&want), "n = {n}");
+                }
+            }
+        }
+        let singular = vec![vec![1.0, 2.0], vec![2.0, 4.0]];
+        assert!(Eliminated::new(&singular).is_none());
+        assert!(!solve_rows(&mut singular.clone(), &mut [1.0, 1.0]));
     }
 }

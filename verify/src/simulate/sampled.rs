@@ -90,9 +90,11 @@ pub struct Options {
     /// Worker threads for the scenarios (0: every core); the verdict is the same on any.
     pub threads: usize,
     /// Stop a manipulator's scenario at the first sample where V exceeds its allowance
-    /// ([`V_RISE`]), which fails it whatever follows: the same verdict sooner, for the period
-    /// and ε searches, which read only whether a period passes (its failure then names the
-    /// rise, where the whole run might later have left the reals).
+    /// ([`V_RISE`]), which fails it whatever follows, and every scenario once one fails: the
+    /// same pass or fail sooner, for the period and ε searches, which read only whether a
+    /// period passes. A failing verdict then holds one failing scenario, which on several
+    /// threads need not be the first (its failure names the rise, where the whole run might
+    /// later have left the reals).
     pub stop_at_failure: bool,
 }
 
@@ -254,7 +256,7 @@ pub fn check_with(
                 closed: simulate::Loop::new(c)?,
                 rate: ErrorRate::new(c),
             };
-            in_order(&runs, opts.threads, done, |(setup, label), _| {
+            in_order(&runs, opts, done, |(setup, label), _| {
                 Some(controller_run(&parts, setup, label.clone()))
             })?
         }
@@ -272,7 +274,7 @@ pub fn check_with(
                 stop_at_failure: opts.stop_at_failure,
                 ..RobotParts::new(r)
             };
-            in_order(&runs, opts.threads, done, |(setup, label), cancelled| {
+            in_order(&runs, opts, done, |(setup, label), cancelled| {
                 robot_scenario_until(&parts, setup, label.clone(), cancelled)
                     .map(|r| r.map(|(outcome, _)| outcome))
             })?
@@ -285,28 +287,34 @@ pub fn check_with(
     })
 }
 
-/// `run` over `jobs` on `threads` workers (0: every core), in order, up to the first failure
-/// or error ([`crate::parallel::until_first`]: the jobs after it are cancelled, the verdict is
-/// what one thread gives); `done(run so far, jobs)` as each outcome is known, but the last.
+/// `run` over `jobs` on [`Options::threads`] workers (0: every core), in order, up to the first
+/// failure or error ([`crate::parallel::until_first`]: the jobs after it are cancelled, the
+/// verdict is what one thread gives); `done(run so far, jobs)` as each outcome is known, but
+/// the last. With [`Options::stop_at_failure`], any failure cancels every other job
+/// ([`crate::parallel::until_any`]) and is the verdict's one outcome.
 fn in_order<T: Sync>(
     jobs: &[T],
-    threads: usize,
+    opts: &Options,
     done: &mut dyn FnMut(usize, usize),
     run: impl Fn(&T, &dyn Fn() -> bool) -> Option<Result<Outcome, String>> + Sync,
 ) -> Result<Vec<Outcome>, String> {
     let stops = |r: &Result<Outcome, String>| r.as_ref().map_or(true, |o| o.failure.is_some());
     let all = jobs.len();
-    let results = crate::parallel::until_first(
-        jobs,
-        threads,
-        |_, job, cancelled| run(job, cancelled),
-        stops,
-        |k| {
-            if k < all {
-                done(k, all)
-            }
-        },
-    );
+    let results = if opts.stop_at_failure {
+        crate::parallel::until_any(jobs, opts.threads, |_, job, c| run(job, c), stops)
+    } else {
+        crate::parallel::until_first(
+            jobs,
+            opts.threads,
+            |_, job, cancelled| run(job, cancelled),
+            stops,
+            |k| {
+                if k < all {
+                    done(k, all)
+                }
+            },
+        )
+    };
     results.into_iter().collect()
 }
 
