@@ -97,6 +97,20 @@ const COMMANDS: &[(&str, &str, By)] = &[
     ),
     (
         "docs/guide.md",
+        "lipgen simulate examples/tracking/joint.lac --csv target/joint.csv --plot target/joint.svg",
+        By::Test {
+            file: "tests/tracking.rs",
+            test: "the_csv_has_the_plant_the_reference_and_the_tracking_error",
+            names: &[
+                "\"simulate\"",
+                "\"examples/tracking/joint.lac\"",
+                "\"--csv\"",
+                "\"--plot\"",
+            ],
+        },
+    ),
+    (
+        "docs/guide.md",
         "cargo test -p lac-verify --test derived_bounds -- --nocapture",
         By::Test {
             file: "verify/tests/derived_bounds.rs",

@@ -474,7 +474,7 @@ fn csv_writes_the_stored_trajectory_with_a_header() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next(),
-        Some("t,e,u,V,fv_hat,stribeck_alpha_hat,stribeck_theta_hat")
+        Some("t,e,u,V,fv_hat,stribeck_alpha_hat,stribeck_theta_hat,x,xd,v")
     );
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
@@ -483,7 +483,7 @@ fn csv_writes_the_stored_trajectory_with_a_header() {
     assert_eq!(rows.len(), 1000);
     assert!(
         rows.iter()
-            .all(|r| r.len() == 7 && r.iter().all(|v| v.is_finite()))
+            .all(|r| r.len() == 10 && r.iter().all(|v| v.is_finite()))
     );
     assert_eq!(
         (rows[0][0], rows[0][1]),
@@ -491,6 +491,12 @@ fn csv_writes_the_stored_trajectory_with_a_header() {
         "t = 0, e(0) = 1 from the plant"
     );
     assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "t increases");
+    // The plant's columns: e = x + ẋ and v = ẋ of its block, from the stored states.
+    assert!(
+        rows.iter()
+            .all(|r| (r[1] - (r[7] + r[8])).abs() <= 1e-12 && r[9] == r[8]),
+        "e and v from x and xd"
+    );
     // V never rises by more than the run's own bound between samples.
     assert!(rows.windows(2).all(|w| w[1][3] <= w[0][3] + 1e-6));
     // A robot run: q̃ and τ per joint, then V and the estimates.
@@ -569,4 +575,78 @@ fn x0_sets_the_initial_state_by_name() {
     assert!(out.status.success(), "{}", text(&out).1);
     let csv = std::fs::read_to_string(&arm).unwrap();
     assert!(csv.lines().nth(1).unwrap().starts_with("0,0.2,0,"), "{csv}");
+}
+
+/// The first data row of `path`'s CSV, by column name.
+fn first_row(path: &Path) -> std::collections::BTreeMap<String, f64> {
+    let csv = std::fs::read_to_string(path).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row = lines.next().unwrap().split(',').map(|x| x.parse().unwrap());
+    header.into_iter().map(String::from).zip(row).collect()
+}
+
+#[test]
+fn an_initial_estimate_outside_its_box_starts_projected_at_t_0() {
+    let dir = temp_dir("lipgen-simulate-init-box");
+    // F̂_v's box is fv's range [0, 0.5]; its init 2 lies outside it.
+    let spec = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(SHAFT))
+        .unwrap()
+        .replace("fv, w >= 0;", "fv in [0, 0.5] init 2, w >= 0;");
+    assert!(spec.contains("init 2"));
+    let boxed = dir.join("boxed.lac");
+    std::fs::write(&boxed, spec).unwrap();
+    let run = |spec: &Path, csv: &str| {
+        let path = dir.join(csv);
+        let out = lipgen(&[
+            "simulate",
+            spec.to_str().unwrap(),
+            "--time",
+            "0.01",
+            "--csv",
+            path.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", text(&out).1);
+        path
+    };
+    let boxed_csv = run(&boxed, "boxed.csv");
+    let row = first_row(&boxed_csv);
+    assert_eq!(row["t"], 0.0);
+    assert_eq!(
+        row["fv_hat"], 0.5,
+        "the t = 0 row shows the projected start"
+    );
+    // V(0) uses it too: against the shaft's start F̂_v = 0 (true F_v = 0.15, γ = 1) V differs
+    // by ((0.15 − 0.5)² − 0.15²)/2 = 0.05 and by nothing else.
+    let shaft = first_row(&run(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join(SHAFT),
+        "shaft.csv",
+    ));
+    assert!(
+        (row["V"] - shaft["V"] - 0.05).abs() < 1e-9,
+        "V(0) = {} against the shaft's {}",
+        row["V"],
+        shaft["V"]
+    );
+    let all = std::fs::read_to_string(&boxed_csv).unwrap();
+    assert!(
+        all.lines()
+            .skip(1)
+            .all(|l| (0.0..=0.5).contains(&l.split(',').nth(4).unwrap().parse::<f64>().unwrap())),
+        "F̂_v stays in its box"
+    );
+    // The emitted controller starts there too.
+    let rust = dir.join("boxed.rs");
+    let out = lipgen(&[
+        "generate",
+        boxed.to_str().unwrap(),
+        "-o",
+        rust.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", text(&out).1);
+    let code = std::fs::read_to_string(&rust).unwrap();
+    assert!(
+        code.contains("fv_hat: 0.5,") && !code.contains("fv_hat: 2"),
+        "{code}"
+    );
 }

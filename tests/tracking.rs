@@ -42,3 +42,88 @@ fn the_tutorial_loop_tracks_its_reference() {
     let tail = run.tail_error();
     assert!(tail <= 1.05 * eps, "max |e| over the last quarter: {tail}");
 }
+
+/// `lipgen simulate` of the tutorial with a CSV and a figure into a scratch directory; the CSV
+/// as its header and rows.
+fn simulated_csv(time: &str) -> (Vec<String>, Vec<Vec<f64>>, String) {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("tracking-csv");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, svg) = (dir.join("joint.csv"), dir.join("joint.svg"));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lipgen"))
+        .args(["simulate", "examples/tracking/joint.lac", "--time", time])
+        .args([
+            "--csv",
+            csv.to_str().unwrap(),
+            "--plot",
+            svg.to_str().unwrap(),
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("lipgen runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows, std::fs::read_to_string(&svg).unwrap())
+}
+
+#[test]
+fn the_csv_has_the_plant_the_reference_and_the_tracking_error() {
+    // The documented command (docs/guide.md), with a shorter time.
+    let (header, rows, figure) = simulated_csv("2");
+    assert_eq!(
+        header.join(","),
+        "t,e,u,V,fv_hat,stribeck_alpha_hat,stribeck_theta_hat,x,xd,v,rd,rdd,x_ref,x_err"
+    );
+    assert_eq!(rows.len(), 2000, "2 s at 1 ms, every sample stored");
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let [t, e, x, xd, v, rd, rdd, r, err] =
+        ["t", "e", "x", "xd", "v", "rd", "rdd", "x_ref", "x_err"].map(col);
+    for row in &rows {
+        let time = row[t];
+        // The reference and its derivatives, computed here from t alone.
+        let want = [
+            (r, 0.5 * (2.0 * time).sin()),
+            (rd, (2.0 * time).cos()),
+            (rdd, -2.0 * (2.0 * time).sin()),
+            (v, row[xd]),
+            (err, row[x] - 0.5 * (2.0 * time).sin()),
+            // e of the plant block, from the stored states: (ẋ − ṙ) + 5·(x − r).
+            (
+                e,
+                (row[xd] - (2.0 * time).cos()) + 5.0 * (row[x] - 0.5 * (2.0 * time).sin()),
+            ),
+        ];
+        for (c, w) in want {
+            assert!(
+                (row[c] - w).abs() <= 1e-12,
+                "{} at t = {time}: {} against {w}",
+                header[c],
+                row[c]
+            );
+        }
+    }
+    assert_eq!((rows[0][x], rows[0][xd]), (0.0, 0.0), "the plant's start");
+    // x follows r: e is in its band from 0.164 s, so |x − r| is within ε/λ = 0.01 rad after
+    // the filter's transient (measured 1.3e-3 rad at most over the last second).
+    let tail = rows[1000..]
+        .iter()
+        .map(|r| r[err].abs())
+        .fold(0.0, f64::max);
+    assert!(tail <= 0.01, "max |x − r| over the last second: {tail}");
+    for panel in [
+        "plant states and references",
+        "tracking error s − r",
+        "x_ref",
+    ] {
+        assert!(figure.contains(panel), "the figure has no `{panel}`");
+    }
+}

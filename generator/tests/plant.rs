@@ -111,3 +111,60 @@ fn a_mismatch_is_located_at_the_line_that_carries_it_with_help() {
         "{text}"
     );
 }
+
+#[test]
+fn a_track_line_keeps_its_state_and_reference() {
+    let spec = SHAFT.replace("theta fc", "track x = 0.5 * sin(2 * t);\n        theta fc");
+    let c = lac_generator::compile_str("shaft.lac", &spec).unwrap_or_else(|d| panic!("{d}"));
+    let plant = c.model.plant.expect("the plant is kept");
+    assert_eq!(plant.tracks.len(), 1);
+    assert_eq!(plant.tracks[0].state, 0, "x is the first state");
+    let env = lac_generator::ir::eval::Env {
+        time: 0.3,
+        ..Default::default()
+    };
+    let r = lac_generator::ir::eval::eval(&c.model.graph, plant.tracks[0].reference, &env);
+    assert_eq!(r, 0.5 * (0.6f64).sin());
+}
+
+#[test]
+fn a_track_line_of_no_state_or_not_of_t_alone_is_a_located_error() {
+    for (line, message) in [
+        (
+            "track xx = sin(t);",
+            "`track xx` names no state of the plant\n",
+        ),
+        (
+            "track speed = sin(t);",
+            "`track speed` names no state of the plant; the states are x, xd",
+        ),
+        (
+            "track x = sin(t) + xd;",
+            "the reference of `track x` depends on the state `xd`; it must be a function of the time t alone",
+        ),
+        (
+            "track x = fv * t;",
+            "the reference of `track x` depends on the parameter `fv`",
+        ),
+        ("track x = u;", "depends on the input `u`"),
+    ] {
+        let spec = SHAFT.replace("theta fc", &format!("{line}\n        theta fc"));
+        let text = errors(&spec);
+        assert!(
+            text.contains(message),
+            "{line}: {message:?} not in:\n{text}"
+        );
+        let at = format!("shaft.lac:{}:15", line_of(&spec, "track "));
+        assert!(text.contains(&at), "{line}: not at {at}:\n{text}");
+    }
+    // A second `track x` is located at its own name.
+    let spec = SHAFT.replace("theta fc", "track x = t, x = 2 * t;\n        theta fc");
+    let text = errors(&spec);
+    let at = format!("shaft.lac:{}:22", line_of(&spec, "track "));
+    assert!(
+        text.contains("two `track x` lines") && text.contains(&at),
+        "{text}"
+    );
+    let spec = SHAFT.replace("theta fc", "track xx = sin(t);\n        theta fc");
+    assert!(errors(&spec).contains("= help: did you mean `x`?"));
+}

@@ -105,6 +105,17 @@ pub struct Law {
     pub targets: Vec<Id>,
 }
 
+/// Brings each estimate's `init` into its box, where `step`'s projection keeps it from the
+/// first sample on: the emitted `new`, the t = 0 sample of a simulation and V(0) all see the
+/// projected start (a robot's estimates start so too).
+fn start_in_boxes(estimates: &mut [Estimate], boxes: &[(Option<f64>, Option<f64>)]) {
+    for (est, &(lo, hi)) in estimates.iter_mut().zip(boxes) {
+        est.init = est
+            .init
+            .clamp(lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY));
+    }
+}
+
 /// Derives the law of a checked model: σ and ē of the law, each term's part in turn (by its
 /// kind, `derive_term`), then u and V assembled from the parts.
 pub fn derive(model: &mut Model) -> Law {
@@ -143,7 +154,7 @@ pub fn derive(model: &mut Model) -> Law {
     let ranges: Vec<Range> = model.params.iter().map(|p| p.range).collect();
     // Only gradient estimates (linear terms) can decrease; the others' rates are γ·|ē|·(bounds
     // ≥ 0), so a lower end never binds for them and is left out.
-    let projection = b
+    let projection: Vec<_> = b
         .est
         .targets
         .iter()
@@ -154,6 +165,7 @@ pub fn derive(model: &mut Model) -> Law {
             (lo.filter(|_| gradient), hi)
         })
         .collect();
+    start_in_boxes(&mut b.est.list, &projection);
     Law {
         projection,
         targets: b.est.targets,

@@ -34,6 +34,18 @@ pub struct Plant {
     pub der_spans: Vec<Span>,
     /// The `error` keyword of `error = …;` (the `plant` keyword when missing).
     pub error_span: Span,
+    /// Each `track s = r(t);` line, in spec order.
+    pub tracks: Vec<Track>,
+}
+
+/// `track s = r(t);`: the plant's state `s` is meant to follow the reference r(t). Simulations
+/// record r and the tracking error s − r beside the states; the law does not read it.
+#[derive(Clone, Debug)]
+pub struct Track {
+    /// The tracked state's index.
+    pub state: usize,
+    /// r as an expression of t alone.
+    pub reference: Id,
 }
 
 /// Lowers a plant block; every state needs one `der`, every signal one `signal`.
@@ -166,7 +178,9 @@ pub(crate) fn lower(
                 .map_or(p.kw.span(), |(name, _)| name.span())
         })
         .collect();
+    let tracks = tracks(p, &inner, params, graph, cx);
     Plant {
+        tracks,
         der_spans,
         error_span: p.error.as_ref().map_or(p.kw.span(), |(kw, _)| kw.span()),
         states: p.states.iter().map(|(n, _)| n.clone()).collect(),
@@ -177,6 +191,61 @@ pub(crate) fn lower(
         theta,
         span: p.kw.span(),
     }
+}
+
+/// The `track s = r(t);` lines: `s` must be a state, tracked once, and r a function of t and
+/// constants only (a reference does not depend on what follows it).
+fn tracks(
+    p: &PlantDecl,
+    inner: &Scope,
+    params: &[Param],
+    graph: &mut Graph,
+    cx: &mut Ctxt,
+) -> Vec<Track> {
+    let states: Vec<String> = p.states.iter().map(|(s, _)| s.to_string()).collect();
+    let mut out: Vec<Track> = Vec::new();
+    for (name, e) in &p.tracks {
+        let reference = expr(graph, inner, e, cx);
+        let Some(state) = states.iter().position(|s| *name == s) else {
+            let hint =
+                match crate::diag::suggest(&name.to_string(), states.iter().map(String::as_str)) {
+                    Some(near) => format!("did you mean `{near}`?"),
+                    None => format!("the states are {}", states.join(", ")),
+                };
+            cx.error(
+                name.span(),
+                format!("`track {name}` names no state of the plant; {hint}"),
+            );
+            continue;
+        };
+        if out.iter().any(|t| t.state == state) {
+            cx.error(name.span(), format!("two `track {name}` lines"));
+        }
+        if let Some(what) = non_time_variable(graph, reference, &states, params) {
+            cx.error(
+                name.span(),
+                format!(
+                    "the reference of `track {name}` depends on {what}; it must be a function of the time t alone, like `track {name} = 0.5 * sin(2 * t);`"
+                ),
+            );
+        }
+        out.push(Track { state, reference });
+    }
+    out
+}
+
+/// A variable other than t that `id` reads (a state first, then u, then a parameter), as a
+/// person names it; the plant's scope has no other variables.
+fn non_time_variable(graph: &Graph, id: Id, states: &[String], params: &[Param]) -> Option<String> {
+    let state = (0..states.len()).find(|&i| graph.depends_on(id, |v| v == Var::State(i as u16)));
+    if let Some(i) = state {
+        return Some(format!("the state `{}`", states[i]));
+    }
+    if graph.depends_on(id, |v| v == Var::Input) {
+        return Some("the input `u`".into());
+    }
+    let param = (0..params.len()).find(|&j| graph.depends_on(id, |v| v == Var::Param(j as u16)));
+    param.map(|j| format!("the parameter `{}`", params[j].name))
 }
 
 /// ė of the plant: Σ_i ∂e/∂s_i · ṡ_i + ∂e/∂t.

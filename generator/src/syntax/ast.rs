@@ -88,7 +88,7 @@ pub enum Item {
     Plant(Box<PlantDecl>),
 }
 
-/// `plant { states …; der(s) = …; signal x = …; error = …; theta … ; }`.
+/// `plant { states …; der(s) = …; signal x = …; error = …; theta … ; track s = r(t); }`.
 pub struct PlantDecl {
     /// The `plant` keyword.
     pub kw: Ident,
@@ -102,6 +102,8 @@ pub struct PlantDecl {
     pub error: Option<(Ident, Expr)>,
     /// `theta θ_j = value, …;` the true parameters of the simulation.
     pub theta: Vec<(Ident, Expr)>,
+    /// `track s = r(t), …;` the states meant to follow a reference, with it.
+    pub tracks: Vec<(Ident, Expr)>,
 }
 
 /// A measured signal with its optional domain.
@@ -700,6 +702,7 @@ fn plant(kw_ident: Ident, input: ParseStream) -> syn::Result<PlantDecl> {
         signals: Vec::new(),
         error: None,
         theta: Vec::new(),
+        tracks: Vec::new(),
     };
     while !body.is_empty() {
         let head: Ident = body.parse()?;
@@ -718,11 +721,12 @@ fn plant(kw_ident: Ident, input: ParseStream) -> syn::Result<PlantDecl> {
                 p.error = Some((head, body.parse()?));
             }
             kw::THETA => p.theta.extend(assignments(&body)?),
+            kw::TRACK => p.tracks.extend(assignments(&body)?),
             other => {
                 return Err(syn::Error::new(
                     head.span(),
                     format!(
-                        "unknown plant item `{other}`; expected states, der(s) = …, signal, error or theta"
+                        "unknown plant item `{other}`; expected states, der(s) = …, signal, error, theta or track"
                     ),
                 ));
             }

@@ -68,6 +68,8 @@ pub const DER: &str = "der";
 pub const SIGNAL: &str = "signal";
 /// `theta θ_j = …;` in the plant: the true parameters.
 pub const THETA: &str = "theta";
+/// `track s = r(t);` in the plant: the state s is meant to follow the reference r(t).
+pub const TRACK: &str = "track";
 
 /// The items of a controller spec: what the parser accepts at the head of an item, and the
 /// list an unknown one is told.

@@ -1,6 +1,7 @@
 //! `lipgen simulate --csv FILE`: the stored trajectory as comma-separated values, one row per
 //! stored sample, numbers at round-trip precision, a header naming each column (the estimates
-//! by their field names, as the generated struct has them).
+//! by their field names, as the generated struct has them; a controller's plant by its spec
+//! names).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -26,7 +27,7 @@ fn write(path: &Path, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// A controller's run: t, e, u, V and each estimate.
+/// A controller's run: t, e, u, V, each estimate, then the plant's columns ([`plant`]).
 pub fn controller(
     run: &lac_verify::simulate::Run,
     fields: &[String],
@@ -34,9 +35,43 @@ pub fn controller(
 ) -> Result<(), String> {
     let mut header: Vec<String> = ["t", "e", "u", "V"].map(String::from).to_vec();
     header.extend(fields.iter().cloned());
+    let (names, values) = plant(&run.plant, &header);
+    header.extend(names);
     let mut columns: Vec<&[f64]> = vec![&run.t, &run.e, &run.u, &run.v];
     columns.extend(run.estimates.iter().map(Vec::as_slice));
+    columns.extend(values.iter().map(Vec::as_slice));
     write(path, &table(&header, &columns))
+}
+
+/// The plant's columns of a controller's run: each state and each signal by its spec name
+/// (`state_NAME` or `signal_NAME` when an earlier column has the name), then per `track s = r(t);`
+/// line `s_ref`, r(t), and `s_err`, the tracking error s − r.
+fn plant(run: &lac_verify::simulate::PlantRun, taken: &[String]) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut names: Vec<String> = Vec::new();
+    let mut values: Vec<Vec<f64>> = Vec::new();
+    let kinds = [
+        ("state", &run.state_names, &run.states),
+        ("signal", &run.signal_names, &run.signals),
+    ];
+    for (kind, kind_names, trajectories) in kinds {
+        for (name, traj) in kind_names.iter().zip(trajectories) {
+            let used = taken.contains(name) || names.contains(name);
+            names.push(if used {
+                format!("{kind}_{name}")
+            } else {
+                name.clone()
+            });
+            values.push(traj.clone());
+        }
+    }
+    for (k, &s) in run.tracked.iter().enumerate() {
+        let state = &run.state_names[s];
+        names.push(format!("{state}_ref"));
+        values.push(run.references[k].clone());
+        names.push(format!("{state}_err"));
+        values.push(run.tracking_error(k));
+    }
+    (names, values)
 }
 
 /// A robot's run: t, q̃_i and τ_i per joint, V and each estimate.

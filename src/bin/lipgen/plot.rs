@@ -1,4 +1,5 @@
-//! SVG figures of a simulated run: the error with its boundary layer, the input, the estimates.
+//! SVG figures of a simulated run: the error with its boundary layer, the input, the plant's
+//! states with the references it tracks and the tracking errors, the estimates.
 
 use std::path::Path;
 
@@ -77,7 +78,43 @@ pub fn run(run: &Run, title: &str, path: &Path) -> Result<(), String> {
         series[0].names.push("+ε".into());
         series[0].names.push("−ε".into());
     }
+    let estimates = series.pop().expect("the estimates' panel");
+    series.extend(plant_panels(&run.plant));
+    series.push(estimates);
     draw(&run.t, series, title, path)
+}
+
+/// The plant's panels of a controller's run: every state and each `track` line's reference r
+/// (named `s_ref`); then, when the plant tracks a reference, each tracking error s − r.
+fn plant_panels(plant: &lac_verify::simulate::PlantRun) -> Vec<Panel> {
+    let refs = plant
+        .tracked
+        .iter()
+        .map(|&s| format!("{}_ref", plant.state_names[s]));
+    let mut panels = vec![Panel {
+        title: "plant states and references",
+        lines: plant
+            .states
+            .iter()
+            .chain(&plant.references)
+            .cloned()
+            .collect(),
+        names: plant.state_names.iter().cloned().chain(refs).collect(),
+    }];
+    if !plant.tracked.is_empty() {
+        panels.push(Panel {
+            title: "tracking error s − r",
+            lines: (0..plant.tracked.len())
+                .map(|k| plant.tracking_error(k))
+                .collect(),
+            names: plant
+                .tracked
+                .iter()
+                .map(|&s| format!("{0} − {0}_ref", plant.state_names[s]))
+                .collect(),
+        });
+    }
+    panels
 }
 
 /// Writes a manipulator's tracking errors q̃_i(t), torques τ_i(t) and estimates to an SVG file.
@@ -164,7 +201,8 @@ fn style(i: usize) -> (RGBColor, (u32, u32)) {
 /// legend beside it (never over the data), ticks in engineering notation.
 fn draw(t: &[f64], series: Vec<Panel>, title: &str, path: &Path) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let root = SVGBackend::new(path, (1100, 900)).into_drawing_area();
+    let height = 60 + 280 * series.len() as u32;
+    let root = SVGBackend::new(path, (1100, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let root = root
         .titled(title, ("sans-serif", 22))

@@ -38,6 +38,8 @@ pub struct Run {
     pub estimates: Vec<Vec<f64>>,
     /// The estimates' readable symbols.
     pub names: Vec<String>,
+    /// The plant's states, the true signals and each `track`'s reference at each sample.
+    pub plant: PlantRun,
     /// ε of the smooth law.
     pub eps: Option<f64>,
     /// One stored sample per `stride` simulated ones.
@@ -46,6 +48,49 @@ pub struct Run {
     pub summary: Summary,
     /// Where the loop left the reals, if it did; the run stops there.
     pub diverged: Option<Divergence>,
+}
+
+/// What the plant did at each stored sample: its states, its signals (true values, before the
+/// sensor) and each `track s = r(t);` line's reference r, each with its spec name.
+#[derive(Clone, Debug, Default)]
+pub struct PlantRun {
+    /// The states' names, in the plant's `states` order.
+    pub state_names: Vec<String>,
+    /// Each state's trajectory, by state.
+    pub states: Vec<Vec<f64>>,
+    /// The signals' names, in the spec's `signals` order.
+    pub signal_names: Vec<String>,
+    /// Each signal's trajectory, by signal.
+    pub signals: Vec<Vec<f64>>,
+    /// Per `track` line, the index of the state it tracks.
+    pub tracked: Vec<usize>,
+    /// Per `track` line, the reference r(t).
+    pub references: Vec<Vec<f64>>,
+}
+
+impl PlantRun {
+    /// The tracking error s − r of `track` line `k` at each stored sample.
+    pub fn tracking_error(&self, k: usize) -> Vec<f64> {
+        let state = &self.states[self.tracked[k]];
+        state
+            .iter()
+            .zip(&self.references[k])
+            .map(|(s, r)| s - r)
+            .collect()
+    }
+
+    /// Stores one sample: the states, the true signals, the references.
+    fn push(&mut self, states: &[f64], signals: &[f64], references: &[f64]) {
+        for (rows, v) in [
+            (&mut self.states, states),
+            (&mut self.signals, signals),
+            (&mut self.references, references),
+        ] {
+            for (traj, x) in rows.iter_mut().zip(v) {
+                traj.push(*x);
+            }
+        }
+    }
 }
 
 /// Statistics over every sample of a run up to its end or its divergence.
@@ -202,13 +247,16 @@ pub fn number(v: f64) -> String {
     }
 }
 
-/// One sample of the closed loop: what the controller sees and does.
+/// One sample of the closed loop: what the controller sees and does, and the plant's
+/// signals (true values) and references at that time.
 struct Sample {
     t: f64,
     e: f64,
     u: f64,
     v: f64,
     rates: Vec<f64>,
+    signals: Vec<f64>,
+    references: Vec<f64>,
 }
 
 /// Simulates the spec's closed loop; `Err` when the spec has no plant, θ is incomplete or the
@@ -260,6 +308,10 @@ pub struct Loop<'g> {
     derivs: Tape,
     /// The plant's signals, then e.
     measure: Tape,
+    /// Each `track` line's reference r(t).
+    references: Tape,
+    /// The states', signals' names and each `track` line's state.
+    plant_names: PlantRun,
     /// u, V, then the estimates' rates.
     control: Tape,
     /// The plant's initial state.
@@ -294,6 +346,18 @@ impl<'g> Loop<'g> {
             graph: g,
             derivs: Tape::new(g, &plant.derivs),
             measure: Tape::new(g, &measured),
+            references: Tape::new(
+                g,
+                &plant.tracks.iter().map(|t| t.reference).collect::<Vec<_>>(),
+            ),
+            plant_names: PlantRun {
+                state_names: plant.states.iter().map(|s| s.to_string()).collect(),
+                states: vec![Vec::new(); plant.states.len()],
+                signal_names: model.signals.iter().map(|s| s.to_string()).collect(),
+                signals: vec![Vec::new(); plant.signals.len()],
+                tracked: plant.tracks.iter().map(|t| t.state).collect(),
+                references: vec![Vec::new(); plant.tracks.len()],
+            },
             control: Tape::new(g, &roots),
             init: plant.init.clone(),
             params: model.params.iter().map(|p| p.name.to_string()).collect(),
@@ -338,6 +402,7 @@ impl<'g> Loop<'g> {
         }
         let mut run = Run {
             names: self.names.clone(),
+            plant: self.plant_names.clone(),
             eps,
             estimates: vec![Vec::new(); est.len()],
             stride: steps.div_ceil(MAX_STORED),
@@ -367,7 +432,8 @@ impl<'g> Loop<'g> {
                 time: t,
                 ..Env::default()
             };
-            let truth = measure.eval(g, &at_t, &mut scratch.borrow_mut());
+            let mut truth = measure.eval(g, &at_t, &mut scratch.borrow_mut());
+            let references = self.references.eval(g, &at_t, &mut scratch.borrow_mut());
             let e = truth[truth.len() - 1];
             let mut x: Vec<f64> = truth
                 .iter()
@@ -403,6 +469,11 @@ impl<'g> Loop<'g> {
                 u: acts[0],
                 v: acts[1],
                 rates: acts.split_off(2),
+                signals: {
+                    truth.pop();
+                    truth
+                },
+                references,
             };
             // `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
             if let Some((lo, hi)) = self.limit {
@@ -415,7 +486,7 @@ impl<'g> Loop<'g> {
                 run.diverged = Some(Divergence { t, what });
                 break;
             }
-            run.record(k, steps, &sample, &est);
+            run.record(k, steps, &sample, &est, &s);
             // Forward Euler, then the emitted step's projection into each estimate's box.
             for ((v, r), &(lo, hi)) in est.iter_mut().zip(&sample.rates).zip(&self.projection) {
                 *v = lac_runtime::project(
@@ -547,9 +618,9 @@ fn rk4(
 }
 
 impl Run {
-    /// Takes sample `k` of `steps` (finite) into the summary, and stores it when it falls on
-    /// the stride or is the last.
-    fn record(&mut self, k: usize, steps: usize, x: &Sample, est: &[f64]) {
+    /// Takes sample `k` of `steps` (finite) into the summary, and stores it (with the plant's
+    /// `states` then) when it falls on the stride or is the last.
+    fn record(&mut self, k: usize, steps: usize, x: &Sample, est: &[f64], states: &[f64]) {
         let sm = &mut self.summary;
         if k == 0 {
             sm.e0 = Some(x.e);
@@ -580,6 +651,7 @@ impl Run {
             for (traj, v) in self.estimates.iter_mut().zip(est) {
                 traj.push(*v);
             }
+            self.plant.push(states, &x.signals, &x.references);
         }
     }
 
