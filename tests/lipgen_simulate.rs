@@ -650,3 +650,72 @@ fn an_initial_estimate_outside_its_box_starts_projected_at_t_0() {
         "{code}"
     );
 }
+
+/// Every controller spec of the repository that has a plant block with its true θ, and the
+/// shaft with an `init` outside its box.
+fn simulated_controller_specs(dir: &Path) -> Vec<(PathBuf, lac_generator::Compiled)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let boxed = dir.join("boxed.lac");
+    let shaft = std::fs::read_to_string(root.join(SHAFT)).unwrap();
+    std::fs::write(
+        &boxed,
+        shaft.replace("fv, w >= 0;", "fv in [0, 0.5] init 2, w >= 0;"),
+    )
+    .unwrap();
+    let mut paths = vec![boxed];
+    for folder in [
+        "examples/tracking",
+        "examples/motor-buildrs/specs",
+        "generated/specs",
+        "tests/specs",
+        "verify/tests/specs",
+    ] {
+        for entry in std::fs::read_dir(root.join(folder)).unwrap() {
+            paths.push(entry.unwrap().path());
+        }
+    }
+    paths.sort();
+    paths
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "lac"))
+        .filter_map(|p| {
+            let source = std::fs::read_to_string(&p).ok()?;
+            let c = lac_generator::compile_str("spec.lac", &source).ok()?;
+            let plant = c.model.plant.as_ref()?;
+            plant.theta.iter().all(|v| !v.is_nan()).then_some((p, c))
+        })
+        .collect()
+}
+
+#[test]
+fn no_estimate_of_any_controller_spec_is_outside_its_box_at_t_0() {
+    let dir = temp_dir("lipgen-simulate-t0-boxes");
+    let specs = simulated_controller_specs(&dir);
+    // The boxed shaft, the shaft, the tutorial, the unknown-bound spec and the verifier's three.
+    let paths: Vec<_> = specs.iter().map(|(p, _)| p.display().to_string()).collect();
+    assert_eq!(specs.len(), 7, "{paths:?}");
+    for (spec, c) in &specs {
+        let csv = dir.join("run.csv");
+        let out = lipgen(&[
+            "simulate",
+            spec.to_str().unwrap(),
+            "--time",
+            "0.002",
+            "--csv",
+            csv.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}: {}", spec.display(), text(&out).1);
+        let row = first_row(&csv);
+        assert_eq!(row["t"], 0.0);
+        for (est, &(lo, hi)) in c.law.estimates.iter().zip(&c.law.projection) {
+            let v = row[&est.field];
+            let (lo, hi) = (lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY));
+            assert!(
+                (lo..=hi).contains(&v),
+                "{}: {} = {v} at t = 0, outside [{lo}, {hi}]",
+                spec.display(),
+                est.field
+            );
+        }
+    }
+}
