@@ -45,13 +45,13 @@ fn the_tutorial_loop_tracks_its_reference() {
 
 /// `lipgen simulate` of the tutorial with a CSV and a figure into a scratch directory; the CSV
 /// as its header and rows.
-fn simulated_csv(time: &str) -> (Vec<String>, Vec<Vec<f64>>, String) {
+fn simulated_csv() -> (Vec<String>, Vec<Vec<f64>>, String) {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("tracking-csv");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let (csv, svg) = (dir.join("joint.csv"), dir.join("joint.svg"));
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_lipgen"))
-        .args(["simulate", "examples/tracking/joint.lac", "--time", time])
+        .args(["simulate", "examples/tracking/joint.lac"])
         .args([
             "--csv",
             csv.to_str().unwrap(),
@@ -77,13 +77,13 @@ fn simulated_csv(time: &str) -> (Vec<String>, Vec<Vec<f64>>, String) {
 
 #[test]
 fn the_csv_has_the_plant_the_reference_and_the_tracking_error() {
-    // The documented command (docs/guide.md), with a shorter time.
-    let (header, rows, figure) = simulated_csv("2");
+    // The documented command (docs/guide.md), into a scratch directory.
+    let (header, rows, figure) = simulated_csv();
     assert_eq!(
         header.join(","),
         "t,e,u,V,fv_hat,stribeck_alpha_hat,stribeck_theta_hat,x,xd,v,rd,rdd,x_ref,x_err"
     );
-    assert_eq!(rows.len(), 2000, "2 s at 1 ms, every sample stored");
+    assert_eq!(rows.len(), 20_000, "20 s at 1 ms, every sample stored");
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let [t, e, x, xd, v, rd, rdd, r, err] =
         ["t", "e", "x", "xd", "v", "rd", "rdd", "x_ref", "x_err"].map(col);
@@ -112,13 +112,13 @@ fn the_csv_has_the_plant_the_reference_and_the_tracking_error() {
         }
     }
     assert_eq!((rows[0][x], rows[0][xd]), (0.0, 0.0), "the plant's start");
-    // x follows r: e is in its band from 0.164 s, so |x − r| is within ε/λ = 0.01 rad after
-    // the filter's transient (measured 1.3e-3 rad at most over the last second).
+    // x follows r: e is in its band from 0.164 s, so once the filter x̃' = −λ·x̃ + e has
+    // forgotten its start |x − r| is within ε/λ = 0.01 rad (measured 3.7e-3 rad after 1 s).
     let tail = rows[1000..]
         .iter()
         .map(|r| r[err].abs())
         .fold(0.0, f64::max);
-    assert!(tail <= 0.01, "max |x − r| over the last second: {tail}");
+    assert!(tail <= 0.01, "max |x − r| after 1 s: {tail}");
     for panel in [
         "plant states and references",
         "tracking error s − r",

@@ -189,6 +189,15 @@ pub fn eng(v: f64) -> String {
     }
 }
 
+/// The label of tick `v` on an axis spanning `span`: [`eng`], with a value within rounding of 0
+/// (a tick computed as lo + k·step lands at −2.2e-16, not 0) labelled `0`.
+fn tick(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
+        return "0".into();
+    }
+    eng(v)
+}
+
 /// Trace `i`'s colour and dash.
 fn style(i: usize) -> (RGBColor, (u32, u32)) {
     (
@@ -230,8 +239,8 @@ fn draw(t: &[f64], series: Vec<Panel>, title: &str, path: &Path) -> Result<(), S
         chart
             .configure_mesh()
             .x_desc("t [s]")
-            .x_label_formatter(&|v| eng(*v))
-            .y_label_formatter(&|v| eng(*v))
+            .x_label_formatter(&|v| tick(*v, t_end))
+            .y_label_formatter(&|v| tick(*v, hi - lo))
             .draw()
             .map_err(|e| err(&e))?;
         for (i, line) in lines.iter().enumerate() {
@@ -299,6 +308,14 @@ mod tests {
         assert_eq!(eng(123.456), "123");
         assert_eq!(eng(1234.0), "1.23e3");
         assert_eq!(eng(-0.0456), "-45.6e-3");
+    }
+
+    #[test]
+    fn a_tick_within_rounding_of_zero_is_labelled_0() {
+        assert_eq!(tick(-2.22e-16, 1.6), "0");
+        assert_eq!(tick(-2.78e-17, 0.15), "0");
+        assert_eq!(tick(2e-3, 0.15), "2e-3");
+        assert_eq!(tick(-1e-12, 1e-6), "-1e-12");
     }
 
     #[test]
