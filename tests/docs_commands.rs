@@ -109,6 +109,16 @@ const COMMANDS: &[(&str, &str, By)] = &[
             ],
         },
     ),
+    // The quick check: `build.rs` proves and generates, the test runs the closed loop.
+    (
+        "docs/guide.md",
+        "cargo test -p motor-buildrs",
+        By::Test {
+            file: "examples/motor-buildrs/tests/closed_loop.rs",
+            test: "error_enters_the_boundary_layer_and_estimates_move",
+            names: &["use motor_buildrs::Shaft", "c.step("],
+        },
+    ),
     (
         "docs/guide.md",
         "cargo test -p lac-verify --test derived_bounds -- --nocapture",
