@@ -10,6 +10,8 @@ pub mod plant;
 pub mod robot;
 pub mod sampled;
 
+use std::cell::RefCell;
+
 use lac_generator::Compiled;
 use lac_generator::ir::eval::{Env, Tape};
 use lac_generator::model::LawKind;
@@ -172,6 +174,28 @@ impl Sensor {
         } else {
             noisy
         }
+    }
+
+    /// Every reading of one sample (`truth`: the signals, then e), through [`Sensor::read`]
+    /// and the low-pass, whose output `filtered` holds from the first reading on.
+    fn read_all(
+        &self,
+        truth: &[f64],
+        dt: f64,
+        rng: &mut crate::rng::Rng,
+        filtered: &mut Option<Vec<f64>>,
+    ) -> Vec<f64> {
+        let x: Vec<f64> = truth.iter().map(|&v| self.read(v, rng)).collect();
+        if self.filter > 0.0 {
+            // y ← y + dt/(τ + dt)·(reading − y), from the first reading on.
+            let a = dt / (self.filter + dt);
+            let y = filtered.get_or_insert_with(|| x.clone());
+            for (y, r) in y.iter_mut().zip(&x) {
+                *y += a * (r - *y);
+            }
+            return y.clone();
+        }
+        x
     }
 }
 
@@ -380,48 +404,11 @@ impl<'g> Loop<'g> {
         mut progress: impl FnMut(Progress),
         mut observe: impl FnMut(&Env),
     ) -> Result<Run, String> {
-        let theta = &setup.theta;
-        if let Some(j) = theta.iter().position(|v| !v.is_finite()) {
-            return Err(format!(
-                "no true value for `{}`: give it in the plant's `theta` or with --theta",
-                self.params[j]
-            ));
-        }
-        let steps = setup.steps()?;
-        let gains = &self.gains;
-        let eps = self.eps.map(|eps| setup.eps.unwrap_or(eps));
-        let g = self.graph;
+        let (steps, mut s, mut run) = self.start(setup)?;
+        let (theta, g) = (&setup.theta, self.graph);
         let mut est: Vec<f64> = self.est0.clone();
-        let mut s = setup.init.clone().unwrap_or_else(|| self.init.clone());
-        if s.len() != self.init.len() {
-            return Err(format!(
-                "the plant has {} states, the initial state gives {}",
-                self.init.len(),
-                s.len()
-            ));
-        }
-        let mut run = Run {
-            names: self.names.clone(),
-            plant: self.plant_names.clone(),
-            eps,
-            estimates: vec![Vec::new(); est.len()],
-            stride: steps.div_ceil(MAX_STORED),
-            ..Run::default()
-        };
-        let h = setup.dt / setup.substeps as f64;
         let mut rng = crate::rng::Rng::new(0x5E45);
-        let (derivs, measure, control) = (&self.derivs, &self.measure, &self.control);
-        let scratch = std::cell::RefCell::new(Vec::new());
-        let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
-            let env = Env {
-                states: s,
-                params: theta,
-                input: u,
-                time: t,
-                ..Env::default()
-            };
-            derivs.eval(g, &env, &mut scratch.borrow_mut())
-        };
+        let scratch = RefCell::new(Vec::new());
         // The low-pass's output for the signals, then e.
         let mut filtered: Option<Vec<f64>> = None;
         for k in 0..steps {
@@ -432,72 +419,44 @@ impl<'g> Loop<'g> {
                 time: t,
                 ..Env::default()
             };
-            let mut truth = measure.eval(g, &at_t, &mut scratch.borrow_mut());
+            let mut truth = self.measure.eval(g, &at_t, &mut scratch.borrow_mut());
             let references = self.references.eval(g, &at_t, &mut scratch.borrow_mut());
-            let e = truth[truth.len() - 1];
-            let mut x: Vec<f64> = truth
-                .iter()
-                .map(|&v| setup.sensor.read(v, &mut rng))
-                .collect();
-            if setup.sensor.filter > 0.0 {
-                // y ← y + dt/(τ + dt)·(reading − y), from the first reading on.
-                let a = setup.dt / (setup.sensor.filter + setup.dt);
-                let y = filtered.get_or_insert_with(|| x.clone());
-                for (y, r) in y.iter_mut().zip(&x) {
-                    *y += a * (r - *y);
-                }
-                x.clone_from(y);
-            }
+            let mut x = setup
+                .sensor
+                .read_all(&truth, setup.dt, &mut rng, &mut filtered);
             let e_read = x.pop().expect("e was pushed");
             let env = Env {
                 signals: &x,
                 error: e_read,
                 params: theta,
                 estimates: &est,
-                gains,
-                eps: eps.unwrap_or(f64::NAN),
+                gains: &self.gains,
+                eps: run.eps.unwrap_or(f64::NAN),
                 // The plant's state and time, for observers (the law reads neither).
                 states: &s,
                 time: t,
                 ..Env::default()
             };
             observe(&env);
-            let mut acts = control.eval(g, &env, &mut scratch.borrow_mut());
+            let mut acts = self.control.eval(g, &env, &mut scratch.borrow_mut());
+            let e = truth.pop().expect("e was measured");
             let mut sample = Sample {
                 t,
                 e,
                 u: acts[0],
                 v: acts[1],
                 rates: acts.split_off(2),
-                signals: {
-                    truth.pop();
-                    truth
-                },
+                signals: truth,
                 references,
             };
-            // `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
-            if let Some((lo, hi)) = self.limit {
-                if sample.u < lo || sample.u > hi {
-                    sample.u = lac_runtime::project(sample.u, lo, hi);
-                    sample.rates.iter_mut().for_each(|r| *r = 0.0);
-                }
-            }
+            self.clip(&mut sample);
             if let Some(what) = non_finite(&sample, &est, &run.names) {
                 run.diverged = Some(Divergence { t, what });
                 break;
             }
             run.record(k, steps, &sample, &est, &s);
-            // Forward Euler, then the emitted step's projection into each estimate's box.
-            for ((v, r), &(lo, hi)) in est.iter_mut().zip(&sample.rates).zip(&self.projection) {
-                *v = lac_runtime::project(
-                    *v + setup.dt * r,
-                    lo.unwrap_or(f64::NEG_INFINITY),
-                    hi.unwrap_or(f64::INFINITY),
-                );
-            }
-            for i in 0..setup.substeps {
-                s = rk4(&deriv, &s, sample.u, t + i as f64 * h, h);
-            }
+            self.adapt(&mut est, &sample.rates, setup.dt);
+            s = self.integrate(s, sample.u, t, setup, &scratch);
             if s.iter().any(|v| !v.is_finite()) {
                 run.diverged = Some(Divergence {
                     t: t + setup.dt,
@@ -515,6 +474,82 @@ impl<'g> Loop<'g> {
             run.summary.tail_error = None;
         }
         Ok(run)
+    }
+
+    /// What a run starts from: its number of samples, the plant's initial state and an empty
+    /// [`Run`]; `Err` when a true parameter is missing, the times give no sample or the initial
+    /// state has the wrong length.
+    fn start(&self, setup: &Setup) -> Result<(usize, Vec<f64>, Run), String> {
+        if let Some(j) = setup.theta.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "no true value for `{}`: give it in the plant's `theta` or with --theta",
+                self.params[j]
+            ));
+        }
+        let steps = setup.steps()?;
+        let s = setup.init.clone().unwrap_or_else(|| self.init.clone());
+        if s.len() != self.init.len() {
+            return Err(format!(
+                "the plant has {} states, the initial state gives {}",
+                self.init.len(),
+                s.len()
+            ));
+        }
+        let run = Run {
+            names: self.names.clone(),
+            plant: self.plant_names.clone(),
+            eps: self.eps.map(|eps| setup.eps.unwrap_or(eps)),
+            estimates: vec![Vec::new(); self.est0.len()],
+            stride: steps.div_ceil(MAX_STORED),
+            ..Run::default()
+        };
+        Ok((steps, s, run))
+    }
+
+    /// `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
+    fn clip(&self, sample: &mut Sample) {
+        if let Some((lo, hi)) = self.limit {
+            if sample.u < lo || sample.u > hi {
+                sample.u = lac_runtime::project(sample.u, lo, hi);
+                sample.rates.iter_mut().for_each(|r| *r = 0.0);
+            }
+        }
+    }
+
+    /// Forward Euler of the estimates over `dt`, then the emitted step's projection into each
+    /// estimate's box.
+    fn adapt(&self, est: &mut [f64], rates: &[f64], dt: f64) {
+        for ((v, r), &(lo, hi)) in est.iter_mut().zip(rates).zip(&self.projection) {
+            *v = lac_runtime::project(
+                *v + dt * r,
+                lo.unwrap_or(f64::NEG_INFINITY),
+                hi.unwrap_or(f64::INFINITY),
+            );
+        }
+    }
+
+    /// The plant from `s` at time `t` over one sample with u held: `substeps` RK4 steps.
+    fn integrate(
+        &self,
+        s: Vec<f64>,
+        u: f64,
+        t: f64,
+        setup: &Setup,
+        scratch: &RefCell<Vec<f64>>,
+    ) -> Vec<f64> {
+        let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
+            let env = Env {
+                states: s,
+                params: &setup.theta,
+                input: u,
+                time: t,
+                ..Env::default()
+            };
+            self.derivs
+                .eval(self.graph, &env, &mut scratch.borrow_mut())
+        };
+        let h = setup.dt / setup.substeps as f64;
+        (0..setup.substeps).fold(s, |s, i| rk4(&deriv, &s, u, t + i as f64 * h, h))
     }
 }
 
