@@ -97,6 +97,30 @@ const COMMANDS: &[(&str, &str, By)] = &[
     ),
     (
         "docs/guide.md",
+        "lipgen simulate examples/tracking/joint.lac --csv target/joint.csv --plot target/joint.svg",
+        By::Test {
+            file: "tests/tracking.rs",
+            test: "the_csv_has_the_plant_the_reference_and_the_tracking_error",
+            names: &[
+                "\"simulate\"",
+                "\"examples/tracking/joint.lac\"",
+                "\"--csv\"",
+                "\"--plot\"",
+            ],
+        },
+    ),
+    // The quick check: `build.rs` proves and generates, the test runs the closed loop.
+    (
+        "docs/guide.md",
+        "cargo test -p motor-buildrs",
+        By::Test {
+            file: "examples/motor-buildrs/tests/closed_loop.rs",
+            test: "error_enters_the_boundary_layer_and_estimates_move",
+            names: &["use motor_buildrs::Shaft", "c.step("],
+        },
+    ),
+    (
+        "docs/guide.md",
         "cargo test -p lac-verify --test derived_bounds -- --nocapture",
         By::Test {
             file: "verify/tests/derived_bounds.rs",

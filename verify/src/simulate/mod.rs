@@ -11,6 +11,8 @@ pub mod plant;
 pub mod robot;
 pub mod sampled;
 
+use std::cell::RefCell;
+
 use lac_generator::Compiled;
 use lac_generator::ir::eval::{Env, Tape};
 use lac_generator::model::LawKind;
@@ -39,6 +41,8 @@ pub struct Run {
     pub estimates: Vec<Vec<f64>>,
     /// The estimates' readable symbols.
     pub names: Vec<String>,
+    /// The plant's states, the true signals and each `track`'s reference at each sample.
+    pub plant: PlantRun,
     /// ε of the smooth law.
     pub eps: Option<f64>,
     /// One stored sample per `stride` simulated ones.
@@ -47,6 +51,49 @@ pub struct Run {
     pub summary: Summary,
     /// Where the loop left the reals, if it did; the run stops there.
     pub diverged: Option<Divergence>,
+}
+
+/// What the plant did at each stored sample: its states, its signals (true values, before the
+/// sensor) and each `track s = r(t);` line's reference r, each with its spec name.
+#[derive(Clone, Debug, Default)]
+pub struct PlantRun {
+    /// The states' names, in the plant's `states` order.
+    pub state_names: Vec<String>,
+    /// Each state's trajectory, by state.
+    pub states: Vec<Vec<f64>>,
+    /// The signals' names, in the spec's `signals` order.
+    pub signal_names: Vec<String>,
+    /// Each signal's trajectory, by signal.
+    pub signals: Vec<Vec<f64>>,
+    /// Per `track` line, the index of the state it tracks.
+    pub tracked: Vec<usize>,
+    /// Per `track` line, the reference r(t).
+    pub references: Vec<Vec<f64>>,
+}
+
+impl PlantRun {
+    /// The tracking error s − r of `track` line `k` at each stored sample.
+    pub fn tracking_error(&self, k: usize) -> Vec<f64> {
+        let state = &self.states[self.tracked[k]];
+        state
+            .iter()
+            .zip(&self.references[k])
+            .map(|(s, r)| s - r)
+            .collect()
+    }
+
+    /// Stores one sample: the states, the true signals, the references.
+    fn push(&mut self, states: &[f64], signals: &[f64], references: &[f64]) {
+        for (rows, v) in [
+            (&mut self.states, states),
+            (&mut self.signals, signals),
+            (&mut self.references, references),
+        ] {
+            for (traj, x) in rows.iter_mut().zip(v) {
+                traj.push(*x);
+            }
+        }
+    }
 }
 
 /// Statistics over every sample of a run up to its end or its divergence.
@@ -129,6 +176,28 @@ impl Sensor {
             noisy
         }
     }
+
+    /// Every reading of one sample (`truth`: the signals, then e), through [`Sensor::read`]
+    /// and the low-pass, whose output `filtered` holds from the first reading on.
+    fn read_all(
+        &self,
+        truth: &[f64],
+        dt: f64,
+        rng: &mut crate::rng::Rng,
+        filtered: &mut Option<Vec<f64>>,
+    ) -> Vec<f64> {
+        let x: Vec<f64> = truth.iter().map(|&v| self.read(v, rng)).collect();
+        if self.filter > 0.0 {
+            // y ← y + dt/(τ + dt)·(reading − y), from the first reading on.
+            let a = dt / (self.filter + dt);
+            let y = filtered.get_or_insert_with(|| x.clone());
+            for (y, r) in y.iter_mut().zip(&x) {
+                *y += a * (r - *y);
+            }
+            return y.clone();
+        }
+        x
+    }
 }
 
 impl Setup {
@@ -203,13 +272,16 @@ pub fn number(v: f64) -> String {
     }
 }
 
-/// One sample of the closed loop: what the controller sees and does.
+/// One sample of the closed loop: what the controller sees and does, and the plant's
+/// signals (true values) and references at that time.
 struct Sample {
     t: f64,
     e: f64,
     u: f64,
     v: f64,
     rates: Vec<f64>,
+    signals: Vec<f64>,
+    references: Vec<f64>,
 }
 
 /// Simulates the spec's closed loop; `Err` when the spec has no plant, θ is incomplete or the
@@ -261,6 +333,10 @@ pub struct Loop<'g> {
     derivs: Tape,
     /// The plant's signals, then e.
     measure: Tape,
+    /// Each `track` line's reference r(t).
+    references: Tape,
+    /// The states', signals' names and each `track` line's state.
+    plant_names: PlantRun,
     /// u, V, then the estimates' rates.
     control: Tape,
     /// The plant's initial state.
@@ -295,6 +371,18 @@ impl<'g> Loop<'g> {
             graph: g,
             derivs: Tape::new(g, &plant.derivs),
             measure: Tape::new(g, &measured),
+            references: Tape::new(
+                g,
+                &plant.tracks.iter().map(|t| t.reference).collect::<Vec<_>>(),
+            ),
+            plant_names: PlantRun {
+                state_names: plant.states.iter().map(|s| s.to_string()).collect(),
+                states: vec![Vec::new(); plant.states.len()],
+                signal_names: model.signals.iter().map(|s| s.to_string()).collect(),
+                signals: vec![Vec::new(); plant.signals.len()],
+                tracked: plant.tracks.iter().map(|t| t.state).collect(),
+                references: vec![Vec::new(); plant.tracks.len()],
+            },
             control: Tape::new(g, &roots),
             init: plant.init.clone(),
             params: model.params.iter().map(|p| p.name.to_string()).collect(),
@@ -317,47 +405,11 @@ impl<'g> Loop<'g> {
         mut progress: impl FnMut(Progress),
         mut observe: impl FnMut(&Env),
     ) -> Result<Run, String> {
-        let theta = &setup.theta;
-        if let Some(j) = theta.iter().position(|v| !v.is_finite()) {
-            return Err(format!(
-                "no true value for `{}`: give it in the plant's `theta` or with --theta",
-                self.params[j]
-            ));
-        }
-        let steps = setup.steps()?;
-        let gains = &self.gains;
-        let eps = self.eps.map(|eps| setup.eps.unwrap_or(eps));
-        let g = self.graph;
+        let (steps, mut s, mut run) = self.start(setup)?;
+        let (theta, g) = (&setup.theta, self.graph);
         let mut est: Vec<f64> = self.est0.clone();
-        let mut s = setup.init.clone().unwrap_or_else(|| self.init.clone());
-        if s.len() != self.init.len() {
-            return Err(format!(
-                "the plant has {} states, the initial state gives {}",
-                self.init.len(),
-                s.len()
-            ));
-        }
-        let mut run = Run {
-            names: self.names.clone(),
-            eps,
-            estimates: vec![Vec::new(); est.len()],
-            stride: steps.div_ceil(MAX_STORED),
-            ..Run::default()
-        };
-        let h = setup.dt / setup.substeps as f64;
         let mut rng = crate::rng::Rng::new(0x5E45);
-        let (derivs, measure, control) = (&self.derivs, &self.measure, &self.control);
-        let scratch = std::cell::RefCell::new(Vec::new());
-        let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
-            let env = Env {
-                states: s,
-                params: theta,
-                input: u,
-                time: t,
-                ..Env::default()
-            };
-            derivs.eval(g, &env, &mut scratch.borrow_mut())
-        };
+        let scratch = RefCell::new(Vec::new());
         // The low-pass's output for the signals, then e.
         let mut filtered: Option<Vec<f64>> = None;
         for k in 0..steps {
@@ -368,66 +420,44 @@ impl<'g> Loop<'g> {
                 time: t,
                 ..Env::default()
             };
-            let truth = measure.eval(g, &at_t, &mut scratch.borrow_mut());
-            let e = truth[truth.len() - 1];
-            let mut x: Vec<f64> = truth
-                .iter()
-                .map(|&v| setup.sensor.read(v, &mut rng))
-                .collect();
-            if setup.sensor.filter > 0.0 {
-                // y ← y + dt/(τ + dt)·(reading − y), from the first reading on.
-                let a = setup.dt / (setup.sensor.filter + setup.dt);
-                let y = filtered.get_or_insert_with(|| x.clone());
-                for (y, r) in y.iter_mut().zip(&x) {
-                    *y += a * (r - *y);
-                }
-                x.clone_from(y);
-            }
+            let mut truth = self.measure.eval(g, &at_t, &mut scratch.borrow_mut());
+            let references = self.references.eval(g, &at_t, &mut scratch.borrow_mut());
+            let mut x = setup
+                .sensor
+                .read_all(&truth, setup.dt, &mut rng, &mut filtered);
             let e_read = x.pop().expect("e was pushed");
             let env = Env {
                 signals: &x,
                 error: e_read,
                 params: theta,
                 estimates: &est,
-                gains,
-                eps: eps.unwrap_or(f64::NAN),
+                gains: &self.gains,
+                eps: run.eps.unwrap_or(f64::NAN),
                 // The plant's state and time, for observers (the law reads neither).
                 states: &s,
                 time: t,
                 ..Env::default()
             };
             observe(&env);
-            let mut acts = control.eval(g, &env, &mut scratch.borrow_mut());
+            let mut acts = self.control.eval(g, &env, &mut scratch.borrow_mut());
+            let e = truth.pop().expect("e was measured");
             let mut sample = Sample {
                 t,
                 e,
                 u: acts[0],
                 v: acts[1],
                 rates: acts.split_off(2),
+                signals: truth,
+                references,
             };
-            // `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
-            if let Some((lo, hi)) = self.limit {
-                if sample.u < lo || sample.u > hi {
-                    sample.u = lac_runtime::project(sample.u, lo, hi);
-                    sample.rates.iter_mut().for_each(|r| *r = 0.0);
-                }
-            }
+            self.clip(&mut sample);
             if let Some(what) = non_finite(&sample, &est, &run.names) {
                 run.diverged = Some(Divergence { t, what });
                 break;
             }
-            run.record(k, steps, &sample, &est);
-            // Forward Euler, then the emitted step's projection into each estimate's box.
-            for ((v, r), &(lo, hi)) in est.iter_mut().zip(&sample.rates).zip(&self.projection) {
-                *v = lac_runtime::project(
-                    *v + setup.dt * r,
-                    lo.unwrap_or(f64::NEG_INFINITY),
-                    hi.unwrap_or(f64::INFINITY),
-                );
-            }
-            for i in 0..setup.substeps {
-                s = rk4(&deriv, &s, sample.u, t + i as f64 * h, h);
-            }
+            run.record(k, steps, &sample, &est, &s);
+            self.adapt(&mut est, &sample.rates, setup.dt);
+            s = self.integrate(s, sample.u, t, setup, &scratch);
             if s.iter().any(|v| !v.is_finite()) {
                 run.diverged = Some(Divergence {
                     t: t + setup.dt,
@@ -445,6 +475,82 @@ impl<'g> Loop<'g> {
             run.summary.tail_error = None;
         }
         Ok(run)
+    }
+
+    /// What a run starts from: its number of samples, the plant's initial state and an empty
+    /// [`Run`]; `Err` when a true parameter is missing, the times give no sample or the initial
+    /// state has the wrong length.
+    fn start(&self, setup: &Setup) -> Result<(usize, Vec<f64>, Run), String> {
+        if let Some(j) = setup.theta.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "no true value for `{}`: give it in the plant's `theta` or with --theta",
+                self.params[j]
+            ));
+        }
+        let steps = setup.steps()?;
+        let s = setup.init.clone().unwrap_or_else(|| self.init.clone());
+        if s.len() != self.init.len() {
+            return Err(format!(
+                "the plant has {} states, the initial state gives {}",
+                self.init.len(),
+                s.len()
+            ));
+        }
+        let run = Run {
+            names: self.names.clone(),
+            plant: self.plant_names.clone(),
+            eps: self.eps.map(|eps| setup.eps.unwrap_or(eps)),
+            estimates: vec![Vec::new(); self.est0.len()],
+            stride: steps.div_ceil(MAX_STORED),
+            ..Run::default()
+        };
+        Ok((steps, s, run))
+    }
+
+    /// `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
+    fn clip(&self, sample: &mut Sample) {
+        if let Some((lo, hi)) = self.limit {
+            if sample.u < lo || sample.u > hi {
+                sample.u = lac_runtime::project(sample.u, lo, hi);
+                sample.rates.iter_mut().for_each(|r| *r = 0.0);
+            }
+        }
+    }
+
+    /// Forward Euler of the estimates over `dt`, then the emitted step's projection into each
+    /// estimate's box.
+    fn adapt(&self, est: &mut [f64], rates: &[f64], dt: f64) {
+        for ((v, r), &(lo, hi)) in est.iter_mut().zip(rates).zip(&self.projection) {
+            *v = lac_runtime::project(
+                *v + dt * r,
+                lo.unwrap_or(f64::NEG_INFINITY),
+                hi.unwrap_or(f64::INFINITY),
+            );
+        }
+    }
+
+    /// The plant from `s` at time `t` over one sample with u held: `substeps` RK4 steps.
+    fn integrate(
+        &self,
+        s: Vec<f64>,
+        u: f64,
+        t: f64,
+        setup: &Setup,
+        scratch: &RefCell<Vec<f64>>,
+    ) -> Vec<f64> {
+        let deriv = |s: &[f64], u: f64, t: f64| -> Vec<f64> {
+            let env = Env {
+                states: s,
+                params: &setup.theta,
+                input: u,
+                time: t,
+                ..Env::default()
+            };
+            self.derivs
+                .eval(self.graph, &env, &mut scratch.borrow_mut())
+        };
+        let h = setup.dt / setup.substeps as f64;
+        (0..setup.substeps).fold(s, |s, i| rk4(&deriv, &s, u, t + i as f64 * h, h))
     }
 }
 
@@ -548,9 +654,9 @@ fn rk4(
 }
 
 impl Run {
-    /// Takes sample `k` of `steps` (finite) into the summary, and stores it when it falls on
-    /// the stride or is the last.
-    fn record(&mut self, k: usize, steps: usize, x: &Sample, est: &[f64]) {
+    /// Takes sample `k` of `steps` (finite) into the summary, and stores it (with the plant's
+    /// `states` then) when it falls on the stride or is the last.
+    fn record(&mut self, k: usize, steps: usize, x: &Sample, est: &[f64], states: &[f64]) {
         let sm = &mut self.summary;
         if k == 0 {
             sm.e0 = Some(x.e);
@@ -581,6 +687,7 @@ impl Run {
             for (traj, v) in self.estimates.iter_mut().zip(est) {
                 traj.push(*v);
             }
+            self.plant.push(states, &x.signals, &x.references);
         }
     }
 
