@@ -70,6 +70,15 @@ const COMMANDS: &[(&str, &str, By)] = &[
     ("README.md", "cargo test --workspace", By::Ci),
     (
         "README.md",
+        "cargo test -p motor-buildrs",
+        By::Test {
+            file: "examples/motor-buildrs/tests/closed_loop.rs",
+            test: "error_enters_the_boundary_layer_and_estimates_move",
+            names: &["use motor_buildrs::Shaft", "c.step("],
+        },
+    ),
+    (
+        "README.md",
         "lipgen init demo",
         By::Test {
             file: "tests/lipgen_init.rs",
