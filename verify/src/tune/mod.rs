@@ -14,7 +14,8 @@
 //!
 //! The search ([`search`]) is a coordinate search in log space from the spec's own design: each
 //! knob is tried ×f and ÷f (the design-wide knobs first, [`visiting_order`]), and a trial that
-//! beats the best design so far replaces it at once; when a whole pass improves nothing f
+//! beats the best design so far replaces it at once and is repeated in the same direction while
+//! it keeps winning ([`descend`]); when a whole pass improves nothing f
 //! shrinks (2 → √2 → …) until it is below 1.05 or the budget is spent. It is deterministic: the
 //! same spec, period and budget give the same design, unless the budget (wall-clock) cuts it
 //! short.
@@ -297,54 +298,162 @@ pub fn search(
     req: &Request,
     mut progress: impl FnMut(usize, &Score),
 ) -> Result<Tuned, String> {
-    let start = Instant::now();
     let origin = Knobs::of(c);
     let first = evaluate(c, &origin, req)?;
-    let (mut evaluations, mut stopped) = (1, 0);
-    progress(evaluations, &first);
-    let (mut best, mut best_score) = (origin.clone(), first.clone());
+    progress(1, &first);
+    let found = descend(
+        Start {
+            design: origin.clone(),
+            score: first.clone(),
+            budget: req.budget,
+        },
+        visiting_order,
+        |k, i, f| k.scaled(i, f),
+        |trial, bar| evaluate_against(c, trial, req, Some(bar)).ok(),
+        progress,
+    );
+    Ok(Tuned {
+        before: (origin, first),
+        after: (found.design, found.score),
+        evaluations: found.evaluations,
+        stopped: found.stopped,
+        cut_short: found.cut_short,
+    })
+}
+
+/// Where [`descend`] starts: a design, its score, and the wall-clock budget.
+struct Start<K> {
+    design: K,
+    score: Score,
+    budget: Duration,
+}
+
+/// What [`descend`] found.
+struct Found<K> {
+    design: K,
+    score: Score,
+    evaluations: usize,
+    stopped: usize,
+    cut_short: bool,
+}
+
+/// The coordinate search itself, over any design `K`: per pass, each knob (in `order`) is moved
+/// ×f and then ÷f (`scaled`); a move that beats the best design is kept and repeated in the
+/// same direction while it keeps winning (so ε reaches 8× in three moves, not three passes),
+/// and the other direction is then skipped (it would only go back). When a pass improves
+/// nothing, f shrinks to √f, down to 1.05. `evaluate(trial, best)` scores a trial (`None`: it
+/// could not be built); `progress(evaluations, best)` after each.
+fn descend<K: Clone>(
+    start: Start<K>,
+    order: impl Fn(&K) -> Vec<usize>,
+    scaled: impl Fn(&K, usize, f64) -> Option<K>,
+    mut evaluate: impl FnMut(&K, &Score) -> Option<Score>,
+    mut progress: impl FnMut(usize, &Score),
+) -> Found<K> {
+    let clock = Instant::now();
+    let mut found = Found {
+        design: start.design,
+        score: start.score,
+        evaluations: 1,
+        stopped: 0,
+        cut_short: false,
+    };
     let mut factor = 2.0f64;
-    let mut cut_short = false;
     'search: while factor >= 1.05 {
         let mut improved = false;
-        for k in visiting_order(&best) {
+        for k in order(&found.design) {
             for f in [factor, 1.0 / factor] {
-                if start.elapsed() >= req.budget {
-                    cut_short = true;
-                    break 'search;
+                let mut moved = false;
+                loop {
+                    if clock.elapsed() >= start.budget {
+                        found.cut_short = true;
+                        break 'search;
+                    }
+                    let Some(trial) = scaled(&found.design, k, f) else {
+                        break;
+                    };
+                    let Some(score) = evaluate(&trial, &found.score) else {
+                        break;
+                    };
+                    found.evaluations += 1;
+                    found.stopped += usize::from(score.stopped);
+                    let wins = score.beats(&found.score);
+                    if wins {
+                        found.design = trial;
+                        found.score = score;
+                        moved = true;
+                    }
+                    progress(found.evaluations, &found.score);
+                    if !wins {
+                        break;
+                    }
                 }
-                let Some(trial) = best.scaled(k, f) else {
-                    continue;
-                };
-                let Ok(score) = evaluate_against(c, &trial, req, Some(&best_score)) else {
-                    continue;
-                };
-                evaluations += 1;
-                stopped += usize::from(score.stopped);
-                if score.beats(&best_score) {
-                    best = trial;
-                    best_score = score;
+                if moved {
                     improved = true;
+                    break;
                 }
-                progress(evaluations, &best_score);
             }
         }
         if !improved {
             factor = factor.sqrt();
         }
     }
-    Ok(Tuned {
-        before: (origin, first),
-        after: (best, best_score),
-        evaluations,
-        stopped,
-        cut_short,
-    })
+    found
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A design scored by its squared distance in log space from (16, 0.25).
+    fn distance(x: &[f64]) -> Score {
+        let d = (x[0] / 16.0).ln().powi(2) + (x[1] / 0.25).ln().powi(2);
+        Score {
+            rms: d,
+            max_error: d,
+            peak_torque: 0.0,
+            peak_rate: 0.0,
+            lost: 0.0,
+            fault: None,
+            worst: 0,
+            stopped: false,
+        }
+    }
+
+    #[test]
+    fn the_descent_repeats_a_winning_move_and_skips_going_back() {
+        let mut trials = Vec::new();
+        let found = descend(
+            Start {
+                design: vec![1.0, 1.0],
+                score: distance(&[1.0, 1.0]),
+                budget: Duration::MAX,
+            },
+            |_| vec![0, 1],
+            |x: &Vec<f64>, k, f| {
+                let mut y = x.clone();
+                y[k] *= f;
+                Some(y)
+            },
+            |y, _| {
+                trials.push(y.clone());
+                Some(distance(y))
+            },
+            |_, _| {},
+        );
+        assert_eq!(found.design, [16.0, 0.25]);
+        // Factor 2: knob 1 up four times and a fifth that loses, ÷2 skipped; knob 2 up (loses),
+        // down twice and a third that loses; a second pass of 4 losing moves. Then √2, 2^¼ and
+        // 2^⅛: 4 losing moves each, and 2^(1/16) < 1.05 ends it.
+        assert_eq!(trials.len(), 5 + 4 + 4 + 3 * 4, "{trials:?}");
+        assert_eq!(found.evaluations, 1 + trials.len());
+        assert_eq!(
+            trials[..5].iter().map(|t| t[0]).collect::<Vec<_>>(),
+            [2.0, 4.0, 8.0, 16.0, 32.0]
+        );
+        assert_eq!(trials[5], [16.0, 2.0]);
+        assert!(!found.cut_short);
+    }
 
     #[test]
     fn a_pass_tries_the_design_wide_knobs_before_the_joints() {
