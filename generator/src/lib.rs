@@ -22,6 +22,7 @@
 //! assert!(out.code.contains("pub struct StribeckShaft"));
 //! ```
 
+pub mod backstep;
 pub mod builder;
 pub mod diag;
 pub mod emit;
@@ -159,8 +160,14 @@ pub fn generate_str(file: &str, source: &str) -> Result<Generated, Diagnostics> 
 /// [`generate_str`] with overrides.
 pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Generated, Diagnostics> {
     let tokens = tokenize(file, source)?;
-    if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Robot) {
-        return robot::emit::generate_with(file, source, options);
+    match syntax::ast::item_kind(&tokens) {
+        Some(syntax::ast::ItemKind::Robot) => {
+            return robot::emit::generate_with(file, source, options);
+        }
+        Some(syntax::ast::ItemKind::Chain) => {
+            return backstep::generate_with(file, source, options);
+        }
+        _ => {}
     }
     let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
     if let Some(real) = options.real {
@@ -197,6 +204,13 @@ pub fn generate_c(
         |s| s.to_string_lossy().into_owned(),
     );
     let base = if base.is_empty() { stem.as_str() } else { base };
+    if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Chain) {
+        let e = syn::Error::new(
+            proc_macro2::Span::call_site(),
+            "C output of a chain spec is not implemented yet: generate its Rust",
+        );
+        return Err(Diagnostics::new(file, source, e));
+    }
     if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Robot) {
         let c = robot::compile_in(tokens, &robot::spec_dir(file))
             .map_err(|e| Diagnostics::new(file, source, e))?;
@@ -278,6 +292,7 @@ fn expand_items(tokens: TokenStream) -> TokenStream {
         Some(syntax::ast::ItemKind::Robot) => {
             robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))
         }
+        Some(syntax::ast::ItemKind::Chain) => backstep::expand(tokens, &text),
         _ => compile(tokens).and_then(|c| {
             plan::constants::check(&c.model, &c.law)?;
             emit::rust::emit(&c.model, &c.law, &text, false)

@@ -250,6 +250,8 @@ pub enum ItemKind {
     Controller,
     /// `robot Name { … }`: a manipulator (paper §4).
     Robot,
+    /// `chain Name { … }`: a strict-feedback chain (paper §3, [`crate::backstep`]).
+    Chain,
 }
 
 /// Which item a spec declares: the keyword after its doc comments (or other attributes) and its
@@ -279,6 +281,7 @@ pub fn item_kind(tokens: &TokenStream) -> Option<ItemKind> {
     match word {
         Some(TokenTree::Ident(i)) if i == kw::CONTROLLER => Some(ItemKind::Controller),
         Some(TokenTree::Ident(i)) if i == "robot" => Some(ItemKind::Robot),
+        Some(TokenTree::Ident(i)) if i == crate::backstep::syntax::CHAIN => Some(ItemKind::Chain),
         _ => None,
     }
 }
@@ -365,7 +368,7 @@ impl Parse for Spec {
         if head != kw::CONTROLLER {
             return Err(syn::Error::new(
                 head.span(),
-                "expected `controller Name { … }` or `robot Name { … }`",
+                "expected `controller Name { … }`, `robot Name { … }` or `chain Name { … }`",
             ));
         }
         let name: Ident = input.parse()?;

@@ -1,0 +1,98 @@
+//! Adaptive backstepping with Lipschitzian parameterisation (paper §3): a strict-feedback chain
+//! ẋᵢ = xᵢ₊₁ + fᵢ(x̄ᵢ, θ), ẋₙ = b(x)·u + fₙ(x, θ) from a `chain` spec to a controller, by the
+//! design of docs/backstepping.md.
+//!
+//! The same stages as controllers: [`syntax`] → [`model`] (names, the chain's shape, the
+//! bounds) → [`design`] (the virtual controls and tuning functions, derived in the IR) →
+//! [`emit`] (Rust, `no_std`).
+
+pub mod design;
+pub mod emit;
+pub mod model;
+pub mod syntax;
+
+use proc_macro2::TokenStream;
+use syn::parse::{Parse, Parser};
+
+use crate::diag::{Ctxt, Diagnostics};
+
+/// A chain spec through every stage.
+pub struct CompiledChain {
+    /// The lowered chain.
+    pub chain: model::Chain,
+    /// Its design.
+    pub design: design::Design,
+}
+
+/// parse → lower → derive, for tokens of a `chain` spec.
+pub fn compile(tokens: TokenStream) -> syn::Result<CompiledChain> {
+    compile_with(tokens, design::Mutation::None)
+}
+
+/// [`compile`] with a deliberate error in the design (for the tests that show it is caught).
+pub fn compile_with(tokens: TokenStream, mutation: design::Mutation) -> syn::Result<CompiledChain> {
+    crate::syntax::ast::check_nesting(&tokens)?;
+    let spec = <syntax::ChainSpec as Parse>::parse.parse2(tokens)?;
+    let mut cx = Ctxt::new();
+    let chain = model::lower(spec, &mut cx);
+    let Some(mut chain) = chain.filter(|_| !cx.has_errors()) else {
+        return Err(cx.check().expect_err("lowering stopped without an error"));
+    };
+    match design::derive_with(&mut chain, mutation) {
+        Ok(design) => Ok(CompiledChain { chain, design }),
+        Err(e) => Err(syn::Error::new(
+            chain.levels[e.level].rhs_span,
+            "this level's bounds or f(x, θ₀) are not differentiable in the states (|·|, sgn, min \
+             or max): each virtual control is differentiated by the next level, so write |g| as \
+             sqrt(g^2 + η^2)",
+        )),
+    }
+}
+
+/// Compiles a chain spec's text; errors located in `file`.
+pub fn compile_str(file: &str, source: &str) -> Result<CompiledChain, Diagnostics> {
+    compile(crate::tokenize(file, source)?).map_err(|e| Diagnostics::new(file, source, e))
+}
+
+/// The controller's items for the proc macro, or the spec's errors.
+pub fn expand(tokens: TokenStream, spec: &str) -> syn::Result<String> {
+    let c = compile(tokens)?;
+    Ok(emit::emit(&c.chain, &c.design, spec))
+}
+
+/// The formatted Rust of a chain spec's text, with the generated-file header.
+pub fn generate_with(
+    file: &str,
+    source: &str,
+    options: crate::Options,
+) -> Result<crate::Generated, Diagnostics> {
+    let c = compile_str(file, source)?;
+    let body = emit::emit(&c.chain, &c.design, &crate::origin::tagged(file, source));
+    let code = crate::finish(file, source, &body, options)?;
+    Ok(crate::Generated {
+        code,
+        law: law_text(&c),
+        name: c.chain.name.to_string(),
+    })
+}
+
+/// The control and update laws in readable math.
+pub fn law_text(c: &CompiledChain) -> String {
+    use crate::ir::print::{Printer, Style};
+    let names = |v: crate::ir::Var| match v {
+        crate::ir::Var::Signal(i) => c.chain.states[usize::from(i)].to_string(),
+        crate::ir::Var::Estimate(j) => format!("β̂_{}", c.chain.params[usize::from(j)].name),
+        crate::ir::Var::Time => "t".into(),
+        other => format!("{other:?}"),
+    };
+    let pr = Printer::new(&c.chain.graph, Style::Math, &names);
+    let mut out = format!("u = {}\n", pr.expr(c.design.u));
+    for (j, r) in c.design.rates.iter().enumerate() {
+        out.push_str(&format!(
+            "β̂_{}' = {}\n",
+            c.chain.params[j].name,
+            pr.expr(*r)
+        ));
+    }
+    out
+}
