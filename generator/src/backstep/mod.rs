@@ -96,3 +96,10 @@ pub fn law_text(c: &CompiledChain) -> String {
     }
     out
 }
+
+/// Whether a spec's text declares a `chain` (cheap: reads the tokens' head only).
+pub fn is_chain(source: &str) -> bool {
+    source.parse::<TokenStream>().is_ok_and(|ts| {
+        crate::syntax::ast::item_kind(&ts) == Some(crate::syntax::ast::ItemKind::Chain)
+    })
+}

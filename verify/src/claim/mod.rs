@@ -5,6 +5,7 @@
 //! In the claims' graph, parameter j is `Param(j)` (θ_j) and `Param(P + j)` (θ̄_j), P the
 //! number of parameters.
 
+pub mod backstep;
 pub mod robot;
 pub mod side;
 
@@ -189,7 +190,7 @@ impl Problem {
     }
 }
 
-fn location(span: proc_macro2::Span) -> Location {
+pub(crate) fn location(span: proc_macro2::Span) -> Location {
     let s = span.start();
     Location {
         line: s.line,
@@ -278,7 +279,7 @@ pub fn claims(compiled: &Compiled) -> Problem {
 
 /// The input gain keeps its sign: b(x) > 0 (or < 0, as at the domains' midpoints), strictly,
 /// everywhere — u divides by it, and ė = … + b(x)·u needs it nonzero.
-fn input_sign(pb: &mut Problem, b: Id, at: Location) -> Claim {
+pub(crate) fn input_sign(pb: &mut Problem, b: Id, at: Location) -> Claim {
     let mid: Vec<f64> = pb
         .domains
         .iter()

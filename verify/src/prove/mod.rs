@@ -386,6 +386,10 @@ pub fn problem(file: &str, source: &str) -> Result<(String, Problem), Diagnostic
     if lac_generator::robot::is_robot(source) {
         let robot = lac_generator::robot::compile_str(file, source)?;
         Ok((robot.robot.name.to_string(), robot_claims(&robot)))
+    } else if lac_generator::backstep::is_chain(source) {
+        let chain = lac_generator::backstep::compile_str(file, source)?;
+        let pb = crate::claim::backstep::chain_claims(&chain);
+        Ok((chain.chain.name.to_string(), pb))
     } else {
         let compiled = lac_generator::compile_str(file, source)?;
         Ok((compiled.model.name.to_string(), claims(&compiled)))
