@@ -6,6 +6,7 @@
 //! loop against V(t) ≤ V(0)e^−λt + c/λ, and three wrong designs caught by the same check.
 
 #[path = "backstep/generalized_57.rs"]
+#[rustfmt::skip]
 mod emitted;
 
 use emitted::Generalized57;
@@ -201,4 +202,47 @@ fn a_bad_sample_is_rejected_and_the_last_u_held() {
     let before = c.beta_hat;
     assert_eq!(c.step(&[f64::NAN, 0.1], 0.001, 1e-3), u);
     assert_eq!((c.beta_hat, c.rejected), (before, 1));
+}
+
+/// A third-order chain with an NP term at each level and a state-dependent input gain: the
+/// tuning functions' correction terms appear from n = 3 on.
+const THIRD_ORDER: &str = "pub chain Third {
+    states x1, x2, x3;
+    params a in [0, 2], b in [0.5, 2];
+    der x1 = x2 + a * (1 - exp(-b * x1^2)) bounds {a: 1, b: 2 * x1^2};
+    der x2 = x3 + a * sin(x1 * x2) bounds {a: 1};
+    der x3 = (2 + cos(x1)) * u + b * x3^2 / (1 + x3^2) bounds {b: 1};
+    track sin(t);
+    rates 1, 1, 1;
+    law smooth(eps = 0.5);
+    leakage 0.1;
+}";
+
+fn third(mutation: Mutation) -> CompiledChain {
+    let tokens: proc_macro2::TokenStream = THIRD_ORDER.parse().expect("tokens");
+    compile_with(tokens, mutation).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn a_third_order_chain_is_proved_and_meets_the_pointwise_bound() {
+    let report = lac_verify::prove(THIRD_ORDER);
+    assert!(report.verdict("input: b(x) > 0").is_some(), "{report:?}");
+    report.assert_all_proved();
+    let c = third(Mutation::None);
+    let a = Allowance::of(&c);
+    let checked = with_design(&c, |law| pointwise(law, &a, 1500, 1.5, 11));
+    assert_eq!(checked.map_err(|v| format!("{v:?}")), Ok(1500));
+}
+
+#[test]
+fn a_third_order_chain_catches_a_wrong_partial_at_its_last_level() {
+    for mutation in [
+        Mutation::FlipPartial { level: 2, state: 1 },
+        Mutation::DropEstimateTerm { level: 2 },
+    ] {
+        let c = third(mutation);
+        let a = Allowance::of(&c);
+        let caught = with_design(&c, |law| pointwise(law, &a, 1500, 1.5, 11)).is_err();
+        assert!(caught, "{mutation:?} passed the check");
+    }
 }

@@ -7,7 +7,7 @@
 //! are the spec's numbers.
 
 use crate::backstep::model::Chain;
-use crate::ir::diff::derivative;
+use crate::ir::diff::{NotSmooth, derivative};
 use crate::ir::{Fun, Graph, Id, Var};
 
 /// η of the smooth majorant ⌈g⌉ = √(g² + η²) ≥ |g| that replaces |∂αᵢ₋₁/∂xₖ| in Mᵢⱼ (our
@@ -62,8 +62,27 @@ pub enum Mutation {
 /// max of a state, at level `level`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct NotC1 {
-    /// The level (0-based) whose ingredients are not smooth.
+    /// The level (0-based) whose virtual control could not be differentiated.
     pub level: usize,
+    /// The node where the derivative does not exist (the |·|, sgn, min or max), if known.
+    pub node: Option<Id>,
+}
+
+impl NotC1 {
+    /// The level whose bounds or fᵢ hold the offending node (the first), else [`NotC1::level`].
+    pub fn culprit(&self, chain: &Chain) -> usize {
+        let Some(node) = self.node else {
+            return self.level;
+        };
+        chain
+            .levels
+            .iter()
+            .position(|l| {
+                let roots: Vec<Id> = l.bounds.iter().map(|b| b.expr).chain([l.f]).collect();
+                chain.graph.reachable_from(&roots).get(node.0 as usize) == Some(&true)
+            })
+            .unwrap_or(self.level)
+    }
 }
 
 /// The design of docs/backstepping.md for `chain`.
@@ -109,7 +128,10 @@ fn reference_derivatives(g: &mut Graph, track: Id, n: usize) -> Result<Vec<Id>, 
     let mut out = vec![track];
     for _ in 0..n {
         let last = *out.last().expect("y_d itself");
-        out.push(derivative(g, last, Var::Time).map_err(|_| NotC1 { level: 0 })?);
+        out.push(derivative(g, last, Var::Time).map_err(|_| NotC1 {
+            level: 0,
+            node: None,
+        })?);
     }
     Ok(out)
 }
@@ -163,7 +185,12 @@ fn weight(chain: &mut Chain, z: Id, m: Id) -> Id {
 }
 
 fn partial(g: &mut Graph, alpha: Id, var: Var, level: usize) -> Result<Id, NotC1> {
-    derivative(g, alpha, var).map_err(|_| NotC1 { level })
+    derivative(g, alpha, var).map_err(|e| NotC1 {
+        level,
+        node: Some(match e {
+            NotSmooth::Jump(id) | NotSmooth::Kink(id) => id,
+        }),
+    })
 }
 
 /// β̂̇ⱼ = γⱼ·(τⱼ − σ·β̂ⱼ) for the tuning functions `tau` of the levels so far.

@@ -41,7 +41,7 @@ pub fn compile_with(tokens: TokenStream, mutation: design::Mutation) -> syn::Res
     match design::derive_with(&mut chain, mutation) {
         Ok(design) => Ok(CompiledChain { chain, design }),
         Err(e) => Err(syn::Error::new(
-            chain.levels[e.level].rhs_span,
+            chain.levels[e.culprit(&chain)].rhs_span,
             "this level's bounds or f(x, θ₀) are not differentiable in the states (|·|, sgn, min \
              or max): each virtual control is differentiated by the next level, so write |g| as \
              sqrt(g^2 + η^2)",

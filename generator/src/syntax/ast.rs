@@ -368,7 +368,7 @@ impl Parse for Spec {
         if head != kw::CONTROLLER {
             return Err(syn::Error::new(
                 head.span(),
-                "expected `controller Name { … }`, `robot Name { … }` or `chain Name { … }`",
+                "expected `controller Name { … }` or `robot Name { … }` (or `chain Name { … }`)",
             ));
         }
         let name: Ident = input.parse()?;

@@ -126,9 +126,57 @@ pub struct Violation {
     pub vdot: f64,
     /// Its bound there.
     pub bound: f64,
+    /// The central difference's error estimate there.
+    pub error: f64,
 }
 
-/// V̇ by a central difference along (ẋ, 1, β̂̇), and its bound, at one sample.
+/// V̇ at one sample, its bound, and the difference's own error estimate.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    /// V̇ = ∇V·(ẋ, 1, β̂̇), ∇V by central differences.
+    pub vdot: f64,
+    /// −Σkᵢzᵢ² − σ·Σⱼ(β̂ⱼ − βⱼ)β̂ⱼ + κ(Σεᵢ)(Σβⱼ).
+    pub bound: f64,
+    /// |V̇(δ) − V̇(2δ)|: how far the difference itself is from settled.
+    pub error: f64,
+}
+
+/// V̇ with ∇V by a central difference in each coordinate of (x, t, β̂), the step δ·(1 + |sₖ|)
+/// relative to the coordinate: along the flow itself a fast coordinate would shrink the step
+/// of the slow ones (t) below their resolution.
+fn vdot_with(
+    law: &ChainLaw,
+    a: &Allowance,
+    point: (&[f64], f64, &[f64]),
+    flow: &[f64],
+    beta: &[f64],
+    delta: f64,
+) -> f64 {
+    let (x, t, hat) = point;
+    let (n, p) = (x.len(), hat.len());
+    let s: Vec<f64> = x
+        .iter()
+        .copied()
+        .chain([t])
+        .chain(hat.iter().copied())
+        .collect();
+    let v = |s: &[f64]| lyapunov(law, a, &s[..n], s[n], &s[n + 1..n + 1 + p], beta);
+    let mut total = 0.0;
+    for k in 0..s.len() {
+        if flow[k] == 0.0 {
+            continue;
+        }
+        let h = delta * (1.0 + s[k].abs());
+        let mut up = s.clone();
+        let mut down = s.clone();
+        up[k] += h;
+        down[k] -= h;
+        total += (v(&up) - v(&down)) / (up[k] - down[k]) * flow[k];
+    }
+    total
+}
+
+/// V̇ along (ẋ, 1, β̂̇) of the true chain and the law's update, and its bound, at one sample.
 pub fn vdot_and_bound(
     law: &ChainLaw,
     a: &Allowance,
@@ -136,27 +184,29 @@ pub fn vdot_and_bound(
     t: f64,
     hat: &[f64],
     theta: &[f64],
-) -> (f64, f64) {
+) -> Sample {
     let beta = a.beta(theta);
     let u = (law.control)(x, t, hat);
-    let dx = (law.dynamics)(x, theta, u);
-    let dh = (law.rates)(x, t, hat);
-    let h = 1e-6;
-    let at = |s: f64| {
-        let xs: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + s * h * d).collect();
-        let hs: Vec<f64> = hat.iter().zip(&dh).map(|(b, d)| b + s * h * d).collect();
-        lyapunov(law, a, &xs, t + s * h, &hs, &beta)
-    };
-    let vdot = (at(1.0) - at(-1.0)) / (2.0 * h);
+    let mut flow = (law.dynamics)(x, theta, u);
+    flow.push(1.0);
+    flow.extend((law.rates)(x, t, hat));
+    let vdot = vdot_with(law, a, (x, t, hat), &flow, &beta, 1e-6);
+    let coarse = vdot_with(law, a, (x, t, hat), &flow, &beta, 2e-6);
     let z = (law.errors)(x, t, hat);
     let decay: f64 = z.iter().zip(&a.rates).map(|(z, k)| k * z * z).sum();
     let leak: f64 = hat.iter().zip(&beta).map(|(h, b)| (h - b) * h).sum();
     let allow = KAPPA * a.rates.len() as f64 * a.eps * beta.iter().sum::<f64>();
-    (vdot, -decay - a.leakage * leak + allow)
+    Sample {
+        vdot,
+        bound: -decay - a.leakage * leak + allow,
+        error: (vdot - coarse).abs(),
+    }
 }
 
 /// The pointwise check at `samples` random points: x in [−r, r]ⁿ, t in [0, 2π], β̂ in [0, 3]ᵖ,
-/// θ in its box. The tolerance covers the central difference: 1e-5·(1 + |terms|).
+/// θ in its box. The tolerance covers the central difference: 1e-5·(1 + |terms|) and four
+/// times its own error estimate (where the flow is fast, V̇ is a small difference of large
+/// terms and the check is only as sharp as that).
 pub fn pointwise(
     law: &ChainLaw,
     a: &Allowance,
@@ -175,8 +225,8 @@ pub fn pointwise(
             .iter()
             .map(|&(lo, hi)| rng.uniform(lo, hi))
             .collect();
-        let (vdot, bound) = vdot_and_bound(law, a, &x, t, &hat, &theta);
-        if vdot > bound + 1e-5 * (1.0 + vdot.abs() + bound.abs()) {
+        let Sample { vdot, bound, error } = vdot_and_bound(law, a, &x, t, &hat, &theta);
+        if vdot > bound + 4.0 * error + 1e-5 * (1.0 + vdot.abs() + bound.abs()) {
             return Err(Violation {
                 x,
                 t,
@@ -184,6 +234,7 @@ pub fn pointwise(
                 theta,
                 vdot,
                 bound,
+                error,
             });
         }
     }
