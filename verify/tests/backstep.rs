@@ -4,30 +4,92 @@
 //! `emitted_controller_is_fresh`; regenerate with `LAC_BLESS=1 cargo test -p lac-verify --test
 //! backstep`) checked pointwise against V̇ ≤ −Σkᵢzᵢ² − σΣβ̃ⱼβ̂ⱼ + κ(Σεᵢ)(Σβⱼ) and in closed
 //! loop against V(t) ≤ V(0)e^−λt + c/λ, and three wrong designs caught by the same check.
+//! The same for the shaft behind an actuator lag ([`lagged_shaft`]) and a third-order chain
+//! ([`third_order`]), each from its spec in `tests/specs/`.
 
 #[path = "backstep/generalized_57.rs"]
 #[rustfmt::skip]
 mod emitted;
+#[path = "backstep/lagged_shaft.rs"]
+#[rustfmt::skip]
+mod lagged_shaft_emitted;
+#[path = "backstep/third_order.rs"]
+#[rustfmt::skip]
+mod third_order_emitted;
+#[path = "backstep/lagged_shaft_tests.rs"]
+mod lagged_shaft;
+#[path = "backstep/third_order_tests.rs"]
+mod third_order;
 
 use emitted::Generalized57;
 use lac_generator::backstep::design::Mutation;
 use lac_generator::backstep::{CompiledChain, compile_with};
 use lac_verify::checks::backstep::{Allowance, ChainLaw, DesignLaw, closed_loop, pointwise};
 
-const NAME: &str = "tests/specs/backstep_57.lac";
-
-fn source() -> String {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tests/specs/backstep_57.lac"
-    );
+/// The text of `tests/specs/<file>`.
+fn spec(file: &str) -> String {
+    let path = format!("{}/../tests/specs/{file}", env!("CARGO_MANIFEST_DIR"));
     std::fs::read_to_string(path).expect("the example spec")
 }
 
-fn compiled(mutation: Mutation) -> CompiledChain {
-    let tokens: proc_macro2::TokenStream = source().parse().expect("tokens");
+fn source() -> String {
+    spec("backstep_57.lac")
+}
+
+/// The spec's design, with `mutation`.
+fn compile_spec(source: &str, mutation: Mutation) -> CompiledChain {
+    let tokens: proc_macro2::TokenStream = source.parse().expect("tokens");
     compile_with(tokens, mutation).unwrap_or_else(|e| panic!("{e}"))
 }
+
+fn compiled(mutation: Mutation) -> CompiledChain {
+    compile_spec(&source(), mutation)
+}
+
+/// The controller generated from `tests/specs/<file>` is the one checked in as
+/// `tests/backstep/<emitted>` (rewritten with `LAC_BLESS=1`).
+fn assert_fresh(file: &str, emitted: &str) {
+    let name = format!("tests/specs/{file}");
+    let generated =
+        lac_generator::generate_str(&name, &spec(file)).unwrap_or_else(|d| panic!("{d}"));
+    let path = format!("{}/tests/backstep/{emitted}", env!("CARGO_MANIFEST_DIR"));
+    if std::env::var_os("LAC_BLESS").is_some() {
+        std::fs::write(&path, &generated.code).expect("writable");
+    }
+    let checked_in = std::fs::read_to_string(&path).expect("the emitted controller");
+    assert!(
+        checked_in == generated.code,
+        "tests/backstep/{emitted} is stale: regenerate with LAC_BLESS=1"
+    );
+    assert!(generated.law.starts_with("u = "), "{}", generated.law);
+}
+
+/// Runs `$body` with an emitted controller `$ty` (n states, p estimates) as the law.
+macro_rules! with_emitted_law {
+    ($ty:ty, $n:literal, $p:literal, $body:expr) => {{
+        let with_hat = |hat: &[f64]| {
+            let mut c = <$ty>::new();
+            c.beta_hat = hat.try_into().expect("the estimates");
+            c
+        };
+        let xs = |x: &[f64]| -> [f64; $n] { x.try_into().expect("the states") };
+        let errors = |x: &[f64], t: f64, hat: &[f64]| with_hat(hat).errors(&xs(x), t).to_vec();
+        let control = |x: &[f64], t: f64, hat: &[f64]| with_hat(hat).control(&xs(x), t);
+        let rates = |x: &[f64], t: f64, hat: &[f64]| with_hat(hat).rates(&xs(x), t).to_vec();
+        let dynamics = |x: &[f64], th: &[f64], u: f64| {
+            let th: [f64; $p] = th.try_into().expect("the parameters");
+            <$ty>::dynamics(&xs(x), &th, u).to_vec()
+        };
+        let law = lac_verify::checks::backstep::ChainLaw {
+            errors: &errors,
+            control: &control,
+            rates: &rates,
+            dynamics: &dynamics,
+        };
+        $body(&law)
+    }};
+}
+pub(crate) use with_emitted_law;
 
 fn with_hat(hat: &[f64]) -> Generalized57 {
     let mut c = Generalized57::new();
@@ -72,20 +134,7 @@ fn with_design<T>(c: &CompiledChain, body: impl FnOnce(&ChainLaw) -> T) -> T {
 
 #[test]
 fn emitted_controller_is_fresh() {
-    let generated = lac_generator::generate_str(NAME, &source()).unwrap_or_else(|d| panic!("{d}"));
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/backstep/generalized_57.rs"
-    );
-    if std::env::var_os("LAC_BLESS").is_some() {
-        std::fs::write(path, &generated.code).expect("writable");
-    }
-    let checked_in = std::fs::read_to_string(path).expect("the emitted controller");
-    assert!(
-        checked_in == generated.code,
-        "tests/backstep/generalized_57.rs is stale: regenerate with LAC_BLESS=1"
-    );
-    assert!(generated.law.starts_with("u = "), "{}", generated.law);
+    assert_fresh("backstep_57.lac", "generalized_57.rs");
 }
 
 #[test]
@@ -202,47 +251,4 @@ fn a_bad_sample_is_rejected_and_the_last_u_held() {
     let before = c.beta_hat;
     assert_eq!(c.step(&[f64::NAN, 0.1], 0.001, 1e-3), u);
     assert_eq!((c.beta_hat, c.rejected), (before, 1));
-}
-
-/// A third-order chain with an NP term at each level and a state-dependent input gain: the
-/// tuning functions' correction terms appear from n = 3 on.
-const THIRD_ORDER: &str = "pub chain Third {
-    states x1, x2, x3;
-    params a in [0, 2], b in [0.5, 2];
-    der x1 = x2 + a * (1 - exp(-b * x1^2)) bounds {a: 1, b: 2 * x1^2};
-    der x2 = x3 + a * sin(x1 * x2) bounds {a: 1};
-    der x3 = (2 + cos(x1)) * u + b * x3^2 / (1 + x3^2) bounds {b: 1};
-    track sin(t);
-    rates 1, 1, 1;
-    law smooth(eps = 0.5);
-    leakage 0.1;
-}";
-
-fn third(mutation: Mutation) -> CompiledChain {
-    let tokens: proc_macro2::TokenStream = THIRD_ORDER.parse().expect("tokens");
-    compile_with(tokens, mutation).unwrap_or_else(|e| panic!("{e}"))
-}
-
-#[test]
-fn a_third_order_chain_is_proved_and_meets_the_pointwise_bound() {
-    let report = lac_verify::prove(THIRD_ORDER);
-    assert!(report.verdict("input: b(x) > 0").is_some(), "{report:?}");
-    report.assert_all_proved();
-    let c = third(Mutation::None);
-    let a = Allowance::of(&c);
-    let checked = with_design(&c, |law| pointwise(law, &a, 1500, 1.5, 11));
-    assert_eq!(checked.map_err(|v| format!("{v:?}")), Ok(1500));
-}
-
-#[test]
-fn a_third_order_chain_catches_a_wrong_partial_at_its_last_level() {
-    for mutation in [
-        Mutation::FlipPartial { level: 2, state: 1 },
-        Mutation::DropEstimateTerm { level: 2 },
-    ] {
-        let c = third(mutation);
-        let a = Allowance::of(&c);
-        let caught = with_design(&c, |law| pointwise(law, &a, 1500, 1.5, 11)).is_err();
-        assert!(caught, "{mutation:?} passed the check");
-    }
 }

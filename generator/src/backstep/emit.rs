@@ -43,7 +43,10 @@ pub fn emit(chain: &Chain, design: &Design, spec: &str) -> String {
          pub rejected: u32,\n\
          }}"
     );
-    let _ = writeln!(out, "#[allow(dead_code, clippy::all)]\nimpl {name} {{");
+    let _ = writeln!(
+        out,
+        "#[allow(dead_code, unused_variables, clippy::all)]\nimpl {name} {{"
+    );
     out.push_str(&constants(chain, spec));
     out.push_str(&functions(chain, design, n, p));
     out.push_str("}\n");

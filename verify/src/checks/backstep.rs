@@ -282,6 +282,11 @@ pub fn closed_loop(
         s = rk4(&f, &s, t, dt);
         let (x, hat) = s.split_at(n);
         let v = lyapunov(law, a, x, t + dt, hat, &beta);
+        if !v.is_finite() {
+            // The integration blew up (a step too long for the loop's fastest rate).
+            worst = f64::INFINITY;
+            break;
+        }
         worst = worst.max(v - (v0 * (-lambda * (t + dt)).exp() + c / lambda));
     }
     let (x, hat) = s.split_at(n);

@@ -15,7 +15,7 @@ pub struct Generalized57 {
     /// How many samples `step` has rejected (saturating).
     pub rejected: u32,
 }
-#[allow(dead_code, clippy::all)]
+#[allow(dead_code, unused_variables, clippy::all)]
 impl Generalized57 {
     /// The spec this controller was generated from.
     pub const SPEC: &'static str = r#"/// The paper's generalized matching system (57) with a nonlinearly parameterised φ:
