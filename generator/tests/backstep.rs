@@ -108,3 +108,24 @@ fn a_sign_law_is_refused_for_a_chain() {
     let (spec, d) = errors("law smooth(eps = 0.5);", "law sign;");
     assert_message(&d, at(&spec, "law", "sign"), "must be C¹ (tanh)");
 }
+
+#[test]
+fn the_law_is_printed_level_by_level_each_line_naming_the_ones_before() {
+    let c = compile_str("c.lac", BASE).unwrap_or_else(|d| panic!("{d}"));
+    let law = lac_generator::backstep::readable::law_text(&c);
+    let heads: Vec<&str> = law
+        .lines()
+        .map(|l| l.split(" = ").next().expect("a name"))
+        .collect();
+    assert_eq!(
+        heads,
+        [
+            "z1", "M1[a]", "α1", "z2", "M2[a]", "M2[b]", "α2", "z3", "M3[a]", "M3[b]", "α3", "u",
+            "β̂_a'", "β̂_b'"
+        ],
+        "{law}"
+    );
+    // b = 1 and y_d = 0: u is α₃ itself, and the updates are the tuning functions τ₃.
+    assert!(law.contains("\nu = α3\n"), "{law}");
+    assert!(law.starts_with("z1 = x1\nM1[a] = 1\n"), "{law}");
+}

@@ -61,7 +61,11 @@ fn assert_fresh(file: &str, emitted: &str) {
         checked_in == generated.code,
         "tests/backstep/{emitted} is stale: regenerate with LAC_BLESS=1"
     );
-    assert!(generated.law.starts_with("u = "), "{}", generated.law);
+    let law = &generated.law;
+    assert!(
+        law.starts_with("z1 = ") && law.contains("\nα1 = ") && law.contains("\nu = "),
+        "{law}"
+    );
 }
 
 /// Runs `$body` with an emitted controller `$ty` (n states, p estimates) as the law.

@@ -9,6 +9,7 @@
 pub mod design;
 pub mod emit;
 pub mod model;
+pub mod readable;
 pub mod syntax;
 
 use proc_macro2::TokenStream;
@@ -71,30 +72,9 @@ pub fn generate_with(
     let code = crate::finish(file, source, &body, options)?;
     Ok(crate::Generated {
         code,
-        law: law_text(&c),
+        law: readable::law_text(&c),
         name: c.chain.name.to_string(),
     })
-}
-
-/// The control and update laws in readable math.
-pub fn law_text(c: &CompiledChain) -> String {
-    use crate::ir::print::{Printer, Style};
-    let names = |v: crate::ir::Var| match v {
-        crate::ir::Var::Signal(i) => c.chain.states[usize::from(i)].to_string(),
-        crate::ir::Var::Estimate(j) => format!("β̂_{}", c.chain.params[usize::from(j)].name),
-        crate::ir::Var::Time => "t".into(),
-        other => format!("{other:?}"),
-    };
-    let pr = Printer::new(&c.chain.graph, Style::Math, &names);
-    let mut out = format!("u = {}\n", pr.expr(c.design.u));
-    for (j, r) in c.design.rates.iter().enumerate() {
-        out.push_str(&format!(
-            "β̂_{}' = {}\n",
-            c.chain.params[j].name,
-            pr.expr(*r)
-        ));
-    }
-    out
 }
 
 /// Whether a spec's text declares a `chain` (cheap: reads the tokens' head only).
