@@ -227,7 +227,8 @@ fn the_closed_loop_stays_within_the_lyapunov_bound_and_ends_inside_the_ultimate_
 }
 
 /// At 0.1 ms. At 1 ms this design diverges: near z = 0 the loop's rate grows like β̂·M²/ε
-/// (docs/backstepping.md, "Stiffness: the limit of this design"), too fast for a 1 ms hold with these gains.
+/// (docs/backstepping.md, "Stiffness: the limit of this design"), too fast for a 1 ms hold
+/// with these gains.
 #[test]
 fn the_sampled_step_tracks_the_reference() {
     let theta = [1.5, 1.2];
