@@ -223,6 +223,14 @@ const COMMANDS: &[(&str, &str, By)] = &[
     ),
     (
         "docs/performance.md",
+        "cargo bench -p lac-verify --bench verify -- targets",
+        By::Built {
+            target: "verify/benches/verify.rs",
+            why: "a timing; verify/tests/sampled.rs and tests/lipgen_verify_dt.rs check the verdicts it times",
+        },
+    ),
+    (
+        "docs/performance.md",
         "cargo run --release --manifest-path generated/scaling/Cargo.toml",
         By::Outside {
             manifest: "generated/scaling/Cargo.toml",

@@ -119,3 +119,27 @@ fn no_search_checks_at_the_period_only() {
     );
     assert_eq!(code, Some(64), "a usage mistake");
 }
+
+#[test]
+fn a_robots_failing_period_names_the_knob_of_its_fastest_mode() {
+    let spec = "verify/tests/specs/joint1_95.lac";
+    let (code, out) = verify_dt(spec, "0.001", &["--no-search"]);
+    assert_eq!(code, Some(1), "the joint's ε = 0.05 fails at 1 ms: {out}");
+    // Inside the band the boundary layer's slope, the robust gain over ε, dwarfs K_D = 10.
+    assert!(
+        out.contains("    fastest mode: ε on joint 1 (the boundary layer's slope, "),
+        "{out}"
+    );
+    assert!(out.contains(" against λ_min(H) = "), "{out}");
+    let (code, out) = verify_dt(spec, "0.001", &["--no-search", "--format", "json"]);
+    assert_eq!(code, Some(1), "{out}");
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("one JSON document");
+    let m = &doc["sampled"]["fastest_mode"];
+    assert_eq!(m["joint"], 1, "{m}");
+    assert_eq!(m["knob"], "eps", "{m}");
+    assert_eq!(m["kd"], 10.0, "{m}");
+    // H = a1 = 0.05, scaled by 0.8–1.25 in the perturbed scenarios.
+    let h = m["lambda_min_h"].as_f64().expect("a number");
+    assert!((0.04..=0.0625).contains(&h), "{m}");
+    assert!(m["gain"].as_f64().unwrap() > 10.0, "{m}");
+}

@@ -83,8 +83,13 @@ fn three_digits(v: f64) -> String {
             _ => s,
         }
     };
-    if (1e-3..1e5).contains(&v.abs()) {
-        let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let magnitude = v.abs().log10().floor() as i32;
+    if (1e3..1e5).contains(&v.abs()) {
+        // Whole numbers: the digits past the third rounded away (29736 → 29700).
+        let p = 10f64.powi(magnitude - 2);
+        format!("{}", (v / p).round() * p)
+    } else if (1e-3..1e3).contains(&v.abs()) {
+        let digits = (2 - magnitude).max(0) as usize;
         trim(format!("{v:.digits$}"))
     } else {
         trim(format!("{v:.2e}"))
