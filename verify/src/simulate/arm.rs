@@ -26,6 +26,8 @@ pub struct Arm {
     pub n: usize,
     /// τ, then the estimate rates.
     law: Tape,
+    /// τ alone (the law's Jacobian in q̇ reads no rate).
+    torque: Tape,
     /// V.
     lyapunov: Tape,
     /// τ, the estimate rates and V in one pass over their shared nodes.
@@ -74,6 +76,7 @@ impl Arm {
         Arm {
             n: r.n,
             law: Tape::new(g, &law),
+            torque: Tape::new(g, &l.torque),
             lyapunov: Tape::new(g, &[l.lyapunov]),
             law_and_v: Tape::new(g, &[law.as_slice(), &[l.lyapunov]].concat()),
             model: Tape::new(g, &model),
@@ -123,6 +126,17 @@ impl Arm {
         let mut v = self.law.eval(&self.graph, &env, scratch);
         let rates = v.split_off(self.n);
         (v, rates)
+    }
+
+    /// τ of [`Arm::law`] alone, the same values without the rates' nodes.
+    pub fn torque(&self, inputs: &[f64], est: &[f64], scratch: &mut Vec<f64>) -> Vec<f64> {
+        let env = Env {
+            signals: inputs,
+            estimates: est,
+            gains: &self.gains,
+            ..Env::default()
+        };
+        self.torque.eval(&self.graph, &env, scratch)
     }
 
     /// V of the law at the true parameters `theta`.
@@ -366,7 +380,7 @@ impl Arm {
     ) -> Vec<f64> {
         let n = self.n;
         let inputs = [x, desired].concat();
-        let (mut tau, _) = self.law(&inputs, est, scratch);
+        let mut tau = self.torque(&inputs, est, scratch);
         self.clip(&mut tau);
         let (mut q, mut dq) = (x[..n].to_vec(), x[n..2 * n].to_vec());
         let h = dt / substeps as f64;

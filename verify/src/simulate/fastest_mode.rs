@@ -143,15 +143,15 @@ pub fn rate(
 ) -> Rate {
     let n = a.n;
     let mut jac = vec![vec![0.0; n]; n];
-    let (t0, _) = a.law(inputs, est, scratch);
+    let t0 = a.torque(inputs, est, scratch);
     let mut up = inputs.to_vec();
     let mut dn = inputs.to_vec();
     for k in 0..n {
         let h = 1e-6 * (1.0 + inputs[n + k].abs());
         up[n + k] += h;
         dn[n + k] -= h;
-        let (tu, _) = a.law(&up, est, scratch);
-        let (td, _) = a.law(&dn, est, scratch);
+        let tu = a.torque(&up, est, scratch);
+        let td = a.torque(&dn, est, scratch);
         up[n + k] = inputs[n + k];
         dn[n + k] = inputs[n + k];
         for i in 0..n {
