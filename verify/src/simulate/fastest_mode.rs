@@ -83,8 +83,13 @@ fn three_digits(v: f64) -> String {
             _ => s,
         }
     };
-    if (1e-3..1e5).contains(&v.abs()) {
-        let digits = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let magnitude = v.abs().log10().floor() as i32;
+    if (1e3..1e5).contains(&v.abs()) {
+        // Whole numbers: the digits past the third rounded away (29736 → 29700).
+        let p = 10f64.powi(magnitude - 2);
+        format!("{}", (v / p).round() * p)
+    } else if (1e-3..1e3).contains(&v.abs()) {
+        let digits = (2 - magnitude).max(0) as usize;
         trim(format!("{v:.digits$}"))
     } else {
         trim(format!("{v:.2e}"))
@@ -138,15 +143,15 @@ pub fn rate(
 ) -> Rate {
     let n = a.n;
     let mut jac = vec![vec![0.0; n]; n];
-    let (t0, _) = a.law(inputs, est, scratch);
+    let t0 = a.torque(inputs, est, scratch);
     let mut up = inputs.to_vec();
     let mut dn = inputs.to_vec();
     for k in 0..n {
         let h = 1e-6 * (1.0 + inputs[n + k].abs());
         up[n + k] += h;
         dn[n + k] -= h;
-        let (tu, _) = a.law(&up, est, scratch);
-        let (td, _) = a.law(&dn, est, scratch);
+        let tu = a.torque(&up, est, scratch);
+        let td = a.torque(&dn, est, scratch);
         up[n + k] = inputs[n + k];
         dn[n + k] = inputs[n + k];
         for i in 0..n {
