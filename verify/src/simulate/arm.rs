@@ -467,6 +467,103 @@ pub fn simulate_with(
 }
 
 impl Arm {
+    /// `startup T;`: q_d, q̇_d, q̈_d blended from where the arm was measured at the first sample
+    /// (`blend` holds those offsets once taken), as the emitted controller does.
+    fn blend(
+        &self,
+        blend: &mut Option<[Vec<f64>; 2]>,
+        meas: &[f64],
+        vel: &[f64],
+        t: f64,
+        [qd, dqd, ddqd]: [&mut Vec<f64>; 3],
+    ) {
+        let Some(duration) = self.startup else {
+            return;
+        };
+        let n = self.n;
+        let [offset, rate] = blend.get_or_insert_with(|| {
+            [
+                (0..n).map(|i| meas[i] - qd[i]).collect(),
+                (0..n).map(|i| vel[i] - dqd[i]).collect(),
+            ]
+        });
+        lac_runtime::startup::apply(duration, offset, rate, t, qd, dqd, ddqd);
+    }
+
+    /// V at the true state, and, with ideal sensors (the controller sees the true state), τ and
+    /// the rates from the same pass over their shared nodes.
+    #[allow(clippy::type_complexity)]
+    fn lyapunov_first(
+        &self,
+        truth: &[f64],
+        seen: &[f64],
+        est: &[f64],
+        theta: &[f64],
+        scratch: &mut Vec<f64>,
+    ) -> (f64, Option<(Vec<f64>, Vec<f64>)>) {
+        let same = truth
+            .iter()
+            .zip(seen)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        if same {
+            let (tau, rates, v) = self.law_and_lyapunov(seen, est, theta, scratch);
+            (v, Some((tau, rates)))
+        } else {
+            (self.lyapunov(truth, est, theta, scratch), None)
+        }
+    }
+
+    /// q_d, q̇_d, q̈_d at t, scaled about q_d(0) = `start` by the setup's `desired_scale`.
+    fn scaled_desired(
+        &self,
+        setup: &ArmSetup,
+        start: &[f64],
+        t: f64,
+        scratch: &mut Vec<f64>,
+    ) -> [Vec<f64>; 3] {
+        let [mut qd, mut dqd, mut ddqd] = self.desired(t, scratch);
+        for (x, x0) in qd.iter_mut().zip(start) {
+            *x = x0 + setup.desired_scale * (*x - x0);
+        }
+        for x in dqd.iter_mut().chain(&mut ddqd) {
+            *x *= setup.desired_scale;
+        }
+        [qd, dqd, ddqd]
+    }
+
+    /// `limit tau in […]`: τ clipped per joint and the estimates held on that sample, as `step`
+    /// does; then the hardware's own symmetric limit (0: none).
+    fn limit(&self, torque_limit: f64, tau: &mut [f64], rates: &mut [f64]) {
+        if self.clip(tau) {
+            rates.iter_mut().for_each(|r| *r = 0.0);
+        }
+        if torque_limit > 0.0 {
+            for x in tau {
+                *x = lac_runtime::project(*x, -torque_limit, torque_limit);
+            }
+        }
+    }
+
+    /// The first τ_i or estimate rate that is not finite, named.
+    fn non_finite_output(&self, tau: &[f64], rates: &[f64]) -> Option<String> {
+        if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
+            return Some(format!("τ{}", i + 1));
+        }
+        let j = rates.iter().position(|v| !v.is_finite())?;
+        Some(format!("the rate of {}", self.estimate_names()[j]))
+    }
+
+    /// The update over one period, then the projection into each estimate's box, as `step`.
+    fn adapt(&self, est: &mut [f64], rates: &[f64], dt: f64) {
+        for ((e, r), &(lo, hi)) in est.iter_mut().zip(rates).zip(&self.projection) {
+            *e = lac_runtime::project(
+                *e + dt * r,
+                lo.unwrap_or(f64::NEG_INFINITY),
+                hi.unwrap_or(f64::INFINITY),
+            );
+        }
+    }
+
     /// [`simulate_with`] on this arm.
     pub fn run(
         &self,
@@ -497,63 +594,30 @@ impl Arm {
         }
         let steps = crate::simulate::steps(setup.dt, setup.t_end, setup.substeps)?;
         let theta = &setup.theta;
-        let hw = setup.hardware;
-        let mut rng = Rng::new(setup.seed);
         let (mut q, mut dq) = (setup.q0.clone(), setup.dq0.clone());
+        let mut sensors = Sensors::new(setup);
         let mut est = arm.initial_estimates();
         let mut run = Run {
             estimates: vec![Vec::new(); est.len()],
             ..Run::default()
         };
         let (mut scratch, mut work) = (Vec::new(), Work::new(n));
-        let mut prev_meas = q.clone();
-        let mut dq_filt = vec![0.0; n];
         let h = setup.dt / setup.substeps as f64;
         let [start, _, _] = arm.desired(0.0, &mut scratch);
         // `startup T;`: the blend's offsets, measured at the first sample.
         let mut blend: Option<[Vec<f64>; 2]> = None;
         for k in 0..steps {
             let t = k as f64 * setup.dt;
-            let [mut qd, mut dqd, mut ddqd] = arm.desired(t, &mut scratch);
-            for (x, x0) in qd.iter_mut().zip(&start) {
-                *x = x0 + setup.desired_scale * (*x - x0);
-            }
-            for x in dqd.iter_mut().chain(&mut ddqd) {
-                *x *= setup.desired_scale;
-            }
+            let [mut qd, mut dqd, mut ddqd] = arm.scaled_desired(setup, &start, t, &mut scratch);
             if let Some(what) = non_finite_state(&q, &dq) {
                 run.diverged = Some(Divergence { t, what });
                 break;
             }
-            let meas: Vec<f64> = q.iter().map(|&x| hw.read(x, &mut rng)).collect();
-            let vel: Vec<f64> = (0..n)
-                .map(|i| hw.velocity(k, meas[i], prev_meas[i], dq[i], &mut dq_filt[i], setup.dt))
-                .collect();
-            prev_meas.clone_from(&meas);
-            if let Some(duration) = self.startup {
-                let [offset, rate] = blend.get_or_insert_with(|| {
-                    [
-                        (0..n).map(|i| meas[i] - qd[i]).collect(),
-                        (0..n).map(|i| vel[i] - dqd[i]).collect(),
-                    ]
-                });
-                lac_runtime::startup::apply(
-                    duration, offset, rate, t, &mut qd, &mut dqd, &mut ddqd,
-                );
-            }
+            let (meas, vel) = sensors.read(k, &q, &dq);
+            arm.blend(&mut blend, &meas, &vel, t, [&mut qd, &mut dqd, &mut ddqd]);
             let inputs = |q: &[f64], dq: &[f64]| -> Vec<f64> { [q, dq, &qd, &dqd, &ddqd].concat() };
             let (truth, seen) = (inputs(&q, &dq), inputs(&meas, &vel));
-            // Ideal sensors: the controller sees the true state, and τ and V come in one pass.
-            let same = truth
-                .iter()
-                .zip(&seen)
-                .all(|(a, b)| a.to_bits() == b.to_bits());
-            let (v, law) = if same {
-                let (tau, rates, v) = arm.law_and_lyapunov(&seen, &est, theta, &mut scratch);
-                (v, Some((tau, rates)))
-            } else {
-                (arm.lyapunov(&truth, &est, theta, &mut scratch), None)
-            };
+            let (v, law) = arm.lyapunov_first(&truth, &seen, &est, theta, &mut scratch);
             let wanted = observe(
                 arm,
                 ArmSample {
@@ -567,27 +631,9 @@ impl Arm {
                 return Ok(None);
             }
             let (mut tau, mut rates) = law.unwrap_or_else(|| arm.law(&seen, &est, &mut scratch));
-            // `limit tau in […]`: τ clipped per joint, the estimates held on that sample, as `step`.
-            if self.clip(&mut tau) {
-                rates.iter_mut().for_each(|r| *r = 0.0);
-            }
-            if hw.torque_limit > 0.0 {
-                for x in &mut tau {
-                    *x = lac_runtime::project(*x, -hw.torque_limit, hw.torque_limit);
-                }
-            }
-            if let Some(i) = tau.iter().position(|v| !v.is_finite()) {
-                run.diverged = Some(Divergence {
-                    t,
-                    what: format!("τ{}", i + 1),
-                });
-                break;
-            }
-            if let Some(j) = rates.iter().position(|v| !v.is_finite()) {
-                run.diverged = Some(Divergence {
-                    t,
-                    what: format!("the rate of {}", arm.estimate_names()[j]),
-                });
+            arm.limit(setup.hardware.torque_limit, &mut tau, &mut rates);
+            if let Some(what) = arm.non_finite_output(&tau, &rates) {
+                run.diverged = Some(Divergence { t, what });
                 break;
             }
             run.v.push(v);
@@ -597,14 +643,7 @@ impl Arm {
             for (tr, v) in run.estimates.iter_mut().zip(&est) {
                 tr.push(*v);
             }
-            // The update, then the projection into each estimate's box, as `step`.
-            for ((e, r), &(lo, hi)) in est.iter_mut().zip(&rates).zip(&self.projection) {
-                *e = lac_runtime::project(
-                    *e + setup.dt * r,
-                    lo.unwrap_or(f64::NEG_INFINITY),
-                    hi.unwrap_or(f64::INFINITY),
-                );
-            }
+            arm.adapt(&mut est, &rates, setup.dt);
             arm.hold_with(&mut q, &mut dq, &tau, theta, h, setup.substeps, &mut work);
             if let Some(what) = non_finite_state(&q, &dq) {
                 run.diverged = Some(Divergence {
@@ -618,6 +657,44 @@ impl Arm {
             }
         }
         Ok(Some(run))
+    }
+}
+
+/// What the controller reads of the arm: q quantised and with noise, q̇ from the hardware's
+/// velocity estimate (a filtered difference of the readings, or the true q̇).
+struct Sensors {
+    hw: Hardware,
+    rng: Rng,
+    /// The last sample's readings of q.
+    previous: Vec<f64>,
+    /// The velocity filter's states.
+    filtered: Vec<f64>,
+    dt: f64,
+}
+
+impl Sensors {
+    /// The sensors of `setup`'s hardware, the arm at its start.
+    fn new(setup: &ArmSetup) -> Sensors {
+        Sensors {
+            hw: setup.hardware,
+            rng: Rng::new(setup.seed),
+            previous: setup.q0.clone(),
+            filtered: vec![0.0; setup.q0.len()],
+            dt: setup.dt,
+        }
+    }
+
+    /// The readings of q and q̇ at sample k.
+    fn read(&mut self, k: usize, q: &[f64], dq: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let meas: Vec<f64> = q.iter().map(|&x| self.hw.read(x, &mut self.rng)).collect();
+        let vel: Vec<f64> = (0..q.len())
+            .map(|i| {
+                let (prev, filt) = (self.previous[i], &mut self.filtered[i]);
+                self.hw.velocity(k, meas[i], prev, dq[i], filt, self.dt)
+            })
+            .collect();
+        self.previous.clone_from(&meas);
+        (meas, vel)
     }
 }
 
