@@ -71,6 +71,11 @@ pub struct Score {
     pub peak_rate: f64,
     /// Simulated seconds lost to divergence, summed over the scenarios (0 when none diverged).
     pub lost: f64,
+    /// How far a finite design is from admissible: the largest ratio of a measured constraint
+    /// to its bound over the scenarios (a joint's share of samples at its torque limit to
+    /// [`SATURATED`], a torque rate to `--max-torque-rate`), ∞ for a fault the check reports
+    /// without a measure (V above its allowance, s never in its band); 0 when none is broken.
+    pub excess: f64,
     /// Why the design is not admissible, if it is not: the first reason found.
     pub fault: Option<String>,
     /// The scenario (index in [`scenarios`]) whose RMS error is `rms`.
@@ -87,20 +92,21 @@ impl Score {
     }
 
     /// Lower is better: admissible designs by their error; then finite ones that break a
-    /// constraint, by their error; then diverging ones, by the time they lose — so a search
-    /// from a design that diverges still moves towards one that does not.
-    fn cost(&self) -> (u8, f64) {
+    /// constraint, by how far they break it and then by their error; then diverging ones, by
+    /// the time they lose — so a search from a design that diverges or saturates still moves
+    /// towards one that does not.
+    fn cost(&self) -> (u8, f64, f64) {
         match (&self.fault, self.lost > 0.0) {
-            (None, _) => (0, self.rms),
-            (Some(_), false) => (1, self.rms),
-            (Some(_), true) => (2, self.lost),
+            (None, _) => (0, self.rms, 0.0),
+            (Some(_), false) => (1, self.excess, self.rms),
+            (Some(_), true) => (2, self.lost, 0.0),
         }
     }
 
     /// Whether `self` is a better design than `other`.
     pub fn beats(&self, other: &Score) -> bool {
         let (a, b) = (self.cost(), other.cost());
-        a.0 < b.0 || a.0 == b.0 && a.1 < b.1
+        a.0 < b.0 || a.0 == b.0 && (a.1 < b.1 || a.1 == b.1 && a.2 < b.2)
     }
 }
 
@@ -202,6 +208,7 @@ pub fn evaluate_against(
         peak_torque: 0.0,
         peak_rate: 0.0,
         lost: 0.0,
+        excess: 0.0,
         fault: None,
         worst: order.first().copied().unwrap_or(0),
         stopped: false,
@@ -220,8 +227,11 @@ pub fn evaluate_against(
             if score.rms > before {
                 score.worst = i;
             }
-            if let (Some(why), None) = (outcome.failure, &score.fault) {
-                score.fault = Some(format!("{label}: {why}"));
+            if let Some(why) = outcome.failure {
+                score.excess = f64::INFINITY;
+                if score.fault.is_none() {
+                    score.fault = Some(format!("{label}: {why}"));
+                }
             }
         }
         let lost = bar.is_some_and(|b| score.fault.is_some() || score.rms >= b.rms);
@@ -270,6 +280,7 @@ fn judge(run: &Run, label: &str, limits: Option<&[(f64, f64)]>, req: &Request, s
                 .count();
             let share = at as f64 / tau.len().max(1) as f64;
             if share > SATURATED {
+                score.excess = score.excess.max(share / SATURATED);
                 fault(
                     score,
                     format!(
@@ -282,6 +293,7 @@ fn judge(run: &Run, label: &str, limits: Option<&[(f64, f64)]>, req: &Request, s
         }
         if let Some(max) = req.max_torque_rate {
             if rate > max {
+                score.excess = score.excess.max(rate / max);
                 fault(
                     score,
                     format!("τ{} changes at {rate:.4e} N·m/s, above {max}", i + 1),
@@ -414,9 +426,35 @@ mod tests {
             peak_torque: 0.0,
             peak_rate: 0.0,
             lost: 0.0,
+            excess: 0.0,
             fault: None,
             worst: 0,
             stopped: false,
+        }
+    }
+
+    #[test]
+    fn a_design_that_breaks_a_constraint_less_beats_one_with_a_smaller_error() {
+        let faulty = |excess: f64, rms: f64| {
+            Score {
+                excess,
+                fault: Some("τ1 at its limit".into()),
+                ..distance(&[16.0, 0.25])
+            }
+            .with_rms(rms)
+        };
+        let (near, far) = (faulty(2.0, 0.3), faulty(16.5, 0.27));
+        assert!(near.beats(&far) && !far.beats(&near));
+        // At equal excess the error decides; an admissible design beats both.
+        assert!(faulty(2.0, 0.1).beats(&near) && !near.beats(&faulty(2.0, 0.1)));
+        let fine = distance(&[1.0, 1.0]);
+        assert!(fine.admissible() && fine.beats(&near) && !near.beats(&fine));
+    }
+
+    impl Score {
+        fn with_rms(mut self, rms: f64) -> Score {
+            self.rms = rms;
+            self
         }
     }
 
