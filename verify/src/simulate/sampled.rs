@@ -637,6 +637,45 @@ fn robot_scenario_until(
     scenario_run(parts, setup, label, cancelled).transpose()
 }
 
+/// The sample's state, reference and estimates as a point of the check's campaign.
+fn robot_point(s: &crate::simulate::arm::ArmSample, n: usize, theta: &[f64]) -> Point {
+    Point::Robot {
+        x: s.inputs[..2 * n].to_vec(),
+        desired: s.inputs[2 * n..].to_vec(),
+        est: s.estimates.to_vec(),
+        theta: theta.to_vec(),
+    }
+}
+
+/// max_i |s_i|/ε_i at the inputs (q, q̇, q_d, q̇_d, …), s = q̃' + Λq̃: at most 1 inside the band.
+fn band_ratio(parts: &RobotParts, x: &[f64]) -> f64 {
+    let n = parts.arm.n;
+    (0..n)
+        .map(|i| {
+            let si = x[n + i] - x[3 * n + i] + parts.lambda[i] * (x[i] - x[2 * n + i]);
+            si.abs() / parts.eps[i]
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Why a whole run fails the check, if it does: it left the reals, V rose beyond its
+/// allowance, or (`band`: the closest it came) s never entered its band.
+fn robot_failure(run: &crate::simulate::robot::Run, band: Option<f64>) -> Option<String> {
+    if let Some(d) = &run.diverged {
+        return Some(left_the_reals(d));
+    }
+    let v0 = run.v.first().copied().unwrap_or(f64::NAN);
+    let top = run.v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if let Some(why) = v_rise(v0, top) {
+        return Some(why);
+    }
+    band.map(|closest| {
+        format!(
+            "s never entered its band, every |s_i| ≤ ε_i at once (closest: max_i |s_i|/ε_i = {closest:.3})"
+        )
+    })
+}
+
 fn scenario_run(
     parts: &RobotParts,
     setup: &ArmSetup,
@@ -662,12 +701,7 @@ fn scenario_run(
             return false;
         }
         if s.k % stride == 0 {
-            points.push(Point::Robot {
-                x: s.inputs[..2 * n].to_vec(),
-                desired: s.inputs[2 * n..].to_vec(),
-                est: s.estimates.to_vec(),
-                theta: theta.clone(),
-            });
+            points.push(robot_point(&s, n, &theta));
         }
         if s.k % 8 == 0 {
             let rate =
@@ -677,21 +711,10 @@ fn scenario_run(
                 mode = Some(rate.mode(&parts.kd));
             }
             k_eff = k_eff.max(k);
-            fastest.offer(k, || Point::Robot {
-                x: s.inputs[..2 * n].to_vec(),
-                desired: s.inputs[2 * n..].to_vec(),
-                est: s.estimates.to_vec(),
-                theta: theta.clone(),
-            });
+            fastest.offer(k, || robot_point(&s, n, &theta));
         }
         if !eps.is_empty() && entered.is_none() {
-            let x = s.inputs;
-            let worst = (0..n)
-                .map(|i| {
-                    let si = x[n + i] - x[3 * n + i] + parts.lambda[i] * (x[i] - x[2 * n + i]);
-                    si.abs() / eps[i]
-                })
-                .fold(0.0, f64::max);
+            let worst = band_ratio(parts, s.inputs);
             closest = closest.min(worst);
             if worst <= 1.0 {
                 entered = Some(s.k);
@@ -715,21 +738,8 @@ fn scenario_run(
         return Ok(Some((outcome, crate::simulate::robot::Run::default())));
     };
     let points: Vec<Point> = fastest.into_points().chain(points).collect();
-    let failure = if let Some(d) = &run.diverged {
-        Some(left_the_reals(d))
-    } else if let Some(why) = v_rise(
-        run.v.first().copied().unwrap_or(f64::NAN),
-        run.v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    ) {
-        Some(why)
-    } else if !eps.is_empty() && entered.is_none() {
-        Some(format!(
-            "s never entered its band, every |s_i| ≤ ε_i at once (closest: max_i |s_i|/ε_i = {:.3})",
-            closest
-        ))
-    } else {
-        None
-    };
+    let band = (!eps.is_empty() && entered.is_none()).then_some(closest);
+    let failure = robot_failure(&run, band);
     Ok(Some((
         Outcome {
             label,
