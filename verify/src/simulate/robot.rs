@@ -92,6 +92,53 @@ fn layer_states<M: Manipulator<N>, const N: usize>(rng: &mut Rng, s: &[f64; N], 
     }
 }
 
+/// V̇ along the true motion at one state, by central differences of the controller's own V
+/// at steps h and h/2 (h scaled to the motion), with the tolerance their disagreement and
+/// V's rounding allow: (V̇ at h/2, tolerance).
+fn v_dot<M: Manipulator<N> + Clone, const N: usize>(
+    c: &M,
+    est: M::Estimates,
+    r: M::Estimates,
+    [q, dq, qd, dqd, ddqd]: [&[f64; N]; 5],
+    ddq: &[f64; N],
+    theta: &M::Params,
+) -> (f64, f64) {
+    let at = |h: f64| {
+        let mv =
+            |x: &[f64; N], d: &[f64; N]| -> [f64; N] { std::array::from_fn(|i| x[i] + h * d[i]) };
+        let mut d = c.clone();
+        let mut e = est;
+        for (v, rk) in e.as_mut().iter_mut().zip(r.as_ref()) {
+            *v += h * rk;
+        }
+        d.set_estimates(&e);
+        d.lyapunov(
+            &mv(q, dq),
+            &mv(dq, ddq),
+            &mv(qd, dqd),
+            &mv(dqd, ddqd),
+            ddqd,
+            theta,
+        )
+    };
+    let norm = 1.0
+        + dq.iter()
+            .chain(ddq)
+            .chain(dqd)
+            .chain(ddqd)
+            .map(|v| v.abs())
+            .sum::<f64>()
+        + r.as_ref().iter().map(|v| v.abs()).sum::<f64>();
+    let h = 1e-7 / norm;
+    let d1 = (at(h) - at(-h)) / (2.0 * h);
+    let d2 = (at(h / 2.0) - at(-h / 2.0)) / h;
+    let v = at(0.0).abs();
+    (
+        d2,
+        2.0 * (d1 - d2).abs() + 128.0 * f64::EPSILON * (1.0 + v) / h,
+    )
+}
+
 /// Pointwise check at `points` random states, with the true parameters `theta` and random
 /// estimates of magnitude ≤ `estimate`.
 pub fn pointwise<M: Manipulator<N> + Clone, const N: usize>(
@@ -124,38 +171,7 @@ pub fn pointwise<M: Manipulator<N> + Clone, const N: usize>(
         let tau = c.torque(&q, &dq, &qd, &dqd, &ddqd);
         let ddq = acceleration::<M, N>(&q, &dq, &tau, theta);
         let r = c.rates(&q, &dq, &qd, &dqd, &ddqd);
-        let at = |h: f64| {
-            let mv = |x: &[f64; N], d: &[f64; N]| -> [f64; N] {
-                std::array::from_fn(|i| x[i] + h * d[i])
-            };
-            let mut d = c.clone();
-            let mut e = est;
-            for (v, rk) in e.as_mut().iter_mut().zip(r.as_ref()) {
-                *v += h * rk;
-            }
-            d.set_estimates(&e);
-            d.lyapunov(
-                &mv(&q, &dq),
-                &mv(&dq, &ddq),
-                &mv(&qd, &dqd),
-                &mv(&dqd, &ddqd),
-                &ddqd,
-                theta,
-            )
-        };
-        let norm = 1.0
-            + dq.iter()
-                .chain(&ddq)
-                .chain(&dqd)
-                .chain(&ddqd)
-                .map(|v| v.abs())
-                .sum::<f64>()
-            + r.as_ref().iter().map(|v| v.abs()).sum::<f64>();
-        let h = 1e-7 / norm;
-        let d1 = (at(h) - at(-h)) / (2.0 * h);
-        let d2 = (at(h / 2.0) - at(-h / 2.0)) / h;
-        let v = at(0.0).abs();
-        let tol = 2.0 * (d1 - d2).abs() + 128.0 * f64::EPSILON * (1.0 + v) / h;
+        let (d2, tol) = v_dot::<M, N>(&c, est, r, [&q, &dq, &qd, &dqd, &ddqd], &ddq, theta);
         let [s, bar] = c.sliding(&q, &dq, &qd, &dqd, &ddqd);
         let bound = -(0..N).map(|i| M::KD[i] * bar[i] * bar[i]).sum::<f64>();
         let excess = d2 - bound;
