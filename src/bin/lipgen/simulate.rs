@@ -9,7 +9,7 @@ use crate::{Failure, arm, csv, plot, progress, read_source};
 
 /// `lipgen simulate`: the closed loop through the law's IR, with a summary and a figure.
 pub fn simulate(spec: &Path, args: &SimArgs, format: Format) -> Result<(), Failure> {
-    use lac_verify::simulate::{Setup, number, simulate_with};
+    use lac_verify::simulate::{number, simulate_with};
     let source = read_source(spec)?;
     let file = spec.display().to_string();
     if lac_generator::robot::is_robot(&source) {
@@ -22,33 +22,7 @@ pub fn simulate(spec: &Path, args: &SimArgs, format: Format) -> Result<(), Failu
         .plant
         .as_ref()
         .ok_or_else(|| format!("{file}: no `plant {{ … }}` block to simulate"))?;
-    let state_names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
-    let theta =
-        true_theta(&model.params, plant.theta.clone(), &args.theta).map_err(Failure::Usage)?;
-    if let Some(j) = theta.iter().position(|v| v.is_nan()) {
-        let at = plant.span.start();
-        let name = &model.params[j].name;
-        return Err(Failure::Usage(format!(
-            "{file}:{}:{}: the plant gives no true value for `{name}`: add it to the plant's `theta` item, or run with --theta {name}=…",
-            at.line,
-            at.column + 1
-        )));
-    }
-    let setup = Setup {
-        theta,
-        dt: args.dt,
-        t_end: args.time,
-        substeps: 4,
-        sensor: lac_verify::simulate::Sensor {
-            noise: args.noise,
-            quantum: args.quantize,
-            filter: args.velocity_filter,
-        },
-        eps: None,
-        init: Some(
-            initial_state(&state_names, plant.init.clone(), &args.x0).map_err(Failure::Usage)?,
-        ),
-    };
+    let setup = setup_of(&file, model, plant, args)?;
     setup
         .steps()
         .map_err(|e| Failure::Usage(format!("--time, --dt: {e}")))?;
@@ -77,33 +51,10 @@ pub fn simulate(spec: &Path, args: &SimArgs, format: Format) -> Result<(), Failu
     if format == Format::Human {
         report(&result, start.elapsed().as_secs_f64());
     } else {
-        let sm = &result.summary;
-        let names: Vec<String> = model.params.iter().map(|p| p.name.to_string()).collect();
+        let seconds = start.elapsed().as_secs_f64();
         machine::simulated(
             format,
-            &machine::Simulated {
-                file: file.clone(),
-                name: model.name.to_string(),
-                theta: names.into_iter().zip(setup.theta.iter().copied()).collect(),
-                dt: args.dt,
-                time: args.time,
-                seconds: start.elapsed().as_secs_f64(),
-                samples: sm.samples,
-                diverged: result.diverged.as_ref().map(|d| (d.t, d.what.clone())),
-                estimates: fields.iter().cloned().zip(sm.estimates.clone()).collect(),
-                kind: machine::SimKind::Controller {
-                    e0: sm.e0,
-                    v_first: sm.v_first,
-                    v_last: sm.v_last,
-                    max_rise: sm.max_rise,
-                    tail: sm.tail_error,
-                    band: result.eps.map(|eps| machine::Band {
-                        eps,
-                        entered: result.entered(),
-                        closest: result.closest(),
-                    }),
-                },
-            },
+            &simulated(&file, model, &setup, &result, &fields, seconds),
         )?;
     }
     if let Some(path) = &args.csv {
@@ -119,6 +70,83 @@ pub fn simulate(spec: &Path, args: &SimArgs, format: Format) -> Result<(), Failu
         say(format, format!("    wrote {}", path.display()));
     }
     Ok(())
+}
+
+/// The run `args` ask for on the spec's plant: its truth (or `--theta`), its start (or
+/// `--x0`), the sensor.
+fn setup_of(
+    file: &str,
+    model: &lac_generator::model::Model,
+    plant: &lac_generator::model::plant::Plant,
+    args: &SimArgs,
+) -> Result<lac_verify::simulate::Setup, Failure> {
+    let state_names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
+    let theta =
+        true_theta(&model.params, plant.theta.clone(), &args.theta).map_err(Failure::Usage)?;
+    if let Some(j) = theta.iter().position(|v| v.is_nan()) {
+        let at = plant.span.start();
+        let name = &model.params[j].name;
+        return Err(Failure::Usage(format!(
+            "{file}:{}:{}: the plant gives no true value for `{name}`: add it to the plant's `theta` item, or run with --theta {name}=…",
+            at.line,
+            at.column + 1
+        )));
+    }
+    Ok(lac_verify::simulate::Setup {
+        theta,
+        dt: args.dt,
+        t_end: args.time,
+        substeps: 4,
+        sensor: lac_verify::simulate::Sensor {
+            noise: args.noise,
+            quantum: args.quantize,
+            filter: args.velocity_filter,
+        },
+        eps: None,
+        init: Some(
+            initial_state(&state_names, plant.init.clone(), &args.x0).map_err(Failure::Usage)?,
+        ),
+    })
+}
+
+/// The run for `--format json|junit`.
+fn simulated(
+    file: &str,
+    model: &lac_generator::model::Model,
+    setup: &lac_verify::simulate::Setup,
+    result: &lac_verify::simulate::Run,
+    fields: &[String],
+    seconds: f64,
+) -> machine::Simulated {
+    let sm = &result.summary;
+    machine::Simulated {
+        file: file.to_owned(),
+        name: model.name.to_string(),
+        theta: model
+            .params
+            .iter()
+            .map(|p| p.name.to_string())
+            .zip(setup.theta.iter().copied())
+            .collect(),
+        dt: setup.dt,
+        time: setup.t_end,
+        seconds,
+        samples: sm.samples,
+        diverged: result.diverged.as_ref().map(|d| (d.t, d.what.clone())),
+        estimates: fields.iter().cloned().zip(sm.estimates.clone()).collect(),
+        kind: machine::SimKind::Controller {
+            e0: sm.e0,
+            v_first: sm.v_first,
+            v_last: sm.v_last,
+            max_rise: sm.max_rise,
+            tail: sm.tail_error,
+            band: result.eps.map(|eps| machine::Band {
+                eps,
+                entered: result.entered(),
+                closest: result.closest(),
+            }),
+        },
+    }
 }
 
 /// The summary of a run: how e, V and the estimates went, or where the loop diverged; never a
