@@ -13,7 +13,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use lac_runtime::{Controller, Manipulator};
+use lac_runtime::{Controller, Manipulator, Zeroed};
 use lac_verify::rng::Rng;
 
 /// The harness for `stem`'s C: reads θ, the limit and the gains' scale, then one sample per
@@ -194,8 +194,8 @@ fn compare<C: Controller + Default>(
     let c = lac_generator::compile_str("SPEC", C::SPEC).unwrap_or_else(|d| panic!("{d}"));
     let exe = build(stem, c_dir, &harness(stem, &c, set_limit.is_none()));
     let mut rng = Rng::new(17);
-    let ns = C::Signals::default().as_ref().len();
-    let p = C::Params::default().as_ref().len();
+    let ns = C::Signals::zeroed().as_ref().len();
+    let p = C::Params::zeroed().as_ref().len();
     let (limit, scale) = if set_limit.is_some() {
         (50.0, 3.0)
     } else {
@@ -236,13 +236,13 @@ fn compare<C: Controller + Default>(
         *g = from_f64(to_f64(*g) * scale);
     }
     rust.set_gains(&gains);
-    let mut params = C::Params::default();
+    let mut params = C::Params::zeroed();
     for (d, s) in params.as_mut().iter_mut().zip(&theta) {
         *d = from_f64(*s);
     }
     let (mut rejected_seen, mut nan_seen) = (0u32, 0usize);
     for (k, (row, line)) in rows.iter().zip(&lines).enumerate() {
-        let mut xs = C::Signals::default();
+        let mut xs = C::Signals::zeroed();
         for (d, s) in xs.as_mut().iter_mut().zip(row) {
             *d = from_f64(*s);
         }

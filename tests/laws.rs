@@ -5,7 +5,7 @@
 //! Tolerance: |emitted − reference| ≤ 1e-12·max(1, |reference|) for f64, 1e-4 for f32.
 
 use lac_generated::*;
-use lac_runtime::Controller;
+use lac_runtime::{Controller, Zeroed};
 use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
@@ -20,8 +20,8 @@ where
     C: Controller + Default,
 {
     let compiled = lac_generator::compile_str("SPEC", C::SPEC).unwrap_or_else(|d| panic!("{d}"));
-    let ns = C::Signals::default().as_ref().len();
-    let n = C::Estimates::default().as_ref().len();
+    let ns = C::Signals::zeroed().as_ref().len();
+    let n = C::Estimates::zeroed().as_ref().len();
     assert_eq!(n, compiled.law.estimates.len());
     let error = prop_oneof![-0.2..0.2f64, -5.0..5.0f64];
     let strategy = (
@@ -38,9 +38,9 @@ where
     runner
         .run(&strategy, |(x, e, est, gains)| {
             let mut c = C::default();
-            let mut xs = C::Signals::default();
-            let mut es = C::Estimates::default();
-            let mut gs = C::Estimates::default();
+            let mut xs = C::Signals::zeroed();
+            let mut es = C::Estimates::zeroed();
+            let mut gs = C::Estimates::zeroed();
             for (d, s) in xs.as_mut().iter_mut().zip(&x) {
                 *d = from_f64(*s);
             }

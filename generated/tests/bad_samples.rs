@@ -17,7 +17,7 @@ use lac_generated::stribeck_53::StribeckShaft;
 use lac_generated::stribeck_53_f32::StribeckShaftF32;
 use lac_generated::stribeck_55::StribeckShaftReparam;
 use lac_generated::stribeck_56::StribeckShaftCoulomb;
-use lac_runtime::Controller;
+use lac_runtime::{Controller, Zeroed};
 use proptest::prelude::*;
 
 mod common;
@@ -57,7 +57,7 @@ macro_rules! driven {
                 self.limit = limit as $real;
             }
             fn step_f64(&mut self, x: &[f64], e: f64, dt: f64) -> f64 {
-                let mut xs = <Self as Controller>::Signals::default();
+                let mut xs = <<Self as Controller>::Signals as Zeroed>::zeroed();
                 for (d, s) in xs.iter_mut().zip(x) {
                     *d = *s as $real;
                 }
@@ -195,13 +195,13 @@ fn error_dynamics<C: Driven>(mut c: C, theta: &[f64], glitches: &[Glitch]) -> Ru
 where
     C::Real: From<f32> + Into<f64>,
 {
-    let n = C::Signals::default().as_ref().len();
+    let n = C::Signals::zeroed().as_ref().len();
     let real = |v: f64| C::Real::from(v as f32);
-    let mut th = C::Params::default();
+    let mut th = C::Params::zeroed();
     for (d, s) in th.as_mut().iter_mut().zip(theta) {
         *d = real(*s);
     }
-    let mut xs = C::Signals::default();
+    let mut xs = C::Signals::zeroed();
     let mut xt = vec![0.0; n];
     let mut rhs = |t: f64, e: f64, u: f64| {
         signal(n, t, &mut xt);
@@ -323,8 +323,8 @@ macro_rules! error_tests {
             #![proptest_config(config())]
             #[test]
             fn $test(
-                any in glitches(<$ty as Controller>::Signals::default().len() + 1, bad_value()),
-                rejected in glitches(<$ty as Controller>::Signals::default().len() + 1, non_finite()),
+                any in glitches(<<$ty as Controller>::Signals as Zeroed>::zeroed().len() + 1, bad_value()),
+                rejected in glitches(<<$ty as Controller>::Signals as Zeroed>::zeroed().len() + 1, non_finite()),
             ) {
                 let clean = error_dynamics(limited::<$ty>(), &$theta, &[]);
                 let run = error_dynamics(limited::<$ty>(), &$theta, &any);
@@ -362,7 +362,7 @@ proptest! {
     ) {
         fn run<C: Driven>(samples: &[(f64, f64, f64)]) {
             let mut c = C::default();
-            let n = C::Signals::default().as_ref().len();
+            let n = C::Signals::zeroed().as_ref().len();
             for &(a, b, e) in samples {
                 let x = [a, b, a, b];
                 let u = c.step_f64(&x[..n], e, DT);

@@ -172,13 +172,13 @@ pub trait Controller {
     /// f64 or f32.
     type Real: Real;
     /// The measured signals x, in spec order.
-    type Signals: Copy + Default + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
+    type Signals: Copy + Zeroed + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
     /// The true parameters θ, in spec order.
-    type Params: Copy + Default + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
+    type Params: Copy + Zeroed + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
     /// The estimates, in the order of `rates`.
-    type Estimates: Copy + Default + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
+    type Estimates: Copy + Zeroed + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
     /// The bounds L(x), in declaration order.
-    type Bounds: Copy + Default + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
+    type Bounds: Copy + Zeroed + AsRef<[Self::Real]> + AsMut<[Self::Real]>;
     /// The spec the controller was generated from (empty for hand-written ones).
     const SPEC: &'static str;
     /// The rate k > 0 of ė = −k·e + φ₀ + f + u.
@@ -241,13 +241,21 @@ pub trait Terms: Controller {
 }
 
 /// Arrays of any length that start at zero: `[f64; K]::default()` exists only for K ≤ 32, and a
-/// URDF arm has 10 dynamic parameters per link (70 for a 7-joint arm).
+/// URDF arm has 10 dynamic parameters per link (70 for a 7-joint arm), a controller spec may
+/// have 33 or more parameters or estimates. The array types of [`Controller`] and
+/// [`Manipulator`] are `Zeroed`, not `Default`.
 pub trait Zeroed {
     /// Every entry 0.
     fn zeroed() -> Self;
 }
 
 impl<const K: usize> Zeroed for [f64; K] {
+    fn zeroed() -> Self {
+        [0.0; K]
+    }
+}
+
+impl<const K: usize> Zeroed for [f32; K] {
     fn zeroed() -> Self {
         [0.0; K]
     }

@@ -20,12 +20,12 @@
 
 use std::fmt::Write;
 
-use crate::emit::rust::fresh_local;
 use crate::ir::print::{Printer, Style, helper};
 use crate::ir::{Id, Var};
 use crate::law::Law;
 use crate::law::readable;
 use crate::model::{LawKind, Model, Real};
+pub use crate::plan::names::snake;
 
 /// A controller as C: `name.h` and `name.c`, or `name.h` alone when header-only.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -283,7 +283,9 @@ struct CEmitter<'a> {
     prefix: String,
     /// `{base}.h`.
     base: String,
+    /// The signals as the C spells them, in argument order ([`crate::plan::names::inputs`]).
     sig: Vec<String>,
+    /// The error as the C spells it.
     e: String,
     /// The estimates' fields, then their gains'.
     fields: Vec<String>,
@@ -295,6 +297,7 @@ struct CEmitter<'a> {
 impl<'a> CEmitter<'a> {
     fn new(model: &'a Model, law: &'a Law, base: &str, fixed: bool) -> Self {
         let fields: Vec<String> = law.estimates.iter().map(|e| e.field.clone()).collect();
+        let inputs = crate::plan::names::inputs(model, &fields);
         let gains = fields
             .iter()
             .map(|f| crate::emit::rust::gain_name(f))
@@ -309,8 +312,8 @@ impl<'a> CEmitter<'a> {
             ty: model.name.to_string(),
             prefix: snake(&model.name.to_string()),
             base: base.to_owned(),
-            sig: model.signals.iter().map(|s| s.to_string()).collect(),
-            e: model.error.to_string(),
+            sig: inputs.signals,
+            e: inputs.error,
             fields,
             gains,
             fixed,
@@ -483,10 +486,11 @@ impl<'a> CEmitter<'a> {
             spec_text,
         );
         let p = self.prefix.to_uppercase();
+        let signals: Vec<String> = model.signals.iter().map(|x| x.to_string()).collect();
         let _ = writeln!(
             s,
             "/* Measured signals, in argument order: {}. */\n#define {p}_SIGNALS {}",
-            self.sig.join(", "),
+            signals.join(", "),
             self.sig.len()
         );
         let params: Vec<String> = model.params.iter().map(|q| q.name.to_string()).collect();
@@ -620,7 +624,7 @@ impl<'a> CEmitter<'a> {
         roots.extend(&law.rates);
         let (lets, exprs) = self.body(&roots);
         let n = law.estimates.len();
-        let next = fresh_local(self.model, "next");
+        let next = "next";
         let mut s = format!(
             "{}    (void)dt;\n{lets}    {} u = {};\n",
             self.voids(&self.signal_names()),
@@ -946,22 +950,6 @@ static inline {r} {limit}({r} x, {r} limit)
 
 "
     )
-}
-
-/// `StribeckShaft` → `stribeck_shaft`: the prefix of a controller's C functions.
-pub fn snake(name: &str) -> String {
-    let mut s = String::new();
-    for (i, c) in name.chars().enumerate() {
-        if c.is_ascii_uppercase() {
-            if i > 0 {
-                s.push('_');
-            }
-            s.push(c.to_ascii_lowercase());
-        } else {
-            s.push(c);
-        }
-    }
-    s
 }
 
 /// Text that cannot close a C comment.

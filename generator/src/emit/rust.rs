@@ -13,6 +13,7 @@ use crate::ir::{Graph, Id, Var};
 use crate::law::readable;
 use crate::law::{Estimate, Law};
 use crate::model::{LawKind, Model, Real, TermModel};
+use crate::plan::names;
 
 /// Emits the controller's items as Rust source (not yet formatted), or the error at the
 /// controller's name when the code could not compile: a constant the float type cannot hold, or
@@ -36,9 +37,9 @@ struct Emitter<'a> {
     r: &'static str,
     /// The struct's name.
     name: String,
-    /// The signals' names, in argument order.
+    /// The signals' names in the emitted code, in argument order ([`names::inputs`]).
     sig: Vec<String>,
-    /// The error's name.
+    /// The error's name in the emitted code.
     e: String,
     /// Fixed tuning ([`crate::Options::fixed_tuning`]): the gains, ε and the limit are
     /// associated constants, not fields.
@@ -47,6 +48,7 @@ struct Emitter<'a> {
 
 impl<'a> Emitter<'a> {
     fn new(model: &'a Model, law: &'a Law, fixed: bool) -> Self {
+        let inputs = names::inputs(model, &field_names(&law.estimates));
         Emitter {
             model,
             law,
@@ -56,8 +58,8 @@ impl<'a> Emitter<'a> {
                 Real::F32 => "f32",
             },
             name: model.name.to_string(),
-            sig: model.signals.iter().map(|s| s.to_string()).collect(),
-            e: model.error.to_string(),
+            sig: inputs.signals,
+            e: inputs.error,
         }
     }
 
@@ -271,7 +273,7 @@ impl<'a> Emitter<'a> {
         s.push_str(&names_const(
             "Names of the measured signals, in argument order.",
             "SIGNALS",
-            self.sig.clone(),
+            model.signals.iter().map(|s| s.to_string()),
         ));
         s.push_str(&names_const(
             "Names of the parameters θ, in the order of `theta` arguments.",
@@ -370,7 +372,7 @@ impl<'a> Emitter<'a> {
         roots.extend(&law.rates);
         let (lets, exprs) = self.body(&roots);
         let args = self.args(true, &roots);
-        let next = fresh_local(self.model, "next");
+        let next = "next";
         let fields = self_fields(&law.estimates);
         let mut s = format!(
             "#[doc = \" One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]
@@ -913,18 +915,7 @@ pub(crate) fn f32_outward(x: f64, up: bool) -> f32 {
     y
 }
 
-pub(crate) fn fresh_local(model: &Model, base: &str) -> String {
-    let mut name = base.to_owned();
-    while model.signals.iter().any(|x| *x == name) || model.error == name {
-        name.push('_');
-    }
-    name
-}
-
-/// The gain field of an estimate field: `gamma_` and the field without its `_hat`.
-pub fn gain_name(field: &str) -> String {
-    format!("gamma_{}", field.strip_suffix("_hat").unwrap_or(field))
-}
+pub use crate::plan::names::gain_name;
 
 /// Formats emitted source with prettyplease.
 pub fn format(source: &str) -> Result<String, syn::Error> {

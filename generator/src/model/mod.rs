@@ -217,6 +217,8 @@ pub struct Term {
     pub label: String,
     /// Whether the label was written in the spec.
     pub labeled: bool,
+    /// The label's token when written, else the term's keyword, for errors about it.
+    pub label_span: Span,
     /// The term's keyword, for errors.
     pub span: Span,
     /// The start of the term's expression (f, or g's bracket), for errors about it.
@@ -531,7 +533,7 @@ impl Decls {
         let name = id.to_string();
         let fresh = !self.names.contains(&name);
         if kw::is_reserved(&name) {
-            cx.error(id.span(), format!("`{name}` is reserved (a function, a constant or a name the generated code uses); choose another name"));
+            cx.error(id.span(), format!("`{name}` is reserved (a function, a constant or a name the generated code uses)\nhelp: call it `{name}_` or another name"));
         } else if !fresh {
             cx.error(id.span(), format!("`{name}` is declared twice; names of signals, the error, parameters and constants must be unique"));
         }
@@ -717,6 +719,7 @@ impl<'a> Lowering<'a> {
         Term {
             label,
             labeled: t.label.is_some(),
+            label_span: t.label.as_ref().map_or(t.kw.span(), |l| l.span()),
             span: t.kw.span(),
             expr_span,
             gain,

@@ -17,6 +17,9 @@ pub enum Taken {
     CLibrary,
     /// The runtime's and the emitted code's own prefix, `lac_` (any case).
     Runtime,
+    /// What C reserves for its implementation everywhere: a leading `_` and a capital or a
+    /// second `_`. Appending cannot free such a name.
+    CReserved,
     /// A character C99 does not allow in an identifier (not ASCII, or not a letter, digit or
     /// `_`).
     Unspellable,
@@ -31,6 +34,9 @@ impl Taken {
             Taken::CKeyword => "a C keyword",
             Taken::CLibrary => "a name the C library headers (math.h, stdint.h, float.h) define",
             Taken::Runtime => "in the runtime's namespace (`lac_…`)",
+            Taken::CReserved => {
+                "reserved to the C implementation (a leading `_` and a capital or a second `_`)"
+            }
             Taken::Unspellable => "not a C99 identifier (ASCII letters, digits and `_` only)",
         }
     }
@@ -372,6 +378,9 @@ pub fn taken(name: &str) -> Option<Taken> {
     if name.to_ascii_lowercase().starts_with("lac_") {
         return Some(Taken::Runtime);
     }
+    if is_c_reserved(name) {
+        return Some(Taken::CReserved);
+    }
     if RUST_KEYWORDS.contains(&name) {
         return Some(Taken::RustKeyword);
     }
@@ -381,7 +390,7 @@ pub fn taken(name: &str) -> Option<Taken> {
     if RUST_PRELUDE.contains(&name) {
         return Some(Taken::RustPrelude);
     }
-    if C_LIBRARY.contains(&name) || is_c_reserved(name) {
+    if C_LIBRARY.contains(&name) {
         return Some(Taken::CLibrary);
     }
     None
@@ -397,11 +406,20 @@ fn is_c_reserved(name: &str) -> bool {
             .is_some_and(|c| c == '_' || c.is_ascii_uppercase())
 }
 
+/// Whether a name taken for `why` can be freed by appending `_`: not when it cannot be spelled
+/// or its prefix is what takes it.
+pub fn manglable(why: Option<Taken>) -> bool {
+    !matches!(
+        why,
+        Some(Taken::Unspellable | Taken::Runtime | Taken::CReserved)
+    )
+}
+
 /// `name` itself when it is free and not in `used`; else `name` with `_` appended until it is
 /// (a signal's name in the emitted code, where only the code sees it: parameters and locals).
-/// `None` when the name cannot be spelled at all.
+/// `None` when appending cannot free it ([`manglable`]).
 pub fn mangled(name: &str, used: &dyn Fn(&str) -> bool) -> Option<String> {
-    if taken(name) == Some(Taken::Unspellable) {
+    if !manglable(taken(name)) {
         return None;
     }
     let mut out = name.to_string();
@@ -411,31 +429,191 @@ pub fn mangled(name: &str, used: &dyn Fn(&str) -> bool) -> Option<String> {
     Some(out)
 }
 
-/// Reports, at its token, every identifier of `model` that neither back end can emit: a
-/// controller name that is taken (it names the emitted type), and a signal, error, parameter or
-/// term label that is not a C99 identifier or lies in the runtime's namespace. (A signal or the
-/// error named like a keyword or a library name is fine: the emitted code spells it otherwise,
-/// see [`mangled`].)
+/// The emitted code's own identifiers in the scope of the signals and the error — arguments and
+/// locals of the Rust and C functions of a controller (`step`'s `u`, `next`, `clipped`, C's
+/// `bad` and `out`, the `Terms` methods' `t`, `which`, `k`, `xs`) — besides the numbered ones
+/// ([`is_emitted_local`]). Lowering refuses some outright as spec names (`u`, `theta`, `dt`,
+/// `xs`, `sigma`, …: see `syntax::symbol::RESERVED`); the others a signal or the error may be
+/// named, and the emitted code spells it otherwise ([`inputs`]).
+pub const EMITTED_LOCALS: &[&str] = &[
+    "u",
+    "dt",
+    "theta",
+    "xs",
+    "self",
+    "sigma",
+    "e_bar",
+    "abs_e_bar",
+    "out",
+    "bad",
+    "k",
+    "t",
+    "which",
+    "next",
+    "clipped",
+];
+
+/// Whether `name` is one of the emitted code's locals: [`EMITTED_LOCALS`], or a numbered one —
+/// shared subexpressions `t1, t2, …`, the arrays' elements `r0, …` (rates), `l0, …` (bounds),
+/// `w0, w1` (a product's weights).
+pub fn is_emitted_local(name: &str) -> bool {
+    let numbered = |p: char| {
+        name.len() > 1 && name.starts_with(p) && name[1..].bytes().all(|b| b.is_ascii_digit())
+    };
+    EMITTED_LOCALS.contains(&name) || ['t', 'r', 'l', 'w'].into_iter().any(numbered)
+}
+
+/// `StribeckShaft` → `stribeck_shaft`: the prefix of a controller's C functions (in capitals,
+/// of its macros).
+pub fn snake(name: &str) -> String {
+    let mut s = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if i > 0 {
+                s.push('_');
+            }
+            s.push(c.to_ascii_lowercase());
+        } else {
+            s.push(c);
+        }
+    }
+    s
+}
+
+/// The gain field of an estimate field: `gamma_` and the field without its `_hat`.
+pub fn gain_name(field: &str) -> String {
+    format!("gamma_{}", field.strip_suffix("_hat").unwrap_or(field))
+}
+
+/// The macros the emitted C defines for a controller named `controller` with the estimate
+/// fields `fields`: `PREFIX_SIGNALS`, …, and fixed tuning's `PREFIX_GAMMA_…`, `PREFIX_EPS`,
+/// `PREFIX_LIMIT`. A parameter of that name would be replaced by the macro's value.
+fn c_macros(controller: &str, fields: &[String]) -> Vec<String> {
+    let p = snake(controller).to_uppercase();
+    let fixed = [
+        "SIGNALS",
+        "PARAMS",
+        "ESTIMATES",
+        "ESTIMATE_COUNT",
+        "ESTIMATE_NAMES",
+        "STATES",
+        "EPS",
+        "LIMIT",
+    ];
+    fixed
+        .iter()
+        .map(|m| (*m).to_owned())
+        .chain(fields.iter().map(|f| gain_name(f).to_uppercase()))
+        .map(|m| format!("{p}_{m}"))
+        .collect()
+}
+
+/// The signals and the error as the emitted Rust and C spell them, where only the emitted code
+/// sees them (its functions' arguments and locals).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Inputs {
+    /// The signals, in argument order.
+    pub signals: Vec<String>,
+    /// The error.
+    pub error: String,
+}
+
+/// [`Inputs`] of `model` whose estimates have the fields `fields`: each spec name itself unless
+/// it is taken ([`taken`]), one of the emitted code's locals ([`is_emitted_local`]), the
+/// controller's name or one of the C's macros; else the name with `_` appended until it is
+/// none of these and meets no other signal's spelling (nor that spelling with the `_` an unused
+/// argument gets). The public names (`SIGNALS`, the C header's list) stay the spec's. Every
+/// name is spellable: [`check`] refused the others.
+pub fn inputs(model: &crate::model::Model, fields: &[String]) -> Inputs {
+    let controller = model.name.to_string();
+    let macros = c_macros(&controller, fields);
+    let spec_names: Vec<String> = model
+        .signals
+        .iter()
+        .chain(std::iter::once(&model.error))
+        .map(|s| s.to_string())
+        .collect();
+    let meets = |n: &str, other: &str| {
+        n == other || n == format!("_{other}") || other == format!("_{n}")
+    };
+    let mut chosen: Vec<String> = Vec::new();
+    for (i, name) in spec_names.iter().enumerate() {
+        let used = |n: &str| {
+            is_emitted_local(n)
+                || n == controller
+                || macros.iter().any(|m| m == n)
+                || chosen.iter().any(|c| meets(n, c))
+                || spec_names
+                    .iter()
+                    .enumerate()
+                    .any(|(j, s)| j != i && meets(n, s))
+        };
+        chosen.push(mangled(name, &used).unwrap_or_else(|| name.clone()));
+    }
+    let error = chosen.pop().expect("the error is last");
+    Inputs {
+        signals: chosen,
+        error,
+    }
+}
+
+/// What to write instead of `name`, taken for `why`: the `help:` of its error.
+fn help(name: &str, why: Taken, type_name: bool) -> String {
+    let free = |n: &str| taken(n).is_none();
+    match why {
+        Taken::Unspellable => {
+            "use ASCII letters, digits and `_` only, not starting with a digit".to_owned()
+        }
+        Taken::Runtime => match &name[4..] {
+            rest if free(rest) => format!("drop the prefix: `{rest}`"),
+            _ => "drop the `lac_` prefix".to_owned(),
+        },
+        Taken::CReserved => match name.trim_start_matches('_') {
+            rest if free(rest) => format!("drop the leading `_`: `{rest}`"),
+            _ => "drop the leading `_`".to_owned(),
+        },
+        _ if type_name => {
+            let mut cap = name.to_owned();
+            cap[..1].make_ascii_uppercase();
+            let cap = if free(&cap) && cap != name {
+                cap
+            } else {
+                format!("{cap}Controller")
+            };
+            format!("call it `{cap}`")
+        }
+        _ => format!("call it `{name}_`"),
+    }
+}
+
+/// Reports, at its token, every identifier of `model` that neither back end can emit, with a
+/// `help:` saying what to write instead: a controller name that is taken (it names the emitted
+/// type, which the caller's code spells), and a signal, error, parameter or term label whose
+/// spelling cannot be freed by appending `_` ([`manglable`]: not a C99 identifier, the
+/// runtime's namespace, C's reserved prefixes). A signal or the error named like a keyword, a
+/// library name or a local of the emitted code is fine: the code spells it otherwise
+/// ([`inputs`]); a parameter's or a label's names in the code all have a suffix (`_hat`).
 pub fn check(model: &crate::model::Model, cx: &mut crate::diag::Ctxt) {
     let name = model.name.to_string();
     if let Some(why) = taken(&name) {
         cx.error(
             model.name.span(),
             format!(
-                "`{name}` is {}, and it would name the emitted controller's type: choose another name",
-                why.describe()
+                "`{name}` is {}, and it would name the emitted controller's type\nhelp: {}",
+                why.describe(),
+                help(&name, why, true)
             ),
         );
     }
-    let spelled = |why: Option<Taken>| matches!(why, Some(Taken::Unspellable | Taken::Runtime));
     let mut check_one = |ident: &str, span: proc_macro2::Span, what: &str| {
         let why = taken(ident);
-        if spelled(why) {
+        if let Some(why) = why.filter(|_| !manglable(why)) {
             cx.error(
                 span,
                 format!(
-                    "`{ident}` is {}, and it would name {what} in the emitted code: choose another name",
-                    why.expect("taken").describe()
+                    "`{ident}` is {}, and it would name {what} in the emitted code\nhelp: {}",
+                    why.describe(),
+                    help(ident, why, false)
                 ),
             );
         }
@@ -449,7 +627,7 @@ pub fn check(model: &crate::model::Model, cx: &mut crate::diag::Ctxt) {
     }
     for t in &model.terms {
         if t.labeled {
-            check_one(&t.label, t.span, "a term's estimates");
+            check_one(&t.label, t.label_span, "a term's estimates");
         }
     }
 }
@@ -465,14 +643,14 @@ mod tests {
         assert_eq!(taken("Some"), Some(Taken::RustPrelude));
         assert_eq!(taken("f64"), Some(Taken::RustPrelude));
         assert_eq!(taken("int"), Some(Taken::CKeyword));
-        assert_eq!(taken("_Bool"), Some(Taken::CKeyword));
         assert_eq!(taken("fabs"), Some(Taken::CLibrary));
         assert_eq!(taken("NAN"), Some(Taken::CLibrary));
         assert_eq!(taken("UINT32_MAX"), Some(Taken::CLibrary));
         assert_eq!(taken("uint64_t"), Some(Taken::CLibrary));
         assert_eq!(taken("DBL_MAX"), Some(Taken::CLibrary));
-        assert_eq!(taken("__x"), Some(Taken::CLibrary));
-        assert_eq!(taken("_X"), Some(Taken::CLibrary));
+        assert_eq!(taken("__x"), Some(Taken::CReserved));
+        assert_eq!(taken("_X"), Some(Taken::CReserved));
+        assert_eq!(taken("_Bool"), Some(Taken::CReserved));
         assert_eq!(taken("lac_sat"), Some(Taken::Runtime));
         assert_eq!(taken("LAC_SAT"), Some(Taken::Runtime));
         assert_eq!(taken("𝑥"), Some(Taken::Unspellable));
@@ -499,5 +677,8 @@ mod tests {
         let used = |n: &str| n == "k" || n == "k_";
         assert_eq!(mangled("k", &used).as_deref(), Some("k__"));
         assert_eq!(mangled("𝑥", &none), None);
+        // A prefix C reserves stays reserved however many `_` follow.
+        assert_eq!(mangled("_Bool", &none), None);
+        assert_eq!(mangled("lac_v", &none), None);
     }
 }

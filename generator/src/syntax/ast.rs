@@ -27,6 +27,7 @@
 
 use num_rational::BigRational;
 use proc_macro2::{Span, TokenStream};
+use syn::ext::IdentExt;
 use syn::parse::{Parse, ParseStream, Parser};
 use syn::spanned::Spanned;
 use syn::{Ident, Token, braced, bracketed, parenthesized};
@@ -330,7 +331,31 @@ fn too_deep(span: Span) -> syn::Error {
 /// Parses a whole spec from tokens.
 pub fn parse(tokens: TokenStream) -> syn::Result<Spec> {
     check_nesting(&tokens)?;
-    Spec::parse.parse2(tokens)
+    Spec::parse.parse2(tokens).map_err(keyword_help)
+}
+
+/// `e` with a `help:` on each error where a name was expected and a Rust keyword stands: the
+/// spec's names are Rust identifiers (the proc macro reads the spec as Rust tokens).
+fn keyword_help(e: syn::Error) -> syn::Error {
+    let mut out: Option<syn::Error> = None;
+    for one in e {
+        let message = one.to_string();
+        let helped = match message.strip_prefix("expected identifier, found keyword `") {
+            Some(rest) => {
+                let kw = rest.trim_end_matches('`');
+                syn::Error::new(
+                    one.span(),
+                    format!("{message}, which cannot be a name\nhelp: call it `{kw}_`"),
+                )
+            }
+            None => one,
+        };
+        match &mut out {
+            Some(all) => all.combine(helped),
+            None => out = Some(helped),
+        }
+    }
+    out.expect("an error has at least one message")
 }
 
 impl Parse for Spec {
@@ -736,7 +761,9 @@ fn plant(kw_ident: Ident, input: ParseStream) -> syn::Result<PlantDecl> {
 }
 
 fn term(kw_ident: Ident, input: ParseStream) -> syn::Result<TermDecl> {
-    let label = if input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
+    // A keyword before `:` is a label too, refused as a name (with its help) when parsed.
+    let label = if input.peek(Ident::peek_any) && input.peek2(Token![:]) && !input.peek2(Token![::])
+    {
         let l = input.parse()?;
         input.parse::<Token![:]>()?;
         Some(l)

@@ -18,7 +18,7 @@
 
 use lac_generator::model::TermModel;
 use lac_generator::model::range::Range;
-use lac_runtime::{Controller, Terms};
+use lac_runtime::{Controller, Terms, Zeroed};
 use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
@@ -191,11 +191,11 @@ fn layout(spec: &str) -> Result<Layout, String> {
 }
 
 fn arrays<C: Controller<Real = f64>>(s: &Sample) -> (C::Signals, C::Params, C::Params) {
-    let mut x = C::Signals::default();
+    let mut x = C::Signals::zeroed();
     x.as_mut().copy_from_slice(&s.x);
-    let mut th = C::Params::default();
+    let mut th = C::Params::zeroed();
     th.as_mut().copy_from_slice(&s.theta);
-    let mut tb = C::Params::default();
+    let mut tb = C::Params::zeroed();
     tb.as_mut().copy_from_slice(&s.theta_bar);
     (x, th, tb)
 }
@@ -219,7 +219,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
     let bounds = C::bounds(&x, e);
     let l = bounds.as_ref();
     let lower = below(&s.theta, &s.theta_bar, &lay.ranges);
-    let mut lo = C::Params::default();
+    let mut lo = C::Params::zeroed();
     lo.as_mut().copy_from_slice(&lower);
     let dot = |idx: &[(u16, usize)], th: &[f64]| {
         idx.iter().map(|&(j, i)| l[i] * th[j as usize]).sum::<f64>()
@@ -292,7 +292,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
         }
         let [w1, w2] = C::weights(*t, &x, e);
         let f = C::term(*t, &x, e, &th);
-        let mut theta0 = C::Params::default();
+        let mut theta0 = C::Params::zeroed();
         theta0.as_mut().copy_from_slice(&lay.theta0);
         let f0 = C::term(*t, &x, e, &theta0);
         // Lemma 5, eq. (62), with S = Σ|θ_j − θ₀_j| (Σ|θ_j| in the paper's case).
@@ -321,7 +321,7 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
 /// Runs the property tests on `cases` random states; `Err` names the first failure.
 pub fn check<C: Controller<Real = f64> + Terms>(cases: u32) -> Result<(), String> {
     let lay = layout(C::SPEC)?;
-    let n = C::Signals::default().as_ref().len();
+    let n = C::Signals::zeroed().as_ref().len();
     let domains = lay.domains.clone();
     // The signals brought into their declared domains, where the bounds are claimed.
     let strategy = states(n, lay.ranges.clone()).prop_map(move |mut s| {

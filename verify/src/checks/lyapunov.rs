@@ -12,7 +12,7 @@
 //! and e must enter |e| ≤ ε (smooth law) or |e| ≤ |e(0)|/100 (sign law).
 
 use lac_generator::model::range::Range;
-use lac_runtime::Controller;
+use lac_runtime::{Controller, Zeroed};
 
 use crate::rng::Rng;
 
@@ -75,7 +75,7 @@ fn dead_zone(e: f64, eps: Option<f64>) -> f64 {
 /// Each parameter's declared range Θ_j, read from the controller's spec (all of ℝ for
 /// hand-written controllers without one).
 pub fn param_ranges<C: Controller<Real = f64>>() -> Vec<Range> {
-    let n = C::Params::default().as_ref().len();
+    let n = C::Params::zeroed().as_ref().len();
     match lac_generator::compile_str(lac_generator::origin::name(C::SPEC), C::SPEC) {
         Ok(c) => c.model.params.iter().map(|p| p.range).collect(),
         Err(_) => vec![Range::default(); n],
@@ -140,7 +140,7 @@ pub fn pointwise<C: Controller<Real = f64> + Clone + Default>(
     let eps = base.eps();
     let mut worst: Option<(f64, State)> = None;
     for _ in 0..points {
-        let mut x = C::Signals::default();
+        let mut x = C::Signals::zeroed();
         for v in x.as_mut() {
             *v = rng.uniform(-domain.x, domain.x);
         }
@@ -148,13 +148,13 @@ pub fn pointwise<C: Controller<Real = f64> + Clone + Default>(
             (true, Some(eps)) => rng.uniform(-2.0 * eps, 2.0 * eps),
             _ => rng.uniform(-domain.e, domain.e),
         };
-        let mut theta = C::Params::default();
+        let mut theta = C::Params::zeroed();
         for (j, t) in theta.as_mut().iter_mut().enumerate() {
             let m = rng.uniform(0.0, domain.theta);
             *t = true_theta(&mut rng, ranges.get(j), m);
         }
         let mut c = base.clone();
-        let mut est = C::Estimates::default();
+        let mut est = C::Estimates::zeroed();
         for v in est.as_mut() {
             *v = rng.uniform(-domain.estimate, domain.estimate);
         }
@@ -260,21 +260,21 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
     let ranges = param_ranges::<C>();
     let mut rng = Rng::new(seed);
     let mut c = C::default();
-    let mut theta = C::Params::default();
+    let mut theta = C::Params::zeroed();
     for (j, t) in theta.as_mut().iter_mut().enumerate() {
         let m = rng.uniform(0.0, 3.0);
         *t = true_theta(&mut rng, ranges.get(j), m);
     }
-    let mut est = C::Estimates::default();
+    let mut est = C::Estimates::zeroed();
     for v in est.as_mut() {
         *v = rng.uniform(0.0, 1.0);
     }
     c.set_estimates(&est);
-    let n = C::Signals::default().as_ref().len();
+    let n = C::Signals::zeroed().as_ref().len();
     let sig = Signals::random(n, 2.0, &mut rng);
     let mut e = rng.sign() * rng.uniform(0.5, 2.0);
     let e0 = e.abs();
-    let mut x = C::Signals::default();
+    let mut x = C::Signals::zeroed();
     let steps = (t_end / dt).round() as usize;
     let sub = 8;
     let h = dt / sub as f64;
@@ -314,7 +314,7 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
             .sum();
         let u = c.step(&x, e, dt);
         let defect = |s: f64, e: f64| {
-            let mut xs = C::Signals::default();
+            let mut xs = C::Signals::zeroed();
             sig.at(s, xs.as_mut());
             let du = (u - before.control(&xs, e)).abs();
             let r = before.rates(&xs, e);
@@ -327,7 +327,7 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
         };
         // ė = −k·e + φ₀(x, e) + f(x, θ) + u, u held over the sample, x(t) moving.
         let rhs = |t: f64, e: f64| {
-            let mut xs = C::Signals::default();
+            let mut xs = C::Signals::zeroed();
             sig.at(t, xs.as_mut());
             -C::RATE * e + C::known(&xs, e) + C::model(&xs, e, &theta) + C::input(&xs) * u
         };
