@@ -112,7 +112,11 @@ fn spec(role: Role, names: &[&str]) -> String {
             "    product {l}: -[{fc}, {fs}] * [sgn({sig})*(1 - exp(-{sig}^2*{wd})), sgn({sig})*exp(-{sig}^2*{wd})]
         bounds g: [{{{fc}: 1}}, {{{fs}: 1}}], h: [{{{wd}: {sig}^2}}, {{{wd}: {sig}^2}}], hbar: 1;\n"
         ));
-        declared.extend([format!("{fc} >= 0"), format!("{fs} >= 0"), format!("{wd} >= 0")]);
+        declared.extend([
+            format!("{fc} >= 0"),
+            format!("{fs} >= 0"),
+            format!("{wd} >= 0"),
+        ]);
     }
     format!(
         "pub controller {ctl} {{
@@ -255,7 +259,9 @@ const REFUSED: &[&str] = &["lac_sat", "_Bool", "exp", "sin", "in", "lac_x", "ùë
 /// Names of each kind compiled one by one in the default run: the emitted C's locals, a macro
 /// of math.h, a stdint.h type, a C keyword, Rust's prelude and a keyword, the controller's C
 /// macro.
-const SAMPLE: &[&str] = &["bad", "k", "next", "NAN", "uint64_t", "int", "Some", "gen", "C_EPS"];
+const SAMPLE: &[&str] = &[
+    "bad", "k", "next", "NAN", "uint64_t", "int", "Some", "gen", "C_EPS",
+];
 
 #[test]
 fn a_signal_named_like_the_emitted_code_is_spelled_otherwise() {
@@ -295,8 +301,18 @@ fn a_controller_named_like_the_emitted_code_is_refused_at_its_name() {
     assert_eq!(
         with(&v, Verdict::Compiles),
         [
-            "bad", "out", "k", "t", "which", "next", "clipped", "w0", "C_EPS", "C_LIMIT",
-            "C_GAMMA_FV", "C_SIGNALS"
+            "bad",
+            "out",
+            "k",
+            "t",
+            "which",
+            "next",
+            "clipped",
+            "w0",
+            "C_EPS",
+            "C_LIMIT",
+            "C_GAMMA_FV",
+            "C_SIGNALS"
         ]
     );
 }

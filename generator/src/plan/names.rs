@@ -533,9 +533,8 @@ pub fn inputs(model: &crate::model::Model, fields: &[String]) -> Inputs {
         .chain(std::iter::once(&model.error))
         .map(|s| s.to_string())
         .collect();
-    let meets = |n: &str, other: &str| {
-        n == other || n == format!("_{other}") || other == format!("_{n}")
-    };
+    let meets =
+        |n: &str, other: &str| n == other || n == format!("_{other}") || other == format!("_{n}");
     let mut chosen: Vec<String> = Vec::new();
     for (i, name) in spec_names.iter().enumerate() {
         let used = |n: &str| {

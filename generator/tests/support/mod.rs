@@ -151,8 +151,7 @@ fn rust_deps() -> &'static [String] {
                 continue;
             };
             let name = msg["target"]["name"].as_str().unwrap_or_default();
-            if msg["reason"] == "compiler-artifact" && matches!(name, "lac_runtime" | "nalgebra")
-            {
+            if msg["reason"] == "compiler-artifact" && matches!(name, "lac_runtime" | "nalgebra") {
                 let rlib = msg["filenames"]
                     .as_array()
                     .into_iter()
