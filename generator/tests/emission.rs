@@ -156,11 +156,15 @@ fn step_guards_every_sample() {
         "{code}"
     );
     assert!(code.contains("self.rejected = self.rejected.saturating_add(1);"));
-    // A signal named `next` moves the local out of its way.
+    // A signal named `next` is spelled out of the local's way.
     let source = "pub controller C {\n    signals next;\n    error e: rate 1, known next;\n    params a;\n    linear a * next;\n    law sign;\n}";
     let code = generate(source, Real::F64).unwrap();
     assert!(
-        code.contains("let mut next_ = ") && !code.contains("let mut next ="),
+        code.contains("next_: f64") && code.contains("let mut next ="),
+        "{code}"
+    );
+    assert!(
+        code.contains(r#"pub const SIGNALS: [&'static str; 1] = ["next"];"#),
         "{code}"
     );
 }

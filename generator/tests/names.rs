@@ -337,3 +337,202 @@ fn the_compile_check_sees_a_name_that_meets_the_emitted_code() {
         assert!(err.contains("error"), "{err}");
     }
 }
+
+// ---- the table of the emitted code's locals, against the emitted code ----
+
+/// The identifiers and punctuation of emitted Rust or C, without comments, strings and
+/// character literals (raw strings too).
+fn tokens(code: &str) -> Vec<String> {
+    let c: Vec<char> = code.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    let starts = |i: usize, s: &str| c[i..].iter().take(s.len()).copied().eq(s.chars());
+    while i < c.len() {
+        if starts(i, "//") {
+            while i < c.len() && c[i] != '\n' {
+                i += 1;
+            }
+        } else if starts(i, "/*") {
+            i += 2;
+            while i < c.len() && !starts(i, "*/") {
+                i += 1;
+            }
+            i += 2;
+        } else if c[i] == 'r' && (starts(i + 1, "\"") || starts(i + 1, "#")) {
+            let hashes = c[i + 1..].iter().take_while(|&&h| h == '#').count();
+            let close: String = std::iter::once('"')
+                .chain("#".repeat(hashes).chars())
+                .collect();
+            i += 2 + hashes;
+            while i < c.len() && !starts(i, &close) {
+                i += 1;
+            }
+            i += close.len();
+        } else if c[i] == '"' || (c[i] == '\'' && c.get(i + 2) == Some(&'\'')) {
+            let q = c[i];
+            i += 1;
+            while i < c.len() && c[i] != q {
+                i += if c[i] == '\\' { 2 } else { 1 };
+            }
+            i += 1;
+        } else if c[i].is_ascii_alphabetic() || c[i] == '_' {
+            let s = i;
+            while i < c.len() && (c[i].is_ascii_alphanumeric() || c[i] == '_') {
+                i += 1;
+            }
+            out.push(c[s..i].iter().collect());
+        } else {
+            if !c[i].is_whitespace() {
+                out.push(c[i].to_string());
+            }
+            i += 1;
+        }
+    }
+    out
+}
+
+/// The index after the bracket group opening at `open`.
+fn group_end(t: &[String], open: usize) -> usize {
+    let (o, c) = match t[open].as_str() {
+        "(" => ("(", ")"),
+        "[" => ("[", "]"),
+        _ => ("{", "}"),
+    };
+    let mut depth = 0;
+    for (j, s) in t.iter().enumerate().skip(open) {
+        if s == o {
+            depth += 1;
+        } else if s == c {
+            depth -= 1;
+            if depth == 0 {
+                return j + 1;
+            }
+        }
+    }
+    t.len()
+}
+
+/// Each function's declared names (its parameters and locals): Rust's `fn name(…) … { … }`
+/// with `name: type` parameters, `let`, `let mut` and `let [a, b]`; C's top-level
+/// `name(…) { … }` with a type before each parameter and local.
+fn declared(code: &str, c: bool) -> Vec<Vec<String>> {
+    let t = tokens(code);
+    let ident = |s: &str| s.starts_with(|ch: char| ch.is_ascii_alphabetic() || ch == '_');
+    let types = ["double", "float", "int", "uint64_t"];
+    let mut fns = Vec::new();
+    let mut i = 0;
+    let mut depth = 0;
+    while i + 1 < t.len() {
+        let rust_fn = !c && t[i] == "fn" && t.get(i + 2).is_some_and(|p| p == "(");
+        let c_fn = c && depth == 0 && ident(&t[i]) && t[i + 1] == "(";
+        if !(rust_fn || c_fn) {
+            depth += i32::from(t[i] == "{") - i32::from(t[i] == "}");
+            i += 1;
+            continue;
+        }
+        let open = if rust_fn { i + 2 } else { i + 1 };
+        let close = group_end(&t, open);
+        let Some(body) = (close..t.len()).find(|&j| t[j] == "{" || t[j] == ";") else {
+            break;
+        };
+        if t[body] == ";" || (c && body != close) {
+            i = close;
+            continue;
+        }
+        let end = group_end(&t, body);
+        let mut names = Vec::new();
+        for j in open + 1..end {
+            let (prev, next) = (&t[j - 1], t.get(j + 1).map_or("", String::as_str));
+            let param = j < close
+                && ident(&t[j])
+                && if c {
+                    matches!(next, "," | ")" | "[")
+                        && (types.contains(&prev.as_str()) || prev == "*")
+                } else {
+                    next == ":" && t.get(j + 2).is_none_or(|n| n != ":")
+                };
+            let local = j > body
+                && ident(&t[j])
+                && if c {
+                    types.contains(&prev.as_str()) && matches!(next, "=" | ";" | "[" | ",")
+                } else {
+                    (prev == "let" && t[j] != "mut") || (prev == "mut" && t[j - 2] == "let")
+                };
+            let unpacked = !c && j > body && ident(&t[j]) && in_let_array(&t, j);
+            if param || local || unpacked {
+                names.push(t[j].clone());
+            }
+        }
+        fns.push(names);
+        i = end;
+    }
+    fns
+}
+
+/// Whether the token `j` is a name of a `let [a, b, …] =` pattern.
+fn in_let_array(t: &[String], j: usize) -> bool {
+    let mut k = j;
+    while k > 0
+        && (t[k - 1] == "," || t[k - 1].starts_with(|c: char| c.is_alphanumeric() || c == '_'))
+    {
+        k -= 1;
+    }
+    k >= 2 && t[k - 1] == "[" && t[k - 2] == "let"
+}
+
+/// Every name the emitted controllers declare where a signal or the error is in scope is the
+/// spec's (as the plan spells it), numbered, or in [`lac_generator::plan::names::EMITTED_LOCALS`],
+/// which holds no name the code does not declare: the table cannot go stale.
+#[test]
+fn the_table_of_emitted_locals_is_the_emitted_code_s() {
+    use lac_generator::plan::names::{EMITTED_LOCALS, inputs, is_emitted_local};
+    let source = spec(Role::Signal, &["sig", "k", "next"]);
+    let compiled =
+        lac_generator::compile_str("case.lac", &source).unwrap_or_else(|d| panic!("{d}"));
+    let fields: Vec<String> = compiled
+        .law
+        .estimates
+        .iter()
+        .map(|e| e.field.clone())
+        .collect();
+    let spelled = inputs(&compiled.model, &fields);
+    let mut spec_names = spelled.signals.clone();
+    spec_names.push(spelled.error.clone());
+    assert_eq!(spec_names, ["sig", "k_", "next_", "w", "e"]);
+    let mut seen = std::collections::BTreeSet::new();
+    for mode in MODES {
+        let out = generate(mode, "case.lac", &source).unwrap_or_else(|d| panic!("{d}"));
+        let texts: Vec<(String, bool)> = match out {
+            support::Output::Rust(code) => vec![(code, false)],
+            support::Output::C { files, .. } => files
+                .files()
+                .iter()
+                .map(|(_, text)| ((*text).to_owned(), true))
+                .collect(),
+        };
+        for (text, c) in texts {
+            for names in declared(&text, c) {
+                let is_spec = |n: &str| spec_names.iter().any(|s| s == n || format!("_{s}") == n);
+                if !names.iter().any(|n| is_spec(n) || n == "xs") {
+                    continue;
+                }
+                for n in names.iter().filter(|n| !is_spec(n)) {
+                    assert!(
+                        is_emitted_local(n),
+                        "{}: `{n}` is declared beside the signals but not in the table",
+                        mode.name()
+                    );
+                    seen.insert(n.clone());
+                }
+            }
+        }
+    }
+    let unused: Vec<_> = EMITTED_LOCALS
+        .iter()
+        .filter(|n| !seen.contains(**n))
+        .collect();
+    assert!(
+        unused.is_empty(),
+        "in the table but never declared: {unused:?}"
+    );
+}

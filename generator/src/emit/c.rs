@@ -237,8 +237,8 @@ pub struct Layout {
 }
 
 /// Emits the controller as C99, the files named `{base}.h` and `{base}.c` (the header alone,
-/// defining everything `static inline`, when `layout.header_only`); the error at the
-/// controller's name when a name the C uses is a C keyword.
+/// defining everything `static inline`, when `layout.header_only`), with the names of the
+/// plan ([`crate::plan::names`]: checked and spelled for both back ends before either prints).
 pub fn emit(
     model: &Model,
     law: &Law,
@@ -248,7 +248,6 @@ pub fn emit(
 ) -> Result<CSource, syn::Error> {
     let header_only = layout.header_only;
     let cx = CEmitter::new(model, law, base, layout.fixed);
-    cx.check_names()?;
     let (mut top, guard) = cx.header_types(spec_text, header_only);
     let (names, accessors) = estimate_api(&cx.prefix, &cx.ty, cx.r, &cx.fields);
     let mut funs = cx.functions();
@@ -366,16 +365,6 @@ impl<'a> CEmitter<'a> {
         );
         s.push('\n');
         s
-    }
-
-    fn check_names(&self) -> Result<(), syn::Error> {
-        let names = self
-            .sig
-            .iter()
-            .chain(std::iter::once(&self.e))
-            .chain(&self.fields)
-            .chain(&self.gains);
-        check_keywords(names.map(String::as_str), &self.model.name)
     }
 
     /// A literal of the float type.
@@ -1048,14 +1037,15 @@ mod tests {
     }
 
     #[test]
-    fn a_c_keyword_as_a_name_is_an_error() {
+    fn a_c_keyword_as_a_signal_is_spelled_as_the_plan_says() {
         let spec = "pub controller K { signals double; error e: rate 1; params a; linear a * double; law sign; }";
-        let c = crate::compile_str("k.lac", spec).expect("valid as Rust");
-        let err = emit(&c.model, &c.law, spec, "k", Layout::default())
-            .expect_err("`double` is a C keyword");
-        assert!(err.to_string().contains("`double` is a C keyword"), "{err}");
-        let fine = spec.replace("double", "speed");
-        let c = crate::compile_str("k.lac", &fine).expect("compiles");
-        assert!(emit(&c.model, &c.law, &fine, "k", Layout::default()).is_ok());
+        let c = crate::compile_str("k.lac", spec).expect("valid");
+        let out = emit(&c.model, &c.law, spec, "k", Layout::default()).expect("emitted");
+        let source = out.source.expect("a source file");
+        assert!(
+            source.contains("double k_control(const K *self, double double_, double e)"),
+            "{source}"
+        );
+        assert!(out.header.contains("in argument order: double."), "{}", out.header);
     }
 }
