@@ -183,7 +183,8 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
 }
 
 /// The C99 of a controller spec file's text ([`emit_c`]), as `{base}.h` and `{base}.c`, or
-/// `{base}.h` alone with [`Options::c_header_only`] (`base`: the spec file's stem when empty); a robot spec's by [`robot::emit_c`] (f64 whatever
+/// `{base}.h` alone with [`Options::c_header_only`] (`base`: the spec file's stem when empty,
+/// as [`emit::c::file_base`] spells it); a robot spec's by [`robot::emit_c`] (f64 whatever
 /// `options` say, as its Rust).
 pub fn generate_c(
     file: &str,
@@ -196,7 +197,8 @@ pub fn generate_c(
         || "controller".to_string(),
         |s| s.to_string_lossy().into_owned(),
     );
-    let base = if base.is_empty() { stem.as_str() } else { base };
+    let base = emit::c::file_base(if base.is_empty() { stem.as_str() } else { base });
+    let base = base.as_str();
     if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Robot) {
         let c = robot::compile_in(tokens, &robot::spec_dir(file))
             .map_err(|e| Diagnostics::new(file, source, e))?;

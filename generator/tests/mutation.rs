@@ -25,6 +25,17 @@
 //!   directory's `tmp/`); an accepted mutant whose output does not compile is written to the
 //!   corpus.
 //!
+//! A second campaign aims at the back ends: declared names renamed everywhere to names of the
+//! emitted code and of what it includes (C's and Rust's keywords, math.h, stdint.h, float.h,
+//! Rust's prelude, the runtime's `lac_…`, the emitted locals and the controller's C macros,
+//! names C99 cannot spell), numbers at the edges of f32, structural mutations, and hostile file
+//! stems (the C's base name and include guard). Each mutant goes through `check` and every
+//! output mode (Rust f64, f32 and fixed tuning; C f64, f32, fixed tuning and header-only): no
+//! panic, every error located, the modes agree with `check`, and every accepted output compiles
+//! with a `rustc` or `cc` run of its own (`tests/support`), so one error cannot hide another.
+//! 24 mutants (168 generate runs) by default, 800 (5 600) with `LAC_HEAVY=1`,
+//! `LAC_MODE_MUTANTS=n` any count.
+//!
 //! The random generator is seeded, so a run is reproducible. The default run is bounded
 //! (1 500 mutants); `LAC_HEAVY=1` runs 20 000, `LAC_MUTANTS=n` any count. A failing mutant is
 //! shrunk (tokens deleted while the same class of failure remains) and written to
@@ -38,6 +49,8 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
 use proc_macro2::{TokenStream, TokenTree};
+
+mod support;
 
 /// The name every mutant is compiled under: errors must read `mutant.lac:line:col`.
 const FILE: &str = "mutant.lac";
@@ -514,7 +527,12 @@ impl Failure {
 
 /// Whether `s` contains `mutant.lac:<digits>:<digits>`.
 fn has_location(s: &str) -> bool {
-    let pat = format!("{FILE}:");
+    has_location_in(s, FILE)
+}
+
+/// Whether `s` contains `file:<digits>:<digits>`.
+fn has_location_in(s: &str, file: &str) -> bool {
+    let pat = format!("{file}:");
     s.match_indices(&pat).any(|(i, _)| {
         let rest = &s[i + pat.len()..];
         let line = rest.bytes().take_while(u8::is_ascii_digit).count();
@@ -527,9 +545,19 @@ fn has_location(s: &str) -> bool {
 
 /// Why the diagnostics `d` of `source` are not properly located, if they are not.
 fn unlocated(stage: &str, source: &str, d: &lac_generator::Diagnostics) -> Option<String> {
+    unlocated_in(stage, FILE, source, d)
+}
+
+/// [`unlocated`] for the spec file `file`.
+fn unlocated_in(
+    stage: &str,
+    file: &str,
+    source: &str,
+    d: &lac_generator::Diagnostics,
+) -> Option<String> {
     let shown = d.to_string();
     let lines = source.split('\n').count();
-    if d.items.is_empty() || !has_location(&shown) {
+    if d.items.is_empty() || !has_location_in(&shown, file) {
         return Some(format!("{stage}: error without a location:\n{shown}"));
     }
     for (line, col, msg) in &d.items {
@@ -673,6 +701,17 @@ fn outcome(bytes: &[u8]) -> Outcome {
 fn isolated(
     f: impl FnOnce() -> Result<Option<String>, (Failure, String)> + Send + 'static,
 ) -> Outcome {
+    match on_thread(f) {
+        Ok(Ok(Some(code))) => Outcome::Accepted(code),
+        Ok(Ok(None)) => Outcome::Rejected,
+        Ok(Err((f, m))) => Outcome::Failed(f, m),
+        Err(msg) => Outcome::Failed(Failure::Panic, format!("panic: {msg}")),
+    }
+}
+
+/// Runs `f` on a fresh `mutant` thread with a 2 MiB stack, its panic caught: `Err` holds the
+/// panic's message.
+fn on_thread<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> Result<T, String> {
     static QUIET: std::sync::Once = std::sync::Once::new();
     QUIET.call_once(|| {
         // Caught panics of mutants are counted and reported; printing each would only add noise.
@@ -690,17 +729,12 @@ fn isolated(
         .expect("spawn a mutant thread")
         .join();
     match joined {
-        Ok(Ok(Ok(Some(code)))) => Outcome::Accepted(code),
-        Ok(Ok(Ok(None))) => Outcome::Rejected,
-        Ok(Ok(Err((f, m)))) => Outcome::Failed(f, m),
-        Ok(Err(payload)) | Err(payload) => {
-            let msg = payload
-                .downcast_ref::<&str>()
-                .map(|s| (*s).to_owned())
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "non-string panic".into());
-            Outcome::Failed(Failure::Panic, format!("panic: {msg}"))
-        }
+        Ok(Ok(t)) => Ok(t),
+        Ok(Err(payload)) | Err(payload) => Err(payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "non-string panic".into())),
     }
 }
 
@@ -1397,4 +1431,367 @@ fn robot_specs_at_the_edges_of_what_is_allowed_compile() {
     }
     let failing = compile_cases("edges", &code).unwrap_or_else(|e| panic!("{e}"));
     assert!(failing.is_empty(), "{failing:?}");
+}
+
+// ---- every output mode, compiled ----
+
+/// Names of the emitted code and of what it includes, put in a declared name's place (every
+/// occurrence): the C's locals, the runtime's, math.h's, float.h's and stdint.h's names, C99's
+/// and Rust's keywords, Rust's prelude, the emitted code's own arguments and locals, the C macros
+/// of a controller's prefix, and names C99 cannot spell.
+const HOSTILE_NAMES: &[&str] = &[
+    "bad",
+    "out",
+    "lac_sat",
+    "fabs",
+    "NAN",
+    "INFINITY",
+    "DBL_MAX",
+    "uint64_t",
+    "_Bool",
+    "UINT32_MAX",
+    "𝑥",
+    "int",
+    "double",
+    "exp",
+    "sin",
+    "Some",
+    "Ok",
+    "Err",
+    "None",
+    "gen",
+    "k",
+    "f64",
+    "f32",
+    "Option",
+    "Default",
+    "t",
+    "which",
+    "next",
+    "clipped",
+    "w0",
+    "r1",
+    "in",
+    "STRIBECK_SHAFT_EPS",
+    "STRIBECK_SHAFT_LIMIT",
+    "C_EPS",
+    "main",
+    "errno",
+    "lac_x",
+    "self_",
+    "__x",
+    "_X",
+    "x_",
+    "é",
+];
+/// Constants at and beyond the edges of f32: its largest value and just past it, its smallest
+/// normal and subnormal values and what rounds to 0.
+const F32_EXTREMES: &[&str] = &[
+    "3.4028235e38",
+    "3.4028236e38",
+    "3.5e38",
+    "1e39",
+    "1.1754944e-38",
+    "1e-38",
+    "1.4e-45",
+    "1e-45",
+    "7e-46",
+    "1e-46",
+    "1e-50",
+    "6e-39",
+];
+/// Spec file stems: the C's base name and include guard come from them.
+const STEMS: &[&str] = &[
+    "my spec",
+    "a+b",
+    "x (1)",
+    "it's",
+    "a,b",
+    "#1",
+    "~x",
+    "@home",
+    "a=b",
+    "wow!",
+    "50%",
+    "tab\there",
+    "ünï",
+    "1st",
+    "int",
+    "-dash",
+    "a.b.c",
+    "lac",
+    "__init",
+    "x\"y",
+];
+
+/// One mutation aimed at the back ends: a declared name renamed everywhere to one of
+/// [`HOSTILE_NAMES`], a number replaced by one of [`F32_EXTREMES`], or a structural mutation
+/// ([`mutate_once`]).
+fn mutate_for_modes(l: &mut Lexed, rng: &mut Rng) -> &'static str {
+    match rng.below(5) {
+        0 | 1 => {
+            // A name used more than once is a declared one: rename each use.
+            let ids = positions(l, |t| is_ident(t));
+            let repeated: Vec<usize> = ids
+                .iter()
+                .copied()
+                .filter(|&i| {
+                    ids.iter()
+                        .filter(|&&j| l.toks[j].text == l.toks[i].text)
+                        .count()
+                        > 1
+                })
+                .collect();
+            if repeated.is_empty() {
+                return "none";
+            }
+            let from = l.toks[*rng.pick(&repeated)].text.clone();
+            let to = *rng.pick(HOSTILE_NAMES);
+            for t in l.toks.iter_mut().filter(|t| t.text == from) {
+                t.text = to.into();
+            }
+            "hostile-name"
+        }
+        2 | 3 => {
+            let nums = positions(l, is_number);
+            if nums.is_empty() {
+                return "none";
+            }
+            let i = *rng.pick(&nums);
+            l.toks[i].text = (*rng.pick(F32_EXTREMES)).into();
+            "f32-extreme"
+        }
+        _ => mutate_once(l, rng),
+    }
+}
+
+/// What one mode did with a mutant.
+#[derive(Debug)]
+enum ModeOutcome {
+    Generated(support::Output),
+    Refused(lac_generator::Diagnostics),
+    Panicked(String),
+}
+
+/// `check` (what `lipgen check` runs: Rust f64 `generate`) and every mode of `source`, as the
+/// file `file`, each on its own thread.
+fn all_modes(file: &str, source: &str) -> Vec<(support::Mode, ModeOutcome)> {
+    support::MODES
+        .into_iter()
+        .map(|mode| {
+            let (f, s) = (file.to_owned(), source.to_owned());
+            let out = match on_thread(move || support::generate(mode, &f, &s)) {
+                Ok(Ok(out)) => ModeOutcome::Generated(out),
+                Ok(Err(d)) => ModeOutcome::Refused(d),
+                Err(panic) => ModeOutcome::Panicked(panic),
+            };
+            (mode, out)
+        })
+        .collect()
+}
+
+/// The failures of one mutant's modes before compiling: panics, unlocated errors, and modes
+/// that disagree with `check` (Rust f64): refused by check, every mode refuses with the same
+/// errors (fixed tuning may add its own refusal of a robot); accepted by check, the C in f64
+/// accepts too (f32 and fixed tuning may refuse, located).
+fn mode_failures(file: &str, source: &str, outs: &[(support::Mode, ModeOutcome)]) -> Vec<String> {
+    use support::Mode;
+    let check = &outs[0].1;
+    let mut failures = Vec::new();
+    for (mode, out) in outs {
+        let what = mode.name();
+        match (out, check) {
+            (ModeOutcome::Panicked(p), _) => failures.push(format!("{what}: panic: {p}")),
+            (ModeOutcome::Refused(d), _) => {
+                if let Some(m) = unlocated_in(what, file, source, d) {
+                    failures.push(m);
+                }
+                match check {
+                    ModeOutcome::Refused(c)
+                        if c.items != d.items
+                            && !matches!(mode, Mode::RustFixed | Mode::CFixed) =>
+                    {
+                        failures.push(format!("{what}: refuses otherwise than check:\n{d}\n{c}"));
+                    }
+                    ModeOutcome::Generated(_) if matches!(mode, Mode::C | Mode::CHeader) => {
+                        failures.push(format!("{what}: check accepts, the C refuses:\n{d}"));
+                    }
+                    _ => {}
+                }
+            }
+            (ModeOutcome::Generated(_), ModeOutcome::Refused(c)) => {
+                failures.push(format!("{what}: generated, but check refuses:\n{c}"));
+            }
+            (ModeOutcome::Generated(_), _) => {}
+        }
+    }
+    failures
+}
+
+/// The counts of a campaign over every output mode.
+#[derive(Default, Debug)]
+struct ModeCounts {
+    mutants: usize,
+    generate_runs: usize,
+    accepted: usize,
+    compiled: usize,
+    failures: usize,
+}
+
+/// How many mutants the campaign over every mode makes: 24, 800 with `LAC_HEAVY=1` (5 600
+/// generate runs), `LAC_MODE_MUTANTS=n` any count.
+fn mode_mutant_count() -> usize {
+    if let Some(n) = std::env::var("LAC_MODE_MUTANTS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        return n;
+    }
+    if std::env::var_os("LAC_HEAVY").is_some_and(|v| v != "0") {
+        800
+    } else {
+        24
+    }
+}
+
+/// Mutants of every spec (hostile names, f32 extremes, structural mutations, under hostile file
+/// stems) through `check` and every output mode: no panic, every error located, the modes agree
+/// with `check`, and every accepted output compiles, each with a compiler run of its own (equal
+/// outputs once).
+#[test]
+fn mutants_in_every_output_mode_compile_or_are_refused_alike() {
+    let specs = specs();
+    let mut rng = Rng(0x0de5_1ac);
+    let mut counts = ModeCounts::default();
+    let mut failures: Vec<String> = Vec::new();
+    let mut compiled: std::collections::HashMap<String, Result<(), String>> = Default::default();
+    let started = std::time::Instant::now();
+    for m in 0..mode_mutant_count() {
+        let (name, src) = rng.pick(&specs);
+        let mut l = lex(src);
+        let k = [1, 1, 2][rng.below(3)];
+        let ops: Vec<_> = (0..k).map(|_| mutate_for_modes(&mut l, &mut rng)).collect();
+        let source = l.text();
+        let stem = if rng.below(3) == 0 {
+            *rng.pick(STEMS)
+        } else {
+            "mutant"
+        };
+        let file = format!("{stem}.lac");
+        counts.mutants += 1;
+        let outs = all_modes(&file, &source);
+        counts.generate_runs += outs.len();
+        let mut found = mode_failures(&file, &source, &outs);
+        for (mode, out) in &outs {
+            let ModeOutcome::Generated(out) = out else {
+                continue;
+            };
+            counts.accepted += 1;
+            let key = match out {
+                support::Output::Rust(code) => code.clone(),
+                support::Output::C { base, files } => format!("{base}\n{files:?}"),
+            };
+            let result = compiled.entry(key).or_insert_with(|| {
+                counts.compiled += 1;
+                support::compile(&format!("mode_{m}_{}", mode.name()), out)
+            });
+            if let Err(e) = result {
+                found.push(format!("{}: accepted, does not compile:\n{e}", mode.name()));
+            }
+        }
+        if !found.is_empty() {
+            counts.failures += 1;
+            failures.push(format!(
+                "{name} mutated by {ops:?}, as `{file}`:\n{}\n--- spec:\n{source}",
+                found.join("\n")
+            ));
+        }
+    }
+    println!(
+        "every-mode campaign: {} mutants, {} generate runs, {} accepted, {} compiled \
+         (distinct outputs), {} failing mutants, {:.1} s",
+        counts.mutants,
+        counts.generate_runs,
+        counts.accepted,
+        counts.compiled,
+        counts.failures,
+        started.elapsed().as_secs_f64()
+    );
+    assert!(counts.accepted > 0, "nothing accepted: {counts:?}");
+    assert!(
+        failures.is_empty(),
+        "{} failing mutants:\n\n{}",
+        failures.len(),
+        failures
+            .iter()
+            .take(8)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n\n")
+    );
+}
+
+/// Runs `source` as `file` through `check` and every mode and compiles what they accept; the
+/// failures, and how many modes accepted it.
+fn every_mode(case: &str, file: &str, source: &str) -> (Vec<String>, usize) {
+    let outs = all_modes(file, source);
+    let mut found = mode_failures(file, source, &outs);
+    let mut accepted = 0;
+    for (mode, out) in &outs {
+        if let ModeOutcome::Generated(out) = out {
+            accepted += 1;
+            if let Err(e) = support::compile(&format!("{case}_{}", mode.name()), out) {
+                found.push(format!("{case} in {}: does not compile:\n{e}", mode.name()));
+            }
+        }
+    }
+    (found, accepted)
+}
+
+/// What the campaign found: a plant state named like a C macro (the controller's own
+/// `STRIBECK_SHAFT_LIMIT`, stdint.h's `UINT32_MAX`) or a local met the emitted C's
+/// `const double … = lac_x[1]`; such a state is now spelled otherwise, in Rust and C alike.
+#[test]
+fn a_plant_state_named_like_the_emitted_code_compiles_in_every_mode() {
+    let src = spec("stribeck_53.lac");
+    let mut failures = Vec::new();
+    for (i, name) in [
+        "UINT32_MAX",
+        "STRIBECK_SHAFT_LIMIT",
+        "NAN",
+        "bad",
+        "out",
+        "k",
+        "int",
+        "Some",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let mut l = lex(&src);
+        for t in l.toks.iter_mut().filter(|t| t.text == "xd") {
+            t.text = (*name).into();
+        }
+        let (found, accepted) = every_mode(&format!("state_{i}"), FILE, &l.text());
+        assert_eq!(accepted, support::MODES.len(), "`{name}`: {found:?}");
+        failures.extend(found);
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// What the campaign found: a spec file whose stem holds `"` gave `#include "x"y.h"`; the C's
+/// files are now named with it as `_` ([`lac_generator::emit::c::file_base`]), and every stem
+/// of [`STEMS`] gives C that compiles.
+#[test]
+fn every_hostile_stem_gives_c_that_compiles() {
+    assert_eq!(lac_generator::emit::c::file_base("x\"y\\z\tw"), "x_y_z_w");
+    let src = spec("stribeck_53.lac");
+    let mut failures = Vec::new();
+    for (i, stem) in STEMS.iter().enumerate() {
+        let file = format!("{stem}.lac");
+        let (found, accepted) = every_mode(&format!("stem_{i}"), &file, &src);
+        assert_eq!(accepted, support::MODES.len(), "`{file}`: {found:?}");
+        failures.extend(found);
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }

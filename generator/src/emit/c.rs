@@ -252,7 +252,8 @@ pub fn emit(
     let (names, accessors) = estimate_api(&cx.prefix, &cx.ty, cx.r, &cx.fields);
     let mut funs = cx.functions();
     funs.extend(accessors);
-    let (states, measure) = super::measure::c(model, &cx.prefix);
+    let spelled = crate::plan::names::plant_states(model, &cx.fields);
+    let (states, measure) = super::measure::c(model, &cx.prefix, &spelled);
     top.push_str(&states);
     funs.extend(
         measure
@@ -842,6 +843,20 @@ pub(crate) fn check_keywords<'n>(
     }
 }
 
+/// The base name of the C files of a spec whose file stem (or `-o` name) is `stem`: the stem,
+/// with `"`, `\\` and control characters, which `#include "…"` cannot hold, as `_`.
+pub fn file_base(stem: &str) -> String {
+    stem.chars()
+        .map(|c| {
+            if c == '"' || c == '\\' || c.is_control() {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect()
+}
+
 /// The include guard of `{base}.h`: `LAC_`, the stem in capitals with every character a C
 /// identifier cannot hold (a space, `+`, `(`, a non-ASCII letter, …) as `_`, then `_H`.
 pub(crate) fn include_guard(base: &str) -> String {
@@ -1046,6 +1061,10 @@ mod tests {
             source.contains("double k_control(const K *self, double double_, double e)"),
             "{source}"
         );
-        assert!(out.header.contains("in argument order: double."), "{}", out.header);
+        assert!(
+            out.header.contains("in argument order: double."),
+            "{}",
+            out.header
+        );
     }
 }

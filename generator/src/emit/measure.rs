@@ -15,14 +15,11 @@ use crate::ir::print::{Printer, Style};
 use crate::ir::{Id, Var};
 use crate::model::{Model, Real};
 
-/// The state names, `t` and `u` as the emitted code spells them.
-fn var_name(model: &Model) -> impl Fn(Var) -> String + '_ {
+/// The names of the variables as the emitted code spells them: the states as `states`
+/// ([`crate::plan::names::plant_states`]), `t`, `u` and `theta`.
+fn var_name<'a>(states: &'a [String]) -> impl Fn(Var) -> String + 'a {
     move |v| match v {
-        Var::State(i) => model
-            .plant
-            .as_ref()
-            .map(|p| p.states[usize::from(i)].to_string())
-            .unwrap_or_default(),
+        Var::State(i) => states[usize::from(i)].clone(),
         Var::Time => "t".into(),
         Var::Input => "u".into(),
         Var::Param(j) => format!("theta[{j}]"),
@@ -40,11 +37,14 @@ fn rust_real(model: &Model) -> &'static str {
 
 /// A Rust function body: the states unpacked (`_`-prefixed where `roots` do not use them), the
 /// shared `let`s, then `tail(expressions)`.
-fn rust_body(model: &Model, roots: &[Id], tail: impl Fn(&[String]) -> String) -> String {
-    let plant = model.plant.as_ref().expect("a plant block");
+fn rust_body(
+    model: &Model,
+    states: &[String],
+    roots: &[Id],
+    tail: impl Fn(&[String]) -> String,
+) -> String {
     let g = &model.graph;
-    let names: Vec<String> = plant
-        .states
+    let names: Vec<String> = states
         .iter()
         .enumerate()
         .map(|(i, s)| {
@@ -54,7 +54,7 @@ fn rust_body(model: &Model, roots: &[Id], tail: impl Fn(&[String]) -> String) ->
             if used { s.to_string() } else { format!("_{s}") }
         })
         .collect();
-    let namer = var_name(model);
+    let namer = var_name(states);
     let mut pr = Printer::new(g, Style::Rust(model.real), &namer);
     let lets = pr.let_statements(roots, &[]);
     let exprs: Vec<String> = roots.iter().map(|&id| pr.expr(id)).collect();
@@ -62,8 +62,8 @@ fn rust_body(model: &Model, roots: &[Id], tail: impl Fn(&[String]) -> String) ->
 }
 
 /// `impl NAME { … }` with `STATES`, `PLANT_START`, `PLANT_THETA`, `signals`, `error` and
-/// `plant_rate`; empty for a spec without a plant block.
-pub(crate) fn rust(model: &Model) -> String {
+/// `plant_rate`, the states spelled `states`; empty for a spec without a plant block.
+pub(crate) fn rust(model: &Model, states: &[String]) -> String {
     let Some(plant) = &model.plant else {
         return String::new();
     };
@@ -74,7 +74,7 @@ pub(crate) fn rust(model: &Model) -> String {
     let g = &model.graph;
     let uses_t = |roots: &[Id]| roots.iter().any(|&id| g.depends_on(id, |v| v == Var::Time));
     let t_arg = |roots: &[Id]| if uses_t(roots) { "t" } else { "_t" };
-    let states: Vec<String> = plant
+    let public: Vec<String> = plant
         .states
         .iter()
         .map(|s| format!("{:?}", s.to_string()))
@@ -91,9 +91,13 @@ pub(crate) fn rust(model: &Model) -> String {
             }
         })
         .collect();
-    let signals = rust_body(model, &plant.signals, |e| format!("[{}]", e.join(", ")));
-    let error = rust_body(model, &[plant.error], |e| e[0].clone());
-    let rates = rust_body(model, &plant.derivs, |e| format!("[{}]", e.join(", ")));
+    let signals = rust_body(model, states, &plant.signals, |e| {
+        format!("[{}]", e.join(", "))
+    });
+    let error = rust_body(model, states, &[plant.error], |e| e[0].clone());
+    let rates = rust_body(model, states, &plant.derivs, |e| {
+        format!("[{}]", e.join(", "))
+    });
     let uses_theta = plant
         .derivs
         .iter()
@@ -122,7 +126,7 @@ impl {name} {{
     #[doc = \" `theta`: its `der(…)` lines, for simulating the closed loop.\"]
     pub fn plant_rate(x: &[{r}; {ns}], {}: {r}, {}: {r}, {}: &[{r}; {np}]) -> [{r}; {ns}] {{ {rates} }}
 }}\n",
-        states.join(", "),
+        public.join(", "),
         start.join(", "),
         truth.join(", "),
         t_arg(&plant.signals),
@@ -136,8 +140,12 @@ impl {name} {{
 
 /// The C declarations' lead (`{PREFIX}_STATES` and the state names) for the header, and the
 /// functions `{prefix}_signals` and `{prefix}_error` as (signature, doc, body); nothing for a
-/// spec without a plant block.
-pub(crate) fn c(model: &Model, prefix: &str) -> (String, Vec<(String, &'static str, String)>) {
+/// spec without a plant block. The states are spelled `names`.
+pub(crate) fn c(
+    model: &Model,
+    prefix: &str,
+    names: &[String],
+) -> (String, Vec<(String, &'static str, String)>) {
     let Some(plant) = &model.plant else {
         return (String::new(), Vec::new());
     };
@@ -148,14 +156,14 @@ pub(crate) fn c(model: &Model, prefix: &str) -> (String, Vec<(String, &'static s
     let ns = plant.states.len();
     let nx = plant.signals.len();
     let p = prefix.to_uppercase();
-    let names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
+    let public: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
     let header = format!(
         "/* The plant block's states, in the order `{prefix}_signals` and `{prefix}_error` take them:\n * {}. */\n#define {p}_STATES {ns}\n\n",
-        names.join(", ")
+        public.join(", ")
     );
     let g = &model.graph;
     let body = |roots: &[Id], finish: &dyn Fn(&[String]) -> String| {
-        let namer = var_name(model);
+        let namer = var_name(names);
         let mut pr = Printer::new(g, Style::C(model.real), &namer);
         let lets = pr.lets(roots, &[]);
         let mut s = String::new();

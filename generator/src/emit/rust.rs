@@ -25,7 +25,8 @@ pub fn emit(model: &Model, law: &Law, spec_text: &str, fixed: bool) -> Result<St
     s.push_str(&default_impl(&cx.name));
     s.push_str(&cx.controller_impl());
     s.push_str(&cx.terms_impl());
-    s.push_str(&super::measure::rust(model));
+    let states = names::plant_states(model, &field_names(&law.estimates));
+    s.push_str(&super::measure::rust(model, &states));
     Ok(s)
 }
 

@@ -556,6 +556,41 @@ pub fn inputs(model: &crate::model::Model, fields: &[String]) -> Inputs {
     }
 }
 
+/// The plant block's states as the emitted Rust and C spell them (locals of the `signals`,
+/// `error` and `plant_rate` functions, beside their arguments `x`, `t`, `u`, `theta` and C's
+/// `lac_x`, `out`, with `_` before an unused one in Rust): each state's name unless it is taken
+/// ([`taken`]), one of the emitted code's locals ([`is_emitted_local`]), the controller's name
+/// or one of its C macros (estimates with the fields `fields`), else the name with `_`
+/// appended until it is none of these and meets no other state.
+/// Empty without a plant block. The public list (`STATES`) stays the spec's.
+pub fn plant_states(model: &crate::model::Model, fields: &[String]) -> Vec<String> {
+    let Some(plant) = &model.plant else {
+        return Vec::new();
+    };
+    let controller = model.name.to_string();
+    let spec_names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
+    let meets =
+        |n: &str, other: &str| n == other || n == format!("_{other}") || other == format!("_{n}");
+    let args = ["t", "u", "theta"];
+    let macros = c_macros(&controller, fields);
+    let mut chosen: Vec<String> = Vec::new();
+    for (i, name) in spec_names.iter().enumerate() {
+        let used = |n: &str| {
+            is_emitted_local(n)
+                || n == controller
+                || macros.iter().any(|m| m == n)
+                || args.iter().any(|a| meets(n, a))
+                || chosen.iter().any(|c| meets(n, c))
+                || spec_names
+                    .iter()
+                    .enumerate()
+                    .any(|(j, s)| j != i && meets(n, s))
+        };
+        chosen.push(mangled(name, &used).unwrap_or_else(|| name.clone()));
+    }
+    chosen
+}
+
 /// What to write instead of `name`, taken for `why`: the `help:` of its error.
 fn help(name: &str, why: Taken, type_name: bool) -> String {
     let free = |n: &str| taken(n).is_none();
@@ -585,6 +620,27 @@ fn help(name: &str, why: Taken, type_name: bool) -> String {
     }
 }
 
+/// Reports `ident` (naming `what`, at `span`) when appending `_` cannot free its spelling
+/// ([`manglable`]), with a `help:`; for controllers ([`check`]) and robots' parameters alike.
+pub fn check_spellable(
+    cx: &mut crate::diag::Ctxt,
+    ident: &str,
+    span: proc_macro2::Span,
+    what: &str,
+) {
+    let why = taken(ident);
+    if let Some(why) = why.filter(|_| !manglable(why)) {
+        cx.error(
+            span,
+            format!(
+                "`{ident}` is {}, and it would name {what} in the emitted code\nhelp: {}",
+                why.describe(),
+                help(ident, why, false)
+            ),
+        );
+    }
+}
+
 /// Reports, at its token, every identifier of `model` that neither back end can emit, with a
 /// `help:` saying what to write instead: a controller name that is taken (it names the emitted
 /// type, which the caller's code spells), and a signal, error, parameter or term label whose
@@ -604,19 +660,8 @@ pub fn check(model: &crate::model::Model, cx: &mut crate::diag::Ctxt) {
             ),
         );
     }
-    let mut check_one = |ident: &str, span: proc_macro2::Span, what: &str| {
-        let why = taken(ident);
-        if let Some(why) = why.filter(|_| !manglable(why)) {
-            cx.error(
-                span,
-                format!(
-                    "`{ident}` is {}, and it would name {what} in the emitted code\nhelp: {}",
-                    why.describe(),
-                    help(ident, why, false)
-                ),
-            );
-        }
-    };
+    let mut check_one =
+        |ident: &str, span: proc_macro2::Span, what: &str| check_spellable(cx, ident, span, what);
     for s in &model.signals {
         check_one(&s.to_string(), s.span(), "a signal");
     }
@@ -628,6 +673,9 @@ pub fn check(model: &crate::model::Model, cx: &mut crate::diag::Ctxt) {
         if t.labeled {
             check_one(&t.label, t.label_span, "a term's estimates");
         }
+    }
+    for s in model.plant.iter().flat_map(|p| &p.states) {
+        check_one(&s.to_string(), s.span(), "a plant state");
     }
 }
 

@@ -625,6 +625,7 @@ impl Lowering<'_> {
     fn declare(&mut self, params: &[Param]) {
         for (j, p) in params.iter().enumerate() {
             let name = p.name.to_string();
+            crate::plan::names::check_spellable(self.cx, &name, p.name.span(), "a parameter");
             if names_a_field(&name) {
                 self.cx.error(
                     p.name.span(),

@@ -90,9 +90,10 @@ pub enum Output {
 pub fn generate(mode: Mode, file: &str, source: &str) -> Result<Output, Diagnostics> {
     if mode.is_c() {
         let files = lac_generator::generate_c(file, source, mode.options(), "")?;
-        let base = Path::new(file)
+        let stem = Path::new(file)
             .file_stem()
             .map_or("controller".into(), |s| s.to_string_lossy().into_owned());
+        let base = lac_generator::emit::c::file_base(&stem);
         Ok(Output::C { base, files })
     } else {
         lac_generator::generate_with(file, source, mode.options()).map(|g| Output::Rust(g.code))

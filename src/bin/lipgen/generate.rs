@@ -128,10 +128,10 @@ pub fn generate_c(
         named.as_deref().unwrap_or(""),
     )
     .map_err(|d| d.to_string())?;
-    let base = named.unwrap_or_else(|| {
+    let base = lac_generator::emit::c::file_base(&named.unwrap_or_else(|| {
         spec.file_stem()
             .map_or_else(|| "controller".into(), |s| s.to_string_lossy().into_owned())
-    });
+    }));
     match output {
         None => {
             let files: Vec<String> = c
