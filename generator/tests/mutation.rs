@@ -1531,7 +1531,7 @@ fn mutate_for_modes(l: &mut Lexed, rng: &mut Rng) -> &'static str {
     match rng.below(5) {
         0 | 1 => {
             // A name used more than once is a declared one: rename each use.
-            let ids = positions(l, |t| is_ident(t));
+            let ids = positions(l, is_ident);
             let repeated: Vec<usize> = ids
                 .iter()
                 .copied()
@@ -1661,7 +1661,7 @@ fn mode_mutant_count() -> usize {
 #[test]
 fn mutants_in_every_output_mode_compile_or_are_refused_alike() {
     let specs = specs();
-    let mut rng = Rng(0x0de5_1ac);
+    let mut rng = Rng(0x00de_51ac);
     let mut counts = ModeCounts::default();
     let mut failures: Vec<String> = Vec::new();
     let mut compiled: std::collections::HashMap<String, Result<(), String>> = Default::default();

@@ -634,7 +634,7 @@ impl<'a> CEmitter<'a> {
             }
             None => false,
         };
-        s.push_str(&next_estimates(&next, &self.fields, &exprs[1..], held));
+        s.push_str(&next_estimates(next, &self.fields, &exprs[1..], held));
         let real = self.model.real;
         let [nonfinite, limit] = ["nonfinite", "limit"].map(|h| helper(real, h));
         let _ = writeln!(s, "    uint64_t bad = {nonfinite}(u);");
@@ -656,7 +656,7 @@ impl<'a> CEmitter<'a> {
         s.push_str(&limit_project_store(
             real,
             &self.tunable("limit"),
-            &next,
+            next,
             &self.fields,
             &ends,
         ));

@@ -414,7 +414,7 @@ impl<'a> Emitter<'a> {
             }
             None => format!("[{}]", news.join(", ")),
         };
-        let project = self.projection(&next);
+        let project = self.projection(next);
         let _ = write!(
             s,
             "let mut {next} = {};
