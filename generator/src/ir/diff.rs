@@ -71,31 +71,7 @@ fn d(g: &mut Graph, id: Id, var: Var, memo: &mut HashMap<Id, Id>) -> Result<Id, 
         }
         Node::Call(f, a) => {
             let da = d(g, a, var, memo)?;
-            let outer = match f {
-                Fun::Exp => id,
-                Fun::Ln => {
-                    let one = g.constant(1.0);
-                    g.div(one, a)
-                }
-                Fun::Sqrt => {
-                    let two = g.constant(2.0);
-                    let den = g.mul(two, id);
-                    let one = g.constant(1.0);
-                    g.div(one, den)
-                }
-                Fun::Sin => g.call(Fun::Cos, a),
-                Fun::Cos => {
-                    let s = g.call(Fun::Sin, a);
-                    g.neg(s)
-                }
-                Fun::Tanh => {
-                    let one = g.constant(1.0);
-                    let t2 = g.powi(id, 2);
-                    g.sub(one, t2)
-                }
-                Fun::Abs => return Err(NotSmooth::Kink(id)),
-                Fun::Sgn | Fun::Sat => return Err(NotSmooth::Jump(id)),
-            };
+            let outer = outer_derivative(g, id, f, a)?;
             g.mul(outer, da)
         }
         Node::Min(..) | Node::Max(..) => return Err(NotSmooth::Kink(id)),
@@ -109,6 +85,37 @@ fn d(g: &mut Graph, id: Id, var: Var, memo: &mut HashMap<Id, Id>) -> Result<Id, 
     };
     memo.insert(id, out);
     Ok(out)
+}
+
+/// f′(a) of the call `id` = f(a), in terms of a and of `id` itself (exp′ = exp, tanh′ = 1 −
+/// tanh²); where f has a kink or a jump, that.
+fn outer_derivative(g: &mut Graph, id: Id, f: Fun, a: Id) -> Result<Id, NotSmooth> {
+    let outer = match f {
+        Fun::Exp => id,
+        Fun::Ln => {
+            let one = g.constant(1.0);
+            g.div(one, a)
+        }
+        Fun::Sqrt => {
+            let two = g.constant(2.0);
+            let den = g.mul(two, id);
+            let one = g.constant(1.0);
+            g.div(one, den)
+        }
+        Fun::Sin => g.call(Fun::Cos, a),
+        Fun::Cos => {
+            let s = g.call(Fun::Sin, a);
+            g.neg(s)
+        }
+        Fun::Tanh => {
+            let one = g.constant(1.0);
+            let t2 = g.powi(id, 2);
+            g.sub(one, t2)
+        }
+        Fun::Abs => return Err(NotSmooth::Kink(id)),
+        Fun::Sgn | Fun::Sat => return Err(NotSmooth::Jump(id)),
+    };
+    Ok(outer)
 }
 
 #[cfg(test)]

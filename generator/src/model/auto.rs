@@ -641,34 +641,7 @@ impl<'a> Bounder<'a> {
             }
             // Even powers and |·| are ≥ 0.
             Node::Powi(..) | Node::Call(Fun::Abs, _) if !up => Ok(self.zero()),
-            // ln has no inf where its argument may come to 0.
-            Node::Call(Fun::Ln, a) if !up => {
-                let x = self.lower(a)?;
-                if !self.positive(x) {
-                    return Err(self.vanishes(a, x));
-                }
-                Ok(self.g.call(Fun::Ln, x))
-            }
-            // sqrt is ≥ 0 even where its argument's inf is a (loose) negative bound.
-            Node::Call(Fun::Sqrt, a) if !up => match self.lower(a) {
-                Ok(x) if self.nonneg(x) => Ok(self.g.call(Fun::Sqrt, x)),
-                Ok(x) => {
-                    let zero = self.zero();
-                    let x = self.g.max(x, zero);
-                    Ok(self.g.call(Fun::Sqrt, x))
-                }
-                Err(_) => Ok(self.zero()),
-            },
-            // Non-decreasing functions.
-            Node::Call(
-                f @ (Fun::Exp | Fun::Tanh | Fun::Sqrt | Fun::Ln | Fun::Sgn | Fun::Sat),
-                a,
-            ) => match same(self, a) {
-                Ok(x) => Ok(self.g.call(f, x)),
-                Err(_) if !up && f == Fun::Exp => Ok(self.zero()),
-                Err(w) => Err(w),
-            },
-            Node::Call(Fun::Sin | Fun::Cos, _) => Ok(self.g.constant(if up { 1.0 } else { -1.0 })),
+            Node::Call(f, a) => self.extreme_call(n, f, a, up),
             Node::Min(a, b) | Node::Max(a, b) => {
                 let (x, y) = (same(self, a)?, same(self, b)?);
                 Ok(if matches!(self.g.node(n), Node::Min(..)) {
@@ -686,6 +659,43 @@ impl<'a> Bounder<'a> {
                     self.g.min(x, y)
                 })
             }
+            _ => {
+                let m = self.mag(n)?;
+                Ok(if up { m } else { self.g.neg(m) })
+            }
+        }
+    }
+
+    /// sup (`up`) or inf over Θ⁰ of n = f(a).
+    fn extreme_call(&mut self, n: Id, f: Fun, a: Id, up: bool) -> Result<Id, Why> {
+        let same = |s: &mut Self, a: Id| if up { s.upper(a) } else { s.lower(a) };
+        match f {
+            // ln has no inf where its argument may come to 0.
+            Fun::Ln if !up => {
+                let x = self.lower(a)?;
+                if !self.positive(x) {
+                    return Err(self.vanishes(a, x));
+                }
+                Ok(self.g.call(Fun::Ln, x))
+            }
+            // sqrt is ≥ 0 even where its argument's inf is a (loose) negative bound.
+            Fun::Sqrt if !up => match self.lower(a) {
+                Ok(x) if self.nonneg(x) => Ok(self.g.call(Fun::Sqrt, x)),
+                Ok(x) => {
+                    let zero = self.zero();
+                    let x = self.g.max(x, zero);
+                    Ok(self.g.call(Fun::Sqrt, x))
+                }
+                Err(_) => Ok(self.zero()),
+            },
+            // Non-decreasing functions.
+            Fun::Exp | Fun::Tanh | Fun::Sqrt | Fun::Ln | Fun::Sgn | Fun::Sat => match same(self, a)
+            {
+                Ok(x) => Ok(self.g.call(f, x)),
+                Err(_) if !up && f == Fun::Exp => Ok(self.zero()),
+                Err(w) => Err(w),
+            },
+            Fun::Sin | Fun::Cos => Ok(self.g.constant(if up { 1.0 } else { -1.0 })),
             _ => {
                 let m = self.mag(n)?;
                 Ok(if up { m } else { self.g.neg(m) })
