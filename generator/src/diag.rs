@@ -322,36 +322,6 @@ pub fn unbalanced(source: &str) -> Option<(usize, usize, String)> {
     let mut open: Vec<(char, usize, usize)> = Vec::new();
     let (mut line, mut col) = (1, 0);
     let mut chars = source.chars().peekable();
-    let closer = |c: char| match c {
-        '(' => ')',
-        '[' => ']',
-        _ => '}',
-    };
-    // Consumes up to and including `end` (a newline counts lines), for comments and strings.
-    let skip_to = |chars: &mut std::iter::Peekable<std::str::Chars>,
-                   line: &mut usize,
-                   col: &mut usize,
-                   end: &str| {
-        let mut prev = ' ';
-        let mut escaped = false;
-        for d in chars.by_ref() {
-            *col += 1;
-            if d == '\n' {
-                *line += 1;
-                *col = 0;
-            }
-            let done = match end {
-                "\n" => d == '\n',
-                "*/" => prev == '*' && d == '/',
-                _ => d == '"' && !escaped,
-            };
-            if done {
-                return;
-            }
-            escaped = d == '\\' && !escaped;
-            prev = d;
-        }
-    };
     while let Some(c) = chars.next() {
         col += 1;
         match c {
@@ -371,12 +341,12 @@ pub fn unbalanced(source: &str) -> Option<(usize, usize, String)> {
                 // A closer that starts its line but is indented unlike the opener's line closes
                 // an outer item: the bracket it seems to pair with was left open.
                 Some((o, l, k))
-                    if closer(o) == c
+                    if closer_of(o) == c
                         && l != line
                         && starts_line(source, line, col)
                         && indent(source, line) != indent(source, l) =>
                 {
-                    let want = closer(o);
+                    let want = closer_of(o);
                     return Some((
                         l,
                         k,
@@ -385,9 +355,9 @@ pub fn unbalanced(source: &str) -> Option<(usize, usize, String)> {
                         ),
                     ));
                 }
-                Some((o, ..)) if closer(o) == c => {}
+                Some((o, ..)) if closer_of(o) == c => {}
                 Some((o, l, k)) => {
-                    let want = closer(o);
+                    let want = closer_of(o);
                     return Some((
                         l,
                         k,
@@ -413,10 +383,48 @@ pub fn unbalanced(source: &str) -> Option<(usize, usize, String)> {
             k,
             format!(
                 "this `{o}` is never closed: add `{}` where it ends",
-                closer(o)
+                closer_of(o)
             ),
         )
     })
+}
+
+/// The bracket closing the opener `c`.
+fn closer_of(c: char) -> char {
+    match c {
+        '(' => ')',
+        '[' => ']',
+        _ => '}',
+    }
+}
+
+/// Consumes `chars` up to and including `end` (`"\n"`, `"*/"` or an unescaped `"`), counting
+/// `line` and `col` as it goes: a comment or a string literal skipped.
+fn skip_to(
+    chars: &mut std::iter::Peekable<std::str::Chars>,
+    line: &mut usize,
+    col: &mut usize,
+    end: &str,
+) {
+    let mut prev = ' ';
+    let mut escaped = false;
+    for d in chars.by_ref() {
+        *col += 1;
+        if d == '\n' {
+            *line += 1;
+            *col = 0;
+        }
+        let done = match end {
+            "\n" => d == '\n',
+            "*/" => prev == '*' && d == '/',
+            _ => d == '"' && !escaped,
+        };
+        if done {
+            return;
+        }
+        escaped = d == '\\' && !escaped;
+        prev = d;
+    }
 }
 
 /// The indentation (leading spaces and tabs) of 1-based `line` of `source`.

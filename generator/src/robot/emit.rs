@@ -745,6 +745,52 @@ fn structure(c: &CompiledRobot) -> String {
 /// How many characters of Y's rows [`law_text`] prints; a longer Y is summarised.
 const PRINTED_AT_MOST: usize = 20_000;
 
+/// The regressor Y of `r`'s law text, each row as `row` prints it, or its size and source when
+/// too long to print.
+fn regressor_text(r: &Robot, row: &dyn Fn(&[Id]) -> String) -> String {
+    let n = r.n;
+    let mut s = String::new();
+    let a: Vec<String> = r.params[..r.n_a]
+        .iter()
+        .map(|p| p.name.to_string())
+        .collect();
+    // Printed in full, a shared node is printed at every use: count the nodes so first (each
+    // prints as at least one character), so that a dense 7-joint Y is not written out to
+    // megabytes only to be summarised.
+    let entries: Vec<Id> = r.regressor.concat();
+    let rows: Vec<String> = if expanded_size(&r.graph, &entries) <= PRINTED_AT_MOST as u64 {
+        r.regressor.iter().map(|y| row(y)).collect()
+    } else {
+        Vec::new()
+    };
+    if !rows.is_empty() && rows.iter().map(String::len).sum::<usize>() <= PRINTED_AT_MOST {
+        let _ = writeln!(s, "Y = ∂(H·q̈r + C·q̇r + g)/∂({}):", a.join(", "));
+        for y in &rows {
+            let _ = writeln!(s, "  [{y}]");
+        }
+    } else {
+        let nonzero = entries.iter().filter(|&&y| !r.graph.is_zero(y)).count();
+        let operations = r
+            .graph
+            .reachable_from(&entries)
+            .iter()
+            .filter(|&&l| l)
+            .count();
+        let from = match &r.urdf {
+            Some(file) => format!("derived from `{file}` by the Slotine–Li recursion"),
+            None => "derived".to_string(),
+        };
+        let _ = writeln!(
+            s,
+            "Y: {n} × {} (a = {} … {}), {nonzero} entries not identically 0, {operations} distinct operations ({from}; too long to print: `lipgen generate` emits it)",
+            r.n_a,
+            a.first().map_or("", String::as_str),
+            a.last().map_or("", String::as_str),
+        );
+    }
+    s
+}
+
 /// The derived structure in readable math: the regressor Y (in q, q̇, q̇_r, q̈_r), Z and the
 /// friction weights w_i, as `lipgen generate` prints them.
 pub fn law_text(c: &CompiledRobot) -> String {
@@ -788,44 +834,7 @@ pub fn law_text(c: &CompiledRobot) -> String {
         }
     );
     s.push_str(&structure(c));
-    let a: Vec<String> = r.params[..r.n_a]
-        .iter()
-        .map(|p| p.name.to_string())
-        .collect();
-    // Printed in full, a shared node is printed at every use: count the nodes so first (each
-    // prints as at least one character), so that a dense 7-joint Y is not written out to
-    // megabytes only to be summarised.
-    let entries: Vec<Id> = r.regressor.concat();
-    let rows: Vec<String> = if expanded_size(&r.graph, &entries) <= PRINTED_AT_MOST as u64 {
-        r.regressor.iter().map(|y| row(y)).collect()
-    } else {
-        Vec::new()
-    };
-    if !rows.is_empty() && rows.iter().map(String::len).sum::<usize>() <= PRINTED_AT_MOST {
-        let _ = writeln!(s, "Y = ∂(H·q̈r + C·q̇r + g)/∂({}):", a.join(", "));
-        for y in &rows {
-            let _ = writeln!(s, "  [{y}]");
-        }
-    } else {
-        let nonzero = entries.iter().filter(|&&y| !r.graph.is_zero(y)).count();
-        let operations = r
-            .graph
-            .reachable_from(&entries)
-            .iter()
-            .filter(|&&l| l)
-            .count();
-        let from = match &r.urdf {
-            Some(file) => format!("derived from `{file}` by the Slotine–Li recursion"),
-            None => "derived".to_string(),
-        };
-        let _ = writeln!(
-            s,
-            "Y: {n} × {} (a = {} … {}), {nonzero} entries not identically 0, {operations} distinct operations ({from}; too long to print: `lipgen generate` emits it)",
-            r.n_a,
-            a.first().map_or("", String::as_str),
-            a.last().map_or("", String::as_str),
-        );
-    }
+    s.push_str(&regressor_text(r, &row));
     if let (Some(b), Some(chain)) = (&r.base, &r.chain) {
         s.push_str(&base_text(b, chain.joints.len(), &r.params[..r.n_a]));
     }
