@@ -80,21 +80,7 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
     let names = &params_names;
     let graph = &mut model.graph;
     match &mut model.terms[t].kind {
-        TermModel::Linear { f, phi } => {
-            let f0 = graph.at_theta_zero(*f);
-            if !graph.is_zero(f0) {
-                cx.error(span, "a linear term must be θᵀφ(x) with no part free of θ; move that part into `known`");
-            }
-            for &j in params {
-                match theta_free_derivative(graph, *f, j) {
-                    Some(d) => phi.push((j, d)),
-                    None => cx.error(
-                        span,
-                        format!("this term is not linear in `{}`; use `lipschitz … bounds {{…}}` for it", names[j as usize]),
-                    ),
-                }
-            }
-        }
+        TermModel::Linear { f, phi } => linear_phi(graph, *f, phi, params, names, span, cx),
         TermModel::Lipschitz {
             f,
             bounds,
@@ -102,28 +88,9 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
             f_span,
         } => {
             if *derived {
-                let mut linear = true;
-                for &j in params {
-                    let l = match theta_free_derivative(graph, *f, j) {
-                        Some(d) => Ok(graph.call(Fun::Abs, d)),
-                        None => {
-                            linear = false;
-                            auto::lipschitz_bound(graph, *f, j, &derive_cx(&ranges, &all))
-                        }
-                    };
-                    match l {
-                        Ok(l) => bounds.push(Bound { param: j, expr: l, span: *f_span, derived: true }),
-                        Err(why) => cx.error(
-                            *f_span,
-                            format!(
-                                "cannot derive a bound for `{0}`: {why}; or declare it, as in `bounds {{{0}: …}}`",
-                                names[j as usize]
-                            ),
-                        ),
-                    }
-                }
+                let dcx = derive_cx(&ranges, &all);
                 // Theorem 4's scalar law is for f linear in θ; otherwise Theorem 2's.
-                *derived = linear;
+                *derived = derive_lipschitz(graph, *f, *f_span, params, bounds, &dcx, cx);
             } else {
                 check_map(graph, *f, bounds, span, &all, cx, "");
             }
@@ -174,6 +141,73 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
             }
         }
     }
+}
+
+/// φ_j = ∂f/∂θ_j of a linear term f (at `span`) for each of its parameters `params` into
+/// `phi`; a part of f free of θ, or a parameter f is not linear in, is an error.
+fn linear_phi(
+    graph: &mut Graph,
+    f: Id,
+    phi: &mut Vec<(u16, Id)>,
+    params: &[u16],
+    names: &[String],
+    span: Span,
+    cx: &mut Ctxt,
+) {
+    let f0 = graph.at_theta_zero(f);
+    if !graph.is_zero(f0) {
+        cx.error(
+            span,
+            "a linear term must be θᵀφ(x) with no part free of θ; move that part into `known`",
+        );
+    }
+    for &j in params {
+        match theta_free_derivative(graph, f, j) {
+            Some(d) => phi.push((j, d)),
+            None => cx.error(
+                span,
+                format!(
+                    "this term is not linear in `{}`; use `lipschitz … bounds {{…}}` for it",
+                    names[j as usize]
+                ),
+            ),
+        }
+    }
+}
+
+/// The derived bounds of a `lipschitz` term f (at `f_span`) for each of its parameters
+/// `params` into `bounds`: |∂f/∂θ_j| where that is free of θ, else [`auto::lipschitz_bound`];
+/// a bound that cannot be derived is an error. Whether f is linear in every θ_j.
+fn derive_lipschitz(
+    graph: &mut Graph,
+    f: Id,
+    f_span: Span,
+    params: &[u16],
+    bounds: &mut Vec<Bound>,
+    dcx: &auto::Context,
+    cx: &mut Ctxt,
+) -> bool {
+    let mut linear = true;
+    for &j in params {
+        let l = match theta_free_derivative(graph, f, j) {
+            Some(d) => Ok(graph.call(Fun::Abs, d)),
+            None => {
+                linear = false;
+                auto::lipschitz_bound(graph, f, j, dcx)
+            }
+        };
+        match l {
+            Ok(l) => bounds.push(Bound { param: j, expr: l, span: f_span, derived: true }),
+            Err(why) => cx.error(
+                f_span,
+                format!(
+                    "cannot derive a bound for `{0}`: {why}; or declare it, as in `bounds {{{0}: …}}`",
+                    dcx.params[j as usize]
+                ),
+            ),
+        }
+    }
+    linear
 }
 
 /// The input gain b(x) of ė = … + b(x)·u: a function of the signals alone, of one sign and
