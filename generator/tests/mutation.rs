@@ -1779,6 +1779,38 @@ fn a_plant_state_named_like_the_emitted_code_compiles_in_every_mode() {
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
 
+/// A plant state named `t` or `u` was silently the plant's time or input wherever it was used
+/// (`signal v = t` read the time); it is now refused at its token, in every mode alike.
+#[test]
+fn a_plant_state_named_t_or_u_is_refused_at_its_token() {
+    let src = spec("stribeck_53.lac");
+    for name in ["t", "u"] {
+        let mut l = lex(&src);
+        for t in l.toks.iter_mut().filter(|t| t.text == "xd") {
+            t.text = name.into();
+        }
+        let text = l.text();
+        let (found, accepted) = every_mode(&format!("state_{name}"), FILE, &text);
+        assert!(found.is_empty(), "{found:?}");
+        assert_eq!(accepted, 0, "`{name}` is accepted");
+        let d = lac_generator::compile_str(FILE, &text)
+            .err()
+            .expect("refused");
+        let line = text
+            .lines()
+            .position(|l| l.trim_start().starts_with("states"))
+            .unwrap()
+            + 1;
+        assert_eq!(d.items.len(), 1, "{d}");
+        assert_eq!(d.items[0].0, line, "{d}");
+        assert!(
+            d.to_string()
+                .contains(&format!("= help: call it `{name}_`")),
+            "{d}"
+        );
+    }
+}
+
 /// What the campaign found: a spec file whose stem holds `"` gave `#include "x"y.h"`; the C's
 /// files are now named with it as `_` ([`lac_generator::emit::c::file_base`]), and every stem
 /// of [`STEMS`] gives C that compiles.

@@ -51,7 +51,15 @@ pub(crate) fn lower(
         .names
         .retain(|_, r| !matches!(r, Resolved::Var(Var::Signal(_) | Var::Error)));
     for (i, (name, _)) in p.states.iter().enumerate() {
-        if inner.names.contains_key(&name.to_string()) {
+        if name == "t" || name == "u" {
+            cx.error(
+                name.span(),
+                format!(
+                    "state `{name}` would be hidden by the plant's {}\nhelp: call it `{name}_`",
+                    if name == "t" { "time t" } else { "input u" }
+                ),
+            );
+        } else if inner.names.contains_key(&name.to_string()) {
             cx.error(
                 name.span(),
                 format!("state `{name}` clashes with a name of the spec"),
