@@ -20,12 +20,12 @@
 
 use std::fmt::Write;
 
-use crate::emit::rust::fresh_local;
 use crate::ir::print::{Printer, Style, helper};
 use crate::ir::{Id, Var};
 use crate::law::Law;
 use crate::law::readable;
 use crate::model::{LawKind, Model, Real};
+pub use crate::plan::names::snake;
 
 /// A controller as C: `name.h` and `name.c`, or `name.h` alone when header-only.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -237,8 +237,8 @@ pub struct Layout {
 }
 
 /// Emits the controller as C99, the files named `{base}.h` and `{base}.c` (the header alone,
-/// defining everything `static inline`, when `layout.header_only`); the error at the
-/// controller's name when a name the C uses is a C keyword.
+/// defining everything `static inline`, when `layout.header_only`), with the names of the
+/// plan ([`crate::plan::names`]: checked and spelled for both back ends before either prints).
 pub fn emit(
     model: &Model,
     law: &Law,
@@ -248,12 +248,12 @@ pub fn emit(
 ) -> Result<CSource, syn::Error> {
     let header_only = layout.header_only;
     let cx = CEmitter::new(model, law, base, layout.fixed);
-    cx.check_names()?;
     let (mut top, guard) = cx.header_types(spec_text, header_only);
     let (names, accessors) = estimate_api(&cx.prefix, &cx.ty, cx.r, &cx.fields);
     let mut funs = cx.functions();
     funs.extend(accessors);
-    let (states, measure) = super::measure::c(model, &cx.prefix);
+    let spelled = crate::plan::names::plant_states(model, &cx.fields);
+    let (states, measure) = super::measure::c(model, &cx.prefix, &spelled);
     top.push_str(&states);
     funs.extend(
         measure
@@ -283,7 +283,9 @@ struct CEmitter<'a> {
     prefix: String,
     /// `{base}.h`.
     base: String,
+    /// The signals as the C spells them, in argument order ([`crate::plan::names::inputs`]).
     sig: Vec<String>,
+    /// The error as the C spells it.
     e: String,
     /// The estimates' fields, then their gains'.
     fields: Vec<String>,
@@ -295,6 +297,7 @@ struct CEmitter<'a> {
 impl<'a> CEmitter<'a> {
     fn new(model: &'a Model, law: &'a Law, base: &str, fixed: bool) -> Self {
         let fields: Vec<String> = law.estimates.iter().map(|e| e.field.clone()).collect();
+        let inputs = crate::plan::names::inputs(model, &fields);
         let gains = fields
             .iter()
             .map(|f| crate::emit::rust::gain_name(f))
@@ -309,8 +312,8 @@ impl<'a> CEmitter<'a> {
             ty: model.name.to_string(),
             prefix: snake(&model.name.to_string()),
             base: base.to_owned(),
-            sig: model.signals.iter().map(|s| s.to_string()).collect(),
-            e: model.error.to_string(),
+            sig: inputs.signals,
+            e: inputs.error,
             fields,
             gains,
             fixed,
@@ -363,16 +366,6 @@ impl<'a> CEmitter<'a> {
         );
         s.push('\n');
         s
-    }
-
-    fn check_names(&self) -> Result<(), syn::Error> {
-        let names = self
-            .sig
-            .iter()
-            .chain(std::iter::once(&self.e))
-            .chain(&self.fields)
-            .chain(&self.gains);
-        check_keywords(names.map(String::as_str), &self.model.name)
     }
 
     /// A literal of the float type.
@@ -483,10 +476,11 @@ impl<'a> CEmitter<'a> {
             spec_text,
         );
         let p = self.prefix.to_uppercase();
+        let signals: Vec<String> = model.signals.iter().map(|x| x.to_string()).collect();
         let _ = writeln!(
             s,
             "/* Measured signals, in argument order: {}. */\n#define {p}_SIGNALS {}",
-            self.sig.join(", "),
+            signals.join(", "),
             self.sig.len()
         );
         let params: Vec<String> = model.params.iter().map(|q| q.name.to_string()).collect();
@@ -620,7 +614,7 @@ impl<'a> CEmitter<'a> {
         roots.extend(&law.rates);
         let (lets, exprs) = self.body(&roots);
         let n = law.estimates.len();
-        let next = fresh_local(self.model, "next");
+        let next = "next";
         let mut s = format!(
             "{}    (void)dt;\n{lets}    {} u = {};\n",
             self.voids(&self.signal_names()),
@@ -640,7 +634,7 @@ impl<'a> CEmitter<'a> {
             }
             None => false,
         };
-        s.push_str(&next_estimates(&next, &self.fields, &exprs[1..], held));
+        s.push_str(&next_estimates(next, &self.fields, &exprs[1..], held));
         let real = self.model.real;
         let [nonfinite, limit] = ["nonfinite", "limit"].map(|h| helper(real, h));
         let _ = writeln!(s, "    uint64_t bad = {nonfinite}(u);");
@@ -662,7 +656,7 @@ impl<'a> CEmitter<'a> {
         s.push_str(&limit_project_store(
             real,
             &self.tunable("limit"),
-            &next,
+            next,
             &self.fields,
             &ends,
         ));
@@ -849,6 +843,20 @@ pub(crate) fn check_keywords<'n>(
     }
 }
 
+/// The base name of the C files of a spec whose file stem (or `-o` name) is `stem`: the stem,
+/// with `"`, `\\` and control characters, which `#include "…"` cannot hold, as `_`.
+pub fn file_base(stem: &str) -> String {
+    stem.chars()
+        .map(|c| {
+            if c == '"' || c == '\\' || c.is_control() {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect()
+}
+
 /// The include guard of `{base}.h`: `LAC_`, the stem in capitals with every character a C
 /// identifier cannot hold (a space, `+`, `(`, a non-ASCII letter, …) as `_`, then `_H`.
 pub(crate) fn include_guard(base: &str) -> String {
@@ -948,22 +956,6 @@ static inline {r} {limit}({r} x, {r} limit)
     )
 }
 
-/// `StribeckShaft` → `stribeck_shaft`: the prefix of a controller's C functions.
-pub fn snake(name: &str) -> String {
-    let mut s = String::new();
-    for (i, c) in name.chars().enumerate() {
-        if c.is_ascii_uppercase() {
-            if i > 0 {
-                s.push('_');
-            }
-            s.push(c.to_ascii_lowercase());
-        } else {
-            s.push(c);
-        }
-    }
-    s
-}
-
 /// Text that cannot close a C comment.
 pub(crate) fn comment_safe(text: &str) -> String {
     text.replace("*/", "* /")
@@ -1060,14 +1052,19 @@ mod tests {
     }
 
     #[test]
-    fn a_c_keyword_as_a_name_is_an_error() {
+    fn a_c_keyword_as_a_signal_is_spelled_as_the_plan_says() {
         let spec = "pub controller K { signals double; error e: rate 1; params a; linear a * double; law sign; }";
-        let c = crate::compile_str("k.lac", spec).expect("valid as Rust");
-        let err = emit(&c.model, &c.law, spec, "k", Layout::default())
-            .expect_err("`double` is a C keyword");
-        assert!(err.to_string().contains("`double` is a C keyword"), "{err}");
-        let fine = spec.replace("double", "speed");
-        let c = crate::compile_str("k.lac", &fine).expect("compiles");
-        assert!(emit(&c.model, &c.law, &fine, "k", Layout::default()).is_ok());
+        let c = crate::compile_str("k.lac", spec).expect("valid");
+        let out = emit(&c.model, &c.law, spec, "k", Layout::default()).expect("emitted");
+        let source = out.source.expect("a source file");
+        assert!(
+            source.contains("double k_control(const K *self, double double_, double e)"),
+            "{source}"
+        );
+        assert!(
+            out.header.contains("in argument order: double."),
+            "{}",
+            out.header
+        );
     }
 }
