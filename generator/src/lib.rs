@@ -207,8 +207,11 @@ pub fn generate_c(
     let base = emit::c::file_base(if base.is_empty() { stem.as_str() } else { base });
     let base = base.as_str();
     if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Chain) {
+        // The spec's own errors first, as `check` reports them; then the missing back end,
+        // at the chain's name.
+        let c = backstep::compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
         let e = syn::Error::new(
-            proc_macro2::Span::call_site(),
+            c.chain.name.span(),
             "C output of a chain spec is not implemented yet: generate its Rust",
         );
         return Err(Diagnostics::new(file, source, e));

@@ -21,7 +21,7 @@ use syn::{Ident, Token, parenthesized};
 use crate::syntax::ast::{BoundMap, Expr, ParamDecl, keyword, param_list};
 
 /// The keyword of the item: `chain Name { … }`.
-pub const CHAIN: &str = "chain";
+pub use crate::syntax::symbol::CHAIN;
 
 /// A whole strict-feedback spec.
 pub struct ChainSpec {

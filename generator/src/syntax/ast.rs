@@ -284,7 +284,7 @@ pub fn item_kind(tokens: &TokenStream) -> Option<ItemKind> {
     match word {
         Some(TokenTree::Ident(i)) if i == kw::CONTROLLER => Some(ItemKind::Controller),
         Some(TokenTree::Ident(i)) if i == "robot" => Some(ItemKind::Robot),
-        Some(TokenTree::Ident(i)) if i == crate::backstep::syntax::CHAIN => Some(ItemKind::Chain),
+        Some(TokenTree::Ident(i)) if i == kw::CHAIN => Some(ItemKind::Chain),
         _ => None,
     }
 }

@@ -2,6 +2,8 @@
 
 /// `controller Name { … }`.
 pub const CONTROLLER: &str = "controller";
+/// `chain Name { … }`: a strict-feedback chain (paper §3).
+pub const CHAIN: &str = "chain";
 /// `signals v, w;` — the measured signals x.
 pub const SIGNALS: &str = "signals";
 /// `error e: rate k, known φ₀;` — eq. (2) with rate k and known part φ₀.
