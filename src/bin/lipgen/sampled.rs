@@ -40,7 +40,7 @@ pub struct Assessment {
     /// The predicted largest period (`sampled::predict`), when searched.
     pub predicted: Option<f64>,
     /// (largest passing, smallest failing) period, when searched.
-    pub bracket: Option<(Option<f64>, Option<f64>)>,
+    pub bracket: Option<Bracket>,
     /// The ε that passes at T, when T fails.
     pub suggestion: Option<Option<Vec<f64>>>,
     /// A manipulator's fastest mode, when T fails: that of the largest passing period's runs
@@ -95,41 +95,11 @@ pub fn assess(
     // A failing T: its late states measure the damage the period did (a ringing loop pumps up
     // β̂), so the search goes from T by 2, and the prediction is made from the runs of the
     // largest period found to pass.
-    let linearising = "linearising the sampled map along the runs";
-    let mut mode = None;
-    let (predicted, bracket) = if passed {
-        ticker.borrow_mut().show(linearising);
-        let predicted = sampled::predict(spec, &at, &opts)?;
-        let start = predicted.map_or(dt, |p| p.max(dt / 8.0));
-        let step = if predicted.is_some() {
-            std::f64::consts::SQRT_2
-        } else {
-            2.0
-        };
-        let known = [(dt, passed)];
-        let bracket = sampled::max_dt_from(spec, None, start, step, &known, &opts, |v| {
-            probe("trying", v)
-        })?;
-        (predicted, bracket)
+    let (predicted, bracket, mode) = if passed {
+        let (predicted, bracket) = search_from_passing(spec, dt, &at, &opts, &ticker, &probe)?;
+        (predicted, bracket, None)
     } else {
-        let mut healthy: Option<Verdict> = None;
-        let bracket = sampled::max_dt_from(spec, None, dt, 2.0, &[(dt, false)], &opts, |v| {
-            probe("trying", v);
-            if v.passed() && healthy.as_ref().is_none_or(|h| h.dt < v.dt) {
-                healthy = Some(v.clone());
-            }
-        })?;
-        ticker.borrow_mut().show(linearising);
-        let predicted = match &healthy {
-            Some(h) => sampled::predict(spec, h, &opts)?,
-            None => None,
-        };
-        mode = healthy
-            .as_ref()
-            .and_then(Verdict::fastest_mode)
-            .or(at.fastest_mode())
-            .cloned();
-        (predicted, bracket)
+        search_from_failing(spec, dt, &at, &opts, &ticker, &probe)?
     };
     let bracket = Some(bracket);
     let suggestion = if passed {
@@ -147,6 +117,68 @@ pub fn assess(
         suggestion,
         mode,
     })
+}
+
+/// The largest passing and the smallest failing period a search found.
+pub type Bracket = (Option<f64>, Option<f64>);
+
+/// What the searches say while they run.
+const LINEARISING: &str = "linearising the sampled map along the runs";
+
+/// From a passing T: the prediction from its runs, and the largest passing period searched from
+/// it by steps of √2 (by 2 when there is no prediction).
+fn search_from_passing(
+    spec: Spec,
+    dt: f64,
+    at: &Verdict,
+    opts: &Options,
+    ticker: &std::cell::RefCell<Ticker>,
+    probe: &dyn Fn(&str, &Verdict),
+) -> Result<(Option<f64>, Bracket), String> {
+    ticker.borrow_mut().show(LINEARISING);
+    let predicted = sampled::predict(spec, at, opts)?;
+    let start = predicted.map_or(dt, |p| p.max(dt / 8.0));
+    let step = if predicted.is_some() {
+        std::f64::consts::SQRT_2
+    } else {
+        2.0
+    };
+    let known = [(dt, true)];
+    let bracket = sampled::max_dt_from(spec, None, start, step, &known, opts, |v| {
+        probe("trying", v)
+    })?;
+    Ok((predicted, bracket))
+}
+
+/// From a failing T, whose late states measure the damage the period did (a ringing loop pumps
+/// up β̂): the search from T by 2, then the prediction and the fastest mode from the runs of the
+/// largest period found to pass (T's own mode when none does).
+fn search_from_failing(
+    spec: Spec,
+    dt: f64,
+    at: &Verdict,
+    opts: &Options,
+    ticker: &std::cell::RefCell<Ticker>,
+    probe: &dyn Fn(&str, &Verdict),
+) -> Result<(Option<f64>, Bracket, Option<Mode>), String> {
+    let mut healthy: Option<Verdict> = None;
+    let bracket = sampled::max_dt_from(spec, None, dt, 2.0, &[(dt, false)], opts, |v| {
+        probe("trying", v);
+        if v.passed() && healthy.as_ref().is_none_or(|h| h.dt < v.dt) {
+            healthy = Some(v.clone());
+        }
+    })?;
+    ticker.borrow_mut().show(LINEARISING);
+    let predicted = match &healthy {
+        Some(h) => sampled::predict(spec, h, opts)?,
+        None => None,
+    };
+    let mode = healthy
+        .as_ref()
+        .and_then(Verdict::fastest_mode)
+        .or(at.fastest_mode())
+        .cloned();
+    Ok((predicted, bracket, mode))
 }
 
 /// Runs the check on a compiled spec and prints the report; `Ok(true)` when the loop passes at

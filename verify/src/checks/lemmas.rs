@@ -103,6 +103,22 @@ struct Layout {
     labels: Vec<String>,
 }
 
+/// The parameters a product term's bound maps name, each once, in order.
+fn term_params(
+    g_bounds: &[Vec<lac_generator::model::Bound>],
+    h_bounds: &[Vec<lac_generator::model::Bound>],
+) -> Vec<u16> {
+    let mut ps: Vec<u16> = g_bounds
+        .iter()
+        .chain(h_bounds)
+        .flatten()
+        .map(|b| b.param)
+        .collect();
+    ps.sort_unstable();
+    ps.dedup();
+    ps
+}
+
 /// Reads from the spec which emitted bound (by its index in `bounds`) belongs to which term.
 fn layout(spec: &str) -> Result<Layout, String> {
     let c = lac_generator::compile_str(lac_generator::origin::name(spec), spec)
@@ -145,17 +161,7 @@ fn layout(spec: &str) -> Result<Layout, String> {
                         })
                         .collect()
                 };
-                let params: Vec<u16> = {
-                    let mut ps: Vec<u16> = g_bounds
-                        .iter()
-                        .chain(h_bounds)
-                        .flatten()
-                        .map(|b| b.param)
-                        .collect();
-                    ps.sort_unstable();
-                    ps.dedup();
-                    ps
-                };
+                let params = term_params(g_bounds, h_bounds);
                 products.push(ProductLayout {
                     term: t,
                     components: g.len(),
@@ -215,105 +221,163 @@ fn check_sample<C: Controller<Real = f64> + Terms>(
     s: &Sample,
 ) -> Result<(), TestCaseError> {
     let (x, th, tb) = arrays::<C>(s);
-    let e = s.e;
-    let bounds = C::bounds(&x, e);
-    let l = bounds.as_ref();
+    let bounds = C::bounds(&x, s.e);
     let lower = below(&s.theta, &s.theta_bar, &lay.ranges);
     let mut lo = C::Params::zeroed();
     lo.as_mut().copy_from_slice(&lower);
+    let at = At::<C> {
+        x,
+        th,
+        tb,
+        lo,
+        lower,
+        l: bounds.as_ref(),
+    };
+    for (t, idx) in &lay.lipschitz {
+        lipschitz_lemmas(lay, s, &at, *t, idx)?;
+    }
+    for pl in &lay.products {
+        product_lemmas(lay, s, &at, pl)?;
+    }
+    Ok(())
+}
+
+/// A sample's arrays as the controller takes them: x, θ, θ̄, the lower of θ and θ̄ (as an
+/// array and a vector) and the bounds L at (x, e).
+struct At<'a, C: Controller<Real = f64>> {
+    x: C::Signals,
+    th: C::Params,
+    tb: C::Params,
+    lo: C::Params,
+    lower: Vec<f64>,
+    l: &'a [f64],
+}
+
+/// Assumption 2 and Lemmas 1–3 for the Lipschitz term `t` with bounds at `idx`.
+fn lipschitz_lemmas<C: Controller<Real = f64> + Terms>(
+    lay: &Layout,
+    s: &Sample,
+    at: &At<C>,
+    t: usize,
+    idx: &Indexed,
+) -> Result<(), TestCaseError> {
+    let At {
+        x,
+        th,
+        tb,
+        lo,
+        lower,
+        l,
+    } = at;
+    let e = s.e;
     let dot = |idx: &[(u16, usize)], th: &[f64]| {
         idx.iter().map(|&(j, i)| l[i] * th[j as usize]).sum::<f64>()
     };
-    for (t, idx) in &lay.lipschitz {
-        let label = &lay.labels[*t];
-        let (f, fb, fl) = (
-            C::term(*t, &x, e, &th),
-            C::term(*t, &x, e, &tb),
-            C::term(*t, &x, e, &lo),
-        );
-        let scale = f.abs() + fb.abs() + fl.abs();
-        // Assumption 2, eq. (3).
-        let rhs: f64 = idx
-            .iter()
-            .map(|&(j, i)| l[i] * (s.theta_bar[j as usize] - s.theta[j as usize]).abs())
-            .sum();
-        prop_assert!(
-            le((fb - f).abs(), rhs, scale + rhs),
-            "Assumption 2 fails for term {label}: |Δf| = {} > {rhs} at {s:?}",
-            (fb - f).abs()
-        );
-        // Lemma 1: f − Lθ decreasing, f + Lθ increasing (θ ≥ θ̄ = lower).
-        let (lt, ll) = (dot(idx, &s.theta), dot(idx, &lower));
-        let sc = scale + lt.abs() + ll.abs();
-        prop_assert!(
-            le(f - lt, fl - ll, sc),
-            "Lemma 1 (f − Lθ decreasing) fails for term {label} at {s:?}"
-        );
-        prop_assert!(
-            le(fl + ll, f + lt, sc),
-            "Lemma 1 (f + Lθ increasing) fails for term {label} at {s:?}"
-        );
-        // Lemma 2: e·[f − sgn(e)·Lθ] decreasing.
-        let sg = lac_runtime::sgn(e);
-        prop_assert!(
-            le(e * (f - sg * lt), e * (fl - sg * ll), e.abs() * sc),
-            "Lemma 2 fails for term {label} at {s:?}"
-        );
-        // Lemma 3: with L̄ = max_j L_j and Σθ.
-        let lbar = idx.iter().map(|&(_, i)| l[i]).fold(0.0, f64::max);
-        let sum = |th: &[f64]| idx.iter().map(|&(j, _)| th[j as usize]).sum::<f64>();
-        let (st, sl) = (lbar * sum(&s.theta), lbar * sum(&lower));
-        let sc = scale + st.abs() + sl.abs();
-        prop_assert!(
-            le(f - st, fl - sl, sc) && le(fl + sl, f + st, sc),
-            "Lemma 3 fails for term {label} at {s:?}"
-        );
-    }
-    for pl in &lay.products {
-        let (t, m, params) = (&pl.term, &pl.components, &pl.params);
-        let label = &lay.labels[*t];
-        // Assumption 3, eq. (37), per component.
-        for (which, maps) in [(0, &pl.g), (1, &pl.h)] {
-            for (k, idx) in maps.iter().enumerate().take(*m) {
-                let (a, b) = (
-                    C::factor(*t, which, k, &x, e, &th),
-                    C::factor(*t, which, k, &x, e, &tb),
-                );
-                let rhs: f64 = idx
-                    .iter()
-                    .map(|&(j, i)| l[i] * (s.theta_bar[j as usize] - s.theta[j as usize]).abs())
-                    .sum();
-                prop_assert!(
-                    le((b - a).abs(), rhs, a.abs() + b.abs() + rhs),
-                    "Assumption 3 fails for {}[{k}] of term {label} at {s:?}",
-                    ["g", "h"][which]
-                );
-            }
-        }
-        let [w1, w2] = C::weights(*t, &x, e);
-        let f = C::term(*t, &x, e, &th);
-        let mut theta0 = C::Params::zeroed();
-        theta0.as_mut().copy_from_slice(&lay.theta0);
-        let f0 = C::term(*t, &x, e, &theta0);
-        // Lemma 5, eq. (62), with S = Σ|θ_j − θ₀_j| (Σ|θ_j| in the paper's case).
-        let delta = |th: &[f64], j: u16| th[j as usize] - lay.theta0[j as usize];
-        let s_abs: f64 = params.iter().map(|&j| delta(&s.theta, j).abs()).sum();
-        let rhs = e * f0 + e.abs() * (w1 * s_abs * s_abs + w2 * s_abs);
-        prop_assert!(
-            le(e * f, rhs, e.abs() * (f.abs() + f0.abs()) + rhs.abs()),
-            "Lemma 5 (62) fails for term {label} at {s:?}"
-        );
-        // Lemma 4, eq. (38), on R₊^p in δ: only where every δ_j of the term is ≥ 0.
-        if params.iter().all(|&j| lay.delta_nonneg[j as usize]) {
-            let sum = |th: &[f64]| params.iter().map(|&j| delta(th, j)).sum::<f64>();
-            let k_at = |fv: f64, sv: f64| e * (fv - lac_runtime::sgn(e) * (w1 * sv * sv + w2 * sv));
-            let fl = C::term(*t, &x, e, &lo);
-            let (kt, kl) = (k_at(f, sum(&s.theta)), k_at(fl, sum(&lower)));
+    let label = &lay.labels[t];
+    let (f, fb, fl) = (
+        C::term(t, x, e, th),
+        C::term(t, x, e, tb),
+        C::term(t, x, e, lo),
+    );
+    let scale = f.abs() + fb.abs() + fl.abs();
+    // Assumption 2, eq. (3).
+    let rhs: f64 = idx
+        .iter()
+        .map(|&(j, i)| l[i] * (s.theta_bar[j as usize] - s.theta[j as usize]).abs())
+        .sum();
+    prop_assert!(
+        le((fb - f).abs(), rhs, scale + rhs),
+        "Assumption 2 fails for term {label}: |Δf| = {} > {rhs} at {s:?}",
+        (fb - f).abs()
+    );
+    // Lemma 1: f − Lθ decreasing, f + Lθ increasing (θ ≥ θ̄ = lower).
+    let (lt, ll) = (dot(idx, &s.theta), dot(idx, lower));
+    let sc = scale + lt.abs() + ll.abs();
+    prop_assert!(
+        le(f - lt, fl - ll, sc),
+        "Lemma 1 (f − Lθ decreasing) fails for term {label} at {s:?}"
+    );
+    prop_assert!(
+        le(fl + ll, f + lt, sc),
+        "Lemma 1 (f + Lθ increasing) fails for term {label} at {s:?}"
+    );
+    // Lemma 2: e·[f − sgn(e)·Lθ] decreasing.
+    let sg = lac_runtime::sgn(e);
+    prop_assert!(
+        le(e * (f - sg * lt), e * (fl - sg * ll), e.abs() * sc),
+        "Lemma 2 fails for term {label} at {s:?}"
+    );
+    // Lemma 3: with L̄ = max_j L_j and Σθ.
+    let lbar = idx.iter().map(|&(_, i)| l[i]).fold(0.0, f64::max);
+    let sum = |th: &[f64]| idx.iter().map(|&(j, _)| th[j as usize]).sum::<f64>();
+    let (st, sl) = (lbar * sum(&s.theta), lbar * sum(lower));
+    let sc = scale + st.abs() + sl.abs();
+    prop_assert!(
+        le(f - st, fl - sl, sc) && le(fl + sl, f + st, sc),
+        "Lemma 3 fails for term {label} at {s:?}"
+    );
+    Ok(())
+}
+
+/// Assumption 3 and Lemmas 4–5 for the product term `pl`.
+fn product_lemmas<C: Controller<Real = f64> + Terms>(
+    lay: &Layout,
+    s: &Sample,
+    at: &At<C>,
+    pl: &ProductLayout,
+) -> Result<(), TestCaseError> {
+    let At {
+        x,
+        th,
+        tb,
+        lo,
+        lower,
+        l,
+    } = at;
+    let e = s.e;
+    let (t, m, params) = (&pl.term, &pl.components, &pl.params);
+    let label = &lay.labels[*t];
+    // Assumption 3, eq. (37), per component.
+    for (which, maps) in [(0, &pl.g), (1, &pl.h)] {
+        for (k, idx) in maps.iter().enumerate().take(*m) {
+            let (a, b) = (
+                C::factor(*t, which, k, x, e, th),
+                C::factor(*t, which, k, x, e, tb),
+            );
+            let rhs: f64 = idx
+                .iter()
+                .map(|&(j, i)| l[i] * (s.theta_bar[j as usize] - s.theta[j as usize]).abs())
+                .sum();
             prop_assert!(
-                le(kt, kl, kt.abs() + kl.abs()),
-                "Lemma 4 (38) fails for term {label} at {s:?}"
+                le((b - a).abs(), rhs, a.abs() + b.abs() + rhs),
+                "Assumption 3 fails for {}[{k}] of term {label} at {s:?}",
+                ["g", "h"][which]
             );
         }
+    }
+    let [w1, w2] = C::weights(*t, x, e);
+    let f = C::term(*t, x, e, th);
+    let mut theta0 = C::Params::zeroed();
+    theta0.as_mut().copy_from_slice(&lay.theta0);
+    let f0 = C::term(*t, x, e, &theta0);
+    // Lemma 5, eq. (62), with S = Σ|θ_j − θ₀_j| (Σ|θ_j| in the paper's case).
+    let delta = |th: &[f64], j: u16| th[j as usize] - lay.theta0[j as usize];
+    let s_abs: f64 = params.iter().map(|&j| delta(&s.theta, j).abs()).sum();
+    let rhs = e * f0 + e.abs() * (w1 * s_abs * s_abs + w2 * s_abs);
+    prop_assert!(
+        le(e * f, rhs, e.abs() * (f.abs() + f0.abs()) + rhs.abs()),
+        "Lemma 5 (62) fails for term {label} at {s:?}"
+    );
+    // Lemma 4, eq. (38), on R₊^p in δ: only where every δ_j of the term is ≥ 0.
+    if params.iter().all(|&j| lay.delta_nonneg[j as usize]) {
+        let sum = |th: &[f64]| params.iter().map(|&j| delta(th, j)).sum::<f64>();
+        let k_at = |fv: f64, sv: f64| e * (fv - lac_runtime::sgn(e) * (w1 * sv * sv + w2 * sv));
+        let fl = C::term(*t, x, e, lo);
+        let (kt, kl) = (k_at(f, sum(&s.theta)), k_at(fl, sum(lower)));
+        prop_assert!(
+            le(kt, kl, kt.abs() + kl.abs()),
+            "Lemma 4 (38) fails for term {label} at {s:?}"
+        );
     }
     Ok(())
 }

@@ -251,33 +251,100 @@ impl Signals {
     }
 }
 
-/// Closed-loop check (b): one run of `t_end` seconds at sample time `dt`.
-pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
-    dt: f64,
-    t_end: f64,
-    seed: u64,
-) -> ClosedLoop {
+/// A controller with estimates drawn in [0, 1] and a true θ_j = ±m, m drawn in [0, 3], folded
+/// into the parameter's range where it has one; θ first, then the estimates, from `rng`.
+fn random_start<C: Controller<Real = f64> + Clone + Default>(rng: &mut Rng) -> (C, C::Params) {
     let ranges = param_ranges::<C>();
-    let mut rng = Rng::new(seed);
     let mut c = C::default();
     let mut theta = C::Params::zeroed();
     for (j, t) in theta.as_mut().iter_mut().enumerate() {
         let m = rng.uniform(0.0, 3.0);
-        *t = true_theta(&mut rng, ranges.get(j), m);
+        *t = true_theta(rng, ranges.get(j), m);
     }
     let mut est = C::Estimates::zeroed();
     for v in est.as_mut() {
         *v = rng.uniform(0.0, 1.0);
     }
     c.set_estimates(&est);
+    (c, theta)
+}
+
+/// One sample of [`closed_loop`] from t: `step` at (x, e), then e by RK4 in [`SUBSTEPS`] with u
+/// held and x moving; returns u and what the sampling costs V over the sample.
+fn sample<C: Controller<Real = f64> + Clone>(
+    c: &mut C,
+    sig: &Signals,
+    theta: &C::Params,
+    x: &C::Signals,
+    e: &mut f64,
+    t: f64,
+    dt: f64,
+) -> (f64, f64) {
+    let eps = c.eps();
+    let h = dt / SUBSTEPS as f64;
+    // What the sampling costs, against the continuous law at the same estimates θ̂_k:
+    // ∫ |ē|·|u_held − u(x(s), e(s))| + |Σ_k ∂V/∂θ̂_k·(θ̂'(s) − θ̂'_k)| ds over the sample,
+    // plus the forward-Euler jump of the estimates, Σ_k (dt·θ̂'_k)²/(2γ_k).
+    let before = c.clone();
+    let r0 = before.rates(x, *e);
+    let grad = estimate_gradient(&before, *e, theta);
+    let gains = before.gains();
+    let euler: f64 = r0
+        .as_ref()
+        .iter()
+        .zip(gains.as_ref())
+        .map(|(r, g)| (dt * r).powi(2) / (2.0 * g))
+        .sum();
+    let u = c.step(x, *e, dt);
+    let defect = |s: f64, e: f64| {
+        let mut xs = C::Signals::zeroed();
+        sig.at(s, xs.as_mut());
+        let du = (u - before.control(&xs, e)).abs();
+        let r = before.rates(&xs, e);
+        let dr: f64 = grad
+            .iter()
+            .zip(r.as_ref().iter().zip(r0.as_ref()))
+            .map(|(g, (a, b))| g * (a - b))
+            .sum();
+        dead_zone(e, eps).abs() * du + dr.abs()
+    };
+    // ė = −k·e + φ₀(x, e) + f(x, θ) + u, u held over the sample, x(t) moving.
+    let rhs = |t: f64, e: f64| {
+        let mut xs = C::Signals::zeroed();
+        sig.at(t, xs.as_mut());
+        -C::RATE * e + C::known(&xs, e) + C::model(&xs, e, theta) + C::input(&xs) * u
+    };
+    let mut cost = euler;
+    for i in 0..SUBSTEPS {
+        let s = t + i as f64 * h;
+        let d0 = defect(s, *e);
+        let k1 = rhs(s, *e);
+        let k2 = rhs(s + h / 2.0, *e + h / 2.0 * k1);
+        let k3 = rhs(s + h / 2.0, *e + h / 2.0 * k2);
+        let k4 = rhs(s + h, *e + h * k3);
+        *e += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        cost += h * d0.max(defect(s + h, *e));
+    }
+    (u, cost)
+}
+
+/// RK4 steps per sample in [`closed_loop`].
+const SUBSTEPS: usize = 8;
+
+/// Closed-loop check (b): one run of `t_end` seconds at sample time `dt`.
+pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
+    dt: f64,
+    t_end: f64,
+    seed: u64,
+) -> ClosedLoop {
+    let mut rng = Rng::new(seed);
+    let (mut c, theta) = random_start::<C>(&mut rng);
     let n = C::Signals::zeroed().as_ref().len();
     let sig = Signals::random(n, 2.0, &mut rng);
     let mut e = rng.sign() * rng.uniform(0.5, 2.0);
     let e0 = e.abs();
     let mut x = C::Signals::zeroed();
     let steps = (t_end / dt).round() as usize;
-    let sub = 8;
-    let h = dt / sub as f64;
     let mut trace = Vec::with_capacity(steps);
     let mut max_rise = f64::NEG_INFINITY;
     let mut max_excess = f64::NEG_INFINITY;
@@ -298,50 +365,9 @@ pub fn closed_loop<C: Controller<Real = f64> + Clone + Default>(
     for k in 0..steps {
         let t = k as f64 * dt;
         sig.at(t, x.as_mut());
-        // What the sampling costs, against the continuous law at the same estimates θ̂_k:
-        // ∫ |ē|·|u_held − u(x(s), e(s))| + |Σ_k ∂V/∂θ̂_k·(θ̂'(s) − θ̂'_k)| ds over the sample,
-        // plus the forward-Euler jump of the estimates, Σ_k (dt·θ̂'_k)²/(2γ_k).
         let before = c.clone();
         let e_start = e;
-        let r0 = before.rates(&x, e);
-        let grad = estimate_gradient(&before, e, &theta);
-        let gains = before.gains();
-        let euler: f64 = r0
-            .as_ref()
-            .iter()
-            .zip(gains.as_ref())
-            .map(|(r, g)| (dt * r).powi(2) / (2.0 * g))
-            .sum();
-        let u = c.step(&x, e, dt);
-        let defect = |s: f64, e: f64| {
-            let mut xs = C::Signals::zeroed();
-            sig.at(s, xs.as_mut());
-            let du = (u - before.control(&xs, e)).abs();
-            let r = before.rates(&xs, e);
-            let dr: f64 = grad
-                .iter()
-                .zip(r.as_ref().iter().zip(r0.as_ref()))
-                .map(|(g, (a, b))| g * (a - b))
-                .sum();
-            dead_zone(e, eps).abs() * du + dr.abs()
-        };
-        // ė = −k·e + φ₀(x, e) + f(x, θ) + u, u held over the sample, x(t) moving.
-        let rhs = |t: f64, e: f64| {
-            let mut xs = C::Signals::zeroed();
-            sig.at(t, xs.as_mut());
-            -C::RATE * e + C::known(&xs, e) + C::model(&xs, e, &theta) + C::input(&xs) * u
-        };
-        let mut cost = euler;
-        for i in 0..sub {
-            let s = t + i as f64 * h;
-            let d0 = defect(s, e);
-            let k1 = rhs(s, e);
-            let k2 = rhs(s + h / 2.0, e + h / 2.0 * k1);
-            let k3 = rhs(s + h / 2.0, e + h / 2.0 * k2);
-            let k4 = rhs(s + h, e + h * k3);
-            e += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-            cost += h * d0.max(defect(s + h, e));
-        }
+        let (u, cost) = sample(&mut c, &sig, &theta, &x, &mut e, t, dt);
         let v = c.lyapunov(e, &theta);
         max_rise = max_rise.max(v - v_prev);
         let excess = v - v_prev - cost - 1e-9 * (1.0 + v.abs());
