@@ -310,6 +310,7 @@ pub fn search(
     req: &Request,
     mut progress: impl FnMut(usize, &Score),
 ) -> Result<Tuned, String> {
+    let clock = Instant::now();
     let origin = Knobs::of(c);
     let first = evaluate(c, &origin, req)?;
     progress(1, &first);
@@ -317,6 +318,7 @@ pub fn search(
         Start {
             design: origin.clone(),
             score: first.clone(),
+            clock,
             budget: req.budget,
         },
         visiting_order,
@@ -333,10 +335,12 @@ pub fn search(
     })
 }
 
-/// Where [`descend`] starts: a design, its score, and the wall-clock budget.
+/// Where [`descend`] starts: a design, its score, and the wall-clock budget counted from
+/// `clock` (the start of the search, the first design's evaluation included).
 struct Start<K> {
     design: K,
     score: Score,
+    clock: Instant,
     budget: Duration,
 }
 
@@ -362,7 +366,7 @@ fn descend<K: Clone>(
     mut evaluate: impl FnMut(&K, &Score) -> Option<Score>,
     mut progress: impl FnMut(usize, &Score),
 ) -> Found<K> {
-    let clock = Instant::now();
+    let clock = start.clock;
     let mut found = Found {
         design: start.design,
         score: start.score,
@@ -465,6 +469,7 @@ mod tests {
             Start {
                 design: vec![1.0, 1.0],
                 score: distance(&[1.0, 1.0]),
+                clock: Instant::now(),
                 budget: Duration::MAX,
             },
             |_| vec![0, 1],
