@@ -113,10 +113,11 @@ fn conforms(schema: &Schema, path: &str, v: &Value) -> Result<(), String> {
                 let child = m
                     .strip_prefix(&prefix)
                     .filter(|rest| !rest.contains(['.', '[']));
-                if let Some(key) = child {
-                    if !members.contains_key(key) && !t.iter().any(|t| t == "absent") {
-                        return Err(format!("`{m}` is missing"));
-                    }
+                if let Some(key) = child
+                    && !members.contains_key(key)
+                    && !t.iter().any(|t| t == "absent")
+                {
+                    return Err(format!("`{m}` is missing"));
                 }
             }
             Ok(())
@@ -124,10 +125,10 @@ fn conforms(schema: &Schema, path: &str, v: &Value) -> Result<(), String> {
         Value::Array(items) => {
             let p = format!("{path}[]");
             for item in items {
-                if let Some(t) = types(&p) {
-                    if !t.iter().any(|t| is(t, item)) {
-                        return Err(format!("`{p}` = {item} is not {}", t.join(" or ")));
-                    }
+                if let Some(t) = types(&p)
+                    && !t.iter().any(|t| is(t, item))
+                {
+                    return Err(format!("`{p}` = {item} is not {}", t.join(" or ")));
                 }
                 conforms(schema, &p, item)?;
             }

@@ -1087,13 +1087,13 @@ pub fn audit(pb: &Problem, claim: &Claim, cx: &Counterexample) -> Result<bool, S
         return Err(format!("a coordinate is not finite: {v}"));
     }
     for (i, &x) in pt.signals.iter().enumerate() {
-        if let Some((lo, hi)) = pb.domains.get(i).copied().flatten() {
-            if !(lo <= x && x <= hi) {
-                return Err(format!(
-                    "`{}` = {x:?} is outside its domain [{lo}, {hi}]",
-                    pb.signals[i]
-                ));
-            }
+        if let Some((lo, hi)) = pb.domains.get(i).copied().flatten()
+            && !(lo <= x && x <= hi)
+        {
+            return Err(format!(
+                "`{}` = {x:?} is outside its domain [{lo}, {hi}]",
+                pb.signals[i]
+            ));
         }
     }
     for (j, &v) in pt.params.iter().enumerate() {
@@ -1506,13 +1506,11 @@ impl Watchdog {
             loop {
                 std::thread::sleep(Duration::from_millis(500));
                 let guard = seen.lock().unwrap_or_else(|e| e.into_inner());
-                if let Some((since, spec)) = guard.as_ref() {
-                    if since.elapsed() > limit {
-                        eprintln!(
-                            "campaign: the verifier hangs (> {limit:?}) on this spec:\n{spec}"
-                        );
-                        std::process::exit(3);
-                    }
+                if let Some((since, spec)) = guard.as_ref()
+                    && since.elapsed() > limit
+                {
+                    eprintln!("campaign: the verifier hangs (> {limit:?}) on this spec:\n{spec}");
+                    std::process::exit(3);
                 }
             }
         });

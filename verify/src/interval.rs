@@ -281,7 +281,7 @@ impl Interval {
         if m == 0 {
             return Interval::point(1.0);
         }
-        let even = m % 2 == 0;
+        let even = m.is_multiple_of(2);
         if lo >= 0.0 {
             Interval::new(pow_down(lo, m), pow_up(hi, m))
         } else if hi <= 0.0 && even {

@@ -467,10 +467,10 @@ impl Graph {
         if self.is_int(b, 0) {
             return a;
         }
-        if let Node::Neg(nb) = self.node(b) {
-            if nb == a {
-                return self.constant(0.0);
-            }
+        if let Node::Neg(nb) = self.node(b)
+            && nb == a
+        {
+            return self.constant(0.0);
         }
         if let Node::Neg(na) = self.node(a) {
             if na == b {
@@ -559,11 +559,11 @@ impl Graph {
             return self.powi(a, 2);
         }
         if self.is_const(a) {
-            if let Node::Mul(c, rest) = self.node(b) {
-                if self.is_const(c) {
-                    let k = self.mul(a, c);
-                    return self.mul(k, rest);
-                }
+            if let Node::Mul(c, rest) = self.node(b)
+                && self.is_const(c)
+            {
+                let k = self.mul(a, c);
+                return self.mul(k, rest);
             }
             return self.intern(Node::Mul(a, b));
         }
@@ -642,10 +642,10 @@ impl Graph {
 
     /// aⁿ, simplified.
     pub fn powi(&mut self, a: Id, n: i32) -> Id {
-        if let Some(q) = self.exact(a) {
-            if let Some(p) = exact::powi(q, n) {
-                return self.rational(p);
-            }
+        if let Some(q) = self.exact(a)
+            && let Some(p) = exact::powi(q, n)
+        {
+            return self.rational(p);
         }
         match n {
             0 => self.constant(1.0),

@@ -231,10 +231,9 @@ impl<'a> Printer<'a> {
         if let Some(ty) = self
             .rust()
             .map(|r| if r == Real::F64 { "f64" } else { "f32" })
+            && let Some(name) = named_constant(x)
         {
-            if let Some(name) = named_constant(x) {
-                return format!("::core::{ty}::consts::{name}");
-            }
+            return format!("::core::{ty}::consts::{name}");
         }
         match self.rust() {
             Some(Real::F64) => format!("{x:?}"),

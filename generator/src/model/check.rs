@@ -133,10 +133,10 @@ fn check_term(model: &mut Model, t: usize, params: &[u16], cx: &mut Ctxt) {
                 }
             }
             for (name, bar) in [("gbar", gbar), ("hbar", hbar)] {
-                if let Some(b) = bar {
-                    if graph.depends_on(*b, |v| matches!(v, Var::Param(_))) {
-                        cx.error(span, format!("`{name}` depends on a parameter; Remark 2's bound must be a function of x alone"));
-                    }
+                if let Some(b) = bar
+                    && graph.depends_on(*b, |v| matches!(v, Var::Param(_)))
+                {
+                    cx.error(span, format!("`{name}` depends on a parameter; Remark 2's bound must be a function of x alone"));
                 }
             }
         }

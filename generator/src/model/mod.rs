@@ -857,13 +857,13 @@ fn label(t: &ast::TermDecl, i: usize, labels: &mut BTreeSet<String>, cx: &mut Ct
         || format!("{}{i}", &t.kw.to_string()[..3]),
         |l| l.to_string(),
     );
-    if let Some(l) = &t.label {
-        if !labels.insert(label.clone()) {
-            cx.error(
-                l.span(),
-                format!("the label `{label}` names two terms; labels must be unique"),
-            );
-        }
+    if let Some(l) = &t.label
+        && !labels.insert(label.clone())
+    {
+        cx.error(
+            l.span(),
+            format!("the label `{label}` names two terms; labels must be unique"),
+        );
     }
     label
 }

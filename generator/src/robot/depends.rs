@@ -241,10 +241,10 @@ pub(super) fn smooth_in_q(
             match e {
                 Expr::Num(..) => {}
                 Expr::Name(id) => {
-                    if let Some(Resolved::Var(v)) = scope.names.get(&id.to_string()) {
-                        if layout.kind(*v) == Some(Kind::Position) {
-                            return Some(id.to_string());
-                        }
+                    if let Some(Resolved::Var(v)) = scope.names.get(&id.to_string())
+                        && layout.kind(*v) == Some(Kind::Position)
+                    {
+                        return Some(id.to_string());
                     }
                 }
                 Expr::Neg(_, a) | Expr::Pow(a, ..) => stack.push(a),

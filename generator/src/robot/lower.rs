@@ -351,13 +351,13 @@ impl Decls {
     /// `params` are derived from the file and so are errors here.
     fn urdf_items(&self, n: usize, cx: &mut Ctxt) -> Option<usize> {
         let before = cx.error_count();
-        if let Some(lit) = &self.joints {
-            if lit.base10_parse::<usize>().ok() != Some(n) {
-                cx.error(
+        if let Some(lit) = &self.joints
+            && lit.base10_parse::<usize>().ok() != Some(n)
+        {
+            cx.error(
                     lit.span(),
                     format!("the URDF's chain has {n} joints, not {lit}: write `joints {n};` or leave the item out"),
                 );
-            }
         }
         for key in ["inertia", "coriolis", "regressor"] {
             if let Some((span, _)) = self.matrices.get(key) {

@@ -101,15 +101,14 @@ impl Parse for RobotSpec {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let mut doc = Vec::new();
         for attr in input.call(syn::Attribute::parse_outer)? {
-            if let syn::Meta::NameValue(nv) = &attr.meta {
-                if let syn::Expr::Lit(syn::ExprLit {
+            if let syn::Meta::NameValue(nv) = &attr.meta
+                && let syn::Expr::Lit(syn::ExprLit {
                     lit: syn::Lit::Str(s),
                     ..
                 }) = &nv.value
-                {
-                    doc.push(s.value());
-                    continue;
-                }
+            {
+                doc.push(s.value());
+                continue;
             }
             return Err(syn::Error::new_spanned(
                 attr,

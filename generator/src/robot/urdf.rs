@@ -744,17 +744,17 @@ impl Urdf {
         // Walk the tree from the root, carrying each link's owner and its frame in the owner's.
         let mut stack = vec![(self.root, Owner::Base, Pose::IDENTITY)];
         while let Some((l, owner, pose)) = stack.pop() {
-            if let Owner::Body(b) = owner {
-                if let Some(body) = bodies[b].as_mut() {
-                    body.links.push((self.links[l].name.clone(), pose));
-                    if let Some(inertial) = &self.links[l].inertial {
-                        let link = &self.links[l];
-                        body.inertials
-                            .push((link.name.clone(), link.position, *inertial));
-                        let p = folded(inertial, &pose);
-                        for (x, y) in body.parameters.iter_mut().zip(p) {
-                            *x += y;
-                        }
+            if let Owner::Body(b) = owner
+                && let Some(body) = bodies[b].as_mut()
+            {
+                body.links.push((self.links[l].name.clone(), pose));
+                if let Some(inertial) = &self.links[l].inertial {
+                    let link = &self.links[l];
+                    body.inertials
+                        .push((link.name.clone(), link.position, *inertial));
+                    let p = folded(inertial, &pose);
+                    for (x, y) in body.parameters.iter_mut().zip(p) {
+                        *x += y;
                     }
                 }
             }

@@ -275,10 +275,10 @@ pub fn item_kind(tokens: &TokenStream) -> Option<ItemKind> {
     let mut word = it.next();
     if matches!(&word, Some(TokenTree::Ident(i)) if i == "pub") {
         word = it.next();
-        if let Some(TokenTree::Group(g)) = &word {
-            if g.delimiter() == Delimiter::Parenthesis {
-                word = it.next();
-            }
+        if let Some(TokenTree::Group(g)) = &word
+            && g.delimiter() == Delimiter::Parenthesis
+        {
+            word = it.next();
         }
     }
     match word {

@@ -84,7 +84,7 @@ impl<W: Write> Meter<W> {
         if crossed {
             self.next_tenth = tenth + 1;
         }
-        if !crossed && (!self.redraw || p.done % CLOCK_EVERY != 0) {
+        if !crossed && (!self.redraw || !p.done.is_multiple_of(CLOCK_EVERY)) {
             return;
         }
         let now = now();

@@ -585,11 +585,11 @@ fn friction_claims(pb: &mut Problem, c: &CompiledRobot) {
         let at = Location::default();
         let bars = remark2(pb, &nl.g, &nl.h, nl.gbar, nl.hbar, &label, at);
         pb.claims.extend(bars);
-        if r.law != RobotLawKind::Lp {
-            if let Some((w1, w2)) = c.law.weights[i] {
-                let claim = lemma5(pb, c.law.f_n[i], w1, w2, &label, at);
-                pb.claims.push(claim);
-            }
+        if r.law != RobotLawKind::Lp
+            && let Some((w1, w2)) = c.law.weights[i]
+        {
+            let claim = lemma5(pb, c.law.f_n[i], w1, w2, &label, at);
+            pb.claims.push(claim);
         }
     }
 }
@@ -819,7 +819,11 @@ fn minor(g: &mut Graph, m: &[Vec<Id>], cols: u32, memo: &mut HashMap<u32, Id>) -
         }
         let rest = minor(g, m, cols & !(1 << c), memo);
         let t = g.mul(m[row][c], rest);
-        terms.push(if (row + pos) % 2 == 0 { t } else { g.neg(t) });
+        terms.push(if (row + pos).is_multiple_of(2) {
+            t
+        } else {
+            g.neg(t)
+        });
         pos += 1;
     }
     let d = g.sum(terms);

@@ -292,10 +292,10 @@ pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<
         let state = rng.clone();
         let pt = sample(pb, claim, &need, &mut rng);
         let (l, r) = claim_sides(&pt);
-        if violated(claim, l, r) {
-            if let Some(hit) = recheck(pb, claim, whole(&state)) {
-                return Some(hit);
-            }
+        if violated(claim, l, r)
+            && let Some(hit) = recheck(pb, claim, whole(&state))
+        {
+            return Some(hit);
         }
         best.push((score(l, r), state));
         if best.len() > 64 {
@@ -310,10 +310,10 @@ pub fn search(pb: &Problem, claim: &Claim, samples: usize, seed: u64) -> Option<
         for _ in 0..samples / 16 {
             let q = perturb(pb, &need.ends, &pt, &mut rng);
             let (l, r) = claim_sides(&q);
-            if violated(claim, l, r) {
-                if let Some(hit) = recheck(pb, claim, q.clone()) {
-                    return Some(hit);
-                }
+            if violated(claim, l, r)
+                && let Some(hit) = recheck(pb, claim, q.clone())
+            {
+                return Some(hit);
             }
             let sq = score(l, r);
             if sq > s {

@@ -112,10 +112,12 @@ pub fn corners(pb: &Problem, claim: &Claim) -> Option<(Point, f64, f64)> {
             ..Env::default()
         };
         let v = tape.eval(&pb.graph, &env, &mut scratch);
-        if v[0].is_finite() && v[1].is_finite() && v[0] > v[1] {
-            if let Some(hit) = refute_at(pb, claim, &pt) {
-                return Some(hit);
-            }
+        if v[0].is_finite()
+            && v[1].is_finite()
+            && v[0] > v[1]
+            && let Some(hit) = refute_at(pb, claim, &pt)
+        {
+            return Some(hit);
         }
     }
     None

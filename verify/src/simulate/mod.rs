@@ -509,11 +509,11 @@ impl<'g> Loop<'g> {
 
     /// `limit u in [lo, hi]`: u clipped, adaptation held on that sample, as `step` does.
     fn clip(&self, sample: &mut Sample) {
-        if let Some((lo, hi)) = self.limit {
-            if sample.u < lo || sample.u > hi {
-                sample.u = lac_runtime::project(sample.u, lo, hi);
-                sample.rates.iter_mut().for_each(|r| *r = 0.0);
-            }
+        if let Some((lo, hi)) = self.limit
+            && (sample.u < lo || sample.u > hi)
+        {
+            sample.u = lac_runtime::project(sample.u, lo, hi);
+            sample.rates.iter_mut().for_each(|r| *r = 0.0);
         }
     }
 
@@ -679,7 +679,7 @@ impl Run {
         }
         sm.samples += 1;
         sm.estimates = est.to_vec();
-        if k % self.stride.max(1) == 0 || k + 1 == steps {
+        if k.is_multiple_of(self.stride.max(1)) || k + 1 == steps {
             self.t.push(x.t);
             self.e.push(x.e);
             self.u.push(x.u);

@@ -291,14 +291,14 @@ fn judge(run: &Run, label: &str, limits: Option<&[(f64, f64)]>, req: &Request, s
                 );
             }
         }
-        if let Some(max) = req.max_torque_rate {
-            if rate > max {
-                score.excess = score.excess.max(rate / max);
-                fault(
-                    score,
-                    format!("τ{} changes at {rate:.4e} N·m/s, above {max}", i + 1),
-                );
-            }
+        if let Some(max) = req.max_torque_rate
+            && rate > max
+        {
+            score.excess = score.excess.max(rate / max);
+            fault(
+                score,
+                format!("τ{} changes at {rate:.4e} N·m/s, above {max}", i + 1),
+            );
         }
     }
 }

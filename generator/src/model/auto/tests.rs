@@ -391,25 +391,25 @@ fn check_extremes(case: &Case) -> Result<bool, String> {
                     return Err("a derived extreme depends on θ".into());
                 }
             }
-            if let Some(w) = bound(lo) {
-                if w.is_nan() || !at_most(w, v, v) {
-                    return fail("inf", w);
-                }
+            if let Some(w) = bound(lo)
+                && (w.is_nan() || !at_most(w, v, v))
+            {
+                return fail("inf", w);
             }
-            if let Some(w) = bound(hi) {
-                if w.is_nan() || !at_most(v, w, v) {
-                    return fail("sup", w);
-                }
+            if let Some(w) = bound(hi)
+                && (w.is_nan() || !at_most(v, w, v))
+            {
+                return fail("sup", w);
             }
-            if let Some(w) = bound(mag) {
-                if w.is_nan() || !at_most(v.abs(), w, v) {
-                    return fail("sup |·|", w);
-                }
+            if let Some(w) = bound(mag)
+                && (w.is_nan() || !at_most(v.abs(), w, v))
+            {
+                return fail("sup |·|", w);
             }
-            if let Some(w) = bound(floor) {
-                if w.is_nan() || w <= 0.0 || !at_most(w, v.abs(), v) {
-                    return fail("inf |·|", w);
-                }
+            if let Some(w) = bound(floor)
+                && (w.is_nan() || w <= 0.0 || !at_most(w, v.abs(), v))
+            {
+                return fail("inf |·|", w);
             }
             checked = true;
         }
