@@ -99,7 +99,7 @@ fn deploy(spec: Spec, dt: f64, opts: &Options, search: bool) -> usize {
 fn searches(spec: Spec, dt: f64, opts: &Options) -> usize {
     let mut probes = 0;
     let mut healthy = None;
-    sampled::max_dt_from(spec, None, dt, 2.0, &[(dt, false)], opts, |v| {
+    let (pass, _) = sampled::max_dt_from(spec, None, dt, 2.0, &[(dt, false)], opts, |v| {
         probes += 1;
         if v.passed() {
             healthy = Some(v.clone());
@@ -109,7 +109,8 @@ fn searches(spec: Spec, dt: f64, opts: &Options) -> usize {
     if let Some(h) = &healthy {
         black_box(sampled::predict(spec, h, opts).unwrap());
     }
-    sampled::suggest_eps(spec, dt, opts, |_| probes += 1).unwrap();
+    let first = sampled::eps_factor_guess(dt, pass);
+    sampled::suggest_eps_from(spec, dt, first, opts, |_| probes += 1).unwrap();
     probes
 }
 

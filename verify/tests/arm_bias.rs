@@ -18,12 +18,11 @@ fn the_pandas_one_pass_bias_is_its_c_times_dq_plus_g() {
     assert!(r.chain.is_some(), "the Panda is a URDF chain");
     let arm = Arm::new(&c);
     let mut unit = unit_samples(0xB1A5);
-    let mut scratch = Vec::new();
     for _ in 0..50 {
         let q: Vec<f64> = (0..n).map(|_| 6.0 * unit() - 3.0).collect();
         let dq: Vec<f64> = (0..n).map(|_| 4.0 * unit() - 2.0).collect();
         let theta: Vec<f64> = r.truth.iter().map(|t| t * (0.5 + unit())).collect();
-        let (h, rest) = arm.model(&q, &dq, &theta, &mut scratch);
+        let (h, rest) = arm.model(&q, &dq, &theta);
         let signals = [q.as_slice(), dq.as_slice()].concat();
         let env = Env {
             signals: &signals,

@@ -339,7 +339,6 @@ fn sampled_spectrum(c: &lac_generator::robot::CompiledRobot, samples: usize) -> 
         .map(|t| if t.is_finite() { *t } else { 0.0 })
         .collect();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut scratch = Vec::new();
     for _ in 0..samples {
         let q: Vec<f64> = (0..r.n)
             .map(|i| {
@@ -347,7 +346,7 @@ fn sampled_spectrum(c: &lac_generator::robot::CompiledRobot, samples: usize) -> 
                 rng.uniform(a, b)
             })
             .collect();
-        let (h, _) = arm.model(&q, &vec![0.0; r.n], &theta, &mut scratch);
+        let (h, _) = arm.model(&q, &vec![0.0; r.n], &theta);
         let (a, b) = lac_verify::claim::robot::symmetric_eigen_extremes(h);
         lo = lo.min(a);
         hi = hi.max(b);

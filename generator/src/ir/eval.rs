@@ -113,6 +113,19 @@ pub struct Tape {
     ops: Vec<Op>,
     /// The roots' slots.
     roots: Vec<usize>,
+    /// This tape's number, unique in the process: which tape a [`Slots`] holds the constants of.
+    id: u64,
+}
+
+/// Value slots bound to one [`Tape`] at a time: [`Tape::eval_slots`] writes a tape's constants
+/// into them once and afterwards only its variables and operations, for the loops that evaluate
+/// the same tape at every step. Any tape may use any `Slots`: one that held another tape's
+/// constants is refilled.
+#[derive(Clone, Debug, Default)]
+pub struct Slots {
+    /// The tape whose constants `vals` starts with (`None`: none yet).
+    tape: Option<u64>,
+    vals: Vec<f64>,
 }
 
 /// A tape operation: [`Node`] with its children as slots (`Square` is `Powi(a, 2)`, which
@@ -174,11 +187,13 @@ impl Tape {
             slot[i] = (values.len() + vars.len() + ops.len()) as u32;
             ops.push(op);
         }
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         Tape {
             roots: roots.iter().map(|r| slot[r.0 as usize] as usize).collect(),
             values,
             vars,
             ops,
+            id: NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
     }
 
@@ -211,10 +226,30 @@ impl Tape {
         scratch.clear();
         scratch.reserve(self.nodes());
         scratch.extend_from_slice(&self.values);
-        scratch.extend(self.vars.iter().map(|&v| env.var(v)));
+        self.run(env, scratch, out);
+    }
+
+    /// [`Tape::eval_to`] in slots bound to this tape: the constants are written the first time
+    /// only. The same values, bit for bit.
+    pub fn eval_slots(&self, env: &Env, slots: &mut Slots, out: &mut [f64]) {
+        if slots.tape == Some(self.id) {
+            slots.vals.truncate(self.values.len());
+        } else {
+            slots.vals.clear();
+            slots.vals.reserve(self.nodes());
+            slots.vals.extend_from_slice(&self.values);
+            slots.tape = Some(self.id);
+        }
+        self.run(env, &mut slots.vals, out);
+    }
+
+    /// The variables and operations after the constants already in `vals`, then the roots into
+    /// `out`.
+    fn run(&self, env: &Env, vals: &mut Vec<f64>, out: &mut [f64]) {
+        vals.extend(self.vars.iter().map(|&v| env.var(v)));
         for &op in &self.ops {
             let x = {
-                let v = |i: u32| scratch[i as usize];
+                let v = |i: u32| vals[i as usize];
                 match op {
                     Op::Add(a, b) => v(a) + v(b),
                     Op::Mul(a, b) => v(a) * v(b),
@@ -234,10 +269,10 @@ impl Tape {
                     }
                 }
             };
-            scratch.push(x);
+            vals.push(x);
         }
         for (o, &r) in out.iter_mut().zip(&self.roots) {
-            *o = scratch[r];
+            *o = vals[r];
         }
     }
 }
@@ -294,6 +329,31 @@ mod tests {
         assert!(
             !tape.ops.iter().any(|n| matches!(n, Op::Call(Fun::Ln, _))),
             "ln y is not needed"
+        );
+    }
+
+    #[test]
+    fn slots_keep_a_tapes_constants_and_are_refilled_for_another_tape() {
+        let mut g = Graph::new();
+        let x = g.var(Var::Signal(0));
+        let (two, three) = (g.constant(2.0), g.constant(3.0));
+        let a = g.mul(two, x);
+        let sum = g.add(x, three);
+        let b = g.div(sum, two);
+        let (ta, tb) = (Tape::new(&g, &[a]), Tape::new(&g, &[b]));
+        let mut slots = Slots::default();
+        let mut out = [0.0];
+        for (tape, root, x) in [(&ta, a, 1.5), (&ta, a, -4.0), (&tb, b, 1.5), (&ta, a, 7.0)] {
+            let env = Env {
+                signals: &[x],
+                ..Env::default()
+            };
+            tape.eval_slots(&env, &mut slots, &mut out);
+            assert_eq!(out[0].to_bits(), eval(&g, root, &env).to_bits(), "x = {x}");
+        }
+        assert_eq!(
+            out[0], 14.0,
+            "the first tape's constants again after the second's"
         );
     }
 

@@ -105,7 +105,8 @@ pub fn assess(
     let suggestion = if passed {
         None
     } else {
-        Some(sampled::suggest_eps(spec, dt, &opts, |v| {
+        let first = sampled::eps_factor_guess(dt, bracket.and_then(|(pass, _)| pass));
+        Some(sampled::suggest_eps_from(spec, dt, first, &opts, |v| {
             probe("trying", v)
         })?)
     };

@@ -11,7 +11,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use lac_generator::ir::Graph;
-use lac_generator::ir::eval::{Env, Tape};
+use lac_generator::ir::eval::{Env, Slots, Tape};
 use lac_generator::robot::{CompiledRobot, from_urdf};
 
 use crate::rng::Rng;
@@ -180,17 +180,9 @@ impl Arm {
     }
 
     /// H(q) and the rest of the model, C(q, q̇)q̇ + g(q) + Zα + f_N, at `theta`.
-    pub fn model(
-        &self,
-        q: &[f64],
-        dq: &[f64],
-        theta: &[f64],
-        scratch: &mut Vec<f64>,
-    ) -> (Vec<Vec<f64>>, Vec<f64>) {
+    pub fn model(&self, q: &[f64], dq: &[f64], theta: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>) {
         let mut work = Work::new(self.n);
-        std::mem::swap(&mut work.vals, scratch);
         self.model_into(q, dq, theta, &mut work);
-        std::mem::swap(&mut work.vals, scratch);
         (work.h, work.b)
     }
 
@@ -206,8 +198,7 @@ impl Arm {
             ..Env::default()
         };
         work.out.resize(self.model.len(), 0.0);
-        self.model
-            .eval_to(&self.graph, &env, &mut work.vals, &mut work.out);
+        self.model.eval_slots(&env, &mut work.slots, &mut work.out);
         let v = &work.out;
         for (i, row) in work.h.iter_mut().enumerate() {
             row.copy_from_slice(&v[i * n..(i + 1) * n]);
@@ -229,19 +220,10 @@ impl Arm {
     }
 
     /// q̈ = H⁻¹(τ − C q̇ − g − Zα − f_N) at `theta` (NaN where H is singular).
-    pub fn acceleration(
-        &self,
-        q: &[f64],
-        dq: &[f64],
-        tau: &[f64],
-        theta: &[f64],
-        scratch: &mut Vec<f64>,
-    ) -> Vec<f64> {
+    pub fn acceleration(&self, q: &[f64], dq: &[f64], tau: &[f64], theta: &[f64]) -> Vec<f64> {
         let mut work = Work::new(self.n);
-        std::mem::swap(&mut work.vals, scratch);
         let mut ddq = vec![0.0; self.n];
         self.acceleration_into(q, dq, tau, theta, &mut work, &mut ddq);
-        std::mem::swap(&mut work.vals, scratch);
         ddq
     }
 
@@ -270,7 +252,7 @@ impl Arm {
 /// Storage reused by an arm's plant between evaluations: the tape's values and outputs, the
 /// model's signals, H by rows and the right-hand side.
 pub struct Work {
-    vals: Vec<f64>,
+    slots: Slots,
     out: Vec<f64>,
     signals: Vec<f64>,
     h: Vec<Vec<f64>>,
@@ -283,7 +265,7 @@ impl Work {
     /// Storage for `n` joints.
     pub fn new(n: usize) -> Work {
         Work {
-            vals: Vec::new(),
+            slots: Slots::default(),
             out: Vec::new(),
             signals: Vec::with_capacity(2 * n),
             h: vec![vec![0.0; n]; n],
@@ -307,7 +289,6 @@ impl Arm {
 
     /// The plant over one sample with τ held: `substeps` RK4 steps of `h` from (q, q̇) at
     /// `theta`, in place.
-    #[allow(clippy::too_many_arguments)]
     pub fn hold(
         &self,
         q: &mut [f64],
@@ -316,12 +297,9 @@ impl Arm {
         theta: &[f64],
         h: f64,
         substeps: usize,
-        scratch: &mut Vec<f64>,
     ) {
         let mut work = Work::new(self.n);
-        std::mem::swap(&mut work.vals, scratch);
         self.hold_with(q, dq, tau, theta, h, substeps, &mut work);
-        std::mem::swap(&mut work.vals, scratch);
     }
 
     /// [`Arm::hold`] with `work`'s storage: no allocation once it has grown.
@@ -384,7 +362,7 @@ impl Arm {
         self.clip(&mut tau);
         let (mut q, mut dq) = (x[..n].to_vec(), x[n..2 * n].to_vec());
         let h = dt / substeps as f64;
-        self.hold(&mut q, &mut dq, &tau, theta, h, substeps, scratch);
+        self.hold(&mut q, &mut dq, &tau, theta, h, substeps);
         q.extend(dq);
         q
     }
@@ -475,7 +453,7 @@ impl Arm {
         meas: &[f64],
         vel: &[f64],
         t: f64,
-        [qd, dqd, ddqd]: [&mut Vec<f64>; 3],
+        [qd, dqd, ddqd]: [&mut [f64]; 3],
     ) {
         let Some(duration) = self.startup else {
             return;
@@ -499,36 +477,48 @@ impl Arm {
         seen: &[f64],
         est: &[f64],
         theta: &[f64],
-        scratch: &mut Vec<f64>,
+        slots: &mut Slots,
     ) -> (f64, Option<(Vec<f64>, Vec<f64>)>) {
         let same = truth
             .iter()
             .zip(seen)
             .all(|(a, b)| a.to_bits() == b.to_bits());
+        let env = |signals| Env {
+            signals,
+            estimates: est,
+            gains: &self.gains,
+            params: theta,
+            ..Env::default()
+        };
         if same {
-            let (tau, rates, v) = self.law_and_lyapunov(seen, est, theta, scratch);
-            (v, Some((tau, rates)))
+            let mut v = vec![0.0; self.law_and_v.len()];
+            self.law_and_v.eval_slots(&env(seen), slots, &mut v);
+            let lyapunov = v.pop().unwrap_or(f64::NAN);
+            let rates = v.split_off(self.n);
+            (lyapunov, Some((v, rates)))
         } else {
-            (self.lyapunov(truth, est, theta, scratch), None)
+            let mut v = [f64::NAN];
+            self.lyapunov.eval_slots(&env(truth), slots, &mut v);
+            (v[0], None)
         }
     }
 
-    /// q_d, q̇_d, q̈_d at t, scaled about q_d(0) = `start` by the setup's `desired_scale`.
-    fn scaled_desired(
-        &self,
-        setup: &ArmSetup,
-        start: &[f64],
-        t: f64,
-        scratch: &mut Vec<f64>,
-    ) -> [Vec<f64>; 3] {
-        let [mut qd, mut dqd, mut ddqd] = self.desired(t, scratch);
+    /// q_d, q̇_d, q̈_d at t (into `buf.desired`, one after the other), scaled about
+    /// q_d(0) = `start` by the setup's `desired_scale`.
+    fn scaled_desired_into(&self, setup: &ArmSetup, start: &[f64], t: f64, buf: &mut Buffers) {
+        let env = Env {
+            time: t,
+            ..Env::default()
+        };
+        self.desired
+            .eval_slots(&env, &mut buf.desired_slots, &mut buf.desired);
+        let (qd, rates) = buf.desired.split_at_mut(self.n);
         for (x, x0) in qd.iter_mut().zip(start) {
             *x = x0 + setup.desired_scale * (*x - x0);
         }
-        for x in dqd.iter_mut().chain(&mut ddqd) {
+        for x in rates {
             *x *= setup.desired_scale;
         }
-        [qd, dqd, ddqd]
     }
 
     /// `limit tau in […]`: τ clipped per joint and the estimates held on that sample, as `step`
@@ -602,27 +592,31 @@ impl Arm {
             ..Run::default()
         };
         let (mut scratch, mut work) = (Vec::new(), Work::new(n));
+        let mut buf = Buffers::new(n);
         let h = setup.dt / setup.substeps as f64;
         let [start, _, _] = arm.desired(0.0, &mut scratch);
         // `startup T;`: the blend's offsets, measured at the first sample.
         let mut blend: Option<[Vec<f64>; 2]> = None;
         for k in 0..steps {
             let t = k as f64 * setup.dt;
-            let [mut qd, mut dqd, mut ddqd] = arm.scaled_desired(setup, &start, t, &mut scratch);
+            arm.scaled_desired_into(setup, &start, t, &mut buf);
             if let Some(what) = non_finite_state(&q, &dq) {
                 run.diverged = Some(Divergence { t, what });
                 break;
             }
             let (meas, vel) = sensors.read(k, &q, &dq);
-            arm.blend(&mut blend, &meas, &vel, t, [&mut qd, &mut dqd, &mut ddqd]);
-            let inputs = |q: &[f64], dq: &[f64]| -> Vec<f64> { [q, dq, &qd, &dqd, &ddqd].concat() };
-            let (truth, seen) = (inputs(&q, &dq), inputs(&meas, &vel));
-            let (v, law) = arm.lyapunov_first(&truth, &seen, &est, theta, &mut scratch);
+            {
+                let (qd, rest) = buf.desired.split_at_mut(n);
+                let (dqd, ddqd) = rest.split_at_mut(n);
+                arm.blend(&mut blend, &meas, &vel, t, [qd, dqd, ddqd]);
+            }
+            buf.inputs(&q, &dq, &meas, &vel);
+            let (v, law) = arm.lyapunov_first(&buf.truth, &buf.seen, &est, theta, &mut buf.law);
             let wanted = observe(
                 arm,
                 ArmSample {
                     k,
-                    inputs: &seen,
+                    inputs: &buf.seen,
                     estimates: &est,
                     v,
                 },
@@ -630,12 +624,14 @@ impl Arm {
             if !wanted {
                 return Ok(None);
             }
-            let (mut tau, mut rates) = law.unwrap_or_else(|| arm.law(&seen, &est, &mut scratch));
+            let (mut tau, mut rates) =
+                law.unwrap_or_else(|| arm.law(&buf.seen, &est, &mut scratch));
             arm.limit(setup.hardware.torque_limit, &mut tau, &mut rates);
             if let Some(what) = arm.non_finite_output(&tau, &rates) {
                 run.diverged = Some(Divergence { t, what });
                 break;
             }
+            let qd = &buf.desired[..n];
             run.v.push(v);
             run.t.push(t);
             run.error.push((0..n).map(|i| q[i] - qd[i]).collect());
@@ -657,6 +653,42 @@ impl Arm {
             }
         }
         Ok(Some(run))
+    }
+}
+
+/// Storage a run reuses at every sample: the reference, the controller's inputs as the
+/// controller sees them and as they are, and the slots of the tapes evaluated each sample.
+struct Buffers {
+    /// q_d, q̇_d, q̈_d, one after the other.
+    desired: Vec<f64>,
+    desired_slots: Slots,
+    /// q, q̇, q_d, q̇_d, q̈_d at the true state.
+    truth: Vec<f64>,
+    /// The same with q, q̇ as the sensors read them.
+    seen: Vec<f64>,
+    /// The slots of the law's and V's tapes.
+    law: Slots,
+}
+
+impl Buffers {
+    fn new(n: usize) -> Buffers {
+        Buffers {
+            desired: vec![0.0; 3 * n],
+            desired_slots: Slots::default(),
+            truth: Vec::with_capacity(5 * n),
+            seen: Vec::with_capacity(5 * n),
+            law: Slots::default(),
+        }
+    }
+
+    /// The controller's inputs from the true and the read q, q̇, with `desired`.
+    fn inputs(&mut self, q: &[f64], dq: &[f64], meas: &[f64], vel: &[f64]) {
+        for (out, (q, dq)) in [(&mut self.truth, (q, dq)), (&mut self.seen, (meas, vel))] {
+            out.clear();
+            out.extend_from_slice(q);
+            out.extend_from_slice(dq);
+            out.extend_from_slice(&self.desired);
+        }
     }
 }
 

@@ -158,7 +158,7 @@ pub fn rate(
             jac[i][k] = -slope(tu[i] - t0[i], t0[i] - td[i], h);
         }
     }
-    let (hm, _) = a.model(&inputs[..n], &inputs[n..2 * n], theta, scratch);
+    let (hm, _) = a.model(&inputs[..n], &inputs[n..2 * n], theta);
     let ks: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|k| 0.5 * (jac[i][k] + jac[k][i])).collect())
         .collect();

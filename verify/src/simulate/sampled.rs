@@ -930,6 +930,19 @@ pub fn suggest_eps(
     spec: Spec,
     dt: f64,
     opts: &Options,
+    progress: impl FnMut(&Verdict),
+) -> Result<Option<Vec<f64>>, String> {
+    suggest_eps_from(spec, dt, 2.0, opts, progress)
+}
+
+/// [`suggest_eps`] with `first` (> 1) the first factor tried, then doubled while it fails: a
+/// guess close above the answer saves the probes of a wide bracket (see
+/// [`eps_factor_guess`]).
+pub fn suggest_eps_from(
+    spec: Spec,
+    dt: f64,
+    first: f64,
+    opts: &Options,
     mut progress: impl FnMut(&Verdict),
 ) -> Result<Option<Vec<f64>>, String> {
     let Some(eps) = spec.eps() else {
@@ -942,7 +955,7 @@ pub fn suggest_eps(
         progress(&v);
         Ok(v.passed())
     };
-    let (mut lo, mut hi) = (1.0, 2.0);
+    let (mut lo, mut hi) = (1.0, first.max(1.03));
     loop {
         if hi > 1000.0 || scaled(hi).iter().any(|e| !Arc::new(*e).fits()) {
             return Ok(None);
@@ -971,6 +984,19 @@ pub fn suggest_eps(
     Ok(None)
 }
 
+/// The first factor on ε for [`suggest_eps_from`] at a period `dt` the law fails at, when
+/// `passes` is the largest period found to pass with the spec's ε: widening ε slows the law's
+/// fastest mode about in proportion, so the ratio `dt / passes` is about the factor needed,
+/// and a little short of it (on `joint1_95` and `arm2_95` at 1 ms the factors needed were 1.22
+/// and 1.6 times the ratio): the first try is the ratio and a quarter, at most 8; 2, as
+/// [`suggest_eps`] starts, without a passing period.
+pub fn eps_factor_guess(dt: f64, passes: Option<f64>) -> f64 {
+    match passes {
+        Some(p) if p > 0.0 && dt > p => (1.25 * dt / p).min(8.0),
+        _ => 2.0,
+    }
+}
+
 /// `x > 0` rounded up to two significant digits (0.0312 → 0.032).
 fn round_up_2(x: f64) -> f64 {
     let p = 10f64.powi(x.log10().floor() as i32 - 1);
@@ -989,6 +1015,19 @@ fn round_up_2(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_first_eps_factor_is_the_period_ratio_and_a_quarter() {
+        assert_eq!(eps_factor_guess(1e-3, Some(0.5e-3)), 2.5);
+        assert!((eps_factor_guess(1e-3, Some(0.8e-3)) - 1.5625).abs() < 1e-12);
+        assert_eq!(eps_factor_guess(1e-3, Some(1e-5)), 8.0, "at most 8");
+        assert_eq!(eps_factor_guess(1e-3, None), 2.0);
+        assert_eq!(
+            eps_factor_guess(1e-3, Some(2e-3)),
+            2.0,
+            "a period above dt says nothing"
+        );
+    }
 
     #[test]
     fn v_may_rise_by_the_allowance_and_no_more() {
