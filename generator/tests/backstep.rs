@@ -110,7 +110,7 @@ fn a_sign_law_is_refused_for_a_chain() {
 }
 
 #[test]
-fn the_law_is_printed_level_by_level_each_line_naming_the_ones_before() {
+fn the_law_is_printed_level_by_level_each_line_naming_the_ones_before_partials_included() {
     let c = compile_str("c.lac", BASE).unwrap_or_else(|d| panic!("{d}"));
     let law = lac_generator::backstep::readable::law_text(&c);
     let heads: Vec<&str> = law
@@ -120,11 +120,38 @@ fn the_law_is_printed_level_by_level_each_line_naming_the_ones_before() {
     assert_eq!(
         heads,
         [
-            "z1", "M1[a]", "α1", "z2", "M2[a]", "M2[b]", "α2", "z3", "M3[a]", "M3[b]", "α3", "u",
-            "β̂_a'", "β̂_b'"
+            "z1",
+            "M1[a]",
+            "α1",
+            "∂α1/∂x1",
+            "∂α1/∂β̂_a",
+            "z2",
+            "M2[a]",
+            "M2[b]",
+            "α2",
+            "∂α2/∂x1",
+            "∂α2/∂x2",
+            "∂α2/∂β̂_a",
+            "∂α2/∂β̂_b",
+            "z3",
+            "M3[a]",
+            "M3[b]",
+            "α3",
+            "u",
+            "β̂_a'",
+            "β̂_b'"
         ],
         "{law}"
     );
+    // The partials are named once and the later lines use the names: α₃'s known part of α̇₂
+    // is ∂α2/∂x2 times x3, not the partial written out again.
+    let line = |head: &str| {
+        law.lines()
+            .find(|l| l.starts_with(&format!("{head} = ")))
+            .unwrap_or_else(|| panic!("no {head}:\n{law}"))
+    };
+    assert!(line("α3").contains("∂α2/∂x2"), "{law}");
+    assert!(line("M3[a]").contains("∂α2/∂x1"), "{law}");
     // b = 1 and y_d = 0: u is α₃ itself, and the updates are the tuning functions τ₃.
     assert!(law.contains("\nu = α3\n"), "{law}");
     assert!(law.starts_with("z1 = x1\nM1[a] = 1\n"), "{law}");

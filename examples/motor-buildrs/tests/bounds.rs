@@ -7,6 +7,10 @@ use motor_buildrs::Shaft;
 #[test]
 fn the_shafts_four_bounds_are_proved_by_z3() {
     let report = lac_verify::prove(Shaft::SPEC);
-    assert_eq!(report.verdicts.len(), 4, "the shaft's four claims:\n{report}");
+    assert_eq!(
+        report.verdicts.len(),
+        4,
+        "the shaft's four claims:\n{report}"
+    );
     report.assert_all_proved();
 }
