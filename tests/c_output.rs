@@ -45,7 +45,7 @@ fn harness(stem: &str, c: &lac_generator::Compiled, fixed: bool) -> String {
     if fixed {
         s.push_str("    (void)limit;\n    (void)scale;\n");
     } else {
-        let _ = writeln!(s, "    c.limit = ({r})limit;");
+        let _ = writeln!(s, "    c.guard = ({r})limit;");
         for est in &c.law.estimates {
             let g = lac_generator::emit::rust::gain_name(&est.field);
             let _ = writeln!(s, "    c.{g} = c.{g} * ({r})scale;");
@@ -280,7 +280,7 @@ macro_rules! c_matches_rust {
                     if std::mem::size_of::<$real>() == 8 { 1e-12 } else { 1e-5 },
                     |v| v as f64,
                     |v| v as $real,
-                    Some(|c, l| c.limit = l),
+                    Some(|c, l| c.guard = l),
                 );
             }
         }
@@ -306,7 +306,7 @@ fn robot_harness(stem: &str, c: &lac_generator::robot::CompiledRobot) -> String 
     let prefix = lac_generator::emit::c::snake(&ty);
     let (n, p, m) = (c.robot.n, c.robot.params.len(), c.law.estimates.len());
     let mut s = format!(
-        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double theta[{p}], limit, est[{m}], x[{}], dt, tau[{n}], r[{m}], s[{n}], sb[{n}];\n    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta[j]) != 1) return 1; }}\n    if (scanf(\"%lf\", &limit) != 1) return 1;\n    c.limit = limit;\n    for (int k = 0; k < {m}; k++) {{ if (scanf(\"%lf\", &est[k]) != 1) return 1; }}\n",
+        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double theta[{p}], limit, est[{m}], x[{}], dt, tau[{n}], r[{m}], s[{n}], sb[{n}];\n    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta[j]) != 1) return 1; }}\n    if (scanf(\"%lf\", &limit) != 1) return 1;\n    c.guard = limit;\n    for (int k = 0; k < {m}; k++) {{ if (scanf(\"%lf\", &est[k]) != 1) return 1; }}\n",
         5 * n
     );
     let _ = writeln!(s, "    {prefix}_set_estimates(&c, est);");
@@ -435,7 +435,7 @@ macro_rules! c_robot_matches_rust {
         #[test]
         fn $test() {
             for dir in [checked_in(), checked_in_inline()] {
-                compare_robot::<$n, $ty>($stem, &dir, |c, l| c.limit = l);
+                compare_robot::<$n, $ty>($stem, &dir, |c, l| c.guard = l);
             }
         }
     )*};
@@ -496,7 +496,7 @@ fn arm2_bounded() {
     assert!(source.contains("clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);"));
     std::fs::write(dir.join("arm2_bounded.h"), &c.header).unwrap();
     std::fs::write(dir.join("arm2_bounded.c"), source).unwrap();
-    compare_robot::<2, Arm2Bounded>("arm2_bounded", &dir, |c, l| c.limit = l);
+    compare_robot::<2, Arm2Bounded>("arm2_bounded", &dir, |c, l| c.guard = l);
 }
 
 /// Every spec of `generated/specs/` has its C checked here.
@@ -757,7 +757,7 @@ model_matches_rust! {
 }
 
 /// The tuning `config_*` sets, as C statements on `c` and as the same on the Rust's fields.
-const STRIBECK_TUNING: &str = "c.gamma_fv = 2.0; c.gamma_stribeck_alpha = 3.0; c.gamma_stribeck_theta = 0.5; c.eps = 0.2; c.u_min = -0.7; c.u_max = 0.4; c.limit = 50.0;";
+const STRIBECK_TUNING: &str = "c.gamma_fv = 2.0; c.gamma_stribeck_alpha = 3.0; c.gamma_stribeck_theta = 0.5; c.eps = 0.2; c.u_min = -0.7; c.u_max = 0.4; c.guard = 50.0;";
 
 /// A controller's tunables (gains, ε, the actuator range, the limit) are members the C reads
 /// at run time: set to other values than the spec's, the C's control, step and estimates are
@@ -776,7 +776,7 @@ fn config_fields_tune_a_controller() {
         c.eps = 0.2;
         c.u_min = -0.7;
         c.u_max = 0.4;
-        c.limit = 50.0;
+        c.guard = 50.0;
     };
     let mut rng = Rng::new(7);
     let rows: Vec<[f64; 3]> = (0..300)

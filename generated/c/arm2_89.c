@@ -92,7 +92,7 @@ void arm2_scalar_init(Arm2Scalar *self)
     self->tau_max[0] = HUGE_VAL;
     self->tau_min[1] = -HUGE_VAL;
     self->tau_max[1] = HUGE_VAL;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     for (int i = 0; i < 2; i++) {
         self->tau_held[i] = 0.0;
     }
@@ -253,11 +253,11 @@ void arm2_scalar_step(Arm2Scalar *self, const double q[2], const double dq[2], c
         return;
     }
     for (int i = 0; i < 2; i++) {
-        u[i] = lac_limit(u[i], self->limit);
+        u[i] = lac_limit(u[i], self->guard);
     }
-    for (int k = 0; k < 3; k++) {
-        next[k] = lac_limit(next[k], self->limit);
-    }
+    next[0] = lac_project(next[0], -self->guard, self->guard);
+    next[1] = lac_project(next[1], -self->guard, self->guard);
+    next[2] = lac_project(next[2], -self->guard, self->guard);
     self->a_hat = next[0];
     self->alpha_hat = next[1];
     self->beta_hat = next[2];

@@ -99,7 +99,7 @@ void arm2_lp_exp_init(Arm2LpExp *self)
     self->tau_max[0] = HUGE_VAL;
     self->tau_min[1] = -HUGE_VAL;
     self->tau_max[1] = HUGE_VAL;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     for (int i = 0; i < 2; i++) {
         self->tau_held[i] = 0.0;
     }
@@ -241,11 +241,15 @@ void arm2_lp_exp_step(Arm2LpExp *self, const double q[2], const double dq[2], co
         return;
     }
     for (int i = 0; i < 2; i++) {
-        u[i] = lac_limit(u[i], self->limit);
+        u[i] = lac_limit(u[i], self->guard);
     }
-    for (int k = 0; k < 7; k++) {
-        next[k] = lac_limit(next[k], self->limit);
-    }
+    next[0] = lac_project(next[0], -self->guard, self->guard);
+    next[1] = lac_project(next[1], -self->guard, self->guard);
+    next[2] = lac_project(next[2], -self->guard, self->guard);
+    next[3] = lac_project(next[3], -self->guard, self->guard);
+    next[4] = lac_project(next[4], -self->guard, self->guard);
+    next[5] = lac_project(next[5], -self->guard, self->guard);
+    next[6] = lac_project(next[6], -self->guard, self->guard);
     self->a1_hat = next[0];
     self->a2_hat = next[1];
     self->a3_hat = next[2];

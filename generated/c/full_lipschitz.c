@@ -59,7 +59,7 @@ void full_lipschitz_init(FullLipschitz *self)
     self->eps = 0.02;
     self->u_min = -HUGE_VAL;
     self->u_max = HUGE_VAL;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
 }
@@ -111,10 +111,9 @@ double full_lipschitz_step(FullLipschitz *self, double x1, double x2, double e, 
         }
         return self->u_held;
     }
-    u = lac_limit(u, self->limit);
-    for (int k = 0; k < 2; k++) {
-        next[k] = lac_limit(next[k], self->limit);
-    }
+    u = lac_limit(u, self->guard);
+    next[0] = lac_project(next[0], -self->guard, self->guard);
+    next[1] = lac_project(next[1], -self->guard, self->guard);
     self->nl_a_hat = next[0];
     self->nl_b_hat = next[1];
     self->u_held = u;

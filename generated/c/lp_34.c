@@ -55,7 +55,7 @@ void lp_plant_sign_init(LpPlantSign *self)
     self->gamma_alpha = 1.0;
     self->u_min = -HUGE_VAL;
     self->u_max = HUGE_VAL;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
 }
@@ -107,10 +107,8 @@ double lp_plant_sign_step(LpPlantSign *self, double x1, double x2, double x3, do
         }
         return self->u_held;
     }
-    u = lac_limit(u, self->limit);
-    for (int k = 0; k < 1; k++) {
-        next[k] = lac_limit(next[k], self->limit);
-    }
+    u = lac_limit(u, self->guard);
+    next[0] = lac_project(next[0], -self->guard, self->guard);
     self->alpha_hat = next[0];
     self->u_held = u;
     return u;

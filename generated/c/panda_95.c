@@ -489,7 +489,7 @@ void panda95_init(Panda95 *self)
     self->tau_max[5] = 12.0;
     self->tau_min[6] = -12.0;
     self->tau_max[6] = 12.0;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     for (int i = 0; i < 7; i++) {
         self->tau_held[i] = 0.0;
     }
@@ -2594,10 +2594,7 @@ void panda95_step(Panda95 *self, const double q[7], const double dq[7], const do
         return;
     }
     for (int i = 0; i < 7; i++) {
-        u[i] = lac_limit(u[i], self->limit);
-    }
-    for (int k = 0; k < 98; k++) {
-        next[k] = lac_limit(next[k], self->limit);
+        u[i] = lac_limit(u[i], self->guard);
     }
     next[0] = lac_project(next[0], 2.4803420000000003, 7.461026);
     next[1] = lac_project(next[1], 0.004630700250000001, 0.03389210075);
@@ -2669,6 +2666,34 @@ void panda95_step(Panda95 *self, const double q[7], const double dq[7], const do
     next[67] = lac_project(next[67], -0.006447957754878667, 0.004517347415040444);
     next[68] = lac_project(next[68], -0.006883304897409347, 0.004372231700863551);
     next[69] = lac_project(next[69], -0.001657924016319528, 0.015026227951041419);
+    next[70] = lac_project(next[70], -self->guard, self->guard);
+    next[71] = lac_project(next[71], -self->guard, self->guard);
+    next[72] = lac_project(next[72], -self->guard, self->guard);
+    next[73] = lac_project(next[73], -self->guard, self->guard);
+    next[74] = lac_project(next[74], -self->guard, self->guard);
+    next[75] = lac_project(next[75], -self->guard, self->guard);
+    next[76] = lac_project(next[76], -self->guard, self->guard);
+    next[77] = lac_project(next[77], -self->guard, self->guard);
+    next[78] = lac_project(next[78], -self->guard, self->guard);
+    next[79] = lac_project(next[79], -self->guard, self->guard);
+    next[80] = lac_project(next[80], -self->guard, self->guard);
+    next[81] = lac_project(next[81], -self->guard, self->guard);
+    next[82] = lac_project(next[82], -self->guard, self->guard);
+    next[83] = lac_project(next[83], -self->guard, self->guard);
+    next[84] = lac_project(next[84], -self->guard, self->guard);
+    next[85] = lac_project(next[85], -self->guard, self->guard);
+    next[86] = lac_project(next[86], -self->guard, self->guard);
+    next[87] = lac_project(next[87], -self->guard, self->guard);
+    next[88] = lac_project(next[88], -self->guard, self->guard);
+    next[89] = lac_project(next[89], -self->guard, self->guard);
+    next[90] = lac_project(next[90], -self->guard, self->guard);
+    next[91] = lac_project(next[91], -self->guard, self->guard);
+    next[92] = lac_project(next[92], -self->guard, self->guard);
+    next[93] = lac_project(next[93], -self->guard, self->guard);
+    next[94] = lac_project(next[94], -self->guard, self->guard);
+    next[95] = lac_project(next[95], -self->guard, self->guard);
+    next[96] = lac_project(next[96], -self->guard, self->guard);
+    next[97] = lac_project(next[97], -self->guard, self->guard);
     self->m_1_hat = next[0];
     self->hx_1_hat = next[1];
     self->hy_1_hat = next[2];

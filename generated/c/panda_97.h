@@ -258,7 +258,7 @@ typedef struct {
     double gamma_fv7; /* adaptation gain of fv7_hat */
     double tau_min[7]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
     double tau_max[7]; /* each joint's highest torque (HUGE_VAL when none is given) */
-    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
+    double guard; /* the plausibility guard: `step` saturates tau_i to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); DBL_MAX: nothing clamped */
     double tau_held[7]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Panda97;
@@ -288,7 +288,8 @@ void panda97_rates(const Panda97 *self, const double q[7], const double dq[7], c
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
  * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
- * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * clipped) and saturated to +-guard, and each estimate projected into its box, whose missing
+ * ends are +-guard. */
 void panda97_step(Panda97 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], double dt, double tau[7]);
 
 /* s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with. */

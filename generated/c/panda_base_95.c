@@ -381,7 +381,7 @@ void panda_base95_init(PandaBase95 *self)
     self->tau_max[5] = 12.0;
     self->tau_min[6] = -12.0;
     self->tau_max[6] = 12.0;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     for (int i = 0; i < 7; i++) {
         self->tau_held[i] = 0.0;
     }
@@ -2256,10 +2256,7 @@ void panda_base95_step(PandaBase95 *self, const double q[7], const double dq[7],
         return;
     }
     for (int i = 0; i < 7; i++) {
-        u[i] = lac_limit(u[i], self->limit);
-    }
-    for (int k = 0; k < 71; k++) {
-        next[k] = lac_limit(next[k], self->limit);
+        u[i] = lac_limit(u[i], self->guard);
     }
     next[0] = lac_project(next[0], 0.008668724244637082, 0.06600617273417528);
     next[1] = lac_project(next[1], -0.008047991849008047, 0.003984002717008049);
@@ -2304,6 +2301,34 @@ void panda_base95_step(PandaBase95 *self, const double q[7], const double dq[7],
     next[40] = lac_project(next[40], -0.006447957754885115, 0.004517347415046892);
     next[41] = lac_project(next[41], -0.0068833048974162305, 0.0043722317008704345);
     next[42] = lac_project(next[42], -0.0016579240163345542, 0.015026227951056445);
+    next[43] = lac_project(next[43], -self->guard, self->guard);
+    next[44] = lac_project(next[44], -self->guard, self->guard);
+    next[45] = lac_project(next[45], -self->guard, self->guard);
+    next[46] = lac_project(next[46], -self->guard, self->guard);
+    next[47] = lac_project(next[47], -self->guard, self->guard);
+    next[48] = lac_project(next[48], -self->guard, self->guard);
+    next[49] = lac_project(next[49], -self->guard, self->guard);
+    next[50] = lac_project(next[50], -self->guard, self->guard);
+    next[51] = lac_project(next[51], -self->guard, self->guard);
+    next[52] = lac_project(next[52], -self->guard, self->guard);
+    next[53] = lac_project(next[53], -self->guard, self->guard);
+    next[54] = lac_project(next[54], -self->guard, self->guard);
+    next[55] = lac_project(next[55], -self->guard, self->guard);
+    next[56] = lac_project(next[56], -self->guard, self->guard);
+    next[57] = lac_project(next[57], -self->guard, self->guard);
+    next[58] = lac_project(next[58], -self->guard, self->guard);
+    next[59] = lac_project(next[59], -self->guard, self->guard);
+    next[60] = lac_project(next[60], -self->guard, self->guard);
+    next[61] = lac_project(next[61], -self->guard, self->guard);
+    next[62] = lac_project(next[62], -self->guard, self->guard);
+    next[63] = lac_project(next[63], -self->guard, self->guard);
+    next[64] = lac_project(next[64], -self->guard, self->guard);
+    next[65] = lac_project(next[65], -self->guard, self->guard);
+    next[66] = lac_project(next[66], -self->guard, self->guard);
+    next[67] = lac_project(next[67], -self->guard, self->guard);
+    next[68] = lac_project(next[68], -self->guard, self->guard);
+    next[69] = lac_project(next[69], -self->guard, self->guard);
+    next[70] = lac_project(next[70], -self->guard, self->guard);
     self->b_izz_1_hat = next[0];
     self->b_hx_2_hat = next[1];
     self->b_hy_2_hat = next[2];

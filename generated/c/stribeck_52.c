@@ -61,7 +61,7 @@ void stribeck_shaft_sign_init(StribeckShaftSign *self)
     self->gamma_stribeck_theta = 1.0;
     self->u_min = -HUGE_VAL;
     self->u_max = HUGE_VAL;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
 }
@@ -108,10 +108,10 @@ double stribeck_shaft_sign_step(StribeckShaftSign *self, double v, double e, dou
         }
         return self->u_held;
     }
-    u = lac_limit(u, self->limit);
-    for (int k = 0; k < 3; k++) {
-        next[k] = lac_limit(next[k], self->limit);
-    }
+    u = lac_limit(u, self->guard);
+    next[0] = lac_project(next[0], -self->guard, self->guard);
+    next[1] = lac_project(next[1], -self->guard, self->guard);
+    next[2] = lac_project(next[2], -self->guard, self->guard);
     self->fv_hat = next[0];
     self->stribeck_alpha_hat = next[1];
     self->stribeck_theta_hat = next[2];

@@ -62,7 +62,7 @@ void stribeck_shaft_f32_init(StribeckShaftF32 *self)
     self->eps = 0.05f;
     self->u_min = -HUGE_VALF;
     self->u_max = HUGE_VALF;
-    self->limit = FLT_MAX;
+    self->guard = FLT_MAX;
     self->u_held = 0.0f;
     self->rejected = 0;
 }
@@ -112,10 +112,10 @@ float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt
         }
         return self->u_held;
     }
-    u = lac_limitf(u, self->limit);
-    for (int k = 0; k < 3; k++) {
-        next[k] = lac_limitf(next[k], self->limit);
-    }
+    u = lac_limitf(u, self->guard);
+    next[0] = lac_projectf(next[0], -self->guard, self->guard);
+    next[1] = lac_projectf(next[1], -self->guard, self->guard);
+    next[2] = lac_projectf(next[2], -self->guard, self->guard);
     self->fv_hat = next[0];
     self->stribeck_alpha_hat = next[1];
     self->stribeck_theta_hat = next[2];

@@ -59,7 +59,7 @@ typedef struct {
     float eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
     float u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
     float u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
-    float limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
+    float guard; /* the plausibility guard: `step` saturates u to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); the type's largest value: nothing clamped */
     float u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaftF32;
@@ -79,8 +79,8 @@ void stribeck_shaft_f32_rates(const StribeckShaftF32 *self, float v, float e, fl
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
  * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
- * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
- * estimate projected into its box. */
+ * (holding the estimates on a sample it clips) and saturated to ±guard, and each estimate
+ * projected into its box, whose missing ends are ±guard. */
 float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt);
 
 /* V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS). */

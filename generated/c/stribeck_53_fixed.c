@@ -107,10 +107,10 @@ double stribeck_shaft_step(StribeckShaft *self, double v, double e, double dt)
         }
         return self->u_held;
     }
-    u = lac_limit(u, STRIBECK_SHAFT_LIMIT);
-    for (int k = 0; k < 3; k++) {
-        next[k] = lac_limit(next[k], STRIBECK_SHAFT_LIMIT);
-    }
+    u = lac_limit(u, STRIBECK_SHAFT_GUARD);
+    next[0] = lac_project(next[0], -STRIBECK_SHAFT_GUARD, STRIBECK_SHAFT_GUARD);
+    next[1] = lac_project(next[1], -STRIBECK_SHAFT_GUARD, STRIBECK_SHAFT_GUARD);
+    next[2] = lac_project(next[2], -STRIBECK_SHAFT_GUARD, STRIBECK_SHAFT_GUARD);
     self->fv_hat = next[0];
     self->stribeck_alpha_hat = next[1];
     self->stribeck_theta_hat = next[2];

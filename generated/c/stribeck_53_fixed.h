@@ -63,8 +63,8 @@ extern "C" {
 #define STRIBECK_SHAFT_GAMMA_STRIBECK_THETA (1.0)
 /* Boundary-layer width ε > 0 of sat(e/ε), eq. (14), fixed at generation (fixed tuning). */
 #define STRIBECK_SHAFT_EPS (0.05)
-/* Largest |u| and |estimate|, the type's largest value: nothing clamped, fixed at generation (fixed tuning). */
-#define STRIBECK_SHAFT_LIMIT (1.7976931348623157e308)
+/* The plausibility guard: largest |u|, and the end of an estimate's box where it has none; the type's largest value: nothing clamped, fixed at generation (fixed tuning). */
+#define STRIBECK_SHAFT_GUARD (1.7976931348623157e308)
 
 /* The controller's state: `stribeck_shaft_init` sets the spec's values. */
 typedef struct {
@@ -94,8 +94,8 @@ void stribeck_shaft_rates(const StribeckShaft *self, double v, double e, double 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
  * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
- * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
- * estimate projected into its box. */
+ * (holding the estimates on a sample it clips) and saturated to ±guard, and each estimate
+ * projected into its box, whose missing ends are ±guard. */
 double stribeck_shaft_step(StribeckShaft *self, double v, double e, double dt);
 
 /* V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS). */

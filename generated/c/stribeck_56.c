@@ -65,7 +65,7 @@ void stribeck_shaft_coulomb_init(StribeckShaftCoulomb *self)
     self->eps = 0.05;
     self->u_min = -HUGE_VAL;
     self->u_max = HUGE_VAL;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
 }
@@ -117,10 +117,11 @@ double stribeck_shaft_coulomb_step(StribeckShaftCoulomb *self, double v, double 
         }
         return self->u_held;
     }
-    u = lac_limit(u, self->limit);
-    for (int k = 0; k < 4; k++) {
-        next[k] = lac_limit(next[k], self->limit);
-    }
+    u = lac_limit(u, self->guard);
+    next[0] = lac_project(next[0], -self->guard, self->guard);
+    next[1] = lac_project(next[1], -self->guard, self->guard);
+    next[2] = lac_project(next[2], -self->guard, self->guard);
+    next[3] = lac_project(next[3], -self->guard, self->guard);
     self->coulomb_hat = next[0];
     self->fv_hat = next[1];
     self->stribeck_alpha_hat = next[2];

@@ -250,7 +250,7 @@ typedef struct {
     double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
     double tau_min[6]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
     double tau_max[6]; /* each joint's highest torque (HUGE_VAL when none is given) */
-    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
+    double guard; /* the plausibility guard: `step` saturates tau_i to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); DBL_MAX: nothing clamped */
     double tau_held[6]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Ur595;
@@ -283,7 +283,8 @@ void ur595_rates(const Ur595 *self, const double q[6], const double dq[6], const
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
  * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
- * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * clipped) and saturated to +-guard, and each estimate projected into its box, whose missing
+ * ends are +-guard. */
 void ur595_step(Ur595 *self, const double q[6], const double dq[6], const double qd[6], const double dqd[6], const double ddqd[6], double dt, double tau[6]);
 
 /* s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with. */

@@ -59,10 +59,11 @@ pub struct Arm2Smooth {
     pub tau_min: [f64; 2],
     /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
     pub tau_max: [f64; 2],
-    /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
-    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
-    /// the actuators' range, and above the parameters the arm can plausibly have.
-    pub limit: f64,
+    /// The plausibility guard: `step` saturates each τ_i to ±guard, and an estimate whose box
+    /// has no upper (lower) end stays at most guard (at least −guard); a box's own ends are
+    /// kept. `f64::MAX` by default (nothing clamped); set it above any τ_i the actuators
+    /// should get and any parameter the arm can plausibly have.
+    pub guard: f64,
     /// The last τ `step` accepted (0 before the first): what it returns for a rejected sample.
     pub tau_held: [f64; 2],
     /// How many samples `step` has rejected (saturating).
@@ -200,7 +201,7 @@ pub robot Arm2Smooth {
             gamma_beta2_2: 50.0,
             tau_min: [f64::NEG_INFINITY, f64::NEG_INFINITY],
             tau_max: [f64::INFINITY, f64::INFINITY],
-            limit: f64::MAX,
+            guard: f64::MAX,
             tau_held: [0.0; 2],
             rejected: 0,
         }
@@ -341,10 +342,12 @@ pub robot Arm2Smooth {
     /// A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite
     /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
     /// counts it, and the last accepted τ is returned, so the actuators hold their command as
-    /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
-    /// to ±[`Self::limit`].
+    /// over a missed sample. Otherwise each τ_i is saturated to ±[`Self::guard`], and each
+    /// estimate is projected into its box, an end the box does not have being ±[`Self::guard`].
     ///
     /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
+    ///
+    /// Each estimate whose parameters have declared ranges is then projected into the box its target lies in (the update's projection: V' with it is at most V' without).
     #[inline]
     #[allow(unused_variables, clippy::manual_clamp)]
     pub fn step(
@@ -451,10 +454,21 @@ pub robot Arm2Smooth {
                 self.beta2_2_hat,
             ];
         }
-        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
+        if !::lac_runtime::guard_all(self.guard, &mut tau, &next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 2>::from(self.tau_held);
         }
+        next[0] = ::lac_runtime::project(next[0], -self.guard, self.guard);
+        next[1] = ::lac_runtime::project(next[1], -self.guard, self.guard);
+        next[2] = ::lac_runtime::project(next[2], -self.guard, self.guard);
+        next[3] = ::lac_runtime::project(next[3], -self.guard, self.guard);
+        next[4] = ::lac_runtime::project(next[4], -self.guard, self.guard);
+        next[5] = ::lac_runtime::project(next[5], -self.guard, self.guard);
+        next[6] = ::lac_runtime::project(next[6], -self.guard, self.guard);
+        next[7] = ::lac_runtime::project(next[7], -self.guard, self.guard);
+        next[8] = ::lac_runtime::project(next[8], -self.guard, self.guard);
+        next[9] = ::lac_runtime::project(next[9], -self.guard, self.guard);
+        next[10] = ::lac_runtime::project(next[10], -self.guard, self.guard);
         [
             self.a1_hat,
             self.a2_hat,

@@ -22,10 +22,11 @@ pub struct LpPlantSign {
     pub u_min: f64,
     /// Upper end of the actuator's range (see [`Self::u_min`]); the spec's `limit u`, else +∞.
     pub u_max: f64,
-    /// Largest |u| and |estimate|: `step` saturates u to ±limit and projects the
-    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
-    /// the actuator's range, and above the parameters the plant can plausibly have.
-    pub limit: f64,
+    /// The plausibility guard: `step` saturates u to ±guard, and an estimate whose box
+    /// has no upper (lower) end stays at most guard (at least −guard); a box's own ends
+    /// are kept. `f64::MAX` by default (nothing clamped); set it above any u the actuator
+    /// should get and any parameter the plant can plausibly have.
+    pub guard: f64,
     /// The last u `step` accepted (0 before the first): what it returns for a rejected sample.
     pub u_held: f64,
     /// How many samples `step` has rejected (saturating).
@@ -78,7 +79,7 @@ pub controller LpPlantSign {
             gamma_alpha: 1.0,
             u_min: f64::NEG_INFINITY,
             u_max: f64::INFINITY,
-            limit: f64::MAX,
+            guard: f64::MAX,
             u_held: 0.0,
             rejected: 0,
         }
@@ -120,10 +121,10 @@ pub controller LpPlantSign {
     /// A sample is rejected when u or a new estimate is not finite (a NaN or infinite
     /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
     /// counts it, and the last accepted u is returned, so the actuator holds its command as
-    /// over a missed sample. Otherwise u is saturated and the estimates are projected to
-    /// ±[`Self::limit`], and each estimate into the box its target lies in when θ ranges
-    /// over the spec's declared ranges, where that box has an end (the update's projection:
-    /// with the target inside, it only brings the estimate closer, so V does not grow).
+    /// over a missed sample. Otherwise u is saturated to ±[`Self::guard`], and each estimate is
+    /// projected into the box its target lies in when θ ranges over the spec's declared
+    /// ranges, an end the box does not have being ±[`Self::guard`] (the update's projection: with the
+    /// target inside, it only brings the estimate closer, so V does not grow).
     #[inline]
     pub fn step(&mut self, x1: f64, x2: f64, x3: f64, r: f64, e: f64, dt: f64) -> f64 {
         let sigma = ::lac_runtime::sgn(e);
@@ -140,10 +141,11 @@ pub controller LpPlantSign {
         } else {
             [self.alpha_hat + dt * r0]
         };
-        if !::lac_runtime::guard(self.limit, &mut u, &mut next) {
+        if !::lac_runtime::guard(self.guard, &mut u, &next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }
+        next[0] = ::lac_runtime::project(next[0], -self.guard, self.guard);
         [self.alpha_hat] = next;
         self.u_held = u;
         u

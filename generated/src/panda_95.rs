@@ -407,10 +407,11 @@ pub struct Panda95 {
     pub tau_min: [f64; 7],
     /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
     pub tau_max: [f64; 7],
-    /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
-    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
-    /// the actuators' range, and above the parameters the arm can plausibly have.
-    pub limit: f64,
+    /// The plausibility guard: `step` saturates each τ_i to ±guard, and an estimate whose box
+    /// has no upper (lower) end stays at most guard (at least −guard); a box's own ends are
+    /// kept. `f64::MAX` by default (nothing clamped); set it above any τ_i the actuators
+    /// should get and any parameter the arm can plausibly have.
+    pub guard: f64,
     /// The last τ `step` accepted (0 before the first): what it returns for a rejected sample.
     pub tau_held: [f64; 7],
     /// How many samples `step` has rejected (saturating).
@@ -1170,7 +1171,7 @@ pub robot Panda95 {
             gamma_beta7_2: 1.0,
             tau_min: [-87.0, -87.0, -87.0, -87.0, -12.0, -12.0, -12.0],
             tau_max: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0],
-            limit: f64::MAX,
+            guard: f64::MAX,
             tau_held: [0.0; 7],
             rejected: 0,
         }
@@ -3756,8 +3757,8 @@ pub robot Panda95 {
     /// A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite
     /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
     /// counts it, and the last accepted τ is returned, so the actuators hold their command as
-    /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
-    /// to ±[`Self::limit`].
+    /// over a missed sample. Otherwise each τ_i is saturated to ±[`Self::guard`], and each
+    /// estimate is projected into its box, an end the box does not have being ±[`Self::guard`].
     ///
     /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     ///
@@ -5961,7 +5962,7 @@ pub robot Panda95 {
                 self.beta7_2_hat,
             ];
         }
-        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
+        if !::lac_runtime::guard_all(self.guard, &mut tau, &next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 7>::from(self.tau_held);
         }
@@ -6247,6 +6248,34 @@ pub robot Panda95 {
             -0.001657924016319528,
             0.015026227951041419,
         );
+        next[70] = ::lac_runtime::project(next[70], -self.guard, self.guard);
+        next[71] = ::lac_runtime::project(next[71], -self.guard, self.guard);
+        next[72] = ::lac_runtime::project(next[72], -self.guard, self.guard);
+        next[73] = ::lac_runtime::project(next[73], -self.guard, self.guard);
+        next[74] = ::lac_runtime::project(next[74], -self.guard, self.guard);
+        next[75] = ::lac_runtime::project(next[75], -self.guard, self.guard);
+        next[76] = ::lac_runtime::project(next[76], -self.guard, self.guard);
+        next[77] = ::lac_runtime::project(next[77], -self.guard, self.guard);
+        next[78] = ::lac_runtime::project(next[78], -self.guard, self.guard);
+        next[79] = ::lac_runtime::project(next[79], -self.guard, self.guard);
+        next[80] = ::lac_runtime::project(next[80], -self.guard, self.guard);
+        next[81] = ::lac_runtime::project(next[81], -self.guard, self.guard);
+        next[82] = ::lac_runtime::project(next[82], -self.guard, self.guard);
+        next[83] = ::lac_runtime::project(next[83], -self.guard, self.guard);
+        next[84] = ::lac_runtime::project(next[84], -self.guard, self.guard);
+        next[85] = ::lac_runtime::project(next[85], -self.guard, self.guard);
+        next[86] = ::lac_runtime::project(next[86], -self.guard, self.guard);
+        next[87] = ::lac_runtime::project(next[87], -self.guard, self.guard);
+        next[88] = ::lac_runtime::project(next[88], -self.guard, self.guard);
+        next[89] = ::lac_runtime::project(next[89], -self.guard, self.guard);
+        next[90] = ::lac_runtime::project(next[90], -self.guard, self.guard);
+        next[91] = ::lac_runtime::project(next[91], -self.guard, self.guard);
+        next[92] = ::lac_runtime::project(next[92], -self.guard, self.guard);
+        next[93] = ::lac_runtime::project(next[93], -self.guard, self.guard);
+        next[94] = ::lac_runtime::project(next[94], -self.guard, self.guard);
+        next[95] = ::lac_runtime::project(next[95], -self.guard, self.guard);
+        next[96] = ::lac_runtime::project(next[96], -self.guard, self.guard);
+        next[97] = ::lac_runtime::project(next[97], -self.guard, self.guard);
         [
             self.m_1_hat,
             self.hx_1_hat,

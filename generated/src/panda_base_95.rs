@@ -300,10 +300,11 @@ pub struct PandaBase95 {
     pub tau_min: [f64; 7],
     /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
     pub tau_max: [f64; 7],
-    /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
-    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
-    /// the actuators' range, and above the parameters the arm can plausibly have.
-    pub limit: f64,
+    /// The plausibility guard: `step` saturates each τ_i to ±guard, and an estimate whose box
+    /// has no upper (lower) end stays at most guard (at least −guard); a box's own ends are
+    /// kept. `f64::MAX` by default (nothing clamped); set it above any τ_i the actuators
+    /// should get and any parameter the arm can plausibly have.
+    pub guard: f64,
     /// The last τ `step` accepted (0 before the first): what it returns for a rejected sample.
     pub tau_held: [f64; 7],
     /// How many samples `step` has rejected (saturating).
@@ -875,7 +876,7 @@ pub robot PandaBase95 {
             gamma_beta7_2: 1.0,
             tau_min: [-87.0, -87.0, -87.0, -87.0, -12.0, -12.0, -12.0],
             tau_max: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0],
-            limit: f64::MAX,
+            guard: f64::MAX,
             tau_held: [0.0; 7],
             rejected: 0,
         }
@@ -3178,8 +3179,8 @@ pub robot PandaBase95 {
     /// A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite
     /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
     /// counts it, and the last accepted τ is returned, so the actuators hold their command as
-    /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
-    /// to ±[`Self::limit`].
+    /// over a missed sample. Otherwise each τ_i is saturated to ±[`Self::guard`], and each
+    /// estimate is projected into its box, an end the box does not have being ±[`Self::guard`].
     ///
     /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     ///
@@ -5091,7 +5092,7 @@ pub robot PandaBase95 {
                 self.beta7_2_hat,
             ];
         }
-        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
+        if !::lac_runtime::guard_all(self.guard, &mut tau, &next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 7>::from(self.tau_held);
         }
@@ -5306,6 +5307,34 @@ pub robot PandaBase95 {
             -0.0016579240163345542,
             0.015026227951056445,
         );
+        next[43] = ::lac_runtime::project(next[43], -self.guard, self.guard);
+        next[44] = ::lac_runtime::project(next[44], -self.guard, self.guard);
+        next[45] = ::lac_runtime::project(next[45], -self.guard, self.guard);
+        next[46] = ::lac_runtime::project(next[46], -self.guard, self.guard);
+        next[47] = ::lac_runtime::project(next[47], -self.guard, self.guard);
+        next[48] = ::lac_runtime::project(next[48], -self.guard, self.guard);
+        next[49] = ::lac_runtime::project(next[49], -self.guard, self.guard);
+        next[50] = ::lac_runtime::project(next[50], -self.guard, self.guard);
+        next[51] = ::lac_runtime::project(next[51], -self.guard, self.guard);
+        next[52] = ::lac_runtime::project(next[52], -self.guard, self.guard);
+        next[53] = ::lac_runtime::project(next[53], -self.guard, self.guard);
+        next[54] = ::lac_runtime::project(next[54], -self.guard, self.guard);
+        next[55] = ::lac_runtime::project(next[55], -self.guard, self.guard);
+        next[56] = ::lac_runtime::project(next[56], -self.guard, self.guard);
+        next[57] = ::lac_runtime::project(next[57], -self.guard, self.guard);
+        next[58] = ::lac_runtime::project(next[58], -self.guard, self.guard);
+        next[59] = ::lac_runtime::project(next[59], -self.guard, self.guard);
+        next[60] = ::lac_runtime::project(next[60], -self.guard, self.guard);
+        next[61] = ::lac_runtime::project(next[61], -self.guard, self.guard);
+        next[62] = ::lac_runtime::project(next[62], -self.guard, self.guard);
+        next[63] = ::lac_runtime::project(next[63], -self.guard, self.guard);
+        next[64] = ::lac_runtime::project(next[64], -self.guard, self.guard);
+        next[65] = ::lac_runtime::project(next[65], -self.guard, self.guard);
+        next[66] = ::lac_runtime::project(next[66], -self.guard, self.guard);
+        next[67] = ::lac_runtime::project(next[67], -self.guard, self.guard);
+        next[68] = ::lac_runtime::project(next[68], -self.guard, self.guard);
+        next[69] = ::lac_runtime::project(next[69], -self.guard, self.guard);
+        next[70] = ::lac_runtime::project(next[70], -self.guard, self.guard);
         [
             self.b_izz_1_hat,
             self.b_hx_2_hat,

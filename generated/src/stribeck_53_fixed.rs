@@ -95,8 +95,8 @@ pub controller StribeckShaft {
     pub const GAMMA_STRIBECK_THETA: f64 = 1.0;
     /// Boundary-layer width ε > 0 of sat(e/ε), eq. (14). Fixed at generation (fixed tuning).
     pub const EPS: f64 = 0.05;
-    /// Largest |u| and |estimate| (`step` saturates u and the estimates to ±limit): the type's largest value, nothing clamped. Fixed at generation (fixed tuning).
-    pub const LIMIT: f64 = f64::MAX;
+    /// The plausibility guard: `step` saturates u to ±guard and keeps an estimate whose box has no end within ±guard; the type's largest value, nothing clamped. Fixed at generation (fixed tuning).
+    pub const GUARD: f64 = f64::MAX;
     /// The controller with the spec's initial estimates.
     pub const fn new() -> Self {
         Self {
@@ -133,10 +133,10 @@ pub controller StribeckShaft {
     /// A sample is rejected when u or a new estimate is not finite (a NaN or infinite
     /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
     /// counts it, and the last accepted u is returned, so the actuator holds its command as
-    /// over a missed sample. Otherwise u is saturated and the estimates are projected to
-    /// ±[`Self::LIMIT`], and each estimate into the box its target lies in when θ ranges
-    /// over the spec's declared ranges, where that box has an end (the update's projection:
-    /// with the target inside, it only brings the estimate closer, so V does not grow).
+    /// over a missed sample. Otherwise u is saturated to ±[`Self::GUARD`], and each estimate is
+    /// projected into the box its target lies in when θ ranges over the spec's declared
+    /// ranges, an end the box does not have being ±[`Self::GUARD`] (the update's projection: with the
+    /// target inside, it only brings the estimate closer, so V does not grow).
     #[inline]
     pub fn step(&mut self, v: f64, e: f64, dt: f64) -> f64 {
         let t1 = v * v;
@@ -153,10 +153,13 @@ pub controller StribeckShaft {
             self.stribeck_alpha_hat + dt * r1,
             self.stribeck_theta_hat + dt * r2,
         ];
-        if !::lac_runtime::guard(Self::LIMIT, &mut u, &mut next) {
+        if !::lac_runtime::guard(Self::GUARD, &mut u, &next) {
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }
+        next[0] = ::lac_runtime::project(next[0], -Self::GUARD, Self::GUARD);
+        next[1] = ::lac_runtime::project(next[1], -Self::GUARD, Self::GUARD);
+        next[2] = ::lac_runtime::project(next[2], -Self::GUARD, Self::GUARD);
         [self.fv_hat, self.stribeck_alpha_hat, self.stribeck_theta_hat] = next;
         self.u_held = u;
         u

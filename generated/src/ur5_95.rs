@@ -351,10 +351,11 @@ pub struct Ur595 {
     pub tau_min: [f64; 6],
     /// Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).
     pub tau_max: [f64; 6],
-    /// Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the
-    /// estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to
-    /// the actuators' range, and above the parameters the arm can plausibly have.
-    pub limit: f64,
+    /// The plausibility guard: `step` saturates each τ_i to ±guard, and an estimate whose box
+    /// has no upper (lower) end stays at most guard (at least −guard); a box's own ends are
+    /// kept. `f64::MAX` by default (nothing clamped); set it above any τ_i the actuators
+    /// should get and any parameter the arm can plausibly have.
+    pub guard: f64,
     /// The last τ `step` accepted (0 before the first): what it returns for a rejected sample.
     pub tau_held: [f64; 6],
     /// How many samples `step` has rejected (saturating).
@@ -1012,7 +1013,7 @@ pub robot Ur595 {
             gamma_beta6_2: 1.0,
             tau_min: [-150.0, -150.0, -150.0, -28.0, -28.0, -28.0],
             tau_max: [150.0, 150.0, 150.0, 28.0, 28.0, 28.0],
-            limit: f64::MAX,
+            guard: f64::MAX,
             tau_held: [0.0; 6],
             rejected: 0,
         }
@@ -3373,8 +3374,8 @@ pub robot Ur595 {
     /// A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite
     /// measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]
     /// counts it, and the last accepted τ is returned, so the actuators hold their command as
-    /// over a missed sample. Otherwise each τ_i is saturated and the estimates are projected
-    /// to ±[`Self::limit`].
+    /// over a missed sample. Otherwise each τ_i is saturated to ±[`Self::guard`], and each
+    /// estimate is projected into its box, an end the box does not have being ±[`Self::guard`].
     ///
     /// Each τ_i is first clipped to its joint's range [[`Self::tau_min`], [`Self::tau_max`]] (the spec's `limit tau`, else each URDF joint's `effort`, else unbounded), and on a sample where any is clipped the estimates are held (anti-windup).
     ///
@@ -5334,7 +5335,7 @@ pub robot Ur595 {
                 self.beta6_2_hat,
             ];
         }
-        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {
+        if !::lac_runtime::guard_all(self.guard, &mut tau, &next) {
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, 6>::from(self.tau_held);
         }
@@ -5442,6 +5443,30 @@ pub robot Ur595 {
         next[57] = ::lac_runtime::project(next[57], -0.005, 0.005);
         next[58] = ::lac_runtime::project(next[58], -0.005, 0.005);
         next[59] = ::lac_runtime::project(next[59], 0.011910999999999998, 0.055733);
+        next[60] = ::lac_runtime::project(next[60], -self.guard, self.guard);
+        next[61] = ::lac_runtime::project(next[61], -self.guard, self.guard);
+        next[62] = ::lac_runtime::project(next[62], -self.guard, self.guard);
+        next[63] = ::lac_runtime::project(next[63], -self.guard, self.guard);
+        next[64] = ::lac_runtime::project(next[64], -self.guard, self.guard);
+        next[65] = ::lac_runtime::project(next[65], -self.guard, self.guard);
+        next[66] = ::lac_runtime::project(next[66], -self.guard, self.guard);
+        next[67] = ::lac_runtime::project(next[67], -self.guard, self.guard);
+        next[68] = ::lac_runtime::project(next[68], -self.guard, self.guard);
+        next[69] = ::lac_runtime::project(next[69], -self.guard, self.guard);
+        next[70] = ::lac_runtime::project(next[70], -self.guard, self.guard);
+        next[71] = ::lac_runtime::project(next[71], -self.guard, self.guard);
+        next[72] = ::lac_runtime::project(next[72], -self.guard, self.guard);
+        next[73] = ::lac_runtime::project(next[73], -self.guard, self.guard);
+        next[74] = ::lac_runtime::project(next[74], -self.guard, self.guard);
+        next[75] = ::lac_runtime::project(next[75], -self.guard, self.guard);
+        next[76] = ::lac_runtime::project(next[76], -self.guard, self.guard);
+        next[77] = ::lac_runtime::project(next[77], -self.guard, self.guard);
+        next[78] = ::lac_runtime::project(next[78], -self.guard, self.guard);
+        next[79] = ::lac_runtime::project(next[79], -self.guard, self.guard);
+        next[80] = ::lac_runtime::project(next[80], -self.guard, self.guard);
+        next[81] = ::lac_runtime::project(next[81], -self.guard, self.guard);
+        next[82] = ::lac_runtime::project(next[82], -self.guard, self.guard);
+        next[83] = ::lac_runtime::project(next[83], -self.guard, self.guard);
         [
             self.m_1_hat,
             self.hx_1_hat,

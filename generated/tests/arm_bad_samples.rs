@@ -30,7 +30,7 @@ const LIMIT: f64 = 100.0;
 /// An arm as the tests drive it.
 trait Arm: Manipulator<2, Params = [f64; 11]> + Default + Clone {
     const TRUTH: [f64; 11];
-    fn set_limit(&mut self, limit: f64);
+    fn set_guard(&mut self, limit: f64);
     fn desired(t: f64) -> [[f64; 2]; 3];
 }
 
@@ -38,8 +38,8 @@ macro_rules! arm {
     ($ty:ty) => {
         impl Arm for $ty {
             const TRUTH: [f64; 11] = <$ty>::TRUTH;
-            fn set_limit(&mut self, limit: f64) {
-                self.limit = limit;
+            fn set_guard(&mut self, limit: f64) {
+                self.guard = limit;
             }
             fn desired(t: f64) -> [[f64; 2]; 3] {
                 let [q, dq, ddq] = <$ty>::desired(t);
@@ -105,7 +105,7 @@ fn inputs<A: Arm>(s: &Sample) -> [[f64; 2]; 5] {
 fn open_loop<A: Arm>(samples: &[Sample], limit: Option<f64>) -> Result<(), TestCaseError> {
     let mut c = A::default();
     if let Some(l) = limit {
-        c.set_limit(l);
+        c.set_guard(l);
     }
     let bound = limit.unwrap_or(f64::MAX);
     let mut must_reject = 0;
@@ -306,7 +306,7 @@ fn theorem_6<A: Arm>() -> f64 {
 /// of 20 s, max |q̃_i| ≤ `recovered`.
 fn recovers_from_spikes<A: Arm>(spikes: &[Spike], recovered: f64) -> Result<(), TestCaseError> {
     let mut c = A::default();
-    c.set_limit(SPIKE_LIMIT);
+    c.set_guard(SPIKE_LIMIT);
     let r = run::<A>(c, SPIKE_LOOP, SPIKE_TAIL, |k, x| {
         for s in spikes.iter().filter(|s| s.at == k) {
             x[s.slot / 2][s.slot % 2] = s.value;

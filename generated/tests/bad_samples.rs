@@ -43,7 +43,7 @@ fn friction(v: f64) -> f64 {
 /// A controller as the tests drive it: its samples and u in f64, whatever its float type.
 trait Driven: Controller + Default + Clone {
     /// Sets the controller's plausibility limit.
-    fn set_limit(&mut self, limit: f64);
+    fn set_guard(&mut self, limit: f64);
     /// `step` with the sample converted to the controller's float type.
     fn step_f64(&mut self, x: &[f64], e: f64, dt: f64) -> f64;
     /// The estimates in f64.
@@ -53,8 +53,8 @@ trait Driven: Controller + Default + Clone {
 macro_rules! driven {
     ($ty:ty, $real:ty) => {
         impl Driven for $ty {
-            fn set_limit(&mut self, limit: f64) {
-                self.limit = limit as $real;
+            fn set_guard(&mut self, limit: f64) {
+                self.guard = limit as $real;
             }
             fn step_f64(&mut self, x: &[f64], e: f64, dt: f64) -> f64 {
                 let mut xs = <<Self as Controller>::Signals as Zeroed>::zeroed();
@@ -246,7 +246,7 @@ where
 /// The controller with the tests' limit.
 fn limited<C: Driven>() -> C {
     let mut c = C::default();
-    c.set_limit(LIMIT);
+    c.set_guard(LIMIT);
     c
 }
 
@@ -419,13 +419,13 @@ fn a_rejected_first_sample_returns_zero() {
 #[test]
 fn the_limit_saturates_u_and_projects_the_estimates() {
     let mut c = StribeckShaft::new();
-    c.limit = LIMIT;
+    c.guard = LIMIT;
     // A finite glitch, v = 1e6: u saturates, α̂ is projected to the limit, nothing is rejected.
     assert_eq!(c.step(1e6, 0.2, 1e-3), -LIMIT);
     assert_eq!(c.stribeck_alpha_hat, LIMIT);
     assert_eq!(c.rejected(), 0);
     // An infinite limit still rejects non-finite results.
-    c.limit = f64::INFINITY;
+    c.guard = f64::INFINITY;
     assert_eq!(c.step(f64::INFINITY, 0.2, 1e-3), -LIMIT);
     assert_eq!(c.rejected(), 1);
 }

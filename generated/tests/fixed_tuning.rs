@@ -51,7 +51,7 @@ fn the_fixed_tuning_is_the_specs() {
     let (tunable, fixed) = (StribeckShaft::new(), Fixed::new());
     assert_eq!(fixed.gains(), tunable.gains());
     assert_eq!(Controller::eps(&fixed), Controller::eps(&tunable));
-    assert_eq!(Fixed::LIMIT, tunable.limit);
+    assert_eq!(Fixed::GUARD, tunable.guard);
     assert_eq!(Fixed::EPS, tunable.eps);
 }
 

@@ -143,8 +143,8 @@ pub struct Options {
     /// C only ([`generate_c`]): one header that defines every function `static inline`, no
     /// source file, so the caller's loop may inline `step` ([`emit_c`]).
     pub c_header_only: bool,
-    /// Controller specs only: the spec's adaptation gains, its ε and the limit (the type's
-    /// largest value) emitted as associated constants (`GAMMA_FV`, `EPS`, `LIMIT`; in C the
+    /// Controller specs only: the spec's adaptation gains, its ε and the guard (the type's
+    /// largest value) emitted as associated constants (`GAMMA_FV`, `EPS`, `GUARD`; in C the
     /// macros `NAME_GAMMA_FV`, …) instead of fields, so the compiler folds them into `step` (a
     /// gain of 1 costs nothing). The controller cannot be retuned at run time:
     /// `Controller::set_gains` panics unless given the fixed gains. A robot spec is refused

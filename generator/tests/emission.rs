@@ -148,11 +148,33 @@ fn fields_that_would_clash_are_an_error() {
 }
 
 #[test]
+fn the_guard_bounds_only_the_ends_a_box_does_not_have() {
+    // a in [0, 50]: its box has both ends, and a guard of 10 must not clip it at 10; b has no
+    // range: its box has no end, and the guard bounds it on both sides.
+    let source = spec("    params a in [0, 50], b;\n    linear a * v + b * v^2;\n    law sign;");
+    let code = generate(&source, Real::F64).unwrap();
+    let squash = |s: &str| s.split_whitespace().collect::<String>();
+    let code = squash(&code);
+    assert!(
+        code.contains(&squash(
+            "next[0] = ::lac_runtime::project(next[0], 0.0, 50.0);"
+        )),
+        "{code}"
+    );
+    assert!(
+        code.contains(&squash(
+            "next[1] = ::lac_runtime::project(next[1], -self.guard, self.guard);"
+        )),
+        "{code}"
+    );
+}
+
+#[test]
 fn step_guards_every_sample() {
     let source = spec("    params a;\n    linear a * v;\n    law sign;");
     let code = generate(&source, Real::F64).unwrap();
     assert!(
-        code.contains("::lac_runtime::guard(self.limit, &mut u, &mut next)"),
+        code.contains("::lac_runtime::guard(self.guard, &mut u, &next)"),
         "{code}"
     );
     assert!(code.contains("self.rejected = self.rejected.saturating_add(1);"));

@@ -1473,7 +1473,7 @@ const HOSTILE_NAMES: &[&str] = &[
     "r1",
     "in",
     "STRIBECK_SHAFT_EPS",
-    "STRIBECK_SHAFT_LIMIT",
+    "STRIBECK_SHAFT_GUARD",
     "C_EPS",
     "main",
     "errno",
@@ -1749,7 +1749,7 @@ fn every_mode(case: &str, file: &str, source: &str) -> (Vec<String>, usize) {
 }
 
 /// What the campaign found: a plant state named like a C macro (the controller's own
-/// `STRIBECK_SHAFT_LIMIT`, stdint.h's `UINT32_MAX`) or a local met the emitted C's
+/// `STRIBECK_SHAFT_GUARD`, stdint.h's `UINT32_MAX`) or a local met the emitted C's
 /// `const double … = lac_x[1]`; such a state is now spelled otherwise, in Rust and C alike.
 #[test]
 fn a_plant_state_named_like_the_emitted_code_compiles_in_every_mode() {
@@ -1757,7 +1757,7 @@ fn a_plant_state_named_like_the_emitted_code_compiles_in_every_mode() {
     let mut failures = Vec::new();
     for (i, name) in [
         "UINT32_MAX",
-        "STRIBECK_SHAFT_LIMIT",
+        "STRIBECK_SHAFT_GUARD",
         "NAN",
         "bad",
         "out",

@@ -63,7 +63,7 @@ const NAMES: &[&str] = &[
     // the controller's own name, type and the C macros of its prefix
     "C",
     "C_EPS",
-    "C_LIMIT",
+    "C_GUARD",
     "C_GAMMA_FV",
     "C_SIGNALS",
     // not spellable in C99
@@ -310,7 +310,7 @@ fn a_controller_named_like_the_emitted_code_is_refused_at_its_name() {
             "clipped",
             "w0",
             "C_EPS",
-            "C_LIMIT",
+            "C_GUARD",
             "C_GAMMA_FV",
             "C_SIGNALS"
         ]

@@ -89,7 +89,7 @@ typedef struct {
     double gamma_beta2_2; /* adaptation gain of beta2_2_hat */
     double tau_min[2]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
     double tau_max[2]; /* each joint's highest torque (HUGE_VAL when none is given) */
-    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
+    double guard; /* the plausibility guard: `step` saturates tau_i to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); DBL_MAX: nothing clamped */
     double tau_held[2]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Arm2SmoothExp;
@@ -217,7 +217,7 @@ static inline void arm2_smooth_exp_init(Arm2SmoothExp *self)
     self->tau_max[0] = HUGE_VAL;
     self->tau_min[1] = -HUGE_VAL;
     self->tau_max[1] = HUGE_VAL;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     for (int i = 0; i < 2; i++) {
         self->tau_held[i] = 0.0;
     }
@@ -321,7 +321,8 @@ static inline void arm2_smooth_exp_rates(const Arm2SmoothExp *self, const double
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
  * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
- * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * clipped) and saturated to +-guard, and each estimate projected into its box, whose missing
+ * ends are +-guard. */
 static inline void arm2_smooth_exp_step(Arm2SmoothExp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double dt, double tau[2])
 {
     (void)self;
@@ -402,11 +403,19 @@ static inline void arm2_smooth_exp_step(Arm2SmoothExp *self, const double q[2], 
         return;
     }
     for (int i = 0; i < 2; i++) {
-        u[i] = lac_limit(u[i], self->limit);
+        u[i] = lac_limit(u[i], self->guard);
     }
-    for (int k = 0; k < 11; k++) {
-        next[k] = lac_limit(next[k], self->limit);
-    }
+    next[0] = lac_project(next[0], -self->guard, self->guard);
+    next[1] = lac_project(next[1], -self->guard, self->guard);
+    next[2] = lac_project(next[2], -self->guard, self->guard);
+    next[3] = lac_project(next[3], -self->guard, self->guard);
+    next[4] = lac_project(next[4], -self->guard, self->guard);
+    next[5] = lac_project(next[5], -self->guard, self->guard);
+    next[6] = lac_project(next[6], -self->guard, self->guard);
+    next[7] = lac_project(next[7], -self->guard, self->guard);
+    next[8] = lac_project(next[8], -self->guard, self->guard);
+    next[9] = lac_project(next[9], -self->guard, self->guard);
+    next[10] = lac_project(next[10], -self->guard, self->guard);
     self->a1_hat = next[0];
     self->a2_hat = next[1];
     self->a3_hat = next[2];

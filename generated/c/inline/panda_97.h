@@ -260,7 +260,7 @@ typedef struct {
     double gamma_fv7; /* adaptation gain of fv7_hat */
     double tau_min[7]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
     double tau_max[7]; /* each joint's highest torque (HUGE_VAL when none is given) */
-    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
+    double guard; /* the plausibility guard: `step` saturates tau_i to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); DBL_MAX: nothing clamped */
     double tau_held[7]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Panda97;
@@ -708,7 +708,7 @@ static inline void panda97_init(Panda97 *self)
     self->tau_max[5] = 12.0;
     self->tau_min[6] = -12.0;
     self->tau_max[6] = 12.0;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     for (int i = 0; i < 7; i++) {
         self->tau_held[i] = 0.0;
     }
@@ -1825,7 +1825,8 @@ static inline void panda97_rates(const Panda97 *self, const double q[7], const d
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
  * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
- * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * clipped) and saturated to +-guard, and each estimate projected into its box, whose missing
+ * ends are +-guard. */
 static inline void panda97_step(Panda97 *self, const double q[7], const double dq[7], const double qd[7], const double dqd[7], const double ddqd[7], double dt, double tau[7])
 {
     (void)self;
@@ -2674,10 +2675,7 @@ static inline void panda97_step(Panda97 *self, const double q[7], const double d
         return;
     }
     for (int i = 0; i < 7; i++) {
-        u[i] = lac_limit(u[i], self->limit);
-    }
-    for (int k = 0; k < 84; k++) {
-        next[k] = lac_limit(next[k], self->limit);
+        u[i] = lac_limit(u[i], self->guard);
     }
     next[0] = lac_project(next[0], 2.4803420000000003, 7.461026);
     next[1] = lac_project(next[1], 0.004630700250000001, 0.03389210075);
@@ -2749,6 +2747,20 @@ static inline void panda97_step(Panda97 *self, const double q[7], const double d
     next[67] = lac_project(next[67], -0.006447957754878667, 0.004517347415040444);
     next[68] = lac_project(next[68], -0.006883304897409347, 0.004372231700863551);
     next[69] = lac_project(next[69], -0.001657924016319528, 0.015026227951041419);
+    next[70] = lac_project(next[70], -self->guard, self->guard);
+    next[71] = lac_project(next[71], -self->guard, self->guard);
+    next[72] = lac_project(next[72], -self->guard, self->guard);
+    next[73] = lac_project(next[73], -self->guard, self->guard);
+    next[74] = lac_project(next[74], -self->guard, self->guard);
+    next[75] = lac_project(next[75], -self->guard, self->guard);
+    next[76] = lac_project(next[76], -self->guard, self->guard);
+    next[77] = lac_project(next[77], -self->guard, self->guard);
+    next[78] = lac_project(next[78], -self->guard, self->guard);
+    next[79] = lac_project(next[79], -self->guard, self->guard);
+    next[80] = lac_project(next[80], -self->guard, self->guard);
+    next[81] = lac_project(next[81], -self->guard, self->guard);
+    next[82] = lac_project(next[82], -self->guard, self->guard);
+    next[83] = lac_project(next[83], -self->guard, self->guard);
     self->m_1_hat = next[0];
     self->hx_1_hat = next[1];
     self->hy_1_hat = next[2];

@@ -56,7 +56,7 @@ typedef struct {
     double gamma_stribeck_theta; /* adaptation gain of stribeck_theta_hat */
     double u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
     double u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
-    double limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
+    double guard; /* the plausibility guard: `step` saturates u to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); the type's largest value: nothing clamped */
     double u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaftSign;
@@ -125,7 +125,7 @@ static inline void stribeck_shaft_sign_init(StribeckShaftSign *self)
     self->gamma_stribeck_theta = 1.0;
     self->u_min = -HUGE_VAL;
     self->u_max = HUGE_VAL;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     self->u_held = 0.0;
     self->rejected = 0;
 }
@@ -153,8 +153,8 @@ static inline void stribeck_shaft_sign_rates(const StribeckShaftSign *self, doub
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
  * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
- * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
- * estimate projected into its box. */
+ * (holding the estimates on a sample it clips) and saturated to ±guard, and each estimate
+ * projected into its box, whose missing ends are ±guard. */
 static inline double stribeck_shaft_sign_step(StribeckShaftSign *self, double v, double e, double dt)
 {
     (void)v;
@@ -179,10 +179,10 @@ static inline double stribeck_shaft_sign_step(StribeckShaftSign *self, double v,
         }
         return self->u_held;
     }
-    u = lac_limit(u, self->limit);
-    for (int k = 0; k < 3; k++) {
-        next[k] = lac_limit(next[k], self->limit);
-    }
+    u = lac_limit(u, self->guard);
+    next[0] = lac_project(next[0], -self->guard, self->guard);
+    next[1] = lac_project(next[1], -self->guard, self->guard);
+    next[2] = lac_project(next[2], -self->guard, self->guard);
     self->fv_hat = next[0];
     self->stribeck_alpha_hat = next[1];
     self->stribeck_theta_hat = next[2];

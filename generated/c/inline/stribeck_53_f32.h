@@ -61,7 +61,7 @@ typedef struct {
     float eps; /* boundary-layer width ε > 0 of sat(e/ε), eq. (14) */
     float u_min; /* lower end of the actuator's range: `step` clips u to [u_min, u_max] and holds the estimates on a sample it clips; the spec's `limit u`, else -infinity */
     float u_max; /* upper end of the actuator's range; the spec's `limit u`, else +infinity */
-    float limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */
+    float guard; /* the plausibility guard: `step` saturates u to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); the type's largest value: nothing clamped */
     float u_held; /* the last u `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } StribeckShaftF32;
@@ -131,7 +131,7 @@ static inline void stribeck_shaft_f32_init(StribeckShaftF32 *self)
     self->eps = 0.05f;
     self->u_min = -HUGE_VALF;
     self->u_max = HUGE_VALF;
-    self->limit = FLT_MAX;
+    self->guard = FLT_MAX;
     self->u_held = 0.0f;
     self->rejected = 0;
 }
@@ -161,8 +161,8 @@ static inline void stribeck_shaft_f32_rates(const StribeckShaftF32 *self, float 
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
  * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
- * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
- * estimate projected into its box. */
+ * (holding the estimates on a sample it clips) and saturated to ±guard, and each estimate
+ * projected into its box, whose missing ends are ±guard. */
 static inline float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, float e, float dt)
 {
     (void)v;
@@ -188,10 +188,10 @@ static inline float stribeck_shaft_f32_step(StribeckShaftF32 *self, float v, flo
         }
         return self->u_held;
     }
-    u = lac_limitf(u, self->limit);
-    for (int k = 0; k < 3; k++) {
-        next[k] = lac_limitf(next[k], self->limit);
-    }
+    u = lac_limitf(u, self->guard);
+    next[0] = lac_projectf(next[0], -self->guard, self->guard);
+    next[1] = lac_projectf(next[1], -self->guard, self->guard);
+    next[2] = lac_projectf(next[2], -self->guard, self->guard);
     self->fv_hat = next[0];
     self->stribeck_alpha_hat = next[1];
     self->stribeck_theta_hat = next[2];

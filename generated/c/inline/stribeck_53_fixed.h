@@ -65,8 +65,8 @@ extern "C" {
 #define STRIBECK_SHAFT_GAMMA_STRIBECK_THETA (1.0)
 /* Boundary-layer width ε > 0 of sat(e/ε), eq. (14), fixed at generation (fixed tuning). */
 #define STRIBECK_SHAFT_EPS (0.05)
-/* Largest |u| and |estimate|, the type's largest value: nothing clamped, fixed at generation (fixed tuning). */
-#define STRIBECK_SHAFT_LIMIT (1.7976931348623157e308)
+/* The plausibility guard: largest |u|, and the end of an estimate's box where it has none; the type's largest value: nothing clamped, fixed at generation (fixed tuning). */
+#define STRIBECK_SHAFT_GUARD (1.7976931348623157e308)
 
 /* The controller's state: `stribeck_shaft_init` sets the spec's values. */
 typedef struct {
@@ -171,8 +171,8 @@ static inline void stribeck_shaft_rates(const StribeckShaft *self, double v, dou
 /* One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new
  * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the
  * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]
- * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each
- * estimate projected into its box. */
+ * (holding the estimates on a sample it clips) and saturated to ±guard, and each estimate
+ * projected into its box, whose missing ends are ±guard. */
 static inline double stribeck_shaft_step(StribeckShaft *self, double v, double e, double dt)
 {
     (void)self;
@@ -198,10 +198,10 @@ static inline double stribeck_shaft_step(StribeckShaft *self, double v, double e
         }
         return self->u_held;
     }
-    u = lac_limit(u, STRIBECK_SHAFT_LIMIT);
-    for (int k = 0; k < 3; k++) {
-        next[k] = lac_limit(next[k], STRIBECK_SHAFT_LIMIT);
-    }
+    u = lac_limit(u, STRIBECK_SHAFT_GUARD);
+    next[0] = lac_project(next[0], -STRIBECK_SHAFT_GUARD, STRIBECK_SHAFT_GUARD);
+    next[1] = lac_project(next[1], -STRIBECK_SHAFT_GUARD, STRIBECK_SHAFT_GUARD);
+    next[2] = lac_project(next[2], -STRIBECK_SHAFT_GUARD, STRIBECK_SHAFT_GUARD);
     self->fv_hat = next[0];
     self->stribeck_alpha_hat = next[1];
     self->stribeck_theta_hat = next[2];

@@ -252,7 +252,7 @@ typedef struct {
     double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
     double tau_min[6]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
     double tau_max[6]; /* each joint's highest torque (HUGE_VAL when none is given) */
-    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
+    double guard; /* the plausibility guard: `step` saturates tau_i to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); DBL_MAX: nothing clamped */
     double tau_held[6]; /* the last tau `step` accepted: what it returns for a rejected sample */
     uint32_t rejected; /* samples `step` rejected (saturating) */
 } Ur595;
@@ -692,7 +692,7 @@ static inline void ur595_init(Ur595 *self)
     self->tau_max[4] = 28.0;
     self->tau_min[5] = -28.0;
     self->tau_max[5] = 28.0;
-    self->limit = DBL_MAX;
+    self->guard = DBL_MAX;
     for (int i = 0; i < 6; i++) {
         self->tau_held[i] = 0.0;
     }
@@ -1757,7 +1757,8 @@ static inline void ur595_rates(const Ur595 *self, const double q[6], const doubl
  * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,
  * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped
  * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is
- * clipped), saturated to +-limit with the estimates, and each estimate projected into its box. */
+ * clipped) and saturated to +-guard, and each estimate projected into its box, whose missing
+ * ends are +-guard. */
 static inline void ur595_step(Ur595 *self, const double q[6], const double dq[6], const double qd[6], const double dqd[6], const double ddqd[6], double dt, double tau[6])
 {
     (void)self;
@@ -2552,10 +2553,7 @@ static inline void ur595_step(Ur595 *self, const double q[6], const double dq[6]
         return;
     }
     for (int i = 0; i < 6; i++) {
-        u[i] = lac_limit(u[i], self->limit);
-    }
-    for (int k = 0; k < 84; k++) {
-        next[k] = lac_limit(next[k], self->limit);
+        u[i] = lac_limit(u[i], self->guard);
     }
     next[0] = lac_project(next[0], 1.8450000000000002, 5.555);
     next[1] = lac_project(next[1], -0.005, 0.005);
@@ -2617,6 +2615,30 @@ static inline void ur595_step(Ur595 *self, const double q[6], const double dq[6]
     next[57] = lac_project(next[57], -0.005, 0.005);
     next[58] = lac_project(next[58], -0.005, 0.005);
     next[59] = lac_project(next[59], 0.011910999999999998, 0.055733);
+    next[60] = lac_project(next[60], -self->guard, self->guard);
+    next[61] = lac_project(next[61], -self->guard, self->guard);
+    next[62] = lac_project(next[62], -self->guard, self->guard);
+    next[63] = lac_project(next[63], -self->guard, self->guard);
+    next[64] = lac_project(next[64], -self->guard, self->guard);
+    next[65] = lac_project(next[65], -self->guard, self->guard);
+    next[66] = lac_project(next[66], -self->guard, self->guard);
+    next[67] = lac_project(next[67], -self->guard, self->guard);
+    next[68] = lac_project(next[68], -self->guard, self->guard);
+    next[69] = lac_project(next[69], -self->guard, self->guard);
+    next[70] = lac_project(next[70], -self->guard, self->guard);
+    next[71] = lac_project(next[71], -self->guard, self->guard);
+    next[72] = lac_project(next[72], -self->guard, self->guard);
+    next[73] = lac_project(next[73], -self->guard, self->guard);
+    next[74] = lac_project(next[74], -self->guard, self->guard);
+    next[75] = lac_project(next[75], -self->guard, self->guard);
+    next[76] = lac_project(next[76], -self->guard, self->guard);
+    next[77] = lac_project(next[77], -self->guard, self->guard);
+    next[78] = lac_project(next[78], -self->guard, self->guard);
+    next[79] = lac_project(next[79], -self->guard, self->guard);
+    next[80] = lac_project(next[80], -self->guard, self->guard);
+    next[81] = lac_project(next[81], -self->guard, self->guard);
+    next[82] = lac_project(next[82], -self->guard, self->guard);
+    next[83] = lac_project(next[83], -self->guard, self->guard);
     self->m_1_hat = next[0];
     self->hx_1_hat = next[1];
     self->hy_1_hat = next[2];

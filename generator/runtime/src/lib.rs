@@ -110,29 +110,29 @@ pub fn clip<R: Real>(u: &mut R, lo: R, hi: R) -> bool {
 }
 
 /// The test a generated `step` applies to a sample's results before it accepts them: `u` and
-/// every new estimate must be finite. Then u is saturated to ±`limit` (an actuator's range) and
-/// each estimate projected into [−`limit`, `limit`] (clamped: when the true θ* lies in that box
-/// the projection only brings θ̂ closer to it, so V does not grow). Returns whether the sample
-/// is accepted; `u` and `next` are meaningful only then. A NaN or infinite `limit` clamps
-/// nothing; non-finite values are rejected whatever the limit.
+/// every new estimate must be finite. Then u is saturated to ±`bound` (the plausibility guard:
+/// the largest command the actuator should ever be sent). The estimates are only tested: the
+/// emitted `step` then projects each into its box, whose open ends are ±`bound`
+/// ([`project`]). Returns whether the sample is accepted; `u` is meaningful only then. A NaN or
+/// infinite `bound` clamps nothing; non-finite values are rejected whatever the bound.
 #[inline(always)]
-pub fn guard<R: Real, const N: usize>(limit: R, u: &mut R, next: &mut [R; N]) -> bool {
+pub fn guard<R: Real, const N: usize>(bound: R, u: &mut R, next: &[R; N]) -> bool {
     let mut us = [*u];
-    let ok = guard_all(limit, &mut us, next);
+    let ok = guard_all(bound, &mut us, next);
     *u = us[0];
     ok
 }
 
 /// [`guard`] for a vector of outputs, as a manipulator's `step` applies it: every τ_i in `u`
-/// and every new estimate in `next` must be finite; then each τ_i is saturated to ±`limit` and
-/// each estimate projected into [−`limit`, `limit`]. Returns whether the sample is accepted;
-/// `u` and `next` are meaningful only then. A NaN or infinite `limit` clamps nothing.
+/// and every new estimate in `next` must be finite; then each τ_i is saturated to ±`bound`.
+/// Returns whether the sample is accepted; `u` is meaningful only then. A NaN or infinite
+/// `bound` clamps nothing.
 #[inline(always)]
 #[allow(clippy::eq_op)] // x - x is the point: it is NaN exactly when x is not finite
 pub fn guard_all<R: Real, const M: usize, const N: usize>(
-    limit: R,
+    bound: R,
     u: &mut [R; M],
-    next: &mut [R; N],
+    next: &[R; N],
 ) -> bool {
     // x − x is ±0 (no bit set but the sign, bit 63) for every finite x and NaN (exponent bits
     // set) for ±∞ and NaN: OR-ing the bits of the differences tests every value at once, in
@@ -146,21 +146,15 @@ pub fn guard_all<R: Real, const M: usize, const N: usize>(
         bad |= (x - x).bits();
     }
     let ok = bad << 1 == 0;
-    if limit < R::MAX {
-        let clamp = |x: R| {
-            if x > limit {
-                limit
-            } else if x < -limit {
-                -limit
-            } else {
-                x
-            }
-        };
+    if bound < R::MAX {
         for x in u.iter_mut() {
-            *x = clamp(*x);
-        }
-        for x in next.iter_mut() {
-            *x = clamp(*x);
+            *x = if *x > bound {
+                bound
+            } else if *x < -bound {
+                -bound
+            } else {
+                *x
+            };
         }
     }
     ok
@@ -372,11 +366,11 @@ mod tests {
     }
 
     #[test]
-    fn guard_rejects_non_finite_values_and_clamps_the_rest() {
-        let ok = |limit: f64, u: f64, next: &[f64]| {
+    fn guard_rejects_non_finite_values_and_saturates_u_alone() {
+        let ok = |bound: f64, u: f64, next: &[f64]| {
             let (mut u, mut n) = (u, [0.0; 2]);
             n[..next.len()].copy_from_slice(next);
-            (guard(limit, &mut u, &mut n), u, n)
+            (guard(bound, &mut u, &n), u, n)
         };
         assert!(ok(f64::MAX, 1.0, &[f64::MAX, -f64::MAX]).0);
         assert!(!ok(f64::MAX, f64::NAN, &[0.0]).0);
@@ -384,15 +378,16 @@ mod tests {
         assert!(!ok(f64::MAX, 0.0, &[0.0, f64::INFINITY]).0);
         assert!(!ok(f64::MAX, 0.0, &[f64::NEG_INFINITY]).0);
         assert!(!ok(f64::MAX, 0.0, &[f64::NAN]).0);
-        // Within the limit nothing changes; beyond it u saturates and estimates are projected.
+        // Within the bound nothing changes; beyond it u saturates, and the estimates are left
+        // to their boxes' projection.
         assert_eq!(ok(10.0, 3.0, &[2.0, -1.0]), (true, 3.0, [2.0, -1.0]));
         assert_eq!(
             ok(10.0, -10.5, &[10.5, -12.0]),
-            (true, -10.0, [10.0, -10.0])
+            (true, -10.0, [10.5, -12.0])
         );
-        let (mut u, mut n) = (11.0f32, [11.0f32]);
-        assert!(guard(10.0f32, &mut u, &mut n) && u == 10.0 && n == [10.0]);
-        // An infinite or NaN limit still requires finite values.
+        let (mut u, n) = (11.0f32, [11.0f32]);
+        assert!(guard(10.0f32, &mut u, &n) && u == 10.0);
+        // An infinite or NaN bound still requires finite values.
         assert!(!ok(f64::INFINITY, f64::INFINITY, &[]).0);
         assert!(!ok(f64::NAN, 0.0, &[f64::NAN]).0);
         assert!(ok(f64::NAN, 1e300, &[]).0);
@@ -400,9 +395,9 @@ mod tests {
 
     #[test]
     fn guard_all_checks_every_output() {
-        let run = |limit: f64, u: [f64; 2], n: [f64; 3]| {
-            let (mut u, mut n) = (u, n);
-            (guard_all(limit, &mut u, &mut n), u, n)
+        let run = |bound: f64, u: [f64; 2], n: [f64; 3]| {
+            let mut u = u;
+            (guard_all(bound, &mut u, &n), u, n)
         };
         assert!(run(f64::MAX, [f64::MAX, -1.0], [0.0, -f64::MAX, 2.0]).0);
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
@@ -413,10 +408,10 @@ mod tests {
         }
         assert_eq!(
             run(10.0, [3.0, -11.0], [12.0, -1.0, -1e300]),
-            (true, [3.0, -10.0], [10.0, -1.0, -10.0])
+            (true, [3.0, -10.0], [12.0, -1.0, -1e300])
         );
-        let (mut u, mut n) = ([11.0f32], [0.5f32; 0]);
-        assert!(guard_all(10.0f32, &mut u, &mut n) && u == [10.0]);
+        let (mut u, n) = ([11.0f32], [0.5f32; 0]);
+        assert!(guard_all(10.0f32, &mut u, &n) && u == [10.0]);
         assert!(!run(f64::INFINITY, [f64::INFINITY, 0.0], [0.0; 3]).0);
         assert!(run(f64::NAN, [1e300, 0.0], [0.0; 3]).0);
         // Zeros of either sign and subnormals are finite; f32 is tested on its own bits.

@@ -2,7 +2,7 @@
 //! emitted from, for boards whose firmware is C.
 //!
 //! The header declares a state struct (the estimates, then the tunables the Rust has as fields:
-//! gains, ε, the actuator range `u_min`/`u_max`, the limit; then the bad-sample guard), the
+//! gains, ε, the actuator range `u_min`/`u_max`, the guard; then the bad-sample guard's state), the
 //! estimates' names `PREFIX_ESTIMATE_NAMES` and count `PREFIX_ESTIMATE_COUNT`, and
 //! `prefix_init`, `prefix_control`, `prefix_rates`, `prefix_step`, `prefix_lyapunov`,
 //! `prefix_estimates` and `prefix_set_estimates` ([`estimate_api`]); the
@@ -231,7 +231,7 @@ const C_KEYWORDS: [&str; 22] = [
 pub struct Layout {
     /// One header defining everything `static inline`, no source file.
     pub header_only: bool,
-    /// The gains, ε and the limit as macros (`NAME_GAMMA_FV`, `NAME_EPS`, `NAME_LIMIT`), not
+    /// The gains, ε and the guard as macros (`NAME_GAMMA_FV`, `NAME_EPS`, `NAME_GUARD`), not
     /// members of the struct: fixed tuning.
     pub fixed: bool,
 }
@@ -290,7 +290,7 @@ struct CEmitter<'a> {
     /// The estimates' fields, then their gains'.
     fields: Vec<String>,
     gains: Vec<String>,
-    /// Fixed tuning: the gains, ε and the limit are macros.
+    /// Fixed tuning: the gains, ε and the guard are macros.
     fixed: bool,
 }
 
@@ -320,7 +320,7 @@ impl<'a> CEmitter<'a> {
         }
     }
 
-    /// How the C reads a tunable (a gain, `eps`, `limit`): `self->gamma_fv`, or the macro
+    /// How the C reads a tunable (a gain, `eps`, `guard`): `self->gamma_fv`, or the macro
     /// `STRIBECK_SHAFT_GAMMA_FV` under fixed tuning.
     fn tunable(&self, member: &str) -> String {
         if self.fixed {
@@ -330,7 +330,7 @@ impl<'a> CEmitter<'a> {
         }
     }
 
-    /// Fixed tuning's macros, each with its comment: the gains, ε, the limit.
+    /// Fixed tuning's macros, each with its comment: the gains, ε, the guard.
     fn tunable_macros(&self) -> String {
         let mut s = String::new();
         let mut put = |member: &str, doc: &str, value: String| {
@@ -360,8 +360,8 @@ impl<'a> CEmitter<'a> {
             Real::F32 => format!("{:?}f", f32::MAX),
         };
         put(
-            "limit",
-            "Largest |u| and |estimate|, the type's largest value: nothing clamped",
+            "guard",
+            "The plausibility guard: largest |u|, and the end of an estimate's box where it has none; the type's largest value: nothing clamped",
             max,
         );
         s.push('\n');
@@ -515,7 +515,7 @@ impl<'a> CEmitter<'a> {
             );
             let _ = writeln!(
                 s,
-                "    {r} limit; /* largest |u| and |estimate|; the type's largest value: nothing clamped */"
+                "    {r} guard; /* the plausibility guard: `step` saturates u to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); the type's largest value: nothing clamped */"
             );
         }
         let _ = writeln!(
@@ -532,7 +532,7 @@ impl<'a> CEmitter<'a> {
             "The spec's initial estimates and gains, its ε and actuator range, nothing else clamped or held.",
             "The control law u(x, e, θ̂), unguarded: NaN or infinite where the law is.",
             "The update laws θ̂' into out[0 .. ESTIMATES).",
-            "One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new\n * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the\n * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]\n * (holding the estimates on a sample it clips), saturated to ±limit with the estimates, and each\n * estimate projected into its box.",
+            "One sample: u now, then the estimates over dt (forward Euler). A sample whose u or new\n * estimates are not finite is rejected: the estimates are kept, `rejected` counts it and the\n * last accepted u is returned. Otherwise u is clipped to the actuator's range [u_min, u_max]\n * (holding the estimates on a sample it clips) and saturated to ±guard, and each estimate\n * projected into its box, whose missing ends are ±guard.",
             "V(e, θ̂; θ) of the law, for the true parameters theta[0 .. PARAMS).",
         ];
         let bodies = [
@@ -578,7 +578,7 @@ impl<'a> CEmitter<'a> {
         let _ = writeln!(s, "    self->u_min = {lo};\n    self->u_max = {hi};");
         let _ = writeln!(
             s,
-            "    self->limit = {max};\n    self->u_held = {};\n    self->rejected = 0;",
+            "    self->guard = {max};\n    self->u_held = {};\n    self->rejected = 0;",
             self.lit(0.0)
         );
         s
@@ -606,8 +606,8 @@ impl<'a> CEmitter<'a> {
     }
 
     /// As the Rust `step`: u and the rates from one body of locals; the actuator clip (holding
-    /// the estimates); the finiteness test, then the ±limit clamp of u and every new estimate;
-    /// the projection into the boxes; the store.
+    /// the estimates); the finiteness test, then the ±guard clamp of u; the projection of the
+    /// estimates into their boxes (±guard where a box has no end); the store.
     fn step_body(&self) -> String {
         let law = self.law;
         let mut roots = vec![law.control];
@@ -646,20 +646,15 @@ impl<'a> CEmitter<'a> {
         let _ = write!(
             s,
             "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        return self->u_held;\n    }}\n    u = {limit}(u, {});\n",
-            self.tunable("limit")
+            self.tunable("guard")
         );
-        let inf = self.inf();
-        let ends =
-            crate::emit::rust::box_ends(&law.projection, [&format!("-{inf}"), &inf], |v, up| {
-                self.lit_outward(v, up)
-            });
-        s.push_str(&limit_project_store(
-            real,
-            &self.tunable("limit"),
-            next,
-            &self.fields,
-            &ends,
-        ));
+        let guard = self.tunable("guard");
+        let ends = crate::emit::rust::box_ends(
+            &law.projection,
+            [&format!("-{guard}"), &guard],
+            |v, up| self.lit_outward(v, up),
+        );
+        s.push_str(&project_store(real, next, &self.fields, &ends));
         s.push_str("    self->u_held = u;\n    return u;\n");
         s
     }
@@ -731,21 +726,16 @@ pub(crate) fn for_each(i: &str, n: usize, stmt: &str) -> String {
     format!("    for (int {i} = 0; {i} < {n}; {i}++) {{\n        {stmt}\n    }}\n")
 }
 
-/// After the guard: every new estimate saturated to ±limit (`limit_value`: the member or the
-/// macro), projected into its box (`ends`, from [`crate::emit::rust::box_ends`]) and stored.
-pub(crate) fn limit_project_store(
+/// After the guard: every new estimate projected into its box (`ends`, from
+/// [`crate::emit::rust::box_ends`], ±guard where a box has no end) and stored.
+pub(crate) fn project_store(
     real: Real,
-    limit_value: &str,
     next: &str,
     fields: &[String],
     ends: &[(usize, String, String)],
 ) -> String {
-    let [limit, project] = ["limit", "project"].map(|h| helper(real, h));
-    let mut s = for_each(
-        "k",
-        fields.len(),
-        &format!("{next}[k] = {limit}({next}[k], {limit_value});"),
-    );
+    let project = helper(real, "project");
+    let mut s = String::new();
     for (k, l, h) in ends {
         let _ = writeln!(s, "    {next}[{k}] = {project}({next}[{k}], {l}, {h});");
     }

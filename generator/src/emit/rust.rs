@@ -42,7 +42,7 @@ struct Emitter<'a> {
     sig: Vec<String>,
     /// The error's name in the emitted code.
     e: String,
-    /// Fixed tuning ([`crate::Options::fixed_tuning`]): the gains, ε and the limit are
+    /// Fixed tuning ([`crate::Options::fixed_tuning`]): the gains, ε and the guard are
     /// associated constants, not fields.
     fixed: bool,
 }
@@ -81,7 +81,7 @@ impl<'a> Emitter<'a> {
             .collect()
     }
 
-    /// How the emitted code reads a tunable (a gain, `eps`, `limit`): `self.gamma_fv`, or
+    /// How the emitted code reads a tunable (a gain, `eps`, `guard`): `self.gamma_fv`, or
     /// `Self::GAMMA_FV` under fixed tuning.
     fn tunable(&self, field: &str) -> String {
         if self.fixed {
@@ -92,7 +92,7 @@ impl<'a> Emitter<'a> {
     }
 
     /// The tunables' values as `(field, doc, value)`: each gain, ε of the smooth law, the
-    /// limit (the type's largest value: nothing clamped).
+    /// guard (the type's largest value: nothing clamped).
     fn tunables(&self) -> Vec<(String, String, String)> {
         let mut t: Vec<(String, String, String)> = self
             .law
@@ -114,8 +114,8 @@ impl<'a> Emitter<'a> {
             ));
         }
         t.push((
-            "limit".into(),
-            "Largest |u| and |estimate| (`step` saturates u and the estimates to ±limit): the type's largest value, nothing clamped.".into(),
+            "guard".into(),
+            "The plausibility guard: `step` saturates u to ±guard and keeps an estimate whose box has no end within ±guard; the type's largest value, nothing clamped.".into(),
             format!("{}::MAX", self.r),
         ));
         t
@@ -322,7 +322,7 @@ impl<'a> Emitter<'a> {
         let _ = writeln!(rest, "u_min: {lo}, u_max: {hi},");
         let _ = writeln!(
             rest,
-            "limit: {}::MAX, u_held: {}, rejected: 0,",
+            "guard: {}::MAX, u_held: {}, rejected: 0,",
             self.r,
             self.lit(0.0)
         );
@@ -363,10 +363,10 @@ impl<'a> Emitter<'a> {
         )
     }
 
-    /// `step`: u and the rates from one body of `let`s, u and the new estimates checked (and
-    /// clamped to the limit) by `lac_runtime::guard` and stored only if they are finite;
-    /// otherwise the estimates are held, the sample is counted and the last accepted u is
-    /// returned.
+    /// `step`: u and the rates from one body of `let`s, u and the new estimates checked by
+    /// `lac_runtime::guard` (u saturated to ±guard) and stored only if they are finite, each
+    /// projected into its box; otherwise the estimates are held, the sample is counted and the
+    /// last accepted u is returned.
     fn step_fn(&self) -> String {
         let (law, r) = (self.law, self.r);
         let mut roots = vec![law.control];
@@ -375,22 +375,22 @@ impl<'a> Emitter<'a> {
         let args = self.args(true, &roots);
         let next = "next";
         let fields = self_fields(&law.estimates);
+        let guard_doc = if self.fixed {
+            "[`Self::GUARD`]"
+        } else {
+            "[`Self::guard`]"
+        };
         let mut s = format!(
             "#[doc = \" One sample: the control u now, then the estimates integrated over `dt` (forward Euler).\"]
         #[doc = \"\"]
         #[doc = \" A sample is rejected when u or a new estimate is not finite (a NaN or infinite\"]
         #[doc = \" measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]\"]
         #[doc = \" counts it, and the last accepted u is returned, so the actuator holds its command as\"]
-        #[doc = \" over a missed sample. Otherwise u is saturated and the estimates are projected to\"]
-        #[doc = \" ±{}, and each estimate into the box its target lies in when θ ranges\"]
-        #[doc = \" over the spec's declared ranges, where that box has an end (the update's projection:\"]
-        #[doc = \" with the target inside, it only brings the estimate closer, so V does not grow).\"]
+        #[doc = \" over a missed sample. Otherwise u is saturated to ±{guard_doc}, and each estimate is\"]
+        #[doc = \" projected into the box its target lies in when θ ranges over the spec's declared\"]
+        #[doc = \" ranges, an end the box does not have being ±{guard_doc} (the update's projection: with the\"]
+        #[doc = \" target inside, it only brings the estimate closer, so V does not grow).\"]
         #[inline]\npub fn step(&mut self, {args}, dt: {r}) -> {r} {{ {lets} let mut u = {};",
-            if self.fixed {
-                "[`Self::LIMIT`]"
-            } else {
-                "[`Self::limit`]"
-            },
             exprs[0]
         );
         for (k, est) in law.estimates.iter().enumerate() {
@@ -418,7 +418,7 @@ impl<'a> Emitter<'a> {
         let _ = write!(
             s,
             "let mut {next} = {};
-        if !::lac_runtime::guard({}, &mut u, &mut {next}) {{
+        if !::lac_runtime::guard({}, &mut u, &{next}) {{
             self.rejected = self.rejected.saturating_add(1);
             return self.u_held;
         }}
@@ -426,19 +426,20 @@ impl<'a> Emitter<'a> {
         self.u_held = u;
         u }}\n",
             news,
-            self.tunable("limit"),
+            self.tunable("guard"),
             fields.join(", ")
         );
         s
     }
 
     /// The projection of each new estimate into its target's box (from the declared ranges):
-    /// a clamp per finite end, rounded outward in the float type so the target stays inside.
+    /// a clamp per finite end, rounded outward in the float type so the target stays inside,
+    /// and ±guard where the box has no end.
     fn projection(&self, next: &str) -> String {
-        let r = self.r;
+        let guard = self.tunable("guard");
         let ends = box_ends(
             &self.law.projection,
-            [&format!("{r}::NEG_INFINITY"), &format!("{r}::INFINITY")],
+            [&format!("-{guard}"), &guard],
             |v, up| self.lit_outward(v, up),
         );
         ends.iter()
@@ -859,19 +860,20 @@ pub(crate) fn self_fields(estimates: &[Estimate]) -> Vec<String> {
         .collect()
 }
 
-/// The fields of the bad-sample guard of `step`: the plausibility limit, the held u and the
+/// The fields of the bad-sample guard of `step`: the plausibility guard, the held u and the
 /// count of rejected samples.
 fn guard_fields(r: &str) -> String {
     format!(
-        "#[doc = \" Largest |u| and |estimate|: `step` saturates u to ±limit and projects the\"]
-        #[doc = \" estimates into [−limit, limit]. `{r}::MAX` by default (nothing clamped); set it to\"]
-        #[doc = \" the actuator's range, and above the parameters the plant can plausibly have.\"]\npub limit: {r},
+        "#[doc = \" The plausibility guard: `step` saturates u to ±guard, and an estimate whose box\"]
+        #[doc = \" has no upper (lower) end stays at most guard (at least −guard); a box's own ends\"]
+        #[doc = \" are kept. `{r}::MAX` by default (nothing clamped); set it above any u the actuator\"]
+        #[doc = \" should get and any parameter the plant can plausibly have.\"]\npub guard: {r},
         {}",
         held_fields(r)
     )
 }
 
-/// The held u and the count of rejected samples (the guard's fields but the limit).
+/// The held u and the count of rejected samples (the guard's fields but its bound).
 fn held_fields(r: &str) -> String {
     format!(
         "#[doc = \" The last u `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub u_held: {r},
@@ -880,9 +882,9 @@ fn held_fields(r: &str) -> String {
 }
 
 /// `base`, or `base` with `_`s appended until no signal or the error has that name.
-/// Per estimate whose box has an end, (index, lower end, upper end) as literals: `lit(end, up)`
-/// for an end (rounded outward: `up` for the upper one), `missing[0]`/`missing[1]` for an absent
-/// lower/upper end. What each emitter's projection clamps to.
+/// Per estimate, (index, lower end, upper end) as literals: `lit(end, up)` for an end (rounded
+/// outward: `up` for the upper one), `missing[0]`/`missing[1]` for an absent lower/upper end
+/// (the guard's −guard and guard). What each emitter's projection clamps to.
 pub(crate) fn box_ends(
     boxes: &[(Option<f64>, Option<f64>)],
     missing: [&str; 2],
@@ -891,7 +893,6 @@ pub(crate) fn box_ends(
     boxes
         .iter()
         .enumerate()
-        .filter(|(_, (lo, hi))| lo.is_some() || hi.is_some())
         .map(|(k, &(lo, hi))| {
             let l = lo.map_or_else(|| missing[0].to_string(), |v| lit(v, false));
             let h = hi.map_or_else(|| missing[1].to_string(), |v| lit(v, true));

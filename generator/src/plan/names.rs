@@ -487,7 +487,7 @@ pub fn gain_name(field: &str) -> String {
 
 /// The macros the emitted C defines for a controller named `controller` with the estimate
 /// fields `fields`: `PREFIX_SIGNALS`, …, and fixed tuning's `PREFIX_GAMMA_…`, `PREFIX_EPS`,
-/// `PREFIX_LIMIT`. A parameter of that name would be replaced by the macro's value.
+/// `PREFIX_GUARD`. A parameter of that name would be replaced by the macro's value.
 fn c_macros(controller: &str, fields: &[String]) -> Vec<String> {
     let p = snake(controller).to_uppercase();
     let fixed = [
@@ -498,7 +498,7 @@ fn c_macros(controller: &str, fields: &[String]) -> Vec<String> {
         "ESTIMATE_NAMES",
         "STATES",
         "EPS",
-        "LIMIT",
+        "GUARD",
     ];
     fixed
         .iter()

@@ -276,7 +276,7 @@ impl<'a> RobotEmitter<'a> {
                 .join(", ")
         });
         let rest = format!(
-            "tau_min: [{lo}], tau_max: [{hi}], limit: f64::MAX, tau_held: [0.0; {}], rejected: 0,\n",
+            "tau_min: [{lo}], tau_max: [{hi}], guard: f64::MAX, tau_held: [0.0; {}], rejected: 0,\n",
             self.n
         );
         new_fn(
@@ -544,26 +544,27 @@ const STEP_DOC: &str = "#[doc = \" One sample: τ now, then the estimates over `
 #[doc = \" A sample is rejected when some τ_i or a new estimate is not finite (a NaN or infinite\"]
 #[doc = \" measurement, or one whose squares overflow): the estimates are kept, [`Self::rejected`]\"]
 #[doc = \" counts it, and the last accepted τ is returned, so the actuators hold their command as\"]
-#[doc = \" over a missed sample. Otherwise each τ_i is saturated and the estimates are projected\"]
-#[doc = \" to ±[`Self::limit`].\"]";
+#[doc = \" over a missed sample. Otherwise each τ_i is saturated to ±[`Self::guard`], and each\"]
+#[doc = \" estimate is projected into its box, an end the box does not have being ±[`Self::guard`].\"]";
 
-/// The fields of the bad-sample guard of `step`: the plausibility limit, the held τ and the
+/// The fields of the bad-sample guard of `step`: the plausibility guard, the held τ and the
 /// count of rejected samples.
 fn guard_fields(n: usize) -> String {
     format!(
         "#[doc = \" Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds\"]
         #[doc = \" the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).\"]\npub tau_min: [f64; {n}],
         #[doc = \" Upper end of each joint's torque range (see [`Self::tau_min`]; +∞ when none is given).\"]\npub tau_max: [f64; {n}],
-        #[doc = \" Largest |τ_i| and |estimate|: `step` saturates each τ_i to ±limit and projects the\"]
-        #[doc = \" estimates into [−limit, limit]. `f64::MAX` by default (nothing clamped); set it to\"]
-        #[doc = \" the actuators' range, and above the parameters the arm can plausibly have.\"]\npub limit: f64,
+        #[doc = \" The plausibility guard: `step` saturates each τ_i to ±guard, and an estimate whose box\"]
+        #[doc = \" has no upper (lower) end stays at most guard (at least −guard); a box's own ends are\"]
+        #[doc = \" kept. `f64::MAX` by default (nothing clamped); set it above any τ_i the actuators\"]
+        #[doc = \" should get and any parameter the arm can plausibly have.\"]\npub guard: f64,
         #[doc = \" The last τ `step` accepted (0 before the first): what it returns for a rejected sample.\"]\npub tau_held: [f64; {n}],
         #[doc = \" How many samples `step` has rejected (saturating).\"]\npub rejected: u32,\n"
     )
 }
 
 /// The end of `step`, after the shared `let`s: τ (`exprs[..n]`) and the new estimates
-/// (`fields` plus `dt` times `exprs[n..]`) checked and clamped by `lac_runtime::guard_all`,
+/// (`fields` plus `dt` times `exprs[n..]`) checked by `lac_runtime::guard_all` (τ saturated),
 /// stored only if all are finite; otherwise the sample is counted and the held τ returned.
 /// Each τ_i is first clipped to its joint's range (the fields `tau_min`, `tau_max`), and on a
 /// sample where any is clipped the estimates are held (anti-windup: the law's V argument
@@ -594,7 +595,7 @@ fn guarded_update(n: usize, exprs: &[String], fields: &[String], project: &str) 
         {clip}
         let mut next = [{}];
         {hold}
-        if !::lac_runtime::guard_all(self.limit, &mut tau, &mut next) {{
+        if !::lac_runtime::guard_all(self.guard, &mut tau, &next) {{
             self.rejected = self.rejected.saturating_add(1);
             return ::nalgebra::SVector::<f64, {n}>::from(self.tau_held);
         }}
@@ -632,12 +633,11 @@ fn rust_f64(x: f64) -> String {
 }
 
 /// The projection of each new estimate `next[k]` into its box, a clamp per finite end (the ends
-/// are f64 already, rounded outward, and print exactly).
+/// are f64 already, rounded outward, and print exactly), ±guard where the box has none.
 fn projection(boxes: &[(Option<f64>, Option<f64>)]) -> String {
-    let ends =
-        crate::emit::rust::box_ends(boxes, ["f64::NEG_INFINITY", "f64::INFINITY"], |v, _| {
-            format!("{v:?}")
-        });
+    let ends = crate::emit::rust::box_ends(boxes, ["-self.guard", "self.guard"], |v, _| {
+        format!("{v:?}")
+    });
     ends.iter()
         .map(|(k, l, h)| format!("next[{k}] = ::lac_runtime::project(next[{k}], {l}, {h}); "))
         .collect()

@@ -13,13 +13,14 @@
 //! are built into the law's code (its constants are derived from them), so they are tables to
 //! read, not members to set. `step` does what the Rust `step` does, operation for operation: τ
 //! and the rates from one body of locals, each joint's clip to its range with anti-windup, the
-//! finiteness test, the ±limit clamp, the projection into the boxes, the store.
+//! finiteness test, the ±guard clamp of τ, the projection into the boxes (±guard where a box
+//! has no end), the store.
 
 use std::fmt::Write;
 
 use crate::emit::c::{
     CFn, CSource, CTable, check_keywords, estimate_api, estimate_macros, for_each, header_top,
-    limit_project_store, next_estimates, snake, struct_open,
+    next_estimates, project_store, snake, struct_open,
 };
 use crate::ir::print::{Printer, Style};
 use crate::ir::{Id, Node, Var};
@@ -202,7 +203,7 @@ impl<'a> RobotC<'a> {
         ));
         let _ = writeln!(
             s,
-            "    double tau_min[{n}]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */\n    double tau_max[{n}]; /* each joint's highest torque (HUGE_VAL when none is given) */\n    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */\n    double tau_held[{}]; /* the last tau `step` accepted: what it returns for a rejected sample */\n    uint32_t rejected; /* samples `step` rejected (saturating) */\n}} {};\n",
+            "    double tau_min[{n}]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */\n    double tau_max[{n}]; /* each joint's highest torque (HUGE_VAL when none is given) */\n    double guard; /* the plausibility guard: `step` saturates tau_i to +-guard, and an estimate whose box has no upper (lower) end stays at most guard (at least -guard); DBL_MAX: nothing clamped */\n    double tau_held[{}]; /* the last tau `step` accepted: what it returns for a rejected sample */\n    uint32_t rejected; /* samples `step` rejected (saturating) */\n}} {};\n",
             self.n,
             self.ty,
             n = self.n
@@ -222,7 +223,7 @@ impl<'a> RobotC<'a> {
             "The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held.",
             "The torque tau of the law into tau[0 .. JOINTS), unguarded.",
             "The update laws into out[0 .. ESTIMATES).",
-            "One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).\n * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,\n * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped\n * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is\n * clipped), saturated to +-limit with the estimates, and each estimate projected into its box.",
+            "One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).\n * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,\n * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped\n * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is\n * clipped) and saturated to +-guard, and each estimate projected into its box, whose missing\n * ends are +-guard.",
             "s = dq~ + Lambda q~ (eq. 66) and the s_bar the law adapts with.",
             "V of the law for the true parameters theta[0 .. PARAMS).",
         ];
@@ -274,7 +275,7 @@ impl<'a> RobotC<'a> {
         }
         let _ = writeln!(
             s,
-            "    self->limit = DBL_MAX;\n    for (int i = 0; i < {}; i++) {{\n        self->tau_held[i] = 0.0;\n    }}\n    self->rejected = 0;",
+            "    self->guard = DBL_MAX;\n    for (int i = 0; i < {}; i++) {{\n        self->tau_held[i] = 0.0;\n    }}\n    self->rejected = 0;",
             self.n
         );
         s
@@ -478,18 +479,13 @@ impl<'a> RobotC<'a> {
             s,
             "    if (bad << 1 != 0) {{\n        if (self->rejected < UINT32_MAX) {{\n            self->rejected++;\n        }}\n        for (int i = 0; i < {n}; i++) {{\n            tau[i] = self->tau_held[i];\n        }}\n        return;\n    }}"
         );
-        s.push_str(&for_each("i", n, "u[i] = lac_limit(u[i], self->limit);"));
-        let ends =
-            crate::emit::rust::box_ends(&law.projection, ["-HUGE_VAL", "HUGE_VAL"], |v, _| {
-                format!("{v:?}")
-            });
-        s.push_str(&limit_project_store(
-            Real::F64,
-            "self->limit",
-            "next",
-            &self.fields,
-            &ends,
-        ));
+        s.push_str(&for_each("i", n, "u[i] = lac_limit(u[i], self->guard);"));
+        let ends = crate::emit::rust::box_ends(
+            &law.projection,
+            ["-self->guard", "self->guard"],
+            |v, _| format!("{v:?}"),
+        );
+        s.push_str(&project_store(Real::F64, "next", &self.fields, &ends));
         let _ = writeln!(
             s,
             "    for (int i = 0; i < {n}; i++) {{\n        self->tau_held[i] = u[i];\n        tau[i] = u[i];\n    }}"
