@@ -417,8 +417,8 @@ mod tests {
         // Zeros of either sign and subnormals are finite; f32 is tested on its own bits.
         assert!(run(f64::MAX, [-0.0, 5e-324], [-5e-324, 0.0, -f64::MIN_POSITIVE]).0);
         let run32 = |u: [f32; 2], n: [f32; 2]| {
-            let (mut u, mut n) = (u, n);
-            guard_all(f32::INFINITY, &mut u, &mut n)
+            let mut u = u;
+            guard_all(f32::INFINITY, &mut u, &n)
         };
         assert!(run32([f32::MAX, -0.0], [-f32::MAX, 1e-45]));
         for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
