@@ -2,7 +2,7 @@
 //! ẋ = v, v̇ = τ − F(v, θ), τ̇ = (u − τ)/T_a with the Stribeck F of eq. (47) and the 2-DOF
 //! arm's friction, under two laws from zero estimates and x(0) = 1:
 //!
-//! - the backstepping law of `tests/specs/backstep_lagged_shaft.lac`, derived for each T_a
+//! - the backstepping law of `generated/specs/backstep_lagged_shaft.lac`, derived for each T_a
 //!   (the spec's `100 * u - 100 * tau` rewritten with 1/T_a);
 //! - the paper's (53), `generated/specs/stribeck_53.lac`, applied as if the lag were absent:
 //!   its u is the torque command.
@@ -71,7 +71,7 @@ type Trace = Vec<(f64, f64)>;
 fn backstepping(t_a: f64) -> Trace {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/tests/specs/backstep_lagged_shaft.lac"
+        "/generated/specs/backstep_lagged_shaft.lac"
     );
     let spec = std::fs::read_to_string(path).expect("the example's spec");
     let b = 1.0 / t_a;

@@ -1010,3 +1010,159 @@ fn firmware_snippet_runs() {
         }
     }
 }
+
+// ---- Chains (paper §3): the C of a `chain` spec against its Rust ----
+
+/// What the comparison calls on a chain's Rust controller (they share no trait: each is a
+/// struct with fixed-size arrays), slices in and vectors out.
+trait ChainRust {
+    const SPEC: &'static str;
+    /// n, the states, and p, the parameters (and estimates).
+    const N: usize;
+    const P: usize;
+    fn fresh() -> Self;
+    fn set(&mut self, hat: &[f64]);
+    fn hat(&self) -> Vec<f64>;
+    fn rejected(&self) -> u32;
+    fn errors(&self, x: &[f64], t: f64) -> Vec<f64>;
+    fn control(&self, x: &[f64], t: f64) -> f64;
+    fn rates(&self, x: &[f64], t: f64) -> Vec<f64>;
+    fn step(&mut self, x: &[f64], t: f64, dt: f64) -> f64;
+    fn lyapunov(&self, x: &[f64], t: f64, beta: &[f64]) -> f64;
+    fn dynamics(x: &[f64], theta: &[f64], u: f64) -> Vec<f64>;
+}
+
+/// The harness for a chain's C: per line the estimates, x, t, dt, θ, β and a u; it sets the
+/// estimates and prints z, u, the rates, V(β), ẋ(x, θ, u), step's u, the estimates after it and
+/// the rejected count.
+fn chain_harness(stem: &str, ty: &str, n: usize, p: usize) -> String {
+    let prefix = lac_generator::emit::c::snake(ty);
+    let total = 3 * p + n + 3;
+    let print = |v: &str, len: usize| {
+        format!("        for (int i = 0; i < {len}; i++) printf(\"%.17g \", {v}[i]);\n")
+    };
+    format!(
+        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double in[{total}], z[{n}], r[{p}], dx[{n}], est[{p}];\n    for (;;) {{\n        for (int i = 0; i < {total}; i++) {{ if (scanf(\"%lf\", &in[i]) != 1) return 0; }}\n        const double *x = in + {p}, t = in[{p} + {n}], dt = in[{p} + {n} + 1];\n        const double *theta = in + {p} + {n} + 2, *beta = theta + {p}, u = beta[{p}];\n        {prefix}_set_estimates(&c, in);\n        {prefix}_errors(&c, x, t, z);\n{}        printf(\"%.17g \", {prefix}_control(&c, x, t));\n        {prefix}_rates(&c, x, t, r);\n{}        printf(\"%.17g \", {prefix}_lyapunov(&c, x, t, beta));\n        {prefix}_dynamics(x, theta, u, dx);\n{}        printf(\"%.17g \", {prefix}_step(&c, x, t, dt));\n        {prefix}_estimates(&c, est);\n{}        printf(\"%u\\n\", (unsigned)c.rejected);\n    }}\n}}\n",
+        print("z", n),
+        print("r", p),
+        print("dx", n),
+        print("est", p),
+    )
+}
+
+/// Runs a chain's C in `c_dir` and its Rust over 400 random samples — states mostly in
+/// [−2, 2] and now and then NaN, ±∞, huge or tiny, estimates in [0, 3], t in [0, 10] — and
+/// compares every printed number to `tol` relative to max(1, |Rust|) (a NaN must be a NaN).
+fn compare_chain<C: ChainRust>(stem: &str, c_dir: &Path, tol: f64) {
+    let c = lac_generator::backstep::compile_str("SPEC", C::SPEC).unwrap_or_else(|d| panic!("{d}"));
+    let (n, p) = (C::N, C::P);
+    assert_eq!((c.chain.states.len(), c.chain.params.len()), (n, p));
+    let ty = c.chain.name.to_string();
+    let exe = build(stem, c_dir, &chain_harness(stem, &ty, n, p));
+    let mut rng = Rng::new(41);
+    let mut rows = Vec::new();
+    let mut input = String::new();
+    for _ in 0..400 {
+        let mut row: Vec<f64> = (0..p).map(|_| rng.uniform(0.0, 3.0)).collect();
+        row.extend((0..n).map(|_| value(&mut rng, 2.0)));
+        row.push(rng.uniform(0.0, 10.0));
+        row.push(rng.uniform(1e-4, 1e-2));
+        row.extend((0..2 * p).map(|_| rng.uniform(0.0, 2.0)));
+        row.push(value(&mut rng, 5.0));
+        for v in &row {
+            let _ = write!(input, "{v:e} ");
+        }
+        input.push('\n');
+        rows.push(row);
+    }
+    let text = run(&exe, &input, stem);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), rows.len(), "{stem}: one line per sample");
+    let mut rust = C::fresh();
+    let (mut rejected_seen, mut nan_seen) = (0u32, 0usize);
+    for (k, (row, line)) in rows.iter().zip(&lines).enumerate() {
+        let (hat, x) = (&row[..p], &row[p..p + n]);
+        let (t, dt) = (row[p + n], row[p + n + 1]);
+        let (theta, beta, u) = (
+            &row[p + n + 2..2 * p + n + 2],
+            &row[2 * p + n + 2..3 * p + n + 2],
+            row[3 * p + n + 2],
+        );
+        rust.set(hat);
+        let mut expected = rust.errors(x, t);
+        expected.push(rust.control(x, t));
+        expected.extend(rust.rates(x, t));
+        expected.push(rust.lyapunov(x, t, beta));
+        expected.extend(C::dynamics(x, theta, u));
+        expected.push(rust.step(x, t, dt));
+        expected.extend(rust.hat());
+        let what = format!("{stem}, sample {k} ({row:?})");
+        let rejected = agree(line.trim_end(), &expected, tol, &mut nan_seen, &what);
+        assert_eq!(rejected, rust.rejected(), "{what}: rejected");
+        rejected_seen = rejected;
+    }
+    assert!(
+        rejected_seen > 10,
+        "{stem}: bad samples were rejected ({rejected_seen})"
+    );
+    assert!(nan_seen > 0, "{stem}: some outputs were NaN");
+}
+
+/// [`ChainRust`] for an emitted chain controller `$ty` of `$n` states and `$p` parameters.
+macro_rules! chain_rust {
+    ($ty:ty, $n:literal, $p:literal) => {
+        impl ChainRust for $ty {
+            const SPEC: &'static str = <$ty>::SPEC;
+            const N: usize = $n;
+            const P: usize = $p;
+            fn fresh() -> Self {
+                <$ty>::new()
+            }
+            fn set(&mut self, hat: &[f64]) {
+                self.beta_hat = hat.try_into().unwrap();
+            }
+            fn hat(&self) -> Vec<f64> {
+                self.beta_hat.to_vec()
+            }
+            fn rejected(&self) -> u32 {
+                self.rejected
+            }
+            fn errors(&self, x: &[f64], t: f64) -> Vec<f64> {
+                <$ty>::errors(self, x.try_into().unwrap(), t).to_vec()
+            }
+            fn control(&self, x: &[f64], t: f64) -> f64 {
+                <$ty>::control(self, x.try_into().unwrap(), t)
+            }
+            fn rates(&self, x: &[f64], t: f64) -> Vec<f64> {
+                <$ty>::rates(self, x.try_into().unwrap(), t).to_vec()
+            }
+            fn step(&mut self, x: &[f64], t: f64, dt: f64) -> f64 {
+                <$ty>::step(self, x.try_into().unwrap(), t, dt)
+            }
+            fn lyapunov(&self, x: &[f64], t: f64, beta: &[f64]) -> f64 {
+                <$ty>::lyapunov(self, x.try_into().unwrap(), t, beta.try_into().unwrap())
+            }
+            fn dynamics(x: &[f64], theta: &[f64], u: f64) -> Vec<f64> {
+                <$ty>::dynamics(x.try_into().unwrap(), theta.try_into().unwrap(), u).to_vec()
+            }
+        }
+    };
+}
+
+macro_rules! c_chain_matches_rust {
+    ($($test:ident: $stem:literal => $ty:ty, $n:literal states, $p:literal params;)*) => {$(
+        chain_rust!($ty, $n, $p);
+        #[test]
+        fn $test() {
+            for dir in [checked_in(), checked_in_inline()] {
+                compare_chain::<$ty>($stem, &dir, 1e-12);
+            }
+        }
+    )*};
+}
+
+c_chain_matches_rust! {
+    backstep_57: "backstep_57" => lac_generated::backstep_57::Generalized57, 2 states, 2 params;
+    backstep_lagged_shaft: "backstep_lagged_shaft" => lac_generated::backstep_lagged_shaft::LaggedShaft, 3 states, 4 params;
+    backstep_third: "backstep_third" => lac_generated::backstep_third::ThirdOrder, 3 states, 2 params;
+}

@@ -207,14 +207,10 @@ pub fn generate_c(
     let base = emit::c::file_base(if base.is_empty() { stem.as_str() } else { base });
     let base = base.as_str();
     if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Chain) {
-        // The spec's own errors first, as `check` reports them; then the missing back end,
-        // at the chain's name.
         let c = backstep::compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
-        let e = syn::Error::new(
-            c.chain.name.span(),
-            "C output of a chain spec is not implemented yet: generate its Rust",
-        );
-        return Err(Diagnostics::new(file, source, e));
+        let real = options.real.unwrap_or(model::Real::F64);
+        return backstep::emit_c::emit(&c, source.trim(), base, real, options.c_header_only)
+            .map_err(|e| Diagnostics::new(file, source, e));
     }
     if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Robot) {
         let c = robot::compile_in(tokens, &robot::spec_dir(file))

@@ -1,21 +1,14 @@
 //! Backstepping (paper §3, docs/backstepping.md) on the paper's (57) with an NP φ, the spec
-//! `tests/specs/backstep_57.lac`: its claims proved (and a bound too small refuted), the
-//! emitted controller (`tests/backstep/generalized_57.rs`, kept fresh by
-//! `emitted_controller_is_fresh`; regenerate with `LAC_BLESS=1 cargo test -p lac-verify --test
-//! backstep`) checked pointwise against V̇ ≤ −Σkᵢzᵢ² − σΣβ̃ⱼβ̂ⱼ + κ(Σεᵢ)(Σβⱼ) and in closed
-//! loop against V(t) ≤ V(0)e^−λt + c/λ, and three wrong designs caught by the same check.
+//! `generated/specs/backstep_57.lac`: its claims proved (and a bound too small refuted), the
+//! emitted controller (`lac_generated::backstep_57`, kept fresh by the golden test and checked
+//! here against the spec) checked pointwise against V̇ ≤ −Σkᵢzᵢ² − σΣβ̃ⱼβ̂ⱼ + κ(Σεᵢ)(Σβⱼ) and in
+//! closed loop against V(t) ≤ V(0)e^−λt + c/λ, and three wrong designs caught by the same check.
 //! The same for the shaft behind an actuator lag ([`lagged_shaft`]) and a third-order chain
-//! ([`third_order`]), each from its spec in `tests/specs/`.
+//! ([`third_order`]), each from its spec in `generated/specs/`.
 
-#[path = "backstep/generalized_57.rs"]
-#[rustfmt::skip]
-mod emitted;
-#[path = "backstep/lagged_shaft.rs"]
-#[rustfmt::skip]
-mod lagged_shaft_emitted;
-#[path = "backstep/third_order.rs"]
-#[rustfmt::skip]
-mod third_order_emitted;
+use lac_generated::backstep_57 as emitted;
+use lac_generated::backstep_lagged_shaft as lagged_shaft_emitted;
+use lac_generated::backstep_third as third_order_emitted;
 #[path = "backstep/lagged_shaft_tests.rs"]
 mod lagged_shaft;
 #[path = "backstep/third_order_tests.rs"]
@@ -26,9 +19,9 @@ use lac_generator::backstep::design::Mutation;
 use lac_generator::backstep::{CompiledChain, compile_with};
 use lac_verify::checks::backstep::{Allowance, ChainLaw, DesignLaw, closed_loop, pointwise};
 
-/// The text of `tests/specs/<file>`.
+/// The text of `generated/specs/<file>`.
 fn spec(file: &str) -> String {
-    let path = format!("{}/../tests/specs/{file}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../generated/specs/{file}", env!("CARGO_MANIFEST_DIR"));
     std::fs::read_to_string(path).expect("the example spec")
 }
 
@@ -46,20 +39,19 @@ fn compiled(mutation: Mutation) -> CompiledChain {
     compile_spec(&source(), mutation)
 }
 
-/// The controller generated from `tests/specs/<file>` is the one checked in as
-/// `tests/backstep/<emitted>` (rewritten with `LAC_BLESS=1`).
-fn assert_fresh(file: &str, emitted: &str) {
-    let name = format!("tests/specs/{file}");
+/// The controller generated from `generated/specs/<file>` is the one checked in as
+/// `generated/src/<stem>.rs`, the module of `lac_generated` these tests run (the golden test
+/// rewrites it with `LAC_BLESS=1`), and its law is printed level by level.
+fn assert_fresh(file: &str) {
+    let name = format!("generated/specs/{file}");
     let generated =
         lac_generator::generate_str(&name, &spec(file)).unwrap_or_else(|d| panic!("{d}"));
-    let path = format!("{}/tests/backstep/{emitted}", env!("CARGO_MANIFEST_DIR"));
-    if std::env::var_os("LAC_BLESS").is_some() {
-        std::fs::write(&path, &generated.code).expect("writable");
-    }
+    let stem = file.trim_end_matches(".lac");
+    let path = format!("{}/../generated/src/{stem}.rs", env!("CARGO_MANIFEST_DIR"));
     let checked_in = std::fs::read_to_string(&path).expect("the emitted controller");
     assert!(
         checked_in == generated.code,
-        "tests/backstep/{emitted} is stale: regenerate with LAC_BLESS=1"
+        "generated/src/{stem}.rs is stale: regenerate with `LAC_BLESS=1 cargo test -p lipschitz-ac --test golden`"
     );
     let law = &generated.law;
     assert!(
@@ -138,7 +130,7 @@ fn with_design<T>(c: &CompiledChain, body: impl FnOnce(&ChainLaw) -> T) -> T {
 
 #[test]
 fn emitted_controller_is_fresh() {
-    assert_fresh("backstep_57.lac", "generalized_57.rs");
+    assert_fresh("backstep_57.lac");
 }
 
 #[test]

@@ -47,6 +47,7 @@ fn closing(text: &str, open: char, close: char) -> usize {
     panic!("unbalanced {open}{close} in {text}")
 }
 
+/// The controller and robot specs of `generated/specs/`, by name.
 fn specs() -> Vec<(String, String)> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../generated/specs");
     let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
@@ -57,6 +58,8 @@ fn specs() -> Vec<(String, String)> {
             let name = p.file_stem().unwrap().to_string_lossy().into_owned();
             (name, std::fs::read_to_string(&p).unwrap())
         })
+        // A chain's levels declare their bounds (there is no `bounds auto` in a chain).
+        .filter(|(_, text)| !lac_generator::backstep::is_chain(text))
         .collect();
     out.sort();
     out

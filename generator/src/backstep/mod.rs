@@ -4,10 +4,11 @@
 //!
 //! The same stages as controllers: [`syntax`] → [`model`] (names, the chain's shape, the
 //! bounds) → [`design`] (the virtual controls and tuning functions, derived in the IR) →
-//! [`emit`] (Rust, `no_std`).
+//! [`emit`] (Rust, `no_std`) and [`emit_c`] (C99).
 
 pub mod design;
 pub mod emit;
+pub mod emit_c;
 pub mod model;
 pub mod readable;
 pub mod syntax;

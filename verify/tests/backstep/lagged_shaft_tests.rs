@@ -1,5 +1,5 @@
 //! Example 2 of docs/backstepping.md: the shaft of §2.8 behind an actuator lag (T_a = 10 ms),
-//! `tests/specs/backstep_lagged_shaft.lac`. The Stribeck friction enters v̇, one integrator
+//! `generated/specs/backstep_lagged_shaft.lac`. The Stribeck friction enters v̇, one integrator
 //! away from u.
 
 use lac_generator::backstep::design::Mutation;
@@ -19,7 +19,7 @@ fn allowance() -> Allowance {
 
 #[test]
 fn emitted_controller_is_fresh() {
-    assert_fresh(FILE, "lagged_shaft.rs");
+    assert_fresh(FILE);
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! Example 3 of docs/backstepping.md: a third-order chain with an NP term at each level,
-//! `tests/specs/backstep_third.lac`; from n = 3 on the tuning functions' correction terms
+//! `generated/specs/backstep_third.lac`; from n = 3 on the tuning functions' correction terms
 //! appear.
 
 use lac_generator::backstep::design::Mutation;
@@ -19,7 +19,7 @@ fn allowance() -> Allowance {
 
 #[test]
 fn emitted_controller_is_fresh() {
-    assert_fresh(FILE, "third_order.rs");
+    assert_fresh(FILE);
 }
 
 #[test]

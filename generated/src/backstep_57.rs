@@ -33,7 +33,7 @@ pub chain Generalized57 {
     law smooth(eps = 0.5);
     leakage 0.1;
 }
-// lipschitz-ac spec, written in tests/specs/backstep_57.lac"#;
+// lipschitz-ac spec, written in generated/specs/backstep_57.lac"#;
     /// The parameters θⱼ whose βⱼ = |θⱼ − θ₀ⱼ| the estimates track.
     pub const ESTIMATES: [&'static str; 2] = ["th1", "th2"];
     /// θ₀ⱼ, the reference point of each parameter.

@@ -40,7 +40,7 @@ pub chain LaggedShaft {
     law smooth(eps = 2);
     leakage 0.1;
 }
-// lipschitz-ac spec, written in tests/specs/backstep_lagged_shaft.lac"#;
+// lipschitz-ac spec, written in generated/specs/backstep_lagged_shaft.lac"#;
     /// The parameters θⱼ whose βⱼ = |θⱼ − θ₀ⱼ| the estimates track.
     pub const ESTIMATES: [&'static str; 4] = ["fc", "fs", "fv", "w"];
     /// θ₀ⱼ, the reference point of each parameter.

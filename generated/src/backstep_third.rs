@@ -33,7 +33,7 @@ pub chain ThirdOrder {
     law smooth(eps = 1);
     leakage 0.1;
 }
-// lipschitz-ac spec, written in tests/specs/backstep_third.lac"#;
+// lipschitz-ac spec, written in generated/specs/backstep_third.lac"#;
     /// The parameters θⱼ whose βⱼ = |θⱼ − θ₀ⱼ| the estimates track.
     pub const ESTIMATES: [&'static str; 2] = ["a", "b"];
     /// θ₀ⱼ, the reference point of each parameter.
