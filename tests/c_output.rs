@@ -1032,17 +1032,17 @@ trait ChainRust {
     fn dynamics(x: &[f64], theta: &[f64], u: f64) -> Vec<f64>;
 }
 
-/// The harness for a chain's C: per line the estimates, x, t, dt, θ, β and a u; it sets the
-/// estimates and prints z, u, the rates, V(β), ẋ(x, θ, u), step's u, the estimates after it and
-/// the rejected count.
-fn chain_harness(stem: &str, ty: &str, n: usize, p: usize) -> String {
+/// The harness for a chain's C (`r`: its float type): per line the estimates, x, t, dt, θ, β
+/// and a u, read as doubles and converted; it sets the estimates and prints z, u, the rates,
+/// V(β), ẋ(x, θ, u), step's u, the estimates after it and the rejected count.
+fn chain_harness(stem: &str, ty: &str, r: &str, n: usize, p: usize) -> String {
     let prefix = lac_generator::emit::c::snake(ty);
     let total = 3 * p + n + 3;
     let print = |v: &str, len: usize| {
-        format!("        for (int i = 0; i < {len}; i++) printf(\"%.17g \", {v}[i]);\n")
+        format!("        for (int i = 0; i < {len}; i++) printf(\"%.17g \", (double){v}[i]);\n")
     };
     format!(
-        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double in[{total}], z[{n}], r[{p}], dx[{n}], est[{p}];\n    for (;;) {{\n        for (int i = 0; i < {total}; i++) {{ if (scanf(\"%lf\", &in[i]) != 1) return 0; }}\n        const double *x = in + {p}, t = in[{p} + {n}], dt = in[{p} + {n} + 1];\n        const double *theta = in + {p} + {n} + 2, *beta = theta + {p}, u = beta[{p}];\n        {prefix}_set_estimates(&c, in);\n        {prefix}_errors(&c, x, t, z);\n{}        printf(\"%.17g \", {prefix}_control(&c, x, t));\n        {prefix}_rates(&c, x, t, r);\n{}        printf(\"%.17g \", {prefix}_lyapunov(&c, x, t, beta));\n        {prefix}_dynamics(x, theta, u, dx);\n{}        printf(\"%.17g \", {prefix}_step(&c, x, t, dt));\n        {prefix}_estimates(&c, est);\n{}        printf(\"%u\\n\", (unsigned)c.rejected);\n    }}\n}}\n",
+        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double in[{total}];\n    {r} v[{total}], z[{n}], r[{p}], dx[{n}], est[{p}];\n    for (;;) {{\n        for (int i = 0; i < {total}; i++) {{ if (scanf(\"%lf\", &in[i]) != 1) return 0; v[i] = ({r})in[i]; }}\n        const {r} *x = v + {p}, t = v[{p} + {n}], dt = v[{p} + {n} + 1];\n        const {r} *theta = v + {p} + {n} + 2, *beta = theta + {p}, u = beta[{p}];\n        {prefix}_set_estimates(&c, v);\n        {prefix}_errors(&c, x, t, z);\n{}        printf(\"%.17g \", (double){prefix}_control(&c, x, t));\n        {prefix}_rates(&c, x, t, r);\n{}        printf(\"%.17g \", (double){prefix}_lyapunov(&c, x, t, beta));\n        {prefix}_dynamics(x, theta, u, dx);\n{}        printf(\"%.17g \", (double){prefix}_step(&c, x, t, dt));\n        {prefix}_estimates(&c, est);\n{}        printf(\"%u\\n\", (unsigned)c.rejected);\n    }}\n}}\n",
         print("z", n),
         print("r", p),
         print("dx", n),
@@ -1058,7 +1058,11 @@ fn compare_chain<C: ChainRust>(stem: &str, c_dir: &Path, tol: f64) {
     let (n, p) = (C::N, C::P);
     assert_eq!((c.chain.states.len(), c.chain.params.len()), (n, p));
     let ty = c.chain.name.to_string();
-    let exe = build(stem, c_dir, &chain_harness(stem, &ty, n, p));
+    let r = match c.chain.real {
+        lac_generator::model::Real::F64 => "double",
+        lac_generator::model::Real::F32 => "float",
+    };
+    let exe = build(stem, c_dir, &chain_harness(stem, &ty, r, n, p));
     let mut rng = Rng::new(41);
     let mut rows = Vec::new();
     let mut input = String::new();
@@ -1108,9 +1112,10 @@ fn compare_chain<C: ChainRust>(stem: &str, c_dir: &Path, tol: f64) {
     assert!(nan_seen > 0, "{stem}: some outputs were NaN");
 }
 
-/// [`ChainRust`] for an emitted chain controller `$ty` of `$n` states and `$p` parameters.
+/// [`ChainRust`] for an emitted chain controller `$ty` of `$n` states and `$p` parameters in
+/// the float type `$r`: arguments rounded to it, results widened to f64.
 macro_rules! chain_rust {
-    ($ty:ty, $n:literal, $p:literal) => {
+    ($ty:ty, $r:ty, $n:literal, $p:literal) => {
         impl ChainRust for $ty {
             const SPEC: &'static str = <$ty>::SPEC;
             const N: usize = $n;
@@ -1119,50 +1124,60 @@ macro_rules! chain_rust {
                 <$ty>::new()
             }
             fn set(&mut self, hat: &[f64]) {
-                self.beta_hat = hat.try_into().unwrap();
+                self.beta_hat = std::array::from_fn(|j| hat[j] as $r);
             }
             fn hat(&self) -> Vec<f64> {
-                self.beta_hat.to_vec()
+                self.beta_hat.iter().map(|&b| b as f64).collect()
             }
             fn rejected(&self) -> u32 {
                 self.rejected
             }
             fn errors(&self, x: &[f64], t: f64) -> Vec<f64> {
-                <$ty>::errors(self, x.try_into().unwrap(), t).to_vec()
+                let z = <$ty>::errors(self, &std::array::from_fn(|i| x[i] as $r), t as $r);
+                z.iter().map(|&v| v as f64).collect()
             }
             fn control(&self, x: &[f64], t: f64) -> f64 {
-                <$ty>::control(self, x.try_into().unwrap(), t)
+                <$ty>::control(self, &std::array::from_fn(|i| x[i] as $r), t as $r) as f64
             }
             fn rates(&self, x: &[f64], t: f64) -> Vec<f64> {
-                <$ty>::rates(self, x.try_into().unwrap(), t).to_vec()
+                let r = <$ty>::rates(self, &std::array::from_fn(|i| x[i] as $r), t as $r);
+                r.iter().map(|&v| v as f64).collect()
             }
             fn step(&mut self, x: &[f64], t: f64, dt: f64) -> f64 {
-                <$ty>::step(self, x.try_into().unwrap(), t, dt)
+                let x = std::array::from_fn(|i| x[i] as $r);
+                <$ty>::step(self, &x, t as $r, dt as $r) as f64
             }
             fn lyapunov(&self, x: &[f64], t: f64, beta: &[f64]) -> f64 {
-                <$ty>::lyapunov(self, x.try_into().unwrap(), t, beta.try_into().unwrap())
+                let x = std::array::from_fn(|i| x[i] as $r);
+                let beta = std::array::from_fn(|j| beta[j] as $r);
+                <$ty>::lyapunov(self, &x, t as $r, &beta) as f64
             }
             fn dynamics(x: &[f64], theta: &[f64], u: f64) -> Vec<f64> {
-                <$ty>::dynamics(x.try_into().unwrap(), theta.try_into().unwrap(), u).to_vec()
+                let x = std::array::from_fn(|i| x[i] as $r);
+                let theta = std::array::from_fn(|j| theta[j] as $r);
+                let dx = <$ty>::dynamics(&x, &theta, u as $r);
+                dx.iter().map(|&v| v as f64).collect()
             }
         }
     };
 }
 
 macro_rules! c_chain_matches_rust {
-    ($($test:ident: $stem:literal => $ty:ty, $n:literal states, $p:literal params;)*) => {$(
-        chain_rust!($ty, $n, $p);
+    ($($test:ident: $stem:literal => $ty:ty, $r:ty, $n:literal states, $p:literal params;)*) => {$(
+        chain_rust!($ty, $r, $n, $p);
         #[test]
         fn $test() {
+            let tol = if std::mem::size_of::<$r>() == 8 { 1e-12 } else { 1e-5 };
             for dir in [checked_in(), checked_in_inline()] {
-                compare_chain::<$ty>($stem, &dir, 1e-12);
+                compare_chain::<$ty>($stem, &dir, tol);
             }
         }
     )*};
 }
 
 c_chain_matches_rust! {
-    backstep_57: "backstep_57" => lac_generated::backstep_57::Generalized57, 2 states, 2 params;
-    backstep_lagged_shaft: "backstep_lagged_shaft" => lac_generated::backstep_lagged_shaft::LaggedShaft, 3 states, 4 params;
-    backstep_third: "backstep_third" => lac_generated::backstep_third::ThirdOrder, 3 states, 2 params;
+    backstep_57: "backstep_57" => lac_generated::backstep_57::Generalized57, f64, 2 states, 2 params;
+    backstep_57_f32: "backstep_57_f32" => lac_generated::backstep_57_f32::Generalized57F32, f32, 2 states, 2 params;
+    backstep_lagged_shaft: "backstep_lagged_shaft" => lac_generated::backstep_lagged_shaft::LaggedShaft, f64, 3 states, 4 params;
+    backstep_third: "backstep_third" => lac_generated::backstep_third::ThirdOrder, f64, 3 states, 2 params;
 }

@@ -21,6 +21,9 @@ pub mod arm2_97_exp;
 /// §3, adaptive backstepping on the generalized matching system (57) with an NP φ.
 #[rustfmt::skip]
 pub mod backstep_57;
+/// §3, (57) as `backstep_57` in f32.
+#[rustfmt::skip]
+pub mod backstep_57_f32;
 /// §3, adaptive backstepping on the Stribeck shaft of §2.8 behind a 10 ms actuator lag.
 #[rustfmt::skip]
 pub mod backstep_lagged_shaft;

@@ -207,9 +207,12 @@ pub fn generate_c(
     let base = emit::c::file_base(if base.is_empty() { stem.as_str() } else { base });
     let base = base.as_str();
     if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Chain) {
-        let c = backstep::compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
-        let real = options.real.unwrap_or(model::Real::F64);
-        return backstep::emit_c::emit(&c, source.trim(), base, real, options.c_header_only)
+        let mut c = backstep::compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+        if let Some(real) = options.real {
+            c.chain.real = real;
+        }
+        return backstep::constants::check(&c)
+            .and_then(|()| backstep::emit_c::emit(&c, source.trim(), base, options.c_header_only))
             .map_err(|e| Diagnostics::new(file, source, e));
     }
     if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Robot) {

@@ -23,15 +23,15 @@ use crate::ir::{Id, Var};
 use crate::model::Real;
 
 /// Emits the chain's controller as C99, the files named `{base}.h` and `{base}.c` (the header
-/// alone, defining everything `static inline`, when `header_only`), in the float type `real`;
+/// alone, defining everything `static inline`, when `header_only`), in the chain's float type;
 /// the error at the chain's name when its name is a C keyword.
 pub fn emit(
     c: &CompiledChain,
     spec_text: &str,
     base: &str,
-    real: Real,
     header_only: bool,
 ) -> Result<CSource, syn::Error> {
+    let real = c.chain.real;
     let cx = ChainC::new(c, base, real);
     check_keywords([cx.ty.as_str(), cx.prefix.as_str()], &c.chain.name)?;
     let (top, guard) = cx.header_types(spec_text, header_only);

@@ -6,6 +6,7 @@
 //! bounds) → [`design`] (the virtual controls and tuning functions, derived in the IR) →
 //! [`emit`] (Rust, `no_std`) and [`emit_c`] (C99).
 
+pub mod constants;
 pub mod design;
 pub mod emit;
 pub mod emit_c;
@@ -59,6 +60,7 @@ pub fn compile_str(file: &str, source: &str) -> Result<CompiledChain, Diagnostic
 /// The controller's items for the proc macro, or the spec's errors.
 pub fn expand(tokens: TokenStream, spec: &str) -> syn::Result<String> {
     let c = compile(tokens)?;
+    constants::check(&c)?;
     Ok(emit::emit(&c.chain, &c.design, spec))
 }
 
@@ -68,7 +70,11 @@ pub fn generate_with(
     source: &str,
     options: crate::Options,
 ) -> Result<crate::Generated, Diagnostics> {
-    let c = compile_str(file, source)?;
+    let mut c = compile_str(file, source)?;
+    if let Some(real) = options.real {
+        c.chain.real = real;
+    }
+    constants::check(&c).map_err(|e| Diagnostics::new(file, source, e))?;
     let body = emit::emit(&c.chain, &c.design, &crate::origin::tagged(file, source));
     let code = crate::finish(file, source, &body, options)?;
     Ok(crate::Generated {

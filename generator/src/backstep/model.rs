@@ -11,7 +11,7 @@ use syn::Ident;
 use crate::backstep::syntax::{ChainItem, ChainSpec, DerDecl};
 use crate::diag::Ctxt;
 use crate::ir::{Graph, Id, Var};
-use crate::model::{Bound, Param, Reference, Resolved, Scope};
+use crate::model::{Bound, Param, Real, Reference, Resolved, Scope};
 use crate::syntax::ast::{Expr, ParamDecl};
 
 /// The longest chain a spec may declare (the design's expressions grow with each level).
@@ -45,6 +45,8 @@ pub struct Chain {
     pub eps: f64,
     /// σ ≥ 0 of the update β̂̇ = γ(τ − σβ̂).
     pub leakage: f64,
+    /// The emitted code's float type (`real`, else f64).
+    pub real: Real,
     /// Every expression of the spec.
     pub graph: Graph,
 }
@@ -83,6 +85,7 @@ struct Decls {
     rates: Option<(Ident, Vec<Expr>)>,
     eps: Option<Expr>,
     leakage: Option<Expr>,
+    real: Option<Ident>,
 }
 
 impl Decls {
@@ -104,6 +107,7 @@ impl Decls {
                 ChainItem::Rates(k, ks) => d.rates.replace((k, ks)).is_some(),
                 ChainItem::Law(_, e) => d.eps.replace(e).is_some(),
                 ChainItem::Leakage(_, e) => d.leakage.replace(e).is_some(),
+                ChainItem::Real(_, ty) => d.real.replace(ty).is_some(),
             };
             if repeated {
                 cx.error(span, "this item is given twice: keep one");
@@ -170,6 +174,10 @@ pub fn lower(spec: ChainSpec, cx: &mut Ctxt) -> Option<Chain> {
         .leakage
         .as_ref()
         .map_or(0.0, |e| nonnegative(&mut graph, &scope, e, cx));
+    let real = d
+        .real
+        .as_ref()
+        .map_or(Real::F64, |t| crate::model::real_type(t, cx));
     let input_gain = input.unwrap_or_else(|| graph.constant(1.0));
     Some(Chain {
         name: spec.name,
@@ -185,6 +193,7 @@ pub fn lower(spec: ChainSpec, cx: &mut Ctxt) -> Option<Chain> {
         rates,
         eps,
         leakage,
+        real,
         graph,
     })
 }

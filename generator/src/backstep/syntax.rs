@@ -11,6 +11,7 @@
 //!         | "rates" expr,+ ";"                       k₁ … kₙ > 0
 //!         | "law" "smooth" "(" "eps" "=" expr ")" ";"  ε > 0 of every level's tanh term
 //!         | "leakage" expr ";"                       σ ≥ 0 of the update (σ-modification)
+//!         | "real" ("f32" | "f64") ";"               the emitted code's float type (f64 if absent)
 //! ```
 
 use proc_macro2::Span;
@@ -63,6 +64,8 @@ pub enum ChainItem {
     Law(Ident, Expr),
     /// `leakage σ;`
     Leakage(Ident, Expr),
+    /// `real f32;`, with the type.
+    Real(Ident, Ident),
 }
 
 impl Parse for ChainSpec {
@@ -138,12 +141,13 @@ impl Parse for ChainItem {
             }
             "law" => law(input)?,
             "leakage" => ChainItem::Leakage(head, input.parse()?),
+            "real" => ChainItem::Real(head, input.parse()?),
             other => {
                 return Err(syn::Error::new(
                     head.span(),
                     format!(
                         "unknown item `{other}` in a chain: expected `states`, `params`, `der`, \
-                         `track`, `rates`, `law` or `leakage`"
+                         `track`, `rates`, `law`, `leakage` or `real`"
                     ),
                 ));
             }
@@ -199,7 +203,8 @@ pub fn item_span(item: &ChainItem) -> Span {
         | ChainItem::Track(k, _)
         | ChainItem::Rates(k, _)
         | ChainItem::Law(k, _)
-        | ChainItem::Leakage(k, _) => k.span(),
+        | ChainItem::Leakage(k, _)
+        | ChainItem::Real(k, _) => k.span(),
         ChainItem::Der(d) => d.kw.span(),
     }
 }

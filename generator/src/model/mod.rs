@@ -869,7 +869,7 @@ fn label(t: &ast::TermDecl, i: usize, labels: &mut BTreeSet<String>, cx: &mut Ct
 }
 
 /// The real item's type: f64 or f32 for the emitted code.
-fn real_type(t: &Ident, cx: &mut Ctxt) -> Real {
+pub(crate) fn real_type(t: &Ident, cx: &mut Ctxt) -> Real {
     match t.to_string().as_str() {
         "f64" => Real::F64,
         "f32" => Real::F32,

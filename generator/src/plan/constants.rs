@@ -14,21 +14,31 @@ pub fn check(model: &Model, law: &Law) -> Result<(), syn::Error> {
     check_fields(model, law)
 }
 
-/// Every constant the emitted code holds must be finite in its float type. The spec's own
-/// numbers are checked at their token when lowered; this catches what the derivation makes of
-/// them (L·ℓ of a product term) and what `real f32` cannot hold (beyond f32::MAX).
-pub fn check_constants(model: &Model, law: &Law) -> Result<(), syn::Error> {
-    // Finite in the float type, and not a non-zero that the type rounds to 0.
-    let fits = |x: f64| match model.real {
+/// Whether emitted code of the float type `real` can hold the constant `x`: finite in the type,
+/// and not a non-zero that the type rounds to 0.
+pub fn fits(real: Real, x: f64) -> bool {
+    match real {
         Real::F64 => x.is_finite(),
         Real::F32 => (x as f32).is_finite() && (x == 0.0 || x as f32 != 0.0),
-    };
-    let limit = match model.real {
+    }
+}
+
+/// The range [`fits`] accepts, for a message.
+pub fn range_text(real: Real) -> &'static str {
+    match real {
         Real::F64 => "±1.7976931348623157e308 (f64::MAX)",
         Real::F32 => {
             "±3.4028235e38 (f32::MAX), and a non-zero one above 1.4e-45 in magnitude (f32's smallest), under `real f32`"
         }
-    };
+    }
+}
+
+/// Every constant the emitted code holds must be finite in its float type. The spec's own
+/// numbers are checked at their token when lowered; this catches what the derivation makes of
+/// them (L·ℓ of a product term) and what `real f32` cannot hold (beyond f32::MAX).
+pub fn check_constants(model: &Model, law: &Law) -> Result<(), syn::Error> {
+    let fits = |x: f64| fits(model.real, x);
+    let limit = range_text(model.real);
     let fail = |what: &str, shown: String, at: proc_macro2::Span| {
         Err(syn::Error::new(
             at,
