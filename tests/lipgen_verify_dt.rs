@@ -143,3 +143,17 @@ fn a_robots_failing_period_names_the_knob_of_its_fastest_mode() {
     assert!((0.04..=0.0625).contains(&h), "{m}");
     assert!(m["gain"].as_f64().unwrap() > 10.0, "{m}");
 }
+
+/// A chain (§3): (57) at 1 ms fails (docs/backstepping.md: its loop is too stiff for a 1 ms
+/// hold) with the scenario that broke the bound, and exits 1 — checked at the period alone, as
+/// the search below it runs whole 20 s scenarios at 0.1 ms.
+#[test]
+fn a_chain_sampled_too_slowly_fails_and_exits_1() {
+    let (code, out) = verify_dt("generated/specs/backstep_57.lac", "0.001", &["--no-search"]);
+    assert_eq!(code, Some(1), "{out}");
+    assert!(out.contains("2 proved, 0 refuted, 0 unknown"), "{out}");
+    assert!(out.contains("    passes: x(0) = (1.000, 0.000)"), "{out}");
+    assert!(out.contains("    FAILS:  x(0) = "), "{out}");
+    assert!(out.contains("the loop fails at 1 ms"), "{out}");
+    assert!(!out.contains("largest period"), "{out}");
+}

@@ -25,6 +25,7 @@
 mod arm;
 mod bounds;
 mod cases;
+mod chain_sampled;
 mod csv;
 mod generate;
 mod guarantee;
@@ -33,6 +34,7 @@ mod json;
 mod junit;
 mod machine;
 mod outcome;
+mod period;
 mod plot;
 mod progress;
 mod sampled;

@@ -75,15 +75,27 @@ pub fn verify(spec: &Path, args: &ProofArgs) -> Result<Status, String> {
     ))
 }
 
-/// `lipgen verify --dt`: the sampled-data check of a controller or manipulator spec.
+/// `lipgen verify --dt`: the sampled-data check of a controller, manipulator or chain spec.
 pub fn deploy_check(spec: &Path, dt: f64, deploy: &DeployArgs) -> Result<bool, String> {
+    let source = read_source(spec)?;
+    if lac_generator::backstep::is_chain(&source) {
+        let file = spec.display().to_string();
+        let c = lac_generator::backstep::compile_str(&file, &source).map_err(|d| d.to_string())?;
+        return Ok(crate::chain_sampled::report(
+            &c,
+            dt,
+            deploy.max_dt,
+            deploy.no_search,
+        ));
+    }
     with_sampled_spec(spec, |file, source, s| {
         sampled::report(file, source, s, dt, deploy)
     })
 }
 
 /// `f(file, source, spec)` on the spec compiled for the sampled-data check, a controller or a
-/// manipulator; its errors prefixed with the file.
+/// manipulator (a chain's check, [`deploy_check`], has no machine-readable form); its errors
+/// prefixed with the file.
 pub fn with_sampled_spec<R>(
     spec: &Path,
     f: impl FnOnce(&str, &str, lac_verify::simulate::sampled::Spec) -> Result<R, String>,
@@ -94,6 +106,8 @@ pub fn with_sampled_spec<R>(
     if lac_generator::robot::is_robot(&source) {
         let c = lac_generator::robot::compile_str(&file, &source).map_err(|d| d.to_string())?;
         f(&file, &source, Spec::Robot(&c))
+    } else if lac_generator::backstep::is_chain(&source) {
+        Err("a chain's sampled-data check is reported as text only: run `lipgen verify --dt` without `--format`".into())
     } else {
         let c = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
         f(&file, &source, Spec::Controller(&c))

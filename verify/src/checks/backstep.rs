@@ -297,7 +297,8 @@ pub fn closed_loop(
     }
 }
 
-fn rk4(f: &dyn Fn(&[f64], f64) -> Vec<f64>, s: &[f64], t: f64, h: f64) -> Vec<f64> {
+/// One classical Runge–Kutta step of ṡ = f(s, t) from (s, t) over h.
+pub fn rk4(f: &dyn Fn(&[f64], f64) -> Vec<f64>, s: &[f64], t: f64, h: f64) -> Vec<f64> {
     let add = |a: &[f64], b: &[f64], k: f64| -> Vec<f64> {
         a.iter().zip(b).map(|(a, b)| a + k * b).collect()
     };

@@ -4,6 +4,7 @@
 //! forward Euler, as the emitted `step` does.
 
 pub mod arm;
+pub mod chain;
 pub mod fastest_mode;
 pub mod joint_limits;
 pub mod linearised;
