@@ -129,3 +129,22 @@ fn the_law_is_printed_level_by_level_each_line_naming_the_ones_before() {
     assert!(law.contains("\nu = α3\n"), "{law}");
     assert!(law.starts_with("z1 = x1\nM1[a] = 1\n"), "{law}");
 }
+
+#[test]
+fn the_real_item_sets_the_float_type_and_an_unknown_one_is_located() {
+    let spec = BASE.replacen("track 0;", "track 0;\n    real f32;", 1);
+    let c = compile_str("c.lac", &spec).unwrap_or_else(|d| panic!("{d}"));
+    assert_eq!(c.chain.real, lac_generator::model::Real::F32);
+    assert_eq!(
+        compile_str("c.lac", BASE).map(|c| c.chain.real).ok(),
+        Some(lac_generator::model::Real::F64)
+    );
+    let (spec, d) = errors("track 0;", "track 0;\n    real f16;");
+    assert_message(&d, at(&spec, "real", "f16"), "unknown real type `f16`");
+    let (spec, d) = errors("track 0;", "track 0;\n    real f32;\n    real f64;");
+    assert_message(
+        &d,
+        at(&spec, "real f64", "real"),
+        "this item is given twice",
+    );
+}
