@@ -11,10 +11,14 @@
  *   M1[th1] = 1
  *   M1[th2] = 2·x1²
  *   α1 = −2·z1 − tanh(z1/0.5)·β̂_th1 − M1[th2]·tanh(M1[th2]·z1/0.5)·β̂_th2
+ *   ∂α1/∂x1 = −2 − β̂_th1·(2·(1 − tanh(z1/0.5)²)) − β̂_th2·(tanh(M1[th2]·z1/0.5)·(4·x1) + M1[th2]·((M1[th2] + z1·(4·x1))/0.5·(1 − tanh(M1[th2]·z1/0.5)²)))
+ *   ∂α1/∂t = 2·cos(t) + β̂_th1·((1 − tanh(z1/0.5)²)·(cos(t)/0.5)) + β̂_th2·(M1[th2]·((1 − tanh(M1[th2]·z1/0.5)²)·(M1[th2]·cos(t)/0.5)))
+ *   ∂α1/∂β̂_th1 = −tanh(z1/0.5)
+ *   ∂α1/∂β̂_th2 = −M1[th2]·tanh(M1[th2]·z1/0.5)
  *   z2 = x2 − cos(t) + 2·z1 + M1[th2]·tanh(M1[th2]·z1/0.5)·β̂_th2 + tanh(z1/0.5)·β̂_th1
- *   M2[th1] = sqrt(0.0001 + (−2 − β̂_th1·(2·(1 − tanh(z1/0.5)²)) − β̂_th2·(tanh(M1[th2]·z1/0.5)·(4·x1) + M1[th2]·((M1[th2] + z1·(4·x1))/0.5·(1 − tanh(M1[th2]·z1/0.5)²))))²)
+ *   M2[th1] = sqrt(0.0001 + ∂α1/∂x1²)
  *   M2[th2] = M1[th2]·M2[th1]
- *   α2 = 2·cos(t) + sin(t) − x1 + β̂_th1·((1 − tanh(z1/0.5)²)·(cos(t)/0.5)) + β̂_th2·(M1[th2]·((1 − tanh(M1[th2]·z1/0.5)²)·(M1[th2]·cos(t)/0.5))) + x2·(−2 − β̂_th1·(2·(1 − tanh(z1/0.5)²)) − β̂_th2·(tanh(M1[th2]·z1/0.5)·(4·x1) + M1[th2]·((M1[th2] + z1·(4·x1))/0.5·(1 − tanh(M1[th2]·z1/0.5)²)))) − 2·z2 − tanh(z1/0.5)·(z1·tanh(z1/0.5) + z2·(M2[th1]·tanh(z2·M2[th1]/0.5)) − 0.1·β̂_th1) − M1[th2]·tanh(M1[th2]·z1/0.5)·(z1·(M1[th2]·tanh(M1[th2]·z1/0.5)) + z2·(M2[th2]·tanh(z2·M2[th2]/0.5)) − 0.1·β̂_th2) − β̂_th1·(M2[th1]·tanh(z2·M2[th1]/0.5)) − β̂_th2·(M2[th2]·tanh(z2·M2[th2]/0.5))
+ *   α2 = sin(t) − x1 + ∂α1/∂t + x2·∂α1/∂x1 − 2·z2 − tanh(z1/0.5)·(z1·tanh(z1/0.5) + z2·(M2[th1]·tanh(z2·M2[th1]/0.5)) − 0.1·β̂_th1) − M1[th2]·tanh(M1[th2]·z1/0.5)·(z1·(M1[th2]·tanh(M1[th2]·z1/0.5)) + z2·(M2[th2]·tanh(z2·M2[th2]/0.5)) − 0.1·β̂_th2) − β̂_th1·(M2[th1]·tanh(z2·M2[th1]/0.5)) − β̂_th2·(M2[th2]·tanh(z2·M2[th2]/0.5))
  *   u = −sin(t) + α2
  *   β̂_th1' = z1·tanh(z1/0.5) + z2·(M2[th1]·tanh(z2·M2[th1]/0.5)) − 0.1·β̂_th1
  *   β̂_th2' = z1·(M1[th2]·tanh(M1[th2]·z1/0.5)) + z2·(M2[th2]·tanh(z2·M2[th2]/0.5)) − 0.1·β̂_th2

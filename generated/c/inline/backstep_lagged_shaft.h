@@ -11,18 +11,25 @@
  *
  *   z1 = x
  *   α1 = −z1
+ *   ∂α1/∂x = −1
  *   z2 = v + z1
  *   M2[fc] = 1
  *   M2[fs] = 1
  *   M2[fv] = sqrt(v² + 0.0001)
  *   M2[w] = 140·v²/(1 + 14·v²)
  *   α2 = −v + α1 + α1 − v − β̂_fc·tanh(z2/2) − β̂_fs·tanh(z2/2) − β̂_fv·(M2[fv]·tanh(M2[fv]·z2/2)) − β̂_w·(M2[w]·tanh(M2[w]·z2/2))
+ *   ∂α2/∂x = −2 − β̂_fc·(0.5·(1 − tanh(z2/2)²)) − β̂_fs·(0.5·(1 − tanh(z2/2)²)) − β̂_fv·(M2[fv]·((1 − tanh(M2[fv]·z2/2)²)·(M2[fv]/2))) − β̂_w·(M2[w]·((1 − tanh(M2[w]·z2/2)²)·(M2[w]/2)))
+ *   ∂α2/∂v = −2 − β̂_fc·(0.5·(1 − tanh(z2/2)²)) − β̂_fs·(0.5·(1 − tanh(z2/2)²)) − β̂_fv·(tanh(M2[fv]·z2/2)·(2·v·(1/(2·M2[fv]))) + M2[fv]·((M2[fv] + z2·(2·v·(1/(2·M2[fv]))))/2·(1 − tanh(M2[fv]·z2/2)²))) − β̂_w·(tanh(M2[w]·z2/2)·(280·v/(1 + 14·v²) − 140·v²·(28·v)/(1 + 14·v²)²) + M2[w]·((M2[w] + z2·(280·v/(1 + 14·v²) − 140·v²·(28·v)/(1 + 14·v²)²))/2·(1 − tanh(M2[w]·z2/2)²)))
+ *   ∂α2/∂β̂_fc = −tanh(z2/2)
+ *   ∂α2/∂β̂_fs = ∂α2/∂β̂_fc
+ *   ∂α2/∂β̂_fv = −M2[fv]·tanh(M2[fv]·z2/2)
+ *   ∂α2/∂β̂_w = −M2[w]·tanh(M2[w]·z2/2)
  *   z3 = tau + v + z1 + z2 + β̂_w·(M2[w]·tanh(M2[w]·z2/2)) + β̂_fv·(M2[fv]·tanh(M2[fv]·z2/2)) + β̂_fs·tanh(z2/2) + β̂_fc·tanh(z2/2)
- *   M3[fc] = sqrt(0.0001 + (−2 − β̂_fc·(0.5·(1 − tanh(z2/2)²)) − β̂_fs·(0.5·(1 − tanh(z2/2)²)) − β̂_fv·(tanh(M2[fv]·z2/2)·(2·v·(1/(2·M2[fv]))) + M2[fv]·((M2[fv] + z2·(2·v·(1/(2·M2[fv]))))/2·(1 − tanh(M2[fv]·z2/2)²))) − β̂_w·(tanh(M2[w]·z2/2)·(280·v/(1 + 14·v²) − 140·v²·(28·v)/(1 + 14·v²)²) + M2[w]·((M2[w] + z2·(280·v/(1 + 14·v²) − 140·v²·(28·v)/(1 + 14·v²)²))/2·(1 − tanh(M2[w]·z2/2)²))))²)
+ *   M3[fc] = sqrt(0.0001 + ∂α2/∂v²)
  *   M3[fs] = M3[fc]
  *   M3[fv] = M2[fv]·M3[fs]
  *   M3[w] = M2[w]·M3[fs]
- *   α3 = −v + α1 + 100·tau − tau + tau·(−2 − β̂_fc·(0.5·(1 − tanh(z2/2)²)) − β̂_fs·(0.5·(1 − tanh(z2/2)²)) − β̂_fv·(tanh(M2[fv]·z2/2)·(2·v·(1/(2·M2[fv]))) + M2[fv]·((M2[fv] + z2·(2·v·(1/(2·M2[fv]))))/2·(1 − tanh(M2[fv]·z2/2)²))) − β̂_w·(tanh(M2[w]·z2/2)·(280·v/(1 + 14·v²) − 140·v²·(28·v)/(1 + 14·v²)²) + M2[w]·((M2[w] + z2·(280·v/(1 + 14·v²) − 140·v²·(28·v)/(1 + 14·v²)²))/2·(1 − tanh(M2[w]·z2/2)²)))) + v·(−2 − β̂_fc·(0.5·(1 − tanh(z2/2)²)) − β̂_fs·(0.5·(1 − tanh(z2/2)²)) − β̂_fv·(M2[fv]·((1 − tanh(M2[fv]·z2/2)²)·(M2[fv]/2))) − β̂_w·(M2[w]·((1 − tanh(M2[w]·z2/2)²)·(M2[w]/2)))) + α2 − tanh(z2/2)·(z2·tanh(z2/2) − 0.1·β̂_fc + z3·(M3[fs]·tanh(z3·M3[fs]/2))) − tanh(z2/2)·(z2·tanh(z2/2) − 0.1·β̂_fs + z3·(M3[fs]·tanh(z3·M3[fs]/2))) − M2[fv]·tanh(M2[fv]·z2/2)·(z2·(M2[fv]·tanh(M2[fv]·z2/2)) − 0.1·β̂_fv + z3·(M3[fv]·tanh(z3·M3[fv]/2))) − M2[w]·tanh(M2[w]·z2/2)·(z2·(M2[w]·tanh(M2[w]·z2/2)) − 0.1·β̂_w + z3·(M3[w]·tanh(z3·M3[w]/2))) − β̂_fc·(M3[fs]·tanh(z3·M3[fs]/2)) − β̂_fs·(M3[fs]·tanh(z3·M3[fs]/2)) − β̂_fv·(M3[fv]·tanh(z3·M3[fv]/2)) − β̂_w·(M3[w]·tanh(z3·M3[w]/2))
+ *   α3 = −v + α1 + 100·tau − tau + tau·∂α2/∂v + v·∂α2/∂x + α2 − tanh(z2/2)·(z2·tanh(z2/2) − 0.1·β̂_fc + z3·(M3[fs]·tanh(z3·M3[fs]/2))) − tanh(z2/2)·(z2·tanh(z2/2) − 0.1·β̂_fs + z3·(M3[fs]·tanh(z3·M3[fs]/2))) − M2[fv]·tanh(M2[fv]·z2/2)·(z2·(M2[fv]·tanh(M2[fv]·z2/2)) − 0.1·β̂_fv + z3·(M3[fv]·tanh(z3·M3[fv]/2))) − M2[w]·tanh(M2[w]·z2/2)·(z2·(M2[w]·tanh(M2[w]·z2/2)) − 0.1·β̂_w + z3·(M3[w]·tanh(z3·M3[w]/2))) − β̂_fc·(M3[fs]·tanh(z3·M3[fs]/2)) − β̂_fs·(M3[fs]·tanh(z3·M3[fs]/2)) − β̂_fv·(M3[fv]·tanh(z3·M3[fv]/2)) − β̂_w·(M3[w]·tanh(z3·M3[w]/2))
  *   u = α3/100
  *   β̂_fc' = z2·tanh(z2/2) − 0.1·β̂_fc + z3·(M3[fs]·tanh(z3·M3[fs]/2))
  *   β̂_fs' = z2·tanh(z2/2) − 0.1·β̂_fs + z3·(M3[fs]·tanh(z3·M3[fs]/2))
