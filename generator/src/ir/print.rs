@@ -277,6 +277,7 @@ impl<'a> Printer<'a> {
         if p < min { format!("({s})") } else { s }
     }
 
+    /// `id` printed, with the precedence of its outermost operator (ATOM binds tightest).
     fn prec(&self, id: Id) -> (String, u8) {
         if let Some(name) = self.bound.get(&id) {
             return (name.clone(), ATOM);
@@ -293,30 +294,7 @@ impl<'a> Printer<'a> {
                 }
             }
             Node::Var(v) => ((self.var_name)(v), ATOM),
-            Node::Add(..) if math => {
-                let mut terms = Vec::new();
-                self.summands(id, &mut terms);
-                // The known part first, then the estimate terms, the switched term last.
-                terms.sort_by_key(|&t| {
-                    let live = self.graph.reachable(t);
-                    let has = |p: &dyn Fn(&Node) -> bool| self.graph.nodes().iter().zip(&live).any(|(n, &l)| l && p(n));
-                    if has(&|n| matches!(n, Node::Call(Fun::Sat | Fun::Sgn, x) if self.graph.depends_on(*x, |v| v == Var::Error))) {
-                        2
-                    } else {
-                        u8::from(has(&|n| matches!(n, Node::Var(Var::Estimate(_)))))
-                    }
-                });
-                let mut out = String::new();
-                for (i, &t) in terms.iter().enumerate() {
-                    match (i, self.negated(t)) {
-                        (0, Some(m)) => out.push_str(&format!("{minus}{m}")),
-                        (0, None) => out.push_str(&self.wrap(self.prec(t), ADD)),
-                        (_, Some(m)) => out.push_str(&format!(" {minus} {m}")),
-                        (_, None) => out.push_str(&format!(" + {}", self.wrap(self.prec(t), MUL))),
-                    }
-                }
-                (out, ADD)
-            }
+            Node::Add(..) if math => (self.math_sum(id), ADD),
             Node::Add(a, b) => {
                 let l = self.wrap(self.prec(a), ADD);
                 match self.negated(b) {
@@ -339,18 +317,7 @@ impl<'a> Printer<'a> {
                 let d = if math { "/" } else { " / " };
                 (format!("{l}{d}{}", self.wrap(self.prec(b), ATOM)), MUL)
             }
-            // C reads `--x` as a decrement: a negative operand gets parentheses there.
-            Node::Neg(a) if self.is_c() && self.prec(a).0.starts_with('-') => {
-                (format!("-({})", self.prec(a).0), NEG)
-            }
-            // −(a·b) = (−a)·b exactly in IEEE arithmetic, so no parentheses are needed.
-            Node::Neg(a)
-                if matches!(self.graph.node(a), Node::Mul(..) | Node::Div(..))
-                    && !self.bound.contains_key(&a) =>
-            {
-                (format!("{minus}{}", self.prec(a).0), MUL)
-            }
-            Node::Neg(a) => (format!("{minus}{}", self.wrap(self.prec(a), NEG)), NEG),
+            Node::Neg(a) => self.negation(a, minus),
             Node::Powi(a, n) => self.powi(a, n),
             Node::Call(Fun::Sat, a) if math => match self.graph.node(a) {
                 Node::Div(x, y) => (
@@ -365,55 +332,97 @@ impl<'a> Printer<'a> {
             },
             Node::Call(Fun::Abs, a) if math => (format!("|{}|", self.expr(a)), ATOM),
             Node::Call(f, a) => (format!("{}({})", self.func(f), self.expr(a)), ATOM),
-            Node::Select(c, a, b) => {
-                let text = match self.style {
-                    Style::Rust(_) => format!("({})", self.rust_chain(id)),
-                    Style::C(r) => {
-                        let zero = if r == Real::F32 { "0.0f" } else { "0.0" };
-                        let (cond, x, y) = (self.expr(c), self.expr(a), self.expr(b));
-                        format!("({cond} <= {zero} ? {x} : {y})")
-                    }
-                    Style::Math => format!(
-                        "({} if {} ≤ 0, else {})",
-                        self.expr(a),
-                        self.expr(c),
-                        self.expr(b)
-                    ),
-                };
-                (text, ATOM)
+            Node::Select(c, a, b) => (self.select(id, c, a, b), ATOM),
+            Node::Min(a, b) | Node::Max(a, b) => (self.min_max(id, a, b), ATOM),
+        }
+    }
+
+    /// A sum in math: its summands in the paper's order — the known part first, then the
+    /// estimate terms, the switched term last — negative ones as `− m`.
+    fn math_sum(&self, id: Id) -> String {
+        let minus = "−";
+        let mut terms = Vec::new();
+        self.summands(id, &mut terms);
+        terms.sort_by_key(|&t| {
+            let live = self.graph.reachable(t);
+            let has = |p: &dyn Fn(&Node) -> bool| self.graph.nodes().iter().zip(&live).any(|(n, &l)| l && p(n));
+            if has(&|n| matches!(n, Node::Call(Fun::Sat | Fun::Sgn, x) if self.graph.depends_on(*x, |v| v == Var::Error))) {
+                2
+            } else {
+                u8::from(has(&|n| matches!(n, Node::Var(Var::Estimate(_)))))
             }
-            Node::Min(a, b) | Node::Max(a, b) => {
-                let name = if matches!(self.graph.node(id), Node::Min(..)) {
-                    "min"
-                } else {
-                    "max"
-                };
-                let ty = match (self.style, self.rust()) {
-                    // fmin/fmax return the other operand for a NaN, as Rust's min/max do.
-                    (Style::C(_), Some(r)) => {
-                        let f = if r == Real::F32 { "f" } else { "" };
-                        return (
-                            format!("f{name}{f}({}, {})", self.expr(a), self.expr(b)),
-                            ATOM,
-                        );
-                    }
-                    (_, Some(Real::F64)) => "f64::",
-                    (_, Some(Real::F32)) => "f32::",
-                    (_, None) => "",
-                };
-                if math {
-                    // Flatten nested max/min into one list, as the paper writes max_j L_j.
-                    let mut items = Vec::new();
-                    self.flatten(id, &mut items);
-                    let parts: Vec<String> = items.iter().map(|&i| self.expr(i)).collect();
-                    return (format!("{name}({})", parts.join(", ")), ATOM);
-                }
-                (
-                    format!("{ty}{name}({}, {})", self.expr(a), self.expr(b)),
-                    ATOM,
-                )
+        });
+        let mut out = String::new();
+        for (i, &t) in terms.iter().enumerate() {
+            match (i, self.negated(t)) {
+                (0, Some(m)) => out.push_str(&format!("{minus}{m}")),
+                (0, None) => out.push_str(&self.wrap(self.prec(t), ADD)),
+                (_, Some(m)) => out.push_str(&format!(" {minus} {m}")),
+                (_, None) => out.push_str(&format!(" + {}", self.wrap(self.prec(t), MUL))),
             }
         }
+        out
+    }
+
+    /// −a, with `minus` the style's minus sign.
+    fn negation(&self, a: Id, minus: &str) -> (String, u8) {
+        if self.is_c() && self.prec(a).0.starts_with('-') {
+            // C reads `--x` as a decrement: a negative operand gets parentheses there.
+            (format!("-({})", self.prec(a).0), NEG)
+        } else if matches!(self.graph.node(a), Node::Mul(..) | Node::Div(..))
+            && !self.bound.contains_key(&a)
+        {
+            // −(a·b) = (−a)·b exactly in IEEE arithmetic, so no parentheses are needed.
+            (format!("{minus}{}", self.prec(a).0), MUL)
+        } else {
+            (format!("{minus}{}", self.wrap(self.prec(a), NEG)), NEG)
+        }
+    }
+
+    /// The select `id` = (a if c ≤ 0, else b): a Rust `if` chain, a C `?:`, or math's words.
+    fn select(&self, id: Id, c: Id, a: Id, b: Id) -> String {
+        match self.style {
+            Style::Rust(_) => format!("({})", self.rust_chain(id)),
+            Style::C(r) => {
+                let zero = if r == Real::F32 { "0.0f" } else { "0.0" };
+                let (cond, x, y) = (self.expr(c), self.expr(a), self.expr(b));
+                format!("({cond} <= {zero} ? {x} : {y})")
+            }
+            Style::Math => format!(
+                "({} if {} ≤ 0, else {})",
+                self.expr(a),
+                self.expr(c),
+                self.expr(b)
+            ),
+        }
+    }
+
+    /// The min or max `id` of a and b: C's fmin/fmax, Rust's `f64::min`/`max`, or math's one
+    /// flattened list.
+    fn min_max(&self, id: Id, a: Id, b: Id) -> String {
+        let name = if matches!(self.graph.node(id), Node::Min(..)) {
+            "min"
+        } else {
+            "max"
+        };
+        let ty = match (self.style, self.rust()) {
+            // fmin/fmax return the other operand for a NaN, as Rust's min/max do.
+            (Style::C(_), Some(r)) => {
+                let f = if r == Real::F32 { "f" } else { "" };
+                return format!("f{name}{f}({}, {})", self.expr(a), self.expr(b));
+            }
+            (_, Some(Real::F64)) => "f64::",
+            (_, Some(Real::F32)) => "f32::",
+            (_, None) => "",
+        };
+        if self.style == Style::Math {
+            // Flatten nested max/min into one list, as the paper writes max_j L_j.
+            let mut items = Vec::new();
+            self.flatten(id, &mut items);
+            let parts: Vec<String> = items.iter().map(|&i| self.expr(i)).collect();
+            return format!("{name}({})", parts.join(", "));
+        }
+        format!("{ty}{name}({}, {})", self.expr(a), self.expr(b))
     }
 
     /// A Rust `if … { … } else if … { … } else { … }` for a select, its else-branch selects

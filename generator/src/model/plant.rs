@@ -57,8 +57,55 @@ pub(crate) fn lower(
     graph: &mut Graph,
     cx: &mut Ctxt,
 ) -> Plant {
+    let inner = plant_scope(p, scope, cx);
+    let init = p
+        .states
+        .iter()
+        .map(|(_, v)| number(graph, scope, v, cx, "an initial state").unwrap_or(0.0))
+        .collect();
+    let derivs = derivatives(p, &inner, graph, cx);
+    let signals = plant_signals(p, &inner, signals, graph, cx);
+    let error = match &p.error {
+        Some((_, e)) => expr(graph, &inner, e, cx),
+        None => {
+            cx.error(
+                p.kw.span(),
+                "the plant does not define the error: add `error = …;`",
+            );
+            graph.constant(0.0)
+        }
+    };
+    let theta = true_theta(p, scope, params, graph, cx);
+    let der_spans = p
+        .states
+        .iter()
+        .map(|(s, _)| {
+            p.derivs
+                .iter()
+                .find(|(name, _)| name == s)
+                .map_or(p.kw.span(), |(name, _)| name.span())
+        })
+        .collect();
+    let tracks = tracks(p, &inner, params, graph, cx);
+    Plant {
+        tracks,
+        der_spans,
+        error_span: p.error.as_ref().map_or(p.kw.span(), |(kw, _)| kw.span()),
+        states: p.states.iter().map(|(n, _)| n.clone()).collect(),
+        init,
+        derivs,
+        signals,
+        error,
+        theta,
+        span: p.kw.span(),
+    }
+}
+
+/// The plant's scope: the spec's, less the controller's signals and error (outputs of the
+/// plant, not its variables), plus the states, the input u and the time t. A state named `t`
+/// or `u`, or like a name of the spec, is an error at it.
+fn plant_scope(p: &PlantDecl, scope: &Scope, cx: &mut Ctxt) -> Scope {
     let mut inner = scope.clone();
-    // The controller's signals and error are outputs of the plant, not its variables.
     inner
         .names
         .retain(|_, r| !matches!(r, Resolved::Var(Var::Signal(_) | Var::Error)));
@@ -83,14 +130,15 @@ pub(crate) fn lower(
     }
     inner.names.insert("u".into(), Resolved::Var(Var::Input));
     inner.names.insert("t".into(), Resolved::Var(Var::Time));
-    let init = p
-        .states
-        .iter()
-        .map(|(_, v)| number(graph, scope, v, cx, "an initial state").unwrap_or(0.0))
-        .collect();
+    inner
+}
+
+/// ṡ per state from the `der(s) = …;` lines: one per state (a second, one for a non-state,
+/// or none is an error; a missing one reads 0).
+fn derivatives(p: &PlantDecl, inner: &Scope, graph: &mut Graph, cx: &mut Ctxt) -> Vec<Id> {
     let mut derivs = vec![None; p.states.len()];
     for (name, e) in &p.derivs {
-        let id = expr(graph, &inner, e, cx);
+        let id = expr(graph, inner, e, cx);
         match p.states.iter().position(|(s, _)| s == name) {
             Some(i) if derivs[i].is_some() => {
                 cx.error(name.span(), format!("two `der({name})` lines"))
@@ -102,7 +150,7 @@ pub(crate) fn lower(
             ),
         }
     }
-    let derivs = derivs
+    derivs
         .into_iter()
         .zip(&p.states)
         .map(|(d, (name, _))| {
@@ -114,17 +162,27 @@ pub(crate) fn lower(
                 graph.constant(0.0)
             })
         })
-        .collect();
+        .collect()
+}
+
+/// Each spec signal as the plant's `signal x = …;` defines it (a missing one is an error at
+/// `plant` and reads 0).
+fn plant_signals(
+    p: &PlantDecl,
+    inner: &Scope,
+    signals: &[Ident],
+    graph: &mut Graph,
+    cx: &mut Ctxt,
+) -> Vec<Id> {
     let mut sig = vec![None; signals.len()];
     for (name, e) in &p.signals {
-        let id = expr(graph, &inner, e, cx);
+        let id = expr(graph, inner, e, cx);
         match signals.iter().position(|s| s == name) {
             Some(i) => sig[i] = Some(id),
             None => cx.error(name.span(), format!("`{name}` is not a signal of the spec")),
         }
     }
-    let signals = sig
-        .into_iter()
+    sig.into_iter()
         .zip(signals)
         .map(|(s, name)| {
             s.unwrap_or_else(|| {
@@ -137,17 +195,18 @@ pub(crate) fn lower(
                 graph.constant(0.0)
             })
         })
-        .collect();
-    let error = match &p.error {
-        Some((_, e)) => expr(graph, &inner, e, cx),
-        None => {
-            cx.error(
-                p.kw.span(),
-                "the plant does not define the error: add `error = …;`",
-            );
-            graph.constant(0.0)
-        }
-    };
+        .collect()
+}
+
+/// The true θ per parameter (NaN where not given); a value outside the parameter's declared
+/// range, or a name that is no parameter, is an error at the name.
+fn true_theta(
+    p: &PlantDecl,
+    scope: &Scope,
+    params: &[Param],
+    graph: &mut Graph,
+    cx: &mut Ctxt,
+) -> Vec<f64> {
     let mut theta = vec![f64::NAN; params.len()];
     for (name, v) in &p.theta {
         let value = number(graph, scope, v, cx, "a true parameter").unwrap_or(f64::NAN);
@@ -176,29 +235,7 @@ pub(crate) fn lower(
             }
         }
     }
-    let der_spans = p
-        .states
-        .iter()
-        .map(|(s, _)| {
-            p.derivs
-                .iter()
-                .find(|(name, _)| name == s)
-                .map_or(p.kw.span(), |(name, _)| name.span())
-        })
-        .collect();
-    let tracks = tracks(p, &inner, params, graph, cx);
-    Plant {
-        tracks,
-        der_spans,
-        error_span: p.error.as_ref().map_or(p.kw.span(), |(kw, _)| kw.span()),
-        states: p.states.iter().map(|(n, _)| n.clone()).collect(),
-        init,
-        derivs,
-        signals,
-        error,
-        theta,
-        span: p.kw.span(),
-    }
+    theta
 }
 
 /// The `track s = r(t);` lines: `s` must be a state, tracked once, and r a function of t and
@@ -299,19 +336,9 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
     };
     let declared = declared_rate(model, &plant);
     let domains = model.domains.clone();
+    let has_input = model.input.is_some();
     let g = &mut model.graph;
-    let diff = g.sub(plant_rate, declared);
-    let du = derivative(g, plant_rate, Var::Input).ok();
-    let gain = derivative(g, declared, Var::Input).ok();
-    let zero_u = |g: &mut Graph, id: Id| {
-        g.substitute(id, &mut |g, v| (v == Var::Input).then(|| g.constant(0.0)))
-    };
-    let p0 = zero_u(g, plant_rate);
-    let p00 = g.at_theta_zero(p0);
-    let d0 = zero_u(g, declared);
-    let d00 = g.at_theta_zero(d0);
-    let p_theta = g.sub(p0, p00);
-    let d_theta = g.sub(d0, d00);
+    let rates = Rates::new(g, plant_rate, declared);
     let names: Vec<String> = plant.states.iter().map(|s| s.to_string()).collect();
     let mut next = crate::ir::eval::unit_samples(0x2545_F491_4F6C_DD1D);
     let (mut checked, mut tries) = (0, 0);
@@ -347,62 +374,10 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
         }
         checked += 1;
         let scale = 1.0 + pr.abs() + dr.abs();
-        if (at(diff)).abs() <= 1e-9 * scale {
+        if (at(rates.diff)).abs() <= 1e-9 * scale {
             continue;
         }
-        let point: Vec<String> = names
-            .iter()
-            .zip(&states)
-            .map(|(n, v)| format!("{n} = {v}"))
-            .collect();
-        let point = point.join(", ");
-        let coef = du.map_or(f64::NAN, &at);
-        let want = gain.map_or(f64::NAN, &at);
-        let part = if (coef - want).abs() > 1e-9 * (1.0 + want.abs()) {
-            Part::Input
-        } else if (at(p_theta) - at(d_theta)).abs() > 1e-9 * scale {
-            Part::Theta
-        } else {
-            Part::Rest
-        };
-        let (pt, dt, p_rest, d_rest) = (at(p_theta), at(d_theta), at(p00), at(d00));
-        let lines = contributions(g, &plant, part, &env);
-        let (span, why) = match part {
-            Part::Input => {
-                let item = if model.input.is_some() {
-                    "the error item's `input` b(x)"
-                } else {
-                    "1; a known gain is written `error e: rate k, input b(x)`"
-                };
-                locate(
-                    &plant,
-                    &names,
-                    &lines,
-                    format!(
-                        "u enters the plant's ė with coefficient {coef} at {point}; the spec's error dynamics ė = … + b(x)·u give {want} (b is {item})"
-                    ),
-                    "u",
-                )
-            }
-            Part::Theta => locate(
-                &plant,
-                &names,
-                &lines,
-                format!(
-                    "the part of the plant's ė that depends on θ is {pt} at {point}, but the spec's terms f(x, θ) − f(x, 0) give {dt}"
-                ),
-                "θ",
-            ),
-            Part::Rest => locate(
-                &plant,
-                &names,
-                &lines,
-                format!(
-                    "the part of the plant's ė free of θ and u is {p_rest} at {point}, but −k·e + φ₀ + f(x, 0) gives {d_rest}"
-                ),
-                "the rest",
-            ),
-        };
+        let (span, why) = mismatch(g, &plant, &names, &rates, has_input, &env, scale);
         cx.error(span, why);
         return;
     }
@@ -414,6 +389,112 @@ pub fn check(model: &mut Model, cx: &mut Ctxt) {
             ),
         );
     }
+}
+
+/// The plant's ė and the spec's declared one, and the parts they are compared by.
+struct Rates {
+    /// The plant's ė minus the declared.
+    diff: Id,
+    /// ∂ė/∂u of the plant (`None`: not differentiable).
+    du: Option<Id>,
+    /// ∂ė/∂u of the declared, the gain b(x).
+    gain: Option<Id>,
+    /// The plant's ė at u = 0 and θ = 0.
+    p00: Id,
+    /// The declared ė at u = 0 and θ = 0.
+    d00: Id,
+    /// The plant's ė at u = 0, less its value at θ = 0: its part in θ.
+    p_theta: Id,
+    /// The declared part in θ, f(x, θ) − f(x, 0).
+    d_theta: Id,
+}
+
+impl Rates {
+    /// The parts of the plant's `plant_rate` and the spec's `declared` ė.
+    fn new(g: &mut Graph, plant_rate: Id, declared: Id) -> Rates {
+        let diff = g.sub(plant_rate, declared);
+        let du = derivative(g, plant_rate, Var::Input).ok();
+        let gain = derivative(g, declared, Var::Input).ok();
+        let zero_u = |g: &mut Graph, id: Id| {
+            g.substitute(id, &mut |g, v| (v == Var::Input).then(|| g.constant(0.0)))
+        };
+        let p0 = zero_u(g, plant_rate);
+        let p00 = g.at_theta_zero(p0);
+        let d0 = zero_u(g, declared);
+        let d00 = g.at_theta_zero(d0);
+        let p_theta = g.sub(p0, p00);
+        let d_theta = g.sub(d0, d00);
+        Rates {
+            diff,
+            du,
+            gain,
+            p00,
+            d00,
+            p_theta,
+            d_theta,
+        }
+    }
+}
+
+/// Where and why the plant's ė differs from the spec's at `env` (`scale` the size of the
+/// rates there): the first part that differs — the coefficient of u, then the part in θ,
+/// then the rest — located by [`locate`].
+fn mismatch(
+    g: &mut Graph,
+    plant: &Plant,
+    names: &[String],
+    rates: &Rates,
+    has_input: bool,
+    env: &Env,
+    scale: f64,
+) -> (Span, String) {
+    let at = |g: &Graph, id: Id| eval(g, id, env);
+    let point: Vec<String> = names
+        .iter()
+        .zip(env.states)
+        .map(|(n, v)| format!("{n} = {v}"))
+        .collect();
+    let point = point.join(", ");
+    let coef = rates.du.map_or(f64::NAN, |id| at(g, id));
+    let want = rates.gain.map_or(f64::NAN, |id| at(g, id));
+    let (pt, dt) = (at(g, rates.p_theta), at(g, rates.d_theta));
+    let part = if (coef - want).abs() > 1e-9 * (1.0 + want.abs()) {
+        Part::Input
+    } else if (pt - dt).abs() > 1e-9 * scale {
+        Part::Theta
+    } else {
+        Part::Rest
+    };
+    let (p_rest, d_rest) = (at(g, rates.p00), at(g, rates.d00));
+    let lines = contributions(g, plant, part, env);
+    let (message, what) = match part {
+        Part::Input => {
+            let item = if has_input {
+                "the error item's `input` b(x)"
+            } else {
+                "1; a known gain is written `error e: rate k, input b(x)`"
+            };
+            (
+                format!(
+                    "u enters the plant's ė with coefficient {coef} at {point}; the spec's error dynamics ė = … + b(x)·u give {want} (b is {item})"
+                ),
+                "u",
+            )
+        }
+        Part::Theta => (
+            format!(
+                "the part of the plant's ė that depends on θ is {pt} at {point}, but the spec's terms f(x, θ) − f(x, 0) give {dt}"
+            ),
+            "θ",
+        ),
+        Part::Rest => (
+            format!(
+                "the part of the plant's ė free of θ and u is {p_rest} at {point}, but −k·e + φ₀ + f(x, 0) gives {d_rest}"
+            ),
+            "the rest",
+        ),
+    };
+    locate(plant, names, &lines, message, what)
 }
 
 /// The part of ė in which the plant and the spec differ.

@@ -142,61 +142,10 @@ impl Parse for RobotItem {
             "urdf" => RobotItem::Urdf(Box::new(urdf(head, input)?)),
             "params" if standard_ahead(input) => {
                 let kw: Ident = input.parse()?;
-                let within = if input.peek(Ident) {
-                    keyword(input, "within")?;
-                    let lit: syn::Lit = input.parse()?;
-                    let value = match &lit {
-                        syn::Lit::Int(i) => i.base10_parse::<f64>()?,
-                        syn::Lit::Float(f) => f.base10_parse::<f64>()?,
-                        _ => {
-                            return Err(syn::Error::new(
-                                lit.span(),
-                                "expected a percentage, as in `within 50%`",
-                            ));
-                        }
-                    };
-                    if !input.peek(Token![%]) {
-                        return Err(
-                            input.error("expected `%` after the percentage, as in `within 50%`")
-                        );
-                    }
-                    input.parse::<Token![%]>()?;
-                    Some((value, lit.span()))
-                } else {
-                    None
-                };
-                RobotItem::Standard(kw, within)
+                RobotItem::Standard(kw, within(input)?)
             }
             "params" | "alpha" | "theta" => RobotItem::Params(head, param_list(input)?),
-            "inertia" | "coriolis" | "regressor" | "limit" => {
-                let mut head = head;
-                if word == "limit" {
-                    // `limit tau in [[lo, hi], …]` or `limit q in …`: a row [lo, hi] per joint.
-                    let what: Ident = input.call(syn::ext::IdentExt::parse_any)?;
-                    if what != "tau" && what != "q" {
-                        return Err(syn::Error::new(
-                            what.span(),
-                            format!(
-                                "expected `tau` (torque ranges) or `q` (joint position ranges) after `limit`, found `{what}`"
-                            ),
-                        ));
-                    }
-                    if what == "q" {
-                        head = Ident::new("limit_q", head.span());
-                    }
-                    input.parse::<Token![in]>()?;
-                }
-                let inner;
-                let b = bracketed!(inner in input);
-                let mut rows = Vec::new();
-                while !inner.is_empty() {
-                    rows.push(vector(&inner)?);
-                    if inner.parse::<Option<Token![,]>>()?.is_none() {
-                        break;
-                    }
-                }
-                RobotItem::Matrix(head, b.span.join(), rows)
-            }
+            "inertia" | "coriolis" | "regressor" | "limit" => matrix(head, input)?,
             "gravity" | "friction" | "lambda" | "kd" => {
                 let (span, v) = vector(input)?;
                 RobotItem::Vector(head, span, v)
@@ -220,24 +169,7 @@ impl Parse for RobotItem {
             }
             "law" => {
                 let kind: Ident = input.parse()?;
-                let mut args = Vec::new();
-                if input.peek(syn::token::Paren) {
-                    let inner;
-                    syn::parenthesized!(inner in input);
-                    while !inner.is_empty() {
-                        let key: Ident = inner.parse()?;
-                        inner.parse::<Token![=]>()?;
-                        let (span, v) = vector(&inner)?;
-                        args.push((key, span, v));
-                        if inner.parse::<Option<Token![,]>>()?.is_none() {
-                            break;
-                        }
-                    }
-                    if !inner.is_empty() {
-                        return Err(inner.error("expected `,` between the law's arguments, as in `(eps = […], gamma = […])`"));
-                    }
-                }
-                RobotItem::Law(head, kind, args)
+                RobotItem::Law(head, kind, law_args(input)?)
             }
             "estimator" => RobotItem::Estimator(head, input.parse()?),
             "startup" => RobotItem::Startup(head, input.parse()?),
@@ -258,6 +190,85 @@ impl Parse for RobotItem {
         input.parse::<Token![;]>()?;
         Ok(item)
     }
+}
+
+/// The optional `within P%` of `params standard` or `params base`: P and where it stands.
+fn within(input: ParseStream) -> syn::Result<Option<(f64, Span)>> {
+    if !input.peek(Ident) {
+        return Ok(None);
+    }
+    keyword(input, "within")?;
+    let lit: syn::Lit = input.parse()?;
+    let value = match &lit {
+        syn::Lit::Int(i) => i.base10_parse::<f64>()?,
+        syn::Lit::Float(f) => f.base10_parse::<f64>()?,
+        _ => {
+            return Err(syn::Error::new(
+                lit.span(),
+                "expected a percentage, as in `within 50%`",
+            ));
+        }
+    };
+    if !input.peek(Token![%]) {
+        return Err(input.error("expected `%` after the percentage, as in `within 50%`"));
+    }
+    input.parse::<Token![%]>()?;
+    Ok(Some((value, lit.span())))
+}
+
+/// The rest of `inertia`, `coriolis`, `regressor` (`[[…], …]`) or `limit tau in [[lo, hi], …]`
+/// / `limit q in …` (a row [lo, hi] per joint; `limit q` becomes the head `limit_q`).
+fn matrix(head: Ident, input: ParseStream) -> syn::Result<RobotItem> {
+    let mut head = head;
+    if head == "limit" {
+        let what: Ident = input.call(syn::ext::IdentExt::parse_any)?;
+        if what != "tau" && what != "q" {
+            return Err(syn::Error::new(
+                what.span(),
+                format!(
+                    "expected `tau` (torque ranges) or `q` (joint position ranges) after `limit`, found `{what}`"
+                ),
+            ));
+        }
+        if what == "q" {
+            head = Ident::new("limit_q", head.span());
+        }
+        input.parse::<Token![in]>()?;
+    }
+    let inner;
+    let b = bracketed!(inner in input);
+    let mut rows = Vec::new();
+    while !inner.is_empty() {
+        rows.push(vector(&inner)?);
+        if inner.parse::<Option<Token![,]>>()?.is_none() {
+            break;
+        }
+    }
+    Ok(RobotItem::Matrix(head, b.span.join(), rows))
+}
+
+/// The optional `(key = […], …)` after a law's name.
+fn law_args(input: ParseStream) -> syn::Result<Vec<LawArg>> {
+    let mut args = Vec::new();
+    if input.peek(syn::token::Paren) {
+        let inner;
+        syn::parenthesized!(inner in input);
+        while !inner.is_empty() {
+            let key: Ident = inner.parse()?;
+            inner.parse::<Token![=]>()?;
+            let (span, v) = vector(&inner)?;
+            args.push((key, span, v));
+            if inner.parse::<Option<Token![,]>>()?.is_none() {
+                break;
+            }
+        }
+        if !inner.is_empty() {
+            return Err(inner.error(
+                "expected `,` between the law's arguments, as in `(eps = […], gamma = […])`",
+            ));
+        }
+    }
+    Ok(args)
 }
 
 /// Whether `params` is followed by `standard` or `base` and then `;` or `within`.

@@ -391,20 +391,42 @@ impl Urdf {
             ));
         }
         let name = r.required(robot, "name")?.to_string();
-        let elements = |tag: &'static str| {
-            robot
-                .children()
-                .filter(move |c| c.is_element() && c.tag_name().name() == tag)
-        };
+        let (links, link_index) = r.links(robot)?;
+        let (joints, parent_joint) = r.joints(robot, &links, &link_index)?;
+        let root = root_link(r.pos(robot), &links, &joints, &parent_joint)?;
+        check_reached(root, &links, &joints, &parent_joint)?;
+        let position = r.pos(robot);
+        Ok(Urdf {
+            name,
+            links,
+            joints,
+            root,
+            position,
+        })
+    }
+}
 
+/// The element children of `node` with tag `tag`, in document order.
+fn elements<'a, 'input: 'a>(
+    node: Node<'a, 'input>,
+    tag: &'static str,
+) -> impl Iterator<Item = Node<'a, 'input>> {
+    node.children()
+        .filter(move |c| c.is_element() && c.tag_name().name() == tag)
+}
+
+impl<'a, 'input> Reader<'a, 'input> {
+    /// Every `<link>` of `<robot>`, with its index by name (a second link of a name is an
+    /// error at it).
+    fn links(&self, robot: Node) -> Result<(Vec<Link>, HashMap<String, usize>), UrdfError> {
         let mut links = Vec::new();
         let mut link_index: HashMap<String, usize> = HashMap::new();
-        for node in elements("link") {
-            let name = r.required(node, "name")?.to_string();
+        for node in elements(robot, "link") {
+            let name = self.required(node, "name")?.to_string();
             if let Some(&first) = link_index.get(&name) {
                 let first: &Link = &links[first];
                 return Err(error(
-                    r.pos(node),
+                    self.pos(node),
                     format!(
                         "a second link named `{name}` (the first is at {})",
                         first.position
@@ -414,102 +436,49 @@ impl Urdf {
             link_index.insert(name.clone(), links.len());
             links.push(Link {
                 name,
-                inertial: r.inertial(node)?,
-                position: r.pos(node),
+                inertial: self.inertial(node)?,
+                position: self.pos(node),
             });
         }
+        Ok((links, link_index))
+    }
 
+    /// Every `<joint>` of `<robot>`, and for each link the joint whose child it is (a second
+    /// joint of a name, or a second parent of a link, is an error at the joint).
+    fn joints(
+        &self,
+        robot: Node,
+        links: &[Link],
+        link_index: &HashMap<String, usize>,
+    ) -> Result<(Vec<Joint>, Vec<Option<usize>>), UrdfError> {
         let mut joints: Vec<Joint> = Vec::new();
         let mut joint_index: HashMap<String, usize> = HashMap::new();
         let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
-        for node in elements("joint") {
-            let name = r.required(node, "name")?.to_string();
+        for node in elements(robot, "joint") {
+            let name = self.required(node, "name")?.to_string();
             if let Some(&first) = joint_index.get(&name) {
                 return Err(error(
-                    r.pos(node),
+                    self.pos(node),
                     format!(
                         "a second joint named `{name}` (the first is at {})",
                         joints[first].position
                     ),
                 ));
             }
-            let kind = match r.required(node, "type")? {
-                "revolute" => JointKind::Revolute,
-                "continuous" => JointKind::Continuous,
-                "prismatic" => JointKind::Prismatic,
-                "fixed" => JointKind::Fixed,
-                other => {
-                    return Err(error(
-                        r.value_pos(node, "type"),
-                        format!(
-                            "joint `{name}`: type `{other}` is not supported \
-                             (revolute, continuous, prismatic and fixed are)"
-                        ),
-                    ));
-                }
-            };
-            let end = |tag: &str| -> Result<usize, UrdfError> {
-                let Some(e) = child(node, tag) else {
-                    return Err(error(
-                        r.pos(node),
-                        format!("joint `{name}` has no `<{tag}>`"),
-                    ));
-                };
-                let link = r.required(e, "link")?;
-                link_index.get(link).copied().ok_or_else(|| {
-                    error(
-                        r.value_pos(e, "link"),
-                        format!(
-                            "joint `{name}`: no link named `{link}`{}",
-                            did_you_mean(link, links.iter().map(|l| l.name.as_str()))
-                        ),
-                    )
-                })
-            };
-            let parent = end("parent")?;
-            let child_link = end("child")?;
-            // A fixed joint has no axis: urdfdom does not read it, so neither does this (the
-            // Kinova and TIAGo URDFs carry `<axis xyz="0 0 0"/>` on fixed joints).
-            let axis = match child(node, "axis").filter(|_| kind != JointKind::Fixed) {
-                None => [1.0, 0.0, 0.0],
-                Some(a) => {
-                    let v: Vec3 = r.numbers(a, "xyz")?;
-                    let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-                    if norm == 0.0 {
-                        return Err(error(
-                            r.value_pos(a, "xyz"),
-                            format!("joint `{name}`: the axis is zero"),
-                        ));
-                    }
-                    v.map(|x| x / norm)
-                }
-            };
-            let limits = match child(node, "limit") {
-                Some(l) => Some(Limits {
-                    lower: r.optional_number(l, "lower", 0.0)?,
-                    upper: r.optional_number(l, "upper", 0.0)?,
-                    effort: r.number(l, "effort")?,
-                    velocity: r.number(l, "velocity")?,
-                }),
-                None if matches!(kind, JointKind::Revolute | JointKind::Prismatic) => {
-                    return Err(error(
-                        r.pos(node),
-                        format!(
-                            "joint `{name}` has no `<limit>` (a revolute or prismatic joint needs one)"
-                        ),
-                    ));
-                }
-                None => None,
-            };
+            let kind = self.joint_kind(node, &name)?;
+            let parent = self.joint_end(node, &name, "parent", links, link_index)?;
+            let child_link = self.joint_end(node, &name, "child", links, link_index)?;
+            let axis = self.axis(node, &name, kind)?;
+            let limits = self.limits(node, &name, kind)?;
             let mimic = match child(node, "mimic") {
-                Some(m) => Some(r.required(m, "joint")?.to_string()),
+                Some(m) => Some(self.required(m, "joint")?.to_string()),
                 None => None,
             };
             let index = joints.len();
             if let Some(other) = parent_joint[child_link] {
                 let other = &joints[other];
                 return Err(error(
-                    r.pos(node),
+                    self.pos(node),
                     format!(
                         "link `{}` has two parents: joint `{}` (at {}) and joint `{name}`",
                         links[child_link].name, other.name, other.position
@@ -523,57 +492,149 @@ impl Urdf {
                 kind,
                 parent,
                 child: child_link,
-                origin: r.origin(node)?,
+                origin: self.origin(node)?,
                 axis,
                 limits,
                 mimic,
-                position: r.pos(node),
+                position: self.pos(node),
             });
         }
+        Ok((joints, parent_joint))
+    }
 
-        let roots: Vec<usize> = (0..links.len())
-            .filter(|&l| parent_joint[l].is_none())
-            .collect();
-        let root = match roots.as_slice() {
-            [root] => *root,
-            [] if links.is_empty() => return Err(error(r.pos(robot), "the robot has no links")),
-            [a, b, ..] => {
-                return Err(error(
-                    links[*b].position,
-                    format!(
-                        "two root links, `{}` and `{}`: no joint has either as its child \
-                         (a URDF is one tree)",
-                        links[*a].name, links[*b].name
-                    ),
-                ));
-            }
-            // No root: every link has a parent, so following parents from link 0 loops.
-            [] => return Err(loop_error(&links, &joints, &parent_joint, 0)),
+    /// A joint's `type` (revolute, continuous, prismatic or fixed).
+    fn joint_kind(&self, node: Node, name: &str) -> Result<JointKind, UrdfError> {
+        match self.required(node, "type")? {
+            "revolute" => Ok(JointKind::Revolute),
+            "continuous" => Ok(JointKind::Continuous),
+            "prismatic" => Ok(JointKind::Prismatic),
+            "fixed" => Ok(JointKind::Fixed),
+            other => Err(error(
+                self.value_pos(node, "type"),
+                format!(
+                    "joint `{name}`: type `{other}` is not supported \
+                     (revolute, continuous, prismatic and fixed are)"
+                ),
+            )),
+        }
+    }
+
+    /// The link a joint's `<parent>` or `<child>` (`tag`) names: an index into `links`.
+    fn joint_end(
+        &self,
+        node: Node,
+        name: &str,
+        tag: &str,
+        links: &[Link],
+        link_index: &HashMap<String, usize>,
+    ) -> Result<usize, UrdfError> {
+        let Some(e) = child(node, tag) else {
+            return Err(error(
+                self.pos(node),
+                format!("joint `{name}` has no `<{tag}>`"),
+            ));
         };
-        // Each link has at most one parent: a link the root does not reach lies on, or under, a
-        // loop of joints.
-        let mut reached = vec![false; links.len()];
-        let mut stack = vec![root];
-        while let Some(l) = stack.pop() {
-            reached[l] = true;
-            stack.extend(
-                joints
-                    .iter()
-                    .filter(|j| j.parent == l && !reached[j.child])
-                    .map(|j| j.child),
-            );
-        }
-        if let Some(l) = reached.iter().position(|&r| !r) {
-            return Err(loop_error(&links, &joints, &parent_joint, l));
-        }
-        let position = r.pos(robot);
-        Ok(Urdf {
-            name,
-            links,
-            joints,
-            root,
-            position,
+        let link = self.required(e, "link")?;
+        link_index.get(link).copied().ok_or_else(|| {
+            error(
+                self.value_pos(e, "link"),
+                format!(
+                    "joint `{name}`: no link named `{link}`{}",
+                    did_you_mean(link, links.iter().map(|l| l.name.as_str()))
+                ),
+            )
         })
+    }
+
+    /// A joint's `<axis xyz>`, normalised ((1, 0, 0) if absent; a zero axis is an error).
+    fn axis(&self, node: Node, name: &str, kind: JointKind) -> Result<Vec3, UrdfError> {
+        // A fixed joint has no axis: urdfdom does not read it, so neither does this (the
+        // Kinova and TIAGo URDFs carry `<axis xyz="0 0 0"/>` on fixed joints).
+        match child(node, "axis").filter(|_| kind != JointKind::Fixed) {
+            None => Ok([1.0, 0.0, 0.0]),
+            Some(a) => {
+                let v: Vec3 = self.numbers(a, "xyz")?;
+                let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                if norm == 0.0 {
+                    return Err(error(
+                        self.value_pos(a, "xyz"),
+                        format!("joint `{name}`: the axis is zero"),
+                    ));
+                }
+                Ok(v.map(|x| x / norm))
+            }
+        }
+    }
+
+    /// A joint's `<limit>`: required of a revolute or prismatic joint.
+    fn limits(&self, node: Node, name: &str, kind: JointKind) -> Result<Option<Limits>, UrdfError> {
+        match child(node, "limit") {
+            Some(l) => Ok(Some(Limits {
+                lower: self.optional_number(l, "lower", 0.0)?,
+                upper: self.optional_number(l, "upper", 0.0)?,
+                effort: self.number(l, "effort")?,
+                velocity: self.number(l, "velocity")?,
+            })),
+            None if matches!(kind, JointKind::Revolute | JointKind::Prismatic) => Err(error(
+                self.pos(node),
+                format!(
+                    "joint `{name}` has no `<limit>` (a revolute or prismatic joint needs one)"
+                ),
+            )),
+            None => Ok(None),
+        }
+    }
+}
+
+/// The one link no joint has as its child (none, or two, is an error; `robot` is where
+/// `<robot>` starts).
+fn root_link(
+    robot: Position,
+    links: &[Link],
+    joints: &[Joint],
+    parent_joint: &[Option<usize>],
+) -> Result<usize, UrdfError> {
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    match roots.as_slice() {
+        [root] => Ok(*root),
+        [] if links.is_empty() => Err(error(robot, "the robot has no links")),
+        [a, b, ..] => Err(error(
+            links[*b].position,
+            format!(
+                "two root links, `{}` and `{}`: no joint has either as its child \
+                 (a URDF is one tree)",
+                links[*a].name, links[*b].name
+            ),
+        )),
+        // No root: every link has a parent, so following parents from link 0 loops.
+        [] => Err(loop_error(links, joints, parent_joint, 0)),
+    }
+}
+
+/// Every link is reached from `root`. Each link has at most one parent: a link the root does
+/// not reach lies on, or under, a loop of joints (the error).
+fn check_reached(
+    root: usize,
+    links: &[Link],
+    joints: &[Joint],
+    parent_joint: &[Option<usize>],
+) -> Result<(), UrdfError> {
+    let mut reached = vec![false; links.len()];
+    let mut stack = vec![root];
+    while let Some(l) = stack.pop() {
+        reached[l] = true;
+        stack.extend(
+            joints
+                .iter()
+                .filter(|j| j.parent == l && !reached[j.child])
+                .map(|j| j.child),
+        );
+    }
+    match reached.iter().position(|&r| !r) {
+        Some(l) => Err(loop_error(links, joints, parent_joint, l)),
+        None => Ok(()),
     }
 }
 
@@ -707,8 +768,53 @@ impl Urdf {
         for name in locked {
             is_locked[self.joint_named(name)?] = true;
         }
-        let movable = |j: usize| self.joints[j].kind != JointKind::Fixed && !is_locked[j];
-        // The position of each chosen joint in q's order.
+        let slot = self.slots(chosen, &is_locked)?;
+        let n = slot.iter().flatten().count();
+        let mut bodies: Vec<Option<ChainJoint>> = vec![None; n];
+
+        // Walk the tree from the root, carrying each link's owner and its frame in the owner's.
+        let mut stack = vec![(self.root, Owner::Base, Pose::IDENTITY)];
+        while let Some((l, owner, pose)) = stack.pop() {
+            if let Owner::Body(b) = owner
+                && let Some(body) = bodies[b].as_mut()
+            {
+                self.fold_link(body, l, pose);
+            }
+            // In document order (so the first mistake in the text is the one reported), then
+            // pushed reversed so the stack pops them in document order.
+            let at = stack.len();
+            for j in (0..self.joints.len()).filter(|&j| self.joints[j].parent == l) {
+                let (owner, pose) = self.step(j, &slot, &is_locked, owner, pose, &mut bodies)?;
+                stack.push((self.joints[j].child, owner, pose));
+            }
+            stack[at..].reverse();
+        }
+        let joints: Vec<ChainJoint> = bodies.into_iter().flatten().collect();
+        if joints.len() != n {
+            // A chosen joint the walk never reached cannot happen in a tree; be safe anyway.
+            return Err(error(
+                self.position,
+                "a chosen joint is not reachable from the root",
+            ));
+        }
+        Ok(Chain {
+            root: self.links[self.root].name.clone(),
+            joints,
+        })
+    }
+
+    /// Joint `j` moves: it is neither fixed nor locked.
+    fn movable(&self, j: usize, is_locked: &[bool]) -> bool {
+        self.joints[j].kind != JointKind::Fixed && !is_locked[j]
+    }
+
+    /// The position of each chosen joint in q's order (`None`: not in the chain). Without a
+    /// choice, every movable joint, depth first from the root.
+    fn slots(
+        &self,
+        chosen: Option<&[&str]>,
+        is_locked: &[bool],
+    ) -> Result<Vec<Option<usize>>, UrdfError> {
         let mut slot: Vec<Option<usize>> = vec![None; self.joints.len()];
         match chosen {
             Some(names) => {
@@ -733,114 +839,93 @@ impl Urdf {
             None => {
                 let mut order = Vec::new();
                 self.depth_first(self.root, &mut order);
-                for (k, j) in order.into_iter().filter(|&j| movable(j)).enumerate() {
+                for (k, j) in order
+                    .into_iter()
+                    .filter(|&j| self.movable(j, is_locked))
+                    .enumerate()
+                {
                     slot[j] = Some(k);
                 }
             }
         }
-        let n = slot.iter().flatten().count();
-        let mut bodies: Vec<Option<ChainJoint>> = vec![None; n];
+        Ok(slot)
+    }
 
-        // Walk the tree from the root, carrying each link's owner and its frame in the owner's.
-        let mut stack = vec![(self.root, Owner::Base, Pose::IDENTITY)];
-        while let Some((l, owner, pose)) = stack.pop() {
-            if let Owner::Body(b) = owner
-                && let Some(body) = bodies[b].as_mut()
-            {
-                body.links.push((self.links[l].name.clone(), pose));
-                if let Some(inertial) = &self.links[l].inertial {
-                    let link = &self.links[l];
-                    body.inertials
-                        .push((link.name.clone(), link.position, *inertial));
-                    let p = folded(inertial, &pose);
-                    for (x, y) in body.parameters.iter_mut().zip(p) {
-                        *x += y;
-                    }
-                }
+    /// Link `l`, placed by `pose` in a body's joint frame, added to that body: its name and
+    /// frame, its `<inertial>`, and its 10 parameters summed into the body's.
+    fn fold_link(&self, body: &mut ChainJoint, l: usize, pose: Pose) {
+        let link = &self.links[l];
+        body.links.push((link.name.clone(), pose));
+        if let Some(inertial) = &link.inertial {
+            body.inertials
+                .push((link.name.clone(), link.position, *inertial));
+            let p = folded(inertial, &pose);
+            for (x, y) in body.parameters.iter_mut().zip(p) {
+                *x += y;
             }
-            let children: Vec<usize> = (0..self.joints.len())
-                .filter(|&j| self.joints[j].parent == l)
-                .collect();
-            // In document order (so the first mistake in the text is the one reported), then
-            // pushed reversed so the stack pops them in document order.
-            let at = stack.len();
-            for &j in &children {
-                let joint = &self.joints[j];
-                let next = match (slot[j], owner) {
-                    (Some(_), Owner::Ignored(i)) => {
-                        return Err(error(
-                            joint.position,
-                            format!(
-                                "joint `{}` hangs from joint `{}`, which is neither in the chain nor locked",
-                                joint.name, self.joints[i].name
-                            ),
-                        ));
-                    }
-                    (Some(k), _) => {
-                        let parent = match owner {
-                            Owner::Body(b) => Some(b),
-                            _ => None,
-                        };
-                        if let Some(p) = parent.filter(|&p| p > k) {
-                            let p_name = bodies[p].as_ref().map_or("", |b| b.name.as_str());
-                            return Err(error(
-                                joint.position,
-                                format!(
-                                    "joint `{}` comes before its parent joint `{p_name}` in the chain's order",
-                                    joint.name
-                                ),
-                            ));
-                        }
-                        let placement = pose.then(&joint.origin);
-                        bodies[k] = Some(ChainJoint {
-                            name: joint.name.clone(),
-                            kind: joint.kind,
-                            parent,
-                            rotation: placement.rotation,
-                            translation: placement.translation,
-                            axis: joint.axis,
-                            limits: joint.limits,
-                            parameters: [0.0; 10],
-                            links: Vec::new(),
-                            inertials: Vec::new(),
-                        });
-                        (Owner::Body(k), Pose::IDENTITY)
-                    }
-                    // Fixed, or locked (held at 0, where its transform is its origin; a locked
-                    // mimic joint too).
-                    (None, _) if !movable(j) => (owner, pose.then(&joint.origin)),
-                    (None, Owner::Body(b)) => {
-                        let b_name = bodies[b].as_ref().map_or("", |b| b.name.as_str());
-                        let hint = match &joint.mimic {
-                            Some(m) => format!(" (it mimics `{m}`: lock it)"),
-                            None => " (name it among the chain's joints, or lock it)".to_string(),
-                        };
-                        return Err(error(
-                            joint.position,
-                            format!(
-                                "joint `{}` moves a part of joint `{b_name}`'s body but is neither in the chain nor locked{hint}",
-                                joint.name
-                            ),
-                        ));
-                    }
-                    (None, _) => (Owner::Ignored(j), Pose::IDENTITY),
+        }
+    }
+
+    /// One step of the walk, across joint `j` from a link owned by `owner` at `pose`: the
+    /// owner of the joint's child link and its frame in the owner's. A chosen joint starts its
+    /// body in `bodies`; a fixed or locked one folds the child into the owner; a movable joint
+    /// outside the chain is ignored below the base and an error inside a body.
+    fn step(
+        &self,
+        j: usize,
+        slot: &[Option<usize>],
+        is_locked: &[bool],
+        owner: Owner,
+        pose: Pose,
+        bodies: &mut [Option<ChainJoint>],
+    ) -> Result<(Owner, Pose), UrdfError> {
+        let joint = &self.joints[j];
+        let body_name = |b: usize| bodies[b].as_ref().map_or("", |b| b.name.as_str());
+        match (slot[j], owner) {
+            (Some(_), Owner::Ignored(i)) => Err(error(
+                joint.position,
+                format!(
+                    "joint `{}` hangs from joint `{}`, which is neither in the chain nor locked",
+                    joint.name, self.joints[i].name
+                ),
+            )),
+            (Some(k), _) => {
+                let parent = match owner {
+                    Owner::Body(b) => Some(b),
+                    _ => None,
                 };
-                stack.push((joint.child, next.0, next.1));
+                if let Some(p) = parent.filter(|&p| p > k) {
+                    return Err(error(
+                        joint.position,
+                        format!(
+                            "joint `{}` comes before its parent joint `{}` in the chain's order",
+                            joint.name,
+                            body_name(p)
+                        ),
+                    ));
+                }
+                bodies[k] = Some(new_body(joint, parent, pose.then(&joint.origin)));
+                Ok((Owner::Body(k), Pose::IDENTITY))
             }
-            stack[at..].reverse();
+            // Fixed, or locked (held at 0, where its transform is its origin; a locked
+            // mimic joint too).
+            (None, _) if !self.movable(j, is_locked) => Ok((owner, pose.then(&joint.origin))),
+            (None, Owner::Body(b)) => {
+                let hint = match &joint.mimic {
+                    Some(m) => format!(" (it mimics `{m}`: lock it)"),
+                    None => " (name it among the chain's joints, or lock it)".to_string(),
+                };
+                Err(error(
+                    joint.position,
+                    format!(
+                        "joint `{}` moves a part of joint `{}`'s body but is neither in the chain nor locked{hint}",
+                        joint.name,
+                        body_name(b)
+                    ),
+                ))
+            }
+            (None, _) => Ok((Owner::Ignored(j), Pose::IDENTITY)),
         }
-        let joints: Vec<ChainJoint> = bodies.into_iter().flatten().collect();
-        if joints.len() != n {
-            // A chosen joint the walk never reached cannot happen in a tree; be safe anyway.
-            return Err(error(
-                self.position,
-                "a chosen joint is not reachable from the root",
-            ));
-        }
-        Ok(Chain {
-            root: self.links[self.root].name.clone(),
-            joints,
-        })
     }
 
     /// The joints in depth-first pre-order from `link`, children in document order.
@@ -855,6 +940,23 @@ impl Urdf {
             stack.extend(children(self.joints[j].child));
             stack[at..].reverse();
         }
+    }
+}
+
+/// A chosen joint's body, empty, its frame at q = 0 placed by `placement` in its parent's
+/// (`parent`: the parent joint's body, `None` for the base).
+fn new_body(joint: &Joint, parent: Option<usize>, placement: Pose) -> ChainJoint {
+    ChainJoint {
+        name: joint.name.clone(),
+        kind: joint.kind,
+        parent,
+        rotation: placement.rotation,
+        translation: placement.translation,
+        axis: joint.axis,
+        limits: joint.limits,
+        parameters: [0.0; 10],
+        links: Vec::new(),
+        inertials: Vec::new(),
     }
 }
 

@@ -458,45 +458,8 @@ impl Parse for Item {
         let head: Ident = input.call(syn::ext::IdentExt::parse_any)?;
         let word = head.to_string();
         let item = match word.as_str() {
-            kw::SIGNALS => {
-                let mut out = Vec::new();
-                loop {
-                    let name: Ident = input.parse()?;
-                    let domain = if input.peek(Token![in]) {
-                        Some(in_brackets(input)?)
-                    } else {
-                        None
-                    };
-                    out.push(SignalDecl { name, domain });
-                    if input.parse::<Option<Token![,]>>()?.is_none() {
-                        break;
-                    }
-                }
-                Item::Signals(head, out)
-            }
-            kw::ERROR => {
-                let name = input.parse()?;
-                input.parse::<Token![:]>()?;
-                keyword(input, kw::RATE)?;
-                let rate = input.parse()?;
-                let (mut known, mut gain) = (None, None);
-                while input.parse::<Option<Token![,]>>()?.is_some() {
-                    if peek_keyword(input, kw::INPUT) {
-                        keyword(input, kw::INPUT)?;
-                        gain = Some(input.parse()?);
-                    } else {
-                        keyword(input, kw::KNOWN)?;
-                        known = Some(input.parse()?);
-                    }
-                }
-                Item::Error {
-                    kw: head,
-                    name,
-                    rate,
-                    known,
-                    input: gain,
-                }
-            }
+            kw::SIGNALS => signals(head, input)?,
+            kw::ERROR => error_item(head, input)?,
             kw::PARAMS => Item::Params(head, param_list(input)?),
             kw::CONST => {
                 let name = input.parse()?;
@@ -504,27 +467,7 @@ impl Parse for Item {
                 Item::Const(name, input.parse()?)
             }
             kw::LINEAR | kw::LIPSCHITZ | kw::PRODUCT => Item::Term(Box::new(term(head, input)?)),
-            kw::LAW => {
-                let kind: Ident = input.parse()?;
-                let eps = if input.peek(syn::token::Paren) {
-                    let inner;
-                    parenthesized!(inner in input);
-                    keyword(&inner, kw::EPS)?;
-                    inner.parse::<Token![=]>()?;
-                    let eps = inner.parse()?;
-                    if !inner.is_empty() {
-                        return Err(inner.error("expected `)` after the value of eps"));
-                    }
-                    Some(eps)
-                } else {
-                    None
-                };
-                Item::Law {
-                    kw: head,
-                    kind,
-                    eps,
-                }
-            }
+            kw::LAW => law(head, input)?,
             kw::ESTIMATOR => Item::Estimator(head, input.parse()?),
             kw::LIMIT => {
                 let u: Ident = input.parse()?;
@@ -567,6 +510,73 @@ impl Parse for Item {
         input.parse::<Token![;]>()?;
         Ok(item)
     }
+}
+
+/// The rest of `signals x in [lo, hi], …`: each name with its optional domain.
+fn signals(head: Ident, input: ParseStream) -> syn::Result<Item> {
+    let mut out = Vec::new();
+    loop {
+        let name: Ident = input.parse()?;
+        let domain = if input.peek(Token![in]) {
+            Some(in_brackets(input)?)
+        } else {
+            None
+        };
+        out.push(SignalDecl { name, domain });
+        if input.parse::<Option<Token![,]>>()?.is_none() {
+            break;
+        }
+    }
+    Ok(Item::Signals(head, out))
+}
+
+/// The rest of `error e: rate k, known φ₀, input b`: the error's name, its rate and the
+/// optional known part and input gain, in either order.
+fn error_item(head: Ident, input: ParseStream) -> syn::Result<Item> {
+    let name = input.parse()?;
+    input.parse::<Token![:]>()?;
+    keyword(input, kw::RATE)?;
+    let rate = input.parse()?;
+    let (mut known, mut gain) = (None, None);
+    while input.parse::<Option<Token![,]>>()?.is_some() {
+        if peek_keyword(input, kw::INPUT) {
+            keyword(input, kw::INPUT)?;
+            gain = Some(input.parse()?);
+        } else {
+            keyword(input, kw::KNOWN)?;
+            known = Some(input.parse()?);
+        }
+    }
+    Ok(Item::Error {
+        kw: head,
+        name,
+        rate,
+        known,
+        input: gain,
+    })
+}
+
+/// The rest of `law kind` or `law kind(eps = ε)`.
+fn law(head: Ident, input: ParseStream) -> syn::Result<Item> {
+    let kind: Ident = input.parse()?;
+    let eps = if input.peek(syn::token::Paren) {
+        let inner;
+        parenthesized!(inner in input);
+        keyword(&inner, kw::EPS)?;
+        inner.parse::<Token![=]>()?;
+        let eps = inner.parse()?;
+        if !inner.is_empty() {
+            return Err(inner.error("expected `)` after the value of eps"));
+        }
+        Some(eps)
+    } else {
+        None
+    };
+    Ok(Item::Law {
+        kw: head,
+        kind,
+        eps,
+    })
 }
 
 impl Parse for ParamDecl {

@@ -353,28 +353,7 @@ pub fn simulate_on<M: Manipulator<N>, P: Plant<N>, const N: usize>(
         for (tr, v) in run.estimates.iter_mut().zip(ctl.estimates().as_ref()) {
             tr.push(*v);
         }
-        let h = dt / substeps as f64;
-        let f = |q: &[f64; N], dq: &[f64; N]| plant.acceleration(q, dq, &tau);
-        for _ in 0..substeps {
-            let add = |x: &[f64; N], d: &[f64; N], w: f64| -> [f64; N] {
-                std::array::from_fn(|i| x[i] + w * d[i])
-            };
-            let k1v = f(&q, &dq);
-            let k1q = dq;
-            let (q2, v2) = (add(&q, &k1q, h / 2.0), add(&dq, &k1v, h / 2.0));
-            let k2v = f(&q2, &v2);
-            let k2q = v2;
-            let (q3, v3) = (add(&q, &k2q, h / 2.0), add(&dq, &k2v, h / 2.0));
-            let k3v = f(&q3, &v3);
-            let k3q = v3;
-            let (q4, v4) = (add(&q, &k3q, h), add(&dq, &k3v, h));
-            let k4v = f(&q4, &v4);
-            let k4q = v4;
-            for i in 0..N {
-                q[i] += h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
-                dq[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
-            }
-        }
+        integrate_sample(plant, &mut q, &mut dq, &tau, dt, substeps);
         if let Some(what) = non_finite_state(&q, &dq) {
             run.diverged = Some(Divergence {
                 t: t + dt,
@@ -384,6 +363,40 @@ pub fn simulate_on<M: Manipulator<N>, P: Plant<N>, const N: usize>(
         }
     }
     run
+}
+
+/// One sample of the arm under the torque `tau` held for `dt` (zero-order hold): `substeps`
+/// classical RK4 steps of (q, q̇) through the plant's acceleration.
+fn integrate_sample<P: Plant<N>, const N: usize>(
+    plant: &P,
+    q: &mut [f64; N],
+    dq: &mut [f64; N],
+    tau: &[f64; N],
+    dt: f64,
+    substeps: usize,
+) {
+    let h = dt / substeps as f64;
+    let f = |q: &[f64; N], dq: &[f64; N]| plant.acceleration(q, dq, tau);
+    for _ in 0..substeps {
+        let add = |x: &[f64; N], d: &[f64; N], w: f64| -> [f64; N] {
+            std::array::from_fn(|i| x[i] + w * d[i])
+        };
+        let k1v = f(q, dq);
+        let k1q = *dq;
+        let (q2, v2) = (add(q, &k1q, h / 2.0), add(dq, &k1v, h / 2.0));
+        let k2v = f(&q2, &v2);
+        let k2q = v2;
+        let (q3, v3) = (add(q, &k2q, h / 2.0), add(dq, &k2v, h / 2.0));
+        let k3v = f(&q3, &v3);
+        let k3q = v3;
+        let (q4, v4) = (add(q, &k3q, h), add(dq, &k3v, h));
+        let k4v = f(&q4, &v4);
+        let k4q = v4;
+        for i in 0..N {
+            q[i] += h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
+            dq[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+        }
+    }
 }
 
 /// A manipulator controller with adaptation off: the same law's τ at estimates held where
