@@ -223,3 +223,29 @@ fn a_stem_with_spaces_and_punctuation_gives_c_that_compiles() {
         String::from_utf8_lossy(&built.stderr)
     );
 }
+
+#[test]
+fn robot_names_neither_back_end_can_emit_are_refused_at_their_token() {
+    let robot = |name: &str| {
+        format!(
+            "pub robot {name} {{\n    joints 1;\n    params a1 in [1, 2], a2 in [0, 0.5];\n    inertia [[a1 + a2 * cos(q1)]];\n    law lp;\n}}\n"
+        )
+    };
+    for (name, message) in [
+        (
+            "int",
+            "`int` is a C keyword, and it would name the emitted controller's type",
+        ),
+        ("double", "`double` is a C keyword"),
+        ("f64", "`f64` is a name of Rust's prelude"),
+        ("Option", "`Option` is a name of Rust's prelude"),
+        ("exp", "`exp` is a name the C library headers"),
+        (
+            "LacArm",
+            "`LacArm` would prefix the emitted C's functions with `lac_arm_`",
+        ),
+    ] {
+        let path = spec(&format!("refusal_robot_{name}"), "r.lac", &robot(name));
+        refused_everywhere(&path, message, "r.lac:1:11");
+    }
+}

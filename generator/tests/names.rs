@@ -1,14 +1,14 @@
 //! A spec's names against the emitted code's (issue 24, repro 5): a signal, the error, a
-//! parameter, a term's label or the controller named like a Rust or C99 keyword, a name of
-//! Rust's prelude or of `math.h`, `stdint.h`, `float.h`, one of the runtime's or of the emitted
-//! code's own locals, or with characters C99 cannot spell. Each such spec either generates code
-//! that compiles in every output mode (Rust f64, f32 and fixed tuning; C f64, f32, fixed tuning
-//! and header-only), or is refused in every mode and by `check` alike, with one error at the
-//! name's token and a `help:` line.
+//! parameter, a term's label, the controller or a robot named like a Rust or C99 keyword, a name
+//! of Rust's prelude or of `math.h`, `stdint.h`, `float.h`, one of the runtime's or of the
+//! emitted code's own locals, or with characters C99 cannot spell. Each such spec either
+//! generates code that compiles in every output mode (Rust f64, f32 and fixed tuning; C f64, f32,
+//! fixed tuning and header-only; a robot has no fixed tuning), or is refused in every mode and by
+//! `check` alike, with one error at the name's token and a `help:` line.
 
 mod support;
 
-use support::{MODES, compile, generate};
+use support::{MODES, Mode, compile, generate};
 
 /// Where a name is put in the spec.
 #[derive(Clone, Copy, Debug)]
@@ -18,6 +18,8 @@ enum Role {
     Error,
     Param,
     Label,
+    /// A robot spec's name (the emitted controller's type, as a controller's).
+    Robot,
 }
 
 /// The names of the issue's repro 5, and the emitted code's other locals and macros.
@@ -66,6 +68,9 @@ const NAMES: &[&str] = &[
     "C_LIMIT",
     "C_GAMMA_FV",
     "C_SIGNALS",
+    // a C prefix in the runtime's namespace (`lac_arm_…`, `LAC_ARM_…`)
+    "LacArm",
+    "Lac",
     // not spellable in C99
     "𝑥",
     "vé",
@@ -76,6 +81,18 @@ const NAMES: &[&str] = &[
 /// signal, a parameter of its own linear term, or the label of its own product term; the first
 /// name as the controller or the error.
 fn spec(role: Role, names: &[&str]) -> String {
+    if let Role::Robot = role {
+        return format!(
+            "pub robot {} {{
+    joints 1;
+    params a1 in [1, 2], a2 in [0, 0.5];
+    inertia [[a1 + a2 * cos(q1)]];
+    law lp;
+}}
+",
+            names[0]
+        );
+    }
     let pick = |r: &str, default: &'static str| {
         if r == format!("{role:?}") {
             names[0].to_owned()
@@ -161,9 +178,18 @@ enum Verdict {
 /// with a `help:`, `check` and every mode agree, and each accepted output compiles when
 /// `compiled`. `Err` says what went wrong.
 fn verdict(case: &str, source: &str, name: &str, compiled: bool) -> Result<Verdict, String> {
-    let checked = lac_generator::compile_str("case.lac", source);
+    // A robot has no fixed tuning (refused at its name whatever the name).
+    let (checked, modes) = if lac_generator::robot::is_robot(source) {
+        let checked = lac_generator::robot::compile_str("case.lac", source).map(drop);
+        (checked, &ROBOT_MODES[..])
+    } else {
+        (
+            lac_generator::compile_str("case.lac", source).map(drop),
+            &MODES[..],
+        )
+    };
     let mut verdicts = Vec::new();
-    for mode in MODES {
+    for &mode in modes {
         let what = format!("{case} (`{name}`) in {}", mode.name());
         match generate(mode, "case.lac", source) {
             Ok(out) => {
@@ -202,6 +228,15 @@ fn verdict(case: &str, source: &str, name: &str, compiled: bool) -> Result<Verdi
     }
     Ok(first)
 }
+
+/// The output modes of a robot spec: every mode but fixed tuning.
+const ROBOT_MODES: [Mode; 5] = [
+    Mode::RustF64,
+    Mode::RustF32,
+    Mode::C,
+    Mode::CF32,
+    Mode::CHeader,
+];
 
 /// Whether every accepted name is compiled on its own (`LAC_HEAVY=1`), not only together.
 fn heavy() -> bool {
@@ -309,6 +344,31 @@ fn a_controller_named_like_the_emitted_code_is_refused_at_its_name() {
             "next",
             "clipped",
             "w0",
+            "C_EPS",
+            "C_LIMIT",
+            "C_GAMMA_FV",
+            "C_SIGNALS"
+        ]
+    );
+}
+
+/// A robot's name is the emitted type's too: refused at it as a controller's is (the C
+/// prefix `lac_…` as well), the same names accepted.
+#[test]
+fn a_robot_named_like_the_emitted_code_is_refused_at_its_name() {
+    let v = run(Role::Robot, &["bad", "next", "C_EPS"]);
+    assert_eq!(
+        with(&v, Verdict::Compiles),
+        [
+            "bad",
+            "out",
+            "k",
+            "t",
+            "which",
+            "next",
+            "clipped",
+            "w0",
+            "C",
             "C_EPS",
             "C_LIMIT",
             "C_GAMMA_FV",

@@ -641,6 +641,58 @@ pub fn check_spellable(
     }
 }
 
+/// Reports, at its token, a controller's or a robot's name that the emitted code cannot use,
+/// with a `help:`: a name that is taken ([`taken`]: it names the emitted controller's type,
+/// which the caller's code spells), or one whose C prefix ([`snake`]: the C functions
+/// `prefix_…`, the macros `PREFIX_…`) falls in the runtime's namespace, `lac_`, where the C
+/// helpers and every include guard (`LAC_…_H`) are.
+pub fn check_type_name(name: &syn::Ident, cx: &mut crate::diag::Ctxt) {
+    let text = name.to_string();
+    if let Some(why) = taken(&text) {
+        cx.error(
+            name.span(),
+            format!(
+                "`{text}` is {}, and it would name the emitted controller's type\nhelp: {}",
+                why.describe(),
+                help(&text, why, true)
+            ),
+        );
+    } else if prefix_is_runtime(&text) {
+        let prefix = snake(&text);
+        cx.error(
+            name.span(),
+            format!(
+                "`{text}` would prefix the emitted C's functions with `{prefix}_` and its macros with `{}_`, {}\nhelp: {}",
+                prefix.to_uppercase(),
+                Taken::Runtime.describe(),
+                prefix_help(&text)
+            ),
+        );
+    }
+}
+
+/// Whether the C prefix of a controller named `name`, [`snake`]`(name)`, is `lac` or starts
+/// `lac_`: its functions and macros would be in the runtime's namespace.
+fn prefix_is_runtime(name: &str) -> bool {
+    let prefix = snake(name).to_ascii_lowercase();
+    prefix == "lac" || prefix.starts_with("lac_")
+}
+
+/// What to call a controller whose C prefix is the runtime's: the name without its leading
+/// `Lac`, when that is a free name with another prefix.
+fn prefix_help(name: &str) -> String {
+    let rest = name[3..].trim_start_matches('_');
+    let mut cap = rest.to_owned();
+    if let Some(first) = cap.get_mut(..1) {
+        first.make_ascii_uppercase();
+    }
+    if !cap.is_empty() && taken(&cap).is_none() && !prefix_is_runtime(&cap) {
+        format!("call it `{cap}`")
+    } else {
+        "choose a name whose snake_case form does not start with `lac`".to_owned()
+    }
+}
+
 /// Reports, at its token, every identifier of `model` that neither back end can emit, with a
 /// `help:` saying what to write instead: a controller name that is taken (it names the emitted
 /// type, which the caller's code spells), and a signal, error, parameter or term label whose
@@ -649,17 +701,7 @@ pub fn check_spellable(
 /// library name or a local of the emitted code is fine: the code spells it otherwise
 /// ([`inputs`]); a parameter's or a label's names in the code all have a suffix (`_hat`).
 pub fn check(model: &crate::model::Model, cx: &mut crate::diag::Ctxt) {
-    let name = model.name.to_string();
-    if let Some(why) = taken(&name) {
-        cx.error(
-            model.name.span(),
-            format!(
-                "`{name}` is {}, and it would name the emitted controller's type\nhelp: {}",
-                why.describe(),
-                help(&name, why, true)
-            ),
-        );
-    }
+    check_type_name(&model.name, cx);
     let mut check_one =
         |ident: &str, span: proc_macro2::Span, what: &str| check_spellable(cx, ident, span, what);
     for s in &model.signals {
@@ -713,6 +755,27 @@ mod tests {
         ] {
             assert_eq!(taken(name), None, "{name}");
         }
+    }
+
+    #[test]
+    fn a_c_prefix_of_lac_is_the_runtime_s() {
+        for name in ["Lac", "LacArm", "lacArm", "Lac_arm", "Lac_"] {
+            assert!(prefix_is_runtime(name), "{name}");
+        }
+        // `LAC` gives `l_a_c`, `Lacx` gives `lacx`, `Placard` gives `placard`.
+        for name in ["LAC", "Lacx", "Placard", "Arm", "C"] {
+            assert!(!prefix_is_runtime(name), "{name}");
+        }
+        assert_eq!(prefix_help("LacArm"), "call it `Arm`");
+        assert_eq!(prefix_help("Lac_arm"), "call it `Arm`");
+        assert_eq!(
+            prefix_help("Lac"),
+            "choose a name whose snake_case form does not start with `lac`"
+        );
+        assert_eq!(
+            prefix_help("LacOption"),
+            "choose a name whose snake_case form does not start with `lac`"
+        );
     }
 
     #[test]

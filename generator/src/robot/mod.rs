@@ -57,9 +57,14 @@ pub fn compile(tokens: TokenStream) -> syn::Result<CompiledRobot> {
 /// [`compile`] with a relative `urdf` path resolved against `base` (the spec file's directory).
 pub fn compile_in(tokens: TokenStream, base: &Path) -> syn::Result<CompiledRobot> {
     crate::syntax::ast::check_nesting(&tokens)?;
-    let spec = <syntax::RobotSpec as Parse>::parse.parse2(tokens)?;
+    let spec = <syntax::RobotSpec as Parse>::parse
+        .parse2(tokens)
+        .map_err(crate::syntax::ast::keyword_help)?;
     let mut cx = Ctxt::new();
+    let name = spec.name.clone();
     let robot = lower::lower(spec, &mut cx, base);
+    // The robot's name is the emitted controller's type, as a controller's is.
+    crate::plan::names::check_type_name(&name, &mut cx);
     match robot {
         Some(mut robot) if !cx.has_errors() => {
             let law = law::derive(&mut robot);

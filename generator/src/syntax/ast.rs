@@ -341,7 +341,7 @@ pub fn parse(tokens: TokenStream) -> syn::Result<Spec> {
 
 /// `e` with a `help:` on each error where a name was expected and a Rust keyword stands: the
 /// spec's names are Rust identifiers (the proc macro reads the spec as Rust tokens).
-fn keyword_help(e: syn::Error) -> syn::Error {
+pub(crate) fn keyword_help(e: syn::Error) -> syn::Error {
     let mut out: Option<syn::Error> = None;
     for one in e {
         let message = one.to_string();

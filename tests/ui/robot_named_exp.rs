@@ -1,0 +1,11 @@
+lipschitz_ac::controller! {
+    /// UI test: a robot named `exp`, which the emitted code cannot name its type.
+    pub robot exp {
+        joints 1;
+        params a1 in [1, 2], a2 in [0, 0.5];
+        inertia [[a1 + a2 * cos(q1)]];
+        law lp;
+    }
+}
+
+fn main() {}
