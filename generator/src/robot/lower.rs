@@ -1170,95 +1170,16 @@ impl Lowering<'_> {
 /// expression is lowered, so nothing downstream indexes past a short matrix or vector.
 pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<Robot> {
     let d = Decls::gather(spec.items, cx);
-    let chain = match d.urdf.as_deref() {
-        Some(u) => Some(from_urdf::read(u, base, cx)?),
-        None => None,
-    };
-    let n = match &chain {
-        Some(c) => d.urdf_items(c.joints.len(), cx)?,
-        None => {
-            if let Some((kw, _)) = &d.standard {
-                cx.error(
-                    kw.span(),
-                    format!(
-                        "`params {kw}` names the {} parameters of a URDF's links: add `urdf \"file\";`",
-                        if kw == "base" { "base" } else { "standard" }
-                    ),
-                );
-            }
-            d.joints(&spec.name, cx)?
-        }
-    };
-    // `params base`: the identifiable combinations of the standard parameters.
-    let base_params = match (&chain, &d.standard) {
-        (Some(c), Some((kw, _))) if kw == "base" => match base::base_set(c) {
-            Ok(set) => Some(set),
-            Err(e) => {
-                cx.error(kw.span(), format!("`params base`: {e}"));
-                return None;
-            }
-        },
-        _ => None,
-    };
-    let n_a = match (&chain, &base_params) {
-        (Some(_), Some(set)) => set.kept.len(),
-        (Some(_), None) => rnea::PER_BODY * n,
-        (None, _) => d.groups[0].len(),
-    };
-    if !check_shapes(&d, &spec.name, n, n_a, cx) {
-        return None;
-    }
-    let mut graph = Graph::new();
-    let zero = graph.constant(0.0);
-    let base = joint_scope(n);
-    let n_alpha = d.groups[1].len();
-    let mut lw = Lowering {
-        graph,
-        scope: base.clone(),
-        base,
-        cx,
-        n,
-        layout: Layout {
-            n,
-            n_a,
-            n_alpha,
-            n_theta: d.groups[2].len(),
-        },
-        zero,
-    };
-    let mut params = Vec::new();
-    let mut urdf_truth = Vec::new();
-    match &chain {
-        Some(c) => {
-            let (span, within) = match &d.standard {
-                Some((kw, Some((p, at)))) if !(p.is_finite() && (0.0..=1e6).contains(p)) => {
-                    lw.cx.error(
-                        *at,
-                        format!(
-                            "`within {p}%`: the percentage must be a finite number from 0 to 1e6"
-                        ),
-                    );
-                    (kw.span(), None)
-                }
-                Some((kw, within)) => (kw.span(), within.map(|w| w.0)),
-                None => (
-                    d.urdf.as_ref().map_or(spec.name.span(), |u| u.kw.span()),
-                    None,
-                ),
-            };
-            let (standard, truth) = from_urdf::standard(c, within, span, &mut lw.graph);
-            let (a, truth) = match &base_params {
-                Some(set) => from_urdf::base(set, &standard, &truth, span, &mut lw.graph),
-                None => (standard, truth),
-            };
-            params.extend(a);
-            urdf_truth = truth;
-        }
-        None => params.extend(lower_params(&d.groups[0], &mut lw.graph, &lw.base, lw.cx)),
-    }
-    for group in &d.groups[1..] {
-        params.extend(lower_params(group, &mut lw.graph, &lw.base, lw.cx));
-    }
+    // Where a mistake without a token of its own is reported: the robot's name.
+    let at = spec.name.span();
+    let Shape {
+        chain,
+        base_params,
+        layout,
+    } = shape(&d, &spec.name, base, cx)?;
+    let (n, n_a, n_alpha) = (layout.n, layout.n_a, layout.n_alpha);
+    let mut lw = Lowering::new(cx, layout);
+    let (params, urdf_truth) = lw.parameters(&d, chain.as_ref(), base_params.as_ref(), at);
     lw.declare(&params);
     let derived = chain
         .as_ref()
@@ -1277,57 +1198,21 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
     let nonlinear = lw.nonlinear(&d.nonlinear, &params);
     let gains = lw.gains(&d.gains, n_a, n_alpha);
     let law = lw.law(&spec.name, d.law.as_ref());
-    let span_of = |m: Option<Span>| m.unwrap_or(spec.name.span());
-    let inertia_span = span_of(d.matrices.get("inertia").map(|m| m.0));
     let regressor = match derived {
         Some(dv) => dv.regressor,
-        None => {
-            let (regressor, sums) =
-                lw.regressor([&inertia, &coriolis], &gravity, &params, n_a, inertia_span);
-            match d.matrices.get("regressor") {
-                Some(m) => lw.given_regressor(m, &sums),
-                None => regressor,
-            }
-        }
+        None => lw.written_regressor(&d, [&inertia, &coriolis], &gravity, &params, at),
     };
-    let friction_spans: Vec<Span> = match d.vectors.get("friction") {
-        Some((_, v)) => v.iter().map(Expr::span).collect(),
-        None => vec![spec.name.span(); n],
-    };
-    let z = lw.friction_regressor(&friction, &params, [n_a, n_alpha], &friction_spans);
-    let limits = match d.matrices.get("limit") {
-        Some(m) => Some(lw.limits(m)),
-        None => chain.as_ref().and_then(effort_limits),
-    };
-    let ranges = match d.matrices.get("limit_q") {
-        Some(m) => lw.ranges(m),
-        None => chain
-            .as_ref()
-            .map_or_else(|| vec![None; n], position_ranges),
-    };
-    let speeds = chain.as_ref().map_or_else(
-        || vec![None; n],
-        |c| {
-            c.joints
-                .iter()
-                .map(|j| {
-                    j.limits
-                        .map(|l| l.velocity)
-                        .filter(|v| *v > 0.0 && v.is_finite())
-                })
-                .collect()
-        },
-    );
+    let z = lw.friction_z(&d, &friction, &params, at);
+    let JointLimits {
+        limits,
+        ranges,
+        speeds,
+    } = lw.joint_limits(&d, chain.as_ref());
     let startup = d
         .startup
         .as_ref()
         .map(|(_, e)| lw.positive(e, "the start-up blend's duration"));
-    let mut truth = lw.truth(&d.truth, &params);
-    for (t, u) in truth.iter_mut().zip(urdf_truth) {
-        if t.is_nan() {
-            *t = u;
-        }
-    }
+    let truth = lw.truth_or_urdf(&d.truth, &params, urdf_truth);
     let desired = lw.desired(&d.desired);
     Some(Robot {
         name: spec.name,
@@ -1360,6 +1245,236 @@ pub fn lower(spec: RobotSpec, cx: &mut Ctxt, base: &std::path::Path) -> Option<R
         base: base_params,
         graph: lw.graph,
     })
+}
+
+/// A robot's sizes, settled before any expression is lowered.
+struct Shape {
+    /// The URDF's chain, for a `urdf` spec.
+    chain: Option<super::urdf::Chain>,
+    /// `params base`: the identifiable combinations of the standard parameters.
+    base_params: Option<base::BaseSet>,
+    /// The joints and the parameters a, α and θ, counted.
+    layout: Layout,
+}
+
+/// The URDF's chain (read relative to `base`), the joint count n, the base parameter set and
+/// the parameter counts, checked against the items' sizes ([`check_shapes`]); `None` at a
+/// structural mistake (reported in `cx`).
+fn shape(d: &Decls, name: &Ident, base: &std::path::Path, cx: &mut Ctxt) -> Option<Shape> {
+    let chain = match d.urdf.as_deref() {
+        Some(u) => Some(from_urdf::read(u, base, cx)?),
+        None => None,
+    };
+    let n = match &chain {
+        Some(c) => d.urdf_items(c.joints.len(), cx)?,
+        None => {
+            if let Some((kw, _)) = &d.standard {
+                cx.error(
+                    kw.span(),
+                    format!(
+                        "`params {kw}` names the {} parameters of a URDF's links: add `urdf \"file\";`",
+                        if kw == "base" { "base" } else { "standard" }
+                    ),
+                );
+            }
+            d.joints(name, cx)?
+        }
+    };
+    // `params base`: the identifiable combinations of the standard parameters.
+    let base_params = match (&chain, &d.standard) {
+        (Some(c), Some((kw, _))) if kw == "base" => match base::base_set(c) {
+            Ok(set) => Some(set),
+            Err(e) => {
+                cx.error(kw.span(), format!("`params base`: {e}"));
+                return None;
+            }
+        },
+        _ => None,
+    };
+    let n_a = match (&chain, &base_params) {
+        (Some(_), Some(set)) => set.kept.len(),
+        (Some(_), None) => rnea::PER_BODY * n,
+        (None, _) => d.groups[0].len(),
+    };
+    if !check_shapes(d, name, n, n_a, cx) {
+        return None;
+    }
+    Some(Shape {
+        chain,
+        base_params,
+        layout: Layout {
+            n,
+            n_a,
+            n_alpha: d.groups[1].len(),
+            n_theta: d.groups[2].len(),
+        },
+    })
+}
+
+/// Each joint's limits, as [`Robot`] holds them.
+struct JointLimits {
+    /// The torque ranges, for every joint or none.
+    limits: Option<Vec<(f64, f64)>>,
+    /// The position ranges.
+    ranges: Vec<Option<(f64, f64)>>,
+    /// The speed limits.
+    speeds: Vec<Option<f64>>,
+}
+
+impl<'a> Lowering<'a> {
+    /// A fresh lowering of a robot numbered by `layout`: the graph with its 0, the joint
+    /// variables' scope.
+    fn new(cx: &'a mut Ctxt, layout: Layout) -> Lowering<'a> {
+        let mut graph = Graph::new();
+        let zero = graph.constant(0.0);
+        let base = joint_scope(layout.n);
+        Lowering {
+            graph,
+            scope: base.clone(),
+            base,
+            cx,
+            n: layout.n,
+            layout,
+            zero,
+        }
+    }
+}
+
+impl Lowering<'_> {
+    /// The parameters a, α and θ in that order, and the URDF's true a (empty without a URDF):
+    /// with `urdf`, a is the chain's standard parameters (`params standard within P%`), or
+    /// their base set; else the spec's `params`. `name` stands for a missing keyword.
+    fn parameters(
+        &mut self,
+        d: &Decls,
+        chain: Option<&super::urdf::Chain>,
+        base_params: Option<&base::BaseSet>,
+        name: Span,
+    ) -> (Vec<Param>, Vec<f64>) {
+        let mut params = Vec::new();
+        let mut urdf_truth = Vec::new();
+        match chain {
+            Some(c) => {
+                let (span, within) = match &d.standard {
+                    Some((kw, Some((p, at)))) if !(p.is_finite() && (0.0..=1e6).contains(p)) => {
+                        self.cx.error(
+                            *at,
+                            format!(
+                                "`within {p}%`: the percentage must be a finite number from 0 to 1e6"
+                            ),
+                        );
+                        (kw.span(), None)
+                    }
+                    Some((kw, within)) => (kw.span(), within.map(|w| w.0)),
+                    None => (d.urdf.as_ref().map_or(name, |u| u.kw.span()), None),
+                };
+                let (standard, truth) = from_urdf::standard(c, within, span, &mut self.graph);
+                let (a, truth) = match base_params {
+                    Some(set) => from_urdf::base(set, &standard, &truth, span, &mut self.graph),
+                    None => (standard, truth),
+                };
+                params.extend(a);
+                urdf_truth = truth;
+            }
+            None => params.extend(lower_params(
+                &d.groups[0],
+                &mut self.graph,
+                &self.base,
+                self.cx,
+            )),
+        }
+        for group in &d.groups[1..] {
+            params.extend(lower_params(group, &mut self.graph, &self.base, self.cx));
+        }
+        (params, urdf_truth)
+    }
+
+    /// Y derived from the written H, C and g ([`Self::regressor`]; a mistake at `inertia`, or
+    /// at `name`, the robot's, without it), or the spec's own `regressor`, checked against it
+    /// ([`Self::given_regressor`]).
+    fn written_regressor(
+        &mut self,
+        d: &Decls,
+        parts: [&[Vec<Id>]; 2],
+        gravity: &[Id],
+        params: &[Param],
+        name: Span,
+    ) -> Vec<Vec<Id>> {
+        let span = d.matrices.get("inertia").map_or(name, |m| m.0);
+        let (regressor, sums) = self.regressor(parts, gravity, params, self.layout.n_a, span);
+        match d.matrices.get("regressor") {
+            Some(m) => self.given_regressor(m, &sums),
+            None => regressor,
+        }
+    }
+
+    /// Z = ∂(Zα)/∂α of the lowered `friction`, each row's mistakes reported at its entry (at
+    /// `name`, the robot's, without a `friction` item).
+    fn friction_z(
+        &mut self,
+        d: &Decls,
+        friction: &[Id],
+        params: &[Param],
+        name: Span,
+    ) -> Vec<Vec<Id>> {
+        let Layout {
+            n, n_a, n_alpha, ..
+        } = self.layout;
+        let friction_spans: Vec<Span> = match d.vectors.get("friction") {
+            Some((_, v)) => v.iter().map(Expr::span).collect(),
+            None => vec![name; n],
+        };
+        self.friction_regressor(friction, params, [n_a, n_alpha], &friction_spans)
+    }
+
+    /// Each joint's torque range (`limit tau`, else the URDF's efforts), position range
+    /// (`limit q`, else the URDF's) and speed limit (the URDF's `velocity`).
+    fn joint_limits(&mut self, d: &Decls, chain: Option<&super::urdf::Chain>) -> JointLimits {
+        let n = self.n;
+        let limits = match d.matrices.get("limit") {
+            Some(m) => Some(self.limits(m)),
+            None => chain.and_then(effort_limits),
+        };
+        let ranges = match d.matrices.get("limit_q") {
+            Some(m) => self.ranges(m),
+            None => chain.map_or_else(|| vec![None; n], position_ranges),
+        };
+        let speeds = chain.map_or_else(
+            || vec![None; n],
+            |c| {
+                c.joints
+                    .iter()
+                    .map(|j| {
+                        j.limits
+                            .map(|l| l.velocity)
+                            .filter(|v| *v > 0.0 && v.is_finite())
+                    })
+                    .collect()
+            },
+        );
+        JointLimits {
+            limits,
+            ranges,
+            speeds,
+        }
+    }
+
+    /// The true parameters of `truth a1 = …`, each one not given taken from the URDF's
+    /// `urdf` (when it has them).
+    fn truth_or_urdf(
+        &mut self,
+        decls: &[(Ident, Expr)],
+        params: &[Param],
+        urdf: Vec<f64>,
+    ) -> Vec<f64> {
+        let mut truth = self.truth(decls, params);
+        for (t, u) in truth.iter_mut().zip(urdf) {
+            if t.is_nan() {
+                *t = u;
+            }
+        }
+        truth
+    }
 }
 
 /// The URDF's torque range of every joint, ±`effort`, when each joint gives a positive one: the
