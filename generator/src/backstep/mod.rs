@@ -37,7 +37,10 @@ pub fn compile_with(tokens: TokenStream, mutation: design::Mutation) -> syn::Res
     crate::syntax::ast::check_nesting(&tokens)?;
     let spec = <syntax::ChainSpec as Parse>::parse.parse2(tokens)?;
     let mut cx = Ctxt::new();
+    let name = spec.name.clone();
     let chain = model::lower(spec, &mut cx);
+    // The chain's name is the emitted controller's type, as a controller's is.
+    crate::plan::names::check_type_name(&name, &mut cx);
     let Some(mut chain) = chain.filter(|_| !cx.has_errors()) else {
         return Err(cx.check().expect_err("lowering stopped without an error"));
     };
