@@ -298,15 +298,15 @@ c_matches_rust! {
     stribeck_56: "stribeck_56" => lac_generated::stribeck_56::StribeckShaftCoulomb, f64;
 }
 
-/// The harness for a robot's C: reads θ, the limit and the initial estimates, then one sample
-/// per line (q, q̇, q_d, q̇_d, q̈_d, dt), and prints τ, the rates, step's τ, the estimates after
-/// it, s, s̄ and V.
-fn robot_harness(stem: &str, c: &lac_generator::robot::CompiledRobot) -> String {
+/// The harness for a robot's C: sets the fields as the C statements `tuning` say (`c` is the
+/// state), reads θ, the limit and the initial estimates, then one sample per line (q, q̇, q_d,
+/// q̇_d, q̈_d, dt), and prints τ, the rates, step's τ, the estimates after it, s, s̄ and V.
+fn robot_harness(stem: &str, c: &lac_generator::robot::CompiledRobot, tuning: &str) -> String {
     let ty = c.robot.name.to_string();
     let prefix = lac_generator::emit::c::snake(&ty);
     let (n, p, m) = (c.robot.n, c.robot.params.len(), c.law.estimates.len());
     let mut s = format!(
-        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    double theta[{p}], limit, est[{m}], x[{}], dt, tau[{n}], r[{m}], s[{n}], sb[{n}];\n    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta[j]) != 1) return 1; }}\n    if (scanf(\"%lf\", &limit) != 1) return 1;\n    c.limit = limit;\n    for (int k = 0; k < {m}; k++) {{ if (scanf(\"%lf\", &est[k]) != 1) return 1; }}\n",
+        "#include <stdio.h>\n#include \"{stem}.h\"\nint main(void)\n{{\n    {ty} c;\n    {prefix}_init(&c);\n    {tuning}\n    double theta[{p}], limit, est[{m}], x[{}], dt, tau[{n}], r[{m}], s[{n}], sb[{n}];\n    for (int j = 0; j < {p}; j++) {{ if (scanf(\"%lf\", &theta[j]) != 1) return 1; }}\n    if (scanf(\"%lf\", &limit) != 1) return 1;\n    c.limit = limit;\n    for (int k = 0; k < {m}; k++) {{ if (scanf(\"%lf\", &est[k]) != 1) return 1; }}\n",
         5 * n
     );
     let _ = writeln!(s, "    {prefix}_set_estimates(&c, est);");
@@ -342,11 +342,25 @@ fn compare_robot<const N: usize, M: Manipulator<N> + Default>(
     c_dir: &Path,
     set_limit: fn(&mut M, f64),
 ) {
+    compare_robot_tuned::<N, M>("", stem, c_dir, set_limit, ("", |_| {}));
+}
+
+/// [`compare_robot`] with fields of both set at run time: the C statements `tuning.0` after
+/// `init`, `tuning.1` on the Rust after `new` (a harness of its own, `label`). Returns on how
+/// many samples the tuned τ differs (beyond 1e-9 relative) from the spec's controller's at the
+/// same state and estimates.
+fn compare_robot_tuned<const N: usize, M: Manipulator<N> + Default>(
+    label: &str,
+    stem: &str,
+    c_dir: &Path,
+    set_limit: fn(&mut M, f64),
+    tuning: (&str, fn(&mut M)),
+) -> usize {
     // Compiled as if from its file in generated/specs, so a `urdf "…"` resolves beside it.
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("generated/specs/{stem}.lac"));
     let c = lac_generator::robot::compile_str(&file.to_string_lossy(), M::SPEC)
         .unwrap_or_else(|d| panic!("{d}"));
-    let exe = build(stem, c_dir, &robot_harness(stem, &c));
+    let exe = build_as(label, stem, c_dir, &robot_harness(stem, &c, tuning.0));
     let mut rng = Rng::new(29);
     let p = <M::Params as lac_runtime::Zeroed>::zeroed().as_ref().len();
     let limit = 60.0;
@@ -388,8 +402,10 @@ fn compare_robot<const N: usize, M: Manipulator<N> + Default>(
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), rows.len(), "{stem}: one line per sample");
     let mut rust = M::default();
+    tuning.1(&mut rust);
     set_limit(&mut rust, limit);
     rust.set_estimates(&est);
+    let (mut spec, mut changed) = (M::default(), 0);
     let mut params = <M::Params as lac_runtime::Zeroed>::zeroed();
     params.as_mut().copy_from_slice(&theta);
     let (mut rejected_seen, mut nan_seen) = (0u32, 0usize);
@@ -397,6 +413,15 @@ fn compare_robot<const N: usize, M: Manipulator<N> + Default>(
         let v = |i: usize| -> [f64; N] { std::array::from_fn(|j| row[i * N + j]) };
         let (q, dq, qd, dqd, ddqd) = (v(0), v(1), v(2), v(3), v(4));
         let mut expected = rust.torque(&q, &dq, &qd, &dqd, &ddqd).to_vec();
+        spec.set_estimates(&rust.estimates());
+        let untuned = spec.torque(&q, &dq, &qd, &dqd, &ddqd);
+        if expected
+            .iter()
+            .zip(untuned)
+            .any(|(a, b)| !close(*a, b, 1e-9))
+        {
+            changed += 1;
+        }
         expected.extend(rust.rates(&q, &dq, &qd, &dqd, &ddqd).as_ref());
         expected.extend(rust.step(&q, &dq, &qd, &dqd, &ddqd, row[5 * N]));
         expected.extend(rust.estimates().as_ref());
@@ -413,6 +438,7 @@ fn compare_robot<const N: usize, M: Manipulator<N> + Default>(
         "{stem}: bad samples were rejected ({rejected_seen})"
     );
     assert!(nan_seen > 0, "{stem}: some outputs were NaN");
+    changed
 }
 
 /// (53) with fixed tuning: its C (the pair and the header-only) against its Rust.
@@ -445,6 +471,8 @@ c_robot_matches_rust! {
     arm2_89: "arm2_89" => lac_generated::arm2_89::Arm2Scalar, 2 joints;
     arm2_95: "arm2_95" => lac_generated::arm2_95::Arm2Smooth, 2 joints;
     arm2_95_exp: "arm2_95_exp" => lac_generated::arm2_95_exp::Arm2SmoothExp, 2 joints;
+    // Fixed tuning: Λ, K_D and ε folded into the law.
+    arm2_95_fixed: "arm2_95_fixed" => lac_generated::arm2_95_fixed::Arm2Smooth, 2 joints;
     arm2_97: "arm2_97" => lac_generated::arm2_97::Arm2Lp, 2 joints;
     arm2_97_exp: "arm2_97_exp" => lac_generated::arm2_97_exp::Arm2LpExp, 2 joints;
     // H, C, g and Y derived from the URDFs: the Panda's 98, 84 and (base parameters) 71
@@ -453,6 +481,82 @@ c_robot_matches_rust! {
     panda_97: "panda_97" => lac_generated::panda_97::Panda97, 7 joints;
     panda_base_95: "panda_base_95" => lac_generated::panda_base_95::PandaBase95, 7 joints;
     ur5_95: "ur5_95" => lac_generated::ur5_95::Ur595, 6 joints;
+}
+
+/// Λ, K_D and ε are fields the C reads at run time: doubled on joint 2 of the 2-DOF arm's (95),
+/// the C's τ, rates, step, estimates, s, s̄ and V are the Rust's with the same fields doubled
+/// (1e-12 relative), and τ differs from the spec's controller's on many samples (those with
+/// finite inputs: the harness mixes in NaN, ±∞ and huge values).
+#[test]
+fn robot_knobs_tune_at_run_time() {
+    use lac_generated::arm2_95::Arm2Smooth as T;
+    let c = "c.lambda[1] = 10.0; c.kd[1] = 20.0; c.eps[1] = 0.1;";
+    let rust = |c: &mut T| {
+        c.lambda[1] = 10.0;
+        c.kd[1] = 20.0;
+        c.eps[1] = 0.1;
+    };
+    for dir in [checked_in(), checked_in_inline()] {
+        let changed =
+            compare_robot_tuned::<2, T>("_knobs", "arm2_95", &dir, |c, l| c.limit = l, (c, rust));
+        assert!(
+            changed > 100,
+            "the new Λ, K_D, ε change τ on {changed} of 400 samples"
+        );
+    }
+}
+
+/// ε alone, set at run time, changes τ (the field is read, in the C as in the Rust): ε₁ halved
+/// on the 2-DOF arm's (95) and on its scalar (89), the C agrees with the Rust so tuned and
+/// both differ from the spec's controller on many samples.
+#[test]
+fn robot_eps_field_changes_tau() {
+    use lac_generated::arm2_89::Arm2Scalar;
+    use lac_generated::arm2_95::Arm2Smooth;
+    for dir in [checked_in(), checked_in_inline()] {
+        let changed = compare_robot_tuned::<2, Arm2Smooth>(
+            "_eps",
+            "arm2_95",
+            &dir,
+            |c, l| c.limit = l,
+            ("c.eps[0] = 0.025;", |c| c.eps[0] = 0.025),
+        );
+        assert!(
+            changed > 100,
+            "ε₁ changes τ (95) on {changed} of 400 samples"
+        );
+        let changed = compare_robot_tuned::<2, Arm2Scalar>(
+            "_eps",
+            "arm2_89",
+            &dir,
+            |c, l| c.limit = l,
+            ("c.eps[0] = 0.025;", |c| c.eps[0] = 0.025),
+        );
+        assert!(
+            changed > 100,
+            "ε₁ changes τ (89) on {changed} of 400 samples"
+        );
+    }
+}
+
+/// The LP baseline (97) has Λ and K_D as fields and no ε: set at run time, the C agrees with the
+/// Rust so tuned.
+#[test]
+fn robot_knobs_of_the_lp_law() {
+    use lac_generated::arm2_97::Arm2Lp as T;
+    let c = "c.lambda[0] = 2.5; c.kd[0] = 4.0;";
+    let rust = |c: &mut T| {
+        c.lambda[0] = 2.5;
+        c.kd[0] = 4.0;
+    };
+    for dir in [checked_in(), checked_in_inline()] {
+        let changed =
+            compare_robot_tuned::<2, T>("_knobs", "arm2_97", &dir, |c, l| c.limit = l, (c, rust));
+        assert!(
+            changed > 100,
+            "the new Λ, K_D change τ on {changed} of 400 samples"
+        );
+    }
 }
 
 lac_macros::controller! {

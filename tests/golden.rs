@@ -7,8 +7,9 @@
 use std::path::{Path, PathBuf};
 
 /// The specs checked in with fixed tuning too, as `src/{stem}_fixed.rs`, `c/{stem}_fixed.h`
-/// and `.c`, and `c/inline/{stem}_fixed.h`.
-const FIXED_TUNING: [&str; 1] = ["stribeck_53"];
+/// and `.c`, and `c/inline/{stem}_fixed.h`: a controller's (gains, ε and the limit folded) and
+/// a robot's (Λ, K_D and ε folded, the code robots had before those became fields).
+const FIXED_TUNING: [&str; 2] = ["stribeck_53", "arm2_95"];
 
 fn specs() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("generated/specs");

@@ -102,7 +102,7 @@ fn generate_fixed_tuning_writes_the_checked_in_fixed_controllers() {
     let written = std::fs::read_to_string(&out).unwrap();
     let checked_in = std::fs::read_to_string("generated/src/stribeck_53_fixed.rs").unwrap();
     assert_eq!(written, checked_in);
-    // The C too; a robot spec is refused at its name.
+    // The C too.
     let c = lipgen(&[
         "generate",
         "generated/specs/stribeck_53.lac",
@@ -121,13 +121,19 @@ fn generate_fixed_tuning_writes_the_checked_in_fixed_controllers() {
         header.replace("LAC_STRIBECK_53_H", "LAC_STRIBECK_53_FIXED_H"),
         golden
     );
-    let robot = lipgen(&["generate", "generated/specs/arm2_95.lac", "--fixed-tuning"]);
-    assert_eq!(robot.status.code(), Some(1), "{robot:?}");
-    let stderr = String::from_utf8_lossy(&robot.stderr);
-    assert!(
-        stderr.contains("fixed tuning is for controller specs"),
-        "{stderr}"
-    );
+    // A robot's: Λ, K_D and ε folded into its law.
+    let out = dir.join("arm2_95.rs");
+    let robot = lipgen(&[
+        "generate",
+        "generated/specs/arm2_95.lac",
+        "--fixed-tuning",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(robot.status.code(), Some(0), "{robot:?}");
+    let written = std::fs::read_to_string(&out).unwrap();
+    let checked_in = std::fs::read_to_string("generated/src/arm2_95_fixed.rs").unwrap();
+    assert_eq!(written, checked_in);
 }
 
 #[test]

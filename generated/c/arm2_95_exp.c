@@ -73,21 +73,6 @@ const double ARM2_SMOOTH_EXP_TRUTH[11] = {
     27.994736989445983,
 };
 
-const double ARM2_SMOOTH_EXP_LAMBDA[2] = {
-    3.0,
-    3.0,
-};
-
-const double ARM2_SMOOTH_EXP_KD[2] = {
-    3.0,
-    3.0,
-};
-
-const double ARM2_SMOOTH_EXP_EPS[2] = {
-    0.1,
-    0.1,
-};
-
 void arm2_smooth_exp_init(Arm2SmoothExp *self)
 {
     self->a1_hat = 0.0;
@@ -112,6 +97,12 @@ void arm2_smooth_exp_init(Arm2SmoothExp *self)
     self->gamma_beta2_1 = 1.0;
     self->beta2_2_hat = 0.0;
     self->gamma_beta2_2 = 1.0;
+    self->lambda[0] = 3.0;
+    self->lambda[1] = 3.0;
+    self->kd[0] = 3.0;
+    self->kd[1] = 3.0;
+    self->eps[0] = 0.1;
+    self->eps[1] = 0.1;
     self->tau_min[0] = -HUGE_VAL;
     self->tau_max[0] = HUGE_VAL;
     self->tau_min[1] = -HUGE_VAL;
@@ -143,22 +134,26 @@ void arm2_smooth_exp_torque(const Arm2SmoothExp *self, const double q[2], const 
     const double ddqd2 = ddqd[1];
     const double t1 = cos(q2);
     const double t2 = sin(q2);
-    const double t3 = q1 - qd1;
-    const double t4 = dq1 - dqd1;
-    const double t5 = t4 + 3.0 * t3;
-    const double t6 = ddqd1 - 3.0 * t4;
-    const double t7 = q2 - qd2;
-    const double t8 = dq2 - dqd2;
-    const double t9 = t8 + 3.0 * t7;
-    const double t10 = ddqd2 - 3.0 * t8;
+    const double t3 = dq1 - dqd1;
+    const double t4 = self->lambda[0] * (q1 - qd1);
+    const double t5 = t3 + t4;
+    const double t6 = ddqd1 - self->lambda[0] * t3;
+    const double t7 = dq2 - dqd2;
+    const double t8 = self->lambda[1] * (q2 - qd2);
+    const double t9 = t7 + t8;
+    const double t10 = ddqd2 - self->lambda[1] * t7;
     const double t11 = fabs(t5);
-    const double t12 = t11 - 0.1;
-    const double t13 = dqd1 - 3.0 * t3 + (t11 - 0.03660254037844386 <= 0.0 ? t11 : (0.1 - t11 <= 0.0 ? 0.05773502691896258 : 0.5773502691896258 * sqrt(0.005358983848622454 - t12 * t12) + 0.015470053837925159)) * lac_sgn(t5);
-    const double t14 = fabs(t9);
-    const double t15 = -0.1 + t14;
-    const double t16 = (t6 + t10) * self->a3_hat;
-    tau[0] = -3.0 * t5 + (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13) - t2 * (dq2 + dq1) * (dqd2 - 3.0 * t7 + (-0.03660254037844386 + t14 <= 0.0 ? t14 : (0.1 - t14 <= 0.0 ? 0.05773502691896258 : 0.015470053837925159 + 0.5773502691896258 * sqrt(0.005358983848622454 - t15 * t15))) * lac_sgn(t9))) * self->a1_hat + t6 * self->a2_hat + t16 + lac_sgn(dq1) * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t5 / 0.03660254037844386) * (dq1 * dq1 * self->beta1_1_hat + self->beta1_2_hat);
-    tau[1] = -3.0 * t9 + (t1 * t6 + t2 * dq1 * t13) * self->a1_hat + t16 + lac_sgn(dq2) * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t9 / 0.03660254037844386) * (dq2 * dq2 * self->beta2_1_hat + self->beta2_2_hat);
+    const double t12 = 0.7320508075688772 * self->eps[0];
+    const double t13 = t12 / 2.0;
+    const double t14 = t11 - self->eps[0];
+    const double t15 = dqd1 - t4 + (t11 - t13 <= 0.0 ? t11 : (self->eps[0] - t11 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t12 * t12 - t14 * t14) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t5);
+    const double t16 = fabs(t9);
+    const double t17 = 0.7320508075688772 * self->eps[1];
+    const double t18 = t17 / 2.0;
+    const double t19 = t16 - self->eps[1];
+    const double t20 = (t6 + t10) * self->a3_hat;
+    tau[0] = (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t15) - t2 * (dq2 + dq1) * (dqd2 - t8 + (t16 - t18 <= 0.0 ? t16 : (self->eps[1] - t16 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t17 * t17 - t19 * t19) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t9))) * self->a1_hat - t5 * self->kd[0] + t6 * self->a2_hat + t20 + lac_sgn(dq1) * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t5 / t13) * (dq1 * dq1 * self->beta1_1_hat + self->beta1_2_hat);
+    tau[1] = (t1 * t6 + t2 * dq1 * t15) * self->a1_hat - t9 * self->kd[1] + t20 + lac_sgn(dq2) * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t9 / t18) * (dq2 * dq2 * self->beta2_1_hat + self->beta2_2_hat);
 }
 
 void arm2_smooth_exp_rates(const Arm2SmoothExp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double *out)
@@ -181,37 +176,39 @@ void arm2_smooth_exp_rates(const Arm2SmoothExp *self, const double q[2], const d
     const double ddqd2 = ddqd[1];
     const double t1 = cos(q2);
     const double t2 = sin(q2);
-    const double t3 = q1 - qd1;
-    const double t4 = dq1 - dqd1;
-    const double t5 = t4 + 3.0 * t3;
-    const double t6 = ddqd1 - 3.0 * t4;
-    const double t7 = q2 - qd2;
-    const double t8 = dq2 - dqd2;
-    const double t9 = t8 + 3.0 * t7;
-    const double t10 = ddqd2 - 3.0 * t8;
+    const double t3 = dq1 - dqd1;
+    const double t4 = self->lambda[0] * (q1 - qd1);
+    const double t5 = t3 + t4;
+    const double t6 = ddqd1 - self->lambda[0] * t3;
+    const double t7 = dq2 - dqd2;
+    const double t8 = self->lambda[1] * (q2 - qd2);
+    const double t9 = t7 + t8;
+    const double t10 = ddqd2 - self->lambda[1] * t7;
     const double t11 = fabs(t5);
-    const double t12 = t11 - 0.1;
-    const double t13 = (t11 - 0.03660254037844386 <= 0.0 ? t11 : (0.1 - t11 <= 0.0 ? 0.05773502691896258 : 0.5773502691896258 * sqrt(0.005358983848622454 - t12 * t12) + 0.015470053837925159)) * lac_sgn(t5);
-    const double t14 = t5 - t13;
-    const double t15 = dqd1 - 3.0 * t3 + t13;
-    const double t16 = fabs(t9);
-    const double t17 = -0.1 + t16;
-    const double t18 = (-0.03660254037844386 + t16 <= 0.0 ? t16 : (0.1 - t16 <= 0.0 ? 0.05773502691896258 : 0.015470053837925159 + 0.5773502691896258 * sqrt(0.005358983848622454 - t17 * t17))) * lac_sgn(t9);
-    const double t19 = t9 - t18;
-    const double t20 = t6 + t10;
-    const double t21 = fabs(t14);
-    const double t22 = fabs(t19);
-    out[0] = (-t14 * (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t15) - t2 * (dq2 + dq1) * (dqd2 - 3.0 * t7 + t18)) - t19 * (t1 * t6 + t2 * dq1 * t15)) * self->gamma_a1;
-    out[1] = -t6 * t14 * self->gamma_a2;
-    out[2] = (-t14 * t20 - t19 * t20) * self->gamma_a3;
-    out[3] = -lac_sgn(dq1) * t14 * self->gamma_fc1;
-    out[4] = -dq1 * t14 * self->gamma_fv1;
-    out[5] = -lac_sgn(dq2) * t19 * self->gamma_fc2;
-    out[6] = -dq2 * t19 * self->gamma_fv2;
-    out[7] = dq1 * dq1 * t21 * self->gamma_beta1_1;
-    out[8] = t21 * self->gamma_beta1_2;
-    out[9] = dq2 * dq2 * t22 * self->gamma_beta2_1;
-    out[10] = t22 * self->gamma_beta2_2;
+    const double t12 = 0.7320508075688772 * self->eps[0];
+    const double t13 = t11 - self->eps[0];
+    const double t14 = (t11 - t12 / 2.0 <= 0.0 ? t11 : (self->eps[0] - t11 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t12 * t12 - t13 * t13) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t5);
+    const double t15 = t5 - t14;
+    const double t16 = dqd1 - t4 + t14;
+    const double t17 = fabs(t9);
+    const double t18 = 0.7320508075688772 * self->eps[1];
+    const double t19 = t17 - self->eps[1];
+    const double t20 = (t17 - t18 / 2.0 <= 0.0 ? t17 : (self->eps[1] - t17 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t18 * t18 - t19 * t19) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t9);
+    const double t21 = t9 - t20;
+    const double t22 = t6 + t10;
+    const double t23 = fabs(t15);
+    const double t24 = fabs(t21);
+    out[0] = (-t15 * (t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t16) - t2 * (dq2 + dq1) * (dqd2 - t8 + t20)) - t21 * (t1 * t6 + t2 * dq1 * t16)) * self->gamma_a1;
+    out[1] = -t6 * t15 * self->gamma_a2;
+    out[2] = (-t15 * t22 - t21 * t22) * self->gamma_a3;
+    out[3] = -lac_sgn(dq1) * t15 * self->gamma_fc1;
+    out[4] = -dq1 * t15 * self->gamma_fv1;
+    out[5] = -lac_sgn(dq2) * t21 * self->gamma_fc2;
+    out[6] = -dq2 * t21 * self->gamma_fv2;
+    out[7] = dq1 * dq1 * t23 * self->gamma_beta1_1;
+    out[8] = t23 * self->gamma_beta1_2;
+    out[9] = dq2 * dq2 * t24 * self->gamma_beta2_1;
+    out[10] = t24 * self->gamma_beta2_2;
 }
 
 void arm2_smooth_exp_step(Arm2SmoothExp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double dt, double tau[2])
@@ -238,45 +235,49 @@ void arm2_smooth_exp_step(Arm2SmoothExp *self, const double q[2], const double d
     const double t4 = lac_sgn(dq2);
     const double t5 = dq1 * dq1;
     const double t6 = dq2 * dq2;
-    const double t7 = q1 - qd1;
-    const double t8 = dq1 - dqd1;
-    const double t9 = t8 + 3.0 * t7;
-    const double t10 = ddqd1 - 3.0 * t8;
-    const double t11 = q2 - qd2;
-    const double t12 = dq2 - dqd2;
-    const double t13 = t12 + 3.0 * t11;
-    const double t14 = ddqd2 - 3.0 * t12;
+    const double t7 = dq1 - dqd1;
+    const double t8 = self->lambda[0] * (q1 - qd1);
+    const double t9 = t7 + t8;
+    const double t10 = ddqd1 - self->lambda[0] * t7;
+    const double t11 = dq2 - dqd2;
+    const double t12 = self->lambda[1] * (q2 - qd2);
+    const double t13 = t11 + t12;
+    const double t14 = ddqd2 - self->lambda[1] * t11;
     const double t15 = fabs(t9);
-    const double t16 = t15 - 0.1;
-    const double t17 = (t15 - 0.03660254037844386 <= 0.0 ? t15 : (0.1 - t15 <= 0.0 ? 0.05773502691896258 : 0.5773502691896258 * sqrt(0.005358983848622454 - t16 * t16) + 0.015470053837925159)) * lac_sgn(t9);
-    const double t18 = t9 - t17;
-    const double t19 = dqd1 - 3.0 * t7 + t17;
-    const double t20 = fabs(t13);
-    const double t21 = -0.1 + t20;
-    const double t22 = (-0.03660254037844386 + t20 <= 0.0 ? t20 : (0.1 - t20 <= 0.0 ? 0.05773502691896258 : 0.015470053837925159 + 0.5773502691896258 * sqrt(0.005358983848622454 - t21 * t21))) * lac_sgn(t13);
-    const double t23 = t13 - t22;
-    const double t24 = t1 * t14 + (2.0 * t1 * t10 - t2 * dq2 * t19) - t2 * (dq2 + dq1) * (dqd2 - 3.0 * t11 + t22);
-    const double t25 = t10 + t14;
-    const double t26 = t1 * t10 + t2 * dq1 * t19;
-    const double t27 = fabs(t18);
-    const double t28 = fabs(t23);
-    const double t29 = t25 * self->a3_hat;
-    double u[2] = {-3.0 * t9 + t24 * self->a1_hat + t10 * self->a2_hat + t29 + t3 * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t9 / 0.03660254037844386) * (t5 * self->beta1_1_hat + self->beta1_2_hat), -3.0 * t13 + t26 * self->a1_hat + t29 + t4 * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t13 / 0.03660254037844386) * (t6 * self->beta2_1_hat + self->beta2_2_hat)};
+    const double t16 = 0.7320508075688772 * self->eps[0];
+    const double t17 = t16 / 2.0;
+    const double t18 = t15 - self->eps[0];
+    const double t19 = (t15 - t17 <= 0.0 ? t15 : (self->eps[0] - t15 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t16 * t16 - t18 * t18) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t9);
+    const double t20 = t9 - t19;
+    const double t21 = dqd1 - t8 + t19;
+    const double t22 = fabs(t13);
+    const double t23 = 0.7320508075688772 * self->eps[1];
+    const double t24 = t23 / 2.0;
+    const double t25 = t22 - self->eps[1];
+    const double t26 = (t22 - t24 <= 0.0 ? t22 : (self->eps[1] - t22 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t23 * t23 - t25 * t25) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t13);
+    const double t27 = t13 - t26;
+    const double t28 = t1 * t14 + (2.0 * t1 * t10 - t2 * dq2 * t21) - t2 * (dq2 + dq1) * (dqd2 - t12 + t26);
+    const double t29 = t10 + t14;
+    const double t30 = t1 * t10 + t2 * dq1 * t21;
+    const double t31 = fabs(t20);
+    const double t32 = fabs(t27);
+    const double t33 = t29 * self->a3_hat;
+    double u[2] = {t28 * self->a1_hat - t9 * self->kd[0] + t10 * self->a2_hat + t33 + t3 * self->fc1_hat + dq1 * self->fv1_hat - lac_sat(t9 / t17) * (t5 * self->beta1_1_hat + self->beta1_2_hat), t30 * self->a1_hat - t13 * self->kd[1] + t33 + t4 * self->fc2_hat + dq2 * self->fv2_hat - lac_sat(t13 / t24) * (t6 * self->beta2_1_hat + self->beta2_2_hat)};
     double next[11];
     int clipped = 0;
     clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
     clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
-    next[0] = clipped ? self->a1_hat : self->a1_hat + dt * ((-t18 * t24 - t23 * t26) * self->gamma_a1);
-    next[1] = clipped ? self->a2_hat : self->a2_hat + dt * (-t10 * t18 * self->gamma_a2);
-    next[2] = clipped ? self->a3_hat : self->a3_hat + dt * ((-t18 * t25 - t23 * t25) * self->gamma_a3);
-    next[3] = clipped ? self->fc1_hat : self->fc1_hat + dt * (-t3 * t18 * self->gamma_fc1);
-    next[4] = clipped ? self->fv1_hat : self->fv1_hat + dt * (-dq1 * t18 * self->gamma_fv1);
-    next[5] = clipped ? self->fc2_hat : self->fc2_hat + dt * (-t4 * t23 * self->gamma_fc2);
-    next[6] = clipped ? self->fv2_hat : self->fv2_hat + dt * (-dq2 * t23 * self->gamma_fv2);
-    next[7] = clipped ? self->beta1_1_hat : self->beta1_1_hat + dt * (t5 * t27 * self->gamma_beta1_1);
-    next[8] = clipped ? self->beta1_2_hat : self->beta1_2_hat + dt * (t27 * self->gamma_beta1_2);
-    next[9] = clipped ? self->beta2_1_hat : self->beta2_1_hat + dt * (t6 * t28 * self->gamma_beta2_1);
-    next[10] = clipped ? self->beta2_2_hat : self->beta2_2_hat + dt * (t28 * self->gamma_beta2_2);
+    next[0] = clipped ? self->a1_hat : self->a1_hat + dt * ((-t20 * t28 - t27 * t30) * self->gamma_a1);
+    next[1] = clipped ? self->a2_hat : self->a2_hat + dt * (-t10 * t20 * self->gamma_a2);
+    next[2] = clipped ? self->a3_hat : self->a3_hat + dt * ((-t20 * t29 - t27 * t29) * self->gamma_a3);
+    next[3] = clipped ? self->fc1_hat : self->fc1_hat + dt * (-t3 * t20 * self->gamma_fc1);
+    next[4] = clipped ? self->fv1_hat : self->fv1_hat + dt * (-dq1 * t20 * self->gamma_fv1);
+    next[5] = clipped ? self->fc2_hat : self->fc2_hat + dt * (-t4 * t27 * self->gamma_fc2);
+    next[6] = clipped ? self->fv2_hat : self->fv2_hat + dt * (-dq2 * t27 * self->gamma_fv2);
+    next[7] = clipped ? self->beta1_1_hat : self->beta1_1_hat + dt * (t5 * t31 * self->gamma_beta1_1);
+    next[8] = clipped ? self->beta1_2_hat : self->beta1_2_hat + dt * (t31 * self->gamma_beta1_2);
+    next[9] = clipped ? self->beta2_1_hat : self->beta2_1_hat + dt * (t6 * t32 * self->gamma_beta2_1);
+    next[10] = clipped ? self->beta2_2_hat : self->beta2_2_hat + dt * (t32 * self->gamma_beta2_2);
     uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
         bad |= lac_nonfinite(u[i]);
@@ -332,16 +333,18 @@ void arm2_smooth_exp_sliding(const Arm2SmoothExp *self, const double q[2], const
     const double qd2 = qd[1];
     const double dqd1 = dqd[0];
     const double dqd2 = dqd[1];
-    const double t1 = dq1 - dqd1 + 3.0 * (q1 - qd1);
-    const double t2 = dq2 - dqd2 + 3.0 * (q2 - qd2);
+    const double t1 = dq1 - dqd1 + self->lambda[0] * (q1 - qd1);
+    const double t2 = dq2 - dqd2 + self->lambda[1] * (q2 - qd2);
     const double t3 = fabs(t1);
-    const double t4 = t3 - 0.1;
-    const double t5 = fabs(t2);
-    const double t6 = -0.1 + t5;
+    const double t4 = 0.7320508075688772 * self->eps[0];
+    const double t5 = t3 - self->eps[0];
+    const double t6 = fabs(t2);
+    const double t7 = 0.7320508075688772 * self->eps[1];
+    const double t8 = t6 - self->eps[1];
     s[0] = t1;
     s[1] = t2;
-    s_bar[0] = t1 - (t3 - 0.03660254037844386 <= 0.0 ? t3 : (0.1 - t3 <= 0.0 ? 0.05773502691896258 : 0.5773502691896258 * sqrt(0.005358983848622454 - t4 * t4) + 0.015470053837925159)) * lac_sgn(t1);
-    s_bar[1] = t2 - (-0.03660254037844386 + t5 <= 0.0 ? t5 : (0.1 - t5 <= 0.0 ? 0.05773502691896258 : 0.015470053837925159 + 0.5773502691896258 * sqrt(0.005358983848622454 - t6 * t6))) * lac_sgn(t2);
+    s_bar[0] = t1 - (t3 - t4 / 2.0 <= 0.0 ? t3 : (self->eps[0] - t3 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t4 * t4 - t5 * t5) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t1);
+    s_bar[1] = t2 - (t6 - t7 / 2.0 <= 0.0 ? t6 : (self->eps[1] - t6 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t7 * t7 - t8 * t8) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t2);
 }
 
 double arm2_smooth_exp_lyapunov(const Arm2SmoothExp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], const double *theta)
@@ -363,28 +366,30 @@ double arm2_smooth_exp_lyapunov(const Arm2SmoothExp *self, const double q[2], co
     const double dqd2 = dqd[1];
     const double t1 = cos(q2);
     const double t2 = theta[2] + theta[0] * t1;
-    const double t3 = dq1 - dqd1 + 3.0 * (q1 - qd1);
-    const double t4 = dq2 - dqd2 + 3.0 * (q2 - qd2);
+    const double t3 = dq1 - dqd1 + self->lambda[0] * (q1 - qd1);
+    const double t4 = dq2 - dqd2 + self->lambda[1] * (q2 - qd2);
     const double t5 = fabs(t3);
-    const double t6 = t5 - 0.1;
-    const double t7 = t3 - (t5 - 0.03660254037844386 <= 0.0 ? t5 : (0.1 - t5 <= 0.0 ? 0.05773502691896258 : 0.5773502691896258 * sqrt(0.005358983848622454 - t6 * t6) + 0.015470053837925159)) * lac_sgn(t3);
-    const double t8 = fabs(t4);
-    const double t9 = -0.1 + t8;
-    const double t10 = t4 - (-0.03660254037844386 + t8 <= 0.0 ? t8 : (0.1 - t8 <= 0.0 ? 0.05773502691896258 : 0.015470053837925159 + 0.5773502691896258 * sqrt(0.005358983848622454 - t9 * t9))) * lac_sgn(t4);
-    const double t11 = theta[0] - self->a1_hat;
-    const double t12 = theta[1] - self->a2_hat;
-    const double t13 = theta[2] - self->a3_hat;
-    const double t14 = theta[3] - self->fc1_hat;
-    const double t15 = theta[4] - self->fv1_hat;
-    const double t16 = theta[5] - self->fc2_hat;
-    const double t17 = theta[6] - self->fv2_hat;
-    const double t18 = theta[7] + theta[8];
-    const double t19 = t18 * t18 - self->beta1_1_hat;
-    const double t20 = t18 - self->beta1_2_hat;
-    const double t21 = theta[9] + theta[10];
-    const double t22 = t21 * t21 - self->beta2_1_hat;
-    const double t23 = t21 - self->beta2_2_hat;
-    return t23 * t23 / (2.0 * self->gamma_beta2_2) + (t22 * t22 / (2.0 * self->gamma_beta2_1) + (t20 * t20 / (2.0 * self->gamma_beta1_2) + (t19 * t19 / (2.0 * self->gamma_beta1_1) + (t17 * t17 / (2.0 * self->gamma_fv2) + (t16 * t16 / (2.0 * self->gamma_fc2) + (t15 * t15 / (2.0 * self->gamma_fv1) + (t14 * t14 / (2.0 * self->gamma_fc1) + (t13 * t13 / (2.0 * self->gamma_a3) + (t12 * t12 / (2.0 * self->gamma_a2) + (t11 * t11 / (2.0 * self->gamma_a1) + 0.5 * (t10 * (theta[2] * t10) + (t7 * (t2 * t10) + (t7 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t7) + t10 * (t2 * t7))))))))))))));
+    const double t6 = 0.7320508075688772 * self->eps[0];
+    const double t7 = t5 - self->eps[0];
+    const double t8 = t3 - (t5 - t6 / 2.0 <= 0.0 ? t5 : (self->eps[0] - t5 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t6 * t6 - t7 * t7) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t3);
+    const double t9 = fabs(t4);
+    const double t10 = 0.7320508075688772 * self->eps[1];
+    const double t11 = t9 - self->eps[1];
+    const double t12 = t4 - (t9 - t10 / 2.0 <= 0.0 ? t9 : (self->eps[1] - t9 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t10 * t10 - t11 * t11) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t4);
+    const double t13 = theta[0] - self->a1_hat;
+    const double t14 = theta[1] - self->a2_hat;
+    const double t15 = theta[2] - self->a3_hat;
+    const double t16 = theta[3] - self->fc1_hat;
+    const double t17 = theta[4] - self->fv1_hat;
+    const double t18 = theta[5] - self->fc2_hat;
+    const double t19 = theta[6] - self->fv2_hat;
+    const double t20 = theta[7] + theta[8];
+    const double t21 = t20 * t20 - self->beta1_1_hat;
+    const double t22 = t20 - self->beta1_2_hat;
+    const double t23 = theta[9] + theta[10];
+    const double t24 = t23 * t23 - self->beta2_1_hat;
+    const double t25 = t23 - self->beta2_2_hat;
+    return t25 * t25 / (2.0 * self->gamma_beta2_2) + (t24 * t24 / (2.0 * self->gamma_beta2_1) + (t22 * t22 / (2.0 * self->gamma_beta1_2) + (t21 * t21 / (2.0 * self->gamma_beta1_1) + (t19 * t19 / (2.0 * self->gamma_fv2) + (t18 * t18 / (2.0 * self->gamma_fc2) + (t17 * t17 / (2.0 * self->gamma_fv1) + (t16 * t16 / (2.0 * self->gamma_fc1) + (t15 * t15 / (2.0 * self->gamma_a3) + (t14 * t14 / (2.0 * self->gamma_a2) + (t13 * t13 / (2.0 * self->gamma_a1) + 0.5 * (t12 * (theta[2] * t12) + (t8 * (t2 * t12) + (t8 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t8) + t12 * (t2 * t8))))))))))))));
 }
 
 void arm2_smooth_exp_estimates(const Arm2SmoothExp *self, double *out)

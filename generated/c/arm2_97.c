@@ -69,16 +69,6 @@ const double ARM2_LP_TRUTH[11] = {
     27.994736989445983,
 };
 
-const double ARM2_LP_LAMBDA[2] = {
-    5.0,
-    5.0,
-};
-
-const double ARM2_LP_KD[2] = {
-    10.0,
-    10.0,
-};
-
 void arm2_lp_init(Arm2Lp *self)
 {
     self->a1_hat = 0.0;
@@ -95,6 +85,10 @@ void arm2_lp_init(Arm2Lp *self)
     self->gamma_fc2 = 3.0;
     self->fv2_hat = 0.0;
     self->gamma_fv2 = 3.0;
+    self->lambda[0] = 5.0;
+    self->lambda[1] = 5.0;
+    self->kd[0] = 10.0;
+    self->kd[1] = 10.0;
     self->tau_min[0] = -HUGE_VAL;
     self->tau_max[0] = HUGE_VAL;
     self->tau_min[1] = -HUGE_VAL;
@@ -126,16 +120,16 @@ void arm2_lp_torque(const Arm2Lp *self, const double q[2], const double dq[2], c
     const double ddqd2 = ddqd[1];
     const double t1 = cos(q2);
     const double t2 = sin(q2);
-    const double t3 = q1 - qd1;
-    const double t4 = dq1 - dqd1;
-    const double t5 = dqd1 - 5.0 * t3;
-    const double t6 = ddqd1 - 5.0 * t4;
-    const double t7 = q2 - qd2;
-    const double t8 = dq2 - dqd2;
-    const double t9 = ddqd2 - 5.0 * t8;
+    const double t3 = dq1 - dqd1;
+    const double t4 = self->lambda[0] * (q1 - qd1);
+    const double t5 = dqd1 - t4;
+    const double t6 = ddqd1 - self->lambda[0] * t3;
+    const double t7 = dq2 - dqd2;
+    const double t8 = self->lambda[1] * (q2 - qd2);
+    const double t9 = ddqd2 - self->lambda[1] * t7;
     const double t10 = (t6 + t9) * self->a3_hat;
-    tau[0] = -10.0 * (t4 + 5.0 * t3) + (t1 * t9 + (2.0 * t1 * t6 - t2 * dq2 * t5) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7)) * self->a1_hat + t6 * self->a2_hat + t10 + lac_sgn(dq1) * self->fc1_hat + dq1 * self->fv1_hat;
-    tau[1] = -10.0 * (t8 + 5.0 * t7) + (t1 * t6 + t2 * dq1 * t5) * self->a1_hat + t10 + lac_sgn(dq2) * self->fc2_hat + dq2 * self->fv2_hat;
+    tau[0] = (t1 * t9 + (2.0 * t1 * t6 - t2 * dq2 * t5) - t2 * (dq2 + dq1) * (dqd2 - t8)) * self->a1_hat - (t3 + t4) * self->kd[0] + t6 * self->a2_hat + t10 + lac_sgn(dq1) * self->fc1_hat + dq1 * self->fv1_hat;
+    tau[1] = (t1 * t6 + t2 * dq1 * t5) * self->a1_hat - (t7 + t8) * self->kd[1] + t10 + lac_sgn(dq2) * self->fc2_hat + dq2 * self->fv2_hat;
 }
 
 void arm2_lp_rates(const Arm2Lp *self, const double q[2], const double dq[2], const double qd[2], const double dqd[2], const double ddqd[2], double *out)
@@ -158,17 +152,17 @@ void arm2_lp_rates(const Arm2Lp *self, const double q[2], const double dq[2], co
     const double ddqd2 = ddqd[1];
     const double t1 = cos(q2);
     const double t2 = sin(q2);
-    const double t3 = q1 - qd1;
-    const double t4 = dq1 - dqd1;
-    const double t5 = t4 + 5.0 * t3;
-    const double t6 = dqd1 - 5.0 * t3;
-    const double t7 = ddqd1 - 5.0 * t4;
-    const double t8 = q2 - qd2;
-    const double t9 = dq2 - dqd2;
-    const double t10 = t9 + 5.0 * t8;
-    const double t11 = ddqd2 - 5.0 * t9;
+    const double t3 = dq1 - dqd1;
+    const double t4 = self->lambda[0] * (q1 - qd1);
+    const double t5 = t3 + t4;
+    const double t6 = dqd1 - t4;
+    const double t7 = ddqd1 - self->lambda[0] * t3;
+    const double t8 = dq2 - dqd2;
+    const double t9 = self->lambda[1] * (q2 - qd2);
+    const double t10 = t8 + t9;
+    const double t11 = ddqd2 - self->lambda[1] * t8;
     const double t12 = t7 + t11;
-    out[0] = (-t5 * (t1 * t11 + (2.0 * t1 * t7 - t2 * dq2 * t6) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t8)) - t10 * (t1 * t7 + t2 * dq1 * t6)) * self->gamma_a1;
+    out[0] = (-t5 * (t1 * t11 + (2.0 * t1 * t7 - t2 * dq2 * t6) - t2 * (dq2 + dq1) * (dqd2 - t9)) - t10 * (t1 * t7 + t2 * dq1 * t6)) * self->gamma_a1;
     out[1] = -t5 * t7 * self->gamma_a2;
     out[2] = (-t5 * t12 - t10 * t12) * self->gamma_a3;
     out[3] = -lac_sgn(dq1) * t5 * self->gamma_fc1;
@@ -199,20 +193,20 @@ void arm2_lp_step(Arm2Lp *self, const double q[2], const double dq[2], const dou
     const double t2 = sin(q2);
     const double t3 = lac_sgn(dq1);
     const double t4 = lac_sgn(dq2);
-    const double t5 = q1 - qd1;
-    const double t6 = dq1 - dqd1;
-    const double t7 = t6 + 5.0 * t5;
-    const double t8 = dqd1 - 5.0 * t5;
-    const double t9 = ddqd1 - 5.0 * t6;
-    const double t10 = q2 - qd2;
-    const double t11 = dq2 - dqd2;
-    const double t12 = t11 + 5.0 * t10;
-    const double t13 = ddqd2 - 5.0 * t11;
-    const double t14 = t1 * t13 + (2.0 * t1 * t9 - t2 * dq2 * t8) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t10);
+    const double t5 = dq1 - dqd1;
+    const double t6 = self->lambda[0] * (q1 - qd1);
+    const double t7 = t5 + t6;
+    const double t8 = dqd1 - t6;
+    const double t9 = ddqd1 - self->lambda[0] * t5;
+    const double t10 = dq2 - dqd2;
+    const double t11 = self->lambda[1] * (q2 - qd2);
+    const double t12 = t10 + t11;
+    const double t13 = ddqd2 - self->lambda[1] * t10;
+    const double t14 = t1 * t13 + (2.0 * t1 * t9 - t2 * dq2 * t8) - t2 * (dq2 + dq1) * (dqd2 - t11);
     const double t15 = t9 + t13;
     const double t16 = t1 * t9 + t2 * dq1 * t8;
     const double t17 = t15 * self->a3_hat;
-    double u[2] = {-10.0 * t7 + t14 * self->a1_hat + t9 * self->a2_hat + t17 + t3 * self->fc1_hat + dq1 * self->fv1_hat, -10.0 * t12 + t16 * self->a1_hat + t17 + t4 * self->fc2_hat + dq2 * self->fv2_hat};
+    double u[2] = {t14 * self->a1_hat - t7 * self->kd[0] + t9 * self->a2_hat + t17 + t3 * self->fc1_hat + dq1 * self->fv1_hat, t16 * self->a1_hat - t12 * self->kd[1] + t17 + t4 * self->fc2_hat + dq2 * self->fv2_hat};
     double next[7];
     int clipped = 0;
     clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
@@ -275,8 +269,8 @@ void arm2_lp_sliding(const Arm2Lp *self, const double q[2], const double dq[2], 
     const double qd2 = qd[1];
     const double dqd1 = dqd[0];
     const double dqd2 = dqd[1];
-    const double t1 = dq1 - dqd1 + 5.0 * (q1 - qd1);
-    const double t2 = dq2 - dqd2 + 5.0 * (q2 - qd2);
+    const double t1 = dq1 - dqd1 + self->lambda[0] * (q1 - qd1);
+    const double t2 = dq2 - dqd2 + self->lambda[1] * (q2 - qd2);
     s[0] = t1;
     s[1] = t2;
     s_bar[0] = t1;
@@ -302,8 +296,8 @@ double arm2_lp_lyapunov(const Arm2Lp *self, const double q[2], const double dq[2
     const double dqd2 = dqd[1];
     const double t1 = cos(q2);
     const double t2 = theta[2] + theta[0] * t1;
-    const double t3 = dq1 - dqd1 + 5.0 * (q1 - qd1);
-    const double t4 = dq2 - dqd2 + 5.0 * (q2 - qd2);
+    const double t3 = dq1 - dqd1 + self->lambda[0] * (q1 - qd1);
+    const double t4 = dq2 - dqd2 + self->lambda[1] * (q2 - qd2);
     const double t5 = theta[0] - self->a1_hat;
     const double t6 = theta[1] - self->a2_hat;
     const double t7 = theta[2] - self->a3_hat;

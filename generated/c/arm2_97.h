@@ -79,6 +79,8 @@ typedef struct {
     double gamma_fv1; /* adaptation gain of fv1_hat */
     double gamma_fc2; /* adaptation gain of fc2_hat */
     double gamma_fv2; /* adaptation gain of fv2_hat */
+    double lambda[2]; /* Lambda_i of s = dq~ + Lambda q~ (eq. 66) per joint: `init` sets the spec's, the law reads it at every call */
+    double kd[2]; /* K_D,i of the torque's -K_D s per joint: `init` sets the spec's, the law reads it at every call */
     double tau_min[2]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
     double tau_max[2]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
@@ -92,13 +94,7 @@ extern const char *const ARM2_LP_ESTIMATE_NAMES[7];
 /* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
 extern const double ARM2_LP_TRUTH[11];
 
-/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
-extern const double ARM2_LP_LAMBDA[2];
-
-/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
-extern const double ARM2_LP_KD[2];
-
-/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
+/* The spec's initial estimates (in their boxes), gains, Lambda, K_D and epsilon, each joint's torque range, nothing else clamped or held. */
 void arm2_lp_init(Arm2Lp *self);
 
 /* The torque tau of the law into tau[0 .. JOINTS), unguarded. */

@@ -282,6 +282,9 @@ typedef struct {
     double gamma_beta6_2; /* adaptation gain of beta6_2_hat */
     double gamma_beta7_1; /* adaptation gain of beta7_1_hat */
     double gamma_beta7_2; /* adaptation gain of beta7_2_hat */
+    double lambda[7]; /* Lambda_i of s = dq~ + Lambda q~ (eq. 66) per joint: `init` sets the spec's, the law reads it at every call */
+    double kd[7]; /* K_D,i of the torque's -K_D s per joint: `init` sets the spec's, the law reads it at every call */
+    double eps[7]; /* the boundary-layer width eps_i per joint (eqs. 78-79; kappa_i = (sqrt 3 - 1) eps_i / 2 of eq. 84 is computed from it): `init` sets the spec's, the law reads it at every call */
     double tau_min[7]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
     double tau_max[7]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
@@ -295,16 +298,7 @@ extern const char *const PANDA95_ESTIMATE_NAMES[98];
 /* The spec's true parameters (`truth`) in the order of `theta` arguments, NAN where not given: the theta to pass to the model's functions for the nominal model. */
 extern const double PANDA95_TRUTH[98];
 
-/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
-extern const double PANDA95_LAMBDA[7];
-
-/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
-extern const double PANDA95_KD[7];
-
-/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
-extern const double PANDA95_EPS[7];
-
-/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
+/* The spec's initial estimates (in their boxes), gains, Lambda, K_D and epsilon, each joint's torque range, nothing else clamped or held. */
 void panda95_init(Panda95 *self);
 
 /* The torque tau of the law into tau[0 .. JOINTS), unguarded. */

@@ -22,6 +22,12 @@ pub struct Arm2Scalar {
     pub gamma_alpha: f64,
     /// Adaptation gain of `beta_hat`.
     pub gamma_beta: f64,
+    /// Λ_i of s = q̃' + Λq̃ (eq. 66) per joint: [`Self::new`] sets the spec's, the law reads it at every call.
+    pub lambda: [f64; 2],
+    /// K_D,i of the torque's −K_D s per joint: [`Self::new`] sets the spec's, the law reads it at every call.
+    pub kd: [f64; 2],
+    /// The boundary-layer width ε_i per joint (eqs. 78–79; κ_i = (√3−1)ε_i/2 of eq. 84 is computed from it): [`Self::new`] sets the spec's, the law reads it at every call.
+    pub eps: [f64; 2],
     /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
     /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
     pub tau_min: [f64; 2],
@@ -110,7 +116,7 @@ pub robot Arm2Scalar {
         3.01,
         27.994736989445983,
     ];
-    /// The spec's initial estimates and gains.
+    /// The spec's initial estimates, gains, Λ, K_D and ε.
     pub const fn new() -> Self {
         Self {
             a_hat: 0.0,
@@ -119,6 +125,9 @@ pub robot Arm2Scalar {
             gamma_alpha: 3.0,
             beta_hat: 0.0,
             gamma_beta: 50.0,
+            lambda: [5.0, 5.0],
+            kd: [10.0, 10.0],
+            eps: [0.05, 0.05],
             tau_min: [f64::NEG_INFINITY, f64::NEG_INFINITY],
             tau_max: [f64::INFINITY, f64::INFINITY],
             limit: f64::MAX,
@@ -142,69 +151,70 @@ pub robot Arm2Scalar {
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
-        let t3 = q1 - qd1;
-        let t4 = dq1 - dqd1;
-        let t5 = t4 + 5.0 * t3;
-        let t6 = ddqd1 - 5.0 * t4;
-        let t7 = q2 - qd2;
-        let t8 = dq2 - dqd2;
-        let t9 = t8 + 5.0 * t7;
-        let t10 = ddqd2 - 5.0 * t8;
+        let t3 = dq1 - dqd1;
+        let t4 = self.lambda[0] * (q1 - qd1);
+        let t5 = t3 + t4;
+        let t6 = ddqd1 - self.lambda[0] * t3;
+        let t7 = dq2 - dqd2;
+        let t8 = self.lambda[1] * (q2 - qd2);
+        let t9 = t7 + t8;
+        let t10 = ddqd2 - self.lambda[1] * t7;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = t11 - 0.05;
-        let t13 = dqd1 - 5.0 * t3
-            + (if t11 - 0.01830127018922193 <= 0.0 {
+        let t12 = 0.7320508075688772 * self.eps[0];
+        let t13 = t12 / 2.0;
+        let t14 = t11 - self.eps[0];
+        let t15 = dqd1 - t4
+            + (if t11 - t13 <= 0.0 {
                 t11
-            } else if 0.05 - t11 <= 0.0 {
-                0.02886751345948129
+            } else if self.eps[0] - t11 <= 0.0 {
+                self.eps[0] / 1.7320508075688772
             } else {
-                0.5773502691896258
-                    * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
-                    + 0.0077350269189625795
+                0.5773502691896258 * ::lac_runtime::libm::sqrt(t12 * t12 - t14 * t14)
+                    + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
             }) * ::lac_runtime::sgn(t5);
-        let t14 = ::lac_runtime::sat(t5 / 0.01830127018922193);
-        let t15 = ::lac_runtime::libm::fabs(t9);
-        let t16 = -0.05 + t15;
-        let t17 = ::lac_runtime::sat(t9 / 0.01830127018922193);
-        let t18 = ::lac_runtime::libm::fabs(t6 + t10);
-        let o0 = -10.0 * t5
-            - t14
+        let t16 = ::lac_runtime::sat(t5 / t13);
+        let t17 = ::lac_runtime::libm::fabs(t9);
+        let t18 = 0.7320508075688772 * self.eps[1];
+        let t19 = t18 / 2.0;
+        let t20 = t17 - self.eps[1];
+        let t21 = ::lac_runtime::sat(t9 / t19);
+        let t22 = ::lac_runtime::libm::fabs(t6 + t10);
+        let o0 = -t5 * self.kd[0]
+            - t16
                 * (f64::max(
-                    t18,
+                    t22,
                     f64::max(
                         ::lac_runtime::libm::fabs(
-                            t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t13)
+                            t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t15)
                                 - t1 * (dq2 + dq1)
-                                    * (dqd2 - 5.0 * t7
-                                        + (if -0.01830127018922193 + t15 <= 0.0 {
-                                            t15
-                                        } else if 0.05 - t15 <= 0.0 {
-                                            0.02886751345948129
+                                    * (dqd2 - t8
+                                        + (if t17 - t19 <= 0.0 {
+                                            t17
+                                        } else if self.eps[1] - t17 <= 0.0 {
+                                            self.eps[1] / 1.7320508075688772
                                         } else {
-                                            0.0077350269189625795
-                                                + 0.5773502691896258
-                                                    * ::lac_runtime::libm::sqrt(
-                                                        0.0013397459621556135 - t16 * t16,
-                                                    )
+                                            0.5773502691896258
+                                                * ::lac_runtime::libm::sqrt(t18 * t18 - t20 * t20)
+                                                + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
                                         }) * ::lac_runtime::sgn(t9)),
                         ),
                         ::lac_runtime::libm::fabs(t6),
                     ),
                 ) * self.a_hat)
-            - t14
+            - t16
                 * (f64::max(
                     ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
                     ::lac_runtime::libm::fabs(dq1),
-                ) * self.alpha_hat) - t14 * (f64::max(dq1 * dq1, 1.0) * self.beta_hat);
-        let o1 = -10.0 * t9
-            - t17
-                * (f64::max(t18, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t13))
+                ) * self.alpha_hat) - t16 * (f64::max(dq1 * dq1, 1.0) * self.beta_hat);
+        let o1 = -t9 * self.kd[1]
+            - t21
+                * (f64::max(t22, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t15))
                     * self.a_hat)
-            - t17
+            - t21
                 * (f64::max(
                     ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq2)),
                     ::lac_runtime::libm::fabs(dq2),
-                ) * self.alpha_hat) - t17 * (f64::max(1.0, dq2 * dq2) * self.beta_hat);
+                ) * self.alpha_hat) - t21 * (f64::max(1.0, dq2 * dq2) * self.beta_hat);
         ::nalgebra::SVector::<f64, 2>::from([o0, o1])
     }
     /// The update laws, in the order of [`Self::ESTIMATES`].
@@ -223,63 +233,63 @@ pub robot Arm2Scalar {
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
-        let t3 = q1 - qd1;
-        let t4 = dq1 - dqd1;
-        let t5 = t4 + 5.0 * t3;
-        let t6 = ddqd1 - 5.0 * t4;
-        let t7 = q2 - qd2;
-        let t8 = dq2 - dqd2;
-        let t9 = t8 + 5.0 * t7;
-        let t10 = ddqd2 - 5.0 * t8;
+        let t3 = dq1 - dqd1;
+        let t4 = self.lambda[0] * (q1 - qd1);
+        let t5 = t3 + t4;
+        let t6 = ddqd1 - self.lambda[0] * t3;
+        let t7 = dq2 - dqd2;
+        let t8 = self.lambda[1] * (q2 - qd2);
+        let t9 = t7 + t8;
+        let t10 = ddqd2 - self.lambda[1] * t7;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = t11 - 0.05;
-        let t13 = (if t11 - 0.01830127018922193 <= 0.0 {
+        let t12 = 0.7320508075688772 * self.eps[0];
+        let t13 = t11 - self.eps[0];
+        let t14 = (if t11 - t12 / 2.0 <= 0.0 {
             t11
-        } else if 0.05 - t11 <= 0.0 {
-            0.02886751345948129
+        } else if self.eps[0] - t11 <= 0.0 {
+            self.eps[0] / 1.7320508075688772
         } else {
-            0.5773502691896258
-                * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
-                + 0.0077350269189625795
+            0.5773502691896258 * ::lac_runtime::libm::sqrt(t12 * t12 - t13 * t13)
+                + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
         }) * ::lac_runtime::sgn(t5);
-        let t14 = dqd1 - 5.0 * t3 + t13;
-        let t15 = ::lac_runtime::libm::fabs(t9);
-        let t16 = -0.05 + t15;
-        let t17 = (if -0.01830127018922193 + t15 <= 0.0 {
-            t15
-        } else if 0.05 - t15 <= 0.0 {
-            0.02886751345948129
+        let t15 = dqd1 - t4 + t14;
+        let t16 = ::lac_runtime::libm::fabs(t9);
+        let t17 = 0.7320508075688772 * self.eps[1];
+        let t18 = t16 - self.eps[1];
+        let t19 = (if t16 - t17 / 2.0 <= 0.0 {
+            t16
+        } else if self.eps[1] - t16 <= 0.0 {
+            self.eps[1] / 1.7320508075688772
         } else {
-            0.0077350269189625795
-                + 0.5773502691896258
-                    * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t16 * t16)
+            0.5773502691896258 * ::lac_runtime::libm::sqrt(t17 * t17 - t18 * t18)
+                + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
         }) * ::lac_runtime::sgn(t9);
-        let t18 = ::lac_runtime::libm::fabs(t5 - t13);
-        let t19 = ::lac_runtime::libm::fabs(t9 - t17);
-        let t20 = ::lac_runtime::libm::fabs(t6 + t10);
-        let r0 = (t18
+        let t20 = ::lac_runtime::libm::fabs(t5 - t14);
+        let t21 = ::lac_runtime::libm::fabs(t9 - t19);
+        let t22 = ::lac_runtime::libm::fabs(t6 + t10);
+        let r0 = (t20
             * f64::max(
-                t20,
+                t22,
                 f64::max(
                     ::lac_runtime::libm::fabs(
-                        t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t14)
-                            - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t17),
+                        t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t15)
+                            - t1 * (dq2 + dq1) * (dqd2 - t8 + t19),
                     ),
                     ::lac_runtime::libm::fabs(t6),
                 ),
-            ) + t19 * f64::max(t20, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t14)))
+            ) + t21 * f64::max(t22, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t15)))
             * self.gamma_a;
-        let r1 = (t18
+        let r1 = (t20
             * f64::max(
                 ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
                 ::lac_runtime::libm::fabs(dq1),
             )
-            + t19
+            + t21
                 * f64::max(
                     ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq2)),
                     ::lac_runtime::libm::fabs(dq2),
                 )) * self.gamma_alpha;
-        let r2 = (t18 * f64::max(dq1 * dq1, 1.0) + t19 * f64::max(1.0, dq2 * dq2))
+        let r2 = (t20 * f64::max(dq1 * dq1, 1.0) + t21 * f64::max(1.0, dq2 * dq2))
             * self.gamma_beta;
         [r0, r1, r2]
     }
@@ -309,80 +319,82 @@ pub robot Arm2Scalar {
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
-        let t3 = q1 - qd1;
-        let t4 = dq1 - dqd1;
-        let t5 = t4 + 5.0 * t3;
-        let t6 = ddqd1 - 5.0 * t4;
-        let t7 = q2 - qd2;
-        let t8 = dq2 - dqd2;
-        let t9 = t8 + 5.0 * t7;
-        let t10 = ddqd2 - 5.0 * t8;
+        let t3 = dq1 - dqd1;
+        let t4 = self.lambda[0] * (q1 - qd1);
+        let t5 = t3 + t4;
+        let t6 = ddqd1 - self.lambda[0] * t3;
+        let t7 = dq2 - dqd2;
+        let t8 = self.lambda[1] * (q2 - qd2);
+        let t9 = t7 + t8;
+        let t10 = ddqd2 - self.lambda[1] * t7;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = t11 - 0.05;
-        let t13 = (if t11 - 0.01830127018922193 <= 0.0 {
+        let t12 = 0.7320508075688772 * self.eps[0];
+        let t13 = t12 / 2.0;
+        let t14 = t11 - self.eps[0];
+        let t15 = (if t11 - t13 <= 0.0 {
             t11
-        } else if 0.05 - t11 <= 0.0 {
-            0.02886751345948129
+        } else if self.eps[0] - t11 <= 0.0 {
+            self.eps[0] / 1.7320508075688772
         } else {
-            0.5773502691896258
-                * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t12 * t12)
-                + 0.0077350269189625795
+            0.5773502691896258 * ::lac_runtime::libm::sqrt(t12 * t12 - t14 * t14)
+                + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
         }) * ::lac_runtime::sgn(t5);
-        let t14 = dqd1 - 5.0 * t3 + t13;
-        let t15 = ::lac_runtime::sat(t5 / 0.01830127018922193);
-        let t16 = ::lac_runtime::libm::fabs(t9);
-        let t17 = -0.05 + t16;
-        let t18 = (if -0.01830127018922193 + t16 <= 0.0 {
-            t16
-        } else if 0.05 - t16 <= 0.0 {
-            0.02886751345948129
+        let t16 = dqd1 - t4 + t15;
+        let t17 = ::lac_runtime::sat(t5 / t13);
+        let t18 = ::lac_runtime::libm::fabs(t9);
+        let t19 = 0.7320508075688772 * self.eps[1];
+        let t20 = t19 / 2.0;
+        let t21 = t18 - self.eps[1];
+        let t22 = (if t18 - t20 <= 0.0 {
+            t18
+        } else if self.eps[1] - t18 <= 0.0 {
+            self.eps[1] / 1.7320508075688772
         } else {
-            0.0077350269189625795
-                + 0.5773502691896258
-                    * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t17 * t17)
+            0.5773502691896258 * ::lac_runtime::libm::sqrt(t19 * t19 - t21 * t21)
+                + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
         }) * ::lac_runtime::sgn(t9);
-        let t19 = ::lac_runtime::sat(t9 / 0.01830127018922193);
-        let t20 = ::lac_runtime::libm::fabs(t5 - t13);
-        let t21 = ::lac_runtime::libm::fabs(t9 - t18);
-        let t22 = ::lac_runtime::libm::fabs(t6 + t10);
-        let t23 = f64::max(
-            t22,
+        let t23 = ::lac_runtime::sat(t9 / t20);
+        let t24 = ::lac_runtime::libm::fabs(t5 - t15);
+        let t25 = ::lac_runtime::libm::fabs(t9 - t22);
+        let t26 = ::lac_runtime::libm::fabs(t6 + t10);
+        let t27 = f64::max(
+            t26,
             f64::max(
                 ::lac_runtime::libm::fabs(
-                    t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t14)
-                        - t1 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18),
+                    t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t16)
+                        - t1 * (dq2 + dq1) * (dqd2 - t8 + t22),
                 ),
                 ::lac_runtime::libm::fabs(t6),
             ),
         );
-        let t24 = f64::max(t22, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t14));
-        let t25 = f64::max(
+        let t28 = f64::max(t26, ::lac_runtime::libm::fabs(t2 * t6 + t1 * dq1 * t16));
+        let t29 = f64::max(
             ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq1)),
             ::lac_runtime::libm::fabs(dq1),
         );
-        let t26 = f64::max(
+        let t30 = f64::max(
             ::lac_runtime::libm::fabs(::lac_runtime::sgn(dq2)),
             ::lac_runtime::libm::fabs(dq2),
         );
-        let t27 = f64::max(dq1 * dq1, 1.0);
-        let t28 = f64::max(1.0, dq2 * dq2);
+        let t31 = f64::max(dq1 * dq1, 1.0);
+        let t32 = f64::max(1.0, dq2 * dq2);
         let mut tau = [
             {
-                -10.0 * t5 - t15 * (t23 * self.a_hat) - t15 * (t25 * self.alpha_hat)
-                    - t15 * (t27 * self.beta_hat)
+                -t5 * self.kd[0] - t17 * (t27 * self.a_hat)
+                    - t17 * (t29 * self.alpha_hat) - t17 * (t31 * self.beta_hat)
             },
             {
-                -10.0 * t9 - t19 * (t24 * self.a_hat) - t19 * (t26 * self.alpha_hat)
-                    - t19 * (t28 * self.beta_hat)
+                -t9 * self.kd[1] - t23 * (t28 * self.a_hat)
+                    - t23 * (t30 * self.alpha_hat) - t23 * (t32 * self.beta_hat)
             },
         ];
         let mut clipped = false;
         clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
         clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
         let mut next = [
-            { self.a_hat + dt * ((t20 * t23 + t21 * t24) * self.gamma_a) },
-            { self.alpha_hat + dt * ((t20 * t25 + t21 * t26) * self.gamma_alpha) },
-            { self.beta_hat + dt * ((t20 * t27 + t21 * t28) * self.gamma_beta) },
+            { self.a_hat + dt * ((t24 * t27 + t25 * t28) * self.gamma_a) },
+            { self.alpha_hat + dt * ((t24 * t29 + t25 * t30) * self.gamma_alpha) },
+            { self.beta_hat + dt * ((t24 * t31 + t25 * t32) * self.gamma_beta) },
         ];
         if clipped {
             next = [self.a_hat, self.alpha_hat, self.beta_hat];
@@ -410,12 +422,14 @@ pub robot Arm2Scalar {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = dq1 - dqd1 + 5.0 * (q1 - qd1);
-        let t2 = dq2 - dqd2 + 5.0 * (q2 - qd2);
+        let t1 = dq1 - dqd1 + self.lambda[0] * (q1 - qd1);
+        let t2 = dq2 - dqd2 + self.lambda[1] * (q2 - qd2);
         let t3 = ::lac_runtime::libm::fabs(t1);
-        let t4 = t3 - 0.05;
-        let t5 = ::lac_runtime::libm::fabs(t2);
-        let t6 = -0.05 + t5;
+        let t4 = 0.7320508075688772 * self.eps[0];
+        let t5 = t3 - self.eps[0];
+        let t6 = ::lac_runtime::libm::fabs(t2);
+        let t7 = 0.7320508075688772 * self.eps[1];
+        let t8 = t6 - self.eps[1];
         [
             {
                 let o0 = t1;
@@ -424,24 +438,22 @@ pub robot Arm2Scalar {
             },
             {
                 let o0 = t1
-                    - (if t3 - 0.01830127018922193 <= 0.0 {
+                    - (if t3 - t4 / 2.0 <= 0.0 {
                         t3
-                    } else if 0.05 - t3 <= 0.0 {
-                        0.02886751345948129
+                    } else if self.eps[0] - t3 <= 0.0 {
+                        self.eps[0] / 1.7320508075688772
                     } else {
-                        0.5773502691896258
-                            * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t4 * t4)
-                            + 0.0077350269189625795
+                        0.5773502691896258 * ::lac_runtime::libm::sqrt(t4 * t4 - t5 * t5)
+                            + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
                     }) * ::lac_runtime::sgn(t1);
                 let o1 = t2
-                    - (if -0.01830127018922193 + t5 <= 0.0 {
-                        t5
-                    } else if 0.05 - t5 <= 0.0 {
-                        0.02886751345948129
+                    - (if t6 - t7 / 2.0 <= 0.0 {
+                        t6
+                    } else if self.eps[1] - t6 <= 0.0 {
+                        self.eps[1] / 1.7320508075688772
                     } else {
-                        0.0077350269189625795
-                            + 0.5773502691896258
-                                * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t6 * t6)
+                        0.5773502691896258 * ::lac_runtime::libm::sqrt(t7 * t7 - t8 * t8)
+                            + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
                     }) * ::lac_runtime::sgn(t2);
                 ::nalgebra::SVector::<f64, 2>::from([o0, o1])
             },
@@ -465,50 +477,50 @@ pub robot Arm2Scalar {
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let t1 = ::lac_runtime::libm::cos(q2);
         let t2 = theta[2] + theta[0] * t1;
-        let t3 = dq1 - dqd1 + 5.0 * (q1 - qd1);
-        let t4 = dq2 - dqd2 + 5.0 * (q2 - qd2);
+        let t3 = dq1 - dqd1 + self.lambda[0] * (q1 - qd1);
+        let t4 = dq2 - dqd2 + self.lambda[1] * (q2 - qd2);
         let t5 = ::lac_runtime::libm::fabs(t3);
-        let t6 = t5 - 0.05;
-        let t7 = t3
-            - (if t5 - 0.01830127018922193 <= 0.0 {
+        let t6 = 0.7320508075688772 * self.eps[0];
+        let t7 = t5 - self.eps[0];
+        let t8 = t3
+            - (if t5 - t6 / 2.0 <= 0.0 {
                 t5
-            } else if 0.05 - t5 <= 0.0 {
-                0.02886751345948129
+            } else if self.eps[0] - t5 <= 0.0 {
+                self.eps[0] / 1.7320508075688772
             } else {
-                0.5773502691896258
-                    * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t6 * t6)
-                    + 0.0077350269189625795
+                0.5773502691896258 * ::lac_runtime::libm::sqrt(t6 * t6 - t7 * t7)
+                    + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
             }) * ::lac_runtime::sgn(t3);
-        let t8 = ::lac_runtime::libm::fabs(t4);
-        let t9 = -0.05 + t8;
-        let t10 = t4
-            - (if -0.01830127018922193 + t8 <= 0.0 {
-                t8
-            } else if 0.05 - t8 <= 0.0 {
-                0.02886751345948129
+        let t9 = ::lac_runtime::libm::fabs(t4);
+        let t10 = 0.7320508075688772 * self.eps[1];
+        let t11 = t9 - self.eps[1];
+        let t12 = t4
+            - (if t9 - t10 / 2.0 <= 0.0 {
+                t9
+            } else if self.eps[1] - t9 <= 0.0 {
+                self.eps[1] / 1.7320508075688772
             } else {
-                0.0077350269189625795
-                    + 0.5773502691896258
-                        * ::lac_runtime::libm::sqrt(0.0013397459621556135 - t9 * t9)
+                0.5773502691896258 * ::lac_runtime::libm::sqrt(t10 * t10 - t11 * t11)
+                    + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
             }) * ::lac_runtime::sgn(t4);
-        let t11 = theta[7] + theta[8];
-        let t12 = theta[9] + theta[10];
-        let t13 = ::lac_runtime::libm::fabs(theta[2])
+        let t13 = theta[7] + theta[8];
+        let t14 = theta[9] + theta[10];
+        let t15 = ::lac_runtime::libm::fabs(theta[2])
             + (::lac_runtime::libm::fabs(theta[0]) + ::lac_runtime::libm::fabs(theta[1]))
             - self.a_hat;
-        let t14 = ::lac_runtime::libm::fabs(theta[6])
+        let t16 = ::lac_runtime::libm::fabs(theta[6])
             + (::lac_runtime::libm::fabs(theta[5])
                 + (::lac_runtime::libm::fabs(theta[3])
                     + ::lac_runtime::libm::fabs(theta[4]))) - self.alpha_hat;
-        let t15 = t11 + t11 * t11 + (t12 + t12 * t12) - self.beta_hat;
-        t15 * t15 / (2.0 * self.gamma_beta)
-            + (t14 * t14 / (2.0 * self.gamma_alpha)
-                + (t13 * t13 / (2.0 * self.gamma_a)
+        let t17 = t13 + t13 * t13 + (t14 + t14 * t14) - self.beta_hat;
+        t17 * t17 / (2.0 * self.gamma_beta)
+            + (t16 * t16 / (2.0 * self.gamma_alpha)
+                + (t15 * t15 / (2.0 * self.gamma_a)
                     + 0.5
-                        * (t10 * (theta[2] * t10)
-                            + (t7 * (t2 * t10)
-                                + (t7 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t7)
-                                    + t10 * (t2 * t7))))))
+                        * (t12 * (theta[2] * t12)
+                            + (t8 * (t2 * t12)
+                                + (t8 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t8)
+                                    + t12 * (t2 * t8))))))
     }
     /// H(q, a) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]

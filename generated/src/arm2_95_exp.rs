@@ -53,6 +53,12 @@ pub struct Arm2SmoothExp {
     pub gamma_beta2_1: f64,
     /// Adaptation gain of `beta2_2_hat`.
     pub gamma_beta2_2: f64,
+    /// Λ_i of s = q̃' + Λq̃ (eq. 66) per joint: [`Self::new`] sets the spec's, the law reads it at every call.
+    pub lambda: [f64; 2],
+    /// K_D,i of the torque's −K_D s per joint: [`Self::new`] sets the spec's, the law reads it at every call.
+    pub kd: [f64; 2],
+    /// The boundary-layer width ε_i per joint (eqs. 78–79; κ_i = (√3−1)ε_i/2 of eq. 84 is computed from it): [`Self::new`] sets the spec's, the law reads it at every call.
+    pub eps: [f64; 2],
     /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
     /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
     pub tau_min: [f64; 2],
@@ -171,7 +177,7 @@ pub robot Arm2SmoothExp {
         3.01,
         27.994736989445983,
     ];
-    /// The spec's initial estimates and gains.
+    /// The spec's initial estimates, gains, Λ, K_D and ε.
     pub const fn new() -> Self {
         Self {
             a1_hat: 0.0,
@@ -196,6 +202,9 @@ pub robot Arm2SmoothExp {
             gamma_beta2_1: 1.0,
             beta2_2_hat: 0.0,
             gamma_beta2_2: 1.0,
+            lambda: [3.0, 3.0],
+            kd: [3.0, 3.0],
+            eps: [0.1, 0.1],
             tau_min: [f64::NEG_INFINITY, f64::NEG_INFINITY],
             tau_max: [f64::INFINITY, f64::INFINITY],
             limit: f64::MAX,
@@ -219,50 +228,51 @@ pub robot Arm2SmoothExp {
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
-        let t3 = q1 - qd1;
-        let t4 = dq1 - dqd1;
-        let t5 = t4 + 3.0 * t3;
-        let t6 = ddqd1 - 3.0 * t4;
-        let t7 = q2 - qd2;
-        let t8 = dq2 - dqd2;
-        let t9 = t8 + 3.0 * t7;
-        let t10 = ddqd2 - 3.0 * t8;
+        let t3 = dq1 - dqd1;
+        let t4 = self.lambda[0] * (q1 - qd1);
+        let t5 = t3 + t4;
+        let t6 = ddqd1 - self.lambda[0] * t3;
+        let t7 = dq2 - dqd2;
+        let t8 = self.lambda[1] * (q2 - qd2);
+        let t9 = t7 + t8;
+        let t10 = ddqd2 - self.lambda[1] * t7;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = t11 - 0.1;
-        let t13 = dqd1 - 3.0 * t3
-            + (if t11 - 0.03660254037844386 <= 0.0 {
+        let t12 = 0.7320508075688772 * self.eps[0];
+        let t13 = t12 / 2.0;
+        let t14 = t11 - self.eps[0];
+        let t15 = dqd1 - t4
+            + (if t11 - t13 <= 0.0 {
                 t11
-            } else if 0.1 - t11 <= 0.0 {
-                0.05773502691896258
+            } else if self.eps[0] - t11 <= 0.0 {
+                self.eps[0] / 1.7320508075688772
             } else {
-                0.5773502691896258
-                    * ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
-                    + 0.015470053837925159
+                0.5773502691896258 * ::lac_runtime::libm::sqrt(t12 * t12 - t14 * t14)
+                    + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
             }) * ::lac_runtime::sgn(t5);
-        let t14 = ::lac_runtime::libm::fabs(t9);
-        let t15 = -0.1 + t14;
-        let t16 = (t6 + t10) * self.a3_hat;
-        let o0 = -3.0 * t5
-            + (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t13)
-                - t1 * (dq2 + dq1)
-                    * (dqd2 - 3.0 * t7
-                        + (if -0.03660254037844386 + t14 <= 0.0 {
-                            t14
-                        } else if 0.1 - t14 <= 0.0 {
-                            0.05773502691896258
-                        } else {
-                            0.015470053837925159
-                                + 0.5773502691896258
-                                    * ::lac_runtime::libm::sqrt(
-                                        0.005358983848622454 - t15 * t15,
-                                    )
-                        }) * ::lac_runtime::sgn(t9))) * self.a1_hat + t6 * self.a2_hat
-            + t16 + ::lac_runtime::sgn(dq1) * self.fc1_hat + dq1 * self.fv1_hat
-            - ::lac_runtime::sat(t5 / 0.03660254037844386)
+        let t16 = ::lac_runtime::libm::fabs(t9);
+        let t17 = 0.7320508075688772 * self.eps[1];
+        let t18 = t17 / 2.0;
+        let t19 = t16 - self.eps[1];
+        let t20 = (t6 + t10) * self.a3_hat;
+        let o0 = (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t15)
+            - t1 * (dq2 + dq1)
+                * (dqd2 - t8
+                    + (if t16 - t18 <= 0.0 {
+                        t16
+                    } else if self.eps[1] - t16 <= 0.0 {
+                        self.eps[1] / 1.7320508075688772
+                    } else {
+                        0.5773502691896258
+                            * ::lac_runtime::libm::sqrt(t17 * t17 - t19 * t19)
+                            + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
+                    }) * ::lac_runtime::sgn(t9))) * self.a1_hat - t5 * self.kd[0]
+            + t6 * self.a2_hat + t20 + ::lac_runtime::sgn(dq1) * self.fc1_hat
+            + dq1 * self.fv1_hat
+            - ::lac_runtime::sat(t5 / t13)
                 * (dq1 * dq1 * self.beta1_1_hat + self.beta1_2_hat);
-        let o1 = -3.0 * t9 + (t2 * t6 + t1 * dq1 * t13) * self.a1_hat + t16
+        let o1 = (t2 * t6 + t1 * dq1 * t15) * self.a1_hat - t9 * self.kd[1] + t20
             + ::lac_runtime::sgn(dq2) * self.fc2_hat + dq2 * self.fv2_hat
-            - ::lac_runtime::sat(t9 / 0.03660254037844386)
+            - ::lac_runtime::sat(t9 / t18)
                 * (dq2 * dq2 * self.beta2_1_hat + self.beta2_2_hat);
         ::nalgebra::SVector::<f64, 2>::from([o0, o1])
     }
@@ -282,56 +292,56 @@ pub robot Arm2SmoothExp {
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
-        let t3 = q1 - qd1;
-        let t4 = dq1 - dqd1;
-        let t5 = t4 + 3.0 * t3;
-        let t6 = ddqd1 - 3.0 * t4;
-        let t7 = q2 - qd2;
-        let t8 = dq2 - dqd2;
-        let t9 = t8 + 3.0 * t7;
-        let t10 = ddqd2 - 3.0 * t8;
+        let t3 = dq1 - dqd1;
+        let t4 = self.lambda[0] * (q1 - qd1);
+        let t5 = t3 + t4;
+        let t6 = ddqd1 - self.lambda[0] * t3;
+        let t7 = dq2 - dqd2;
+        let t8 = self.lambda[1] * (q2 - qd2);
+        let t9 = t7 + t8;
+        let t10 = ddqd2 - self.lambda[1] * t7;
         let t11 = ::lac_runtime::libm::fabs(t5);
-        let t12 = t11 - 0.1;
-        let t13 = (if t11 - 0.03660254037844386 <= 0.0 {
+        let t12 = 0.7320508075688772 * self.eps[0];
+        let t13 = t11 - self.eps[0];
+        let t14 = (if t11 - t12 / 2.0 <= 0.0 {
             t11
-        } else if 0.1 - t11 <= 0.0 {
-            0.05773502691896258
+        } else if self.eps[0] - t11 <= 0.0 {
+            self.eps[0] / 1.7320508075688772
         } else {
-            0.5773502691896258
-                * ::lac_runtime::libm::sqrt(0.005358983848622454 - t12 * t12)
-                + 0.015470053837925159
+            0.5773502691896258 * ::lac_runtime::libm::sqrt(t12 * t12 - t13 * t13)
+                + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
         }) * ::lac_runtime::sgn(t5);
-        let t14 = t5 - t13;
-        let t15 = dqd1 - 3.0 * t3 + t13;
-        let t16 = ::lac_runtime::libm::fabs(t9);
-        let t17 = -0.1 + t16;
-        let t18 = (if -0.03660254037844386 + t16 <= 0.0 {
-            t16
-        } else if 0.1 - t16 <= 0.0 {
-            0.05773502691896258
+        let t15 = t5 - t14;
+        let t16 = dqd1 - t4 + t14;
+        let t17 = ::lac_runtime::libm::fabs(t9);
+        let t18 = 0.7320508075688772 * self.eps[1];
+        let t19 = t17 - self.eps[1];
+        let t20 = (if t17 - t18 / 2.0 <= 0.0 {
+            t17
+        } else if self.eps[1] - t17 <= 0.0 {
+            self.eps[1] / 1.7320508075688772
         } else {
-            0.015470053837925159
-                + 0.5773502691896258
-                    * ::lac_runtime::libm::sqrt(0.005358983848622454 - t17 * t17)
+            0.5773502691896258 * ::lac_runtime::libm::sqrt(t18 * t18 - t19 * t19)
+                + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
         }) * ::lac_runtime::sgn(t9);
-        let t19 = t9 - t18;
-        let t20 = t6 + t10;
-        let t21 = ::lac_runtime::libm::fabs(t14);
-        let t22 = ::lac_runtime::libm::fabs(t19);
-        let r0 = (-t14
-            * (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t15)
-                - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t7 + t18))
-            - t19 * (t2 * t6 + t1 * dq1 * t15)) * self.gamma_a1;
-        let r1 = -t6 * t14 * self.gamma_a2;
-        let r2 = (-t14 * t20 - t19 * t20) * self.gamma_a3;
-        let r3 = -::lac_runtime::sgn(dq1) * t14 * self.gamma_fc1;
-        let r4 = -dq1 * t14 * self.gamma_fv1;
-        let r5 = -::lac_runtime::sgn(dq2) * t19 * self.gamma_fc2;
-        let r6 = -dq2 * t19 * self.gamma_fv2;
-        let r7 = dq1 * dq1 * t21 * self.gamma_beta1_1;
-        let r8 = t21 * self.gamma_beta1_2;
-        let r9 = dq2 * dq2 * t22 * self.gamma_beta2_1;
-        let r10 = t22 * self.gamma_beta2_2;
+        let t21 = t9 - t20;
+        let t22 = t6 + t10;
+        let t23 = ::lac_runtime::libm::fabs(t15);
+        let t24 = ::lac_runtime::libm::fabs(t21);
+        let r0 = (-t15
+            * (t2 * t10 + (2.0 * t2 * t6 - t1 * dq2 * t16)
+                - t1 * (dq2 + dq1) * (dqd2 - t8 + t20))
+            - t21 * (t2 * t6 + t1 * dq1 * t16)) * self.gamma_a1;
+        let r1 = -t6 * t15 * self.gamma_a2;
+        let r2 = (-t15 * t22 - t21 * t22) * self.gamma_a3;
+        let r3 = -::lac_runtime::sgn(dq1) * t15 * self.gamma_fc1;
+        let r4 = -dq1 * t15 * self.gamma_fv1;
+        let r5 = -::lac_runtime::sgn(dq2) * t21 * self.gamma_fc2;
+        let r6 = -dq2 * t21 * self.gamma_fv2;
+        let r7 = dq1 * dq1 * t23 * self.gamma_beta1_1;
+        let r8 = t23 * self.gamma_beta1_2;
+        let r9 = dq2 * dq2 * t24 * self.gamma_beta2_1;
+        let r10 = t24 * self.gamma_beta2_2;
         [r0, r1, r2, r3, r4, r5, r6, r7, r8, r9, r10]
     }
     /// One sample: τ now, then the estimates over `dt` (forward Euler).
@@ -364,57 +374,59 @@ pub robot Arm2SmoothExp {
         let t4 = ::lac_runtime::sgn(dq2);
         let t5 = dq1 * dq1;
         let t6 = dq2 * dq2;
-        let t7 = q1 - qd1;
-        let t8 = dq1 - dqd1;
-        let t9 = t8 + 3.0 * t7;
-        let t10 = ddqd1 - 3.0 * t8;
-        let t11 = q2 - qd2;
-        let t12 = dq2 - dqd2;
-        let t13 = t12 + 3.0 * t11;
-        let t14 = ddqd2 - 3.0 * t12;
+        let t7 = dq1 - dqd1;
+        let t8 = self.lambda[0] * (q1 - qd1);
+        let t9 = t7 + t8;
+        let t10 = ddqd1 - self.lambda[0] * t7;
+        let t11 = dq2 - dqd2;
+        let t12 = self.lambda[1] * (q2 - qd2);
+        let t13 = t11 + t12;
+        let t14 = ddqd2 - self.lambda[1] * t11;
         let t15 = ::lac_runtime::libm::fabs(t9);
-        let t16 = t15 - 0.1;
-        let t17 = (if t15 - 0.03660254037844386 <= 0.0 {
+        let t16 = 0.7320508075688772 * self.eps[0];
+        let t17 = t16 / 2.0;
+        let t18 = t15 - self.eps[0];
+        let t19 = (if t15 - t17 <= 0.0 {
             t15
-        } else if 0.1 - t15 <= 0.0 {
-            0.05773502691896258
+        } else if self.eps[0] - t15 <= 0.0 {
+            self.eps[0] / 1.7320508075688772
         } else {
-            0.5773502691896258
-                * ::lac_runtime::libm::sqrt(0.005358983848622454 - t16 * t16)
-                + 0.015470053837925159
+            0.5773502691896258 * ::lac_runtime::libm::sqrt(t16 * t16 - t18 * t18)
+                + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
         }) * ::lac_runtime::sgn(t9);
-        let t18 = t9 - t17;
-        let t19 = dqd1 - 3.0 * t7 + t17;
-        let t20 = ::lac_runtime::libm::fabs(t13);
-        let t21 = -0.1 + t20;
-        let t22 = (if -0.03660254037844386 + t20 <= 0.0 {
-            t20
-        } else if 0.1 - t20 <= 0.0 {
-            0.05773502691896258
+        let t20 = t9 - t19;
+        let t21 = dqd1 - t8 + t19;
+        let t22 = ::lac_runtime::libm::fabs(t13);
+        let t23 = 0.7320508075688772 * self.eps[1];
+        let t24 = t23 / 2.0;
+        let t25 = t22 - self.eps[1];
+        let t26 = (if t22 - t24 <= 0.0 {
+            t22
+        } else if self.eps[1] - t22 <= 0.0 {
+            self.eps[1] / 1.7320508075688772
         } else {
-            0.015470053837925159
-                + 0.5773502691896258
-                    * ::lac_runtime::libm::sqrt(0.005358983848622454 - t21 * t21)
+            0.5773502691896258 * ::lac_runtime::libm::sqrt(t23 * t23 - t25 * t25)
+                + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
         }) * ::lac_runtime::sgn(t13);
-        let t23 = t13 - t22;
-        let t24 = t2 * t14 + (2.0 * t2 * t10 - t1 * dq2 * t19)
-            - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t11 + t22);
-        let t25 = t10 + t14;
-        let t26 = t2 * t10 + t1 * dq1 * t19;
-        let t27 = ::lac_runtime::libm::fabs(t18);
-        let t28 = ::lac_runtime::libm::fabs(t23);
-        let t29 = t25 * self.a3_hat;
+        let t27 = t13 - t26;
+        let t28 = t2 * t14 + (2.0 * t2 * t10 - t1 * dq2 * t21)
+            - t1 * (dq2 + dq1) * (dqd2 - t12 + t26);
+        let t29 = t10 + t14;
+        let t30 = t2 * t10 + t1 * dq1 * t21;
+        let t31 = ::lac_runtime::libm::fabs(t20);
+        let t32 = ::lac_runtime::libm::fabs(t27);
+        let t33 = t29 * self.a3_hat;
         let mut tau = [
             {
-                -3.0 * t9 + t24 * self.a1_hat + t10 * self.a2_hat + t29
+                t28 * self.a1_hat - t9 * self.kd[0] + t10 * self.a2_hat + t33
                     + t3 * self.fc1_hat + dq1 * self.fv1_hat
-                    - ::lac_runtime::sat(t9 / 0.03660254037844386)
+                    - ::lac_runtime::sat(t9 / t17)
                         * (t5 * self.beta1_1_hat + self.beta1_2_hat)
             },
             {
-                -3.0 * t13 + t26 * self.a1_hat + t29 + t4 * self.fc2_hat
+                t30 * self.a1_hat - t13 * self.kd[1] + t33 + t4 * self.fc2_hat
                     + dq2 * self.fv2_hat
-                    - ::lac_runtime::sat(t13 / 0.03660254037844386)
+                    - ::lac_runtime::sat(t13 / t24)
                         * (t6 * self.beta2_1_hat + self.beta2_2_hat)
             },
         ];
@@ -422,17 +434,17 @@ pub robot Arm2SmoothExp {
         clipped |= ::lac_runtime::clip(&mut tau[0], self.tau_min[0], self.tau_max[0]);
         clipped |= ::lac_runtime::clip(&mut tau[1], self.tau_min[1], self.tau_max[1]);
         let mut next = [
-            { self.a1_hat + dt * ((-t18 * t24 - t23 * t26) * self.gamma_a1) },
-            { self.a2_hat + dt * (-t10 * t18 * self.gamma_a2) },
-            { self.a3_hat + dt * ((-t18 * t25 - t23 * t25) * self.gamma_a3) },
-            { self.fc1_hat + dt * (-t3 * t18 * self.gamma_fc1) },
-            { self.fv1_hat + dt * (-dq1 * t18 * self.gamma_fv1) },
-            { self.fc2_hat + dt * (-t4 * t23 * self.gamma_fc2) },
-            { self.fv2_hat + dt * (-dq2 * t23 * self.gamma_fv2) },
-            { self.beta1_1_hat + dt * (t5 * t27 * self.gamma_beta1_1) },
-            { self.beta1_2_hat + dt * (t27 * self.gamma_beta1_2) },
-            { self.beta2_1_hat + dt * (t6 * t28 * self.gamma_beta2_1) },
-            { self.beta2_2_hat + dt * (t28 * self.gamma_beta2_2) },
+            { self.a1_hat + dt * ((-t20 * t28 - t27 * t30) * self.gamma_a1) },
+            { self.a2_hat + dt * (-t10 * t20 * self.gamma_a2) },
+            { self.a3_hat + dt * ((-t20 * t29 - t27 * t29) * self.gamma_a3) },
+            { self.fc1_hat + dt * (-t3 * t20 * self.gamma_fc1) },
+            { self.fv1_hat + dt * (-dq1 * t20 * self.gamma_fv1) },
+            { self.fc2_hat + dt * (-t4 * t27 * self.gamma_fc2) },
+            { self.fv2_hat + dt * (-dq2 * t27 * self.gamma_fv2) },
+            { self.beta1_1_hat + dt * (t5 * t31 * self.gamma_beta1_1) },
+            { self.beta1_2_hat + dt * (t31 * self.gamma_beta1_2) },
+            { self.beta2_1_hat + dt * (t6 * t32 * self.gamma_beta2_1) },
+            { self.beta2_2_hat + dt * (t32 * self.gamma_beta2_2) },
         ];
         if clipped {
             next = [
@@ -484,12 +496,14 @@ pub robot Arm2SmoothExp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = dq1 - dqd1 + 3.0 * (q1 - qd1);
-        let t2 = dq2 - dqd2 + 3.0 * (q2 - qd2);
+        let t1 = dq1 - dqd1 + self.lambda[0] * (q1 - qd1);
+        let t2 = dq2 - dqd2 + self.lambda[1] * (q2 - qd2);
         let t3 = ::lac_runtime::libm::fabs(t1);
-        let t4 = t3 - 0.1;
-        let t5 = ::lac_runtime::libm::fabs(t2);
-        let t6 = -0.1 + t5;
+        let t4 = 0.7320508075688772 * self.eps[0];
+        let t5 = t3 - self.eps[0];
+        let t6 = ::lac_runtime::libm::fabs(t2);
+        let t7 = 0.7320508075688772 * self.eps[1];
+        let t8 = t6 - self.eps[1];
         [
             {
                 let o0 = t1;
@@ -498,24 +512,22 @@ pub robot Arm2SmoothExp {
             },
             {
                 let o0 = t1
-                    - (if t3 - 0.03660254037844386 <= 0.0 {
+                    - (if t3 - t4 / 2.0 <= 0.0 {
                         t3
-                    } else if 0.1 - t3 <= 0.0 {
-                        0.05773502691896258
+                    } else if self.eps[0] - t3 <= 0.0 {
+                        self.eps[0] / 1.7320508075688772
                     } else {
-                        0.5773502691896258
-                            * ::lac_runtime::libm::sqrt(0.005358983848622454 - t4 * t4)
-                            + 0.015470053837925159
+                        0.5773502691896258 * ::lac_runtime::libm::sqrt(t4 * t4 - t5 * t5)
+                            + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
                     }) * ::lac_runtime::sgn(t1);
                 let o1 = t2
-                    - (if -0.03660254037844386 + t5 <= 0.0 {
-                        t5
-                    } else if 0.1 - t5 <= 0.0 {
-                        0.05773502691896258
+                    - (if t6 - t7 / 2.0 <= 0.0 {
+                        t6
+                    } else if self.eps[1] - t6 <= 0.0 {
+                        self.eps[1] / 1.7320508075688772
                     } else {
-                        0.015470053837925159
-                            + 0.5773502691896258
-                                * ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6)
+                        0.5773502691896258 * ::lac_runtime::libm::sqrt(t7 * t7 - t8 * t8)
+                            + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
                     }) * ::lac_runtime::sgn(t2);
                 ::nalgebra::SVector::<f64, 2>::from([o0, o1])
             },
@@ -539,61 +551,61 @@ pub robot Arm2SmoothExp {
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let t1 = ::lac_runtime::libm::cos(q2);
         let t2 = theta[2] + theta[0] * t1;
-        let t3 = dq1 - dqd1 + 3.0 * (q1 - qd1);
-        let t4 = dq2 - dqd2 + 3.0 * (q2 - qd2);
+        let t3 = dq1 - dqd1 + self.lambda[0] * (q1 - qd1);
+        let t4 = dq2 - dqd2 + self.lambda[1] * (q2 - qd2);
         let t5 = ::lac_runtime::libm::fabs(t3);
-        let t6 = t5 - 0.1;
-        let t7 = t3
-            - (if t5 - 0.03660254037844386 <= 0.0 {
+        let t6 = 0.7320508075688772 * self.eps[0];
+        let t7 = t5 - self.eps[0];
+        let t8 = t3
+            - (if t5 - t6 / 2.0 <= 0.0 {
                 t5
-            } else if 0.1 - t5 <= 0.0 {
-                0.05773502691896258
+            } else if self.eps[0] - t5 <= 0.0 {
+                self.eps[0] / 1.7320508075688772
             } else {
-                0.5773502691896258
-                    * ::lac_runtime::libm::sqrt(0.005358983848622454 - t6 * t6)
-                    + 0.015470053837925159
+                0.5773502691896258 * ::lac_runtime::libm::sqrt(t6 * t6 - t7 * t7)
+                    + 0.2679491924311228 * self.eps[0] / 1.7320508075688772
             }) * ::lac_runtime::sgn(t3);
-        let t8 = ::lac_runtime::libm::fabs(t4);
-        let t9 = -0.1 + t8;
-        let t10 = t4
-            - (if -0.03660254037844386 + t8 <= 0.0 {
-                t8
-            } else if 0.1 - t8 <= 0.0 {
-                0.05773502691896258
+        let t9 = ::lac_runtime::libm::fabs(t4);
+        let t10 = 0.7320508075688772 * self.eps[1];
+        let t11 = t9 - self.eps[1];
+        let t12 = t4
+            - (if t9 - t10 / 2.0 <= 0.0 {
+                t9
+            } else if self.eps[1] - t9 <= 0.0 {
+                self.eps[1] / 1.7320508075688772
             } else {
-                0.015470053837925159
-                    + 0.5773502691896258
-                        * ::lac_runtime::libm::sqrt(0.005358983848622454 - t9 * t9)
+                0.5773502691896258 * ::lac_runtime::libm::sqrt(t10 * t10 - t11 * t11)
+                    + 0.2679491924311228 * self.eps[1] / 1.7320508075688772
             }) * ::lac_runtime::sgn(t4);
-        let t11 = theta[0] - self.a1_hat;
-        let t12 = theta[1] - self.a2_hat;
-        let t13 = theta[2] - self.a3_hat;
-        let t14 = theta[3] - self.fc1_hat;
-        let t15 = theta[4] - self.fv1_hat;
-        let t16 = theta[5] - self.fc2_hat;
-        let t17 = theta[6] - self.fv2_hat;
-        let t18 = theta[7] + theta[8];
-        let t19 = t18 * t18 - self.beta1_1_hat;
-        let t20 = t18 - self.beta1_2_hat;
-        let t21 = theta[9] + theta[10];
-        let t22 = t21 * t21 - self.beta2_1_hat;
-        let t23 = t21 - self.beta2_2_hat;
-        t23 * t23 / (2.0 * self.gamma_beta2_2)
-            + (t22 * t22 / (2.0 * self.gamma_beta2_1)
-                + (t20 * t20 / (2.0 * self.gamma_beta1_2)
-                    + (t19 * t19 / (2.0 * self.gamma_beta1_1)
-                        + (t17 * t17 / (2.0 * self.gamma_fv2)
-                            + (t16 * t16 / (2.0 * self.gamma_fc2)
-                                + (t15 * t15 / (2.0 * self.gamma_fv1)
-                                    + (t14 * t14 / (2.0 * self.gamma_fc1)
-                                        + (t13 * t13 / (2.0 * self.gamma_a3)
-                                            + (t12 * t12 / (2.0 * self.gamma_a2)
-                                                + (t11 * t11 / (2.0 * self.gamma_a1)
+        let t13 = theta[0] - self.a1_hat;
+        let t14 = theta[1] - self.a2_hat;
+        let t15 = theta[2] - self.a3_hat;
+        let t16 = theta[3] - self.fc1_hat;
+        let t17 = theta[4] - self.fv1_hat;
+        let t18 = theta[5] - self.fc2_hat;
+        let t19 = theta[6] - self.fv2_hat;
+        let t20 = theta[7] + theta[8];
+        let t21 = t20 * t20 - self.beta1_1_hat;
+        let t22 = t20 - self.beta1_2_hat;
+        let t23 = theta[9] + theta[10];
+        let t24 = t23 * t23 - self.beta2_1_hat;
+        let t25 = t23 - self.beta2_2_hat;
+        t25 * t25 / (2.0 * self.gamma_beta2_2)
+            + (t24 * t24 / (2.0 * self.gamma_beta2_1)
+                + (t22 * t22 / (2.0 * self.gamma_beta1_2)
+                    + (t21 * t21 / (2.0 * self.gamma_beta1_1)
+                        + (t19 * t19 / (2.0 * self.gamma_fv2)
+                            + (t18 * t18 / (2.0 * self.gamma_fc2)
+                                + (t17 * t17 / (2.0 * self.gamma_fv1)
+                                    + (t16 * t16 / (2.0 * self.gamma_fc1)
+                                        + (t15 * t15 / (2.0 * self.gamma_a3)
+                                            + (t14 * t14 / (2.0 * self.gamma_a2)
+                                                + (t13 * t13 / (2.0 * self.gamma_a1)
                                                     + 0.5
-                                                        * (t10 * (theta[2] * t10)
-                                                            + (t7 * (t2 * t10)
-                                                                + (t7 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t7)
-                                                                    + t10 * (t2 * t7))))))))))))))
+                                                        * (t12 * (theta[2] * t12)
+                                                            + (t8 * (t2 * t12)
+                                                                + (t8 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t8)
+                                                                    + t12 * (t2 * t8))))))))))))))
     }
     /// H(q, a) of the model.
     #[allow(unused_variables, clippy::manual_clamp)]

@@ -34,6 +34,10 @@ pub struct Arm2LpExp {
     pub gamma_fc2: f64,
     /// Adaptation gain of `fv2_hat`.
     pub gamma_fv2: f64,
+    /// Λ_i of s = q̃' + Λq̃ (eq. 66) per joint: [`Self::new`] sets the spec's, the law reads it at every call.
+    pub lambda: [f64; 2],
+    /// K_D,i of the torque's −K_D s per joint: [`Self::new`] sets the spec's, the law reads it at every call.
+    pub kd: [f64; 2],
     /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
     /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
     pub tau_min: [f64; 2],
@@ -140,7 +144,7 @@ pub robot Arm2LpExp {
         3.01,
         27.994736989445983,
     ];
-    /// The spec's initial estimates and gains.
+    /// The spec's initial estimates, gains, Λ, K_D and ε.
     pub const fn new() -> Self {
         Self {
             a1_hat: 0.0,
@@ -157,6 +161,8 @@ pub robot Arm2LpExp {
             gamma_fc2: 2.5,
             fv2_hat: 0.0,
             gamma_fv2: 5.0,
+            lambda: [3.0, 3.0],
+            kd: [3.0, 3.0],
             tau_min: [f64::NEG_INFINITY, f64::NEG_INFINITY],
             tau_max: [f64::INFINITY, f64::INFINITY],
             limit: f64::MAX,
@@ -180,19 +186,19 @@ pub robot Arm2LpExp {
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
-        let t3 = q1 - qd1;
-        let t4 = dq1 - dqd1;
-        let t5 = dqd1 - 3.0 * t3;
-        let t6 = ddqd1 - 3.0 * t4;
-        let t7 = q2 - qd2;
-        let t8 = dq2 - dqd2;
-        let t9 = ddqd2 - 3.0 * t8;
+        let t3 = dq1 - dqd1;
+        let t4 = self.lambda[0] * (q1 - qd1);
+        let t5 = dqd1 - t4;
+        let t6 = ddqd1 - self.lambda[0] * t3;
+        let t7 = dq2 - dqd2;
+        let t8 = self.lambda[1] * (q2 - qd2);
+        let t9 = ddqd2 - self.lambda[1] * t7;
         let t10 = (t6 + t9) * self.a3_hat;
-        let o0 = -3.0 * (t4 + 3.0 * t3)
-            + (t2 * t9 + (2.0 * t2 * t6 - t1 * dq2 * t5)
-                - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t7)) * self.a1_hat + t6 * self.a2_hat
-            + t10 + ::lac_runtime::sgn(dq1) * self.fc1_hat + dq1 * self.fv1_hat;
-        let o1 = -3.0 * (t8 + 3.0 * t7) + (t2 * t6 + t1 * dq1 * t5) * self.a1_hat + t10
+        let o0 = (t2 * t9 + (2.0 * t2 * t6 - t1 * dq2 * t5)
+            - t1 * (dq2 + dq1) * (dqd2 - t8)) * self.a1_hat - (t3 + t4) * self.kd[0]
+            + t6 * self.a2_hat + t10 + ::lac_runtime::sgn(dq1) * self.fc1_hat
+            + dq1 * self.fv1_hat;
+        let o1 = (t2 * t6 + t1 * dq1 * t5) * self.a1_hat - (t7 + t8) * self.kd[1] + t10
             + ::lac_runtime::sgn(dq2) * self.fc2_hat + dq2 * self.fv2_hat;
         ::nalgebra::SVector::<f64, 2>::from([o0, o1])
     }
@@ -212,20 +218,20 @@ pub robot Arm2LpExp {
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
-        let t3 = q1 - qd1;
-        let t4 = dq1 - dqd1;
-        let t5 = t4 + 3.0 * t3;
-        let t6 = dqd1 - 3.0 * t3;
-        let t7 = ddqd1 - 3.0 * t4;
-        let t8 = q2 - qd2;
-        let t9 = dq2 - dqd2;
-        let t10 = t9 + 3.0 * t8;
-        let t11 = ddqd2 - 3.0 * t9;
+        let t3 = dq1 - dqd1;
+        let t4 = self.lambda[0] * (q1 - qd1);
+        let t5 = t3 + t4;
+        let t6 = dqd1 - t4;
+        let t7 = ddqd1 - self.lambda[0] * t3;
+        let t8 = dq2 - dqd2;
+        let t9 = self.lambda[1] * (q2 - qd2);
+        let t10 = t8 + t9;
+        let t11 = ddqd2 - self.lambda[1] * t8;
         let t12 = t7 + t11;
         let r0 = (-t5
             * (t2 * t11 + (2.0 * t2 * t7 - t1 * dq2 * t6)
-                - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t8))
-            - t10 * (t2 * t7 + t1 * dq1 * t6)) * self.gamma_a1;
+                - t1 * (dq2 + dq1) * (dqd2 - t9)) - t10 * (t2 * t7 + t1 * dq1 * t6))
+            * self.gamma_a1;
         let r1 = -t5 * t7 * self.gamma_a2;
         let r2 = (-t5 * t12 - t10 * t12) * self.gamma_a3;
         let r3 = -::lac_runtime::sgn(dq1) * t5 * self.gamma_fc1;
@@ -262,27 +268,27 @@ pub robot Arm2LpExp {
         let (t1, t2) = ::lac_runtime::libm::sincos(q2);
         let t3 = ::lac_runtime::sgn(dq1);
         let t4 = ::lac_runtime::sgn(dq2);
-        let t5 = q1 - qd1;
-        let t6 = dq1 - dqd1;
-        let t7 = t6 + 3.0 * t5;
-        let t8 = dqd1 - 3.0 * t5;
-        let t9 = ddqd1 - 3.0 * t6;
-        let t10 = q2 - qd2;
-        let t11 = dq2 - dqd2;
-        let t12 = t11 + 3.0 * t10;
-        let t13 = ddqd2 - 3.0 * t11;
+        let t5 = dq1 - dqd1;
+        let t6 = self.lambda[0] * (q1 - qd1);
+        let t7 = t5 + t6;
+        let t8 = dqd1 - t6;
+        let t9 = ddqd1 - self.lambda[0] * t5;
+        let t10 = dq2 - dqd2;
+        let t11 = self.lambda[1] * (q2 - qd2);
+        let t12 = t10 + t11;
+        let t13 = ddqd2 - self.lambda[1] * t10;
         let t14 = t2 * t13 + (2.0 * t2 * t9 - t1 * dq2 * t8)
-            - t1 * (dq2 + dq1) * (dqd2 - 3.0 * t10);
+            - t1 * (dq2 + dq1) * (dqd2 - t11);
         let t15 = t9 + t13;
         let t16 = t2 * t9 + t1 * dq1 * t8;
         let t17 = t15 * self.a3_hat;
         let mut tau = [
             {
-                -3.0 * t7 + t14 * self.a1_hat + t9 * self.a2_hat + t17
+                t14 * self.a1_hat - t7 * self.kd[0] + t9 * self.a2_hat + t17
                     + t3 * self.fc1_hat + dq1 * self.fv1_hat
             },
             {
-                -3.0 * t12 + t16 * self.a1_hat + t17 + t4 * self.fc2_hat
+                t16 * self.a1_hat - t12 * self.kd[1] + t17 + t4 * self.fc2_hat
                     + dq2 * self.fv2_hat
             },
         ];
@@ -340,8 +346,8 @@ pub robot Arm2LpExp {
         let [[qd1, qd2]] = qd.data.0;
         let [[dqd1, dqd2]] = dqd.data.0;
         let [[ddqd1, ddqd2]] = ddqd.data.0;
-        let t1 = dq1 - dqd1 + 3.0 * (q1 - qd1);
-        let t2 = dq2 - dqd2 + 3.0 * (q2 - qd2);
+        let t1 = dq1 - dqd1 + self.lambda[0] * (q1 - qd1);
+        let t2 = dq2 - dqd2 + self.lambda[1] * (q2 - qd2);
         [
             {
                 let o0 = t1;
@@ -373,8 +379,8 @@ pub robot Arm2LpExp {
         let [[ddqd1, ddqd2]] = ddqd.data.0;
         let t1 = ::lac_runtime::libm::cos(q2);
         let t2 = theta[2] + theta[0] * t1;
-        let t3 = dq1 - dqd1 + 3.0 * (q1 - qd1);
-        let t4 = dq2 - dqd2 + 3.0 * (q2 - qd2);
+        let t3 = dq1 - dqd1 + self.lambda[0] * (q1 - qd1);
+        let t4 = dq2 - dqd2 + self.lambda[1] * (q2 - qd2);
         let t5 = theta[0] - self.a1_hat;
         let t6 = theta[1] - self.a2_hat;
         let t7 = theta[2] - self.a3_hat;

@@ -12,6 +12,9 @@ pub mod arm2_95;
 /// §4.4.3, controller (95) with the experiment's gains (Table 2).
 #[rustfmt::skip]
 pub mod arm2_95_exp;
+/// `arm2_95` with fixed tuning: Λ, K_D and ε folded into the law's code.
+#[rustfmt::skip]
+pub mod arm2_95_fixed;
 /// §4.4, the LP baseline (97) for the 2-DOF arm.
 #[rustfmt::skip]
 pub mod arm2_97;

@@ -344,6 +344,10 @@ pub struct Panda97 {
     pub gamma_fc7: f64,
     /// Adaptation gain of `fv7_hat`.
     pub gamma_fv7: f64,
+    /// Λ_i of s = q̃' + Λq̃ (eq. 66) per joint: [`Self::new`] sets the spec's, the law reads it at every call.
+    pub lambda: [f64; 7],
+    /// K_D,i of the torque's −K_D s per joint: [`Self::new`] sets the spec's, the law reads it at every call.
+    pub kd: [f64; 7],
     /// Lower end of each joint's torque range: `step` clips τ_i to [tau_min_i, tau_max_i] and holds
     /// the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else −∞).
     pub tau_min: [f64; 7],
@@ -870,7 +874,7 @@ pub robot Panda97 {
         0.1,
         100.0,
     ];
-    /// The spec's initial estimates and gains.
+    /// The spec's initial estimates, gains, Λ, K_D and ε.
     pub const fn new() -> Self {
         Self {
             m_1_hat: 2.4803420000000003,
@@ -1041,6 +1045,8 @@ pub robot Panda97 {
             gamma_fc7: 1.0,
             fv7_hat: 0.0,
             gamma_fv7: 1.0,
+            lambda: [5.0, 5.0, 5.0, 5.0, 5.0, 5.0, 5.0],
+            kd: [20.0, 20.0, 20.0, 20.0, 10.0, 10.0, 5.0],
             tau_min: [-87.0, -87.0, -87.0, -87.0, -12.0, -12.0, -12.0],
             tau_max: [87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0],
             limit: f64::MAX,
@@ -1073,18 +1079,18 @@ pub robot Panda97 {
             t17,
             t77,
             t79,
-            t80,
             t81,
+            t83,
             t86,
-            t87,
+            t88,
             t91,
-            t92,
+            t93,
             t96,
-            t97,
+            t98,
             t101,
-            t102,
+            t103,
             t106,
-            t107,
+            t108,
         ) = (
             ::lac_runtime::libm::sincos(q2),
             ::lac_runtime::libm::sincos(q3),
@@ -1094,19 +1100,19 @@ pub robot Panda97 {
             ::lac_runtime::libm::sincos(q7),
             0.316 * dq2,
             -dqd1,
-            5.0 * (q1 - qd1),
-            q2 - qd2,
+            self.lambda[0] * (q1 - qd1),
             -dqd2,
-            q3 - qd3,
+            self.lambda[1] * (q2 - qd2),
             -dqd3,
-            q4 - qd4,
+            self.lambda[2] * (q3 - qd3),
             -dqd4,
-            q5 - qd5,
+            self.lambda[3] * (q4 - qd4),
             -dqd5,
-            q6 - qd6,
+            self.lambda[4] * (q5 - qd5),
             -dqd6,
-            q7 - qd7,
+            self.lambda[5] * (q6 - qd6),
             -dqd7,
+            self.lambda[6] * (q7 - qd7),
         );
         let (
             t13,
@@ -1118,24 +1124,19 @@ pub robot Panda97 {
             t24,
             t78,
             t82,
-            t83,
             t84,
-            t88,
-            t89,
+            t87,
             t90,
-            t93,
-            t94,
+            t92,
             t95,
-            t98,
-            t99,
+            t97,
             t100,
-            t103,
-            t104,
+            t102,
             t105,
-            t108,
-            t109,
+            t107,
             t110,
             t111,
+            t264,
         ) = (
             -9.81 * t1,
             -9.81 * t2,
@@ -1146,24 +1147,19 @@ pub robot Panda97 {
             dq2 * t4,
             dq1 + t77,
             dq2 + t81,
-            5.0 * t80,
-            dqd2 - 5.0 * t80,
-            dq3 + t87,
-            5.0 * t86,
-            dqd3 - 5.0 * t86,
-            dq4 + t92,
-            5.0 * t91,
-            dqd4 - 5.0 * t91,
-            dq5 + t97,
-            5.0 * t96,
-            dqd5 - 5.0 * t96,
-            dq6 + t102,
-            5.0 * t101,
-            dqd6 - 5.0 * t101,
-            dq7 + t107,
-            5.0 * t106,
-            dqd7 - 5.0 * t106,
+            dqd2 - t83,
+            dq3 + t86,
+            dqd3 - t88,
+            dq4 + t91,
+            dqd4 - t93,
+            dq5 + t96,
+            dqd5 - t98,
+            dq6 + t101,
+            dqd6 - t103,
+            dq7 + t106,
+            dqd7 - t108,
             t79 + t77,
+            t83 + t81,
         );
         let (
             t18,
@@ -1171,16 +1167,20 @@ pub robot Panda97 {
             t23,
             t26,
             t66,
+            t80,
             t85,
+            t89,
+            t94,
+            t99,
+            t104,
+            t109,
             t112,
             t113,
-            t114,
             t116,
             t118,
             t122,
             t134,
             t137,
-            t264,
             t265,
         ) = (
             0.316 * t15,
@@ -1188,16 +1188,20 @@ pub robot Panda97 {
             t3 * t15,
             dq3 + t16,
             -dq3 - t16,
-            ddqd2 - 5.0 * t82,
+            self.lambda[0] * t78,
+            ddqd2 - self.lambda[1] * t82,
+            self.lambda[2] * t87,
+            self.lambda[3] * t92,
+            self.lambda[4] * t97,
+            self.lambda[5] * t102,
+            self.lambda[6] * t107,
             t1 * t111,
             t2 * t111,
-            5.0 * t78 - ddqd1,
             t16 * t84,
             t15 * t84,
             t17 * t84,
             t3 * t84,
             t4 * t84,
-            t83 + t81,
             dq2 * t84,
         );
         let (
@@ -1208,7 +1212,7 @@ pub robot Panda97 {
             t31,
             t34,
             t67,
-            t115,
+            t114,
             t117,
             t119,
             t123,
@@ -1233,7 +1237,7 @@ pub robot Panda97 {
             t5 * t26,
             t6 * t26,
             t20 - t21,
-            t2 * t114,
+            t80 - ddqd1,
             -t116,
             -t118,
             t18 * t112,
@@ -1249,7 +1253,7 @@ pub robot Panda97 {
             t15 * t112,
             dq2 * t112,
             dq2 * t113,
-            t113 + (t89 + t87),
+            t113 + (t88 + t86),
         );
         let (
             t28,
@@ -1257,8 +1261,8 @@ pub robot Panda97 {
             t33,
             t36,
             t40,
+            t115,
             t120,
-            t121,
             t126,
             t127,
             t130,
@@ -1266,7 +1270,6 @@ pub robot Panda97 {
             t138,
             t144,
             t145,
-            t146,
             t161,
             t163,
             t166,
@@ -1293,8 +1296,8 @@ pub robot Panda97 {
             t5 * t22,
             dq4 + t29,
             t25 - dq4,
+            t2 * t114,
             t1 * t114 + t117,
-            t115 + t118,
             t19 + (t123 - t122),
             t4 * t124,
             t3 * t124,
@@ -1302,7 +1305,6 @@ pub robot Panda97 {
             t137 - t136,
             t25 * t90,
             t22 * t90,
-            ddqd3 - 5.0 * t88 + (-t115 + t119),
             t136 - t137,
             t5 * t143,
             t6 * t143,
@@ -1333,14 +1335,14 @@ pub robot Panda97 {
             t45,
             t68,
             t69,
+            t121,
             t125,
             t139,
             t141,
+            t146,
             t149,
             t162,
             t165,
-            t169,
-            t171,
             t172,
             t189,
             t280,
@@ -1363,16 +1365,16 @@ pub robot Panda97 {
             t8 * t40,
             -t30 - t31,
             t33 - t34,
+            t115 + t118,
             -0.316 * t120 - t17 * t113,
             t4 * t120,
             t3 * t120,
+            ddqd3 - t89 + (-t115 + t119),
             t28 * t135,
             t6 * t135,
             t5 * t135,
-            t5 * t146,
-            t6 * t146,
             t95 + t161,
-            t138 + (t94 + t92),
+            t138 + (t93 + t91),
             t119 + t273,
             t262 + t267,
             t29 * t138,
@@ -1397,6 +1399,8 @@ pub robot Panda97 {
             t148,
             t164,
             t167,
+            t169,
+            t171,
             t173,
             t174,
             t175,
@@ -1429,9 +1433,11 @@ pub robot Panda97 {
             t142 - t141 - t145,
             t162 + t163,
             t166 - t165,
+            t5 * t146,
+            t6 * t146,
             t35 * t95,
             t32 * t95,
-            ddqd4 - 5.0 * t93 + (t145 + (t141 - t142)),
+            ddqd4 - t94 + (t145 + (t141 - t142)),
             t37 * t172,
             t7 * t189,
             t8 * t189,
@@ -1501,7 +1507,7 @@ pub robot Panda97 {
             t39 * t164,
             t8 * t164,
             t7 * t164,
-            t148 + (5.0 * t93 - ddqd4),
+            t148 + (t94 - ddqd4),
             t100 + t167,
             t69 * t167,
             t32 * t167,
@@ -1513,7 +1519,7 @@ pub robot Panda97 {
             t35 * t164,
             t35 * t167,
             t32 * t164,
-            t313 + (t99 + t97),
+            t313 + (t98 + t96),
             (-t127 - t128) * self.hy_3_hat,
             0.5 * t297 * self.iyy_3_hat,
             (t147 + 0.5 * (t29 * t143 + t26 * t161 + t300)) * self.ixz_3_hat,
@@ -1639,7 +1645,7 @@ pub robot Panda97 {
             t37 * t167 - t38 * t164 + (t151 + (-0.0825 * t177 - 0.384 * t176)),
             t8 * t176,
             t7 * t176,
-            ddqd5 - 5.0 * t98 + t177,
+            ddqd5 - t99 + t177,
             t10 * t192,
             t9 * t192,
             t105 + t214,
@@ -1653,7 +1659,7 @@ pub robot Panda97 {
             t46 * t192,
             t46 * t195,
             t43 * t192,
-            t195 + (t104 + t102),
+            t195 + (t103 + t101),
             0.5 * t321 * self.iyy_4_hat,
             (t176 + 0.5 * (t69 * t172 + t36 * t313 + t324)) * self.ixz_4_hat,
             (t177 + 0.5 * (t323 + t325)) * self.iyz_4_hat,
@@ -1768,7 +1774,7 @@ pub robot Panda97 {
             t178 - t179 + (t160 - 0.0825 * t175),
             t10 * t205,
             t9 * t205,
-            ddqd6 - 5.0 * t103 + t221,
+            ddqd6 - t104 + t221,
             t57 * t217,
             t12 * t217,
             t11 * t217,
@@ -1783,7 +1789,7 @@ pub robot Panda97 {
             t54 * t217,
             t54 * t220,
             t51 * t217,
-            t220 + (t109 + t107),
+            t220 + (t108 + t106),
             t160 * self.hx_4_hat,
             0.5 * (t58 * t217 + t51 * t243) * self.ixx_6_hat,
         );
@@ -1872,7 +1878,7 @@ pub robot Panda97 {
             t186 - t187,
             t12 * t230,
             t11 * t230,
-            ddqd7 - 5.0 * t108 + t250,
+            ddqd7 - t109 + t250,
             t76 * t249,
             t61 * t249,
             t61 * t380,
@@ -1945,7 +1951,7 @@ pub robot Panda97 {
         );
         let (t422, t423, t425, t426, t437) = (
             (t260 + t75 * t376) * self.hz_7_hat
-                + ((t231 + (5.0 * t108 - ddqd7) + t375) * self.hy_7_hat
+                + ((t231 + (t109 - ddqd7) + t375) * self.hy_7_hat
                     + (t239 * self.m_7_hat + (t374 + t377) * self.hx_7_hat)),
             (-t251 - t252 - t256 + t379) * self.hz_7_hat
                 + ((t378 + t381) * self.hy_7_hat
@@ -1966,7 +1972,7 @@ pub robot Panda97 {
             t12 * t423,
             t12 * t425,
             (t231 + t73 * t353) * self.hz_6_hat
-                + ((t206 + (5.0 * t103 - ddqd6) + t352) * self.hy_6_hat
+                + ((t206 + (t104 - ddqd6) + t352) * self.hy_6_hat
                     + (t210 * self.m_6_hat + (t351 + t354) * self.hx_6_hat))
                 + (t12 * t422 - t11 * t423),
             0.5 * t369 * self.izz_6_hat
@@ -1990,7 +1996,7 @@ pub robot Panda97 {
                                         + (t188 * self.hx_6_hat + t210 * self.hz_6_hat))))))
                     + (-t426 - t427 - t428 - t429 - t430 - t431 - t432 - t433)),
             (t206 + t71 * t330) * self.hz_5_hat
-                + ((t303 + (5.0 * t98 - ddqd5) + t329) * self.hy_5_hat
+                + ((t303 + (t99 - ddqd5) + t329) * self.hy_5_hat
                     + (t185 * self.m_5_hat + (t328 + t331) * self.hx_5_hat))
                 + (t10 * t439 - t9 * t440),
             (-t197 - t198 - t202 + t333) * self.hz_5_hat
@@ -2074,7 +2080,7 @@ pub robot Panda97 {
                                         + (t151 * self.hx_4_hat + t157 * self.hz_4_hat))))))
                     + t448),
             (t148 + t67 * t284) * self.hz_3_hat
-                + ((t121 + (5.0 * t88 - ddqd3) + t283) * self.hy_3_hat
+                + ((t121 + (t89 - ddqd3) + t283) * self.hy_3_hat
                     + (t129 * self.m_3_hat + (t282 + t285) * self.hx_3_hat))
                 + (t6 * t455 - t5 * t456),
             (-t139 - t140 - t144 + t287) * self.hz_3_hat
@@ -2107,61 +2113,56 @@ pub robot Panda97 {
                                     + (t126 * self.hy_3_hat + t153 * self.hz_3_hat))))))
                 + (t6 * t457 - t5 * t458),
         );
-        let o0 = -20.0 * (t78 + t79)
-            + ((ddqd1 - 5.0 * t78) * self.izz_1_hat
-                + (-t1
-                    * (-0.316 * (t3 * t462 + t4 * t463)
-                        + (0.5 * t276 * self.izz_2_hat
-                            + (0.5 * (t272 - t265 + (dq2 * t264 + t272)) * self.iyz_2_hat
-                                + ((t85 + 0.5 * (t267 + t263 + t281)) * self.ixz_2_hat
-                                    + (0.5 * (t271 - t16 * t264) * self.iyy_2_hat
-                                        + ((t121 + 0.5 * (t273 - t15 * t264 + t280))
-                                            * self.ixy_2_hat
-                                            + (t19 * self.hz_2_hat
-                                                + (t120 + 0.5 * t279) * self.ixx_2_hat)))))
-                            + (t4 * t464 - t3 * t465)))
-                    - t2
-                        * (0.5 * (t118 + t273) * self.izz_2_hat
-                            + ((t85 + 0.5 * (t278 + t281)) * self.iyz_2_hat
-                                + (0.5 * (t274 + t274) * self.ixz_2_hat
-                                    + ((t121 + 0.5 * t280) * self.iyy_2_hat
-                                        + ((t120 + 0.5 * (t276 + t279)) * self.ixy_2_hat
-                                            + (t13 * self.hz_2_hat + 0.5 * t277 * self.ixx_2_hat)))))
-                            + (-0.0825 * t459
-                                + (-t398 - t399 - t400 - t401 - t402 - t403 - t404 - t405
-                                    + (-t460 - t461))))))
+        let o0 = (ddqd1 - t80) * self.izz_1_hat
+            + (-t1
+                * (-0.316 * (t3 * t462 + t4 * t463)
+                    + (0.5 * t276 * self.izz_2_hat
+                        + (0.5 * (t272 - t265 + (dq2 * t264 + t272)) * self.iyz_2_hat
+                            + ((t85 + 0.5 * (t267 + t263 + t281)) * self.ixz_2_hat
+                                + (0.5 * (t271 - t16 * t264) * self.iyy_2_hat
+                                    + ((t121 + 0.5 * (t273 - t15 * t264 + t280))
+                                        * self.ixy_2_hat
+                                        + (t19 * self.hz_2_hat
+                                            + (t120 + 0.5 * t279) * self.ixx_2_hat)))))
+                        + (t4 * t464 - t3 * t465)))
+                - t2
+                    * (0.5 * (t118 + t273) * self.izz_2_hat
+                        + ((t85 + 0.5 * (t278 + t281)) * self.iyz_2_hat
+                            + (0.5 * (t274 + t274) * self.ixz_2_hat
+                                + ((t121 + 0.5 * t280) * self.iyy_2_hat
+                                    + ((t120 + 0.5 * (t276 + t279)) * self.ixy_2_hat
+                                        + (t13 * self.hz_2_hat + 0.5 * t277 * self.ixx_2_hat)))))
+                        + (-0.0825 * t459
+                            + (-t398 - t399 - t400 - t401 - t402 - t403 - t404 - t405
+                                + (-t460 - t461))))) - (t78 + t79) * self.kd[0]
             + ::lac_runtime::sgn(dq1) * self.fc1_hat + dq1 * self.fv1_hat;
-        let o1 = -20.0 * (t82 + t83)
-            + (0.316 * (t4 * t462 - t3 * t463)
-                + ((t85 + 0.5 * t281) * self.izz_2_hat
-                    + ((t121 + 0.5 * (t277 + t280)) * self.iyz_2_hat
-                        + ((t120 + 0.5 * (t116 + t271 + t279)) * self.ixz_2_hat
-                            + (0.5 * (t263 + t267) * self.iyy_2_hat
-                                + (0.5 * (t275 + t275) * self.ixy_2_hat
-                                    + (0.5 * t278 * self.ixx_2_hat
-                                        + (t14 * self.hx_2_hat + 9.81 * t1 * self.hy_2_hat))))))
-                    + (t3 * t464 + t4 * t465))) + ::lac_runtime::sgn(dq2) * self.fc2_hat
-            + dq2 * self.fv2_hat;
-        let o2 = -20.0 * (t88 + t89)
-            + (0.0825 * t459
-                + (t405 + (t404 + (t403 + (t402 + (t401 + (t400 + (t398 + t399))))))
-                    + (t460 + t461))) + ::lac_runtime::sgn(dq3) * self.fc3_hat
-            + dq3 * self.fv3_hat;
-        let o3 = -20.0 * (t93 + t94)
-            + (-0.0825 * t445 - 0.384 * t449
-                + (t413 + (t412 + (t411 + (t410 + (t409 + (t408 + (t406 + t407))))))
-                    + (-t453 - t454))) + ::lac_runtime::sgn(dq4) * self.fc4_hat
-            + dq4 * self.fv4_hat;
-        let o4 = -10.0 * (t98 + t99) + t448 + ::lac_runtime::sgn(dq5) * self.fc5_hat
+        let o1 = 0.316 * (t4 * t462 - t3 * t463)
+            + ((t85 + 0.5 * t281) * self.izz_2_hat
+                + ((t121 + 0.5 * (t277 + t280)) * self.iyz_2_hat
+                    + ((t120 + 0.5 * (t116 + t271 + t279)) * self.ixz_2_hat
+                        + (0.5 * (t263 + t267) * self.iyy_2_hat
+                            + (0.5 * (t275 + t275) * self.ixy_2_hat
+                                + (0.5 * t278 * self.ixx_2_hat
+                                    + (t14 * self.hx_2_hat + 9.81 * t1 * self.hy_2_hat))))))
+                + (t3 * t464 + t4 * t465)) - (t82 + t83) * self.kd[1]
+            + ::lac_runtime::sgn(dq2) * self.fc2_hat + dq2 * self.fv2_hat;
+        let o2 = 0.0825 * t459
+            + (t405 + (t404 + (t403 + (t402 + (t401 + (t400 + (t398 + t399))))))
+                + (t460 + t461)) - (t87 + t88) * self.kd[2]
+            + ::lac_runtime::sgn(dq3) * self.fc3_hat + dq3 * self.fv3_hat;
+        let o3 = -0.0825 * t445 - 0.384 * t449
+            + (t413 + (t412 + (t411 + (t410 + (t409 + (t408 + (t406 + t407))))))
+                + (-t453 - t454)) - (t92 + t93) * self.kd[3]
+            + ::lac_runtime::sgn(dq4) * self.fc4_hat + dq4 * self.fv4_hat;
+        let o4 = t448 - (t97 + t98) * self.kd[4] + ::lac_runtime::sgn(dq5) * self.fc5_hat
             + dq5 * self.fv5_hat;
-        let o5 = -10.0 * (t103 + t104)
-            + (0.088 * t436
-                + (t421 + (t420 + (t419 + (t418 + (t417 + (t416 + (t414 + t415))))))
-                    + (t437 + t438))) + ::lac_runtime::sgn(dq6) * self.fc6_hat
-            + dq6 * self.fv6_hat;
-        let o6 = -5.0 * (t108 + t109)
-            + (t433 + (t432 + (t431 + (t430 + (t429 + (t428 + (t426 + t427)))))))
-            + ::lac_runtime::sgn(dq7) * self.fc7_hat + dq7 * self.fv7_hat;
+        let o5 = 0.088 * t436
+            + (t421 + (t420 + (t419 + (t418 + (t417 + (t416 + (t414 + t415))))))
+                + (t437 + t438)) - (t102 + t103) * self.kd[5]
+            + ::lac_runtime::sgn(dq6) * self.fc6_hat + dq6 * self.fv6_hat;
+        let o6 = t433 + (t432 + (t431 + (t430 + (t429 + (t428 + (t426 + t427))))))
+            - (t107 + t108) * self.kd[6] + ::lac_runtime::sgn(dq7) * self.fc7_hat
+            + dq7 * self.fv7_hat;
         ::nalgebra::SVector::<f64, 7>::from([o0, o1, o2, o3, o4, o5, o6])
     }
     /// The update laws, in the order of [`Self::ESTIMATES`].
@@ -2189,18 +2190,18 @@ pub robot Panda97 {
             t17,
             t40,
             t78,
-            t79,
+            t80,
             t83,
-            t84,
-            t90,
+            t85,
+            t89,
             t91,
-            t96,
+            t95,
             t97,
-            t103,
+            t102,
             t104,
-            t109,
+            t108,
             t110,
-            t115,
+            t114,
             t116,
         ) = (
             ::lac_runtime::libm::sincos(q2),
@@ -2211,20 +2212,20 @@ pub robot Panda97 {
             ::lac_runtime::libm::sincos(q7),
             0.316 * dq2,
             -dq4,
-            q1 - qd1,
             -dqd1,
-            q2 - qd2,
+            self.lambda[0] * (q1 - qd1),
             -dqd2,
-            q3 - qd3,
+            self.lambda[1] * (q2 - qd2),
             -dqd3,
-            q4 - qd4,
+            self.lambda[2] * (q3 - qd3),
             -dqd4,
-            q5 - qd5,
+            self.lambda[3] * (q4 - qd4),
             -dqd5,
-            q6 - qd6,
+            self.lambda[4] * (q5 - qd5),
             -dqd6,
-            q7 - qd7,
+            self.lambda[5] * (q6 - qd6),
             -dqd7,
+            self.lambda[6] * (q7 - qd7),
         );
         let (
             t13,
@@ -2234,27 +2235,22 @@ pub robot Panda97 {
             t19,
             t21,
             t24,
-            t80,
-            t81,
-            t85,
-            t86,
-            t88,
-            t92,
-            t93,
-            t95,
-            t98,
-            t99,
-            t101,
-            t105,
-            t106,
-            t108,
-            t111,
-            t112,
-            t114,
-            t117,
-            t118,
+            t79,
+            t84,
+            t87,
+            t90,
+            t94,
+            t96,
+            t100,
+            t103,
+            t107,
+            t109,
+            t113,
+            t115,
+            t119,
             t120,
-            t271,
+            t270,
+            t276,
         ) = (
             -9.81 * t1,
             -9.81 * t2,
@@ -2263,27 +2259,22 @@ pub robot Panda97 {
             9.81 * t2,
             dq2 * t3,
             dq2 * t4,
-            dq1 + t79,
-            5.0 * t78,
-            dq2 + t84,
-            5.0 * t83,
-            dqd2 - 5.0 * t83,
-            dq3 + t91,
-            5.0 * t90,
-            dqd3 - 5.0 * t90,
-            dq4 + t97,
-            5.0 * t96,
-            -5.0 * t96,
-            dq5 + t104,
-            5.0 * t103,
-            dqd5 - 5.0 * t103,
-            dq6 + t110,
-            5.0 * t109,
-            dqd6 - 5.0 * t109,
-            dq7 + t116,
-            5.0 * t115,
-            dqd7 - 5.0 * t115,
-            -5.0 * t78 + (dqd1 - dq1),
+            dq1 + t78,
+            dq2 + t83,
+            dqd2 - t85,
+            dq3 + t89,
+            dqd3 - t91,
+            dq4 + t95,
+            -t97,
+            dq5 + t102,
+            dqd5 - t104,
+            dq6 + t108,
+            dqd6 - t110,
+            dq7 + t114,
+            dqd7 - t116,
+            t80 + t78,
+            dqd1 - dq1 - t80,
+            t85 + t83,
         );
         let (
             t18,
@@ -2291,52 +2282,62 @@ pub robot Panda97 {
             t23,
             t26,
             t67,
+            t81,
             t82,
-            t87,
-            t89,
-            t94,
-            t100,
-            t102,
-            t107,
-            t113,
-            t119,
+            t86,
+            t88,
+            t92,
+            t93,
+            t98,
+            t99,
+            t101,
+            t105,
+            t106,
+            t111,
+            t112,
+            t117,
+            t118,
             t121,
-            t124,
-            t126,
-            t128,
-            t132,
-            t144,
-            t147,
+            t122,
+            t125,
+            t127,
+            t131,
+            t143,
+            t146,
+            t271,
             t272,
-            t273,
             t277,
-            t278,
         ) = (
             0.316 * t15,
             t4 * t15,
             t3 * t15,
             dq3 + t16,
             -dq3 - t16,
-            t80 + t81,
-            t85 + t86,
-            ddqd2 - 5.0 * t85,
-            t92 + t93,
-            t98 + t99,
-            dqd4 + t101,
-            t105 + t106,
-            t111 + t112,
-            t117 + t118,
-            t81 + t79,
-            5.0 * t80 - ddqd1,
-            t16 * t88,
-            t15 * t88,
-            t17 * t88,
-            t3 * t88,
-            t4 * t88,
-            t1 * t271,
-            t2 * t271,
-            t86 + t84,
-            dq2 * t88,
+            self.lambda[0] * t79,
+            t79 + t80,
+            t84 + t85,
+            ddqd2 - self.lambda[1] * t84,
+            self.lambda[2] * t90,
+            t90 + t91,
+            self.lambda[3] * t96,
+            t96 + t97,
+            dqd4 + t100,
+            self.lambda[4] * t103,
+            t103 + t104,
+            self.lambda[5] * t109,
+            t109 + t110,
+            self.lambda[6] * t115,
+            t115 + t116,
+            t1 * t120,
+            t2 * t120,
+            t16 * t87,
+            t15 * t87,
+            t17 * t87,
+            t3 * t87,
+            t4 * t87,
+            t1 * t270,
+            t2 * t270,
+            dq2 * t87,
         );
         let (
             t22,
@@ -2346,19 +2347,29 @@ pub robot Panda97 {
             t31,
             t34,
             t68,
-            t122,
             t123,
-            t125,
-            t127,
-            t129,
-            t150,
+            t126,
+            t128,
+            t132,
+            t133,
+            t142,
+            t145,
+            t149,
+            t151,
             t152,
+            t273,
+            t274,
+            t278,
+            t280,
+            t281,
+            t282,
+            t294,
             t295,
-            t296,
+            t300,
             t301,
             t302,
-            t303,
-            t305,
+            t304,
+            t307,
         ) = (
             t21 - t20,
             t23 + t24,
@@ -2367,19 +2378,29 @@ pub robot Panda97 {
             t5 * t26,
             t6 * t26,
             t20 - t21,
-            t1 * t121,
-            t2 * t121,
-            t2 * t124,
-            -t126,
-            -t128,
-            t3 * t89,
-            t4 * t89,
-            0.316 * t87,
-            -0.316 * t272,
-            t4 * t272 + t3 * t87,
-            t3 * t272,
-            t4 * t87,
-            t94 - t273,
+            t81 - ddqd1,
+            -t125,
+            -t127,
+            t18 * t121,
+            t18 * t122 + (t13 + 0.316 * t88),
+            t4 * t121,
+            t3 * t121,
+            t3 * t88,
+            t4 * t88,
+            t94 - t122,
+            t16 * t122,
+            t15 * t122,
+            t16 * t121,
+            t15 * t121,
+            dq2 * t121,
+            dq2 * t122,
+            0.316 * t86,
+            -0.316 * t271,
+            t4 * t271 + t3 * t86,
+            t3 * t271,
+            t4 * t86,
+            t93 - t272,
+            t122 + (t91 + t89),
         );
         let (
             t28,
@@ -2387,60 +2408,84 @@ pub robot Panda97 {
             t33,
             t36,
             t41,
-            t130,
-            t131,
-            t133,
-            t134,
-            t143,
-            t146,
+            t124,
+            t129,
+            t135,
+            t136,
+            t139,
+            t144,
+            t147,
             t153,
             t154,
-            t155,
-            t156,
-            t274,
+            t170,
+            t172,
+            t175,
             t275,
             t279,
-            t281,
-            t282,
             t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t296,
             t297,
             t298,
-            t299,
-            t304,
+            t303,
             t308,
+            t309,
+            t310,
+            t311,
+            t315,
+            t318,
+            t330,
             t331,
             t332,
-            t333,
         ) = (
             -0.0825 * t25,
             t6 * t22,
             t5 * t22,
             dq4 + t29,
             t25 + t40,
-            t1 * t124 + t127,
-            t125 + t128,
-            t18 * t122,
-            t18 * t123 + (t13 + 0.316 * t89),
-            t4 * t122,
-            t3 * t122,
-            t95 - t123,
-            t25 * t95,
-            t22 * t95,
-            ddqd3 - 5.0 * t92 + (-t125 + t129),
-            t16 * t123,
-            t15 * t123,
-            t16 * t122,
-            t15 * t122,
-            dq2 * t122,
-            dq2 * t123,
-            t4 * t295 + t3 * t296,
-            t3 * t295,
-            t4 * t296,
-            t303 - t302,
-            t123 + (t93 + t91),
-            t6 * t301 + t5 * t305,
-            t6 * t305 - t5 * t301,
-            t100 + (t302 - t303),
+            t2 * t123,
+            t1 * t123 + t126,
+            t19 + (t132 - t131),
+            t4 * t133,
+            t3 * t133,
+            t142 + t143,
+            t146 - t145,
+            t25 * t94,
+            t22 * t94,
+            t145 - t146,
+            t5 * t152,
+            t6 * t152,
+            -t274,
+            -t278,
+            -t282,
+            -t273,
+            -t281,
+            t277 + t280,
+            t273 - t280,
+            t282 + t126,
+            t281 + t128,
+            t274 + t278,
+            t125 + t282,
+            t4 * t294 + t3 * t295,
+            t3 * t294,
+            t4 * t295,
+            t302 - t301,
+            t26 * t307,
+            t67 * t152,
+            t25 * t152,
+            -t142 - t143,
+            t22 * t152,
+            t26 * t152,
+            t6 * t300 + t5 * t304,
+            t6 * t304 - t5 * t300,
+            t99 + (t301 - t302),
         );
         let (
             t32,
@@ -2451,42 +2496,32 @@ pub robot Panda97 {
             t46,
             t69,
             t70,
-            t135,
-            t136,
-            t137,
-            t140,
-            t145,
+            t130,
+            t134,
             t148,
-            t149,
-            t151,
+            t150,
+            t155,
+            t158,
             t171,
-            t173,
-            t176,
-            t179,
+            t174,
             t181,
-            t276,
-            t280,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
+            t198,
             t292,
-            t300,
-            t309,
-            t310,
-            t311,
+            t293,
+            t299,
+            t305,
+            t306,
             t312,
+            t313,
+            t314,
             t316,
+            t317,
             t319,
+            t326,
             t327,
-            t328,
-            t366,
-            t368,
-            t371,
+            t365,
+            t367,
+            t370,
         ) = (
             t30 + t31,
             t34 - t33,
@@ -2496,42 +2531,32 @@ pub robot Panda97 {
             t8 * t41,
             -t30 - t31,
             t33 - t34,
-            -0.316 * t130 - t17 * t123,
-            t19 + (t133 - t132),
-            t4 * t134,
-            t3 * t134,
-            t143 + t144,
-            t147 - t146,
-            t4 * t130,
-            t3 * t130,
-            t146 - t147,
-            t5 * t153,
-            t6 * t153,
-            t5 * t156,
-            t6 * t156,
-            -t275,
-            -t279,
-            -t283,
-            -t274,
-            -t282,
-            t278 + t281,
-            t274 - t281,
-            t283 + t127,
-            t282 + t129,
-            t275 + t279,
-            t126 + t283,
-            t299 - t298,
-            t26 * t308,
-            t67 * t153,
-            t25 * t153,
-            -t143 - t144,
-            t22 * t153,
-            t26 * t153,
-            -0.0825 * t304,
-            t298 - t299 - 0.0825 * t305,
-            t304 + (t101 + (dqd4 + t40)),
-            t7 * t331,
-            t107 + t332,
+            t124 + t127,
+            -0.316 * t129 - t17 * t122,
+            t4 * t129,
+            t3 * t129,
+            ddqd3 - t92 + (-t124 + t128),
+            t28 * t144,
+            t6 * t144,
+            t5 * t144,
+            t101 + t170,
+            t147 + (t97 + t95),
+            t128 + t285,
+            t274 + t279,
+            t298 - t297,
+            t29 * t147,
+            t22 * t147,
+            t22 * t311,
+            t26 * t144,
+            t26 * t147,
+            t25 * t144,
+            t25 * t147,
+            t22 * t144,
+            -0.0825 * t303,
+            t297 - t298 - 0.0825 * t304,
+            t303 + (dqd4 + t40 + t100),
+            t7 * t330,
+            t106 + t331,
         );
         let (
             t39,
@@ -2539,68 +2564,78 @@ pub robot Panda97 {
             t45,
             t48,
             t71,
-            t138,
-            t141,
+            t137,
+            t140,
+            t156,
             t157,
-            t158,
-            t159,
-            t172,
-            t175,
+            t173,
+            t176,
+            t178,
+            t180,
             t182,
             t183,
             t184,
-            t185,
-            t199,
-            t293,
-            t294,
-            t306,
-            t307,
-            t313,
-            t314,
-            t315,
-            t317,
-            t318,
+            t187,
+            t200,
+            t203,
             t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t328,
             t329,
-            t330,
-            t361,
-            t367,
-            t369,
-            t402,
+            t336,
+            t337,
+            t338,
+            t339,
+            t343,
+            t346,
+            t349,
+            t360,
+            t366,
+            t368,
+            t401,
         ) = (
             0.384 * t32 + 0.0825 * t35,
             t8 * t32,
             t7 * t32,
             dq5 + t35,
             t70 - dq5,
-            t3 * t135,
-            t4 * t135,
-            t149 + t150 + t154,
-            t152 - t151 - t155,
-            t28 * t145,
-            t6 * t145,
-            t5 * t145,
-            t102 + t171,
-            t35 * t102,
-            t32 * t102,
-            ddqd4 - 5.0 * t98 + (t155 + (t151 - t152)),
-            t148 + (t99 + t97),
-            t129 + t286,
-            t275 + t280,
-            t29 * t148,
-            t22 * t148,
-            t22 * t312,
-            t26 * t145,
-            t26 * t148,
-            t25 * t145,
-            t25 * t148,
-            t22 * t145,
-            t6 * t297 + t5 * t327,
-            t6 * t327 - t5 * t297,
-            t300 + 0.0825 * t305 + (-0.0825 * t332 - 0.384 * t331),
-            t8 * t331 + t7 * t366,
-            t8 * t366,
-            t10 * t371,
+            t3 * t134,
+            t4 * t134,
+            t148 + t149 + t153,
+            t151 - t150 - t154,
+            t171 + t172,
+            t175 - t174,
+            t5 * t155,
+            t6 * t155,
+            t35 * t101,
+            t32 * t101,
+            ddqd4 - t98 + (t154 + (t150 - t151)),
+            t37 * t181,
+            t7 * t198,
+            t8 * t198,
+            t306 + t316,
+            t310 + t314,
+            t313 + t315,
+            t314 - t310,
+            t315 - t313,
+            t316 - t306,
+            t6 * t296 + t5 * t326,
+            t6 * t326 - t5 * t296,
+            t36 * t198,
+            t41 * t181,
+            t35 * t181,
+            -t171 - t172,
+            t174 - t175,
+            t32 * t181,
+            t36 * t181,
+            t299 + 0.0825 * t304 + (-0.0825 * t331 - 0.384 * t330),
+            t8 * t330 + t7 * t365,
+            t8 * t365,
+            t10 * t370,
         );
         let (
             t44,
@@ -2609,38 +2644,35 @@ pub robot Panda97 {
             t51,
             t54,
             t72,
-            t139,
-            t142,
+            t138,
+            t141,
+            t161,
             t162,
-            t163,
-            t174,
             t177,
-            t178,
-            t180,
+            t179,
             t188,
-            t201,
-            t204,
-            t206,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t337,
-            t338,
-            t339,
+            t199,
+            t202,
+            t205,
+            t210,
+            t334,
+            t335,
             t340,
+            t341,
+            t342,
             t344,
+            t345,
             t347,
+            t348,
             t350,
+            t358,
             t359,
-            t360,
-            t364,
-            t370,
+            t363,
+            t369,
+            t373,
+            t399,
             t400,
-            t401,
-            t404,
+            t403,
         ) = (
             t42 + t43,
             t46 - t45,
@@ -2648,117 +2680,118 @@ pub robot Panda97 {
             t9 * t48,
             t10 * t48,
             -t42 - t43,
-            t137 + t138,
-            t141 - t140,
-            t27 * t145 + (t136 - 0.0825 * t158),
-            t140 - t141,
-            t172 + t173,
-            t176 - t175,
-            t6 * t157,
-            t5 * t157,
-            t37 * t182,
-            t7 * t199,
-            t8 * t199,
-            t158 + (5.0 * t98 - ddqd4),
-            t307 + t317,
-            t311 + t315,
-            t314 + t316,
-            t315 - t311,
-            t316 - t314,
-            t317 - t307,
-            t36 * t199,
-            t41 * t182,
-            t35 * t182,
-            -t172 - t173,
-            t175 - t176,
-            t32 * t182,
-            t36 * t182,
-            t329 - 0.384 * t333,
-            t330 - 0.0825 * t333,
-            t8 * t361,
-            t369 - t368,
-            t10 * t367 + t9 * t371,
-            t9 * t367,
-            t113 + (t368 - t369),
+            t136 + t137,
+            t140 - t139,
+            t27 * t144 + (t135 - 0.0825 * t157),
+            t139 - t140,
+            t6 * t156,
+            t5 * t156,
+            t39 * t173,
+            t8 * t173,
+            t7 * t173,
+            t157 + (t98 - ddqd4),
+            t107 + t176,
+            t70 * t176,
+            t32 * t176,
+            t32 * t339,
+            t36 * t173,
+            t69 * t173,
+            t35 * t343,
+            t36 * t176,
+            t35 * t173,
+            t35 * t176,
+            t32 * t173,
+            t328 - 0.384 * t332,
+            t329 - 0.0825 * t332,
+            t8 * t360,
+            t368 - t367,
+            t343 + (t104 + t102),
+            t10 * t366 + t9 * t370,
+            t9 * t366,
+            t112 + (t367 - t368),
         );
         let (
             t50,
             t53,
             t56,
             t73,
+            t159,
             t160,
-            t161,
-            t164,
-            t166,
-            t169,
+            t163,
+            t165,
+            t168,
+            t185,
             t186,
-            t187,
-            t189,
-            t200,
-            t203,
-            t208,
-            t210,
+            t201,
+            t204,
+            t207,
+            t209,
             t211,
             t212,
-            t213,
-            t334,
-            t335,
-            t336,
-            t341,
-            t342,
-            t343,
-            t345,
-            t346,
-            t348,
-            t349,
+            t223,
+            t225,
+            t228,
+            t333,
             t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t361,
             t362,
-            t363,
             t374,
-            t398,
-            t403,
+            t375,
+            t376,
+            t377,
+            t383,
+            t386,
+            t397,
+            t402,
+            t431,
             t432,
             t433,
-            t434,
         ) = (
             t10 * t44,
             t9 * t44,
             dq6 + t49,
             t47 - dq6,
-            t139 + (t28 * t148 - t27 * t153),
-            t142 + 0.0825 * t156 - t159,
-            t159 + (t163 - 0.0825 * t156),
-            t5 * t162,
-            t6 * t162,
-            t178 + t179 + t183,
-            t181 - t180 - t184,
-            t39 * t174,
-            t8 * t174,
-            t7 * t174,
-            t7 * t206,
-            t8 * t206,
-            t108 + t177,
-            t47 * t108,
-            t44 * t108,
-            t184 + (t180 - t181),
-            t70 * t177,
-            t32 * t177,
-            t32 * t340,
-            t36 * t174,
-            t69 * t174,
-            t35 * t344,
-            t36 * t177,
-            t35 * t174,
-            t35 * t177,
-            t32 * t174,
-            t8 * t359 + t7 * t361,
-            t7 * t359,
-            t344 + (t106 + t104),
-            t10 * t360,
-            t402 - t401,
-            t12 * t400 + t11 * t404,
-            t12 * t404 - t11 * t400,
-            t119 + (t401 - t402),
+            t138 + (t28 * t147 - t27 * t152),
+            t141 + 0.0825 * t155 - t158,
+            t158 + (t162 - 0.0825 * t155),
+            t5 * t161,
+            t6 * t161,
+            t177 + t178 + t182,
+            t180 - t179 - t183,
+            t199 + t200,
+            t203 - t202,
+            t7 * t205,
+            t8 * t205,
+            t47 * t107,
+            t44 * t107,
+            t202 - t203,
+            t9 * t210,
+            t10 * t210,
+            t183 + (t179 - t180),
+            t335 + t347,
+            t338 + t345,
+            t341 + t346,
+            t345 - t338,
+            t346 - t341,
+            t347 - t335,
+            t8 * t358 + t7 * t360,
+            t7 * t358,
+            t48 * t373,
+            t71 * t210,
+            t47 * t210,
+            -t199 - t200,
+            t44 * t210,
+            t48 * t210,
+            t10 * t359,
+            t401 - t400,
+            t12 * t399 + t11 * t403,
+            t12 * t403 - t11 * t399,
+            t118 + (t400 - t401),
         );
         let (
             t52,
@@ -2768,33 +2801,30 @@ pub robot Panda97 {
             t61,
             t64,
             t74,
-            t165,
-            t168,
-            t192,
-            t202,
-            t205,
-            t207,
-            t209,
-            t214,
+            t164,
+            t167,
+            t191,
+            t206,
+            t208,
+            t213,
             t224,
-            t226,
-            t229,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t365,
-            t375,
-            t376,
-            t377,
+            t227,
+            t235,
+            t364,
+            t371,
+            t372,
             t378,
+            t379,
+            t380,
+            t381,
+            t382,
             t384,
+            t385,
             t387,
+            t394,
             t395,
             t396,
-            t397,
+            t406,
         ) = (
             t50 + t51,
             t54 - t53,
@@ -2803,33 +2833,30 @@ pub robot Panda97 {
             t11 * t56,
             t12 * t56,
             -t50 - t51,
-            t6 * t160,
-            t5 * t160,
-            t37 * t177 - t38 * t174 + (t161 + (-0.0825 * t187 - 0.384 * t186)),
-            t200 + t201,
-            t204 - t203,
-            t8 * t186,
-            t7 * t186,
-            ddqd5 - 5.0 * t105 + t187,
-            t203 - t204,
-            t9 * t211,
-            t10 * t211,
-            t336 + t348,
-            t339 + t346,
-            t342 + t347,
-            t346 - t339,
-            t347 - t342,
-            t348 - t336,
-            t364 - t363,
-            t48 * t374,
-            t71 * t211,
-            t47 * t211,
-            -t200 - t201,
-            t44 * t211,
-            t48 * t211,
-            t363 - t364,
-            t10 * t362 + t9 * t360,
-            t9 * t362,
+            t6 * t159,
+            t5 * t159,
+            t37 * t176 - t38 * t173 + (t160 + (-0.0825 * t186 - 0.384 * t185)),
+            t8 * t185,
+            t7 * t185,
+            ddqd5 - t105 + t186,
+            t10 * t201,
+            t9 * t201,
+            t113 + t223,
+            t363 - t362,
+            t49 * t204,
+            t44 * t204,
+            t44 * t377,
+            t48 * t201,
+            t72 * t201,
+            t47 * t223,
+            t48 * t204,
+            t47 * t201,
+            t47 * t204,
+            t44 * t201,
+            t362 - t363,
+            t10 * t361 + t9 * t359,
+            t9 * t361,
+            t204 + (t110 + t108),
         );
         let (
             t58,
@@ -2837,432 +2864,398 @@ pub robot Panda97 {
             t63,
             t66,
             t75,
-            t167,
-            t170,
-            t194,
-            t197,
+            t166,
+            t169,
+            t193,
+            t196,
+            t214,
             t215,
-            t216,
-            t225,
-            t228,
-            t231,
-            t233,
-            t235,
+            t226,
+            t229,
+            t230,
+            t232,
+            t234,
             t236,
             t237,
-            t238,
-            t358,
-            t372,
-            t373,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            t385,
-            t386,
+            t252,
+            t254,
+            t257,
+            t357,
             t388,
-            t399,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t398,
             t407,
+            t408,
+            t409,
+            t410,
+            t416,
+            t419,
+            t427,
             t428,
-            t429,
         ) = (
             -0.088 * t55,
             t12 * t52,
             t11 * t52,
             dq7 + t59,
             t55 - dq7,
-            t165 + t166,
-            t169 - t168,
-            t7 * t192,
-            t8 * t192,
-            t207 + t208 + t212,
-            t210 - t209 - t213,
-            t10 * t202,
-            t9 * t202,
-            t213 + (t209 - t210),
-            t9 * t214,
-            t10 * t214,
-            t114 + t224,
-            t55 * t114,
-            t52 * t114,
-            t168 - t169,
-            t49 * t205,
-            t44 * t205,
-            t44 * t378,
-            t48 * t202,
-            t72 * t202,
-            t47 * t224,
-            t48 * t205,
-            t47 * t202,
-            t47 * t205,
-            t44 * t202,
-            t398 - t397,
-            t205 + (t112 + t110),
-            t395 - 0.088 * t403,
-            t397 - t398 - 0.088 * t404,
+            t164 + t165,
+            t168 - t167,
+            t7 * t191,
+            t8 * t191,
+            t206 + t207 + t211,
+            t209 - t208 - t212,
+            t224 + t225,
+            t228 - t227,
+            t212 + (t208 - t209),
+            t9 * t213,
+            t10 * t213,
+            t55 * t113,
+            t52 * t113,
+            t227 - t228,
+            t11 * t235,
+            t12 * t235,
+            t167 - t168,
+            t372 + t384,
+            t376 + t382,
+            t379 + t383,
+            t382 - t376,
+            t383 - t379,
+            t384 - t372,
+            t397 - t396,
+            t56 * t406,
+            t73 * t235,
+            t55 * t235,
+            -t224 - t225,
+            t52 * t235,
+            t56 * t235,
+            t394 - 0.088 * t402,
+            t396 - t397 - 0.088 * t403,
         );
         let (
             t62,
             t65,
             t76,
             t77,
+            t189,
             t190,
-            t191,
-            t227,
-            t230,
-            t232,
-            t234,
-            t239,
+            t231,
+            t233,
+            t238,
+            t241,
             t253,
-            t255,
-            t258,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t408,
-            t409,
-            t410,
+            t256,
+            t264,
+            t404,
+            t405,
             t411,
+            t412,
+            t413,
+            t414,
+            t415,
             t417,
+            t418,
             t420,
+            t429,
             t430,
-            t431,
+            t436,
         ) = (
             t60 + t61,
             t64 - t63,
             -t60 - t61,
             t63 - t64,
-            t39 * t177 - t38 * t182 + (t167 - 0.384 * t185),
-            t188 - t189 + (t170 - 0.0825 * t185),
-            t225 + t226,
-            t229 - t228,
-            t10 * t215,
-            t9 * t215,
-            ddqd6 - 5.0 * t111 + t231,
-            t228 - t229,
-            t11 * t236,
-            t12 * t236,
-            t373 + t385,
-            t377 + t383,
-            t380 + t384,
-            t383 - t377,
-            t384 - t380,
-            t385 - t373,
-            t56 * t407,
-            t73 * t236,
-            t55 * t236,
-            -t225 - t226,
-            t52 * t236,
-            t56 * t236,
-            t12 * t396 + t11 * t428,
-            t12 * t428 - t11 * t396,
+            t39 * t176 - t38 * t181 + (t166 - 0.384 * t184),
+            t187 - t188 + (t169 - 0.0825 * t184),
+            t10 * t214,
+            t9 * t214,
+            ddqd6 - t111 + t230,
+            t58 * t226,
+            t12 * t226,
+            t11 * t226,
+            t119 + t252,
+            t59 * t229,
+            t52 * t229,
+            t52 * t410,
+            t56 * t226,
+            t74 * t226,
+            t55 * t252,
+            t56 * t229,
+            t55 * t226,
+            t55 * t229,
+            t52 * t226,
+            t12 * t395 + t11 * t427,
+            t12 * t427 - t11 * t395,
+            t229 + (t116 + t114),
         );
         let (
-            t193,
-            t196,
-            t219,
-            t222,
-            t240,
-            t241,
-            t242,
-            t254,
-            t257,
-            t260,
-            t262,
-            t264,
-            t265,
-            t266,
-            t267,
-            t405,
-            t406,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t418,
-            t419,
-            t421,
-            t437,
-        ) = (
-            t8 * t190,
-            t7 * t190,
-            t9 * t191,
-            t10 * t191,
-            t232 + t233 + t237,
-            t235 - t234 - t238,
-            t58 * t227,
-            t12 * t227,
-            t11 * t227,
-            t238 + (t234 - t235),
-            t11 * t239,
-            t12 * t239,
-            t120 + t253,
-            t65 * t120,
-            t62 * t120,
-            t59 * t230,
-            t52 * t230,
-            t52 * t411,
-            t56 * t227,
-            t74 * t227,
-            t55 * t253,
-            t56 * t230,
-            t55 * t227,
-            t55 * t230,
-            t52 * t227,
-            t230 + (t118 + t116),
-        );
-        let (
+            t192,
             t195,
-            t198,
-            t217,
-            t256,
+            t218,
+            t221,
+            t239,
+            t240,
+            t255,
+            t258,
             t259,
             t261,
             t263,
-            t268,
+            t265,
+            t266,
+            t421,
             t422,
             t423,
             t424,
             t425,
             t426,
-            t427,
+            t437,
             t438,
             t439,
             t440,
-            t441,
-            t445,
-            t448,
-            t451,
+            t444,
+            t447,
+            t450,
         ) = (
-            t193 + t194,
-            t197 - t196,
-            t196 - t197,
-            t254 + t255,
-            t258 - t257,
-            t12 * t240,
-            t11 * t240,
-            ddqd7 - 5.0 * t117 + t260,
-            t406 + t418,
-            t410 + t416,
-            t413 + t417,
-            t416 - t410,
-            t417 - t413,
-            t418 - t406,
-            t66 * t437,
-            t75 * t265,
-            t65 * t265,
-            -t254 - t255,
-            t257 - t258,
-            t62 * t265,
-            t66 * t265,
+            t8 * t189,
+            t7 * t189,
+            t9 * t190,
+            t10 * t190,
+            t231 + t232 + t236,
+            t234 - t233 - t237,
+            t253 + t254,
+            t257 - t256,
+            t237 + (t233 - t234),
+            t11 * t238,
+            t12 * t238,
+            t65 * t119,
+            t62 * t119,
+            t405 + t417,
+            t409 + t415,
+            t412 + t416,
+            t415 - t409,
+            t416 - t412,
+            t417 - t405,
+            t66 * t436,
+            t75 * t264,
+            t65 * t264,
+            -t253 - t254,
+            t256 - t257,
+            t62 * t264,
+            t66 * t264,
         );
         let (
-            t218,
-            t221,
-            t244,
-            t269,
-            t270,
+            t194,
+            t197,
+            t216,
+            t260,
+            t262,
+            t267,
+            t434,
             t435,
-            t436,
+            t441,
             t442,
             t443,
-            t444,
+            t445,
             t446,
-            t447,
+            t448,
             t449,
-            t450,
-            t452,
+            t451,
         ) = (
-            t10 * t195,
-            t9 * t195,
-            t57 * t227 + (t217 - 0.088 * t241),
-            t261 + t262 + t266,
-            t264 - t263 - t267,
-            t77 * t259,
-            t62 * t259,
-            t62 * t441,
-            t66 * t256,
-            t76 * t256,
-            t65 * t445,
-            t66 * t259,
-            t65 * t256,
-            t65 * t259,
-            t62 * t256,
+            t192 + t193,
+            t196 - t195,
+            t195 - t196,
+            t12 * t239,
+            t11 * t239,
+            ddqd7 - t117 + t259,
+            t77 * t258,
+            t62 * t258,
+            t62 * t440,
+            t66 * t255,
+            t76 * t255,
+            t65 * t444,
+            t66 * t258,
+            t65 * t255,
+            t65 * t258,
+            t62 * t255,
         );
-        let (t220, t223, t245, t248, t251, t453, t454, t455, t456, t457, t458) = (
-            t218 + t219,
-            t222 - t221,
-            t221 - t222,
-            t11 * t244,
-            t12 * t244,
-            t436 + t449,
-            t440 + t447,
-            t443 + t448,
-            t447 - t440,
-            t448 - t443,
-            t449 - t436,
+        let (t217, t220, t243, t268, t269, t452, t453, t454, t455, t456, t457) = (
+            t10 * t194,
+            t9 * t194,
+            t57 * t226 + (t216 - 0.088 * t240),
+            t260 + t261 + t265,
+            t263 - t262 - t266,
+            t435 + t448,
+            t439 + t446,
+            t442 + t447,
+            t446 - t439,
+            t447 - t442,
+            t448 - t435,
         );
-        let (t243, t246) = (
-            t220 + (t58 * t230 - t57 * t236),
-            t242 + (t245 - 0.088 * t239),
+        let (t219, t222, t244, t247, t250) = (
+            t217 + t218,
+            t221 - t220,
+            t220 - t221,
+            t11 * t243,
+            t12 * t243,
         );
-        let (t247, t250) = (t12 * t243, t11 * t243);
-        let (t249, t252) = (t247 + t248, t251 - t250);
-        let r9 = -t82 * (ddqd1 - 5.0 * t80) * self.gamma_izz_1;
-        let r11 = -t14 * t87 * self.gamma_hx_2;
-        let r12 = -9.81 * t1 * t87 * self.gamma_hy_2;
-        let r13 = (-t19 * t272 - t13 * t273) * self.gamma_hz_2;
-        let r14 = (-t272 * (t130 + 0.5 * t292) - t273 * (0.5 * t290)
-            - t87 * (0.5 * t291)) * self.gamma_ixx_2;
-        let r15 = (-t272 * (t131 + 0.5 * (t286 - t15 * t277 + t293))
-            - t273 * (t130 + 0.5 * (t289 + t292)) - t87 * (0.5 * (t288 + t288)))
+        let (t242, t245) = (
+            t219 + (t58 * t229 - t57 * t235),
+            t241 + (t244 - 0.088 * t238),
+        );
+        let (t246, t249) = (t12 * t242, t11 * t242);
+        let (t248, t251) = (t246 + t247, t250 - t249);
+        let r9 = -t82 * (ddqd1 - t81) * self.gamma_izz_1;
+        let r11 = -t14 * t86 * self.gamma_hx_2;
+        let r12 = -9.81 * t1 * t86 * self.gamma_hy_2;
+        let r13 = (-t19 * t271 - t13 * t272) * self.gamma_hz_2;
+        let r14 = (-t271 * (t129 + 0.5 * t291) - t272 * (0.5 * t289)
+            - t86 * (0.5 * t290)) * self.gamma_ixx_2;
+        let r15 = (-t271 * (t130 + 0.5 * (t285 - t15 * t276 + t292))
+            - t272 * (t129 + 0.5 * (t288 + t291)) - t86 * (0.5 * (t287 + t287)))
             * self.gamma_ixy_2;
-        let r16 = (-t272 * (0.5 * (t284 - t16 * t277)) - t273 * (t131 + 0.5 * t293)
-            - t87 * (0.5 * (t276 + t280))) * self.gamma_iyy_2;
-        let r17 = (-t272 * (t89 + 0.5 * (t280 + t276 + t294))
-            - t273 * (0.5 * (t287 + t287)) - t87 * (t130 + 0.5 * (t126 + t284 + t292)))
+        let r16 = (-t271 * (0.5 * (t283 - t16 * t276)) - t272 * (t130 + 0.5 * t292)
+            - t86 * (0.5 * (t275 + t279))) * self.gamma_iyy_2;
+        let r17 = (-t271 * (t88 + 0.5 * (t279 + t275 + t293))
+            - t272 * (0.5 * (t286 + t286)) - t86 * (t129 + 0.5 * (t125 + t283 + t291)))
             * self.gamma_ixz_2;
-        let r18 = (-t272 * (0.5 * (t285 - t278 + (dq2 * t277 + t285)))
-            - t273 * (t89 + 0.5 * (t291 + t294)) - t87 * (t131 + 0.5 * (t290 + t293)))
+        let r18 = (-t271 * (0.5 * (t284 - t277 + (dq2 * t276 + t284)))
+            - t272 * (t88 + 0.5 * (t290 + t293)) - t86 * (t130 + 0.5 * (t289 + t292)))
             * self.gamma_iyz_2;
-        let r19 = (-t272 * (0.5 * t289) - t273 * (0.5 * (t128 + t286))
-            - t87 * (t89 + 0.5 * t294)) * self.gamma_izz_2;
-        let r20 = (-t139 * t297 - t142 * t300) * self.gamma_m_3;
-        let r21 = (-t297 * (t306 + t309) - t300 * (t156 + t29 * t312)
-            - (t14 + (t132 - t133)) * t304 - t142 * t305) * self.gamma_hx_3;
-        let r22 = (-t297 * (t131 + (5.0 * t92 - ddqd3) + t307) - t300 * (t310 + t313)
-            - t136 * t301 - t305 * (-t137 - t138)) * self.gamma_hy_3;
-        let r23 = (-t297 * (t158 + t68 * t308) - t300 * (-t149 - t150 - t154 + t311)
-            - t163 * t301 - t139 * t304) * self.gamma_hz_3;
-        let r24 = (-t301 * (t157 + 0.5 * t324) - t304 * (0.5 * t323)
-            - t305 * (0.5 * (t29 * t145 + t22 * t171))) * self.gamma_ixx_3;
-        let r25 = (-t301 * (t158 + 0.5 * (t67 * t145 + t22 * t308 + t325))
-            - t304 * (t157 + 0.5 * (t322 + t324))
-            - t305 * (0.5 * (t306 + t320 + (t25 * t171 + t320)))) * self.gamma_ixy_3;
-        let r26 = (-t301 * (0.5 * (t67 * t148 + t25 * t308)) - t304 * (t158 + 0.5 * t325)
-            - t305 * (0.5 * t321)) * self.gamma_iyy_3;
-        let r27 = (-t301 * (t156 + 0.5 * (t321 + t326))
-            - t304 * (0.5 * (t68 * t145 + t319 + (t313 + t319)))
-            - t305 * (t157 + 0.5 * (t29 * t153 + t26 * t171 + t324))) * self.gamma_ixz_3;
-        let r28 = (-t301 * (0.5 * (t310 + t318 + (t309 + t318)))
-            - t304 * (t156 + 0.5 * (t68 * t148 + t25 * t312 + t326))
-            - t305 * (t158 + 0.5 * (t323 + t325))) * self.gamma_iyz_3;
-        let r29 = (-t301 * (0.5 * t322) - t304 * (0.5 * (t68 * t153 + t26 * t312))
-            - t305 * (t156 + 0.5 * t326)) * self.gamma_izz_3;
-        let r30 = (-t167 * t329 - t170 * t330 - t164 * t328) * self.gamma_m_4;
-        let r31 = (-t329 * (t335 + t337) - t330 * (t185 + t70 * t340)
-            - t328 * (t334 + t342) - t161 * t332 - t170 * t333) * self.gamma_hx_4;
-        let r32 = (-t329 * (t206 + t336) - t330 * (t338 + t341)
-            - t328 * (t186 + t41 * t344) - t164 * t331 - t333 * (-t165 - t166))
+        let r19 = (-t271 * (0.5 * t288) - t272 * (0.5 * (t127 + t285))
+            - t86 * (t88 + 0.5 * t293)) * self.gamma_izz_2;
+        let r20 = (-t138 * t296 - t141 * t299) * self.gamma_m_3;
+        let r21 = (-t296 * (t305 + t308) - t299 * (t155 + t29 * t311)
+            - (t14 + (t131 - t132)) * t303 - t141 * t304) * self.gamma_hx_3;
+        let r22 = (-t296 * (t130 + (t92 - ddqd3) + t306) - t299 * (t309 + t312)
+            - t135 * t300 - t304 * (-t136 - t137)) * self.gamma_hy_3;
+        let r23 = (-t296 * (t157 + t68 * t307) - t299 * (-t148 - t149 - t153 + t310)
+            - t162 * t300 - t138 * t303) * self.gamma_hz_3;
+        let r24 = (-t300 * (t156 + 0.5 * t323) - t303 * (0.5 * t322)
+            - t304 * (0.5 * (t29 * t144 + t22 * t170))) * self.gamma_ixx_3;
+        let r25 = (-t300 * (t157 + 0.5 * (t67 * t144 + t22 * t307 + t324))
+            - t303 * (t156 + 0.5 * (t321 + t323))
+            - t304 * (0.5 * (t305 + t319 + (t25 * t170 + t319)))) * self.gamma_ixy_3;
+        let r26 = (-t300 * (0.5 * (t67 * t147 + t25 * t307)) - t303 * (t157 + 0.5 * t324)
+            - t304 * (0.5 * t320)) * self.gamma_iyy_3;
+        let r27 = (-t300 * (t155 + 0.5 * (t320 + t325))
+            - t303 * (0.5 * (t68 * t144 + t318 + (t312 + t318)))
+            - t304 * (t156 + 0.5 * (t29 * t152 + t26 * t170 + t323))) * self.gamma_ixz_3;
+        let r28 = (-t300 * (0.5 * (t309 + t317 + (t308 + t317)))
+            - t303 * (t155 + 0.5 * (t68 * t147 + t25 * t311 + t325))
+            - t304 * (t157 + 0.5 * (t322 + t324))) * self.gamma_iyz_3;
+        let r29 = (-t300 * (0.5 * t321) - t303 * (0.5 * (t68 * t152 + t26 * t311))
+            - t304 * (t155 + 0.5 * t325)) * self.gamma_izz_3;
+        let r30 = (-t166 * t328 - t169 * t329 - t163 * t327) * self.gamma_m_4;
+        let r31 = (-t328 * (t334 + t336) - t329 * (t184 + t70 * t339)
+            - t327 * (t333 + t341) - t160 * t331 - t169 * t332) * self.gamma_hx_4;
+        let r32 = (-t328 * (t205 + t335) - t329 * (t337 + t340)
+            - t327 * (t185 + t41 * t343) - t163 * t330 - t332 * (-t164 - t165))
             * self.gamma_hy_4;
-        let r33 = (-t329 * (t187 + t69 * t199) - t330 * (-t178 - t179 - t183 + t339)
-            - t328 * (t343 + t345) - t331 * t358 - t167 * t332) * self.gamma_hz_4;
-        let r34 = (-t331 * (t186 + 0.5 * t355) - t332 * (0.5 * t354)
-            - t333 * (0.5 * (t70 * t174 + t32 * t344))) * self.gamma_ixx_4;
-        let r35 = (-t331 * (t187 + 0.5 * (t41 * t174 + t32 * t199 + t356))
-            - t332 * (t186 + 0.5 * (t353 + t355))
-            - t333 * (0.5 * (t335 + t351 + (t345 + t351)))) * self.gamma_ixy_4;
-        let r36 = (-t331 * (0.5 * (t41 * t177 + t35 * t199)) - t332 * (t187 + 0.5 * t356)
-            - t333 * (0.5 * t352)) * self.gamma_iyy_4;
-        let r37 = (-t331 * (t185 + 0.5 * (t352 + t357))
-            - t332 * (0.5 * (t343 + t350 + (t341 + t350)))
-            - t333 * (t186 + 0.5 * (t70 * t182 + t36 * t344 + t355))) * self.gamma_ixz_4;
-        let r38 = (-t331 * (0.5 * (t338 + t349 + (t337 + t349)))
-            - t332 * (t185 + 0.5 * (t69 * t177 + t35 * t340 + t357))
-            - t333 * (t187 + 0.5 * (t354 + t356))) * self.gamma_iyz_4;
-        let r39 = (-t331 * (0.5 * t353) - t332 * (0.5 * (t69 * t182 + t36 * t340))
-            - t333 * (t185 + 0.5 * t357)) * self.gamma_izz_4;
-        let r40 = (-t195 * t362 - t198 * t365 - t191 * t360) * self.gamma_m_5;
-        let r41 = (-t362 * (t372 + t375) - t365 * (t214 + t49 * t378)
-            - t360 * (t231 + t380) - t370 * (t189 - t188 + (t358 + 0.0825 * t185))
-            - t198 * t371) * self.gamma_hx_5;
-        let r42 = (-t362 * (t334 + (5.0 * t105 - ddqd5) + t373) - t365 * (t376 + t379)
-            - t360 * (t215 + t71 * t224) - t191 * t367 - t371 * (-t193 - t194))
+        let r33 = (-t328 * (t186 + t69 * t198) - t329 * (-t177 - t178 - t182 + t338)
+            - t327 * (t342 + t344) - t330 * t357 - t166 * t331) * self.gamma_hz_4;
+        let r34 = (-t330 * (t185 + 0.5 * t354) - t331 * (0.5 * t353)
+            - t332 * (0.5 * (t70 * t173 + t32 * t343))) * self.gamma_ixx_4;
+        let r35 = (-t330 * (t186 + 0.5 * (t41 * t173 + t32 * t198 + t355))
+            - t331 * (t185 + 0.5 * (t352 + t354))
+            - t332 * (0.5 * (t334 + t350 + (t344 + t350)))) * self.gamma_ixy_4;
+        let r36 = (-t330 * (0.5 * (t41 * t176 + t35 * t198)) - t331 * (t186 + 0.5 * t355)
+            - t332 * (0.5 * t351)) * self.gamma_iyy_4;
+        let r37 = (-t330 * (t184 + 0.5 * (t351 + t356))
+            - t331 * (0.5 * (t342 + t349 + (t340 + t349)))
+            - t332 * (t185 + 0.5 * (t70 * t181 + t36 * t343 + t354))) * self.gamma_ixz_4;
+        let r38 = (-t330 * (0.5 * (t337 + t348 + (t336 + t348)))
+            - t331 * (t184 + 0.5 * (t69 * t176 + t35 * t339 + t356))
+            - t332 * (t186 + 0.5 * (t353 + t355))) * self.gamma_iyz_4;
+        let r39 = (-t330 * (0.5 * t352) - t331 * (0.5 * (t69 * t181 + t36 * t339))
+            - t332 * (t184 + 0.5 * t356)) * self.gamma_izz_4;
+        let r40 = (-t194 * t361 - t197 * t364 - t190 * t359) * self.gamma_m_5;
+        let r41 = (-t361 * (t371 + t374) - t364 * (t213 + t49 * t377)
+            - t359 * (t230 + t379) - t369 * (t188 - t187 + (t357 + 0.0825 * t184))
+            - t197 * t370) * self.gamma_hx_5;
+        let r42 = (-t361 * (t333 + (t105 - ddqd5) + t372) - t364 * (t375 + t378)
+            - t359 * (t214 + t71 * t223) - t190 * t366 - t370 * (-t192 - t193))
             * self.gamma_hy_5;
-        let r43 = (-t362 * (t216 + t72 * t374) - t365 * (-t207 - t208 - t212 + t377)
-            - t360 * (t381 + t382) - t217 * t367 - t195 * t370) * self.gamma_hz_5;
-        let r44 = (-t367 * (t215 + 0.5 * t392) - t370 * (0.5 * t391)
-            - t371 * (0.5 * (t49 * t202 + t44 * t224))) * self.gamma_ixx_5;
-        let r45 = (-t367 * (t216 + 0.5 * (t71 * t202 + t44 * t374 + t393))
-            - t370 * (t215 + 0.5 * (t390 + t392))
-            - t371 * (0.5 * (t372 + t388 + (t382 + t388)))) * self.gamma_ixy_5;
-        let r46 = (-t367 * (0.5 * (t71 * t205 + t47 * t374)) - t370 * (t216 + 0.5 * t393)
-            - t371 * (0.5 * t389)) * self.gamma_iyy_5;
-        let r47 = (-t367 * (t214 + 0.5 * (t389 + t394))
-            - t370 * (0.5 * (t381 + t387 + (t379 + t387)))
-            - t371 * (t215 + 0.5 * (t49 * t211 + t48 * t224 + t392))) * self.gamma_ixz_5;
-        let r48 = (-t367 * (0.5 * (t376 + t386 + (t375 + t386)))
-            - t370 * (t214 + 0.5 * (t72 * t205 + t47 * t378 + t394))
-            - t371 * (t216 + 0.5 * (t391 + t393))) * self.gamma_iyz_5;
-        let r49 = (-t367 * (0.5 * t390) - t370 * (0.5 * (t72 * t211 + t48 * t378))
-            - t371 * (t214 + 0.5 * t394)) * self.gamma_izz_5;
-        let r50 = (-t220 * t396 - t223 * t399 - t217 * t395) * self.gamma_m_6;
-        let r51 = (-t396 * (t405 + t408) - t399 * (t239 + t59 * t411)
-            - t395 * (t260 + t413) - t198 * t403 - t223 * t404) * self.gamma_hx_6;
-        let r52 = (-t396 * (t216 + (5.0 * t111 - ddqd6) + t406) - t399 * (t409 + t412)
-            - t395 * (t240 + t73 * t253) - t217 * t400 - t404 * (-t218 - t219))
+        let r43 = (-t361 * (t215 + t72 * t373) - t364 * (-t206 - t207 - t211 + t376)
+            - t359 * (t380 + t381) - t216 * t366 - t194 * t369) * self.gamma_hz_5;
+        let r44 = (-t366 * (t214 + 0.5 * t391) - t369 * (0.5 * t390)
+            - t370 * (0.5 * (t49 * t201 + t44 * t223))) * self.gamma_ixx_5;
+        let r45 = (-t366 * (t215 + 0.5 * (t71 * t201 + t44 * t373 + t392))
+            - t369 * (t214 + 0.5 * (t389 + t391))
+            - t370 * (0.5 * (t371 + t387 + (t381 + t387)))) * self.gamma_ixy_5;
+        let r46 = (-t366 * (0.5 * (t71 * t204 + t47 * t373)) - t369 * (t215 + 0.5 * t392)
+            - t370 * (0.5 * t388)) * self.gamma_iyy_5;
+        let r47 = (-t366 * (t213 + 0.5 * (t388 + t393))
+            - t369 * (0.5 * (t380 + t386 + (t378 + t386)))
+            - t370 * (t214 + 0.5 * (t49 * t210 + t48 * t223 + t391))) * self.gamma_ixz_5;
+        let r48 = (-t366 * (0.5 * (t375 + t385 + (t374 + t385)))
+            - t369 * (t213 + 0.5 * (t72 * t204 + t47 * t377 + t393))
+            - t370 * (t215 + 0.5 * (t390 + t392))) * self.gamma_iyz_5;
+        let r49 = (-t366 * (0.5 * t389) - t369 * (0.5 * (t72 * t210 + t48 * t377))
+            - t370 * (t213 + 0.5 * t393)) * self.gamma_izz_5;
+        let r50 = (-t219 * t395 - t222 * t398 - t216 * t394) * self.gamma_m_6;
+        let r51 = (-t395 * (t404 + t407) - t398 * (t238 + t59 * t410)
+            - t394 * (t259 + t412) - t197 * t402 - t222 * t403) * self.gamma_hx_6;
+        let r52 = (-t395 * (t215 + (t111 - ddqd6) + t405) - t398 * (t408 + t411)
+            - t394 * (t239 + t73 * t252) - t216 * t399 - t403 * (-t217 - t218))
             * self.gamma_hy_6;
-        let r53 = (-t396 * (t241 + t74 * t407) - t399 * (-t232 - t233 - t237 + t410)
-            - t395 * (t414 + t415) - t245 * t400 - t220 * t403) * self.gamma_hz_6;
-        let r54 = (-t400 * (t240 + 0.5 * t425) - t403 * (0.5 * t424)
-            - t404 * (0.5 * (t59 * t227 + t52 * t253))) * self.gamma_ixx_6;
-        let r55 = (-t400 * (t241 + 0.5 * (t73 * t227 + t52 * t407 + t426))
-            - t403 * (t240 + 0.5 * (t423 + t425))
-            - t404 * (0.5 * (t405 + t421 + (t415 + t421)))) * self.gamma_ixy_6;
-        let r56 = (-t400 * (0.5 * (t73 * t230 + t55 * t407)) - t403 * (t241 + 0.5 * t426)
-            - t404 * (0.5 * t422)) * self.gamma_iyy_6;
-        let r57 = (-t400 * (t239 + 0.5 * (t422 + t427))
-            - t403 * (0.5 * (t414 + t420 + (t412 + t420)))
-            - t404 * (t240 + 0.5 * (t59 * t236 + t56 * t253 + t425))) * self.gamma_ixz_6;
-        let r58 = (-t400 * (0.5 * (t409 + t419 + (t408 + t419)))
-            - t403 * (t239 + 0.5 * (t74 * t230 + t55 * t411 + t427))
-            - t404 * (t241 + 0.5 * (t424 + t426))) * self.gamma_iyz_6;
-        let r59 = (-t400 * (0.5 * t423) - t403 * (0.5 * (t74 * t236 + t56 * t411))
-            - t404 * (t239 + 0.5 * t427)) * self.gamma_izz_6;
-        let r60 = (-t249 * t430 - t252 * t431 - t246 * t429) * self.gamma_m_7;
-        let r61 = (-t430 * (t435 + t438) - t431 * (t268 + t77 * t441)
-            - t429 * (t267 + (t263 - t264) + t443) - (t223 + 0.088 * t239 - t242) * t433
-            - t252 * t434) * self.gamma_hx_7;
-        let r62 = (-t430 * (t241 + (5.0 * t117 - ddqd7) + t436) - t431 * (t439 + t442)
-            - t429 * (t269 + t75 * t445) - t246 * t432 - t434 * (-t247 - t248))
+        let r53 = (-t395 * (t240 + t74 * t406) - t398 * (-t231 - t232 - t236 + t409)
+            - t394 * (t413 + t414) - t244 * t399 - t219 * t402) * self.gamma_hz_6;
+        let r54 = (-t399 * (t239 + 0.5 * t424) - t402 * (0.5 * t423)
+            - t403 * (0.5 * (t59 * t226 + t52 * t252))) * self.gamma_ixx_6;
+        let r55 = (-t399 * (t240 + 0.5 * (t73 * t226 + t52 * t406 + t425))
+            - t402 * (t239 + 0.5 * (t422 + t424))
+            - t403 * (0.5 * (t404 + t420 + (t414 + t420)))) * self.gamma_ixy_6;
+        let r56 = (-t399 * (0.5 * (t73 * t229 + t55 * t406)) - t402 * (t240 + 0.5 * t425)
+            - t403 * (0.5 * t421)) * self.gamma_iyy_6;
+        let r57 = (-t399 * (t238 + 0.5 * (t421 + t426))
+            - t402 * (0.5 * (t413 + t419 + (t411 + t419)))
+            - t403 * (t239 + 0.5 * (t59 * t235 + t56 * t252 + t424))) * self.gamma_ixz_6;
+        let r58 = (-t399 * (0.5 * (t408 + t418 + (t407 + t418)))
+            - t402 * (t238 + 0.5 * (t74 * t229 + t55 * t410 + t426))
+            - t403 * (t240 + 0.5 * (t423 + t425))) * self.gamma_iyz_6;
+        let r59 = (-t399 * (0.5 * t422) - t402 * (0.5 * (t74 * t235 + t56 * t410))
+            - t403 * (t238 + 0.5 * t426)) * self.gamma_izz_6;
+        let r60 = (-t248 * t429 - t251 * t430 - t245 * t428) * self.gamma_m_7;
+        let r61 = (-t429 * (t434 + t437) - t430 * (t267 + t77 * t440)
+            - t428 * (t266 + (t262 - t263) + t442) - (t222 + 0.088 * t238 - t241) * t432
+            - t251 * t433) * self.gamma_hx_7;
+        let r62 = (-t429 * (t240 + (t117 - ddqd7) + t435) - t430 * (t438 + t441)
+            - t428 * (t268 + t75 * t444) - t245 * t431 - t433 * (-t246 - t247))
             * self.gamma_hy_7;
-        let r63 = (-t430 * (t270 + t76 * t437) - t431 * (-t261 - t262 - t266 + t440)
-            - t429 * (t444 + t446) - t432 * (t250 - t251) - t249 * t433)
+        let r63 = (-t429 * (t269 + t76 * t436) - t430 * (-t260 - t261 - t265 + t439)
+            - t428 * (t443 + t445) - t431 * (t249 - t250) - t248 * t432)
             * self.gamma_hz_7;
-        let r64 = (-t432 * (t269 + 0.5 * t456) - t433 * (0.5 * t455)
-            - t434 * (0.5 * (t77 * t256 + t62 * t445))) * self.gamma_ixx_7;
-        let r65 = (-t432 * (t270 + 0.5 * (t75 * t256 + t62 * t437 + t457))
-            - t433 * (t269 + 0.5 * (t454 + t456))
-            - t434 * (0.5 * (t435 + t452 + (t446 + t452)))) * self.gamma_ixy_7;
-        let r66 = (-t432 * (0.5 * (t75 * t259 + t65 * t437)) - t433 * (t270 + 0.5 * t457)
-            - t434 * (0.5 * t453)) * self.gamma_iyy_7;
-        let r67 = (-t432 * (t268 + 0.5 * (t453 + t458))
-            - t433 * (0.5 * (t444 + t451 + (t442 + t451)))
-            - t434 * (t269 + 0.5 * (t77 * t265 + t66 * t445 + t456))) * self.gamma_ixz_7;
-        let r68 = (-t432 * (0.5 * (t439 + t450 + (t438 + t450)))
-            - t433 * (t268 + 0.5 * (t76 * t259 + t65 * t441 + t458))
-            - t434 * (t270 + 0.5 * (t455 + t457))) * self.gamma_iyz_7;
-        let r69 = (-t432 * (0.5 * t454) - t433 * (0.5 * (t76 * t265 + t66 * t441))
-            - t434 * (t268 + 0.5 * t458)) * self.gamma_izz_7;
+        let r64 = (-t431 * (t268 + 0.5 * t455) - t432 * (0.5 * t454)
+            - t433 * (0.5 * (t77 * t255 + t62 * t444))) * self.gamma_ixx_7;
+        let r65 = (-t431 * (t269 + 0.5 * (t75 * t255 + t62 * t436 + t456))
+            - t432 * (t268 + 0.5 * (t453 + t455))
+            - t433 * (0.5 * (t434 + t451 + (t445 + t451)))) * self.gamma_ixy_7;
+        let r66 = (-t431 * (0.5 * (t75 * t258 + t65 * t436)) - t432 * (t269 + 0.5 * t456)
+            - t433 * (0.5 * t452)) * self.gamma_iyy_7;
+        let r67 = (-t431 * (t267 + 0.5 * (t452 + t457))
+            - t432 * (0.5 * (t443 + t450 + (t441 + t450)))
+            - t433 * (t268 + 0.5 * (t77 * t264 + t66 * t444 + t455))) * self.gamma_ixz_7;
+        let r68 = (-t431 * (0.5 * (t438 + t449 + (t437 + t449)))
+            - t432 * (t267 + 0.5 * (t76 * t258 + t65 * t440 + t457))
+            - t433 * (t269 + 0.5 * (t454 + t456))) * self.gamma_iyz_7;
+        let r69 = (-t431 * (0.5 * t453) - t432 * (0.5 * (t76 * t264 + t66 * t440))
+            - t433 * (t267 + 0.5 * t457)) * self.gamma_izz_7;
         let r70 = -::lac_runtime::sgn(dq1) * t82 * self.gamma_fc1;
         let r71 = -dq1 * t82 * self.gamma_fv1;
-        let r72 = -::lac_runtime::sgn(dq2) * t87 * self.gamma_fc2;
-        let r73 = -dq2 * t87 * self.gamma_fv2;
-        let r74 = -::lac_runtime::sgn(dq3) * t94 * self.gamma_fc3;
-        let r75 = -dq3 * t94 * self.gamma_fv3;
-        let r76 = -::lac_runtime::sgn(dq4) * t100 * self.gamma_fc4;
-        let r77 = -dq4 * t100 * self.gamma_fv4;
-        let r78 = -::lac_runtime::sgn(dq5) * t107 * self.gamma_fc5;
-        let r79 = -dq5 * t107 * self.gamma_fv5;
-        let r80 = -::lac_runtime::sgn(dq6) * t113 * self.gamma_fc6;
-        let r81 = -dq6 * t113 * self.gamma_fv6;
-        let r82 = -::lac_runtime::sgn(dq7) * t119 * self.gamma_fc7;
-        let r83 = -dq7 * t119 * self.gamma_fv7;
+        let r72 = -::lac_runtime::sgn(dq2) * t86 * self.gamma_fc2;
+        let r73 = -dq2 * t86 * self.gamma_fv2;
+        let r74 = -::lac_runtime::sgn(dq3) * t93 * self.gamma_fc3;
+        let r75 = -dq3 * t93 * self.gamma_fv3;
+        let r76 = -::lac_runtime::sgn(dq4) * t99 * self.gamma_fc4;
+        let r77 = -dq4 * t99 * self.gamma_fv4;
+        let r78 = -::lac_runtime::sgn(dq5) * t106 * self.gamma_fc5;
+        let r79 = -dq5 * t106 * self.gamma_fv5;
+        let r80 = -::lac_runtime::sgn(dq6) * t112 * self.gamma_fc6;
+        let r81 = -dq6 * t112 * self.gamma_fv6;
+        let r82 = -::lac_runtime::sgn(dq7) * t118 * self.gamma_fc7;
+        let r83 = -dq7 * t118 * self.gamma_fv7;
         [
             0.0,
             0.0,
@@ -3394,18 +3387,18 @@ pub robot Panda97 {
             t84,
             t85,
             t86,
-            t87,
+            t88,
             t92,
-            t93,
-            t99,
+            t94,
+            t98,
             t100,
-            t105,
+            t104,
             t106,
-            t112,
+            t111,
             t113,
-            t118,
+            t117,
             t119,
-            t124,
+            t123,
             t125,
         ) = (
             ::lac_runtime::libm::sincos(q2),
@@ -3423,20 +3416,20 @@ pub robot Panda97 {
             ::lac_runtime::sgn(dq5),
             ::lac_runtime::sgn(dq6),
             ::lac_runtime::sgn(dq7),
-            q1 - qd1,
             -dqd1,
-            q2 - qd2,
+            self.lambda[0] * (q1 - qd1),
             -dqd2,
-            q3 - qd3,
+            self.lambda[1] * (q2 - qd2),
             -dqd3,
-            q4 - qd4,
+            self.lambda[2] * (q3 - qd3),
             -dqd4,
-            q5 - qd5,
+            self.lambda[3] * (q4 - qd4),
             -dqd5,
-            q6 - qd6,
+            self.lambda[4] * (q5 - qd5),
             -dqd6,
-            q7 - qd7,
+            self.lambda[5] * (q6 - qd6),
             -dqd7,
+            self.lambda[6] * (q7 - qd7),
         );
         let (
             t13,
@@ -3447,27 +3440,22 @@ pub robot Panda97 {
             t21,
             t24,
             t67,
-            t88,
-            t89,
-            t94,
-            t95,
-            t97,
-            t101,
-            t102,
-            t104,
-            t107,
-            t108,
-            t110,
-            t114,
-            t115,
-            t117,
-            t120,
-            t121,
-            t123,
-            t126,
-            t127,
+            t87,
+            t93,
+            t96,
+            t99,
+            t103,
+            t105,
+            t109,
+            t112,
+            t116,
+            t118,
+            t122,
+            t124,
+            t128,
             t129,
-            t282,
+            t281,
+            t287,
         ) = (
             -9.81 * t1,
             -9.81 * t2,
@@ -3477,27 +3465,22 @@ pub robot Panda97 {
             dq2 * t3,
             dq2 * t4,
             9.81 * t1,
-            dq1 + t87,
-            5.0 * t86,
-            dq2 + t93,
-            5.0 * t92,
-            dqd2 - 5.0 * t92,
-            dq3 + t100,
-            5.0 * t99,
-            dqd3 - 5.0 * t99,
-            dq4 + t106,
-            5.0 * t105,
-            -5.0 * t105,
-            dq5 + t113,
-            5.0 * t112,
-            dqd5 - 5.0 * t112,
-            dq6 + t119,
-            5.0 * t118,
-            dqd6 - 5.0 * t118,
-            dq7 + t125,
-            5.0 * t124,
-            dqd7 - 5.0 * t124,
-            -5.0 * t86 + (dqd1 - dq1),
+            dq1 + t86,
+            dq2 + t92,
+            dqd2 - t94,
+            dq3 + t98,
+            dqd3 - t100,
+            dq4 + t104,
+            -t106,
+            dq5 + t111,
+            dqd5 - t113,
+            dq6 + t117,
+            dqd6 - t119,
+            dq7 + t123,
+            dqd7 - t125,
+            t88 + t86,
+            dqd1 - dq1 - t88,
+            t94 + t92,
         );
         let (
             t18,
@@ -3505,54 +3488,62 @@ pub robot Panda97 {
             t23,
             t26,
             t68,
+            t89,
             t90,
-            t91,
-            t96,
-            t98,
-            t103,
-            t109,
-            t111,
-            t116,
-            t122,
-            t128,
+            t95,
+            t97,
+            t101,
+            t102,
+            t107,
+            t108,
+            t110,
+            t114,
+            t115,
+            t120,
+            t121,
+            t126,
+            t127,
             t130,
-            t133,
-            t135,
-            t137,
-            t141,
-            t154,
-            t157,
+            t131,
+            t134,
+            t136,
+            t140,
+            t153,
+            t156,
+            t282,
             t283,
-            t284,
             t288,
-            t289,
         ) = (
             0.316 * t15,
             t4 * t15,
             t3 * t15,
             dq3 + t16,
             -dq3 - t16,
-            t88 + t89,
-            ddqd1 - 5.0 * t88,
-            t94 + t95,
-            ddqd2 - 5.0 * t94,
-            t101 + t102,
-            t107 + t108,
-            dqd4 + t110,
-            t114 + t115,
-            t120 + t121,
-            t126 + t127,
-            t89 + t87,
-            5.0 * t88 - ddqd1,
-            t16 * t97,
-            t15 * t97,
-            t17 * t97,
-            t3 * t97,
-            t4 * t97,
-            t1 * t282,
-            t2 * t282,
-            t95 + t93,
-            dq2 * t97,
+            self.lambda[0] * t87,
+            t87 + t88,
+            t93 + t94,
+            ddqd2 - self.lambda[1] * t93,
+            self.lambda[2] * t99,
+            t99 + t100,
+            self.lambda[3] * t105,
+            t105 + t106,
+            dqd4 + t109,
+            self.lambda[4] * t112,
+            t112 + t113,
+            self.lambda[5] * t118,
+            t118 + t119,
+            self.lambda[6] * t124,
+            t124 + t125,
+            t1 * t129,
+            t2 * t129,
+            t16 * t96,
+            t15 * t96,
+            t17 * t96,
+            t3 * t96,
+            t4 * t96,
+            t1 * t281,
+            t2 * t281,
+            dq2 * t96,
         );
         let (
             t22,
@@ -3562,19 +3553,30 @@ pub robot Panda97 {
             t31,
             t34,
             t69,
-            t131,
+            t91,
             t132,
-            t134,
-            t136,
-            t138,
-            t160,
+            t135,
+            t137,
+            t141,
+            t142,
+            t152,
+            t155,
+            t159,
+            t161,
             t162,
+            t284,
+            t285,
+            t289,
+            t291,
+            t292,
+            t293,
+            t323,
             t324,
-            t325,
+            t329,
             t330,
             t331,
-            t332,
-            t334,
+            t333,
+            t336,
         ) = (
             t21 - t20,
             t23 + t24,
@@ -3583,19 +3585,30 @@ pub robot Panda97 {
             t5 * t26,
             t6 * t26,
             t20 - t21,
-            t1 * t130,
-            t2 * t130,
-            t2 * t133,
-            -t135,
-            -t137,
-            t3 * t98,
-            t4 * t98,
-            0.316 * t96,
-            -0.316 * t283,
-            t4 * t283 + t3 * t96,
-            t3 * t283,
-            t4 * t96,
-            t103 - t284,
+            ddqd1 - t89,
+            t89 - ddqd1,
+            -t134,
+            -t136,
+            t18 * t130,
+            t18 * t131 + (t13 + 0.316 * t97),
+            t4 * t130,
+            t3 * t130,
+            t3 * t97,
+            t4 * t97,
+            t103 - t131,
+            t16 * t131,
+            t15 * t131,
+            t16 * t130,
+            t15 * t130,
+            dq2 * t130,
+            dq2 * t131,
+            0.316 * t95,
+            -0.316 * t282,
+            t4 * t282 + t3 * t95,
+            t3 * t282,
+            t4 * t95,
+            t102 - t283,
+            t131 + (t100 + t98),
         );
         let (
             t28,
@@ -3603,60 +3616,86 @@ pub robot Panda97 {
             t33,
             t36,
             t41,
-            t139,
-            t140,
-            t142,
+            t133,
+            t138,
             t143,
-            t153,
-            t156,
+            t145,
+            t146,
+            t149,
+            t154,
+            t157,
             t163,
             t164,
-            t165,
-            t166,
-            t285,
+            t180,
+            t182,
+            t185,
             t286,
             t290,
-            t292,
-            t293,
             t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t325,
             t326,
             t327,
-            t328,
-            t333,
+            t332,
             t337,
+            t339,
+            t340,
+            t341,
+            t350,
+            t353,
+            t384,
             t385,
             t386,
-            t387,
         ) = (
             -0.0825 * t25,
             t6 * t22,
             t5 * t22,
             dq4 + t29,
             t25 + t40,
-            t1 * t133 + t136,
-            t134 + t137,
-            t18 * t131,
-            t18 * t132 + (t13 + 0.316 * t98),
-            t4 * t131,
-            t3 * t131,
-            t104 - t132,
-            t25 * t104,
-            t22 * t104,
-            ddqd3 - 5.0 * t101 + (-t134 + t138),
-            t16 * t132,
-            t15 * t132,
-            t16 * t131,
-            t15 * t131,
-            dq2 * t131,
-            dq2 * t132,
-            t4 * t324 + t3 * t325,
-            t3 * t324,
-            t4 * t325,
-            t332 - t331,
-            t132 + (t102 + t100),
-            t6 * t330 + t5 * t334,
-            t6 * t334 - t5 * t330,
-            t109 + (t331 - t332),
+            t2 * t132,
+            t1 * t132 + t135,
+            t14 + (t140 - t141),
+            t19 + (t141 - t140),
+            t4 * t142,
+            t3 * t142,
+            t152 + t153,
+            t156 - t155,
+            t25 * t103,
+            t22 * t103,
+            t155 - t156,
+            t5 * t162,
+            t6 * t162,
+            -t285,
+            -t289,
+            -t293,
+            -t284,
+            -t292,
+            t288 + t291,
+            t284 - t291,
+            t293 + t135,
+            t292 + t137,
+            t285 + t289,
+            t134 + t293,
+            t4 * t323 + t3 * t324,
+            t3 * t323,
+            t4 * t324,
+            t331 - t330,
+            t26 * t336,
+            t68 * t162,
+            t25 * t162,
+            -t152 - t153,
+            t22 * t162,
+            t26 * t162,
+            t6 * t329 + t5 * t333,
+            t6 * t333 - t5 * t329,
+            t108 + (t330 - t331),
         );
         let (
             t32,
@@ -3667,43 +3706,47 @@ pub robot Panda97 {
             t46,
             t70,
             t71,
+            t139,
             t144,
-            t145,
-            t146,
-            t147,
-            t150,
-            t155,
             t158,
-            t159,
-            t161,
+            t160,
+            t165,
+            t168,
             t181,
-            t183,
-            t186,
-            t189,
+            t184,
             t191,
-            t287,
-            t291,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
+            t208,
             t303,
-            t329,
-            t338,
-            t340,
-            t341,
+            t304,
+            t305,
+            t307,
+            t309,
+            t310,
+            t311,
+            t312,
+            t314,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t328,
+            t334,
+            t335,
             t342,
+            t344,
+            t349,
             t351,
+            t352,
             t354,
+            t363,
+            t372,
+            t373,
+            t380,
             t381,
-            t382,
-            t448,
-            t450,
-            t453,
+            t447,
+            t449,
+            t452,
         ) = (
             t30 + t31,
             t34 - t33,
@@ -3713,43 +3756,47 @@ pub robot Panda97 {
             t8 * t41,
             -t30 - t31,
             t33 - t34,
-            t14 + (t141 - t142),
-            -0.316 * t139 - t17 * t132,
-            t19 + (t142 - t141),
-            t4 * t143,
-            t3 * t143,
-            t153 + t154,
-            t157 - t156,
-            t4 * t139,
-            t3 * t139,
-            t156 - t157,
-            t5 * t163,
-            t6 * t163,
-            t5 * t166,
-            t6 * t166,
-            -t286,
-            -t290,
-            -t294,
-            -t285,
-            -t293,
-            t289 + t292,
-            t285 - t292,
-            t294 + t136,
-            t293 + t138,
-            t286 + t290,
-            t135 + t294,
-            t328 - t327,
-            t26 * t337,
-            t68 * t163,
-            t25 * t163,
-            -t153 - t154,
-            t22 * t163,
-            t26 * t163,
-            -0.0825 * t333,
-            t327 - t328 - 0.0825 * t334,
-            t333 + (t110 + (dqd4 + t40)),
-            t7 * t385,
-            t116 + t386,
+            t133 + t136,
+            -0.316 * t138 - t17 * t131,
+            t4 * t138,
+            t3 * t138,
+            ddqd3 - t101 + (-t133 + t137),
+            t28 * t154,
+            t6 * t154,
+            t5 * t154,
+            t110 + t180,
+            t157 + (t106 + t104),
+            t137 + t296,
+            t285 + t290,
+            t138 + 0.5 * t302,
+            0.5 * (t294 - t16 * t287),
+            0.5 * (t295 - t288 + (dq2 * t287 + t295)),
+            0.5 * t299,
+            0.5 * t300,
+            t138 + 0.5 * (t299 + t302),
+            0.5 * (t297 + t297),
+            0.5 * (t136 + t296),
+            0.5 * t301,
+            0.5 * (t298 + t298),
+            0.5 * (t286 + t290),
+            t138 + 0.5 * (t134 + t294 + t302),
+            t327 - t326,
+            t29 * t157,
+            t22 * t157,
+            t22 * t341,
+            t26 * t154,
+            t26 * t157,
+            t25 * t154,
+            t25 * t157,
+            t22 * t154,
+            0.5 * (t68 * t157 + t25 * t336),
+            0.5 * (t69 * t162 + t26 * t341),
+            0.5 * (t29 * t154 + t22 * t180),
+            -0.0825 * t332,
+            t326 - t327 - 0.0825 * t333,
+            t332 + (dqd4 + t40 + t109),
+            t7 * t384,
+            t115 + t385,
         );
         let (
             t39,
@@ -3757,102 +3804,108 @@ pub robot Panda97 {
             t45,
             t48,
             t72,
-            t148,
-            t151,
+            t147,
+            t150,
+            t166,
             t167,
-            t168,
-            t169,
-            t182,
-            t185,
+            t183,
+            t186,
+            t188,
+            t190,
             t192,
             t193,
             t194,
-            t195,
-            t209,
-            t304,
-            t305,
+            t197,
+            t210,
+            t213,
             t306,
             t308,
-            t310,
-            t311,
-            t312,
             t313,
             t315,
-            t317,
-            t318,
-            t319,
-            t320,
             t321,
-            t335,
-            t336,
+            t322,
+            t338,
             t343,
             t345,
+            t347,
             t348,
-            t349,
-            t350,
-            t352,
-            t353,
             t355,
-            t364,
-            t373,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t365,
+            t370,
             t374,
+            t382,
             t383,
-            t384,
-            t443,
-            t449,
-            t451,
-            t513,
+            t390,
+            t392,
+            t393,
+            t394,
+            t399,
+            t409,
+            t412,
+            t442,
+            t448,
+            t450,
+            t512,
+            t628,
         ) = (
             0.384 * t32 + 0.0825 * t35,
             t8 * t32,
             t7 * t32,
             dq5 + t35,
             t71 - dq5,
-            t3 * t145,
-            t4 * t145,
-            t159 + t160 + t164,
-            t162 - t161 - t165,
-            t28 * t155,
-            t6 * t155,
-            t5 * t155,
-            t111 + t181,
-            t35 * t111,
-            t32 * t111,
-            ddqd4 - 5.0 * t107 + (t165 + (t161 - t162)),
-            t158 + (t108 + t106),
-            t138 + t297,
-            t286 + t291,
+            t3 * t144,
+            t4 * t144,
+            t158 + t159 + t163,
+            t161 - t160 - t164,
+            t181 + t182,
+            t185 - t184,
+            t5 * t165,
+            t6 * t165,
+            t35 * t110,
+            t32 * t110,
+            ddqd4 - t107 + (t164 + (t160 - t161)),
+            t37 * t191,
+            t7 * t208,
+            t8 * t208,
+            t139 + 0.5 * (t296 - t15 * t287 + t303),
+            t97 + 0.5 * (t290 + t286 + t304),
             t139 + 0.5 * t303,
-            0.5 * (t295 - t16 * t288),
-            0.5 * (t296 - t289 + (dq2 * t288 + t296)),
-            0.5 * t300,
-            0.5 * t301,
+            t97 + 0.5 * (t301 + t304),
             t139 + 0.5 * (t300 + t303),
-            0.5 * (t298 + t298),
-            0.5 * (t137 + t297),
-            0.5 * t302,
-            0.5 * (t299 + t299),
-            0.5 * (t287 + t291),
-            t139 + 0.5 * (t135 + t295 + t303),
-            t29 * t158,
-            t22 * t158,
-            t22 * t342,
-            t26 * t155,
-            t166 + t29 * t342,
-            -t159 - t160 - t164 + t341,
-            t26 * t158,
-            t25 * t155,
-            t25 * t158,
-            t22 * t155,
-            0.5 * (t68 * t158 + t25 * t337),
-            0.5 * (t69 * t163 + t26 * t342),
-            0.5 * (t29 * t155 + t22 * t181),
-            t6 * t326 + t5 * t381,
-            t6 * t381 - t5 * t326,
-            t329 + 0.0825 * t334 + (-0.0825 * t386 - 0.384 * t385),
-            t8 * t385 + t7 * t448,
-            t8 * t448,
-            t10 * t453,
+            t97 + 0.5 * t304,
+            t334 + t337,
+            t339 + t342,
+            t139 + (t101 - ddqd3) + t335,
+            t165 + t29 * t341,
+            -t158 - t159 - t163 + t340,
+            t335 + t351,
+            t340 + t349,
+            t344 + t350,
+            t349 - t340,
+            t350 - t344,
+            t351 - t335,
+            0.5 * (t339 + t352 + (t337 + t352)),
+            0.5 * (t69 * t154 + t353 + (t342 + t353)),
+            0.5 * (t334 + t354 + (t25 * t180 + t354)),
+            t6 * t325 + t5 * t380,
+            t6 * t380 - t5 * t325,
+            t36 * t208,
+            t41 * t191,
+            t35 * t191,
+            -t181 - t182,
+            t184 - t185,
+            t32 * t191,
+            t36 * t191,
+            t328 + 0.0825 * t333 + (-0.0825 * t385 - 0.384 * t384),
+            t8 * t384 + t7 * t447,
+            t8 * t447,
+            t10 * t452,
+            t373 * self.ixx_3_hat,
         );
         let (
             t44,
@@ -3861,52 +3914,53 @@ pub robot Panda97 {
             t51,
             t54,
             t73,
-            t149,
-            t152,
+            t148,
+            t151,
+            t171,
             t172,
-            t173,
-            t184,
             t187,
-            t188,
-            t190,
+            t189,
             t198,
-            t211,
-            t214,
-            t216,
-            t307,
-            t309,
-            t314,
-            t316,
-            t322,
-            t323,
-            t339,
-            t344,
+            t209,
+            t212,
+            t215,
+            t220,
             t346,
-            t347,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
             t361,
+            t362,
+            t364,
             t366,
+            t367,
+            t368,
+            t369,
             t371,
             t375,
-            t380,
-            t391,
-            t393,
-            t394,
+            t376,
+            t377,
+            t378,
+            t379,
+            t388,
+            t389,
             t395,
+            t397,
+            t398,
             t400,
+            t404,
+            t408,
             t410,
+            t411,
             t413,
+            t422,
+            t431,
+            t432,
+            t440,
             t441,
-            t442,
-            t446,
-            t452,
+            t445,
+            t451,
+            t455,
+            t510,
             t511,
-            t512,
-            t515,
+            t514,
             t629,
         ) = (
             t42 + t43,
@@ -3915,172 +3969,167 @@ pub robot Panda97 {
             t9 * t48,
             t10 * t48,
             -t42 - t43,
-            t147 + t148,
-            t151 - t150,
-            t27 * t155 + (t146 - 0.0825 * t168),
-            t150 - t151,
-            t182 + t183,
-            t186 - t185,
-            t6 * t167,
-            t5 * t167,
-            t37 * t192,
-            t7 * t209,
-            t8 * t209,
-            t168 + (5.0 * t107 - ddqd4),
-            t140 + 0.5 * (t297 - t15 * t288 + t304),
-            t98 + 0.5 * (t291 + t287 + t305),
-            t140 + 0.5 * t304,
-            t98 + 0.5 * (t302 + t305),
-            t140 + 0.5 * (t301 + t304),
-            t98 + 0.5 * t305,
-            t335 + t338,
-            t340 + t343,
-            t140 + (5.0 * t101 - ddqd3) + t336,
-            t168 + t69 * t337,
-            t336 + t352,
-            t341 + t350,
-            t345 + t351,
-            t350 - t341,
-            t351 - t345,
-            t352 - t336,
-            0.5 * (t340 + t353 + (t338 + t353)),
-            0.5 * (t69 * t155 + t354 + (t343 + t354)),
-            0.5 * (t335 + t355 + (t25 * t181 + t355)),
-            -t147 - t148,
-            t36 * t209,
-            t41 * t192,
-            t35 * t192,
-            -t182 - t183,
-            t185 - t186,
-            t32 * t192,
-            t36 * t192,
-            t383 - 0.384 * t387,
-            t384 - 0.0825 * t387,
-            t8 * t443,
-            t451 - t450,
-            t10 * t449 + t9 * t453,
-            t9 * t449,
-            t122 + (t450 - t451),
-            t374 * self.ixx_3_hat,
+            t146 + t147,
+            t150 - t149,
+            t27 * t154 + (t145 - 0.0825 * t167),
+            t149 - t150,
+            t6 * t166,
+            t5 * t166,
+            t39 * t183,
+            t8 * t183,
+            t7 * t183,
+            t167 + (t107 - ddqd4),
+            t116 + t186,
+            t167 + t69 * t336,
+            t166 + 0.5 * t358,
+            t167 + 0.5 * (t68 * t154 + t22 * t336 + t359),
+            t165 + 0.5 * (t355 + t360),
+            0.5 * t356,
+            0.5 * t357,
+            t166 + 0.5 * (t356 + t358),
+            t167 + 0.5 * t359,
+            t165 + 0.5 * (t69 * t157 + t25 * t341 + t360),
+            0.5 * t355,
+            t166 + 0.5 * (t29 * t162 + t26 * t180 + t358),
+            t167 + 0.5 * (t357 + t359),
+            t165 + 0.5 * t360,
+            -t146 - t147,
+            t71 * t186,
+            t32 * t186,
+            t32 * t394,
+            t36 * t183,
+            t70 * t183,
+            t35 * t399,
+            t194 + t71 * t394,
+            t36 * t186,
+            t35 * t183,
+            t35 * t186,
+            t32 * t183,
+            0.5 * (t41 * t186 + t35 * t208),
+            0.5 * (t70 * t191 + t36 * t394),
+            0.5 * (t71 * t183 + t32 * t399),
+            t382 - 0.384 * t386,
+            t383 - 0.0825 * t386,
+            t8 * t442,
+            t450 - t449,
+            t399 + (t113 + t111),
+            t10 * t448 + t9 * t452,
+            t9 * t448,
+            t121 + (t449 - t450),
+            t374 * self.ixy_3_hat,
         );
         let (
             t50,
             t53,
             t56,
             t74,
+            t169,
             t170,
-            t171,
-            t174,
-            t176,
-            t179,
+            t173,
+            t175,
+            t178,
+            t195,
             t196,
-            t197,
-            t199,
-            t210,
-            t213,
-            t218,
-            t220,
+            t211,
+            t214,
+            t217,
+            t219,
             t221,
             t222,
-            t223,
-            t362,
-            t363,
-            t365,
-            t367,
-            t368,
-            t369,
-            t370,
-            t372,
-            t376,
-            t377,
-            t378,
-            t379,
-            t388,
-            t389,
-            t390,
+            t233,
+            t235,
+            t238,
+            t387,
+            t391,
             t396,
-            t398,
-            t399,
             t401,
+            t402,
             t405,
-            t406,
-            t409,
-            t411,
-            t412,
             t414,
-            t423,
-            t432,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t424,
+            t429,
             t433,
+            t443,
             t444,
-            t445,
             t456,
-            t509,
-            t514,
+            t458,
+            t459,
+            t460,
+            t474,
+            t477,
+            t508,
+            t513,
+            t570,
             t571,
             t572,
-            t573,
+            t626,
             t627,
-            t628,
             t630,
+            t631,
+            t632,
+            t633,
+            t636,
         ) = (
             t10 * t44,
             t9 * t44,
             dq6 + t49,
             t47 - dq6,
-            t149 + (t28 * t158 - t27 * t163),
-            t152 + 0.0825 * t166 - t169,
-            t169 + (t173 - 0.0825 * t166),
-            t5 * t172,
-            t6 * t172,
-            t188 + t189 + t193,
-            t191 - t190 - t194,
-            t39 * t184,
-            t8 * t184,
-            t7 * t184,
-            t7 * t216,
-            t8 * t216,
-            t117 + t187,
-            t47 * t117,
-            t44 * t117,
-            t167 + 0.5 * t359,
-            t168 + 0.5 * (t68 * t155 + t22 * t337 + t360),
-            t166 + 0.5 * (t356 + t361),
-            0.5 * t357,
-            0.5 * t358,
-            t167 + 0.5 * (t357 + t359),
-            t168 + 0.5 * t360,
-            t166 + 0.5 * (t69 * t158 + t25 * t342 + t361),
-            0.5 * t356,
-            t167 + 0.5 * (t29 * t163 + t26 * t181 + t359),
-            t168 + 0.5 * (t358 + t360),
-            t166 + 0.5 * t361,
-            t194 + (t190 - t191),
-            t71 * t187,
-            t32 * t187,
-            t32 * t395,
-            t36 * t184,
-            t70 * t184,
-            t35 * t400,
-            t195 + t71 * t395,
-            -t188 - t189 - t193 + t394,
-            t36 * t187,
-            t35 * t184,
-            t35 * t187,
-            t32 * t184,
-            0.5 * (t41 * t187 + t35 * t209),
-            0.5 * (t70 * t192 + t36 * t395),
-            0.5 * (t71 * t184 + t32 * t400),
-            t8 * t441 + t7 * t443,
-            t7 * t441,
-            t400 + (t115 + t113),
-            t10 * t442,
-            t513 - t512,
-            t12 * t511 + t11 * t515,
-            t12 * t515 - t11 * t511,
-            t128 + (t512 - t513),
-            t152 * self.hx_3_hat,
-            t380 * self.hy_3_hat,
-            t375 * self.ixy_3_hat,
+            t148 + (t28 * t157 - t27 * t162),
+            t151 + 0.0825 * t165 - t168,
+            t168 + (t172 - 0.0825 * t165),
+            t5 * t171,
+            t6 * t171,
+            t187 + t188 + t192,
+            t190 - t189 - t193,
+            t209 + t210,
+            t213 - t212,
+            t7 * t215,
+            t8 * t215,
+            t47 * t116,
+            t44 * t116,
+            t212 - t213,
+            t9 * t220,
+            t10 * t220,
+            t193 + (t189 - t190),
+            t388 + t390,
+            t392 + t395,
+            t398 + t400,
+            t215 + t389,
+            -t187 - t188 - t192 + t393,
+            t389 + t410,
+            t393 + t408,
+            t397 + t409,
+            t408 - t393,
+            t409 - t397,
+            t410 - t389,
+            0.5 * (t392 + t411 + (t390 + t411)),
+            0.5 * (t398 + t412 + (t395 + t412)),
+            0.5 * (t388 + t413 + (t400 + t413)),
+            t8 * t440 + t7 * t442,
+            t7 * t440,
+            t48 * t455,
+            t72 * t220,
+            t47 * t220,
+            -t209 - t210,
+            t44 * t220,
+            t48 * t220,
+            t10 * t441,
+            t512 - t511,
+            t12 * t510 + t11 * t514,
+            t12 * t514 - t11 * t510,
+            t127 + (t511 - t512),
+            t151 * self.hx_3_hat,
+            t379 * self.hy_3_hat,
+            t375 * self.iyy_3_hat,
+            t376 * self.ixz_3_hat,
+            t377 * self.iyz_3_hat,
+            t378 * self.izz_3_hat,
+            t432 * self.ixx_4_hat,
         );
         let (
             t52,
@@ -4090,47 +4139,48 @@ pub robot Panda97 {
             t61,
             t64,
             t75,
-            t175,
-            t178,
-            t202,
-            t212,
-            t215,
-            t217,
-            t219,
-            t224,
+            t174,
+            t177,
+            t201,
+            t216,
+            t218,
+            t223,
             t234,
-            t236,
-            t239,
-            t392,
-            t397,
-            t402,
+            t237,
+            t245,
             t403,
-            t404,
+            t406,
             t407,
-            t408,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
             t420,
+            t421,
+            t423,
             t425,
+            t426,
+            t427,
+            t428,
             t430,
             t434,
-            t447,
-            t457,
-            t459,
-            t460,
+            t435,
+            t436,
+            t437,
+            t446,
+            t453,
+            t454,
             t461,
+            t463,
+            t464,
+            t465,
+            t473,
             t475,
+            t476,
             t478,
+            t487,
+            t496,
+            t497,
+            t505,
             t506,
             t507,
-            t508,
-            t631,
-            t632,
-            t633,
-            t634,
+            t517,
             t637,
         ) = (
             t50 + t51,
@@ -4140,48 +4190,49 @@ pub robot Panda97 {
             t11 * t56,
             t12 * t56,
             -t50 - t51,
-            t6 * t170,
-            t5 * t170,
-            t37 * t187 - t38 * t184 + (t171 + (-0.0825 * t197 - 0.384 * t196)),
-            t210 + t211,
-            t214 - t213,
-            t8 * t196,
-            t7 * t196,
-            ddqd5 - 5.0 * t114 + t197,
-            t213 - t214,
-            t9 * t221,
-            t10 * t221,
-            t389 + t391,
-            t393 + t396,
-            t399 + t401,
-            t216 + t390,
-            t197 + t70 * t209,
-            t388 + t398,
-            t196 + t41 * t400,
-            t390 + t411,
-            t394 + t409,
-            t398 + t410,
-            t409 - t394,
-            t410 - t398,
-            t411 - t390,
-            0.5 * (t393 + t412 + (t391 + t412)),
-            0.5 * (t399 + t413 + (t396 + t413)),
-            0.5 * (t389 + t414 + (t401 + t414)),
-            t446 - t445,
-            t48 * t456,
-            t72 * t221,
-            t47 * t221,
-            -t210 - t211,
-            t44 * t221,
-            t48 * t221,
-            t445 - t446,
-            t10 * t444 + t9 * t442,
-            t9 * t444,
-            t376 * self.iyy_3_hat,
-            t377 * self.ixz_3_hat,
-            t378 * self.iyz_3_hat,
-            t379 * self.izz_3_hat,
-            t433 * self.ixx_4_hat,
+            t6 * t169,
+            t5 * t169,
+            t37 * t186 - t38 * t183 + (t170 + (-0.0825 * t196 - 0.384 * t195)),
+            t8 * t195,
+            t7 * t195,
+            ddqd5 - t114 + t196,
+            t10 * t211,
+            t9 * t211,
+            t122 + t233,
+            t196 + t70 * t208,
+            t387 + t397,
+            t195 + t41 * t399,
+            t195 + 0.5 * t417,
+            t196 + 0.5 * (t41 * t183 + t32 * t208 + t418),
+            t194 + 0.5 * (t414 + t419),
+            0.5 * t415,
+            0.5 * t416,
+            t195 + 0.5 * (t415 + t417),
+            t196 + 0.5 * t418,
+            t194 + 0.5 * (t70 * t186 + t35 * t394 + t419),
+            0.5 * t414,
+            t195 + 0.5 * (t71 * t191 + t36 * t399 + t417),
+            t196 + 0.5 * (t416 + t418),
+            t194 + 0.5 * t419,
+            t445 - t444,
+            t49 * t214,
+            t44 * t214,
+            t44 * t460,
+            t48 * t211,
+            t73 * t211,
+            t47 * t233,
+            t48 * t214,
+            t47 * t211,
+            t47 * t214,
+            t44 * t211,
+            0.5 * (t72 * t214 + t47 * t455),
+            0.5 * (t73 * t220 + t48 * t460),
+            0.5 * (t49 * t211 + t44 * t233),
+            t444 - t445,
+            t10 * t443 + t9 * t441,
+            t9 * t443,
+            t214 + (t119 + t117),
+            t433 * self.ixy_4_hat,
         );
         let (
             t58,
@@ -4189,762 +4240,690 @@ pub robot Panda97 {
             t63,
             t66,
             t76,
-            t177,
-            t180,
-            t204,
-            t207,
+            t176,
+            t179,
+            t203,
+            t206,
+            t224,
             t225,
-            t226,
-            t235,
-            t238,
-            t241,
-            t243,
-            t245,
+            t236,
+            t239,
+            t240,
+            t242,
+            t244,
             t246,
             t247,
-            t248,
-            t421,
-            t422,
-            t424,
-            t426,
-            t427,
-            t428,
-            t429,
-            t431,
-            t435,
-            t436,
-            t437,
+            t263,
+            t265,
+            t268,
             t438,
             t439,
-            t440,
-            t454,
-            t455,
+            t457,
             t462,
-            t464,
-            t465,
             t466,
+            t467,
+            t469,
             t470,
-            t471,
-            t474,
-            t476,
-            t477,
             t479,
-            t488,
-            t497,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t489,
+            t494,
             t498,
-            t510,
+            t509,
             t518,
+            t520,
+            t521,
+            t522,
+            t536,
+            t539,
+            t566,
             t567,
-            t568,
             t638,
+            t639,
+            t640,
+            t641,
         ) = (
             -0.088 * t55,
             t12 * t52,
             t11 * t52,
             dq7 + t59,
             t55 - dq7,
-            t175 + t176,
-            t179 - t178,
-            t7 * t202,
-            t8 * t202,
-            t217 + t218 + t222,
-            t220 - t219 - t223,
-            t10 * t212,
-            t9 * t212,
-            t223 + (t219 - t220),
-            t9 * t224,
-            t10 * t224,
-            t123 + t234,
-            t55 * t123,
-            t52 * t123,
-            t196 + 0.5 * t418,
-            t197 + 0.5 * (t41 * t184 + t32 * t209 + t419),
-            t195 + 0.5 * (t415 + t420),
-            0.5 * t416,
-            0.5 * t417,
-            t196 + 0.5 * (t416 + t418),
-            t197 + 0.5 * t419,
-            t195 + 0.5 * (t70 * t187 + t35 * t395 + t420),
-            0.5 * t415,
-            t196 + 0.5 * (t71 * t192 + t36 * t400 + t418),
-            t197 + 0.5 * (t417 + t419),
-            t195 + 0.5 * t420,
-            -t175 - t176,
-            t178 - t179,
-            t49 * t215,
-            t44 * t215,
-            t44 * t461,
-            t48 * t212,
-            t73 * t212,
-            t47 * t234,
-            t224 + t49 * t461,
-            -t217 - t218 - t222 + t460,
-            t48 * t215,
-            t47 * t212,
-            t47 * t215,
-            t44 * t212,
-            0.5 * (t72 * t215 + t47 * t456),
-            0.5 * (t73 * t221 + t48 * t461),
-            0.5 * (t49 * t212 + t44 * t234),
-            t509 - t508,
-            t215 + (t121 + t119),
-            t506 - 0.088 * t514,
-            t508 - t509 - 0.088 * t515,
-            t434 * self.ixy_4_hat,
+            t174 + t175,
+            t178 - t177,
+            t7 * t201,
+            t8 * t201,
+            t216 + t217 + t221,
+            t219 - t218 - t222,
+            t234 + t235,
+            t238 - t237,
+            t222 + (t218 - t219),
+            t9 * t223,
+            t10 * t223,
+            t55 * t122,
+            t52 * t122,
+            t237 - t238,
+            t11 * t245,
+            t12 * t245,
+            -t174 - t175,
+            t177 - t178,
+            t453 + t456,
+            t458 + t461,
+            t464 + t465,
+            t387 + (t114 - ddqd5) + t454,
+            t223 + t49 * t460,
+            -t216 - t217 - t221 + t459,
+            t454 + t475,
+            t459 + t473,
+            t463 + t474,
+            t473 - t459,
+            t474 - t463,
+            t475 - t454,
+            0.5 * (t458 + t476 + (t456 + t476)),
+            0.5 * (t464 + t477 + (t461 + t477)),
+            0.5 * (t453 + t478 + (t465 + t478)),
+            t508 - t507,
+            t56 * t517,
+            t74 * t245,
+            t55 * t245,
+            -t234 - t235,
+            t52 * t245,
+            t56 * t245,
+            t505 - 0.088 * t513,
+            t507 - t508 - 0.088 * t514,
+            t434 * self.iyy_4_hat,
+            t435 * self.ixz_4_hat,
+            t436 * self.iyz_4_hat,
+            t437 * self.izz_4_hat,
         );
         let (
             t62,
             t65,
             t77,
             t78,
+            t199,
             t200,
-            t201,
-            t237,
-            t240,
-            t242,
-            t244,
-            t249,
+            t241,
+            t243,
+            t248,
+            t251,
             t264,
-            t266,
-            t269,
-            t458,
-            t463,
-            t467,
+            t267,
+            t275,
             t468,
-            t469,
+            t471,
             t472,
-            t473,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
             t485,
+            t486,
+            t488,
             t490,
+            t491,
+            t492,
+            t493,
             t495,
             t499,
-            t504,
-            t519,
-            t521,
-            t522,
+            t500,
+            t501,
+            t502,
+            t503,
+            t515,
+            t516,
             t523,
+            t525,
+            t526,
+            t527,
+            t535,
             t537,
+            t538,
             t540,
+            t549,
+            t558,
+            t559,
+            t568,
             t569,
-            t570,
+            t575,
+            t634,
             t635,
-            t636,
-            t639,
-            t640,
-            t641,
-            t642,
         ) = (
             t60 + t61,
             t64 - t63,
             -t60 - t61,
             t63 - t64,
-            t39 * t187 - t38 * t192 + (t177 - 0.384 * t195),
-            t198 - t199 + (t180 - 0.0825 * t195),
-            t235 + t236,
-            t239 - t238,
-            t10 * t225,
-            t9 * t225,
-            ddqd6 - 5.0 * t120 + t241,
-            t238 - t239,
-            t11 * t246,
-            t12 * t246,
-            t454 + t457,
-            t459 + t462,
-            t465 + t466,
-            t388 + (5.0 * t114 - ddqd5) + t455,
-            t226 + t73 * t456,
-            t241 + t464,
-            t225 + t72 * t234,
-            t455 + t476,
-            t460 + t474,
-            t464 + t475,
-            t474 - t460,
-            t475 - t464,
-            t476 - t455,
-            0.5 * (t459 + t477 + (t457 + t477)),
-            0.5 * (t465 + t478 + (t462 + t478)),
-            0.5 * (t454 + t479 + (t466 + t479)),
-            t199 - t198 + (t440 + 0.0825 * t195),
-            t56 * t518,
-            t74 * t246,
-            t55 * t246,
-            -t235 - t236,
-            t52 * t246,
-            t56 * t246,
-            t12 * t507 + t11 * t567,
-            t12 * t567 - t11 * t507,
-            t180 * self.hx_4_hat,
-            t439 * self.hy_4_hat,
-            t435 * self.iyy_4_hat,
-            t436 * self.ixz_4_hat,
-            t437 * self.iyz_4_hat,
-            t438 * self.izz_4_hat,
-        );
-        let (
-            t203,
-            t206,
-            t229,
-            t232,
-            t250,
-            t251,
-            t252,
-            t265,
-            t268,
-            t271,
-            t273,
-            t275,
-            t276,
-            t277,
-            t278,
-            t486,
-            t487,
-            t489,
-            t491,
-            t492,
-            t493,
-            t494,
-            t496,
-            t500,
-            t501,
-            t502,
-            t503,
-            t516,
-            t517,
-            t524,
-            t526,
-            t527,
-            t528,
-            t532,
-            t533,
-            t536,
-            t538,
-            t539,
-            t541,
-            t550,
-            t559,
-            t560,
-            t576,
-        ) = (
-            t8 * t200,
-            t7 * t200,
-            t9 * t201,
-            t10 * t201,
-            t242 + t243 + t247,
-            t245 - t244 - t248,
-            t58 * t237,
-            t12 * t237,
-            t11 * t237,
-            t248 + (t244 - t245),
-            t11 * t249,
-            t12 * t249,
-            t129 + t264,
-            t65 * t129,
-            t62 * t129,
-            t225 + 0.5 * t483,
-            t226 + 0.5 * (t72 * t212 + t44 * t456 + t484),
-            t224 + 0.5 * (t480 + t485),
-            0.5 * t481,
-            0.5 * t482,
-            t225 + 0.5 * (t481 + t483),
-            t226 + 0.5 * t484,
-            t224 + 0.5 * (t73 * t215 + t47 * t461 + t485),
+            t39 * t186 - t38 * t191 + (t176 - 0.384 * t194),
+            t197 - t198 + (t179 - 0.0825 * t194),
+            t10 * t224,
+            t9 * t224,
+            ddqd6 - t120 + t240,
+            t58 * t236,
+            t12 * t236,
+            t11 * t236,
+            t128 + t263,
+            t225 + t73 * t455,
+            t240 + t463,
+            t224 + t72 * t233,
+            t224 + 0.5 * t482,
+            t225 + 0.5 * (t72 * t211 + t44 * t455 + t483),
+            t223 + 0.5 * (t479 + t484),
             0.5 * t480,
-            t225 + 0.5 * (t49 * t221 + t48 * t234 + t483),
-            t226 + 0.5 * (t482 + t484),
-            t224 + 0.5 * t485,
-            t59 * t240,
-            t52 * t240,
-            t52 * t523,
-            t56 * t237,
-            t75 * t237,
-            t55 * t264,
-            t249 + t59 * t523,
-            -t242 - t243 - t247 + t522,
-            t56 * t240,
-            t55 * t237,
-            t55 * t240,
-            t52 * t237,
-            0.5 * (t74 * t240 + t55 * t518),
-            0.5 * (t75 * t246 + t56 * t523),
-            0.5 * (t59 * t237 + t52 * t264),
-            t240 + (t127 + t125),
+            0.5 * t481,
+            t224 + 0.5 * (t480 + t482),
+            t225 + 0.5 * t483,
+            t223 + 0.5 * (t73 * t214 + t47 * t460 + t484),
+            0.5 * t479,
+            t224 + 0.5 * (t49 * t220 + t48 * t233 + t482),
+            t225 + 0.5 * (t481 + t483),
+            t223 + 0.5 * t484,
+            t198 - t197 + (t439 + 0.0825 * t194),
+            t59 * t239,
+            t52 * t239,
+            t52 * t522,
+            t56 * t236,
+            t75 * t236,
+            t55 * t263,
+            t56 * t239,
+            t55 * t236,
+            t55 * t239,
+            t52 * t236,
+            0.5 * (t74 * t239 + t55 * t517),
+            0.5 * (t75 * t245 + t56 * t522),
+            0.5 * (t59 * t236 + t52 * t263),
+            t12 * t506 + t11 * t566,
+            t12 * t566 - t11 * t506,
+            t239 + (t125 + t123),
+            t179 * self.hx_4_hat,
+            t438 * self.hy_4_hat,
         );
         let (
+            t202,
             t205,
-            t208,
-            t227,
-            t267,
+            t228,
+            t231,
+            t249,
+            t250,
+            t266,
+            t269,
             t270,
             t272,
             t274,
-            t279,
-            t505,
-            t520,
-            t525,
+            t276,
+            t277,
+            t519,
+            t524,
+            t528,
             t529,
-            t530,
             t531,
-            t534,
-            t535,
+            t532,
+            t541,
             t542,
             t543,
             t544,
             t545,
             t546,
-            t547,
-            t552,
-            t557,
-            t561,
-            t577,
+            t551,
+            t556,
+            t560,
+            t576,
+            t578,
             t579,
             t580,
-            t581,
-            t586,
-            t596,
-            t599,
-            t645,
+            t585,
+            t595,
+            t598,
+            t644,
         ) = (
-            t203 + t204,
-            t207 - t206,
-            t206 - t207,
-            t265 + t266,
-            t269 - t268,
-            t12 * t250,
-            t11 * t250,
-            ddqd7 - 5.0 * t126 + t271,
-            -t203 - t204,
-            t516 + t519,
-            t521 + t524,
-            t527 + t528,
-            t226 + (5.0 * t120 - ddqd6) + t517,
-            t251 + t75 * t518,
-            t271 + t526,
-            t250 + t74 * t264,
-            t517 + t538,
-            t522 + t536,
-            t526 + t537,
-            t536 - t522,
-            t537 - t526,
-            t538 - t517,
-            0.5 * (t521 + t539 + (t519 + t539)),
-            0.5 * (t527 + t540 + (t524 + t540)),
-            0.5 * (t516 + t541 + (t528 + t541)),
-            t66 * t576,
-            t76 * t276,
-            t65 * t276,
-            -t265 - t266,
-            t268 - t269,
-            t62 * t276,
-            t66 * t276,
-            t560 * self.ixx_6_hat,
+            t8 * t199,
+            t7 * t199,
+            t9 * t200,
+            t10 * t200,
+            t241 + t242 + t246,
+            t244 - t243 - t247,
+            t264 + t265,
+            t268 - t267,
+            t247 + (t243 - t244),
+            t11 * t248,
+            t12 * t248,
+            t65 * t128,
+            t62 * t128,
+            t515 + t518,
+            t520 + t523,
+            t526 + t527,
+            t225 + (t120 - ddqd6) + t516,
+            t248 + t59 * t522,
+            -t241 - t242 - t246 + t521,
+            t516 + t537,
+            t521 + t535,
+            t525 + t536,
+            t535 - t521,
+            t536 - t525,
+            t537 - t516,
+            0.5 * (t520 + t538 + (t518 + t538)),
+            0.5 * (t526 + t539 + (t523 + t539)),
+            0.5 * (t515 + t540 + (t527 + t540)),
+            t66 * t575,
+            t76 * t275,
+            t65 * t275,
+            -t264 - t265,
+            t267 - t268,
+            t62 * t275,
+            t66 * t275,
+            t559 * self.ixx_6_hat,
         );
         let (
-            t228,
-            t231,
-            t255,
-            t280,
-            t281,
+            t204,
+            t207,
+            t226,
+            t271,
+            t273,
+            t278,
+            t504,
+            t530,
+            t533,
+            t534,
+            t547,
             t548,
-            t549,
-            t551,
+            t550,
+            t552,
             t553,
             t554,
             t555,
-            t556,
-            t558,
+            t557,
+            t561,
             t562,
             t563,
             t564,
-            t565,
+            t573,
             t574,
-            t575,
-            t582,
+            t581,
+            t583,
             t584,
-            t585,
-            t587,
-            t591,
-            t592,
-            t595,
+            t586,
+            t594,
+            t596,
             t597,
-            t598,
-            t600,
-            t609,
+            t599,
+            t608,
+            t617,
             t618,
-            t619,
-            t646,
+            t645,
         ) = (
-            t10 * t205,
-            t9 * t205,
-            t57 * t237 + (t227 - 0.088 * t251),
-            t272 + t273 + t277,
-            t275 - t274 - t278,
-            t250 + 0.5 * t545,
-            t251 + 0.5 * (t74 * t237 + t52 * t518 + t546),
-            t249 + 0.5 * (t542 + t547),
-            0.5 * t543,
-            0.5 * t544,
-            t250 + 0.5 * (t543 + t545),
-            t251 + 0.5 * t546,
-            t249 + 0.5 * (t75 * t240 + t55 * t523 + t547),
+            t202 + t203,
+            t206 - t205,
+            t205 - t206,
+            t12 * t249,
+            t11 * t249,
+            ddqd7 - t126 + t270,
+            -t202 - t203,
+            t250 + t75 * t517,
+            t270 + t525,
+            t249 + t74 * t263,
+            t249 + 0.5 * t544,
+            t250 + 0.5 * (t74 * t236 + t52 * t517 + t545),
+            t248 + 0.5 * (t541 + t546),
             0.5 * t542,
-            t250 + 0.5 * (t59 * t246 + t56 * t264 + t545),
-            t251 + 0.5 * (t544 + t546),
-            t249 + 0.5 * t547,
-            t78 * t270,
-            t62 * t270,
-            t62 * t581,
-            t66 * t267,
-            t77 * t267,
-            t65 * t586,
-            t279 + t78 * t581,
-            -t272 - t273 - t277 + t580,
-            t66 * t270,
-            t65 * t267,
-            t65 * t270,
-            t62 * t267,
-            0.5 * (t76 * t270 + t65 * t576),
-            0.5 * (t77 * t276 + t66 * t581),
-            0.5 * (t78 * t267 + t62 * t586),
-            t561 * self.ixy_6_hat,
+            0.5 * t543,
+            t249 + 0.5 * (t542 + t544),
+            t250 + 0.5 * t545,
+            t248 + 0.5 * (t75 * t239 + t55 * t522 + t546),
+            0.5 * t541,
+            t249 + 0.5 * (t59 * t245 + t56 * t263 + t544),
+            t250 + 0.5 * (t543 + t545),
+            t248 + 0.5 * t546,
+            t78 * t269,
+            t62 * t269,
+            t62 * t580,
+            t66 * t266,
+            t77 * t266,
+            t65 * t585,
+            t66 * t269,
+            t65 * t266,
+            t65 * t269,
+            t62 * t266,
+            0.5 * (t76 * t269 + t65 * t575),
+            0.5 * (t77 * t275 + t66 * t580),
+            0.5 * (t78 * t266 + t62 * t585),
+            t560 * self.ixy_6_hat,
         );
         let (
+            t227,
             t230,
-            t233,
-            t256,
-            t259,
-            t262,
-            t566,
-            t578,
-            t583,
+            t254,
+            t279,
+            t280,
+            t577,
+            t582,
+            t587,
             t588,
-            t589,
             t590,
-            t593,
-            t594,
+            t591,
+            t592,
+            t600,
             t601,
             t602,
             t603,
             t604,
             t605,
-            t606,
-            t611,
-            t616,
-            t620,
+            t610,
+            t615,
+            t619,
+            t646,
             t647,
             t648,
             t649,
-            t650,
-            t657,
+            t656,
         ) = (
-            t228 + t229,
-            t232 - t231,
-            t231 - t232,
-            t11 * t255,
-            t12 * t255,
-            -t228 - t229,
-            t574 + t577,
-            t579 + t582,
-            t585 + t587,
-            t251 + (5.0 * t126 - ddqd7) + t575,
-            t281 + t77 * t576,
-            t278 + (t274 - t275) + t584,
-            t280 + t76 * t586,
-            t575 + t597,
-            t580 + t595,
-            t584 + t596,
-            t595 - t580,
-            t596 - t584,
-            t597 - t575,
-            0.5 * (t579 + t598 + (t577 + t598)),
-            0.5 * (t585 + t599 + (t582 + t599)),
-            0.5 * (t574 + t600 + (t587 + t600)),
-            t562 * self.iyy_6_hat,
-            t563 * self.ixz_6_hat,
-            t564 * self.iyz_6_hat,
-            t565 * self.izz_6_hat,
-            t619 * self.ixx_7_hat,
+            t10 * t204,
+            t9 * t204,
+            t57 * t236 + (t226 - 0.088 * t250),
+            t271 + t272 + t276,
+            t274 - t273 - t277,
+            t573 + t576,
+            t578 + t581,
+            t584 + t586,
+            t250 + (t126 - ddqd7) + t574,
+            t278 + t78 * t580,
+            -t271 - t272 - t276 + t579,
+            t277 + (t273 - t274) + t583,
+            t574 + t596,
+            t579 + t594,
+            t583 + t595,
+            t594 - t579,
+            t595 - t583,
+            t596 - t574,
+            0.5 * (t578 + t597 + (t576 + t597)),
+            0.5 * (t584 + t598 + (t581 + t598)),
+            0.5 * (t573 + t599 + (t586 + t599)),
+            t561 * self.iyy_6_hat,
+            t562 * self.ixz_6_hat,
+            t563 * self.iyz_6_hat,
+            t564 * self.izz_6_hat,
+            t618 * self.ixx_7_hat,
         );
         let (
-            t253,
-            t254,
-            t257,
+            t229,
+            t232,
+            t255,
+            t258,
+            t261,
+            t565,
+            t589,
+            t593,
+            t606,
             t607,
-            t608,
-            t610,
+            t609,
+            t611,
             t612,
             t613,
             t614,
-            t615,
-            t617,
+            t616,
+            t620,
             t621,
             t622,
             t623,
-            t624,
-            t643,
-            t644,
-            t658,
+            t657,
         ) = (
-            t230 + (t58 * t240 - t57 * t246),
-            t233 + 0.088 * t249 - t252,
-            t252 + (t256 - 0.088 * t249),
-            t280 + 0.5 * t604,
-            t281 + 0.5 * (t76 * t267 + t62 * t576 + t605),
-            t279 + 0.5 * (t601 + t606),
-            0.5 * t602,
-            0.5 * t603,
-            t280 + 0.5 * (t602 + t604),
-            t281 + 0.5 * t605,
-            t279 + 0.5 * (t77 * t270 + t65 * t581 + t606),
+            t227 + t228,
+            t231 - t230,
+            t230 - t231,
+            t11 * t254,
+            t12 * t254,
+            -t227 - t228,
+            t280 + t77 * t575,
+            t279 + t76 * t585,
+            t279 + 0.5 * t603,
+            t280 + 0.5 * (t76 * t266 + t62 * t575 + t604),
+            t278 + 0.5 * (t600 + t605),
             0.5 * t601,
-            t280 + 0.5 * (t78 * t276 + t66 * t586 + t604),
-            t281 + 0.5 * (t603 + t605),
-            t279 + 0.5 * t606,
-            t233 * self.hx_6_hat,
-            t566 * self.hy_6_hat,
-            t620 * self.ixy_7_hat,
+            0.5 * t602,
+            t279 + 0.5 * (t601 + t603),
+            t280 + 0.5 * t604,
+            t278 + 0.5 * (t77 * t269 + t65 * t580 + t605),
+            0.5 * t600,
+            t279 + 0.5 * (t78 * t275 + t66 * t585 + t603),
+            t280 + 0.5 * (t602 + t604),
+            t278 + 0.5 * t605,
+            t619 * self.ixy_7_hat,
         );
-        let (t258, t261, t659, t660, t661, t662, t665) = (
-            t12 * t253,
-            t11 * t253,
-            t621 * self.iyy_7_hat,
-            t622 * self.ixz_7_hat,
-            t623 * self.iyz_7_hat,
-            t624 * self.izz_7_hat,
-            -t257 * self.m_7_hat - t593 * self.hx_7_hat - t594 * self.hy_7_hat
-                - t588 * self.hz_7_hat,
+        let (t252, t253, t256, t642, t643, t658, t659, t660, t661) = (
+            t229 + (t58 * t239 - t57 * t245),
+            t232 + 0.088 * t248 - t251,
+            t251 + (t255 - 0.088 * t248),
+            t232 * self.hx_6_hat,
+            t565 * self.hy_6_hat,
+            t620 * self.iyy_7_hat,
+            t621 * self.ixz_7_hat,
+            t622 * self.iyz_7_hat,
+            t623 * self.izz_7_hat,
         );
-        let (t260, t263, t625, t626, t669) = (
-            t258 + t259,
-            t262 - t261,
-            -t258 - t259,
-            t261 - t262,
-            t533 * self.hz_6_hat
-                + (t525 * self.hy_6_hat + (t233 * self.m_6_hat + t532 * self.hx_6_hat))
-                + t665,
+        let (t257, t260, t664) = (
+            t12 * t252,
+            t11 * t252,
+            -t256 * self.m_7_hat - t592 * self.hx_7_hat - t593 * self.hy_7_hat
+                - t587 * self.hz_7_hat,
         );
-        let (t651, t652, t653, t654, t655, t656) = (
-            t590 * self.hz_7_hat
-                + (t589 * self.hy_7_hat + (t260 * self.m_7_hat + t578 * self.hx_7_hat)),
-            t592 * self.hz_7_hat
-                + (t583 * self.hy_7_hat + (t263 * self.m_7_hat + t591 * self.hx_7_hat)),
-            t612 * self.izz_7_hat
-                + (t611 * self.iyz_7_hat
-                    + (t610 * self.ixz_7_hat
-                        + (t609 * self.iyy_7_hat
-                            + (t608 * self.ixy_7_hat
-                                + (t607 * self.ixx_7_hat
-                                    + (t257 * self.hy_7_hat + t626 * self.hz_7_hat)))))),
-            t618 * self.izz_7_hat
-                + (t617 * self.iyz_7_hat
-                    + (t616 * self.ixz_7_hat
-                        + (t615 * self.iyy_7_hat
-                            + (t614 * self.ixy_7_hat
-                                + (t613 * self.ixx_7_hat
-                                    + (t254 * self.hx_7_hat + t260 * self.hz_7_hat)))))),
-            t263 * self.hx_7_hat,
-            t625 * self.hy_7_hat,
+        let (t259, t262, t624, t625, t668) = (
+            t257 + t258,
+            t261 - t260,
+            -t257 - t258,
+            t260 - t261,
+            t532 * self.hz_6_hat
+                + (t524 * self.hy_6_hat + (t232 * self.m_6_hat + t531 * self.hx_6_hat))
+                + t664,
         );
-        let (t663, t664, t666, t667, t668, t670) = (
-            t11 * t651,
-            t12 * t652,
-            t11 * t653,
-            t12 * t654,
-            t531 * self.hz_6_hat
-                + (t530 * self.hy_6_hat + (t230 * self.m_6_hat + t520 * self.hx_6_hat))
-                + (t12 * t651 - t11 * t652),
-            t553 * self.izz_6_hat
-                + (t552 * self.iyz_6_hat
-                    + (t551 * self.ixz_6_hat
-                        + (t550 * self.iyy_6_hat
-                            + (t549 * self.ixy_6_hat
-                                + (t548 * self.ixx_6_hat
-                                    + (t227 * self.hy_6_hat + t256 * self.hz_6_hat))))))
-                + (t12 * t653 - t11 * t654),
+        let (t650, t651, t652, t653, t654, t655) = (
+            t589 * self.hz_7_hat
+                + (t588 * self.hy_7_hat + (t259 * self.m_7_hat + t577 * self.hx_7_hat)),
+            t591 * self.hz_7_hat
+                + (t582 * self.hy_7_hat + (t262 * self.m_7_hat + t590 * self.hx_7_hat)),
+            t611 * self.izz_7_hat
+                + (t610 * self.iyz_7_hat
+                    + (t609 * self.ixz_7_hat
+                        + (t608 * self.iyy_7_hat
+                            + (t607 * self.ixy_7_hat
+                                + (t606 * self.ixx_7_hat
+                                    + (t256 * self.hy_7_hat + t625 * self.hz_7_hat)))))),
+            t617 * self.izz_7_hat
+                + (t616 * self.iyz_7_hat
+                    + (t615 * self.ixz_7_hat
+                        + (t614 * self.iyy_7_hat
+                            + (t613 * self.ixy_7_hat
+                                + (t612 * self.ixx_7_hat
+                                    + (t253 * self.hx_7_hat + t259 * self.hz_7_hat)))))),
+            t262 * self.hx_7_hat,
+            t624 * self.hy_7_hat,
         );
-        let (t671, t672, t673, t674, t676) = (
-            -0.088 * (t663 + t664)
-                + (t559 * self.izz_6_hat
-                    + (t558 * self.iyz_6_hat
-                        + (t557 * self.ixz_6_hat
-                            + (t556 * self.iyy_6_hat
-                                + (t555 * self.ixy_6_hat
-                                    + (t554 * self.ixx_6_hat
-                                        + (t208 * self.hx_6_hat + t230 * self.hz_6_hat))))))
-                    + (-t655 - t656 - t657 - t658 - t659 - t660 - t661 - t662)),
-            t469 * self.hz_5_hat
-                + (t468 * self.hy_5_hat + (t205 * self.m_5_hat + t458 * self.hx_5_hat))
-                + (t10 * t668 - t9 * t669),
-            t471 * self.hz_5_hat
-                + (t463 * self.hy_5_hat + (t208 * self.m_5_hat + t470 * self.hx_5_hat))
-                + (-t227 * self.m_6_hat - t534 * self.hx_6_hat - t535 * self.hy_6_hat
-                    - t529 * self.hz_6_hat + (-t663 - t664)),
-            t467 * self.hz_5_hat
-                + (t473 * self.hy_5_hat + (t201 * self.m_5_hat + t472 * self.hx_5_hat))
-                + (t9 * t668 + t10 * t669),
-            t497 * self.izz_5_hat
-                + (t496 * self.iyz_5_hat
-                    + (t495 * self.ixz_5_hat
-                        + (t494 * self.iyy_5_hat
-                            + (t493 * self.ixy_5_hat
-                                + (t492 * self.ixx_5_hat
-                                    + (t504 * self.hx_5_hat + t205 * self.hz_5_hat))))))
-                + (-0.088 * t665
-                    + (-t643 - t644 - t645 - t646 - t647 - t648 - t649 - t650
-                        + (-t666 - t667))),
+        let (t662, t663, t665, t666, t667, t669) = (
+            t11 * t650,
+            t12 * t651,
+            t11 * t652,
+            t12 * t653,
+            t530 * self.hz_6_hat
+                + (t529 * self.hy_6_hat + (t229 * self.m_6_hat + t519 * self.hx_6_hat))
+                + (t12 * t650 - t11 * t651),
+            t552 * self.izz_6_hat
+                + (t551 * self.iyz_6_hat
+                    + (t550 * self.ixz_6_hat
+                        + (t549 * self.iyy_6_hat
+                            + (t548 * self.ixy_6_hat
+                                + (t547 * self.ixx_6_hat
+                                    + (t226 * self.hy_6_hat + t255 * self.hz_6_hat))))))
+                + (t12 * t652 - t11 * t653),
         );
-        let (t675, t677, t678, t679, t680, t683, t685) = (
-            t491 * self.izz_5_hat
-                + (t490 * self.iyz_5_hat
-                    + (t489 * self.ixz_5_hat
-                        + (t488 * self.iyy_5_hat
-                            + (t487 * self.ixy_5_hat
-                                + (t486 * self.ixx_5_hat
-                                    + (t201 * self.hy_5_hat + t227 * self.hz_5_hat))))))
-                + (t10 * t670 - t9 * t671),
-            t503 * self.izz_5_hat
-                + (t502 * self.iyz_5_hat
-                    + (t501 * self.ixz_5_hat
-                        + (t500 * self.iyy_5_hat
-                            + (t499 * self.ixy_5_hat
-                                + (t498 * self.ixx_5_hat
-                                    + (t208 * self.hx_5_hat + t505 * self.hy_5_hat))))))
-                + (t9 * t670 + t10 * t671),
-            t8 * t672 - t7 * t673,
-            t7 * t672,
-            t8 * t673,
-            t8 * t676,
-            t406 * self.hz_4_hat
-                + (t397 * self.hy_4_hat + (t180 * self.m_4_hat + t405 * self.hx_4_hat))
-                + t674,
+        let (t670, t671, t672, t673, t675) = (
+            -0.088 * (t662 + t663)
+                + (t558 * self.izz_6_hat
+                    + (t557 * self.iyz_6_hat
+                        + (t556 * self.ixz_6_hat
+                            + (t555 * self.iyy_6_hat
+                                + (t554 * self.ixy_6_hat
+                                    + (t553 * self.ixx_6_hat
+                                        + (t207 * self.hx_6_hat + t229 * self.hz_6_hat))))))
+                    + (-t654 - t655 - t656 - t657 - t658 - t659 - t660 - t661)),
+            t468 * self.hz_5_hat
+                + (t467 * self.hy_5_hat + (t204 * self.m_5_hat + t457 * self.hx_5_hat))
+                + (t10 * t667 - t9 * t668),
+            t470 * self.hz_5_hat
+                + (t462 * self.hy_5_hat + (t207 * self.m_5_hat + t469 * self.hx_5_hat))
+                + (-t226 * self.m_6_hat - t533 * self.hx_6_hat - t534 * self.hy_6_hat
+                    - t528 * self.hz_6_hat + (-t662 - t663)),
+            t466 * self.hz_5_hat
+                + (t472 * self.hy_5_hat + (t200 * self.m_5_hat + t471 * self.hx_5_hat))
+                + (t9 * t667 + t10 * t668),
+            t496 * self.izz_5_hat
+                + (t495 * self.iyz_5_hat
+                    + (t494 * self.ixz_5_hat
+                        + (t493 * self.iyy_5_hat
+                            + (t492 * self.ixy_5_hat
+                                + (t491 * self.ixx_5_hat
+                                    + (t503 * self.hx_5_hat + t204 * self.hz_5_hat))))))
+                + (-0.088 * t664
+                    + (-t642 - t643 - t644 - t645 - t646 - t647 - t648 - t649
+                        + (-t665 - t666))),
         );
-        let (t681, t682, t684, t688) = (
-            -t679 - t680,
-            t7 * t675,
-            t404 * self.hz_4_hat
-                + (t403 * self.hy_4_hat + (t177 * self.m_4_hat + t392 * self.hx_4_hat))
-                + t678,
-            t679 + t680
-                + (-t174 * self.m_4_hat - t407 * self.hx_4_hat - t408 * self.hy_4_hat
-                    - t402 * self.hz_4_hat),
+        let (t674, t676, t677, t678, t679, t682, t684) = (
+            t490 * self.izz_5_hat
+                + (t489 * self.iyz_5_hat
+                    + (t488 * self.ixz_5_hat
+                        + (t487 * self.iyy_5_hat
+                            + (t486 * self.ixy_5_hat
+                                + (t485 * self.ixx_5_hat
+                                    + (t200 * self.hy_5_hat + t226 * self.hz_5_hat))))))
+                + (t10 * t669 - t9 * t670),
+            t502 * self.izz_5_hat
+                + (t501 * self.iyz_5_hat
+                    + (t500 * self.ixz_5_hat
+                        + (t499 * self.iyy_5_hat
+                            + (t498 * self.ixy_5_hat
+                                + (t497 * self.ixx_5_hat
+                                    + (t207 * self.hx_5_hat + t504 * self.hy_5_hat))))))
+                + (t9 * t669 + t10 * t670),
+            t8 * t671 - t7 * t672,
+            t7 * t671,
+            t8 * t672,
+            t8 * t675,
+            t405 * self.hz_4_hat
+                + (t396 * self.hy_4_hat + (t179 * self.m_4_hat + t404 * self.hx_4_hat))
+                + t673,
         );
-        let (t686, t687, t691, t692, t694) = (
-            0.384 * t681
-                + (t426 * self.izz_4_hat
-                    + (t425 * self.iyz_4_hat
-                        + (t424 * self.ixz_4_hat
-                            + (t423 * self.iyy_4_hat
-                                + (t422 * self.ixy_4_hat
-                                    + (t421 * self.ixx_4_hat
-                                        + (t174 * self.hy_4_hat + t440 * self.hz_4_hat))))))
-                    + (t8 * t675 - t7 * t676)),
-            0.0825 * t681
-                + (t432 * self.izz_4_hat
-                    + (t431 * self.iyz_4_hat
-                        + (t430 * self.ixz_4_hat
-                            + (t429 * self.iyy_4_hat
-                                + (t428 * self.ixy_4_hat
-                                    + (t427 * self.ixx_4_hat
-                                        + (t171 * self.hx_4_hat + t177 * self.hz_4_hat))))))
-                    + t677),
-            t347 * self.hz_3_hat
-                + (t346 * self.hy_3_hat + (t149 * self.m_3_hat + t339 * self.hx_3_hat))
-                + (t6 * t684 - t5 * t685),
-            t349 * self.hz_3_hat
-                + (t344 * self.hy_3_hat + (t152 * self.m_3_hat + t348 * self.hx_3_hat))
-                + t688,
-            -0.0825 * (t5 * t684 + t6 * t685)
-                + (t373 * self.izz_3_hat
-                    + (t372 * self.iyz_3_hat
-                        + (t371 * self.ixz_3_hat
-                            + (t370 * self.iyy_3_hat
-                                + (t369 * self.ixy_3_hat
-                                    + (t368 * self.ixx_3_hat
-                                        + (t144 * self.hx_3_hat + t149 * self.hz_3_hat))))))
-                    + (0.0825 * t674 + 0.384 * t678
-                        + (t682 + t683
-                            + (-t635 - t636 - t637 - t638 - t639 - t640 - t641 - t642)))),
+        let (t680, t681, t683, t687) = (
+            -t678 - t679,
+            t7 * t674,
+            t403 * self.hz_4_hat
+                + (t402 * self.hy_4_hat + (t176 * self.m_4_hat + t391 * self.hx_4_hat))
+                + t677,
+            t678 + t679
+                + (-t173 * self.m_4_hat - t406 * self.hx_4_hat - t407 * self.hy_4_hat
+                    - t401 * self.hz_4_hat),
         );
-        let (t689, t690, t693) = (
-            t5 * t686,
-            t6 * t687,
-            t367 * self.izz_3_hat
-                + (t366 * self.iyz_3_hat
-                    + (t365 * self.ixz_3_hat
-                        + (t364 * self.iyy_3_hat
-                            + (t363 * self.ixy_3_hat
-                                + (t362 * self.ixx_3_hat
-                                    + (t146 * self.hy_3_hat + t173 * self.hz_3_hat))))))
-                + (t6 * t686 - t5 * t687),
+        let (t685, t686, t690, t691, t693) = (
+            0.384 * t680
+                + (t425 * self.izz_4_hat
+                    + (t424 * self.iyz_4_hat
+                        + (t423 * self.ixz_4_hat
+                            + (t422 * self.iyy_4_hat
+                                + (t421 * self.ixy_4_hat
+                                    + (t420 * self.ixx_4_hat
+                                        + (t173 * self.hy_4_hat + t439 * self.hz_4_hat))))))
+                    + (t8 * t674 - t7 * t675)),
+            0.0825 * t680
+                + (t431 * self.izz_4_hat
+                    + (t430 * self.iyz_4_hat
+                        + (t429 * self.ixz_4_hat
+                            + (t428 * self.iyy_4_hat
+                                + (t427 * self.ixy_4_hat
+                                    + (t426 * self.ixx_4_hat
+                                        + (t170 * self.hx_4_hat + t176 * self.hz_4_hat))))))
+                    + t676),
+            t346 * self.hz_3_hat
+                + (t345 * self.hy_3_hat + (t148 * self.m_3_hat + t338 * self.hx_3_hat))
+                + (t6 * t683 - t5 * t684),
+            t348 * self.hz_3_hat
+                + (t343 * self.hy_3_hat + (t151 * self.m_3_hat + t347 * self.hx_3_hat))
+                + t687,
+            -0.0825 * (t5 * t683 + t6 * t684)
+                + (t372 * self.izz_3_hat
+                    + (t371 * self.iyz_3_hat
+                        + (t370 * self.ixz_3_hat
+                            + (t369 * self.iyy_3_hat
+                                + (t368 * self.ixy_3_hat
+                                    + (t367 * self.ixx_3_hat
+                                        + (t143 * self.hx_3_hat + t148 * self.hz_3_hat))))))
+                    + (0.0825 * t673 + 0.384 * t677
+                        + (t681 + t682
+                            + (-t634 - t635 - t636 - t637 - t638 - t639 - t640 - t641)))),
+        );
+        let (t688, t689, t692) = (
+            t5 * t685,
+            t6 * t686,
+            t366 * self.izz_3_hat
+                + (t365 * self.iyz_3_hat
+                    + (t364 * self.ixz_3_hat
+                        + (t363 * self.iyy_3_hat
+                            + (t362 * self.ixy_3_hat
+                                + (t361 * self.ixx_3_hat
+                                    + (t145 * self.hy_3_hat + t172 * self.hz_3_hat))))))
+                + (t6 * t685 - t5 * t686),
         );
         let mut tau = [
             {
-                -20.0 * t90
-                    + (t91 * self.izz_1_hat
-                        + (-t1
-                            * (-0.316 * (t3 * t691 + t4 * t692)
-                                + (t311 * self.izz_2_hat
-                                    + (t310 * self.iyz_2_hat
-                                        + (t309 * self.ixz_2_hat
-                                            + (t308 * self.iyy_2_hat
-                                                + (t307 * self.ixy_2_hat
-                                                    + (t19 * self.hz_2_hat + t306 * self.ixx_2_hat)))))
-                                    + (t4 * t693 - t3 * t694)))
-                            - t2
-                                * (t317 * self.izz_2_hat
-                                    + (t316 * self.iyz_2_hat
-                                        + (t315 * self.ixz_2_hat
-                                            + (t314 * self.iyy_2_hat
-                                                + (t313 * self.ixy_2_hat
-                                                    + (t13 * self.hz_2_hat + t312 * self.ixx_2_hat)))))
-                                    + (-0.0825 * t688
-                                        + (-t627 - t628 - t629 - t630 - t631 - t632 - t633 - t634
-                                            + (-t689 - t690)))))) + t79 * self.fc1_hat
+                t91 * self.izz_1_hat
+                    + (-t1
+                        * (-0.316 * (t3 * t690 + t4 * t691)
+                            + (t310 * self.izz_2_hat
+                                + (t309 * self.iyz_2_hat
+                                    + (t308 * self.ixz_2_hat
+                                        + (t307 * self.iyy_2_hat
+                                            + (t306 * self.ixy_2_hat
+                                                + (t19 * self.hz_2_hat + t305 * self.ixx_2_hat)))))
+                                + (t4 * t692 - t3 * t693)))
+                        - t2
+                            * (t316 * self.izz_2_hat
+                                + (t315 * self.iyz_2_hat
+                                    + (t314 * self.ixz_2_hat
+                                        + (t313 * self.iyy_2_hat
+                                            + (t312 * self.ixy_2_hat
+                                                + (t13 * self.hz_2_hat + t311 * self.ixx_2_hat)))))
+                                + (-0.0825 * t687
+                                    + (-t626 - t627 - t628 - t629 - t630 - t631 - t632 - t633
+                                        + (-t688 - t689))))) - t90 * self.kd[0] + t79 * self.fc1_hat
                     + dq1 * self.fv1_hat
             },
             {
-                -20.0 * t96
-                    + (0.316 * (t4 * t691 - t3 * t692)
-                        + (t323 * self.izz_2_hat
-                            + (t322 * self.iyz_2_hat
-                                + (t321 * self.ixz_2_hat
-                                    + (t320 * self.iyy_2_hat
-                                        + (t319 * self.ixy_2_hat
-                                            + (t318 * self.ixx_2_hat
-                                                + (t14 * self.hx_2_hat + t67 * self.hy_2_hat))))))
-                            + (t3 * t693 + t4 * t694))) + t80 * self.fc2_hat
-                    + dq2 * self.fv2_hat
+                0.316 * (t4 * t690 - t3 * t691)
+                    + (t322 * self.izz_2_hat
+                        + (t321 * self.iyz_2_hat
+                            + (t320 * self.ixz_2_hat
+                                + (t319 * self.iyy_2_hat
+                                    + (t318 * self.ixy_2_hat
+                                        + (t317 * self.ixx_2_hat
+                                            + (t14 * self.hx_2_hat + t67 * self.hy_2_hat))))))
+                        + (t3 * t692 + t4 * t693)) - t95 * self.kd[1]
+                    + t80 * self.fc2_hat + dq2 * self.fv2_hat
             },
             {
-                -20.0 * t103
-                    + (0.0825 * t688
-                        + (t634
-                            + (t633 + (t632 + (t631 + (t630 + (t629 + (t627 + t628))))))
-                            + (t689 + t690))) + t81 * self.fc3_hat + dq3 * self.fv3_hat
+                0.0825 * t687
+                    + (t633 + (t632 + (t631 + (t630 + (t629 + (t628 + (t626 + t627))))))
+                        + (t688 + t689)) - t102 * self.kd[2] + t81 * self.fc3_hat
+                    + dq3 * self.fv3_hat
             },
             {
-                -20.0 * t109
-                    + (-0.0825 * t674 - 0.384 * t678
-                        + (t642
-                            + (t641 + (t640 + (t639 + (t638 + (t637 + (t635 + t636))))))
-                            + (-t682 - t683))) + t82 * self.fc4_hat + dq4 * self.fv4_hat
+                -0.0825 * t673 - 0.384 * t677
+                    + (t641 + (t640 + (t639 + (t638 + (t637 + (t636 + (t634 + t635))))))
+                        + (-t681 - t682)) - t108 * self.kd[3] + t82 * self.fc4_hat
+                    + dq4 * self.fv4_hat
             },
-            { -10.0 * t116 + t677 + t83 * self.fc5_hat + dq5 * self.fv5_hat },
+            { t676 - t115 * self.kd[4] + t83 * self.fc5_hat + dq5 * self.fv5_hat },
             {
-                -10.0 * t122
-                    + (0.088 * t665
-                        + (t650
-                            + (t649 + (t648 + (t647 + (t646 + (t645 + (t643 + t644))))))
-                            + (t666 + t667))) + t84 * self.fc6_hat + dq6 * self.fv6_hat
+                0.088 * t664
+                    + (t649 + (t648 + (t647 + (t646 + (t645 + (t644 + (t642 + t643))))))
+                        + (t665 + t666)) - t121 * self.kd[5] + t84 * self.fc6_hat
+                    + dq6 * self.fv6_hat
             },
             {
-                -5.0 * t128
-                    + (t662 + (t661 + (t660 + (t659 + (t658 + (t657 + (t655 + t656)))))))
-                    + t85 * self.fc7_hat + dq7 * self.fv7_hat
+                t661 + (t660 + (t659 + (t658 + (t657 + (t656 + (t654 + t655))))))
+                    - t127 * self.kd[6] + t85 * self.fc7_hat + dq7 * self.fv7_hat
             },
         ];
         let mut clipped = false;
@@ -4967,304 +4946,304 @@ pub robot Panda97 {
             { self.iyz_1_hat + dt * (0.0) },
             { self.izz_1_hat + dt * (-t90 * t91 * self.gamma_izz_1) },
             { self.m_2_hat + dt * (0.0) },
-            { self.hx_2_hat + dt * (-t14 * t96 * self.gamma_hx_2) },
-            { self.hy_2_hat + dt * (-t67 * t96 * self.gamma_hy_2) },
-            { self.hz_2_hat + dt * ((-t19 * t283 - t13 * t284) * self.gamma_hz_2) },
+            { self.hx_2_hat + dt * (-t14 * t95 * self.gamma_hx_2) },
+            { self.hy_2_hat + dt * (-t67 * t95 * self.gamma_hy_2) },
+            { self.hz_2_hat + dt * ((-t19 * t282 - t13 * t283) * self.gamma_hz_2) },
             {
                 self.ixx_2_hat
-                    + dt * ((-t283 * t306 - t284 * t312 - t96 * t318) * self.gamma_ixx_2)
+                    + dt * ((-t282 * t305 - t283 * t311 - t95 * t317) * self.gamma_ixx_2)
             },
             {
                 self.ixy_2_hat
-                    + dt * ((-t283 * t307 - t284 * t313 - t96 * t319) * self.gamma_ixy_2)
+                    + dt * ((-t282 * t306 - t283 * t312 - t95 * t318) * self.gamma_ixy_2)
             },
             {
                 self.iyy_2_hat
-                    + dt * ((-t283 * t308 - t284 * t314 - t96 * t320) * self.gamma_iyy_2)
+                    + dt * ((-t282 * t307 - t283 * t313 - t95 * t319) * self.gamma_iyy_2)
             },
             {
                 self.ixz_2_hat
-                    + dt * ((-t283 * t309 - t284 * t315 - t96 * t321) * self.gamma_ixz_2)
+                    + dt * ((-t282 * t308 - t283 * t314 - t95 * t320) * self.gamma_ixz_2)
             },
             {
                 self.iyz_2_hat
-                    + dt * ((-t283 * t310 - t284 * t316 - t96 * t322) * self.gamma_iyz_2)
+                    + dt * ((-t282 * t309 - t283 * t315 - t95 * t321) * self.gamma_iyz_2)
             },
             {
                 self.izz_2_hat
-                    + dt * ((-t283 * t311 - t284 * t317 - t96 * t323) * self.gamma_izz_2)
+                    + dt * ((-t282 * t310 - t283 * t316 - t95 * t322) * self.gamma_izz_2)
             },
-            { self.m_3_hat + dt * ((-t149 * t326 - t152 * t329) * self.gamma_m_3) },
+            { self.m_3_hat + dt * ((-t148 * t325 - t151 * t328) * self.gamma_m_3) },
             {
                 self.hx_3_hat
                     + dt
-                        * ((-t326 * t339 - t329 * t348 - t144 * t333 - t152 * t334)
+                        * ((-t325 * t338 - t328 * t347 - t143 * t332 - t151 * t333)
                             * self.gamma_hx_3)
             },
             {
                 self.hy_3_hat
                     + dt
-                        * ((-t326 * t346 - t329 * t344 - t146 * t330 - t334 * t380)
+                        * ((-t325 * t345 - t328 * t343 - t145 * t329 - t333 * t379)
                             * self.gamma_hy_3)
             },
             {
                 self.hz_3_hat
                     + dt
-                        * ((-t326 * t347 - t329 * t349 - t173 * t330 - t149 * t333)
+                        * ((-t325 * t346 - t328 * t348 - t172 * t329 - t148 * t332)
                             * self.gamma_hz_3)
             },
             {
                 self.ixx_3_hat
                     + dt
-                        * ((-t330 * t362 - t333 * t368 - t334 * t374) * self.gamma_ixx_3)
+                        * ((-t329 * t361 - t332 * t367 - t333 * t373) * self.gamma_ixx_3)
             },
             {
                 self.ixy_3_hat
                     + dt
-                        * ((-t330 * t363 - t333 * t369 - t334 * t375) * self.gamma_ixy_3)
+                        * ((-t329 * t362 - t332 * t368 - t333 * t374) * self.gamma_ixy_3)
             },
             {
                 self.iyy_3_hat
                     + dt
-                        * ((-t330 * t364 - t333 * t370 - t334 * t376) * self.gamma_iyy_3)
+                        * ((-t329 * t363 - t332 * t369 - t333 * t375) * self.gamma_iyy_3)
             },
             {
                 self.ixz_3_hat
                     + dt
-                        * ((-t330 * t365 - t333 * t371 - t334 * t377) * self.gamma_ixz_3)
+                        * ((-t329 * t364 - t332 * t370 - t333 * t376) * self.gamma_ixz_3)
             },
             {
                 self.iyz_3_hat
                     + dt
-                        * ((-t330 * t366 - t333 * t372 - t334 * t378) * self.gamma_iyz_3)
+                        * ((-t329 * t365 - t332 * t371 - t333 * t377) * self.gamma_iyz_3)
             },
             {
                 self.izz_3_hat
                     + dt
-                        * ((-t330 * t367 - t333 * t373 - t334 * t379) * self.gamma_izz_3)
+                        * ((-t329 * t366 - t332 * t372 - t333 * t378) * self.gamma_izz_3)
             },
             {
                 self.m_4_hat
-                    + dt * ((-t177 * t383 - t180 * t384 - t174 * t382) * self.gamma_m_4)
+                    + dt * ((-t176 * t382 - t179 * t383 - t173 * t381) * self.gamma_m_4)
             },
             {
                 self.hx_4_hat
                     + dt
-                        * ((-t383 * t392 - t384 * t405 - t382 * t407 - t171 * t386
-                            - t180 * t387) * self.gamma_hx_4)
+                        * ((-t382 * t391 - t383 * t404 - t381 * t406 - t170 * t385
+                            - t179 * t386) * self.gamma_hx_4)
             },
             {
                 self.hy_4_hat
                     + dt
-                        * ((-t383 * t403 - t384 * t397 - t382 * t408 - t174 * t385
-                            - t387 * t439) * self.gamma_hy_4)
+                        * ((-t382 * t402 - t383 * t396 - t381 * t407 - t173 * t384
+                            - t386 * t438) * self.gamma_hy_4)
             },
             {
                 self.hz_4_hat
                     + dt
-                        * ((-t383 * t404 - t384 * t406 - t382 * t402 - t385 * t440
-                            - t177 * t386) * self.gamma_hz_4)
+                        * ((-t382 * t403 - t383 * t405 - t381 * t401 - t384 * t439
+                            - t176 * t385) * self.gamma_hz_4)
             },
             {
                 self.ixx_4_hat
                     + dt
-                        * ((-t385 * t421 - t386 * t427 - t387 * t433) * self.gamma_ixx_4)
+                        * ((-t384 * t420 - t385 * t426 - t386 * t432) * self.gamma_ixx_4)
             },
             {
                 self.ixy_4_hat
                     + dt
-                        * ((-t385 * t422 - t386 * t428 - t387 * t434) * self.gamma_ixy_4)
+                        * ((-t384 * t421 - t385 * t427 - t386 * t433) * self.gamma_ixy_4)
             },
             {
                 self.iyy_4_hat
                     + dt
-                        * ((-t385 * t423 - t386 * t429 - t387 * t435) * self.gamma_iyy_4)
+                        * ((-t384 * t422 - t385 * t428 - t386 * t434) * self.gamma_iyy_4)
             },
             {
                 self.ixz_4_hat
                     + dt
-                        * ((-t385 * t424 - t386 * t430 - t387 * t436) * self.gamma_ixz_4)
+                        * ((-t384 * t423 - t385 * t429 - t386 * t435) * self.gamma_ixz_4)
             },
             {
                 self.iyz_4_hat
                     + dt
-                        * ((-t385 * t425 - t386 * t431 - t387 * t437) * self.gamma_iyz_4)
+                        * ((-t384 * t424 - t385 * t430 - t386 * t436) * self.gamma_iyz_4)
             },
             {
                 self.izz_4_hat
                     + dt
-                        * ((-t385 * t426 - t386 * t432 - t387 * t438) * self.gamma_izz_4)
+                        * ((-t384 * t425 - t385 * t431 - t386 * t437) * self.gamma_izz_4)
             },
             {
                 self.m_5_hat
-                    + dt * ((-t205 * t444 - t208 * t447 - t201 * t442) * self.gamma_m_5)
+                    + dt * ((-t204 * t443 - t207 * t446 - t200 * t441) * self.gamma_m_5)
             },
             {
                 self.hx_5_hat
                     + dt
-                        * ((-t444 * t458 - t447 * t470 - t442 * t472 - t452 * t504
-                            - t208 * t453) * self.gamma_hx_5)
+                        * ((-t443 * t457 - t446 * t469 - t441 * t471 - t451 * t503
+                            - t207 * t452) * self.gamma_hx_5)
             },
             {
                 self.hy_5_hat
                     + dt
-                        * ((-t444 * t468 - t447 * t463 - t442 * t473 - t201 * t449
-                            - t453 * t505) * self.gamma_hy_5)
+                        * ((-t443 * t467 - t446 * t462 - t441 * t472 - t200 * t448
+                            - t452 * t504) * self.gamma_hy_5)
             },
             {
                 self.hz_5_hat
                     + dt
-                        * ((-t444 * t469 - t447 * t471 - t442 * t467 - t227 * t449
-                            - t205 * t452) * self.gamma_hz_5)
+                        * ((-t443 * t468 - t446 * t470 - t441 * t466 - t226 * t448
+                            - t204 * t451) * self.gamma_hz_5)
             },
             {
                 self.ixx_5_hat
                     + dt
-                        * ((-t449 * t486 - t452 * t492 - t453 * t498) * self.gamma_ixx_5)
+                        * ((-t448 * t485 - t451 * t491 - t452 * t497) * self.gamma_ixx_5)
             },
             {
                 self.ixy_5_hat
                     + dt
-                        * ((-t449 * t487 - t452 * t493 - t453 * t499) * self.gamma_ixy_5)
+                        * ((-t448 * t486 - t451 * t492 - t452 * t498) * self.gamma_ixy_5)
             },
             {
                 self.iyy_5_hat
                     + dt
-                        * ((-t449 * t488 - t452 * t494 - t453 * t500) * self.gamma_iyy_5)
+                        * ((-t448 * t487 - t451 * t493 - t452 * t499) * self.gamma_iyy_5)
             },
             {
                 self.ixz_5_hat
                     + dt
-                        * ((-t449 * t489 - t452 * t495 - t453 * t501) * self.gamma_ixz_5)
+                        * ((-t448 * t488 - t451 * t494 - t452 * t500) * self.gamma_ixz_5)
             },
             {
                 self.iyz_5_hat
                     + dt
-                        * ((-t449 * t490 - t452 * t496 - t453 * t502) * self.gamma_iyz_5)
+                        * ((-t448 * t489 - t451 * t495 - t452 * t501) * self.gamma_iyz_5)
             },
             {
                 self.izz_5_hat
                     + dt
-                        * ((-t449 * t491 - t452 * t497 - t453 * t503) * self.gamma_izz_5)
+                        * ((-t448 * t490 - t451 * t496 - t452 * t502) * self.gamma_izz_5)
             },
             {
                 self.m_6_hat
-                    + dt * ((-t230 * t507 - t233 * t510 - t227 * t506) * self.gamma_m_6)
+                    + dt * ((-t229 * t506 - t232 * t509 - t226 * t505) * self.gamma_m_6)
             },
             {
                 self.hx_6_hat
                     + dt
-                        * ((-t507 * t520 - t510 * t532 - t506 * t534 - t208 * t514
-                            - t233 * t515) * self.gamma_hx_6)
+                        * ((-t506 * t519 - t509 * t531 - t505 * t533 - t207 * t513
+                            - t232 * t514) * self.gamma_hx_6)
             },
             {
                 self.hy_6_hat
                     + dt
-                        * ((-t507 * t530 - t510 * t525 - t506 * t535 - t227 * t511
-                            - t515 * t566) * self.gamma_hy_6)
+                        * ((-t506 * t529 - t509 * t524 - t505 * t534 - t226 * t510
+                            - t514 * t565) * self.gamma_hy_6)
             },
             {
                 self.hz_6_hat
                     + dt
-                        * ((-t507 * t531 - t510 * t533 - t506 * t529 - t256 * t511
-                            - t230 * t514) * self.gamma_hz_6)
+                        * ((-t506 * t530 - t509 * t532 - t505 * t528 - t255 * t510
+                            - t229 * t513) * self.gamma_hz_6)
             },
             {
                 self.ixx_6_hat
                     + dt
-                        * ((-t511 * t548 - t514 * t554 - t515 * t560) * self.gamma_ixx_6)
+                        * ((-t510 * t547 - t513 * t553 - t514 * t559) * self.gamma_ixx_6)
             },
             {
                 self.ixy_6_hat
                     + dt
-                        * ((-t511 * t549 - t514 * t555 - t515 * t561) * self.gamma_ixy_6)
+                        * ((-t510 * t548 - t513 * t554 - t514 * t560) * self.gamma_ixy_6)
             },
             {
                 self.iyy_6_hat
                     + dt
-                        * ((-t511 * t550 - t514 * t556 - t515 * t562) * self.gamma_iyy_6)
+                        * ((-t510 * t549 - t513 * t555 - t514 * t561) * self.gamma_iyy_6)
             },
             {
                 self.ixz_6_hat
                     + dt
-                        * ((-t511 * t551 - t514 * t557 - t515 * t563) * self.gamma_ixz_6)
+                        * ((-t510 * t550 - t513 * t556 - t514 * t562) * self.gamma_ixz_6)
             },
             {
                 self.iyz_6_hat
                     + dt
-                        * ((-t511 * t552 - t514 * t558 - t515 * t564) * self.gamma_iyz_6)
+                        * ((-t510 * t551 - t513 * t557 - t514 * t563) * self.gamma_iyz_6)
             },
             {
                 self.izz_6_hat
                     + dt
-                        * ((-t511 * t553 - t514 * t559 - t515 * t565) * self.gamma_izz_6)
+                        * ((-t510 * t552 - t513 * t558 - t514 * t564) * self.gamma_izz_6)
             },
             {
                 self.m_7_hat
-                    + dt * ((-t260 * t569 - t263 * t570 - t257 * t568) * self.gamma_m_7)
+                    + dt * ((-t259 * t568 - t262 * t569 - t256 * t567) * self.gamma_m_7)
             },
             {
                 self.hx_7_hat
                     + dt
-                        * ((-t569 * t578 - t570 * t591 - t568 * t593 - t254 * t572
-                            - t263 * t573) * self.gamma_hx_7)
+                        * ((-t568 * t577 - t569 * t590 - t567 * t592 - t253 * t571
+                            - t262 * t572) * self.gamma_hx_7)
             },
             {
                 self.hy_7_hat
                     + dt
-                        * ((-t569 * t589 - t570 * t583 - t568 * t594 - t257 * t571
-                            - t573 * t625) * self.gamma_hy_7)
+                        * ((-t568 * t588 - t569 * t582 - t567 * t593 - t256 * t570
+                            - t572 * t624) * self.gamma_hy_7)
             },
             {
                 self.hz_7_hat
                     + dt
-                        * ((-t569 * t590 - t570 * t592 - t568 * t588 - t571 * t626
-                            - t260 * t572) * self.gamma_hz_7)
+                        * ((-t568 * t589 - t569 * t591 - t567 * t587 - t570 * t625
+                            - t259 * t571) * self.gamma_hz_7)
             },
             {
                 self.ixx_7_hat
                     + dt
-                        * ((-t571 * t607 - t572 * t613 - t573 * t619) * self.gamma_ixx_7)
+                        * ((-t570 * t606 - t571 * t612 - t572 * t618) * self.gamma_ixx_7)
             },
             {
                 self.ixy_7_hat
                     + dt
-                        * ((-t571 * t608 - t572 * t614 - t573 * t620) * self.gamma_ixy_7)
+                        * ((-t570 * t607 - t571 * t613 - t572 * t619) * self.gamma_ixy_7)
             },
             {
                 self.iyy_7_hat
                     + dt
-                        * ((-t571 * t609 - t572 * t615 - t573 * t621) * self.gamma_iyy_7)
+                        * ((-t570 * t608 - t571 * t614 - t572 * t620) * self.gamma_iyy_7)
             },
             {
                 self.ixz_7_hat
                     + dt
-                        * ((-t571 * t610 - t572 * t616 - t573 * t622) * self.gamma_ixz_7)
+                        * ((-t570 * t609 - t571 * t615 - t572 * t621) * self.gamma_ixz_7)
             },
             {
                 self.iyz_7_hat
                     + dt
-                        * ((-t571 * t611 - t572 * t617 - t573 * t623) * self.gamma_iyz_7)
+                        * ((-t570 * t610 - t571 * t616 - t572 * t622) * self.gamma_iyz_7)
             },
             {
                 self.izz_7_hat
                     + dt
-                        * ((-t571 * t612 - t572 * t618 - t573 * t624) * self.gamma_izz_7)
+                        * ((-t570 * t611 - t571 * t617 - t572 * t623) * self.gamma_izz_7)
             },
             { self.fc1_hat + dt * (-t79 * t90 * self.gamma_fc1) },
             { self.fv1_hat + dt * (-dq1 * t90 * self.gamma_fv1) },
-            { self.fc2_hat + dt * (-t80 * t96 * self.gamma_fc2) },
-            { self.fv2_hat + dt * (-dq2 * t96 * self.gamma_fv2) },
-            { self.fc3_hat + dt * (-t81 * t103 * self.gamma_fc3) },
-            { self.fv3_hat + dt * (-dq3 * t103 * self.gamma_fv3) },
-            { self.fc4_hat + dt * (-t82 * t109 * self.gamma_fc4) },
-            { self.fv4_hat + dt * (-dq4 * t109 * self.gamma_fv4) },
-            { self.fc5_hat + dt * (-t83 * t116 * self.gamma_fc5) },
-            { self.fv5_hat + dt * (-dq5 * t116 * self.gamma_fv5) },
-            { self.fc6_hat + dt * (-t84 * t122 * self.gamma_fc6) },
-            { self.fv6_hat + dt * (-dq6 * t122 * self.gamma_fv6) },
-            { self.fc7_hat + dt * (-t85 * t128 * self.gamma_fc7) },
-            { self.fv7_hat + dt * (-dq7 * t128 * self.gamma_fv7) },
+            { self.fc2_hat + dt * (-t80 * t95 * self.gamma_fc2) },
+            { self.fv2_hat + dt * (-dq2 * t95 * self.gamma_fv2) },
+            { self.fc3_hat + dt * (-t81 * t102 * self.gamma_fc3) },
+            { self.fv3_hat + dt * (-dq3 * t102 * self.gamma_fv3) },
+            { self.fc4_hat + dt * (-t82 * t108 * self.gamma_fc4) },
+            { self.fv4_hat + dt * (-dq4 * t108 * self.gamma_fv4) },
+            { self.fc5_hat + dt * (-t83 * t115 * self.gamma_fc5) },
+            { self.fv5_hat + dt * (-dq5 * t115 * self.gamma_fv5) },
+            { self.fc6_hat + dt * (-t84 * t121 * self.gamma_fc6) },
+            { self.fv6_hat + dt * (-dq6 * t121 * self.gamma_fv6) },
+            { self.fc7_hat + dt * (-t85 * t127 * self.gamma_fc7) },
+            { self.fv7_hat + dt * (-dq7 * t127 * self.gamma_fv7) },
         ];
         if clipped {
             next = [
@@ -5744,13 +5723,13 @@ pub robot Panda97 {
         let [[qd1, qd2, qd3, qd4, qd5, qd6, qd7]] = qd.data.0;
         let [[dqd1, dqd2, dqd3, dqd4, dqd5, dqd6, dqd7]] = dqd.data.0;
         let [[ddqd1, ddqd2, ddqd3, ddqd4, ddqd5, ddqd6, ddqd7]] = ddqd.data.0;
-        let t1 = dq1 - dqd1 + 5.0 * (q1 - qd1);
-        let t2 = dq2 - dqd2 + 5.0 * (q2 - qd2);
-        let t3 = dq3 - dqd3 + 5.0 * (q3 - qd3);
-        let t4 = dq4 - dqd4 + 5.0 * (q4 - qd4);
-        let t5 = dq5 - dqd5 + 5.0 * (q5 - qd5);
-        let t6 = dq6 - dqd6 + 5.0 * (q6 - qd6);
-        let t7 = dq7 - dqd7 + 5.0 * (q7 - qd7);
+        let t1 = dq1 - dqd1 + self.lambda[0] * (q1 - qd1);
+        let t2 = dq2 - dqd2 + self.lambda[1] * (q2 - qd2);
+        let t3 = dq3 - dqd3 + self.lambda[2] * (q3 - qd3);
+        let t4 = dq4 - dqd4 + self.lambda[3] * (q4 - qd4);
+        let t5 = dq5 - dqd5 + self.lambda[4] * (q5 - qd5);
+        let t6 = dq6 - dqd6 + self.lambda[5] * (q6 - qd6);
+        let t7 = dq7 - dqd7 + self.lambda[6] * (q7 - qd7);
         [
             {
                 let o0 = t1;
@@ -5796,20 +5775,20 @@ pub robot Panda97 {
         let (t7, t8) = ::lac_runtime::libm::sincos(q5);
         let (t9, t10) = ::lac_runtime::libm::sincos(q6);
         let (t11, t12) = ::lac_runtime::libm::sincos(q7);
-        let t13 = q1 - qd1;
-        let t14 = dq1 - dqd1 + 5.0 * t13;
-        let t15 = dq2 - dqd2 + 5.0 * (q2 - qd2);
-        let t16 = q3 - qd3;
-        let t17 = dq3 - dqd3 + 5.0 * t16;
-        let t18 = q4 - qd4;
-        let t19 = dq4 - dqd4 + 5.0 * t18;
-        let t20 = q5 - qd5;
-        let t21 = dq5 - dqd5 + 5.0 * t20;
-        let t22 = q6 - qd6;
-        let t23 = dq6 - dqd6 + 5.0 * t22;
-        let t24 = q7 - qd7;
-        let t25 = dq7 - dqd7 + 5.0 * t24;
-        let t26 = -5.0 * t13 + (dqd1 - dq1);
+        let t13 = self.lambda[0] * (q1 - qd1);
+        let t14 = dq1 - dqd1 + t13;
+        let t15 = dq2 - dqd2 + self.lambda[1] * (q2 - qd2);
+        let t16 = self.lambda[2] * (q3 - qd3);
+        let t17 = dq3 - dqd3 + t16;
+        let t18 = self.lambda[3] * (q4 - qd4);
+        let t19 = dq4 - dqd4 + t18;
+        let t20 = self.lambda[4] * (q5 - qd5);
+        let t21 = dq5 - dqd5 + t20;
+        let t22 = self.lambda[5] * (q6 - qd6);
+        let t23 = dq6 - dqd6 + t22;
+        let t24 = self.lambda[6] * (q7 - qd7);
+        let t25 = dq7 - dqd7 + t24;
+        let t26 = dqd1 - dq1 - t13;
         let t27 = t1 * t26;
         let t28 = t2 * t26;
         let t29 = 0.316 * t15;
@@ -5853,7 +5832,7 @@ pub robot Panda97 {
         let t67 = t7 * t61;
         let t68 = t8 * t63;
         let t69 = t68 - t67;
-        let t70 = t42 + (-5.0 * t18 + (dqd4 - dq4));
+        let t70 = t42 + (dqd4 - dq4 - t18);
         let t71 = t8 * t56;
         let t72 = t7 * t70;
         let t73 = t71 + t72;
@@ -5995,7 +5974,7 @@ pub robot Panda97 {
         let t209 = theta[58] * t91;
         let t210 = theta[59] * t92;
         let t211 = theta[63] * t108
-            + (theta[60] * t98 + theta[62] * (t91 + (-5.0 * t24 + (dqd7 - dq7))));
+            + (theta[60] * t98 + theta[62] * (t91 + (dqd7 - dq7 - t24)));
         let t212 = theta[63] * (-t103 - t104) + (theta[60] * t101 + theta[61] * t109);
         let t213 = theta[67] * t109
             + (theta[65] * t108
@@ -6015,7 +5994,7 @@ pub robot Panda97 {
         let t223 = t11 * t213;
         let t224 = t12 * t214;
         let t225 = theta[53] * t91
-            + (theta[50] * t81 + theta[52] * (t76 + (-5.0 * t22 + (dqd6 - dq6))))
+            + (theta[50] * t81 + theta[52] * (t76 + (dqd6 - dq6 - t22)))
             + (t12 * t211 - t11 * t212);
         let t226 = theta[53] * (-t86 - t87) + (theta[50] * t84 + theta[51] * t92) + t222;
         let t227 = theta[57] * t92
@@ -6027,7 +6006,7 @@ pub robot Panda97 {
                     + (theta[55] * t88 + (theta[51] * t69 + theta[53] * t81)))
                 + (-t215 - t216 - t217 - t218 - t219));
         let t229 = theta[43] * t76
-            + (theta[40] * t66 + theta[42] * (t199 + (-5.0 * t20 + (dqd5 - dq5))))
+            + (theta[40] * t66 + theta[42] * (t199 + (dqd5 - dq5 - t20)))
             + (t10 * t225 - t9 * t226);
         let t230 = theta[43] * (-t71 - t72) + (theta[40] * t69 + theta[41] * t77)
             + (-theta[50] * t78 - theta[51] * t102 - theta[52] * t88 + (-t220 - t221));
@@ -6066,7 +6045,7 @@ pub robot Panda97 {
         let t246 = t5 * t243;
         let t247 = t6 * t244;
         let t248 = theta[23] * t42
-            + (theta[20] * t33 + theta[22] * (t28 + (-5.0 * t16 + (dqd3 - dq3))))
+            + (theta[20] * t33 + theta[22] * (t28 + (dqd3 - dq3 - t16)))
             + (t6 * t241 - t5 * t242);
         let t249 = theta[23] * (-t37 - t38) + (theta[20] * t36 + theta[21] * t43) + t245;
         let t250 = theta[27] * t43

@@ -123,8 +123,8 @@ impl Builder {
     }
 
     /// Whether the Rust of a controller spec has fixed tuning (default false): its gains, ε and
-    /// limit as associated constants the compiler folds into `step`, not fields
-    /// ([`crate::Options::fixed_tuning`]).
+    /// limit as associated constants the compiler folds into `step`, not fields; a robot's Λ,
+    /// K_D and ε folded into its law ([`crate::Options::fixed_tuning`]).
     pub fn fixed_tuning(mut self, on: bool) -> Self {
         self.options.fixed_tuning = on;
         self

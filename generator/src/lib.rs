@@ -147,8 +147,10 @@ pub struct Options {
     /// largest value) emitted as associated constants (`GAMMA_FV`, `EPS`, `LIMIT`; in C the
     /// macros `NAME_GAMMA_FV`, …) instead of fields, so the compiler folds them into `step` (a
     /// gain of 1 costs nothing). The controller cannot be retuned at run time:
-    /// `Controller::set_gains` panics unless given the fixed gains. A robot spec is refused
-    /// with it.
+    /// `Controller::set_gains` panics unless given the fixed gains. For a robot spec: Λ, K_D
+    /// and ε folded into the law's constants (the C's read-only tables `NAME_LAMBDA`,
+    /// `NAME_KD`, `NAME_EPS`, the Rust's `Manipulator::LAMBDA`, …) instead of the fields
+    /// `lambda`, `kd` and `eps`; its adaptation gains stay fields.
     pub fixed_tuning: bool,
 }
 
@@ -217,15 +219,9 @@ pub fn generate_c(
         return Err(Diagnostics::new(file, source, e));
     }
     if syntax::ast::item_kind(&tokens) == Some(syntax::ast::ItemKind::Robot) {
-        let c = robot::compile_in(tokens, &robot::spec_dir(file))
+        let tuning = robot::tuning::Tuning::emitted(options.fixed_tuning);
+        let c = robot::compile_in_with(tokens, &robot::spec_dir(file), tuning)
             .map_err(|e| Diagnostics::new(file, source, e))?;
-        if options.fixed_tuning {
-            let e = syn::Error::new(
-                c.robot.name.span(),
-                "fixed tuning is for controller specs: a robot's gains stay fields",
-            );
-            return Err(Diagnostics::new(file, source, e));
-        }
         return robot::emit_c::emit(&c, source.trim(), base, options.c_header_only)
             .map_err(|e| Diagnostics::new(file, source, e));
     }
@@ -295,7 +291,11 @@ fn expand_items(tokens: TokenStream) -> TokenStream {
     let text = origin::of_tokens(&tokens);
     let body = match syntax::ast::item_kind(&tokens) {
         Some(syntax::ast::ItemKind::Robot) => {
-            robot::compile(tokens).and_then(|c| robot::emit::emit(&c, &text))
+            let (base, tuning) = (
+                robot::from_urdf::default_base(),
+                robot::tuning::Tuning::Fields,
+            );
+            robot::compile_in_with(tokens, &base, tuning).and_then(|c| robot::emit::emit(&c, &text))
         }
         Some(syntax::ast::ItemKind::Chain) => backstep::expand(tokens, &text),
         _ => compile(tokens).and_then(|c| {

@@ -74,6 +74,9 @@ typedef struct {
     double gamma_a; /* adaptation gain of a_hat */
     double gamma_alpha; /* adaptation gain of alpha_hat */
     double gamma_beta; /* adaptation gain of beta_hat */
+    double lambda[2]; /* Lambda_i of s = dq~ + Lambda q~ (eq. 66) per joint: `init` sets the spec's, the law reads it at every call */
+    double kd[2]; /* K_D,i of the torque's -K_D s per joint: `init` sets the spec's, the law reads it at every call */
+    double eps[2]; /* the boundary-layer width eps_i per joint (eqs. 78-79; kappa_i = (sqrt 3 - 1) eps_i / 2 of eq. 84 is computed from it): `init` sets the spec's, the law reads it at every call */
     double tau_min[2]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */
     double tau_max[2]; /* each joint's highest torque (HUGE_VAL when none is given) */
     double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */
@@ -101,24 +104,6 @@ static const double ARM2_SCALAR_TRUTH[11] = {
     27.994736989445983,
     3.01,
     27.994736989445983,
-};
-
-/* Lambda of s = dq~ + Lambda q~ (eq. 66) per joint, fixed at generation (the law's code is built on it). */
-static const double ARM2_SCALAR_LAMBDA[2] = {
-    5.0,
-    5.0,
-};
-
-/* K_D of the torque's -K_D s per joint, fixed at generation (the law's code is built on it). */
-static const double ARM2_SCALAR_KD[2] = {
-    10.0,
-    10.0,
-};
-
-/* The boundary-layer width epsilon per joint, fixed at generation (the law's code is built on it). */
-static const double ARM2_SCALAR_EPS[2] = {
-    0.05,
-    0.05,
 };
 
 #ifndef LAC_HELPERS_DOUBLE
@@ -167,7 +152,7 @@ static inline double lac_limit(double x, double limit)
 
 #endif /* LAC_HELPERS_DOUBLE */
 
-/* The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held. */
+/* The spec's initial estimates (in their boxes), gains, Lambda, K_D and epsilon, each joint's torque range, nothing else clamped or held. */
 static inline void arm2_scalar_init(Arm2Scalar *self)
 {
     self->a_hat = 0.0;
@@ -176,6 +161,12 @@ static inline void arm2_scalar_init(Arm2Scalar *self)
     self->gamma_alpha = 3.0;
     self->beta_hat = 0.0;
     self->gamma_beta = 50.0;
+    self->lambda[0] = 5.0;
+    self->lambda[1] = 5.0;
+    self->kd[0] = 10.0;
+    self->kd[1] = 10.0;
+    self->eps[0] = 0.05;
+    self->eps[1] = 0.05;
     self->tau_min[0] = -HUGE_VAL;
     self->tau_max[0] = HUGE_VAL;
     self->tau_min[1] = -HUGE_VAL;
@@ -208,24 +199,28 @@ static inline void arm2_scalar_torque(const Arm2Scalar *self, const double q[2],
     const double ddqd2 = ddqd[1];
     const double t1 = cos(q2);
     const double t2 = sin(q2);
-    const double t3 = q1 - qd1;
-    const double t4 = dq1 - dqd1;
-    const double t5 = t4 + 5.0 * t3;
-    const double t6 = ddqd1 - 5.0 * t4;
-    const double t7 = q2 - qd2;
-    const double t8 = dq2 - dqd2;
-    const double t9 = t8 + 5.0 * t7;
-    const double t10 = ddqd2 - 5.0 * t8;
+    const double t3 = dq1 - dqd1;
+    const double t4 = self->lambda[0] * (q1 - qd1);
+    const double t5 = t3 + t4;
+    const double t6 = ddqd1 - self->lambda[0] * t3;
+    const double t7 = dq2 - dqd2;
+    const double t8 = self->lambda[1] * (q2 - qd2);
+    const double t9 = t7 + t8;
+    const double t10 = ddqd2 - self->lambda[1] * t7;
     const double t11 = fabs(t5);
-    const double t12 = t11 - 0.05;
-    const double t13 = dqd1 - 5.0 * t3 + (t11 - 0.01830127018922193 <= 0.0 ? t11 : (0.05 - t11 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t12 * t12) + 0.0077350269189625795)) * lac_sgn(t5);
-    const double t14 = lac_sat(t5 / 0.01830127018922193);
-    const double t15 = fabs(t9);
-    const double t16 = -0.05 + t15;
-    const double t17 = lac_sat(t9 / 0.01830127018922193);
-    const double t18 = fabs(t6 + t10);
-    tau[0] = -10.0 * t5 - t14 * (fmax(t18, fmax(fabs(t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t13) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + (-0.01830127018922193 + t15 <= 0.0 ? t15 : (0.05 - t15 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t16 * t16))) * lac_sgn(t9))), fabs(t6))) * self->a_hat) - t14 * (fmax(fabs(lac_sgn(dq1)), fabs(dq1)) * self->alpha_hat) - t14 * (fmax(dq1 * dq1, 1.0) * self->beta_hat);
-    tau[1] = -10.0 * t9 - t17 * (fmax(t18, fabs(t1 * t6 + t2 * dq1 * t13)) * self->a_hat) - t17 * (fmax(fabs(lac_sgn(dq2)), fabs(dq2)) * self->alpha_hat) - t17 * (fmax(1.0, dq2 * dq2) * self->beta_hat);
+    const double t12 = 0.7320508075688772 * self->eps[0];
+    const double t13 = t12 / 2.0;
+    const double t14 = t11 - self->eps[0];
+    const double t15 = dqd1 - t4 + (t11 - t13 <= 0.0 ? t11 : (self->eps[0] - t11 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t12 * t12 - t14 * t14) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t5);
+    const double t16 = lac_sat(t5 / t13);
+    const double t17 = fabs(t9);
+    const double t18 = 0.7320508075688772 * self->eps[1];
+    const double t19 = t18 / 2.0;
+    const double t20 = t17 - self->eps[1];
+    const double t21 = lac_sat(t9 / t19);
+    const double t22 = fabs(t6 + t10);
+    tau[0] = -t5 * self->kd[0] - t16 * (fmax(t22, fmax(fabs(t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t15) - t2 * (dq2 + dq1) * (dqd2 - t8 + (t17 - t19 <= 0.0 ? t17 : (self->eps[1] - t17 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t18 * t18 - t20 * t20) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t9))), fabs(t6))) * self->a_hat) - t16 * (fmax(fabs(lac_sgn(dq1)), fabs(dq1)) * self->alpha_hat) - t16 * (fmax(dq1 * dq1, 1.0) * self->beta_hat);
+    tau[1] = -t9 * self->kd[1] - t21 * (fmax(t22, fabs(t1 * t6 + t2 * dq1 * t15)) * self->a_hat) - t21 * (fmax(fabs(lac_sgn(dq2)), fabs(dq2)) * self->alpha_hat) - t21 * (fmax(1.0, dq2 * dq2) * self->beta_hat);
 }
 
 /* The update laws into out[0 .. ESTIMATES). */
@@ -249,27 +244,29 @@ static inline void arm2_scalar_rates(const Arm2Scalar *self, const double q[2], 
     const double ddqd2 = ddqd[1];
     const double t1 = cos(q2);
     const double t2 = sin(q2);
-    const double t3 = q1 - qd1;
-    const double t4 = dq1 - dqd1;
-    const double t5 = t4 + 5.0 * t3;
-    const double t6 = ddqd1 - 5.0 * t4;
-    const double t7 = q2 - qd2;
-    const double t8 = dq2 - dqd2;
-    const double t9 = t8 + 5.0 * t7;
-    const double t10 = ddqd2 - 5.0 * t8;
+    const double t3 = dq1 - dqd1;
+    const double t4 = self->lambda[0] * (q1 - qd1);
+    const double t5 = t3 + t4;
+    const double t6 = ddqd1 - self->lambda[0] * t3;
+    const double t7 = dq2 - dqd2;
+    const double t8 = self->lambda[1] * (q2 - qd2);
+    const double t9 = t7 + t8;
+    const double t10 = ddqd2 - self->lambda[1] * t7;
     const double t11 = fabs(t5);
-    const double t12 = t11 - 0.05;
-    const double t13 = (t11 - 0.01830127018922193 <= 0.0 ? t11 : (0.05 - t11 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t12 * t12) + 0.0077350269189625795)) * lac_sgn(t5);
-    const double t14 = dqd1 - 5.0 * t3 + t13;
-    const double t15 = fabs(t9);
-    const double t16 = -0.05 + t15;
-    const double t17 = (-0.01830127018922193 + t15 <= 0.0 ? t15 : (0.05 - t15 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t16 * t16))) * lac_sgn(t9);
-    const double t18 = fabs(t5 - t13);
-    const double t19 = fabs(t9 - t17);
-    const double t20 = fabs(t6 + t10);
-    out[0] = (t18 * fmax(t20, fmax(fabs(t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t14) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t17)), fabs(t6))) + t19 * fmax(t20, fabs(t1 * t6 + t2 * dq1 * t14))) * self->gamma_a;
-    out[1] = (t18 * fmax(fabs(lac_sgn(dq1)), fabs(dq1)) + t19 * fmax(fabs(lac_sgn(dq2)), fabs(dq2))) * self->gamma_alpha;
-    out[2] = (t18 * fmax(dq1 * dq1, 1.0) + t19 * fmax(1.0, dq2 * dq2)) * self->gamma_beta;
+    const double t12 = 0.7320508075688772 * self->eps[0];
+    const double t13 = t11 - self->eps[0];
+    const double t14 = (t11 - t12 / 2.0 <= 0.0 ? t11 : (self->eps[0] - t11 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t12 * t12 - t13 * t13) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t5);
+    const double t15 = dqd1 - t4 + t14;
+    const double t16 = fabs(t9);
+    const double t17 = 0.7320508075688772 * self->eps[1];
+    const double t18 = t16 - self->eps[1];
+    const double t19 = (t16 - t17 / 2.0 <= 0.0 ? t16 : (self->eps[1] - t16 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t17 * t17 - t18 * t18) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t9);
+    const double t20 = fabs(t5 - t14);
+    const double t21 = fabs(t9 - t19);
+    const double t22 = fabs(t6 + t10);
+    out[0] = (t20 * fmax(t22, fmax(fabs(t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t15) - t2 * (dq2 + dq1) * (dqd2 - t8 + t19)), fabs(t6))) + t21 * fmax(t22, fabs(t1 * t6 + t2 * dq1 * t15))) * self->gamma_a;
+    out[1] = (t20 * fmax(fabs(lac_sgn(dq1)), fabs(dq1)) + t21 * fmax(fabs(lac_sgn(dq2)), fabs(dq2))) * self->gamma_alpha;
+    out[2] = (t20 * fmax(dq1 * dq1, 1.0) + t21 * fmax(1.0, dq2 * dq2)) * self->gamma_beta;
 }
 
 /* One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).
@@ -297,40 +294,44 @@ static inline void arm2_scalar_step(Arm2Scalar *self, const double q[2], const d
     const double ddqd2 = ddqd[1];
     const double t1 = cos(q2);
     const double t2 = sin(q2);
-    const double t3 = q1 - qd1;
-    const double t4 = dq1 - dqd1;
-    const double t5 = t4 + 5.0 * t3;
-    const double t6 = ddqd1 - 5.0 * t4;
-    const double t7 = q2 - qd2;
-    const double t8 = dq2 - dqd2;
-    const double t9 = t8 + 5.0 * t7;
-    const double t10 = ddqd2 - 5.0 * t8;
+    const double t3 = dq1 - dqd1;
+    const double t4 = self->lambda[0] * (q1 - qd1);
+    const double t5 = t3 + t4;
+    const double t6 = ddqd1 - self->lambda[0] * t3;
+    const double t7 = dq2 - dqd2;
+    const double t8 = self->lambda[1] * (q2 - qd2);
+    const double t9 = t7 + t8;
+    const double t10 = ddqd2 - self->lambda[1] * t7;
     const double t11 = fabs(t5);
-    const double t12 = t11 - 0.05;
-    const double t13 = (t11 - 0.01830127018922193 <= 0.0 ? t11 : (0.05 - t11 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t12 * t12) + 0.0077350269189625795)) * lac_sgn(t5);
-    const double t14 = dqd1 - 5.0 * t3 + t13;
-    const double t15 = lac_sat(t5 / 0.01830127018922193);
-    const double t16 = fabs(t9);
-    const double t17 = -0.05 + t16;
-    const double t18 = (-0.01830127018922193 + t16 <= 0.0 ? t16 : (0.05 - t16 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t17 * t17))) * lac_sgn(t9);
-    const double t19 = lac_sat(t9 / 0.01830127018922193);
-    const double t20 = fabs(t5 - t13);
-    const double t21 = fabs(t9 - t18);
-    const double t22 = fabs(t6 + t10);
-    const double t23 = fmax(t22, fmax(fabs(t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t14) - t2 * (dq2 + dq1) * (dqd2 - 5.0 * t7 + t18)), fabs(t6)));
-    const double t24 = fmax(t22, fabs(t1 * t6 + t2 * dq1 * t14));
-    const double t25 = fmax(fabs(lac_sgn(dq1)), fabs(dq1));
-    const double t26 = fmax(fabs(lac_sgn(dq2)), fabs(dq2));
-    const double t27 = fmax(dq1 * dq1, 1.0);
-    const double t28 = fmax(1.0, dq2 * dq2);
-    double u[2] = {-10.0 * t5 - t15 * (t23 * self->a_hat) - t15 * (t25 * self->alpha_hat) - t15 * (t27 * self->beta_hat), -10.0 * t9 - t19 * (t24 * self->a_hat) - t19 * (t26 * self->alpha_hat) - t19 * (t28 * self->beta_hat)};
+    const double t12 = 0.7320508075688772 * self->eps[0];
+    const double t13 = t12 / 2.0;
+    const double t14 = t11 - self->eps[0];
+    const double t15 = (t11 - t13 <= 0.0 ? t11 : (self->eps[0] - t11 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t12 * t12 - t14 * t14) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t5);
+    const double t16 = dqd1 - t4 + t15;
+    const double t17 = lac_sat(t5 / t13);
+    const double t18 = fabs(t9);
+    const double t19 = 0.7320508075688772 * self->eps[1];
+    const double t20 = t19 / 2.0;
+    const double t21 = t18 - self->eps[1];
+    const double t22 = (t18 - t20 <= 0.0 ? t18 : (self->eps[1] - t18 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t19 * t19 - t21 * t21) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t9);
+    const double t23 = lac_sat(t9 / t20);
+    const double t24 = fabs(t5 - t15);
+    const double t25 = fabs(t9 - t22);
+    const double t26 = fabs(t6 + t10);
+    const double t27 = fmax(t26, fmax(fabs(t1 * t10 + (2.0 * t1 * t6 - t2 * dq2 * t16) - t2 * (dq2 + dq1) * (dqd2 - t8 + t22)), fabs(t6)));
+    const double t28 = fmax(t26, fabs(t1 * t6 + t2 * dq1 * t16));
+    const double t29 = fmax(fabs(lac_sgn(dq1)), fabs(dq1));
+    const double t30 = fmax(fabs(lac_sgn(dq2)), fabs(dq2));
+    const double t31 = fmax(dq1 * dq1, 1.0);
+    const double t32 = fmax(1.0, dq2 * dq2);
+    double u[2] = {-t5 * self->kd[0] - t17 * (t27 * self->a_hat) - t17 * (t29 * self->alpha_hat) - t17 * (t31 * self->beta_hat), -t9 * self->kd[1] - t23 * (t28 * self->a_hat) - t23 * (t30 * self->alpha_hat) - t23 * (t32 * self->beta_hat)};
     double next[3];
     int clipped = 0;
     clipped |= lac_clip(&u[0], self->tau_min[0], self->tau_max[0]);
     clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);
-    next[0] = clipped ? self->a_hat : self->a_hat + dt * ((t20 * t23 + t21 * t24) * self->gamma_a);
-    next[1] = clipped ? self->alpha_hat : self->alpha_hat + dt * ((t20 * t25 + t21 * t26) * self->gamma_alpha);
-    next[2] = clipped ? self->beta_hat : self->beta_hat + dt * ((t20 * t27 + t21 * t28) * self->gamma_beta);
+    next[0] = clipped ? self->a_hat : self->a_hat + dt * ((t24 * t27 + t25 * t28) * self->gamma_a);
+    next[1] = clipped ? self->alpha_hat : self->alpha_hat + dt * ((t24 * t29 + t25 * t30) * self->gamma_alpha);
+    next[2] = clipped ? self->beta_hat : self->beta_hat + dt * ((t24 * t31 + t25 * t32) * self->gamma_beta);
     uint64_t bad = 0;
     for (int i = 0; i < 2; i++) {
         bad |= lac_nonfinite(u[i]);
@@ -379,16 +380,18 @@ static inline void arm2_scalar_sliding(const Arm2Scalar *self, const double q[2]
     const double qd2 = qd[1];
     const double dqd1 = dqd[0];
     const double dqd2 = dqd[1];
-    const double t1 = dq1 - dqd1 + 5.0 * (q1 - qd1);
-    const double t2 = dq2 - dqd2 + 5.0 * (q2 - qd2);
+    const double t1 = dq1 - dqd1 + self->lambda[0] * (q1 - qd1);
+    const double t2 = dq2 - dqd2 + self->lambda[1] * (q2 - qd2);
     const double t3 = fabs(t1);
-    const double t4 = t3 - 0.05;
-    const double t5 = fabs(t2);
-    const double t6 = -0.05 + t5;
+    const double t4 = 0.7320508075688772 * self->eps[0];
+    const double t5 = t3 - self->eps[0];
+    const double t6 = fabs(t2);
+    const double t7 = 0.7320508075688772 * self->eps[1];
+    const double t8 = t6 - self->eps[1];
     s[0] = t1;
     s[1] = t2;
-    s_bar[0] = t1 - (t3 - 0.01830127018922193 <= 0.0 ? t3 : (0.05 - t3 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t4 * t4) + 0.0077350269189625795)) * lac_sgn(t1);
-    s_bar[1] = t2 - (-0.01830127018922193 + t5 <= 0.0 ? t5 : (0.05 - t5 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t6 * t6))) * lac_sgn(t2);
+    s_bar[0] = t1 - (t3 - t4 / 2.0 <= 0.0 ? t3 : (self->eps[0] - t3 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t4 * t4 - t5 * t5) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t1);
+    s_bar[1] = t2 - (t6 - t7 / 2.0 <= 0.0 ? t6 : (self->eps[1] - t6 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t7 * t7 - t8 * t8) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t2);
 }
 
 /* V of the law for the true parameters theta[0 .. PARAMS). */
@@ -411,20 +414,22 @@ static inline double arm2_scalar_lyapunov(const Arm2Scalar *self, const double q
     const double dqd2 = dqd[1];
     const double t1 = cos(q2);
     const double t2 = theta[2] + theta[0] * t1;
-    const double t3 = dq1 - dqd1 + 5.0 * (q1 - qd1);
-    const double t4 = dq2 - dqd2 + 5.0 * (q2 - qd2);
+    const double t3 = dq1 - dqd1 + self->lambda[0] * (q1 - qd1);
+    const double t4 = dq2 - dqd2 + self->lambda[1] * (q2 - qd2);
     const double t5 = fabs(t3);
-    const double t6 = t5 - 0.05;
-    const double t7 = t3 - (t5 - 0.01830127018922193 <= 0.0 ? t5 : (0.05 - t5 <= 0.0 ? 0.02886751345948129 : 0.5773502691896258 * sqrt(0.0013397459621556135 - t6 * t6) + 0.0077350269189625795)) * lac_sgn(t3);
-    const double t8 = fabs(t4);
-    const double t9 = -0.05 + t8;
-    const double t10 = t4 - (-0.01830127018922193 + t8 <= 0.0 ? t8 : (0.05 - t8 <= 0.0 ? 0.02886751345948129 : 0.0077350269189625795 + 0.5773502691896258 * sqrt(0.0013397459621556135 - t9 * t9))) * lac_sgn(t4);
-    const double t11 = theta[7] + theta[8];
-    const double t12 = theta[9] + theta[10];
-    const double t13 = fabs(theta[2]) + (fabs(theta[0]) + fabs(theta[1])) - self->a_hat;
-    const double t14 = fabs(theta[6]) + (fabs(theta[5]) + (fabs(theta[3]) + fabs(theta[4]))) - self->alpha_hat;
-    const double t15 = t11 + t11 * t11 + (t12 + t12 * t12) - self->beta_hat;
-    return t15 * t15 / (2.0 * self->gamma_beta) + (t14 * t14 / (2.0 * self->gamma_alpha) + (t13 * t13 / (2.0 * self->gamma_a) + 0.5 * (t10 * (theta[2] * t10) + (t7 * (t2 * t10) + (t7 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t7) + t10 * (t2 * t7))))));
+    const double t6 = 0.7320508075688772 * self->eps[0];
+    const double t7 = t5 - self->eps[0];
+    const double t8 = t3 - (t5 - t6 / 2.0 <= 0.0 ? t5 : (self->eps[0] - t5 <= 0.0 ? self->eps[0] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t6 * t6 - t7 * t7) + 0.2679491924311228 * self->eps[0] / 1.7320508075688772)) * lac_sgn(t3);
+    const double t9 = fabs(t4);
+    const double t10 = 0.7320508075688772 * self->eps[1];
+    const double t11 = t9 - self->eps[1];
+    const double t12 = t4 - (t9 - t10 / 2.0 <= 0.0 ? t9 : (self->eps[1] - t9 <= 0.0 ? self->eps[1] / 1.7320508075688772 : 0.5773502691896258 * sqrt(t10 * t10 - t11 * t11) + 0.2679491924311228 * self->eps[1] / 1.7320508075688772)) * lac_sgn(t4);
+    const double t13 = theta[7] + theta[8];
+    const double t14 = theta[9] + theta[10];
+    const double t15 = fabs(theta[2]) + (fabs(theta[0]) + fabs(theta[1])) - self->a_hat;
+    const double t16 = fabs(theta[6]) + (fabs(theta[5]) + (fabs(theta[3]) + fabs(theta[4]))) - self->alpha_hat;
+    const double t17 = t13 + t13 * t13 + (t14 + t14 * t14) - self->beta_hat;
+    return t17 * t17 / (2.0 * self->gamma_beta) + (t16 * t16 / (2.0 * self->gamma_alpha) + (t15 * t15 / (2.0 * self->gamma_a) + 0.5 * (t12 * (theta[2] * t12) + (t8 * (t2 * t12) + (t8 * ((theta[1] + theta[2] + 2.0 * theta[0] * t1) * t8) + t12 * (t2 * t8))))));
 }
 
 /* The estimates into out[0 .. ESTIMATE_COUNT), in the order of ESTIMATE_NAMES. */

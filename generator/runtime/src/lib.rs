@@ -271,11 +271,13 @@ pub trait Manipulator<const N: usize> {
     type Estimates: Copy + Zeroed + AsRef<[f64]> + AsMut<[f64]>;
     /// The spec.
     const SPEC: &'static str;
-    /// Λ.
+    /// The spec's Λ: what `new` sets the controller's field `lambda` to (the law's own under
+    /// fixed tuning, which has no such field).
     const LAMBDA: [f64; N];
-    /// K_D.
+    /// The spec's K_D (the field `kd`, as [`Manipulator::LAMBDA`]).
     const KD: [f64; N];
-    /// ε per joint for the continuous laws.
+    /// The spec's ε per joint for the continuous laws (the field `eps`, as
+    /// [`Manipulator::LAMBDA`]).
     const EPS: Option<[f64; N]>;
     /// Whether the law has a dynamic boundary layer (s̄ = s − u with controller states u, the
     /// first N entries of the estimates), so V' ≤ −s̄ᵀK_D s̄ holds inside the transition band too.

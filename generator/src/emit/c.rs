@@ -393,6 +393,8 @@ impl<'a> CEmitter<'a> {
             Var::State(i) => format!("state{i}"),
             Var::Input => "u".into(),
             Var::Time => "t".into(),
+            // A robot's knobs (its own back end, `robot::emit_c`); a controller has none.
+            Var::Knob(k, i) => format!("self->{}[{i}]", k.field()),
         }
     }
 

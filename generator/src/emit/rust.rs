@@ -157,6 +157,8 @@ impl<'a> Emitter<'a> {
             Var::State(i) => format!("state{i}"),
             Var::Input => "u".into(),
             Var::Time => "t".into(),
+            // A robot's knobs (its own back end, `robot::emit`); a controller has none.
+            Var::Knob(k, i) => format!("self.{}[{i}]", k.field()),
         }
     }
 

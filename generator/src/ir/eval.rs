@@ -23,6 +23,8 @@ pub struct Env<'a> {
     pub input: f64,
     /// Time t.
     pub time: f64,
+    /// A robot's Λ, K_D and ε per joint ([`Var::Knob`]), in the order of [`crate::ir::Knob::ALL`].
+    pub knobs: [&'a [f64]; 3],
 }
 
 impl Env<'_> {
@@ -38,6 +40,7 @@ impl Env<'_> {
             Var::State(i) => at(self.states, i),
             Var::Input => self.input,
             Var::Time => self.time,
+            Var::Knob(k, i) => at(self.knobs[k as usize], i),
         }
     }
 }

@@ -47,6 +47,34 @@ pub enum Var {
     Input,
     /// Time t, in the plant block.
     Time,
+    /// A robot law's run-time tuning value of joint i (Λ_i, K_D,i or ε_i), read from the
+    /// controller's fields; the law [`crate::robot::law::derive`]s for the provers folds them.
+    Knob(Knob, u16),
+}
+
+/// The robot law's design values the controller keeps as fields, one per joint ([`Var::Knob`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Knob {
+    /// Λ of s = q̃' + Λq̃ (eq. 66).
+    Lambda,
+    /// K_D of the torque's −K_D s.
+    Kd,
+    /// The boundary-layer width ε (eqs. 78–79, 84).
+    Eps,
+}
+
+impl Knob {
+    /// All three, in the order of [`crate::ir::eval::Env::knobs`].
+    pub const ALL: [Knob; 3] = [Knob::Lambda, Knob::Kd, Knob::Eps];
+
+    /// The field the emitted code keeps it in (`lambda`, `kd`, `eps`), an array over the joints.
+    pub fn field(self) -> &'static str {
+        match self {
+            Knob::Lambda => "lambda",
+            Knob::Kd => "kd",
+            Knob::Eps => "eps",
+        }
+    }
 }
 
 /// Functions of one argument.

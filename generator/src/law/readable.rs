@@ -38,6 +38,7 @@ pub fn law_text(model: &Model, law: &Law) -> String {
             .map_or_else(|| format!("s{i}"), |p| p.states[usize::from(i)].to_string()),
         Var::Input => "u".into(),
         Var::Time => "t".into(),
+        Var::Knob(k, i) => format!("{}[{i}]", k.field()),
     };
     let mut pr = Printer::new(&g, Style::Math, &names);
     let mut s = String::new();

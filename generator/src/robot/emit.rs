@@ -21,6 +21,7 @@ use crate::model::{EstimatorKind, Real};
 use super::CompiledRobot;
 use super::law::RobotLaw;
 use super::lower::{Robot, RobotLawKind};
+use super::tuning::{Tuning, knob_doc, knobs};
 
 /// The controller's items as Rust source (not formatted), or the error at the robot's name when
 /// the code could not compile: a constant beyond f64 that the law made of the spec's numbers
@@ -109,8 +110,47 @@ impl<'a> RobotEmitter<'a> {
             Var::Estimate(k) => format!("self.{}", self.law.estimates[usize::from(k)].field),
             Var::Gain(k) => format!("self.{}", self.gains[usize::from(k)]),
             Var::Time => "t".into(),
+            Var::Knob(k, i) => format!("self.{}[{i}]", k.field()),
             other => format!("{other:?}"),
         }
+    }
+
+    /// Whether the law reads Λ, K_D and ε from fields (not fixed tuning).
+    fn knob_fields(&self) -> bool {
+        self.law.tuning == Tuning::Fields
+    }
+
+    /// The fields Λ, K_D and ε of a law that reads them ([`Self::knob_fields`]), each an array
+    /// over the joints.
+    fn knob_field_decls(&self) -> String {
+        if !self.knob_fields() {
+            return String::new();
+        }
+        knobs(self.robot)
+            .into_iter()
+            .map(|(k, _)| {
+                format!(
+                    "#[doc = \" {}: [`Self::new`] sets the spec's, the law reads it at every call.\"]\npub {}: [f64; {}],\n",
+                    knob_doc(k, false),
+                    k.field(),
+                    self.n
+                )
+            })
+            .collect()
+    }
+
+    /// `new()`'s initializers of [`Self::knob_field_decls`]: the spec's values.
+    fn knob_field_inits(&self) -> String {
+        if !self.knob_fields() {
+            return String::new();
+        }
+        knobs(self.robot)
+            .into_iter()
+            .map(|(k, v)| {
+                let xs: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+                format!("{}: [{}], ", k.field(), xs.join(", "))
+            })
+            .collect()
     }
 
     /// Prints roots: the `let`s they share and one expression per root.
@@ -203,6 +243,7 @@ impl<'a> RobotEmitter<'a> {
             "Adaptation gain of",
             "f64",
         ));
+        s.push_str(&self.knob_field_decls());
         s.push_str(&guard_fields(self.n));
         s.push_str("}\n\n");
         s
@@ -276,11 +317,17 @@ impl<'a> RobotEmitter<'a> {
                 .join(", ")
         });
         let rest = format!(
-            "tau_min: [{lo}], tau_max: [{hi}], limit: f64::MAX, tau_held: [0.0; {}], rejected: 0,\n",
+            "{}tau_min: [{lo}], tau_max: [{hi}], limit: f64::MAX, tau_held: [0.0; {}], rejected: 0,\n",
+            self.knob_field_inits(),
             self.n
         );
+        let doc = if self.knob_fields() {
+            "The spec's initial estimates, gains, Λ, K_D and ε."
+        } else {
+            "The spec's initial estimates and gains."
+        };
         new_fn(
-            "The spec's initial estimates and gains.",
+            doc,
             &self.law.estimates,
             &self.gains,
             &|x| format!("{x:?}"),
@@ -671,14 +718,8 @@ pub fn generate_with(
     source: &str,
     options: crate::Options,
 ) -> Result<crate::Generated, crate::Diagnostics> {
-    let c = super::compile_str(file, source)?;
-    if options.fixed_tuning {
-        let e = syn::Error::new(
-            c.robot.name.span(),
-            "fixed tuning is for controller specs: a robot's gains stay fields",
-        );
-        return Err(crate::Diagnostics::new(file, source, e));
-    }
+    let tuning = super::tuning::Tuning::emitted(options.fixed_tuning);
+    let c = super::compile_str_with(file, source, tuning)?;
     let body = emit(&c, &crate::origin::tagged(file, source))
         .map_err(|e| crate::Diagnostics::new(file, source, e))?;
     let code = crate::finish(file, source, &body, options)?;

@@ -2,16 +2,17 @@
 //! ([`super::emit`]), for motor-control boards whose firmware is C.
 //!
 //! Joint vectors are `const double v[N]` arrays (q, q̇, q_d, q̇_d, q̈_d), τ is written into the
-//! caller's `double tau[N]`. The header declares the state struct (estimates, gains, each
-//! joint's torque range `tau_min`/`tau_max`, the bad-sample guard), the tables
-//! `PREFIX_ESTIMATE_NAMES`, `PREFIX_TRUTH`, `PREFIX_LAMBDA`, `PREFIX_KD` (and `PREFIX_EPS`), and
-//! `prefix_init`, `prefix_torque`, `prefix_rates`, `prefix_step`, `prefix_sliding`,
-//! `prefix_lyapunov`, `prefix_estimates`, `prefix_set_estimates`, and the model's
-//! `prefix_inertia` (row-major), `prefix_bias` (C·q̇ + g), `prefix_gravity`, `prefix_friction`
-//! and, when the spec gives q_d(t), `prefix_desired`; the source defines them with the
-//! `static inline` helpers a controller's C uses ([`crate::emit::c::helpers`]). Λ, K_D and ε
-//! are built into the law's code (its constants are derived from them), so they are tables to
-//! read, not members to set. `step` does what the Rust `step` does, operation for operation: τ
+//! caller's `double tau[N]`. The header declares the state struct (estimates, gains, Λ, K_D and
+//! ε per joint as `lambda`, `kd`, `eps`, each joint's torque range `tau_min`/`tau_max`, the
+//! bad-sample guard), the tables `PREFIX_ESTIMATE_NAMES` and `PREFIX_TRUTH`, and `prefix_init`,
+//! `prefix_torque`, `prefix_rates`, `prefix_step`, `prefix_sliding`, `prefix_lyapunov`,
+//! `prefix_estimates`, `prefix_set_estimates`, and the model's `prefix_inertia` (row-major),
+//! `prefix_bias` (C·q̇ + g), `prefix_gravity`, `prefix_friction` and, when the spec gives q_d(t),
+//! `prefix_desired`; the source defines them with the `static inline` helpers a controller's C
+//! uses ([`crate::emit::c::helpers`]). The law reads Λ, K_D and ε from the struct at every call
+//! (κ and the arc's constants computed from ε); under fixed tuning they are folded into the
+//! law's code instead and the header has them as the read-only tables `PREFIX_LAMBDA`,
+//! `PREFIX_KD` (and `PREFIX_EPS`). `step` does what the Rust `step` does, operation for operation: τ
 //! and the rates from one body of locals, each joint's clip to its range with anti-windup, the
 //! finiteness test, the ±limit clamp, the projection into the boxes, the store.
 
@@ -26,6 +27,7 @@ use crate::ir::{Id, Node, Var};
 use crate::model::Real;
 
 use super::CompiledRobot;
+use super::tuning::{Tuning, knob_doc, knobs};
 
 /// The joint vectors every law function takes, in argument order.
 const INPUTS: [&str; 5] = ["q", "dq", "qd", "dqd", "ddqd"];
@@ -99,6 +101,7 @@ impl<'a> RobotC<'a> {
             Var::Estimate(k) => format!("self->{}", self.fields[usize::from(k)]),
             Var::Gain(k) => format!("self->{}", self.gains[usize::from(k)]),
             Var::Time => "t".into(),
+            Var::Knob(k, i) => format!("self->{}[{i}]", k.field()),
             other => format!("{other:?}"),
         }
     }
@@ -200,6 +203,7 @@ impl<'a> RobotC<'a> {
             &self.fields,
             &self.gains,
         ));
+        s.push_str(&self.knob_members());
         let _ = writeln!(
             s,
             "    double tau_min[{n}]; /* each joint's lowest torque: `step` clips tau_i to [tau_min_i, tau_max_i] and holds the estimates on a sample it clips (the spec's `limit tau`, else the URDF's `effort`, else -HUGE_VAL) */\n    double tau_max[{n}]; /* each joint's highest torque (HUGE_VAL when none is given) */\n    double limit; /* largest |tau_i| and |estimate|; DBL_MAX: nothing clamped */\n    double tau_held[{}]; /* the last tau `step` accepted: what it returns for a rejected sample */\n    uint32_t rejected; /* samples `step` rejected (saturating) */\n}} {};\n",
@@ -216,10 +220,38 @@ impl<'a> RobotC<'a> {
         (s, guard)
     }
 
+    /// Whether the law reads Λ, K_D and ε from the struct (not fixed tuning).
+    fn knob_fields(&self) -> bool {
+        self.c.law.tuning == Tuning::Fields
+    }
+
+    /// The struct's members Λ, K_D and ε of a law that reads them, each an array over the
+    /// joints.
+    fn knob_members(&self) -> String {
+        if !self.knob_fields() {
+            return String::new();
+        }
+        knobs(&self.c.robot)
+            .into_iter()
+            .map(|(k, _)| {
+                format!(
+                    "    double {}[{}]; /* {}: `init` sets the spec's, the law reads it at every call */\n",
+                    k.field(),
+                    self.n,
+                    knob_doc(k, true)
+                )
+            })
+            .collect()
+    }
+
     /// init, torque, rates, step, sliding and lyapunov.
     fn functions(&self) -> Vec<CFn> {
         let docs = [
-            "The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held.",
+            if self.knob_fields() {
+                "The spec's initial estimates (in their boxes), gains, Lambda, K_D and epsilon, each joint's torque range, nothing else clamped or held."
+            } else {
+                "The spec's initial estimates (in their boxes) and gains, each joint's torque range, nothing else clamped or held."
+            },
             "The torque tau of the law into tau[0 .. JOINTS), unguarded.",
             "The update laws into out[0 .. ESTIMATES).",
             "One sample: tau now into tau[0 .. JOINTS), then the estimates over dt (forward Euler).\n * A sample whose tau or new estimates are not finite is rejected: the estimates are kept,\n * `rejected` counts it and the last accepted tau is returned. Otherwise each tau_i is clipped\n * to its joint's range [tau_min_i, tau_max_i] (holding the estimates on a sample any is\n * clipped), saturated to +-limit with the estimates, and each estimate projected into its box.",
@@ -262,6 +294,13 @@ impl<'a> RobotC<'a> {
         {
             let _ = writeln!(s, "    self->{f} = {:?};", est.init);
             let _ = writeln!(s, "    self->{g} = {:?};", est.gain);
+        }
+        if self.knob_fields() {
+            for (k, v) in knobs(&self.c.robot) {
+                for (i, x) in v.iter().enumerate() {
+                    let _ = writeln!(s, "    self->{}[{i}] = {x:?};", k.field());
+                }
+            }
         }
         let [lo, hi] = super::emit::joint_ranges(&self.c.robot);
         for (i, (lo, hi)) in lo.iter().zip(&hi).enumerate() {
@@ -375,8 +414,9 @@ impl<'a> RobotC<'a> {
         s
     }
 
-    /// The header's tables: the estimates' `names`, the true parameters, and Λ, K_D and ε (the
-    /// law's, built into its code: read-only, for the firmware to see what it runs).
+    /// The header's tables: the estimates' `names`, the true parameters, and under fixed tuning
+    /// Λ, K_D and ε (the law's, built into its code: read-only, for the firmware to see what it
+    /// runs).
     fn tables(&self, names: CTable) -> Vec<CTable> {
         let robot = &self.c.robot;
         let upper = self.prefix.to_uppercase();
@@ -386,6 +426,9 @@ impl<'a> RobotC<'a> {
             name: format!("{upper}_{name}"),
             items: v.iter().map(|x| format!("{x:?}")).collect(),
         };
+        if self.knob_fields() {
+            return vec![names, self.truth_table()];
+        }
         let mut tables = vec![
             names,
             self.truth_table(),

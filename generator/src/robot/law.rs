@@ -85,9 +85,9 @@ use crate::law::{
 };
 use crate::model::{EstimatorKind, Param};
 
-use super::arc::Arc;
 use super::lower::{Layer, Robot, RobotLawKind};
 use super::rnea::{self, GRAVITY, Kinematics, Rates};
+use super::tuning::{Tuning, Width};
 
 /// The derived robot law.
 #[derive(Clone, Debug)]
@@ -116,6 +116,8 @@ pub struct RobotLaw {
     pub projection: Vec<(Option<f64>, Option<f64>)>,
     /// The paper's equations.
     pub cites: &'static str,
+    /// Whether Λ, K_D and ε are folded into the law or read from the controller's fields.
+    pub tuning: Tuning,
 }
 
 /// c_i(s)/√3 of eqs. (78)–(79), piece by piece with its sign: c(s) is √3·|s| up to
@@ -123,25 +125,25 @@ pub struct RobotLaw {
 /// ends; the arc b + √(r² − (|s| − ε)²) between. Each piece is divided by √3 here, exactly in
 /// the reals: the line becomes |s| itself, the plateau the constant ε/√3 and the arc
 /// b/√3 + √(r² − (|s| − ε)²)/√3, so the emitted code divides by nothing. The pieces are
-/// [`Graph::select`]s, so it takes the square root only inside the transition band.
-pub fn c_over_root3(g: &mut Graph, s: Id, eps: f64) -> Id {
+/// [`Graph::select`]s, so it takes the square root only inside the transition band. The
+/// constants κ, r², b/√3 and ε/√3 are `width`'s: folded, or computed from the field ε_i.
+pub fn c_over_root3(g: &mut Graph, s: Id, width: Width) -> Id {
     let r3 = 3f64.sqrt();
-    let consts = Arc::new(eps);
     let a = g.call(Fun::Abs, s);
-    let k = g.constant(consts.kappa);
-    let e = g.constant(eps);
+    let k = width.kappa(g);
+    let e = width.eps(g);
     let d = g.sub(a, e);
     let d2 = g.powi(d, 2);
-    let r2 = g.constant(consts.r2);
+    let r2 = width.r2(g);
     let inside = g.sub(r2, d2);
     let root = g.call(Fun::Sqrt, inside);
     let inv_r3 = g.constant(1.0 / r3);
     let scaled = g.mul(inv_r3, root);
-    let bb = g.constant(consts.b / r3);
+    let bb = width.b_over_root3(g);
     let arc = g.add(bb, scaled);
     // |s| ≥ ε ⇔ ε − |s| ≤ 0: the plateau; otherwise the arc.
     let past = g.sub(e, a);
-    let plateau = g.constant(eps / r3);
+    let plateau = width.plateau(g);
     let outer = g.select(past, plateau, arc);
     // |s| ≤ κ ⇔ |s| − κ ≤ 0: the line.
     let within = g.sub(a, k);
@@ -174,20 +176,29 @@ fn weights(g: &mut Graph, nl: &Nonlinear, params: &[u16]) -> (Id, Id, Id) {
 /// Derives the law of a lowered robot: s, q̇_r, q̈_r (eq. 66); s̄ and σ of the law; Y at the
 /// reference velocity; each joint's nonlinear friction; τ = −K_D s (+ f_N(x, 0)); the estimates
 /// of the full or the scalar estimator with their parts of τ; and V.
+///
+/// Λ, K_D and ε are the spec's numbers folded into constants ([`Tuning::Folded`]): the law the
+/// provers, the checks and the simulations take. [`derive_with`] derives the one that reads them
+/// from the controller's fields.
 pub fn derive(robot: &mut Robot) -> RobotLaw {
+    derive_with(robot, Tuning::Folded)
+}
+
+/// [`derive()`] with Λ, K_D and ε taken as `tuning` says.
+pub fn derive_with(robot: &mut Robot, tuning: Tuning) -> RobotLaw {
     // The graph leaves the robot while the law grows in it, so every stage can read the robot's
     // matrices and parameters alongside; it is put back whole.
     let mut graph = std::mem::take(&mut robot.graph);
-    let law = derive_in(&mut graph, robot);
+    let law = derive_in(&mut graph, robot, tuning);
     robot.graph = graph;
     law
 }
 
 /// [`derive()`]'s stages, in the order they build the graph (the order fixes the node ids, and so
 /// the emitted code).
-fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
-    let sliding = Sliding::new(g, robot);
-    let layer = BoundaryLayer::new(g, robot, &sliding);
+fn derive_in(g: &mut Graph, robot: &Robot, tuning: Tuning) -> RobotLaw {
+    let sliding = Sliding::new(g, robot, tuning);
+    let layer = BoundaryLayer::new(g, robot, &sliding, tuning);
     let operator = Operator::new(g, robot, &layer);
     // The entries of Y, for a law that needs them (written models, row maxima).
     let y = match operator {
@@ -201,6 +212,7 @@ fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
         robot,
         &sliding.s,
         compensate.then_some(friction.f_n0.as_slice()),
+        tuning,
     );
     let abs_sbar: Vec<Id> = layer.s_bar.iter().map(|&x| g.call(Fun::Abs, x)).collect();
     let mut b = Builder {
@@ -248,6 +260,7 @@ fn derive_in(g: &mut Graph, robot: &Robot) -> RobotLaw {
         weights: friction.weights,
         bounds: friction.bounds,
         cites: cites(&robot.law, robot.estimator),
+        tuning,
     }
 }
 
@@ -260,7 +273,7 @@ struct Sliding {
 }
 
 impl Sliding {
-    fn new(g: &mut Graph, robot: &Robot) -> Sliding {
+    fn new(g: &mut Graph, robot: &Robot, tuning: Tuning) -> Sliding {
         let mut out = Sliding::default();
         for i in 0..robot.n {
             let [q, dq, qd, dqd, ddqd] = [
@@ -271,7 +284,7 @@ impl Sliding {
                 robot.desired_var(2, i),
             ]
             .map(|v| g.var(v));
-            let lam = g.constant(robot.lambda[i]);
+            let lam = tuning.lambda(g, robot, i);
             let qt = g.sub(q, qd);
             let dqt = g.sub(dq, dqd);
             let lq = g.mul(lam, qt);
@@ -298,7 +311,7 @@ struct BoundaryLayer {
 }
 
 impl BoundaryLayer {
-    fn new(g: &mut Graph, robot: &Robot, sliding: &Sliding) -> BoundaryLayer {
+    fn new(g: &mut Graph, robot: &Robot, sliding: &Sliding, tuning: Tuning) -> BoundaryLayer {
         let s = &sliding.s;
         let mut out = BoundaryLayer {
             s_bar: s.clone(),
@@ -311,15 +324,16 @@ impl BoundaryLayer {
             match &robot.law {
                 RobotLawKind::Lp | RobotLawKind::Sign => out.sigma.push(g.call(Fun::Sgn, s[i])),
                 RobotLawKind::Smooth(eps) => {
-                    let shift = c_over_root3(g, s[i], eps[i]);
+                    let width = tuning.width(eps[i], i);
+                    let shift = c_over_root3(g, s[i], width);
                     out.s_bar[i] = g.sub(s[i], shift);
                     out.qrd_eps[i] = g.add(sliding.qrd[i], shift);
-                    let kappa = g.constant(Arc::new(eps[i]).kappa);
+                    let kappa = width.kappa(g);
                     let ratio = g.div(s[i], kappa);
                     out.sigma.push(g.call(Fun::Sat, ratio));
                 }
                 RobotLawKind::Layer(layer) => {
-                    let (u, u_dot) = layer_state(g, layer, i, robot.kd[i], s[i]);
+                    let (u, u_dot) = layer_state(g, (robot, layer, tuning), i, s[i]);
                     out.s_bar[i] = g.sub(s[i], u);
                     out.qrd_eps[i] = g.add(sliding.qrd[i], u);
                     out.qrdd_eps[i] = g.add(sliding.qrdd[i], u_dot);
@@ -336,16 +350,21 @@ impl BoundaryLayer {
 /// u̇_i = γ'_i·k_i·(s̄_i − ρ_i·z_i(u_i)), z_i(u) = u − c(u)/√3, ρ_i = γ_h,i/γ_i, with γ'_i =
 /// Gain(i) (γ_i/k_i by default): u̇ = γ(s − u) − γ_h·z(u) at the default, and whatever γ'_i is
 /// set to at run time, u_i²/(2γ'_i) in V keeps V' ≤ −s̄ᵀK_D s̄ (the module docs' fact 4).
-fn layer_state(g: &mut Graph, layer: &Layer, i: usize, kd: f64, s: Id) -> (Id, Id) {
+fn layer_state(
+    g: &mut Graph,
+    (robot, layer, tuning): (&Robot, &Layer, Tuning),
+    i: usize,
+    s: Id,
+) -> (Id, Id) {
     let u = g.var(Var::Estimate(i as u16));
     let s_bar = g.sub(s, u);
-    let shift = c_over_root3(g, u, layer.eps[i]);
+    let shift = c_over_root3(g, u, tuning.width(layer.eps[i], i));
     let z = g.sub(u, shift);
     let rho = g.constant(layer.gamma_h[i] / layer.gamma[i]);
     let rz = g.mul(rho, z);
     let pull = g.sub(s_bar, rz);
     let gain = g.var(Var::Gain(i as u16));
-    let k = g.constant(kd);
+    let k = tuning.kd(g, robot, i);
     let gk = g.mul(gain, k);
     (u, g.mul(gk, pull))
 }
@@ -429,10 +448,16 @@ fn friction_params(nl: &Nonlinear) -> Vec<u16> {
 }
 
 /// τ_i = −k_i s_i, plus f_N,i(x, 0) where the law compensates friction (all but (97)).
-fn pd_torque(g: &mut Graph, robot: &Robot, s: &[Id], f_n0: Option<&[Id]>) -> Vec<Id> {
+fn pd_torque(
+    g: &mut Graph,
+    robot: &Robot,
+    s: &[Id],
+    f_n0: Option<&[Id]>,
+    tuning: Tuning,
+) -> Vec<Id> {
     (0..robot.n)
         .map(|i| {
-            let k = g.constant(-robot.kd[i]);
+            let k = tuning.minus_kd(g, robot, i);
             let ks = g.mul(k, s[i]);
             match f_n0 {
                 Some(f0) => g.add(ks, f0[i]),

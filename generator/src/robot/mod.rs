@@ -25,6 +25,7 @@ pub mod lower;
 pub mod rnea;
 mod startup;
 pub mod syntax;
+pub mod tuning;
 pub mod urdf;
 
 use std::path::Path;
@@ -56,13 +57,24 @@ pub fn compile(tokens: TokenStream) -> syn::Result<CompiledRobot> {
 
 /// [`compile`] with a relative `urdf` path resolved against `base` (the spec file's directory).
 pub fn compile_in(tokens: TokenStream, base: &Path) -> syn::Result<CompiledRobot> {
+    compile_in_with(tokens, base, tuning::Tuning::Folded)
+}
+
+/// [`compile_in`] with the law taking Λ, K_D and ε as `tuning` says: [`compile`]'s law folds
+/// them (the one the provers and simulations take); the emitted code's law, without fixed
+/// tuning, reads them from the controller's fields ([`tuning::Tuning::emitted`]).
+pub fn compile_in_with(
+    tokens: TokenStream,
+    base: &Path,
+    tuning: tuning::Tuning,
+) -> syn::Result<CompiledRobot> {
     crate::syntax::ast::check_nesting(&tokens)?;
     let spec = <syntax::RobotSpec as Parse>::parse.parse2(tokens)?;
     let mut cx = Ctxt::new();
     let robot = lower::lower(spec, &mut cx, base);
     match robot {
         Some(mut robot) if !cx.has_errors() => {
-            let law = law::derive(&mut robot);
+            let law = law::derive_with(&mut robot, tuning);
             Ok(CompiledRobot { robot, law })
         }
         _ => Err(cx.check().expect_err("lowering stopped without an error")),
@@ -72,8 +84,18 @@ pub fn compile_in(tokens: TokenStream, base: &Path) -> syn::Result<CompiledRobot
 /// Compiles a robot spec's text; errors located in `file`, a relative `urdf` path resolved
 /// against `file`'s directory.
 pub fn compile_str(file: &str, source: &str) -> Result<CompiledRobot, Diagnostics> {
+    compile_str_with(file, source, tuning::Tuning::Folded)
+}
+
+/// [`compile_str`] with the law taking Λ, K_D and ε as `tuning` says ([`compile_in_with`]).
+pub fn compile_str_with(
+    file: &str,
+    source: &str,
+    tuning: tuning::Tuning,
+) -> Result<CompiledRobot, Diagnostics> {
     let base = spec_dir(file);
-    compile_in(crate::tokenize(file, source)?, &base).map_err(|e| Diagnostics::new(file, source, e))
+    compile_in_with(crate::tokenize(file, source)?, &base, tuning)
+        .map_err(|e| Diagnostics::new(file, source, e))
 }
 
 /// The directory of a spec file (the working directory for a bare name).

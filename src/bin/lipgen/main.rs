@@ -84,7 +84,8 @@ struct GenerateArgs {
     #[arg(long)]
     header_only: bool,
     /// Controller specs: the spec's gains, ε and limit as constants (Rust) or macros (C),
-    /// not fields, so the compiler folds them into `step`; no retuning at run time.
+    /// not fields, so the compiler folds them into `step`; no retuning at run time. Robot
+    /// specs: Λ, K_D and ε folded into the law (read-only tables), their gains still fields.
     #[arg(long)]
     fixed_tuning: bool,
     /// The path of the runtime in the crate that includes the Rust code:

@@ -169,6 +169,7 @@ impl Translator<'_> {
                     Var::State(i) => format!("s{i}"),
                     Var::Input => "u".into(),
                     Var::Time => "t".into(),
+                    Var::Knob(k, i) => format!("{}{i}", k.field()),
                 };
                 Real::new_const(name)
             })
