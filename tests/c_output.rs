@@ -603,6 +603,51 @@ fn arm2_bounded() {
     compare_robot::<2, Arm2Bounded>("arm2_bounded", &dir, |c, l| c.limit = l);
 }
 
+lac_macros::controller! {
+    /// The paper's 2-DOF arm with a dynamic boundary layer: K_D and ε enter the layer states'
+    /// rates u̇ too.
+    pub robot Arm2Layer {
+        joints 2;
+        params a1, a2, a3;
+        inertia [[a2 + a3 + 2 * a1 * cos(q2), a3 + a1 * cos(q2)], [a3 + a1 * cos(q2), a3]];
+        coriolis [[-a1 * sin(q2) * dq2, -a1 * sin(q2) * (dq1 + dq2)], [a1 * sin(q2) * dq1, 0]];
+        alpha fc1, fv1, fc2, fv2;
+        friction [fc1 * sgn(dq1) + fv1 * dq1, fc2 * sgn(dq2) + fv2 * dq2];
+        lambda [5, 5];
+        kd [10, 10];
+        gains a [5, 5, 5], alpha [3, 3, 3, 3];
+        law layer(eps = [0.05, 0.05], gamma = [10, 10], gamma_h = [100, 100]);
+    }
+}
+
+/// The layer law's Λ, K_D and ε as fields: its C, generated here, against its Rust (from the
+/// proc macro) with the spec's values, then with K_D₁, ε₁ and Λ₂ changed at run time in both.
+#[test]
+fn arm2_layer_knobs() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("c_output_arm2_layer_src");
+    std::fs::create_dir_all(&dir).unwrap();
+    let c = lac_generator::generate_c("arm2_layer.lac", Arm2Layer::SPEC, Default::default(), "")
+        .unwrap_or_else(|d| panic!("{d}"));
+    std::fs::write(dir.join("arm2_layer.h"), &c.header).unwrap();
+    std::fs::write(dir.join("arm2_layer.c"), c.source.as_deref().unwrap()).unwrap();
+    compare_robot::<2, Arm2Layer>("arm2_layer", &dir, |c, l| c.limit = l);
+    let changed = compare_robot_tuned::<2, Arm2Layer>(
+        "_knobs",
+        "arm2_layer",
+        &dir,
+        |c, l| c.limit = l,
+        ("c.kd[0] = 20.0; c.eps[0] = 0.1; c.lambda[1] = 10.0;", |c| {
+            c.kd[0] = 20.0;
+            c.eps[0] = 0.1;
+            c.lambda[1] = 10.0;
+        }),
+    );
+    assert!(
+        changed > 100,
+        "the new K_D, ε, Λ change τ on {changed} of 400 samples"
+    );
+}
+
 /// Every spec of `generated/specs/` has its C checked here.
 #[test]
 fn every_spec_is_compared() {
