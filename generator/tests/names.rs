@@ -370,7 +370,7 @@ fn a_robot_named_like_the_emitted_code_is_refused_at_its_name() {
             "w0",
             "C",
             "C_EPS",
-            "C_LIMIT",
+            "C_GUARD",
             "C_GAMMA_FV",
             "C_SIGNALS"
         ]
