@@ -593,8 +593,8 @@ fn arm2_bounded() {
     .unwrap_or_else(|d| panic!("{d}"));
     let source = c.source.as_deref().expect("a source file");
     assert!(
-        source.contains("lac_project(next[7], -HUGE_VAL, "),
-        "β̂'s box has no lower end"
+        source.contains("lac_project(next[7], -self->guard, "),
+        "β̂'s box has no lower end: the guard stands in for it"
     );
     assert!(source.contains("self->tau_min[1] = -8.0;\n    self->tau_max[1] = 8.0;"));
     assert!(source.contains("clipped |= lac_clip(&u[1], self->tau_min[1], self->tau_max[1]);"));

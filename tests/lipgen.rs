@@ -342,6 +342,13 @@ fn generate_lang_c_writes_the_checked_in_header_and_source() {
             std::fs::read_to_string(root.join(format!("generated/c/stribeck_53.{ext}"))).unwrap();
         assert_eq!(written, golden, "stribeck_53.{ext}");
     }
+    // The law is printed before the files, as for the Rust.
+    let out = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        out.starts_with("generated/specs/stribeck_53.lac: `StribeckShaft`\n    u = ")
+            && out.contains("wrote "),
+        "{out}"
+    );
     // A robot spec's C is the checked-in one too.
     let robot = temp_dir("lipgen-generate-c-robot");
     let run = lipgen(&[
@@ -566,4 +573,27 @@ fn check_prints_the_law_about_the_reference_point() {
         out.contains("reference point (the law compares f(x, θ) with f(x, θ₀), the estimates track θ − θ₀): a₀ = 1\n"),
         "{out}"
     );
+}
+
+/// `bounds` and `simulate` on a chain say what to run instead, rather than a parse error that
+/// names the chain as an expected item while pointing at it.
+#[test]
+fn bounds_and_simulate_send_a_chain_to_verify() {
+    let spec = "generated/specs/backstep_57.lac";
+    for (args, says) in [
+        (
+            &["bounds", spec][..],
+            "a chain's bounds are among its claims",
+        ),
+        (&["simulate", spec][..], "a chain has neither"),
+    ] {
+        let out = lipgen(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(
+            err.contains(says) && err.contains("lipgen verify"),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("expected `controller"), "{args:?}: {err}");
+    }
 }

@@ -14,9 +14,9 @@
  *   ∂α1/∂β̂_th1 = −tanh(z1/0.5)
  *   ∂α1/∂β̂_th2 = −M1[th2]·tanh(M1[th2]·z1/0.5)
  *   z2 = x2 − cos(t) + 2·z1 + M1[th2]·tanh(M1[th2]·z1/0.5)·β̂_th2 + tanh(z1/0.5)·β̂_th1
- *   M2[th1] = sqrt(0.0001 + ∂α1/∂x1²)
+ *   M2[th1] = sqrt(0.0001 + (∂α1/∂x1)²)
  *   M2[th2] = M1[th2]·M2[th1]
- *   α2 = sin(t) − x1 + ∂α1/∂t + x2·∂α1/∂x1 − 2·z2 − tanh(z1/0.5)·(z1·tanh(z1/0.5) + z2·(M2[th1]·tanh(z2·M2[th1]/0.5)) − 0.1·β̂_th1) − M1[th2]·tanh(M1[th2]·z1/0.5)·(z1·(M1[th2]·tanh(M1[th2]·z1/0.5)) + z2·(M2[th2]·tanh(z2·M2[th2]/0.5)) − 0.1·β̂_th2) − β̂_th1·(M2[th1]·tanh(z2·M2[th1]/0.5)) − β̂_th2·(M2[th2]·tanh(z2·M2[th2]/0.5))
+ *   α2 = sin(t) − x1 + (∂α1/∂t) + x2·(∂α1/∂x1) − 2·z2 − tanh(z1/0.5)·(z1·tanh(z1/0.5) + z2·(M2[th1]·tanh(z2·M2[th1]/0.5)) − 0.1·β̂_th1) − M1[th2]·tanh(M1[th2]·z1/0.5)·(z1·(M1[th2]·tanh(M1[th2]·z1/0.5)) + z2·(M2[th2]·tanh(z2·M2[th2]/0.5)) − 0.1·β̂_th2) − β̂_th1·(M2[th1]·tanh(z2·M2[th1]/0.5)) − β̂_th2·(M2[th2]·tanh(z2·M2[th2]/0.5))
  *   u = −sin(t) + α2
  *   β̂_th1' = z1·tanh(z1/0.5) + z2·(M2[th1]·tanh(z2·M2[th1]/0.5)) − 0.1·β̂_th1
  *   β̂_th2' = z1·(M1[th2]·tanh(M1[th2]·z1/0.5)) + z2·(M2[th2]·tanh(z2·M2[th2]/0.5)) − 0.1·β̂_th2

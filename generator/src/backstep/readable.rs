@@ -26,27 +26,34 @@ pub fn law_text(c: &CompiledChain) -> String {
     };
     let mut pr = Printer::new(&graph, Style::Math, &names);
     let mut out = String::new();
-    let mut line = |pr: &mut Printer, name: String, id: Id| {
+    // `name = …`, then the node shown as `shown` (else as `name`) in the lines after.
+    let mut line_as = |pr: &mut Printer, name: String, id: Id, shown: Option<String>| {
         out.push_str(&format!("{name} = {}\n", pr.expr(id)));
         if !graph.is_const(id) {
-            pr.bind(id, name);
+            pr.bind(id, shown.unwrap_or(name));
         }
     };
     for i in 0..d.z.len() {
         for (name, p) in i.checked_sub(1).map_or(&[][..], |prev| &partials[prev]) {
-            line(&mut pr, name.clone(), *p);
+            // Named in parentheses where it is used: (∂α1/∂x1)², not ∂α1/∂x1².
+            line_as(&mut pr, name.clone(), *p, Some(format!("({name})")));
         }
-        line(&mut pr, format!("z{}", i + 1), d.z[i]);
+        line_as(&mut pr, format!("z{}", i + 1), d.z[i], None);
         for (j, &m) in d.m[i].iter().enumerate() {
             if !chain.graph.is_zero(m) {
-                line(&mut pr, format!("M{}[{}]", i + 1, chain.params[j].name), m);
+                line_as(
+                    &mut pr,
+                    format!("M{}[{}]", i + 1, chain.params[j].name),
+                    m,
+                    None,
+                );
             }
         }
-        line(&mut pr, format!("α{}", i + 1), d.alpha[i]);
+        line_as(&mut pr, format!("α{}", i + 1), d.alpha[i], None);
     }
-    line(&mut pr, "u".into(), d.u);
+    line_as(&mut pr, "u".into(), d.u, None);
     for (j, &r) in d.rates.iter().enumerate() {
-        line(&mut pr, format!("β̂_{}'", chain.params[j].name), r);
+        line_as(&mut pr, format!("β̂_{}'", chain.params[j].name), r, None);
     }
     out
 }

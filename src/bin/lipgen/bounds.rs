@@ -14,6 +14,11 @@ pub fn run(spec: &Path, timeout_ms: u32) -> Result<(usize, usize), String> {
             "{file}: `lipgen bounds` reads controller specs; verify a robot with `lipgen verify`"
         ));
     }
+    if lac_generator::backstep::is_chain(&source) {
+        return Err(format!(
+            "{file}: `lipgen bounds` reads controller specs; a chain's bounds are among its claims, which `lipgen verify` proves"
+        ));
+    }
     let compiled = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
     println!(
         "{file}: the bounds of `{}` (tightness: median (largest) of L / sup|∂f/∂θ| over θ at {} x samples; 1.00 = tight)",

@@ -142,6 +142,19 @@ pub fn generate_c(
             print!("{}", files.join("\n"));
         }
         Some(dir) => {
+            // The law, as the Rust path prints it, before the files (on standard output, which
+            // the code does not take here).
+            let options = Options {
+                real,
+                fixed_tuning,
+                ..Options::default()
+            };
+            if let Ok(g) = lac_generator::generate_with(&file, &source, options) {
+                println!("{}: `{}`", spec.display(), g.name);
+                for line in g.law.lines() {
+                    println!("    {line}");
+                }
+            }
             std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             for (ext, text) in c.files() {
                 let path = dir.join(format!("{base}.{ext}"));

@@ -16,6 +16,12 @@ pub fn simulate(spec: &Path, args: &SimArgs, format: Format) -> Result<(), Failu
         let c = lac_generator::robot::compile_str(&file, &source).map_err(|d| d.to_string())?;
         return arm::simulate(&file, &c, args, format);
     }
+    if lac_generator::backstep::is_chain(&source) {
+        return Err(format!(
+            "{file}: `lipgen simulate` runs a controller's plant block or a robot; a chain has neither: `lipgen verify {file} --dt T` runs its sampled loop on the chain's own dynamics"
+        )
+        .into());
+    }
     let compiled = lac_generator::compile_str(&file, &source).map_err(|d| d.to_string())?;
     let model = &compiled.model;
     let plant = model

@@ -631,14 +631,7 @@ impl Arm {
                 run.diverged = Some(Divergence { t, what });
                 break;
             }
-            let qd = &buf.desired[..n];
-            run.v.push(v);
-            run.t.push(t);
-            run.error.push((0..n).map(|i| q[i] - qd[i]).collect());
-            run.torque.push(tau.clone());
-            for (tr, v) in run.estimates.iter_mut().zip(&est) {
-                tr.push(*v);
-            }
+            record(&mut run, t, v, &q, &buf.desired[..n], &tau, &est);
             arm.adapt(&mut est, &rates, setup.dt);
             arm.hold_with(&mut q, &mut dq, &tau, theta, h, setup.substeps, &mut work);
             if let Some(what) = non_finite_state(&q, &dq) {
@@ -653,6 +646,18 @@ impl Arm {
             }
         }
         Ok(Some(run))
+    }
+}
+
+/// One sample of a run: V, t, q − q_d, τ and the estimates.
+fn record(run: &mut Run, t: f64, v: f64, q: &[f64], qd: &[f64], tau: &[f64], est: &[f64]) {
+    run.v.push(v);
+    run.t.push(t);
+    run.error
+        .push(q.iter().zip(qd).map(|(q, qd)| q - qd).collect());
+    run.torque.push(tau.to_vec());
+    for (tr, v) in run.estimates.iter_mut().zip(est) {
+        tr.push(*v);
     }
 }
 
