@@ -40,8 +40,10 @@ fn blank_literals(src: &str) -> Vec<u8> {
                 }
             }
             j
-        } else if rest[0] == b'r' && !ident(i) && raw_hashes(rest).is_some() {
-            let h = raw_hashes(rest).unwrap_or(0);
+        } else if rest[0] == b'r'
+            && !ident(i)
+            && let Some(h) = raw_hashes(rest)
+        {
             let close: Vec<u8> = std::iter::once(b'"').chain(vec![b'#'; h]).collect();
             let from = i + 2 + h;
             find(&s[from..], &close).map_or(s.len(), |j| from + j + close.len())

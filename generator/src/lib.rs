@@ -191,6 +191,37 @@ pub fn generate_with(file: &str, source: &str, options: Options) -> Result<Gener
     })
 }
 
+/// The emitted type's name and the law as [`generate_with`] reports them, with no code emitted:
+/// for a caller that writes other code (the C) and prints the law beside it.
+pub fn law_str(
+    file: &str,
+    source: &str,
+    options: Options,
+) -> Result<(String, String), Diagnostics> {
+    let tokens = tokenize(file, source)?;
+    match syntax::ast::item_kind(&tokens) {
+        Some(syntax::ast::ItemKind::Robot) => {
+            let tuning = robot::tuning::Tuning::emitted(options.fixed_tuning);
+            let c = robot::compile_str_with(file, source, tuning)?;
+            Ok((c.robot.name.to_string(), robot::emit::law_text(&c)))
+        }
+        Some(syntax::ast::ItemKind::Chain) => {
+            let c = backstep::compile_str(file, source)?;
+            Ok((c.chain.name.to_string(), backstep::readable::law_text(&c)))
+        }
+        _ => {
+            let mut c = compile(tokens).map_err(|e| Diagnostics::new(file, source, e))?;
+            if let Some(real) = options.real {
+                c.model.real = real;
+            }
+            Ok((
+                c.model.name.to_string(),
+                law::readable::law_text(&c.model, &c.law),
+            ))
+        }
+    }
+}
+
 /// The C99 of a controller spec file's text ([`emit_c`]), as `{base}.h` and `{base}.c`, or
 /// `{base}.h` alone with [`Options::c_header_only`] (`base`: the spec file's stem when empty,
 /// as [`emit::c::file_base`] spells it); a robot spec's by [`robot::emit_c`] (f64 whatever

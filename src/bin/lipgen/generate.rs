@@ -149,9 +149,9 @@ pub fn generate_c(
                 fixed_tuning,
                 ..Options::default()
             };
-            if let Ok(g) = lac_generator::generate_with(&file, &source, options) {
-                println!("{}: `{}`", spec.display(), g.name);
-                for line in g.law.lines() {
+            if let Ok((name, law)) = lac_generator::law_str(&file, &source, options) {
+                println!("{}: `{name}`", spec.display());
+                for line in law.lines() {
                     println!("    {line}");
                 }
             }
